@@ -1,0 +1,39 @@
+# hybridgait_set_warnings(<target>): strict warnings for hybridgait's own code; dependencies are
+# included as SYSTEM headers by their imported targets, so their warnings do not count.
+function(hybridgait_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                           -Wold-style-cast -Wcast-align -Woverloaded-virtual
+                                           -Wnull-dereference -Wimplicit-fallthrough)
+  if(HYBRIDGAIT_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(HYBRIDGAIT_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# hybridgait_add_layer(<layer> SOURCES ... DEPENDS ...): one library per layer, exported as
+# hybridgait::<layer>, with public headers under lib/<layer>/include/hybridgait/<layer>/.
+function(hybridgait_add_layer layer)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  add_library(hybridgait_${layer} ${ARG_SOURCES})
+  add_library(hybridgait::${layer} ALIAS hybridgait_${layer})
+  set_target_properties(hybridgait_${layer} PROPERTIES EXPORT_NAME ${layer}
+                                                       OUTPUT_NAME hybridgait_${layer})
+  target_compile_features(hybridgait_${layer} PUBLIC cxx_std_17)
+  target_include_directories(hybridgait_${layer} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(hybridgait_${layer} PUBLIC ${ARG_PUBLIC_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
+  hybridgait_set_warnings(hybridgait_${layer})
+  set_property(GLOBAL APPEND PROPERTY HYBRIDGAIT_EXPORTED_TARGETS hybridgait_${layer})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+# Executables and tests get the same warnings and sanitizers as the libraries.
+function(hybridgait_add_executable target)
+  add_executable(${target} ${ARGN})
+  hybridgait_set_warnings(${target})
+endfunction()

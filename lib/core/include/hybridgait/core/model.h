@@ -1,0 +1,148 @@
+// The hybrid-model interface: flow map, jump set and jump map of a legged system.
+//
+// A model is immutable: parameters are passed in at every call as a plain array p in the order of
+// parameters(), so one model object serves any number of simulators and threads. Continuous states
+// y, discrete states z and parameters p are plain arrays in the order of their layouts.
+//
+// Conventions (DESIGN.md):
+// - flow map:  dy/dt = f(t, y, z, p);
+// - jump set:  one event function g_i(t, y, z, p) per event, with a crossing direction; event i
+//   fires when g_i crosses zero in its direction while the event is active. An inactive event can
+//   never fire (Remy's framework returns -1 for disarmed guards; here activity is explicit).
+// - jump map:  (y_minus, z_minus) -> (y_plus, z_plus), plus whether the stride ends with this event.
+// - Poincare section of a walker: the state just after the stride-ending jump map.
+//
+// Models are written once, as templates on the scalar type, by deriving from ModelImpl<> below;
+// the double versions serve the simulator, the ceres::Jet versions give exact Jacobians of flow map,
+// event functions and jump map from the same code.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hybridgait/core/layout.h"
+
+namespace hybridgait {
+
+// Direction of a zero crossing that fires an event.
+enum class Direction : int {
+  kFalling = -1,  // g goes from positive to negative
+  kEither = 0,    // any sign change
+  kRising = 1,    // g goes from negative to positive (Remy's framework convention)
+};
+const char* ToString(Direction d);
+
+struct EventSpec {
+  std::string name;  // e.g. "heelstrike", "touchdown_front"
+  Direction direction = Direction::kRising;
+  // Events that fire at the same time (within SimulatorOptions::simultaneous_time_tol) are applied
+  // in order of decreasing priority, then increasing index.
+  int priority = 0;
+  std::string description;
+};
+
+// Default choice of free and periodic coordinates on the Poincare section (Remy's OPTIM and PERIOD
+// flags, by name), and the coordinates that the section fixes as functions of the others.
+struct SectionSpec {
+  // Continuous states that the limit-cycle search varies by default.
+  std::vector<std::string> free;
+  // Continuous states that must return to their value after one stride by default.
+  std::vector<std::string> periodic;
+  // Continuous states that are functions of the other states on the section (for the simplest
+  // walker: phi = 2 theta and dphi = (1 - cos 2 theta) dtheta). HybridModel::CompleteSection
+  // computes them; each contributes one trivial (zero) Floquet multiplier.
+  std::vector<std::string> dependent;
+  std::string description;  // e.g. "just after heelstrike"
+};
+
+class HybridModel {
+ public:
+  virtual ~HybridModel() = default;
+  HybridModel(const HybridModel&) = delete;
+  HybridModel& operator=(const HybridModel&) = delete;
+
+  const std::string& name() const { return name_; }
+  const std::string& description() const { return description_; }
+  const Layout& continuous_states() const { return y_layout_; }
+  const Layout& discrete_states() const { return z_layout_; }
+  const Layout& parameters() const { return p_layout_; }
+  const std::vector<EventSpec>& events() const { return events_; }
+  const SectionSpec& section() const { return section_; }
+  int ny() const { return y_layout_.size(); }
+  int nz() const { return z_layout_.size(); }
+  int np() const { return p_layout_.size(); }
+  int ne() const { return static_cast<int>(events_.size()); }
+  // Index of the event named `name`; throws UnknownName listing the known events.
+  int EventIndex(const std::string& name) const;
+
+  // Default initial state (on the Poincare section for walkers) and parameters.
+  virtual Eigen::VectorXd DefaultContinuousState() const { return y_layout_.Defaults(); }
+  virtual Eigen::VectorXd DefaultDiscreteState() const { return z_layout_.Defaults(); }
+  Eigen::VectorXd DefaultParameters() const { return p_layout_.Defaults(); }
+
+  // Throws InvalidArgument naming the parameter if p lies outside the model's domain (for example
+  // a non-positive leg length). The default accepts every finite p.
+  virtual void CheckParameters(const double* p) const;
+
+  // ---- Hot path (double). No allocation, no logging, no exceptions. ----
+  virtual void FlowMap(double t, const double* y, const double* z, const double* p,
+                       double* dydt) const = 0;
+  // Raw values of all ne() event functions (whether active or not).
+  virtual void EventFunctions(double t, const double* y, const double* z, const double* p,
+                              double* g) const = 0;
+  // Whether event `event` may fire in this state. Must not depend on y through a quantity that
+  // changes during a jump only (activity is re-evaluated continuously).
+  virtual bool EventActive(int event, double t, const double* y, const double* z,
+                           const double* p) const = 0;
+  // Jump map of event `event`. Returns true if the stride ends with this event.
+  virtual bool JumpMap(int event, double t, const double* y_minus, const double* z_minus,
+                       const double* p, double* y_plus, double* z_plus) const = 0;
+  // Puts the section's dependent coordinates of y (SectionSpec::dependent) in agreement with the
+  // others. y_out may alias y_in. The default copies.
+  virtual void CompleteSection(const double* y_in, const double* z, const double* p,
+                               double* y_out) const = 0;
+
+  // ---- Exact derivatives w.r.t. y (from the templated model code through ceres::Jet). ----
+  // Matrices are column-major ny x ny. Also write the value.
+  virtual void FlowJacobian(double t, const double* y, const double* z, const double* p,
+                            double* dydt, double* dfdy) const = 0;
+  virtual void EventGradient(int event, double t, const double* y, const double* z,
+                             const double* p, double* g, double* dgdy) const = 0;
+  virtual bool JumpJacobian(int event, double t, const double* y_minus, const double* z_minus,
+                            const double* p, double* y_plus, double* z_plus,
+                            double* dyplus_dyminus) const = 0;
+  virtual void CompleteSectionJacobian(const double* y_in, const double* z, const double* p,
+                                       double* y_out, double* dyout_dyin) const = 0;
+
+  // ---- Optional outputs (nullopt where the model does not define them). ----
+  // Total mechanical energy (for invariant checks of passive models).
+  virtual std::optional<double> MechanicalEnergy(const double* /*y*/, const double* /*z*/,
+                                                 const double* /*p*/) const {
+    return std::nullopt;
+  }
+  // Distance travelled along the ground in a stride, from the state just before the stride-ending
+  // event (for speed = stride length / stride time).
+  virtual std::optional<double> StrideLength(const double* /*y_minus*/, const double* /*z_minus*/,
+                                             const double* /*p*/) const {
+    return std::nullopt;
+  }
+
+ protected:
+  HybridModel(std::string name, std::string description, Layout y, Layout z, Layout p,
+              std::vector<EventSpec> events, SectionSpec section);
+
+ private:
+  std::string name_;
+  std::string description_;
+  Layout y_layout_;
+  Layout z_layout_;
+  Layout p_layout_;
+  std::vector<EventSpec> events_;
+  SectionSpec section_;
+};
+
+}  // namespace hybridgait

@@ -1,0 +1,130 @@
+// ModelImpl<Derived, NY, NE>: write a model once, templated on the scalar type; get the double
+// hot path and exact Jacobians (ceres::Jet<double, NY>) of the HybridModel interface from it.
+//
+// Derived provides (T is double or ceres::Jet<double, NY>; z and p are always plain doubles):
+//
+//   template <typename T>
+//   void Flow(double t, const T* y, const double* z, const double* p, T* dydt) const;
+//   template <typename T>
+//   void Guards(double t, const T* y, const double* z, const double* p, T* g) const;  // all NE
+//   bool Active(int event, double t, const double* y, const double* z, const double* p) const;
+//   template <typename T>
+//   bool Jump(int event, double t, const T* y_minus, const double* z_minus, const double* p,
+//             T* y_plus, double* z_plus) const;   // returns true if the stride ends
+//
+// and optionally, if the Poincare section has dependent coordinates,
+//
+//   template <typename T>
+//   void Complete(const T* y_in, const double* z, const double* p, T* y_out) const;
+//
+// (y_in and y_out never alias when called through this adapter). Everything must be free of heap
+// allocation: use fixed-size arrays and Eigen fixed-size types.
+#pragma once
+
+#include <array>
+
+#include <ceres/jet.h>
+
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/model.h"
+
+namespace hybridgait {
+
+template <typename Derived, int NY, int NE>
+class ModelImpl : public HybridModel {
+ public:
+  static constexpr int kNumStates = NY;
+  static constexpr int kNumEvents = NE;
+  using Jet = ceres::Jet<double, NY>;
+
+  void FlowMap(double t, const double* y, const double* z, const double* p,
+               double* dydt) const final {
+    derived().template Flow<double>(t, y, z, p, dydt);
+  }
+  void EventFunctions(double t, const double* y, const double* z, const double* p,
+                      double* g) const final {
+    derived().template Guards<double>(t, y, z, p, g);
+  }
+  bool EventActive(int event, double t, const double* y, const double* z,
+                   const double* p) const final {
+    return derived().Active(event, t, y, z, p);
+  }
+  bool JumpMap(int event, double t, const double* y_minus, const double* z_minus,
+               const double* p, double* y_plus, double* z_plus) const final {
+    std::array<double, NY> y_in;
+    for (int i = 0; i < NY; ++i) y_in[i] = y_minus[i];  // y_plus may alias y_minus
+    return derived().template Jump<double>(event, t, y_in.data(), z_minus, p, y_plus, z_plus);
+  }
+  void CompleteSection(const double* y_in, const double* z, const double* p,
+                       double* y_out) const final {
+    std::array<double, NY> in;
+    for (int i = 0; i < NY; ++i) in[i] = y_in[i];
+    derived().template Complete<double>(in.data(), z, p, y_out);
+  }
+
+  void FlowJacobian(double t, const double* y, const double* z, const double* p, double* dydt,
+                    double* dfdy) const final {
+    std::array<Jet, NY> yj, fj;
+    Seed(y, yj);
+    derived().template Flow<Jet>(t, yj.data(), z, p, fj.data());
+    Extract(fj, dydt, dfdy);
+  }
+  void EventGradient(int event, double t, const double* y, const double* z, const double* p,
+                     double* g, double* dgdy) const final {
+    std::array<Jet, NY> yj;
+    std::array<Jet, NE> gj;
+    Seed(y, yj);
+    derived().template Guards<Jet>(t, yj.data(), z, p, gj.data());
+    *g = gj[event].a;
+    for (int i = 0; i < NY; ++i) dgdy[i] = gj[event].v[i];
+  }
+  bool JumpJacobian(int event, double t, const double* y_minus, const double* z_minus,
+                    const double* p, double* y_plus, double* z_plus,
+                    double* dyplus_dyminus) const final {
+    std::array<Jet, NY> yj, ypj;
+    Seed(y_minus, yj);
+    const bool ends = derived().template Jump<Jet>(event, t, yj.data(), z_minus, p, ypj.data(),
+                                                   z_plus);
+    Extract(ypj, y_plus, dyplus_dyminus);
+    return ends;
+  }
+  void CompleteSectionJacobian(const double* y_in, const double* z, const double* p,
+                               double* y_out, double* dyout_dyin) const final {
+    std::array<Jet, NY> yj, oj;
+    Seed(y_in, yj);
+    derived().template Complete<Jet>(yj.data(), z, p, oj.data());
+    Extract(oj, y_out, dyout_dyin);
+  }
+
+  // Default section completion: no dependent coordinates.
+  template <typename T>
+  void Complete(const T* y_in, const double* /*z*/, const double* /*p*/, T* y_out) const {
+    for (int i = 0; i < NY; ++i) y_out[i] = y_in[i];
+  }
+
+ protected:
+  ModelImpl(std::string name, std::string description, Layout y, Layout z, Layout p,
+            std::vector<EventSpec> events, SectionSpec section)
+      : HybridModel(std::move(name), std::move(description), std::move(y), std::move(z),
+                    std::move(p), std::move(events), std::move(section)) {
+    Require(ny() == NY, "ModelImpl: model " + this->name() + " declares " +
+                            std::to_string(ny()) + " continuous states but NY = " +
+                            std::to_string(NY));
+    Require(ne() == NE, "ModelImpl: model " + this->name() + " declares " +
+                            std::to_string(ne()) + " events but NE = " + std::to_string(NE));
+  }
+
+ private:
+  const Derived& derived() const { return static_cast<const Derived&>(*this); }
+  static void Seed(const double* y, std::array<Jet, NY>& yj) {
+    for (int i = 0; i < NY; ++i) yj[i] = Jet(y[i], i);
+  }
+  static void Extract(const std::array<Jet, NY>& j, double* value, double* jac) {
+    for (int r = 0; r < NY; ++r) {
+      value[r] = j[r].a;
+      for (int c = 0; c < NY; ++c) jac[r + c * NY] = j[r].v[c];
+    }
+  }
+};
+
+}  // namespace hybridgait

@@ -1,0 +1,62 @@
+#include "hybridgait/core/layout.h"
+
+#include <algorithm>
+
+#include "hybridgait/core/errors.h"
+
+namespace hybridgait {
+
+Layout::Layout(std::string kind, std::vector<Variable> variables)
+    : kind_(std::move(kind)), variables_(std::move(variables)) {
+  for (size_t i = 0; i < variables_.size(); ++i) {
+    Require(!variables_[i].name.empty(), "Layout: " + kind_ + " #" + std::to_string(i) +
+                                             " has an empty name; give every entry a name");
+    for (size_t j = 0; j < i; ++j) {
+      Require(variables_[j].name != variables_[i].name,
+              "Layout: " + kind_ + " name '" + variables_[i].name + "' is declared twice");
+    }
+  }
+}
+
+std::vector<std::string> Layout::Names() const {
+  std::vector<std::string> names;
+  names.reserve(variables_.size());
+  for (const Variable& v : variables_) names.push_back(v.name);
+  return names;
+}
+
+Eigen::VectorXd Layout::Defaults() const {
+  Eigen::VectorXd d(size());
+  for (int i = 0; i < size(); ++i) d[i] = (*this)[i].default_value;
+  return d;
+}
+
+std::optional<int> Layout::Find(std::string_view name) const {
+  for (int i = 0; i < size(); ++i) {
+    if ((*this)[i].name == name) return i;
+  }
+  return std::nullopt;
+}
+
+int Layout::IndexOf(std::string_view name, std::string_view owner) const {
+  if (const auto i = Find(name)) return *i;
+  std::string message = "unknown " + kind_ + " '" + std::string(name) + "'";
+  if (!owner.empty()) message += " for " + std::string(owner);
+  message += empty() ? std::string("; it has none") : "; known: " + JoinNames(Names());
+  throw UnknownName(message);
+}
+
+std::vector<int> Layout::IndicesOf(const std::vector<std::string>& names,
+                                   std::string_view owner) const {
+  std::vector<int> indices;
+  indices.reserve(names.size());
+  for (const std::string& name : names) {
+    const int i = IndexOf(name, owner);
+    Require(std::find(indices.begin(), indices.end(), i) == indices.end(),
+            kind_ + " '" + name + "' is named twice; name each one once");
+    indices.push_back(i);
+  }
+  return indices;
+}
+
+}  // namespace hybridgait

@@ -1,0 +1,19 @@
+# The built-in models, one folder each (model code, README with equations and sources), and the
+# registry that names them (BuiltinModels()).
+add_library(hybridgait_models
+  builtin_models.cc
+)
+add_library(hybridgait::models ALIAS hybridgait_models)
+set_target_properties(hybridgait_models PROPERTIES EXPORT_NAME models OUTPUT_NAME hybridgait_models)
+target_compile_features(hybridgait_models PUBLIC cxx_std_17)
+target_include_directories(hybridgait_models PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hybridgait/models>)
+target_link_libraries(hybridgait_models PUBLIC hybridgait::core)
+if(TARGET hybridgait_multibody)
+  target_link_libraries(hybridgait_models PUBLIC hybridgait::multibody)
+endif()
+hybridgait_set_warnings(hybridgait_models)
+set_property(GLOBAL APPEND PROPERTY HYBRIDGAIT_EXPORTED_TARGETS hybridgait_models)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hybridgait/models
+        FILES_MATCHING PATTERN "*.h")

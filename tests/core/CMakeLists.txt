@@ -1,0 +1,1 @@
+hybridgait_add_gtest(core_test SOURCES layout_test.cc registry_test.cc LIBS hybridgait::core)
