@@ -1,0 +1,18 @@
+# Google Benchmark programs (not run by ctest; see BENCHMARKS.md for the commands and figures).
+# Each area keeps its benchmarks in <area>.cmake beside this file.
+if(NOT HYBRIDGAIT_BUILD_BENCHMARKS)
+  return()
+endif()
+find_package(benchmark REQUIRED)
+
+function(hybridgait_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  hybridgait_add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+endfunction()
+
+foreach(area sim models multibody cycles continuation)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
+  endif()
+endforeach()
