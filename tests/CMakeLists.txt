@@ -10,6 +10,12 @@ function(hybridgait_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+# Allocation counting for tests that prove a hot path allocates nothing.
+add_library(hybridgait_test_alloc_counter STATIC support/alloc_counter.cc)
+target_include_directories(hybridgait_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_features(hybridgait_test_alloc_counter PUBLIC cxx_std_17)
+hybridgait_set_warnings(hybridgait_test_alloc_counter)
+
 foreach(area core sim models multibody cycles continuation cli bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
