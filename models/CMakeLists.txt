@@ -2,6 +2,9 @@
 # registry that names them (BuiltinModels()).
 add_library(hybridgait_models
   builtin_models.cc
+  bouncing_ball/bouncing_ball.cc
+  rimless_wheel/rimless_wheel.cc
+  simplest_walker/simplest_walker.cc
 )
 add_library(hybridgait::models ALIAS hybridgait_models)
 set_target_properties(hybridgait_models PROPERTIES EXPORT_NAME models OUTPUT_NAME hybridgait_models)

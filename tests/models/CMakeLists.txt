@@ -1,0 +1,6 @@
+# Model tests: the contract every registered model passes, and each model's closed-form checks
+# (no simulator needed).
+hybridgait_add_gtest(models_test
+  SOURCES model_contract_test.cc simplest_walker_test.cc rimless_wheel_test.cc
+          bouncing_ball_test.cc
+  LIBS hybridgait::models hybridgait_test_alloc_counter)
