@@ -53,8 +53,10 @@ int HybridModel::EventIndex(const std::string& name) const {
 
 void HybridModel::CheckParameters(const double* p) const {
   for (int i = 0; i < np(); ++i) {
-    Require(std::isfinite(p[i]), "parameter '" + p_layout_[i].name + "' of model " + name_ +
-                                     " is not finite; give it a finite value");
+    if (!std::isfinite(p[i])) {
+      throw InvalidArgument("parameter '" + p_layout_[i].name + "' of model " + name_ +
+                            " is not finite; give it a finite value");
+    }
   }
 }
 

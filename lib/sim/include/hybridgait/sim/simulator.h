@@ -50,9 +50,16 @@ struct SimulatorOptions {
   double output_interval = 0;
   // Events closer in time than this [model time] count as simultaneous.
   double simultaneous_time_tol = 1e-9;
+  // |g| at most this counts as "on the guard": an event function this close to zero at a restart is
+  // not an event until it moves away; one that is active and past zero by more than this at the
+  // moment it becomes active is "armed past" (kGuardArmedPast). In the units of the event function.
+  double guard_tol = 1e-9;
   // Chatter (Zeno) detection: chatter_events consecutive events within chatter_window [model time].
-  int chatter_events = 20;
-  double chatter_window = 1e-6;
+  // It must trigger before the flights between events fall below what the tolerances resolve (a
+  // bouncing ball's apex below atol): at the defaults, a ball with restitution 0.5 is stopped about
+  // 19 bounces in, 3 before CVODE would lose the next impact.
+  int chatter_events = 5;
+  double chatter_window = 1e-4;
 
   // True if every option is in range; otherwise false and *why names the option, its value, the
   // valid range and the fix.

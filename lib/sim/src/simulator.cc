@@ -1,0 +1,421 @@
+// The event logic of the hybrid simulator, above the Integrator interface.
+//
+// Event functions are handed to the integrator masked: an inactive event, or one that sits on its
+// guard since the last restart, shows a constant on its pre-crossing side (-1 for rising, +1 for
+// falling), so it can never produce a crossing. A root that the integrator reports is then
+// classified by looking back a little inside the last step (dense output):
+// - active before and on the pre-crossing side: a genuine crossing, an event;
+// - inactive before and already past zero when it became active: kGuardArmedPast (for a walker,
+//   the swing foot was below ground when the guard was armed: scuffing or a fall, not a heelstrike;
+//   ../shared/models/passive_biped.md section 6);
+// - anything else (an artefact of the masking): ignored, with a restart (SUNDIALS pitfall 4:
+//   continuing after a rejected root near the restart point fails with "root found at and very
+//   near t").
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "hybridgait/core/errors.h"
+#include "hybridgait/sim/integrator.h"
+#include "hybridgait/sim/simulator.h"
+
+namespace hybridgait {
+
+struct Simulator::Workspace {
+  const HybridModel* model = nullptr;
+  int ny = 0, nz = 0, ne = 0;
+  std::vector<double> y, y_back, y_plus, z, z_plus, p, g_now, g_back, flow, dgdy;
+  std::vector<int> dirs;          // declared direction per event (+1, -1, 0)
+  std::vector<char> suppressed;   // on its guard since the last restart
+  std::vector<char> active_now, active_back;
+  std::vector<int> fired;         // events applied at the current root, in order
+  std::vector<double> recent;     // ring buffer of the latest event times (chatter)
+  int recent_next = 0, recent_count = 0;
+  std::unique_ptr<Integrator> integrator;
+  bool nonfinite_rhs = false;
+  double guard_tol = 0;
+  char message[640];
+
+  double PreSide(int i) const { return dirs[static_cast<size_t>(i)] < 0 ? 1.0 : -1.0; }
+
+  static int Rhs(double t, const double* y_in, double* dydt, void* user) {
+    auto* ws = static_cast<Workspace*>(user);
+    ws->model->FlowMap(t, y_in, ws->z.data(), ws->p.data(), dydt);
+    for (int i = 0; i < ws->ny; ++i) {
+      if (!std::isfinite(dydt[i])) {
+        ws->nonfinite_rhs = true;
+        return 1;  // recoverable: CVODE retries with a smaller step, and fails if it persists
+      }
+    }
+    return 0;
+  }
+
+  static int Roots(double t, const double* y_in, double* g, void* user) {
+    auto* ws = static_cast<Workspace*>(user);
+    const HybridModel& m = *ws->model;
+    m.EventFunctions(t, y_in, ws->z.data(), ws->p.data(), g);
+    for (int i = 0; i < ws->ne; ++i) {
+      const auto k = static_cast<size_t>(i);
+      if (ws->suppressed[k]) {
+        // The event left its guard: from now on it counts again. Monotone, so the integrator's
+        // root location stays consistent.
+        if (std::abs(g[i]) > ws->guard_tol) {
+          ws->suppressed[k] = 0;
+        } else {
+          g[i] = ws->PreSide(i);
+          continue;
+        }
+      }
+      if (!m.EventActive(i, t, y_in, ws->z.data(), ws->p.data())) g[i] = ws->PreSide(i);
+    }
+    return 0;
+  }
+
+  static int Jacobian(double t, const double* y_in, double* jac, void* user) {
+    auto* ws = static_cast<Workspace*>(user);
+    ws->model->FlowJacobian(t, y_in, ws->z.data(), ws->p.data(), ws->y_back.data(), jac);
+    return 0;
+  }
+
+  // Raw event functions and activity at state y_in.
+  void Evaluate(double t, const double* y_in, std::vector<double>& g,
+                std::vector<char>& active) const {
+    model->EventFunctions(t, y_in, z.data(), p.data(), g.data());
+    for (int i = 0; i < ne; ++i) {
+      active[static_cast<size_t>(i)] = model->EventActive(i, t, y_in, z.data(), p.data()) ? 1 : 0;
+    }
+  }
+
+  void Restart(double t, const SimulatorOptions& options, double stride_start) {
+    integrator->Reset(t, y.data());
+    integrator->SetStopTime(stride_start + options.t_max);
+    // An active event that sits on its guard and moves off it in its firing direction (round-off
+    // may even put it a hair past zero) would be "found" right here: hold it until it has left the
+    // guard. One that moves off to its pre-crossing side needs nothing: the integrator treats an
+    // exact zero at t0 itself and the direction filter rejects the rest. Holding that one too would
+    // miss a short flight that never leaves the guard band (a bouncing ball coming to rest).
+    model->EventFunctions(t, y.data(), z.data(), p.data(), g_now.data());
+    bool have_flow = false;
+    for (int i = 0; i < ne; ++i) {
+      const auto k = static_cast<size_t>(i);
+      suppressed[k] = 0;
+      if (std::abs(g_now[k]) > guard_tol) continue;
+      if (!model->EventActive(i, t, y.data(), z.data(), p.data())) continue;
+      if (dirs[k] == 0) {
+        suppressed[k] = 1;
+        continue;
+      }
+      if (!have_flow) {
+        model->FlowMap(t, y.data(), z.data(), p.data(), flow.data());
+        have_flow = true;
+      }
+      double g = 0, rate = 0;
+      model->EventGradient(i, t, y.data(), z.data(), p.data(), &g, dgdy.data());
+      for (int j = 0; j < ny; ++j) rate += dgdy[static_cast<size_t>(j)] * flow[static_cast<size_t>(j)];
+      suppressed[k] = rate * dirs[k] > 0 ? 1 : 0;
+    }
+  }
+};
+
+namespace {
+
+// Like Require, but builds the message only on failure: argument checks run on every call of a
+// path that must not allocate.
+template <typename Message>
+void Check(bool condition, Message&& message) {
+  if (!condition) throw InvalidArgument(message());
+}
+
+bool AllFinite(const double* x, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Simulator::Simulator(const HybridModel& model, SimulatorOptions options)
+    : model_(model), options_(options), ws_(std::make_unique<Workspace>()) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw InvalidArgument("invalid simulator options: " + why);
+  Workspace& ws = *ws_;
+  ws.model = &model_;
+  ws.ny = model_.ny();
+  ws.nz = model_.nz();
+  ws.ne = model_.ne();
+  Require(ws.ny > 0, "Simulator: model " + model_.name() + " has no continuous states");
+  const auto ny = static_cast<size_t>(ws.ny), nz = static_cast<size_t>(ws.nz),
+             ne = static_cast<size_t>(ws.ne);
+  ws.y.assign(ny, 0.0);
+  ws.y_back.assign(ny, 0.0);
+  ws.y_plus.assign(ny, 0.0);
+  ws.flow.assign(ny, 0.0);
+  ws.dgdy.assign(ny, 0.0);
+  ws.z.assign(nz, 0.0);
+  ws.z_plus.assign(nz, 0.0);
+  ws.p.assign(static_cast<size_t>(model_.np()), 0.0);
+  ws.g_now.assign(ne, 0.0);
+  ws.g_back.assign(ne, 0.0);
+  ws.suppressed.assign(ne, 0);
+  ws.active_now.assign(ne, 0);
+  ws.active_back.assign(ne, 0);
+  ws.fired.reserve(ne);
+  ws.recent.assign(static_cast<size_t>(options_.chatter_events), 0.0);
+  ws.guard_tol = options_.guard_tol;
+  ws.dirs.resize(ne);
+  for (size_t i = 0; i < ne; ++i) ws.dirs[i] = static_cast<int>(model_.events()[i].direction);
+
+  Integrator::Problem problem;
+  problem.ny = ws.ny;
+  problem.ng = ws.ne;
+  problem.rhs = &Workspace::Rhs;
+  problem.roots = &Workspace::Roots;
+  problem.directions = ws.dirs.data();
+  problem.user = &ws;
+  ws.integrator = MakeCvodeIntegrator(problem, options_, &Workspace::Jacobian);
+}
+
+Simulator::~Simulator() = default;
+
+SimulationResult Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
+                                     const Eigen::Ref<const Eigen::VectorXd>& z0,
+                                     const Eigen::Ref<const Eigen::VectorXd>& p, int strides) {
+  SimulationResult result;
+  Simulate(y0, z0, p, strides, &result);
+  return result;
+}
+
+void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
+                         const Eigen::Ref<const Eigen::VectorXd>& z0,
+                         const Eigen::Ref<const Eigen::VectorXd>& p, int strides,
+                         SimulationResult* result) {
+  Workspace& ws = *ws_;
+  const HybridModel& m = model_;
+  const std::string& name = m.name();
+  const auto size_message = [&](const char* what, Eigen::Index want, Eigen::Index got) {
+    return [&m, what, want, got] {
+      return "Simulator::Simulate: model " + m.name() + " has " + std::to_string(want) + " " +
+             what + ", got " + std::to_string(got);
+    };
+  };
+  Check(result != nullptr, [] { return std::string("Simulator::Simulate: result is null"); });
+  Check(y0.size() == ws.ny, size_message("continuous states", ws.ny, y0.size()));
+  Check(z0.size() == ws.nz, size_message("discrete states", ws.nz, z0.size()));
+  Check(p.size() == m.np(), size_message("parameters", m.np(), p.size()));
+  Check(strides >= 1, [strides] {
+    return "Simulator::Simulate: strides = " + std::to_string(strides) +
+           " is invalid; simulate at least 1 stride";
+  });
+  for (int i = 0; i < ws.ny; ++i) {
+    Check(std::isfinite(y0[i]), [&m, i] {
+      return "initial continuous state '" + m.continuous_states()[i].name + "' of model " +
+             m.name() + " is not finite; give it a finite value";
+    });
+  }
+  for (int i = 0; i < ws.nz; ++i) {
+    Check(std::isfinite(z0[i]), [&m, i] {
+      return "initial discrete state '" + m.discrete_states()[i].name + "' of model " + m.name() +
+             " is not finite; give it a finite value";
+    });
+  }
+  m.CheckParameters(p.data());
+
+  const SimulatorOptions& o = options_;
+  for (int i = 0; i < ws.ny; ++i) ws.y[static_cast<size_t>(i)] = y0[i];
+  for (int i = 0; i < ws.nz; ++i) ws.z[static_cast<size_t>(i)] = z0[i];
+  for (int i = 0; i < m.np(); ++i) ws.p[static_cast<size_t>(i)] = p[i];
+  ws.nonfinite_rhs = false;
+  ws.recent_next = 0;
+  ws.recent_count = 0;
+
+  SimulationResult& r = *result;
+  r.options = o;
+  r.status = SimulationStatus::kCompleted;
+  r.strides = 0;
+  r.events.Reset(ws.ny, ws.nz);
+  r.samples.Reset(ws.ny, ws.nz);
+  r.counters = SimulationCounters();
+  SimulationCounters before;
+  ws.integrator->AddCounters(&before);
+
+  const bool sampling = o.output_interval > 0;
+  double t = 0, stride_start = 0, restart_time = 0;
+  long sample_index = 1;
+  ws.Restart(0.0, o, stride_start);
+  if (sampling) r.samples.Append(0.0, ws.y.data(), ws.z.data());
+  bool done = false;
+
+  while (!done) {
+    const double deadline = stride_start + o.t_max;
+    double tout = deadline;
+    if (sampling) tout = std::min(tout, static_cast<double>(sample_index) * o.output_interval);
+    const Integrator::Outcome outcome = ws.integrator->Advance(tout, &t, ws.y.data());
+
+    if (outcome == Integrator::Outcome::kFailure) {
+      if (ws.nonfinite_rhs) {
+        r.status = SimulationStatus::kNonFiniteState;
+        std::snprintf(ws.message, sizeof(ws.message),
+                      "the flow map of %s produced a non-finite value near t = %.9g (stride %d)",
+                      name.c_str(), t, r.strides);
+      } else {
+        r.status = SimulationStatus::kIntegratorFailure;
+        std::snprintf(ws.message, sizeof(ws.message), "integrator failed near t = %.9g: %s", t,
+                      ws.integrator->last_error());
+      }
+      break;
+    }
+
+    if (outcome == Integrator::Outcome::kReachedTout) {
+      if (t < deadline) {  // a sample time
+        r.samples.Append(t, ws.y.data(), ws.z.data());
+        ++sample_index;
+        continue;
+      }
+      if (sampling) r.samples.Append(t, ws.y.data(), ws.z.data());
+      r.status = SimulationStatus::kNoEventBeforeTMax;
+      std::snprintf(ws.message, sizeof(ws.message),
+                    "no stride-ending event within t_max = %g of the start of stride %d "
+                    "(t = %.9g): the %s fell or stopped; raise t_max if the stride is just long",
+                    o.t_max, r.strides, stride_start, name.c_str());
+      break;
+    }
+
+    // A root at t. Look back a little inside the last step to classify it.
+    const double lower = std::max(ws.integrator->last_step_start(), restart_time);
+    const double delta = std::min(0.5 * (t - lower), 1e-7);
+    ws.Evaluate(t, ws.y.data(), ws.g_now, ws.active_now);
+    const bool can_look_back = delta > 0 && ws.integrator->Interpolate(t - delta, ws.y_back.data());
+    if (can_look_back) {
+      ws.Evaluate(t - delta, ws.y_back.data(), ws.g_back, ws.active_back);
+    }
+    const int* found = ws.integrator->roots_found();
+    ws.fired.clear();
+    int armed_past = -1;
+    for (int i = 0; i < ws.ne; ++i) {
+      const auto k = static_cast<size_t>(i);
+      const int dir = ws.dirs[k] != 0 ? ws.dirs[k] : found[i];
+      if (found[i] != 0) {
+        if (!can_look_back) {
+          if (ws.active_now[k]) ws.fired.push_back(i);
+          continue;
+        }
+        if (ws.active_back[k] && ws.g_back[k] * dir < 0) {
+          ws.fired.push_back(i);
+        } else if (!ws.active_back[k] && ws.active_now[k] &&
+                   (ws.g_back[k] * dir >= 0 || ws.g_now[k] * dir > ws.guard_tol)) {
+          armed_past = i;
+        }
+        continue;
+      }
+      // Not reported by the integrator: simultaneous if active and crossing within the tolerance.
+      if (!can_look_back || !ws.active_now[k] || !ws.active_back[k]) continue;
+      if (ws.dirs[k] == 0 || ws.suppressed[k]) continue;
+      if (ws.g_back[k] * dir >= 0) continue;
+      const double rate = (ws.g_now[k] - ws.g_back[k]) / delta;
+      const bool crossed = ws.g_now[k] * dir >= 0;
+      const bool about_to = rate * dir > 0 && -ws.g_now[k] / rate <= o.simultaneous_time_tol;
+      if (crossed || about_to) ws.fired.push_back(i);
+    }
+
+    if (armed_past >= 0 && ws.fired.empty()) {
+      r.status = SimulationStatus::kGuardArmedPast;
+      std::snprintf(ws.message, sizeof(ws.message),
+                    "event '%s' of %s became active at t = %.9g with its function already past "
+                    "zero (%.3g): foot scuffing or a fall, not an event (stride %d)",
+                    m.events()[static_cast<size_t>(armed_past)].name.c_str(), name.c_str(), t,
+                    ws.g_now[static_cast<size_t>(armed_past)], r.strides);
+      break;
+    }
+    if (ws.fired.empty()) {
+      // Rejected root: restart just here so the integrator does not trip over it again.
+      restart_time = t;
+      ws.integrator->Reset(t, ws.y.data());
+      ++r.counters.restarts;
+      continue;
+    }
+
+    // Apply in order of decreasing priority, then increasing index.
+    std::sort(ws.fired.begin(), ws.fired.end(), [&m](int a, int b) {
+      const int pa = m.events()[static_cast<size_t>(a)].priority;
+      const int pb = m.events()[static_cast<size_t>(b)].priority;
+      return pa != pb ? pa > pb : a < b;
+    });
+    const bool simultaneous = ws.fired.size() > 1;
+    bool stride_ended = false;
+    for (size_t n = 0; n < ws.fired.size() && !done; ++n) {
+      const int i = ws.fired[n];
+      if (n > 0 && !m.EventActive(i, t, ws.y.data(), ws.z.data(), ws.p.data())) continue;
+      const bool ends =
+          m.JumpMap(i, t, ws.y.data(), ws.z.data(), ws.p.data(), ws.y_plus.data(), ws.z_plus.data());
+      EventRecord record;
+      record.event = i;
+      record.time = t;
+      record.stride = r.strides;
+      record.simultaneous = simultaneous;
+      record.ends_stride = ends;
+      r.events.Append(record, ws.y.data(), ws.y_plus.data(), ws.z.data(), ws.z_plus.data());
+      if (sampling) r.samples.Append(t, ws.y.data(), ws.z.data());
+      std::copy(ws.y_plus.begin(), ws.y_plus.end(), ws.y.begin());
+      std::copy(ws.z_plus.begin(), ws.z_plus.end(), ws.z.begin());
+      if (sampling) r.samples.Append(t, ws.y.data(), ws.z.data());
+      ++r.counters.events;
+      stride_ended = stride_ended || ends;
+      if (!AllFinite(ws.y.data(), ws.ny) || !AllFinite(ws.z.data(), ws.nz)) {
+        r.status = SimulationStatus::kNonFiniteState;
+        std::snprintf(ws.message, sizeof(ws.message),
+                      "the jump map of event '%s' of %s produced a non-finite state at t = %.9g",
+                      m.events()[static_cast<size_t>(i)].name.c_str(), name.c_str(), t);
+        done = true;
+      }
+      // Chatter: the latest chatter_events events within chatter_window.
+      ws.recent[static_cast<size_t>(ws.recent_next)] = t;
+      ws.recent_next = (ws.recent_next + 1) % o.chatter_events;
+      ws.recent_count = std::min(ws.recent_count + 1, o.chatter_events);
+      if (!done && ws.recent_count == o.chatter_events &&
+          t - ws.recent[static_cast<size_t>(ws.recent_next)] <= o.chatter_window) {
+        r.status = SimulationStatus::kChatter;
+        std::snprintf(ws.message, sizeof(ws.message),
+                      "chatter: %d events of %s within %g time units up to t = %.9g (Zeno-like); "
+                      "there is no well-defined next stride",
+                      o.chatter_events, name.c_str(), o.chatter_window, t);
+        done = true;
+      }
+      if (!done && r.counters.events >= o.max_events) {
+        r.status = SimulationStatus::kMaxEvents;
+        std::snprintf(ws.message, sizeof(ws.message), "reached max_events = %d at t = %.9g",
+                      o.max_events, t);
+        done = true;
+      }
+    }
+    if (done) break;
+    if (stride_ended) {
+      ++r.strides;
+      stride_start = t;
+      if (r.strides >= strides) {
+        std::snprintf(ws.message, sizeof(ws.message), "completed %d stride%s in %.9g time units",
+                      r.strides, r.strides == 1 ? "" : "s", t);
+        break;
+      }
+    }
+    restart_time = t;
+    ws.Restart(t, o, stride_start);
+    ++r.counters.restarts;
+  }
+
+  r.t_final = t;
+  r.y_final.resize(ws.ny);
+  for (int i = 0; i < ws.ny; ++i) r.y_final[i] = ws.y[static_cast<size_t>(i)];
+  r.z_final.resize(ws.nz);
+  for (int i = 0; i < ws.nz; ++i) r.z_final[i] = ws.z[static_cast<size_t>(i)];
+  SimulationCounters after;
+  ws.integrator->AddCounters(&after);
+  r.counters.steps = after.steps - before.steps;
+  r.counters.rhs_evals = after.rhs_evals - before.rhs_evals;
+  r.counters.root_evals = after.root_evals - before.root_evals;
+  r.message.assign(ws.message);
+}
+
+}  // namespace hybridgait

@@ -1,0 +1,256 @@
+#include "hybridgait/sim/simulator.h"
+
+#include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "alloc_counter.h"
+#include "hybridgait/core/errors.h"
+#include "test_models.h"
+
+namespace hybridgait {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+using testing::Ball;
+using testing::Clocks;
+using testing::Oscillator;
+using testing::Ramp;
+
+Eigen::VectorXd Vec(std::initializer_list<double> v) {
+  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double a : v) x[i++] = a;
+  return x;
+}
+
+const Eigen::VectorXd kNone(0);
+
+// Event times of the bouncing ball against the closed form, over many bounces, for both
+// integration methods. The error of a located event time is the integrator's error in h near the
+// impact divided by the impact speed: bounded by a modest multiple of rtol times the time scale.
+class BallEvents : public ::testing::TestWithParam<IntegratorMethod> {};
+
+TEST_P(BallEvents, MatchClosedFormOverManyBounces) {
+  const Ball ball;
+  SimulatorOptions options;
+  options.method = GetParam();
+  Simulator sim(ball, options);
+  const double g = 9.81, e = 0.9, h0 = 1.0;
+  const int bounces = 40;
+  const SimulationResult r = sim.Simulate(Vec({h0, 0.0}), kNone, Vec({g, e}), bounces);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.events.size(), bounces);
+  const double v1 = std::sqrt(2 * g * h0);
+  double t_exact = std::sqrt(2 * h0 / g), v_exact = v1;
+  const double tol = (GetParam() == IntegratorMethod::kAdams ? 1e3 : 1e5) * options.rtol;
+  for (int k = 0; k < bounces; ++k) {
+    EXPECT_NEAR(r.events[k].time, t_exact, tol * (1 + t_exact)) << "bounce " << k;
+    EXPECT_NEAR(r.events.y_minus(k)[1], -v_exact, tol * v1) << "bounce " << k;
+    EXPECT_NEAR(r.events.y_plus(k)[1], e * v_exact, tol * v1) << "bounce " << k;
+    EXPECT_NEAR(r.events.y_minus(k)[0], 0.0, 1e-12);
+    EXPECT_TRUE(r.events[k].ends_stride);
+    EXPECT_FALSE(r.events[k].simultaneous);
+    EXPECT_EQ(r.events[k].stride, k);
+    v_exact *= e;
+    t_exact += 2 * v_exact / g;
+  }
+  EXPECT_EQ(r.strides, bounces);
+  EXPECT_GT(r.counters.steps, 0);
+  EXPECT_GT(r.counters.rhs_evals, 0);
+  EXPECT_GT(r.counters.root_evals, 0);
+  EXPECT_EQ(r.counters.events, bounces);
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, BallEvents,
+                         ::testing::Values(IntegratorMethod::kAdams, IntegratorMethod::kBdf),
+                         [](const auto& param_info) { return std::string(ToString(param_info.param)); });
+
+TEST(Simulator, BallChattersToRest) {
+  const Ball ball;
+  Simulator sim(ball);
+  const SimulationResult r = sim.Simulate(Vec({1.0, 0.0}), kNone, Vec({9.81, 0.5}), 100000);
+  EXPECT_EQ(r.status, SimulationStatus::kChatter) << r.message;
+  EXPECT_THAT(r.message, HasSubstr("chatter"));
+  // Zeno time of the closed form: t1 (1 + 2e/(1-e)) with t1 = sqrt(2/g).
+  const double zeno = std::sqrt(2 / 9.81) * (1 + 2 * 0.5 / (1 - 0.5));
+  EXPECT_NEAR(r.t_final, zeno, 1e-3);
+  EXPECT_LT(r.t_final, zeno);
+  EXPECT_GT(r.events.size(), 15);
+}
+
+TEST(Simulator, SimultaneousEventsAppliedByPriorityThenIndex) {
+  for (const auto& [p0, p1, first] : {std::tuple{0, 0, 0}, std::tuple{0, 5, 1}, {3, 1, 0}}) {
+    const Clocks clocks(p0, p1);
+    Simulator sim(clocks);
+    const SimulationResult r = sim.Simulate(Vec({0.5, 0.5}), Vec({0, 0}), Vec({1.0, 1.0}), 1);
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_EQ(r.events.size(), 2);
+    EXPECT_EQ(r.events[0].event, first);
+    EXPECT_EQ(r.events[1].event, 1 - first);
+    EXPECT_TRUE(r.events[0].simultaneous);
+    EXPECT_TRUE(r.events[1].simultaneous);
+    EXPECT_NEAR(r.events[0].time, 0.5, 1e-9);
+    EXPECT_DOUBLE_EQ(r.events[0].time, r.events[1].time);
+    // The second jump saw the first one's discrete state: count = 1 + 10 * 1.
+    EXPECT_DOUBLE_EQ(r.z_final[1 - first], 11.0);
+    EXPECT_DOUBLE_EQ(r.z_final[first], 1.0);
+  }
+}
+
+TEST(Simulator, NearlySimultaneousWithinToleranceAndSeparateBeyond) {
+  const Clocks clocks;
+  SimulatorOptions options;
+  options.simultaneous_time_tol = 1e-6;
+  Simulator sim(clocks, options);
+  // 1e-8 apart: one group.
+  SimulationResult r = sim.Simulate(Vec({0.5, 0.5 + 1e-8}), Vec({0, 0}), Vec({1.0, 1.0}), 1);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.events.size(), 2);
+  EXPECT_TRUE(r.events[0].simultaneous);
+  // 1e-3 apart, usually inside one integrator step: two events, each at its own time, in order.
+  r = sim.Simulate(Vec({0.5 + 1e-3, 0.5}), Vec({0, 0}), Vec({1.0, 1.0}), 1);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.events.size(), 2);
+  EXPECT_EQ(r.events[0].event, 1);
+  EXPECT_NEAR(r.events[0].time, 0.5, 1e-9);
+  EXPECT_EQ(r.events[1].event, 0);
+  EXPECT_NEAR(r.events[1].time, 0.501, 1e-9);
+  EXPECT_FALSE(r.events[0].simultaneous);
+  EXPECT_FALSE(r.events[1].simultaneous);
+}
+
+TEST(Simulator, NoSpuriousEventWhenRestartingOnTheGuard) {
+  const Oscillator osc;
+  Simulator sim(osc);
+  // Start on the guard (x = 0, moving up), and after every jump land on it again, exactly or
+  // nudged to either side by round-off-sized amounts.
+  for (double nudge : {0.0, -1e-15, 1e-15, -1e-13}) {
+    const SimulationResult r = sim.Simulate(Vec({0.0, 1.0}), kNone, Vec({0.0, nudge}), 3);
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_EQ(r.events.size(), 3) << "nudge " << nudge;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(r.events[k].time, 2 * M_PI * (k + 1), 1e-7) << "nudge " << nudge;
+    }
+  }
+}
+
+TEST(Simulator, ArmedPastGuardIsNotAnEvent) {
+  const Ramp ramp;
+  Simulator sim(ramp);
+  SimulationResult r = sim.Simulate(Vec({-1.0}), kNone, Vec({0.5}), 1);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.events.size(), 1);
+  EXPECT_NEAR(r.events[0].time, 1.5, 1e-10);
+
+  r = sim.Simulate(Vec({-1.0}), kNone, Vec({-0.5}), 1);
+  EXPECT_EQ(r.status, SimulationStatus::kGuardArmedPast) << r.message;
+  EXPECT_EQ(r.events.size(), 0);
+  EXPECT_NEAR(r.t_final, 1.0, 1e-8);
+  EXPECT_THAT(r.message, HasSubstr("event 'cross'"));
+  EXPECT_THAT(r.message, HasSubstr("already past zero"));
+}
+
+TEST(Simulator, InactiveEventNeverFires) {
+  // The ramp's guard x - 0.5 crosses at t = 0.5 from x = -1 ... with offset -0.5 the crossing at
+  // x = -0.5 happens while the event is inactive (x < 0) and must be ignored.
+  const Ramp ramp;
+  SimulatorOptions options;
+  options.t_max = 0.9;
+  Simulator sim(ramp, options);
+  const SimulationResult r = sim.Simulate(Vec({-1.0}), kNone, Vec({-0.5}), 1);
+  EXPECT_EQ(r.status, SimulationStatus::kNoEventBeforeTMax) << r.message;
+  EXPECT_EQ(r.events.size(), 0);
+}
+
+TEST(Simulator, StopsAtTMaxWithStatus) {
+  const Oscillator osc;
+  SimulatorOptions options;
+  options.t_max = 3.0;
+  Simulator sim(osc, options);
+  const SimulationResult r = sim.Simulate(Vec({0.0, 1.0}), kNone, Vec({2.0, 0.0}), 1);
+  EXPECT_EQ(r.status, SimulationStatus::kNoEventBeforeTMax);
+  EXPECT_DOUBLE_EQ(r.t_final, 3.0);
+  EXPECT_NEAR(r.y_final[0], std::sin(3.0), 1e-8);
+  EXPECT_THAT(r.message, HasSubstr("t_max = 3"));
+}
+
+TEST(Simulator, StopsAtMaxEvents) {
+  const Clocks clocks;
+  SimulatorOptions options;
+  options.max_events = 7;
+  Simulator sim(clocks, options);
+  // Clock 2 ticks 4x as often as clock 1; events never end enough strides.
+  const SimulationResult r = sim.Simulate(Vec({10.0, 0.25}), Vec({0, 0}), Vec({100.0, 0.25}), 1);
+  EXPECT_EQ(r.status, SimulationStatus::kMaxEvents) << r.message;
+  EXPECT_EQ(r.events.size(), 7);
+  EXPECT_NEAR(r.t_final, 7 * 0.25, 1e-9);
+}
+
+TEST(Simulator, SamplesOnTheGridAndAtEvents) {
+  const Oscillator osc;
+  SimulatorOptions options;
+  options.output_interval = 0.5;
+  Simulator sim(osc, options);
+  const SimulationResult r = sim.Simulate(Vec({0.0, 1.0}), kNone, Vec({0.0, 0.0}), 1);
+  ASSERT_TRUE(r.ok());
+  // 0, 0.5, ..., 6.0 (13 grid points), then both sides of the event at 2 pi.
+  ASSERT_EQ(r.samples.size(), 13 + 2);
+  for (int k = 0; k < 13; ++k) {
+    EXPECT_DOUBLE_EQ(r.samples.t(k), 0.5 * k);
+    EXPECT_NEAR(r.samples.y(k)[0], std::sin(0.5 * k), 1e-8);
+    EXPECT_NEAR(r.samples.y(k)[1], std::cos(0.5 * k), 1e-8);
+  }
+  EXPECT_NEAR(r.samples.t(13), 2 * M_PI, 1e-8);
+}
+
+TEST(Simulator, NoHeapAllocationPerStrideAfterTheFirst) {
+  if (!hybridgait::testing::AllocationCounter::Available()) GTEST_SKIP() << "sanitizer build";
+  const Ball ball;
+  Simulator sim(ball);
+  SimulationResult result;
+  const Eigen::VectorXd y0 = Vec({1.0, 0.0}), p = Vec({9.81, 0.9});
+  sim.Simulate(y0, kNone, p, 3, &result);  // sizes the buffers
+  hybridgait::testing::AllocationCounter counter;
+  for (int i = 0; i < 20; ++i) sim.Simulate(y0, kNone, p, 3, &result);
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_TRUE(result.ok());
+}
+
+TEST(Simulator, RepeatedSimulationsAreIdentical) {
+  const Ball ball;
+  Simulator sim(ball);
+  const Eigen::VectorXd y0 = Vec({1.0, 0.0}), p = Vec({9.81, 0.9});
+  const SimulationResult a = sim.Simulate(y0, kNone, p, 5);
+  const SimulationResult b = sim.Simulate(y0, kNone, p, 5);
+  EXPECT_EQ(a.y_final, b.y_final);
+  EXPECT_EQ(a.counters.steps, b.counters.steps);
+  EXPECT_DOUBLE_EQ(a.StrideEndTime(4), b.StrideEndTime(4));
+}
+
+TEST(Simulator, RejectsInvalidOptionsAndInputsWithMessages) {
+  const Ball ball;
+  SimulatorOptions bad;
+  bad.rtol = -1;
+  EXPECT_THAT([&] { Simulator sim(ball, bad); },
+              ThrowsMessage<InvalidArgument>(HasSubstr("rtol = -1 is invalid")));
+  bad = SimulatorOptions();
+  bad.t_max = 0;
+  EXPECT_THAT([&] { Simulator sim(ball, bad); },
+              ThrowsMessage<InvalidArgument>(HasSubstr("t_max = 0 is invalid")));
+  Simulator sim(ball);
+  const Eigen::VectorXd p = Vec({9.81, 0.9});
+  EXPECT_THAT([&] { sim.Simulate(Vec({1.0}), kNone, p, 1); },
+              ThrowsMessage<InvalidArgument>(HasSubstr("has 2 continuous states, got 1")));
+  EXPECT_THAT([&] { sim.Simulate(Vec({NAN, 0.0}), kNone, p, 1); },
+              ThrowsMessage<InvalidArgument>(HasSubstr("'h' of model ball is not finite")));
+  EXPECT_THAT([&] { sim.Simulate(Vec({1.0, 0.0}), kNone, p, 0); },
+              ThrowsMessage<InvalidArgument>(HasSubstr("strides = 0 is invalid")));
+  EXPECT_THAT([&] { sim.Simulate(Vec({1.0, 0.0}), kNone, Vec({9.81, INFINITY}), 1); },
+              ThrowsMessage<InvalidArgument>(HasSubstr("parameter 'e' of model ball")));
+}
+
+}  // namespace
+}  // namespace hybridgait
