@@ -95,8 +95,10 @@ double RimlessWheelFixedPoint(const double* p) {
   using W = RimlessWheel;
   const double a = p[W::kAlpha];
   const double c = 4.0 * (p[W::kG] / p[W::kL]) * std::sin(a) * std::sin(p[W::kSlope]);
-  if (!(c > 0) || !(a < 0.5 * kHalfPi)) return std::numeric_limits<double>::quiet_NaN();
-  return std::sqrt(c) / std::tan(2.0 * a);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!(c > 0) || !(a < 0.5 * kHalfPi)) return nan;
+  const double omega = std::sqrt(c) / std::tan(2.0 * a);
+  return RimlessWheelRollsOver(omega, p) ? omega : nan;
 }
 
 // d/dw [cos(2a) sqrt(w^2 + c)] = cos(2a) w / sqrt(w^2 + c); at the fixed point

@@ -91,7 +91,8 @@ class RimlessWheel final : public ModelImpl<RimlessWheel, 2, 1> {
 //   cos(2 alpha) sqrt(dtheta_plus^2 + 4 (g/l) sin(alpha) sin(slope)).
 double RimlessWheelReturnMap(double dtheta_plus, const double* p);
 // The rolling fixed point of the return map, cot(2 alpha) sqrt(4 (g/l) sin(alpha) sin(slope));
-// requires slope > 0 and alpha < pi/4 (otherwise there is no rolling gait: returns NaN).
+// NaN where there is no rolling gait: slope <= 0, alpha >= pi/4, or a fixed point too slow to roll
+// over the top of the stance spoke (RimlessWheelRollsOver false).
 double RimlessWheelFixedPoint(const double* p);
 // d(return map)/d(dtheta_plus) at the fixed point: cos^2(2 alpha).
 double RimlessWheelMultiplier(const double* p);

@@ -49,7 +49,7 @@ TEST(RimlessWheel, DefaultStateIsTheClosedFormRollingFixedPoint) {
 }
 
 TEST(RimlessWheel, ClosedFormFixedPointAndMultiplierForSeveralWheels) {
-  for (const Params& q : {Params{0.08, kPi / 8}, Params{0.02, 0.3}, Params{0.2, 0.5, 9.81, 0.7, 3},
+  for (const Params& q : {Params{0.08, kPi / 8}, Params{0.05, 0.25}, Params{0.2, 0.5, 9.81, 0.7, 3},
                           Params{0.05, 0.1, 1.0, 1.0, 1.0}}) {
     const auto p = q.p();
     const double w = RimlessWheelFixedPoint(p.data());
@@ -66,6 +66,9 @@ TEST(RimlessWheel, ClosedFormFixedPointAndMultiplierForSeveralWheels) {
   // No rolling gait uphill, or with spokes 90 degrees or more apart.
   EXPECT_TRUE(std::isnan(RimlessWheelFixedPoint(Params{-0.05, 0.3}.p().data())));
   EXPECT_TRUE(std::isnan(RimlessWheelFixedPoint(Params{0.05, 0.8}.p().data())));
+  // A formal fixed point that cannot pass over the top of the spoke is no rolling gait:
+  // cot(0.6) sqrt(4 g sin 0.3 sin 0.02) = 0.70 < sqrt(2 g (1 - cos 0.28)) = 0.87.
+  EXPECT_TRUE(std::isnan(RimlessWheelFixedPoint(Params{0.02, 0.3}.p().data())));
 }
 
 TEST(RimlessWheel, ClosedFormReturnMapAgreesWithTheModelsEnergyAndJumpMap) {
