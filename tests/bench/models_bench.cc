@@ -1,0 +1,75 @@
+// Per-model costs, for every model in BuiltinModels(): one flow-map call (double), one flow
+// Jacobian through ceres::Jet, and one stride through the simulator at the default tolerances
+// (rtol 1e-10, atol 1e-12) from the model's default state. Run:
+//   models_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "builtin_models.h"
+#include "hybridgait/sim/simulator.h"
+
+namespace hybridgait {
+namespace {
+
+struct Setup {
+  explicit Setup(const std::string& name)
+      : model(BuiltinModels().Create(name)),
+        y(model->DefaultContinuousState()),
+        z(model->DefaultDiscreteState()),
+        p(model->DefaultParameters()),
+        zbuf(Eigen::VectorXd::Zero(std::max(1, model->nz()))) {}
+  std::unique_ptr<HybridModel> model;
+  Eigen::VectorXd y, z, p, zbuf;
+};
+
+void FlowMap(benchmark::State& state, const std::string& name) {
+  Setup s(name);
+  Eigen::VectorXd f(s.model->ny());
+  for (auto _ : state) {
+    s.model->FlowMap(0.0, s.y.data(), s.zbuf.data(), s.p.data(), f.data());
+    benchmark::DoNotOptimize(f.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+void FlowJacobian(benchmark::State& state, const std::string& name) {
+  Setup s(name);
+  Eigen::VectorXd f(s.model->ny());
+  Eigen::MatrixXd jac(s.model->ny(), s.model->ny());
+  for (auto _ : state) {
+    s.model->FlowJacobian(0.0, s.y.data(), s.zbuf.data(), s.p.data(), f.data(), jac.data());
+    benchmark::DoNotOptimize(jac.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+void Stride(benchmark::State& state, const std::string& name) {
+  Setup s(name);
+  Simulator sim(*s.model);
+  SimulationResult result;
+  for (auto _ : state) {
+    sim.Simulate(s.y, s.z, s.p, 1, &result);
+    benchmark::DoNotOptimize(result.t_final);
+  }
+  state.counters["rhs_evals"] = static_cast<double>(result.counters.rhs_evals);
+  state.counters["steps"] = static_cast<double>(result.counters.steps);
+  if (!result.ok()) state.SkipWithError(result.message.c_str());
+}
+
+}  // namespace
+}  // namespace hybridgait
+
+int main(int argc, char** argv) {
+  for (const std::string& name : hybridgait::BuiltinModels().Names()) {
+    benchmark::RegisterBenchmark(("FlowMap/" + name).c_str(), hybridgait::FlowMap, name);
+    benchmark::RegisterBenchmark(("FlowJacobian/" + name).c_str(), hybridgait::FlowJacobian, name);
+    benchmark::RegisterBenchmark(("Stride/" + name).c_str(), hybridgait::Stride, name)
+        ->Unit(benchmark::kMicrosecond);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
