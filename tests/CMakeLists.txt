@@ -21,3 +21,15 @@ foreach(area core sim models multibody cycles continuation cli bench)
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# Install into a scratch prefix and build a downstream project against it with find_package().
+# (Not in sanitizer builds: the consumer would need the sanitizer runtime flags too.)
+if(NOT HYBRIDGAIT_SANITIZE)
+add_test(NAME find_package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DHYBRIDGAIT_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find_package
+    -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/find_package_scratch
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
+set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
+endif()
