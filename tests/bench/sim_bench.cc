@@ -26,7 +26,10 @@ struct Walker {
 
 void BM_SimulatorStride(benchmark::State& state) {
   Walker w;
-  hybridgait::Simulator sim(*w.model);
+  hybridgait::SimulatorOptions options;
+  options.method = static_cast<hybridgait::IntegratorMethod>(state.range(0));
+  state.SetLabel(hybridgait::ToString(options.method));
+  hybridgait::Simulator sim(*w.model, options);
   hybridgait::SimulationResult r;
   for (auto _ : state) {
     sim.Simulate(w.y0, w.z0, w.p, 1, &r);
@@ -35,8 +38,13 @@ void BM_SimulatorStride(benchmark::State& state) {
   if (!r.ok()) state.SkipWithError(r.message.c_str());
   state.counters["steps"] = static_cast<double>(r.counters.steps);
   state.counters["rhs"] = static_cast<double>(r.counters.rhs_evals);
+  // Distance from the published fixed point after one stride: the accuracy bought.
+  state.counters["err"] = (r.y_final - w.y0).head(2).norm();
 }
-BENCHMARK(BM_SimulatorStride);
+BENCHMARK(BM_SimulatorStride)
+    ->Arg(static_cast<int>(hybridgait::IntegratorMethod::kAdams))
+    ->Arg(static_cast<int>(hybridgait::IntegratorMethod::kDopri5))
+    ->Arg(static_cast<int>(hybridgait::IntegratorMethod::kBdf));
 
 // The bare loop: CVODE memory made once, CVodeReInit per stride, the event function armed by the
 // model's own activity test, the model's jump map at the root.

@@ -28,6 +28,16 @@ Eigen::VectorXd Vec(std::initializer_list<double> v) {
 
 const Eigen::VectorXd kNone(0);
 
+// The event logic is the same over every integrator: run those tests for each.
+class AllMethods : public ::testing::TestWithParam<IntegratorMethod> {
+ protected:
+  SimulatorOptions Options() const {
+    SimulatorOptions o;
+    o.method = GetParam();
+    return o;
+  }
+};
+
 // Event times of the bouncing ball against the closed form, over many bounces, for both
 // integration methods. The error of a located event time is the integrator's error in h near the
 // impact divided by the impact speed: bounded by a modest multiple of rtol times the time scale.
@@ -45,7 +55,7 @@ TEST_P(BallEvents, MatchClosedFormOverManyBounces) {
   ASSERT_EQ(r.events.size(), bounces);
   const double v1 = std::sqrt(2 * g * h0);
   double t_exact = std::sqrt(2 * h0 / g), v_exact = v1;
-  const double tol = (GetParam() == IntegratorMethod::kAdams ? 1e3 : 1e5) * options.rtol;
+  const double tol = (GetParam() == IntegratorMethod::kBdf ? 1e5 : 1e3) * options.rtol;
   for (int k = 0; k < bounces; ++k) {
     EXPECT_NEAR(r.events[k].time, t_exact, tol * (1 + t_exact)) << "bounce " << k;
     EXPECT_NEAR(r.events.y_minus(k)[1], -v_exact, tol * v1) << "bounce " << k;
@@ -65,12 +75,13 @@ TEST_P(BallEvents, MatchClosedFormOverManyBounces) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, BallEvents,
-                         ::testing::Values(IntegratorMethod::kAdams, IntegratorMethod::kBdf),
+                         ::testing::Values(IntegratorMethod::kAdams, IntegratorMethod::kBdf,
+                                           IntegratorMethod::kDopri5),
                          [](const auto& param_info) { return std::string(ToString(param_info.param)); });
 
-TEST(Simulator, BallChattersToRest) {
+TEST_P(AllMethods, BallChattersToRest) {
   const Ball ball;
-  Simulator sim(ball);
+  Simulator sim(ball, Options());
   const SimulationResult r = sim.Simulate(Vec({1.0, 0.0}), kNone, Vec({9.81, 0.5}), 100000);
   EXPECT_EQ(r.status, SimulationStatus::kChatter) << r.message;
   EXPECT_THAT(r.message, HasSubstr("chatter"));
@@ -81,10 +92,10 @@ TEST(Simulator, BallChattersToRest) {
   EXPECT_GT(r.events.size(), 15);
 }
 
-TEST(Simulator, SimultaneousEventsAppliedByPriorityThenIndex) {
+TEST_P(AllMethods, SimultaneousEventsAppliedByPriorityThenIndex) {
   for (const auto& [p0, p1, first] : {std::tuple{0, 0, 0}, std::tuple{0, 5, 1}, {3, 1, 0}}) {
     const Clocks clocks(p0, p1);
-    Simulator sim(clocks);
+    Simulator sim(clocks, Options());
     const SimulationResult r = sim.Simulate(Vec({0.5, 0.5}), Vec({0, 0}), Vec({1.0, 1.0}), 1);
     ASSERT_TRUE(r.ok()) << r.message;
     ASSERT_EQ(r.events.size(), 2);
@@ -100,9 +111,9 @@ TEST(Simulator, SimultaneousEventsAppliedByPriorityThenIndex) {
   }
 }
 
-TEST(Simulator, NearlySimultaneousWithinToleranceAndSeparateBeyond) {
+TEST_P(AllMethods, NearlySimultaneousWithinToleranceAndSeparateBeyond) {
   const Clocks clocks;
-  SimulatorOptions options;
+  SimulatorOptions options = Options();
   options.simultaneous_time_tol = 1e-6;
   Simulator sim(clocks, options);
   // 1e-8 apart: one group.
@@ -122,9 +133,9 @@ TEST(Simulator, NearlySimultaneousWithinToleranceAndSeparateBeyond) {
   EXPECT_FALSE(r.events[1].simultaneous);
 }
 
-TEST(Simulator, NoSpuriousEventWhenRestartingOnTheGuard) {
+TEST_P(AllMethods, NoSpuriousEventWhenRestartingOnTheGuard) {
   const Oscillator osc;
-  Simulator sim(osc);
+  Simulator sim(osc, Options());
   // Start on the guard (x = 0, moving up), and after every jump land on it again, exactly or
   // nudged to either side by round-off-sized amounts.
   for (double nudge : {0.0, -1e-15, 1e-15, -1e-13}) {
@@ -137,9 +148,9 @@ TEST(Simulator, NoSpuriousEventWhenRestartingOnTheGuard) {
   }
 }
 
-TEST(Simulator, ArmedPastGuardIsNotAnEvent) {
+TEST_P(AllMethods, ArmedPastGuardIsNotAnEvent) {
   const Ramp ramp;
-  Simulator sim(ramp);
+  Simulator sim(ramp, Options());
   SimulationResult r = sim.Simulate(Vec({-1.0}), kNone, Vec({0.5}), 1);
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(r.events.size(), 1);
@@ -153,11 +164,11 @@ TEST(Simulator, ArmedPastGuardIsNotAnEvent) {
   EXPECT_THAT(r.message, HasSubstr("already past zero"));
 }
 
-TEST(Simulator, InactiveEventNeverFires) {
+TEST_P(AllMethods, InactiveEventNeverFires) {
   // The ramp's guard x - 0.5 crosses at t = 0.5 from x = -1 ... with offset -0.5 the crossing at
   // x = -0.5 happens while the event is inactive (x < 0) and must be ignored.
   const Ramp ramp;
-  SimulatorOptions options;
+  SimulatorOptions options = Options();
   options.t_max = 0.9;
   Simulator sim(ramp, options);
   const SimulationResult r = sim.Simulate(Vec({-1.0}), kNone, Vec({-0.5}), 1);
@@ -165,9 +176,9 @@ TEST(Simulator, InactiveEventNeverFires) {
   EXPECT_EQ(r.events.size(), 0);
 }
 
-TEST(Simulator, StopsAtTMaxWithStatus) {
+TEST_P(AllMethods, StopsAtTMaxWithStatus) {
   const Oscillator osc;
-  SimulatorOptions options;
+  SimulatorOptions options = Options();
   options.t_max = 3.0;
   Simulator sim(osc, options);
   const SimulationResult r = sim.Simulate(Vec({0.0, 1.0}), kNone, Vec({2.0, 0.0}), 1);
@@ -177,9 +188,9 @@ TEST(Simulator, StopsAtTMaxWithStatus) {
   EXPECT_THAT(r.message, HasSubstr("t_max = 3"));
 }
 
-TEST(Simulator, StopsAtMaxEvents) {
+TEST_P(AllMethods, StopsAtMaxEvents) {
   const Clocks clocks;
-  SimulatorOptions options;
+  SimulatorOptions options = Options();
   options.max_events = 7;
   Simulator sim(clocks, options);
   // Clock 2 ticks 4x as often as clock 1; events never end enough strides.
@@ -189,9 +200,9 @@ TEST(Simulator, StopsAtMaxEvents) {
   EXPECT_NEAR(r.t_final, 7 * 0.25, 1e-9);
 }
 
-TEST(Simulator, SamplesOnTheGridAndAtEvents) {
+TEST_P(AllMethods, SamplesOnTheGridAndAtEvents) {
   const Oscillator osc;
-  SimulatorOptions options;
+  SimulatorOptions options = Options();
   options.output_interval = 0.5;
   Simulator sim(osc, options);
   const SimulationResult r = sim.Simulate(Vec({0.0, 1.0}), kNone, Vec({0.0, 0.0}), 1);
@@ -206,10 +217,10 @@ TEST(Simulator, SamplesOnTheGridAndAtEvents) {
   EXPECT_NEAR(r.samples.t(13), 2 * M_PI, 1e-8);
 }
 
-TEST(Simulator, NoHeapAllocationPerStrideAfterTheFirst) {
+TEST_P(AllMethods, NoHeapAllocationPerStrideAfterTheFirst) {
   if (!hybridgait::testing::AllocationCounter::Available()) GTEST_SKIP() << "sanitizer build";
   const Ball ball;
-  Simulator sim(ball);
+  Simulator sim(ball, Options());
   SimulationResult result;
   const Eigen::VectorXd y0 = Vec({1.0, 0.0}), p = Vec({9.81, 0.9});
   sim.Simulate(y0, kNone, p, 3, &result);  // sizes the buffers
@@ -219,9 +230,9 @@ TEST(Simulator, NoHeapAllocationPerStrideAfterTheFirst) {
   EXPECT_TRUE(result.ok());
 }
 
-TEST(Simulator, RepeatedSimulationsAreIdentical) {
+TEST_P(AllMethods, RepeatedSimulationsAreIdentical) {
   const Ball ball;
-  Simulator sim(ball);
+  Simulator sim(ball, Options());
   const Eigen::VectorXd y0 = Vec({1.0, 0.0}), p = Vec({9.81, 0.9});
   const SimulationResult a = sim.Simulate(y0, kNone, p, 5);
   const SimulationResult b = sim.Simulate(y0, kNone, p, 5);
@@ -251,6 +262,11 @@ TEST(Simulator, RejectsInvalidOptionsAndInputsWithMessages) {
   EXPECT_THAT([&] { sim.Simulate(Vec({1.0, 0.0}), kNone, Vec({9.81, INFINITY}), 1); },
               ThrowsMessage<InvalidArgument>(HasSubstr("parameter 'e' of model ball")));
 }
+
+INSTANTIATE_TEST_SUITE_P(Methods, AllMethods,
+                         ::testing::Values(IntegratorMethod::kAdams, IntegratorMethod::kBdf,
+                                           IntegratorMethod::kDopri5),
+                         [](const auto& param_info) { return std::string(ToString(param_info.param)); });
 
 }  // namespace
 }  // namespace hybridgait

@@ -12,6 +12,8 @@ const char* ToString(IntegratorMethod m) {
       return "adams";
     case IntegratorMethod::kBdf:
       return "bdf";
+    case IntegratorMethod::kDopri5:
+      return "dopri5";
   }
   return "unknown";
 }

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,10 @@ struct Simulator::Workspace {
   int ny = 0, nz = 0, ne = 0;
   std::vector<double> y, y_back, y_plus, z, z_plus, p, g_now, g_back, flow, dgdy;
   std::vector<int> dirs;          // declared direction per event (+1, -1, 0)
-  std::vector<char> suppressed;   // on its guard since the last restart
+  // Events on their guard at the last restart and moving off it in their firing direction: the
+  // side (+1 or -1) they are shown on until release_time; 0 if not held.
+  std::vector<double> held;
+  std::vector<double> release_time;
   std::vector<char> active_now, active_back;
   std::vector<int> fired;         // events applied at the current root, in order
   std::vector<double> recent;     // ring buffer of the latest event times (chatter)
@@ -58,14 +62,17 @@ struct Simulator::Workspace {
     m.EventFunctions(t, y_in, ws->z.data(), ws->p.data(), g);
     for (int i = 0; i < ws->ne; ++i) {
       const auto k = static_cast<size_t>(i);
-      if (ws->suppressed[k]) {
-        // The event left its guard: from now on it counts again. Monotone, so the integrator's
-        // root location stays consistent.
-        if (std::abs(g[i]) > ws->guard_tol) {
-          ws->suppressed[k] = 0;
-        } else {
-          g[i] = ws->PreSide(i);
-          continue;
+      if (ws->held[k] != 0) {
+        // Held on its guard since the restart: shown on the side it is moving to, until the first
+        // evaluation that finds it off the guard band; from that time on it counts. Keyed on time,
+        // not on the order of evaluations, so the integrator's root location stays consistent.
+        if (t < ws->release_time[k]) {
+          if (std::abs(g[i]) > ws->guard_tol) {
+            ws->release_time[k] = t;
+          } else {
+            g[i] = ws->held[k];
+            continue;
+          }
         }
       }
       if (!m.EventActive(i, t, y_in, ws->z.data(), ws->p.data())) g[i] = ws->PreSide(i);
@@ -89,33 +96,33 @@ struct Simulator::Workspace {
   }
 
   void Restart(double t, const SimulatorOptions& options, double stride_start) {
-    integrator->Reset(t, y.data());
-    integrator->SetStopTime(stride_start + options.t_max);
     // An active event that sits on its guard and moves off it in its firing direction (round-off
-    // may even put it a hair past zero) would be "found" right here: hold it until it has left the
-    // guard. One that moves off to its pre-crossing side needs nothing: the integrator treats an
-    // exact zero at t0 itself and the direction filter rejects the rest. Holding that one too would
-    // miss a short flight that never leaves the guard band (a bouncing ball coming to rest).
+    // may even put it a hair behind zero) would be "found" right here: hold it on the side it moves
+    // to until it has left the guard band. One that moves off to its pre-crossing side needs
+    // nothing: the integrator treats an exact zero at t0 itself and the direction filter rejects
+    // the rest; holding it would miss a flight too short to leave the band (a ball coming to rest).
     model->EventFunctions(t, y.data(), z.data(), p.data(), g_now.data());
     bool have_flow = false;
     for (int i = 0; i < ne; ++i) {
       const auto k = static_cast<size_t>(i);
-      suppressed[k] = 0;
+      held[k] = 0;
+      release_time[k] = std::numeric_limits<double>::infinity();
       if (std::abs(g_now[k]) > guard_tol) continue;
       if (!model->EventActive(i, t, y.data(), z.data(), p.data())) continue;
-      if (dirs[k] == 0) {
-        suppressed[k] = 1;
-        continue;
-      }
       if (!have_flow) {
         model->FlowMap(t, y.data(), z.data(), p.data(), flow.data());
         have_flow = true;
       }
       double g = 0, rate = 0;
       model->EventGradient(i, t, y.data(), z.data(), p.data(), &g, dgdy.data());
-      for (int j = 0; j < ny; ++j) rate += dgdy[static_cast<size_t>(j)] * flow[static_cast<size_t>(j)];
-      suppressed[k] = rate * dirs[k] > 0 ? 1 : 0;
+      for (int j = 0; j < ny; ++j) {
+        rate += dgdy[static_cast<size_t>(j)] * flow[static_cast<size_t>(j)];
+      }
+      if (rate != 0 && (dirs[k] == 0 || rate * dirs[k] > 0)) held[k] = rate > 0 ? 1.0 : -1.0;
     }
+    // After the holds are set: an integrator may evaluate the event functions at t0 right away.
+    integrator->Reset(t, y.data());
+    integrator->SetStopTime(stride_start + options.t_max);
   }
 };
 
@@ -159,7 +166,8 @@ Simulator::Simulator(const HybridModel& model, SimulatorOptions options)
   ws.p.assign(static_cast<size_t>(model_.np()), 0.0);
   ws.g_now.assign(ne, 0.0);
   ws.g_back.assign(ne, 0.0);
-  ws.suppressed.assign(ne, 0);
+  ws.held.assign(ne, 0.0);
+  ws.release_time.assign(ne, 0.0);
   ws.active_now.assign(ne, 0);
   ws.active_back.assign(ne, 0);
   ws.fired.reserve(ne);
@@ -175,7 +183,9 @@ Simulator::Simulator(const HybridModel& model, SimulatorOptions options)
   problem.roots = &Workspace::Roots;
   problem.directions = ws.dirs.data();
   problem.user = &ws;
-  ws.integrator = MakeCvodeIntegrator(problem, options_, &Workspace::Jacobian);
+  ws.integrator = options_.method == IntegratorMethod::kDopri5
+                      ? MakeDopri5Integrator(problem, options_)
+                      : MakeCvodeIntegrator(problem, options_, &Workspace::Jacobian);
 }
 
 Simulator::~Simulator() = default;
@@ -312,7 +322,7 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
       }
       // Not reported by the integrator: simultaneous if active and crossing within the tolerance.
       if (!can_look_back || !ws.active_now[k] || !ws.active_back[k]) continue;
-      if (ws.dirs[k] == 0 || ws.suppressed[k]) continue;
+      if (ws.dirs[k] == 0 || (ws.held[k] != 0 && t < ws.release_time[k])) continue;
       if (ws.g_back[k] * dir >= 0) continue;
       const double rate = (ws.g_now[k] - ws.g_back[k]) / delta;
       const bool crossed = ws.g_now[k] * dir >= 0;

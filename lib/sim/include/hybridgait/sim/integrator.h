@@ -61,4 +61,9 @@ std::unique_ptr<Integrator> MakeCvodeIntegrator(const Integrator::Problem& probl
                                                 const SimulatorOptions& options,
                                                 JacobianFn jacobian = nullptr);
 
+// Explicit Dormand-Prince 5(4) with its continuous extension; rootfinding by the Illinois method on
+// the dense output. No Jacobian needed; for non-stiff models with cheap right-hand sides.
+std::unique_ptr<Integrator> MakeDopri5Integrator(const Integrator::Problem& problem,
+                                                 const SimulatorOptions& options);
+
 }  // namespace hybridgait

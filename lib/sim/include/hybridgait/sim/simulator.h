@@ -34,6 +34,7 @@ namespace hybridgait {
 enum class IntegratorMethod {
   kAdams,  // CVODE Adams-Moulton with the fixed-point nonlinear solver (non-stiff; default)
   kBdf,    // CVODE BDF with Newton and a dense linear solver (stiff models)
+  kDopri5,  // explicit Dormand-Prince 5(4) with dense output (non-stiff, cheap right-hand sides)
 };
 const char* ToString(IntegratorMethod m);
 
