@@ -1,0 +1,36 @@
+# The hybridgait command line: one executable, one source file per subcommand.
+#
+# To add a subcommand: write cmd_<name>.cc defining
+#   namespace hybridgait::cli::cmd_<name> { void Register(CLI::App& parent, CommandList& commands); }
+# and add one line below: hybridgait_cli_subcommand(<name> [REQUIRES <layer>...]).
+# A subcommand whose layers are not in the tree yet is left out of the build.
+set(_cli_sources main.cc common.cc)
+if(TARGET hybridgait_sim)
+  list(APPEND _cli_sources integrator_flags.cc)  # --rtol, --atol, --t-max
+endif()
+set(_cli_registrations "")
+
+function(hybridgait_cli_subcommand name)
+  cmake_parse_arguments(ARG "" "" "REQUIRES" ${ARGN})
+  foreach(layer IN LISTS ARG_REQUIRES)
+    if(NOT TARGET hybridgait_${layer})
+      message(STATUS "hybridgait CLI: subcommand '${name}' left out: layer '${layer}' not built")
+      return()
+    endif()
+  endforeach()
+  set(_cli_sources ${_cli_sources} cmd_${name}.cc PARENT_SCOPE)
+  set(_cli_registrations "${_cli_registrations}HYBRIDGAIT_SUBCOMMAND(${name})\n" PARENT_SCOPE)
+endfunction()
+
+hybridgait_cli_subcommand(models)
+hybridgait_cli_subcommand(simulate REQUIRES sim)
+
+# subcommands.inc: one HYBRIDGAIT_SUBCOMMAND(name) line per subcommand, in the order above.
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/subcommands.inc
+     CONTENT "${_cli_registrations}")
+
+hybridgait_add_executable(hybridgait ${_cli_sources})
+target_include_directories(hybridgait PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                              ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(hybridgait PRIVATE hybridgait::io hybridgait::models CLI11::CLI11)
+install(TARGETS hybridgait RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,90 @@
+// hybridgait models [NAME...] [--json]: the built-in models with their states, parameters (defaults,
+// units, descriptions), events and Poincare section.
+#include <iostream>
+
+#include "builtin_models.h"
+#include "common.h"
+#include "hybridgait/core/errors.h"
+#include "hybridgait/io/json.h"
+
+namespace hybridgait::cli::cmd_models {
+namespace {
+
+struct Options {
+  std::vector<std::string> names;  // empty: all
+  bool json = false;
+};
+
+std::string Join(const std::vector<std::string>& names) {
+  return names.empty() ? std::string("none") : JoinNames(names);
+}
+
+void PrintLayout(const Layout& layout, const std::string& title) {
+  std::cout << "  " << title << ":";
+  if (layout.empty()) {
+    std::cout << " none\n";
+    return;
+  }
+  std::cout << "\n";
+  std::vector<std::vector<std::string>> rows;
+  for (const Variable& v : layout.variables()) {
+    rows.push_back({v.name, "[" + v.unit + "]", FormatNumber(v.default_value), v.description});
+  }
+  std::cout << FormatTable(rows, 4);
+}
+
+void PrintModel(const HybridModel& m) {
+  std::cout << m.name() << ": " << m.description() << "\n";
+  PrintLayout(m.continuous_states(), "continuous states (name, unit, default, description)");
+  PrintLayout(m.discrete_states(), "discrete states");
+  PrintLayout(m.parameters(), "parameters");
+  std::cout << "  events:";
+  if (m.ne() == 0) std::cout << " none";
+  std::cout << "\n";
+  std::vector<std::vector<std::string>> rows;
+  for (int i = 0; i < m.ne(); ++i) {
+    const EventSpec& e = m.events()[static_cast<size_t>(i)];
+    rows.push_back({std::to_string(i), e.name, ToString(e.direction),
+                    "priority " + std::to_string(e.priority), e.description});
+  }
+  std::cout << FormatTable(rows, 4);
+  const SectionSpec& s = m.section();
+  std::cout << "  section: " << (s.description.empty() ? "-" : s.description) << "\n";
+  std::cout << "    free: " << Join(s.free) << "; periodic: " << Join(s.periodic)
+            << "; dependent: " << Join(s.dependent) << "\n";
+  std::cout << "  default state: "
+            << FormatNamedValues(m.continuous_states(), m.DefaultContinuousState()) << "\n";
+}
+
+int Run(const Options& o) {
+  const ModelRegistry& registry = BuiltinModels();
+  const std::vector<std::string> names = o.names.empty() ? registry.Names() : o.names;
+  std::vector<std::unique_ptr<HybridModel>> models;
+  for (const std::string& name : names) models.push_back(registry.Create(name));  // may throw
+
+  if (o.json) {
+    Json list = Json::array();
+    for (const auto& m : models) list.push_back(ModelToJson(*m));
+    PrintJson(Json{{"models", std::move(list)}});
+    return kExitSuccess;
+  }
+  if (models.empty()) std::cout << "no models are registered\n";
+  for (size_t i = 0; i < models.size(); ++i) {
+    if (i > 0) std::cout << "\n";
+    PrintModel(*models[i]);
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void Register(CLI::App& parent, CommandList& commands) {
+  auto o = std::make_shared<Options>();
+  CLI::App* app = commands.Add(parent, "models",
+                               "List the built-in models: states, parameters, events, section",
+                               [o] { return Run(*o); });
+  app->add_option("NAME", o->names, "Only these models (default: all)");
+  AddJsonFlag(app, &o->json);
+}
+
+}  // namespace hybridgait::cli::cmd_models

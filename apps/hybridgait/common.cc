@@ -1,0 +1,119 @@
+#include "common.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "builtin_models.h"
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/log.h"
+#include "hybridgait/io/assignments.h"
+
+namespace hybridgait::cli {
+
+CLI::App* CommandList::Add(CLI::App& parent, const std::string& name,
+                           const std::string& description, std::function<int()> run) {
+  CLI::App* app = parent.add_subcommand(name, description);
+  entries_.push_back({app, std::move(run)});
+  return app;
+}
+
+int CommandList::RunSelected() const {
+  for (const Entry& e : entries_) {
+    if (e.app->parsed()) return e.run();
+  }
+  throw InvalidArgument("no subcommand given; run 'hybridgait --help' to list them");
+}
+
+void AddJsonFlag(CLI::App* app, bool* json) {
+  app->add_flag("--json", *json, "Print one JSON document on stdout instead of the table");
+}
+
+void PrintJson(const Json& document) {
+  std::cout << DumpJson(document);
+  std::cout.flush();
+}
+
+void AddModelInputOptions(CLI::App* app, ModelInputOptions* options) {
+  app->add_option("MODEL", options->model, "Model name (see 'hybridgait models')")->required();
+  // allow_extra_args(false): each --set takes exactly one NAME=VALUE, so that a positional
+  // argument after it is not swallowed.
+  app->add_option("--set", options->set, "Set a parameter, NAME=VALUE (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("NAME=VALUE");
+  app->add_option("--init", options->init,
+                  "Set an initial continuous or discrete state, NAME=VALUE (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("NAME=VALUE");
+  app->add_flag("--raw-init", options->raw_init,
+                "Use the --init state as given; do not recompute the Poincare section's "
+                "dependent coordinates");
+}
+
+ModelInputs ResolveModelInputs(const ModelInputOptions& options) {
+  ModelInputs in;
+  in.model = BuiltinModels().Create(options.model);
+  const HybridModel& m = *in.model;
+  const std::string owner = "model " + m.name();
+  in.p = m.DefaultParameters();
+  ApplyAssignments(options.set, "--set", owner, {{&m.parameters(), &in.p}});
+  m.CheckParameters(in.p.data());
+
+  in.y0 = m.DefaultContinuousState();
+  in.z0 = m.DefaultDiscreteState();
+  Require(in.y0.size() == m.ny() && in.z0.size() == m.nz(),
+          "model " + m.name() + " has a default state of the wrong size (a bug in the model)");
+  in.initialized = ApplyAssignments(options.init, "--init", owner,
+                                    {{&m.continuous_states(), &in.y0},
+                                     {&m.discrete_states(), &in.z0}});
+  bool any_continuous = false;
+  bool any_dependent = false;
+  for (const std::string& name : in.initialized) {
+    if (m.continuous_states().Find(name)) any_continuous = true;
+    for (const std::string& d : m.section().dependent) any_dependent |= (d == name);
+  }
+  if (any_continuous && !any_dependent && !options.raw_init && !m.section().dependent.empty()) {
+    m.CompleteSection(in.y0.data(), in.z0.data(), in.p.data(), in.y0.data());
+    Logger().debug("completed the section's dependent coordinates ({}) from --init",
+                   JoinNames(m.section().dependent));
+  }
+  return in;
+}
+
+std::string FormatNumber(double x) {
+  if (!std::isfinite(x)) return "non-finite";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", x);
+  return buffer;
+}
+
+std::string FormatTable(const std::vector<std::vector<std::string>>& rows, int indent) {
+  std::vector<size_t> widths;
+  for (const auto& row : rows) {
+    if (row.size() > widths.size()) widths.resize(row.size(), 0);
+    for (size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
+  }
+  std::string out;
+  for (const auto& row : rows) {
+    std::string line(static_cast<size_t>(indent), ' ');
+    for (size_t c = 0; c < row.size(); ++c) {
+      line += row[c];
+      if (c + 1 < row.size()) line += std::string(widths[c] - row[c].size() + 2, ' ');
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out += line + "\n";
+  }
+  return out;
+}
+
+std::string FormatNamedValues(const Layout& layout, const Eigen::Ref<const Eigen::VectorXd>& v) {
+  if (layout.empty()) return "none";
+  std::string out;
+  for (int i = 0; i < layout.size() && i < v.size(); ++i) {
+    if (i > 0) out += ", ";
+    out += layout[i].name + " = " + FormatNumber(v[i]);
+  }
+  return out;
+}
+
+}  // namespace hybridgait::cli

@@ -1,0 +1,97 @@
+// Shared pieces of the hybridgait subcommands: registration, exit codes, the options every
+// numerical subcommand shares (--set, --init, --rtol, --atol, --t-max, --json), and output helpers.
+//
+// A subcommand parses its options, calls the library, and prints or writes the result; no numerics
+// live in apps/. Errors are thrown (hybridgait::InvalidArgument / UnknownName for bad input) and
+// mapped to exit codes in one place, RunCommandLine() in main.cc.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
+
+#include "hybridgait/core/model.h"
+#include "hybridgait/io/json.h"
+
+namespace hybridgait {
+struct SimulatorOptions;
+}
+
+namespace hybridgait::cli {
+
+// Exit status of the hybridgait command (DESIGN.md "Command line (contract)").
+enum ExitCode : int {
+  kExitSuccess = 0,
+  kExitInternalError = 1,  // a bug: an unexpected exception (never expected in normal use)
+  kExitBadInput = 2,       // unknown model or name, malformed value or file, invalid option
+  kExitNumerical = 3,      // a numerical outcome that is not a success (the walker fell, ...)
+};
+
+// The subcommands of the app and what each one runs once its options are parsed.
+class CommandList {
+ public:
+  // Adds subcommand `name` to `parent`; `run` is called after a successful parse if this
+  // subcommand was selected and returns the exit code. Options are added to the returned app.
+  CLI::App* Add(CLI::App& parent, const std::string& name, const std::string& description,
+                std::function<int()> run);
+  // Runs the selected subcommand; kExitBadInput if none was selected.
+  int RunSelected() const;
+
+ private:
+  struct Entry {
+    CLI::App* app;
+    std::function<int()> run;
+  };
+  std::vector<Entry> entries_;
+};
+
+// --json: print one JSON document on stdout instead of the human table.
+void AddJsonFlag(CLI::App* app, bool* json);
+void PrintJson(const Json& document);
+
+// ---- Model and its values: MODEL, --set NAME=VALUE..., --init NAME=VALUE... ----
+struct ModelInputOptions {
+  std::string model;
+  std::vector<std::string> set;   // parameters
+  std::vector<std::string> init;  // continuous or discrete states
+  bool raw_init = false;          // do not complete the section's dependent coordinates
+};
+void AddModelInputOptions(CLI::App* app, ModelInputOptions* options);
+
+struct ModelInputs {
+  std::unique_ptr<HybridModel> model;
+  Eigen::VectorXd p;   // default parameters with --set applied
+  Eigen::VectorXd y0;  // default (or given) initial continuous state
+  Eigen::VectorXd z0;  // default (or given) initial discrete state
+  std::vector<std::string> initialized;  // names given by --init
+};
+// Creates the model and applies --set and --init. If --init names some continuous states but none
+// of the section's dependent ones, and --raw-init is not given, the dependent coordinates are
+// recomputed from the others (HybridModel::CompleteSection), so that a walker starts on its
+// Poincare section. Throws UnknownName / InvalidArgument (checked parameters included).
+ModelInputs ResolveModelInputs(const ModelInputOptions& options);
+
+// ---- Integrator options shared by every numerical subcommand: --rtol, --atol, --t-max ----
+struct IntegratorFlags {
+  std::string rtol;   // empty: SimulatorOptions default
+  std::string atol;
+  std::string t_max;  // per stride [model time]
+};
+void AddIntegratorFlags(CLI::App* app, IntegratorFlags* flags);
+// `base` with the given flags applied; throws InvalidArgument naming the flag on a malformed or
+// out-of-range value (SimulatorOptions::IsValid decides the range).
+SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags, const SimulatorOptions& base);
+
+// ---- Output helpers for the human tables ----
+// "%.10g" of a finite x; "non-finite" otherwise (a NaN is never printed as if it were a result).
+std::string FormatNumber(double x);
+// Left-aligned columns separated by two spaces, each row indented by `indent` spaces.
+std::string FormatTable(const std::vector<std::vector<std::string>>& rows, int indent = 2);
+// "theta = 0.2, dtheta = -0.2" for the entries of `layout`; "none" if it is empty.
+std::string FormatNamedValues(const Layout& layout, const Eigen::Ref<const Eigen::VectorXd>& v);
+
+}  // namespace hybridgait::cli

@@ -1,0 +1,119 @@
+// hybridgait: the command-line tool. Sets up logging, registers the subcommands listed in
+// CMakeLists.txt (generated subcommands.inc), parses, runs, and maps every error to an exit code
+// in one place (DESIGN.md "Command line (contract)").
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+#include <exception>
+#include <iostream>
+#include <new>
+#include <string>
+
+#include "common.h"
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/log.h"
+
+#define HYBRIDGAIT_SUBCOMMAND(name)                                  \
+  namespace hybridgait::cli::cmd_##name {                            \
+  void Register(CLI::App& parent, ::hybridgait::cli::CommandList& c); \
+  }
+#include "subcommands.inc"
+#undef HYBRIDGAIT_SUBCOMMAND
+
+namespace hybridgait::cli {
+namespace {
+
+// Bad input is reported on exactly one line of stderr: the problem and the fix.
+void PrintErrorLine(const std::string& context, const std::string& what) {
+  std::string line = what;
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  std::cerr << context << ": error: " << line << std::endl;
+}
+
+// "hybridgait simulate" if a subcommand was selected, else "hybridgait".
+std::string Context(const CLI::App& app) {
+  const auto selected = app.get_subcommands();
+  return selected.empty() ? std::string("hybridgait") : "hybridgait " + selected[0]->get_name();
+}
+
+void SetUpLogging() {
+  // Logs go to stderr; the library's logger is the one named "hybridgait" (core/log.h).
+  auto logger = spdlog::get("hybridgait");
+  if (!logger) logger = spdlog::stderr_color_mt("hybridgait");
+  logger->set_pattern("[%n] [%l] %v");
+  logger->set_level(spdlog::level::warn);
+}
+
+int RunCommandLine(int argc, char** argv) {
+  SetUpLogging();
+  CLI::App app{"hybridgait: periodic gaits of legged systems modeled as hybrid dynamical systems"};
+  app.name("hybridgait");
+  app.require_subcommand(1);
+  app.fallthrough();  // -v may come after the subcommand
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "Debug logging on stderr");
+  app.footer(
+      "Exit status: 0 success; 2 bad input (one line on stderr names the problem and the fix); 3 a "
+      "numerical outcome that is not a success (reason in the output).\n");
+
+  CommandList commands;
+#define HYBRIDGAIT_SUBCOMMAND(name) cmd_##name::Register(app, commands);
+#include "subcommands.inc"
+#undef HYBRIDGAIT_SUBCOMMAND
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help, --help-all
+    return app.exit(e, std::cout, std::cerr);
+  } catch (const CLI::ParseError& e) {
+    const std::string context = Context(app);
+    if (app.get_subcommands().empty()) {
+      // "hybridgait simulat ...": say which word is wrong rather than "a subcommand is required".
+      for (int i = 1; i < argc; ++i) {
+        const std::string word = argv[i];
+        if (word.empty() || word[0] == '-') continue;
+        std::vector<std::string> known;
+        for (const CLI::App* sub : app.get_subcommands({})) known.push_back(sub->get_name());
+        PrintErrorLine(context, "unknown subcommand '" + word + "'; known: " + JoinNames(known) +
+                                    "; run 'hybridgait --help' for usage");
+        return kExitBadInput;
+      }
+    }
+    PrintErrorLine(context, std::string(e.what()) + "; run '" + context + " --help' for usage");
+    return kExitBadInput;
+  }
+  if (verbose) Logger().set_level(spdlog::level::debug);
+
+  const std::string context = Context(app);
+  try {
+    return commands.RunSelected();
+  } catch (const InvalidArgument& e) {  // UnknownName included
+    PrintErrorLine(context, e.what());
+    return kExitBadInput;
+  } catch (const Error& e) {  // e.g. an output file that cannot be written
+    PrintErrorLine(context, e.what());
+    return kExitBadInput;
+  } catch (const CLI::Error& e) {
+    PrintErrorLine(context, e.what());
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    PrintErrorLine(context, "out of memory; use fewer strides or a larger --output-interval");
+    return kExitInternalError;
+  } catch (const std::exception& e) {
+    PrintErrorLine(context, std::string("internal error (a bug; please report it): ") + e.what());
+    return kExitInternalError;
+  }
+}
+
+}  // namespace
+}  // namespace hybridgait::cli
+
+int main(int argc, char** argv) {
+  try {
+    return hybridgait::cli::RunCommandLine(argc, argv);
+  } catch (...) {  // never a crash, whatever escapes (e.g. from logger setup)
+    std::cerr << "hybridgait: error: internal error (a bug; please report it)" << std::endl;
+    return hybridgait::cli::kExitInternalError;
+  }
+}

@@ -1,0 +1,15 @@
+# io: results as JSON and CSV (written atomically), and strict parsing of NAME=VALUE input.
+# io may link every other layer; the parts that format a layer's results are built when that layer
+# exists in this tree.
+find_package(nlohmann_json 3.10 REQUIRED)
+
+set(_io_sources src/atomic_file.cc src/csv.cc src/json.cc src/assignments.cc)
+set(_io_layers hybridgait::core)
+if(TARGET hybridgait_sim)
+  list(APPEND _io_sources src/simulation_json.cc)
+  list(APPEND _io_layers hybridgait::sim)
+endif()
+
+hybridgait_add_layer(io
+  SOURCES ${_io_sources}
+  PUBLIC_DEPENDS ${_io_layers} nlohmann_json::nlohmann_json)

@@ -1,0 +1,29 @@
+// CSV results: one header line of column names, then one line per row of numbers.
+//
+// Numbers are printed with %.17g, so that reading them back gives the same doubles bit for bit.
+// A non-finite number is never written as if it were a result: formatting refuses it (throws
+// InvalidArgument naming the row and column), so the caller must check the result's status first.
+// Names that contain a comma, a quote or a line break are quoted as in RFC 4180.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace hybridgait {
+
+// "%.17g" of a finite x. Throws InvalidArgument if x is not finite.
+std::string FormatCsvNumber(double x);
+
+// The whole CSV text: `columns` as the header, then the rows of `rows` (rows.cols() must equal
+// columns.size()). Lines end with '\n'. Throws InvalidArgument on a size mismatch, an empty or
+// repeated column name, or a non-finite entry ("row 3, column 'dphi' is nan; ...").
+std::string FormatCsv(const std::vector<std::string>& columns,
+                      const Eigen::Ref<const Eigen::MatrixXd>& rows);
+
+// FormatCsv, then WriteFileAtomically(path, ...). Nothing is written if formatting fails.
+void WriteCsvFile(const std::string& path, const std::vector<std::string>& columns,
+                  const Eigen::Ref<const Eigen::MatrixXd>& rows);
+
+}  // namespace hybridgait

@@ -1,0 +1,162 @@
+#include "hybridgait/io/assignments.h"
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <system_error>
+
+#include "hybridgait/core/errors.h"
+
+namespace hybridgait {
+namespace {
+
+std::string Quoted(std::string_view text) { return "'" + std::string(text) + "'"; }
+
+// Keeps a message on one line even if the user's text contains a line break.
+std::string Printable(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+[[noreturn]] void ThrowBadValue(std::string_view text, std::string_view what,
+                                std::string_view problem, std::string_view fix) {
+  throw InvalidArgument("invalid value " + Quoted(Printable(text)) + " for " + std::string(what) +
+                        ": " + std::string(problem) + "; " + std::string(fix));
+}
+
+// from_chars takes no '+' sign: accept exactly one in front of a digit or a point. "+-1" and "++1"
+// keep their sign characters and fail to parse.
+std::string_view WithoutPlus(std::string_view text) {
+  if (text.size() >= 2 && text[0] == '+' && text[1] != '+' && text[1] != '-') {
+    return text.substr(1);
+  }
+  return text;
+}
+
+}  // namespace
+
+double ParseFiniteNumber(std::string_view text, std::string_view what, std::string_view example) {
+  const std::string fix = "give a finite decimal number such as " + std::string(example);
+  if (text.empty()) ThrowBadValue(text, what, "empty", fix);
+  const std::string_view digits = WithoutPlus(text);
+  double value = 0;
+  const char* begin = digits.data();
+  const char* end = digits.data() + digits.size();
+  const auto [ptr, ec] = std::from_chars(begin, end, value, std::chars_format::general);
+  if (ec == std::errc::result_out_of_range) {
+    ThrowBadValue(text, what, "out of the range of double", fix);
+  }
+  if (ec != std::errc() || begin == end) ThrowBadValue(text, what, "not a number", fix);
+  if (ptr != end) {
+    ThrowBadValue(text, what,
+                  "not a number (unexpected " + Quoted(Printable(std::string_view(ptr, 1))) +
+                      " after " + Quoted(std::string_view(begin, static_cast<size_t>(ptr - begin))) +
+                      ")",
+                  fix);
+  }
+  if (!std::isfinite(value)) ThrowBadValue(text, what, "not finite", fix);
+  return value;
+}
+
+long ParseInteger(std::string_view text, std::string_view what, long min, long max) {
+  const std::string range = min == max ? "must be " + std::to_string(min)
+                            : max == std::numeric_limits<long>::max()
+                                ? "must be an integer of at least " + std::to_string(min)
+                                : "must be an integer from " + std::to_string(min) + " to " +
+                                      std::to_string(max);
+  const std::string_view digits = WithoutPlus(text);
+  long value = 0;
+  const char* begin = digits.data();
+  const char* end = digits.data() + digits.size();
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (ec == std::errc::result_out_of_range) ThrowBadValue(text, what, "too large", range);
+  if (text.empty() || ec != std::errc() || ptr != end || begin == end) {
+    ThrowBadValue(text, what, "not an integer", range);
+  }
+  if (value < min || value > max) ThrowBadValue(text, what, "out of range", range);
+  return value;
+}
+
+Assignment ParseAssignment(std::string_view text, std::string_view flag) {
+  const size_t eq = text.find('=');
+  if (eq == std::string_view::npos) {
+    throw InvalidArgument("invalid " + std::string(flag) + " " + Quoted(Printable(text)) +
+                          ": expected NAME=VALUE, for example " + std::string(flag) +
+                          " slope=0.02");
+  }
+  Assignment a;
+  a.name = std::string(text.substr(0, eq));
+  if (a.name.empty()) {
+    throw InvalidArgument("invalid " + std::string(flag) + " " + Quoted(Printable(text)) +
+                          ": the name before '=' is empty; write NAME=VALUE, for example " +
+                          std::string(flag) + " slope=0.02");
+  }
+  a.value = ParseFiniteNumber(text.substr(eq + 1), std::string(flag) + " " + Printable(a.name));
+  return a;
+}
+
+std::vector<std::string> ApplyAssignments(const std::vector<std::string>& texts,
+                                          std::string_view flag, std::string_view owner,
+                                          const std::vector<AssignmentTarget>& targets) {
+  for (const AssignmentTarget& target : targets) {
+    Require(target.layout != nullptr && target.values != nullptr,
+            "ApplyAssignments: null layout or values");
+    Require(target.values->size() == target.layout->size(),
+            "ApplyAssignments: " + std::to_string(target.values->size()) + " values for the " +
+                std::to_string(target.layout->size()) + " entries of the " +
+                target.layout->kind() + " layout");
+  }
+  struct Pending {
+    size_t target;
+    int index;
+    double value;
+  };
+  std::vector<Pending> pending;
+  std::vector<std::string> names;
+  // Parse and resolve everything first, so that a bad assignment changes nothing.
+  for (const std::string& text : texts) {
+    const Assignment a = ParseAssignment(text, flag);
+    bool found = false;
+    for (size_t t = 0; t < targets.size() && !found; ++t) {
+      if (const auto index = targets[t].layout->Find(a.name)) {
+        pending.push_back({t, *index, a.value});
+        found = true;
+      }
+    }
+    if (!found) {
+      std::string kinds;
+      std::vector<std::string> known;
+      for (size_t t = 0; t < targets.size(); ++t) {
+        kinds += (t == 0 ? "" : " or ") + targets[t].layout->kind();
+        for (const std::string& n : targets[t].layout->Names()) known.push_back(n);
+      }
+      std::string message = "unknown " + (kinds.empty() ? std::string("name") : kinds) + " " +
+                            Quoted(Printable(a.name)) + " in " + std::string(flag) + " " +
+                            Printable(text);
+      if (!owner.empty()) message += " for " + std::string(owner);
+      message += known.empty() ? std::string("; it has none, so drop ") + std::string(flag)
+                               : "; known: " + JoinNames(known);
+      throw UnknownName(message);
+    }
+    for (const std::string& previous : names) {
+      Require(previous != a.name, std::string(flag) + " names '" + a.name +
+                                      "' twice; give each name once");
+    }
+    names.push_back(a.name);
+  }
+  for (const Pending& p : pending) (*targets[p.target].values)[p.index] = p.value;
+  return names;
+}
+
+}  // namespace hybridgait
