@@ -28,14 +28,15 @@ SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags,
   if (!flags.atol.empty()) o.atol = ParseFiniteNumber(flags.atol, "--atol", "1e-12");
   if (!flags.t_max.empty()) o.t_max = ParseFiniteNumber(flags.t_max, "--t-max", "10");
   // Our own range checks first, so that the message names the flag rather than the option field.
-  Require(o.rtol > 0, "invalid value '" + flags.rtol + "' for --rtol: must be positive; give a "
-                      "relative tolerance such as 1e-10");
+  Require(o.rtol > 0 && o.rtol < 1, "invalid value '" + flags.rtol +
+                                        "' for --rtol: must lie in (0, 1); give a relative "
+                                        "tolerance such as 1e-10");
   Require(o.atol > 0, "invalid value '" + flags.atol + "' for --atol: must be positive; give an "
                       "absolute tolerance such as 1e-12");
   Require(o.t_max > 0, "invalid value '" + flags.t_max + "' for --t-max: must be positive; give "
                        "the longest stride time such as 10");
   std::string why;
-  Require(o.IsValid(&why), why);
+  Require(o.IsValid(&why), "invalid integrator options: " + why);
   return o;
 }
 

@@ -1,0 +1,175 @@
+// hybridgait simulate MODEL [--set NAME=VALUE]... [--init NAME=VALUE]... [--strides N] [--rtol X]
+//   [--atol X] [--t-max X] [--max-events N] [--out FILE.csv] [--output-interval DT] [--json]
+//
+// Simulates N strides with hybridgait::Simulator from the model's default (or given) state and
+// prints the event log, the final state, the status and the counters (DESIGN.md simulate JSON).
+#include <iostream>
+#include <limits>
+
+#include "common.h"
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/log.h"
+#include "hybridgait/io/assignments.h"
+#include "hybridgait/io/atomic_file.h"
+#include "hybridgait/io/csv.h"
+#include "hybridgait/io/simulation_json.h"
+#include "hybridgait/sim/simulator.h"
+
+namespace hybridgait::cli::cmd_simulate {
+namespace {
+
+constexpr double kDefaultOutputInterval = 0.01;  // [model time], when --out is given alone
+constexpr int kMaxTableEvents = 50;              // events listed in the human table
+
+struct Options {
+  ModelInputOptions model;
+  IntegratorFlags integrator;
+  std::string strides = "1";
+  std::string max_events;
+  std::string out;
+  std::string output_interval;
+  bool json = false;
+};
+
+// What happened to --out: written, or why not (a stopped simulation still writes its samples).
+struct OutReport {
+  bool written = false;
+  int rows = 0;
+  std::string note;
+};
+
+OutReport WriteSamples(const std::string& path, const HybridModel& model,
+                       const SimulationResult& r) {
+  OutReport report;
+  if (r.samples.size() == 0) {
+    report.note = "no samples were recorded, so " + path + " was not written";
+    return report;
+  }
+  const Eigen::MatrixXd rows = SampleMatrix(r.samples);
+  if (!rows.allFinite()) {
+    // Never write a NaN as if it were a result; the status says what went wrong.
+    report.note = "the samples contain non-finite values, so " + path + " was not written";
+    return report;
+  }
+  WriteCsvFile(path, SampleColumns(model), rows);
+  report.written = true;
+  report.rows = static_cast<int>(rows.rows());
+  return report;
+}
+
+void PrintTable(const HybridModel& m, const ModelInputs& in, int strides_requested,
+                const SimulationResult& r, const std::string& out, const OutReport& written) {
+  std::cout << m.name() << ": status " << ToString(r.status) << ", " << r.strides << " of "
+            << strides_requested << " stride" << (strides_requested == 1 ? "" : "s")
+            << " completed, t_final " << FormatNumber(r.t_final) << "\n";
+  std::cout << "parameters: " << FormatNamedValues(m.parameters(), in.p) << "\n";
+  std::cout << "initial state: " << FormatNamedValues(m.continuous_states(), in.y0) << "\n";
+  if (m.nz() > 0) {
+    std::cout << "initial discrete state: " << FormatNamedValues(m.discrete_states(), in.z0)
+              << "\n";
+  }
+  std::cout << "events: " << r.events.size() << "\n";
+  if (!r.events.empty()) {
+    std::vector<std::vector<std::string>> rows{
+        {"#", "stride", "time", "event", "simultaneous", "ends stride"}};
+    for (int k = 0; k < r.events.size() && k < kMaxTableEvents; ++k) {
+      const EventRecord& e = r.events[k];
+      rows.push_back({std::to_string(k), std::to_string(e.stride), FormatNumber(e.time),
+                      m.events()[static_cast<size_t>(e.event)].name,
+                      e.simultaneous ? "yes" : "no", e.ends_stride ? "yes" : "no"});
+    }
+    std::cout << FormatTable(rows, 2);
+    if (r.events.size() > kMaxTableEvents) {
+      std::cout << "  ... " << (r.events.size() - kMaxTableEvents)
+                << " more (use --json for all)\n";
+    }
+  }
+  std::cout << "final state: " << FormatNamedValues(m.continuous_states(), r.y_final) << "\n";
+  if (m.nz() > 0) {
+    std::cout << "final discrete state: " << FormatNamedValues(m.discrete_states(), r.z_final)
+              << "\n";
+  }
+  const SimulationCounters& c = r.counters;
+  std::cout << "counters: steps " << c.steps << ", rhs_evals " << c.rhs_evals << ", root_evals "
+            << c.root_evals << ", events " << c.events << ", restarts " << c.restarts << "\n";
+  if (!r.message.empty()) std::cout << "message: " << r.message << "\n";
+  if (!out.empty()) {
+    std::cout << "samples: "
+              << (written.written ? std::to_string(written.rows) + " rows written to " + out
+                                  : written.note)
+              << "\n";
+  }
+}
+
+int Run(const Options& o) {
+  // Everything the user gave is checked before the simulation starts.
+  const ModelInputs in = ResolveModelInputs(o.model);
+  const HybridModel& m = *in.model;
+  const int strides = static_cast<int>(ParseInteger(o.strides, "--strides", 1, 1000000));
+  SimulatorOptions options = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
+  if (!o.max_events.empty()) {
+    options.max_events = static_cast<int>(
+        ParseInteger(o.max_events, "--max-events", 1, std::numeric_limits<int>::max()));
+  }
+  if (!o.out.empty()) {
+    CheckWritablePath(o.out);
+    options.output_interval = kDefaultOutputInterval;
+  }
+  if (!o.output_interval.empty()) {
+    options.output_interval = ParseFiniteNumber(o.output_interval, "--output-interval", "0.01");
+    Require(options.output_interval > 0,
+            "invalid value '" + o.output_interval +
+                "' for --output-interval: must be positive; give a sampling interval such as 0.01");
+  }
+  std::string why;
+  Require(options.IsValid(&why), "invalid simulator options: " + why);
+
+  Logger().debug("simulate {}: {} stride(s), rtol {}, atol {}, t_max {}", m.name(), strides,
+                 options.rtol, options.atol, options.t_max);
+  Simulator simulator(m, options);
+  const SimulationResult r = simulator.Simulate(in.y0, in.z0, in.p, strides);
+  Logger().debug("simulate {}: {} after {} events ({} steps)", m.name(), ToString(r.status),
+                 r.events.size(), r.counters.steps);
+
+  const OutReport written = o.out.empty() ? OutReport{} : WriteSamples(o.out, m, r);
+  if (o.json) {
+    Json doc = SimulationToJson(m, in.p, in.y0, in.z0, strides, r);
+    if (!o.out.empty()) {
+      doc["out"] = {{"path", o.out},
+                    {"written", written.written},
+                    {"rows", written.rows},
+                    {"note", written.note}};
+    }
+    PrintJson(doc);
+  } else {
+    PrintTable(m, in, strides, r, o.out, written);
+  }
+  return r.ok() ? kExitSuccess : kExitNumerical;
+}
+
+}  // namespace
+
+void Register(CLI::App& parent, CommandList& commands) {
+  auto o = std::make_shared<Options>();
+  CLI::App* app = commands.Add(parent, "simulate",
+                               "Simulate strides from the default (or given) initial state",
+                               [o] { return Run(*o); });
+  AddModelInputOptions(app, &o->model);
+  app->add_option("--strides", o->strides, "Number of strides (default 1)")->type_name("N");
+  AddIntegratorFlags(app, &o->integrator);
+  app->add_option("--max-events", o->max_events,
+                  "Most events over the simulation (default " +
+                      std::to_string(SimulatorOptions{}.max_events) + ")")
+      ->type_name("N");
+  CLI::Option* out = app->add_option("--out", o->out,
+                                     "Write time samples as CSV (t, states, discrete states)")
+                         ->type_name("FILE.csv");
+  app->add_option("--output-interval", o->output_interval,
+                  "Sampling interval of --out [model time] (default " +
+                      FormatNumber(kDefaultOutputInterval) + ")")
+      ->type_name("DT")
+      ->needs(out);
+  AddJsonFlag(app, &o->json);
+}
+
+}  // namespace hybridgait::cli::cmd_simulate
