@@ -65,9 +65,22 @@ Vec WalkerSection(double theta, double dtheta) {
   return y;
 }
 
-TEST(SimplestWalkerSim, PublishedStableGaitReturnsToItselfAfterOneStride) {
+const IntegratorMethod kMethods[] = {IntegratorMethod::kAdams, IntegratorMethod::kBdf,
+                                     IntegratorMethod::kDopri5};
+
+SimulatorOptions WithMethod(IntegratorMethod method, double rtol = 1e-10) {
+  SimulatorOptions o;
+  o.method = method;
+  o.rtol = rtol;
+  o.atol = 1e-2 * rtol;
+  return o;
+}
+
+class SimplestWalkerSim : public ::testing::TestWithParam<IntegratorMethod> {};
+
+TEST_P(SimplestWalkerSim, PublishedStableGaitReturnsToItselfAfterOneStride) {
   const W m;
-  Simulator sim(m);
+  Simulator sim(m, WithMethod(GetParam()));
   const Vec p = Vec::Constant(1, 0.009), y0 = WalkerSection(W::kStableTheta, W::kStableDTheta);
   const SimulationResult r = sim.Simulate(y0, Vec(0), p, 1);
   ASSERT_EQ(r.status, SimulationStatus::kCompleted) << r.message;
@@ -86,9 +99,9 @@ TEST(SimplestWalkerSim, PublishedStableGaitReturnsToItselfAfterOneStride) {
   EXPECT_LT(r.events[0].time, 4.2);
 }
 
-TEST(SimplestWalkerSim, StableGaitKeepsWalkingWithOneHeelstrikePerStride) {
+TEST_P(SimplestWalkerSim, StableGaitKeepsWalkingWithOneHeelstrikePerStride) {
   const W m;
-  Simulator sim(m);
+  Simulator sim(m, WithMethod(GetParam()));
   const Vec p = Vec::Constant(1, 0.009), y0 = WalkerSection(W::kStableTheta, W::kStableDTheta);
   const SimulationResult r = sim.Simulate(y0, Vec(0), p, 10);
   ASSERT_EQ(r.status, SimulationStatus::kCompleted) << r.message;
@@ -99,12 +112,10 @@ TEST(SimplestWalkerSim, StableGaitKeepsWalkingWithOneHeelstrikePerStride) {
   }
 }
 
-TEST(SimplestWalkerSim, EnergyIsConservedAlongTheFlowAndLostAtHeelstrike) {
+TEST_P(SimplestWalkerSim, EnergyIsConservedAlongTheFlowAndLostAtHeelstrike) {
   const W m;
   for (const double rtol : {1e-8, 1e-10}) {
-    SimulatorOptions o;
-    o.rtol = rtol;
-    o.atol = 1e-2 * rtol;
+    SimulatorOptions o = WithMethod(GetParam(), rtol);
     o.output_interval = 0.05;
     Simulator sim(m, o);
     const Vec p = Vec::Constant(1, 0.009), y0 = WalkerSection(W::kStableTheta, W::kStableDTheta);
@@ -141,9 +152,9 @@ TEST(SimplestWalkerSim, EnergyIsConservedAlongTheFlowAndLostAtHeelstrike) {
   }
 }
 
-TEST(SimplestWalkerSim, PublishedShortPeriodGaitReturnsToItselfLoosely) {
+TEST_P(SimplestWalkerSim, PublishedShortPeriodGaitReturnsToItselfLoosely) {
   const W m;
-  Simulator sim(m);
+  Simulator sim(m, WithMethod(GetParam()));
   const Vec p = Vec::Constant(1, 0.009), y0 = WalkerSection(W::kUnstableTheta, W::kUnstableDTheta);
   SimulationResult r = sim.Simulate(y0, Vec(0), p, 1);
   double t_stop = 0;
@@ -173,6 +184,11 @@ TEST(SimplestWalkerSim, PublishedShortPeriodGaitReturnsToItselfLoosely) {
   EXPECT_LT(t_stop + r.events[0].time, 3.5);
 }
 
+std::string MethodName(const ::testing::TestParamInfo<IntegratorMethod>& info) {
+  return ToString(info.param);
+}
+INSTANTIATE_TEST_SUITE_P(Integrators, SimplestWalkerSim, ::testing::ValuesIn(kMethods), MethodName);
+
 // ---------------------------------------------------------------------------------------------
 // rimless_wheel (Tedrake, citing Coleman 1998).
 
@@ -195,16 +211,15 @@ double RimlessStrideTime(double w, const std::array<double, 5>& p) {
   return Simpson(rate, a, b, 4000);
 }
 
-TEST(RimlessWheelSim, OneStrideReproducesTheClosedFormReturnMapAndStrideTime) {
+class RimlessWheelSim : public ::testing::TestWithParam<IntegratorMethod> {};
+
+TEST_P(RimlessWheelSim, OneStrideReproducesTheClosedFormReturnMapAndStrideTime) {
   const RW m;
   struct Case {
     double slope, alpha, g, l;
   };
   for (const double rtol : {1e-8, 1e-10}) {
-    SimulatorOptions o;
-    o.rtol = rtol;
-    o.atol = 1e-2 * rtol;
-    Simulator sim(m, o);
+    Simulator sim(m, WithMethod(GetParam(), rtol));
     for (const Case c : {Case{0.08, kPi / 8, 9.8, 1}, Case{0.05, 0.25, 9.8, 1},
                          Case{0.2, 0.5, 9.81, 0.7}, Case{0.1, 0.15, 9.81, 2.0}}) {
       const std::array<double, 5> pa = {c.slope, c.alpha, c.g, c.l, 1.0};
@@ -230,9 +245,9 @@ TEST(RimlessWheelSim, OneStrideReproducesTheClosedFormReturnMapAndStrideTime) {
   }
 }
 
-TEST(RimlessWheelSim, RollsToTheFixedPointAtTheClosedFormRate) {
+TEST_P(RimlessWheelSim, RollsToTheFixedPointAtTheClosedFormRate) {
   const RW m;
-  Simulator sim(m);
+  Simulator sim(m, WithMethod(GetParam()));
   const Vec p = m.DefaultParameters();
   const double w_star = RimlessWheelFixedPoint(p.data());
   const double d0 = 0.3;
@@ -251,18 +266,20 @@ TEST(RimlessWheelSim, RollsToTheFixedPointAtTheClosedFormRate) {
   EXPECT_NEAR(ratio, 0.5, 0.01);
 }
 
+INSTANTIATE_TEST_SUITE_P(Integrators, RimlessWheelSim, ::testing::ValuesIn(kMethods), MethodName);
+
 // ---------------------------------------------------------------------------------------------
 // bouncing_ball: impact times over many bounces against the closed form, until chatter.
 
 using B = BouncingBall;
 
-TEST(BouncingBallSim, ImpactTimesMatchTheClosedFormUntilChatter) {
+class BouncingBallSim : public ::testing::TestWithParam<IntegratorMethod> {};
+
+TEST_P(BouncingBallSim, ImpactTimesMatchTheClosedFormUntilChatter) {
   const B m;
   for (const double e : {0.5, 0.8}) {
     for (const double rtol : {1e-8, 1e-10}) {
-      SimulatorOptions o;
-      o.rtol = rtol;
-      o.atol = 1e-2 * rtol;
+      const SimulatorOptions o = WithMethod(GetParam(), rtol);
       Simulator sim(m, o);
       const Vec p = Eigen::Vector2d(9.81, e), y0 = m.DefaultContinuousState();
       const SimulationResult r = sim.Simulate(y0, Vec(0), p, 100000);
@@ -287,9 +304,9 @@ TEST(BouncingBallSim, ImpactTimesMatchTheClosedFormUntilChatter) {
   }
 }
 
-TEST(BouncingBallSim, ElasticBallBouncesForeverWithTheClosedFormPeriod) {
+TEST_P(BouncingBallSim, ElasticBallBouncesForeverWithTheClosedFormPeriod) {
   const B m;
-  Simulator sim(m);
+  Simulator sim(m, WithMethod(GetParam()));
   const Vec p = Eigen::Vector2d(9.81, 1.0), y0 = m.DefaultContinuousState();
   const SimulationResult r = sim.Simulate(y0, Vec(0), p, 50);
   ASSERT_EQ(r.status, SimulationStatus::kCompleted) << r.message;
@@ -300,6 +317,8 @@ TEST(BouncingBallSim, ElasticBallBouncesForeverWithTheClosedFormPeriod) {
     EXPECT_NEAR(-r.events.y_minus(k)[B::kV], std::sqrt(2 * 9.81), 1e-8);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Integrators, BouncingBallSim, ::testing::ValuesIn(kMethods), MethodName);
 
 }  // namespace
 }  // namespace hybridgait
