@@ -1,5 +1,5 @@
-// hybridgait models [NAME...] [--json]: the built-in models with their states, parameters (defaults,
-// units, descriptions), events and Poincare section.
+// hybridgait models [NAME...] [--json]: the built-in models with their states, parameters
+// (defaults, units, descriptions), events and Poincare section.
 #include <iostream>
 
 #include "builtin_models.h"

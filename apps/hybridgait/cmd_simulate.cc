@@ -75,8 +75,8 @@ void PrintTable(const HybridModel& m, const ModelInputs& in, int strides_request
     for (int k = 0; k < r.events.size() && k < kMaxTableEvents; ++k) {
       const EventRecord& e = r.events[k];
       rows.push_back({std::to_string(k), std::to_string(e.stride), FormatNumber(e.time),
-                      m.events()[static_cast<size_t>(e.event)].name,
-                      e.simultaneous ? "yes" : "no", e.ends_stride ? "yes" : "no"});
+                      m.events()[static_cast<size_t>(e.event)].name, e.simultaneous ? "yes" : "no",
+                      e.ends_stride ? "yes" : "no"});
     }
     std::cout << FormatTable(rows, 2);
     if (r.events.size() > kMaxTableEvents) {
@@ -151,9 +151,9 @@ int Run(const Options& o) {
 
 void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();
-  CLI::App* app = commands.Add(parent, "simulate",
-                               "Simulate strides from the default (or given) initial state",
-                               [o] { return Run(*o); });
+  CLI::App* app =
+      commands.Add(parent, "simulate", "Simulate strides from the default (or given) initial state",
+                   [o] { return Run(*o); });
   AddModelInputOptions(app, &o->model);
   app->add_option("--strides", o->strides, "Number of strides (default 1)")->type_name("N");
   AddIntegratorFlags(app, &o->integrator);
@@ -161,9 +161,9 @@ void Register(CLI::App& parent, CommandList& commands) {
                   "Most events over the simulation (default " +
                       std::to_string(SimulatorOptions{}.max_events) + ")")
       ->type_name("N");
-  CLI::Option* out = app->add_option("--out", o->out,
-                                     "Write time samples as CSV (t, states, discrete states)")
-                         ->type_name("FILE.csv");
+  CLI::Option* out =
+      app->add_option("--out", o->out, "Write time samples as CSV (t, states, discrete states)")
+          ->type_name("FILE.csv");
   app->add_option("--output-interval", o->output_interval,
                   "Sampling interval of --out [model time] (default " +
                       FormatNumber(kDefaultOutputInterval) + ")")

@@ -63,9 +63,9 @@ ModelInputs ResolveModelInputs(const ModelInputOptions& options) {
   in.z0 = m.DefaultDiscreteState();
   Require(in.y0.size() == m.ny() && in.z0.size() == m.nz(),
           "model " + m.name() + " has a default state of the wrong size (a bug in the model)");
-  in.initialized = ApplyAssignments(options.init, "--init", owner,
-                                    {{&m.continuous_states(), &in.y0},
-                                     {&m.discrete_states(), &in.z0}});
+  in.initialized =
+      ApplyAssignments(options.init, "--init", owner,
+                       {{&m.continuous_states(), &in.y0}, {&m.discrete_states(), &in.z0}});
   bool any_continuous = false;
   bool any_dependent = false;
   for (const std::string& name : in.initialized) {

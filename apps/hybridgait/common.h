@@ -6,13 +6,12 @@
 // mapped to exit codes in one place, RunCommandLine() in main.cc.
 #pragma once
 
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <Eigen/Core>
 
 #include "hybridgait/core/model.h"
 #include "hybridgait/io/json.h"
@@ -64,9 +63,9 @@ void AddModelInputOptions(CLI::App* app, ModelInputOptions* options);
 
 struct ModelInputs {
   std::unique_ptr<HybridModel> model;
-  Eigen::VectorXd p;   // default parameters with --set applied
-  Eigen::VectorXd y0;  // default (or given) initial continuous state
-  Eigen::VectorXd z0;  // default (or given) initial discrete state
+  Eigen::VectorXd p;                     // default parameters with --set applied
+  Eigen::VectorXd y0;                    // default (or given) initial continuous state
+  Eigen::VectorXd z0;                    // default (or given) initial discrete state
   std::vector<std::string> initialized;  // names given by --init
 };
 // Creates the model and applies --set and --init. If --init names some continuous states but none
@@ -77,7 +76,7 @@ ModelInputs ResolveModelInputs(const ModelInputOptions& options);
 
 // ---- Integrator options shared by every numerical subcommand: --rtol, --atol, --t-max ----
 struct IntegratorFlags {
-  std::string rtol;   // empty: SimulatorOptions default
+  std::string rtol;  // empty: SimulatorOptions default
   std::string atol;
   std::string t_max;  // per stride [model time]
 };

@@ -8,13 +8,13 @@ namespace hybridgait::cli {
 
 void AddIntegratorFlags(CLI::App* app, IntegratorFlags* flags) {
   const SimulatorOptions defaults;
-  app->add_option("--rtol", flags->rtol,
-                  "Relative tolerance of the integrator (default " + FormatNumber(defaults.rtol) +
-                      ")")
+  app->add_option(
+         "--rtol", flags->rtol,
+         "Relative tolerance of the integrator (default " + FormatNumber(defaults.rtol) + ")")
       ->type_name("X");
-  app->add_option("--atol", flags->atol,
-                  "Absolute tolerance of the integrator (default " + FormatNumber(defaults.atol) +
-                      ")")
+  app->add_option(
+         "--atol", flags->atol,
+         "Absolute tolerance of the integrator (default " + FormatNumber(defaults.atol) + ")")
       ->type_name("X");
   app->add_option("--t-max", flags->t_max,
                   "Longest stride [model time] (default " + FormatNumber(defaults.t_max) + ")")
@@ -31,10 +31,12 @@ SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags,
   Require(o.rtol > 0 && o.rtol < 1, "invalid value '" + flags.rtol +
                                         "' for --rtol: must lie in (0, 1); give a relative "
                                         "tolerance such as 1e-10");
-  Require(o.atol > 0, "invalid value '" + flags.atol + "' for --atol: must be positive; give an "
-                      "absolute tolerance such as 1e-12");
-  Require(o.t_max > 0, "invalid value '" + flags.t_max + "' for --t-max: must be positive; give "
-                       "the longest stride time such as 10");
+  Require(o.atol > 0, "invalid value '" + flags.atol +
+                          "' for --atol: must be positive; give an "
+                          "absolute tolerance such as 1e-12");
+  Require(o.t_max > 0, "invalid value '" + flags.t_max +
+                           "' for --t-max: must be positive; give "
+                           "the longest stride time such as 10");
   std::string why;
   Require(o.IsValid(&why), "invalid integrator options: " + why);
   return o;

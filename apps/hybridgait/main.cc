@@ -12,9 +12,9 @@
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
 
-#define HYBRIDGAIT_SUBCOMMAND(name)                                  \
-  namespace hybridgait::cli::cmd_##name {                            \
-  void Register(CLI::App& parent, ::hybridgait::cli::CommandList& c); \
+#define HYBRIDGAIT_SUBCOMMAND(name)                                     \
+  namespace hybridgait::cli::cmd_##name {                               \
+    void Register(CLI::App& parent, ::hybridgait::cli::CommandList& c); \
   }
 #include "subcommands.inc"
 #undef HYBRIDGAIT_SUBCOMMAND
@@ -72,7 +72,13 @@ int RunCommandLine(int argc, char** argv) {
       // "hybridgait simulat ...": say which word is wrong rather than "a subcommand is required".
       for (int i = 1; i < argc; ++i) {
         const std::string word = argv[i];
-        if (word.empty() || word[0] == '-') continue;
+        if (word == "-v" || word == "--verbose") continue;
+        if (!word.empty() && word[0] == '-') {
+          PrintErrorLine(context, "unknown option '" + word +
+                                      "' before the subcommand; give a subcommand first and its "
+                                      "options after it; run 'hybridgait --help' for usage");
+          return kExitBadInput;
+        }
         std::vector<std::string> known;
         for (const CLI::App* sub : app.get_subcommands({})) known.push_back(sub->get_name());
         PrintErrorLine(context, "unknown subcommand '" + word + "'; known: " + JoinNames(known) +

@@ -1,1 +1,395 @@
-// placeholder until the CLI smoke tests are written
+// Smoke tests of the hybridgait command line: run the real binary, check exit codes, parse stdout
+// as JSON and count the lines on stderr (DESIGN.md "Command line (contract)").
+#include <dirent.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "builtin_models.h"
+
+namespace {
+
+using ::testing::ContainsRegex;
+using ::testing::HasSubstr;
+using Json = nlohmann::json;
+
+struct Output {
+  int exit_code = -1;  // -1: did not exit normally (a crash)
+  std::string out;
+  std::string err;
+  std::vector<std::string> err_lines;
+};
+
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/hybridgait_cli_test.XXXXXX";
+    ASSERT_NE(::mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+    err_path_ = dir_ + ".stderr";
+  }
+  void TearDown() override {
+    for (const std::string& f : Files()) ::unlink((dir_ + "/" + f).c_str());
+    ::rmdir(dir_.c_str());
+    ::unlink(err_path_.c_str());
+  }
+
+  Output Run(const std::vector<std::string>& args) const {
+    std::string command = ShellQuote(HYBRIDGAIT_CLI_PATH);
+    for (const std::string& a : args) command += " " + ShellQuote(a);
+    command += " 2>" + ShellQuote(err_path_);
+    Output o;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (pipe == nullptr) return o;
+    char buffer[4096];
+    size_t n;
+    while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) o.out.append(buffer, n);
+    const int status = ::pclose(pipe);
+    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    o.err = ReadFile(err_path_);
+    o.err_lines = Lines(o.err);
+    return o;
+  }
+
+  static Json ParseJson(const Output& o) {
+    Json j;
+    EXPECT_NO_THROW(j = Json::parse(o.out)) << o.out;
+    return j;
+  }
+
+  std::vector<std::string> Files() const {
+    std::vector<std::string> names;
+    if (DIR* d = ::opendir(dir_.c_str())) {
+      while (const dirent* e = ::readdir(d)) {
+        const std::string n = e->d_name;
+        if (n != "." && n != "..") names.push_back(n);
+      }
+      ::closedir(d);
+    }
+    return names;
+  }
+
+  std::string dir_;
+  std::string err_path_;
+};
+
+// ---------------------------------------------------------------- models
+
+TEST_F(CliTest, ModelsJsonListsEveryBuiltinModelWithItsLayouts) {
+  const Output o = Run({"models", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_TRUE(o.err.empty()) << o.err;
+  const Json j = ParseJson(o);
+  const std::vector<std::string> expected = hybridgait::BuiltinModels().Names();
+  ASSERT_FALSE(expected.empty());
+  std::vector<std::string> names;
+  for (const Json& m : j["models"]) {
+    names.push_back(m["name"]);
+    SCOPED_TRACE(m["name"].get<std::string>());
+    const auto model = hybridgait::BuiltinModels().Create(m["name"]);
+    ASSERT_EQ(m["continuous_states"].size(), static_cast<size_t>(model->ny()));
+    ASSERT_EQ(m["parameters"].size(), static_cast<size_t>(model->np()));
+    ASSERT_EQ(m["events"].size(), static_cast<size_t>(model->ne()));
+    for (int i = 0; i < model->np(); ++i) {
+      const Json& p = m["parameters"][static_cast<size_t>(i)];
+      EXPECT_EQ(p["name"], model->parameters()[i].name);
+      EXPECT_EQ(p["unit"], model->parameters()[i].unit);
+      EXPECT_EQ(p["default"].get<double>(), model->parameters()[i].default_value);
+      EXPECT_TRUE(p["description"].is_string());
+    }
+    for (const Json& s : m["continuous_states"]) {
+      for (const char* key : {"name", "unit", "default", "description"}) {
+        EXPECT_TRUE(s.contains(key)) << key;
+      }
+    }
+    EXPECT_TRUE(m["discrete_states"].is_array());
+    for (const Json& e : m["events"]) {
+      EXPECT_TRUE(e["name"].is_string());
+      EXPECT_THAT(e["direction"].get<std::string>(), ContainsRegex("^(rising|falling|either)$"));
+    }
+    for (const char* key : {"free", "periodic", "dependent"}) {
+      EXPECT_TRUE(m["section"][key].is_array()) << key;
+    }
+  }
+  EXPECT_EQ(names, expected);
+}
+
+TEST_F(CliTest, ModelsTableNamesEveryModel) {
+  const Output o = Run({"models"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  for (const std::string& name : hybridgait::BuiltinModels().Names()) {
+    EXPECT_THAT(o.out, HasSubstr(name + ": "));
+  }
+  EXPECT_THAT(o.out, HasSubstr("slope"));
+}
+
+TEST_F(CliTest, ModelsFiltersByNameAndRejectsUnknown) {
+  const Json j = ParseJson(Run({"models", "simplest_walker", "--json"}));
+  ASSERT_EQ(j["models"].size(), 1u);
+  EXPECT_EQ(j["models"][0]["name"], "simplest_walker");
+  const Output bad = Run({"models", "simplest_walke"});
+  EXPECT_EQ(bad.exit_code, 2);
+  ASSERT_EQ(bad.err_lines.size(), 1u) << bad.err;
+  EXPECT_THAT(bad.err, HasSubstr("unknown model 'simplest_walke'; known: "));
+  EXPECT_THAT(bad.err, HasSubstr("simplest_walker"));
+}
+
+// ---------------------------------------------------------------- simulate
+
+TEST_F(CliTest, SimulateJsonHasTheContractFields) {
+  const Output o = Run({"simulate", "simplest_walker", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_TRUE(o.err.empty()) << o.err;
+  const Json j = ParseJson(o);
+  for (const char* key : {"model", "parameters", "initial_state", "status", "strides", "events",
+                          "final_state", "final_discrete_state", "counters", "message"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["model"], "simplest_walker");
+  EXPECT_EQ(j["parameters"]["slope"].get<double>(), 0.009);
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["strides"], 1);
+  ASSERT_EQ(j["events"].size(), 1u);
+  const Json& e = j["events"][0];
+  EXPECT_EQ(e["name"], "heelstrike");
+  EXPECT_EQ(e["index"], 0);
+  EXPECT_EQ(e["simultaneous"], false);
+  for (const char* key : {"y_minus", "y_plus", "z_minus", "z_plus"}) {
+    EXPECT_TRUE(e[key].is_object()) << key;
+  }
+  // Garcia et al. 1998: the default state is the published stable fixed point, so one stride
+  // returns to it (to the integration tolerance), and the heelstrike swaps the legs.
+  for (const char* name : {"theta", "dtheta", "phi", "dphi"}) {
+    EXPECT_NEAR(j["final_state"][name].get<double>(), j["initial_state"][name].get<double>(), 1e-7)
+        << name;
+    EXPECT_EQ(j["final_state"][name], e["y_plus"][name]) << name;
+  }
+  EXPECT_DOUBLE_EQ(e["y_plus"]["theta"].get<double>(), -e["y_minus"]["theta"].get<double>());
+  EXPECT_NEAR(e["time"].get<double>(), 3.88, 0.01);  // DESIGN.md's example stride time
+  EXPECT_TRUE(j["final_discrete_state"].is_object());
+  for (const char* key : {"steps", "rhs_evals", "root_evals"}) {
+    EXPECT_GT(j["counters"][key].get<long>(), 0) << key;
+  }
+  EXPECT_TRUE(j["message"].is_string());
+}
+
+TEST_F(CliTest, SimulateSeveralStridesWithSetValues) {
+  const Output o = Run({"simulate", "rimless_wheel", "--strides", "3", "--set", "slope=0.1",
+                        "--json", "--rtol", "1e-9", "--atol=1e-11"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const Json j = ParseJson(o);
+  EXPECT_EQ(j["parameters"]["slope"].get<double>(), 0.1);
+  EXPECT_EQ(j["strides"], 3);
+  ASSERT_EQ(j["events"].size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(j["events"][static_cast<size_t>(k)]["stride"], k);
+  EXPECT_EQ(j["options"]["rtol"].get<double>(), 1e-9);
+  EXPECT_EQ(j["options"]["atol"].get<double>(), 1e-11);
+}
+
+TEST_F(CliTest, SimulateTable) {
+  const Output o = Run({"simulate", "simplest_walker", "--strides", "2"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("status completed, 2 of 2 strides completed"));
+  EXPECT_THAT(o.out, HasSubstr("heelstrike"));
+  EXPECT_THAT(o.out, HasSubstr("final state: theta = "));
+  EXPECT_THAT(o.out, HasSubstr("counters: steps "));
+}
+
+TEST_F(CliTest, SimulateOutWritesSamplesCsv) {
+  const std::string path = dir_ + "/walk.csv";
+  const Output o = Run({"simulate", "simplest_walker", "--out", path, "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const Json j = ParseJson(o);
+  EXPECT_EQ(Files(), std::vector<std::string>{"walk.csv"});  // no temporary left behind
+  const std::vector<std::string> lines = Lines(ReadFile(path));
+  ASSERT_GT(lines.size(), 300u);  // 3.88 time units at the default interval 0.01
+  EXPECT_EQ(lines[0], "t,theta,dtheta,phi,dphi");
+  EXPECT_EQ(j["out"]["rows"].get<size_t>(), lines.size() - 1);
+  double t0, theta0;
+  ASSERT_EQ(std::sscanf(lines[1].c_str(), "%lf,%lf", &t0, &theta0), 2);
+  EXPECT_EQ(t0, 0.0);
+  EXPECT_EQ(theta0, j["initial_state"]["theta"].get<double>());  // %.17g round-trips exactly
+  double t_last;
+  ASSERT_EQ(std::sscanf(lines.back().c_str(), "%lf", &t_last), 1);
+  EXPECT_NEAR(t_last, j["t_final"].get<double>(), 1e-12);
+
+  const std::string coarse = dir_ + "/coarse.csv";
+  ASSERT_EQ(
+      Run({"simulate", "simplest_walker", "--out", coarse, "--output-interval", "0.5"}).exit_code,
+      0);
+  const size_t coarse_rows = Lines(ReadFile(coarse)).size() - 1;
+  EXPECT_GE(coarse_rows, 8u);  // 0, 0.5, ..., 3.5 plus both sides of the heelstrike
+  EXPECT_LE(coarse_rows, 12u);
+}
+
+TEST_F(CliTest, VerboseLogsToStderrOnly) {
+  const Output o = Run({"-v", "simulate", "simplest_walker", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(ParseJson(o)["status"], "completed");
+  EXPECT_THAT(o.err, HasSubstr("[debug]"));
+  EXPECT_EQ(Run({"simulate", "simplest_walker", "--json", "-v"}).exit_code, 0);
+}
+
+TEST_F(CliTest, HelpExitsZero) {
+  const Output o = Run({"simulate", "--help"});
+  EXPECT_EQ(o.exit_code, 0);
+  EXPECT_THAT(o.out, HasSubstr("--strides"));
+  EXPECT_THAT(o.out, HasSubstr("--t-max"));
+}
+
+// ---------------------------------------------------------------- numerical failure: exit 3
+
+TEST_F(CliTest, FallingWalkerExitsThreeWithStatus) {
+  const std::string path = dir_ + "/fall.csv";
+  const Output o =
+      Run({"simulate", "simplest_walker", "--init", "dtheta=-0.01", "--json", "--out", path});
+  EXPECT_EQ(o.exit_code, 3) << o.err;
+  const Json j = ParseJson(o);
+  EXPECT_NE(j["status"], "completed");
+  EXPECT_EQ(j["strides"], 0);
+  EXPECT_THAT(j["message"].get<std::string>(), HasSubstr("fell"));
+  // The section's dependent coordinates were completed from the given dtheta.
+  const double theta = j["initial_state"]["theta"];
+  EXPECT_DOUBLE_EQ(j["initial_state"]["dphi"].get<double>(), (1 - std::cos(2 * theta)) * -0.01);
+  // The trajectory up to the fall is still written, complete.
+  EXPECT_TRUE(j["out"]["written"].get<bool>());
+  EXPECT_EQ(Lines(ReadFile(path)).size(), j["out"]["rows"].get<size_t>() + 1);
+
+  const Output steep = Run({"simulate", "simplest_walker", "--set", "slope=0.3"});
+  EXPECT_EQ(steep.exit_code, 3);
+  EXPECT_THAT(steep.out, HasSubstr("status guard_armed_past"));
+  EXPECT_THAT(steep.out, HasSubstr("message: "));
+
+  const Json bounce = ParseJson(Run({"simulate", "bouncing_ball", "--strides", "1000", "--json"}));
+  EXPECT_EQ(bounce["status"], "chatter");
+}
+
+// ---------------------------------------------------------------- bad input: exit 2, one line
+
+struct BadInput {
+  std::string name;               // test name suffix
+  std::vector<std::string> args;  // "{out}" is replaced by a path in an empty scratch directory
+  std::string error_regex;
+};
+
+void PrintTo(const BadInput& b, std::ostream* os) {
+  *os << b.name << ":";
+  for (const std::string& a : b.args) *os << " " << a;
+}
+
+class CliBadInput : public CliTest, public ::testing::WithParamInterface<BadInput> {};
+
+TEST_P(CliBadInput, ExitsTwoWithOneLineAndNoOutputFile) {
+  std::vector<std::string> args;
+  for (const std::string& a : GetParam().args) {
+    args.push_back(a == "{out}" ? dir_ + "/out.csv" : a);
+  }
+  const Output o = Run(args);
+  EXPECT_EQ(o.exit_code, 2) << o.out << o.err;
+  ASSERT_EQ(o.err_lines.size(), 1u) << o.err;
+  EXPECT_THAT(o.err_lines[0], ContainsRegex("^hybridgait( [a-z-]+)?: error: "));
+  EXPECT_THAT(o.err_lines[0], ContainsRegex(GetParam().error_regex));
+  EXPECT_TRUE(o.out.empty()) << o.out;
+  EXPECT_TRUE(Files().empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliBadInput,
+    ::testing::Values(
+        BadInput{"UnknownModel",
+                 {"simulate", "no_such_model", "--out", "{out}"},
+                 "unknown model 'no_such_model'; known: .*simplest_walker"},
+        BadInput{"UnknownParameter",
+                 {"simulate", "simplest_walker", "--set", "slop=0.1", "--out", "{out}"},
+                 "unknown parameter 'slop' .*for model simplest_walker; known: slope"},
+        BadInput{"UnknownState",
+                 {"simulate", "simplest_walker", "--init", "x=1", "--json"},
+                 "unknown continuous state or discrete state 'x'.*known: theta, dtheta, phi, dphi"},
+        BadInput{"NanValue",
+                 {"simulate", "simplest_walker", "--set", "slope=nan", "--out", "{out}"},
+                 "invalid value 'nan' for --set slope: not finite; give a finite"},
+        BadInput{"NonNumeric",
+                 {"simulate", "simplest_walker", "--set", "slope=abc", "--json"},
+                 "invalid value 'abc' for --set slope: not a number"},
+        BadInput{"TrailingGarbage",
+                 {"simulate", "simplest_walker", "--set", "slope=0.02x"},
+                 "invalid value '0.02x' for --set slope: not a number"},
+        BadInput{
+            "NoEquals", {"simulate", "simplest_walker", "--set", "slope"}, "expected NAME=VALUE"},
+        BadInput{"InfiniteInit",
+                 {"simulate", "simplest_walker", "--init", "theta=inf", "--out", "{out}"},
+                 "'inf' for --init theta: not finite"},
+        BadInput{"NegativeStrides",
+                 {"simulate", "simplest_walker", "--strides", "-1", "--out", "{out}"},
+                 "invalid value '-1' for --strides: .*at least 1|from 1 to"},
+        BadInput{"ZeroStrides", {"simulate", "simplest_walker", "--strides", "0"}, "for --strides"},
+        BadInput{"FractionalStrides",
+                 {"simulate", "simplest_walker", "--strides", "1.5"},
+                 "'1.5' for --strides"},
+        BadInput{"NonNumericStrides",
+                 {"simulate", "simplest_walker", "--strides", "abc"},
+                 "'abc' for --strides"},
+        BadInput{"NanRtol", {"simulate", "simplest_walker", "--rtol", "nan"}, "'nan' for --rtol"},
+        BadInput{
+            "NegativeAtol", {"simulate", "simplest_walker", "--atol", "-1"}, "'-1' for --atol"},
+        BadInput{"ZeroTMax", {"simulate", "simplest_walker", "--t-max", "0"}, "'0' for --t-max"},
+        BadInput{"ZeroMaxEvents",
+                 {"simulate", "simplest_walker", "--max-events", "0"},
+                 "'0' for --max-events"},
+        BadInput{"NegativeOutputInterval",
+                 {"simulate", "simplest_walker", "--out", "{out}", "--output-interval", "-1"},
+                 "'-1' for --output-interval"},
+        BadInput{"OutputIntervalWithoutOut",
+                 {"simulate", "simplest_walker", "--output-interval", "0.1"},
+                 "--output-interval requires --out"},
+        BadInput{"UnknownOption",
+                 {"simulate", "simplest_walker", "--bogus", "--out", "{out}"},
+                 "not expected: --bogus; run 'hybridgait simulate --help'"},
+        BadInput{"MissingOutDirectory",
+                 {"simulate", "simplest_walker", "--out", "/nonexistent_dir_hybridgait/x.csv"},
+                 "directory '/nonexistent_dir_hybridgait' does not exist; create it"},
+        BadInput{"MissingModel", {"simulate", "--json"}, "MODEL is required"},
+        BadInput{"UnknownSubcommand",
+                 {"simulat", "simplest_walker"},
+                 "unknown subcommand 'simulat'; known: .*simulate"},
+        BadInput{"NoSubcommand", {}, "A subcommand is required"},
+        BadInput{"UnknownOptionBeforeSubcommand", {"--bogus"}, "unknown option '--bogus'"}),
+    [](const ::testing::TestParamInfo<BadInput>& param_info) { return param_info.param.name; });
+
+}  // namespace

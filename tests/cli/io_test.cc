@@ -1,5 +1,7 @@
 // Unit tests of lib/io: strict number and NAME=VALUE parsing, CSV, JSON, atomic file writing.
 #include <dirent.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -10,9 +12,6 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/model_impl.h"
@@ -42,12 +41,12 @@ TEST(ParseFiniteNumber, AcceptsDecimalNumbers) {
 
 TEST(ParseFiniteNumber, RejectsAnythingElseNamingValueAndFix) {
   EXPECT_THAT([] { ParseFiniteNumber("0.02x", "--set slope"); },
-              ThrowsMessage<InvalidArgument>(AllOf(
-                  HasSubstr("invalid value '0.02x' for --set slope: not a number"),
-                  HasSubstr("give a finite decimal number such as 0.02"))));
+              ThrowsMessage<InvalidArgument>(
+                  AllOf(HasSubstr("invalid value '0.02x' for --set slope: not a number"),
+                        HasSubstr("give a finite decimal number such as 0.02"))));
   EXPECT_THAT([] { ParseFiniteNumber("nan", "--rtol", "1e-10"); },
-              ThrowsMessage<InvalidArgument>(AllOf(HasSubstr("'nan' for --rtol: not finite"),
-                                                   HasSubstr("such as 1e-10"))));
+              ThrowsMessage<InvalidArgument>(
+                  AllOf(HasSubstr("'nan' for --rtol: not finite"), HasSubstr("such as 1e-10"))));
   for (const char* bad : {"", "abc", "inf", "-inf", "infinity", "NaN", " 1", "1 ", "++1", "+-1",
                           "0x10", "1e", "1,5", "--1", "+", "-", "1e999", "1\n"}) {
     EXPECT_THROW(ParseFiniteNumber(bad, "x"), InvalidArgument) << "'" << bad << "'";
@@ -67,10 +66,10 @@ TEST(ParseInteger, StrictWithRange) {
                   HasSubstr("invalid value '-1' for --strides: out of range; must be an integer "
                             "of at least 1")));
   EXPECT_THAT([] { ParseInteger("1.5", "--strides", 1, 10); },
-              ThrowsMessage<InvalidArgument>(
-                  HasSubstr("'1.5' for --strides: not an integer; must be an integer from 1 to 10")));
-  for (const char* bad : {"", "abc", "nan", "1e3", " 2", "2 ", "0", "11", "+-1",
-                          "99999999999999999999999"}) {
+              ThrowsMessage<InvalidArgument>(HasSubstr(
+                  "'1.5' for --strides: not an integer; must be an integer from 1 to 10")));
+  for (const char* bad :
+       {"", "abc", "nan", "1e3", " 2", "2 ", "0", "11", "+-1", "99999999999999999999999"}) {
     EXPECT_THROW(ParseInteger(bad, "n", 1, 10), InvalidArgument) << "'" << bad << "'";
   }
 }
@@ -103,8 +102,7 @@ class AssignmentsTest : public ::testing::Test {
 
 TEST_F(AssignmentsTest, WritesValuesByName) {
   Eigen::VectorXd p = p_.Defaults();
-  const auto names = ApplyAssignments({"mass=2.5", "slope=-0.01"}, "--set", "model m",
-                                      {{&p_, &p}});
+  const auto names = ApplyAssignments({"mass=2.5", "slope=-0.01"}, "--set", "model m", {{&p_, &p}});
   EXPECT_EQ(names, (std::vector<std::string>{"mass", "slope"}));
   EXPECT_EQ(p[0], -0.01);
   EXPECT_EQ(p[1], 2.5);
@@ -112,10 +110,13 @@ TEST_F(AssignmentsTest, WritesValuesByName) {
 
 TEST_F(AssignmentsTest, UnknownNameListsKnownNamesAndChangesNothing) {
   Eigen::VectorXd p = p_.Defaults();
-  EXPECT_THAT([&] { ApplyAssignments({"mass=3", "slop=0.1"}, "--set", "model m", {{&p_, &p}}); },
-              ThrowsMessage<UnknownName>(
-                  HasSubstr("unknown parameter 'slop' in --set slop=0.1 for model m; known: "
-                            "slope, mass")));
+  EXPECT_THAT(
+      [&] {
+        ApplyAssignments({"mass=3", "slop=0.1"}, "--set", "model m", {{&p_, &p}});
+      },
+      ThrowsMessage<UnknownName>(
+          HasSubstr("unknown parameter 'slop' in --set slop=0.1 for model m; known: "
+                    "slope, mass")));
   EXPECT_EQ(p[1], 1.0);  // mass=3 came before the error but was not applied
 }
 
@@ -124,17 +125,25 @@ TEST_F(AssignmentsTest, SeveralTargetsAndRepeatedNames) {
   ApplyAssignments({"leg=1", "dtheta=-0.3"}, "--init", "model m", {{&y_, &y}, {&z_, &z}});
   EXPECT_EQ(y[1], -0.3);
   EXPECT_EQ(z[0], 1.0);
-  EXPECT_THAT([&] { ApplyAssignments({"x=1"}, "--init", "model m", {{&y_, &y}, {&z_, &z}}); },
-              ThrowsMessage<UnknownName>(HasSubstr(
-                  "unknown continuous state or discrete state 'x' in --init x=1 for model m; "
-                  "known: theta, dtheta, leg")));
   EXPECT_THAT(
-      [&] { ApplyAssignments({"theta=1", "theta=2"}, "--init", "", {{&y_, &y}}); },
+      [&] {
+        ApplyAssignments({"x=1"}, "--init", "model m", {{&y_, &y}, {&z_, &z}});
+      },
+      ThrowsMessage<UnknownName>(
+          HasSubstr("unknown continuous state or discrete state 'x' in --init x=1 for model m; "
+                    "known: theta, dtheta, leg")));
+  EXPECT_THAT(
+      [&] {
+        ApplyAssignments({"theta=1", "theta=2"}, "--init", "", {{&y_, &y}});
+      },
       ThrowsMessage<InvalidArgument>(HasSubstr("--init names 'theta' twice; give each name once")));
   const Layout empty("discrete state", {});
   Eigen::VectorXd none(0);
-  EXPECT_THAT([&] { ApplyAssignments({"q=1"}, "--init", "model m", {{&empty, &none}}); },
-              ThrowsMessage<UnknownName>(HasSubstr("it has none")));
+  EXPECT_THAT(
+      [&] {
+        ApplyAssignments({"q=1"}, "--init", "model m", {{&empty, &none}});
+      },
+      ThrowsMessage<UnknownName>(HasSubstr("it has none")));
 }
 
 // ---------------------------------------------------------------- CSV
@@ -164,8 +173,11 @@ TEST(Csv, HeaderAndFullPrecisionRows) {
 TEST(Csv, RefusesNonFiniteAndBadShapes) {
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(3, 2);
   rows(1, 1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT([&] { FormatCsv({"a", "b"}, rows); },
-              ThrowsMessage<InvalidArgument>(HasSubstr("row 1, column 'b' is nan")));
+  EXPECT_THAT(
+      [&] {
+        FormatCsv({"a", "b"}, rows);
+      },
+      ThrowsMessage<InvalidArgument>(HasSubstr("row 1, column 'b' is nan")));
   EXPECT_THROW(FormatCsvNumber(std::numeric_limits<double>::infinity()), InvalidArgument);
   EXPECT_THROW(FormatCsv({"a"}, Eigen::MatrixXd::Zero(1, 2)), InvalidArgument);
   EXPECT_THROW(FormatCsv({"a", "a"}, Eigen::MatrixXd::Zero(1, 2)), InvalidArgument);
@@ -177,13 +189,13 @@ TEST(Csv, RefusesNonFiniteAndBadShapes) {
 class Pendulum final : public ModelImpl<Pendulum, 2, 1> {
  public:
   Pendulum()
-      : ModelImpl("pendulum", "a pendulum that bounces off a wall",
-                  Layout("continuous state",
-                         {{"q", "rad", 0.3, "angle"}, {"dq", "rad/s", 0.0, "rate"}}),
-                  Layout("discrete state", {{"hits", "1", 0, "wall hits"}}),
-                  Layout("parameter", {{"e", "1", 0.9, "restitution"}}),
-                  {{"wall", Direction::kFalling, 2, "q reaches 0"}},
-                  {{"dq"}, {"dq"}, {"q"}, "at the wall"}) {}
+      : ModelImpl(
+            "pendulum", "a pendulum that bounces off a wall",
+            Layout("continuous state", {{"q", "rad", 0.3, "angle"}, {"dq", "rad/s", 0.0, "rate"}}),
+            Layout("discrete state", {{"hits", "1", 0, "wall hits"}}),
+            Layout("parameter", {{"e", "1", 0.9, "restitution"}}),
+            {{"wall", Direction::kFalling, 2, "q reaches 0"}},
+            {{"dq"}, {"dq"}, {"q"}, "at the wall"}) {}
   template <typename T>
   void Flow(double, const T* y, const double*, const double*, T* dydt) const {
     dydt[0] = y[1];
@@ -329,8 +341,8 @@ TEST_F(AtomicFileTest, FailedWriteRemovesTemporaryAndNamesReason) {
   }
   ::setrlimit(RLIMIT_FSIZE, &old);
   std::signal(SIGXFSZ, previous);
-  EXPECT_THAT(message, AllOf(HasSubstr("cannot write '" + path + "': write failed: "),
-                             HasSubstr("large")));
+  EXPECT_THAT(message,
+              AllOf(HasSubstr("cannot write '" + path + "': write failed: "), HasSubstr("large")));
   EXPECT_EQ(Read(path), "old\n");
   EXPECT_EQ(Files(), std::vector<std::string>{"big.csv"});
 }

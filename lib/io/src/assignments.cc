@@ -61,8 +61,8 @@ double ParseFiniteNumber(std::string_view text, std::string_view what, std::stri
   if (ptr != end) {
     ThrowBadValue(text, what,
                   "not a number (unexpected " + Quoted(Printable(std::string_view(ptr, 1))) +
-                      " after " + Quoted(std::string_view(begin, static_cast<size_t>(ptr - begin))) +
-                      ")",
+                      " after " +
+                      Quoted(std::string_view(begin, static_cast<size_t>(ptr - begin))) + ")",
                   fix);
   }
   if (!std::isfinite(value)) ThrowBadValue(text, what, "not finite", fix);
@@ -70,11 +70,11 @@ double ParseFiniteNumber(std::string_view text, std::string_view what, std::stri
 }
 
 long ParseInteger(std::string_view text, std::string_view what, long min, long max) {
-  const std::string range = min == max ? "must be " + std::to_string(min)
-                            : max == std::numeric_limits<long>::max()
-                                ? "must be an integer of at least " + std::to_string(min)
-                                : "must be an integer from " + std::to_string(min) + " to " +
-                                      std::to_string(max);
+  const std::string range =
+      min == max ? "must be " + std::to_string(min)
+      : max == std::numeric_limits<long>::max()
+          ? "must be an integer of at least " + std::to_string(min)
+          : "must be an integer from " + std::to_string(min) + " to " + std::to_string(max);
   const std::string_view digits = WithoutPlus(text);
   long value = 0;
   const char* begin = digits.data();
@@ -114,8 +114,8 @@ std::vector<std::string> ApplyAssignments(const std::vector<std::string>& texts,
             "ApplyAssignments: null layout or values");
     Require(target.values->size() == target.layout->size(),
             "ApplyAssignments: " + std::to_string(target.values->size()) + " values for the " +
-                std::to_string(target.layout->size()) + " entries of the " +
-                target.layout->kind() + " layout");
+                std::to_string(target.layout->size()) + " entries of the " + target.layout->kind() +
+                " layout");
   }
   struct Pending {
     size_t target;
@@ -150,8 +150,8 @@ std::vector<std::string> ApplyAssignments(const std::vector<std::string>& texts,
       throw UnknownName(message);
     }
     for (const std::string& previous : names) {
-      Require(previous != a.name, std::string(flag) + " names '" + a.name +
-                                      "' twice; give each name once");
+      Require(previous != a.name,
+              std::string(flag) + " names '" + a.name + "' twice; give each name once");
     }
     names.push_back(a.name);
   }

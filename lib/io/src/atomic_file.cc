@@ -124,8 +124,7 @@ void WriteFileAtomically(const std::string& path, std::string_view content) {
   file.Commit();
 }
 
-void WriteFileAtomically(const std::string& path,
-                         const std::function<void(std::ostream&)>& write) {
+void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   CheckWritablePath(path);
   // Render first, so that a throwing writer never touches the file system.
   std::ostringstream stream;

@@ -11,15 +11,13 @@ Json JsonNumber(double x) {
   return x;
 }
 
-Json NamedValues(const Layout& layout,
-                                   const Eigen::Ref<const Eigen::VectorXd>& values) {
-  Require(values.size() == layout.size(),
-          "NamedValues: " + std::to_string(values.size()) + " values for the " +
-              std::to_string(layout.size()) + " entries of the " + layout.kind() + " layout");
+Json NamedValues(const Layout& layout, const Eigen::Ref<const Eigen::VectorXd>& values) {
+  Require(values.size() == layout.size(), "NamedValues: " + std::to_string(values.size()) +
+                                              " values for the " + std::to_string(layout.size()) +
+                                              " entries of the " + layout.kind() + " layout");
   Json out = Json::object();
   for (int i = 0; i < layout.size(); ++i) {
-    out[layout[i].name] = std::isfinite(values[i]) ? Json(values[i])
-                                                   : Json(nullptr);
+    out[layout[i].name] = std::isfinite(values[i]) ? Json(values[i]) : Json(nullptr);
   }
   return out;
 }
@@ -37,8 +35,7 @@ Json LayoutToJson(const Layout& layout) {
     Json entry;
     entry["name"] = v.name;
     entry["unit"] = v.unit;
-    entry["default"] = std::isfinite(v.default_value) ? Json(v.default_value)
-                                                      : Json(nullptr);
+    entry["default"] = std::isfinite(v.default_value) ? Json(v.default_value) : Json(nullptr);
     entry["description"] = v.description;
     out.push_back(std::move(entry));
   }

@@ -1,24 +1,24 @@
-// Strict parsing of numbers and of NAME=VALUE assignments (command-line --set / --init, study files).
+// Strict parsing of numbers and of NAME=VALUE assignments (command-line --set / --init, study
+// files).
 //
 // Parsing is strict: the whole text must be one finite decimal number ("0.02", "-1e-3", "+5"); a
-// trailing character ("0.02x"), whitespace, an empty text, "nan", "inf" and numbers out of the range
-// of double are errors. Every error is an InvalidArgument (UnknownName for names) whose message names
-// the flag, the bad text and the fix, on one line.
+// trailing character ("0.02x"), whitespace, an empty text, "nan", "inf" and numbers out of the
+// range of double are errors. Every error is an InvalidArgument (UnknownName for names) whose
+// message names the flag, the bad text and the fix, on one line.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "hybridgait/core/layout.h"
 
 namespace hybridgait {
 
-// The finite number in `text`. `what` names it in messages ("--rtol", "--set slope"); `example` is a
-// valid value to suggest. Throws InvalidArgument
-// "invalid value 'abc' for --rtol: not a number; give a finite decimal number such as 1e-10".
+// The finite number in `text`. `what` names it in messages ("--rtol", "--set slope"); `example` is
+// a valid value to suggest. Throws InvalidArgument "invalid value 'abc' for --rtol: not a number;
+// give a finite decimal number such as 1e-10".
 double ParseFiniteNumber(std::string_view text, std::string_view what,
                          std::string_view example = "0.02");
 

@@ -6,10 +6,9 @@
 // Names that contain a comma, a quote or a line break are quoted as in RFC 4180.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace hybridgait {
 

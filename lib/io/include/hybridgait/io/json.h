@@ -5,10 +5,9 @@
 // says why (for example a simulation that stopped with "non_finite_state").
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "hybridgait/core/layout.h"
 #include "hybridgait/core/model.h"
@@ -24,8 +23,7 @@ Json JsonNumber(double x);
 // {"theta": 0.2, "dtheta": -0.2, ...}: values keyed by the names of `layout`, in layout order
 // (Json keeps it). Non-finite entries are null. Throws InvalidArgument if
 // values.size() != layout.size().
-Json NamedValues(const Layout& layout,
-                                   const Eigen::Ref<const Eigen::VectorXd>& values);
+Json NamedValues(const Layout& layout, const Eigen::Ref<const Eigen::VectorXd>& values);
 
 // True if every entry of `values` is finite.
 bool AllFinite(const Eigen::Ref<const Eigen::VectorXd>& values);

@@ -2,10 +2,9 @@
 // and its dense samples as CSV.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "hybridgait/core/model.h"
 #include "hybridgait/io/json.h"
