@@ -1,0 +1,163 @@
+// Limit cycles: fixed points of the stride map, found with Ceres, and their Floquet multipliers.
+//
+// Unknowns x = [free states; free parameters] (StrideMap). Residual
+//
+//   r(x) = [ P(y0)_i - y0_i  for each periodic state i ;  extra equations ],
+//
+// with y0 the guess with the free states of x written in and the section completed. Ceres solves
+// min |r|^2 with a trust-region method (Levenberg-Marquardt by default, dogleg as an option). The
+// Jacobian is computed by the cost function itself: by central differences of the stride map
+// (default; 2 strides per unknown) or exactly from CVODES sensitivities and saltation matrices
+// (hybridgait/cycles/stride_derivatives.h; free-parameter columns still by central differences).
+// A stride that fails inside the search (the walker fell) makes the cost function return false, so
+// Ceres shrinks its trust region and tries a shorter step.
+//
+// The search has converged when max_i |r_i| <= residual_tolerance. Then, optionally, the Floquet
+// multipliers of the cycle are computed (hybridgait/cycles/floquet.h).
+//
+// Example:
+//   const auto model = hybridgait::BuiltinModels().Create("simplest_walker");
+//   Eigen::VectorXd p = model->DefaultParameters();          // slope 0.009
+//   Eigen::VectorXd y = model->DefaultContinuousState();
+//   y[model->continuous_states().IndexOf("theta")] = 0.2;
+//   y[model->continuous_states().IndexOf("dtheta")] = -0.2;
+//   hybridgait::CycleOptions options;
+//   options.floquet.method = hybridgait::FloquetMethod::kExact;
+//   const hybridgait::CycleResult c =
+//       hybridgait::FindCycle(*model, y, model->DefaultDiscreteState(), p, options);
+//   if (c.converged()) { /* c.state, c.stride_time, c.floquet.multipliers, c.floquet.stable */ }
+//   else { /* c.status, c.message */ }
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hybridgait/core/model.h"
+#include "hybridgait/cycles/floquet.h"
+#include "hybridgait/poincare/stride_map.h"
+#include "hybridgait/sim/simulator.h"
+
+namespace hybridgait {
+
+// An equation that closes the system when parameters are free (one per free parameter, normally).
+enum class ExtraEquationKind {
+  kStrideTime,  // stride time = target [model time]
+  kSpeed,       // stride length / stride time = target [length per model time]; needs the model's
+                // StrideLength
+};
+const char* ToString(ExtraEquationKind k);  // "stride_time", "speed"
+// Parses "stride_time" or "speed"; throws UnknownName listing the known kinds.
+ExtraEquationKind ParseExtraEquationKind(std::string_view name);
+
+struct ExtraEquation {
+  ExtraEquationKind kind = ExtraEquationKind::kStrideTime;
+  double target = 0;  // in the units of the quantity (see ExtraEquationKind)
+};
+
+enum class TrustRegionStrategy {
+  kLevenbergMarquardt,  // "lm" (default)
+  kDogleg,              // "dogleg" (Powell's dogleg)
+};
+const char* ToString(TrustRegionStrategy s);
+
+enum class CycleJacobian {
+  kCentralDifference,  // "central_difference": 2 strides per unknown
+  kExact,              // "exact": CVODES sensitivities + saltation matrices
+};
+const char* ToString(CycleJacobian j);
+
+struct CycleOptions {
+  // Simulator options, strides per map, free / periodic states and free parameters by name.
+  StrideMapOptions stride_map;
+  std::vector<ExtraEquation> extra_equations;
+  TrustRegionStrategy trust_region = TrustRegionStrategy::kLevenbergMarquardt;
+  CycleJacobian jacobian = CycleJacobian::kCentralDifference;
+  // Central differences: h_i = jacobian_relative_step * max(1, |x_i|). Range (0, 1e-2].
+  double jacobian_relative_step = 1e-6;
+  int max_iterations = 50;           // Ceres iterations, range 1..10000
+  double residual_tolerance = 1e-9;  // converged when max |r_i| <= this (units of each residual)
+  // The Jacobian counts as singular when its reciprocal condition number (smallest over largest
+  // singular value) is below this. Range [0, 1).
+  double singular_tolerance = 1e-12;
+  bool compute_floquet = true;  // Floquet multipliers of a converged cycle
+  FloquetOptions floquet;
+
+  bool IsValid(std::string* why) const;
+};
+
+enum class CycleStatus {
+  kConverged,         // max |r| <= residual_tolerance
+  kFellFromGuess,     // the stride from the initial guess failed (the walker falls from it)
+  kStrideFailed,      // strides failed along the search and Ceres could not find a way around
+  kSingularJacobian,  // the Jacobian is singular (rank-deficient): no isolated cycle here
+  kMaxIterations,     // max_iterations reached with max |r| above tolerance
+  kNoConvergence,     // Ceres stopped (no further progress) with max |r| above tolerance
+};
+const char* ToString(CycleStatus s);  // "converged", "fell_from_guess", "stride_failed", ...
+
+struct CycleResult {
+  CycleStatus status = CycleStatus::kNoConvergence;
+  std::string message;  // why it stopped, in words (and the simulator's reason when a stride failed)
+  bool converged() const { return status == CycleStatus::kConverged; }
+
+  double residual = std::numeric_limits<double>::quiet_NaN();  // max |r_i| at `unknowns`
+  Eigen::VectorXd residuals;
+  std::vector<std::string> residual_names;  // periodic state names, then "stride_time", "speed"
+  std::vector<std::string> unknown_names;   // free states, then free parameters
+  Eigen::VectorXd unknowns;                 // best x found
+  int iterations = 0;                       // Ceres iterations
+  long strides_simulated = 0;               // by the search (Floquet strides are counted there)
+
+  // The cycle (or the best point found): full continuous state on the section (completed),
+  // discrete state, parameters (free ones as solved), stride time, speed if the model defines
+  // StrideLength, and the events of the cycle stride (time, y_minus, y_plus, z per event).
+  Eigen::VectorXd state;
+  Eigen::VectorXd discrete_state;
+  Eigen::VectorXd parameters;
+  double stride_time = std::numeric_limits<double>::quiet_NaN();
+  std::optional<double> speed;
+  EventLog events;
+
+  bool floquet_computed = false;  // compute_floquet and converged
+  FloquetResult floquet;
+  CycleOptions options;  // the options it ran with
+};
+
+// Reusable limit-cycle finder: one stride map (and simulator) for any number of searches.
+// Not thread-safe; one per thread.
+class CycleFinder {
+ public:
+  // Throws InvalidArgument if !options.IsValid(), there is no unknown, fewer residuals than
+  // unknowns, or a speed equation for a model without StrideLength; UnknownName for unknown names.
+  CycleFinder(const HybridModel& model, CycleOptions options = {});
+  ~CycleFinder();
+  CycleFinder(const CycleFinder&) = delete;
+  CycleFinder& operator=(const CycleFinder&) = delete;
+
+  // Searches from the guess (y_guess, z, p): free states and free parameters start at their values
+  // there, the rest stay fixed. Throws InvalidArgument on wrong sizes or non-finite values.
+  CycleResult Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
+                   const Eigen::Ref<const Eigen::VectorXd>& z,
+                   const Eigen::Ref<const Eigen::VectorXd>& p);
+
+  StrideMap& stride_map() { return *map_; }
+  const CycleOptions& options() const { return options_; }
+
+ private:
+  const HybridModel& model_;
+  CycleOptions options_;
+  std::unique_ptr<StrideMap> map_;
+};
+
+// One-shot convenience: CycleFinder(model, options).Find(y_guess, z, p).
+CycleResult FindCycle(const HybridModel& model, const Eigen::Ref<const Eigen::VectorXd>& y_guess,
+                      const Eigen::Ref<const Eigen::VectorXd>& z,
+                      const Eigen::Ref<const Eigen::VectorXd>& p, const CycleOptions& options = {});
+
+}  // namespace hybridgait

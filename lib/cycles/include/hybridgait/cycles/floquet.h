@@ -1,0 +1,102 @@
+// Floquet multipliers of a limit cycle: eigenvalues of the monodromy matrix of the stride map.
+//
+// The monodromy matrix is taken on the section coordinates (StrideMap::section_states(): every
+// continuous state that is not a dependent coordinate of the section), at a start state y that is
+// completed on the section first:
+//   M = d y_end / d y_start restricted to section coordinates, y_start = CompleteSection(y).
+// Two methods:
+// - kFiniteDifference ("fd"): central differences of the stride map, one pair of strides per
+//   section coordinate, step h_i = relative_step * max(1, |y_i|). Accuracy about 1e-8..1e-9 at
+//   rtol 1e-10 (sundials notes: a step near 1e-6 is best).
+// - kExact ("exact"): CVODES forward sensitivities plus saltation matrices
+//   (hybridgait/cycles/stride_derivatives.h), reduced to the section coordinates with
+//   HybridModel::CompleteSectionJacobian. Accurate to about the integrator tolerance.
+//
+// All ny multipliers are reported: the eigenvalues of M, plus one trivial multiplier 0 per
+// dependent coordinate of the section (kSectionDependent). Where the section coordinates contain the
+// direction of the flow at y (the section does not remove it: e.g. every state is free), M is
+// converted to the classical fixed-period monodromy matrix M + f_end dT/dy, and its multiplier 1
+// along the flow is marked kFlowDirection. max_abs and stable consider non-trivial multipliers only:
+// stable = every non-trivial multiplier lies strictly inside the unit circle.
+#pragma once
+
+#include <complex>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hybridgait/poincare/stride_map.h"
+
+namespace hybridgait {
+
+enum class FloquetMethod {
+  kFiniteDifference,  // "fd"
+  kExact,             // "exact"
+};
+const char* ToString(FloquetMethod m);  // "fd", "exact"
+// Parses "fd" or "exact"; throws UnknownName "unknown Floquet method 'x'; known: fd, exact".
+FloquetMethod ParseFloquetMethod(std::string_view name);
+
+struct FloquetOptions {
+  FloquetMethod method = FloquetMethod::kFiniteDifference;
+  // fd: relative central-difference step (h_i = relative_step * max(1, |y_i|)). Range (0, 1e-2].
+  double relative_step = 1e-6;
+  // exact: relative and absolute tolerances of the CVODES sensitivity integration; 0 means those of
+  // the stride map's simulator.
+  double sensitivity_rtol = 0;
+  double sensitivity_atol = 0;
+
+  bool IsValid(std::string* why) const;
+};
+
+enum class MultiplierKind {
+  kNonTrivial,        // a multiplier of the gait
+  kSectionDependent,  // 0: a dependent coordinate of the section
+  kFlowDirection,     // 1: along the flow, where the section coordinates do not remove it
+};
+const char* ToString(MultiplierKind k);  // "non_trivial", "section_dependent", "flow_direction"
+
+struct FloquetMultiplier {
+  std::complex<double> value;
+  MultiplierKind kind = MultiplierKind::kNonTrivial;
+  double abs() const { return std::abs(value); }
+  bool trivial() const { return kind != MultiplierKind::kNonTrivial; }
+};
+
+enum class FloquetStatus {
+  kOk,
+  kStrideFailed,       // a stride of the difference stencil or at y failed (e.g. the walker fell)
+  kSensitivityFailed,  // CVODES failed on a flow segment, or an event was grazing
+  kNonFinite,          // the monodromy matrix is not finite
+};
+const char* ToString(FloquetStatus s);  // "ok", "stride_failed", ...
+
+struct FloquetResult {
+  FloquetStatus status = FloquetStatus::kOk;
+  std::string message;
+  FloquetMethod method = FloquetMethod::kFiniteDifference;
+  std::vector<std::string> coordinates;  // names of the section coordinates (rows/cols of monodromy)
+  Eigen::MatrixXd monodromy;             // on the section coordinates (converted, see above)
+  Eigen::RowVectorXd stride_time_gradient;  // dT/dy on the section coordinates
+  // All ny multipliers: non-trivial first, by decreasing modulus, then the trivial ones.
+  std::vector<FloquetMultiplier> multipliers;
+  double max_abs = std::numeric_limits<double>::quiet_NaN();  // largest non-trivial modulus
+  bool stable = false;
+  long strides_simulated = 0;
+  bool ok() const { return status == FloquetStatus::kOk; }
+  // The non-trivial multipliers only, by decreasing modulus.
+  std::vector<std::complex<double>> NonTrivial() const;
+};
+
+// Floquet multipliers of `map` at y (normally a fixed point from FindCycle), discrete state z and
+// parameters p. Throws InvalidArgument on wrong sizes or invalid options; numerical failures are a
+// status in the result.
+FloquetResult ComputeFloquet(StrideMap& map, const Eigen::Ref<const Eigen::VectorXd>& y,
+                             const Eigen::Ref<const Eigen::VectorXd>& z,
+                             const Eigen::Ref<const Eigen::VectorXd>& p,
+                             const FloquetOptions& options = {});
+
+}  // namespace hybridgait

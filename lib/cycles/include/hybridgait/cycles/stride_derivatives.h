@@ -1,0 +1,71 @@
+// Exact derivatives of the stride map, from CVODES forward sensitivities of the flow between events
+// and a saltation matrix at every event.
+//
+// For a stride with events k = 1..K at times t_k (t_0 = 0, the last event ends the stride), the
+// flow from y_plus(k-1) at t_{k-1} to t_k is integrated again by CVODES with ny forward
+// sensitivities (right-hand side FlowJacobian * S), giving Phi_k = d y(t_k^-) / d y(t_{k-1}^+).
+// Each intermediate event k < K applies the saltation matrix (Aizerman & Gantmacher 1958; Leine &
+// Nijmeijer 2004, eq. 7.31; Muller 1995)
+//
+//   S_k = J + (f_plus - J f_minus) (dg/dy) / ((dg/dy) f_minus),
+//
+// with J = dJump/dy at y_minus, f_minus = f(y_minus), f_plus = f(y_plus), dg/dy the gradient of the
+// event function at y_minus (HybridModel::JumpJacobian, FlowJacobian, EventGradient: exact, from
+// the templated model code through ceres::Jet). The stride ends on the section, not at a fixed
+// time, so the last event applies the Poincare form (the end time moves with the start state):
+//
+//   d y_end / d y_start = J_K (I - f_minus (dg/dy) / ((dg/dy) f_minus)) Phi_K S_{K-1} ... S_1 Phi_1,
+//   d T / d y_start     = -(dg/dy) Phi_K S_{K-1} ... S_1 Phi_1 / ((dg/dy) f_minus).
+//
+// (The fixed-time monodromy matrix of classical Floquet theory is d y_end/d y_start + f_plus dT/dy:
+// it differs only by a multiplier 1 along the flow instead of 0.)
+// Events applied at the same time (EventRecord::simultaneous) are composed in the order they were
+// applied; the end time is fixed by the first event of the final group.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "hybridgait/core/model.h"
+#include "hybridgait/poincare/stride_map.h"
+#include "hybridgait/sim/simulator.h"
+
+namespace hybridgait {
+
+// Derivatives with respect to the full start state y_start (all ny coordinates, before any
+// completion of the section).
+struct StrideDerivatives {
+  bool ok = false;
+  std::string message;            // why not, when !ok
+  Eigen::MatrixXd dyend_dystart;  // ny x ny
+  Eigen::RowVectorXd dtime_dystart;  // 1 x ny: d(stride time)/d y_start
+  Eigen::MatrixXd dyminus_dystart;   // ny x ny: state just before the stride-ending event
+  long segments = 0;         // flow segments integrated
+  long sensitivity_steps = 0;  // CVODES steps over all segments
+};
+
+// Reusable: CVODES memory is made once per instance. Not thread-safe; one per thread.
+class StrideSensitivity {
+ public:
+  // Tolerances (rtol, atol, max_steps, method ignored: Adams + Newton with the model's exact
+  // Jacobian) come from `options`. The model must outlive this object.
+  StrideSensitivity(const HybridModel& model, const SimulatorOptions& options);
+  ~StrideSensitivity();
+  StrideSensitivity(const StrideSensitivity&) = delete;
+  StrideSensitivity& operator=(const StrideSensitivity&) = delete;
+
+  // Derivatives of the completed stride `stride` (StrideMap::Apply with status completed). A CVODES
+  // failure or a grazing event ((dg/dy) f_minus = 0) gives ok = false with a message; throws
+  // InvalidArgument if the stride did not complete.
+  void Compute(const StrideResult& stride, StrideDerivatives* out);
+
+ private:
+  struct Workspace;
+  const HybridModel& model_;
+  SimulatorOptions options_;
+  std::unique_ptr<Workspace> ws_;
+};
+
+}  // namespace hybridgait

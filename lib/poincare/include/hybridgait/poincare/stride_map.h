@@ -1,0 +1,131 @@
+// The stride map (Poincare return map) of a hybrid model.
+//
+// The Poincare section of a walker is the state just after the stride-ending jump map (DESIGN.md).
+// The stride map P takes a state y0 on that section, simulates one stride (or `strides` strides)
+// with hybridgait::Simulator, and returns the state y1 on the section where the stride ends:
+//
+//   y1 = P(y0, z0, p).
+//
+// Coordinates on the section (Remy's OPTIM / PERIOD flags, chosen by name):
+// - free states: the continuous states a limit-cycle search varies (its unknowns);
+// - periodic states: the continuous states that must return to their value after a stride;
+// - free parameters: parameters the search varies as well (each needs one extra equation, e.g. a
+//   prescribed stride time; see hybridgait/cycles/cycle.h);
+// - dependent states (HybridModel::section().dependent): functions of the other states on the
+//   section, filled in by HybridModel::CompleteSection before every stride, so a search over the
+//   free states is well posed. They may not be free. Each gives one trivial Floquet multiplier.
+// - section coordinates: all states that are not dependent. Floquet multipliers are computed on
+//   them (hybridgait/cycles/floquet.h), whatever the choice of free states.
+// Defaults for free and periodic states come from the model's SectionSpec.
+//
+// A failed stride (the walker fell, no event before t_max, chatter, ...) is reported in
+// StrideResult::status, never thrown.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hybridgait/core/model.h"
+#include "hybridgait/sim/simulator.h"
+
+namespace hybridgait {
+
+struct StrideMapOptions {
+  // Integrator tolerances, t_max (per stride), max_events, ... of the simulator behind the map.
+  SimulatorOptions simulator;
+  // Strides per application of the map: 1 for period-one gaits, 2 to study a period-two gait as a
+  // fixed point, and so on. Range 1..1000.
+  int strides = 1;
+  // Continuous states the search varies, by name. nullopt: the model's section().free.
+  std::optional<std::vector<std::string>> free_states;
+  // Continuous states that must be periodic, by name. nullopt: the model's section().periodic.
+  std::optional<std::vector<std::string>> periodic_states;
+  // Parameters the search varies, by name (default none).
+  std::vector<std::string> free_parameters;
+
+  // True if every option is in range (names are checked against the model by StrideMap's
+  // constructor); otherwise false and *why names the option, its value, the valid range and the fix.
+  bool IsValid(std::string* why) const;
+};
+
+// One application of the stride map.
+struct StrideResult {
+  SimulationStatus status = SimulationStatus::kCompleted;
+  std::string message;     // the simulator's reason when the stride failed
+  Eigen::VectorXd y_start;  // the start state, completed on the section (CompleteSection)
+  Eigen::VectorXd z_start;
+  Eigen::VectorXd p;        // parameters of the stride
+  Eigen::VectorXd y_end;    // state just after the stride-ending jump map (on the section)
+  Eigen::VectorXd z_end;
+  double stride_time = 0;   // [model time] from y_start to y_end (all `strides` strides)
+  // Distance travelled along the ground (sum over the strides of HybridModel::StrideLength); nullopt
+  // if the model does not define it.
+  std::optional<double> stride_length;
+  SimulationResult simulation;  // event log (time, y_minus, y_plus, z per event) and counters
+
+  bool ok() const { return status == SimulationStatus::kCompleted; }
+};
+
+class StrideMap {
+ public:
+  // Resolves the names in `options` against the model. Throws UnknownName for an unknown state or
+  // parameter name, InvalidArgument if !options.IsValid() or a dependent state is made free. The
+  // model must outlive the map.
+  explicit StrideMap(const HybridModel& model, StrideMapOptions options = {});
+  ~StrideMap();
+  StrideMap(const StrideMap&) = delete;
+  StrideMap& operator=(const StrideMap&) = delete;
+
+  const HybridModel& model() const { return model_; }
+  const StrideMapOptions& options() const { return options_; }
+
+  // Indices into y (continuous states) or p (parameters), in the order given by the options.
+  const std::vector<int>& free_states() const { return free_states_; }
+  const std::vector<int>& periodic_states() const { return periodic_states_; }
+  const std::vector<int>& free_parameters() const { return free_parameters_; }
+  const std::vector<int>& dependent_states() const { return dependent_states_; }
+  const std::vector<int>& section_states() const { return section_states_; }  // not dependent
+
+  // The unknowns of a search: x = [y(free_states); p(free_parameters)].
+  int num_unknowns() const;
+  std::vector<std::string> UnknownNames() const;
+  Eigen::VectorXd Pack(const Eigen::Ref<const Eigen::VectorXd>& y,
+                       const Eigen::Ref<const Eigen::VectorXd>& p) const;
+  // Writes x into copies of y_base / p_base and completes the section: *y = CompleteSection(...).
+  void Unpack(const Eigen::Ref<const Eigen::VectorXd>& x,
+              const Eigen::Ref<const Eigen::VectorXd>& y_base,
+              const Eigen::Ref<const Eigen::VectorXd>& z,
+              const Eigen::Ref<const Eigen::VectorXd>& p_base, Eigen::VectorXd* y,
+              Eigen::VectorXd* p) const;
+
+  // y with its dependent coordinates put in agreement with the others (HybridModel::CompleteSection).
+  Eigen::VectorXd Complete(const Eigen::Ref<const Eigen::VectorXd>& y,
+                           const Eigen::Ref<const Eigen::VectorXd>& z,
+                           const Eigen::Ref<const Eigen::VectorXd>& p) const;
+
+  // One application of the map from y0 (completed first). Throws InvalidArgument on wrong sizes or
+  // non-finite inputs; a failed stride is a status in *out. Reuses *out's storage.
+  void Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,
+             const Eigen::Ref<const Eigen::VectorXd>& z0,
+             const Eigen::Ref<const Eigen::VectorXd>& p, StrideResult* out);
+  StrideResult Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,
+                     const Eigen::Ref<const Eigen::VectorXd>& z0,
+                     const Eigen::Ref<const Eigen::VectorXd>& p);
+
+  // Strides simulated by this map so far (counting `strides` per Apply), and a reset.
+  long strides_simulated() const { return strides_simulated_; }
+  void reset_strides_simulated() { strides_simulated_ = 0; }
+
+ private:
+  const HybridModel& model_;
+  StrideMapOptions options_;
+  std::vector<int> free_states_, periodic_states_, free_parameters_, dependent_states_,
+      section_states_;
+  Simulator simulator_;
+  long strides_simulated_ = 0;
+};
+
+}  // namespace hybridgait
