@@ -10,7 +10,7 @@
 //   rtol 1e-10 (sundials notes: a step near 1e-6 is best).
 // - kExact ("exact"): CVODES forward sensitivities plus saltation matrices
 //   (hybridgait/cycles/stride_derivatives.h), reduced to the section coordinates with
-//   HybridModel::CompleteSectionJacobian. Accurate to about the integrator tolerance.
+//   HybridModel::CompleteSectionJacobian. Accurate to about sensitivity_rtol.
 //
 // All ny multipliers are reported: the eigenvalues of M, plus one trivial multiplier 0 per
 // dependent coordinate of the section (kSectionDependent). Where the section coordinates contain the
@@ -45,9 +45,11 @@ struct FloquetOptions {
   // fd: relative central-difference step (h_i = relative_step * max(1, |y_i|)). Range (0, 1e-2].
   double relative_step = 1e-6;
   // exact: relative and absolute tolerances of the CVODES sensitivity integration; 0 means those of
-  // the stride map's simulator.
-  double sensitivity_rtol = 0;
-  double sensitivity_atol = 0;
+  // the stride map's simulator. The event is located again on this integration's trajectory, so
+  // the multipliers' error follows these (about 4e-11 at 1e-12 on the rimless wheel) and not the
+  // simulator's rtol.
+  double sensitivity_rtol = 1e-12;
+  double sensitivity_atol = 1e-14;
 
   bool IsValid(std::string* why) const;
 };

@@ -1,0 +1,293 @@
+#include "hybridgait/cycles/stride_derivatives.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <Eigen/Dense>
+
+#include "hybridgait/core/errors.h"
+
+namespace hybridgait {
+
+namespace {
+
+// What the CVODES callbacks need: the model, the current segment's z and p, scratch space.
+struct CallbackData {
+  const HybridModel* model = nullptr;
+  int ny = 0;
+  const double* z = nullptr;
+  const double* p = nullptr;
+  Eigen::MatrixXd jac;  // scratch for FlowJacobian (column-major ny x ny)
+  Eigen::VectorXd f;    // scratch
+  std::string last_error;
+};
+
+using Ws = CallbackData;
+
+std::string Fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  auto* ws = static_cast<Ws*>(user);
+  ws->model->FlowMap(t, N_VGetArrayPointer(y), ws->z, ws->p, N_VGetArrayPointer(ydot));
+  const double* d = N_VGetArrayPointer(ydot);
+  for (int i = 0; i < ws->ny; ++i) {
+    if (!std::isfinite(d[i])) return 1;  // recoverable: CVODES retries with a smaller step
+  }
+  return 0;
+}
+
+int Jac(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void* user, N_Vector, N_Vector,
+        N_Vector) {
+  auto* ws = static_cast<Ws*>(user);
+  // SUNDenseMatrix storage is column-major, like FlowJacobian's output.
+  ws->model->FlowJacobian(t, N_VGetArrayPointer(y), ws->z, ws->p, ws->f.data(),
+                          SUNDenseMatrix_Data(jac));
+  return 0;
+}
+
+// Sensitivity equations s_j' = (df/dy) s_j for all ny columns at once: one Jacobian per call.
+int SensRhs(int ns, sunrealtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* ys, N_Vector* ysdot,
+            void* user, N_Vector, N_Vector) {
+  auto* ws = static_cast<Ws*>(user);
+  ws->model->FlowJacobian(t, N_VGetArrayPointer(y), ws->z, ws->p, ws->f.data(), ws->jac.data());
+  for (int j = 0; j < ns; ++j) {
+    Eigen::Map<const Eigen::VectorXd> s(N_VGetArrayPointer(ys[j]), ws->ny);
+    Eigen::Map<Eigen::VectorXd> sd(N_VGetArrayPointer(ysdot[j]), ws->ny);
+    sd.noalias() = ws->jac * s;
+  }
+  return 0;
+}
+
+void ErrHandler(int code, const char* module, const char* function, char* msg, void* user) {
+  auto* ws = static_cast<Ws*>(user);
+  // Keep the reason; the library never prints (errors are reported in the result).
+  ws->last_error = std::string(module) + "::" + function + " (" + std::to_string(code) + "): " + msg;
+}
+
+void Check(int flag, const char* what) {
+  if (flag < 0) {
+    throw Error(std::string("StrideSensitivity: ") + what + " failed with flag " +
+                std::to_string(flag));
+  }
+}
+
+}  // namespace
+
+// CVODES memory for the state plus ny forward sensitivities, made once and re-initialised for every
+// flow segment (CVodeReInit + CVodeSensReInit, as the simulator does after each jump).
+struct StrideSensitivity::Workspace : CallbackData {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  N_Vector* ys = nullptr;
+  SUNMatrix a = nullptr;
+  SUNLinearSolver ls = nullptr;
+  void* mem = nullptr;
+
+  ~Workspace() {
+    if (mem) CVodeFree(&mem);
+    if (ls) SUNLinSolFree(ls);
+    if (a) SUNMatDestroy(a);
+    if (ys) N_VDestroyVectorArray(ys, ny);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+};
+
+StrideSensitivity::StrideSensitivity(const HybridModel& model, const SimulatorOptions& options)
+    : model_(model), options_(options), ws_(std::make_unique<Workspace>()) {
+  std::string why;
+  Require(options_.IsValid(&why), "StrideSensitivity: " + why);
+  const int ny = model_.ny();
+  Require(ny >= 1, "StrideSensitivity: model " + model_.name() + " has no continuous state");
+  Workspace& w = *ws_;
+  w.model = &model_;
+  w.ny = ny;
+  w.jac.resize(ny, ny);
+  w.f.resize(ny);
+  Check(SUNContext_Create(nullptr, &w.ctx), "SUNContext_Create");
+  w.y = N_VNew_Serial(ny, w.ctx);
+  N_VConst(0.0, w.y);
+  w.ys = N_VCloneVectorArray(ny, w.y);
+  for (int j = 0; j < ny; ++j) N_VConst(0.0, w.ys[j]);
+  w.a = SUNDenseMatrix(ny, ny, w.ctx);
+  w.ls = SUNLinSol_Dense(w.y, w.a, w.ctx);
+  // Adams with Newton and the model's exact Jacobian: the sensitivity corrector reuses it.
+  w.mem = CVodeCreate(CV_ADAMS, w.ctx);
+  if (!w.y || !w.ys || !w.a || !w.ls || !w.mem) throw Error("StrideSensitivity: out of memory");
+  Check(CVodeSetErrHandlerFn(w.mem, ErrHandler, static_cast<CallbackData*>(&w)), "CVodeSetErrHandlerFn");
+  Check(CVodeInit(w.mem, Rhs, 0.0, w.y), "CVodeInit");
+  Check(CVodeSetUserData(w.mem, static_cast<CallbackData*>(&w)), "CVodeSetUserData");
+  Check(CVodeSStolerances(w.mem, options_.rtol, options_.atol), "CVodeSStolerances");
+  Check(CVodeSetLinearSolver(w.mem, w.ls, w.a), "CVodeSetLinearSolver");
+  Check(CVodeSetJacFn(w.mem, Jac), "CVodeSetJacFn");
+  Check(CVodeSetMaxNumSteps(w.mem, options_.max_steps), "CVodeSetMaxNumSteps");
+  if (options_.max_step > 0) Check(CVodeSetMaxStep(w.mem, options_.max_step), "CVodeSetMaxStep");
+  Check(CVodeSensInit(w.mem, ny, CV_STAGGERED, SensRhs, w.ys), "CVodeSensInit");
+  // Sensitivities take part in the error test, with tolerances estimated from the state's.
+  Check(CVodeSensEEtolerances(w.mem), "CVodeSensEEtolerances");
+  Check(CVodeSetSensErrCon(w.mem, SUNTRUE), "CVodeSetSensErrCon");
+}
+
+StrideSensitivity::~StrideSensitivity() = default;
+
+void StrideSensitivity::Compute(const StrideResult& stride, StrideDerivatives* out) {
+  Require(stride.ok(), "StrideSensitivity::Compute: the stride did not complete (" +
+                           std::string(ToString(stride.status)) + "); derivatives need a stride");
+  const int ny = model_.ny();
+  Require(stride.y_start.size() == ny, "StrideSensitivity::Compute: stride of another model");
+  const EventLog& log = stride.simulation.events;
+  const double* p = stride.p.data();
+  Workspace& w = *ws_;
+  w.p = p;
+  out->ok = false;
+  out->message.clear();
+  out->segments = 0;
+  out->sensitivity_steps = 0;
+  if (log.empty() || !log[log.size() - 1].ends_stride) {
+    out->message = "the stride's event log does not end with a stride-ending event";
+    return;
+  }
+  const int last = log.size() - 1;
+  const double tol = options_.simultaneous_time_tol;
+  // Groups of events applied at the same time: [begin, end). Each group acts as one jump.
+  std::vector<std::pair<int, int>> groups;
+  for (int k = 0; k <= last;) {
+    int e = k + 1;
+    while (e <= last && log[e].simultaneous && log[k].simultaneous &&
+           std::abs(log[e].time - log[k].time) <= tol) {
+      ++e;
+    }
+    groups.emplace_back(k, e);
+    k = e;
+  }
+
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(ny, ny);  // d y(t)/d y_start, accumulated
+  Eigen::MatrixXd seg(ny, ny), jump(ny, ny), jk(ny, ny);
+  Eigen::VectorXd ycur = stride.y_start, yplus(ny), fminus(ny), fplus(ny), dgdy(ny), g(model_.ne()),
+                  gp(model_.ne()), zbuf(model_.nz());
+  Eigen::VectorXd zcur = stride.z_start;
+  double t0 = 0;
+
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    const int first = groups[gi].first, end = groups[gi].second;
+    double t1 = log[first].time;
+    // ---- flow segment [t0, t1] from ycur with discrete state zcur ----
+    if (t1 - t0 > 1e-12 * (1.0 + std::abs(t1))) {
+      w.z = zcur.data();
+      Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(w.y), ny) = ycur;
+      for (int j = 0; j < ny; ++j) {
+        Eigen::Map<Eigen::VectorXd> s(N_VGetArrayPointer(w.ys[j]), ny);
+        s.setZero();
+        s[j] = 1.0;
+      }
+      w.last_error.clear();
+      int flag = CVodeReInit(w.mem, t0, w.y);
+      if (flag >= 0) flag = CVodeSensReInit(w.mem, CV_STAGGERED, w.ys);
+      if (flag >= 0) flag = CVodeSetStopTime(w.mem, t1);
+      sunrealtype tret = t0;
+      while (flag >= 0 && tret < t1) {
+        flag = CVode(w.mem, t1, w.y, &tret, CV_NORMAL);
+        if (flag == CV_TSTOP_RETURN) break;
+      }
+      long steps = 0;
+      CVodeGetNumSteps(w.mem, &steps);
+      out->sensitivity_steps += steps;
+      ++out->segments;
+      if (flag < 0) {
+        out->message = "CVODES sensitivity integration failed on flow segment " +
+                       std::to_string(gi) + " [" + Fmt(t0) + ", " + Fmt(t1) +
+                       "]: " + w.last_error;
+        return;
+      }
+      flag = CVodeGetSens(w.mem, &tret, w.ys);
+      if (flag < 0) {
+        out->message = "CVodeGetSens failed: " + w.last_error;
+        return;
+      }
+      for (int j = 0; j < ny; ++j) {
+        seg.col(j) = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(w.ys[j]), ny);
+      }
+      phi = seg * phi;
+      ycur = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(w.y), ny);
+    }
+    // ---- the event group at t1: composite jump J = J_last ... J_first.
+    // The event is located again on this integration's own trajectory: the logged time carries
+    // the simulator's error (about rtol), and Phi is sensitive to where along the flow it is taken
+    // (its rate is (df/dy) Phi). One Newton step on g(y(t)) = 0 moves Phi, y and t to the crossing
+    // to first order; the rest is second order in an already tiny shift.
+    const int ev = log[first].event;
+    const Eigen::VectorXd zm = log.z_minus(first);
+    const double ht = 1e-6 * (1.0 + std::abs(t1));
+    double gval = 0, dgdt = 0, gdot = 0;
+    auto guard_rate = [&](double t) {
+      model_.FlowMap(t, ycur.data(), zm.data(), p, fminus.data());
+      model_.EventGradient(ev, t, ycur.data(), zm.data(), p, &gval, dgdy.data());
+      // Explicit time dependence of the guard, by central differences (zero if autonomous).
+      model_.EventFunctions(t + ht, ycur.data(), zm.data(), p, g.data());
+      model_.EventFunctions(t - ht, ycur.data(), zm.data(), p, gp.data());
+      dgdt = (g[ev] - gp[ev]) / (2 * ht);
+      gdot = dgdy.dot(fminus) + dgdt;
+    };
+    guard_rate(t1);
+    const double scale = dgdy.norm() * fminus.norm() + std::abs(dgdt);
+    if (!(std::abs(gdot) > 1e-12 * scale) || !std::isfinite(gdot)) {
+      out->message = "event '" + model_.events()[static_cast<size_t>(ev)].name + "' at t = " +
+                     Fmt(t1) +
+                     " is grazing (dg/dt = 0 along the flow): the stride map is not "
+                     "differentiable there";
+      return;
+    }
+    const double dt_fix = -gval / gdot;
+    if (!(std::abs(dt_fix) <= 1e-4 * (1.0 + std::abs(t1)))) {
+      out->message = "the sensitivity integration misses event '" +
+                     model_.events()[static_cast<size_t>(ev)].name + "' at t = " +
+                     Fmt(t1) + " by " + Fmt(dt_fix) +
+                     " (the stride is too sensitive to its start state for the tolerances)";
+      return;
+    }
+    model_.FlowJacobian(t1, ycur.data(), zm.data(), p, fminus.data(), jk.data());
+    phi += (jk * phi) * dt_fix;
+    ycur += fminus * dt_fix;
+    t1 += dt_fix;
+    guard_rate(t1);
+    jump.setIdentity();
+    for (int k = first; k < end; ++k) {
+      model_.JumpJacobian(log[k].event, t1, ycur.data(), log.z_minus(k).data(), p, yplus.data(),
+                          zbuf.data(), jk.data());
+      jump = jk * jump;
+      if (k + 1 < end) ycur = yplus;  // the next event of the group acts on this one's result
+    }
+    ycur = yplus;
+    zcur = log.z_plus(end - 1);
+    const Eigen::RowVectorXd wrow = dgdy.transpose() * phi / gdot;  // = -dT/dy_start
+    if (static_cast<int>(gi) + 1 < static_cast<int>(groups.size())) {
+      // Saltation matrix: S = J + (f_plus - J f_minus) dg/dy / (dg/dt).
+      model_.FlowMap(t1, ycur.data(), zcur.data(), p, fplus.data());
+      phi = jump * phi + (fplus - jump * fminus) * wrow;
+    } else {
+      // The stride ends here, on the section: the end time moves with the start state.
+      out->dtime_dystart = -wrow;
+      out->dyminus_dystart = phi - fminus * wrow;
+      out->dyend_dystart = jump * out->dyminus_dystart;
+    }
+    t0 = t1;
+  }
+  if (!out->dyend_dystart.allFinite()) {
+    out->message = "the stride-map derivatives are not finite";
+    return;
+  }
+  out->ok = true;
+}
+
+}  // namespace hybridgait

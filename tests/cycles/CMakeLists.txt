@@ -1,0 +1,3 @@
+hybridgait_add_gtest(cycles_test
+  SOURCES stride_map_test.cc cycle_test.cc floquet_test.cc
+  LIBS hybridgait::cycles hybridgait::models)

@@ -1,0 +1,1 @@
+#include "hybridgait/cycles/floquet.h"
