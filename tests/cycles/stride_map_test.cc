@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "hybridgait/core/errors.h"
+#include "builtin_models.h"
 #include "test_models.h"
 
 namespace hybridgait {
@@ -49,7 +50,8 @@ TEST(StrideMap, FailedStrideIsAStatusNotAnException) {
 }
 
 TEST(StrideMap, ResolvesNamesAndRejectsBadOnes) {
-  const cycles_test::SimplestWalker model;
+  const auto owned = BuiltinModels().Create("simplest_walker");
+  const HybridModel& model = *owned;
   StrideMapOptions o;
   o.free_parameters = {"slope"};
   StrideMap map(model, o);
@@ -67,7 +69,7 @@ TEST(StrideMap, ResolvesNamesAndRejectsBadOnes) {
   StrideMapOptions bad;
   bad.free_states = std::vector<std::string>{"theta", "dtheta", "phi"};
   EXPECT_THAT([&] { StrideMap m(model, bad); },
-              ThrowsMessage<InvalidArgument>(HasSubstr("'phi' of model test_simplest_walker "
+              ThrowsMessage<InvalidArgument>(HasSubstr("'phi' of model simplest_walker "
                                                        "cannot be free")));
   StrideMapOptions typo;
   typo.free_parameters = {"slop"};

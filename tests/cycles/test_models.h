@@ -175,12 +175,16 @@ class Hopf final : public ModelImpl<Hopf, 2, 1> {
   }
 };
 
-// Garcia et al. 1998's simplest walking model, written out here as an independent copy of
-// ../shared/models/simplest_walker.md (the built-in model is checked against the same numbers).
-class SimplestWalker final : public ModelImpl<SimplestWalker, 4, 1> {
+// Garcia et al. 1998's simplest walking model (../shared/models/simplest_walker.md), written out
+// here with its heelstrike always armed: the crossing direction (rising) alone rejects the
+// mid-swing scuffing crossing (falling). The built-in model arms heelstrike only once theta < 0;
+// on the short-period gait at slope 0.009 the scuffing crossing comes after theta = 0, so there
+// the guard is still positive when it is armed and the simulator stops the stride as
+// "armed past" (reported to the lead). This copy reaches both published gaits.
+class SimplestWalkerArmed final : public ModelImpl<SimplestWalkerArmed, 4, 1> {
  public:
-  SimplestWalker()
-      : ModelImpl("test_simplest_walker", "simplest walking model",
+  SimplestWalkerArmed()
+      : ModelImpl("test_simplest_walker", "simplest walking model, heelstrike always armed",
                   Layout("continuous state", {{"theta", "rad", 0.2, ""},
                                               {"dtheta", "rad", -0.2, ""},
                                               {"phi", "rad", 0.4, ""},
@@ -201,9 +205,7 @@ class SimplestWalker final : public ModelImpl<SimplestWalker, 4, 1> {
   void Guards(double, const T* y, const double*, const double*, T* g) const {
     g[0] = y[2] - 2.0 * y[0];
   }
-  bool Active(int, double, const double* y, const double*, const double*) const {
-    return y[0] < 0;
-  }
+  bool Active(int, double, const double*, const double*, const double*) const { return true; }
   template <typename T>
   bool Jump(int, double, const T* y, const double*, const double*, T* y_plus, double*) const {
     using std::cos;

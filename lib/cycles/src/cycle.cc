@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <ceres/ceres.h>
 #include <Eigen/Dense>
@@ -114,6 +115,13 @@ namespace {
 
 double MaxAbs(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
 
+// max_i |r_i| / max(1, |ref_i|): the residual measured against residual_tolerance.
+double ScaledResidual(const Eigen::VectorXd& r, const Eigen::VectorXd& ref) {
+  double worst = 0;
+  for (int i = 0; i < r.size(); ++i) worst = std::max(worst, std::abs(r[i]) / std::max(1.0, std::abs(ref[i])));
+  return worst;
+}
+
 // The residual r(x) = [P(y0)_periodic - y0_periodic; extra equations] as a Ceres cost function
 // that computes its own Jacobian (central differences of the stride map, or exact sensitivities).
 class StrideCost final : public ceres::CostFunction {
@@ -141,6 +149,7 @@ class StrideCost final : public ceres::CostFunction {
     const bool ok = Compute(x, r, stride);
     cache_x_ = x;
     cache_r_ = *r;
+    cache_ref_ = ref_;
     cache_ok_ = ok;
     if (stride != &cache_stride_) cache_stride_ = *stride;
     have_cache_ = true;
@@ -156,6 +165,8 @@ class StrideCost final : public ceres::CostFunction {
   const Eigen::MatrixXd& last_jacobian() const { return jacobian_; }
   bool have_jacobian() const { return have_jacobian_; }
   bool converged_at_last_jacobian() const { return converged_; }
+  // max |r_i| / max(1, |ref_i|) at the last point passed to Residual().
+  double scaled_residual() const { return ScaledResidual(cache_r_, cache_ref_); }
   bool any_failure() const { return failures_ > 0; }
   const std::string& last_failure() const { return last_failure_; }
 
@@ -166,7 +177,7 @@ class StrideCost final : public ceres::CostFunction {
     if (!Residual(x, &r, &cache_stride_)) return false;
     Eigen::Map<Eigen::VectorXd>(residuals, m_) = r;
     if (!jac) return true;
-    converged_ = MaxAbs(r) <= options_.residual_tolerance;
+    converged_ = ScaledResidual(r, cache_ref_) <= options_.residual_tolerance;
     // Already a cycle: the iteration callback stops Ceres right after this evaluation, so no
     // further step is taken from this Jacobian; reuse the last one rather than spend 2n strides.
     if (!(converged_ && have_jacobian_)) {
@@ -195,8 +206,13 @@ class StrideCost final : public ceres::CostFunction {
       return false;
     }
     int k = 0;
-    for (int i : map_.periodic_states()) (*r)[k++] = stride->y_end[i] - stride->y_start[i];
+    ref_.resize(m_);
+    for (int i : map_.periodic_states()) {
+      ref_[k] = stride->y_start[i];
+      (*r)[k++] = stride->y_end[i] - stride->y_start[i];
+    }
     for (const ExtraEquation& e : options_.extra_equations) {
+      ref_[k] = e.target;
       switch (e.kind) {
         case ExtraEquationKind::kStrideTime:
           (*r)[k++] = stride->stride_time - e.target;
@@ -312,7 +328,7 @@ class StrideCost final : public ceres::CostFunction {
   int n_ = 0, m_ = 0;
   std::unique_ptr<StrideSensitivity> sens_;
   bool have_cache_ = false, cache_ok_ = false;
-  Eigen::VectorXd cache_x_, cache_r_;
+  Eigen::VectorXd cache_x_, cache_r_, cache_ref_, ref_;
   StrideResult cache_stride_;
   Eigen::MatrixXd jacobian_;
   bool have_jacobian_ = false;
@@ -339,7 +355,7 @@ class StopWhenConverged final : public ceres::IterationCallback {
 CycleFinder::CycleFinder(const HybridModel& model, CycleOptions options)
     : model_(model), options_(std::move(options)) {
   std::string why;
-  Require(options_.IsValid(&why), "CycleOptions: " + why);
+  if (!options_.IsValid(&why)) throw InvalidArgument("CycleOptions: " + why);
   map_ = std::make_unique<StrideMap>(model_, options_.stride_map);
   const int n = map_->num_unknowns();
   const int m =
@@ -429,19 +445,25 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
                                       ? ceres::DOGLEG
                                       : ceres::LEVENBERG_MARQUARDT;
   so.linear_solver_type = ceres::DENSE_QR;
+  // Start close to Gauss-Newton: the stride map's Jacobian is accurate, but near a walking gait it
+  // is far from normal (entries ~5, smallest singular value ~0.1 for the simplest walker), so
+  // Ceres' default LM damping (1e-4 diag(J'J)) would cost a quarter of the smallest eigenvalue of
+  // J'J and make convergence linear. Ceres shrinks the radius when a step fails.
+  so.initial_trust_region_radius = 1e7;
   so.max_num_iterations = options_.max_iterations;
   // Convergence is decided by the residual (StopWhenConverged); Ceres' own tests only catch
   // stagnation.
   so.function_tolerance = 1e-16;
   so.gradient_tolerance = 1e-20;
   so.parameter_tolerance = 1e-16;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
+  so.logging_type = std::getenv("HG_DEBUG") ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  so.minimizer_progress_to_stdout = std::getenv("HG_DEBUG") != nullptr;
   so.num_threads = 1;
   StopWhenConverged stop(cost);
   so.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
+  if (std::getenv("HG_DEBUG")) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
   result.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
 
   fill_point(x);
@@ -455,14 +477,11 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
   }
   const std::string where = " after " + std::to_string(result.iterations) + " iterations and " +
                             std::to_string(result.strides_simulated) + " strides";
-  if (result.residual <= options_.residual_tolerance) {
+  const double scaled = cost.scaled_residual();  // fill_point(x) evaluated x last
+  if (scaled <= options_.residual_tolerance) {
     result.status = CycleStatus::kConverged;
-    result.message = "converged: max |residual| " + Fmt(result.residual) + " <= " +
-                     Fmt(options_.residual_tolerance) + where;
-  } else if (summary.termination_type == ceres::NO_CONVERGENCE) {
-    result.status = CycleStatus::kMaxIterations;
-    result.message = "no cycle within " + std::to_string(options_.max_iterations) +
-                     " iterations: max |residual| " + Fmt(result.residual) + where;
+    result.message = "converged: max |residual| " + Fmt(result.residual) + " (relative " +
+                     Fmt(scaled) + " <= " + Fmt(options_.residual_tolerance) + ")" + where;
   } else if (rcond < options_.singular_tolerance) {
     result.status = CycleStatus::kSingularJacobian;
     result.message = "the Jacobian of the residual is singular (reciprocal condition number " +
@@ -470,6 +489,10 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
                      Fmt(result.residual) + where +
                      ": no isolated cycle here; check the free states, free parameters and "
                      "extra equations";
+  } else if (summary.termination_type == ceres::NO_CONVERGENCE) {
+    result.status = CycleStatus::kMaxIterations;
+    result.message = "no cycle within " + std::to_string(options_.max_iterations) +
+                     " iterations: max |residual| " + Fmt(result.residual) + where;
   } else if (cost.any_failure()) {
     result.status = CycleStatus::kStrideFailed;
     result.message = "strides failed during the search (last: " + cost.last_failure() +

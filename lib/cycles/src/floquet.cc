@@ -95,7 +95,7 @@ FloquetResult ComputeFloquet(StrideMap& map, const Eigen::Ref<const Eigen::Vecto
                              const Eigen::Ref<const Eigen::VectorXd>& p,
                              const FloquetOptions& options) {
   std::string why;
-  Require(options.IsValid(&why), "FloquetOptions: " + why);
+  if (!options.IsValid(&why)) throw InvalidArgument("FloquetOptions: " + why);
   const HybridModel& model = map.model();
   const long strides_before = map.strides_simulated();
   FloquetResult r;

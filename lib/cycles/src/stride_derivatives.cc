@@ -107,7 +107,7 @@ struct StrideSensitivity::Workspace : CallbackData {
 StrideSensitivity::StrideSensitivity(const HybridModel& model, const SimulatorOptions& options)
     : model_(model), options_(options), ws_(std::make_unique<Workspace>()) {
   std::string why;
-  Require(options_.IsValid(&why), "StrideSensitivity: " + why);
+  if (!options_.IsValid(&why)) throw InvalidArgument("StrideSensitivity: " + why);
   const int ny = model_.ny();
   Require(ny >= 1, "StrideSensitivity: model " + model_.name() + " has no continuous state");
   Workspace& w = *ws_;

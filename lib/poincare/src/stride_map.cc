@@ -39,7 +39,7 @@ StrideMap::StrideMap(const HybridModel& model, StrideMapOptions options)
       options_(std::move(options)),
       simulator_(model, [&] {
         std::string why;
-        Require(options_.IsValid(&why), "StrideMapOptions: " + why);
+        if (!options_.IsValid(&why)) throw InvalidArgument("StrideMapOptions: " + why);
         return options_.simulator;
       }()) {
   const std::string owner = "model " + model_.name();

@@ -12,7 +12,8 @@
 // A stride that fails inside the search (the walker fell) makes the cost function return false, so
 // Ceres shrinks its trust region and tries a shorter step.
 //
-// The search has converged when max_i |r_i| <= residual_tolerance. Then, optionally, the Floquet
+// The search has converged when |r_i| <= residual_tolerance * max(1, |ref_i|) for every i, with
+// ref_i the periodic state's value or the extra equation's target. Then, optionally, the Floquet
 // multipliers of the cycle are computed (hybridgait/cycles/floquet.h).
 //
 // Example:
@@ -81,7 +82,9 @@ struct CycleOptions {
   // Central differences: h_i = jacobian_relative_step * max(1, |x_i|). Range (0, 1e-2].
   double jacobian_relative_step = 1e-6;
   int max_iterations = 50;           // Ceres iterations, range 1..10000
-  double residual_tolerance = 1e-9;  // converged when max |r_i| <= this (units of each residual)
+  // Converged when |r_i| <= residual_tolerance * max(1, |ref_i|) (ref_i: the periodic state's
+  // value, or the extra equation's target). At rtol 1e-10 the stride map itself is good to ~1e-10.
+  double residual_tolerance = 1e-10;
   // The Jacobian counts as singular when its reciprocal condition number (smallest over largest
   // singular value) is below this. Range [0, 1).
   double singular_tolerance = 1e-12;
@@ -92,7 +95,7 @@ struct CycleOptions {
 };
 
 enum class CycleStatus {
-  kConverged,         // max |r| <= residual_tolerance
+  kConverged,         // every |r_i| within residual_tolerance (relative, see CycleOptions)
   kFellFromGuess,     // the stride from the initial guess failed (the walker falls from it)
   kStrideFailed,      // strides failed along the search and Ceres could not find a way around
   kSingularJacobian,  // the Jacobian is singular (rank-deficient): no isolated cycle here
