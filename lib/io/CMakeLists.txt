@@ -9,6 +9,10 @@ if(TARGET hybridgait_sim)
   list(APPEND _io_sources src/simulation_json.cc)
   list(APPEND _io_layers hybridgait::sim)
 endif()
+if(TARGET hybridgait_cycles)
+  list(APPEND _io_sources src/cycle_json.cc)  # limit cycles and Floquet multipliers
+  list(APPEND _io_layers hybridgait::cycles)
+endif()
 
 hybridgait_add_layer(io
   SOURCES ${_io_sources}

@@ -6,4 +6,7 @@ if(TARGET hybridgait)
   hybridgait_add_gtest(cli_test SOURCES cli_test.cc LIBS hybridgait::models nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_test PRIVATE HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
   add_dependencies(cli_test hybridgait)
+  if(TARGET hybridgait_cycles)  # the find-cycle subcommand is built
+    target_compile_definitions(cli_test PRIVATE HYBRIDGAIT_CLI_HAS_FIND_CYCLE)
+  endif()
 endif()

@@ -300,6 +300,62 @@ TEST_F(CliTest, FallingWalkerExitsThreeWithStatus) {
   EXPECT_EQ(bounce["status"], "chatter");
 }
 
+// ---------------------------------------------------------------- find-cycle
+
+#ifdef HYBRIDGAIT_CLI_HAS_FIND_CYCLE
+TEST_F(CliTest, FindCycleSimplestWalkerMatchesGarcia) {
+  const Output o = Run({"find-cycle", "simplest_walker", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const Json j = ParseJson(o);
+  for (const char* key : {"model", "parameters", "converged", "residual", "iterations", "state",
+                          "discrete_state", "stride_time", "floquet", "events", "message"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["converged"], true);
+  EXPECT_LT(j["residual"].get<double>(), 1e-9);
+  // Garcia et al. 1998, slope 0.009: the stable (long-period) gait.
+  EXPECT_NEAR(j["state"]["theta"].get<double>(), 0.20031090049483, 1e-8);
+  EXPECT_NEAR(j["state"]["dtheta"].get<double>(), -0.19983247291764, 1e-8);
+  EXPECT_NEAR(j["stride_time"].get<double>(), 3.88, 0.01);
+  const Json& f = j["floquet"];
+  EXPECT_EQ(f["method"], "fd");
+  ASSERT_EQ(f["multipliers"].size(), 4u);  // 2 non-trivial + 2 for the dependent phi, dphi
+  EXPECT_EQ(f["multipliers"][0].size(), 2u);
+  EXPECT_LT(f["max_abs"].get<double>(), 1.0);
+  EXPECT_EQ(f["stable"], true);
+  ASSERT_EQ(j["events"].size(), 1u);
+  EXPECT_EQ(j["events"][0]["name"], "heelstrike");
+}
+
+TEST_F(CliTest, FindCycleRimlessWheelClosedFormMultiplier) {
+  // Coleman et al. 1997: the return map of the rimless wheel is linear in dtheta^2 with slope
+  // cos^2(2 alpha), so the one non-trivial multiplier is cos^2(2 alpha) = 1/2 at alpha = pi/8.
+  const Output o =
+      Run({"find-cycle", "rimless_wheel", "--set", "slope=0.1", "--floquet", "exact", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const Json j = ParseJson(o);
+  const Json& mu = j["floquet"]["multipliers"][0];
+  EXPECT_NEAR(mu[0].get<double>(), 0.5, 1e-8);
+  EXPECT_EQ(mu[1].get<double>(), 0.0);
+  EXPECT_EQ(j["floquet"]["method"], "exact");
+}
+
+TEST_F(CliTest, FindCycleThatFailsExitsThreeWithoutNaN) {
+  const Output o = Run({"find-cycle", "simplest_walker", "--set", "slope=0.3", "--json"});
+  EXPECT_EQ(o.exit_code, 3) << o.err;
+  EXPECT_THAT(o.out, ::testing::Not(HasSubstr("nan")));
+  const Json j = ParseJson(o);
+  EXPECT_EQ(j["converged"], false);
+  EXPECT_EQ(j["status"], "fell_from_guess");
+  EXPECT_TRUE(j["residual"].is_null());
+  EXPECT_TRUE(j["floquet"].is_null());
+  EXPECT_FALSE(j["message"].get<std::string>().empty());
+  const Output table = Run({"find-cycle", "simplest_walker", "--set", "slope=0.3"});
+  EXPECT_EQ(table.exit_code, 3);
+  EXPECT_THAT(table.out, HasSubstr("no limit cycle (status fell_from_guess)"));
+}
+#endif  // HYBRIDGAIT_CLI_HAS_FIND_CYCLE
+
 // ---------------------------------------------------------------- bad input: exit 2, one line
 
 struct BadInput {
@@ -329,67 +385,91 @@ TEST_P(CliBadInput, ExitsTwoWithOneLineAndNoOutputFile) {
   EXPECT_TRUE(Files().empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Cases, CliBadInput,
-    ::testing::Values(
-        BadInput{"UnknownModel",
-                 {"simulate", "no_such_model", "--out", "{out}"},
-                 "unknown model 'no_such_model'; known: .*simplest_walker"},
-        BadInput{"UnknownParameter",
-                 {"simulate", "simplest_walker", "--set", "slop=0.1", "--out", "{out}"},
-                 "unknown parameter 'slop' .*for model simplest_walker; known: slope"},
-        BadInput{"UnknownState",
-                 {"simulate", "simplest_walker", "--init", "x=1", "--json"},
-                 "unknown continuous state or discrete state 'x'.*known: theta, dtheta, phi, dphi"},
-        BadInput{"NanValue",
-                 {"simulate", "simplest_walker", "--set", "slope=nan", "--out", "{out}"},
-                 "invalid value 'nan' for --set slope: not finite; give a finite"},
-        BadInput{"NonNumeric",
-                 {"simulate", "simplest_walker", "--set", "slope=abc", "--json"},
-                 "invalid value 'abc' for --set slope: not a number"},
-        BadInput{"TrailingGarbage",
-                 {"simulate", "simplest_walker", "--set", "slope=0.02x"},
-                 "invalid value '0.02x' for --set slope: not a number"},
-        BadInput{
-            "NoEquals", {"simulate", "simplest_walker", "--set", "slope"}, "expected NAME=VALUE"},
-        BadInput{"InfiniteInit",
-                 {"simulate", "simplest_walker", "--init", "theta=inf", "--out", "{out}"},
-                 "'inf' for --init theta: not finite"},
-        BadInput{"NegativeStrides",
-                 {"simulate", "simplest_walker", "--strides", "-1", "--out", "{out}"},
-                 "invalid value '-1' for --strides: .*at least 1|from 1 to"},
-        BadInput{"ZeroStrides", {"simulate", "simplest_walker", "--strides", "0"}, "for --strides"},
-        BadInput{"FractionalStrides",
-                 {"simulate", "simplest_walker", "--strides", "1.5"},
-                 "'1.5' for --strides"},
-        BadInput{"NonNumericStrides",
-                 {"simulate", "simplest_walker", "--strides", "abc"},
-                 "'abc' for --strides"},
-        BadInput{"NanRtol", {"simulate", "simplest_walker", "--rtol", "nan"}, "'nan' for --rtol"},
-        BadInput{
-            "NegativeAtol", {"simulate", "simplest_walker", "--atol", "-1"}, "'-1' for --atol"},
-        BadInput{"ZeroTMax", {"simulate", "simplest_walker", "--t-max", "0"}, "'0' for --t-max"},
-        BadInput{"ZeroMaxEvents",
-                 {"simulate", "simplest_walker", "--max-events", "0"},
-                 "'0' for --max-events"},
-        BadInput{"NegativeOutputInterval",
-                 {"simulate", "simplest_walker", "--out", "{out}", "--output-interval", "-1"},
-                 "'-1' for --output-interval"},
-        BadInput{"OutputIntervalWithoutOut",
-                 {"simulate", "simplest_walker", "--output-interval", "0.1"},
-                 "--output-interval requires --out"},
-        BadInput{"UnknownOption",
-                 {"simulate", "simplest_walker", "--bogus", "--out", "{out}"},
-                 "not expected: --bogus; run 'hybridgait simulate --help'"},
-        BadInput{"MissingOutDirectory",
-                 {"simulate", "simplest_walker", "--out", "/nonexistent_dir_hybridgait/x.csv"},
-                 "directory '/nonexistent_dir_hybridgait' does not exist; create it"},
-        BadInput{"MissingModel", {"simulate", "--json"}, "MODEL is required"},
-        BadInput{"UnknownSubcommand",
-                 {"simulat", "simplest_walker"},
-                 "unknown subcommand 'simulat'; known: .*simulate"},
-        BadInput{"NoSubcommand", {}, "A subcommand is required"},
-        BadInput{"UnknownOptionBeforeSubcommand", {"--bogus"}, "unknown option '--bogus'"}),
-    [](const ::testing::TestParamInfo<BadInput>& param_info) { return param_info.param.name; });
+std::vector<BadInput> BadInputs() {
+  std::vector<BadInput> cases{
+
+      BadInput{"UnknownModel",
+               {"simulate", "no_such_model", "--out", "{out}"},
+               "unknown model 'no_such_model'; known: .*simplest_walker"},
+      BadInput{"UnknownParameter",
+               {"simulate", "simplest_walker", "--set", "slop=0.1", "--out", "{out}"},
+               "unknown parameter 'slop' .*for model simplest_walker; known: slope"},
+      BadInput{"UnknownState",
+               {"simulate", "simplest_walker", "--init", "x=1", "--json"},
+               "unknown continuous state or discrete state 'x'.*known: theta, dtheta, phi, dphi"},
+      BadInput{"NanValue",
+               {"simulate", "simplest_walker", "--set", "slope=nan", "--out", "{out}"},
+               "invalid value 'nan' for --set slope: not finite; give a finite"},
+      BadInput{"NonNumeric",
+               {"simulate", "simplest_walker", "--set", "slope=abc", "--json"},
+               "invalid value 'abc' for --set slope: not a number"},
+      BadInput{"TrailingGarbage",
+               {"simulate", "simplest_walker", "--set", "slope=0.02x"},
+               "invalid value '0.02x' for --set slope: not a number"},
+      BadInput{
+          "NoEquals", {"simulate", "simplest_walker", "--set", "slope"}, "expected NAME=VALUE"},
+      BadInput{"InfiniteInit",
+               {"simulate", "simplest_walker", "--init", "theta=inf", "--out", "{out}"},
+               "'inf' for --init theta: not finite"},
+      BadInput{"NegativeStrides",
+               {"simulate", "simplest_walker", "--strides", "-1", "--out", "{out}"},
+               "invalid value '-1' for --strides: .*at least 1|from 1 to"},
+      BadInput{"ZeroStrides", {"simulate", "simplest_walker", "--strides", "0"}, "for --strides"},
+      BadInput{"FractionalStrides",
+               {"simulate", "simplest_walker", "--strides", "1.5"},
+               "'1.5' for --strides"},
+      BadInput{"NonNumericStrides",
+               {"simulate", "simplest_walker", "--strides", "abc"},
+               "'abc' for --strides"},
+      BadInput{"NanRtol", {"simulate", "simplest_walker", "--rtol", "nan"}, "'nan' for --rtol"},
+      BadInput{"NegativeAtol", {"simulate", "simplest_walker", "--atol", "-1"}, "'-1' for --atol"},
+      BadInput{"ZeroTMax", {"simulate", "simplest_walker", "--t-max", "0"}, "'0' for --t-max"},
+      BadInput{"ZeroMaxEvents",
+               {"simulate", "simplest_walker", "--max-events", "0"},
+               "'0' for --max-events"},
+      BadInput{"NegativeOutputInterval",
+               {"simulate", "simplest_walker", "--out", "{out}", "--output-interval", "-1"},
+               "'-1' for --output-interval"},
+      BadInput{"OutputIntervalWithoutOut",
+               {"simulate", "simplest_walker", "--output-interval", "0.1"},
+               "--output-interval requires --out"},
+      BadInput{"UnknownOption",
+               {"simulate", "simplest_walker", "--bogus", "--out", "{out}"},
+               "not expected: --bogus; run 'hybridgait simulate --help'"},
+      BadInput{"MissingOutDirectory",
+               {"simulate", "simplest_walker", "--out", "/nonexistent_dir_hybridgait/x.csv"},
+               "directory '/nonexistent_dir_hybridgait' does not exist; create it"},
+      BadInput{"MissingModel", {"simulate", "--json"}, "MODEL is required"},
+      BadInput{"UnknownSubcommand",
+               {"simulat", "simplest_walker"},
+               "unknown subcommand 'simulat'; known: .*simulate"},
+      BadInput{"NoSubcommand", {}, "A subcommand is required"},
+      BadInput{"UnknownOptionBeforeSubcommand", {"--bogus"}, "unknown option '--bogus'"}};
+#ifdef HYBRIDGAIT_CLI_HAS_FIND_CYCLE
+  const std::vector<BadInput> find_cycle{
+      BadInput{"FindCycleUnknownFloquet",
+               {"find-cycle", "simplest_walker", "--floquet", "x"},
+               "unknown --floquet method 'x'; known: fd, exact, none"},
+      BadInput{"FindCycleUnknownFree",
+               {"find-cycle", "simplest_walker", "--free", "theta,q"},
+               "unknown continuous state 'q' for model simplest_walker; known: theta"},
+      BadInput{"FindCycleDependentFree",
+               {"find-cycle", "simplest_walker", "--free", "phi"},
+               "'phi' .*cannot be free"},
+      BadInput{"FindCycleNanSet",
+               {"find-cycle", "simplest_walker", "--set", "slope=nan"},
+               "'nan' for --set slope: not finite"},
+      BadInput{"FindCycleBadIterations",
+               {"find-cycle", "simplest_walker", "--max-iterations", "1e3"},
+               "'1e3' for --max-iterations: not an integer"}};
+  cases.insert(cases.end(), find_cycle.begin(), find_cycle.end());
+#endif
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, CliBadInput, ::testing::ValuesIn(BadInputs()),
+                         [](const ::testing::TestParamInfo<BadInput>& param_info) {
+                           return param_info.param.name;
+                         });
 
 }  // namespace

@@ -1,0 +1,159 @@
+// hybridgait find-cycle MODEL [--set NAME=VALUE]... [--init NAME=VALUE]... [--free NAMES]
+//   [--periodic NAMES] [--floquet fd|exact|none] [--strides N] [--max-iterations N]
+//   [--residual-tolerance X] [--rtol X] [--atol X] [--t-max X] [--json]
+//
+// Finds a limit cycle (a fixed point of the stride map) from the default or given guess with
+// hybridgait::FindCycle, and prints the periodic state, stride time, residual and Floquet
+// multipliers (DESIGN.md find-cycle JSON).
+#include <iostream>
+
+#include "common.h"
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/log.h"
+#include "hybridgait/cycles/cycle.h"
+#include "hybridgait/io/assignments.h"
+#include "hybridgait/io/cycle_json.h"
+
+namespace hybridgait::cli::cmd_find_cycle {
+namespace {
+
+struct Options {
+  ModelInputOptions model;
+  IntegratorFlags integrator;
+  std::vector<std::string> free;      // empty: the model's section().free
+  std::vector<std::string> periodic;  // empty: the model's section().periodic
+  std::string floquet = "fd";
+  std::string strides;
+  std::string max_iterations;
+  std::string residual_tolerance;
+  bool json = false;
+};
+
+std::string FormatMultiplier(const FloquetMultiplier& m) {
+  std::string s = FormatNumber(m.value.real());
+  if (m.value.imag() != 0) {
+    s += (m.value.imag() < 0 ? " - " : " + ") + FormatNumber(std::abs(m.value.imag())) + "i";
+  }
+  s += "  |" + FormatNumber(m.abs()) + "|";
+  if (m.trivial()) s += std::string("  (") + ToString(m.kind) + ")";
+  return s;
+}
+
+void PrintTable(const HybridModel& m, const CycleResult& c) {
+  std::cout << m.name() << ": " << (c.converged() ? "limit cycle found" : "no limit cycle")
+            << " (status " << ToString(c.status) << "), residual " << FormatNumber(c.residual)
+            << " after " << c.iterations << " iteration" << (c.iterations == 1 ? "" : "s") << "\n";
+  if (c.parameters.size() == m.np()) {
+    std::cout << "parameters: " << FormatNamedValues(m.parameters(), c.parameters) << "\n";
+  }
+  if (c.state.size() == m.ny()) {
+    std::cout << (c.converged() ? "periodic state: " : "best state: ")
+              << FormatNamedValues(m.continuous_states(), c.state) << "\n";
+  }
+  if (m.nz() > 0 && c.discrete_state.size() == m.nz()) {
+    std::cout << "discrete state: " << FormatNamedValues(m.discrete_states(), c.discrete_state)
+              << "\n";
+  }
+  std::cout << "stride time: " << FormatNumber(c.stride_time) << "\n";
+  if (c.speed) std::cout << "speed: " << FormatNumber(*c.speed) << "\n";
+  if (c.floquet_computed) {
+    const FloquetResult& f = c.floquet;
+    std::cout << "floquet (" << ToString(f.method) << "): ";
+    if (!f.ok()) {
+      std::cout << "failed (" << ToString(f.status) << "): " << f.message << "\n";
+    } else {
+      std::cout << (f.stable ? "stable" : "unstable") << ", max |multiplier| "
+                << FormatNumber(f.max_abs) << "\n";
+      for (const FloquetMultiplier& mu : f.multipliers) {
+        std::cout << "  " << FormatMultiplier(mu) << "\n";
+      }
+    }
+  }
+  if (!c.message.empty()) std::cout << "message: " << c.message << "\n";
+}
+
+int Run(const Options& o) {
+  const ModelInputs in = ResolveModelInputs(o.model);
+  const HybridModel& m = *in.model;
+  CycleOptions options;
+  options.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
+  if (!o.free.empty()) options.stride_map.free_states = o.free;
+  if (!o.periodic.empty()) options.stride_map.periodic_states = o.periodic;
+  if (!o.strides.empty()) {
+    options.stride_map.strides = static_cast<int>(ParseInteger(o.strides, "--strides", 1, 1000));
+  }
+  if (!o.max_iterations.empty()) {
+    options.max_iterations =
+        static_cast<int>(ParseInteger(o.max_iterations, "--max-iterations", 1, 10000));
+  }
+  if (!o.residual_tolerance.empty()) {
+    options.residual_tolerance =
+        ParseFiniteNumber(o.residual_tolerance, "--residual-tolerance", "1e-10");
+    Require(options.residual_tolerance > 0,
+            "invalid value '" + o.residual_tolerance +
+                "' for --residual-tolerance: must be positive; give a tolerance such as 1e-10");
+  }
+  if (o.floquet == "none") {
+    options.compute_floquet = false;
+  } else {
+    try {
+      options.floquet.method = ParseFloquetMethod(o.floquet);
+    } catch (const UnknownName&) {
+      throw UnknownName("unknown --floquet method '" + o.floquet + "'; known: fd, exact, none");
+    }
+    // The exact multipliers use CVODES sensitivities: keep the sensitivity tolerances no looser
+    // than the simulator's.
+  }
+  std::string why;
+  Require(options.IsValid(&why), "invalid find-cycle options: " + why);
+
+  Logger().debug("find-cycle {}: unknowns from the guess, floquet {}", m.name(), o.floquet);
+  const CycleResult c = FindCycle(m, in.y0, in.z0, in.p, options);
+  if (o.json) {
+    PrintJson(CycleToJson(m, c));
+  } else {
+    PrintTable(m, c);
+  }
+  if (!c.converged()) return kExitNumerical;
+  if (c.floquet_computed && !c.floquet.ok()) return kExitNumerical;
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void Register(CLI::App& parent, CommandList& commands) {
+  auto o = std::make_shared<Options>();
+  CLI::App* app = commands.Add(parent, "find-cycle",
+                               "Find a limit cycle from the default or given guess, with its "
+                               "Floquet multipliers",
+                               [o] { return Run(*o); });
+  AddModelInputOptions(app, &o->model);
+  app->add_option("--free", o->free,
+                  "Continuous states the search varies, comma-separated (default: the model's "
+                  "section)")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->type_name("NAMES");
+  app->add_option("--periodic", o->periodic,
+                  "Continuous states that must be periodic, comma-separated (default: the "
+                  "model's section)")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->type_name("NAMES");
+  app->add_option("--floquet", o->floquet,
+                  "Floquet multipliers by central differences (fd, default), exactly from "
+                  "sensitivities and saltation matrices (exact), or not at all (none)")
+      ->type_name("METHOD");
+  app->add_option("--strides", o->strides, "Strides per stride map (default 1; 2: period two)")
+      ->type_name("N");
+  app->add_option("--max-iterations", o->max_iterations, "Most Ceres iterations (default 50)")
+      ->type_name("N");
+  app->add_option("--residual-tolerance", o->residual_tolerance,
+                  "Converged when max |P(x) - x| is at most this (default 1e-10, relative to "
+                  "max(1, |value|))")
+      ->type_name("X");
+  AddIntegratorFlags(app, &o->integrator);
+  AddJsonFlag(app, &o->json);
+}
+
+}  // namespace hybridgait::cli::cmd_find_cycle

@@ -1,0 +1,23 @@
+// Limit cycles (hybridgait/cycles/cycle.h) as JSON: the `hybridgait find-cycle --json` contract of
+// DESIGN.md.
+#pragma once
+
+#include "hybridgait/core/model.h"
+#include "hybridgait/cycles/cycle.h"
+#include "hybridgait/cycles/floquet.h"
+#include "hybridgait/io/json.h"
+
+namespace hybridgait {
+
+// {"method", "status", "multipliers": [[re, im], ...], "kinds": ["non_trivial", ...], "max_abs",
+//  "stable", "message"}: all ny multipliers, non-trivial first (FloquetResult order); a
+// non-finite number is null.
+Json FloquetToJson(const FloquetResult& floquet);
+
+// {"model", "parameters", "converged", "status", "residual", "iterations", "unknowns", "state",
+//  "discrete_state", "stride_time", "speed", "floquet", "events": [{"name", "index", "time"}],
+//  "strides_simulated", "message"}. "floquet" is null when it was not computed (not converged, or
+// not asked for). States and parameters are keyed by name; non-finite numbers are null.
+Json CycleToJson(const HybridModel& model, const CycleResult& cycle);
+
+}  // namespace hybridgait

@@ -1,0 +1,64 @@
+#include "hybridgait/io/cycle_json.h"
+
+namespace hybridgait {
+
+Json FloquetToJson(const FloquetResult& f) {
+  Json out;
+  out["method"] = ToString(f.method);
+  out["status"] = ToString(f.status);
+  Json multipliers = Json::array();
+  Json kinds = Json::array();
+  for (const FloquetMultiplier& m : f.multipliers) {
+    multipliers.push_back(Json::array({JsonNumber(m.value.real()), JsonNumber(m.value.imag())}));
+    kinds.push_back(ToString(m.kind));
+  }
+  out["multipliers"] = std::move(multipliers);
+  out["kinds"] = std::move(kinds);
+  out["max_abs"] = JsonNumber(f.max_abs);
+  out["stable"] = f.ok() && f.stable;
+  out["message"] = f.message;
+  return out;
+}
+
+Json CycleToJson(const HybridModel& model, const CycleResult& c) {
+  Json out;
+  out["model"] = model.name();
+  out["parameters"] = c.parameters.size() == model.np()
+                          ? NamedValues(model.parameters(), c.parameters)
+                          : Json(nullptr);
+  out["converged"] = c.converged();
+  out["status"] = ToString(c.status);
+  out["residual"] = JsonNumber(c.residual);
+  out["iterations"] = c.iterations;
+  Json unknowns = Json::object();
+  for (size_t i = 0; i < c.unknown_names.size() && static_cast<Eigen::Index>(i) < c.unknowns.size();
+       ++i) {
+    unknowns[c.unknown_names[i]] = JsonNumber(c.unknowns[static_cast<Eigen::Index>(i)]);
+  }
+  out["unknowns"] = std::move(unknowns);
+  out["state"] = c.state.size() == model.ny() ? NamedValues(model.continuous_states(), c.state)
+                                              : Json(nullptr);
+  out["discrete_state"] = c.discrete_state.size() == model.nz()
+                              ? NamedValues(model.discrete_states(), c.discrete_state)
+                              : Json(nullptr);
+  out["stride_time"] = JsonNumber(c.stride_time);
+  out["speed"] = c.speed ? JsonNumber(*c.speed) : Json(nullptr);
+  out["floquet"] = c.floquet_computed ? FloquetToJson(c.floquet) : Json(nullptr);
+  Json events = Json::array();
+  for (int k = 0; k < c.events.size(); ++k) {
+    const EventRecord& r = c.events[k];
+    Json e;
+    e["name"] = r.event >= 0 && r.event < model.ne()
+                    ? model.events()[static_cast<size_t>(r.event)].name
+                    : std::string("unknown");
+    e["index"] = r.event;
+    e["time"] = JsonNumber(r.time);
+    events.push_back(std::move(e));
+  }
+  out["events"] = std::move(events);
+  out["strides_simulated"] = c.strides_simulated;
+  out["message"] = c.message;
+  return out;
+}
+
+}  // namespace hybridgait
