@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include <ceres/ceres.h>
 #include <Eigen/Dense>
@@ -456,14 +455,14 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
   so.function_tolerance = 1e-16;
   so.gradient_tolerance = 1e-20;
   so.parameter_tolerance = 1e-16;
-  so.logging_type = std::getenv("HG_DEBUG") ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
-  so.minimizer_progress_to_stdout = std::getenv("HG_DEBUG") != nullptr;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
   so.num_threads = 1;
   StopWhenConverged stop(cost);
   so.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  if (std::getenv("HG_DEBUG")) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
+  result.solver_report = summary.BriefReport();
   result.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
 
   fill_point(x);

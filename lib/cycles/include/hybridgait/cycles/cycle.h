@@ -116,6 +116,7 @@ struct CycleResult {
   Eigen::VectorXd unknowns;                 // best x found
   int iterations = 0;                       // Ceres iterations
   long strides_simulated = 0;               // by the search (Floquet strides are counted there)
+  std::string solver_report;                // Ceres' one-line summary (empty if Ceres did not run)
 
   // The cycle (or the best point found): full continuous state on the section (completed),
   // discrete state, parameters (free ones as solved), stride time, speed if the model defines
