@@ -293,7 +293,7 @@ TEST_F(CliTest, FallingWalkerExitsThreeWithStatus) {
 
   const Output steep = Run({"simulate", "simplest_walker", "--set", "slope=0.3"});
   EXPECT_EQ(steep.exit_code, 3);
-  EXPECT_THAT(steep.out, HasSubstr("status guard_armed_past"));
+  EXPECT_THAT(steep.out, HasSubstr("status no_event_before_t_max"));
   EXPECT_THAT(steep.out, HasSubstr("message: "));
 
   const Json bounce = ParseJson(Run({"simulate", "bouncing_ball", "--strides", "1000", "--json"}));

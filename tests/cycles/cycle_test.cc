@@ -76,9 +76,11 @@ TEST_F(SimplestWalkerCycle, FindsThePublishedStableGait) {
   EXPECT_GT(c.floquet.max_abs, 0.1);
 }
 
-// On the built-in model this gait's stride stops as "armed past" (see SimplestWalkerArmed).
+// On this gait the stance leg passes the slope normal (heelstrike is armed) before the mid-swing
+// scuffing crossing: the simulator holds the guard, armed past, until it has returned.
 TEST(SimplestWalkerShortGait, FindsTheUnstableShortPeriodGaitFromANearbyGuess) {
-  const cycles_test::SimplestWalkerArmed model;
+  const auto model_ptr = BuiltinModels().Create("simplest_walker");
+  const HybridModel& model = *model_ptr;
   Eigen::VectorXd y = model.DefaultContinuousState();
   y[0] = 0.194;
   y[1] = -0.204;
@@ -95,7 +97,7 @@ TEST(SimplestWalkerShortGait, FindsTheUnstableShortPeriodGaitFromANearbyGuess) {
   EXPECT_NEAR(std::abs(nt[0]), 4.0, 0.5);  // one multiplier near 4 (Garcia et al. 1998)
   EXPECT_LT(std::abs(nt[1]), 1.0);
   EXPECT_DOUBLE_EQ(c.floquet.max_abs, std::abs(nt[0]));
-  // The same model also finds the stable gait, with the same multipliers as the built-in one.
+  // From its neighbourhood, the stable gait.
   y[0] = 0.2;
   y[1] = -0.2;
   const CycleResult s = FindCycle(model, y, Eigen::VectorXd(), model.DefaultParameters(), o);

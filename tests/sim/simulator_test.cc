@@ -17,6 +17,7 @@ using ::testing::ThrowsMessage;
 using testing::Ball;
 using testing::Clocks;
 using testing::Oscillator;
+using testing::Dip;
 using testing::Ramp;
 
 Eigen::VectorXd Vec(std::initializer_list<double> v) {
@@ -150,11 +151,14 @@ TEST_P(AllMethods, NoSpuriousEventWhenRestartingOnTheGuard) {
 
 TEST_P(AllMethods, ArmedPastGuardIsNotAnEvent) {
   const Ramp ramp;
-  Simulator sim(ramp, Options());
+  SimulatorOptions options = Options();
+  options.armed_past = ArmedPastPolicy::kStop;
+  Simulator sim(ramp, options);
   SimulationResult r = sim.Simulate(Vec({-1.0}), kNone, Vec({0.5}), 1);
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(r.events.size(), 1);
   EXPECT_NEAR(r.events[0].time, 1.5, 1e-10);
+  EXPECT_EQ(r.counters.armed_past, 0);
 
   r = sim.Simulate(Vec({-1.0}), kNone, Vec({-0.5}), 1);
   EXPECT_EQ(r.status, SimulationStatus::kGuardArmedPast) << r.message;
@@ -162,6 +166,31 @@ TEST_P(AllMethods, ArmedPastGuardIsNotAnEvent) {
   EXPECT_NEAR(r.t_final, 1.0, 1e-8);
   EXPECT_THAT(r.message, HasSubstr("event 'cross'"));
   EXPECT_THAT(r.message, HasSubstr("already past zero"));
+}
+
+TEST_P(AllMethods, ArmedPastGuardWaitsUntilItReturns) {
+  // By default an event armed past its guard is held until it is back on its pre-crossing side.
+  const Ramp ramp;
+  Simulator sim(ramp, Options());
+  SimulationResult r = sim.Simulate(Vec({-1.0}), kNone, Vec({-0.5}), 1);
+  EXPECT_EQ(r.status, SimulationStatus::kNoEventBeforeTMax) << r.message;
+  EXPECT_EQ(r.events.size(), 0);
+  EXPECT_EQ(r.counters.armed_past, 1);
+
+  // The flow is linear, so the integrators would take steps longer than the dip itself and see no
+  // sign change at all; in a walker the dynamics keep the steps short. Limit them here.
+  const Dip dip;
+  SimulatorOptions options = Options();
+  options.max_step = 0.05;
+  Simulator dip_sim(dip, options);
+  r = dip_sim.Simulate(Vec({-1.0}), kNone, kNone, 2);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.events.size(), 2);
+  EXPECT_NEAR(r.events[0].time, 2.5, 1e-9);
+  EXPECT_NEAR(r.events.y_minus(0)[0], 1.5, 1e-9);
+  EXPECT_NEAR(r.events[1].time, 5.5, 1e-9);  // the wait ends with the stride
+  EXPECT_EQ(r.counters.armed_past, 2);
+  EXPECT_THAT(r.message, HasSubstr("foot scuffing ignored"));
 }
 
 TEST_P(AllMethods, InactiveEventNeverFires) {

@@ -134,4 +134,32 @@ class Ramp final : public ModelImpl<Ramp, 1, 1> {
   }
 };
 
+// x' = 1 from x = -1 with the event "(x - 1)^2 - 1/4 rises through 0", active only while x > 0:
+// armed at x = 0 with its function at 3/4, already past zero; it falls through zero at x = 1/2 (not
+// an event: wrong direction) and rises through it at x = 3/2, t = 5/2: the one event. This is the
+// simplest walker's short-period gait in miniature (armed past, then scuffing, then heelstrike).
+class Dip final : public ModelImpl<Dip, 1, 1> {
+ public:
+  Dip()
+      : ModelImpl("dip", "x' = 1",
+                  Layout("continuous state", {{"x", "1", -1.0, ""}}), Layout("discrete state", {}),
+                  Layout("parameter", {}), {{"rise", Direction::kRising, 0, ""}}, {}) {}
+  template <typename T>
+  void Flow(double, const T*, const double*, const double*, T* dydt) const {
+    dydt[0] = T(1.0);
+  }
+  template <typename T>
+  void Guards(double, const T* y, const double*, const double*, T* g) const {
+    g[0] = (y[0] - 1.0) * (y[0] - 1.0) - 0.25;
+  }
+  bool Active(int, double, const double* y, const double*, const double*) const {
+    return y[0] > 0;
+  }
+  template <typename T>
+  bool Jump(int, double, const T* y, const double*, const double*, T* y_plus, double*) const {
+    y_plus[0] = y[0] - 3.0;
+    return true;
+  }
+};
+
 }  // namespace hybridgait::testing

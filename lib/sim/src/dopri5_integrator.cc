@@ -181,7 +181,10 @@ class Dopri5Integrator final : public Integrator {
     const double d2 = Norm(yi_, y_, y_);
     const double m = std::max(d1n, d2);
     const double h1 = m <= 1e-15 ? std::max(1e-6, h0 * 1e-3) : std::pow(0.01 / m, 0.2);
-    return std::min({100 * h0, h1, max_step_});
+    // Floor: a state near zero with a large rate makes Hairer's d0/d1 estimate vanish (a restart
+    // right at an event); the error test shrinks a floor that is too large.
+    const double floor = 1e-8 * std::max(std::abs(t_), 1.0);
+    return std::min(std::max(std::min(100 * h0, h1), floor), max_step_);
   }
 
   // One accepted step from (t_, y_) with k1_ = f(t_, y_); retries with smaller steps on rejection.

@@ -33,6 +33,11 @@ struct Simulator::Workspace {
   // side (+1 or -1) they are shown on until release_time; 0 if not held.
   std::vector<double> held;
   std::vector<double> release_time;
+  // Events armed past their guard (ArmedPastPolicy::kWait): shown negated until their function
+  // is back on its pre-crossing side. The negated function crosses zero in the event's own
+  // direction exactly when the function returns, so the integrator locates the return like any
+  // event, however long its steps.
+  std::vector<char> waiting;
   std::vector<char> active_now, active_back;
   std::vector<int> fired;         // events applied at the current root, in order
   std::vector<double> recent;     // ring buffer of the latest event times (chatter)
@@ -75,7 +80,11 @@ struct Simulator::Workspace {
           }
         }
       }
-      if (!m.EventActive(i, t, y_in, ws->z.data(), ws->p.data())) g[i] = ws->PreSide(i);
+      if (!m.EventActive(i, t, y_in, ws->z.data(), ws->p.data())) {
+        g[i] = ws->PreSide(i);
+      } else if (ws->waiting[k] != 0) {
+        g[i] = -g[i];
+      }
     }
     return 0;
   }
@@ -105,6 +114,7 @@ struct Simulator::Workspace {
     bool have_flow = false;
     for (int i = 0; i < ne; ++i) {
       const auto k = static_cast<size_t>(i);
+      waiting[k] = 0;
       held[k] = 0;
       release_time[k] = std::numeric_limits<double>::infinity();
       if (std::abs(g_now[k]) > guard_tol) continue;
@@ -168,6 +178,7 @@ Simulator::Simulator(const HybridModel& model, SimulatorOptions options)
   ws.g_back.assign(ne, 0.0);
   ws.held.assign(ne, 0.0);
   ws.release_time.assign(ne, 0.0);
+  ws.waiting.assign(ne, 0);
   ws.active_now.assign(ne, 0);
   ws.active_back.assign(ne, 0);
   ws.fired.reserve(ne);
@@ -307,6 +318,10 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
     for (int i = 0; i < ws.ne; ++i) {
       const auto k = static_cast<size_t>(i);
       const int dir = ws.dirs[k] != 0 ? ws.dirs[k] : found[i];
+      if (found[i] != 0 && ws.waiting[k] != 0) {
+        ws.waiting[k] = 0;  // back on its pre-crossing side: armed again from here
+        continue;
+      }
       if (found[i] != 0) {
         if (!can_look_back) {
           if (ws.active_now[k]) ws.fired.push_back(i);
@@ -330,6 +345,16 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
       if (crossed || about_to) ws.fired.push_back(i);
     }
 
+    if (armed_past >= 0 && ws.fired.empty() && o.armed_past == ArmedPastPolicy::kWait) {
+      // Not an event: disarm it until it is back on its pre-crossing side, and go on from here.
+      const auto k = static_cast<size_t>(armed_past);
+      ws.waiting[k] = 1;
+      ++r.counters.armed_past;
+      restart_time = t;
+      ws.integrator->Reset(t, ws.y.data());
+      ++r.counters.restarts;
+      continue;
+    }
     if (armed_past >= 0 && ws.fired.empty()) {
       r.status = SimulationStatus::kGuardArmedPast;
       std::snprintf(ws.message, sizeof(ws.message),
@@ -405,8 +430,15 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
       ++r.strides;
       stride_start = t;
       if (r.strides >= strides) {
-        std::snprintf(ws.message, sizeof(ws.message), "completed %d stride%s in %.9g time units",
-                      r.strides, r.strides == 1 ? "" : "s", t);
+        const int n = std::snprintf(ws.message, sizeof(ws.message),
+                                    "completed %d stride%s in %.9g time units", r.strides,
+                                    r.strides == 1 ? "" : "s", t);
+        if (r.counters.armed_past > 0 && n > 0 && static_cast<size_t>(n) < sizeof(ws.message)) {
+          std::snprintf(ws.message + n, sizeof(ws.message) - static_cast<size_t>(n),
+                        "; %ld event%s armed past the guard and held until it returned (foot "
+                        "scuffing ignored)",
+                        r.counters.armed_past, r.counters.armed_past == 1 ? " was" : "s were");
+        }
         break;
       }
     }

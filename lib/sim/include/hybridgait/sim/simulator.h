@@ -8,9 +8,12 @@
 // Event semantics (see README "Events"):
 // - event i fires when its function g_i crosses zero in its declared direction while the event is
 //   active (HybridModel::EventActive); an inactive event never fires;
-// - an event that becomes active with g_i already past zero (a walker's swing foot below ground at
-//   the moment the guard is armed: foot scuffing or a fall) is not an event: the simulation stops
-//   with SimulationStatus::kGuardArmedPast;
+// - an event that becomes active with g_i already past zero is not an event ("armed past": for a
+//   walker, the swing foot below ground at the moment the guard is armed, i.e. foot scuffing or a
+//   fall). By default (ArmedPastPolicy::kWait) the event stays disarmed until g_i has returned to
+//   its pre-crossing side, so scuffing is ignored as Garcia et al. and Remy's models intend, and it
+//   is counted in SimulationCounters::armed_past; with kStop the simulation stops with
+//   SimulationStatus::kGuardArmedPast;
 // - a crossing located right at a restart point by an event whose function was zero there (the
 //   post-impact state of a walker lies on its guard) is not an event;
 // - events within simultaneous_time_tol of each other are applied together, in order of decreasing
@@ -38,6 +41,12 @@ enum class IntegratorMethod {
 };
 const char* ToString(IntegratorMethod m);
 
+// What to do with an event that becomes active with its function already past zero.
+enum class ArmedPastPolicy {
+  kWait,  // keep it disarmed until its function returns to the pre-crossing side; count it
+  kStop,  // stop the simulation with SimulationStatus::kGuardArmedPast
+};
+
 struct SimulatorOptions {
   double rtol = 1e-10;  // relative tolerance of the integrator
   double atol = 1e-12;  // absolute tolerance, in the units of each state
@@ -55,6 +64,7 @@ struct SimulatorOptions {
   // not an event until it moves away; one that is active and past zero by more than this at the
   // moment it becomes active is "armed past" (kGuardArmedPast). In the units of the event function.
   double guard_tol = 1e-9;
+  ArmedPastPolicy armed_past = ArmedPastPolicy::kWait;
   // Chatter (Zeno) detection: chatter_events consecutive events within chatter_window [model time].
   // It must trigger before the flights between events fall below what the tolerances resolve (a
   // bouncing ball's apex below atol): at the defaults, a ball with restitution 0.5 is stopped about
@@ -72,7 +82,7 @@ enum class SimulationStatus {
   kNoEventBeforeTMax,   // no stride-ending event within t_max of the stride's start (walker fell back)
   kMaxEvents,           // max_events events occurred
   kChatter,             // Zeno-like chatter: many events in a vanishing time window
-  kGuardArmedPast,      // an event became active with its function already past zero (scuffing, fall)
+  kGuardArmedPast,      // an event became active past zero, with ArmedPastPolicy::kStop
   kNonFiniteState,      // the flow or jump map produced a NaN or an infinity
   kIntegratorFailure,   // CVODE failed (too much work, error test failures, ...)
 };
@@ -146,6 +156,7 @@ struct SimulationCounters {
   long root_evals = 0;   // event-function evaluations by the integrator
   long events = 0;       // events applied
   long restarts = 0;     // integrator restarts (CVodeReInit)
+  long armed_past = 0;   // events armed past their guard and held until they returned (scuffing)
 };
 
 struct SimulationResult {
