@@ -79,6 +79,7 @@ struct IntegratorFlags {
   std::string rtol;  // empty: SimulatorOptions default
   std::string atol;
   std::string t_max;  // per stride [model time]
+  std::string method;  // adams | bdf | dopri5; empty: SimulatorOptions default
 };
 void AddIntegratorFlags(CLI::App* app, IntegratorFlags* flags);
 // `base` with the given flags applied; throws InvalidArgument naming the flag on a malformed or

@@ -1,4 +1,4 @@
-// --rtol, --atol, --t-max: kept apart from common.cc because they need the sim layer.
+// --rtol, --atol, --t-max, --method: kept apart from common.cc because they need the sim layer.
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/io/assignments.h"
@@ -19,6 +19,10 @@ void AddIntegratorFlags(CLI::App* app, IntegratorFlags* flags) {
   app->add_option("--t-max", flags->t_max,
                   "Longest stride [model time] (default " + FormatNumber(defaults.t_max) + ")")
       ->type_name("X");
+  app->add_option("--method", flags->method,
+                  std::string("Integrator: adams (CVODE Adams, default), bdf (CVODE BDF) or "
+                              "dopri5 (Dormand-Prince 5(4), fastest for cheap models)"))
+      ->type_name("NAME");
 }
 
 SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags,
@@ -27,6 +31,20 @@ SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags,
   if (!flags.rtol.empty()) o.rtol = ParseFiniteNumber(flags.rtol, "--rtol", "1e-10");
   if (!flags.atol.empty()) o.atol = ParseFiniteNumber(flags.atol, "--atol", "1e-12");
   if (!flags.t_max.empty()) o.t_max = ParseFiniteNumber(flags.t_max, "--t-max", "10");
+  if (!flags.method.empty()) {
+    bool known = false;
+    for (const IntegratorMethod m :
+         {IntegratorMethod::kAdams, IntegratorMethod::kBdf, IntegratorMethod::kDopri5}) {
+      if (flags.method == ToString(m)) {
+        o.method = m;
+        known = true;
+      }
+    }
+    if (!known) {
+      throw UnknownName("unknown integrator '" + flags.method +
+                        "' for --method; known: adams, bdf, dopri5");
+    }
+  }
   // Our own range checks first, so that the message names the flag rather than the option field.
   Require(o.rtol > 0 && o.rtol < 1, "invalid value '" + flags.rtol +
                                         "' for --rtol: must lie in (0, 1); give a relative "

@@ -222,6 +222,16 @@ TEST_F(CliTest, SimulateSeveralStridesWithSetValues) {
   EXPECT_EQ(j["options"]["atol"].get<double>(), 1e-11);
 }
 
+TEST_F(CliTest, EveryIntegratorReproducesTheWalkerFixedPoint) {
+  for (const char* method : {"adams", "bdf", "dopri5"}) {
+    const Output o = Run({"simulate", "simplest_walker", "--method", method, "--json"});
+    ASSERT_EQ(o.exit_code, 0) << method << ": " << o.err;
+    const Json j = ParseJson(o);
+    EXPECT_NEAR(j["final_state"]["theta"].get<double>(), 0.20031090049483, 1e-8) << method;
+    EXPECT_NEAR(j["final_state"]["dtheta"].get<double>(), -0.19983247291764, 1e-8) << method;
+  }
+}
+
 TEST_F(CliTest, SimulateTable) {
   const Output o = Run({"simulate", "simplest_walker", "--strides", "2"});
   ASSERT_EQ(o.exit_code, 0) << o.err;
@@ -391,6 +401,9 @@ std::vector<BadInput> BadInputs() {
       BadInput{"UnknownModel",
                {"simulate", "no_such_model", "--out", "{out}"},
                "unknown model 'no_such_model'; known: .*simplest_walker"},
+      BadInput{"UnknownIntegrator",
+               {"simulate", "simplest_walker", "--method", "rk4", "--out", "{out}"},
+               "unknown integrator 'rk4' for --method; known: adams, bdf, dopri5"},
       BadInput{"UnknownParameter",
                {"simulate", "simplest_walker", "--set", "slop=0.1", "--out", "{out}"},
                "unknown parameter 'slop' .*for model simplest_walker; known: slope"},

@@ -52,7 +52,8 @@ Json SimulationToJson(const HybridModel& model, const Eigen::Ref<const Eigen::Ve
                      {"rhs_evals", c.rhs_evals},
                      {"root_evals", c.root_evals},
                      {"events", c.events},
-                     {"restarts", c.restarts}};
+                     {"restarts", c.restarts},
+                     {"armed_past", c.armed_past}};
   const SimulatorOptions& o = result.options;
   out["options"] = {{"rtol", o.rtol},
                     {"atol", o.atol},
