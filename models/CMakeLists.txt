@@ -2,6 +2,8 @@
 # registry that names them (BuiltinModels()).
 add_library(hybridgait_models
   builtin_models.cc
+  passive_biped/passive_biped.cc
+  compass_gait/compass_gait.cc
 )
 add_library(hybridgait::models ALIAS hybridgait_models)
 set_target_properties(hybridgait_models PROPERTIES EXPORT_NAME models OUTPUT_NAME hybridgait_models)

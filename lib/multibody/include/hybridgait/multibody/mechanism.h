@@ -1,0 +1,128 @@
+// What a model author writes for the multibody layer: the kinematics of a planar mechanism as
+// functions of its generalized coordinates q, templated on the scalar type.
+//
+// A mechanism is a struct that derives from Mechanism<NQ, NB, NC> (NQ generalized coordinates,
+// NB rigid bodies, NC ground contacts) and provides
+//
+//   // Mass [mass unit] and rotational inertia about the centre of gravity [mass * length^2] of
+//   // every body, from the parameters p.
+//   void Inertias(const double* p, BodyInertia* bodies) const;                  // NB entries
+//   // Gravity [length / time^2] in the world frame (x forward, y up; the ground is y = 0). A model
+//   // on a slope rotates gravity instead of the ground: (g sin(slope), -g cos(slope)).
+//   Eigen::Vector2d Gravity(const double* p) const;
+//   // Pose (centre-of-gravity position [length], orientation [rad]) of every body.
+//   template <typename S> void Bodies(const S* q, const double* p, Pose<S>* bodies) const;
+//   // Every contact: centre and orientation of the foot disk and its radius (0 for a point foot).
+//   template <typename S> void Contacts(const S* q, const double* p, ContactPoint<S>* c) const;
+//
+// and optionally (the default is zero)
+//
+//   // Generalized forces of springs, dampers and actuators [force * length / rad per coordinate],
+//   // added to h. Called with T (double or ceres::Jet<double, NY>), never with nested Jets.
+//   template <typename T> void GeneralizedForces(const T* q, const T* dq, const double* p, T* tau) const;
+//
+// S is double, ceres::Jet<T, K> or a nested Jet: write the kinematics with + - * / (also with
+// double constants and parameters), sin, cos, exp, sqrt, atan2 and Eigen fixed-size vectors; never
+// branch on a scalar except through hybridgait::ScalarValue(). The functions must not allocate.
+//
+// Contacts are with the level ground y = 0. A contact is a disk of radius r rolling without
+// slipping (r = 0: a point foot). Its contact point is the bottom of the disk, centre - (0, r), and
+// its velocity is that of the material point there: d(centre)/dt + omega x (0, -r), with omega the
+// rate of the disk orientation; the layer builds the contact Jacobian from that.
+#pragma once
+
+#include <cstdint>
+#include <initializer_list>
+
+#include <Eigen/Core>
+
+#include "hybridgait/multibody/nested_jet.h"
+
+namespace hybridgait::multibody {
+
+template <typename S>
+using Vec2 = Eigen::Matrix<S, 2, 1>;
+
+// Mass properties of one rigid body.
+struct BodyInertia {
+  double mass = 0;     // [mass]
+  double inertia = 0;  // about the centre of gravity [mass * length^2]
+};
+
+// Position of a body's centre of gravity and its orientation (counter-clockwise positive).
+template <typename S>
+struct Pose {
+  Vec2<S> position;  // [length]
+  S angle;           // [rad]
+};
+
+// A rolling disk foot (or a point foot with radius 0).
+template <typename S>
+struct ContactPoint {
+  Vec2<S> centre;     // centre of the disk [length]
+  S angle;            // orientation of the disk (of the body it is fixed to) [rad]
+  double radius = 0;  // [length]
+};
+
+// Unit vector of direction theta from the downward vertical, e(theta) = (sin theta, -cos theta),
+// and its normal n(theta) = (cos theta, sin theta): a common way to write a leg's axis.
+template <typename S>
+Vec2<S> DownAxis(const S& theta) {
+  using std::cos;
+  using std::sin;
+  return Vec2<S>(sin(theta), -cos(theta));
+}
+template <typename S>
+Vec2<S> DownAxisNormal(const S& theta) {
+  using std::cos;
+  using std::sin;
+  return Vec2<S>(cos(theta), sin(theta));
+}
+
+// Base of every mechanism: the sizes, and defaults for the optional parts.
+template <int kNumCoordinates, int kNumBodies, int kNumContacts>
+struct Mechanism {
+  static_assert(kNumCoordinates >= 1, "a mechanism needs at least one coordinate");
+  static_assert(kNumBodies >= 1, "a mechanism needs at least one body");
+  static_assert(kNumContacts >= 0 && kNumContacts <= 16, "at most 16 contacts");
+  static constexpr int kNq = kNumCoordinates;
+  static constexpr int kNb = kNumBodies;
+  static constexpr int kNc = kNumContacts;
+
+  // No springs, dampers or actuators.
+  template <typename T>
+  void GeneralizedForces(const T* /*q*/, const T* /*dq*/, const double* /*p*/, T* /*tau*/) const {}
+  // No contacts.
+  template <typename S>
+  void Contacts(const S* /*q*/, const double* /*p*/, ContactPoint<S>* /*c*/) const {
+    static_assert(kNumContacts == 0, "a mechanism with contacts must define Contacts()");
+  }
+};
+
+// A set of contacts (bit i = contact i), for the contacts held closed in constrained dynamics and
+// impacts.
+class ContactSet {
+ public:
+  constexpr ContactSet() = default;
+  static constexpr ContactSet FromBits(std::uint32_t bits) { return ContactSet(bits); }
+  static constexpr ContactSet Of(std::initializer_list<int> contacts) {
+    std::uint32_t b = 0;
+    for (int c : contacts) b |= 1u << c;
+    return ContactSet(b);
+  }
+  constexpr bool contains(int contact) const { return (bits_ >> contact) & 1u; }
+  constexpr bool empty() const { return bits_ == 0; }
+  constexpr std::uint32_t bits() const { return bits_; }
+  int size() const { return __builtin_popcount(bits_); }
+  constexpr ContactSet operator|(ContactSet o) const { return ContactSet(bits_ | o.bits_); }
+  constexpr ContactSet operator&(ContactSet o) const { return ContactSet(bits_ & o.bits_); }
+  constexpr ContactSet Without(ContactSet o) const { return ContactSet(bits_ & ~o.bits_); }
+  constexpr bool operator==(ContactSet o) const { return bits_ == o.bits_; }
+  constexpr bool operator!=(ContactSet o) const { return bits_ != o.bits_; }
+
+ private:
+  constexpr explicit ContactSet(std::uint32_t bits) : bits_(bits) {}
+  std::uint32_t bits_ = 0;
+};
+
+}  // namespace hybridgait::multibody

@@ -1,0 +1,493 @@
+// Planar multibody dynamics from templated kinematics: mass matrix, generalized forces, contact
+// kinematics, constrained dynamics and the perfectly inelastic impact map with complementarity.
+//
+// Multibody<K> wraps a mechanism K (see mechanism.h: the author writes only the pose of every
+// body's centre of gravity, masses and inertias, gravity, contact disks and optional generalized
+// forces, as functions of the generalized coordinates q). Everything else is derived by automatic
+// differentiation with ceres::Jet: the kinematics are evaluated once with the nested scalar
+// Jet<Jet<T, 1>, NQ> seeded with q (outer Jet: derivatives w.r.t. q) and dq (inner Jet: derivative
+// along dq). From one such pass, for every body position and angle and every contact, the layer
+// reads the value, the Jacobian row d/dq, the row (d^2/dq^2) dq and the second directional
+// derivative dq^T (d^2/dq^2) dq.
+//
+// Equations (Remy, Buffinton, Siegwart, "A MATLAB framework for gait creation", IROS 2011; the
+// seed paper, eqs. 1.5-1.8). For body b with centre-of-gravity Jacobian J_b (2 x NQ), orientation
+// row r_b (1 x NQ), mass m_b and inertia j_b:
+//   M(q)     = sum_b m_b J_b^T J_b + j_b r_b^T r_b
+//   h(q, dq) = sum_b m_b J_b^T (g - dJ_b/dt dq) - j_b r_b^T (dr_b/dt dq) + tau(q, dq)
+//            = -C(q, dq) dq - dV/dq + tau,  C = sum_b m_b J_b^T dJ_b/dt + j_b r_b^T dr_b/dt
+// (projected Newton-Euler equations; in the plane there is no gyroscopic term). With this C,
+// dM/dt - 2C is skew-symmetric. The equations of motion are M ddq = h + sum_c J_c^T lambda_c, where
+// lambda_c is the ground's force on contact c (x: tangential, y: normal).
+//
+// T is double or ceres::Jet<double, N> (for exact derivatives of a flow or jump map built with
+// this layer); q, dq and results are in T, parameters p are plain doubles. No function allocates
+// memory, logs or throws; numerical outcomes are status values.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <ceres/jet.h>
+
+#include "hybridgait/core/scalar.h"
+#include "hybridgait/multibody/mechanism.h"
+#include "hybridgait/multibody/nested_jet.h"
+
+namespace hybridgait::multibody {
+
+enum class SolveStatus {
+  kOk,
+  kSingular,           // M or the contact matrix J M^-1 J^T is not positive definite
+  kInvalidContactSet,  // the set names a contact index >= NC
+};
+const char* ToString(SolveStatus s);  // "ok", "singular", "invalid_contact_set"
+
+enum class ImpactStatus {
+  kOk,
+  kSingular,             // M or J M^-1 J^T of a candidate contact set is not positive definite
+  kNoConsistentSet,      // no contact set satisfies the complementarity conditions (numerically)
+  kInvalidContactSet,    // a set names a contact index >= NC
+};
+const char* ToString(ImpactStatus s);  // "ok", "singular", "no_consistent_set", ...
+
+// Relative tolerance of the complementarity checks of Impact(): an impulse counts as pushing if
+// Lambda_y >= -tol * scale, a released contact as separating if its normal velocity is >= -tol *
+// scale, with scale the largest pre-impact contact-point speed (resp. impulse) of the problem.
+inline constexpr double kComplementarityTolerance = 1e-10;
+
+template <class K>
+class Multibody {
+ public:
+  static constexpr int kNq = K::kNq;
+  static constexpr int kNb = K::kNb;
+  static constexpr int kNc = K::kNc;
+  template <typename T>
+  using VectorQ = Eigen::Matrix<T, kNq, 1>;
+  template <typename T>
+  using MatrixQ = Eigen::Matrix<T, kNq, kNq>;
+  template <typename T>
+  using ContactJacobian = Eigen::Matrix<T, 2, kNq>;
+  template <typename T>
+  using ContactVectors = std::array<Vec2<T>, kNc>;
+
+  // Scalars the kinematics are evaluated with.
+  template <typename T>
+  using FirstOrder = ceres::Jet<T, kNq>;  // derivatives w.r.t. q
+  template <typename T>
+  using SecondOrder = ceres::Jet<ceres::Jet<T, 1>, kNq>;  // w.r.t. q, and along dq
+
+  // Kinematics of every contact: position of the contact point (bottom of the disk) [length], its
+  // Jacobian J_c (velocity of the material point there = J_c dq) and dJ_c/dt dq [length/time^2].
+  template <typename T>
+  struct ContactKinematics {
+    ContactVectors<T> position;
+    std::array<ContactJacobian<T>, kNc> jacobian;
+    ContactVectors<T> bias;  // dJ/dt dq; zero-filled by functions that compute only J
+  };
+
+  // Position, velocity, orientation and angular velocity of a body's centre of gravity.
+  template <typename T>
+  struct BodyMotion {
+    Vec2<T> position;
+    Vec2<T> velocity;
+    T angle;
+    T angular_velocity;
+  };
+
+  template <typename T>
+  struct ImpactResult {
+    ImpactStatus status = ImpactStatus::kOk;
+    VectorQ<T> dq_plus;       // post-impact generalized velocities
+    ContactVectors<T> impulse;  // Lambda of every contact [force * time]; zero for open contacts
+    ContactSet closed_after;  // contacts held at rest by the impact
+  };
+
+  explicit Multibody(K mechanism = K{}) : k_(std::move(mechanism)) {}
+  const K& mechanism() const { return k_; }
+
+  // ---- Dynamics ----
+
+  // M(q) and h(q, dq) in one pass; optionally also the contact kinematics (with dJ/dt dq) and the
+  // Coriolis matrix C(q, dq) (pass nullptr to skip them).
+  template <typename T>
+  void Dynamics(const T* q, const T* dq, const double* p, MatrixQ<T>* M, VectorQ<T>* h,
+                ContactKinematics<T>* contacts = nullptr, MatrixQ<T>* C = nullptr) const {
+    std::array<SecondOrder<T>, kNq> qs;
+    for (int i = 0; i < kNq; ++i) {
+      qs[i].a.a = q[i];
+      qs[i].a.v[0] = dq[i];
+      qs[i].v[i].a = T(1.0);
+    }
+    std::array<Pose<SecondOrder<T>>, kNb> poses;
+    k_.Bodies(qs.data(), p, poses.data());
+    std::array<BodyInertia, kNb> inertia;
+    k_.Inertias(p, inertia.data());
+    const Eigen::Vector2d g = k_.Gravity(p);
+
+    M->setZero();
+    h->setZero();
+    if (C) C->setZero();
+    for (int b = 0; b < kNb; ++b) {
+      const double m = inertia[b].mass, j = inertia[b].inertia;
+      Eigen::Matrix<T, 2, kNq> Jb, dJb;
+      Eigen::Matrix<T, 1, kNq> rb, drb;
+      Vec2<T> ab;
+      T arb;
+      for (int c = 0; c < 2; ++c) Split(poses[b].position[c], dq, Jb.row(c), dJb.row(c), &ab[c]);
+      Split(poses[b].angle, dq, rb.row(0), drb.row(0), &arb);
+      const Vec2<T> force(T(m * g[0]) - m * ab[0], T(m * g[1]) - m * ab[1]);
+      M->noalias() += m * (Jb.transpose() * Jb);
+      h->noalias() += Jb.transpose() * force;
+      if (j != 0) {
+        M->noalias() += j * (rb.transpose() * rb);
+        h->noalias() -= rb.transpose() * (j * arb);
+      }
+      if (C) {
+        C->noalias() += m * (Jb.transpose() * dJb);
+        if (j != 0) C->noalias() += j * (rb.transpose() * drb);
+      }
+    }
+    std::array<T, kNq> tau;
+    for (int i = 0; i < kNq; ++i) tau[i] = T(0.0);
+    k_.GeneralizedForces(q, dq, p, tau.data());
+    for (int i = 0; i < kNq; ++i) (*h)[i] += tau[i];
+
+    if constexpr (kNc > 0) {
+      if (contacts) {
+        std::array<ContactPoint<SecondOrder<T>>, kNc> cp;
+        k_.Contacts(qs.data(), p, cp.data());
+        for (int c = 0; c < kNc; ++c) {
+          Eigen::Matrix<T, 1, kNq> ra, dra;
+          T aa;
+          for (int d = 0; d < 2; ++d) {
+            Eigen::Matrix<T, 1, kNq> dummy;
+            Split(cp[c].centre[d], dq, contacts->jacobian[c].row(d), dummy, &contacts->bias[c][d]);
+            contacts->position[c][d] = cp[c].centre[d].a.a;
+          }
+          Split(cp[c].angle, dq, ra.row(0), dra.row(0), &aa);
+          // Material point at the bottom of the disk: centre velocity + omega x (0, -r).
+          const double r = cp[c].radius;
+          contacts->position[c][1] -= T(r);
+          contacts->jacobian[c].row(0) += r * ra;
+          contacts->bias[c][0] += r * aa;
+        }
+      }
+    }
+  }
+
+  // M(q) only (first-order pass).
+  template <typename T>
+  MatrixQ<T> MassMatrix(const T* q, const double* p) const {
+    MatrixQ<T> M;
+    FirstOrderTerms<T>(q, p, &M, nullptr);
+    return M;
+  }
+
+  // Coriolis matrix C(q, dq) with -C dq the velocity part of h and dM/dt - 2C skew-symmetric.
+  template <typename T>
+  MatrixQ<T> CoriolisMatrix(const T* q, const T* dq, const double* p) const {
+    MatrixQ<T> M, C;
+    VectorQ<T> h;
+    Dynamics(q, dq, p, &M, &h, nullptr, &C);
+    return C;
+  }
+
+  // Unconstrained accelerations ddq = M^-1 h. Returns kSingular if M is not positive definite.
+  template <typename T>
+  SolveStatus Accelerations(const T* q, const T* dq, const double* p, VectorQ<T>* ddq) const {
+    MatrixQ<T> M;
+    VectorQ<T> h;
+    Dynamics(q, dq, p, &M, &h);
+    Eigen::LLT<MatrixQ<T>> llt(M);
+    if (llt.info() != Eigen::Success) return SolveStatus::kSingular;
+    *ddq = llt.solve(h);
+    return SolveStatus::kOk;
+  }
+
+  // Constrained dynamics with the contacts in `closed` held at rest (no slipping, no lift-off):
+  //   M ddq = h + sum_{c in closed} J_c^T lambda_c,   J_c ddq + dJ_c/dt dq = 0.
+  // Writes ddq and the contact forces lambda (the ground's force on each contact [force]; zero
+  // for open contacts). A closed contact whose lambda_y becomes negative wants to lift off: use it
+  // as a lift-off event function.
+  template <typename T>
+  SolveStatus ConstrainedDynamics(const T* q, const T* dq, const double* p, ContactSet closed,
+                                  VectorQ<T>* ddq, ContactVectors<T>* lambda) const {
+    if (!ValidSet(closed)) return SolveStatus::kInvalidContactSet;
+    MatrixQ<T> M;
+    VectorQ<T> h;
+    ContactKinematics<T> ck;
+    Dynamics(q, dq, p, &M, &h, &ck);
+    Eigen::LLT<MatrixQ<T>> llt(M);
+    if (llt.info() != Eigen::Success) return SolveStatus::kSingular;
+    const VectorQ<T> u = llt.solve(h);
+    return SolveConstrained(llt, ck, closed, u, &ck.bias, ddq, lambda) ? SolveStatus::kOk
+                                                                        : SolveStatus::kSingular;
+  }
+
+  // ---- Contacts ----
+
+  // Positions and Jacobians of all contacts (first-order pass; bias is set to zero).
+  template <typename T>
+  void ContactJacobians(const T* q, const double* p, ContactKinematics<T>* contacts) const {
+    FirstOrderTerms<T>(q, p, nullptr, contacts);
+  }
+  // Positions, Jacobians and dJ/dt dq of all contacts.
+  template <typename T>
+  void Contacts(const T* q, const T* dq, const double* p, ContactKinematics<T>* contacts) const {
+    MatrixQ<T> M;
+    VectorQ<T> h;
+    Dynamics(q, dq, p, &M, &h, contacts);
+  }
+  // Position of the contact point of contact c (bottom of its disk); plain evaluation.
+  template <typename T>
+  Vec2<T> ContactPosition(const T* q, const double* p, int c) const {
+    std::array<ContactPoint<T>, kNc> cp;
+    k_.Contacts(q, p, cp.data());
+    return Vec2<T>(cp[c].centre[0], cp[c].centre[1] - T(cp[c].radius));
+  }
+  // Height of contact c above the ground (y of its contact point).
+  template <typename T>
+  T ContactHeight(const T* q, const double* p, int c) const {
+    return ContactPosition(q, p, c)[1];
+  }
+
+  // ---- Perfectly inelastic impact (seed paper eq. 1.8) ----
+
+  // Post-impact velocities. The contacts in `closing` strike the ground and are brought to rest
+  // whatever the sign of their impulse (the caller's event decided that they strike). The contacts
+  // in `closed_before` (already on the ground) obey complementarity (eq. 1.8b): each either stays
+  // at rest with a pushing impulse Lambda_y >= 0, or is released with zero impulse and a separating
+  // normal velocity >= 0. Solved exactly by enumerating the subsets of `closed_before` that stay
+  // closed, largest first; the first consistent one is returned (for J M^-1 J^T positive definite
+  // the complementarity problem has exactly one solution). With closed_before empty this is the
+  // plain plastic impact M (dq+ - dq-) = J^T Lambda, J dq+ = 0 of the closing contacts:
+  //   Lambda = -(J M^-1 J^T)^-1 J dq-,   dq+ = dq- + M^-1 J^T Lambda.
+  template <typename T>
+  ImpactStatus Impact(const T* q, const T* dq_minus, const double* p, ContactSet closing,
+                      ContactSet closed_before, ImpactResult<T>* out) const {
+    out->status = ImpactStatus::kOk;
+    if (!ValidSet(closing) || !ValidSet(closed_before)) {
+      return out->status = ImpactStatus::kInvalidContactSet;
+    }
+    MatrixQ<T> M;
+    ContactKinematics<T> ck;
+    FirstOrderTerms(q, p, &M, &ck);
+    Eigen::LLT<MatrixQ<T>> llt(M);
+    if (llt.info() != Eigen::Success) return out->status = ImpactStatus::kSingular;
+    const Eigen::Map<const VectorQ<T>> dqm(dq_minus);
+    const VectorQ<T> u = dqm;
+
+    double vscale = 0;
+    for (int c = 0; c < kNc; ++c) {
+      const Vec2<T> v = ck.jacobian[c] * u;
+      vscale = std::fmax(vscale, std::fmax(std::fabs(ScalarValue(v[0])), std::fabs(ScalarValue(v[1]))));
+    }
+    const ContactSet optional = closed_before.Without(closing);
+    const std::uint32_t obits = optional.bits();
+    const int n_optional = optional.size();
+    bool any_solved = false;
+    for (int keep = n_optional; keep >= 0; --keep) {
+      // Every subset of `optional` with `keep` elements (subsets of obits enumerated downwards).
+      for (std::uint32_t sub = obits;; sub = (sub - 1) & obits) {
+        if (__builtin_popcount(sub) == keep) {
+          const ContactSet set = closing | ContactSet::FromBits(sub);
+          if (SolveConstrained<T>(llt, ck, set, u, nullptr, &out->dq_plus, &out->impulse)) {
+            any_solved = true;
+            if (Consistent(ck, optional, set, out, vscale)) {
+              out->closed_after = set;
+              return out->status = ImpactStatus::kOk;
+            }
+          }
+        }
+        if (sub == 0) break;
+      }
+    }
+    return out->status = any_solved ? ImpactStatus::kNoConsistentSet : ImpactStatus::kSingular;
+  }
+
+  // ---- Bodies, energy, momentum ----
+
+  // Pose and velocity of every body.
+  template <typename T>
+  void Bodies(const T* q, const T* dq, const double* p, std::array<BodyMotion<T>, kNb>* out) const {
+    using D = ceres::Jet<T, 1>;
+    std::array<D, kNq> qd;
+    for (int i = 0; i < kNq; ++i) {
+      qd[i].a = q[i];
+      qd[i].v[0] = dq[i];
+    }
+    std::array<Pose<D>, kNb> poses;
+    k_.Bodies(qd.data(), p, poses.data());
+    for (int b = 0; b < kNb; ++b) {
+      for (int c = 0; c < 2; ++c) {
+        (*out)[b].position[c] = poses[b].position[c].a;
+        (*out)[b].velocity[c] = poses[b].position[c].v[0];
+      }
+      (*out)[b].angle = poses[b].angle.a;
+      (*out)[b].angular_velocity = poses[b].angle.v[0];
+    }
+  }
+  // T = dq^T M dq / 2.
+  template <typename T>
+  T KineticEnergy(const T* q, const T* dq, const double* p) const {
+    const MatrixQ<T> M = MassMatrix(q, p);
+    const Eigen::Map<const VectorQ<T>> v(dq);
+    return T(0.5) * v.dot(M * v);
+  }
+  // Gravitational potential V = -sum_b m_b g . position_b (generalized forces such as springs are
+  // not included).
+  template <typename T>
+  T PotentialEnergy(const T* q, const double* p) const {
+    std::array<Pose<T>, kNb> poses;
+    k_.Bodies(q, p, poses.data());
+    std::array<BodyInertia, kNb> inertia;
+    k_.Inertias(p, inertia.data());
+    const Eigen::Vector2d g = k_.Gravity(p);
+    T v = T(0.0);
+    for (int b = 0; b < kNb; ++b) {
+      v -= inertia[b].mass * (g[0] * poses[b].position[0] + g[1] * poses[b].position[1]);
+    }
+    return v;
+  }
+  // Angular momentum (counter-clockwise positive) of the whole mechanism about a fixed point.
+  template <typename T>
+  T AngularMomentum(const T* q, const T* dq, const double* p, const Vec2<T>& point) const {
+    std::array<BodyMotion<T>, kNb> bodies;
+    Bodies(q, dq, p, &bodies);
+    std::array<BodyInertia, kNb> inertia;
+    k_.Inertias(p, inertia.data());
+    T L = T(0.0);
+    for (int b = 0; b < kNb; ++b) {
+      const Vec2<T> r = bodies[b].position - point;
+      const Vec2<T>& v = bodies[b].velocity;
+      L += inertia[b].mass * (r[0] * v[1] - r[1] * v[0]) +
+           inertia[b].inertia * bodies[b].angular_velocity;
+    }
+    return L;
+  }
+
+ private:
+  static bool ValidSet(ContactSet s) { return kNc >= 32 || (s.bits() >> kNc) == 0; }
+
+  // From a second-order scalar s: the Jacobian row d s/dq, the row (d^2 s/dq^2) dq and the second
+  // directional derivative dq^T (d^2 s/dq^2) dq.
+  template <typename T, typename Row1, typename Row2>
+  static void Split(const SecondOrder<T>& s, const T* dq, Row1&& grad, Row2&& hdq, T* second) {
+    *second = T(0.0);
+    for (int k = 0; k < kNq; ++k) {
+      grad(k) = s.v[k].a;
+      hdq(k) = s.v[k].v[0];
+      *second += s.v[k].v[0] * dq[k];
+    }
+  }
+
+  // M and contact positions/Jacobians from a first-order pass (either may be nullptr).
+  template <typename T>
+  void FirstOrderTerms(const T* q, const double* p, MatrixQ<T>* M,
+                       ContactKinematics<T>* contacts) const {
+    std::array<FirstOrder<T>, kNq> qs;
+    for (int i = 0; i < kNq; ++i) qs[i] = FirstOrder<T>(q[i], i);
+    if (M) {
+      std::array<Pose<FirstOrder<T>>, kNb> poses;
+      k_.Bodies(qs.data(), p, poses.data());
+      std::array<BodyInertia, kNb> inertia;
+      k_.Inertias(p, inertia.data());
+      M->setZero();
+      for (int b = 0; b < kNb; ++b) {
+        Eigen::Matrix<T, 2, kNq> Jb;
+        Eigen::Matrix<T, 1, kNq> rb;
+        for (int k = 0; k < kNq; ++k) {
+          Jb(0, k) = poses[b].position[0].v[k];
+          Jb(1, k) = poses[b].position[1].v[k];
+          rb(0, k) = poses[b].angle.v[k];
+        }
+        M->noalias() += inertia[b].mass * (Jb.transpose() * Jb);
+        if (inertia[b].inertia != 0) M->noalias() += inertia[b].inertia * (rb.transpose() * rb);
+      }
+    }
+    if constexpr (kNc > 0) {
+      if (contacts) {
+        std::array<ContactPoint<FirstOrder<T>>, kNc> cp;
+        k_.Contacts(qs.data(), p, cp.data());
+        for (int c = 0; c < kNc; ++c) {
+          const double r = cp[c].radius;
+          for (int k = 0; k < kNq; ++k) {
+            contacts->jacobian[c](0, k) = cp[c].centre[0].v[k] + r * cp[c].angle.v[k];
+            contacts->jacobian[c](1, k) = cp[c].centre[1].v[k];
+          }
+          contacts->position[c] = Vec2<T>(cp[c].centre[0].a, cp[c].centre[1].a - T(r));
+          contacts->bias[c] = Vec2<T>(T(0.0), T(0.0));
+        }
+      }
+    }
+  }
+
+  // Solves  x = u + M^-1 A^T lambda,  A x + c = 0  for the contacts in `set` (A: their stacked
+  // Jacobians, c: their stacked `bias` or zero). Writes x and lambda (zero outside `set`).
+  // Returns false if A M^-1 A^T is not positive definite.
+  template <typename T>
+  static bool SolveConstrained(const Eigen::LLT<MatrixQ<T>>& llt, const ContactKinematics<T>& ck,
+                               ContactSet set, const VectorQ<T>& u, const ContactVectors<T>* bias,
+                               VectorQ<T>* x, ContactVectors<T>* lambda) {
+    for (int c = 0; c < kNc; ++c) (*lambda)[c] = Vec2<T>(T(0.0), T(0.0));
+    const int k = 2 * set.size();
+    if (k == 0) {
+      *x = u;
+      return true;
+    }
+    constexpr int kMax = 2 * (kNc > 0 ? kNc : 1);
+    Eigen::Matrix<T, Eigen::Dynamic, kNq, 0, kMax, kNq> A(k, kNq);
+    Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMax, 1> rhs(k);
+    int row = 0;
+    for (int c = 0; c < kNc; ++c) {
+      if (!set.contains(c)) continue;
+      A.template middleRows<2>(row) = ck.jacobian[c];
+      rhs.template segment<2>(row) = -(ck.jacobian[c] * u);
+      if (bias) rhs.template segment<2>(row) -= (*bias)[c];
+      row += 2;
+    }
+    const Eigen::Matrix<T, kNq, Eigen::Dynamic, 0, kNq, kMax> MinvAt = llt.solve(A.transpose());
+    const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax> S = A * MinvAt;
+    Eigen::LLT<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>> sllt(S);
+    if (sllt.info() != Eigen::Success) return false;
+    const Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMax, 1> lam = sllt.solve(rhs);
+    *x = u + MinvAt * lam;
+    row = 0;
+    for (int c = 0; c < kNc; ++c) {
+      if (!set.contains(c)) continue;
+      (*lambda)[c] = lam.template segment<2>(row);
+      row += 2;
+    }
+    return true;
+  }
+
+  // Complementarity (eq. 1.8b) for the optional contacts: those kept must push, those released
+  // must separate.
+  template <typename T>
+  static bool Consistent(const ContactKinematics<T>& ck, ContactSet optional, ContactSet set,
+                         const ImpactResult<T>* r, double vscale) {
+    double lscale = 0;
+    for (int c = 0; c < kNc; ++c) {
+      lscale = std::fmax(lscale, std::fmax(std::fabs(ScalarValue(r->impulse[c][0])),
+                                           std::fabs(ScalarValue(r->impulse[c][1]))));
+    }
+    for (int c = 0; c < kNc; ++c) {
+      if (!optional.contains(c)) continue;
+      if (set.contains(c)) {
+        if (ScalarValue(r->impulse[c][1]) < -kComplementarityTolerance * lscale) return false;
+      } else {
+        const T vy = ck.jacobian[c].row(1).dot(r->dq_plus);
+        if (ScalarValue(vy) < -kComplementarityTolerance * vscale) return false;
+      }
+    }
+    return true;
+  }
+
+  K k_;
+};
+
+}  // namespace hybridgait::multibody

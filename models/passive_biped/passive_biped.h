@@ -1,0 +1,206 @@
+// passive_biped: Remy's Passive Dynamic Biped (C. D. Remy, K. Buffinton, R. Siegwart, "A MATLAB
+// Framework for Gait Creation", IROS 2011), per the specification ../shared/models/passive_biped.md
+// (see README.md beside this file): a point-mass hip and two rigid legs with rolling circular feet
+// on a slope (gravity rotated by `slope`), built with the multibody layer.
+//
+// Continuous states y = (gamma, dgamma, alpha, dalpha): stance-leg angle from the vertical, its
+// rate, inter-leg angle (swing relative to stance), its rate. No discrete states. Parameters p =
+// (slope, l_0, m1, m2, l2x, l2y, rFoot, j2), normalized units (l_0, total mass, g).
+// One event, `touchdown` (rising): value touchdown_height - h_c, armed while alpha > 0, where h_c
+// is the swing-foot height. Its jump map (plastic impact of the swing foot in floating-base
+// coordinates, legs swapped) ends the stride.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "hybridgait/core/model_impl.h"
+#include "hybridgait/multibody/multibody.h"
+
+namespace hybridgait {
+
+namespace passive_biped {
+
+enum State : int { kGamma = 0, kDGamma = 1, kAlpha = 2, kDAlpha = 3 };
+enum Param : int { kSlope = 0, kL0, kM1, kM2, kL2x, kL2y, kRFoot, kJ2, kNumParams };
+
+// Bodies (hip, stance leg, swing leg) and contacts (stance foot, swing foot) for a hip at H and
+// leg angles gamma (stance) and gamma + alpha (swing), from the downward vertical.
+template <typename S>
+void Geometry(const multibody::Vec2<S>& H, const S& gamma, const S& alpha, const double* p,
+              multibody::Pose<S>* bodies, multibody::ContactPoint<S>* contacts) {
+  using multibody::DownAxis;
+  using multibody::DownAxisNormal;
+  const S theta_sw = gamma + alpha;
+  if (bodies) {
+    bodies[0].position = H;
+    bodies[0].angle = multibody::Lift<S>(0.0);
+    bodies[1].position = H + p[kL2x] * DownAxis(gamma) + p[kL2y] * DownAxisNormal(gamma);
+    bodies[1].angle = gamma;
+    bodies[2].position = H + p[kL2x] * DownAxis(theta_sw) + p[kL2y] * DownAxisNormal(theta_sw);
+    bodies[2].angle = theta_sw;
+  }
+  if (contacts) {
+    const double rho = p[kL0] - p[kRFoot];
+    contacts[0].centre = H + rho * DownAxis(gamma);
+    contacts[0].angle = gamma;
+    contacts[0].radius = p[kRFoot];
+    contacts[1].centre = H + rho * DownAxis(theta_sw);
+    contacts[1].angle = theta_sw;
+    contacts[1].radius = p[kRFoot];
+  }
+}
+
+inline void Inertias(const double* p, multibody::BodyInertia* b) {
+  b[0] = {p[kM1], 0.0};
+  b[1] = {p[kM2], p[kJ2]};
+  b[2] = {p[kM2], p[kJ2]};
+}
+inline Eigen::Vector2d Gravity(const double* p) {
+  return Eigen::Vector2d(std::sin(p[kSlope]), -std::cos(p[kSlope]));
+}
+
+// Stance phase in minimal coordinates q = (gamma, alpha): the stance foot rolls without slipping,
+// so its centre is at (-rFoot gamma, rFoot) and the hip at that centre minus rho e(gamma).
+struct StanceMechanism : multibody::Mechanism<2, 3, 2> {
+  void Inertias(const double* p, multibody::BodyInertia* b) const { passive_biped::Inertias(p, b); }
+  Eigen::Vector2d Gravity(const double* p) const { return passive_biped::Gravity(p); }
+  template <typename S>
+  static multibody::Vec2<S> Hip(const S& gamma, const double* p) {
+    using std::cos;
+    using std::sin;
+    const double r = p[kRFoot], rho = p[kL0] - p[kRFoot];
+    return multibody::Vec2<S>(-r * gamma - rho * sin(gamma), r + rho * cos(gamma));
+  }
+  template <typename S>
+  void Bodies(const S* q, const double* p, multibody::Pose<S>* b) const {
+    Geometry<S>(Hip(q[0], p), q[0], q[1], p, b, nullptr);
+  }
+  template <typename S>
+  void Contacts(const S* q, const double* p, multibody::ContactPoint<S>* c) const {
+    Geometry<S>(Hip(q[0], p), q[0], q[1], p, nullptr, c);
+  }
+};
+
+// Floating base q_f = (x_H, y_H, gamma, alpha), for the impact (spec section 7).
+struct FloatingMechanism : multibody::Mechanism<4, 3, 2> {
+  void Inertias(const double* p, multibody::BodyInertia* b) const { passive_biped::Inertias(p, b); }
+  Eigen::Vector2d Gravity(const double* p) const { return passive_biped::Gravity(p); }
+  template <typename S>
+  void Bodies(const S* q, const double* p, multibody::Pose<S>* b) const {
+    Geometry<S>(multibody::Vec2<S>(q[0], q[1]), q[2], q[3], p, b, nullptr);
+  }
+  template <typename S>
+  void Contacts(const S* q, const double* p, multibody::ContactPoint<S>* c) const {
+    Geometry<S>(multibody::Vec2<S>(q[0], q[1]), q[2], q[3], p, nullptr, c);
+  }
+};
+
+// Intermediate values of the touchdown jump map (spec section 7), for checks.
+template <typename T>
+struct Touchdown {
+  Eigen::Matrix<T, 4, 1> q_f;         // (x_H, y_H, gamma+, alpha+), x-origin of the old stride
+  Eigen::Matrix<T, 4, 1> dq_f_minus;  // pre-impact velocities, new labelling
+  Eigen::Matrix<T, 4, 1> dq_f_plus;
+  Eigen::Matrix<T, 2, 1> lambda;      // impulse on the new stance foot
+  Eigen::Matrix<T, 4, 1> y_plus;
+  multibody::ImpactStatus status = multibody::ImpactStatus::kOk;
+};
+
+}  // namespace passive_biped
+
+struct PassiveBipedOptions {
+  // Touchdown fires when the swing-foot height h_c falls through this value [l_0]. 0 (default):
+  // the event -h_c. -1e-12 reproduces the Python port's -(h_c + 1e-12); +1e-12 Remy's 2020
+  // framework's -h_c + 1e-12.
+  double touchdown_height = 0;
+  bool IsValid(std::string* why) const;
+};
+
+class PassiveBiped final : public ModelImpl<PassiveBiped, 4, 1> {
+ public:
+  using Stance = multibody::Multibody<passive_biped::StanceMechanism>;
+  using Floating = multibody::Multibody<passive_biped::FloatingMechanism>;
+
+  // Throws InvalidArgument if !options.IsValid().
+  explicit PassiveBiped(PassiveBipedOptions options = {});
+
+  void CheckParameters(const double* p) const override;
+  std::optional<double> MechanicalEnergy(const double* y, const double* z,
+                                         const double* p) const override;
+  // Distance the hip advances in a stride of a periodic gait: the shift of the x-origin at the
+  // leg swap, x_H(gamma-) - x_H(gamma- + alpha-) [l_0].
+  std::optional<double> StrideLength(const double* y_minus, const double* z_minus,
+                                     const double* p) const override;
+
+  const Stance& stance() const { return stance_; }
+  const Floating& floating() const { return floating_; }
+  const PassiveBipedOptions& options() const { return options_; }
+
+  template <typename T>
+  void Flow(double /*t*/, const T* y, const double* /*z*/, const double* p, T* dydt) const {
+    using namespace passive_biped;
+    const T q[2] = {y[kGamma], y[kAlpha]};
+    const T dq[2] = {y[kDGamma], y[kDAlpha]};
+    Eigen::Matrix<T, 2, 2> M;
+    Eigen::Matrix<T, 2, 1> h;
+    stance_.Dynamics(q, dq, p, &M, &h);
+    // 2 x 2 solve by Cramer's rule (M is symmetric positive definite for valid parameters).
+    const T det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
+    dydt[kGamma] = y[kDGamma];
+    dydt[kDGamma] = (M(1, 1) * h[0] - M(0, 1) * h[1]) / det;
+    dydt[kAlpha] = y[kDAlpha];
+    dydt[kDAlpha] = (M(0, 0) * h[1] - M(1, 0) * h[0]) / det;
+  }
+  template <typename T>
+  void Guards(double /*t*/, const T* y, const double* /*z*/, const double* p, T* g) const {
+    const T q[2] = {y[passive_biped::kGamma], y[passive_biped::kAlpha]};
+    g[0] = T(options_.touchdown_height) - stance_.ContactHeight(q, p, 1);
+  }
+  bool Active(int /*event*/, double /*t*/, const double* y, const double* /*z*/,
+              const double* /*p*/) const {
+    return y[passive_biped::kAlpha] > 0;
+  }
+  template <typename T>
+  bool Jump(int /*event*/, double /*t*/, const T* y_minus, const double* /*z_minus*/,
+            const double* p, T* y_plus, double* /*z_plus*/) const {
+    passive_biped::Touchdown<T> td;
+    TouchdownImpact(y_minus, p, &td);
+    for (int i = 0; i < 4; ++i) y_plus[i] = td.y_plus[i];
+    return true;
+  }
+
+  // The touchdown jump map with its intermediate values (spec section 7). On a failed impact
+  // solve (never for valid parameters) y_plus is NaN and status says why.
+  template <typename T>
+  void TouchdownImpact(const T* y, const double* p, passive_biped::Touchdown<T>* td) const {
+    using namespace passive_biped;
+    const T q[2] = {y[kGamma], y[kAlpha]};
+    const T dq[2] = {y[kDGamma], y[kDAlpha]};
+    std::array<Stance::BodyMotion<T>, 3> bodies;
+    stance_.Bodies(q, dq, p, &bodies);  // hip velocity from the rolling of the old stance foot
+    td->q_f << bodies[0].position[0], bodies[0].position[1], y[kGamma] + y[kAlpha], -y[kAlpha];
+    td->dq_f_minus << bodies[0].velocity[0], bodies[0].velocity[1], y[kDGamma] + y[kDAlpha],
+        -y[kDAlpha];
+    Floating::ImpactResult<T> impact;
+    // The new stance foot (contact 0 in the new labelling) strikes; the trailing foot is released
+    // without a check (spec section 7: no complementarity in this model).
+    td->status = floating_.Impact(td->q_f.data(), td->dq_f_minus.data(), p,
+                                  multibody::ContactSet::Of({0}), multibody::ContactSet(), &impact);
+    td->dq_f_plus = impact.dq_plus;
+    td->lambda = impact.impulse[0];
+    td->y_plus << td->q_f[2], td->dq_f_plus[2], td->q_f[3], td->dq_f_plus[3];
+    if (td->status != multibody::ImpactStatus::kOk) {
+      for (int i = 0; i < 4; ++i) td->y_plus[i] = T(std::nan(""));
+    }
+  }
+
+ private:
+  PassiveBipedOptions options_;
+  Stance stance_;
+  Floating floating_;
+};
+
+}  // namespace hybridgait
