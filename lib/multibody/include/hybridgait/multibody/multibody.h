@@ -41,14 +41,14 @@ namespace hybridgait::multibody {
 
 enum class SolveStatus {
   kOk,
-  kSingular,           // M or the contact matrix J M^-1 J^T is not positive definite
+  kSingular,           // M is not positive definite, or the closed contacts' constraints conflict
   kInvalidContactSet,  // the set names a contact index >= NC
 };
 const char* ToString(SolveStatus s);  // "ok", "singular", "invalid_contact_set"
 
 enum class ImpactStatus {
   kOk,
-  kSingular,             // M or J M^-1 J^T of a candidate contact set is not positive definite
+  kSingular,             // M is not positive definite, or no candidate set's constraints can be met
   kNoConsistentSet,      // no contact set satisfies the complementarity conditions (numerically)
   kInvalidContactSet,    // a set names a contact index >= NC
 };
@@ -192,18 +192,22 @@ class Multibody {
   MatrixQ<T> CoriolisMatrix(const T* q, const T* dq, const double* p) const {
     MatrixQ<T> M, C;
     VectorQ<T> h;
-    Dynamics(q, dq, p, &M, &h, nullptr, &C);
+    Dynamics<T>(q, dq, p, &M, &h, nullptr, &C);
     return C;
   }
 
-  // Unconstrained accelerations ddq = M^-1 h. Returns kSingular if M is not positive definite.
+  // Unconstrained accelerations ddq = M^-1 h. Returns kSingular (and NaN accelerations) if M is
+  // not positive definite.
   template <typename T>
   SolveStatus Accelerations(const T* q, const T* dq, const double* p, VectorQ<T>* ddq) const {
     MatrixQ<T> M;
     VectorQ<T> h;
     Dynamics(q, dq, p, &M, &h);
     Eigen::LLT<MatrixQ<T>> llt(M);
-    if (llt.info() != Eigen::Success) return SolveStatus::kSingular;
+    if (llt.info() != Eigen::Success) {
+      ddq->setConstant(T(std::nan("")));
+      return SolveStatus::kSingular;
+    }
     *ddq = llt.solve(h);
     return SolveStatus::kOk;
   }
@@ -212,10 +216,12 @@ class Multibody {
   //   M ddq = h + sum_{c in closed} J_c^T lambda_c,   J_c ddq + dJ_c/dt dq = 0.
   // Writes ddq and the contact forces lambda (the ground's force on each contact [force]; zero
   // for open contacts). A closed contact whose lambda_y becomes negative wants to lift off: use it
-  // as a lift-off event function.
+  // as a lift-off event function. On failure ddq and lambda are NaN.
   template <typename T>
   SolveStatus ConstrainedDynamics(const T* q, const T* dq, const double* p, ContactSet closed,
                                   VectorQ<T>* ddq, ContactVectors<T>* lambda) const {
+    ddq->setConstant(T(std::nan("")));
+    for (int c = 0; c < kNc; ++c) (*lambda)[c].setConstant(T(std::nan("")));
     if (!ValidSet(closed)) return SolveStatus::kInvalidContactSet;
     MatrixQ<T> M;
     VectorQ<T> h;
@@ -428,7 +434,9 @@ class Multibody {
 
   // Solves  x = u + M^-1 A^T lambda,  A x + c = 0  for the contacts in `set` (A: their stacked
   // Jacobians, c: their stacked `bias` or zero). Writes x and lambda (zero outside `set`).
-  // Returns false if A M^-1 A^T is not positive definite.
+  // Redundant constraints (a flat bar with both ends down) make S = A M^-1 A^T only positive
+  // semidefinite: the pivoted LDLT then picks one of the equivalent lambda, and x is still unique.
+  // Returns false if the constraints cannot be met (residual check) or S is not semidefinite.
   template <typename T>
   static bool SolveConstrained(const Eigen::LLT<MatrixQ<T>>& llt, const ContactKinematics<T>& ck,
                                ContactSet set, const VectorQ<T>& u, const ContactVectors<T>* bias,
@@ -452,10 +460,16 @@ class Multibody {
     }
     const Eigen::Matrix<T, kNq, Eigen::Dynamic, 0, kNq, kMax> MinvAt = llt.solve(A.transpose());
     const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax> S = A * MinvAt;
-    Eigen::LLT<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>> sllt(S);
-    if (sllt.info() != Eigen::Success) return false;
-    const Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMax, 1> lam = sllt.solve(rhs);
+    Eigen::LDLT<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>> ldlt(S);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+    const Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMax, 1> lam = ldlt.solve(rhs);
     *x = u + MinvAt * lam;
+    // Constraint residual A x + c (= S lam - rhs): large only if the constraints are inconsistent.
+    double scale = 0, residual = 0;
+    for (int i = 0; i < k; ++i) scale = std::fmax(scale, std::fabs(ScalarValue(rhs[i])));
+    const Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMax, 1> res = S * lam - rhs;
+    for (int i = 0; i < k; ++i) residual = std::fmax(residual, std::fabs(ScalarValue(res[i])));
+    if (!(residual <= 1e-9 * scale + 1e-13)) return false;
     row = 0;
     for (int c = 0; c < kNc; ++c) {
       if (!set.contains(c)) continue;
