@@ -2,6 +2,9 @@
 # registry that names them (BuiltinModels()).
 add_library(hybridgait_models
   builtin_models.cc
+  bouncing_ball/bouncing_ball.cc
+  rimless_wheel/rimless_wheel.cc
+  simplest_walker/simplest_walker.cc
   passive_biped/passive_biped.cc
   compass_gait/compass_gait.cc
 )
