@@ -7,3 +7,8 @@ hybridgait_add_gtest(passive_biped_test
 hybridgait_add_gtest(compass_gait_test
   SOURCES compass_gait_test.cc
   LIBS hybridgait::models)
+if(TARGET hybridgait_sim)
+  hybridgait_add_gtest(walkers_sim_test
+    SOURCES walkers_sim_test.cc
+    LIBS hybridgait::models hybridgait::sim)
+endif()

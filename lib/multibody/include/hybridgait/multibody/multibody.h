@@ -276,6 +276,9 @@ class Multibody {
   ImpactStatus Impact(const T* q, const T* dq_minus, const double* p, ContactSet closing,
                       ContactSet closed_before, ImpactResult<T>* out) const {
     out->status = ImpactStatus::kOk;
+    out->dq_plus.setConstant(T(std::nan("")));  // stays NaN on failure
+    for (int c = 0; c < kNc; ++c) out->impulse[c] = Vec2<T>(T(0.0), T(0.0));
+    out->closed_after = ContactSet();
     if (!ValidSet(closing) || !ValidSet(closed_before)) {
       return out->status = ImpactStatus::kInvalidContactSet;
     }
