@@ -10,7 +10,7 @@
 // their rates [rad, rad/s]. Parameters p = (m, mh, a, b, g, slope) [kg, kg, m, m, m/s^2, rad].
 // One event, `heelstrike` (rising): theta_st + theta_sw, armed while theta_st > theta_sw (swing
 // leg in front); there the swing-foot height l (cos theta_st - cos theta_sw) is zero. Its jump map
-// (plastic impact at the swing foot, trailing foot released by complementarity, legs swap) ends
+// (plastic impact at the swing foot, trailing foot released, legs swap) ends
 // the stride. Foot scuffing at mid-swing is ignored, as in the references.
 #pragma once
 
@@ -34,11 +34,12 @@ enum Param : int { kM = 0, kMh, kA, kB, kG, kSlope, kNumParams };
 template <typename S>
 void Geometry(const multibody::Vec2<S>& F, const S& theta_st, const S& theta_sw, const double* p,
               multibody::Pose<S>* bodies, multibody::ContactPoint<S>* contacts) {
-  using std::cos;
-  using std::sin;
   const double l = p[kA] + p[kB];
-  const multibody::Vec2<S> up_st(sin(theta_st), cos(theta_st));  // foot-to-hip, stance leg
-  const multibody::Vec2<S> up_sw(sin(theta_sw), cos(theta_sw));  // foot-to-hip, swing leg
+  S s_st, c_st, s_sw, c_sw;
+  multibody::SinCos(theta_st, &s_st, &c_st);
+  multibody::SinCos(theta_sw, &s_sw, &c_sw);
+  const multibody::Vec2<S> up_st(s_st, c_st);  // foot-to-hip, stance leg
+  const multibody::Vec2<S> up_sw(s_sw, c_sw);  // foot-to-hip, swing leg
   const multibody::Vec2<S> hip = F + l * up_st;
   if (bodies) {
     bodies[0].position = F + p[kA] * up_st;
@@ -158,9 +159,12 @@ class CompassGait final : public ModelImpl<CompassGait, 4, 1> {
     return true;
   }
 
-  // The heelstrike jump map with its intermediate values. The swing foot (contact 1) strikes;
-  // the stance foot (contact 0) was closed and obeys complementarity (it is released when its
-  // impulse would pull). On a failed solve y_plus is NaN and status says why.
+  // The heelstrike jump map with its intermediate values. The swing foot (contact 1) strikes and
+  // the trailing foot (contact 0) is released without interaction, as in Goswami et al. (so the
+  // map is smooth everywhere, also off the guard). That the release is physically consistent -
+  // the trailing foot's impulse would pull, and released it lifts off - is what the layer's
+  // complementarity solve finds on guard states (tests/multibody/compass_gait_test.cc).
+  // On a failed solve y_plus is NaN and status says why.
   template <typename T>
   void HeelstrikeImpact(const T* y, const double* p, compass_gait::Heelstrike<T>* hs) const {
     using namespace compass_gait;
@@ -168,8 +172,7 @@ class CompassGait final : public ModelImpl<CompassGait, 4, 1> {
     hs->dq_f_minus << T(0.0), T(0.0), y[kDThetaSt], y[kDThetaSw];
     Floating::ImpactResult<T> impact;
     hs->status = floating_.Impact(q_f.data(), hs->dq_f_minus.data(), p,
-                                  multibody::ContactSet::Of({1}), multibody::ContactSet::Of({0}),
-                                  &impact);
+                                  multibody::ContactSet::Of({1}), multibody::ContactSet(), &impact);
     hs->dq_f_plus = impact.dq_plus;
     hs->impulse = {impact.impulse[0], impact.impulse[1]};
     hs->closed_after = impact.closed_after;

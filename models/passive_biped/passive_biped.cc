@@ -93,7 +93,9 @@ std::optional<double> PassiveBiped::StrideLength(const double* y_minus, const do
                                                  const double* p) const {
   using namespace passive_biped;
   const double gamma = y_minus[kGamma], gamma_plus = y_minus[kGamma] + y_minus[kAlpha];
-  return StanceMechanism::Hip(gamma, p)[0] - StanceMechanism::Hip(gamma_plus, p)[0];
+  const Eigen::Vector2d e(std::sin(gamma), -std::cos(gamma)),
+      e_plus(std::sin(gamma_plus), -std::cos(gamma_plus));
+  return StanceMechanism::Hip(gamma, e, p)[0] - StanceMechanism::Hip(gamma_plus, e_plus, p)[0];
 }
 
 }  // namespace hybridgait

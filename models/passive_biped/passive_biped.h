@@ -27,30 +27,40 @@ enum State : int { kGamma = 0, kDGamma = 1, kAlpha = 2, kDAlpha = 3 };
 enum Param : int { kSlope = 0, kL0, kM1, kM2, kL2x, kL2y, kRFoot, kJ2, kNumParams };
 
 // Bodies (hip, stance leg, swing leg) and contacts (stance foot, swing foot) for a hip at H and
-// leg angles gamma (stance) and gamma + alpha (swing), from the downward vertical.
+// leg axes e, n of the stance leg (angle gamma) and the swing leg (angle theta_sw = gamma + alpha).
 template <typename S>
-void Geometry(const multibody::Vec2<S>& H, const S& gamma, const S& alpha, const double* p,
+void Geometry(const multibody::Vec2<S>& H, const S& gamma, const S& theta_sw,
+              const multibody::Vec2<S>& e_st, const multibody::Vec2<S>& n_st,
+              const multibody::Vec2<S>& e_sw, const multibody::Vec2<S>& n_sw, const double* p,
               multibody::Pose<S>* bodies, multibody::ContactPoint<S>* contacts) {
-  using multibody::DownAxis;
-  using multibody::DownAxisNormal;
-  const S theta_sw = gamma + alpha;
   if (bodies) {
     bodies[0].position = H;
     bodies[0].angle = multibody::Lift<S>(0.0);
-    bodies[1].position = H + p[kL2x] * DownAxis(gamma) + p[kL2y] * DownAxisNormal(gamma);
+    bodies[1].position = H + p[kL2x] * e_st + p[kL2y] * n_st;
     bodies[1].angle = gamma;
-    bodies[2].position = H + p[kL2x] * DownAxis(theta_sw) + p[kL2y] * DownAxisNormal(theta_sw);
+    bodies[2].position = H + p[kL2x] * e_sw + p[kL2y] * n_sw;
     bodies[2].angle = theta_sw;
   }
   if (contacts) {
     const double rho = p[kL0] - p[kRFoot];
-    contacts[0].centre = H + rho * DownAxis(gamma);
+    contacts[0].centre = H + rho * e_st;
     contacts[0].angle = gamma;
     contacts[0].radius = p[kRFoot];
-    contacts[1].centre = H + rho * DownAxis(theta_sw);
+    contacts[1].centre = H + rho * e_sw;
     contacts[1].angle = theta_sw;
     contacts[1].radius = p[kRFoot];
   }
+}
+
+// Geometry from a hip position function: the stance mechanism's hip depends on gamma's axis.
+template <typename S, typename HipFn>
+void EvaluateGeometry(const S& gamma, const S& alpha, HipFn hip, const double* p,
+                      multibody::Pose<S>* bodies, multibody::ContactPoint<S>* contacts) {
+  const S theta_sw = gamma + alpha;
+  multibody::Vec2<S> e_st, n_st, e_sw, n_sw;
+  multibody::DownAxes(gamma, &e_st, &n_st);
+  multibody::DownAxes(theta_sw, &e_sw, &n_sw);
+  Geometry<S>(hip(e_st), gamma, theta_sw, e_st, n_st, e_sw, n_sw, p, bodies, contacts);
 }
 
 inline void Inertias(const double* p, multibody::BodyInertia* b) {
@@ -67,20 +77,21 @@ inline Eigen::Vector2d Gravity(const double* p) {
 struct StanceMechanism : multibody::Mechanism<2, 3, 2> {
   void Inertias(const double* p, multibody::BodyInertia* b) const { passive_biped::Inertias(p, b); }
   Eigen::Vector2d Gravity(const double* p) const { return passive_biped::Gravity(p); }
+  // Hip position: stance-foot centre (-rFoot gamma, rFoot) minus rho e(gamma).
   template <typename S>
-  static multibody::Vec2<S> Hip(const S& gamma, const double* p) {
-    using std::cos;
-    using std::sin;
+  static multibody::Vec2<S> Hip(const S& gamma, const multibody::Vec2<S>& e_st, const double* p) {
     const double r = p[kRFoot], rho = p[kL0] - p[kRFoot];
-    return multibody::Vec2<S>(-r * gamma - rho * sin(gamma), r + rho * cos(gamma));
+    return multibody::Vec2<S>(-r * gamma - rho * e_st[0], r - rho * e_st[1]);
   }
   template <typename S>
   void Bodies(const S* q, const double* p, multibody::Pose<S>* b) const {
-    Geometry<S>(Hip(q[0], p), q[0], q[1], p, b, nullptr);
+    EvaluateGeometry<S>(q[0], q[1], [&](const multibody::Vec2<S>& e) { return Hip(q[0], e, p); },
+                        p, b, nullptr);
   }
   template <typename S>
   void Contacts(const S* q, const double* p, multibody::ContactPoint<S>* c) const {
-    Geometry<S>(Hip(q[0], p), q[0], q[1], p, nullptr, c);
+    EvaluateGeometry<S>(q[0], q[1], [&](const multibody::Vec2<S>& e) { return Hip(q[0], e, p); },
+                        p, nullptr, c);
   }
 };
 
@@ -90,11 +101,13 @@ struct FloatingMechanism : multibody::Mechanism<4, 3, 2> {
   Eigen::Vector2d Gravity(const double* p) const { return passive_biped::Gravity(p); }
   template <typename S>
   void Bodies(const S* q, const double* p, multibody::Pose<S>* b) const {
-    Geometry<S>(multibody::Vec2<S>(q[0], q[1]), q[2], q[3], p, b, nullptr);
+    const multibody::Vec2<S> H(q[0], q[1]);
+    EvaluateGeometry<S>(q[2], q[3], [&](const multibody::Vec2<S>&) { return H; }, p, b, nullptr);
   }
   template <typename S>
   void Contacts(const S* q, const double* p, multibody::ContactPoint<S>* c) const {
-    Geometry<S>(multibody::Vec2<S>(q[0], q[1]), q[2], q[3], p, nullptr, c);
+    const multibody::Vec2<S> H(q[0], q[1]);
+    EvaluateGeometry<S>(q[2], q[3], [&](const multibody::Vec2<S>&) { return H; }, p, nullptr, c);
   }
 };
 

@@ -12,3 +12,8 @@ if(TARGET hybridgait_sim)
     SOURCES walkers_sim_test.cc
     LIBS hybridgait::models hybridgait::sim)
 endif()
+if(TARGET hybridgait_cycles)
+  hybridgait_add_gtest(walkers_cycles_test
+    SOURCES walkers_cycles_test.cc
+    LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
+endif()

@@ -95,10 +95,22 @@ TEST(CompassGait, HeelstrikeMatchesGoswamiImpactAndReleasesTheTrailingFoot) {
       EXPECT_NEAR(hs.y_plus[kDThetaSt], goswami[1], 1e-13 * (1 + goswami.norm()));
       EXPECT_DOUBLE_EQ(hs.y_plus[kThetaSt], sw);  // legs swap
       EXPECT_DOUBLE_EQ(hs.y_plus[kThetaSw], st);
-      // Complementarity released the old stance foot (contact 0): zero impulse, and it lifts off.
-      EXPECT_FALSE(hs.closed_after.contains(0));
+      // The jump map releases the trailing foot (contact 0) outright. The layer's complementarity
+      // solve, with that foot declared on the ground before, agrees: holding it would need a
+      // pulling impulse, so it is released with zero impulse and lifts off.
+      {
+        const double qf0[4] = {0, 0, st, sw};
+        CompassGait::Floating::ImpactResult<double> lcp;
+        ASSERT_EQ(model.floating().Impact(qf0, hs.dq_f_minus.data(), p.data(),
+                                          multibody::ContactSet::Of({1}),
+                                          multibody::ContactSet::Of({0}), &lcp),
+                  multibody::ImpactStatus::kOk);
+        EXPECT_FALSE(lcp.closed_after.contains(0));
+        EXPECT_TRUE(lcp.closed_after.contains(1));
+        EXPECT_EQ(lcp.impulse[0], Eigen::Vector2d::Zero());
+        EXPECT_LT((lcp.dq_plus - hs.dq_f_plus).cwiseAbs().maxCoeff(), 1e-15);
+      }
       EXPECT_TRUE(hs.closed_after.contains(1));
-      EXPECT_EQ(hs.impulse[0], Eigen::Vector2d::Zero());
       EXPECT_GT(hs.dq_f_plus[1], 0.0);  // old stance foot moves up
       EXPECT_GT(hs.impulse[1][1], 0.0);  // the ground pushes the striking foot
       // Angular momentum about the striking foot is conserved.

@@ -24,6 +24,8 @@
 // S is double, ceres::Jet<T, K> or a nested Jet: write the kinematics with + - * / (also with
 // double constants and parameters), sin, cos, exp, sqrt, atan2 and Eigen fixed-size vectors; never
 // branch on a scalar except through hybridgait::ScalarValue(). The functions must not allocate.
+// Use SinCos() (or DownAxes()) once per angle rather than sin and cos separately: the kinematics
+// run with nested Jets, where every separate sin or cos costs four libm calls.
 //
 // Contacts are with the level ground y = 0. A contact is a disk of radius r rolling without
 // slipping (r = 0: a point foot). Its contact point is the bottom of the disk, centre - (0, r), and
@@ -31,10 +33,12 @@
 // rate of the disk orientation; the layer builds the contact Jacobian from that.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <initializer_list>
 
 #include <Eigen/Core>
+#include <ceres/jet.h>
 
 #include "hybridgait/multibody/nested_jet.h"
 
@@ -64,19 +68,47 @@ struct ContactPoint {
   double radius = 0;  // [length]
 };
 
+// sin and cos of x together, for double, Jets and nested Jets. For a Jet, sin and cos of the real
+// part are computed once and shared (Ceres's sin and cos of a nested Jet each evaluate both of
+// them at every level), which is what makes kinematics through nested Jets cheap: write
+// kinematics with one SinCos per angle.
+inline void SinCos(double x, double* s, double* c) {
+  *s = std::sin(x);
+  *c = std::cos(x);
+}
+template <typename T, int N>
+void SinCos(const ceres::Jet<T, N>& x, ceres::Jet<T, N>* s, ceres::Jet<T, N>* c) {
+  T sa, ca;
+  SinCos(x.a, &sa, &ca);
+  for (int i = 0; i < N; ++i) {
+    s->v[i] = ca * x.v[i];
+    c->v[i] = -(sa * x.v[i]);
+  }
+  s->a = sa;
+  c->a = ca;
+}
+
 // Unit vector of direction theta from the downward vertical, e(theta) = (sin theta, -cos theta),
 // and its normal n(theta) = (cos theta, sin theta): a common way to write a leg's axis.
 template <typename S>
 Vec2<S> DownAxis(const S& theta) {
-  using std::cos;
-  using std::sin;
-  return Vec2<S>(sin(theta), -cos(theta));
+  S s, c;
+  SinCos(theta, &s, &c);
+  return Vec2<S>(s, -c);
 }
 template <typename S>
 Vec2<S> DownAxisNormal(const S& theta) {
-  using std::cos;
-  using std::sin;
-  return Vec2<S>(cos(theta), sin(theta));
+  S s, c;
+  SinCos(theta, &s, &c);
+  return Vec2<S>(c, s);
+}
+// Both at once (one SinCos).
+template <typename S>
+void DownAxes(const S& theta, Vec2<S>* e, Vec2<S>* n) {
+  S s, c;
+  SinCos(theta, &s, &c);
+  *e = Vec2<S>(s, -c);
+  *n = Vec2<S>(c, s);
 }
 
 // Base of every mechanism: the sizes, and defaults for the optional parts.

@@ -467,12 +467,18 @@ class Multibody {
     if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
     const Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMax, 1> lam = ldlt.solve(rhs);
     *x = u + MinvAt * lam;
-    // Constraint residual A x + c (= S lam - rhs): large only if the constraints are inconsistent.
-    double scale = 0, residual = 0;
-    for (int i = 0; i < k; ++i) scale = std::fmax(scale, std::fabs(ScalarValue(rhs[i])));
+    // Constraint residual A x + c (= S lam - rhs), against the backward error of the solve
+    // (|rhs| + |S| |lam|): large only if the constraints are inconsistent, not merely
+    // ill-conditioned (two contacts close together).
+    double scale = 0, residual = 0, s_norm = 0, lam_norm = 0;
     const Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMax, 1> res = S * lam - rhs;
-    for (int i = 0; i < k; ++i) residual = std::fmax(residual, std::fabs(ScalarValue(res[i])));
-    if (!(residual <= 1e-9 * scale + 1e-13)) return false;
+    for (int i = 0; i < k; ++i) {
+      scale = std::fmax(scale, std::fabs(ScalarValue(rhs[i])));
+      residual = std::fmax(residual, std::fabs(ScalarValue(res[i])));
+      lam_norm = std::fmax(lam_norm, std::fabs(ScalarValue(lam[i])));
+      for (int j = 0; j < k; ++j) s_norm = std::fmax(s_norm, std::fabs(ScalarValue(S(i, j))));
+    }
+    if (!(residual <= 1e-9 * (scale + s_norm * lam_norm) + 1e-13)) return false;
     row = 0;
     for (int c = 0; c < kNc; ++c) {
       if (!set.contains(c)) continue;

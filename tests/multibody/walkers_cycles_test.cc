@@ -1,0 +1,87 @@
+// Limit cycles of passive_biped and compass_gait with the cycles layer (Ceres on the stride map),
+// checked independently by re-simulating the cycle stride and, for the compass gait, against the
+// gait the simulation settles onto.
+#include <cmath>
+#include <iostream>
+
+#include <gtest/gtest.h>
+
+#include "compass_gait/compass_gait.h"
+#include "hybridgait/cycles/cycle.h"
+#include "hybridgait/sim/simulator.h"
+#include "passive_biped/passive_biped.h"
+
+namespace hybridgait {
+namespace {
+
+using Vec = Eigen::VectorXd;
+
+int CountKind(const FloquetResult& f, MultiplierKind kind) {
+  int n = 0;
+  for (const auto& m : f.multipliers) n += m.kind == kind;
+  return n;
+}
+
+TEST(PassiveBipedCycle, FoundWithAllStatesFreeAndPeriodic) {
+  const PassiveBiped model;
+  const Vec p = model.DefaultParameters(), y0 = model.DefaultContinuousState();
+  const CycleResult c = FindCycle(model, y0, Vec(0), p);  // section: all four free and periodic
+  ASSERT_TRUE(c.converged()) << ToString(c.status) << ": " << c.message;
+  EXPECT_EQ(c.unknown_names, (std::vector<std::string>{"gamma", "dgamma", "alpha", "dalpha"}));
+  EXPECT_LE(c.residual, 1e-9);
+  using namespace passive_biped;
+  EXPECT_NEAR(c.state[kAlpha], -2 * c.state[kGamma], 1e-9);  // on the post-impact surface
+  // Independent check: one stride from the cycle state through the simulator returns to it.
+  Simulator sim(model);
+  const SimulationResult r = sim.Simulate(c.state, Vec(0), p, 1);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_LT((r.y_final - c.state).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_NEAR(r.t_final, c.stride_time, 1e-8);
+  // Floquet: 4 multipliers. With all four states free the stride map is constant along the flow
+  // (its multiplier 0 there, dP/dy f = 0, is the trivial one); the cycles layer converts to the
+  // fixed-period monodromy matrix and reports that trivial multiplier as the flow direction's 1.
+  ASSERT_TRUE(c.floquet_computed);
+  ASSERT_TRUE(c.floquet.ok()) << c.floquet.message;
+  ASSERT_EQ(c.floquet.multipliers.size(), 4u);
+  EXPECT_EQ(CountKind(c.floquet, MultiplierKind::kFlowDirection), 1);
+  EXPECT_EQ(CountKind(c.floquet, MultiplierKind::kNonTrivial), 3);
+  // Cross-check of the gait's stability by simulation: from a perturbed cycle state the
+  // post-impact states approach the cycle at the rate of the largest multiplier.
+  Vec y_pert = c.state;
+  y_pert[kDGamma] += 1e-4;
+  const SimulationResult rp = sim.Simulate(y_pert, Vec(0), p, 12);
+  ASSERT_TRUE(rp.ok()) << rp.message;
+  const double d0 = (rp.events.y_plus(1) - c.state).norm(), d1 = (rp.y_final - c.state).norm();
+  const double rate = std::pow(d1 / d0, 1.0 / 10);
+  EXPECT_NEAR(rate, c.floquet.max_abs, 0.05);
+  EXPECT_TRUE(c.floquet.stable);
+  ::testing::Test::RecordProperty("max_abs", std::to_string(c.floquet.max_abs));
+  std::cout << "passive_biped cycle: " << c.state.transpose() << ", stride time " << c.stride_time
+            << ", multipliers:";
+  for (const auto& m : c.floquet.multipliers) std::cout << " " << m.value << "(" << ToString(m.kind) << ")";
+  std::cout << "\n";
+}
+
+TEST(CompassGaitCycle, FoundAndMatchesTheGaitTheSimulationSettlesOnto) {
+  const CompassGait model;
+  const Vec p = model.DefaultParameters(), y0 = model.DefaultContinuousState();
+  Simulator sim(model);
+  const SimulationResult settle = sim.Simulate(y0, Vec(0), p, 40);
+  ASSERT_TRUE(settle.ok()) << settle.message;
+  const Vec settled = settle.y_final;
+  const CycleResult c = FindCycle(model, y0, Vec(0), p);
+  ASSERT_TRUE(c.converged()) << ToString(c.status) << ": " << c.message;
+  EXPECT_LT((c.state - settled).cwiseAbs().maxCoeff(), 1e-6);
+  ASSERT_TRUE(c.floquet.ok()) << c.floquet.message;
+  EXPECT_TRUE(c.floquet.stable);
+  EXPECT_LT(c.floquet.max_abs, 1.0);
+  using namespace compass_gait;
+  EXPECT_NEAR(c.state[kThetaSw], -c.state[kThetaSt], 1e-9);
+  std::cout << "compass_gait cycle: " << c.state.transpose() << ", stride time " << c.stride_time
+            << ", multipliers:";
+  for (const auto& m : c.floquet.multipliers) std::cout << " " << m.value << "(" << ToString(m.kind) << ")";
+  std::cout << "\n";
+}
+
+}  // namespace
+}  // namespace hybridgait
