@@ -1,6 +1,8 @@
 #include "builtin_models.h"
 
 #include "bouncing_ball/bouncing_ball.h"
+#include "compass_gait/compass_gait.h"
+#include "passive_biped/passive_biped.h"
 #include "rimless_wheel/rimless_wheel.h"
 #include "simplest_walker/simplest_walker.h"
 
@@ -12,6 +14,8 @@ const ModelRegistry& BuiltinModels() {
     r.Register("bouncing_ball", MakeBouncingBall);
     r.Register("rimless_wheel", MakeRimlessWheel);
     r.Register("simplest_walker", MakeSimplestWalker);
+    r.Register("passive_biped", [] { return std::make_unique<PassiveBiped>(); });
+    r.Register("compass_gait", [] { return std::make_unique<CompassGait>(); });
     return r;
   }();
   return registry;

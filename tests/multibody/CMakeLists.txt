@@ -1,0 +1,19 @@
+hybridgait_add_gtest(multibody_test
+  SOURCES multibody_test.cc
+  LIBS hybridgait::multibody hybridgait_test_alloc_counter)
+hybridgait_add_gtest(passive_biped_test
+  SOURCES passive_biped_test.cc
+  LIBS hybridgait::models hybridgait_test_alloc_counter)
+hybridgait_add_gtest(compass_gait_test
+  SOURCES compass_gait_test.cc
+  LIBS hybridgait::models)
+if(TARGET hybridgait_sim)
+  hybridgait_add_gtest(walkers_sim_test
+    SOURCES walkers_sim_test.cc
+    LIBS hybridgait::models hybridgait::sim)
+endif()
+if(TARGET hybridgait_cycles)
+  hybridgait_add_gtest(walkers_cycles_test
+    SOURCES walkers_cycles_test.cc
+    LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
+endif()
