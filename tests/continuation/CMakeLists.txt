@@ -1,0 +1,3 @@
+hybridgait_add_gtest(continuation_test
+  SOURCES continuation_test.cc
+  LIBS hybridgait::continuation)
