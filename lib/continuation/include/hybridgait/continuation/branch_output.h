@@ -1,0 +1,78 @@
+// Writing and reading continuation branches: CSV (one row per point), the JSON document of the
+// `hybridgait continue` contract (DESIGN.md), which is also the resume format, and an SVG plot.
+//
+// Every Write* function writes atomically: to a temporary file in the same directory, then
+// std::rename over the destination, so a reader never sees a half-written file. They throw
+// InvalidArgument naming the path and the reason when the file cannot be written.
+//
+// (These would live in lib/io, which was not on main when this layer was written; they depend only
+// on Branch, so they can move there unchanged.)
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "hybridgait/continuation/continuation.h"
+
+namespace hybridgait {
+
+// A branch with what the `continue` JSON says about its provenance.
+struct BranchDocument {
+  std::string model;                        // model name ("" for a generic problem)
+  std::map<std::string, double> parameters;  // values of the model's other parameters
+  std::string status;                       // ToString(ContinuationStatus)
+  std::string message;
+  ContinuationCounters counters;
+  Branch branch;
+};
+
+BranchDocument MakeBranchDocument(const ContinuationResult& result, const std::string& model = "",
+                                  const std::map<std::string, double>& parameters = {});
+
+// The `continue` JSON (DESIGN.md):
+// {"model", "parameter", "status", "message", "parameters": {...}, "unknowns": [names],
+//  "parameter_weight", "points": [{"value", "state": {name: value}, "unknowns": {name: value},
+//  "stride_time", "speed", "multipliers": [[re, im], ...], "max_abs_multiplier", "stable",
+//  "arclength", "step", "tangent": [...], "residual", "iterations"}],
+//  "bifurcations": [{"type", "value", "index", "located", "value_low", "value_high", "arclength",
+//  "unknowns": {...}, "multipliers": [...]}], "counters": {...}}
+// Undefined numbers (stride_time of a generic problem, stable without multipliers) are null.
+std::string BranchToJson(const BranchDocument& doc, int indent = 2);
+// Inverse of BranchToJson (fields beyond the contract are optional). Throws InvalidArgument naming
+// the missing or malformed field. `source` names the input in messages (e.g. the file name).
+BranchDocument BranchFromJson(const std::string& text, const std::string& source = "branch JSON");
+
+// CSV, one row per point, header:
+//   index,<parameter>,<state names...>,stride_time,speed,abs_mu_1..abs_mu_K,stable
+// K is the largest number of multipliers of any point; cells that are not defined are empty;
+// stable is "true"/"false" (empty without multipliers). Numbers with 15 significant digits.
+std::string BranchToCsv(const Branch& branch);
+
+struct BranchPlotOptions {
+  // Quantity on the vertical axis of the top panel: "stride_time", "speed" or a state name.
+  // Empty: stride_time if every point has one, else the first state.
+  std::string y;
+  std::string title;  // empty: "<y> along the <parameter> branch"
+  int width = 760;    // [px]
+  int height = 680;   // [px], both panels
+
+  bool IsValid(std::string* why) const;
+};
+
+// Two panels over the parameter: the branch (stable parts solid, unstable dashed, parts without
+// stability information grey) with the bifurcations marked (fold: square, period doubling:
+// triangle, Neimark-Sacker: diamond) and labelled with their parameter value; below, the largest
+// multiplier modulus with the line |mu| = 1. Throws UnknownName if options.y names no quantity,
+// InvalidArgument on an empty branch or invalid options.
+std::string BranchToSvg(const Branch& branch, const BranchPlotOptions& options = {});
+
+void WriteFileAtomically(const std::string& path, const std::string& contents);
+void WriteBranchJson(const std::string& path, const BranchDocument& doc);
+void WriteBranchCsv(const std::string& path, const Branch& branch);
+void WriteBranchSvg(const std::string& path, const Branch& branch,
+                    const BranchPlotOptions& options = {});
+// Reads a file written by WriteBranchJson; throws InvalidArgument if it cannot be read or parsed.
+BranchDocument ReadBranchJson(const std::string& path);
+
+}  // namespace hybridgait
