@@ -172,6 +172,9 @@ std::string BranchToJson(const BranchDocument& doc, int indent) {
     q["value_high"] = f.parameter_high;
     q["arclength"] = f.arclength;
     q["unknowns"] = Named(b.unknown_names, f.x);
+    q["state"] = Named(b.state_names, f.data.state);
+    q["stride_time"] = Number(f.data.stride_time);
+    q["speed"] = Number(f.data.speed);
     q["multipliers"] = Multipliers(f.multipliers);
     bifs.push_back(std::move(q));
   }
@@ -291,6 +294,11 @@ BranchDocument BranchFromJson(const std::string& text, const std::string& source
       if (q.contains("unknowns")) {
         f.x = ReadNamed(q["unknowns"], b.unknown_names, source, where + "unknowns.");
       }
+      if (q.contains("state") && q["state"].is_object() && !q["state"].empty()) {
+        f.data.state = ReadNamed(q["state"], b.state_names, source, where + "state.");
+      }
+      f.data.stride_time = OptionalNumber(q, "stride_time", kNaN, source, where);
+      f.data.speed = OptionalNumber(q, "speed", kNaN, source, where);
       if (q.contains("multipliers")) {
         f.multipliers = ReadMultipliers(q["multipliers"], source, where + "multipliers");
       }
@@ -445,22 +453,27 @@ const char* StrokeOf(Style s) {
   return "";
 }
 
-// Polyline segments of (x, y) with one style per point: the segment between two points takes the
-// style of the point it leaves, split at its middle where the style changes.
+// Line segments through the entries (x, y) with one style per entry: a segment takes the style of
+// its ends, split at its middle where they differ; an entry that is a bifurcation (is_bif) takes
+// the style of its other end, so that the style changes exactly at the bifurcation.
 void DrawStyled(std::ostringstream& os, const Panel& panel, const std::vector<double>& xs,
-                const std::vector<double>& ys, const std::vector<Style>& styles) {
+                const std::vector<double>& ys, const std::vector<Style>& styles,
+                const std::vector<bool>& is_bif) {
+  auto seg = [&](double x0, double y0, double x1, double y1, Style s) {
+    os << "<line x1='" << panel.X(x0) << "' y1='" << panel.Y(y0) << "' x2='" << panel.X(x1)
+       << "' y2='" << panel.Y(y1) << "' " << StrokeOf(s) << " stroke-linecap='round'/>\n";
+  };
   for (size_t k = 0; k + 1 < xs.size(); ++k) {
     if (!std::isfinite(ys[k]) || !std::isfinite(ys[k + 1])) continue;
-    auto seg = [&](double x0, double y0, double x1, double y1, Style s) {
-      os << "<line x1='" << panel.X(x0) << "' y1='" << panel.Y(y0) << "' x2='" << panel.X(x1)
-         << "' y2='" << panel.Y(y1) << "' " << StrokeOf(s) << " stroke-linecap='round'/>\n";
-    };
-    if (styles[k] == styles[k + 1]) {
-      seg(xs[k], ys[k], xs[k + 1], ys[k + 1], styles[k]);
+    Style a = styles[k], b = styles[k + 1];
+    if (is_bif[k]) a = b;
+    if (is_bif[k + 1]) b = a;
+    if (a == b) {
+      seg(xs[k], ys[k], xs[k + 1], ys[k + 1], a);
     } else {
       const double xm = 0.5 * (xs[k] + xs[k + 1]), ym = 0.5 * (ys[k] + ys[k + 1]);
-      seg(xs[k], ys[k], xm, ym, styles[k]);
-      seg(xm, ym, xs[k + 1], ys[k + 1], styles[k + 1]);
+      seg(xs[k], ys[k], xm, ym, a);
+      seg(xm, ym, xs[k + 1], ys[k + 1], b);
     }
   }
 }
@@ -493,8 +506,16 @@ const char* ShortName(BifurcationType t) {
   return "";
 }
 
-// Value of the plotted quantity at a bifurcation: interpolated in arclength between the points
-// around it (the bifurcation itself carries only x and the multipliers).
+// The plotted quantity of a point's data: stride_time, speed or state entry `state_index`.
+double Quantity(const PointData& d, const std::string& y, int state_index) {
+  if (y == "stride_time") return d.stride_time;
+  if (y == "speed") return d.speed;
+  if (state_index >= 0 && state_index < d.state.size()) return d.state(state_index);
+  return kNaN;
+}
+
+// A value interpolated in arclength between the points around s (for bifurcations read from a file
+// without their data).
 double AtArclength(const Branch& b, const std::vector<double>& ys, double s) {
   const auto& pts = b.points;
   for (size_t k = 0; k + 1 < pts.size(); ++k) {
@@ -537,10 +558,7 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
   bool any_mu = false;
   for (const BranchPoint& p : b.points) {
     xs.push_back(p.parameter);
-    double v = kNaN;
-    if (y == "stride_time") v = p.data.stride_time;
-    else if (y == "speed") v = p.data.speed;
-    else if (state_index < p.data.state.size()) v = p.data.state(state_index);
+    const double v = Quantity(p.data, y, state_index);
     ys.push_back(v);
     mus.push_back(p.MaxAbsMultiplier());
     styles.push_back(StyleOf(p));
@@ -555,7 +573,7 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
   mr.Pad();
 
   const double W = options.width, H = options.height;
-  const double left = 86, right = 24, top = 44, gap = 64, bottom = 70;
+  const double left = 86, right = 24, top = 66, gap = 64, bottom = 70;
   const double pw = W - left - right;
   const double ph_total = H - top - gap - bottom;
   const double ph1 = 0.6 * ph_total, ph2 = 0.4 * ph_total;
@@ -574,11 +592,47 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
      << "</text>\n";
   p1.Frame(os, b.parameter, y);
   p2.Frame(os, b.parameter, "max |multiplier|");
-  DrawStyled(os, p1, xs, ys, styles);
-  if (any_mu) {
+  // The drawn curve passes through the located bifurcations: they are inserted between the points
+  // by arclength (a fold lies off the chord of its neighbours).
+  std::vector<double> cx, cy, cm;
+  std::vector<Style> cs;
+  std::vector<bool> cb;
+  {
+    std::vector<const Bifurcation*> bifs;
+    for (const Bifurcation& f : b.bifurcations) bifs.push_back(&f);
+    std::sort(bifs.begin(), bifs.end(), [](const Bifurcation* l, const Bifurcation* r) {
+      return l->arclength < r->arclength;
+    });
+    size_t next = 0;
+    for (size_t k = 0; k < b.points.size(); ++k) {
+      while (next < bifs.size() && k > 0 && bifs[next]->arclength < b.points[k].arclength) {
+        const Bifurcation& f = *bifs[next++];
+        if (f.arclength <= b.points[k - 1].arclength) continue;
+        double fy = Quantity(f.data, y, state_index);
+        if (!std::isfinite(fy)) fy = AtArclength(b, ys, f.arclength);
+        double fm = f.multipliers.size() > 0 ? f.multipliers.cwiseAbs().maxCoeff() : kNaN;
+        if (!std::isfinite(fm)) fm = AtArclength(b, mus, f.arclength);
+        cx.push_back(f.parameter);
+        cy.push_back(fy);
+        cm.push_back(fm);
+        cs.push_back(styles[k]);
+        cb.push_back(true);
+      }
+      cx.push_back(xs[k]);
+      cy.push_back(ys[k]);
+      cm.push_back(mus[k]);
+      cs.push_back(styles[k]);
+      cb.push_back(false);
+    }
+  }
+  DrawStyled(os, p1, cx, cy, cs, cb);
+  if (!any_mu) {
+    os << "<text x='" << left + pw / 2 << "' y='" << top + ph1 + gap + ph2 / 2
+       << "' text-anchor='middle' fill='#777'>no multipliers: the problem gives no stability</text>\n";
+  } else {
     os << "<line x1='" << p2.X(xr.lo) << "' y1='" << p2.Y(1) << "' x2='" << p2.X(xr.hi)
        << "' y2='" << p2.Y(1) << "' stroke='black' stroke-dasharray='2,3'/>\n";
-    DrawStyled(os, p2, xs, mus, styles);
+    DrawStyled(os, p2, cx, cm, cs, cb);
   }
   for (size_t k = 0; k < xs.size(); ++k) {
     if (std::isfinite(ys[k])) {
@@ -586,42 +640,46 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
     }
   }
   for (const Bifurcation& f : b.bifurcations) {
-    const double yv = AtArclength(b, ys, f.arclength);
+    double yv = Quantity(f.data, y, state_index);
+    if (!std::isfinite(yv)) yv = AtArclength(b, ys, f.arclength);
     const double px = p1.X(f.parameter);
     if (std::isfinite(yv)) {
       Marker(os, f.type, px, p1.Y(yv));
-      os << "<text x='" << px + 9 << "' y='" << p1.Y(yv) - 8 << "'>" << ShortName(f.type) << ' '
+      // Labels near the right edge go to the left of the marker, so they stay inside the plot.
+      const bool flip = px > left + 0.8 * pw;
+      os << "<text x='" << (flip ? px - 9 : px + 9) << "' y='" << p1.Y(yv) - 8
+         << "' text-anchor='" << (flip ? "end" : "start") << "'>" << ShortName(f.type) << ' '
          << Fmt(f.parameter, 6) << "</text>\n";
     }
     double mv = f.multipliers.size() > 0 ? f.multipliers.cwiseAbs().maxCoeff() : kNaN;
     if (!std::isfinite(mv)) mv = AtArclength(b, mus, f.arclength);
     if (std::isfinite(mv)) Marker(os, f.type, p2.X(f.parameter), p2.Y(mv));
   }
-  // Legend.
-  const double lx = left + 8, ly = top + 10;
+  // Legend: one row between the title and the top panel.
   os << "<g font-size='11'>\n";
-  auto legend_line = [&](int row, Style s, const char* label) {
-    const double yy = ly + 14 * row;
-    os << "<line x1='" << lx << "' y1='" << yy << "' x2='" << lx + 26 << "' y2='" << yy << "' "
-       << StrokeOf(s) << "/>\n<text x='" << lx + 32 << "' y='" << yy + 4 << "'>" << label
+  double lx = left;
+  const double ly = 46;
+  auto legend_line = [&](Style s, const std::string& label) {
+    os << "<line x1='" << lx << "' y1='" << ly << "' x2='" << lx + 26 << "' y2='" << ly << "' "
+       << StrokeOf(s) << "/>\n<text x='" << lx + 32 << "' y='" << ly + 4 << "'>" << label
        << "</text>\n";
+    lx += 44 + 6.5 * static_cast<double>(label.size());
   };
-  int row = 0;
   if (any_mu) {
-    legend_line(row++, Style::kStable, "stable");
-    legend_line(row++, Style::kUnstable, "unstable");
+    legend_line(Style::kStable, "stable");
+    legend_line(Style::kUnstable, "unstable");
   } else {
-    legend_line(row++, Style::kUnknown, "branch (no stability data)");
+    legend_line(Style::kUnknown, "branch (no stability data)");
   }
   for (BifurcationType t : {BifurcationType::kFold, BifurcationType::kPeriodDoubling,
                             BifurcationType::kNeimarkSacker}) {
     const bool present = std::any_of(b.bifurcations.begin(), b.bifurcations.end(),
                                      [t](const Bifurcation& f) { return f.type == t; });
     if (!present) continue;
-    const double yy = ly + 14 * row++;
-    Marker(os, t, lx + 13, yy);
-    os << "<text x='" << lx + 32 << "' y='" << yy + 4 << "'>" << ShortName(t) << ": " << ToString(t)
-       << "</text>\n";
+    Marker(os, t, lx + 8, ly);
+    const std::string label = std::string(ShortName(t)) + ": " + ToString(t);
+    os << "<text x='" << lx + 20 << "' y='" << ly + 4 << "'>" << label << "</text>\n";
+    lx += 36 + 6.5 * static_cast<double>(label.size());
   }
   os << "</g>\n</svg>\n";
   return os.str();

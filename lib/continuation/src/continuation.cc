@@ -671,6 +671,7 @@ class Tracer {
     if (located) {
       bif.parameter = best.parameter;
       bif.x = best.x;
+      bif.data = best.data;
       bif.multipliers = best.multipliers;
       bif.arclength = pk.arclength + sbest;
     } else {
@@ -678,7 +679,11 @@ class Tracer {
       const double f = fa / (fa - fb);
       const double sc = std::isfinite(f) ? sa + f * (sb - sa) : 0.5 * (sa + sb);
       bif.parameter = qa.parameter + (sc - sa) / (sb - sa) * (qb.parameter - qa.parameter);
-      bif.x = qa.x + (sc - sa) / (sb - sa) * (qb.x - qa.x);
+      const double g = (sc - sa) / (sb - sa);
+      bif.x = qa.x + g * (qb.x - qa.x);
+      bif.data.state = qa.data.state + g * (qb.data.state - qa.data.state);
+      bif.data.stride_time = qa.data.stride_time + g * (qb.data.stride_time - qa.data.stride_time);
+      bif.data.speed = qa.data.speed + g * (qb.data.speed - qa.data.speed);
       bif.multipliers = best.multipliers;
       bif.arclength = pk.arclength + sc;
     }

@@ -126,6 +126,7 @@ struct Bifurcation {
   double parameter = 0;   // lambda at the located point
   int index = 0;          // index of the nearest point of the branch (in arclength)
   Eigen::VectorXd x;      // unknowns at the located point
+  PointData data;         // named state, stride time, speed at the located point
   Eigen::VectorXcd multipliers;  // at the located point (empty without multipliers)
   double arclength = 0;
   // Bracket of the location in lambda; |parameter_high - parameter_low| bounds its error.
