@@ -1,10 +1,7 @@
 # Pseudo-arclength continuation (generic, on ContinuationProblem) with stability and bifurcation
-# detection, branch output (CSV, JSON, SVG), and the limit-cycle adapter on top of
-# hybridgait::cycles when that layer is present.
-find_package(nlohmann_json 3.9 REQUIRED)
-set(_sources src/problem.cc src/continuation.cc src/branch_output.cc)
+# detection, and the limit-cycle adapter over the simulator. Branch output (CSV, JSON, SVG) is in
+# hybridgait::io (io/branch_output.h).
+set(_sources src/problem.cc src/continuation.cc src/limit_cycle_problem.cc)
 hybridgait_add_layer(continuation
   SOURCES ${_sources}
-  PUBLIC_DEPENDS hybridgait::core Eigen3::Eigen Ceres::ceres
-  # Header-only and used only in branch_output.cc: not part of the installed interface.
-  PRIVATE_DEPENDS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  PUBLIC_DEPENDS hybridgait::core hybridgait::sim Eigen3::Eigen Ceres::ceres)

@@ -1,3 +1,3 @@
 hybridgait_add_gtest(continuation_test
   SOURCES continuation_test.cc branch_output_test.cc
-  LIBS hybridgait::continuation)
+  LIBS hybridgait::continuation hybridgait::io)

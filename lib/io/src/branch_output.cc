@@ -1,32 +1,28 @@
-#include "hybridgait/continuation/branch_output.h"
+#include "hybridgait/io/branch_output.h"
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <limits>
 #include <sstream>
 
-#include <unistd.h>
-
-#include <nlohmann/json.hpp>
-
 #include "hybridgait/core/errors.h"
+#include "hybridgait/io/atomic_file.h"
+#include "hybridgait/io/csv.h"
 
 namespace hybridgait {
 
 namespace {
 
-// Ordered, so that states keep their layout order in the file and after reading it back.
-using Json = nlohmann::ordered_json;
-
+// Json is ordered (io/json.h), so states keep their layout order in the file and after reading it
+// back.
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+Json Number(double v) { return JsonNumber(v); }
 
 Json Multipliers(const Eigen::VectorXcd& mu) {
   Json a = Json::array();
@@ -95,7 +91,11 @@ Eigen::VectorXd ReadNamed(const Json& o, const std::vector<std::string>& names,
   return v;
 }
 
-std::string Fmt(double v, int digits = 15) {
+// A CSV cell: empty where the value is not defined.
+std::string Cell(double v) { return std::isfinite(v) ? FormatCsvNumber(v) : std::string(); }
+
+// A number for a plot label.
+std::string Fmt(double v, int digits = 6) {
   if (!std::isfinite(v)) return "";
   std::ostringstream os;
   os << std::setprecision(digits) << v;
@@ -130,7 +130,9 @@ BranchDocument MakeBranchDocument(const ContinuationResult& result, const std::s
   return doc;
 }
 
-std::string BranchToJson(const BranchDocument& doc, int indent) {
+std::string BranchToJson(const BranchDocument& doc) { return DumpJson(BranchToJsonDocument(doc)); }
+
+Json BranchToJsonDocument(const BranchDocument& doc) {
   const Branch& b = doc.branch;
   Json j;
   j["model"] = doc.model;
@@ -187,7 +189,7 @@ std::string BranchToJson(const BranchDocument& doc, int indent) {
                    {"jacobian_evaluations", c.jacobian_evaluations},
                    {"location_corrections", c.location_corrections},
                    {"strides", c.strides}};
-  return j.dump(indent) + "\n";
+  return j;
 }
 
 BranchDocument BranchFromJson(const std::string& text, const std::string& source) {
@@ -332,17 +334,17 @@ std::string BranchToCsv(const Branch& b) {
   os << ",stable\n";
   for (size_t k = 0; k < b.points.size(); ++k) {
     const BranchPoint& p = b.points[k];
-    os << k << ',' << Fmt(p.parameter);
+    os << k << ',' << Cell(p.parameter);
     for (size_t i = 0; i < b.state_names.size(); ++i) {
       os << ',';
       if (static_cast<Eigen::Index>(i) < p.data.state.size()) {
-        os << Fmt(p.data.state(static_cast<Eigen::Index>(i)));
+        os << Cell(p.data.state(static_cast<Eigen::Index>(i)));
       }
     }
-    os << ',' << Fmt(p.data.stride_time) << ',' << Fmt(p.data.speed);
+    os << ',' << Cell(p.data.stride_time) << ',' << Cell(p.data.speed);
     for (Eigen::Index i = 0; i < k_mu; ++i) {
       os << ',';
-      if (i < p.multipliers.size()) os << Fmt(std::abs(p.multipliers(i)));
+      if (i < p.multipliers.size()) os << Cell(std::abs(p.multipliers(i)));
     }
     os << ',' << (p.has_multipliers ? (p.stable ? "true" : "false") : "") << '\n';
   }
@@ -683,39 +685,6 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
   }
   os << "</g>\n</svg>\n";
   return os.str();
-}
-
-void WriteFileAtomically(const std::string& path, const std::string& contents) {
-  namespace fs = std::filesystem;
-  Require(!path.empty(), "WriteFileAtomically: empty output path; give a file name");
-  const fs::path target(path);
-  // The temporary file lives beside the target so that rename() stays within one file system and
-  // replaces the target atomically (POSIX rename(2)).
-  fs::path tmp = target;
-  tmp += ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw InvalidArgument("cannot write '" + path + "': " + std::strerror(errno) +
-                            "; check that the directory exists and is writable");
-    }
-    out << contents;
-    out.flush();
-    if (!out) {
-      const std::string reason = std::strerror(errno);
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InvalidArgument("cannot write '" + path + "': " + reason);
-    }
-  }
-  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw InvalidArgument("cannot write '" + path + "' (rename from its temporary file failed: " +
-                          reason + ")");
-  }
 }
 
 void WriteBranchJson(const std::string& path, const BranchDocument& doc) {

@@ -1,12 +1,9 @@
 // Writing and reading continuation branches: CSV (one row per point), the JSON document of the
 // `hybridgait continue` contract (DESIGN.md), which is also the resume format, and an SVG plot.
 //
-// Every Write* function writes atomically: to a temporary file in the same directory, then
-// std::rename over the destination, so a reader never sees a half-written file. They throw
-// InvalidArgument naming the path and the reason when the file cannot be written.
-//
-// (These would live in lib/io, which was not on main when this layer was written; they depend only
-// on Branch, so they can move there unchanged.)
+// Every Write* function writes atomically (WriteFileAtomically: temporary file in the same
+// directory, fsync, rename), so a reader never sees a half-written file; they throw InvalidArgument
+// or hybridgait::Error naming the path and the reason when the file cannot be written.
 #pragma once
 
 #include <map>
@@ -14,6 +11,7 @@
 #include <vector>
 
 #include "hybridgait/continuation/continuation.h"
+#include "hybridgait/io/json.h"
 
 namespace hybridgait {
 
@@ -38,7 +36,9 @@ BranchDocument MakeBranchDocument(const ContinuationResult& result, const std::s
 //  "bifurcations": [{"type", "value", "index", "located", "value_low", "value_high", "arclength",
 //  "unknowns": {...}, "multipliers": [...]}], "counters": {...}}
 // Undefined numbers (stride_time of a generic problem, stable without multipliers) are null.
-std::string BranchToJson(const BranchDocument& doc, int indent = 2);
+Json BranchToJsonDocument(const BranchDocument& doc);
+// DumpJson(BranchToJsonDocument(doc)).
+std::string BranchToJson(const BranchDocument& doc);
 // Inverse of BranchToJson (fields beyond the contract are optional). Throws InvalidArgument naming
 // the missing or malformed field. `source` names the input in messages (e.g. the file name).
 BranchDocument BranchFromJson(const std::string& text, const std::string& source = "branch JSON");
@@ -46,7 +46,7 @@ BranchDocument BranchFromJson(const std::string& text, const std::string& source
 // CSV, one row per point, header:
 //   index,<parameter>,<state names...>,stride_time,speed,abs_mu_1..abs_mu_K,stable
 // K is the largest number of multipliers of any point; cells that are not defined are empty;
-// stable is "true"/"false" (empty without multipliers). Numbers with 15 significant digits.
+// stable is "true"/"false" (empty without multipliers). Numbers as FormatCsvNumber (%.17g).
 std::string BranchToCsv(const Branch& branch);
 
 struct BranchPlotOptions {
@@ -67,7 +67,6 @@ struct BranchPlotOptions {
 // InvalidArgument on an empty branch or invalid options.
 std::string BranchToSvg(const Branch& branch, const BranchPlotOptions& options = {});
 
-void WriteFileAtomically(const std::string& path, const std::string& contents);
 void WriteBranchJson(const std::string& path, const BranchDocument& doc);
 void WriteBranchCsv(const std::string& path, const Branch& branch);
 void WriteBranchSvg(const std::string& path, const Branch& branch,
