@@ -25,6 +25,7 @@ endfunction()
 hybridgait_cli_subcommand(models)
 hybridgait_cli_subcommand(simulate REQUIRES sim)
 hybridgait_cli_subcommand(find_cycle REQUIRES cycles)
+hybridgait_cli_subcommand(continue REQUIRES continuation)
 
 # subcommands.inc: one HYBRIDGAIT_SUBCOMMAND(name) line per subcommand, in the order above.
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/subcommands.inc

@@ -4,3 +4,13 @@ hybridgait_add_gtest(continuation_test
 hybridgait_add_gtest(continuation_walkers_test
   SOURCES limit_cycle_test.cc
   LIBS hybridgait::continuation hybridgait::models)
+
+if(TARGET hybridgait)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  hybridgait_add_gtest(continuation_cli_test
+    SOURCES cli_continue_test.cc
+    LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(continuation_cli_test PRIVATE
+    HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
+  add_dependencies(continuation_cli_test hybridgait)
+endif()
