@@ -1,0 +1,97 @@
+// Continuation across slope: the simplest walker from slope 0.002 to 0.017 (past its period
+// doubling at 0.01509, which is located on the way) and the rimless wheel from 0.08 to 0.3.
+// Counters: points per second, strides per point, corrector iterations per point.
+#include <memory>
+
+#include <benchmark/benchmark.h>
+
+#include "builtin_models.h"
+#include "hybridgait/continuation/continuation.h"
+#include "hybridgait/continuation/limit_cycle_problem.h"
+
+namespace hybridgait {
+namespace {
+
+LimitCycleProblemOptions SlopeOptions() {
+  LimitCycleProblemOptions o;
+  o.parameter = "slope";
+  return o;  // rtol 1e-10, atol 1e-12 (the simulator's defaults)
+}
+
+ContinuationOptions BranchOptions(double target, CorrectorMethod corrector) {
+  ContinuationOptions o;
+  o.target = target;
+  o.residual_tolerance = 1e-9;  // 10 rtol, as `hybridgait continue` uses
+  o.max_step = 0.02;            // as `hybridgait continue` uses
+  o.corrector = corrector;
+  return o;
+}
+
+void Report(benchmark::State& state, long points, long strides, long iterations) {
+  state.counters["points_per_s"] =
+      benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsRate);
+  state.counters["strides_per_point"] = static_cast<double>(strides) / static_cast<double>(points);
+  state.counters["iterations_per_point"] =
+      static_cast<double>(iterations) / static_cast<double>(points);
+}
+
+void BM_SimplestWalkerBranch(benchmark::State& state) {
+  const auto corrector = static_cast<CorrectorMethod>(state.range(0));
+  auto model = BuiltinModels().Create("simplest_walker");
+  LimitCycleProblem problem(*model, SlopeOptions());
+  // The start at 0.002, reached once from Garcia's gait at 0.009 (not timed).
+  const ContinuationResult start =
+      Continue(problem, problem.FreeCoordinates(model->DefaultContinuousState()), 0.009,
+               BranchOptions(0.002, CorrectorMethod::kNewton));
+  if (!start.ok()) {
+    state.SkipWithError(start.message.c_str());
+    return;
+  }
+  const Eigen::VectorXd x0 = start.branch.points.back().x;
+  long points = 0, strides = 0, iterations = 0;
+  for (auto _ : state) {
+    const ContinuationResult r = Continue(problem, x0, 0.002, BranchOptions(0.017, corrector));
+    if (!r.ok() || r.branch.bifurcations.size() != 1) {
+      state.SkipWithError(r.message.c_str());
+      return;
+    }
+    points += r.counters.points;
+    strides += r.counters.strides;
+    iterations += r.counters.corrector_iterations;
+  }
+  Report(state, points, strides, iterations);
+}
+BENCHMARK(BM_SimplestWalkerBranch)
+    ->ArgName("ceres")
+    ->Arg(static_cast<int>(CorrectorMethod::kNewton))
+    ->Arg(static_cast<int>(CorrectorMethod::kCeres))
+    ->Unit(benchmark::kMillisecond);
+
+void BM_RimlessWheelBranch(benchmark::State& state) {
+  const auto corrector = static_cast<CorrectorMethod>(state.range(0));
+  auto model = BuiltinModels().Create("rimless_wheel");
+  LimitCycleProblem problem(*model, SlopeOptions());
+  const Eigen::VectorXd x0 = problem.FreeCoordinates(model->DefaultContinuousState());
+  long points = 0, strides = 0, iterations = 0;
+  for (auto _ : state) {
+    const ContinuationResult r = Continue(problem, x0, 0.08, BranchOptions(0.3, corrector));
+    if (!r.ok()) {
+      state.SkipWithError(r.message.c_str());
+      return;
+    }
+    points += r.counters.points;
+    strides += r.counters.strides;
+    iterations += r.counters.corrector_iterations;
+  }
+  Report(state, points, strides, iterations);
+}
+BENCHMARK(BM_RimlessWheelBranch)
+    ->ArgName("ceres")
+    ->Arg(static_cast<int>(CorrectorMethod::kNewton))
+    ->Arg(static_cast<int>(CorrectorMethod::kCeres))
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace hybridgait
+
+BENCHMARK_MAIN();
