@@ -14,6 +14,7 @@
 #include "common.h"
 #include "hybridgait/continuation/continuation.h"
 #include "hybridgait/continuation/limit_cycle_problem.h"
+#include "hybridgait/cycles/cycle.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
 #include "hybridgait/io/assignments.h"
@@ -135,9 +136,9 @@ int Run(const Options& o) {
   }
   LimitCycleProblemOptions lopt;
   lopt.parameter = o.param;
-  lopt.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
+  lopt.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
   // The stride map is accurate to about rtol, so F = P(x) - x is resolved to 10 rtol.
-  copt.residual_tolerance = 10 * lopt.simulator.rtol;
+  copt.residual_tolerance = 10 * lopt.stride_map.simulator.rtol;
   copt.fd_step = 1e-6;
   std::string why;
   Require(copt.IsValid(&why), why);
@@ -161,9 +162,21 @@ int Run(const Options& o) {
   if (resuming) {
     r = Resume(problem, saved.branch, copt, progress);
   } else {
-    Eigen::VectorXd x0 = problem.FreeCoordinates(in.y0);
+    // The cycle at the parameter's own value, from the default (or --init) state, found as
+    // `hybridgait find-cycle` finds it.
+    CycleOptions find;
+    find.residual_tolerance = copt.residual_tolerance;
+    find.compute_floquet = false;
+    const CycleResult cycle = problem.FindCycle(in.y0, base, find);
+    Eigen::VectorXd x0 = problem.FreeCoordinates(cycle.state.size() == m.ny() ? cycle.state : in.y0);
     double lambda0 = base;
-    if (from != base) {
+    if (!cycle.converged()) {
+      r.status = ContinuationStatus::kNoStartPoint;
+      r.message = "no cycle at " + o.param + " = " + FormatNumber(base) + " from the " +
+                  (in.initialized.empty() ? "model's default" : "given") + " state: " +
+                  ToString(cycle.status) + " (" + cycle.message + ")";
+      r.branch.parameter = o.param;
+    } else if (from != base) {
       // The default (or given) state is a guess for the cycle at the parameter's own value: the
       // start at --from is reached by continuing there first, along the same family of gaits.
       ContinuationOptions reach = copt;

@@ -29,8 +29,8 @@ double RimlessOmega(double slope, double alpha, double g, double l) {
 LimitCycleProblemOptions SlopeOptions() {
   LimitCycleProblemOptions o;
   o.parameter = "slope";
-  o.simulator.rtol = 1e-10;
-  o.simulator.atol = 1e-12;
+  o.stride_map.simulator.rtol = 1e-10;
+  o.stride_map.simulator.atol = 1e-12;
   return o;
 }
 constexpr double kResidualTol = 1e-9;
@@ -173,7 +173,7 @@ TEST_F(SimplestWalkerBranch, LosesStabilityByPeriodDoublingNearSlope0151) {
 }
 
 TEST_F(SimplestWalkerBranch, EveryPointIsAPeriodicGaitWithItsStrideTimeAndSpeed) {
-  Simulator sim(*model_, SlopeOptions().simulator);
+  Simulator sim(*model_, SlopeOptions().stride_map.simulator);
   for (const BranchPoint& p : up_->branch.points) {
     const Eigen::VectorXd y0 = problem_->SectionState(p.x, p.parameter);
     const SimulationResult s =
@@ -199,8 +199,8 @@ TEST(LimitCycleProblem, RejectsUnknownNames) {
   EXPECT_THAT([&] { LimitCycleProblem(*model, o); },
               ::testing::ThrowsMessage<InvalidArgument>(HasSubstr("parameter is empty")));
   o.parameter = "slope";
-  o.free = {"theta", "dtheta"};
-  o.periodic = {"theta"};
+  o.stride_map.free_states = std::vector<std::string>{"theta", "dtheta"};
+  o.stride_map.periodic_states = std::vector<std::string>{"theta"};
   EXPECT_THAT([&] { LimitCycleProblem(*model, o); },
               ::testing::ThrowsMessage<InvalidArgument>(HasSubstr("2 free but 1 periodic")));
 }

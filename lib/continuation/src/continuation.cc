@@ -676,8 +676,10 @@ class Tracer {
       bif.arclength = pk.arclength + sbest;
     } else {
       // Detected only: linear interpolation of the test function between the points.
+      // (Clamped: with two real multipliers crossing -1 in one step the test values need not
+      // change sign.)
       const double f = fa / (fa - fb);
-      const double sc = std::isfinite(f) ? sa + f * (sb - sa) : 0.5 * (sa + sb);
+      const double sc = std::isfinite(f) && f >= 0 && f <= 1 ? sa + f * (sb - sa) : 0.5 * (sa + sb);
       bif.parameter = qa.parameter + (sc - sa) / (sb - sa) * (qb.parameter - qa.parameter);
       const double g = (sc - sa) / (sb - sa);
       bif.x = qa.x + g * (qb.x - qa.x);

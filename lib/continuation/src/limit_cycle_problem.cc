@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/cycles/stride_derivatives.h"
 
 namespace hybridgait {
 
@@ -13,16 +14,24 @@ bool LimitCycleProblemOptions::IsValid(std::string* why) const {
                     "(e.g. \"slope\")";
     return false;
   }
-  if (free.size() != periodic.size() && !free.empty() && !periodic.empty()) {
-    if (why) *why = "LimitCycleProblemOptions: " + std::to_string(free.size()) +
-                    " free but " + std::to_string(periodic.size()) +
-                    " periodic coordinates; give as many of each (or neither, for the model's "
-                    "section)";
+  if (!stride_map.free_parameters.empty()) {
+    if (why) *why = "LimitCycleProblemOptions::stride_map.free_parameters must be empty (" +
+                    JoinNames(stride_map.free_parameters) +
+                    " given): the continued parameter is lambda, and others stay fixed";
     return false;
   }
-  std::string sim_why;
-  if (!simulator.IsValid(&sim_why)) {
-    if (why) *why = "LimitCycleProblemOptions::simulator: " + sim_why;
+  if (!(parameter_step > 0 && parameter_step <= 1e-2)) {
+    if (why) *why = "LimitCycleProblemOptions::parameter_step = " + std::to_string(parameter_step) +
+                    " is invalid; valid: (0, 1e-2]";
+    return false;
+  }
+  std::string sub;
+  if (!stride_map.IsValid(&sub)) {
+    if (why) *why = "LimitCycleProblemOptions::stride_map: " + sub;
+    return false;
+  }
+  if (!floquet.IsValid(&sub)) {
+    if (why) *why = "LimitCycleProblemOptions::floquet: " + sub;
     return false;
   }
   return true;
@@ -41,21 +50,7 @@ LimitCycleProblem::LimitCycleProblem(const HybridModel& model,
     : model_(model), options_(options), p_(parameters), y_base_(base_state), z_(discrete_state) {
   std::string why;
   if (!options_.IsValid(&why)) throw InvalidArgument(why);
-  const std::string owner = "model " + model.name();
-  param_ = model.parameters().IndexOf(options_.parameter, owner);
-  const std::vector<std::string>& free =
-      options_.free.empty() ? model.section().free : options_.free;
-  const std::vector<std::string>& periodic =
-      options_.periodic.empty() ? model.section().periodic : options_.periodic;
-  Require(!free.empty(), "LimitCycleProblem: model " + model.name() +
-                             " declares no free section coordinates; name them in options.free");
-  Require(free.size() == periodic.size(),
-          "LimitCycleProblem: " + std::to_string(free.size()) + " free but " +
-              std::to_string(periodic.size()) + " periodic coordinates for model " + model.name() +
-              "; the continuation needs a square system: give as many of each");
-  free_ = model.continuous_states().IndicesOf(free, owner);
-  periodic_ = model.continuous_states().IndicesOf(periodic, owner);
-  same_sets_ = free_ == periodic_;
+  param_ = model.parameters().IndexOf(options_.parameter, "model " + model.name());
   Require(p_.size() == model.np(), "LimitCycleProblem: " + std::to_string(p_.size()) +
                                        " parameters given; model " + model.name() + " has " +
                                        std::to_string(model.np()));
@@ -65,23 +60,37 @@ LimitCycleProblem::LimitCycleProblem(const HybridModel& model,
   Require(z_.size() == model.nz(), "LimitCycleProblem: discrete state has " +
                                        std::to_string(z_.size()) + " entries; model " +
                                        model.name() + " has " + std::to_string(model.nz()));
+  Require(p_.allFinite() && y_base_.allFinite() && z_.allFinite(),
+          "LimitCycleProblem: non-finite parameters or states given for model " + model.name());
   model.CheckParameters(p_.data());
-  sim_ = std::make_unique<Simulator>(model, options_.simulator);
-  y_scratch_.resize(model.ny());
+  map_ = std::make_unique<StrideMap>(model, options_.stride_map);
+  Require(!map_->free_states().empty(),
+          "LimitCycleProblem: model " + model.name() +
+              " has no free section states; name them in options.stride_map.free_states");
+  Require(map_->free_states().size() == map_->periodic_states().size(),
+          "LimitCycleProblem: " + std::to_string(map_->free_states().size()) + " free but " +
+              std::to_string(map_->periodic_states().size()) + " periodic states for model " +
+              model.name() + "; continuation needs a square system: give as many of each");
+  same_sets_ = map_->free_states() == map_->periodic_states();
+  if (options_.jacobian == LimitCycleJacobian::kExact) {
+    sensitivity_ = std::make_unique<StrideSensitivity>(model, options_.stride_map.simulator);
+  }
   p_scratch_ = p_;
 }
 
 LimitCycleProblem::~LimitCycleProblem() = default;
 
-std::vector<std::string> LimitCycleProblem::UnknownNames() const {
-  std::vector<std::string> names;
-  for (int i : free_) names.push_back(model_.continuous_states()[i].name);
-  return names;
-}
+int LimitCycleProblem::dimension() const { return map_->num_unknowns(); }
+
+std::vector<std::string> LimitCycleProblem::UnknownNames() const { return map_->UnknownNames(); }
 
 std::vector<std::string> LimitCycleProblem::StateNames() const {
   return model_.continuous_states().Names();
 }
+
+long LimitCycleProblem::strides() const { return map_->strides_simulated(); }
+
+double LimitCycleProblem::BaseParameterValue() const { return p_(param_); }
 
 Eigen::VectorXd LimitCycleProblem::Parameters(double lambda) const {
   Eigen::VectorXd p = p_;
@@ -91,57 +100,102 @@ Eigen::VectorXd LimitCycleProblem::Parameters(double lambda) const {
 
 Eigen::VectorXd LimitCycleProblem::FreeCoordinates(const Eigen::VectorXd& state) const {
   Require(state.size() == model_.ny(), "LimitCycleProblem::FreeCoordinates: state has " +
-                                           std::to_string(state.size()) + " entries; expected " +
-                                           std::to_string(model_.ny()));
-  Eigen::VectorXd x(dimension());
-  for (size_t i = 0; i < free_.size(); ++i) x(static_cast<Eigen::Index>(i)) = state(free_[i]);
-  return x;
+                                           std::to_string(state.size()) + " entries; model " +
+                                           model_.name() + " has " + std::to_string(model_.ny()));
+  return map_->Pack(state, p_);
 }
 
 Eigen::VectorXd LimitCycleProblem::SectionState(const Eigen::VectorXd& x, double lambda) const {
-  Eigen::VectorXd y = y_base_;
-  for (size_t i = 0; i < free_.size(); ++i) y(free_[i]) = x(static_cast<Eigen::Index>(i));
-  const Eigen::VectorXd p = Parameters(lambda);
-  model_.CompleteSection(y.data(), z_.data(), p.data(), y.data());
+  Eigen::VectorXd y, p;
+  map_->Unpack(x, y_base_, z_, Parameters(lambda), &y, &p);
   return y;
 }
 
 bool LimitCycleProblem::Stride(const Eigen::VectorXd& x, double lambda) {
   if (!x.allFinite() || !std::isfinite(lambda)) return false;
   p_scratch_(param_) = lambda;
-  y_scratch_ = y_base_;
-  for (size_t i = 0; i < free_.size(); ++i) y_scratch_(free_[i]) = x(static_cast<Eigen::Index>(i));
   try {
     // A parameter outside the model's domain (the continuation may step there) is "no gait here",
     // a numerical outcome, not misuse: the residual fails and the step shrinks.
     model_.CheckParameters(p_scratch_.data());
-    model_.CompleteSection(y_scratch_.data(), z_.data(), p_scratch_.data(), y_scratch_.data());
-    if (!y_scratch_.allFinite()) return false;
-    ++strides_;
-    sim_->Simulate(y_scratch_, z_, p_scratch_, 1, &result_);
+    Eigen::VectorXd p;
+    map_->Unpack(x, y_base_, z_, p_scratch_, &y_, &p);
+    if (!y_.allFinite()) return false;
+    map_->Apply(y_, z_, p_scratch_, &stride_);
   } catch (const InvalidArgument&) {
     return false;
   }
-  return result_.ok() && result_.strides == 1 && result_.y_final.allFinite();
+  return stride_.ok() && stride_.y_end.allFinite();
 }
 
 EvalStatus LimitCycleProblem::Residual(const Eigen::VectorXd& x, double lambda,
                                        Eigen::VectorXd* residual) {
   if (!Stride(x, lambda)) return EvalStatus::kFailed;
-  residual->resize(dimension());
-  for (size_t i = 0; i < periodic_.size(); ++i) {
-    (*residual)(static_cast<Eigen::Index>(i)) =
-        result_.y_final(periodic_[i]) - y_scratch_(periodic_[i]);
+  const std::vector<int>& per = map_->periodic_states();
+  residual->resize(static_cast<Eigen::Index>(per.size()));
+  // Against the completed start state (stride_.y_start), which is what the stride started from.
+  for (size_t i = 0; i < per.size(); ++i) {
+    (*residual)(static_cast<Eigen::Index>(i)) = stride_.y_end(per[i]) - stride_.y_start(per[i]);
   }
   return EvalStatus::kOk;
 }
 
-EvalStatus LimitCycleProblem::Multipliers(const Eigen::VectorXd& /*x*/, double /*lambda*/,
+EvalStatus LimitCycleProblem::Jacobian(const Eigen::VectorXd& x, double lambda,
+                                       Eigen::MatrixXd* jacobian) {
+  if (options_.jacobian != LimitCycleJacobian::kExact) return EvalStatus::kNotProvided;
+  const int n = dimension();
+  const std::vector<int>& free = map_->free_states();
+  const std::vector<int>& per = map_->periodic_states();
+  // x columns: dF/dx = S_per (dyend/dystart - I) C E, with E writing x into y and C the Jacobian of
+  // the section's completion (dependent coordinates follow the free ones).
+  if (!Stride(x, lambda)) return EvalStatus::kFailed;
+  StrideDerivatives d;
+  sensitivity_->Compute(stride_, &d);
+  if (!d.ok || !d.dyend_dystart.allFinite()) return EvalStatus::kFailed;
+  const int ny = model_.ny();
+  Eigen::MatrixXd c(ny, ny);
+  Eigen::VectorXd y_out(ny);
+  model_.CompleteSectionJacobian(y_.data(), z_.data(), p_scratch_.data(), y_out.data(), c.data());
+  Eigen::MatrixXd dy_dx = Eigen::MatrixXd::Zero(ny, n);
+  for (int j = 0; j < n; ++j) dy_dx.col(j) = c.col(free[static_cast<size_t>(j)]);
+  const Eigen::MatrixXd dyend_dx = d.dyend_dystart * dy_dx;
+  jacobian->resize(n, n + 1);
+  for (int i = 0; i < n; ++i) {
+    const int r = per[static_cast<size_t>(i)];
+    jacobian->row(i).head(n) = dyend_dx.row(r) - dy_dx.row(r);
+  }
+  // lambda column: central differences of F (two strides).
+  const double h = options_.parameter_step * std::max(1.0, std::abs(lambda));
+  Eigen::VectorXd fp(n), fm(n);
+  if (Residual(x, lambda + h, &fp) != EvalStatus::kOk ||
+      Residual(x, lambda - h, &fm) != EvalStatus::kOk) {
+    return EvalStatus::kFailed;
+  }
+  jacobian->col(n) = (fp - fm) / (2 * h);
+  return jacobian->allFinite() ? EvalStatus::kOk : EvalStatus::kFailed;
+}
+
+EvalStatus LimitCycleProblem::Multipliers(const Eigen::VectorXd& x, double lambda,
                                           const Eigen::MatrixXd& jacobian,
                                           Eigen::VectorXcd* multipliers) {
-  if (!same_sets_) return EvalStatus::kNotProvided;
-  *multipliers = MapMultipliersFromResidualJacobian(jacobian);
-  return multipliers->allFinite() ? EvalStatus::kOk : EvalStatus::kFailed;
+  if (options_.multipliers == LimitCycleMultipliers::kFromJacobian) {
+    if (!same_sets_) return EvalStatus::kNotProvided;
+    *multipliers = MapMultipliersFromResidualJacobian(jacobian);
+    return multipliers->allFinite() ? EvalStatus::kOk : EvalStatus::kFailed;
+  }
+  const Eigen::VectorXd y = SectionState(x, lambda);
+  FloquetResult f;
+  try {
+    f = ComputeFloquet(*map_, y, z_, Parameters(lambda), options_.floquet);
+  } catch (const InvalidArgument&) {
+    return EvalStatus::kFailed;
+  }
+  // (ComputeFloquet's strides go through the map, so strides() counts them.)
+  if (!f.ok()) return EvalStatus::kFailed;
+  const std::vector<std::complex<double>> mu = f.NonTrivial();
+  multipliers->resize(static_cast<Eigen::Index>(mu.size()));
+  for (size_t i = 0; i < mu.size(); ++i) (*multipliers)(static_cast<Eigen::Index>(i)) = mu[i];
+  return EvalStatus::kOk;
 }
 
 EvalStatus LimitCycleProblem::Describe(const Eigen::VectorXd& x, double lambda, PointData* data) {
@@ -152,19 +206,18 @@ EvalStatus LimitCycleProblem::Describe(const Eigen::VectorXd& x, double lambda, 
     data->state = SectionState(x, lambda);
     return EvalStatus::kFailed;
   }
-  data->state = y_scratch_;
-  data->stride_time = result_.StrideEndTime(0);
-  // The stride-ending event is the last one logged.
-  for (int k = result_.events.size() - 1; k >= 0; --k) {
-    if (!result_.events[k].ends_stride) continue;
-    const Eigen::VectorXd y_minus = result_.events.y_minus(k);
-    const Eigen::VectorXd z_minus = result_.events.z_minus(k);
-    const std::optional<double> length =
-        model_.StrideLength(y_minus.data(), z_minus.data(), p_scratch_.data());
-    if (length && data->stride_time > 0) data->speed = *length / data->stride_time;
-    break;
+  data->state = stride_.y_start;
+  data->stride_time = stride_.stride_time;
+  if (stride_.stride_length && stride_.stride_time > 0) {
+    data->speed = *stride_.stride_length / stride_.stride_time;
   }
   return EvalStatus::kOk;
+}
+
+CycleResult LimitCycleProblem::FindCycle(const Eigen::VectorXd& state_guess, double lambda,
+                                         CycleOptions options) const {
+  options.stride_map = options_.stride_map;
+  return hybridgait::FindCycle(model_, state_guess, z_, Parameters(lambda), options);
 }
 
 }  // namespace hybridgait

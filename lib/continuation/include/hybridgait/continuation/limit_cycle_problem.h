@@ -1,19 +1,27 @@
-// Continuation of the limit cycles (periodic gaits) of a hybrid model in one of its parameters.
+// Continuation of the limit cycles (periodic gaits) of a hybrid model in one of its parameters, on
+// top of the stride map (hybridgait/poincare/stride_map.h) and the cycles layer
+// (hybridgait/cycles/cycle.h, floquet.h, stride_derivatives.h).
 //
-// The unknowns x are the model's free coordinates on the Poincare section (SectionSpec::free, or
-// the ones named in the options); the equations are the periodicity residual
-//   F(x, lambda) = P(x; lambda)[periodic] - x[periodic]
-// of the stride map P: from the section state built from x (the other coordinates at their base
-// values, the dependent ones completed by HybridModel::CompleteSection at the current parameters),
-// one stride of the hybrid simulator to the state just after the stride-ending jump map.
-// A stride that does not complete (the walker falls, scuffs, no heelstrike before t_max) makes the
-// residual fail cleanly (EvalStatus::kFailed): the continuation then shortens its step, and reports
-// lost_branch if the gait disappears.
+// The unknowns x are the stride map's free states on the Poincare section (the model's
+// SectionSpec::free unless the options name others); the equations are the periodicity residual
+//   F(x, lambda) = P(y(x); lambda)[periodic] - y(x)[periodic],
+// where y(x) is the base state with x written in and the section completed at the current
+// parameters (StrideMap::Unpack), and P is one stride (or StrideMapOptions::strides strides) of the
+// hybrid simulator to the state just after the stride-ending jump map. A stride that does not
+// complete (the walker falls, scuffs, no heelstrike before t_max) or a parameter outside the
+// model's domain makes the residual fail cleanly (EvalStatus::kFailed): the continuation shortens
+// its step, and reports lost_branch if the gait disappears.
 //
-// With free == periodic (the default for every walker), F = P - x and the multipliers are the
-// eigenvalues of dP/dx on the free coordinates, taken from the Jacobian that the continuation
-// computes anyway (central differences through the simulator): these are the nontrivial Floquet
-// multipliers; the dependent coordinates add only zero multipliers (SectionSpec).
+// Jacobian: by the continuation's finite differences (default), or exactly (kExact) from CVODES
+// sensitivities and saltation matrices for the x columns (StrideSensitivity), with the lambda
+// column by central differences.
+// Multipliers at every point:
+// - kFromJacobian (default, no extra strides): with free == periodic, F = P - x and the multipliers
+//   are eig(dP/dx) = eig(F_x + I) on the free coordinates, from the Jacobian the continuation has
+//   just computed; these are the non-trivial Floquet multipliers whenever the free states are the
+//   section coordinates (the dependent coordinates add only zeros, SectionSpec);
+// - kFloquet: the non-trivial multipliers of ComputeFloquet (fd or exact, as `hybridgait
+//   find-cycle` reports them), at the cost of its strides.
 #pragma once
 
 #include <memory>
@@ -24,29 +32,45 @@
 
 #include "hybridgait/continuation/problem.h"
 #include "hybridgait/core/model.h"
-#include "hybridgait/sim/simulator.h"
+#include "hybridgait/cycles/cycle.h"
+#include "hybridgait/cycles/floquet.h"
+#include "hybridgait/poincare/stride_map.h"
 
 namespace hybridgait {
+
+enum class LimitCycleJacobian {
+  kFiniteDifference,  // the continuation's finite differences of F (ContinuationOptions::fd_*)
+  kExact,             // CVODES sensitivities + saltation matrices; lambda column by differences
+};
+
+enum class LimitCycleMultipliers {
+  kFromJacobian,  // eig(F_x + I): free, needs free == periodic
+  kFloquet,       // ComputeFloquet with LimitCycleProblemOptions::floquet
+};
 
 struct LimitCycleProblemOptions {
   // The continued parameter, by name (e.g. "slope"). Required.
   std::string parameter;
-  // Section coordinates varied and required periodic; empty: the model's SectionSpec. Must have
-  // equally many entries.
-  std::vector<std::string> free;
-  std::vector<std::string> periodic;
-  SimulatorOptions simulator;  // integrator tolerances and t_max per stride
+  // Simulator options, strides per map and free / periodic states by name (default: the model's
+  // section). free_parameters must be empty (the continued parameter is lambda, not an unknown);
+  // there must be as many periodic as free states.
+  StrideMapOptions stride_map;
+  LimitCycleJacobian jacobian = LimitCycleJacobian::kFiniteDifference;
+  // kExact: relative central-difference step of the lambda column, h = step * max(1, |lambda|).
+  double parameter_step = 1e-6;
+  LimitCycleMultipliers multipliers = LimitCycleMultipliers::kFromJacobian;
+  FloquetOptions floquet;  // for kFloquet
 
   bool IsValid(std::string* why) const;
 };
 
 class LimitCycleProblem : public ContinuationProblem {
  public:
-  // `parameters`: the model's parameters (all of them, in layout order; the continued one is
-  // overwritten by lambda); `base_state`: the section state whose non-free coordinates are kept
-  // (e.g. the model's default state); `discrete_state`: z at the start of a stride.
-  // Throws UnknownName for an unknown parameter or coordinate, InvalidArgument on invalid options
-  // or sizes. The model must outlive the problem.
+  // `parameters`: all of the model's parameters in layout order (the continued one is overwritten
+  // by lambda); `base_state`: the section state whose non-free coordinates are kept (e.g. the
+  // model's default state); `discrete_state`: z at the start of a stride. Throws UnknownName for an
+  // unknown parameter or state, InvalidArgument on invalid options, sizes or parameters. The model
+  // must outlive the problem.
   LimitCycleProblem(const HybridModel& model, const LimitCycleProblemOptions& options,
                     const Eigen::VectorXd& parameters, const Eigen::VectorXd& base_state,
                     const Eigen::VectorXd& discrete_state);
@@ -54,43 +78,52 @@ class LimitCycleProblem : public ContinuationProblem {
   LimitCycleProblem(const HybridModel& model, const LimitCycleProblemOptions& options);
   ~LimitCycleProblem() override;
 
-  int dimension() const override { return static_cast<int>(free_.size()); }
+  int dimension() const override;
   std::vector<std::string> UnknownNames() const override;
   std::string ParameterName() const override { return options_.parameter; }
+  // The model's continuous states (PointData::state is the full, completed section state).
   std::vector<std::string> StateNames() const override;
 
   EvalStatus Residual(const Eigen::VectorXd& x, double lambda, Eigen::VectorXd* residual) override;
-  // eig(dP/dx) from the continuation's Jacobian when free == periodic; kNotProvided otherwise.
+  EvalStatus Jacobian(const Eigen::VectorXd& x, double lambda, Eigen::MatrixXd* jacobian) override;
   EvalStatus Multipliers(const Eigen::VectorXd& x, double lambda, const Eigen::MatrixXd& jacobian,
                          Eigen::VectorXcd* multipliers) override;
-  // Full section state (completed), stride time, speed = StrideLength / stride time (NaN where
-  // the model defines no stride length).
+  // Completed section state, stride time, speed = stride length / stride time (NaN where the
+  // model defines no stride length).
   EvalStatus Describe(const Eigen::VectorXd& x, double lambda, PointData* data) override;
-  long strides() const override { return strides_; }
+  // Strides simulated (residuals, Jacobians, Floquet, descriptions).
+  long strides() const override;
 
-  // x for a full section state (its free coordinates).
+  // x for a full section state (its free states).
   Eigen::VectorXd FreeCoordinates(const Eigen::VectorXd& state) const;
-  // The section state for x at lambda (completed).
+  // The completed section state for x at lambda.
   Eigen::VectorXd SectionState(const Eigen::VectorXd& x, double lambda) const;
   // The model's parameters with the continued one set to lambda.
   Eigen::VectorXd Parameters(double lambda) const;
-  // Value of the continued parameter in the parameters given at construction.
-  double BaseParameterValue() const { return p_(param_); }
+  // Value of the continued parameter among the parameters given at construction.
+  double BaseParameterValue() const;
   const HybridModel& model() const { return model_; }
+  StrideMap& stride_map() { return *map_; }
+
+  // The limit cycle at lambda from a guess of the full section state, found by the cycles layer
+  // (FindCycle: Ceres, as `hybridgait find-cycle`), with this problem's stride map options.
+  // `options` gives the solver settings; its stride_map is replaced by this problem's. A start
+  // point for Continue is FreeCoordinates(result.state) if result.converged().
+  CycleResult FindCycle(const Eigen::VectorXd& state_guess, double lambda,
+                        CycleOptions options = {}) const;
 
  private:
-  bool Stride(const Eigen::VectorXd& x, double lambda);  // into result_; false if it failed
+  bool Stride(const Eigen::VectorXd& x, double lambda);  // into stride_; false if it failed
 
   const HybridModel& model_;
   LimitCycleProblemOptions options_;
   int param_ = -1;
-  std::vector<int> free_, periodic_;
   bool same_sets_ = false;
   Eigen::VectorXd p_, y_base_, z_;
-  std::unique_ptr<Simulator> sim_;
-  SimulationResult result_;
-  mutable Eigen::VectorXd y_scratch_, p_scratch_;
-  long strides_ = 0;
+  std::unique_ptr<StrideMap> map_;
+  std::unique_ptr<class StrideSensitivity> sensitivity_;
+  StrideResult stride_;
+  Eigen::VectorXd y_, p_scratch_;
 };
 
 }  // namespace hybridgait
