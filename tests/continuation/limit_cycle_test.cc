@@ -11,6 +11,7 @@
 #include "builtin_models.h"
 #include "hybridgait/continuation/continuation.h"
 #include "hybridgait/core/errors.h"
+#include "hybridgait/cycles/floquet.h"
 
 namespace hybridgait {
 namespace {
@@ -187,6 +188,78 @@ TEST_F(SimplestWalkerBranch, EveryPointIsAPeriodicGaitWithItsStrideTimeAndSpeed)
     EXPECT_LT(p.data.stride_time, 4.0);
   }
   EXPECT_GT(up_->counters.strides, 0);
+}
+
+TEST_F(SimplestWalkerBranch, MultipliersAgreeWithExactFloquetMultipliers) {
+  // Independent check of the multipliers taken from the continuation's finite-difference Jacobian:
+  // the cycles layer's exact ones (CVODES sensitivities + saltation matrices).
+  StrideMap map(*model_, SlopeOptions().stride_map);
+  FloquetOptions exact;
+  exact.method = FloquetMethod::kExact;
+  for (const BranchPoint& p : up_->branch.points) {
+    const FloquetResult f = ComputeFloquet(map, problem_->SectionState(p.x, p.parameter),
+                                           model_->DefaultDiscreteState(),
+                                           problem_->Parameters(p.parameter), exact);
+    ASSERT_TRUE(f.ok()) << f.message;
+    const std::vector<std::complex<double>> mu = f.NonTrivial();
+    ASSERT_EQ(mu.size(), 2u);
+    for (size_t i = 0; i < 2; ++i) {
+      EXPECT_NEAR(std::abs(p.multipliers(static_cast<Eigen::Index>(i)) - mu[i]), 0, 1e-5)
+          << "slope " << p.parameter << " multiplier " << i;
+    }
+    EXPECT_EQ(p.stable, f.stable);
+  }
+}
+
+TEST_F(SimplestWalkerBranch, ExactJacobianLocatesTheSamePeriodDoubling) {
+  LimitCycleProblemOptions lo = SlopeOptions();
+  lo.jacobian = LimitCycleJacobian::kExact;
+  LimitCycleProblem exact(*model_, lo);
+  ContinuationOptions o;
+  o.residual_tolerance = kResidualTol;
+  o.max_step = 0.02;
+  o.target = 0.0155;
+  const BranchPoint& start = up_->branch.points[up_->branch.points.size() / 2];
+  const ContinuationResult r = Continue(exact, start.x, start.parameter, o);
+  ASSERT_EQ(r.status, ContinuationStatus::kReachedEnd) << r.message;
+  ASSERT_EQ(r.branch.bifurcations.size(), 1u);
+  EXPECT_NEAR(r.branch.bifurcations[0].parameter, up_->branch.bifurcations[0].parameter, 1e-7);
+}
+
+TEST(LimitCycleContinuation, PassiveBipedAcrossSlopeFromOneDegree) {
+  // Remy's passive dynamic biped from its default slope of 1 degree to 3 degrees: stable
+  // throughout; checked point by point against the cycles layer's exact Floquet multipliers and
+  // for periodicity by an independent stride.
+  auto model = BuiltinModels().Create("passive_biped");
+  LimitCycleProblem problem(*model, SlopeOptions());
+  const double one_degree = M_PI / 180;
+  const CycleResult start = problem.FindCycle(model->DefaultContinuousState(), one_degree);
+  ASSERT_TRUE(start.converged()) << start.message;
+  ContinuationOptions o;
+  o.target = 3 * one_degree;
+  o.residual_tolerance = kResidualTol;
+  o.max_step = 0.05;
+  const ContinuationResult r =
+      Continue(problem, problem.FreeCoordinates(start.state), one_degree, o);
+  ASSERT_EQ(r.status, ContinuationStatus::kReachedEnd) << r.message;
+  EXPECT_GE(r.branch.points.size(), 3u);
+  EXPECT_TRUE(r.branch.bifurcations.empty());
+  StrideMap map(*model, SlopeOptions().stride_map);
+  FloquetOptions exact;
+  exact.method = FloquetMethod::kExact;
+  for (const BranchPoint& p : r.branch.points) {
+    const Eigen::VectorXd y = problem.SectionState(p.x, p.parameter);
+    const StrideResult s = map.Apply(y, model->DefaultDiscreteState(), problem.Parameters(p.parameter));
+    ASSERT_TRUE(s.ok()) << s.message;
+    EXPECT_LT((s.y_end - s.y_start).lpNorm<Eigen::Infinity>(), 2 * kResidualTol);
+    EXPECT_NEAR(p.data.stride_time, s.stride_time, 1e-12);
+    const FloquetResult f =
+        ComputeFloquet(map, y, model->DefaultDiscreteState(), problem.Parameters(p.parameter), exact);
+    ASSERT_TRUE(f.ok()) << f.message;
+    EXPECT_NEAR(p.MaxAbsMultiplier(), f.max_abs, 1e-5) << "slope " << p.parameter;
+    EXPECT_TRUE(p.stable);
+    EXPECT_TRUE(f.stable);
+  }
 }
 
 TEST(LimitCycleProblem, RejectsUnknownNames) {
