@@ -1,5 +1,6 @@
 // Continuation across slope: the simplest walker from slope 0.002 to 0.017 (past its period
-// doubling at 0.01509, which is located on the way) and the rimless wheel from 0.08 to 0.3.
+// doubling at 0.01509, which is located on the way), the rimless wheel from 0.08 to 0.3 and the
+// passive biped from 1 to 3 degrees.
 // Counters: points per second, strides per point, corrector iterations per point.
 #include <memory>
 
@@ -90,6 +91,32 @@ BENCHMARK(BM_RimlessWheelBranch)
     ->Arg(static_cast<int>(CorrectorMethod::kNewton))
     ->Arg(static_cast<int>(CorrectorMethod::kCeres))
     ->Unit(benchmark::kMillisecond);
+
+void BM_PassiveBipedBranch(benchmark::State& state) {
+  auto model = BuiltinModels().Create("passive_biped");
+  LimitCycleProblem problem(*model, SlopeOptions());
+  const double one_degree = M_PI / 180;
+  const CycleResult start = problem.FindCycle(model->DefaultContinuousState(), one_degree);
+  if (!start.converged()) {
+    state.SkipWithError(start.message.c_str());
+    return;
+  }
+  const Eigen::VectorXd x0 = problem.FreeCoordinates(start.state);
+  long points = 0, strides = 0, iterations = 0;
+  for (auto _ : state) {
+    const ContinuationResult r =
+        Continue(problem, x0, one_degree, BranchOptions(3 * one_degree, CorrectorMethod::kNewton));
+    if (!r.ok()) {
+      state.SkipWithError(r.message.c_str());
+      return;
+    }
+    points += r.counters.points;
+    strides += r.counters.strides;
+    iterations += r.counters.corrector_iterations;
+  }
+  Report(state, points, strides, iterations);
+}
+BENCHMARK(BM_PassiveBipedBranch)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hybridgait
