@@ -93,6 +93,10 @@ BENCHMARK(BM_RimlessWheelBranch)
     ->Unit(benchmark::kMillisecond);
 
 void BM_PassiveBipedBranch(benchmark::State& state) {
+  if (!BuiltinModels().Contains("passive_biped")) {
+    state.SkipWithError("passive_biped is not registered in this tree (it comes with lib/multibody)");
+    return;
+  }
   auto model = BuiltinModels().Create("passive_biped");
   LimitCycleProblem problem(*model, SlopeOptions());
   const double one_degree = M_PI / 180;

@@ -230,6 +230,9 @@ TEST(LimitCycleContinuation, PassiveBipedAcrossSlopeFromOneDegree) {
   // Remy's passive dynamic biped from its default slope of 1 degree to 3 degrees: stable
   // throughout; checked point by point against the cycles layer's exact Floquet multipliers and
   // for periodicity by an independent stride.
+  if (!BuiltinModels().Contains("passive_biped")) {
+    GTEST_SKIP() << "passive_biped is not registered in this tree (it comes with lib/multibody)";
+  }
   auto model = BuiltinModels().Create("passive_biped");
   LimitCycleProblem problem(*model, SlopeOptions());
   const double one_degree = M_PI / 180;
