@@ -5,6 +5,8 @@ add_library(hybridgait_models
   bouncing_ball/bouncing_ball.cc
   rimless_wheel/rimless_wheel.cc
   simplest_walker/simplest_walker.cc
+  passive_biped/passive_biped.cc
+  compass_gait/compass_gait.cc
 )
 add_library(hybridgait::models ALIAS hybridgait_models)
 set_target_properties(hybridgait_models PROPERTIES EXPORT_NAME models OUTPUT_NAME hybridgait_models)
