@@ -190,26 +190,42 @@ TEST_P(ModelContract, EventGradientsMatchFiniteDifferences) {
   }
 }
 
+// A jump map need only be defined near its guard: a multibody impact map with complementarity
+// returns NaN where its solve fails (e.g. both feet at one point). States where the double jump map
+// is not finite at the point or anywhere in the difference stencil are skipped (the Jet and double
+// values must still agree there); every event must be checked at one state at least. The check
+// at a simulated event state is in models_sim_test.
 TEST_P(ModelContract, JumpJacobiansMatchFiniteDifferences) {
   const int ny = model_->ny(), ne = model_->ne();
   std::vector<double> zp(zbuf_.size()), zp_jet(zbuf_.size());
-  for (const Vec& y : TestStates()) {
-    for (int i = 0; i < ne; ++i) {
+  for (int i = 0; i < ne; ++i) {
+    const std::string name = model_->events()[static_cast<size_t>(i)].name;
+    int checked = 0;
+    for (const Vec& y : TestStates()) {
       Vec yp(ny), yp_jet(ny);
       Mat jac(ny, ny);
       const bool ends = model_->JumpMap(i, 0.0, y.data(), z(), p(), yp.data(), zp.data());
       const bool ends_jet =
           model_->JumpJacobian(i, 0.0, y.data(), z(), p(), yp_jet.data(), zp_jet.data(), jac.data());
       EXPECT_EQ(ends, ends_jet);
-      EXPECT_LE((yp - yp_jet).cwiseAbs().maxCoeff(), 1e-14 * (1.0 + yp.cwiseAbs().maxCoeff()));
+      EXPECT_EQ(yp.allFinite(), yp_jet.allFinite())
+          << "jump map " << name << ": double " << yp.transpose() << ", Jet " << yp_jet.transpose();
+      bool stencil_finite = yp.allFinite();
       const Mat fd = CentralDifference(
           [&](const Vec& x, Vec* out) {
             std::vector<double> zz(zbuf_.size());
             model_->JumpMap(i, 0.0, x.data(), z(), p(), out->data(), zz.data());
+            stencil_finite = stencil_finite && out->allFinite();
           },
           y, ny);
-      ExpectJacobianNear(jac, fd, "jump map " + model_->events()[static_cast<size_t>(i)].name);
+      if (!stencil_finite) continue;
+      ++checked;
+      EXPECT_LE((yp - yp_jet).cwiseAbs().maxCoeff(), 1e-14 * (1.0 + yp.cwiseAbs().maxCoeff()));
+      ExpectJacobianNear(jac, fd, "jump map " + name + " at y = " +
+                                      ::testing::PrintToString(y.transpose()));
     }
+    EXPECT_GT(checked, 0) << "jump map " << name
+                          << " is not finite near any of the test states";
   }
 }
 

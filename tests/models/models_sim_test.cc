@@ -48,6 +48,26 @@ TEST_P(ModelStride, OneStrideFromTheDefaultStateEndsOnTheGuardAndLandsOnTheSecti
   EXPECT_LE((completed - y_plus).cwiseAbs().maxCoeff(), 1e-12 * (1 + y_plus.cwiseAbs().maxCoeff()))
       << "post-event state " << y_plus.transpose() << " is off the section";
   EXPECT_EQ(r.y_final, y_plus);
+
+  // At this physical event state the Jet jump Jacobian agrees with central differences.
+  const int ny = model->ny();
+  Eigen::MatrixXd jac(ny, ny), fd(ny, ny);
+  Vec yp_jet(ny), zp(zbuf.size()), fp(ny), fm(ny);
+  model->JumpJacobian(event, r.events[last].time, y_minus.data(), zbuf.data(), p.data(),
+                      yp_jet.data(), zp.data(), jac.data());
+  EXPECT_LE((yp_jet - y_plus).cwiseAbs().maxCoeff(), 1e-14 * (1 + y_plus.cwiseAbs().maxCoeff()));
+  for (int j = 0; j < ny; ++j) {
+    const double h = 1e-5 * (1.0 + std::abs(y_minus[j]));
+    Vec xp = y_minus, xm = y_minus;
+    xp[j] += h;
+    xm[j] -= h;
+    model->JumpMap(event, 0.0, xp.data(), zbuf.data(), p.data(), fp.data(), zp.data());
+    model->JumpMap(event, 0.0, xm.data(), zbuf.data(), p.data(), fm.data(), zp.data());
+    fd.col(j) = (fp - fm) / (xp[j] - xm[j]);
+  }
+  ASSERT_TRUE(fd.allFinite()) << "jump map not finite next to the simulated event state";
+  const double scale = std::max(1.0, fd.cwiseAbs().maxCoeff());
+  EXPECT_LE((jac - fd).cwiseAbs().maxCoeff(), 1e-6 * scale) << "Jet:\n" << jac << "\nfd:\n" << fd;
 }
 
 std::string ParamName(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
