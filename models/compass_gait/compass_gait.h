@@ -131,16 +131,7 @@ class CompassGait final : public ModelImpl<CompassGait, 4, 1> {
   template <typename T>
   void Flow(double /*t*/, const T* y, const double* /*z*/, const double* p, T* dydt) const {
     using namespace compass_gait;
-    const T q[2] = {y[kThetaSt], y[kThetaSw]};
-    const T dq[2] = {y[kDThetaSt], y[kDThetaSw]};
-    Eigen::Matrix<T, 2, 2> M;
-    Eigen::Matrix<T, 2, 1> h;
-    stance_.Dynamics(q, dq, p, &M, &h);
-    const T det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
-    dydt[kThetaSt] = y[kDThetaSt];
-    dydt[kThetaSw] = y[kDThetaSw];
-    dydt[kDThetaSt] = (M(1, 1) * h[0] - M(0, 1) * h[1]) / det;
-    dydt[kDThetaSw] = (M(0, 0) * h[1] - M(1, 0) * h[0]) / det;
+    stance_.StateDerivative(y, {kThetaSt, kThetaSw}, {kDThetaSt, kDThetaSw}, p, dydt);
   }
   template <typename T>
   void Guards(double /*t*/, const T* y, const double* /*z*/, const double* /*p*/, T* g) const {

@@ -155,17 +155,7 @@ class PassiveBiped final : public ModelImpl<PassiveBiped, 4, 1> {
   template <typename T>
   void Flow(double /*t*/, const T* y, const double* /*z*/, const double* p, T* dydt) const {
     using namespace passive_biped;
-    const T q[2] = {y[kGamma], y[kAlpha]};
-    const T dq[2] = {y[kDGamma], y[kDAlpha]};
-    Eigen::Matrix<T, 2, 2> M;
-    Eigen::Matrix<T, 2, 1> h;
-    stance_.Dynamics(q, dq, p, &M, &h);
-    // 2 x 2 solve by Cramer's rule (M is symmetric positive definite for valid parameters).
-    const T det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
-    dydt[kGamma] = y[kDGamma];
-    dydt[kDGamma] = (M(1, 1) * h[0] - M(0, 1) * h[1]) / det;
-    dydt[kAlpha] = y[kDAlpha];
-    dydt[kDAlpha] = (M(0, 0) * h[1] - M(1, 0) * h[0]) / det;
+    stance_.StateDerivative(y, {kGamma, kAlpha}, {kDGamma, kDAlpha}, p, dydt);
   }
   template <typename T>
   void Guards(double /*t*/, const T* y, const double* /*z*/, const double* p, T* g) const {

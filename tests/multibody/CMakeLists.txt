@@ -1,6 +1,9 @@
 hybridgait_add_gtest(multibody_test
   SOURCES multibody_test.cc
   LIBS hybridgait::multibody hybridgait_test_alloc_counter)
+hybridgait_add_gtest(taylor2_test
+  SOURCES taylor2_test.cc
+  LIBS hybridgait::multibody)
 hybridgait_add_gtest(passive_biped_test
   SOURCES passive_biped_test.cc
   LIBS hybridgait::models hybridgait_test_alloc_counter)

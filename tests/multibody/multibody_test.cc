@@ -360,6 +360,47 @@ TEST(Multibody, ImpactComplementarityReleasesPullingContactsWhichSeparate) {
   EXPECT_LT((ck.jacobian[0].row(1) * r.dq_plus)(0), -0.1);
 }
 
+// A mechanism whose second coordinate moves nothing: M is singular.
+struct Idle : Mechanism<2, 1, 0> {
+  void Inertias(const double*, BodyInertia* b) const { b[0] = {1.0, 0.1}; }
+  Eigen::Vector2d Gravity(const double*) const { return {0.0, -9.81}; }
+  template <typename S>
+  void Bodies(const S* q, const double*, Pose<S>* b) const {
+    b[0].position = DownAxis(q[0]);
+    b[0].angle = q[0];
+  }
+};
+
+TEST(Multibody, StateDerivativeGathersAndScattersAndReportsSingularMassMatrices) {
+  // y = (dq1, q0, q1, dq0): any layout; the closed form for two coordinates and the Cholesky
+  // path agree (the wheel has three).
+  const Multibody<DoublePendulum> mb;
+  const double q[2] = {0.4, -0.7}, dq[2] = {1.1, 0.3};
+  const double y[4] = {dq[1], q[0], q[1], dq[0]};
+  double dydt[4];
+  ASSERT_EQ(mb.StateDerivative(y, {1, 2}, {3, 0}, nullptr, dydt), SolveStatus::kOk);
+  Eigen::Vector2d ddq;
+  ASSERT_EQ(mb.Accelerations(q, dq, nullptr, &ddq), SolveStatus::kOk);
+  Eigen::Matrix2d M;
+  Eigen::Vector2d h;
+  mb.Dynamics(q, dq, nullptr, &M, &h);
+  EXPECT_LT((M * ddq - h).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_EQ(dydt[1], dq[0]);
+  EXPECT_EQ(dydt[2], dq[1]);
+  EXPECT_EQ(dydt[3], ddq[0]);
+  EXPECT_EQ(dydt[0], ddq[1]);
+  const Multibody<Wheel> wheel;
+  const double p[1] = {0.1}, wq[3] = {0.2, 0.5, 0.3}, wdq[3] = {0.4, -0.2, 1.0};
+  Eigen::Vector3d wddq;
+  ASSERT_EQ(wheel.Accelerations(wq, wdq, p, &wddq), SolveStatus::kOk);
+  EXPECT_NEAR(wddq[0], 9.81 * std::sin(0.1), 1e-12);  // a free disk falls with gravity
+  EXPECT_NEAR(wddq[1], -9.81 * std::cos(0.1), 1e-12);
+  EXPECT_NEAR(wddq[2], 0.0, 1e-12);
+  const Multibody<Idle> idle;
+  EXPECT_EQ(idle.StateDerivative(y, {1, 2}, {3, 0}, nullptr, dydt), SolveStatus::kSingular);
+  EXPECT_TRUE(std::isnan(dydt[3]) && std::isnan(dydt[0]));
+}
+
 TEST(Multibody, StatusNamesAndNoAllocation) {
   EXPECT_STREQ(ToString(ImpactStatus::kNoConsistentSet), "no_consistent_set");
   EXPECT_STREQ(ToString(SolveStatus::kSingular), "singular");

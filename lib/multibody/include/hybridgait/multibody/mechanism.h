@@ -21,11 +21,12 @@
 //   // added to h. Called with T (double or ceres::Jet<double, NY>), never with nested Jets.
 //   template <typename T> void GeneralizedForces(const T* q, const T* dq, const double* p, T* tau) const;
 //
-// S is double, ceres::Jet<T, K> or a nested Jet: write the kinematics with + - * / (also with
-// double constants and parameters), sin, cos, exp, sqrt, atan2 and Eigen fixed-size vectors; never
-// branch on a scalar except through hybridgait::ScalarValue(). The functions must not allocate.
-// Use SinCos() (or DownAxes()) once per angle rather than sin and cos separately: the kinematics
-// run with nested Jets, where every separate sin or cos costs four libm calls.
+// S is double, ceres::Jet<T, K>, the layer's Taylor2<T, NQ> (taylor2.h) or a nested Jet: write
+// the kinematics with + - * / (also with double constants and parameters), sin, cos, exp, sqrt,
+// atan2 and Eigen fixed-size vectors; never branch on a scalar except through
+// hybridgait::ScalarValue(). The functions must not allocate. Use SinCos() (or DownAxes()) once per
+// angle rather than sin and cos separately: every scalar's sin and cos evaluate both libm
+// functions of the value, so a separate pair costs twice as much.
 //
 // Contacts are with the level ground y = 0. A contact is a disk of radius r rolling without
 // slipping (r = 0: a point foot). Its contact point is the bottom of the disk, centre - (0, r), and

@@ -4,11 +4,12 @@
 // Multibody<K> wraps a mechanism K (see mechanism.h: the author writes only the pose of every
 // body's centre of gravity, masses and inertias, gravity, contact disks and optional generalized
 // forces, as functions of the generalized coordinates q). Everything else is derived by automatic
-// differentiation with ceres::Jet: the kinematics are evaluated once with the nested scalar
-// Jet<Jet<T, 1>, NQ> seeded with q (outer Jet: derivatives w.r.t. q) and dq (inner Jet: derivative
-// along dq). From one such pass, for every body position and angle and every contact, the layer
-// reads the value, the Jacobian row d/dq, the row (d^2/dq^2) dq and the second directional
-// derivative dq^T (d^2/dq^2) dq.
+// differentiation: the kinematics are evaluated once with the scalar Taylor2<T, NQ> (taylor2.h)
+// seeded with q and dq, which carries every quantity's value, its gradient w.r.t. q and its first
+// and second derivatives along q + dq t. From one such pass, for every body position and angle and
+// every contact, the layer reads the value, the Jacobian row d/dq and the second directional
+// derivative dq^T (d^2/dq^2) dq. The Coriolis matrix, which needs the rows (d^2/dq^2) dq as well,
+// comes from a separate pass with the nested Jet Jet<Jet<T, 1>, NQ>.
 //
 // Equations (Remy, Buffinton, Siegwart, "A MATLAB framework for gait creation", IROS 2011; the
 // seed paper, eqs. 1.5-1.8). For body b with centre-of-gravity Jacobian J_b (2 x NQ), orientation
@@ -36,6 +37,7 @@
 #include "hybridgait/core/scalar.h"
 #include "hybridgait/multibody/mechanism.h"
 #include "hybridgait/multibody/nested_jet.h"
+#include "hybridgait/multibody/taylor2.h"
 
 namespace hybridgait::multibody {
 
@@ -78,7 +80,9 @@ class Multibody {
   template <typename T>
   using FirstOrder = ceres::Jet<T, kNq>;  // derivatives w.r.t. q
   template <typename T>
-  using SecondOrder = ceres::Jet<ceres::Jet<T, 1>, kNq>;  // w.r.t. q, and along dq
+  using SecondOrder = Taylor2<T, kNq>;  // w.r.t. q, and twice along dq
+  template <typename T>
+  using NestedSecondOrder = ceres::Jet<ceres::Jet<T, 1>, kNq>;  // for C only
 
   // Kinematics of every contact: position of the contact point (bottom of the disk) [length], its
   // Jacobian J_c (velocity of the material point there = J_c dq) and dJ_c/dt dq [length/time^2].
@@ -111,45 +115,46 @@ class Multibody {
 
   // ---- Dynamics ----
 
-  // M(q) and h(q, dq) in one pass; optionally also the contact kinematics (with dJ/dt dq) and the
-  // Coriolis matrix C(q, dq) (pass nullptr to skip them).
+  // M(q) and h(q, dq) in one pass of the kinematics with Taylor2 (taylor2.h); optionally also the
+  // contact kinematics (with dJ/dt dq) and the Coriolis matrix C(q, dq) (pass nullptr to skip
+  // them; C costs a second pass with nested Jets).
   template <typename T>
   void Dynamics(const T* q, const T* dq, const double* p, MatrixQ<T>* M, VectorQ<T>* h,
                 ContactKinematics<T>* contacts = nullptr, MatrixQ<T>* C = nullptr) const {
     std::array<SecondOrder<T>, kNq> qs;
-    for (int i = 0; i < kNq; ++i) {
-      qs[i].a.a = q[i];
-      qs[i].a.v[0] = dq[i];
-      qs[i].v[i].a = T(1.0);
-    }
+    for (int i = 0; i < kNq; ++i) qs[i] = SecondOrder<T>::Coordinate(q[i], dq[i], i);
     std::array<Pose<SecondOrder<T>>, kNb> poses;
     k_.Bodies(qs.data(), p, poses.data());
     std::array<BodyInertia, kNb> inertia;
     k_.Inertias(p, inertia.data());
     const Eigen::Vector2d g = k_.Gravity(p);
 
+    // Upper triangle of M and all of h, element by element (cheaper than small Eigen products
+    // for the 2 x NQ body Jacobians), then M mirrored.
     M->setZero();
     h->setZero();
-    if (C) C->setZero();
     for (int b = 0; b < kNb; ++b) {
       const double m = inertia[b].mass, j = inertia[b].inertia;
-      Eigen::Matrix<T, 2, kNq> Jb, dJb;
-      Eigen::Matrix<T, 1, kNq> rb, drb;
-      Vec2<T> ab;
-      T arb;
-      for (int c = 0; c < 2; ++c) Split(poses[b].position[c], dq, Jb.row(c), dJb.row(c), &ab[c]);
-      Split(poses[b].angle, dq, rb.row(0), drb.row(0), &arb);
-      const Vec2<T> force(T(m * g[0]) - m * ab[0], T(m * g[1]) - m * ab[1]);
-      M->noalias() += m * (Jb.transpose() * Jb);
-      h->noalias() += Jb.transpose() * force;
+      const SecondOrder<T>& x = poses[b].position[0];
+      const SecondOrder<T>& y = poses[b].position[1];
+      const SecondOrder<T>& th = poses[b].angle;
+      // Gravity minus the velocity-product part of the acceleration, dq^T (d^2 x_b / dq^2) dq.
+      const T fx = m * (g[0] - x.dd), fy = m * (g[1] - y.dd);
+      for (int r = 0; r < kNq; ++r) {
+        const T mx = m * x.g[r], my = m * y.g[r];
+        for (int c = r; c < kNq; ++c) (*M)(r, c) += mx * x.g[c] + my * y.g[c];
+        (*h)[r] += x.g[r] * fx + y.g[r] * fy;
+      }
       if (j != 0) {
-        M->noalias() += j * (rb.transpose() * rb);
-        h->noalias() -= rb.transpose() * (j * arb);
+        for (int r = 0; r < kNq; ++r) {
+          const T jr = j * th.g[r];
+          for (int c = r; c < kNq; ++c) (*M)(r, c) += jr * th.g[c];
+          (*h)[r] -= jr * th.dd;
+        }
       }
-      if (C) {
-        C->noalias() += m * (Jb.transpose() * dJb);
-        if (j != 0) C->noalias() += j * (rb.transpose() * drb);
-      }
+    }
+    for (int r = 1; r < kNq; ++r) {
+      for (int c = 0; c < r; ++c) (*M)(r, c) = (*M)(c, r);
     }
     std::array<T, kNq> tau;
     for (int i = 0; i < kNq; ++i) tau[i] = T(0.0);
@@ -161,22 +166,18 @@ class Multibody {
         std::array<ContactPoint<SecondOrder<T>>, kNc> cp;
         k_.Contacts(qs.data(), p, cp.data());
         for (int c = 0; c < kNc; ++c) {
-          Eigen::Matrix<T, 1, kNq> ra, dra;
-          T aa;
-          for (int d = 0; d < 2; ++d) {
-            Eigen::Matrix<T, 1, kNq> dummy;
-            Split(cp[c].centre[d], dq, contacts->jacobian[c].row(d), dummy, &contacts->bias[c][d]);
-            contacts->position[c][d] = cp[c].centre[d].a.a;
-          }
-          Split(cp[c].angle, dq, ra.row(0), dra.row(0), &aa);
           // Material point at the bottom of the disk: centre velocity + omega x (0, -r).
           const double r = cp[c].radius;
-          contacts->position[c][1] -= T(r);
-          contacts->jacobian[c].row(0) += r * ra;
-          contacts->bias[c][0] += r * aa;
+          for (int k = 0; k < kNq; ++k) {
+            contacts->jacobian[c](0, k) = cp[c].centre[0].g[k] + r * cp[c].angle.g[k];
+            contacts->jacobian[c](1, k) = cp[c].centre[1].g[k];
+          }
+          contacts->position[c] = Vec2<T>(cp[c].centre[0].a, cp[c].centre[1].a - T(r));
+          contacts->bias[c] = Vec2<T>(cp[c].centre[0].dd + r * cp[c].angle.dd, cp[c].centre[1].dd);
         }
       }
     }
+    if (C) *C = Coriolis(q, dq, p);
   }
 
   // M(q) only (first-order pass).
@@ -190,26 +191,55 @@ class Multibody {
   // Coriolis matrix C(q, dq) with -C dq the velocity part of h and dM/dt - 2C skew-symmetric.
   template <typename T>
   MatrixQ<T> CoriolisMatrix(const T* q, const T* dq, const double* p) const {
-    MatrixQ<T> M, C;
-    VectorQ<T> h;
-    Dynamics<T>(q, dq, p, &M, &h, nullptr, &C);
-    return C;
+    return Coriolis(q, dq, p);
   }
 
-  // Unconstrained accelerations ddq = M^-1 h. Returns kSingular (and NaN accelerations) if M is
-  // not positive definite.
+  // Unconstrained accelerations ddq = M^-1 h (Cholesky; closed form for two coordinates).
+  // Returns kSingular (and NaN accelerations) if M is not positive definite.
   template <typename T>
   SolveStatus Accelerations(const T* q, const T* dq, const double* p, VectorQ<T>* ddq) const {
     MatrixQ<T> M;
     VectorQ<T> h;
     Dynamics(q, dq, p, &M, &h);
-    Eigen::LLT<MatrixQ<T>> llt(M);
-    if (llt.info() != Eigen::Success) {
-      ddq->setConstant(T(std::nan("")));
-      return SolveStatus::kSingular;
+    if constexpr (kNq == 2) {
+      const T det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
+      if (!(ScalarValue(M(0, 0)) > 0 && ScalarValue(det) > 0)) {
+        ddq->setConstant(T(std::nan("")));
+        return SolveStatus::kSingular;
+      }
+      (*ddq)[0] = (M(1, 1) * h[0] - M(0, 1) * h[1]) / det;
+      (*ddq)[1] = (M(0, 0) * h[1] - M(1, 0) * h[0]) / det;
+      return SolveStatus::kOk;
+    } else {
+      Eigen::LLT<MatrixQ<T>> llt(M);
+      if (llt.info() != Eigen::Success) {
+        ddq->setConstant(T(std::nan("")));
+        return SolveStatus::kSingular;
+      }
+      *ddq = llt.solve(h);
+      return SolveStatus::kOk;
     }
-    *ddq = llt.solve(h);
-    return SolveStatus::kOk;
+  }
+
+  // The flow of a model whose continuous state y holds q and dq, coordinate i at y[q_index[i]]
+  // and its rate at y[dq_index[i]]: writes dy/dt (dq, and ddq = M^-1 h). On kSingular the rates
+  // of dq are NaN, which the simulator reports as a non-finite state.
+  template <typename T>
+  SolveStatus StateDerivative(const T* y, const std::array<int, kNq>& q_index,
+                              const std::array<int, kNq>& dq_index, const double* p,
+                              T* dydt) const {
+    std::array<T, kNq> q, dq;
+    for (int i = 0; i < kNq; ++i) {
+      q[i] = y[q_index[i]];
+      dq[i] = y[dq_index[i]];
+    }
+    VectorQ<T> ddq;
+    const SolveStatus status = Accelerations(q.data(), dq.data(), p, &ddq);
+    for (int i = 0; i < kNq; ++i) {
+      dydt[q_index[i]] = dq[i];
+      dydt[dq_index[i]] = ddq[i];
+    }
+    return status;
   }
 
   // Constrained dynamics with the contacts in `closed` held at rest (no slipping, no lift-off):
@@ -382,16 +412,37 @@ class Multibody {
  private:
   static bool ValidSet(ContactSet s) { return kNc >= 32 || (s.bits() >> kNc) == 0; }
 
-  // From a second-order scalar s: the Jacobian row d s/dq, the row (d^2 s/dq^2) dq and the second
-  // directional derivative dq^T (d^2 s/dq^2) dq.
-  template <typename T, typename Row1, typename Row2>
-  static void Split(const SecondOrder<T>& s, const T* dq, Row1&& grad, Row2&& hdq, T* second) {
-    *second = T(0.0);
-    for (int k = 0; k < kNq; ++k) {
-      grad(k) = s.v[k].a;
-      hdq(k) = s.v[k].v[0];
-      *second += s.v[k].v[0] * dq[k];
+  // C = sum_b m_b J_b^T dJ_b/dt + j_b r_b^T dr_b/dt, from one pass with the nested Jet
+  // Jet<Jet<T, 1>, NQ> seeded with q (outer) and dq (inner): the outer derivative's inner part is
+  // (d^2 s/dq^2) dq, the rows of dJ/dt.
+  template <typename T>
+  MatrixQ<T> Coriolis(const T* q, const T* dq, const double* p) const {
+    std::array<NestedSecondOrder<T>, kNq> qs;
+    for (int i = 0; i < kNq; ++i) {
+      qs[i].a.a = q[i];
+      qs[i].a.v[0] = dq[i];
+      qs[i].v[i].a = T(1.0);
     }
+    std::array<Pose<NestedSecondOrder<T>>, kNb> poses;
+    k_.Bodies(qs.data(), p, poses.data());
+    std::array<BodyInertia, kNb> inertia;
+    k_.Inertias(p, inertia.data());
+    MatrixQ<T> C = MatrixQ<T>::Zero();
+    for (int b = 0; b < kNb; ++b) {
+      Eigen::Matrix<T, 2, kNq> Jb, dJb;
+      Eigen::Matrix<T, 1, kNq> rb, drb;
+      for (int k = 0; k < kNq; ++k) {
+        for (int c = 0; c < 2; ++c) {
+          Jb(c, k) = poses[b].position[c].v[k].a;
+          dJb(c, k) = poses[b].position[c].v[k].v[0];
+        }
+        rb(0, k) = poses[b].angle.v[k].a;
+        drb(0, k) = poses[b].angle.v[k].v[0];
+      }
+      C.noalias() += inertia[b].mass * (Jb.transpose() * dJb);
+      if (inertia[b].inertia != 0) C.noalias() += inertia[b].inertia * (rb.transpose() * drb);
+    }
+    return C;
   }
 
   // M and contact positions/Jacobians from a first-order pass (either may be nullptr).
