@@ -168,8 +168,9 @@ TEST(FloquetProperty, MultipliersDoNotDependOnWhereTheSectionIsTaken) {
 }
 
 // With every state free and nothing dependent, the section coordinates contain the flow
-// direction: the monodromy is the fixed-period one, with the classical multiplier 1 along the
-// flow, marked as trivial; the gait's multiplier is unchanged.
+// direction: the stride map is constant along the flow, so its multiplier there is 0 (the
+// default), or the classical 1 of the fixed-period monodromy on request; marked as trivial either
+// way, and the gait's multiplier is the same in both.
 TEST(FloquetProperty, FlowDirectionMultiplierWhereTheSectionDoesNotRemoveIt) {
   const RimlessWheel model(/*pin_theta=*/false);
   const Eigen::VectorXd p = model.DefaultParameters();
@@ -183,16 +184,25 @@ TEST(FloquetProperty, FlowDirectionMultiplierWhereTheSectionDoesNotRemoveIt) {
   EXPECT_NEAR(c.state[0], p[0] - p[1], 1e-12);
   StrideMap map(model);
   for (FloquetMethod m : {FloquetMethod::kExact, FloquetMethod::kFiniteDifference}) {
-    const FloquetResult r = Floquet(map, c.state, Eigen::VectorXd(), m, p);
-    ASSERT_TRUE(r.ok()) << r.message;
-    ASSERT_EQ(r.multipliers.size(), 2u);
-    EXPECT_EQ(r.multipliers[0].kind, MultiplierKind::kNonTrivial);
-    EXPECT_NEAR(r.multipliers[0].value.real(), lambda, 1e-6);
-    EXPECT_EQ(r.multipliers[1].kind, MultiplierKind::kFlowDirection);
-    EXPECT_NEAR(r.multipliers[1].value.real(), 1.0, 1e-6);
-    EXPECT_TRUE(r.stable);  // the flow multiplier does not count
-    EXPECT_NEAR(r.max_abs, lambda, 1e-6);
+    for (FlowMultiplier fm : {FlowMultiplier::kStrideMap, FlowMultiplier::kFixedPeriod}) {
+      FloquetOptions o;
+      o.method = m;
+      o.flow_multiplier = fm;
+      const FloquetResult r = ComputeFloquet(map, c.state, Eigen::VectorXd(), p, o);
+      ASSERT_TRUE(r.ok()) << r.message;
+      ASSERT_EQ(r.multipliers.size(), 2u);
+      EXPECT_EQ(r.multipliers[0].kind, MultiplierKind::kNonTrivial);
+      EXPECT_NEAR(r.multipliers[0].value.real(), lambda, 1e-6);
+      EXPECT_EQ(r.multipliers[1].kind, MultiplierKind::kFlowDirection);
+      EXPECT_NEAR(r.multipliers[1].value.real(), fm == FlowMultiplier::kStrideMap ? 0.0 : 1.0,
+                  1e-6)
+          << ToString(fm);
+      EXPECT_TRUE(r.stable);  // the flow multiplier does not count
+      EXPECT_NEAR(r.max_abs, lambda, 1e-6);
+    }
   }
+  EXPECT_STREQ(ToString(FlowMultiplier::kStrideMap), "stride_map");
+  EXPECT_STREQ(ToString(FlowMultiplier::kFixedPeriod), "fixed_period");
 }
 
 TEST(FloquetStatuses, FailedStrideAndBadOptions) {

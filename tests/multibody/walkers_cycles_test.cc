@@ -1,7 +1,10 @@
 // Limit cycles of passive_biped and compass_gait with the cycles layer (Ceres on the stride map),
 // checked independently by re-simulating the cycle stride and, for the compass gait, against the
 // gait the simulation settles onto.
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <vector>
 #include <iostream>
 
 #include <gtest/gtest.h>
@@ -15,6 +18,15 @@ namespace hybridgait {
 namespace {
 
 using Vec = Eigen::VectorXd;
+
+// By decreasing modulus, then decreasing imaginary part (a fixed order for conjugate pairs).
+std::vector<std::complex<double>> Sorted(std::vector<std::complex<double>> v) {
+  std::sort(v.begin(), v.end(), [](const std::complex<double>& x, const std::complex<double>& y) {
+    if (std::abs(std::abs(x) - std::abs(y)) > 1e-7) return std::abs(x) > std::abs(y);
+    return x.imag() > y.imag();
+  });
+  return v;
+}
 
 int CountKind(const FloquetResult& f, MultiplierKind kind) {
   int n = 0;
@@ -37,14 +49,45 @@ TEST(PassiveBipedCycle, FoundWithAllStatesFreeAndPeriodic) {
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_LT((r.y_final - c.state).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_NEAR(r.t_final, c.stride_time, 1e-8);
-  // Floquet: 4 multipliers. With all four states free the stride map is constant along the flow
-  // (its multiplier 0 there, dP/dy f = 0, is the trivial one); the cycles layer converts to the
-  // fixed-period monodromy matrix and reports that trivial multiplier as the flow direction's 1.
+  // Floquet: 4 multipliers. The post-impact states lie on the guard surface (the new swing foot
+  // is on the ground) and, with all four states free, the stride map is constant along the flow:
+  // one multiplier is 0, reported as trivial (flow_direction); the other three are the gait's.
   ASSERT_TRUE(c.floquet_computed);
   ASSERT_TRUE(c.floquet.ok()) << c.floquet.message;
   ASSERT_EQ(c.floquet.multipliers.size(), 4u);
   EXPECT_EQ(CountKind(c.floquet, MultiplierKind::kFlowDirection), 1);
   EXPECT_EQ(CountKind(c.floquet, MultiplierKind::kNonTrivial), 3);
+  for (const auto& m : c.floquet.multipliers) {
+    if (m.kind == MultiplierKind::kFlowDirection) {
+      EXPECT_LT(m.abs(), 1e-6);
+    }
+  }
+  // The same gait multipliers from the exact (sensitivity) monodromy, and from the fixed-period
+  // convention (whose trivial multiplier is the classical 1).
+  {
+    StrideMap map(model);
+    FloquetOptions o;
+    o.method = FloquetMethod::kExact;
+    const FloquetResult exact = ComputeFloquet(map, c.state, Vec(0), p, o);
+    o.flow_multiplier = FlowMultiplier::kFixedPeriod;
+    const FloquetResult fixed = ComputeFloquet(map, c.state, Vec(0), p, o);
+    ASSERT_TRUE(exact.ok()) << exact.message;
+    ASSERT_TRUE(fixed.ok()) << fixed.message;
+    const auto a = Sorted(c.floquet.NonTrivial()), b = Sorted(exact.NonTrivial()),
+               d = Sorted(fixed.NonTrivial());
+    ASSERT_EQ(b.size(), 3u);
+    ASSERT_EQ(d.size(), 3u);
+    for (size_t k = 0; k < 3; ++k) {
+      EXPECT_LT(std::abs(a[k] - b[k]), 1e-6) << k;
+      EXPECT_LT(std::abs(d[k] - b[k]), 1e-9) << k;
+    }
+    for (const FloquetResult* f : {&exact, &fixed}) {
+      for (const auto& m : f->multipliers) {
+        if (m.kind != MultiplierKind::kFlowDirection) continue;
+        EXPECT_NEAR(m.value.real(), f == &exact ? 0.0 : 1.0, 1e-8);
+      }
+    }
+  }
   // Cross-check of the gait's stability by simulation: from a perturbed cycle state the
   // post-impact states approach the cycle at the rate of the largest multiplier.
   Vec y_pert = c.state;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numeric>
 
 #include <Eigen/Dense>
@@ -11,17 +10,6 @@
 #include "hybridgait/cycles/stride_derivatives.h"
 
 namespace hybridgait {
-namespace {
-
-// Short form of a number for messages ("1.2e-12", "0.5").
-std::string Fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
-
-}  // namespace
-
 const char* ToString(FloquetMethod m) {
   switch (m) {
     case FloquetMethod::kFiniteDifference:
@@ -50,6 +38,16 @@ const char* ToString(MultiplierKind k) {
   return "unknown";
 }
 
+const char* ToString(FlowMultiplier f) {
+  switch (f) {
+    case FlowMultiplier::kStrideMap:
+      return "stride_map";
+    case FlowMultiplier::kFixedPeriod:
+      return "fixed_period";
+  }
+  return "unknown";
+}
+
 const char* ToString(FloquetStatus s) {
   switch (s) {
     case FloquetStatus::kOk:
@@ -67,13 +65,13 @@ const char* ToString(FloquetStatus s) {
 bool FloquetOptions::IsValid(std::string* why) const {
   std::string reason;
   if (!(relative_step > 0 && relative_step <= 1e-2)) {
-    reason = "relative_step = " + Fmt(relative_step) +
+    reason = "relative_step = " + NumberForMessage(relative_step, 3) +
              " is out of range (0, 1e-2]; 1e-6 is best at rtol 1e-10";
   } else if (!(sensitivity_rtol >= 0 && sensitivity_rtol < 1)) {
-    reason = "sensitivity_rtol = " + Fmt(sensitivity_rtol) +
+    reason = "sensitivity_rtol = " + NumberForMessage(sensitivity_rtol, 3) +
              " is out of range [0, 1); 0 uses the simulator's rtol";
   } else if (!(sensitivity_atol >= 0 && std::isfinite(sensitivity_atol))) {
-    reason = "sensitivity_atol = " + Fmt(sensitivity_atol) +
+    reason = "sensitivity_atol = " + NumberForMessage(sensitivity_atol, 3) +
              " must be finite and >= 0; 0 uses the simulator's atol";
   } else {
     return true;
@@ -140,7 +138,7 @@ FloquetResult ComputeFloquet(StrideMap& map, const Eigen::Ref<const Eigen::Vecto
       if (!plus.ok() || !minus.ok()) {
         return finish(FloquetStatus::kStrideFailed,
                       "a stride of the finite-difference stencil (state '" +
-                          model.continuous_states()[i].name + "' +- " + Fmt(h) +
+                          model.continuous_states()[i].name + "' +- " + NumberForMessage(h, 3) +
                           ") failed: " + (plus.ok() ? minus.message : plus.message));
       }
       for (int k = 0; k < n; ++k) {
@@ -163,9 +161,9 @@ FloquetResult ComputeFloquet(StrideMap& map, const Eigen::Ref<const Eigen::Vecto
   }
 
   // Does the chart of the section contain the flow direction at y0? Then the stride map has a
-  // multiplier 0 along it (a start further along the flow reaches the same event state); convert
-  // to the fixed-period monodromy matrix M - f_end dT/dy, whose multiplier along the flow is the
-  // classical 1 (Floquet theory), and mark it.
+  // multiplier 0 along it (a start further along the flow reaches the same event state). On
+  // request, convert to the fixed-period monodromy matrix M - f_end dT/dy, whose multiplier along
+  // the flow is the classical 1 (Floquet theory). Either way it is marked.
   Eigen::VectorXd f0(ny), fend(ny);
   model.FlowMap(0.0, y0.data(), z.data(), p.data(), f0.data());
   model.FlowMap(base.stride_time, base.y_end.data(), base.z_end.data(), p.data(), fend.data());
@@ -175,7 +173,7 @@ FloquetResult ComputeFloquet(StrideMap& map, const Eigen::Ref<const Eigen::Vecto
     v = cs.colPivHouseholderQr().solve(f0);
     flow_in_chart = (cs * v - f0).norm() <= 1e-6 * f0.norm();
   }
-  if (flow_in_chart) {
+  if (flow_in_chart && options.flow_multiplier == FlowMultiplier::kFixedPeriod) {
     Eigen::VectorXd fs(n);
     for (int k = 0; k < n; ++k) fs[k] = fend[sec[static_cast<size_t>(k)]];
     m -= fs * dt;
@@ -233,7 +231,7 @@ FloquetResult ComputeFloquet(StrideMap& map, const Eigen::Ref<const Eigen::Vecto
   r.stable = r.max_abs < 1.0;
   return finish(FloquetStatus::kOk, std::to_string(nontrivial.size()) +
                                          " non-trivial multipliers, largest modulus " +
-                                         Fmt(r.max_abs) +
+                                         NumberForMessage(r.max_abs, 3) +
                                          (r.stable ? ": stable" : ": unstable"));
 }
 

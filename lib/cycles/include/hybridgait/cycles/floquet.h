@@ -14,9 +14,14 @@
 //
 // All ny multipliers are reported: the eigenvalues of M, plus one trivial multiplier 0 per
 // dependent coordinate of the section (kSectionDependent). Where the section coordinates contain the
-// direction of the flow at y (the section does not remove it: e.g. every state is free), M is
-// converted to the classical fixed-period monodromy matrix M + f_end dT/dy, and its multiplier 1
-// along the flow is marked kFlowDirection. max_abs and stable consider non-trivial multipliers only:
+// direction of the flow f at y (the section does not remove it: e.g. every state is free), the
+// stride map is constant along the flow (a start further along the orbit reaches the same event
+// state: M f = 0), and for a walker whose stride starts just after the impact its image lies on the
+// post-impact (guard) surface; M then has one trivial multiplier 0, with eigenvector f, marked
+// kFlowDirection. That is the multiplier Remy's framework reports as 0 with all states free. With
+// FlowMultiplier::kFixedPeriod, M is instead converted to the classical fixed-period monodromy
+// matrix M - f_end dT/dy, whose multiplier along the flow is 1 (Floquet theory); the non-trivial
+// multipliers are the same in both. max_abs and stable consider non-trivial multipliers only:
 // stable = every non-trivial multiplier lies strictly inside the unit circle.
 #pragma once
 
@@ -40,6 +45,13 @@ const char* ToString(FloquetMethod m);  // "fd", "exact"
 // Parses "fd" or "exact"; throws UnknownName "unknown Floquet method 'x'; known: fd, exact".
 FloquetMethod ParseFloquetMethod(std::string_view name);
 
+// How the multiplier along the flow is reported where the section coordinates contain the flow.
+enum class FlowMultiplier {
+  kStrideMap,    // "stride_map": the stride map's own multiplier, 0 (the default)
+  kFixedPeriod,  // "fixed_period": the fixed-period monodromy's classical 1
+};
+const char* ToString(FlowMultiplier f);  // "stride_map", "fixed_period"
+
 struct FloquetOptions {
   FloquetMethod method = FloquetMethod::kFiniteDifference;
   // fd: relative central-difference step (h_i = relative_step * max(1, |y_i|)). Range (0, 1e-2].
@@ -50,6 +62,7 @@ struct FloquetOptions {
   // simulator's rtol.
   double sensitivity_rtol = 1e-12;
   double sensitivity_atol = 1e-14;
+  FlowMultiplier flow_multiplier = FlowMultiplier::kStrideMap;
 
   bool IsValid(std::string* why) const;
 };
@@ -57,7 +70,7 @@ struct FloquetOptions {
 enum class MultiplierKind {
   kNonTrivial,        // a multiplier of the gait
   kSectionDependent,  // 0: a dependent coordinate of the section
-  kFlowDirection,     // 1: along the flow, where the section coordinates do not remove it
+  kFlowDirection,     // 0 (or 1, fixed period): along the flow, where the section keeps it
 };
 const char* ToString(MultiplierKind k);  // "non_trivial", "section_dependent", "flow_direction"
 
@@ -81,7 +94,7 @@ struct FloquetResult {
   std::string message;
   FloquetMethod method = FloquetMethod::kFiniteDifference;
   std::vector<std::string> coordinates;  // names of the section coordinates (rows/cols of monodromy)
-  Eigen::MatrixXd monodromy;             // on the section coordinates (converted, see above)
+  Eigen::MatrixXd monodromy;             // on the section coordinates (see above)
   Eigen::RowVectorXd stride_time_gradient;  // dT/dy on the section coordinates
   // All ny multipliers: non-trivial first, by decreasing modulus, then the trivial ones.
   std::vector<FloquetMultiplier> multipliers;
