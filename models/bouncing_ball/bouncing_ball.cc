@@ -1,23 +1,12 @@
 #include "bouncing_ball/bouncing_ball.h"
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
 #include "hybridgait/core/errors.h"
 
 namespace hybridgait {
-namespace {
-
-std::string Num(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  return buffer;
-}
-
-}  // namespace
-
 BouncingBall::BouncingBall()
     : ModelImpl("bouncing_ball",
                 "point mass bouncing on a rigid floor with coefficient of restitution e; "
@@ -34,10 +23,10 @@ BouncingBall::BouncingBall()
 
 void BouncingBall::CheckParameters(const double* p) const {
   HybridModel::CheckParameters(p);
-  Require(p[kG] > 0, "parameter 'g' of model bouncing_ball is " + Num(p[kG]) +
+  Require(p[kG] > 0, "parameter 'g' of model bouncing_ball is " + NumberForMessage(p[kG], 10) +
                          " m/s^2; gravity must be > 0; set e.g. g=9.81");
   Require(p[kE] >= 0 && p[kE] <= 1,
-          "parameter 'e' of model bouncing_ball is " + Num(p[kE]) +
+          "parameter 'e' of model bouncing_ball is " + NumberForMessage(p[kE], 10) +
               "; the coefficient of restitution must lie in [0, 1]; set e.g. e=0.8");
 }
 

@@ -1,7 +1,6 @@
 #include "rimless_wheel/rimless_wheel.h"
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -11,12 +10,6 @@ namespace hybridgait {
 namespace {
 
 constexpr double kHalfPi = 1.5707963267948966;
-
-std::string Num(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  return buffer;
-}
 
 double DefaultRate() {
   const double p[] = {RimlessWheel::kDefaultSlope, RimlessWheel::kDefaultAlpha,
@@ -54,14 +47,14 @@ RimlessWheel::RimlessWheel()
 void RimlessWheel::CheckParameters(const double* p) const {
   HybridModel::CheckParameters(p);
   Require(p[kAlpha] > 0 && p[kAlpha] < kHalfPi,
-          "parameter 'alpha' of model rimless_wheel is " + Num(p[kAlpha]) +
+          "parameter 'alpha' of model rimless_wheel is " + NumberForMessage(p[kAlpha], 10) +
               " rad; it is half the angle between spokes and must lie in (0, pi/2) = (0, " +
-              Num(kHalfPi) + "); set e.g. alpha=0.3927 (pi/8, 8 spokes)");
-  Require(p[kL] > 0, "parameter 'l' of model rimless_wheel is " + Num(p[kL]) +
+              NumberForMessage(kHalfPi, 10) + "); set e.g. alpha=0.3927 (pi/8, 8 spokes)");
+  Require(p[kL] > 0, "parameter 'l' of model rimless_wheel is " + NumberForMessage(p[kL], 10) +
                          " m; the spoke length must be > 0; set e.g. l=1");
-  Require(p[kG] > 0, "parameter 'g' of model rimless_wheel is " + Num(p[kG]) +
+  Require(p[kG] > 0, "parameter 'g' of model rimless_wheel is " + NumberForMessage(p[kG], 10) +
                          " m/s^2; gravity must be > 0; set e.g. g=9.8");
-  Require(p[kM] > 0, "parameter 'm' of model rimless_wheel is " + Num(p[kM]) +
+  Require(p[kM] > 0, "parameter 'm' of model rimless_wheel is " + NumberForMessage(p[kM], 10) +
                          " kg; the hub mass must be > 0; set e.g. m=1");
 }
 

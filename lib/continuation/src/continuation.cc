@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <sstream>
 #include <utility>
 
 #include <Eigen/Dense>
@@ -57,17 +56,10 @@ double BranchPoint::MaxAbsMultiplier() const {
 
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-
 // Writes "option = value is out of range; valid: ..., fix: ..." into *why and returns false.
 bool Violated(std::string* why, const std::string& option, double value, const std::string& range) {
   if (why != nullptr) {
-    *why = "ContinuationOptions::" + option + " = " + Num(value) + " is invalid; valid: " + range;
+    *why = "ContinuationOptions::" + option + " = " + NumberForMessage(value) + " is invalid; valid: " + range;
   }
   return false;
 }
@@ -86,11 +78,11 @@ bool ContinuationOptions::IsValid(std::string* why) const {
     return Violated(why, "min_step", min_step, "finite and > 0");
   }
   if (!(max_step >= min_step) || !std::isfinite(max_step)) {
-    return Violated(why, "max_step", max_step, ">= min_step = " + Num(min_step) + " and finite");
+    return Violated(why, "max_step", max_step, ">= min_step = " + NumberForMessage(min_step) + " and finite");
   }
   if (!(initial_step >= min_step && initial_step <= max_step)) {
     return Violated(why, "initial_step", initial_step,
-                    "in [min_step, max_step] = [" + Num(min_step) + ", " + Num(max_step) + "]");
+                    "in [min_step, max_step] = [" + NumberForMessage(min_step) + ", " + NumberForMessage(max_step) + "]");
   }
   if (!(step_growth > 1) || !std::isfinite(step_growth)) {
     return Violated(why, "step_growth", step_growth, "finite and > 1");
@@ -262,7 +254,7 @@ class Engine {
       }
       if (it == o_.max_corrector_iterations) {
         c.why = "no convergence in " + std::to_string(it) + " Newton iterations (max |F| = " +
-                Num(c.residual) + " > residual_tolerance " + Num(o_.residual_tolerance) + ") at " +
+                NumberForMessage(c.residual) + " > residual_tolerance " + NumberForMessage(o_.residual_tolerance) + ") at " +
                 Where(c.u, pinned);
         return c;
       }
@@ -297,8 +289,8 @@ class Engine {
         c.iterations = it + 1;
         c.ok = c.residual <= o_.residual_tolerance;
         if (!c.ok) {
-          c.why = "Newton stalls at max |F| = " + Num(c.residual) + " above residual_tolerance " +
-                  Num(o_.residual_tolerance) + " (tolerance below the noise of F?) at " +
+          c.why = "Newton stalls at max |F| = " + NumberForMessage(c.residual) + " above residual_tolerance " +
+                  NumberForMessage(o_.residual_tolerance) + " (tolerance below the noise of F?) at " +
                   Where(c.u, pinned);
         }
         return c;
@@ -389,7 +381,7 @@ class Engine {
     c.ok = c.residual <= o_.residual_tolerance;
     if (!c.ok) {
       c.why = "no convergence in " + std::to_string(c.iterations) + " Ceres iterations (max |F| = " +
-              Num(c.residual) + ", " + summary.message + ") at " + Where(c.u, pinned);
+              NumberForMessage(c.residual) + ", " + summary.message + ") at " + Where(c.u, pinned);
     }
     return c;
   }
@@ -458,7 +450,7 @@ class Engine {
   }
 
   std::string Where(const VectorXd& u, const double* pinned) const {
-    return problem_.ParameterName() + " = " + Num(pinned != nullptr ? *pinned : Lambda(u));
+    return problem_.ParameterName() + " = " + NumberForMessage(pinned != nullptr ? *pinned : Lambda(u));
   }
 
   const ContinuationOptions& options() const { return o_; }
@@ -497,8 +489,8 @@ class Tracer {
       if (points >= o_.max_points) {
         Finish(ContinuationStatus::kMaxPoints,
                "stopped after max_points = " + std::to_string(o_.max_points) + " points at " +
-                   r_.branch.parameter + " = " + Num(pts.back().parameter) + " before the target " +
-                   Num(o_.target));
+                   r_.branch.parameter + " = " + NumberForMessage(pts.back().parameter) + " before the target " +
+                   NumberForMessage(o_.target));
         return;
       }
       const BranchPoint& pk = pts.back();
@@ -513,9 +505,9 @@ class Tracer {
         const double angle = std::acos(std::clamp(p.tangent.dot(tk), -1.0, 1.0));
         if (angle > o_.max_tangent_angle) {
           ok = false;
-          why = "the tangent turned by " + Num(angle) + " rad > max_tangent_angle " +
-                Num(o_.max_tangent_angle) + " at " + r_.branch.parameter + " = " +
-                Num(p.parameter);
+          why = "the tangent turned by " + NumberForMessage(angle) + " rad > max_tangent_angle " +
+                NumberForMessage(o_.max_tangent_angle) + " at " + r_.branch.parameter + " = " +
+                NumberForMessage(p.parameter);
         }
       }
       double s = ds;
@@ -546,8 +538,8 @@ class Tracer {
         ++r_.counters.steps_rejected;
         if (ds <= o_.min_step * (1 + 1e-12)) {
           Finish(ContinuationStatus::kLostBranch,
-                 "lost the branch after " + r_.branch.parameter + " = " + Num(pk.parameter) +
-                     ": no step down to min_step = " + Num(o_.min_step) + " converged; last: " +
+                 "lost the branch after " + r_.branch.parameter + " = " + NumberForMessage(pk.parameter) +
+                     ": no step down to min_step = " + NumberForMessage(o_.min_step) + " converged; last: " +
                      why);
           return;
         }
@@ -562,14 +554,14 @@ class Tracer {
       ++r_.counters.points;
       if (landed) {
         Finish(ContinuationStatus::kReachedEnd,
-               "reached " + r_.branch.parameter + " = " + Num(o_.target) + " after " +
+               "reached " + r_.branch.parameter + " = " + NumberForMessage(o_.target) + " after " +
                    std::to_string(pts.size()) + " points");
         return;
       }
       if (callback_ && !callback_(r_.branch)) {
         Finish(ContinuationStatus::kStopped,
                "stopped by the callback at " + r_.branch.parameter + " = " +
-                   Num(pts.back().parameter));
+                   NumberForMessage(pts.back().parameter));
         return;
       }
       if (c.iterations <= o_.easy_iterations) ds = std::min(ds * o_.step_growth, o_.max_step);
@@ -730,7 +722,7 @@ ContinuationResult Continue(ContinuationProblem& problem, const Eigen::VectorXd&
                                       " is not finite");
   Require(lambda0 != options.target,
           "Continue: the start value of " + problem.ParameterName() + " equals the target " +
-              Num(options.target) + "; set options.target to another value");
+              NumberForMessage(options.target) + "; set options.target to another value");
 
   ContinuationResult r;
   r.options = options;
@@ -758,7 +750,7 @@ ContinuationResult Continue(ContinuationProblem& problem, const Eigen::VectorXd&
     }
   } else {
     r.status = ContinuationStatus::kNoStartPoint;
-    r.message = "no solution at the start " + problem.ParameterName() + " = " + Num(lambda0) +
+    r.message = "no solution at the start " + problem.ParameterName() + " = " + NumberForMessage(lambda0) +
                 ": " + why;
   }
   if (strides0 >= 0) r.counters.strides = problem.strides() - strides0;
@@ -799,7 +791,7 @@ ContinuationResult Resume(ContinuationProblem& problem, const Branch& saved,
   if (last.parameter == options.target) {
     r.status = ContinuationStatus::kReachedEnd;
     r.message = "the saved branch already ends at the target " + problem.ParameterName() + " = " +
-                Num(options.target);
+                NumberForMessage(options.target);
     return r;
   }
   // Re-correct the last point (the problem's settings may differ from the saving run's) and take
@@ -816,7 +808,7 @@ ContinuationResult Resume(ContinuationProblem& problem, const Branch& saved,
   if (!(c.ok && e.MakePoint(c, &lambda, secant, &fresh, &jac, &why))) {
     r.status = ContinuationStatus::kNoStartPoint;
     r.message = "cannot resume: the last saved point (" + problem.ParameterName() + " = " +
-                Num(lambda) + ") does not correct: " + why;
+                NumberForMessage(lambda) + ") does not correct: " + why;
   } else {
     fresh.arclength = last.arclength;
     fresh.step = last.step;

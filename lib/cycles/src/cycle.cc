@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include <ceres/ceres.h>
 #include <Eigen/Dense>
@@ -11,17 +10,6 @@
 #include "hybridgait/cycles/stride_derivatives.h"
 
 namespace hybridgait {
-namespace {
-
-// Short form of a number for messages ("1.2e-12", "0.5").
-std::string Fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
-
-}  // namespace
-
 const char* ToString(ExtraEquationKind k) {
   switch (k) {
     case ExtraEquationKind::kStrideTime:
@@ -85,16 +73,16 @@ bool CycleOptions::IsValid(std::string* why) const {
   } else if (!floquet.IsValid(&sub)) {
     reason = "floquet: " + sub;
   } else if (!(jacobian_relative_step > 0 && jacobian_relative_step <= 1e-2)) {
-    reason = "jacobian_relative_step = " + Fmt(jacobian_relative_step) +
+    reason = "jacobian_relative_step = " + NumberForMessage(jacobian_relative_step, 3) +
              " is out of range (0, 1e-2]; 1e-6 is best at rtol 1e-10";
   } else if (max_iterations < 1 || max_iterations > 10000) {
     reason = "max_iterations = " + std::to_string(max_iterations) +
              " is out of range 1..10000";
   } else if (!(residual_tolerance > 0 && std::isfinite(residual_tolerance))) {
-    reason = "residual_tolerance = " + Fmt(residual_tolerance) +
+    reason = "residual_tolerance = " + NumberForMessage(residual_tolerance, 3) +
              " must be finite and > 0 (e.g. 1e-9 at rtol 1e-10)";
   } else if (!(singular_tolerance >= 0 && singular_tolerance < 1)) {
-    reason = "singular_tolerance = " + Fmt(singular_tolerance) +
+    reason = "singular_tolerance = " + NumberForMessage(singular_tolerance, 3) +
              " is out of range [0, 1)";
   } else {
     for (const ExtraEquation& e : extra_equations) {
@@ -479,28 +467,28 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
   const double scaled = cost.scaled_residual();  // fill_point(x) evaluated x last
   if (scaled <= options_.residual_tolerance) {
     result.status = CycleStatus::kConverged;
-    result.message = "converged: max |residual| " + Fmt(result.residual) + " (relative " +
-                     Fmt(scaled) + " <= " + Fmt(options_.residual_tolerance) + ")" + where;
+    result.message = "converged: max |residual| " + NumberForMessage(result.residual, 3) + " (relative " +
+                     NumberForMessage(scaled, 3) + " <= " + NumberForMessage(options_.residual_tolerance, 3) + ")" + where;
   } else if (rcond < options_.singular_tolerance) {
     result.status = CycleStatus::kSingularJacobian;
     result.message = "the Jacobian of the residual is singular (reciprocal condition number " +
-                     Fmt(rcond) + ") with max |residual| " +
-                     Fmt(result.residual) + where +
+                     NumberForMessage(rcond, 3) + ") with max |residual| " +
+                     NumberForMessage(result.residual, 3) + where +
                      ": no isolated cycle here; check the free states, free parameters and "
                      "extra equations";
   } else if (summary.termination_type == ceres::NO_CONVERGENCE) {
     result.status = CycleStatus::kMaxIterations;
     result.message = "no cycle within " + std::to_string(options_.max_iterations) +
-                     " iterations: max |residual| " + Fmt(result.residual) + where;
+                     " iterations: max |residual| " + NumberForMessage(result.residual, 3) + where;
   } else if (cost.any_failure()) {
     result.status = CycleStatus::kStrideFailed;
     result.message = "strides failed during the search (last: " + cost.last_failure() +
                      ") and the solver found no way around; max |residual| " +
-                     Fmt(result.residual) + where;
+                     NumberForMessage(result.residual, 3) + where;
   } else {
     result.status = CycleStatus::kNoConvergence;
     result.message = "the solver stopped without a cycle (" + summary.message +
-                     "): max |residual| " + Fmt(result.residual) + where;
+                     "): max |residual| " + NumberForMessage(result.residual, 3) + where;
   }
 
   if (result.converged() && options_.compute_floquet) {

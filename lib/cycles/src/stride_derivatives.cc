@@ -1,7 +1,6 @@
 #include "hybridgait/cycles/stride_derivatives.h"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -30,12 +29,6 @@ struct CallbackData {
 };
 
 using Ws = CallbackData;
-
-std::string Fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* ws = static_cast<Ws*>(user);
@@ -206,7 +199,7 @@ void StrideSensitivity::Compute(const StrideResult& stride, StrideDerivatives* o
       ++out->segments;
       if (flag < 0) {
         out->message = "CVODES sensitivity integration failed on flow segment " +
-                       std::to_string(gi) + " [" + Fmt(t0) + ", " + Fmt(t1) +
+                       std::to_string(gi) + " [" + NumberForMessage(t0, 6) + ", " + NumberForMessage(t1, 6) +
                        "]: " + w.last_error;
         return;
       }
@@ -243,7 +236,7 @@ void StrideSensitivity::Compute(const StrideResult& stride, StrideDerivatives* o
     const double scale = dgdy.norm() * fminus.norm() + std::abs(dgdt);
     if (!(std::abs(gdot) > 1e-12 * scale) || !std::isfinite(gdot)) {
       out->message = "event '" + model_.events()[static_cast<size_t>(ev)].name + "' at t = " +
-                     Fmt(t1) +
+                     NumberForMessage(t1, 6) +
                      " is grazing (dg/dt = 0 along the flow): the stride map is not "
                      "differentiable there";
       return;
@@ -252,7 +245,7 @@ void StrideSensitivity::Compute(const StrideResult& stride, StrideDerivatives* o
     if (!(std::abs(dt_fix) <= 1e-4 * (1.0 + std::abs(t1)))) {
       out->message = "the sensitivity integration misses event '" +
                      model_.events()[static_cast<size_t>(ev)].name + "' at t = " +
-                     Fmt(t1) + " by " + Fmt(dt_fix) +
+                     NumberForMessage(t1, 6) + " by " + NumberForMessage(dt_fix, 6) +
                      " (the stride is too sensitive to its start state for the tolerances)";
       return;
     }

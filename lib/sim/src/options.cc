@@ -1,7 +1,7 @@
 #include <cmath>
-#include <cstdio>
 #include <string>
 
+#include "hybridgait/core/errors.h"
 #include "hybridgait/sim/simulator.h"
 
 namespace hybridgait {
@@ -46,27 +46,21 @@ bool Fail(std::string* why, const std::string& message) {
   return false;
 }
 
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%g", x);
-  return buf;
-}
-
 }  // namespace
 
 bool SimulatorOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(rtol) && rtol > 0 && rtol < 1)) {
-    return Fail(why, "rtol = " + Num(rtol) + " is invalid; it must lie in (0, 1), e.g. 1e-10");
+    return Fail(why, "rtol = " + NumberForMessage(rtol) + " is invalid; it must lie in (0, 1), e.g. 1e-10");
   }
   if (!(std::isfinite(atol) && atol > 0)) {
-    return Fail(why, "atol = " + Num(atol) + " is invalid; it must be positive, e.g. 1e-12");
+    return Fail(why, "atol = " + NumberForMessage(atol) + " is invalid; it must be positive, e.g. 1e-12");
   }
   if (!(std::isfinite(max_step) && max_step >= 0)) {
-    return Fail(why, "max_step = " + Num(max_step) + " is invalid; use 0 for no limit or a "
+    return Fail(why, "max_step = " + NumberForMessage(max_step) + " is invalid; use 0 for no limit or a "
                      "positive step");
   }
   if (!(std::isfinite(t_max) && t_max > 0)) {
-    return Fail(why, "t_max = " + Num(t_max) + " is invalid; it must be positive (the longest "
+    return Fail(why, "t_max = " + NumberForMessage(t_max) + " is invalid; it must be positive (the longest "
                      "stride in model time)");
   }
   if (max_events < 1) {
@@ -76,22 +70,22 @@ bool SimulatorOptions::IsValid(std::string* why) const {
     return Fail(why, "max_steps = " + std::to_string(max_steps) + " is invalid; it must be >= 1");
   }
   if (!(std::isfinite(output_interval) && output_interval >= 0)) {
-    return Fail(why, "output_interval = " + Num(output_interval) +
+    return Fail(why, "output_interval = " + NumberForMessage(output_interval) +
                          " is invalid; use 0 for no samples or a positive interval");
   }
   if (!(std::isfinite(simultaneous_time_tol) && simultaneous_time_tol >= 0)) {
-    return Fail(why, "simultaneous_time_tol = " + Num(simultaneous_time_tol) +
+    return Fail(why, "simultaneous_time_tol = " + NumberForMessage(simultaneous_time_tol) +
                          " is invalid; it must be >= 0");
   }
   if (!(std::isfinite(guard_tol) && guard_tol >= 0)) {
-    return Fail(why, "guard_tol = " + Num(guard_tol) + " is invalid; it must be >= 0");
+    return Fail(why, "guard_tol = " + NumberForMessage(guard_tol) + " is invalid; it must be >= 0");
   }
   if (chatter_events < 2) {
     return Fail(why, "chatter_events = " + std::to_string(chatter_events) +
                          " is invalid; it must be >= 2");
   }
   if (!(std::isfinite(chatter_window) && chatter_window >= 0)) {
-    return Fail(why, "chatter_window = " + Num(chatter_window) + " is invalid; it must be >= 0");
+    return Fail(why, "chatter_window = " + NumberForMessage(chatter_window) + " is invalid; it must be >= 0");
   }
   return true;
 }

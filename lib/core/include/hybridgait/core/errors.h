@@ -34,6 +34,10 @@ class UnknownName : public InvalidArgument {
 // "a, b, c": for the "known: ..." part of messages.
 std::string JoinNames(const std::vector<std::string>& names, std::string_view separator = ", ");
 
+// A number for messages, with `significant_digits` significant digits in the shortest of fixed
+// and exponent notation (printf's %g): NumberForMessage(1.2345e-12, 3) == "1.23e-12".
+std::string NumberForMessage(double value, int significant_digits = 6);
+
 // Throws InvalidArgument(message) when !condition. For argument checks at API boundaries.
 inline void Require(bool condition, const std::string& message) {
   if (!condition) throw InvalidArgument(message);
