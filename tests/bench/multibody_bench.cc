@@ -1,5 +1,5 @@
 // Cost of the passive biped's right-hand side built with the multibody layer (automatic
-// differentiation of the kinematics with nested ceres::Jets) against a hand-derived right-hand
+// differentiation of the kinematics with the Taylor2 scalar) against a hand-derived right-hand
 // side of the same model written here from the closed form of the spec (passive_biped.md section
 // 5); and of one passive-biped stride through hybridgait::Simulator.
 #include <cmath>
