@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 
+#include "commands.h"
 #include "common.h"
 #include "hybridgait/continuation/continuation.h"
 #include "hybridgait/continuation/limit_cycle_problem.h"
@@ -28,23 +29,6 @@ namespace {
 // Largest arclength step by default: about 10 points across the simplest walker's stable range,
 // so that the plot shows the branch's shape. Arclength is measured in (free state, parameter).
 constexpr double kDefaultMaxStep = 0.02;
-
-struct Options {
-  ModelInputOptions model;
-  IntegratorFlags integrator;
-  std::string param;
-  std::string to;
-  std::string from;
-  std::string step;
-  std::string max_step;
-  std::string max_points;
-  std::string out;
-  std::string plot;
-  std::string plot_y;
-  std::string save;
-  std::string resume;
-  bool json = false;
-};
 
 std::map<std::string, double> NamedParameters(const HybridModel& m, const Eigen::VectorXd& p) {
   std::map<std::string, double> named;
@@ -83,7 +67,9 @@ void PrintTable(const HybridModel& m, const BranchDocument& doc) {
   std::cout << "message: " << doc.message << "\n";
 }
 
-int Run(const Options& o) {
+}  // namespace
+
+int Run(const Options& o, const RunControl& control) {
   // Every input is checked before the continuation starts.
   Require(!o.param.empty(), "--param is required; name the continued parameter, e.g. --param slope");
   Require(!o.to.empty(), "--to is required; give the parameter value where the branch ends");
@@ -153,6 +139,7 @@ int Run(const Options& o) {
                " vs " + o.param;
 
   LimitCycleProblem problem(m, lopt, in.p, in.y0, in.z0);
+  if (control.check_only) return kExitSuccess;
   const ContinuationCallback progress = [&](const Branch& b) {
     Logger().debug("continue {}: point {} at {} = {}", m.name(), b.points.size() - 1, o.param,
                    b.points.back().parameter);
@@ -209,15 +196,15 @@ int Run(const Options& o) {
     if (!o.plot.empty()) WriteBranchSvg(o.plot, r.branch, plot);
   }
   if (!o.save.empty()) WriteBranchJson(o.save, doc);
-  if (o.json) {
+  if (control.document != nullptr) {
+    *control.document = BranchToJsonDocument(doc);
+  } else if (o.json) {
     PrintJson(BranchToJsonDocument(doc));
   } else {
     PrintTable(m, doc);
   }
   return r.status == ContinuationStatus::kReachedEnd ? kExitSuccess : kExitNumerical;
 }
-
-}  // namespace
 
 void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();

@@ -7,6 +7,7 @@
 // multipliers (DESIGN.md find-cycle JSON).
 #include <iostream>
 
+#include "commands.h"
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
@@ -16,18 +17,6 @@
 
 namespace hybridgait::cli::cmd_find_cycle {
 namespace {
-
-struct Options {
-  ModelInputOptions model;
-  IntegratorFlags integrator;
-  std::vector<std::string> free;      // empty: the model's section().free
-  std::vector<std::string> periodic;  // empty: the model's section().periodic
-  std::string floquet = "fd";
-  std::string strides;
-  std::string max_iterations;
-  std::string residual_tolerance;
-  bool json = false;
-};
 
 std::string FormatMultiplier(const FloquetMultiplier& m) {
   std::string s = FormatNumber(m.value.real());
@@ -72,7 +61,9 @@ void PrintTable(const HybridModel& m, const CycleResult& c) {
   if (!c.message.empty()) std::cout << "message: " << c.message << "\n";
 }
 
-int Run(const Options& o) {
+}  // namespace
+
+int Run(const Options& o, const RunControl& control) {
   const ModelInputs in = ResolveModelInputs(o.model);
   const HybridModel& m = *in.model;
   CycleOptions options;
@@ -106,10 +97,13 @@ int Run(const Options& o) {
   }
   std::string why;
   Require(options.IsValid(&why), "invalid find-cycle options: " + why);
+  if (control.check_only) return kExitSuccess;
 
   Logger().debug("find-cycle {}: unknowns from the guess, floquet {}", m.name(), o.floquet);
   const CycleResult c = FindCycle(m, in.y0, in.z0, in.p, options);
-  if (o.json) {
+  if (control.document != nullptr) {
+    *control.document = CycleToJson(m, c);
+  } else if (o.json) {
     PrintJson(CycleToJson(m, c));
   } else {
     PrintTable(m, c);
@@ -118,8 +112,6 @@ int Run(const Options& o) {
   if (c.floquet_computed && !c.floquet.ok()) return kExitNumerical;
   return kExitSuccess;
 }
-
-}  // namespace
 
 void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <limits>
 
+#include "commands.h"
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
@@ -20,16 +21,6 @@ namespace {
 
 constexpr double kDefaultOutputInterval = 0.01;  // [model time], when --out is given alone
 constexpr int kMaxTableEvents = 50;              // events listed in the human table
-
-struct Options {
-  ModelInputOptions model;
-  IntegratorFlags integrator;
-  std::string strides = "1";
-  std::string max_events;
-  std::string out;
-  std::string output_interval;
-  bool json = false;
-};
 
 // What happened to --out: written, or why not (a stopped simulation still writes its samples).
 struct OutReport {
@@ -101,7 +92,9 @@ void PrintTable(const HybridModel& m, const ModelInputs& in, int strides_request
   }
 }
 
-int Run(const Options& o) {
+}  // namespace
+
+int Run(const Options& o, const RunControl& control) {
   // Everything the user gave is checked before the simulation starts.
   const ModelInputs in = ResolveModelInputs(o.model);
   const HybridModel& m = *in.model;
@@ -123,6 +116,7 @@ int Run(const Options& o) {
   }
   std::string why;
   Require(options.IsValid(&why), "invalid simulator options: " + why);
+  if (control.check_only) return kExitSuccess;
 
   Logger().debug("simulate {}: {} stride(s), rtol {}, atol {}, t_max {}", m.name(), strides,
                  options.rtol, options.atol, options.t_max);
@@ -132,7 +126,7 @@ int Run(const Options& o) {
                  r.events.size(), r.counters.steps);
 
   const OutReport written = o.out.empty() ? OutReport{} : WriteSamples(o.out, m, r);
-  if (o.json) {
+  if (o.json || control.document != nullptr) {
     Json doc = SimulationToJson(m, in.p, in.y0, in.z0, strides, r);
     if (!o.out.empty()) {
       doc["out"] = {{"path", o.out},
@@ -140,14 +134,16 @@ int Run(const Options& o) {
                     {"rows", written.rows},
                     {"note", written.note}};
     }
-    PrintJson(doc);
+    if (control.document != nullptr) {
+      *control.document = std::move(doc);
+    } else {
+      PrintJson(doc);
+    }
   } else {
     PrintTable(m, in, strides, r, o.out, written);
   }
   return r.ok() ? kExitSuccess : kExitNumerical;
 }
-
-}  // namespace
 
 void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();

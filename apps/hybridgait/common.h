@@ -48,6 +48,14 @@ class CommandList {
   std::vector<Entry> entries_;
 };
 
+// How a subcommand's Run() is driven: from its own command line (the defaults: compute, then print
+// the table or, with --json, the JSON document), or by `hybridgait study`, which first checks every
+// job (check_only) and then runs each one, taking its JSON document instead of printing it.
+struct RunControl {
+  bool check_only = false;   // check every input, then return kExitSuccess before computing
+  Json* document = nullptr;  // if set: the --json document is stored here and nothing is printed
+};
+
 // --json: print one JSON document on stdout instead of the human table.
 void AddJsonFlag(CLI::App* app, bool* json);
 void PrintJson(const Json& document);

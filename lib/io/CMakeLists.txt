@@ -2,8 +2,9 @@
 # io may link every other layer; the parts that format a layer's results are built when that layer
 # exists in this tree.
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)  # study files; Debian ships a CMake config (shared library)
 
-set(_io_sources src/atomic_file.cc src/csv.cc src/json.cc src/assignments.cc)
+set(_io_sources src/atomic_file.cc src/csv.cc src/json.cc src/assignments.cc src/study.cc)
 set(_io_layers hybridgait::core)
 if(TARGET hybridgait_sim)
   list(APPEND _io_sources src/simulation_json.cc)
@@ -20,4 +21,5 @@ endif()
 
 hybridgait_add_layer(io
   SOURCES ${_io_sources}
-  PUBLIC_DEPENDS ${_io_layers} nlohmann_json::nlohmann_json)
+  PUBLIC_DEPENDS ${_io_layers} nlohmann_json::nlohmann_json
+  PRIVATE_DEPENDS tomlplusplus::tomlplusplus)

@@ -6,6 +6,14 @@ if(TARGET hybridgait)
   hybridgait_add_gtest(cli_test SOURCES cli_test.cc LIBS hybridgait::models nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_test PRIVATE HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
   add_dependencies(cli_test hybridgait)
+  if(TARGET hybridgait_continuation)  # the study subcommand is built
+    # Study files: parser tests, every file in studies/, and `hybridgait study` end to end.
+    hybridgait_add_gtest(study_test SOURCES study_test.cc
+                         LIBS hybridgait::io hybridgait::models nlohmann_json::nlohmann_json)
+    target_compile_definitions(study_test PRIVATE HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>"
+                               HYBRIDGAIT_STUDIES_DIR="${PROJECT_SOURCE_DIR}/studies")
+    add_dependencies(study_test hybridgait)
+  endif()
   if(TARGET hybridgait_cycles)  # the find-cycle subcommand is built
     target_compile_definitions(cli_test PRIVATE HYBRIDGAIT_CLI_HAS_FIND_CYCLE)
   endif()

@@ -1,0 +1,346 @@
+// hybridgait study FILE.toml [--out DIR] [--json]
+//
+// Runs the jobs of a study file (format: hybridgait/io/study.h) in order through the same code as
+// `simulate`, `find-cycle` and `continue` (commands.h), and writes into DIR, per job, the files
+// the subcommand writes (NAME.json, its --json document; NAME.csv; NAME.svg) and summary.json.
+//
+// Bad input anywhere in the study exits 2 before any job runs or any file is written: the file is
+// parsed and checked against the model, then every job's options go through the subcommand's own
+// checks (RunControl::check_only). A job that ends in a numerical failure is recorded with its
+// status, the rest still run (a job that starts from it is skipped), and the study exits 3.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <map>
+
+#include "builtin_models.h"
+#include "commands.h"
+#include "common.h"
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/log.h"
+#include "hybridgait/io/atomic_file.h"
+#include "hybridgait/io/study.h"
+
+namespace hybridgait::cli::cmd_study {
+namespace {
+
+struct Options {
+  std::string file;
+  std::string out;
+  bool json = false;
+};
+
+// A number as text that parses back to exactly the same double (17 significant digits).
+std::string ExactText(double x) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  return buffer;
+}
+
+std::string OptionalText(const std::optional<double>& x) { return x ? ExactText(*x) : ""; }
+std::string OptionalText(const std::optional<long>& x) { return x ? std::to_string(*x) : ""; }
+
+// The subcommand options of one job; only the member of the job's kind is used.
+struct JobOptions {
+  cmd_simulate::Options simulate;
+  cmd_find_cycle::Options find_cycle;
+  cmd_continue::Options continue_;
+};
+
+ModelInputOptions StudyModelInputs(const Study& s, const std::vector<std::string>* start) {
+  ModelInputOptions m;
+  m.model = s.model;
+  for (const auto& [name, value] : s.set) m.set.push_back(name + "=" + ExactText(value));
+  if (start != nullptr) {
+    // The state an earlier job ended in, exactly: every state given, nothing recomputed.
+    m.init = *start;
+    m.raw_init = true;
+  } else {
+    for (const auto& [name, value] : s.init) m.init.push_back(name + "=" + ExactText(value));
+    m.raw_init = s.raw_init;
+  }
+  return m;
+}
+
+IntegratorFlags StudyIntegrator(const Study& s) {
+  IntegratorFlags f;
+  f.rtol = OptionalText(s.integrator.rtol);
+  f.atol = OptionalText(s.integrator.atol);
+  f.t_max = OptionalText(s.integrator.t_max);
+  f.method = s.integrator.method;
+  return f;
+}
+
+// `path_prefix` empty: no output paths (the check pass, before DIR exists).
+JobOptions MakeJobOptions(const Study& s, const StudyJob& job,
+                          const std::vector<std::string>* start, const std::string& path_prefix) {
+  JobOptions o;
+  const ModelInputOptions model = StudyModelInputs(s, start);
+  const IntegratorFlags integrator = StudyIntegrator(s);
+  const std::string base = path_prefix.empty() ? "" : path_prefix + job.name;
+  switch (job.kind) {
+    case StudyJobKind::kSimulate: {
+      cmd_simulate::Options& x = o.simulate;
+      x.model = model;
+      x.integrator = integrator;
+      if (job.strides) x.strides = std::to_string(*job.strides);
+      x.max_events = OptionalText(job.max_events);
+      x.output_interval = OptionalText(job.output_interval);
+      if (!base.empty()) x.out = base + ".csv";
+      break;
+    }
+    case StudyJobKind::kFindCycle: {
+      cmd_find_cycle::Options& x = o.find_cycle;
+      x.model = model;
+      x.integrator = integrator;
+      x.free = job.free;
+      x.periodic = job.periodic;
+      if (!job.floquet.empty()) x.floquet = job.floquet;
+      x.strides = OptionalText(job.strides);
+      x.max_iterations = OptionalText(job.max_iterations);
+      x.residual_tolerance = OptionalText(job.residual_tolerance);
+      break;
+    }
+    case StudyJobKind::kContinue: {
+      cmd_continue::Options& x = o.continue_;
+      x.model = model;
+      x.integrator = integrator;
+      x.param = job.param;
+      x.to = OptionalText(job.to);
+      x.from = OptionalText(job.from);
+      x.step = OptionalText(job.step);
+      x.max_step = OptionalText(job.max_step);
+      x.max_points = OptionalText(job.max_points);
+      x.plot_y = job.plot_y;
+      if (!base.empty()) {
+        x.out = base + ".csv";
+        x.plot = base + ".svg";
+      }
+      break;
+    }
+  }
+  return o;
+}
+
+int RunJob(const StudyJob& job, const JobOptions& o, const RunControl& control) {
+  switch (job.kind) {
+    case StudyJobKind::kSimulate: return cmd_simulate::Run(o.simulate, control);
+    case StudyJobKind::kFindCycle: return cmd_find_cycle::Run(o.find_cycle, control);
+    case StudyJobKind::kContinue: return cmd_continue::Run(o.continue_, control);
+  }
+  return kExitInternalError;
+}
+
+// Bad input found by a subcommand's own checks, prefixed with where the job is in the file.
+template <typename F>
+auto WithJobContext(const StudyJob& job, F&& f) {
+  try {
+    return f();
+  } catch (const UnknownName& e) {
+    throw UnknownName(job.where + ": " + e.what());
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(job.where + ": " + e.what());
+  }
+}
+
+// The state a successful job ends in, as NAME=VALUE texts for --init; empty if it has none.
+std::vector<std::string> EndState(const StudyJob& job, const Json& doc) {
+  const char* y = job.kind == StudyJobKind::kSimulate ? "final_state" : "state";
+  const char* z = job.kind == StudyJobKind::kSimulate ? "final_discrete_state" : "discrete_state";
+  std::vector<std::string> init;
+  for (const char* key : {y, z}) {
+    if (!doc.contains(key) || !doc[key].is_object()) continue;
+    for (const auto& [name, value] : doc[key].items()) {
+      if (!value.is_number()) return {};  // non-finite: no state to start from
+      init.push_back(name + "=" + ExactText(value.get<double>()));
+    }
+  }
+  return init;
+}
+
+// Makes `dir` (one level) unless it is a directory already; throws InvalidArgument otherwise.
+void PrepareDirectory(const std::string& dir) {
+  struct stat info {};
+  if (::stat(dir.c_str(), &info) == 0) {
+    Require(S_ISDIR(info.st_mode), "cannot write the study's results to '" + dir +
+                                       "': it exists and is not a directory; give another --out");
+  } else if (::mkdir(dir.c_str(), 0777) != 0) {
+    throw InvalidArgument("cannot create the output directory '" + dir + "': " +
+                          std::strerror(errno) +
+                          "; create its parent directory or give another --out");
+  }
+  CheckWritablePath(dir + "/summary.json");
+}
+
+bool FileExists(const std::string& path) {
+  struct stat info {};
+  return ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode);
+}
+
+struct JobRecord {
+  std::string status = "pending";  // ok | failed | skipped
+  int exit_code = 0;
+  std::string result_status;  // the job document's own status
+  std::string message;
+  std::vector<std::pair<std::string, std::string>> files;  // (kind, file name in DIR)
+};
+
+Json SummaryJson(const Study& s, const std::string& dir, const std::vector<JobRecord>& records,
+                 const std::string& status) {
+  Json j;
+  j["study"] = s.name;
+  j["file"] = s.file;
+  j["description"] = s.description;
+  j["model"] = s.model;
+  j["out"] = dir;
+  j["status"] = status;
+  Json jobs = Json::array();
+  for (size_t k = 0; k < s.jobs.size(); ++k) {
+    const StudyJob& job = s.jobs[k];
+    const JobRecord& r = records[k];
+    Json e;
+    e["name"] = job.name;
+    e["kind"] = ToString(job.kind);
+    e["start"] = job.start.empty() ? Json(nullptr) : Json(job.start);
+    e["status"] = r.status;
+    e["exit_code"] = r.exit_code;
+    e["result_status"] = r.result_status;
+    Json files = Json::object();
+    for (const auto& [kind, name] : r.files) files[kind] = name;
+    e["files"] = std::move(files);
+    e["message"] = r.message;
+    jobs.push_back(std::move(e));
+  }
+  j["jobs"] = std::move(jobs);
+  return j;
+}
+
+void PrintTable(const Study& s, const std::string& dir, const std::vector<JobRecord>& records,
+                const std::string& status) {
+  std::cout << "study " << s.name << " (model " << s.model << "): " << s.jobs.size() << " job"
+            << (s.jobs.size() == 1 ? "" : "s") << ", status " << status << ", results in " << dir
+            << "\n";
+  std::vector<std::vector<std::string>> rows{{"#", "job", "kind", "status", "result", "files"}};
+  for (size_t k = 0; k < s.jobs.size(); ++k) {
+    std::string files;
+    for (const auto& [kind, name] : records[k].files) files += (files.empty() ? "" : ", ") + name;
+    rows.push_back({std::to_string(k), s.jobs[k].name, ToString(s.jobs[k].kind),
+                    records[k].status, records[k].result_status, files});
+  }
+  std::cout << FormatTable(rows, 2);
+  for (size_t k = 0; k < s.jobs.size(); ++k) {
+    if (records[k].status != "ok" && !records[k].message.empty()) {
+      std::cout << "job " << s.jobs[k].name << ": " << records[k].message << "\n";
+    }
+  }
+}
+
+int Run(const Options& o) {
+  const Study s = ReadStudyFile(o.file, &BuiltinModels());
+  const std::string dir = o.out.empty() ? "study-" + s.name : o.out;
+
+  // The model's values as the study sets them (parameter ranges included), then every job through
+  // its subcommand's own checks, before anything is written. A job that starts
+  // from an earlier one is checked with the study's [init] state in place of the one it will get
+  // (the same names, so the same checks).
+  try {
+    ResolveModelInputs(StudyModelInputs(s, nullptr));
+  } catch (const UnknownName& e) {
+    throw UnknownName(s.file + ": [set] / [init]: " + e.what());
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(s.file + ": [set] / [init]: " + e.what());
+  }
+  for (const StudyJob& job : s.jobs) {
+    const JobOptions options = MakeJobOptions(s, job, nullptr, "");
+    RunControl check;
+    check.check_only = true;
+    WithJobContext(job, [&] { return RunJob(job, options, check); });
+  }
+  PrepareDirectory(dir);
+
+  std::vector<JobRecord> records(s.jobs.size());
+  std::map<std::string, std::vector<std::string>> end_states;  // job name -> its end state
+  std::string status = "ok";
+  const std::string prefix = dir + "/";
+  for (size_t k = 0; k < s.jobs.size(); ++k) {
+    const StudyJob& job = s.jobs[k];
+    JobRecord& record = records[k];
+    const std::vector<std::string> extensions =
+        job.kind == StudyJobKind::kFindCycle ? std::vector<std::string>{"json"}
+        : job.kind == StudyJobKind::kSimulate ? std::vector<std::string>{"json", "csv"}
+                                              : std::vector<std::string>{"json", "csv", "svg"};
+    // Files of an earlier run in the same DIR would look like results of this one.
+    for (const std::string& ext : extensions) ::unlink((prefix + job.name + "." + ext).c_str());
+
+    const std::vector<std::string>* start = nullptr;
+    if (!job.start.empty()) {
+      const auto found = end_states.find(job.start);
+      if (found == end_states.end()) {
+        record.status = "skipped";
+        record.exit_code = kExitNumerical;
+        record.message = "skipped: job '" + job.start + "', which it starts from, did not succeed";
+        status = "failed";
+        WriteFileAtomically(prefix + "summary.json", DumpJson(SummaryJson(s, dir, records, "running")));
+        continue;
+      }
+      start = &found->second;
+    }
+    Logger().info("study {}: job {} ({})", s.name, job.name, ToString(job.kind));
+    const JobOptions options = MakeJobOptions(s, job, start, prefix);
+    Json doc;
+    RunControl control;
+    control.document = &doc;
+    record.exit_code = WithJobContext(job, [&] { return RunJob(job, options, control); });
+    WriteFileAtomically(prefix + job.name + ".json", DumpJson(doc));
+    for (const std::string& ext : extensions) {
+      if (FileExists(prefix + job.name + "." + ext)) record.files.emplace_back(ext, job.name + "." + ext);
+    }
+    record.result_status = doc.contains("status") && doc["status"].is_string()
+                               ? doc["status"].get<std::string>()
+                               : "";
+    record.message = doc.contains("message") && doc["message"].is_string()
+                         ? doc["message"].get<std::string>()
+                         : "";
+    if (record.exit_code == kExitSuccess) {
+      record.status = "ok";
+      if (job.kind != StudyJobKind::kContinue) {
+        std::vector<std::string> end = EndState(job, doc);
+        if (!end.empty()) end_states[job.name] = std::move(end);
+      }
+    } else {
+      record.status = "failed";
+      status = "failed";
+    }
+    WriteFileAtomically(prefix + "summary.json", DumpJson(SummaryJson(s, dir, records, "running")));
+  }
+  const Json summary = SummaryJson(s, dir, records, status);
+  WriteFileAtomically(prefix + "summary.json", DumpJson(summary));
+  if (o.json) {
+    PrintJson(summary);
+  } else {
+    PrintTable(s, dir, records, status);
+  }
+  return status == "ok" ? kExitSuccess : kExitNumerical;
+}
+
+}  // namespace
+
+void Register(CLI::App& parent, CommandList& commands) {
+  auto o = std::make_shared<Options>();
+  CLI::App* app = commands.Add(parent, "study",
+                               "Run a study file (TOML): simulate, find_cycle and continue jobs "
+                               "in order, results into a directory",
+                               [o] { return Run(*o); });
+  app->add_option("FILE", o->file, "Study file (.toml); format in the README")->required();
+  app->add_option("--out", o->out,
+                  "Directory for the results (default: study-NAME in the working directory, "
+                  "NAME the study's name); created if missing")
+      ->type_name("DIR");
+  AddJsonFlag(app, &o->json);
+}
+
+}  // namespace hybridgait::cli::cmd_study

@@ -1,0 +1,114 @@
+// Study files: a model, its parameter and initial-state settings, integrator settings and a list of
+// jobs (simulate, find_cycle, continue) run in order by `hybridgait study FILE.toml [--out DIR]`.
+//
+// Format (TOML 1.0; every key is optional unless marked required):
+//
+//   name = "passive_biped_slope"   # [A-Za-z0-9_-]+; default: the file name without .toml
+//   description = "free text"
+//   model = "passive_biped"        # required: a name from `hybridgait models`
+//   raw_init = false               # as --raw-init: keep [init] as given (no section completion)
+//
+//   [set]                          # parameters, as --set NAME=VALUE
+//   slope = 0.0174533
+//   [init]                         # continuous or discrete states, as --init NAME=VALUE
+//   theta = 0.2
+//   [integrator]                   # as --rtol, --atol, --t-max [model time], --method
+//   rtol = 1e-10
+//   atol = 1e-12
+//   t_max = 10.0
+//   method = "adams"               # adams | bdf | dopri5
+//
+//   [[jobs]]                       # one table per job, run in file order
+//   kind = "find_cycle"            # required: simulate | find_cycle | continue
+//   name = "cycle"                 # default: the kind (then kind_2, kind_3, ... for repeats)
+//   start = "walk"                 # start from an earlier job's end state (see below)
+//   ...options of the kind, named as the subcommand's flags with '-' written '_':
+//   simulate:   strides (1..1000000), max_events (>= 1), output_interval (> 0)
+//   find_cycle: free, periodic (arrays of state names), floquet ("fd" | "exact" | "none"),
+//               strides (1..1000), max_iterations (1..10000), residual_tolerance (> 0)
+//   continue:   param (required), to (required), from, step (> 0), max_step (> 0),
+//               max_points (2..1000000), plot_y
+//
+// Numbers may be written as TOML integers or floats; integer options must be integers. `start`
+// names an earlier simulate job (its final state) or find_cycle job (its periodic state); the job
+// then starts from that state exactly instead of from [init]. If that job did not succeed, the
+// dependent job is skipped.
+//
+// ParseStudy checks everything it can before any work is done: syntax, unknown keys, types, ranges,
+// job names and starts, and, given a model registry, the model name and every parameter, state and
+// free/periodic name. Every error is one line "FILE:LINE: PATH: problem; fix" (LINE when toml++
+// knows it, PATH the TOML path such as jobs[1].strides, jobs counted from 0).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "hybridgait/core/registry.h"
+
+namespace hybridgait {
+
+enum class StudyJobKind { kSimulate, kFindCycle, kContinue };
+
+// "simulate", "find_cycle", "continue" (the value of `kind` in a study file).
+const char* ToString(StudyJobKind kind);
+
+// One [[jobs]] table. Unset options (std::nullopt, empty) take the subcommand's defaults.
+struct StudyJob {
+  StudyJobKind kind = StudyJobKind::kSimulate;
+  std::string name;   // unique within the study; used for the job's file names
+  std::string start;  // name of an earlier job whose end state this job starts from; empty: [init]
+  std::string where;  // "FILE:LINE: jobs[K]" for messages about this job
+  // simulate and find_cycle
+  std::optional<long> strides;
+  // simulate
+  std::optional<long> max_events;
+  std::optional<double> output_interval;  // [model time]
+  // find_cycle
+  std::vector<std::string> free;
+  std::vector<std::string> periodic;
+  std::string floquet;  // empty: fd
+  std::optional<long> max_iterations;
+  std::optional<double> residual_tolerance;
+  // continue
+  std::string param;
+  std::optional<double> to;
+  std::optional<double> from;
+  std::optional<double> step;
+  std::optional<double> max_step;
+  std::optional<long> max_points;
+  std::string plot_y;
+};
+
+struct StudyIntegrator {
+  std::optional<double> rtol;
+  std::optional<double> atol;
+  std::optional<double> t_max;  // [model time] per stride
+  std::string method;           // empty: the simulator's default
+};
+
+struct Study {
+  std::string file;  // as given to ParseStudy, for messages
+  std::string name;
+  std::string description;
+  std::string model;
+  std::vector<std::pair<std::string, double>> set;   // [set], in key order
+  std::vector<std::pair<std::string, double>> init;  // [init], in key order
+  bool raw_init = false;
+  StudyIntegrator integrator;
+  std::vector<StudyJob> jobs;  // at least one
+};
+
+// Parses and checks the study in `text`; `file_name` names it in messages and gives the default
+// name (its base name without ".toml"). If `models` is given, the model must be registered there
+// and every parameter, state and free/periodic/param name must be one of the model's. Throws
+// InvalidArgument (UnknownName for names) with one line naming the file, line, key and fix.
+Study ParseStudy(std::string_view text, const std::string& file_name,
+                 const ModelRegistry* models = nullptr);
+
+// Reads `path` and parses it as above. Throws InvalidArgument if it cannot be read.
+Study ReadStudyFile(const std::string& path, const ModelRegistry* models = nullptr);
+
+}  // namespace hybridgait

@@ -1,0 +1,543 @@
+// Study files (TOML, read with toml++): strict parsing into hybridgait::Study.
+//
+// Strictness is the point: a misspelt key in a study silently taking its default would make a
+// result that looks right and is not. So every table lists the keys it accepts, every value is
+// type- and range-checked here, and names are checked against the model when a registry is given,
+// all before the study runs anything.
+#include "hybridgait/io/study.h"
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <sys/stat.h>
+#include <toml++/toml.h>
+
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/model.h"
+
+namespace hybridgait {
+namespace {
+
+// Messages: "FILE:LINE: PATH: what". `path` is a TOML path ("jobs[1].strides").
+class Context {
+ public:
+  explicit Context(std::string file) : file_(std::move(file)) {}
+
+  std::string Where(const toml::node* node, const std::string& path) const {
+    std::string s = file_;
+    if (node != nullptr && node->source().begin.line > 0) {
+      s += ":" + std::to_string(node->source().begin.line);
+    }
+    return path.empty() ? s : s + ": " + path;
+  }
+  [[noreturn]] void Fail(const toml::node* node, const std::string& path,
+                         const std::string& what) const {
+    throw InvalidArgument(Where(node, path) + ": " + what);
+  }
+  [[noreturn]] void FailName(const toml::node* node, const std::string& path,
+                             const std::string& what) const {
+    throw UnknownName(Where(node, path) + ": " + what);
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+std::string Join(const std::string& table, const std::string& key) {
+  return table.empty() ? key : table + "." + key;
+}
+
+const char* TypeName(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+// Throws naming the first key of `table` that is not in `allowed`.
+void CheckKeys(const Context& c, const toml::table& table, const std::string& path,
+               const std::vector<std::string>& allowed, const std::string& extra_hint = "") {
+  for (auto&& [key, node] : table) {
+    const std::string k(key.str());
+    bool known = false;
+    for (const std::string& a : allowed) known |= (a == k);
+    if (!known) {
+      c.FailName(&node, Join(path, k),
+                 "unknown key '" + k + "'" + extra_hint + "; known keys here: " +
+                     JoinNames(allowed) + "; remove it or fix its spelling");
+    }
+  }
+}
+
+std::string GetString(const Context& c, const toml::node& node, const std::string& path,
+                      const std::string& example) {
+  const auto* s = node.as_string();
+  if (s == nullptr) {
+    c.Fail(&node, path, std::string("must be a string, got ") + TypeName(node) +
+                            "; write e.g. " + path.substr(path.rfind('.') + 1) + " = \"" +
+                            example + "\"");
+  }
+  return s->get();
+}
+
+double GetNumber(const Context& c, const toml::node& node, const std::string& path,
+                 const std::string& example) {
+  double x = 0;
+  if (const auto* i = node.as_integer()) {
+    x = static_cast<double>(i->get());
+  } else if (const auto* f = node.as_floating_point()) {
+    x = f->get();
+  } else {
+    c.Fail(&node, path, std::string("must be a number, got ") + TypeName(node) + "; write e.g. " +
+                            path.substr(path.rfind('.') + 1) + " = " + example);
+  }
+  if (!std::isfinite(x)) {
+    c.Fail(&node, path, "must be a finite number, got " + NumberForMessage(x) + "; write e.g. " +
+                            path.substr(path.rfind('.') + 1) + " = " + example);
+  }
+  return x;
+}
+
+double GetPositive(const Context& c, const toml::node& node, const std::string& path,
+                   const std::string& example) {
+  const double x = GetNumber(c, node, path, example);
+  if (!(x > 0)) {
+    c.Fail(&node, path, "must be positive, got " + NumberForMessage(x) + "; write e.g. " +
+                            path.substr(path.rfind('.') + 1) + " = " + example);
+  }
+  return x;
+}
+
+long GetInteger(const Context& c, const toml::node& node, const std::string& path, long min,
+                long max) {
+  const auto* i = node.as_integer();
+  const std::string key = path.substr(path.rfind('.') + 1);
+  if (i == nullptr) {
+    c.Fail(&node, path, std::string("must be an integer, got ") + TypeName(node) +
+                            "; write e.g. " + key + " = " + std::to_string(min));
+  }
+  const int64_t v = i->get();
+  if (v < min || v > max) {
+    c.Fail(&node, path, "must lie in [" + std::to_string(min) + ", " + std::to_string(max) +
+                            "], got " + std::to_string(v) + "; write e.g. " + key + " = " +
+                            std::to_string(min));
+  }
+  return static_cast<long>(v);
+}
+
+bool GetBool(const Context& c, const toml::node& node, const std::string& path) {
+  const auto* b = node.as_boolean();
+  if (b == nullptr) {
+    c.Fail(&node, path, std::string("must be a boolean, got ") + TypeName(node) +
+                            "; write true or false");
+  }
+  return b->get();
+}
+
+std::vector<std::string> GetNames(const Context& c, const toml::node& node,
+                                  const std::string& path, const std::string& example) {
+  const auto* a = node.as_array();
+  const std::string key = path.substr(path.rfind('.') + 1);
+  if (a == nullptr) {
+    c.Fail(&node, path, std::string("must be an array of names, got ") + TypeName(node) +
+                            "; write e.g. " + key + " = [" + example + "]");
+  }
+  std::vector<std::string> names;
+  for (size_t k = 0; k < a->size(); ++k) {
+    const toml::node& e = *a->get(k);
+    const auto* s = e.as_string();
+    if (s == nullptr) {
+      c.Fail(&e, path + "[" + std::to_string(k) + "]",
+             std::string("must be a name (a string), got ") + TypeName(e) + "; write e.g. " +
+                 key + " = [" + example + "]");
+    }
+    names.push_back(s->get());
+  }
+  if (names.empty()) {
+    c.Fail(&node, path, "must name at least one state; write e.g. " + key + " = [" + example +
+                            "] or leave it out for the model's default");
+  }
+  return names;
+}
+
+const toml::table& GetTable(const Context& c, const toml::node& node, const std::string& path) {
+  const auto* t = node.as_table();
+  if (t == nullptr) {
+    c.Fail(&node, path, std::string("must be a table, got ") + TypeName(node) + "; write [" +
+                            path + "] on a line of its own, then NAME = VALUE lines");
+  }
+  return *t;
+}
+
+bool ValidName(const std::string& s) {
+  if (s.empty() || s.size() > 64) return false;
+  for (const char ch : s) {
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                    (ch >= '0' && ch <= '9') || ch == '_' || ch == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::vector<std::pair<std::string, double>> GetAssignments(const Context& c,
+                                                           const toml::node& node,
+                                                           const std::string& path) {
+  const toml::table& t = GetTable(c, node, path);
+  std::vector<std::pair<std::string, double>> out;
+  for (auto&& [key, value] : t) {
+    const std::string k(key.str());
+    out.emplace_back(k, GetNumber(c, value, Join(path, k), "0.2"));
+  }
+  return out;
+}
+
+// The model's names, for the checks against a registry.
+void CheckNamesIn(const Context& c, const toml::node* node, const std::string& path,
+                  const std::string& name, const std::vector<const Layout*>& layouts,
+                  const std::string& what, const std::string& model) {
+  std::vector<std::string> known;
+  for (const Layout* l : layouts) {
+    if (l->Find(name)) return;
+    for (int i = 0; i < l->size(); ++i) known.push_back((*l)[i].name);
+  }
+  c.FailName(node, path,
+             "unknown " + what + " '" + name + "' of model " + model + "; known: " +
+                 (known.empty() ? std::string("none") : JoinNames(known)) +
+                 "; fix the name (run 'hybridgait models " + model + "' to list them)");
+}
+
+StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
+                  const std::vector<StudyJob>& earlier) {
+  const std::string path = "jobs[" + std::to_string(index) + "]";
+  const auto* table = node.as_table();
+  if (table == nullptr) {
+    c.Fail(&node, path, std::string("must be a table, got ") + TypeName(node) +
+                            "; write each job as a [[jobs]] table with kind = \"simulate\", "
+                            "\"find_cycle\" or \"continue\"");
+  }
+  const toml::table& t = *table;
+  StudyJob job;
+  job.where = c.Where(&node, path);
+  const toml::node* kind = t.get("kind");
+  if (kind == nullptr) {
+    c.Fail(&node, path, "has no kind; add kind = \"simulate\", \"find_cycle\" or \"continue\"");
+  }
+  const std::string k = GetString(c, *kind, path + ".kind", "find_cycle");
+  std::vector<std::string> keys{"kind", "name", "start"};
+  if (k == "simulate") {
+    job.kind = StudyJobKind::kSimulate;
+    for (const char* key : {"strides", "max_events", "output_interval"}) keys.emplace_back(key);
+  } else if (k == "find_cycle") {
+    job.kind = StudyJobKind::kFindCycle;
+    for (const char* key :
+         {"free", "periodic", "floquet", "strides", "max_iterations", "residual_tolerance"}) {
+      keys.emplace_back(key);
+    }
+  } else if (k == "continue") {
+    job.kind = StudyJobKind::kContinue;
+    for (const char* key :
+         {"param", "to", "from", "step", "max_step", "max_points", "plot_y"}) {
+      keys.emplace_back(key);
+    }
+  } else {
+    c.FailName(kind, path + ".kind",
+               "unknown job kind '" + k + "'; known: simulate, find_cycle, continue");
+  }
+  CheckKeys(c, t, path, keys, " for a " + k + " job");
+
+  // Name: given, or the kind (kind_2, kind_3, ... if the kind repeats).
+  if (const toml::node* n = t.get("name")) {
+    job.name = GetString(c, *n, path + ".name", "cycle");
+    if (!ValidName(job.name) || job.name == "summary") {
+      c.Fail(n, path + ".name",
+             "invalid job name '" + job.name +
+                 "': use 1 to 64 letters, digits, '_' or '-' (not 'summary'); it names the "
+                 "job's output files");
+    }
+  } else {
+    job.name = k;
+    int repeat = 1;
+    for (const StudyJob& e : earlier) repeat += (e.kind == job.kind);
+    if (repeat > 1) job.name += "_" + std::to_string(repeat);
+  }
+  for (const StudyJob& e : earlier) {
+    if (e.name == job.name) {
+      const toml::node* n = t.get("name");
+      c.Fail(n != nullptr ? n : &node, n != nullptr ? path + ".name" : path,
+             "job name '" + job.name + "' is already used by an earlier job; give " +
+                              "this job another name = \"...\"");
+    }
+  }
+  if (const toml::node* s = t.get("start")) {
+    job.start = GetString(c, *s, path + ".start", "cycle");
+    const StudyJob* from = nullptr;
+    std::vector<std::string> names;
+    for (const StudyJob& e : earlier) {
+      if (e.name == job.start) from = &e;
+      if (e.kind != StudyJobKind::kContinue) names.push_back(e.name);
+    }
+    if (from == nullptr || from->kind == StudyJobKind::kContinue) {
+      c.FailName(s, path + ".start",
+                 "'" + job.start + "' is not " +
+                     (from == nullptr ? "an earlier job" : "a simulate or find_cycle job") +
+                     "; start names an earlier simulate or find_cycle job (" +
+                     (names.empty() ? std::string("there is none before this one")
+                                    : "here: " + JoinNames(names)) +
+                     "), or leave it out to start from [init]");
+    }
+  }
+
+  const auto get = [&](const char* key) { return t.get(key); };
+  const auto sub = [&](const char* key) { return path + "." + key; };
+  switch (job.kind) {
+    case StudyJobKind::kSimulate:
+      if (auto* n = get("strides")) job.strides = GetInteger(c, *n, sub("strides"), 1, 1000000);
+      if (auto* n = get("max_events")) {
+        job.max_events =
+            GetInteger(c, *n, sub("max_events"), 1, std::numeric_limits<int>::max());
+      }
+      if (auto* n = get("output_interval")) {
+        job.output_interval = GetPositive(c, *n, sub("output_interval"), "0.01");
+      }
+      break;
+    case StudyJobKind::kFindCycle:
+      if (auto* n = get("free")) job.free = GetNames(c, *n, sub("free"), "\"theta\", \"dtheta\"");
+      if (auto* n = get("periodic")) {
+        job.periodic = GetNames(c, *n, sub("periodic"), "\"theta\", \"dtheta\"");
+      }
+      if (auto* n = get("floquet")) {
+        job.floquet = GetString(c, *n, sub("floquet"), "exact");
+        if (job.floquet != "fd" && job.floquet != "exact" && job.floquet != "none") {
+          c.FailName(n, sub("floquet"), "unknown Floquet method '" + job.floquet +
+                                            "'; known: fd, exact, none");
+        }
+      }
+      if (auto* n = get("strides")) job.strides = GetInteger(c, *n, sub("strides"), 1, 1000);
+      if (auto* n = get("max_iterations")) {
+        job.max_iterations = GetInteger(c, *n, sub("max_iterations"), 1, 10000);
+      }
+      if (auto* n = get("residual_tolerance")) {
+        job.residual_tolerance = GetPositive(c, *n, sub("residual_tolerance"), "1e-10");
+      }
+      break;
+    case StudyJobKind::kContinue: {
+      const toml::node* param = get("param");
+      if (param == nullptr) {
+        c.Fail(&node, path, "a continue job needs param; add e.g. param = \"slope\"");
+      }
+      job.param = GetString(c, *param, sub("param"), "slope");
+      const toml::node* to = get("to");
+      if (to == nullptr) {
+        c.Fail(&node, path, "a continue job needs to; add the end value, e.g. to = 0.02");
+      }
+      job.to = GetNumber(c, *to, sub("to"), "0.02");
+      if (auto* n = get("from")) job.from = GetNumber(c, *n, sub("from"), "0.002");
+      if (auto* n = get("step")) job.step = GetPositive(c, *n, sub("step"), "0.01");
+      if (auto* n = get("max_step")) job.max_step = GetPositive(c, *n, sub("max_step"), "0.02");
+      if (auto* n = get("max_points")) {
+        job.max_points = GetInteger(c, *n, sub("max_points"), 2, 1000000);
+      }
+      if (auto* n = get("plot_y")) job.plot_y = GetString(c, *n, sub("plot_y"), "stride_time");
+      if (job.from && *job.from == *job.to) {
+        c.Fail(to, sub("to"), "from and to are both " + NumberForMessage(*job.to) +
+                                  "; give a different end value");
+      }
+      break;
+    }
+  }
+  return job;
+}
+
+// Names of the study against the model (only with a registry).
+void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s,
+                       const ModelRegistry& models) {
+  const toml::node* model_node = root.get("model");
+  if (!models.Contains(s.model)) {
+    c.FailName(model_node, "model",
+               "unknown model '" + s.model + "'; known: " + JoinNames(models.Names()) +
+                   "; run 'hybridgait models' to list them");
+  }
+  const std::unique_ptr<HybridModel> m = models.Create(s.model);
+  const auto node_at = [&](const std::string& table, const std::string& key) -> const toml::node* {
+    const toml::node* t = root.get(table);
+    if (t == nullptr || !t->is_table()) return t;
+    const toml::node* n = t->as_table()->get(key);
+    return n != nullptr ? n : t;
+  };
+  for (const auto& [name, value] : s.set) {
+    CheckNamesIn(c, node_at("set", name), "set." + name, name, {&m->parameters()}, "parameter",
+                 m->name());
+  }
+  for (const auto& [name, value] : s.init) {
+    CheckNamesIn(c, node_at("init", name), "init." + name, name,
+                 {&m->continuous_states(), &m->discrete_states()}, "state", m->name());
+  }
+  const toml::node* jobs_node = root.get("jobs");
+  const toml::array* jobs = jobs_node != nullptr ? jobs_node->as_array() : nullptr;
+  for (size_t j = 0; j < s.jobs.size(); ++j) {
+    const StudyJob& job = s.jobs[j];
+    const toml::node* job_node = jobs != nullptr ? jobs->get(j) : nullptr;
+    const toml::table* t = job_node != nullptr ? job_node->as_table() : nullptr;
+    const std::string path = "jobs[" + std::to_string(j) + "]";
+    const auto at = [&](const char* key) -> const toml::node* {
+      return t != nullptr && t->get(key) != nullptr ? t->get(key) : nullptr;
+    };
+    for (const auto* list : {&job.free, &job.periodic}) {
+      const char* key = list == &job.free ? "free" : "periodic";
+      for (const std::string& name : *list) {
+        CheckNamesIn(c, at(key), path + "." + key, name, {&m->continuous_states()},
+                     "continuous state", m->name());
+      }
+    }
+    if (!job.param.empty()) {
+      CheckNamesIn(c, at("param"), path + ".param", job.param, {&m->parameters()}, "parameter",
+                   m->name());
+    }
+    if (!job.plot_y.empty() && job.plot_y != "stride_time" && job.plot_y != "speed" &&
+        !m->continuous_states().Find(job.plot_y)) {
+      std::vector<std::string> known{"stride_time", "speed"};
+      for (int i = 0; i < m->ny(); ++i) known.push_back(m->continuous_states()[i].name);
+      c.FailName(at("plot_y"), path + ".plot_y",
+                 "unknown plot quantity '" + job.plot_y + "' for model " + m->name() +
+                     "; known: " + JoinNames(known));
+    }
+  }
+}
+
+std::string DefaultName(const std::string& file) {
+  std::string base = file.substr(file.find_last_of('/') == std::string::npos
+                                     ? 0
+                                     : file.find_last_of('/') + 1);
+  const std::string ext = ".toml";
+  if (base.size() > ext.size() && base.compare(base.size() - ext.size(), ext.size(), ext) == 0) {
+    base.resize(base.size() - ext.size());
+  }
+  // Characters a name may not hold become '_', so that the default output folder is a plain name.
+  for (char& ch : base) {
+    if (!ValidName(std::string(1, ch))) ch = '_';
+  }
+  if (base.size() > 64) base.resize(64);
+  return base.empty() ? std::string("study") : base;
+}
+
+}  // namespace
+
+const char* ToString(StudyJobKind kind) {
+  switch (kind) {
+    case StudyJobKind::kSimulate: return "simulate";
+    case StudyJobKind::kFindCycle: return "find_cycle";
+    case StudyJobKind::kContinue: return "continue";
+  }
+  return "unknown";
+}
+
+Study ParseStudy(std::string_view text, const std::string& file_name,
+                 const ModelRegistry* models) {
+  const Context c(file_name);
+  toml::table root;
+  try {
+    root = toml::parse(text, file_name);
+  } catch (const toml::parse_error& e) {
+    std::string line = file_name;
+    if (e.source().begin.line > 0) line += ":" + std::to_string(e.source().begin.line);
+    throw InvalidArgument(line + ": not a valid TOML file: " + std::string(e.description()) +
+                          "; fix the syntax (see the study format in the README)");
+  }
+  CheckKeys(c, root, "",
+            {"name", "description", "model", "raw_init", "set", "init", "integrator", "jobs"});
+  Study s;
+  s.file = file_name;
+  if (const toml::node* n = root.get("name")) {
+    s.name = GetString(c, *n, "name", "my_study");
+    if (!ValidName(s.name)) {
+      c.Fail(n, "name", "invalid study name '" + s.name +
+                            "': use 1 to 64 letters, digits, '_' or '-'; it names the default "
+                            "output folder study-NAME");
+    }
+  } else {
+    s.name = DefaultName(file_name);
+  }
+  if (const toml::node* n = root.get("description")) {
+    s.description = GetString(c, *n, "description", "what this study shows");
+  }
+  const toml::node* model = root.get("model");
+  if (model == nullptr) {
+    c.Fail(nullptr, "model", "missing; add model = \"NAME\" (run 'hybridgait models' to list "
+                             "them)");
+  }
+  s.model = GetString(c, *model, "model", "simplest_walker");
+  if (const toml::node* n = root.get("raw_init")) s.raw_init = GetBool(c, *n, "raw_init");
+  if (const toml::node* n = root.get("set")) s.set = GetAssignments(c, *n, "set");
+  if (const toml::node* n = root.get("init")) s.init = GetAssignments(c, *n, "init");
+  if (const toml::node* n = root.get("integrator")) {
+    const toml::table& t = GetTable(c, *n, "integrator");
+    CheckKeys(c, t, "integrator", {"rtol", "atol", "t_max", "method"});
+    if (const toml::node* v = t.get("rtol")) {
+      s.integrator.rtol = GetPositive(c, *v, "integrator.rtol", "1e-10");
+      if (!(*s.integrator.rtol < 1)) {
+        c.Fail(v, "integrator.rtol", "must lie in (0, 1), got " +
+                                         NumberForMessage(*s.integrator.rtol) +
+                                         "; write e.g. rtol = 1e-10");
+      }
+    }
+    if (const toml::node* v = t.get("atol")) {
+      s.integrator.atol = GetPositive(c, *v, "integrator.atol", "1e-12");
+    }
+    if (const toml::node* v = t.get("t_max")) {
+      s.integrator.t_max = GetPositive(c, *v, "integrator.t_max", "10");
+    }
+    if (const toml::node* v = t.get("method")) {
+      s.integrator.method = GetString(c, *v, "integrator.method", "adams");
+      if (s.integrator.method != "adams" && s.integrator.method != "bdf" &&
+          s.integrator.method != "dopri5") {
+        c.FailName(v, "integrator.method", "unknown integrator '" + s.integrator.method +
+                                               "'; known: adams, bdf, dopri5");
+      }
+    }
+  }
+  const toml::node* jobs = root.get("jobs");
+  const toml::array* list = jobs != nullptr ? jobs->as_array() : nullptr;
+  if (jobs != nullptr && list == nullptr) {
+    c.Fail(jobs, "jobs", std::string("must be an array of tables, got ") + TypeName(*jobs) +
+                             "; write each job as a [[jobs]] table");
+  }
+  if (list == nullptr || list->empty()) {
+    c.Fail(jobs, "jobs", "the study has no jobs; add at least one [[jobs]] table with kind = "
+                         "\"simulate\", \"find_cycle\" or \"continue\"");
+  }
+  for (size_t j = 0; j < list->size(); ++j) s.jobs.push_back(ParseJob(c, *list->get(j), j, s.jobs));
+  if (models != nullptr) CheckAgainstModel(c, root, s, *models);
+  return s;
+}
+
+Study ReadStudyFile(const std::string& path, const ModelRegistry* models) {
+  struct stat info {};
+  std::ifstream in;
+  if (::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode)) in.open(path, std::ios::binary);
+  if (!in.is_open()) {
+    throw InvalidArgument("cannot read study file '" + path +
+                          "': it does not exist or is not readable; give the path of a .toml "
+                          "study file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    throw InvalidArgument("cannot read study file '" + path + "'; check that it is a readable file");
+  }
+  return ParseStudy(text.str(), path, models);
+}
+
+}  // namespace hybridgait

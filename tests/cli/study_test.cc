@@ -1,0 +1,683 @@
+// Study files: ParseStudy on good and bad input (every class of error, named by file, line and
+// key), a seeded fuzz of the parser, every file in studies/, and `hybridgait study` end to end
+// through the real binary: files, summary.json, agreement with the single subcommands, exit codes.
+#include "hybridgait/io/study.h"
+
+#include <dirent.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "builtin_models.h"
+#include "hybridgait/core/errors.h"
+
+namespace hybridgait {
+namespace {
+
+using ::testing::ContainsRegex;
+using ::testing::HasSubstr;
+using Json = nlohmann::json;
+
+// ------------------------------------------------------------------------------ parsing
+
+const char* const kFullStudy = R"(
+name = "full"
+description = "every key"
+model = "simplest_walker"
+raw_init = true
+
+[set]
+slope = 0.004
+
+[init]
+theta = 0.2
+dtheta = -0.2
+
+[integrator]
+rtol = 1e-9
+atol = 1e-11
+t_max = 20
+method = "dopri5"
+
+[[jobs]]
+kind = "simulate"
+name = "walk"
+strides = 3
+max_events = 100
+output_interval = 0.05
+
+[[jobs]]
+kind = "find_cycle"
+start = "walk"
+free = ["theta", "dtheta"]
+periodic = ["theta", "dtheta"]
+floquet = "exact"
+strides = 2
+max_iterations = 30
+residual_tolerance = 1e-11
+
+[[jobs]]
+kind = "continue"
+param = "slope"
+to = 0.01
+from = 0.005
+step = 0.001
+max_step = 0.002
+max_points = 7
+plot_y = "speed"
+
+[[jobs]]
+kind = "find_cycle"
+)";
+
+TEST(ParseStudy, ReadsEveryKey) {
+  const Study s = ParseStudy(kFullStudy, "dir/full.toml", &BuiltinModels());
+  EXPECT_EQ(s.name, "full");
+  EXPECT_EQ(s.description, "every key");
+  EXPECT_EQ(s.model, "simplest_walker");
+  EXPECT_TRUE(s.raw_init);
+  ASSERT_EQ(s.set.size(), 1u);
+  EXPECT_EQ(s.set[0].first, "slope");
+  EXPECT_EQ(s.set[0].second, 0.004);
+  ASSERT_EQ(s.init.size(), 2u);
+  EXPECT_EQ(s.integrator.rtol, 1e-9);
+  EXPECT_EQ(s.integrator.atol, 1e-11);
+  EXPECT_EQ(s.integrator.t_max, 20.0);  // a TOML integer is a number too
+  EXPECT_EQ(s.integrator.method, "dopri5");
+  ASSERT_EQ(s.jobs.size(), 4u);
+  const StudyJob& sim = s.jobs[0];
+  EXPECT_EQ(sim.kind, StudyJobKind::kSimulate);
+  EXPECT_EQ(sim.name, "walk");
+  EXPECT_EQ(sim.strides, 3);
+  EXPECT_EQ(sim.max_events, 100);
+  EXPECT_EQ(sim.output_interval, 0.05);
+  const StudyJob& cyc = s.jobs[1];
+  EXPECT_EQ(cyc.kind, StudyJobKind::kFindCycle);
+  EXPECT_EQ(cyc.name, "find_cycle");  // default: the kind
+  EXPECT_EQ(cyc.start, "walk");
+  EXPECT_EQ(cyc.free, (std::vector<std::string>{"theta", "dtheta"}));
+  EXPECT_EQ(cyc.floquet, "exact");
+  EXPECT_EQ(cyc.strides, 2);
+  EXPECT_EQ(cyc.max_iterations, 30);
+  EXPECT_EQ(cyc.residual_tolerance, 1e-11);
+  const StudyJob& con = s.jobs[2];
+  EXPECT_EQ(con.kind, StudyJobKind::kContinue);
+  EXPECT_EQ(con.param, "slope");
+  EXPECT_EQ(con.to, 0.01);
+  EXPECT_EQ(con.from, 0.005);
+  EXPECT_EQ(con.step, 0.001);
+  EXPECT_EQ(con.max_step, 0.002);
+  EXPECT_EQ(con.max_points, 7);
+  EXPECT_EQ(con.plot_y, "speed");
+  EXPECT_EQ(s.jobs[3].name, "find_cycle_2");  // the kind repeats
+  EXPECT_THAT(con.where, HasSubstr("dir/full.toml:"));
+  EXPECT_THAT(con.where, HasSubstr("jobs[2]"));
+}
+
+TEST(ParseStudy, DefaultsAndNameFromFile) {
+  const Study s = ParseStudy("model = \"rimless_wheel\"\n[[jobs]]\nkind = \"find_cycle\"\n",
+                             "some/where/my wheel.toml");
+  EXPECT_EQ(s.name, "my_wheel");
+  EXPECT_FALSE(s.raw_init);
+  EXPECT_TRUE(s.set.empty());
+  EXPECT_FALSE(s.integrator.rtol.has_value());
+  ASSERT_EQ(s.jobs.size(), 1u);
+  EXPECT_FALSE(s.jobs[0].strides.has_value());
+  EXPECT_TRUE(s.jobs[0].floquet.empty());
+}
+
+struct BadStudy {
+  std::string label;
+  std::string text;
+  std::string message_regex;  // in the one-line message
+  bool unknown_name = false;  // UnknownName rather than plain InvalidArgument
+};
+
+void PrintTo(const BadStudy& b, std::ostream* os) { *os << b.label; }
+
+class ParseStudyBad : public ::testing::TestWithParam<BadStudy> {};
+
+TEST_P(ParseStudyBad, ThrowsOneLineNamingFileKeyAndFix) {
+  const BadStudy& b = GetParam();
+  try {
+    ParseStudy(b.text, "bad.toml", &BuiltinModels());
+    FAIL() << "no error for " << b.label;
+  } catch (const UnknownName& e) {
+    EXPECT_TRUE(b.unknown_name) << e.what();
+    EXPECT_THAT(e.what(), ContainsRegex(b.message_regex));
+    EXPECT_THAT(e.what(), ContainsRegex("^bad\\.toml"));
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+  } catch (const InvalidArgument& e) {
+    EXPECT_FALSE(b.unknown_name) << e.what();
+    EXPECT_THAT(e.what(), ContainsRegex(b.message_regex));
+    EXPECT_THAT(e.what(), ContainsRegex("^bad\\.toml"));
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+  }
+}
+
+std::string Job(const std::string& body) {
+  return "model = \"simplest_walker\"\n[[jobs]]\n" + body + "\n";
+}
+
+const char kJunk[] = "\x7f" "ELF\x02\x01\x00\xff\xfe\x00junk";
+
+std::vector<BadStudy> BadStudies() {
+  const std::string ok = "\n[[jobs]]\nkind = \"find_cycle\"\n";
+  return {
+      {"empty", "", "bad\\.toml: model: missing; add model = "},
+      {"binary", std::string(kJunk, sizeof kJunk - 1), "not a valid TOML file"},
+      {"syntax", "model = \"simplest_walker\"\nslope = = 3\n", "bad\\.toml:2: not a valid TOML"},
+      {"unterminated", "model = \"simplest_walker\n", "not a valid TOML file"},
+      {"duplicate key", "model = \"a\"\nmodel = \"b\"\n", "bad\\.toml:2: not a valid TOML"},
+      {"no jobs", "model = \"simplest_walker\"\n", "jobs: the study has no jobs"},
+      {"jobs not array", "model = \"simplest_walker\"\njobs = 3\n",
+       ":2: jobs: must be an array of tables, got an integer"},
+      {"job not table", "model = \"simplest_walker\"\njobs = [1]\n", "jobs\\[0\\]: must be a table"},
+      {"unknown top key", "model = \"simplest_walker\"\nslop = 0.1\n" + ok,
+       "bad\\.toml:2: slop: unknown key 'slop'.*known keys here: name", true},
+      {"unknown integrator key", "model = \"simplest_walker\"\n[integrator]\nrtoll = 1e-9\n" + ok,
+       ":3: integrator.rtoll: unknown key", true},
+      {"unknown job key", Job("kind = \"simulate\"\nfree = [\"theta\"]"),
+       ":4: jobs\\[0\\].free: unknown key 'free' for a simulate job", true},
+      {"missing kind", Job("name = \"x\""), "jobs\\[0\\]: has no kind"},
+      {"unknown kind", Job("kind = \"optimise\""), ":3: jobs\\[0\\].kind: unknown job kind",
+       true},
+      {"kind wrong type", Job("kind = 3"), "jobs\\[0\\].kind: must be a string, got an integer"},
+      {"model wrong type", "model = 1\n" + ok, ":1: model: must be a string, got an integer"},
+      {"unknown model", "model = \"simplest_walkr\"\n" + ok,
+       ":1: model: unknown model 'simplest_walkr'; known: .*simplest_walker", true},
+      {"set not table", "model = \"simplest_walker\"\nset = 1\n" + ok, "set: must be a table"},
+      {"set wrong type", "model = \"simplest_walker\"\n[set]\nslope = \"0.01\"\n" + ok,
+       ":3: set.slope: must be a number, got a string"},
+      {"set bool", "model = \"simplest_walker\"\n[set]\nslope = true\n" + ok,
+       "set.slope: must be a number, got a boolean"},
+      {"set inf", "model = \"simplest_walker\"\n[set]\nslope = inf\n" + ok,
+       "set.slope: must be a finite number"},
+      {"set nan", "model = \"simplest_walker\"\n[set]\nslope = nan\n" + ok,
+       "set.slope: must be a finite number"},
+      {"unknown parameter", "model = \"simplest_walker\"\n[set]\nslop = 0.01\n" + ok,
+       ":3: set.slop: unknown parameter 'slop' of model simplest_walker; known: slope", true},
+      {"unknown state", "model = \"simplest_walker\"\n[init]\ntheta0 = 0.1\n" + ok,
+       ":3: init.theta0: unknown state 'theta0'.*known: theta, dtheta, phi, dphi", true},
+      {"raw_init wrong type", "model = \"simplest_walker\"\nraw_init = 1\n" + ok,
+       "raw_init: must be a boolean"},
+      {"rtol out of range", "model = \"simplest_walker\"\n[integrator]\nrtol = 2\n" + ok,
+       ":3: integrator.rtol: must lie in \\(0, 1\\)"},
+      {"atol negative", "model = \"simplest_walker\"\n[integrator]\natol = -1\n" + ok,
+       "integrator.atol: must be positive"},
+      {"unknown method", "model = \"simplest_walker\"\n[integrator]\nmethod = \"rk4\"\n" + ok,
+       "integrator.method: unknown integrator 'rk4'; known: adams, bdf, dopri5", true},
+      {"strides zero", Job("kind = \"simulate\"\nstrides = 0"),
+       ":4: jobs\\[0\\].strides: must lie in \\[1, 1000000\\], got 0"},
+      {"strides float", Job("kind = \"simulate\"\nstrides = 4.5"),
+       "jobs\\[0\\].strides: must be an integer, got a float"},
+      {"strides string", Job("kind = \"simulate\"\nstrides = \"40\""),
+       "jobs\\[0\\].strides: must be an integer, got a string"},
+      {"output_interval zero", Job("kind = \"simulate\"\noutput_interval = 0"),
+       "output_interval: must be positive"},
+      {"free not array", Job("kind = \"find_cycle\"\nfree = \"theta\""),
+       "jobs\\[0\\].free: must be an array of names, got a string"},
+      {"free element", Job("kind = \"find_cycle\"\nfree = [\"theta\", 2]"),
+       "jobs\\[0\\].free\\[1\\]: must be a name"},
+      {"free empty", Job("kind = \"find_cycle\"\nfree = []"), "must name at least one state"},
+      {"unknown free", Job("kind = \"find_cycle\"\nfree = [\"theta\", \"omega\"]"),
+       ":4: jobs\\[0\\].free: unknown continuous state 'omega'", true},
+      {"unknown periodic", Job("kind = \"find_cycle\"\nperiodic = [\"x\"]"),
+       "jobs\\[0\\].periodic: unknown continuous state 'x'", true},
+      {"unknown floquet", Job("kind = \"find_cycle\"\nfloquet = \"fast\""),
+       "jobs\\[0\\].floquet: unknown Floquet method 'fast'; known: fd, exact, none", true},
+      {"cycle strides range", Job("kind = \"find_cycle\"\nstrides = 1001"),
+       "must lie in \\[1, 1000\\]"},
+      {"residual_tolerance", Job("kind = \"find_cycle\"\nresidual_tolerance = -1e-10"),
+       "residual_tolerance: must be positive"},
+      {"continue without param", Job("kind = \"continue\"\nto = 0.01"),
+       "a continue job needs param"},
+      {"continue without to", Job("kind = \"continue\"\nparam = \"slope\""),
+       "a continue job needs to"},
+      {"to wrong type", Job("kind = \"continue\"\nparam = \"slope\"\nto = \"x\""),
+       ":5: jobs\\[0\\].to: must be a number, got a string"},
+      {"unknown param", Job("kind = \"continue\"\nparam = \"slop\"\nto = 0.01"),
+       ":4: jobs\\[0\\].param: unknown parameter 'slop'", true},
+      {"from equals to", Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\nfrom = 0.01"),
+       "from and to are both 0.01"},
+      {"unknown plot_y", Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\nplot_y = \"v\""),
+       ":6: jobs\\[0\\].plot_y: unknown plot quantity 'v'.*known: stride_time, speed, theta", true},
+      {"negative step", Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\nstep = -1"),
+       "jobs\\[0\\].step: must be positive"},
+      {"max_points", Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\nmax_points = 1"),
+       "max_points: must lie in \\[2, 1000000\\]"},
+      {"bad job name", Job("kind = \"simulate\"\nname = \"../x\""), "invalid job name '../x'"},
+      {"summary job name", Job("kind = \"simulate\"\nname = \"summary\""),
+       "invalid job name 'summary'"},
+      {"duplicate job name",
+       Job("kind = \"simulate\"\nname = \"a\"\n[[jobs]]\nkind = \"simulate\"\nname = \"a\""),
+       ":7: jobs\\[1\\].name: job name 'a' is already used"},
+      {"start unknown", Job("kind = \"find_cycle\"\nstart = \"walk\""),
+       ":4: jobs\\[0\\].start: 'walk' is not an earlier job; .*there is none before", true},
+      {"start later job",
+       Job("kind = \"find_cycle\"\nstart = \"walk\"\n[[jobs]]\nkind = \"simulate\"\nname = "
+           "\"walk\""),
+       "'walk' is not an earlier job", true},
+      {"start from continue",
+       Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\n[[jobs]]\nkind = "
+           "\"find_cycle\"\nstart = \"continue\""),
+       "'continue' is not a simulate or find_cycle job", true},
+      {"bad study name", "name = \"a b\"\nmodel = \"simplest_walker\"\n" + ok,
+       ":1: name: invalid study name 'a b'"},
+  };
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, ParseStudyBad, ::testing::ValuesIn(BadStudies()),
+                         [](const auto& test_info) {
+                           std::string n = test_info.param.label;
+                           for (char& c : n) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return n;
+                         });
+
+// Seeded mutations of a good file: the parser returns or throws InvalidArgument, nothing else
+// (no crash, no other exception type); ASan/UBSan builds check the memory side.
+TEST(ParseStudy, FuzzedInputEitherParsesOrThrowsInvalidArgument) {
+  std::mt19937 rng(20261214);
+  const std::string base = kFullStudy;
+  int parsed = 0;
+  int rejected = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string text = base;
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits && !text.empty(); ++e) {
+      const size_t at = rng() % text.size();
+      switch (rng() % 4) {
+        case 0: text[at] = static_cast<char>(rng() % 256); break;  // replace a byte
+        case 1: text.erase(at, 1 + rng() % 8); break;
+        case 2: text.insert(at, 1, "[]=\"'{},.#\n0x"[rng() % 13]); break;
+        case 3: text.resize(at); break;  // truncate
+      }
+    }
+    try {
+      ParseStudy(text, "fuzz.toml", &BuiltinModels());
+      ++parsed;
+    } catch (const InvalidArgument& e) {
+      ++rejected;
+      EXPECT_THAT(e.what(), HasSubstr("fuzz.toml"));
+    }
+  }
+  EXPECT_GT(rejected, 100);  // the mutations do reach the checks
+  EXPECT_GT(parsed, 10);     // and some survive (e.g. in the description)
+}
+
+TEST(ReadStudyFile, MissingFileOrDirectoryIsBadInput) {
+  EXPECT_THROW(ReadStudyFile("/nonexistent/x.toml"), InvalidArgument);
+  EXPECT_THROW(ReadStudyFile("/tmp"), InvalidArgument);
+  try {
+    ReadStudyFile("/nonexistent/x.toml");
+  } catch (const InvalidArgument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot read study file '/nonexistent/x.toml'"));
+  }
+}
+
+std::vector<std::string> StudyFiles() {
+  std::vector<std::string> files;
+  if (DIR* d = ::opendir(HYBRIDGAIT_STUDIES_DIR)) {
+    while (const dirent* e = ::readdir(d)) {
+      const std::string n = e->d_name;
+      if (n.size() > 5 && n.compare(n.size() - 5, 5, ".toml") == 0) {
+        files.push_back(std::string(HYBRIDGAIT_STUDIES_DIR) + "/" + n);
+      }
+    }
+    ::closedir(d);
+  }
+  return files;
+}
+
+TEST(StudiesDirectory, EveryStudyParsesAgainstTheBuiltinModels) {
+  const std::vector<std::string> files = StudyFiles();
+  EXPECT_GE(files.size(), 3u);
+  for (const std::string& f : files) {
+    SCOPED_TRACE(f);
+    EXPECT_NO_THROW(ReadStudyFile(f, &BuiltinModels()));
+  }
+}
+
+// ------------------------------------------------------------------------------ end to end
+
+#ifdef HYBRIDGAIT_CLI_PATH
+struct Output {
+  int exit_code = -1;  // -1: did not exit normally (a crash)
+  std::string out;
+  std::string err;
+};
+
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool Exists(const std::string& path) {
+  struct stat info {};
+  return ::stat(path.c_str(), &info) == 0;
+}
+
+int CountLines(const std::string& text) {
+  int n = 0;
+  for (const char c : text) n += (c == '\n');
+  return n;
+}
+
+// Every number in `a` and `b` agrees to `tol` relative to max(1, |x|); the structure and every
+// other value are equal. Keys in `skip` are left out at the top level.
+void ExpectJsonNear(const Json& a, const Json& b, double tol, const std::string& where) {
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>();
+    const double y = b.get<double>();
+    EXPECT_LE(std::abs(x - y), tol * std::max(1.0, std::abs(x))) << where << ": " << x << " vs " << y;
+    return;
+  }
+  ASSERT_EQ(a.type(), b.type()) << where;
+  if (a.is_object()) {
+    ASSERT_EQ(a.size(), b.size()) << where;
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      ASSERT_TRUE(b.contains(it.key())) << where << "." << it.key();
+      ExpectJsonNear(it.value(), b[it.key()], tol, where + "." + it.key());
+    }
+  } else if (a.is_array()) {
+    ASSERT_EQ(a.size(), b.size()) << where;
+    for (size_t k = 0; k < a.size(); ++k) {
+      ExpectJsonNear(a[k], b[k], tol, where + "[" + std::to_string(k) + "]");
+    }
+  } else {
+    EXPECT_EQ(a, b) << where;
+  }
+}
+
+class StudyCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/hybridgait_study_test.XXXXXX";
+    ASSERT_NE(::mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override { RemoveTree(dir_); }
+
+  static void RemoveTree(const std::string& path) {
+    if (DIR* d = ::opendir(path.c_str())) {
+      while (const dirent* e = ::readdir(d)) {
+        const std::string n = e->d_name;
+        if (n == "." || n == "..") continue;
+        const std::string p = path + "/" + n;
+        struct stat info {};
+        if (::lstat(p.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
+          RemoveTree(p);
+        } else {
+          ::unlink(p.c_str());
+        }
+      }
+      ::closedir(d);
+    }
+    ::rmdir(path.c_str());
+  }
+
+  std::string Write(const std::string& name, const std::string& text) const {
+    const std::string path = dir_ + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  // Runs the binary in dir_ (so that the default output folder lands there).
+  Output Run(const std::vector<std::string>& args) const {
+    std::string command = "cd " + ShellQuote(dir_) + " && " + ShellQuote(HYBRIDGAIT_CLI_PATH);
+    for (const std::string& a : args) command += " " + ShellQuote(a);
+    const std::string err_path = dir_ + "/.stderr";
+    command += " 2>" + ShellQuote(err_path);
+    Output o;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (pipe == nullptr) return o;
+    char buffer[4096];
+    size_t n;
+    while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) o.out.append(buffer, n);
+    const int status = ::pclose(pipe);
+    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    o.err = ReadText(err_path);
+    ::unlink(err_path.c_str());
+    return o;
+  }
+
+  static Json ParseJson(const std::string& text) {
+    Json j;
+    EXPECT_NO_THROW(j = Json::parse(text)) << text;
+    return j;
+  }
+
+  std::string dir_;
+};
+
+// A small study on the simplest walker: every kind, a start from an earlier job.
+const char* const kSmallStudy = R"(
+name = "small"
+model = "simplest_walker"
+[set]
+slope = 0.009
+[[jobs]]
+kind = "find_cycle"
+name = "cycle"
+[[jobs]]
+kind = "simulate"
+name = "walk"
+strides = 2
+[[jobs]]
+kind = "simulate"
+name = "from_cycle"
+start = "cycle"
+strides = 1
+[[jobs]]
+kind = "continue"
+name = "branch"
+param = "slope"
+to = 0.0095
+max_points = 4
+)";
+
+TEST_F(StudyCli, SmallStudyWritesEveryFileAndAgreesWithTheSubcommands) {
+  const std::string file = Write("small.toml", kSmallStudy);
+  const Output o = Run({"study", file, "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err << o.out;
+  EXPECT_EQ(o.err, "");
+  const std::string out = dir_ + "/study-small";  // the default folder, in the working directory
+  const Json summary = ParseJson(o.out);
+  EXPECT_EQ(summary, ParseJson(ReadText(out + "/summary.json")));
+  EXPECT_EQ(summary["study"], "small");
+  EXPECT_EQ(summary["model"], "simplest_walker");
+  EXPECT_EQ(summary["status"], "ok");
+  EXPECT_EQ(summary["out"], "study-small");
+  ASSERT_EQ(summary["jobs"].size(), 4u);
+  const std::vector<std::pair<std::string, std::string>> expected{
+      {"cycle", "find_cycle"}, {"walk", "simulate"}, {"from_cycle", "simulate"},
+      {"branch", "continue"}};
+  for (size_t k = 0; k < expected.size(); ++k) {
+    const Json& job = summary["jobs"][k];
+    EXPECT_EQ(job["name"], expected[k].first);
+    EXPECT_EQ(job["kind"], expected[k].second);
+    EXPECT_EQ(job["status"], "ok");
+    EXPECT_EQ(job["exit_code"], 0);
+    for (const auto& [kind, name] : job["files"].items()) {
+      EXPECT_EQ(name, expected[k].first + "." + kind);
+      EXPECT_TRUE(Exists(out + "/" + name.get<std::string>())) << name;
+    }
+  }
+  EXPECT_EQ(summary["jobs"][0]["files"].size(), 1u);  // json
+  EXPECT_EQ(summary["jobs"][1]["files"].size(), 2u);  // json, csv
+  EXPECT_EQ(summary["jobs"][3]["files"].size(), 3u);  // json, csv, svg
+  EXPECT_EQ(summary["jobs"][2]["start"], "cycle");
+  EXPECT_EQ(summary["jobs"][0]["result_status"], "converged");
+
+  // Each job's JSON is what the single subcommand prints.
+  const Json cycle = ParseJson(ReadText(out + "/cycle.json"));
+  const Output single_cycle = Run({"find-cycle", "simplest_walker", "--set", "slope=0.009", "--json"});
+  ASSERT_EQ(single_cycle.exit_code, 0) << single_cycle.err;
+  ExpectJsonNear(cycle, ParseJson(single_cycle.out), 1e-12, "cycle");
+
+  Json walk = ParseJson(ReadText(out + "/walk.json"));
+  const Output single_walk = Run({"simulate", "simplest_walker", "--set", "slope=0.009",
+                                  "--strides", "2", "--out", "walk.csv", "--json"});
+  ASSERT_EQ(single_walk.exit_code, 0) << single_walk.err;
+  Json single_walk_json = ParseJson(single_walk.out);
+  EXPECT_EQ(walk["out"]["path"], "study-small/walk.csv");
+  EXPECT_TRUE(walk["out"]["written"].get<bool>());
+  walk.erase("out");
+  EXPECT_EQ(single_walk_json["out"]["rows"], ParseJson(ReadText(out + "/walk.json"))["out"]["rows"]);
+  single_walk_json.erase("out");
+  ExpectJsonNear(walk, single_walk_json, 1e-12, "walk");
+  EXPECT_EQ(ReadText(out + "/walk.csv"), ReadText(dir_ + "/walk.csv"));
+
+  // A job with start = "cycle" starts from the periodic state exactly, so one stride returns to
+  // it (to the cycle's residual).
+  const Json from_cycle = ParseJson(ReadText(out + "/from_cycle.json"));
+  for (const auto& [name, value] : cycle["state"].items()) {
+    EXPECT_EQ(from_cycle["initial_state"][name].get<double>(), value.get<double>()) << name;
+    EXPECT_NEAR(from_cycle["final_state"][name].get<double>(), value.get<double>(), 1e-9) << name;
+  }
+
+  const Json branch = ParseJson(ReadText(out + "/branch.json"));
+  const Output single_branch = Run({"continue", "simplest_walker", "--set", "slope=0.009",
+                                    "--param", "slope", "--to", "0.0095", "--max-points", "4",
+                                    "--out", "branch.csv", "--json"});
+  ASSERT_EQ(single_branch.exit_code, 0) << single_branch.err;
+  ExpectJsonNear(branch, ParseJson(single_branch.out), 1e-12, "branch");
+  EXPECT_EQ(ReadText(out + "/branch.csv"), ReadText(dir_ + "/branch.csv"));
+  EXPECT_THAT(ReadText(out + "/branch.svg"), HasSubstr("<svg"));
+
+  // Without --json: a table on stdout, the same files.
+  const Output table = Run({"study", file, "--out", "again"});
+  EXPECT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_THAT(table.out, HasSubstr("study small (model simplest_walker): 4 jobs, status ok"));
+  EXPECT_THAT(table.out, ContainsRegex("cycle +find_cycle +ok +converged +cycle.json"));
+  ExpectJsonNear(ParseJson(ReadText(dir_ + "/again/cycle.json")), cycle, 0, "again");
+}
+
+TEST_F(StudyCli, NumericalFailureIsRecordedTheRestRunsAndExitsThree) {
+  // The first job stops after its event budget (a numerical outcome, not bad input).
+  const std::string file = Write("fall.toml", R"(
+model = "simplest_walker"
+[[jobs]]
+kind = "simulate"
+name = "fall"
+strides = 3
+max_events = 1
+[[jobs]]
+kind = "find_cycle"
+name = "after_fall"
+start = "fall"
+[[jobs]]
+kind = "simulate"
+name = "walk"
+raw = 1
+)");
+  // The unknown key 'raw' is bad input: exit 2, nothing written, no folder made.
+  Output o = Run({"study", file, "--out", "res"});
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(CountLines(o.err), 1) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("hybridgait study: error: "));
+  EXPECT_THAT(o.err, HasSubstr("fall.toml:15: jobs[2].raw: unknown key 'raw'"));
+  EXPECT_EQ(o.out, "");
+  EXPECT_FALSE(Exists(dir_ + "/res"));
+
+  std::string text = ReadText(file);
+  text.resize(text.rfind("raw = 1"));
+  Write("fall.toml", text);
+  o = Run({"study", file, "--out", "res", "--json"});
+  EXPECT_EQ(o.exit_code, 3) << o.err;
+  const Json summary = ParseJson(o.out);
+  EXPECT_EQ(summary["status"], "failed");
+  ASSERT_EQ(summary["jobs"].size(), 3u);
+  EXPECT_EQ(summary["jobs"][0]["status"], "failed");
+  EXPECT_EQ(summary["jobs"][0]["exit_code"], 3);
+  EXPECT_FALSE(summary["jobs"][0]["message"].get<std::string>().empty());
+  EXPECT_NE(summary["jobs"][0]["result_status"], "completed");
+  EXPECT_TRUE(Exists(dir_ + "/res/fall.json"));
+  EXPECT_EQ(summary["jobs"][1]["status"], "skipped");
+  EXPECT_THAT(summary["jobs"][1]["message"].get<std::string>(), HasSubstr("'fall'"));
+  EXPECT_TRUE(summary["jobs"][1]["files"].empty());
+  EXPECT_FALSE(Exists(dir_ + "/res/after_fall.json"));
+  EXPECT_EQ(summary["jobs"][2]["status"], "ok");  // the rest still ran
+  EXPECT_TRUE(Exists(dir_ + "/res/walk.json"));
+  EXPECT_EQ(ParseJson(ReadText(dir_ + "/res/summary.json")), summary);
+}
+
+TEST_F(StudyCli, BadInputExitsTwoWithOneLineBeforeWritingAnything) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  Write("junk.toml", std::string("\x00\x01\xff\xfe garbage [[[", 16));
+  Write("badmodel.toml", "model = \"walker\"\n[[jobs]]\nkind = \"simulate\"\n");
+  Write("ok.toml", "model = \"simplest_walker\"\n[[jobs]]\nkind = \"simulate\"\n");
+  Write("afile", "x");
+  const std::vector<Case> cases{
+      {{"study", "missing.toml"}, "cannot read study file 'missing.toml'"},
+      {{"study", "junk.toml"}, "junk.toml"},
+      {{"study", "badmodel.toml"}, "badmodel.toml:1: model: unknown model 'walker'"},
+      {{"study", "ok.toml", "--out", "afile"}, "'afile': it exists and is not a directory"},
+      {{"study", "ok.toml", "--out", "no/such/dir"}, "cannot create the output directory"},
+      {{"study"}, "FILE is required"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args.size() > 1 ? c.args[1] : "no file");
+    const Output o = Run(c.args);
+    EXPECT_EQ(o.exit_code, 2) << o.err;
+    EXPECT_EQ(CountLines(o.err), 1) << o.err;
+    EXPECT_THAT(o.err, HasSubstr(c.message));
+    EXPECT_EQ(o.out, "");
+  }
+  EXPECT_FALSE(Exists(dir_ + "/study-junk"));
+  EXPECT_FALSE(Exists(dir_ + "/study-badmodel"));
+  EXPECT_FALSE(Exists(dir_ + "/no"));
+  const Output ok = Run({"study", "ok.toml"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_TRUE(Exists(dir_ + "/study-ok/simulate.json"));
+  EXPECT_TRUE(Exists(dir_ + "/study-ok/simulate.csv"));
+}
+
+// The fastest of the shipped studies, run in full.
+TEST_F(StudyCli, CompassGaitStudyRunsAndItsCycleIsWhereTheWalkSettled) {
+  const Output o =
+      Run({"study", std::string(HYBRIDGAIT_STUDIES_DIR) + "/compass_gait.toml", "--out", "cg", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err << o.out;
+  const Json summary = ParseJson(o.out);
+  ASSERT_EQ(summary["jobs"].size(), 2u);
+  EXPECT_EQ(summary["jobs"][0]["status"], "ok");
+  EXPECT_EQ(summary["jobs"][1]["status"], "ok");
+  const Json walk = ParseJson(ReadText(dir_ + "/cg/walk.json"));
+  const Json cycle = ParseJson(ReadText(dir_ + "/cg/cycle.json"));
+  EXPECT_EQ(walk["strides"], 40);
+  EXPECT_EQ(walk["initial_state"]["dtheta_sw"], -2.0);
+  EXPECT_TRUE(cycle["converged"].get<bool>());
+  EXPECT_TRUE(cycle["floquet"]["stable"].get<bool>());
+  // A stable gait attracts the walk: after 40 strides the state is close to the periodic one.
+  for (const auto& [name, value] : cycle["state"].items()) {
+    EXPECT_NEAR(walk["final_state"][name].get<double>(), value.get<double>(), 1e-3) << name;
+  }
+}
+#endif  // HYBRIDGAIT_CLI_PATH
+
+}  // namespace
+}  // namespace hybridgait
