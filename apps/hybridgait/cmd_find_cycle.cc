@@ -97,7 +97,11 @@ int Run(const Options& o, const RunControl& control) {
   }
   std::string why;
   Require(options.IsValid(&why), "invalid find-cycle options: " + why);
-  if (control.check_only) return kExitSuccess;
+  if (control.check_only) {
+    // The stride map checks the free and periodic names (FindCycle would, later).
+    const StrideMap check(m, options.stride_map);
+    return kExitSuccess;
+  }
 
   Logger().debug("find-cycle {}: unknowns from the guess, floquet {}", m.name(), o.floquet);
   const CycleResult c = FindCycle(m, in.y0, in.z0, in.p, options);

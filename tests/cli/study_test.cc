@@ -230,6 +230,8 @@ std::vector<BadStudy> BadStudies() {
        "jobs\\[0\\].free: must be an array of names, got a string"},
       {"free element", Job("kind = \"find_cycle\"\nfree = [\"theta\", 2]"),
        "jobs\\[0\\].free\\[1\\]: must be a name"},
+      {"free twice", Job("kind = \"find_cycle\"\nfree = [\"theta\", \"theta\"]"),
+       ":4: jobs\\[0\\].free\\[1\\]: state 'theta' is named twice"},
       {"free empty", Job("kind = \"find_cycle\"\nfree = []"), "must name at least one state"},
       {"unknown free", Job("kind = \"find_cycle\"\nfree = [\"theta\", \"omega\"]"),
        ":4: jobs\\[0\\].free: unknown continuous state 'omega'", true},
@@ -630,12 +632,17 @@ TEST_F(StudyCli, BadInputExitsTwoWithOneLineBeforeWritingAnything) {
   };
   Write("junk.toml", std::string("\x00\x01\xff\xfe garbage [[[", 16));
   Write("badmodel.toml", "model = \"walker\"\n[[jobs]]\nkind = \"simulate\"\n");
+  // Caught by the subcommand's own checks in the check pass, with the job's place in the file.
+  Write("dependent.toml",
+        "model = \"simplest_walker\"\n[[jobs]]\nkind = \"simulate\"\n[[jobs]]\n"
+        "kind = \"find_cycle\"\nfree = [\"phi\"]\nperiodic = [\"theta\"]\n");
   Write("ok.toml", "model = \"simplest_walker\"\n[[jobs]]\nkind = \"simulate\"\n");
   Write("afile", "x");
   const std::vector<Case> cases{
       {{"study", "missing.toml"}, "cannot read study file 'missing.toml'"},
       {{"study", "junk.toml"}, "junk.toml"},
       {{"study", "badmodel.toml"}, "badmodel.toml:1: model: unknown model 'walker'"},
+      {{"study", "dependent.toml"}, "jobs[1]: state 'phi' of model simplest_walker cannot be free"},
       {{"study", "ok.toml", "--out", "afile"}, "'afile': it exists and is not a directory"},
       {{"study", "ok.toml", "--out", "no/such/dir"}, "cannot create the output directory"},
       {{"study"}, "FILE is required"},
@@ -650,6 +657,7 @@ TEST_F(StudyCli, BadInputExitsTwoWithOneLineBeforeWritingAnything) {
   }
   EXPECT_FALSE(Exists(dir_ + "/study-junk"));
   EXPECT_FALSE(Exists(dir_ + "/study-badmodel"));
+  EXPECT_FALSE(Exists(dir_ + "/study-dependent"));  // its first job is good: still not run
   EXPECT_FALSE(Exists(dir_ + "/no"));
   const Output ok = Run({"study", "ok.toml"});
   EXPECT_EQ(ok.exit_code, 0) << ok.err;

@@ -164,6 +164,12 @@ std::vector<std::string> GetNames(const Context& c, const toml::node& node,
              std::string("must be a name (a string), got ") + TypeName(e) + "; write e.g. " +
                  key + " = [" + example + "]");
     }
+    for (const std::string& n : names) {
+      if (n == s->get()) {
+        c.Fail(&e, path + "[" + std::to_string(k) + "]",
+               "state '" + n + "' is named twice; name each state once");
+      }
+    }
     names.push_back(s->get());
   }
   if (names.empty()) {
