@@ -15,6 +15,11 @@ add_library(hybridgait_test_alloc_counter STATIC support/alloc_counter.cc)
 target_include_directories(hybridgait_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_features(hybridgait_test_alloc_counter PUBLIC cxx_std_17)
 hybridgait_set_warnings(hybridgait_test_alloc_counter)
+# Running the hybridgait binary from CLI tests.
+add_library(hybridgait_test_run_command STATIC support/run_command.cc)
+target_include_directories(hybridgait_test_run_command PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_features(hybridgait_test_run_command PUBLIC cxx_std_17)
+hybridgait_set_warnings(hybridgait_test_run_command)
 
 foreach(area core sim models multibody cycles continuation cli bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

@@ -3,7 +3,6 @@
 #include <dirent.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "builtin_models.h"
+#include "run_command.h"
 
 namespace {
 
@@ -30,30 +30,12 @@ struct Output {
   std::vector<std::string> err_lines;
 };
 
-std::string ShellQuote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) {
-    if (c == '\'') {
-      q += "'\\''";
-    } else {
-      q += c;
-    }
-  }
-  return q + "'";
-}
+using hybridgait::testing::ShellQuote;
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string ReadFile(const std::string& path) { return hybridgait::testing::ReadFileText(path); }
 
 std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
+  return hybridgait::testing::SplitLines(text);
 }
 
 class CliTest : public ::testing::Test {
@@ -73,16 +55,11 @@ class CliTest : public ::testing::Test {
   Output Run(const std::vector<std::string>& args) const {
     std::string command = ShellQuote(HYBRIDGAIT_CLI_PATH);
     for (const std::string& a : args) command += " " + ShellQuote(a);
-    command += " 2>" + ShellQuote(err_path_);
+    const hybridgait::testing::CommandOutput r = hybridgait::testing::RunCommand(command, err_path_);
     Output o;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) return o;
-    char buffer[4096];
-    size_t n;
-    while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) o.out.append(buffer, n);
-    const int status = ::pclose(pipe);
-    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    o.err = ReadFile(err_path_);
+    o.exit_code = r.exit_code;
+    o.out = r.out;
+    o.err = r.err;
     o.err_lines = Lines(o.err);
     return o;
   }

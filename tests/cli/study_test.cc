@@ -7,7 +7,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -21,6 +20,7 @@
 
 #include "builtin_models.h"
 #include "hybridgait/core/errors.h"
+#include "run_command.h"
 
 namespace hybridgait {
 namespace {
@@ -362,18 +362,9 @@ struct Output {
   std::string err;
 };
 
-std::string ShellQuote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using hybridgait::testing::ShellQuote;
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string ReadText(const std::string& path) { return hybridgait::testing::ReadFileText(path); }
 
 bool Exists(const std::string& path) {
   struct stat info {};
@@ -449,18 +440,12 @@ class StudyCli : public ::testing::Test {
   Output Run(const std::vector<std::string>& args) const {
     std::string command = "cd " + ShellQuote(dir_) + " && " + ShellQuote(HYBRIDGAIT_CLI_PATH);
     for (const std::string& a : args) command += " " + ShellQuote(a);
-    const std::string err_path = dir_ + "/.stderr";
-    command += " 2>" + ShellQuote(err_path);
+    const hybridgait::testing::CommandOutput r =
+        hybridgait::testing::RunCommand(command, dir_ + "/.stderr");
     Output o;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) return o;
-    char buffer[4096];
-    size_t n;
-    while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) o.out.append(buffer, n);
-    const int status = ::pclose(pipe);
-    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    o.err = ReadText(err_path);
-    ::unlink(err_path.c_str());
+    o.exit_code = r.exit_code;
+    o.out = r.out;
+    o.err = r.err;
     return o;
   }
 
