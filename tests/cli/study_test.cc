@@ -323,11 +323,18 @@ TEST(ParseStudy, FuzzedInputEitherParsesOrThrowsInvalidArgument) {
 TEST(ReadStudyFile, MissingFileOrDirectoryIsBadInput) {
   EXPECT_THROW(ReadStudyFile("/nonexistent/x.toml"), InvalidArgument);
   EXPECT_THROW(ReadStudyFile("/tmp"), InvalidArgument);
-  try {
-    ReadStudyFile("/nonexistent/x.toml");
-  } catch (const InvalidArgument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("cannot read study file '/nonexistent/x.toml'"));
-  }
+  auto message = [](const std::string& path) {
+    try {
+      ReadStudyFile(path);
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message("/nonexistent/x.toml"),
+              HasSubstr("cannot read study file '/nonexistent/x.toml': it does not exist"));
+  EXPECT_THAT(message("/tmp"), HasSubstr("'/tmp': it is a directory"));
+  EXPECT_THAT(message("/dev/null"), HasSubstr("'/dev/null': it is not a regular file"));
 }
 
 std::vector<std::string> StudyFiles() {

@@ -531,12 +531,19 @@ Study ParseStudy(std::string_view text, const std::string& file_name,
 
 Study ReadStudyFile(const std::string& path, const ModelRegistry* models) {
   struct stat info {};
+  const bool exists = ::stat(path.c_str(), &info) == 0;
+  if (exists && !S_ISREG(info.st_mode)) {
+    throw InvalidArgument("cannot read study file '" + path + "': it is " +
+                          (S_ISDIR(info.st_mode) ? "a directory" : "not a regular file") +
+                          "; give the path of a .toml study file");
+  }
   std::ifstream in;
-  if (::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode)) in.open(path, std::ios::binary);
+  if (exists) in.open(path, std::ios::binary);
   if (!in.is_open()) {
-    throw InvalidArgument("cannot read study file '" + path +
-                          "': it does not exist or is not readable; give the path of a .toml "
-                          "study file");
+    throw InvalidArgument("cannot read study file '" + path + "': " +
+                          (exists ? "it is not readable (check its permissions)"
+                                  : "it does not exist") +
+                          "; give the path of a .toml study file");
   }
   std::ostringstream text;
   text << in.rdbuf();
