@@ -1,3 +1,1 @@
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hybridgait/CMakeLists.txt)
-  add_subdirectory(hybridgait)
-endif()
+add_subdirectory(hybridgait)

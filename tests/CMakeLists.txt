@@ -22,9 +22,7 @@ target_compile_features(hybridgait_test_run_command PUBLIC cxx_std_17)
 hybridgait_set_warnings(hybridgait_test_run_command)
 
 foreach(area core sim models multibody cycles continuation cli bench)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+  add_subdirectory(${area})
 endforeach()
 
 # Install into a scratch prefix and build a downstream project against it with find_package().

@@ -12,7 +12,5 @@ function(hybridgait_add_benchmark name)
 endfunction()
 
 foreach(area sim models multibody cycles continuation)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
-    include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
-  endif()
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
 endforeach()
