@@ -1,5 +1,5 @@
 // hybridgait find-cycle MODEL [--set NAME=VALUE]... [--init NAME=VALUE]... [--free NAMES]
-//   [--periodic NAMES] [--floquet fd|exact|none] [--strides N] [--max-iterations N]
+//   [--periodic NAMES] [--floquet fd|exact|none] [--fixed-period] [--strides N] [--max-iterations N]
 //   [--residual-tolerance X] [--rtol X] [--atol X] [--t-max X] [--json]
 //
 // Finds a limit cycle (a fixed point of the stride map) from the default or given guess with
@@ -92,6 +92,7 @@ int Run(const Options& o, const RunControl& control) {
     } catch (const UnknownName&) {
       throw UnknownName("unknown --floquet method '" + o.floquet + "'; known: fd, exact, none");
     }
+    if (o.fixed_period) options.floquet.flow_multiplier = FlowMultiplier::kFixedPeriod;
     // The exact multipliers use CVODES sensitivities: keep the sensitivity tolerances no looser
     // than the simulator's.
   }
@@ -140,6 +141,10 @@ void Register(CLI::App& parent, CommandList& commands) {
                   "Floquet multipliers by central differences (fd, default), exactly from "
                   "sensitivities and saltation matrices (exact), or not at all (none)")
       ->type_name("METHOD");
+  app->add_flag("--fixed-period", o->fixed_period,
+                "Where the section keeps the flow direction (e.g. every state free), report the "
+                "fixed-period monodromy's multiplier 1 along the flow instead of the stride "
+                "map's 0");
   app->add_option("--strides", o->strides, "Strides per stride map (default 1; 2: period two)")
       ->type_name("N");
   app->add_option("--max-iterations", o->max_iterations, "Most Ceres iterations (default 50)")

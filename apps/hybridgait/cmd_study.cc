@@ -100,6 +100,7 @@ JobOptions MakeJobOptions(const Study& s, const StudyJob& job,
       x.free = job.free;
       x.periodic = job.periodic;
       if (!job.floquet.empty()) x.floquet = job.floquet;
+      x.fixed_period = job.fixed_period;
       x.strides = OptionalText(job.strides);
       x.max_iterations = OptionalText(job.max_iterations);
       x.residual_tolerance = OptionalText(job.residual_tolerance);

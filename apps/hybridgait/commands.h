@@ -33,6 +33,7 @@ struct Options {
   std::vector<std::string> free;      // empty: the model's section().free
   std::vector<std::string> periodic;  // empty: the model's section().periodic
   std::string floquet = "fd";
+  bool fixed_period = false;  // --fixed-period: the classical multiplier 1 along the flow
   std::string strides;
   std::string max_iterations;
   std::string residual_tolerance;

@@ -327,6 +327,36 @@ TEST_F(CliTest, FindCycleRimlessWheelClosedFormMultiplier) {
   EXPECT_EQ(j["floquet"]["method"], "exact");
 }
 
+TEST_F(CliTest, FindCycleFlowMultiplierConventions) {
+  // The compass gait's section keeps every state free: its trivial multiplier is the stride
+  // map's 0 by default and the fixed-period 1 with --fixed-period; the gait's are the same.
+  const Output a = Run({"find-cycle", "compass_gait", "--floquet", "exact", "--json"});
+  const Output b =
+      Run({"find-cycle", "compass_gait", "--floquet", "exact", "--fixed-period", "--json"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const Json ja = ParseJson(a), jb = ParseJson(b);
+  EXPECT_EQ(ja["floquet"]["flow_multiplier"], "stride_map");
+  EXPECT_EQ(jb["floquet"]["flow_multiplier"], "fixed_period");
+  ASSERT_EQ(ja["floquet"]["kinds"].size(), 4u);
+  ASSERT_EQ(jb["floquet"]["kinds"].size(), 4u);
+  int flows = 0;
+  for (size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(ja["floquet"]["kinds"][k], jb["floquet"]["kinds"][k]);
+    const double ra = ja["floquet"]["multipliers"][k][0].get<double>();
+    const double rb = jb["floquet"]["multipliers"][k][0].get<double>();
+    if (ja["floquet"]["kinds"][k] == "flow_direction") {
+      ++flows;
+      EXPECT_NEAR(ra, 0.0, 1e-8);
+      EXPECT_NEAR(rb, 1.0, 1e-8);
+    } else {
+      EXPECT_NEAR(ra, rb, 1e-9);
+    }
+  }
+  EXPECT_EQ(flows, 1);
+  EXPECT_NEAR(ja["floquet"]["max_abs"].get<double>(), jb["floquet"]["max_abs"].get<double>(), 1e-9);
+}
+
 TEST_F(CliTest, FindCycleThatFailsExitsThreeWithoutNaN) {
   const Output o = Run({"find-cycle", "simplest_walker", "--set", "slope=0.3", "--json"});
   EXPECT_EQ(o.exit_code, 3) << o.err;

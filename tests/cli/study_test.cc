@@ -63,6 +63,7 @@ start = "walk"
 free = ["theta", "dtheta"]
 periodic = ["theta", "dtheta"]
 floquet = "exact"
+fixed_period = true
 strides = 2
 max_iterations = 30
 residual_tolerance = 1e-11
@@ -108,6 +109,8 @@ TEST(ParseStudy, ReadsEveryKey) {
   EXPECT_EQ(cyc.start, "walk");
   EXPECT_EQ(cyc.free, (std::vector<std::string>{"theta", "dtheta"}));
   EXPECT_EQ(cyc.floquet, "exact");
+  EXPECT_TRUE(cyc.fixed_period);
+  EXPECT_FALSE(s.jobs[3].fixed_period);  // default
   EXPECT_EQ(cyc.strides, 2);
   EXPECT_EQ(cyc.max_iterations, 30);
   EXPECT_EQ(cyc.residual_tolerance, 1e-11);
@@ -226,6 +229,8 @@ std::vector<BadStudy> BadStudies() {
        "jobs\\[0\\].strides: must be an integer, got a string"},
       {"output_interval zero", Job("kind = \"simulate\"\noutput_interval = 0"),
        "output_interval: must be positive"},
+      {"fixed_period wrong type", Job("kind = \"find_cycle\"\nfixed_period = \"yes\""),
+       ":4: jobs\\[0\\].fixed_period: must be a boolean, got a string; write true or false"},
       {"free not array", Job("kind = \"find_cycle\"\nfree = \"theta\""),
        "jobs\\[0\\].free: must be an array of names, got a string"},
       {"free element", Job("kind = \"find_cycle\"\nfree = [\"theta\", 2]"),

@@ -98,6 +98,7 @@ FloquetResult ComputeFloquet(StrideMap& map, const Eigen::Ref<const Eigen::Vecto
   const long strides_before = map.strides_simulated();
   FloquetResult r;
   r.method = options.method;
+  r.flow_multiplier = options.flow_multiplier;
   const std::vector<int>& sec = map.section_states();
   const int n = static_cast<int>(sec.size());
   const int ny = model.ny();

@@ -5,6 +5,7 @@ namespace hybridgait {
 Json FloquetToJson(const FloquetResult& f) {
   Json out;
   out["method"] = ToString(f.method);
+  out["flow_multiplier"] = ToString(f.flow_multiplier);
   out["status"] = ToString(f.status);
   Json multipliers = Json::array();
   Json kinds = Json::array();

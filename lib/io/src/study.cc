@@ -249,7 +249,8 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
   } else if (k == "find_cycle") {
     job.kind = StudyJobKind::kFindCycle;
     for (const char* key :
-         {"free", "periodic", "floquet", "strides", "max_iterations", "residual_tolerance"}) {
+         {"free", "periodic", "floquet", "fixed_period", "strides", "max_iterations",
+          "residual_tolerance"}) {
       keys.emplace_back(key);
     }
   } else if (k == "continue") {
@@ -331,6 +332,7 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
                                             "'; known: fd, exact, none");
         }
       }
+      if (auto* n = get("fixed_period")) job.fixed_period = GetBool(c, *n, sub("fixed_period"));
       if (auto* n = get("strides")) job.strides = GetInteger(c, *n, sub("strides"), 1, 1000);
       if (auto* n = get("max_iterations")) {
         job.max_iterations = GetInteger(c, *n, sub("max_iterations"), 1, 10000);

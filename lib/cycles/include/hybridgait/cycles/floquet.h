@@ -93,6 +93,7 @@ struct FloquetResult {
   FloquetStatus status = FloquetStatus::kOk;
   std::string message;
   FloquetMethod method = FloquetMethod::kFiniteDifference;
+  FlowMultiplier flow_multiplier = FlowMultiplier::kStrideMap;  // the convention used
   std::vector<std::string> coordinates;  // names of the section coordinates (rows/cols of monodromy)
   Eigen::MatrixXd monodromy;             // on the section coordinates (see above)
   Eigen::RowVectorXd stride_time_gradient;  // dT/dy on the section coordinates

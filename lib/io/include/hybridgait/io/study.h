@@ -25,6 +25,7 @@
 //   ...options of the kind, named as the subcommand's flags with '-' written '_':
 //   simulate:   strides (1..1000000), max_events (>= 1), output_interval (> 0)
 //   find_cycle: free, periodic (arrays of state names), floquet ("fd" | "exact" | "none"),
+//               fixed_period (bool),
 //               strides (1..1000), max_iterations (1..10000), residual_tolerance (> 0)
 //   continue:   param (required), to (required), from, step (> 0), max_step (> 0),
 //               max_points (2..1000000), plot_y
@@ -70,6 +71,7 @@ struct StudyJob {
   std::vector<std::string> free;
   std::vector<std::string> periodic;
   std::string floquet;  // empty: fd
+  bool fixed_period = false;  // as --fixed-period
   std::optional<long> max_iterations;
   std::optional<double> residual_tolerance;
   // continue
