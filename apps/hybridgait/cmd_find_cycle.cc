@@ -45,6 +45,14 @@ void PrintTable(const HybridModel& m, const CycleResult& c) {
   }
   std::cout << "stride time: " << FormatNumber(c.stride_time) << "\n";
   if (c.speed) std::cout << "speed: " << FormatNumber(*c.speed) << "\n";
+  if (c.outputs.size() == m.num_outputs() && m.num_outputs() > 1) {
+    std::cout << "outputs:";
+    for (int i = 1; i < m.num_outputs(); ++i) {
+      std::cout << (i > 1 ? ", " : " ") << m.outputs()[static_cast<size_t>(i)].name << " = "
+                << FormatNumber(c.outputs[i]);
+    }
+    std::cout << "\n";
+  }
   if (c.floquet_computed) {
     const FloquetResult& f = c.floquet;
     std::cout << "floquet (" << ToString(f.method) << "): ";

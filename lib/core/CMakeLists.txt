@@ -1,3 +1,3 @@
 hybridgait_add_layer(core
-  SOURCES src/layout.cc src/errors.cc src/model.cc src/registry.cc src/log.cc
+  SOURCES src/layout.cc src/errors.cc src/model.cc src/registry.cc src/log.cc src/excitation.cc
   PUBLIC_DEPENDS Eigen3::Eigen Ceres::ceres spdlog::spdlog)

@@ -38,7 +38,8 @@ CompassGait::CompassGait()
           {{"theta_st", "theta_sw", "dtheta_st", "dtheta_sw"},
            {"theta_st", "theta_sw", "dtheta_st", "dtheta_sw"},
            {},
-           "just after heelstrike (post-impact states satisfy theta_sw = -theta_st)"}) {}
+           "just after heelstrike (post-impact states satisfy theta_sw = -theta_st)"},
+          WalkerOutputs("m", "m/s")) {}
 
 void CompassGait::CheckParameters(const double* p) const {
   using namespace compass_gait;
@@ -65,7 +66,7 @@ std::optional<double> CompassGait::MechanicalEnergy(const double* y, const doubl
   return stance_.KineticEnergy(q, dq, p) + stance_.PotentialEnergy(q, p);
 }
 
-std::optional<double> CompassGait::StrideLength(const double* y_minus, const double* /*z_minus*/,
+double CompassGait::StrideLength(const double* y_minus, const double* /*z_minus*/,
                                                 const double* p) const {
   using namespace compass_gait;
   const double q[2] = {y_minus[kThetaSt], y_minus[kThetaSw]};

@@ -122,8 +122,10 @@ class CompassGait final : public ModelImpl<CompassGait, 4, 1> {
   std::optional<double> MechanicalEnergy(const double* y, const double* z,
                                          const double* p) const override;
   // Distance between the feet along the slope at heelstrike [m].
-  std::optional<double> StrideLength(const double* y_minus, const double* z_minus,
-                                     const double* p) const override;
+  double StrideLength(const double* y_minus, const double* z_minus, const double* p) const;
+  void StrideOutputs(const StrideEnds& s, double* values) const override {
+    values[1] = StrideLength(s.y_minus, s.z_minus, s.p);
+  }
 
   const Stance& stance() const { return stance_; }
   const Floating& floating() const { return floating_; }

@@ -61,7 +61,8 @@ PassiveBiped::PassiveBiped(PassiveBipedOptions options)
                 {{"gamma", "dgamma", "alpha", "dalpha"},
                  {"gamma", "dgamma", "alpha", "dalpha"},
                  {},
-                 "just after touchdown (post-impact states satisfy alpha = -2 gamma)"}),
+                 "just after touchdown (post-impact states satisfy alpha = -2 gamma)"},
+          WalkerOutputs("l_0", "sqrt(g*l_0)")),
       options_(Checked(options)) {}
 
 void PassiveBiped::CheckParameters(const double* p) const {
@@ -89,7 +90,7 @@ std::optional<double> PassiveBiped::MechanicalEnergy(const double* y, const doub
   return stance_.KineticEnergy(q, dq, p) + stance_.PotentialEnergy(q, p);
 }
 
-std::optional<double> PassiveBiped::StrideLength(const double* y_minus, const double* /*z_minus*/,
+double PassiveBiped::StrideLength(const double* y_minus, const double* /*z_minus*/,
                                                  const double* p) const {
   using namespace passive_biped;
   const double gamma = y_minus[kGamma], gamma_plus = y_minus[kGamma] + y_minus[kAlpha];

@@ -145,8 +145,10 @@ class PassiveBiped final : public ModelImpl<PassiveBiped, 4, 1> {
                                          const double* p) const override;
   // Distance the hip advances in a stride of a periodic gait: the shift of the x-origin at the
   // leg swap, x_H(gamma-) - x_H(gamma- + alpha-) [l_0].
-  std::optional<double> StrideLength(const double* y_minus, const double* z_minus,
-                                     const double* p) const override;
+  double StrideLength(const double* y_minus, const double* z_minus, const double* p) const;
+  void StrideOutputs(const StrideEnds& s, double* values) const override {
+    values[1] = StrideLength(s.y_minus, s.z_minus, s.p);
+  }
 
   const Stance& stance() const { return stance_; }
   const Floating& floating() const { return floating_; }

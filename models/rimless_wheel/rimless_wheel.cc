@@ -42,7 +42,8 @@ RimlessWheel::RimlessWheel()
           SectionSpec{{"dtheta"},
                       {"dtheta"},
                       {"theta"},
-                      "just after touchdown: theta = slope - alpha"}) {}
+                      "just after touchdown: theta = slope - alpha"},
+          WalkerOutputs("m", "m/s")) {}
 
 void RimlessWheel::CheckParameters(const double* p) const {
   HybridModel::CheckParameters(p);
@@ -64,7 +65,7 @@ std::optional<double> RimlessWheel::MechanicalEnergy(const double* y, const doub
   return m * p[kG] * l * std::cos(y[kTheta]) + 0.5 * m * l * l * y[kDTheta] * y[kDTheta];
 }
 
-std::optional<double> RimlessWheel::StrideLength(const double* /*y_minus*/,
+double RimlessWheel::StrideLength(const double* /*y_minus*/,
                                                  const double* /*z_minus*/,
                                                  const double* p) const {
   return 2.0 * p[kL] * std::sin(p[RimlessWheel::kAlpha]);

@@ -79,8 +79,10 @@ class RimlessWheel final : public ModelImpl<RimlessWheel, 2, 1> {
   std::optional<double> MechanicalEnergy(const double* y, const double* z,
                                          const double* p) const override;
   // Distance between consecutive feet, 2 l sin(alpha) [m].
-  std::optional<double> StrideLength(const double* y_minus, const double* z_minus,
-                                     const double* p) const override;
+  double StrideLength(const double* y_minus, const double* z_minus, const double* p) const;
+  void StrideOutputs(const StrideEnds& s, double* values) const override {
+    values[1] = StrideLength(s.y_minus, s.z_minus, s.p);
+  }
 };
 
 // Closed forms (Tedrake, "Underactuated Robotics", citing Coleman 1998). Arguments in the units of

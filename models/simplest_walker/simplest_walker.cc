@@ -34,14 +34,15 @@ SimplestWalker::SimplestWalker()
           SectionSpec{{"theta", "dtheta"},
                       {"theta", "dtheta"},
                       {"phi", "dphi"},
-                      "just after heelstrike: phi = 2 theta, dphi = (1 - cos 2 theta) dtheta"}) {}
+                      "just after heelstrike: phi = 2 theta, dphi = (1 - cos 2 theta) dtheta"},
+          WalkerOutputs("l", "sqrt(g*l)")) {}
 
 std::optional<double> SimplestWalker::MechanicalEnergy(const double* y, const double* /*z*/,
                                                        const double* p) const {
   return 0.5 * y[kDTheta] * y[kDTheta] + std::cos(y[kTheta] - p[kSlope]);
 }
 
-std::optional<double> SimplestWalker::StrideLength(const double* y_minus, const double* /*z_minus*/,
+double SimplestWalker::StrideLength(const double* y_minus, const double* /*z_minus*/,
                                                    const double* /*p*/) const {
   return 2.0 * std::sin(std::abs(y_minus[kTheta]));
 }

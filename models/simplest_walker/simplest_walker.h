@@ -91,8 +91,10 @@ class SimplestWalker final : public ModelImpl<SimplestWalker, 4, 1> {
   std::optional<double> MechanicalEnergy(const double* y, const double* z,
                                          const double* p) const override;
   // Distance between the feet at heelstrike, 2 sin|theta_minus| (leg length 1).
-  std::optional<double> StrideLength(const double* y_minus, const double* z_minus,
-                                     const double* p) const override;
+  double StrideLength(const double* y_minus, const double* z_minus, const double* p) const;
+  void StrideOutputs(const StrideEnds& s, double* values) const override {
+    values[1] = StrideLength(s.y_minus, s.z_minus, s.p);
+  }
 };
 
 // A new simplest_walker model (registered in BuiltinModels() under that name).

@@ -203,7 +203,7 @@ TEST(FreeParameters, StrideTimeEquationFixesTheFrequency) {
   const Hopf model;
   CycleOptions o;
   o.stride_map.free_parameters = {"omega"};
-  o.extra_equations = {{ExtraEquationKind::kStrideTime, 5.0}};
+  o.extra_equations = {{"stride_time", 5.0}};
   o.floquet.method = FloquetMethod::kExact;
   o.stride_map.simulator.rtol = 1e-12;  // a 1e-9 check on a stride of length 5
   o.stride_map.simulator.atol = 1e-14;
@@ -228,7 +228,7 @@ TEST(FreeParameters, SpeedEquationFindsTheSlopeOfAGivenSpeed) {
   for (CycleJacobian jac : {CycleJacobian::kCentralDifference, CycleJacobian::kExact}) {
     CycleOptions o;
     o.stride_map.free_parameters = {"slope"};
-    o.extra_equations = {{ExtraEquationKind::kSpeed, 0.9}};
+    o.extra_equations = {{"speed", 0.9}};
     o.jacobian = jac;
     o.compute_floquet = false;
     Eigen::VectorXd y = model->DefaultContinuousState();
@@ -250,7 +250,7 @@ TEST(CycleStatuses, SingularJacobianIsReported) {
   const auto model = BuiltinModels().Create("rimless_wheel");
   CycleOptions o;
   o.stride_map.free_parameters = {"m"};
-  o.extra_equations = {{ExtraEquationKind::kStrideTime, 0.3}};
+  o.extra_equations = {{"stride_time", 0.3}};
   const CycleResult c = FindCycle(*model, model->DefaultContinuousState(), Eigen::VectorXd(),
                                   model->DefaultParameters(), o);
   EXPECT_EQ(c.status, CycleStatus::kSingularJacobian) << ToString(c.status) << ": " << c.message;
@@ -275,16 +275,13 @@ TEST(CycleOptionsTest, InvalidOptionsAndUnderdeterminedSystemsThrowWithTheFix) {
   o.stride_map.free_parameters = {"omega"};
   EXPECT_THAT([&] { CycleFinder f(model, o); },
               ThrowsMessage<InvalidArgument>(HasSubstr("add one extra equation")));
-  o.extra_equations = {{ExtraEquationKind::kSpeed, 1.0}};
+  o.extra_equations = {{"speed", 1.0}};
   EXPECT_THAT([&] { CycleFinder f(model, o); },
-              ThrowsMessage<InvalidArgument>(HasSubstr("does not define")));
+              ThrowsMessage<UnknownName>(HasSubstr("unknown stride output 'speed'")));
   o = {};
   o.stride_map.free_parameters = {"omgea"};
   EXPECT_THAT([&] { CycleFinder f(model, o); },
               ThrowsMessage<UnknownName>(HasSubstr("unknown parameter 'omgea'")));
-  EXPECT_EQ(ParseExtraEquationKind("speed"), ExtraEquationKind::kSpeed);
-  EXPECT_THAT([] { ParseExtraEquationKind("sped"); },
-              ThrowsMessage<UnknownName>(HasSubstr("known: stride_time, speed")));
   CycleFinder f(model);
   EXPECT_THROW(f.Find(Eigen::Vector3d(1, 0, 0), Eigen::VectorXd(), model.DefaultParameters()),
                InvalidArgument);

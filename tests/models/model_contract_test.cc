@@ -262,6 +262,11 @@ TEST_P(ModelContract, StrideEndingJumpLandsOnTheSection) {
   std::vector<double> zp(zbuf_.size());
   for (int i = 0; i < model_->ne(); ++i) {
     for (Vec y : TestStates()) {
+      // A guard that is constant in this discrete state (disarmed: Remy's -1) has no surface.
+      Vec grad(ny);
+      double g0 = 0;
+      model_->EventGradient(i, 0.0, y.data(), z(), p(), &g0, grad.data());
+      if (grad.squaredNorm() == 0 && !model_->EventActive(i, 0.0, y.data(), z(), p())) continue;
       ASSERT_TRUE(ProjectOntoGuard(i, &y)) << "cannot find a state on the guard of event "
                                            << model_->events()[static_cast<size_t>(i)].name;
       Vec yp(ny), completed(ny);

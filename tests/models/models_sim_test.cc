@@ -113,7 +113,7 @@ TEST_P(SimplestWalkerSim, PublishedStableGaitReturnsToItselfAfterOneStride) {
   // in dtheta, 4.9e-10 in phi = 2 theta.
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(r.y_final[i], y0[i], 1e-9) << "state " << i;
   // Step length 2 sin(theta*) and a stride time of about 3.85 (the long-period gait).
-  EXPECT_NEAR(*m.StrideLength(r.events.y_minus(0).data(), nullptr, p.data()),
+  EXPECT_NEAR(m.StrideLength(r.events.y_minus(0).data(), nullptr, p.data()),
               2 * std::sin(W::kStableTheta), 1e-9);
   EXPECT_GT(r.events[0].time, 3.5);
   EXPECT_LT(r.events[0].time, 4.2);
@@ -165,7 +165,7 @@ TEST_P(SimplestWalkerSim, EnergyIsConservedAlongTheFlowAndLostAtHeelstrike) {
     // potential energy (the hip mass is 1).
     const double kinetic_loss = 0.5 * (y_minus[W::kDTheta] * y_minus[W::kDTheta] -
                                        y_plus[W::kDTheta] * y_plus[W::kDTheta]);
-    const double step_down = *m.StrideLength(y_minus.data(), nullptr, p.data()) * std::sin(0.009);
+    const double step_down = m.StrideLength(y_minus.data(), nullptr, p.data()) * std::sin(0.009);
     EXPECT_GT(kinetic_loss, 0);
     EXPECT_NEAR(kinetic_loss, step_down, 1e-9);
     EXPECT_NEAR(e_plus, e0, 1e-9);

@@ -111,7 +111,7 @@ TEST(RimlessWheel, StrideLengthIsTheChordBetweenFeet) {
   const W model;
   const auto p = Params{0.1, 0.3, 9.8, 0.7, 1}.p();
   const double y[2] = {0.4, 1.0};
-  EXPECT_DOUBLE_EQ(*model.StrideLength(y, nullptr, p.data()), 2 * 0.7 * std::sin(0.3));
+  EXPECT_DOUBLE_EQ(model.StrideLength(y, nullptr, p.data()), 2 * 0.7 * std::sin(0.3));
 }
 
 TEST(RimlessWheel, EnergyIsConservedByTheFlow) {

@@ -87,7 +87,7 @@ TEST(SimplestWalker, EnergyIsConservedByTheFlowAndStrideLengthIsTwoSinTheta) {
     EXPECT_NEAR(dedt, 0.0, 1e-10) << y.transpose();
   }
   const Eigen::Vector4d y_minus(-0.2, -0.2, -0.4, 0.1);
-  EXPECT_DOUBLE_EQ(*m.StrideLength(y_minus.data(), nullptr, &slope), 2 * std::sin(0.2));
+  EXPECT_DOUBLE_EQ(m.StrideLength(y_minus.data(), nullptr, &slope), 2 * std::sin(0.2));
 }
 
 // One stride by RK4 (step 1e-3, error ~1e-12) from a point on the section, through the model's
@@ -120,7 +120,7 @@ TEST(SimplestWalker, IndependentRk4ReproducesThePublishedStableFixedPoint) {
   // Energy is constant along the stance flow (RK4 keeps it to its own accuracy).
   EXPECT_LT(s.crossing.max_energy_drift, 1e-10);
   // Step length 2 sin|theta-| at heelstrike with theta- = -theta*.
-  EXPECT_NEAR(*m.StrideLength(s.crossing.y_minus.data(), nullptr, nullptr),
+  EXPECT_NEAR(m.StrideLength(s.crossing.y_minus.data(), nullptr, nullptr),
               2 * std::sin(W::kStableTheta), 1e-9);
 }
 

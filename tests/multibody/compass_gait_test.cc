@@ -162,7 +162,11 @@ TEST(CompassGait, RegisteredWithSpecLayouts) {
   EXPECT_EQ(model->events().at(0).name, "heelstrike");
   // Stride length at a symmetric heelstrike: 2 l sin(theta_st).
   const double ym[4] = {0.2, -0.2, 1.0, 0.5};
-  EXPECT_NEAR(*model->StrideLength(ym, nullptr, p.data()), 2 * std::sin(0.2), 1e-15);
+  const StrideEnds ends{ym, nullptr, ym, nullptr, ym, nullptr, p.data(), 1.0};
+  std::vector<double> out(static_cast<size_t>(model->num_outputs()));
+  model->StrideOutputs(ends, out.data());
+  EXPECT_NEAR(out[static_cast<size_t>(model->OutputIndex("step_length"))], 2 * std::sin(0.2),
+              1e-15);
   Eigen::VectorXd bad = p;
   bad[kB] = 0;
   EXPECT_THROW(model->CheckParameters(bad.data()), InvalidArgument);

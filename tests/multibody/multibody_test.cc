@@ -96,7 +96,7 @@ struct SpringPendulum : Mechanism<1, 1, 0> {
     b[0].angle = q[0];
   }
   template <typename T>
-  void GeneralizedForces(const T* q, const T* dq, const double*, T* tau) const {
+  void GeneralizedForces(const T* q, const T* dq, const T*, const double*, T* tau) const {
     tau[0] = -k * q[0] - d * dq[0];
   }
 };

@@ -47,7 +47,7 @@ TEST(PassiveBipedSim, StrideFromDefaultStateEndsAtTouchdown) {
               1e-14);
   EXPECT_EQ(td.y_plus, yp);
   // The stride length is the hip's advance: positive and less than a leg length.
-  const double L = *model.StrideLength(ym.data(), nullptr, p.data());
+  const double L = model.StrideLength(ym.data(), nullptr, p.data());
   EXPECT_GT(L, 0.1);
   EXPECT_LT(L, 1.0);
 }

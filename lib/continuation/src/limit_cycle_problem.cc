@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "hybridgait/core/errors.h"
-#include "hybridgait/cycles/stride_derivatives.h"
+#include "hybridgait/cycles/stride_jacobian.h"
 
 namespace hybridgait {
 
@@ -73,7 +73,7 @@ LimitCycleProblem::LimitCycleProblem(const HybridModel& model,
               model.name() + "; continuation needs a square system: give as many of each");
   same_sets_ = map_->free_states() == map_->periodic_states();
   if (options_.jacobian == LimitCycleJacobian::kExact) {
-    sensitivity_ = std::make_unique<StrideSensitivity>(model, options_.stride_map.simulator);
+    jacobian_ = std::make_unique<StrideJacobian>(*map_, /*exact=*/true, options_.parameter_step);
   }
   p_scratch_ = p_;
 }
@@ -146,32 +146,19 @@ EvalStatus LimitCycleProblem::Jacobian(const Eigen::VectorXd& x, double lambda,
   const int n = dimension();
   const std::vector<int>& free = map_->free_states();
   const std::vector<int>& per = map_->periodic_states();
-  // x columns: dF/dx = S_per (dyend/dystart - I) C E, with E writing x into y and C the Jacobian of
-  // the section's completion (dependent coordinates follow the free ones).
+  // x columns exact (sensitivities and saltation matrices, through the section's completion),
+  // the lambda column by central differences: StrideJacobian.
   if (!Stride(x, lambda)) return EvalStatus::kFailed;
-  StrideDerivatives d;
-  sensitivity_->Compute(stride_, &d);
-  if (!d.ok || !d.dyend_dystart.allFinite()) return EvalStatus::kFailed;
-  const int ny = model_.ny();
-  Eigen::MatrixXd c(ny, ny);
-  Eigen::VectorXd y_out(ny);
-  model_.CompleteSectionJacobian(y_.data(), z_.data(), p_scratch_.data(), y_out.data(), c.data());
-  Eigen::MatrixXd dy_dx = Eigen::MatrixXd::Zero(ny, n);
-  for (int j = 0; j < n; ++j) dy_dx.col(j) = c.col(free[static_cast<size_t>(j)]);
-  const Eigen::MatrixXd dyend_dx = d.dyend_dystart * dy_dx;
+  Eigen::VectorXd y_in = y_base_;
+  for (int j = 0; j < n; ++j) y_in[free[static_cast<size_t>(j)]] = x[j];
+  StrideJacobianResult d;
+  jacobian_->Compute(y_in, z_, p_scratch_, stride_, free, {param_}, &d);
+  if (!d.ok) return EvalStatus::kFailed;
   jacobian->resize(n, n + 1);
   for (int i = 0; i < n; ++i) {
     const int r = per[static_cast<size_t>(i)];
-    jacobian->row(i).head(n) = dyend_dx.row(r) - dy_dx.row(r);
+    jacobian->row(i) = d.dyend.row(r) - d.dystart.row(r);
   }
-  // lambda column: central differences of F (two strides).
-  const double h = options_.parameter_step * std::max(1.0, std::abs(lambda));
-  Eigen::VectorXd fp(n), fm(n);
-  if (Residual(x, lambda + h, &fp) != EvalStatus::kOk ||
-      Residual(x, lambda - h, &fm) != EvalStatus::kOk) {
-    return EvalStatus::kFailed;
-  }
-  jacobian->col(n) = (fp - fm) / (2 * h);
   return jacobian->allFinite() ? EvalStatus::kOk : EvalStatus::kFailed;
 }
 
@@ -208,8 +195,8 @@ EvalStatus LimitCycleProblem::Describe(const Eigen::VectorXd& x, double lambda, 
   }
   data->state = stride_.y_start;
   data->stride_time = stride_.stride_time;
-  if (stride_.stride_length && stride_.stride_time > 0) {
-    data->speed = *stride_.stride_length / stride_.stride_time;
+  for (int i = 0; i < model_.num_outputs(); ++i) {
+    if (model_.outputs()[static_cast<size_t>(i)].name == "speed") data->speed = stride_.outputs[i];
   }
   return EvalStatus::kOk;
 }

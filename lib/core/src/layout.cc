@@ -1,10 +1,34 @@
 #include "hybridgait/core/layout.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "hybridgait/core/errors.h"
 
 namespace hybridgait {
+
+bool Variable::InBounds(double v, std::string* why) const {
+  const bool ok = (lower_open ? v > lower : v >= lower) && (upper_open ? v < upper : v <= upper);
+  if (!ok && why) *why = "'" + name + "' = " + NumberForMessage(v) + " is out of range " + RangeText();
+  return ok;
+}
+
+std::string Variable::RangeText() const {
+  if (std::isinf(lower) && std::isinf(upper)) return "any value";
+  auto end = [](double b) {
+    return std::isinf(b) ? std::string(b < 0 ? "-inf" : "inf") : NumberForMessage(b);
+  };
+  return std::string(lower_open || std::isinf(lower) ? "(" : "[") + end(lower) + ", " +
+         end(upper) + (upper_open || std::isinf(upper) ? ")" : "]");
+}
+
+Variable Bounded(Variable v, double lower, double upper, bool lower_open, bool upper_open) {
+  v.lower = lower;
+  v.upper = upper;
+  v.lower_open = lower_open;
+  v.upper_open = upper_open;
+  return v;
+}
 
 Layout::Layout(std::string kind, std::vector<Variable> variables)
     : kind_(std::move(kind)), variables_(std::move(variables)) {

@@ -7,25 +7,9 @@
 #include <Eigen/Dense>
 
 #include "hybridgait/core/errors.h"
-#include "hybridgait/cycles/stride_derivatives.h"
+#include "hybridgait/cycles/stride_jacobian.h"
 
 namespace hybridgait {
-const char* ToString(ExtraEquationKind k) {
-  switch (k) {
-    case ExtraEquationKind::kStrideTime:
-      return "stride_time";
-    case ExtraEquationKind::kSpeed:
-      return "speed";
-  }
-  return "unknown";
-}
-
-ExtraEquationKind ParseExtraEquationKind(std::string_view name) {
-  if (name == "stride_time") return ExtraEquationKind::kStrideTime;
-  if (name == "speed") return ExtraEquationKind::kSpeed;
-  throw UnknownName("unknown extra equation '" + std::string(name) +
-                    "'; known: stride_time, speed");
-}
 
 const char* ToString(TrustRegionStrategy s) {
   switch (s) {
@@ -87,8 +71,7 @@ bool CycleOptions::IsValid(std::string* why) const {
   } else {
     for (const ExtraEquation& e : extra_equations) {
       if (!std::isfinite(e.target)) {
-        reason = std::string("extra equation ") + ToString(e.kind) +
-                 " has a non-finite target; give a finite value";
+        reason = "extra equation " + e.output + " has a non-finite target; give a finite value";
         break;
       }
     }
@@ -120,9 +103,11 @@ class StrideCost final : public ceres::CostFunction {
     m_ = static_cast<int>(map_.periodic_states().size() + options_.extra_equations.size());
     set_num_residuals(m_);
     mutable_parameter_block_sizes()->push_back(n_);
-    if (options_.jacobian == CycleJacobian::kExact) {
-      sens_ = std::make_unique<StrideSensitivity>(map_.model(), map_.options().simulator);
+    for (const ExtraEquation& e : options_.extra_equations) {
+      outputs_.push_back(map_.model().OutputIndex(e.output));
     }
+    jac_ = std::make_unique<StrideJacobian>(map_, options_.jacobian == CycleJacobian::kExact,
+                                            options_.jacobian_relative_step);
   }
 
   // Residual at x, cached by value of x: Ceres evaluates a candidate, then (if it accepts it) the
@@ -198,20 +183,9 @@ class StrideCost final : public ceres::CostFunction {
       ref_[k] = stride->y_start[i];
       (*r)[k++] = stride->y_end[i] - stride->y_start[i];
     }
-    for (const ExtraEquation& e : options_.extra_equations) {
-      ref_[k] = e.target;
-      switch (e.kind) {
-        case ExtraEquationKind::kStrideTime:
-          (*r)[k++] = stride->stride_time - e.target;
-          break;
-        case ExtraEquationKind::kSpeed:
-          if (!stride->stride_length) {
-            Fail("the model does not define StrideLength, needed by the speed equation");
-            return false;
-          }
-          (*r)[k++] = *stride->stride_length / stride->stride_time - e.target;
-          break;
-      }
+    for (size_t e = 0; e < outputs_.size(); ++e) {
+      ref_[k] = options_.extra_equations[e].target;
+      (*r)[k++] = stride->outputs[outputs_[e]] - options_.extra_equations[e].target;
     }
     if (!r->allFinite()) {
       Fail("the residual is not finite");
@@ -225,87 +199,24 @@ class StrideCost final : public ceres::CostFunction {
     last_failure_ = why;
   }
 
+  // Rows: periodic states (d y_end - d y_start), then the extra equations' outputs; columns: the
+  // free states, then the free parameters (StrideJacobian: exact or central differences).
   bool Jacobian(const Eigen::VectorXd& x, const StrideResult& center, Eigen::MatrixXd* j) {
-    const int nfs = static_cast<int>(map_.free_states().size());
-    int first_fd = 0;
-    if (options_.jacobian == CycleJacobian::kExact && nfs > 0) {
-      if (!ExactStateColumns(x, center, j)) return false;
-      first_fd = nfs;
-    }
-    Eigen::VectorXd rp(m_), rm(m_);
-    StrideResult scratch;
-    for (int c = first_fd; c < n_; ++c) {
-      const double h = options_.jacobian_relative_step * std::max(1.0, std::abs(x[c]));
-      Eigen::VectorXd xp = x, xm = x;
-      xp[c] += h;
-      xm[c] -= h;
-      if (!Compute(xp, &rp, &scratch) || !Compute(xm, &rm, &scratch)) return false;
-      j->col(c) = (rp - rm) / (2 * h);
-    }
-    return true;
-  }
-
-  // Columns of the free states from CVODES sensitivities and saltation matrices.
-  bool ExactStateColumns(const Eigen::VectorXd& x, const StrideResult& center,
-                         Eigen::MatrixXd* j) {
-    const HybridModel& model = map_.model();
-    const int ny = model.ny();
-    StrideDerivatives d;
-    sens_->Compute(center, &d);
+    Eigen::VectorXd y_in = y_base_, p = p_base_;
+    const std::vector<int>& fs = map_.free_states();
+    const std::vector<int>& fp = map_.free_parameters();
+    int c = 0;
+    for (int i : fs) y_in[i] = x[c++];
+    for (int i : fp) p[i] = x[c++];
+    StrideJacobianResult d;
+    jac_->Compute(y_in, z_, p, center, fs, fp, &d);
     if (!d.ok) {
       Fail(d.message);
       return false;
     }
-    // y0 = Complete(y_in), y_in = y_base with the free states of x.
-    Eigen::VectorXd y_in = y_base_;
-    const std::vector<int>& fs = map_.free_states();
-    for (size_t c = 0; c < fs.size(); ++c) y_in[fs[c]] = x[static_cast<int>(c)];
-    Eigen::MatrixXd cj(ny, ny);
-    Eigen::VectorXd yout(ny);
-    model.CompleteSectionJacobian(y_in.data(), z_.data(), center.p.data(), yout.data(), cj.data());
-    const Eigen::MatrixXd dyend = d.dyend_dystart * cj;
-    const Eigen::RowVectorXd dtime = d.dtime_dystart * cj;
-    // Speed = L(y_minus) / T: dL/dy_minus by central differences of the model's StrideLength (a
-    // cheap function, no simulation).
-    Eigen::RowVectorXd dspeed;
-    bool need_speed = false;
-    for (const ExtraEquation& e : options_.extra_equations) {
-      need_speed = need_speed || e.kind == ExtraEquationKind::kSpeed;
-    }
-    if (need_speed) {
-      const EventLog& log = center.simulation.events;
-      const int last = log.size() - 1;
-      const Eigen::VectorXd ym = log.y_minus(last);
-      const Eigen::VectorXd zm = log.z_minus(last);
-      Eigen::RowVectorXd dl(ny);
-      for (int i = 0; i < ny; ++i) {
-        const double h = 1e-6 * std::max(1.0, std::abs(ym[i]));
-        Eigen::VectorXd a = ym, b = ym;
-        a[i] += h;
-        b[i] -= h;
-        const auto la = model.StrideLength(a.data(), zm.data(), center.p.data());
-        const auto lb = model.StrideLength(b.data(), zm.data(), center.p.data());
-        if (!la || !lb) {
-          Fail("the model does not define StrideLength, needed by the speed equation");
-          return false;
-        }
-        dl[i] = (*la - *lb) / (2 * h);
-      }
-      const double t = center.stride_time;
-      const double l = *center.stride_length;
-      dspeed = (dl * d.dyminus_dystart * cj) / t - (l / (t * t)) * dtime;
-    }
-    for (size_t c = 0; c < fs.size(); ++c) {
-      const int col = fs[c];
-      int k = 0;
-      for (int i : map_.periodic_states()) {
-        (*j)(k++, static_cast<int>(c)) = dyend(i, col) - cj(i, col);
-      }
-      for (const ExtraEquation& e : options_.extra_equations) {
-        (*j)(k++, static_cast<int>(c)) =
-            e.kind == ExtraEquationKind::kStrideTime ? dtime[col] : dspeed[col];
-      }
-    }
+    int k = 0;
+    for (int i : map_.periodic_states()) j->row(k++) = d.dyend.row(i) - d.dystart.row(i);
+    for (int o : outputs_) j->row(k++) = d.doutputs.row(o);
     return true;
   }
 
@@ -313,7 +224,8 @@ class StrideCost final : public ceres::CostFunction {
   const CycleOptions& options_;
   Eigen::VectorXd y_base_, z_, p_base_;
   int n_ = 0, m_ = 0;
-  std::unique_ptr<StrideSensitivity> sens_;
+  std::vector<int> outputs_;  // output index of each extra equation
+  std::unique_ptr<StrideJacobian> jac_;
   bool have_cache_ = false, cache_ok_ = false;
   Eigen::VectorXd cache_x_, cache_r_, cache_ref_, ref_;
   StrideResult cache_stride_;
@@ -355,22 +267,7 @@ CycleFinder::CycleFinder(const HybridModel& model, CycleOptions options)
                       JoinNames(map_->UnknownNames()) +
                       "): underdetermined; add one extra equation (e.g. stride_time) per free "
                       "parameter or make more states periodic");
-  bool speed = false;
-  for (const ExtraEquation& e : options_.extra_equations) {
-    speed = speed || e.kind == ExtraEquationKind::kSpeed;
-  }
-  if (speed) {
-    const Eigen::VectorXd y = model_.DefaultContinuousState();
-    const Eigen::VectorXd z = model_.DefaultDiscreteState();
-    const Eigen::VectorXd p = model_.DefaultParameters();
-    Require(model_.StrideLength(y.data(), z.data(), p.data()).has_value(),
-            "CycleOptions: a speed equation needs the stride length, which model " +
-                model_.name() + " does not define; use a stride_time equation instead");
-    Require(!(options_.jacobian == CycleJacobian::kExact && options_.stride_map.strides > 1),
-            "CycleOptions: the exact Jacobian of a speed equation supports one stride per map "
-            "only (strides = " + std::to_string(options_.stride_map.strides) +
-                "); use jacobian = central_difference");
-  }
+  for (const ExtraEquation& e : options_.extra_equations) model_.OutputIndex(e.output);
 }
 
 CycleFinder::~CycleFinder() = default;
@@ -388,9 +285,7 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
   for (int i : map.periodic_states()) {
     result.residual_names.push_back(model_.continuous_states()[i].name);
   }
-  for (const ExtraEquation& e : options_.extra_equations) {
-    result.residual_names.emplace_back(ToString(e.kind));
-  }
+  for (const ExtraEquation& e : options_.extra_equations) result.residual_names.push_back(e.output);
   result.discrete_state = zz;
 
   StrideCost cost(map, options_, y_base, zz, pp);
@@ -406,8 +301,9 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
       result.residuals = r;
       result.residual = MaxAbs(r);
       result.stride_time = stride.stride_time;
-      if (stride.stride_length && stride.stride_time > 0) {
-        result.speed = *stride.stride_length / stride.stride_time;
+      result.outputs = stride.outputs;
+      for (int i = 0; i < model_.num_outputs(); ++i) {
+        if (model_.outputs()[static_cast<size_t>(i)].name == "speed") result.speed = stride.outputs[i];
       }
       result.events = stride.simulation.events;
     }

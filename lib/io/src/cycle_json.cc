@@ -21,6 +21,15 @@ Json FloquetToJson(const FloquetResult& f) {
   return out;
 }
 
+Json OutputsToJson(const HybridModel& model, const Eigen::VectorXd& outputs) {
+  Json out = Json::object();
+  if (outputs.size() != model.num_outputs()) return out;
+  for (int i = 0; i < model.num_outputs(); ++i) {
+    out[model.outputs()[static_cast<size_t>(i)].name] = JsonNumber(outputs[i]);
+  }
+  return out;
+}
+
 Json CycleToJson(const HybridModel& model, const CycleResult& c) {
   Json out;
   out["model"] = model.name();
@@ -44,6 +53,7 @@ Json CycleToJson(const HybridModel& model, const CycleResult& c) {
                               : Json(nullptr);
   out["stride_time"] = JsonNumber(c.stride_time);
   out["speed"] = c.speed ? JsonNumber(*c.speed) : Json(nullptr);
+  out["outputs"] = OutputsToJson(model, c.outputs);
   out["floquet"] = c.floquet_computed ? FloquetToJson(c.floquet) : Json(nullptr);
   Json events = Json::array();
   for (int k = 0; k < c.events.size(); ++k) {

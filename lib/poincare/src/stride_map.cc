@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "hybridgait/core/errors.h"
 
@@ -50,6 +51,20 @@ StrideMap::StrideMap(const HybridModel& model, StrideMapOptions options)
       options_.periodic_states ? *options_.periodic_states : s.periodic, owner);
   free_parameters_ = model_.parameters().IndicesOf(options_.free_parameters, owner);
   dependent_states_ = model_.continuous_states().IndicesOf(s.dependent, owner);
+  fixed_states_ = model_.continuous_states().IndicesOf(s.fixed, owner);
+  auto contains = [](const std::vector<int>& v, int i) {
+    return std::find(v.begin(), v.end(), i) != v.end();
+  };
+  for (const std::vector<int>* chosen : {&free_states_, &periodic_states_}) {
+    for (int i : *chosen) {
+      Require(!contains(fixed_states_, i),
+              "state '" + model_.continuous_states()[i].name + "' of " + owner +
+                  " cannot be " + (chosen == &free_states_ ? "free" : "periodic") +
+                  ": it is a fixed state of the section (" + JoinNames(s.fixed) +
+                  "), not a coordinate of it; remove it from the " +
+                  (chosen == &free_states_ ? "free" : "periodic") + " states");
+    }
+  }
   for (int i : free_states_) {
     Require(std::find(dependent_states_.begin(), dependent_states_.end(), i) ==
                 dependent_states_.end(),
@@ -59,10 +74,7 @@ StrideMap::StrideMap(const HybridModel& model, StrideMapOptions options)
                 "remove it from the free states");
   }
   for (int i = 0; i < model_.ny(); ++i) {
-    if (std::find(dependent_states_.begin(), dependent_states_.end(), i) ==
-        dependent_states_.end()) {
-      section_states_.push_back(i);
-    }
+    if (!contains(dependent_states_, i) && !contains(fixed_states_, i)) section_states_.push_back(i);
   }
 }
 
@@ -129,7 +141,7 @@ void StrideMap::Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,
   model_.CompleteSection(y0.data(), z0.data(), p.data(), out->y_start.data());
   out->z_start = z0;
   out->p = p;
-  out->stride_length.reset();
+  out->outputs.resize(0);
   if (!out->y_start.allFinite()) {
     // CompleteSection of a wild guess can leave the domain (e.g. a square root of a negative).
     out->status = SimulationStatus::kNonFiniteState;
@@ -149,20 +161,61 @@ void StrideMap::Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,
   out->z_end = sim.z_final;
   out->stride_time = sim.t_final;
   if (!sim.ok()) return;
-  // Stride length: sum over the stride-ending events of the model's StrideLength(y_minus).
-  double length = 0;
-  bool defined = true;
-  for (int k = 0; k < sim.events.size() && defined; ++k) {
-    if (!sim.events[k].ends_stride) continue;
-    const std::optional<double> l =
-        model_.StrideLength(sim.events.y_minus(k).data(), sim.events.z_minus(k).data(), p.data());
-    if (l) {
-      length += *l;
-    } else {
-      defined = false;
-    }
+  ComputeOutputs(model_, out->y_start, z0, p, sim, &out->outputs);
+}
+
+namespace {
+
+void FillRatios(const HybridModel& model, Eigen::VectorXd* outputs) {
+  const std::vector<OutputSpec>& specs = model.outputs();
+  for (int i = 0; i < outputs->size(); ++i) {
+    const OutputSpec& o = specs[static_cast<size_t>(i)];
+    if (o.combine != OutputSpec::Combine::kRatio) continue;
+    const double den = (*outputs)[model.OutputIndex(o.denominator)];
+    (*outputs)[i] = den != 0 ? (*outputs)[model.OutputIndex(o.numerator)] / den
+                             : std::numeric_limits<double>::quiet_NaN();
   }
-  if (defined) out->stride_length = length;
+}
+
+}  // namespace
+
+void StrideMap::OneStrideOutputs(const HybridModel& model, const StrideEnds& ends,
+                                 Eigen::VectorXd* outputs) {
+  outputs->setZero(model.num_outputs());
+  model.StrideOutputs(ends, outputs->data());
+  (*outputs)[0] = ends.duration;
+  FillRatios(model, outputs);
+}
+
+void StrideMap::ComputeOutputs(const HybridModel& model,
+                               const Eigen::Ref<const Eigen::VectorXd>& y_start,
+                               const Eigen::Ref<const Eigen::VectorXd>& z_start,
+                               const Eigen::Ref<const Eigen::VectorXd>& p,
+                               const SimulationResult& sim, Eigen::VectorXd* outputs) {
+  const std::vector<OutputSpec>& specs = model.outputs();
+  const int n = model.num_outputs();
+  outputs->setZero(n);
+  Eigen::VectorXd one(n);
+  // Each stride runs from the state after the previous stride-ending event (or the start) to the
+  // state after its own.
+  const double* ys = y_start.data();
+  const double* zs = z_start.data();
+  double t_start = 0;
+  const EventLog& log = sim.events;
+  for (int k = 0; k < log.size(); ++k) {
+    if (!log[k].ends_stride) continue;
+    const StrideEnds ends{ys, zs, log.y_minus(k).data(), log.z_minus(k).data(),
+                          log.y_plus(k).data(), log.z_plus(k).data(), p.data(),
+                          log[k].time - t_start};
+    OneStrideOutputs(model, ends, &one);
+    for (int i = 0; i < n; ++i) {
+      if (specs[static_cast<size_t>(i)].combine == OutputSpec::Combine::kSum) (*outputs)[i] += one[i];
+    }
+    ys = ends.y_end;
+    zs = ends.z_end;
+    t_start = log[k].time;
+  }
+  FillRatios(model, outputs);
 }
 
 StrideResult StrideMap::Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,

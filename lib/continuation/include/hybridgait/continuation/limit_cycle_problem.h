@@ -121,7 +121,7 @@ class LimitCycleProblem : public ContinuationProblem {
   bool same_sets_ = false;
   Eigen::VectorXd p_, y_base_, z_;
   std::unique_ptr<StrideMap> map_;
-  std::unique_ptr<class StrideSensitivity> sensitivity_;
+  std::unique_ptr<class StrideJacobian> jacobian_;
   StrideResult stride_;
   Eigen::VectorXd y_, p_scratch_;
 };

@@ -5,6 +5,7 @@
 // ContStateDefinition: never look names up in the hot path); the hot path works on plain arrays.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -19,7 +20,23 @@ struct Variable {
   std::string unit;          // e.g. "rad", "rad/sqrt(l/g)", "kg"; "1" for dimensionless
   double default_value = 0;  // in `unit`
   std::string description;
+  // Range of valid values (the model's domain; an optimizer's bounds must lie inside it). An open
+  // end excludes the bound itself (a leg length l > 0: lower 0, lower_open).
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  bool lower_open = false;
+  bool upper_open = false;
+
+  // Whether v lies within [lower, upper] (ends open as declared); if not and why != nullptr,
+  // *why = "'name' = v is out of range (0, 1]".
+  bool InBounds(double v, std::string* why = nullptr) const;
+  // The range as text: "(0, 1]", "[0, inf)", "any value".
+  std::string RangeText() const;
 };
+
+// A variable with a range, for layouts: Bounded({"l_0", "l_0", 1, "leg length"}, 0, kInf, true).
+Variable Bounded(Variable v, double lower, double upper, bool lower_open = false,
+                 bool upper_open = false);
 
 class Layout {
  public:

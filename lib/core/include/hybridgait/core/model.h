@@ -57,7 +57,48 @@ struct SectionSpec {
   // computes them; each contributes one trivial (zero) Floquet multiplier.
   std::vector<std::string> dependent;
   std::string description;  // e.g. "just after heelstrike"
+  // Continuous states that are not coordinates of the section at all: the section's own clock
+  // (an excitation phase reset by the stride-ending jump), positions along level ground that do
+  // not feed back into the dynamics, and accumulators such as positive actuator work. They are
+  // never free nor periodic, keep the value they are given at the start of a stride, and are left
+  // out of the monodromy matrix (no Floquet multiplier). Stride outputs use their increments.
+  std::vector<std::string> fixed = {};
 };
+
+// A named quantity of one application of the stride map: printed by find-cycle, written as a
+// column by continuation, prescribed by extra equations of a cycle search, minimized by optimize.
+// `stride_time` is declared by every model (HybridModel adds it first); a model declares the rest.
+struct OutputSpec {
+  enum class Combine {
+    kSum,    // an extensive quantity (distance, work): the sum over the strides of the map;
+             // HybridModel::StrideOutputs computes it per stride
+    kRatio,  // numerator / denominator of two kSum outputs (speed, cost of transport), each
+             // summed over the strides first; the model does not compute it
+  };
+  std::string name;  // e.g. "step_length", "COT"
+  std::string unit;
+  std::string description;
+  Combine combine = Combine::kSum;
+  std::string numerator, denominator;  // kRatio only: names of kSum outputs
+};
+
+// One stride, from the state just after the previous stride-ending event (or the start) to the
+// state just after its own stride-ending event, for HybridModel::StrideOutputs.
+struct StrideEnds {
+  const double* y_start;  // start of the stride
+  const double* z_start;
+  const double* y_minus;  // just before the stride-ending event
+  const double* z_minus;
+  const double* y_end;    // just after it (on the section)
+  const double* z_end;
+  const double* p;
+  double duration;  // [model time]
+};
+
+// The outputs of a walker that declares its stride length: step_length (summed over the strides)
+// and speed = step_length / stride_time. Its StrideOutputs sets values[1], the step length.
+std::vector<OutputSpec> WalkerOutputs(const std::string& length_unit,
+                                      const std::string& speed_unit);
 
 class HybridModel {
  public:
@@ -72,6 +113,11 @@ class HybridModel {
   const Layout& parameters() const { return p_layout_; }
   const std::vector<EventSpec>& events() const { return events_; }
   const SectionSpec& section() const { return section_; }
+  // Stride outputs: stride_time first, then the model's own (see OutputSpec).
+  const std::vector<OutputSpec>& outputs() const { return outputs_; }
+  int num_outputs() const { return static_cast<int>(outputs_.size()); }
+  // Index of the output named `name`; throws UnknownName listing the known outputs.
+  int OutputIndex(const std::string& name) const;
   int ny() const { return y_layout_.size(); }
   int nz() const { return z_layout_.size(); }
   int np() const { return p_layout_.size(); }
@@ -84,8 +130,10 @@ class HybridModel {
   virtual Eigen::VectorXd DefaultDiscreteState() const { return z_layout_.Defaults(); }
   Eigen::VectorXd DefaultParameters() const { return p_layout_.Defaults(); }
 
-  // Throws InvalidArgument naming the parameter if p lies outside the model's domain (for example
-  // a non-positive leg length). The default accepts every finite p.
+  // Throws InvalidArgument naming the parameter, its value and its range if p lies outside the
+  // model's domain: every parameter must be finite and within the bounds of its layout entry
+  // (Variable::lower / upper); a model may override this to add conditions that involve several
+  // parameters (calling HybridModel::CheckParameters first).
   virtual void CheckParameters(const double* p) const;
 
   // ---- Hot path (double). No allocation, no logging, no exceptions. ----
@@ -124,16 +172,16 @@ class HybridModel {
                                                  const double* /*p*/) const {
     return std::nullopt;
   }
-  // Distance travelled along the ground in a stride, from the state just before the stride-ending
-  // event (for speed = stride length / stride time).
-  virtual std::optional<double> StrideLength(const double* /*y_minus*/, const double* /*z_minus*/,
-                                             const double* /*p*/) const {
-    return std::nullopt;
-  }
+  // The kSum outputs of one stride, values[k] for outputs()[k] (k >= 1; values[0], the stride
+  // time, and the kRatio entries are filled in by the caller). Not on the hot path: called once
+  // per stride by the stride map. The default (no outputs of its own) does nothing.
+  virtual void StrideOutputs(const StrideEnds& /*stride*/, double* /*values*/) const {}
 
  protected:
+  // `outputs`: the model's own stride outputs (stride_time is added in front).
   HybridModel(std::string name, std::string description, Layout y, Layout z, Layout p,
-              std::vector<EventSpec> events, SectionSpec section);
+              std::vector<EventSpec> events, SectionSpec section,
+              std::vector<OutputSpec> outputs = {});
 
  private:
   std::string name_;
@@ -143,6 +191,7 @@ class HybridModel {
   Layout p_layout_;
   std::vector<EventSpec> events_;
   SectionSpec section_;
+  std::vector<OutputSpec> outputs_;
 };
 
 }  // namespace hybridgait

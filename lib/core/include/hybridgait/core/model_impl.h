@@ -104,9 +104,10 @@ class ModelImpl : public HybridModel {
 
  protected:
   ModelImpl(std::string name, std::string description, Layout y, Layout z, Layout p,
-            std::vector<EventSpec> events, SectionSpec section)
+            std::vector<EventSpec> events, SectionSpec section,
+            std::vector<OutputSpec> outputs = {})
       : HybridModel(std::move(name), std::move(description), std::move(y), std::move(z),
-                    std::move(p), std::move(events), std::move(section)) {
+                    std::move(p), std::move(events), std::move(section), std::move(outputs)) {
     Require(ny() == NY, "ModelImpl: model " + this->name() + " declares " +
                             std::to_string(ny()) + " continuous states but NY = " +
                             std::to_string(NY));

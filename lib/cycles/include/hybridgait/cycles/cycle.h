@@ -46,19 +46,12 @@
 
 namespace hybridgait {
 
-// An equation that closes the system when parameters are free (one per free parameter, normally).
-enum class ExtraEquationKind {
-  kStrideTime,  // stride time = target [model time]
-  kSpeed,       // stride length / stride time = target [length per model time]; needs the model's
-                // StrideLength
-};
-const char* ToString(ExtraEquationKind k);  // "stride_time", "speed"
-// Parses "stride_time" or "speed"; throws UnknownName listing the known kinds.
-ExtraEquationKind ParseExtraEquationKind(std::string_view name);
-
+// An equation that closes the system when parameters are free (one per free parameter,
+// normally): a stride output of the model (HybridModel::outputs(): stride_time, and e.g.
+// step_length, speed, COT) prescribed to a target value, in the output's unit.
 struct ExtraEquation {
-  ExtraEquationKind kind = ExtraEquationKind::kStrideTime;
-  double target = 0;  // in the units of the quantity (see ExtraEquationKind)
+  std::string output = "stride_time";
+  double target = 0;
 };
 
 enum class TrustRegionStrategy {
@@ -111,7 +104,7 @@ struct CycleResult {
 
   double residual = std::numeric_limits<double>::quiet_NaN();  // max |r_i| at `unknowns`
   Eigen::VectorXd residuals;
-  std::vector<std::string> residual_names;  // periodic state names, then "stride_time", "speed"
+  std::vector<std::string> residual_names;  // periodic state names, then the extra equations' outputs
   std::vector<std::string> unknown_names;   // free states, then free parameters
   Eigen::VectorXd unknowns;                 // best x found
   int iterations = 0;                       // Ceres iterations
@@ -120,12 +113,13 @@ struct CycleResult {
 
   // The cycle (or the best point found): full continuous state on the section (completed),
   // discrete state, parameters (free ones as solved), stride time, speed if the model defines
-  // StrideLength, and the events of the cycle stride (time, y_minus, y_plus, z per event).
+  // a speed output, and the events of the cycle stride (time, y_minus, y_plus, z per event).
   Eigen::VectorXd state;
   Eigen::VectorXd discrete_state;
   Eigen::VectorXd parameters;
   double stride_time = std::numeric_limits<double>::quiet_NaN();
-  std::optional<double> speed;
+  std::optional<double> speed;  // the output "speed", where the model declares it
+  Eigen::VectorXd outputs;      // HybridModel::outputs() of the cycle stride
   EventLog events;
 
   bool floquet_computed = false;  // compute_floquet and converged
@@ -138,7 +132,7 @@ struct CycleResult {
 class CycleFinder {
  public:
   // Throws InvalidArgument if !options.IsValid(), there is no unknown, fewer residuals than
-  // unknowns, or a speed equation for a model without StrideLength; UnknownName for unknown names.
+  // unknowns; UnknownName for unknown state, parameter or output names.
   CycleFinder(const HybridModel& model, CycleOptions options = {});
   ~CycleFinder();
   CycleFinder(const CycleFinder&) = delete;

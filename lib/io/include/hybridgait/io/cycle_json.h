@@ -15,9 +15,12 @@ namespace hybridgait {
 Json FloquetToJson(const FloquetResult& floquet);
 
 // {"model", "parameters", "converged", "status", "residual", "iterations", "unknowns", "state",
-//  "discrete_state", "stride_time", "speed", "floquet", "events": [{"name", "index", "time"}],
+//  "discrete_state", "stride_time", "speed", "outputs": {name: value}, "floquet", "events": [{"name", "index", "time"}],
 //  "strides_simulated", "message"}. "floquet" is null when it was not computed (not converged, or
 // not asked for). States and parameters are keyed by name; non-finite numbers are null.
 Json CycleToJson(const HybridModel& model, const CycleResult& cycle);
+
+// The stride outputs keyed by name (HybridModel::outputs() order); {} if the sizes differ.
+Json OutputsToJson(const HybridModel& model, const Eigen::VectorXd& outputs);
 
 }  // namespace hybridgait

@@ -18,8 +18,13 @@
 // and optionally (the default is zero)
 //
 //   // Generalized forces of springs, dampers and actuators [force * length / rad per coordinate],
-//   // added to h. Called with T (double or ceres::Jet<double, NY>), never with nested Jets.
-//   template <typename T> void GeneralizedForces(const T* q, const T* dq, const double* p, T* tau) const;
+//   // added to h. `u` holds the mechanism's kNu inputs (actuator or motor positions and rates,
+//   // anything that depends on time or the discrete state: the model computes them and passes
+//   // them to the layer's functions; nullptr when kNu = 0). Called with T (double or
+//   // ceres::Jet<double, NY>), never with nested Jets.
+//   static constexpr int kNu = ...;   // number of inputs (default 0)
+//   template <typename T>
+//   void GeneralizedForces(const T* q, const T* dq, const T* u, const double* p, T* tau) const;
 //
 // S is double, ceres::Jet<T, K>, the layer's Taylor2<T, NQ> (taylor2.h) or a nested Jet: write
 // the kinematics with + - * / (also with double constants and parameters), sin, cos, exp, sqrt,
@@ -121,10 +126,12 @@ struct Mechanism {
   static constexpr int kNq = kNumCoordinates;
   static constexpr int kNb = kNumBodies;
   static constexpr int kNc = kNumContacts;
+  static constexpr int kNu = 0;  // inputs of GeneralizedForces
 
   // No springs, dampers or actuators.
   template <typename T>
-  void GeneralizedForces(const T* /*q*/, const T* /*dq*/, const double* /*p*/, T* /*tau*/) const {}
+  void GeneralizedForces(const T* /*q*/, const T* /*dq*/, const T* /*u*/, const double* /*p*/,
+                         T* /*tau*/) const {}
   // No contacts.
   template <typename S>
   void Contacts(const S* /*q*/, const double* /*p*/, ContactPoint<S>* /*c*/) const {

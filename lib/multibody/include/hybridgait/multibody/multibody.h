@@ -117,10 +117,12 @@ class Multibody {
 
   // M(q) and h(q, dq) in one pass of the kinematics with Taylor2 (taylor2.h); optionally also the
   // contact kinematics (with dJ/dt dq) and the Coriolis matrix C(q, dq) (pass nullptr to skip
-  // them; C costs a second pass with nested Jets).
+  // them; C costs a second pass with nested Jets). `u`: the mechanism's K::kNu inputs to its
+  // generalized forces (nullptr: none, or all zero).
   template <typename T>
   void Dynamics(const T* q, const T* dq, const double* p, MatrixQ<T>* M, VectorQ<T>* h,
-                ContactKinematics<T>* contacts = nullptr, MatrixQ<T>* C = nullptr) const {
+                ContactKinematics<T>* contacts = nullptr, MatrixQ<T>* C = nullptr,
+                const T* u = nullptr) const {
     std::array<SecondOrder<T>, kNq> qs;
     for (int i = 0; i < kNq; ++i) qs[i] = SecondOrder<T>::Coordinate(q[i], dq[i], i);
     std::array<Pose<SecondOrder<T>>, kNb> poses;
@@ -158,7 +160,7 @@ class Multibody {
     }
     std::array<T, kNq> tau;
     for (int i = 0; i < kNq; ++i) tau[i] = T(0.0);
-    k_.GeneralizedForces(q, dq, p, tau.data());
+    k_.GeneralizedForces(q, dq, Inputs(u).data(), p, tau.data());
     for (int i = 0; i < kNq; ++i) (*h)[i] += tau[i];
 
     if constexpr (kNc > 0) {
@@ -197,10 +199,11 @@ class Multibody {
   // Unconstrained accelerations ddq = M^-1 h (Cholesky; closed form for two coordinates).
   // Returns kSingular (and NaN accelerations) if M is not positive definite.
   template <typename T>
-  SolveStatus Accelerations(const T* q, const T* dq, const double* p, VectorQ<T>* ddq) const {
+  SolveStatus Accelerations(const T* q, const T* dq, const double* p, VectorQ<T>* ddq,
+                            const T* u = nullptr) const {
     MatrixQ<T> M;
     VectorQ<T> h;
-    Dynamics(q, dq, p, &M, &h);
+    Dynamics<T>(q, dq, p, &M, &h, nullptr, nullptr, u);
     if constexpr (kNq == 2) {
       const T det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
       if (!(ScalarValue(M(0, 0)) > 0 && ScalarValue(det) > 0)) {
@@ -245,22 +248,23 @@ class Multibody {
   // Constrained dynamics with the contacts in `closed` held at rest (no slipping, no lift-off):
   //   M ddq = h + sum_{c in closed} J_c^T lambda_c,   J_c ddq + dJ_c/dt dq = 0.
   // Writes ddq and the contact forces lambda (the ground's force on each contact [force]; zero
-  // for open contacts). A closed contact whose lambda_y becomes negative wants to lift off: use it
+  // for open contacts); `u` as for Dynamics. A closed contact whose lambda_y becomes negative wants to lift off: use it
   // as a lift-off event function. On failure ddq and lambda are NaN.
   template <typename T>
   SolveStatus ConstrainedDynamics(const T* q, const T* dq, const double* p, ContactSet closed,
-                                  VectorQ<T>* ddq, ContactVectors<T>* lambda) const {
+                                  VectorQ<T>* ddq, ContactVectors<T>* lambda,
+                                  const T* u = nullptr) const {
     ddq->setConstant(T(std::nan("")));
     for (int c = 0; c < kNc; ++c) (*lambda)[c].setConstant(T(std::nan("")));
     if (!ValidSet(closed)) return SolveStatus::kInvalidContactSet;
     MatrixQ<T> M;
     VectorQ<T> h;
     ContactKinematics<T> ck;
-    Dynamics(q, dq, p, &M, &h, &ck);
+    Dynamics<T>(q, dq, p, &M, &h, &ck, nullptr, u);
     Eigen::LLT<MatrixQ<T>> llt(M);
     if (llt.info() != Eigen::Success) return SolveStatus::kSingular;
-    const VectorQ<T> u = llt.solve(h);
-    return SolveConstrained(llt, ck, closed, u, &ck.bias, ddq, lambda) ? SolveStatus::kOk
+    const VectorQ<T> free_ddq = llt.solve(h);
+    return SolveConstrained(llt, ck, closed, free_ddq, &ck.bias, ddq, lambda) ? SolveStatus::kOk
                                                                         : SolveStatus::kSingular;
   }
 
@@ -411,6 +415,14 @@ class Multibody {
 
  private:
   static bool ValidSet(ContactSet s) { return kNc >= 32 || (s.bits() >> kNc) == 0; }
+
+  // The inputs of the generalized forces: u, or zeros where u is nullptr.
+  template <typename T>
+  static std::array<T, (K::kNu > 0 ? K::kNu : 1)> Inputs(const T* u) {
+    std::array<T, (K::kNu > 0 ? K::kNu : 1)> in;
+    for (int i = 0; i < static_cast<int>(in.size()); ++i) in[i] = u && i < K::kNu ? u[i] : T(0.0);
+    return in;
+  }
 
   // C = sum_b m_b J_b^T dJ_b/dt + j_b r_b^T dr_b/dt, from one pass with the nested Jet
   // Jet<Jet<T, 1>, NQ> seeded with q (outer) and dq (inner): the outer derivative's inner part is

@@ -14,8 +14,13 @@
 // - dependent states (HybridModel::section().dependent): functions of the other states on the
 //   section, filled in by HybridModel::CompleteSection before every stride, so a search over the
 //   free states is well posed. They may not be free. Each gives one trivial Floquet multiplier.
-// - section coordinates: all states that are not dependent. Floquet multipliers are computed on
-//   them (hybridgait/cycles/floquet.h), whatever the choice of free states.
+// - fixed states (HybridModel::section().fixed): not coordinates of the section (an excitation
+//   clock, a position along level ground, an accumulated work); kept at their start value, never
+//   free or periodic, and outside the monodromy matrix.
+// - section coordinates: all states that are neither dependent nor fixed. Floquet multipliers are
+//   computed on them (hybridgait/cycles/floquet.h), whatever the choice of free states.
+// Stride outputs (HybridModel::outputs(): stride_time, step_length, speed, COT, ...) are computed
+// for every application of the map, over all its strides.
 // Defaults for free and periodic states come from the model's SectionSpec.
 //
 // A failed stride (the walker fell, no event before t_max, chatter, ...) is reported in
@@ -61,9 +66,9 @@ struct StrideResult {
   Eigen::VectorXd y_end;    // state just after the stride-ending jump map (on the section)
   Eigen::VectorXd z_end;
   double stride_time = 0;   // [model time] from y_start to y_end (all `strides` strides)
-  // Distance travelled along the ground (sum over the strides of HybridModel::StrideLength); nullopt
-  // if the model does not define it.
-  std::optional<double> stride_length;
+  // HybridModel::outputs() over all the strides of the application (outputs[0] = stride_time);
+  // set when the stride completed.
+  Eigen::VectorXd outputs;
   SimulationResult simulation;  // event log (time, y_minus, y_plus, z per event) and counters
 
   bool ok() const { return status == SimulationStatus::kCompleted; }
@@ -87,7 +92,9 @@ class StrideMap {
   const std::vector<int>& periodic_states() const { return periodic_states_; }
   const std::vector<int>& free_parameters() const { return free_parameters_; }
   const std::vector<int>& dependent_states() const { return dependent_states_; }
-  const std::vector<int>& section_states() const { return section_states_; }  // not dependent
+  const std::vector<int>& fixed_states() const { return fixed_states_; }
+  // Neither dependent nor fixed: the coordinates of the monodromy matrix.
+  const std::vector<int>& section_states() const { return section_states_; }
 
   // The unknowns of a search: x = [y(free_states); p(free_parameters)].
   int num_unknowns() const;
@@ -117,13 +124,24 @@ class StrideMap {
 
   // Strides simulated by this map so far (counting `strides` per Apply), and a reset.
   long strides_simulated() const { return strides_simulated_; }
+
+  // The outputs of one stride (kSum ones from the model, ratios of them, stride_time =
+  // ends.duration), HybridModel::outputs() order.
+  static void OneStrideOutputs(const HybridModel& model, const StrideEnds& ends,
+                               Eigen::VectorXd* outputs);
+  // The stride outputs of a completed simulation that started at y_start (HybridModel::outputs()
+  // order): kSum outputs summed over its strides, then the kRatio ones.
+  static void ComputeOutputs(const HybridModel& model, const Eigen::Ref<const Eigen::VectorXd>& y_start,
+                             const Eigen::Ref<const Eigen::VectorXd>& z_start,
+                             const Eigen::Ref<const Eigen::VectorXd>& p,
+                             const SimulationResult& sim, Eigen::VectorXd* outputs);
   void reset_strides_simulated() { strides_simulated_ = 0; }
 
  private:
   const HybridModel& model_;
   StrideMapOptions options_;
   std::vector<int> free_states_, periodic_states_, free_parameters_, dependent_states_,
-      section_states_;
+      fixed_states_, section_states_;
   Simulator simulator_;
   long strides_simulated_ = 0;
 };

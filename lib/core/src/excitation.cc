@@ -1,0 +1,60 @@
+#include "hybridgait/core/excitation.h"
+
+#include <limits>
+
+#include "hybridgait/core/errors.h"
+
+namespace hybridgait {
+
+FourierExcitation::FourierExcitation(std::vector<Actuator> actuators, int harmonics,
+                                     int first_parameter, std::string frequency_name,
+                                     double frequency_default, std::string frequency_unit)
+    : actuators_(std::move(actuators)),
+      harmonics_(harmonics),
+      first_(first_parameter),
+      frequency_name_(std::move(frequency_name)),
+      frequency_default_(frequency_default),
+      frequency_unit_(std::move(frequency_unit)) {
+  Require(harmonics_ >= 1 && harmonics_ <= 100,
+          "FourierExcitation: harmonics = " + std::to_string(harmonics_) +
+              " is out of range; give 1..100 harmonics");
+  Require(first_ >= 0, "FourierExcitation: first_parameter must be >= 0");
+  Require(!actuators_.empty(), "FourierExcitation: declare at least one actuator");
+  int index = first_ + 1;
+  for (const Actuator& a : actuators_) {
+    Require(!a.name.empty(), "FourierExcitation: an actuator has no name");
+    Require(static_cast<int>(a.sin_defaults.size()) <= harmonics_ &&
+                static_cast<int>(a.cos_defaults.size()) <= harmonics_,
+            "FourierExcitation: actuator " + a.name + " has more default coefficients than the " +
+                std::to_string(harmonics_) + " harmonics");
+    offset_index_.push_back(a.has_offset ? index++ : -1);
+    sin_index_.push_back(index);
+    index += 2 * harmonics_;
+  }
+}
+
+std::vector<Variable> FourierExcitation::Parameters() const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<Variable> v;
+  v.push_back(Bounded({frequency_name_, frequency_unit_, frequency_default_,
+                       "excitation (stride) frequency; the phase is 2 pi f times the clock"},
+                      0, kInf, /*lower_open=*/true));
+  for (const Actuator& a : actuators_) {
+    if (a.has_offset) {
+      v.push_back({a.name + "_offset", a.unit, a.offset_default,
+                   "constant term of the excitation of " + a.name});
+    }
+    for (const char* kind : {"sin", "cos"}) {
+      const std::vector<double>& d = kind[0] == 's' ? a.sin_defaults : a.cos_defaults;
+      for (int k = 1; k <= harmonics_; ++k) {
+        v.push_back({std::string(kind) + a.name + "_" + std::to_string(k), a.unit,
+                     k <= static_cast<int>(d.size()) ? d[static_cast<size_t>(k - 1)] : 0.0,
+                     "amplitude of " + std::string(kind) + "(" + std::to_string(k) +
+                         " phi) in the excitation of " + a.name});
+      }
+    }
+  }
+  return v;
+}
+
+}  // namespace hybridgait

@@ -1,0 +1,71 @@
+// Derivatives of the stride map and its outputs with respect to chosen start states and
+// parameters, in one place for the limit-cycle search, continuation and optimization.
+//
+// For a stride started from y_in (completed on the section: y_start = Complete(y_in)), with
+// parameters p, this computes
+//
+//   d y_end   / d [y_in(states); p(params)]     (ny x n)
+//   d outputs / d [y_in(states); p(params)]     (num_outputs x n)
+//   d y_start / d [y_in(states); p(params)]     (ny x n; the completion's Jacobian)
+//
+// State columns come from CVODES sensitivities and saltation matrices (StrideSensitivity) when
+// `exact`, else from central differences of the stride map (two strides per column); parameter
+// columns are always central differences (two strides each). Outputs' state columns, with exact
+// derivatives, use the chain rule through the stride's end points (start, pre-event, end states
+// and duration) with central differences of the model's cheap StrideOutputs; that needs one
+// stride per map application (otherwise they fall back to differences of the map).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hybridgait/cycles/stride_derivatives.h"
+#include "hybridgait/poincare/stride_map.h"
+
+namespace hybridgait {
+
+struct StrideJacobianResult {
+  bool ok = false;
+  std::string message;        // why not, when !ok
+  Eigen::MatrixXd dyend;      // ny x n
+  Eigen::MatrixXd doutputs;   // num_outputs x n
+  Eigen::MatrixXd dystart;    // ny x n
+};
+
+class StrideJacobian {
+ public:
+  // `map` must outlive this object. Exact state columns integrate sensitivities with the map's
+  // simulator tolerances (or `sensitivity_options` if given).
+  StrideJacobian(StrideMap& map, bool exact, double relative_step = 1e-6);
+  StrideJacobian(StrideMap& map, bool exact, double relative_step,
+                 const SimulatorOptions& sensitivity_options);
+  ~StrideJacobian();
+  StrideJacobian(const StrideJacobian&) = delete;
+  StrideJacobian& operator=(const StrideJacobian&) = delete;
+
+  // Columns for the states `states` of y_in and the parameters `params` of p (indices), in that
+  // order. `center` is map.Apply(y_in, z, p) (completed). A failed stride of the stencil or of
+  // the sensitivities gives ok = false with the reason.
+  void Compute(const Eigen::Ref<const Eigen::VectorXd>& y_in,
+               const Eigen::Ref<const Eigen::VectorXd>& z,
+               const Eigen::Ref<const Eigen::VectorXd>& p, const StrideResult& center,
+               const std::vector<int>& states, const std::vector<int>& params,
+               StrideJacobianResult* out);
+
+  bool exact() const { return exact_; }
+
+ private:
+  bool ExactStateColumns(const Eigen::VectorXd& y_in, const Eigen::VectorXd& z,
+                         const Eigen::VectorXd& p, const StrideResult& center,
+                         const std::vector<int>& states, StrideJacobianResult* out);
+  StrideMap& map_;
+  bool exact_;
+  double relative_step_;
+  std::unique_ptr<StrideSensitivity> sensitivity_;
+  StrideResult plus_, minus_;
+};
+
+}  // namespace hybridgait
