@@ -7,6 +7,7 @@ add_library(hybridgait_models
   simplest_walker/simplest_walker.cc
   passive_biped/passive_biped.cc
   compass_gait/compass_gait.cc
+  bounding_quadruped/bounding_quadruped.cc
 )
 add_library(hybridgait::models ALIAS hybridgait_models)
 set_target_properties(hybridgait_models PROPERTIES EXPORT_NAME models OUTPUT_NAME hybridgait_models)

@@ -1,6 +1,7 @@
 #include "builtin_models.h"
 
 #include "bouncing_ball/bouncing_ball.h"
+#include "bounding_quadruped/bounding_quadruped.h"
 #include "compass_gait/compass_gait.h"
 #include "passive_biped/passive_biped.h"
 #include "rimless_wheel/rimless_wheel.h"
@@ -16,6 +17,7 @@ const ModelRegistry& BuiltinModels() {
     r.Register("simplest_walker", MakeSimplestWalker);
     r.Register("passive_biped", [] { return std::make_unique<PassiveBiped>(); });
     r.Register("compass_gait", [] { return std::make_unique<CompassGait>(); });
+    r.Register("bounding_quadruped", [] { return std::make_unique<BoundingQuadruped>(); });
     return r;
   }();
   return registry;
