@@ -7,6 +7,9 @@ hybridgait_add_gtest(taylor2_test
 hybridgait_add_gtest(passive_biped_test
   SOURCES passive_biped_test.cc
   LIBS hybridgait::models hybridgait_test_alloc_counter)
+hybridgait_add_gtest(bounding_quadruped_test
+  SOURCES bounding_quadruped_test.cc
+  LIBS hybridgait::models)
 hybridgait_add_gtest(compass_gait_test
   SOURCES compass_gait_test.cc
   LIBS hybridgait::models)
