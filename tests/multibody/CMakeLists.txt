@@ -19,6 +19,9 @@ if(TARGET hybridgait_sim)
     LIBS hybridgait::models hybridgait::sim)
 endif()
 if(TARGET hybridgait_cycles)
+  hybridgait_add_gtest(quadruped_sim_test
+    SOURCES quadruped_sim_test.cc
+    LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
   hybridgait_add_gtest(walkers_cycles_test
     SOURCES walkers_cycles_test.cc
     LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
