@@ -1,6 +1,5 @@
-# Layers in dependency order; each links only to layers before it in this list (DESIGN.md).
-# (`optimize`, between continuation and io in DESIGN.md, is not written yet.)
-set(HYBRIDGAIT_LAYERS core sim multibody poincare cycles continuation io)
+# Layers in dependency order; each links only to layers before it in this list.
+set(HYBRIDGAIT_LAYERS core sim multibody poincare cycles continuation optimize io)
 foreach(layer IN LISTS HYBRIDGAIT_LAYERS)
   add_subdirectory(${layer})
 endforeach()

@@ -26,6 +26,7 @@ hybridgait_cli_subcommand(models)
 hybridgait_cli_subcommand(simulate REQUIRES sim)
 hybridgait_cli_subcommand(find_cycle REQUIRES cycles)
 hybridgait_cli_subcommand(continue REQUIRES continuation)
+hybridgait_cli_subcommand(optimize REQUIRES optimize)
 hybridgait_cli_subcommand(study REQUIRES sim cycles continuation)  # runs the three above
 
 # subcommands.inc: one HYBRIDGAIT_SUBCOMMAND(name) line per subcommand, in the order above.

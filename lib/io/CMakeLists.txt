@@ -14,6 +14,10 @@ if(TARGET hybridgait_cycles)
   list(APPEND _io_sources src/cycle_json.cc)  # limit cycles and Floquet multipliers
   list(APPEND _io_layers hybridgait::cycles)
 endif()
+if(TARGET hybridgait_optimize)
+  list(APPEND _io_sources src/optimize_json.cc)  # optimization results
+  list(APPEND _io_layers hybridgait::optimize)
+endif()
 if(TARGET hybridgait_continuation)
   list(APPEND _io_sources src/branch_output.cc)  # continuation branches: CSV, JSON, SVG
   list(APPEND _io_layers hybridgait::continuation)

@@ -21,6 +21,8 @@ namespace {
 struct CallbackData {
   const HybridModel* model = nullptr;
   int ny = 0;
+  std::vector<int> params;  // parameters whose sensitivities follow the ny state ones
+  Eigen::VectorXd pbuf, fp, fm;  // scratch for df/dp
   const double* z = nullptr;
   const double* p = nullptr;
   Eigen::MatrixXd jac;  // scratch for FlowJacobian (column-major ny x ny)
@@ -50,14 +52,28 @@ int Jac(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void* user, N
 }
 
 // Sensitivity equations s_j' = (df/dy) s_j for all ny columns at once: one Jacobian per call.
+// Sensitivity equations s_j' = (df/dy) s_j for the ny state columns, plus df/dp_k for the
+// parameter columns (central differences of the flow map in p: a smooth function, accurate to
+// about 1e-9, no integration involved). One Jacobian per call.
 int SensRhs(int ns, sunrealtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* ys, N_Vector* ysdot,
             void* user, N_Vector, N_Vector) {
   auto* ws = static_cast<Ws*>(user);
-  ws->model->FlowJacobian(t, N_VGetArrayPointer(y), ws->z, ws->p, ws->f.data(), ws->jac.data());
+  const double* yv = N_VGetArrayPointer(y);
+  ws->model->FlowJacobian(t, yv, ws->z, ws->p, ws->f.data(), ws->jac.data());
   for (int j = 0; j < ns; ++j) {
-    Eigen::Map<const Eigen::VectorXd> s(N_VGetArrayPointer(ys[j]), ws->ny);
+    Eigen::Map<const Eigen::VectorXd> sv(N_VGetArrayPointer(ys[j]), ws->ny);
     Eigen::Map<Eigen::VectorXd> sd(N_VGetArrayPointer(ysdot[j]), ws->ny);
-    sd.noalias() = ws->jac * s;
+    sd.noalias() = ws->jac * sv;
+    if (j >= ws->ny) {
+      const int k = ws->params[static_cast<size_t>(j - ws->ny)];
+      const double h = 1e-6 * std::max(1.0, std::abs(ws->p[k]));
+      for (int i = 0; i < ws->pbuf.size(); ++i) ws->pbuf[i] = ws->p[i];
+      ws->pbuf[k] = ws->p[k] + h;
+      ws->model->FlowMap(t, yv, ws->z, ws->pbuf.data(), ws->fp.data());
+      ws->pbuf[k] = ws->p[k] - h;
+      ws->model->FlowMap(t, yv, ws->z, ws->pbuf.data(), ws->fm.data());
+      sd += (ws->fp - ws->fm) / (2 * h);
+    }
   }
   return 0;
 }
@@ -86,18 +102,20 @@ struct StrideSensitivity::Workspace : CallbackData {
   SUNMatrix a = nullptr;
   SUNLinearSolver ls = nullptr;
   void* mem = nullptr;
+  int ns = 0;  // sensitivities: ny state columns, then the parameter columns
 
   ~Workspace() {
     if (mem) CVodeFree(&mem);
     if (ls) SUNLinSolFree(ls);
     if (a) SUNMatDestroy(a);
-    if (ys) N_VDestroyVectorArray(ys, ny);
+    if (ys) N_VDestroyVectorArray(ys, ns);
     if (y) N_VDestroy(y);
     if (ctx) SUNContext_Free(&ctx);
   }
 };
 
-StrideSensitivity::StrideSensitivity(const HybridModel& model, const SimulatorOptions& options)
+StrideSensitivity::StrideSensitivity(const HybridModel& model, const SimulatorOptions& options,
+                                     std::vector<int> parameters)
     : model_(model), options_(options), ws_(std::make_unique<Workspace>()) {
   std::string why;
   if (!options_.IsValid(&why)) throw InvalidArgument("StrideSensitivity: " + why);
@@ -106,13 +124,23 @@ StrideSensitivity::StrideSensitivity(const HybridModel& model, const SimulatorOp
   Workspace& w = *ws_;
   w.model = &model_;
   w.ny = ny;
+  for (int k : parameters) {
+    Require(k >= 0 && k < model_.np(), "StrideSensitivity: parameter index " + std::to_string(k) +
+                                           " is out of range for model " + model_.name());
+  }
+  w.params = std::move(parameters);
+  w.pbuf.resize(model_.np());
+  w.fp.resize(ny);
+  w.fm.resize(ny);
+  const int ns = ny + static_cast<int>(w.params.size());
   w.jac.resize(ny, ny);
   w.f.resize(ny);
   Check(SUNContext_Create(nullptr, &w.ctx), "SUNContext_Create");
   w.y = N_VNew_Serial(ny, w.ctx);
   N_VConst(0.0, w.y);
-  w.ys = N_VCloneVectorArray(ny, w.y);
-  for (int j = 0; j < ny; ++j) N_VConst(0.0, w.ys[j]);
+  w.ys = N_VCloneVectorArray(ns, w.y);
+  for (int j = 0; j < ns; ++j) N_VConst(0.0, w.ys[j]);
+  w.ns = ns;
   w.a = SUNDenseMatrix(ny, ny, w.ctx);
   w.ls = SUNLinSol_Dense(w.y, w.a, w.ctx);
   // Adams with Newton and the model's exact Jacobian: the sensitivity corrector reuses it.
@@ -126,7 +154,7 @@ StrideSensitivity::StrideSensitivity(const HybridModel& model, const SimulatorOp
   Check(CVodeSetJacFn(w.mem, Jac), "CVodeSetJacFn");
   Check(CVodeSetMaxNumSteps(w.mem, options_.max_steps), "CVodeSetMaxNumSteps");
   if (options_.max_step > 0) Check(CVodeSetMaxStep(w.mem, options_.max_step), "CVodeSetMaxStep");
-  Check(CVodeSensInit(w.mem, ny, CV_STAGGERED, SensRhs, w.ys), "CVodeSensInit");
+  Check(CVodeSensInit(w.mem, ns, CV_STAGGERED, SensRhs, w.ys), "CVodeSensInit");
   // Sensitivities take part in the error test, with tolerances estimated from the state's.
   Check(CVodeSensEEtolerances(w.mem), "CVodeSensEEtolerances");
   Check(CVodeSetSensErrCon(w.mem, SUNTRUE), "CVodeSetSensErrCon");
@@ -165,8 +193,12 @@ void StrideSensitivity::Compute(const StrideResult& stride, StrideDerivatives* o
     k = e;
   }
 
-  Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(ny, ny);  // d y(t)/d y_start, accumulated
-  Eigen::MatrixXd seg(ny, ny), jump(ny, ny), jk(ny, ny);
+  // d y(t) / d (y_start, p_selected), accumulated: ny state columns, then the parameter columns.
+  const int ns = w.ns, npar = ns - ny;
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(ny, ns);
+  Eigen::MatrixXd seg(ny, ns), jump(ny, ny), jk(ny, ny), jump_p(ny, npar);
+  Eigen::RowVectorXd dgdp(npar);
+  Eigen::VectorXd pbuf = stride.p, ya(ny), yb(ny), za(model_.nz());
   Eigen::VectorXd ycur = stride.y_start, yplus(ny), fminus(ny), fplus(ny), dgdy(ny), g(model_.ne()),
                   gp(model_.ne()), zbuf(model_.nz());
   Eigen::VectorXd zcur = stride.z_start;
@@ -179,10 +211,10 @@ void StrideSensitivity::Compute(const StrideResult& stride, StrideDerivatives* o
     if (t1 - t0 > 1e-12 * (1.0 + std::abs(t1))) {
       w.z = zcur.data();
       Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(w.y), ny) = ycur;
-      for (int j = 0; j < ny; ++j) {
+      for (int j = 0; j < ns; ++j) {
         Eigen::Map<Eigen::VectorXd> s(N_VGetArrayPointer(w.ys[j]), ny);
         s.setZero();
-        s[j] = 1.0;
+        if (j < ny) s[j] = 1.0;
       }
       w.last_error.clear();
       int flag = CVodeReInit(w.mem, t0, w.y);
@@ -208,10 +240,13 @@ void StrideSensitivity::Compute(const StrideResult& stride, StrideDerivatives* o
         out->message = "CVodeGetSens failed: " + w.last_error;
         return;
       }
-      for (int j = 0; j < ny; ++j) {
+      for (int j = 0; j < ns; ++j) {
         seg.col(j) = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(w.ys[j]), ny);
       }
-      phi = seg * phi;
+      // d y(t1)/d(y(t0), p) = [seg_y, seg_p]: phi <- seg_y phi + [0, seg_p].
+      const Eigen::MatrixXd seg_y = seg.leftCols(ny);
+      phi = seg_y * phi;
+      phi.rightCols(npar) += seg.rightCols(npar);
       ycur = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(w.y), ny);
     }
     // ---- the event group at t1: composite jump J = J_last ... J_first.
@@ -251,28 +286,75 @@ void StrideSensitivity::Compute(const StrideResult& stride, StrideDerivatives* o
     }
     model_.FlowJacobian(t1, ycur.data(), zm.data(), p, fminus.data(), jk.data());
     phi += (jk * phi) * dt_fix;
+    // The parameter columns' own rate df/dp (central differences of the flow map in p).
+    for (int c = 0; c < npar; ++c) {
+      const int k = w.params[static_cast<size_t>(c)];
+      const double h = 1e-6 * std::max(1.0, std::abs(p[k]));
+      pbuf[k] = p[k] + h;
+      model_.FlowMap(t1, ycur.data(), zm.data(), pbuf.data(), ya.data());
+      pbuf[k] = p[k] - h;
+      model_.FlowMap(t1, ycur.data(), zm.data(), pbuf.data(), yb.data());
+      pbuf[k] = p[k];
+      phi.col(ny + c) += (ya - yb) * (dt_fix / (2 * h));
+    }
     ycur += fminus * dt_fix;
     t1 += dt_fix;
     guard_rate(t1);
+    // Explicit parameter dependence of the guard and of the jump maps, by central differences of
+    // those (cheap, smooth) functions in p.
+    auto param_step = [&](int k) { return 1e-6 * std::max(1.0, std::abs(p[k])); };
+    for (int c = 0; c < npar; ++c) {
+      const int k = w.params[static_cast<size_t>(c)];
+      const double h = param_step(k);
+      pbuf[k] = p[k] + h;
+      model_.EventFunctions(t1, ycur.data(), zm.data(), pbuf.data(), g.data());
+      pbuf[k] = p[k] - h;
+      model_.EventFunctions(t1, ycur.data(), zm.data(), pbuf.data(), gp.data());
+      pbuf[k] = p[k];
+      dgdp[c] = (g[ev] - gp[ev]) / (2 * h);
+    }
     jump.setIdentity();
+    jump_p.setZero();
     for (int k = first; k < end; ++k) {
-      model_.JumpJacobian(log[k].event, t1, ycur.data(), log.z_minus(k).data(), p, yplus.data(),
-                          zbuf.data(), jk.data());
+      const int e = log[k].event;
+      const double* zk = log.z_minus(k).data();
+      model_.JumpJacobian(e, t1, ycur.data(), zk, p, yplus.data(), zbuf.data(), jk.data());
       jump = jk * jump;
+      // Parameter columns of the composite jump: J_p <- J_k,y J_p + J_k,p.
+      jump_p = jk * jump_p;
+      for (int c = 0; c < npar; ++c) {
+        const int i = w.params[static_cast<size_t>(c)];
+        const double h = param_step(i);
+        pbuf[i] = p[i] + h;
+        model_.JumpMap(e, t1, ycur.data(), zk, pbuf.data(), ya.data(), za.data());
+        pbuf[i] = p[i] - h;
+        model_.JumpMap(e, t1, ycur.data(), zk, pbuf.data(), yb.data(), za.data());
+        pbuf[i] = p[i];
+        jump_p.col(c) += (ya - yb) / (2 * h);
+      }
       if (k + 1 < end) ycur = yplus;  // the next event of the group acts on this one's result
     }
     ycur = yplus;
     zcur = log.z_plus(end - 1);
-    const Eigen::RowVectorXd wrow = dgdy.transpose() * phi / gdot;  // = -dT/dy_start
+    Eigen::RowVectorXd wrow = dgdy.transpose() * phi / gdot;  // = -dT/d(y_start, p)
+    wrow.tail(npar) += dgdp / gdot;
     if (static_cast<int>(gi) + 1 < static_cast<int>(groups.size())) {
-      // Saltation matrix: S = J + (f_plus - J f_minus) dg/dy / (dg/dt).
+      // Saltation matrix: S = J + (f_plus - J f_minus) dg/dy / (dg/dt); for the parameter columns
+      // the jump's own parameter derivative adds to it.
       model_.FlowMap(t1, ycur.data(), zcur.data(), p, fplus.data());
       phi = jump * phi + (fplus - jump * fminus) * wrow;
+      phi.rightCols(npar) += jump_p;
     } else {
       // The stride ends here, on the section: the end time moves with the start state.
-      out->dtime_dystart = -wrow;
-      out->dyminus_dystart = phi - fminus * wrow;
-      out->dyend_dystart = jump * out->dyminus_dystart;
+      const Eigen::MatrixXd dyminus = phi - fminus * wrow;
+      Eigen::MatrixXd dyend = jump * dyminus;
+      dyend.rightCols(npar) += jump_p;
+      out->dtime_dystart = -wrow.head(ny);
+      out->dyminus_dystart = dyminus.leftCols(ny);
+      out->dyend_dystart = dyend.leftCols(ny);
+      out->dtime_dp = -wrow.tail(npar);
+      out->dyminus_dp = dyminus.rightCols(npar);
+      out->dyend_dp = dyend.rightCols(npar);
     }
     t0 = t1;
   }

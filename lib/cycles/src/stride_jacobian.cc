@@ -12,11 +12,13 @@ StrideJacobian::StrideJacobian(StrideMap& map, bool exact, double relative_step)
 
 StrideJacobian::StrideJacobian(StrideMap& map, bool exact, double relative_step,
                                const SimulatorOptions& sensitivity_options)
-    : map_(map), exact_(exact), relative_step_(relative_step) {
+    : map_(map),
+      exact_(exact),
+      relative_step_(relative_step),
+      sensitivity_options_(sensitivity_options) {
   Require(relative_step_ > 0 && relative_step_ <= 1e-2,
           "StrideJacobian: relative_step = " + NumberForMessage(relative_step_) +
               " is out of range (0, 1e-2]");
-  if (exact_) sensitivity_ = std::make_unique<StrideSensitivity>(map.model(), sensitivity_options);
 }
 
 StrideJacobian::~StrideJacobian() = default;
@@ -38,20 +40,34 @@ void StrideJacobian::Compute(const Eigen::Ref<const Eigen::VectorXd>& y_in,
   Require(center.ok(), "StrideJacobian::Compute: the center stride did not complete");
   const Eigen::VectorXd yin = y_in, zz = z, pp = p;
 
+  // d y_start / d [y_in(states); p(params)]: the section's completion.
   Eigen::MatrixXd cj(ny, ny);
-  Eigen::VectorXd yc(ny);
+  Eigen::VectorXd yc(ny), ya(ny), yb(ny);
   model.CompleteSectionJacobian(yin.data(), zz.data(), pp.data(), yc.data(), cj.data());
   for (int c = 0; c < ns; ++c) out->dystart.col(c) = cj.col(states[static_cast<size_t>(c)]);
-
-  bool outputs_done = false;
-  if (exact_ && ns > 0) {
-    if (!ExactStateColumns(yin, zz, pp, center, states, out)) return;
-    outputs_done = map_.options().strides == 1;
+  for (int c = ns; c < n; ++c) {
+    const int k = params[static_cast<size_t>(c - ns)];
+    const double h = 1e-6 * std::max(1.0, std::abs(pp[k]));
+    Eigen::VectorXd pa = pp, pb = pp;
+    pa[k] += h;
+    pb[k] -= h;
+    model.CompleteSection(yin.data(), zz.data(), pa.data(), ya.data());
+    model.CompleteSection(yin.data(), zz.data(), pb.data(), yb.data());
+    out->dystart.col(c) = (ya - yb) / (2 * h);
   }
-  // Central differences: state columns (unless exact) and every parameter column.
+
+  if (exact_) {
+    if (!ExactColumns(pp, center, params, out)) return;
+    if (map_.options().strides == 1) {
+      out->ok = out->dyend.allFinite() && out->doutputs.allFinite();
+      if (!out->ok) out->message = "the stride-map derivatives are not finite";
+      return;
+    }
+  }
+  // Central differences of the stride map: every column, or (exact, several strides per map)
+  // the outputs only.
   for (int c = 0; c < n; ++c) {
     const bool is_state = c < ns;
-    if (is_state && exact_ && outputs_done) continue;
     Eigen::VectorXd yp = yin, ym = yin, ppl = pp, pmi = pp;
     double h;
     std::string what;
@@ -62,8 +78,10 @@ void StrideJacobian::Compute(const Eigen::Ref<const Eigen::VectorXd>& y_in,
       ym[i] -= h;
       what = "state '" + model.continuous_states()[i].name + "'";
     } else {
+      // The optimal central-difference step for a map computed to about rtol: h ~ rtol^(1/3)
+      // (truncation h^2 against noise rtol / h), e.g. 4.6e-4 at rtol 1e-10.
       const int i = params[static_cast<size_t>(c - ns)];
-      h = relative_step_ * std::max(1.0, std::abs(pp[i]));
+      h = std::cbrt(map_.options().simulator.rtol) * std::max(1.0, std::abs(pp[i]));
       ppl[i] += h;
       pmi[i] -= h;
       what = "parameter '" + model.parameters()[i].name + "'";
@@ -77,10 +95,7 @@ void StrideJacobian::Compute(const Eigen::Ref<const Eigen::VectorXd>& y_in,
       return;
     }
     out->doutputs.col(c) = (plus_.outputs - minus_.outputs) / (2 * h);
-    if (!(is_state && exact_)) {
-      out->dyend.col(c) = (plus_.y_end - minus_.y_end) / (2 * h);
-      out->dystart.col(c) = (plus_.y_start - minus_.y_start) / (2 * h);
-    }
+    if (!exact_) out->dyend.col(c) = (plus_.y_end - minus_.y_end) / (2 * h);
   }
   if (!out->dyend.allFinite() || !out->doutputs.allFinite()) {
     out->message = "the stride-map derivatives are not finite";
@@ -89,63 +104,64 @@ void StrideJacobian::Compute(const Eigen::Ref<const Eigen::VectorXd>& y_in,
   out->ok = true;
 }
 
-bool StrideJacobian::ExactStateColumns(const Eigen::VectorXd& y_in, const Eigen::VectorXd& /*z*/,
-                                       const Eigen::VectorXd& p, const StrideResult& center,
-                                       const std::vector<int>& states, StrideJacobianResult* out) {
+bool StrideJacobian::ExactColumns(const Eigen::VectorXd& p, const StrideResult& center,
+                                  const std::vector<int>& params, StrideJacobianResult* out) {
   const HybridModel& model = map_.model();
-  const int ny = model.ny(), no = model.num_outputs();
+  const int no = model.num_outputs();
+  if (!sensitivity_ || sensitivity_params_ != params) {
+    sensitivity_ = std::make_unique<StrideSensitivity>(model, sensitivity_options_, params);
+    sensitivity_params_ = params;
+  }
   StrideDerivatives d;
   sensitivity_->Compute(center, &d);
   if (!d.ok) {
     out->message = d.message;
     return false;
   }
-  const int ns = static_cast<int>(states.size());
-  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(ny, ns);  // d y_start / d y_in(states)
-  for (int c = 0; c < ns; ++c) e.col(c) = out->dystart.col(c);
-  out->dyend.leftCols(ns) = d.dyend_dystart * e;
+  const int n = static_cast<int>(out->dystart.cols());
+  const int np = static_cast<int>(params.size()), ns = n - np;
+  // With respect to the inputs: through y_start (every column) and, for the parameter columns,
+  // the parameters' own effect on the stride.
+  const Eigen::MatrixXd& e = out->dystart;  // d y_start / d inputs
+  out->dyend = d.dyend_dystart * e;
+  Eigen::MatrixXd dyminus = d.dyminus_dystart * e;
+  Eigen::RowVectorXd dtime = d.dtime_dystart * e;
+  out->dyend.rightCols(np) += d.dyend_dp;
+  dyminus.rightCols(np) += d.dyminus_dp;
+  dtime.tail(np) += d.dtime_dp;
   if (map_.options().strides != 1) return true;  // outputs by differences of the map
 
-  // Outputs of the one stride as a function of its end points, differentiated by central
-  // differences of the model's StrideOutputs (no simulation).
+  // Outputs of the one stride as a function of its end points and of p, differentiated by
+  // central differences of the model's StrideOutputs (no simulation), then the chain rule.
   const EventLog& log = center.simulation.events;
   const int last = log.size() - 1;
-  Eigen::VectorXd ys = center.y_start, ym = log.y_minus(last), ye = log.y_plus(last);
+  Eigen::VectorXd ys = center.y_start, ym = log.y_minus(last), ye = log.y_plus(last), pv = p;
   const Eigen::VectorXd zs = center.z_start, zm = log.z_minus(last), ze = log.z_plus(last);
   double T = center.stride_time;
   Eigen::VectorXd op(no), om(no);
   auto eval = [&](Eigen::VectorXd* o) {
-    StrideMap::OneStrideOutputs(model,
-                                {ys.data(), zs.data(), ym.data(), zm.data(), ye.data(), ze.data(),
-                                 p.data(), T},
-                                o);
+    StrideMap::OneStrideOutputs(
+        model, {ys.data(), zs.data(), ym.data(), zm.data(), ye.data(), ze.data(), pv.data(), T},
+        o);
+  };
+  auto diff = [&](double* v) {
+    const double keep = *v, h = 1e-6 * std::max(1.0, std::abs(keep));
+    *v = keep + h;
+    eval(&op);
+    *v = keep - h;
+    eval(&om);
+    *v = keep;
+    return Eigen::VectorXd((op - om) / (2 * h));
   };
   auto partials = [&](Eigen::VectorXd* v) {
-    Eigen::MatrixXd g(no, ny);
-    for (int i = 0; i < ny; ++i) {
-      const double h = 1e-6 * std::max(1.0, std::abs((*v)[i]));
-      const double keep = (*v)[i];
-      (*v)[i] = keep + h;
-      eval(&op);
-      (*v)[i] = keep - h;
-      eval(&om);
-      (*v)[i] = keep;
-      g.col(i) = (op - om) / (2 * h);
-    }
+    Eigen::MatrixXd g(no, v->size());
+    for (int i = 0; i < v->size(); ++i) g.col(i) = diff(&(*v)[i]);
     return g;
   };
   const Eigen::MatrixXd gs = partials(&ys), gm = partials(&ym), ge = partials(&ye);
-  const double ht = 1e-6 * std::max(1.0, std::abs(T));
-  const double keep = T;
-  T = keep + ht;
-  eval(&op);
-  T = keep - ht;
-  eval(&om);
-  T = keep;
-  const Eigen::VectorXd gt = (op - om) / (2 * ht);
-  out->doutputs.leftCols(ns) = gs * e + gm * (d.dyminus_dystart * e) +
-                               ge * (d.dyend_dystart * e) + gt * (d.dtime_dystart * e);
-  (void)y_in;
+  const Eigen::VectorXd gt = diff(&T);
+  out->doutputs = gs * e + gm * dyminus + ge * out->dyend + gt * dtime;
+  for (int c = 0; c < np; ++c) out->doutputs.col(ns + c) += diff(&pv[params[static_cast<size_t>(c)]]);
   return true;
 }
 

@@ -25,6 +25,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -42,6 +43,12 @@ struct StrideDerivatives {
   Eigen::MatrixXd dyend_dystart;  // ny x ny
   Eigen::RowVectorXd dtime_dystart;  // 1 x ny: d(stride time)/d y_start
   Eigen::MatrixXd dyminus_dystart;   // ny x ny: state just before the stride-ending event
+  // The same with respect to the parameters given to StrideSensitivity (ny x np, 1 x np): their
+  // sensitivities are integrated with the state's (df/dp by central differences of the flow
+  // map), and the guards' and jump maps' explicit dependence on p enters at every event.
+  Eigen::MatrixXd dyend_dp;
+  Eigen::RowVectorXd dtime_dp;
+  Eigen::MatrixXd dyminus_dp;
   long segments = 0;         // flow segments integrated
   long sensitivity_steps = 0;  // CVODES steps over all segments
 };
@@ -51,7 +58,9 @@ class StrideSensitivity {
  public:
   // Tolerances (rtol, atol, max_steps, method ignored: Adams + Newton with the model's exact
   // Jacobian) come from `options`. The model must outlive this object.
-  StrideSensitivity(const HybridModel& model, const SimulatorOptions& options);
+  // `parameters`: indices of parameters whose derivatives are computed as well (default none).
+  StrideSensitivity(const HybridModel& model, const SimulatorOptions& options,
+                    std::vector<int> parameters = {});
   ~StrideSensitivity();
   StrideSensitivity(const StrideSensitivity&) = delete;
   StrideSensitivity& operator=(const StrideSensitivity&) = delete;

@@ -8,12 +8,15 @@
 //   d outputs / d [y_in(states); p(params)]     (num_outputs x n)
 //   d y_start / d [y_in(states); p(params)]     (ny x n; the completion's Jacobian)
 //
-// State columns come from CVODES sensitivities and saltation matrices (StrideSensitivity) when
-// `exact`, else from central differences of the stride map (two strides per column); parameter
-// columns are always central differences (two strides each). Outputs' state columns, with exact
-// derivatives, use the chain rule through the stride's end points (start, pre-event, end states
-// and duration) with central differences of the model's cheap StrideOutputs; that needs one
-// stride per map application (otherwise they fall back to differences of the map).
+// With `exact`, every column comes from CVODES forward sensitivities and saltation matrices
+// (StrideSensitivity: state and parameter sensitivities integrated together, the guards' and jump
+// maps' explicit parameter dependence added at every event); the outputs follow by the chain rule
+// through the stride's end points (start, pre-event, end states, duration) and p, with central
+// differences of the model's cheap StrideOutputs. That needs one stride per map application;
+// with more, the outputs' columns are central differences of the map. Without `exact`, every
+// column is a central difference of the stride map (two strides each): states with step
+// relative_step, parameters with rtol^(1/3) max(1, |p|), which balances truncation against the
+// map's integration noise.
 #pragma once
 
 #include <memory>
@@ -58,13 +61,14 @@ class StrideJacobian {
   bool exact() const { return exact_; }
 
  private:
-  bool ExactStateColumns(const Eigen::VectorXd& y_in, const Eigen::VectorXd& z,
-                         const Eigen::VectorXd& p, const StrideResult& center,
-                         const std::vector<int>& states, StrideJacobianResult* out);
+  bool ExactColumns(const Eigen::VectorXd& p, const StrideResult& center,
+                    const std::vector<int>& params, StrideJacobianResult* out);
   StrideMap& map_;
   bool exact_;
   double relative_step_;
-  std::unique_ptr<StrideSensitivity> sensitivity_;
+  SimulatorOptions sensitivity_options_;
+  std::unique_ptr<StrideSensitivity> sensitivity_;  // made for sensitivity_params_
+  std::vector<int> sensitivity_params_;
   StrideResult plus_, minus_;
 };
 

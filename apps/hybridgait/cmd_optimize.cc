@@ -1,0 +1,178 @@
+// hybridgait optimize MODEL --objective NAME --vary NAMES [--bounds NAME=LO:HI]...
+//   [--algorithm NAME] [--max-evals N] [--set ...] [--init ...] [--floquet fd|exact|none]
+//   [--rtol X] [--atol X] [--t-max X] [--method M] [--json]
+//
+// Minimizes a stride output (COT first) over the varied parameters while the gait stays periodic
+// (hybridgait::Optimize, NLopt), prints the start and final objective, the parameters, the final
+// gait and its Floquet multipliers. Progress on stderr, one line per evaluation.
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "common.h"
+#include "hybridgait/core/errors.h"
+#include "hybridgait/io/assignments.h"
+#include "hybridgait/io/optimize_json.h"
+#include "hybridgait/optimize/optimize.h"
+#include "hybridgait/sim/simulator.h"
+
+namespace hybridgait::cli::cmd_optimize {
+namespace {
+
+struct Options {
+  ModelInputOptions model;
+  IntegratorFlags integrator;
+  std::string objective = "COT";
+  std::vector<std::string> vary;
+  std::vector<std::string> bounds;
+  std::string algorithm = "bobyqa";
+  std::string max_evals;
+  std::string floquet = "fd";
+  bool quiet = false;
+  bool json = false;
+};
+
+// "sinalphaF_1=-0.2:0.4" -> {name, lo, hi}.
+ParameterBounds ParseBounds(const std::string& text) {
+  const size_t eq = text.find('=');
+  const size_t colon = text.find(':', eq == std::string::npos ? 0 : eq);
+  Require(eq != std::string::npos && eq > 0 && colon != std::string::npos,
+          "invalid --bounds '" + text + "': give NAME=LO:HI, e.g. --bounds sinalphaF_1=0:0.3");
+  ParameterBounds b;
+  b.name = text.substr(0, eq);
+  const std::string what = "--bounds " + b.name;
+  b.lower = ParseFiniteNumber(text.substr(eq + 1, colon - eq - 1), what + " (LO)", "0");
+  b.upper = ParseFiniteNumber(text.substr(colon + 1), what + " (HI)", "0.3");
+  Require(b.lower < b.upper, "invalid --bounds '" + text +
+                                 "': LO must be below HI; give e.g. --bounds " + b.name +
+                                 "=" + NumberForMessage(b.upper) + ":" + NumberForMessage(b.lower));
+  return b;
+}
+
+void PrintTable(const HybridModel& m, const OptimizeResult& r) {
+  std::cout << m.name() << ": " << (r.ok() ? "optimized" : "not optimized") << " (status "
+            << ToString(r.status) << "), " << r.objective << " " << FormatNumber(r.start_objective)
+            << " -> " << FormatNumber(r.final_objective) << "\n";
+  std::cout << "algorithm: " << ToString(r.options.algorithm) << ", " << r.evaluations
+            << " evaluations (" << r.rejected << " without a gait), NLopt " << r.nlopt_result_name
+            << " (" << r.nlopt_result << "): " << r.nlopt_result_meaning << "\n";
+  std::vector<std::vector<std::string>> rows = {{"parameter", "start", "final", "bounds"}};
+  for (size_t i = 0; i < r.varied.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    rows.push_back({r.varied[i], FormatNumber(r.start_values[k]),
+                    k < r.final_values.size() ? FormatNumber(r.final_values[k]) : "",
+                    FormatNumber(r.bounds[i].lower) + ":" + FormatNumber(r.bounds[i].upper)});
+  }
+  std::cout << FormatTable(rows);
+  std::cout << "periodicity residual: " << FormatNumber(r.periodicity_residual) << "\n";
+  const CycleResult& c = r.cycle;
+  if (c.outputs.size() == m.num_outputs()) {
+    std::cout << "outputs:";
+    for (int i = 0; i < m.num_outputs(); ++i) {
+      std::cout << (i ? ", " : " ") << m.outputs()[static_cast<size_t>(i)].name << " = "
+                << FormatNumber(c.outputs[i]);
+    }
+    std::cout << "\n";
+  }
+  if (c.floquet_computed && c.floquet.ok()) {
+    std::cout << "floquet (" << ToString(c.floquet.method) << "): "
+              << (c.floquet.stable ? "stable" : "unstable") << ", max |multiplier| "
+              << FormatNumber(c.floquet.max_abs) << "\n";
+  }
+  std::cout << "message: " << r.message << "\n";
+}
+
+int Run(const Options& o) {
+  const ModelInputs in = ResolveModelInputs(o.model);
+  const HybridModel& m = *in.model;
+  OptimizeOptions options;
+  options.objective = o.objective;
+  Require(!o.objective.empty(), "--objective is empty; name a stride output of model " +
+                                    m.name() + " (e.g. COT)");
+  m.OutputIndex(o.objective);  // UnknownName lists the outputs
+  Require(!o.vary.empty(), "--vary is empty; name the parameters to vary, comma-separated (e.g. "
+                           "--vary sinalphaF_1,cosalphaF_1)");
+  for (const std::string& v : o.vary) {
+    Require(!v.empty(), "--vary has an empty name; give comma-separated parameter names");
+  }
+  options.vary = o.vary;
+  for (const std::string& b : o.bounds) options.bounds.push_back(ParseBounds(b));
+  options.algorithm = ParseOptimizeAlgorithm(o.algorithm);
+  if (!o.max_evals.empty()) {
+    options.max_evaluations = static_cast<int>(ParseInteger(o.max_evals, "--max-evals", 1, 100000));
+  }
+  options.cycle.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
+  options.cycle.jacobian = CycleJacobian::kExact;
+  if (o.floquet == "none") {
+    options.cycle.compute_floquet = false;
+  } else {
+    try {
+      options.cycle.floquet.method = ParseFloquetMethod(o.floquet);
+    } catch (const UnknownName&) {
+      throw UnknownName("unknown --floquet method '" + o.floquet + "'; known: fd, exact, none");
+    }
+  }
+  std::string why;
+  Require(options.IsValid(&why), "invalid optimize options: " + why);
+
+  OptimizeCallback progress;
+  if (!o.quiet) {
+    progress = [&](const OptimizeProgress& p) {
+      char line[200];
+      if (p.rejected) {
+        std::snprintf(line, sizeof line, "optimize: eval %4d  rejected (no gait)  best %.10g",
+                      p.evaluation, p.best);
+      } else {
+        std::snprintf(line, sizeof line,
+                      "optimize: eval %4d  %s %.10g  violation %.2e  best %.10g", p.evaluation,
+                      o.objective.c_str(), p.objective, p.violation, p.best);
+      }
+      std::cerr << line << std::endl;
+    };
+  }
+  const OptimizeResult r = Optimize(m, in.y0, in.z0, in.p, options, progress);
+  if (o.json) {
+    PrintJson(OptimizeToJson(m, r));
+  } else {
+    PrintTable(m, r);
+  }
+  return r.ok() ? kExitSuccess : kExitNumerical;
+}
+
+}  // namespace
+
+void Register(CLI::App& parent, CommandList& commands) {
+  auto o = std::make_shared<Options>();
+  CLI::App* app = commands.Add(parent, "optimize",
+                               "Minimize a stride output (e.g. COT) over chosen parameters while "
+                               "the gait stays periodic (NLopt)",
+                               [o] { return Run(*o); });
+  AddModelInputOptions(app, &o->model);
+  app->add_option("--objective", o->objective,
+                  "Stride output to minimize (default COT; see 'hybridgait models MODEL')")
+      ->type_name("NAME");
+  app->add_option("--vary", o->vary, "Parameters to vary, comma-separated")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->type_name("NAMES")
+      ->required();
+  app->add_option("--bounds", o->bounds,
+                  "Bounds of a varied parameter, NAME=LO:HI (repeatable; default: its range "
+                  "within value +- max(|value|, 0.1))")
+      ->allow_extra_args(false)
+      ->type_name("NAME=LO:HI");
+  app->add_option("--algorithm", o->algorithm,
+                  "bobyqa (default), cobyla, neldermead, sbplx: inner periodic solve; slsqp, "
+                  "auglag: periodicity as equality constraints with gradients")
+      ->type_name("NAME");
+  app->add_option("--max-evals", o->max_evals, "Most objective evaluations (default 200)")
+      ->type_name("N");
+  app->add_option("--floquet", o->floquet,
+                  "Floquet multipliers of the final gait: fd (default), exact or none")
+      ->type_name("METHOD");
+  app->add_flag("-q,--quiet", o->quiet, "No progress lines on stderr");
+  AddIntegratorFlags(app, &o->integrator);
+  AddJsonFlag(app, &o->json);
+}
+
+}  // namespace hybridgait::cli::cmd_optimize

@@ -1,0 +1,38 @@
+#include "hybridgait/io/optimize_json.h"
+
+#include "hybridgait/io/cycle_json.h"
+
+namespace hybridgait {
+
+Json OptimizeToJson(const HybridModel& model, const OptimizeResult& r) {
+  Json out;
+  out["model"] = model.name();
+  out["status"] = ToString(r.status);
+  out["objective"] = r.objective;
+  out["algorithm"] = ToString(r.options.algorithm);
+  out["start_objective"] = JsonNumber(r.start_objective);
+  out["final_objective"] = JsonNumber(r.final_objective);
+  Json final_values = Json::object(), start_values = Json::object(), bounds = Json::object();
+  for (size_t i = 0; i < r.varied.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    if (k < r.final_values.size()) final_values[r.varied[i]] = JsonNumber(r.final_values[k]);
+    if (k < r.start_values.size()) start_values[r.varied[i]] = JsonNumber(r.start_values[k]);
+  }
+  for (const ParameterBounds& b : r.bounds) {
+    bounds[b.name] = Json::array({JsonNumber(b.lower), JsonNumber(b.upper)});
+  }
+  out["parameters"] = std::move(final_values);
+  out["start_parameters"] = std::move(start_values);
+  out["bounds"] = std::move(bounds);
+  out["periodicity_residual"] = JsonNumber(r.periodicity_residual);
+  out["cycle"] = r.cycle.state.size() == model.ny() ? CycleToJson(model, r.cycle) : Json(nullptr);
+  out["evaluations"] = r.evaluations;
+  out["rejected"] = r.rejected;
+  out["nlopt_result"] = r.nlopt_result;
+  out["nlopt_result_name"] = r.nlopt_result_name;
+  out["nlopt_result_meaning"] = r.nlopt_result_meaning;
+  out["message"] = r.message;
+  return out;
+}
+
+}  // namespace hybridgait

@@ -1,0 +1,117 @@
+// hybridgait::Optimize on the bounding quadruped: cost of transport lowered from the default
+// excitation's gait, with a derivative-free algorithm (inner periodic solve) and a gradient-based
+// one (periodicity as equality constraints); the final gait re-checked by an independent cycle
+// search; determinism; bad options.
+#include "hybridgait/optimize/optimize.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "bounding_quadruped/bounding_quadruped.h"
+#include "hybridgait/core/errors.h"
+
+namespace hybridgait {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+using Vec = Eigen::VectorXd;
+
+class QuadrupedOptimize : public ::testing::Test {
+ protected:
+  const BoundingQuadruped m_;
+  const Vec y_ = m_.DefaultContinuousState(), z_ = m_.DefaultDiscreteState(),
+            p_ = m_.DefaultParameters();
+  OptimizeOptions Options(OptimizeAlgorithm a, int evals) const {
+    OptimizeOptions o;
+    o.objective = "COT";
+    o.vary = {"sinalphaF_1", "cosalphaF_1"};
+    o.algorithm = a;
+    o.max_evaluations = evals;
+    o.cycle.jacobian = CycleJacobian::kExact;
+    return o;
+  }
+  // The result's gait, found again from the default state at the final parameters by a separate
+  // cycle search: periodic to 1e-9, with the reported objective.
+  void Recheck(const OptimizeResult& r) const {
+    Vec p = p_;
+    for (size_t i = 0; i < r.varied.size(); ++i) {
+      p[m_.parameters().IndexOf(r.varied[i])] = r.final_values[static_cast<Eigen::Index>(i)];
+    }
+    CycleOptions co;
+    co.compute_floquet = false;
+    const CycleResult c = FindCycle(m_, y_, z_, p, co);
+    ASSERT_TRUE(c.converged()) << c.message;
+    EXPECT_LE(c.residual, 1e-9);
+    EXPECT_NEAR(c.outputs[m_.OutputIndex("COT")], r.final_objective, 1e-8);
+  }
+};
+
+TEST_F(QuadrupedOptimize, DerivativeFreeLowersCostOfTransport) {
+  const OptimizeResult r = Optimize(m_, y_, z_, p_, Options(OptimizeAlgorithm::kBobyqa, 8));
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_NEAR(r.start_objective, 0.18690805, 1e-7);  // the default excitation's gait
+  EXPECT_LT(r.final_objective, r.start_objective - 5e-3);
+  EXPECT_LE(r.periodicity_residual, 1e-9);
+  EXPECT_TRUE(r.cycle.floquet_computed && r.cycle.floquet.ok());
+  EXPECT_GT(r.nlopt_result, 0);
+  EXPECT_EQ(r.nlopt_result_name, "MAXEVAL_REACHED");
+  Recheck(r);
+}
+
+TEST_F(QuadrupedOptimize, GradientBasedWithPeriodicityConstraintsLowersCostOfTransport) {
+  const OptimizeResult r = Optimize(m_, y_, z_, p_, Options(OptimizeAlgorithm::kSlsqp, 20));
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_LT(r.final_objective, r.start_objective - 1e-2);
+  EXPECT_LE(r.periodicity_residual, 1e-9);
+  Recheck(r);
+}
+
+TEST_F(QuadrupedOptimize, RunsAreDeterministic) {
+  const OptimizeOptions o = Options(OptimizeAlgorithm::kCobyla, 3);
+  const OptimizeResult a = Optimize(m_, y_, z_, p_, o), b = Optimize(m_, y_, z_, p_, o);
+  ASSERT_EQ(a.final_values.size(), b.final_values.size());
+  EXPECT_EQ(a.final_values, b.final_values);
+  EXPECT_EQ(a.final_objective, b.final_objective);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+}
+
+TEST_F(QuadrupedOptimize, NoGaitFromTheStartIsAStatus) {
+  Vec y = y_;
+  y[m_.continuous_states().IndexOf("y")] = 0.5;  // body far below the leg length: no gait near
+  OptimizeOptions o = Options(OptimizeAlgorithm::kBobyqa, 3);
+  o.cycle.max_iterations = 5;
+  const OptimizeResult r = Optimize(m_, y, z_, p_, o);
+  EXPECT_EQ(r.status, OptimizeStatus::kNoStartGait);
+  EXPECT_THAT(r.message, HasSubstr("no limit cycle at the start"));
+}
+
+TEST_F(QuadrupedOptimize, BadOptionsThrowWithTheFix) {
+  auto run = [&](OptimizeOptions o) { Optimize(m_, y_, z_, p_, o); };
+  OptimizeOptions o = Options(OptimizeAlgorithm::kBobyqa, 3);
+  o.objective = "COTT";
+  EXPECT_THAT([&] { run(o); }, ThrowsMessage<UnknownName>(HasSubstr("unknown stride output 'COTT'")));
+  o = Options(OptimizeAlgorithm::kBobyqa, 3);
+  o.vary = {"sinalphaF_11"};
+  EXPECT_THAT([&] { run(o); }, ThrowsMessage<UnknownName>(HasSubstr("sinalphaF_11")));
+  o.vary = {};
+  EXPECT_THAT([&] { run(o); }, ThrowsMessage<InvalidArgument>(HasSubstr("vary is empty")));
+  o = Options(OptimizeAlgorithm::kBobyqa, 3);
+  o.bounds = {{"sinalphaF_1", 0.3, 0.1}};
+  EXPECT_THAT([&] { run(o); }, ThrowsMessage<InvalidArgument>(HasSubstr("inverted")));
+  o.bounds = {{"sinalphaF_1", 0.0, std::nan("")}};
+  EXPECT_THAT([&] { run(o); }, ThrowsMessage<InvalidArgument>(HasSubstr("not finite")));
+  o.bounds = {{"sinalphaF_1", 0.2, 0.3}};  // the start 0.12 lies outside
+  EXPECT_THAT([&] { run(o); }, ThrowsMessage<InvalidArgument>(HasSubstr("outside its bounds")));
+  o.bounds = {{"kl", 1, 20}};
+  EXPECT_THAT([&] { run(o); }, ThrowsMessage<InvalidArgument>(HasSubstr("not varied")));
+  o = Options(OptimizeAlgorithm::kBobyqa, 3);
+  o.vary = {"m3"};
+  o.bounds = {{"m3", -1, 1}};  // m3 > 0 in the model's layout
+  EXPECT_THAT([&] { run(o); }, ThrowsMessage<InvalidArgument>(HasSubstr("out of range")));
+  EXPECT_THAT([] { ParseOptimizeAlgorithm("lbfgs"); },
+              ThrowsMessage<UnknownName>(HasSubstr("known: bobyqa, cobyla")));
+}
+
+}  // namespace
+}  // namespace hybridgait
