@@ -130,8 +130,17 @@ int Run(const Options& o, const RunControl& control) {
   Require(copt.IsValid(&why), why);
   Require(resuming || from != copt.target,
           "--from and --to are both " + FormatNumber(from) + "; give a different --to");
-  for (const std::string* path : {&o.out, &o.plot, &o.save}) {
-    if (!path->empty()) CheckWritablePath(*path);
+  // Outputs: each a writable path, no two the same (a study fills them in and checks them when it
+  // runs the job, once its folder exists).
+  if (!control.check_only) {
+    CheckOutputPaths({{"--out", o.out}, {"--plot", o.plot}, {"--save", o.save}});
+  }
+  if (!o.plot_y.empty() && o.plot_y != "stride_time" && o.plot_y != "speed" &&
+      !m.continuous_states().Find(o.plot_y)) {
+    std::vector<std::string> known{"stride_time", "speed"};
+    for (int i = 0; i < m.ny(); ++i) known.push_back(m.continuous_states()[i].name);
+    throw UnknownName("unknown plot quantity '" + o.plot_y + "' for --plot-y of model " +
+                      m.name() + "; known: " + JoinNames(known));
   }
   BranchPlotOptions plot;
   plot.y = o.plot_y;
@@ -191,11 +200,14 @@ int Run(const Options& o, const RunControl& control) {
 
   const BranchDocument doc = MakeBranchDocument(r, m.name(), NamedParameters(m, problem.Parameters(
                                                                                  base)));
+  // Every output rendered first, then all written together: all or nothing.
+  std::vector<OutputFile> outputs;
   if (!r.branch.points.empty()) {
-    if (!o.out.empty()) WriteBranchCsv(o.out, r.branch);
-    if (!o.plot.empty()) WriteBranchSvg(o.plot, r.branch, plot);
+    if (!o.out.empty()) outputs.push_back({o.out, BranchToCsv(r.branch)});
+    if (!o.plot.empty()) outputs.push_back({o.plot, BranchToSvg(r.branch, plot)});
   }
-  if (!o.save.empty()) WriteBranchJson(o.save, doc);
+  if (!o.save.empty()) outputs.push_back({o.save, BranchToJson(doc)});
+  WriteFilesAtomically(outputs);
   if (control.document != nullptr) {
     *control.document = BranchToJsonDocument(doc);
   } else if (o.json) {

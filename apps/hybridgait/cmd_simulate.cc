@@ -3,6 +3,7 @@
 //
 // Simulates N strides with hybridgait::Simulator from the model's default (or given) state and
 // prints the event log, the final state, the status and the counters (DESIGN.md simulate JSON).
+#include <algorithm>
 #include <iostream>
 #include <limits>
 
@@ -21,6 +22,13 @@ namespace {
 
 constexpr double kDefaultOutputInterval = 0.01;  // [model time], when --out is given alone
 constexpr int kMaxTableEvents = 50;              // events listed in the human table
+constexpr int kMaxStrides = 1000000;
+// Most CSV rows --out may need (about 150 MB of text), bounded before the simulation starts from
+// strides x t_max / output_interval (t_max bounds every stride's duration).
+constexpr double kMaxOutputRows = 1e6;
+// Without --max-events, the event budget grows with the strides asked for, so that every allowed
+// --strides can succeed for a walker with a few events per stride.
+constexpr int kEventsPerStride = 10;
 
 // What happened to --out: written, or why not (a stopped simulation still writes its samples).
 struct OutReport {
@@ -98,14 +106,17 @@ int Run(const Options& o, const RunControl& control) {
   // Everything the user gave is checked before the simulation starts.
   const ModelInputs in = ResolveModelInputs(o.model);
   const HybridModel& m = *in.model;
-  const int strides = static_cast<int>(ParseInteger(o.strides, "--strides", 1, 1000000));
+  const int strides = static_cast<int>(ParseInteger(o.strides, "--strides", 1, kMaxStrides));
   SimulatorOptions options = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
   if (!o.max_events.empty()) {
     options.max_events = static_cast<int>(
         ParseInteger(o.max_events, "--max-events", 1, std::numeric_limits<int>::max()));
+  } else {
+    options.max_events = std::max(options.max_events, kEventsPerStride * strides);
   }
   if (!o.out.empty()) {
-    CheckWritablePath(o.out);
+    // A study fills --out in and checks it when it runs the job, once its folder exists.
+    if (!control.check_only) CheckWritablePath(o.out);
     options.output_interval = kDefaultOutputInterval;
   }
   if (!o.output_interval.empty()) {
@@ -113,6 +124,15 @@ int Run(const Options& o, const RunControl& control) {
     Require(options.output_interval > 0,
             "invalid value '" + o.output_interval +
                 "' for --output-interval: must be positive; give a sampling interval such as 0.01");
+  }
+  if (options.output_interval > 0) {
+    const double rows = strides * options.t_max / options.output_interval;
+    Require(rows <= kMaxOutputRows,
+            "--out would need up to " + NumberForMessage(rows) + " rows (--strides " +
+                std::to_string(strides) + " x --t-max " + NumberForMessage(options.t_max) +
+                " / --output-interval " + NumberForMessage(options.output_interval) +
+                "), more than the limit of " + NumberForMessage(kMaxOutputRows) +
+                "; give a larger --output-interval, fewer --strides or a smaller --t-max");
   }
   std::string why;
   Require(options.IsValid(&why), "invalid simulator options: " + why);
@@ -151,18 +171,22 @@ void Register(CLI::App& parent, CommandList& commands) {
       commands.Add(parent, "simulate", "Simulate strides from the default (or given) initial state",
                    [o] { return Run(*o); });
   AddModelInputOptions(app, &o->model);
-  app->add_option("--strides", o->strides, "Number of strides (default 1)")->type_name("N");
+  app->add_option("--strides", o->strides,
+                  "Number of strides, 1 to " + std::to_string(kMaxStrides) + " (default 1)")
+      ->type_name("N");
   AddIntegratorFlags(app, &o->integrator);
   app->add_option("--max-events", o->max_events,
                   "Most events over the simulation (default " +
-                      std::to_string(SimulatorOptions{}.max_events) + ")")
+                      std::to_string(SimulatorOptions{}.max_events) + " or " +
+                      std::to_string(kEventsPerStride) + " per stride, whichever is more)")
       ->type_name("N");
   CLI::Option* out =
       app->add_option("--out", o->out, "Write time samples as CSV (t, states, discrete states)")
           ->type_name("FILE.csv");
   app->add_option("--output-interval", o->output_interval,
                   "Sampling interval of --out [model time] (default " +
-                      FormatNumber(kDefaultOutputInterval) + ")")
+                      FormatNumber(kDefaultOutputInterval) + "; at most " +
+                      FormatNumber(kMaxOutputRows) + " rows in all)")
       ->type_name("DT")
       ->needs(out);
   AddJsonFlag(app, &o->json);

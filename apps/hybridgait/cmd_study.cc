@@ -11,9 +11,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <map>
 
@@ -75,13 +74,14 @@ IntegratorFlags StudyIntegrator(const Study& s) {
   return f;
 }
 
-// `path_prefix` empty: no output paths (the check pass, before DIR exists).
+// Output paths are `path_prefix` + the job's name + extension, in the check pass too (where the
+// subcommands check everything but the paths, as DIR may not exist yet).
 JobOptions MakeJobOptions(const Study& s, const StudyJob& job,
                           const std::vector<std::string>* start, const std::string& path_prefix) {
   JobOptions o;
   const ModelInputOptions model = StudyModelInputs(s, start);
   const IntegratorFlags integrator = StudyIntegrator(s);
-  const std::string base = path_prefix.empty() ? "" : path_prefix + job.name;
+  const std::string base = path_prefix + job.name;
   switch (job.kind) {
     case StudyJobKind::kSimulate: {
       cmd_simulate::Options& x = o.simulate;
@@ -90,7 +90,7 @@ JobOptions MakeJobOptions(const Study& s, const StudyJob& job,
       if (job.strides) x.strides = std::to_string(*job.strides);
       x.max_events = OptionalText(job.max_events);
       x.output_interval = OptionalText(job.output_interval);
-      if (!base.empty()) x.out = base + ".csv";
+      x.out = base + ".csv";
       break;
     }
     case StudyJobKind::kFindCycle: {
@@ -117,10 +117,8 @@ JobOptions MakeJobOptions(const Study& s, const StudyJob& job,
       x.max_step = OptionalText(job.max_step);
       x.max_points = OptionalText(job.max_points);
       x.plot_y = job.plot_y;
-      if (!base.empty()) {
-        x.out = base + ".csv";
-        x.plot = base + ".svg";
-      }
+      x.out = base + ".csv";
+      x.plot = base + ".svg";
       break;
     }
   }
@@ -163,18 +161,51 @@ std::vector<std::string> EndState(const StudyJob& job, const Json& doc) {
   return init;
 }
 
-// Makes `dir` (one level) unless it is a directory already; throws InvalidArgument otherwise.
-void PrepareDirectory(const std::string& dir) {
-  struct stat info {};
-  if (::stat(dir.c_str(), &info) == 0) {
-    Require(S_ISDIR(info.st_mode), "cannot write the study's results to '" + dir +
-                                       "': it exists and is not a directory; give another --out");
-  } else if (::mkdir(dir.c_str(), 0777) != 0) {
-    throw InvalidArgument("cannot create the output directory '" + dir + "': " +
-                          std::strerror(errno) +
+// Checks that `dir` is, or can be made, a writable directory (its parent exists and is writable);
+// throws InvalidArgument otherwise. Nothing is created.
+void CheckDirectory(const std::string& dir) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(dir, ec);
+  if (std::filesystem::exists(st)) {
+    Require(std::filesystem::is_directory(st), "cannot write the study's results to '" + dir +
+                                                   "': it exists and is not a directory; give "
+                                                   "another --out");
+    CheckWritablePath(dir + "/summary.json");
+    return;
+  }
+  std::string name = dir;  // "res/" is the folder res in the working directory
+  while (name.size() > 1 && name.back() == '/') name.pop_back();
+  const std::string parent = std::filesystem::path(name).parent_path().string();
+  const std::string p = parent.empty() ? "." : parent;
+  const std::filesystem::file_status ps = std::filesystem::status(p, ec);
+  Require(std::filesystem::is_directory(ps),
+          "cannot create the output directory '" + dir + "': '" + p +
+              "' is not an existing directory; create it or give another --out");
+  Require(::access(p.c_str(), W_OK | X_OK) == 0,
+          "cannot create the output directory '" + dir + "': '" + p +
+              "' is not writable; give another --out");
+}
+
+// Makes `dir` unless it is a directory already; true if it was made.
+bool PrepareDirectory(const std::string& dir) {
+  CheckDirectory(dir);
+  std::error_code ec;
+  const bool made = std::filesystem::create_directory(dir, ec);
+  if (ec) {
+    throw InvalidArgument("cannot create the output directory '" + dir + "': " + ec.message() +
                           "; create its parent directory or give another --out");
   }
-  CheckWritablePath(dir + "/summary.json");
+  return made;
+}
+
+// The files a job writes into DIR, as extensions of its name.
+std::vector<std::string> OutputExtensions(const StudyJob& job) {
+  switch (job.kind) {
+    case StudyJobKind::kFindCycle: return {".json"};
+    case StudyJobKind::kSimulate: return {".json", ".csv"};
+    case StudyJobKind::kContinue: return {".json", ".csv", ".svg"};
+  }
+  return {};
 }
 
 bool FileExists(const std::string& path) {
@@ -240,6 +271,9 @@ void PrintTable(const Study& s, const std::string& dir, const std::vector<JobRec
   }
 }
 
+int RunJobs(const Options& o, const Study& s, const std::string& dir,
+            std::vector<std::string>* written);
+
 int Run(const Options& o) {
   const Study s = ReadStudyFile(o.file, &BuiltinModels());
   const std::string dir = o.out.empty() ? "study-" + s.name : o.out;
@@ -255,27 +289,50 @@ int Run(const Options& o) {
   } catch (const InvalidArgument& e) {
     throw InvalidArgument(s.file + ": [set] / [init]: " + e.what());
   }
+  const std::string prefix = dir + "/";
   for (const StudyJob& job : s.jobs) {
-    const JobOptions options = MakeJobOptions(s, job, nullptr, "");
+    const JobOptions options = MakeJobOptions(s, job, nullptr, prefix);
     RunControl check;
     check.check_only = true;
     WithJobContext(job, [&] { return RunJob(job, options, check); });
   }
-  PrepareDirectory(dir);
+  const bool made = PrepareDirectory(dir);
+  // Exit 2 part-way (an output that cannot be written after all) leaves nothing of this run: its
+  // files are removed, and DIR too if this run made it.
+  std::vector<std::string> written;
+  try {
+    return RunJobs(o, s, dir, &written);
+  } catch (...) {
+    std::error_code ec;
+    for (const std::string& f : written) std::filesystem::remove(f, ec);
+    if (made) std::filesystem::remove(dir, ec);  // only if empty
+    throw;
+  }
+}
 
+// Runs the jobs into `dir` (which exists); every file it may have written is added to `written`
+// before it is written.
+int RunJobs(const Options& o, const Study& s, const std::string& dir,
+            std::vector<std::string>* written) {
   std::vector<JobRecord> records(s.jobs.size());
   std::map<std::string, std::vector<std::string>> end_states;  // job name -> its end state
   std::string status = "ok";
   const std::string prefix = dir + "/";
+  // Every output path of every job, before the first job runs.
+  CheckWritablePath(prefix + "summary.json");
+  for (const StudyJob& job : s.jobs) {
+    for (const std::string& ext : OutputExtensions(job)) CheckWritablePath(prefix + job.name + ext);
+  }
+  written->push_back(prefix + "summary.json");
   for (size_t k = 0; k < s.jobs.size(); ++k) {
     const StudyJob& job = s.jobs[k];
     JobRecord& record = records[k];
-    const std::vector<std::string> extensions =
-        job.kind == StudyJobKind::kFindCycle ? std::vector<std::string>{"json"}
-        : job.kind == StudyJobKind::kSimulate ? std::vector<std::string>{"json", "csv"}
-                                              : std::vector<std::string>{"json", "csv", "svg"};
+    const std::vector<std::string> extensions = OutputExtensions(job);
     // Files of an earlier run in the same DIR would look like results of this one.
-    for (const std::string& ext : extensions) ::unlink((prefix + job.name + "." + ext).c_str());
+    for (const std::string& ext : extensions) {
+      written->push_back(prefix + job.name + ext);
+      ::unlink(written->back().c_str());
+    }
 
     const std::vector<std::string>* start = nullptr;
     if (!job.start.empty()) {
@@ -298,7 +355,7 @@ int Run(const Options& o) {
     record.exit_code = WithJobContext(job, [&] { return RunJob(job, options, control); });
     WriteFileAtomically(prefix + job.name + ".json", DumpJson(doc));
     for (const std::string& ext : extensions) {
-      if (FileExists(prefix + job.name + "." + ext)) record.files.emplace_back(ext, job.name + "." + ext);
+      if (FileExists(prefix + job.name + ext)) record.files.emplace_back(ext.substr(1), job.name + ext);
     }
     record.result_status = doc.contains("status") && doc["status"].is_string()
                                ? doc["status"].get<std::string>()

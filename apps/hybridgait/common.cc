@@ -25,6 +25,20 @@ int CommandList::RunSelected() const {
   throw InvalidArgument("no subcommand given; run 'hybridgait --help' to list them");
 }
 
+void RejectEmptyValues(const CLI::App& app) {
+  for (const CLI::App* sub : app.get_subcommands()) {
+    for (const CLI::Option* opt : sub->get_options()) {
+      if (opt->get_type_size_max() == 0) continue;  // a flag such as --json
+      for (const std::string& value : opt->results()) {
+        if (!value.empty()) continue;
+        throw InvalidArgument("empty value for " + opt->get_name() +
+                              "; give a value or leave the option out to use its default");
+      }
+    }
+    RejectEmptyValues(*sub);
+  }
+}
+
 void AddJsonFlag(CLI::App* app, bool* json) {
   app->add_flag("--json", *json, "Print one JSON document on stdout instead of the table");
 }

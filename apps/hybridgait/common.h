@@ -56,6 +56,11 @@ struct RunControl {
   Json* document = nullptr;  // if set: the --json document is stored here and nothing is printed
 };
 
+// Every option of the selected subcommand given with an empty value (--rtol '', --out=) is an
+// error naming the option: an empty value never silently means the default. Throws
+// InvalidArgument.
+void RejectEmptyValues(const CLI::App& app);
+
 // --json: print one JSON document on stdout instead of the human table.
 void AddJsonFlag(CLI::App* app, bool* json);
 void PrintJson(const Json& document);

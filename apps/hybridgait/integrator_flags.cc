@@ -2,6 +2,7 @@
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/io/assignments.h"
+#include "hybridgait/io/option_limits.h"
 #include "hybridgait/sim/simulator.h"
 
 namespace hybridgait::cli {
@@ -10,14 +11,20 @@ void AddIntegratorFlags(CLI::App* app, IntegratorFlags* flags) {
   const SimulatorOptions defaults;
   app->add_option(
          "--rtol", flags->rtol,
-         "Relative tolerance of the integrator (default " + FormatNumber(defaults.rtol) + ")")
+         "Relative tolerance of the integrator, " + FormatNumber(option_limits::kRtolMin) +
+             " to " + FormatNumber(option_limits::kRtolMax) + " (default " +
+             FormatNumber(defaults.rtol) + ")")
       ->type_name("X");
   app->add_option(
          "--atol", flags->atol,
-         "Absolute tolerance of the integrator (default " + FormatNumber(defaults.atol) + ")")
+         "Absolute tolerance of the integrator, " + FormatNumber(option_limits::kAtolMin) +
+             " to " + FormatNumber(option_limits::kAtolMax) + " (default " +
+             FormatNumber(defaults.atol) + ")")
       ->type_name("X");
   app->add_option("--t-max", flags->t_max,
-                  "Longest stride [model time] (default " + FormatNumber(defaults.t_max) + ")")
+                  "Longest stride [model time], at most " +
+                      FormatNumber(option_limits::kTMaxMax) + " (default " +
+                      FormatNumber(defaults.t_max) + ")")
       ->type_name("X");
   app->add_option("--method", flags->method,
                   std::string("Integrator: adams (CVODE Adams, default), bdf (CVODE BDF) or "
@@ -46,15 +53,18 @@ SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags,
     }
   }
   // Our own range checks first, so that the message names the flag rather than the option field.
-  Require(o.rtol > 0 && o.rtol < 1, "invalid value '" + flags.rtol +
-                                        "' for --rtol: must lie in (0, 1); give a relative "
-                                        "tolerance such as 1e-10");
-  Require(o.atol > 0, "invalid value '" + flags.atol +
-                          "' for --atol: must be positive; give an "
-                          "absolute tolerance such as 1e-12");
-  Require(o.t_max > 0, "invalid value '" + flags.t_max +
-                           "' for --t-max: must be positive; give "
-                           "the longest stride time such as 10");
+  using namespace option_limits;
+  Require(o.rtol >= kRtolMin && o.rtol <= kRtolMax,
+          "invalid value '" + flags.rtol + "' for --rtol: must lie in [" +
+              NumberForMessage(kRtolMin) + ", " + NumberForMessage(kRtolMax) +
+              "]; give a relative tolerance such as 1e-10");
+  Require(o.atol >= kAtolMin && o.atol <= kAtolMax,
+          "invalid value '" + flags.atol + "' for --atol: must lie in [" +
+              NumberForMessage(kAtolMin) + ", " + NumberForMessage(kAtolMax) +
+              "]; give an absolute tolerance such as 1e-12");
+  Require(o.t_max > 0 && o.t_max <= kTMaxMax,
+          "invalid value '" + flags.t_max + "' for --t-max: must be positive and at most " +
+              NumberForMessage(kTMaxMax) + "; give the longest stride time such as 10");
   std::string why;
   Require(o.IsValid(&why), "invalid integrator options: " + why);
   return o;

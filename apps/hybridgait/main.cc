@@ -1,12 +1,16 @@
 // hybridgait: the command-line tool. Sets up logging, registers the subcommands listed in
 // CMakeLists.txt (generated subcommands.inc), parses, runs, and maps every error to an exit code
 // in one place (DESIGN.md "Command line (contract)").
+#include <glog/logging.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include <cerrno>
+#include <cstdio>
 #include <exception>
 #include <iostream>
 #include <new>
 #include <string>
+#include <system_error>
 
 #include "common.h"
 #include "hybridgait/core/errors.h"
@@ -43,6 +47,12 @@ void SetUpLogging() {
   if (!logger) logger = spdlog::stderr_color_mt("hybridgait");
   logger->set_pattern("[%n] [%l] %v");
   logger->set_level(spdlog::level::warn);
+  // Ceres logs through glog: its warnings and trust-region errors are not hybridgait's, every
+  // outcome is reported in the result's status and message. Only a fatal glog error (a bug in a
+  // dependency) still reaches stderr, and glog writes no log files.
+  FLAGS_logtostderr = true;
+  FLAGS_minloglevel = google::GLOG_FATAL;
+  google::InitGoogleLogging("hybridgait");
 }
 
 int RunCommandLine(int argc, char** argv) {
@@ -93,6 +103,7 @@ int RunCommandLine(int argc, char** argv) {
 
   const std::string context = Context(app);
   try {
+    RejectEmptyValues(app);
     return commands.RunSelected();
   } catch (const InvalidArgument& e) {  // UnknownName included
     PrintErrorLine(context, e.what());
@@ -116,10 +127,24 @@ int RunCommandLine(int argc, char** argv) {
 }  // namespace hybridgait::cli
 
 int main(int argc, char** argv) {
+  int code = hybridgait::cli::kExitInternalError;
   try {
-    return hybridgait::cli::RunCommandLine(argc, argv);
+    code = hybridgait::cli::RunCommandLine(argc, argv);
   } catch (...) {  // never a crash, whatever escapes (e.g. from logger setup)
     std::cerr << "hybridgait: error: internal error (a bug; please report it)" << std::endl;
-    return hybridgait::cli::kExitInternalError;
   }
+  // A table or JSON document that did not reach stdout (disk full, closed pipe) is a failure too.
+  errno = 0;
+  std::cout.flush();
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
+    const int error = errno;
+    std::cerr << "hybridgait: error: cannot write the output to stdout"
+              << (error != 0 ? ": " + std::error_code(error, std::generic_category()).message()
+                             : std::string())
+              << "; check the disk or pipe it goes to" << std::endl;
+    if (code == hybridgait::cli::kExitSuccess || code == hybridgait::cli::kExitNumerical) {
+      code = hybridgait::cli::kExitBadInput;
+    }
+  }
+  return code;
 }

@@ -229,6 +229,25 @@ TEST_P(AllMethods, StopsAtMaxEvents) {
   EXPECT_NEAR(r.t_final, 7 * 0.25, 1e-9);
 }
 
+TEST_P(AllMethods, MaxEventsEqualToTheEventsOfTheRequestedStridesCompletes) {
+  // Only clock 1 ticks (every 1.0) and each tick ends a stride: 5 strides are 5 events, so a
+  // budget of 5 events is enough, and a budget of 4 stops after 4 with status max_events.
+  const Clocks clocks;
+  SimulatorOptions options = Options();
+  options.max_events = 5;
+  Simulator sim(clocks, options);
+  const SimulationResult r = sim.Simulate(Vec({1.0, 1e3}), Vec({0, 0}), Vec({1.0, 1e3}), 5);
+  EXPECT_EQ(r.status, SimulationStatus::kCompleted) << r.message;
+  EXPECT_EQ(r.strides, 5);
+  EXPECT_EQ(r.events.size(), 5);
+  options.max_events = 4;
+  Simulator short_budget(clocks, options);
+  const SimulationResult s = short_budget.Simulate(Vec({1.0, 1e3}), Vec({0, 0}), Vec({1.0, 1e3}), 5);
+  EXPECT_EQ(s.status, SimulationStatus::kMaxEvents) << s.message;
+  EXPECT_EQ(s.strides, 4);  // every logged stride-ending event counts
+  EXPECT_EQ(s.events.size(), 4);
+}
+
 TEST_P(AllMethods, SamplesOnTheGridAndAtEvents) {
   const Oscillator osc;
   SimulatorOptions options = Options();

@@ -6,6 +6,8 @@
 // all before the study runs anything.
 #include "hybridgait/io/study.h"
 
+#include "hybridgait/io/option_limits.h"
+
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -358,7 +360,13 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
       if (auto* n = get("max_points")) {
         job.max_points = GetInteger(c, *n, sub("max_points"), 2, 1000000);
       }
-      if (auto* n = get("plot_y")) job.plot_y = GetString(c, *n, sub("plot_y"), "stride_time");
+      if (auto* n = get("plot_y")) {
+        job.plot_y = GetString(c, *n, sub("plot_y"), "stride_time");
+        if (job.plot_y.empty()) {  // never silently the default
+          c.Fail(n, sub("plot_y"), "must not be empty; write e.g. plot_y = \"stride_time\" or "
+                                   "leave it out for the default");
+        }
+      }
       if (job.from && *job.from == *job.to) {
         c.Fail(to, sub("to"), "from and to are both " + NumberForMessage(*job.to) +
                                   "; give a different end value");
@@ -493,19 +501,30 @@ Study ParseStudy(std::string_view text, const std::string& file_name,
   if (const toml::node* n = root.get("integrator")) {
     const toml::table& t = GetTable(c, *n, "integrator");
     CheckKeys(c, t, "integrator", {"rtol", "atol", "t_max", "method"});
-    if (const toml::node* v = t.get("rtol")) {
-      s.integrator.rtol = GetPositive(c, *v, "integrator.rtol", "1e-10");
-      if (!(*s.integrator.rtol < 1)) {
-        c.Fail(v, "integrator.rtol", "must lie in (0, 1), got " +
-                                         NumberForMessage(*s.integrator.rtol) +
-                                         "; write e.g. rtol = 1e-10");
+    using namespace option_limits;
+    const auto in_range = [&](const toml::node& v, const std::string& path, double min,
+                              double max, const char* example) {
+      const double x = GetNumber(c, v, path, example);
+      if (!(x >= min && x <= max)) {
+        c.Fail(&v, path, "must lie in [" + NumberForMessage(min) + ", " + NumberForMessage(max) +
+                             "], got " + NumberForMessage(x) + "; write e.g. " +
+                             path.substr(path.rfind('.') + 1) + " = " + example);
       }
+      return x;
+    };
+    if (const toml::node* v = t.get("rtol")) {
+      s.integrator.rtol = in_range(*v, "integrator.rtol", kRtolMin, kRtolMax, "1e-10");
     }
     if (const toml::node* v = t.get("atol")) {
-      s.integrator.atol = GetPositive(c, *v, "integrator.atol", "1e-12");
+      s.integrator.atol = in_range(*v, "integrator.atol", kAtolMin, kAtolMax, "1e-12");
     }
     if (const toml::node* v = t.get("t_max")) {
       s.integrator.t_max = GetPositive(c, *v, "integrator.t_max", "10");
+      if (*s.integrator.t_max > kTMaxMax) {
+        c.Fail(v, "integrator.t_max", "must be at most " + NumberForMessage(kTMaxMax) + ", got " +
+                                          NumberForMessage(*s.integrator.t_max) +
+                                          "; write e.g. t_max = 10");
+      }
     }
     if (const toml::node* v = t.get("method")) {
       s.integrator.method = GetString(c, *v, "integrator.method", "adams");

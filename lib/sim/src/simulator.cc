@@ -418,7 +418,9 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
                       o.chatter_events, name.c_str(), o.chatter_window, t);
         done = true;
       }
-      if (!done && r.counters.events >= o.max_events) {
+      if (!done && r.counters.events >= o.max_events &&
+          !(stride_ended && r.strides + 1 >= strides)) {  // the last event ends the last stride
+        r.strides += stride_ended ? 1 : 0;  // every logged stride-ending event is counted
         r.status = SimulationStatus::kMaxEvents;
         std::snprintf(ws.message, sizeof(ws.message), "reached max_events = %d at t = %.9g",
                       o.max_events, t);

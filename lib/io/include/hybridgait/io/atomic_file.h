@@ -1,31 +1,60 @@
-// Writing result files atomically: a reader (or a crash) never sees a half-written output.
+// Writing result files: atomically where the path is (or will be) a regular file, so that a reader
+// (or a crash) never sees a half-written output; straight to the device where it is not.
 //
-// The content goes to a temporary file in the same directory as the target (so that the final
-// rename(2) stays on one file system and is atomic), is flushed to disk with fsync(2), and is then
-// renamed over the target. On any failure the temporary file is removed and hybridgait::Error is
-// thrown, naming the path and the reason (the system's error text); the target is then untouched:
-// either absent or still holding its previous content.
+// What an output path may name, and what happens to it:
+//   - nothing yet, or a regular file: the content goes to a temporary file in the same directory
+//     (so that the final rename(2) stays on one file system and is atomic), is flushed with
+//     fsync(2) and renamed over the target. A replaced file keeps its permission bits; a new one
+//     gets 0666 less the process umask, as any file the user creates.
+//   - a read-only regular file (no write permission for this user, or no write bit at all, even
+//     for root): refused, InvalidArgument; it is never replaced behind the user's back.
+//   - a symbolic link: followed (up to 16 levels); the rules apply to what it points to, and the
+//     link itself stays a link (a dangling link makes its target file).
+//   - /dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N: written to that open descriptor.
+//   - a character device (/dev/null, a terminal): written straight to it, not atomically.
+//   - a FIFO: written straight to it; a FIFO that no process reads is an error, not a hang.
+//   - a directory, a block device, a socket: refused, InvalidArgument.
+// On any failure nothing of the new content is visible under the target's name, every temporary
+// file is removed and hybridgait::Error (InvalidArgument for a path that cannot be an output) is
+// thrown, naming the path and the reason.
 #pragma once
 
 #include <functional>
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace hybridgait {
 
-// Writes `content` to `path` atomically. Throws InvalidArgument if the directory of `path` does not
-// exist or `path` names a directory (CheckWritablePath), hybridgait::Error on any other failure.
+// Writes `content` to `path` (atomically where `path` is a regular file; see above). Throws
+// InvalidArgument if `path` cannot be an output (CheckWritablePath), hybridgait::Error on any
+// other failure.
 void WriteFileAtomically(const std::string& path, std::string_view content);
 
 // Same, with the content produced by `write` into a stream. If `write` throws, nothing is written,
-// the temporary file is removed and the exception propagates unchanged.
+// and the exception propagates unchanged.
 void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
-// Checks, before any work is done, that `path` could be written: it is not empty, does not name a
-// directory, and its directory exists and is a writable directory. Throws InvalidArgument
+// Several outputs of one command, all or nothing: every path is checked, every regular-file target
+// gets its complete temporary file, devices and FIFOs are written, and only then is every
+// temporary renamed over its target. A failure before the renames leaves every target untouched.
+struct OutputFile {
+  std::string path;
+  std::string content;
+};
+void WriteFilesAtomically(const std::vector<OutputFile>& files);
+
+// Checks, before any work is done, that `path` could be written by WriteFileAtomically: it is not
+// empty, names no directory, block device or socket, is not a read-only file, and the directory
+// of a regular target exists and is writable. Throws InvalidArgument
 // "cannot write 'out/x.csv': directory 'out' does not exist; create it or choose another path".
 // A command line calls this for every output path before it starts a long computation.
 void CheckWritablePath(const std::string& path);
+
+// CheckWritablePath for every (option, path) pair with a non-empty path, and that no two of them
+// name the same file ("--out and --plot both name 'x'; give each output its own file").
+void CheckOutputPaths(const std::vector<std::pair<std::string, std::string>>& outputs);
 
 }  // namespace hybridgait
