@@ -1,5 +1,5 @@
-# Layers in dependency order; each links only to layers before it in this list (DESIGN.md).
-# (`optimize`, between continuation and io in DESIGN.md, is not written yet.)
+# Layers in dependency order; each links only to layers before it in this list
+# (docs/architecture.md). An `optimize` layer, between continuation and io, is not written yet.
 set(HYBRIDGAIT_LAYERS core sim multibody poincare cycles continuation io)
 foreach(layer IN LISTS HYBRIDGAIT_LAYERS)
   add_subdirectory(${layer})

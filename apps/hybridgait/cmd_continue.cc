@@ -6,7 +6,7 @@
 // Pseudo-arclength continuation of the limit cycle found at the start value of a parameter
 // (hybridgait::Continue on a LimitCycleProblem): prints the branch with stability and the
 // bifurcations (fold, period doubling, Neimark-Sacker), and writes it as CSV, SVG and the
-// `continue` JSON (DESIGN.md), which --resume reads back to go on from the last two points.
+// `continue` JSON (README), which --resume reads back to go on from the last two points.
 #include <iostream>
 #include <limits>
 #include <map>

@@ -4,7 +4,7 @@
 //
 // Finds a limit cycle (a fixed point of the stride map) from the default or given guess with
 // hybridgait::FindCycle, and prints the periodic state, stride time, residual and Floquet
-// multipliers (DESIGN.md find-cycle JSON).
+// multipliers (the find-cycle JSON in the README).
 #include <iostream>
 
 #include "commands.h"

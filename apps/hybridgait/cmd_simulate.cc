@@ -2,7 +2,7 @@
 //   [--atol X] [--t-max X] [--max-events N] [--out FILE.csv] [--output-interval DT] [--json]
 //
 // Simulates N strides with hybridgait::Simulator from the model's default (or given) state and
-// prints the event log, the final state, the status and the counters (DESIGN.md simulate JSON).
+// prints the event log, the final state, the status and the counters (the simulate JSON in the README).
 #include <algorithm>
 #include <iostream>
 #include <limits>

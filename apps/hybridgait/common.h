@@ -22,7 +22,7 @@ struct SimulatorOptions;
 
 namespace hybridgait::cli {
 
-// Exit status of the hybridgait command (DESIGN.md "Command line (contract)").
+// Exit status of the hybridgait command (README, "Command line").
 enum ExitCode : int {
   kExitSuccess = 0,
   kExitInternalError = 1,  // a bug: an unexpected exception (never expected in normal use)

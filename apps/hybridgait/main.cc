@@ -1,6 +1,6 @@
 // hybridgait: the command-line tool. Sets up logging, registers the subcommands listed in
 // CMakeLists.txt (generated subcommands.inc), parses, runs, and maps every error to an exit code
-// in one place (DESIGN.md "Command line (contract)").
+// in one place (README, "Command line").
 #include <glog/logging.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 

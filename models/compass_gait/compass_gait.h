@@ -1,7 +1,7 @@
 // compass_gait: the compass-gait walker (A. Goswami, B. Thuilot, B. Espiau, "Compass-like biped
 // robot, Part I: Stability and bifurcation of passive gaits", INRIA RR-2996, 1996; R. Tedrake,
 // "Underactuated Robotics", "Simple Models of Walking and Running"), per
-// ../shared/models/compass_gait.md (see README.md beside this file), built with the multibody
+// the README.md beside this file (equations, conventions, sources), built with the multibody
 // layer: two rigid legs of length a + b with a point mass m at distance a from each foot, a point
 // mass mh at the hip, point feet, on a slope (gravity rotated by `slope`).
 //

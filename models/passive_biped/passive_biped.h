@@ -1,6 +1,5 @@
 // passive_biped: Remy's Passive Dynamic Biped (C. D. Remy, K. Buffinton, R. Siegwart, "A MATLAB
-// Framework for Gait Creation", IROS 2011), per the specification ../shared/models/passive_biped.md
-// (see README.md beside this file): a point-mass hip and two rigid legs with rolling circular feet
+// Framework for Gait Creation", IROS 2011), as specified in the README.md beside this file: a point-mass hip and two rigid legs with rolling circular feet
 // on a slope (gravity rotated by `slope`), built with the multibody layer.
 //
 // Continuous states y = (gamma, dgamma, alpha, dalpha): stance-leg angle from the vertical, its

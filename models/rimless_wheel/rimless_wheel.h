@@ -1,7 +1,7 @@
 // rimless_wheel: a point mass m at the hub of massless spokes of length l, spaced 2 alpha apart,
 // rolling down a slope (T. McGeer 1990; M. J. Coleman, A. Chatterjee, A. Ruina 1997; R. Tedrake,
-// "Underactuated Robotics", ch. "Simple Models of Walking and Running"; spec:
-// ../shared/models/rimless_wheel.md; equations: README.md beside this file).
+// "Underactuated Robotics", ch. "Simple Models of Walking and Running"; equations
+// and conventions: README.md beside this file).
 //
 // SI units. Continuous states, in this order: theta (stance spoke's angle from the vertical [rad],
 // increasing as the wheel rolls downhill), dtheta [rad/s]. No discrete states.

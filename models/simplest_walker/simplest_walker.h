@@ -1,7 +1,7 @@
 // simplest_walker: Garcia's simplest walking model, a point-mass hip on two massless legs with
 // point feet walking passively down a slope (M. Garcia, A. Chatterjee, A. Ruina, M. Coleman, "The
 // Simplest Walking Model: Stability, Complexity, and Scaling", ASME J. Biomech. Eng. 120:281-288,
-// 1998; spec: ../shared/models/simplest_walker.md; equations: README.md beside this file).
+// 1998; equations and conventions: README.md beside this file).
 //
 // Units are normalized: leg length l = 1, gravity g = 1, hip mass M = 1, time in sqrt(l/g).
 // Continuous states, in this order: theta (stance-leg angle from the slope normal, > 0 just after

@@ -1,5 +1,5 @@
 // Smoke tests of the hybridgait command line: run the real binary, check exit codes, parse stdout
-// as JSON and count the lines on stderr (DESIGN.md "Command line (contract)").
+// as JSON and count the lines on stderr (README, "Command line").
 #include <dirent.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -178,7 +178,7 @@ TEST_F(CliTest, SimulateJsonHasTheContractFields) {
     EXPECT_EQ(j["final_state"][name], e["y_plus"][name]) << name;
   }
   EXPECT_DOUBLE_EQ(e["y_plus"]["theta"].get<double>(), -e["y_minus"]["theta"].get<double>());
-  EXPECT_NEAR(e["time"].get<double>(), 3.88, 0.01);  // DESIGN.md's example stride time
+  EXPECT_NEAR(e["time"].get<double>(), 3.88, 0.01);  // the README's example stride time
   EXPECT_TRUE(j["final_discrete_state"].is_object());
   for (const char* key : {"steps", "rhs_evals", "root_evals"}) {
     EXPECT_GT(j["counters"][key].get<long>(), 0) << key;

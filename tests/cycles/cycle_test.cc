@@ -17,7 +17,7 @@ using cycles_test::Hopf;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
-// Garcia, Chatterjee, Ruina, Coleman 1998 (../shared/models/simplest_walker.md), slope 0.009.
+// Garcia, Chatterjee, Ruina, Coleman 1998 (models/simplest_walker/README.md), slope 0.009.
 constexpr double kStableTheta = 0.20031090049483, kStableDTheta = -0.19983247291764;
 constexpr double kShortTheta = 0.19393736960624, kShortDTheta = -0.20386692731962;
 

@@ -14,7 +14,7 @@ inline Layout WheelParameters(double slope, double alpha) {
                               {"l", "m", 1.0, "spoke length"}});
 }
 
-// The rimless wheel (../shared/models/rimless_wheel.md; Coleman 1998, Tedrake ch. 4): theta'' =
+// The rimless wheel (models/rimless_wheel/README.md; Coleman 1998, Tedrake ch. 4): theta'' =
 // (g/l) sin theta, touchdown when theta rises through slope + alpha, theta+ = slope - alpha,
 // dtheta+ = cos(2 alpha) dtheta-. Fixed point omega* = cot(2 alpha) sqrt(4 (g/l) sin(alpha)
 // sin(slope)), multiplier cos^2(2 alpha).

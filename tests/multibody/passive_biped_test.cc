@@ -1,5 +1,5 @@
-// passive_biped against the check values of ../shared/models/passive_biped.md section 9 (computed
-// there by an independent sympy derivation), the closed form of section 5, and invariants.
+// passive_biped against check values from an independent sympy derivation of the model
+// (models/passive_biped/README.md, "Checks"), a closed form, and invariants.
 #include "passive_biped/passive_biped.h"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// CVODE behind the Integrator interface. Facts this relies on (../shared/notes/sundials-6.4.md):
+// CVODE behind the Integrator interface. Facts about SUNDIALS 6.4 this relies on:
 // CV_ADAMS needs an explicit fixed-point nonlinear solver (else CV_NLS_INIT_FAIL); after a root the
 // returned y is interpolated and CVODE's internal time is already past it, so a jump needs
 // CVodeReInit; ReInit resets CVODE's counters, so they are accumulated here before each one.

@@ -5,7 +5,7 @@
 //
 // For models whose right-hand side costs well under a microsecond, CVODE's fixed cost per step
 // dominates and this integrator is several times faster at the same tolerance
-// (../shared/notes/sundials-6.4.md); see BENCHMARKS.md.
+// (measured: see BENCHMARKS.md).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -7,7 +7,7 @@
 // - active before and on the pre-crossing side: a genuine crossing, an event;
 // - inactive before and already past zero when it became active: kGuardArmedPast (for a walker,
 //   the swing foot was below ground when the guard was armed: scuffing or a fall, not a heelstrike;
-//   ../shared/models/passive_biped.md section 6);
+//   models/passive_biped/README.md, "Events and jump map");
 // - anything else (an artefact of the masking): ignored, with a restart (SUNDIALS pitfall 4:
 //   continuing after a rejected root near the restart point fails with "root found at and very
 //   near t").

@@ -4,7 +4,7 @@
 // parameters(), so one model object serves any number of simulators and threads. Continuous states
 // y, discrete states z and parameters p are plain arrays in the order of their layouts.
 //
-// Conventions (DESIGN.md):
+// Conventions (docs/model_authors_guide.md):
 // - flow map:  dy/dt = f(t, y, z, p);
 // - jump set:  one event function g_i(t, y, z, p) per event, with a crossing direction; event i
 //   fires when g_i crosses zero in its direction while the event is active. An inactive event can

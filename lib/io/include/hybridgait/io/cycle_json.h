@@ -1,5 +1,5 @@
-// Limit cycles (hybridgait/cycles/cycle.h) as JSON: the `hybridgait find-cycle --json` contract of
-// DESIGN.md.
+// Limit cycles (hybridgait/cycles/cycle.h) as JSON: the `hybridgait find-cycle --json` contract in
+// the README.
 #pragma once
 
 #include "hybridgait/core/model.h"

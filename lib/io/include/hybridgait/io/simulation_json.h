@@ -1,4 +1,4 @@
-// Results of hybridgait::Simulator as JSON (the `hybridgait simulate --json` contract of DESIGN.md)
+// Results of hybridgait::Simulator as JSON (the `hybridgait simulate --json` contract in the README)
 // and its dense samples as CSV.
 #pragma once
 

@@ -1,6 +1,6 @@
 // The stride map (Poincare return map) of a hybrid model.
 //
-// The Poincare section of a walker is the state just after the stride-ending jump map (DESIGN.md).
+// The Poincare section of a walker is the state just after the stride-ending jump map (docs/architecture.md).
 // The stride map P takes a state y0 on that section, simulates one stride (or `strides` strides)
 // with hybridgait::Simulator, and returns the state y1 on the section where the stride ends:
 //
