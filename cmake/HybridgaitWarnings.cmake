@@ -8,8 +8,11 @@ function(hybridgait_set_warnings target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(HYBRIDGAIT_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                             -fno-sanitize-recover=undefined)
+    # -O1 -g1 (after the build type's flags, so they win): ASan's recommended optimisation and line
+    # tables for its reports, at half the compile time of -O2 -g on the Ceres- and Jet-heavy
+    # sources (BENCHMARKS.md "Build and CI time").
+    target_compile_options(${target} PRIVATE -O1 -g1 -fsanitize=address,undefined
+                                             -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()
