@@ -4,7 +4,7 @@
 #   namespace hybridgait::cli::cmd_<name> { void Register(CLI::App& parent, CommandList& commands); }
 # and add one line below: hybridgait_cli_subcommand(<name> [REQUIRES <layer>...]).
 # A subcommand whose layers are not in the tree yet is left out of the build.
-set(_cli_sources main.cc common.cc)
+set(_cli_sources command_line.cc common.cc)
 if(TARGET hybridgait_sim)
   list(APPEND _cli_sources integrator_flags.cc)  # --rtol, --atol, --t-max
 endif()
@@ -32,8 +32,13 @@ hybridgait_cli_subcommand(study REQUIRES sim cycles continuation)  # runs the th
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/subcommands.inc
      CONTENT "${_cli_registrations}")
 
-hybridgait_add_executable(hybridgait ${_cli_sources})
-target_include_directories(hybridgait PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                                              ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(hybridgait PRIVATE hybridgait::io hybridgait::models CLI11::CLI11)
+# The command line as a library (RunCommandLine, command_line.h), so that tests run it in-process;
+# the executable is main.cc around it.
+add_library(hybridgait_cli STATIC ${_cli_sources})
+target_include_directories(hybridgait_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                          PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(hybridgait_cli PUBLIC hybridgait::io hybridgait::models CLI11::CLI11)
+hybridgait_set_warnings(hybridgait_cli)
+hybridgait_add_executable(hybridgait main.cc)
+target_link_libraries(hybridgait PRIVATE hybridgait_cli)
 install(TARGETS hybridgait RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -7,6 +7,7 @@
 // (hybridgait::Continue on a LimitCycleProblem): prints the branch with stability and the
 // bifurcations (fold, period doubling, Neimark-Sacker), and writes it as CSV, SVG and the
 // `continue` JSON (README), which --resume reads back to go on from the last two points.
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -84,6 +85,13 @@ int Run(const Options& o, const RunControl& control) {
 
   BranchDocument saved;
   if (resuming) {
+    // Only a regular file: a device such as /dev/zero would be read forever.
+    std::error_code ec;
+    const auto st = std::filesystem::status(o.resume, ec);
+    Require(std::filesystem::is_regular_file(st),
+            "cannot read --resume '" + o.resume + "': " +
+                (std::filesystem::exists(st) ? "it is not a regular file" : "it does not exist") +
+                "; give the JSON file written by --save or --json");
     saved = ReadBranchJson(o.resume);
     Require(saved.model == m.name(), "--resume " + o.resume + " holds a branch of model '" +
                                          saved.model + "', not " + m.name() +
@@ -130,9 +138,8 @@ int Run(const Options& o, const RunControl& control) {
   Require(copt.IsValid(&why), why);
   Require(resuming || from != copt.target,
           "--from and --to are both " + FormatNumber(from) + "; give a different --to");
-  // Outputs: each a writable path, no two the same (a study fills them in and checks them when it
-  // runs the job, once its folder exists).
-  if (!control.check_only) {
+  // Outputs: each a writable path, no two the same.
+  if (control.check_paths) {
     CheckOutputPaths({{"--out", o.out}, {"--plot", o.plot}, {"--save", o.save}});
   }
   if (!o.plot_y.empty() && o.plot_y != "stride_time" && o.plot_y != "speed" &&
@@ -222,7 +229,7 @@ void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();
   CLI::App* app = commands.Add(parent, "continue",
                                "Pseudo-arclength continuation of a limit cycle in one parameter",
-                               [o] { return Run(*o); });
+                               [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
   app->add_option("--param", o->param, "Continued parameter (e.g. slope)")->type_name("NAME");
   app->add_option("--to", o->to, "Parameter value where the branch ends")->type_name("VALUE");

@@ -123,7 +123,7 @@ void Register(CLI::App& parent, CommandList& commands) {
   CLI::App* app = commands.Add(parent, "find-cycle",
                                "Find a limit cycle from the default or given guess, with its "
                                "Floquet multipliers",
-                               [o] { return Run(*o); });
+                               [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
   app->add_option("--free", o->free,
                   "Continuous states the search varies, comma-separated (default: the model's "

@@ -56,11 +56,12 @@ void PrintModel(const HybridModel& m) {
             << FormatNamedValues(m.continuous_states(), m.DefaultContinuousState()) << "\n";
 }
 
-int Run(const Options& o) {
+int Run(const Options& o, const RunControl& control) {
   const ModelRegistry& registry = BuiltinModels();
   const std::vector<std::string> names = o.names.empty() ? registry.Names() : o.names;
   std::vector<std::unique_ptr<HybridModel>> models;
   for (const std::string& name : names) models.push_back(registry.Create(name));  // may throw
+  if (control.check_only) return kExitSuccess;
 
   if (o.json) {
     Json list = Json::array();
@@ -82,7 +83,7 @@ void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();
   CLI::App* app = commands.Add(parent, "models",
                                "List the built-in models: states, parameters, events, section",
-                               [o] { return Run(*o); });
+                               [o](const RunControl& c) { return Run(*o, c); });
   app->add_option("NAME", o->names, "Only these models (default: all)");
   AddJsonFlag(app, &o->json);
 }

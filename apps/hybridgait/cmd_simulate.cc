@@ -115,8 +115,7 @@ int Run(const Options& o, const RunControl& control) {
     options.max_events = std::max(options.max_events, kEventsPerStride * strides);
   }
   if (!o.out.empty()) {
-    // A study fills --out in and checks it when it runs the job, once its folder exists.
-    if (!control.check_only) CheckWritablePath(o.out);
+    if (control.check_paths) CheckWritablePath(o.out);
     options.output_interval = kDefaultOutputInterval;
   }
   if (!o.output_interval.empty()) {
@@ -169,7 +168,7 @@ void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();
   CLI::App* app =
       commands.Add(parent, "simulate", "Simulate strides from the default (or given) initial state",
-                   [o] { return Run(*o); });
+                   [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
   app->add_option("--strides", o->strides,
                   "Number of strides, 1 to " + std::to_string(kMaxStrides) + " (default 1)")

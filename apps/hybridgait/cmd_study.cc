@@ -274,7 +274,8 @@ void PrintTable(const Study& s, const std::string& dir, const std::vector<JobRec
 int RunJobs(const Options& o, const Study& s, const std::string& dir,
             std::vector<std::string>* written);
 
-int Run(const Options& o) {
+// With control.check_only: every check, then kExitSuccess before anything is made or run.
+int Run(const Options& o, const RunControl& control) {
   const Study s = ReadStudyFile(o.file, &BuiltinModels());
   const std::string dir = o.out.empty() ? "study-" + s.name : o.out;
 
@@ -294,7 +295,12 @@ int Run(const Options& o) {
     const JobOptions options = MakeJobOptions(s, job, nullptr, prefix);
     RunControl check;
     check.check_only = true;
+    check.check_paths = false;  // checked below, once DIR exists
     WithJobContext(job, [&] { return RunJob(job, options, check); });
+  }
+  if (control.check_only) {
+    CheckDirectory(dir);
+    return kExitSuccess;
   }
   const bool made = PrepareDirectory(dir);
   // Exit 2 part-way (an output that cannot be written after all) leaves nothing of this run: its
@@ -392,7 +398,7 @@ void Register(CLI::App& parent, CommandList& commands) {
   CLI::App* app = commands.Add(parent, "study",
                                "Run a study file (TOML): simulate, find_cycle and continue jobs "
                                "in order, results into a directory",
-                               [o] { return Run(*o); });
+                               [o](const RunControl& c) { return Run(*o, c); });
   app->add_option("FILE", o->file, "Study file (.toml); format in the README")->required();
   app->add_option("--out", o->out,
                   "Directory for the results (default: study-NAME in the working directory, "

@@ -12,15 +12,16 @@
 namespace hybridgait::cli {
 
 CLI::App* CommandList::Add(CLI::App& parent, const std::string& name,
-                           const std::string& description, std::function<int()> run) {
+                           const std::string& description,
+                           std::function<int(const RunControl&)> run) {
   CLI::App* app = parent.add_subcommand(name, description);
   entries_.push_back({app, std::move(run)});
   return app;
 }
 
-int CommandList::RunSelected() const {
+int CommandList::RunSelected(const RunControl& control) const {
   for (const Entry& e : entries_) {
-    if (e.app->parsed()) return e.run();
+    if (e.app->parsed()) return e.run(control);
   }
   throw InvalidArgument("no subcommand given; run 'hybridgait --help' to list them");
 }

@@ -30,30 +30,33 @@ enum ExitCode : int {
   kExitNumerical = 3,      // a numerical outcome that is not a success (the walker fell, ...)
 };
 
+// How a subcommand's Run() is driven: from its own command line (the defaults: compute, then print
+// the table or, with --json, the JSON document), or by `hybridgait study`, which first checks every
+// job (check_only) and then runs each one, taking its JSON document instead of printing it.
+struct RunControl {
+  bool check_only = false;   // check every input, then return kExitSuccess before computing
+  // false: output paths are not checked (a study's check pass, before its folder exists; the
+  // study checks them itself once it has made the folder)
+  bool check_paths = true;
+  Json* document = nullptr;  // if set: the --json document is stored here and nothing is printed
+};
+
 // The subcommands of the app and what each one runs once its options are parsed.
 class CommandList {
  public:
   // Adds subcommand `name` to `parent`; `run` is called after a successful parse if this
   // subcommand was selected and returns the exit code. Options are added to the returned app.
   CLI::App* Add(CLI::App& parent, const std::string& name, const std::string& description,
-                std::function<int()> run);
+                std::function<int(const RunControl&)> run);
   // Runs the selected subcommand; kExitBadInput if none was selected.
-  int RunSelected() const;
+  int RunSelected(const RunControl& control) const;
 
  private:
   struct Entry {
     CLI::App* app;
-    std::function<int()> run;
+    std::function<int(const RunControl&)> run;
   };
   std::vector<Entry> entries_;
-};
-
-// How a subcommand's Run() is driven: from its own command line (the defaults: compute, then print
-// the table or, with --json, the JSON document), or by `hybridgait study`, which first checks every
-// job (check_only) and then runs each one, taking its JSON document instead of printing it.
-struct RunControl {
-  bool check_only = false;   // check every input, then return kExitSuccess before computing
-  Json* document = nullptr;  // if set: the --json document is stored here and nothing is printed
 };
 
 // Every option of the selected subcommand given with an empty value (--rtol '', --out=) is an

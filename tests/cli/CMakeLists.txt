@@ -3,9 +3,11 @@ hybridgait_add_gtest(io_test SOURCES io_test.cc LIBS hybridgait::io)
 
 if(TARGET hybridgait)
   find_package(nlohmann_json 3.10 REQUIRED)
-  hybridgait_add_gtest(cli_test SOURCES cli_test.cc hardening_test.cc LIBS hybridgait::models nlohmann_json::nlohmann_json
+  hybridgait_add_gtest(cli_test SOURCES cli_test.cc hardening_test.cc fuzz_test.cc
+                       LIBS hybridgait_cli hybridgait::models nlohmann_json::nlohmann_json
                        hybridgait_test_run_command)
-  target_compile_definitions(cli_test PRIVATE HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
+  target_compile_definitions(cli_test PRIVATE HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>"
+                             HYBRIDGAIT_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
   add_dependencies(cli_test hybridgait)
   if(TARGET hybridgait_continuation)  # the study subcommand is built
     # Study files: parser tests, every file in studies/, and `hybridgait study` end to end.

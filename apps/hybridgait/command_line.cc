@@ -1,0 +1,129 @@
+// The hybridgait command line as a function: sets up logging, registers the subcommands listed in
+// CMakeLists.txt (generated subcommands.inc), parses, runs, and maps every error to an exit code
+// in one place (README, "Command line").
+#include <glog/logging.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <new>
+#include <string>
+#include <system_error>
+
+#include "command_line.h"
+#include "common.h"
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/log.h"
+
+#define HYBRIDGAIT_SUBCOMMAND(name)                                     \
+  namespace hybridgait::cli::cmd_##name {                               \
+    void Register(CLI::App& parent, ::hybridgait::cli::CommandList& c); \
+  }
+#include "subcommands.inc"
+#undef HYBRIDGAIT_SUBCOMMAND
+
+namespace hybridgait::cli {
+namespace {
+
+// Bad input is reported on exactly one line of stderr: the problem and the fix.
+void PrintErrorLine(const std::string& context, const std::string& what) {
+  std::string line = what;
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  std::cerr << context << ": error: " << line << std::endl;
+}
+
+// "hybridgait simulate" if a subcommand was selected, else "hybridgait".
+std::string Context(const CLI::App& app) {
+  const auto selected = app.get_subcommands();
+  return selected.empty() ? std::string("hybridgait") : "hybridgait " + selected[0]->get_name();
+}
+
+void SetUpLogging() {
+  // Logs go to stderr; the library's logger is the one named "hybridgait" (core/log.h).
+  auto logger = spdlog::get("hybridgait");
+  if (!logger) logger = spdlog::stderr_color_mt("hybridgait");
+  logger->set_pattern("[%n] [%l] %v");
+  logger->set_level(spdlog::level::warn);
+  // Ceres logs through glog: its warnings and trust-region errors are not hybridgait's, every
+  // outcome is reported in the result's status and message. Only a fatal glog error (a bug in a
+  // dependency) still reaches stderr, and glog writes no log files.
+  FLAGS_logtostderr = true;
+  FLAGS_minloglevel = google::GLOG_FATAL;
+  if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging("hybridgait");
+}
+
+}  // namespace
+
+int RunCommandLine(int argc, char** argv, const RunControl& control) {
+  SetUpLogging();
+  CLI::App app{"hybridgait: periodic gaits of legged systems modeled as hybrid dynamical systems"};
+  app.name("hybridgait");
+  app.require_subcommand(1);
+  app.fallthrough();  // -v may come after the subcommand
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "Debug logging on stderr");
+  app.footer(
+      "Exit status: 0 success; 2 bad input (one line on stderr names the problem and the fix); 3 a "
+      "numerical outcome that is not a success (reason in the output).\n");
+
+  CommandList commands;
+#define HYBRIDGAIT_SUBCOMMAND(name) cmd_##name::Register(app, commands);
+#include "subcommands.inc"
+#undef HYBRIDGAIT_SUBCOMMAND
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help, --help-all
+    return app.exit(e, std::cout, std::cerr);
+  } catch (const CLI::ParseError& e) {
+    const std::string context = Context(app);
+    if (app.get_subcommands().empty()) {
+      // "hybridgait simulat ...": say which word is wrong rather than "a subcommand is required".
+      for (int i = 1; i < argc; ++i) {
+        const std::string word = argv[i];
+        if (word == "-v" || word == "--verbose") continue;
+        if (!word.empty() && word[0] == '-') {
+          PrintErrorLine(context, "unknown option '" + word +
+                                      "' before the subcommand; give a subcommand first and its "
+                                      "options after it; run 'hybridgait --help' for usage");
+          return kExitBadInput;
+        }
+        std::vector<std::string> known;
+        for (const CLI::App* sub : app.get_subcommands({})) known.push_back(sub->get_name());
+        PrintErrorLine(context, "unknown subcommand '" + word + "'; known: " + JoinNames(known) +
+                                    "; run 'hybridgait --help' for usage");
+        return kExitBadInput;
+      }
+    }
+    PrintErrorLine(context, std::string(e.what()) + "; run '" + context + " --help' for usage");
+    return kExitBadInput;
+  }
+  if (verbose) Logger().set_level(spdlog::level::debug);
+
+  const std::string context = Context(app);
+  try {
+    RejectEmptyValues(app);
+    return commands.RunSelected(control);
+  } catch (const InvalidArgument& e) {  // UnknownName included
+    PrintErrorLine(context, e.what());
+    return kExitBadInput;
+  } catch (const Error& e) {  // e.g. an output file that cannot be written
+    PrintErrorLine(context, e.what());
+    return kExitBadInput;
+  } catch (const CLI::Error& e) {
+    PrintErrorLine(context, e.what());
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    PrintErrorLine(context, "out of memory; use fewer strides or a larger --output-interval");
+    return kExitInternalError;
+  } catch (const std::exception& e) {
+    PrintErrorLine(context, std::string("internal error (a bug; please report it): ") + e.what());
+    return kExitInternalError;
+  }
+}
+
+}  // namespace hybridgait::cli
