@@ -116,7 +116,7 @@ TEST_F(ContinueCli, BadInputExitsWithTwoAndOneLine) {
   EXPECT_THAT(r.err, HasSubstr("cannot write '/nonexistent/dir/b.csv'"));
   r = Exec("continue simplest_walker --param slope --to 0.02 --resume /nonexistent/b.json");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("cannot read branch file"));
+  EXPECT_THAT(r.err, HasSubstr("cannot read --resume"));
 }
 
 }  // namespace
