@@ -14,6 +14,7 @@
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/io/assignments.h"
 #include "hybridgait/io/cycle_json.h"
+#include "hybridgait/io/option_limits.h"
 
 namespace hybridgait::cli::cmd_find_cycle {
 namespace {
@@ -80,9 +81,12 @@ int Run(const Options& o, const RunControl& control) {
   if (!o.residual_tolerance.empty()) {
     options.residual_tolerance =
         ParseFiniteNumber(o.residual_tolerance, "--residual-tolerance", "1e-10");
-    Require(options.residual_tolerance > 0,
+    Require(options.residual_tolerance > 0 &&
+                options.residual_tolerance <= option_limits::kResidualToleranceMax,
             "invalid value '" + o.residual_tolerance +
-                "' for --residual-tolerance: must be positive; give a tolerance such as 1e-10");
+                "' for --residual-tolerance: must be positive and at most " +
+                NumberForMessage(option_limits::kResidualToleranceMax) +
+                "; give a tolerance such as 1e-10");
   }
   if (o.floquet == "none") {
     options.compute_floquet = false;

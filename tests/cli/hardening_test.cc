@@ -219,6 +219,8 @@ TEST_F(Hardening, AbsurdValuesAreRefusedWithTheLimit) {
     ExpectBadInput(with({"--t-max", "1e300"}), "for --t-max: .*at most");
     ExpectBadInput(with({"--t-max", "-1"}), "for --t-max");
   }
+  ExpectBadInput(WithOption(BaseCommands().at("find-cycle"), "--residual-tolerance", "1"),
+                 "'1' for --residual-tolerance: must be positive and at most 0.0001");
   // The largest allowed t_max works: the walker still takes its stride.
   const Result r = Run({"simulate", "simplest_walker", "--t-max", "1e6", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

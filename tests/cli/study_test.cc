@@ -252,6 +252,8 @@ std::vector<BadStudy> BadStudies() {
        "must lie in \\[1, 1000\\]"},
       {"residual_tolerance", Job("kind = \"find_cycle\"\nresidual_tolerance = -1e-10"),
        "residual_tolerance: must be positive"},
+      {"residual_tolerance too loose", Job("kind = \"find_cycle\"\nresidual_tolerance = 1"),
+       "residual_tolerance: must be at most 0.0001, got 1"},
       {"continue without param", Job("kind = \"continue\"\nto = 0.01"),
        "a continue job needs param"},
       {"continue without to", Job("kind = \"continue\"\nparam = \"slope\""),

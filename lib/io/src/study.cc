@@ -341,6 +341,12 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
       }
       if (auto* n = get("residual_tolerance")) {
         job.residual_tolerance = GetPositive(c, *n, sub("residual_tolerance"), "1e-10");
+        if (*job.residual_tolerance > option_limits::kResidualToleranceMax) {
+          c.Fail(n, sub("residual_tolerance"),
+                 "must be at most " + NumberForMessage(option_limits::kResidualToleranceMax) +
+                     ", got " + NumberForMessage(*job.residual_tolerance) +
+                     "; write e.g. residual_tolerance = 1e-10");
+        }
       }
       break;
     case StudyJobKind::kContinue: {

@@ -13,5 +13,8 @@ inline constexpr double kRtolMax = 1e-3;   // above this the trajectory is not a
 inline constexpr double kAtolMin = 1e-20;
 inline constexpr double kAtolMax = 1e-3;
 inline constexpr double kTMaxMax = 1e6;  // longest stride [model time]
+// find-cycle's residual tolerance: above this a guess that merely walks "converges" (1 did, at
+// the first iteration, from a state 0.01 away from the cycle).
+inline constexpr double kResidualToleranceMax = 1e-4;
 
 }  // namespace hybridgait::option_limits
