@@ -2,6 +2,7 @@
 #include "hybridgait/cycles/cycle.h"
 
 #include <cmath>
+#include <complex>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -72,8 +73,16 @@ TEST_F(SimplestWalkerCycle, FindsThePublishedStableGait) {
     }
   }
   EXPECT_EQ(dependent, 2);  // phi and dphi
-  EXPECT_LT(c.floquet.max_abs, 1.0);
-  EXPECT_GT(c.floquet.max_abs, 0.1);
+  // The README's pair -0.1901 +/- 0.5576i (|mu| 0.590), to the accuracy of central differences
+  // of the stride map (they agree with the exact monodromy to about 1e-8).
+  const auto nt = c.floquet.NonTrivial();
+  ASSERT_EQ(nt.size(), 2u);
+  for (const auto& mu : nt) {
+    EXPECT_NEAR(mu.real(), -0.19009984, 1e-6) << mu;
+    EXPECT_NEAR(std::abs(mu.imag()), 0.55759878, 1e-6) << mu;
+  }
+  EXPECT_NEAR(nt[0].imag(), -nt[1].imag(), 1e-12);  // a conjugate pair
+  EXPECT_NEAR(c.floquet.max_abs, std::abs(std::complex<double>(-0.19009984, 0.55759878)), 1e-6);
 }
 
 // On this gait the stance leg passes the slope normal (heelstrike is armed) before the mid-swing
@@ -95,7 +104,8 @@ TEST(SimplestWalkerShortGait, FindsTheUnstableShortPeriodGaitFromANearbyGuess) {
   const auto nt = c.floquet.NonTrivial();
   ASSERT_EQ(nt.size(), 2u);
   EXPECT_NEAR(std::abs(nt[0]), 4.0, 0.5);  // one multiplier near 4 (Garcia et al. 1998)
-  EXPECT_LT(std::abs(nt[1]), 1.0);
+  EXPECT_NEAR(std::abs(nt[0]), 4.003864374, 1e-6);  // the README's 4.004 (find-cycle example)
+  EXPECT_NEAR(std::abs(nt[1]), 0.4595895939, 1e-6);
   EXPECT_DOUBLE_EQ(c.floquet.max_abs, std::abs(nt[0]));
   // From its neighbourhood, the stable gait.
   y[0] = 0.2;

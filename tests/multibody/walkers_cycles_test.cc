@@ -28,6 +28,21 @@ std::vector<std::complex<double>> Sorted(std::vector<std::complex<double>> v) {
   return v;
 }
 
+// The non-trivial multipliers of `f`, sorted, against `expected` (sorted the same way) to `tol`.
+void ExpectNonTrivialMultipliers(const FloquetResult& f,
+                                 const std::vector<std::complex<double>>& expected, double tol) {
+  std::vector<std::complex<double>> got;
+  for (const auto& m : f.multipliers) {
+    if (m.kind == MultiplierKind::kNonTrivial) got.push_back(m.value);
+  }
+  got = Sorted(got);
+  ASSERT_EQ(got.size(), expected.size());
+  for (size_t k = 0; k < got.size(); ++k) {
+    EXPECT_NEAR(got[k].real(), expected[k].real(), tol) << "multiplier " << k << ": " << got[k];
+    EXPECT_NEAR(got[k].imag(), expected[k].imag(), tol) << "multiplier " << k << ": " << got[k];
+  }
+}
+
 int CountKind(const FloquetResult& f, MultiplierKind kind) {
   int n = 0;
   for (const auto& m : f.multipliers) n += m.kind == kind;
@@ -43,6 +58,13 @@ TEST(PassiveBipedCycle, FoundWithAllStatesFreeAndPeriodic) {
   EXPECT_LE(c.residual, 1e-9);
   using namespace passive_biped;
   EXPECT_NEAR(c.state[kAlpha], -2 * c.state[kGamma], 1e-9);  // on the post-impact surface
+  // The README's cycle at 1 degree (0.29103, -0.47589, -0.58205, 0.11329), stride time 2.0672, to
+  // the accuracy of a fixed point of a stride map integrated at rtol 1e-10.
+  EXPECT_NEAR(c.state[kGamma], 0.2910269404, 1e-8);
+  EXPECT_NEAR(c.state[kDGamma], -0.4758940924, 1e-8);
+  EXPECT_NEAR(c.state[kAlpha], -0.5820538809, 1e-8);
+  EXPECT_NEAR(c.state[kDAlpha], 0.1132899711, 1e-8);
+  EXPECT_NEAR(c.stride_time, 2.0672324631, 1e-8);
   // Independent check: one stride from the cycle state through the simulator returns to it.
   Simulator sim(model);
   const SimulationResult r = sim.Simulate(c.state, Vec(0), p, 1);
@@ -62,6 +84,11 @@ TEST(PassiveBipedCycle, FoundWithAllStatesFreeAndPeriodic) {
       EXPECT_LT(m.abs(), 1e-6);
     }
   }
+  // The README's multipliers 0.777 and -0.053 +/- 0.525i. Central differences and the exact
+  // monodromy agree to about 1e-8, so 1e-6 is the accuracy the method gives.
+  ExpectNonTrivialMultipliers(
+      c.floquet, {{0.77687116, 0.0}, {-0.05343992, 0.52476204}, {-0.05343992, -0.52476204}}, 1e-6);
+  EXPECT_NEAR(c.floquet.max_abs, 0.77687116, 1e-6);
   // The same gait multipliers from the exact (sensitivity) monodromy, and from the fixed-period
   // convention (whose trivial multiplier is the classical 1).
   {
@@ -120,6 +147,15 @@ TEST(CompassGaitCycle, FoundAndMatchesTheGaitTheSimulationSettlesOnto) {
   EXPECT_LT(c.floquet.max_abs, 1.0);
   using namespace compass_gait;
   EXPECT_NEAR(c.state[kThetaSw], -c.state[kThetaSt], 1e-9);
+  // The README's stable cycle (-0.27128, 0.27128, 1.09287, 0.37614), with its stride time and
+  // multipliers (fd and exact agree to about 1e-8).
+  EXPECT_NEAR(c.state[0], -0.2712746177, 1e-8);
+  EXPECT_NEAR(c.state[1], 0.2712746177, 1e-8);
+  EXPECT_NEAR(c.state[2], 1.0928668102, 1e-8);
+  EXPECT_NEAR(c.state[3], 0.3761345943, 1e-8);
+  EXPECT_NEAR(c.stride_time, 0.7344606214, 1e-8);
+  ExpectNonTrivialMultipliers(
+      c.floquet, {{-0.20221610, 0.54341497}, {-0.20221610, -0.54341497}, {0.13138671, 0.0}}, 1e-6);
   std::cout << "compass_gait cycle: " << c.state.transpose() << ", stride time " << c.stride_time
             << ", multipliers:";
   for (const auto& m : c.floquet.multipliers) std::cout << " " << m.value << "(" << ToString(m.kind) << ")";
