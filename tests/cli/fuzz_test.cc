@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "command_line.h"
+#include "run_command.h"
 
 namespace {
 
@@ -88,15 +89,8 @@ bool CheckOutcome(const std::vector<std::string>& args, const Outcome& o, const 
 class Fuzz : public ::testing::Test {
  protected:
   void SetUp() override {
-    char pattern[] = "/tmp/hybridgait_fuzz.XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern), nullptr);
-    dir_ = pattern;
     std::ofstream(dir_ + "/s.toml") << kStudy;
     if (const char* seed = std::getenv("HYBRIDGAIT_FUZZ_SEED")) seed_ = std::strtoul(seed, nullptr, 10);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
   }
   // The temporary folder holds only what SetUp put there (and `extra`).
   void ExpectNothingWritten(const std::vector<std::string>& extra = {}) const {
@@ -156,7 +150,8 @@ max_points = 3
 plot_y = "speed"
 )";
 
-  std::string dir_;
+  const hybridgait::testing::ScratchDir scratch_{"hybridgait_fuzz"};
+  const std::string dir_ = scratch_.path();
   unsigned long seed_ = 20261216;
 };
 

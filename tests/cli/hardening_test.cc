@@ -40,16 +40,6 @@ struct Result {
 
 class Hardening : public ::testing::Test {
  protected:
-  void SetUp() override {
-    char pattern[] = "/tmp/hybridgait_hardening.XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(dir_, ec);
-  }
 
   // Runs hybridgait with `args`, then `shell_suffix` appended to the command as it is (e.g. a
   // redirection), in dir_.
@@ -84,7 +74,8 @@ class Hardening : public ::testing::Test {
 
   std::string Path(const std::string& name) const { return dir_ + "/" + name; }
 
-  std::string dir_;
+  const hybridgait::testing::ScratchDir scratch_{"hybridgait_hardening"};
+  const std::string dir_ = scratch_.path();
 };
 
 std::string ReadText(const std::string& path) { return hybridgait::testing::ReadFileText(path); }

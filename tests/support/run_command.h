@@ -13,6 +13,20 @@ struct CommandOutput {
   std::string err;     // everything written to stderr
 };
 
+// A fresh folder /tmp/<prefix>.XXXXXX for one test, removed with everything in it (permissions
+// restored first) when the object goes.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& prefix);
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 // 'text' quoted for /bin/sh (single quotes; embedded quotes escaped).
 std::string ShellQuote(const std::string& text);
 
