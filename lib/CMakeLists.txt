@@ -1,4 +1,5 @@
-# Layers in dependency order; each links only to layers before it in this list.
+# Layers in dependency order; each links only to layers before it in this list
+# (docs/architecture.md).
 set(HYBRIDGAIT_LAYERS core sim multibody poincare cycles continuation optimize io)
 foreach(layer IN LISTS HYBRIDGAIT_LAYERS)
   add_subdirectory(${layer})

@@ -6,7 +6,8 @@
 // Pseudo-arclength continuation of the limit cycle found at the start value of a parameter
 // (hybridgait::Continue on a LimitCycleProblem): prints the branch with stability and the
 // bifurcations (fold, period doubling, Neimark-Sacker), and writes it as CSV, SVG and the
-// `continue` JSON (DESIGN.md), which --resume reads back to go on from the last two points.
+// `continue` JSON (README), which --resume reads back to go on from the last two points.
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -84,6 +85,13 @@ int Run(const Options& o, const RunControl& control) {
 
   BranchDocument saved;
   if (resuming) {
+    // Only a regular file: a device such as /dev/zero would be read forever.
+    std::error_code ec;
+    const auto st = std::filesystem::status(o.resume, ec);
+    Require(std::filesystem::is_regular_file(st),
+            "cannot read --resume '" + o.resume + "': " +
+                (std::filesystem::exists(st) ? "it is not a regular file" : "it does not exist") +
+                "; give the JSON file written by --save or --json");
     saved = ReadBranchJson(o.resume);
     Require(saved.model == m.name(), "--resume " + o.resume + " holds a branch of model '" +
                                          saved.model + "', not " + m.name() +
@@ -130,8 +138,16 @@ int Run(const Options& o, const RunControl& control) {
   Require(copt.IsValid(&why), why);
   Require(resuming || from != copt.target,
           "--from and --to are both " + FormatNumber(from) + "; give a different --to");
-  for (const std::string* path : {&o.out, &o.plot, &o.save}) {
-    if (!path->empty()) CheckWritablePath(*path);
+  // Outputs: each a writable path, no two the same.
+  if (control.check_paths) {
+    CheckOutputPaths({{"--out", o.out}, {"--plot", o.plot}, {"--save", o.save}});
+  }
+  if (!o.plot_y.empty() && o.plot_y != "stride_time" && o.plot_y != "speed" &&
+      !m.continuous_states().Find(o.plot_y)) {
+    std::vector<std::string> known{"stride_time", "speed"};
+    for (int i = 0; i < m.ny(); ++i) known.push_back(m.continuous_states()[i].name);
+    throw UnknownName("unknown plot quantity '" + o.plot_y + "' for --plot-y of model " +
+                      m.name() + "; known: " + JoinNames(known));
   }
   BranchPlotOptions plot;
   plot.y = o.plot_y;
@@ -191,11 +207,14 @@ int Run(const Options& o, const RunControl& control) {
 
   const BranchDocument doc = MakeBranchDocument(r, m.name(), NamedParameters(m, problem.Parameters(
                                                                                  base)));
+  // Every output rendered first, then all written together: all or nothing.
+  std::vector<OutputFile> outputs;
   if (!r.branch.points.empty()) {
-    if (!o.out.empty()) WriteBranchCsv(o.out, r.branch);
-    if (!o.plot.empty()) WriteBranchSvg(o.plot, r.branch, plot);
+    if (!o.out.empty()) outputs.push_back({o.out, BranchToCsv(r.branch)});
+    if (!o.plot.empty()) outputs.push_back({o.plot, BranchToSvg(r.branch, plot)});
   }
-  if (!o.save.empty()) WriteBranchJson(o.save, doc);
+  if (!o.save.empty()) outputs.push_back({o.save, BranchToJson(doc)});
+  WriteFilesAtomically(outputs);
   if (control.document != nullptr) {
     *control.document = BranchToJsonDocument(doc);
   } else if (o.json) {
@@ -210,7 +229,7 @@ void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();
   CLI::App* app = commands.Add(parent, "continue",
                                "Pseudo-arclength continuation of a limit cycle in one parameter",
-                               [o] { return Run(*o); });
+                               [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
   app->add_option("--param", o->param, "Continued parameter (e.g. slope)")->type_name("NAME");
   app->add_option("--to", o->to, "Parameter value where the branch ends")->type_name("VALUE");

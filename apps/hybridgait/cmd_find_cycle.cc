@@ -4,7 +4,7 @@
 //
 // Finds a limit cycle (a fixed point of the stride map) from the default or given guess with
 // hybridgait::FindCycle, and prints the periodic state, stride time, residual and Floquet
-// multipliers (DESIGN.md find-cycle JSON).
+// multipliers (the find-cycle JSON in the README).
 #include <iostream>
 
 #include "commands.h"
@@ -14,6 +14,7 @@
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/io/assignments.h"
 #include "hybridgait/io/cycle_json.h"
+#include "hybridgait/io/option_limits.h"
 
 namespace hybridgait::cli::cmd_find_cycle {
 namespace {
@@ -88,9 +89,12 @@ int Run(const Options& o, const RunControl& control) {
   if (!o.residual_tolerance.empty()) {
     options.residual_tolerance =
         ParseFiniteNumber(o.residual_tolerance, "--residual-tolerance", "1e-10");
-    Require(options.residual_tolerance > 0,
+    Require(options.residual_tolerance > 0 &&
+                options.residual_tolerance <= option_limits::kResidualToleranceMax,
             "invalid value '" + o.residual_tolerance +
-                "' for --residual-tolerance: must be positive; give a tolerance such as 1e-10");
+                "' for --residual-tolerance: must be positive and at most " +
+                NumberForMessage(option_limits::kResidualToleranceMax) +
+                "; give a tolerance such as 1e-10");
   }
   if (o.floquet == "none") {
     options.compute_floquet = false;
@@ -131,7 +135,7 @@ void Register(CLI::App& parent, CommandList& commands) {
   CLI::App* app = commands.Add(parent, "find-cycle",
                                "Find a limit cycle from the default or given guess, with its "
                                "Floquet multipliers",
-                               [o] { return Run(*o); });
+                               [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
   app->add_option("--free", o->free,
                   "Continuous states the search varies, comma-separated (default: the model's "

@@ -12,17 +12,32 @@
 namespace hybridgait::cli {
 
 CLI::App* CommandList::Add(CLI::App& parent, const std::string& name,
-                           const std::string& description, std::function<int()> run) {
+                           const std::string& description,
+                           std::function<int(const RunControl&)> run) {
   CLI::App* app = parent.add_subcommand(name, description);
   entries_.push_back({app, std::move(run)});
   return app;
 }
 
-int CommandList::RunSelected() const {
+int CommandList::RunSelected(const RunControl& control) const {
   for (const Entry& e : entries_) {
-    if (e.app->parsed()) return e.run();
+    if (e.app->parsed()) return e.run(control);
   }
   throw InvalidArgument("no subcommand given; run 'hybridgait --help' to list them");
+}
+
+void RejectEmptyValues(const CLI::App& app) {
+  for (const CLI::App* sub : app.get_subcommands()) {
+    for (const CLI::Option* opt : sub->get_options()) {
+      if (opt->get_type_size_max() == 0) continue;  // a flag such as --json
+      for (const std::string& value : opt->results()) {
+        if (!value.empty()) continue;
+        throw InvalidArgument("empty value for " + opt->get_name() +
+                              "; give a value or leave the option out to use its default");
+      }
+    }
+    RejectEmptyValues(*sub);
+  }
 }
 
 void AddJsonFlag(CLI::App* app, bool* json) {

@@ -7,7 +7,7 @@
 // - active before and on the pre-crossing side: a genuine crossing, an event;
 // - inactive before and already past zero when it became active: kGuardArmedPast (for a walker,
 //   the swing foot was below ground when the guard was armed: scuffing or a fall, not a heelstrike;
-//   ../shared/models/passive_biped.md section 6);
+//   models/passive_biped/README.md, "Events and jump map");
 // - anything else (an artefact of the masking): ignored, with a restart (SUNDIALS pitfall 4:
 //   continuing after a rejected root near the restart point fails with "root found at and very
 //   near t").
@@ -418,7 +418,9 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
                       o.chatter_events, name.c_str(), o.chatter_window, t);
         done = true;
       }
-      if (!done && r.counters.events >= o.max_events) {
+      if (!done && r.counters.events >= o.max_events &&
+          !(stride_ended && r.strides + 1 >= strides)) {  // the last event ends the last stride
+        r.strides += stride_ended ? 1 : 0;  // every logged stride-ending event is counted
         r.status = SimulationStatus::kMaxEvents;
         std::snprintf(ws.message, sizeof(ws.message), "reached max_events = %d at t = %.9g",
                       o.max_events, t);
