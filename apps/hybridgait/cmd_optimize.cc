@@ -82,7 +82,7 @@ void PrintTable(const HybridModel& m, const OptimizeResult& r) {
   std::cout << "message: " << r.message << "\n";
 }
 
-int Run(const Options& o) {
+int Run(const Options& o, const RunControl& control) {
   const ModelInputs in = ResolveModelInputs(o.model);
   const HybridModel& m = *in.model;
   OptimizeOptions options;
@@ -114,6 +114,9 @@ int Run(const Options& o) {
   }
   std::string why;
   Require(options.IsValid(&why), "invalid optimize options: " + why);
+  m.parameters().IndicesOf(options.vary, "model " + m.name());
+  for (const ParameterBounds& b : options.bounds) m.parameters().IndexOf(b.name, "model " + m.name());
+  if (control.check_only) return kExitSuccess;
 
   OptimizeCallback progress;
   if (!o.quiet) {
@@ -131,7 +134,9 @@ int Run(const Options& o) {
     };
   }
   const OptimizeResult r = Optimize(m, in.y0, in.z0, in.p, options, progress);
-  if (o.json) {
+  if (control.document != nullptr) {
+    *control.document = OptimizeToJson(m, r);
+  } else if (o.json) {
     PrintJson(OptimizeToJson(m, r));
   } else {
     PrintTable(m, r);
@@ -146,7 +151,7 @@ void Register(CLI::App& parent, CommandList& commands) {
   CLI::App* app = commands.Add(parent, "optimize",
                                "Minimize a stride output (e.g. COT) over chosen parameters while "
                                "the gait stays periodic (NLopt)",
-                               [o] { return Run(*o); });
+                               [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
   app->add_option("--objective", o->objective,
                   "Stride output to minimize (default COT; see 'hybridgait models MODEL')")
