@@ -118,8 +118,10 @@ std::vector<OutputSpec> Outputs() {
            "stride_time"},
           {"positive_work", "m_0*g*l_0", "positive mechanical work of the actuators", C::kSum, "",
            ""},
-          {"COT", "1", "cost of transport: positive_work / step_length (m_0 = g = 1)", C::kRatio,
-           "positive_work", "step_length"}};
+          {"COT", "1",
+           "cost of transport: positive_work / step_length (m_0 = g = 1); undefined (NaN) for "
+           "a gait that does not move forward",
+           C::kRatio, "positive_work", "step_length", /*positive_denominator=*/true}};
 }
 
 }  // namespace

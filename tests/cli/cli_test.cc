@@ -484,7 +484,63 @@ std::vector<BadInput> BadInputs() {
                "'1e3' for --max-iterations: not an integer"}};
   cases.insert(cases.end(), find_cycle.begin(), find_cycle.end());
 #endif
+  const std::vector<std::string> opt = {"optimize", "bounding_quadruped"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> v = opt;
+    v.insert(v.end(), extra.begin(), extra.end());
+    return v;
+  };
+  const std::vector<BadInput> optimize{
+      BadInput{"OptimizeUnknownObjective", with({"--objective", "COTT", "--vary", "kl"}),
+               "unknown stride output 'COTT' of model bounding_quadruped; known: stride_time, "
+               "step_length, speed, positive_work, COT"},
+      BadInput{"OptimizeUnknownParameter", with({"--vary", "kl,sinalphaF_11"}),
+               "unknown parameter 'sinalphaF_11'"},
+      BadInput{"OptimizeNoVary", with({}), "--vary is required"},
+      BadInput{"OptimizeEmptyVary", with({"--vary", ","}), "--vary: 1 required NAMES missing"},
+      BadInput{"OptimizeInvertedBounds", with({"--vary", "kl", "--bounds", "kl=12:8"}),
+               "LO must be below HI"},
+      BadInput{"OptimizeNanBounds", with({"--vary", "kl", "--bounds", "kl=nan:8"}),
+               "not finite"},
+      BadInput{"OptimizeBadBoundsSyntax", with({"--vary", "kl", "--bounds", "kl:8"}),
+               "give NAME=LO:HI"},
+      BadInput{"OptimizeBoundsOutsideDomain", with({"--vary", "m3", "--bounds", "m3=-1:1"}),
+               "out of range"},
+      BadInput{"OptimizeUnknownAlgorithm", with({"--vary", "kl", "--algorithm", "lbfgs"}),
+               "unknown optimization algorithm 'lbfgs'; known: bobyqa, cobyla, neldermead, "
+               "sbplx, slsqp, auglag"},
+      BadInput{"OptimizeBadMaxEvals", with({"--vary", "kl", "--max-evals", "0"}),
+               "--max-evals"}};
+  cases.insert(cases.end(), optimize.begin(), optimize.end());
   return cases;
+}
+
+TEST_F(CliTest, OptimizeWithoutAStartGaitExitsThreeWithTheReason) {
+  // At three times the stride frequency the legs are still on the ground when the period ends.
+  const Output o = Run({"optimize", "bounding_quadruped", "--vary", "sinalphaF_1", "--set",
+                        "strideFreq=3", "--max-evals", "2", "--json"});
+  EXPECT_EQ(o.exit_code, 3) << o.err;
+  const Json j = ParseJson(o);
+  EXPECT_EQ(j["status"], "no_start_gait");
+  EXPECT_THAT(j["message"].get<std::string>(), HasSubstr("no limit cycle at the start"));
+}
+
+TEST_F(CliTest, OptimizeLowersCostOfTransportAndPrintsTheDesignDocument) {
+  const Output o = Run({"optimize", "bounding_quadruped", "--vary", "sinalphaF_1",
+                        "--max-evals", "6", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const Json j = ParseJson(o);
+  for (const char* key : {"objective", "start_objective", "final_objective", "parameters",
+                          "periodicity_residual", "cycle", "evaluations", "nlopt_result",
+                          "message"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_LT(j["final_objective"].get<double>(), j["start_objective"].get<double>());
+  EXPECT_LE(j["periodicity_residual"].get<double>(), 1e-9);
+  EXPECT_TRUE(j["cycle"]["converged"].get<bool>());
+  EXPECT_TRUE(j["cycle"]["outputs"].contains("COT"));
+  // Progress on stderr, one line per evaluation.
+  EXPECT_THAT(o.err, HasSubstr("optimize: eval    1  COT"));
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, CliBadInput, ::testing::ValuesIn(BadInputs()),

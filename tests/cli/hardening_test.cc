@@ -104,6 +104,8 @@ const std::map<std::string, std::vector<std::string>>& BaseCommands() {
       {"continue", {"continue", "simplest_walker", "--param", "slope", "--to", "0.0095",
                     "--max-points", "3"}},
       {"study", {"study", "s.toml"}},
+      {"optimize", {"optimize", "simplest_walker", "--objective", "speed", "--vary", "slope",
+                    "--max-evals", "2", "--floquet", "none"}},
   };
   return base;
 }
@@ -119,7 +121,8 @@ const std::map<std::string, std::string>& ValidValues() {
       {"--param", "slope"},     {"--to", "0.0095"},      {"--from", "0.009"},
       {"--step", "0.01"},       {"--max-step", "0.02"},  {"--max-points", "3"},
       {"--plot", "p.svg"},      {"--plot-y", "speed"},   {"--save", "b.json"},
-      {"--resume", "b.json"},
+      {"--resume", "b.json"},    {"--objective", "speed"}, {"--vary", "slope"},
+      {"--bounds", "slope=0.005:0.012"}, {"--algorithm", "cobyla"}, {"--max-evals", "2"},
   };
   return values;
 }

@@ -172,8 +172,9 @@ void FillRatios(const HybridModel& model, Eigen::VectorXd* outputs) {
     const OutputSpec& o = specs[static_cast<size_t>(i)];
     if (o.combine != OutputSpec::Combine::kRatio) continue;
     const double den = (*outputs)[model.OutputIndex(o.denominator)];
-    (*outputs)[i] = den != 0 ? (*outputs)[model.OutputIndex(o.numerator)] / den
-                             : std::numeric_limits<double>::quiet_NaN();
+    const bool defined = o.positive_denominator ? den > 0 : den != 0;
+    (*outputs)[i] = defined ? (*outputs)[model.OutputIndex(o.numerator)] / den
+                            : std::numeric_limits<double>::quiet_NaN();
   }
 }
 

@@ -80,6 +80,9 @@ struct OutputSpec {
   std::string description;
   Combine combine = Combine::kSum;
   std::string numerator, denominator;  // kRatio only: names of kSum outputs
+  // kRatio only: defined only where the denominator is positive (NaN elsewhere), as a cost of
+  // transport is for a gait that moves forward.
+  bool positive_denominator = false;
 };
 
 // One stride, from the state just after the previous stride-ending event (or the start) to the
