@@ -7,6 +7,13 @@ add_library(hybridgait_models
   simplest_walker/simplest_walker.cc
   passive_biped/passive_biped.cc
   compass_gait/compass_gait.cc
+  # pictures (hybridgait/core/drawing.h), one per model, named in drawings.cc
+  drawings.cc
+  bouncing_ball/bouncing_ball_drawing.cc
+  rimless_wheel/rimless_wheel_drawing.cc
+  simplest_walker/simplest_walker_drawing.cc
+  passive_biped/passive_biped_drawing.cc
+  compass_gait/compass_gait_drawing.cc
 )
 add_library(hybridgait::models ALIAS hybridgait_models)
 set_target_properties(hybridgait_models PROPERTIES EXPORT_NAME models OUTPUT_NAME hybridgait_models)

@@ -4,10 +4,13 @@
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)  # study files; Debian ships a CMake config (shared library)
 
-set(_io_sources src/atomic_file.cc src/csv.cc src/json.cc src/assignments.cc src/study.cc)
+set(_io_sources src/atomic_file.cc src/csv.cc src/json.cc src/assignments.cc src/study.cc
+                 src/report.cc)  # report.cc: the study report page
 set(_io_layers hybridgait::core)
 if(TARGET hybridgait_sim)
   list(APPEND _io_sources src/simulation_json.cc)
+  # animations of a gait: scene, SVG / HTML / RGB frames, ffmpeg encoding
+  list(APPEND _io_sources src/animation_scene.cc src/animation_output.cc src/animation_write.cc)
   list(APPEND _io_layers hybridgait::sim)
 endif()
 if(TARGET hybridgait_cycles)
