@@ -26,7 +26,11 @@ hybridgait_cli_subcommand(models)
 hybridgait_cli_subcommand(simulate REQUIRES sim)
 hybridgait_cli_subcommand(find_cycle REQUIRES cycles)
 hybridgait_cli_subcommand(continue REQUIRES continuation)
+hybridgait_cli_subcommand(animate REQUIRES sim cycles)  # the gait's stick figure, io/animation.h
 hybridgait_cli_subcommand(study REQUIRES sim cycles continuation)  # runs the three above
+if(TARGET hybridgait_continuation)
+  list(APPEND _cli_sources study_report.cc)  # the study's index.html
+endif()
 
 # subcommands.inc: one HYBRIDGAIT_SUBCOMMAND(name) line per subcommand, in the order above.
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/subcommands.inc

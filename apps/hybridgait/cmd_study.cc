@@ -24,6 +24,7 @@
 #include "hybridgait/core/log.h"
 #include "hybridgait/io/atomic_file.h"
 #include "hybridgait/io/study.h"
+#include "study_report.h"
 
 namespace hybridgait::cli::cmd_study {
 namespace {
@@ -320,6 +321,7 @@ int Run(const Options& o) {
   }
   const Json summary = SummaryJson(s, dir, records, status);
   WriteFileAtomically(prefix + "summary.json", DumpJson(summary));
+  WriteStudyReport(s, dir, summary, ResolveIntegratorFlags(StudyIntegrator(s), SimulatorOptions{}));
   if (o.json) {
     PrintJson(summary);
   } else {

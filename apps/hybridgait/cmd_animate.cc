@@ -1,0 +1,112 @@
+// hybridgait animate MODEL [--set NAME=VALUE]... [--init NAME=VALUE]... [--strides N]
+//   [--from-cycle] [--fps F] [--rtol X] [--atol X] [--t-max X] [--method M] --out FILE
+//
+// Renders the gait as the model's stick figure (models/<name>/<name>_drawing.cc) walking down the
+// slope, from the simulator's dense output at t = k / F: FILE.svg (animated SVG, SMIL), FILE.html
+// (canvas player), FILE.gif or FILE.mp4 (through ffmpeg). --from-cycle first finds the limit cycle
+// from the given state, as find-cycle does, and animates it.
+#include <iostream>
+
+#include "common.h"
+#include "drawings.h"
+#include "hybridgait/core/errors.h"
+#include "hybridgait/cycles/cycle.h"
+#include "hybridgait/io/animation.h"
+#include "hybridgait/io/assignments.h"
+#include "hybridgait/io/atomic_file.h"
+#include "hybridgait/sim/simulator.h"
+
+namespace hybridgait::cli::cmd_animate {
+namespace {
+
+struct Options {
+  ModelInputOptions model;
+  IntegratorFlags integrator;
+  std::string strides = "4";
+  std::string fps = "30";
+  bool from_cycle = false;
+  std::string out;
+};
+
+constexpr long kMaxFrames = 100000;
+
+int Run(const Options& o) {
+  // Every input is checked before anything is computed or written.
+  const ModelInputs in = ResolveModelInputs(o.model);
+  const HybridModel& m = *in.model;
+  const int strides = static_cast<int>(ParseInteger(o.strides, "--strides", 1, 10000));
+  AnimationOptions view;
+  view.fps = ParseFiniteNumber(o.fps, "--fps", "30");
+  Require(view.fps > 0 && view.fps <= 1000,
+          "invalid value '" + o.fps + "' for --fps: must be more than 0 and at most 1000 frames per "
+          "time unit; give a frame rate such as 30");
+  const AnimationFormat format = AnimationFormatOf(o.out);
+  CheckWritablePath(o.out);
+  RequireEncoder(format);
+  const ModelDrawing* drawing = FindDrawing(m.name());
+  Require(drawing != nullptr, "model " + m.name() + " has no drawing yet; models with one: " +
+                                  JoinNames(DrawnModels()) +
+                                  " (a model's drawing goes in models/" + m.name() + "/" +
+                                  m.name() + "_drawing.cc, see models/drawings.h)");
+  const SimulatorOptions sim = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
+
+  Eigen::VectorXd y0 = in.y0, z0 = in.z0, p = in.p;
+  if (o.from_cycle) {
+    CycleOptions co;
+    co.stride_map.simulator = sim;
+    co.compute_floquet = false;
+    const CycleResult c = FindCycle(m, y0, z0, p, co);
+    if (!c.converged()) {
+      std::cerr << "hybridgait animate: no limit cycle found (" << ToString(c.status)
+                << "): " << c.message << "; nothing written" << std::endl;
+      return kExitNumerical;
+    }
+    y0 = c.state;
+    z0 = c.discrete_state;
+    p = c.parameters;
+    std::cout << m.name() << ": limit cycle found, stride time " << FormatNumber(c.stride_time)
+              << "\n";
+  }
+  // A first, unsampled run bounds the number of frames before any memory goes to them.
+  {
+    Simulator probe(m, sim);
+    const SimulationResult r = probe.Simulate(y0, z0, p, strides);
+    Require(r.t_final * view.fps < kMaxFrames,
+            "the animation would have " + FormatNumber(r.t_final * view.fps) + " frames (" +
+                FormatNumber(r.t_final) + " time units at --fps " + o.fps + "), more than " +
+                std::to_string(kMaxFrames) + "; use fewer --strides or a lower --fps");
+  }
+  SimulationResult r;
+  const Scene scene = SimulateScene(m, *drawing, y0, z0, p, strides, sim, view, &r);
+  WriteScene(scene, format, o.out);
+  std::cout << m.name() << ": " << scene.frames.size() << " frames (" << r.strides << " of "
+            << strides << " strides, " << FormatNumber(scene.duration()) << " time units at "
+            << FormatNumber(view.fps) << " fps) written to " << o.out << "\n";
+  if (!r.ok()) {
+    std::cout << "status " << ToString(r.status) << ": " << r.message << "\n";
+    return kExitNumerical;
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void Register(CLI::App& parent, CommandList& commands) {
+  auto o = std::make_shared<Options>();
+  CLI::App* app = commands.Add(parent, "animate",
+                               "Render the gait as a stick figure walking down the slope: .svg, "
+                               ".html, .gif or .mp4",
+                               [o] { return Run(*o); });
+  AddModelInputOptions(app, &o->model);
+  app->add_option("--strides", o->strides, "Number of strides (default 4)")->type_name("N");
+  app->add_flag("--from-cycle", o->from_cycle,
+                "Find the limit cycle from the given state first (as find-cycle), then animate it");
+  app->add_option("--fps", o->fps, "Frames per model time unit (default 30)")->type_name("F");
+  AddIntegratorFlags(app, &o->integrator);
+  app->add_option("--out", o->out,
+                  "Output file: .svg (animated SVG), .html (player page), .gif or .mp4 (ffmpeg)")
+      ->type_name("FILE")
+      ->required();
+}
+
+}  // namespace hybridgait::cli::cmd_animate

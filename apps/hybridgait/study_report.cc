@@ -1,0 +1,153 @@
+#include "study_report.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "builtin_models.h"
+#include "drawings.h"
+#include "hybridgait/core/log.h"
+#include "hybridgait/io/animation.h"
+#include "hybridgait/io/atomic_file.h"
+#include "hybridgait/io/report.h"
+
+namespace hybridgait::cli {
+namespace {
+
+constexpr int kAnimationStrides = 3;
+constexpr double kAnimationFps = 25;
+
+// The text of dir/name; empty if it cannot be read.
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return in ? s.str() : std::string();
+}
+
+// An SVG file's markup without its XML prolog, for inlining.
+std::string InlineSvg(const std::string& svg) {
+  const size_t start = svg.find("<svg");
+  return start == std::string::npos ? std::string() : svg.substr(start);
+}
+
+std::string Value(const Json& doc, const char* key) {
+  if (!doc.contains(key) || doc[key].is_null()) return "";
+  const Json& v = doc[key];
+  if (v.is_number()) return FormatNumber(v.get<double>());
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+void AddNumber(ReportJob* job, const std::string& label, const std::string& value) {
+  if (!value.empty()) job->numbers.emplace_back(label, value);
+}
+
+// The values in doc[key] ({"name": value}) written into v by the layout's names; false if any is
+// missing or not a number.
+bool ReadNamed(const Json& doc, const char* key, const Layout& layout, Eigen::VectorXd* v) {
+  if (!doc.contains(key) || !doc[key].is_object()) return false;
+  *v = layout.Defaults();
+  for (int i = 0; i < layout.size(); ++i) {
+    const std::string& name = layout[i].name;
+    if (!doc[key].contains(name) || !doc[key][name].is_number()) return false;
+    (*v)[i] = doc[key][name].get<double>();
+  }
+  return true;
+}
+
+// The animated SVG of the cycle in a find_cycle document; empty (and why in the log) if there is
+// no drawing or the cycle cannot be read back.
+std::string CycleAnimation(const HybridModel& model, const Json& doc,
+                           const SimulatorOptions& simulator) {
+  const ModelDrawing* drawing = FindDrawing(model.name());
+  Eigen::VectorXd y, z, p;
+  if (drawing == nullptr || !ReadNamed(doc, "state", model.continuous_states(), &y) ||
+      !ReadNamed(doc, "discrete_state", model.discrete_states(), &z) ||
+      !ReadNamed(doc, "parameters", model.parameters(), &p)) {
+    Logger().info("study report: no animation of the {} cycle", model.name());
+    return "";
+  }
+  AnimationOptions view;
+  view.fps = kAnimationFps;
+  view.width = 480;
+  view.height = 270;
+  SimulationResult r;
+  const Scene scene = SimulateScene(model, *drawing, y, z, p, kAnimationStrides, simulator, view, &r);
+  return SceneToInlineSvg(scene);
+}
+
+}  // namespace
+
+void WriteStudyReport(const Study& study, const std::string& dir, const Json& summary,
+                      const SimulatorOptions& simulator) {
+  const auto model = BuiltinModels().Create(study.model);
+  Report report;
+  report.title = "Study " + study.name;
+  report.description = study.description;
+  report.status = Value(summary, "status");
+  report.settings.emplace_back("study file", study.file);
+  report.settings.emplace_back("model", study.model + ": " + model->description());
+  for (const auto& [name, value] : study.set) {
+    report.settings.emplace_back("set " + name, FormatNumber(value));
+  }
+  for (const auto& [name, value] : study.init) {
+    report.settings.emplace_back("init " + name, FormatNumber(value));
+  }
+  report.settings.emplace_back("integrator",
+                               std::string(ToString(simulator.method)) + ", rtol " +
+                                   FormatNumber(simulator.rtol) + ", atol " +
+                                   FormatNumber(simulator.atol) + ", t_max " +
+                                   FormatNumber(simulator.t_max));
+  for (const Json& entry : summary["jobs"]) {
+    ReportJob job;
+    job.name = Value(entry, "name");
+    job.kind = Value(entry, "kind");
+    job.status = Value(entry, "status");
+    job.result_status = Value(entry, "result_status");
+    job.message = Value(entry, "message");
+    Json doc;
+    for (const auto& [kind, file] : entry["files"].items()) {
+      const std::string name = file.get<std::string>();
+      job.files.push_back(name);
+      if (kind == "json") doc = Json::parse(ReadText(dir + "/" + name), nullptr, false);
+      if (kind == "svg") {
+        job.figures.push_back({"Branch of " + job.name + ": the gait along the parameter "
+                               "(stable solid, unstable dashed) and its largest multiplier",
+                               InlineSvg(ReadText(dir + "/" + name))});
+      }
+    }
+    if (doc.is_object()) {
+      if (job.kind == "simulate") {
+        AddNumber(&job, "strides", Value(doc, "strides"));
+        AddNumber(&job, "t_final", Value(doc, "t_final"));
+      } else if (job.kind == "find_cycle") {
+        AddNumber(&job, "stride time", Value(doc, "stride_time"));
+        AddNumber(&job, "speed", Value(doc, "speed"));
+        if (doc.contains("floquet") && doc["floquet"].is_object()) {
+          AddNumber(&job, "max |mu|", Value(doc["floquet"], "max_abs"));
+          AddNumber(&job, "stable", Value(doc["floquet"], "stable"));
+        }
+        if (job.status == "ok") {
+          job.figures.push_back({"The limit cycle of " + job.name + ", " +
+                                     std::to_string(kAnimationStrides) +
+                                     " strides at real time (animated SVG)",
+                                 CycleAnimation(*model, doc, simulator)});
+        }
+      } else if (job.kind == "continue") {
+        if (doc.contains("points") && doc["points"].is_array()) {
+          AddNumber(&job, "points", std::to_string(doc["points"].size()));
+        }
+        if (doc.contains("bifurcations") && doc["bifurcations"].is_array()) {
+          for (const Json& b : doc["bifurcations"]) {
+            AddNumber(&job, Value(b, "type") + " at", Value(b, "value"));
+          }
+        }
+      }
+    }
+    report.jobs.push_back(std::move(job));
+  }
+  WriteFileAtomically(dir + "/index.html", ReportHtml(report));
+}
+
+}  // namespace hybridgait::cli
