@@ -18,7 +18,8 @@ if(TARGET hybridgait_cycles)
   list(APPEND _io_layers hybridgait::cycles)
 endif()
 if(TARGET hybridgait_continuation)
-  list(APPEND _io_sources src/branch_output.cc)  # continuation branches: CSV, JSON, SVG
+  # continuation branches (hybridgait/io/branch_output.h): JSON, CSV, SVG
+  list(APPEND _io_sources src/branch_json.cc src/branch_csv.cc src/branch_svg.cc)
   list(APPEND _io_layers hybridgait::continuation)
 endif()
 

@@ -1,0 +1,312 @@
+// The `continue` JSON document of a branch (the resume format): writing and reading it back.
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "hybridgait/core/errors.h"
+#include "hybridgait/io/atomic_file.h"
+#include "hybridgait/io/branch_output.h"
+
+namespace hybridgait {
+
+namespace {
+
+// Json is ordered (io/json.h), so states keep their layout order in the file and after reading it
+// back.
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Json Number(double v) { return JsonNumber(v); }
+
+Json Multipliers(const Eigen::VectorXcd& mu) {
+  Json a = Json::array();
+  for (Eigen::Index i = 0; i < mu.size(); ++i) a.push_back({mu(i).real(), mu(i).imag()});
+  return a;
+}
+
+Json Named(const std::vector<std::string>& names, const Eigen::VectorXd& v) {
+  Json o = Json::object();
+  for (size_t i = 0; i < names.size() && static_cast<Eigen::Index>(i) < v.size(); ++i) {
+    o[names[i]] = Number(v(static_cast<Eigen::Index>(i)));
+  }
+  return o;
+}
+
+Json Vector(const Eigen::VectorXd& v) {
+  Json a = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(Number(v(i)));
+  return a;
+}
+
+[[noreturn]] void Malformed(const std::string& source, const std::string& what) {
+  throw InvalidArgument(source + ": " + what +
+                        "; expected the JSON written by 'hybridgait continue --json' or "
+                        "WriteBranchJson");
+}
+
+const Json& Field(const Json& o, const char* key, const std::string& source,
+                  const std::string& where) {
+  if (!o.is_object() || !o.contains(key)) Malformed(source, "missing field '" + where + key + "'");
+  return o.at(key);
+}
+
+double ReadNumber(const Json& v, const std::string& source, const std::string& where) {
+  if (v.is_null()) return kNaN;
+  if (!v.is_number()) Malformed(source, "field '" + where + "' is not a number");
+  return v.get<double>();
+}
+
+double OptionalNumber(const Json& o, const char* key, double fallback, const std::string& source,
+                      const std::string& where) {
+  if (!o.contains(key)) return fallback;
+  return ReadNumber(o.at(key), source, where + key);
+}
+
+Eigen::VectorXcd ReadMultipliers(const Json& a, const std::string& source, const std::string& where) {
+  if (!a.is_array()) Malformed(source, "field '" + where + "' is not an array of [re, im]");
+  Eigen::VectorXcd mu(static_cast<Eigen::Index>(a.size()));
+  for (size_t i = 0; i < a.size(); ++i) {
+    const Json& c = a[i];
+    if (!c.is_array() || c.size() != 2 || !c[0].is_number() || !c[1].is_number()) {
+      Malformed(source, "field '" + where + "[" + std::to_string(i) + "]' is not [re, im]");
+    }
+    mu(static_cast<Eigen::Index>(i)) = {c[0].get<double>(), c[1].get<double>()};
+  }
+  return mu;
+}
+
+Eigen::VectorXd ReadNamed(const Json& o, const std::vector<std::string>& names,
+                          const std::string& source, const std::string& where) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(names.size()));
+  for (size_t i = 0; i < names.size(); ++i) {
+    v(static_cast<Eigen::Index>(i)) =
+        ReadNumber(Field(o, names[i].c_str(), source, where), source, where + names[i]);
+  }
+  return v;
+}
+
+}  // namespace
+
+BranchDocument MakeBranchDocument(const ContinuationResult& result, const std::string& model,
+                                  const std::map<std::string, double>& parameters) {
+  BranchDocument doc;
+  doc.model = model;
+  doc.parameters = parameters;
+  doc.status = ToString(result.status);
+  doc.message = result.message;
+  doc.counters = result.counters;
+  doc.branch = result.branch;
+  return doc;
+}
+
+std::string BranchToJson(const BranchDocument& doc) { return DumpJson(BranchToJsonDocument(doc)); }
+
+Json BranchToJsonDocument(const BranchDocument& doc) {
+  const Branch& b = doc.branch;
+  Json j;
+  j["model"] = doc.model;
+  j["parameter"] = b.parameter;
+  j["status"] = doc.status;
+  j["message"] = doc.message;
+  Json params = Json::object();
+  for (const auto& [name, value] : doc.parameters) params[name] = Number(value);
+  j["parameters"] = params;
+  j["unknowns"] = b.unknown_names;
+  j["parameter_weight"] = b.parameter_weight;
+  Json points = Json::array();
+  for (const BranchPoint& p : b.points) {
+    Json q;
+    q["value"] = p.parameter;
+    q["state"] = Named(b.state_names, p.data.state);
+    q["unknowns"] = Named(b.unknown_names, p.x);
+    q["stride_time"] = Number(p.data.stride_time);
+    q["speed"] = Number(p.data.speed);
+    q["multipliers"] = Multipliers(p.multipliers);
+    q["max_abs_multiplier"] = Number(p.MaxAbsMultiplier());
+    q["stable"] = p.has_multipliers ? Json(p.stable) : Json(nullptr);
+    q["arclength"] = p.arclength;
+    q["step"] = p.step;
+    q["tangent"] = Vector(p.tangent);
+    q["residual"] = p.residual_norm;
+    q["iterations"] = p.corrector_iterations;
+    points.push_back(std::move(q));
+  }
+  j["points"] = std::move(points);
+  Json bifs = Json::array();
+  for (const Bifurcation& f : b.bifurcations) {
+    Json q;
+    q["type"] = ToString(f.type);
+    q["value"] = f.parameter;
+    q["index"] = f.index;
+    q["located"] = f.located;
+    q["value_low"] = f.parameter_low;
+    q["value_high"] = f.parameter_high;
+    q["arclength"] = f.arclength;
+    q["unknowns"] = Named(b.unknown_names, f.x);
+    q["state"] = Named(b.state_names, f.data.state);
+    q["stride_time"] = Number(f.data.stride_time);
+    q["speed"] = Number(f.data.speed);
+    q["multipliers"] = Multipliers(f.multipliers);
+    bifs.push_back(std::move(q));
+  }
+  j["bifurcations"] = std::move(bifs);
+  const ContinuationCounters& c = doc.counters;
+  j["counters"] = {{"points", c.points},
+                   {"steps_rejected", c.steps_rejected},
+                   {"corrector_iterations", c.corrector_iterations},
+                   {"residual_evaluations", c.residual_evaluations},
+                   {"jacobian_evaluations", c.jacobian_evaluations},
+                   {"location_corrections", c.location_corrections},
+                   {"strides", c.strides}};
+  return j;
+}
+
+BranchDocument BranchFromJson(const std::string& text, const std::string& source) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    Malformed(source, std::string("not valid JSON (") + e.what() + ")");
+  }
+  if (!j.is_object()) Malformed(source, "the document is not a JSON object");
+  BranchDocument doc;
+  Branch& b = doc.branch;
+  auto str = [&](const char* key) -> std::string {
+    const Json& v = Field(j, key, source, "");
+    if (!v.is_string()) Malformed(source, std::string("field '") + key + "' is not a string");
+    return v.get<std::string>();
+  };
+  doc.model = j.contains("model") && j["model"].is_string() ? j["model"].get<std::string>() : "";
+  b.parameter = str("parameter");
+  doc.status = j.contains("status") && j["status"].is_string() ? j["status"].get<std::string>() : "";
+  doc.message =
+      j.contains("message") && j["message"].is_string() ? j["message"].get<std::string>() : "";
+  if (j.contains("parameters")) {
+    const Json& ps = j["parameters"];
+    if (!ps.is_object()) Malformed(source, "field 'parameters' is not an object");
+    for (const auto& [name, value] : ps.items()) {
+      doc.parameters[name] = ReadNumber(value, source, "parameters." + name);
+    }
+  }
+  b.parameter_weight = OptionalNumber(j, "parameter_weight", 1.0, source, "");
+  const Json& points = Field(j, "points", source, "");
+  if (!points.is_array()) Malformed(source, "field 'points' is not an array");
+  // State names from the first point's "state" (ordered as written); unknown names from the
+  // top-level list, or, for a document that has none, the state names.
+  if (!points.empty()) {
+    const Json& state = Field(points[0], "state", source, "points[0].");
+    if (!state.is_object()) Malformed(source, "field 'points[0].state' is not an object");
+    for (const auto& item : state.items()) b.state_names.push_back(item.key());
+  }
+  if (j.contains("unknowns")) {
+    const Json& u = j["unknowns"];
+    if (!u.is_array()) Malformed(source, "field 'unknowns' is not an array of names");
+    for (const Json& name : u) {
+      if (!name.is_string()) Malformed(source, "field 'unknowns' is not an array of names");
+      b.unknown_names.push_back(name.get<std::string>());
+    }
+  } else {
+    b.unknown_names = b.state_names;
+  }
+  for (size_t k = 0; k < points.size(); ++k) {
+    const Json& q = points[k];
+    const std::string where = "points[" + std::to_string(k) + "].";
+    BranchPoint p;
+    p.parameter = ReadNumber(Field(q, "value", source, where), source, where + "value");
+    const Json& state = Field(q, "state", source, where);
+    p.data.state = ReadNamed(state, b.state_names, source, where + "state.");
+    p.x = q.contains("unknowns") ? ReadNamed(q["unknowns"], b.unknown_names, source,
+                                             where + "unknowns.")
+                                 : ReadNamed(state, b.unknown_names, source, where + "state.");
+    p.data.stride_time = OptionalNumber(q, "stride_time", kNaN, source, where);
+    p.data.speed = OptionalNumber(q, "speed", kNaN, source, where);
+    if (q.contains("multipliers")) {
+      p.multipliers = ReadMultipliers(q["multipliers"], source, where + "multipliers");
+    }
+    p.has_multipliers = q.contains("stable") && q["stable"].is_boolean();
+    p.stable = p.has_multipliers && q["stable"].get<bool>();
+    p.arclength = OptionalNumber(q, "arclength", 0.0, source, where);
+    p.step = OptionalNumber(q, "step", 0.0, source, where);
+    p.residual_norm = OptionalNumber(q, "residual", 0.0, source, where);
+    if (q.contains("tangent") && q["tangent"].is_array()) {
+      p.tangent.resize(static_cast<Eigen::Index>(q["tangent"].size()));
+      for (size_t i = 0; i < q["tangent"].size(); ++i) {
+        p.tangent(static_cast<Eigen::Index>(i)) =
+            ReadNumber(q["tangent"][i], source, where + "tangent");
+      }
+    }
+    if (q.contains("iterations") && q["iterations"].is_number_integer()) {
+      p.corrector_iterations = q["iterations"].get<int>();
+    }
+    b.points.push_back(std::move(p));
+  }
+  if (j.contains("bifurcations")) {
+    const Json& bifs = j["bifurcations"];
+    if (!bifs.is_array()) Malformed(source, "field 'bifurcations' is not an array");
+    for (size_t k = 0; k < bifs.size(); ++k) {
+      const Json& q = bifs[k];
+      const std::string where = "bifurcations[" + std::to_string(k) + "].";
+      Bifurcation f;
+      const Json& type = Field(q, "type", source, where);
+      if (!type.is_string()) Malformed(source, "field '" + where + "type' is not a string");
+      try {
+        f.type = BifurcationTypeFromString(type.get<std::string>());
+      } catch (const InvalidArgument& e) {
+        Malformed(source, where + "type: " + e.what());
+      }
+      f.parameter = ReadNumber(Field(q, "value", source, where), source, where + "value");
+      const Json& index = Field(q, "index", source, where);
+      if (!index.is_number_integer()) Malformed(source, "field '" + where + "index' is not an integer");
+      f.index = index.get<int>();
+      f.located = q.contains("located") && q["located"].is_boolean() && q["located"].get<bool>();
+      f.parameter_low = OptionalNumber(q, "value_low", f.parameter, source, where);
+      f.parameter_high = OptionalNumber(q, "value_high", f.parameter, source, where);
+      f.arclength = OptionalNumber(q, "arclength", 0.0, source, where);
+      if (q.contains("unknowns")) {
+        f.x = ReadNamed(q["unknowns"], b.unknown_names, source, where + "unknowns.");
+      }
+      if (q.contains("state") && q["state"].is_object() && !q["state"].empty()) {
+        f.data.state = ReadNamed(q["state"], b.state_names, source, where + "state.");
+      }
+      f.data.stride_time = OptionalNumber(q, "stride_time", kNaN, source, where);
+      f.data.speed = OptionalNumber(q, "speed", kNaN, source, where);
+      if (q.contains("multipliers")) {
+        f.multipliers = ReadMultipliers(q["multipliers"], source, where + "multipliers");
+      }
+      b.bifurcations.push_back(std::move(f));
+    }
+  }
+  if (j.contains("counters") && j["counters"].is_object()) {
+    const Json& c = j["counters"];
+    auto get = [&c](const char* key, long fallback) {
+      return c.contains(key) && c[key].is_number_integer() ? c[key].get<long>() : fallback;
+    };
+    doc.counters.points = get("points", 0);
+    doc.counters.steps_rejected = get("steps_rejected", 0);
+    doc.counters.corrector_iterations = get("corrector_iterations", 0);
+    doc.counters.residual_evaluations = get("residual_evaluations", 0);
+    doc.counters.jacobian_evaluations = get("jacobian_evaluations", 0);
+    doc.counters.location_corrections = get("location_corrections", 0);
+    doc.counters.strides = get("strides", -1);
+  }
+  return doc;
+}
+
+void WriteBranchJson(const std::string& path, const BranchDocument& doc) {
+  WriteFileAtomically(path, BranchToJson(doc));
+}
+
+BranchDocument ReadBranchJson(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InvalidArgument("cannot read branch file '" + path + "': " + std::strerror(errno) +
+                          "; give the JSON written by 'hybridgait continue --json'");
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return BranchFromJson(ss.str(), "'" + path + "'");
+}
+
+}  // namespace hybridgait
