@@ -137,6 +137,9 @@ int Run(const Options& o, const RunControl& control) {
   plot.y = o.plot_y;
   plot.title = m.name() + ": " + (o.plot_y.empty() ? std::string("stride_time") : o.plot_y) +
                " vs " + o.param;
+  // Units on the plot's axes, from the model's layouts (stride_time and speed have none there).
+  if (const auto k = m.parameters().Find(o.param)) plot.x_unit = m.parameters()[*k].unit;
+  if (const auto k = m.continuous_states().Find(o.plot_y)) plot.y_unit = m.continuous_states()[*k].unit;
 
   LimitCycleProblem problem(m, lopt, in.p, in.y0, in.z0);
   if (control.check_only) return kExitSuccess;

@@ -5,7 +5,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)  # study files; Debian ships a CMake config (shared library)
 
 set(_io_sources src/atomic_file.cc src/csv.cc src/json.cc src/assignments.cc src/study.cc
-                 src/report.cc)  # report.cc: the study report page
+                 src/plot.cc src/report.cc)  # the plot style; the study report page
 set(_io_layers hybridgait::core)
 if(TARGET hybridgait_sim)
   list(APPEND _io_sources src/simulation_json.cc)

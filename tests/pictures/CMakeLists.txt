@@ -11,3 +11,6 @@ if(TARGET hybridgait AND TARGET hybridgait_continuation)  # animate and study ar
                              HYBRIDGAIT_STUDIES_DIR="${PROJECT_SOURCE_DIR}/studies")
   add_dependencies(pictures_cli_test hybridgait)
 endif()
+if(TARGET hybridgait_continuation)  # the branch plot
+  hybridgait_add_gtest(plot_test SOURCES plot_test.cc LIBS hybridgait::io)
+endif()

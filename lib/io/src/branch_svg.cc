@@ -8,34 +8,13 @@
 #include "hybridgait/core/errors.h"
 #include "hybridgait/io/atomic_file.h"
 #include "hybridgait/io/branch_output.h"
+#include "hybridgait/io/plot.h"
 
 namespace hybridgait {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// A number for a plot label.
-std::string Fmt(double v, int digits = 6) {
-  if (!std::isfinite(v)) return "";
-  std::ostringstream os;
-  os << std::setprecision(digits) << v;
-  return os.str();
-}
-
-std::string XmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -55,92 +34,13 @@ bool BranchPlotOptions::IsValid(std::string* why) const {
 
 namespace {
 
-// "Nice" tick positions covering [lo, hi] (Heckbert, "Nice numbers for graph labels", Graphics
-// Gems, 1990).
-std::vector<double> NiceTicks(double lo, double hi, int target_count) {
-  const double range = hi - lo;
-  const double raw = range / std::max(1, target_count - 1);
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double r = raw / mag;
-  const double step = (r < 1.5 ? 1 : r < 3 ? 2 : r < 7 ? 5 : 10) * mag;
-  std::vector<double> ticks;
-  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step) {
-    ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
-  }
-  return ticks;
-}
-
-struct Range {
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -std::numeric_limits<double>::infinity();
-  void Add(double v) {
-    if (!std::isfinite(v)) return;
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  void Pad() {
-    if (!std::isfinite(lo)) { lo = 0; hi = 1; }
-    if (hi - lo <= 1e-12 * std::max(1.0, std::abs(hi))) {
-      const double d = std::max(1e-6, 0.05 * std::abs(hi));
-      lo -= d;
-      hi += d;
-    }
-    const double pad = 0.05 * (hi - lo);
-    lo -= pad;
-    hi += pad;
-  }
-};
-
-// One panel: a frame with ticks, labels and a mapping from data to pixels.
-class Panel {
- public:
-  Panel(double left, double top, double width, double height, Range x, Range y)
-      : l_(left), t_(top), w_(width), h_(height), x_(x), y_(y) {}
-  double X(double v) const { return l_ + (v - x_.lo) / (x_.hi - x_.lo) * w_; }
-  double Y(double v) const { return t_ + h_ - (v - y_.lo) / (y_.hi - y_.lo) * h_; }
-
-  void Frame(std::ostringstream& os, const std::string& xlabel, const std::string& ylabel) const {
-    os << "<rect x='" << l_ << "' y='" << t_ << "' width='" << w_ << "' height='" << h_
-       << "' fill='white' stroke='#333'/>\n";
-    for (double v : NiceTicks(x_.lo, x_.hi, 6)) {
-      const double px = X(v);
-      os << "<line x1='" << px << "' y1='" << t_ << "' x2='" << px << "' y2='" << t_ + h_
-         << "' stroke='#e5e5e5'/>\n";
-      os << "<text x='" << px << "' y='" << t_ + h_ + 16 << "' text-anchor='middle'>" << Fmt(v, 6)
-         << "</text>\n";
-    }
-    for (double v : NiceTicks(y_.lo, y_.hi, 6)) {
-      const double py = Y(v);
-      os << "<line x1='" << l_ << "' y1='" << py << "' x2='" << l_ + w_ << "' y2='" << py
-         << "' stroke='#e5e5e5'/>\n";
-      os << "<text x='" << l_ - 6 << "' y='" << py + 4 << "' text-anchor='end'>" << Fmt(v, 6)
-         << "</text>\n";
-    }
-    os << "<text x='" << l_ + w_ / 2 << "' y='" << t_ + h_ + 34 << "' text-anchor='middle'>"
-       << XmlEscape(xlabel) << "</text>\n";
-    os << "<text transform='translate(" << l_ - 58 << ',' << t_ + h_ / 2
-       << ") rotate(-90)' text-anchor='middle'>" << XmlEscape(ylabel) << "</text>\n";
-  }
-
- private:
-  double l_, t_, w_, h_;
-  Range x_, y_;
-};
-
-enum class Style { kStable, kUnstable, kUnknown };
+using plot::Panel;
+using plot::Range;
+using Style = plot::Line;
 
 Style StyleOf(const BranchPoint& p) {
   if (!p.has_multipliers) return Style::kUnknown;
   return p.stable ? Style::kStable : Style::kUnstable;
-}
-
-const char* StrokeOf(Style s) {
-  switch (s) {
-    case Style::kStable: return "stroke='#1f5fbf' stroke-width='2.5'";
-    case Style::kUnstable: return "stroke='#d62728' stroke-width='1.8' stroke-dasharray='6,4'";
-    case Style::kUnknown: return "stroke='#777' stroke-width='1.8'";
-  }
-  return "";
 }
 
 // Line segments through the entries (x, y) with one style per entry: a segment takes the style of
@@ -151,7 +51,7 @@ void DrawStyled(std::ostringstream& os, const Panel& panel, const std::vector<do
                 const std::vector<bool>& is_bif) {
   auto seg = [&](double x0, double y0, double x1, double y1, Style s) {
     os << "<line x1='" << panel.X(x0) << "' y1='" << panel.Y(y0) << "' x2='" << panel.X(x1)
-       << "' y2='" << panel.Y(y1) << "' " << StrokeOf(s) << " stroke-linecap='round'/>\n";
+       << "' y2='" << panel.Y(y1) << "' " << plot::StrokeOf(s) << " stroke-linecap='round'/>\n";
   };
   for (size_t k = 0; k + 1 < xs.size(); ++k) {
     if (!std::isfinite(ys[k]) || !std::isfinite(ys[k + 1])) continue;
@@ -263,25 +163,41 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
   mr.Pad();
 
   const double W = options.width, H = options.height;
-  const double left = 86, right = 24, top = 66, gap = 64, bottom = 70;
+  const double left = 64, right = 14, gap = 18, bottom = 40;
+  const std::string title = options.title.empty()
+                                ? y + " along the " + b.parameter + " branch"
+                                : options.title;
+  // Legend: rows under the title, wrapped to the width; the panels start below it.
+  std::ostringstream legend;
+  plot::Legend key(legend, left, plot::Style::kTitleFont + 22, W - right);
+  if (any_mu) {
+    key.AddLine(Style::kStable, "stable");
+    key.AddLine(Style::kUnstable, "unstable");
+  } else {
+    key.AddLine(Style::kUnknown, "branch (no stability data)");
+  }
+  for (BifurcationType t : {BifurcationType::kFold, BifurcationType::kPeriodDoubling,
+                            BifurcationType::kNeimarkSacker}) {
+    const bool present = std::any_of(b.bifurcations.begin(), b.bifurcations.end(),
+                                     [t](const Bifurcation& f) { return f.type == t; });
+    if (!present) continue;
+    key.AddMarker(std::string(ShortName(t)) + ": " + ToString(t),
+                  [t](std::ostringstream& os, double cx, double cy) { Marker(os, t, cx, cy); });
+  }
+  const double top = key.bottom() + 10;
   const double pw = W - left - right;
   const double ph_total = H - top - gap - bottom;
-  const double ph1 = 0.6 * ph_total, ph2 = 0.4 * ph_total;
+  const double ph1 = 0.62 * ph_total, ph2 = 0.38 * ph_total;
   const Panel p1(left, top, pw, ph1, xr, yr);
   const Panel p2(left, top + ph1 + gap, pw, ph2, xr, mr);
 
   std::ostringstream os;
   os << std::setprecision(6);
-  os << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-     << "' viewBox='0 0 " << W << ' ' << H << "' font-family='sans-serif' font-size='12'>\n";
-  os << "<rect width='100%' height='100%' fill='white'/>\n";
-  const std::string title = options.title.empty()
-                                ? y + " along the " + b.parameter + " branch"
-                                : options.title;
-  os << "<text x='" << W / 2 << "' y='24' text-anchor='middle' font-size='15'>" << XmlEscape(title)
-     << "</text>\n";
-  p1.Frame(os, b.parameter, y);
-  p2.Frame(os, b.parameter, "max |multiplier|");
+  plot::Open(os, W, H, title);
+  os << legend.str();
+  // The top panel shares the x axis with the one below: its x label is written once, at the bottom.
+  p1.Frame(os, "", plot::AxisLabel(y, options.y_unit));
+  p2.Frame(os, plot::AxisLabel(b.parameter, options.x_unit), "max |multiplier|");
   // The drawn curve passes through the located bifurcations: they are inserted between the points
   // by arclength (a fold lies off the chord of its neighbours).
   std::vector<double> cx, cy, cm;
@@ -321,7 +237,9 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
        << "' text-anchor='middle' fill='#777'>no multipliers: the problem gives no stability</text>\n";
   } else {
     os << "<line x1='" << p2.X(xr.lo) << "' y1='" << p2.Y(1) << "' x2='" << p2.X(xr.hi)
-       << "' y2='" << p2.Y(1) << "' stroke='black' stroke-dasharray='2,3'/>\n";
+       << "' y2='" << p2.Y(1) << "' " << plot::StrokeOf(plot::Line::kReference) << "/>\n";
+    os << "<text x='" << p2.X(xr.lo) + 4 << "' y='" << p2.Y(1) - 3
+       << "' fill='#333'>|mu| = 1</text>\n";
     DrawStyled(os, p2, cx, cm, cs, cb);
   }
   for (size_t k = 0; k < xs.size(); ++k) {
@@ -339,39 +257,13 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
       const bool flip = px > left + 0.8 * pw;
       os << "<text x='" << (flip ? px - 9 : px + 9) << "' y='" << p1.Y(yv) - 8
          << "' text-anchor='" << (flip ? "end" : "start") << "'>" << ShortName(f.type) << ' '
-         << Fmt(f.parameter, 6) << "</text>\n";
+         << plot::FormatNumber(f.parameter, 6) << "</text>\n";
     }
     double mv = f.multipliers.size() > 0 ? f.multipliers.cwiseAbs().maxCoeff() : kNaN;
     if (!std::isfinite(mv)) mv = AtArclength(b, mus, f.arclength);
     if (std::isfinite(mv)) Marker(os, f.type, p2.X(f.parameter), p2.Y(mv));
   }
-  // Legend: one row between the title and the top panel.
-  os << "<g font-size='11'>\n";
-  double lx = left;
-  const double ly = 46;
-  auto legend_line = [&](Style s, const std::string& label) {
-    os << "<line x1='" << lx << "' y1='" << ly << "' x2='" << lx + 26 << "' y2='" << ly << "' "
-       << StrokeOf(s) << "/>\n<text x='" << lx + 32 << "' y='" << ly + 4 << "'>" << label
-       << "</text>\n";
-    lx += 44 + 6.5 * static_cast<double>(label.size());
-  };
-  if (any_mu) {
-    legend_line(Style::kStable, "stable");
-    legend_line(Style::kUnstable, "unstable");
-  } else {
-    legend_line(Style::kUnknown, "branch (no stability data)");
-  }
-  for (BifurcationType t : {BifurcationType::kFold, BifurcationType::kPeriodDoubling,
-                            BifurcationType::kNeimarkSacker}) {
-    const bool present = std::any_of(b.bifurcations.begin(), b.bifurcations.end(),
-                                     [t](const Bifurcation& f) { return f.type == t; });
-    if (!present) continue;
-    Marker(os, t, lx + 8, ly);
-    const std::string label = std::string(ShortName(t)) + ": " + ToString(t);
-    os << "<text x='" << lx + 20 << "' y='" << ly + 4 << "'>" << label << "</text>\n";
-    lx += 36 + 6.5 * static_cast<double>(label.size());
-  }
-  os << "</g>\n</svg>\n";
+  os << "</svg>\n";
   return os.str();
 }
 

@@ -2,24 +2,15 @@
 
 #include <sstream>
 
+#include "hybridgait/io/plot.h"
+
 namespace hybridgait {
 
-std::string HtmlEscape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 namespace {
+
+using plot::XmlEscape;
+
+std::string HtmlEscape(const std::string& text) { return XmlEscape(text); }
 
 constexpr const char* kStyle =
     "body{font-family:sans-serif;max-width:60em;margin:1.5em auto;padding:0 1em;color:#222;"

@@ -54,8 +54,10 @@ struct BranchPlotOptions {
   // Empty: stride_time if every point has one, else the first state.
   std::string y;
   std::string title;  // empty: "<y> along the <parameter> branch"
-  int width = 760;    // [px]
-  int height = 680;   // [px], both panels
+  std::string x_unit;  // unit of the parameter, shown as "slope [rad]"; empty: none shown
+  std::string y_unit;  // unit of y
+  int width = 360;    // [px] (plot::Style::kWidth: a paper column)
+  int height = 340;   // [px], both panels
 
   bool IsValid(std::string* why) const;
 };
@@ -63,8 +65,9 @@ struct BranchPlotOptions {
 // Two panels over the parameter: the branch (stable parts solid, unstable dashed, parts without
 // stability information grey) with the bifurcations marked (fold: square, period doubling:
 // triangle, Neimark-Sacker: diamond) and labelled with their parameter value; below, the largest
-// multiplier modulus with the line |mu| = 1. Throws UnknownName if options.y names no quantity,
-// InvalidArgument on an empty branch or invalid options.
+// multiplier modulus with the line |mu| = 1; in the shared plot style (hybridgait/io/plot.h).
+// Throws UnknownName if options.y names no quantity, InvalidArgument on an empty branch or invalid
+// options.
 std::string BranchToSvg(const Branch& branch, const BranchPlotOptions& options = {});
 
 void WriteBranchJson(const std::string& path, const BranchDocument& doc);

@@ -29,9 +29,6 @@ struct Report {
   std::vector<ReportJob> jobs;
 };
 
-// Text with &, <, >, " escaped for HTML.
-std::string HtmlEscape(const std::string& text);
-
 // The page. Each figure's box is a <figure class="plot">; a small inline script (optional: the page
 // reads the same without it) records the boxes' positions in <output id="layout"> as JSON
 // [[x, y, width, height], ...] in CSS pixels, for checks of the rendered page.
