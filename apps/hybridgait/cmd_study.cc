@@ -268,6 +268,7 @@ int Run(const Options& o) {
   std::map<std::string, std::vector<std::string>> end_states;  // job name -> its end state
   std::string status = "ok";
   const std::string prefix = dir + "/";
+  ::unlink((prefix + "index.html").c_str());  // an earlier run's report would describe that run
   for (size_t k = 0; k < s.jobs.size(); ++k) {
     const StudyJob& job = s.jobs[k];
     JobRecord& record = records[k];

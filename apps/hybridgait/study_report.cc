@@ -5,6 +5,7 @@
 
 #include "builtin_models.h"
 #include "drawings.h"
+#include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
 #include "hybridgait/io/animation.h"
 #include "hybridgait/io/atomic_file.h"
@@ -72,9 +73,14 @@ std::string CycleAnimation(const HybridModel& model, const Json& doc,
   view.fps = kAnimationFps;
   view.width = 480;
   view.height = 270;
-  SimulationResult r;
-  const Scene scene = SimulateScene(model, *drawing, y, z, p, kAnimationStrides, simulator, view, &r);
-  return SceneToInlineSvg(scene);
+  try {
+    SimulationResult r;
+    return SceneToInlineSvg(
+        SimulateScene(model, *drawing, y, z, p, kAnimationStrides, simulator, view, &r));
+  } catch (const Error& e) {  // a drawing that cannot be made costs the picture, not the report
+    Logger().warn("study report: no animation of the {} cycle: {}", model.name(), e.what());
+    return "";
+  }
 }
 
 }  // namespace

@@ -21,9 +21,7 @@ static Figure DrawCompassGait(const double* y, const double* /*z*/, const double
   f.Add(FigurePartKind::kBody, bodies[0].position, bodies[0].position, 0.03 * l);
   f.Add(FigurePartKind::kBody, bodies[2].position, bodies[2].position, 0.03 * l);
   f.Add(FigurePartKind::kBody, hip, hip, 0.06 * l);
-  f.has_stance_foot = true;
-  f.stance_foot = feet[0].centre;
-  f.focus = hip;
+  f.Stand(feet[0].centre, hip);
   return f;
 }
 

@@ -28,9 +28,7 @@ static Figure DrawPassiveBiped(const double* y, const double* /*z*/, const doubl
     f.Add(FigurePartKind::kFoot, foot.centre, foot.centre + foot.radius * down, foot.radius);
   }
   f.Add(FigurePartKind::kBody, hip, hip, 0.06 * p[kL0]);
-  f.has_stance_foot = true;
-  f.stance_foot = feet[0].centre - Eigen::Vector2d(0, feet[0].radius);
-  f.focus = hip;
+  f.Stand(feet[0].centre - Eigen::Vector2d(0, feet[0].radius), hip);
   return f;
 }
 

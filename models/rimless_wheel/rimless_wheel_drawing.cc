@@ -22,9 +22,7 @@ static Figure DrawRimlessWheel(const double* y, const double* /*z*/, const doubl
     f.Add(FigurePartKind::kFoot, tip, tip);
   }
   f.Add(FigurePartKind::kBody, hub, hub, 0.1 * l);
-  f.has_stance_foot = true;
-  f.stance_foot = foot;
-  f.focus = hub;
+  f.Stand(foot, hub);
   return f;
 }
 

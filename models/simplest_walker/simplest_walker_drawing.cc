@@ -20,9 +20,7 @@ static Figure DrawSimplestWalker(const double* y, const double* /*z*/, const dou
   f.Add(FigurePartKind::kFoot, foot, foot);
   f.Add(FigurePartKind::kFoot, swing, swing);
   f.Add(FigurePartKind::kBody, hip, hip, 0.08);
-  f.has_stance_foot = true;
-  f.stance_foot = foot;
-  f.focus = hip;
+  f.Stand(foot, hip);
   return f;
 }
 

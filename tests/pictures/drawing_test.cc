@@ -131,6 +131,40 @@ TEST(Scene, FramesAreTheDenseOutputAtTheFrameTimes) {
   EXPECT_EQ(scene.frames.back().stride, 1);
 }
 
+// A figure with every kind of part (a future model's springs and actuators): each becomes its shape.
+Figure EveryPart(const double* y, const double*, const double*) {
+  Figure f;
+  const Eigen::Vector2d hip(0, 1 + 0.1 * y[0]);
+  f.Add(FigurePartKind::kLink, Eigen::Vector2d(0, 0), hip);
+  f.Add(FigurePartKind::kBody, hip, hip + Eigen::Vector2d(0.5, 0), 0.05);
+  f.Add(FigurePartKind::kFoot, Eigen::Vector2d(0, 0.1), Eigen::Vector2d(0, 0), 0.1);
+  f.Add(FigurePartKind::kSpring, Eigen::Vector2d(0.5, 0), hip + Eigen::Vector2d(0.5, 0), 0.05);
+  f.Add(FigurePartKind::kActuator, Eigen::Vector2d(-0.5, 0), hip - Eigen::Vector2d(0.5, 0), 0.05);
+  f.Stand(Eigen::Vector2d(0, 0), hip);
+  return f;
+}
+
+TEST(Scene, DrawsEveryKindOfPart) {
+  Walk w = Simulate("bouncing_ball", 1, 0.1);
+  const ModelDrawing drawing{&EveryPart, nullptr};
+  const Scene scene = BuildScene(*w.model, drawing, w.p, w.r, AnimationOptions{});
+  const SceneFrame& f = scene.frames.front();
+  int zigzags = 0, boxes = 0, arcs = 0, bars = 0;
+  for (const SceneShape& s : f.shapes) {
+    zigzags += s.kind == SceneShape::kPolyline && s.xy.size() == 2 * 17;
+    boxes += s.kind == SceneShape::kPolygon && s.xy.size() == 8 && std::string(s.fill) != "#d9d9d9";
+    arcs += s.kind == SceneShape::kPolyline && s.xy.size() == 2 * 19;
+    bars += s.kind == SceneShape::kPolyline && s.xy.size() == 4 && s.width > 5;
+  }
+  EXPECT_EQ(zigzags, 1);
+  EXPECT_EQ(boxes, 1);
+  EXPECT_EQ(arcs, 1);
+  EXPECT_EQ(bars, 1);
+  std::vector<std::uint8_t> rgb;
+  RasterizeFrame(scene, 0, &rgb);  // every shape rasterizes
+  EXPECT_EQ(rgb.size(), static_cast<size_t>(scene.width) * scene.height * 3);
+}
+
 TEST(Scene, RejectsASimulationWithoutSamples) {
   Walk w = Simulate("compass_gait", 1, 0);
   EXPECT_THROW(BuildScene(*w.model, *FindDrawing("compass_gait"), w.p, w.r, AnimationOptions{}),

@@ -52,6 +52,11 @@ SceneShape Circle(const Eigen::Vector2d& c, double r, double width, const char* 
   return s;
 }
 
+// d turned by a quarter, of unit length (zero for d = 0).
+Eigen::Vector2d UnitNormal(const Eigen::Vector2d& d) {
+  return d.norm() > 0 ? Eigen::Vector2d(-d.y(), d.x()) / d.norm() : Eigen::Vector2d(0, 0);
+}
+
 // The screen shapes of one part; `world` maps drawing-frame points to pixels.
 void AddPart(const FigurePart& part, const Camera& cam, const Eigen::Vector2d& offset,
              std::vector<SceneShape>* out) {
@@ -91,9 +96,7 @@ void AddPart(const FigurePart& part, const Camera& cam, const Eigen::Vector2d& o
       }
       break;
     case FigurePartKind::kSpring: {
-      const Eigen::Vector2d d = b - a;
-      const Eigen::Vector2d n = d.norm() > 0 ? Eigen::Vector2d(-d.y(), d.x()) / d.norm()
-                                             : Eigen::Vector2d(0, 0);
+      const Eigen::Vector2d d = b - a, n = UnitNormal(d);
       const double w = std::max(size, 4.0);
       std::vector<double> xy{a.x(), a.y()};
       constexpr int kTurns = 8;
@@ -107,9 +110,7 @@ void AddPart(const FigurePart& part, const Camera& cam, const Eigen::Vector2d& o
       break;
     }
     case FigurePartKind::kActuator: {
-      const Eigen::Vector2d d = b - a;
-      const Eigen::Vector2d n = d.norm() > 0 ? Eigen::Vector2d(-d.y(), d.x()) / d.norm()
-                                             : Eigen::Vector2d(0, 0);
+      const Eigen::Vector2d d = b - a, n = UnitNormal(d);
       const double w = std::max(size, 4.0);
       SceneShape box;
       box.kind = SceneShape::kPolygon;

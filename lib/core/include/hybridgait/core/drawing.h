@@ -40,6 +40,12 @@ struct Figure {
   // The point the camera follows (the hip or main body).
   Eigen::Vector2d focus = Eigen::Vector2d::Zero();
 
+  // The figure stands on `foot` (on y = 0); the camera follows `focus`.
+  void Stand(const Eigen::Vector2d& foot, const Eigen::Vector2d& camera_focus) {
+    has_stance_foot = true;
+    stance_foot = foot;
+    focus = camera_focus;
+  }
   void Add(FigurePartKind kind, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
            double size = 0) {
     parts.push_back({kind, a, b, size});
