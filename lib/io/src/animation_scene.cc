@@ -57,11 +57,14 @@ Eigen::Vector2d UnitNormal(const Eigen::Vector2d& d) {
   return d.norm() > 0 ? Eigen::Vector2d(-d.y(), d.x()) / d.norm() : Eigen::Vector2d(0, 0);
 }
 
-// The screen shapes of one part; `world` maps drawing-frame points to pixels.
+// The screen shapes of one part; `cam` maps drawing-frame points to pixels.
 void AddPart(const FigurePart& part, const Camera& cam, const Eigen::Vector2d& offset,
              std::vector<SceneShape>* out) {
   const Eigen::Vector2d a = cam(part.a + offset), b = cam(part.b + offset);
   const double size = part.size * cam.scale;
+  // Springs and actuators: along d, half-width w across it (at least 4 px, to stay visible).
+  const Eigen::Vector2d d = b - a, n = UnitNormal(d);
+  const double w = std::max(size, 4.0);
   switch (part.kind) {
     case FigurePartKind::kLink:
       out->push_back(Polyline({a.x(), a.y(), b.x(), b.y()}, 3, kInk));
@@ -96,8 +99,6 @@ void AddPart(const FigurePart& part, const Camera& cam, const Eigen::Vector2d& o
       }
       break;
     case FigurePartKind::kSpring: {
-      const Eigen::Vector2d d = b - a, n = UnitNormal(d);
-      const double w = std::max(size, 4.0);
       std::vector<double> xy{a.x(), a.y()};
       constexpr int kTurns = 8;
       for (int k = 1; k < 2 * kTurns; ++k) {
@@ -110,8 +111,6 @@ void AddPart(const FigurePart& part, const Camera& cam, const Eigen::Vector2d& o
       break;
     }
     case FigurePartKind::kActuator: {
-      const Eigen::Vector2d d = b - a, n = UnitNormal(d);
-      const double w = std::max(size, 4.0);
       SceneShape box;
       box.kind = SceneShape::kPolygon;
       const Eigen::Vector2d c0 = a + n * w, c1 = b + n * w, c2 = b - n * w, c3 = a - n * w;

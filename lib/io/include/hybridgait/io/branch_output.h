@@ -1,5 +1,5 @@
 // Writing and reading continuation branches: CSV (one row per point), the JSON document of the
-// `hybridgait continue` contract (DESIGN.md), which is also the resume format, and an SVG plot.
+// `hybridgait continue` contract (README.md, `continue`), which is also the resume format, and an SVG plot.
 //
 // Every Write* function writes atomically (WriteFileAtomically: temporary file in the same
 // directory, fsync, rename), so a reader never sees a half-written file; they throw InvalidArgument
@@ -28,7 +28,7 @@ struct BranchDocument {
 BranchDocument MakeBranchDocument(const ContinuationResult& result, const std::string& model = "",
                                   const std::map<std::string, double>& parameters = {});
 
-// The `continue` JSON (DESIGN.md):
+// The `continue` JSON (README.md, `continue`):
 // {"model", "parameter", "status", "message", "parameters": {...}, "unknowns": [names],
 //  "parameter_weight", "points": [{"value", "state": {name: value}, "unknowns": {name: value},
 //  "stride_time", "speed", "multipliers": [[re, im], ...], "max_abs_multiplier", "stable",
