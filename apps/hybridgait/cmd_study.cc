@@ -23,6 +23,7 @@
 #include "hybridgait/core/log.h"
 #include "hybridgait/io/atomic_file.h"
 #include "hybridgait/io/study.h"
+#include "study_report.h"
 
 namespace hybridgait::cli::cmd_study {
 namespace {
@@ -330,6 +331,7 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
     for (const std::string& ext : OutputExtensions(job)) CheckWritablePath(prefix + job.name + ext);
   }
   written->push_back(prefix + "summary.json");
+  ::unlink((prefix + "index.html").c_str());  // an earlier run's report would describe that run
   for (size_t k = 0; k < s.jobs.size(); ++k) {
     const StudyJob& job = s.jobs[k];
     JobRecord& record = records[k];
@@ -383,6 +385,7 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
   }
   const Json summary = SummaryJson(s, dir, records, status);
   WriteFileAtomically(prefix + "summary.json", DumpJson(summary));
+  WriteStudyReport(s, dir, summary, ResolveIntegratorFlags(StudyIntegrator(s), SimulatorOptions{}));
   if (o.json) {
     PrintJson(summary);
   } else {

@@ -4,10 +4,13 @@
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)  # study files; Debian ships a CMake config (shared library)
 
-set(_io_sources src/atomic_file.cc src/csv.cc src/json.cc src/assignments.cc src/study.cc)
+set(_io_sources src/atomic_file.cc src/csv.cc src/json.cc src/assignments.cc src/study.cc
+                 src/plot.cc src/report.cc)  # the plot style; the study report page
 set(_io_layers hybridgait::core)
 if(TARGET hybridgait_sim)
   list(APPEND _io_sources src/simulation_json.cc)
+  # animations of a gait: scene, SVG / HTML / RGB frames, ffmpeg encoding
+  list(APPEND _io_sources src/animation_scene.cc src/animation_output.cc src/animation_write.cc)
   list(APPEND _io_layers hybridgait::sim)
 endif()
 if(TARGET hybridgait_cycles)
@@ -19,7 +22,8 @@ if(TARGET hybridgait_optimize)
   list(APPEND _io_layers hybridgait::optimize)
 endif()
 if(TARGET hybridgait_continuation)
-  list(APPEND _io_sources src/branch_output.cc)  # continuation branches: CSV, JSON, SVG
+  # continuation branches (hybridgait/io/branch_output.h): JSON, CSV, SVG
+  list(APPEND _io_sources src/branch_json.cc src/branch_csv.cc src/branch_svg.cc)
   list(APPEND _io_layers hybridgait::continuation)
 endif()
 
