@@ -30,7 +30,7 @@ struct Options {
 
 constexpr long kMaxFrames = 100000;
 
-int Run(const Options& o) {
+int Run(const Options& o, const RunControl& control) {
   // Every input is checked before anything is computed or written.
   const ModelInputs in = ResolveModelInputs(o.model);
   const HybridModel& m = *in.model;
@@ -49,6 +49,7 @@ int Run(const Options& o) {
                                   " (a model's drawing goes in models/" + m.name() + "/" +
                                   m.name() + "_drawing.cc, see models/drawings.h)");
   const SimulatorOptions sim = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
+  if (control.check_only) return kExitSuccess;
 
   Eigen::VectorXd y0 = in.y0, z0 = in.z0, p = in.p;
   if (o.from_cycle) {
@@ -96,7 +97,7 @@ void Register(CLI::App& parent, CommandList& commands) {
   CLI::App* app = commands.Add(parent, "animate",
                                "Render the gait as a stick figure walking down the slope: .svg, "
                                ".html, .gif or .mp4",
-                               [o] { return Run(*o); });
+                               [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
   app->add_option("--strides", o->strides, "Number of strides (default 4)")->type_name("N");
   app->add_flag("--from-cycle", o->from_cycle,

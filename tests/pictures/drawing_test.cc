@@ -81,7 +81,11 @@ TEST_P(WalkerDrawing, NewStanceFootIsWhereTheSwingFootStruck) {
   for (int k = 0; k < w.r.events.size(); ++k) {
     const Eigen::VectorXd ym = w.r.events.y_minus(k), zm = w.r.events.z_minus(k);
     const Eigen::VectorXd yp = w.r.events.y_plus(k), zp = w.r.events.z_plus(k);
-    const double shift = *w.model->StrideLength(ym.data(), zm.data(), w.p.data());
+    const StrideEnds ends{ym.data(), zm.data(), ym.data(), zm.data(), yp.data(), zp.data(),
+                          w.p.data(), 0.0};
+    std::vector<double> out(static_cast<size_t>(w.model->num_outputs()));
+    w.model->StrideOutputs(ends, out.data());
+    const double shift = out[static_cast<size_t>(w.model->OutputIndex("step_length"))];
     const Figure before = d.draw(ym.data(), zm.data(), w.p.data());
     const Figure after = d.draw(yp.data(), zp.data(), w.p.data());
     const Eigen::Vector2d struck = after.stance_foot + Eigen::Vector2d(shift, 0);

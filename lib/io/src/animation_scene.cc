@@ -158,6 +158,11 @@ Scene BuildScene(const HybridModel& model, const ModelDrawing& drawing,
     double since_event;
   };
   std::vector<Pending> frames;
+  int step_output = -1;
+  for (int i = 0; i < model.num_outputs(); ++i) {
+    if (model.outputs()[static_cast<size_t>(i)].name == "step_length") step_output = i;
+  }
+  Eigen::VectorXd outputs;
   Eigen::Vector2d offset(0, 0);
   int next_event = 0, strides = 0;
   double last_event = -std::numeric_limits<double>::infinity();
@@ -170,8 +175,15 @@ Scene BuildScene(const HybridModel& model, const ModelDrawing& drawing,
       if (drawing.frame_shift != nullptr) {
         offset += drawing.frame_shift(e.event, ym.data(), zm.data(), p.data());
       } else if (e.ends_stride) {
-        const std::optional<double> length = model.StrideLength(ym.data(), zm.data(), p.data());
-        if (length) offset.x() += *length;
+        // The walker's step length output (computed from the state before the stride end).
+        if (step_output >= 0) {
+          const Eigen::VectorXd yp = r.events.y_plus(next_event), zp = r.events.z_plus(next_event);
+          const StrideEnds ends{ym.data(), zm.data(), ym.data(), zm.data(), yp.data(), zp.data(),
+                                p.data(), 0.0};
+          outputs.setZero(model.num_outputs());
+          model.StrideOutputs(ends, outputs.data());
+          offset.x() += outputs[step_output];
+        }
       }
       if (e.ends_stride) ++strides;
       last_event = e.time;
