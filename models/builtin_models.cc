@@ -15,9 +15,9 @@ const ModelRegistry& BuiltinModels() {
     r.Register("bouncing_ball", MakeBouncingBall);
     r.Register("rimless_wheel", MakeRimlessWheel);
     r.Register("simplest_walker", MakeSimplestWalker);
-    r.Register("passive_biped", [] { return std::make_unique<PassiveBiped>(); });
-    r.Register("compass_gait", [] { return std::make_unique<CompassGait>(); });
-    r.Register("bounding_quadruped", [] { return std::make_unique<BoundingQuadruped>(); });
+    r.Register("passive_biped", MakePassiveBiped);
+    r.Register("compass_gait", MakeCompassGait);
+    r.Register("bounding_quadruped", MakeBoundingQuadruped);
     return r;
   }();
   return registry;

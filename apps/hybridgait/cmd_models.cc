@@ -1,5 +1,6 @@
 // hybridgait models [NAME...] [--json]: the built-in models with their states, parameters
 // (defaults, units, descriptions), events and Poincare section.
+#include <cmath>
 #include <iostream>
 
 #include "builtin_models.h"
@@ -28,7 +29,9 @@ void PrintLayout(const Layout& layout, const std::string& title) {
   std::cout << "\n";
   std::vector<std::vector<std::string>> rows;
   for (const Variable& v : layout.variables()) {
-    rows.push_back({v.name, "[" + v.unit + "]", FormatNumber(v.default_value), v.description});
+    const bool bounded = !std::isinf(v.lower) || !std::isinf(v.upper);
+    rows.push_back({v.name, "[" + v.unit + "]", FormatNumber(v.default_value),
+                    v.description + (bounded ? "; range " + v.RangeText() : "")});
   }
   std::cout << FormatTable(rows, 4);
 }
@@ -51,7 +54,13 @@ void PrintModel(const HybridModel& m) {
   const SectionSpec& s = m.section();
   std::cout << "  section: " << (s.description.empty() ? "-" : s.description) << "\n";
   std::cout << "    free: " << Join(s.free) << "; periodic: " << Join(s.periodic)
-            << "; dependent: " << Join(s.dependent) << "\n";
+            << "; dependent: " << Join(s.dependent)
+            << (s.fixed.empty() ? "" : "; fixed: " + Join(s.fixed)) << "\n";
+  std::cout << "  stride outputs:";
+  for (const OutputSpec& out : m.outputs()) {
+    std::cout << " " << out.name << " [" << out.unit << "]";
+  }
+  std::cout << "\n";
   std::cout << "  default state: "
             << FormatNamedValues(m.continuous_states(), m.DefaultContinuousState()) << "\n";
 }

@@ -161,4 +161,6 @@ void BoundingQuadruped::StrideOutputs(const StrideEnds& s, double* values) const
   values[3] = s.y_end[kPosWork] - s.y_start[kPosWork];  // positive_work
 }
 
+std::unique_ptr<HybridModel> MakeBoundingQuadruped() { return std::make_unique<BoundingQuadruped>(); }
+
 }  // namespace hybridgait

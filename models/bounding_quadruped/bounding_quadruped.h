@@ -27,6 +27,7 @@
 
 #include <array>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
@@ -344,5 +345,9 @@ class BoundingQuadruped final : public ModelImpl<BoundingQuadruped, 16, 9> {
   FourierExcitation excitation_;
   Body body_;
 };
+
+// The model with default options, for the registry (defined in bounding_quadruped.cc, so that the Jet
+// instantiations of the model are compiled once, there).
+std::unique_ptr<HybridModel> MakeBoundingQuadruped();
 
 }  // namespace hybridgait

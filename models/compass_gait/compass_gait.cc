@@ -73,4 +73,6 @@ double CompassGait::StrideLength(const double* y_minus, const double* /*z_minus*
   return stance_.ContactPosition(q, p, 1)[0] - stance_.ContactPosition(q, p, 0)[0];
 }
 
+std::unique_ptr<HybridModel> MakeCompassGait() { return std::make_unique<CompassGait>(); }
+
 }  // namespace hybridgait

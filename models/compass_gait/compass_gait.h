@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cmath>
+#include <memory>
 
 #include <Eigen/Core>
 
@@ -180,5 +181,9 @@ class CompassGait final : public ModelImpl<CompassGait, 4, 1> {
   Stance stance_;
   Floating floating_;
 };
+
+// The model with default options, for the registry (defined in compass_gait.cc, so that the Jet
+// instantiations of the model are compiled once, there).
+std::unique_ptr<HybridModel> MakeCompassGait();
 
 }  // namespace hybridgait

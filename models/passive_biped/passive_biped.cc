@@ -99,4 +99,6 @@ double PassiveBiped::StrideLength(const double* y_minus, const double* /*z_minus
   return StanceMechanism::Hip(gamma, e, p)[0] - StanceMechanism::Hip(gamma_plus, e_plus, p)[0];
 }
 
+std::unique_ptr<HybridModel> MakePassiveBiped() { return std::make_unique<PassiveBiped>(); }
+
 }  // namespace hybridgait

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
@@ -206,5 +207,9 @@ class PassiveBiped final : public ModelImpl<PassiveBiped, 4, 1> {
   Stance stance_;
   Floating floating_;
 };
+
+// The model with default options, for the registry (defined in passive_biped.cc, so that the Jet
+// instantiations of the model are compiled once, there).
+std::unique_ptr<HybridModel> MakePassiveBiped();
 
 }  // namespace hybridgait

@@ -1,6 +1,6 @@
 // Per-model costs, for every model in BuiltinModels(): one flow-map call (double), one flow
 // Jacobian through ceres::Jet, and one stride through the simulator at the default tolerances
-// (rtol 1e-10, atol 1e-12) from the model's default state. Run:
+// (rtol 1e-10, atol 1e-12) from the model's default state, with CVODE Adams and with dopri5. Run:
 //   models_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <string>
 
@@ -44,9 +44,11 @@ void FlowJacobian(benchmark::State& state, const std::string& name) {
   }
 }
 
-void Stride(benchmark::State& state, const std::string& name) {
+void Stride(benchmark::State& state, const std::string& name, IntegratorMethod method) {
   Setup s(name);
-  Simulator sim(*s.model);
+  SimulatorOptions options;
+  options.method = method;
+  Simulator sim(*s.model, options);
   SimulationResult result;
   for (auto _ : state) {
     sim.Simulate(s.y, s.z, s.p, 1, &result);
@@ -64,8 +66,13 @@ int main(int argc, char** argv) {
   for (const std::string& name : hybridgait::BuiltinModels().Names()) {
     benchmark::RegisterBenchmark(("FlowMap/" + name).c_str(), hybridgait::FlowMap, name);
     benchmark::RegisterBenchmark(("FlowJacobian/" + name).c_str(), hybridgait::FlowJacobian, name);
-    benchmark::RegisterBenchmark(("Stride/" + name).c_str(), hybridgait::Stride, name)
-        ->Unit(benchmark::kMicrosecond);
+    for (const auto method : {hybridgait::IntegratorMethod::kAdams,
+                              hybridgait::IntegratorMethod::kDopri5}) {
+      benchmark::RegisterBenchmark(
+          ("Stride/" + name + "/" + hybridgait::ToString(method)).c_str(), hybridgait::Stride,
+          name, method)
+          ->Unit(benchmark::kMicrosecond);
+    }
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

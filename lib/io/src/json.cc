@@ -37,6 +37,7 @@ Json LayoutToJson(const Layout& layout) {
     entry["unit"] = v.unit;
     entry["default"] = std::isfinite(v.default_value) ? Json(v.default_value) : Json(nullptr);
     entry["description"] = v.description;
+    if (!std::isinf(v.lower) || !std::isinf(v.upper)) entry["range"] = v.RangeText();
     out.push_back(std::move(entry));
   }
   return out;
@@ -65,7 +66,17 @@ Json ModelToJson(const HybridModel& model) {
   out["section"] = {{"free", s.free},
                     {"periodic", s.periodic},
                     {"dependent", s.dependent},
+                    {"fixed", s.fixed},
                     {"description", s.description}};
+  Json outputs = Json::array();
+  for (const OutputSpec& o : model.outputs()) {
+    Json entry{{"name", o.name}, {"unit", o.unit}, {"description", o.description}};
+    if (o.combine == OutputSpec::Combine::kRatio) {
+      entry["ratio"] = {o.numerator, o.denominator};
+    }
+    outputs.push_back(std::move(entry));
+  }
+  out["outputs"] = std::move(outputs);
   out["default_state"] = NamedValues(model.continuous_states(), model.DefaultContinuousState());
   out["default_discrete_state"] =
       NamedValues(model.discrete_states(), model.DefaultDiscreteState());
