@@ -15,6 +15,7 @@ add_library(hybridgait_models
   simplest_walker/simplest_walker_drawing.cc
   passive_biped/passive_biped_drawing.cc
   compass_gait/compass_gait_drawing.cc
+  bounding_quadruped/bounding_quadruped_drawing.cc
 )
 add_library(hybridgait::models ALIAS hybridgait_models)
 set_target_properties(hybridgait_models PROPERTIES EXPORT_NAME models OUTPUT_NAME hybridgait_models)

@@ -7,6 +7,7 @@ namespace hybridgait {
 
 // Defined in models/<name>/<name>_drawing.cc.
 ModelDrawing BouncingBallDrawing();
+ModelDrawing BoundingQuadrupedDrawing();
 ModelDrawing CompassGaitDrawing();
 ModelDrawing PassiveBipedDrawing();
 ModelDrawing RimlessWheelDrawing();
@@ -17,6 +18,7 @@ namespace {
 const std::map<std::string, ModelDrawing>& Table() {
   static const std::map<std::string, ModelDrawing> table{
       {"bouncing_ball", BouncingBallDrawing()},
+      {"bounding_quadruped", BoundingQuadrupedDrawing()},
       {"compass_gait", CompassGaitDrawing()},
       {"passive_biped", PassiveBipedDrawing()},
       {"rimless_wheel", RimlessWheelDrawing()},

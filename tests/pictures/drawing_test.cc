@@ -37,13 +37,30 @@ Walk Simulate(const std::string& name, int strides, double interval) {
 TEST(Drawings, EveryBuiltinModelHasOne) {
   const std::vector<std::string> names = DrawnModels();
   const std::set<std::string> drawn(names.begin(), names.end());
-  for (const char* name :
-       {"bouncing_ball", "compass_gait", "passive_biped", "rimless_wheel", "simplest_walker"}) {
+  for (const std::string& name : BuiltinModels().Names()) {
     EXPECT_TRUE(drawn.count(name)) << name;
     ASSERT_NE(FindDrawing(name), nullptr) << name;
     EXPECT_NE(FindDrawing(name)->draw, nullptr) << name;
   }
   EXPECT_EQ(FindDrawing("no_such_model"), nullptr);
+}
+
+// The quadruped: a foot in stance is drawn where its contact point is, on the ground; the figure
+// has the body, both legs with actuator and spring, and both feet.
+TEST(Drawings, QuadrupedStanceFootOnTheGround) {
+  const Walk w = Simulate("bounding_quadruped", 1, 0.01);
+  ASSERT_TRUE(w.r.ok()) << w.r.message;
+  const ModelDrawing& d = *FindDrawing("bounding_quadruped");
+  int stance = 0;
+  for (int i = 0; i < w.r.samples.size(); ++i) {
+    const Eigen::VectorXd y = w.r.samples.y(i), z = w.r.samples.z(i);
+    const Figure f = d.draw(y.data(), z.data(), w.p.data());
+    EXPECT_EQ(f.parts.size(), 9u);
+    if (!f.has_stance_foot) continue;
+    ++stance;
+    EXPECT_NEAR(f.stance_foot.y(), 0.0, 1e-8) << "t = " << w.r.samples.t(i);
+  }
+  EXPECT_GT(stance, 50);
 }
 
 class WalkerDrawing : public ::testing::TestWithParam<const char*> {};

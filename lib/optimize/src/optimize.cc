@@ -26,62 +26,32 @@ constexpr AlgorithmName kAlgorithms[] = {
     {OptimizeAlgorithm::kSlsqp, "slsqp"},           {OptimizeAlgorithm::kAuglag, "auglag"},
 };
 
-const char* ResultName(nlopt_result r) {
-  switch (r) {
-    case NLOPT_SUCCESS:
-      return "SUCCESS";
-    case NLOPT_STOPVAL_REACHED:
-      return "STOPVAL_REACHED";
-    case NLOPT_FTOL_REACHED:
-      return "FTOL_REACHED";
-    case NLOPT_XTOL_REACHED:
-      return "XTOL_REACHED";
-    case NLOPT_MAXEVAL_REACHED:
-      return "MAXEVAL_REACHED";
-    case NLOPT_MAXTIME_REACHED:
-      return "MAXTIME_REACHED";
-    case NLOPT_FAILURE:
-      return "FAILURE";
-    case NLOPT_INVALID_ARGS:
-      return "INVALID_ARGS";
-    case NLOPT_OUT_OF_MEMORY:
-      return "OUT_OF_MEMORY";
-    case NLOPT_ROUNDOFF_LIMITED:
-      return "ROUNDOFF_LIMITED";
-    case NLOPT_FORCED_STOP:
-      return "FORCED_STOP";
-    default:
-      return "UNKNOWN";
+struct ResultText {
+  nlopt_result code;
+  const char* name;
+  const char* meaning;
+};
+constexpr ResultText kResults[] = {
+    {NLOPT_SUCCESS, "SUCCESS", "success"},
+    {NLOPT_STOPVAL_REACHED, "STOPVAL_REACHED", "the objective reached the stop value"},
+    {NLOPT_FTOL_REACHED, "FTOL_REACHED", "the objective changed less than its tolerance"},
+    {NLOPT_XTOL_REACHED, "XTOL_REACHED",
+     "the parameters changed less than the relative tolerance"},
+    {NLOPT_MAXEVAL_REACHED, "MAXEVAL_REACHED", "the evaluation budget (--max-evals) was used up"},
+    {NLOPT_MAXTIME_REACHED, "MAXTIME_REACHED", "the time limit was reached"},
+    {NLOPT_FAILURE, "FAILURE", "generic failure of the algorithm"},
+    {NLOPT_INVALID_ARGS, "INVALID_ARGS", "invalid arguments (bounds or tolerances)"},
+    {NLOPT_OUT_OF_MEMORY, "OUT_OF_MEMORY", "out of memory"},
+    {NLOPT_ROUNDOFF_LIMITED, "ROUNDOFF_LIMITED",
+     "halted by roundoff errors, near the best attainable point"},
+    {NLOPT_FORCED_STOP, "FORCED_STOP", "stopped by an internal error of an evaluation"},
+};
+const ResultText& Describe(nlopt_result r) {
+  static constexpr ResultText kUnknown{NLOPT_FAILURE, "UNKNOWN", "unknown result"};
+  for (const ResultText& t : kResults) {
+    if (t.code == r) return t;
   }
-}
-
-const char* ResultMeaning(nlopt_result r) {
-  switch (r) {
-    case NLOPT_SUCCESS:
-      return "success";
-    case NLOPT_STOPVAL_REACHED:
-      return "the objective reached the stop value";
-    case NLOPT_FTOL_REACHED:
-      return "the objective changed less than its tolerance";
-    case NLOPT_XTOL_REACHED:
-      return "the parameters changed less than the relative tolerance";
-    case NLOPT_MAXEVAL_REACHED:
-      return "the evaluation budget (--max-evals) was used up";
-    case NLOPT_MAXTIME_REACHED:
-      return "the time limit was reached";
-    case NLOPT_FAILURE:
-      return "generic failure of the algorithm";
-    case NLOPT_INVALID_ARGS:
-      return "invalid arguments (bounds or tolerances)";
-    case NLOPT_OUT_OF_MEMORY:
-      return "out of memory";
-    case NLOPT_ROUNDOFF_LIMITED:
-      return "halted by roundoff errors, near the best attainable point";
-    case NLOPT_FORCED_STOP:
-      return "stopped by an internal error of an evaluation";
-    default:
-      return "unknown result";
-  }
+  return kUnknown;
 }
 
 nlopt_algorithm ToNlopt(OptimizeAlgorithm a) {
@@ -537,8 +507,8 @@ OptimizeResult Optimize(const HybridModel& model, const Eigen::Ref<const Eigen::
   double fval = kNaN;
   const nlopt_result code = nlopt_optimize(opt.opt, x.data(), &fval);
   result.nlopt_result = static_cast<int>(code);
-  result.nlopt_result_name = ResultName(code);
-  result.nlopt_result_meaning = ResultMeaning(code);
+  result.nlopt_result_name = Describe(code).name;
+  result.nlopt_result_meaning = Describe(code).meaning;
   result.evaluations = run.evaluations();
   result.rejected = run.rejected();
   if (!cb.error.empty()) {
