@@ -22,3 +22,11 @@ if(TARGET hybridgait)
     target_compile_definitions(cli_test PRIVATE HYBRIDGAIT_CLI_HAS_FIND_CYCLE)
   endif()
 endif()
+
+# GCC 12's libstdc++ <regex> trips a false -Wmaybe-uninitialized with the sanitizers' flags (inside
+# std::function in regex_automaton.h, seen in hardening_test.cc); the tests' own code is unaffected.
+foreach(t cli_test study_test)
+  if(TARGET ${t} AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${t} PRIVATE -Wno-maybe-uninitialized)
+  endif()
+endforeach()
