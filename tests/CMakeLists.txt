@@ -10,6 +10,17 @@ function(hybridgait_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+# hybridgait_regex_tests(<target>...): GCC 12's libstdc++ <regex> trips a false
+# -Wmaybe-uninitialized with the sanitizers' flags (inside std::function in regex_automaton.h);
+# the tests' own code is unaffected, so the warning is off for targets that use <regex>.
+function(hybridgait_regex_tests)
+  foreach(t IN LISTS ARGN)
+    if(TARGET ${t} AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${t} PRIVATE -Wno-maybe-uninitialized)
+    endif()
+  endforeach()
+endfunction()
+
 # Allocation counting for tests that prove a hot path allocates nothing.
 add_library(hybridgait_test_alloc_counter STATIC support/alloc_counter.cc)
 target_include_directories(hybridgait_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)

@@ -23,10 +23,4 @@ if(TARGET hybridgait)
   endif()
 endif()
 
-# GCC 12's libstdc++ <regex> trips a false -Wmaybe-uninitialized with the sanitizers' flags (inside
-# std::function in regex_automaton.h, seen in hardening_test.cc); the tests' own code is unaffected.
-foreach(t cli_test study_test)
-  if(TARGET ${t} AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(${t} PRIVATE -Wno-maybe-uninitialized)
-  endif()
-endforeach()
+hybridgait_regex_tests(cli_test study_test)

@@ -14,10 +14,4 @@ endif()
 if(TARGET hybridgait_continuation)  # the branch plot
   hybridgait_add_gtest(plot_test SOURCES plot_test.cc LIBS hybridgait::io)
 endif()
-# GCC 12's libstdc++ <regex> trips a false -Wmaybe-uninitialized under -O2 with the sanitizers
-# (inside std::function in regex_automaton.h); the tests' own code is unaffected.
-foreach(t plot_test pictures_cli_test)
-  if(TARGET ${t} AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(${t} PRIVATE -Wno-maybe-uninitialized)
-  endif()
-endforeach()
+hybridgait_regex_tests(plot_test pictures_cli_test)
