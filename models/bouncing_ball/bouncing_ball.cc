@@ -7,6 +7,10 @@
 #include "hybridgait/core/errors.h"
 
 namespace hybridgait {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
 BouncingBall::BouncingBall()
     : ModelImpl("bouncing_ball",
                 "point mass bouncing on a rigid floor with coefficient of restitution e; "
@@ -15,20 +19,12 @@ BouncingBall::BouncingBall()
                                             {"v", "m/s", 0.0, "upward velocity"}}),
                 Layout("discrete state", {}),
                 Layout("parameter",
-                       {{"g", "m/s^2", kDefaultG, "gravitational acceleration, > 0"},
-                        {"e", "1", kDefaultE, "coefficient of restitution, in [0, 1]"}}),
+                       {Bounded({"g", "m/s^2", kDefaultG, "gravitational acceleration"}, 0,
+                                kInf, true),
+                        Bounded({"e", "1", kDefaultE, "coefficient of restitution"}, 0, 1)}),
                 {{"impact", Direction::kFalling, 0,
                   "ball hits the floor: h falls through zero; v+ = -e v-, one bounce ends"}},
                 SectionSpec{{"v"}, {"v"}, {"h"}, "just after impact: h = 0"}) {}
-
-void BouncingBall::CheckParameters(const double* p) const {
-  HybridModel::CheckParameters(p);
-  Require(p[kG] > 0, "parameter 'g' of model bouncing_ball is " + NumberForMessage(p[kG], 10) +
-                         " m/s^2; gravity must be > 0; set e.g. g=9.81");
-  Require(p[kE] >= 0 && p[kE] <= 1,
-          "parameter 'e' of model bouncing_ball is " + NumberForMessage(p[kE], 10) +
-              "; the coefficient of restitution must lie in [0, 1]; set e.g. e=0.8");
-}
 
 std::optional<double> BouncingBall::MechanicalEnergy(const double* y, const double* /*z*/,
                                                      const double* p) const {

@@ -29,7 +29,6 @@ class BouncingBall final : public ModelImpl<BouncingBall, 2, 1> {
   BouncingBall();
 
   // Rejects non-finite values, g <= 0 and e outside [0, 1].
-  void CheckParameters(const double* p) const override;
 
   template <typename T>
   void Flow(double /*t*/, const T* y, const double* /*z*/, const double* p, T* dydt) const {

@@ -1,7 +1,7 @@
 #include "compass_gait/compass_gait.h"
 
 #include <cmath>
-#include <sstream>
+#include <limits>
 
 #include "hybridgait/core/errors.h"
 
@@ -10,6 +10,7 @@ namespace hybridgait {
 namespace {
 
 constexpr double kDefaultSlope = 0.0525;  // rad
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
@@ -26,12 +27,14 @@ CompassGait::CompassGait()
                   {"dtheta_st", "rad/s", 0.4, "rate of theta_st"},
                   {"dtheta_sw", "rad/s", -2.0, "rate of theta_sw"}}),
           Layout("discrete state", {}),
-          Layout("parameter", {{"m", "kg", 5.0, "point mass on each leg"},
-                               {"mh", "kg", 10.0, "point mass at the hip"},
-                               {"a", "m", 0.5, "foot to leg mass"},
-                               {"b", "m", 0.5, "leg mass to hip"},
-                               {"g", "m/s^2", 9.81, "gravity"},
-                               {"slope", "rad", kDefaultSlope, "ground inclination, + downhill"}}),
+          Layout("parameter",
+                 {Bounded({"m", "kg", 5.0, "point mass on each leg"}, 0, kInf, true),
+                  Bounded({"mh", "kg", 10.0, "point mass at the hip"}, 0, kInf),
+                  Bounded({"a", "m", 0.5, "foot to leg mass"}, 0, kInf, true),
+                  Bounded({"b", "m", 0.5, "leg mass to hip"}, 0, kInf, true),
+                  Bounded({"g", "m/s^2", 9.81, "gravity"}, 0, kInf, true),
+                  Bounded({"slope", "rad", kDefaultSlope, "ground inclination, + downhill"},
+                          -M_PI / 2, M_PI / 2, true, true)}),
           {{"heelstrike", Direction::kRising, 0,
             "theta_st + theta_sw rises through 0 with the swing leg in front (theta_st > "
             "theta_sw): swing foot on the ground; plastic impact, legs swap; ends the stride"}},
@@ -40,23 +43,6 @@ CompassGait::CompassGait()
            {},
            "just after heelstrike (post-impact states satisfy theta_sw = -theta_st)"},
           WalkerOutputs("m", "m/s")) {}
-
-void CompassGait::CheckParameters(const double* p) const {
-  using namespace compass_gait;
-  HybridModel::CheckParameters(p);
-  auto fail = [&](const char* name, double value, const char* range) {
-    std::ostringstream s;
-    s << "parameter " << name << " = " << value << " of model compass_gait is out of range; use "
-      << range;
-    throw InvalidArgument(s.str());
-  };
-  if (!(p[kM] > 0)) fail("m", p[kM], "m > 0 kg");
-  if (!(p[kMh] >= 0)) fail("mh", p[kMh], "mh >= 0 kg");
-  if (!(p[kA] > 0)) fail("a", p[kA], "a > 0 m");
-  if (!(p[kB] > 0)) fail("b", p[kB], "b > 0 m");
-  if (!(p[kG] > 0)) fail("g", p[kG], "g > 0 m/s^2");
-  if (!(std::fabs(p[kSlope]) < M_PI / 2)) fail("slope", p[kSlope], "|slope| < pi/2 rad");
-}
 
 std::optional<double> CompassGait::MechanicalEnergy(const double* y, const double* /*z*/,
                                                     const double* p) const {

@@ -119,7 +119,6 @@ class CompassGait final : public ModelImpl<CompassGait, 4, 1> {
 
   CompassGait();
 
-  void CheckParameters(const double* p) const override;
   std::optional<double> MechanicalEnergy(const double* y, const double* z,
                                          const double* p) const override;
   // Distance between the feet along the slope at heelstrike [m].

@@ -10,6 +10,7 @@ namespace hybridgait {
 namespace {
 
 constexpr double kHalfPi = 1.5707963267948966;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double DefaultRate() {
   const double p[] = {RimlessWheel::kDefaultSlope, RimlessWheel::kDefaultAlpha,
@@ -31,11 +32,12 @@ RimlessWheel::RimlessWheel()
           Layout("discrete state", {}),
           Layout("parameter",
                  {{"slope", "rad", kDefaultSlope, "ground slope (gamma), positive downhill"},
-                  {"alpha", "rad", kDefaultAlpha,
-                   "half the angle between spokes, in (0, pi/2)"},
-                  {"g", "m/s^2", kDefaultG, "gravitational acceleration, > 0"},
-                  {"l", "m", kDefaultL, "spoke length, > 0"},
-                  {"m", "kg", kDefaultM, "hub mass, > 0"}}),
+                  Bounded({"alpha", "rad", kDefaultAlpha,
+                           "half the angle between spokes (pi/8: 8 spokes)"},
+                          0, kHalfPi, true, true),
+                  Bounded({"g", "m/s^2", kDefaultG, "gravitational acceleration"}, 0, kInf, true),
+                  Bounded({"l", "m", kDefaultL, "spoke length"}, 0, kInf, true),
+                  Bounded({"m", "kg", kDefaultM, "hub mass"}, 0, kInf, true)}),
           {{"touchdown", Direction::kRising, 0,
             "next spoke hits the slope: theta rises through slope + alpha; plastic collision, the "
             "stride ends"}},
@@ -44,20 +46,6 @@ RimlessWheel::RimlessWheel()
                       {"theta"},
                       "just after touchdown: theta = slope - alpha"},
           WalkerOutputs("m", "m/s")) {}
-
-void RimlessWheel::CheckParameters(const double* p) const {
-  HybridModel::CheckParameters(p);
-  Require(p[kAlpha] > 0 && p[kAlpha] < kHalfPi,
-          "parameter 'alpha' of model rimless_wheel is " + NumberForMessage(p[kAlpha], 10) +
-              " rad; it is half the angle between spokes and must lie in (0, pi/2) = (0, " +
-              NumberForMessage(kHalfPi, 10) + "); set e.g. alpha=0.3927 (pi/8, 8 spokes)");
-  Require(p[kL] > 0, "parameter 'l' of model rimless_wheel is " + NumberForMessage(p[kL], 10) +
-                         " m; the spoke length must be > 0; set e.g. l=1");
-  Require(p[kG] > 0, "parameter 'g' of model rimless_wheel is " + NumberForMessage(p[kG], 10) +
-                         " m/s^2; gravity must be > 0; set e.g. g=9.8");
-  Require(p[kM] > 0, "parameter 'm' of model rimless_wheel is " + NumberForMessage(p[kM], 10) +
-                         " kg; the hub mass must be > 0; set e.g. m=1");
-}
 
 std::optional<double> RimlessWheel::MechanicalEnergy(const double* y, const double* /*z*/,
                                                      const double* p) const {

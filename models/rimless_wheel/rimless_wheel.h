@@ -36,7 +36,6 @@ class RimlessWheel final : public ModelImpl<RimlessWheel, 2, 1> {
   RimlessWheel();
 
   // Rejects non-finite values, alpha outside (0, pi/2), and non-positive g, l or m.
-  void CheckParameters(const double* p) const override;
 
   // Inverted pendulum about the stance foot: theta'' = (g/l) sin(theta).
   template <typename T>

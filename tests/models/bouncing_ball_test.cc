@@ -94,7 +94,7 @@ TEST(BouncingBall, RejectsParametersOutsideTheDomainWithTheRangeAndAFix) {
   }
   const double no_gravity[2] = {0.0, 0.8};
   EXPECT_THAT([&] { m.CheckParameters(no_gravity); },
-              ThrowsMessage<InvalidArgument>(AllOf(HasSubstr("parameter 'g'"), HasSubstr("> 0"))));
+              ThrowsMessage<InvalidArgument>(AllOf(HasSubstr("parameter 'g'"), HasSubstr("(0, inf)"))));
 }
 
 }  // namespace

@@ -140,15 +140,15 @@ TEST(RimlessWheel, RejectsParametersOutsideTheDomainWithTheRangeAndAFix) {
     EXPECT_THAT([&] { model.CheckParameters(with(W::kAlpha, alpha).data()); },
                 ThrowsMessage<InvalidArgument>(AllOf(HasSubstr("parameter 'alpha'"),
                                                      HasSubstr("rimless_wheel"),
-                                                     HasSubstr("(0, pi/2)"), HasSubstr("set"))));
+                                                     HasSubstr("(0, 1.570796327)"), HasSubstr("set e.g. alpha="))));
   }
   EXPECT_THAT([&] { model.CheckParameters(with(W::kL, 0.0).data()); },
-              ThrowsMessage<InvalidArgument>(AllOf(HasSubstr("parameter 'l'"), HasSubstr("> 0"))));
+              ThrowsMessage<InvalidArgument>(AllOf(HasSubstr("parameter 'l'"), HasSubstr("(0, inf)"))));
   EXPECT_THAT([&] { model.CheckParameters(with(W::kG, -9.8).data()); },
               ThrowsMessage<InvalidArgument>(AllOf(HasSubstr("parameter 'g'"), HasSubstr("-9.8"),
-                                                   HasSubstr("> 0"))));
+                                                   HasSubstr("(0, inf)"))));
   EXPECT_THAT([&] { model.CheckParameters(with(W::kM, 0.0).data()); },
-              ThrowsMessage<InvalidArgument>(AllOf(HasSubstr("parameter 'm'"), HasSubstr("> 0"))));
+              ThrowsMessage<InvalidArgument>(AllOf(HasSubstr("parameter 'm'"), HasSubstr("(0, inf)"))));
   EXPECT_THAT([&] { model.CheckParameters(with(W::kSlope, std::nan("")).data()); },
               ThrowsMessage<InvalidArgument>(HasSubstr("'slope'")));
 }

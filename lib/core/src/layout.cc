@@ -9,14 +9,16 @@ namespace hybridgait {
 
 bool Variable::InBounds(double v, std::string* why) const {
   const bool ok = (lower_open ? v > lower : v >= lower) && (upper_open ? v < upper : v <= upper);
-  if (!ok && why) *why = "'" + name + "' = " + NumberForMessage(v) + " is out of range " + RangeText();
+  if (!ok && why) {
+    *why = "'" + name + "' = " + NumberForMessage(v, 10) + " is out of range " + RangeText();
+  }
   return ok;
 }
 
 std::string Variable::RangeText() const {
   if (std::isinf(lower) && std::isinf(upper)) return "any value";
   auto end = [](double b) {
-    return std::isinf(b) ? std::string(b < 0 ? "-inf" : "inf") : NumberForMessage(b);
+    return std::isinf(b) ? std::string(b < 0 ? "-inf" : "inf") : NumberForMessage(b, 10);
   };
   return std::string(lower_open || std::isinf(lower) ? "(" : "[") + end(lower) + ", " +
          end(upper) + (upper_open || std::isinf(upper) ? ")" : "]");

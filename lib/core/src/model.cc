@@ -111,7 +111,9 @@ void HybridModel::CheckParameters(const double* p) const {
     }
     std::string why;
     if (!p_layout_[i].InBounds(p[i], &why)) {
-      throw InvalidArgument("parameter " + why + " of model " + name_ + "; give a value in range");
+      const Variable& v = p_layout_[i];
+      throw InvalidArgument("parameter " + why + " for model " + name_ + "; set e.g. " + v.name +
+                            "=" + NumberForMessage(v.default_value, 10) + " (the default)");
     }
   }
 }
