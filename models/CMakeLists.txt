@@ -8,6 +8,7 @@ add_library(hybridgait_models
   passive_biped/passive_biped.cc
   compass_gait/compass_gait.cc
   bounding_quadruped/bounding_quadruped.cc
+  actuated_biped/actuated_biped.cc
   # pictures (hybridgait/core/drawing.h), one per model, named in drawings.cc
   drawings.cc
   bouncing_ball/bouncing_ball_drawing.cc
@@ -16,6 +17,7 @@ add_library(hybridgait_models
   passive_biped/passive_biped_drawing.cc
   compass_gait/compass_gait_drawing.cc
   bounding_quadruped/bounding_quadruped_drawing.cc
+  actuated_biped/actuated_biped_drawing.cc
 )
 add_library(hybridgait::models ALIAS hybridgait_models)
 set_target_properties(hybridgait_models PROPERTIES EXPORT_NAME models OUTPUT_NAME hybridgait_models)

@@ -1,5 +1,6 @@
 #include "builtin_models.h"
 
+#include "actuated_biped/actuated_biped.h"
 #include "bouncing_ball/bouncing_ball.h"
 #include "bounding_quadruped/bounding_quadruped.h"
 #include "compass_gait/compass_gait.h"
@@ -18,6 +19,7 @@ const ModelRegistry& BuiltinModels() {
     r.Register("passive_biped", MakePassiveBiped);
     r.Register("compass_gait", MakeCompassGait);
     r.Register("bounding_quadruped", MakeBoundingQuadruped);
+    r.Register("actuated_biped", MakeActuatedBiped);
     return r;
   }();
   return registry;

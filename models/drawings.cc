@@ -6,6 +6,7 @@
 namespace hybridgait {
 
 // Defined in models/<name>/<name>_drawing.cc.
+ModelDrawing ActuatedBipedDrawing();
 ModelDrawing BouncingBallDrawing();
 ModelDrawing BoundingQuadrupedDrawing();
 ModelDrawing CompassGaitDrawing();
@@ -17,6 +18,7 @@ namespace {
 
 const std::map<std::string, ModelDrawing>& Table() {
   static const std::map<std::string, ModelDrawing> table{
+      {"actuated_biped", ActuatedBipedDrawing()},
       {"bouncing_ball", BouncingBallDrawing()},
       {"bounding_quadruped", BoundingQuadrupedDrawing()},
       {"compass_gait", CompassGaitDrawing()},

@@ -1,6 +1,7 @@
 #include "passive_biped/passive_biped.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "hybridgait/core/errors.h"
@@ -17,17 +18,34 @@ Layout States() {
                  {"dalpha", "rad/sqrt(l_0/g)", 0.5, "rate of alpha"}});
 }
 
-Layout Parameters() {
-  return Layout("parameter",
-                {{"slope", "rad", M_PI / 180, "ground inclination, positive downhill"},
-                 {"l_0", "l_0", 1.0, "leg length, hip to the foot arc"},
-                 {"m1", "m_0", 0.2, "mass of the main body (point mass at the hip)"},
-                 {"m2", "m_0", 0.4, "mass of each leg"},
-                 {"l2x", "l_0", 0.5, "hip to leg CoG, along the leg axis"},
-                 {"l2y", "l_0", 0.0, "hip to leg CoG, perpendicular to the leg"},
-                 {"rFoot", "l_0", 0.5, "foot radius"},
-                 {"j2", "m_0*l_0^2", 0.002, "inertia of each leg about its CoG"}});
+}  // namespace
+
+std::vector<Variable> passive_biped::ParameterVariables(double slope_default) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // rFoot <= l_0 couples two parameters: PassiveBiped::CheckParameters checks it.
+  return {Bounded({"slope", "rad", slope_default, "ground inclination, positive downhill"},
+                  -M_PI / 2, M_PI / 2, true, true),
+          Bounded({"l_0", "l_0", 1.0, "leg length, hip to the foot arc"}, 0, kInf, true),
+          Bounded({"m1", "m_0", 0.2, "mass of the main body (point mass at the hip)"}, 0, kInf),
+          Bounded({"m2", "m_0", 0.4, "mass of each leg"}, 0, kInf, true),
+          {"l2x", "l_0", 0.5, "hip to leg CoG, along the leg axis"},
+          {"l2y", "l_0", 0.0, "hip to leg CoG, perpendicular to the leg"},
+          Bounded({"rFoot", "l_0", 0.5, "foot radius"}, 0, kInf),
+          Bounded({"j2", "m_0*l_0^2", 0.002, "inertia of each leg about its CoG"}, 0, kInf)};
 }
+
+void passive_biped::CheckFootRadius(const std::string& model, const double* p) {
+  if (!(p[kRFoot] <= p[kL0])) {
+    std::ostringstream s;
+    s << "parameter rFoot = " << p[kRFoot] << " of model " << model
+      << " is out of range; use 0 <= rFoot <= l_0 (l_0 = " << p[kL0] << ")";
+    throw InvalidArgument(s.str());
+  }
+}
+
+namespace {
+
+Layout Parameters() { return Layout("parameter", passive_biped::ParameterVariables(M_PI / 180)); }
 
 }  // namespace
 
@@ -66,20 +84,8 @@ PassiveBiped::PassiveBiped(PassiveBipedOptions options)
       options_(Checked(options)) {}
 
 void PassiveBiped::CheckParameters(const double* p) const {
-  using namespace passive_biped;
-  HybridModel::CheckParameters(p);
-  auto fail = [&](const char* name, double value, const char* range) {
-    std::ostringstream s;
-    s << "parameter " << name << " = " << value << " of model passive_biped is out of range; "
-      << "use " << range;
-    throw InvalidArgument(s.str());
-  };
-  if (!(std::fabs(p[kSlope]) < M_PI / 2)) fail("slope", p[kSlope], "|slope| < pi/2 rad");
-  if (!(p[kL0] > 0)) fail("l_0", p[kL0], "l_0 > 0");
-  if (!(p[kM1] >= 0)) fail("m1", p[kM1], "m1 >= 0");
-  if (!(p[kM2] > 0)) fail("m2", p[kM2], "m2 > 0");
-  if (!(p[kRFoot] >= 0 && p[kRFoot] <= p[kL0])) fail("rFoot", p[kRFoot], "0 <= rFoot <= l_0");
-  if (!(p[kJ2] >= 0)) fail("j2", p[kJ2], "j2 >= 0");
+  HybridModel::CheckParameters(p);  // finiteness and the layout's ranges
+  passive_biped::CheckFootRadius(name(), p);
 }
 
 std::optional<double> PassiveBiped::MechanicalEnergy(const double* y, const double* /*z*/,

@@ -13,9 +13,11 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/drawing.h"
 #include "hybridgait/core/model_impl.h"
 #include "hybridgait/multibody/multibody.h"
 
@@ -62,6 +64,12 @@ void EvaluateGeometry(const S& gamma, const S& alpha, HipFn hip, const double* p
   multibody::DownAxes(theta_sw, &e_sw, &n_sw);
   Geometry<S>(hip(e_st), gamma, theta_sw, e_st, n_st, e_sw, n_sw, p, bodies, contacts);
 }
+
+// The parameter layout (ranges included) with the given default slope; shared with the actuated
+// variant (models/actuated_biped), whose parameters start with these.
+std::vector<Variable> ParameterVariables(double slope_default);
+// The one range that couples two parameters, rFoot <= l_0; throws InvalidArgument naming `model`.
+void CheckFootRadius(const std::string& model, const double* p);
 
 inline void Inertias(const double* p, multibody::BodyInertia* b) {
   b[0] = {p[kM1], 0.0};
@@ -207,6 +215,10 @@ class PassiveBiped final : public ModelImpl<PassiveBiped, 4, 1> {
   Stance stance_;
   Floating floating_;
 };
+
+// The biped's picture at state y (its first four states) and parameters p (its first eight), for
+// this model's drawing and the actuated variant's (defined in passive_biped_drawing.cc).
+Figure PassiveBipedFigure(const double* y, const double* p);
 
 // The model with default options, for the registry (defined in passive_biped.cc, so that the Jet
 // instantiations of the model are compiled once, there).

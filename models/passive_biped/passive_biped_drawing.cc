@@ -9,7 +9,7 @@
 
 namespace hybridgait {
 
-static Figure DrawPassiveBiped(const double* y, const double* /*z*/, const double* p) {
+Figure PassiveBipedFigure(const double* y, const double* p) {
   using namespace passive_biped;
   const double gamma = y[kGamma], alpha = y[kAlpha];
   multibody::Pose<double> bodies[3];
@@ -30,6 +30,10 @@ static Figure DrawPassiveBiped(const double* y, const double* /*z*/, const doubl
   f.Add(FigurePartKind::kBody, hip, hip, 0.06 * p[kL0]);
   f.Stand(feet[0].centre - Eigen::Vector2d(0, feet[0].radius), hip);
   return f;
+}
+
+static Figure DrawPassiveBiped(const double* y, const double* /*z*/, const double* p) {
+  return PassiveBipedFigure(y, p);
 }
 
 ModelDrawing PassiveBipedDrawing() { return {&DrawPassiveBiped, nullptr}; }

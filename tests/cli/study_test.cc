@@ -690,6 +690,28 @@ TEST_F(StudyCli, CompassGaitStudyRunsAndItsCycleIsWhereTheWalkSettled) {
     EXPECT_NEAR(walk["final_state"][name].get<double>(), value.get<double>(), 1e-3) << name;
   }
 }
+
+// The actuated biped's level-ground study, run in full (about a second): the gait and a branch
+// in hip_offset that starts at it, stable throughout, stride time falling with the torque.
+TEST_F(StudyCli, ActuatedBipedLevelStudyFollowsTheGaitInTheTorque) {
+  const Output o = Run({"study", std::string(HYBRIDGAIT_STUDIES_DIR) + "/actuated_biped_level.toml",
+                        "--out", "ab", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err << o.out;
+  const Json cycle = ParseJson(ReadText(dir_ + "/ab/cycle.json"));
+  const Json branch = ParseJson(ReadText(dir_ + "/ab/offset_branch.json"));
+  EXPECT_TRUE(cycle["converged"].get<bool>());
+  EXPECT_NEAR(cycle["outputs"]["COT"].get<double>(), 0.0196533, 1e-6);
+  const Json& points = branch["points"];
+  ASSERT_GE(points.size(), 3u);
+  EXPECT_NEAR(points[0]["value"].get<double>(), 0.012, 1e-12);
+  EXPECT_NEAR(points[points.size() - 1]["value"].get<double>(), 0.008, 1e-9);
+  for (size_t i = 0; i < points.size(); ++i) {
+    EXPECT_TRUE(points[i]["stable"].get<bool>()) << i;
+    if (i > 0) {
+      EXPECT_LT(points[i]["stride_time"].get<double>(), points[i - 1]["stride_time"].get<double>());
+    }
+  }
+}
 #endif  // HYBRIDGAIT_CLI_PATH
 
 }  // namespace

@@ -19,8 +19,9 @@ if(TARGET hybridgait_sim)
     LIBS hybridgait::models hybridgait::sim)
 endif()
 if(TARGET hybridgait_cycles)
-  hybridgait_add_gtest(quadruped_sim_test
-    SOURCES quadruped_sim_test.cc
+  # The actuated models through the simulator, stride map and cycles layer.
+  hybridgait_add_gtest(actuated_models_test
+    SOURCES quadruped_sim_test.cc actuated_biped_test.cc
     LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
   hybridgait_add_gtest(walkers_cycles_test
     SOURCES walkers_cycles_test.cc

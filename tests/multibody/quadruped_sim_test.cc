@@ -13,6 +13,7 @@
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/poincare/stride_map.h"
 #include "hybridgait/sim/simulator.h"
+#include "../support/ledger_model.h"
 
 namespace hybridgait {
 namespace {
@@ -129,72 +130,28 @@ TEST(QuadrupedStride, CostOfTransportConvergesWithTheTolerance) {
   EXPECT_NEAR(d_stop[2], d_stop[3], 4e-4);
 }
 
-// The quadruped with two more states that integrate the signed actuator power sum F_i du_i and
+// The quadruped with two ledger states that integrate the signed actuator power sum F_i du_i and
 // the damper dissipation sum b_i (du_i - dq_i)^2, for the energy balance.
-class EnergyLedger final : public HybridModel {
- public:
-  explicit EnergyLedger(const BoundingQuadruped& q)
-      : HybridModel("energy_ledger", "quadruped + work and dissipation integrals", States(q), q.discrete_states(),
-                    q.parameters(), q.events(), {}),
-        q_(q) {}
-  static Layout States(const BoundingQuadruped& q) {
-    std::vector<Variable> v = q.continuous_states().variables();
-    v.push_back({"work", "1", 0, "signed actuator work"});
-    v.push_back({"dissipation", "1", 0, "damper dissipation"});
-    return Layout("continuous state", v);
-  }
-  void FlowMap(double t, const double* y, const double* z, const double* p,
-               double* dydt) const override {
-    q_.FlowMap(t, y, z, p, dydt);
-    BoundingQuadruped::FlowTerms<double> f;
-    q_.Terms(y, z, p, &f);
-    const double b[4] = {HipDamping(p), LegDamping(p), HipDamping(p), LegDamping(p)};
-    const int joint[4] = {3, 4, 5, 6};
-    dydt[16] = dydt[17] = 0;
-    for (int a = 0; a < 4; ++a) {
-      const double du = f.u[2 * a + 1], slip = du - f.dq[joint[a]];
-      dydt[16] += f.force[a] * du;
-      dydt[17] += b[a] * slip * slip;
-    }
-  }
-  void EventFunctions(double t, const double* y, const double* z, const double* p,
-                      double* g) const override {
-    q_.EventFunctions(t, y, z, p, g);
-  }
-  bool EventActive(int e, double t, const double* y, const double* z,
-                   const double* p) const override {
-    return q_.EventActive(e, t, y, z, p);
-  }
-  bool JumpMap(int e, double t, const double* ym, const double* zm, const double* p, double* yp,
-               double* zp) const override {
-    const double w = ym[16], d = ym[17];
-    const bool ends = q_.JumpMap(e, t, ym, zm, p, yp, zp);
-    yp[16] = w;
-    yp[17] = d;
-    return ends;
-  }
-  void CompleteSection(const double* in, const double*, const double*, double* out) const override {
-    for (int i = 0; i < ny(); ++i) out[i] = in[i];
-  }
-  // Not needed by the simulator.
-  void FlowJacobian(double, const double*, const double*, const double*, double*,
-                    double*) const override {}
-  void EventGradient(int, double, const double*, const double*, const double*, double*,
-                     double*) const override {}
-  bool JumpJacobian(int, double, const double*, const double*, const double*, double*, double*,
-                    double*) const override {
-    return false;
-  }
-  void CompleteSectionJacobian(const double*, const double*, const double*, double*,
-                               double*) const override {}
-
- private:
-  const BoundingQuadruped& q_;
-};
+LedgerModel EnergyLedger(const BoundingQuadruped& q) {
+  return LedgerModel(q, {"work", "dissipation"},
+                     [&q](double, const double* y, const double* z, const double* p, double* r) {
+                       BoundingQuadruped::FlowTerms<double> f;
+                       q.Terms(y, z, p, &f);
+                       const double b[4] = {HipDamping(p), LegDamping(p), HipDamping(p),
+                                            LegDamping(p)};
+                       const int joint[4] = {3, 4, 5, 6};
+                       r[0] = r[1] = 0;
+                       for (int a = 0; a < 4; ++a) {
+                         const double du = f.u[2 * a + 1], slip = du - f.dq[joint[a]];
+                         r[0] += f.force[a] * du;
+                         r[1] += b[a] * slip * slip;
+                       }
+                     });
+}
 
 TEST(QuadrupedStride, EnergyBalancesOverAStride) {
   const BoundingQuadruped q;
-  const EnergyLedger ledger(q);
+  const LedgerModel ledger = EnergyLedger(q);
   Vec y0 = Vec::Zero(18);
   y0.head(16) = q.DefaultContinuousState();
   const Vec z0 = q.DefaultDiscreteState(), p = q.DefaultParameters();

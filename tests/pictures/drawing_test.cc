@@ -94,12 +94,20 @@ TEST_P(WalkerDrawing, NewStanceFootIsWhereTheSwingFootStruck) {
   ASSERT_TRUE(w.r.ok()) << w.r.message;
   const ModelDrawing& d = *FindDrawing(GetParam());
   ASSERT_EQ(d.frame_shift, nullptr);
-  ASSERT_EQ(w.r.events.size(), 3);
+  // The stride's start: the initial state, then the state after the previous stride end.
+  Eigen::VectorXd y0 = w.model->DefaultContinuousState(), z0 = w.model->DefaultDiscreteState();
+  double t0 = 0;
+  int strides = 0;
   for (int k = 0; k < w.r.events.size(); ++k) {
+    if (!w.r.events[k].ends_stride) continue;  // e.g. the actuated biped's power_hip
+    ++strides;
     const Eigen::VectorXd ym = w.r.events.y_minus(k), zm = w.r.events.z_minus(k);
     const Eigen::VectorXd yp = w.r.events.y_plus(k), zp = w.r.events.z_plus(k);
-    const StrideEnds ends{ym.data(), zm.data(), ym.data(), zm.data(), yp.data(), zp.data(),
-                          w.p.data(), 0.0};
+    const StrideEnds ends{y0.data(), z0.data(), ym.data(), zm.data(), yp.data(), zp.data(),
+                          w.p.data(), w.r.events[k].time - t0};
+    y0 = yp;
+    z0 = zp;
+    t0 = w.r.events[k].time;
     std::vector<double> out(static_cast<size_t>(w.model->num_outputs()));
     w.model->StrideOutputs(ends, out.data());
     const double shift = out[static_cast<size_t>(w.model->OutputIndex("step_length"))];
@@ -116,11 +124,12 @@ TEST_P(WalkerDrawing, NewStanceFootIsWhereTheSwingFootStruck) {
     // And the figure's focus (hip) is continuous through the jump.
     EXPECT_LT((before.focus - (after.focus + Eigen::Vector2d(shift, 0))).norm(), 1e-8);
   }
+  EXPECT_EQ(strides, 3);
 }
 
 INSTANTIATE_TEST_SUITE_P(Walkers, WalkerDrawing,
                          ::testing::Values("simplest_walker", "rimless_wheel", "passive_biped",
-                                           "compass_gait"));
+                                           "actuated_biped", "compass_gait"));
 
 TEST(Scene, FramesAreTheDenseOutputAtTheFrameTimes) {
   const double fps = 40;

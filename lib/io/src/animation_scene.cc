@@ -163,6 +163,10 @@ Scene BuildScene(const HybridModel& model, const ModelDrawing& drawing,
     if (model.outputs()[static_cast<size_t>(i)].name == "step_length") step_output = i;
   }
   Eigen::VectorXd outputs;
+  // The start of the current stride (the initial state, then the state after each stride end).
+  Eigen::VectorXd start_y = r.samples.size() > 0 ? Eigen::VectorXd(r.samples.y(0)) : Eigen::VectorXd(),
+                  start_z = r.samples.size() > 0 ? Eigen::VectorXd(r.samples.z(0)) : Eigen::VectorXd();
+  double start_t = r.samples.size() > 0 ? r.samples.t(0) : 0.0;
   Eigen::Vector2d offset(0, 0);
   int next_event = 0, strides = 0;
   double last_event = -std::numeric_limits<double>::infinity();
@@ -175,17 +179,22 @@ Scene BuildScene(const HybridModel& model, const ModelDrawing& drawing,
       if (drawing.frame_shift != nullptr) {
         offset += drawing.frame_shift(e.event, ym.data(), zm.data(), p.data());
       } else if (e.ends_stride) {
-        // The walker's step length output (computed from the state before the stride end).
+        // The walker's step length output of the stride that ends here.
         if (step_output >= 0) {
           const Eigen::VectorXd yp = r.events.y_plus(next_event), zp = r.events.z_plus(next_event);
-          const StrideEnds ends{ym.data(), zm.data(), ym.data(), zm.data(), yp.data(), zp.data(),
-                                p.data(), 0.0};
+          const StrideEnds ends{start_y.data(), start_z.data(), ym.data(), zm.data(), yp.data(),
+                                zp.data(), p.data(), e.time - start_t};
           outputs.setZero(model.num_outputs());
           model.StrideOutputs(ends, outputs.data());
           offset.x() += outputs[step_output];
         }
       }
-      if (e.ends_stride) ++strides;
+      if (e.ends_stride) {
+        ++strides;
+        start_y = r.events.y_plus(next_event);
+        start_z = r.events.z_plus(next_event);
+        start_t = e.time;
+      }
       last_event = e.time;
       ++next_event;
     }
