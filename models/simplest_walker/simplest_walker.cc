@@ -27,7 +27,8 @@ SimplestWalker::SimplestWalker()
                   {"dphi", "rad/sqrt(l/g)", DefaultDPhi(), "inter-leg angular rate"}}),
           Layout("discrete state", {}),
           Layout("parameter",
-                 {{"slope", "rad", kDefaultSlope, "ground slope (gamma), positive downhill"}}),
+                 {Bounded({"slope", "rad", kDefaultSlope, "ground slope (gamma), positive downhill"},
+                          -M_PI / 2, M_PI / 2, true, true)}),
           {{"heelstrike", Direction::kRising, 0,
             "swing foot hits the ground: phi - 2 theta rises through zero with theta < 0 "
             "(mid-swing scuffing is ignored); legs swap, the stride ends"}},

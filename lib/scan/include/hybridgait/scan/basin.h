@@ -1,0 +1,62 @@
+// Basin of attraction of a gait: a grid of perturbations of the cycle's section state in two
+// chosen section coordinates (the others kept, dependent ones completed), each simulated stride
+// by stride: does it return to the cycle within max_strides, fall, or settle on another gait?
+// Grid points run in parallel (one stride map per worker); results are in grid order.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hybridgait/core/model.h"
+#include "hybridgait/poincare/stride_map.h"
+
+namespace hybridgait {
+
+struct BasinOptions {
+  std::string x_state, y_state;  // two distinct section coordinates (not dependent, not fixed)
+  double x_lo = 0, x_hi = 0;     // grid of absolute values, ends included
+  double y_lo = 0, y_hi = 0;
+  int nx = 21, ny = 21;          // 2..2000 each, nx * ny <= 10^6
+  int max_strides = 50;          // 1..10^5
+  // Returned: every section coordinate within tolerance * max(1, |cycle value|) of the cycle.
+  // Also the tolerance of the period test for other gaits. Range (0, 1e-2].
+  double tolerance = 1e-6;
+  int max_period = 8;            // other gaits: periods 1..max_period (<= max_strides / 2)
+  int threads = 0;               // 0: one per hardware thread
+  StrideMapOptions map;          // the simulator (strides per map is forced to 1)
+  bool IsValid(std::string* why) const;
+};
+
+enum class BasinOutcome {
+  kReturns,    // back at the cycle within max_strides
+  kFalls,      // a stride failed (the walker fell)
+  kOtherGait,  // settled on a periodic gait that is not the cycle (period recorded)
+  kUndecided,  // none of these within max_strides (slow convergence, chaos)
+};
+const char* ToString(BasinOutcome o);  // "returns", "falls", "other_gait", "undecided"
+
+struct BasinCell {
+  BasinOutcome outcome = BasinOutcome::kUndecided;
+  int strides = 0;   // strides completed (for kReturns: the strides it took)
+  int period = 0;    // kOtherGait: the other gait's period
+  Eigen::VectorXd final_state;  // section state after the last completed stride
+  std::string message;          // kFalls: the simulator's reason
+};
+
+struct BasinResult {
+  std::string x_state, y_state;
+  std::vector<double> x, y;       // grid values
+  std::vector<BasinCell> cells;   // cells[j * nx + i] at (x[i], y[j])
+  double return_fraction = 0;     // cells that return / all cells
+  long strides_simulated = 0;
+};
+
+// `cycle` is the gait's full state on the section (as FindCycle returns it), z its discrete
+// state, p the parameters. Throws UnknownName / InvalidArgument (naming the fix) on an unknown or
+// non-section coordinate or invalid options, before any work.
+BasinResult Basin(const HybridModel& model, const Eigen::VectorXd& cycle, const Eigen::VectorXd& z,
+                  const Eigen::VectorXd& p, const BasinOptions& options);
+
+}  // namespace hybridgait

@@ -1,0 +1,132 @@
+#include "hybridgait/scan/orbit_diagram.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "hybridgait/core/errors.h"
+#include "hybridgait/scan/parallel.h"
+
+namespace hybridgait {
+
+const char* ToString(OrbitStatus s) {
+  switch (s) {
+    case OrbitStatus::kPeriodic: return "periodic";
+    case OrbitStatus::kAperiodic: return "aperiodic";
+    case OrbitStatus::kFell: return "fell";
+  }
+  return "unknown";
+}
+
+bool OrbitDiagramOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& w) {
+    if (why) *why = "orbit diagram: " + w;
+    return false;
+  };
+  if (values.empty()) return fail("no parameter values; give at least one");
+  for (double v : values) {
+    if (!std::isfinite(v)) return fail("a parameter value is not finite; give finite values");
+  }
+  if (transient_strides < 0 || transient_strides > 1000000) {
+    return fail("transient_strides = " + std::to_string(transient_strides) +
+                " is out of range; use 0 to 1000000");
+  }
+  if (recorded_strides < 1 || recorded_strides > 100000) {
+    return fail("recorded_strides = " + std::to_string(recorded_strides) +
+                " is out of range; use 1 to 100000");
+  }
+  if (!(tolerance > 0 && tolerance <= 1e-2)) {
+    return fail("tolerance = " + NumberForMessage(tolerance) + " is out of range; use (0, 1e-2]");
+  }
+  if (max_period < 1 || 2 * max_period > recorded_strides) {
+    return fail("max_period = " + std::to_string(max_period) +
+                " is out of range; use 1 to recorded_strides / 2 (" +
+                std::to_string(recorded_strides / 2) + ")");
+  }
+  if (threads < 0 || threads > 1024) {
+    return fail("threads = " + std::to_string(threads) + " is out of range; use 0 (all) to 1024");
+  }
+  return map.IsValid(why);
+}
+
+int DetectPeriod(const Eigen::MatrixXd& states, int max_period, double tolerance) {
+  const Eigen::Index n = states.cols();
+  for (int k = 1; k <= max_period && 2 * k <= n; ++k) {
+    bool same = true;
+    for (Eigen::Index c = 0; c + k < n && same; ++c) {
+      for (Eigen::Index r = 0; r < states.rows() && same; ++r) {
+        const double a = states(r, c), b = states(r, c + k);
+        same = std::abs(a - b) <= tolerance * std::max(1.0, std::abs(a));
+      }
+    }
+    if (same) return k;
+  }
+  return 0;
+}
+
+OrbitDiagramResult OrbitDiagram(const HybridModel& model, const Eigen::VectorXd& y0,
+                                const Eigen::VectorXd& z0, const Eigen::VectorXd& p,
+                                const OrbitDiagramOptions& options) {
+  std::string why;
+  Require(options.IsValid(&why), why);
+  const int k = model.parameters().IndexOf(options.parameter);
+  StrideMapOptions map_options = options.map;
+  map_options.strides = 1;
+  const StrideMap probe(model, map_options);  // resolves names, checks the options once
+  OrbitDiagramResult result;
+  result.parameter = options.parameter;
+  const std::vector<int>& coords = probe.section_states();
+  for (int i : coords) result.coordinates.push_back(model.continuous_states()[i].name);
+  const long n = static_cast<long>(options.values.size());
+  for (double v : options.values) {  // every value in the model's domain, before any work
+    Eigen::VectorXd pv = p;
+    pv[k] = v;
+    model.CheckParameters(pv.data());
+  }
+  result.points.resize(static_cast<size_t>(n));
+  const int workers = options.follow ? 1 : WorkerCount(options.threads, n);
+  std::vector<std::unique_ptr<StrideMap>> maps(static_cast<size_t>(workers));
+  std::vector<long> strides(static_cast<size_t>(workers), 0);
+  Eigen::VectorXd follow_y = y0, follow_z = z0;  // follow: the previous value's last state
+  ParallelFor(n, workers, [&](int w, long i) {
+    auto& map = maps[static_cast<size_t>(w)];
+    if (!map) map = std::make_unique<StrideMap>(model, map_options);
+    OrbitDiagramPoint& point = result.points[static_cast<size_t>(i)];
+    point.value = options.values[static_cast<size_t>(i)];
+    Eigen::VectorXd pv = p, y = options.follow ? follow_y : y0, z = options.follow ? follow_z : z0;
+    pv[k] = point.value;
+    const int total = options.transient_strides + options.recorded_strides;
+    Eigen::MatrixXd recorded(static_cast<Eigen::Index>(coords.size()), options.recorded_strides);
+    StrideResult r;
+    for (int s = 0; s < total; ++s) {
+      map->Apply(y, z, pv, &r);
+      if (!r.ok()) {
+        point.status = OrbitStatus::kFell;
+        point.message = r.message;
+        break;
+      }
+      ++point.strides;
+      y = r.y_end;
+      z = r.z_end;
+      const int col = s - options.transient_strides;
+      if (col >= 0) {
+        for (size_t c = 0; c < coords.size(); ++c) recorded(static_cast<Eigen::Index>(c), col) = y[coords[c]];
+      }
+    }
+    strides[static_cast<size_t>(w)] += point.strides;
+    if (options.follow) {
+      const bool fell = point.strides < total;
+      follow_y = fell ? y0 : y;
+      follow_z = fell ? z0 : z;
+    }
+    const int got = std::max(0, point.strides - options.transient_strides);
+    point.states = recorded.leftCols(got);
+    if (point.strides < total) return;
+    point.period = DetectPeriod(point.states, options.max_period, options.tolerance);
+    point.status = point.period > 0 ? OrbitStatus::kPeriodic : OrbitStatus::kAperiodic;
+  });
+  for (long s : strides) result.strides_simulated += s;
+  return result;
+}
+
+}  // namespace hybridgait
