@@ -19,19 +19,6 @@
 namespace hybridgait::cli::cmd_optimize {
 namespace {
 
-struct Options {
-  ModelInputOptions model;
-  IntegratorFlags integrator;
-  std::string objective = "COT";
-  std::vector<std::string> vary;
-  std::vector<std::string> bounds;
-  std::string algorithm = "bobyqa";
-  std::string max_evals;
-  std::string floquet = "fd";
-  bool quiet = false;
-  bool json = false;
-};
-
 // "sinalphaF_1=-0.2:0.4" -> {name, lo, hi}.
 ParameterBounds ParseBounds(const std::string& text) {
   const size_t eq = text.find('=');
@@ -81,6 +68,8 @@ void PrintTable(const HybridModel& m, const OptimizeResult& r) {
   }
   std::cout << "message: " << r.message << "\n";
 }
+
+}  // namespace
 
 int Run(const Options& o, const RunControl& control) {
   const ModelInputs in = ResolveModelInputs(o.model);
@@ -143,8 +132,6 @@ int Run(const Options& o, const RunControl& control) {
   }
   return r.ok() ? kExitSuccess : kExitNumerical;
 }
-
-}  // namespace
 
 void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();

@@ -28,12 +28,6 @@
 namespace hybridgait::cli::cmd_study {
 namespace {
 
-struct Options {
-  std::string file;
-  std::string out;
-  bool json = false;
-};
-
 // A number as text that parses back to exactly the same double (17 significant digits).
 std::string ExactText(double x) {
   char buffer[40];
@@ -273,7 +267,9 @@ void PrintTable(const Study& s, const std::string& dir, const std::vector<JobRec
 }
 
 int RunJobs(const Options& o, const Study& s, const std::string& dir,
-            std::vector<std::string>* written);
+            std::vector<std::string>* written, Json* document);
+
+}  // namespace
 
 // With control.check_only: every check, then kExitSuccess before anything is made or run.
 int Run(const Options& o, const RunControl& control) {
@@ -308,7 +304,7 @@ int Run(const Options& o, const RunControl& control) {
   // files are removed, and DIR too if this run made it.
   std::vector<std::string> written;
   try {
-    return RunJobs(o, s, dir, &written);
+    return RunJobs(o, s, dir, &written, control.document);
   } catch (...) {
     std::error_code ec;
     for (const std::string& f : written) std::filesystem::remove(f, ec);
@@ -317,10 +313,12 @@ int Run(const Options& o, const RunControl& control) {
   }
 }
 
+namespace {
+
 // Runs the jobs into `dir` (which exists); every file it may have written is added to `written`
-// before it is written.
+// before it is written. The summary goes to *document if given, else to stdout.
 int RunJobs(const Options& o, const Study& s, const std::string& dir,
-            std::vector<std::string>* written) {
+            std::vector<std::string>* written, Json* document) {
   std::vector<JobRecord> records(s.jobs.size());
   std::map<std::string, std::vector<std::string>> end_states;  // job name -> its end state
   std::string status = "ok";
@@ -386,7 +384,9 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
   const Json summary = SummaryJson(s, dir, records, status);
   WriteFileAtomically(prefix + "summary.json", DumpJson(summary));
   WriteStudyReport(s, dir, summary, ResolveIntegratorFlags(StudyIntegrator(s), SimulatorOptions{}));
-  if (o.json) {
+  if (document != nullptr) {
+    *document = summary;
+  } else if (o.json) {
     PrintJson(summary);
   } else {
     PrintTable(s, dir, records, status);

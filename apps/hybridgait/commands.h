@@ -1,5 +1,6 @@
 // The options and Run() of the numerical subcommands, shared with `hybridgait study`, which fills
-// the same Options from a study file's jobs and runs them through the same code.
+// the same Options from a study file's jobs and runs them through the same code, and with the
+// Python module (python/), which fills them from keyword arguments.
 //
 // Every option is kept as the text given on the command line (empty: the default), so that one
 // parser checks it however it was given. Run() returns the exit code (kExitSuccess, kExitNumerical)
@@ -61,5 +62,31 @@ struct Options {
 };
 int Run(const Options& o, const RunControl& control = {});
 }  // namespace cmd_continue
+
+namespace cmd_optimize {
+struct Options {
+  ModelInputOptions model;
+  IntegratorFlags integrator;
+  std::string objective = "COT";
+  std::vector<std::string> vary;
+  std::vector<std::string> bounds;
+  std::string algorithm = "bobyqa";
+  std::string max_evals;
+  std::string floquet = "fd";
+  bool quiet = false;
+  bool json = false;
+};
+int Run(const Options& o, const RunControl& control = {});
+}  // namespace cmd_optimize
+
+// The study's summary document goes to control.document if set (the Python module's study()).
+namespace cmd_study {
+struct Options {
+  std::string file;
+  std::string out;
+  bool json = false;
+};
+int Run(const Options& o, const RunControl& control = {});
+}  // namespace cmd_study
 
 }  // namespace hybridgait::cli
