@@ -1,0 +1,528 @@
+// hybridgait._hybridgait: the C++ half of the Python module `hybridgait` (pybind11).
+//
+// The numerical calls run through exactly the code of the command line: the Python layer
+// (python/hybridgait/__init__.py) turns keyword arguments into the subcommand's option texts
+// (numbers in shortest round-trip form, so they parse back to the same double), this file fills the
+// subcommand's Options (apps/hybridgait/commands.h) and runs it with RunControl::document set, and
+// the document comes back as Python objects. So a result's to_dict() is the `--json` document of
+// the same command line, number for number. `simulate` is the exception: it also returns the
+// trajectory, so it calls the Simulator itself with the same option resolution as `hybridgait
+// simulate` (tests/python checks that both give the same document).
+//
+// Every numerical call releases the GIL. C++ exceptions become the Python exception types the
+// package registers with _set_exception_types(): UnknownName -> hybridgait.UnknownNameError (a
+// KeyError and ValueError), InvalidArgument -> hybridgait.InvalidArgumentError (a ValueError),
+// any other hybridgait::Error -> hybridgait.Error.
+#include <glog/logging.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "builtin_models.h"
+#include "commands.h"
+#include "common.h"
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/log.h"
+#include "hybridgait/cycles/floquet.h"
+#include "hybridgait/cycles/stride_jacobian.h"
+#include "hybridgait/io/assignments.h"
+#include "hybridgait/io/cycle_json.h"
+#include "hybridgait/io/json.h"
+#include "hybridgait/io/simulation_json.h"
+#include "hybridgait/poincare/stride_map.h"
+#include "hybridgait/sim/simulator.h"
+
+namespace py = pybind11;
+
+namespace hybridgait::python {
+namespace {
+
+// ---- exceptions ----
+struct ExceptionTypes {
+  py::object error, invalid_argument, unknown_name;
+};
+ExceptionTypes& Types() {
+  static ExceptionTypes* types = new ExceptionTypes();  // never destroyed: outlives the interpreter
+  return *types;
+}
+
+void SetExceptionTypes(py::object error, py::object invalid_argument, py::object unknown_name) {
+  Types() = {std::move(error), std::move(invalid_argument), std::move(unknown_name)};
+}
+
+void Raise(const py::object& type, const char* what) {
+  if (type) {
+    PyErr_SetString(type.ptr(), what);
+  } else {
+    PyErr_SetString(PyExc_ValueError, what);
+  }
+}
+
+// ---- Json <-> Python ----
+py::object ToPython(const Json& j) {
+  switch (j.type()) {
+    case Json::value_t::null: return py::none();
+    case Json::value_t::boolean: return py::bool_(j.get<bool>());
+    case Json::value_t::number_integer: return py::int_(j.get<long long>());
+    case Json::value_t::number_unsigned: return py::int_(j.get<unsigned long long>());
+    case Json::value_t::number_float: return py::float_(j.get<double>());
+    case Json::value_t::string: return py::str(j.get_ref<const std::string&>());
+    case Json::value_t::array: {
+      py::list out;
+      for (const Json& e : j) out.append(ToPython(e));
+      return std::move(out);
+    }
+    case Json::value_t::object: {
+      py::dict out;
+      for (const auto& [key, value] : j.items()) out[py::str(key)] = ToPython(value);
+      return std::move(out);
+    }
+    default: return py::none();  // binary / discarded: never in hybridgait's documents
+  }
+}
+
+// ---- option texts from the Python layer: {name: str | list[str] | bool} ----
+class Args {
+ public:
+  explicit Args(const py::dict& d) : d_(d) {}
+  std::string Text(const char* key, std::string fallback = "") const {
+    if (!d_.contains(key) || d_[key].is_none()) return fallback;
+    return py::cast<std::string>(d_[key]);
+  }
+  std::vector<std::string> List(const char* key) const {
+    if (!d_.contains(key) || d_[key].is_none()) return {};
+    return py::cast<std::vector<std::string>>(d_[key]);
+  }
+  bool Flag(const char* key) const {
+    return d_.contains(key) && !d_[key].is_none() && py::cast<bool>(d_[key]);
+  }
+
+ private:
+  const py::dict& d_;
+};
+
+cli::ModelInputOptions ModelInput(const Args& a) {
+  cli::ModelInputOptions m;
+  m.model = a.Text("model");
+  m.set = a.List("set");
+  m.init = a.List("init");
+  m.raw_init = a.Flag("raw_init");
+  return m;
+}
+
+cli::IntegratorFlags Integrator(const Args& a) {
+  cli::IntegratorFlags f;
+  f.rtol = a.Text("rtol");
+  f.atol = a.Text("atol");
+  f.t_max = a.Text("t_max");
+  f.method = a.Text("method");
+  return f;
+}
+
+// Runs `run` without the GIL and returns (exit code, document).
+template <typename Run>
+py::tuple RunDocument(Run run) {
+  Json doc;
+  int code = 0;
+  {
+    py::gil_scoped_release release;
+    cli::RunControl control;
+    control.document = &doc;
+    code = run(control);
+  }
+  return py::make_tuple(code, ToPython(doc));
+}
+
+py::tuple FindCycle(const py::dict& d) {
+  const Args a(d);
+  cli::cmd_find_cycle::Options o;
+  o.model = ModelInput(a);
+  o.integrator = Integrator(a);
+  o.free = a.List("free");
+  o.periodic = a.List("periodic");
+  o.floquet = a.Text("floquet", o.floquet);
+  o.fixed_period = a.Flag("fixed_period");
+  o.strides = a.Text("strides");
+  o.max_iterations = a.Text("max_iterations");
+  o.residual_tolerance = a.Text("residual_tolerance");
+  return RunDocument([&](const cli::RunControl& c) { return cli::cmd_find_cycle::Run(o, c); });
+}
+
+py::tuple Continue(const py::dict& d) {
+  const Args a(d);
+  cli::cmd_continue::Options o;
+  o.model = ModelInput(a);
+  o.integrator = Integrator(a);
+  o.param = a.Text("param");
+  o.to = a.Text("to");
+  o.from = a.Text("from");
+  o.step = a.Text("step");
+  o.max_step = a.Text("max_step");
+  o.max_points = a.Text("max_points");
+  o.out = a.Text("out");
+  o.plot = a.Text("plot");
+  o.plot_y = a.Text("plot_y");
+  o.save = a.Text("save");
+  o.resume = a.Text("resume");
+  return RunDocument([&](const cli::RunControl& c) { return cli::cmd_continue::Run(o, c); });
+}
+
+py::tuple Optimize(const py::dict& d) {
+  const Args a(d);
+  cli::cmd_optimize::Options o;
+  o.model = ModelInput(a);
+  o.integrator = Integrator(a);
+  o.objective = a.Text("objective", o.objective);
+  o.vary = a.List("vary");
+  o.bounds = a.List("bounds");
+  o.algorithm = a.Text("algorithm", o.algorithm);
+  o.max_evals = a.Text("max_evals");
+  o.floquet = a.Text("floquet", o.floquet);
+  o.quiet = a.Flag("quiet");
+  return RunDocument([&](const cli::RunControl& c) { return cli::cmd_optimize::Run(o, c); });
+}
+
+py::tuple Study(const py::dict& d) {
+  const Args a(d);
+  cli::cmd_study::Options o;
+  o.file = a.Text("file");
+  o.out = a.Text("out");
+  return RunDocument([&](const cli::RunControl& c) { return cli::cmd_study::Run(o, c); });
+}
+
+// `hybridgait simulate` with the trajectory: the option resolution of cmd_simulate::Run (its
+// defaults and limits), then the Simulator and SimulationToJson. Returns (exit code, document,
+// samples or None, sample column names).
+constexpr int kMaxStrides = 1000000;
+constexpr double kMaxOutputRows = 1e6;
+constexpr int kEventsPerStride = 10;
+
+py::tuple Simulate(const py::dict& d) {
+  const Args a(d);
+  const cli::ModelInputs in = cli::ResolveModelInputs(ModelInput(a));
+  const HybridModel& m = *in.model;
+  const std::string strides_text = a.Text("strides", "1");
+  const int strides = static_cast<int>(ParseInteger(strides_text, "--strides", 1, kMaxStrides));
+  SimulatorOptions options = cli::ResolveIntegratorFlags(Integrator(a), SimulatorOptions{});
+  const std::string max_events = a.Text("max_events");
+  if (!max_events.empty()) {
+    options.max_events = static_cast<int>(
+        ParseInteger(max_events, "--max-events", 1, std::numeric_limits<int>::max()));
+  } else {
+    options.max_events = std::max(options.max_events, kEventsPerStride * strides);
+  }
+  const std::string interval = a.Text("output_interval");
+  if (!interval.empty()) {
+    options.output_interval = ParseFiniteNumber(interval, "--output-interval", "0.01");
+    Require(options.output_interval > 0,
+            "invalid value '" + interval +
+                "' for --output-interval: must be positive; give a sampling interval such as 0.01");
+    const double rows = strides * options.t_max / options.output_interval;
+    Require(rows <= kMaxOutputRows,
+            "the trajectory would need up to " + NumberForMessage(rows) + " rows (--strides " +
+                std::to_string(strides) + " x --t-max " + NumberForMessage(options.t_max) +
+                " / --output-interval " + NumberForMessage(options.output_interval) +
+                "), more than the limit of " + NumberForMessage(kMaxOutputRows) +
+                "; give a larger --output-interval, fewer --strides or a smaller --t-max");
+  }
+  std::string why;
+  Require(options.IsValid(&why), "invalid simulator options: " + why);
+  const std::vector<std::string> columns = SampleColumns(m);
+
+  Json doc;
+  Eigen::MatrixXd samples;
+  bool ok = false;
+  {
+    py::gil_scoped_release release;
+    Simulator simulator(m, options);
+    const SimulationResult r = simulator.Simulate(in.y0, in.z0, in.p, strides);
+    doc = SimulationToJson(m, in.p, in.y0, in.z0, strides, r);
+    if (options.output_interval > 0) samples = SampleMatrix(r.samples);
+    ok = r.ok();
+  }
+  py::object trajectory = py::none();
+  if (options.output_interval > 0) {
+    py::array_t<double> t({samples.rows(), samples.cols()});
+    auto v = t.mutable_unchecked<2>();
+    for (Eigen::Index i = 0; i < samples.rows(); ++i) {
+      for (Eigen::Index j = 0; j < samples.cols(); ++j) v(i, j) = samples(i, j);
+    }
+    trajectory = std::move(t);
+  }
+  return py::make_tuple(ok ? 0 : static_cast<int>(cli::kExitNumerical), ToPython(doc), trajectory,
+                        columns);
+}
+
+// Floquet multipliers at a given state (no search): the stride map of find-cycle's options,
+// ComputeFloquet, FloquetToJson. Returns (exit code, document).
+py::tuple Floquet(const py::dict& d) {
+  const Args a(d);
+  const cli::ModelInputs in = cli::ResolveModelInputs(ModelInput(a));
+  const HybridModel& m = *in.model;
+  StrideMapOptions map_options;
+  map_options.simulator = cli::ResolveIntegratorFlags(Integrator(a), SimulatorOptions{});
+  const std::vector<std::string> free = a.List("free"), periodic = a.List("periodic");
+  if (!free.empty()) map_options.free_states = free;
+  if (!periodic.empty()) map_options.periodic_states = periodic;
+  const std::string strides = a.Text("strides");
+  if (!strides.empty()) {
+    map_options.strides = static_cast<int>(ParseInteger(strides, "--strides", 1, 1000));
+  }
+  FloquetOptions options;
+  const std::string method = a.Text("floquet", "fd");
+  try {
+    options.method = ParseFloquetMethod(method);
+  } catch (const UnknownName&) {
+    throw UnknownName("unknown Floquet method '" + method + "'; known: fd, exact");
+  }
+  if (a.Flag("fixed_period")) options.flow_multiplier = FlowMultiplier::kFixedPeriod;
+  StrideMap map(m, map_options);
+  Json doc;
+  bool ok = false;
+  {
+    py::gil_scoped_release release;
+    const FloquetResult f = ComputeFloquet(map, in.y0, in.z0, in.p, options);
+    doc = FloquetToJson(f);
+    ok = f.ok();
+  }
+  return py::make_tuple(ok ? 0 : static_cast<int>(cli::kExitNumerical), ToPython(doc));
+}
+
+// Every built-in model as `hybridgait models --json` describes it, with each layout entry's range
+// also as numbers ("lower", "upper", "lower_open", "upper_open"; infinite ends as +-inf).
+void AddBounds(const Layout& layout, Json* entries) {
+  for (int i = 0; i < layout.size(); ++i) {
+    const Variable& v = layout[i];
+    Json& e = (*entries)[static_cast<size_t>(i)];
+    e["lower"] = v.lower;
+    e["upper"] = v.upper;
+    e["lower_open"] = v.lower_open;
+    e["upper_open"] = v.upper_open;
+  }
+}
+
+py::list Models() {
+  py::list out;
+  for (const std::string& name : BuiltinModels().Names()) {
+    const std::unique_ptr<HybridModel> m = BuiltinModels().Create(name);
+    Json j = ModelToJson(*m);
+    AddBounds(m->continuous_states(), &j["continuous_states"]);
+    AddBounds(m->discrete_states(), &j["discrete_states"]);
+    AddBounds(m->parameters(), &j["parameters"]);
+    j["default_parameters"] = NamedValues(m->parameters(), m->DefaultParameters());
+    out.append(ToPython(j));
+  }
+  return out;
+}
+
+// ---- arrays ----
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+Eigen::VectorXd Vector(const Array& a, const char* what, Eigen::Index size) {
+  Require(a.ndim() == 1 && a.shape(0) == size,
+          std::string(what) + " must be a 1-D array of " + std::to_string(size) +
+              " values; got shape (" +
+              [&] {
+                std::string s;
+                for (py::ssize_t k = 0; k < a.ndim(); ++k) {
+                  s += (k ? ", " : "") + std::to_string(a.shape(k));
+                }
+                return s + (a.ndim() == 1 ? "," : "");
+              }() +
+              ")");
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), size);
+}
+
+py::array_t<double> ToArray(const Eigen::VectorXd& v) {
+  py::array_t<double> out(v.size());
+  std::copy(v.data(), v.data() + v.size(), out.mutable_data());
+  return out;
+}
+
+py::array_t<double> ToArray(const Eigen::MatrixXd& m) {
+  py::array_t<double> out({m.rows(), m.cols()});
+  auto v = out.mutable_unchecked<2>();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    for (Eigen::Index j = 0; j < m.cols(); ++j) v(i, j) = m(i, j);
+  }
+  return out;
+}
+
+// The stride map of one model with fixed options, for stride-by-stride work from Python (a
+// user's Newton iteration, optimizer or analysis). Calls from several threads are serialized on
+// the object's mutex (each Python thread may also make its own map).
+class PyStrideMap {
+ public:
+  explicit PyStrideMap(const py::dict& d) {
+    const Args a(d);
+    cli::ModelInputOptions input;
+    input.model = a.Text("model");
+    model_ = BuiltinModels().Create(input.model);
+    StrideMapOptions o;
+    o.simulator = cli::ResolveIntegratorFlags(Integrator(a), SimulatorOptions{});
+    const std::vector<std::string> free = a.List("free"), periodic = a.List("periodic");
+    if (!free.empty()) o.free_states = free;
+    if (!periodic.empty()) o.periodic_states = periodic;
+    const std::string strides = a.Text("strides");
+    if (!strides.empty()) o.strides = static_cast<int>(ParseInteger(strides, "--strides", 1, 1000));
+    map_ = std::make_unique<StrideMap>(*model_, o);
+    z_default_ = model_->DefaultDiscreteState();
+  }
+
+  // (status, message, y_end, z_end, stride_time, outputs); y_end etc. are None if the stride failed.
+  py::tuple Apply(const Array& y, const std::optional<Array>& z, const Array& p) {
+    const Eigen::VectorXd yy = Vector(y, "x", model_->ny());
+    const Eigen::VectorXd zz = z ? Vector(*z, "z", model_->nz()) : z_default_;
+    const Eigen::VectorXd pp = Vector(p, "params", model_->np());
+    {
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
+      Check(yy, zz, pp);
+      map_->Apply(yy, zz, pp, &result_);
+      status_ = result_.status;
+      if (result_.ok()) {
+        y_end_ = result_.y_end;
+        z_end_ = result_.z_end;
+        outputs_ = result_.outputs;
+        stride_time_ = result_.stride_time;
+      }
+      message_ = result_.message;
+    }
+    if (status_ != SimulationStatus::kCompleted) {
+      return py::make_tuple(ToString(status_), message_, py::none(), py::none(), py::none(),
+                            py::none());
+    }
+    return py::make_tuple(ToString(status_), message_, ToArray(y_end_), ToArray(z_end_),
+                          stride_time_, ToArray(outputs_));
+  }
+
+  // (ok, message, d y_end / d [y(states); p(params)], d outputs / d [...]).
+  py::tuple Jacobian(const Array& y, const std::optional<Array>& z, const Array& p,
+                     const std::vector<int>& states, const std::vector<int>& params, bool exact) {
+    const Eigen::VectorXd yy = Vector(y, "x", model_->ny());
+    const Eigen::VectorXd zz = z ? Vector(*z, "z", model_->nz()) : z_default_;
+    const Eigen::VectorXd pp = Vector(p, "params", model_->np());
+    for (int s : states) Require(s >= 0 && s < model_->ny(), "state index out of range");
+    for (int k : params) Require(k >= 0 && k < model_->np(), "parameter index out of range");
+    StrideJacobianResult j;
+    std::string message;
+    bool ok = false;
+    {
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
+      Check(yy, zz, pp);
+      map_->Apply(yy, zz, pp, &result_);
+      if (!result_.ok()) {
+        message = "the stride from x failed (" + std::string(ToString(result_.status)) +
+                  "): " + result_.message;
+      } else {
+        std::unique_ptr<StrideJacobian>& jac = exact ? exact_ : fd_;
+        if (!jac) jac = std::make_unique<StrideJacobian>(*map_, exact);
+        jac->Compute(yy, zz, pp, result_, states, params, &j);
+        ok = j.ok;
+        message = j.message;
+      }
+    }
+    if (!ok) return py::make_tuple(false, message, py::none(), py::none());
+    return py::make_tuple(true, message, ToArray(j.dyend), ToArray(j.doutputs));
+  }
+
+  // Seconds per Apply() of `n` applications timed inside C++ (steady clock), for measuring the
+  // binding's overhead against the C++ call in the same process (tests/python/bench_stride.py).
+  double TimeApply(const Array& y, const std::optional<Array>& z, const Array& p, int n) {
+    const Eigen::VectorXd yy = Vector(y, "x", model_->ny());
+    const Eigen::VectorXd zz = z ? Vector(*z, "z", model_->nz()) : z_default_;
+    const Eigen::VectorXd pp = Vector(p, "params", model_->np());
+    Require(n >= 1, "n must be at least 1");
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(mutex_);
+    Check(yy, zz, pp);
+    const auto start = std::chrono::steady_clock::now();
+    for (int k = 0; k < n; ++k) map_->Apply(yy, zz, pp, &result_);
+    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+    return elapsed.count() / n;
+  }
+
+  std::vector<std::string> UnknownNames() const { return map_->UnknownNames(); }
+  std::vector<int> Free() const { return map_->free_states(); }
+  std::vector<int> Periodic() const { return map_->periodic_states(); }
+  std::vector<int> Dependent() const { return map_->dependent_states(); }
+  std::vector<int> Section() const { return map_->section_states(); }
+
+ private:
+  void Check(const Eigen::VectorXd& y, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const {
+    Require(AllFinite(y), "x contains a NaN or infinite value; give finite numbers");
+    Require(AllFinite(z), "z contains a NaN or infinite value; give finite numbers");
+    Require(AllFinite(p), "params contains a NaN or infinite value; give finite numbers");
+    model_->CheckParameters(p.data());
+  }
+
+  std::unique_ptr<HybridModel> model_;
+  std::unique_ptr<StrideMap> map_;
+  std::unique_ptr<StrideJacobian> fd_, exact_;
+  Eigen::VectorXd z_default_;
+  std::mutex mutex_;
+  StrideResult result_;
+  SimulationStatus status_ = SimulationStatus::kCompleted;
+  std::string message_;
+  Eigen::VectorXd y_end_, z_end_, outputs_;
+  double stride_time_ = 0;
+};
+
+void SetUpLogging() {
+  // As the command line does: hybridgait's warnings on stderr, Ceres's glog silent but for fatal
+  // errors (every outcome is in the result's status and message), no glog files.
+  Logger().set_level(spdlog::level::warn);
+  FLAGS_logtostderr = true;
+  FLAGS_minloglevel = google::GLOG_FATAL;
+  if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging("hybridgait");
+}
+
+}  // namespace
+}  // namespace hybridgait::python
+
+PYBIND11_MODULE(_hybridgait, m) {
+  using namespace hybridgait::python;
+  m.doc() = "C++ core of the hybridgait package (use `import hybridgait`)";
+  SetUpLogging();
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const hybridgait::UnknownName& e) {
+      Raise(Types().unknown_name, e.what());
+    } catch (const hybridgait::InvalidArgument& e) {
+      Raise(Types().invalid_argument, e.what());
+    } catch (const hybridgait::Error& e) {
+      Raise(Types().error, e.what());
+    }
+  });
+  m.def("_set_exception_types", &SetExceptionTypes);
+  m.def("models", &Models, "Every built-in model, as `hybridgait models --json` describes it");
+  m.def("simulate", &Simulate);
+  m.def("find_cycle", &FindCycle);
+  m.def("floquet", &Floquet);
+  m.def("continue_branch", &Continue);
+  m.def("optimize", &Optimize);
+  m.def("study", &Study);
+  py::class_<PyStrideMap>(m, "StrideMap")
+      .def(py::init<const py::dict&>())
+      .def("apply", &PyStrideMap::Apply)
+      .def("jacobian", &PyStrideMap::Jacobian)
+      .def("time_apply", &PyStrideMap::TimeApply)
+      .def_property_readonly("unknown_names", &PyStrideMap::UnknownNames)
+      .def_property_readonly("free_states", &PyStrideMap::Free)
+      .def_property_readonly("periodic_states", &PyStrideMap::Periodic)
+      .def_property_readonly("dependent_states", &PyStrideMap::Dependent)
+      .def_property_readonly("section_states", &PyStrideMap::Section);
+}
