@@ -47,3 +47,8 @@ add_test(NAME find_package_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
 endif()
+
+# The Python module's pytest tests (python/, HYBRIDGAIT_PYTHON).
+if(HYBRIDGAIT_PYTHON)
+  add_subdirectory(python)
+endif()
