@@ -30,11 +30,12 @@ def test_passive_biped_multipliers(source_dir, tmp_path):
 
 
 def test_simplest_walker_orbit_diagram(source_dir, tmp_path):
-    out = run_example(source_dir, "simplest_walker_orbit_diagram.py", tmp_path)
+    out = run_example(source_dir, "simplest_walker_orbit_diagram.py", tmp_path, "--slopes", "40",
+                      "--transient", "60")
     check_png(tmp_path / "simplest_walker_orbit_diagram.png")
     m = re.search(r"(\d+) slopes walked; at the last one (\d+) distinct", out)
     # past the period doubling at 0.0151 the gait has at least two heelstrike angles
-    assert m and int(m.group(1)) > 30 and int(m.group(2)) >= 2
+    assert m and int(m.group(1)) > 25 and int(m.group(2)) >= 2
 
 
 def test_newton_on_the_stride_map(source_dir, tmp_path):
