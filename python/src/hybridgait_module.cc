@@ -19,7 +19,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -438,7 +438,8 @@ class PyStrideMap {
     return py::make_tuple(true, message, ToArray(j.dyend), ToArray(j.doutputs));
   }
 
-  // Seconds per Apply() of `n` applications timed inside C++ (steady clock), for measuring the
+  // CPU seconds per Apply() of `n` applications timed inside C++ (std::clock: this process's CPU
+  // time, which a shared machine disturbs less than wall time), for measuring the
   // binding's overhead against the C++ call in the same process (tests/python/bench_stride.py).
   double TimeApply(const Array& y, const std::optional<Array>& z, const Array& p, int n) {
     const Eigen::VectorXd yy = Vector(y, "x", model_->ny());
@@ -448,10 +449,9 @@ class PyStrideMap {
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> lock(mutex_);
     Check(yy, zz, pp);
-    const auto start = std::chrono::steady_clock::now();
+    const std::clock_t start = std::clock();
     for (int k = 0; k < n; ++k) map_->Apply(yy, zz, pp, &result_);
-    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
-    return elapsed.count() / n;
+    return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC / n;
   }
 
   std::vector<std::string> UnknownNames() const { return map_->UnknownNames(); }

@@ -7,7 +7,8 @@
   - as a seed-style pure-Python stride: fixed-step RK4 on the same equations, the heelstrike
     located by bisection on the last step, the same jump map,
 
-all from Garcia's long-period fixed point at slope 0.009, medians of repetitions in one process.
+all from Garcia's long-period fixed point at slope 0.009: CPU time, medians of repetitions in one
+process.
 
     PYTHONPATH=build/python /usr/bin/python3 tests/python/bench_stride.py [--method adams|dopri5]
 """
@@ -62,17 +63,17 @@ def python_stride(y, g=SLOPE, h=1e-3, t_max=10.0):
 def median_time(f, n, repeats):
     times = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = time.process_time()  # CPU time, as the C++ loop's std::clock
         for _ in range(n):
             f()
-        times.append((time.perf_counter() - t0) / n)
+        times.append((time.process_time() - t0) / n)
     return statistics.median(times)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--method", default="adams")
-    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--repeats", type=int, default=15)
     ap.add_argument("-n", type=int, default=500, help="strides per repetition")
     a = ap.parse_args()
 
@@ -82,9 +83,16 @@ def main():
     raw = walker._map(None, None, None, None, None, None, a.method)
     walker.stride_map(x, method=a.method)  # warm up
 
-    cpp = statistics.median(raw.time_apply(x, None, p, a.n) for _ in range(a.repeats))
-    binding = median_time(lambda: raw.apply(x, None, p), a.n, a.repeats)
-    package = median_time(lambda: walker.stride_map(x, p, method=a.method), a.n, a.repeats)
+    # Interleaved: every repetition times the three ways in turn, so that a shared machine's load
+    # falls on all of them alike; the overhead is the median of the per-repetition differences.
+    cpp_t, raw_t, pkg_t = [], [], []
+    for _ in range(a.repeats):
+        cpp_t.append(raw.time_apply(x, None, p, a.n))
+        raw_t.append(median_time(lambda: raw.apply(x, None, p), a.n, 1))
+        pkg_t.append(median_time(lambda: walker.stride_map(x, p, method=a.method), a.n, 1))
+    cpp, binding, package = (statistics.median(t) for t in (cpp_t, raw_t, pkg_t))
+    d_raw = statistics.median(r - c for r, c in zip(raw_t, cpp_t))
+    d_pkg = statistics.median(k - c for k, c in zip(pkg_t, cpp_t))
     y0 = x.tolist()
     pure = median_time(lambda: python_stride(y0), max(1, a.n // 50), a.repeats)
 
@@ -95,9 +103,9 @@ def main():
     print(f"method {a.method}, {a.n} strides x {a.repeats} repetitions, medians per stride")
     print(f"  C++ StrideMap::Apply loop        {cpp * 1e6:9.2f} us   err {err_cpp:.1e}")
     print(f"  raw binding StrideMap.apply      {binding * 1e6:9.2f} us   "
-          f"(+{(binding - cpp) * 1e6:.2f} us, {binding / cpp:.3f}x)")
+          f"(+{d_raw * 1e6:.2f} us, {binding / cpp:.3f}x)")
     print(f"  hybridgait Model.stride_map      {package * 1e6:9.2f} us   "
-          f"(+{(package - cpp) * 1e6:.2f} us, {package / cpp:.3f}x)")
+          f"(+{d_pkg * 1e6:.2f} us, {package / cpp:.3f}x)")
     print(f"  pure-Python RK4 (h = 1e-3)       {pure * 1e6:9.2f} us   err {err_py:.1e}   "
           f"({pure / package:.0f}x Model.stride_map)")
 
