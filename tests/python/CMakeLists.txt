@@ -16,3 +16,10 @@ foreach(f IN LISTS _python_tests)
 endforeach()
 # Two threads against one: alone on the machine's cores, so that other tests do not take them.
 set_tests_properties(python_test_threads PROPERTIES RUN_SERIAL ON)
+
+add_test(NAME python_install
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/install_scratch
+          -DINSTALL_DIR=${HYBRIDGAIT_PYTHON_INSTALL_DIR} -DPYTHON=${Python3_EXECUTABLE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+set_tests_properties(python_install PROPERTIES TIMEOUT 120 LABELS python)
