@@ -56,13 +56,16 @@ def test_find_cycle_equals_cli(cli, method):
     assert r.stable is False
 
 
-def test_floquet_at_the_cycle_equals_find_cycles(cli):
-    c = hybridgait.find_cycle("passive_biped", floquet="exact")
-    f = hybridgait.floquet("passive_biped", init=c.init, raw_init=True, method="exact")
-    assert f.ok and f.stable
-    np.testing.assert_allclose(abs(f.multipliers), abs(c.multipliers), rtol=0, atol=1e-12)
-    assert f.kinds == c.floquet.kinds
-    assert f.to_dict().keys() == c.to_dict()["floquet"].keys()
+@pytest.mark.parametrize("model, method", [("passive_biped", "exact"),
+                                           ("simplest_walker", "fd")])
+def test_floquet_at_the_cycle_equals_find_cycles(cli, model, method):
+    code, doc, _ = cli("find-cycle", model, "--floquet", method, "--json")
+    assert code == 0
+    init = doc["state"]  # the periodic state, given exactly (no section completion)
+    f = hybridgait.floquet(model, init=init, raw_init=True, method=method)
+    assert f.to_dict() == doc["floquet"]
+    assert f.ok and f.multipliers.dtype == np.complex128
+    assert f.stable == doc["floquet"]["stable"]
 
 
 def test_continue_branch_equals_cli(cli, tmp_path):
