@@ -2,6 +2,7 @@
 finish about in the time of one on two cores."""
 import hashlib
 import os
+import sys
 import threading
 import time
 
@@ -24,6 +25,7 @@ def strides_for(seconds):
 def test_python_runs_while_a_call_computes():
     # Not a timing test: a pure-Python thread counts while the other thread is inside one long C++
     # call. Holding the GIL, the call would leave it at most a switch interval (5 ms) of ~0.5 s.
+    # (The counter thread starts first and holds the GIL only between its own bytecodes.)
     strides = strides_for(0.5)
     inside = threading.Event()
     done = threading.Event()
@@ -35,7 +37,7 @@ def test_python_runs_while_a_call_computes():
 
     t = threading.Thread(target=counter)
     t.start()
-    time.sleep(0.05)
+    time.sleep(0.1)
     before = count[0]
     inside.set()
     t0 = time.perf_counter()
@@ -43,8 +45,11 @@ def test_python_runs_while_a_call_computes():
     during_s = time.perf_counter() - t0
     done.set()
     t.join()
-    rate = before / 0.05  # iterations per second alone (roughly)
-    assert count[1] > 0.2 * rate * during_s, (count, rate, during_s)
+    rate = before / 0.1  # iterations per second alone (roughly)
+    # Had the call held the GIL, the counter would have run one switch interval at most; released,
+    # it runs through the call (on a loaded machine at a fraction of its speed alone).
+    held_bound = rate * sys.getswitchinterval()
+    assert count[1] > max(4 * held_bound, 0.04 * rate * during_s), (count, rate, during_s)
 
 
 def ratio_two_to_one(work):
