@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/ledger_model.h"
+#include "../support/tolerance.h"
 #include "actuated_biped/actuated_biped.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/poincare/stride_map.h"
@@ -22,13 +23,6 @@ namespace {
 
 using namespace actuated_biped;
 using Vec = Eigen::VectorXd;
-
-SimulatorOptions Tolerance(double rtol) {
-  SimulatorOptions o;
-  o.rtol = rtol;
-  o.atol = rtol * 1e-2;
-  return o;
-}
 
 // The hip torque written out from the excitation's definition, term by term with std::sin/cos
 // (the model evaluates the harmonics by a recurrence).

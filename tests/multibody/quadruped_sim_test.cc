@@ -14,19 +14,13 @@
 #include "hybridgait/poincare/stride_map.h"
 #include "hybridgait/sim/simulator.h"
 #include "../support/ledger_model.h"
+#include "../support/tolerance.h"
 
 namespace hybridgait {
 namespace {
 
 using namespace bounding_quadruped;
 using Vec = Eigen::VectorXd;
-
-SimulatorOptions Tolerance(double rtol) {
-  SimulatorOptions o;
-  o.rtol = rtol;
-  o.atol = rtol * 1e-2;
-  return o;
-}
 
 // The names of the contact events (touchdowns and lift-offs) of a simulation, in order.
 std::vector<std::string> ContactEvents(const HybridModel& m, const SimulationResult& r) {

@@ -6,6 +6,7 @@
 
 #include "actuated_biped/actuated_biped.h"
 #include "hybridgait/optimize/optimize.h"
+#include "recheck.h"
 
 namespace hybridgait {
 namespace {
@@ -26,18 +27,7 @@ class ActuatedBipedOptimize : public ::testing::Test {
     o.cycle.jacobian = CycleJacobian::kExact;
     return o;
   }
-  void Recheck(const OptimizeResult& r) const {
-    Vec p = p_;
-    for (size_t i = 0; i < r.varied.size(); ++i) {
-      p[m_.parameters().IndexOf(r.varied[i])] = r.final_values[static_cast<Eigen::Index>(i)];
-    }
-    CycleOptions co;
-    co.compute_floquet = false;
-    const CycleResult c = FindCycle(m_, y_, Vec(0), p, co);
-    ASSERT_TRUE(c.converged()) << c.message;
-    EXPECT_LE(c.residual, 1e-9);
-    EXPECT_NEAR(c.outputs[m_.OutputIndex("COT")], r.final_objective, 1e-8);
-  }
+  void Recheck(const OptimizeResult& r) const { RecheckOptimum(m_, y_, Vec(0), p_, r); }
 };
 
 TEST_F(ActuatedBipedOptimize, BothKindsOfAlgorithmLowerCostOfTransportToTheSameOptimum) {

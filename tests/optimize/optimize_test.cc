@@ -3,6 +3,7 @@
 // one (periodicity as equality constraints); the final gait re-checked by an independent cycle
 // search; determinism; bad options.
 #include "hybridgait/optimize/optimize.h"
+#include "recheck.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -33,18 +34,7 @@ class QuadrupedOptimize : public ::testing::Test {
   }
   // The result's gait, found again from the default state at the final parameters by a separate
   // cycle search: periodic to 1e-9, with the reported objective.
-  void Recheck(const OptimizeResult& r) const {
-    Vec p = p_;
-    for (size_t i = 0; i < r.varied.size(); ++i) {
-      p[m_.parameters().IndexOf(r.varied[i])] = r.final_values[static_cast<Eigen::Index>(i)];
-    }
-    CycleOptions co;
-    co.compute_floquet = false;
-    const CycleResult c = FindCycle(m_, y_, z_, p, co);
-    ASSERT_TRUE(c.converged()) << c.message;
-    EXPECT_LE(c.residual, 1e-9);
-    EXPECT_NEAR(c.outputs[m_.OutputIndex("COT")], r.final_objective, 1e-8);
-  }
+  void Recheck(const OptimizeResult& r) const { RecheckOptimum(m_, y_, z_, p_, r); }
 };
 
 TEST_F(QuadrupedOptimize, DerivativeFreeLowersCostOfTransport) {
