@@ -28,7 +28,7 @@ hybridgait_cli_subcommand(find_cycle REQUIRES cycles)
 hybridgait_cli_subcommand(continue REQUIRES continuation)
 hybridgait_cli_subcommand(optimize REQUIRES optimize)
 hybridgait_cli_subcommand(animate REQUIRES sim cycles)  # the gait's stick figure, io/animation.h
-hybridgait_cli_subcommand(study REQUIRES sim cycles continuation)  # runs the three above
+hybridgait_cli_subcommand(study REQUIRES sim cycles continuation optimize)  # runs the four above
 if(TARGET hybridgait_continuation)
   list(APPEND _cli_sources study_report.cc)  # the study's index.html
 endif()

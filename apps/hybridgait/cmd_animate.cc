@@ -6,6 +6,7 @@
 // (canvas player), FILE.gif or FILE.mp4 (through ffmpeg). --from-cycle first finds the limit cycle
 // from the given state, as find-cycle does, and animates it.
 #include <iostream>
+#include <optional>
 
 #include "common.h"
 #include "drawings.h"
@@ -22,24 +23,24 @@ namespace {
 struct Options {
   ModelInputOptions model;
   IntegratorFlags integrator;
-  std::string strides = "4";
-  std::string fps = "30";
+  std::optional<long> strides;  // unset: 4
+  std::optional<double> fps;     // unset: 30
   bool from_cycle = false;
   std::string out;
 };
 
 constexpr long kMaxFrames = 100000;
+constexpr long kDefaultStrides = 4;
+constexpr double kDefaultFps = 30;
 
 int Run(const Options& o, const RunControl& control) {
   // Every input is checked before anything is computed or written.
   const ModelInputs in = ResolveModelInputs(o.model);
   const HybridModel& m = *in.model;
-  const int strides = static_cast<int>(ParseInteger(o.strides, "--strides", 1, 10000));
+  const int strides =
+      static_cast<int>(OptionValue(option::kAnimateStrides, o.strides, kDefaultStrides));
   AnimationOptions view;
-  view.fps = ParseFiniteNumber(o.fps, "--fps", "30");
-  Require(view.fps > 0 && view.fps <= 1000,
-          "invalid value '" + o.fps + "' for --fps: must be more than 0 and at most 1000 frames per "
-          "time unit; give a frame rate such as 30");
+  view.fps = OptionValue(option::kFps, o.fps, kDefaultFps);
   const AnimationFormat format = AnimationFormatOf(o.out);
   CheckWritablePath(o.out);
   RequireEncoder(format);
@@ -74,7 +75,7 @@ int Run(const Options& o, const RunControl& control) {
     const SimulationResult r = probe.Simulate(y0, z0, p, strides);
     Require(r.t_final * view.fps < kMaxFrames,
             "the animation would have " + FormatNumber(r.t_final * view.fps) + " frames (" +
-                FormatNumber(r.t_final) + " time units at --fps " + o.fps + "), more than " +
+                FormatNumber(r.t_final) + " time units at --fps " + FormatNumber(view.fps) + "), more than " +
                 std::to_string(kMaxFrames) + "; use fewer --strides or a lower --fps");
   }
   SimulationResult r;
@@ -99,10 +100,11 @@ void Register(CLI::App& parent, CommandList& commands) {
                                ".html, .gif or .mp4",
                                [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
-  app->add_option("--strides", o->strides, "Number of strides (default 4)")->type_name("N");
+  AddNumberOption(app, option::kAnimateStrides, &o->strides,
+                  "default " + std::to_string(kDefaultStrides));
   app->add_flag("--from-cycle", o->from_cycle,
                 "Find the limit cycle from the given state first (as find-cycle), then animate it");
-  app->add_option("--fps", o->fps, "Frames per model time unit (default 30)")->type_name("F");
+  AddNumberOption(app, option::kFps, &o->fps, "default " + FormatNumber(kDefaultFps), "F");
   AddIntegratorFlags(app, &o->integrator);
   app->add_option("--out", o->out,
                   "Output file: .svg (animated SVG), .html (player page), .gif or .mp4 (ffmpeg)")

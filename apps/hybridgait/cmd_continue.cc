@@ -73,9 +73,9 @@ void PrintTable(const HybridModel& m, const BranchDocument& doc) {
 int Run(const Options& o, const RunControl& control) {
   // Every input is checked before the continuation starts.
   Require(!o.param.empty(), "--param is required; name the continued parameter, e.g. --param slope");
-  Require(!o.to.empty(), "--to is required; give the parameter value where the branch ends");
+  Require(o.to.has_value(), "--to is required; give the parameter value where the branch ends");
   const bool resuming = !o.resume.empty();
-  Require(!(resuming && !o.from.empty()),
+  Require(!(resuming && o.from),
           "--from cannot be combined with --resume: the branch goes on from its last two points");
   Require(!(resuming && !o.model.set.empty()),
           "--set cannot be combined with --resume: the saved branch fixes the parameters");
@@ -106,28 +106,22 @@ int Run(const Options& o, const RunControl& control) {
   }
 
   ContinuationOptions copt;
-  copt.target = ParseFiniteNumber(o.to, "--to", "0.02");
+  copt.target = OptionValue(option::kTo, o.to, 0);
   copt.max_step = kDefaultMaxStep;
-  if (!o.max_step.empty()) {
-    copt.max_step = ParseFiniteNumber(o.max_step, "--max-step", "0.02");
-    Require(copt.max_step > 0, "invalid value '" + o.max_step + "' for --max-step: must be "
-                               "positive; give an arclength step such as 0.02");
+  if (o.max_step) {
+    copt.max_step = OptionValue(option::kMaxStep, o.max_step, kDefaultMaxStep);
     copt.initial_step = std::min(copt.initial_step, copt.max_step);
     copt.min_step = std::min(copt.min_step, copt.max_step);
   }
   const double base = in.p(param);
-  const double from = o.from.empty() ? base : ParseFiniteNumber(o.from, "--from", "0.002");
-  if (!o.step.empty()) {
-    const double h = ParseFiniteNumber(o.step, "--step", "0.01");
-    Require(h > 0, "invalid value '" + o.step + "' for --step: must be positive; give an "
-                   "arclength step such as 0.01");
+  const double from = OptionValue(option::kFrom, o.from, base);
+  if (o.step) {
+    const double h = OptionValue(option::kStep, o.step, 0);
     copt.initial_step = h;
     copt.max_step = std::max(copt.max_step, h);
     copt.min_step = std::min(copt.min_step, h);
   }
-  if (!o.max_points.empty()) {
-    copt.max_points = static_cast<int>(ParseInteger(o.max_points, "--max-points", 2, 1000000));
-  }
+  copt.max_points = static_cast<int>(OptionValue(option::kMaxPoints, o.max_points, copt.max_points));
   LimitCycleProblemOptions lopt;
   lopt.parameter = o.param;
   lopt.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
@@ -235,17 +229,18 @@ void Register(CLI::App& parent, CommandList& commands) {
                                [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
   app->add_option("--param", o->param, "Continued parameter (e.g. slope)")->type_name("NAME");
-  app->add_option("--to", o->to, "Parameter value where the branch ends")->type_name("VALUE");
-  app->add_option("--from", o->from,
-                  "Start value (default: the parameter's default or --set value; the cycle there "
-                  "is reached by continuation from it)")
-      ->type_name("VALUE");
-  app->add_option("--step", o->step, "Initial arclength step (default 0.01)")->type_name("H");
-  app->add_option("--max-step", o->max_step,
-                  "Largest arclength step (default " + FormatNumber(kDefaultMaxStep) + ")")
-      ->type_name("H");
-  app->add_option("--max-points", o->max_points, "Most points on the branch (default 200)")
-      ->type_name("N");
+  const ContinuationOptions defaults;
+  AddNumberOption(app, option::kTo, &o->to, "required", "VALUE");
+  AddNumberOption(app, option::kFrom, &o->from,
+                  "default: the parameter's default or --set value; the cycle there is reached "
+                  "by continuation from it",
+                  "VALUE");
+  AddNumberOption(app, option::kStep, &o->step,
+                  "default " + FormatNumber(defaults.initial_step), "H");
+  AddNumberOption(app, option::kMaxStep, &o->max_step,
+                  "default " + FormatNumber(kDefaultMaxStep), "H");
+  AddNumberOption(app, option::kMaxPoints, &o->max_points,
+                  "default " + std::to_string(defaults.max_points));
   AddIntegratorFlags(app, &o->integrator);
   app->add_option("--out", o->out, "Write the branch as CSV, one row per point")
       ->type_name("FILE.csv");

@@ -14,7 +14,6 @@
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/io/assignments.h"
 #include "hybridgait/io/cycle_json.h"
-#include "hybridgait/io/option_limits.h"
 
 namespace hybridgait::cli::cmd_find_cycle {
 namespace {
@@ -79,23 +78,13 @@ int Run(const Options& o, const RunControl& control) {
   options.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
   if (!o.free.empty()) options.stride_map.free_states = o.free;
   if (!o.periodic.empty()) options.stride_map.periodic_states = o.periodic;
-  if (!o.strides.empty()) {
-    options.stride_map.strides = static_cast<int>(ParseInteger(o.strides, "--strides", 1, 1000));
+  if (o.strides) {
+    options.stride_map.strides = static_cast<int>(OptionValue(option::kCycleStrides, o.strides, 1));
   }
-  if (!o.max_iterations.empty()) {
-    options.max_iterations =
-        static_cast<int>(ParseInteger(o.max_iterations, "--max-iterations", 1, 10000));
-  }
-  if (!o.residual_tolerance.empty()) {
-    options.residual_tolerance =
-        ParseFiniteNumber(o.residual_tolerance, "--residual-tolerance", "1e-10");
-    Require(options.residual_tolerance > 0 &&
-                options.residual_tolerance <= option_limits::kResidualToleranceMax,
-            "invalid value '" + o.residual_tolerance +
-                "' for --residual-tolerance: must be positive and at most " +
-                NumberForMessage(option_limits::kResidualToleranceMax) +
-                "; give a tolerance such as 1e-10");
-  }
+  options.max_iterations = static_cast<int>(
+      OptionValue(option::kMaxIterations, o.max_iterations, options.max_iterations));
+  options.residual_tolerance =
+      OptionValue(option::kResidualTolerance, o.residual_tolerance, options.residual_tolerance);
   if (o.floquet == "none") {
     options.compute_floquet = false;
   } else {
@@ -157,14 +146,13 @@ void Register(CLI::App& parent, CommandList& commands) {
                 "Where the section keeps the flow direction (e.g. every state free), report the "
                 "fixed-period monodromy's multiplier 1 along the flow instead of the stride "
                 "map's 0");
-  app->add_option("--strides", o->strides, "Strides per stride map (default 1; 2: period two)")
-      ->type_name("N");
-  app->add_option("--max-iterations", o->max_iterations, "Most Ceres iterations (default 50)")
-      ->type_name("N");
-  app->add_option("--residual-tolerance", o->residual_tolerance,
-                  "Converged when max |P(x) - x| is at most this (default 1e-10, relative to "
-                  "max(1, |value|))")
-      ->type_name("X");
+  const CycleOptions defaults;
+  AddNumberOption(app, option::kCycleStrides, &o->strides,
+                  "default " + std::to_string(defaults.stride_map.strides));
+  AddNumberOption(app, option::kMaxIterations, &o->max_iterations,
+                  "default " + std::to_string(defaults.max_iterations));
+  AddNumberOption(app, option::kResidualTolerance, &o->residual_tolerance,
+                  "default " + FormatNumber(defaults.residual_tolerance));
   AddIntegratorFlags(app, &o->integrator);
   AddJsonFlag(app, &o->json);
 }

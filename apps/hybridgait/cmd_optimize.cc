@@ -19,19 +19,6 @@
 namespace hybridgait::cli::cmd_optimize {
 namespace {
 
-struct Options {
-  ModelInputOptions model;
-  IntegratorFlags integrator;
-  std::string objective = "COT";
-  std::vector<std::string> vary;
-  std::vector<std::string> bounds;
-  std::string algorithm = "bobyqa";
-  std::string max_evals;
-  std::string floquet = "fd";
-  bool quiet = false;
-  bool json = false;
-};
-
 // "sinalphaF_1=-0.2:0.4" -> {name, lo, hi}.
 ParameterBounds ParseBounds(const std::string& text) {
   const size_t eq = text.find('=');
@@ -82,6 +69,8 @@ void PrintTable(const HybridModel& m, const OptimizeResult& r) {
   std::cout << "message: " << r.message << "\n";
 }
 
+}  // namespace
+
 int Run(const Options& o, const RunControl& control) {
   const ModelInputs in = ResolveModelInputs(o.model);
   const HybridModel& m = *in.model;
@@ -96,11 +85,10 @@ int Run(const Options& o, const RunControl& control) {
     Require(!v.empty(), "--vary has an empty name; give comma-separated parameter names");
   }
   options.vary = o.vary;
-  for (const std::string& b : o.bounds) options.bounds.push_back(ParseBounds(b));
+  options.bounds = o.bounds;
   options.algorithm = ParseOptimizeAlgorithm(o.algorithm);
-  if (!o.max_evals.empty()) {
-    options.max_evaluations = static_cast<int>(ParseInteger(o.max_evals, "--max-evals", 1, 100000));
-  }
+  options.max_evaluations =
+      static_cast<int>(OptionValue(option::kMaxEvals, o.max_evals, options.max_evaluations));
   options.cycle.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
   options.cycle.jacobian = CycleJacobian::kExact;
   if (o.floquet == "none") {
@@ -144,8 +132,6 @@ int Run(const Options& o, const RunControl& control) {
   return r.ok() ? kExitSuccess : kExitNumerical;
 }
 
-}  // namespace
-
 void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();
   CLI::App* app = commands.Add(parent, "optimize",
@@ -161,17 +147,23 @@ void Register(CLI::App& parent, CommandList& commands) {
       ->allow_extra_args(false)
       ->type_name("NAMES")
       ->required();
-  app->add_option("--bounds", o->bounds,
-                  "Bounds of a varied parameter, NAME=LO:HI (repeatable; default: its range "
-                  "within value +- max(|value|, 0.1))")
+  app->add_option_function<std::vector<std::string>>(
+         "--bounds",
+         [o](const std::vector<std::string>& texts) {
+           for (const std::string& t : texts) {
+             if (!t.empty()) o->bounds.push_back(ParseBounds(t));  // empty: RejectEmptyValues
+           }
+         },
+         "Bounds of a varied parameter, NAME=LO:HI (repeatable; default: its range within value "
+         "+- max(|value|, 0.1))")
       ->allow_extra_args(false)
       ->type_name("NAME=LO:HI");
   app->add_option("--algorithm", o->algorithm,
                   "bobyqa (default), cobyla, neldermead, sbplx: inner periodic solve; slsqp, "
                   "auglag: periodicity as equality constraints with gradients")
       ->type_name("NAME");
-  app->add_option("--max-evals", o->max_evals, "Most objective evaluations (default 200)")
-      ->type_name("N");
+  AddNumberOption(app, option::kMaxEvals, &o->max_evals,
+                  "default " + std::to_string(OptimizeOptions{}.max_evaluations));
   app->add_option("--floquet", o->floquet,
                   "Floquet multipliers of the final gait: fd (default), exact or none")
       ->type_name("METHOD");

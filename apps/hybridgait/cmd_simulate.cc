@@ -22,7 +22,6 @@ namespace {
 
 constexpr double kDefaultOutputInterval = 0.01;  // [model time], when --out is given alone
 constexpr int kMaxTableEvents = 50;              // events listed in the human table
-constexpr int kMaxStrides = 1000000;
 // Most CSV rows --out may need (about 150 MB of text), bounded before the simulation starts from
 // strides x t_max / output_interval (t_max bounds every stride's duration).
 constexpr double kMaxOutputRows = 1e6;
@@ -106,11 +105,10 @@ int Run(const Options& o, const RunControl& control) {
   // Everything the user gave is checked before the simulation starts.
   const ModelInputs in = ResolveModelInputs(o.model);
   const HybridModel& m = *in.model;
-  const int strides = static_cast<int>(ParseInteger(o.strides, "--strides", 1, kMaxStrides));
+  const int strides = static_cast<int>(OptionValue(option::kSimulateStrides, o.strides, 1));
   SimulatorOptions options = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
-  if (!o.max_events.empty()) {
-    options.max_events = static_cast<int>(
-        ParseInteger(o.max_events, "--max-events", 1, std::numeric_limits<int>::max()));
+  if (o.max_events) {
+    options.max_events = static_cast<int>(OptionValue(option::kMaxEvents, o.max_events, 0));
   } else {
     options.max_events = std::max(options.max_events, kEventsPerStride * strides);
   }
@@ -118,11 +116,8 @@ int Run(const Options& o, const RunControl& control) {
     if (control.check_paths) CheckWritablePath(o.out);
     options.output_interval = kDefaultOutputInterval;
   }
-  if (!o.output_interval.empty()) {
-    options.output_interval = ParseFiniteNumber(o.output_interval, "--output-interval", "0.01");
-    Require(options.output_interval > 0,
-            "invalid value '" + o.output_interval +
-                "' for --output-interval: must be positive; give a sampling interval such as 0.01");
+  if (o.output_interval) {
+    options.output_interval = OptionValue(option::kOutputInterval, o.output_interval, 0);
   }
   if (options.output_interval > 0) {
     const double rows = strides * options.t_max / options.output_interval;
@@ -170,23 +165,18 @@ void Register(CLI::App& parent, CommandList& commands) {
       commands.Add(parent, "simulate", "Simulate strides from the default (or given) initial state",
                    [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
-  app->add_option("--strides", o->strides,
-                  "Number of strides, 1 to " + std::to_string(kMaxStrides) + " (default 1)")
-      ->type_name("N");
+  AddNumberOption(app, option::kSimulateStrides, &o->strides, "default 1");
   AddIntegratorFlags(app, &o->integrator);
-  app->add_option("--max-events", o->max_events,
-                  "Most events over the simulation (default " +
-                      std::to_string(SimulatorOptions{}.max_events) + " or " +
-                      std::to_string(kEventsPerStride) + " per stride, whichever is more)")
-      ->type_name("N");
+  AddNumberOption(app, option::kMaxEvents, &o->max_events,
+                  "default " + std::to_string(SimulatorOptions{}.max_events) + " or " +
+                      std::to_string(kEventsPerStride) + " per stride, whichever is more");
   CLI::Option* out =
       app->add_option("--out", o->out, "Write time samples as CSV (t, states, discrete states)")
           ->type_name("FILE.csv");
-  app->add_option("--output-interval", o->output_interval,
-                  "Sampling interval of --out [model time] (default " +
-                      FormatNumber(kDefaultOutputInterval) + "; at most " +
-                      FormatNumber(kMaxOutputRows) + " rows in all)")
-      ->type_name("DT")
+  AddNumberOption(app, option::kOutputInterval, &o->output_interval,
+                  "default " + FormatNumber(kDefaultOutputInterval) + "; at most " +
+                      FormatNumber(kMaxOutputRows) + " rows in all",
+                  "DT")
       ->needs(out);
   AddJsonFlag(app, &o->json);
 }

@@ -1,17 +1,17 @@
 // hybridgait study FILE.toml [--out DIR] [--json]
 //
 // Runs the jobs of a study file (format: hybridgait/io/study.h) in order through the same code as
-// `simulate`, `find-cycle` and `continue` (commands.h), and writes into DIR, per job, the files
-// the subcommand writes (NAME.json, its --json document; NAME.csv; NAME.svg) and summary.json.
+// `simulate`, `find-cycle`, `continue` and `optimize` (commands.h), and writes into DIR, per job,
+// the files the subcommand writes (NAME.json, its --json document; NAME.csv; NAME.svg),
+// summary.json and the report index.html. The study's values reach the subcommands typed, as
+// the study reader checked them against the option schema; the subcommands check them again.
 //
 // Bad input anywhere in the study exits 2 before any job runs or any file is written: the file is
 // parsed and checked against the model, then every job's options go through the subcommand's own
 // checks (RunControl::check_only). A job that ends in a numerical failure is recorded with its
 // status, the rest still run (a job that starts from it is skipped), and the study exits 3.
-#include <sys/stat.h>
-#include <unistd.h>
+#include <unistd.h>  // access: can this run create DIR in its parent
 
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -34,33 +34,27 @@ struct Options {
   bool json = false;
 };
 
-// A number as text that parses back to exactly the same double (17 significant digits).
-std::string ExactText(double x) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
-
-std::string OptionalText(const std::optional<double>& x) { return x ? ExactText(*x) : ""; }
-std::string OptionalText(const std::optional<long>& x) { return x ? std::to_string(*x) : ""; }
-
 // The subcommand options of one job; only the member of the job's kind is used.
 struct JobOptions {
   cmd_simulate::Options simulate;
   cmd_find_cycle::Options find_cycle;
   cmd_continue::Options continue_;
+  cmd_optimize::Options optimize;
 };
 
-ModelInputOptions StudyModelInputs(const Study& s, const std::vector<std::string>* start) {
+// A job's end state: (name, value) of every continuous and discrete state.
+using StateValues = std::vector<std::pair<std::string, double>>;
+
+ModelInputOptions StudyModelInputs(const Study& s, const StateValues* start) {
   ModelInputOptions m;
   m.model = s.model;
-  for (const auto& [name, value] : s.set) m.set.push_back(name + "=" + ExactText(value));
+  m.set_values = s.set;
   if (start != nullptr) {
     // The state an earlier job ended in, exactly: every state given, nothing recomputed.
-    m.init = *start;
+    m.init_values = *start;
     m.raw_init = true;
   } else {
-    for (const auto& [name, value] : s.init) m.init.push_back(name + "=" + ExactText(value));
+    m.init_values = s.init;
     m.raw_init = s.raw_init;
   }
   return m;
@@ -68,9 +62,9 @@ ModelInputOptions StudyModelInputs(const Study& s, const std::vector<std::string
 
 IntegratorFlags StudyIntegrator(const Study& s) {
   IntegratorFlags f;
-  f.rtol = OptionalText(s.integrator.rtol);
-  f.atol = OptionalText(s.integrator.atol);
-  f.t_max = OptionalText(s.integrator.t_max);
+  f.rtol = s.integrator.rtol;
+  f.atol = s.integrator.atol;
+  f.t_max = s.integrator.t_max;
   f.method = s.integrator.method;
   return f;
 }
@@ -78,7 +72,7 @@ IntegratorFlags StudyIntegrator(const Study& s) {
 // Output paths are `path_prefix` + the job's name + extension, in the check pass too (where the
 // subcommands check everything but the paths, as DIR may not exist yet).
 JobOptions MakeJobOptions(const Study& s, const StudyJob& job,
-                          const std::vector<std::string>* start, const std::string& path_prefix) {
+                          const StateValues* start, const std::string& path_prefix) {
   JobOptions o;
   const ModelInputOptions model = StudyModelInputs(s, start);
   const IntegratorFlags integrator = StudyIntegrator(s);
@@ -88,9 +82,9 @@ JobOptions MakeJobOptions(const Study& s, const StudyJob& job,
       cmd_simulate::Options& x = o.simulate;
       x.model = model;
       x.integrator = integrator;
-      if (job.strides) x.strides = std::to_string(*job.strides);
-      x.max_events = OptionalText(job.max_events);
-      x.output_interval = OptionalText(job.output_interval);
+      x.strides = job.strides;
+      x.max_events = job.max_events;
+      x.output_interval = job.output_interval;
       x.out = base + ".csv";
       break;
     }
@@ -102,9 +96,9 @@ JobOptions MakeJobOptions(const Study& s, const StudyJob& job,
       x.periodic = job.periodic;
       if (!job.floquet.empty()) x.floquet = job.floquet;
       x.fixed_period = job.fixed_period;
-      x.strides = OptionalText(job.strides);
-      x.max_iterations = OptionalText(job.max_iterations);
-      x.residual_tolerance = OptionalText(job.residual_tolerance);
+      x.strides = job.strides;
+      x.max_iterations = job.max_iterations;
+      x.residual_tolerance = job.residual_tolerance;
       break;
     }
     case StudyJobKind::kContinue: {
@@ -112,14 +106,27 @@ JobOptions MakeJobOptions(const Study& s, const StudyJob& job,
       x.model = model;
       x.integrator = integrator;
       x.param = job.param;
-      x.to = OptionalText(job.to);
-      x.from = OptionalText(job.from);
-      x.step = OptionalText(job.step);
-      x.max_step = OptionalText(job.max_step);
-      x.max_points = OptionalText(job.max_points);
+      x.to = job.to;
+      x.from = job.from;
+      x.step = job.step;
+      x.max_step = job.max_step;
+      x.max_points = job.max_points;
       x.plot_y = job.plot_y;
       x.out = base + ".csv";
       x.plot = base + ".svg";
+      break;
+    }
+    case StudyJobKind::kOptimize: {
+      cmd_optimize::Options& x = o.optimize;
+      x.model = model;
+      x.integrator = integrator;
+      if (!job.objective.empty()) x.objective = job.objective;
+      x.vary = job.vary;
+      for (const StudyJob::Bounds& b : job.bounds) x.bounds.push_back({b.name, b.lower, b.upper});
+      if (!job.algorithm.empty()) x.algorithm = job.algorithm;
+      x.max_evals = job.max_evals;
+      if (!job.floquet.empty()) x.floquet = job.floquet;
+      x.quiet = true;  // a study logs one line per job, not per evaluation
       break;
     }
   }
@@ -131,6 +138,7 @@ int RunJob(const StudyJob& job, const JobOptions& o, const RunControl& control) 
     case StudyJobKind::kSimulate: return cmd_simulate::Run(o.simulate, control);
     case StudyJobKind::kFindCycle: return cmd_find_cycle::Run(o.find_cycle, control);
     case StudyJobKind::kContinue: return cmd_continue::Run(o.continue_, control);
+    case StudyJobKind::kOptimize: return cmd_optimize::Run(o.optimize, control);
   }
   return kExitInternalError;
 }
@@ -147,16 +155,16 @@ auto WithJobContext(const StudyJob& job, F&& f) {
   }
 }
 
-// The state a successful job ends in, as NAME=VALUE texts for --init; empty if it has none.
-std::vector<std::string> EndState(const StudyJob& job, const Json& doc) {
+// The state a successful simulate or find_cycle job ends in; empty if it has none.
+StateValues EndState(const StudyJob& job, const Json& doc) {
   const char* y = job.kind == StudyJobKind::kSimulate ? "final_state" : "state";
   const char* z = job.kind == StudyJobKind::kSimulate ? "final_discrete_state" : "discrete_state";
-  std::vector<std::string> init;
+  StateValues init;
   for (const char* key : {y, z}) {
     if (!doc.contains(key) || !doc[key].is_object()) continue;
     for (const auto& [name, value] : doc[key].items()) {
       if (!value.is_number()) return {};  // non-finite: no state to start from
-      init.push_back(name + "=" + ExactText(value.get<double>()));
+      init.emplace_back(name, value.get<double>());
     }
   }
   return init;
@@ -205,13 +213,20 @@ std::vector<std::string> OutputExtensions(const StudyJob& job) {
     case StudyJobKind::kFindCycle: return {".json"};
     case StudyJobKind::kSimulate: return {".json", ".csv"};
     case StudyJobKind::kContinue: return {".json", ".csv", ".svg"};
+    case StudyJobKind::kOptimize: return {".json"};
   }
   return {};
 }
 
 bool FileExists(const std::string& path) {
-  struct stat info {};
-  return ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode);
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
+// Removes `path` if it is there (an earlier run's file); a failure shows when it is written.
+void RemoveStale(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
 }
 
 struct JobRecord {
@@ -322,7 +337,7 @@ int Run(const Options& o, const RunControl& control) {
 int RunJobs(const Options& o, const Study& s, const std::string& dir,
             std::vector<std::string>* written) {
   std::vector<JobRecord> records(s.jobs.size());
-  std::map<std::string, std::vector<std::string>> end_states;  // job name -> its end state
+  std::map<std::string, StateValues> end_states;  // job name -> its end state
   std::string status = "ok";
   const std::string prefix = dir + "/";
   // Every output path of every job, before the first job runs.
@@ -331,7 +346,10 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
     for (const std::string& ext : OutputExtensions(job)) CheckWritablePath(prefix + job.name + ext);
   }
   written->push_back(prefix + "summary.json");
-  ::unlink((prefix + "index.html").c_str());  // an earlier run's report would describe that run
+  // An earlier run's report would describe that run; this run's report is removed with the rest
+  // if the run fails part-way.
+  written->push_back(prefix + "index.html");
+  RemoveStale(prefix + "index.html");
   for (size_t k = 0; k < s.jobs.size(); ++k) {
     const StudyJob& job = s.jobs[k];
     JobRecord& record = records[k];
@@ -339,10 +357,10 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
     // Files of an earlier run in the same DIR would look like results of this one.
     for (const std::string& ext : extensions) {
       written->push_back(prefix + job.name + ext);
-      ::unlink(written->back().c_str());
+      RemoveStale(written->back());
     }
 
-    const std::vector<std::string>* start = nullptr;
+    const StateValues* start = nullptr;
     if (!job.start.empty()) {
       const auto found = end_states.find(job.start);
       if (found == end_states.end()) {
@@ -373,8 +391,8 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
                          : "";
     if (record.exit_code == kExitSuccess) {
       record.status = "ok";
-      if (job.kind != StudyJobKind::kContinue) {
-        std::vector<std::string> end = EndState(job, doc);
+      if (job.kind == StudyJobKind::kSimulate || job.kind == StudyJobKind::kFindCycle) {
+        StateValues end = EndState(job, doc);
         if (!end.empty()) end_states[job.name] = std::move(end);
       }
     } else {
@@ -399,8 +417,8 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
 void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();
   CLI::App* app = commands.Add(parent, "study",
-                               "Run a study file (TOML): simulate, find_cycle and continue jobs "
-                               "in order, results into a directory",
+                               "Run a study file (TOML): simulate, find_cycle, continue and "
+                               "optimize jobs in order, results into a directory",
                                [o](const RunControl& c) { return Run(*o, c); });
   app->add_option("FILE", o->file, "Study file (.toml); format in the README")->required();
   app->add_option("--out", o->out,

@@ -79,6 +79,11 @@ int RunCommandLine(int argc, char** argv, const RunControl& control) {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help, --help-all
     return app.exit(e, std::cout, std::cerr);
+  } catch (const InvalidArgument& e) {
+    // A numerical option outside its schema range, refused while the line was parsed
+    // (AddNumberOption).
+    PrintErrorLine(Context(app), e.what());
+    return kExitBadInput;
   } catch (const CLI::ParseError& e) {
     const std::string context = Context(app);
     if (app.get_subcommands().empty()) {

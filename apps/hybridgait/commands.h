@@ -1,15 +1,20 @@
 // The options and Run() of the numerical subcommands, shared with `hybridgait study`, which fills
 // the same Options from a study file's jobs and runs them through the same code.
 //
-// Every option is kept as the text given on the command line (empty: the default), so that one
-// parser checks it however it was given. Run() returns the exit code (kExitSuccess, kExitNumerical)
-// and throws InvalidArgument / UnknownName on bad input, before any work is done.
+// Numerical options are typed (unset: the library's default); the command line parses and
+// range-checks them against the option schema (hybridgait/core/option_schema.h) as it reads them,
+// the study reader does so from the TOML values, and Run() checks them against the same schema
+// again, so a value is judged by one rule however it was given. Run() returns the exit code
+// (kExitSuccess, kExitNumerical) and throws InvalidArgument / UnknownName on bad input, before
+// any work is done.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common.h"
+#include "hybridgait/optimize/optimize.h"
 
 namespace hybridgait::cli {
 
@@ -17,10 +22,10 @@ namespace cmd_simulate {
 struct Options {
   ModelInputOptions model;
   IntegratorFlags integrator;
-  std::string strides = "1";
-  std::string max_events;
+  std::optional<long> strides;  // unset: 1
+  std::optional<long> max_events;
   std::string out;  // samples CSV
-  std::string output_interval;
+  std::optional<double> output_interval;
   bool json = false;
 };
 int Run(const Options& o, const RunControl& control = {});
@@ -34,9 +39,9 @@ struct Options {
   std::vector<std::string> periodic;  // empty: the model's section().periodic
   std::string floquet = "fd";
   bool fixed_period = false;  // --fixed-period: the classical multiplier 1 along the flow
-  std::string strides;
-  std::string max_iterations;
-  std::string residual_tolerance;
+  std::optional<long> strides;
+  std::optional<long> max_iterations;
+  std::optional<double> residual_tolerance;
   bool json = false;
 };
 int Run(const Options& o, const RunControl& control = {});
@@ -47,11 +52,11 @@ struct Options {
   ModelInputOptions model;
   IntegratorFlags integrator;
   std::string param;
-  std::string to;
-  std::string from;
-  std::string step;
-  std::string max_step;
-  std::string max_points;
+  std::optional<double> to;
+  std::optional<double> from;
+  std::optional<double> step;
+  std::optional<double> max_step;
+  std::optional<long> max_points;
   std::string out;   // branch CSV
   std::string plot;  // branch SVG
   std::string plot_y;
@@ -61,5 +66,21 @@ struct Options {
 };
 int Run(const Options& o, const RunControl& control = {});
 }  // namespace cmd_continue
+
+namespace cmd_optimize {
+struct Options {
+  ModelInputOptions model;
+  IntegratorFlags integrator;
+  std::string objective = "COT";
+  std::vector<std::string> vary;
+  std::vector<ParameterBounds> bounds;  // --bounds NAME=LO:HI, parsed as the line is read
+  std::string algorithm = "bobyqa";
+  std::optional<long> max_evals;
+  std::string floquet = "fd";
+  bool quiet = false;  // no progress lines on stderr
+  bool json = false;
+};
+int Run(const Options& o, const RunControl& control = {});
+}  // namespace cmd_optimize
 
 }  // namespace hybridgait::cli

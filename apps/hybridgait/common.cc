@@ -40,6 +40,49 @@ void RejectEmptyValues(const CLI::App& app) {
   }
 }
 
+namespace {
+
+std::string NumberHelp(const OptionSpec& spec, const std::string& note) {
+  return note.empty() ? spec.HelpText() : spec.HelpText() + " (" + note + ")";
+}
+
+}  // namespace
+
+CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optional<double>* value,
+                             const std::string& note, const std::string& type_name) {
+  return app
+      ->add_option_function<std::string>(
+          spec.Flag(),
+          [spec, value](const std::string& text) {
+            if (!text.empty()) *value = ParseOption(spec, text);  // empty: RejectEmptyValues
+          },
+          NumberHelp(spec, note))
+      ->type_name(type_name);
+}
+
+CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optional<long>* value,
+                             const std::string& note, const std::string& type_name) {
+  return app
+      ->add_option_function<std::string>(
+          spec.Flag(),
+          [spec, value](const std::string& text) {
+            if (!text.empty()) *value = static_cast<long>(ParseOption(spec, text));
+          },
+          NumberHelp(spec, note))
+      ->type_name(type_name);
+}
+
+double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback) {
+  if (!value) return fallback;
+  return CheckOption(spec, *value, NumberForMessage(*value, 17), spec.Flag());
+}
+
+long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback) {
+  if (!value) return fallback;
+  const auto x = static_cast<double>(*value);
+  return static_cast<long>(CheckOption(spec, x, std::to_string(*value), spec.Flag()));
+}
+
 void AddJsonFlag(CLI::App* app, bool* json) {
   app->add_flag("--json", *json, "Print one JSON document on stdout instead of the table");
 }
@@ -71,7 +114,15 @@ ModelInputs ResolveModelInputs(const ModelInputOptions& options) {
   const HybridModel& m = *in.model;
   const std::string owner = "model " + m.name();
   in.p = m.DefaultParameters();
-  ApplyAssignments(options.set, "--set", owner, {{&m.parameters(), &in.p}});
+  const auto both = [](const std::vector<std::string>& texts, std::string_view flag,
+                        const std::vector<std::pair<std::string, double>>& values) {
+    std::vector<Assignment> all;
+    for (const std::string& text : texts) all.push_back(ParseAssignment(text, flag));
+    for (const auto& [name, value] : values) all.push_back({name, value, ""});
+    return all;
+  };
+  ApplyParsedAssignments(both(options.set, "--set", options.set_values), "--set", owner,
+                         {{&m.parameters(), &in.p}});
   m.CheckParameters(in.p.data());
 
   in.y0 = m.DefaultContinuousState();
@@ -79,8 +130,8 @@ ModelInputs ResolveModelInputs(const ModelInputOptions& options) {
   Require(in.y0.size() == m.ny() && in.z0.size() == m.nz(),
           "model " + m.name() + " has a default state of the wrong size (a bug in the model)");
   in.initialized =
-      ApplyAssignments(options.init, "--init", owner,
-                       {{&m.continuous_states(), &in.y0}, {&m.discrete_states(), &in.z0}});
+      ApplyParsedAssignments(both(options.init, "--init", options.init_values), "--init", owner,
+                             {{&m.continuous_states(), &in.y0}, {&m.discrete_states(), &in.z0}});
   bool any_continuous = false;
   bool any_dependent = false;
   for (const std::string& name : in.initialized) {

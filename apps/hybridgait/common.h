@@ -10,10 +10,12 @@
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hybridgait/core/model.h"
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/io/json.h"
 
 namespace hybridgait {
@@ -64,6 +66,19 @@ class CommandList {
 // InvalidArgument.
 void RejectEmptyValues(const CLI::App& app);
 
+// Adds spec.Flag() (e.g. --max-events) to `app`: its text is parsed and checked against `spec`
+// while the command line is parsed (InvalidArgument naming the flag), and stored in `value`. The
+// help is spec.HelpText() followed by `note` (e.g. "default 1"). An empty value is left for
+// RejectEmptyValues to refuse.
+CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optional<double>* value,
+                             const std::string& note, const std::string& type_name = "X");
+CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optional<long>* value,
+                             const std::string& note, const std::string& type_name = "N");
+// The value of a set option checked against its schema again (a value from a study file did not
+// pass the command line's parser); `fallback` if it is unset.
+double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback);
+long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback);
+
 // --json: print one JSON document on stdout instead of the human table.
 void AddJsonFlag(CLI::App* app, bool* json);
 void PrintJson(const Json& document);
@@ -71,8 +86,12 @@ void PrintJson(const Json& document);
 // ---- Model and its values: MODEL, --set NAME=VALUE..., --init NAME=VALUE... ----
 struct ModelInputOptions {
   std::string model;
-  std::vector<std::string> set;   // parameters
-  std::vector<std::string> init;  // continuous or discrete states
+  std::vector<std::string> set;   // parameters, NAME=VALUE texts of --set
+  std::vector<std::string> init;  // continuous or discrete states, NAME=VALUE texts of --init
+  // The same as typed values (a study's [set] and [init], a job's start state), applied after
+  // the texts.
+  std::vector<std::pair<std::string, double>> set_values;
+  std::vector<std::pair<std::string, double>> init_values;
   bool raw_init = false;          // do not complete the section's dependent coordinates
 };
 void AddModelInputOptions(CLI::App* app, ModelInputOptions* options);
@@ -92,9 +111,9 @@ ModelInputs ResolveModelInputs(const ModelInputOptions& options);
 
 // ---- Integrator options shared by every numerical subcommand: --rtol, --atol, --t-max ----
 struct IntegratorFlags {
-  std::string rtol;  // empty: SimulatorOptions default
-  std::string atol;
-  std::string t_max;  // per stride [model time]
+  std::optional<double> rtol;  // unset: SimulatorOptions default
+  std::optional<double> atol;
+  std::optional<double> t_max;  // per stride [model time]
   std::string method;  // adams | bdf | dopri5; empty: SimulatorOptions default
 };
 void AddIntegratorFlags(CLI::App* app, IntegratorFlags* flags);

@@ -140,6 +140,11 @@ void WriteStudyReport(const Study& study, const std::string& dir, const Json& su
                                      " strides at real time (animated SVG)",
                                  CycleAnimation(*model, doc, simulator)});
         }
+      } else if (job.kind == "optimize") {
+        const std::string objective = Value(doc, "objective");
+        AddNumber(&job, objective + " at the start", Value(doc, "start_objective"));
+        AddNumber(&job, objective + " optimized", Value(doc, "final_objective"));
+        AddNumber(&job, "evaluations", Value(doc, "evaluations"));
       } else if (job.kind == "continue") {
         if (doc.contains("points") && doc["points"].is_array()) {
           AddNumber(&job, "points", std::to_string(doc["points"].size()));

@@ -148,6 +148,15 @@ step = 0.001
 max_step = 0.002
 max_points = 3
 plot_y = "speed"
+[[jobs]]
+kind = "optimize"
+name = "fast"
+objective = "speed"
+vary = ["slope"]
+bounds = { slope = [0.005, 0.012] }
+algorithm = "cobyla"
+max_evals = 2
+floquet = "none"
 )";
 
   const hybridgait::testing::ScratchDir scratch_{"hybridgait_fuzz"};
@@ -234,7 +243,8 @@ TEST_F(Fuzz, MutatedStudyFiles) {
   const std::vector<std::string> fragments{
       "", " ", "\n", "=", "\"", "'", "[", "]", "[[jobs]]\n", "[set]\n", "[init]\n",
       "[integrator]\n", "kind = \"simulate\"\n", "kind = \"continue\"\n", "kind = \"find_cycle\"\n",
-      "nan", "inf", "-1", "0", "1e999", "1e-300", "1e300", "2147483648", "true", "\"\"",
+      "kind = \"optimize\"\n", "vary = [\"slope\"]\n", "bounds = { slope = [1, 0] }\n",
+      "max_evals = 0\n", "algorithm = \"x\"\n", "nan", "inf", "-1", "0", "1e999", "1e-300", "1e300", "2147483648", "true", "\"\"",
       "[\"theta\"]", "[]", "{}", "start = \"walk\"\n", "start = \"nothing\"\n", "name = \"summary\"\n",
       "param = \"slope\"\n", "to = 0.01\n", "plot_y = \"\"\n", "t_max = 1e100\n", "rtol = 0.5\n",
       "strides = 1000000\n", "max_points = 1000000\n", "output_interval = 1e-300\n", "x = 1\n",

@@ -173,6 +173,10 @@ std::string Job(const std::string& body) {
   return "model = \"simplest_walker\"\n[[jobs]]\n" + body + "\n";
 }
 
+std::string Quadruped(const std::string& body) {
+  return "model = \"bounding_quadruped\"\n[[jobs]]\n" + body + "\n";
+}
+
 const char kJunk[] = "\x7f" "ELF\x02\x01\x00\xff\xfe\x00junk";
 
 std::vector<BadStudy> BadStudies() {
@@ -222,11 +226,11 @@ std::vector<BadStudy> BadStudies() {
       {"atol negative", "model = \"simplest_walker\"\n[integrator]\natol = -1\n" + ok,
        "integrator.atol: must lie in \\[1e-20, 0.001\\]"},
       {"t_max too large", "model = \"simplest_walker\"\n[integrator]\nt_max = 1e100\n" + ok,
-       "integrator.t_max: must be at most 1e\\+06"},
+       "integrator.t_max: must be positive and at most 1e\\+06"},
       {"unknown method", "model = \"simplest_walker\"\n[integrator]\nmethod = \"rk4\"\n" + ok,
        "integrator.method: unknown integrator 'rk4'; known: adams, bdf, dopri5", true},
       {"strides zero", Job("kind = \"simulate\"\nstrides = 0"),
-       ":4: jobs\\[0\\].strides: must lie in \\[1, 1000000\\], got 0"},
+       ":4: jobs\\[0\\].strides: must be an integer from 1 to 1000000, got 0"},
       {"strides float", Job("kind = \"simulate\"\nstrides = 4.5"),
        "jobs\\[0\\].strides: must be an integer, got a float"},
       {"strides string", Job("kind = \"simulate\"\nstrides = \"40\""),
@@ -249,11 +253,11 @@ std::vector<BadStudy> BadStudies() {
       {"unknown floquet", Job("kind = \"find_cycle\"\nfloquet = \"fast\""),
        "jobs\\[0\\].floquet: unknown Floquet method 'fast'; known: fd, exact, none", true},
       {"cycle strides range", Job("kind = \"find_cycle\"\nstrides = 1001"),
-       "must lie in \\[1, 1000\\]"},
+       "must be an integer from 1 to 1000, got 1001"},
       {"residual_tolerance", Job("kind = \"find_cycle\"\nresidual_tolerance = -1e-10"),
        "residual_tolerance: must be positive"},
       {"residual_tolerance too loose", Job("kind = \"find_cycle\"\nresidual_tolerance = 1"),
-       "residual_tolerance: must be at most 0.0001, got 1"},
+       "residual_tolerance: must be positive and at most 0.0001, got 1"},
       {"continue without param", Job("kind = \"continue\"\nto = 0.01"),
        "a continue job needs param"},
       {"continue without to", Job("kind = \"continue\"\nparam = \"slope\""),
@@ -271,7 +275,7 @@ std::vector<BadStudy> BadStudies() {
       {"negative step", Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\nstep = -1"),
        "jobs\\[0\\].step: must be positive"},
       {"max_points", Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\nmax_points = 1"),
-       "max_points: must lie in \\[2, 1000000\\]"},
+       "max_points: must be an integer from 2 to 1000000"},
       {"bad job name", Job("kind = \"simulate\"\nname = \"../x\""), "invalid job name '../x'"},
       {"summary job name", Job("kind = \"simulate\"\nname = \"summary\""),
        "invalid job name 'summary'"},
@@ -290,6 +294,45 @@ std::vector<BadStudy> BadStudies() {
        "'continue' is not a simulate or find_cycle job", true},
       {"bad study name", "name = \"a b\"\nmodel = \"simplest_walker\"\n" + ok,
        ":1: name: invalid study name 'a b'"},
+      // optimize jobs: the keys of `hybridgait optimize`, typed and ranged by the same schema.
+      {"optimize without vary", Quadruped("kind = \"optimize\""), "an optimize job needs vary"},
+      {"optimize vary empty", Quadruped("kind = \"optimize\"\nvary = []"),
+       "jobs\\[0\\].vary: must name at least one parameter; write e.g. vary = \\[\"sinalphaF_1\"\\]$"},
+      {"optimize vary twice", Quadruped("kind = \"optimize\"\nvary = [\"kl\", \"kl\"]"),
+       "parameter 'kl' is named twice"},
+      {"optimize unknown vary", Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_11\"]"),
+       ":4: jobs\\[0\\].vary: unknown parameter 'sinalphaF_11' of model bounding_quadruped", true},
+      {"optimize unknown objective",
+       Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nobjective = \"COTT\""),
+       ":5: jobs\\[0\\].objective: unknown stride output 'COTT'.*known: stride_time, .*COT", true},
+      {"optimize bounds not pair",
+       Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nbounds = { sinalphaF_1 = 0.3 }"),
+       "jobs\\[0\\].bounds.sinalphaF_1: must be \\[LO, HI\\]"},
+      {"optimize bounds inverted",
+       Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nbounds = { sinalphaF_1 = [0.3, 0.1] }"),
+       "bounds.sinalphaF_1: LO must be below HI, got \\[0.3, 0.1\\]"},
+      {"optimize bounds not finite",
+       Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nbounds = { sinalphaF_1 = [0, inf] }"),
+       "bounds.sinalphaF_1\\[1\\]: must be a finite number"},
+      {"optimize bounds not varied",
+       Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nbounds = { kl = [1, 20] }"),
+       "bounds.kl: 'kl' is not varied", true},
+      {"optimize unknown algorithm",
+       Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nalgorithm = \"bfgs\""),
+       "jobs\\[0\\].algorithm: unknown algorithm 'bfgs'; known: bobyqa, cobyla", true},
+      {"optimize max_evals zero",
+       Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nmax_evals = 0"),
+       ":5: jobs\\[0\\].max_evals: must be an integer from 1 to 100000, got 0; write e.g. "
+       "max_evals = 200"},
+      {"optimize max_evals float",
+       Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nmax_evals = 2.0"),
+       "max_evals: must be an integer, got a float"},
+      {"optimize unknown key", Quadruped("kind = \"optimize\"\nvary = [\"kl\"]\nmax_eval = 3"),
+       "jobs\\[0\\].max_eval: unknown key 'max_eval' for an optimize job", true},
+      {"start from optimize",
+       Quadruped("kind = \"optimize\"\nname = \"o\"\nvary = [\"kl\"]\n[[jobs]]\nkind = "
+                 "\"simulate\"\nstart = \"o\""),
+       "'o' is not a simulate or find_cycle job", true},
   };
 }
 
@@ -689,6 +732,41 @@ TEST_F(StudyCli, CompassGaitStudyRunsAndItsCycleIsWhereTheWalkSettled) {
   for (const auto& [name, value] : cycle["state"].items()) {
     EXPECT_NEAR(walk["final_state"][name].get<double>(), value.get<double>(), 1e-3) << name;
   }
+}
+// The shipped optimize study: the default gait, then COT lowered in a few evaluations; the job's
+// document is what `hybridgait optimize` prints for the same flags, and its start is the gait the
+// find_cycle job found.
+TEST_F(StudyCli, QuadrupedOptimizeStudyLowersCostOfTransportAsTheSubcommandDoes) {
+  const Output o = Run({"study", std::string(HYBRIDGAIT_STUDIES_DIR) +
+                                     "/bounding_quadruped_optimize.toml", "--out", "q", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err << o.out;
+  const Json summary = ParseJson(o.out);
+  ASSERT_EQ(summary["jobs"].size(), 2u);
+  EXPECT_EQ(summary["jobs"][1]["kind"], "optimize");
+  EXPECT_EQ(summary["jobs"][1]["status"], "ok");
+  EXPECT_EQ(summary["jobs"][1]["result_status"], "optimized");
+  EXPECT_EQ(summary["jobs"][1]["files"]["json"], "cot.json");
+  const Json gait = ParseJson(ReadText(dir_ + "/q/gait.json"));
+  const Json cot = ParseJson(ReadText(dir_ + "/q/cot.json"));
+  EXPECT_EQ(cot["objective"], "COT");
+  EXPECT_EQ(cot["algorithm"], "bobyqa");
+  EXPECT_NEAR(cot["start_objective"].get<double>(), 0.18690805, 1e-7);  // the default gait
+  EXPECT_NEAR(cot["start_objective"].get<double>(), gait["outputs"]["COT"].get<double>(), 1e-9);
+  EXPECT_LT(cot["final_objective"].get<double>(), cot["start_objective"].get<double>() - 1e-2);
+  EXPECT_LE(cot["periodicity_residual"].get<double>(), 1e-9);
+  EXPECT_EQ(cot["evaluations"].get<int>(), 3);
+  const double a = cot["parameters"]["sinalphaF_1"].get<double>();
+  EXPECT_GE(a, 0.0);
+  EXPECT_LE(a, 0.3);
+  EXPECT_EQ(cot["bounds"]["sinalphaF_1"], Json::array({0.0, 0.3}));
+
+  const Output single = Run({"optimize", "bounding_quadruped", "--objective", "COT", "--vary",
+                             "sinalphaF_1", "--bounds", "sinalphaF_1=0:0.3", "--algorithm",
+                             "bobyqa", "--max-evals", "3", "--floquet", "none", "-q", "--json"});
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  EXPECT_EQ(single.err, "");
+  ExpectJsonNear(cot, ParseJson(single.out), 1e-12, "cot");
+  EXPECT_THAT(ReadText(dir_ + "/q/index.html"), HasSubstr("COT optimized"));
 }
 #endif  // HYBRIDGAIT_CLI_PATH
 

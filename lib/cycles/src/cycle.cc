@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/cycles/stride_jacobian.h"
 
 namespace hybridgait {
@@ -59,9 +60,9 @@ bool CycleOptions::IsValid(std::string* why) const {
   } else if (!(jacobian_relative_step > 0 && jacobian_relative_step <= 1e-2)) {
     reason = "jacobian_relative_step = " + NumberForMessage(jacobian_relative_step, 3) +
              " is out of range (0, 1e-2]; 1e-6 is best at rtol 1e-10";
-  } else if (max_iterations < 1 || max_iterations > 10000) {
-    reason = "max_iterations = " + std::to_string(max_iterations) +
-             " is out of range 1..10000";
+  } else if (!option::kMaxIterations.Accepts(max_iterations)) {
+    reason = "max_iterations = " + std::to_string(max_iterations) + " " +
+             option::kMaxIterations.RangeText();
   } else if (!(residual_tolerance > 0 && std::isfinite(residual_tolerance))) {
     reason = "residual_tolerance = " + NumberForMessage(residual_tolerance, 3) +
              " must be finite and > 0 (e.g. 1e-9 at rtol 1e-10)";

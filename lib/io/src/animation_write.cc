@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <system_error>
 #include <fstream>
 #include <sstream>
 
@@ -82,7 +83,7 @@ class ScratchDir {
     buffer.push_back('\0');
     if (::mkdtemp(buffer.data()) == nullptr) {
       throw Error("cannot make a scratch directory for ffmpeg in " + pattern + ": " +
-                  std::strerror(errno));
+                  std::generic_category().message(errno));
     }
     path_ = buffer.data();
   }

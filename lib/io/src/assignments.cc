@@ -88,6 +88,25 @@ long ParseInteger(std::string_view text, std::string_view what, long min, long m
   return value;
 }
 
+double ParseOption(const OptionSpec& spec, std::string_view text, const std::string& what) {
+  const std::string name = what.empty() ? spec.Flag() : what;
+  if (spec.type == OptionType::kInteger) {
+    const auto bound = [](double x) {
+      if (x >= static_cast<double>(std::numeric_limits<long>::max())) {
+        return std::numeric_limits<long>::max();
+      }
+      if (x <= static_cast<double>(std::numeric_limits<long>::min())) {
+        return std::numeric_limits<long>::min();
+      }
+      return static_cast<long>(x);
+    };
+    const long v = ParseInteger(text, name, bound(spec.min), bound(spec.max));
+    return CheckOption(spec, static_cast<double>(v), Printable(text), name);
+  }
+  const double x = ParseFiniteNumber(text, name, spec.example);
+  return CheckOption(spec, x, Printable(text), name);
+}
+
 Assignment ParseAssignment(std::string_view text, std::string_view flag) {
   const size_t eq = text.find('=');
   if (eq == std::string_view::npos) {
@@ -103,12 +122,21 @@ Assignment ParseAssignment(std::string_view text, std::string_view flag) {
                           std::string(flag) + " slope=0.02");
   }
   a.value = ParseFiniteNumber(text.substr(eq + 1), std::string(flag) + " " + Printable(a.name));
+  a.text = std::string(text);
   return a;
 }
 
 std::vector<std::string> ApplyAssignments(const std::vector<std::string>& texts,
                                           std::string_view flag, std::string_view owner,
                                           const std::vector<AssignmentTarget>& targets) {
+  std::vector<Assignment> parsed;
+  for (const std::string& text : texts) parsed.push_back(ParseAssignment(text, flag));
+  return ApplyParsedAssignments(parsed, flag, owner, targets);
+}
+
+std::vector<std::string> ApplyParsedAssignments(const std::vector<Assignment>& assignments,
+                                                std::string_view flag, std::string_view owner,
+                                                const std::vector<AssignmentTarget>& targets) {
   for (const AssignmentTarget& target : targets) {
     Require(target.layout != nullptr && target.values != nullptr,
             "ApplyAssignments: null layout or values");
@@ -125,8 +153,8 @@ std::vector<std::string> ApplyAssignments(const std::vector<std::string>& texts,
   std::vector<Pending> pending;
   std::vector<std::string> names;
   // Parse and resolve everything first, so that a bad assignment changes nothing.
-  for (const std::string& text : texts) {
-    const Assignment a = ParseAssignment(text, flag);
+  for (const Assignment& a : assignments) {
+    const std::string text = a.text.empty() ? a.name + "=" + NumberForMessage(a.value) : a.text;
     bool found = false;
     for (size_t t = 0; t < targets.size() && !found; ++t) {
       if (const auto index = targets[t].layout->Find(a.name)) {

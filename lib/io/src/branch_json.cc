@@ -1,7 +1,7 @@
 // The `continue` JSON document of a branch (the resume format): writing and reading it back.
 #include <cerrno>
 #include <cmath>
-#include <cstring>
+#include <system_error>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -301,7 +301,8 @@ void WriteBranchJson(const std::string& path, const BranchDocument& doc) {
 BranchDocument ReadBranchJson(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw InvalidArgument("cannot read branch file '" + path + "': " + std::strerror(errno) +
+    throw InvalidArgument("cannot read branch file '" + path + "': " +
+                          std::generic_category().message(errno) +
                           "; give the JSON written by 'hybridgait continue --json'");
   }
   std::ostringstream ss;

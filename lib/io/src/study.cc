@@ -6,20 +6,20 @@
 // all before the study runs anything.
 #include "hybridgait/io/study.h"
 
-#include "hybridgait/io/option_limits.h"
-
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
 #include <set>
 #include <sstream>
-#include <sys/stat.h>
 #include <toml++/toml.h>
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/model.h"
+#include "hybridgait/core/option_schema.h"
 
 namespace hybridgait {
 namespace {
@@ -113,31 +113,45 @@ double GetNumber(const Context& c, const toml::node& node, const std::string& pa
   return x;
 }
 
-double GetPositive(const Context& c, const toml::node& node, const std::string& path,
-                   const std::string& example) {
-  const double x = GetNumber(c, node, path, example);
-  if (!(x > 0)) {
-    c.Fail(&node, path, "must be positive, got " + NumberForMessage(x) + "; write e.g. " +
-                            path.substr(path.rfind('.') + 1) + " = " + example);
+// The value of option `spec` at `node`: a TOML integer for an integer option, an integer or float
+// for a real one, within the schema's range.
+double GetOption(const Context& c, const toml::node& node, const std::string& path,
+                 const OptionSpec& spec) {
+  const std::string key = path.substr(path.rfind('.') + 1);
+  const std::string fix = "write e.g. " + key + " = " + spec.example;
+  double x = 0;
+  if (spec.type == OptionType::kInteger) {
+    const auto* i = node.as_integer();
+    if (i == nullptr) {
+      c.Fail(&node, path, std::string("must be an integer, got ") + TypeName(node) + "; " + fix);
+    }
+    const int64_t v = i->get();
+    x = static_cast<double>(v);
+    if (!spec.Accepts(x)) {
+      c.Fail(&node, path, spec.RangeText() + ", got " + std::to_string(v) + "; " + fix);
+    }
+    return x;
+  }
+  x = GetNumber(c, node, path, spec.example);
+  if (!spec.Accepts(x)) {
+    c.Fail(&node, path, spec.RangeText() + ", got " + NumberForMessage(x) + "; " + fix);
   }
   return x;
 }
 
-long GetInteger(const Context& c, const toml::node& node, const std::string& path, long min,
-                long max) {
-  const auto* i = node.as_integer();
-  const std::string key = path.substr(path.rfind('.') + 1);
-  if (i == nullptr) {
-    c.Fail(&node, path, std::string("must be an integer, got ") + TypeName(node) +
-                            "; write e.g. " + key + " = " + std::to_string(min));
+long GetIntegerOption(const Context& c, const toml::node& node, const std::string& path,
+                      const OptionSpec& spec) {
+  return static_cast<long>(GetOption(c, node, path, spec));
+}
+
+// One of `known` (a name such as an algorithm), else UnknownName listing them.
+std::string GetChoice(const Context& c, const toml::node& node, const std::string& path,
+                      const std::vector<std::string>& known, const std::string& what) {
+  const std::string v = GetString(c, node, path, known.front());
+  for (const std::string& k : known) {
+    if (k == v) return v;
   }
-  const int64_t v = i->get();
-  if (v < min || v > max) {
-    c.Fail(&node, path, "must lie in [" + std::to_string(min) + ", " + std::to_string(max) +
-                            "], got " + std::to_string(v) + "; write e.g. " + key + " = " +
-                            std::to_string(min));
-  }
-  return static_cast<long>(v);
+  c.FailName(&node, path, "unknown " + what + " '" + v + "'; known: " + JoinNames(known));
 }
 
 bool GetBool(const Context& c, const toml::node& node, const std::string& path) {
@@ -150,7 +164,8 @@ bool GetBool(const Context& c, const toml::node& node, const std::string& path) 
 }
 
 std::vector<std::string> GetNames(const Context& c, const toml::node& node,
-                                  const std::string& path, const std::string& example) {
+                                  const std::string& path, const std::string& example,
+                                  const std::string& what = "state") {
   const auto* a = node.as_array();
   const std::string key = path.substr(path.rfind('.') + 1);
   if (a == nullptr) {
@@ -169,14 +184,14 @@ std::vector<std::string> GetNames(const Context& c, const toml::node& node,
     for (const std::string& n : names) {
       if (n == s->get()) {
         c.Fail(&e, path + "[" + std::to_string(k) + "]",
-               "state '" + n + "' is named twice; name each state once");
+               what + " '" + n + "' is named twice; name each " + what + " once");
       }
     }
     names.push_back(s->get());
   }
   if (names.empty()) {
-    c.Fail(&node, path, "must name at least one state; write e.g. " + key + " = [" + example +
-                            "] or leave it out for the model's default");
+    c.Fail(&node, path, "must name at least one " + what + "; write e.g. " + key + " = [" + example +
+                            "]" + (what == "state" ? " or leave it out for the model's default" : ""));
   }
   return names;
 }
@@ -234,14 +249,15 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
   if (table == nullptr) {
     c.Fail(&node, path, std::string("must be a table, got ") + TypeName(node) +
                             "; write each job as a [[jobs]] table with kind = \"simulate\", "
-                            "\"find_cycle\" or \"continue\"");
+                            "\"find_cycle\", \"continue\" or \"optimize\"");
   }
   const toml::table& t = *table;
   StudyJob job;
   job.where = c.Where(&node, path);
   const toml::node* kind = t.get("kind");
   if (kind == nullptr) {
-    c.Fail(&node, path, "has no kind; add kind = \"simulate\", \"find_cycle\" or \"continue\"");
+    c.Fail(&node, path, "has no kind; add kind = \"simulate\", \"find_cycle\", \"continue\" or "
+                        "\"optimize\"");
   }
   const std::string k = GetString(c, *kind, path + ".kind", "find_cycle");
   std::vector<std::string> keys{"kind", "name", "start"};
@@ -261,11 +277,16 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
          {"param", "to", "from", "step", "max_step", "max_points", "plot_y"}) {
       keys.emplace_back(key);
     }
+  } else if (k == "optimize") {
+    job.kind = StudyJobKind::kOptimize;
+    for (const char* key : {"objective", "vary", "bounds", "algorithm", "max_evals", "floquet"}) {
+      keys.emplace_back(key);
+    }
   } else {
     c.FailName(kind, path + ".kind",
-               "unknown job kind '" + k + "'; known: simulate, find_cycle, continue");
+               "unknown job kind '" + k + "'; known: simulate, find_cycle, continue, optimize");
   }
-  CheckKeys(c, t, path, keys, " for a " + k + " job");
+  CheckKeys(c, t, path, keys, std::string(k == "optimize" ? " for an " : " for a ") + k + " job");
 
   // Name: given, or the kind (kind_2, kind_3, ... if the kind repeats).
   if (const toml::node* n = t.get("name")) {
@@ -296,9 +317,12 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
     std::vector<std::string> names;
     for (const StudyJob& e : earlier) {
       if (e.name == job.start) from = &e;
-      if (e.kind != StudyJobKind::kContinue) names.push_back(e.name);
+      if (e.kind == StudyJobKind::kSimulate || e.kind == StudyJobKind::kFindCycle) {
+        names.push_back(e.name);
+      }
     }
-    if (from == nullptr || from->kind == StudyJobKind::kContinue) {
+    if (from == nullptr || from->kind == StudyJobKind::kContinue ||
+        from->kind == StudyJobKind::kOptimize) {
       c.FailName(s, path + ".start",
                  "'" + job.start + "' is not " +
                      (from == nullptr ? "an earlier job" : "a simulate or find_cycle job") +
@@ -313,13 +337,14 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
   const auto sub = [&](const char* key) { return path + "." + key; };
   switch (job.kind) {
     case StudyJobKind::kSimulate:
-      if (auto* n = get("strides")) job.strides = GetInteger(c, *n, sub("strides"), 1, 1000000);
+      if (auto* n = get("strides")) {
+        job.strides = GetIntegerOption(c, *n, sub("strides"), option::kSimulateStrides);
+      }
       if (auto* n = get("max_events")) {
-        job.max_events =
-            GetInteger(c, *n, sub("max_events"), 1, std::numeric_limits<int>::max());
+        job.max_events = GetIntegerOption(c, *n, sub("max_events"), option::kMaxEvents);
       }
       if (auto* n = get("output_interval")) {
-        job.output_interval = GetPositive(c, *n, sub("output_interval"), "0.01");
+        job.output_interval = GetOption(c, *n, sub("output_interval"), option::kOutputInterval);
       }
       break;
     case StudyJobKind::kFindCycle:
@@ -328,25 +353,18 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
         job.periodic = GetNames(c, *n, sub("periodic"), "\"theta\", \"dtheta\"");
       }
       if (auto* n = get("floquet")) {
-        job.floquet = GetString(c, *n, sub("floquet"), "exact");
-        if (job.floquet != "fd" && job.floquet != "exact" && job.floquet != "none") {
-          c.FailName(n, sub("floquet"), "unknown Floquet method '" + job.floquet +
-                                            "'; known: fd, exact, none");
-        }
+        job.floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact", "none"}, "Floquet method");
       }
       if (auto* n = get("fixed_period")) job.fixed_period = GetBool(c, *n, sub("fixed_period"));
-      if (auto* n = get("strides")) job.strides = GetInteger(c, *n, sub("strides"), 1, 1000);
+      if (auto* n = get("strides")) {
+        job.strides = GetIntegerOption(c, *n, sub("strides"), option::kCycleStrides);
+      }
       if (auto* n = get("max_iterations")) {
-        job.max_iterations = GetInteger(c, *n, sub("max_iterations"), 1, 10000);
+        job.max_iterations = GetIntegerOption(c, *n, sub("max_iterations"), option::kMaxIterations);
       }
       if (auto* n = get("residual_tolerance")) {
-        job.residual_tolerance = GetPositive(c, *n, sub("residual_tolerance"), "1e-10");
-        if (*job.residual_tolerance > option_limits::kResidualToleranceMax) {
-          c.Fail(n, sub("residual_tolerance"),
-                 "must be at most " + NumberForMessage(option_limits::kResidualToleranceMax) +
-                     ", got " + NumberForMessage(*job.residual_tolerance) +
-                     "; write e.g. residual_tolerance = 1e-10");
-        }
+        job.residual_tolerance =
+            GetOption(c, *n, sub("residual_tolerance"), option::kResidualTolerance);
       }
       break;
     case StudyJobKind::kContinue: {
@@ -359,12 +377,14 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
       if (to == nullptr) {
         c.Fail(&node, path, "a continue job needs to; add the end value, e.g. to = 0.02");
       }
-      job.to = GetNumber(c, *to, sub("to"), "0.02");
-      if (auto* n = get("from")) job.from = GetNumber(c, *n, sub("from"), "0.002");
-      if (auto* n = get("step")) job.step = GetPositive(c, *n, sub("step"), "0.01");
-      if (auto* n = get("max_step")) job.max_step = GetPositive(c, *n, sub("max_step"), "0.02");
+      job.to = GetOption(c, *to, sub("to"), option::kTo);
+      if (auto* n = get("from")) job.from = GetOption(c, *n, sub("from"), option::kFrom);
+      if (auto* n = get("step")) job.step = GetOption(c, *n, sub("step"), option::kStep);
+      if (auto* n = get("max_step")) {
+        job.max_step = GetOption(c, *n, sub("max_step"), option::kMaxStep);
+      }
       if (auto* n = get("max_points")) {
-        job.max_points = GetInteger(c, *n, sub("max_points"), 2, 1000000);
+        job.max_points = GetIntegerOption(c, *n, sub("max_points"), option::kMaxPoints);
       }
       if (auto* n = get("plot_y")) {
         job.plot_y = GetString(c, *n, sub("plot_y"), "stride_time");
@@ -376,6 +396,60 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
       if (job.from && *job.from == *job.to) {
         c.Fail(to, sub("to"), "from and to are both " + NumberForMessage(*job.to) +
                                   "; give a different end value");
+      }
+      break;
+    }
+    case StudyJobKind::kOptimize: {
+      const toml::node* vary = get("vary");
+      if (vary == nullptr) {
+        c.Fail(&node, path, "an optimize job needs vary; add e.g. vary = [\"sinalphaF_1\"]");
+      }
+      job.vary = GetNames(c, *vary, sub("vary"), "\"sinalphaF_1\"", "parameter");
+      if (auto* n = get("objective")) {
+        job.objective = GetString(c, *n, sub("objective"), "COT");
+        if (job.objective.empty()) {
+          c.Fail(n, sub("objective"), "must not be empty; write e.g. objective = \"COT\" or leave "
+                                      "it out for the default");
+        }
+      }
+      if (auto* n = get("bounds")) {
+        const toml::table& b = GetTable(c, *n, sub("bounds"));
+        for (auto&& [key, value] : b) {
+          const std::string name(key.str());
+          const std::string at = sub("bounds") + "." + name;
+          const auto* pair = value.as_array();
+          if (pair == nullptr || pair->size() != 2) {
+            c.Fail(&value, at, "must be [LO, HI]; write e.g. " + name + " = [0.0, 0.3]");
+          }
+          StudyJob::Bounds r;
+          r.name = name;
+          r.lower = GetNumber(c, *pair->get(0), at + "[0]", "0.0");
+          r.upper = GetNumber(c, *pair->get(1), at + "[1]", "0.3");
+          if (!(r.lower < r.upper)) {
+            c.Fail(&value, at, "LO must be below HI, got [" + NumberForMessage(r.lower) + ", " +
+                                   NumberForMessage(r.upper) + "]; write e.g. " + name + " = [" +
+                                   NumberForMessage(r.upper) + ", " + NumberForMessage(r.lower) +
+                                   "]");
+          }
+          bool varied = false;
+          for (const std::string& v : job.vary) varied |= (v == name);
+          if (!varied) {
+            c.FailName(&value, at, "'" + name + "' is not varied; bound only names in vary (" +
+                                       JoinNames(job.vary) + ")");
+          }
+          job.bounds.push_back(std::move(r));
+        }
+      }
+      if (auto* n = get("algorithm")) {
+        job.algorithm = GetChoice(c, *n, sub("algorithm"),
+                                  {"bobyqa", "cobyla", "neldermead", "sbplx", "slsqp", "auglag"},
+                                  "algorithm");
+      }
+      if (auto* n = get("max_evals")) {
+        job.max_evals = GetIntegerOption(c, *n, sub("max_evals"), option::kMaxEvals);
+      }
+      if (auto* n = get("floquet")) {
+        job.floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact", "none"}, "Floquet method");
       }
       break;
     }
@@ -424,6 +498,18 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
                      "continuous state", m->name());
       }
     }
+    for (const std::string& name : job.vary) {
+      CheckNamesIn(c, at("vary"), path + ".vary", name, {&m->parameters()}, "parameter", m->name());
+    }
+    std::vector<std::string> outputs;
+    for (const auto& o : m->outputs()) outputs.push_back(o.name);
+    if (!job.objective.empty() &&
+        std::find(outputs.begin(), outputs.end(), job.objective) == outputs.end()) {
+      const std::vector<std::string>& known = outputs;
+      c.FailName(at("objective"), path + ".objective",
+                 "unknown stride output '" + job.objective + "' of model " + m->name() +
+                     "; known: " + JoinNames(known));
+    }
     if (!job.param.empty()) {
       CheckNamesIn(c, at("param"), path + ".param", job.param, {&m->parameters()}, "parameter",
                    m->name());
@@ -462,6 +548,7 @@ const char* ToString(StudyJobKind kind) {
     case StudyJobKind::kSimulate: return "simulate";
     case StudyJobKind::kFindCycle: return "find_cycle";
     case StudyJobKind::kContinue: return "continue";
+    case StudyJobKind::kOptimize: return "optimize";
   }
   return "unknown";
 }
@@ -507,30 +594,14 @@ Study ParseStudy(std::string_view text, const std::string& file_name,
   if (const toml::node* n = root.get("integrator")) {
     const toml::table& t = GetTable(c, *n, "integrator");
     CheckKeys(c, t, "integrator", {"rtol", "atol", "t_max", "method"});
-    using namespace option_limits;
-    const auto in_range = [&](const toml::node& v, const std::string& path, double min,
-                              double max, const char* example) {
-      const double x = GetNumber(c, v, path, example);
-      if (!(x >= min && x <= max)) {
-        c.Fail(&v, path, "must lie in [" + NumberForMessage(min) + ", " + NumberForMessage(max) +
-                             "], got " + NumberForMessage(x) + "; write e.g. " +
-                             path.substr(path.rfind('.') + 1) + " = " + example);
-      }
-      return x;
-    };
     if (const toml::node* v = t.get("rtol")) {
-      s.integrator.rtol = in_range(*v, "integrator.rtol", kRtolMin, kRtolMax, "1e-10");
+      s.integrator.rtol = GetOption(c, *v, "integrator.rtol", option::kRtol);
     }
     if (const toml::node* v = t.get("atol")) {
-      s.integrator.atol = in_range(*v, "integrator.atol", kAtolMin, kAtolMax, "1e-12");
+      s.integrator.atol = GetOption(c, *v, "integrator.atol", option::kAtol);
     }
     if (const toml::node* v = t.get("t_max")) {
-      s.integrator.t_max = GetPositive(c, *v, "integrator.t_max", "10");
-      if (*s.integrator.t_max > kTMaxMax) {
-        c.Fail(v, "integrator.t_max", "must be at most " + NumberForMessage(kTMaxMax) + ", got " +
-                                          NumberForMessage(*s.integrator.t_max) +
-                                          "; write e.g. t_max = 10");
-      }
+      s.integrator.t_max = GetOption(c, *v, "integrator.t_max", option::kTMax);
     }
     if (const toml::node* v = t.get("method")) {
       s.integrator.method = GetString(c, *v, "integrator.method", "adams");
@@ -549,7 +620,7 @@ Study ParseStudy(std::string_view text, const std::string& file_name,
   }
   if (list == nullptr || list->empty()) {
     c.Fail(jobs, "jobs", "the study has no jobs; add at least one [[jobs]] table with kind = "
-                         "\"simulate\", \"find_cycle\" or \"continue\"");
+                         "\"simulate\", \"find_cycle\", \"continue\" or \"optimize\"");
   }
   for (size_t j = 0; j < list->size(); ++j) s.jobs.push_back(ParseJob(c, *list->get(j), j, s.jobs));
   if (models != nullptr) CheckAgainstModel(c, root, s, *models);
@@ -557,11 +628,12 @@ Study ParseStudy(std::string_view text, const std::string& file_name,
 }
 
 Study ReadStudyFile(const std::string& path, const ModelRegistry* models) {
-  struct stat info {};
-  const bool exists = ::stat(path.c_str(), &info) == 0;
-  if (exists && !S_ISREG(info.st_mode)) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  const bool exists = std::filesystem::exists(st);
+  if (exists && !std::filesystem::is_regular_file(st)) {
     throw InvalidArgument("cannot read study file '" + path + "': it is " +
-                          (S_ISDIR(info.st_mode) ? "a directory" : "not a regular file") +
+                          (std::filesystem::is_directory(st) ? "a directory" : "not a regular file") +
                           "; give the path of a .toml study file");
   }
   std::ifstream in;

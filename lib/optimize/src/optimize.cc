@@ -7,6 +7,7 @@
 #include <nlopt.h>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/cycles/stride_jacobian.h"
 
 namespace hybridgait {
@@ -354,8 +355,9 @@ bool OptimizeOptions::IsValid(std::string* why) const {
     reason = "objective is empty; name a stride output (e.g. COT)";
   } else if (vary.empty()) {
     reason = "vary is empty; name at least one parameter to vary";
-  } else if (max_evaluations < 1 || max_evaluations > 100000) {
-    reason = "max_evaluations = " + std::to_string(max_evaluations) + " is out of range 1..100000";
+  } else if (!option::kMaxEvals.Accepts(max_evaluations)) {
+    reason = "max_evaluations = " + std::to_string(max_evaluations) + " " +
+             option::kMaxEvals.RangeText();
   } else if (!(relative_tolerance > 0 && relative_tolerance < 1)) {
     reason = "relative_tolerance = " + NumberForMessage(relative_tolerance) +
              " is out of range (0, 1)";

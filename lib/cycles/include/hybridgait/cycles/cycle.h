@@ -74,7 +74,7 @@ struct CycleOptions {
   CycleJacobian jacobian = CycleJacobian::kCentralDifference;
   // Central differences: h_i = jacobian_relative_step * max(1, |x_i|). Range (0, 1e-2].
   double jacobian_relative_step = 1e-6;
-  int max_iterations = 50;           // Ceres iterations, range 1..10000
+  int max_iterations = 50;  // Ceres iterations, range option::kMaxIterations (1..10000)
   // Converged when |r_i| <= residual_tolerance * max(1, |ref_i|) (ref_i: the periodic state's
   // value, or the extra equation's target). At rtol 1e-10 the stride map itself is good to ~1e-10.
   double residual_tolerance = 1e-10;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hybridgait/core/layout.h"
+#include "hybridgait/core/option_schema.h"
 
 namespace hybridgait {
 
@@ -26,9 +27,15 @@ double ParseFiniteNumber(std::string_view text, std::string_view what,
 // text and the valid range ("invalid value '-1' for --strides: must be at least 1").
 long ParseInteger(std::string_view text, std::string_view what, long min, long max);
 
+// The value of option `spec` in `text`, parsed as its type and checked against its range
+// (ParseInteger / ParseFiniteNumber, then CheckOption). `what` names it in messages (default: its
+// flag). Throws InvalidArgument.
+double ParseOption(const OptionSpec& spec, std::string_view text, const std::string& what = "");
+
 struct Assignment {
   std::string name;
   double value = 0;
+  std::string text;  // as the user wrote it, for messages; empty: NAME=VALUE formatted
 };
 
 // "slope=0.02" -> {"slope", 0.02}. `flag` names the source in messages ("--set"). Throws
@@ -49,5 +56,9 @@ struct AssignmentTarget {
 std::vector<std::string> ApplyAssignments(const std::vector<std::string>& texts,
                                           std::string_view flag, std::string_view owner,
                                           const std::vector<AssignmentTarget>& targets);
+// The same for assignments already parsed (e.g. from a study file's typed values).
+std::vector<std::string> ApplyParsedAssignments(const std::vector<Assignment>& assignments,
+                                                std::string_view flag, std::string_view owner,
+                                                const std::vector<AssignmentTarget>& targets);
 
 }  // namespace hybridgait

@@ -19,19 +19,25 @@
 //   method = "adams"               # adams | bdf | dopri5
 //
 //   [[jobs]]                       # one table per job, run in file order
-//   kind = "find_cycle"            # required: simulate | find_cycle | continue
+//   kind = "find_cycle"            # required: simulate | find_cycle | continue | optimize
 //   name = "cycle"                 # default: the kind (then kind_2, kind_3, ... for repeats)
 //   start = "walk"                 # start from an earlier job's end state (see below)
-//   ...options of the kind, named as the subcommand's flags with '-' written '_':
+//   ...options of the kind, named as the subcommand's flags with '-' written '_', their numbers
+//   typed and ranged by the option schema (hybridgait/core/option_schema.h), as on the command line:
 //   simulate:   strides (1..1000000), max_events (>= 1), output_interval (> 0)
 //   find_cycle: free, periodic (arrays of state names), floquet ("fd" | "exact" | "none"),
 //               fixed_period (bool),
-//               strides (1..1000), max_iterations (1..10000), residual_tolerance (> 0)
+//               strides (1..1000), max_iterations (1..10000), residual_tolerance (0, 1e-4]
 //   continue:   param (required), to (required), from, step (> 0), max_step (> 0),
 //               max_points (2..1000000), plot_y
+//   optimize:   vary (required, array of parameter names), objective (a stride output; default
+//               "COT"), bounds (a table NAME = [LO, HI] per varied parameter), algorithm ("bobyqa",
+//               "cobyla", "neldermead", "sbplx", "slsqp", "auglag"), max_evals (1..100000),
+//               floquet ("fd" | "exact" | "none")
 //
 // Numbers may be written as TOML integers or floats; integer options must be integers. `start`
-// names an earlier simulate job (its final state) or find_cycle job (its periodic state); the job
+// names an earlier simulate job (its final state) or find_cycle job (its periodic state; an
+// optimize job's gait belongs to its optimized parameters, so no job starts from it); the job
 // then starts from that state exactly instead of from [init]. If that job did not succeed, the
 // dependent job is skipped.
 //
@@ -51,9 +57,9 @@
 
 namespace hybridgait {
 
-enum class StudyJobKind { kSimulate, kFindCycle, kContinue };
+enum class StudyJobKind { kSimulate, kFindCycle, kContinue, kOptimize };
 
-// "simulate", "find_cycle", "continue" (the value of `kind` in a study file).
+// "simulate", "find_cycle", "continue", "optimize" (the value of `kind` in a study file).
 const char* ToString(StudyJobKind kind);
 
 // One [[jobs]] table. Unset options (std::nullopt, empty) take the subcommand's defaults.
@@ -82,6 +88,17 @@ struct StudyJob {
   std::optional<double> max_step;
   std::optional<long> max_points;
   std::string plot_y;
+  // optimize (floquet as for find_cycle)
+  std::string objective;         // empty: the subcommand's default (COT)
+  std::vector<std::string> vary;
+  struct Bounds {
+    std::string name;
+    double lower = 0;
+    double upper = 0;
+  };
+  std::vector<Bounds> bounds;    // in key order
+  std::string algorithm;         // empty: the subcommand's default (bobyqa)
+  std::optional<long> max_evals;
 };
 
 struct StudyIntegrator {

@@ -59,7 +59,7 @@ struct OptimizeOptions {
   std::vector<std::string> vary;       // parameters to vary (at least one)
   std::vector<ParameterBounds> bounds;  // for some or all of `vary`; the rest get defaults
   OptimizeAlgorithm algorithm = OptimizeAlgorithm::kBobyqa;
-  int max_evaluations = 200;      // objective evaluations, 1..100000
+  int max_evaluations = 200;      // objective evaluations, option::kMaxEvals (1..100000)
   double relative_tolerance = 1e-8;  // NLopt xtol_rel on the scaled parameters, (0, 1)
   // Largest periodicity residual (scaled as the cycle search does) accepted for the final gait.
   double periodicity_tolerance = 1e-9;
