@@ -17,9 +17,6 @@
 #include "hybridgait/sim/simulator.h"
 
 namespace hybridgait::cli::cmd_optimize {
-namespace {
-
-// "sinalphaF_1=-0.2:0.4" -> {name, lo, hi}.
 ParameterBounds ParseBounds(const std::string& text) {
   const size_t eq = text.find('=');
   const size_t colon = text.find(':', eq == std::string::npos ? 0 : eq);
@@ -35,6 +32,8 @@ ParameterBounds ParseBounds(const std::string& text) {
                                  "=" + NumberForMessage(b.upper) + ":" + NumberForMessage(b.lower));
   return b;
 }
+
+namespace {
 
 void PrintTable(const HybridModel& m, const OptimizeResult& r) {
   std::cout << m.name() << ": " << (r.ok() ? "optimized" : "not optimized") << " (status "
@@ -85,11 +84,10 @@ int Run(const Options& o, const RunControl& control) {
     Require(!v.empty(), "--vary has an empty name; give comma-separated parameter names");
   }
   options.vary = o.vary;
-  for (const std::string& b : o.bounds) options.bounds.push_back(ParseBounds(b));
+  options.bounds = o.bounds;
   options.algorithm = ParseOptimizeAlgorithm(o.algorithm);
-  if (!o.max_evals.empty()) {
-    options.max_evaluations = static_cast<int>(ParseInteger(o.max_evals, "--max-evals", 1, 100000));
-  }
+  options.max_evaluations =
+      static_cast<int>(OptionValue(option::kMaxEvals, o.max_evals, options.max_evaluations));
   options.cycle.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
   options.cycle.jacobian = CycleJacobian::kExact;
   if (o.floquet == "none") {
@@ -148,17 +146,23 @@ void Register(CLI::App& parent, CommandList& commands) {
       ->allow_extra_args(false)
       ->type_name("NAMES")
       ->required();
-  app->add_option("--bounds", o->bounds,
-                  "Bounds of a varied parameter, NAME=LO:HI (repeatable; default: its range "
-                  "within value +- max(|value|, 0.1))")
+  app->add_option_function<std::vector<std::string>>(
+         "--bounds",
+         [o](const std::vector<std::string>& texts) {
+           for (const std::string& t : texts) {
+             if (!t.empty()) o->bounds.push_back(ParseBounds(t));  // empty: RejectEmptyValues
+           }
+         },
+         "Bounds of a varied parameter, NAME=LO:HI (repeatable; default: its range within value "
+         "+- max(|value|, 0.1))")
       ->allow_extra_args(false)
       ->type_name("NAME=LO:HI");
   app->add_option("--algorithm", o->algorithm,
                   "bobyqa (default), cobyla, neldermead, sbplx: inner periodic solve; slsqp, "
                   "auglag: periodicity as equality constraints with gradients")
       ->type_name("NAME");
-  app->add_option("--max-evals", o->max_evals, "Most objective evaluations (default 200)")
-      ->type_name("N");
+  AddNumberOption(app, option::kMaxEvals, &o->max_evals,
+                  "default " + std::to_string(OptimizeOptions{}.max_evaluations));
   app->add_option("--floquet", o->floquet,
                   "Floquet multipliers of the final gait: fd (default), exact or none")
       ->type_name("METHOD");

@@ -34,6 +34,7 @@
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/cycles/floquet.h"
 #include "hybridgait/cycles/stride_jacobian.h"
 #include "hybridgait/io/assignments.h"
@@ -104,6 +105,18 @@ class Args {
     if (!d_.contains(key) || d_[key].is_none()) return {};
     return py::cast<std::vector<std::string>>(d_[key]);
   }
+  // A schema option (hybridgait/core/option_schema.h) given as text: parsed and range-checked
+  // as the command line does; unset if absent or empty.
+  std::optional<double> Real(const char* key, const OptionSpec& spec) const {
+    const std::string t = Text(key);
+    if (t.empty()) return std::nullopt;
+    return ParseOption(spec, t);
+  }
+  std::optional<long> Integer(const char* key, const OptionSpec& spec) const {
+    const std::string t = Text(key);
+    if (t.empty()) return std::nullopt;
+    return static_cast<long>(ParseOption(spec, t));
+  }
   bool Flag(const char* key) const {
     return d_.contains(key) && !d_[key].is_none() && py::cast<bool>(d_[key]);
   }
@@ -123,9 +136,9 @@ cli::ModelInputOptions ModelInput(const Args& a) {
 
 cli::IntegratorFlags Integrator(const Args& a) {
   cli::IntegratorFlags f;
-  f.rtol = a.Text("rtol");
-  f.atol = a.Text("atol");
-  f.t_max = a.Text("t_max");
+  f.rtol = a.Real("rtol", option::kRtol);
+  f.atol = a.Real("atol", option::kAtol);
+  f.t_max = a.Real("t_max", option::kTMax);
   f.method = a.Text("method");
   return f;
 }
@@ -153,9 +166,9 @@ py::tuple FindCycle(const py::dict& d) {
   o.periodic = a.List("periodic");
   o.floquet = a.Text("floquet", o.floquet);
   o.fixed_period = a.Flag("fixed_period");
-  o.strides = a.Text("strides");
-  o.max_iterations = a.Text("max_iterations");
-  o.residual_tolerance = a.Text("residual_tolerance");
+  o.strides = a.Integer("strides", option::kCycleStrides);
+  o.max_iterations = a.Integer("max_iterations", option::kMaxIterations);
+  o.residual_tolerance = a.Real("residual_tolerance", option::kResidualTolerance);
   return RunDocument([&](const cli::RunControl& c) { return cli::cmd_find_cycle::Run(o, c); });
 }
 
@@ -165,11 +178,11 @@ py::tuple Continue(const py::dict& d) {
   o.model = ModelInput(a);
   o.integrator = Integrator(a);
   o.param = a.Text("param");
-  o.to = a.Text("to");
-  o.from = a.Text("from");
-  o.step = a.Text("step");
-  o.max_step = a.Text("max_step");
-  o.max_points = a.Text("max_points");
+  o.to = a.Real("to", option::kTo);
+  o.from = a.Real("from", option::kFrom);
+  o.step = a.Real("step", option::kStep);
+  o.max_step = a.Real("max_step", option::kMaxStep);
+  o.max_points = a.Integer("max_points", option::kMaxPoints);
   o.out = a.Text("out");
   o.plot = a.Text("plot");
   o.plot_y = a.Text("plot_y");
@@ -185,9 +198,9 @@ py::tuple Optimize(const py::dict& d) {
   o.integrator = Integrator(a);
   o.objective = a.Text("objective", o.objective);
   o.vary = a.List("vary");
-  o.bounds = a.List("bounds");
+  for (const std::string& b : a.List("bounds")) o.bounds.push_back(cli::cmd_optimize::ParseBounds(b));
   o.algorithm = a.Text("algorithm", o.algorithm);
-  o.max_evals = a.Text("max_evals");
+  o.max_evals = a.Integer("max_evals", option::kMaxEvals);
   o.floquet = a.Text("floquet", o.floquet);
   o.quiet = a.Flag("quiet");
   return RunDocument([&](const cli::RunControl& c) { return cli::cmd_optimize::Run(o, c); });
@@ -201,43 +214,21 @@ py::tuple Study(const py::dict& d) {
   return RunDocument([&](const cli::RunControl& c) { return cli::cmd_study::Run(o, c); });
 }
 
-// `hybridgait simulate` with the trajectory: the option resolution of cmd_simulate::Run (its
-// defaults and limits), then the Simulator and SimulationToJson. Returns (exit code, document,
-// samples or None, sample column names).
-constexpr int kMaxStrides = 1000000;
-constexpr double kMaxOutputRows = 1e6;
-constexpr int kEventsPerStride = 10;
+// `hybridgait simulate` with the trajectory: the subcommand's own option resolution
+// (cmd_simulate::ResolveOptions: its defaults and limits), then the Simulator and
+// SimulationToJson. Returns (exit code, document, samples or None, sample column names).
 
 py::tuple Simulate(const py::dict& d) {
   const Args a(d);
   const cli::ModelInputs in = cli::ResolveModelInputs(ModelInput(a));
   const HybridModel& m = *in.model;
-  const std::string strides_text = a.Text("strides", "1");
-  const int strides = static_cast<int>(ParseInteger(strides_text, "--strides", 1, kMaxStrides));
-  SimulatorOptions options = cli::ResolveIntegratorFlags(Integrator(a), SimulatorOptions{});
-  const std::string max_events = a.Text("max_events");
-  if (!max_events.empty()) {
-    options.max_events = static_cast<int>(
-        ParseInteger(max_events, "--max-events", 1, std::numeric_limits<int>::max()));
-  } else {
-    options.max_events = std::max(options.max_events, kEventsPerStride * strides);
-  }
-  const std::string interval = a.Text("output_interval");
-  if (!interval.empty()) {
-    options.output_interval = ParseFiniteNumber(interval, "--output-interval", "0.01");
-    Require(options.output_interval > 0,
-            "invalid value '" + interval +
-                "' for --output-interval: must be positive; give a sampling interval such as 0.01");
-    const double rows = strides * options.t_max / options.output_interval;
-    Require(rows <= kMaxOutputRows,
-            "the trajectory would need up to " + NumberForMessage(rows) + " rows (--strides " +
-                std::to_string(strides) + " x --t-max " + NumberForMessage(options.t_max) +
-                " / --output-interval " + NumberForMessage(options.output_interval) +
-                "), more than the limit of " + NumberForMessage(kMaxOutputRows) +
-                "; give a larger --output-interval, fewer --strides or a smaller --t-max");
-  }
-  std::string why;
-  Require(options.IsValid(&why), "invalid simulator options: " + why);
+  cli::cmd_simulate::Options so;  // the subcommand's own resolution of the options
+  so.integrator = Integrator(a);
+  so.strides = a.Integer("strides", option::kSimulateStrides);
+  so.max_events = a.Integer("max_events", option::kMaxEvents);
+  so.output_interval = a.Real("output_interval", option::kOutputInterval);
+  int strides = 1;
+  const SimulatorOptions options = cli::cmd_simulate::ResolveOptions(so, false, &strides);
   const std::vector<std::string> columns = SampleColumns(m);
 
   Json doc;
@@ -275,9 +266,8 @@ py::tuple Floquet(const py::dict& d) {
   const std::vector<std::string> free = a.List("free"), periodic = a.List("periodic");
   if (!free.empty()) map_options.free_states = free;
   if (!periodic.empty()) map_options.periodic_states = periodic;
-  const std::string strides = a.Text("strides");
-  if (!strides.empty()) {
-    map_options.strides = static_cast<int>(ParseInteger(strides, "--strides", 1, 1000));
+  if (const auto strides = a.Integer("strides", option::kCycleStrides)) {
+    map_options.strides = static_cast<int>(*strides);
   }
   FloquetOptions options;
   const std::string method = a.Text("floquet", "fd");
@@ -374,8 +364,9 @@ class PyStrideMap {
     const std::vector<std::string> free = a.List("free"), periodic = a.List("periodic");
     if (!free.empty()) o.free_states = free;
     if (!periodic.empty()) o.periodic_states = periodic;
-    const std::string strides = a.Text("strides");
-    if (!strides.empty()) o.strides = static_cast<int>(ParseInteger(strides, "--strides", 1, 1000));
+    if (const auto strides = a.Integer("strides", option::kCycleStrides)) {
+      o.strides = static_cast<int>(*strides);
+    }
     map_ = std::make_unique<StrideMap>(*model_, o);
     z_default_ = model_->DefaultDiscreteState();
   }
