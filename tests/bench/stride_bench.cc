@@ -1,0 +1,366 @@
+// One stride per model, each integrator, through hybridgait::Simulator against hand-written loops
+// (hand_loops.h) on hand-written right-hand sides and guards (hand_models.h): the issue's
+// measurement table. rtol 1e-10, atol 1e-12, from each model's default state to the end of its
+// first stride. Every hand-written pair is checked first: its stride must end at the same time and
+// state as the simulator's to within what the tolerance allows (counter `dy`, the largest
+// difference of the final states), else the benchmark reports an error.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "builtin_models.h"
+#include "hand_loops.h"
+#include "hand_models.h"
+#include "hybridgait/sim/simulator.h"
+
+namespace {
+
+using hybridgait::IntegratorMethod;
+using namespace hybridgait::bench;
+
+constexpr double kRtol = 1e-10, kAtol = 1e-12, kTMax = 10;
+
+// The three models, created through the registry as the command line does.
+struct Setup {
+  std::unique_ptr<hybridgait::HybridModel> model;
+  Eigen::VectorXd y0, z0, p;
+  explicit Setup(const char* name) : model(hybridgait::BuiltinModels().Create(name)) {
+    y0 = model->DefaultContinuousState();
+    z0 = model->DefaultDiscreteState();
+    p = model->DefaultParameters();
+  }
+};
+Setup& Walker() {
+  static Setup s("simplest_walker");
+  return s;
+}
+Setup& Biped() {
+  static Setup s("passive_biped");
+  return s;
+}
+Setup& Quadruped() {
+  static Setup s("bounding_quadruped");
+  return s;
+}
+
+// ---- problems for the hand-written loops ----
+
+struct WalkerProblem : HandWalker {
+  static constexpr int kN = 4, kNg = 1;
+  using HandWalker::kDirections;
+  explicit WalkerProblem(const double* p) { slope = p[0]; }
+  bool Jump(const int* /*roots*/, double /*t*/, double* y) const {
+    const double c2 = std::cos(2 * y[0]);
+    const double th = y[0], dth = y[1];
+    y[0] = -th;
+    y[1] = c2 * dth;
+    y[2] = -2 * th;
+    y[3] = c2 * (1 - c2) * dth;
+    return true;
+  }
+};
+
+struct BipedProblem : HandBiped {
+  const hybridgait::PassiveBiped& model;
+  const double* p;
+  BipedProblem(const hybridgait::HybridModel& m, const double* params)
+      : HandBiped(params), model(dynamic_cast<const hybridgait::PassiveBiped&>(m)), p(params) {}
+  // The impact through the model (one call per stride; the flow is what is compared).
+  bool Jump(const int* /*roots*/, double t, double* y) const {
+    double y_plus[4];
+    model.JumpMap(0, t, y, nullptr, p, y_plus, nullptr);
+    std::copy(y_plus, y_plus + 4, y);
+    return true;
+  }
+};
+
+struct QuadrupedProblem {
+  static constexpr int kN = HandQuadruped::kN, kNg = HandQuadruped::kNg;
+  static constexpr const int* kDirections = HandQuadruped::kDirections;
+  const hybridgait::BoundingQuadruped& model;
+  const double* p;
+  HandQuadruped hand;
+  double z[3];
+  QuadrupedProblem(const hybridgait::BoundingQuadruped& m, const double* params, const double* z0)
+      : model(m), p(params), hand(m, params) {
+    std::copy(z0, z0 + 3, z);
+  }
+  void Reset(const double* z0) { std::copy(z0, z0 + 3, z); }
+  void Rhs(double t, const double* y, double* f) { hand.Rhs(t, y, z, f); }
+  void Guards(double t, const double* y, double* g) { hand.Guards(t, y, z, g); }
+  // The jump maps through the model (touchdown impacts, phase changes, the stride end), in index
+  // order as the simulator applies simultaneous events of equal priority.
+  bool Jump(const int* roots, double t, double* y) {
+    bool ends = false;
+    double y_plus[kN], z_plus[3];
+    for (int i = 0; i < kNg; ++i) {
+      if (roots[i] == 0) continue;
+      ends = model.JumpMap(i, t, y, z, p, y_plus, z_plus) || ends;
+      std::copy(y_plus, y_plus + kN, y);
+      std::copy(z_plus, z_plus + 3, z);
+    }
+    return ends;
+  }
+};
+
+const hybridgait::BoundingQuadruped& AsQuadruped(const hybridgait::HybridModel& m) {
+  return dynamic_cast<const hybridgait::BoundingQuadruped&>(m);
+}
+
+// ---- benchmarks ----
+
+// The simulator's stride, also returned for the checks of the hand-written loops.
+hybridgait::SimulationResult SimulatorStride(Setup& s, IntegratorMethod method) {
+  hybridgait::SimulatorOptions o;
+  o.method = method;
+  o.rtol = kRtol;
+  o.atol = kAtol;
+  o.t_max = kTMax;
+  hybridgait::Simulator sim(*s.model, o);
+  return sim.Simulate(s.y0, s.z0, s.p, 1);
+}
+
+void RunSimulator(benchmark::State& state, Setup& s, IntegratorMethod method) {
+  hybridgait::SimulatorOptions o;
+  o.method = method;
+  o.rtol = kRtol;
+  o.atol = kAtol;
+  o.t_max = kTMax;
+  state.SetLabel(hybridgait::ToString(method));
+  hybridgait::Simulator sim(*s.model, o);
+  hybridgait::SimulationResult r;
+  for (auto _ : state) {
+    sim.Simulate(s.y0, s.z0, s.p, 1, &r);
+    benchmark::DoNotOptimize(r.y_final.data());
+  }
+  if (!r.ok()) state.SkipWithError(r.message.c_str());
+  state.counters["steps"] = static_cast<double>(r.counters.steps);
+  state.counters["rhs"] = static_cast<double>(r.counters.rhs_evals);
+  state.counters["guards"] = static_cast<double>(r.counters.root_evals);
+  state.counters["events"] = static_cast<double>(r.counters.events);
+}
+
+// Runs a hand-written loop; checks its stride against the simulator's with the same method.
+template <class Loop>
+void Configure(Loop*, const benchmark::State&, bool) {}
+template <class P>
+void Configure(HandCvode<P>* loop, const benchmark::State& state, bool options) {
+  if (options) {
+    loop->SetOptions(static_cast<int>(state.range(1)), 1e-3 * static_cast<double>(state.range(2)));
+  }
+}
+
+template <class Loop, class Problem, class ResetFn>
+void RunHand(benchmark::State& state, Setup& s, IntegratorMethod method, Problem* problem,
+             ResetFn reset, bool options = false) {
+  state.SetLabel(hybridgait::ToString(method));
+  Loop loop(problem, kRtol, kAtol);
+  Configure(&loop, state, options);
+  const hybridgait::SimulationResult ref = SimulatorStride(s, method);
+  Eigen::VectorXd y(s.y0.size());
+  double t = 0;
+  LoopCounters c;
+  reset();
+  if (!loop.Stride(s.y0.data(), kTMax, y.data(), &t, &c) || !ref.ok()) {
+    state.SkipWithError("the hand-written loop or the simulator did not finish the stride");
+    return;
+  }
+  const double dy = (y - ref.y_final).cwiseAbs().maxCoeff();
+  state.counters["dy"] = dy;
+  state.counters["dt"] = std::abs(t - ref.t_final);
+  if (!(dy < 1e-6) || !(std::abs(t - ref.t_final) < 1e-6)) {
+    state.SkipWithError("the hand-written stride disagrees with the simulator's");
+    return;
+  }
+  long iterations = 0;
+  c = LoopCounters();
+  for (auto _ : state) {
+    reset();
+    loop.Stride(s.y0.data(), kTMax, y.data(), &t, &c);
+    benchmark::DoNotOptimize(y.data());
+    ++iterations;
+  }
+  const double n = static_cast<double>(std::max(iterations, 1L));
+  state.counters["steps"] = static_cast<double>(c.steps) / n;
+  state.counters["rhs"] = static_cast<double>(c.rhs) / n;
+  state.counters["guards"] = static_cast<double>(c.guards) / n;
+  state.counters["events"] = static_cast<double>(c.events) / n;
+}
+
+IntegratorMethod Method(const benchmark::State& state) {
+  return static_cast<IntegratorMethod>(state.range(0));
+}
+
+void BM_WalkerSimulator(benchmark::State& state) { RunSimulator(state, Walker(), Method(state)); }
+void BM_BipedSimulator(benchmark::State& state) { RunSimulator(state, Biped(), Method(state)); }
+void BM_QuadrupedSimulator(benchmark::State& state) {
+  RunSimulator(state, Quadruped(), Method(state));
+}
+
+template <template <class> class Loop>
+void WalkerHand(benchmark::State& state) {
+  WalkerProblem problem(Walker().p.data());
+  RunHand<Loop<WalkerProblem>>(state, Walker(), Method(state), &problem, [] {});
+}
+template <template <class> class Loop>
+void BipedHand(benchmark::State& state) {
+  BipedProblem problem(*Biped().model, Biped().p.data());
+  RunHand<Loop<BipedProblem>>(state, Biped(), Method(state), &problem, [] {});
+}
+template <template <class> class Loop>
+void QuadrupedHand(benchmark::State& state) {
+  Setup& s = Quadruped();
+  QuadrupedProblem problem(AsQuadruped(*s.model), s.p.data(), s.z0.data());
+  RunHand<Loop<QuadrupedProblem>>(state, s, Method(state), &problem,
+                                  [&] { problem.Reset(s.z0.data()); });
+}
+
+void BM_BipedHandCvodeOptions(benchmark::State& state) {
+  BipedProblem problem(*Biped().model, Biped().p.data());
+  RunHand<HandCvode<BipedProblem>>(state, Biped(), Method(state), &problem, [] {}, true);
+}
+void BM_QuadrupedHandCvodeOptions(benchmark::State& state) {
+  Setup& s = Quadruped();
+  QuadrupedProblem problem(AsQuadruped(*s.model), s.p.data(), s.z0.data());
+  RunHand<HandCvode<QuadrupedProblem>>(state, s, Method(state), &problem,
+                                       [&] { problem.Reset(s.z0.data()); }, true);
+}
+
+void BM_WalkerHandDopri5(benchmark::State& state) { WalkerHand<HandDopri5>(state); }
+void BM_WalkerHandCvode(benchmark::State& state) { WalkerHand<HandCvode>(state); }
+void BM_BipedHandDopri5(benchmark::State& state) { BipedHand<HandDopri5>(state); }
+void BM_BipedHandCvode(benchmark::State& state) { BipedHand<HandCvode>(state); }
+void BM_QuadrupedHandDopri5(benchmark::State& state) { QuadrupedHand<HandDopri5>(state); }
+void BM_QuadrupedHandCvode(benchmark::State& state) { QuadrupedHand<HandCvode>(state); }
+
+constexpr int kDopri5 = static_cast<int>(IntegratorMethod::kDopri5);
+constexpr int kAdams = static_cast<int>(IntegratorMethod::kAdams);
+
+BENCHMARK(BM_WalkerSimulator)->Arg(kDopri5)->Arg(kAdams)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WalkerHandDopri5)->Arg(kDopri5)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WalkerHandCvode)->Arg(kAdams)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BipedSimulator)->Arg(kDopri5)->Arg(kAdams)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BipedHandDopri5)->Arg(kDopri5)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BipedHandCvode)->Arg(kAdams)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QuadrupedSimulator)->Arg(kDopri5)->Arg(kAdams)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QuadrupedHandDopri5)->Arg(kDopri5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QuadrupedHandCvode)->Arg(kAdams)->Unit(benchmark::kMillisecond);
+// SUNDIALS options on the bare loop: {method, CVodeSetMaxOrd (0: default 12), first step after a
+// restart in thousandths of the last step before it (0: CVODE's estimate)}.
+BENCHMARK(BM_BipedHandCvodeOptions)
+    ->Args({kAdams, 5, 0})->Args({kAdams, 8, 0})->Args({kAdams, 0, 1})->Args({kAdams, 0, 10})
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QuadrupedHandCvodeOptions)
+    ->Args({kAdams, 5, 0})->Args({kAdams, 8, 0})->Args({kAdams, 0, 1})->Args({kAdams, 0, 10})
+    ->Unit(benchmark::kMillisecond);
+
+// ---- one right-hand side of the quadruped: the layer against the hand-written Eigen one ----
+
+// States (y, z) sampled along the default stride, all four contact phases among them.
+struct QuadrupedStates {
+  std::vector<Eigen::VectorXd> y, z;
+  QuadrupedStates() {
+    Setup& s = Quadruped();
+    hybridgait::SimulatorOptions o;
+    o.output_interval = 0.01;
+    hybridgait::Simulator sim(*s.model, o);
+    const hybridgait::SimulationResult r = sim.Simulate(s.y0, s.z0, s.p, 1);
+    for (int k = 0; k < r.samples.size(); ++k) {
+      y.emplace_back(r.samples.y(k));
+      z.emplace_back(r.samples.z(k));
+    }
+  }
+};
+
+void BM_QuadrupedRhsLayer(benchmark::State& state) {
+  Setup& s = Quadruped();
+  const QuadrupedStates st;
+  double out[16];
+  size_t k = 0;
+  for (auto _ : state) {
+    s.model->FlowMap(0, st.y[k].data(), st.z[k].data(), s.p.data(), out);
+    benchmark::DoNotOptimize(out);
+    k = (k + 1) % st.y.size();
+  }
+  state.counters["states"] = static_cast<double>(st.y.size());
+}
+BENCHMARK(BM_QuadrupedRhsLayer);
+
+void BM_QuadrupedRhsHand(benchmark::State& state) {
+  Setup& s = Quadruped();
+  const QuadrupedStates st;
+  HandQuadruped hand(AsQuadruped(*s.model), s.p.data());
+  double out[16], check[16];
+  double worst = 0;
+  for (size_t k = 0; k < st.y.size(); ++k) {
+    hand.Rhs(0, st.y[k].data(), st.z[k].data(), out);
+    s.model->FlowMap(0, st.y[k].data(), st.z[k].data(), s.p.data(), check);
+    for (int j = 0; j < 16; ++j) worst = std::max(worst, std::abs(out[j] - check[j]));
+  }
+  state.counters["diff"] = worst;
+  if (!(worst < 1e-10)) state.SkipWithError("hand-written quadruped RHS disagrees with the layer");
+  size_t k = 0;
+  for (auto _ : state) {
+    hand.Rhs(0, st.y[k].data(), st.z[k].data(), out);
+    benchmark::DoNotOptimize(out);
+    k = (k + 1) % st.y.size();
+  }
+}
+BENCHMARK(BM_QuadrupedRhsHand);
+
+// ---- one right-hand side of the passive biped: the layer against the closed form ----
+
+struct BipedStates {
+  static constexpr int kCount = 64;
+  double y[kCount][4];
+  BipedStates() {
+    for (int k = 0; k < kCount; ++k) {
+      const double s = static_cast<double>(k) / kCount;
+      y[k][0] = 0.3 - 0.6 * s;
+      y[k][1] = -0.5 - 0.2 * s;
+      y[k][2] = -0.6 + 1.2 * s;
+      y[k][3] = 0.5 + 0.4 * s;
+    }
+  }
+};
+
+void BM_BipedRhsLayer(benchmark::State& state) {
+  Setup& s = Biped();
+  const BipedStates st;
+  double out[4];
+  int k = 0;
+  for (auto _ : state) {
+    s.model->FlowMap(0, st.y[k], nullptr, s.p.data(), out);
+    benchmark::DoNotOptimize(out);
+    k = (k + 1) % BipedStates::kCount;
+  }
+}
+BENCHMARK(BM_BipedRhsLayer);
+
+void BM_BipedRhsHand(benchmark::State& state) {
+  Setup& s = Biped();
+  const BipedStates st;
+  const HandBiped hand(s.p.data());
+  double out[4], check[4], worst = 0;
+  for (int k = 0; k < BipedStates::kCount; ++k) {
+    hand.Rhs(0, st.y[k], out);
+    s.model->FlowMap(0, st.y[k], nullptr, s.p.data(), check);
+    for (int j = 0; j < 4; ++j) worst = std::max(worst, std::abs(out[j] - check[j]));
+  }
+  state.counters["diff"] = worst;
+  if (!(worst < 1e-12)) state.SkipWithError("closed-form biped RHS disagrees with the layer");
+  int k = 0;
+  for (auto _ : state) {
+    hand.Rhs(0, st.y[k], out);
+    benchmark::DoNotOptimize(out);
+    k = (k + 1) % BipedStates::kCount;
+  }
+}
+BENCHMARK(BM_BipedRhsHand);
+
+}  // namespace
+
+BENCHMARK_MAIN();
