@@ -88,6 +88,7 @@ void ActuatorForces(const T* q, const T* dq, const T* u, const double* p, T* F) 
 // two disc feet; the actuators' generalized forces act on the joint coordinates.
 struct Mechanism : multibody::Mechanism<7, 5, 2> {
   static constexpr int kNu = 8;
+  static constexpr int kNumParameters = kNumSystemParams;  // the excitation enters through u
   void Inertias(const double* p, multibody::BodyInertia* b) const {
     b[0] = {p[kM1], p[kJ1]};
     b[1] = b[3] = {p[kM2], p[kJ2]};
@@ -110,8 +111,25 @@ struct Mechanism : multibody::Mechanism<7, 5, 2> {
   }
   template <typename S>
   void Bodies(const S* q, const double* p, multibody::Pose<S>* b) const {
+    Kinematics<S>(q, p, b, nullptr);
+  }
+  template <typename S>
+  void Contacts(const S* q, const double* p, multibody::ContactPoint<S>* c) const {
+    Kinematics<S>(q, p, nullptr, c);
+  }
+  // Bodies and contacts from one evaluation of the frame (either may be null).
+  template <typename S>
+  void Kinematics(const S* q, const double* p, multibody::Pose<S>* b,
+                  multibody::ContactPoint<S>* c) const {
     multibody::Vec2<S> hf, hb, ef, eb;
     Frame(q, p, &hf, &hb, &ef, &eb);
+    if (b != nullptr) BodiesIn(q, p, hf, hb, ef, eb, b);
+    if (c != nullptr) ContactsIn(q, p, hf, hb, ef, eb, c);
+  }
+  template <typename S>
+  static void BodiesIn(const S* q, const double* p, const multibody::Vec2<S>& hf,
+                       const multibody::Vec2<S>& hb, const multibody::Vec2<S>& ef,
+                       const multibody::Vec2<S>& eb, multibody::Pose<S>* b) {
     b[0].position = multibody::Vec2<S>(q[0], q[1]);
     b[0].angle = q[2];
     b[1].position = hf + p[kL2] * ef;
@@ -122,9 +140,9 @@ struct Mechanism : multibody::Mechanism<7, 5, 2> {
     b[3].angle = b[4].angle = q[5] + q[2];
   }
   template <typename S>
-  void Contacts(const S* q, const double* p, multibody::ContactPoint<S>* c) const {
-    multibody::Vec2<S> hf, hb, ef, eb;
-    Frame(q, p, &hf, &hb, &ef, &eb);
+  static void ContactsIn(const S* q, const double* p, const multibody::Vec2<S>& hf,
+                         const multibody::Vec2<S>& hb, const multibody::Vec2<S>& ef,
+                         const multibody::Vec2<S>& eb, multibody::ContactPoint<S>* c) {
     c[kFront].centre = hf + q[4] * ef;
     c[kFront].angle = q[3] + q[2];
     c[kFront].radius = p[kRFoot];

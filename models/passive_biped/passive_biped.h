@@ -75,6 +75,7 @@ inline Eigen::Vector2d Gravity(const double* p) {
 // Stance phase in minimal coordinates q = (gamma, alpha): the stance foot rolls without slipping,
 // so its centre is at (-rFoot gamma, rFoot) and the hip at that centre minus rho e(gamma).
 struct StanceMechanism : multibody::Mechanism<2, 3, 2> {
+  static constexpr int kNumParameters = kNumParams;
   void Inertias(const double* p, multibody::BodyInertia* b) const { passive_biped::Inertias(p, b); }
   Eigen::Vector2d Gravity(const double* p) const { return passive_biped::Gravity(p); }
   // Hip position: stance-foot centre (-rFoot gamma, rFoot) minus rho e(gamma).
@@ -97,6 +98,7 @@ struct StanceMechanism : multibody::Mechanism<2, 3, 2> {
 
 // Floating base q_f = (x_H, y_H, gamma, alpha), for the impact (spec section 7).
 struct FloatingMechanism : multibody::Mechanism<4, 3, 2> {
+  static constexpr int kNumParameters = kNumParams;
   void Inertias(const double* p, multibody::BodyInertia* b) const { passive_biped::Inertias(p, b); }
   Eigen::Vector2d Gravity(const double* p) const { return passive_biped::Gravity(p); }
   template <typename S>

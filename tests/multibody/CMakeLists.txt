@@ -26,3 +26,6 @@ if(TARGET hybridgait_cycles)
     SOURCES walkers_cycles_test.cc
     LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
 endif()
+hybridgait_add_gtest(multibody_caches_test
+  SOURCES caches_test.cc
+  LIBS hybridgait::models)

@@ -15,7 +15,15 @@
 //   // Every contact: centre and orientation of the foot disk and its radius (0 for a point foot).
 //   template <typename S> void Contacts(const S* q, const double* p, ContactPoint<S>* c) const;
 //
-// and optionally (the default is zero)
+// and optionally
+//
+//   // Bodies and contacts in one pass (either pointer may be null), when they share work (a
+//   // common frame, the same angles): the layer then evaluates the kinematics once where it
+//   // needs both.
+//   template <typename S>
+//   void Kinematics(const S* q, const double* p, Pose<S>* bodies, ContactPoint<S>* c) const;
+//
+// and (the default is zero)
 //
 //   // Generalized forces of springs, dampers and actuators [force * length / rad per coordinate],
 //   // added to h. `u` holds the mechanism's kNu inputs (actuator or motor positions and rates,
@@ -23,6 +31,10 @@
 //   // them to the layer's functions; nullptr when kNu = 0). Called with T (double or
 //   // ceres::Jet<double, NY>), never with nested Jets.
 //   static constexpr int kNu = ...;   // number of inputs (default 0)
+//   // Number of leading parameters p[0..n) that every function above reads (default -1: not
+//   // declared). Declaring it turns on the layer's caches of per-parameter set-up and of the last
+//   // constrained solve; declare it only if no function reads p[n] or beyond.
+//   static constexpr int kNumParameters = n;
 //   template <typename T>
 //   void GeneralizedForces(const T* q, const T* dq, const T* u, const double* p, T* tau) const;
 //
@@ -127,6 +139,12 @@ struct Mechanism {
   static constexpr int kNb = kNumBodies;
   static constexpr int kNc = kNumContacts;
   static constexpr int kNu = 0;  // inputs of GeneralizedForces
+  // How many leading entries of p the mechanism's functions read (Inertias, Gravity, Bodies,
+  // Contacts, GeneralizedForces), or -1 if not declared. A mechanism without data members that
+  // declares it lets the layer compute its parameter-dependent terms (gravity, inertias) once per
+  // parameter vector instead of on every call, and reuse the last constrained-dynamics solve for
+  // the same state (multibody.h, "Caches").
+  static constexpr int kNumParameters = -1;
 
   // No springs, dampers or actuators.
   template <typename T>

@@ -26,9 +26,13 @@
 // memory, logs or throws; numerical outcomes are status values.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
+#include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -60,6 +64,17 @@ const char* ToString(ImpactStatus s);  // "ok", "singular", "no_consistent_set",
 // Lambda_y >= -tol * scale, a released contact as separating if its normal velocity is >= -tol *
 // scale, with scale the largest pre-impact contact-point speed (resp. impulse) of the problem.
 inline constexpr double kComplementarityTolerance = 1e-10;
+
+// Whether mechanism M provides the optional Kinematics(q, p, bodies, contacts) that evaluates
+// bodies and contacts together (mechanism.h).
+template <class M, class S, class = void>
+struct HasKinematics : std::false_type {};
+template <class M, class S>
+struct HasKinematics<M, S,
+                     std::void_t<decltype(std::declval<const M&>().Kinematics(
+                         std::declval<const S*>(), std::declval<const double*>(),
+                         std::declval<Pose<S>*>(), std::declval<ContactPoint<S>*>()))>>
+    : std::true_type {};
 
 template <class K>
 class Multibody {
@@ -126,17 +141,23 @@ class Multibody {
     std::array<SecondOrder<T>, kNq> qs;
     for (int i = 0; i < kNq; ++i) qs[i] = SecondOrder<T>::Coordinate(q[i], dq[i], i);
     std::array<Pose<SecondOrder<T>>, kNb> poses;
-    k_.Bodies(qs.data(), p, poses.data());
-    std::array<BodyInertia, kNb> inertia;
-    k_.Inertias(p, inertia.data());
-    const Eigen::Vector2d g = k_.Gravity(p);
+    std::array<ContactPoint<SecondOrder<T>>, (kNc > 0 ? kNc : 1)> cp;
+    constexpr bool kJoint = HasKinematics<K, SecondOrder<T>>::value;
+    if constexpr (kJoint && kNc > 0) {
+      k_.Kinematics(qs.data(), p, poses.data(), contacts != nullptr ? cp.data() : nullptr);
+    } else {
+      k_.Bodies(qs.data(), p, poses.data());
+    }
+    ParameterTerms pt;
+    GetParameterTerms(p, &pt);
+    const double* g = pt.gravity;
 
     // Upper triangle of M and all of h, element by element (cheaper than small Eigen products
     // for the 2 x NQ body Jacobians), then M mirrored.
     M->setZero();
     h->setZero();
     for (int b = 0; b < kNb; ++b) {
-      const double m = inertia[b].mass, j = inertia[b].inertia;
+      const double m = pt.mass[b], j = pt.inertia[b];
       const SecondOrder<T>& x = poses[b].position[0];
       const SecondOrder<T>& y = poses[b].position[1];
       const SecondOrder<T>& th = poses[b].angle;
@@ -165,8 +186,7 @@ class Multibody {
 
     if constexpr (kNc > 0) {
       if (contacts) {
-        std::array<ContactPoint<SecondOrder<T>>, kNc> cp;
-        k_.Contacts(qs.data(), p, cp.data());
+        if constexpr (!kJoint) k_.Contacts(qs.data(), p, cp.data());
         for (int c = 0; c < kNc; ++c) {
           // Material point at the bottom of the disk: centre velocity + omega x (0, -r).
           const double r = cp[c].radius;
@@ -254,6 +274,42 @@ class Multibody {
   SolveStatus ConstrainedDynamics(const T* q, const T* dq, const double* p, ContactSet closed,
                                   VectorQ<T>* ddq, ContactVectors<T>* lambda,
                                   const T* u = nullptr) const {
+    if constexpr (kCaching && std::is_same_v<T, double>) {
+      // The last solve for the same state, inputs and parameters (the lift-off guards of a model
+      // read the contact forces of the state its flow was just evaluated at).
+      ConstrainedCache& cache = LastConstrained();
+      if (cache.valid && cache.closed == closed.bits() && cache.has_u == (u != nullptr) &&
+          Same(cache.q, q, kNq) && Same(cache.dq, dq, kNq) &&
+          (u == nullptr || Same(cache.u, u, K::kNu)) && Same(cache.p, p, kNp)) {
+        for (int i = 0; i < kNq; ++i) (*ddq)[i] = cache.ddq[i];
+        for (int c = 0; c < kNc; ++c) (*lambda)[c] = Vec2<T>(cache.lambda[2 * c], cache.lambda[2 * c + 1]);
+        return cache.status;
+      }
+      const SolveStatus status = SolveConstrainedDynamics(q, dq, p, closed, ddq, lambda, u);
+      cache.valid = true;
+      cache.closed = closed.bits();
+      cache.has_u = u != nullptr;
+      std::copy(q, q + kNq, cache.q);
+      std::copy(dq, dq + kNq, cache.dq);
+      if (u != nullptr) std::copy(u, u + K::kNu, cache.u);
+      std::copy(p, p + kNp, cache.p);
+      for (int i = 0; i < kNq; ++i) cache.ddq[i] = (*ddq)[i];
+      for (int c = 0; c < kNc; ++c) {
+        cache.lambda[2 * c] = (*lambda)[c][0];
+        cache.lambda[2 * c + 1] = (*lambda)[c][1];
+      }
+      cache.status = status;
+      return status;
+    } else {
+      return SolveConstrainedDynamics(q, dq, p, closed, ddq, lambda, u);
+    }
+  }
+
+  // ConstrainedDynamics without the cache of the last solve (for checks of the cache).
+  template <typename T>
+  SolveStatus SolveConstrainedDynamics(const T* q, const T* dq, const double* p,
+                                       ContactSet closed, VectorQ<T>* ddq,
+                                       ContactVectors<T>* lambda, const T* u = nullptr) const {
     ddq->setConstant(T(std::nan("")));
     for (int c = 0; c < kNc; ++c) (*lambda)[c].setConstant(T(std::nan("")));
     if (!ValidSet(closed)) return SolveStatus::kInvalidContactSet;
@@ -416,6 +472,69 @@ class Multibody {
  private:
   static bool ValidSet(ContactSet s) { return kNc >= 32 || (s.bits() >> kNc) == 0; }
 
+  // ---- Caches ----
+  // With K::kNumParameters declared (and K without data members, so that results depend on the
+  // arguments alone), gravity and inertias are computed once per parameter vector, and the last
+  // double-precision ConstrainedDynamics solve is reused for identical arguments. Keys are compared
+  // bit for bit, so a hit returns exactly what a fresh computation would. The caches are
+  // thread_local: concurrent use of one model from several threads stays safe.
+  static constexpr int kNp = K::kNumParameters;
+  static constexpr bool kCaching = kNp > 0 && std::is_empty_v<K>;
+  static constexpr int kNpKey = kNp > 0 ? kNp : 1;
+
+  struct ParameterTerms {
+    double mass[kNb], inertia[kNb], gravity[2];
+  };
+  struct ParameterCache {
+    bool valid;
+    double p[kNpKey];
+    ParameterTerms terms;
+  };
+  struct ConstrainedCache {
+    bool valid;
+    bool has_u;
+    std::uint32_t closed;
+    double q[kNq], dq[kNq], u[K::kNu > 0 ? K::kNu : 1], p[kNpKey];
+    double ddq[kNq], lambda[2 * (kNc > 0 ? kNc : 1)];
+    SolveStatus status;
+  };
+  static ParameterCache& LastParameters() {
+    static thread_local ParameterCache cache{};
+    return cache;
+  }
+  static ConstrainedCache& LastConstrained() {
+    static thread_local ConstrainedCache cache{};
+    return cache;
+  }
+  static bool Same(const double* a, const double* b, int n) {
+    return std::memcmp(a, b, sizeof(double) * static_cast<size_t>(n)) == 0;
+  }
+
+  void ComputeParameterTerms(const double* p, ParameterTerms* out) const {
+    std::array<BodyInertia, kNb> inertia;
+    k_.Inertias(p, inertia.data());
+    for (int b = 0; b < kNb; ++b) {
+      out->mass[b] = inertia[b].mass;
+      out->inertia[b] = inertia[b].inertia;
+    }
+    const Eigen::Vector2d g = k_.Gravity(p);
+    out->gravity[0] = g[0];
+    out->gravity[1] = g[1];
+  }
+  void GetParameterTerms(const double* p, ParameterTerms* out) const {
+    if constexpr (kCaching) {
+      ParameterCache& cache = LastParameters();
+      if (!cache.valid || !Same(cache.p, p, kNp)) {
+        ComputeParameterTerms(p, &cache.terms);
+        std::copy(p, p + kNp, cache.p);
+        cache.valid = true;
+      }
+      *out = cache.terms;
+    } else {
+      ComputeParameterTerms(p, out);
+    }
+  }
+
   // The inputs of the generalized forces: u, or zeros where u is nullptr.
   template <typename T>
   static std::array<T, (K::kNu > 0 ? K::kNu : 1)> Inputs(const T* u) {
@@ -513,9 +632,26 @@ class Multibody {
       *x = u;
       return true;
     }
-    constexpr int kMax = 2 * (kNc > 0 ? kNc : 1);
-    Eigen::Matrix<T, Eigen::Dynamic, kNq, 0, kMax, kNq> A(k, kNq);
-    Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMax, 1> rhs(k);
+    // Fixed-size matrices for one and two closed contacts (Eigen unrolls them), else sizes
+    // bounded by the number of contacts.
+    if (k == 2) return SolveConstrainedSized<T, 2>(llt, ck, set, u, bias, x, lambda);
+    if constexpr (kNc >= 2) {
+      if (k == 4) return SolveConstrainedSized<T, 4>(llt, ck, set, u, bias, x, lambda);
+    }
+    return SolveConstrainedSized<T, Eigen::Dynamic>(llt, ck, set, u, bias, x, lambda);
+  }
+
+  template <typename T, int R>
+  static bool SolveConstrainedSized(const Eigen::LLT<MatrixQ<T>>& llt,
+                                    const ContactKinematics<T>& ck, ContactSet set,
+                                    const VectorQ<T>& u, const ContactVectors<T>* bias,
+                                    VectorQ<T>* x, ContactVectors<T>* lambda) {
+    const int k = 2 * set.size();
+    constexpr int kMax = R == Eigen::Dynamic ? 2 * (kNc > 0 ? kNc : 1) : R;
+    Eigen::Matrix<T, R, kNq, 0, kMax, kNq> A;
+    A.resize(k, kNq);
+    Eigen::Matrix<T, R, 1, 0, kMax, 1> rhs;
+    rhs.resize(k);
     int row = 0;
     for (int c = 0; c < kNc; ++c) {
       if (!set.contains(c)) continue;
@@ -524,17 +660,20 @@ class Multibody {
       if (bias) rhs.template segment<2>(row) -= (*bias)[c];
       row += 2;
     }
-    const Eigen::Matrix<T, kNq, Eigen::Dynamic, 0, kNq, kMax> MinvAt = llt.solve(A.transpose());
-    const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax> S = A * MinvAt;
-    Eigen::LDLT<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>> ldlt(S);
+    // M^-1 A^T column by column: Eigen's solve with a matrix right-hand side takes its blocked
+    // (BLAS-3) path even for these few columns.
+    Eigen::Matrix<T, kNq, R, 0, kNq, kMax> MinvAt(kNq, k);
+    for (int j = 0; j < k; ++j) MinvAt.col(j) = llt.solve(VectorQ<T>(A.row(j).transpose()));
+    const Eigen::Matrix<T, R, R, 0, kMax, kMax> S = A * MinvAt;
+    Eigen::LDLT<Eigen::Matrix<T, R, R, 0, kMax, kMax>> ldlt(S);
     if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
-    const Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMax, 1> lam = ldlt.solve(rhs);
+    const Eigen::Matrix<T, R, 1, 0, kMax, 1> lam = ldlt.solve(rhs);
     *x = u + MinvAt * lam;
     // Constraint residual A x + c (= S lam - rhs), against the backward error of the solve
     // (|rhs| + |S| |lam|): large only if the constraints are inconsistent, not merely
     // ill-conditioned (two contacts close together).
     double scale = 0, residual = 0, s_norm = 0, lam_norm = 0;
-    const Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMax, 1> res = S * lam - rhs;
+    const Eigen::Matrix<T, R, 1, 0, kMax, 1> res = S * lam - rhs;
     for (int i = 0; i < k; ++i) {
       scale = std::fmax(scale, std::fabs(ScalarValue(rhs[i])));
       residual = std::fmax(residual, std::fabs(ScalarValue(res[i])));
