@@ -68,6 +68,8 @@ class Dopri5Integrator final : public Integrator {
     h_ = 0;
     err_old_ = 1e-4;
     have_step_ = false;
+    dense_valid_ = false;
+    dense_ready_ = false;
     if (p_.ng > 0) {
       Roots(t_, y_.data(), g_old_.data());
     }
@@ -121,7 +123,7 @@ class Dopri5Integrator final : public Integrator {
   const int* roots_found() const override { return roots_.data(); }
 
   bool Interpolate(double t, double* y) const override {
-    if (!have_step_) {
+    if (!have_step_ || !dense_valid_) {
       if (t != t_) return false;
       std::memcpy(y, y_.data(), sizeof(double) * y_.size());
       return true;
@@ -129,6 +131,7 @@ class Dopri5Integrator final : public Integrator {
     const double h = t_ - t_old_;
     const double fuzz = 100 * std::numeric_limits<double>::epsilon() * std::max(std::abs(t_), 1.0);
     if (t < t_old_ - fuzz || t > t_ + fuzz) return false;
+    if (!dense_ready_) DenseCoefficients();
     const double s = (t - t_old_) / h, s1 = 1 - s;
     for (int i = 0; i < p_.ny; ++i) {
       const auto k = static_cast<size_t>(i);
@@ -187,10 +190,29 @@ class Dopri5Integrator final : public Integrator {
     return std::min(std::max(std::min(100 * h0, h1), floor), max_step_);
   }
 
+  // Dense-output coefficients of the last accepted step, from its start y1_, end y_, the
+  // derivatives at both ends (k7_, k1_ after the FSAL swap) and its stages k3_..k6_.
+  void DenseCoefficients() const {
+    const double h = t_ - t_old_;
+    for (size_t i = 0; i < y_.size(); ++i) {
+      const double dy = y_[i] - y1_[i];
+      const double bspl = h * k7_[i] - dy;
+      r1_[i] = y1_[i];
+      r2_[i] = dy;
+      r3_[i] = bspl;
+      r4_[i] = dy - h * k1_[i] - bspl;
+      r5_[i] = h * (d1 * k7_[i] + d3 * k3_[i] + d4 * k4_[i] + d5 * k5_[i] + d6 * k6_[i] +
+                    d7 * k1_[i]);
+    }
+    dense_ready_ = true;
+  }
+
   // One accepted step from (t_, y_) with k1_ = f(t_, y_); retries with smaller steps on rejection.
   bool Step(double t_stop) {
     const size_t n = y_.size();
     int failures = 0;
+    // The stages below overwrite what the last step's dense output is formed from.
+    if (have_step_ && !dense_ready_) dense_valid_ = false;
     while (true) {
       double h = std::min(h_, max_step_);
       bool last = false;
@@ -242,22 +264,15 @@ class Dopri5Integrator final : public Integrator {
       }
       const double err = std::max(Norm(yi_, y_, y1_), 1e-10);
       if (err <= 1.0) {
-        // Accepted. Dense-output coefficients for [t_, t_ + h].
-        for (size_t i = 0; i < n; ++i) {
-          const double dy = y1_[i] - y[i];
-          const double bspl = h * k1_[i] - dy;
-          r1_[i] = y[i];
-          r2_[i] = dy;
-          r3_[i] = bspl;
-          r4_[i] = dy - h * k7_[i] - bspl;
-          r5_[i] = h * (d1 * k1_[i] + d3 * k3_[i] + d4 * k4_[i] + d5 * k5_[i] + d6 * k6_[i] +
-                        d7 * k7_[i]);
-        }
+        // Accepted. The dense-output coefficients for [t_, t_ + h] are formed when first asked
+        // for (DenseCoefficients): most steps contain no root and no output time.
         t_old_ = t_;
         t_ = last ? t_stop : t_ + h;
-        std::swap(y_, y1_);
-        std::swap(k1_, k7_);  // FSAL
+        std::swap(y_, y1_);   // y1_: the step's start
+        std::swap(k1_, k7_);  // FSAL; k7_: the derivative at the step's start
         have_step_ = true;
+        dense_valid_ = true;
+        dense_ready_ = false;
         ++steps_;
         // PI step-size control (Hairer, Norsett, Wanner, section IV.2), beta = 0.04.
         const double factor =
@@ -345,9 +360,11 @@ class Dopri5Integrator final : public Integrator {
   double t_ = 0, t_old_ = 0, h_ = 0, err_old_ = 1e-4;
   double t_stop_ = std::numeric_limits<double>::infinity();
   bool have_k1_ = false, have_step_ = false;
+  bool dense_valid_ = false;          // the last step's dense output can still be formed
+  mutable bool dense_ready_ = false;  // r1_..r5_ hold it
   int last_rhs_flag_ = 0;
-  std::vector<double> y_, y1_, k1_, k2_, k3_, k4_, k5_, k6_, k7_, tmp_, r1_, r2_, r3_, r4_, r5_,
-      yi_;
+  std::vector<double> y_, y1_, k1_, k2_, k3_, k4_, k5_, k6_, k7_, tmp_, yi_;
+  mutable std::vector<double> r1_, r2_, r3_, r4_, r5_;
   std::vector<double> g_old_, g_new_, g_mid_;
   std::vector<int> roots_, dirs_;
   long steps_ = 0, rhs_evals_ = 0, root_evals_ = 0;
