@@ -32,12 +32,18 @@ Variable Bounded(Variable v, double lower, double upper, bool lower_open, bool u
 
 Layout::Layout(std::string kind, std::vector<Variable> variables)
     : kind_(std::move(kind)), variables_(std::move(variables)) {
+  // The messages are built only on failure: building them eagerly in the quadratic duplicate
+  // check made the 100-parameter quadruped's layout cost about a millisecond at every start.
   for (size_t i = 0; i < variables_.size(); ++i) {
-    Require(!variables_[i].name.empty(), "Layout: " + kind_ + " #" + std::to_string(i) +
-                                             " has an empty name; give every entry a name");
+    if (variables_[i].name.empty()) {
+      throw InvalidArgument("Layout: " + kind_ + " #" + std::to_string(i) +
+                  " has an empty name; give every entry a name");
+    }
     for (size_t j = 0; j < i; ++j) {
-      Require(variables_[j].name != variables_[i].name,
-              "Layout: " + kind_ + " name '" + variables_[i].name + "' is declared twice");
+      if (variables_[j].name == variables_[i].name) {
+        throw InvalidArgument("Layout: " + kind_ + " name '" + variables_[i].name +
+                              "' is declared twice");
+      }
     }
   }
 }
