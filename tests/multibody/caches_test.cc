@@ -1,6 +1,7 @@
 // The multibody layer's caches (per-parameter set-up, last constrained solve) return exactly what
 // the plain computation does: the same mechanisms with kNumParameters undeclared (no caching) are
 // the reference, compared bit for bit, across states, contact sets, inputs and parameter changes.
+#include <array>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -94,14 +95,18 @@ TEST(MultibodyCaches, QuadrupedConstrainedSolveEqualsThePlainOneForEveryContactS
 TEST(MultibodyCaches, QuadrupedGuardsEqualAFreshEvaluation) {
   const BoundingQuadruped model;
   const Eigen::VectorXd p = model.DefaultParameters();
-  Eigen::VectorXd y = model.DefaultContinuousState();
+  // Fixed-size copies: GCC 12 sees a possible null data() of a dynamic vector through the inlined
+  // flow (-Wnull-dereference).
+  std::array<double, 16> y;
+  const Eigen::VectorXd y_default = model.DefaultContinuousState();
+  for (int i = 0; i < 16; ++i) y[static_cast<size_t>(i)] = y_default[i];
   const double phases[4][2] = {{1, 1}, {1, 2}, {2, 1}, {2, 2}};
   for (const auto& ph : phases) {
     const double z[3] = {ph[0], ph[1], 0};
     double f[16], g_after_flow[9], g_other[9], g_fresh[9];
     model.FlowMap(0, y.data(), z, p.data(), f);
     model.EventFunctions(0, y.data(), z, p.data(), g_after_flow);
-    Eigen::VectorXd y2 = y;
+    std::array<double, 16> y2 = y;
     y2[bounding_quadruped::kDPhi] += 0.2;
     model.FlowMap(0, y2.data(), z, p.data(), f);  // the cache now holds another state
     model.EventFunctions(0, y.data(), z, p.data(), g_other);
