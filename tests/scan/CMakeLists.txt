@@ -1,3 +1,3 @@
 hybridgait_add_gtest(scan_test
-  SOURCES scan_test.cc
-  LIBS hybridgait::scan hybridgait::cycles hybridgait::models)
+  SOURCES scan_test.cc sweep_test.cc
+  LIBS hybridgait::scan hybridgait::cycles hybridgait::continuation hybridgait::models)

@@ -1,0 +1,233 @@
+#include "hybridgait/scan/sweep.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <mutex>
+
+#include "hybridgait/core/errors.h"
+#include "hybridgait/scan/parallel.h"
+
+namespace hybridgait {
+
+std::vector<double> LinearValues(double lo, double hi, int n) {
+  std::vector<double> v;
+  for (int i = 0; i < n; ++i) {
+    v.push_back(i == 0 ? lo : i == n - 1 ? hi : lo + (hi - lo) * static_cast<double>(i) / (n - 1));
+  }
+  return v;
+}
+
+std::vector<double> LogValues(double lo, double hi, int n) {
+  std::vector<double> v;
+  const double sign = lo < 0 ? -1 : 1;
+  const double a = std::log(std::abs(lo)), b = std::log(std::abs(hi));
+  for (int i = 0; i < n; ++i) {
+    v.push_back(i == 0 ? lo
+                : i == n - 1 ? hi
+                             : sign * std::exp(a + (b - a) * static_cast<double>(i) / (n - 1)));
+  }
+  return v;
+}
+
+const char* ToString(SweepStart s) {
+  switch (s) {
+    case SweepStart::kGuess: return "guess";
+    case SweepStart::kNeighbour: return "neighbour";
+    case SweepStart::kRetry: return "retry";
+  }
+  return "unknown";
+}
+
+long SweepOptions::Size() const {
+  long n = axes.empty() ? 0 : 1;
+  for (const SweepAxis& a : axes) n *= static_cast<long>(a.values.size());
+  return n;
+}
+
+bool SweepOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& w) {
+    if (why) *why = "sweep: " + w;
+    return false;
+  };
+  if (axes.empty() || axes.size() > 2) return fail("sweep one or two parameters, not " + std::to_string(axes.size()));
+  if (axes.size() == 2 && axes[0].parameter == axes[1].parameter) {
+    return fail("'" + axes[0].parameter + "' is swept twice; sweep two different parameters");
+  }
+  if (max_points < 1 || max_points > 10000000) {
+    return fail("max_points = " + std::to_string(max_points) + " is out of range; use 1 to 10^7");
+  }
+  for (const SweepAxis& a : axes) {
+    if (a.parameter.empty()) return fail("a swept parameter has no name; name it");
+    if (a.values.empty()) return fail("no values for '" + a.parameter + "'; give at least one");
+    for (size_t i = 0; i < a.values.size(); ++i) {
+      if (!std::isfinite(a.values[i])) {
+        return fail("a value of '" + a.parameter + "' is not finite; give finite values");
+      }
+      for (size_t k = 0; k < i; ++k) {
+        if (a.values[k] == a.values[i]) {
+          return fail("'" + a.parameter + "' = " + NumberForMessage(a.values[i]) +
+                      " is given twice; give each value once");
+        }
+      }
+    }
+  }
+  // Counted in double: two axes of 10^5 values each do not overflow.
+  double size = 1;
+  for (const SweepAxis& a : axes) size *= static_cast<double>(a.values.size());
+  if (size > static_cast<double>(max_points)) {
+    return fail("a grid of " + NumberForMessage(size, 10) + " points is more than max_points = " +
+                std::to_string(max_points) + "; use fewer values or raise max_points");
+  }
+  if (threads < 0 || threads > 1024) {
+    return fail("threads = " + std::to_string(threads) + " is out of range; use 0 (all) to 1024");
+  }
+  return cycle.IsValid(why);
+}
+
+namespace {
+
+SweepPoint FromCycle(const CycleResult& c, SweepStart start, int noutputs) {
+  SweepPoint pt;
+  pt.status = c.status;
+  pt.message = c.converged() ? "" : c.message;
+  pt.start = start;
+  pt.iterations = c.iterations;
+  pt.state = c.state;
+  pt.discrete_state = c.discrete_state;
+  pt.outputs = c.converged() && c.outputs.size() == noutputs
+                   ? c.outputs
+                   : Eigen::VectorXd::Constant(noutputs, std::numeric_limits<double>::quiet_NaN());
+  pt.max_abs_multiplier = std::numeric_limits<double>::quiet_NaN();
+  if (c.converged() && c.floquet_computed && c.floquet.ok()) {
+    pt.multipliers = c.floquet.NonTrivial();
+    pt.max_abs_multiplier = c.floquet.max_abs;
+    pt.stable = c.floquet.stable;
+  }
+  return pt;
+}
+
+}  // namespace
+
+SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, const Eigen::VectorXd& z,
+                  const Eigen::VectorXd& p, const SweepOptions& options, const GridControl& control,
+                  const std::vector<SweepPoint>* given) {
+  std::string why;
+  Require(options.IsValid(&why), why);
+  Require(y_guess.size() == model.ny() && z.size() == model.nz() && p.size() == model.np(),
+          "sweep: the guess, discrete state or parameters have the wrong size for model " + model.name());
+  std::vector<int> index;
+  for (const SweepAxis& a : options.axes) index.push_back(model.parameters().IndexOf(a.parameter));
+  const long n1 = static_cast<long>(options.axes[0].values.size());
+  const long n2 = options.axes.size() > 1 ? static_cast<long>(options.axes[1].values.size()) : 1;
+  const long n = n1 * n2;
+  auto values_at = [&](long k) {
+    std::vector<double> v{options.axes[0].values[static_cast<size_t>(k % n1)]};
+    if (options.axes.size() > 1) v.push_back(options.axes[1].values[static_cast<size_t>(k / n1)]);
+    return v;
+  };
+  auto params_at = [&](long k) {
+    Eigen::VectorXd pk = p;
+    const std::vector<double> v = values_at(k);
+    for (size_t a = 0; a < v.size(); ++a) pk[index[a]] = v[a];
+    return pk;
+  };
+  // Every grid value in the model's domain, before any work (each axis with the other's first).
+  for (long i = 0; i < n1; ++i) model.CheckParameters(params_at(i).data());
+  for (long j = 0; j < n2; ++j) model.CheckParameters(params_at(j * n1).data());
+  const bool resuming = !control.done.empty();
+  Require(!resuming || (static_cast<long>(control.done.size()) == n && given != nullptr &&
+                        static_cast<long>(given->size()) == n),
+          "sweep: the points to resume from do not match the grid of " + std::to_string(n) + " points");
+
+  CycleOptions cycle_options = options.cycle;
+  cycle_options.compute_floquet = true;
+
+  SweepResult result;
+  for (const SweepAxis& a : options.axes) {
+    result.parameters.push_back(a.parameter);
+    result.values.push_back(a.values);
+  }
+  for (int i = 0; i < model.ny(); ++i) result.state_names.push_back(model.continuous_states()[i].name);
+  for (int i = 0; i < model.nz(); ++i) result.discrete_state_names.push_back(model.discrete_states()[i].name);
+  for (const auto& o : model.outputs()) result.output_names.push_back(o.name);
+  const int noutputs = model.num_outputs();
+  result.points.resize(static_cast<size_t>(n));
+  std::vector<char> have(static_cast<size_t>(n), 0);  // char: written by several threads
+  if (resuming) {
+    for (long k = 0; k < n; ++k) {
+      if (control.done[static_cast<size_t>(k)]) {
+        result.points[static_cast<size_t>(k)] = (*given)[static_cast<size_t>(k)];
+        have[static_cast<size_t>(k)] = 1;
+      }
+    }
+  }
+
+  std::mutex report_mutex;
+  std::vector<long> strides(static_cast<size_t>(WorkerCount(options.threads, std::max(n2, 1L))) + 1, 0);
+  // One point k from the chain's last converged point `prev` (-1: none), on worker w's finder.
+  auto compute = [&](CycleFinder& finder, long k, long prev, size_t w) {
+    const Eigen::VectorXd pk = params_at(k);
+    SweepPoint pt;
+    long used = 0;
+    if (prev >= 0) {
+      const SweepPoint& from = result.points[static_cast<size_t>(prev)];
+      const CycleResult c = finder.Find(from.state, from.discrete_state, pk);
+      used += c.strides_simulated;
+      pt = FromCycle(c, SweepStart::kNeighbour, noutputs);
+      if (!c.converged()) {
+        const CycleResult r = finder.Find(y_guess, z, pk);
+        used += r.strides_simulated;
+        if (r.converged()) pt = FromCycle(r, SweepStart::kRetry, noutputs);
+      }
+    } else {
+      const CycleResult c = finder.Find(y_guess, z, pk);
+      used += c.strides_simulated;
+      pt = FromCycle(c, SweepStart::kGuess, noutputs);
+    }
+    pt.values = values_at(k);
+    strides[w] += used;
+    result.points[static_cast<size_t>(k)] = std::move(pt);
+    have[static_cast<size_t>(k)] = 1;
+    if (control.on_point && (!control.mine || control.mine(k))) {
+      std::lock_guard<std::mutex> lock(report_mutex);
+      control.on_point(k);
+    }
+  };
+  auto is_mine = [&](long k) { return !control.mine || control.mine(k); };
+
+  // Column 0, along the second parameter. The finder checks the names and options, before any work.
+  {
+    CycleFinder finder(model, cycle_options);
+    long prev = -1;
+    for (long j = 0; j < n2; ++j) {
+      const long k = j * n1;
+      if (!have[static_cast<size_t>(k)]) compute(finder, k, prev, strides.size() - 1);
+      if (result.points[static_cast<size_t>(k)].converged()) prev = k;
+    }
+  }
+  // The rows, in parallel.
+  if (n1 > 1) {
+    const int workers = WorkerCount(options.threads, n2);
+    std::vector<std::unique_ptr<CycleFinder>> finders(static_cast<size_t>(workers));
+    ParallelFor(n2, workers, [&](int w, long j) {
+      auto& finder = finders[static_cast<size_t>(w)];
+      long prev = result.points[static_cast<size_t>(j * n1)].converged() ? j * n1 : -1;
+      for (long i = 1; i < n1; ++i) {
+        const long k = j * n1 + i;
+        if (!have[static_cast<size_t>(k)] && is_mine(k)) {
+          if (!finder) finder = std::make_unique<CycleFinder>(model, cycle_options);
+          compute(*finder, k, prev, static_cast<size_t>(w));
+        }
+        // A point not computed here (another process's) ends this process's chain knowledge,
+        // so `mine` must give whole rows (as the MPI split does).
+        if (have[static_cast<size_t>(k)] && result.points[static_cast<size_t>(k)].converged()) prev = k;
+      }
+    });
+  }
+  for (long s : strides) result.strides_simulated += s;
+  return result;
+}
+
+}  // namespace hybridgait
