@@ -28,9 +28,12 @@ hybridgait_cli_subcommand(find_cycle REQUIRES cycles)
 hybridgait_cli_subcommand(continue REQUIRES continuation)
 hybridgait_cli_subcommand(optimize REQUIRES optimize)
 hybridgait_cli_subcommand(animate REQUIRES sim cycles)  # the gait's stick figure, io/animation.h
-hybridgait_cli_subcommand(study REQUIRES sim cycles continuation optimize)  # runs the four above
+hybridgait_cli_subcommand(study REQUIRES sim cycles continuation optimize scan)  # the four above, grids
 if(TARGET hybridgait_continuation)
   list(APPEND _cli_sources study_report.cc)  # the study's index.html
+endif()
+if(TARGET hybridgait_scan)
+  list(APPEND _cli_sources study_grid.cc study_mpi_none.cc)  # sweep, basin, orbit_diagram jobs
 endif()
 
 # subcommands.inc: one HYBRIDGAIT_SUBCOMMAND(name) line per subcommand, in the order above.

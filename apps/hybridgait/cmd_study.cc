@@ -23,6 +23,8 @@
 #include "hybridgait/core/log.h"
 #include "hybridgait/io/atomic_file.h"
 #include "hybridgait/io/study.h"
+#include "study_grid.h"
+#include "study_mpi.h"
 #include "study_report.h"
 
 namespace hybridgait::cli::cmd_study {
@@ -37,8 +39,10 @@ struct JobOptions {
   cmd_optimize::Options optimize;
 };
 
-// A job's end state: (name, value) of every continuous and discrete state.
-using StateValues = std::vector<std::pair<std::string, double>>;
+bool IsGrid(const StudyJob& job) {
+  return job.kind == StudyJobKind::kSweep || job.kind == StudyJobKind::kBasin ||
+         job.kind == StudyJobKind::kOrbitDiagram;
+}
 
 ModelInputOptions StudyModelInputs(const Study& s, const StateValues* start) {
   ModelInputOptions m;
@@ -124,6 +128,10 @@ JobOptions MakeJobOptions(const Study& s, const StudyJob& job,
       x.quiet = true;  // a study logs one line per job, not per evaluation
       break;
     }
+    case StudyJobKind::kSweep:
+    case StudyJobKind::kBasin:
+    case StudyJobKind::kOrbitDiagram:
+      break;  // run by study_grid.cc, not by a subcommand
   }
   return o;
 }
@@ -134,6 +142,10 @@ int RunJob(const StudyJob& job, const JobOptions& o, const RunControl& control) 
     case StudyJobKind::kFindCycle: return cmd_find_cycle::Run(o.find_cycle, control);
     case StudyJobKind::kContinue: return cmd_continue::Run(o.continue_, control);
     case StudyJobKind::kOptimize: return cmd_optimize::Run(o.optimize, control);
+    case StudyJobKind::kSweep:
+    case StudyJobKind::kBasin:
+    case StudyJobKind::kOrbitDiagram:
+      break;
   }
   return kExitInternalError;
 }
@@ -209,6 +221,9 @@ std::vector<std::string> OutputExtensions(const StudyJob& job) {
     case StudyJobKind::kSimulate: return {".json", ".csv"};
     case StudyJobKind::kContinue: return {".json", ".csv", ".svg"};
     case StudyJobKind::kOptimize: return {".json"};
+    case StudyJobKind::kSweep:
+    case StudyJobKind::kBasin:
+    case StudyJobKind::kOrbitDiagram: return {".json", ".csv", ".svg"};
   }
   return {};
 }
@@ -305,17 +320,27 @@ int Run(const Options& o, const RunControl& control) {
   }
   const std::string prefix = dir + "/";
   for (const StudyJob& job : s.jobs) {
+    if (IsGrid(job)) {
+      WithJobContext(job, [&] {
+        CheckGridJob(job, ResolveModelInputs(StudyModelInputs(s, nullptr)),
+                     ResolveIntegratorFlags(StudyIntegrator(s), SimulatorOptions{}));
+        return 0;
+      });
+      continue;
+    }
     const JobOptions options = MakeJobOptions(s, job, nullptr, prefix);
     RunControl check;
     check.check_only = true;
     check.check_paths = false;  // checked below, once DIR exists
     WithJobContext(job, [&] { return RunJob(job, options, check); });
   }
+  if (o.threads) OptionValue(option::kThreads, o.threads, 0);
   if (control.check_only) {
     CheckDirectory(dir);
     return kExitSuccess;
   }
-  const bool made = PrepareDirectory(dir);
+  const bool writer = MpiRank() == 0;
+  const bool made = writer && PrepareDirectory(dir);
   // Exit 2 part-way (an output that cannot be written after all) leaves nothing of this run: its
   // files are removed, and DIR too if this run made it.
   std::vector<std::string> written;
@@ -332,31 +357,41 @@ int Run(const Options& o, const RunControl& control) {
 namespace {
 
 // Runs the jobs into `dir` (which exists); every file it may have written is added to `written`
-// before it is written. The summary goes to *document if given, else to stdout.
+// before it is written. The summary goes to *document if given, else to stdout. Under MPI every
+// rank runs every job (the grid jobs split their points) and only rank 0 writes.
 int RunJobs(const Options& o, const Study& s, const std::string& dir,
             std::vector<std::string>* written, Json* document) {
+  const bool writer = MpiRank() == 0;
   std::vector<JobRecord> records(s.jobs.size());
   std::map<std::string, StateValues> end_states;  // job name -> its end state
   std::string status = "ok";
   const std::string prefix = dir + "/";
-  // Every output path of every job, before the first job runs.
-  CheckWritablePath(prefix + "summary.json");
-  for (const StudyJob& job : s.jobs) {
-    for (const std::string& ext : OutputExtensions(job)) CheckWritablePath(prefix + job.name + ext);
+  auto write_summary = [&](const std::string& state) {
+    if (writer) WriteFileAtomically(prefix + "summary.json", DumpJson(SummaryJson(s, dir, records, state)));
+  };
+  std::vector<std::string> checkpoints;  // removed when the study has run to its end
+  if (writer) {
+    // Every output path of every job, before the first job runs.
+    CheckWritablePath(prefix + "summary.json");
+    for (const StudyJob& job : s.jobs) {
+      for (const std::string& ext : OutputExtensions(job)) CheckWritablePath(prefix + job.name + ext);
+    }
+    written->push_back(prefix + "summary.json");
+    // An earlier run's report would describe that run; this run's report is removed with the rest
+    // if the run fails part-way.
+    written->push_back(prefix + "index.html");
+    RemoveStale(prefix + "index.html");
   }
-  written->push_back(prefix + "summary.json");
-  // An earlier run's report would describe that run; this run's report is removed with the rest
-  // if the run fails part-way.
-  written->push_back(prefix + "index.html");
-  RemoveStale(prefix + "index.html");
   for (size_t k = 0; k < s.jobs.size(); ++k) {
     const StudyJob& job = s.jobs[k];
     JobRecord& record = records[k];
     const std::vector<std::string> extensions = OutputExtensions(job);
     // Files of an earlier run in the same DIR would look like results of this one.
-    for (const std::string& ext : extensions) {
-      written->push_back(prefix + job.name + ext);
-      RemoveStale(written->back());
+    if (writer) {
+      for (const std::string& ext : extensions) {
+        written->push_back(prefix + job.name + ext);
+        RemoveStale(written->back());
+      }
     }
 
     const StateValues* start = nullptr;
@@ -367,20 +402,45 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
         record.exit_code = kExitNumerical;
         record.message = "skipped: job '" + job.start + "', which it starts from, did not succeed";
         status = "failed";
-        WriteFileAtomically(prefix + "summary.json", DumpJson(SummaryJson(s, dir, records, "running")));
+        write_summary("running");
         continue;
       }
       start = &found->second;
     }
     Logger().info("study {}: job {} ({})", s.name, job.name, ToString(job.kind));
+    if (IsGrid(job)) {
+      GridRun run;
+      run.threads = o.threads ? static_cast<int>(*o.threads) : 0;
+      run.progress = !o.quiet;
+      run.resume = o.resume;
+      run.checkpoint = prefix + job.name + ".checkpoint";
+      run.rank = MpiRank();
+      run.ranks = MpiSize();
+      checkpoints.push_back(run.checkpoint);
+      const GridOutputs files = WithJobContext(job, [&] {
+        return RunGridJob(job, ResolveModelInputs(StudyModelInputs(s, start)),
+                          ResolveIntegratorFlags(StudyIntegrator(s), SimulatorOptions{}), run);
+      });
+      if (writer) {
+        WriteFilesAtomically({{prefix + job.name + ".json", DumpJson(files.document)},
+                              {prefix + job.name + ".csv", files.csv},
+                              {prefix + job.name + ".svg", files.svg}});
+      }
+      for (const std::string& ext : extensions) record.files.emplace_back(ext.substr(1), job.name + ext);
+      record.exit_code = kExitSuccess;
+      record.status = "ok";
+      record.result_status = "complete";
+      write_summary("running");
+      continue;
+    }
     const JobOptions options = MakeJobOptions(s, job, start, prefix);
     Json doc;
     RunControl control;
     control.document = &doc;
     record.exit_code = WithJobContext(job, [&] { return RunJob(job, options, control); });
-    WriteFileAtomically(prefix + job.name + ".json", DumpJson(doc));
+    if (writer) WriteFileAtomically(prefix + job.name + ".json", DumpJson(doc));
     for (const std::string& ext : extensions) {
-      if (FileExists(prefix + job.name + ext)) record.files.emplace_back(ext.substr(1), job.name + ext);
+      if (!writer || FileExists(prefix + job.name + ext)) record.files.emplace_back(ext.substr(1), job.name + ext);
     }
     record.result_status = doc.contains("status") && doc["status"].is_string()
                                ? doc["status"].get<std::string>()
@@ -398,12 +458,17 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
       record.status = "failed";
       status = "failed";
     }
-    WriteFileAtomically(prefix + "summary.json", DumpJson(SummaryJson(s, dir, records, "running")));
+    write_summary("running");
   }
   const Json summary = SummaryJson(s, dir, records, status);
-  WriteFileAtomically(prefix + "summary.json", DumpJson(summary));
-  WriteStudyReport(s, dir, summary, ResolveIntegratorFlags(StudyIntegrator(s), SimulatorOptions{}));
-  if (document != nullptr) {
+  if (writer) {
+    WriteFileAtomically(prefix + "summary.json", DumpJson(summary));
+    WriteStudyReport(s, dir, summary, ResolveIntegratorFlags(StudyIntegrator(s), SimulatorOptions{}));
+    for (const std::string& c : checkpoints) RemoveStale(c);  // the files are final
+  }
+  if (!writer) {
+    // Other ranks print nothing.
+  } else if (document != nullptr) {
     *document = summary;
   } else if (o.json) {
     PrintJson(summary);
@@ -418,8 +483,9 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
 void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();
   CLI::App* app = commands.Add(parent, "study",
-                               "Run a study file (TOML): simulate, find_cycle, continue and "
-                               "optimize jobs in order, results into a directory",
+                               "Run a study file (TOML): simulate, find_cycle, continue, "
+                               "optimize, sweep, basin and orbit_diagram jobs in order, results "
+                               "into a directory",
                                [o](const RunControl& c) { return Run(*o, c); });
   app->add_option("FILE", o->file, "Study file (.toml); format in the README")->required();
   app->add_option("--out", o->out,
@@ -427,6 +493,10 @@ void Register(CLI::App& parent, CommandList& commands) {
                   "NAME the study's name); created if missing")
       ->type_name("DIR");
   AddJsonFlag(app, &o->json);
+  AddNumberOption(app, option::kThreads, &o->threads, "default: all cores");
+  app->add_flag("-q,--quiet", o->quiet, "No progress lines on stderr");
+  app->add_flag("--resume", o->resume,
+                "Continue the grid jobs of a killed run from their checkpoints in DIR");
 }
 
 }  // namespace hybridgait::cli::cmd_study

@@ -95,6 +95,9 @@ struct Options {
   std::string file;
   std::string out;
   bool json = false;
+  std::optional<long> threads;  // grid jobs' worker threads; unset: all cores
+  bool quiet = false;           // no progress lines on stderr
+  bool resume = false;          // grid jobs continue from their checkpoints
 };
 int Run(const Options& o, const RunControl& control = {});
 }  // namespace cmd_study

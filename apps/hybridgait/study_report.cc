@@ -118,9 +118,14 @@ void WriteStudyReport(const Study& study, const std::string& dir, const Json& su
       job.files.push_back(name);
       if (kind == "json") doc = Json::parse(ReadText(dir + "/" + name), nullptr, false);
       if (kind == "svg") {
-        job.figures.push_back({"Branch of " + job.name + ": the gait along the parameter "
-                               "(stable solid, unstable dashed) and its largest multiplier",
-                               InlineSvg(ReadText(dir + "/" + name))});
+        const std::string caption =
+            job.kind == "sweep"   ? "Sweep " + job.name + ": the largest multiplier modulus over the grid"
+            : job.kind == "basin" ? "Basin of attraction " + job.name + " of the cycle (circle)"
+            : job.kind == "orbit_diagram"
+                ? "Orbit diagram " + job.name + ": the section states after the transient"
+                : "Branch of " + job.name + ": the gait along the parameter "
+                  "(stable solid, unstable dashed) and its largest multiplier";
+        job.figures.push_back({caption, InlineSvg(ReadText(dir + "/" + name))});
       }
     }
     if (doc.is_object()) {
@@ -145,6 +150,12 @@ void WriteStudyReport(const Study& study, const std::string& dir, const Json& su
         AddNumber(&job, objective + " at the start", Value(doc, "start_objective"));
         AddNumber(&job, objective + " optimized", Value(doc, "final_objective"));
         AddNumber(&job, "evaluations", Value(doc, "evaluations"));
+      } else if (job.kind == "sweep") {
+        AddNumber(&job, "points", Value(doc, "points_total"));
+        AddNumber(&job, "converged", Value(doc, "converged"));
+        AddNumber(&job, "stable", Value(doc, "stable"));
+      } else if (job.kind == "basin") {
+        AddNumber(&job, "return fraction", Value(doc, "return_fraction"));
       } else if (job.kind == "continue") {
         if (doc.contains("points") && doc["points"].is_array()) {
           AddNumber(&job, "points", std::to_string(doc["points"].size()));

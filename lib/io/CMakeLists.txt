@@ -21,6 +21,10 @@ if(TARGET hybridgait_optimize)
   list(APPEND _io_sources src/optimize_json.cc)  # optimization results
   list(APPEND _io_layers hybridgait::optimize)
 endif()
+if(TARGET hybridgait_scan)
+  list(APPEND _io_sources src/scan_output.cc)  # sweeps, basins, orbit diagrams: JSON, CSV, SVG
+  list(APPEND _io_layers hybridgait::scan)
+endif()
 if(TARGET hybridgait_continuation)
   # continuation branches (hybridgait/io/branch_output.h): JSON, CSV, SVG
   list(APPEND _io_sources src/branch_json.cc src/branch_csv.cc src/branch_svg.cc)

@@ -329,6 +329,57 @@ std::vector<BadStudy> BadStudies() {
        "max_evals: must be an integer, got a float"},
       {"optimize unknown key", Quadruped("kind = \"optimize\"\nvary = [\"kl\"]\nmax_eval = 3"),
        "jobs\\[0\\].max_eval: unknown key 'max_eval' for an optimize job", true},
+      // Grid jobs: keys, types, grids, limits, basin coordinates.
+      {"sweep unknown key", Job("kind = \"sweep\"\nx = {param = \"slope\", values = [0.01]}\nthreads = 2"),
+       ":5: jobs\\[0\\].threads: unknown key 'threads' for a sweep job", true},
+      {"sweep no x", Job("kind = \"sweep\""), "jobs\\[0\\]: a sweep job needs x"},
+      {"sweep axis unknown key",
+       Job("kind = \"sweep\"\nx = {param = \"slope\", from = 0.01, to = 0.02, num = 3}"),
+       ":4: jobs\\[0\\].x.num: unknown key 'num'", true},
+      {"sweep axis wrong type", Job("kind = \"sweep\"\nx = {param = \"slope\", from = 0.01, to = 0.02, n = 2.5}"),
+       ":4: jobs\\[0\\].x.n: must be an integer, got a float"},
+      {"sweep axis not a table", Job("kind = \"sweep\"\nx = \"slope\""), ":4: jobs\\[0\\].x: must be a table"},
+      {"sweep empty list", Job("kind = \"sweep\"\nx = {param = \"slope\", values = []}"),
+       ":4: jobs\\[0\\].x.values: is empty"},
+      {"sweep inverted", Job("kind = \"sweep\"\nx = {param = \"slope\", from = 0.02, to = 0.01, n = 3}"),
+       ":4: jobs\\[0\\].x.to: the range \\[0.02, 0.01\\] is inverted"},
+      {"sweep empty range", Job("kind = \"sweep\"\nx = {param = \"slope\", from = 0.02, to = 0.02, n = 3}"),
+       "jobs\\[0\\].x.to: the range \\[0.02, 0.02\\] is empty"},
+      {"sweep too large",
+       Job("kind = \"sweep\"\nx = {param = \"slope\", from = 0.001, to = 0.02, n = 1000}\n"
+           "y = {param = \"g\", from = 1, to = 2, n = 1000}"),
+       "jobs\\[0\\]: the grid has 1000000 points, more than max_points = 100000"},
+      {"sweep over stated limit",
+       Job("kind = \"sweep\"\nx = {param = \"slope\", from = 0.001, to = 0.02, n = 20}\nmax_points = 10"),
+       ":5: jobs\\[0\\].max_points: the grid has 20 points, more than max_points = 10"},
+      {"sweep log through zero",
+       Job("kind = \"sweep\"\nx = {param = \"slope\", from = -0.01, to = 0.02, n = 3, spacing = \"log\"}"),
+       "jobs\\[0\\].x.spacing: log spacing needs from and to of one sign"},
+      {"sweep unknown parameter", Job("kind = \"sweep\"\nx = {param = \"slop\", values = [0.01]}"),
+       ":4: jobs\\[0\\].x.param: unknown parameter 'slop'", true},
+      {"sweep same parameter twice",
+       Job("kind = \"sweep\"\nx = {param = \"slope\", values = [0.01]}\ny = {param = \"slope\", values = [0.02]}"),
+       ":5: jobs\\[0\\].y: x and y both vary 'slope'"},
+      {"basin without start",
+       Job("kind = \"basin\"\nx = {state = \"theta\", from = 0.1, to = 0.2, n = 3}\n"
+           "y = {state = \"dtheta\", from = -0.3, to = -0.1, n = 3}"),
+       "start must name an earlier find_cycle job"},
+      {"basin not a state",
+       Job("kind = \"find_cycle\"\nname = \"c\"\n[[jobs]]\nkind = \"basin\"\nstart = \"c\"\n"
+           "x = {state = \"thet\", from = 0.1, to = 0.2, n = 3}\ny = {state = \"dtheta\", from = -0.3, to = -0.1, n = 3}"),
+       ":8: jobs\\[1\\].x.state: unknown continuous state 'thet'", true},
+      {"basin dependent coordinate",
+       Job("kind = \"find_cycle\"\nname = \"c\"\n[[jobs]]\nkind = \"basin\"\nstart = \"c\"\n"
+           "x = {state = \"theta\", from = 0.1, to = 0.2, n = 3}\ny = {state = \"phi\", from = 0.3, to = 0.4, n = 3}"),
+       ":9: jobs\\[1\\].y.state: 'phi' is not a coordinate of the section of simplest_walker \\(it is dependent\\)"},
+      {"basin one value", Job("kind = \"find_cycle\"\nname = \"c\"\n[[jobs]]\nkind = \"basin\"\nstart = \"c\"\n"
+           "x = {state = \"theta\", from = 0.1, to = 0.2, n = 1}\ny = {state = \"dtheta\", from = -0.3, to = -0.1, n = 3}"),
+       ":8: jobs\\[1\\].x.n: must be an integer from 2 to 2000"},
+      {"orbit wrong type", Job("kind = \"orbit_diagram\"\nx = {param = \"slope\", values = [0.01]}\nfollow = 1"),
+       ":5: jobs\\[0\\].follow: must be a boolean"},
+      {"orbit negative transient",
+       Job("kind = \"orbit_diagram\"\nx = {param = \"slope\", values = [0.01]}\ntransient_strides = -1"),
+       ":5: jobs\\[0\\].transient_strides: must be an integer from 0"},
       {"start from optimize",
        Quadruped("kind = \"optimize\"\nname = \"o\"\nvary = [\"kl\"]\n[[jobs]]\nkind = "
                  "\"simulate\"\nstart = \"o\""),
@@ -499,9 +550,10 @@ class StudyCli : public ::testing::Test {
     return path;
   }
 
-  // Runs the binary in dir_ (so that the default output folder lands there).
-  Output Run(const std::vector<std::string>& args) const {
-    std::string command = "cd " + ShellQuote(dir_) + " && " + ShellQuote(HYBRIDGAIT_CLI_PATH);
+  // Runs the binary in dir_ (so that the default output folder lands there); `env` is put in
+  // front of the command ("NAME=VALUE ").
+  Output Run(const std::vector<std::string>& args, const std::string& env = "") const {
+    std::string command = "cd " + ShellQuote(dir_) + " && " + env + ShellQuote(HYBRIDGAIT_CLI_PATH);
     for (const std::string& a : args) command += " " + ShellQuote(a);
     const hybridgait::testing::CommandOutput r =
         hybridgait::testing::RunCommand(command, dir_ + "/.stderr");
@@ -790,6 +842,182 @@ TEST_F(StudyCli, QuadrupedOptimizeStudyLowersCostOfTransportAsTheSubcommandDoes)
   EXPECT_EQ(single.err, "");
   ExpectJsonNear(cot, ParseJson(single.out), 1e-12, "cot");
   EXPECT_THAT(ReadText(dir_ + "/q/index.html"), HasSubstr("COT optimized"));
+}
+
+// ------------------------------------------------------------------------------ grid jobs
+
+// A shipped study with its grid made smaller: every (from, to) pair of `edits` replaced once.
+std::string Reduced(const std::string& file, const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::string text = ReadText(std::string(HYBRIDGAIT_STUDIES_DIR) + "/" + file);
+  for (const auto& [from, to] : edits) {
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << file << ": " << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+const std::vector<std::pair<std::string, std::string>> kSmallCompass = {
+    {"from = 0.03, to = 0.09, n = 13", "from = 0.03, to = 0.09, n = 4"},
+    {"values = [5.0, 7.5, 10.0, 12.5, 15.0, 20.0]", "values = [10.0, 20.0]"}};
+
+TEST_F(StudyCli, CompassGaitSweepMapsStabilityOverSlopeAndMassRatio) {
+  const std::string file = Write("cg.toml", Reduced("compass_gait_sweep.toml", kSmallCompass));
+  const Output o = Run({"study", file, "--out", "cg", "--json", "-q"});
+  ASSERT_EQ(o.exit_code, 0) << o.err << o.out;
+  EXPECT_EQ(o.err, "");
+  const Json summary = ParseJson(o.out);
+  EXPECT_EQ(summary["jobs"][1]["kind"], "sweep");
+  EXPECT_EQ(summary["jobs"][1]["result_status"], "complete");
+  const Json doc = ParseJson(ReadText(dir_ + "/cg/slope_mass.json"));
+  ASSERT_EQ(doc["points"].size(), 8u);
+  EXPECT_EQ(doc["parameters"], Json::array({"slope", "mh"}));
+  // Point k = j * 4 + i at (slope_i, mh_j): stable at gentle slopes, unstable at 0.09 (Goswami et
+  // al.'s loss of stability with the slope), the stride outputs of the model at every point.
+  for (const Json& p : doc["points"]) {
+    EXPECT_EQ(p["status"], "converged") << p;
+    EXPECT_TRUE(p["outputs"].contains("speed"));
+  }
+  EXPECT_EQ(doc["points"][1]["values"]["slope"].get<double>(), 0.05);
+  EXPECT_EQ(doc["points"][1]["values"]["mh"].get<double>(), 10.0);
+  EXPECT_TRUE(doc["points"][1]["stable"].get<bool>());
+  EXPECT_NEAR(doc["points"][1]["max_abs_multiplier"].get<double>(), 0.5821, 1e-3);
+  EXPECT_FALSE(doc["points"][3]["stable"].get<bool>());
+  EXPECT_GT(doc["points"][3]["max_abs_multiplier"].get<double>(), 1.0);
+  // The sweep's (0.0525 is the default) cycle at slope 0.05 is find-cycle's there.
+  const Output single = Run({"find-cycle", "compass_gait", "--set", "slope=0.05", "--json"});
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  const Json cycle = ParseJson(single.out);
+  for (const auto& [name, value] : cycle["state"].items()) {
+    EXPECT_NEAR(doc["points"][1]["state"][name].get<double>(), value.get<double>(), 1e-8) << name;
+  }
+  EXPECT_NEAR(doc["points"][1]["max_abs_multiplier"].get<double>(), cycle["floquet"]["max_abs"].get<double>(), 1e-6);
+  const std::string csv = ReadText(dir_ + "/cg/slope_mass.csv");
+  EXPECT_EQ(CountLines(csv), 9);
+  EXPECT_THAT(csv, HasSubstr("index,slope,mh,status,start,iterations,stable,max_abs_multiplier,stride_time"));
+  const std::string svg = ReadText(dir_ + "/cg/slope_mass.svg");
+  EXPECT_THAT(svg, HasSubstr("stability boundary"));
+  EXPECT_FALSE(Exists(dir_ + "/cg/slope_mass.checkpoint"));  // removed once the study ran through
+  EXPECT_THAT(ReadText(dir_ + "/cg/index.html"), HasSubstr("Sweep slope_mass"));
+}
+
+TEST_F(StudyCli, GridResultsAreByteIdenticalOnOneAndTwoThreads) {
+  const std::string file = Write("cg.toml", Reduced("compass_gait_sweep.toml", kSmallCompass));
+  const Output one = Run({"study", file, "--out", "one", "-q", "--threads", "1"});
+  const Output two = Run({"study", file, "--out", "two", "-q", "--threads", "2"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  for (const char* f : {"slope_mass.json", "slope_mass.csv", "slope_mass.svg", "cycle.json"}) {
+    EXPECT_EQ(ReadText(dir_ + "/one/" + f), ReadText(dir_ + "/two/" + f)) << f;
+  }
+  const Output bad = Run({"study", file, "--threads", "0"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--threads"));
+}
+
+TEST_F(StudyCli, KilledGridStudyResumesToTheSameFiles) {
+  const std::string file = Write("cg.toml", Reduced("compass_gait_sweep.toml", kSmallCompass));
+  const Output whole = Run({"study", file, "--out", "whole", "-q"});
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  // Killed (by the test hook, as abruptly as a kill) after 3 of the 8 points.
+  const Output killed = Run({"study", file, "--out", "cut", "-q"}, "HYBRIDGAIT_TEST_KILL_AFTER_POINTS=3 ");
+  EXPECT_EQ(killed.exit_code, 137) << killed.err;
+  const std::string checkpoint = ReadText(dir_ + "/cut/slope_mass.checkpoint");
+  EXPECT_EQ(CountLines(checkpoint), 4);  // the header and 3 points
+  EXPECT_FALSE(Exists(dir_ + "/cut/slope_mass.json"));
+  // Killed again after 2 more: the second run starts from the checkpoint.
+  const Output again = Run({"study", file, "--out", "cut", "-q", "--resume"},
+                           "HYBRIDGAIT_TEST_KILL_AFTER_POINTS=2 ");
+  EXPECT_EQ(again.exit_code, 137) << again.err;
+  EXPECT_EQ(CountLines(ReadText(dir_ + "/cut/slope_mass.checkpoint")), 6);
+  const Output resumed = Run({"study", file, "--out", "cut", "-q", "--resume"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  for (const char* f : {"slope_mass.json", "slope_mass.csv", "slope_mass.svg", "summary.json"}) {
+    std::string a = ReadText(dir_ + "/whole/" + f), b = ReadText(dir_ + "/cut/" + f);
+    if (std::string(f) == "summary.json") {  // names its own folder
+      a = ParseJson(a)["jobs"].dump();
+      b = ParseJson(b)["jobs"].dump();
+    }
+    EXPECT_EQ(a, b) << f;
+  }
+  // A checkpoint of other inputs is refused, naming the fix.
+  Write("other.toml", Reduced("compass_gait_sweep.toml", {{"n = 13", "n = 5"}}));
+  const Output cut = Run({"study", "other.toml", "--out", "other", "-q"}, "HYBRIDGAIT_TEST_KILL_AFTER_POINTS=1 ");
+  EXPECT_EQ(cut.exit_code, 137);
+  Write("other.toml", Reduced("compass_gait_sweep.toml", {{"n = 13", "n = 6"}}));
+  const Output refused = Run({"study", "other.toml", "--out", "other", "-q", "--resume"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("belongs to other inputs"));
+}
+
+TEST_F(StudyCli, PassiveBipedBasinContainsTheCycleAndExcludesFalls) {
+  const std::string file = Write("basin.toml", Reduced("passive_biped_basin.toml",
+                                                       {{"n = 25", "n = 7"}, {"n = 25", "n = 7"}}));
+  const Output o = Run({"study", file, "--out", "b", "-q"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const Json doc = ParseJson(ReadText(dir_ + "/b/basin.json"));
+  const Json cycle = ParseJson(ReadText(dir_ + "/b/cycle.json"));
+  ASSERT_EQ(doc["cells"].size(), 49u);
+  EXPECT_EQ(doc["cycle"], cycle["state"]);
+  const Json& centre = doc["cells"][3 * 7 + 3];  // offset 0 in both rates: the cycle itself
+  EXPECT_EQ(centre["outcome"], "returns");
+  EXPECT_NEAR(centre["dgamma"].get<double>(), cycle["state"]["dgamma"].get<double>(), 1e-15);
+  EXPECT_GT(doc["counts"]["falls"].get<int>(), 0);
+  const double f = doc["return_fraction"].get<double>();
+  EXPECT_GT(f, 0.05);
+  EXPECT_LT(f, 0.95);
+  EXPECT_EQ(CountLines(ReadText(dir_ + "/b/basin.csv")), 50);
+  EXPECT_THAT(ReadText(dir_ + "/b/basin.svg"), HasSubstr("circle: the cycle"));
+}
+
+TEST_F(StudyCli, SimplestWalkerOrbitDiagramDoublesItsPeriod) {
+  const std::string file = Write("od.toml", Reduced("simplest_walker_orbit_diagram.toml",
+                                                    {{"n = 101", "n = 5"}, {"transient_strides = 600", "transient_strides = 400"}}));
+  const Output o = Run({"study", file, "--out", "od", "-q"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const Json doc = ParseJson(ReadText(dir_ + "/od/orbits.json"));
+  ASSERT_EQ(doc["points"].size(), 5u);  // slopes 0.009, 0.0115, 0.014, 0.0165, 0.019
+  EXPECT_EQ(doc["coordinates"], Json::array({"theta", "dtheta"}));
+  EXPECT_EQ(doc["points"][0]["period"], 1);
+  EXPECT_EQ(doc["points"][2]["period"], 1);  // below the doubling at 0.0151
+  EXPECT_GE(doc["points"][3]["period"].get<int>(), 2);  // above it
+  EXPECT_NE(doc["points"][4]["status"], "periodic");  // chaos or a fall
+  EXPECT_NEAR(doc["points"][0]["states"][0][0].get<double>(), 0.20031090049483, 1e-6);
+  EXPECT_THAT(ReadText(dir_ + "/od/orbits.svg"), HasSubstr("after the transient"));
+}
+
+TEST_F(StudyCli, BoundingQuadrupedSweepFollowsTheGaitInTheFrontHipHarmonic) {
+  const std::string file = Write("q.toml", Reduced("bounding_quadruped_sweep.toml",
+                                                   {{"values = [0.0, 0.02, 0.04, 0.06]", "values = [0.0, 0.02]"}}));
+  const Output o = Run({"study", file, "--out", "q", "-q"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const Json doc = ParseJson(ReadText(dir_ + "/q/front_hip.json"));
+  ASSERT_EQ(doc["points"].size(), 2u);
+  EXPECT_EQ(doc["points"][0]["start"], "guess");
+  EXPECT_EQ(doc["points"][1]["start"], "neighbour");
+  for (const Json& p : doc["points"]) {
+    EXPECT_EQ(p["status"], "converged") << p;
+    EXPECT_GT(p["outputs"]["COT"].get<double>(), 0.0);
+    EXPECT_GT(p["max_abs_multiplier"].get<double>(), 0.0);
+  }
+  // The warm start needs far fewer iterations than the cold one.
+  EXPECT_LT(doc["points"][1]["iterations"].get<int>(), doc["points"][0]["iterations"].get<int>());
+  EXPECT_THAT(ReadText(dir_ + "/q/front_hip.svg"), HasSubstr("no cycle found"));  // the line plot's key
+}
+
+TEST_F(StudyCli, BadGridJobExitsTwoNamingTheJobAndWritesNothing) {
+  Write("range.toml", Job("kind = \"sweep\"\nx = {param = \"slope\", values = [0.01, 2.0]}"));
+  const Output o = Run({"study", "range.toml"});
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(CountLines(o.err), 1) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("range.toml:2: jobs[0]"));
+  EXPECT_THAT(o.err, HasSubstr("'slope' = 2"));
+  EXPECT_FALSE(Exists(dir_ + "/study-range"));
+  Write("grid.toml", Job("kind = \"sweep\"\nx = {param = \"slope\", values = [0.01]}\nmax_points = 0"));
+  const Output g = Run({"study", "grid.toml"});
+  EXPECT_EQ(g.exit_code, 2);
+  EXPECT_THAT(g.err, HasSubstr("grid.toml:5: jobs[0].max_points"));
+  EXPECT_FALSE(Exists(dir_ + "/study-grid"));
 }
 #endif  // HYBRIDGAIT_CLI_PATH
 

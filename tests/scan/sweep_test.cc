@@ -97,8 +97,8 @@ TEST(Sweep, TwoParametersSameOnAnyThreadCountAndAfterResume) {
   const SweepResult one = Sweep(*m, y, z, p, o);
   o.threads = 2;
   long reported = 0;
-  GridControl control;
-  control.on_point = [&](long) { ++reported; };
+  GridControl<SweepPoint> control;
+  control.on_point = [&](long, const SweepPoint&) { ++reported; };
   const SweepResult two = Sweep(*m, y, z, p, o, control);
   EXPECT_EQ(reported, 6);
   ASSERT_EQ(one.points.size(), 6u);
@@ -113,7 +113,7 @@ TEST(Sweep, TwoParametersSameOnAnyThreadCountAndAfterResume) {
   EXPECT_EQ(one.points[0].start, SweepStart::kGuess);
   EXPECT_EQ(one.points[3].start, SweepStart::kNeighbour);
   // Resume: points 0, 1 and 3 given as done, the rest computed from them: the same result.
-  GridControl resume;
+  GridControl<SweepPoint> resume;
   resume.done = {1, 1, 0, 1, 0, 0};
   std::vector<SweepPoint> given = one.points;
   for (size_t k = 0; k < given.size(); ++k) {

@@ -50,6 +50,23 @@ class Context {
   std::string file_;
 };
 
+// Grid values, ends included (as the scan layer's LinearValues / LogValues).
+std::vector<double> LinearSpaced(double lo, double hi, int n) {
+  std::vector<double> v;
+  for (int i = 0; i < n; ++i) {
+    v.push_back(i == 0 ? lo : i == n - 1 ? hi : lo + (hi - lo) * static_cast<double>(i) / (n - 1));
+  }
+  return v;
+}
+std::vector<double> LogSpaced(double lo, double hi, int n) {
+  std::vector<double> v;
+  const double sign = lo < 0 ? -1 : 1, a = std::log(std::abs(lo)), b = std::log(std::abs(hi));
+  for (int i = 0; i < n; ++i) {
+    v.push_back(i == 0 ? lo : i == n - 1 ? hi : sign * std::exp(a + (b - a) * static_cast<double>(i) / (n - 1)));
+  }
+  return v;
+}
+
 std::string Join(const std::string& table, const std::string& key) {
   return table.empty() ? key : table + "." + key;
 }
@@ -242,6 +259,152 @@ void CheckNamesIn(const Context& c, const toml::node* node, const std::string& p
                  "; fix the name (run 'hybridgait models " + model + "' to list them)");
 }
 
+// One grid axis, an inline table: {param = "slope", from = 0.01, to = 0.02, n = 11, spacing =
+// "log"} or {param = "slope", values = [...]}; a basin axis names a state and has from, to, n.
+StudyJob::GridAxis GetAxis(const Context& c, const toml::node& node, const std::string& path,
+                           bool basin) {
+  const toml::table& t = GetTable(c, node, path);
+  const char* name_key = basin ? "state" : "param";
+  const std::string example = basin ? "{state = \"dgamma\", from = -0.1, to = 0.1, n = 21}"
+                                    : "{param = \"slope\", from = 0.01, to = 0.02, n = 11}";
+  if (basin) {
+    CheckKeys(c, t, path, {"state", "from", "to", "n"});
+  } else {
+    CheckKeys(c, t, path, {"param", "from", "to", "n", "spacing", "values"});
+  }
+  StudyJob::GridAxis a;
+  a.where = c.Where(&node, path);
+  const toml::node* name = t.get(name_key);
+  if (name == nullptr) c.Fail(&node, path, std::string("names no ") + name_key + "; write e.g. " + example);
+  a.name = GetString(c, *name, path + "." + name_key, basin ? "dgamma" : "slope");
+  if (const toml::node* v = t.get("values")) {
+    for (const char* key : {"from", "to", "n", "spacing"}) {
+      if (const toml::node* x = t.get(key)) {
+        c.Fail(x, path + "." + key, "values and from/to/n/spacing exclude each other; give a "
+                                    "list of values or a range, not both");
+      }
+    }
+    const auto* list = v->as_array();
+    if (list == nullptr) {
+      c.Fail(v, path + ".values", std::string("must be an array of numbers, got ") + TypeName(*v) +
+                                      "; write e.g. values = [0.01, 0.012, 0.015]");
+    }
+    if (list->empty()) {
+      c.Fail(v, path + ".values", "is empty; give at least one value, e.g. values = [0.01, 0.012]");
+    }
+    for (size_t k = 0; k < list->size(); ++k) {
+      const std::string at = path + ".values[" + std::to_string(k) + "]";
+      const double x = GetNumber(c, *list->get(k), at, "0.01");
+      for (double e : a.values) {
+        if (e == x) c.Fail(list->get(k), at, NumberForMessage(x) + " is given twice; give each value once");
+      }
+      a.values.push_back(x);
+    }
+    return a;
+  }
+  const toml::node* from = t.get("from");
+  const toml::node* to = t.get("to");
+  const toml::node* n = t.get("n");
+  if (from == nullptr || to == nullptr || n == nullptr) {
+    c.Fail(&node, path, std::string("needs from, to and n") + (basin ? "" : " (or values)") +
+                            "; write e.g. " + example);
+  }
+  a.from = GetOption(c, *from, path + ".from", option::kGridEnd);
+  a.to = GetOption(c, *to, path + ".to", option::kGridEnd);
+  a.n = static_cast<int>(GetIntegerOption(c, *n, path + ".n", basin ? option::kBasinCount : option::kGridCount));
+  if (!(a.from < a.to)) {
+    c.Fail(to, path + ".to", "the range [" + NumberForMessage(a.from) + ", " + NumberForMessage(a.to) +
+                                 "] is " + (a.from == a.to ? "empty" : "inverted") +
+                                 "; give from < to (a sweep runs from its first value)");
+  }
+  std::string spacing = "linear";
+  if (const toml::node* sp = t.get("spacing")) {
+    spacing = GetChoice(c, *sp, path + ".spacing", {"linear", "log"}, "spacing");
+  }
+  if (spacing == "log") {
+    if (!(a.from > 0 || a.to < 0)) {
+      c.Fail(t.get("spacing"), path + ".spacing",
+             "log spacing needs from and to of one sign, neither zero; use spacing = \"linear\"");
+    }
+    a.values = LogSpaced(a.from, a.to, a.n);
+  } else {
+    a.values = LinearSpaced(a.from, a.to, a.n);
+  }
+  return a;
+}
+
+void ParseGridJob(const Context& c, const toml::node& node, const toml::table& t,
+                  const std::string& path, const std::vector<StudyJob>& earlier, StudyJob* job) {
+  const auto get = [&](const char* key) { return t.get(key); };
+  const auto sub = [&](const char* key) { return path + "." + key; };
+  const bool basin = job->kind == StudyJobKind::kBasin;
+  const toml::node* x = get("x");
+  if (x == nullptr) {
+    c.Fail(&node, path, std::string("a ") + ToString(job->kind) + " job needs x; add e.g. x = " +
+                            (basin ? "{state = \"dgamma\", from = -0.1, to = 0.1, n = 21}"
+                                   : "{param = \"slope\", from = 0.01, to = 0.02, n = 11}"));
+  }
+  job->axes.push_back(GetAxis(c, *x, sub("x"), basin));
+  if (const toml::node* y = get("y")) {
+    job->axes.push_back(GetAxis(c, *y, sub("y"), basin));
+    if (job->axes[1].name == job->axes[0].name) {
+      c.Fail(y, sub("y"), "x and y both vary '" + job->axes[0].name + "'; give two different names");
+    }
+  } else if (basin) {
+    c.Fail(&node, path, "a basin job needs y; add e.g. y = {state = \"dalpha\", from = -0.2, to = 0.2, n = 21}");
+  }
+  if (basin) {
+    const toml::node* s = get("start");
+    const StudyJob* from = nullptr;
+    for (const StudyJob& e : earlier) {
+      if (e.name == job->start) from = &e;
+    }
+    if (s == nullptr || from == nullptr || from->kind != StudyJobKind::kFindCycle) {
+      c.Fail(s != nullptr ? s : &node, s != nullptr ? sub("start") : path,
+             "a basin is the basin of a cycle: start must name an earlier find_cycle job; add "
+             "e.g. start = \"cycle\" after a find_cycle job of that name");
+    }
+    if (const toml::node* n = get("relative")) job->relative = GetBool(c, *n, sub("relative"));
+    if (const toml::node* n = get("max_strides")) {
+      job->max_strides = GetIntegerOption(c, *n, sub("max_strides"), option::kBasinMaxStrides);
+    }
+  }
+  if (job->kind == StudyJobKind::kSweep) {
+    if (auto* n = get("floquet")) {
+      job->floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact"}, "Floquet method");
+    }
+    if (auto* n = get("max_iterations")) {
+      job->max_iterations = GetIntegerOption(c, *n, sub("max_iterations"), option::kMaxIterations);
+    }
+    if (auto* n = get("residual_tolerance")) {
+      job->residual_tolerance = GetOption(c, *n, sub("residual_tolerance"), option::kResidualTolerance);
+    }
+  }
+  if (job->kind == StudyJobKind::kOrbitDiagram) {
+    if (auto* n = get("transient_strides")) {
+      job->transient_strides = GetIntegerOption(c, *n, sub("transient_strides"), option::kTransientStrides);
+    }
+    if (auto* n = get("recorded_strides")) {
+      job->recorded_strides = GetIntegerOption(c, *n, sub("recorded_strides"), option::kRecordedStrides);
+    }
+    if (auto* n = get("follow")) job->follow = GetBool(c, *n, sub("follow"));
+  }
+  if (auto* n = get("tolerance")) job->tolerance = GetOption(c, *n, sub("tolerance"), option::kScanTolerance);
+  if (auto* n = get("max_period")) job->max_period = GetIntegerOption(c, *n, sub("max_period"), option::kMaxPeriod);
+  // The grid's size against its limit, here, so that a typo does not start a week-long run.
+  const long limit = job->kind == StudyJobKind::kBasin ? 1000000 : 100000;
+  job->max_points = limit;
+  const toml::node* mp = get("max_points");
+  if (mp != nullptr) job->max_points = GetIntegerOption(c, *mp, sub("max_points"), option::kGridPointLimit);
+  double size = 1;
+  for (const StudyJob::GridAxis& a : job->axes) size *= static_cast<double>(a.values.empty() ? a.n : static_cast<long>(a.values.size()));
+  if (size > static_cast<double>(*job->max_points)) {
+    c.Fail(mp != nullptr ? mp : &node, mp != nullptr ? sub("max_points") : path,
+           "the grid has " + NumberForMessage(size, 12) + " points, more than max_points = " +
+               std::to_string(*job->max_points) + "; use fewer values or raise max_points");
+  }
+}
+
 StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
                   const std::vector<StudyJob>& earlier) {
   const std::string path = "jobs[" + std::to_string(index) + "]";
@@ -282,9 +445,26 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
     for (const char* key : {"objective", "vary", "bounds", "algorithm", "max_evals", "floquet"}) {
       keys.emplace_back(key);
     }
+  } else if (k == "sweep") {
+    job.kind = StudyJobKind::kSweep;
+    for (const char* key : {"x", "y", "max_points", "floquet", "max_iterations", "residual_tolerance"}) {
+      keys.emplace_back(key);
+    }
+  } else if (k == "basin") {
+    job.kind = StudyJobKind::kBasin;
+    for (const char* key : {"x", "y", "relative", "max_strides", "tolerance", "max_period", "max_points"}) {
+      keys.emplace_back(key);
+    }
+  } else if (k == "orbit_diagram") {
+    job.kind = StudyJobKind::kOrbitDiagram;
+    for (const char* key : {"x", "transient_strides", "recorded_strides", "tolerance", "max_period",
+                            "follow", "max_points"}) {
+      keys.emplace_back(key);
+    }
   } else {
     c.FailName(kind, path + ".kind",
-               "unknown job kind '" + k + "'; known: simulate, find_cycle, continue, optimize");
+               "unknown job kind '" + k + "'; known: simulate, find_cycle, continue, optimize, "
+               "sweep, basin, orbit_diagram");
   }
   CheckKeys(c, t, path, keys, std::string(k == "optimize" ? " for an " : " for a ") + k + " job");
 
@@ -321,8 +501,8 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
         names.push_back(e.name);
       }
     }
-    if (from == nullptr || from->kind == StudyJobKind::kContinue ||
-        from->kind == StudyJobKind::kOptimize) {
+    if (from == nullptr ||
+        (from->kind != StudyJobKind::kSimulate && from->kind != StudyJobKind::kFindCycle)) {
       c.FailName(s, path + ".start",
                  "'" + job.start + "' is not " +
                      (from == nullptr ? "an earlier job" : "a simulate or find_cycle job") +
@@ -453,6 +633,11 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
       }
       break;
     }
+    case StudyJobKind::kSweep:
+    case StudyJobKind::kBasin:
+    case StudyJobKind::kOrbitDiagram:
+      ParseGridJob(c, node, t, path, earlier, &job);
+      break;
   }
   return job;
 }
@@ -514,6 +699,37 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
       CheckNamesIn(c, at("param"), path + ".param", job.param, {&m->parameters()}, "parameter",
                    m->name());
     }
+    for (size_t a = 0; a < job.axes.size(); ++a) {
+      const char* key = a == 0 ? "x" : "y";
+      const toml::node* axis = at(key);
+      const toml::node* name_node = axis != nullptr && axis->is_table() &&
+                                            axis->as_table()->get(job.kind == StudyJobKind::kBasin ? "state" : "param")
+                                        ? axis->as_table()->get(job.kind == StudyJobKind::kBasin ? "state" : "param")
+                                        : axis;
+      const std::string& name = job.axes[a].name;
+      if (job.kind != StudyJobKind::kBasin) {
+        CheckNamesIn(c, name_node, path + "." + key + ".param", name, {&m->parameters()}, "parameter", m->name());
+        continue;
+      }
+      CheckNamesIn(c, name_node, path + "." + key + ".state", name, {&m->continuous_states()},
+                   "continuous state", m->name());
+      const SectionSpec& sec = m->section();
+      for (const auto* list : {&sec.dependent, &sec.fixed}) {
+        if (std::find(list->begin(), list->end(), name) != list->end()) {
+          std::vector<std::string> own;
+          for (int i = 0; i < m->ny(); ++i) {
+            const std::string& state = m->continuous_states()[i].name;
+            if (std::find(sec.dependent.begin(), sec.dependent.end(), state) == sec.dependent.end() &&
+                std::find(sec.fixed.begin(), sec.fixed.end(), state) == sec.fixed.end()) {
+              own.push_back(state);
+            }
+          }
+          c.Fail(name_node, path + "." + key + ".state",
+                 "'" + name + "' is not a coordinate of the section of " + m->name() + " (it is " +
+                     (list == &sec.dependent ? "dependent" : "fixed") + "); choose one of " + JoinNames(own));
+        }
+      }
+    }
     if (!job.plot_y.empty() && job.plot_y != "stride_time" && job.plot_y != "speed" &&
         !m->continuous_states().Find(job.plot_y)) {
       std::vector<std::string> known{"stride_time", "speed"};
@@ -545,6 +761,9 @@ std::string DefaultName(const std::string& file) {
 
 const char* ToString(StudyJobKind kind) {
   switch (kind) {
+    case StudyJobKind::kSweep: return "sweep";
+    case StudyJobKind::kBasin: return "basin";
+    case StudyJobKind::kOrbitDiagram: return "orbit_diagram";
     case StudyJobKind::kSimulate: return "simulate";
     case StudyJobKind::kFindCycle: return "find_cycle";
     case StudyJobKind::kContinue: return "continue";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <mutex>
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/scan/orbit_diagram.h"
@@ -68,7 +69,8 @@ bool Near(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const std::vector<
 }  // namespace
 
 BasinResult Basin(const HybridModel& model, const Eigen::VectorXd& cycle, const Eigen::VectorXd& z,
-                  const Eigen::VectorXd& p, const BasinOptions& options) {
+                  const Eigen::VectorXd& p, const BasinOptions& options, const GridControl<BasinCell>& control,
+                  const std::vector<BasinCell>* given) {
   std::string why;
   Require(options.IsValid(&why), why);
   Require(cycle.size() == model.ny() && z.size() == model.nz() && p.size() == model.np(),
@@ -95,11 +97,16 @@ BasinResult Basin(const HybridModel& model, const Eigen::VectorXd& cycle, const 
   for (int j = 0; j < options.ny; ++j) result.y.push_back(Axis(options.y_lo, options.y_hi, options.ny, j));
   const long n = static_cast<long>(options.nx) * options.ny;
   result.cells.resize(static_cast<size_t>(n));
+  const bool resuming = !control.done.empty();
+  Require(!resuming || (static_cast<long>(control.done.size()) == n && given != nullptr &&
+                        static_cast<long>(given->size()) == n),
+          "basin: the cells to resume from do not match the grid of " + std::to_string(n) + " cells");
+  std::mutex report_mutex;
   const Eigen::VectorXd target = probe.Complete(cycle, z, p);
   const int workers = WorkerCount(options.threads, n);
   std::vector<std::unique_ptr<StrideMap>> maps(static_cast<size_t>(workers));
   std::vector<long> strides(static_cast<size_t>(workers), 0);
-  ParallelFor(n, workers, [&](int w, long cell_index) {
+  auto ComputeCell = [&](int w, long cell_index) {
     auto& map = maps[static_cast<size_t>(w)];
     if (!map) map = std::make_unique<StrideMap>(model, map_options);
     BasinCell& cell = result.cells[static_cast<size_t>(cell_index)];
@@ -136,6 +143,18 @@ BasinResult Basin(const HybridModel& model, const Eigen::VectorXd& cycle, const 
     for (int c = 0; c < keep; ++c) ordered.col(c) = recent.col((cell.strides + c) % keep);
     cell.period = DetectPeriod(ordered, options.max_period, options.tolerance);
     if (cell.period > 0) cell.outcome = BasinOutcome::kOtherGait;
+  };
+  ParallelFor(n, workers, [&](int w, long cell_index) {
+    if (resuming && control.done[static_cast<size_t>(cell_index)]) {
+      result.cells[static_cast<size_t>(cell_index)] = (*given)[static_cast<size_t>(cell_index)];
+      return;
+    }
+    if (control.mine && !control.mine(cell_index)) return;
+    ComputeCell(w, cell_index);
+    if (control.on_point) {
+      std::lock_guard<std::mutex> lock(report_mutex);
+      control.on_point(cell_index, result.cells[static_cast<size_t>(cell_index)]);
+    }
   });
   long returned = 0;
   for (const BasinCell& c : result.cells) returned += c.outcome == BasinOutcome::kReturns;

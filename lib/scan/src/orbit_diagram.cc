@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <mutex>
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/scan/parallel.h"
@@ -66,7 +67,8 @@ int DetectPeriod(const Eigen::MatrixXd& states, int max_period, double tolerance
 
 OrbitDiagramResult OrbitDiagram(const HybridModel& model, const Eigen::VectorXd& y0,
                                 const Eigen::VectorXd& z0, const Eigen::VectorXd& p,
-                                const OrbitDiagramOptions& options) {
+                                const OrbitDiagramOptions& options, const GridControl<OrbitDiagramPoint>& control,
+                                const std::vector<OrbitDiagramPoint>* given) {
   std::string why;
   Require(options.IsValid(&why), why);
   const int k = model.parameters().IndexOf(options.parameter);
@@ -77,6 +79,8 @@ OrbitDiagramResult OrbitDiagram(const HybridModel& model, const Eigen::VectorXd&
   result.parameter = options.parameter;
   const std::vector<int>& coords = probe.section_states();
   for (int i : coords) result.coordinates.push_back(model.continuous_states()[i].name);
+  for (int i = 0; i < model.ny(); ++i) result.state_names.push_back(model.continuous_states()[i].name);
+  for (int i = 0; i < model.nz(); ++i) result.discrete_state_names.push_back(model.discrete_states()[i].name);
   const long n = static_cast<long>(options.values.size());
   for (double v : options.values) {  // every value in the model's domain, before any work
     Eigen::VectorXd pv = p;
@@ -84,11 +88,27 @@ OrbitDiagramResult OrbitDiagram(const HybridModel& model, const Eigen::VectorXd&
     model.CheckParameters(pv.data());
   }
   result.points.resize(static_cast<size_t>(n));
+  const bool resuming = !control.done.empty();
+  Require(!resuming || (static_cast<long>(control.done.size()) == n && given != nullptr &&
+                        static_cast<long>(given->size()) == n),
+          "orbit diagram: the points to resume from do not match the " + std::to_string(n) + " values");
+  std::mutex report_mutex;
   const int workers = options.follow ? 1 : WorkerCount(options.threads, n);
   std::vector<std::unique_ptr<StrideMap>> maps(static_cast<size_t>(workers));
   std::vector<long> strides(static_cast<size_t>(workers), 0);
   Eigen::VectorXd follow_y = y0, follow_z = z0;  // follow: the previous value's last state
   ParallelFor(n, workers, [&](int w, long i) {
+    const bool done = resuming && control.done[static_cast<size_t>(i)];
+    if (done) result.points[static_cast<size_t>(i)] = (*given)[static_cast<size_t>(i)];
+    if (done || (!options.follow && control.mine && !control.mine(i))) {
+      if (options.follow) {  // the next value starts where this one ended
+        const OrbitDiagramPoint& pt = result.points[static_cast<size_t>(i)];
+        const bool fell = pt.status == OrbitStatus::kFell;
+        follow_y = fell ? y0 : pt.end_state;
+        follow_z = fell ? z0 : pt.end_discrete_state;
+      }
+      return;
+    }
     auto& map = maps[static_cast<size_t>(w)];
     if (!map) map = std::make_unique<StrideMap>(model, map_options);
     OrbitDiagramPoint& point = result.points[static_cast<size_t>(i)];
@@ -114,6 +134,8 @@ OrbitDiagramResult OrbitDiagram(const HybridModel& model, const Eigen::VectorXd&
       }
     }
     strides[static_cast<size_t>(w)] += point.strides;
+    point.end_state = y;
+    point.end_discrete_state = z;
     if (options.follow) {
       const bool fell = point.strides < total;
       follow_y = fell ? y0 : y;
@@ -121,9 +143,14 @@ OrbitDiagramResult OrbitDiagram(const HybridModel& model, const Eigen::VectorXd&
     }
     const int got = std::max(0, point.strides - options.transient_strides);
     point.states = recorded.leftCols(got);
-    if (point.strides < total) return;
-    point.period = DetectPeriod(point.states, options.max_period, options.tolerance);
-    point.status = point.period > 0 ? OrbitStatus::kPeriodic : OrbitStatus::kAperiodic;
+    if (point.strides == total) {
+      point.period = DetectPeriod(point.states, options.max_period, options.tolerance);
+      point.status = point.period > 0 ? OrbitStatus::kPeriodic : OrbitStatus::kAperiodic;
+    }
+    if (control.on_point && (!control.mine || control.mine(i))) {
+      std::lock_guard<std::mutex> lock(report_mutex);
+      control.on_point(i, point);
+    }
   });
   for (long s : strides) result.strides_simulated += s;
   return result;

@@ -111,7 +111,7 @@ SweepPoint FromCycle(const CycleResult& c, SweepStart start, int noutputs) {
 }  // namespace
 
 SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, const Eigen::VectorXd& z,
-                  const Eigen::VectorXd& p, const SweepOptions& options, const GridControl& control,
+                  const Eigen::VectorXd& p, const SweepOptions& options, const GridControl<SweepPoint>& control,
                   const std::vector<SweepPoint>* given) {
   std::string why;
   Require(options.IsValid(&why), why);
@@ -192,7 +192,7 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
     have[static_cast<size_t>(k)] = 1;
     if (control.on_point && (!control.mine || control.mine(k))) {
       std::lock_guard<std::mutex> lock(report_mutex);
-      control.on_point(k);
+      control.on_point(k, result.points[static_cast<size_t>(k)]);
     }
   };
   auto is_mine = [&](long k) { return !control.mine || control.mine(k); };

@@ -111,5 +111,35 @@ inline constexpr OptionSpec kAnimateStrides{"strides", OptionType::kInteger, 1, 
 inline constexpr OptionSpec kFps{"fps", OptionType::kReal, 0, 1000, true, "30", "a frame rate",
                                  "Frames per model time unit"};
 
+// sweep, basin, orbit_diagram (study jobs; hybridgait/scan)
+inline constexpr OptionSpec kGridCount{"n", OptionType::kInteger, 1, 100000, false, "11",
+                                       "a number of grid values", "Values on a grid axis"};
+inline constexpr OptionSpec kBasinCount{"n", OptionType::kInteger, 2, 2000, false, "21",
+                                        "a number of grid values", "Values on a basin axis"};
+inline constexpr OptionSpec kGridEnd{"from", OptionType::kReal, -kInf, kInf, false, "0.01",
+                                     "an end of the grid", "End of a grid axis"};
+inline constexpr OptionSpec kGridPointLimit{"max_points", OptionType::kInteger, 1, 1e7, false,
+                                            "10000", "a number of grid points",
+                                            "Most points of the grid (a guard against typos)"};
+inline constexpr OptionSpec kBasinMaxStrides{"max_strides", OptionType::kInteger, 1, 100000, false,
+                                             "50", "a number of strides",
+                                             "Strides before a perturbed walk counts as undecided"};
+inline constexpr OptionSpec kScanTolerance{"tolerance", OptionType::kReal, 0, 1e-2, true, "1e-6",
+                                           "a relative tolerance",
+                                           "Two section states are the same within this"};
+inline constexpr OptionSpec kMaxPeriod{"max_period", OptionType::kInteger, 1, 50000, false, "8",
+                                       "a period", "Longest period looked for"};
+inline constexpr OptionSpec kTransientStrides{"transient_strides", OptionType::kInteger, 0, 1e6,
+                                              false, "200", "a number of strides",
+                                              "Strides simulated and dropped at every value"};
+inline constexpr OptionSpec kRecordedStrides{"recorded_strides", OptionType::kInteger, 1, 100000,
+                                             false, "64", "a number of strides",
+                                             "Strides recorded after the transient"};
+
+// study
+inline constexpr OptionSpec kThreads{"threads", OptionType::kInteger, 1, 1024, false, "2",
+                                     "a number of threads",
+                                     "Worker threads of the grid jobs (sweep, basin, orbit_diagram)"};
+
 }  // namespace option
 }  // namespace hybridgait

@@ -57,9 +57,10 @@
 
 namespace hybridgait {
 
-enum class StudyJobKind { kSimulate, kFindCycle, kContinue, kOptimize };
+enum class StudyJobKind { kSimulate, kFindCycle, kContinue, kOptimize, kSweep, kBasin, kOrbitDiagram };
 
-// "simulate", "find_cycle", "continue", "optimize" (the value of `kind` in a study file).
+// "simulate", "find_cycle", "continue", "optimize", "sweep", "basin", "orbit_diagram" (the value
+// of `kind` in a study file).
 const char* ToString(StudyJobKind kind);
 
 // One [[jobs]] table. Unset options (std::nullopt, empty) take the subcommand's defaults.
@@ -99,6 +100,23 @@ struct StudyJob {
   std::vector<Bounds> bounds;    // in key order
   std::string algorithm;         // empty: the subcommand's default (bobyqa)
   std::optional<long> max_evals;
+  // sweep, basin, orbit_diagram: the grid axes x (and y), values resolved from a range or list
+  struct GridAxis {
+    std::string name;            // a parameter (sweep, orbit_diagram) or a section state (basin)
+    std::vector<double> values;  // the axis' values in order (basin: empty unless from a list)
+    double from = 0, to = 0;     // a range's ends (basin: offsets when `relative`)
+    int n = 0;                   // a range's count
+    std::string where;           // "FILE:LINE: jobs[K].x"
+  };
+  std::vector<GridAxis> axes;
+  // (max_points, above: the grid's size limit, set by the reader to its default for grid jobs)
+  bool relative = false;           // basin: x and y ranges are offsets from the cycle's values
+  std::optional<long> max_strides;        // basin
+  std::optional<double> tolerance;        // basin, orbit_diagram
+  std::optional<long> max_period;         // basin, orbit_diagram
+  std::optional<long> transient_strides;  // orbit_diagram
+  std::optional<long> recorded_strides;   // orbit_diagram
+  bool follow = false;                    // orbit_diagram: each value from the previous one's end
 };
 
 struct StudyIntegrator {

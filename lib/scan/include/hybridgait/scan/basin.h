@@ -11,6 +11,7 @@
 
 #include "hybridgait/core/model.h"
 #include "hybridgait/poincare/stride_map.h"
+#include "hybridgait/scan/parallel.h"
 
 namespace hybridgait {
 
@@ -50,13 +51,15 @@ struct BasinResult {
   std::vector<double> x, y;       // grid values
   std::vector<BasinCell> cells;   // cells[j * nx + i] at (x[i], y[j])
   double return_fraction = 0;     // cells that return / all cells
-  long strides_simulated = 0;
+  long strides_simulated = 0;     // by this run (cells given as done not counted)
 };
 
 // `cycle` is the gait's full state on the section (as FindCycle returns it), z its discrete
 // state, p the parameters. Throws UnknownName / InvalidArgument (naming the fix) on an unknown or
 // non-section coordinate or invalid options, before any work.
+// With control.done, `given` holds every cell (nx * ny), of which the done ones are kept.
 BasinResult Basin(const HybridModel& model, const Eigen::VectorXd& cycle, const Eigen::VectorXd& z,
-                  const Eigen::VectorXd& p, const BasinOptions& options);
+                  const Eigen::VectorXd& p, const BasinOptions& options,
+                  const GridControl<BasinCell>& control = {}, const std::vector<BasinCell>* given = nullptr);
 
 }  // namespace hybridgait

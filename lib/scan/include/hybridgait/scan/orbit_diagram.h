@@ -11,6 +11,7 @@
 
 #include "hybridgait/core/model.h"
 #include "hybridgait/poincare/stride_map.h"
+#include "hybridgait/scan/parallel.h"
 
 namespace hybridgait {
 
@@ -47,11 +48,14 @@ struct OrbitDiagramPoint {
   Eigen::MatrixXd states;   // section coordinates x recorded strides (fewer if it fell)
   int strides = 0;          // strides completed in all
   std::string message;      // why it fell (the simulator's reason), else empty
+  // The full state after the last completed stride (the start of the next value with `follow`).
+  Eigen::VectorXd end_state, end_discrete_state;
 };
 
 struct OrbitDiagramResult {
   std::string parameter;
   std::vector<std::string> coordinates;  // names of the rows of each point's `states`
+  std::vector<std::string> state_names, discrete_state_names;  // of end_state, end_discrete_state
   std::vector<OrbitDiagramPoint> points;  // in the order of options.values
   long strides_simulated = 0;
 };
@@ -59,9 +63,12 @@ struct OrbitDiagramResult {
 // Every value starts from (y0, z0) with p, its parameter set to the value. Throws UnknownName /
 // InvalidArgument on an unknown parameter or invalid options (before any work); a fall is a
 // status of its point.
+// With control.done, `given` holds every point, of which the done ones are kept (with `follow`,
+// the next value starts from a given point's end state as from a computed one).
 OrbitDiagramResult OrbitDiagram(const HybridModel& model, const Eigen::VectorXd& y0,
                                 const Eigen::VectorXd& z0, const Eigen::VectorXd& p,
-                                const OrbitDiagramOptions& options);
+                                const OrbitDiagramOptions& options, const GridControl<OrbitDiagramPoint>& control = {},
+                                const std::vector<OrbitDiagramPoint>* given = nullptr);
 
 // The smallest period k in 1..max_period of the columns of `states` (each column a state), where
 // column n + k equals column n for every n to tolerance * max(1, |value|); 0 if none.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <vector>
 
 namespace hybridgait {
 
@@ -15,5 +16,19 @@ int WorkerCount(int requested, long n);
 // exception thrown by a body is rethrown here after every worker has stopped (the remaining
 // points are not started).
 void ParallelFor(long n, int threads, const std::function<void(int worker, long i)>& body);
+
+// Progress and resumption of a grid run, shared by the scan layer's grid jobs (Point: SweepPoint,
+// BasinCell, OrbitDiagramPoint).
+template <typename Point>
+struct GridControl {
+  // Points already computed (by an interrupted run, or by another process): done[k] true means
+  // the result's points[k] is given as it was and is not computed again. Empty: none.
+  std::vector<char> done;  // char rather than bool: no bit packing
+  // Points this process computes: nullptr means all. Others are left as they are (not done).
+  std::function<bool(long k)> mine;
+  // Called after every newly computed point, one call at a time (under a lock), in completion order.
+  // `point` is the finished result of point k.
+  std::function<void(long k, const Point& point)> on_point;
+};
 
 }  // namespace hybridgait

@@ -21,6 +21,7 @@
 
 #include "hybridgait/core/model.h"
 #include "hybridgait/cycles/cycle.h"
+#include "hybridgait/scan/parallel.h"
 
 namespace hybridgait {
 
@@ -76,17 +77,6 @@ struct SweepResult {
   long strides_simulated = 0;      // of this run's searches (points given as done not counted)
 };
 
-// Progress and resumption of a grid run, shared by the scan layer's grid jobs.
-struct GridControl {
-  // Points already computed (by an interrupted run, or by another process): done[k] true means
-  // the result's points[k] is given as it was and is not computed again. Empty: none.
-  std::vector<char> done;  // char rather than bool: no bit packing
-  // Points this process computes: nullptr means all. Others are left as they are (not done).
-  std::function<bool(long k)> mine;
-  // Called after every newly computed point, one call at a time (under a lock), in completion order.
-  std::function<void(long k)> on_point;
-};
-
 // The sweep from the guess (y_guess, z, p), the swept parameters written into p at every point.
 // Throws InvalidArgument / UnknownName on invalid options, names or parameter values (every grid
 // value is checked against the model's range before any work). With control.done, `given` holds
@@ -95,6 +85,6 @@ struct GridControl {
 // points and which points are reported by on_point), as every row starts from it.
 SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, const Eigen::VectorXd& z,
                   const Eigen::VectorXd& p, const SweepOptions& options,
-                  const GridControl& control = {}, const std::vector<SweepPoint>* given = nullptr);
+                  const GridControl<SweepPoint>& control = {}, const std::vector<SweepPoint>* given = nullptr);
 
 }  // namespace hybridgait

@@ -1,0 +1,27 @@
+// The study's processes under MPI (`mpirun -np N hybridgait study FILE`): grid points are split
+// over the ranks, rank 0 gathers the results and writes every file. Built with Open MPI when CMake
+// finds it (HYBRIDGAIT_HAVE_MPI); without it, and in a process not started by mpirun, there is
+// one process of rank 0 and these calls do nothing.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "hybridgait/io/json.h"
+
+namespace hybridgait::cli {
+
+// Starts MPI if this process was started by mpirun (and the build has MPI); idempotent.
+void StartMpi();
+// Ends MPI (at exit of main); nothing if it was not started.
+void StopMpi();
+int MpiRank();  // 0 without MPI
+int MpiSize();  // 1 without MPI
+// Rank 0's records on every rank.
+std::vector<Json> BroadcastRecords(const std::vector<Json>& records);
+// On rank 0: every other rank's lines, rank by rank; elsewhere: empty. Collective.
+std::vector<std::string> GatherRecords(const std::vector<std::string>& lines);
+// Rank 0's exit status on every rank (so that mpirun reports the study's status). Collective.
+int AgreeExitCode(int code);
+
+}  // namespace hybridgait::cli
