@@ -33,7 +33,16 @@ if(TARGET hybridgait_continuation)
   list(APPEND _cli_sources study_report.cc)  # the study's index.html
 endif()
 if(TARGET hybridgait_scan)
-  list(APPEND _cli_sources study_grid.cc study_mpi_none.cc)  # sweep, basin, orbit_diagram jobs
+  list(APPEND _cli_sources study_grid.cc)  # sweep, basin, orbit_diagram jobs
+  # Grid points over MPI ranks (mpirun -np N hybridgait study FILE) where Open MPI is installed.
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND AND NOT HYBRIDGAIT_NO_MPI)
+    list(APPEND _cli_sources study_mpi.cc)
+    set(HYBRIDGAIT_CLI_MPI ON CACHE INTERNAL "the CLI runs studies over MPI ranks")
+  else()
+    list(APPEND _cli_sources study_mpi_none.cc)
+    set(HYBRIDGAIT_CLI_MPI OFF CACHE INTERNAL "the CLI runs studies over MPI ranks")
+  endif()
 endif()
 
 # subcommands.inc: one HYBRIDGAIT_SUBCOMMAND(name) line per subcommand, in the order above.
@@ -46,6 +55,9 @@ add_library(hybridgait_cli STATIC ${_cli_sources})
 target_include_directories(hybridgait_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hybridgait_cli PUBLIC hybridgait::io hybridgait::models CLI11::CLI11)
+if(HYBRIDGAIT_CLI_MPI)
+  target_link_libraries(hybridgait_cli PRIVATE MPI::MPI_CXX)
+endif()
 hybridgait_set_warnings(hybridgait_cli)
 hybridgait_add_executable(hybridgait main.cc)
 target_link_libraries(hybridgait PRIVATE hybridgait_cli)

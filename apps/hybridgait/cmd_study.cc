@@ -304,6 +304,7 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
 
 // With control.check_only: every check, then kExitSuccess before anything is made or run.
 int Run(const Options& o, const RunControl& control) {
+  StartMpi();  // under mpirun: this process is one rank of the study
   const Study s = ReadStudyFile(o.file, &BuiltinModels());
   const std::string dir = o.out.empty() ? "study-" + s.name : o.out;
 

@@ -21,7 +21,5 @@ int MpiSize();  // 1 without MPI
 std::vector<Json> BroadcastRecords(const std::vector<Json>& records);
 // On rank 0: every other rank's lines, rank by rank; elsewhere: empty. Collective.
 std::vector<std::string> GatherRecords(const std::vector<std::string>& lines);
-// Rank 0's exit status on every rank (so that mpirun reports the study's status). Collective.
-int AgreeExitCode(int code);
 
 }  // namespace hybridgait::cli

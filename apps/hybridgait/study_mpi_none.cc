@@ -9,6 +9,5 @@ int MpiRank() { return 0; }
 int MpiSize() { return 1; }
 std::vector<Json> BroadcastRecords(const std::vector<Json>& records) { return records; }
 std::vector<std::string> GatherRecords(const std::vector<std::string>&) { return {}; }
-int AgreeExitCode(int code) { return code; }
 
 }  // namespace hybridgait::cli

@@ -24,3 +24,10 @@ if(TARGET hybridgait)
 endif()
 
 hybridgait_regex_tests(cli_test study_test)
+
+# A grid study on 2 MPI ranks against 1 process, byte for byte (where the CLI is built with MPI).
+if(TARGET hybridgait AND HYBRIDGAIT_CLI_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME mpi_study_two_ranks
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_study_test.sh ${MPIEXEC_EXECUTABLE}
+                   $<TARGET_FILE:hybridgait> ${CMAKE_CURRENT_SOURCE_DIR}/mpi_grid_study.toml)
+endif()
