@@ -7,6 +7,8 @@ dir=$(mktemp -d /tmp/hybridgait_mpi_test.XXXXXX)
 trap 'rm -rf "$dir"' EXIT
 # Open MPI refuses root without these (containers, CI); oversubscribe: 2 ranks on any machine.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+# Under the sanitizers: Open MPI's own allocations at exit are not this project's leaks.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0"
 "$cli" study "$study" --out "$dir/one" -q --threads 1 >/dev/null
 "$mpiexec" --oversubscribe -np 2 "$cli" study "$study" --out "$dir/two" -q --threads 1 >"$dir/out" 2>"$dir/err" || {
   echo "mpirun failed:"; cat "$dir/err"; exit 1; }
