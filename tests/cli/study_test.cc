@@ -986,22 +986,22 @@ TEST_F(StudyCli, SimplestWalkerOrbitDiagramDoublesItsPeriod) {
   EXPECT_THAT(ReadText(dir_ + "/od/orbits.svg"), HasSubstr("after the transient"));
 }
 
-TEST_F(StudyCli, BoundingQuadrupedSweepFollowsTheGaitInTheFrontHipHarmonic) {
+// The quadruped's sweep at one of its values (each gait costs seconds; the warm starts along a
+// chain are tested on the compass gait above).
+TEST_F(StudyCli, BoundingQuadrupedSweepFindsTheGaitWithItsOutputs) {
   const std::string file = Write("q.toml", Reduced("bounding_quadruped_sweep.toml",
-                                                   {{"values = [0.0, 0.02, 0.04, 0.06]", "values = [0.0, 0.02]"}}));
+                                                   {{"values = [0.0, 0.02, 0.04, 0.06]", "values = [0.0]"}}));
   const Output o = Run({"study", file, "--out", "q", "-q"});
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const Json doc = ParseJson(ReadText(dir_ + "/q/front_hip.json"));
-  ASSERT_EQ(doc["points"].size(), 2u);
-  EXPECT_EQ(doc["points"][0]["start"], "guess");
-  EXPECT_EQ(doc["points"][1]["start"], "neighbour");
-  for (const Json& p : doc["points"]) {
-    EXPECT_EQ(p["status"], "converged") << p;
-    EXPECT_GT(p["outputs"]["COT"].get<double>(), 0.0);
-    EXPECT_GT(p["max_abs_multiplier"].get<double>(), 0.0);
-  }
-  // The warm start needs far fewer iterations than the cold one.
-  EXPECT_LT(doc["points"][1]["iterations"].get<int>(), doc["points"][0]["iterations"].get<int>());
+  ASSERT_EQ(doc["points"].size(), 1u);
+  const Json& p = doc["points"][0];
+  EXPECT_EQ(p["status"], "converged") << p;
+  EXPECT_EQ(p["start"], "guess");
+  EXPECT_EQ(p["values"]["sinalphaF_1"].get<double>(), 0.0);
+  for (const char* out : {"stride_time", "speed", "COT"}) EXPECT_GT(p["outputs"][out].get<double>(), 0.0) << out;
+  EXPECT_GT(p["max_abs_multiplier"].get<double>(), 0.0);
+  EXPECT_FALSE(p["multipliers"].empty());
   EXPECT_THAT(ReadText(dir_ + "/q/front_hip.svg"), HasSubstr("no cycle found"));  // the line plot's key
 }
 
