@@ -17,6 +17,18 @@ function(hybridgait_set_warnings target)
   endif()
 endfunction()
 
+# hybridgait_sanitize_at_o0(<target>...): in sanitizer builds, compile these targets at -O0
+# instead of -O1. For code whose speed the tests do not depend on (the command line, most test
+# programs): ASan and UBSan work at any level, and -O0 halves their compile time under the
+# sanitizers (tests/cli/study_test.cc: 49 -> 22 s CPU). The numerical libraries and models keep -O1.
+function(hybridgait_sanitize_at_o0)
+  if(HYBRIDGAIT_SANITIZE)
+    foreach(t IN LISTS ARGN)
+      target_compile_options(${t} PRIVATE -O0)
+    endforeach()
+  endif()
+endfunction()
+
 # hybridgait_add_layer(<layer> SOURCES ... DEPENDS ...): one library per layer, exported as
 # hybridgait::<layer>, with public headers under lib/<layer>/include/hybridgait/<layer>/.
 function(hybridgait_add_layer layer)

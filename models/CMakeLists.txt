@@ -6,9 +6,13 @@ add_library(hybridgait_models
   rimless_wheel/rimless_wheel.cc
   simplest_walker/simplest_walker.cc
   passive_biped/passive_biped.cc
+  passive_biped/passive_biped_jacobians.cc
   compass_gait/compass_gait.cc
+  compass_gait/compass_gait_jacobians.cc
   bounding_quadruped/bounding_quadruped.cc
+  bounding_quadruped/bounding_quadruped_jacobians.cc
   actuated_biped/actuated_biped.cc
+  actuated_biped/actuated_biped_jacobians.cc
   # pictures (hybridgait/core/drawing.h), one per model, named in drawings.cc
   drawings.cc
   bouncing_ball/bouncing_ball_drawing.cc
@@ -30,6 +34,17 @@ if(TARGET hybridgait_multibody)
   target_link_libraries(hybridgait_models PUBLIC hybridgait::multibody)
 endif()
 hybridgait_set_warnings(hybridgait_models)
+# The multibody models' exact-Jacobian instantiations (ModelImpl's ceres::Jet path, *_jacobians.cc)
+# are the heaviest sources of the tree. In sanitizer builds they are compiled without
+# instrumentation (-fno-sanitize=all: 155 -> 70 s CPU for actuated_biped_jacobians.cc, BENCHMARKS.md
+# "Build and CI time"): they are the same templated model code as the double path in each model's
+# .cc, which is instrumented, evaluated on ceres::Jet instead of double.
+if(HYBRIDGAIT_SANITIZE)
+  set_source_files_properties(
+    passive_biped/passive_biped_jacobians.cc compass_gait/compass_gait_jacobians.cc
+    bounding_quadruped/bounding_quadruped_jacobians.cc actuated_biped/actuated_biped_jacobians.cc
+    PROPERTIES COMPILE_OPTIONS -fno-sanitize=all)
+endif()
 set_property(GLOBAL APPEND PROPERTY HYBRIDGAIT_EXPORTED_TARGETS hybridgait_models)
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hybridgait/models
         FILES_MATCHING PATTERN "*.h")

@@ -1,12 +1,26 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# hybridgait_add_gtest(<name> SOURCES ... LIBS ...): one GoogleTest program, its tests
+# hybridgait_add_gtest(<name> [OPTIMIZED] SOURCES ... LIBS ...): one GoogleTest program, its tests
 # registered with ctest one by one.
+#
+# Test programs check results, not speed, so their own code compiles at low optimisation (the
+# libraries they test keep theirs): -O1 in Release (after the build type's -O3, so it wins), -O0
+# in sanitizer builds (ASan and UBSan work at any level). Measured on tests/cli/study_test.cc:
+# 24 -> 16 s CPU in Release, 49 -> 22 s under the sanitizers (BENCHMARKS.md, "Build and CI time").
+# OPTIMIZED keeps -O1 under the sanitizers, for programs that instantiate a model's dynamics in
+# their own code (an -O0 copy of a template the library also uses may be the one the linker keeps).
 function(hybridgait_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "OPTIMIZED" "" "SOURCES;LIBS" ${ARGN})
   hybridgait_add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  if(HYBRIDGAIT_SANITIZE)
+    if(NOT ARG_OPTIMIZED)
+      hybridgait_sanitize_at_o0(${name})
+    endif()
+  else()
+    target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 

@@ -61,4 +61,5 @@ endif()
 hybridgait_set_warnings(hybridgait_cli)
 hybridgait_add_executable(hybridgait main.cc)
 target_link_libraries(hybridgait PRIVATE hybridgait_cli)
+hybridgait_sanitize_at_o0(hybridgait_cli hybridgait)  # option parsing and dispatch
 install(TARGETS hybridgait RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

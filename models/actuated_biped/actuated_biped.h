@@ -123,6 +123,9 @@ class ActuatedBiped final : public ModelImpl<ActuatedBiped, 6, 2> {
   Stance stance_;
 };
 
+// The exact-Jacobian (Jet) path is compiled once, in actuated_biped_jacobians.cc.
+extern template class ModelImpl<ActuatedBiped, 6, 2>;
+
 // The model with default options, for the registry (defined in actuated_biped.cc, so that the Jet
 // instantiations of the model are compiled once, there).
 std::unique_ptr<HybridModel> MakeActuatedBiped();

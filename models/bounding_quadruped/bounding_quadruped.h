@@ -364,6 +364,9 @@ class BoundingQuadruped final : public ModelImpl<BoundingQuadruped, 16, 9> {
   Body body_;
 };
 
+// The exact-Jacobian (Jet) path is compiled once, in bounding_quadruped_jacobians.cc.
+extern template class ModelImpl<BoundingQuadruped, 16, 9>;
+
 // The model with default options, for the registry (defined in bounding_quadruped.cc, so that the Jet
 // instantiations of the model are compiled once, there).
 std::unique_ptr<HybridModel> MakeBoundingQuadruped();

@@ -181,6 +181,9 @@ class CompassGait final : public ModelImpl<CompassGait, 4, 1> {
   Floating floating_;
 };
 
+// The exact-Jacobian (Jet) path is compiled once, in compass_gait_jacobians.cc.
+extern template class ModelImpl<CompassGait, 4, 1>;
+
 // The model with default options, for the registry (defined in compass_gait.cc, so that the Jet
 // instantiations of the model are compiled once, there).
 std::unique_ptr<HybridModel> MakeCompassGait();

@@ -218,6 +218,9 @@ class PassiveBiped final : public ModelImpl<PassiveBiped, 4, 1> {
   Floating floating_;
 };
 
+// The exact-Jacobian (Jet) path is compiled once, in passive_biped_jacobians.cc.
+extern template class ModelImpl<PassiveBiped, 4, 1>;
+
 // The biped's picture at state y (its first four states) and parameters p (its first eight), for
 // this model's drawing and the actuated variant's (defined in passive_biped_drawing.cc).
 Figure PassiveBipedFigure(const double* y, const double* p);

@@ -1,8 +1,12 @@
 // The multibody layer's caches (per-parameter set-up, last constrained solve) return exactly what
-// the plain computation does: the same mechanisms with kNumParameters undeclared (no caching) are
-// the reference, compared bit for bit, across states, contact sets, inputs and parameter changes.
+// the plain computation does, compared bit for bit across states, contact sets, inputs and
+// parameter changes. On the passive biped the reference is the same mechanism with kNumParameters
+// undeclared (no caching), which checks both caches; on the quadruped the last-solve cache is checked
+// against SolveConstrainedDynamics, the same solve without that cache (a second, uncached
+// instantiation of the quadruped's mechanism would cost this file minutes of compile time).
 #include <array>
 #include <cmath>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -15,9 +19,6 @@ namespace {
 using multibody::ContactSet;
 
 struct PlainStance : passive_biped::StanceMechanism {
-  static constexpr int kNumParameters = -1;
-};
-struct PlainQuadruped : bounding_quadruped::Mechanism {
   static constexpr int kNumParameters = -1;
 };
 
@@ -41,26 +42,28 @@ TEST(MultibodyCaches, PassiveBipedFlowEqualsThePlainComputationAcrossParameterCh
 }
 
 TEST(MultibodyCaches, QuadrupedConstrainedSolveEqualsThePlainOneForEveryContactSet) {
-  const BoundingQuadruped model;
-  const multibody::Multibody<bounding_quadruped::Mechanism> cached;
-  const multibody::Multibody<PlainQuadruped> plain;
-  Eigen::VectorXd p = model.DefaultParameters();
-  const Eigen::VectorXd y = model.DefaultContinuousState();
+  const std::unique_ptr<HybridModel> model = MakeBoundingQuadruped();
+  const auto& quadruped = static_cast<const BoundingQuadruped&>(*model);
+  using Body = multibody::Multibody<bounding_quadruped::Mechanism>;
+  const Body cached;
+  Eigen::VectorXd p = model->DefaultParameters();
+  const Eigen::VectorXd y = model->DefaultContinuousState();
   double q[7], dq[7], u[8];
   for (int i = 0; i < 7; ++i) {
     q[i] = y[bounding_quadruped::kQ[static_cast<size_t>(i)]];
     dq[i] = y[bounding_quadruped::kDQ[static_cast<size_t>(i)]];
   }
-  model.MotorStates(0.3, p.data(), u);
-  using V = multibody::Multibody<bounding_quadruped::Mechanism>::VectorQ<double>;
-  using L = multibody::Multibody<bounding_quadruped::Mechanism>::ContactVectors<double>;
+  quadruped.MotorStates(0.3, p.data(), u);
+  using V = Body::VectorQ<double>;
+  using L = Body::ContactVectors<double>;
   const auto expect_same = [&](ContactSet set, const char* what) {
     V a, b;
     L la, lb;
-    // Twice through the cached path (the second call is a hit), once through the plain one.
+    // Twice through the cached path (the second call is a hit), each time against the solve
+    // without the cache.
     for (int call = 0; call < 2; ++call) {
       const auto sa = cached.ConstrainedDynamics(q, dq, p.data(), set, &a, &la, u);
-      const auto sb = plain.ConstrainedDynamics(q, dq, p.data(), set, &b, &lb, u);
+      const auto sb = cached.SolveConstrainedDynamics(q, dq, p.data(), set, &b, &lb, u);
       EXPECT_EQ(sa, sb) << what;
       for (int i = 0; i < 7; ++i) EXPECT_EQ(a[i], b[i]) << what << " ddq " << i;
       for (int c = 0; c < 2; ++c) {
@@ -86,32 +89,33 @@ TEST(MultibodyCaches, QuadrupedConstrainedSolveEqualsThePlainOneForEveryContactS
   L la, lb;
   cached.ConstrainedDynamics(q, dq, p.data(), ContactSet::Of({0}), &a, &la, u);
   cached.ConstrainedDynamics<double>(q, dq, p.data(), ContactSet::Of({0}), &a, &la, nullptr);
-  plain.ConstrainedDynamics<double>(q, dq, p.data(), ContactSet::Of({0}), &b, &lb, nullptr);
+  cached.SolveConstrainedDynamics<double>(q, dq, p.data(), ContactSet::Of({0}), &b, &lb, nullptr);
   for (int i = 0; i < 7; ++i) EXPECT_EQ(a[i], b[i]);
 }
 
 // The model's lift-off guards read the contact forces of the last flow evaluation when the state
 // is the same, and solve afresh otherwise: both give the guards of a fresh model.
 TEST(MultibodyCaches, QuadrupedGuardsEqualAFreshEvaluation) {
-  const BoundingQuadruped model;
-  const Eigen::VectorXd p = model.DefaultParameters();
+  // Through the HybridModel interface (virtual calls: the flow is compiled in the model's library).
+  const std::unique_ptr<HybridModel> model = MakeBoundingQuadruped();
+  const Eigen::VectorXd p = model->DefaultParameters();
   // Fixed-size copies: GCC 12 sees a possible null data() of a dynamic vector through the inlined
   // flow (-Wnull-dereference).
   std::array<double, 16> y;
-  const Eigen::VectorXd y_default = model.DefaultContinuousState();
+  const Eigen::VectorXd y_default = model->DefaultContinuousState();
   for (int i = 0; i < 16; ++i) y[static_cast<size_t>(i)] = y_default[i];
   const double phases[4][2] = {{1, 1}, {1, 2}, {2, 1}, {2, 2}};
   for (const auto& ph : phases) {
     const double z[3] = {ph[0], ph[1], 0};
     double f[16], g_after_flow[9], g_other[9], g_fresh[9];
-    model.FlowMap(0, y.data(), z, p.data(), f);
-    model.EventFunctions(0, y.data(), z, p.data(), g_after_flow);
+    model->FlowMap(0, y.data(), z, p.data(), f);
+    model->EventFunctions(0, y.data(), z, p.data(), g_after_flow);
     std::array<double, 16> y2 = y;
     y2[bounding_quadruped::kDPhi] += 0.2;
-    model.FlowMap(0, y2.data(), z, p.data(), f);  // the cache now holds another state
-    model.EventFunctions(0, y.data(), z, p.data(), g_other);
-    const BoundingQuadruped fresh;
-    fresh.EventFunctions(0, y.data(), z, p.data(), g_fresh);
+    model->FlowMap(0, y2.data(), z, p.data(), f);  // the cache now holds another state
+    model->EventFunctions(0, y.data(), z, p.data(), g_other);
+    const std::unique_ptr<HybridModel> fresh = MakeBoundingQuadruped();
+    fresh->EventFunctions(0, y.data(), z, p.data(), g_fresh);
     for (int i = 0; i < 9; ++i) {
       EXPECT_EQ(g_after_flow[i], g_fresh[i]) << "event " << i;
       EXPECT_EQ(g_other[i], g_fresh[i]) << "event " << i;

@@ -46,5 +46,19 @@ TEST_F(ActuatedBipedOptimize, BothKindsOfAlgorithmLowerCostOfTransportToTheSameO
   EXPECT_LT(grad.evaluations, dfo.evaluations);  // gradients pay off
 }
 
+// Two runs with the same options give the same result bit for bit (no hidden state, no clock or
+// random seed in the search). On this model a run takes a fraction of a second, so the check also
+// runs in the sanitizer build.
+TEST_F(ActuatedBipedOptimize, RunsAreDeterministic) {
+  const OptimizeOptions o = Options(OptimizeAlgorithm::kCobyla, 8);
+  const OptimizeResult a = Optimize(m_, y_, Vec(0), p_, o), b = Optimize(m_, y_, Vec(0), p_, o);
+  ASSERT_TRUE(a.ok()) << a.message;
+  ASSERT_EQ(a.final_values.size(), b.final_values.size());
+  EXPECT_EQ(a.final_values, b.final_values);
+  EXPECT_EQ(a.final_objective, b.final_objective);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  EXPECT_LT(a.final_objective, a.start_objective);  // it did move
+}
+
 }  // namespace
 }  // namespace hybridgait

@@ -57,15 +57,6 @@ TEST_F(QuadrupedOptimize, GradientBasedWithPeriodicityConstraintsLowersCostOfTra
   Recheck(r);
 }
 
-TEST_F(QuadrupedOptimize, RunsAreDeterministic) {
-  const OptimizeOptions o = Options(OptimizeAlgorithm::kCobyla, 3);
-  const OptimizeResult a = Optimize(m_, y_, z_, p_, o), b = Optimize(m_, y_, z_, p_, o);
-  ASSERT_EQ(a.final_values.size(), b.final_values.size());
-  EXPECT_EQ(a.final_values, b.final_values);
-  EXPECT_EQ(a.final_objective, b.final_objective);
-  EXPECT_EQ(a.evaluations, b.evaluations);
-}
-
 TEST_F(QuadrupedOptimize, NoGaitFromTheStartIsAStatus) {
   Vec y = y_;
   y[m_.continuous_states().IndexOf("y")] = 0.5;  // body far below the leg length: no gait near

@@ -62,39 +62,20 @@ class ModelImpl : public HybridModel {
     derived().template Complete<double>(in.data(), z, p, y_out);
   }
 
+  // The exact Jacobians (ceres::Jet<double, NY>), defined after the class. A model whose Jet path
+  // is expensive to compile declares `extern template class ModelImpl<...>;` after its class, so
+  // that no file including its header compiles that path again, and instantiates the class
+  // (`template class ModelImpl<...>;`) in a translation unit of its own (the multibody models in
+  // models/: the Jet path of the bounding quadruped alone takes minutes to compile).
   void FlowJacobian(double t, const double* y, const double* z, const double* p, double* dydt,
-                    double* dfdy) const final {
-    std::array<Jet, NY> yj, fj;
-    Seed(y, yj);
-    derived().template Flow<Jet>(t, yj.data(), z, p, fj.data());
-    Extract(fj, dydt, dfdy);
-  }
+                    double* dfdy) const final;
   void EventGradient(int event, double t, const double* y, const double* z, const double* p,
-                     double* g, double* dgdy) const final {
-    std::array<Jet, NY> yj;
-    std::array<Jet, NE> gj;
-    Seed(y, yj);
-    derived().template Guards<Jet>(t, yj.data(), z, p, gj.data());
-    *g = gj[event].a;
-    for (int i = 0; i < NY; ++i) dgdy[i] = gj[event].v[i];
-  }
+                     double* g, double* dgdy) const final;
   bool JumpJacobian(int event, double t, const double* y_minus, const double* z_minus,
                     const double* p, double* y_plus, double* z_plus,
-                    double* dyplus_dyminus) const final {
-    std::array<Jet, NY> yj, ypj;
-    Seed(y_minus, yj);
-    const bool ends = derived().template Jump<Jet>(event, t, yj.data(), z_minus, p, ypj.data(),
-                                                   z_plus);
-    Extract(ypj, y_plus, dyplus_dyminus);
-    return ends;
-  }
+                    double* dyplus_dyminus) const final;
   void CompleteSectionJacobian(const double* y_in, const double* z, const double* p,
-                               double* y_out, double* dyout_dyin) const final {
-    std::array<Jet, NY> yj, oj;
-    Seed(y_in, yj);
-    derived().template Complete<Jet>(yj.data(), z, p, oj.data());
-    Extract(oj, y_out, dyout_dyin);
-  }
+                               double* y_out, double* dyout_dyin) const final;
 
   // Default section completion: no dependent coordinates.
   template <typename T>
@@ -127,5 +108,49 @@ class ModelImpl : public HybridModel {
     }
   }
 };
+
+template <typename Derived, int NY, int NE>
+void ModelImpl<Derived, NY, NE>::FlowJacobian(double t, const double* y, const double* z,
+                                              const double* p, double* dydt, double* dfdy) const {
+  std::array<Jet, NY> yj, fj;
+  Seed(y, yj);
+  derived().template Flow<Jet>(t, yj.data(), z, p, fj.data());
+  Extract(fj, dydt, dfdy);
+}
+
+template <typename Derived, int NY, int NE>
+void ModelImpl<Derived, NY, NE>::EventGradient(int event, double t, const double* y,
+                                               const double* z, const double* p, double* g,
+                                               double* dgdy) const {
+  std::array<Jet, NY> yj;
+  std::array<Jet, NE> gj;
+  Seed(y, yj);
+  derived().template Guards<Jet>(t, yj.data(), z, p, gj.data());
+  *g = gj[event].a;
+  for (int i = 0; i < NY; ++i) dgdy[i] = gj[event].v[i];
+}
+
+template <typename Derived, int NY, int NE>
+bool ModelImpl<Derived, NY, NE>::JumpJacobian(int event, double t, const double* y_minus,
+                                              const double* z_minus, const double* p,
+                                              double* y_plus, double* z_plus,
+                                              double* dyplus_dyminus) const {
+  std::array<Jet, NY> yj, ypj;
+  Seed(y_minus, yj);
+  const bool ends =
+      derived().template Jump<Jet>(event, t, yj.data(), z_minus, p, ypj.data(), z_plus);
+  Extract(ypj, y_plus, dyplus_dyminus);
+  return ends;
+}
+
+template <typename Derived, int NY, int NE>
+void ModelImpl<Derived, NY, NE>::CompleteSectionJacobian(const double* y_in, const double* z,
+                                                         const double* p, double* y_out,
+                                                         double* dyout_dyin) const {
+  std::array<Jet, NY> yj, oj;
+  Seed(y_in, yj);
+  derived().template Complete<Jet>(yj.data(), z, p, oj.data());
+  Extract(oj, y_out, dyout_dyin);
+}
 
 }  // namespace hybridgait

@@ -1,0 +1,10 @@
+// The exact Jacobians of ActuatedBiped (ModelImpl's ceres::Jet path), in a translation unit of their own:
+// this instantiation costs most of the model's compile time, and every other file that includes
+// actuated_biped.h skips it (the header declares it extern).
+#include "actuated_biped/actuated_biped.h"
+
+namespace hybridgait {
+
+template class ModelImpl<ActuatedBiped, 6, 2>;
+
+}  // namespace hybridgait

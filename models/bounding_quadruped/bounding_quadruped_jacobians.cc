@@ -1,0 +1,10 @@
+// The exact Jacobians of BoundingQuadruped (ModelImpl's ceres::Jet path), in a translation unit of their own:
+// this instantiation costs most of the model's compile time, and every other file that includes
+// bounding_quadruped.h skips it (the header declares it extern).
+#include "bounding_quadruped/bounding_quadruped.h"
+
+namespace hybridgait {
+
+template class ModelImpl<BoundingQuadruped, 16, 9>;
+
+}  // namespace hybridgait

@@ -1,0 +1,10 @@
+// The exact Jacobians of PassiveBiped (ModelImpl's ceres::Jet path), in a translation unit of their own:
+// this instantiation costs most of the model's compile time, and every other file that includes
+// passive_biped.h skips it (the header declares it extern).
+#include "passive_biped/passive_biped.h"
+
+namespace hybridgait {
+
+template class ModelImpl<PassiveBiped, 4, 1>;
+
+}  // namespace hybridgait
