@@ -46,11 +46,14 @@ void PrintTable(const HybridModel& m, const BranchDocument& doc) {
   for (const std::string& name : b.unknown_names) header.push_back(name);
   for (const char* h : {"stride_time", "max|mu|", "stable"}) header.emplace_back(h);
   std::vector<std::vector<std::string>> rows{header};
+  const int stride_time = b.OutputIndex("stride_time");
   for (size_t k = 0; k < b.points.size(); ++k) {
     const BranchPoint& p = b.points[k];
     std::vector<std::string> row{std::to_string(k), FormatNumber(p.parameter)};
     for (Eigen::Index i = 0; i < p.x.size(); ++i) row.push_back(FormatNumber(p.x(i)));
-    row.push_back(FormatNumber(p.data.stride_time));
+    row.push_back(stride_time >= 0 && stride_time < p.data.outputs.size()
+                      ? FormatNumber(p.data.outputs(stride_time))
+                      : "-");
     row.push_back(p.has_multipliers ? FormatNumber(p.MaxAbsMultiplier()) : "-");
     row.push_back(p.has_multipliers ? (p.stable ? "yes" : "no") : "-");
     rows.push_back(std::move(row));
@@ -136,9 +139,10 @@ int Run(const Options& o, const RunControl& control) {
   if (control.check_paths) {
     CheckOutputPaths({{"--out", o.out}, {"--plot", o.plot}, {"--save", o.save}});
   }
-  if (!o.plot_y.empty() && o.plot_y != "stride_time" && o.plot_y != "speed" &&
+  if (!o.plot_y.empty() && !m.HasOutput(o.plot_y) &&
       !m.continuous_states().Find(o.plot_y)) {
-    std::vector<std::string> known{"stride_time", "speed"};
+    std::vector<std::string> known;
+    for (const OutputSpec& out : m.outputs()) known.push_back(out.name);
     for (int i = 0; i < m.ny(); ++i) known.push_back(m.continuous_states()[i].name);
     throw UnknownName("unknown plot quantity '" + o.plot_y + "' for --plot-y of model " +
                       m.name() + "; known: " + JoinNames(known));
@@ -247,7 +251,8 @@ void Register(CLI::App& parent, CommandList& commands) {
   app->add_option("--plot", o->plot, "Write an SVG plot of the branch and its multipliers")
       ->type_name("FILE.svg");
   app->add_option("--plot-y", o->plot_y,
-                  "Quantity on the plot's vertical axis: stride_time (default), speed or a state")
+                  "Quantity on the plot's vertical axis: a stride output (stride_time, the default; "
+                  "speed, ...) or a state")
       ->type_name("NAME");
   app->add_option("--save", o->save, "Write the continue JSON (the --resume format) to a file")
       ->type_name("FILE.json");

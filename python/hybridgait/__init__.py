@@ -622,8 +622,8 @@ class BranchResult(_Result):
     """The result of :func:`continue_branch` (``to_dict()``: ``hybridgait continue --json``).
 
     ``parameter`` (its name), ``values`` (the parameter at every point), ``state_names``,
-    ``states`` (points x states), ``unknown_names``, ``unknowns``, ``stride_time``, ``speed``,
-    ``multipliers`` (points x multipliers, complex), ``max_abs_multiplier``, ``stable`` (list of
+    ``states`` (points x states), ``unknown_names``, ``unknowns``, ``output_names`` (the model's
+    stride outputs), ``outputs`` (points x outputs), ``stride_time``, ``speed``, ``multipliers`` (points x multipliers, complex), ``max_abs_multiplier``, ``stable`` (list of
     bool or None), ``bifurcations`` (list of dicts), ``counters``.
     """
 
@@ -643,6 +643,10 @@ class BranchResult(_Result):
         self.unknowns: _np.ndarray = _np.array(
             [_floats(p["unknowns"].values()) for p in points], dtype=float).reshape(
                 len(points), len(self.unknown_names))
+        self.output_names: List[str] = list(doc["outputs"])
+        self.outputs: _np.ndarray = _np.array(
+            [_floats(p["outputs"][name] for name in self.output_names) for p in points],
+            dtype=float).reshape(len(points), len(self.output_names))
         self.stride_time: _np.ndarray = _floats(p["stride_time"] for p in points)
         self.speed: _np.ndarray = _floats(p["speed"] for p in points)
         self.max_abs_multiplier: _np.ndarray = _floats(p["max_abs_multiplier"] for p in points)

@@ -133,6 +133,8 @@ class BranchResult(_Result):
     state_names: List[str]
     states: np.ndarray
     unknowns: np.ndarray
+    output_names: List[str]
+    outputs: np.ndarray
     stride_time: np.ndarray
     speed: np.ndarray
     max_abs_multiplier: np.ndarray

@@ -271,7 +271,7 @@ std::vector<BadStudy> BadStudies() {
       {"empty plot_y", Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\nplot_y = \"\""),
        ":6: jobs\\[0\\].plot_y: must not be empty"},
       {"unknown plot_y", Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\nplot_y = \"v\""),
-       ":6: jobs\\[0\\].plot_y: unknown plot quantity 'v'.*known: stride_time, speed, theta", true},
+       ":6: jobs\\[0\\].plot_y: unknown plot quantity 'v'.*known: stride_time, step_length, speed, theta", true},
       {"negative step", Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\nstep = -1"),
        "jobs\\[0\\].step: must be positive"},
       {"max_points", Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\nmax_points = 1"),

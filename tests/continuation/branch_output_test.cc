@@ -67,21 +67,113 @@ TEST(BranchOutput, CsvHasOneRowPerPointWithTheDocumentedColumns) {
   std::stringstream ss(csv);
   std::string line;
   std::getline(ss, line);
-  EXPECT_EQ(line, "index,r,x,stride_time,speed,abs_mu_1,stable");
+  // A generic problem has no outputs: no stride_time or speed columns.
+  EXPECT_EQ(line, "index,r,x,abs_mu_1,stable");
+  size_t rows = 0;
+  while (std::getline(ss, line)) {
+    const std::vector<std::string> cells = Split(line);
+    ASSERT_EQ(cells.size(), 5u) << line;
+    const double rv = std::stod(cells[1]);
+    EXPECT_EQ(std::stoul(cells[0]), rows);
+    EXPECT_NEAR(std::stod(cells[2]), 1 - 1 / rv, 1e-10);
+    EXPECT_NEAR(std::stod(cells[3]), std::abs(2 - rv), 1e-8);
+    EXPECT_EQ(cells[4], rv < 3 ? "true" : "false");
+    ++rows;
+  }
+  EXPECT_EQ(rows, r.branch.points.size());
+}
+
+ContinuationResult LogisticBranchWithOutputs() {
+  testing::LogisticMapWithOutputs problem;
+  ContinuationOptions o;
+  o.target = 3.4;
+  o.initial_step = 0.1;
+  return Continue(problem, Eigen::VectorXd::Constant(1, 0.6), 2.5, o);
+}
+
+TEST(BranchOutput, CsvHasOneColumnPerNamedOutput) {
+  const ContinuationResult r = LogisticBranchWithOutputs();
+  ASSERT_EQ(r.status, ContinuationStatus::kReachedEnd) << r.message;
+  EXPECT_EQ(r.branch.output_names, (std::vector<std::string>{"speed", "slope"}));
+  std::stringstream ss(BranchToCsv(r.branch));
+  std::string line;
+  std::getline(ss, line);
+  EXPECT_EQ(line, "index,r,x,speed,slope,abs_mu_1,stable");
   size_t rows = 0;
   while (std::getline(ss, line)) {
     const std::vector<std::string> cells = Split(line);
     ASSERT_EQ(cells.size(), 7u) << line;
     const double rv = std::stod(cells[1]);
-    EXPECT_EQ(std::stoul(cells[0]), rows);
-    EXPECT_NEAR(std::stod(cells[2]), 1 - 1 / rv, 1e-10);
-    EXPECT_EQ(cells[3], "");  // no stride time for a map
-    EXPECT_EQ(cells[4], "");
+    EXPECT_NEAR(std::stod(cells[3]), rv - 1, 1e-9);   // r x* = r - 1
+    EXPECT_NEAR(std::stod(cells[4]), 2 - rv, 1e-9);   // the map's slope is the multiplier
     EXPECT_NEAR(std::stod(cells[5]), std::abs(2 - rv), 1e-8);
-    EXPECT_EQ(cells[6], rv < 3 ? "true" : "false");
     ++rows;
   }
   EXPECT_EQ(rows, r.branch.points.size());
+  // The located bifurcation carries the outputs at its point: slope -1 at r = 3.
+  ASSERT_EQ(r.branch.bifurcations.size(), 1u);
+  ASSERT_EQ(r.branch.bifurcations[0].data.outputs.size(), 2);
+  EXPECT_NEAR(r.branch.bifurcations[0].data.outputs(1), -1, 1e-7);
+}
+
+TEST(BranchOutput, JsonRoundTripKeepsTheOutputs) {
+  const ContinuationResult r = LogisticBranchWithOutputs();
+  const std::string text = BranchToJson(MakeBranchDocument(r, "logistic"));
+  const Json j = Json::parse(text);
+  EXPECT_EQ(j["outputs"], Json::array({"speed", "slope"}));
+  const Json& q = j["points"][1];
+  EXPECT_EQ(q["outputs"]["speed"].get<double>(), r.branch.points[1].data.outputs(0));
+  EXPECT_EQ(q["outputs"]["slope"].get<double>(), r.branch.points[1].data.outputs(1));
+  // "speed" also as a key of its own (scripts read it there); no stride_time output: null.
+  EXPECT_EQ(q["speed"].get<double>(), r.branch.points[1].data.outputs(0));
+  EXPECT_TRUE(q["stride_time"].is_null());
+  const BranchDocument back = BranchFromJson(text);
+  EXPECT_EQ(back.branch.output_names, r.branch.output_names);
+  ASSERT_EQ(back.branch.points.size(), r.branch.points.size());
+  for (size_t k = 0; k < r.branch.points.size(); ++k) {
+    EXPECT_EQ(back.branch.points[k].data.outputs, r.branch.points[k].data.outputs);
+  }
+  ASSERT_EQ(back.branch.bifurcations.size(), 1u);
+  EXPECT_EQ(back.branch.bifurcations[0].data.outputs, r.branch.bifurcations[0].data.outputs);
+  // Written again, the document is the same text.
+  EXPECT_EQ(BranchToJson(back), text);
+}
+
+TEST(BranchOutput, ReadsADocumentWrittenBeforeTheOutputList) {
+  // Points with stride_time and speed keys and no "outputs": those two are the outputs.
+  const BranchDocument d = BranchFromJson(
+      "{\"parameter\": \"slope\", \"points\": [{\"value\": 0.01, \"state\": {\"x\": 0.2}, "
+      "\"stride_time\": 3.5, \"speed\": null}]}");
+  EXPECT_EQ(d.branch.output_names, (std::vector<std::string>{"stride_time", "speed"}));
+  ASSERT_EQ(d.branch.points.size(), 1u);
+  ASSERT_EQ(d.branch.points[0].data.outputs.size(), 2);
+  EXPECT_EQ(d.branch.points[0].data.outputs(0), 3.5);
+  EXPECT_TRUE(std::isnan(d.branch.points[0].data.outputs(1)));
+}
+
+TEST(BranchOutput, ResumeMatchesSavedOutputsByName) {
+  testing::LogisticMapWithOutputs problem;
+  ContinuationOptions o;
+  o.target = 2.9;
+  o.initial_step = 0.05;
+  o.max_points = 3;
+  ContinuationResult first = Continue(problem, Eigen::VectorXd::Constant(1, 0.6), 2.5, o);
+  ASSERT_EQ(first.status, ContinuationStatus::kMaxPoints);
+  // The saved branch names its outputs in another order and lacks "speed".
+  Branch saved = first.branch;
+  saved.output_names = {"slope", "other"};
+  for (BranchPoint& p : saved.points) p.data.outputs = Eigen::Vector2d(p.data.outputs(1), 7.0);
+  o.max_points = 100;
+  const ContinuationResult second = Resume(problem, saved, o);
+  ASSERT_EQ(second.status, ContinuationStatus::kReachedEnd) << second.message;
+  EXPECT_EQ(second.branch.output_names, (std::vector<std::string>{"speed", "slope"}));
+  for (size_t k = 0; k + 1 < first.branch.points.size(); ++k) {
+    const Eigen::VectorXd& v = second.branch.points[k].data.outputs;
+    ASSERT_EQ(v.size(), 2);
+    EXPECT_TRUE(std::isnan(v(0))) << k;
+    EXPECT_EQ(v(1), first.branch.points[k].data.outputs(1)) << k;
+  }
+  EXPECT_TRUE(second.branch.points.back().data.outputs.allFinite());
 }
 
 TEST(BranchOutput, JsonRoundTripKeepsTheContractFields) {
@@ -102,6 +194,7 @@ TEST(BranchOutput, JsonRoundTripKeepsTheContractFields) {
   EXPECT_EQ(b.parameter, "r");
   EXPECT_EQ(b.unknown_names, a.unknown_names);
   EXPECT_EQ(b.state_names, a.state_names);
+  EXPECT_TRUE(b.output_names.empty());
   ASSERT_EQ(b.points.size(), a.points.size());
   for (size_t k = 0; k < a.points.size(); ++k) {
     // Bit-for-bit: JSON numbers are written with round-trip precision.
@@ -111,7 +204,7 @@ TEST(BranchOutput, JsonRoundTripKeepsTheContractFields) {
     EXPECT_EQ(b.points[k].multipliers, a.points[k].multipliers);
     EXPECT_EQ(b.points[k].stable, a.points[k].stable);
     EXPECT_EQ(b.points[k].arclength, a.points[k].arclength);
-    EXPECT_TRUE(std::isnan(b.points[k].data.stride_time));
+    EXPECT_EQ(b.points[k].data.outputs.size(), 0);
   }
   ASSERT_EQ(b.bifurcations.size(), 1u);
   EXPECT_EQ(b.bifurcations[0].type, BifurcationType::kPeriodDoubling);
@@ -187,7 +280,7 @@ TEST(BranchOutput, SvgShowsStableAndUnstablePartsAndTheBifurcation) {
   po.y = "theta";
   EXPECT_THAT([&] { BranchToSvg(r.branch, po); },
               ::testing::ThrowsMessage<UnknownName>(
-                  HasSubstr("unknown plot quantity 'theta'; known: stride_time, speed, x")));
+                  HasSubstr("unknown plot quantity 'theta'; known: x")));
   po.y = "";
   po.width = 10;
   EXPECT_THAT([&] { BranchToSvg(r.branch, po); },

@@ -67,6 +67,12 @@ TEST_F(ContinueCli, RimlessWheelJsonFollowsTheContract) {
   EXPECT_TRUE(first["stable"].get<bool>());
   EXPECT_NEAR(first["multipliers"][0][0].get<double>(), 0.5, 1e-6);
   EXPECT_GT(first["stride_time"].get<double>(), 0);
+  // One value per stride output of the model, stride_time and speed also as keys of their own.
+  EXPECT_EQ(j["outputs"], nlohmann::json::array({"stride_time", "step_length", "speed"}));
+  EXPECT_EQ(first["outputs"]["stride_time"], first["stride_time"]);
+  EXPECT_EQ(first["outputs"]["speed"], first["speed"]);
+  EXPECT_NEAR(first["outputs"]["speed"].get<double>() * first["stride_time"].get<double>(),
+              first["outputs"]["step_length"].get<double>(), 1e-12);
   EXPECT_EQ(j["points"].back()["value"], 0.2);
   EXPECT_TRUE(j["bifurcations"].empty());
 }
@@ -80,8 +86,8 @@ TEST_F(ContinueCli, SimplestWalkerWritesCsvPlotAndResumes) {
   EXPECT_THAT(r.out, HasSubstr("status reached_end"));
   EXPECT_THAT(r.out, HasSubstr("bifurcation: period_doubling at slope = 0.01508"));
   EXPECT_THAT(Slurp(csv), ::testing::StartsWith(
-                              "index,slope,theta,dtheta,phi,dphi,stride_time,speed,abs_mu_1,"
-                              "abs_mu_2,stable\n0,0.002,"));
+                              "index,slope,theta,dtheta,phi,dphi,stride_time,step_length,speed,"
+                              "abs_mu_1,abs_mu_2,stable\n0,0.002,"));
   EXPECT_THAT(Slurp(svg), HasSubstr("PD 0.0150884"));
   const CliRun resumed =
       Exec("continue simplest_walker --param slope --to 0.017 --json --resume " + json);

@@ -16,6 +16,12 @@
 namespace hybridgait {
 namespace {
 
+// The output `name` of a branch point (NaN if the branch has none of that name).
+double Out(const Branch& b, const PointData& d, const std::string& name) {
+  const int i = b.OutputIndex(name);
+  return i >= 0 && i < d.outputs.size() ? d.outputs(i) : std::nan("");
+}
+
 using ::testing::HasSubstr;
 
 // Rimless wheel (Coleman 1998 via Tedrake, Underactuated Robotics): the rolling fixed point just
@@ -65,8 +71,12 @@ TEST(LimitCycleContinuation, RimlessWheelFollowsTheClosedFormAcrossSlope) {
     EXPECT_NEAR(pt.data.state(0), pt.parameter - alpha, 1e-15);
     EXPECT_EQ(pt.data.state(1), pt.x(0));
     // Speed = stride length 2 l sin(alpha) / stride time.
-    EXPECT_GT(pt.data.stride_time, 0);
-    EXPECT_NEAR(pt.data.speed * pt.data.stride_time, 2 * l * std::sin(alpha), 1e-12);
+    // One value per stride output of the model, by name.
+    ASSERT_EQ(pt.data.outputs.size(), model->num_outputs());
+    const double stride_time = Out(r.branch, pt.data, "stride_time");
+    EXPECT_GT(stride_time, 0);
+    EXPECT_NEAR(Out(r.branch, pt.data, "step_length"), 2 * l * std::sin(alpha), 1e-12);
+    EXPECT_NEAR(Out(r.branch, pt.data, "speed") * stride_time, 2 * l * std::sin(alpha), 1e-12);
   }
   EXPECT_EQ(r.branch.points.back().parameter, 0.3);
   EXPECT_TRUE(r.branch.bifurcations.empty());
@@ -181,11 +191,12 @@ TEST_F(SimplestWalkerBranch, EveryPointIsAPeriodicGaitWithItsStrideTimeAndSpeed)
         sim.Simulate(y0, model_->DefaultDiscreteState(), problem_->Parameters(p.parameter), 1);
     ASSERT_TRUE(s.ok()) << s.message;
     EXPECT_LT((s.y_final - y0).lpNorm<Eigen::Infinity>(), 2 * kResidualTol) << p.parameter;
-    EXPECT_NEAR(p.data.stride_time, s.StrideEndTime(0), 1e-12);
+    const double stride_time = Out(up_->branch, p.data, "stride_time");
+    EXPECT_NEAR(stride_time, s.StrideEndTime(0), 1e-12);
     // Stride length 2 sin(theta-) with theta- = -theta+: speed = 2 sin(theta*) / stride time.
-    EXPECT_NEAR(p.data.speed, 2 * std::sin(p.x(0)) / p.data.stride_time, 1e-9);
-    EXPECT_GT(p.data.stride_time, 3.8);  // the long-period gait: about 3.8..3.9
-    EXPECT_LT(p.data.stride_time, 4.0);
+    EXPECT_NEAR(Out(up_->branch, p.data, "speed"), 2 * std::sin(p.x(0)) / stride_time, 1e-9);
+    EXPECT_GT(stride_time, 3.8);  // the long-period gait: about 3.8..3.9
+    EXPECT_LT(stride_time, 4.0);
   }
   EXPECT_GT(up_->counters.strides, 0);
 }
@@ -255,7 +266,7 @@ TEST(LimitCycleContinuation, PassiveBipedAcrossSlopeFromOneDegree) {
     const StrideResult s = map.Apply(y, model->DefaultDiscreteState(), problem.Parameters(p.parameter));
     ASSERT_TRUE(s.ok()) << s.message;
     EXPECT_LT((s.y_end - s.y_start).lpNorm<Eigen::Infinity>(), 2 * kResidualTol);
-    EXPECT_NEAR(p.data.stride_time, s.stride_time, 1e-12);
+    EXPECT_NEAR(Out(r.branch, p.data, "stride_time"), s.stride_time, 1e-12);
     const FloquetResult f =
         ComputeFloquet(map, y, model->DefaultDiscreteState(), problem.Parameters(p.parameter), exact);
     ASSERT_TRUE(f.ok()) << f.message;

@@ -80,6 +80,20 @@ class LogisticMap : public FixedPointProblem {
   }
 };
 
+// The logistic map with two named outputs at every point: "speed" = r x (a key the branch JSON
+// also writes on its own) and "slope" = r (1 - 2 x), the map's derivative (equal to the
+// multiplier 2 - r on the branch).
+class LogisticMapWithOutputs : public LogisticMap {
+ public:
+  std::vector<std::string> OutputNames() const override { return {"speed", "slope"}; }
+  EvalStatus Describe(const Eigen::VectorXd& x, double r, PointData* data) override {
+    data->state = x;
+    data->outputs.resize(2);
+    data->outputs << r * x(0), r * (1 - 2 * x(0));
+    return EvalStatus::kOk;
+  }
+};
+
 // The delayed logistic map (x, y) -> (r x (1 - y), x) (Kuznetsov, Elements of Applied Bifurcation
 // Theory, example 4.3 / ch. 4.7): fixed point x = y = 1 - 1/r; the Jacobian there has
 // trace 1 and determinant r - 1, so the multipliers are complex for r > 5/4 with |mu|^2 = r - 1,

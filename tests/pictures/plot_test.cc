@@ -98,10 +98,11 @@ TEST(Plot, BranchPlotFitsAColumnWithUnitsAndALegend) {
   Branch b;
   b.parameter = "slope";
   b.state_names = {"theta"};
+  b.output_names = {"stride_time"};
   for (int k = 0; k < 5; ++k) {
     BranchPoint p;
     p.parameter = 0.002 + 0.001 * k;
-    p.data.stride_time = 3 + 0.1 * k;
+    p.data.outputs = Eigen::VectorXd::Constant(1, 3 + 0.1 * k);
     p.data.state = Eigen::VectorXd::Constant(1, 0.2);
     p.has_multipliers = true;
     p.multipliers = Eigen::VectorXcd::Constant(1, 0.5 + 0.2 * k);

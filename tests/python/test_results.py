@@ -79,6 +79,10 @@ def test_continue_branch_equals_cli(cli, tmp_path):
     assert r.values[-1] == 0.011 and r.states.shape == (len(r.points), 4)
     assert r.multipliers.shape[0] == len(r.points)
     assert np.all(r.max_abs_multiplier < 1) and all(r.stable)
+    assert r.output_names == ["stride_time", "step_length", "speed"]
+    assert r.outputs.shape == (len(r.points), 3)
+    assert np.array_equal(r.outputs[:, 0], r.stride_time)
+    assert np.array_equal(r.outputs[:, 2], r.speed)
     # --resume goes on from the saved branch, as on the command line
     r2 = hybridgait.continue_branch("simplest_walker", param="slope", to=0.012,
                                     resume=str(save))

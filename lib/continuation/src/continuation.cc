@@ -54,6 +54,11 @@ double BranchPoint::MaxAbsMultiplier() const {
   return multipliers.cwiseAbs().maxCoeff();
 }
 
+int Branch::OutputIndex(const std::string& name) const {
+  const auto it = std::find(output_names.begin(), output_names.end(), name);
+  return it == output_names.end() ? -1 : static_cast<int>(it - output_names.begin());
+}
+
 namespace {
 
 // Writes "option = value is out of range; valid: ..., fix: ..." into *why and returns false.
@@ -149,6 +154,7 @@ class Engine {
   Engine(ContinuationProblem& problem, const ContinuationOptions& options,
          ContinuationCounters* counters)
       : problem_(problem), o_(options), c_(counters), n_(problem.dimension()),
+        num_outputs_(static_cast<Eigen::Index>(problem.OutputNames().size())),
         w_(options.parameter_weight) {}
 
   int n() const { return n_; }
@@ -424,8 +430,7 @@ class Engine {
     }
     if (problem_.Describe(p->x, p->parameter, &p->data) != EvalStatus::kOk) {
       p->data.state = p->x;
-      p->data.stride_time = std::numeric_limits<double>::quiet_NaN();
-      p->data.speed = std::numeric_limits<double>::quiet_NaN();
+      p->data.outputs.setConstant(num_outputs_, std::numeric_limits<double>::quiet_NaN());
     }
     return true;
   }
@@ -462,6 +467,7 @@ class Engine {
   const ContinuationOptions& o_;
   ContinuationCounters* c_;
   int n_;
+  Eigen::Index num_outputs_;
   double w_;
 };
 
@@ -676,8 +682,7 @@ class Tracer {
       const double g = (sc - sa) / (sb - sa);
       bif.x = qa.x + g * (qb.x - qa.x);
       bif.data.state = qa.data.state + g * (qb.data.state - qa.data.state);
-      bif.data.stride_time = qa.data.stride_time + g * (qb.data.stride_time - qa.data.stride_time);
-      bif.data.speed = qa.data.speed + g * (qb.data.speed - qa.data.speed);
+      bif.data.outputs = qa.data.outputs + g * (qb.data.outputs - qa.data.outputs);
       bif.multipliers = best.multipliers;
       bif.arclength = pk.arclength + sc;
     }
@@ -703,7 +708,21 @@ void NameBranch(ContinuationProblem& problem, const ContinuationOptions& options
   b->parameter = problem.ParameterName();
   b->unknown_names = problem.UnknownNames();
   b->state_names = problem.StateNames();
+  b->output_names = problem.OutputNames();
   b->parameter_weight = options.parameter_weight;
+}
+
+// Outputs named `from_names` rearranged to `to_names` (NaN for a name `from_names` lacks).
+VectorXd MatchOutputs(const std::vector<std::string>& from_names, const VectorXd& values,
+                      const std::vector<std::string>& to_names) {
+  VectorXd out = VectorXd::Constant(static_cast<Eigen::Index>(to_names.size()),
+                                    std::numeric_limits<double>::quiet_NaN());
+  for (size_t i = 0; i < to_names.size(); ++i) {
+    const auto it = std::find(from_names.begin(), from_names.end(), to_names[i]);
+    const auto j = static_cast<Eigen::Index>(it - from_names.begin());
+    if (it != from_names.end() && j < values.size()) out(static_cast<Eigen::Index>(i)) = values(j);
+  }
+  return out;
 }
 
 }  // namespace
@@ -782,6 +801,14 @@ ContinuationResult Resume(ContinuationProblem& problem, const Branch& saved,
   NameBranch(problem, options, &r.branch);
   r.branch.points = saved.points;
   r.branch.bifurcations = saved.bifurcations;
+  if (saved.output_names != r.branch.output_names) {
+    for (BranchPoint& p : r.branch.points) {
+      p.data.outputs = MatchOutputs(saved.output_names, p.data.outputs, r.branch.output_names);
+    }
+    for (Bifurcation& f : r.branch.bifurcations) {
+      f.data.outputs = MatchOutputs(saved.output_names, f.data.outputs, r.branch.output_names);
+    }
+  }
   const long strides0 = problem.strides();
   Engine e(problem, r.options, &r.counters);
   Tracer tracer(&e, &r, callback);

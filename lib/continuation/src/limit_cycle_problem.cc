@@ -88,6 +88,12 @@ std::vector<std::string> LimitCycleProblem::StateNames() const {
   return model_.continuous_states().Names();
 }
 
+std::vector<std::string> LimitCycleProblem::OutputNames() const {
+  std::vector<std::string> names;
+  for (const OutputSpec& o : model_.outputs()) names.push_back(o.name);
+  return names;
+}
+
 long LimitCycleProblem::strides() const { return map_->strides_simulated(); }
 
 double LimitCycleProblem::BaseParameterValue() const { return p_(param_); }
@@ -186,18 +192,14 @@ EvalStatus LimitCycleProblem::Multipliers(const Eigen::VectorXd& x, double lambd
 }
 
 EvalStatus LimitCycleProblem::Describe(const Eigen::VectorXd& x, double lambda, PointData* data) {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  data->stride_time = kNaN;
-  data->speed = kNaN;
   if (!Stride(x, lambda)) {
     data->state = SectionState(x, lambda);
+    data->outputs = Eigen::VectorXd::Constant(model_.num_outputs(),
+                                              std::numeric_limits<double>::quiet_NaN());
     return EvalStatus::kFailed;
   }
   data->state = stride_.y_start;
-  data->stride_time = stride_.stride_time;
-  for (int i = 0; i < model_.num_outputs(); ++i) {
-    if (model_.outputs()[static_cast<size_t>(i)].name == "speed") data->speed = stride_.outputs[i];
-  }
+  data->outputs = stride_.outputs;
   return EvalStatus::kOk;
 }
 

@@ -26,8 +26,8 @@ std::vector<std::string> ContinuationProblem::UnknownNames() const {
 EvalStatus ContinuationProblem::Describe(const Eigen::VectorXd& x, double /*lambda*/,
                                          PointData* data) {
   data->state = x;
-  data->stride_time = std::numeric_limits<double>::quiet_NaN();
-  data->speed = std::numeric_limits<double>::quiet_NaN();
+  data->outputs = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(OutputNames().size()),
+                                            std::numeric_limits<double>::quiet_NaN());
   return EvalStatus::kOk;
 }
 

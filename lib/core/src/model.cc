@@ -1,5 +1,6 @@
 #include "hybridgait/core/model.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "hybridgait/core/errors.h"
@@ -101,6 +102,11 @@ int HybridModel::OutputIndex(const std::string& name) const {
   }
   throw UnknownName("unknown stride output '" + name + "' of model " + name_ + "; known: " +
                     JoinNames(names));
+}
+
+bool HybridModel::HasOutput(const std::string& name) const {
+  return std::any_of(outputs_.begin(), outputs_.end(),
+                     [&name](const OutputSpec& o) { return o.name == name; });
 }
 
 void HybridModel::CheckParameters(const double* p) const {

@@ -21,7 +21,7 @@ std::string BranchToCsv(const Branch& b) {
   std::ostringstream os;
   os << "index," << b.parameter;
   for (const std::string& name : b.state_names) os << ',' << name;
-  os << ",stride_time,speed";
+  for (const std::string& name : b.output_names) os << ',' << name;
   for (Eigen::Index i = 0; i < k_mu; ++i) os << ",abs_mu_" << (i + 1);
   os << ",stable\n";
   for (size_t k = 0; k < b.points.size(); ++k) {
@@ -33,7 +33,12 @@ std::string BranchToCsv(const Branch& b) {
         os << Cell(p.data.state(static_cast<Eigen::Index>(i)));
       }
     }
-    os << ',' << Cell(p.data.stride_time) << ',' << Cell(p.data.speed);
+    for (size_t i = 0; i < b.output_names.size(); ++i) {
+      os << ',';
+      if (static_cast<Eigen::Index>(i) < p.data.outputs.size()) {
+        os << Cell(p.data.outputs(static_cast<Eigen::Index>(i)));
+      }
+    }
     for (Eigen::Index i = 0; i < k_mu; ++i) {
       os << ',';
       if (i < p.multipliers.size()) os << Cell(std::abs(p.multipliers(i)));

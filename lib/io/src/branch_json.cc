@@ -40,6 +40,16 @@ Json Vector(const Eigen::VectorXd& v) {
   return a;
 }
 
+// "outputs": {name: value} in the branch's output order, then "stride_time" and "speed" as keys
+// of their own (null where the branch has no such output), as the find-cycle document has them.
+void AddOutputs(const Branch& b, const PointData& d, Json* q) {
+  (*q)["outputs"] = Named(b.output_names, d.outputs);
+  for (const char* key : {"stride_time", "speed"}) {
+    const int i = b.OutputIndex(key);
+    (*q)[key] = i >= 0 && i < d.outputs.size() ? Number(d.outputs(i)) : Json(nullptr);
+  }
+}
+
 [[noreturn]] void Malformed(const std::string& source, const std::string& what) {
   throw InvalidArgument(source + ": " + what +
                         "; expected the JSON written by 'hybridgait continue --json' or "
@@ -114,6 +124,7 @@ Json BranchToJsonDocument(const BranchDocument& doc) {
   for (const auto& [name, value] : doc.parameters) params[name] = Number(value);
   j["parameters"] = params;
   j["unknowns"] = b.unknown_names;
+  j["outputs"] = b.output_names;
   j["parameter_weight"] = b.parameter_weight;
   Json points = Json::array();
   for (const BranchPoint& p : b.points) {
@@ -121,8 +132,7 @@ Json BranchToJsonDocument(const BranchDocument& doc) {
     q["value"] = p.parameter;
     q["state"] = Named(b.state_names, p.data.state);
     q["unknowns"] = Named(b.unknown_names, p.x);
-    q["stride_time"] = Number(p.data.stride_time);
-    q["speed"] = Number(p.data.speed);
+    AddOutputs(b, p.data, &q);
     q["multipliers"] = Multipliers(p.multipliers);
     q["max_abs_multiplier"] = Number(p.MaxAbsMultiplier());
     q["stable"] = p.has_multipliers ? Json(p.stable) : Json(nullptr);
@@ -146,8 +156,7 @@ Json BranchToJsonDocument(const BranchDocument& doc) {
     q["arclength"] = f.arclength;
     q["unknowns"] = Named(b.unknown_names, f.x);
     q["state"] = Named(b.state_names, f.data.state);
-    q["stride_time"] = Number(f.data.stride_time);
-    q["speed"] = Number(f.data.speed);
+    AddOutputs(b, f.data, &q);
     q["multipliers"] = Multipliers(f.multipliers);
     bifs.push_back(std::move(q));
   }
@@ -210,6 +219,36 @@ BranchDocument BranchFromJson(const std::string& text, const std::string& source
   } else {
     b.unknown_names = b.state_names;
   }
+  // Output names from the top-level list; a document written before there was one has the two
+  // outputs stride_time and speed as keys of its points (null where not defined).
+  const bool legacy_outputs = !j.contains("outputs");
+  if (!legacy_outputs) {
+    const Json& u = j["outputs"];
+    if (!u.is_array()) Malformed(source, "field 'outputs' is not an array of names");
+    for (const Json& name : u) {
+      if (!name.is_string()) Malformed(source, "field 'outputs' is not an array of names");
+      b.output_names.push_back(name.get<std::string>());
+    }
+  } else if (!points.empty()) {
+    for (const char* key : {"stride_time", "speed"}) {
+      if (points[0].is_object() && points[0].contains(key)) b.output_names.emplace_back(key);
+    }
+  }
+  // A point's (or bifurcation's) outputs: from its "outputs" object, or the legacy keys.
+  auto read_outputs = [&](const Json& q, const std::string& where) -> Eigen::VectorXd {
+    if (legacy_outputs) {
+      Eigen::VectorXd v(static_cast<Eigen::Index>(b.output_names.size()));
+      for (size_t i = 0; i < b.output_names.size(); ++i) {
+        v(static_cast<Eigen::Index>(i)) =
+            OptionalNumber(q, b.output_names[i].c_str(), kNaN, source, where);
+      }
+      return v;
+    }
+    if (!q.contains("outputs")) {
+      return Eigen::VectorXd::Constant(static_cast<Eigen::Index>(b.output_names.size()), kNaN);
+    }
+    return ReadNamed(q["outputs"], b.output_names, source, where + "outputs.");
+  };
   for (size_t k = 0; k < points.size(); ++k) {
     const Json& q = points[k];
     const std::string where = "points[" + std::to_string(k) + "].";
@@ -220,8 +259,7 @@ BranchDocument BranchFromJson(const std::string& text, const std::string& source
     p.x = q.contains("unknowns") ? ReadNamed(q["unknowns"], b.unknown_names, source,
                                              where + "unknowns.")
                                  : ReadNamed(state, b.unknown_names, source, where + "state.");
-    p.data.stride_time = OptionalNumber(q, "stride_time", kNaN, source, where);
-    p.data.speed = OptionalNumber(q, "speed", kNaN, source, where);
+    p.data.outputs = read_outputs(q, where);
     if (q.contains("multipliers")) {
       p.multipliers = ReadMultipliers(q["multipliers"], source, where + "multipliers");
     }
@@ -270,8 +308,7 @@ BranchDocument BranchFromJson(const std::string& text, const std::string& source
       if (q.contains("state") && q["state"].is_object() && !q["state"].empty()) {
         f.data.state = ReadNamed(q["state"], b.state_names, source, where + "state.");
       }
-      f.data.stride_time = OptionalNumber(q, "stride_time", kNaN, source, where);
-      f.data.speed = OptionalNumber(q, "speed", kNaN, source, where);
+      f.data.outputs = read_outputs(q, where);
       if (q.contains("multipliers")) {
         f.multipliers = ReadMultipliers(q["multipliers"], source, where + "multipliers");
       }

@@ -96,11 +96,16 @@ const char* ShortName(BifurcationType t) {
   return "";
 }
 
-// The plotted quantity of a point's data: stride_time, speed or state entry `state_index`.
-double Quantity(const PointData& d, const std::string& y, int state_index) {
-  if (y == "stride_time") return d.stride_time;
-  if (y == "speed") return d.speed;
-  if (state_index >= 0 && state_index < d.state.size()) return d.state(state_index);
+// What the top panel plots: output `index` of the branch or state `index`.
+struct PlotQuantity {
+  bool output = false;
+  int index = -1;
+};
+
+// The plotted quantity of a point's data.
+double Quantity(const PointData& d, PlotQuantity q) {
+  const Eigen::VectorXd& v = q.output ? d.outputs : d.state;
+  if (q.index >= 0 && q.index < v.size()) return v(q.index);
   return kNaN;
 }
 
@@ -126,29 +131,34 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
   Require(!b.points.empty(), "BranchToSvg: the branch has no points; nothing to plot");
   // The quantity on the top panel.
   std::string y = options.y;
-  const bool all_stride_times = std::all_of(b.points.begin(), b.points.end(), [](const BranchPoint& p) {
-    return std::isfinite(p.data.stride_time);
-  });
+  const int stride_time = b.OutputIndex("stride_time");
+  const bool all_stride_times =
+      stride_time >= 0 &&
+      std::all_of(b.points.begin(), b.points.end(), [stride_time](const BranchPoint& p) {
+        return stride_time < p.data.outputs.size() && std::isfinite(p.data.outputs(stride_time));
+      });
   if (y.empty()) {
     y = all_stride_times ? "stride_time" : (b.state_names.empty() ? "" : b.state_names[0]);
   }
   std::vector<double> xs, ys, mus;
   std::vector<Style> styles;
-  int state_index = -1;
-  if (y != "stride_time" && y != "speed") {
+  PlotQuantity quantity;
+  if (const int k = b.OutputIndex(y); k >= 0) {
+    quantity = {true, k};
+  } else {
     const auto it = std::find(b.state_names.begin(), b.state_names.end(), y);
     if (it == b.state_names.end()) {
-      std::vector<std::string> known = {"stride_time", "speed"};
+      std::vector<std::string> known = b.output_names;
       known.insert(known.end(), b.state_names.begin(), b.state_names.end());
       throw UnknownName("unknown plot quantity '" + y + "'; known: " + JoinNames(known));
     }
-    state_index = static_cast<int>(it - b.state_names.begin());
+    quantity = {false, static_cast<int>(it - b.state_names.begin())};
   }
   Range xr, yr, mr;
   bool any_mu = false;
   for (const BranchPoint& p : b.points) {
     xs.push_back(p.parameter);
-    const double v = Quantity(p.data, y, state_index);
+    const double v = Quantity(p.data, quantity);
     ys.push_back(v);
     mus.push_back(p.MaxAbsMultiplier());
     styles.push_back(StyleOf(p));
@@ -214,7 +224,7 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
       while (next < bifs.size() && k > 0 && bifs[next]->arclength < b.points[k].arclength) {
         const Bifurcation& f = *bifs[next++];
         if (f.arclength <= b.points[k - 1].arclength) continue;
-        double fy = Quantity(f.data, y, state_index);
+        double fy = Quantity(f.data, quantity);
         if (!std::isfinite(fy)) fy = AtArclength(b, ys, f.arclength);
         double fm = f.multipliers.size() > 0 ? f.multipliers.cwiseAbs().maxCoeff() : kNaN;
         if (!std::isfinite(fm)) fm = AtArclength(b, mus, f.arclength);
@@ -248,7 +258,7 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
     }
   }
   for (const Bifurcation& f : b.bifurcations) {
-    double yv = Quantity(f.data, y, state_index);
+    double yv = Quantity(f.data, quantity);
     if (!std::isfinite(yv)) yv = AtArclength(b, ys, f.arclength);
     const double px = p1.X(f.parameter);
     if (std::isfinite(yv)) {

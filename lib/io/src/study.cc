@@ -514,9 +514,10 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
       CheckNamesIn(c, at("param"), path + ".param", job.param, {&m->parameters()}, "parameter",
                    m->name());
     }
-    if (!job.plot_y.empty() && job.plot_y != "stride_time" && job.plot_y != "speed" &&
+    if (!job.plot_y.empty() && !m->HasOutput(job.plot_y) &&
         !m->continuous_states().Find(job.plot_y)) {
-      std::vector<std::string> known{"stride_time", "speed"};
+      std::vector<std::string> known;
+      for (const OutputSpec& out : m->outputs()) known.push_back(out.name);
       for (int i = 0; i < m->ny(); ++i) known.push_back(m->continuous_states()[i].name);
       c.FailName(at("plot_y"), path + ".plot_y",
                  "unknown plot quantity '" + job.plot_y + "' for model " + m->name() +

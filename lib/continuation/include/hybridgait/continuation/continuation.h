@@ -110,7 +110,7 @@ struct BranchPoint {
   Eigen::VectorXd x;          // the unknowns (n)
   Eigen::VectorXd tangent;    // unit tangent (n+1) in the scaled space (x, w lambda)
   double arclength = 0;       // from the first point of the branch, scaled space
-  PointData data;             // named state, stride time, speed
+  PointData data;             // named state and outputs (Branch::state_names, output_names)
   bool has_multipliers = false;
   Eigen::VectorXcd multipliers;  // sorted by decreasing modulus; empty if !has_multipliers
   bool stable = false;        // all |mu| < 1 (false if !has_multipliers)
@@ -126,7 +126,7 @@ struct Bifurcation {
   double parameter = 0;   // lambda at the located point
   int index = 0;          // index of the nearest point of the branch (in arclength)
   Eigen::VectorXd x;      // unknowns at the located point
-  PointData data;         // named state, stride time, speed at the located point
+  PointData data;         // named state and outputs at the located point
   Eigen::VectorXcd multipliers;  // at the located point (empty without multipliers)
   double arclength = 0;
   // Bracket of the location in lambda; |parameter_high - parameter_low| bounds its error.
@@ -139,9 +139,13 @@ struct Branch {
   std::string parameter;                    // name of lambda
   std::vector<std::string> unknown_names;   // names of BranchPoint::x
   std::vector<std::string> state_names;     // names of PointData::state
+  std::vector<std::string> output_names;    // names of PointData::outputs (the problem's)
   double parameter_weight = 1;              // w of the scaled space of tangents and arclengths
   std::vector<BranchPoint> points;
   std::vector<Bifurcation> bifurcations;
+
+  // Index of the output named `name` in output_names, or -1 if the branch has none of that name.
+  int OutputIndex(const std::string& name) const;
 };
 
 struct ContinuationCounters {
@@ -177,7 +181,8 @@ ContinuationResult Continue(ContinuationProblem& problem, const Eigen::VectorXd&
 // Resumes a saved branch (for example from ReadBranchJson): keeps its points and bifurcations and
 // continues from its last two points (the direction is that of the secant between them; the step
 // starts at their distance, clamped to [min_step, max_step]). The branch's unknown names must match
-// the problem's. Throws InvalidArgument on fewer than two points, mismatched names or sizes.
+// the problem's; saved outputs are matched to the problem's OutputNames() by name (NaN for an
+// output the saved branch does not have). Throws InvalidArgument on fewer than two points, mismatched names or sizes.
 ContinuationResult Resume(ContinuationProblem& problem, const Branch& saved,
                           const ContinuationOptions& options,
                           const ContinuationCallback& callback = {});

@@ -83,13 +83,15 @@ class LimitCycleProblem : public ContinuationProblem {
   std::string ParameterName() const override { return options_.parameter; }
   // The model's continuous states (PointData::state is the full, completed section state).
   std::vector<std::string> StateNames() const override;
+  // The model's stride outputs (HybridModel::outputs(): stride_time first).
+  std::vector<std::string> OutputNames() const override;
 
   EvalStatus Residual(const Eigen::VectorXd& x, double lambda, Eigen::VectorXd* residual) override;
   EvalStatus Jacobian(const Eigen::VectorXd& x, double lambda, Eigen::MatrixXd* jacobian) override;
   EvalStatus Multipliers(const Eigen::VectorXd& x, double lambda, const Eigen::MatrixXd& jacobian,
                          Eigen::VectorXcd* multipliers) override;
-  // Completed section state, stride time, speed = stride length / stride time (NaN where the
-  // model defines no stride length).
+  // Completed section state and the stride outputs of one application of the map (NaN if the
+  // stride fails).
   EvalStatus Describe(const Eigen::VectorXd& x, double lambda, PointData* data) override;
   // Strides simulated (residuals, Jacobians, Floquet, descriptions).
   long strides() const override;

@@ -11,7 +11,9 @@
 // - Jacobian() is optional: return kNotProvided and the continuation takes finite differences.
 // - Multipliers() is optional: the stability of a solution, as the multipliers of the map whose
 //   fixed point the solution is (|mu| < 1 for all mu: stable). FixedPointProblem provides it.
-// - Describe() gives what is written with every point (a named state, stride time, speed).
+// - Describe() gives what is written with every point: a named state and the problem's named
+//   outputs (OutputNames(); for a limit cycle the model's stride outputs, for a generic problem
+//   none).
 // Methods are non-const because problems usually own simulators and counters; one problem object
 // serves one continuation at a time (not thread-safe).
 #pragma once
@@ -35,8 +37,9 @@ struct PointData {
   // A named state (names from ContinuationProblem::StateNames()); for a limit cycle the full state
   // on the Poincare section, for a generic problem x itself.
   Eigen::VectorXd state;
-  double stride_time = 0;  // [model time]; NaN where not defined
-  double speed = 0;        // stride length / stride time [model units]; NaN where not defined
+  // The problem's outputs, one per ContinuationProblem::OutputNames() entry (for a limit cycle the
+  // model's stride outputs: stride_time, step_length, speed, COT, ...); NaN where not defined.
+  Eigen::VectorXd outputs;
 };
 
 class ContinuationProblem {
@@ -70,7 +73,9 @@ class ContinuationProblem {
 
   // Names of PointData::state. Default: UnknownNames().
   virtual std::vector<std::string> StateNames() const { return UnknownNames(); }
-  // Fills *data at a solution. Default: state = x, stride_time = speed = NaN.
+  // Names of PointData::outputs. Default: none.
+  virtual std::vector<std::string> OutputNames() const { return {}; }
+  // Fills *data at a solution. Default: state = x, outputs NaN.
   virtual EvalStatus Describe(const Eigen::VectorXd& x, double lambda, PointData* data);
 
   // Strides simulated so far by this problem (a work counter), or -1 if F is not a stride map.

@@ -121,6 +121,7 @@ class HybridModel {
   int num_outputs() const { return static_cast<int>(outputs_.size()); }
   // Index of the output named `name`; throws UnknownName listing the known outputs.
   int OutputIndex(const std::string& name) const;
+  bool HasOutput(const std::string& name) const;
   int ny() const { return y_layout_.size(); }
   int nz() const { return z_layout_.size(); }
   int np() const { return p_layout_.size(); }

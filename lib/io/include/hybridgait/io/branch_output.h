@@ -30,12 +30,16 @@ BranchDocument MakeBranchDocument(const ContinuationResult& result, const std::s
 
 // The `continue` JSON (README.md, `continue`):
 // {"model", "parameter", "status", "message", "parameters": {...}, "unknowns": [names],
-//  "parameter_weight", "points": [{"value", "state": {name: value}, "unknowns": {name: value},
-//  "stride_time", "speed", "multipliers": [[re, im], ...], "max_abs_multiplier", "stable",
-//  "arclength", "step", "tangent": [...], "residual", "iterations"}],
+//  "outputs": [names], "parameter_weight", "points": [{"value", "state": {name: value},
+//  "unknowns": {name: value}, "outputs": {name: value}, "stride_time", "speed",
+//  "multipliers": [[re, im], ...], "max_abs_multiplier", "stable", "arclength", "step",
+//  "tangent": [...], "residual", "iterations"}],
 //  "bifurcations": [{"type", "value", "index", "located", "value_low", "value_high", "arclength",
-//  "unknowns": {...}, "multipliers": [...]}], "counters": {...}}
-// Undefined numbers (stride_time of a generic problem, stable without multipliers) are null.
+//  "unknowns": {...}, "state": {...}, "outputs": {...}, "stride_time", "speed",
+//  "multipliers": [...]}], "counters": {...}}
+// "outputs" are the branch's output_names (a model's stride outputs); "stride_time" and "speed"
+// repeat those two outputs as keys of their own, as in the find-cycle document.
+// Undefined numbers (an output that is not defined, stable without multipliers) are null.
 Json BranchToJsonDocument(const BranchDocument& doc);
 // DumpJson(BranchToJsonDocument(doc)).
 std::string BranchToJson(const BranchDocument& doc);
@@ -44,14 +48,17 @@ std::string BranchToJson(const BranchDocument& doc);
 BranchDocument BranchFromJson(const std::string& text, const std::string& source = "branch JSON");
 
 // CSV, one row per point, header:
-//   index,<parameter>,<state names...>,stride_time,speed,abs_mu_1..abs_mu_K,stable
+//   index,<parameter>,<state names...>,<output names...>,abs_mu_1..abs_mu_K,stable
+// The outputs are the branch's output_names (a model's stride outputs: stride_time, step_length,
+// speed, ...; none for a generic problem).
 // K is the largest number of multipliers of any point; cells that are not defined are empty;
 // stable is "true"/"false" (empty without multipliers). Numbers as FormatCsvNumber (%.17g).
 std::string BranchToCsv(const Branch& branch);
 
 struct BranchPlotOptions {
-  // Quantity on the vertical axis of the top panel: "stride_time", "speed" or a state name.
-  // Empty: stride_time if every point has one, else the first state.
+  // Quantity on the vertical axis of the top panel: an output of the branch (Branch::output_names:
+  // stride_time, speed, ...) or a state name. Empty: stride_time if every point has one, else the
+  // first state.
   std::string y;
   std::string title;  // empty: "<y> along the <parameter> branch"
   std::string x_unit;  // unit of the parameter, shown as "slope [rad]"; empty: none shown
