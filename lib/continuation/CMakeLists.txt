@@ -1,7 +1,8 @@
 # Pseudo-arclength continuation (generic, on ContinuationProblem) with stability and bifurcation
 # detection, and the limit-cycle adapter over the stride map and the cycles layer. Branch output (CSV, JSON, SVG) is in
 # hybridgait::io (io/branch_output.h).
-set(_sources src/problem.cc src/continuation.cc src/limit_cycle_problem.cc)
+set(_sources src/problem.cc src/continuation_options.cc src/continuation_engine.cc src/corrector.cc
+             src/tracer.cc src/bifurcation_location.cc src/continuation.cc src/limit_cycle_problem.cc)
 hybridgait_add_layer(continuation
   SOURCES ${_sources}
   PUBLIC_DEPENDS hybridgait::core hybridgait::cycles Eigen3::Eigen Ceres::ceres)

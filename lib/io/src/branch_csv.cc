@@ -1,6 +1,8 @@
-// A branch as CSV: one row per point.
+// A branch as CSV: one row per point, through the CSV writer of csv.h.
 #include <cmath>
-#include <sstream>
+#include <algorithm>
+#include <string>
+#include <vector>
 
 #include "hybridgait/io/atomic_file.h"
 #include "hybridgait/io/branch_output.h"
@@ -18,34 +20,30 @@ std::string Cell(double v) { return std::isfinite(v) ? FormatCsvNumber(v) : std:
 std::string BranchToCsv(const Branch& b) {
   Eigen::Index k_mu = 0;
   for (const BranchPoint& p : b.points) k_mu = std::max(k_mu, p.multipliers.size());
-  std::ostringstream os;
-  os << "index," << b.parameter;
-  for (const std::string& name : b.state_names) os << ',' << name;
-  for (const std::string& name : b.output_names) os << ',' << name;
-  for (Eigen::Index i = 0; i < k_mu; ++i) os << ",abs_mu_" << (i + 1);
-  os << ",stable\n";
+  std::vector<std::string> columns{"index", b.parameter};
+  columns.insert(columns.end(), b.state_names.begin(), b.state_names.end());
+  columns.insert(columns.end(), b.output_names.begin(), b.output_names.end());
+  for (Eigen::Index i = 0; i < k_mu; ++i) columns.push_back("abs_mu_" + std::to_string(i + 1));
+  columns.emplace_back("stable");
+  // Entry i of v, empty where v has none or it is not defined.
+  const auto at = [](const Eigen::VectorXd& v, size_t i) {
+    return static_cast<Eigen::Index>(i) < v.size() ? Cell(v(static_cast<Eigen::Index>(i)))
+                                                   : std::string();
+  };
+  std::vector<std::vector<std::string>> rows;
+  rows.reserve(b.points.size());
   for (size_t k = 0; k < b.points.size(); ++k) {
     const BranchPoint& p = b.points[k];
-    os << k << ',' << Cell(p.parameter);
-    for (size_t i = 0; i < b.state_names.size(); ++i) {
-      os << ',';
-      if (static_cast<Eigen::Index>(i) < p.data.state.size()) {
-        os << Cell(p.data.state(static_cast<Eigen::Index>(i)));
-      }
-    }
-    for (size_t i = 0; i < b.output_names.size(); ++i) {
-      os << ',';
-      if (static_cast<Eigen::Index>(i) < p.data.outputs.size()) {
-        os << Cell(p.data.outputs(static_cast<Eigen::Index>(i)));
-      }
-    }
+    std::vector<std::string> row{std::to_string(k), Cell(p.parameter)};
+    for (size_t i = 0; i < b.state_names.size(); ++i) row.push_back(at(p.data.state, i));
+    for (size_t i = 0; i < b.output_names.size(); ++i) row.push_back(at(p.data.outputs, i));
     for (Eigen::Index i = 0; i < k_mu; ++i) {
-      os << ',';
-      if (i < p.multipliers.size()) os << Cell(std::abs(p.multipliers(i)));
+      row.push_back(i < p.multipliers.size() ? Cell(std::abs(p.multipliers(i))) : std::string());
     }
-    os << ',' << (p.has_multipliers ? (p.stable ? "true" : "false") : "") << '\n';
+    row.emplace_back(p.has_multipliers ? (p.stable ? "true" : "false") : "");
+    rows.push_back(std::move(row));
   }
-  return os.str();
+  return FormatCsvCells(columns, rows);
 }
 
 void WriteBranchCsv(const std::string& path, const Branch& branch) {

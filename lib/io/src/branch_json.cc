@@ -12,6 +12,36 @@
 
 namespace hybridgait {
 
+// nlohmann-json conversions of the document's parts that need no names from the branch (found by
+// argument-dependent lookup from Json's get<T>() and assignment).
+void to_json(Json& j, const ContinuationCounters& c) {
+  j = {{"points", c.points},
+       {"steps_rejected", c.steps_rejected},
+       {"corrector_iterations", c.corrector_iterations},
+       {"residual_evaluations", c.residual_evaluations},
+       {"jacobian_evaluations", c.jacobian_evaluations},
+       {"location_corrections", c.location_corrections},
+       {"strides", c.strides}};
+}
+
+// Counters are informative: a missing or non-integer one reads as its default.
+void from_json(const Json& j, ContinuationCounters& c) {
+  const auto get = [&j](const char* key, long fallback) {
+    return j.contains(key) && j[key].is_number_integer() ? j[key].get<long>() : fallback;
+  };
+  c.points = get("points", 0);
+  c.steps_rejected = get("steps_rejected", 0);
+  c.corrector_iterations = get("corrector_iterations", 0);
+  c.residual_evaluations = get("residual_evaluations", 0);
+  c.jacobian_evaluations = get("jacobian_evaluations", 0);
+  c.location_corrections = get("location_corrections", 0);
+  c.strides = get("strides", -1);
+}
+
+void to_json(Json& j, BifurcationType t) { j = ToString(t); }
+// Throws InvalidArgument naming the valid types.
+void from_json(const Json& j, BifurcationType& t) { t = BifurcationTypeFromString(j.get<std::string>()); }
+
 namespace {
 
 // Json is ordered (io/json.h), so states keep their layout order in the file and after reading it
@@ -147,7 +177,7 @@ Json BranchToJsonDocument(const BranchDocument& doc) {
   Json bifs = Json::array();
   for (const Bifurcation& f : b.bifurcations) {
     Json q;
-    q["type"] = ToString(f.type);
+    q["type"] = f.type;
     q["value"] = f.parameter;
     q["index"] = f.index;
     q["located"] = f.located;
@@ -161,14 +191,7 @@ Json BranchToJsonDocument(const BranchDocument& doc) {
     bifs.push_back(std::move(q));
   }
   j["bifurcations"] = std::move(bifs);
-  const ContinuationCounters& c = doc.counters;
-  j["counters"] = {{"points", c.points},
-                   {"steps_rejected", c.steps_rejected},
-                   {"corrector_iterations", c.corrector_iterations},
-                   {"residual_evaluations", c.residual_evaluations},
-                   {"jacobian_evaluations", c.jacobian_evaluations},
-                   {"location_corrections", c.location_corrections},
-                   {"strides", c.strides}};
+  j["counters"] = doc.counters;
   return j;
 }
 
@@ -290,7 +313,7 @@ BranchDocument BranchFromJson(const std::string& text, const std::string& source
       const Json& type = Field(q, "type", source, where);
       if (!type.is_string()) Malformed(source, "field '" + where + "type' is not a string");
       try {
-        f.type = BifurcationTypeFromString(type.get<std::string>());
+        f.type = type.get<BifurcationType>();
       } catch (const InvalidArgument& e) {
         Malformed(source, where + "type: " + e.what());
       }
@@ -316,17 +339,7 @@ BranchDocument BranchFromJson(const std::string& text, const std::string& source
     }
   }
   if (j.contains("counters") && j["counters"].is_object()) {
-    const Json& c = j["counters"];
-    auto get = [&c](const char* key, long fallback) {
-      return c.contains(key) && c[key].is_number_integer() ? c[key].get<long>() : fallback;
-    };
-    doc.counters.points = get("points", 0);
-    doc.counters.steps_rejected = get("steps_rejected", 0);
-    doc.counters.corrector_iterations = get("corrector_iterations", 0);
-    doc.counters.residual_evaluations = get("residual_evaluations", 0);
-    doc.counters.jacobian_evaluations = get("jacobian_evaluations", 0);
-    doc.counters.location_corrections = get("location_corrections", 0);
-    doc.counters.strides = get("strides", -1);
+    doc.counters = j["counters"].get<ContinuationCounters>();
   }
   return doc;
 }

@@ -20,6 +20,23 @@ std::string QuoteName(const std::string& name) {
   return quoted + "\"";
 }
 
+// The header line: names checked (non-empty, each once) and quoted where needed.
+std::string Header(const std::vector<std::string>& columns) {
+  Require(!columns.empty(), "FormatCsv: no columns; give at least one column name");
+  std::set<std::string> seen;
+  for (const std::string& name : columns) {
+    Require(!name.empty(), "FormatCsv: empty column name; give every column a name");
+    Require(seen.insert(name).second,
+            "FormatCsv: column name '" + name + "' appears twice; name each column once");
+  }
+  std::string out;
+  for (size_t c = 0; c < columns.size(); ++c) {
+    if (c > 0) out += ',';
+    out += QuoteName(columns[c]);
+  }
+  return out + '\n';
+}
+
 }  // namespace
 
 std::string FormatCsvNumber(double x) {
@@ -36,12 +53,7 @@ std::string FormatCsv(const std::vector<std::string>& columns,
   Require(static_cast<size_t>(rows.cols()) == columns.size(),
           "FormatCsv: " + std::to_string(columns.size()) + " column names for rows of " +
               std::to_string(rows.cols()) + " values; give one name per column");
-  std::set<std::string> seen;
-  for (const std::string& name : columns) {
-    Require(!name.empty(), "FormatCsv: empty column name; give every column a name");
-    Require(seen.insert(name).second,
-            "FormatCsv: column name '" + name + "' appears twice; name each column once");
-  }
+  std::string out = Header(columns);
   for (Eigen::Index r = 0; r < rows.rows(); ++r) {
     for (Eigen::Index c = 0; c < rows.cols(); ++c) {
       Require(std::isfinite(rows(r, c)),
@@ -51,19 +63,29 @@ std::string FormatCsv(const std::vector<std::string>& columns,
     }
   }
 
-  std::string out;
   out.reserve(static_cast<size_t>(rows.rows() + 1) * static_cast<size_t>(rows.cols()) * 24);
-  for (size_t c = 0; c < columns.size(); ++c) {
-    if (c > 0) out += ',';
-    out += QuoteName(columns[c]);
-  }
-  out += '\n';
   char buffer[32];
   for (Eigen::Index r = 0; r < rows.rows(); ++r) {
     for (Eigen::Index c = 0; c < rows.cols(); ++c) {
       if (c > 0) out += ',';
       std::snprintf(buffer, sizeof buffer, "%.17g", rows(r, c));
       out += buffer;
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string FormatCsvCells(const std::vector<std::string>& columns,
+                           const std::vector<std::vector<std::string>>& rows) {
+  std::string out = Header(columns);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    Require(rows[r].size() == columns.size(),
+            "FormatCsvCells: row " + std::to_string(r) + " has " + std::to_string(rows[r].size()) +
+                " cells for " + std::to_string(columns.size()) + " columns; give one per column");
+    for (size_t c = 0; c < rows[r].size(); ++c) {
+      if (c > 0) out += ',';
+      out += rows[r][c];
     }
     out += '\n';
   }

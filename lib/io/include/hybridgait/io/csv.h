@@ -21,6 +21,12 @@ std::string FormatCsvNumber(double x);
 std::string FormatCsv(const std::vector<std::string>& columns,
                       const Eigen::Ref<const Eigen::MatrixXd>& rows);
 
+// The same header line, then rows of cells already formatted (numbers by FormatCsvNumber, an
+// empty cell for a value that is not defined, a word such as "true"); each row must have one cell
+// per column. For tables that mix numbers with such cells (a continuation branch).
+std::string FormatCsvCells(const std::vector<std::string>& columns,
+                           const std::vector<std::vector<std::string>>& rows);
+
 // FormatCsv, then WriteFileAtomically(path, ...). Nothing is written if formatting fails.
 void WriteCsvFile(const std::string& path, const std::vector<std::string>& columns,
                   const Eigen::Ref<const Eigen::MatrixXd>& rows);

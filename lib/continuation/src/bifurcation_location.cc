@@ -1,0 +1,137 @@
+// Bifurcations between consecutive branch points: detection by the sign of the test functions,
+// location by a safeguarded secant in the arclength.
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "continuation_engine.h"
+
+namespace hybridgait::continuation_internal {
+
+namespace {
+
+double TestValue(BifurcationType type, const TestValues& v) {
+  switch (type) {
+    case BifurcationType::kFold:
+      return v.fold;
+    case BifurcationType::kPeriodDoubling:
+      return v.pd;
+    case BifurcationType::kNeimarkSacker:
+      return v.ns;
+  }
+  return 0;
+}
+
+}  // namespace
+
+// Detects bifurcations between point k (in the branch) and the new point p at arclength s1
+// from it, and locates each.
+void Tracer::Detect(int k, const BranchPoint& p, double s1) {
+  const BranchPoint& pk = r_.branch.points[static_cast<size_t>(k)];
+  const TestValues a = e_.Tests(pk), b = e_.Tests(p);
+  if (a.fold * b.fold < 0) Locate(BifurcationType::kFold, k, p, s1);
+  if (a.has_mu && b.has_mu) {
+    if (a.pd * b.pd < 0 || a.real_below_minus_one != b.real_below_minus_one) {
+      Locate(BifurcationType::kPeriodDoubling, k, p, s1);
+    }
+    if (a.ns * b.ns < 0 && a.complex_outside != b.complex_outside) {
+      Locate(BifurcationType::kNeimarkSacker, k, p, s1);
+    }
+  }
+}
+
+// The corrected point at arclength s from point k (along its tangent), for s in (0, s1).
+bool Tracer::PointAt(int k, const BranchPoint& p1, double s1, double s, BranchPoint* q) {
+  const BranchPoint& pk = r_.branch.points[static_cast<size_t>(k)];
+  const VectorXd uk = e_.Scaled(pk.x, pk.parameter);
+  const VectorXd u1 = e_.Scaled(p1.x, p1.parameter);
+  const VectorXd& tk = pk.tangent;
+  ++r_.counters.location_corrections;
+  Correction c = e_.Correct(uk + (s / s1) * (u1 - uk), tk, tk.dot(uk) + s, nullptr, nullptr);
+  MatrixXd jac;
+  std::string why;
+  return c.ok && e_.MakePoint(c, nullptr, tk, q, &jac, &why);
+}
+
+// Safeguarded secant (Illinois variant of regula falsi, Dowell & Jarratt 1971) on the test
+// function in the arclength s from point k; falls back to bisection when the secant stalls.
+void Tracer::Locate(BifurcationType type, int k, const BranchPoint& p1, double s1) {
+  const BranchPoint& pk = r_.branch.points[static_cast<size_t>(k)];
+  double sa = 0, sb = s1;
+  double fa = TestValue(type, e_.Tests(pk)), fb = TestValue(type, e_.Tests(p1));
+  BranchPoint qa = pk, qb = p1;
+  Bifurcation bif;
+  bif.type = type;
+  bool located = fa * fb < 0;
+  int side = 0;
+  double last_width = sb - sa;
+  for (int it = 0; located && it < o_.max_location_iterations && sb - sa > o_.bifurcation_tolerance;
+       ++it) {
+    double sc = (fa * sb - fb * sa) / (fa - fb);
+    // Every third iteration without halving the bracket, or a secant point at an end: bisect.
+    const double width = sb - sa;
+    if (!(sc > sa + 1e-3 * width && sc < sb - 1e-3 * width) ||
+        (it % 3 == 2 && width > 0.5 * last_width)) {
+      sc = 0.5 * (sa + sb);
+    }
+    if (it % 3 == 2) last_width = width;
+    BranchPoint qc;
+    if (!PointAt(k, p1, s1, sc, &qc)) {
+      sc = 0.5 * (sa + sb);
+      if (!PointAt(k, p1, s1, sc, &qc)) {
+        located = false;
+        break;
+      }
+    }
+    const double fc = TestValue(type, e_.Tests(qc));
+    if (fc == 0) {
+      sa = sb = sc;
+      qa = qb = qc;
+      fa = fb = 0;
+      break;
+    }
+    if (fc * fb > 0) {
+      sb = sc;
+      fb = fc;
+      qb = std::move(qc);
+      if (side == -1) fa *= 0.5;
+      side = -1;
+    } else {
+      sa = sc;
+      fa = fc;
+      qa = std::move(qc);
+      if (side == +1) fb *= 0.5;
+      side = +1;
+    }
+  }
+  if (located && sb - sa > o_.bifurcation_tolerance && fa != 0) located = false;
+  const BranchPoint& best = std::abs(fa) <= std::abs(fb) ? qa : qb;
+  const double sbest = std::abs(fa) <= std::abs(fb) ? sa : sb;
+  if (located) {
+    bif.parameter = best.parameter;
+    bif.x = best.x;
+    bif.data = best.data;
+    bif.multipliers = best.multipliers;
+    bif.arclength = pk.arclength + sbest;
+  } else {
+    // Detected only: linear interpolation of the test function between the points.
+    // (Clamped: with two real multipliers crossing -1 in one step the test values need not
+    // change sign.)
+    const double f = fa / (fa - fb);
+    const double sc = std::isfinite(f) && f >= 0 && f <= 1 ? sa + f * (sb - sa) : 0.5 * (sa + sb);
+    bif.parameter = qa.parameter + (sc - sa) / (sb - sa) * (qb.parameter - qa.parameter);
+    const double g = (sc - sa) / (sb - sa);
+    bif.x = qa.x + g * (qb.x - qa.x);
+    bif.data.state = qa.data.state + g * (qb.data.state - qa.data.state);
+    bif.data.outputs = qa.data.outputs + g * (qb.data.outputs - qa.data.outputs);
+    bif.multipliers = best.multipliers;
+    bif.arclength = pk.arclength + sc;
+  }
+  bif.parameter_low = std::min(qa.parameter, qb.parameter);
+  bif.parameter_high = std::max(qa.parameter, qb.parameter);
+  bif.located = located;
+  bif.index = (bif.arclength - pk.arclength) <= 0.5 * s1 ? k : k + 1;
+  r_.branch.bifurcations.push_back(std::move(bif));
+}
+
+}  // namespace hybridgait::continuation_internal
