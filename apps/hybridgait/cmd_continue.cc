@@ -95,7 +95,12 @@ int Run(const Options& o, const RunControl& control) {
             "cannot read --resume '" + o.resume + "': " +
                 (std::filesystem::exists(st) ? "it is not a regular file" : "it does not exist") +
                 "; give the JSON file written by --save or --json");
-    saved = ReadBranchJson(o.resume);
+    try {
+      saved = ReadBranchJson(o.resume);
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument(std::string("--resume: ") + e.what() +
+                            "; give the JSON file written by --save or --json");
+    }
     Require(saved.model == m.name(), "--resume " + o.resume + " holds a branch of model '" +
                                          saved.model + "', not " + m.name() +
                                          "; give the same MODEL as when it was saved");

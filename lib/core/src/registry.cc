@@ -17,8 +17,7 @@ bool ModelRegistry::Contains(const std::string& name) const { return factories_.
 std::unique_ptr<HybridModel> ModelRegistry::Create(const std::string& name) const {
   const auto it = factories_.find(name);
   if (it == factories_.end()) {
-    throw UnknownName("unknown model '" + name + "'; known: " + JoinNames(Names()) +
-                      " (run 'hybridgait models' to list them)");
+    throw UnknownName("unknown model '" + name + "'; known: " + JoinNames(Names()));
   }
   return it->second();
 }

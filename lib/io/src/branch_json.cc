@@ -82,8 +82,7 @@ void AddOutputs(const Branch& b, const PointData& d, Json* q) {
 
 [[noreturn]] void Malformed(const std::string& source, const std::string& what) {
   throw InvalidArgument(source + ": " + what +
-                        "; expected the JSON written by 'hybridgait continue --json' or "
-                        "WriteBranchJson");
+                        "; expected a continuation branch document (BranchToJson)");
 }
 
 const Json& Field(const Json& o, const char* key, const std::string& source,
@@ -353,7 +352,7 @@ BranchDocument ReadBranchJson(const std::string& path) {
   if (!in) {
     throw InvalidArgument("cannot read branch file '" + path + "': " +
                           std::generic_category().message(errno) +
-                          "; give the JSON written by 'hybridgait continue --json'");
+                          "; give a file written by WriteBranchJson");
   }
   std::ostringstream ss;
   ss << in.rdbuf();

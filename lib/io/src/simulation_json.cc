@@ -89,8 +89,8 @@ Eigen::MatrixXd SampleMatrix(const Samples& samples) {
 
 void WriteSamplesCsv(const std::string& path, const HybridModel& model, const Samples& samples) {
   Require(samples.size() > 0, "cannot write '" + path +
-                                  "': the simulation recorded no samples; give a positive "
-                                  "--output-interval");
+                                  "': the simulation recorded no samples; simulate with a "
+                                  "positive SimulatorOptions::output_interval");
   Require(samples.ny() == model.ny() && samples.nz() == model.nz(),
           "WriteSamplesCsv: samples do not match model " + model.name());
   WriteCsvFile(path, SampleColumns(model), SampleMatrix(samples));

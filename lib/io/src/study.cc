@@ -238,8 +238,7 @@ void CheckNamesIn(const Context& c, const toml::node* node, const std::string& p
   }
   c.FailName(node, path,
              "unknown " + what + " '" + name + "' of model " + model + "; known: " +
-                 (known.empty() ? std::string("none") : JoinNames(known)) +
-                 "; fix the name (run 'hybridgait models " + model + "' to list them)");
+                 (known.empty() ? std::string("none") : JoinNames(known)) + "; fix the name");
 }
 
 StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
@@ -463,8 +462,7 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
   const toml::node* model_node = root.get("model");
   if (!models.Contains(s.model)) {
     c.FailName(model_node, "model",
-               "unknown model '" + s.model + "'; known: " + JoinNames(models.Names()) +
-                   "; run 'hybridgait models' to list them");
+               "unknown model '" + s.model + "'; known: " + JoinNames(models.Names()));
   }
   const std::unique_ptr<HybridModel> m = models.Create(s.model);
   const auto node_at = [&](const std::string& table, const std::string& key) -> const toml::node* {
@@ -585,8 +583,7 @@ Study ParseStudy(std::string_view text, const std::string& file_name,
   }
   const toml::node* model = root.get("model");
   if (model == nullptr) {
-    c.Fail(nullptr, "model", "missing; add model = \"NAME\" (run 'hybridgait models' to list "
-                             "them)");
+    c.Fail(nullptr, "model", "missing; add model = \"NAME\" with the name of a built-in model");
   }
   s.model = GetString(c, *model, "model", "simplest_walker");
   if (const toml::node* n = root.get("raw_init")) s.raw_init = GetBool(c, *n, "raw_init");

@@ -38,7 +38,7 @@ constexpr ResultText kResults[] = {
     {NLOPT_FTOL_REACHED, "FTOL_REACHED", "the objective changed less than its tolerance"},
     {NLOPT_XTOL_REACHED, "XTOL_REACHED",
      "the parameters changed less than the relative tolerance"},
-    {NLOPT_MAXEVAL_REACHED, "MAXEVAL_REACHED", "the evaluation budget (--max-evals) was used up"},
+    {NLOPT_MAXEVAL_REACHED, "MAXEVAL_REACHED", "the evaluation budget (max_evals) was used up"},
     {NLOPT_MAXTIME_REACHED, "MAXTIME_REACHED", "the time limit was reached"},
     {NLOPT_FAILURE, "FAILURE", "generic failure of the algorithm"},
     {NLOPT_INVALID_ARGS, "INVALID_ARGS", "invalid arguments (bounds or tolerances)"},
@@ -429,7 +429,7 @@ OptimizeResult Optimize(const HybridModel& model, const Eigen::Ref<const Eigen::
       Require(v >= lo[j] && v <= hi[j],
               "Optimize: the start value " + NumberForMessage(v) + " of '" + var.name +
                   "' lies outside its bounds " + NumberForMessage(lo[j]) + ":" +
-                  NumberForMessage(hi[j]) + "; widen the bounds or --set a start inside them");
+                  NumberForMessage(hi[j]) + "; widen the bounds or start inside them");
     } else {
       const double d = std::max(std::abs(v), 0.1);
       lo[j] = std::max(v - d, var.lower);

@@ -19,7 +19,7 @@ class ModelRegistry {
   // Throws InvalidArgument if `name` is already registered or the factory is empty.
   void Register(const std::string& name, ModelFactory factory);
   bool Contains(const std::string& name) const;
-  // Throws UnknownName "unknown model 'x'; known: a, b, ...; run 'hybridgait models' to list them".
+  // Throws UnknownName "unknown model 'x'; known: a, b, ...".
   std::unique_ptr<HybridModel> Create(const std::string& name) const;
   std::vector<std::string> Names() const;  // sorted
 

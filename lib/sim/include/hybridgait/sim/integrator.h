@@ -10,7 +10,7 @@
 
 #include <memory>
 
-#include "hybridgait/sim/simulator.h"
+#include "hybridgait/sim/simulator_options.h"
 
 namespace hybridgait {
 

@@ -1,0 +1,62 @@
+// The options of a simulation and its work counters: what the simulator (simulator.h) and the
+// integrators under it (integrator.h) share, so that the integrator interface does not depend on
+// the simulator.
+#pragma once
+
+#include <string>
+
+namespace hybridgait {
+
+enum class IntegratorMethod {
+  kAdams,  // CVODE Adams-Moulton with the fixed-point nonlinear solver (non-stiff; default)
+  kBdf,    // CVODE BDF with Newton and a dense linear solver (stiff models)
+  kDopri5,  // explicit Dormand-Prince 5(4) with dense output (non-stiff, cheap right-hand sides)
+};
+const char* ToString(IntegratorMethod m);
+
+// What to do with an event that becomes active with its function already past zero.
+enum class ArmedPastPolicy {
+  kWait,  // keep it disarmed until its function returns to the pre-crossing side; count it
+  kStop,  // stop the simulation with SimulationStatus::kGuardArmedPast
+};
+
+struct SimulatorOptions {
+  double rtol = 1e-10;  // relative tolerance of the integrator
+  double atol = 1e-12;  // absolute tolerance, in the units of each state
+  double max_step = 0;  // largest step [model time]; 0: no limit
+  double t_max = 10;    // longest stride [model time], from the start of the stride
+  int max_events = 10000;  // most events over one simulation
+  long max_steps = 1000000;  // most integrator steps between two events
+  IntegratorMethod method = IntegratorMethod::kAdams;
+  // > 0: record samples every output_interval [model time] from CVODE's dense output, plus the
+  // states just before and just after each event. 0: no samples.
+  double output_interval = 0;
+  // Events closer in time than this [model time] count as simultaneous.
+  double simultaneous_time_tol = 1e-9;
+  // |g| at most this counts as "on the guard": an event function this close to zero at a restart is
+  // not an event until it moves away; one that is active and past zero by more than this at the
+  // moment it becomes active is "armed past" (kGuardArmedPast). In the units of the event function.
+  double guard_tol = 1e-9;
+  ArmedPastPolicy armed_past = ArmedPastPolicy::kWait;
+  // Chatter (Zeno) detection: chatter_events consecutive events within chatter_window [model time].
+  // It must trigger before the flights between events fall below what the tolerances resolve (a
+  // bouncing ball's apex below atol): at the defaults, a ball with restitution 0.5 is stopped about
+  // 19 bounces in, 3 before CVODE would lose the next impact.
+  int chatter_events = 5;
+  double chatter_window = 1e-4;
+
+  // True if every option is in range; otherwise false and *why names the option, its value, the
+  // valid range and the fix.
+  bool IsValid(std::string* why) const;
+};
+
+struct SimulationCounters {
+  long steps = 0;        // integrator steps
+  long rhs_evals = 0;    // flow-map evaluations by the integrator
+  long root_evals = 0;   // event-function evaluations by the integrator
+  long events = 0;       // events applied
+  long restarts = 0;     // integrator restarts (CVodeReInit)
+  long armed_past = 0;   // events armed past their guard and held until they returned (scuffing)
+};
+
+}  // namespace hybridgait
