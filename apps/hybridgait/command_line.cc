@@ -75,6 +75,21 @@ int RunCommandLine(int argc, char** argv, const RunControl& control) {
 #include "subcommands.inc"
 #undef HYBRIDGAIT_SUBCOMMAND
 
+  // "--out=" with nothing after the '=': CLI11 would take the next word as the value (so
+  // "--out= --json" wrote a file named "--json"); refuse it as the empty value it is.
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word == "--") break;  // what follows is positional
+    if (word.size() > 3 && word.compare(0, 2, "--") == 0 && word.back() == '=' &&
+        word.find('=') == word.size() - 1) {
+      const std::string sub = argc > 1 && argv[1][0] != '-' ? std::string(" ") + argv[1] : "";
+      PrintErrorLine("hybridgait" + sub,
+                     "empty value for " + word.substr(0, word.size() - 1) +
+                         "; give a value or leave the option out to use its default");
+      return kExitBadInput;
+    }
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help, --help-all

@@ -163,6 +163,11 @@ TEST_F(Hardening, EveryOptionWithAnEmptyValueIsAnErrorNamingIt) {
       equals.push_back(option + "=");
       ExpectBadInput(args, "empty value for " + option + "; give a value or leave the option out");
       ExpectBadInput(equals, "(empty value for " + option + "|" + option + ": 1 required)");
+      // "--opt=" before other words must not take the next word as its value (it did: "--out=
+      // --json" wrote a file named "--json").
+      std::vector<std::string> early{base[0], option + "="};
+      early.insert(early.end(), start.begin() + 1, start.end());
+      ExpectBadInput(WithoutOption(early, option), "empty value for " + option + "; give a value");
       ++checked;
     }
   }
