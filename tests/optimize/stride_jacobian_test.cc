@@ -105,5 +105,51 @@ TEST(StrideJacobian, ExactMatchesCentralDifferencesOnWalkersWithSectionCompletio
   }
 }
 
+// The fd parameter columns (exact = false) take their step on the parameter's own scale: for the
+// actuated biped's hip_offset (0.012) a step of cbrt(rtol) max(1, |p|) = 4.6e-4 is 4% of the
+// parameter, and its truncation error dominates the column.
+TEST(StrideJacobian, FiniteDifferenceParameterStepFollowsTheParameterScale) {
+  const auto m = BuiltinModels().Create("actuated_biped");
+  const Vec y = m->DefaultContinuousState(), z = m->DefaultDiscreteState(),
+            p = m->DefaultParameters();
+  const int k = m->parameters().IndicesOf({"hip_offset"})[0];
+  ASSERT_LT(std::abs(p[k]), 0.1);
+  StrideMap map(*m);
+  const StrideResult center = map.Apply(y, z, p);
+  ASSERT_TRUE(center.ok()) << center.message;
+  // Reference: the exact column, with sensitivities integrated tighter than the map.
+  SimulatorOptions sens;
+  sens.rtol = 1e-12;
+  sens.atol = 1e-14;
+  StrideJacobian exact(map, true, 1e-6, sens), fd(map, false);
+  StrideJacobianResult a, b;
+  exact.Compute(y, z, p, center, {}, {k}, &a);
+  fd.Compute(y, z, p, center, {}, {k}, &b);
+  ASSERT_TRUE(a.ok) << a.message;
+  ASSERT_TRUE(b.ok) << b.message;
+  // The step the library used before: cbrt(rtol) max(1, |p|).
+  const double h_old = std::cbrt(map.options().simulator.rtol) * std::max(1.0, std::abs(p[k]));
+  Vec pa = p, pb = p;
+  pa[k] += h_old;
+  pb[k] -= h_old;
+  const StrideResult ra = map.Apply(y, z, pa), rb = map.Apply(y, z, pb);
+  ASSERT_TRUE(ra.ok() && rb.ok()) << ra.message << rb.message;
+  const Vec old_dyend = (ra.y_end - rb.y_end) / (2 * h_old);
+  const Vec old_doutputs = (ra.outputs - rb.outputs) / (2 * h_old);
+  const double new_y = MaxRelError(b.dyend.col(0), a.dyend.col(0));
+  const double old_y = MaxRelError(old_dyend, a.dyend.col(0));
+  const double new_o = MaxRelError(b.doutputs.col(0), a.doutputs.col(0));
+  const double old_o = MaxRelError(old_doutputs, a.doutputs.col(0));
+  std::printf("d/d hip_offset, fd against exact: dy_end %.1e (old step %.1e), d outputs %.1e "
+              "(old step %.1e)\n", new_y, old_y, new_o, old_o);
+  EXPECT_GT(a.dyend.col(0).cwiseAbs().maxCoeff(), 1e-2);  // a column worth comparing
+  // Measured: dy_end 1.8e-6 against 1.4e-5 with the old step, d outputs 2.5e-6 against 1.7e-5
+  // (what is left is the map's integration noise, rtol / h).
+  EXPECT_LT(new_y, 5e-6);
+  EXPECT_LT(new_o, 5e-6);
+  EXPECT_LT(new_y, old_y / 4);
+  EXPECT_LT(new_o, old_o / 4);
+}
+
 }  // namespace
 }  // namespace hybridgait

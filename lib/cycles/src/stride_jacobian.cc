@@ -7,6 +7,13 @@
 
 namespace hybridgait {
 
+double ParameterScale(const Variable& v, double value) {
+  const double size = std::max(std::abs(value), std::abs(v.default_value));
+  if (size > 0 && std::isfinite(size)) return size;
+  const double width = v.upper - v.lower;
+  return std::isfinite(width) && width > 0 ? std::min(1.0, width) : 1.0;
+}
+
 StrideJacobian::StrideJacobian(StrideMap& map, bool exact, double relative_step)
     : StrideJacobian(map, exact, relative_step, map.options().simulator) {}
 
@@ -79,9 +86,11 @@ void StrideJacobian::Compute(const Eigen::Ref<const Eigen::VectorXd>& y_in,
       what = "state '" + model.continuous_states()[i].name + "'";
     } else {
       // The optimal central-difference step for a map computed to about rtol: h ~ rtol^(1/3)
-      // (truncation h^2 against noise rtol / h), e.g. 4.6e-4 at rtol 1e-10.
+      // (truncation h^2 against noise rtol / h) on the parameter's own scale, e.g. 4.6e-4 for a
+      // parameter of size 1 at rtol 1e-10 and 5.6e-6 for the actuated biped's hip_offset, 0.012
+      // (a step of max(1, |p|) rtol^(1/3) there is 4% of the parameter).
       const int i = params[static_cast<size_t>(c - ns)];
-      h = std::cbrt(map_.options().simulator.rtol) * std::max(1.0, std::abs(pp[i]));
+      h = std::cbrt(map_.options().simulator.rtol) * ParameterScale(model.parameters()[i], pp[i]);
       ppl[i] += h;
       pmi[i] -= h;
       what = "parameter '" + model.parameters()[i].name + "'";

@@ -15,8 +15,8 @@
 // differences of the model's cheap StrideOutputs. That needs one stride per map application;
 // with more, the outputs' columns are central differences of the map. Without `exact`, every
 // column is a central difference of the stride map (two strides each): states with step
-// relative_step, parameters with rtol^(1/3) max(1, |p|), which balances truncation against the
-// map's integration noise.
+// relative_step, parameters with rtol^(1/3) ParameterScale(p), which balances truncation against
+// the map's integration noise on the parameter's own scale.
 #pragma once
 
 #include <memory>
@@ -29,6 +29,10 @@
 #include "hybridgait/poincare/stride_map.h"
 
 namespace hybridgait {
+
+// The typical size of a parameter, for finite-difference steps: max(|value|, |default|), or where
+// both are 0 the width of its range capped at 1 (1 for an unbounded one).
+double ParameterScale(const Variable& v, double value);
 
 struct StrideJacobianResult {
   bool ok = false;
