@@ -255,8 +255,7 @@ void CheckNamesIn(const Context& c, const toml::node* node, const std::string& p
   }
   c.FailName(node, path,
              "unknown " + what + " '" + name + "' of model " + model + "; known: " +
-                 (known.empty() ? std::string("none") : JoinNames(known)) +
-                 "; fix the name (run 'hybridgait models " + model + "' to list them)");
+                 (known.empty() ? std::string("none") : JoinNames(known)) + "; fix the name");
 }
 
 // One grid axis, an inline table: {param = "slope", from = 0.01, to = 0.02, n = 11, spacing =
@@ -648,8 +647,7 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
   const toml::node* model_node = root.get("model");
   if (!models.Contains(s.model)) {
     c.FailName(model_node, "model",
-               "unknown model '" + s.model + "'; known: " + JoinNames(models.Names()) +
-                   "; run 'hybridgait models' to list them");
+               "unknown model '" + s.model + "'; known: " + JoinNames(models.Names()));
   }
   const std::unique_ptr<HybridModel> m = models.Create(s.model);
   const auto node_at = [&](const std::string& table, const std::string& key) -> const toml::node* {
@@ -730,9 +728,10 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
         }
       }
     }
-    if (!job.plot_y.empty() && job.plot_y != "stride_time" && job.plot_y != "speed" &&
+    if (!job.plot_y.empty() && !m->HasOutput(job.plot_y) &&
         !m->continuous_states().Find(job.plot_y)) {
-      std::vector<std::string> known{"stride_time", "speed"};
+      std::vector<std::string> known;
+      for (const OutputSpec& out : m->outputs()) known.push_back(out.name);
       for (int i = 0; i < m->ny(); ++i) known.push_back(m->continuous_states()[i].name);
       c.FailName(at("plot_y"), path + ".plot_y",
                  "unknown plot quantity '" + job.plot_y + "' for model " + m->name() +
@@ -803,8 +802,7 @@ Study ParseStudy(std::string_view text, const std::string& file_name,
   }
   const toml::node* model = root.get("model");
   if (model == nullptr) {
-    c.Fail(nullptr, "model", "missing; add model = \"NAME\" (run 'hybridgait models' to list "
-                             "them)");
+    c.Fail(nullptr, "model", "missing; add model = \"NAME\" with the name of a built-in model");
   }
   s.model = GetString(c, *model, "model", "simplest_walker");
   if (const toml::node* n = root.get("raw_init")) s.raw_init = GetBool(c, *n, "raw_init");
