@@ -138,66 +138,10 @@ class Multibody {
   void Dynamics(const T* q, const T* dq, const double* p, MatrixQ<T>* M, VectorQ<T>* h,
                 ContactKinematics<T>* contacts = nullptr, MatrixQ<T>* C = nullptr,
                 const T* u = nullptr) const {
-    std::array<SecondOrder<T>, kNq> qs;
-    for (int i = 0; i < kNq; ++i) qs[i] = SecondOrder<T>::Coordinate(q[i], dq[i], i);
-    std::array<Pose<SecondOrder<T>>, kNb> poses;
-    std::array<ContactPoint<SecondOrder<T>>, (kNc > 0 ? kNc : 1)> cp;
-    constexpr bool kJoint = HasKinematics<K, SecondOrder<T>>::value;
-    if constexpr (kJoint && kNc > 0) {
-      k_.Kinematics(qs.data(), p, poses.data(), contacts != nullptr ? cp.data() : nullptr);
+    if constexpr (std::is_same_v<T, double>) {
+      DynamicsDouble(q, dq, p, M, h, contacts, u);
     } else {
-      k_.Bodies(qs.data(), p, poses.data());
-    }
-    ParameterTerms pt;
-    GetParameterTerms(p, &pt);
-    const double* g = pt.gravity;
-
-    // Upper triangle of M and all of h, element by element (cheaper than small Eigen products
-    // for the 2 x NQ body Jacobians), then M mirrored.
-    M->setZero();
-    h->setZero();
-    for (int b = 0; b < kNb; ++b) {
-      const double m = pt.mass[b], j = pt.inertia[b];
-      const SecondOrder<T>& x = poses[b].position[0];
-      const SecondOrder<T>& y = poses[b].position[1];
-      const SecondOrder<T>& th = poses[b].angle;
-      // Gravity minus the velocity-product part of the acceleration, dq^T (d^2 x_b / dq^2) dq.
-      const T fx = m * (g[0] - x.dd), fy = m * (g[1] - y.dd);
-      for (int r = 0; r < kNq; ++r) {
-        const T mx = m * x.g[r], my = m * y.g[r];
-        for (int c = r; c < kNq; ++c) (*M)(r, c) += mx * x.g[c] + my * y.g[c];
-        (*h)[r] += x.g[r] * fx + y.g[r] * fy;
-      }
-      if (j != 0) {
-        for (int r = 0; r < kNq; ++r) {
-          const T jr = j * th.g[r];
-          for (int c = r; c < kNq; ++c) (*M)(r, c) += jr * th.g[c];
-          (*h)[r] -= jr * th.dd;
-        }
-      }
-    }
-    for (int r = 1; r < kNq; ++r) {
-      for (int c = 0; c < r; ++c) (*M)(r, c) = (*M)(c, r);
-    }
-    std::array<T, kNq> tau;
-    for (int i = 0; i < kNq; ++i) tau[i] = T(0.0);
-    k_.GeneralizedForces(q, dq, Inputs(u).data(), p, tau.data());
-    for (int i = 0; i < kNq; ++i) (*h)[i] += tau[i];
-
-    if constexpr (kNc > 0) {
-      if (contacts) {
-        if constexpr (!kJoint) k_.Contacts(qs.data(), p, cp.data());
-        for (int c = 0; c < kNc; ++c) {
-          // Material point at the bottom of the disk: centre velocity + omega x (0, -r).
-          const double r = cp[c].radius;
-          for (int k = 0; k < kNq; ++k) {
-            contacts->jacobian[c](0, k) = cp[c].centre[0].g[k] + r * cp[c].angle.g[k];
-            contacts->jacobian[c](1, k) = cp[c].centre[1].g[k];
-          }
-          contacts->position[c] = Vec2<T>(cp[c].centre[0].a, cp[c].centre[1].a - T(r));
-          contacts->bias[c] = Vec2<T>(cp[c].centre[0].dd + r * cp[c].angle.dd, cp[c].centre[1].dd);
-        }
-      }
+      SecondOrderTerms<T>(q, dq, p, M, h, contacts, u);
     }
     if (C) *C = Coriolis(q, dq, p);
   }
@@ -521,7 +465,8 @@ class Multibody {
     out->gravity[0] = g[0];
     out->gravity[1] = g[1];
   }
-  void GetParameterTerms(const double* p, ParameterTerms* out) const {
+  // The terms for p: the cache's (no copy), or computed into *scratch when not caching.
+  const ParameterTerms& GetParameterTerms(const double* p, ParameterTerms* scratch) const {
     if constexpr (kCaching) {
       ParameterCache& cache = LastParameters();
       if (!cache.valid || !Same(cache.p, p, kNp)) {
@@ -529,9 +474,10 @@ class Multibody {
         std::copy(p, p + kNp, cache.p);
         cache.valid = true;
       }
-      *out = cache.terms;
+      return cache.terms;
     } else {
-      ComputeParameterTerms(p, out);
+      ComputeParameterTerms(p, scratch);
+      return *scratch;
     }
   }
 
@@ -541,6 +487,88 @@ class Multibody {
     std::array<T, (K::kNu > 0 ? K::kNu : 1)> in;
     for (int i = 0; i < static_cast<int>(in.size()); ++i) in[i] = u && i < K::kNu ? u[i] : T(0.0);
     return in;
+  }
+
+  // The hot path of the flows (T = double): Dynamics' kinematics, M and h compiled as one
+  // function, the mechanism's kinematics and the Taylor2 arithmetic inlined into it (calls to
+  // the author's templates and the returned Taylor2 values otherwise go through memory).
+#if defined(__GNUC__)
+  __attribute__((flatten))
+#endif
+  void DynamicsDouble(const double* q, const double* dq, const double* p, MatrixQ<double>* M,
+                      VectorQ<double>* h, ContactKinematics<double>* contacts,
+                      const double* u) const {
+    SecondOrderTerms<double>(q, dq, p, M, h, contacts, u);
+  }
+
+  // M, h and (if contacts is not null) the contact kinematics from one Taylor2 pass.
+  template <typename T>
+  void SecondOrderTerms(const T* q, const T* dq, const double* p, MatrixQ<T>* M, VectorQ<T>* h,
+                        ContactKinematics<T>* contacts, const T* u) const {
+    std::array<SecondOrder<T>, kNq> qs;
+    for (int i = 0; i < kNq; ++i) qs[i] = SecondOrder<T>::Coordinate(q[i], dq[i], i);
+    std::array<Pose<SecondOrder<T>>, kNb> poses;
+    std::array<ContactPoint<SecondOrder<T>>, (kNc > 0 ? kNc : 1)> cp;
+    constexpr bool kJoint = HasKinematics<K, SecondOrder<T>>::value;
+    if constexpr (kJoint && kNc > 0) {
+      k_.Kinematics(qs.data(), p, poses.data(), contacts != nullptr ? cp.data() : nullptr);
+    } else {
+      k_.Bodies(qs.data(), p, poses.data());
+    }
+    ParameterTerms scratch;
+    const ParameterTerms& pt = GetParameterTerms(p, &scratch);
+    const double* g = pt.gravity;
+
+    // Upper triangle of M and all of h, element by element (cheaper than small Eigen products
+    // for the 2 x NQ body Jacobians), then M mirrored. Summed in locals: through the output
+    // pointers every += would be a load and a store (they might alias).
+    MatrixQ<T> Ml = MatrixQ<T>::Zero();
+    VectorQ<T> hl = VectorQ<T>::Zero();
+    for (int b = 0; b < kNb; ++b) {
+      const double m = pt.mass[b], j = pt.inertia[b];
+      const SecondOrder<T>& x = poses[b].position[0];
+      const SecondOrder<T>& y = poses[b].position[1];
+      const SecondOrder<T>& th = poses[b].angle;
+      // Gravity minus the velocity-product part of the acceleration, dq^T (d^2 x_b / dq^2) dq.
+      const T fx = m * (g[0] - x.dd), fy = m * (g[1] - y.dd);
+      for (int r = 0; r < kNq; ++r) {
+        const T mx = m * x.g[r], my = m * y.g[r];
+        for (int c = r; c < kNq; ++c) Ml(r, c) += mx * x.g[c] + my * y.g[c];
+        hl[r] += x.g[r] * fx + y.g[r] * fy;
+      }
+      if (j != 0) {
+        for (int r = 0; r < kNq; ++r) {
+          const T jr = j * th.g[r];
+          for (int c = r; c < kNq; ++c) Ml(r, c) += jr * th.g[c];
+          hl[r] -= jr * th.dd;
+        }
+      }
+    }
+    for (int r = 1; r < kNq; ++r) {
+      for (int c = 0; c < r; ++c) Ml(r, c) = Ml(c, r);
+    }
+    *M = Ml;
+    *h = hl;
+    std::array<T, kNq> tau;
+    for (int i = 0; i < kNq; ++i) tau[i] = T(0.0);
+    k_.GeneralizedForces(q, dq, Inputs(u).data(), p, tau.data());
+    for (int i = 0; i < kNq; ++i) (*h)[i] += tau[i];
+
+    if constexpr (kNc > 0) {
+      if (contacts) {
+        if constexpr (!kJoint) k_.Contacts(qs.data(), p, cp.data());
+        for (int c = 0; c < kNc; ++c) {
+          // Material point at the bottom of the disk: centre velocity + omega x (0, -r).
+          const double r = cp[c].radius;
+          for (int k = 0; k < kNq; ++k) {
+            contacts->jacobian[c](0, k) = cp[c].centre[0].g[k] + r * cp[c].angle.g[k];
+            contacts->jacobian[c](1, k) = cp[c].centre[1].g[k];
+          }
+          contacts->position[c] = Vec2<T>(cp[c].centre[0].a, cp[c].centre[1].a - T(r));
+          contacts->bias[c] = Vec2<T>(cp[c].centre[0].dd + r * cp[c].angle.dd, cp[c].centre[1].dd);
+        }
+      }
+    }
   }
 
   // C = sum_b m_b J_b^T dJ_b/dt + j_b r_b^T dr_b/dt, from one pass with the nested Jet
