@@ -7,10 +7,12 @@
 // dominates and this integrator is several times faster at the same tolerance
 // (measured: see BENCHMARKS.md).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "hybridgait/core/errors.h"
@@ -38,6 +40,9 @@ constexpr double d1 = -12715105075.0 / 11282082432, d3 = 87487479700.0 / 3270041
                  d4 = -10690763975.0 / 1880347072, d5 = 701980252875.0 / 199316789632,
                  d6 = -1453857185.0 / 822651844, d7 = 69997945.0 / 29380423;
 
+// kN > 0: compiled for exactly kN states (the loops over the state unroll and the vectors are one
+// fixed block, which is what a hand-written loop for one model gets); kN = 0: any number, problem.ny.
+template <int kN>
 class Dopri5Integrator final : public Integrator {
  public:
   Dopri5Integrator(const Problem& problem, const SimulatorOptions& options)
@@ -49,21 +54,31 @@ class Dopri5Integrator final : public Integrator {
     Require(problem.ny > 0 && problem.rhs != nullptr, "Dopri5Integrator: empty problem");
     Require(problem.ng == 0 || (problem.roots != nullptr && problem.directions != nullptr),
             "Dopri5Integrator: root functions need a callback and directions");
+    Require(kN == 0 || problem.ny == kN, "Dopri5Integrator: wrong number of states");
     const auto n = static_cast<size_t>(p_.ny), ng = static_cast<size_t>(p_.ng);
-    for (auto* v : {&y_, &y1_, &k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &tmp_, &r1_, &r2_, &r3_,
-                    &r4_, &r5_, &yi_}) {
-      v->assign(n, 0.0);
+    if constexpr (kN == 0) store_.assign(kVectors * n, 0.0);
+    double* v = store_.data();
+    for (double** u : {&y_, &y1_, &k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &tmp_, &yi_}) {
+      *u = v;
+      v += n;
     }
-    for (auto* v : {&g_old_, &g_new_, &g_mid_}) v->assign(ng, 0.0);
+    for (double** u : {&r1_, &r2_, &r3_, &r4_, &r5_}) {
+      *u = v;
+      v += n;
+    }
+    for (auto* g : {&g_old_, &g_new_, &g_mid_}) g->assign(ng, 0.0);
     roots_.assign(ng, 0);
     dirs_.assign(problem.directions, problem.directions + ng);
     error_[0] = '\0';
   }
 
+  Dopri5Integrator(const Dopri5Integrator&) = delete;  // points into its own storage
+  Dopri5Integrator& operator=(const Dopri5Integrator&) = delete;
+
   void Reset(double t0, const double* y0) override {
     t_ = t0;
     t_old_ = t0;
-    std::memcpy(y_.data(), y0, sizeof(double) * y_.size());
+    std::memcpy(y_, y0, sizeof(double) * n());
     have_k1_ = false;
     h_ = 0;
     err_old_ = 1e-4;
@@ -71,7 +86,7 @@ class Dopri5Integrator final : public Integrator {
     dense_valid_ = false;
     dense_ready_ = false;
     if (p_.ng > 0) {
-      Roots(t_, y_.data(), g_old_.data());
+      Roots(t_, y_, g_old_.data());
     }
   }
 
@@ -85,7 +100,7 @@ class Dopri5Integrator final : public Integrator {
       return Outcome::kReachedTout;
     }
     if (!have_k1_) {
-      if (!Rhs(t_, y_.data(), k1_.data())) return Outcome::kFailure;
+      if (!Rhs(t_, y_, k1_)) return Outcome::kFailure;
       have_k1_ = true;
       if (h_ == 0) h_ = InitialStep();
     }
@@ -93,7 +108,7 @@ class Dopri5Integrator final : public Integrator {
     const double t_end = std::min(tout, t_stop_);
     while (true) {
       if (t_ >= t_end) {  // only at the stop time
-        std::memcpy(y, y_.data(), sizeof(double) * y_.size());
+        std::memcpy(y, y_, sizeof(double) * n());
         *t = t_;
         return Outcome::kReachedTout;
       }
@@ -125,7 +140,7 @@ class Dopri5Integrator final : public Integrator {
   bool Interpolate(double t, double* y) const override {
     if (!have_step_ || !dense_valid_) {
       if (t != t_) return false;
-      std::memcpy(y, y_.data(), sizeof(double) * y_.size());
+      std::memcpy(y, y_, sizeof(double) * n());
       return true;
     }
     const double h = t_ - t_old_;
@@ -133,9 +148,8 @@ class Dopri5Integrator final : public Integrator {
     if (t < t_old_ - fuzz || t > t_ + fuzz) return false;
     if (!dense_ready_) DenseCoefficients();
     const double s = (t - t_old_) / h, s1 = 1 - s;
-    for (int i = 0; i < p_.ny; ++i) {
-      const auto k = static_cast<size_t>(i);
-      y[i] = r1_[k] + s * (r2_[k] + s1 * (r3_[k] + s * (r4_[k] + s1 * r5_[k])));
+    for (int i = 0; i < n(); ++i) {
+      y[i] = r1_[i] + s * (r2_[i] + s1 * (r3_[i] + s * (r4_[i] + s1 * r5_[i])));
     }
     return true;
   }
@@ -151,6 +165,9 @@ class Dopri5Integrator final : public Integrator {
   const char* last_error() const override { return error_; }
 
  private:
+  static constexpr int kVectors = 16;  // y_ .. yi_ and r1_ .. r5_
+  int n() const { return kN > 0 ? kN : p_.ny; }
+
   bool Rhs(double t, const double* y, double* f) {
     ++rhs_evals_;
     const int flag = p_.rhs(t, y, f, p_.user);
@@ -163,14 +180,13 @@ class Dopri5Integrator final : public Integrator {
     p_.roots(t, y, g, p_.user);
   }
 
-  double Norm(const std::vector<double>& e, const std::vector<double>& ya,
-              const std::vector<double>& yb) const {
+  double Norm(const double* e, const double* ya, const double* yb) const {
     double sum = 0;
-    for (size_t i = 0; i < e.size(); ++i) {
+    for (int i = 0; i < n(); ++i) {
       const double scale = atol_ + rtol_ * std::max(std::abs(ya[i]), std::abs(yb[i]));
       sum += (e[i] / scale) * (e[i] / scale);
     }
-    return std::sqrt(sum / static_cast<double>(e.size()));
+    return std::sqrt(sum / static_cast<double>(n()));
   }
 
   // Hairer's starting step: an explicit Euler step of size h0 estimates the second derivative.
@@ -178,9 +194,9 @@ class Dopri5Integrator final : public Integrator {
     const double d0 = Norm(y_, y_, y_), d1n = Norm(k1_, y_, y_);
     double h0 = (d0 < 1e-5 || d1n < 1e-5) ? 1e-6 : 0.01 * d0 / d1n;
     h0 = std::min(h0, max_step_);
-    for (size_t i = 0; i < y_.size(); ++i) tmp_[i] = y_[i] + h0 * k1_[i];
-    if (!Rhs(t_ + h0, tmp_.data(), k2_.data())) return h0;
-    for (size_t i = 0; i < y_.size(); ++i) yi_[i] = (k2_[i] - k1_[i]) / h0;
+    for (int i = 0; i < n(); ++i) tmp_[i] = y_[i] + h0 * k1_[i];
+    if (!Rhs(t_ + h0, tmp_, k2_)) return h0;
+    for (int i = 0; i < n(); ++i) yi_[i] = (k2_[i] - k1_[i]) / h0;
     const double d2 = Norm(yi_, y_, y_);
     const double m = std::max(d1n, d2);
     const double h1 = m <= 1e-15 ? std::max(1e-6, h0 * 1e-3) : std::pow(0.01 / m, 0.2);
@@ -194,7 +210,7 @@ class Dopri5Integrator final : public Integrator {
   // derivatives at both ends (k7_, k1_ after the FSAL swap) and its stages k3_..k6_.
   void DenseCoefficients() const {
     const double h = t_ - t_old_;
-    for (size_t i = 0; i < y_.size(); ++i) {
+    for (int i = 0; i < n(); ++i) {
       const double dy = y_[i] - y1_[i];
       const double bspl = h * k7_[i] - dy;
       r1_[i] = y1_[i];
@@ -209,7 +225,7 @@ class Dopri5Integrator final : public Integrator {
 
   // One accepted step from (t_, y_) with k1_ = f(t_, y_); retries with smaller steps on rejection.
   bool Step(double t_stop) {
-    const size_t n = y_.size();
+    const int n = this->n();
     int failures = 0;
     // The stages below overwrite what the last step's dense output is formed from.
     if (have_step_ && !dense_ready_) dense_valid_ = false;
@@ -224,29 +240,29 @@ class Dopri5Integrator final : public Integrator {
         std::snprintf(error_, sizeof(error_), "step size underflow at t = %.9g", t_);
         return false;
       }
-      const double* y = y_.data();
-      for (size_t i = 0; i < n; ++i) tmp_[i] = y[i] + h * a21 * k1_[i];
-      bool ok = Rhs(t_ + c2 * h, tmp_.data(), k2_.data());
-      for (size_t i = 0; ok && i < n; ++i) tmp_[i] = y[i] + h * (a31 * k1_[i] + a32 * k2_[i]);
-      ok = ok && Rhs(t_ + c3 * h, tmp_.data(), k3_.data());
-      for (size_t i = 0; ok && i < n; ++i) {
+      const double* y = y_;
+      for (int i = 0; i < n; ++i) tmp_[i] = y[i] + h * a21 * k1_[i];
+      bool ok = Rhs(t_ + c2 * h, tmp_, k2_);
+      for (int i = 0; ok && i < n; ++i) tmp_[i] = y[i] + h * (a31 * k1_[i] + a32 * k2_[i]);
+      ok = ok && Rhs(t_ + c3 * h, tmp_, k3_);
+      for (int i = 0; ok && i < n; ++i) {
         tmp_[i] = y[i] + h * (a41 * k1_[i] + a42 * k2_[i] + a43 * k3_[i]);
       }
-      ok = ok && Rhs(t_ + c4 * h, tmp_.data(), k4_.data());
-      for (size_t i = 0; ok && i < n; ++i) {
+      ok = ok && Rhs(t_ + c4 * h, tmp_, k4_);
+      for (int i = 0; ok && i < n; ++i) {
         tmp_[i] = y[i] + h * (a51 * k1_[i] + a52 * k2_[i] + a53 * k3_[i] + a54 * k4_[i]);
       }
-      ok = ok && Rhs(t_ + c5 * h, tmp_.data(), k5_.data());
-      for (size_t i = 0; ok && i < n; ++i) {
+      ok = ok && Rhs(t_ + c5 * h, tmp_, k5_);
+      for (int i = 0; ok && i < n; ++i) {
         tmp_[i] = y[i] + h * (a61 * k1_[i] + a62 * k2_[i] + a63 * k3_[i] + a64 * k4_[i] +
                               a65 * k5_[i]);
       }
-      ok = ok && Rhs(t_ + h, tmp_.data(), k6_.data());
-      for (size_t i = 0; ok && i < n; ++i) {
+      ok = ok && Rhs(t_ + h, tmp_, k6_);
+      for (int i = 0; ok && i < n; ++i) {
         y1_[i] = y[i] + h * (a71 * k1_[i] + a73 * k3_[i] + a74 * k4_[i] + a75 * k5_[i] +
                              a76 * k6_[i]);
       }
-      ok = ok && Rhs(t_ + h, y1_.data(), k7_.data());
+      ok = ok && Rhs(t_ + h, y1_, k7_);
       if (!ok) {
         if (last_rhs_flag_ < 0 || ++failures > 20) {
           if (error_[0] == '\0' || last_rhs_flag_ > 0) {
@@ -258,7 +274,7 @@ class Dopri5Integrator final : public Integrator {
         h_ = 0.25 * h;
         continue;
       }
-      for (size_t i = 0; i < n; ++i) {
+      for (int i = 0; i < n; ++i) {
         yi_[i] = h * (e1 * k1_[i] + e3 * k3_[i] + e4 * k4_[i] + e5 * k5_[i] + e6 * k6_[i] +
                       e7 * k7_[i]);
       }
@@ -291,7 +307,7 @@ class Dopri5Integrator final : public Integrator {
   // earliest by the Illinois method on the dense output and reports every function that changes
   // sign by then. Returns the root time (on the far side of the crossing, as CVODE does).
   bool LocateRoots(double* t_root) {
-    Roots(t_, y_.data(), g_new_.data());
+    Roots(t_, y_, g_new_.data());
     const auto changes = [this](const std::vector<double>& ga, const std::vector<double>& gb,
                                 size_t i) {
       // From a nonzero value to zero or to the other sign, in an allowed direction.
@@ -331,8 +347,8 @@ class Dopri5Integrator final : public Integrator {
         }
       }
       t_mid = std::clamp(t_mid, lo + 0.1 * tol, hi - 0.1 * tol);
-      Interpolate(t_mid, yi_.data());
-      Roots(t_mid, yi_.data(), g_mid_.data());
+      Interpolate(t_mid, yi_);
+      Roots(t_mid, yi_, g_mid_.data());
       bool crossed = false;
       for (size_t i = 0; i < g_mid_.size(); ++i) crossed = crossed || changes(g_lo, g_mid_, i);
       if (crossed) {
@@ -363,8 +379,15 @@ class Dopri5Integrator final : public Integrator {
   bool dense_valid_ = false;          // the last step's dense output can still be formed
   mutable bool dense_ready_ = false;  // r1_..r5_ hold it
   int last_rhs_flag_ = 0;
-  std::vector<double> y_, y1_, k1_, k2_, k3_, k4_, k5_, k6_, k7_, tmp_, yi_;
-  mutable std::vector<double> r1_, r2_, r3_, r4_, r5_;
+  // The state-sized vectors, in one block: y_ .. yi_, then the dense output r1_ .. r5_ (written
+  // by the const Interpolate). Swapped by their pointers.
+  std::conditional_t<(kN > 0), std::array<double, kVectors * static_cast<size_t>(kN)>,
+                     std::vector<double>>
+      store_{};
+  double *y_ = nullptr, *y1_ = nullptr, *k1_ = nullptr, *k2_ = nullptr, *k3_ = nullptr,
+         *k4_ = nullptr, *k5_ = nullptr, *k6_ = nullptr, *k7_ = nullptr, *tmp_ = nullptr,
+         *yi_ = nullptr;
+  double *r1_ = nullptr, *r2_ = nullptr, *r3_ = nullptr, *r4_ = nullptr, *r5_ = nullptr;
   std::vector<double> g_old_, g_new_, g_mid_;
   std::vector<int> roots_, dirs_;
   long steps_ = 0, rhs_evals_ = 0, root_evals_ = 0;
@@ -374,8 +397,15 @@ class Dopri5Integrator final : public Integrator {
 }  // namespace
 
 std::unique_ptr<Integrator> MakeDopri5Integrator(const Integrator::Problem& problem,
-                                                 const SimulatorOptions& options) {
-  return std::make_unique<Dopri5Integrator>(problem, options);
+                                                 const SimulatorOptions& options, bool any_size) {
+  // Fixed-size variants for the state counts of the built-in models.
+  switch (any_size ? 0 : problem.ny) {
+    case 2: return std::make_unique<Dopri5Integrator<2>>(problem, options);
+    case 4: return std::make_unique<Dopri5Integrator<4>>(problem, options);
+    case 6: return std::make_unique<Dopri5Integrator<6>>(problem, options);
+    case 16: return std::make_unique<Dopri5Integrator<16>>(problem, options);
+    default: return std::make_unique<Dopri5Integrator<0>>(problem, options);
+  }
 }
 
 }  // namespace hybridgait

@@ -62,8 +62,12 @@ std::unique_ptr<Integrator> MakeCvodeIntegrator(const Integrator::Problem& probl
                                                 JacobianFn jacobian = nullptr);
 
 // Explicit Dormand-Prince 5(4) with its continuous extension; rootfinding by the Illinois method on
-// the dense output. No Jacobian needed; for non-stiff models with cheap right-hand sides.
+// the dense output. No Jacobian needed; for non-stiff models with cheap right-hand sides. For the
+// state counts of the built-in models (2, 4, 6, 16) a variant compiled for that size is used (the
+// same arithmetic in the same order, so the same results bit for bit); any_size = true always
+// takes the general one (for checks of the fixed-size variants).
 std::unique_ptr<Integrator> MakeDopri5Integrator(const Integrator::Problem& problem,
-                                                 const SimulatorOptions& options);
+                                                 const SimulatorOptions& options,
+                                                 bool any_size = false);
 
 }  // namespace hybridgait
