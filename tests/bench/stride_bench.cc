@@ -6,14 +6,18 @@
 // difference of the final states), else the benchmark reports an error.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <vector>
 
+#include <Eigen/Dense>
 #include <benchmark/benchmark.h>
 
 #include "builtin_models.h"
 #include "hand_loops.h"
 #include "hand_models.h"
+#include "hybridgait/cycles/cycle.h"
+#include "hybridgait/sim/integrator.h"
 #include "hybridgait/sim/simulator.h"
 
 namespace {
@@ -275,10 +279,33 @@ struct QuadrupedStates {
   }
 };
 
+// The double path of the layer (Dynamics compiled as one flattened function) against the value
+// part of the Jet path (the general template, as for exact Jacobians): the same arithmetic, so
+// they agree to rounding; reported as the largest difference relative to max(1, |f|).
+double LayerPathsDifference(const hybridgait::HybridModel& m, const Eigen::VectorXd& y,
+                            const Eigen::VectorXd& z, const Eigen::VectorXd& p) {
+  const int n = static_cast<int>(y.size());
+  Eigen::VectorXd f(n), fj(n);
+  Eigen::MatrixXd jac(n, n);
+  m.FlowMap(0, y.data(), z.data(), p.data(), f.data());
+  m.FlowJacobian(0, y.data(), z.data(), p.data(), fj.data(), jac.data());
+  double worst = 0;
+  for (int i = 0; i < n; ++i) {
+    worst = std::max(worst, std::abs(f[i] - fj[i]) / std::max(1.0, std::abs(f[i])));
+  }
+  return worst;
+}
+
 void BM_QuadrupedRhsLayer(benchmark::State& state) {
   Setup& s = Quadruped();
   const QuadrupedStates st;
   double out[16];
+  double paths = 0;
+  for (size_t k = 0; k < st.y.size(); ++k) {
+    paths = std::max(paths, LayerPathsDifference(*s.model, st.y[k], st.z[k], s.p));
+  }
+  state.counters["paths_diff"] = paths;
+  if (!(paths < 1e-13)) state.SkipWithError("the layer's double and Jet paths disagree");
   size_t k = 0;
   for (auto _ : state) {
     s.model->FlowMap(0, st.y[k].data(), st.z[k].data(), s.p.data(), out);
@@ -331,6 +358,13 @@ void BM_BipedRhsLayer(benchmark::State& state) {
   Setup& s = Biped();
   const BipedStates st;
   double out[4];
+  double paths = 0;
+  for (int k = 0; k < BipedStates::kCount; ++k) {
+    paths = std::max(paths, LayerPathsDifference(*s.model, Eigen::Map<const Eigen::Vector4d>(st.y[k]),
+                                                 s.z0, s.p));
+  }
+  state.counters["paths_diff"] = paths;
+  if (!(paths < 1e-13)) state.SkipWithError("the layer's double and Jet paths disagree");
   int k = 0;
   for (auto _ : state) {
     s.model->FlowMap(0, st.y[k], nullptr, s.p.data(), out);
@@ -360,6 +394,220 @@ void BM_BipedRhsHand(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BipedRhsHand);
+
+// ---- the fixed-size Dormand-Prince against the general one ----
+// The model's flow and raw guard functions straight on the integrator (no event logic above it):
+// Advance to t = 0.5 (stopping at every root on the way, as the simulator does) with the variant
+// compiled for the model's state count and with the general one. The two are checked to return
+// the same times and states bit for bit first (same arithmetic in the same order).
+
+struct BareProblem {
+  const hybridgait::HybridModel* model;
+  const double* z;
+  const double* p;
+  static int Rhs(double t, const double* y, double* f, void* user) {
+    const auto* b = static_cast<const BareProblem*>(user);
+    b->model->FlowMap(t, y, b->z, b->p, f);
+    return 0;
+  }
+  static int Roots(double t, const double* y, double* g, void* user) {
+    const auto* b = static_cast<const BareProblem*>(user);
+    b->model->EventFunctions(t, y, b->z, b->p, g);
+    return 0;
+  }
+};
+
+// Runs to t_end; returns the number of roots met, writes every return's time and state into out
+// (if not null).
+int BareRun(hybridgait::Integrator* integrator, const Setup& s, std::vector<double>* out) {
+  const int ny = static_cast<int>(s.y0.size());
+  double y[64], t = 0;
+  integrator->SetStopTime(0.5);
+  integrator->Reset(0.0, s.y0.data());
+  int roots = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const auto outcome = integrator->Advance(0.5, &t, y);
+    if (out) {
+      out->push_back(t);
+      out->insert(out->end(), y, y + ny);
+    }
+    if (outcome != hybridgait::Integrator::Outcome::kRoot) break;
+    ++roots;
+  }
+  return roots;
+}
+
+void BM_Dopri5Bare(benchmark::State& state, Setup& (*setup)(), bool any_size) {
+  Setup& s = setup();
+  BareProblem bare{s.model.get(), s.z0.data(), s.p.data()};
+  std::vector<int> dirs(static_cast<size_t>(s.model->ne()));
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    dirs[i] = static_cast<int>(s.model->events()[i].direction);
+  }
+  hybridgait::Integrator::Problem problem;
+  problem.ny = static_cast<int>(s.y0.size());
+  problem.ng = static_cast<int>(dirs.size());
+  problem.rhs = &BareProblem::Rhs;
+  problem.roots = &BareProblem::Roots;
+  problem.directions = dirs.data();
+  problem.user = &bare;
+  hybridgait::SimulatorOptions o;
+  o.rtol = kRtol;
+  o.atol = kAtol;
+  const auto fixed = hybridgait::MakeDopri5Integrator(problem, o, false);
+  const auto general = hybridgait::MakeDopri5Integrator(problem, o, true);
+  std::vector<double> a, b;
+  BareRun(fixed.get(), s, &a);
+  BareRun(general.get(), s, &b);
+  if (a.size() != b.size() || std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) != 0) {
+    state.SkipWithError("the fixed-size Dormand-Prince differs from the general one");
+    return;
+  }
+  hybridgait::Integrator& used = any_size ? *general : *fixed;
+  int roots = 0;
+  for (auto _ : state) {
+    roots = BareRun(&used, s, nullptr);
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(any_size ? "general" : "fixed size");
+  state.counters["roots"] = roots;
+  state.counters["returns"] = static_cast<double>(a.size() / (s.y0.size() + 1));
+}
+BENCHMARK_CAPTURE(BM_Dopri5Bare, walker_fixed, Walker, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Dopri5Bare, walker_general, Walker, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Dopri5Bare, biped_fixed, Biped, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Dopri5Bare, biped_general, Biped, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Dopri5Bare, quadruped_fixed, Quadruped, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Dopri5Bare, quadruped_general, Quadruped, true)->Unit(benchmark::kMicrosecond);
+
+// ---- cycle search and Floquet multipliers of the passive biped ----
+// find-cycle (Ceres Levenberg-Marquardt on the stride map, central-difference Jacobian, then the
+// Floquet multipliers: exact from CVODES sensitivities, or central differences) with dopri5,
+// against a hand-written Newton loop on the hand-written Dormand-Prince and closed-form RHS:
+// residual P(x) - x, Jacobian by central differences (h = 1e-6 max(1, |x_i|), as find-cycle's
+// default), Newton steps until max |r_i| <= 1e-10 max(1, |x_i|) (find-cycle's test), then the
+// multipliers from a central-difference Jacobian at the cycle. Both start from the default state
+// shifted by 1e-3 in every coordinate, and are checked to reach the same cycle and multipliers.
+
+Eigen::Vector4d BipedGuess() {
+  Eigen::Vector4d y = Biped().y0;
+  for (int i = 0; i < 4; ++i) y[i] += 1e-3;
+  return y;
+}
+
+struct HandNewtonResult {
+  Eigen::Vector4d cycle;
+  double max_abs_multiplier = 0;
+  int iterations = 0;
+  long strides = 0;
+  bool ok = false;
+};
+
+HandNewtonResult HandNewton(HandDopri5<BipedProblem>* loop, const Eigen::Vector4d& guess) {
+  HandNewtonResult r;
+  LoopCounters c;
+  const auto stride = [&](const Eigen::Vector4d& x, Eigen::Vector4d* out) {
+    double t = 0;
+    ++r.strides;
+    return loop->Stride(x.data(), kTMax, out->data(), &t, &c);
+  };
+  const auto jacobian = [&](const Eigen::Vector4d& x, Eigen::Matrix4d* dp) {
+    for (int j = 0; j < 4; ++j) {
+      const double h = 1e-6 * std::max(1.0, std::abs(x[j]));
+      Eigen::Vector4d xp = x, xm = x, fp, fm;
+      xp[j] += h;
+      xm[j] -= h;
+      if (!stride(xp, &fp) || !stride(xm, &fm)) return false;
+      dp->col(j) = (fp - fm) / (2 * h);
+    }
+    return true;
+  };
+  Eigen::Vector4d x = guess, px;
+  Eigen::Matrix4d dp;
+  for (r.iterations = 0; r.iterations < 50; ++r.iterations) {
+    if (!stride(x, &px)) return r;
+    const Eigen::Vector4d res = px - x;
+    bool converged = true;
+    for (int i = 0; i < 4; ++i) converged = converged && std::abs(res[i]) <= 1e-10 * std::max(1.0, std::abs(x[i]));
+    if (converged) break;
+    if (!jacobian(x, &dp)) return r;
+    x -= (dp - Eigen::Matrix4d::Identity()).partialPivLu().solve(res);
+  }
+  if (!jacobian(x, &dp)) return r;
+  r.cycle = x;
+  r.max_abs_multiplier = dp.eigenvalues().cwiseAbs().maxCoeff();
+  r.ok = r.iterations < 50;
+  return r;
+}
+
+hybridgait::CycleOptions BipedCycleOptions(hybridgait::FloquetMethod floquet) {
+  hybridgait::CycleOptions o;
+  o.stride_map.simulator.method = IntegratorMethod::kDopri5;
+  o.stride_map.simulator.rtol = kRtol;
+  o.stride_map.simulator.atol = kAtol;
+  o.floquet.method = floquet;
+  return o;
+}
+
+void BM_BipedFindCycle(benchmark::State& state) {
+  Setup& s = Biped();
+  hybridgait::CycleFinder finder(*s.model,
+                                 BipedCycleOptions(static_cast<hybridgait::FloquetMethod>(state.range(0))));
+  const Eigen::VectorXd guess = BipedGuess();
+  hybridgait::CycleResult c;
+  for (auto _ : state) {
+    c = finder.Find(guess, s.z0, s.p);
+    benchmark::DoNotOptimize(c.state.data());
+  }
+  if (!c.converged() || !c.floquet.ok()) {
+    state.SkipWithError(c.message.c_str());
+    return;
+  }
+  state.SetLabel(ToString(c.floquet.method));
+  state.counters["strides"] = static_cast<double>(c.strides_simulated);
+  state.counters["floquet_strides"] = static_cast<double>(c.floquet.strides_simulated);
+  state.counters["iterations"] = c.iterations;
+  state.counters["max_abs"] = c.floquet.max_abs;
+}
+
+void BM_BipedHandNewton(benchmark::State& state) {
+  Setup& s = Biped();
+  BipedProblem problem(*s.model, s.p.data());
+  HandDopri5<BipedProblem> loop(&problem, kRtol, kAtol);
+  // Same cycle and multipliers as find-cycle's (checked against both of its Floquet methods).
+  const HandNewtonResult ref = HandNewton(&loop, BipedGuess());
+  double dx = 0, dmu = 0;
+  for (auto m : {hybridgait::FloquetMethod::kFiniteDifference, hybridgait::FloquetMethod::kExact}) {
+    hybridgait::CycleFinder finder(*s.model, BipedCycleOptions(m));
+    const hybridgait::CycleResult c = finder.Find(BipedGuess(), s.z0, s.p);
+    if (!ref.ok || !c.converged() || !c.floquet.ok()) {
+      state.SkipWithError("the hand-written Newton loop or find-cycle did not converge");
+      return;
+    }
+    dx = std::max(dx, (c.state - Eigen::VectorXd(ref.cycle)).cwiseAbs().maxCoeff());
+    dmu = std::max(dmu, std::abs(c.floquet.max_abs - ref.max_abs_multiplier));
+  }
+  state.counters["dx"] = dx;
+  state.counters["dmu"] = dmu;
+  if (!(dx < 1e-8) || !(dmu < 1e-5)) {
+    state.SkipWithError("the hand-written Newton loop disagrees with find-cycle");
+    return;
+  }
+  HandNewtonResult r;
+  for (auto _ : state) {
+    r = HandNewton(&loop, BipedGuess());
+    benchmark::DoNotOptimize(r.cycle.data());
+  }
+  state.counters["strides"] = static_cast<double>(r.strides);
+  state.counters["iterations"] = r.iterations;
+  state.counters["max_abs"] = r.max_abs_multiplier;
+}
+
+BENCHMARK(BM_BipedFindCycle)
+    ->Arg(static_cast<int>(hybridgait::FloquetMethod::kExact))
+    ->Arg(static_cast<int>(hybridgait::FloquetMethod::kFiniteDifference))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BipedHandNewton)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
