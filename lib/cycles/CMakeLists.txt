@@ -1,5 +1,5 @@
 hybridgait_add_layer(cycles
-  SOURCES src/cycle.cc src/floquet.cc src/stride_derivatives.cc src/stride_jacobian.cc
+  SOURCES src/cycle.cc src/cycle_options.cc src/floquet.cc src/stride_derivatives.cc src/stride_jacobian.cc
   PUBLIC_DEPENDS hybridgait::poincare Ceres::ceres
   PRIVATE_DEPENDS SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
                   SUNDIALS::sunlinsoldense SUNDIALS::sunnonlinsolnewton)

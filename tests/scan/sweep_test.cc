@@ -63,6 +63,7 @@ TEST(Sweep, OneParameterAgreesPointByPointWithContinuation) {
                               m->DefaultParameters(), so);
   ASSERT_EQ(r.points.size(), branch.branch.points.size());
   EXPECT_EQ(r.output_names.front(), "stride_time");
+  EXPECT_EQ(r.output_names, branch.branch.output_names);  // the model's stride outputs, in order
   for (size_t k = 0; k < r.points.size(); ++k) {
     const SweepPoint& s = r.points[k];
     const BranchPoint& c = branch.branch.points[k];
@@ -72,7 +73,7 @@ TEST(Sweep, OneParameterAgreesPointByPointWithContinuation) {
     EXPECT_EQ(s.start, k == 0 ? SweepStart::kGuess : SweepStart::kNeighbour);
     // Both solve P(x) = x to ~1e-9 with a contraction: the states agree to ~1e-8.
     for (int i = 0; i < m->ny(); ++i) EXPECT_NEAR(s.state[i], c.data.state[i], 1e-7) << i;
-    EXPECT_NEAR(s.outputs[0], c.data.stride_time, 1e-7);
+    EXPECT_NEAR(s.outputs[0], c.data.outputs[0], 1e-7);  // stride_time
     // Multipliers: Floquet by differences of the stride map against the continuation's Jacobian.
     ASSERT_TRUE(c.has_multipliers);
     EXPECT_NEAR(s.max_abs_multiplier, c.MaxAbsMultiplier(), 1e-5);

@@ -1,0 +1,187 @@
+// Internal to the cycles layer: the periodic-orbit residual of the stride map as a Ceres cost
+// function (StrideCost, with its own Jacobian from central differences or exact sensitivities), and
+// the iteration callback that stops Ceres once the accepted point is a cycle (StopWhenConverged).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ceres/ceres.h>
+#include <Eigen/Dense>
+
+#include "hybridgait/core/errors.h"
+#include "hybridgait/cycles/cycle.h"
+#include "hybridgait/cycles/stride_jacobian.h"
+
+namespace hybridgait::cycles_internal {
+
+inline double MaxAbs(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+
+// max_i |r_i| / max(1, |ref_i|): the residual measured against residual_tolerance.
+inline double ScaledResidual(const Eigen::VectorXd& r, const Eigen::VectorXd& ref) {
+  double worst = 0;
+  for (int i = 0; i < r.size(); ++i) worst = std::max(worst, std::abs(r[i]) / std::max(1.0, std::abs(ref[i])));
+  return worst;
+}
+
+// The residual r(x) = [P(y0)_periodic - y0_periodic; extra equations] as a Ceres cost function
+// that computes its own Jacobian (central differences of the stride map, or exact sensitivities).
+class StrideCost final : public ceres::CostFunction {
+ public:
+  StrideCost(StrideMap& map, const CycleOptions& options, const Eigen::VectorXd& y_base,
+             const Eigen::VectorXd& z, const Eigen::VectorXd& p_base)
+      : map_(map), options_(options), y_base_(y_base), z_(z), p_base_(p_base) {
+    n_ = map_.num_unknowns();
+    m_ = static_cast<int>(map_.periodic_states().size() + options_.extra_equations.size());
+    set_num_residuals(m_);
+    mutable_parameter_block_sizes()->push_back(n_);
+    for (const ExtraEquation& e : options_.extra_equations) {
+      outputs_.push_back(map_.model().OutputIndex(e.output));
+    }
+    jac_ = std::make_unique<StrideJacobian>(map_, options_.jacobian == CycleJacobian::kExact,
+                                            options_.jacobian_relative_step);
+  }
+
+  // Residual at x, cached by value of x: Ceres evaluates a candidate, then (if it accepts it) the
+  // same point again with its Jacobian.
+  bool Residual(const Eigen::VectorXd& x, Eigen::VectorXd* r, StrideResult* stride) {
+    if (have_cache_ && x == cache_x_) {
+      *r = cache_r_;
+      if (stride != &cache_stride_) *stride = cache_stride_;
+      return cache_ok_;
+    }
+    const bool ok = Compute(x, r, stride);
+    cache_x_ = x;
+    cache_r_ = *r;
+    cache_ref_ = ref_;
+    cache_ok_ = ok;
+    if (stride != &cache_stride_) cache_stride_ = *stride;
+    have_cache_ = true;
+    return ok;
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    return const_cast<StrideCost*>(this)->EvaluateImpl(parameters[0], residuals,
+                                                        jacobians ? jacobians[0] : nullptr);
+  }
+
+  const Eigen::MatrixXd& last_jacobian() const { return jacobian_; }
+  bool have_jacobian() const { return have_jacobian_; }
+  bool converged_at_last_jacobian() const { return converged_; }
+  // max |r_i| / max(1, |ref_i|) at the last point passed to Residual().
+  double scaled_residual() const { return ScaledResidual(cache_r_, cache_ref_); }
+  bool any_failure() const { return failures_ > 0; }
+  const std::string& last_failure() const { return last_failure_; }
+
+ private:
+  bool EvaluateImpl(const double* xp, double* residuals, double* jac) {
+    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(xp, n_);
+    Eigen::VectorXd r(m_);
+    if (!Residual(x, &r, &cache_stride_)) return false;
+    Eigen::Map<Eigen::VectorXd>(residuals, m_) = r;
+    if (!jac) return true;
+    converged_ = ScaledResidual(r, cache_ref_) <= options_.residual_tolerance;
+    // Already a cycle: the iteration callback stops Ceres right after this evaluation, so no
+    // further step is taken from this Jacobian; reuse the last one rather than spend 2n strides.
+    if (!(converged_ && have_jacobian_)) {
+      Eigen::MatrixXd j(m_, n_);
+      const StrideResult center = cache_stride_;
+      if (!Jacobian(x, center, &j)) return false;
+      jacobian_ = j;
+      have_jacobian_ = true;
+    }
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jac, m_,
+                                                                                       n_) =
+        jacobian_;
+    return true;
+  }
+
+  bool Compute(const Eigen::VectorXd& x, Eigen::VectorXd* r, StrideResult* stride) {
+    Eigen::VectorXd y0, p;
+    map_.Unpack(x, y_base_, z_, p_base_, &y0, &p);
+    if (!y0.allFinite()) {
+      Fail("completing the section gave a non-finite state");
+      return false;
+    }
+    map_.Apply(y0, z_, p, stride);
+    if (!stride->ok()) {
+      Fail(stride->message);
+      return false;
+    }
+    int k = 0;
+    ref_.resize(m_);
+    for (int i : map_.periodic_states()) {
+      ref_[k] = stride->y_start[i];
+      (*r)[k++] = stride->y_end[i] - stride->y_start[i];
+    }
+    for (size_t e = 0; e < outputs_.size(); ++e) {
+      ref_[k] = options_.extra_equations[e].target;
+      (*r)[k++] = stride->outputs[outputs_[e]] - options_.extra_equations[e].target;
+    }
+    if (!r->allFinite()) {
+      Fail("the residual is not finite");
+      return false;
+    }
+    return true;
+  }
+
+  void Fail(const std::string& why) {
+    ++failures_;
+    last_failure_ = why;
+  }
+
+  // Rows: periodic states (d y_end - d y_start), then the extra equations' outputs; columns: the
+  // free states, then the free parameters (StrideJacobian: exact or central differences).
+  bool Jacobian(const Eigen::VectorXd& x, const StrideResult& center, Eigen::MatrixXd* j) {
+    Eigen::VectorXd y_in = y_base_, p = p_base_;
+    const std::vector<int>& fs = map_.free_states();
+    const std::vector<int>& fp = map_.free_parameters();
+    int c = 0;
+    for (int i : fs) y_in[i] = x[c++];
+    for (int i : fp) p[i] = x[c++];
+    StrideJacobianResult d;
+    jac_->Compute(y_in, z_, p, center, fs, fp, &d);
+    if (!d.ok) {
+      Fail(d.message);
+      return false;
+    }
+    int k = 0;
+    for (int i : map_.periodic_states()) j->row(k++) = d.dyend.row(i) - d.dystart.row(i);
+    for (int o : outputs_) j->row(k++) = d.doutputs.row(o);
+    return true;
+  }
+
+  StrideMap& map_;
+  const CycleOptions& options_;
+  Eigen::VectorXd y_base_, z_, p_base_;
+  int n_ = 0, m_ = 0;
+  std::vector<int> outputs_;  // output index of each extra equation
+  std::unique_ptr<StrideJacobian> jac_;
+  bool have_cache_ = false, cache_ok_ = false;
+  Eigen::VectorXd cache_x_, cache_r_, cache_ref_, ref_;
+  StrideResult cache_stride_;
+  Eigen::MatrixXd jacobian_;
+  bool have_jacobian_ = false;
+  bool converged_ = false;
+  long failures_ = 0;
+  std::string last_failure_;
+};
+
+// Stops Ceres as soon as the accepted point is a cycle to the requested tolerance.
+class StopWhenConverged final : public ceres::IterationCallback {
+ public:
+  explicit StopWhenConverged(const StrideCost& cost) : cost_(cost) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& /*summary*/) override {
+    return cost_.converged_at_last_jacobian() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                                              : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const StrideCost& cost_;
+};
+
+}  // namespace hybridgait::cycles_internal
