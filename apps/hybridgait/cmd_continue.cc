@@ -67,7 +67,7 @@ void PrintTable(const HybridModel& m, const BranchDocument& doc) {
   const ContinuationCounters& c = doc.counters;
   std::cout << "counters: points " << c.points << ", steps_rejected " << c.steps_rejected
             << ", corrector_iterations " << c.corrector_iterations << ", jacobians "
-            << c.jacobian_evaluations << ", strides " << c.strides << "\n";
+            << c.jacobian_evaluations << ", strides " << c.problem_work << "\n";
   std::cout << "message: " << doc.message << "\n";
 }
 

@@ -57,7 +57,7 @@ void BM_SimplestWalkerBranch(benchmark::State& state) {
       return;
     }
     points += r.counters.points;
-    strides += r.counters.strides;
+    strides += r.counters.problem_work;
     iterations += r.counters.corrector_iterations;
   }
   Report(state, points, strides, iterations);
@@ -81,7 +81,7 @@ void BM_RimlessWheelBranch(benchmark::State& state) {
       return;
     }
     points += r.counters.points;
-    strides += r.counters.strides;
+    strides += r.counters.problem_work;
     iterations += r.counters.corrector_iterations;
   }
   Report(state, points, strides, iterations);
@@ -115,7 +115,7 @@ void BM_PassiveBipedBranch(benchmark::State& state) {
       return;
     }
     points += r.counters.points;
-    strides += r.counters.strides;
+    strides += r.counters.problem_work;
     iterations += r.counters.corrector_iterations;
   }
   Report(state, points, strides, iterations);

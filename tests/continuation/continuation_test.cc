@@ -92,7 +92,7 @@ TEST(Continuation, PassesTheBratuFoldWithFiniteDifferences) {
   const ContinuationResult r = Continue(problem, Eigen::VectorXd::Constant(1, 0.5), 0.3,
                                         BratuOptions());
   ExpectBratuBranch(r);
-  EXPECT_EQ(r.counters.strides, -1);
+  EXPECT_EQ(r.counters.problem_work, -1);
   EXPECT_GT(r.counters.residual_evaluations, r.counters.points);
 }
 
@@ -343,7 +343,7 @@ TEST(ContinuationOptions, IsValidNamesTheOption) {
   o.step_shrink = 0.5;
   o.max_points = 1;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_THAT(why, HasSubstr("max_points = 1 is invalid; valid: >= 2"));
+  EXPECT_THAT(why, HasSubstr("max_points = 1 is invalid: must be an integer from 2 to 1000000"));
 }
 
 TEST(Continuation, ContinueRejectsBadArguments) {

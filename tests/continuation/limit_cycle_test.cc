@@ -80,7 +80,7 @@ TEST(LimitCycleContinuation, RimlessWheelFollowsTheClosedFormAcrossSlope) {
   }
   EXPECT_EQ(r.branch.points.back().parameter, 0.3);
   EXPECT_TRUE(r.branch.bifurcations.empty());
-  EXPECT_GT(r.counters.strides, 0);
+  EXPECT_GT(r.counters.problem_work, 0);
 }
 
 TEST(LimitCycleContinuation, RimlessWheelLosesTheBranchWhereItStopsRolling) {
@@ -198,7 +198,7 @@ TEST_F(SimplestWalkerBranch, EveryPointIsAPeriodicGaitWithItsStrideTimeAndSpeed)
     EXPECT_GT(stride_time, 3.8);  // the long-period gait: about 3.8..3.9
     EXPECT_LT(stride_time, 4.0);
   }
-  EXPECT_GT(up_->counters.strides, 0);
+  EXPECT_GT(up_->counters.problem_work, 0);
 }
 
 TEST_F(SimplestWalkerBranch, MultipliersAgreeWithExactFloquetMultipliers) {

@@ -40,7 +40,7 @@ class Session {
  public:
   Session(ContinuationProblem& problem, const ContinuationOptions& options,
           const ContinuationCallback& callback)
-      : problem_(problem), strides0_(problem.strides()) {
+      : problem_(problem), work0_(problem.WorkCount()) {
     std::string why;
     if (!options.IsValid(&why)) throw InvalidArgument(why);
     r_.options = options;
@@ -80,13 +80,13 @@ class Session {
 
   // The result, with the strides this run simulated.
   ContinuationResult Finish() {
-    if (strides0_ >= 0) r_.counters.strides = problem_.strides() - strides0_;
+    if (work0_ >= 0) r_.counters.problem_work = problem_.WorkCount() - work0_;
     return std::move(r_);
   }
 
  private:
   ContinuationProblem& problem_;
-  long strides0_;
+  long work0_;
   ContinuationResult r_;
   std::unique_ptr<Engine> engine_;
   std::unique_ptr<Tracer> tracer_;

@@ -6,6 +6,7 @@
 
 #include "hybridgait/continuation/continuation.h"
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/option_schema.h"
 
 namespace hybridgait {
 
@@ -110,7 +111,7 @@ bool ContinuationOptions::IsValid(std::string* why) const {
   if (!(parameter_weight > 0) || !std::isfinite(parameter_weight)) {
     return Violated(why, "parameter_weight", parameter_weight, "finite and > 0");
   }
-  if (max_points < 2) return Violated(why, "max_points", max_points, ">= 2");
+  if (!ValidOption(option::kMaxPoints, max_points, why)) return false;
   if (max_corrector_iterations < 1) {
     return Violated(why, "max_corrector_iterations", max_corrector_iterations, ">= 1");
   }

@@ -94,7 +94,7 @@ std::vector<std::string> LimitCycleProblem::OutputNames() const {
   return names;
 }
 
-long LimitCycleProblem::strides() const { return map_->strides_simulated(); }
+long LimitCycleProblem::WorkCount() const { return map_->strides_simulated(); }
 
 double LimitCycleProblem::BaseParameterValue() const { return p_(param_); }
 
@@ -183,7 +183,7 @@ EvalStatus LimitCycleProblem::Multipliers(const Eigen::VectorXd& x, double lambd
   } catch (const InvalidArgument&) {
     return EvalStatus::kFailed;
   }
-  // (ComputeFloquet's strides go through the map, so strides() counts them.)
+  // (ComputeFloquet's strides go through the map, so WorkCount() counts them.)
   if (!f.ok()) return EvalStatus::kFailed;
   const std::vector<std::complex<double>> mu = f.NonTrivial();
   multipliers->resize(static_cast<Eigen::Index>(mu.size()));

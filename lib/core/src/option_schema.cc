@@ -75,4 +75,13 @@ double CheckOption(const OptionSpec& spec, double x, const std::string& text,
   return x;
 }
 
+bool ValidOption(const OptionSpec& spec, double x, std::string* why) {
+  if (spec.Accepts(x)) return true;
+  if (why != nullptr) {
+    *why = std::string(spec.key) + " = " + NumberForMessage(x) + " is invalid: " +
+           spec.RangeText() + "; " + spec.Fix();
+  }
+  return false;
+}
+
 }  // namespace hybridgait

@@ -46,35 +46,30 @@ const char* ToString(CycleStatus s) {
 }
 
 bool CycleOptions::IsValid(std::string* why) const {
-  std::string reason;
+  const auto fail = [why](const std::string& reason) {
+    if (why != nullptr) *why = reason;
+    return false;
+  };
   std::string sub;
-  if (!stride_map.IsValid(&sub)) {
-    reason = "stride_map: " + sub;
-  } else if (!floquet.IsValid(&sub)) {
-    reason = "floquet: " + sub;
-  } else if (!(jacobian_relative_step > 0 && jacobian_relative_step <= 1e-2)) {
-    reason = "jacobian_relative_step = " + NumberForMessage(jacobian_relative_step, 3) +
-             " is out of range (0, 1e-2]; 1e-6 is best at rtol 1e-10";
-  } else if (!option::kMaxIterations.Accepts(max_iterations)) {
-    reason = "max_iterations = " + std::to_string(max_iterations) + " " +
-             option::kMaxIterations.RangeText();
-  } else if (!(residual_tolerance > 0 && std::isfinite(residual_tolerance))) {
-    reason = "residual_tolerance = " + NumberForMessage(residual_tolerance, 3) +
-             " must be finite and > 0 (e.g. 1e-9 at rtol 1e-10)";
-  } else if (!(singular_tolerance >= 0 && singular_tolerance < 1)) {
-    reason = "singular_tolerance = " + NumberForMessage(singular_tolerance, 3) +
-             " is out of range [0, 1)";
-  } else {
-    for (const ExtraEquation& e : extra_equations) {
-      if (!std::isfinite(e.target)) {
-        reason = "extra equation " + e.output + " has a non-finite target; give a finite value";
-        break;
-      }
-    }
-    if (reason.empty()) return true;
+  if (!stride_map.IsValid(&sub)) return fail("stride_map: " + sub);
+  if (!floquet.IsValid(&sub)) return fail("floquet: " + sub);
+  if (!(jacobian_relative_step > 0 && jacobian_relative_step <= 1e-2)) {
+    return fail("jacobian_relative_step = " + NumberForMessage(jacobian_relative_step, 3) +
+                " is out of range (0, 1e-2]; 1e-6 is best at rtol 1e-10");
   }
-  if (why) *why = reason;
-  return false;
+  // The ranges of find-cycle's options (hybridgait/core/option_schema.h).
+  if (!ValidOption(option::kMaxIterations, max_iterations, why)) return false;
+  if (!ValidOption(option::kResidualTolerance, residual_tolerance, why)) return false;
+  if (!(singular_tolerance >= 0 && singular_tolerance < 1)) {
+    return fail("singular_tolerance = " + NumberForMessage(singular_tolerance, 3) +
+                " is out of range [0, 1)");
+  }
+  for (const ExtraEquation& e : extra_equations) {
+    if (!std::isfinite(e.target)) {
+      return fail("extra equation " + e.output + " has a non-finite target; give a finite value");
+    }
+  }
+  return true;
 }
 
 }  // namespace hybridgait

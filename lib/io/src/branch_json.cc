@@ -21,7 +21,7 @@ void to_json(Json& j, const ContinuationCounters& c) {
        {"residual_evaluations", c.residual_evaluations},
        {"jacobian_evaluations", c.jacobian_evaluations},
        {"location_corrections", c.location_corrections},
-       {"strides", c.strides}};
+       {"strides", c.problem_work}};
 }
 
 // Counters are informative: a missing or non-integer one reads as its default.
@@ -35,7 +35,7 @@ void from_json(const Json& j, ContinuationCounters& c) {
   c.residual_evaluations = get("residual_evaluations", 0);
   c.jacobian_evaluations = get("jacobian_evaluations", 0);
   c.location_corrections = get("location_corrections", 0);
-  c.strides = get("strides", -1);
+  c.problem_work = get("strides", -1);
 }
 
 void to_json(Json& j, BifurcationType t) { j = ToString(t); }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/option_schema.h"
 
 namespace hybridgait {
 
@@ -12,10 +13,7 @@ bool StrideMapOptions::IsValid(std::string* why) const {
   std::string reason;
   if (!simulator.IsValid(&reason)) {
     reason = "simulator: " + reason;
-  } else if (strides < 1 || strides > 1000) {
-    reason = "strides = " + std::to_string(strides) +
-             " is out of range; give 1..1000 strides per application of the map";
-  } else {
+  } else if (ValidOption(option::kCycleStrides, strides, &reason)) {
     return true;
   }
   if (why) *why = reason;

@@ -2,6 +2,7 @@
 #include <string>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/sim/simulator.h"
 
 namespace hybridgait {
@@ -49,23 +50,15 @@ bool Fail(std::string* why, const std::string& message) {
 }  // namespace
 
 bool SimulatorOptions::IsValid(std::string* why) const {
-  if (!(std::isfinite(rtol) && rtol > 0 && rtol < 1)) {
-    return Fail(why, "rtol = " + NumberForMessage(rtol) + " is invalid; it must lie in (0, 1), e.g. 1e-10");
-  }
-  if (!(std::isfinite(atol) && atol > 0)) {
-    return Fail(why, "atol = " + NumberForMessage(atol) + " is invalid; it must be positive, e.g. 1e-12");
-  }
+  // The ranges users give on the command line and in studies (hybridgait/core/option_schema.h).
+  if (!ValidOption(option::kRtol, rtol, why)) return false;
+  if (!ValidOption(option::kAtol, atol, why)) return false;
   if (!(std::isfinite(max_step) && max_step >= 0)) {
     return Fail(why, "max_step = " + NumberForMessage(max_step) + " is invalid; use 0 for no limit or a "
                      "positive step");
   }
-  if (!(std::isfinite(t_max) && t_max > 0)) {
-    return Fail(why, "t_max = " + NumberForMessage(t_max) + " is invalid; it must be positive (the longest "
-                     "stride in model time)");
-  }
-  if (max_events < 1) {
-    return Fail(why, "max_events = " + std::to_string(max_events) + " is invalid; it must be >= 1");
-  }
+  if (!ValidOption(option::kTMax, t_max, why)) return false;
+  if (!ValidOption(option::kMaxEvents, max_events, why)) return false;
   if (max_steps < 1) {
     return Fail(why, "max_steps = " + std::to_string(max_steps) + " is invalid; it must be >= 1");
   }

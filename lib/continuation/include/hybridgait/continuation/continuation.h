@@ -155,7 +155,8 @@ struct ContinuationCounters {
   long residual_evaluations = 0;   // F evaluations (including finite differences)
   long jacobian_evaluations = 0;   // Jacobians (exact or finite differences)
   long location_corrections = 0;   // corrections made while locating bifurcations
-  long strides = -1;               // strides simulated (-1: the problem is not a stride map)
+  long problem_work = -1;          // the problem's WorkCount() over this run (a limit-cycle
+                                   // problem: strides simulated; JSON key "strides"); -1: none
 };
 
 struct ContinuationResult {

@@ -94,7 +94,7 @@ class LimitCycleProblem : public ContinuationProblem {
   // stride fails).
   EvalStatus Describe(const Eigen::VectorXd& x, double lambda, PointData* data) override;
   // Strides simulated (residuals, Jacobians, Floquet, descriptions).
-  long strides() const override;
+  long WorkCount() const override;  // strides simulated
 
   // x for a full section state (its free states).
   Eigen::VectorXd FreeCoordinates(const Eigen::VectorXd& state) const;

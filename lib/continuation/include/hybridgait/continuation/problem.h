@@ -78,8 +78,9 @@ class ContinuationProblem {
   // Fills *data at a solution. Default: state = x, outputs NaN.
   virtual EvalStatus Describe(const Eigen::VectorXd& x, double lambda, PointData* data);
 
-  // Strides simulated so far by this problem (a work counter), or -1 if F is not a stride map.
-  virtual long strides() const { return -1; }
+  // The problem's own count of the work done so far (a limit-cycle problem counts the strides it
+  // simulated), reported in ContinuationCounters::problem_work; -1 if the problem keeps none.
+  virtual long WorkCount() const { return -1; }
 };
 
 // A fixed point x = P(x; lambda) of a map P: R^n -> R^n. F = P(x) - x, and the multipliers are the

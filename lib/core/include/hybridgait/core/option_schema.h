@@ -50,6 +50,11 @@ struct OptionSpec {
 double CheckOption(const OptionSpec& spec, double x, const std::string& text,
                    const std::string& where);
 
+// For the library's IsValid: true if spec.Accepts(x); otherwise writes "KEY = X is invalid: RANGE;
+// FIX" to *why (when why is not null) and returns false. The library checks the same range as the
+// command line and the study reader, from the same declaration.
+bool ValidOption(const OptionSpec& spec, double x, std::string* why);
+
 namespace option {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
