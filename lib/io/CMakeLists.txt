@@ -35,3 +35,6 @@ hybridgait_add_layer(io
   SOURCES ${_io_sources}
   PUBLIC_DEPENDS ${_io_layers} nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus)
+if(HYBRIDGAIT_UNITY_BUILD)
+  set_target_properties(hybridgait_io PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 9)
+endif()

@@ -46,9 +46,6 @@ namespace {
 
 // Json is ordered (io/json.h), so states keep their layout order in the file and after reading it
 // back.
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-Json Number(double v) { return JsonNumber(v); }
 
 Json Multipliers(const Eigen::VectorXcd& mu) {
   Json a = Json::array();
@@ -56,27 +53,19 @@ Json Multipliers(const Eigen::VectorXcd& mu) {
   return a;
 }
 
-Json Named(const std::vector<std::string>& names, const Eigen::VectorXd& v) {
-  Json o = Json::object();
-  for (size_t i = 0; i < names.size() && static_cast<Eigen::Index>(i) < v.size(); ++i) {
-    o[names[i]] = Number(v(static_cast<Eigen::Index>(i)));
-  }
-  return o;
-}
-
 Json Vector(const Eigen::VectorXd& v) {
   Json a = Json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(Number(v(i)));
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(JsonNumber(v(i)));
   return a;
 }
 
 // "outputs": {name: value} in the branch's output order, then "stride_time" and "speed" as keys
 // of their own (null where the branch has no such output), as the find-cycle document has them.
 void AddOutputs(const Branch& b, const PointData& d, Json* q) {
-  (*q)["outputs"] = Named(b.output_names, d.outputs);
+  (*q)["outputs"] = NamedNumbers(b.output_names, d.outputs);
   for (const char* key : {"stride_time", "speed"}) {
     const int i = b.OutputIndex(key);
-    (*q)[key] = i >= 0 && i < d.outputs.size() ? Number(d.outputs(i)) : Json(nullptr);
+    (*q)[key] = i >= 0 && i < d.outputs.size() ? JsonNumber(d.outputs(i)) : Json(nullptr);
   }
 }
 
@@ -150,7 +139,7 @@ Json BranchToJsonDocument(const BranchDocument& doc) {
   j["status"] = doc.status;
   j["message"] = doc.message;
   Json params = Json::object();
-  for (const auto& [name, value] : doc.parameters) params[name] = Number(value);
+  for (const auto& [name, value] : doc.parameters) params[name] = JsonNumber(value);
   j["parameters"] = params;
   j["unknowns"] = b.unknown_names;
   j["outputs"] = b.output_names;
@@ -159,11 +148,11 @@ Json BranchToJsonDocument(const BranchDocument& doc) {
   for (const BranchPoint& p : b.points) {
     Json q;
     q["value"] = p.parameter;
-    q["state"] = Named(b.state_names, p.data.state);
-    q["unknowns"] = Named(b.unknown_names, p.x);
+    q["state"] = NamedNumbers(b.state_names, p.data.state);
+    q["unknowns"] = NamedNumbers(b.unknown_names, p.x);
     AddOutputs(b, p.data, &q);
     q["multipliers"] = Multipliers(p.multipliers);
-    q["max_abs_multiplier"] = Number(p.MaxAbsMultiplier());
+    q["max_abs_multiplier"] = JsonNumber(p.MaxAbsMultiplier());
     q["stable"] = p.has_multipliers ? Json(p.stable) : Json(nullptr);
     q["arclength"] = p.arclength;
     q["step"] = p.step;
@@ -183,8 +172,8 @@ Json BranchToJsonDocument(const BranchDocument& doc) {
     q["value_low"] = f.parameter_low;
     q["value_high"] = f.parameter_high;
     q["arclength"] = f.arclength;
-    q["unknowns"] = Named(b.unknown_names, f.x);
-    q["state"] = Named(b.state_names, f.data.state);
+    q["unknowns"] = NamedNumbers(b.unknown_names, f.x);
+    q["state"] = NamedNumbers(b.state_names, f.data.state);
     AddOutputs(b, f.data, &q);
     q["multipliers"] = Multipliers(f.multipliers);
     bifs.push_back(std::move(q));

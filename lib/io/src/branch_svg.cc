@@ -8,13 +8,13 @@
 #include "hybridgait/core/errors.h"
 #include "hybridgait/io/atomic_file.h"
 #include "hybridgait/io/branch_output.h"
+#include "hybridgait/io/json.h"
 #include "hybridgait/io/plot.h"
 
 namespace hybridgait {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 }  // namespace
 

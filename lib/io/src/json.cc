@@ -22,6 +22,16 @@ Json NamedValues(const Layout& layout, const Eigen::Ref<const Eigen::VectorXd>& 
   return out;
 }
 
+Json NamedNumbers(const std::vector<std::string>& names,
+                  const Eigen::Ref<const Eigen::VectorXd>& values) {
+  Json out = Json::object();
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    out[names[i]] = k < values.size() ? JsonNumber(values[k]) : Json(nullptr);
+  }
+  return out;
+}
+
 bool AllFinite(const Eigen::Ref<const Eigen::VectorXd>& values) {
   for (Eigen::Index i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) return false;

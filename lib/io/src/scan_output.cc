@@ -14,15 +14,6 @@
 namespace hybridgait {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-Json Named(const std::vector<std::string>& names, const Eigen::VectorXd& v) {
-  Json j = Json::object();
-  for (size_t i = 0; i < names.size(); ++i) {
-    j[names[i]] = static_cast<Eigen::Index>(i) < v.size() ? JsonNumber(v[static_cast<Eigen::Index>(i)]) : Json(nullptr);
-  }
-  return j;
-}
 
 // Field access for records read back: a clear message naming the field.
 const Json& Field(const Json& j, const char* key) {
@@ -101,9 +92,9 @@ Json SweepPointToJson(const SweepResult& r, long k) {
   Json mu = Json::array();
   for (const auto& m : p.multipliers) mu.push_back(Json::array({JsonNumber(m.real()), JsonNumber(m.imag())}));
   j["multipliers"] = mu;
-  j["outputs"] = Named(r.output_names, p.outputs);
-  j["state"] = Named(r.state_names, p.state);
-  j["discrete_state"] = Named(r.discrete_state_names, p.discrete_state);
+  j["outputs"] = NamedNumbers(r.output_names, p.outputs);
+  j["state"] = NamedNumbers(r.state_names, p.state);
+  j["discrete_state"] = NamedNumbers(r.discrete_state_names, p.discrete_state);
   j["message"] = p.message;
   return j;
 }
@@ -187,7 +178,7 @@ Json BasinCellToJson(const BasinResult& r, const std::vector<std::string>& state
   j["outcome"] = ToString(c.outcome);
   j["strides"] = c.strides;
   j["period"] = c.period;
-  j["final_state"] = Named(state_names, c.final_state);
+  j["final_state"] = NamedNumbers(state_names, c.final_state);
   j["message"] = c.message;
   return j;
 }
@@ -213,7 +204,7 @@ Json BasinToJson(const BasinResult& r, const std::vector<std::string>& state_nam
   j["y_state"] = r.y_state;
   j["x"] = r.x;
   j["y"] = r.y;
-  j["cycle"] = Named(state_names, cycle);
+  j["cycle"] = NamedNumbers(state_names, cycle);
   long counts[4] = {0, 0, 0, 0};
   for (const BasinCell& c : r.cells) ++counts[static_cast<int>(c.outcome)];
   const long n = static_cast<long>(r.cells.size());
@@ -262,8 +253,8 @@ Json OrbitPointToJson(const OrbitDiagramResult& r, long k) {
     states.push_back(col);
   }
   j["states"] = states;
-  j["end_state"] = Named(r.state_names, p.end_state);
-  j["end_discrete_state"] = Named(r.discrete_state_names, p.end_discrete_state);
+  j["end_state"] = NamedNumbers(r.state_names, p.end_state);
+  j["end_discrete_state"] = NamedNumbers(r.discrete_state_names, p.end_discrete_state);
   j["message"] = p.message;
   return j;
 }

@@ -7,7 +7,9 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "hybridgait/core/layout.h"
 #include "hybridgait/core/model.h"
@@ -17,6 +19,9 @@ namespace hybridgait {
 // Every JSON document of hybridgait keeps its keys in insertion order (layout order for states).
 using Json = nlohmann::ordered_json;
 
+// A missing value of a result: written as null in JSON, an empty cell in CSV, a gap in a plot.
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 // x as a JSON number if finite, null otherwise.
 Json JsonNumber(double x);
 
@@ -24,6 +29,10 @@ Json JsonNumber(double x);
 // (Json keeps it). Non-finite entries are null. Throws InvalidArgument if
 // values.size() != layout.size().
 Json NamedValues(const Layout& layout, const Eigen::Ref<const Eigen::VectorXd>& values);
+
+// {"x": 0.1, "v": null, ...}: values keyed by `names`, in that order. Non-finite entries, and
+// names past the end of `values`, are null.
+Json NamedNumbers(const std::vector<std::string>& names, const Eigen::Ref<const Eigen::VectorXd>& values);
 
 // True if every entry of `values` is finite.
 bool AllFinite(const Eigen::Ref<const Eigen::VectorXd>& values);
