@@ -503,13 +503,13 @@ struct HandNewtonResult {
   bool ok = false;
 };
 
-HandNewtonResult HandNewton(HandDopri5<BipedProblem>* loop, const Eigen::Vector4d& guess) {
+// `one_stride(x, &y_end)`: one stride from x, false if it failed.
+template <typename OneStride>
+HandNewtonResult NewtonLoop(const OneStride& one_stride, const Eigen::Vector4d& guess) {
   HandNewtonResult r;
-  LoopCounters c;
   const auto stride = [&](const Eigen::Vector4d& x, Eigen::Vector4d* out) {
-    double t = 0;
     ++r.strides;
-    return loop->Stride(x.data(), kTMax, out->data(), &t, &c);
+    return one_stride(x, out);
   };
   const auto jacobian = [&](const Eigen::Vector4d& x, Eigen::Matrix4d* dp) {
     for (int j = 0; j < 4; ++j) {
@@ -538,6 +538,32 @@ HandNewtonResult HandNewton(HandDopri5<BipedProblem>* loop, const Eigen::Vector4
   r.max_abs_multiplier = dp.eigenvalues().cwiseAbs().maxCoeff();
   r.ok = r.iterations < 50;
   return r;
+}
+
+HandNewtonResult HandNewton(HandDopri5<BipedProblem>* loop, const Eigen::Vector4d& guess) {
+  LoopCounters c;
+  return NewtonLoop(
+      [&](const Eigen::Vector4d& x, Eigen::Vector4d* out) {
+        double t = 0;
+        return loop->Stride(x.data(), kTMax, out->data(), &t, &c);
+      },
+      guess);
+}
+
+// The same Newton loop on hybridgait's own stride map (same integrator, the model's right-hand
+// side through the multibody layer): what the search costs beyond its strides is find-cycle
+// against this; what the strides cost is this against the hand-written loop.
+HandNewtonResult MapNewton(hybridgait::StrideMap* map, hybridgait::StrideResult* buf,
+                           const Eigen::Vector4d& guess) {
+  const Setup& s = Biped();
+  return NewtonLoop(
+      [&](const Eigen::Vector4d& x, Eigen::Vector4d* out) {
+        map->Apply(x, s.z0, s.p, buf);
+        if (!buf->ok()) return false;
+        *out = buf->y_end;
+        return true;
+      },
+      guess);
 }
 
 hybridgait::CycleOptions BipedCycleOptions(hybridgait::FloquetMethod floquet) {
@@ -603,10 +629,32 @@ void BM_BipedHandNewton(benchmark::State& state) {
   state.counters["max_abs"] = r.max_abs_multiplier;
 }
 
+void BM_BipedMapNewton(benchmark::State& state) {
+  Setup& s = Biped();
+  hybridgait::StrideMap map(*s.model, BipedCycleOptions(hybridgait::FloquetMethod::kFiniteDifference).stride_map);
+  hybridgait::StrideResult buf;
+  hybridgait::CycleFinder finder(*s.model, BipedCycleOptions(hybridgait::FloquetMethod::kFiniteDifference));
+  const hybridgait::CycleResult c = finder.Find(BipedGuess(), s.z0, s.p);
+  HandNewtonResult r = MapNewton(&map, &buf, BipedGuess());
+  if (!r.ok || !c.converged()) {
+    state.SkipWithError("the Newton loop on the stride map or find-cycle did not converge");
+    return;
+  }
+  state.counters["dx"] = (c.state - Eigen::VectorXd(r.cycle)).cwiseAbs().maxCoeff();
+  state.counters["dmu"] = std::abs(c.floquet.max_abs - r.max_abs_multiplier);
+  for (auto _ : state) {
+    r = MapNewton(&map, &buf, BipedGuess());
+    benchmark::DoNotOptimize(r.cycle.data());
+  }
+  state.counters["strides"] = static_cast<double>(r.strides);
+  state.counters["iterations"] = r.iterations;
+}
+
 BENCHMARK(BM_BipedFindCycle)
     ->Arg(static_cast<int>(hybridgait::FloquetMethod::kExact))
     ->Arg(static_cast<int>(hybridgait::FloquetMethod::kFiniteDifference))
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BipedMapNewton)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BipedHandNewton)->Unit(benchmark::kMillisecond);
 
 }  // namespace

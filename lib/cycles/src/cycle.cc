@@ -38,6 +38,9 @@ CycleFinder::CycleFinder(const HybridModel& model, CycleOptions options)
                       "): underdetermined; add one extra equation (e.g. stride_time) per free "
                       "parameter or make more states periodic");
   for (const ExtraEquation& e : options_.extra_equations) model_.OutputIndex(e.output);
+  jacobian_ = std::make_unique<StrideJacobian>(*map_, options_.jacobian == CycleJacobian::kExact,
+                                               options_.jacobian_relative_step);
+  floquet_ = std::make_unique<FloquetCalculator>(*map_);
 }
 
 CycleFinder::~CycleFinder() = default;
@@ -58,7 +61,7 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
   for (const ExtraEquation& e : options_.extra_equations) result.residual_names.push_back(e.output);
   result.discrete_state = zz;
 
-  StrideCost cost(map, options_, y_base, zz, pp);
+  StrideCost cost(map, options_, y_base, zz, pp, jacobian_.get());
   Eigen::VectorXd x = map.Pack(y_base, pp);
   Eigen::VectorXd r(static_cast<int>(result.residual_names.size()));
   StrideResult stride;
@@ -119,7 +122,7 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
   result.solver_report = summary.BriefReport();
   result.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
 
-  fill_point(x);
+  const bool at_x = fill_point(x);
   result.strides_simulated = map.strides_simulated() - strides_before;
 
   double rcond = 1;
@@ -158,8 +161,9 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
   }
 
   if (result.converged() && options_.compute_floquet) {
-    result.floquet =
-        ComputeFloquet(map, result.state, zz, result.parameters, options_.floquet);
+    // `stride` is the one from x (a converged result has at_x): no need to simulate it again.
+    result.floquet = floquet_->Compute(result.state, zz, result.parameters, options_.floquet,
+                                       at_x ? &stride : nullptr);
     result.floquet_computed = true;
   }
   return result;

@@ -88,12 +88,26 @@ std::vector<std::complex<double>> FloquetResult::NonTrivial() const {
   return v;
 }
 
+FloquetCalculator::FloquetCalculator(StrideMap& map) : map_(map) {}
+
+FloquetCalculator::~FloquetCalculator() = default;
+
 FloquetResult ComputeFloquet(StrideMap& map, const Eigen::Ref<const Eigen::VectorXd>& y,
                              const Eigen::Ref<const Eigen::VectorXd>& z,
                              const Eigen::Ref<const Eigen::VectorXd>& p,
                              const FloquetOptions& options) {
+  FloquetCalculator calculator(map);
+  return calculator.Compute(y, z, p, options);
+}
+
+FloquetResult FloquetCalculator::Compute(const Eigen::Ref<const Eigen::VectorXd>& y,
+                                         const Eigen::Ref<const Eigen::VectorXd>& z,
+                                         const Eigen::Ref<const Eigen::VectorXd>& p,
+                                         const FloquetOptions& options,
+                                         const StrideResult* given_base) {
   std::string why;
   if (!options.IsValid(&why)) throw InvalidArgument("FloquetOptions: " + why);
+  StrideMap& map = map_;
   const HybridModel& model = map.model();
   const long strides_before = map.strides_simulated();
   FloquetResult r;
@@ -105,7 +119,15 @@ FloquetResult ComputeFloquet(StrideMap& map, const Eigen::Ref<const Eigen::Vecto
   for (int i : sec) r.coordinates.push_back(model.continuous_states()[i].name);
 
   const Eigen::VectorXd y0 = map.Complete(y, z, p);  // checks sizes
-  StrideResult base = map.Apply(y0, z, p);
+  // map.Apply(y0) would start from map.Complete(y0): the given stride is this one if it started
+  // there (with the same z and p).
+  const bool reuse = given_base != nullptr && given_base->ok() &&
+                     given_base->y_start.size() == y0.size() &&
+                     given_base->y_start == map.Complete(y0, z, p) &&
+                     given_base->z_start.size() == z.size() && given_base->z_start == z &&
+                     given_base->p.size() == p.size() && given_base->p == p;
+  if (!reuse) map.Apply(y0, z, p, &base_);
+  const StrideResult& base = reuse ? *given_base : base_;
   auto finish = [&](FloquetStatus status, std::string message) {
     r.status = status;
     r.message = std::move(message);
@@ -127,7 +149,8 @@ FloquetResult ComputeFloquet(StrideMap& map, const Eigen::Ref<const Eigen::Vecto
   for (int j = 0; j < n; ++j) cs.col(j) = c.col(sec[static_cast<size_t>(j)]);
 
   if (options.method == FloquetMethod::kFiniteDifference) {
-    StrideResult plus, minus;
+    StrideResult& plus = plus_;
+    StrideResult& minus = minus_;
     for (int j = 0; j < n; ++j) {
       const int i = sec[static_cast<size_t>(j)];
       const double h = options.relative_step * std::max(1.0, std::abs(y0[i]));
@@ -152,9 +175,13 @@ FloquetResult ComputeFloquet(StrideMap& map, const Eigen::Ref<const Eigen::Vecto
     SimulatorOptions so = map.options().simulator;
     if (options.sensitivity_rtol > 0) so.rtol = options.sensitivity_rtol;
     if (options.sensitivity_atol > 0) so.atol = options.sensitivity_atol;
-    StrideSensitivity sens(model, so);
+    if (!sensitivity_ || sensitivity_rtol_ != so.rtol || sensitivity_atol_ != so.atol) {
+      sensitivity_ = std::make_unique<StrideSensitivity>(model, so);
+      sensitivity_rtol_ = so.rtol;
+      sensitivity_atol_ = so.atol;
+    }
     StrideDerivatives d;
-    sens.Compute(base, &d);
+    sensitivity_->Compute(base, &d);
     if (!d.ok) return finish(FloquetStatus::kSensitivityFailed, d.message);
     const Eigen::MatrixXd full = d.dyend_dystart * cs;  // ny x n
     for (int k = 0; k < n; ++k) m.row(k) = full.row(sec[static_cast<size_t>(k)]);

@@ -31,9 +31,11 @@ inline double ScaledResidual(const Eigen::VectorXd& r, const Eigen::VectorXd& re
 // that computes its own Jacobian (central differences of the stride map, or exact sensitivities).
 class StrideCost final : public ceres::CostFunction {
  public:
+  // `jacobian` (on `map`, exact or not as options.jacobian says) is the caller's, so that its
+  // sensitivity memory lives across searches.
   StrideCost(StrideMap& map, const CycleOptions& options, const Eigen::VectorXd& y_base,
-             const Eigen::VectorXd& z, const Eigen::VectorXd& p_base)
-      : map_(map), options_(options), y_base_(y_base), z_(z), p_base_(p_base) {
+             const Eigen::VectorXd& z, const Eigen::VectorXd& p_base, StrideJacobian* jacobian)
+      : map_(map), options_(options), y_base_(y_base), z_(z), p_base_(p_base), jac_(jacobian) {
     n_ = map_.num_unknowns();
     m_ = static_cast<int>(map_.periodic_states().size() + options_.extra_equations.size());
     set_num_residuals(m_);
@@ -41,8 +43,6 @@ class StrideCost final : public ceres::CostFunction {
     for (const ExtraEquation& e : options_.extra_equations) {
       outputs_.push_back(map_.model().OutputIndex(e.output));
     }
-    jac_ = std::make_unique<StrideJacobian>(map_, options_.jacobian == CycleJacobian::kExact,
-                                            options_.jacobian_relative_step);
   }
 
   // Residual at x, cached by value of x: Ceres evaluates a candidate, then (if it accepts it) the
@@ -160,7 +160,7 @@ class StrideCost final : public ceres::CostFunction {
   Eigen::VectorXd y_base_, z_, p_base_;
   int n_ = 0, m_ = 0;
   std::vector<int> outputs_;  // output index of each extra equation
-  std::unique_ptr<StrideJacobian> jac_;
+  StrideJacobian* jac_;
   bool have_cache_ = false, cache_ok_ = false;
   Eigen::VectorXd cache_x_, cache_r_, cache_ref_, ref_;
   StrideResult cache_stride_;

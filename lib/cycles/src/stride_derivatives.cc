@@ -1,6 +1,9 @@
 #include "hybridgait/cycles/stride_derivatives.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,6 +15,7 @@
 #include <Eigen/Dense>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/sim/integrator.h"
 
 namespace hybridgait {
 
@@ -27,6 +31,7 @@ struct CallbackData {
   const double* p = nullptr;
   Eigen::MatrixXd jac;  // scratch for FlowJacobian (column-major ny x ny)
   Eigen::VectorXd f;    // scratch
+  int ns = 0;           // sensitivities: ny state columns, then the parameter columns
   std::string last_error;
 };
 
@@ -51,10 +56,20 @@ int Jac(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void* user, N
   return 0;
 }
 
-// Sensitivity equations s_j' = (df/dy) s_j for all ny columns at once: one Jacobian per call.
+// df/dp_k at (t, y) added to *sd: central differences of the flow map in p (a smooth function,
+// accurate to about 1e-9, no integration involved).
+void AddParameterRate(Ws* ws, int k, double t, const double* yv, Eigen::Map<Eigen::VectorXd>* sd) {
+  const double h = 1e-6 * std::max(1.0, std::abs(ws->p[k]));
+  for (int i = 0; i < ws->pbuf.size(); ++i) ws->pbuf[i] = ws->p[i];
+  ws->pbuf[k] = ws->p[k] + h;
+  ws->model->FlowMap(t, yv, ws->z, ws->pbuf.data(), ws->fp.data());
+  ws->pbuf[k] = ws->p[k] - h;
+  ws->model->FlowMap(t, yv, ws->z, ws->pbuf.data(), ws->fm.data());
+  *sd += (ws->fp - ws->fm) / (2 * h);
+}
+
 // Sensitivity equations s_j' = (df/dy) s_j for the ny state columns, plus df/dp_k for the
-// parameter columns (central differences of the flow map in p: a smooth function, accurate to
-// about 1e-9, no integration involved). One Jacobian per call.
+// parameter columns. One Jacobian per call.
 int SensRhs(int ns, sunrealtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* ys, N_Vector* ysdot,
             void* user, N_Vector, N_Vector) {
   auto* ws = static_cast<Ws*>(user);
@@ -64,16 +79,27 @@ int SensRhs(int ns, sunrealtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* ys, 
     Eigen::Map<const Eigen::VectorXd> sv(N_VGetArrayPointer(ys[j]), ws->ny);
     Eigen::Map<Eigen::VectorXd> sd(N_VGetArrayPointer(ysdot[j]), ws->ny);
     sd.noalias() = ws->jac * sv;
-    if (j >= ws->ny) {
-      const int k = ws->params[static_cast<size_t>(j - ws->ny)];
-      const double h = 1e-6 * std::max(1.0, std::abs(ws->p[k]));
-      for (int i = 0; i < ws->pbuf.size(); ++i) ws->pbuf[i] = ws->p[i];
-      ws->pbuf[k] = ws->p[k] + h;
-      ws->model->FlowMap(t, yv, ws->z, ws->pbuf.data(), ws->fp.data());
-      ws->pbuf[k] = ws->p[k] - h;
-      ws->model->FlowMap(t, yv, ws->z, ws->pbuf.data(), ws->fm.data());
-      sd += (ws->fp - ws->fm) / (2 * h);
-    }
+    if (j >= ws->ny) AddParameterRate(ws, ws->params[static_cast<size_t>(j - ws->ny)], t, yv, &sd);
+  }
+  return 0;
+}
+
+// The same system for an explicit integrator, as one vector u = [y; s_1; ...; s_ns]:
+// u' = [f(y); (df/dy) s_1 + df/dp; ...]. f comes with the Jacobian (FlowJacobian), so one call of
+// the model's Jet code per stage.
+int VariationalRhs(double t, const double* u, double* du, void* user) {
+  auto* ws = static_cast<Ws*>(user);
+  const int ny = ws->ny;
+  ws->model->FlowJacobian(t, u, ws->z, ws->p, du, ws->jac.data());
+  for (int i = 0; i < ny; ++i) {
+    if (!std::isfinite(du[i])) return 1;  // recoverable: a smaller step
+  }
+  Eigen::Map<const Eigen::MatrixXd> s(u + ny, ny, ws->ns);
+  Eigen::Map<Eigen::MatrixXd> sd(du + ny, ny, ws->ns);
+  sd.noalias() = ws->jac * s;
+  for (int j = ny; j < ws->ns; ++j) {
+    Eigen::Map<Eigen::VectorXd> col(du + ny + static_cast<std::ptrdiff_t>(j) * ny, ny);
+    AddParameterRate(ws, ws->params[static_cast<size_t>(j - ny)], t, u, &col);
   }
   return 0;
 }
@@ -95,6 +121,9 @@ void Check(int flag, const char* what) {
 
 // CVODES memory for the state plus ny forward sensitivities, made once and re-initialised for every
 // flow segment (CVodeReInit + CVodeSensReInit, as the simulator does after each jump).
+// With the Dormand-Prince method, the same equations are integrated as one system by the
+// simulator's explicit integrator instead (`explicit_integrator`, `u`), with the error test on the
+// state and the sensitivities together, as CVODES does with CVodeSetSensErrCon.
 struct StrideSensitivity::Workspace : CallbackData {
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
@@ -102,7 +131,8 @@ struct StrideSensitivity::Workspace : CallbackData {
   SUNMatrix a = nullptr;
   SUNLinearSolver ls = nullptr;
   void* mem = nullptr;
-  int ns = 0;  // sensitivities: ny state columns, then the parameter columns
+  std::unique_ptr<Integrator> explicit_integrator;
+  std::vector<double> u;  // [y; s_1; ...; s_ns]
 
   ~Workspace() {
     if (mem) CVodeFree(&mem);
@@ -135,12 +165,21 @@ StrideSensitivity::StrideSensitivity(const HybridModel& model, const SimulatorOp
   const int ns = ny + static_cast<int>(w.params.size());
   w.jac.resize(ny, ny);
   w.f.resize(ny);
+  w.ns = ns;
+  if (options_.method == IntegratorMethod::kDopri5) {
+    Integrator::Problem problem;
+    problem.ny = ny * (1 + ns);
+    problem.rhs = VariationalRhs;
+    problem.user = static_cast<CallbackData*>(&w);
+    w.explicit_integrator = MakeDopri5Integrator(problem, options_);
+    w.u.assign(static_cast<size_t>(problem.ny), 0.0);
+    return;
+  }
   Check(SUNContext_Create(nullptr, &w.ctx), "SUNContext_Create");
   w.y = N_VNew_Serial(ny, w.ctx);
   N_VConst(0.0, w.y);
   w.ys = N_VCloneVectorArray(ns, w.y);
   for (int j = 0; j < ns; ++j) N_VConst(0.0, w.ys[j]);
-  w.ns = ns;
   w.a = SUNDenseMatrix(ny, ny, w.ctx);
   w.ls = SUNLinSol_Dense(w.y, w.a, w.ctx);
   // Adams with Newton and the model's exact Jacobian: the sensitivity corrector reuses it.
@@ -208,7 +247,34 @@ void StrideSensitivity::Compute(const StrideResult& stride, StrideDerivatives* o
     const int first = groups[gi].first, end = groups[gi].second;
     double t1 = log[first].time;
     // ---- flow segment [t0, t1] from ycur with discrete state zcur ----
-    if (t1 - t0 > 1e-12 * (1.0 + std::abs(t1))) {
+    if (t1 - t0 > 1e-12 * (1.0 + std::abs(t1)) && w.explicit_integrator) {
+      // Dormand-Prince on [y; S], S(t0) = [I, 0]; the stop time makes it end exactly at t1.
+      w.z = zcur.data();
+      std::fill(w.u.begin(), w.u.end(), 0.0);
+      std::copy(ycur.data(), ycur.data() + ny, w.u.begin());
+      for (int j = 0; j < ny; ++j) w.u[static_cast<size_t>(ny + j * ny + j)] = 1.0;
+      Integrator& integ = *w.explicit_integrator;
+      SimulationCounters before, after;
+      integ.AddCounters(&before);
+      integ.Reset(t0, w.u.data());
+      integ.SetStopTime(t1);
+      double tret = t0;
+      const Integrator::Outcome outcome = integ.Advance(t1, &tret, w.u.data());
+      integ.AddCounters(&after);
+      out->sensitivity_steps += after.steps - before.steps;
+      ++out->segments;
+      if (outcome != Integrator::Outcome::kReachedTout || tret != t1) {
+        out->message = "the Dormand-Prince sensitivity integration failed on flow segment " +
+                       std::to_string(gi) + " [" + NumberForMessage(t0, 6) + ", " +
+                       NumberForMessage(t1, 6) + "]: " + integ.last_error();
+        return;
+      }
+      seg = Eigen::Map<const Eigen::MatrixXd>(w.u.data() + ny, ny, ns);
+      const Eigen::MatrixXd seg_y = seg.leftCols(ny);
+      phi = seg_y * phi;
+      phi.rightCols(npar) += seg.rightCols(npar);
+      ycur = Eigen::Map<const Eigen::VectorXd>(w.u.data(), ny);
+    } else if (t1 - t0 > 1e-12 * (1.0 + std::abs(t1))) {
       w.z = zcur.data();
       Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(w.y), ny) = ycur;
       for (int j = 0; j < ns; ++j) {

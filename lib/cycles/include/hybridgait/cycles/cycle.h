@@ -127,8 +127,12 @@ struct CycleResult {
   CycleOptions options;  // the options it ran with
 };
 
-// Reusable limit-cycle finder: one stride map (and simulator) for any number of searches.
-// Not thread-safe; one per thread.
+class StrideJacobian;
+
+// Reusable limit-cycle finder: one stride map (simulator and integrator memory), one Jacobian and
+// one Floquet calculator (their sensitivity memory) for any number of searches. The multipliers
+// start from the search's last stride instead of simulating it again. Not thread-safe; one per
+// thread.
 class CycleFinder {
  public:
   // Throws InvalidArgument if !options.IsValid(), there is no unknown, fewer residuals than
@@ -151,6 +155,8 @@ class CycleFinder {
   const HybridModel& model_;
   CycleOptions options_;
   std::unique_ptr<StrideMap> map_;
+  std::unique_ptr<StrideJacobian> jacobian_;
+  std::unique_ptr<FloquetCalculator> floquet_;
 };
 
 // One-shot convenience: CycleFinder(model, options).Find(y_guess, z, p).

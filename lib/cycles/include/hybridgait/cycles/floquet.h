@@ -27,6 +27,7 @@
 
 #include <complex>
 #include <limits>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -107,9 +108,38 @@ struct FloquetResult {
   std::vector<std::complex<double>> NonTrivial() const;
 };
 
+class StrideSensitivity;
+
+// Reusable Floquet computation on one stride map: the sensitivity integrator of the exact method
+// (its CVODES or Dormand-Prince memory) is made on the first exact call and kept for the next ones
+// with the same tolerances, as a cycle search or a continuation computes multipliers again and
+// again. Not thread-safe; one per thread. `map` must outlive it.
+class FloquetCalculator {
+ public:
+  explicit FloquetCalculator(StrideMap& map);
+  ~FloquetCalculator();
+  FloquetCalculator(const FloquetCalculator&) = delete;
+  FloquetCalculator& operator=(const FloquetCalculator&) = delete;
+
+  // As ComputeFloquet. `base`, if not null, is a stride the caller already simulated; it is used
+  // instead of simulating the stride from y again when it is that stride (completed, from exactly
+  // map.Complete(y, z, p), z and p: the map is deterministic, so the result is the same bit for
+  // bit), and ignored otherwise.
+  FloquetResult Compute(const Eigen::Ref<const Eigen::VectorXd>& y,
+                        const Eigen::Ref<const Eigen::VectorXd>& z,
+                        const Eigen::Ref<const Eigen::VectorXd>& p,
+                        const FloquetOptions& options = {}, const StrideResult* base = nullptr);
+
+ private:
+  StrideMap& map_;
+  std::unique_ptr<StrideSensitivity> sensitivity_;
+  double sensitivity_rtol_ = 0, sensitivity_atol_ = 0;  // what sensitivity_ was made with
+  StrideResult base_, plus_, minus_;
+};
+
 // Floquet multipliers of `map` at y (normally a fixed point from FindCycle), discrete state z and
 // parameters p. Throws InvalidArgument on wrong sizes or invalid options; numerical failures are a
-// status in the result.
+// status in the result. One-shot: FloquetCalculator(map).Compute(y, z, p, options).
 FloquetResult ComputeFloquet(StrideMap& map, const Eigen::Ref<const Eigen::VectorXd>& y,
                              const Eigen::Ref<const Eigen::VectorXd>& z,
                              const Eigen::Ref<const Eigen::VectorXd>& p,

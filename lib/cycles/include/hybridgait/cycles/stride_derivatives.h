@@ -2,8 +2,8 @@
 // and a saltation matrix at every event.
 //
 // For a stride with events k = 1..K at times t_k (t_0 = 0, the last event ends the stride), the
-// flow from y_plus(k-1) at t_{k-1} to t_k is integrated again by CVODES with ny forward
-// sensitivities (right-hand side FlowJacobian * S), giving Phi_k = d y(t_k^-) / d y(t_{k-1}^+).
+// flow from y_plus(k-1) at t_{k-1} to t_k is integrated again with ny forward sensitivities
+// (right-hand side FlowJacobian * S; CVODES, or Dormand-Prince for that method), giving Phi_k = d y(t_k^-) / d y(t_{k-1}^+).
 // Each intermediate event k < K applies the saltation matrix (Aizerman & Gantmacher 1958; Leine &
 // Nijmeijer 2004, eq. 7.31; Muller 1995)
 //
@@ -53,11 +53,15 @@ struct StrideDerivatives {
   long sensitivity_steps = 0;  // CVODES steps over all segments
 };
 
-// Reusable: CVODES memory is made once per instance. Not thread-safe; one per thread.
+// Reusable: the integrator memory is made once per instance. Not thread-safe; one per thread.
 class StrideSensitivity {
  public:
-  // Tolerances (rtol, atol, max_steps, method ignored: Adams + Newton with the model's exact
-  // Jacobian) come from `options`. The model must outlive this object.
+  // Tolerances (rtol, atol, max_steps, max_step) come from `options`, and the method: with
+  // IntegratorMethod::kDopri5 the state and its sensitivities are integrated as one system
+  // [y; S] by the Dormand-Prince 5(4) integrator (one FlowJacobian call per stage, error test on
+  // all of it); otherwise by CVODES (Adams + Newton with the model's exact Jacobian, staggered
+  // sensitivities in the error test). On cheap right-hand sides the first costs about a third of
+  // the second (BENCHMARKS.md). The model must outlive this object.
   // `parameters`: indices of parameters whose derivatives are computed as well (default none).
   StrideSensitivity(const HybridModel& model, const SimulatorOptions& options,
                     std::vector<int> parameters = {});
