@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -566,8 +567,10 @@ HandNewtonResult MapNewton(hybridgait::StrideMap* map, hybridgait::StrideResult*
       guess);
 }
 
-hybridgait::CycleOptions BipedCycleOptions(hybridgait::FloquetMethod floquet) {
+hybridgait::CycleOptions BipedCycleOptions(hybridgait::FloquetMethod floquet,
+                                           bool exact_jacobian = false) {
   hybridgait::CycleOptions o;
+  if (exact_jacobian) o.jacobian = hybridgait::CycleJacobian::kExact;
   o.stride_map.simulator.method = IntegratorMethod::kDopri5;
   o.stride_map.simulator.rtol = kRtol;
   o.stride_map.simulator.atol = kAtol;
@@ -577,8 +580,9 @@ hybridgait::CycleOptions BipedCycleOptions(hybridgait::FloquetMethod floquet) {
 
 void BM_BipedFindCycle(benchmark::State& state) {
   Setup& s = Biped();
-  hybridgait::CycleFinder finder(*s.model,
-                                 BipedCycleOptions(static_cast<hybridgait::FloquetMethod>(state.range(0))));
+  hybridgait::CycleFinder finder(
+      *s.model, BipedCycleOptions(static_cast<hybridgait::FloquetMethod>(state.range(0)),
+                                  state.range(1) != 0));
   const Eigen::VectorXd guess = BipedGuess();
   hybridgait::CycleResult c;
   for (auto _ : state) {
@@ -589,7 +593,8 @@ void BM_BipedFindCycle(benchmark::State& state) {
     state.SkipWithError(c.message.c_str());
     return;
   }
-  state.SetLabel(ToString(c.floquet.method));
+  state.SetLabel(std::string(ToString(c.floquet.method)) + " multipliers, " +
+                 ToString(c.options.jacobian) + " Jacobian");
   state.counters["strides"] = static_cast<double>(c.strides_simulated);
   state.counters["floquet_strides"] = static_cast<double>(c.floquet.strides_simulated);
   state.counters["iterations"] = c.iterations;
@@ -650,9 +655,45 @@ void BM_BipedMapNewton(benchmark::State& state) {
   state.counters["iterations"] = r.iterations;
 }
 
+// Exact Floquet multipliers alone at the biped's cycle, from the cycle's stride (given), by a
+// FloquetCalculator kept across calls: the sensitivity integration at rtol 1e-12, by
+// Dormand-Prince on [y; S] (map method dopri5) or by CVODES (map method Adams). `dmu`: the
+// largest multiplier's distance from the central-difference one.
+void BM_BipedExactFloquet(benchmark::State& state) {
+  Setup& s = Biped();
+  hybridgait::CycleOptions o = BipedCycleOptions(hybridgait::FloquetMethod::kFiniteDifference);
+  if (state.range(0) == 0) o.stride_map.simulator.method = IntegratorMethod::kAdams;
+  hybridgait::CycleFinder finder(*s.model, o);
+  const hybridgait::CycleResult c = finder.Find(BipedGuess(), s.z0, s.p);
+  if (!c.converged() || !c.floquet.ok()) {
+    state.SkipWithError(c.message.c_str());
+    return;
+  }
+  hybridgait::StrideMap& map = finder.stride_map();
+  const hybridgait::StrideResult base = map.Apply(c.state, s.z0, s.p);
+  hybridgait::FloquetCalculator calc(map);
+  hybridgait::FloquetOptions exact;
+  exact.method = hybridgait::FloquetMethod::kExact;
+  hybridgait::FloquetResult f;
+  for (auto _ : state) {
+    f = calc.Compute(c.state, s.z0, s.p, exact, &base);
+    benchmark::DoNotOptimize(f.monodromy.data());
+  }
+  if (!f.ok()) {
+    state.SkipWithError(f.message.c_str());
+    return;
+  }
+  state.SetLabel(ToString(o.stride_map.simulator.method));
+  state.counters["max_abs"] = f.max_abs;
+  state.counters["dmu"] = std::abs(f.max_abs - c.floquet.max_abs);
+}
+BENCHMARK(BM_BipedExactFloquet)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Args: {Floquet method, exact Jacobian in the search}.
 BENCHMARK(BM_BipedFindCycle)
-    ->Arg(static_cast<int>(hybridgait::FloquetMethod::kExact))
-    ->Arg(static_cast<int>(hybridgait::FloquetMethod::kFiniteDifference))
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 0})
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kFiniteDifference), 0})
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 1})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BipedMapNewton)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BipedHandNewton)->Unit(benchmark::kMillisecond);
