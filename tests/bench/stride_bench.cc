@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -503,13 +504,13 @@ struct HandNewtonResult {
   bool ok = false;
 };
 
-HandNewtonResult HandNewton(HandDopri5<BipedProblem>* loop, const Eigen::Vector4d& guess) {
+// `one_stride(x, &y_end)`: one stride from x, false if it failed.
+template <typename OneStride>
+HandNewtonResult NewtonLoop(const OneStride& one_stride, const Eigen::Vector4d& guess) {
   HandNewtonResult r;
-  LoopCounters c;
   const auto stride = [&](const Eigen::Vector4d& x, Eigen::Vector4d* out) {
-    double t = 0;
     ++r.strides;
-    return loop->Stride(x.data(), kTMax, out->data(), &t, &c);
+    return one_stride(x, out);
   };
   const auto jacobian = [&](const Eigen::Vector4d& x, Eigen::Matrix4d* dp) {
     for (int j = 0; j < 4; ++j) {
@@ -540,8 +541,36 @@ HandNewtonResult HandNewton(HandDopri5<BipedProblem>* loop, const Eigen::Vector4
   return r;
 }
 
-hybridgait::CycleOptions BipedCycleOptions(hybridgait::FloquetMethod floquet) {
+HandNewtonResult HandNewton(HandDopri5<BipedProblem>* loop, const Eigen::Vector4d& guess) {
+  LoopCounters c;
+  return NewtonLoop(
+      [&](const Eigen::Vector4d& x, Eigen::Vector4d* out) {
+        double t = 0;
+        return loop->Stride(x.data(), kTMax, out->data(), &t, &c);
+      },
+      guess);
+}
+
+// The same Newton loop on hybridgait's own stride map (same integrator, the model's right-hand
+// side through the multibody layer): what the search costs beyond its strides is find-cycle
+// against this; what the strides cost is this against the hand-written loop.
+HandNewtonResult MapNewton(hybridgait::StrideMap* map, hybridgait::StrideResult* buf,
+                           const Eigen::Vector4d& guess) {
+  const Setup& s = Biped();
+  return NewtonLoop(
+      [&](const Eigen::Vector4d& x, Eigen::Vector4d* out) {
+        map->Apply(x, s.z0, s.p, buf);
+        if (!buf->ok()) return false;
+        *out = buf->y_end;
+        return true;
+      },
+      guess);
+}
+
+hybridgait::CycleOptions BipedCycleOptions(hybridgait::FloquetMethod floquet,
+                                           bool exact_jacobian = false) {
   hybridgait::CycleOptions o;
+  if (exact_jacobian) o.jacobian = hybridgait::CycleJacobian::kExact;
   o.stride_map.simulator.method = IntegratorMethod::kDopri5;
   o.stride_map.simulator.rtol = kRtol;
   o.stride_map.simulator.atol = kAtol;
@@ -551,8 +580,9 @@ hybridgait::CycleOptions BipedCycleOptions(hybridgait::FloquetMethod floquet) {
 
 void BM_BipedFindCycle(benchmark::State& state) {
   Setup& s = Biped();
-  hybridgait::CycleFinder finder(*s.model,
-                                 BipedCycleOptions(static_cast<hybridgait::FloquetMethod>(state.range(0))));
+  hybridgait::CycleFinder finder(
+      *s.model, BipedCycleOptions(static_cast<hybridgait::FloquetMethod>(state.range(0)),
+                                  state.range(1) != 0));
   const Eigen::VectorXd guess = BipedGuess();
   hybridgait::CycleResult c;
   for (auto _ : state) {
@@ -563,7 +593,8 @@ void BM_BipedFindCycle(benchmark::State& state) {
     state.SkipWithError(c.message.c_str());
     return;
   }
-  state.SetLabel(ToString(c.floquet.method));
+  state.SetLabel(std::string(ToString(c.floquet.method)) + " multipliers, " +
+                 ToString(c.options.jacobian) + " Jacobian");
   state.counters["strides"] = static_cast<double>(c.strides_simulated);
   state.counters["floquet_strides"] = static_cast<double>(c.floquet.strides_simulated);
   state.counters["iterations"] = c.iterations;
@@ -603,10 +634,68 @@ void BM_BipedHandNewton(benchmark::State& state) {
   state.counters["max_abs"] = r.max_abs_multiplier;
 }
 
+void BM_BipedMapNewton(benchmark::State& state) {
+  Setup& s = Biped();
+  hybridgait::StrideMap map(*s.model, BipedCycleOptions(hybridgait::FloquetMethod::kFiniteDifference).stride_map);
+  hybridgait::StrideResult buf;
+  hybridgait::CycleFinder finder(*s.model, BipedCycleOptions(hybridgait::FloquetMethod::kFiniteDifference));
+  const hybridgait::CycleResult c = finder.Find(BipedGuess(), s.z0, s.p);
+  HandNewtonResult r = MapNewton(&map, &buf, BipedGuess());
+  if (!r.ok || !c.converged()) {
+    state.SkipWithError("the Newton loop on the stride map or find-cycle did not converge");
+    return;
+  }
+  state.counters["dx"] = (c.state - Eigen::VectorXd(r.cycle)).cwiseAbs().maxCoeff();
+  state.counters["dmu"] = std::abs(c.floquet.max_abs - r.max_abs_multiplier);
+  for (auto _ : state) {
+    r = MapNewton(&map, &buf, BipedGuess());
+    benchmark::DoNotOptimize(r.cycle.data());
+  }
+  state.counters["strides"] = static_cast<double>(r.strides);
+  state.counters["iterations"] = r.iterations;
+}
+
+// Exact Floquet multipliers alone at the biped's cycle, from the cycle's stride (given), by a
+// FloquetCalculator kept across calls: the sensitivity integration at rtol 1e-12, by
+// Dormand-Prince on [y; S] (map method dopri5) or by CVODES (map method Adams). `dmu`: the
+// largest multiplier's distance from the central-difference one.
+void BM_BipedExactFloquet(benchmark::State& state) {
+  Setup& s = Biped();
+  hybridgait::CycleOptions o = BipedCycleOptions(hybridgait::FloquetMethod::kFiniteDifference);
+  if (state.range(0) == 0) o.stride_map.simulator.method = IntegratorMethod::kAdams;
+  hybridgait::CycleFinder finder(*s.model, o);
+  const hybridgait::CycleResult c = finder.Find(BipedGuess(), s.z0, s.p);
+  if (!c.converged() || !c.floquet.ok()) {
+    state.SkipWithError(c.message.c_str());
+    return;
+  }
+  hybridgait::StrideMap& map = finder.stride_map();
+  const hybridgait::StrideResult base = map.Apply(c.state, s.z0, s.p);
+  hybridgait::FloquetCalculator calc(map);
+  hybridgait::FloquetOptions exact;
+  exact.method = hybridgait::FloquetMethod::kExact;
+  hybridgait::FloquetResult f;
+  for (auto _ : state) {
+    f = calc.Compute(c.state, s.z0, s.p, exact, &base);
+    benchmark::DoNotOptimize(f.monodromy.data());
+  }
+  if (!f.ok()) {
+    state.SkipWithError(f.message.c_str());
+    return;
+  }
+  state.SetLabel(ToString(o.stride_map.simulator.method));
+  state.counters["max_abs"] = f.max_abs;
+  state.counters["dmu"] = std::abs(f.max_abs - c.floquet.max_abs);
+}
+BENCHMARK(BM_BipedExactFloquet)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Args: {Floquet method, exact Jacobian in the search}.
 BENCHMARK(BM_BipedFindCycle)
-    ->Arg(static_cast<int>(hybridgait::FloquetMethod::kExact))
-    ->Arg(static_cast<int>(hybridgait::FloquetMethod::kFiniteDifference))
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 0})
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kFiniteDifference), 0})
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 1})
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BipedMapNewton)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BipedHandNewton)->Unit(benchmark::kMillisecond);
 
 }  // namespace
