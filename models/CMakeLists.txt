@@ -24,6 +24,20 @@ add_library(hybridgait_models
   actuated_biped/actuated_biped_drawing.cc
 )
 add_library(hybridgait::models ALIAS hybridgait_models)
+# The multibody mechanisms' dynamics generated at build time from their kinematics
+# (multibody/generated.h; the mechanisms are listed in codegen/generate_dynamics.cc). The
+# generated file goes to the build directory only.
+hybridgait_add_executable(hybridgait_generate_dynamics codegen/generate_dynamics.cc)
+target_include_directories(hybridgait_generate_dynamics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/lib/multibody/codegen/include)
+target_link_libraries(hybridgait_generate_dynamics PRIVATE hybridgait::multibody)
+hybridgait_sanitize_at_o0(hybridgait_generate_dynamics)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated_dynamics.cc
+  COMMAND hybridgait_generate_dynamics ${CMAKE_CURRENT_BINARY_DIR}/generated_dynamics.cc
+  DEPENDS hybridgait_generate_dynamics
+  COMMENT "Generating the multibody mechanisms' dynamics"
+  VERBATIM)
+target_sources(hybridgait_models PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated_dynamics.cc)
 set_target_properties(hybridgait_models PROPERTIES EXPORT_NAME models OUTPUT_NAME hybridgait_models)
 target_compile_features(hybridgait_models PUBLIC cxx_std_17)
 target_include_directories(hybridgait_models PUBLIC

@@ -162,6 +162,13 @@ struct Mechanism : multibody::Mechanism<7, 5, 2> {
 };
 
 }  // namespace bounding_quadruped
+}  // namespace hybridgait
+
+// The mechanism's M, h and contact kinematics from code generated at build time
+// (multibody/generated.h).
+HYBRIDGAIT_MULTIBODY_GENERATED(hybridgait::bounding_quadruped::Mechanism);
+
+namespace hybridgait {
 
 struct BoundingQuadrupedOptions {
   // Touchdown of a foot while the other is in stance: false (default) applies contact

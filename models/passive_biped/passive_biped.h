@@ -44,11 +44,12 @@ void Geometry(const multibody::Vec2<S>& H, const S& gamma, const S& theta_sw,
     bodies[2].angle = theta_sw;
   }
   if (contacts) {
-    const double rho = p[kL0] - p[kRFoot];
-    contacts[0].centre = H + rho * e_st;
+    // Foot centre at rho = l_0 - rFoot along the leg axis (parameters combine with the
+    // kinematics' scalar only, not among themselves: multibody/generated.h).
+    contacts[0].centre = H + (p[kL0] * e_st - p[kRFoot] * e_st);
     contacts[0].angle = gamma;
     contacts[0].radius = p[kRFoot];
-    contacts[1].centre = H + rho * e_sw;
+    contacts[1].centre = H + (p[kL0] * e_sw - p[kRFoot] * e_sw);
     contacts[1].angle = theta_sw;
     contacts[1].radius = p[kRFoot];
   }
@@ -89,8 +90,9 @@ struct StanceMechanism : multibody::Mechanism<2, 3, 2> {
   // Hip position: stance-foot centre (-rFoot gamma, rFoot) minus rho e(gamma).
   template <typename S>
   static multibody::Vec2<S> Hip(const S& gamma, const multibody::Vec2<S>& e_st, const double* p) {
-    const double r = p[kRFoot], rho = p[kL0] - p[kRFoot];
-    return multibody::Vec2<S>(-r * gamma - rho * e_st[0], r - rho * e_st[1]);
+    const double r = p[kRFoot], l0 = p[kL0];
+    return multibody::Vec2<S>(-r * gamma - (l0 * e_st[0] - r * e_st[0]),
+                              r - (l0 * e_st[1] - r * e_st[1]));
   }
   template <typename S>
   void Bodies(const S* q, const double* p, multibody::Pose<S>* b) const {
@@ -103,6 +105,15 @@ struct StanceMechanism : multibody::Mechanism<2, 3, 2> {
                         p, nullptr, c);
   }
 };
+
+}  // namespace passive_biped
+}  // namespace hybridgait
+
+// The stance flow's M, h from code generated at build time (multibody/generated.h).
+HYBRIDGAIT_MULTIBODY_GENERATED(hybridgait::passive_biped::StanceMechanism);
+
+namespace hybridgait {
+namespace passive_biped {
 
 // Floating base q_f = (x_H, y_H, gamma, alpha), for the impact (spec section 7).
 struct FloatingMechanism : multibody::Mechanism<4, 3, 2> {

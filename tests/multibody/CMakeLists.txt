@@ -28,5 +28,5 @@ if(TARGET hybridgait_cycles)
     LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
 endif()
 hybridgait_add_gtest(multibody_caches_test OPTIMIZED
-  SOURCES caches_test.cc
+  SOURCES caches_test.cc generated_test.cc
   LIBS hybridgait::models)

@@ -39,6 +39,7 @@
 #include <ceres/jet.h>
 
 #include "hybridgait/core/scalar.h"
+#include "hybridgait/multibody/generated.h"
 #include "hybridgait/multibody/mechanism.h"
 #include "hybridgait/multibody/nested_jet.h"
 #include "hybridgait/multibody/taylor2.h"
@@ -75,6 +76,10 @@ struct HasKinematics<M, S,
                          std::declval<const S*>(), std::declval<const double*>(),
                          std::declval<Pose<S>*>(), std::declval<ContactPoint<S>*>()))>>
     : std::true_type {};
+
+// Whether a mass or inertia is zero (its terms are skipped); overloaded by the code generator's
+// symbolic scalar.
+inline bool IsZeroCoefficient(double x) { return x == 0; }
 
 template <class K>
 class Multibody {
@@ -144,6 +149,73 @@ class Multibody {
       SecondOrderTerms<T>(q, dq, p, M, h, contacts, u);
     }
     if (C) *C = Coriolis(q, dq, p);
+  }
+
+  // Dynamics through the generic Taylor2 evaluation of the kinematics, also where generated code
+  // exists (generated.h): for checks of the generated code.
+  template <typename T>
+  void GenericDynamics(const T* q, const T* dq, const double* p, MatrixQ<T>* M, VectorQ<T>* h,
+                       ContactKinematics<T>* contacts = nullptr, const T* u = nullptr) const {
+    SecondOrderTerms<T>(q, dq, p, M, h, contacts, u);
+  }
+  // Whether Dynamics for double runs code generated from K (generated.h).
+  static constexpr bool kGenerated = GeneratedDynamics<K>::kAvailable;
+
+  // The assembly of M and h (without generalized forces) from the bodies' Taylor2 poses, and of the
+  // contact kinematics from the contacts' Taylor2 poses; C is double here and the generator's
+  // symbolic scalar at build time (lib/multibody/codegen), so both compute the same way.
+  template <typename T, typename C>
+  static void AssembleMassAndBias(const Pose<SecondOrder<T>>* poses, const C* mass,
+                                  const C* inertia, const C* g, MatrixQ<T>* M, VectorQ<T>* h) {
+    // Upper triangle of M and all of h, element by element (cheaper than small Eigen products
+    // for the 2 x NQ body Jacobians), then M mirrored. Summed in locals: through the output
+    // pointers every += would be a load and a store (they might alias).
+    MatrixQ<T> Ml;
+    VectorQ<T> hl;
+    for (int r = 0; r < kNq; ++r) {
+      hl[r] = T(0.0);
+      for (int c = 0; c < kNq; ++c) Ml(r, c) = T(0.0);
+    }
+    for (int b = 0; b < kNb; ++b) {
+      const C& m = mass[b];
+      const C& j = inertia[b];
+      const SecondOrder<T>& x = poses[b].position[0];
+      const SecondOrder<T>& y = poses[b].position[1];
+      const SecondOrder<T>& th = poses[b].angle;
+      // Gravity minus the velocity-product part of the acceleration, dq^T (d^2 x_b / dq^2) dq.
+      const T fx = m * (g[0] - x.dd), fy = m * (g[1] - y.dd);
+      for (int r = 0; r < kNq; ++r) {
+        const T mx = m * x.g[r], my = m * y.g[r];
+        for (int c = r; c < kNq; ++c) Ml(r, c) += mx * x.g[c] + my * y.g[c];
+        hl[r] += x.g[r] * fx + y.g[r] * fy;
+      }
+      if (!IsZeroCoefficient(j)) {
+        for (int r = 0; r < kNq; ++r) {
+          const T jr = j * th.g[r];
+          for (int c = r; c < kNq; ++c) Ml(r, c) += jr * th.g[c];
+          hl[r] -= jr * th.dd;
+        }
+      }
+    }
+    for (int r = 1; r < kNq; ++r) {
+      for (int c = 0; c < r; ++c) Ml(r, c) = Ml(c, r);
+    }
+    *M = Ml;
+    *h = hl;
+  }
+  template <typename T, typename C>
+  static void AssembleContacts(const ContactPoint<SecondOrder<T>>* cp, const C* radius,
+                               ContactKinematics<T>* contacts) {
+    for (int c = 0; c < kNc; ++c) {
+      // Material point at the bottom of the disk: centre velocity + omega x (0, -r).
+      const C& r = radius[c];
+      for (int k = 0; k < kNq; ++k) {
+        contacts->jacobian[c](0, k) = cp[c].centre[0].g[k] + r * cp[c].angle.g[k];
+        contacts->jacobian[c](1, k) = cp[c].centre[1].g[k];
+      }
+      contacts->position[c] = Vec2<T>(cp[c].centre[0].a, cp[c].centre[1].a - T(r));
+      contacts->bias[c] = Vec2<T>(cp[c].centre[0].dd + r * cp[c].angle.dd, cp[c].centre[1].dd);
+    }
   }
 
   // M(q) only (first-order pass).
@@ -489,16 +561,52 @@ class Multibody {
     return in;
   }
 
-  // The hot path of the flows (T = double): Dynamics' kinematics, M and h compiled as one
-  // function, the mechanism's kinematics and the Taylor2 arithmetic inlined into it (calls to
-  // the author's templates and the returned Taylor2 values otherwise go through memory).
-#if defined(__GNUC__)
-  __attribute__((flatten))
-#endif
+  // The hot path of the flows (T = double). With generated code for K (generated.h): that code,
+  // then the generalized forces. Otherwise Dynamics' kinematics, M and h compiled as one function,
+  // the mechanism's kinematics and the Taylor2 arithmetic inlined into it (calls to the author's
+  // templates and the returned Taylor2 values otherwise go through memory).
   void DynamicsDouble(const double* q, const double* dq, const double* p, MatrixQ<double>* M,
                       VectorQ<double>* h, ContactKinematics<double>* contacts,
                       const double* u) const {
+    if constexpr (kGenerated) {
+      ParameterTerms scratch;
+      const ParameterTerms& pt = GetParameterTerms(p, &scratch);
+      if constexpr (kNc > 0) {
+        if (contacts) {
+          static_assert(sizeof(ContactVectors<double>) == sizeof(double) * 2 * kNc &&
+                            sizeof(contacts->jacobian) == sizeof(double) * 2 * kNq * kNc,
+                        "contact kinematics are contiguous doubles");
+          GeneratedDynamics<K>::EvaluateWithContacts(
+              q, dq, p, pt.mass, pt.inertia, pt.gravity, M->data(), h->data(),
+              contacts->position[0].data(), contacts->jacobian[0].data(), contacts->bias[0].data());
+        } else {
+          GeneratedDynamics<K>::Evaluate(q, dq, p, pt.mass, pt.inertia, pt.gravity, M->data(),
+                                         h->data());
+        }
+      } else {
+        GeneratedDynamics<K>::Evaluate(q, dq, p, pt.mass, pt.inertia, pt.gravity, M->data(),
+                                       h->data());
+      }
+      AddGeneralizedForces(q, dq, p, u, h);
+    } else {
+      SecondOrderTermsFlat(q, dq, p, M, h, contacts, u);
+    }
+  }
+#if defined(__GNUC__)
+  __attribute__((flatten))
+#endif
+  void SecondOrderTermsFlat(const double* q, const double* dq, const double* p,
+                            MatrixQ<double>* M, VectorQ<double>* h,
+                            ContactKinematics<double>* contacts, const double* u) const {
     SecondOrderTerms<double>(q, dq, p, M, h, contacts, u);
+  }
+  template <typename T>
+  void AddGeneralizedForces(const T* q, const T* dq, const double* p, const T* u,
+                            VectorQ<T>* h) const {
+    std::array<T, kNq> tau;
+    for (int i = 0; i < kNq; ++i) tau[i] = T(0.0);
+    k_.GeneralizedForces(q, dq, Inputs(u).data(), p, tau.data());
+    for (int i = 0; i < kNq; ++i) (*h)[i] += tau[i];
   }
 
   // M, h and (if contacts is not null) the contact kinematics from one Taylor2 pass.
@@ -517,56 +625,14 @@ class Multibody {
     }
     ParameterTerms scratch;
     const ParameterTerms& pt = GetParameterTerms(p, &scratch);
-    const double* g = pt.gravity;
-
-    // Upper triangle of M and all of h, element by element (cheaper than small Eigen products
-    // for the 2 x NQ body Jacobians), then M mirrored. Summed in locals: through the output
-    // pointers every += would be a load and a store (they might alias).
-    MatrixQ<T> Ml = MatrixQ<T>::Zero();
-    VectorQ<T> hl = VectorQ<T>::Zero();
-    for (int b = 0; b < kNb; ++b) {
-      const double m = pt.mass[b], j = pt.inertia[b];
-      const SecondOrder<T>& x = poses[b].position[0];
-      const SecondOrder<T>& y = poses[b].position[1];
-      const SecondOrder<T>& th = poses[b].angle;
-      // Gravity minus the velocity-product part of the acceleration, dq^T (d^2 x_b / dq^2) dq.
-      const T fx = m * (g[0] - x.dd), fy = m * (g[1] - y.dd);
-      for (int r = 0; r < kNq; ++r) {
-        const T mx = m * x.g[r], my = m * y.g[r];
-        for (int c = r; c < kNq; ++c) Ml(r, c) += mx * x.g[c] + my * y.g[c];
-        hl[r] += x.g[r] * fx + y.g[r] * fy;
-      }
-      if (j != 0) {
-        for (int r = 0; r < kNq; ++r) {
-          const T jr = j * th.g[r];
-          for (int c = r; c < kNq; ++c) Ml(r, c) += jr * th.g[c];
-          hl[r] -= jr * th.dd;
-        }
-      }
-    }
-    for (int r = 1; r < kNq; ++r) {
-      for (int c = 0; c < r; ++c) Ml(r, c) = Ml(c, r);
-    }
-    *M = Ml;
-    *h = hl;
-    std::array<T, kNq> tau;
-    for (int i = 0; i < kNq; ++i) tau[i] = T(0.0);
-    k_.GeneralizedForces(q, dq, Inputs(u).data(), p, tau.data());
-    for (int i = 0; i < kNq; ++i) (*h)[i] += tau[i];
-
+    AssembleMassAndBias<T, double>(poses.data(), pt.mass, pt.inertia, pt.gravity, M, h);
+    AddGeneralizedForces(q, dq, p, u, h);
     if constexpr (kNc > 0) {
       if (contacts) {
         if constexpr (!kJoint) k_.Contacts(qs.data(), p, cp.data());
-        for (int c = 0; c < kNc; ++c) {
-          // Material point at the bottom of the disk: centre velocity + omega x (0, -r).
-          const double r = cp[c].radius;
-          for (int k = 0; k < kNq; ++k) {
-            contacts->jacobian[c](0, k) = cp[c].centre[0].g[k] + r * cp[c].angle.g[k];
-            contacts->jacobian[c](1, k) = cp[c].centre[1].g[k];
-          }
-          contacts->position[c] = Vec2<T>(cp[c].centre[0].a, cp[c].centre[1].a - T(r));
-          contacts->bias[c] = Vec2<T>(cp[c].centre[0].dd + r * cp[c].angle.dd, cp[c].centre[1].dd);
-        }
+        double radius[kNc];
+        for (int c = 0; c < kNc; ++c) radius[c] = cp[c].radius;
+        AssembleContacts<T, double>(cp.data(), radius, contacts);
       }
     }
   }

@@ -1,0 +1,44 @@
+// Dynamics generated at build time from a mechanism's own kinematics (the double-precision hot
+// path of Multibody<K>::Dynamics, used by the flows and the constrained dynamics).
+//
+// A model opts in by naming its mechanism in its header, after the mechanism's definition and
+// before its first use:
+//
+//   HYBRIDGAIT_MULTIBODY_GENERATED(hybridgait::passive_biped::StanceMechanism);  // at global scope
+//
+// and by listing the mechanism in the build's generator (models/codegen/generate_dynamics.cc): at
+// build time that program traces the mechanism's templated kinematics and the layer's assembly of
+// M(q), h(q, dq) and the contact kinematics with a symbolic scalar (lib/multibody/codegen/trace.h)
+// and writes the two functions declared here as straight-line C++ into the build directory, with
+// common subexpressions shared and structural zeros dropped. Parameters, gravity, masses and
+// inertias are arguments of the generated code, not constants: the layer computes gravity, masses
+// and inertias with the mechanism's Gravity and Inertias (once per parameter vector). Nothing else
+// changes for the author: the kinematics are the same templates, and every other path (ceres::Jet
+// for exact Jacobians, impacts, energies) evaluates them generically.
+#pragma once
+
+namespace hybridgait::multibody {
+
+// Primary template: no generated code for K (the layer evaluates the kinematics with Taylor2).
+template <class K>
+struct GeneratedDynamics {
+  static constexpr bool kAvailable = false;
+};
+
+}  // namespace hybridgait::multibody
+
+// Declares the generated functions of MECHANISM (a fully qualified type name). Arguments: q, dq
+// (NQ each), p (the mechanism's kNumParameters), mass, inertia (NB each), gravity (2); outputs M
+// (NQ x NQ, column-major), h (NQ; without the generalized forces), and for EvaluateWithContacts
+// every contact's position (2 NC), Jacobian (NC blocks of 2 x NQ, column-major) and dJ/dt dq (2 NC).
+#define HYBRIDGAIT_MULTIBODY_GENERATED(MECHANISM)                                                \
+  template <>                                                                                    \
+  struct hybridgait::multibody::GeneratedDynamics<MECHANISM> {                                   \
+    static constexpr bool kAvailable = true;                                                     \
+    static void Evaluate(const double* q, const double* dq, const double* p, const double* mass, \
+                         const double* inertia, const double* gravity, double* M, double* h);    \
+    static void EvaluateWithContacts(const double* q, const double* dq, const double* p,         \
+                                     const double* mass, const double* inertia,                  \
+                                     const double* gravity, double* M, double* h,                \
+                                     double* position, double* jacobian, double* bias);          \
+  }

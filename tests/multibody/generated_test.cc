@@ -1,0 +1,112 @@
+// The multibody dynamics generated at build time (multibody/generated.h) against the generic
+// Taylor2 evaluation of the same mechanism's kinematics: M, h and the contact kinematics at random
+// states, rates and parameters (parameters are inputs of the generated code, not constants).
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "bounding_quadruped/bounding_quadruped.h"
+#include "passive_biped/passive_biped.h"
+
+namespace hybridgait {
+namespace {
+
+// Largest |a - b| / max(1, |b|) over n entries.
+double RelativeDifference(const double* a, const double* b, int n) {
+  double d = 0;
+  for (int i = 0; i < n; ++i) {
+    d = std::max(d, std::fabs(a[i] - b[i]) / std::max(1.0, std::fabs(b[i])));
+  }
+  return d;
+}
+
+// Generated Dynamics (with and without contacts) against GenericDynamics at `draws` random
+// points; `params` draws a parameter vector, `state` fills q and dq.
+template <class MB, class Params, class State>
+void ExpectGeneratedEqualsGeneric(const MB& mb, int draws, Params params, State state) {
+  static_assert(MB::kGenerated, "the mechanism must have generated dynamics");
+  constexpr int kNq = MB::kNq, kNc = MB::kNc;
+  std::mt19937 rng(20261217);
+  double worst = 0;
+  for (int k = 0; k < draws; ++k) {
+    const Eigen::VectorXd p = params(rng);
+    double q[kNq], dq[kNq];
+    state(rng, q, dq);
+    typename MB::template MatrixQ<double> Mg, Mr;
+    typename MB::template VectorQ<double> hg, hr;
+    typename MB::template ContactKinematics<double> cg, cr;
+    mb.Dynamics(q, dq, p.data(), &Mg, &hg, &cg);
+    mb.GenericDynamics(q, dq, p.data(), &Mr, &hr, &cr);
+    worst = std::max(worst, RelativeDifference(Mg.data(), Mr.data(), kNq * kNq));
+    worst = std::max(worst, RelativeDifference(hg.data(), hr.data(), kNq));
+    for (int c = 0; c < kNc; ++c) {
+      const size_t u = static_cast<size_t>(c);
+      worst = std::max(worst, RelativeDifference(cg.position[u].data(), cr.position[u].data(), 2));
+      worst = std::max(worst, RelativeDifference(cg.bias[u].data(), cr.bias[u].data(), 2));
+      worst = std::max(worst,
+                       RelativeDifference(cg.jacobian[u].data(), cr.jacobian[u].data(), 2 * kNq));
+    }
+    // Without contacts (the other generated function).
+    typename MB::template MatrixQ<double> M2;
+    typename MB::template VectorQ<double> h2;
+    mb.Dynamics(q, dq, p.data(), &M2, &h2);
+    worst = std::max(worst, RelativeDifference(M2.data(), Mr.data(), kNq * kNq));
+    worst = std::max(worst, RelativeDifference(h2.data(), hr.data(), kNq));
+  }
+  EXPECT_LE(worst, 1e-13);
+}
+
+TEST(GeneratedDynamics, PassiveBipedStanceEqualsTheGenericEvaluation) {
+  using namespace passive_biped;
+  const multibody::Multibody<StanceMechanism> stance;
+  const auto params = [](std::mt19937& rng) {
+    std::uniform_real_distribution<double> f(0.5, 1.5), slope(-0.3, 0.3), off(-0.2, 0.2);
+    Eigen::VectorXd p(kNumParams);
+    p[kSlope] = slope(rng);
+    p[kL0] = f(rng);
+    p[kM1] = 0.2 * f(rng);
+    p[kM2] = 0.4 * f(rng);
+    p[kL2x] = 0.5 * f(rng);
+    p[kL2y] = off(rng);
+    p[kRFoot] = 0.5 * p[kL0] * f(rng) / 1.5;
+    p[kJ2] = 0.002 * f(rng);
+    return p;
+  };
+  const auto state = [](std::mt19937& rng, double* q, double* dq) {
+    std::uniform_real_distribution<double> a(-1.5, 1.5), r(-3, 3);
+    for (int i = 0; i < 2; ++i) {
+      q[i] = a(rng);
+      dq[i] = r(rng);
+    }
+  };
+  ExpectGeneratedEqualsGeneric(stance, 200, params, state);
+}
+
+TEST(GeneratedDynamics, BoundingQuadrupedEqualsTheGenericEvaluation) {
+  using namespace bounding_quadruped;
+  const multibody::Multibody<Mechanism> body;
+  const std::unique_ptr<HybridModel> model = MakeBoundingQuadruped();
+  const Eigen::VectorXd defaults = model->DefaultParameters();
+  const auto params = [&](std::mt19937& rng) {
+    std::uniform_real_distribution<double> f(0.7, 1.3), slope(-0.2, 0.2);
+    Eigen::VectorXd p = defaults;
+    for (int i = 0; i < kNumSystemParams; ++i) p[i] *= f(rng);
+    p[kSlope] = slope(rng);
+    return p;
+  };
+  const auto state = [&](std::mt19937& rng, double* q, double* dq) {
+    std::uniform_real_distribution<double> a(-1, 1), r(-3, 3);
+    const Eigen::VectorXd y = model->DefaultContinuousState();
+    for (int i = 0; i < 7; ++i) {
+      q[i] = y[kQ[static_cast<size_t>(i)]] + 0.3 * a(rng);
+      dq[i] = r(rng);
+    }
+  };
+  ExpectGeneratedEqualsGeneric(body, 100, params, state);
+}
+
+}  // namespace
+}  // namespace hybridgait
