@@ -44,6 +44,12 @@ struct StanceMechanism : passive_biped::StanceMechanism {
 };
 
 }  // namespace actuated_biped
+}  // namespace hybridgait
+
+// The stance flow's M, h from code generated at build time (multibody/generated.h).
+HYBRIDGAIT_MULTIBODY_GENERATED(hybridgait::actuated_biped::StanceMechanism);
+
+namespace hybridgait {
 
 struct ActuatedBipedOptions {
   // Stop at every sign change of the hip power (event power_hip), so that the positive-work

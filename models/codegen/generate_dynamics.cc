@@ -11,6 +11,7 @@
 #include <string>
 
 #include "hybridgait/multibody/codegen/trace.h"
+#include "actuated_biped/actuated_biped.h"
 #include "bounding_quadruped/bounding_quadruped.h"
 #include "passive_biped/passive_biped.h"
 
@@ -24,6 +25,8 @@ int main(int argc, char** argv) {
   try {
     cg::GenerateDynamics<hybridgait::passive_biped::StanceMechanism>(
         "hybridgait::passive_biped::StanceMechanism", body, log);
+    cg::GenerateDynamics<hybridgait::actuated_biped::StanceMechanism>(
+        "hybridgait::actuated_biped::StanceMechanism", body, log);
     cg::GenerateDynamics<hybridgait::bounding_quadruped::Mechanism>(
         "hybridgait::bounding_quadruped::Mechanism", body, log);
   } catch (const std::exception& e) {
@@ -38,6 +41,7 @@ int main(int argc, char** argv) {
         << "// The multibody dynamics of the mechanisms below, traced from their kinematics\n"
         << "// (multibody/generated.h).\n"
         << "#include <cmath>\n\n"
+        << "#include \"actuated_biped/actuated_biped.h\"\n"
         << "#include \"bounding_quadruped/bounding_quadruped.h\"\n"
         << "#include \"passive_biped/passive_biped.h\"\n\n"
         << "// clang-format off\n"

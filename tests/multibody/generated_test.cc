@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "actuated_biped/actuated_biped.h"
 #include "bounding_quadruped/bounding_quadruped.h"
 #include "passive_biped/passive_biped.h"
 
@@ -83,6 +84,9 @@ TEST(GeneratedDynamics, PassiveBipedStanceEqualsTheGenericEvaluation) {
     }
   };
   ExpectGeneratedEqualsGeneric(stance, 200, params, state);
+  // The actuated variant's stance (the same kinematics, a mechanism of its own).
+  const multibody::Multibody<actuated_biped::StanceMechanism> actuated;
+  ExpectGeneratedEqualsGeneric(actuated, 50, params, state);
 }
 
 TEST(GeneratedDynamics, BoundingQuadrupedEqualsTheGenericEvaluation) {

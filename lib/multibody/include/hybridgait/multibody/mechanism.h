@@ -45,6 +45,12 @@
 // angle rather than sin and cos separately: every scalar's sin and cos evaluate both libm
 // functions of the value, so a separate pair costs twice as much.
 //
+// Parameters: Bodies, Contacts and Kinematics may use p[i] with the scalar S (p[i] * s, s - p[i],
+// a radius p[i] or a literal), but should not combine parameters among themselves in double
+// ((p[i] - p[j]) * s: write p[i] * s - p[j] * s): a mechanism whose dynamics are generated at
+// build time (generated.h) has its kinematics traced with the parameters as symbolic inputs, and
+// the generator stops with an error at such a value. Inertias and Gravity are free of this rule.
+//
 // Contacts are with the level ground y = 0. A contact is a disk of radius r rolling without
 // slipping (r = 0: a point foot). Its contact point is the bottom of the disk, centre - (0, r), and
 // its velocity is that of the material point there: d(centre)/dt + omega x (0, -r), with omega the
