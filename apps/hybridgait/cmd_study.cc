@@ -12,6 +12,7 @@
 // status, the rest still run (a job that starts from it is skipped), and the study exits 3.
 #include <unistd.h>  // access: can this run create DIR in its parent
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -44,37 +45,48 @@ bool IsGrid(const StudyJob& job) {
          job.kind == StudyJobKind::kOrbitDiagram;
 }
 
-ModelInputOptions StudyModelInputs(const Study& s, const StateValues* start) {
+// Where a job starts when it names an earlier one: that job's end state (or branch point) and the
+// parameters it ran with.
+struct JobStart {
+  StateValues state;       // every continuous and discrete state
+  StateValues parameters;  // (name, value) as assignments: the study's [set] and the job's own
+};
+
+// The study's model inputs (job == nullptr), or a job's: its own [set] and [init] in place of
+// the study's, or, from a start, the start's state exactly and its parameters with the job's own
+// [set] on top.
+ModelInputOptions StudyModelInputs(const Study& s, const StudyJob* job, const JobStart* start) {
   ModelInputOptions m;
   m.model = s.model;
-  m.set_values = s.set;
   if (start != nullptr) {
     // The state an earlier job ended in, exactly: every state given, nothing recomputed.
-    m.init_values = *start;
+    m.set_values = MergeValues(start->parameters, job->set);
+    m.init_values = start->state;
     m.raw_init = true;
   } else {
-    m.init_values = s.init;
+    m.set_values = job != nullptr ? JobSet(s, *job) : s.set;
+    m.init_values = job != nullptr ? JobInit(s, *job) : s.init;
     m.raw_init = s.raw_init;
   }
   return m;
 }
 
-IntegratorFlags StudyIntegrator(const Study& s) {
+IntegratorFlags ToFlags(const StudyIntegrator& i) {
   IntegratorFlags f;
-  f.rtol = s.integrator.rtol;
-  f.atol = s.integrator.atol;
-  f.t_max = s.integrator.t_max;
-  f.method = s.integrator.method;
+  f.rtol = i.rtol;
+  f.atol = i.atol;
+  f.t_max = i.t_max;
+  f.method = i.method;
   return f;
 }
 
 // Output paths are `path_prefix` + the job's name + extension, in the check pass too (where the
 // subcommands check everything but the paths, as DIR may not exist yet).
 JobOptions MakeJobOptions(const Study& s, const StudyJob& job,
-                          const StateValues* start, const std::string& path_prefix) {
+                          const JobStart* start, const std::string& path_prefix) {
   JobOptions o;
-  const ModelInputOptions model = StudyModelInputs(s, start);
-  const IntegratorFlags integrator = StudyIntegrator(s);
+  const ModelInputOptions model = StudyModelInputs(s, &job, start);
+  const IntegratorFlags integrator = ToFlags(JobIntegrator(s, job));
   const std::string base = path_prefix + job.name;
   switch (job.kind) {
     case StudyJobKind::kSimulate: {
@@ -175,6 +187,57 @@ StateValues EndState(const StudyJob& job, const Json& doc) {
     }
   }
   return init;
+}
+
+// A successful continue job, for the jobs that start from one of its points.
+struct BranchStart {
+  std::string param;       // the branch parameter
+  Json points;             // its document's points: value, state, ...
+  StateValues parameters;  // what the job ran with
+  StateValues discrete;    // the discrete state of every point
+};
+
+// The start at the branch point `job` chooses (start_point or start_near); empty, or why there
+// is no such point (a numerical outcome: the branch is known only once it has run).
+std::string BranchPoint(const BranchStart& b, const StudyJob& job, JobStart* start) {
+  const long n = static_cast<long>(b.points.size());
+  long k = -1;
+  if (job.start_point) {
+    k = *job.start_point < 0 ? n + *job.start_point : *job.start_point;
+    if (k < 0 || k >= n) {
+      return "branch '" + job.start + "' has " + std::to_string(n) + " points, so start_point = " +
+             std::to_string(*job.start_point) + " is none of them";
+    }
+  } else if (job.start_near) {
+    double best = 0;
+    for (long i = 0; i < n; ++i) {
+      const Json& v = b.points[static_cast<size_t>(i)]["value"];
+      if (!v.is_number()) continue;
+      const double d = std::abs(v.get<double>() - *job.start_near);
+      if (k < 0 || d < best) {
+        k = i;
+        best = d;
+      }
+    }
+    if (k < 0) return "branch '" + job.start + "' has no point with a finite " + b.param;
+  }
+  const Json& q = b.points[static_cast<size_t>(k)];
+  start->state.clear();
+  if (q.contains("state") && q["state"].is_object()) {
+    for (const auto& [name, value] : q["state"].items()) {
+      if (!value.is_number()) {  // non-finite: no state to start from
+        start->state.clear();
+        break;
+      }
+      start->state.emplace_back(name, value.get<double>());
+    }
+  }
+  if (start->state.empty() || !q["value"].is_number()) {
+    return "point " + std::to_string(k) + " of branch '" + job.start + "' has no finite state";
+  }
+  for (const auto& z : b.discrete) start->state.push_back(z);
+  start->parameters = MergeValues(b.parameters, {{b.param, q["value"].get<double>()}});
+  return "";
 }
 
 // Checks that `dir` is, or can be made, a writable directory (its parent exists and is writable);
@@ -313,7 +376,7 @@ int Run(const Options& o, const RunControl& control) {
   // from an earlier one is checked with the study's [init] state in place of the one it will get
   // (the same names, so the same checks).
   try {
-    ResolveModelInputs(StudyModelInputs(s, nullptr));
+    ResolveModelInputs(StudyModelInputs(s, nullptr, nullptr));
   } catch (const UnknownName& e) {
     throw UnknownName(s.file + ": [set] / [init]: " + e.what());
   } catch (const InvalidArgument& e) {
@@ -323,8 +386,8 @@ int Run(const Options& o, const RunControl& control) {
   for (const StudyJob& job : s.jobs) {
     if (IsGrid(job)) {
       WithJobContext(job, [&] {
-        CheckGridJob(job, ResolveModelInputs(StudyModelInputs(s, nullptr)),
-                     ResolveIntegratorFlags(StudyIntegrator(s), SimulatorOptions{}));
+        CheckGridJob(job, ResolveModelInputs(StudyModelInputs(s, &job, nullptr)),
+                     ResolveIntegratorFlags(ToFlags(JobIntegrator(s, job)), SimulatorOptions{}));
         return 0;
       });
       continue;
@@ -364,7 +427,8 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
             std::vector<std::string>* written, Json* document) {
   const bool writer = MpiRank() == 0;
   std::vector<JobRecord> records(s.jobs.size());
-  std::map<std::string, StateValues> end_states;  // job name -> its end state
+  std::map<std::string, JobStart> end_states;  // job name -> its end state
+  std::map<std::string, BranchStart> branches;  // continue job name -> its branch
   std::string status = "ok";
   const std::string prefix = dir + "/";
   auto write_summary = [&](const std::string& state) {
@@ -395,18 +459,28 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
       }
     }
 
-    const StateValues* start = nullptr;
+    const JobStart* start = nullptr;
+    JobStart point;  // a branch point's start
     if (!job.start.empty()) {
       const auto found = end_states.find(job.start);
-      if (found == end_states.end()) {
+      const auto branch = branches.find(job.start);
+      std::string why;
+      if (branch != branches.end()) {
+        why = BranchPoint(branch->second, job, &point);
+        start = &point;
+      } else if (found != end_states.end()) {
+        start = &found->second;
+      } else {
+        why = "job '" + job.start + "', which it starts from, did not succeed";
+      }
+      if (!why.empty()) {
         record.status = "skipped";
         record.exit_code = kExitNumerical;
-        record.message = "skipped: job '" + job.start + "', which it starts from, did not succeed";
+        record.message = "skipped: " + why;
         status = "failed";
         write_summary("running");
         continue;
       }
-      start = &found->second;
     }
     Logger().info("study {}: job {} ({})", s.name, job.name, ToString(job.kind));
     if (IsGrid(job)) {
@@ -419,8 +493,8 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
       run.ranks = MpiSize();
       checkpoints.push_back(run.checkpoint);
       const GridOutputs files = WithJobContext(job, [&] {
-        return RunGridJob(job, ResolveModelInputs(StudyModelInputs(s, start)),
-                          ResolveIntegratorFlags(StudyIntegrator(s), SimulatorOptions{}), run);
+        return RunGridJob(job, ResolveModelInputs(StudyModelInputs(s, &job, start)),
+                          ResolveIntegratorFlags(ToFlags(JobIntegrator(s, job)), SimulatorOptions{}), run);
       });
       if (writer) {
         WriteFilesAtomically({{prefix + job.name + ".json", DumpJson(files.document)},
@@ -451,9 +525,20 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
                          : "";
     if (record.exit_code == kExitSuccess) {
       record.status = "ok";
+      const StateValues parameters = start != nullptr ? MergeValues(start->parameters, job.set)
+                                                      : JobSet(s, job);
       if (job.kind == StudyJobKind::kSimulate || job.kind == StudyJobKind::kFindCycle) {
         StateValues end = EndState(job, doc);
-        if (!end.empty()) end_states[job.name] = std::move(end);
+        if (!end.empty()) end_states[job.name] = {std::move(end), parameters};
+      }
+      if (job.kind == StudyJobKind::kContinue && doc.contains("points") && doc["points"].is_array()) {
+        // The branch's discrete state is the one its start had, at every point.
+        const ModelInputs in = ResolveModelInputs(StudyModelInputs(s, &job, start));
+        BranchStart b{job.param, doc["points"], parameters, {}};
+        for (int i = 0; i < in.model->nz(); ++i) {
+          b.discrete.emplace_back(in.model->discrete_states()[i].name, in.z0[i]);
+        }
+        branches[job.name] = std::move(b);
       }
     } else {
       record.status = "failed";
@@ -464,7 +549,7 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
   const Json summary = SummaryJson(s, dir, records, status);
   if (writer) {
     WriteFileAtomically(prefix + "summary.json", DumpJson(summary));
-    WriteStudyReport(s, dir, summary, ResolveIntegratorFlags(StudyIntegrator(s), SimulatorOptions{}));
+    WriteStudyReport(s, dir, summary, ResolveIntegratorFlags(ToFlags(s.integrator), SimulatorOptions{}));
     for (const std::string& c : checkpoints) RemoveStale(c);  // the files are final
   }
   if (!writer) {

@@ -49,6 +49,7 @@ BasinOptions MakeBasin(const StudyJob& job, const ModelInputs& in, const Simulat
   o.y_hi = cy + job.axes[1].to;
   o.nx = job.axes[0].n;
   o.ny = job.axes[1].n;
+  if (job.max_points) o.max_points = *job.max_points;
   if (job.max_strides) o.max_strides = static_cast<int>(*job.max_strides);
   if (job.tolerance) o.tolerance = *job.tolerance;
   if (job.max_period) o.max_period = static_cast<int>(*job.max_period);
@@ -61,6 +62,7 @@ OrbitDiagramOptions MakeOrbit(const StudyJob& job, const SimulatorOptions& sim, 
   OrbitDiagramOptions o;
   o.parameter = job.axes.at(0).name;
   o.values = job.axes[0].values;
+  if (job.max_points) o.max_points = *job.max_points;
   if (job.transient_strides) o.transient_strides = static_cast<int>(*job.transient_strides);
   if (job.recorded_strides) o.recorded_strides = static_cast<int>(*job.recorded_strides);
   if (job.tolerance) o.tolerance = *job.tolerance;

@@ -140,6 +140,54 @@ TEST(ParseStudy, DefaultsAndNameFromFile) {
   EXPECT_TRUE(s.jobs[0].floquet.empty());
 }
 
+TEST(ParseStudy, ReadsPerJobTablesAndBranchStarts) {
+  const Study s = ParseStudy(R"(
+model = "simplest_walker"
+[set]
+slope = 0.009
+[init]
+theta = 0.2
+[integrator]
+rtol = 1e-9
+method = "adams"
+[[jobs]]
+kind = "continue"
+name = "b"
+param = "slope"
+to = 0.01
+[[jobs]]
+kind = "simulate"
+start = "b"
+start_point = -1
+[jobs.set]
+slope = 0.0095
+[jobs.integrator]
+method = "dopri5"
+[[jobs]]
+kind = "find_cycle"
+start = "b"
+start_near = 0.0093
+[[jobs]]
+kind = "simulate"
+init = {theta = 0.21, dtheta = -0.2}
+)", "per_job.toml", &BuiltinModels());
+  ASSERT_EQ(s.jobs.size(), 4u);
+  EXPECT_EQ(s.jobs[1].start_point, -1);
+  EXPECT_FALSE(s.jobs[1].start_near.has_value());
+  EXPECT_EQ(s.jobs[2].start_near, 0.0093);
+  EXPECT_FALSE(s.jobs[2].start_point.has_value());
+  using Values = std::vector<std::pair<std::string, double>>;
+  EXPECT_EQ(JobSet(s, s.jobs[1]), (Values{{"slope", 0.0095}}));
+  EXPECT_EQ(JobSet(s, s.jobs[2]), (Values{{"slope", 0.009}}));  // the study's
+  EXPECT_EQ(JobInit(s, s.jobs[3]), (Values{{"theta", 0.21}, {"dtheta", -0.2}}));
+  EXPECT_EQ(JobInit(s, s.jobs[0]), (Values{{"theta", 0.2}}));
+  const StudyIntegrator own = JobIntegrator(s, s.jobs[1]);
+  EXPECT_EQ(own.method, "dopri5");
+  EXPECT_EQ(own.rtol, 1e-9);  // not overridden: the study's
+  EXPECT_EQ(JobIntegrator(s, s.jobs[2]).method, "adams");
+  EXPECT_TRUE(s.jobs[0].set.empty());
+}
+
 struct BadStudy {
   std::string label;
   std::string text;
@@ -288,10 +336,6 @@ std::vector<BadStudy> BadStudies() {
        Job("kind = \"find_cycle\"\nstart = \"walk\"\n[[jobs]]\nkind = \"simulate\"\nname = "
            "\"walk\""),
        "'walk' is not an earlier job", true},
-      {"start from continue",
-       Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\n[[jobs]]\nkind = "
-           "\"find_cycle\"\nstart = \"continue\""),
-       "'continue' is not a simulate or find_cycle job", true},
       {"bad study name", "name = \"a b\"\nmodel = \"simplest_walker\"\n" + ok,
        ":1: name: invalid study name 'a b'"},
       // optimize jobs: the keys of `hybridgait optimize`, typed and ranged by the same schema.
@@ -383,7 +427,41 @@ std::vector<BadStudy> BadStudies() {
       {"start from optimize",
        Quadruped("kind = \"optimize\"\nname = \"o\"\nvary = [\"kl\"]\n[[jobs]]\nkind = "
                  "\"simulate\"\nstart = \"o\""),
-       "'o' is not a simulate or find_cycle job", true},
+       "'o' is not a simulate, find_cycle or continue job", true},
+      // Per-job [set], [init], [integrator] and the start at a branch point.
+      {"job set unknown parameter", Job("kind = \"simulate\"\nset = {slop = 0.01}"),
+       ":4: jobs\\[0\\].set.slop: unknown parameter 'slop' of model simplest_walker", true},
+      {"job set wrong type", Job("kind = \"simulate\"\n[jobs.set]\nslope = \"steep\""),
+       ":5: jobs\\[0\\].set.slope: must be a number, got a string"},
+      {"job init unknown state", Job("kind = \"simulate\"\n[jobs.init]\ntheta = 0.2\nthet = 0.1"),
+       ":6: jobs\\[0\\].init.thet: unknown state 'thet'", true},
+      {"job init with start",
+       Job("kind = \"find_cycle\"\nname = \"c\"\n[[jobs]]\nkind = \"simulate\"\nstart = \"c\"\n"
+           "init = {theta = 0.2}"),
+       ":8: jobs\\[1\\].init: a job that starts from 'c' starts from its state exactly; remove init"},
+      {"job integrator unknown key", Job("kind = \"simulate\"\n[jobs.integrator]\nrtoll = 1e-9"),
+       ":5: jobs\\[0\\].integrator.rtoll: unknown key 'rtoll'", true},
+      {"job integrator out of range", Job("kind = \"simulate\"\nintegrator = {rtol = 0.5}"),
+       ":4: jobs\\[0\\].integrator.rtol: must lie in"},
+      {"job integrator unknown method", Job("kind = \"simulate\"\nintegrator = {method = \"euler\"}"),
+       ":4: jobs\\[0\\].integrator.method: unknown integrator 'euler'", true},
+      {"start point without branch",
+       Job("kind = \"find_cycle\"\nname = \"c\"\n[[jobs]]\nkind = \"simulate\"\nstart = \"c\"\n"
+           "start_point = 1"),
+       ":8: jobs\\[1\\].start_point: start_point chooses a point of a branch, but start does not name a "
+       "continue job"},
+      {"branch start without point",
+       Job("kind = \"continue\"\nname = \"b\"\nparam = \"slope\"\nto = 0.01\n[[jobs]]\n"
+           "kind = \"simulate\"\nstart = \"b\""),
+       ":9: jobs\\[1\\].start: 'b' is a continue job: choose its point with start_point = K"},
+      {"branch start point and near",
+       Job("kind = \"continue\"\nname = \"b\"\nparam = \"slope\"\nto = 0.01\n[[jobs]]\n"
+           "kind = \"simulate\"\nstart = \"b\"\nstart_point = 0\nstart_near = 0.01"),
+       ":11: jobs\\[1\\].start_near: start_point and start_near exclude each other"},
+      {"branch start point not an integer",
+       Job("kind = \"continue\"\nname = \"b\"\nparam = \"slope\"\nto = 0.01\n[[jobs]]\n"
+           "kind = \"simulate\"\nstart = \"b\"\nstart_point = 1.5"),
+       ":10: jobs\\[1\\].start_point: must be an integer"},
   };
 }
 
@@ -674,6 +752,91 @@ TEST_F(StudyCli, SmallStudyWritesEveryFileAndAgreesWithTheSubcommands) {
   EXPECT_THAT(table.out, HasSubstr("study small (model simplest_walker): 4 jobs, status ok"));
   EXPECT_THAT(table.out, ContainsRegex("cycle +find_cycle +ok +converged +cycle.json"));
   ExpectJsonNear(ParseJson(ReadText(dir_ + "/again/cycle.json")), cycle, 0, "again");
+}
+
+// A job starts at a chosen point of a continuation branch (its state exactly, the branch
+// parameter at the point's value); a job's own [set] / [init] / [integrator] change that job only.
+TEST_F(StudyCli, JobsStartAtBranchPointsAndOverrideTheStudyForThemselvesOnly) {
+  const std::string file = Write("points.toml", R"(
+name = "points"
+model = "simplest_walker"
+[set]
+slope = 0.009
+[integrator]
+rtol = 1e-10
+[[jobs]]
+kind = "continue"
+name = "branch"
+param = "slope"
+to = 0.0095
+max_points = 4
+[[jobs]]
+kind = "simulate"
+name = "at_last"
+start = "branch"
+start_point = -1
+strides = 1
+[[jobs]]
+kind = "simulate"
+name = "near_first"
+start = "branch"
+start_near = 0.0091
+strides = 1
+[jobs.integrator]
+method = "dopri5"
+rtol = 1e-9
+[[jobs]]
+kind = "simulate"
+name = "own"
+strides = 1
+set = {slope = 0.0091}
+init = {theta = 0.19}
+[[jobs]]
+kind = "simulate"
+name = "plain"
+strides = 1
+[[jobs]]
+kind = "simulate"
+name = "past_end"
+start = "branch"
+start_point = 9
+)");
+  const Output o = Run({"study", file, "--out", "points", "--json"});
+  ASSERT_EQ(o.exit_code, 3) << o.err << o.out;  // past_end is skipped: the branch is shorter
+  const Json summary = ParseJson(o.out);
+  ASSERT_EQ(summary["jobs"].size(), 6u);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(summary["jobs"][k]["status"], "ok") << k;
+  EXPECT_EQ(summary["jobs"][5]["status"], "skipped");
+  EXPECT_THAT(summary["jobs"][5]["message"].get<std::string>(),
+              HasSubstr("branch 'branch' has 2 points, so start_point = 9 is none of them"));
+  const Json branch = ParseJson(ReadText(dir_ + "/points/branch.json"));
+  const Json& points = branch["points"];
+  ASSERT_EQ(points.size(), 2u);
+  ASSERT_LT(points[0]["value"].get<double>(), points[1]["value"].get<double>());
+  // Point -1 (the last) and the point nearest 0.0091 (the first): state and slope exactly.
+  const std::vector<std::pair<std::string, const Json*>> cases{{"at_last", &points[1]},
+                                                                {"near_first", &points[0]}};
+  for (const auto& [name, point] : cases) {
+    const Json doc = ParseJson(ReadText(dir_ + "/points/" + name + ".json"));
+    EXPECT_EQ(doc["parameters"]["slope"].get<double>(), (*point)["value"].get<double>()) << name;
+    ASSERT_EQ(doc["initial_state"].size(), (*point)["state"].size()) << name;
+    for (const auto& [state, value] : (*point)["state"].items()) {
+      EXPECT_EQ(doc["initial_state"][state].get<double>(), value.get<double>()) << name << " " << state;
+    }
+  }
+  const Json at_last = ParseJson(ReadText(dir_ + "/points/at_last.json"));
+  const Json near_first = ParseJson(ReadText(dir_ + "/points/near_first.json"));
+  const Json own = ParseJson(ReadText(dir_ + "/points/own.json"));
+  const Json plain = ParseJson(ReadText(dir_ + "/points/plain.json"));
+  EXPECT_EQ(at_last["options"]["method"], "adams");
+  EXPECT_EQ(at_last["options"]["rtol"].get<double>(), 1e-10);
+  EXPECT_EQ(near_first["options"]["method"], "dopri5");
+  EXPECT_EQ(near_first["options"]["rtol"].get<double>(), 1e-9);
+  EXPECT_EQ(own["parameters"]["slope"].get<double>(), 0.0091);
+  EXPECT_EQ(own["initial_state"]["theta"].get<double>(), 0.19);
+  EXPECT_EQ(plain["parameters"]["slope"].get<double>(), 0.009);  // the study's values again
+  EXPECT_NE(plain["initial_state"]["theta"].get<double>(), 0.19);
+  EXPECT_EQ(plain["options"], at_last["options"]);
 }
 
 TEST_F(StudyCli, NumericalFailureIsRecordedTheRestRunsAndExitsThree) {

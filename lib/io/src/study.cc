@@ -20,6 +20,8 @@
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/core/option_schema.h"
+#include "hybridgait/scan/parallel.h"
+#include "hybridgait/scan/sweep.h"  // LinearValues, LogValues
 
 namespace hybridgait {
 namespace {
@@ -50,22 +52,9 @@ class Context {
   std::string file_;
 };
 
-// Grid values, ends included (as the scan layer's LinearValues / LogValues).
-std::vector<double> LinearSpaced(double lo, double hi, int n) {
-  std::vector<double> v;
-  for (int i = 0; i < n; ++i) {
-    v.push_back(i == 0 ? lo : i == n - 1 ? hi : lo + (hi - lo) * static_cast<double>(i) / (n - 1));
-  }
-  return v;
-}
-std::vector<double> LogSpaced(double lo, double hi, int n) {
-  std::vector<double> v;
-  const double sign = lo < 0 ? -1 : 1, a = std::log(std::abs(lo)), b = std::log(std::abs(hi));
-  for (int i = 0; i < n; ++i) {
-    v.push_back(i == 0 ? lo : i == n - 1 ? hi : sign * std::exp(a + (b - a) * static_cast<double>(i) / (n - 1)));
-  }
-  return v;
-}
+// A branch point by index (negative: from the end); a branch has at most kMaxPoints points.
+constexpr OptionSpec kStartPoint{"start_point", OptionType::kInteger, -1e6, 1e6 - 1, false, "0",
+                                 "a branch point's index", "Point of the start branch"};
 
 std::string Join(const std::string& table, const std::string& key) {
   return table.empty() ? key : table + "." + key;
@@ -244,6 +233,23 @@ std::vector<std::pair<std::string, double>> GetAssignments(const Context& c,
   return out;
 }
 
+// An [integrator] table (the study's, or a job's own at `path`).
+StudyIntegrator GetIntegrator(const Context& c, const toml::node& node, const std::string& path) {
+  StudyIntegrator out;
+  const toml::table& t = GetTable(c, node, path);
+  CheckKeys(c, t, path, {"rtol", "atol", "t_max", "method"});
+  if (const toml::node* v = t.get("rtol")) out.rtol = GetOption(c, *v, path + ".rtol", option::kRtol);
+  if (const toml::node* v = t.get("atol")) out.atol = GetOption(c, *v, path + ".atol", option::kAtol);
+  if (const toml::node* v = t.get("t_max")) out.t_max = GetOption(c, *v, path + ".t_max", option::kTMax);
+  if (const toml::node* v = t.get("method")) {
+    out.method = GetString(c, *v, path + ".method", "adams");
+    if (out.method != "adams" && out.method != "bdf" && out.method != "dopri5") {
+      c.FailName(v, path + ".method", "unknown integrator '" + out.method + "'; known: adams, bdf, dopri5");
+    }
+  }
+  return out;
+}
+
 // The model's names, for the checks against a registry.
 void CheckNamesIn(const Context& c, const toml::node* node, const std::string& path,
                   const std::string& name, const std::vector<const Layout*>& layouts,
@@ -325,9 +331,9 @@ StudyJob::GridAxis GetAxis(const Context& c, const toml::node& node, const std::
       c.Fail(t.get("spacing"), path + ".spacing",
              "log spacing needs from and to of one sign, neither zero; use spacing = \"linear\"");
     }
-    a.values = LogSpaced(a.from, a.to, a.n);
+    a.values = LogValues(a.from, a.to, a.n);
   } else {
-    a.values = LinearSpaced(a.from, a.to, a.n);
+    a.values = LinearValues(a.from, a.to, a.n);
   }
   return a;
 }
@@ -358,10 +364,12 @@ void ParseGridJob(const Context& c, const toml::node& node, const toml::table& t
     for (const StudyJob& e : earlier) {
       if (e.name == job->start) from = &e;
     }
-    if (s == nullptr || from == nullptr || from->kind != StudyJobKind::kFindCycle) {
+    if (s == nullptr || from == nullptr ||
+        (from->kind != StudyJobKind::kFindCycle && from->kind != StudyJobKind::kContinue)) {
       c.Fail(s != nullptr ? s : &node, s != nullptr ? sub("start") : path,
-             "a basin is the basin of a cycle: start must name an earlier find_cycle job; add "
-             "e.g. start = \"cycle\" after a find_cycle job of that name");
+             "a basin is the basin of a cycle: start must name an earlier find_cycle job (or a "
+             "continue job, with its point); add e.g. start = \"cycle\" after a find_cycle job "
+             "of that name");
     }
     if (const toml::node* n = get("relative")) job->relative = GetBool(c, *n, sub("relative"));
     if (const toml::node* n = get("max_strides")) {
@@ -391,16 +399,14 @@ void ParseGridJob(const Context& c, const toml::node& node, const toml::table& t
   if (auto* n = get("tolerance")) job->tolerance = GetOption(c, *n, sub("tolerance"), option::kScanTolerance);
   if (auto* n = get("max_period")) job->max_period = GetIntegerOption(c, *n, sub("max_period"), option::kMaxPeriod);
   // The grid's size against its limit, here, so that a typo does not start a week-long run.
-  const long limit = job->kind == StudyJobKind::kBasin ? 1000000 : 100000;
-  job->max_points = limit;
+  job->max_points = basin ? kDefaultBasinGridPoints : kDefaultGridPoints;
   const toml::node* mp = get("max_points");
   if (mp != nullptr) job->max_points = GetIntegerOption(c, *mp, sub("max_points"), option::kGridPointLimit);
   double size = 1;
   for (const StudyJob::GridAxis& a : job->axes) size *= static_cast<double>(a.values.empty() ? a.n : static_cast<long>(a.values.size()));
-  if (size > static_cast<double>(*job->max_points)) {
-    c.Fail(mp != nullptr ? mp : &node, mp != nullptr ? sub("max_points") : path,
-           "the grid has " + NumberForMessage(size, 12) + " points, more than max_points = " +
-               std::to_string(*job->max_points) + "; use fewer values or raise max_points");
+  const std::string too_many = GridSizeProblem(size, *job->max_points);
+  if (!too_many.empty()) {
+    c.Fail(mp != nullptr ? mp : &node, mp != nullptr ? sub("max_points") : path, too_many);
   }
 }
 
@@ -422,7 +428,8 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
                         "\"optimize\"");
   }
   const std::string k = GetString(c, *kind, path + ".kind", "find_cycle");
-  std::vector<std::string> keys{"kind", "name", "start"};
+  std::vector<std::string> keys{"kind", "name", "start", "start_point", "start_near", "set", "init",
+                                "integrator"};
   if (k == "simulate") {
     job.kind = StudyJobKind::kSimulate;
     for (const char* key : {"strides", "max_events", "output_interval"}) keys.emplace_back(key);
@@ -490,27 +497,60 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
                               "this job another name = \"...\"");
     }
   }
+  const StudyJob* from = nullptr;  // the job this one starts from
   if (const toml::node* s = t.get("start")) {
     job.start = GetString(c, *s, path + ".start", "cycle");
-    const StudyJob* from = nullptr;
     std::vector<std::string> names;
     for (const StudyJob& e : earlier) {
       if (e.name == job.start) from = &e;
-      if (e.kind == StudyJobKind::kSimulate || e.kind == StudyJobKind::kFindCycle) {
+      if (e.kind == StudyJobKind::kSimulate || e.kind == StudyJobKind::kFindCycle ||
+          e.kind == StudyJobKind::kContinue) {
         names.push_back(e.name);
       }
     }
-    if (from == nullptr ||
-        (from->kind != StudyJobKind::kSimulate && from->kind != StudyJobKind::kFindCycle)) {
+    if (from == nullptr || (from->kind != StudyJobKind::kSimulate &&
+                            from->kind != StudyJobKind::kFindCycle &&
+                            from->kind != StudyJobKind::kContinue)) {
       c.FailName(s, path + ".start",
                  "'" + job.start + "' is not " +
-                     (from == nullptr ? "an earlier job" : "a simulate or find_cycle job") +
-                     "; start names an earlier simulate or find_cycle job (" +
+                     (from == nullptr ? "an earlier job" : "a simulate, find_cycle or continue job") +
+                     "; start names an earlier simulate, find_cycle or continue job (" +
                      (names.empty() ? std::string("there is none before this one")
                                     : "here: " + JoinNames(names)) +
                      "), or leave it out to start from [init]");
     }
   }
+  // The branch point of a continue start: start_point or start_near, exactly one.
+  const toml::node* sp = t.get("start_point");
+  const toml::node* sn = t.get("start_near");
+  const bool branch_start = from != nullptr && from->kind == StudyJobKind::kContinue;
+  if (!branch_start && (sp != nullptr || sn != nullptr)) {
+    const char* key = sp != nullptr ? "start_point" : "start_near";
+    c.Fail(sp != nullptr ? sp : sn, path + "." + key,
+           std::string(key) + " chooses a point of a branch, but start does not name a continue "
+           "job; name one with start = \"BRANCH\" or remove " + key);
+  }
+  if (branch_start) {
+    if (sp != nullptr && sn != nullptr) {
+      c.Fail(sn, path + ".start_near", "start_point and start_near exclude each other; give one");
+    }
+    if (sp == nullptr && sn == nullptr) {
+      c.Fail(t.get("start"), path + ".start",
+             "'" + job.start + "' is a continue job: choose its point with start_point = K (0 the "
+             "first, -1 the last) or start_near = VALUE (of " + from->param + ")");
+    }
+    if (sp != nullptr) job.start_point = GetIntegerOption(c, *sp, path + ".start_point", kStartPoint);
+    if (sn != nullptr) job.start_near = GetNumber(c, *sn, path + ".start_near", "0.012");
+  }
+  if (const toml::node* n = t.get("set")) job.set = GetAssignments(c, *n, path + ".set");
+  if (const toml::node* n = t.get("init")) {
+    job.init = GetAssignments(c, *n, path + ".init");
+    if (!job.start.empty()) {
+      c.Fail(n, path + ".init", "a job that starts from '" + job.start + "' starts from its state "
+             "exactly; remove init or start");
+    }
+  }
+  if (const toml::node* n = t.get("integrator")) job.integrator = GetIntegrator(c, *n, path + ".integrator");
 
   const auto get = [&](const char* key) { return t.get(key); };
   const auto sub = [&](const char* key) { return path + "." + key; };
@@ -674,6 +714,21 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
     const auto at = [&](const char* key) -> const toml::node* {
       return t != nullptr && t->get(key) != nullptr ? t->get(key) : nullptr;
     };
+    for (const char* table : {"set", "init"}) {
+      const toml::node* tn = at(table);
+      const bool set = table == std::string("set");
+      for (const auto& [name, value] : set ? job.set : job.init) {
+        const toml::node* n = tn != nullptr && tn->is_table() && tn->as_table()->get(name) != nullptr
+                                  ? tn->as_table()->get(name)
+                                  : tn;
+        const std::string key = path + "." + table + "." + name;
+        if (set) {
+          CheckNamesIn(c, n, key, name, {&m->parameters()}, "parameter", m->name());
+        } else {
+          CheckNamesIn(c, n, key, name, {&m->continuous_states(), &m->discrete_states()}, "state", m->name());
+        }
+      }
+    }
     for (const auto* list : {&job.free, &job.periodic}) {
       const char* key = list == &job.free ? "free" : "periodic";
       for (const std::string& name : *list) {
@@ -771,6 +826,39 @@ const char* ToString(StudyJobKind kind) {
   return "unknown";
 }
 
+std::vector<std::pair<std::string, double>> MergeValues(
+    std::vector<std::pair<std::string, double>> base,
+    const std::vector<std::pair<std::string, double>>& overrides) {
+  for (const auto& [name, value] : overrides) {
+    bool found = false;
+    for (auto& entry : base) {
+      if (entry.first == name) {
+        entry.second = value;
+        found = true;
+      }
+    }
+    if (!found) base.emplace_back(name, value);
+  }
+  return base;
+}
+
+std::vector<std::pair<std::string, double>> JobSet(const Study& study, const StudyJob& job) {
+  return MergeValues(study.set, job.set);
+}
+
+std::vector<std::pair<std::string, double>> JobInit(const Study& study, const StudyJob& job) {
+  return MergeValues(study.init, job.init);
+}
+
+StudyIntegrator JobIntegrator(const Study& study, const StudyJob& job) {
+  StudyIntegrator out = study.integrator;
+  if (job.integrator.rtol) out.rtol = job.integrator.rtol;
+  if (job.integrator.atol) out.atol = job.integrator.atol;
+  if (job.integrator.t_max) out.t_max = job.integrator.t_max;
+  if (!job.integrator.method.empty()) out.method = job.integrator.method;
+  return out;
+}
+
 Study ParseStudy(std::string_view text, const std::string& file_name,
                  const ModelRegistry* models) {
   const Context c(file_name);
@@ -808,27 +896,7 @@ Study ParseStudy(std::string_view text, const std::string& file_name,
   if (const toml::node* n = root.get("raw_init")) s.raw_init = GetBool(c, *n, "raw_init");
   if (const toml::node* n = root.get("set")) s.set = GetAssignments(c, *n, "set");
   if (const toml::node* n = root.get("init")) s.init = GetAssignments(c, *n, "init");
-  if (const toml::node* n = root.get("integrator")) {
-    const toml::table& t = GetTable(c, *n, "integrator");
-    CheckKeys(c, t, "integrator", {"rtol", "atol", "t_max", "method"});
-    if (const toml::node* v = t.get("rtol")) {
-      s.integrator.rtol = GetOption(c, *v, "integrator.rtol", option::kRtol);
-    }
-    if (const toml::node* v = t.get("atol")) {
-      s.integrator.atol = GetOption(c, *v, "integrator.atol", option::kAtol);
-    }
-    if (const toml::node* v = t.get("t_max")) {
-      s.integrator.t_max = GetOption(c, *v, "integrator.t_max", option::kTMax);
-    }
-    if (const toml::node* v = t.get("method")) {
-      s.integrator.method = GetString(c, *v, "integrator.method", "adams");
-      if (s.integrator.method != "adams" && s.integrator.method != "bdf" &&
-          s.integrator.method != "dopri5") {
-        c.FailName(v, "integrator.method", "unknown integrator '" + s.integrator.method +
-                                               "'; known: adams, bdf, dopri5");
-      }
-    }
-  }
+  if (const toml::node* n = root.get("integrator")) s.integrator = GetIntegrator(c, *n, "integrator");
   const toml::node* jobs = root.get("jobs");
   const toml::array* list = jobs != nullptr ? jobs->as_array() : nullptr;
   if (jobs != nullptr && list == nullptr) {

@@ -32,10 +32,12 @@ bool BasinOptions::IsValid(std::string* why) const {
     return fail("a grid end is not finite; give finite ranges");
   }
   if (!(x_lo < x_hi) || !(y_lo < y_hi)) return fail("an empty or inverted range; give lo < hi");
-  if (nx < 2 || ny < 2 || nx > 2000 || ny > 2000 || static_cast<long>(nx) * ny > 1000000) {
+  if (nx < 2 || ny < 2 || nx > 2000 || ny > 2000) {
     return fail("a grid of " + std::to_string(nx) + " x " + std::to_string(ny) +
-                " points is out of range; use 2 to 2000 per axis and at most 10^6 points");
+                " points is out of range; use 2 to 2000 per axis");
   }
+  const std::string too_many = GridSizeProblem(static_cast<double>(nx) * ny, max_points);
+  if (!too_many.empty()) return fail(too_many);
   if (max_strides < 1 || max_strides > 100000) {
     return fail("max_strides = " + std::to_string(max_strides) + " is out of range; use 1 to 100000");
   }

@@ -25,6 +25,8 @@ bool OrbitDiagramOptions::IsValid(std::string* why) const {
     return false;
   };
   if (values.empty()) return fail("no parameter values; give at least one");
+  const std::string too_many = GridSizeProblem(static_cast<double>(values.size()), max_points);
+  if (!too_many.empty()) return fail(too_many);
   for (double v : values) {
     if (!std::isfinite(v)) return fail("a parameter value is not finite; give finite values");
   }

@@ -7,12 +7,26 @@
 #include <thread>
 #include <vector>
 
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/option_schema.h"
+
 namespace hybridgait {
 
 int WorkerCount(int requested, long n) {
   long w = requested > 0 ? requested : static_cast<long>(std::thread::hardware_concurrency());
   w = std::max(1L, std::min(w, n));
   return static_cast<int>(w);
+}
+
+std::string GridSizeProblem(double points, long max_points) {
+  if (!option::kGridPointLimit.Accepts(static_cast<double>(max_points))) {
+    return "max_points = " + std::to_string(max_points) + " is out of range; use 1 to 10^7";
+  }
+  if (points > static_cast<double>(max_points)) {
+    return "the grid has " + NumberForMessage(points, 12) + " points, more than max_points = " +
+           std::to_string(max_points) + "; use fewer values or raise max_points";
+  }
+  return "";
 }
 
 void ParallelFor(long n, int threads, const std::function<void(int worker, long i)>& body) {

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <condition_variable>
 #include <mutex>
+#include <queue>
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/scan/parallel.h"
@@ -55,9 +57,6 @@ bool SweepOptions::IsValid(std::string* why) const {
   if (axes.size() == 2 && axes[0].parameter == axes[1].parameter) {
     return fail("'" + axes[0].parameter + "' is swept twice; sweep two different parameters");
   }
-  if (max_points < 1 || max_points > 10000000) {
-    return fail("max_points = " + std::to_string(max_points) + " is out of range; use 1 to 10^7");
-  }
   for (const SweepAxis& a : axes) {
     if (a.parameter.empty()) return fail("a swept parameter has no name; name it");
     if (a.values.empty()) return fail("no values for '" + a.parameter + "'; give at least one");
@@ -73,13 +72,10 @@ bool SweepOptions::IsValid(std::string* why) const {
       }
     }
   }
-  // Counted in double: two axes of 10^5 values each do not overflow.
   double size = 1;
   for (const SweepAxis& a : axes) size *= static_cast<double>(a.values.size());
-  if (size > static_cast<double>(max_points)) {
-    return fail("a grid of " + NumberForMessage(size, 10) + " points is more than max_points = " +
-                std::to_string(max_points) + "; use fewer values or raise max_points");
-  }
+  const std::string too_many = GridSizeProblem(size, max_points);
+  if (!too_many.empty()) return fail(too_many);
   if (threads < 0 || threads > 1024) {
     return fail("threads = " + std::to_string(threads) + " is out of range; use 0 (all) to 1024");
   }
@@ -165,7 +161,8 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
   }
 
   std::mutex report_mutex;
-  std::vector<long> strides(static_cast<size_t>(WorkerCount(options.threads, std::max(n2, 1L))) + 1, 0);
+  const int workers = WorkerCount(options.threads, n2);
+  std::vector<long> strides(static_cast<size_t>(workers), 0);
   // One point k from the chain's last converged point `prev` (-1: none), on worker w's finder.
   auto compute = [&](CycleFinder& finder, long k, long prev, size_t w) {
     const Eigen::VectorXd pk = params_at(k);
@@ -195,37 +192,72 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
       control.on_point(k, result.points[static_cast<size_t>(k)]);
     }
   };
-  auto is_mine = [&](long k) { return !control.mine || control.mine(k); };
+  // Column points are computed by every process (every row starts from its column point).
+  auto is_mine = [&](long k) { return k % n1 == 0 || !control.mine || control.mine(k); };
 
-  // Column 0, along the second parameter. The finder checks the names and options, before any work.
-  {
-    CycleFinder finder(model, cycle_options);
-    long prev = -1;
-    for (long j = 0; j < n2; ++j) {
-      const long k = j * n1;
-      if (!have[static_cast<size_t>(k)]) compute(finder, k, prev, strides.size() - 1);
-      if (result.points[static_cast<size_t>(k)].converged()) prev = k;
-    }
-  }
-  // The rows, in parallel.
-  if (n1 > 1) {
-    const int workers = WorkerCount(options.threads, n2);
-    std::vector<std::unique_ptr<CycleFinder>> finders(static_cast<size_t>(workers));
-    ParallelFor(n2, workers, [&](int w, long j) {
-      auto& finder = finders[static_cast<size_t>(w)];
-      long prev = result.points[static_cast<size_t>(j * n1)].converged() ? j * n1 : -1;
-      for (long i = 1; i < n1; ++i) {
-        const long k = j * n1 + i;
-        if (!have[static_cast<size_t>(k)] && is_mine(k)) {
+  // The chains as a dependency graph, run as soon as each point's start is known: point (i, j)
+  // is ready once (i - 1, j) is done, column point (0, j) once (0, j - 1) is. A point's start is
+  // fixed by the graph alone (the last converged point before it in its chain), so the result is
+  // the same on any number of workers and in any order; only the waiting differs. Row j starts as
+  // soon as its column point is done, while the column goes on: the serial part is one point.
+  // Ready points are taken column first, then the row point with the most of its row left.
+  std::vector<long> chain_prev(static_cast<size_t>(n2), -1);  // row j's last converged point
+  long column_prev = -1;                                      // the column's
+  auto ready_before = [&](long a, long b) {  // priority_queue: true if a runs after b
+    const long ia = a % n1, ib = b % n1;
+    if ((ia == 0) != (ib == 0)) return ia != 0;
+    return ia != ib ? ia > ib : a > b;
+  };
+  std::priority_queue<long, std::vector<long>, decltype(ready_before)> ready(ready_before);
+  ready.push(0);
+  long remaining = n;
+  bool stop = false;
+  std::mutex queue_mutex;
+  std::condition_variable wake;
+  std::vector<std::unique_ptr<CycleFinder>> finders(static_cast<size_t>(workers));
+  // The first finder checks the names and options, before any work.
+  finders[0] = std::make_unique<CycleFinder>(model, cycle_options);
+  ParallelFor(workers, workers, [&](int w, long) {
+    auto& finder = finders[static_cast<size_t>(w)];
+    std::unique_lock<std::mutex> lock(queue_mutex);
+    while (true) {
+      wake.wait(lock, [&] { return stop || remaining == 0 || !ready.empty(); });
+      if (stop || remaining == 0) return;
+      const long k = ready.top();
+      ready.pop();
+      const long i = k % n1, j = k / n1;
+      // The chain's start, read under the lock (written by the point before, under the lock).
+      const long prev = i == 0 ? column_prev : chain_prev[static_cast<size_t>(j)];
+      const bool run = !have[static_cast<size_t>(k)] && is_mine(k);
+      if (run) {
+        lock.unlock();
+        try {
           if (!finder) finder = std::make_unique<CycleFinder>(model, cycle_options);
           compute(*finder, k, prev, static_cast<size_t>(w));
+        } catch (...) {
+          lock.lock();
+          stop = true;
+          wake.notify_all();
+          throw;
         }
-        // A point not computed here (another process's) ends this process's chain knowledge,
-        // so `mine` must give whole rows (as the MPI split does).
-        if (have[static_cast<size_t>(k)] && result.points[static_cast<size_t>(k)].converged()) prev = k;
+        lock.lock();
       }
-    });
-  }
+      // A point not computed here (another process's) ends this process's chain knowledge, so
+      // `mine` must give whole rows (as the MPI split does).
+      const bool converged =
+          have[static_cast<size_t>(k)] && result.points[static_cast<size_t>(k)].converged();
+      if (i == 0) {
+        if (converged) column_prev = k;
+        chain_prev[static_cast<size_t>(j)] = converged ? k : -1;
+        if (j + 1 < n2) ready.push(k + n1);
+      } else if (converged) {
+        chain_prev[static_cast<size_t>(j)] = k;
+      }
+      if (i + 1 < n1) ready.push(k + 1);
+      --remaining;
+      wake.notify_all();
+    }
+  });
   for (long s : strides) result.strides_simulated += s;
   return result;
 }

@@ -22,6 +22,12 @@
 //   kind = "find_cycle"            # required: simulate | find_cycle | continue | optimize
 //   name = "cycle"                 # default: the kind (then kind_2, kind_3, ... for repeats)
 //   start = "walk"                 # start from an earlier job's end state (see below)
+//   start_point = 3                # start names a continue job: its branch point 3 (-1: the
+//   start_near = 0.012             #   last), or the point with the parameter value nearest
+//   [jobs.set]                     # this job only: parameters in place of the study's [set]
+//   [jobs.init]                    # this job only: states in place of [init] (not with start)
+//   [jobs.integrator]              # this job only: rtol, atol, t_max, method in place of
+//                                  #   [integrator]'s (written inline too: set = {slope = 0.01})
 //   ...options of the kind, named as the subcommand's flags with '-' written '_', their numbers
 //   typed and ranged by the option schema (hybridgait/core/option_schema.h), as on the command line:
 //   simulate:   strides (1..1000000), max_events (>= 1), output_interval (> 0)
@@ -36,10 +42,12 @@
 //               floquet ("fd" | "exact" | "none")
 //
 // Numbers may be written as TOML integers or floats; integer options must be integers. `start`
-// names an earlier simulate job (its final state) or find_cycle job (its periodic state; an
-// optimize job's gait belongs to its optimized parameters, so no job starts from it); the job
-// then starts from that state exactly instead of from [init]. If that job did not succeed, the
-// dependent job is skipped.
+// names an earlier simulate job (its final state), find_cycle job (its periodic state) or
+// continue job (the state of the branch point chosen by start_point or start_near; an optimize
+// job's gait belongs to its optimized parameters, so no job starts from it); the job then starts
+// from that state exactly instead of from [init], with the parameters that job ran with (for a
+// branch point, the branch parameter at the point's value), the job's own [jobs.set] applied on
+// top. If that job did not succeed, or the branch has no such point, the dependent job is skipped.
 //
 // ParseStudy checks everything it can before any work is done: syntax, unknown keys, types, ranges,
 // job names and starts, and, given a model registry, the model name and every parameter, state and
@@ -63,12 +71,29 @@ enum class StudyJobKind { kSimulate, kFindCycle, kContinue, kOptimize, kSweep, k
 // of `kind` in a study file).
 const char* ToString(StudyJobKind kind);
 
+struct StudyIntegrator {
+  std::optional<double> rtol;
+  std::optional<double> atol;
+  std::optional<double> t_max;  // [model time] per stride
+  std::string method;           // empty: the simulator's default
+};
+
 // One [[jobs]] table. Unset options (std::nullopt, empty) take the subcommand's defaults.
 struct StudyJob {
   StudyJobKind kind = StudyJobKind::kSimulate;
   std::string name;   // unique within the study; used for the job's file names
   std::string start;  // name of an earlier job whose end state this job starts from; empty: [init]
   std::string where;  // "FILE:LINE: jobs[K]" for messages about this job
+  // start names a continue job: the branch point the job starts from, by index (0 the first,
+  // negative from the end: -1 the last) or as the point whose parameter value is nearest
+  // start_near (the first such point on a tie). Exactly one of the two is given then.
+  std::optional<long> start_point;
+  std::optional<double> start_near;
+  // The job's own [jobs.set], [jobs.init] and [jobs.integrator] tables: for this job only, each
+  // entry in place of the study's entry of that name (JobSet, JobInit, JobIntegrator).
+  std::vector<std::pair<std::string, double>> set;
+  std::vector<std::pair<std::string, double>> init;  // not with start (its state is exact)
+  StudyIntegrator integrator;
   // simulate and find_cycle
   std::optional<long> strides;
   // simulate
@@ -119,13 +144,6 @@ struct StudyJob {
   bool follow = false;                    // orbit_diagram: each value from the previous one's end
 };
 
-struct StudyIntegrator {
-  std::optional<double> rtol;
-  std::optional<double> atol;
-  std::optional<double> t_max;  // [model time] per stride
-  std::string method;           // empty: the simulator's default
-};
-
 struct Study {
   std::string file;  // as given to ParseStudy, for messages
   std::string name;
@@ -137,6 +155,17 @@ struct Study {
   StudyIntegrator integrator;
   std::vector<StudyJob> jobs;  // at least one
 };
+
+// `base` with every entry of `overrides` in place of base's entry of that name (appended, in
+// order, where base has none).
+std::vector<std::pair<std::string, double>> MergeValues(
+    std::vector<std::pair<std::string, double>> base,
+    const std::vector<std::pair<std::string, double>>& overrides);
+
+// What a job runs with: the study's [set] / [init] / [integrator] with the job's own in place.
+std::vector<std::pair<std::string, double>> JobSet(const Study& study, const StudyJob& job);
+std::vector<std::pair<std::string, double>> JobInit(const Study& study, const StudyJob& job);
+StudyIntegrator JobIntegrator(const Study& study, const StudyJob& job);
 
 // Parses and checks the study in `text`; `file_name` names it in messages and gives the default
 // name (its base name without ".toml"). If `models` is given, the model must be registered there

@@ -19,7 +19,8 @@ struct BasinOptions {
   std::string x_state, y_state;  // two distinct section coordinates (not dependent, not fixed)
   double x_lo = 0, x_hi = 0;     // grid of absolute values, ends included
   double y_lo = 0, y_hi = 0;
-  int nx = 21, ny = 21;          // 2..2000 each, nx * ny <= 10^6
+  int nx = 21, ny = 21;          // 2..2000 each, nx * ny <= max_points
+  long max_points = kDefaultBasinGridPoints;  // the grid's size limit (1..10^7; GridSizeProblem)
   int max_strides = 50;          // 1..10^5
   // Returned: every section coordinate within tolerance * max(1, |cycle value|) of the cycle.
   // Also the tolerance of the period test for other gaits. Range (0, 1e-2].

@@ -18,6 +18,7 @@ namespace hybridgait {
 struct OrbitDiagramOptions {
   std::string parameter;          // the varied parameter, by name
   std::vector<double> values;     // its values, in order (at least one, each finite)
+  long max_points = kDefaultGridPoints;  // most values (1..10^7; GridSizeProblem)
   int transient_strides = 200;    // simulated and dropped, 0..10^6
   int recorded_strides = 64;      // recorded after the transient, 1..10^5
   // Two section states are the same point when every section coordinate agrees to

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace hybridgait {
@@ -16,6 +17,16 @@ int WorkerCount(int requested, long n);
 // exception thrown by a body is rethrown here after every worker has stopped (the remaining
 // points are not started).
 void ParallelFor(long n, int threads, const std::function<void(int worker, long i)>& body);
+
+// The size limit of a grid (`max_points`, a guard against a typo that would start a week-long
+// run): its default for sweeps and orbit diagrams, for basins, and its range (as the option
+// schema's kGridPointLimit). The one place the rule is written: the scan options' IsValid and the
+// study reader (which names the line of the file) both call GridSizeProblem.
+inline constexpr long kDefaultGridPoints = 100000;
+inline constexpr long kDefaultBasinGridPoints = 1000000;
+// Empty if `max_points` is in range and a grid of `points` points (counted in double, so that
+// large axes do not overflow) is within it; else the problem and its fix, one line.
+std::string GridSizeProblem(double points, long max_points);
 
 // Progress and resumption of a grid run, shared by the scan layer's grid jobs (Point: SweepPoint,
 // BasinCell, OrbitDiagramPoint).

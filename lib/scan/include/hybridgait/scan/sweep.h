@@ -4,11 +4,14 @@
 //
 // Order and warm starts (so that the result does not depend on the schedule or the thread count):
 // points are indexed k = j * n1 + i at (values1[i], values2[j]) (one parameter: n2 = 1). Column
-// i = 0 is computed first, one point after another along the second parameter, each from the
-// previous converged point of that column (the first from the given guess). Then every row j runs
-// along the first parameter from its column-0 point, rows in parallel. A point starts from the
-// nearest earlier converged point of its chain; where that search does not converge it is tried
-// once more from the given guess. Its `start` says which start gave the result.
+// i = 0 is one chain along the second parameter, each point from the previous converged point of
+// that column (the first from the given guess); every row j is a chain along the first parameter
+// from its column-0 point. A point starts from the nearest earlier converged point of its chain;
+// where that search does not converge it is tried once more from the given guess. Its `start`
+// says which start gave the result. The chains are fixed by the grid alone; the workers run each
+// point as soon as the point before it in its chain is done (row j as soon as its column point
+// is, while the column goes on), so only the first point runs alone. A one-parameter sweep is a
+// single chain and runs on one worker: splitting it would change the warm starts.
 #pragma once
 
 #include <complex>
@@ -38,7 +41,7 @@ std::vector<double> LogValues(double lo, double hi, int n);
 
 struct SweepOptions {
   std::vector<SweepAxis> axes;  // one or two, distinct parameters
-  long max_points = 100000;     // the grid's size limit (1..10^7)
+  long max_points = kDefaultGridPoints;  // the grid's size limit (1..10^7; GridSizeProblem)
   // The cycle search at every point (stride map, Ceres limits, Floquet method). Floquet
   // multipliers are computed at every converged point (compute_floquet is forced on).
   CycleOptions cycle;
