@@ -1,77 +1,18 @@
-// The study's grid jobs: options, progress, checkpoint and resume, MPI split, files.
+// The study's grid jobs: the library's runner (hybridgait/io/study_grid.h) with this process'
+// progress line on stderr, the MPI exchange and the resume tests' kill hook.
 #include "study_grid.h"
 
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 
-#include "hybridgait/core/errors.h"
-#include "hybridgait/core/log.h"
-#include "hybridgait/io/scan_output.h"
-#include "hybridgait/scan/basin.h"
-#include "hybridgait/scan/orbit_diagram.h"
-#include "hybridgait/scan/sweep.h"
+#include "hybridgait/io/study_grid.h"
 #include "study_mpi.h"
 
 namespace hybridgait::cli {
 namespace {
-
-// ------------------------------------------------------------------ options from the study
-
-SweepOptions MakeSweep(const StudyJob& job, const SimulatorOptions& sim, int threads) {
-  SweepOptions o;
-  for (const StudyJob::GridAxis& a : job.axes) o.axes.push_back({a.name, a.values});
-  if (job.max_points) o.max_points = *job.max_points;
-  o.cycle.stride_map.simulator = sim;
-  if (job.floquet == "exact") o.cycle.floquet.method = FloquetMethod::kExact;
-  if (job.max_iterations) o.cycle.max_iterations = static_cast<int>(*job.max_iterations);
-  if (job.residual_tolerance) o.cycle.residual_tolerance = *job.residual_tolerance;
-  o.threads = threads;
-  return o;
-}
-
-BasinOptions MakeBasin(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
-                       int threads) {
-  BasinOptions o;
-  o.x_state = job.axes.at(0).name;
-  o.y_state = job.axes.at(1).name;
-  const double cx = job.relative ? in.y0[in.model->continuous_states().IndexOf(o.x_state)] : 0;
-  const double cy = job.relative ? in.y0[in.model->continuous_states().IndexOf(o.y_state)] : 0;
-  o.x_lo = cx + job.axes[0].from;
-  o.x_hi = cx + job.axes[0].to;
-  o.y_lo = cy + job.axes[1].from;
-  o.y_hi = cy + job.axes[1].to;
-  o.nx = job.axes[0].n;
-  o.ny = job.axes[1].n;
-  if (job.max_points) o.max_points = *job.max_points;
-  if (job.max_strides) o.max_strides = static_cast<int>(*job.max_strides);
-  if (job.tolerance) o.tolerance = *job.tolerance;
-  if (job.max_period) o.max_period = static_cast<int>(*job.max_period);
-  o.map.simulator = sim;
-  o.threads = threads;
-  return o;
-}
-
-OrbitDiagramOptions MakeOrbit(const StudyJob& job, const SimulatorOptions& sim, int threads) {
-  OrbitDiagramOptions o;
-  o.parameter = job.axes.at(0).name;
-  o.values = job.axes[0].values;
-  if (job.max_points) o.max_points = *job.max_points;
-  if (job.transient_strides) o.transient_strides = static_cast<int>(*job.transient_strides);
-  if (job.recorded_strides) o.recorded_strides = static_cast<int>(*job.recorded_strides);
-  if (job.tolerance) o.tolerance = *job.tolerance;
-  if (job.max_period) o.max_period = static_cast<int>(*job.max_period);
-  o.follow = job.follow;
-  o.map.simulator = sim;
-  o.threads = threads;
-  return o;
-}
 
 // ------------------------------------------------------------------ progress on stderr
 
@@ -79,14 +20,15 @@ OrbitDiagramOptions MakeOrbit(const StudyJob& job, const SimulatorOptions& sim, 
 // terminal, a plain line every few seconds otherwise. Called under the scan layer's lock.
 class Progress {
  public:
-  Progress(std::string label, long total, bool enabled)
-      : label_(std::move(label)), total_(total), enabled_(enabled && total > 0),
-        tty_(::isatty(STDERR_FILENO) == 1), start_(Clock::now()), last_(start_) {}
+  Progress(std::string label, bool enabled)
+      : label_(std::move(label)), enabled_(enabled), tty_(::isatty(STDERR_FILENO) == 1),
+        start_(Clock::now()), last_(start_) {}
   ~Progress() {
     if (shown_ && tty_) std::fputc('\n', stderr);
   }
-  void Done(long done) {
-    if (!enabled_) return;
+  void Done(long done, long total) {
+    if (!enabled_ || total <= 0) return;
+    total_ = total;
     const Clock::time_point now = Clock::now();
     const double elapsed = Seconds(now - start_);
     const double since = Seconds(now - last_);
@@ -125,68 +67,9 @@ class Progress {
     return b;
   }
   std::string label_;
-  long total_;
+  long total_ = 0;
   bool enabled_, tty_, shown_ = false;
   Clock::time_point start_, last_;
-};
-
-// ------------------------------------------------------------------ checkpoint
-
-// DIR/NAME.checkpoint: a header line that identifies the job's inputs, then one JSON record per
-// finished point, appended as it finishes (one write(2) of a whole line). A line cut short by a
-// kill (no newline) is ignored on resume, so the file is always a valid prefix.
-class Checkpoint {
- public:
-  Checkpoint(const std::string& path, const std::string& header, bool resume,
-             std::vector<Json>* records)
-      : path_(path) {
-    if (resume) {
-      std::ifstream in(path, std::ios::binary);
-      if (in) {
-        std::ostringstream text;
-        text << in.rdbuf();
-        const std::string all = text.str();
-        size_t pos = all.find('\n');
-        Require(pos != std::string::npos && all.substr(0, pos) == header,
-                "the checkpoint '" + path + "' belongs to other inputs of this job (the study file "
-                "changed since it was written); delete it or run without --resume");
-        for (size_t next; (next = all.find('\n', pos + 1)) != std::string::npos; pos = next) {
-          try {
-            records->push_back(Json::parse(all.substr(pos + 1, next - pos - 1)));
-          } catch (const Json::exception&) {
-            throw InvalidArgument("the checkpoint '" + path + "' has a damaged line; delete it "
-                                  "and run again without --resume");
-          }
-        }
-        // Rewritten without a cut-off last line, so that appends start on a line of their own.
-        fd_ = ::open(path.c_str(), O_WRONLY | O_TRUNC, 0666);
-        Require(fd_ >= 0, "cannot write the checkpoint '" + path + "'; check the directory's permissions");
-        Write(all.substr(0, pos + 1));
-        return;
-      }
-    }
-    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    Require(fd_ >= 0, "cannot write the checkpoint '" + path + "'; check the directory's permissions");
-    Write(header + "\n");
-  }
-  ~Checkpoint() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  Checkpoint(const Checkpoint&) = delete;
-  Checkpoint& operator=(const Checkpoint&) = delete;
-  void Append(const Json& record) { Write(record.dump() + "\n"); }
-
- private:
-  void Write(const std::string& s) {
-    size_t done = 0;
-    while (done < s.size()) {
-      const ssize_t w = ::write(fd_, s.data() + done, s.size() - done);
-      if (w < 0) throw Error("cannot append to the checkpoint '" + path_ + "'; is the disk full?");
-      done += static_cast<size_t>(w);
-    }
-  }
-  std::string path_;
-  int fd_ = -1;
 };
 
 // Test hook: HYBRIDGAIT_TEST_KILL_AFTER_POINTS=K ends the process abruptly (as a kill would) once
@@ -196,227 +79,41 @@ long KillAfter() {
   return v != nullptr ? std::atol(v) : 0;
 }
 
-Json VectorJson(const Eigen::VectorXd& v) {
-  Json a = Json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(JsonNumber(v[i]));
-  return a;
-}
-
-// The inputs that decide a job's points, as one line: a checkpoint of other inputs is refused.
-std::string Header(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
-                   const Json& grid) {
-  Json h;
-  h["checkpoint"] = ToString(job.kind);
-  h["job"] = job.name;
-  h["model"] = in.model->name();
-  h["parameters"] = VectorJson(in.p);
-  h["state"] = VectorJson(in.y0);
-  h["discrete_state"] = VectorJson(in.z0);
-  h["integrator"] = {sim.rtol, sim.atol, sim.t_max, ToString(sim.method)};
-  h["grid"] = grid;
-  return h.dump();
-}
-
-// Runs one grid job's points with checkpoint, progress and the MPI split. `skeleton` has the
-// result's names and size (for the records), `points` picks its point vector, `to_json` /
-// `from_json` are the record functions, `mine` the process' share (null: all) and `compute` runs
-// the scan layer with a control and the given points.
-template <typename Point, typename Result, typename Points, typename ToJson, typename FromJson,
-          typename Compute>
-Result RunPoints(const StudyJob& job, const GridRun& run, const std::string& header, Result skeleton,
-                 Points points, ToJson to_json, FromJson from_json,
-                 std::function<bool(long)> mine, Compute compute) {
-  const long n = static_cast<long>(points(skeleton).size());
-  std::vector<Json> records;
-  // Only rank 0 keeps a checkpoint; a resumed MPI run gives the points on it to every rank.
-  std::unique_ptr<Checkpoint> checkpoint;
-  if (run.rank == 0) checkpoint = std::make_unique<Checkpoint>(run.checkpoint, header, run.resume, &records);
-  if (run.ranks > 1) records = BroadcastRecords(records);
-  GridControl<Point> control;
-  std::vector<Point> given;
-  if (!records.empty()) {
-    control.done.assign(static_cast<size_t>(n), 0);
-    for (const Json& r : records) control.done[static_cast<size_t>(from_json(r, &skeleton))] = 1;
-    given = points(skeleton);
-  }
-  long todo = 0;
-  for (long k = 0; k < n; ++k) {
-    todo += (control.done.empty() || !control.done[static_cast<size_t>(k)]) && (!mine || mine(k));
-  }
-  control.mine = mine;
-  Progress progress(job.name, todo, run.progress && run.rank == 0);
-  long done = 0;
-  const long kill_after = KillAfter();
-  std::vector<std::string> lines;  // this rank's records, for rank 0
-  control.on_point = [&](long k, const Point& p) {
-    points(skeleton)[static_cast<size_t>(k)] = p;
-    const Json record = to_json(skeleton, k);
-    if (checkpoint) checkpoint->Append(record);
-    if (run.ranks > 1 && run.rank != 0) lines.push_back(record.dump());
-    progress.Done(++done);
-    if (kill_after > 0 && done >= kill_after && checkpoint) std::_Exit(137);
-  };
-  Result result = compute(control, given.empty() ? nullptr : &given);
-  if (run.ranks > 1) {
-    // Rank 0 gathers every other rank's records into its result (and its checkpoint).
-    for (const std::string& line : GatherRecords(lines)) {
-      const Json record = Json::parse(line);
-      const long k = from_json(record, &result);
-      (void)k;
-      if (checkpoint) checkpoint->Append(record);
-    }
-  }
-  return result;
-}
-
-std::function<bool(long)> Share(const GridRun& run, long row_length) {
-  if (run.ranks <= 1) return nullptr;
-  const long ranks = run.ranks, rank = run.rank;
-  return [=](long k) { return (k / row_length) % ranks == rank; };
+GridJobInputs Inputs(const ModelInputs& in) {
+  GridJobInputs g;
+  g.model = in.model.get();
+  g.p = in.p;
+  g.y0 = in.y0;
+  g.z0 = in.z0;
+  return g;
 }
 
 }  // namespace
 
 void CheckGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim) {
-  std::string why;
-  switch (job.kind) {
-    case StudyJobKind::kSweep: {
-      const SweepOptions o = MakeSweep(job, sim, 0);
-      Require(o.IsValid(&why), why);
-      Eigen::VectorXd p = in.p;
-      for (const SweepAxis& a : o.axes) {  // each axis' values in the model's range
-        const int i = in.model->parameters().IndexOf(a.parameter);
-        for (double v : a.values) {
-          Eigen::VectorXd q = in.p;
-          q[i] = v;
-          in.model->CheckParameters(q.data());
-        }
-      }
-      CycleFinder check(*in.model, o.cycle);  // names and options of the cycle search
-      break;
-    }
-    case StudyJobKind::kBasin: {
-      const BasinOptions o = MakeBasin(job, in, sim, 0);
-      Require(o.IsValid(&why), why);
-      break;
-    }
-    case StudyJobKind::kOrbitDiagram: {
-      const OrbitDiagramOptions o = MakeOrbit(job, sim, 0);
-      Require(o.IsValid(&why), why);
-      const int i = in.model->parameters().IndexOf(o.parameter);
-      for (double v : o.values) {
-        Eigen::VectorXd q = in.p;
-        q[i] = v;
-        in.model->CheckParameters(q.data());
-      }
-      break;
-    }
-    default:
-      throw InvalidArgument(job.where + ": not a grid job");
-  }
+  hybridgait::CheckGridJob(job, Inputs(in), sim);
 }
 
 GridOutputs RunGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
                        const GridRun& run) {
-  const HybridModel& m = *in.model;
-  std::vector<std::string> states, discrete;
-  for (int i = 0; i < m.ny(); ++i) states.push_back(m.continuous_states()[i].name);
-  for (int i = 0; i < m.nz(); ++i) discrete.push_back(m.discrete_states()[i].name);
-  const std::string title = job.name + " (" + m.name() + ")";
-  GridOutputs out;
-  switch (job.kind) {
-    case StudyJobKind::kSweep: {
-      const SweepOptions o = MakeSweep(job, sim, run.threads);
-      SweepResult skeleton;
-      Json grid = Json::object();
-      for (const SweepAxis& a : o.axes) {
-        skeleton.parameters.push_back(a.parameter);
-        skeleton.values.push_back(a.values);
-        grid[a.parameter] = a.values;
-      }
-      grid["floquet"] = ToString(o.cycle.floquet.method);
-      grid["max_iterations"] = o.cycle.max_iterations;
-      grid["residual_tolerance"] = o.cycle.residual_tolerance;
-      skeleton.state_names = states;
-      skeleton.discrete_state_names = discrete;
-      for (const auto& x : m.outputs()) skeleton.output_names.push_back(x.name);
-      skeleton.points.resize(static_cast<size_t>(o.Size()));
-      const SweepResult r = RunPoints<SweepPoint>(
-          job, run, Header(job, in, sim, grid), skeleton,
-          [](SweepResult& s) -> std::vector<SweepPoint>& { return s.points; }, SweepPointToJson,
-          SweepPointFromJson, Share(run, static_cast<long>(o.axes[0].values.size())),
-          [&](const GridControl<SweepPoint>& c, const std::vector<SweepPoint>* given) {
-            return Sweep(m, in.y0, in.z0, in.p, o, c, given);
-          });
-      Logger().info("sweep {}: {} points, {} strides", job.name, r.points.size(), r.strides_simulated);
-      out.document = SweepToJson(r);
-      out.csv = SweepToCsv(r);
-      out.svg = SweepToSvg(r, title);
-      break;
-    }
-    case StudyJobKind::kBasin: {
-      const BasinOptions o = MakeBasin(job, in, sim, run.threads);
-      BasinResult skeleton;
-      skeleton.x_state = o.x_state;
-      skeleton.y_state = o.y_state;
-      skeleton.x = LinearValues(o.x_lo, o.x_hi, o.nx);
-      skeleton.y = LinearValues(o.y_lo, o.y_hi, o.ny);
-      skeleton.cells.resize(static_cast<size_t>(o.nx) * static_cast<size_t>(o.ny));
-      Json grid = {{"x", {o.x_state, o.x_lo, o.x_hi, o.nx}}, {"y", {o.y_state, o.y_lo, o.y_hi, o.ny}},
-                   {"max_strides", o.max_strides}, {"tolerance", o.tolerance}, {"max_period", o.max_period}};
-      const BasinResult r = RunPoints<BasinCell>(
-          job, run, Header(job, in, sim, grid), skeleton,
-          [](BasinResult& s) -> std::vector<BasinCell>& { return s.cells; },
-          [&](const BasinResult& s, long k) { return BasinCellToJson(s, states, k); },
-          [&](const Json& j, BasinResult* s) { return BasinCellFromJson(j, states, s); },
-          Share(run, 1), [&](const GridControl<BasinCell>& c, const std::vector<BasinCell>* given) {
-            return Basin(m, in.y0, in.z0, in.p, o, c, given);
-          });
-      // The fraction again from the cells (MPI: rank 0's own count knew only its cells).
-      BasinResult all = r;
-      long returned = 0;
-      for (const BasinCell& c : all.cells) returned += c.outcome == BasinOutcome::kReturns;
-      all.return_fraction = static_cast<double>(returned) / static_cast<double>(all.cells.size());
-      const int ix = m.continuous_states().IndexOf(o.x_state), iy = m.continuous_states().IndexOf(o.y_state);
-      out.document = BasinToJson(all, states, in.y0);
-      out.csv = BasinToCsv(all, states);
-      out.svg = BasinToSvg(all, in.y0[ix], in.y0[iy], title);
-      break;
-    }
-    case StudyJobKind::kOrbitDiagram: {
-      const OrbitDiagramOptions o = MakeOrbit(job, sim, run.threads);
-      OrbitDiagramResult skeleton;
-      skeleton.parameter = o.parameter;
-      StrideMapOptions mo = o.map;
-      const StrideMap probe(m, mo);
-      for (int i : probe.section_states()) skeleton.coordinates.push_back(states[static_cast<size_t>(i)]);
-      skeleton.state_names = states;
-      skeleton.discrete_state_names = discrete;
-      skeleton.points.resize(o.values.size());
-      Json grid = {{"values", o.values}, {"transient_strides", o.transient_strides},
-                   {"recorded_strides", o.recorded_strides}, {"tolerance", o.tolerance},
-                   {"max_period", o.max_period}, {"follow", o.follow}};
-      // With follow the values form one chain: rank 0 runs it all.
-      std::function<bool(long)> share = o.follow && run.ranks > 1
-                                            ? std::function<bool(long)>([&run](long) { return run.rank == 0; })
-                                            : Share(run, 1);
-      const OrbitDiagramResult r = RunPoints<OrbitDiagramPoint>(
-          job, run, Header(job, in, sim, grid), skeleton,
-          [](OrbitDiagramResult& s) -> std::vector<OrbitDiagramPoint>& { return s.points; },
-          OrbitPointToJson, OrbitPointFromJson, share,
-          [&](const GridControl<OrbitDiagramPoint>& c, const std::vector<OrbitDiagramPoint>* given) {
-            if (o.follow && run.rank != 0) return skeleton;  // rank 0 runs the chain
-            return OrbitDiagram(m, in.y0, in.z0, in.p, o, c, given);
-          });
-      out.document = OrbitDiagramToJson(r);
-      out.csv = OrbitDiagramToCsv(r);
-      out.svg = OrbitDiagramToSvg(r, title);
-      break;
-    }
-    default:
-      throw InvalidArgument(job.where + ": not a grid job");
-  }
-  return out;
+  GridJobRun r;
+  r.threads = run.threads;
+  r.resume = run.resume;
+  r.checkpoint = run.checkpoint;
+  r.rank = run.rank;
+  r.ranks = run.ranks;
+  Progress progress(job.name, run.progress && run.rank == 0);
+  const long kill_after = KillAfter();
+  const bool keeps_checkpoint = run.rank == 0;
+  r.progress = [&](long done, long total) {
+    progress.Done(done, total);
+    if (kill_after > 0 && done >= kill_after && keeps_checkpoint) std::_Exit(137);
+  };
+  r.broadcast = BroadcastRecords;
+  r.gather = GatherRecords;
+  const GridJobResult result = hybridgait::RunGridJob(job, Inputs(in), sim, r);
+  const GridJobFiles files = RenderGridJob(job, *in.model, result);
+  return {files.document, files.csv, files.svg};
 }
 
 }  // namespace hybridgait::cli

@@ -1,7 +1,6 @@
-// The study's grid jobs (sweep, basin, orbit_diagram): the study's typed values turned into the
-// scan layer's options (checked once, before any job runs), the run itself in lib/scan with its
-// progress on stderr and its checkpoint next to the outputs, and the result files rendered by
-// lib/io (hybridgait/io/scan_output.h).
+// The study's grid jobs (sweep, basin, orbit_diagram) for `hybridgait study`: the library's
+// runner (hybridgait/io/study_grid.h: options, checkpoint and resume, the split over ranks, the
+// result files) with this process' progress line on stderr and the MPI exchange (study_mpi.h).
 #pragma once
 
 #include <string>

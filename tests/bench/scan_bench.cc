@@ -1,6 +1,8 @@
 // Scan layer throughput (issue 11), wall-clock (the work is on worker threads):
-// - BM_Sweep/<threads>: the compass gait's cycle and Floquet multipliers on a 4 x 4 grid of slope
-//   and hip mass, warm-started along the sweep's chains; points/s;
+// - BM_Sweep/<threads>/<n>: the compass gait's cycle and Floquet multipliers on an n x n grid of
+//   slope and hip mass (4 x 4 and 8 x 8), warm-started along the sweep's chains; points/s. The
+//   first point is a cold search (about 5 warm ones) that runs alone, so the larger grid shows
+//   the parallel part better;
 // - BM_Basin/<threads>: the passive biped's basin, 6 x 6 cells of its two rates around the cycle
 //   at 1 degree, up to 60 strides each; strides/s;
 // - BM_CycleStart/<warm>: one compass-gait cycle search at slope 0.05, mh 10, from the cycle at the
@@ -20,7 +22,8 @@ using namespace hybridgait;
 void BM_Sweep(benchmark::State& state) {
   const auto m = BuiltinModels().Create("compass_gait");
   SweepOptions o;
-  o.axes = {{"slope", LinearValues(0.04, 0.07, 4)}, {"mh", LinearValues(8.0, 14.0, 4)}};
+  const int n = static_cast<int>(state.range(1));
+  o.axes = {{"slope", LinearValues(0.04, 0.07, n)}, {"mh", LinearValues(8.0, 14.0, n)}};
   o.threads = static_cast<int>(state.range(0));
   long points = 0, converged = 0, strides = 0;
   for (auto _ : state) {
@@ -34,7 +37,8 @@ void BM_Sweep(benchmark::State& state) {
   state.counters["points/s"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsRate);
   state.counters["strides/point"] = static_cast<double>(strides) / static_cast<double>(points);
 }
-BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Sweep)->ArgNames({"threads", "n"})->Args({1, 4})->Args({2, 4})->Args({1, 8})->Args({2, 8})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Basin(benchmark::State& state) {
   const auto m = BuiltinModels().Create("passive_biped");
