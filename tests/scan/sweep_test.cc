@@ -1,6 +1,7 @@
 // Parameter sweeps: a one-parameter sweep of the simplest walker agrees point by point with the
 // continuation over the same range (state, stride time, largest multiplier, stability); a
 // two-parameter grid is the same on 1 and 2 threads and after a resume; bad grids throw.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -12,6 +13,9 @@
 #include "hybridgait/continuation/continuation.h"
 #include "hybridgait/continuation/limit_cycle_problem.h"
 #include "hybridgait/core/errors.h"
+#include "hybridgait/scan/basin.h"
+#include "hybridgait/scan/orbit_diagram.h"
+#include "hybridgait/scan/parallel.h"
 #include "hybridgait/scan/sweep.h"
 
 namespace hybridgait {
@@ -125,6 +129,60 @@ TEST(Sweep, TwoParametersSameOnAnyThreadCountAndAfterResume) {
     EXPECT_EQ(one.points[k].state, resumed.points[k].state) << k;
   }
   EXPECT_LT(resumed.strides_simulated, one.strides_simulated);
+}
+
+// A process' share of whole rows (as the MPI split gives): its rows as on one process, every column
+// point computed too (every row starts from it), nothing else; an exception thrown while a point
+// is reported stops every worker and reaches the caller.
+TEST(Sweep, ShareOfRowsIsTheSameAndAnExceptionStopsTheWorkers) {
+  const auto m = BuiltinModels().Create("compass_gait");
+  SweepOptions o = CompassGrid();
+  o.axes[1].values = {5.0, 5.5, 6.0};  // 3 x 3
+  const Eigen::VectorXd y = m->DefaultContinuousState(), z = m->DefaultDiscreteState(),
+                        p = m->DefaultParameters();
+  o.threads = 1;
+  const SweepResult one = Sweep(*m, y, z, p, o);
+  o.threads = 2;
+  GridControl<SweepPoint> share;
+  share.mine = [](long k) { return (k / 3) % 2 == 1; };  // row 1 only
+  std::vector<long> reported;
+  share.on_point = [&](long k, const SweepPoint&) { reported.push_back(k); };
+  const SweepResult part = Sweep(*m, y, z, p, o, share);
+  std::sort(reported.begin(), reported.end());
+  EXPECT_EQ(reported, (std::vector<long>{3, 4, 5}));  // its own points only
+  for (long k : {0L, 3L, 4L, 5L, 6L}) {  // the column and row 1
+    EXPECT_EQ(part.points[static_cast<size_t>(k)].state, one.points[static_cast<size_t>(k)].state) << k;
+  }
+  for (long k : {1L, 2L, 7L, 8L}) EXPECT_EQ(part.points[static_cast<size_t>(k)].state.size(), 0) << k;
+
+  GridControl<SweepPoint> failing;
+  long calls = 0;
+  failing.on_point = [&](long, const SweepPoint&) {
+    if (++calls == 2) throw Error("stop here");
+  };
+  EXPECT_THAT([&] { Sweep(*m, y, z, p, o, failing); }, ThrowsMessage<Error>(HasSubstr("stop here")));
+  EXPECT_LE(calls, 3);  // at most the other worker's point in flight
+}
+
+TEST(GridSize, OneRuleForEveryGridJob) {
+  EXPECT_EQ(GridSizeProblem(100, 100), "");
+  EXPECT_THAT(GridSizeProblem(101, 100), HasSubstr("the grid has 101 points, more than max_points = 100"));
+  EXPECT_THAT(GridSizeProblem(1, 0), HasSubstr("max_points = 0 is out of range; use 1 to 10^7"));
+  std::string why;
+  BasinOptions basin;
+  basin.x_state = "theta";
+  basin.y_state = "dtheta";
+  basin.x_hi = basin.y_hi = 1;
+  basin.nx = basin.ny = 3;
+  basin.max_points = 8;
+  EXPECT_FALSE(basin.IsValid(&why));
+  EXPECT_THAT(why, HasSubstr("basin: the grid has 9 points, more than max_points = 8"));
+  OrbitDiagramOptions orbit;
+  orbit.parameter = "slope";
+  orbit.values = {0.01, 0.02, 0.03};
+  orbit.max_points = 2;
+  EXPECT_FALSE(orbit.IsValid(&why));
+  EXPECT_THAT(why, HasSubstr("orbit diagram: the grid has 3 points, more than max_points = 2"));
 }
 
 TEST(Sweep, BadGridsThrowNamingTheFix) {
