@@ -7,8 +7,18 @@
 //   at 1 degree, up to 60 strides each; strides/s;
 // - BM_CycleStart/<warm>: one compass-gait cycle search at slope 0.05, mh 10, from the cycle at the
 //   neighbouring grid point (slope 0.045: warm) or from the model's default state (cold).
+// - BM_SweepSchedule/<n>: the n x n sweep on one thread with every point's CPU time (the thread's
+//   CPU clock between reports, which another process' load does not inflate), and from them the
+//   wall time two idle workers would take: "dag_2w" with the sweep's schedule (a point runs as soon
+//   as the point before it in its chain is done; column first, then the row point with the most
+//   of its row left), "column_first_2w" with the earlier one (the whole column, then the rows on
+//   two workers as they become free). Counters: 1-worker time / 2-worker time.
 // Read the ratios (2 threads / 1, warm / cold): the machine is shared.
 #include <benchmark/benchmark.h>
+#include <time.h>
+
+#include <algorithm>
+#include <vector>
 
 #include "builtin_models.h"
 #include "hybridgait/cycles/cycle.h"
@@ -39,6 +49,92 @@ void BM_Sweep(benchmark::State& state) {
 }
 BENCHMARK(BM_Sweep)->ArgNames({"threads", "n"})->Args({1, 4})->Args({2, 4})->Args({1, 8})->Args({2, 8})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Two workers taking ready points by `before` (true: a runs before b); cost[k] of point k of an
+// n1 x n2 grid (k = j * n1 + i), point (i, j) ready after (i - 1, j), (0, j) after (0, j - 1).
+template <typename Before>
+double TwoWorkerDag(const std::vector<double>& cost, long n1, long n2, Before before) {
+  const long n = n1 * n2;
+  if (n <= 0 || cost.size() != static_cast<size_t>(n)) return 0;
+  // ready_at[k]: when point k's start is known; negative: not yet (its predecessor not run).
+  std::vector<double> ready_at(static_cast<size_t>(n), -1.0);
+  std::vector<char> done(static_cast<size_t>(n), 0);
+  ready_at.front() = 0;
+  double free_at[2] = {0, 0};
+  for (long step = 0; step < n; ++step) {
+    const int w = free_at[0] <= free_at[1] ? 0 : 1;  // the worker free first takes a point
+    long best = -1;
+    for (long k = 0; k < n; ++k) {  // the best point ready by then
+      const size_t u = static_cast<size_t>(k);
+      if (!done[u] && ready_at[u] >= 0 && ready_at[u] <= free_at[w] && (best < 0 || before(k, best))) best = k;
+    }
+    double start = free_at[w];
+    if (best < 0) {  // none yet: wait for the first that becomes ready
+      for (long k = 0; k < n; ++k) {
+        const size_t u = static_cast<size_t>(k);
+        if (!done[u] && ready_at[u] >= 0 && (best < 0 || ready_at[u] < ready_at[static_cast<size_t>(best)])) best = k;
+      }
+      start = ready_at[static_cast<size_t>(best)];
+    }
+    const double end = start + cost[static_cast<size_t>(best)];
+    done[static_cast<size_t>(best)] = 1;
+    free_at[w] = end;
+    const long i = best % n1, j = best / n1;
+    if (i == 0 && j + 1 < n2) ready_at[static_cast<size_t>(best + n1)] = end;
+    if (i + 1 < n1) ready_at[static_cast<size_t>(best + 1)] = end;
+  }
+  return std::max(free_at[0], free_at[1]);
+}
+
+void BM_SweepSchedule(benchmark::State& state) {
+  const auto m = BuiltinModels().Create("compass_gait");
+  SweepOptions o;
+  const long n = state.range(0);
+  o.axes = {{"slope", LinearValues(0.04, 0.07, static_cast<int>(n))},
+            {"mh", LinearValues(8.0, 14.0, static_cast<int>(n))}};
+  o.threads = 1;
+  double one = 0, dag = 0, column_first = 0;
+  for (auto _ : state) {
+    std::vector<double> cost(static_cast<size_t>(n * n), 0);
+    GridControl<SweepPoint> control;
+    double last = ThreadCpuSeconds();
+    control.on_point = [&](long k, const SweepPoint&) {
+      const double now = ThreadCpuSeconds();
+      cost[static_cast<size_t>(k)] = now - last;
+      last = now;
+    };
+    Sweep(*m, m->DefaultContinuousState(), m->DefaultDiscreteState(), m->DefaultParameters(), o,
+          control);
+    double total = 0, column = 0;
+    for (long k = 0; k < n * n; ++k) {
+      total += cost[static_cast<size_t>(k)];
+      if (k % n == 0) column += cost[static_cast<size_t>(k)];
+    }
+    one += total;
+    dag += TwoWorkerDag(cost, n, n, [n](long a, long b) {
+      const long ia = a % n, ib = b % n;
+      if ((ia == 0) != (ib == 0)) return ia == 0;
+      return ia != ib ? ia < ib : a < b;
+    });
+    // The column, then whole rows handed out in order to whichever worker is free.
+    double t[2] = {column, column};
+    for (long j = 0; j < n; ++j) {
+      double row = 0;
+      for (long i = 1; i < n; ++i) row += cost[static_cast<size_t>(j * n + i)];
+      *std::min_element(t, t + 2) += row;
+    }
+    column_first += std::max(t[0], t[1]);
+  }
+  state.counters["dag_2w"] = one / dag;
+  state.counters["column_first_2w"] = one / column_first;
+}
+BENCHMARK(BM_SweepSchedule)->ArgName("n")->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_Basin(benchmark::State& state) {
   const auto m = BuiltinModels().Create("passive_biped");
