@@ -1,10 +1,11 @@
 #include "hybridgait/scan/sweep.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <limits>
 #include <memory>
-#include <condition_variable>
 #include <mutex>
 #include <queue>
 
@@ -211,7 +212,7 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
   std::priority_queue<long, std::vector<long>, decltype(ready_before)> ready(ready_before);
   ready.push(0);
   long remaining = n;
-  bool stop = false;
+  std::atomic<bool> stop{false};  // set at once by a worker that throws, seen by the others
   std::mutex queue_mutex;
   std::condition_variable wake;
   std::vector<std::unique_ptr<CycleFinder>> finders(static_cast<size_t>(workers));
@@ -235,8 +236,8 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
           if (!finder) finder = std::make_unique<CycleFinder>(model, cycle_options);
           compute(*finder, k, prev, static_cast<size_t>(w));
         } catch (...) {
-          lock.lock();
           stop = true;
+          lock.lock();
           wake.notify_all();
           throw;
         }
