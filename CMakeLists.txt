@@ -23,6 +23,10 @@ option(HYBRIDGAIT_UNITY_BUILD "Compile the command line and the io layer as unit
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+# C++17 for every target, also those that link no hybridgait library (a test of the binary alone):
+# GCC 12 defaults to it, clang 14 to C++14.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
