@@ -492,7 +492,7 @@ int RunJobs(const Options& o, const Study& s, const std::string& dir,
       run.rank = MpiRank();
       run.ranks = MpiSize();
       checkpoints.push_back(run.checkpoint);
-      const GridOutputs files = WithJobContext(job, [&] {
+      const GridJobFiles files = WithJobContext(job, [&] {
         return RunGridJob(job, ResolveModelInputs(StudyModelInputs(s, &job, start)),
                           ResolveIntegratorFlags(ToFlags(JobIntegrator(s, job)), SimulatorOptions{}), run);
       });

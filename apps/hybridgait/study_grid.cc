@@ -94,7 +94,7 @@ void CheckGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOpt
   hybridgait::CheckGridJob(job, Inputs(in), sim);
 }
 
-GridOutputs RunGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
+GridJobFiles RunGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
                        const GridRun& run) {
   GridJobRun r;
   r.threads = run.threads;
@@ -112,8 +112,7 @@ GridOutputs RunGridJob(const StudyJob& job, const ModelInputs& in, const Simulat
   r.broadcast = BroadcastRecords;
   r.gather = GatherRecords;
   const GridJobResult result = hybridgait::RunGridJob(job, Inputs(in), sim, r);
-  const GridJobFiles files = RenderGridJob(job, *in.model, result);
-  return {files.document, files.csv, files.svg};
+  return RenderGridJob(job, *in.model, result);
 }
 
 }  // namespace hybridgait::cli

@@ -10,6 +10,7 @@
 #include "common.h"
 #include "hybridgait/io/json.h"
 #include "hybridgait/io/study.h"
+#include "hybridgait/io/study_grid.h"
 
 namespace hybridgait::cli {
 
@@ -24,18 +25,13 @@ struct GridRun {
   int rank = 0, ranks = 1;  // MPI: this process and the number of processes (1: no MPI)
 };
 
-struct GridOutputs {
-  Json document;  // NAME.json
-  std::string csv, svg;
-};
-
 // Throws InvalidArgument (naming the job's place in the file and the fix) if the job's options,
 // with the model inputs `in`, are not valid for the scan layer. Runs nothing.
 void CheckGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim);
 
 // Runs the job from the model inputs `in` (for a basin: `in.y0` is the cycle) and renders its
 // files. Every process of an MPI run calls it; the documents are complete on rank 0 only.
-GridOutputs RunGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
-                       const GridRun& run);
+GridJobFiles RunGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
+                        const GridRun& run);
 
 }  // namespace hybridgait::cli
