@@ -111,6 +111,10 @@ GridJobFiles RunGridJob(const StudyJob& job, const ModelInputs& in, const Simula
   };
   r.broadcast = BroadcastRecords;
   r.gather = GatherRecords;
+  if (run.ranks > 1) {
+    r.send = SendText;
+    r.receive = ReceiveText;
+  }
   const GridJobResult result = hybridgait::RunGridJob(job, Inputs(in), sim, r);
   return RenderGridJob(job, *in.model, result);
 }

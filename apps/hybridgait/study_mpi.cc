@@ -46,7 +46,16 @@ void StartMpi() {
   if (started || std::getenv("OMPI_COMM_WORLD_SIZE") == nullptr) return;
   int initialized = 0;
   MPI_Initialized(&initialized);
-  if (!initialized) Check(MPI_Init(nullptr, nullptr), "MPI_Init");
+  if (!initialized) {
+    // Serialized: the sweep's column start is sent and received from worker threads, never two
+    // MPI calls at a time.
+    int provided = MPI_THREAD_SINGLE;
+    Check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided), "MPI_Init_thread");
+    if (provided < MPI_THREAD_SERIALIZED) {
+      throw Error("MPI: this MPI library does not allow calls from worker threads "
+                  "(MPI_THREAD_SERIALIZED); use Open MPI 4 or later");
+    }
+  }
   started = true;
   static Finalizer finalizer;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -89,6 +98,29 @@ std::vector<std::string> GatherRecords(const std::vector<std::string>& lines) {
     out.push_back(all.substr(pos, next - pos));
   }
   return out;
+}
+
+namespace {
+constexpr int kTextTag = 17;  // point-to-point messages of the grid jobs
+}  // namespace
+
+void SendText(int to, const std::string& message) {
+  if (!started || to < 0 || to >= size || to == rank) throw Error("SendText: no such other rank");
+  Check(MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, to, kTextTag,
+                 MPI_COMM_WORLD),
+        "MPI_Send");
+}
+
+std::string ReceiveText(int from) {
+  if (!started || from < 0 || from >= size || from == rank) throw Error("ReceiveText: no such other rank");
+  MPI_Status status;
+  Check(MPI_Probe(from, kTextTag, MPI_COMM_WORLD, &status), "MPI_Probe");
+  int n = 0;
+  Check(MPI_Get_count(&status, MPI_CHAR, &n), "MPI_Get_count");
+  std::string text(static_cast<size_t>(n), '\0');
+  Check(MPI_Recv(text.data(), n, MPI_CHAR, from, kTextTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+        "MPI_Recv");
+  return text;
 }
 
 }  // namespace hybridgait::cli

@@ -21,5 +21,10 @@ int MpiSize();  // 1 without MPI
 std::vector<Json> BroadcastRecords(const std::vector<Json>& records);
 // On rank 0: every other rank's lines, rank by rank; elsewhere: empty. Collective.
 std::vector<std::string> GatherRecords(const std::vector<std::string>& lines);
+// Point to point: `message` to rank `to`, and the next message from rank `from` (a sweep's
+// column start, from worker threads one at a time: MPI is started with MPI_THREAD_SERIALIZED).
+// Without MPI there is no other rank to send to: Error.
+void SendText(int to, const std::string& message);
+std::string ReceiveText(int from);
 
 }  // namespace hybridgait::cli

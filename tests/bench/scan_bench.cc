@@ -1,6 +1,6 @@
 // Scan layer throughput (issue 11), wall-clock (the work is on worker threads):
 // - BM_Sweep/<threads>/<n>: the compass gait's cycle and Floquet multipliers on an n x n grid of
-//   slope and hip mass (4 x 4 and 8 x 8), warm-started along the sweep's chains; points/s. The
+//   slope and hip mass (4 x 4, 8 x 8 and 16 x 16), warm-started along the sweep's chains; points/s. The
 //   first point is a cold search (about 5 warm ones) that runs alone, so the larger grid shows
 //   the parallel part better;
 // - BM_Basin/<threads>: the passive biped's basin, 6 x 6 cells of its two rates around the cycle
@@ -48,6 +48,7 @@ void BM_Sweep(benchmark::State& state) {
   state.counters["strides/point"] = static_cast<double>(strides) / static_cast<double>(points);
 }
 BENCHMARK(BM_Sweep)->ArgNames({"threads", "n"})->Args({1, 4})->Args({2, 4})->Args({1, 8})->Args({2, 8})
+    ->Args({1, 16})->Args({2, 16})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 double ThreadCpuSeconds() {
@@ -134,7 +135,7 @@ void BM_SweepSchedule(benchmark::State& state) {
   state.counters["dag_2w"] = one / dag;
   state.counters["column_first_2w"] = one / column_first;
 }
-BENCHMARK(BM_SweepSchedule)->ArgName("n")->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_SweepSchedule)->ArgName("n")->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_Basin(benchmark::State& state) {
   const auto m = BuiltinModels().Create("passive_biped");

@@ -3,7 +3,12 @@
 // two-parameter grid is the same on 1 and 2 threads and after a resume; bad grids throw.
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <mutex>
+#include <thread>
+#include <tuple>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -132,7 +137,8 @@ TEST(Sweep, TwoParametersSameOnAnyThreadCountAndAfterResume) {
 }
 
 // A process' share of whole rows (as the MPI split gives): its rows as on one process, every column
-// point computed too (every row starts from it), nothing else; an exception thrown while a point
+// point computed too (every row starts from it), nothing else; with the column's start handed on
+// between processes, each column point once; an exception thrown while a point
 // is reported stops every worker and reaches the caller.
 TEST(Sweep, ShareOfRowsIsTheSameAndAnExceptionStopsTheWorkers) {
   const auto m = BuiltinModels().Create("compass_gait");
@@ -154,6 +160,54 @@ TEST(Sweep, ShareOfRowsIsTheSameAndAnExceptionStopsTheWorkers) {
     EXPECT_EQ(part.points[static_cast<size_t>(k)].state, one.points[static_cast<size_t>(k)].state) << k;
   }
   for (long k : {1L, 2L, 7L, 8L}) EXPECT_EQ(part.points[static_cast<size_t>(k)].state.size(), 0) << k;
+
+  // Two processes (here: two threads, each its own sweep) that hand the column's start on: each
+  // column point is computed once, by the process of its row, and every point is as on one process;
+  // the strides of the two add up to the one process' (no point computed twice).
+  struct Channel {
+    std::mutex mutex;
+    std::condition_variable ready;
+    std::deque<std::tuple<long, long, SweepPoint>> messages;
+  };
+  Channel to[2];
+  SweepResult halves[2];
+  std::vector<long> done[2];
+  std::thread processes[2];
+  for (int r = 0; r < 2; ++r) {
+    processes[r] = std::thread([&, r] {
+      GridControl<SweepPoint> c;
+      c.mine = [r](long k) { return (k / 3) % 2 == r; };
+      c.on_point = [&, r](long k, const SweepPoint&) { done[r].push_back(k); };
+      c.send_start = [&, r](long next, long start, const SweepPoint* point) {
+        std::lock_guard<std::mutex> lock(to[1 - r].mutex);
+        to[1 - r].messages.emplace_back(next, start, point ? *point : SweepPoint{});
+        to[1 - r].ready.notify_all();
+      };
+      c.receive_start = [&, r](long next, SweepPoint* point) {
+        std::unique_lock<std::mutex> lock(to[r].mutex);
+        to[r].ready.wait(lock, [&] { return !to[r].messages.empty(); });
+        auto [n, start, pt] = std::move(to[r].messages.front());
+        to[r].messages.pop_front();
+        EXPECT_EQ(n, next);
+        *point = std::move(pt);
+        return start;
+      };
+      SweepOptions single = o;
+      single.threads = 1;
+      halves[r] = Sweep(*m, y, z, p, single, c);
+    });
+  }
+  for (std::thread& t : processes) t.join();
+  std::sort(done[0].begin(), done[0].end());
+  std::sort(done[1].begin(), done[1].end());
+  EXPECT_EQ(done[0], (std::vector<long>{0, 1, 2, 6, 7, 8}));
+  EXPECT_EQ(done[1], (std::vector<long>{3, 4, 5}));
+  EXPECT_EQ(halves[0].strides_simulated + halves[1].strides_simulated, one.strides_simulated);
+  for (long k = 0; k < 9; ++k) {
+    const SweepResult& h = halves[(k / 3) % 2];
+    EXPECT_EQ(h.points[static_cast<size_t>(k)].state, one.points[static_cast<size_t>(k)].state) << k;
+    EXPECT_EQ(h.points[static_cast<size_t>(k)].start, one.points[static_cast<size_t>(k)].start) << k;
+  }
 
   GridControl<SweepPoint> failing;
   long calls = 0;

@@ -155,7 +155,8 @@ template <typename Point, typename Result, typename Points, typename ToJson, typ
           typename Compute>
 Result RunPoints(const GridJobRun& run, const std::string& header, Result skeleton,
                  Points points, ToJson to_json, FromJson from_json,
-                 std::function<bool(long)> mine, Compute compute) {
+                 std::function<bool(long)> mine, Compute compute,
+                 const std::function<void(GridControl<Point>*)>& configure = nullptr) {
   const long n = static_cast<long>(points(skeleton).size());
   std::vector<Json> records;
   // Only rank 0 keeps a checkpoint; a resumed MPI run gives the points on it to every rank.
@@ -174,6 +175,7 @@ Result RunPoints(const GridJobRun& run, const std::string& header, Result skelet
     todo += (control.done.empty() || !control.done[static_cast<size_t>(k)]) && (!mine || mine(k));
   }
   control.mine = mine;
+  if (configure) configure(&control);
   long done = 0;
   std::vector<std::string> lines;  // this rank's records, for rank 0
   control.on_point = [&](long k, const Point& p) {
@@ -201,6 +203,41 @@ std::function<bool(long)> Share(const GridJobRun& run, long row_length) {
   if (run.ranks <= 1) return nullptr;
   const long ranks = run.ranks, rank = run.rank;
   return [=](long k) { return (k / row_length) % ranks == rank; };
+}
+
+// A split sweep's column computed once: the rank of row j computes column point j and sends the
+// column's start (the last converged column point: its index and record) to the rank of row
+// j + 1. `names` gives the records their names (its points: the grid's size, else empty).
+void HandOffColumn(const GridJobRun& run, long row_length, std::shared_ptr<SweepResult> names,
+                   GridControl<SweepPoint>* control) {
+  if (run.ranks <= 1 || !run.send || !run.receive) return;
+  const long ranks = run.ranks;
+  auto owner = [=](long k) { return static_cast<int>((k / row_length) % ranks); };
+  control->send_start = [=, &run](long next, long start, const SweepPoint* point) {
+    Json message = {{"next", next}, {"start", start}};
+    if (point != nullptr) {
+      names->points[static_cast<size_t>(start)] = *point;
+      message["point"] = SweepPointToJson(*names, start);
+      names->points[static_cast<size_t>(start)] = SweepPoint{};
+    }
+    run.send(owner(next), message.dump());
+  };
+  control->receive_start = [=, &run](long next, SweepPoint* point) {
+    const Json message = Json::parse(run.receive(owner(next - row_length)));
+    if (message.at("next").get<long>() != next) {
+      throw Error("sweep: rank " + std::to_string(run.rank) + " expected the column's start for point " +
+                  std::to_string(next) + " and received another");
+    }
+    const long start = message.at("start").get<long>();
+    if (start >= 0) {
+      if (SweepPointFromJson(message.at("point"), names.get()) != start) {
+        throw Error("sweep: the column's start received does not match its index");
+      }
+      *point = std::move(names->points[static_cast<size_t>(start)]);
+      names->points[static_cast<size_t>(start)] = SweepPoint{};
+    }
+    return start;
+  };
 }
 
 }  // namespace
@@ -275,6 +312,10 @@ GridJobResult RunGridJob(const StudyJob& job, const GridJobInputs& in, const Sim
           SweepPointFromJson, Share(run, static_cast<long>(o.axes[0].values.size())),
           [&](const GridControl<SweepPoint>& c, const std::vector<SweepPoint>* given) {
             return Sweep(m, in.y0, in.z0, in.p, o, c, given);
+          },
+          [&](GridControl<SweepPoint>* c) {
+            HandOffColumn(run, static_cast<long>(o.axes[0].values.size()),
+                          std::make_shared<SweepResult>(skeleton), c);
           });
       Logger().info("sweep {}: {} points, {} strides", job.name, r.points.size(), r.strides_simulated);
       out.sweep = r;

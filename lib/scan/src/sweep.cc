@@ -193,8 +193,11 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
       control.on_point(k, result.points[static_cast<size_t>(k)]);
     }
   };
-  // Column points are computed by every process (every row starts from its column point).
-  auto is_mine = [&](long k) { return k % n1 == 0 || !control.mine || control.mine(k); };
+  // Column points are computed by every process (every row starts from its column point), unless
+  // the processes hand the column's start on to each other (send_start / receive_start): then
+  // each column point is computed by the process whose row it starts, once.
+  const bool hand_off = control.mine && control.send_start && control.receive_start;
+  auto is_mine = [&](long k) { return !control.mine || control.mine(k) || (k % n1 == 0 && !hand_off); };
 
   // The chains as a dependency graph, run as soon as each point's start is known: point (i, j)
   // is ready once (i - 1, j) is done, column point (0, j) once (0, j - 1) is. A point's start is
@@ -250,6 +253,38 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
       if (i == 0) {
         if (converged) column_prev = k;
         chain_prev[static_cast<size_t>(j)] = converged ? k : -1;
+        if (hand_off && j + 1 < n2 && control.mine(k) != control.mine(k + n1)) {
+          // The next column point is another process's, or this point was: the column's start
+          // goes to it, or comes from it, before that point is ready here. The chain is a line,
+          // so at most one of these is under way in a process at a time.
+          lock.unlock();
+          try {
+            if (control.mine(k)) {
+              control.send_start(k + n1, column_prev,
+                                 column_prev >= 0 ? &result.points[static_cast<size_t>(column_prev)] : nullptr);
+            } else {
+              SweepPoint start;
+              const long s = control.receive_start(k + n1, &start);
+              if (s < -1 || s >= k + n1 || (s >= 0 && s % n1 != 0)) {
+                throw Error("sweep: the column's start received for point " + std::to_string(k + n1) +
+                            " is not a column point before it");
+              }
+              lock.lock();
+              column_prev = s;
+              if (s >= 0) {
+                result.points[static_cast<size_t>(s)] = std::move(start);
+                have[static_cast<size_t>(s)] = 1;
+              }
+              lock.unlock();
+            }
+          } catch (...) {
+            stop = true;
+            lock.lock();
+            wake.notify_all();
+            throw;
+          }
+          lock.lock();
+        }
         if (j + 1 < n2) ready.push(k + n1);
       } else if (converged) {
         chain_prev[static_cast<size_t>(j)] = k;

@@ -43,6 +43,12 @@ struct GridJobRun {
   // process; on rank 0 the record lines of every other process, elsewhere nothing.
   std::function<std::vector<Json>(const std::vector<Json>&)> broadcast;
   std::function<std::vector<std::string>(const std::vector<std::string>&)> gather;
+  // With ranks > 1, point to point (a sweep's column start, handed from the rank that computed a
+  // column point to the rank whose row the next one starts): send `message` to rank `to`, and
+  // the next message from rank `from`. Called from worker threads, one at a time. Optional: if
+  // either is empty, every rank computes a sweep's column itself.
+  std::function<void(int to, const std::string& message)> send;
+  std::function<std::string(int from)> receive;
 };
 
 // The result of one grid job; only the member of `kind` is filled (complete on rank 0).

@@ -40,6 +40,15 @@ struct GridControl {
   // Called after every newly computed point, one call at a time (under a lock), in completion order.
   // `point` is the finished result of point k.
   std::function<void(long k, const Point& point)> on_point;
+  // A chain that crosses processes (a sweep's column when `mine` gives whole rows to several
+  // processes, as the MPI split does). Each chain point is then computed by the process it is
+  // `mine` for, which hands the start of the next chain point to the process that computes that
+  // one: send_start(next, start, point) with `start` the index of the chain's last converged point
+  // so far (-1: none) and `point` that point (nullptr when none); receive_start(next, &point) in
+  // the other process returns `start` and fills `point`. Called from the workers, never two at
+  // a time in one process. Both empty: every process computes the whole chain itself.
+  std::function<void(long next, long start, const Point* point)> send_start;
+  std::function<long(long next, Point* point)> receive_start;
 };
 
 }  // namespace hybridgait

@@ -85,7 +85,10 @@ struct SweepResult {
 // value is checked against the model's range before any work). With control.done, `given` holds
 // the grid's points (Size() of them), of which the done ones are kept and are warm starts of
 // their chains. Column 0 is computed whole by every process (control.mine decides only the other
-// points and which points are reported by on_point), as every row starts from it.
+// points and which points are reported by on_point), as every row starts from it; with
+// control.send_start and receive_start, each column point is computed once, by the process whose
+// row it starts, and the column's start is handed from process to process (`mine` must then give
+// whole rows).
 SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, const Eigen::VectorXd& z,
                   const Eigen::VectorXd& p, const SweepOptions& options,
                   const GridControl<SweepPoint>& control = {}, const std::vector<SweepPoint>* given = nullptr);
