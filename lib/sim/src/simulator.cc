@@ -12,8 +12,10 @@
 //   continuing after a rejected root near the restart point fails with "root found at and very
 //   near t").
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -49,14 +51,20 @@ struct Simulator::Workspace {
 
   double PreSide(int i) const { return dirs[static_cast<size_t>(i)] < 0 ? 1.0 : -1.0; }
 
+  // kN > 0: compiled for exactly kN states (the finiteness test unrolls), as the Dormand-Prince
+  // integrator is; kN = 0: any number.
+  template <int kN>
   static int Rhs(double t, const double* y_in, double* dydt, void* user) {
     auto* ws = static_cast<Workspace*>(user);
     ws->model->FlowMap(t, y_in, ws->z.data(), ws->p.data(), dydt);
-    for (int i = 0; i < ws->ny; ++i) {
-      if (!std::isfinite(dydt[i])) {
-        ws->nonfinite_rhs = true;
-        return 1;  // recoverable: CVODE retries with a smaller step, and fails if it persists
-      }
+    // x - x is 0 for every finite x and NaN for an infinity or a NaN: one test for all states
+    // instead of one branch per state (this runs for every stage of every step).
+    const int n = kN > 0 ? kN : ws->ny;
+    double sum = 0;
+    for (int i = 0; i < n; ++i) sum += dydt[i] - dydt[i];
+    if (sum != 0) {  // NaN
+      ws->nonfinite_rhs = true;
+      return 1;  // recoverable: CVODE retries with a smaller step, and fails if it persists
     }
     return 0;
   }
@@ -145,6 +153,28 @@ void Check(bool condition, Message&& message) {
   if (!condition) throw InvalidArgument(message());
 }
 
+// "completed N stride(s) in T time units" into buf, as snprintf with %d and %.9g would write it
+// (std::to_chars with a precision is specified as printf's conversion), without snprintf's
+// formatting machinery: this message closes every successful simulation, one per stride of a
+// search. Returns the length written.
+int CompletedMessage(int strides, double t, char* buf, size_t size) {
+  char* const end = buf + size - 1;
+  char* out = buf;
+  const auto text = [&](const char* s) {
+    const size_t n = std::min(std::strlen(s), static_cast<size_t>(end - out));
+    std::memcpy(out, s, n);
+    out += n;
+  };
+  text("completed ");
+  out = std::to_chars(out, end, strides).ptr;
+  text(strides == 1 ? " stride in " : " strides in ");
+  const std::to_chars_result r = std::to_chars(out, end, t, std::chars_format::general, 9);
+  if (r.ec == std::errc()) out = r.ptr;
+  text(" time units");
+  *out = '\0';
+  return static_cast<int>(out - buf);
+}
+
 bool AllFinite(const double* x, int n) {
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(x[i])) return false;
@@ -190,7 +220,13 @@ Simulator::Simulator(const HybridModel& model, SimulatorOptions options)
   Integrator::Problem problem;
   problem.ny = ws.ny;
   problem.ng = ws.ne;
-  problem.rhs = &Workspace::Rhs;
+  switch (ws.ny) {  // the state counts of the built-in models
+    case 2: problem.rhs = &Workspace::Rhs<2>; break;
+    case 4: problem.rhs = &Workspace::Rhs<4>; break;
+    case 6: problem.rhs = &Workspace::Rhs<6>; break;
+    case 16: problem.rhs = &Workspace::Rhs<16>; break;
+    default: problem.rhs = &Workspace::Rhs<0>; break;
+  }
   problem.roots = &Workspace::Roots;
   problem.directions = ws.dirs.data();
   problem.user = &ws;
@@ -432,9 +468,7 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
       ++r.strides;
       stride_start = t;
       if (r.strides >= strides) {
-        const int n = std::snprintf(ws.message, sizeof(ws.message),
-                                    "completed %d stride%s in %.9g time units", r.strides,
-                                    r.strides == 1 ? "" : "s", t);
+        const int n = CompletedMessage(r.strides, t, ws.message, sizeof(ws.message));
         if (r.counters.armed_past > 0 && n > 0 && static_cast<size_t>(n) < sizeof(ws.message)) {
           std::snprintf(ws.message + n, sizeof(ws.message) - static_cast<size_t>(n),
                         "; %ld event%s armed past the guard and held until it returned (foot "
