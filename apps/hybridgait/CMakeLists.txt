@@ -56,7 +56,12 @@ target_include_directories(hybridgait_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hybridgait_cli PUBLIC hybridgait::io hybridgait::models CLI11::CLI11)
 if(HYBRIDGAIT_CLI_MPI)
-  target_link_libraries(hybridgait_cli PRIVATE MPI::MPI_CXX)
+  # MPI's C library only (study_mpi.cc skips the C++ bindings): no libmpi_cxx to load at start-up.
+  set(_mpi_c_libraries ${MPI_CXX_LIBRARIES})
+  list(FILTER _mpi_c_libraries EXCLUDE REGEX "mpi_cxx")
+  target_include_directories(hybridgait_cli SYSTEM PRIVATE ${MPI_CXX_INCLUDE_DIRS})
+  target_compile_options(hybridgait_cli PRIVATE ${MPI_CXX_COMPILE_OPTIONS})
+  target_link_libraries(hybridgait_cli PRIVATE ${_mpi_c_libraries} ${MPI_CXX_LINK_FLAGS})
 endif()
 hybridgait_set_warnings(hybridgait_cli)
 if(HYBRIDGAIT_UNITY_BUILD)

@@ -1,5 +1,9 @@
 // The study's processes under Open MPI (study_mpi.h): started only when mpirun started this
 // process (OMPI_COMM_WORLD_SIZE is set), so that a plain `hybridgait study` never touches MPI.
+// The C API only: without these, mpi.h declares the MPI-2 C++ bindings and the executable links
+// libmpi_cxx, one more shared library for the loader at every start (BENCHMARKS.md).
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
 
 #include <cstdlib>
