@@ -1,6 +1,7 @@
 #include "hybridgait/sim/simulator.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -54,6 +55,14 @@ TEST_P(BallEvents, MatchClosedFormOverManyBounces) {
   const SimulationResult r = sim.Simulate(Vec({h0, 0.0}), kNone, Vec({g, e}), bounces);
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(r.events.size(), bounces);
+  // The completion message, as printf's %d and %.9g write it (the simulator formats it itself).
+  char expected[128];
+  std::snprintf(expected, sizeof expected, "completed %d strides in %.9g time units", bounces,
+                r.t_final);
+  EXPECT_EQ(r.message, expected);
+  const SimulationResult one = sim.Simulate(Vec({h0, 0.0}), kNone, Vec({g, e}), 1);
+  std::snprintf(expected, sizeof expected, "completed 1 stride in %.9g time units", one.t_final);
+  EXPECT_EQ(one.message, expected);
   const double v1 = std::sqrt(2 * g * h0);
   double t_exact = std::sqrt(2 * h0 / g), v_exact = v1;
   const double tol = (GetParam() == IntegratorMethod::kBdf ? 1e5 : 1e3) * options.rtol;
