@@ -13,6 +13,7 @@
 #include "hybridgait/multibody/codegen/trace.h"
 #include "actuated_biped/actuated_biped.h"
 #include "bounding_quadruped/bounding_quadruped.h"
+#include "compass_gait/compass_gait.h"
 #include "passive_biped/passive_biped.h"
 
 int main(int argc, char** argv) {
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
         "hybridgait::actuated_biped::StanceMechanism", body, log);
     cg::GenerateDynamics<hybridgait::bounding_quadruped::Mechanism>(
         "hybridgait::bounding_quadruped::Mechanism", body, log);
+    cg::GenerateDynamics<hybridgait::compass_gait::StanceMechanism>(
+        "hybridgait::compass_gait::StanceMechanism", body, log);
   } catch (const std::exception& e) {
     std::cerr << "generate_dynamics: " << e.what() << "\n";
     return 1;
@@ -43,6 +46,7 @@ int main(int argc, char** argv) {
         << "#include <cmath>\n\n"
         << "#include \"actuated_biped/actuated_biped.h\"\n"
         << "#include \"bounding_quadruped/bounding_quadruped.h\"\n"
+        << "#include \"compass_gait/compass_gait.h\"\n"
         << "#include \"passive_biped/passive_biped.h\"\n\n"
         << "// clang-format off\n"
         << "namespace hybridgait::multibody {\n\n"

@@ -35,13 +35,14 @@ enum Param : int { kM = 0, kMh, kA, kB, kG, kSlope, kNumParams };
 template <typename S>
 void Geometry(const multibody::Vec2<S>& F, const S& theta_st, const S& theta_sw, const double* p,
               multibody::Pose<S>* bodies, multibody::ContactPoint<S>* contacts) {
-  const double l = p[kA] + p[kB];
   S s_st, c_st, s_sw, c_sw;
   multibody::SinCos(theta_st, &s_st, &c_st);
   multibody::SinCos(theta_sw, &s_sw, &c_sw);
   const multibody::Vec2<S> up_st(s_st, c_st);  // foot-to-hip, stance leg
   const multibody::Vec2<S> up_sw(s_sw, c_sw);  // foot-to-hip, swing leg
-  const multibody::Vec2<S> hip = F + l * up_st;
+  // Leg length l = a + b as a + b along the leg: parameters combine with the kinematics' scalar
+  // only, not among themselves in double (multibody/generated.h).
+  const multibody::Vec2<S> hip = F + (p[kA] * up_st + p[kB] * up_st);
   if (bodies) {
     bodies[0].position = F + p[kA] * up_st;
     bodies[0].angle = -theta_st;  // point masses: orientations carry no inertia
@@ -54,7 +55,7 @@ void Geometry(const multibody::Vec2<S>& F, const S& theta_st, const S& theta_sw,
     contacts[0].centre = F;
     contacts[0].angle = -theta_st;
     contacts[0].radius = 0;
-    contacts[1].centre = hip - l * up_sw;
+    contacts[1].centre = hip - (p[kA] * up_sw + p[kB] * up_sw);
     contacts[1].angle = -theta_sw;
     contacts[1].radius = 0;
   }
@@ -71,6 +72,7 @@ inline Eigen::Vector2d Gravity(const double* p) {
 
 // Stance phase: q = (theta_st, theta_sw), stance foot pinned at the origin.
 struct StanceMechanism : multibody::Mechanism<2, 3, 2> {
+  static constexpr int kNumParameters = kNumParams;
   void Inertias(const double* p, multibody::BodyInertia* b) const { compass_gait::Inertias(p, b); }
   Eigen::Vector2d Gravity(const double* p) const { return compass_gait::Gravity(p); }
   template <typename S>
@@ -84,6 +86,15 @@ struct StanceMechanism : multibody::Mechanism<2, 3, 2> {
     Geometry<S>(multibody::Vec2<S>(zero, zero), q[0], q[1], p, nullptr, c);
   }
 };
+
+}  // namespace compass_gait
+}  // namespace hybridgait
+
+// The stance flow's M, h from code generated at build time (multibody/generated.h).
+HYBRIDGAIT_MULTIBODY_GENERATED(hybridgait::compass_gait::StanceMechanism);
+
+namespace hybridgait {
+namespace compass_gait {
 
 // Floating base q_f = (x_F, y_F, theta_st, theta_sw) with the stance foot free, for the impact.
 struct FloatingMechanism : multibody::Mechanism<4, 3, 2> {

@@ -1,6 +1,7 @@
 // The multibody dynamics generated at build time (multibody/generated.h) against the generic
 // Taylor2 evaluation of the same mechanism's kinematics: M, h and the contact kinematics at random
-// states, rates and parameters (parameters are inputs of the generated code, not constants).
+// states, rates and parameters (parameters are inputs of the generated code, not constants), for
+// the stances of the passive and actuated bipeds and the compass gait and the quadruped's mechanism.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -10,6 +11,7 @@
 
 #include "actuated_biped/actuated_biped.h"
 #include "bounding_quadruped/bounding_quadruped.h"
+#include "compass_gait/compass_gait.h"
 #include "passive_biped/passive_biped.h"
 
 namespace hybridgait {
@@ -110,6 +112,30 @@ TEST(GeneratedDynamics, BoundingQuadrupedEqualsTheGenericEvaluation) {
     }
   };
   ExpectGeneratedEqualsGeneric(body, 100, params, state);
+}
+
+TEST(GeneratedDynamics, CompassGaitStanceEqualsTheGenericEvaluation) {
+  using namespace compass_gait;
+  const multibody::Multibody<StanceMechanism> stance;
+  const auto params = [](std::mt19937& rng) {
+    std::uniform_real_distribution<double> f(0.5, 1.5), slope(-0.3, 0.3);
+    Eigen::VectorXd p(kNumParams);
+    p[kM] = 5.0 * f(rng);
+    p[kMh] = 10.0 * f(rng);
+    p[kA] = 0.5 * f(rng);
+    p[kB] = 0.5 * f(rng);
+    p[kG] = 9.81 * f(rng);
+    p[kSlope] = slope(rng);
+    return p;
+  };
+  const auto state = [](std::mt19937& rng, double* q, double* dq) {
+    std::uniform_real_distribution<double> a(-1.5, 1.5), r(-3, 3);
+    for (int i = 0; i < 2; ++i) {
+      q[i] = a(rng);
+      dq[i] = r(rng);
+    }
+  };
+  ExpectGeneratedEqualsGeneric(stance, 200, params, state);
 }
 
 }  // namespace
