@@ -3,17 +3,14 @@
 //   [--residual-tolerance X] [--rtol X] [--atol X] [--t-max X] [--json]
 //
 // Finds a limit cycle (a fixed point of the stride map) from the default or given guess with
-// hybridgait::FindCycle, and prints the periodic state, stride time, residual and Floquet
+// hybridgait::FindCycle (the library's find_cycle job, hybridgait/io/jobs.h), and prints the periodic state, stride time, residual and Floquet
 // multipliers (the find-cycle JSON in the README).
 #include <iostream>
 
+#include "builtin_models.h"
 #include "commands.h"
 #include "common.h"
-#include "hybridgait/core/errors.h"
-#include "hybridgait/core/log.h"
 #include "hybridgait/cycles/cycle.h"
-#include "hybridgait/io/assignments.h"
-#include "hybridgait/io/cycle_json.h"
 
 namespace hybridgait::cli::cmd_find_cycle {
 namespace {
@@ -72,51 +69,17 @@ void PrintTable(const HybridModel& m, const CycleResult& c) {
 }  // namespace
 
 int Run(const Options& o, const RunControl& control) {
-  const ModelInputs in = ResolveModelInputs(o.model);
-  const HybridModel& m = *in.model;
-  CycleOptions options;
-  options.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
-  if (!o.free.empty()) options.stride_map.free_states = o.free;
-  if (!o.periodic.empty()) options.stride_map.periodic_states = o.periodic;
-  if (o.strides) {
-    options.stride_map.strides = static_cast<int>(OptionValue(option::kCycleStrides, o.strides, 1));
-  }
-  options.max_iterations = static_cast<int>(
-      OptionValue(option::kMaxIterations, o.max_iterations, options.max_iterations));
-  options.residual_tolerance =
-      OptionValue(option::kResidualTolerance, o.residual_tolerance, options.residual_tolerance);
-  if (o.floquet == "none") {
-    options.compute_floquet = false;
-  } else {
-    try {
-      options.floquet.method = ParseFloquetMethod(o.floquet);
-    } catch (const UnknownName&) {
-      throw UnknownName("unknown --floquet method '" + o.floquet + "'; known: fd, exact, none");
-    }
-    if (o.fixed_period) options.floquet.flow_multiplier = FlowMultiplier::kFixedPeriod;
-    // The exact multipliers use CVODES sensitivities: keep the sensitivity tolerances no looser
-    // than the simulator's.
-  }
-  std::string why;
-  Require(options.IsValid(&why), "invalid find-cycle options: " + why);
-  if (control.check_only) {
-    // The stride map checks the free and periodic names (FindCycle would, later).
-    const StrideMap check(m, options.stride_map);
-    return kExitSuccess;
-  }
-
-  Logger().debug("find-cycle {}: unknowns from the guess, floquet {}", m.name(), o.floquet);
-  const CycleResult c = FindCycle(m, in.y0, in.z0, in.p, options);
+  ResolvedFindCycleJob job = ResolveFindCycleJob(o, BuiltinModels());
+  if (control.check_only) return kExitSuccess;
+  const FindCycleJobResult r = RunFindCycleJob(std::move(job));
   if (control.document != nullptr) {
-    *control.document = CycleToJson(m, c);
+    *control.document = FindCycleJobToJson(r);
   } else if (o.json) {
-    PrintJson(CycleToJson(m, c));
+    PrintJson(FindCycleJobToJson(r));
   } else {
-    PrintTable(m, c);
+    PrintTable(*r.job.in.model, r.cycle);
   }
-  if (!c.converged()) return kExitNumerical;
-  if (c.floquet_computed && !c.floquet.ok()) return kExitNumerical;
-  return kExitSuccess;
+  return FindCycleJobSucceeded(r) ? kExitSuccess : kExitNumerical;
 }
 
 void Register(CLI::App& parent, CommandList& commands) {

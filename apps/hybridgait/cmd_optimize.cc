@@ -3,18 +3,18 @@
 //   [--rtol X] [--atol X] [--t-max X] [--method M] [--json]
 //
 // Minimizes a stride output (COT first) over the varied parameters while the gait stays periodic
-// (hybridgait::Optimize, NLopt), prints the start and final objective, the parameters, the final
-// gait and its Floquet multipliers. Progress on stderr, one line per evaluation.
+// (hybridgait::Optimize, NLopt; the library's optimize job, hybridgait/io/jobs.h), prints the
+// start and final objective, the parameters, the final gait and its Floquet multipliers. Progress
+// on stderr, one line per evaluation.
 #include <cstdio>
 #include <iostream>
 
+#include "builtin_models.h"
 #include "commands.h"
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/io/assignments.h"
-#include "hybridgait/io/optimize_json.h"
 #include "hybridgait/optimize/optimize.h"
-#include "hybridgait/sim/simulator.h"
 
 namespace hybridgait::cli::cmd_optimize {
 ParameterBounds ParseBounds(const std::string& text) {
@@ -70,65 +70,33 @@ void PrintTable(const HybridModel& m, const OptimizeResult& r) {
 
 }  // namespace
 
-int Run(const Options& o, const RunControl& control) {
-  const ModelInputs in = ResolveModelInputs(o.model);
-  const HybridModel& m = *in.model;
-  OptimizeOptions options;
-  options.objective = o.objective;
-  Require(!o.objective.empty(), "--objective is empty; name a stride output of model " +
-                                    m.name() + " (e.g. COT)");
-  m.OutputIndex(o.objective);  // UnknownName lists the outputs
-  Require(!o.vary.empty(), "--vary is empty; name the parameters to vary, comma-separated (e.g. "
-                           "--vary sinalphaF_1,cosalphaF_1)");
-  for (const std::string& v : o.vary) {
-    Require(!v.empty(), "--vary has an empty name; give comma-separated parameter names");
-  }
-  options.vary = o.vary;
-  options.bounds = o.bounds;
-  options.algorithm = ParseOptimizeAlgorithm(o.algorithm);
-  options.max_evaluations =
-      static_cast<int>(OptionValue(option::kMaxEvals, o.max_evals, options.max_evaluations));
-  options.cycle.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
-  options.cycle.jacobian = CycleJacobian::kExact;
-  if (o.floquet == "none") {
-    options.cycle.compute_floquet = false;
-  } else {
-    try {
-      options.cycle.floquet.method = ParseFloquetMethod(o.floquet);
-    } catch (const UnknownName&) {
-      throw UnknownName("unknown --floquet method '" + o.floquet + "'; known: fd, exact, none");
+OptimizeCallback ProgressLines(const std::string& objective) {
+  return [objective](const OptimizeProgress& p) {
+    char line[200];
+    if (p.rejected) {
+      std::snprintf(line, sizeof line, "optimize: eval %4d  rejected (no gait)  best %.10g",
+                    p.evaluation, p.best);
+    } else {
+      std::snprintf(line, sizeof line, "optimize: eval %4d  %s %.10g  violation %.2e  best %.10g",
+                    p.evaluation, objective.c_str(), p.objective, p.violation, p.best);
     }
-  }
-  std::string why;
-  Require(options.IsValid(&why), "invalid optimize options: " + why);
-  m.parameters().IndicesOf(options.vary, "model " + m.name());
-  for (const ParameterBounds& b : options.bounds) m.parameters().IndexOf(b.name, "model " + m.name());
-  if (control.check_only) return kExitSuccess;
+    std::cerr << line << std::endl;
+  };
+}
 
-  OptimizeCallback progress;
-  if (!o.quiet) {
-    progress = [&](const OptimizeProgress& p) {
-      char line[200];
-      if (p.rejected) {
-        std::snprintf(line, sizeof line, "optimize: eval %4d  rejected (no gait)  best %.10g",
-                      p.evaluation, p.best);
-      } else {
-        std::snprintf(line, sizeof line,
-                      "optimize: eval %4d  %s %.10g  violation %.2e  best %.10g", p.evaluation,
-                      o.objective.c_str(), p.objective, p.violation, p.best);
-      }
-      std::cerr << line << std::endl;
-    };
-  }
-  const OptimizeResult r = Optimize(m, in.y0, in.z0, in.p, options, progress);
+int Run(const Options& o, const RunControl& control) {
+  ResolvedOptimizeJob job = ResolveOptimizeJob(o, BuiltinModels());
+  if (control.check_only) return kExitSuccess;
+  const OptimizeJobResult r =
+      RunOptimizeJob(std::move(job), o.quiet ? OptimizeCallback{} : ProgressLines(o.objective));
   if (control.document != nullptr) {
-    *control.document = OptimizeToJson(m, r);
+    *control.document = OptimizeJobToJson(r);
   } else if (o.json) {
-    PrintJson(OptimizeToJson(m, r));
+    PrintJson(OptimizeJobToJson(r));
   } else {
-    PrintTable(m, r);
+    PrintTable(*r.job.in.model, r.optimize);
   }
-  return r.ok() ? kExitSuccess : kExitNumerical;
+  return OptimizeJobSucceeded(r) ? kExitSuccess : kExitNumerical;
 }
 
 void Register(CLI::App& parent, CommandList& commands) {

@@ -1,13 +1,12 @@
-// The options and Run() of the numerical subcommands, shared with `hybridgait study`, which fills
-// the same Options from a study file's jobs and runs them through the same code, and with the
-// Python module (python/), which fills them from keyword arguments.
+// The options and Run() of the numerical subcommands, also run by the Python module (python/),
+// which fills the same Options from keyword arguments.
 //
-// Numerical options are typed (unset: the library's default); the command line parses and
-// range-checks them against the option schema (hybridgait/core/option_schema.h) as it reads them,
-// the study reader does so from the TOML values, and Run() checks them against the same schema
-// again, so a value is judged by one rule however it was given. Run() returns the exit code
-// (kExitSuccess, kExitNumerical) and throws InvalidArgument / UnknownName on bad input, before
-// any work is done.
+// Each subcommand's Options is the library's job description (hybridgait/io/jobs.h) plus how the
+// result is shown (--json, --quiet); Run() resolves the job (every value checked against the
+// option schema, hybridgait/core/option_schema.h, and the model), runs it, writes its files and
+// prints the table or the JSON document. `hybridgait study` runs the same jobs through the
+// library's study runner (hybridgait/io/study_run.h). Run() returns the exit code (kExitSuccess,
+// kExitNumerical) and throws InvalidArgument / UnknownName on bad input, before any work is done.
 #pragma once
 
 #include <optional>
@@ -15,18 +14,13 @@
 #include <vector>
 
 #include "common.h"
-#include "hybridgait/optimize/optimize.h"
+#include "hybridgait/io/jobs.h"
 
 namespace hybridgait::cli {
 
 namespace cmd_simulate {
-struct Options {
-  ModelInputOptions model;
-  IntegratorFlags integrator;
-  std::optional<long> strides;  // unset: 1
-  std::optional<long> max_events;
-  std::string out;  // samples CSV
-  std::optional<double> output_interval;
+// The library's job description (hybridgait/io/jobs.h) and how it is printed.
+struct Options : SimulateJob {
   bool json = false;
 };
 int Run(const Options& o, const RunControl& control = {});
@@ -36,55 +30,27 @@ SimulatorOptions ResolveOptions(const Options& o, bool check_paths, int* strides
 }  // namespace cmd_simulate
 
 namespace cmd_find_cycle {
-struct Options {
-  ModelInputOptions model;
-  IntegratorFlags integrator;
-  std::vector<std::string> free;      // empty: the model's section().free
-  std::vector<std::string> periodic;  // empty: the model's section().periodic
-  std::string floquet = "fd";
-  bool fixed_period = false;  // --fixed-period: the classical multiplier 1 along the flow
-  std::optional<long> strides;
-  std::optional<long> max_iterations;
-  std::optional<double> residual_tolerance;
+struct Options : FindCycleJob {
   bool json = false;
 };
 int Run(const Options& o, const RunControl& control = {});
 }  // namespace cmd_find_cycle
 
 namespace cmd_continue {
-struct Options {
-  ModelInputOptions model;
-  IntegratorFlags integrator;
-  std::string param;
-  std::optional<double> to;
-  std::optional<double> from;
-  std::optional<double> step;
-  std::optional<double> max_step;
-  std::optional<long> max_points;
-  std::string out;   // branch CSV
-  std::string plot;  // branch SVG
-  std::string plot_y;
-  std::string save;  // continue JSON
-  std::string resume;
+struct Options : ContinueJob {
   bool json = false;
 };
 int Run(const Options& o, const RunControl& control = {});
 }  // namespace cmd_continue
 
 namespace cmd_optimize {
-struct Options {
-  ModelInputOptions model;
-  IntegratorFlags integrator;
-  std::string objective = "COT";
-  std::vector<std::string> vary;
-  std::vector<ParameterBounds> bounds;  // --bounds NAME=LO:HI, parsed as the line is read
-  std::string algorithm = "bobyqa";
-  std::optional<long> max_evals;
-  std::string floquet = "fd";
+struct Options : OptimizeJob {
   bool quiet = false;  // no progress lines on stderr
   bool json = false;
 };
 int Run(const Options& o, const RunControl& control = {});
+// The progress line of every evaluation on stderr (`optimize: eval ...`).
+OptimizeCallback ProgressLines(const std::string& objective);
 // "sinalphaF_1=-0.2:0.4" -> {name, lo, hi}; throws InvalidArgument naming the fix on bad text.
 ParameterBounds ParseBounds(const std::string& text);
 }  // namespace cmd_optimize

@@ -72,17 +72,6 @@ CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optiona
       ->type_name(type_name);
 }
 
-double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback) {
-  if (!value) return fallback;
-  return CheckOption(spec, *value, NumberForMessage(*value, 17), spec.Flag());
-}
-
-long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback) {
-  if (!value) return fallback;
-  const auto x = static_cast<double>(*value);
-  return static_cast<long>(CheckOption(spec, x, std::to_string(*value), spec.Flag()));
-}
-
 void AddJsonFlag(CLI::App* app, bool* json) {
   app->add_flag("--json", *json, "Print one JSON document on stdout instead of the table");
 }
@@ -109,41 +98,7 @@ void AddModelInputOptions(CLI::App* app, ModelInputOptions* options) {
 }
 
 ModelInputs ResolveModelInputs(const ModelInputOptions& options) {
-  ModelInputs in;
-  in.model = BuiltinModels().Create(options.model);
-  const HybridModel& m = *in.model;
-  const std::string owner = "model " + m.name();
-  in.p = m.DefaultParameters();
-  const auto both = [](const std::vector<std::string>& texts, std::string_view flag,
-                        const std::vector<std::pair<std::string, double>>& values) {
-    std::vector<Assignment> all;
-    for (const std::string& text : texts) all.push_back(ParseAssignment(text, flag));
-    for (const auto& [name, value] : values) all.push_back({name, value, ""});
-    return all;
-  };
-  ApplyParsedAssignments(both(options.set, "--set", options.set_values), "--set", owner,
-                         {{&m.parameters(), &in.p}});
-  m.CheckParameters(in.p.data());
-
-  in.y0 = m.DefaultContinuousState();
-  in.z0 = m.DefaultDiscreteState();
-  Require(in.y0.size() == m.ny() && in.z0.size() == m.nz(),
-          "model " + m.name() + " has a default state of the wrong size (a bug in the model)");
-  in.initialized =
-      ApplyParsedAssignments(both(options.init, "--init", options.init_values), "--init", owner,
-                             {{&m.continuous_states(), &in.y0}, {&m.discrete_states(), &in.z0}});
-  bool any_continuous = false;
-  bool any_dependent = false;
-  for (const std::string& name : in.initialized) {
-    if (m.continuous_states().Find(name)) any_continuous = true;
-    for (const std::string& d : m.section().dependent) any_dependent |= (d == name);
-  }
-  if (any_continuous && !any_dependent && !options.raw_init && !m.section().dependent.empty()) {
-    m.CompleteSection(in.y0.data(), in.z0.data(), in.p.data(), in.y0.data());
-    Logger().debug("completed the section's dependent coordinates ({}) from --init",
-                   JoinNames(m.section().dependent));
-  }
-  return in;
+  return hybridgait::ResolveModelInputs(options, BuiltinModels());
 }
 
 std::string FormatNumber(double x) {

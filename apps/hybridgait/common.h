@@ -17,6 +17,7 @@
 #include "hybridgait/core/model.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/io/json.h"
+#include "hybridgait/io/model_inputs.h"
 
 namespace hybridgait {
 struct SimulatorOptions;
@@ -74,52 +75,26 @@ CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optiona
                              const std::string& note, const std::string& type_name = "X");
 CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optional<long>* value,
                              const std::string& note, const std::string& type_name = "N");
-// The value of a set option checked against its schema again (a value from a study file did not
-// pass the command line's parser); `fallback` if it is unset.
-double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback);
-long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback);
+// The option schema's check of a typed value (hybridgait/io/model_inputs.h).
+using hybridgait::OptionValue;
 
 // --json: print one JSON document on stdout instead of the human table.
 void AddJsonFlag(CLI::App* app, bool* json);
 void PrintJson(const Json& document);
 
-// ---- Model and its values: MODEL, --set NAME=VALUE..., --init NAME=VALUE... ----
-struct ModelInputOptions {
-  std::string model;
-  std::vector<std::string> set;   // parameters, NAME=VALUE texts of --set
-  std::vector<std::string> init;  // continuous or discrete states, NAME=VALUE texts of --init
-  // The same as typed values (a study's [set] and [init], a job's start state), applied after
-  // the texts.
-  std::vector<std::pair<std::string, double>> set_values;
-  std::vector<std::pair<std::string, double>> init_values;
-  bool raw_init = false;          // do not complete the section's dependent coordinates
-};
+// ---- Model and its values: MODEL, --set NAME=VALUE..., --init NAME=VALUE..., --raw-init ----
+// The library's (hybridgait/io/model_inputs.h), with the app's built-in models.
+using hybridgait::ModelInputOptions;
+using hybridgait::ModelInputs;
 void AddModelInputOptions(CLI::App* app, ModelInputOptions* options);
-
-struct ModelInputs {
-  std::unique_ptr<HybridModel> model;
-  Eigen::VectorXd p;                     // default parameters with --set applied
-  Eigen::VectorXd y0;                    // default (or given) initial continuous state
-  Eigen::VectorXd z0;                    // default (or given) initial discrete state
-  std::vector<std::string> initialized;  // names given by --init
-};
-// Creates the model and applies --set and --init. If --init names some continuous states but none
-// of the section's dependent ones, and --raw-init is not given, the dependent coordinates are
-// recomputed from the others (HybridModel::CompleteSection), so that a walker starts on its
-// Poincare section. Throws UnknownName / InvalidArgument (checked parameters included).
+// hybridgait::ResolveModelInputs with the built-in models (models/builtin_models.h).
+using hybridgait::ResolveModelInputs;
 ModelInputs ResolveModelInputs(const ModelInputOptions& options);
 
 // ---- Integrator options shared by every numerical subcommand: --rtol, --atol, --t-max ----
-struct IntegratorFlags {
-  std::optional<double> rtol;  // unset: SimulatorOptions default
-  std::optional<double> atol;
-  std::optional<double> t_max;  // per stride [model time]
-  std::string method;  // adams | bdf | dopri5; empty: SimulatorOptions default
-};
+using hybridgait::IntegratorFlags;
+using hybridgait::ResolveIntegratorFlags;
 void AddIntegratorFlags(CLI::App* app, IntegratorFlags* flags);
-// `base` with the given flags applied; throws InvalidArgument naming the flag on a malformed or
-// out-of-range value (SimulatorOptions::IsValid decides the range).
-SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags, const SimulatorOptions& base);
 
 // ---- Output helpers for the human tables ----
 // "%.10g" of a finite x; "non-finite" otherwise (a NaN is never printed as if it were a result).

@@ -9,6 +9,7 @@ set(_io_sources src/atomic_file.cc src/csv.cc src/json.cc src/assignments.cc src
 set(_io_layers hybridgait::core)
 if(TARGET hybridgait_sim)
   list(APPEND _io_sources src/simulation_json.cc)
+  list(APPEND _io_sources src/model_inputs.cc)  # MODEL, --set, --init, the integrator settings
   # animations of a gait: scene, SVG / HTML / RGB frames, ffmpeg encoding
   list(APPEND _io_sources src/animation_scene.cc src/animation_output.cc src/animation_write.cc)
   list(APPEND _io_layers hybridgait::sim)
@@ -30,6 +31,11 @@ if(TARGET hybridgait_continuation)
   # continuation branches (hybridgait/io/branch_output.h): JSON, CSV, SVG
   list(APPEND _io_sources src/branch_json.cc src/branch_csv.cc src/branch_svg.cc)
   list(APPEND _io_layers hybridgait::continuation)
+endif()
+
+if(TARGET hybridgait_sim AND TARGET hybridgait_cycles AND TARGET hybridgait_continuation
+   AND TARGET hybridgait_optimize)
+  list(APPEND _io_sources src/jobs.cc)  # simulate, find_cycle, continue, optimize jobs (jobs.h)
 endif()
 
 hybridgait_add_layer(io

@@ -1,0 +1,198 @@
+// The numerical jobs of the command line, the study runner and the Python module: simulate,
+// find_cycle, continue and optimize, as a library.
+//
+// Each kind comes in three steps:
+//   XJob           the job's description: typed values as given (unset: the library's default),
+//                  filled by the command line's flags, a study file's [[jobs]] table or the Python
+//                  module's keyword arguments;
+//   ResolveXJob    checks every value once, against the option schema (core/option_schema.h) and
+//                  the model, and resolves the description into what the run needs (the model
+//                  inputs, the layer's options). Throws InvalidArgument / UnknownName naming the
+//                  option and the fix; nothing is computed. With check_paths, the output paths
+//                  are checked too (a study's first check pass leaves them to later, as its
+//                  directory may not exist yet);
+//   RunXJob        computes and returns the result struct: the layer's result and the resolved
+//                  job it came from (model inputs, parameters used), which is all that the writers
+//                  need. Nothing is written.
+// Writers turn a result into the subcommand's JSON document (XJobToJson, the --json contract in
+// the README) and its files (WriteXJobFiles, each written atomically). XJobSucceeded says
+// whether the result is a success (the command's exit 0; otherwise a numerical outcome, exit 3).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hybridgait/continuation/continuation.h"
+#include "hybridgait/continuation/limit_cycle_problem.h"
+#include "hybridgait/cycles/cycle.h"
+#include "hybridgait/io/branch_output.h"
+#include "hybridgait/io/json.h"
+#include "hybridgait/io/model_inputs.h"
+#include "hybridgait/optimize/optimize.h"
+#include "hybridgait/sim/simulator.h"
+
+namespace hybridgait {
+
+// ------------------------------------------------------------------------------------ simulate
+
+// The sample interval when `out` is given without output_interval [model time].
+constexpr double kSimulateDefaultOutputInterval = 0.01;
+// Most CSV rows `out` may need (about 150 MB of text), bounded before the simulation starts from
+// strides x t_max / output_interval (t_max bounds every stride's duration).
+constexpr double kSimulateMaxOutputRows = 1e6;
+// Without max_events, the event budget grows with the strides asked for, so that every allowed
+// stride count can succeed for a walker with a few events per stride.
+constexpr int kSimulateEventsPerStride = 10;
+
+struct SimulateJob {
+  ModelInputOptions model;
+  IntegratorFlags integrator;
+  std::optional<long> strides;  // unset: 1
+  std::optional<long> max_events;
+  std::string out;  // samples CSV; empty: none
+  std::optional<double> output_interval;
+};
+
+// The simulator options and the stride count that `job` asks for, every value checked (and, with
+// check_paths, `out` writable); throws InvalidArgument naming the flag and the fix.
+SimulatorOptions ResolveSimulateOptions(const SimulateJob& job, bool check_paths, int* strides);
+
+struct ResolvedSimulateJob {
+  ModelInputs in;
+  SimulatorOptions options;
+  int strides = 1;
+  std::string out;
+};
+ResolvedSimulateJob ResolveSimulateJob(const SimulateJob& job, const ModelRegistry& models,
+                                       bool check_paths = true);
+
+struct SimulateJobResult {
+  ResolvedSimulateJob job;
+  SimulationResult simulation;
+};
+SimulateJobResult RunSimulateJob(ResolvedSimulateJob job);
+bool SimulateJobSucceeded(const SimulateJobResult& r);
+
+// What happened to the samples CSV (job.out): written, or why not (a stopped simulation still
+// writes its samples; non-finite samples are never written).
+struct SamplesReport {
+  bool written = false;
+  int rows = 0;
+  std::string note;
+};
+// Writes the samples CSV if the job has one (an empty report otherwise).
+SamplesReport WriteSimulateJobFiles(const SimulateJobResult& r);
+// The simulate JSON; with an `out` path, its "out" entry from `samples`.
+Json SimulateJobToJson(const SimulateJobResult& r, const SamplesReport& samples);
+
+// ---------------------------------------------------------------------------------- find_cycle
+
+struct FindCycleJob {
+  ModelInputOptions model;
+  IntegratorFlags integrator;
+  std::vector<std::string> free;      // empty: the model's section().free
+  std::vector<std::string> periodic;  // empty: the model's section().periodic
+  std::string floquet = "fd";         // fd | exact | none
+  bool fixed_period = false;          // the classical multiplier 1 along the flow
+  std::optional<long> strides;
+  std::optional<long> max_iterations;
+  std::optional<double> residual_tolerance;
+};
+
+struct ResolvedFindCycleJob {
+  ModelInputs in;
+  CycleOptions options;
+  std::string floquet;
+};
+ResolvedFindCycleJob ResolveFindCycleJob(const FindCycleJob& job, const ModelRegistry& models);
+
+struct FindCycleJobResult {
+  ResolvedFindCycleJob job;
+  CycleResult cycle;
+};
+FindCycleJobResult RunFindCycleJob(ResolvedFindCycleJob job);
+// Converged, and the multipliers computed if they were asked for.
+bool FindCycleJobSucceeded(const FindCycleJobResult& r);
+Json FindCycleJobToJson(const FindCycleJobResult& r);
+
+// ------------------------------------------------------------------------------------ continue
+
+// Largest arclength step by default: about 10 points across the simplest walker's stable range,
+// so that the plot shows the branch's shape. Arclength is measured in (free state, parameter).
+constexpr double kContinueDefaultMaxStep = 0.02;
+
+struct ContinueJob {
+  ModelInputOptions model;
+  IntegratorFlags integrator;
+  std::string param;
+  std::optional<double> to;
+  std::optional<double> from;
+  std::optional<double> step;
+  std::optional<double> max_step;
+  std::optional<long> max_points;
+  std::string out;   // branch CSV; empty: none
+  std::string plot;  // branch SVG; empty: none
+  std::string plot_y;
+  std::string save;  // continue JSON; empty: none
+  std::string resume;  // a saved continue JSON to go on from
+};
+
+struct ResolvedContinueJob {
+  ModelInputs in;
+  std::string param;
+  double base = 0;  // the parameter's own value (default or set), where the start cycle is found
+  double from = 0;  // where the branch starts
+  bool resuming = false;
+  BranchDocument saved;  // resuming: the saved branch
+  ContinuationOptions continuation;
+  BranchPlotOptions plot;
+  std::string out, plot_path, save;
+  std::unique_ptr<LimitCycleProblem> problem;  // on in.model
+};
+ResolvedContinueJob ResolveContinueJob(const ContinueJob& job, const ModelRegistry& models,
+                                       bool check_paths = true);
+
+struct ContinueJobResult {
+  ResolvedContinueJob job;
+  ContinuationResult continuation;
+  BranchDocument document;  // the branch with its provenance (the continue JSON)
+};
+// `progress` (optional) is called after every point, as Continue's callback.
+ContinueJobResult RunContinueJob(ResolvedContinueJob job, const ContinuationCallback& progress = {});
+bool ContinueJobSucceeded(const ContinueJobResult& r);
+// Writes the CSV, SVG and saved JSON the job names (the CSV and SVG only if the branch has
+// points), all or nothing.
+void WriteContinueJobFiles(const ContinueJobResult& r);
+Json ContinueJobToJson(const ContinueJobResult& r);
+
+// ------------------------------------------------------------------------------------ optimize
+
+struct OptimizeJob {
+  ModelInputOptions model;
+  IntegratorFlags integrator;
+  std::string objective = "COT";
+  std::vector<std::string> vary;
+  std::vector<ParameterBounds> bounds;
+  std::string algorithm = "bobyqa";
+  std::optional<long> max_evals;
+  std::string floquet = "fd";
+};
+
+struct ResolvedOptimizeJob {
+  ModelInputs in;
+  OptimizeOptions options;
+};
+ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& job, const ModelRegistry& models);
+
+struct OptimizeJobResult {
+  ResolvedOptimizeJob job;
+  OptimizeResult optimize;
+};
+// `progress` (optional) is called after every evaluation, as Optimize's callback.
+OptimizeJobResult RunOptimizeJob(ResolvedOptimizeJob job, const OptimizeCallback& progress = {});
+bool OptimizeJobSucceeded(const OptimizeJobResult& r);
+Json OptimizeJobToJson(const OptimizeJobResult& r);
+
+}  // namespace hybridgait

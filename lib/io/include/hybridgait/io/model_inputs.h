@@ -1,0 +1,67 @@
+// What every job starts from: the model by name with its parameter and initial-state settings
+// (the command line's MODEL, --set, --init, --raw-init; a study's [set] and [init]), the
+// integrator settings (--rtol, --atol, --t-max, --method; a study's [integrator]) and the
+// option schema's check of a typed value. Shared by the job layer (hybridgait/io/jobs.h), the
+// study runner and the command line, so that a value is judged by one rule however it was given.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hybridgait/core/model.h"
+#include "hybridgait/core/option_schema.h"
+#include "hybridgait/core/registry.h"
+
+namespace hybridgait {
+
+struct SimulatorOptions;
+
+// ---- Model and its values: MODEL, --set NAME=VALUE..., --init NAME=VALUE... ----
+struct ModelInputOptions {
+  std::string model;
+  std::vector<std::string> set;   // parameters, NAME=VALUE texts of --set
+  std::vector<std::string> init;  // continuous or discrete states, NAME=VALUE texts of --init
+  // The same as typed values (a study's [set] and [init], a job's start state), applied after
+  // the texts.
+  std::vector<std::pair<std::string, double>> set_values;
+  std::vector<std::pair<std::string, double>> init_values;
+  bool raw_init = false;  // do not complete the section's dependent coordinates
+};
+
+struct ModelInputs {
+  std::unique_ptr<HybridModel> model;
+  Eigen::VectorXd p;                     // default parameters with --set applied
+  Eigen::VectorXd y0;                    // default (or given) initial continuous state
+  Eigen::VectorXd z0;                    // default (or given) initial discrete state
+  std::vector<std::string> initialized;  // names given by --init
+};
+
+// Creates the model from `models` and applies --set and --init. If --init names some continuous
+// states but none of the section's dependent ones, and raw_init is not set, the dependent
+// coordinates are recomputed from the others (HybridModel::CompleteSection), so that a walker
+// starts on its Poincare section. Throws UnknownName / InvalidArgument (checked parameters
+// included).
+ModelInputs ResolveModelInputs(const ModelInputOptions& options, const ModelRegistry& models);
+
+// ---- Integrator settings shared by every numerical job: --rtol, --atol, --t-max, --method ----
+struct IntegratorFlags {
+  std::optional<double> rtol;  // unset: SimulatorOptions default
+  std::optional<double> atol;
+  std::optional<double> t_max;  // per stride [model time]
+  std::string method;           // adams | bdf | dopri5; empty: SimulatorOptions default
+};
+// `base` with the given flags applied; throws InvalidArgument naming the flag on a malformed or
+// out-of-range value (SimulatorOptions::IsValid decides the range), UnknownName on a method.
+SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags, const SimulatorOptions& base);
+
+// The value of a set option checked against its schema (a value typed by a study file or a
+// caller did not pass the command line's parser); `fallback` if it is unset. Throws
+// InvalidArgument naming the option's flag.
+double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback);
+long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback);
+
+}  // namespace hybridgait

@@ -1,0 +1,386 @@
+// The numerical jobs (hybridgait/io/jobs.h): each value checked once as the job is resolved,
+// then the run, then the writers.
+#include "hybridgait/io/jobs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/log.h"
+#include "hybridgait/io/atomic_file.h"
+#include "hybridgait/io/csv.h"
+#include "hybridgait/io/cycle_json.h"
+#include "hybridgait/io/optimize_json.h"
+#include "hybridgait/io/simulation_json.h"
+
+namespace hybridgait {
+namespace {
+
+FloquetMethod FloquetMethodOption(const std::string& name) {
+  try {
+    return ParseFloquetMethod(name);
+  } catch (const UnknownName&) {
+    throw UnknownName("unknown --floquet method '" + name + "'; known: fd, exact, none");
+  }
+}
+
+// As the command line's tables print numbers (%.10g; never a NaN as if it were a number).
+std::string Number10(double x) { return std::isfinite(x) ? NumberForMessage(x, 10) : "non-finite"; }
+
+std::map<std::string, double> NamedParameters(const HybridModel& m, const Eigen::VectorXd& p) {
+  std::map<std::string, double> named;
+  for (int i = 0; i < m.np(); ++i) named[m.parameters()[i].name] = p(i);
+  return named;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------ simulate
+
+SimulatorOptions ResolveSimulateOptions(const SimulateJob& job, bool check_paths, int* strides_out) {
+  const int strides = static_cast<int>(OptionValue(option::kSimulateStrides, job.strides, 1));
+  *strides_out = strides;
+  SimulatorOptions options = ResolveIntegratorFlags(job.integrator, SimulatorOptions{});
+  if (job.max_events) {
+    options.max_events = static_cast<int>(OptionValue(option::kMaxEvents, job.max_events, 0));
+  } else {
+    options.max_events = std::max(options.max_events, kSimulateEventsPerStride * strides);
+  }
+  if (!job.out.empty()) {
+    if (check_paths) CheckWritablePath(job.out);
+    options.output_interval = kSimulateDefaultOutputInterval;
+  }
+  if (job.output_interval) {
+    options.output_interval = OptionValue(option::kOutputInterval, job.output_interval, 0);
+  }
+  if (options.output_interval > 0) {
+    const double rows = strides * options.t_max / options.output_interval;
+    Require(rows <= kSimulateMaxOutputRows,
+            "--out would need up to " + NumberForMessage(rows) + " rows (--strides " +
+                std::to_string(strides) + " x --t-max " + NumberForMessage(options.t_max) +
+                " / --output-interval " + NumberForMessage(options.output_interval) +
+                "), more than the limit of " + NumberForMessage(kSimulateMaxOutputRows) +
+                "; give a larger --output-interval, fewer --strides or a smaller --t-max");
+  }
+  std::string why;
+  Require(options.IsValid(&why), "invalid simulator options: " + why);
+  return options;
+}
+
+ResolvedSimulateJob ResolveSimulateJob(const SimulateJob& job, const ModelRegistry& models,
+                                       bool check_paths) {
+  ResolvedSimulateJob r;
+  r.in = ResolveModelInputs(job.model, models);
+  r.options = ResolveSimulateOptions(job, check_paths, &r.strides);
+  r.out = job.out;
+  return r;
+}
+
+SimulateJobResult RunSimulateJob(ResolvedSimulateJob job) {
+  const HybridModel& m = *job.in.model;
+  Logger().debug("simulate {}: {} stride(s), rtol {}, atol {}, t_max {}", m.name(), job.strides,
+                 job.options.rtol, job.options.atol, job.options.t_max);
+  Simulator simulator(m, job.options);
+  SimulationResult r = simulator.Simulate(job.in.y0, job.in.z0, job.in.p, job.strides);
+  Logger().debug("simulate {}: {} after {} events ({} steps)", m.name(), ToString(r.status),
+                 r.events.size(), r.counters.steps);
+  return {std::move(job), std::move(r)};
+}
+
+bool SimulateJobSucceeded(const SimulateJobResult& r) { return r.simulation.ok(); }
+
+SamplesReport WriteSimulateJobFiles(const SimulateJobResult& r) {
+  SamplesReport report;
+  const std::string& path = r.job.out;
+  if (path.empty()) return report;
+  if (r.simulation.samples.size() == 0) {
+    report.note = "no samples were recorded, so " + path + " was not written";
+    return report;
+  }
+  const Eigen::MatrixXd rows = SampleMatrix(r.simulation.samples);
+  if (!rows.allFinite()) {
+    // Never write a NaN as if it were a result; the status says what went wrong.
+    report.note = "the samples contain non-finite values, so " + path + " was not written";
+    return report;
+  }
+  WriteCsvFile(path, SampleColumns(*r.job.in.model), rows);
+  report.written = true;
+  report.rows = static_cast<int>(rows.rows());
+  return report;
+}
+
+Json SimulateJobToJson(const SimulateJobResult& r, const SamplesReport& samples) {
+  const ModelInputs& in = r.job.in;
+  Json doc = SimulationToJson(*in.model, in.p, in.y0, in.z0, r.job.strides, r.simulation);
+  if (!r.job.out.empty()) {
+    doc["out"] = {{"path", r.job.out},
+                  {"written", samples.written},
+                  {"rows", samples.rows},
+                  {"note", samples.note}};
+  }
+  return doc;
+}
+
+// ---------------------------------------------------------------------------------- find_cycle
+
+ResolvedFindCycleJob ResolveFindCycleJob(const FindCycleJob& job, const ModelRegistry& models) {
+  ResolvedFindCycleJob r;
+  r.in = ResolveModelInputs(job.model, models);
+  r.floquet = job.floquet;
+  CycleOptions& options = r.options;
+  options.stride_map.simulator = ResolveIntegratorFlags(job.integrator, SimulatorOptions{});
+  if (!job.free.empty()) options.stride_map.free_states = job.free;
+  if (!job.periodic.empty()) options.stride_map.periodic_states = job.periodic;
+  if (job.strides) {
+    options.stride_map.strides = static_cast<int>(OptionValue(option::kCycleStrides, job.strides, 1));
+  }
+  options.max_iterations = static_cast<int>(
+      OptionValue(option::kMaxIterations, job.max_iterations, options.max_iterations));
+  options.residual_tolerance =
+      OptionValue(option::kResidualTolerance, job.residual_tolerance, options.residual_tolerance);
+  if (job.floquet == "none") {
+    options.compute_floquet = false;
+  } else {
+    options.floquet.method = FloquetMethodOption(job.floquet);
+    if (job.fixed_period) options.floquet.flow_multiplier = FlowMultiplier::kFixedPeriod;
+  }
+  std::string why;
+  Require(options.IsValid(&why), "invalid find-cycle options: " + why);
+  // The stride map checks the free and periodic names (FindCycle would, later).
+  const StrideMap check(*r.in.model, options.stride_map);
+  return r;
+}
+
+FindCycleJobResult RunFindCycleJob(ResolvedFindCycleJob job) {
+  const ModelInputs& in = job.in;
+  Logger().debug("find-cycle {}: unknowns from the guess, floquet {}", in.model->name(), job.floquet);
+  CycleResult c = FindCycle(*in.model, in.y0, in.z0, in.p, job.options);
+  return {std::move(job), std::move(c)};
+}
+
+bool FindCycleJobSucceeded(const FindCycleJobResult& r) {
+  if (!r.cycle.converged()) return false;
+  return !(r.cycle.floquet_computed && !r.cycle.floquet.ok());
+}
+
+Json FindCycleJobToJson(const FindCycleJobResult& r) { return CycleToJson(*r.job.in.model, r.cycle); }
+
+// ------------------------------------------------------------------------------------ continue
+
+ResolvedContinueJob ResolveContinueJob(const ContinueJob& o, const ModelRegistry& models,
+                                       bool check_paths) {
+  Require(!o.param.empty(), "--param is required; name the continued parameter, e.g. --param slope");
+  Require(o.to.has_value(), "--to is required; give the parameter value where the branch ends");
+  ResolvedContinueJob r;
+  r.resuming = !o.resume.empty();
+  Require(!(r.resuming && o.from),
+          "--from cannot be combined with --resume: the branch goes on from its last two points");
+  Require(!(r.resuming && !o.model.set.empty()),
+          "--set cannot be combined with --resume: the saved branch fixes the parameters");
+  r.in = ResolveModelInputs(o.model, models);
+  ModelInputs& in = r.in;
+  const HybridModel& m = *in.model;
+  const int param = m.parameters().IndexOf(o.param, "model " + m.name());
+  r.param = o.param;
+
+  if (r.resuming) {
+    // Only a regular file: a device such as /dev/zero would be read forever.
+    std::error_code ec;
+    const auto st = std::filesystem::status(o.resume, ec);
+    Require(std::filesystem::is_regular_file(st),
+            "cannot read --resume '" + o.resume + "': " +
+                (std::filesystem::exists(st) ? "it is not a regular file" : "it does not exist") +
+                "; give the JSON file written by --save or --json");
+    try {
+      r.saved = ReadBranchJson(o.resume);
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument(std::string("--resume: ") + e.what() +
+                            "; give the JSON file written by --save or --json");
+    }
+    Require(r.saved.model == m.name(), "--resume " + o.resume + " holds a branch of model '" +
+                                           r.saved.model + "', not " + m.name() +
+                                           "; give the same MODEL as when it was saved");
+    Require(r.saved.branch.parameter == o.param,
+            "--resume " + o.resume + " continues '" + r.saved.branch.parameter + "', not '" +
+                o.param + "'; give --param " + r.saved.branch.parameter);
+    for (const auto& [name, value] : r.saved.parameters) {
+      in.p(m.parameters().IndexOf(name, "model " + m.name() + " (in " + o.resume + ")")) = value;
+    }
+    m.CheckParameters(in.p.data());
+  }
+
+  ContinuationOptions& copt = r.continuation;
+  copt.target = OptionValue(option::kTo, o.to, 0);
+  copt.max_step = kContinueDefaultMaxStep;
+  if (o.max_step) {
+    copt.max_step = OptionValue(option::kMaxStep, o.max_step, kContinueDefaultMaxStep);
+    copt.initial_step = std::min(copt.initial_step, copt.max_step);
+    copt.min_step = std::min(copt.min_step, copt.max_step);
+  }
+  r.base = in.p(param);
+  r.from = OptionValue(option::kFrom, o.from, r.base);
+  if (o.step) {
+    const double h = OptionValue(option::kStep, o.step, 0);
+    copt.initial_step = h;
+    copt.max_step = std::max(copt.max_step, h);
+    copt.min_step = std::min(copt.min_step, h);
+  }
+  copt.max_points = static_cast<int>(OptionValue(option::kMaxPoints, o.max_points, copt.max_points));
+  LimitCycleProblemOptions lopt;
+  lopt.parameter = o.param;
+  lopt.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
+  // The stride map is accurate to about rtol, so F = P(x) - x is resolved to 10 rtol.
+  copt.residual_tolerance = 10 * lopt.stride_map.simulator.rtol;
+  copt.fd_step = 1e-6;
+  std::string why;
+  Require(copt.IsValid(&why), why);
+  Require(r.resuming || r.from != copt.target,
+          "--from and --to are both " + Number10(r.from) + "; give a different --to");
+  // Outputs: each a writable path, no two the same.
+  if (check_paths) CheckOutputPaths({{"--out", o.out}, {"--plot", o.plot}, {"--save", o.save}});
+  r.out = o.out;
+  r.plot_path = o.plot;
+  r.save = o.save;
+  if (!o.plot_y.empty() && !m.HasOutput(o.plot_y) && !m.continuous_states().Find(o.plot_y)) {
+    std::vector<std::string> known;
+    for (const OutputSpec& out : m.outputs()) known.push_back(out.name);
+    for (int i = 0; i < m.ny(); ++i) known.push_back(m.continuous_states()[i].name);
+    throw UnknownName("unknown plot quantity '" + o.plot_y + "' for --plot-y of model " +
+                      m.name() + "; known: " + JoinNames(known));
+  }
+  r.plot.y = o.plot_y;
+  r.plot.title = m.name() + ": " + (o.plot_y.empty() ? std::string("stride_time") : o.plot_y) +
+                 " vs " + o.param;
+  // Units on the plot's axes, from the model's layouts (stride_time and speed have none there).
+  if (const auto k = m.parameters().Find(o.param)) r.plot.x_unit = m.parameters()[*k].unit;
+  if (const auto k = m.continuous_states().Find(o.plot_y)) r.plot.y_unit = m.continuous_states()[*k].unit;
+
+  r.problem = std::make_unique<LimitCycleProblem>(m, lopt, in.p, in.y0, in.z0);
+  return r;
+}
+
+ContinueJobResult RunContinueJob(ResolvedContinueJob job, const ContinuationCallback& callback) {
+  const ModelInputs& in = job.in;
+  const HybridModel& m = *in.model;
+  LimitCycleProblem& problem = *job.problem;
+  const ContinuationOptions& copt = job.continuation;
+  const std::string& param = job.param;
+  const ContinuationCallback progress = [&](const Branch& b) {
+    Logger().debug("continue {}: point {} at {} = {}", m.name(), b.points.size() - 1, param,
+                   b.points.back().parameter);
+    return callback ? callback(b) : true;
+  };
+  ContinuationResult r;
+  if (job.resuming) {
+    r = Resume(problem, job.saved.branch, copt, progress);
+  } else {
+    // The cycle at the parameter's own value, from the default (or --init) state, found as
+    // `hybridgait find-cycle` finds it.
+    CycleOptions find;
+    find.residual_tolerance = copt.residual_tolerance;
+    find.compute_floquet = false;
+    const CycleResult cycle = problem.FindCycle(in.y0, job.base, find);
+    Eigen::VectorXd x0 = problem.FreeCoordinates(cycle.state.size() == m.ny() ? cycle.state : in.y0);
+    double lambda0 = job.base;
+    if (!cycle.converged()) {
+      r.status = ContinuationStatus::kNoStartPoint;
+      r.message = "no cycle at " + param + " = " + Number10(job.base) + " from the " +
+                  (in.initialized.empty() ? "model's default" : "given") + " state: " +
+                  ToString(cycle.status) + " (" + cycle.message + ")";
+      r.branch.parameter = param;
+    } else if (job.from != job.base) {
+      // The default (or given) state is a guess for the cycle at the parameter's own value: the
+      // start at `from` is reached by continuing there first, along the same family of gaits.
+      ContinuationOptions reach = copt;
+      reach.target = job.from;
+      reach.initial_direction = 0;
+      reach.detect_bifurcations = false;
+      const ContinuationResult pre = Continue(problem, x0, job.base, reach);
+      Logger().debug("continue {}: reaching the start {} = {}: {}", m.name(), param, job.from,
+                     pre.message);
+      if (pre.status != ContinuationStatus::kReachedEnd) {
+        r = pre;
+        r.status = ContinuationStatus::kNoStartPoint;
+        r.message = "no cycle at the start " + param + " = " + Number10(job.from) +
+                    ": continuing from the model's gait at " + param + " = " +
+                    Number10(job.base) + " failed (" + pre.message + ")";
+        r.branch.points.clear();
+        r.branch.bifurcations.clear();
+      } else {
+        x0 = pre.branch.points.back().x;
+        lambda0 = job.from;
+      }
+    }
+    if (r.message.empty()) r = Continue(problem, x0, lambda0, copt, progress);
+  }
+  BranchDocument doc =
+      MakeBranchDocument(r, m.name(), NamedParameters(m, problem.Parameters(job.base)));
+  return {std::move(job), std::move(r), std::move(doc)};
+}
+
+bool ContinueJobSucceeded(const ContinueJobResult& r) {
+  return r.continuation.status == ContinuationStatus::kReachedEnd;
+}
+
+void WriteContinueJobFiles(const ContinueJobResult& r) {
+  // Every output rendered first, then all written together: all or nothing.
+  std::vector<OutputFile> outputs;
+  const Branch& branch = r.continuation.branch;
+  if (!branch.points.empty()) {
+    if (!r.job.out.empty()) outputs.push_back({r.job.out, BranchToCsv(branch)});
+    if (!r.job.plot_path.empty()) outputs.push_back({r.job.plot_path, BranchToSvg(branch, r.job.plot)});
+  }
+  if (!r.job.save.empty()) outputs.push_back({r.job.save, BranchToJson(r.document)});
+  WriteFilesAtomically(outputs);
+}
+
+Json ContinueJobToJson(const ContinueJobResult& r) { return BranchToJsonDocument(r.document); }
+
+// ------------------------------------------------------------------------------------ optimize
+
+ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry& models) {
+  ResolvedOptimizeJob r;
+  r.in = ResolveModelInputs(o.model, models);
+  const HybridModel& m = *r.in.model;
+  OptimizeOptions& options = r.options;
+  options.objective = o.objective;
+  Require(!o.objective.empty(), "--objective is empty; name a stride output of model " +
+                                    m.name() + " (e.g. COT)");
+  m.OutputIndex(o.objective);  // UnknownName lists the outputs
+  Require(!o.vary.empty(), "--vary is empty; name the parameters to vary, comma-separated (e.g. "
+                           "--vary sinalphaF_1,cosalphaF_1)");
+  for (const std::string& v : o.vary) {
+    Require(!v.empty(), "--vary has an empty name; give comma-separated parameter names");
+  }
+  options.vary = o.vary;
+  options.bounds = o.bounds;
+  options.algorithm = ParseOptimizeAlgorithm(o.algorithm);
+  options.max_evaluations =
+      static_cast<int>(OptionValue(option::kMaxEvals, o.max_evals, options.max_evaluations));
+  options.cycle.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
+  options.cycle.jacobian = CycleJacobian::kExact;
+  if (o.floquet == "none") {
+    options.cycle.compute_floquet = false;
+  } else {
+    options.cycle.floquet.method = FloquetMethodOption(o.floquet);
+  }
+  std::string why;
+  Require(options.IsValid(&why), "invalid optimize options: " + why);
+  m.parameters().IndicesOf(options.vary, "model " + m.name());
+  for (const ParameterBounds& b : options.bounds) m.parameters().IndexOf(b.name, "model " + m.name());
+  return r;
+}
+
+OptimizeJobResult RunOptimizeJob(ResolvedOptimizeJob job, const OptimizeCallback& progress) {
+  const ModelInputs& in = job.in;
+  OptimizeResult r = Optimize(*in.model, in.y0, in.z0, in.p, job.options, progress);
+  return {std::move(job), std::move(r)};
+}
+
+bool OptimizeJobSucceeded(const OptimizeJobResult& r) { return r.optimize.ok(); }
+
+Json OptimizeJobToJson(const OptimizeJobResult& r) { return OptimizeToJson(*r.job.in.model, r.optimize); }
+
+}  // namespace hybridgait

@@ -1,0 +1,86 @@
+#include "hybridgait/io/model_inputs.h"
+
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/log.h"
+#include "hybridgait/io/assignments.h"
+#include "hybridgait/sim/simulator_options.h"
+
+namespace hybridgait {
+
+ModelInputs ResolveModelInputs(const ModelInputOptions& options, const ModelRegistry& models) {
+  ModelInputs in;
+  in.model = models.Create(options.model);
+  const HybridModel& m = *in.model;
+  const std::string owner = "model " + m.name();
+  in.p = m.DefaultParameters();
+  const auto both = [](const std::vector<std::string>& texts, std::string_view flag,
+                       const std::vector<std::pair<std::string, double>>& values) {
+    std::vector<Assignment> all;
+    for (const std::string& text : texts) all.push_back(ParseAssignment(text, flag));
+    for (const auto& [name, value] : values) all.push_back({name, value, ""});
+    return all;
+  };
+  ApplyParsedAssignments(both(options.set, "--set", options.set_values), "--set", owner,
+                         {{&m.parameters(), &in.p}});
+  m.CheckParameters(in.p.data());
+
+  in.y0 = m.DefaultContinuousState();
+  in.z0 = m.DefaultDiscreteState();
+  Require(in.y0.size() == m.ny() && in.z0.size() == m.nz(),
+          "model " + m.name() + " has a default state of the wrong size (a bug in the model)");
+  in.initialized =
+      ApplyParsedAssignments(both(options.init, "--init", options.init_values), "--init", owner,
+                             {{&m.continuous_states(), &in.y0}, {&m.discrete_states(), &in.z0}});
+  bool any_continuous = false;
+  bool any_dependent = false;
+  for (const std::string& name : in.initialized) {
+    if (m.continuous_states().Find(name)) any_continuous = true;
+    for (const std::string& d : m.section().dependent) any_dependent |= (d == name);
+  }
+  if (any_continuous && !any_dependent && !options.raw_init && !m.section().dependent.empty()) {
+    m.CompleteSection(in.y0.data(), in.z0.data(), in.p.data(), in.y0.data());
+    Logger().debug("completed the section's dependent coordinates ({}) from --init",
+                   JoinNames(m.section().dependent));
+  }
+  return in;
+}
+
+SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags,
+                                        const SimulatorOptions& base) {
+  SimulatorOptions o = base;
+  // Range checks by the option schema first, so that the message names the flag rather than the
+  // SimulatorOptions field.
+  o.rtol = OptionValue(option::kRtol, flags.rtol, o.rtol);
+  o.atol = OptionValue(option::kAtol, flags.atol, o.atol);
+  o.t_max = OptionValue(option::kTMax, flags.t_max, o.t_max);
+  if (!flags.method.empty()) {
+    bool known = false;
+    for (const IntegratorMethod m :
+         {IntegratorMethod::kAdams, IntegratorMethod::kBdf, IntegratorMethod::kDopri5}) {
+      if (flags.method == ToString(m)) {
+        o.method = m;
+        known = true;
+      }
+    }
+    if (!known) {
+      throw UnknownName("unknown integrator '" + flags.method +
+                        "' for --method; known: adams, bdf, dopri5");
+    }
+  }
+  std::string why;
+  Require(o.IsValid(&why), "invalid integrator options: " + why);
+  return o;
+}
+
+double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback) {
+  if (!value) return fallback;
+  return CheckOption(spec, *value, NumberForMessage(*value, 17), spec.Flag());
+}
+
+long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback) {
+  if (!value) return fallback;
+  const auto x = static_cast<double>(*value);
+  return static_cast<long>(CheckOption(spec, x, std::to_string(*value), spec.Flag()));
+}
+
+}  // namespace hybridgait
