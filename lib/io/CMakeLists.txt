@@ -36,6 +36,9 @@ endif()
 if(TARGET hybridgait_sim AND TARGET hybridgait_cycles AND TARGET hybridgait_continuation
    AND TARGET hybridgait_optimize)
   list(APPEND _io_sources src/jobs.cc)  # simulate, find_cycle, continue, optimize jobs (jobs.h)
+  if(TARGET hybridgait_scan)
+    list(APPEND _io_sources src/study_run.cc)  # the study runner (study_run.h)
+  endif()
 endif()
 
 hybridgait_add_layer(io

@@ -1,0 +1,107 @@
+// The study runner: the jobs of a parsed Study (hybridgait/io/study.h) run in order in one
+// process, as a library. Each simulate, find_cycle, continue and optimize job becomes the job
+// layer's description (hybridgait/io/jobs.h), is resolved (checked) once before anything runs,
+// and its typed result gives the start of the later jobs that name it (an end state, a periodic
+// state, a branch point, an optimized gait with its parameters; nothing is read back from a
+// document). Grid jobs (sweep, basin, orbit_diagram) go to the grid runner
+// (hybridgait/io/study_grid.h), through a callback where the caller adds progress lines and the
+// exchange between processes. The runner writes, into the study's directory, each job's files
+// (NAME.json, the subcommand's --json document; NAME.csv; NAME.svg) and summary.json, rewritten
+// after every job; the directory itself, the report page and what is printed are the caller's.
+//
+// A job that ends in a numerical failure is recorded with its status and the rest still run; a job
+// that starts from it is skipped. Bad input throws (InvalidArgument / UnknownName, prefixed with
+// the job's place in the file) before any job runs, from CheckStudy.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hybridgait/io/jobs.h"
+#include "hybridgait/io/json.h"
+#include "hybridgait/io/study.h"
+#include "hybridgait/io/study_grid.h"
+
+namespace hybridgait {
+
+// Where a job starts when it names an earlier one: that job's end state exactly (every continuous
+// and discrete state) and the parameters it ran with, as assignments (the study's [set] and the
+// job's own; a branch point's parameter at its value; an optimize job's optimized values).
+struct StudyJobStart {
+  std::vector<std::pair<std::string, double>> state;
+  std::vector<std::pair<std::string, double>> parameters;
+};
+
+// The study's model inputs (job == nullptr), or a job's: its own [set] and [init] in place of the
+// study's, or, from a start, the start's state exactly (no section completion) and its parameters
+// with the job's own [set] on top.
+ModelInputOptions StudyModelInputs(const Study& study, const StudyJob* job,
+                                   const StudyJobStart* start);
+IntegratorFlags StudyIntegratorFlags(const StudyIntegrator& integrator);
+
+// The job layer's description of a simulate, find_cycle, continue or optimize job (only the member
+// of job.kind is filled); its output paths are `path_prefix` + the job's name + extension.
+struct StudyJobDescription {
+  SimulateJob simulate;
+  FindCycleJob find_cycle;
+  ContinueJob continue_;
+  OptimizeJob optimize;
+};
+StudyJobDescription DescribeStudyJob(const Study& study, const StudyJob& job,
+                                     const StudyJobStart* start, const std::string& path_prefix);
+
+// The files a job writes into the study's directory, as extensions of its name (".json", ...).
+std::vector<std::string> StudyJobExtensions(const StudyJob& job);
+
+bool IsGridJob(const StudyJob& job);
+
+// Checks the whole study against `models` before anything is run or written: the study's [set]
+// and [init], then every job resolved by the job layer (or the grid runner) with the study's
+// [init] state in place of the start it will get (the same names, so the same checks); output
+// paths are not checked (the directory may not exist yet). Throws InvalidArgument / UnknownName
+// prefixed with the file (and the job's place in it).
+void CheckStudy(const Study& study, const ModelRegistry& models);
+
+// How the grid jobs run: the caller's runner (progress, processes) for one job from its model
+// inputs (for a basin, in.y0 is the cycle) with its checkpoint file; returns the job's files.
+using StudyGridRunner = std::function<GridJobFiles(
+    const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
+    const std::string& checkpoint)>;
+
+struct StudyRunOptions {
+  std::string dir;      // the results directory; it exists
+  bool writer = true;   // this process writes the files (one of several processes: rank 0)
+  // Unset: hybridgait::RunGridJob in this process (all cores, no progress, no resume) and
+  // RenderGridJob.
+  StudyGridRunner run_grid;
+};
+
+struct StudyJobRecord {
+  std::string status = "pending";  // ok | failed | skipped
+  int exit_code = 0;               // the command's: 0 success, 3 a numerical outcome
+  std::string result_status;       // the job document's own status
+  std::string message;
+  std::vector<std::pair<std::string, std::string>> files;  // (kind, file name in the directory)
+};
+
+struct StudyOutcome {
+  std::vector<StudyJobRecord> records;   // one per job, in order
+  std::string status;                    // ok | failed
+  Json summary;                          // summary.json (StudySummaryJson)
+  std::vector<std::string> checkpoints;  // grid jobs' checkpoint files (removable once final)
+};
+
+// Runs every job of `study` (checked by CheckStudy) in order. Before a file is written its path is
+// added to *written (so that a caller can remove this run's files if it throws part-way, e.g. on
+// an output that cannot be written after all: InvalidArgument).
+StudyOutcome RunStudy(const Study& study, const ModelRegistry& models,
+                      const StudyRunOptions& options, std::vector<std::string>* written);
+
+// summary.json: {"study", "file", "description", "model", "out", "status", "jobs": [{"name",
+// "kind", "start", "status", "exit_code", "result_status", "files", "message"}]}.
+Json StudySummaryJson(const Study& study, const std::string& dir,
+                      const std::vector<StudyJobRecord>& records, const std::string& status);
+
+}  // namespace hybridgait
