@@ -424,10 +424,10 @@ std::vector<BadStudy> BadStudies() {
       {"orbit negative transient",
        Job("kind = \"orbit_diagram\"\nx = {param = \"slope\", values = [0.01]}\ntransient_strides = -1"),
        ":5: jobs\\[0\\].transient_strides: must be an integer from 0"},
-      {"start from optimize",
-       Quadruped("kind = \"optimize\"\nname = \"o\"\nvary = [\"kl\"]\n[[jobs]]\nkind = "
-                 "\"simulate\"\nstart = \"o\""),
-       "'o' is not a simulate, find_cycle or continue job", true},
+      {"start from a grid job",
+       Job("kind = \"orbit_diagram\"\nname = \"o\"\nx = {param = \"slope\", values = [0.01]}\n"
+           "[[jobs]]\nkind = \"simulate\"\nstart = \"o\""),
+       "'o' is not a simulate, find_cycle, continue or optimize job", true},
       // Per-job [set], [init], [integrator] and the start at a branch point.
       {"job set unknown parameter", Job("kind = \"simulate\"\nset = {slop = 0.01}"),
        ":4: jobs\\[0\\].set.slop: unknown parameter 'slop' of model simplest_walker", true},
@@ -1005,6 +1005,60 @@ TEST_F(StudyCli, QuadrupedOptimizeStudyLowersCostOfTransportAsTheSubcommandDoes)
   EXPECT_EQ(single.err, "");
   ExpectJsonNear(cot, ParseJson(single.out), 1e-12, "cot");
   EXPECT_THAT(ReadText(dir_ + "/q/index.html"), HasSubstr("COT optimized"));
+}
+
+// A job that starts from an optimize job starts from the optimized gait's periodic state exactly,
+// with the optimized parameters (its own [jobs.set] on top): one stride returns to the state, and
+// the cycle found from it is the optimized one.
+TEST_F(StudyCli, JobStartsFromTheOptimizedGaitWithTheOptimizedParameters) {
+  const std::string file = Write("opt.toml", R"(model = "simplest_walker"
+[[jobs]]
+kind = "optimize"
+name = "o"
+objective = "stride_time"
+vary = ["slope"]
+bounds = { slope = [0.006, 0.012] }
+max_evals = 4
+floquet = "none"
+[[jobs]]
+kind = "simulate"
+name = "walk"
+start = "o"
+strides = 1
+[[jobs]]
+kind = "find_cycle"
+name = "again"
+start = "o"
+floquet = "none"
+[[jobs]]
+kind = "simulate"
+name = "steeper"
+start = "o"
+set = { slope = 0.011 }
+)");
+  const Output o = Run({"study", file, "--out", "opt", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err << o.out;
+  const Json summary = ParseJson(o.out);
+  for (const Json& job : summary["jobs"]) EXPECT_EQ(job["status"], "ok") << job;
+  EXPECT_EQ(summary["jobs"][1]["start"], "o");
+  const Json opt = ParseJson(ReadText(dir_ + "/opt/o.json"));
+  ASSERT_EQ(opt["status"], "optimized");
+  const double slope = opt["parameters"]["slope"].get<double>();
+  EXPECT_NE(slope, 0.009);  // moved from the default, so the parameter really comes from o
+  const Json& gait = opt["cycle"]["state"];
+  const Json walk = ParseJson(ReadText(dir_ + "/opt/walk.json"));
+  EXPECT_EQ(walk["parameters"]["slope"].get<double>(), slope);
+  const Json again = ParseJson(ReadText(dir_ + "/opt/again.json"));
+  EXPECT_EQ(again["parameters"]["slope"].get<double>(), slope);
+  for (const auto& [name, value] : gait.items()) {
+    EXPECT_EQ(walk["initial_state"][name].get<double>(), value.get<double>()) << name;
+    EXPECT_NEAR(walk["final_state"][name].get<double>(), value.get<double>(), 1e-8) << name;
+    EXPECT_NEAR(again["state"][name].get<double>(), value.get<double>(), 1e-8) << name;
+  }
+  // The job's own set on top of the optimized parameters; the state is still the gait's.
+  const Json steeper = ParseJson(ReadText(dir_ + "/opt/steeper.json"));
+  EXPECT_EQ(steeper["parameters"]["slope"].get<double>(), 0.011);
+  EXPECT_EQ(steeper["initial_state"]["theta"].get<double>(), gait["theta"].get<double>());
 }
 
 // ------------------------------------------------------------------------------ grid jobs

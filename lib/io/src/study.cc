@@ -26,6 +26,12 @@
 namespace hybridgait {
 namespace {
 
+// Jobs that no job starts from (their results are grids, not one state).
+bool IsGridKind(StudyJobKind kind) {
+  return kind == StudyJobKind::kSweep || kind == StudyJobKind::kBasin ||
+         kind == StudyJobKind::kOrbitDiagram;
+}
+
 // Messages: "FILE:LINE: PATH: what". `path` is a TOML path ("jobs[1].strides").
 class Context {
  public:
@@ -503,18 +509,14 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
     std::vector<std::string> names;
     for (const StudyJob& e : earlier) {
       if (e.name == job.start) from = &e;
-      if (e.kind == StudyJobKind::kSimulate || e.kind == StudyJobKind::kFindCycle ||
-          e.kind == StudyJobKind::kContinue) {
-        names.push_back(e.name);
-      }
+      if (!IsGridKind(e.kind)) names.push_back(e.name);
     }
-    if (from == nullptr || (from->kind != StudyJobKind::kSimulate &&
-                            from->kind != StudyJobKind::kFindCycle &&
-                            from->kind != StudyJobKind::kContinue)) {
+    if (from == nullptr || IsGridKind(from->kind)) {
       c.FailName(s, path + ".start",
                  "'" + job.start + "' is not " +
-                     (from == nullptr ? "an earlier job" : "a simulate, find_cycle or continue job") +
-                     "; start names an earlier simulate, find_cycle or continue job (" +
+                     (from == nullptr ? "an earlier job"
+                                      : "a simulate, find_cycle, continue or optimize job") +
+                     "; start names an earlier simulate, find_cycle, continue or optimize job (" +
                      (names.empty() ? std::string("there is none before this one")
                                     : "here: " + JoinNames(names)) +
                      "), or leave it out to start from [init]");

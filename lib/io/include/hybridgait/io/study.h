@@ -1,5 +1,6 @@
 // Study files: a model, its parameter and initial-state settings, integrator settings and a list of
-// jobs (simulate, find_cycle, continue) run in order by `hybridgait study FILE.toml [--out DIR]`.
+// jobs (simulate, find_cycle, continue, optimize, sweep, basin, orbit_diagram) run in order by
+// `hybridgait study FILE.toml [--out DIR]` (the library's runner: hybridgait/io/study_run.h).
 //
 // Format (TOML 1.0; every key is optional unless marked required):
 //
@@ -42,12 +43,12 @@
 //               floquet ("fd" | "exact" | "none")
 //
 // Numbers may be written as TOML integers or floats; integer options must be integers. `start`
-// names an earlier simulate job (its final state), find_cycle job (its periodic state) or
-// continue job (the state of the branch point chosen by start_point or start_near; an optimize
-// job's gait belongs to its optimized parameters, so no job starts from it); the job then starts
-// from that state exactly instead of from [init], with the parameters that job ran with (for a
-// branch point, the branch parameter at the point's value), the job's own [jobs.set] applied on
-// top. If that job did not succeed, or the branch has no such point, the dependent job is skipped.
+// names an earlier simulate job (its final state), find_cycle job (its periodic state), continue
+// job (the state of the branch point chosen by start_point or start_near) or optimize job (the
+// optimized gait's periodic state); the job then starts from that state exactly instead of from
+// [init], with the parameters that job ran with (for a branch point, the branch parameter at the
+// point's value; for an optimize job, its varied parameters at their optimized values), the job's
+// own [jobs.set] applied on top. If that job did not succeed, or the branch has no such point, the dependent job is skipped.
 //
 // ParseStudy checks everything it can before any work is done: syntax, unknown keys, types, ranges,
 // job names and starts, and, given a model registry, the model name and every parameter, state and
