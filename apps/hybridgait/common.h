@@ -34,13 +34,12 @@ enum ExitCode : int {
 };
 
 // How a subcommand's Run() is driven: from its own command line (the defaults: compute, then print
-// the table or, with --json, the JSON document), or by `hybridgait study`, which first checks every
-// job (check_only) and then runs each one, taking its JSON document instead of printing it.
+// the table or, with --json, the JSON document), or by the Python module, which takes the JSON
+// document instead of printing it. (`hybridgait study` runs its jobs through the library's study
+// runner, hybridgait/io/study_run.h, not through these Run()s.)
 struct RunControl {
   bool check_only = false;   // check every input, then return kExitSuccess before computing
-  // false: output paths are not checked (a study's check pass, before its folder exists; the
-  // study checks them itself once it has made the folder)
-  bool check_paths = true;
+  bool check_paths = true;   // false: output paths are not checked
   Json* document = nullptr;  // if set: the --json document is stored here and nothing is printed
 };
 

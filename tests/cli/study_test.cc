@@ -2,6 +2,7 @@
 // key), a seeded fuzz of the parser, every file in studies/, and `hybridgait study` end to end
 // through the real binary: files, summary.json, agreement with the single subcommands, exit codes.
 #include "hybridgait/io/study.h"
+#include "hybridgait/io/study_run.h"
 
 #include <dirent.h>
 #include <gmock/gmock.h>
@@ -1059,6 +1060,62 @@ set = { slope = 0.011 }
   const Json steeper = ParseJson(ReadText(dir_ + "/opt/steeper.json"));
   EXPECT_EQ(steeper["parameters"]["slope"].get<double>(), 0.011);
   EXPECT_EQ(steeper["initial_state"]["theta"].get<double>(), gait["theta"].get<double>());
+}
+
+// The library's runner without the command line: a job starts from the typed result of an earlier
+// one, a grid job runs through the library's own grid runner (no callback), and every file it
+// writes was listed in `written` first.
+TEST_F(StudyCli, LibraryRunStudyStartsJobsFromTypedResults) {
+  using namespace hybridgait;
+  const Study s = ParseStudy(R"(model = "simplest_walker"
+[[jobs]]
+kind = "find_cycle"
+name = "cycle"
+floquet = "none"
+[[jobs]]
+kind = "simulate"
+name = "walk"
+start = "cycle"
+strides = 1
+[[jobs]]
+kind = "orbit_diagram"
+name = "od"
+start = "cycle"
+x = {param = "slope", values = [0.009]}
+transient_strides = 2
+recorded_strides = 4
+max_period = 2
+)", "lib.toml", &BuiltinModels());
+  CheckStudy(s, BuiltinModels());
+  StudyRunOptions run;
+  run.dir = dir_;
+  std::vector<std::string> written;
+  const StudyOutcome out = RunStudy(s, BuiltinModels(), run, &written);
+  EXPECT_EQ(out.status, "ok");
+  ASSERT_EQ(out.records.size(), 3u);
+  for (const StudyJobRecord& r : out.records) {
+    EXPECT_EQ(r.status, "ok") << r.message;
+    EXPECT_EQ(r.exit_code, 0);
+  }
+  EXPECT_EQ(out.records[2].result_status, "complete");
+  EXPECT_EQ(DumpJson(out.summary), ReadText(dir_ + "/summary.json"));
+  EXPECT_EQ(out.checkpoints, std::vector<std::string>{dir_ + "/od.checkpoint"});
+  for (const char* f : {"summary.json", "cycle.json", "walk.json", "walk.csv", "od.json",
+                        "od.csv", "od.svg"}) {
+    EXPECT_TRUE(Exists(dir_ + "/" + f)) << f;
+    EXPECT_NE(std::find(written.begin(), written.end(), dir_ + "/" + f), written.end()) << f;
+  }
+  const Json cycle = ParseJson(ReadText(dir_ + "/cycle.json"));
+  const Json walk = ParseJson(ReadText(dir_ + "/walk.json"));
+  ASSERT_TRUE(cycle["converged"].get<bool>());
+  for (const auto& [name, value] : cycle["state"].items()) {
+    EXPECT_EQ(walk["initial_state"][name].get<double>(), value.get<double>()) << name;
+    EXPECT_NEAR(walk["final_state"][name].get<double>(), value.get<double>(), 1e-9) << name;
+  }
+  // From the cycle, the orbit diagram's attractor at its slope is the period-one cycle itself.
+  const Json od = ParseJson(ReadText(dir_ + "/od.json"));
+  ASSERT_EQ(od["points"].size(), 1u);
+  EXPECT_EQ(od["points"][0]["period"], 1) << od["points"][0];
 }
 
 // ------------------------------------------------------------------------------ grid jobs
