@@ -83,6 +83,39 @@ TEST(LimitCycleContinuation, RimlessWheelFollowsTheClosedFormAcrossSlope) {
   EXPECT_GT(r.counters.problem_work, 0);
 }
 
+TEST(LimitCycleContinuation, FloquetMultipliersAreThoseOfAFreshComputeFloquetBitForBit) {
+  // kFloquet keeps one FloquetCalculator (and its sensitivity memory) for every step: each
+  // point's multipliers must be exactly those of a one-shot ComputeFloquet on a fresh map there.
+  auto model = BuiltinModels().Create("rimless_wheel");
+  LimitCycleProblemOptions lo = SlopeOptions();
+  lo.multipliers = LimitCycleMultipliers::kFloquet;
+  lo.floquet.method = FloquetMethod::kExact;
+  LimitCycleProblem problem(*model, lo);
+  const Eigen::VectorXd p = model->DefaultParameters();
+  ContinuationOptions o;
+  o.target = 0.12;
+  o.residual_tolerance = kResidualTol;
+  o.max_step = 0.02;
+  const Eigen::VectorXd guess =
+      Eigen::VectorXd::Constant(1, RimlessOmega(0.08, p(1), p(2), p(3)));
+  const ContinuationResult r = Continue(problem, guess, 0.08, o);
+  ASSERT_EQ(r.status, ContinuationStatus::kReachedEnd) << r.message;
+  ASSERT_GE(r.branch.points.size(), 3u);
+  for (const BranchPoint& pt : r.branch.points) {
+    StrideMap map(*model, lo.stride_map);
+    const FloquetResult f = ComputeFloquet(map, problem.SectionState(pt.x, pt.parameter),
+                                           model->DefaultDiscreteState(),
+                                           problem.Parameters(pt.parameter), lo.floquet);
+    ASSERT_TRUE(f.ok()) << f.message;
+    const std::vector<std::complex<double>> mu = f.NonTrivial();
+    ASSERT_EQ(pt.multipliers.size(), static_cast<Eigen::Index>(mu.size()));
+    for (size_t i = 0; i < mu.size(); ++i) {
+      EXPECT_EQ(pt.multipliers(static_cast<Eigen::Index>(i)), mu[i]) << "slope " << pt.parameter;
+    }
+    EXPECT_NEAR(pt.multipliers(0).real(), std::pow(std::cos(2 * p(1)), 2), 1e-6);
+  }
+}
+
 TEST(LimitCycleContinuation, RimlessWheelLosesTheBranchWhereItStopsRolling) {
   // Below slope gamma_c the rolling fixed point cannot pass over the top of the spoke
   // (dtheta+ < sqrt(2 (g/l)(1 - cos(slope - alpha)))): the stride fails and the branch ends there.

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/cycles/floquet.h"
 #include "hybridgait/cycles/stride_jacobian.h"
 
 namespace hybridgait {
@@ -74,6 +75,9 @@ LimitCycleProblem::LimitCycleProblem(const HybridModel& model,
   same_sets_ = map_->free_states() == map_->periodic_states();
   if (options_.jacobian == LimitCycleJacobian::kExact) {
     jacobian_ = std::make_unique<StrideJacobian>(*map_, /*exact=*/true, options_.parameter_step);
+  }
+  if (options_.multipliers == LimitCycleMultipliers::kFloquet) {
+    floquet_ = std::make_unique<FloquetCalculator>(*map_);
   }
   p_scratch_ = p_;
 }
@@ -179,11 +183,13 @@ EvalStatus LimitCycleProblem::Multipliers(const Eigen::VectorXd& x, double lambd
   const Eigen::VectorXd y = SectionState(x, lambda);
   FloquetResult f;
   try {
-    f = ComputeFloquet(*map_, y, z_, Parameters(lambda), options_.floquet);
+    // The problem's own calculator: what ComputeFloquet computes, bit for bit, without new
+    // sensitivity memory per step.
+    f = floquet_->Compute(y, z_, Parameters(lambda), options_.floquet);
   } catch (const InvalidArgument&) {
     return EvalStatus::kFailed;
   }
-  // (ComputeFloquet's strides go through the map, so WorkCount() counts them.)
+  // (The calculator's strides go through the map, so WorkCount() counts them.)
   if (!f.ok()) return EvalStatus::kFailed;
   const std::vector<std::complex<double>> mu = f.NonTrivial();
   multipliers->resize(static_cast<Eigen::Index>(mu.size()));

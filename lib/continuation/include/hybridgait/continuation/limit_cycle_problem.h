@@ -124,6 +124,8 @@ class LimitCycleProblem : public ContinuationProblem {
   Eigen::VectorXd p_, y_base_, z_;
   std::unique_ptr<StrideMap> map_;
   std::unique_ptr<class StrideJacobian> jacobian_;
+  // kFloquet: one calculator for every step (its sensitivity memory is kept across steps).
+  std::unique_ptr<class FloquetCalculator> floquet_;
   StrideResult stride_;
   Eigen::VectorXd y_, p_scratch_;
 };
