@@ -1,6 +1,7 @@
 // Build-time generator of the built-in models' multibody dynamics (multibody/generated.h): writes
-// one C++ file with GeneratedDynamics<K>::Evaluate and EvaluateWithContacts for every mechanism
-// listed below, traced from the models' own kinematics (lib/multibody/codegen/trace.h). Run by
+// one C++ file with GeneratedDynamics<K>::Evaluate and EvaluateWithContacts (and their Jet path's
+// EvaluateDerivatives and EvaluateWithContactsDerivatives) for every mechanism listed below,
+// traced from the models' own kinematics (lib/multibody/codegen/trace.h, derivatives.h). Run by
 // the build (models/CMakeLists.txt) with the output path as its one argument; the file goes to the
 // build directory only. Exit 1 with a one-line reason if a mechanism cannot be traced.
 #include <cstdio>
@@ -10,24 +11,36 @@
 #include <sstream>
 #include <string>
 
+#include "hybridgait/multibody/codegen/derivatives.h"
 #include "hybridgait/multibody/codegen/trace.h"
 #include "actuated_biped/actuated_biped.h"
 #include "bounding_quadruped/bounding_quadruped.h"
 #include "passive_biped/passive_biped.h"
+
+namespace {
+
+// Both paths of mechanism K: the double path (trace.h) and the Jet path's derivatives
+// (derivatives.h); every mechanism with HYBRIDGAIT_MULTIBODY_GENERATED needs both.
+template <class K>
+void Generate(const std::string& name, std::ostream& body, std::ostream& log) {
+  hybridgait::multibody::codegen::GenerateDynamics<K>(name, body, log);
+  hybridgait::multibody::codegen::GenerateJetDynamics<K>(name, body, log);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc != 2) {
     std::cerr << "usage: generate_dynamics OUTPUT.cc\n";
     return 2;
   }
-  namespace cg = hybridgait::multibody::codegen;
   std::ostringstream body, log;
   try {
-    cg::GenerateDynamics<hybridgait::passive_biped::StanceMechanism>(
+    Generate<hybridgait::passive_biped::StanceMechanism>(
         "hybridgait::passive_biped::StanceMechanism", body, log);
-    cg::GenerateDynamics<hybridgait::actuated_biped::StanceMechanism>(
+    Generate<hybridgait::actuated_biped::StanceMechanism>(
         "hybridgait::actuated_biped::StanceMechanism", body, log);
-    cg::GenerateDynamics<hybridgait::bounding_quadruped::Mechanism>(
+    Generate<hybridgait::bounding_quadruped::Mechanism>(
         "hybridgait::bounding_quadruped::Mechanism", body, log);
   } catch (const std::exception& e) {
     std::cerr << "generate_dynamics: " << e.what() << "\n";

@@ -1,11 +1,14 @@
 // The multibody dynamics generated at build time (multibody/generated.h) against the generic
 // Taylor2 evaluation of the same mechanism's kinematics: M, h and the contact kinematics at random
-// states, rates and parameters (parameters are inputs of the generated code, not constants).
+// states, rates and parameters (parameters are inputs of the generated code, not constants), in
+// double and on the Jet path (ceres::Jet q and dq: generated partial derivatives and the chain
+// rule against Taylor2<Jet>).
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
 
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include "actuated_biped/actuated_biped.h"
@@ -22,6 +25,64 @@ double RelativeDifference(const double* a, const double* b, int n) {
     d = std::max(d, std::fabs(a[i] - b[i]) / std::max(1.0, std::fabs(b[i])));
   }
   return d;
+}
+
+// Largest |a - b| / max(1, |b|) over the values and derivative parts of n Jets.
+template <int N>
+double RelativeDifference(const ceres::Jet<double, N>* a, const ceres::Jet<double, N>* b, int n) {
+  double d = 0;
+  for (int i = 0; i < n; ++i) {
+    d = std::max(d, std::fabs(a[i].a - b[i].a) / std::max(1.0, std::fabs(b[i].a)));
+    for (int k = 0; k < N; ++k) {
+      d = std::max(d, std::fabs(a[i].v[k] - b[i].v[k]) / std::max(1.0, std::fabs(b[i].v[k])));
+    }
+  }
+  return d;
+}
+
+// The Jet path (exact Jacobians of the flows): generated values and partial derivatives combined
+// by the chain rule (Multibody::DynamicsJet) against the generic Taylor2<Jet> evaluation, at
+// `draws` random points with random derivative parts of q and dq (three directions: not the unit
+// seeds of a Jacobian, so that the chain rule is exercised in full).
+template <class MB, class Params, class State>
+void ExpectGeneratedJetEqualsGeneric(const MB& mb, int draws, Params params, State state) {
+  constexpr int kNq = MB::kNq, kNc = MB::kNc, kN = 3;
+  using J = ceres::Jet<double, kN>;
+  std::mt19937 rng(20261218);
+  std::uniform_real_distribution<double> dir(-1, 1);
+  double worst = 0;
+  for (int k = 0; k < draws; ++k) {
+    const Eigen::VectorXd p = params(rng);
+    double qd[kNq], dqd[kNq];
+    state(rng, qd, dqd);
+    J q[kNq], dq[kNq];
+    for (int i = 0; i < kNq; ++i) {
+      q[i] = J(qd[i]);
+      dq[i] = J(dqd[i]);
+      for (int j = 0; j < kN; ++j) {
+        q[i].v[j] = dir(rng);
+        dq[i].v[j] = dir(rng);
+      }
+    }
+    typename MB::template MatrixQ<J> Mg, Mr, M2;
+    typename MB::template VectorQ<J> hg, hr, h2;
+    typename MB::template ContactKinematics<J> cg, cr;
+    mb.Dynamics(q, dq, p.data(), &Mg, &hg, &cg);
+    mb.GenericDynamics(q, dq, p.data(), &Mr, &hr, &cr);
+    worst = std::max(worst, RelativeDifference(Mg.data(), Mr.data(), kNq * kNq));
+    worst = std::max(worst, RelativeDifference(hg.data(), hr.data(), kNq));
+    for (int c = 0; c < kNc; ++c) {
+      const size_t u = static_cast<size_t>(c);
+      worst = std::max(worst, RelativeDifference(cg.position[u].data(), cr.position[u].data(), 2));
+      worst = std::max(worst, RelativeDifference(cg.bias[u].data(), cr.bias[u].data(), 2));
+      worst = std::max(worst,
+                       RelativeDifference(cg.jacobian[u].data(), cr.jacobian[u].data(), 2 * kNq));
+    }
+    mb.Dynamics(q, dq, p.data(), &M2, &h2);
+    worst = std::max(worst, RelativeDifference(M2.data(), Mr.data(), kNq * kNq));
+    worst = std::max(worst, RelativeDifference(h2.data(), hr.data(), kNq));
+  }
+  EXPECT_LE(worst, 1e-12);
 }
 
 // Generated Dynamics (with and without contacts) against GenericDynamics at `draws` random
@@ -84,9 +145,11 @@ TEST(GeneratedDynamics, PassiveBipedStanceEqualsTheGenericEvaluation) {
     }
   };
   ExpectGeneratedEqualsGeneric(stance, 200, params, state);
+  ExpectGeneratedJetEqualsGeneric(stance, 100, params, state);
   // The actuated variant's stance (the same kinematics, a mechanism of its own).
   const multibody::Multibody<actuated_biped::StanceMechanism> actuated;
   ExpectGeneratedEqualsGeneric(actuated, 50, params, state);
+  ExpectGeneratedJetEqualsGeneric(actuated, 50, params, state);
 }
 
 TEST(GeneratedDynamics, BoundingQuadrupedEqualsTheGenericEvaluation) {
@@ -110,6 +173,7 @@ TEST(GeneratedDynamics, BoundingQuadrupedEqualsTheGenericEvaluation) {
     }
   };
   ExpectGeneratedEqualsGeneric(body, 100, params, state);
+  ExpectGeneratedJetEqualsGeneric(body, 50, params, state);
 }
 
 }  // namespace

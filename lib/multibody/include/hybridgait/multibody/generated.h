@@ -13,8 +13,12 @@
 // common subexpressions shared and structural zeros dropped. Parameters, gravity, masses and
 // inertias are arguments of the generated code, not constants: the layer computes gravity, masses
 // and inertias with the mechanism's Gravity and Inertias (once per parameter vector). Nothing else
-// changes for the author: the kinematics are the same templates, and every other path (ceres::Jet
-// for exact Jacobians, impacts, energies) evaluates them generically.
+// changes for the author: the kinematics are the same templates. The ceres::Jet path of Dynamics
+// (exact Jacobians of the flows) runs generated code too: the same values with their partial
+// derivatives with respect to q and dq (forward mode on the traced graph,
+// lib/multibody/codegen/derivatives.h), combined with the Jets' derivative parts by the chain rule.
+// Every other path (impacts, energies, first-order and Coriolis passes) evaluates the kinematics
+// generically.
 #pragma once
 
 namespace hybridgait::multibody {
@@ -31,6 +35,9 @@ struct GeneratedDynamics {
 // (NQ each), p (the mechanism's kNumParameters), mass, inertia (NB each), gravity (2); outputs M
 // (NQ x NQ, column-major), h (NQ; without the generalized forces), and for EvaluateWithContacts
 // every contact's position (2 NC), Jacobian (NC blocks of 2 x NQ, column-major) and dJ/dt dq (2 NC).
+// The *Derivatives variants write the same and the partial derivatives of each output array X of
+// n entries, column-major: dX (n x NQ, d/dq) for M, position and jacobian, which depend on q only,
+// and dX (n x 2 NQ: d/dq, then d/ddq) for h and bias.
 #define HYBRIDGAIT_MULTIBODY_GENERATED(MECHANISM)                                                \
   template <>                                                                                    \
   struct hybridgait::multibody::GeneratedDynamics<MECHANISM> {                                   \
@@ -41,4 +48,13 @@ struct GeneratedDynamics {
                                      const double* mass, const double* inertia,                  \
                                      const double* gravity, double* M, double* h,                \
                                      double* position, double* jacobian, double* bias);          \
+    static void EvaluateDerivatives(const double* q, const double* dq, const double* p,          \
+                                    const double* mass, const double* inertia,                   \
+                                    const double* gravity, double* M, double* h, double* dM,     \
+                                    double* dh);                                                 \
+    static void EvaluateWithContactsDerivatives(                                                 \
+        const double* q, const double* dq, const double* p, const double* mass,                  \
+        const double* inertia, const double* gravity, double* M, double* h, double* position,    \
+        double* jacobian, double* bias, double* dM, double* dh, double* dposition,               \
+        double* djacobian, double* dbias);                                                       \
   }

@@ -77,6 +77,13 @@ struct HasKinematics<M, S,
                          std::declval<Pose<S>*>(), std::declval<ContactPoint<S>*>()))>>
     : std::true_type {};
 
+// Whether T is ceres::Jet<double, N> (the scalar of the exact Jacobians; generated code has a path
+// for it).
+template <class T>
+struct IsDoubleJet : std::false_type {};
+template <int N>
+struct IsDoubleJet<ceres::Jet<double, N>> : std::true_type {};
+
 // Whether a mass or inertia is zero (its terms are skipped); overloaded by the code generator's
 // symbolic scalar.
 inline bool IsZeroCoefficient(double x) { return x == 0; }
@@ -145,6 +152,8 @@ class Multibody {
                 const T* u = nullptr) const {
     if constexpr (std::is_same_v<T, double>) {
       DynamicsDouble(q, dq, p, M, h, contacts, u);
+    } else if constexpr (kGenerated && IsDoubleJet<T>::value) {
+      DynamicsJet(q, dq, p, M, h, contacts, u);
     } else {
       SecondOrderTerms<T>(q, dq, p, M, h, contacts, u);
     }
@@ -152,7 +161,8 @@ class Multibody {
   }
 
   // Dynamics through the generic Taylor2 evaluation of the kinematics, also where generated code
-  // exists (generated.h): for checks of the generated code.
+  // exists (generated.h; for double and for ceres::Jet<double, N>): for checks of the generated
+  // code.
   template <typename T>
   void GenericDynamics(const T* q, const T* dq, const double* p, MatrixQ<T>* M, VectorQ<T>* h,
                        ContactKinematics<T>* contacts = nullptr, const T* u = nullptr) const {
@@ -592,6 +602,74 @@ class Multibody {
       SecondOrderTermsFlat(q, dq, p, M, h, contacts, u);
     }
   }
+  // The Jet path with generated code (T = ceres::Jet<double, N>, the exact Jacobians of the flows):
+  // the values of M, h (and the contact kinematics) and their partial derivatives with respect to
+  // q and dq from the generated code, combined with the derivative parts of q and dq by the chain
+  // rule; then the generalized forces on the Jets.
+  template <int N>
+  void DynamicsJet(const ceres::Jet<double, N>* q, const ceres::Jet<double, N>* dq,
+                   const double* p, MatrixQ<ceres::Jet<double, N>>* M,
+                   VectorQ<ceres::Jet<double, N>>* h,
+                   ContactKinematics<ceres::Jet<double, N>>* contacts,
+                   const ceres::Jet<double, N>* u) const {
+    using J = ceres::Jet<double, N>;
+    constexpr int kNc1 = kNc > 0 ? kNc : 1;
+    double qa[kNq], dqa[kNq];
+    Eigen::Matrix<double, 2 * kNq, N> V;  // rows: the derivative parts of q, then of dq
+    for (int i = 0; i < kNq; ++i) {
+      qa[i] = q[i].a;
+      dqa[i] = dq[i].a;
+      V.row(i) = q[i].v.transpose();
+      V.row(kNq + i) = dq[i].v.transpose();
+    }
+    ParameterTerms scratch;
+    const ParameterTerms& pt = GetParameterTerms(p, &scratch);
+    double Mv[kNq * kNq], hv[kNq];
+    Eigen::Matrix<double, kNq * kNq, kNq> dM;
+    Eigen::Matrix<double, kNq, 2 * kNq> dh;
+    const auto set = [](double a, const auto& v, J* x) {
+      x->a = a;
+      x->v = v.transpose();
+    };
+    bool done = false;  // with the contact kinematics
+    if constexpr (kNc > 0) {
+      if (contacts) {
+        double pos[2 * kNc1], jac[2 * kNq * kNc1], bias[2 * kNc1];
+        Eigen::Matrix<double, 2 * kNc1, kNq> dpos;
+        Eigen::Matrix<double, 2 * kNq * kNc1, kNq> djac;
+        Eigen::Matrix<double, 2 * kNc1, 2 * kNq> dbias;
+        GeneratedDynamics<K>::EvaluateWithContactsDerivatives(
+            qa, dqa, p, pt.mass, pt.inertia, pt.gravity, Mv, hv, pos, jac, bias, dM.data(),
+            dh.data(), dpos.data(), djac.data(), dbias.data());
+        const Eigen::Matrix<double, 2 * kNc1, N> posv = dpos * V.template topRows<kNq>();
+        const Eigen::Matrix<double, 2 * kNq * kNc1, N> jacv = djac * V.template topRows<kNq>();
+        const Eigen::Matrix<double, 2 * kNc1, N> biasv = dbias * V;
+        for (int c = 0; c < kNc; ++c) {
+          for (int i = 0; i < 2; ++i) {
+            set(pos[2 * c + i], posv.row(2 * c + i), &contacts->position[c][i]);
+            set(bias[2 * c + i], biasv.row(2 * c + i), &contacts->bias[c][i]);
+            for (int j = 0; j < kNq; ++j) {
+              const int k = 2 * kNq * c + i + 2 * j;
+              set(jac[k], jacv.row(k), &contacts->jacobian[c](i, j));
+            }
+          }
+        }
+        done = true;
+      }
+    }
+    if (!done) {
+      GeneratedDynamics<K>::EvaluateDerivatives(qa, dqa, p, pt.mass, pt.inertia, pt.gravity, Mv,
+                                                hv, dM.data(), dh.data());
+    }
+    const Eigen::Matrix<double, kNq * kNq, N> Mvj = dM * V.template topRows<kNq>();
+    const Eigen::Matrix<double, kNq, N> hvj = dh * V;
+    for (int c = 0; c < kNq; ++c) {
+      for (int r = 0; r < kNq; ++r) set(Mv[r + kNq * c], Mvj.row(r + kNq * c), &(*M)(r, c));
+    }
+    for (int r = 0; r < kNq; ++r) set(hv[r], hvj.row(r), &(*h)[r]);
+    AddGeneralizedForces(q, dq, p, u, h);
+  }
+
 #if defined(__GNUC__)
   __attribute__((flatten))
 #endif
