@@ -94,7 +94,7 @@ void CheckGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOpt
   hybridgait::CheckGridJob(job, Inputs(in), sim);
 }
 
-GridJobFiles RunGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
+GridJobResult RunGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
                        const GridRun& run) {
   GridJobRun r;
   r.threads = run.threads;
@@ -115,8 +115,7 @@ GridJobFiles RunGridJob(const StudyJob& job, const ModelInputs& in, const Simula
     r.send = SendText;
     r.receive = ReceiveText;
   }
-  const GridJobResult result = hybridgait::RunGridJob(job, Inputs(in), sim, r);
-  return RenderGridJob(job, *in.model, result);
+  return hybridgait::RunGridJob(job, Inputs(in), sim, r);
 }
 
 }  // namespace hybridgait::cli

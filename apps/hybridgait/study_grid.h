@@ -29,9 +29,10 @@ struct GridRun {
 // with the model inputs `in`, are not valid for the scan layer. Runs nothing.
 void CheckGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim);
 
-// Runs the job from the model inputs `in` (for a basin: `in.y0` is the cycle) and renders its
-// files. Every process of an MPI run calls it; the documents are complete on rank 0 only.
-GridJobFiles RunGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
+// Runs the job from the model inputs `in` (for a basin: `in.y0` is the cycle), with progress
+// and the split over MPI ranks. Every process of an MPI run calls it; the result is complete in
+// every process.
+GridJobResult RunGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
                         const GridRun& run);
 
 }  // namespace hybridgait::cli

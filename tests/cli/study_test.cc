@@ -408,7 +408,7 @@ std::vector<BadStudy> BadStudies() {
       {"basin without start",
        Job("kind = \"basin\"\nx = {state = \"theta\", from = 0.1, to = 0.2, n = 3}\n"
            "y = {state = \"dtheta\", from = -0.3, to = -0.1, n = 3}"),
-       "start must name an earlier find_cycle job"},
+       "start must name an earlier find_cycle or optimize job"},
       {"basin not a state",
        Job("kind = \"find_cycle\"\nname = \"c\"\n[[jobs]]\nkind = \"basin\"\nstart = \"c\"\n"
            "x = {state = \"thet\", from = 0.1, to = 0.2, n = 3}\ny = {state = \"dtheta\", from = -0.3, to = -0.1, n = 3}"),
@@ -428,7 +428,18 @@ std::vector<BadStudy> BadStudies() {
       {"start from a grid job",
        Job("kind = \"orbit_diagram\"\nname = \"o\"\nx = {param = \"slope\", values = [0.01]}\n"
            "[[jobs]]\nkind = \"simulate\"\nstart = \"o\""),
-       "'o' is not a simulate, find_cycle, continue or optimize job", true},
+       "'o' is not a simulate, find_cycle, continue, optimize or sweep job", true},
+      {"sweep start without point",
+       Job("kind = \"sweep\"\nname = \"w\"\nx = {param = \"slope\", values = [0.01]}\n"
+           "[[jobs]]\nkind = \"simulate\"\nstart = \"w\""),
+       ":8: jobs\\[1\\].start: 'w' is a sweep: choose its point with start_point = K \\(its index, 0 the "
+       "first, -1 the last\\) or start_near = VALUE \\(of slope\\)"},
+      {"sweep start near in two parameters",
+       "model = \"compass_gait\"\n[[jobs]]\nkind = \"sweep\"\nname = \"w\"\n"
+       "x = {param = \"slope\", values = [0.04, 0.05, 0.06]}\ny = {param = \"mh\", values = [10.0]}\n"
+       "[[jobs]]\nkind = \"simulate\"\nstart = \"w\"\nstart_near = 0.05\n",
+       ":10: jobs\\[1\\].start_near: 'w' sweeps two parameters, so start_near cannot choose its point; "
+       "give start_point = K \\(the point's index, j \\* 3 \\+ i for x value i and y value j\\)"},
       // Per-job [set], [init], [integrator] and the start at a branch point.
       {"job set unknown parameter", Job("kind = \"simulate\"\nset = {slop = 0.01}"),
        ":4: jobs\\[0\\].set.slop: unknown parameter 'slop' of model simplest_walker", true},
@@ -449,8 +460,8 @@ std::vector<BadStudy> BadStudies() {
       {"start point without branch",
        Job("kind = \"find_cycle\"\nname = \"c\"\n[[jobs]]\nkind = \"simulate\"\nstart = \"c\"\n"
            "start_point = 1"),
-       ":8: jobs\\[1\\].start_point: start_point chooses a point of a branch, but start does not name a "
-       "continue job"},
+       ":8: jobs\\[1\\].start_point: start_point chooses a point of a branch or a sweep, but start does not "
+       "name a continue or sweep job"},
       {"branch start without point",
        Job("kind = \"continue\"\nname = \"b\"\nparam = \"slope\"\nto = 0.01\n[[jobs]]\n"
            "kind = \"simulate\"\nstart = \"b\""),
@@ -1060,6 +1071,67 @@ set = { slope = 0.011 }
   const Json steeper = ParseJson(ReadText(dir_ + "/opt/steeper.json"));
   EXPECT_EQ(steeper["parameters"]["slope"].get<double>(), 0.011);
   EXPECT_EQ(steeper["initial_state"]["theta"].get<double>(), gait["theta"].get<double>());
+}
+
+// A job starts from a sweep's point: the cycle at that grid point, exactly, with the swept
+// parameters at the point's values (start_near for one swept parameter, start_point for two); a
+// point without a cycle skips the job that starts from it.
+TEST_F(StudyCli, JobStartsFromASweepPointWithItsParameters) {
+  const std::string file = Write("sw.toml", R"(model = "compass_gait"
+[[jobs]]
+kind = "sweep"
+name = "line"
+x = {param = "slope", values = [0.045, 0.05, 0.055]}
+[[jobs]]
+kind = "simulate"
+name = "walk"
+start = "line"
+start_near = 0.0551
+strides = 1
+[[jobs]]
+kind = "sweep"
+name = "grid"
+x = {param = "slope", values = [0.045, 0.05]}
+y = {param = "mh", values = [10.0, 12.0]}
+[[jobs]]
+kind = "find_cycle"
+name = "again"
+start = "grid"
+start_point = -2
+floquet = "none"
+[[jobs]]
+kind = "simulate"
+name = "none"
+start = "grid"
+start_point = 7
+)");
+  const Output o = Run({"study", file, "--out", "sw", "--json"});
+  ASSERT_EQ(o.exit_code, 3) << o.err << o.out;  // the last job is skipped: the grid has 4 points
+  const Json summary = ParseJson(o.out);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(summary["jobs"][k]["status"], "ok") << summary["jobs"][k];
+  EXPECT_EQ(summary["jobs"][4]["status"], "skipped");
+  EXPECT_THAT(summary["jobs"][4]["message"].get<std::string>(),
+              HasSubstr("sweep 'grid' has 4 points, so start_point = 7 is none of them"));
+  const Json line = ParseJson(ReadText(dir_ + "/sw/line.json"));
+  const Json& last = line["points"][2];  // slope 0.055, nearest to 0.0551
+  ASSERT_EQ(last["status"], "converged");
+  const Json walk = ParseJson(ReadText(dir_ + "/sw/walk.json"));
+  EXPECT_EQ(walk["parameters"]["slope"].get<double>(), 0.055);
+  for (const auto& [name, value] : last["state"].items()) {
+    EXPECT_EQ(walk["initial_state"][name].get<double>(), value.get<double>()) << name;
+    EXPECT_NEAR(walk["final_state"][name].get<double>(), value.get<double>(), 1e-8) << name;
+  }
+  // start_point = -2 of the 2 x 2 grid: point 2, slope 0.045 and mh 12.
+  const Json grid = ParseJson(ReadText(dir_ + "/sw/grid.json"));
+  const Json& p2 = grid["points"][2];
+  ASSERT_EQ(p2["status"], "converged");
+  const Json again = ParseJson(ReadText(dir_ + "/sw/again.json"));
+  EXPECT_EQ(again["parameters"]["slope"].get<double>(), 0.045);
+  EXPECT_EQ(again["parameters"]["mh"].get<double>(), 12.0);
+  for (const auto& [name, value] : p2["state"].items()) {
+    EXPECT_NEAR(again["state"][name].get<double>(), value.get<double>(), 1e-9) << name;
+  }
+  EXPECT_LE(again["iterations"].get<int>(), 1);  // started on the cycle
 }
 
 // The library's runner without the command line: a job starts from the typed result of an earlier

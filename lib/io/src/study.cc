@@ -26,10 +26,10 @@
 namespace hybridgait {
 namespace {
 
-// Jobs that no job starts from (their results are grids, not one state).
+// Jobs that no job starts from (their results are grids of outcomes, not cycles; a sweep's
+// points are cycles, and a job starts from one of them by start_point / start_near).
 bool IsGridKind(StudyJobKind kind) {
-  return kind == StudyJobKind::kSweep || kind == StudyJobKind::kBasin ||
-         kind == StudyJobKind::kOrbitDiagram;
+  return kind == StudyJobKind::kBasin || kind == StudyJobKind::kOrbitDiagram;
 }
 
 // Messages: "FILE:LINE: PATH: what". `path` is a TOML path ("jobs[1].strides").
@@ -60,7 +60,7 @@ class Context {
 
 // A branch point by index (negative: from the end); a branch has at most kMaxPoints points.
 constexpr OptionSpec kStartPoint{"start_point", OptionType::kInteger, -1e6, 1e6 - 1, false, "0",
-                                 "a branch point's index", "Point of the start branch"};
+                                 "a branch or sweep point's index", "Point of the start branch or sweep"};
 
 std::string Join(const std::string& table, const std::string& key) {
   return table.empty() ? key : table + "." + key;
@@ -371,11 +371,12 @@ void ParseGridJob(const Context& c, const toml::node& node, const toml::table& t
       if (e.name == job->start) from = &e;
     }
     if (s == nullptr || from == nullptr ||
-        (from->kind != StudyJobKind::kFindCycle && from->kind != StudyJobKind::kContinue)) {
+        (from->kind != StudyJobKind::kFindCycle && from->kind != StudyJobKind::kContinue &&
+         from->kind != StudyJobKind::kOptimize && from->kind != StudyJobKind::kSweep)) {
       c.Fail(s != nullptr ? s : &node, s != nullptr ? sub("start") : path,
-             "a basin is the basin of a cycle: start must name an earlier find_cycle job (or a "
-             "continue job, with its point); add e.g. start = \"cycle\" after a find_cycle job "
-             "of that name");
+             "a basin is the basin of a cycle: start must name an earlier find_cycle or optimize "
+             "job (or a continue or sweep job, with its point); add e.g. start = \"cycle\" after a "
+             "find_cycle job of that name");
     }
     if (const toml::node* n = get("relative")) job->relative = GetBool(c, *n, sub("relative"));
     if (const toml::node* n = get("max_strides")) {
@@ -515,31 +516,43 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
       c.FailName(s, path + ".start",
                  "'" + job.start + "' is not " +
                      (from == nullptr ? "an earlier job"
-                                      : "a simulate, find_cycle, continue or optimize job") +
-                     "; start names an earlier simulate, find_cycle, continue or optimize job (" +
+                                      : "a simulate, find_cycle, continue, optimize or sweep job") +
+                     "; start names an earlier simulate, find_cycle, continue, optimize or sweep "
+                     "job (" +
                      (names.empty() ? std::string("there is none before this one")
                                     : "here: " + JoinNames(names)) +
                      "), or leave it out to start from [init]");
     }
   }
-  // The branch point of a continue start: start_point or start_near, exactly one.
+  // The point of a continue or sweep start: start_point or start_near, exactly one.
   const toml::node* sp = t.get("start_point");
   const toml::node* sn = t.get("start_near");
   const bool branch_start = from != nullptr && from->kind == StudyJobKind::kContinue;
-  if (!branch_start && (sp != nullptr || sn != nullptr)) {
+  const bool sweep_start = from != nullptr && from->kind == StudyJobKind::kSweep;
+  if (!branch_start && !sweep_start && (sp != nullptr || sn != nullptr)) {
     const char* key = sp != nullptr ? "start_point" : "start_near";
     c.Fail(sp != nullptr ? sp : sn, path + "." + key,
-           std::string(key) + " chooses a point of a branch, but start does not name a continue "
-           "job; name one with start = \"BRANCH\" or remove " + key);
+           std::string(key) + " chooses a point of a branch or a sweep, but start does not name a "
+           "continue or sweep job; name one with start = \"BRANCH\" or remove " + key);
   }
-  if (branch_start) {
+  if (sweep_start && from->axes.size() > 1 && sn != nullptr) {
+    c.Fail(sn, path + ".start_near",
+           "'" + job.start + "' sweeps two parameters, so start_near cannot choose its point; give "
+           "start_point = K (the point's index, j * " + std::to_string(from->axes[0].values.size()) +
+           " + i for x value i and y value j)");
+  }
+  if (branch_start || sweep_start) {
     if (sp != nullptr && sn != nullptr) {
       c.Fail(sn, path + ".start_near", "start_point and start_near exclude each other; give one");
     }
     if (sp == nullptr && sn == nullptr) {
       c.Fail(t.get("start"), path + ".start",
-             "'" + job.start + "' is a continue job: choose its point with start_point = K (0 the "
-             "first, -1 the last) or start_near = VALUE (of " + from->param + ")");
+             branch_start ? "'" + job.start + "' is a continue job: choose its point with start_point "
+                            "= K (0 the first, -1 the last) or start_near = VALUE (of " + from->param + ")"
+                          : "'" + job.start + "' is a sweep: choose its point with start_point = K "
+                            "(its index, 0 the first, -1 the last)" +
+                            (from->axes.size() == 1 ? " or start_near = VALUE (of " + from->axes[0].name + ")"
+                                                    : std::string()));
     }
     if (sp != nullptr) job.start_point = GetIntegerOption(c, *sp, path + ".start_point", kStartPoint);
     if (sn != nullptr) job.start_near = GetNumber(c, *sn, path + ".start_near", "0.012");

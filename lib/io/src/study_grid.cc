@@ -306,7 +306,7 @@ GridJobResult RunGridJob(const StudyJob& job, const GridJobInputs& in, const Sim
       skeleton.discrete_state_names = discrete;
       for (const auto& x : m.outputs()) skeleton.output_names.push_back(x.name);
       skeleton.points.resize(static_cast<size_t>(o.Size()));
-      const SweepResult r = RunPoints<SweepPoint>(
+      SweepResult r = RunPoints<SweepPoint>(
           run, Header(job, in, sim, grid), skeleton,
           [](SweepResult& s) -> std::vector<SweepPoint>& { return s.points; }, SweepPointToJson,
           SweepPointFromJson, Share(run, static_cast<long>(o.axes[0].values.size())),
@@ -318,6 +318,17 @@ GridJobResult RunGridJob(const StudyJob& job, const GridJobInputs& in, const Sim
                           std::make_shared<SweepResult>(skeleton), c);
           });
       Logger().info("sweep {}: {} points, {} strides", job.name, r.points.size(), r.strides_simulated);
+      if (run.ranks > 1) {
+        // The whole sweep in every process: a later job may start from one of its points.
+        std::vector<Json> all;
+        if (run.rank == 0) {
+          for (long k = 0; k < static_cast<long>(r.points.size()); ++k) all.push_back(SweepPointToJson(r, k));
+        }
+        const std::vector<Json> got = run.broadcast(all);
+        if (run.rank != 0) {
+          for (const Json& record : got) SweepPointFromJson(record, &r);
+        }
+      }
       out.sweep = r;
       break;
     }

@@ -98,6 +98,65 @@ std::string BranchPointStart(const BranchStart& b, const StudyJob& job, StudyJob
   return "";
 }
 
+// A finished sweep, for the jobs that start from one of its points.
+struct FinishedSweep {
+  SweepResult sweep;
+  Values parameters;  // what the job ran with (the swept ones at their first values)
+};
+
+// The start at the sweep point `job` chooses (start_point: a grid index; start_near: for one
+// swept parameter, the point whose value is nearest); empty, or why there is none (the sweep's
+// points are known only once it has run).
+std::string SweepPointStart(const FinishedSweep& w, const StudyJob& job, StudyJobStart* start) {
+  const SweepResult& r = w.sweep;
+  const long n = static_cast<long>(r.points.size());
+  long k = -1;
+  if (job.start_point) {
+    k = *job.start_point < 0 ? n + *job.start_point : *job.start_point;
+    if (k < 0 || k >= n) {
+      return "sweep '" + job.start + "' has " + std::to_string(n) + " points, so start_point = " +
+             std::to_string(*job.start_point) + " is none of them";
+    }
+  } else if (job.start_near && r.values.size() == 1) {
+    double best = 0;
+    for (long i = 0; i < n; ++i) {
+      const double d = std::abs(r.values[0][static_cast<size_t>(i)] - *job.start_near);
+      if (k < 0 || d < best) {
+        k = i;
+        best = d;
+      }
+    }
+  }
+  if (k < 0) return "sweep '" + job.start + "' has no such point";
+  const SweepPoint& q = r.points[static_cast<size_t>(k)];
+  if (!q.converged()) {
+    return "point " + std::to_string(k) + " of sweep '" + job.start + "' has no cycle (" +
+           ToString(q.status) + ")";
+  }
+  start->state.clear();
+  Values state;
+  bool finite = q.state.size() == static_cast<Eigen::Index>(r.state_names.size()) &&
+                q.discrete_state.size() == static_cast<Eigen::Index>(r.discrete_state_names.size());
+  for (size_t i = 0; finite && i < r.state_names.size(); ++i) {
+    const double v = q.state[static_cast<Eigen::Index>(i)];
+    finite = std::isfinite(v);
+    state.emplace_back(r.state_names[i], v);
+  }
+  for (size_t i = 0; finite && i < r.discrete_state_names.size(); ++i) {
+    const double v = q.discrete_state[static_cast<Eigen::Index>(i)];
+    finite = std::isfinite(v);
+    state.emplace_back(r.discrete_state_names[i], v);
+  }
+  if (!finite || q.values.size() != r.parameters.size()) {
+    return "point " + std::to_string(k) + " of sweep '" + job.start + "' has no finite state";
+  }
+  Values swept;
+  for (size_t a = 0; a < r.parameters.size(); ++a) swept.emplace_back(r.parameters[a], q.values[a]);
+  start->state = std::move(state);
+  start->parameters = MergeValues(w.parameters, swept);
+  return "";
+}
+
 // Removes `path` if it is there (an earlier run's file); a failure shows when it is written.
 void RemoveStale(const std::string& path) {
   std::error_code ec;
@@ -307,6 +366,7 @@ StudyOutcome RunStudy(const Study& s, const ModelRegistry& models, const StudyRu
   records.resize(s.jobs.size());
   std::map<std::string, StudyJobStart> end_states;  // job name -> its end state
   std::map<std::string, BranchStart> branches;      // continue job name -> its branch
+  std::map<std::string, FinishedSweep> sweeps;      // sweep job name -> its points
   std::string status = "ok";
   const std::string prefix = dir + "/";
   auto write_summary = [&](const std::string& state) {
@@ -341,9 +401,13 @@ StudyOutcome RunStudy(const Study& s, const ModelRegistry& models, const StudyRu
     if (!job.start.empty()) {
       const auto found = end_states.find(job.start);
       const auto branch = branches.find(job.start);
+      const auto sweep = sweeps.find(job.start);
       std::string why;
       if (branch != branches.end()) {
         why = BranchPointStart(branch->second, job, &point);
+        start = &point;
+      } else if (sweep != sweeps.end()) {
+        why = SweepPointStart(sweep->second, job, &point);
         start = &point;
       } else if (found != end_states.end()) {
         start = &found->second;
@@ -363,14 +427,27 @@ StudyOutcome RunStudy(const Study& s, const ModelRegistry& models, const StudyRu
     if (IsGridJob(job)) {
       const std::string checkpoint = prefix + job.name + ".checkpoint";
       outcome.checkpoints.push_back(checkpoint);
-      const GridJobFiles files = WithJobContext(job, [&] {
+      GridJobFiles files;
+      WithJobContext(job, [&] {
         const ModelInputs in = ResolveModelInputs(StudyModelInputs(s, &job, start), models);
         const SimulatorOptions sim =
             ResolveIntegratorFlags(StudyIntegratorFlags(JobIntegrator(s, job)), SimulatorOptions{});
-        if (run.run_grid) return run.run_grid(job, in, sim, checkpoint);
-        GridJobRun grid;
-        grid.checkpoint = checkpoint;
-        return RenderGridJob(job, *in.model, RunGridJob(job, GridInputs(in), sim, grid));
+        GridJobResult result;
+        if (run.run_grid) {
+          result = run.run_grid(job, in, sim, checkpoint);
+        } else {
+          GridJobRun grid;
+          grid.checkpoint = checkpoint;
+          result = RunGridJob(job, GridInputs(in), sim, grid);
+        }
+        files = RenderGridJob(job, *in.model, result);
+        if (job.kind == StudyJobKind::kSweep) {
+          // The parameters it ran with, for the jobs that start from one of its points.
+          const Values parameters =
+              start != nullptr ? MergeValues(start->parameters, job.set) : JobSet(s, job);
+          sweeps[job.name] = {std::move(result.sweep), parameters};
+        }
+        return 0;
       });
       if (writer) {
         WriteFilesAtomically({{prefix + job.name + ".json", DumpJson(files.document)},

@@ -23,8 +23,9 @@
 //   kind = "find_cycle"            # required: simulate | find_cycle | continue | optimize
 //   name = "cycle"                 # default: the kind (then kind_2, kind_3, ... for repeats)
 //   start = "walk"                 # start from an earlier job's end state (see below)
-//   start_point = 3                # start names a continue job: its branch point 3 (-1: the
+//   start_point = 3                # start names a continue or sweep job: its point 3 (-1: the
 //   start_near = 0.012             #   last), or the point with the parameter value nearest
+//                                  #   (a sweep of two parameters: start_point only)
 //   [jobs.set]                     # this job only: parameters in place of the study's [set]
 //   [jobs.init]                    # this job only: states in place of [init] (not with start)
 //   [jobs.integrator]              # this job only: rtol, atol, t_max, method in place of
@@ -44,11 +45,14 @@
 //
 // Numbers may be written as TOML integers or floats; integer options must be integers. `start`
 // names an earlier simulate job (its final state), find_cycle job (its periodic state), continue
-// job (the state of the branch point chosen by start_point or start_near) or optimize job (the
-// optimized gait's periodic state); the job then starts from that state exactly instead of from
-// [init], with the parameters that job ran with (for a branch point, the branch parameter at the
-// point's value; for an optimize job, its varied parameters at their optimized values), the job's
-// own [jobs.set] applied on top. If that job did not succeed, or the branch has no such point, the dependent job is skipped.
+// job (the state of the branch point chosen by start_point or start_near), optimize job (the
+// optimized gait's periodic state) or sweep job (the cycle at the grid point chosen by start_point,
+// index j * nx + i, or, for one swept parameter, by start_near); the job then starts from that
+// state exactly instead of from [init], with the parameters that job ran with (for a branch point,
+// the branch parameter at the point's value; for a sweep point, the swept parameters at its values;
+// for an optimize job, its varied parameters at their optimized values), the job's own [jobs.set]
+// applied on top. If that job did not succeed, or the branch or sweep has no such point (or no
+// cycle there), the dependent job is skipped.
 //
 // ParseStudy checks everything it can before any work is done: syntax, unknown keys, types, ranges,
 // job names and starts, and, given a model registry, the model name and every parameter, state and
@@ -85,9 +89,10 @@ struct StudyJob {
   std::string name;   // unique within the study; used for the job's file names
   std::string start;  // name of an earlier job whose end state this job starts from; empty: [init]
   std::string where;  // "FILE:LINE: jobs[K]" for messages about this job
-  // start names a continue job: the branch point the job starts from, by index (0 the first,
+  // start names a continue or sweep job: the point the job starts from, by index (0 the first,
   // negative from the end: -1 the last) or as the point whose parameter value is nearest
-  // start_near (the first such point on a tie). Exactly one of the two is given then.
+  // start_near (the first such point on a tie; not for a sweep of two parameters). Exactly one of
+  // the two is given then.
   std::optional<long> start_point;
   std::optional<double> start_near;
   // The job's own [jobs.set], [jobs.init] and [jobs.integrator] tables: for this job only, each

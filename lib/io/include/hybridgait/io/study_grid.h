@@ -69,7 +69,8 @@ struct GridJobFiles {
 // the inputs `in`, are not valid for the scan layer. Runs nothing.
 void CheckGridJob(const StudyJob& job, const GridJobInputs& in, const SimulatorOptions& sim);
 
-// Runs the job from `in`. Every process of a split run calls it; the result is complete on rank 0.
+// Runs the job from `in`. Every process of a split run calls it; the result is complete on rank 0
+// (a sweep's in every process, as later jobs may start from its points).
 // A resumed job keeps the points in its checkpoint (refused if the checkpoint belongs to other
 // inputs); the result is the same byte for byte in its files whatever the threads, the ranks and
 // the resumes.

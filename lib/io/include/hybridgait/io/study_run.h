@@ -65,16 +65,17 @@ bool IsGridJob(const StudyJob& job);
 void CheckStudy(const Study& study, const ModelRegistry& models);
 
 // How the grid jobs run: the caller's runner (progress, processes) for one job from its model
-// inputs (for a basin, in.y0 is the cycle) with its checkpoint file; returns the job's files.
-using StudyGridRunner = std::function<GridJobFiles(
+// inputs (for a basin, in.y0 is the cycle) with its checkpoint file; returns the job's result
+// (hybridgait::RunGridJob's: complete where the files are written, a sweep's in every process,
+// as later jobs may start from its points). RunStudy renders the files.
+using StudyGridRunner = std::function<GridJobResult(
     const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
     const std::string& checkpoint)>;
 
 struct StudyRunOptions {
   std::string dir;      // the results directory; it exists
   bool writer = true;   // this process writes the files (one of several processes: rank 0)
-  // Unset: hybridgait::RunGridJob in this process (all cores, no progress, no resume) and
-  // RenderGridJob.
+  // Unset: hybridgait::RunGridJob in this process (all cores, no progress, no resume).
   StudyGridRunner run_grid;
 };
 
