@@ -9,6 +9,7 @@
 #include <cstdlib>
 
 #include "hybridgait/io/study_grid.h"
+#include "hybridgait/io/study_run.h"
 #include "study_mpi.h"
 
 namespace hybridgait::cli {
@@ -79,19 +80,10 @@ long KillAfter() {
   return v != nullptr ? std::atol(v) : 0;
 }
 
-GridJobInputs Inputs(const ModelInputs& in) {
-  GridJobInputs g;
-  g.model = in.model.get();
-  g.p = in.p;
-  g.y0 = in.y0;
-  g.z0 = in.z0;
-  return g;
-}
-
 }  // namespace
 
 void CheckGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim) {
-  hybridgait::CheckGridJob(job, Inputs(in), sim);
+  hybridgait::CheckGridJob(job, GridInputs(in), sim);
 }
 
 GridJobResult RunGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
@@ -115,7 +107,7 @@ GridJobResult RunGridJob(const StudyJob& job, const ModelInputs& in, const Simul
     r.send = SendText;
     r.receive = ReceiveText;
   }
-  return hybridgait::RunGridJob(job, Inputs(in), sim, r);
+  return hybridgait::RunGridJob(job, GridInputs(in), sim, r);
 }
 
 }  // namespace hybridgait::cli

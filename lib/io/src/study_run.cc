@@ -282,8 +282,6 @@ std::vector<std::string> StudyJobExtensions(const StudyJob& job) {
   return {};
 }
 
-namespace {
-
 GridJobInputs GridInputs(const ModelInputs& in) {
   GridJobInputs g;
   g.model = in.model.get();
@@ -292,8 +290,6 @@ GridJobInputs GridInputs(const ModelInputs& in) {
   g.z0 = in.z0;
   return g;
 }
-
-}  // namespace
 
 void CheckStudy(const Study& s, const ModelRegistry& models) {
   // The model's values as the study sets them (parameter ranges included), then every job through

@@ -224,6 +224,20 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
   ParallelFor(workers, workers, [&](int w, long) {
     auto& finder = finders[static_cast<size_t>(w)];
     std::unique_lock<std::mutex> lock(queue_mutex);
+    // Runs f with the queue unlocked; if f throws, every worker is told to stop and the exception
+    // goes on to ParallelFor.
+    auto unlocked = [&](auto&& f) {
+      lock.unlock();
+      try {
+        f();
+      } catch (...) {
+        stop = true;
+        lock.lock();
+        wake.notify_all();
+        throw;
+      }
+      lock.lock();
+    };
     while (true) {
       wake.wait(lock, [&] { return stop || remaining == 0 || !ready.empty(); });
       if (stop || remaining == 0) return;
@@ -234,17 +248,10 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
       const long prev = i == 0 ? column_prev : chain_prev[static_cast<size_t>(j)];
       const bool run = !have[static_cast<size_t>(k)] && is_mine(k);
       if (run) {
-        lock.unlock();
-        try {
+        unlocked([&] {
           if (!finder) finder = std::make_unique<CycleFinder>(model, cycle_options);
           compute(*finder, k, prev, static_cast<size_t>(w));
-        } catch (...) {
-          stop = true;
-          lock.lock();
-          wake.notify_all();
-          throw;
-        }
-        lock.lock();
+        });
       }
       // A point not computed here (another process's) ends this process's chain knowledge, so
       // `mine` must give whole rows (as the MPI split does).
@@ -257,8 +264,7 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
           // The next column point is another process's, or this point was: the column's start
           // goes to it, or comes from it, before that point is ready here. The chain is a line,
           // so at most one of these is under way in a process at a time.
-          lock.unlock();
-          try {
+          unlocked([&] {
             if (control.mine(k)) {
               control.send_start(k + n1, column_prev,
                                  column_prev >= 0 ? &result.points[static_cast<size_t>(column_prev)] : nullptr);
@@ -277,13 +283,7 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
               }
               lock.unlock();
             }
-          } catch (...) {
-            stop = true;
-            lock.lock();
-            wake.notify_all();
-            throw;
-          }
-          lock.lock();
+          });
         }
         if (j + 1 < n2) ready.push(k + n1);
       } else if (converged) {

@@ -64,6 +64,9 @@ bool IsGridJob(const StudyJob& job);
 // prefixed with the file (and the job's place in it).
 void CheckStudy(const Study& study, const ModelRegistry& models);
 
+// A grid job's inputs from a job's resolved model inputs (the model is in.model, not copied).
+GridJobInputs GridInputs(const ModelInputs& in);
+
 // How the grid jobs run: the caller's runner (progress, processes) for one job from its model
 // inputs (for a basin, in.y0 is the cycle) with its checkpoint file; returns the job's result
 // (hybridgait::RunGridJob's: complete where the files are written, a sweep's in every process,
