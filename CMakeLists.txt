@@ -38,6 +38,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense
              sunnonlinsolfixedpoint sunnonlinsolnewton)
 find_package(Ceres 2.0 REQUIRED)
+include(HybridgaitStaticCeresDeps)
+hybridgait_link_ceres_deps_statically()
 find_package(NLopt 2.6 REQUIRED)
 find_package(spdlog 1.8 REQUIRED)
 

@@ -57,8 +57,18 @@ target_include_directories(hybridgait_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(hybridgait_cli PUBLIC hybridgait::io hybridgait::models CLI11::CLI11)
 if(HYBRIDGAIT_CLI_MPI)
   # MPI's C library only (study_mpi.cc skips the C++ bindings): no libmpi_cxx to load at start-up.
-  set(_mpi_c_libraries ${MPI_CXX_LIBRARIES})
-  list(FILTER _mpi_c_libraries EXCLUDE REGEX "mpi_cxx")
+  # Each by the file its link resolves to: Debian's libmpi.so is a link from Open MPI's own
+  # directory into the system's library directory, and linked by the link's path CMake gives the
+  # executable a RUNPATH to Open MPI's directory. The loader then searches it, and its four
+  # glibc-hwcaps subdirectories, for every one of the executable's 39 libraries before the system
+  # directory: about 200 failed opens at every start (BENCHMARKS.md, start-up).
+  set(_mpi_c_libraries)
+  foreach(_lib IN LISTS MPI_CXX_LIBRARIES)
+    if(NOT _lib MATCHES "mpi_cxx")
+      file(REAL_PATH "${_lib}" _real)
+      list(APPEND _mpi_c_libraries "${_real}")
+    endif()
+  endforeach()
   target_include_directories(hybridgait_cli SYSTEM PRIVATE ${MPI_CXX_INCLUDE_DIRS})
   target_compile_options(hybridgait_cli PRIVATE ${MPI_CXX_COMPILE_OPTIONS})
   target_link_libraries(hybridgait_cli PRIVATE ${_mpi_c_libraries} ${MPI_CXX_LINK_FLAGS})
@@ -69,5 +79,8 @@ if(HYBRIDGAIT_UNITY_BUILD)
 endif()
 hybridgait_add_executable(hybridgait main.cc)
 target_link_libraries(hybridgait PRIVATE hybridgait_cli)
+# Ceres' sparse-algebra chain from its archives (cmake/HybridgaitStaticCeresDeps.cmake): 11 fewer
+# shared libraries to load and relocate at every start.
+set_target_properties(hybridgait PROPERTIES HYBRIDGAIT_LINK_CERES_ARCHIVES ON)
 hybridgait_sanitize_at_o0(hybridgait_cli hybridgait)  # option parsing and dispatch
 install(TARGETS hybridgait RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
