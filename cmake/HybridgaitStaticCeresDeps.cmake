@@ -19,17 +19,19 @@
 option(HYBRIDGAIT_STATIC_CERES_DEPS
        "Link Ceres' SuiteSparse/CXSparse/LAPACK/BLAS chain from static archives where installed" ON)
 
+set(_hybridgait_so "\\.so(\\.[0-9]+)*$")  # a shared library's file name ends so
+
 # The archive for the shared library `so` (a path), in `out`; empty if there is none.
 function(_hybridgait_archive_for so out)
   set(${out} "" PARENT_SCOPE)
-  if(NOT so MATCHES "\\.so(\\.[0-9]+)*$" OR NOT EXISTS "${so}")
+  if(NOT so MATCHES "${_hybridgait_so}" OR NOT EXISTS "${so}")
     return()
   endif()
   file(REAL_PATH "${so}" real)
   foreach(path IN ITEMS "${so}" "${real}")
     get_filename_component(dir "${path}" DIRECTORY)
     get_filename_component(name "${path}" NAME)
-    string(REGEX REPLACE "\\.so(\\.[0-9]+)*$" ".a" name "${name}")
+    string(REGEX REPLACE "${_hybridgait_so}" ".a" name "${name}")
     if(EXISTS "${dir}/${name}")
       set(${out} "${dir}/${name}" PARENT_SCOPE)
       return()
@@ -53,33 +55,32 @@ function(hybridgait_link_ceres_deps_statically)
   endif()
   set(extras ${_hybridgait_metis} gomp gfortran)
 
-  # The archives in link order: the SuiteSparse and CXSparse targets Ceres names (SPQR before the
-  # CHOLMOD it calls, the SuiteSparse libraries CHOLMOD calls, their configuration library last),
-  # then the LAPACK and BLAS libraries Ceres names by path, in its order.
-  set(archives)
+  # The shared libraries in link order: the SuiteSparse and CXSparse targets Ceres names (SPQR
+  # before the CHOLMOD it calls, the SuiteSparse libraries CHOLMOD calls, their configuration
+  # library last), then the LAPACK and BLAS libraries Ceres names by path, in its order.
+  set(shared)
   foreach(t IN ITEMS SuiteSparse::SPQR SuiteSparse::CHOLMOD SuiteSparse::AMD SuiteSparse::CAMD
                      SuiteSparse::CCOLAMD SuiteSparse::COLAMD SuiteSparse::Config CXSparse::CXSparse)
-    if(NOT TARGET ${t})
-      continue()
+    if(TARGET ${t})
+      get_target_property(loc ${t} IMPORTED_LOCATION)
+      list(APPEND shared "${loc}")
     endif()
-    get_target_property(loc ${t} IMPORTED_LOCATION)
-    _hybridgait_archive_for("${loc}" archive)
-    if(NOT archive)
-      message(STATUS "hybridgait: Ceres' dependencies stay shared (no archive for ${loc})")
-      return()
-    endif()
-    list(APPEND archives ${archive})
   endforeach()
   get_target_property(items Ceres::ceres INTERFACE_LINK_LIBRARIES)
   foreach(item IN LISTS items)
-    if(IS_ABSOLUTE "${item}" AND item MATCHES "\\.so(\\.[0-9]+)*$")
-      _hybridgait_archive_for("${item}" archive)
-      if(NOT archive)
-        message(STATUS "hybridgait: Ceres' dependencies stay shared (no archive for ${item})")
-        return()
-      endif()
-      list(APPEND archives ${archive})
+    if(IS_ABSOLUTE "${item}" AND item MATCHES "${_hybridgait_so}")
+      list(APPEND shared "${item}")
     endif()
+  endforeach()
+  # ... and their archives.
+  set(archives)
+  foreach(so IN LISTS shared)
+    _hybridgait_archive_for("${so}" archive)
+    if(NOT archive)
+      message(STATUS "hybridgait: Ceres' dependencies stay shared (no archive for ${so})")
+      return()
+    endif()
+    list(APPEND archives ${archive})
   endforeach()
 
   # Does a program that pulls the chain's objects (CHOLMOD's analysis with METIS, SPQR, CXSparse,
@@ -118,7 +119,7 @@ function(hybridgait_link_ceres_deps_statically)
   set(inserted FALSE)
   foreach(item IN LISTS items)
     set(in_chain FALSE)
-    if(IS_ABSOLUTE "${item}" AND item MATCHES "\\.so(\\.[0-9]+)*$")
+    if(IS_ABSOLUTE "${item}" AND item MATCHES "${_hybridgait_so}")
       set(in_chain TRUE)
     endif()
     foreach(t IN LISTS chain_targets)
