@@ -95,7 +95,7 @@ int Run(const Options& o, const RunControl& control) {
   StartMpi();  // under mpirun: this process is one rank of the study
   const Study s = ReadStudyFile(o.file, &BuiltinModels());
   const std::string dir = o.out.empty() ? "study-" + s.name : o.out;
-  CheckStudy(s, BuiltinModels());
+  CheckedStudy checked = CheckStudy(s, BuiltinModels());
   if (o.threads) OptionValue(option::kThreads, o.threads, 0);
   if (control.check_only) {
     CheckDirectory(dir);
@@ -121,7 +121,7 @@ int Run(const Options& o, const RunControl& control) {
   // files are removed, and DIR too if this run made it.
   std::vector<std::string> written;
   try {
-    const StudyOutcome outcome = RunStudy(s, BuiltinModels(), run, &written);
+    const StudyOutcome outcome = RunStudy(s, std::move(checked), BuiltinModels(), run, &written);
     if (writer) {
       WriteStudyReport(s, dir, outcome.summary,
                        ResolveIntegratorFlags(StudyIntegratorFlags(s.integrator), SimulatorOptions{}));

@@ -101,29 +101,34 @@ TEST(ParseStudy, ReadsEveryKey) {
   const StudyJob& sim = s.jobs[0];
   EXPECT_EQ(sim.kind, StudyJobKind::kSimulate);
   EXPECT_EQ(sim.name, "walk");
-  EXPECT_EQ(sim.strides, 3);
-  EXPECT_EQ(sim.max_events, 100);
-  EXPECT_EQ(sim.output_interval, 0.05);
+  EXPECT_EQ(sim.As<SimulateJob>().strides, 3);
+  EXPECT_EQ(sim.As<SimulateJob>().max_events, 100);
+  EXPECT_EQ(sim.As<SimulateJob>().output_interval, 0.05);
   const StudyJob& cyc = s.jobs[1];
   EXPECT_EQ(cyc.kind, StudyJobKind::kFindCycle);
   EXPECT_EQ(cyc.name, "find_cycle");  // default: the kind
   EXPECT_EQ(cyc.start, "walk");
-  EXPECT_EQ(cyc.free, (std::vector<std::string>{"theta", "dtheta"}));
-  EXPECT_EQ(cyc.floquet, "exact");
-  EXPECT_TRUE(cyc.fixed_period);
-  EXPECT_FALSE(s.jobs[3].fixed_period);  // default
-  EXPECT_EQ(cyc.strides, 2);
-  EXPECT_EQ(cyc.max_iterations, 30);
-  EXPECT_EQ(cyc.residual_tolerance, 1e-11);
+  const FindCycleJob& cycle = cyc.As<FindCycleJob>();
+  EXPECT_EQ(cycle.free, (std::vector<std::string>{"theta", "dtheta"}));
+  EXPECT_EQ(cycle.floquet, "exact");
+  EXPECT_TRUE(cycle.fixed_period);
+  EXPECT_FALSE(s.jobs[3].As<FindCycleJob>().fixed_period);  // default
+  EXPECT_EQ(cycle.strides, 2);
+  EXPECT_EQ(cycle.max_iterations, 30);
+  EXPECT_EQ(cycle.residual_tolerance, 1e-11);
   const StudyJob& con = s.jobs[2];
   EXPECT_EQ(con.kind, StudyJobKind::kContinue);
-  EXPECT_EQ(con.param, "slope");
-  EXPECT_EQ(con.to, 0.01);
-  EXPECT_EQ(con.from, 0.005);
-  EXPECT_EQ(con.step, 0.001);
-  EXPECT_EQ(con.max_step, 0.002);
-  EXPECT_EQ(con.max_points, 7);
-  EXPECT_EQ(con.plot_y, "speed");
+  const ContinueJob& branch = con.As<ContinueJob>();
+  EXPECT_EQ(branch.param, "slope");
+  EXPECT_EQ(branch.to, 0.01);
+  EXPECT_EQ(branch.from, 0.005);
+  EXPECT_EQ(branch.step, 0.001);
+  EXPECT_EQ(branch.max_step, 0.002);
+  EXPECT_EQ(branch.max_points, 7);
+  EXPECT_EQ(branch.plot_y, "speed");
+  // Where each value was given, for the job layer's range messages.
+  ASSERT_NE(branch.places.Find("max_points"), nullptr);
+  EXPECT_THAT(*branch.places.Find("max_points"), ContainsRegex("^dir/full\\.toml:[0-9]+: jobs\\[2\\]\\.max_points$"));
   EXPECT_EQ(s.jobs[3].name, "find_cycle_2");  // the kind repeats
   EXPECT_THAT(con.where, HasSubstr("dir/full.toml:"));
   EXPECT_THAT(con.where, HasSubstr("jobs[2]"));
@@ -137,8 +142,8 @@ TEST(ParseStudy, DefaultsAndNameFromFile) {
   EXPECT_TRUE(s.set.empty());
   EXPECT_FALSE(s.integrator.rtol.has_value());
   ASSERT_EQ(s.jobs.size(), 1u);
-  EXPECT_FALSE(s.jobs[0].strides.has_value());
-  EXPECT_TRUE(s.jobs[0].floquet.empty());
+  EXPECT_FALSE(s.jobs[0].As<FindCycleJob>().strides.has_value());
+  EXPECT_EQ(s.jobs[0].As<FindCycleJob>().floquet, "fd");  // the job layer's default
 }
 
 TEST(ParseStudy, ReadsPerJobTablesAndBranchStarts) {
@@ -200,10 +205,11 @@ void PrintTo(const BadStudy& b, std::ostream* os) { *os << b.label; }
 
 class ParseStudyBad : public ::testing::TestWithParam<BadStudy> {};
 
+// Read and checked (CheckStudy resolves every job, which checks the values' ranges).
 TEST_P(ParseStudyBad, ThrowsOneLineNamingFileKeyAndFix) {
   const BadStudy& b = GetParam();
   try {
-    ParseStudy(b.text, "bad.toml", &BuiltinModels());
+    CheckStudy(ParseStudy(b.text, "bad.toml", &BuiltinModels()), BuiltinModels());
     FAIL() << "no error for " << b.label;
   } catch (const UnknownName& e) {
     EXPECT_TRUE(b.unknown_name) << e.what();
@@ -553,7 +559,7 @@ TEST(StudiesDirectory, EveryStudyParsesAgainstTheBuiltinModels) {
   EXPECT_GE(files.size(), 3u);
   for (const std::string& f : files) {
     SCOPED_TRACE(f);
-    EXPECT_NO_THROW(ReadStudyFile(f, &BuiltinModels()));
+    EXPECT_NO_THROW(CheckStudy(ReadStudyFile(f, &BuiltinModels()), BuiltinModels()));  // and checks
   }
 }
 
@@ -1158,11 +1164,10 @@ transient_strides = 2
 recorded_strides = 4
 max_period = 2
 )", "lib.toml", &BuiltinModels());
-  CheckStudy(s, BuiltinModels());
   StudyRunOptions run;
   run.dir = dir_;
   std::vector<std::string> written;
-  const StudyOutcome out = RunStudy(s, BuiltinModels(), run, &written);
+  const StudyOutcome out = RunStudy(s, CheckStudy(s, BuiltinModels()), BuiltinModels(), run, &written);
   EXPECT_EQ(out.status, "ok");
   ASSERT_EQ(out.records.size(), 3u);
   for (const StudyJobRecord& r : out.records) {
@@ -1191,6 +1196,40 @@ max_period = 2
 }
 
 // ------------------------------------------------------------------------------ grid jobs
+
+// Each job is resolved once, by CheckStudy: RunStudy runs what it resolved (here changed in
+// between, so that a second resolution would show), completed with the start and the directory.
+TEST_F(StudyCli, LibraryRunStudyRunsTheJobsAsCheckStudyResolvedThem) {
+  const Study s = ParseStudy(R"(model = "simplest_walker"
+[[jobs]]
+kind = "simulate"
+name = "walk"
+strides = 1
+[[jobs]]
+kind = "simulate"
+name = "on"
+start = "walk"
+strides = 1
+)", "once.toml", &BuiltinModels());
+  CheckedStudy checked = CheckStudy(s, BuiltinModels());
+  ASSERT_EQ(checked.jobs.size(), 2u);
+  std::get<ResolvedSimulateJob>(checked.jobs[0]).strides = 2;
+  std::get<ResolvedSimulateJob>(checked.jobs[1]).strides = 3;
+  StudyRunOptions run;
+  run.dir = dir_;
+  std::vector<std::string> written;
+  const StudyOutcome out = RunStudy(s, std::move(checked), BuiltinModels(), run, &written);
+  ASSERT_EQ(out.status, "ok");
+  const Json walk = ParseJson(ReadText(dir_ + "/walk.json"));
+  const Json on = ParseJson(ReadText(dir_ + "/on.json"));
+  EXPECT_EQ(walk["strides_requested"], 2);
+  EXPECT_EQ(on["strides_requested"], 3);
+  EXPECT_EQ(walk["out"]["path"], dir_ + "/walk.csv");  // the directory added when it runs
+  // The second job started where the first ended (its start completed the resolved job).
+  EXPECT_EQ(on["initial_state"], walk["final_state"]);
+  CheckedStudy wrong;
+  EXPECT_THROW(RunStudy(s, std::move(wrong), BuiltinModels(), run, &written), InvalidArgument);
+}
 
 // A shipped study with its grid made smaller: every (from, to) pair of `edits` replaced once.
 std::string Reduced(const std::string& file, const std::vector<std::pair<std::string, std::string>>& edits) {

@@ -40,11 +40,13 @@ std::map<std::string, double> NamedParameters(const HybridModel& m, const Eigen:
 // ------------------------------------------------------------------------------------ simulate
 
 SimulatorOptions ResolveSimulateOptions(const SimulateJob& job, bool check_paths, int* strides_out) {
-  const int strides = static_cast<int>(OptionValue(option::kSimulateStrides, job.strides, 1));
+  const int strides =
+      static_cast<int>(OptionValue(option::kSimulateStrides, job.strides, 1, job.places));
   *strides_out = strides;
   SimulatorOptions options = ResolveIntegratorFlags(job.integrator, SimulatorOptions{});
   if (job.max_events) {
-    options.max_events = static_cast<int>(OptionValue(option::kMaxEvents, job.max_events, 0));
+    options.max_events =
+        static_cast<int>(OptionValue(option::kMaxEvents, job.max_events, 0, job.places));
   } else {
     options.max_events = std::max(options.max_events, kSimulateEventsPerStride * strides);
   }
@@ -53,7 +55,8 @@ SimulatorOptions ResolveSimulateOptions(const SimulateJob& job, bool check_paths
     options.output_interval = kSimulateDefaultOutputInterval;
   }
   if (job.output_interval) {
-    options.output_interval = OptionValue(option::kOutputInterval, job.output_interval, 0);
+    options.output_interval =
+        OptionValue(option::kOutputInterval, job.output_interval, 0, job.places);
   }
   if (options.output_interval > 0) {
     const double rows = strides * options.t_max / options.output_interval;
@@ -134,12 +137,13 @@ ResolvedFindCycleJob ResolveFindCycleJob(const FindCycleJob& job, const ModelReg
   if (!job.free.empty()) options.stride_map.free_states = job.free;
   if (!job.periodic.empty()) options.stride_map.periodic_states = job.periodic;
   if (job.strides) {
-    options.stride_map.strides = static_cast<int>(OptionValue(option::kCycleStrides, job.strides, 1));
+    options.stride_map.strides =
+        static_cast<int>(OptionValue(option::kCycleStrides, job.strides, 1, job.places));
   }
   options.max_iterations = static_cast<int>(
-      OptionValue(option::kMaxIterations, job.max_iterations, options.max_iterations));
-  options.residual_tolerance =
-      OptionValue(option::kResidualTolerance, job.residual_tolerance, options.residual_tolerance);
+      OptionValue(option::kMaxIterations, job.max_iterations, options.max_iterations, job.places));
+  options.residual_tolerance = OptionValue(option::kResidualTolerance, job.residual_tolerance,
+                                           options.residual_tolerance, job.places);
   if (job.floquet == "none") {
     options.compute_floquet = false;
   } else {
@@ -179,11 +183,11 @@ ResolvedContinueJob ResolveContinueJob(const ContinueJob& o, const ModelRegistry
           "--from cannot be combined with --resume: the branch goes on from its last two points");
   Require(!(r.resuming && !o.model.set.empty()),
           "--set cannot be combined with --resume: the saved branch fixes the parameters");
-  r.in = ResolveModelInputs(o.model, models);
-  ModelInputs& in = r.in;
+  ModelInputs in = ResolveModelInputs(o.model, models);
   const HybridModel& m = *in.model;
-  const int param = m.parameters().IndexOf(o.param, "model " + m.name());
+  m.parameters().IndexOf(o.param, "model " + m.name());
   r.param = o.param;
+  r.places = o.places;
 
   if (r.resuming) {
     // Only a regular file: a device such as /dev/zero would be read forever.
@@ -212,23 +216,24 @@ ResolvedContinueJob ResolveContinueJob(const ContinueJob& o, const ModelRegistry
   }
 
   ContinuationOptions& copt = r.continuation;
-  copt.target = OptionValue(option::kTo, o.to, 0);
+  copt.target = OptionValue(option::kTo, o.to, 0, o.places);
   copt.max_step = kContinueDefaultMaxStep;
   if (o.max_step) {
-    copt.max_step = OptionValue(option::kMaxStep, o.max_step, kContinueDefaultMaxStep);
+    copt.max_step = OptionValue(option::kMaxStep, o.max_step, kContinueDefaultMaxStep, o.places);
     copt.initial_step = std::min(copt.initial_step, copt.max_step);
     copt.min_step = std::min(copt.min_step, copt.max_step);
   }
-  r.base = in.p(param);
-  r.from = OptionValue(option::kFrom, o.from, r.base);
+  r.from_given = o.from;
+  if (o.from) OptionValue(option::kFrom, o.from, 0, o.places);
   if (o.step) {
-    const double h = OptionValue(option::kStep, o.step, 0);
+    const double h = OptionValue(option::kStep, o.step, 0, o.places);
     copt.initial_step = h;
     copt.max_step = std::max(copt.max_step, h);
     copt.min_step = std::min(copt.min_step, h);
   }
-  copt.max_points = static_cast<int>(OptionValue(option::kMaxPoints, o.max_points, copt.max_points));
-  LimitCycleProblemOptions lopt;
+  copt.max_points =
+      static_cast<int>(OptionValue(option::kMaxPoints, o.max_points, copt.max_points, o.places));
+  LimitCycleProblemOptions& lopt = r.problem_options;
   lopt.parameter = o.param;
   lopt.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
   // The stride map is accurate to about rtol, so F = P(x) - x is resolved to 10 rtol.
@@ -236,8 +241,9 @@ ResolvedContinueJob ResolveContinueJob(const ContinueJob& o, const ModelRegistry
   copt.fd_step = 1e-6;
   std::string why;
   Require(copt.IsValid(&why), why);
-  Require(r.resuming || r.from != copt.target,
-          "--from and --to are both " + Number10(r.from) + "; give a different --to");
+  // From and to given and the same: found before the model's inputs matter.
+  Require(r.resuming || !o.from || *o.from != copt.target,
+          "--from and --to are both " + Number10(*o.from) + "; give a different --to");
   // Outputs: each a writable path, no two the same.
   if (check_paths) CheckOutputPaths({{"--out", o.out}, {"--plot", o.plot}, {"--save", o.save}});
   r.out = o.out;
@@ -257,8 +263,19 @@ ResolvedContinueJob ResolveContinueJob(const ContinueJob& o, const ModelRegistry
   if (const auto k = m.parameters().Find(o.param)) r.plot.x_unit = m.parameters()[*k].unit;
   if (const auto k = m.continuous_states().Find(o.plot_y)) r.plot.y_unit = m.continuous_states()[*k].unit;
 
-  r.problem = std::make_unique<LimitCycleProblem>(m, lopt, in.p, in.y0, in.z0);
+  SetContinueInputs(&r, std::move(in));
   return r;
+}
+
+void SetContinueInputs(ResolvedContinueJob* r, ModelInputs in) {
+  r->problem.reset();  // it refers to the model it replaces
+  r->in = std::move(in);
+  const HybridModel& m = *r->in.model;
+  r->base = r->in.p(m.parameters().IndexOf(r->param, "model " + m.name()));
+  r->from = r->from_given ? *r->from_given : r->base;
+  Require(r->resuming || r->from != r->continuation.target,
+          "--from and --to are both " + Number10(r->from) + "; give a different --to");
+  r->problem = std::make_unique<LimitCycleProblem>(m, r->problem_options, r->in.p, r->in.y0, r->in.z0);
 }
 
 ContinueJobResult RunContinueJob(ResolvedContinueJob job, const ContinuationCallback& callback) {
@@ -358,7 +375,7 @@ ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry
   options.bounds = o.bounds;
   options.algorithm = ParseOptimizeAlgorithm(o.algorithm);
   options.max_evaluations =
-      static_cast<int>(OptionValue(option::kMaxEvals, o.max_evals, options.max_evaluations));
+      static_cast<int>(OptionValue(option::kMaxEvals, o.max_evals, options.max_evaluations, o.places));
   options.cycle.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
   options.cycle.jacobian = CycleJacobian::kExact;
   if (o.floquet == "none") {

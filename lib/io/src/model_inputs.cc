@@ -50,9 +50,9 @@ SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags,
   SimulatorOptions o = base;
   // Range checks by the option schema first, so that the message names the flag rather than the
   // SimulatorOptions field.
-  o.rtol = OptionValue(option::kRtol, flags.rtol, o.rtol);
-  o.atol = OptionValue(option::kAtol, flags.atol, o.atol);
-  o.t_max = OptionValue(option::kTMax, flags.t_max, o.t_max);
+  o.rtol = OptionValue(option::kRtol, flags.rtol, o.rtol, flags.places);
+  o.atol = OptionValue(option::kAtol, flags.atol, o.atol, flags.places);
+  o.t_max = OptionValue(option::kTMax, flags.t_max, o.t_max, flags.places);
   if (!flags.method.empty()) {
     bool known = false;
     for (const IntegratorMethod m :
@@ -81,6 +81,50 @@ long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long 
   if (!value) return fallback;
   const auto x = static_cast<double>(*value);
   return static_cast<long>(CheckOption(spec, x, std::to_string(*value), spec.Flag()));
+}
+
+void OptionPlaces::Set(const std::string& key, const std::string& place) {
+  for (auto& [k, p] : places) {
+    if (k == key) {
+      p = place;
+      return;
+    }
+  }
+  places.emplace_back(key, place);
+}
+
+const std::string* OptionPlaces::Find(const char* key) const {
+  for (const auto& [k, p] : places) {
+    if (k == key) return &p;
+  }
+  return nullptr;
+}
+
+namespace {
+
+// As the study reader has always worded a value out of range: "PLACE: RANGE, got X; write e.g.
+// KEY = EXAMPLE".
+[[noreturn]] void FailAt(const OptionSpec& spec, const std::string& place, const std::string& text) {
+  throw PlacedInvalidArgument(place + ": " + spec.RangeText() + ", got " + text + "; write e.g. " +
+                              spec.key + " = " + spec.example);
+}
+
+}  // namespace
+
+double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback,
+                   const OptionPlaces& places) {
+  const std::string* place = value ? places.Find(spec.key) : nullptr;
+  if (place == nullptr) return OptionValue(spec, value, fallback);
+  if (!spec.Accepts(*value)) FailAt(spec, *place, NumberForMessage(*value));
+  return *value;
+}
+
+long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback,
+                 const OptionPlaces& places) {
+  const std::string* place = value ? places.Find(spec.key) : nullptr;
+  if (place == nullptr) return OptionValue(spec, value, fallback);
+  if (!spec.Accepts(static_cast<double>(*value))) FailAt(spec, *place, std::to_string(*value));
+  return *value;
 }
 
 }  // namespace hybridgait

@@ -2,8 +2,9 @@
 //
 // Strictness is the point: a misspelt key in a study silently taking its default would make a
 // result that looks right and is not. So every table lists the keys it accepts, every value is
-// type- and range-checked here, and names are checked against the model when a registry is given,
-// all before the study runs anything.
+// type-checked here (its range when the job is resolved, by the job layer: CheckStudy, with the
+// place recorded here), and names are checked against the model when a registry is given, all
+// before the study runs anything.
 #include "hybridgait/io/study.h"
 
 #include <algorithm>
@@ -156,6 +157,28 @@ long GetIntegerOption(const Context& c, const toml::node& node, const std::strin
   return static_cast<long>(GetOption(c, node, path, spec));
 }
 
+// The value of a job layer's option `spec` at `node`, of its type (a TOML integer for an integer
+// option, a finite integer or float for a real one); its place is recorded in `places`, where the
+// job layer names it if the value is out of the schema's range.
+double GetReal(const Context& c, const toml::node& node, const std::string& path,
+               const OptionSpec& spec, OptionPlaces* places) {
+  const double x = GetNumber(c, node, path, spec.example);
+  places->Set(spec.key, c.Where(&node, path));
+  return x;
+}
+
+long GetInteger(const Context& c, const toml::node& node, const std::string& path,
+                const OptionSpec& spec, OptionPlaces* places) {
+  const auto* i = node.as_integer();
+  if (i == nullptr) {
+    const std::string key = path.substr(path.rfind('.') + 1);
+    c.Fail(&node, path, std::string("must be an integer, got ") + TypeName(node) + "; write e.g. " +
+                            key + " = " + spec.example);
+  }
+  places->Set(spec.key, c.Where(&node, path));
+  return static_cast<long>(i->get());  // int64_t: long on the platforms built for
+}
+
 // One of `known` (a name such as an algorithm), else UnknownName listing them.
 std::string GetChoice(const Context& c, const toml::node& node, const std::string& path,
                       const std::vector<std::string>& known, const std::string& what) {
@@ -244,9 +267,11 @@ StudyIntegrator GetIntegrator(const Context& c, const toml::node& node, const st
   StudyIntegrator out;
   const toml::table& t = GetTable(c, node, path);
   CheckKeys(c, t, path, {"rtol", "atol", "t_max", "method"});
-  if (const toml::node* v = t.get("rtol")) out.rtol = GetOption(c, *v, path + ".rtol", option::kRtol);
-  if (const toml::node* v = t.get("atol")) out.atol = GetOption(c, *v, path + ".atol", option::kAtol);
-  if (const toml::node* v = t.get("t_max")) out.t_max = GetOption(c, *v, path + ".t_max", option::kTMax);
+  if (const toml::node* v = t.get("rtol")) out.rtol = GetReal(c, *v, path + ".rtol", option::kRtol, &out.places);
+  if (const toml::node* v = t.get("atol")) out.atol = GetReal(c, *v, path + ".atol", option::kAtol, &out.places);
+  if (const toml::node* v = t.get("t_max")) {
+    out.t_max = GetReal(c, *v, path + ".t_max", option::kTMax, &out.places);
+  }
   if (const toml::node* v = t.get("method")) {
     out.method = GetString(c, *v, path + ".method", "adams");
     if (out.method != "adams" && out.method != "bdf" && out.method != "dopri5") {
@@ -272,7 +297,7 @@ void CheckNamesIn(const Context& c, const toml::node* node, const std::string& p
 
 // One grid axis, an inline table: {param = "slope", from = 0.01, to = 0.02, n = 11, spacing =
 // "log"} or {param = "slope", values = [...]}; a basin axis names a state and has from, to, n.
-StudyJob::GridAxis GetAxis(const Context& c, const toml::node& node, const std::string& path,
+GridJob::Axis GetAxis(const Context& c, const toml::node& node, const std::string& path,
                            bool basin) {
   const toml::table& t = GetTable(c, node, path);
   const char* name_key = basin ? "state" : "param";
@@ -283,7 +308,7 @@ StudyJob::GridAxis GetAxis(const Context& c, const toml::node& node, const std::
   } else {
     CheckKeys(c, t, path, {"param", "from", "to", "n", "spacing", "values"});
   }
-  StudyJob::GridAxis a;
+  GridJob::Axis a;
   a.where = c.Where(&node, path);
   const toml::node* name = t.get(name_key);
   if (name == nullptr) c.Fail(&node, path, std::string("names no ") + name_key + "; write e.g. " + example);
@@ -344,10 +369,15 @@ StudyJob::GridAxis GetAxis(const Context& c, const toml::node& node, const std::
   return a;
 }
 
-void ParseGridJob(const Context& c, const toml::node& node, const toml::table& t,
-                  const std::string& path, const std::vector<StudyJob>& earlier, StudyJob* job) {
+GridJob ParseGridJob(const Context& c, const toml::node& node, const toml::table& t,
+                     const std::string& path, const std::vector<StudyJob>& earlier,
+                     const StudyJob& study_job) {
   const auto get = [&](const char* key) { return t.get(key); };
   const auto sub = [&](const char* key) { return path + "." + key; };
+  const StudyJob* job = &study_job;
+  GridJob grid;
+  GridJob* g = &grid;
+  OptionPlaces* places = &grid.places;
   const bool basin = job->kind == StudyJobKind::kBasin;
   const toml::node* x = get("x");
   if (x == nullptr) {
@@ -355,11 +385,11 @@ void ParseGridJob(const Context& c, const toml::node& node, const toml::table& t
                             (basin ? "{state = \"dgamma\", from = -0.1, to = 0.1, n = 21}"
                                    : "{param = \"slope\", from = 0.01, to = 0.02, n = 11}"));
   }
-  job->axes.push_back(GetAxis(c, *x, sub("x"), basin));
+  g->axes.push_back(GetAxis(c, *x, sub("x"), basin));
   if (const toml::node* y = get("y")) {
-    job->axes.push_back(GetAxis(c, *y, sub("y"), basin));
-    if (job->axes[1].name == job->axes[0].name) {
-      c.Fail(y, sub("y"), "x and y both vary '" + job->axes[0].name + "'; give two different names");
+    g->axes.push_back(GetAxis(c, *y, sub("y"), basin));
+    if (g->axes[1].name == g->axes[0].name) {
+      c.Fail(y, sub("y"), "x and y both vary '" + g->axes[0].name + "'; give two different names");
     }
   } else if (basin) {
     c.Fail(&node, path, "a basin job needs y; add e.g. y = {state = \"dalpha\", from = -0.2, to = 0.2, n = 21}");
@@ -378,43 +408,44 @@ void ParseGridJob(const Context& c, const toml::node& node, const toml::table& t
              "job (or a continue or sweep job, with its point); add e.g. start = \"cycle\" after a "
              "find_cycle job of that name");
     }
-    if (const toml::node* n = get("relative")) job->relative = GetBool(c, *n, sub("relative"));
+    if (const toml::node* n = get("relative")) g->relative = GetBool(c, *n, sub("relative"));
     if (const toml::node* n = get("max_strides")) {
-      job->max_strides = GetIntegerOption(c, *n, sub("max_strides"), option::kBasinMaxStrides);
+      g->max_strides = GetInteger(c, *n, sub("max_strides"), option::kBasinMaxStrides, places);
     }
   }
   if (job->kind == StudyJobKind::kSweep) {
     if (auto* n = get("floquet")) {
-      job->floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact"}, "Floquet method");
+      g->floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact"}, "Floquet method");
     }
     if (auto* n = get("max_iterations")) {
-      job->max_iterations = GetIntegerOption(c, *n, sub("max_iterations"), option::kMaxIterations);
+      g->max_iterations = GetInteger(c, *n, sub("max_iterations"), option::kMaxIterations, places);
     }
     if (auto* n = get("residual_tolerance")) {
-      job->residual_tolerance = GetOption(c, *n, sub("residual_tolerance"), option::kResidualTolerance);
+      g->residual_tolerance = GetReal(c, *n, sub("residual_tolerance"), option::kResidualTolerance, places);
     }
   }
   if (job->kind == StudyJobKind::kOrbitDiagram) {
     if (auto* n = get("transient_strides")) {
-      job->transient_strides = GetIntegerOption(c, *n, sub("transient_strides"), option::kTransientStrides);
+      g->transient_strides = GetInteger(c, *n, sub("transient_strides"), option::kTransientStrides, places);
     }
     if (auto* n = get("recorded_strides")) {
-      job->recorded_strides = GetIntegerOption(c, *n, sub("recorded_strides"), option::kRecordedStrides);
+      g->recorded_strides = GetInteger(c, *n, sub("recorded_strides"), option::kRecordedStrides, places);
     }
-    if (auto* n = get("follow")) job->follow = GetBool(c, *n, sub("follow"));
+    if (auto* n = get("follow")) g->follow = GetBool(c, *n, sub("follow"));
   }
-  if (auto* n = get("tolerance")) job->tolerance = GetOption(c, *n, sub("tolerance"), option::kScanTolerance);
-  if (auto* n = get("max_period")) job->max_period = GetIntegerOption(c, *n, sub("max_period"), option::kMaxPeriod);
+  if (auto* n = get("tolerance")) g->tolerance = GetReal(c, *n, sub("tolerance"), option::kScanTolerance, places);
+  if (auto* n = get("max_period")) g->max_period = GetInteger(c, *n, sub("max_period"), option::kMaxPeriod, places);
   // The grid's size against its limit, here, so that a typo does not start a week-long run.
-  job->max_points = basin ? kDefaultBasinGridPoints : kDefaultGridPoints;
+  g->max_points = basin ? kDefaultBasinGridPoints : kDefaultGridPoints;
   const toml::node* mp = get("max_points");
-  if (mp != nullptr) job->max_points = GetIntegerOption(c, *mp, sub("max_points"), option::kGridPointLimit);
+  if (mp != nullptr) g->max_points = GetIntegerOption(c, *mp, sub("max_points"), option::kGridPointLimit);
   double size = 1;
-  for (const StudyJob::GridAxis& a : job->axes) size *= static_cast<double>(a.values.empty() ? a.n : static_cast<long>(a.values.size()));
-  const std::string too_many = GridSizeProblem(size, *job->max_points);
+  for (const GridJob::Axis& a : g->axes) size *= static_cast<double>(a.values.empty() ? a.n : static_cast<long>(a.values.size()));
+  const std::string too_many = GridSizeProblem(size, g->max_points);
   if (!too_many.empty()) {
     c.Fail(mp != nullptr ? mp : &node, mp != nullptr ? sub("max_points") : path, too_many);
   }
+  return grid;
 }
 
 StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
@@ -535,10 +566,10 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
            std::string(key) + " chooses a point of a branch or a sweep, but start does not name a "
            "continue or sweep job; name one with start = \"BRANCH\" or remove " + key);
   }
-  if (sweep_start && from->axes.size() > 1 && sn != nullptr) {
+  if (sweep_start && from->As<GridJob>().axes.size() > 1 && sn != nullptr) {
     c.Fail(sn, path + ".start_near",
            "'" + job.start + "' sweeps two parameters, so start_near cannot choose its point; give "
-           "start_point = K (the point's index, j * " + std::to_string(from->axes[0].values.size()) +
+           "start_point = K (the point's index, j * " + std::to_string(from->As<GridJob>().axes[0].values.size()) +
            " + i for x value i and y value j)");
   }
   if (branch_start || sweep_start) {
@@ -548,11 +579,13 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
     if (sp == nullptr && sn == nullptr) {
       c.Fail(t.get("start"), path + ".start",
              branch_start ? "'" + job.start + "' is a continue job: choose its point with start_point "
-                            "= K (0 the first, -1 the last) or start_near = VALUE (of " + from->param + ")"
+                            "= K (0 the first, -1 the last) or start_near = VALUE (of " +
+                                from->As<ContinueJob>().param + ")"
                           : "'" + job.start + "' is a sweep: choose its point with start_point = K "
                             "(its index, 0 the first, -1 the last)" +
-                            (from->axes.size() == 1 ? " or start_near = VALUE (of " + from->axes[0].name + ")"
-                                                    : std::string()));
+                            (from->As<GridJob>().axes.size() == 1
+                                 ? " or start_near = VALUE (of " + from->As<GridJob>().axes[0].name + ")"
+                                 : std::string()));
     }
     if (sp != nullptr) job.start_point = GetIntegerOption(c, *sp, path + ".start_point", kStartPoint);
     if (sn != nullptr) job.start_near = GetNumber(c, *sn, path + ".start_near", "0.012");
@@ -570,78 +603,84 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
   const auto get = [&](const char* key) { return t.get(key); };
   const auto sub = [&](const char* key) { return path + "." + key; };
   switch (job.kind) {
-    case StudyJobKind::kSimulate:
+    case StudyJobKind::kSimulate: {
+      SimulateJob& x = job.options.emplace<SimulateJob>();
       if (auto* n = get("strides")) {
-        job.strides = GetIntegerOption(c, *n, sub("strides"), option::kSimulateStrides);
+        x.strides = GetInteger(c, *n, sub("strides"), option::kSimulateStrides, &x.places);
       }
       if (auto* n = get("max_events")) {
-        job.max_events = GetIntegerOption(c, *n, sub("max_events"), option::kMaxEvents);
+        x.max_events = GetInteger(c, *n, sub("max_events"), option::kMaxEvents, &x.places);
       }
       if (auto* n = get("output_interval")) {
-        job.output_interval = GetOption(c, *n, sub("output_interval"), option::kOutputInterval);
+        x.output_interval = GetReal(c, *n, sub("output_interval"), option::kOutputInterval, &x.places);
       }
       break;
-    case StudyJobKind::kFindCycle:
-      if (auto* n = get("free")) job.free = GetNames(c, *n, sub("free"), "\"theta\", \"dtheta\"");
+    }
+    case StudyJobKind::kFindCycle: {
+      FindCycleJob& x = job.options.emplace<FindCycleJob>();
+      if (auto* n = get("free")) x.free = GetNames(c, *n, sub("free"), "\"theta\", \"dtheta\"");
       if (auto* n = get("periodic")) {
-        job.periodic = GetNames(c, *n, sub("periodic"), "\"theta\", \"dtheta\"");
+        x.periodic = GetNames(c, *n, sub("periodic"), "\"theta\", \"dtheta\"");
       }
       if (auto* n = get("floquet")) {
-        job.floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact", "none"}, "Floquet method");
+        x.floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact", "none"}, "Floquet method");
       }
-      if (auto* n = get("fixed_period")) job.fixed_period = GetBool(c, *n, sub("fixed_period"));
+      if (auto* n = get("fixed_period")) x.fixed_period = GetBool(c, *n, sub("fixed_period"));
       if (auto* n = get("strides")) {
-        job.strides = GetIntegerOption(c, *n, sub("strides"), option::kCycleStrides);
+        x.strides = GetInteger(c, *n, sub("strides"), option::kCycleStrides, &x.places);
       }
       if (auto* n = get("max_iterations")) {
-        job.max_iterations = GetIntegerOption(c, *n, sub("max_iterations"), option::kMaxIterations);
+        x.max_iterations = GetInteger(c, *n, sub("max_iterations"), option::kMaxIterations, &x.places);
       }
       if (auto* n = get("residual_tolerance")) {
-        job.residual_tolerance =
-            GetOption(c, *n, sub("residual_tolerance"), option::kResidualTolerance);
+        x.residual_tolerance =
+            GetReal(c, *n, sub("residual_tolerance"), option::kResidualTolerance, &x.places);
       }
       break;
+    }
     case StudyJobKind::kContinue: {
+      ContinueJob& x = job.options.emplace<ContinueJob>();
       const toml::node* param = get("param");
       if (param == nullptr) {
         c.Fail(&node, path, "a continue job needs param; add e.g. param = \"slope\"");
       }
-      job.param = GetString(c, *param, sub("param"), "slope");
+      x.param = GetString(c, *param, sub("param"), "slope");
       const toml::node* to = get("to");
       if (to == nullptr) {
         c.Fail(&node, path, "a continue job needs to; add the end value, e.g. to = 0.02");
       }
-      job.to = GetOption(c, *to, sub("to"), option::kTo);
-      if (auto* n = get("from")) job.from = GetOption(c, *n, sub("from"), option::kFrom);
-      if (auto* n = get("step")) job.step = GetOption(c, *n, sub("step"), option::kStep);
+      x.to = GetReal(c, *to, sub("to"), option::kTo, &x.places);
+      if (auto* n = get("from")) x.from = GetReal(c, *n, sub("from"), option::kFrom, &x.places);
+      if (auto* n = get("step")) x.step = GetReal(c, *n, sub("step"), option::kStep, &x.places);
       if (auto* n = get("max_step")) {
-        job.max_step = GetOption(c, *n, sub("max_step"), option::kMaxStep);
+        x.max_step = GetReal(c, *n, sub("max_step"), option::kMaxStep, &x.places);
       }
       if (auto* n = get("max_points")) {
-        job.max_points = GetIntegerOption(c, *n, sub("max_points"), option::kMaxPoints);
+        x.max_points = GetInteger(c, *n, sub("max_points"), option::kMaxPoints, &x.places);
       }
       if (auto* n = get("plot_y")) {
-        job.plot_y = GetString(c, *n, sub("plot_y"), "stride_time");
-        if (job.plot_y.empty()) {  // never silently the default
+        x.plot_y = GetString(c, *n, sub("plot_y"), "stride_time");
+        if (x.plot_y.empty()) {  // never silently the default
           c.Fail(n, sub("plot_y"), "must not be empty; write e.g. plot_y = \"stride_time\" or "
                                    "leave it out for the default");
         }
       }
-      if (job.from && *job.from == *job.to) {
-        c.Fail(to, sub("to"), "from and to are both " + NumberForMessage(*job.to) +
+      if (x.from && *x.from == *x.to) {
+        c.Fail(to, sub("to"), "from and to are both " + NumberForMessage(*x.to) +
                                   "; give a different end value");
       }
       break;
     }
     case StudyJobKind::kOptimize: {
+      OptimizeJob& x = job.options.emplace<OptimizeJob>();
       const toml::node* vary = get("vary");
       if (vary == nullptr) {
         c.Fail(&node, path, "an optimize job needs vary; add e.g. vary = [\"sinalphaF_1\"]");
       }
-      job.vary = GetNames(c, *vary, sub("vary"), "\"sinalphaF_1\"", "parameter");
+      x.vary = GetNames(c, *vary, sub("vary"), "\"sinalphaF_1\"", "parameter");
       if (auto* n = get("objective")) {
-        job.objective = GetString(c, *n, sub("objective"), "COT");
-        if (job.objective.empty()) {
+        x.objective = GetString(c, *n, sub("objective"), "COT");
+        if (x.objective.empty()) {
           c.Fail(n, sub("objective"), "must not be empty; write e.g. objective = \"COT\" or leave "
                                       "it out for the default");
         }
@@ -655,7 +694,7 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
           if (pair == nullptr || pair->size() != 2) {
             c.Fail(&value, at, "must be [LO, HI]; write e.g. " + name + " = [0.0, 0.3]");
           }
-          StudyJob::Bounds r;
+          ParameterBounds r;
           r.name = name;
           r.lower = GetNumber(c, *pair->get(0), at + "[0]", "0.0");
           r.upper = GetNumber(c, *pair->get(1), at + "[1]", "0.3");
@@ -666,31 +705,31 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
                                    "]");
           }
           bool varied = false;
-          for (const std::string& v : job.vary) varied |= (v == name);
+          for (const std::string& v : x.vary) varied |= (v == name);
           if (!varied) {
             c.FailName(&value, at, "'" + name + "' is not varied; bound only names in vary (" +
-                                       JoinNames(job.vary) + ")");
+                                       JoinNames(x.vary) + ")");
           }
-          job.bounds.push_back(std::move(r));
+          x.bounds.push_back(std::move(r));
         }
       }
       if (auto* n = get("algorithm")) {
-        job.algorithm = GetChoice(c, *n, sub("algorithm"),
-                                  {"bobyqa", "cobyla", "neldermead", "sbplx", "slsqp", "auglag"},
-                                  "algorithm");
+        x.algorithm = GetChoice(c, *n, sub("algorithm"),
+                                {"bobyqa", "cobyla", "neldermead", "sbplx", "slsqp", "auglag"},
+                                "algorithm");
       }
       if (auto* n = get("max_evals")) {
-        job.max_evals = GetIntegerOption(c, *n, sub("max_evals"), option::kMaxEvals);
+        x.max_evals = GetInteger(c, *n, sub("max_evals"), option::kMaxEvals, &x.places);
       }
       if (auto* n = get("floquet")) {
-        job.floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact", "none"}, "Floquet method");
+        x.floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact", "none"}, "Floquet method");
       }
       break;
     }
     case StudyJobKind::kSweep:
     case StudyJobKind::kBasin:
     case StudyJobKind::kOrbitDiagram:
-      ParseGridJob(c, node, t, path, earlier, &job);
+      job.options = ParseGridJob(c, node, t, path, earlier, job);
       break;
   }
   return job;
@@ -744,37 +783,43 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
         }
       }
     }
-    for (const auto* list : {&job.free, &job.periodic}) {
-      const char* key = list == &job.free ? "free" : "periodic";
+    static const std::vector<std::string> kNone;
+    const auto* cycle = std::get_if<FindCycleJob>(&job.options);
+    const auto* optimize = std::get_if<OptimizeJob>(&job.options);
+    const auto* branch = std::get_if<ContinueJob>(&job.options);
+    const GridJob* grid = job.grid();
+    for (const auto* list : {cycle ? &cycle->free : &kNone, cycle ? &cycle->periodic : &kNone}) {
+      const char* key = cycle && list == &cycle->free ? "free" : "periodic";
       for (const std::string& name : *list) {
         CheckNamesIn(c, at(key), path + "." + key, name, {&m->continuous_states()},
                      "continuous state", m->name());
       }
     }
-    for (const std::string& name : job.vary) {
+    for (const std::string& name : optimize ? optimize->vary : kNone) {
       CheckNamesIn(c, at("vary"), path + ".vary", name, {&m->parameters()}, "parameter", m->name());
     }
     std::vector<std::string> outputs;
     for (const auto& o : m->outputs()) outputs.push_back(o.name);
-    if (!job.objective.empty() &&
-        std::find(outputs.begin(), outputs.end(), job.objective) == outputs.end()) {
+    const std::string objective = optimize && at("objective") ? optimize->objective : "";
+    if (!objective.empty() &&
+        std::find(outputs.begin(), outputs.end(), objective) == outputs.end()) {
       const std::vector<std::string>& known = outputs;
       c.FailName(at("objective"), path + ".objective",
-                 "unknown stride output '" + job.objective + "' of model " + m->name() +
+                 "unknown stride output '" + objective + "' of model " + m->name() +
                      "; known: " + JoinNames(known));
     }
-    if (!job.param.empty()) {
-      CheckNamesIn(c, at("param"), path + ".param", job.param, {&m->parameters()}, "parameter",
+    if (branch != nullptr) {
+      CheckNamesIn(c, at("param"), path + ".param", branch->param, {&m->parameters()}, "parameter",
                    m->name());
     }
-    for (size_t a = 0; a < job.axes.size(); ++a) {
+    for (size_t a = 0; grid != nullptr && a < grid->axes.size(); ++a) {
       const char* key = a == 0 ? "x" : "y";
       const toml::node* axis = at(key);
       const toml::node* name_node = axis != nullptr && axis->is_table() &&
                                             axis->as_table()->get(job.kind == StudyJobKind::kBasin ? "state" : "param")
                                         ? axis->as_table()->get(job.kind == StudyJobKind::kBasin ? "state" : "param")
                                         : axis;
-      const std::string& name = job.axes[a].name;
+      const std::string& name = grid->axes[a].name;
       if (job.kind != StudyJobKind::kBasin) {
         CheckNamesIn(c, name_node, path + "." + key + ".param", name, {&m->parameters()}, "parameter", m->name());
         continue;
@@ -798,13 +843,13 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
         }
       }
     }
-    if (!job.plot_y.empty() && !m->HasOutput(job.plot_y) &&
-        !m->continuous_states().Find(job.plot_y)) {
+    const std::string plot_y = branch != nullptr ? branch->plot_y : "";
+    if (!plot_y.empty() && !m->HasOutput(plot_y) && !m->continuous_states().Find(plot_y)) {
       std::vector<std::string> known;
       for (const OutputSpec& out : m->outputs()) known.push_back(out.name);
       for (int i = 0; i < m->ny(); ++i) known.push_back(m->continuous_states()[i].name);
       c.FailName(at("plot_y"), path + ".plot_y",
-                 "unknown plot quantity '" + job.plot_y + "' for model " + m->name() +
+                 "unknown plot quantity '" + plot_y + "' for model " + m->name() +
                      "; known: " + JoinNames(known));
     }
   }
@@ -867,10 +912,12 @@ std::vector<std::pair<std::string, double>> JobInit(const Study& study, const St
 
 StudyIntegrator JobIntegrator(const Study& study, const StudyJob& job) {
   StudyIntegrator out = study.integrator;
-  if (job.integrator.rtol) out.rtol = job.integrator.rtol;
-  if (job.integrator.atol) out.atol = job.integrator.atol;
-  if (job.integrator.t_max) out.t_max = job.integrator.t_max;
-  if (!job.integrator.method.empty()) out.method = job.integrator.method;
+  const StudyIntegrator& own = job.integrator;
+  if (own.rtol) out.rtol = own.rtol;
+  if (own.atol) out.atol = own.atol;
+  if (own.t_max) out.t_max = own.t_max;
+  if (!own.method.empty()) out.method = own.method;
+  for (const auto& [key, place] : own.places.places) out.places.Set(key, place);
   return out;
 }
 

@@ -11,6 +11,8 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
+#include "hybridgait/core/option_schema.h"
+#include "hybridgait/io/model_inputs.h"
 #include "hybridgait/io/scan_output.h"
 
 namespace hybridgait {
@@ -18,50 +20,67 @@ namespace {
 
 // ------------------------------------------------------------------ options from the study
 
+// The job's grid description; a grid job has one (the reader's).
+const GridJob& Grid(const StudyJob& job) {
+  const GridJob* g = job.grid();
+  if (g == nullptr) throw InvalidArgument(job.where + ": not a grid job");
+  return *g;
+}
+
+// The scan layer's options from the job's description, every value set checked against the
+// option schema (named at its place in the study file).
 SweepOptions MakeSweep(const StudyJob& job, const SimulatorOptions& sim, int threads) {
+  const GridJob& g = Grid(job);
   SweepOptions o;
-  for (const StudyJob::GridAxis& a : job.axes) o.axes.push_back({a.name, a.values});
-  if (job.max_points) o.max_points = *job.max_points;
+  for (const GridJob::Axis& a : g.axes) o.axes.push_back({a.name, a.values});
+  o.max_points = g.max_points;
   o.cycle.stride_map.simulator = sim;
-  if (job.floquet == "exact") o.cycle.floquet.method = FloquetMethod::kExact;
-  if (job.max_iterations) o.cycle.max_iterations = static_cast<int>(*job.max_iterations);
-  if (job.residual_tolerance) o.cycle.residual_tolerance = *job.residual_tolerance;
+  if (g.floquet == "exact") o.cycle.floquet.method = FloquetMethod::kExact;
+  o.cycle.max_iterations = static_cast<int>(
+      OptionValue(option::kMaxIterations, g.max_iterations, o.cycle.max_iterations, g.places));
+  o.cycle.residual_tolerance = OptionValue(option::kResidualTolerance, g.residual_tolerance,
+                                           o.cycle.residual_tolerance, g.places);
   o.threads = threads;
   return o;
 }
 
 BasinOptions MakeBasin(const StudyJob& job, const GridJobInputs& in, const SimulatorOptions& sim,
                        int threads) {
+  const GridJob& g = Grid(job);
   BasinOptions o;
-  o.x_state = job.axes.at(0).name;
-  o.y_state = job.axes.at(1).name;
-  const double cx = job.relative ? in.y0[in.model->continuous_states().IndexOf(o.x_state)] : 0;
-  const double cy = job.relative ? in.y0[in.model->continuous_states().IndexOf(o.y_state)] : 0;
-  o.x_lo = cx + job.axes[0].from;
-  o.x_hi = cx + job.axes[0].to;
-  o.y_lo = cy + job.axes[1].from;
-  o.y_hi = cy + job.axes[1].to;
-  o.nx = job.axes[0].n;
-  o.ny = job.axes[1].n;
-  if (job.max_points) o.max_points = *job.max_points;
-  if (job.max_strides) o.max_strides = static_cast<int>(*job.max_strides);
-  if (job.tolerance) o.tolerance = *job.tolerance;
-  if (job.max_period) o.max_period = static_cast<int>(*job.max_period);
+  o.x_state = g.axes.at(0).name;
+  o.y_state = g.axes.at(1).name;
+  const double cx = g.relative ? in.y0[in.model->continuous_states().IndexOf(o.x_state)] : 0;
+  const double cy = g.relative ? in.y0[in.model->continuous_states().IndexOf(o.y_state)] : 0;
+  o.x_lo = cx + g.axes[0].from;
+  o.x_hi = cx + g.axes[0].to;
+  o.y_lo = cy + g.axes[1].from;
+  o.y_hi = cy + g.axes[1].to;
+  o.nx = g.axes[0].n;
+  o.ny = g.axes[1].n;
+  o.max_points = g.max_points;
+  o.max_strides = static_cast<int>(
+      OptionValue(option::kBasinMaxStrides, g.max_strides, o.max_strides, g.places));
+  o.tolerance = OptionValue(option::kScanTolerance, g.tolerance, o.tolerance, g.places);
+  o.max_period = static_cast<int>(OptionValue(option::kMaxPeriod, g.max_period, o.max_period, g.places));
   o.map.simulator = sim;
   o.threads = threads;
   return o;
 }
 
 OrbitDiagramOptions MakeOrbit(const StudyJob& job, const SimulatorOptions& sim, int threads) {
+  const GridJob& g = Grid(job);
   OrbitDiagramOptions o;
-  o.parameter = job.axes.at(0).name;
-  o.values = job.axes[0].values;
-  if (job.max_points) o.max_points = *job.max_points;
-  if (job.transient_strides) o.transient_strides = static_cast<int>(*job.transient_strides);
-  if (job.recorded_strides) o.recorded_strides = static_cast<int>(*job.recorded_strides);
-  if (job.tolerance) o.tolerance = *job.tolerance;
-  if (job.max_period) o.max_period = static_cast<int>(*job.max_period);
-  o.follow = job.follow;
+  o.parameter = g.axes.at(0).name;
+  o.values = g.axes[0].values;
+  o.max_points = g.max_points;
+  o.transient_strides = static_cast<int>(
+      OptionValue(option::kTransientStrides, g.transient_strides, o.transient_strides, g.places));
+  o.recorded_strides = static_cast<int>(
+      OptionValue(option::kRecordedStrides, g.recorded_strides, o.recorded_strides, g.places));
+  o.tolerance = OptionValue(option::kScanTolerance, g.tolerance, o.tolerance, g.places);
+  o.max_period = static_cast<int>(OptionValue(option::kMaxPeriod, g.max_period, o.max_period, g.places));
+  o.follow = g.follow;
   o.map.simulator = sim;
   o.threads = threads;
   return o;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <type_traits>
+#include <variant>
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
@@ -22,6 +24,8 @@ template <typename F>
 auto WithJobContext(const StudyJob& job, F&& f) {
   try {
     return f();
+  } catch (const PlacedInvalidArgument&) {
+    throw;  // names its own place (a value's line)
   } catch (const UnknownName& e) {
     throw UnknownName(job.where + ": " + e.what());
   } catch (const InvalidArgument& e) {
@@ -195,79 +199,7 @@ ModelInputOptions StudyModelInputs(const Study& s, const StudyJob* job, const St
   return m;
 }
 
-IntegratorFlags StudyIntegratorFlags(const StudyIntegrator& i) {
-  IntegratorFlags f;
-  f.rtol = i.rtol;
-  f.atol = i.atol;
-  f.t_max = i.t_max;
-  f.method = i.method;
-  return f;
-}
-
-StudyJobDescription DescribeStudyJob(const Study& s, const StudyJob& job,
-                                     const StudyJobStart* start, const std::string& path_prefix) {
-  StudyJobDescription o;
-  const ModelInputOptions model = StudyModelInputs(s, &job, start);
-  const IntegratorFlags integrator = StudyIntegratorFlags(JobIntegrator(s, job));
-  const std::string base = path_prefix + job.name;
-  switch (job.kind) {
-    case StudyJobKind::kSimulate: {
-      SimulateJob& x = o.simulate;
-      x.model = model;
-      x.integrator = integrator;
-      x.strides = job.strides;
-      x.max_events = job.max_events;
-      x.output_interval = job.output_interval;
-      x.out = base + ".csv";
-      break;
-    }
-    case StudyJobKind::kFindCycle: {
-      FindCycleJob& x = o.find_cycle;
-      x.model = model;
-      x.integrator = integrator;
-      x.free = job.free;
-      x.periodic = job.periodic;
-      if (!job.floquet.empty()) x.floquet = job.floquet;
-      x.fixed_period = job.fixed_period;
-      x.strides = job.strides;
-      x.max_iterations = job.max_iterations;
-      x.residual_tolerance = job.residual_tolerance;
-      break;
-    }
-    case StudyJobKind::kContinue: {
-      ContinueJob& x = o.continue_;
-      x.model = model;
-      x.integrator = integrator;
-      x.param = job.param;
-      x.to = job.to;
-      x.from = job.from;
-      x.step = job.step;
-      x.max_step = job.max_step;
-      x.max_points = job.max_points;
-      x.plot_y = job.plot_y;
-      x.out = base + ".csv";
-      x.plot = base + ".svg";
-      break;
-    }
-    case StudyJobKind::kOptimize: {
-      OptimizeJob& x = o.optimize;
-      x.model = model;
-      x.integrator = integrator;
-      if (!job.objective.empty()) x.objective = job.objective;
-      x.vary = job.vary;
-      for (const StudyJob::Bounds& b : job.bounds) x.bounds.push_back({b.name, b.lower, b.upper});
-      if (!job.algorithm.empty()) x.algorithm = job.algorithm;
-      x.max_evals = job.max_evals;
-      if (!job.floquet.empty()) x.floquet = job.floquet;
-      break;
-    }
-    case StudyJobKind::kSweep:
-    case StudyJobKind::kBasin:
-    case StudyJobKind::kOrbitDiagram:
-      break;  // the grid runner's (study_grid.h)
-  }
-  return o;
-}
+IntegratorFlags StudyIntegratorFlags(const StudyIntegrator& i) { return i; }
 
 std::vector<std::string> StudyJobExtensions(const StudyJob& job) {
   switch (job.kind) {
@@ -291,36 +223,68 @@ GridJobInputs GridInputs(const ModelInputs& in) {
   return g;
 }
 
-void CheckStudy(const Study& s, const ModelRegistry& models) {
-  // The model's values as the study sets them (parameter ranges included), then every job through
-  // the job layer's checks.
+namespace {
+
+// The job resolved once, from the study's [set] / [init] with its own (a start's state comes when
+// it runs) and its integrator; output paths are the job's file names (RunStudy adds the
+// directory).
+ResolvedStudyJob ResolveStudyJob(const Study& s, const StudyJob& job, const ModelRegistry& models) {
+  const ModelInputOptions model = StudyModelInputs(s, &job, nullptr);
+  const IntegratorFlags integrator = JobIntegrator(s, job);
+  const auto with_inputs = [&](auto x) {
+    x.model = model;
+    x.integrator = integrator;
+    return x;
+  };
+  switch (job.kind) {
+    case StudyJobKind::kSimulate: {
+      SimulateJob x = with_inputs(job.As<SimulateJob>());
+      x.out = job.name + ".csv";
+      return ResolveSimulateJob(x, models, false);
+    }
+    case StudyJobKind::kFindCycle:
+      return ResolveFindCycleJob(with_inputs(job.As<FindCycleJob>()), models);
+    case StudyJobKind::kContinue: {
+      ContinueJob x = with_inputs(job.As<ContinueJob>());
+      x.out = job.name + ".csv";
+      x.plot = job.name + ".svg";
+      return ResolveContinueJob(x, models, false);
+    }
+    case StudyJobKind::kOptimize:
+      return ResolveOptimizeJob(with_inputs(job.As<OptimizeJob>()), models);
+    case StudyJobKind::kSweep:
+    case StudyJobKind::kBasin:
+    case StudyJobKind::kOrbitDiagram:
+      break;
+  }
+  ResolvedGridJob g;
+  g.in = ResolveModelInputs(model, models);
+  g.sim = ResolveIntegratorFlags(integrator, SimulatorOptions{});
+  CheckGridJob(job, GridInputs(g.in), g.sim);
+  return g;
+}
+
+}  // namespace
+
+CheckedStudy CheckStudy(const Study& s, const ModelRegistry& models) {
+  // The model's values as the study sets them (parameter ranges included), the study's
+  // integrator (a job may override all of it; the report shows it), then every job through the
+  // job layer's checks.
   try {
     ResolveModelInputs(StudyModelInputs(s, nullptr, nullptr), models);
+    ResolveIntegratorFlags(s.integrator, SimulatorOptions{});
+  } catch (const PlacedInvalidArgument&) {
+    throw;
   } catch (const UnknownName& e) {
     throw UnknownName(s.file + ": [set] / [init]: " + e.what());
   } catch (const InvalidArgument& e) {
     throw InvalidArgument(s.file + ": [set] / [init]: " + e.what());
   }
+  CheckedStudy checked;
   for (const StudyJob& job : s.jobs) {
-    WithJobContext(job, [&] {
-      if (IsGridJob(job)) {
-        const ModelInputs in = ResolveModelInputs(StudyModelInputs(s, &job, nullptr), models);
-        CheckGridJob(job, GridInputs(in),
-                     ResolveIntegratorFlags(StudyIntegratorFlags(JobIntegrator(s, job)),
-                                            SimulatorOptions{}));
-        return 0;
-      }
-      const StudyJobDescription d = DescribeStudyJob(s, job, nullptr, "");
-      switch (job.kind) {
-        case StudyJobKind::kSimulate: ResolveSimulateJob(d.simulate, models, false); break;
-        case StudyJobKind::kFindCycle: ResolveFindCycleJob(d.find_cycle, models); break;
-        case StudyJobKind::kContinue: ResolveContinueJob(d.continue_, models, false); break;
-        case StudyJobKind::kOptimize: ResolveOptimizeJob(d.optimize, models); break;
-        default: break;
-      }
-      return 0;
-    });
+    checked.jobs.push_back(WithJobContext(job, [&] { return ResolveStudyJob(s, job, models); }));
   }
+  return checked;
 }
 
 Json StudySummaryJson(const Study& s, const std::string& dir,
@@ -353,16 +317,121 @@ Json StudySummaryJson(const Study& s, const std::string& dir,
   return j;
 }
 
+namespace {
+
+// What later jobs start from, by the name of the job that gave it.
+struct Starts {
+  std::map<std::string, StudyJobStart> end_states;  // an end state with its parameters
+  std::map<std::string, BranchStart> branches;      // a continue job's branch
+  std::map<std::string, FinishedSweep> sweeps;      // a sweep's points
+};
+
+// ---- Per job type: completion with the start and the directory, run, files and document,
+// success, and what later jobs start from. RunResolvedJob below is the same for every type.
+
+void SetInputs(ResolvedSimulateJob* j, ModelInputs in) { j->in = std::move(in); }
+void SetInputs(ResolvedFindCycleJob* j, ModelInputs in) { j->in = std::move(in); }
+void SetInputs(ResolvedContinueJob* j, ModelInputs in) { SetContinueInputs(j, std::move(in)); }
+void SetInputs(ResolvedOptimizeJob* j, ModelInputs in) { j->in = std::move(in); }
+
+void SetDirectory(ResolvedSimulateJob* j, const std::string& prefix) { j->out = prefix + j->out; }
+void SetDirectory(ResolvedFindCycleJob*, const std::string&) {}
+void SetDirectory(ResolvedContinueJob* j, const std::string& prefix) {
+  j->out = prefix + j->out;
+  j->plot_path = prefix + j->plot_path;
+}
+void SetDirectory(ResolvedOptimizeJob*, const std::string&) {}
+
+SimulateJobResult Run(ResolvedSimulateJob j) { return RunSimulateJob(std::move(j)); }
+FindCycleJobResult Run(ResolvedFindCycleJob j) { return RunFindCycleJob(std::move(j)); }
+ContinueJobResult Run(ResolvedContinueJob j) { return RunContinueJob(std::move(j)); }
+// A study logs one line per job, not per evaluation.
+OptimizeJobResult Run(ResolvedOptimizeJob j) { return RunOptimizeJob(std::move(j)); }
+
+// The job's files other than NAME.json (written only by the writer), and its document.
+Json Render(const SimulateJobResult& r, bool writer) {
+  return SimulateJobToJson(r, writer ? WriteSimulateJobFiles(r) : SamplesReport{});
+}
+Json Render(const FindCycleJobResult& r, bool) { return FindCycleJobToJson(r); }
+Json Render(const ContinueJobResult& r, bool writer) {
+  if (writer) WriteContinueJobFiles(r);
+  return ContinueJobToJson(r);
+}
+Json Render(const OptimizeJobResult& r, bool) { return OptimizeJobToJson(r); }
+
+bool Succeeded(const SimulateJobResult& r) { return SimulateJobSucceeded(r); }
+bool Succeeded(const FindCycleJobResult& r) { return FindCycleJobSucceeded(r); }
+bool Succeeded(const ContinueJobResult& r) { return ContinueJobSucceeded(r); }
+bool Succeeded(const OptimizeJobResult& r) { return OptimizeJobSucceeded(r); }
+
+// A successful job's start for later jobs; `parameters` are what it ran with.
+void Keep(const SimulateJobResult& r, const std::string& name, const Values& parameters, Starts* s) {
+  Values end = EndState(*r.job.in.model, r.simulation.y_final, r.simulation.z_final);
+  if (!end.empty()) s->end_states[name] = {std::move(end), parameters};
+}
+void Keep(const FindCycleJobResult& r, const std::string& name, const Values& parameters, Starts* s) {
+  Values end = EndState(*r.job.in.model, r.cycle.state, r.cycle.discrete_state);
+  if (!end.empty()) s->end_states[name] = {std::move(end), parameters};
+}
+void Keep(const ContinueJobResult& r, const std::string& name, const Values& parameters, Starts* s) {
+  // The branch's discrete state is the one its start had, at every point.
+  const HybridModel& m = *r.job.in.model;
+  BranchStart b{r.document.branch, parameters, {}};
+  for (int i = 0; i < m.nz(); ++i) b.discrete.emplace_back(m.discrete_states()[i].name, r.job.in.z0[i]);
+  s->branches[name] = std::move(b);
+}
+void Keep(const OptimizeJobResult& r, const std::string& name, const Values& parameters, Starts* s) {
+  // The optimized gait, with the optimized values of the varied parameters.
+  const OptimizeResult& o = r.optimize;
+  Values end = EndState(*r.job.in.model, o.cycle.state, o.cycle.discrete_state);
+  Values optimized;
+  for (size_t i = 0; i < o.varied.size(); ++i) {
+    const auto at = static_cast<Eigen::Index>(i);
+    if (at < o.final_values.size()) optimized.emplace_back(o.varied[i], o.final_values[at]);
+  }
+  if (!end.empty() && optimized.size() == o.varied.size()) {
+    s->end_states[name] = {std::move(end), MergeValues(parameters, optimized)};
+  }
+}
+
+struct JobRun {
+  Json document;
+  bool ok = false;
+};
+
+// A simulate, find_cycle, continue or optimize job as CheckStudy resolved it: completed with the
+// start's inputs (if it has a start) and the directory, run, rendered, and kept for later jobs.
+template <typename Resolved>
+JobRun RunResolvedJob(Resolved job, const std::string& name, const ModelInputOptions* start_inputs,
+                      const ModelRegistry& models, const std::string& prefix, bool writer,
+                      const Values& parameters, Starts* starts) {
+  if (start_inputs != nullptr) SetInputs(&job, ResolveModelInputs(*start_inputs, models));
+  SetDirectory(&job, prefix);
+  const auto r = Run(std::move(job));
+  JobRun out{Render(r, writer), Succeeded(r)};
+  if (out.ok) Keep(r, name, parameters, starts);
+  return out;
+}
+
+}  // namespace
+
 StudyOutcome RunStudy(const Study& s, const ModelRegistry& models, const StudyRunOptions& run,
                       std::vector<std::string>* written) {
+  return RunStudy(s, CheckStudy(s, models), models, run, written);
+}
+
+StudyOutcome RunStudy(const Study& s, CheckedStudy checked, const ModelRegistry& models,
+                      const StudyRunOptions& run, std::vector<std::string>* written) {
+  Require(checked.jobs.size() == s.jobs.size(),
+          "RunStudy: the checked study has " + std::to_string(checked.jobs.size()) +
+              " jobs, the study " + std::to_string(s.jobs.size()) + "; give CheckStudy's result "
+              "for this study");
   const bool writer = run.writer;
   const std::string& dir = run.dir;
   StudyOutcome outcome;
   std::vector<StudyJobRecord>& records = outcome.records;
   records.resize(s.jobs.size());
-  std::map<std::string, StudyJobStart> end_states;  // job name -> its end state
-  std::map<std::string, BranchStart> branches;      // continue job name -> its branch
-  std::map<std::string, FinishedSweep> sweeps;      // sweep job name -> its points
+  Starts starts;
   std::string status = "ok";
   const std::string prefix = dir + "/";
   auto write_summary = [&](const std::string& state) {
@@ -395,17 +464,17 @@ StudyOutcome RunStudy(const Study& s, const ModelRegistry& models, const StudyRu
     const StudyJobStart* start = nullptr;
     StudyJobStart point;  // a branch point's start
     if (!job.start.empty()) {
-      const auto found = end_states.find(job.start);
-      const auto branch = branches.find(job.start);
-      const auto sweep = sweeps.find(job.start);
+      const auto found = starts.end_states.find(job.start);
+      const auto branch = starts.branches.find(job.start);
+      const auto sweep = starts.sweeps.find(job.start);
       std::string why;
-      if (branch != branches.end()) {
+      if (branch != starts.branches.end()) {
         why = BranchPointStart(branch->second, job, &point);
         start = &point;
-      } else if (sweep != sweeps.end()) {
+      } else if (sweep != starts.sweeps.end()) {
         why = SweepPointStart(sweep->second, job, &point);
         start = &point;
-      } else if (found != end_states.end()) {
+      } else if (found != starts.end_states.end()) {
         start = &found->second;
       } else {
         why = "job '" + job.start + "', which it starts from, did not succeed";
@@ -420,28 +489,31 @@ StudyOutcome RunStudy(const Study& s, const ModelRegistry& models, const StudyRu
       }
     }
     Logger().info("study {}: job {} ({})", s.name, job.name, ToString(job.kind));
-    if (IsGridJob(job)) {
+    // The inputs from the start (resolved when the job runs), and the parameters this job runs
+    // with, as assignments, for the jobs that start from it.
+    const ModelInputOptions start_inputs = StudyModelInputs(s, &job, start);
+    const ModelInputOptions* from_start = start != nullptr ? &start_inputs : nullptr;
+    const Values parameters = start != nullptr ? MergeValues(start->parameters, job.set)
+                                               : JobSet(s, job);
+    if (auto* grid = std::get_if<ResolvedGridJob>(&checked.jobs[k])) {
       const std::string checkpoint = prefix + job.name + ".checkpoint";
       outcome.checkpoints.push_back(checkpoint);
       GridJobFiles files;
       WithJobContext(job, [&] {
-        const ModelInputs in = ResolveModelInputs(StudyModelInputs(s, &job, start), models);
-        const SimulatorOptions sim =
-            ResolveIntegratorFlags(StudyIntegratorFlags(JobIntegrator(s, job)), SimulatorOptions{});
+        if (from_start != nullptr) grid->in = ResolveModelInputs(*from_start, models);
+        const ModelInputs& in = grid->in;
         GridJobResult result;
         if (run.run_grid) {
-          result = run.run_grid(job, in, sim, checkpoint);
+          result = run.run_grid(job, in, grid->sim, checkpoint);
         } else {
-          GridJobRun grid;
-          grid.checkpoint = checkpoint;
-          result = RunGridJob(job, GridInputs(in), sim, grid);
+          GridJobRun g;
+          g.checkpoint = checkpoint;
+          result = RunGridJob(job, GridInputs(in), grid->sim, g);
         }
         files = RenderGridJob(job, *in.model, result);
         if (job.kind == StudyJobKind::kSweep) {
           // The parameters it ran with, for the jobs that start from one of its points.
-          const Values parameters =
-              start != nullptr ? MergeValues(start->parameters, job.set) : JobSet(s, job);
-          sweeps[job.name] = {std::move(result.sweep), parameters};
+          starts.sweeps[job.name] = {std::move(result.sweep), parameters};
         }
         return 0;
       });
@@ -458,85 +530,22 @@ StudyOutcome RunStudy(const Study& s, const ModelRegistry& models, const StudyRu
       continue;
     }
 
-    // The parameters this job runs with, as assignments, for the jobs that start from it.
-    const Values parameters = start != nullptr ? MergeValues(start->parameters, job.set)
-                                               : JobSet(s, job);
-    const StudyJobDescription d = DescribeStudyJob(s, job, start, prefix);
-    Json doc;
-    bool ok = false;
     // Bad input found only now (an output that cannot be written after all) names the job.
-    WithJobContext(job, [&] {
-      switch (job.kind) {
-        case StudyJobKind::kSimulate: {
-          ResolvedSimulateJob resolved =
-              ResolveSimulateJob(d.simulate, models);
-          const SimulateJobResult r = RunSimulateJob(std::move(resolved));
-          const SamplesReport samples = writer ? WriteSimulateJobFiles(r) : SamplesReport{};
-          doc = SimulateJobToJson(r, samples);
-          ok = SimulateJobSucceeded(r);
-          if (ok) {
-            Values end = EndState(*r.job.in.model, r.simulation.y_final, r.simulation.z_final);
-            if (!end.empty()) end_states[job.name] = {std::move(end), parameters};
-          }
-          break;
-        }
-        case StudyJobKind::kFindCycle: {
-          ResolvedFindCycleJob resolved =
-              ResolveFindCycleJob(d.find_cycle, models);
-          const FindCycleJobResult r = RunFindCycleJob(std::move(resolved));
-          doc = FindCycleJobToJson(r);
-          ok = FindCycleJobSucceeded(r);
-          if (ok) {
-            Values end = EndState(*r.job.in.model, r.cycle.state, r.cycle.discrete_state);
-            if (!end.empty()) end_states[job.name] = {std::move(end), parameters};
-          }
-          break;
-        }
-        case StudyJobKind::kContinue: {
-          ResolvedContinueJob resolved =
-              ResolveContinueJob(d.continue_, models);
-          const ContinueJobResult r = RunContinueJob(std::move(resolved));
-          if (writer) WriteContinueJobFiles(r);
-          doc = ContinueJobToJson(r);
-          ok = ContinueJobSucceeded(r);
-          if (ok) {
-            // The branch's discrete state is the one its start had, at every point.
-            const HybridModel& m = *r.job.in.model;
-            BranchStart b{r.document.branch, parameters, {}};
-            for (int i = 0; i < m.nz(); ++i) {
-              b.discrete.emplace_back(m.discrete_states()[i].name, r.job.in.z0[i]);
+    const JobRun ran = WithJobContext(job, [&] {
+      return std::visit(
+          [&](auto& resolved) -> JobRun {
+            using T = std::decay_t<decltype(resolved)>;
+            if constexpr (std::is_same_v<T, ResolvedGridJob>) {
+              return {};  // run above
+            } else {
+              return RunResolvedJob(std::move(resolved), job.name, from_start, models, prefix,
+                                    writer, parameters, &starts);
             }
-            branches[job.name] = std::move(b);
-          }
-          break;
-        }
-        case StudyJobKind::kOptimize: {
-          ResolvedOptimizeJob resolved =
-              ResolveOptimizeJob(d.optimize, models);
-          // A study logs one line per job, not per evaluation.
-          const OptimizeJobResult r = RunOptimizeJob(std::move(resolved));
-          doc = OptimizeJobToJson(r);
-          ok = OptimizeJobSucceeded(r);
-          if (ok) {
-            // The optimized gait, with the optimized values of the varied parameters.
-            const OptimizeResult& o = r.optimize;
-            Values end = EndState(*r.job.in.model, o.cycle.state, o.cycle.discrete_state);
-            Values optimized;
-            for (size_t i = 0; i < o.varied.size(); ++i) {
-              const auto at = static_cast<Eigen::Index>(i);
-              if (at < o.final_values.size()) optimized.emplace_back(o.varied[i], o.final_values[at]);
-            }
-            if (!end.empty() && optimized.size() == o.varied.size()) {
-              end_states[job.name] = {std::move(end), MergeValues(parameters, optimized)};
-            }
-          }
-          break;
-        }
-        default:
-          break;
-      }
-      return 0;
+          },
+          checked.jobs[k]);
     });
+    const Json& doc = ran.document;
+    const bool ok = ran.ok;
     record.exit_code = ok ? 0 : kExitNumerical;
     if (writer) WriteFileAtomically(prefix + job.name + ".json", DumpJson(doc));
     for (const std::string& ext : extensions) {

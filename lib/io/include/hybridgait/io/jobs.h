@@ -4,7 +4,8 @@
 // Each kind comes in three steps:
 //   XJob           the job's description: typed values as given (unset: the library's default),
 //                  filled by the command line's flags, a study file's [[jobs]] table or the Python
-//                  module's keyword arguments;
+//                  module's keyword arguments; `places` says where a study file gave each option,
+//                  so that a value out of range is named at its line (empty: by its flag);
 //   ResolveXJob    checks every value once, against the option schema (core/option_schema.h) and
 //                  the model, and resolves the description into what the run needs (the model
 //                  inputs, the layer's options). Throws InvalidArgument / UnknownName naming the
@@ -53,6 +54,7 @@ struct SimulateJob {
   std::optional<long> max_events;
   std::string out;  // samples CSV; empty: none
   std::optional<double> output_interval;
+  OptionPlaces places;
 };
 
 // The simulator options and the stride count that `job` asks for, every value checked (and, with
@@ -99,6 +101,7 @@ struct FindCycleJob {
   std::optional<long> strides;
   std::optional<long> max_iterations;
   std::optional<double> residual_tolerance;
+  OptionPlaces places;
 };
 
 struct ResolvedFindCycleJob {
@@ -137,6 +140,7 @@ struct ContinueJob {
   std::string plot_y;
   std::string save;  // continue JSON; empty: none
   std::string resume;  // a saved continue JSON to go on from
+  OptionPlaces places;
 };
 
 struct ResolvedContinueJob {
@@ -149,10 +153,18 @@ struct ResolvedContinueJob {
   ContinuationOptions continuation;
   BranchPlotOptions plot;
   std::string out, plot_path, save;
+  std::optional<double> from_given;  // the job's `from` (unset: base)
+  OptionPlaces places;
+  LimitCycleProblemOptions problem_options;
   std::unique_ptr<LimitCycleProblem> problem;  // on in.model
 };
 ResolvedContinueJob ResolveContinueJob(const ContinueJob& job, const ModelRegistry& models,
                                        bool check_paths = true);
+// The parts of a resolved continue job that depend on its model inputs (base, from, the problem)
+// for other inputs `in` (of the same model), the options kept as resolved: ResolveContinueJob's
+// last step, and a study job's completion with its start, known only when it runs. Throws
+// InvalidArgument as ResolveContinueJob (e.g. from equal to to, when from is the new base).
+void SetContinueInputs(ResolvedContinueJob* job, ModelInputs in);
 
 struct ContinueJobResult {
   ResolvedContinueJob job;
@@ -178,6 +190,7 @@ struct OptimizeJob {
   std::string algorithm = "bobyqa";
   std::optional<long> max_evals;
   std::string floquet = "fd";
+  OptionPlaces places;
 };
 
 struct ResolvedOptimizeJob {

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "hybridgait/core/errors.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/registry.h"
@@ -47,12 +48,31 @@ struct ModelInputs {
 // included).
 ModelInputs ResolveModelInputs(const ModelInputOptions& options, const ModelRegistry& models);
 
+// ---- Where options were given, for messages ----
+// A description's options by the option schema's key ("strides", "rtol"), each with the place it
+// was given at: a study file's "FILE:LINE: jobs[K].strides". Empty (the command line, the Python
+// module): messages name the flag (--strides). The ranges are the schema's either way; only the
+// message names the option as the user wrote it.
+struct OptionPlaces {
+  std::vector<std::pair<std::string, std::string>> places;  // (key, place)
+  void Set(const std::string& key, const std::string& place);  // in place of an earlier one
+  const std::string* Find(const char* key) const;                // nullptr: not given there
+};
+
+// An input error whose message already names its place in a study file ("FILE:LINE: PATH: ..."):
+// callers that prefix messages with a job's place leave it as it is.
+class PlacedInvalidArgument : public InvalidArgument {
+ public:
+  using InvalidArgument::InvalidArgument;
+};
+
 // ---- Integrator settings shared by every numerical job: --rtol, --atol, --t-max, --method ----
 struct IntegratorFlags {
   std::optional<double> rtol;  // unset: SimulatorOptions default
   std::optional<double> atol;
   std::optional<double> t_max;  // per stride [model time]
   std::string method;           // adams | bdf | dopri5; empty: SimulatorOptions default
+  OptionPlaces places;          // where rtol, atol, t_max were given (a study file); empty: flags
 };
 // `base` with the given flags applied; throws InvalidArgument naming the flag on a malformed or
 // out-of-range value (SimulatorOptions::IsValid decides the range), UnknownName on a method.
@@ -63,5 +83,11 @@ SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags, const Simu
 // InvalidArgument naming the option's flag.
 double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback);
 long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback);
+// Same; an option given at a place of `places` is named there (PlacedInvalidArgument "PLACE:
+// RANGE, got X; write e.g. KEY = EXAMPLE"), any other by its flag.
+double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback,
+                   const OptionPlaces& places);
+long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback,
+                 const OptionPlaces& places);
 
 }  // namespace hybridgait

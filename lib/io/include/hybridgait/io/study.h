@@ -30,8 +30,10 @@
 //   [jobs.init]                    # this job only: states in place of [init] (not with start)
 //   [jobs.integrator]              # this job only: rtol, atol, t_max, method in place of
 //                                  #   [integrator]'s (written inline too: set = {slope = 0.01})
-//   ...options of the kind, named as the subcommand's flags with '-' written '_', their numbers
-//   typed and ranged by the option schema (hybridgait/core/option_schema.h), as on the command line:
+//   ...options of the kind, named as the subcommand's flags with '-' written '_', read into the
+//   job layer's description of the kind (hybridgait/io/jobs.h), their numbers typed here and
+//   ranged by the option schema (hybridgait/core/option_schema.h) when the job is checked
+//   (CheckStudy), as on the command line, the message naming the value's line:
 //   simulate:   strides (1..1000000), max_events (>= 1), output_interval (> 0)
 //   find_cycle: free, periodic (arrays of state names), floquet ("fd" | "exact" | "none"),
 //               fixed_period (bool),
@@ -54,19 +56,23 @@
 // applied on top. If that job did not succeed, or the branch or sweep has no such point (or no
 // cycle there), the dependent job is skipped.
 //
-// ParseStudy checks everything it can before any work is done: syntax, unknown keys, types, ranges,
-// job names and starts, and, given a model registry, the model name and every parameter, state and
-// free/periodic name. Every error is one line "FILE:LINE: PATH: problem; fix" (LINE when toml++
-// knows it, PATH the TOML path such as jobs[1].strides, jobs counted from 0).
+// ParseStudy checks the file: syntax, unknown keys, types, the grids' shapes, job names and
+// starts, and, given a model registry, the model name and every parameter, state and
+// free/periodic name; CheckStudy (hybridgait/io/study_run.h) then resolves every job once, which
+// checks the values' ranges. Every error is one line "FILE:LINE: PATH: problem; fix" (LINE when
+// toml++ knows it, PATH the TOML path such as jobs[1].strides, jobs counted from 0).
 #pragma once
 
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "hybridgait/core/registry.h"
+#include "hybridgait/io/jobs.h"
+#include "hybridgait/io/model_inputs.h"
 
 namespace hybridgait {
 
@@ -76,14 +82,39 @@ enum class StudyJobKind { kSimulate, kFindCycle, kContinue, kOptimize, kSweep, k
 // of `kind` in a study file).
 const char* ToString(StudyJobKind kind);
 
-struct StudyIntegrator {
-  std::optional<double> rtol;
-  std::optional<double> atol;
-  std::optional<double> t_max;  // [model time] per stride
-  std::string method;           // empty: the simulator's default
+// A study's or a job's [integrator] table: the command line's integrator flags (with the places
+// of the values given, for messages).
+using StudyIntegrator = IntegratorFlags;
+
+// A grid job's own description (sweep, basin, orbit_diagram), run by the grid runner
+// (hybridgait/io/study_grid.h). Unset options take the scan layer's defaults; their ranges are
+// checked there (CheckGridJob), named at their places.
+struct GridJob {
+  // The grid axes x (and y), values resolved from a range or list by the reader (the grid's
+  // shape and size are checked there, before anything is allocated for it).
+  struct Axis {
+    std::string name;            // a parameter (sweep, orbit_diagram) or a section state (basin)
+    std::vector<double> values;  // the axis' values in order (basin: empty unless from a list)
+    double from = 0, to = 0;     // a range's ends (basin: offsets when `relative`)
+    int n = 0;                   // a range's count
+    std::string where;           // "FILE:LINE: jobs[K].x"
+  };
+  std::vector<Axis> axes;
+  long max_points = 0;                    // the grid's size limit (the reader's default)
+  bool relative = false;                  // basin: x and y ranges are offsets from the cycle's
+  std::optional<long> max_strides;        // basin
+  std::optional<double> tolerance;        // basin, orbit_diagram
+  std::optional<long> max_period;         // basin, orbit_diagram
+  std::optional<long> transient_strides;  // orbit_diagram
+  std::optional<long> recorded_strides;   // orbit_diagram
+  bool follow = false;                    // orbit_diagram: each value from the previous one's end
+  std::string floquet;                    // sweep: "fd" | "exact"; empty: fd
+  std::optional<long> max_iterations;     // sweep
+  std::optional<double> residual_tolerance;  // sweep
+  OptionPlaces places;
 };
 
-// One [[jobs]] table. Unset options (std::nullopt, empty) take the subcommand's defaults.
+// One [[jobs]] table.
 struct StudyJob {
   StudyJobKind kind = StudyJobKind::kSimulate;
   std::string name;   // unique within the study; used for the job's file names
@@ -100,54 +131,17 @@ struct StudyJob {
   std::vector<std::pair<std::string, double>> set;
   std::vector<std::pair<std::string, double>> init;  // not with start (its state is exact)
   StudyIntegrator integrator;
-  // simulate and find_cycle
-  std::optional<long> strides;
-  // simulate
-  std::optional<long> max_events;
-  std::optional<double> output_interval;  // [model time]
-  // find_cycle
-  std::vector<std::string> free;
-  std::vector<std::string> periodic;
-  std::string floquet;  // empty: fd
-  bool fixed_period = false;  // as --fixed-period
-  std::optional<long> max_iterations;
-  std::optional<double> residual_tolerance;
-  // continue
-  std::string param;
-  std::optional<double> to;
-  std::optional<double> from;
-  std::optional<double> step;
-  std::optional<double> max_step;
-  std::optional<long> max_points;
-  std::string plot_y;
-  // optimize (floquet as for find_cycle)
-  std::string objective;         // empty: the subcommand's default (COT)
-  std::vector<std::string> vary;
-  struct Bounds {
-    std::string name;
-    double lower = 0;
-    double upper = 0;
-  };
-  std::vector<Bounds> bounds;    // in key order
-  std::string algorithm;         // empty: the subcommand's default (bobyqa)
-  std::optional<long> max_evals;
-  // sweep, basin, orbit_diagram: the grid axes x (and y), values resolved from a range or list
-  struct GridAxis {
-    std::string name;            // a parameter (sweep, orbit_diagram) or a section state (basin)
-    std::vector<double> values;  // the axis' values in order (basin: empty unless from a list)
-    double from = 0, to = 0;     // a range's ends (basin: offsets when `relative`)
-    int n = 0;                   // a range's count
-    std::string where;           // "FILE:LINE: jobs[K].x"
-  };
-  std::vector<GridAxis> axes;
-  // (max_points, above: the grid's size limit, set by the reader to its default for grid jobs)
-  bool relative = false;           // basin: x and y ranges are offsets from the cycle's values
-  std::optional<long> max_strides;        // basin
-  std::optional<double> tolerance;        // basin, orbit_diagram
-  std::optional<long> max_period;         // basin, orbit_diagram
-  std::optional<long> transient_strides;  // orbit_diagram
-  std::optional<long> recorded_strides;   // orbit_diagram
-  bool follow = false;                    // orbit_diagram: each value from the previous one's end
+  // The job's options: the job layer's description of its kind (hybridgait/io/jobs.h; its model,
+  // integrator and output paths are filled from the study when the job is checked), or a grid
+  // job's own. Exactly the alternative of `kind`.
+  std::variant<SimulateJob, FindCycleJob, ContinueJob, OptimizeJob, GridJob> options;
+
+  template <typename Description>
+  const Description& As() const { return std::get<Description>(options); }
+  template <typename Description>
+  Description& As() { return std::get<Description>(options); }
+  // The grid job's description, or nullptr for a simulate, find_cycle, continue or optimize job.
+  const GridJob* grid() const { return std::get_if<GridJob>(&options); }
 };
 
 struct Study {

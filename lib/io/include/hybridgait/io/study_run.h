@@ -1,7 +1,8 @@
 // The study runner: the jobs of a parsed Study (hybridgait/io/study.h) run in order in one
-// process, as a library. Each simulate, find_cycle, continue and optimize job becomes the job
-// layer's description (hybridgait/io/jobs.h), is resolved (checked) once before anything runs,
-// and its typed result gives the start of the later jobs that name it (an end state, a periodic
+// process, as a library. Each simulate, find_cycle, continue and optimize job holds the job
+// layer's description (hybridgait/io/jobs.h), is resolved (checked) once before anything runs
+// (CheckStudy), completed with its start's state and parameters when it runs, and its typed
+// result gives the start of the later jobs that name it (an end state, a periodic
 // state, a branch point, an optimized gait with its parameters; nothing is read back from a
 // document). Grid jobs (sweep, basin, orbit_diagram) go to the grid runner
 // (hybridgait/io/study_grid.h), through a callback where the caller adds progress lines and the
@@ -17,12 +18,14 @@
 #include <functional>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "hybridgait/io/jobs.h"
 #include "hybridgait/io/json.h"
 #include "hybridgait/io/study.h"
 #include "hybridgait/io/study_grid.h"
+#include "hybridgait/sim/simulator_options.h"
 
 namespace hybridgait {
 
@@ -41,28 +44,35 @@ ModelInputOptions StudyModelInputs(const Study& study, const StudyJob* job,
                                    const StudyJobStart* start);
 IntegratorFlags StudyIntegratorFlags(const StudyIntegrator& integrator);
 
-// The job layer's description of a simulate, find_cycle, continue or optimize job (only the member
-// of job.kind is filled); its output paths are `path_prefix` + the job's name + extension.
-struct StudyJobDescription {
-  SimulateJob simulate;
-  FindCycleJob find_cycle;
-  ContinueJob continue_;
-  OptimizeJob optimize;
-};
-StudyJobDescription DescribeStudyJob(const Study& study, const StudyJob& job,
-                                     const StudyJobStart* start, const std::string& path_prefix);
-
 // The files a job writes into the study's directory, as extensions of its name (".json", ...).
 std::vector<std::string> StudyJobExtensions(const StudyJob& job);
 
 bool IsGridJob(const StudyJob& job);
 
-// Checks the whole study against `models` before anything is run or written: the study's [set]
-// and [init], then every job resolved by the job layer (or the grid runner) with the study's
-// [init] state in place of the start it will get (the same names, so the same checks); output
-// paths are not checked (the directory may not exist yet). Throws InvalidArgument / UnknownName
-// prefixed with the file (and the job's place in it).
-void CheckStudy(const Study& study, const ModelRegistry& models);
+// A grid job as checked: its model inputs and integrator options (the grid runner's options are
+// made from the job's description when it runs; CheckGridJob has checked them).
+struct ResolvedGridJob {
+  ModelInputs in;
+  SimulatorOptions sim;
+};
+
+// A job as CheckStudy resolved it, the alternative of its kind: the job layer's resolved job
+// (its output paths the job's file names, without the directory) or a grid job's inputs.
+using ResolvedStudyJob = std::variant<ResolvedSimulateJob, ResolvedFindCycleJob,
+                                      ResolvedContinueJob, ResolvedOptimizeJob, ResolvedGridJob>;
+
+struct CheckedStudy {
+  std::vector<ResolvedStudyJob> jobs;  // one per job, in order
+};
+
+// Checks the whole study against `models` before anything is run or written, and resolves every
+// job once: the study's [set], [init] and [integrator], then every job resolved by the job layer
+// (or checked by the grid runner) from the study's [set] and [init] with its own (a job with a
+// start: the study's [init] state in place of the start it will get, the same names, so the same
+// checks; RunStudy completes it with the start). Output paths are not checked (the directory may
+// not exist yet). Throws InvalidArgument / UnknownName prefixed with the file (and the job's
+// place in it; a value out of range at its line).
+CheckedStudy CheckStudy(const Study& study, const ModelRegistry& models);
 
 // A grid job's inputs from a job's resolved model inputs (the model is in.model, not copied).
 GridJobInputs GridInputs(const ModelInputs& in);
@@ -97,9 +107,13 @@ struct StudyOutcome {
   std::vector<std::string> checkpoints;  // grid jobs' checkpoint files (removable once final)
 };
 
-// Runs every job of `study` (checked by CheckStudy) in order. Before a file is written its path is
-// added to *written (so that a caller can remove this run's files if it throws part-way, e.g. on
-// an output that cannot be written after all: InvalidArgument).
+// Runs every job of `study` in order, as `checked` (CheckStudy's for this study) resolved them.
+// Before a file is written its path is added to *written (so that a caller can remove this run's
+// files if it throws part-way, e.g. on an output that cannot be written after all:
+// InvalidArgument).
+StudyOutcome RunStudy(const Study& study, CheckedStudy checked, const ModelRegistry& models,
+                      const StudyRunOptions& options, std::vector<std::string>* written);
+// The same, checked here first.
 StudyOutcome RunStudy(const Study& study, const ModelRegistry& models,
                       const StudyRunOptions& options, std::vector<std::string>* written);
 
