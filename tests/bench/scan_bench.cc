@@ -3,6 +3,9 @@
 //   slope and hip mass (4 x 4, 8 x 8 and 16 x 16), warm-started along the sweep's chains; points/s. The
 //   first point is a cold search (about 5 warm ones) that runs alone, so the larger grid shows
 //   the parallel part better;
+// - BM_Sweep1/<threads>/<n>: the same over slope alone, n values (16 and 64): one parameter, cut
+//   into blocks of about sqrt(n) values (SweepRowLength) whose first points form the chain;
+//   points/s;
 // - BM_Basin/<threads>: the passive biped's basin, 6 x 6 cells of its two rates around the cycle
 //   at 1 degree, up to 60 strides each; strides/s;
 // - BM_CycleStart/<warm>: one compass-gait cycle search at slope 0.05, mh 10, from the cycle at the
@@ -29,16 +32,12 @@ namespace {
 
 using namespace hybridgait;
 
-void BM_Sweep(benchmark::State& state) {
-  const auto m = BuiltinModels().Create("compass_gait");
-  SweepOptions o;
-  const int n = static_cast<int>(state.range(1));
-  o.axes = {{"slope", LinearValues(0.04, 0.07, n)}, {"mh", LinearValues(8.0, 14.0, n)}};
-  o.threads = static_cast<int>(state.range(0));
+// The sweep `o` from the model's default state, repeated; points/s and strides per point.
+void RunSweeps(benchmark::State& state, const HybridModel& m, const SweepOptions& o) {
   long points = 0, converged = 0, strides = 0;
   for (auto _ : state) {
-    const SweepResult r = Sweep(*m, m->DefaultContinuousState(), m->DefaultDiscreteState(),
-                                m->DefaultParameters(), o);
+    const SweepResult r = Sweep(m, m.DefaultContinuousState(), m.DefaultDiscreteState(),
+                                m.DefaultParameters(), o);
     points += static_cast<long>(r.points.size());
     for (const SweepPoint& p : r.points) converged += p.converged();
     strides += r.strides_simulated;
@@ -47,9 +46,29 @@ void BM_Sweep(benchmark::State& state) {
   state.counters["points/s"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsRate);
   state.counters["strides/point"] = static_cast<double>(strides) / static_cast<double>(points);
 }
+
+void BM_Sweep(benchmark::State& state) {
+  const auto m = BuiltinModels().Create("compass_gait");
+  SweepOptions o;
+  const int n = static_cast<int>(state.range(1));
+  o.axes = {{"slope", LinearValues(0.04, 0.07, n)}, {"mh", LinearValues(8.0, 14.0, n)}};
+  o.threads = static_cast<int>(state.range(0));
+  RunSweeps(state, *m, o);
+}
 BENCHMARK(BM_Sweep)->ArgNames({"threads", "n"})->Args({1, 4})->Args({2, 4})->Args({1, 8})->Args({2, 8})
     ->Args({1, 16})->Args({2, 16})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Sweep1(benchmark::State& state) {
+  const auto m = BuiltinModels().Create("compass_gait");
+  SweepOptions o;
+  const int n = static_cast<int>(state.range(1));
+  o.axes = {{"slope", LinearValues(0.04, 0.07, n)}};
+  o.threads = static_cast<int>(state.range(0));
+  RunSweeps(state, *m, o);
+}
+BENCHMARK(BM_Sweep1)->ArgNames({"threads", "n"})->Args({1, 16})->Args({2, 16})->Args({1, 64})
+    ->Args({2, 64})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 double ThreadCpuSeconds() {
   timespec t{};

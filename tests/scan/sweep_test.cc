@@ -1,6 +1,7 @@
 // Parameter sweeps: a one-parameter sweep of the simplest walker agrees point by point with the
 // continuation over the same range (state, stride time, largest multiplier, stability); a
-// two-parameter grid is the same on 1 and 2 threads and after a resume; bad grids throw.
+// two-parameter grid is the same on 1 and 2 threads and after a resume; a one-parameter sweep, cut
+// into blocks, is the same on 1 and 2 threads and split over two processes; bad grids throw.
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>
@@ -136,6 +137,48 @@ TEST(Sweep, TwoParametersSameOnAnyThreadCountAndAfterResume) {
   EXPECT_LT(resumed.strides_simulated, one.strides_simulated);
 }
 
+// Two processes (here: two threads, each its own sweep on one thread) sharing the sweep's rows of
+// `row_length` points alternately, the column's start handed from one to the other as the MPI
+// split does; each process' result and the points it reported.
+void TwoProcesses(const HybridModel& m, const Eigen::VectorXd& y, const Eigen::VectorXd& z,
+                  const Eigen::VectorXd& p, const SweepOptions& o, long row_length,
+                  SweepResult halves[2], std::vector<long> done[2]) {
+  struct Channel {
+    std::mutex mutex;
+    std::condition_variable ready;
+    std::deque<std::tuple<long, long, SweepPoint>> messages;
+  };
+  Channel to[2];
+  std::thread processes[2];
+  for (int r = 0; r < 2; ++r) {
+    processes[r] = std::thread([&, r] {
+      GridControl<SweepPoint> c;
+      c.mine = [r, row_length](long k) { return (k / row_length) % 2 == r; };
+      c.on_point = [&, r](long k, const SweepPoint&) { done[r].push_back(k); };
+      c.send_start = [&, r](long next, long start, const SweepPoint* point) {
+        std::lock_guard<std::mutex> lock(to[1 - r].mutex);
+        to[1 - r].messages.emplace_back(next, start, point ? *point : SweepPoint{});
+        to[1 - r].ready.notify_all();
+      };
+      c.receive_start = [&, r](long next, SweepPoint* point) {
+        std::unique_lock<std::mutex> lock(to[r].mutex);
+        to[r].ready.wait(lock, [&] { return !to[r].messages.empty(); });
+        auto [n, start, pt] = std::move(to[r].messages.front());
+        to[r].messages.pop_front();
+        EXPECT_EQ(n, next);
+        *point = std::move(pt);
+        return start;
+      };
+      SweepOptions single = o;
+      single.threads = 1;
+      halves[r] = Sweep(m, y, z, p, single, c);
+    });
+  }
+  for (std::thread& t : processes) t.join();
+  std::sort(done[0].begin(), done[0].end());
+  std::sort(done[1].begin(), done[1].end());
+}
+
 // A process' share of whole rows (as the MPI split gives): its rows as on one process, every column
 // point computed too (every row starts from it), nothing else; with the column's start handed on
 // between processes, each column point once; an exception thrown while a point
@@ -164,42 +207,9 @@ TEST(Sweep, ShareOfRowsIsTheSameAndAnExceptionStopsTheWorkers) {
   // Two processes (here: two threads, each its own sweep) that hand the column's start on: each
   // column point is computed once, by the process of its row, and every point is as on one process;
   // the strides of the two add up to the one process' (no point computed twice).
-  struct Channel {
-    std::mutex mutex;
-    std::condition_variable ready;
-    std::deque<std::tuple<long, long, SweepPoint>> messages;
-  };
-  Channel to[2];
   SweepResult halves[2];
   std::vector<long> done[2];
-  std::thread processes[2];
-  for (int r = 0; r < 2; ++r) {
-    processes[r] = std::thread([&, r] {
-      GridControl<SweepPoint> c;
-      c.mine = [r](long k) { return (k / 3) % 2 == r; };
-      c.on_point = [&, r](long k, const SweepPoint&) { done[r].push_back(k); };
-      c.send_start = [&, r](long next, long start, const SweepPoint* point) {
-        std::lock_guard<std::mutex> lock(to[1 - r].mutex);
-        to[1 - r].messages.emplace_back(next, start, point ? *point : SweepPoint{});
-        to[1 - r].ready.notify_all();
-      };
-      c.receive_start = [&, r](long next, SweepPoint* point) {
-        std::unique_lock<std::mutex> lock(to[r].mutex);
-        to[r].ready.wait(lock, [&] { return !to[r].messages.empty(); });
-        auto [n, start, pt] = std::move(to[r].messages.front());
-        to[r].messages.pop_front();
-        EXPECT_EQ(n, next);
-        *point = std::move(pt);
-        return start;
-      };
-      SweepOptions single = o;
-      single.threads = 1;
-      halves[r] = Sweep(*m, y, z, p, single, c);
-    });
-  }
-  for (std::thread& t : processes) t.join();
-  std::sort(done[0].begin(), done[0].end());
-  std::sort(done[1].begin(), done[1].end());
+  TwoProcesses(*m, y, z, p, o, 3, halves, done);
   EXPECT_EQ(done[0], (std::vector<long>{0, 1, 2, 6, 7, 8}));
   EXPECT_EQ(done[1], (std::vector<long>{3, 4, 5}));
   EXPECT_EQ(halves[0].strides_simulated + halves[1].strides_simulated, one.strides_simulated);
@@ -218,6 +228,72 @@ TEST(Sweep, ShareOfRowsIsTheSameAndAnExceptionStopsTheWorkers) {
   // The other worker finishes the point it is on (and, if it takes the next one before the thrower
   // has set the stop, one more), then stops: far from the 9 points of the whole grid.
   EXPECT_LT(calls, 9);
+}
+
+// A one-parameter sweep runs on every worker: cut into blocks of SweepRowLength values (fixed by
+// the grid), each block's first point from the previous block's first point and the block filled
+// from its first point. The same bit for bit on 1 and 2 threads and over two processes (blocks
+// shared alternately), every point computed once (the strides add up), each block's first point
+// warm-started from the block before.
+TEST(Sweep, OneParameterSweepIsCutIntoBlocksAndTheSameOnAnyWorkers) {
+  SweepOptions rows;
+  rows.axes = {{"slope", LinearValues(0.004, 0.012, 10)}};
+  EXPECT_EQ(SweepRowLength(rows), 4);  // the least b with b * b >= 10
+  rows.axes[0].values.resize(9);
+  EXPECT_EQ(SweepRowLength(rows), 3);
+  rows.axes[0].values.resize(2);
+  EXPECT_EQ(SweepRowLength(rows), 2);  // one block
+  rows.axes[0].values.resize(1);
+  EXPECT_EQ(SweepRowLength(rows), 1);
+  EXPECT_EQ(SweepRowLength(CompassGrid()), 3);  // two parameters: the rows of the grid
+
+  const auto m = BuiltinModels().Create("simplest_walker");
+  const Eigen::VectorXd y = m->DefaultContinuousState(), z = m->DefaultDiscreteState(),
+                        p = m->DefaultParameters();
+  SweepOptions o;
+  o.axes = {{"slope", LinearValues(0.008, 0.013, 10)}};  // blocks {0..3}, {4..7}, {8, 9}
+  o.cycle.stride_map.simulator = Tight();
+  o.threads = 1;
+  const SweepResult one = Sweep(*m, y, z, p, o);
+  o.threads = 2;
+  long reported = 0;
+  GridControl<SweepPoint> control;
+  control.on_point = [&](long, const SweepPoint&) { ++reported; };
+  const SweepResult two = Sweep(*m, y, z, p, o, control);
+  EXPECT_EQ(reported, 10);
+  EXPECT_EQ(two.strides_simulated, one.strides_simulated);
+  SweepResult halves[2];
+  std::vector<long> done[2];
+  TwoProcesses(*m, y, z, p, o, SweepRowLength(o), halves, done);
+  EXPECT_EQ(done[0], (std::vector<long>{0, 1, 2, 3, 8, 9}));
+  EXPECT_EQ(done[1], (std::vector<long>{4, 5, 6, 7}));
+  EXPECT_EQ(halves[0].strides_simulated + halves[1].strides_simulated, one.strides_simulated);
+  ASSERT_EQ(one.points.size(), 10u);
+  for (size_t k = 0; k < one.points.size(); ++k) {
+    SCOPED_TRACE("point " + std::to_string(k));
+    const SweepPoint& a = one.points[k];
+    ASSERT_TRUE(a.converged()) << a.message;
+    EXPECT_EQ(a.values[0], o.axes[0].values[k]);
+    EXPECT_EQ(a.start, k == 0 ? SweepStart::kGuess : SweepStart::kNeighbour);
+    const SweepResult& half = halves[(k / 4) % 2];
+    for (const SweepPoint* b : {&two.points[k], &half.points[k]}) {
+      EXPECT_EQ(a.state, b->state);  // bit for bit
+      EXPECT_EQ(a.max_abs_multiplier, b->max_abs_multiplier);
+      EXPECT_EQ(a.iterations, b->iterations);
+      EXPECT_EQ(a.start, b->start);
+    }
+  }
+  // Block 1's first point starts from block 0's first point: the same search, on its own, gives
+  // the same cycle in as many iterations.
+  CycleOptions co = o.cycle;
+  co.compute_floquet = true;
+  CycleFinder finder(*m, co);
+  Eigen::VectorXd p4 = p;
+  p4[m->parameters().IndexOf("slope")] = o.axes[0].values[4];
+  const CycleResult again = finder.Find(one.points[0].state, one.points[0].discrete_state, p4);
+  ASSERT_TRUE(again.converged());
+  EXPECT_EQ(again.iterations, one.points[4].iterations);
+  for (int i = 0; i < m->ny(); ++i) EXPECT_NEAR(again.state[i], one.points[4].state[i], 1e-12) << i;
 }
 
 TEST(GridSize, OneRuleForEveryGridJob) {

@@ -318,6 +318,9 @@ GridJobResult RunGridJob(const StudyJob& job, const GridJobInputs& in, const Sim
         skeleton.values.push_back(a.values);
         grid[a.parameter] = a.values;
       }
+      // A one-parameter sweep's blocks decide its warm starts: a checkpoint of a sweep run as
+      // one chain (an earlier binary) is refused rather than mixed with them.
+      if (o.axes.size() == 1) grid["block"] = SweepRowLength(o);
       grid["floquet"] = ToString(o.cycle.floquet.method);
       grid["max_iterations"] = o.cycle.max_iterations;
       grid["residual_tolerance"] = o.cycle.residual_tolerance;
@@ -328,13 +331,12 @@ GridJobResult RunGridJob(const StudyJob& job, const GridJobInputs& in, const Sim
       SweepResult r = RunPoints<SweepPoint>(
           run, Header(job, in, sim, grid), skeleton,
           [](SweepResult& s) -> std::vector<SweepPoint>& { return s.points; }, SweepPointToJson,
-          SweepPointFromJson, Share(run, static_cast<long>(o.axes[0].values.size())),
+          SweepPointFromJson, Share(run, SweepRowLength(o)),
           [&](const GridControl<SweepPoint>& c, const std::vector<SweepPoint>* given) {
             return Sweep(m, in.y0, in.z0, in.p, o, c, given);
           },
           [&](GridControl<SweepPoint>* c) {
-            HandOffColumn(run, static_cast<long>(o.axes[0].values.size()),
-                          std::make_shared<SweepResult>(skeleton), c);
+            HandOffColumn(run, SweepRowLength(o), std::make_shared<SweepResult>(skeleton), c);
           });
       Logger().info("sweep {}: {} points, {} strides", job.name, r.points.size(), r.strides_simulated);
       if (run.ranks > 1) {

@@ -43,6 +43,16 @@ const char* ToString(SweepStart s) {
   return "unknown";
 }
 
+long SweepRowLength(const SweepOptions& options) {
+  if (options.axes.size() > 1) return static_cast<long>(options.axes[0].values.size());
+  const long n = options.Size();
+  // The least b with b * b >= n: about as many blocks as points per block.
+  long b = static_cast<long>(std::ceil(std::sqrt(static_cast<double>(n))));
+  while (b * b < n) ++b;
+  while (b > 1 && (b - 1) * (b - 1) >= n) --b;
+  return std::max(b, 1L);
+}
+
 long SweepOptions::Size() const {
   long n = axes.empty() ? 0 : 1;
   for (const SweepAxis& a : axes) n *= static_cast<long>(a.values.size());
@@ -116,12 +126,15 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
           "sweep: the guess, discrete state or parameters have the wrong size for model " + model.name());
   std::vector<int> index;
   for (const SweepAxis& a : options.axes) index.push_back(model.parameters().IndexOf(a.parameter));
-  const long n1 = static_cast<long>(options.axes[0].values.size());
-  const long n2 = options.axes.size() > 1 ? static_cast<long>(options.axes[1].values.size()) : 1;
-  const long n = n1 * n2;
+  // The chains' rows: a two-parameter sweep's rows, or a one-parameter sweep's blocks of n1
+  // consecutive values (the last row shorter), each a row of the same dependency graph.
+  const bool two = options.axes.size() > 1;
+  const long n = options.Size();
+  const long n1 = SweepRowLength(options);
+  const long n2 = (n + n1 - 1) / n1;
   auto values_at = [&](long k) {
-    std::vector<double> v{options.axes[0].values[static_cast<size_t>(k % n1)]};
-    if (options.axes.size() > 1) v.push_back(options.axes[1].values[static_cast<size_t>(k / n1)]);
+    std::vector<double> v{options.axes[0].values[static_cast<size_t>(two ? k % n1 : k)]};
+    if (two) v.push_back(options.axes[1].values[static_cast<size_t>(k / n1)]);
     return v;
   };
   auto params_at = [&](long k) {
@@ -131,8 +144,8 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
     return pk;
   };
   // Every grid value in the model's domain, before any work (each axis with the other's first).
-  for (long i = 0; i < n1; ++i) model.CheckParameters(params_at(i).data());
-  for (long j = 0; j < n2; ++j) model.CheckParameters(params_at(j * n1).data());
+  for (long i = 0; i < (two ? n1 : n); ++i) model.CheckParameters(params_at(i).data());
+  for (long j = 0; two && j < n2; ++j) model.CheckParameters(params_at(j * n1).data());
   const bool resuming = !control.done.empty();
   Require(!resuming || (static_cast<long>(control.done.size()) == n && given != nullptr &&
                         static_cast<long>(given->size()) == n),
@@ -200,10 +213,12 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
   auto is_mine = [&](long k) { return !control.mine || control.mine(k) || (k % n1 == 0 && !hand_off); };
 
   // The chains as a dependency graph, run as soon as each point's start is known: point (i, j)
-  // is ready once (i - 1, j) is done, column point (0, j) once (0, j - 1) is. A point's start is
-  // fixed by the graph alone (the last converged point before it in its chain), so the result is
-  // the same on any number of workers and in any order; only the waiting differs. Row j starts as
-  // soon as its column point is done, while the column goes on: the serial part is one point.
+  // (k = j * n1 + i) is ready once (i - 1, j) is done, column point (0, j) once (0, j - 1) is. A
+  // point's start is fixed by the graph alone (the last converged point before it in its chain),
+  // so the result is the same on any number of workers and in any order; only the waiting
+  // differs. Row j starts as soon as its column point is done, while the column goes on: the
+  // serial part is one point (one-parameter blocks: the column of about sqrt(n) block starts
+  // and the last block's fill, against n / workers).
   // Ready points are taken column first, then the row point with the most of its row left.
   std::vector<long> chain_prev(static_cast<size_t>(n2), -1);  // row j's last converged point
   long column_prev = -1;                                      // the column's
@@ -289,7 +304,7 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
       } else if (converged) {
         chain_prev[static_cast<size_t>(j)] = k;
       }
-      if (i + 1 < n1) ready.push(k + 1);
+      if (i + 1 < n1 && k + 1 < n) ready.push(k + 1);
       --remaining;
       wake.notify_all();
     }

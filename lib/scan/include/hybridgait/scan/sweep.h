@@ -3,15 +3,18 @@
 // model's named stride outputs (stride_time, speed, step_length, COT, ...) and the status.
 //
 // Order and warm starts (so that the result does not depend on the schedule or the thread count):
-// points are indexed k = j * n1 + i at (values1[i], values2[j]) (one parameter: n2 = 1). Column
-// i = 0 is one chain along the second parameter, each point from the previous converged point of
-// that column (the first from the given guess); every row j is a chain along the first parameter
-// from its column-0 point. A point starts from the nearest earlier converged point of its chain;
-// where that search does not converge it is tried once more from the given guess. Its `start`
-// says which start gave the result. The chains are fixed by the grid alone; the workers run each
+// points are indexed k = j * n1 + i at (values1[i], values2[j]). Column i = 0 is one chain along
+// the second parameter, each point from the previous converged point of that column (the first
+// from the given guess); every row j is a chain along the first parameter from its column-0
+// point. A one-parameter sweep of n values is cut into rows the same way: blocks of
+// n1 = SweepRowLength (the least n1 with n1 * n1 >= n) consecutive values, point k the value k,
+// the last block shorter; each block's first point starts from the previous block's first point
+// (the column chain) and the block is filled as a chain from its first point. A point starts from
+// the nearest earlier converged point of its chain; where that search does not converge it is
+// tried once more from the given guess. Its `start` says which start gave the result. The chains
+// are fixed by the grid alone (never by the thread count or the processes); the workers run each
 // point as soon as the point before it in its chain is done (row j as soon as its column point
-// is, while the column goes on), so only the first point runs alone. A one-parameter sweep is a
-// single chain and runs on one worker: splitting it would change the warm starts.
+// is, while the column goes on), so only the first point runs alone.
 #pragma once
 
 #include <complex>
@@ -79,6 +82,10 @@ struct SweepResult {
   std::vector<SweepPoint> points;  // k = j * n1 + i
   long strides_simulated = 0;      // of this run's searches (points given as done not counted)
 };
+
+// The length of the sweep's rows: a two-parameter sweep's first axis, or a one-parameter sweep's
+// block of about sqrt(n) values (1 for one value), fixed by the grid alone.
+long SweepRowLength(const SweepOptions& options);
 
 // The sweep from the guess (y_guess, z, p), the swept parameters written into p at every point.
 // Throws InvalidArgument / UnknownName on invalid options, names or parameter values (every grid
