@@ -15,7 +15,8 @@
 //   wall time two idle workers would take: "dag_2w" with the sweep's schedule (a point runs as soon
 //   as the point before it in its chain is done; column first, then the row point with the most
 //   of its row left), "column_first_2w" with the earlier one (the whole column, then the rows on
-//   two workers as they become free). Counters: 1-worker time / 2-worker time.
+//   two workers as they become free). Counters: 1-worker time / 2-worker time;
+// - BM_SweepSchedule1/<n>: the same for the one-parameter sweep of n values (16, 64) on its blocks.
 // Read the ratios (2 threads / 1, warm / cold): the machine is shared.
 #include <benchmark/benchmark.h>
 #include <time.h>
@@ -112,36 +113,48 @@ double TwoWorkerDag(const std::vector<double>& cost, long n1, long n2, Before be
   return std::max(free_at[0], free_at[1]);
 }
 
+// The CPU time of every point of the sweep `o` on one thread (the thread's clock between the
+// reports of consecutive points).
+std::vector<double> PointCpuCosts(const HybridModel& m, SweepOptions o) {
+  o.threads = 1;
+  std::vector<double> cost(static_cast<size_t>(o.Size()), 0);
+  GridControl<SweepPoint> control;
+  double last = ThreadCpuSeconds();
+  control.on_point = [&](long k, const SweepPoint&) {
+    const double now = ThreadCpuSeconds();
+    cost[static_cast<size_t>(k)] = now - last;
+    last = now;
+  };
+  Sweep(m, m.DefaultContinuousState(), m.DefaultDiscreteState(), m.DefaultParameters(), o, control);
+  return cost;
+}
+
+// The sweep's order of ready points on rows of n1: column first, then the row point with the
+// most of its row left.
+auto SweepOrder(long n1) {
+  return [n1](long a, long b) {
+    const long ia = a % n1, ib = b % n1;
+    if ((ia == 0) != (ib == 0)) return ia == 0;
+    return ia != ib ? ia < ib : a < b;
+  };
+}
+
 void BM_SweepSchedule(benchmark::State& state) {
   const auto m = BuiltinModels().Create("compass_gait");
   SweepOptions o;
   const long n = state.range(0);
   o.axes = {{"slope", LinearValues(0.04, 0.07, static_cast<int>(n))},
             {"mh", LinearValues(8.0, 14.0, static_cast<int>(n))}};
-  o.threads = 1;
   double one = 0, dag = 0, column_first = 0;
   for (auto _ : state) {
-    std::vector<double> cost(static_cast<size_t>(n * n), 0);
-    GridControl<SweepPoint> control;
-    double last = ThreadCpuSeconds();
-    control.on_point = [&](long k, const SweepPoint&) {
-      const double now = ThreadCpuSeconds();
-      cost[static_cast<size_t>(k)] = now - last;
-      last = now;
-    };
-    Sweep(*m, m->DefaultContinuousState(), m->DefaultDiscreteState(), m->DefaultParameters(), o,
-          control);
+    const std::vector<double> cost = PointCpuCosts(*m, o);
     double total = 0, column = 0;
     for (long k = 0; k < n * n; ++k) {
       total += cost[static_cast<size_t>(k)];
       if (k % n == 0) column += cost[static_cast<size_t>(k)];
     }
     one += total;
-    dag += TwoWorkerDag(cost, n, n, [n](long a, long b) {
-      const long ia = a % n, ib = b % n;
-      if ((ia == 0) != (ib == 0)) return ia == 0;
-      return ia != ib ? ia < ib : a < b;
-    });
+    dag += TwoWorkerDag(cost, n, n, SweepOrder(n));
     // The column, then whole rows handed out in order to whichever worker is free.
     double t[2] = {column, column};
     for (long j = 0; j < n; ++j) {
@@ -155,6 +168,25 @@ void BM_SweepSchedule(benchmark::State& state) {
   state.counters["column_first_2w"] = one / column_first;
 }
 BENCHMARK(BM_SweepSchedule)->ArgName("n")->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The one-parameter sweep of n values (a square: b x b blocks) the same way: "blocks_2w", 1-worker
+// time / the wall time of two idle workers on its blocks.
+void BM_SweepSchedule1(benchmark::State& state) {
+  const auto m = BuiltinModels().Create("compass_gait");
+  SweepOptions o;
+  const long n = state.range(0);
+  o.axes = {{"slope", LinearValues(0.04, 0.07, static_cast<int>(n))}};
+  const long b = SweepRowLength(o);
+  if (b * b != n) state.SkipWithError("n must be a square");
+  double one = 0, dag = 0;
+  for (auto _ : state) {
+    const std::vector<double> cost = PointCpuCosts(*m, o);
+    for (double c : cost) one += c;
+    dag += TwoWorkerDag(cost, b, b, SweepOrder(b));
+  }
+  state.counters["blocks_2w"] = one / dag;
+}
+BENCHMARK(BM_SweepSchedule1)->ArgName("n")->Arg(16)->Arg(64)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_Basin(benchmark::State& state) {
   const auto m = BuiltinModels().Create("passive_biped");
