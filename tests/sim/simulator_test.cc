@@ -287,6 +287,79 @@ TEST_P(AllMethods, NoHeapAllocationPerStrideAfterTheFirst) {
   EXPECT_TRUE(result.ok());
 }
 
+// Forwards to a model and counts the evaluations of its event functions at states where none of
+// its events is active.
+class CountInactiveGuards final : public HybridModel {
+ public:
+  explicit CountInactiveGuards(const HybridModel& base)
+      : HybridModel(base.name(), base.description(), base.continuous_states(),
+                    base.discrete_states(), base.parameters(), base.events(), base.section()),
+        base_(base) {}
+  void FlowMap(double t, const double* y, const double* z, const double* p,
+               double* f) const override {
+    base_.FlowMap(t, y, z, p, f);
+  }
+  void EventFunctions(double t, const double* y, const double* z, const double* p,
+                      double* g) const override {
+    bool any = false;
+    for (int e = 0; e < ne(); ++e) any = any || base_.EventActive(e, t, y, z, p);
+    if (!any) ++inactive_calls;
+    base_.EventFunctions(t, y, z, p, g);
+  }
+  bool EventActive(int e, double t, const double* y, const double* z,
+                   const double* p) const override {
+    return base_.EventActive(e, t, y, z, p);
+  }
+  bool JumpMap(int e, double t, const double* ym, const double* zm, const double* p, double* yp,
+               double* zp) const override {
+    return base_.JumpMap(e, t, ym, zm, p, yp, zp);
+  }
+  void CompleteSection(const double* in, const double* z, const double* p,
+                       double* out) const override {
+    base_.CompleteSection(in, z, p, out);
+  }
+  void FlowJacobian(double t, const double* y, const double* z, const double* p, double* f,
+                    double* j) const override {
+    base_.FlowJacobian(t, y, z, p, f, j);
+  }
+  void EventGradient(int e, double t, const double* y, const double* z, const double* p,
+                     double* g, double* dg) const override {
+    base_.EventGradient(e, t, y, z, p, g, dg);
+  }
+  bool JumpJacobian(int e, double t, const double* ym, const double* zm, const double* p,
+                    double* yp, double* zp, double* j) const override {
+    return base_.JumpJacobian(e, t, ym, zm, p, yp, zp, j);
+  }
+  void CompleteSectionJacobian(const double* in, const double* z, const double* p, double* out,
+                               double* j) const override {
+    base_.CompleteSectionJacobian(in, z, p, out, j);
+  }
+  mutable long inactive_calls = 0;
+
+ private:
+  const HybridModel& base_;
+};
+
+// While every event is inactive the integrator is shown constants: the event functions are not
+// evaluated (only the restart's own check at t = 0 sees the disarmed state), and the simulation is
+// the same as with the functions evaluated.
+TEST_P(AllMethods, EventFunctionsAreNotEvaluatedWhileEveryEventIsInactive) {
+  const Ramp ramp;  // inactive while x < 0, from x = -1; the event at x = 0.5, t = 1.5
+  const CountInactiveGuards counting(ramp);
+  Simulator sim(counting, Options()), plain(ramp, Options());
+  const Eigen::VectorXd y0 = Vec({-1.0}), p = Vec({0.5});
+  const SimulationResult r = sim.Simulate(y0, kNone, p, 1);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_NEAR(r.t_final, 1.5, 1e-6);
+  EXPECT_EQ(counting.inactive_calls, 1);
+  EXPECT_GT(r.counters.root_evals, 1);
+  const SimulationResult q = plain.Simulate(y0, kNone, p, 1);
+  EXPECT_EQ(r.t_final, q.t_final);
+  EXPECT_EQ(r.y_final, q.y_final);
+  EXPECT_EQ(r.counters.steps, q.counters.steps);
+  EXPECT_EQ(r.counters.root_evals, q.counters.root_evals);
+}
+
 TEST_P(AllMethods, RepeatedSimulationsAreIdentical) {
   const Ball ball;
   Simulator sim(ball, Options());

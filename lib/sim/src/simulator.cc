@@ -72,23 +72,36 @@ struct Simulator::Workspace {
   static int Roots(double t, const double* y_in, double* g, void* user) {
     auto* ws = static_cast<Workspace*>(user);
     const HybridModel& m = *ws->model;
-    m.EventFunctions(t, y_in, ws->z.data(), ws->p.data(), g);
+    // The raw event functions are evaluated only once an event needs them (one that is active, or
+    // held on its guard, whose raw value decides its release): while every event is inactive,
+    // every value shown is a constant (a walker's touchdown guard is disarmed for the first part
+    // of each stride).
+    bool have_raw = false;
     for (int i = 0; i < ws->ne; ++i) {
       const auto k = static_cast<size_t>(i);
-      if (ws->held[k] != 0) {
+      const bool active = m.EventActive(i, t, y_in, ws->z.data(), ws->p.data());
+      const bool holding = ws->held[k] != 0 && t < ws->release_time[k];
+      if (!active && !holding) {
+        g[i] = ws->PreSide(i);
+        continue;
+      }
+      if (!have_raw) {
+        m.EventFunctions(t, y_in, ws->z.data(), ws->p.data(), g);
+        for (int j = 0; j < i; ++j) g[j] = ws->PreSide(j);  // inactive and not held, as above
+        have_raw = true;
+      }
+      if (holding) {
         // Held on its guard since the restart: shown on the side it is moving to, until the first
         // evaluation that finds it off the guard band; from that time on it counts. Keyed on time,
         // not on the order of evaluations, so the integrator's root location stays consistent.
-        if (t < ws->release_time[k]) {
-          if (std::abs(g[i]) > ws->guard_tol) {
-            ws->release_time[k] = t;
-          } else {
-            g[i] = ws->held[k];
-            continue;
-          }
+        if (std::abs(g[i]) > ws->guard_tol) {
+          ws->release_time[k] = t;
+        } else {
+          g[i] = ws->held[k];
+          continue;
         }
       }
-      if (!m.EventActive(i, t, y_in, ws->z.data(), ws->p.data())) {
+      if (!active) {
         g[i] = ws->PreSide(i);
       } else if (ws->waiting[k] != 0) {
         g[i] = -g[i];
