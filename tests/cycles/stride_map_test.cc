@@ -1,10 +1,12 @@
 #include "hybridgait/poincare/stride_map.h"
 
 #include <cmath>
+#include <memory>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "alloc_counter.h"
 #include "hybridgait/core/errors.h"
 #include "builtin_models.h"
 #include "test_models.h"
@@ -37,6 +39,29 @@ TEST(StrideMap, RimlessWheelMatchesClosedFormReturnMap) {
     EXPECT_DOUBLE_EQ(r.stride_time, r.simulation.events[0].time);
   }
   EXPECT_EQ(map.strides_simulated(), 4);
+}
+
+// A search applies the map thousands of times: after the first application (which sizes the
+// result's buffers), applying it again into the same result allocates nothing, stride outputs
+// (step length, speed: a ratio) included.
+TEST(StrideMap, ApplyAllocatesNothingAfterTheFirst) {
+  if (!testing::AllocationCounter::Available()) GTEST_SKIP() << "sanitizer build";
+  const std::unique_ptr<HybridModel> model = BuiltinModels().Create("passive_biped");
+  StrideMapOptions o;
+  o.simulator.method = IntegratorMethod::kDopri5;
+  StrideMap map(*model, o);
+  const Eigen::VectorXd y = model->DefaultContinuousState(), z = model->DefaultDiscreteState(),
+                        p = model->DefaultParameters();
+  StrideResult r;
+  map.Apply(y, z, p, &r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const Eigen::VectorXd outputs = r.outputs;
+  ASSERT_EQ(outputs.size(), model->num_outputs());
+  testing::AllocationCounter counter;
+  for (int i = 0; i < 5; ++i) map.Apply(y, z, p, &r);
+  EXPECT_EQ(counter.count(), 0);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.outputs, outputs);
 }
 
 TEST(StrideMap, FailedStrideIsAStatusNotAnException) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/option_schema.h"
@@ -139,8 +140,8 @@ void StrideMap::Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,
   model_.CompleteSection(y0.data(), z0.data(), p.data(), out->y_start.data());
   out->z_start = z0;
   out->p = p;
-  out->outputs.resize(0);
   if (!out->y_start.allFinite()) {
+    out->outputs.resize(0);
     // CompleteSection of a wild guess can leave the domain (e.g. a square root of a negative).
     out->status = SimulationStatus::kNonFiniteState;
     out->message = "completing the section of model " + model_.name() +
@@ -158,20 +159,34 @@ void StrideMap::Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,
   out->y_end = sim.y_final;
   out->z_end = sim.z_final;
   out->stride_time = sim.t_final;
-  if (!sim.ok()) return;
+  if (!sim.ok()) {
+    out->outputs.resize(0);
+    return;
+  }
+  // Into the outputs of the last application (same size: no allocation).
   ComputeOutputs(model_, out->y_start, z0, p, sim, &out->outputs);
 }
 
 namespace {
+
+// Index of the output named `name` (HybridModel::OutputIndex without building the list of names
+// for its error message: this runs for every stride; the model's constructor checked the names).
+int OutputIndexOf(const HybridModel& model, const std::string& name) {
+  const std::vector<OutputSpec>& specs = model.outputs();
+  for (size_t i = 0; i < specs.size(); ++i) {
+    if (specs[i].name == name) return static_cast<int>(i);
+  }
+  return model.OutputIndex(name);  // throws UnknownName
+}
 
 void FillRatios(const HybridModel& model, Eigen::VectorXd* outputs) {
   const std::vector<OutputSpec>& specs = model.outputs();
   for (int i = 0; i < outputs->size(); ++i) {
     const OutputSpec& o = specs[static_cast<size_t>(i)];
     if (o.combine != OutputSpec::Combine::kRatio) continue;
-    const double den = (*outputs)[model.OutputIndex(o.denominator)];
+    const double den = (*outputs)[OutputIndexOf(model, o.denominator)];
     const bool defined = o.positive_denominator ? den > 0 : den != 0;
-    (*outputs)[i] = defined ? (*outputs)[model.OutputIndex(o.numerator)] / den
+    (*outputs)[i] = defined ? (*outputs)[OutputIndexOf(model, o.numerator)] / den
                             : std::numeric_limits<double>::quiet_NaN();
   }
 }
@@ -194,7 +209,9 @@ void StrideMap::ComputeOutputs(const HybridModel& model,
   const std::vector<OutputSpec>& specs = model.outputs();
   const int n = model.num_outputs();
   outputs->setZero(n);
-  Eigen::VectorXd one(n);
+  // One stride's outputs: a buffer per thread, sized once (this runs for every stride of a search).
+  static thread_local Eigen::VectorXd one;
+  one.resize(n);
   // Each stride runs from the state after the previous stride-ending event (or the start) to the
   // state after its own.
   const double* ys = y_start.data();
