@@ -32,12 +32,28 @@ target_include_directories(hybridgait_generate_dynamics PRIVATE ${CMAKE_CURRENT_
                            ${PROJECT_SOURCE_DIR}/lib/multibody/codegen/include)
 target_link_libraries(hybridgait_generate_dynamics PRIVATE hybridgait::multibody)
 hybridgait_sanitize_at_o0(hybridgait_generate_dynamics)
+# generated_dynamics.cc (the Jet path of every mechanism) is compiled as a source; each
+# mechanism's double path, generated_<stem>.inc, is included by the model's *_jacobians.cc (the
+# translation unit of its flow and guards), so that it inlines into them.
+set(hybridgait_generated_double)
+foreach(stem passive_biped_stance actuated_biped_stance bounding_quadruped compass_gait_stance)
+  list(APPEND hybridgait_generated_double ${CMAKE_CURRENT_BINARY_DIR}/generated_${stem}.inc)
+endforeach()
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated_dynamics.cc
-  COMMAND hybridgait_generate_dynamics ${CMAKE_CURRENT_BINARY_DIR}/generated_dynamics.cc
+                          ${hybridgait_generated_double}
+  COMMAND hybridgait_generate_dynamics ${CMAKE_CURRENT_BINARY_DIR}
   DEPENDS hybridgait_generate_dynamics
   COMMENT "Generating the multibody mechanisms' dynamics"
   VERBATIM)
-target_sources(hybridgait_models PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated_dynamics.cc)
+target_sources(hybridgait_models PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated_dynamics.cc
+                                         ${hybridgait_generated_double})
+target_include_directories(hybridgait_models PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+# Position-independent code lets the compiler inline a function with external linkage (the
+# generated double path, defined in the *_jacobians.cc that includes it) only if it may assume that
+# no other definition interposes it at run time, which holds for this library.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(hybridgait_models PRIVATE -fno-semantic-interposition)
+endif()
 set_target_properties(hybridgait_models PROPERTIES EXPORT_NAME models OUTPUT_NAME hybridgait_models)
 target_compile_features(hybridgait_models PUBLIC cxx_std_17)
 target_include_directories(hybridgait_models PUBLIC

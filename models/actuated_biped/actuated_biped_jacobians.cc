@@ -2,6 +2,9 @@
 // this instantiation costs most of the model's compile time, and every other file that includes
 // actuated_biped.h skips it (the header declares it extern).
 #include "actuated_biped/actuated_biped.h"
+// The double path of the mechanism's generated dynamics (models/codegen/generate_dynamics.cc): in
+// this translation unit, which compiles the model's flow and guards, so that it inlines into them.
+#include "generated_actuated_biped_stance.inc"
 
 namespace hybridgait {
 

@@ -274,8 +274,10 @@ class BoundingQuadruped final : public ModelImpl<BoundingQuadruped, 16, 9> {
       f.q[i] = y[kQ[i]];
       f.dq[i] = y[kDQ[i]];
     }
-    g[kFrontTouchdown] = -body_.ContactHeight(f.q.data(), p, kFront);
-    g[kBackTouchdown] = -body_.ContactHeight(f.q.data(), p, kBack);
+    T height[2];
+    body_.ContactHeights(f.q.data(), p, height);
+    g[kFrontTouchdown] = -height[kFront];
+    g[kBackTouchdown] = -height[kBack];
     g[kFrontLiftoff] = g[kBackLiftoff] = T(-1.0);
     g[kStrideEnd] = y[kTime] - 1.0 / excitation_.Frequency(p);
     MotorStates(y[kTime], p, f.u.data());

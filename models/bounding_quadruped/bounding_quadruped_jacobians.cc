@@ -2,6 +2,9 @@
 // this instantiation costs most of the model's compile time, and every other file that includes
 // bounding_quadruped.h skips it (the header declares it extern).
 #include "bounding_quadruped/bounding_quadruped.h"
+// The double path of the mechanism's generated dynamics (models/codegen/generate_dynamics.cc): in
+// this translation unit, which compiles the model's flow and guards, so that it inlines into them.
+#include "generated_bounding_quadruped.inc"
 
 namespace hybridgait {
 

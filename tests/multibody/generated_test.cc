@@ -202,5 +202,42 @@ TEST(GeneratedDynamics, CompassGaitStanceEqualsTheGenericEvaluation) {
   ExpectGeneratedEqualsGeneric(stance, 200, params, state);
 }
 
+// The generated contact heights (the guards' hot path, Multibody::ContactHeight for double)
+// against ContactPosition's plain evaluation of the mechanism's Contacts, bit for bit, at 100
+// random coordinates around q0 and the model's default parameters.
+template <class MB>
+void ExpectGeneratedHeightsEqualPlain(const MB& mb, const Eigen::VectorXd& p, const double* q0) {
+  static_assert(MB::kGenerated, "the mechanism must have generated dynamics");
+  constexpr int kNq = MB::kNq, kNc = MB::kNc;
+  std::mt19937 rng(20261223);
+  std::uniform_real_distribution<double> a(-1, 1);
+  for (int k = 0; k < 100; ++k) {
+    double q[kNq], all[kNc];
+    for (int i = 0; i < kNq; ++i) q[i] = q0[i] + a(rng);
+    mb.ContactHeights(q, p.data(), all);
+    for (int c = 0; c < kNc; ++c) {
+      const double plain = mb.ContactPosition(q, p.data(), c)[1];
+      EXPECT_EQ(mb.ContactHeight(q, p.data(), c), plain) << "draw " << k << " contact " << c;
+      EXPECT_EQ(all[c], plain) << "draw " << k << " contact " << c;
+    }
+  }
+}
+
+TEST(GeneratedDynamics, ContactHeightsEqualThePlainEvaluation) {
+  const double zero[2] = {0, 0};
+  ExpectGeneratedHeightsEqualPlain(multibody::Multibody<passive_biped::StanceMechanism>(),
+                                   MakePassiveBiped()->DefaultParameters(), zero);
+  ExpectGeneratedHeightsEqualPlain(multibody::Multibody<actuated_biped::StanceMechanism>(),
+                                   MakeActuatedBiped()->DefaultParameters(), zero);
+  ExpectGeneratedHeightsEqualPlain(multibody::Multibody<compass_gait::StanceMechanism>(),
+                                   MakeCompassGait()->DefaultParameters(), zero);
+  const std::unique_ptr<HybridModel> quadruped = MakeBoundingQuadruped();
+  const Eigen::VectorXd y = quadruped->DefaultContinuousState();
+  double q0[7];
+  for (int i = 0; i < 7; ++i) q0[i] = y[bounding_quadruped::kQ[static_cast<size_t>(i)]];
+  ExpectGeneratedHeightsEqualPlain(multibody::Multibody<bounding_quadruped::Mechanism>(),
+                                   quadruped->DefaultParameters(), q0);
+}
+
 }  // namespace
 }  // namespace hybridgait

@@ -28,6 +28,13 @@
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/model.h"
 
+// Inline every call in the function whose callee's code is visible (GCC and clang).
+#if defined(__GNUC__)
+#define HYBRIDGAIT_FLATTEN __attribute__((flatten))
+#else
+#define HYBRIDGAIT_FLATTEN
+#endif
+
 namespace hybridgait {
 
 template <typename Derived, int NY, int NE>
@@ -37,12 +44,16 @@ class ModelImpl : public HybridModel {
   static constexpr int kNumEvents = NE;
   using Jet = ceres::Jet<double, NY>;
 
-  void FlowMap(double t, const double* y, const double* z, const double* p,
-               double* dydt) const final {
+  // The simulator's hot path, each flattened: everything the model's Flow and Guards call whose
+  // code the compiler sees is inlined into one function (for the multibody models, the dynamics
+  // generated from their kinematics, which their translation unit compiles in: no call per
+  // right-hand side or guard evaluation but libm's).
+  HYBRIDGAIT_FLATTEN void FlowMap(double t, const double* y, const double* z, const double* p,
+                                  double* dydt) const final {
     derived().template Flow<double>(t, y, z, p, dydt);
   }
-  void EventFunctions(double t, const double* y, const double* z, const double* p,
-                      double* g) const final {
+  HYBRIDGAIT_FLATTEN void EventFunctions(double t, const double* y, const double* z,
+                                         const double* p, double* g) const final {
     derived().template Guards<double>(t, y, z, p, g);
   }
   bool EventActive(int event, double t, const double* y, const double* z,

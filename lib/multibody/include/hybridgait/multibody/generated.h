@@ -6,17 +6,21 @@
 //
 //   HYBRIDGAIT_MULTIBODY_GENERATED(hybridgait::passive_biped::StanceMechanism);  // at global scope
 //
-// and by listing the mechanism in the build's generator (models/codegen/generate_dynamics.cc): at
-// build time that program traces the mechanism's templated kinematics and the layer's assembly of
-// M(q), h(q, dq) and the contact kinematics with a symbolic scalar (lib/multibody/codegen/trace.h)
-// and writes the two functions declared here as straight-line C++ into the build directory, with
-// common subexpressions shared and structural zeros dropped. Parameters, gravity, masses and
+// and by listing the mechanism in the build's generator (models/codegen/generate_dynamics.cc), with
+// the line that includes the mechanism's generated double path in the model's translation unit of
+// its flow (`#include "generated_<stem>.inc"` in its *_jacobians.cc, where the model's ModelImpl
+// is instantiated: the generated code then inlines into the flow and guards). At build time that
+// program traces the mechanism's templated kinematics and the layer's assembly of M(q), h(q, dq)
+// and the contact kinematics with a symbolic scalar (lib/multibody/codegen/trace.h) and writes the
+// functions declared here as straight-line C++ into the build directory, with common
+// subexpressions shared and structural zeros dropped. Parameters, gravity, masses and
 // inertias are arguments of the generated code, not constants: the layer computes gravity, masses
 // and inertias with the mechanism's Gravity and Inertias (once per parameter vector). Nothing else
 // changes for the author: the kinematics are the same templates. The ceres::Jet path of Dynamics
 // (exact Jacobians of the flows) runs generated code too: the same values with their partial
 // derivatives with respect to q and dq (forward mode on the traced graph,
 // lib/multibody/codegen/derivatives.h), combined with the Jets' derivative parts by the chain rule.
+// The contact heights of the guards (Multibody::ContactHeight for double) are generated as well.
 // Every other path (impacts, energies, first-order and Coriolis passes) evaluates the kinematics
 // generically.
 #pragma once
@@ -37,7 +41,8 @@ struct GeneratedDynamics {
 // every contact's position (2 NC), Jacobian (NC blocks of 2 x NQ, column-major) and dJ/dt dq (2 NC).
 // The *Derivatives variants write the same and the partial derivatives of each output array X of
 // n entries, column-major: dX (n x NQ, d/dq) for M, position and jacobian, which depend on q only,
-// and dX (n x 2 NQ: d/dq, then d/ddq) for h and bias.
+// and dX (n x 2 NQ: d/dq, then d/ddq) for h and bias. ContactHeights writes the height above the
+// ground (y of the contact point) of every contact (NC) from q alone, for the models' guards.
 #define HYBRIDGAIT_MULTIBODY_GENERATED(MECHANISM)                                                \
   template <>                                                                                    \
   struct hybridgait::multibody::GeneratedDynamics<MECHANISM> {                                   \
@@ -57,4 +62,5 @@ struct GeneratedDynamics {
         const double* inertia, const double* gravity, double* M, double* h, double* position,    \
         double* jacobian, double* bias, double* dM, double* dh, double* dposition,               \
         double* djacobian, double* dbias);                                                       \
+    static void ContactHeights(const double* q, const double* p, double* height);                \
   }

@@ -371,10 +371,29 @@ class Multibody {
     k_.Contacts(q, p, cp.data());
     return Vec2<T>(cp[c].centre[0], cp[c].centre[1] - T(cp[c].radius));
   }
-  // Height of contact c above the ground (y of its contact point).
+  // Height of contact c above the ground (y of its contact point). For double with generated code
+  // for K (generated.h), the generated heights: the same operations as ContactPosition's plain
+  // evaluation, without the x coordinates (the guards of walkers call this at every step).
   template <typename T>
   T ContactHeight(const T* q, const double* p, int c) const {
-    return ContactPosition(q, p, c)[1];
+    if constexpr (kGenerated && kNc > 0 && std::is_same_v<T, double>) {
+      double height[kNc > 0 ? kNc : 1];
+      GeneratedHeights(q, p, height);
+      return height[c];
+    } else {
+      return ContactPosition(q, p, c)[1];
+    }
+  }
+  // The heights of all contacts (kNc values), as ContactHeight computes them one by one.
+  template <typename T>
+  void ContactHeights(const T* q, const double* p, T* height) const {
+    if constexpr (kGenerated && kNc > 0 && std::is_same_v<T, double>) {
+      GeneratedHeights(q, p, height);
+    } else if constexpr (kNc > 0) {
+      std::array<ContactPoint<T>, kNc> cp;
+      k_.Contacts(q, p, cp.data());
+      for (int c = 0; c < kNc; ++c) height[c] = cp[c].centre[1] - T(cp[c].radius);
+    }
   }
 
   // ---- Perfectly inelastic impact (seed paper eq. 1.8) ----
@@ -535,6 +554,20 @@ class Multibody {
   static bool Same(const double* a, const double* b, int n) {
     return std::memcmp(a, b, sizeof(double) * static_cast<size_t>(n)) == 0;
   }
+  // Same for a size known at compile time: every word compared, without early exits, so that the
+  // comparison compiles to a few vector instructions (the flows check the parameter key on every
+  // call).
+  template <int N>
+  static bool SameBits(const double* a, const double* b) {
+    std::uint64_t diff = 0;
+    for (int i = 0; i < N; ++i) {
+      std::uint64_t x, y;
+      std::memcpy(&x, a + i, sizeof x);
+      std::memcpy(&y, b + i, sizeof y);
+      diff |= x ^ y;
+    }
+    return diff == 0;
+  }
 
   void ComputeParameterTerms(const double* p, ParameterTerms* out) const {
     std::array<BodyInertia, kNb> inertia;
@@ -551,7 +584,7 @@ class Multibody {
   const ParameterTerms& GetParameterTerms(const double* p, ParameterTerms* scratch) const {
     if constexpr (kCaching) {
       ParameterCache& cache = LastParameters();
-      if (!cache.valid || !Same(cache.p, p, kNp)) {
+      if (!cache.valid || !SameBits<kNp>(cache.p, p)) {
         ComputeParameterTerms(p, &cache.terms);
         std::copy(p, p + kNp, cache.p);
         cache.valid = true;
@@ -571,10 +604,17 @@ class Multibody {
     return in;
   }
 
+  // The generated contact heights (generated.h).
+  static void GeneratedHeights(const double* q, const double* p, double* height) {
+    GeneratedDynamics<K>::ContactHeights(q, p, height);
+  }
+
   // The hot path of the flows (T = double). With generated code for K (generated.h): that code,
-  // then the generalized forces. Otherwise Dynamics' kinematics, M and h compiled as one function,
-  // the mechanism's kinematics and the Taylor2 arithmetic inlined into it (calls to the author's
-  // templates and the returned Taylor2 values otherwise go through memory).
+  // then the generalized forces (in the model's translation unit of its flow, where the generated
+  // code is compiled in, ModelImpl's flattened FlowMap inlines it). Otherwise Dynamics'
+  // kinematics, M and h compiled as one function, the mechanism's kinematics and the Taylor2
+  // arithmetic inlined into it (calls to the author's templates and the returned Taylor2 values
+  // otherwise go through memory).
   void DynamicsDouble(const double* q, const double* dq, const double* p, MatrixQ<double>* M,
                       VectorQ<double>* h, ContactKinematics<double>* contacts,
                       const double* u) const {

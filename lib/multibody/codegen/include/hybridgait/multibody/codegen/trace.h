@@ -441,6 +441,30 @@ void GenerateDynamics(const std::string& name, std::ostream& out, std::ostream& 
     log << name << (with_contacts ? " with contacts" : "") << ": " << e.operations()
         << " operations (graph of " << Graph::Current().size() << " nodes)\n";
   }
+
+  // ContactHeights: the y coordinate of every contact point, centre - radius, from the
+  // mechanism's Contacts as Multibody::ContactPosition evaluates them (the value parts of Taylor2
+  // are the plain evaluation's operations; the derivative parts are dead and not written).
+  Graph::Current().Clear();
+  Emitter e;
+  if constexpr (kNc > 0) {
+    std::array<S, kNq> qs;
+    for (int i = 0; i < kNq; ++i) {
+      qs[static_cast<size_t>(i)] = S::Coordinate(Sym::Input(Array::kQ, i), Sym(0.0), i);
+    }
+    std::array<ContactPoint<S>, kNc> cp;
+    k.Contacts(qs.data(), p, cp.data());
+    for (int c = 0; c < kNc; ++c) {
+      const size_t u = static_cast<size_t>(c);
+      e.Output("height[" + std::to_string(c) + "]", cp[u].centre[1].a - Sym(cp[u].radius));
+    }
+  }
+  out << "void GeneratedDynamics<" << name
+      << ">::ContactHeights(const double* q, const double* p, double* height) {\n"
+      << "  (void)q; (void)p; (void)height;\n";
+  e.Write(out);
+  out << "}\n\n";
+  log << name << " contact heights: " << e.operations() << " operations\n";
 }
 
 }  // namespace hybridgait::multibody::codegen
