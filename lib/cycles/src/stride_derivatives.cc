@@ -104,6 +104,38 @@ int VariationalRhs(double t, const double* u, double* du, void* user) {
   return 0;
 }
 
+// VariationalRhs for exactly N states and N sensitivities (no parameter columns), with fixed-size
+// matrices: the state counts of the built-in models, for which the Dormand-Prince integrator has
+// fixed-size variants too (the product J S and the finiteness test unroll).
+template <int N>
+int VariationalRhsFixed(double t, const double* u, double* du, void* user) {
+  auto* ws = static_cast<Ws*>(user);
+  double jac[N * N];
+  ws->model->FlowJacobian(t, u, ws->z, ws->p, du, jac);
+  double sum = 0;  // x - x is 0 for finite x, NaN otherwise
+  for (int i = 0; i < N; ++i) sum += du[i] - du[i];
+  if (sum != 0) return 1;  // recoverable: a smaller step
+  const Eigen::Map<const Eigen::Matrix<double, N, N>> J(jac), S(u + N);
+  Eigen::Map<Eigen::Matrix<double, N, N>> sd(du + N);
+  sd.noalias() = J * S;
+  return 0;
+}
+
+using RhsFunction = int (*)(double t, const double* y, double* dydt, void* user);
+
+RhsFunction VariationalRhsFor(int ny, int ns) {
+  if (ns == ny) {
+    switch (ny) {
+      case 2: return VariationalRhsFixed<2>;
+      case 4: return VariationalRhsFixed<4>;
+      case 6: return VariationalRhsFixed<6>;
+      case 16: return VariationalRhsFixed<16>;
+      default: break;
+    }
+  }
+  return VariationalRhs;
+}
+
 void ErrHandler(int code, const char* module, const char* function, char* msg, void* user) {
   auto* ws = static_cast<Ws*>(user);
   // Keep the reason; the library never prints (errors are reported in the result).
@@ -169,7 +201,7 @@ StrideSensitivity::StrideSensitivity(const HybridModel& model, const SimulatorOp
   if (options_.method == IntegratorMethod::kDopri5) {
     Integrator::Problem problem;
     problem.ny = ny * (1 + ns);
-    problem.rhs = VariationalRhs;
+    problem.rhs = VariationalRhsFor(ny, ns);
     problem.user = static_cast<CallbackData*>(&w);
     w.explicit_integrator = MakeDopri5Integrator(problem, options_);
     w.u.assign(static_cast<size_t>(problem.ny), 0.0);

@@ -398,12 +398,14 @@ class Dopri5Integrator final : public Integrator {
 
 std::unique_ptr<Integrator> MakeDopri5Integrator(const Integrator::Problem& problem,
                                                  const SimulatorOptions& options, bool any_size) {
-  // Fixed-size variants for the state counts of the built-in models.
+  // Fixed-size variants for the state counts of the built-in models (and 20: a 4-state model's
+  // state with its 4 x 4 sensitivities, the exact stride derivatives' system).
   switch (any_size ? 0 : problem.ny) {
     case 2: return std::make_unique<Dopri5Integrator<2>>(problem, options);
     case 4: return std::make_unique<Dopri5Integrator<4>>(problem, options);
     case 6: return std::make_unique<Dopri5Integrator<6>>(problem, options);
     case 16: return std::make_unique<Dopri5Integrator<16>>(problem, options);
+    case 20: return std::make_unique<Dopri5Integrator<20>>(problem, options);  // [y; S], 4 states
     default: return std::make_unique<Dopri5Integrator<0>>(problem, options);
   }
 }

@@ -63,7 +63,8 @@ std::unique_ptr<Integrator> MakeCvodeIntegrator(const Integrator::Problem& probl
 
 // Explicit Dormand-Prince 5(4) with its continuous extension; rootfinding by the Illinois method on
 // the dense output. No Jacobian needed; for non-stiff models with cheap right-hand sides. For the
-// state counts of the built-in models (2, 4, 6, 16) a variant compiled for that size is used (the
+// state counts of the built-in models (2, 4, 6, 16; and 20, a 4-state model with its 4 x 4
+// sensitivities) a variant compiled for that size is used (the
 // same arithmetic in the same order, so the same results bit for bit); any_size = true always
 // takes the general one (for checks of the fixed-size variants).
 std::unique_ptr<Integrator> MakeDopri5Integrator(const Integrator::Problem& problem,
