@@ -23,13 +23,18 @@ bool StrideMapOptions::IsValid(std::string* why) const {
 
 namespace {
 
+// The messages are built only on failure: this runs three times for every application of the map.
 void CheckSize(const Eigen::Ref<const Eigen::VectorXd>& v, int n, const char* what,
                const HybridModel& model) {
-  Require(v.size() == n, std::string(what) + " has " + std::to_string(v.size()) +
-                             " entries but model " + model.name() + " has " + std::to_string(n) +
-                             "; give one value per entry of its layout");
-  Require(v.allFinite(), std::string(what) + " for model " + model.name() +
-                             " is not finite; give finite values");
+  if (v.size() != n) {
+    throw InvalidArgument(std::string(what) + " has " + std::to_string(v.size()) +
+                          " entries but model " + model.name() + " has " + std::to_string(n) +
+                          "; give one value per entry of its layout");
+  }
+  if (!v.allFinite()) {
+    throw InvalidArgument(std::string(what) + " for model " + model.name() +
+                          " is not finite; give finite values");
+  }
 }
 
 }  // namespace
