@@ -96,47 +96,15 @@ inline std::vector<int> ForwardDerivatives(int n, Array array, int index) {
 // `name`. Writes a one-line summary per function to `log`.
 template <class K>
 void GenerateJetDynamics(const std::string& name, std::ostream& out, std::ostream& log) {
-  using MB = Multibody<K>;
-  constexpr int kNq = K::kNq, kNb = K::kNb, kNc = K::kNc;
-  using S = Taylor2<Sym, kNq>;
-  TracedMechanism() = name;
-  const K k{};
-  std::vector<double> markers(static_cast<size_t>(K::kNumParameters));
-  for (int i = 0; i < K::kNumParameters; ++i) markers[static_cast<size_t>(i)] = ParameterMarker(i);
-  const double* p = markers.data();
+  constexpr int kNq = K::kNq, kNc = K::kNc;
 
   for (const bool with_contacts : {false, true}) {
     if (with_contacts && kNc == 0) break;
-    Graph::Current().Clear();
     // The trace, as GenerateDynamics' (trace.h).
-    std::array<S, kNq> qs;
-    for (int i = 0; i < kNq; ++i) {
-      qs[static_cast<size_t>(i)] =
-          S::Coordinate(Sym::Input(Array::kQ, i), Sym::Input(Array::kDq, i), i);
-    }
-    std::array<Pose<S>, kNb> poses;
-    std::array<ContactPoint<S>, (kNc > 0 ? kNc : 1)> cp;
-    if constexpr (HasKinematics<K, S>::value && kNc > 0) {
-      k.Kinematics(qs.data(), p, poses.data(), with_contacts ? cp.data() : nullptr);
-    } else {
-      k.Bodies(qs.data(), p, poses.data());
-      if constexpr (kNc > 0) {
-        if (with_contacts) k.Contacts(qs.data(), p, cp.data());
-      }
-    }
-    std::array<BodyInertia, kNb> traced;
-    k.Inertias(p, traced.data());
-    std::array<Sym, kNb> mass, inertia;
-    for (int b = 0; b < kNb; ++b) {
-      const size_t u = static_cast<size_t>(b);
-      mass[u] = traced[u].mass == 0 ? Sym(0.0) : Sym::Input(Array::kMass, b);
-      inertia[u] = traced[u].inertia == 0 ? Sym(0.0) : Sym::Input(Array::kInertia, b);
-    }
-    const Sym gravity[2] = {Sym::Input(Array::kGravity, 0), Sym::Input(Array::kGravity, 1)};
-    typename MB::template MatrixQ<Sym> M;
-    typename MB::template VectorQ<Sym> h;
-    MB::template AssembleMassAndBias<Sym, Sym>(poses.data(), mass.data(), inertia.data(), gravity,
-                                               &M, &h);
+    MechanismTrace<K> trace;
+    TraceMechanism<K>(name, with_contacts, &trace);
+    const auto& M = trace.M;
+    const auto& h = trace.h;
     // The value outputs (array name, Sym, whether it depends on dq).
     struct Out {
       std::string array;
@@ -151,12 +119,7 @@ void GenerateJetDynamics(const std::string& name, std::ostream& out, std::ostrea
     for (int r = 0; r < kNq; ++r) outs.push_back({"h", r, h[r].id, true});
     if constexpr (kNc > 0) {
       if (with_contacts) {
-        std::array<Sym, kNc> radius;
-        for (int c = 0; c < kNc; ++c) {
-          radius[static_cast<size_t>(c)] = Sym(cp[static_cast<size_t>(c)].radius);
-        }
-        typename MB::template ContactKinematics<Sym> ck;
-        MB::template AssembleContacts<Sym, Sym>(cp.data(), radius.data(), &ck);
+        const auto& ck = trace.contacts;
         for (int c = 0; c < kNc; ++c) {
           const size_t u = static_cast<size_t>(c);
           for (int i = 0; i < 2; ++i) {

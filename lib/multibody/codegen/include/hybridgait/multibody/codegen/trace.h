@@ -357,11 +357,20 @@ class Emitter {
   int operations_ = 0;
 };
 
-// The definitions of GeneratedDynamics<K>::Evaluate and EvaluateWithContacts for mechanism K,
-// whose C++ name (as written in the generated file's namespace hybridgait::multibody) is `name`.
-// Writes a one-line summary (operations per function) to `log`.
+// One trace of mechanism K, into the cleared graph: the mechanism's own kinematics evaluated with
+// Taylor2<Sym, NQ> seeded with symbolic q and dq (and with the parameter markers), and the layer's
+// own assembly of M and h (Multibody<K>::AssembleMassAndBias) and, with_contacts, of the contact
+// kinematics (AssembleContacts). Masses and inertias are runtime inputs, except the literal zeros
+// of the mechanism's Inertias; gravity is an input. The trace of both generators: the double
+// path's (GenerateDynamics, below) and the Jet path's (derivatives.h).
 template <class K>
-void GenerateDynamics(const std::string& name, std::ostream& out, std::ostream& log) {
+struct MechanismTrace {
+  typename Multibody<K>::template MatrixQ<Sym> M;
+  typename Multibody<K>::template VectorQ<Sym> h;
+  typename Multibody<K>::template ContactKinematics<Sym> contacts;  // with_contacts only
+};
+template <class K>
+void TraceMechanism(const std::string& name, bool with_contacts, MechanismTrace<K>* trace) {
   using MB = Multibody<K>;
   constexpr int kNq = K::kNq, kNb = K::kNb, kNc = K::kNc;
   static_assert(K::kNumParameters > 0,
@@ -372,39 +381,58 @@ void GenerateDynamics(const std::string& name, std::ostream& out, std::ostream& 
   std::vector<double> markers(static_cast<size_t>(K::kNumParameters));
   for (int i = 0; i < K::kNumParameters; ++i) markers[static_cast<size_t>(i)] = ParameterMarker(i);
   const double* p = markers.data();
+  Graph::Current().Clear();
+  std::array<S, kNq> qs;
+  for (int i = 0; i < kNq; ++i) {
+    qs[static_cast<size_t>(i)] =
+        S::Coordinate(Sym::Input(Array::kQ, i), Sym::Input(Array::kDq, i), i);
+  }
+  std::array<Pose<S>, kNb> poses;
+  std::array<ContactPoint<S>, (kNc > 0 ? kNc : 1)> cp;
+  if constexpr (HasKinematics<K, S>::value && kNc > 0) {
+    k.Kinematics(qs.data(), p, poses.data(), with_contacts ? cp.data() : nullptr);
+  } else {
+    k.Bodies(qs.data(), p, poses.data());
+    if constexpr (kNc > 0) {
+      if (with_contacts) k.Contacts(qs.data(), p, cp.data());
+    }
+  }
+  std::array<BodyInertia, kNb> traced;
+  k.Inertias(p, traced.data());
+  std::array<Sym, kNb> mass, inertia;
+  for (int b = 0; b < kNb; ++b) {
+    const size_t u = static_cast<size_t>(b);
+    mass[u] = traced[u].mass == 0 ? Sym(0.0) : Sym::Input(Array::kMass, b);
+    inertia[u] = traced[u].inertia == 0 ? Sym(0.0) : Sym::Input(Array::kInertia, b);
+  }
+  const Sym gravity[2] = {Sym::Input(Array::kGravity, 0), Sym::Input(Array::kGravity, 1)};
+  MB::template AssembleMassAndBias<Sym, Sym>(poses.data(), mass.data(), inertia.data(), gravity,
+                                             &trace->M, &trace->h);
+  if constexpr (kNc > 0) {
+    if (with_contacts) {
+      std::array<Sym, kNc> radius;
+      for (int c = 0; c < kNc; ++c) {
+        radius[static_cast<size_t>(c)] = Sym(cp[static_cast<size_t>(c)].radius);
+      }
+      MB::template AssembleContacts<Sym, Sym>(cp.data(), radius.data(), &trace->contacts);
+    }
+  }
+}
+
+// The definitions of GeneratedDynamics<K>::Evaluate, EvaluateWithContacts and ContactHeights for
+// mechanism K, whose C++ name (as written in the generated file's namespace hybridgait::multibody)
+// is `name`. Writes a one-line summary (operations per function) to `log`.
+template <class K>
+void GenerateDynamics(const std::string& name, std::ostream& out, std::ostream& log) {
+  constexpr int kNq = K::kNq, kNc = K::kNc;
+  using S = Taylor2<Sym, kNq>;
 
   for (const bool with_contacts : {false, true}) {
     if (with_contacts && kNc == 0) break;
-    Graph::Current().Clear();
-    std::array<S, kNq> qs;
-    for (int i = 0; i < kNq; ++i) {
-      qs[static_cast<size_t>(i)] =
-          S::Coordinate(Sym::Input(Array::kQ, i), Sym::Input(Array::kDq, i), i);
-    }
-    std::array<Pose<S>, kNb> poses;
-    std::array<ContactPoint<S>, (kNc > 0 ? kNc : 1)> cp;
-    if constexpr (HasKinematics<K, S>::value && kNc > 0) {
-      k.Kinematics(qs.data(), p, poses.data(), with_contacts ? cp.data() : nullptr);
-    } else {
-      k.Bodies(qs.data(), p, poses.data());
-      if constexpr (kNc > 0) {
-        if (with_contacts) k.Contacts(qs.data(), p, cp.data());
-      }
-    }
-    // Masses and inertias: runtime inputs, except the literal zeros of the mechanism's Inertias.
-    std::array<BodyInertia, kNb> traced;
-    k.Inertias(p, traced.data());
-    std::array<Sym, kNb> mass, inertia;
-    for (int b = 0; b < kNb; ++b) {
-      const size_t u = static_cast<size_t>(b);
-      mass[u] = traced[u].mass == 0 ? Sym(0.0) : Sym::Input(Array::kMass, b);
-      inertia[u] = traced[u].inertia == 0 ? Sym(0.0) : Sym::Input(Array::kInertia, b);
-    }
-    const Sym gravity[2] = {Sym::Input(Array::kGravity, 0), Sym::Input(Array::kGravity, 1)};
-    typename MB::template MatrixQ<Sym> M;
-    typename MB::template VectorQ<Sym> h;
-    MB::template AssembleMassAndBias<Sym, Sym>(poses.data(), mass.data(), inertia.data(), gravity,
-                                               &M, &h);
+    MechanismTrace<K> trace;
+    TraceMechanism<K>(name, with_contacts, &trace);
+    const auto& M = trace.M;
+    const auto& h = trace.h;
     Emitter e;
     for (int c = 0; c < kNq; ++c) {
       for (int r = 0; r < kNq; ++r) e.Output("M[" + std::to_string(r + kNq * c) + "]", M(r, c));
@@ -412,10 +440,7 @@ void GenerateDynamics(const std::string& name, std::ostream& out, std::ostream& 
     for (int r = 0; r < kNq; ++r) e.Output("h[" + std::to_string(r) + "]", h[r]);
     if constexpr (kNc > 0) {
       if (with_contacts) {
-        std::array<Sym, kNc> radius;
-        for (int c = 0; c < kNc; ++c) radius[static_cast<size_t>(c)] = Sym(cp[static_cast<size_t>(c)].radius);
-        typename MB::template ContactKinematics<Sym> ck;
-        MB::template AssembleContacts<Sym, Sym>(cp.data(), radius.data(), &ck);
+        const auto& ck = trace.contacts;
         for (int c = 0; c < kNc; ++c) {
           const size_t u = static_cast<size_t>(c);
           for (int i = 0; i < 2; ++i) {
@@ -445,6 +470,11 @@ void GenerateDynamics(const std::string& name, std::ostream& out, std::ostream& 
   // ContactHeights: the y coordinate of every contact point, centre - radius, from the
   // mechanism's Contacts as Multibody::ContactPosition evaluates them (the value parts of Taylor2
   // are the plain evaluation's operations; the derivative parts are dead and not written).
+  TracedMechanism() = name;
+  const K k{};
+  std::vector<double> markers(static_cast<size_t>(K::kNumParameters));
+  for (int i = 0; i < K::kNumParameters; ++i) markers[static_cast<size_t>(i)] = ParameterMarker(i);
+  const double* p = markers.data();
   Graph::Current().Clear();
   Emitter e;
   if constexpr (kNc > 0) {
