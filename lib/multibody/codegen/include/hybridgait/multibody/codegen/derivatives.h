@@ -1,8 +1,8 @@
 // Build-time code generation for the multibody layer's Jet path (exact Jacobians of the flows).
 //
 // GenerateJetDynamics<K>() traces M, h and the contact kinematics of mechanism K exactly as
-// GenerateDynamics<K>() does (trace.h: the mechanism's own kinematics with Taylor2<Sym, NQ>, the
-// layer's own assembly), then differentiates the traced graph in forward mode with respect to every
+// GenerateDynamics<K>() does (trace.h, TraceMechanism: the mechanism's own kinematics with
+// Taylor2<Sym, NQ>, the layer's own assembly), then differentiates the traced graph in forward mode with respect to every
 // q_i and dq_i: for each input, one pass over the nodes in topological order builds the derivative
 // of every node as new nodes of the same hash-consed graph (d(a b) = da b + a db,
 // d sin a = cos a da, ...), with the same exact folding, so that structural zeros vanish (M, the

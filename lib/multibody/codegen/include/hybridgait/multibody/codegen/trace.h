@@ -7,9 +7,11 @@
 // the Taylor2 derivatives (a coordinate's gradient is a unit vector, most products have zero
 // terms) vanish. GenerateDynamics<K>() runs the mechanism's own templated kinematics once with
 // Taylor2<Sym, NQ> seeded with symbolic q and dq, and the layer's own assembly of M, h and the
-// contact kinematics (Multibody<K>::Assemble*), then writes the live part of the graph as
-// straight-line C++: the definitions of GeneratedDynamics<K>::Evaluate and EvaluateWithContacts
-// (generated.h). Since the graph mirrors the generic path's operations one for one (only exact
+// contact kinematics (Multibody<K>::Assemble*; TraceMechanism, shared with derivatives.h), then
+// writes the live part of the graph as straight-line C++: the definitions of
+// GeneratedDynamics<K>::Evaluate and EvaluateWithContacts (generated.h); and from a trace of the
+// mechanism's Contacts alone, ContactHeights (the guards' contact heights: the dead x coordinates
+// are not written). Since the graph mirrors the generic path's operations one for one (only exact
 // identities are folded), the generated code computes what the generic path computes.
 //
 // Parameters stay runtime inputs. The kinematics read the parameters as doubles, so the tracer
