@@ -195,6 +195,16 @@ inline std::string& TracedMechanism() {
   static std::string name;
   return name;
 }
+// A new trace of the mechanism `name` with `num_parameters` parameters: the graph cleared, and the
+// parameter vector the mechanism's functions are given (its markers, which the graph turns into
+// parameter inputs).
+inline std::vector<double> StartTrace(const std::string& name, int num_parameters) {
+  TracedMechanism() = name;
+  std::vector<double> markers(static_cast<size_t>(num_parameters));
+  for (int i = 0; i < num_parameters; ++i) markers[static_cast<size_t>(i)] = ParameterMarker(i);
+  Graph::Current().Clear();
+  return markers;
+}
 
 // A double entering the graph: a constant, or a parameter (possibly negated) if it is a marker.
 inline int FromDouble(double x) {
@@ -378,12 +388,9 @@ void TraceMechanism(const std::string& name, bool with_contacts, MechanismTrace<
   static_assert(K::kNumParameters > 0,
                 "a mechanism with generated dynamics declares kNumParameters (mechanism.h)");
   using S = Taylor2<Sym, kNq>;
-  TracedMechanism() = name;
   const K k{};
-  std::vector<double> markers(static_cast<size_t>(K::kNumParameters));
-  for (int i = 0; i < K::kNumParameters; ++i) markers[static_cast<size_t>(i)] = ParameterMarker(i);
+  const std::vector<double> markers = StartTrace(name, K::kNumParameters);
   const double* p = markers.data();
-  Graph::Current().Clear();
   std::array<S, kNq> qs;
   for (int i = 0; i < kNq; ++i) {
     qs[static_cast<size_t>(i)] =
@@ -472,12 +479,9 @@ void GenerateDynamics(const std::string& name, std::ostream& out, std::ostream& 
   // ContactHeights: the y coordinate of every contact point, centre - radius, from the
   // mechanism's Contacts as Multibody::ContactPosition evaluates them (the value parts of Taylor2
   // are the plain evaluation's operations; the derivative parts are dead and not written).
-  TracedMechanism() = name;
   const K k{};
-  std::vector<double> markers(static_cast<size_t>(K::kNumParameters));
-  for (int i = 0; i < K::kNumParameters; ++i) markers[static_cast<size_t>(i)] = ParameterMarker(i);
+  const std::vector<double> markers = StartTrace(name, K::kNumParameters);
   const double* p = markers.data();
-  Graph::Current().Clear();
   Emitter e;
   if constexpr (kNc > 0) {
     std::array<S, kNq> qs;
