@@ -68,6 +68,20 @@ struct WalkerProblem : HandWalker {
   }
 };
 
+// The walker's hand-written problem with its right-hand side behind an indirect call, as the
+// simulator's integrator calls a model's (Integrator::Problem::rhs): the same arithmetic, but the
+// compiler can no longer inline it into the Runge-Kutta stages. BM_WalkerHandDopri5Opaque against
+// BM_WalkerHandDopri5 is what that costs.
+struct WalkerOpaqueProblem : WalkerProblem {
+  using WalkerProblem::WalkerProblem;
+  using RhsCall = void (*)(const WalkerOpaqueProblem&, double, const double*, double*);
+  RhsCall rhs = &CallRhs;
+  static void CallRhs(const WalkerOpaqueProblem& w, double t, const double* y, double* f) {
+    w.HandWalker::Rhs(t, y, f);
+  }
+  void Rhs(double t, const double* y, double* f) const { rhs(*this, t, y, f); }
+};
+
 struct BipedProblem : HandBiped {
   const hybridgait::PassiveBiped& model;
   const double* p;
@@ -235,6 +249,11 @@ void BM_QuadrupedHandCvodeOptions(benchmark::State& state) {
 }
 
 void BM_WalkerHandDopri5(benchmark::State& state) { WalkerHand<HandDopri5>(state); }
+void BM_WalkerHandDopri5Opaque(benchmark::State& state) {
+  WalkerOpaqueProblem problem(Walker().p.data());
+  benchmark::DoNotOptimize(problem.rhs);  // unknown to the compiler from here on
+  RunHand<HandDopri5<WalkerOpaqueProblem>>(state, Walker(), Method(state), &problem, [] {});
+}
 void BM_WalkerHandCvode(benchmark::State& state) { WalkerHand<HandCvode>(state); }
 void BM_BipedHandDopri5(benchmark::State& state) { BipedHand<HandDopri5>(state); }
 void BM_BipedHandCvode(benchmark::State& state) { BipedHand<HandCvode>(state); }
@@ -246,6 +265,7 @@ constexpr int kAdams = static_cast<int>(IntegratorMethod::kAdams);
 
 BENCHMARK(BM_WalkerSimulator)->Arg(kDopri5)->Arg(kAdams)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WalkerHandDopri5)->Arg(kDopri5)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WalkerHandDopri5Opaque)->Arg(kDopri5)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WalkerHandCvode)->Arg(kAdams)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BipedSimulator)->Arg(kDopri5)->Arg(kAdams)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BipedHandDopri5)->Arg(kDopri5)->Unit(benchmark::kMicrosecond);
