@@ -4,7 +4,9 @@
 #include "passive_biped/passive_biped.h"
 // The double path of the mechanism's generated dynamics (models/codegen/generate_dynamics.cc): in
 // this translation unit, which compiles the model's flow and guards, so that it inlines into them.
+#ifndef HYBRIDGAIT_GENERATED_OUT_OF_LINE  // sanitizer builds: instrumented, models/CMakeLists.txt
 #include "generated_passive_biped_stance.inc"
+#endif
 
 namespace hybridgait {
 
