@@ -95,11 +95,12 @@ std::vector<OutputSpec> WalkerOutputs(const std::string& length_unit,
 }
 
 int HybridModel::OutputIndex(const std::string& name) const {
-  std::vector<std::string> names;
+  // The list of names only for the message: stride maps look outputs up for every stride.
   for (int i = 0; i < num_outputs(); ++i) {
     if (outputs_[static_cast<size_t>(i)].name == name) return i;
-    names.push_back(outputs_[static_cast<size_t>(i)].name);
   }
+  std::vector<std::string> names;
+  for (const OutputSpec& o : outputs_) names.push_back(o.name);
   throw UnknownName("unknown stride output '" + name + "' of model " + name_ + "; known: " +
                     JoinNames(names));
 }

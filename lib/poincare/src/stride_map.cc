@@ -26,15 +26,13 @@ namespace {
 // The messages are built only on failure: this runs three times for every application of the map.
 void CheckSize(const Eigen::Ref<const Eigen::VectorXd>& v, int n, const char* what,
                const HybridModel& model) {
-  if (v.size() != n) {
-    throw InvalidArgument(std::string(what) + " has " + std::to_string(v.size()) +
-                          " entries but model " + model.name() + " has " + std::to_string(n) +
-                          "; give one value per entry of its layout");
-  }
-  if (!v.allFinite()) {
-    throw InvalidArgument(std::string(what) + " for model " + model.name() +
-                          " is not finite; give finite values");
-  }
+  Require(v.size() == n, [&] {
+    return std::string(what) + " has " + std::to_string(v.size()) + " entries but model " +
+           model.name() + " has " + std::to_string(n) + "; give one value per entry of its layout";
+  });
+  Require(v.allFinite(), [&] {
+    return std::string(what) + " for model " + model.name() + " is not finite; give finite values";
+  });
 }
 
 }  // namespace
@@ -174,24 +172,14 @@ void StrideMap::Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,
 
 namespace {
 
-// Index of the output named `name` (HybridModel::OutputIndex without building the list of names
-// for its error message: this runs for every stride; the model's constructor checked the names).
-int OutputIndexOf(const HybridModel& model, const std::string& name) {
-  const std::vector<OutputSpec>& specs = model.outputs();
-  for (size_t i = 0; i < specs.size(); ++i) {
-    if (specs[i].name == name) return static_cast<int>(i);
-  }
-  return model.OutputIndex(name);  // throws UnknownName
-}
-
 void FillRatios(const HybridModel& model, Eigen::VectorXd* outputs) {
   const std::vector<OutputSpec>& specs = model.outputs();
   for (int i = 0; i < outputs->size(); ++i) {
     const OutputSpec& o = specs[static_cast<size_t>(i)];
     if (o.combine != OutputSpec::Combine::kRatio) continue;
-    const double den = (*outputs)[OutputIndexOf(model, o.denominator)];
+    const double den = (*outputs)[model.OutputIndex(o.denominator)];
     const bool defined = o.positive_denominator ? den > 0 : den != 0;
-    (*outputs)[i] = defined ? (*outputs)[OutputIndexOf(model, o.numerator)] / den
+    (*outputs)[i] = defined ? (*outputs)[model.OutputIndex(o.numerator)] / den
                             : std::numeric_limits<double>::quiet_NaN();
   }
 }

@@ -159,13 +159,6 @@ struct Simulator::Workspace {
 
 namespace {
 
-// Like Require, but builds the message only on failure: argument checks run on every call of a
-// path that must not allocate.
-template <typename Message>
-void Check(bool condition, Message&& message) {
-  if (!condition) throw InvalidArgument(message());
-}
-
 // "completed N stride(s) in T time units" into buf, as snprintf with %d and %.9g would write it
 // (std::to_chars with a precision is specified as printf's conversion), without snprintf's
 // formatting machinery: this message closes every successful simulation, one per stride of a
@@ -271,22 +264,22 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
              what + ", got " + std::to_string(got);
     };
   };
-  Check(result != nullptr, [] { return std::string("Simulator::Simulate: result is null"); });
-  Check(y0.size() == ws.ny, size_message("continuous states", ws.ny, y0.size()));
-  Check(z0.size() == ws.nz, size_message("discrete states", ws.nz, z0.size()));
-  Check(p.size() == m.np(), size_message("parameters", m.np(), p.size()));
-  Check(strides >= 1, [strides] {
+  Require(result != nullptr, [] { return std::string("Simulator::Simulate: result is null"); });
+  Require(y0.size() == ws.ny, size_message("continuous states", ws.ny, y0.size()));
+  Require(z0.size() == ws.nz, size_message("discrete states", ws.nz, z0.size()));
+  Require(p.size() == m.np(), size_message("parameters", m.np(), p.size()));
+  Require(strides >= 1, [strides] {
     return "Simulator::Simulate: strides = " + std::to_string(strides) +
            " is invalid; simulate at least 1 stride";
   });
   for (int i = 0; i < ws.ny; ++i) {
-    Check(std::isfinite(y0[i]), [&m, i] {
+    Require(std::isfinite(y0[i]), [&m, i] {
       return "initial continuous state '" + m.continuous_states()[i].name + "' of model " +
              m.name() + " is not finite; give it a finite value";
     });
   }
   for (int i = 0; i < ws.nz; ++i) {
-    Check(std::isfinite(z0[i]), [&m, i] {
+    Require(std::isfinite(z0[i]), [&m, i] {
       return "initial discrete state '" + m.discrete_states()[i].name + "' of model " + m.name() +
              " is not finite; give it a finite value";
     });

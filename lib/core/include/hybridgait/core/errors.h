@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace hybridgait {
@@ -41,6 +42,13 @@ std::string NumberForMessage(double value, int significant_digits = 6);
 // Throws InvalidArgument(message) when !condition. For argument checks at API boundaries.
 inline void Require(bool condition, const std::string& message) {
   if (!condition) throw InvalidArgument(message);
+}
+// The same with the message built only on failure, by `message()`: for checks on paths that run
+// for every stride or step and must not allocate.
+template <typename Message,
+          typename = std::enable_if_t<std::is_invocable_r_v<std::string, Message&>>>
+void Require(bool condition, Message&& message) {
+  if (!condition) throw InvalidArgument(message());
 }
 
 }  // namespace hybridgait
