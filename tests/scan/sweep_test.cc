@@ -93,6 +93,24 @@ TEST(Sweep, OneParameterAgreesPointByPointWithContinuation) {
 }
 
 // The compass gait over slope and leg mass (hip mass 10 kg): a small grid, every point converged.
+// The sweep `o` on one thread and on two (`o` is left at two), and the points the two-thread run
+// reported as they came.
+struct OneAndTwo {
+  SweepResult one, two;
+  long reported = 0;
+};
+OneAndTwo OnOneAndTwoThreads(const HybridModel& m, const Eigen::VectorXd& y,
+                             const Eigen::VectorXd& z, const Eigen::VectorXd& p, SweepOptions* o) {
+  OneAndTwo r;
+  o->threads = 1;
+  r.one = Sweep(m, y, z, p, *o);
+  o->threads = 2;
+  GridControl<SweepPoint> control;
+  control.on_point = [&](long, const SweepPoint&) { ++r.reported; };
+  r.two = Sweep(m, y, z, p, *o, control);
+  return r;
+}
+
 SweepOptions CompassGrid() {
   SweepOptions o;
   o.axes = {{"slope", LinearValues(0.045, 0.055, 3)}, {"m", {5.0, 5.5}}};
@@ -104,13 +122,7 @@ TEST(Sweep, TwoParametersSameOnAnyThreadCountAndAfterResume) {
   SweepOptions o = CompassGrid();
   const Eigen::VectorXd y = m->DefaultContinuousState(), z = m->DefaultDiscreteState(),
                         p = m->DefaultParameters();
-  o.threads = 1;
-  const SweepResult one = Sweep(*m, y, z, p, o);
-  o.threads = 2;
-  long reported = 0;
-  GridControl<SweepPoint> control;
-  control.on_point = [&](long, const SweepPoint&) { ++reported; };
-  const SweepResult two = Sweep(*m, y, z, p, o, control);
+  const auto [one, two, reported] = OnOneAndTwoThreads(*m, y, z, p, &o);
   EXPECT_EQ(reported, 6);
   ASSERT_EQ(one.points.size(), 6u);
   for (size_t k = 0; k < one.points.size(); ++k) {
@@ -253,13 +265,7 @@ TEST(Sweep, OneParameterSweepIsCutIntoBlocksAndTheSameOnAnyWorkers) {
   SweepOptions o;
   o.axes = {{"slope", LinearValues(0.008, 0.013, 10)}};  // blocks {0..3}, {4..7}, {8, 9}
   o.cycle.stride_map.simulator = Tight();
-  o.threads = 1;
-  const SweepResult one = Sweep(*m, y, z, p, o);
-  o.threads = 2;
-  long reported = 0;
-  GridControl<SweepPoint> control;
-  control.on_point = [&](long, const SweepPoint&) { ++reported; };
-  const SweepResult two = Sweep(*m, y, z, p, o, control);
+  const auto [one, two, reported] = OnOneAndTwoThreads(*m, y, z, p, &o);
   EXPECT_EQ(reported, 10);
   EXPECT_EQ(two.strides_simulated, one.strides_simulated);
   SweepResult halves[2];
