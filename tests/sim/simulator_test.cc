@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "alloc_counter.h"
+#include "forwarding_model.h"
 #include "hybridgait/core/errors.h"
 #include "test_models.h"
 
@@ -289,55 +290,17 @@ TEST_P(AllMethods, NoHeapAllocationPerStrideAfterTheFirst) {
 
 // Forwards to a model and counts the evaluations of its event functions at states where none of
 // its events is active.
-class CountInactiveGuards final : public HybridModel {
+class CountInactiveGuards final : public hybridgait::testing::ForwardingModel {
  public:
-  explicit CountInactiveGuards(const HybridModel& base)
-      : HybridModel(base.name(), base.description(), base.continuous_states(),
-                    base.discrete_states(), base.parameters(), base.events(), base.section()),
-        base_(base) {}
-  void FlowMap(double t, const double* y, const double* z, const double* p,
-               double* f) const override {
-    base_.FlowMap(t, y, z, p, f);
-  }
+  using ForwardingModel::ForwardingModel;
   void EventFunctions(double t, const double* y, const double* z, const double* p,
                       double* g) const override {
     bool any = false;
-    for (int e = 0; e < ne(); ++e) any = any || base_.EventActive(e, t, y, z, p);
+    for (int e = 0; e < ne(); ++e) any = any || base().EventActive(e, t, y, z, p);
     if (!any) ++inactive_calls;
-    base_.EventFunctions(t, y, z, p, g);
-  }
-  bool EventActive(int e, double t, const double* y, const double* z,
-                   const double* p) const override {
-    return base_.EventActive(e, t, y, z, p);
-  }
-  bool JumpMap(int e, double t, const double* ym, const double* zm, const double* p, double* yp,
-               double* zp) const override {
-    return base_.JumpMap(e, t, ym, zm, p, yp, zp);
-  }
-  void CompleteSection(const double* in, const double* z, const double* p,
-                       double* out) const override {
-    base_.CompleteSection(in, z, p, out);
-  }
-  void FlowJacobian(double t, const double* y, const double* z, const double* p, double* f,
-                    double* j) const override {
-    base_.FlowJacobian(t, y, z, p, f, j);
-  }
-  void EventGradient(int e, double t, const double* y, const double* z, const double* p,
-                     double* g, double* dg) const override {
-    base_.EventGradient(e, t, y, z, p, g, dg);
-  }
-  bool JumpJacobian(int e, double t, const double* ym, const double* zm, const double* p,
-                    double* yp, double* zp, double* j) const override {
-    return base_.JumpJacobian(e, t, ym, zm, p, yp, zp, j);
-  }
-  void CompleteSectionJacobian(const double* in, const double* z, const double* p, double* out,
-                               double* j) const override {
-    base_.CompleteSectionJacobian(in, z, p, out, j);
+    base().EventFunctions(t, y, z, p, g);
   }
   mutable long inactive_calls = 0;
-
- private:
-  const HybridModel& base_;
 };
 
 // While every event is inactive the integrator is shown constants: the event functions are not

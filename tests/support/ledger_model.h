@@ -4,7 +4,8 @@
 // The wrapped model's states come first, unchanged; the ledger states follow, start at 0, have
 // the rates that `rates` computes from the wrapped model's state, and keep their values through
 // every jump. Events, their activity and jump maps are the wrapped model's. Only the simulator's
-// hot path is provided (no Jacobians: not for sensitivities or exact Floquet).
+// needs are provided: the flow's and the jumps' Jacobians throw (not for sensitivities or exact
+// Floquet).
 #pragma once
 
 #include <functional>
@@ -12,57 +13,60 @@
 #include <utility>
 #include <vector>
 
-#include "hybridgait/core/model.h"
+#include "forwarding_model.h"
+#include "hybridgait/core/errors.h"
 
 namespace hybridgait {
 
-class LedgerModel final : public HybridModel {
+class LedgerModel final : public testing::ForwardingModel {
  public:
   // rates(t, y, z, p, r): writes one rate per ledger state, from the wrapped model's state y.
   using Rates =
       std::function<void(double t, const double* y, const double* z, const double* p, double* r)>;
 
   LedgerModel(const HybridModel& base, const std::vector<std::string>& ledger, Rates rates)
-      : HybridModel(base.name() + "_ledger", base.description() + ", with ledger states",
-                    States(base, ledger), base.discrete_states(), base.parameters(), base.events(),
-                    {}),
-        base_(base),
+      : ForwardingModel(base, base.name() + "_ledger", base.description() + ", with ledger states",
+                        States(base, ledger), {}, {}),
         rates_(std::move(rates)) {}
 
   void FlowMap(double t, const double* y, const double* z, const double* p,
                double* dydt) const override {
-    base_.FlowMap(t, y, z, p, dydt);
-    rates_(t, y, z, p, dydt + base_.ny());
-  }
-  void EventFunctions(double t, const double* y, const double* z, const double* p,
-                      double* g) const override {
-    base_.EventFunctions(t, y, z, p, g);
-  }
-  bool EventActive(int e, double t, const double* y, const double* z,
-                   const double* p) const override {
-    return base_.EventActive(e, t, y, z, p);
+    base().FlowMap(t, y, z, p, dydt);
+    rates_(t, y, z, p, dydt + base().ny());
   }
   bool JumpMap(int e, double t, const double* ym, const double* zm, const double* p, double* yp,
                double* zp) const override {
-    const bool ends = base_.JumpMap(e, t, ym, zm, p, yp, zp);
-    for (int i = base_.ny(); i < ny(); ++i) yp[i] = ym[i];
+    const bool ends = base().JumpMap(e, t, ym, zm, p, yp, zp);
+    for (int i = base().ny(); i < ny(); ++i) yp[i] = ym[i];
     return ends;
   }
   void CompleteSection(const double* in, const double*, const double*,
                        double* out) const override {
     for (int i = 0; i < ny(); ++i) out[i] = in[i];
   }
-  // Not needed by the simulator.
+  // The guards do not depend on the ledger states (the simulator's holds at a restart use this).
+  void EventGradient(int e, double t, const double* y, const double* z, const double* p,
+                     double* g, double* dgdy) const override {
+    base().EventGradient(e, t, y, z, p, g, dgdy);
+    for (int i = base().ny(); i < ny(); ++i) dgdy[i] = 0;
+  }
   void FlowJacobian(double, const double*, const double*, const double*, double*,
-                    double*) const override {}
-  void EventGradient(int, double, const double*, const double*, const double*, double*,
-                     double*) const override {}
+                    double*) const override {
+    throw Error("LedgerModel: no flow Jacobian (simulation only)");
+  }
   bool JumpJacobian(int, double, const double*, const double*, const double*, double*, double*,
                     double*) const override {
-    return false;
+    throw Error("LedgerModel: no jump Jacobian (simulation only)");
   }
   void CompleteSectionJacobian(const double*, const double*, const double*, double*,
-                               double*) const override {}
+                               double*) const override {
+    throw Error("LedgerModel: no section Jacobian (simulation only)");
+  }
+  // The layout's defaults (the ledger at 0) and no stride outputs of its own.
+  Eigen::VectorXd DefaultContinuousState() const override {
+    return HybridModel::DefaultContinuousState();
+  }
+  void StrideOutputs(const StrideEnds&, double*) const override {}
 
  private:
   static Layout States(const HybridModel& base, const std::vector<std::string>& ledger) {
@@ -71,7 +75,6 @@ class LedgerModel final : public HybridModel {
     return Layout("continuous state", v);
   }
 
-  const HybridModel& base_;
   Rates rates_;
 };
 
