@@ -46,11 +46,11 @@ const char* ToString(SweepStart s) {
 long SweepRowLength(const SweepOptions& options) {
   if (options.axes.size() > 1) return static_cast<long>(options.axes[0].values.size());
   const long n = options.Size();
-  // The least b with b * b >= n: about as many blocks as points per block.
-  long b = static_cast<long>(std::ceil(std::sqrt(static_cast<double>(n))));
+  // The least b >= 1 with b * b >= n: about as many blocks as points per block (at most a few
+  // thousand steps for the largest sweep SweepOptions allows).
+  long b = 1;
   while (b * b < n) ++b;
-  while (b > 1 && (b - 1) * (b - 1) >= n) --b;
-  return std::max(b, 1L);
+  return b;
 }
 
 long SweepOptions::Size() const {
