@@ -10,6 +10,7 @@
 
 #include "bouncing_ball/bouncing_ball.h"
 #include "builtin_models.h"
+#include "../support/forwarding_model.h"
 #include "hybridgait/sim/simulator.h"
 #include "rimless_wheel/rimless_wheel.h"
 #include "simplest_walker/simplest_walker.h"
@@ -71,6 +72,28 @@ TEST_P(ModelStride, OneStrideFromTheDefaultStateEndsOnTheGuardAndLandsOnTheSecti
 }
 
 std::string ParamName(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
+// Dormand-Prince calls the model's BoundFlow (ModelImpl's flow with z and p bound) rather than
+// FlowMap through the simulator's callback, which tests every value; a forwarding model has no
+// BoundFlow and takes the callback. The same arithmetic either way: the same stride bit for bit.
+TEST_P(ModelStride, DormandPrinceOnTheBoundFlowGivesTheStrideOfFlowMap) {
+  const auto model = BuiltinModels().Create(GetParam());
+  ASSERT_NE(model->BoundFlow(), nullptr);
+  const testing::ForwardingModel plain(*model);
+  SimulatorOptions o;
+  o.method = IntegratorMethod::kDopri5;
+  Simulator bound(*model, o), called(plain, o);
+  const Vec y0 = model->DefaultContinuousState(), z0 = model->DefaultDiscreteState(),
+            p = model->DefaultParameters();
+  const SimulationResult a = bound.Simulate(y0, z0, p, 1), b = called.Simulate(y0, z0, p, 1);
+  ASSERT_EQ(a.status, SimulationStatus::kCompleted) << a.message;
+  EXPECT_EQ(a.t_final, b.t_final);
+  EXPECT_EQ(a.y_final, b.y_final);
+  EXPECT_EQ(a.counters.steps, b.counters.steps);
+  EXPECT_EQ(a.counters.rhs_evals, b.counters.rhs_evals);
+  EXPECT_EQ(a.counters.root_evals, b.counters.root_evals);
+  EXPECT_EQ(a.events.size(), b.events.size());
+}
+
 INSTANTIATE_TEST_SUITE_P(Builtin, ModelStride, ::testing::ValuesIn(BuiltinModels().Names()),
                          ParamName);
 

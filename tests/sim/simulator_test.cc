@@ -323,6 +323,83 @@ TEST_P(AllMethods, EventFunctionsAreNotEvaluatedWhileEveryEventIsInactive) {
   EXPECT_EQ(r.counters.root_evals, q.counters.root_evals);
 }
 
+// x' = sqrt(1 - t): not finite once t > 1, with an event that never comes (x rising through 10).
+class Singular final : public ModelImpl<Singular, 1, 1> {
+ public:
+  Singular()
+      : ModelImpl("singular", "x' = sqrt(1 - t)",
+                  Layout("continuous state", {{"x", "1", 0.0, ""}}), Layout("discrete state", {}),
+                  Layout("parameter", {}), {{"never", Direction::kRising, 0, ""}}, {}) {}
+  template <typename T>
+  void Flow(double t, const T*, const double*, const double*, T* dydt) const {
+    dydt[0] = T(std::sqrt(1.0 - t));
+  }
+  template <typename T>
+  void Guards(double, const T* y, const double*, const double*, T* g) const {
+    g[0] = y[0] - 10.0;
+  }
+  bool Active(int, double, const double*, const double*, const double*) const { return true; }
+  template <typename T>
+  bool Jump(int, double, const T* y, const double*, const double*, T* y_plus, double*) const {
+    y_plus[0] = y[0];
+    return true;
+  }
+};
+
+// A flow that is not finite beyond t = 1 stops the simulation there with kNonFiniteState, on
+// every integrator, whether the integrator tests the flow's values itself (Dormand-Prince with the
+// model's BoundFlow) or the simulator tests them on every call (CVODE, or a model without one).
+TEST_P(AllMethods, NonFiniteFlowStopsWithItsStatus) {
+  const Singular singular;
+  const hybridgait::testing::ForwardingModel plain(singular);
+  for (const HybridModel* m : {static_cast<const HybridModel*>(&singular),
+                               static_cast<const HybridModel*>(&plain)}) {
+    SimulatorOptions o = Options();
+    o.t_max = 5;
+    Simulator sim(*m, o);
+    const SimulationResult r = sim.Simulate(Vec({0.0}), kNone, kNone, 1);
+    EXPECT_EQ(r.status, SimulationStatus::kNonFiniteState) << m->name() << ": " << r.message;
+    EXPECT_THAT(r.message, HasSubstr("the flow map of singular produced a non-finite value"));
+    EXPECT_GT(r.t_final, 0.99);
+    EXPECT_LE(r.t_final, 1.0 + 1e-9);
+    EXPECT_TRUE(r.y_final.allFinite());
+  }
+}
+
+// Dormand-Prince calls a ModelImpl's BoundFlow instead of FlowMap through the simulator's
+// callback: the same arithmetic, so the same simulation bit for bit as through a model that only
+// has FlowMap (a forwarding model), step for step.
+TEST(Simulator, DormandPrinceOnTheBoundFlowGivesWhatFlowMapGives) {
+  const Ball ball;
+  const Oscillator osc;
+  const hybridgait::testing::ForwardingModel plain_ball(ball), plain_osc(osc);
+  EXPECT_NE(ball.BoundFlow(), nullptr);
+  EXPECT_EQ(plain_ball.BoundFlow(), nullptr);
+  SimulatorOptions o;
+  o.method = IntegratorMethod::kDopri5;
+  const struct {
+    const HybridModel* bound;
+    const HybridModel* plain;
+    Eigen::VectorXd y0, p;
+    int strides;
+  } cases[] = {{&ball, &plain_ball, Vec({1.0, 0.0}), Vec({9.81, 0.9}), 12},
+               {&osc, &plain_osc, osc.DefaultContinuousState(), osc.DefaultParameters(), 3}};
+  for (const auto& c : cases) {
+    Simulator a(*c.bound, o), b(*c.plain, o);
+    const SimulationResult ra = a.Simulate(c.y0, kNone, c.p, c.strides);
+    const SimulationResult rb = b.Simulate(c.y0, kNone, c.p, c.strides);
+    ASSERT_TRUE(ra.ok()) << ra.message;
+    EXPECT_EQ(ra.status, rb.status);
+    EXPECT_EQ(ra.t_final, rb.t_final);
+    EXPECT_EQ(ra.y_final, rb.y_final);
+    EXPECT_EQ(ra.counters.steps, rb.counters.steps);
+    EXPECT_EQ(ra.counters.rhs_evals, rb.counters.rhs_evals);
+    EXPECT_EQ(ra.counters.root_evals, rb.counters.root_evals);
+    ASSERT_EQ(ra.events.size(), rb.events.size());
+    for (int k = 0; k < ra.events.size(); ++k) EXPECT_EQ(ra.events[k].time, rb.events[k].time);
+  }
+}
+
 TEST_P(AllMethods, RepeatedSimulationsAreIdentical) {
   const Ball ball;
   Simulator sim(ball, Options());

@@ -24,6 +24,8 @@ class CvodeIntegrator final : public Integrator {
   CvodeIntegrator(const Problem& problem, const SimulatorOptions& options, JacobianFn jacobian)
       : problem_(problem), jacobian_(jacobian), roots_(static_cast<size_t>(problem.ng), 0) {
     Require(problem.ny > 0 && problem.rhs != nullptr, "CvodeIntegrator: empty problem");
+    Require(!problem.integrator_checks_finite,
+            "CvodeIntegrator: the right-hand side must test its values itself");
     Require(problem.ng == 0 || (problem.roots != nullptr && problem.directions != nullptr),
             "CvodeIntegrator: root functions need a callback and directions");
     Check(SUNContext_Create(nullptr, &ctx_), "SUNContext_Create");
@@ -134,8 +136,9 @@ class CvodeIntegrator final : public Integrator {
  private:
   static int Rhs(double t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<CvodeIntegrator*>(user);
-    return self->problem_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot),
-                              self->problem_.user);
+    const Problem& p = self->problem_;
+    return p.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot),
+                 p.rhs_user != nullptr ? p.rhs_user : p.user);
   }
   static int Roots(double t, N_Vector y, double* g, void* user) {
     auto* self = static_cast<CvodeIntegrator*>(user);

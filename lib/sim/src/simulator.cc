@@ -45,6 +45,9 @@ struct Simulator::Workspace {
   std::vector<double> recent;     // ring buffer of the latest event times (chatter)
   int recent_next = 0, recent_count = 0;
   std::unique_ptr<Integrator> integrator;
+  // The model's flow with z and p bound, for an integrator that calls the model's BoundFlow
+  // directly (z and p are sized once, so their data stay put).
+  HybridModel::FlowBinding flow_binding;
   bool nonfinite_rhs = false;
   double guard_tol = 0;
   char message[640];
@@ -236,9 +239,19 @@ Simulator::Simulator(const HybridModel& model, SimulatorOptions options)
   problem.roots = &Workspace::Roots;
   problem.directions = ws.dirs.data();
   problem.user = &ws;
-  ws.integrator = options_.method == IntegratorMethod::kDopri5
-                      ? MakeDopri5Integrator(problem, options_)
-                      : MakeCvodeIntegrator(problem, options_, &Workspace::Jacobian);
+  if (options_.method == IntegratorMethod::kDopri5) {
+    // Dormand-Prince calls the model's flow itself and tests the stages once per step: no
+    // callback of ours in between (a fifth of a cheap model's time per stride, BENCHMARKS.md).
+    if (const HybridModel::BoundFlowFunction flow = model_.BoundFlow()) {
+      ws.flow_binding = {&model_, ws.z.data(), ws.p.data()};
+      problem.rhs = flow;
+      problem.rhs_user = &ws.flow_binding;
+      problem.integrator_checks_finite = true;
+    }
+    ws.integrator = MakeDopri5Integrator(problem, options_);
+  } else {
+    ws.integrator = MakeCvodeIntegrator(problem, options_, &Workspace::Jacobian);
+  }
 }
 
 Simulator::~Simulator() = default;
@@ -318,7 +331,7 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
     const Integrator::Outcome outcome = ws.integrator->Advance(tout, &t, ws.y.data());
 
     if (outcome == Integrator::Outcome::kFailure) {
-      if (ws.nonfinite_rhs) {
+      if (ws.nonfinite_rhs || ws.integrator->saw_nonfinite()) {
         r.status = SimulationStatus::kNonFiniteState;
         std::snprintf(ws.message, sizeof(ws.message),
                       "the flow map of %s produced a non-finite value near t = %.9g (stride %d)",

@@ -158,6 +158,19 @@ class HybridModel {
   virtual void CompleteSection(const double* y_in, const double* z, const double* p,
                                double* y_out) const = 0;
 
+  // The flow map as a plain function of (t, y) with z and p bound, for an explicit integrator's
+  // right-hand side: one call per evaluation instead of a call through FlowMap's virtual table
+  // behind the integrator's own callback. `binding` is a FlowBinding whose model is this one; the
+  // function computes exactly what FlowMap does and returns 0. nullptr (the default) if the
+  // model has none; ModelImpl provides it.
+  struct FlowBinding {
+    const HybridModel* model = nullptr;
+    const double* z = nullptr;
+    const double* p = nullptr;
+  };
+  using BoundFlowFunction = int (*)(double t, const double* y, double* dydt, void* binding);
+  virtual BoundFlowFunction BoundFlow() const { return nullptr; }
+
   // ---- Exact derivatives w.r.t. y (from the templated model code through ceres::Jet). ----
   // Matrices are column-major ny x ny. Also write the value.
   virtual void FlowJacobian(double t, const double* y, const double* z, const double* p,

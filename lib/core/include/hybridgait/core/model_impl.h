@@ -52,6 +52,7 @@ class ModelImpl : public HybridModel {
                                   double* dydt) const final {
     derived().template Flow<double>(t, y, z, p, dydt);
   }
+  BoundFlowFunction BoundFlow() const final { return &ModelImpl::FlowOfBinding; }
   HYBRIDGAIT_FLATTEN void EventFunctions(double t, const double* y, const double* z,
                                          const double* p, double* g) const final {
     derived().template Guards<double>(t, y, z, p, g);
@@ -109,6 +110,13 @@ class ModelImpl : public HybridModel {
 
  private:
   const Derived& derived() const { return static_cast<const Derived&>(*this); }
+  // BoundFlow(): the binding's model is this object (the one that handed out the function).
+  HYBRIDGAIT_FLATTEN static int FlowOfBinding(double t, const double* y, double* dydt,
+                                              void* binding) {
+    const auto& b = *static_cast<const FlowBinding*>(binding);
+    static_cast<const ModelImpl&>(*b.model).derived().template Flow<double>(t, y, b.z, b.p, dydt);
+    return 0;
+  }
   static void Seed(const double* y, std::array<Jet, NY>& yj) {
     for (int i = 0; i < NY; ++i) yj[i] = Jet(y[i], i);
   }

@@ -25,6 +25,14 @@ class Integrator {
     int (*roots)(double t, const double* y, double* g, void* user) = nullptr;
     const int* directions = nullptr;  // ng entries: +1 rising only, -1 falling only, 0 both
     void* user = nullptr;
+    // The argument rhs gets instead of `user`, if not null (a model's BoundFlow with its
+    // HybridModel::FlowBinding, while the root function keeps the simulator's `user`).
+    void* rhs_user = nullptr;
+    // Dormand-Prince only: rhs does not test its values, the integrator tests each step's stages
+    // for finiteness itself (once per step instead of once per call). A non-finite stage rejects
+    // the step as a recoverable failure does; saw_nonfinite() tells, after a kFailure, whether
+    // non-finite values were part of it.
+    bool integrator_checks_finite = false;
   };
 
   enum class Outcome {
@@ -51,6 +59,9 @@ class Integrator {
   virtual void AddCounters(SimulationCounters* counters) const = 0;
   // Human-readable reason of the last kFailure.
   virtual const char* last_error() const = 0;
+  // Whether a right-hand side value was not finite since the last Reset, found by the integrator
+  // itself (Problem::integrator_checks_finite; false otherwise).
+  virtual bool saw_nonfinite() const { return false; }
 };
 
 // CVODE (from SUNDIALS' CVODES library) with rootfinding: Adams + fixed-point iteration, or BDF +
