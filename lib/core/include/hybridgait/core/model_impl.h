@@ -34,6 +34,15 @@
 #else
 #define HYBRIDGAIT_FLATTEN
 #endif
+// The function compiled without GCC's auto-vectorisation (loops and straight-line code); only
+// the choice of instructions changes, never a result (GCC vectorises no floating-point reduction
+// without -ffast-math). Clang: no effect.
+#if defined(__GNUC__) && !defined(__clang__)
+#define HYBRIDGAIT_NO_AUTO_VECTORIZE \
+  __attribute__((optimize("no-tree-vectorize", "no-tree-slp-vectorize")))
+#else
+#define HYBRIDGAIT_NO_AUTO_VECTORIZE
+#endif
 
 namespace hybridgait {
 
@@ -52,7 +61,13 @@ class ModelImpl : public HybridModel {
                                   double* dydt) const final {
     derived().template Flow<double>(t, y, z, p, dydt);
   }
-  BoundFlowFunction BoundFlow() const final { return &ModelImpl::FlowOfBinding; }
+  BoundFlowFunction BoundFlow() const final {
+    if constexpr (NY <= kMaxScalarStates) {
+      return &ModelImpl::ScalarFlowOfBinding;
+    } else {
+      return &ModelImpl::FlowOfBinding;
+    }
+  }
   HYBRIDGAIT_FLATTEN void EventFunctions(double t, const double* y, const double* z,
                                          const double* p, double* g) const final {
     derived().template Guards<double>(t, y, z, p, g);
@@ -111,8 +126,20 @@ class ModelImpl : public HybridModel {
  private:
   const Derived& derived() const { return static_cast<const Derived&>(*this); }
   // BoundFlow(): the binding's model is this object (the one that handed out the function).
+  // For up to kMaxScalarStates states it is compiled without auto-vectorisation, as the
+  // Dormand-Prince integrator for those sizes is (lib/sim/src/dopri5_integrator.h): vectorised, it
+  // reads the state the integrator has just stored element by element two elements at a time, a
+  // load that waits for the stores to complete (no store-to-load forwarding). For larger models
+  // the flow's own arithmetic gains more from vectors than that costs (BENCHMARKS.md).
+  static constexpr int kMaxScalarStates = 6;
   HYBRIDGAIT_FLATTEN static int FlowOfBinding(double t, const double* y, double* dydt,
                                               void* binding) {
+    const auto& b = *static_cast<const FlowBinding*>(binding);
+    static_cast<const ModelImpl&>(*b.model).derived().template Flow<double>(t, y, b.z, b.p, dydt);
+    return 0;
+  }
+  HYBRIDGAIT_FLATTEN HYBRIDGAIT_NO_AUTO_VECTORIZE static int ScalarFlowOfBinding(
+      double t, const double* y, double* dydt, void* binding) {
     const auto& b = *static_cast<const FlowBinding*>(binding);
     static_cast<const ModelImpl&>(*b.model).derived().template Flow<double>(t, y, b.z, b.p, dydt);
     return 0;
