@@ -11,6 +11,7 @@
 #include "bouncing_ball/bouncing_ball.h"
 #include "builtin_models.h"
 #include "../support/forwarding_model.h"
+#include "../support/same_simulation.h"
 #include "hybridgait/sim/simulator.h"
 #include "rimless_wheel/rimless_wheel.h"
 #include "simplest_walker/simplest_walker.h"
@@ -86,12 +87,7 @@ TEST_P(ModelStride, DormandPrinceOnTheBoundFlowGivesTheStrideOfFlowMap) {
             p = model->DefaultParameters();
   const SimulationResult a = bound.Simulate(y0, z0, p, 1), b = called.Simulate(y0, z0, p, 1);
   ASSERT_EQ(a.status, SimulationStatus::kCompleted) << a.message;
-  EXPECT_EQ(a.t_final, b.t_final);
-  EXPECT_EQ(a.y_final, b.y_final);
-  EXPECT_EQ(a.counters.steps, b.counters.steps);
-  EXPECT_EQ(a.counters.rhs_evals, b.counters.rhs_evals);
-  EXPECT_EQ(a.counters.root_evals, b.counters.root_evals);
-  EXPECT_EQ(a.events.size(), b.events.size());
+  testing::ExpectSameSimulation(a, b);
 }
 
 INSTANTIATE_TEST_SUITE_P(Builtin, ModelStride, ::testing::ValuesIn(BuiltinModels().Names()),

@@ -8,6 +8,7 @@
 
 #include "alloc_counter.h"
 #include "forwarding_model.h"
+#include "same_simulation.h"
 #include "hybridgait/core/errors.h"
 #include "test_models.h"
 
@@ -389,14 +390,7 @@ TEST(Simulator, DormandPrinceOnTheBoundFlowGivesWhatFlowMapGives) {
     const SimulationResult ra = a.Simulate(c.y0, kNone, c.p, c.strides);
     const SimulationResult rb = b.Simulate(c.y0, kNone, c.p, c.strides);
     ASSERT_TRUE(ra.ok()) << ra.message;
-    EXPECT_EQ(ra.status, rb.status);
-    EXPECT_EQ(ra.t_final, rb.t_final);
-    EXPECT_EQ(ra.y_final, rb.y_final);
-    EXPECT_EQ(ra.counters.steps, rb.counters.steps);
-    EXPECT_EQ(ra.counters.rhs_evals, rb.counters.rhs_evals);
-    EXPECT_EQ(ra.counters.root_evals, rb.counters.root_evals);
-    ASSERT_EQ(ra.events.size(), rb.events.size());
-    for (int k = 0; k < ra.events.size(); ++k) EXPECT_EQ(ra.events[k].time, rb.events[k].time);
+    hybridgait::testing::ExpectSameSimulation(ra, rb);
   }
 }
 
