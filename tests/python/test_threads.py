@@ -83,7 +83,9 @@ def test_two_threads_take_about_the_time_of_one():
     results = []
     for _ in range(3):
         c = ratio_two_to_one(control)
-        if c > 1.5:
+        # Above 1.3 the machine is shared too much to tell: a run under load gave c = 1.42 and
+        # r = 1.81, between released (about c) and held (about 2).
+        if c > 1.3:
             results.append(("busy", c))
             continue
         r = ratio_two_to_one(lambda: simulate(strides))
