@@ -1,6 +1,6 @@
 // Continuation across slope: the simplest walker from slope 0.002 to 0.017 (past its period
 // doubling at 0.01509, which is located on the way), the rimless wheel from 0.08 to 0.3 and the
-// passive biped from 1 to 3 degrees.
+// passive biped from 1 to 3 degrees (also with the exact Jacobian and Dormand-Prince).
 // Counters: points per second, strides per point, corrector iterations per point.
 #include <memory>
 
@@ -121,6 +121,39 @@ void BM_PassiveBipedBranch(benchmark::State& state) {
   Report(state, points, strides, iterations);
 }
 BENCHMARK(BM_PassiveBipedBranch)->Unit(benchmark::kMillisecond);
+
+// The same branch with the exact Jacobian (sensitivities and saltation matrices) and the
+// Dormand-Prince method: the corrector's residual and Jacobian of a point from one integration of
+// the stride with its sensitivities, where the two-pass path integrated the point, then every
+// flow segment again with the sensitivities.
+void BM_PassiveBipedBranchExact(benchmark::State& state) {
+  auto model = BuiltinModels().Create("passive_biped");
+  LimitCycleProblemOptions o = SlopeOptions();
+  o.jacobian = LimitCycleJacobian::kExact;
+  o.stride_map.simulator.method = IntegratorMethod::kDopri5;
+  LimitCycleProblem problem(*model, o);
+  const double one_degree = M_PI / 180;
+  const CycleResult start = problem.FindCycle(model->DefaultContinuousState(), one_degree);
+  if (!start.converged()) {
+    state.SkipWithError(start.message.c_str());
+    return;
+  }
+  const Eigen::VectorXd x0 = problem.FreeCoordinates(start.state);
+  long points = 0, strides = 0, iterations = 0;
+  for (auto _ : state) {
+    const ContinuationResult r =
+        Continue(problem, x0, one_degree, BranchOptions(3 * one_degree, CorrectorMethod::kNewton));
+    if (!r.ok()) {
+      state.SkipWithError(r.message.c_str());
+      return;
+    }
+    points += r.counters.points;
+    strides += r.counters.problem_work;
+    iterations += r.counters.corrector_iterations;
+  }
+  Report(state, points, strides, iterations);
+}
+BENCHMARK(BM_PassiveBipedBranchExact)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hybridgait

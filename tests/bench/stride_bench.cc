@@ -619,6 +619,10 @@ void BM_BipedFindCycle(benchmark::State& state) {
   state.counters["floquet_strides"] = static_cast<double>(c.floquet.strides_simulated);
   state.counters["iterations"] = c.iterations;
   state.counters["max_abs"] = c.floquet.max_abs;
+  // Exact Jacobian (one pass): strides integrated with their sensitivities, and of those the
+  // ones whose derivatives no Jacobian used (rejected candidates, the final point).
+  state.counters["one_pass"] = static_cast<double>(c.one_pass_evaluations);
+  state.counters["one_pass_unused"] = static_cast<double>(c.one_pass_unused);
 }
 
 void BM_BipedHandNewton(benchmark::State& state) {

@@ -113,12 +113,20 @@ TEST(FastPaths, ReusedCycleFinderMatchesOneShotSearchBitForBit) {
       }
       // The multipliers start from the search's own last stride.
       EXPECT_EQ(first.floquet.strides_simulated, fm == FloquetMethod::kExact ? 0 : 8);
-      // The same as the plain computation on a fresh map from the cycle state.
+      // The same as the plain computation on a fresh map from the cycle state: bit for bit, but
+      // for the exact Jacobian with exact multipliers, whose derivatives come from the search's
+      // one-pass integration of its last point ([y; S] in one error test, not the plain stride
+      // and a second integration): equal to the level of the tolerances.
       StrideMap map(*model, o.stride_map);
       const FloquetResult plain = ComputeFloquet(map, first.state, z, first.parameters, o.floquet);
       ASSERT_TRUE(plain.ok()) << plain.message;
-      EXPECT_EQ(plain.monodromy, first.floquet.monodromy);
-      EXPECT_EQ(plain.max_abs, first.floquet.max_abs);
+      if (jac == CycleJacobian::kExact && fm == FloquetMethod::kExact) {
+        EXPECT_LT(MaxDiff(plain.monodromy, first.floquet.monodromy), 1e-7);
+        EXPECT_NEAR(plain.max_abs, first.floquet.max_abs, 1e-7);
+      } else {
+        EXPECT_EQ(plain.monodromy, first.floquet.monodromy);
+        EXPECT_EQ(plain.max_abs, first.floquet.max_abs);
+      }
     }
   }
 }

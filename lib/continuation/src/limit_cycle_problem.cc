@@ -76,6 +76,7 @@ LimitCycleProblem::LimitCycleProblem(const HybridModel& model,
   if (options_.jacobian == LimitCycleJacobian::kExact) {
     jacobian_ = std::make_unique<StrideJacobian>(*map_, /*exact=*/true, options_.parameter_step);
   }
+  lambda_column_ = {param_};
   if (options_.multipliers == LimitCycleMultipliers::kFloquet) {
     floquet_ = std::make_unique<FloquetCalculator>(*map_);
   }
@@ -98,7 +99,11 @@ std::vector<std::string> LimitCycleProblem::OutputNames() const {
   return names;
 }
 
-long LimitCycleProblem::WorkCount() const { return map_->strides_simulated(); }
+long LimitCycleProblem::WorkCount() const {
+  return map_->strides_simulated() + (jacobian_ ? jacobian_->one_pass_strides() : 0);
+}
+
+bool LimitCycleProblem::one_pass() const { return jacobian_ && jacobian_->one_pass(); }
 
 double LimitCycleProblem::BaseParameterValue() const { return p_(param_); }
 
@@ -122,6 +127,7 @@ Eigen::VectorXd LimitCycleProblem::SectionState(const Eigen::VectorXd& x, double
 }
 
 bool LimitCycleProblem::Stride(const Eigen::VectorXd& x, double lambda) {
+  have_one_pass_ = false;  // stride_ is overwritten
   if (!x.allFinite() || !std::isfinite(lambda)) return false;
   p_scratch_(param_) = lambda;
   try {
@@ -138,9 +144,36 @@ bool LimitCycleProblem::Stride(const Eigen::VectorXd& x, double lambda) {
   return stride_.ok() && stride_.y_end.allFinite();
 }
 
+bool LimitCycleProblem::OnePassStride(const Eigen::VectorXd& x, double lambda) {
+  if (have_one_pass_ && lambda == one_pass_lambda_ && x.size() == one_pass_x_.size() &&
+      x == one_pass_x_) {
+    return one_pass_ok_;
+  }
+  have_one_pass_ = false;
+  if (!x.allFinite() || !std::isfinite(lambda)) return false;
+  p_scratch_(param_) = lambda;
+  bool ok = false;
+  try {
+    // As in Stride: a parameter outside the model's domain is "no gait here".
+    model_.CheckParameters(p_scratch_.data());
+    const std::vector<int>& free = map_->free_states();
+    y_ = y_base_;
+    for (size_t j = 0; j < free.size(); ++j) y_[free[j]] = x[static_cast<Eigen::Index>(j)];
+    jacobian_->ApplyAndCompute(y_, z_, p_scratch_, free, lambda_column_, &stride_, &one_pass_);
+    ok = stride_.ok() && stride_.y_end.allFinite();
+  } catch (const InvalidArgument&) {
+    ok = false;
+  }
+  one_pass_x_ = x;
+  one_pass_lambda_ = lambda;
+  one_pass_ok_ = ok;
+  have_one_pass_ = true;
+  return ok;
+}
+
 EvalStatus LimitCycleProblem::Residual(const Eigen::VectorXd& x, double lambda,
                                        Eigen::VectorXd* residual) {
-  if (!Stride(x, lambda)) return EvalStatus::kFailed;
+  if (!(one_pass() ? OnePassStride(x, lambda) : Stride(x, lambda))) return EvalStatus::kFailed;
   const std::vector<int>& per = map_->periodic_states();
   residual->resize(static_cast<Eigen::Index>(per.size()));
   // Against the completed start state (stride_.y_start), which is what the stride started from.
@@ -157,12 +190,20 @@ EvalStatus LimitCycleProblem::Jacobian(const Eigen::VectorXd& x, double lambda,
   const std::vector<int>& free = map_->free_states();
   const std::vector<int>& per = map_->periodic_states();
   // x columns exact (sensitivities and saltation matrices, through the section's completion),
-  // the lambda column by central differences: StrideJacobian.
-  if (!Stride(x, lambda)) return EvalStatus::kFailed;
-  Eigen::VectorXd y_in = y_base_;
-  for (int j = 0; j < n; ++j) y_in[free[static_cast<size_t>(j)]] = x[j];
-  StrideJacobianResult d;
-  jacobian_->Compute(y_in, z_, p_scratch_, stride_, free, {param_}, &d);
+  // the lambda column too (its sensitivity integrated with the state's): StrideJacobian. One pass:
+  // the derivatives of the point's own residual integration, if that was this point.
+  StrideJacobianResult two_pass;
+  const StrideJacobianResult* dp = &one_pass_;
+  if (one_pass()) {
+    if (!OnePassStride(x, lambda)) return EvalStatus::kFailed;
+  } else {
+    if (!Stride(x, lambda)) return EvalStatus::kFailed;
+    Eigen::VectorXd y_in = y_base_;
+    for (int j = 0; j < n; ++j) y_in[free[static_cast<size_t>(j)]] = x[j];
+    jacobian_->Compute(y_in, z_, p_scratch_, stride_, free, lambda_column_, &two_pass);
+    dp = &two_pass;
+  }
+  const StrideJacobianResult& d = *dp;
   if (!d.ok) return EvalStatus::kFailed;
   jacobian->resize(n, n + 1);
   for (int i = 0; i < n; ++i) {
@@ -198,7 +239,10 @@ EvalStatus LimitCycleProblem::Multipliers(const Eigen::VectorXd& x, double lambd
 }
 
 EvalStatus LimitCycleProblem::Describe(const Eigen::VectorXd& x, double lambda, PointData* data) {
-  if (!Stride(x, lambda)) {
+  // One pass: the point's own stride if the corrector's last evaluation was this point.
+  const bool have = one_pass() && have_one_pass_ && lambda == one_pass_lambda_ &&
+                    x.size() == one_pass_x_.size() && x == one_pass_x_;
+  if (!(have ? one_pass_ok_ : Stride(x, lambda))) {
     data->state = SectionState(x, lambda);
     data->outputs = Eigen::VectorXd::Constant(model_.num_outputs(),
                                               std::numeric_limits<double>::quiet_NaN());

@@ -51,7 +51,11 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
   StrideMap& map = *map_;
   const Eigen::VectorXd y_base = map.Complete(y_guess, z, p);  // checks sizes and finiteness
   const Eigen::VectorXd zz = z, pp = p;
-  const long strides_before = map.strides_simulated();
+  const long strides_before = map.strides_simulated() + jacobian_->one_pass_strides();
+  // Strides of the search: the map's, and those integrated with their sensitivities in one pass.
+  auto strides_since = [&] {
+    return map.strides_simulated() + jacobian_->one_pass_strides() - strides_before;
+  };
   CycleResult result;
   result.options = options_;
   result.unknown_names = map.UnknownNames();
@@ -87,7 +91,7 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
     result.status = CycleStatus::kFellFromGuess;
     result.message = "the stride from the initial guess failed: " + cost.last_failure() +
                      "; try a guess closer to a gait";
-    result.strides_simulated = map.strides_simulated() - strides_before;
+    result.strides_simulated = strides_since();
     return result;
   }
 
@@ -123,7 +127,9 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
   result.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
 
   const bool at_x = fill_point(x);
-  result.strides_simulated = map.strides_simulated() - strides_before;
+  result.strides_simulated = strides_since();
+  result.one_pass_evaluations = cost.one_pass_evaluations();
+  result.one_pass_unused = cost.one_pass_evaluations() - cost.one_pass_jacobians();
 
   double rcond = 1;
   if (cost.have_jacobian()) {
@@ -162,8 +168,18 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
 
   if (result.converged() && options_.compute_floquet) {
     // `stride` is the one from x (a converged result has at_x): no need to simulate it again.
+    // With the one-pass exact Jacobian, the derivatives of that stride came with it: exact
+    // multipliers at the same tolerances need no integration at all.
+    const SimulatorOptions fs = FloquetSensitivityOptions(map.options().simulator, options_.floquet);
+    const SimulatorOptions& js = jacobian_->sensitivity_options();
+    const bool same_tolerances = fs.method == js.method && fs.rtol == js.rtol &&
+                                 fs.atol == js.atol && fs.max_step == js.max_step &&
+                                 fs.max_steps == js.max_steps;
+    const StrideDerivatives* d = at_x && same_tolerances && jacobian_->one_pass()
+                                     ? jacobian_->DerivativesOf(stride)
+                                     : nullptr;
     result.floquet = floquet_->Compute(result.state, zz, result.parameters, options_.floquet,
-                                       at_x ? &stride : nullptr);
+                                       at_x ? &stride : nullptr, d);
     result.floquet_computed = true;
   }
   return result;

@@ -88,6 +88,14 @@ std::vector<std::complex<double>> FloquetResult::NonTrivial() const {
   return v;
 }
 
+SimulatorOptions FloquetSensitivityOptions(const SimulatorOptions& simulator,
+                                           const FloquetOptions& options) {
+  SimulatorOptions so = simulator;
+  if (options.sensitivity_rtol > 0) so.rtol = options.sensitivity_rtol;
+  if (options.sensitivity_atol > 0) so.atol = options.sensitivity_atol;
+  return so;
+}
+
 FloquetCalculator::FloquetCalculator(StrideMap& map) : map_(map) {}
 
 FloquetCalculator::~FloquetCalculator() = default;
@@ -104,7 +112,8 @@ FloquetResult FloquetCalculator::Compute(const Eigen::Ref<const Eigen::VectorXd>
                                          const Eigen::Ref<const Eigen::VectorXd>& z,
                                          const Eigen::Ref<const Eigen::VectorXd>& p,
                                          const FloquetOptions& options,
-                                         const StrideResult* given_base) {
+                                         const StrideResult* given_base,
+                                         const StrideDerivatives* base_derivatives) {
   std::string why;
   if (!options.IsValid(&why)) throw InvalidArgument("FloquetOptions: " + why);
   StrideMap& map = map_;
@@ -172,17 +181,24 @@ FloquetResult FloquetCalculator::Compute(const Eigen::Ref<const Eigen::VectorXd>
       dt[j] = (plus.stride_time - minus.stride_time) / (2 * h);
     }
   } else {
-    SimulatorOptions so = map.options().simulator;
-    if (options.sensitivity_rtol > 0) so.rtol = options.sensitivity_rtol;
-    if (options.sensitivity_atol > 0) so.atol = options.sensitivity_atol;
-    if (!sensitivity_ || sensitivity_rtol_ != so.rtol || sensitivity_atol_ != so.atol) {
-      sensitivity_ = std::make_unique<StrideSensitivity>(model, so);
-      sensitivity_rtol_ = so.rtol;
-      sensitivity_atol_ = so.atol;
+    StrideDerivatives computed;
+    const StrideDerivatives* given = reuse && base_derivatives != nullptr &&
+                                             base_derivatives->ok &&
+                                             base_derivatives->dyend_dystart.rows() == ny &&
+                                             base_derivatives->dyend_dystart.cols() == ny
+                                         ? base_derivatives
+                                         : nullptr;
+    if (given == nullptr) {
+      const SimulatorOptions so = FloquetSensitivityOptions(map.options().simulator, options);
+      if (!sensitivity_ || sensitivity_rtol_ != so.rtol || sensitivity_atol_ != so.atol) {
+        sensitivity_ = std::make_unique<StrideSensitivity>(model, so);
+        sensitivity_rtol_ = so.rtol;
+        sensitivity_atol_ = so.atol;
+      }
+      sensitivity_->Compute(base, &computed);
+      if (!computed.ok) return finish(FloquetStatus::kSensitivityFailed, computed.message);
     }
-    StrideDerivatives d;
-    sensitivity_->Compute(base, &d);
-    if (!d.ok) return finish(FloquetStatus::kSensitivityFailed, d.message);
+    const StrideDerivatives& d = given != nullptr ? *given : computed;
     const Eigen::MatrixXd full = d.dyend_dystart * cs;  // ny x n
     for (int k = 0; k < n; ++k) m.row(k) = full.row(sec[static_cast<size_t>(k)]);
     dt = d.dtime_dystart * cs;

@@ -75,6 +75,11 @@ class StrideCost final : public ceres::CostFunction {
   // max |r_i| / max(1, |ref_i|) at the last point passed to Residual().
   double scaled_residual() const { return ScaledResidual(cache_r_, cache_ref_); }
   bool any_failure() const { return failures_ > 0; }
+  // One pass (exact Jacobian, Dormand-Prince): residual evaluations, each integrating its stride
+  // with the sensitivities, and how many of those gave the Jacobian of an accepted point. The
+  // rest were rejected candidates (or the final point, whose Jacobian is not needed).
+  long one_pass_evaluations() const { return one_pass_evaluations_; }
+  long one_pass_jacobians() const { return one_pass_jacobians_; }
   const std::string& last_failure() const { return last_failure_; }
 
  private:
@@ -90,7 +95,9 @@ class StrideCost final : public ceres::CostFunction {
     if (!(converged_ && have_jacobian_)) {
       Eigen::MatrixXd j(m_, n_);
       const StrideResult center = cache_stride_;
-      if (!Jacobian(x, center, &j)) return false;
+      // One pass: the derivatives came with the residual at x (Residual just ran at x).
+      if (!(jac_->one_pass() ? Rows(cache_d_, &j) : Jacobian(x, center, &j))) return false;
+      if (jac_->one_pass()) ++one_pass_jacobians_;
       jacobian_ = j;
       have_jacobian_ = true;
     }
@@ -107,7 +114,18 @@ class StrideCost final : public ceres::CostFunction {
       Fail("completing the section gave a non-finite state");
       return false;
     }
-    map_.Apply(y0, z_, p, stride);
+    if (jac_->one_pass()) {
+      // The stride and its derivatives from one integration; they stay with this point (cache_d_)
+      // for its Jacobian, which then integrates nothing.
+      Eigen::VectorXd y_in = y_base_;
+      int c = 0;
+      for (int i : map_.free_states()) y_in[i] = x[c++];
+      jac_->ApplyAndCompute(y_in, z_, p, map_.free_states(), map_.free_parameters(), stride,
+                            &cache_d_);
+      ++one_pass_evaluations_;
+    } else {
+      map_.Apply(y0, z_, p, stride);
+    }
     if (!stride->ok()) {
       Fail(stride->message);
       return false;
@@ -145,6 +163,11 @@ class StrideCost final : public ceres::CostFunction {
     for (int i : fp) p[i] = x[c++];
     StrideJacobianResult d;
     jac_->Compute(y_in, z_, p, center, fs, fp, &d);
+    return Rows(d, j);
+  }
+
+  // The residual's rows of the stride-map derivatives d.
+  bool Rows(const StrideJacobianResult& d, Eigen::MatrixXd* j) {
     if (!d.ok) {
       Fail(d.message);
       return false;
@@ -164,6 +187,8 @@ class StrideCost final : public ceres::CostFunction {
   bool have_cache_ = false, cache_ok_ = false;
   Eigen::VectorXd cache_x_, cache_r_, cache_ref_, ref_;
   StrideResult cache_stride_;
+  StrideJacobianResult cache_d_;  // one pass: the derivatives at cache_x_
+  long one_pass_evaluations_ = 0, one_pass_jacobians_ = 0;
   Eigen::MatrixXd jacobian_;
   bool have_jacobian_ = false;
   bool converged_ = false;

@@ -16,22 +16,20 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/sim/integrator.h"
+#include "hybridgait/sim/simulator.h"
+#include "variational_model.h"
 
 namespace hybridgait {
 
 namespace {
 
-// What the CVODES callbacks need: the model, the current segment's z and p, scratch space.
-struct CallbackData {
-  const HybridModel* model = nullptr;
-  int ny = 0;
-  std::vector<int> params;  // parameters whose sensitivities follow the ny state ones
-  Eigen::VectorXd pbuf, fp, fm;  // scratch for df/dp
-  const double* z = nullptr;
-  const double* p = nullptr;
-  Eigen::MatrixXd jac;  // scratch for FlowJacobian (column-major ny x ny)
-  Eigen::VectorXd f;    // scratch
-  int ns = 0;           // sensitivities: ny state columns, then the parameter columns
+using cycles_internal::AddParameterRate;
+using cycles_internal::VariationalData;
+
+// What the CVODES callbacks need: the variational data (model, the current segment's z and p,
+// scratch), and scratch of their own.
+struct CallbackData : VariationalData {
+  Eigen::VectorXd f;  // scratch
   std::string last_error;
 };
 
@@ -56,18 +54,6 @@ int Jac(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void* user, N
   return 0;
 }
 
-// df/dp_k at (t, y) added to *sd: central differences of the flow map in p (a smooth function,
-// accurate to about 1e-9, no integration involved).
-void AddParameterRate(Ws* ws, int k, double t, const double* yv, Eigen::Map<Eigen::VectorXd>* sd) {
-  const double h = 1e-6 * std::max(1.0, std::abs(ws->p[k]));
-  for (int i = 0; i < ws->pbuf.size(); ++i) ws->pbuf[i] = ws->p[i];
-  ws->pbuf[k] = ws->p[k] + h;
-  ws->model->FlowMap(t, yv, ws->z, ws->pbuf.data(), ws->fp.data());
-  ws->pbuf[k] = ws->p[k] - h;
-  ws->model->FlowMap(t, yv, ws->z, ws->pbuf.data(), ws->fm.data());
-  *sd += (ws->fp - ws->fm) / (2 * h);
-}
-
 // Sensitivity equations s_j' = (df/dy) s_j for the ny state columns, plus df/dp_k for the
 // parameter columns. One Jacobian per call.
 int SensRhs(int ns, sunrealtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* ys, N_Vector* ysdot,
@@ -82,58 +68,6 @@ int SensRhs(int ns, sunrealtype t, N_Vector y, N_Vector /*ydot*/, N_Vector* ys, 
     if (j >= ws->ny) AddParameterRate(ws, ws->params[static_cast<size_t>(j - ws->ny)], t, yv, &sd);
   }
   return 0;
-}
-
-// The same system for an explicit integrator, as one vector u = [y; s_1; ...; s_ns]:
-// u' = [f(y); (df/dy) s_1 + df/dp; ...]. f comes with the Jacobian (FlowJacobian), so one call of
-// the model's Jet code per stage.
-int VariationalRhs(double t, const double* u, double* du, void* user) {
-  auto* ws = static_cast<Ws*>(user);
-  const int ny = ws->ny;
-  ws->model->FlowJacobian(t, u, ws->z, ws->p, du, ws->jac.data());
-  for (int i = 0; i < ny; ++i) {
-    if (!std::isfinite(du[i])) return 1;  // recoverable: a smaller step
-  }
-  Eigen::Map<const Eigen::MatrixXd> s(u + ny, ny, ws->ns);
-  Eigen::Map<Eigen::MatrixXd> sd(du + ny, ny, ws->ns);
-  sd.noalias() = ws->jac * s;
-  for (int j = ny; j < ws->ns; ++j) {
-    Eigen::Map<Eigen::VectorXd> col(du + ny + static_cast<std::ptrdiff_t>(j) * ny, ny);
-    AddParameterRate(ws, ws->params[static_cast<size_t>(j - ny)], t, u, &col);
-  }
-  return 0;
-}
-
-// VariationalRhs for exactly N states and N sensitivities (no parameter columns), with fixed-size
-// matrices: the state counts of the built-in models, for which the Dormand-Prince integrator has
-// fixed-size variants too (the product J S and the finiteness test unroll).
-template <int N>
-int VariationalRhsFixed(double t, const double* u, double* du, void* user) {
-  auto* ws = static_cast<Ws*>(user);
-  double jac[N * N];
-  ws->model->FlowJacobian(t, u, ws->z, ws->p, du, jac);
-  double sum = 0;  // x - x is 0 for finite x, NaN otherwise
-  for (int i = 0; i < N; ++i) sum += du[i] - du[i];
-  if (sum != 0) return 1;  // recoverable: a smaller step
-  const Eigen::Map<const Eigen::Matrix<double, N, N>> J(jac), S(u + N);
-  Eigen::Map<Eigen::Matrix<double, N, N>> sd(du + N);
-  sd.noalias() = J * S;
-  return 0;
-}
-
-using RhsFunction = int (*)(double t, const double* y, double* dydt, void* user);
-
-RhsFunction VariationalRhsFor(int ny, int ns) {
-  if (ns == ny) {
-    switch (ny) {
-      case 2: return VariationalRhsFixed<2>;
-      case 4: return VariationalRhsFixed<4>;
-      case 6: return VariationalRhsFixed<6>;
-      case 16: return VariationalRhsFixed<16>;
-      default: break;
-    }
-  }
-  return VariationalRhs;
 }
 
 void ErrHandler(int code, const char* module, const char* function, char* msg, void* user) {
@@ -155,7 +89,8 @@ void Check(int flag, const char* what) {
 // flow segment (CVodeReInit + CVodeSensReInit, as the simulator does after each jump).
 // With the Dormand-Prince method, the same equations are integrated as one system by the
 // simulator's explicit integrator instead (`explicit_integrator`, `u`), with the error test on the
-// state and the sensitivities together, as CVODES does with CVodeSetSensErrCon.
+// state and the sensitivities together, as CVODES does with CVodeSetSensErrCon; and the simulator
+// runs them as a model of their own (`variational`) for a stride with its derivatives in one pass.
 struct StrideSensitivity::Workspace : CallbackData {
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
@@ -165,6 +100,12 @@ struct StrideSensitivity::Workspace : CallbackData {
   void* mem = nullptr;
   std::unique_ptr<Integrator> explicit_integrator;
   std::vector<double> u;  // [y; s_1; ...; s_ns]
+  // One pass (Dormand-Prince): the variational model, its simulator and its simulation, made on
+  // first use.
+  std::unique_ptr<cycles_internal::VariationalModel> variational;
+  std::unique_ptr<Simulator> variational_simulator;
+  SimulationResult wide;
+  Eigen::VectorXd u0;
 
   ~Workspace() {
     if (mem) CVodeFree(&mem);
@@ -176,6 +117,111 @@ struct StrideSensitivity::Workspace : CallbackData {
   }
 };
 
+// Where the composition gets each flow segment's end state and transition matrix from.
+struct StrideSensitivity::SegmentSource {
+  virtual ~SegmentSource() = default;
+  // Flow segment `group` on [t0, t1] from ycur (after the previous group's jumps) with discrete
+  // state z, ending at event `first_event` of the log: y(t1) into *y_end and
+  // d y(t1) / d (y(t0), p_selected) (ny x ns) into *seg. False with out->message on failure.
+  virtual bool Segment(int group, int first_event, double t0, double t1,
+                       const Eigen::VectorXd& ycur, const Eigen::VectorXd& z,
+                       Eigen::VectorXd* y_end, Eigen::MatrixXd* seg, StrideDerivatives* out) = 0;
+};
+
+// Two passes: every segment integrated again with its sensitivities (CVODES or Dormand-Prince).
+struct StrideSensitivity::Integration final : StrideSensitivity::SegmentSource {
+  explicit Integration(Workspace* w) : w_(*w) {}
+  bool Segment(int group, int /*first_event*/, double t0, double t1, const Eigen::VectorXd& ycur,
+               const Eigen::VectorXd& z, Eigen::VectorXd* y_end, Eigen::MatrixXd* seg,
+               StrideDerivatives* out) override {
+    Workspace& w = w_;
+    const int ny = w.ny, ns = w.ns;
+    w.z = z.data();
+    if (w.explicit_integrator) {
+      // Dormand-Prince on [y; S], S(t0) = [I, 0]; the stop time makes it end exactly at t1.
+      std::fill(w.u.begin(), w.u.end(), 0.0);
+      std::copy(ycur.data(), ycur.data() + ny, w.u.begin());
+      for (int j = 0; j < ny; ++j) w.u[static_cast<size_t>(ny + j * ny + j)] = 1.0;
+      Integrator& integ = *w.explicit_integrator;
+      SimulationCounters before, after;
+      integ.AddCounters(&before);
+      integ.Reset(t0, w.u.data());
+      integ.SetStopTime(t1);
+      double tret = t0;
+      const Integrator::Outcome outcome = integ.Advance(t1, &tret, w.u.data());
+      integ.AddCounters(&after);
+      out->sensitivity_steps += after.steps - before.steps;
+      ++out->segments;
+      if (outcome != Integrator::Outcome::kReachedTout || tret != t1) {
+        out->message = "the Dormand-Prince sensitivity integration failed on flow segment " +
+                       std::to_string(group) + " [" + NumberForMessage(t0, 6) + ", " +
+                       NumberForMessage(t1, 6) + "]: " + integ.last_error();
+        return false;
+      }
+      *seg = Eigen::Map<const Eigen::MatrixXd>(w.u.data() + ny, ny, ns);
+      *y_end = Eigen::Map<const Eigen::VectorXd>(w.u.data(), ny);
+      return true;
+    }
+    Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(w.y), ny) = ycur;
+    for (int j = 0; j < ns; ++j) {
+      Eigen::Map<Eigen::VectorXd> s(N_VGetArrayPointer(w.ys[j]), ny);
+      s.setZero();
+      if (j < ny) s[j] = 1.0;
+    }
+    w.last_error.clear();
+    int flag = CVodeReInit(w.mem, t0, w.y);
+    if (flag >= 0) flag = CVodeSensReInit(w.mem, CV_STAGGERED, w.ys);
+    if (flag >= 0) flag = CVodeSetStopTime(w.mem, t1);
+    sunrealtype tret = t0;
+    while (flag >= 0 && tret < t1) {
+      flag = CVode(w.mem, t1, w.y, &tret, CV_NORMAL);
+      if (flag == CV_TSTOP_RETURN) break;
+    }
+    long steps = 0;
+    CVodeGetNumSteps(w.mem, &steps);
+    out->sensitivity_steps += steps;
+    ++out->segments;
+    if (flag < 0) {
+      out->message = "CVODES sensitivity integration failed on flow segment " +
+                     std::to_string(group) + " [" + NumberForMessage(t0, 6) + ", " +
+                     NumberForMessage(t1, 6) + "]: " + w.last_error;
+      return false;
+    }
+    flag = CVodeGetSens(w.mem, &tret, w.ys);
+    if (flag < 0) {
+      out->message = "CVodeGetSens failed: " + w.last_error;
+      return false;
+    }
+    for (int j = 0; j < ns; ++j) {
+      seg->col(j) = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(w.ys[j]), ny);
+    }
+    *y_end = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(w.y), ny);
+    return true;
+  }
+
+ private:
+  Workspace& w_;
+};
+
+// One pass: the segments' transition matrices as the variational model's simulation logged them
+// (u_minus of the first event of each group; S was reset to [I, 0] by the previous jump).
+struct StrideSensitivity::VariationalLog final : StrideSensitivity::SegmentSource {
+  VariationalLog(const EventLog& wide, int ny, int ns) : wide_(wide), ny_(ny), ns_(ns) {}
+  bool Segment(int /*group*/, int first_event, double, double, const Eigen::VectorXd&,
+               const Eigen::VectorXd&, Eigen::VectorXd* y_end, Eigen::MatrixXd* seg,
+               StrideDerivatives* out) override {
+    const Eigen::Map<const Eigen::VectorXd> u = wide_.y_minus(first_event);
+    *y_end = u.head(ny_);
+    *seg = Eigen::Map<const Eigen::MatrixXd>(u.data() + ny_, ny_, ns_);
+    ++out->segments;
+    return true;
+  }
+
+ private:
+  const EventLog& wide_;
+  int ny_, ns_;
+};
+
 StrideSensitivity::StrideSensitivity(const HybridModel& model, const SimulatorOptions& options,
                                      std::vector<int> parameters)
     : model_(model), options_(options), ws_(std::make_unique<Workspace>()) {
@@ -184,25 +230,14 @@ StrideSensitivity::StrideSensitivity(const HybridModel& model, const SimulatorOp
   const int ny = model_.ny();
   Require(ny >= 1, "StrideSensitivity: model " + model_.name() + " has no continuous state");
   Workspace& w = *ws_;
-  w.model = &model_;
-  w.ny = ny;
-  for (int k : parameters) {
-    Require(k >= 0 && k < model_.np(), "StrideSensitivity: parameter index " + std::to_string(k) +
-                                           " is out of range for model " + model_.name());
-  }
-  w.params = std::move(parameters);
-  w.pbuf.resize(model_.np());
-  w.fp.resize(ny);
-  w.fm.resize(ny);
-  const int ns = ny + static_cast<int>(w.params.size());
-  w.jac.resize(ny, ny);
+  w.Init(model_, std::move(parameters));
+  const int ns = w.ns;
   w.f.resize(ny);
-  w.ns = ns;
   if (options_.method == IntegratorMethod::kDopri5) {
     Integrator::Problem problem;
     problem.ny = ny * (1 + ns);
-    problem.rhs = VariationalRhsFor(ny, ns);
-    problem.user = static_cast<CallbackData*>(&w);
+    problem.rhs = cycles_internal::VariationalRhsFor(ny, ns);
+    problem.user = static_cast<VariationalData*>(&w);
     w.explicit_integrator = MakeDopri5Integrator(problem, options_);
     w.u.assign(static_cast<size_t>(problem.ny), 0.0);
     return;
@@ -233,13 +268,87 @@ StrideSensitivity::StrideSensitivity(const HybridModel& model, const SimulatorOp
 
 StrideSensitivity::~StrideSensitivity() = default;
 
+bool StrideSensitivity::one_pass() const { return options_.method == IntegratorMethod::kDopri5; }
+
 void StrideSensitivity::Compute(const StrideResult& stride, StrideDerivatives* out) {
   Require(stride.ok(), "StrideSensitivity::Compute: the stride did not complete (" +
                            std::string(ToString(stride.status)) + "); derivatives need a stride");
+  Require(stride.y_start.size() == model_.ny(),
+          "StrideSensitivity::Compute: stride of another model");
+  Integration source(ws_.get());
+  Compose(stride.simulation.events, stride.y_start, stride.z_start, stride.p, &source, out);
+}
+
+void StrideSensitivity::SimulateWithDerivatives(const Eigen::Ref<const Eigen::VectorXd>& y_start,
+                                                const Eigen::Ref<const Eigen::VectorXd>& z_start,
+                                                const Eigen::Ref<const Eigen::VectorXd>& p,
+                                                int strides, SimulationResult* sim,
+                                                StrideDerivatives* out) {
+  Require(one_pass(), [] {
+    return std::string("StrideSensitivity::SimulateWithDerivatives needs the Dormand-Prince "
+                       "method (dopri5); with CVODE simulate the stride, then call Compute");
+  });
+  Workspace& w = *ws_;
+  const int ny = w.ny, ns = w.ns, nz = model_.nz();
+  Require(y_start.size() == ny, [&] {
+    return "StrideSensitivity::SimulateWithDerivatives: y_start has " +
+           std::to_string(y_start.size()) + " entries; model " + model_.name() + " has " +
+           std::to_string(ny);
+  });
+  if (!w.variational) {
+    w.variational = std::make_unique<cycles_internal::VariationalModel>(model_, w.params);
+    w.variational_simulator = std::make_unique<Simulator>(*w.variational, options_);
+    w.u0.setZero(static_cast<Eigen::Index>(ny) * (1 + ns));
+  }
+  // u(0) = [y_start; vec([I, 0])].
+  w.u0.setZero();
+  w.u0.head(ny) = y_start;
+  for (int j = 0; j < ny; ++j) w.u0[ny + j * ny + j] = 1.0;
+  SimulationResult& wide = w.wide;
+  w.variational_simulator->Simulate(w.u0, z_start, p, strides, &wide);
+
+  // What the simulator would have reported for the model itself: the y and z parts.
+  sim->status = wide.status;
+  sim->message = wide.message;
+  sim->strides = wide.strides;
+  sim->t_final = wide.t_final;
+  sim->y_final.resize(ny);
+  sim->y_final = wide.y_final.head(ny);
+  sim->z_final.resize(nz);
+  sim->z_final = wide.z_final;
+  sim->counters = wide.counters;
+  sim->options = wide.options;
+  const EventLog& wl = wide.events;
+  sim->events.Reset(ny, nz);
+  sim->events.Reserve(wl.size());
+  for (int k = 0; k < wl.size(); ++k) {
+    sim->events.Append(wl[k], wl.y_minus(k).data(), wl.y_plus(k).data(), wl.z_minus(k).data(),
+                       wl.z_plus(k).data());
+  }
+  sim->samples.Reset(ny, nz);
+  for (int k = 0; k < wide.samples.size(); ++k) {
+    sim->samples.Append(wide.samples.t(k), wide.samples.y(k).data(), wide.samples.z(k).data());
+  }
+
+  out->ok = false;
+  out->segments = 0;
+  out->sensitivity_steps = 0;
+  if (!wide.ok()) {
+    out->message = "the stride did not complete (" + std::string(ToString(wide.status)) +
+                   "): " + wide.message;
+    return;
+  }
+  VariationalLog source(wl, ny, ns);
+  Compose(sim->events, y_start, z_start, p, &source, out);
+  out->sensitivity_steps = wide.counters.steps;
+}
+
+void StrideSensitivity::Compose(const EventLog& log, const Eigen::Ref<const Eigen::VectorXd>& y_start,
+                                const Eigen::Ref<const Eigen::VectorXd>& z_start,
+                                const Eigen::Ref<const Eigen::VectorXd>& p_vec,
+                                SegmentSource* source, StrideDerivatives* out) {
   const int ny = model_.ny();
-  Require(stride.y_start.size() == ny, "StrideSensitivity::Compute: stride of another model");
-  const EventLog& log = stride.simulation.events;
-  const double* p = stride.p.data();
+  const double* p = p_vec.data();
   Workspace& w = *ws_;
   w.p = p;
   out->ok = false;
@@ -269,83 +378,25 @@ void StrideSensitivity::Compute(const StrideResult& stride, StrideDerivatives* o
   Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(ny, ns);
   Eigen::MatrixXd seg(ny, ns), jump(ny, ny), jk(ny, ny), jump_p(ny, npar);
   Eigen::RowVectorXd dgdp(npar);
-  Eigen::VectorXd pbuf = stride.p, ya(ny), yb(ny), za(model_.nz());
-  Eigen::VectorXd ycur = stride.y_start, yplus(ny), fminus(ny), fplus(ny), dgdy(ny), g(model_.ne()),
-                  gp(model_.ne()), zbuf(model_.nz());
-  Eigen::VectorXd zcur = stride.z_start;
+  Eigen::VectorXd pbuf = p_vec, ya(ny), yb(ny), za(model_.nz());
+  Eigen::VectorXd ycur = y_start, yseg(ny), yplus(ny), fminus(ny), fplus(ny), dgdy(ny),
+                  g(model_.ne()), gp(model_.ne()), zbuf(model_.nz());
+  Eigen::VectorXd zcur = z_start;
   double t0 = 0;
 
   for (size_t gi = 0; gi < groups.size(); ++gi) {
     const int first = groups[gi].first, end = groups[gi].second;
     double t1 = log[first].time;
     // ---- flow segment [t0, t1] from ycur with discrete state zcur ----
-    if (t1 - t0 > 1e-12 * (1.0 + std::abs(t1)) && w.explicit_integrator) {
-      // Dormand-Prince on [y; S], S(t0) = [I, 0]; the stop time makes it end exactly at t1.
-      w.z = zcur.data();
-      std::fill(w.u.begin(), w.u.end(), 0.0);
-      std::copy(ycur.data(), ycur.data() + ny, w.u.begin());
-      for (int j = 0; j < ny; ++j) w.u[static_cast<size_t>(ny + j * ny + j)] = 1.0;
-      Integrator& integ = *w.explicit_integrator;
-      SimulationCounters before, after;
-      integ.AddCounters(&before);
-      integ.Reset(t0, w.u.data());
-      integ.SetStopTime(t1);
-      double tret = t0;
-      const Integrator::Outcome outcome = integ.Advance(t1, &tret, w.u.data());
-      integ.AddCounters(&after);
-      out->sensitivity_steps += after.steps - before.steps;
-      ++out->segments;
-      if (outcome != Integrator::Outcome::kReachedTout || tret != t1) {
-        out->message = "the Dormand-Prince sensitivity integration failed on flow segment " +
-                       std::to_string(gi) + " [" + NumberForMessage(t0, 6) + ", " +
-                       NumberForMessage(t1, 6) + "]: " + integ.last_error();
+    if (t1 - t0 > 1e-12 * (1.0 + std::abs(t1))) {
+      if (!source->Segment(static_cast<int>(gi), first, t0, t1, ycur, zcur, &yseg, &seg, out)) {
         return;
-      }
-      seg = Eigen::Map<const Eigen::MatrixXd>(w.u.data() + ny, ny, ns);
-      const Eigen::MatrixXd seg_y = seg.leftCols(ny);
-      phi = seg_y * phi;
-      phi.rightCols(npar) += seg.rightCols(npar);
-      ycur = Eigen::Map<const Eigen::VectorXd>(w.u.data(), ny);
-    } else if (t1 - t0 > 1e-12 * (1.0 + std::abs(t1))) {
-      w.z = zcur.data();
-      Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(w.y), ny) = ycur;
-      for (int j = 0; j < ns; ++j) {
-        Eigen::Map<Eigen::VectorXd> s(N_VGetArrayPointer(w.ys[j]), ny);
-        s.setZero();
-        if (j < ny) s[j] = 1.0;
-      }
-      w.last_error.clear();
-      int flag = CVodeReInit(w.mem, t0, w.y);
-      if (flag >= 0) flag = CVodeSensReInit(w.mem, CV_STAGGERED, w.ys);
-      if (flag >= 0) flag = CVodeSetStopTime(w.mem, t1);
-      sunrealtype tret = t0;
-      while (flag >= 0 && tret < t1) {
-        flag = CVode(w.mem, t1, w.y, &tret, CV_NORMAL);
-        if (flag == CV_TSTOP_RETURN) break;
-      }
-      long steps = 0;
-      CVodeGetNumSteps(w.mem, &steps);
-      out->sensitivity_steps += steps;
-      ++out->segments;
-      if (flag < 0) {
-        out->message = "CVODES sensitivity integration failed on flow segment " +
-                       std::to_string(gi) + " [" + NumberForMessage(t0, 6) + ", " + NumberForMessage(t1, 6) +
-                       "]: " + w.last_error;
-        return;
-      }
-      flag = CVodeGetSens(w.mem, &tret, w.ys);
-      if (flag < 0) {
-        out->message = "CVodeGetSens failed: " + w.last_error;
-        return;
-      }
-      for (int j = 0; j < ns; ++j) {
-        seg.col(j) = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(w.ys[j]), ny);
       }
       // d y(t1)/d(y(t0), p) = [seg_y, seg_p]: phi <- seg_y phi + [0, seg_p].
       const Eigen::MatrixXd seg_y = seg.leftCols(ny);
       phi = seg_y * phi;
       phi.rightCols(npar) += seg.rightCols(npar);
-      ycur = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(w.y), ny);
+      ycur = yseg;
     }
     // ---- the event group at t1: composite jump J = J_last ... J_first.
     // The event is located again on this integration's own trajectory: the logged time carries

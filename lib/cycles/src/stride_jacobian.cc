@@ -30,11 +30,107 @@ StrideJacobian::StrideJacobian(StrideMap& map, bool exact, double relative_step,
 
 StrideJacobian::~StrideJacobian() = default;
 
+bool StrideJacobian::one_pass() const {
+  return exact_ && sensitivity_options_.method == IntegratorMethod::kDopri5;
+}
+
+void StrideJacobian::EnsureSensitivity(const std::vector<int>& params) {
+  if (!sensitivity_ || sensitivity_params_ != params) {
+    sensitivity_ = std::make_unique<StrideSensitivity>(map_.model(), sensitivity_options_, params);
+    sensitivity_params_ = params;
+  }
+}
+
+const StrideDerivatives* StrideJacobian::DerivativesOf(const StrideResult& stride) const {
+  const bool same = have_one_pass_ && stride.ok() && stride.y_start.size() == one_pass_y_.size() &&
+                    stride.y_start == one_pass_y_ && stride.z_start.size() == one_pass_z_.size() &&
+                    stride.z_start == one_pass_z_ && stride.p.size() == one_pass_p_.size() &&
+                    stride.p == one_pass_p_;
+  return same ? &one_pass_ : nullptr;
+}
+
 void StrideJacobian::Compute(const Eigen::Ref<const Eigen::VectorXd>& y_in,
                              const Eigen::Ref<const Eigen::VectorXd>& z,
                              const Eigen::Ref<const Eigen::VectorXd>& p,
                              const StrideResult& center, const std::vector<int>& states,
                              const std::vector<int>& params, StrideJacobianResult* out) {
+  Columns(y_in, z, p, center, states, params, nullptr, out);
+}
+
+void StrideJacobian::ApplyAndCompute(const Eigen::Ref<const Eigen::VectorXd>& y_in,
+                                     const Eigen::Ref<const Eigen::VectorXd>& z,
+                                     const Eigen::Ref<const Eigen::VectorXd>& p,
+                                     const std::vector<int>& states,
+                                     const std::vector<int>& params, StrideResult* stride,
+                                     StrideJacobianResult* out) {
+  auto failed = [&] {
+    out->ok = false;
+    out->message = "the stride failed (" + std::string(ToString(stride->status)) +
+                   "): " + stride->message;
+  };
+  if (!one_pass()) {
+    map_.Apply(y_in, z, p, stride);
+    if (!stride->ok()) return failed();
+    Compute(y_in, z, p, *stride, states, params, out);
+    return;
+  }
+  const HybridModel& model = map_.model();
+  const int ny = model.ny();
+  // As StrideMap::Apply: checked inputs, the start completed on the section.
+  const auto check = [&](const Eigen::Ref<const Eigen::VectorXd>& v, int n, const char* what) {
+    Require(v.size() == n && v.allFinite(), [&] {
+      return "StrideJacobian::ApplyAndCompute: " + std::string(what) + " for model " +
+             model.name() + " must have " + std::to_string(n) + " finite entries (it has " +
+             std::to_string(v.size()) + ")";
+    });
+  };
+  check(y_in, ny, "the continuous state");
+  check(z, model.nz(), "the discrete state");
+  check(p, model.np(), "the parameter vector");
+  EnsureSensitivity(params);
+  have_one_pass_ = false;
+  stride->y_start.resize(ny);
+  model.CompleteSection(y_in.data(), z.data(), p.data(), stride->y_start.data());
+  stride->z_start = z;
+  stride->p = p;
+  if (!stride->y_start.allFinite()) {
+    stride->outputs.resize(0);
+    stride->status = SimulationStatus::kNonFiniteState;
+    stride->message = "completing the section of model " + model.name() +
+                      " gave a non-finite state; the start state is outside the model's domain";
+    stride->y_end = stride->y_start;
+    stride->z_end = z;
+    stride->stride_time = 0;
+    return failed();
+  }
+  const int strides = map_.options().strides;
+  sensitivity_->SimulateWithDerivatives(stride->y_start, z, p, strides, &stride->simulation,
+                                        &one_pass_);
+  one_pass_strides_ += strides;
+  const SimulationResult& sim = stride->simulation;
+  stride->status = sim.status;
+  stride->message = sim.message;
+  stride->y_end = sim.y_final;
+  stride->z_end = sim.z_final;
+  stride->stride_time = sim.t_final;
+  if (!sim.ok()) {
+    stride->outputs.resize(0);
+    return failed();
+  }
+  map_.ComputeOutputs(stride->y_start, z, p, sim, &stride->outputs);
+  one_pass_y_ = stride->y_start;
+  one_pass_z_ = stride->z_start;
+  one_pass_p_ = stride->p;
+  have_one_pass_ = one_pass_.ok;
+  Columns(y_in, z, p, *stride, states, params, &one_pass_, out);
+}
+
+void StrideJacobian::Columns(const Eigen::Ref<const Eigen::VectorXd>& y_in,
+                             const Eigen::Ref<const Eigen::VectorXd>& z,
+                             const Eigen::Ref<const Eigen::VectorXd>& p,
+                             const StrideResult& center, const std::vector<int>& states,
+                             const std::vector<int>& params, const StrideDerivatives* given,
+                             StrideJacobianResult* out) {
   const HybridModel& model = map_.model();
   const int ny = model.ny(), no = model.num_outputs();
   const int ns = static_cast<int>(states.size());
@@ -64,7 +160,17 @@ void StrideJacobian::Compute(const Eigen::Ref<const Eigen::VectorXd>& y_in,
   }
 
   if (exact_) {
-    if (!ExactColumns(pp, center, params, out)) return;
+    const StrideDerivatives* d = given;
+    if (d == nullptr) {
+      EnsureSensitivity(params);
+      sensitivity_->Compute(center, &two_pass_);
+      d = &two_pass_;
+    }
+    if (!d->ok) {
+      out->message = d->message;
+      return;
+    }
+    if (!ExactColumns(pp, center, *d, params, out)) return;
     if (map_.options().strides == 1) {
       out->ok = out->dyend.allFinite() && out->doutputs.allFinite();
       if (!out->ok) out->message = "the stride-map derivatives are not finite";
@@ -114,19 +220,10 @@ void StrideJacobian::Compute(const Eigen::Ref<const Eigen::VectorXd>& y_in,
 }
 
 bool StrideJacobian::ExactColumns(const Eigen::VectorXd& p, const StrideResult& center,
-                                  const std::vector<int>& params, StrideJacobianResult* out) {
+                                  const StrideDerivatives& d, const std::vector<int>& params,
+                                  StrideJacobianResult* out) {
   const HybridModel& model = map_.model();
   const int no = model.num_outputs();
-  if (!sensitivity_ || sensitivity_params_ != params) {
-    sensitivity_ = std::make_unique<StrideSensitivity>(model, sensitivity_options_, params);
-    sensitivity_params_ = params;
-  }
-  StrideDerivatives d;
-  sensitivity_->Compute(center, &d);
-  if (!d.ok) {
-    out->message = d.message;
-    return false;
-  }
   const int n = static_cast<int>(out->dystart.cols());
   const int np = static_cast<int>(params.size()), ns = n - np;
   // With respect to the inputs: through y_start (every column) and, for the parameter columns,

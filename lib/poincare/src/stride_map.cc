@@ -167,7 +167,7 @@ void StrideMap::Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,
     return;
   }
   // Into the outputs of the last application (same size: no allocation).
-  ComputeOutputs(model_, out->y_start, z0, p, sim, &out->outputs);
+  ComputeOutputs(out->y_start, z0, p, sim, &out->outputs);
 }
 
 namespace {
@@ -194,16 +194,16 @@ void StrideMap::OneStrideOutputs(const HybridModel& model, const StrideEnds& end
   FillRatios(model, outputs);
 }
 
-void StrideMap::ComputeOutputs(const HybridModel& model,
-                               const Eigen::Ref<const Eigen::VectorXd>& y_start,
+void StrideMap::ComputeOutputs(const Eigen::Ref<const Eigen::VectorXd>& y_start,
                                const Eigen::Ref<const Eigen::VectorXd>& z_start,
                                const Eigen::Ref<const Eigen::VectorXd>& p,
                                const SimulationResult& sim, Eigen::VectorXd* outputs) {
+  const HybridModel& model = model_;
   const std::vector<OutputSpec>& specs = model.outputs();
   const int n = model.num_outputs();
   outputs->setZero(n);
-  // One stride's outputs: a buffer per thread, sized once (this runs for every stride of a search).
-  static thread_local Eigen::VectorXd one;
+  // One stride's outputs: the map's buffer, sized once (this runs for every stride of a search).
+  Eigen::VectorXd& one = one_stride_outputs_;
   one.resize(n);
   // Each stride runs from the state after the previous stride-ending event (or the start) to the
   // state after its own.

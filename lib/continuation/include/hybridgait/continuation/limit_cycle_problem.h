@@ -12,9 +12,11 @@
 // model's domain makes the residual fail cleanly (EvalStatus::kFailed): the continuation shortens
 // its step, and reports lost_branch if the gait disappears.
 //
-// Jacobian: by the continuation's finite differences (default), or exactly (kExact) from CVODES
-// sensitivities and saltation matrices for the x columns (StrideSensitivity), with the lambda
-// column by central differences.
+// Jacobian: by the continuation's finite differences (default), or exactly (kExact) from
+// sensitivities and saltation matrices (StrideSensitivity), lambda's column included. With the
+// Dormand-Prince method, kExact integrates each point once: its residual comes from the same
+// integration as its derivatives ([y; S] at the simulator's tolerances, error test on all of it),
+// so it differs from the plain stride map's at the level of those tolerances.
 // Multipliers at every point:
 // - kFromJacobian (default, no extra strides): with free == periodic, F = P - x and the multipliers
 //   are eig(dP/dx) = eig(F_x + I) on the free coordinates, from the Jacobian the continuation has
@@ -34,6 +36,7 @@
 #include "hybridgait/core/model.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/cycles/floquet.h"
+#include "hybridgait/cycles/stride_jacobian.h"
 #include "hybridgait/poincare/stride_map.h"
 
 namespace hybridgait {
@@ -116,6 +119,11 @@ class LimitCycleProblem : public ContinuationProblem {
 
  private:
   bool Stride(const Eigen::VectorXd& x, double lambda);  // into stride_; false if it failed
+  // kExact with Dormand-Prince: the stride and its derivatives from one integration, into stride_
+  // and one_pass_, kept for the point (x, lambda) so that its residual, Jacobian and description
+  // share them; false if it failed.
+  bool OnePassStride(const Eigen::VectorXd& x, double lambda);
+  bool one_pass() const;
 
   const HybridModel& model_;
   LimitCycleProblemOptions options_;
@@ -123,11 +131,17 @@ class LimitCycleProblem : public ContinuationProblem {
   bool same_sets_ = false;
   Eigen::VectorXd p_, y_base_, z_;
   std::unique_ptr<StrideMap> map_;
-  std::unique_ptr<class StrideJacobian> jacobian_;
+  std::unique_ptr<StrideJacobian> jacobian_;
   // kFloquet: one calculator for every step (its sensitivity memory is kept across steps).
   std::unique_ptr<class FloquetCalculator> floquet_;
   StrideResult stride_;
   Eigen::VectorXd y_, p_scratch_;
+  std::vector<int> lambda_column_;  // {param_}: the Jacobian's parameter column
+  // The point stride_ and one_pass_ belong to, when OnePassStride made them.
+  StrideJacobianResult one_pass_;
+  bool have_one_pass_ = false, one_pass_ok_ = false;
+  Eigen::VectorXd one_pass_x_;
+  double one_pass_lambda_ = 0;
 };
 
 }  // namespace hybridgait

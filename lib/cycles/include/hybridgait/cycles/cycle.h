@@ -109,6 +109,11 @@ struct CycleResult {
   Eigen::VectorXd unknowns;                 // best x found
   int iterations = 0;                       // Ceres iterations
   long strides_simulated = 0;               // by the search (Floquet strides are counted there)
+  // Exact Jacobian with Dormand-Prince: residual evaluations whose stride was integrated with its
+  // sensitivities in one pass (their strides are in strides_simulated), and how many of them gave
+  // no Jacobian (rejected candidates, the final point) and so paid their sensitivities for nothing.
+  long one_pass_evaluations = 0;
+  long one_pass_unused = 0;
   std::string solver_report;                // Ceres' one-line summary (empty if Ceres did not run)
 
   // The cycle (or the best point found): full continuous state on the section (completed),

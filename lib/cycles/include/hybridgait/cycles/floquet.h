@@ -109,11 +109,17 @@ struct FloquetResult {
 };
 
 class StrideSensitivity;
+struct StrideDerivatives;
 
 // Reusable Floquet computation on one stride map: the sensitivity integrator of the exact method
 // (its CVODES or Dormand-Prince memory) is made on the first exact call and kept for the next ones
 // with the same tolerances, as a cycle search or a continuation computes multipliers again and
 // again. Not thread-safe; one per thread. `map` must outlive it.
+// The simulator options the exact method integrates the sensitivities with: the map's, with
+// options.sensitivity_rtol / sensitivity_atol where they are set.
+SimulatorOptions FloquetSensitivityOptions(const SimulatorOptions& simulator,
+                                           const FloquetOptions& options);
+
 class FloquetCalculator {
  public:
   explicit FloquetCalculator(StrideMap& map);
@@ -125,10 +131,16 @@ class FloquetCalculator {
   // instead of simulating the stride from y again when it is that stride (completed, from exactly
   // map.Complete(y, z, p), z and p: the map is deterministic, so the result is the same bit for
   // bit), and ignored otherwise.
+  // `base_derivatives`, if not null, are exact derivatives of `base` with respect to its start
+  // state (StrideSensitivity's, e.g. from the one-pass integration of an exact-Jacobian search,
+  // StrideJacobian::DerivativesOf) at the tolerances FloquetSensitivityOptions gives: with
+  // FloquetMethod::kExact and `base` used, the multipliers come from them without integrating
+  // anything.
   FloquetResult Compute(const Eigen::Ref<const Eigen::VectorXd>& y,
                         const Eigen::Ref<const Eigen::VectorXd>& z,
                         const Eigen::Ref<const Eigen::VectorXd>& p,
-                        const FloquetOptions& options = {}, const StrideResult* base = nullptr);
+                        const FloquetOptions& options = {}, const StrideResult* base = nullptr,
+                        const StrideDerivatives* base_derivatives = nullptr);
 
  private:
   StrideMap& map_;

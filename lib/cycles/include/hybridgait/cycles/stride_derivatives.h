@@ -4,6 +4,9 @@
 // For a stride with events k = 1..K at times t_k (t_0 = 0, the last event ends the stride), the
 // flow from y_plus(k-1) at t_{k-1} to t_k is integrated again with ny forward sensitivities
 // (right-hand side FlowJacobian * S; CVODES, or Dormand-Prince for that method), giving Phi_k = d y(t_k^-) / d y(t_{k-1}^+).
+// With Dormand-Prince the stride can instead be simulated once with [y; S] as its state, S reset at
+// every jump, and Phi_k read from its event log (SimulateWithDerivatives): one integration for the
+// stride and its derivatives.
 // Each intermediate event k < K applies the saltation matrix (Aizerman & Gantmacher 1958; Leine &
 // Nijmeijer 2004, eq. 7.31; Muller 1995)
 //
@@ -74,8 +77,35 @@ class StrideSensitivity {
   // InvalidArgument if the stride did not complete.
   void Compute(const StrideResult& stride, StrideDerivatives* out);
 
+  // Whether SimulateWithDerivatives is available: the Dormand-Prince method.
+  bool one_pass() const;
+
+  // The stride and its derivatives from one integration (Dormand-Prince only; throws
+  // InvalidArgument otherwise): simulates `strides` strides from y_start (already completed on the
+  // section) with the variational equations [y; S] as one system, S reset to [I, 0] at every
+  // jump, all of it in the error test at this object's tolerances. *sim gets the simulation as the
+  // simulator reports it for the model itself (event log, samples, final state: the y and z parts;
+  // the counters are those of the combined integration), *out the derivatives as Compute would
+  // give them for that stride, composed by the same code from the logged transition matrices. A
+  // failed stride is a status in *sim and ok = false in *out. After the first call of a size,
+  // allocates only in the composition's small matrices.
+  void SimulateWithDerivatives(const Eigen::Ref<const Eigen::VectorXd>& y_start,
+                               const Eigen::Ref<const Eigen::VectorXd>& z_start,
+                               const Eigen::Ref<const Eigen::VectorXd>& p, int strides,
+                               SimulationResult* sim, StrideDerivatives* out);
+
  private:
   struct Workspace;
+  struct SegmentSource;
+  struct Integration;
+  struct VariationalLog;
+  // The composition of a stride's derivatives from its event log (groups of simultaneous events,
+  // each event relocated on the segment's own trajectory, saltation matrices, the Poincare form
+  // at the end), with the flow segments' transition matrices from `source`.
+  void Compose(const EventLog& log, const Eigen::Ref<const Eigen::VectorXd>& y_start,
+               const Eigen::Ref<const Eigen::VectorXd>& z_start,
+               const Eigen::Ref<const Eigen::VectorXd>& p, SegmentSource* source,
+               StrideDerivatives* out);
   const HybridModel& model_;
   SimulatorOptions options_;
   std::unique_ptr<Workspace> ws_;

@@ -62,11 +62,42 @@ class StrideJacobian {
                const std::vector<int>& states, const std::vector<int>& params,
                StrideJacobianResult* out);
 
+  // map.Apply(y_in, z, p, stride) and Compute(..., *stride, ...) in one: with exact columns and the
+  // Dormand-Prince method (one_pass()), from one integration of the stride with its variational
+  // equations (StrideSensitivity::SimulateWithDerivatives) at the sensitivity options'
+  // tolerances, so *stride differs from map.Apply's at the level of those tolerances; *stride is
+  // filled as map.Apply fills it (y_start, y_end, z, stride_time, outputs, the event log of the
+  // model's own state). Otherwise the two, one after the other. A failed stride is a status in
+  // *stride and ok = false in *out with its reason.
+  void ApplyAndCompute(const Eigen::Ref<const Eigen::VectorXd>& y_in,
+                       const Eigen::Ref<const Eigen::VectorXd>& z,
+                       const Eigen::Ref<const Eigen::VectorXd>& p, const std::vector<int>& states,
+                       const std::vector<int>& params, StrideResult* stride,
+                       StrideJacobianResult* out);
+
   bool exact() const { return exact_; }
+  // Whether ApplyAndCompute integrates each stride once: exact, with the Dormand-Prince method.
+  bool one_pass() const;
+  const SimulatorOptions& sensitivity_options() const { return sensitivity_options_; }
+  // Strides integrated by ApplyAndCompute's one pass (they do not go through the map, so the
+  // map's strides_simulated() does not count them).
+  long one_pass_strides() const { return one_pass_strides_; }
+  // The derivatives with respect to all of y_start (StrideSensitivity's) of the last one-pass
+  // application if `stride` is that application (completed, from the same y_start, z and p),
+  // else null: for exact Floquet multipliers of the point without integrating it again.
+  const StrideDerivatives* DerivativesOf(const StrideResult& stride) const;
 
  private:
+  void EnsureSensitivity(const std::vector<int>& params);
+  // Compute's body; `given` (if not null) are the exact derivatives of `center`.
+  void Columns(const Eigen::Ref<const Eigen::VectorXd>& y_in,
+               const Eigen::Ref<const Eigen::VectorXd>& z,
+               const Eigen::Ref<const Eigen::VectorXd>& p, const StrideResult& center,
+               const std::vector<int>& states, const std::vector<int>& params,
+               const StrideDerivatives* given, StrideJacobianResult* out);
   bool ExactColumns(const Eigen::VectorXd& p, const StrideResult& center,
-                    const std::vector<int>& params, StrideJacobianResult* out);
+                    const StrideDerivatives& d, const std::vector<int>& params,
+                    StrideJacobianResult* out);
   StrideMap& map_;
   bool exact_;
   double relative_step_;
@@ -74,6 +105,12 @@ class StrideJacobian {
   std::unique_ptr<StrideSensitivity> sensitivity_;  // made for sensitivity_params_
   std::vector<int> sensitivity_params_;
   StrideResult plus_, minus_;
+  StrideDerivatives two_pass_;  // Compute's
+  // The last one-pass application's derivatives and where its stride started.
+  StrideDerivatives one_pass_;
+  bool have_one_pass_ = false;
+  Eigen::VectorXd one_pass_y_, one_pass_z_, one_pass_p_;
+  long one_pass_strides_ = 0;
 };
 
 }  // namespace hybridgait

@@ -129,12 +129,14 @@ class StrideMap {
   // ends.duration), HybridModel::outputs() order.
   static void OneStrideOutputs(const HybridModel& model, const StrideEnds& ends,
                                Eigen::VectorXd* outputs);
-  // The stride outputs of a completed simulation that started at y_start (HybridModel::outputs()
-  // order): kSum outputs summed over its strides, then the kRatio ones.
-  static void ComputeOutputs(const HybridModel& model, const Eigen::Ref<const Eigen::VectorXd>& y_start,
-                             const Eigen::Ref<const Eigen::VectorXd>& z_start,
-                             const Eigen::Ref<const Eigen::VectorXd>& p,
-                             const SimulationResult& sim, Eigen::VectorXd* outputs);
+  // The stride outputs of a completed simulation of this map's model that started at y_start
+  // (HybridModel::outputs() order): kSum outputs summed over its strides, then the kRatio ones.
+  // One stride's outputs go through a buffer of the map's, sized on the first call (so neither
+  // this nor Apply allocates after it); hence not const, like Apply.
+  void ComputeOutputs(const Eigen::Ref<const Eigen::VectorXd>& y_start,
+                      const Eigen::Ref<const Eigen::VectorXd>& z_start,
+                      const Eigen::Ref<const Eigen::VectorXd>& p, const SimulationResult& sim,
+                      Eigen::VectorXd* outputs);
   void reset_strides_simulated() { strides_simulated_ = 0; }
 
  private:
@@ -143,6 +145,7 @@ class StrideMap {
   std::vector<int> free_states_, periodic_states_, free_parameters_, dependent_states_,
       fixed_states_, section_states_;
   Simulator simulator_;
+  Eigen::VectorXd one_stride_outputs_;  // ComputeOutputs' scratch
   long strides_simulated_ = 0;
 };
 

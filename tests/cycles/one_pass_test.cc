@@ -1,0 +1,267 @@
+// The one-pass exact derivatives (Dormand-Prince): the stride and its sensitivities from one
+// integration of [y; S] (StrideSensitivity::SimulateWithDerivatives, StrideJacobian::
+// ApplyAndCompute), against
+// - the two-pass path (the plain stride, then every flow segment integrated again with its
+//   sensitivities) on the same point: the same derivatives to the level of the tolerances;
+// - central differences of the plain stride map (an independent reference);
+// - the plain stride itself: the same end state, time, outputs and events;
+// and the search that uses it: an exact-Jacobian cycle search integrates each point once, and
+// finds the same cycle and multipliers as the plain paths.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "../sim/test_models.h"
+#include "builtin_models.h"
+#include "hybridgait/cycles/cycle.h"
+#include "hybridgait/cycles/floquet.h"
+#include "hybridgait/cycles/stride_derivatives.h"
+#include "hybridgait/cycles/stride_jacobian.h"
+
+namespace hybridgait {
+namespace {
+
+double MaxDiff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.size() ? (a - b).cwiseAbs().maxCoeff() : 0.0;
+}
+double Scale(const Eigen::MatrixXd& a) {
+  return std::max(1.0, a.size() ? a.cwiseAbs().maxCoeff() : 0.0);
+}
+
+StrideMapOptions Dopri5Map() {
+  StrideMapOptions o;
+  o.simulator.method = IntegratorMethod::kDopri5;
+  return o;
+}
+
+std::vector<int> AllStates(const HybridModel& m) {
+  std::vector<int> s(static_cast<size_t>(m.ny()));
+  for (int i = 0; i < m.ny(); ++i) s[static_cast<size_t>(i)] = i;
+  return s;
+}
+
+// A start state a little off the model's default (a gait, or near one), so that nothing cancels
+// by symmetry.
+Eigen::VectorXd Start(const HybridModel& m) {
+  Eigen::VectorXd y = m.DefaultContinuousState();
+  y.array() += 1e-3;
+  return y;
+}
+
+struct Case {
+  const char* model;
+  std::vector<std::string> params;  // parameter columns, by name
+};
+
+class OnePass : public ::testing::TestWithParam<Case> {};
+
+TEST_P(OnePass, AgreesWithTwoPasssAndCentralDifferencesAndThePlainStride) {
+  const Case& c = GetParam();
+  const auto model = BuiltinModels().Create(c.model);
+  StrideMap map(*model, Dopri5Map());
+  const Eigen::VectorXd y = Start(*model), z = model->DefaultDiscreteState(),
+                        p = model->DefaultParameters();
+  const std::vector<int> states = AllStates(*model);
+  std::vector<int> params;
+  for (const std::string& n : c.params) params.push_back(model->parameters().IndexOf(n, "test"));
+
+  const StrideResult plain = map.Apply(y, z, p);
+  ASSERT_TRUE(plain.ok()) << plain.message;
+  StrideJacobian exact(map, /*exact=*/true), fd(map, /*exact=*/false);
+  ASSERT_TRUE(exact.one_pass());
+  StrideJacobianResult two, one, diff;
+  exact.Compute(y, z, p, plain, states, params, &two);
+  ASSERT_TRUE(two.ok) << two.message;
+  const long plain_strides = map.strides_simulated();
+  StrideResult stride;
+  exact.ApplyAndCompute(y, z, p, states, params, &stride, &one);
+  ASSERT_TRUE(one.ok) << one.message;
+  // Integrated once, not through the map.
+  EXPECT_EQ(map.strides_simulated(), plain_strides);
+  EXPECT_EQ(exact.one_pass_strides(), 1);
+  fd.Compute(y, z, p, plain, states, params, &diff);
+  ASSERT_TRUE(diff.ok) << diff.message;
+
+  // The stride: the plain map's to the level of the tolerances, with the same events, and the
+  // model's own state in its log (not [y; S]).
+  EXPECT_EQ(stride.y_start, plain.y_start);
+  EXPECT_EQ(stride.z_end, plain.z_end);
+  EXPECT_LT(MaxDiff(stride.y_end, plain.y_end), 1e-8 * Scale(plain.y_end));
+  EXPECT_NEAR(stride.stride_time, plain.stride_time, 1e-8 * plain.stride_time);
+  ASSERT_EQ(stride.outputs.size(), plain.outputs.size());
+  EXPECT_LT(MaxDiff(stride.outputs, plain.outputs), 1e-8 * Scale(plain.outputs));
+  const EventLog& a = stride.simulation.events;
+  const EventLog& b = plain.simulation.events;
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.ny(), model->ny());
+  EXPECT_EQ(stride.simulation.y_final.size(), model->ny());
+  for (int k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].event, b[k].event);
+    EXPECT_EQ(a[k].ends_stride, b[k].ends_stride);
+    EXPECT_EQ(a[k].simultaneous, b[k].simultaneous);
+    EXPECT_NEAR(a[k].time, b[k].time, 1e-8 * (1 + b[k].time));
+    EXPECT_LT(MaxDiff(a.y_minus(k), b.y_minus(k)), 1e-8 * Scale(b.y_minus(k)));
+  }
+
+  // The derivatives: the two-pass ones to about the tolerances, central differences to theirs.
+  const double s = Scale(two.dyend), so = Scale(two.doutputs);
+  std::printf("%s: one - two pass dyend %.2e, doutputs %.2e; one - central differences dyend "
+              "%.2e (scale %.3g)\n",
+              c.model, MaxDiff(one.dyend, two.dyend), MaxDiff(one.doutputs, two.doutputs),
+              MaxDiff(one.dyend, diff.dyend), s);
+  EXPECT_EQ(one.dystart, two.dystart);
+  EXPECT_LT(MaxDiff(one.dyend, two.dyend), 1e-6 * s);
+  EXPECT_LT(MaxDiff(one.doutputs, two.doutputs), 1e-6 * so);
+  EXPECT_LT(MaxDiff(one.dyend, diff.dyend), 1e-5 * s);
+  EXPECT_LT(MaxDiff(one.doutputs, diff.doutputs), 1e-5 * so);
+
+  // The full derivatives are kept for the stride they belong to, and only for it.
+  const StrideDerivatives* d = exact.DerivativesOf(stride);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->dyend_dystart.rows(), model->ny());
+  EXPECT_EQ(exact.DerivativesOf(plain) == nullptr, plain.y_start != stride.y_start);
+  StrideResult elsewhere = stride;
+  elsewhere.y_start[0] += 1e-3;
+  EXPECT_EQ(exact.DerivativesOf(elsewhere), nullptr);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Models, OnePass,
+    ::testing::Values(Case{"passive_biped", {}}, Case{"compass_gait", {}},
+                    Case{"simplest_walker", {"slope"}}, Case{"passive_biped", {"slope"}},
+                    Case{"actuated_biped", {"hip_offset"}}),
+    [](const ::testing::TestParamInfo<Case>& param) {
+      return std::string(param.param.model) + (param.param.params.empty() ? "" : "_params");
+    });
+
+// Two clocks reset at the same time: one group of simultaneous events, composed in the order
+// applied, through both paths.
+TEST(OnePassSimultaneous, AgreesWithTwoPass) {
+  const testing::Clocks model(/*priority0=*/0, /*priority1=*/1);  // tick2 first: tick1 ends it
+  SimulatorOptions o;
+  o.method = IntegratorMethod::kDopri5;
+  StrideMapOptions mo;
+  mo.simulator = o;
+  StrideMap map(model, mo);
+  const Eigen::VectorXd z = model.DefaultDiscreteState(), p = model.DefaultParameters();
+  // Two strides: tick2 alone once (x2 = 0.6 runs out first), then both at once.
+  for (const Eigen::Vector2d& y : {Eigen::Vector2d(1.0, 1.0), Eigen::Vector2d(1.2, 0.6)}) {
+    const StrideResult plain = map.Apply(y, z, p);
+    ASSERT_TRUE(plain.ok()) << plain.message;
+    StrideSensitivity sens(model, o, {0, 1});
+    StrideDerivatives two, one;
+    sens.Compute(plain, &two);
+    ASSERT_TRUE(two.ok) << two.message;
+    SimulationResult sim;
+    sens.SimulateWithDerivatives(plain.y_start, z, p, 1, &sim, &one);
+    ASSERT_TRUE(one.ok) << one.message;
+    ASSERT_EQ(sim.events.size(), plain.simulation.events.size());
+    bool simultaneous = false;
+    for (int k = 0; k < sim.events.size(); ++k) simultaneous |= sim.events[k].simultaneous;
+    EXPECT_EQ(simultaneous, y[0] == y[1]);
+    EXPECT_EQ(sim.z_final, plain.simulation.z_final);  // the same order of application
+    EXPECT_LT(MaxDiff(one.dyend_dystart, two.dyend_dystart), 1e-9);
+    EXPECT_LT(MaxDiff(one.dtime_dystart, two.dtime_dystart), 1e-9);
+    EXPECT_LT(MaxDiff(one.dyminus_dystart, two.dyminus_dystart), 1e-9);
+    EXPECT_LT(MaxDiff(one.dyend_dp, two.dyend_dp), 1e-9);
+    EXPECT_LT(MaxDiff(one.dtime_dp, two.dtime_dp), 1e-9);
+    // Closed form: the stride ends when x1 runs out, T = x1, and x1 is reset to period1. At the
+    // simultaneous reset the end time follows the first event of the group, tick2 (T = x2).
+    const bool both = y[0] == y[1];
+    EXPECT_NEAR(one.dtime_dystart[0], both ? 0.0 : 1.0, 1e-9);
+    EXPECT_NEAR(one.dtime_dystart[1], both ? 1.0 : 0.0, 1e-9);
+    EXPECT_NEAR(one.dyend_dp(0, 0), 1.0, 1e-9);
+  }
+}
+
+TEST(OnePassSensitivity, NeedsDormandPrince) {
+  const auto model = BuiltinModels().Create("simplest_walker");
+  StrideSensitivity cvode(*model, SimulatorOptions{});
+  EXPECT_FALSE(cvode.one_pass());
+  SimulationResult sim;
+  StrideDerivatives d;
+  EXPECT_THROW(cvode.SimulateWithDerivatives(model->DefaultContinuousState(),
+                                             model->DefaultDiscreteState(),
+                                             model->DefaultParameters(), 1, &sim, &d),
+               InvalidArgument);
+  // The two-pass path with CVODE: ApplyAndCompute applies the map, then computes.
+  StrideMap map(*model);
+  StrideJacobian j(map, /*exact=*/true);
+  EXPECT_FALSE(j.one_pass());
+  StrideResult stride;
+  StrideJacobianResult out;
+  j.ApplyAndCompute(model->DefaultContinuousState(), model->DefaultDiscreteState(),
+                    model->DefaultParameters(), {0, 1}, {}, &stride, &out);
+  EXPECT_TRUE(out.ok) << out.message;
+  EXPECT_EQ(map.strides_simulated(), 1);
+  EXPECT_EQ(j.one_pass_strides(), 0);
+}
+
+TEST(OnePassSensitivity, AFailedStrideIsAStatusWithItsReason) {
+  const auto model = BuiltinModels().Create("simplest_walker");
+  StrideMap map(*model, Dopri5Map());
+  StrideJacobian j(map, /*exact=*/true);
+  Eigen::VectorXd y = model->DefaultContinuousState();
+  y[0] = 0.2;
+  y[1] = 0.1;  // leaning forward but rolling backwards: no heelstrike
+  StrideResult stride;
+  StrideJacobianResult out;
+  j.ApplyAndCompute(y, model->DefaultDiscreteState(), model->DefaultParameters(), {0, 1}, {},
+                    &stride, &out);
+  EXPECT_FALSE(stride.ok());
+  EXPECT_FALSE(out.ok);
+  EXPECT_NE(out.message.find(stride.message), std::string::npos) << out.message;
+  EXPECT_EQ(j.DerivativesOf(stride), nullptr);
+}
+
+// The exact-Jacobian search integrates every stride once (no plain stride at all) and finds the
+// cycle and multipliers of the central-difference search and of the plain exact Floquet.
+TEST(OnePassSearch, IntegratesEachPointOnceAndFindsTheSameCycle) {
+  const auto model = BuiltinModels().Create("passive_biped");
+  const Eigen::VectorXd y = Start(*model), z = model->DefaultDiscreteState(),
+                        p = model->DefaultParameters();
+  CycleOptions o;
+  o.stride_map = Dopri5Map();
+  o.floquet.method = FloquetMethod::kExact;
+  CycleOptions fd = o;
+  o.jacobian = CycleJacobian::kExact;
+  const CycleResult one = FindCycle(*model, y, z, p, o);
+  const CycleResult ref = FindCycle(*model, y, z, p, fd);
+  ASSERT_TRUE(one.converged()) << one.message;
+  ASSERT_TRUE(ref.converged()) << ref.message;
+  std::printf("passive_biped exact search: %ld strides, %ld one-pass evaluations, %ld unused; "
+              "central differences: %ld strides\n",
+              one.strides_simulated, one.one_pass_evaluations, one.one_pass_unused,
+              ref.strides_simulated);
+  // Every stride of the search is a one-pass one: no accepted point is integrated twice, and the
+  // multipliers reuse the last one's derivatives (no stride, no integration).
+  EXPECT_EQ(one.strides_simulated, one.one_pass_evaluations);
+  EXPECT_GE(one.one_pass_unused, 0);
+  EXPECT_LT(one.one_pass_unused, one.one_pass_evaluations);
+  EXPECT_EQ(ref.one_pass_evaluations, 0);
+  ASSERT_TRUE(one.floquet.ok()) << one.floquet.message;
+  EXPECT_EQ(one.floquet.strides_simulated, 0);
+  EXPECT_LT(MaxDiff(one.state, ref.state), 1e-8);
+  // Against the plain exact multipliers (plain stride, two-pass sensitivities) at the cycle.
+  StrideMap map(*model, o.stride_map);
+  const FloquetResult plain = ComputeFloquet(map, one.state, z, one.parameters, o.floquet);
+  ASSERT_TRUE(plain.ok()) << plain.message;
+  EXPECT_LT(MaxDiff(one.floquet.monodromy, plain.monodromy), 1e-7);
+  EXPECT_NEAR(one.floquet.max_abs, plain.max_abs, 1e-7);
+  EXPECT_NEAR(one.floquet.max_abs, ref.floquet.max_abs, 1e-7);
+  // Other tolerances for the multipliers: integrated on their own.
+  CycleOptions other = o;
+  other.floquet.sensitivity_rtol = 1e-11;
+  const CycleResult own = FindCycle(*model, y, z, p, other);
+  ASSERT_TRUE(own.floquet.ok()) << own.floquet.message;
+  EXPECT_EQ(own.floquet.strides_simulated, 0);  // the search's stride, sensitivities again
+  EXPECT_NEAR(own.floquet.max_abs, plain.max_abs, 1e-7);
+}
+
+}  // namespace
+}  // namespace hybridgait
