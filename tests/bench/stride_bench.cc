@@ -598,11 +598,17 @@ hybridgait::CycleOptions BipedCycleOptions(hybridgait::FloquetMethod floquet,
   return o;
 }
 
+// Args: {Floquet method, exact Jacobian in the search, exact multipliers at the map's tolerances
+// (default: sensitivity_rtol 1e-12)}.
 void BM_BipedFindCycle(benchmark::State& state) {
   Setup& s = Biped();
-  hybridgait::CycleFinder finder(
-      *s.model, BipedCycleOptions(static_cast<hybridgait::FloquetMethod>(state.range(0)),
-                                  state.range(1) != 0));
+  hybridgait::CycleOptions o = BipedCycleOptions(
+      static_cast<hybridgait::FloquetMethod>(state.range(0)), state.range(1) != 0);
+  if (state.range(2) != 0) {
+    o.floquet.sensitivity_rtol = 0;
+    o.floquet.sensitivity_atol = 0;
+  }
+  hybridgait::CycleFinder finder(*s.model, o);
   const Eigen::VectorXd guess = BipedGuess();
   hybridgait::CycleResult c;
   for (auto _ : state) {
@@ -713,11 +719,11 @@ void BM_BipedExactFloquet(benchmark::State& state) {
 }
 BENCHMARK(BM_BipedExactFloquet)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// Args: {Floquet method, exact Jacobian in the search}.
 BENCHMARK(BM_BipedFindCycle)
-    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 0})
-    ->Args({static_cast<int>(hybridgait::FloquetMethod::kFiniteDifference), 0})
-    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 1})
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 0, 0})
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kFiniteDifference), 0, 0})
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 1, 0})
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 1, 1})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BipedMapNewton)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BipedHandNewton)->Unit(benchmark::kMillisecond);

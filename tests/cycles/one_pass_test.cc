@@ -228,6 +228,9 @@ TEST(OnePassSearch, IntegratesEachPointOnceAndFindsTheSameCycle) {
   CycleOptions o;
   o.stride_map = Dopri5Map();
   o.floquet.method = FloquetMethod::kExact;
+  // The multipliers at the map's tolerances, those of the search's sensitivities.
+  o.floquet.sensitivity_rtol = 0;
+  o.floquet.sensitivity_atol = 0;
   CycleOptions fd = o;
   o.jacobian = CycleJacobian::kExact;
   const CycleResult one = FindCycle(*model, y, z, p, o);
@@ -246,6 +249,8 @@ TEST(OnePassSearch, IntegratesEachPointOnceAndFindsTheSameCycle) {
   EXPECT_EQ(ref.one_pass_evaluations, 0);
   ASSERT_TRUE(one.floquet.ok()) << one.floquet.message;
   EXPECT_EQ(one.floquet.strides_simulated, 0);
+  EXPECT_EQ(one.floquet.sensitivity_steps, 0);
+  EXPECT_GT(ref.floquet.sensitivity_steps, 0);  // the central-difference search has none to give
   EXPECT_LT(MaxDiff(one.state, ref.state), 1e-8);
   // Against the plain exact multipliers (plain stride, two-pass sensitivities) at the cycle.
   StrideMap map(*model, o.stride_map);
@@ -254,12 +259,15 @@ TEST(OnePassSearch, IntegratesEachPointOnceAndFindsTheSameCycle) {
   EXPECT_LT(MaxDiff(one.floquet.monodromy, plain.monodromy), 1e-7);
   EXPECT_NEAR(one.floquet.max_abs, plain.max_abs, 1e-7);
   EXPECT_NEAR(one.floquet.max_abs, ref.floquet.max_abs, 1e-7);
-  // Other tolerances for the multipliers: integrated on their own.
+  // Other tolerances for the multipliers (the default, 1e-12): integrated on their own, from the
+  // search's last stride.
   CycleOptions other = o;
-  other.floquet.sensitivity_rtol = 1e-11;
+  other.floquet = FloquetOptions();
+  other.floquet.method = FloquetMethod::kExact;
   const CycleResult own = FindCycle(*model, y, z, p, other);
   ASSERT_TRUE(own.floquet.ok()) << own.floquet.message;
-  EXPECT_EQ(own.floquet.strides_simulated, 0);  // the search's stride, sensitivities again
+  EXPECT_EQ(own.floquet.strides_simulated, 0);
+  EXPECT_GT(own.floquet.sensitivity_steps, 0);
   EXPECT_NEAR(own.floquet.max_abs, plain.max_abs, 1e-7);
 }
 

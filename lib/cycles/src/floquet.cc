@@ -197,6 +197,7 @@ FloquetResult FloquetCalculator::Compute(const Eigen::Ref<const Eigen::VectorXd>
       }
       sensitivity_->Compute(base, &computed);
       if (!computed.ok) return finish(FloquetStatus::kSensitivityFailed, computed.message);
+      r.sensitivity_steps = computed.sensitivity_steps;
     }
     const StrideDerivatives& d = given != nullptr ? *given : computed;
     const Eigen::MatrixXd full = d.dyend_dystart * cs;  // ny x n

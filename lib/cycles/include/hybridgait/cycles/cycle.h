@@ -62,7 +62,10 @@ const char* ToString(TrustRegionStrategy s);
 
 enum class CycleJacobian {
   kCentralDifference,  // "central_difference": 2 strides per unknown
-  kExact,              // "exact": CVODES sensitivities + saltation matrices
+  // "exact": sensitivities + saltation matrices. CVODE methods: the plain stride, then its
+  // sensitivities (CVODES); dopri5: one integration of [y; S] gives the residual and the
+  // derivatives (the residual then differs from the plain map's at the level of the tolerances).
+  kExact,
 };
 const char* ToString(CycleJacobian j);
 

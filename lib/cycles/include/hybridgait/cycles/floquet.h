@@ -103,6 +103,9 @@ struct FloquetResult {
   double max_abs = std::numeric_limits<double>::quiet_NaN();  // largest non-trivial modulus
   bool stable = false;
   long strides_simulated = 0;
+  // Exact: integration steps of the sensitivities, 0 when they came with the stride (the one-pass
+  // derivatives of an exact-Jacobian search's last point, at the same tolerances).
+  long sensitivity_steps = 0;
   bool ok() const { return status == FloquetStatus::kOk; }
   // The non-trivial multipliers only, by decreasing modulus.
   std::vector<std::complex<double>> NonTrivial() const;
