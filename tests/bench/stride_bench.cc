@@ -631,6 +631,33 @@ void BM_BipedFindCycle(benchmark::State& state) {
   state.counters["one_pass_unused"] = static_cast<double>(c.one_pass_unused);
 }
 
+// The exact-Jacobian search from farther away (every state of the default + 0.01), where the
+// trust region rejects candidates; arg: 0 compass gait, 1 passive biped. No multipliers.
+void BM_FindCycleFarGuess(benchmark::State& state) {
+  static Setup compass("compass_gait");
+  Setup& s = state.range(0) == 0 ? compass : Biped();
+  hybridgait::CycleOptions o = BipedCycleOptions(hybridgait::FloquetMethod::kExact, true);
+  o.compute_floquet = false;
+  hybridgait::CycleFinder finder(*s.model, o);
+  Eigen::VectorXd guess = s.y0;
+  guess.array() += 0.01;
+  hybridgait::CycleResult c;
+  for (auto _ : state) {
+    c = finder.Find(guess, s.z0, s.p);
+    benchmark::DoNotOptimize(c.state.data());
+  }
+  if (!c.converged()) {
+    state.SkipWithError(c.message.c_str());
+    return;
+  }
+  state.SetLabel(s.model->name());
+  state.counters["strides"] = static_cast<double>(c.strides_simulated);
+  state.counters["iterations"] = c.iterations;
+  state.counters["one_pass"] = static_cast<double>(c.one_pass_evaluations);
+  state.counters["one_pass_unused"] = static_cast<double>(c.one_pass_unused);
+}
+BENCHMARK(BM_FindCycleFarGuess)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 void BM_BipedHandNewton(benchmark::State& state) {
   Setup& s = Biped();
   BipedProblem problem(*s.model, s.p.data());

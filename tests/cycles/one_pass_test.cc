@@ -219,8 +219,8 @@ TEST(OnePassSensitivity, AFailedStrideIsAStatusWithItsReason) {
   EXPECT_EQ(j.DerivativesOf(stride), nullptr);
 }
 
-// The exact-Jacobian search integrates every stride once (no plain stride at all) and finds the
-// cycle and multipliers of the central-difference search and of the plain exact Floquet.
+// The exact-Jacobian search integrates its points once (but for its first candidate) and finds
+// the cycle and multipliers of the central-difference search and of the plain exact Floquet.
 TEST(OnePassSearch, IntegratesEachPointOnceAndFindsTheSameCycle) {
   const auto model = BuiltinModels().Create("passive_biped");
   const Eigen::VectorXd y = Start(*model), z = model->DefaultDiscreteState(),
@@ -241,11 +241,13 @@ TEST(OnePassSearch, IntegratesEachPointOnceAndFindsTheSameCycle) {
               "central differences: %ld strides\n",
               one.strides_simulated, one.one_pass_evaluations, one.one_pass_unused,
               ref.strides_simulated);
-  // Every stride of the search is a one-pass one: no accepted point is integrated twice, and the
-  // multipliers reuse the last one's derivatives (no stride, no integration).
-  EXPECT_EQ(one.strides_simulated, one.one_pass_evaluations);
-  EXPECT_GE(one.one_pass_unused, 0);
-  EXPECT_LT(one.one_pass_unused, one.one_pass_evaluations);
+  // Every step of this search is accepted. Each point is integrated once with its sensitivities,
+  // but for the first candidate, which is evaluated plainly (the first step from a guess is the
+  // likeliest to be rejected) and, accepted, gets the two-pass Jacobian: one plain stride in all.
+  // The one one-pass evaluation without a Jacobian is the final point (converged, so the search
+  // takes no step from it), whose derivatives give the multipliers (no stride, no integration).
+  EXPECT_EQ(one.strides_simulated, one.one_pass_evaluations + 1);
+  EXPECT_EQ(one.one_pass_unused, 1);
   EXPECT_EQ(ref.one_pass_evaluations, 0);
   ASSERT_TRUE(one.floquet.ok()) << one.floquet.message;
   EXPECT_EQ(one.floquet.strides_simulated, 0);
@@ -269,6 +271,49 @@ TEST(OnePassSearch, IntegratesEachPointOnceAndFindsTheSameCycle) {
   EXPECT_EQ(own.floquet.strides_simulated, 0);
   EXPECT_GT(own.floquet.sensitivity_steps, 0);
   EXPECT_NEAR(own.floquet.max_abs, plain.max_abs, 1e-7);
+}
+
+// Searches whose trust region rejects candidates (compass gait, biped: falling walkers among
+// them): the first rejected candidate of a run paid its sensitivities (one_pass_unused counts
+// those with the final point), the rest are plain, and the cycle is the central-difference
+// search's.
+TEST(OnePassSearch, RejectedCandidatesAreCountedAndTheCycleIsTheSame) {
+  struct Guess {
+    const char* model;
+    double offset;  // added to every state of the default; the simplest walker: its usual guess
+  };
+  for (const Guess& g : {Guess{"simplest_walker", 0}, Guess{"compass_gait", 0.01},
+                         Guess{"passive_biped", 0.01}}) {
+    const char* name = g.model;
+    SCOPED_TRACE(name);
+    const auto model = BuiltinModels().Create(name);
+    Eigen::VectorXd y = model->DefaultContinuousState();
+    y.array() += g.offset;  // farther than the other tests' guesses
+    if (g.offset == 0) {
+      y[0] = 0.2;
+      y[1] = -0.2;
+    }
+    const Eigen::VectorXd z = model->DefaultDiscreteState(), p = model->DefaultParameters();
+    CycleOptions fd;
+    fd.stride_map = Dopri5Map();
+    fd.compute_floquet = false;
+    CycleOptions o = fd;
+    o.jacobian = CycleJacobian::kExact;
+    const CycleResult one = FindCycle(*model, y, z, p, o);
+    const CycleResult ref = FindCycle(*model, y, z, p, fd);
+    std::printf("%s: %d iterations, %ld strides, %ld one-pass evaluations, %ld without a "
+                "Jacobian (%s)\n",
+                name, one.iterations, one.strides_simulated, one.one_pass_evaluations,
+                one.one_pass_unused, one.solver_report.c_str());
+    ASSERT_TRUE(one.converged()) << one.message;
+    ASSERT_TRUE(ref.converged()) << ref.message;
+    // After a rejected candidate the search evaluates plainly until it accepts one: some strides
+    // are plain, the rest one-pass, and the last point is one-pass (the steps that converge are
+    // accepted).
+    EXPECT_LE(one.one_pass_evaluations, one.strides_simulated);
+    EXPECT_GT(one.one_pass_evaluations, one.one_pass_unused);
+    EXPECT_LT(MaxDiff(one.state, ref.state), 1e-8);
+  }
 }
 
 }  // namespace

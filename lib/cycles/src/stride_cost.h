@@ -54,6 +54,7 @@ class StrideCost final : public ceres::CostFunction {
       return cache_ok_;
     }
     const bool ok = Compute(x, r, stride);
+    cache_one_pass_ = computed_one_pass_;
     cache_x_ = x;
     cache_r_ = *r;
     cache_ref_ = ref_;
@@ -75,9 +76,10 @@ class StrideCost final : public ceres::CostFunction {
   // max |r_i| / max(1, |ref_i|) at the last point passed to Residual().
   double scaled_residual() const { return ScaledResidual(cache_r_, cache_ref_); }
   bool any_failure() const { return failures_ > 0; }
-  // One pass (exact Jacobian, Dormand-Prince): residual evaluations, each integrating its stride
+  // One pass (exact Jacobian, Dormand-Prince): residual evaluations that integrated their stride
   // with the sensitivities, and how many of those gave the Jacobian of an accepted point. The
-  // rest were rejected candidates (or the final point, whose Jacobian is not needed).
+  // rest were rejected candidates (or the final point, whose Jacobian is not needed). The first
+  // candidate and those after a rejected one are evaluated plainly (EvaluateImpl).
   long one_pass_evaluations() const { return one_pass_evaluations_; }
   long one_pass_jacobians() const { return one_pass_jacobians_; }
   const std::string& last_failure() const { return last_failure_; }
@@ -85,6 +87,21 @@ class StrideCost final : public ceres::CostFunction {
  private:
   bool EvaluateImpl(const double* xp, double* residuals, double* jac) {
     const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(xp, n_);
+    // Ceres evaluates a candidate without a Jacobian and asks for the Jacobian at it only if it
+    // accepts it. One pass pays the sensitivities of every candidate, and a rejected one can cost
+    // many times an accepted one (a walker that falls runs to t_max: 3400 steps against 110 for
+    // the compass gait). So a candidate integrates its sensitivities only if the candidate before
+    // it was accepted; the first one of a search (the first step from a guess, the likeliest to
+    // fail) and every one after a rejection are evaluated plainly, and if accepted get the
+    // two-pass Jacobian. The start point always needs its Jacobian, so it is one-pass.
+    if (jac == nullptr) {
+      if (candidate_pending_) one_pass_next_ = false;  // the last candidate was rejected
+      candidate_pending_ = true;
+      pending_x_ = x;
+    } else {
+      one_pass_next_ = candidate_pending_ && x == pending_x_;  // an accepted candidate
+      candidate_pending_ = false;
+    }
     Eigen::VectorXd r(m_);
     if (!Residual(x, &r, &cache_stride_)) return false;
     Eigen::Map<Eigen::VectorXd>(residuals, m_) = r;
@@ -94,10 +111,14 @@ class StrideCost final : public ceres::CostFunction {
     // further step is taken from this Jacobian; reuse the last one rather than spend 2n strides.
     if (!(converged_ && have_jacobian_)) {
       Eigen::MatrixXd j(m_, n_);
-      const StrideResult center = cache_stride_;
-      // One pass: the derivatives came with the residual at x (Residual just ran at x).
-      if (!(jac_->one_pass() ? Rows(cache_d_, &j) : Jacobian(x, center, &j))) return false;
-      if (jac_->one_pass()) ++one_pass_jacobians_;
+      if (cache_one_pass_) {
+        // The derivatives came with the residual at x (Residual just ran at x).
+        if (!Rows(cache_d_, &j)) return false;
+        ++one_pass_jacobians_;
+      } else {
+        const StrideResult center = cache_stride_;
+        if (!Jacobian(x, center, &j)) return false;
+      }
       jacobian_ = j;
       have_jacobian_ = true;
     }
@@ -108,13 +129,15 @@ class StrideCost final : public ceres::CostFunction {
   }
 
   bool Compute(const Eigen::VectorXd& x, Eigen::VectorXd* r, StrideResult* stride) {
+    computed_one_pass_ = false;
     Eigen::VectorXd y0, p;
     map_.Unpack(x, y_base_, z_, p_base_, &y0, &p);
     if (!y0.allFinite()) {
       Fail("completing the section gave a non-finite state");
       return false;
     }
-    if (jac_->one_pass()) {
+    if (jac_->one_pass() && one_pass_next_) {
+      computed_one_pass_ = true;
       // The stride and its derivatives from one integration; they stay with this point (cache_d_)
       // for its Jacobian, which then integrates nothing.
       Eigen::VectorXd y_in = y_base_;
@@ -188,6 +211,11 @@ class StrideCost final : public ceres::CostFunction {
   Eigen::VectorXd cache_x_, cache_r_, cache_ref_, ref_;
   StrideResult cache_stride_;
   StrideJacobianResult cache_d_;  // one pass: the derivatives at cache_x_
+  bool cache_one_pass_ = false, computed_one_pass_ = false;
+  // The one-pass policy: the last candidate evaluated, whether it still awaits its Jacobian, and
+  // whether the next evaluation integrates its sensitivities.
+  bool candidate_pending_ = false, one_pass_next_ = true;
+  Eigen::VectorXd pending_x_;
   long one_pass_evaluations_ = 0, one_pass_jacobians_ = 0;
   Eigen::MatrixXd jacobian_;
   bool have_jacobian_ = false;

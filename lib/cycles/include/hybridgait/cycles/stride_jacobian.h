@@ -8,9 +8,11 @@
 //   d outputs / d [y_in(states); p(params)]     (num_outputs x n)
 //   d y_start / d [y_in(states); p(params)]     (ny x n; the completion's Jacobian)
 //
-// With `exact`, every column comes from CVODES forward sensitivities and saltation matrices
-// (StrideSensitivity: state and parameter sensitivities integrated together, the guards' and jump
-// maps' explicit parameter dependence added at every event); the outputs follow by the chain rule
+// With `exact`, every column comes from forward sensitivities and saltation matrices
+// (StrideSensitivity: state and parameter sensitivities integrated together, by CVODES or, with
+// the Dormand-Prince method, as one system [y; S]; the guards' and jump maps' explicit parameter
+// dependence added at every event; ApplyAndCompute: the stride and its sensitivities from one
+// integration where the method allows it); the outputs follow by the chain rule
 // through the stride's end points (start, pre-event, end states, duration) and p, with central
 // differences of the model's cheap StrideOutputs. That needs one stride per map application;
 // with more, the outputs' columns are central differences of the map. Without `exact`, every
