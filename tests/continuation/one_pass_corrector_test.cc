@@ -46,6 +46,22 @@ TEST(OnePassContinuation, ResidualAndJacobianOfAPointIntegrateItOnce) {
   x2[0] += 1e-4;
   ASSERT_EQ(one.Jacobian(x2, lambda, &j2), EvalStatus::kOk);
   EXPECT_EQ(one.WorkCount(), 2);
+  // The corrector's first residual after a Jacobian (a predicted point, which reuses the last
+  // point's Jacobian, or the converging iterate) is plain; the next one, an iterate whose Jacobian
+  // follows, is one-pass and gives it.
+  EXPECT_EQ(one.stride_map().strides_simulated(), 0);
+  Eigen::VectorXd x3 = x;
+  x3[0] -= 1e-4;
+  ASSERT_EQ(one.Residual(x3, lambda, &r2), EvalStatus::kOk);
+  EXPECT_EQ(one.stride_map().strides_simulated(), 1);
+  EXPECT_EQ(one.WorkCount(), 3);
+  ASSERT_EQ(one.Residual(x, lambda, &r2), EvalStatus::kOk);
+  EXPECT_EQ(one.WorkCount(), 4);
+  ASSERT_EQ(one.Jacobian(x, lambda, &j2), EvalStatus::kOk);
+  EXPECT_EQ(one.WorkCount(), 4);
+  EXPECT_EQ(one.stride_map().strides_simulated(), 1);
+  EXPECT_EQ(j2, j1);  // the same integration as the first time, bit for bit
+  EXPECT_LT(MaxDiff(r2, r1), 1e-15);
   ASSERT_EQ(two.Residual(x, lambda, &r2), EvalStatus::kOk);
   ASSERT_EQ(two.Jacobian(x, lambda, &j2), EvalStatus::kOk);
   EXPECT_LT(MaxDiff(r1, r2), 1e-8);

@@ -173,7 +173,14 @@ bool LimitCycleProblem::OnePassStride(const Eigen::VectorXd& x, double lambda) {
 
 EvalStatus LimitCycleProblem::Residual(const Eigen::VectorXd& x, double lambda,
                                        Eigen::VectorXd* residual) {
-  if (!(one_pass() ? OnePassStride(x, lambda) : Stride(x, lambda))) return EvalStatus::kFailed;
+  // One pass pays a residual's sensitivities even where no Jacobian follows. The Newton
+  // corrector asks for none at its first evaluation after a Jacobian (the predicted point, which
+  // reuses the previous point's Jacobian; or the iterate that converges); the residual that follows
+  // another residual is an iterate whose Jacobian comes next. So: plain after a Jacobian, one pass
+  // after a residual.
+  const bool one = one_pass() && !after_jacobian_;
+  after_jacobian_ = false;
+  if (!(one ? OnePassStride(x, lambda) : Stride(x, lambda))) return EvalStatus::kFailed;
   const std::vector<int>& per = map_->periodic_states();
   residual->resize(static_cast<Eigen::Index>(per.size()));
   // Against the completed start state (stride_.y_start), which is what the stride started from.
@@ -194,6 +201,7 @@ EvalStatus LimitCycleProblem::Jacobian(const Eigen::VectorXd& x, double lambda,
   // the derivatives of the point's own residual integration, if that was this point.
   StrideJacobianResult two_pass;
   const StrideJacobianResult* dp = &one_pass_;
+  after_jacobian_ = true;
   if (one_pass()) {
     if (!OnePassStride(x, lambda)) return EvalStatus::kFailed;
   } else {

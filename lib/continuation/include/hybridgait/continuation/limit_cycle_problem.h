@@ -142,6 +142,7 @@ class LimitCycleProblem : public ContinuationProblem {
   bool have_one_pass_ = false, one_pass_ok_ = false;
   Eigen::VectorXd one_pass_x_;
   double one_pass_lambda_ = 0;
+  bool after_jacobian_ = false;  // the last evaluation was a Jacobian (Residual's one-pass policy)
 };
 
 }  // namespace hybridgait
