@@ -16,7 +16,9 @@
 // sensitivities and saltation matrices (StrideSensitivity), lambda's column included. With the
 // Dormand-Prince method, kExact integrates each point once: its residual comes from the same
 // integration as its derivatives ([y; S] at the simulator's tolerances, error test on all of it),
-// so it differs from the plain stride map's at the level of those tolerances.
+// so it differs from the plain stride map's at the level of those tolerances. A residual right
+// after a Jacobian (the Newton corrector's predicted point, which reuses the previous point's
+// Jacobian, or the iterate that converges) is integrated plainly, since no Jacobian follows it.
 // Multipliers at every point:
 // - kFromJacobian (default, no extra strides): with free == periodic, F = P - x and the multipliers
 //   are eig(dP/dx) = eig(F_x + I) on the free coordinates, from the Jacobian the continuation has
