@@ -139,6 +139,37 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(param.param.model) + (param.param.params.empty() ? "" : "_params");
     });
 
+// A two-stride map: the derivatives of both strides composed through the intermediate
+// stride-ending event (a saltation there, the Poincare form at the end); outputs by central
+// differences of the map, as on the two-pass path.
+TEST(OnePassTwoStrides, AgreesWithTwoPass) {
+  const auto model = BuiltinModels().Create("passive_biped");
+  StrideMapOptions mo = Dopri5Map();
+  mo.strides = 2;
+  StrideMap map(*model, mo);
+  const Eigen::VectorXd y = Start(*model), z = model->DefaultDiscreteState(),
+                        p = model->DefaultParameters();
+  const std::vector<int> states = AllStates(*model), params = {0};
+  const StrideResult plain = map.Apply(y, z, p);
+  ASSERT_TRUE(plain.ok()) << plain.message;
+  StrideJacobian exact(map, /*exact=*/true);
+  StrideJacobianResult two, one;
+  exact.Compute(y, z, p, plain, states, params, &two);
+  ASSERT_TRUE(two.ok) << two.message;
+  StrideResult stride;
+  exact.ApplyAndCompute(y, z, p, states, params, &stride, &one);
+  ASSERT_TRUE(one.ok) << one.message;
+  EXPECT_EQ(exact.one_pass_strides(), 2);
+  EXPECT_EQ(stride.simulation.strides, 2);
+  ASSERT_EQ(stride.simulation.events.size(), plain.simulation.events.size());
+  EXPECT_LT(MaxDiff(stride.y_end, plain.y_end), 1e-8 * Scale(plain.y_end));
+  EXPECT_LT(MaxDiff(stride.outputs, plain.outputs), 1e-8 * Scale(plain.outputs));
+  EXPECT_LT(MaxDiff(one.dyend, two.dyend), 1e-6 * Scale(two.dyend));
+  // The outputs' columns are central differences of the map around the same point (the same
+  // plain strides): equal up to the differences' own noise.
+  EXPECT_LT(MaxDiff(one.doutputs, two.doutputs), 1e-6 * Scale(two.doutputs));
+}
+
 // Two clocks reset at the same time: one group of simultaneous events, composed in the order
 // applied, through both paths.
 TEST(OnePassSimultaneous, AgreesWithTwoPass) {
