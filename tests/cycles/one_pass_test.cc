@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "../sim/test_models.h"
+#include "alloc_counter.h"
 #include "builtin_models.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/cycles/floquet.h"
@@ -60,7 +61,7 @@ struct Case {
 
 class OnePass : public ::testing::TestWithParam<Case> {};
 
-TEST_P(OnePass, AgreesWithTwoPasssAndCentralDifferencesAndThePlainStride) {
+TEST_P(OnePass, AgreesWithTwoPassAndCentralDifferencesAndThePlainStride) {
   const Case& c = GetParam();
   const auto model = BuiltinModels().Create(c.model);
   StrideMap map(*model, Dopri5Map());
@@ -207,6 +208,31 @@ TEST(OnePassSimultaneous, AgreesWithTwoPass) {
     EXPECT_NEAR(one.dtime_dystart[0], both ? 0.0 : 1.0, 1e-9);
     EXPECT_NEAR(one.dtime_dystart[1], both ? 1.0 : 0.0, 1e-9);
     EXPECT_NEAR(one.dyend_dp(0, 0), 1.0, 1e-9);
+  }
+}
+
+// A search integrates thousands of strides: after the first, the one-pass stride and its
+// derivatives (StrideSensitivity::SimulateWithDerivatives: the variational simulation, its
+// projection and the composition) allocate nothing, parameter columns included.
+TEST(OnePassSensitivity, AllocatesNothingAfterTheFirst) {
+  if (!testing::AllocationCounter::Available()) GTEST_SKIP() << "sanitizer build";
+  const auto model = BuiltinModels().Create("passive_biped");
+  SimulatorOptions o;
+  o.method = IntegratorMethod::kDopri5;
+  const Eigen::VectorXd y = model->DefaultContinuousState(), z = model->DefaultDiscreteState(),
+                        p = model->DefaultParameters();
+  for (const std::vector<int>& params : {std::vector<int>{}, std::vector<int>{0}}) {
+    StrideSensitivity sens(*model, o, params);
+    SimulationResult sim;
+    StrideDerivatives d;
+    sens.SimulateWithDerivatives(y, z, p, 1, &sim, &d);
+    ASSERT_TRUE(d.ok) << d.message;
+    const Eigen::MatrixXd first = d.dyend_dystart;
+    testing::AllocationCounter counter;
+    for (int i = 0; i < 5; ++i) sens.SimulateWithDerivatives(y, z, p, 1, &sim, &d);
+    EXPECT_EQ(counter.count(), 0) << params.size() << " parameter columns";
+    ASSERT_TRUE(d.ok);
+    EXPECT_EQ(d.dyend_dystart, first);
   }
 }
 

@@ -106,6 +106,12 @@ struct StrideSensitivity::Workspace : CallbackData {
   std::unique_ptr<Simulator> variational_simulator;
   SimulationResult wide;
   Eigen::VectorXd u0;
+  // Compose's buffers, sized on its first call, so that it allocates nothing after it.
+  std::vector<std::pair<int, int>> groups;
+  Eigen::MatrixXd phi, seg, tmp, jump, jk, tmp_jump, jump_p, tmp_jump_p, dyminus, dyend;
+  Eigen::RowVectorXd dgdp, wrow;
+  Eigen::VectorXd p_shift, ya, yb, za, ycur, yseg, yplus, fminus, fplus, fjump, dgdy, g, gp, zbuf,
+      zcur, zm;
 
   ~Workspace() {
     if (mem) CVodeFree(&mem);
@@ -362,7 +368,8 @@ void StrideSensitivity::Compose(const EventLog& log, const Eigen::Ref<const Eige
   const int last = log.size() - 1;
   const double tol = options_.simultaneous_time_tol;
   // Groups of events applied at the same time: [begin, end). Each group acts as one jump.
-  std::vector<std::pair<int, int>> groups;
+  std::vector<std::pair<int, int>>& groups = w.groups;
+  groups.clear();
   for (int k = 0; k <= last;) {
     int e = k + 1;
     while (e <= last && log[e].simultaneous && log[k].simultaneous &&
@@ -374,14 +381,31 @@ void StrideSensitivity::Compose(const EventLog& log, const Eigen::Ref<const Eige
   }
 
   // d y(t) / d (y_start, p_selected), accumulated: ny state columns, then the parameter columns.
-  const int ns = w.ns, npar = ns - ny;
-  Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(ny, ns);
-  Eigen::MatrixXd seg(ny, ns), jump(ny, ny), jk(ny, ny), jump_p(ny, npar);
-  Eigen::RowVectorXd dgdp(npar);
-  Eigen::VectorXd pbuf = p_vec, ya(ny), yb(ny), za(model_.nz());
-  Eigen::VectorXd ycur = y_start, yseg(ny), yplus(ny), fminus(ny), fplus(ny), dgdy(ny),
-                  g(model_.ne()), gp(model_.ne()), zbuf(model_.nz());
-  Eigen::VectorXd zcur = z_start;
+  // (The workspace's buffers: the same sizes every call, so no allocation after the first.)
+  const int ns = w.ns, npar = ns - ny, nz = model_.nz(), ne = model_.ne();
+  Eigen::MatrixXd &phi = w.phi, &seg = w.seg, &tmp = w.tmp, &jump = w.jump, &jk = w.jk,
+                  &tmp_jump = w.tmp_jump, &jump_p = w.jump_p, &tmp_jump_p = w.tmp_jump_p,
+                  &dyminus = w.dyminus, &dyend = w.dyend;
+  Eigen::RowVectorXd &dgdp = w.dgdp, &wrow = w.wrow;
+  Eigen::VectorXd &pbuf = w.p_shift, &ya = w.ya, &yb = w.yb, &za = w.za, &ycur = w.ycur,
+                  &yseg = w.yseg, &yplus = w.yplus, &fminus = w.fminus, &fplus = w.fplus,
+                  &fjump = w.fjump, &dgdy = w.dgdy, &g = w.g, &gp = w.gp, &zbuf = w.zbuf,
+                  &zcur = w.zcur, &zm = w.zm;
+  for (Eigen::MatrixXd* m : {&phi, &seg, &tmp, &dyminus, &dyend}) m->resize(ny, ns);
+  for (Eigen::MatrixXd* m : {&jump, &jk, &tmp_jump}) m->resize(ny, ny);
+  for (Eigen::MatrixXd* m : {&jump_p, &tmp_jump_p}) m->resize(ny, npar);
+  dgdp.resize(npar);
+  wrow.resize(ns);
+  for (Eigen::VectorXd* v : {&ya, &yb, &yseg, &yplus, &fminus, &fplus, &fjump, &dgdy}) {
+    v->resize(ny);
+  }
+  for (Eigen::VectorXd* v : {&za, &zbuf, &zm}) v->resize(nz);
+  g.resize(ne);
+  gp.resize(ne);
+  phi.setIdentity();
+  pbuf = p_vec;
+  ycur = y_start;
+  zcur = z_start;
   double t0 = 0;
 
   for (size_t gi = 0; gi < groups.size(); ++gi) {
@@ -393,8 +417,8 @@ void StrideSensitivity::Compose(const EventLog& log, const Eigen::Ref<const Eige
         return;
       }
       // d y(t1)/d(y(t0), p) = [seg_y, seg_p]: phi <- seg_y phi + [0, seg_p].
-      const Eigen::MatrixXd seg_y = seg.leftCols(ny);
-      phi = seg_y * phi;
+      tmp.noalias() = seg.leftCols(ny) * phi;
+      phi = tmp;
       phi.rightCols(npar) += seg.rightCols(npar);
       ycur = yseg;
     }
@@ -404,7 +428,7 @@ void StrideSensitivity::Compose(const EventLog& log, const Eigen::Ref<const Eige
     // (its rate is (df/dy) Phi). One Newton step on g(y(t)) = 0 moves Phi, y and t to the crossing
     // to first order; the rest is second order in an already tiny shift.
     const int ev = log[first].event;
-    const Eigen::VectorXd zm = log.z_minus(first);
+    zm = log.z_minus(first);
     const double ht = 1e-6 * (1.0 + std::abs(t1));
     double gval = 0, dgdt = 0, gdot = 0;
     auto guard_rate = [&](double t) {
@@ -434,7 +458,8 @@ void StrideSensitivity::Compose(const EventLog& log, const Eigen::Ref<const Eige
       return;
     }
     model_.FlowJacobian(t1, ycur.data(), zm.data(), p, fminus.data(), jk.data());
-    phi += (jk * phi) * dt_fix;
+    tmp.noalias() = jk * phi;
+    phi += tmp * dt_fix;
     // The parameter columns' own rate df/dp (central differences of the flow map in p).
     for (int c = 0; c < npar; ++c) {
       const int k = w.params[static_cast<size_t>(c)];
@@ -468,9 +493,11 @@ void StrideSensitivity::Compose(const EventLog& log, const Eigen::Ref<const Eige
       const int e = log[k].event;
       const double* zk = log.z_minus(k).data();
       model_.JumpJacobian(e, t1, ycur.data(), zk, p, yplus.data(), zbuf.data(), jk.data());
-      jump = jk * jump;
+      tmp_jump.noalias() = jk * jump;
+      jump = tmp_jump;
       // Parameter columns of the composite jump: J_p <- J_k,y J_p + J_k,p.
-      jump_p = jk * jump_p;
+      tmp_jump_p.noalias() = jk * jump_p;
+      jump_p = tmp_jump_p;
       for (int c = 0; c < npar; ++c) {
         const int i = w.params[static_cast<size_t>(c)];
         const double h = param_step(i);
@@ -485,18 +512,24 @@ void StrideSensitivity::Compose(const EventLog& log, const Eigen::Ref<const Eige
     }
     ycur = yplus;
     zcur = log.z_plus(end - 1);
-    Eigen::RowVectorXd wrow = dgdy.transpose() * phi / gdot;  // = -dT/d(y_start, p)
+    wrow.noalias() = dgdy.transpose() * phi;  // / gdot: = -dT/d(y_start, p)
+    wrow /= gdot;
     wrow.tail(npar) += dgdp / gdot;
     if (static_cast<int>(gi) + 1 < static_cast<int>(groups.size())) {
       // Saltation matrix: S = J + (f_plus - J f_minus) dg/dy / (dg/dt); for the parameter columns
       // the jump's own parameter derivative adds to it.
       model_.FlowMap(t1, ycur.data(), zcur.data(), p, fplus.data());
-      phi = jump * phi + (fplus - jump * fminus) * wrow;
+      fjump.noalias() = jump * fminus;
+      fjump = fplus - fjump;
+      tmp.noalias() = jump * phi;
+      tmp.noalias() += fjump * wrow;
+      phi = tmp;
       phi.rightCols(npar) += jump_p;
     } else {
       // The stride ends here, on the section: the end time moves with the start state.
-      const Eigen::MatrixXd dyminus = phi - fminus * wrow;
-      Eigen::MatrixXd dyend = jump * dyminus;
+      dyminus = phi;
+      dyminus.noalias() -= fminus * wrow;
+      dyend.noalias() = jump * dyminus;
       dyend.rightCols(npar) += jump_p;
       out->dtime_dystart = -wrow.head(ny);
       out->dyminus_dystart = dyminus.leftCols(ny);

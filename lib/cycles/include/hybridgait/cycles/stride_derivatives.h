@@ -87,8 +87,8 @@ class StrideSensitivity {
   // simulator reports it for the model itself (event log, samples, final state: the y and z parts;
   // the counters are those of the combined integration), *out the derivatives as Compute would
   // give them for that stride, composed by the same code from the logged transition matrices. A
-  // failed stride is a status in *sim and ok = false in *out. After the first call of a size,
-  // allocates only in the composition's small matrices.
+  // failed stride is a status in *sim and ok = false in *out. Allocates nothing after the first
+  // call (into the same *sim and *out).
   void SimulateWithDerivatives(const Eigen::Ref<const Eigen::VectorXd>& y_start,
                                const Eigen::Ref<const Eigen::VectorXd>& z_start,
                                const Eigen::Ref<const Eigen::VectorXd>& p, int strides,
