@@ -170,7 +170,7 @@ void StrideJacobian::Columns(const Eigen::Ref<const Eigen::VectorXd>& y_in,
       out->message = d->message;
       return;
     }
-    if (!ExactColumns(pp, center, *d, params, out)) return;
+    ExactColumns(pp, center, *d, params, out);
     if (map_.options().strides == 1) {
       out->ok = out->dyend.allFinite() && out->doutputs.allFinite();
       if (!out->ok) out->message = "the stride-map derivatives are not finite";
@@ -219,7 +219,7 @@ void StrideJacobian::Columns(const Eigen::Ref<const Eigen::VectorXd>& y_in,
   out->ok = true;
 }
 
-bool StrideJacobian::ExactColumns(const Eigen::VectorXd& p, const StrideResult& center,
+void StrideJacobian::ExactColumns(const Eigen::VectorXd& p, const StrideResult& center,
                                   const StrideDerivatives& d, const std::vector<int>& params,
                                   StrideJacobianResult* out) {
   const HybridModel& model = map_.model();
@@ -235,7 +235,7 @@ bool StrideJacobian::ExactColumns(const Eigen::VectorXd& p, const StrideResult& 
   out->dyend.rightCols(np) += d.dyend_dp;
   dyminus.rightCols(np) += d.dyminus_dp;
   dtime.tail(np) += d.dtime_dp;
-  if (map_.options().strides != 1) return true;  // outputs by differences of the map
+  if (map_.options().strides != 1) return;  // outputs by differences of the map
 
   // Outputs of the one stride as a function of its end points and of p, differentiated by
   // central differences of the model's StrideOutputs (no simulation), then the chain rule.
@@ -268,7 +268,6 @@ bool StrideJacobian::ExactColumns(const Eigen::VectorXd& p, const StrideResult& 
   const Eigen::VectorXd gt = diff(&T);
   out->doutputs = gs * e + gm * dyminus + ge * out->dyend + gt * dtime;
   for (int c = 0; c < np; ++c) out->doutputs.col(ns + c) += diff(&pv[params[static_cast<size_t>(c)]]);
-  return true;
 }
 
 }  // namespace hybridgait

@@ -66,8 +66,9 @@ class StrideJacobian {
 
   // map.Apply(y_in, z, p, stride) and Compute(..., *stride, ...) in one: with exact columns and the
   // Dormand-Prince method (one_pass()), from one integration of the stride with its variational
-  // equations (StrideSensitivity::SimulateWithDerivatives) at the sensitivity options'
-  // tolerances, so *stride differs from map.Apply's at the level of those tolerances; *stride is
+  // equations (StrideSensitivity::SimulateWithDerivatives) with the sensitivity options (their
+  // tolerances, t_max and event settings; the map's unless given), so *stride differs from
+  // map.Apply's at the level of those tolerances; *stride is
   // filled as map.Apply fills it (y_start, y_end, z, stride_time, outputs, the event log of the
   // model's own state). Otherwise the two, one after the other. A failed stride is a status in
   // *stride and ok = false in *out with its reason.
@@ -97,7 +98,7 @@ class StrideJacobian {
                const Eigen::Ref<const Eigen::VectorXd>& p, const StrideResult& center,
                const std::vector<int>& states, const std::vector<int>& params,
                const StrideDerivatives* given, StrideJacobianResult* out);
-  bool ExactColumns(const Eigen::VectorXd& p, const StrideResult& center,
+  void ExactColumns(const Eigen::VectorXd& p, const StrideResult& center,
                     const StrideDerivatives& d, const std::vector<int>& params,
                     StrideJacobianResult* out);
   StrideMap& map_;
