@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../../lib/cycles/src/variational_model.h"
 #include "../sim/test_models.h"
 #include "alloc_counter.h"
 #include "builtin_models.h"
@@ -233,6 +234,59 @@ TEST(OnePassSensitivity, AllocatesNothingAfterTheFirst) {
     EXPECT_EQ(counter.count(), 0) << params.size() << " parameter columns";
     ASSERT_TRUE(d.ok);
     EXPECT_EQ(d.dyend_dystart, first);
+  }
+}
+
+// The wrapper model itself: u = [y; vec(S)], the inner model's events read from y, every jump
+// resets S to [I, 0], guard gradients padded with zeros, and what the Dormand-Prince simulator
+// never calls throws a clear error instead of doing something undefined.
+TEST(VariationalModel, WrapsTheModelsEventsAndResetsSAtJumps) {
+  const auto model = BuiltinModels().Create("simplest_walker");
+  const cycles_internal::VariationalModel v(*model, {0});
+  const int ny = model->ny(), nu = ny * (1 + ny + 1);
+  ASSERT_EQ(v.ny(), nu);
+  EXPECT_EQ(v.ne(), model->ne());
+  EXPECT_EQ(v.name(), model->name());
+  const Eigen::VectorXd z = model->DefaultDiscreteState(), p = model->DefaultParameters();
+  Eigen::VectorXd u = Eigen::VectorXd::Constant(nu, 0.5), up(nu), du(nu), dg(nu);
+  u.head(ny) = model->DefaultContinuousState();
+  Eigen::VectorXd gu(model->ne()), gy(model->ne()), yp(ny), zp(z.size()), zq(z.size()),
+      dgy(ny);
+  v.EventFunctions(0.1, u.data(), z.data(), p.data(), gu.data());
+  model->EventFunctions(0.1, u.data(), z.data(), p.data(), gy.data());
+  EXPECT_EQ(gu, gy);
+  for (int e = 0; e < model->ne(); ++e) {
+    EXPECT_EQ(v.EventActive(e, 0.1, u.data(), z.data(), p.data()),
+              model->EventActive(e, 0.1, u.data(), z.data(), p.data()));
+    double g1 = 0, g2 = 0;
+    v.EventGradient(e, 0.1, u.data(), z.data(), p.data(), &g1, dg.data());
+    model->EventGradient(e, 0.1, u.data(), z.data(), p.data(), &g2, dgy.data());
+    EXPECT_EQ(g1, g2);
+    EXPECT_EQ(dg.head(ny), dgy);
+    EXPECT_TRUE(dg.tail(nu - ny).isZero());
+    const bool ends = v.JumpMap(e, 0.1, u.data(), z.data(), p.data(), up.data(), zp.data());
+    EXPECT_EQ(ends, model->JumpMap(e, 0.1, u.data(), z.data(), p.data(), yp.data(), zq.data()));
+    EXPECT_EQ(up.head(ny), yp);
+    Eigen::MatrixXd s0 = Eigen::MatrixXd::Zero(ny, ny + 1);
+    s0.leftCols(ny).setIdentity();
+    EXPECT_EQ(Eigen::Map<const Eigen::MatrixXd>(up.data() + ny, ny, ny + 1), s0);
+  }
+  // The flow: f, then (df/dy) S + [0, df/dp].
+  Eigen::VectorXd f(ny);
+  Eigen::MatrixXd jac(ny, ny);
+  v.FlowMap(0.1, u.data(), z.data(), p.data(), du.data());
+  model->FlowJacobian(0.1, u.data(), z.data(), p.data(), f.data(), jac.data());
+  EXPECT_EQ(du.head(ny), f);
+  const Eigen::Map<const Eigen::MatrixXd> S(u.data() + ny, ny, ny + 1), dS(du.data() + ny, ny,
+                                                                             ny + 1);
+  EXPECT_LT((dS.leftCols(ny) - jac * S.leftCols(ny)).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_THROW(v.FlowJacobian(0.1, u.data(), z.data(), p.data(), du.data(), nullptr), Error);
+  EXPECT_THROW(v.CompleteSection(u.data(), z.data(), p.data(), up.data()), Error);
+  try {
+    v.JumpJacobian(0, 0.1, u.data(), z.data(), p.data(), up.data(), zp.data(), nullptr);
+    ADD_FAILURE() << "JumpJacobian did not throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not available"), std::string::npos) << e.what();
   }
 }
 
