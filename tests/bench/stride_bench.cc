@@ -598,11 +598,17 @@ hybridgait::CycleOptions BipedCycleOptions(hybridgait::FloquetMethod floquet,
   return o;
 }
 
+// Args: {Floquet method, exact Jacobian in the search, exact multipliers at the map's tolerances
+// (default: sensitivity_rtol 1e-12)}.
 void BM_BipedFindCycle(benchmark::State& state) {
   Setup& s = Biped();
-  hybridgait::CycleFinder finder(
-      *s.model, BipedCycleOptions(static_cast<hybridgait::FloquetMethod>(state.range(0)),
-                                  state.range(1) != 0));
+  hybridgait::CycleOptions o = BipedCycleOptions(
+      static_cast<hybridgait::FloquetMethod>(state.range(0)), state.range(1) != 0);
+  if (state.range(2) != 0) {
+    o.floquet.sensitivity_rtol = 0;
+    o.floquet.sensitivity_atol = 0;
+  }
+  hybridgait::CycleFinder finder(*s.model, o);
   const Eigen::VectorXd guess = BipedGuess();
   hybridgait::CycleResult c;
   for (auto _ : state) {
@@ -619,7 +625,38 @@ void BM_BipedFindCycle(benchmark::State& state) {
   state.counters["floquet_strides"] = static_cast<double>(c.floquet.strides_simulated);
   state.counters["iterations"] = c.iterations;
   state.counters["max_abs"] = c.floquet.max_abs;
+  // Exact Jacobian (one pass): strides integrated with their sensitivities, and of those the
+  // ones whose derivatives no Jacobian used (rejected candidates, the final point).
+  state.counters["one_pass"] = static_cast<double>(c.one_pass_evaluations);
+  state.counters["one_pass_unused"] = static_cast<double>(c.one_pass_unused);
 }
+
+// The exact-Jacobian search from farther away (every state of the default + 0.01), where the
+// trust region rejects candidates; arg: 0 compass gait, 1 passive biped. No multipliers.
+void BM_FindCycleFarGuess(benchmark::State& state) {
+  static Setup compass("compass_gait");
+  Setup& s = state.range(0) == 0 ? compass : Biped();
+  hybridgait::CycleOptions o = BipedCycleOptions(hybridgait::FloquetMethod::kExact, true);
+  o.compute_floquet = false;
+  hybridgait::CycleFinder finder(*s.model, o);
+  Eigen::VectorXd guess = s.y0;
+  guess.array() += 0.01;
+  hybridgait::CycleResult c;
+  for (auto _ : state) {
+    c = finder.Find(guess, s.z0, s.p);
+    benchmark::DoNotOptimize(c.state.data());
+  }
+  if (!c.converged()) {
+    state.SkipWithError(c.message.c_str());
+    return;
+  }
+  state.SetLabel(s.model->name());
+  state.counters["strides"] = static_cast<double>(c.strides_simulated);
+  state.counters["iterations"] = c.iterations;
+  state.counters["one_pass"] = static_cast<double>(c.one_pass_evaluations);
+  state.counters["one_pass_unused"] = static_cast<double>(c.one_pass_unused);
+}
+BENCHMARK(BM_FindCycleFarGuess)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_BipedHandNewton(benchmark::State& state) {
   Setup& s = Biped();
@@ -709,11 +746,11 @@ void BM_BipedExactFloquet(benchmark::State& state) {
 }
 BENCHMARK(BM_BipedExactFloquet)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// Args: {Floquet method, exact Jacobian in the search}.
 BENCHMARK(BM_BipedFindCycle)
-    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 0})
-    ->Args({static_cast<int>(hybridgait::FloquetMethod::kFiniteDifference), 0})
-    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 1})
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 0, 0})
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kFiniteDifference), 0, 0})
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 1, 0})
+    ->Args({static_cast<int>(hybridgait::FloquetMethod::kExact), 1, 1})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BipedMapNewton)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BipedHandNewton)->Unit(benchmark::kMillisecond);
