@@ -92,13 +92,14 @@ BENCHMARK(BM_RimlessWheelBranch)
     ->Arg(static_cast<int>(CorrectorMethod::kCeres))
     ->Unit(benchmark::kMillisecond);
 
-void BM_PassiveBipedBranch(benchmark::State& state) {
+// The passive biped's branch from 1 to 3 degrees of slope with the Newton corrector.
+void RunPassiveBipedBranch(benchmark::State& state, const LimitCycleProblemOptions& options) {
   if (!BuiltinModels().Contains("passive_biped")) {
     state.SkipWithError("passive_biped is not registered in this tree (it comes with lib/multibody)");
     return;
   }
   auto model = BuiltinModels().Create("passive_biped");
-  LimitCycleProblem problem(*model, SlopeOptions());
+  LimitCycleProblem problem(*model, options);
   const double one_degree = M_PI / 180;
   const CycleResult start = problem.FindCycle(model->DefaultContinuousState(), one_degree);
   if (!start.converged()) {
@@ -120,6 +121,8 @@ void BM_PassiveBipedBranch(benchmark::State& state) {
   }
   Report(state, points, strides, iterations);
 }
+
+void BM_PassiveBipedBranch(benchmark::State& state) { RunPassiveBipedBranch(state, SlopeOptions()); }
 BENCHMARK(BM_PassiveBipedBranch)->Unit(benchmark::kMillisecond);
 
 // The same branch with the exact Jacobian (sensitivities and saltation matrices) and the
@@ -127,31 +130,10 @@ BENCHMARK(BM_PassiveBipedBranch)->Unit(benchmark::kMillisecond);
 // the stride with its sensitivities, where the two-pass path integrated the point, then every
 // flow segment again with the sensitivities.
 void BM_PassiveBipedBranchExact(benchmark::State& state) {
-  auto model = BuiltinModels().Create("passive_biped");
   LimitCycleProblemOptions o = SlopeOptions();
   o.jacobian = LimitCycleJacobian::kExact;
   o.stride_map.simulator.method = IntegratorMethod::kDopri5;
-  LimitCycleProblem problem(*model, o);
-  const double one_degree = M_PI / 180;
-  const CycleResult start = problem.FindCycle(model->DefaultContinuousState(), one_degree);
-  if (!start.converged()) {
-    state.SkipWithError(start.message.c_str());
-    return;
-  }
-  const Eigen::VectorXd x0 = problem.FreeCoordinates(start.state);
-  long points = 0, strides = 0, iterations = 0;
-  for (auto _ : state) {
-    const ContinuationResult r =
-        Continue(problem, x0, one_degree, BranchOptions(3 * one_degree, CorrectorMethod::kNewton));
-    if (!r.ok()) {
-      state.SkipWithError(r.message.c_str());
-      return;
-    }
-    points += r.counters.points;
-    strides += r.counters.problem_work;
-    iterations += r.counters.corrector_iterations;
-  }
-  Report(state, points, strides, iterations);
+  RunPassiveBipedBranch(state, o);
 }
 BENCHMARK(BM_PassiveBipedBranchExact)->Unit(benchmark::kMillisecond);
 

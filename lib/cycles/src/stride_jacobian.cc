@@ -74,50 +74,16 @@ void StrideJacobian::ApplyAndCompute(const Eigen::Ref<const Eigen::VectorXd>& y_
     Compute(y_in, z, p, *stride, states, params, out);
     return;
   }
-  const HybridModel& model = map_.model();
-  const int ny = model.ny();
-  // As StrideMap::Apply: checked inputs, the start completed on the section.
-  const auto check = [&](const Eigen::Ref<const Eigen::VectorXd>& v, int n, const char* what) {
-    Require(v.size() == n && v.allFinite(), [&] {
-      return "StrideJacobian::ApplyAndCompute: " + std::string(what) + " for model " +
-             model.name() + " must have " + std::to_string(n) + " finite entries (it has " +
-             std::to_string(v.size()) + ")";
-    });
-  };
-  check(y_in, ny, "the continuous state");
-  check(z, model.nz(), "the discrete state");
-  check(p, model.np(), "the parameter vector");
-  EnsureSensitivity(params);
+  // As StrideMap::Apply, with the simulation of the stride and its sensitivities in between.
   have_one_pass_ = false;
-  stride->y_start.resize(ny);
-  model.CompleteSection(y_in.data(), z.data(), p.data(), stride->y_start.data());
-  stride->z_start = z;
-  stride->p = p;
-  if (!stride->y_start.allFinite()) {
-    stride->outputs.resize(0);
-    stride->status = SimulationStatus::kNonFiniteState;
-    stride->message = "completing the section of model " + model.name() +
-                      " gave a non-finite state; the start state is outside the model's domain";
-    stride->y_end = stride->y_start;
-    stride->z_end = z;
-    stride->stride_time = 0;
-    return failed();
-  }
+  if (!map_.BeginStride(y_in, z, p, stride)) return failed();
+  EnsureSensitivity(params);
   const int strides = map_.options().strides;
   sensitivity_->SimulateWithDerivatives(stride->y_start, z, p, strides, &stride->simulation,
                                         &one_pass_);
   one_pass_strides_ += strides;
-  const SimulationResult& sim = stride->simulation;
-  stride->status = sim.status;
-  stride->message = sim.message;
-  stride->y_end = sim.y_final;
-  stride->z_end = sim.z_final;
-  stride->stride_time = sim.t_final;
-  if (!sim.ok()) {
-    stride->outputs.resize(0);
-    return failed();
-  }
-  map_.ComputeOutputs(stride->y_start, z, p, sim, &stride->outputs);
+  map_.EndStride(stride);
+  if (!stride->ok()) return failed();
   one_pass_y_ = stride->y_start;
   one_pass_z_ = stride->z_start;
   one_pass_p_ = stride->p;

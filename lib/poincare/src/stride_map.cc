@@ -133,9 +133,9 @@ Eigen::VectorXd StrideMap::Complete(const Eigen::Ref<const Eigen::VectorXd>& y,
   return out;
 }
 
-void StrideMap::Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,
-                      const Eigen::Ref<const Eigen::VectorXd>& z0,
-                      const Eigen::Ref<const Eigen::VectorXd>& p, StrideResult* out) {
+bool StrideMap::BeginStride(const Eigen::Ref<const Eigen::VectorXd>& y0,
+                            const Eigen::Ref<const Eigen::VectorXd>& z0,
+                            const Eigen::Ref<const Eigen::VectorXd>& p, StrideResult* out) const {
   CheckSize(y0, model_.ny(), "continuous state", model_);
   CheckSize(z0, model_.nz(), "discrete state", model_);
   CheckSize(p, model_.np(), "parameter vector", model_);
@@ -143,19 +143,19 @@ void StrideMap::Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,
   model_.CompleteSection(y0.data(), z0.data(), p.data(), out->y_start.data());
   out->z_start = z0;
   out->p = p;
-  if (!out->y_start.allFinite()) {
-    out->outputs.resize(0);
-    // CompleteSection of a wild guess can leave the domain (e.g. a square root of a negative).
-    out->status = SimulationStatus::kNonFiniteState;
-    out->message = "completing the section of model " + model_.name() +
-                   " gave a non-finite state; the start state is outside the model's domain";
-    out->y_end = out->y_start;
-    out->z_end = z0;
-    out->stride_time = 0;
-    return;
-  }
-  simulator_.Simulate(out->y_start, z0, p, options_.strides, &out->simulation);
-  strides_simulated_ += options_.strides;
+  if (out->y_start.allFinite()) return true;
+  out->outputs.resize(0);
+  // CompleteSection of a wild guess can leave the domain (e.g. a square root of a negative).
+  out->status = SimulationStatus::kNonFiniteState;
+  out->message = "completing the section of model " + model_.name() +
+                 " gave a non-finite state; the start state is outside the model's domain";
+  out->y_end = out->y_start;
+  out->z_end = z0;
+  out->stride_time = 0;
+  return false;
+}
+
+void StrideMap::EndStride(StrideResult* out) {
   const SimulationResult& sim = out->simulation;
   out->status = sim.status;
   out->message = sim.message;
@@ -167,7 +167,16 @@ void StrideMap::Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,
     return;
   }
   // Into the outputs of the last application (same size: no allocation).
-  ComputeOutputs(out->y_start, z0, p, sim, &out->outputs);
+  ComputeOutputs(out->y_start, out->z_start, out->p, sim, &out->outputs);
+}
+
+void StrideMap::Apply(const Eigen::Ref<const Eigen::VectorXd>& y0,
+                      const Eigen::Ref<const Eigen::VectorXd>& z0,
+                      const Eigen::Ref<const Eigen::VectorXd>& p, StrideResult* out) {
+  if (!BeginStride(y0, z0, p, out)) return;
+  simulator_.Simulate(out->y_start, z0, p, options_.strides, &out->simulation);
+  strides_simulated_ += options_.strides;
+  EndStride(out);
 }
 
 namespace {

@@ -122,6 +122,16 @@ class StrideMap {
                      const Eigen::Ref<const Eigen::VectorXd>& z0,
                      const Eigen::Ref<const Eigen::VectorXd>& p);
 
+  // Apply's two ends, for a caller that simulates the stride itself (StrideJacobian's one pass):
+  // BeginStride checks the sizes and finiteness (InvalidArgument), completes y0 on the section into
+  // out->y_start and sets z_start and p; if the completion is not finite it fills *out as a failed
+  // stride (kNonFiniteState) and returns false. EndStride takes out->simulation (of `strides`
+  // strides from out->y_start) into the status, message, end state, stride time and outputs.
+  bool BeginStride(const Eigen::Ref<const Eigen::VectorXd>& y0,
+                   const Eigen::Ref<const Eigen::VectorXd>& z0,
+                   const Eigen::Ref<const Eigen::VectorXd>& p, StrideResult* out) const;
+  void EndStride(StrideResult* out);
+
   // Strides simulated by this map so far (counting `strides` per Apply), and a reset.
   long strides_simulated() const { return strides_simulated_; }
 
