@@ -459,7 +459,8 @@ class Model:
                         t_max: Optional[float] = None, method: Optional[str] = None):
         """The Jacobian of the stride map at ``x``: d x_next / d [wrt], shape (ny, len(wrt)), with
         ``wrt`` a list of state and parameter names (default: every continuous state). With
-        ``exact``, from CVODES sensitivities and saltation matrices; else central differences.
+        ``exact``, from sensitivities and saltation matrices (CVODES, or with ``method="dopri5"``
+        from the same integration as the stride); else central differences.
         With ``outputs=True`` returns (d x_next / d wrt, d outputs / d wrt), the second of shape
         (len(output_names), len(wrt)). Raises NumericalFailure if a stride fails."""
         y, zz, p = self._inputs(x, params, z)

@@ -413,14 +413,20 @@ class PyStrideMap {
       py::gil_scoped_release release;
       std::lock_guard<std::mutex> lock(mutex_);
       Check(yy, zz, pp);
-      map_->Apply(yy, zz, pp, &result_);
+      std::unique_ptr<StrideJacobian>& jac = exact ? exact_ : fd_;
+      if (!jac) jac = std::make_unique<StrideJacobian>(*map_, exact);
+      // Exact: the stride and its derivatives from one integration where the method allows
+      // (dopri5), else the stride, then its sensitivities.
+      if (exact) {
+        jac->ApplyAndCompute(yy, zz, pp, states, params, &result_, &j);
+      } else {
+        map_->Apply(yy, zz, pp, &result_);
+      }
       if (!result_.ok()) {
         message = "the stride from x failed (" + std::string(ToString(result_.status)) +
                   "): " + result_.message;
       } else {
-        std::unique_ptr<StrideJacobian>& jac = exact ? exact_ : fd_;
-        if (!jac) jac = std::make_unique<StrideJacobian>(*map_, exact);
-        jac->Compute(yy, zz, pp, result_, states, params, &j);
+        if (!exact) jac->Compute(yy, zz, pp, result_, states, params, &j);
         ok = j.ok;
         message = j.message;
       }

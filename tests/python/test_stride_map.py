@@ -45,6 +45,15 @@ def test_jacobian_eigenvalues_are_the_multipliers(walker, cycle):
     np.testing.assert_allclose(fd, ex, rtol=0, atol=1e-5)
 
 
+def test_exact_jacobian_from_one_integration_with_dopri5(walker, cycle):
+    # dopri5: the stride and its sensitivities are one integration (CVODES: two passes); the
+    # same derivatives to the tolerances, states and a parameter alike.
+    for wrt in (None, ["slope", "theta"]):
+        two = walker.stride_jacobian(cycle.state, wrt=wrt, exact=True)
+        one = walker.stride_jacobian(cycle.state, wrt=wrt, exact=True, method="dopri5")
+        np.testing.assert_allclose(one, two, rtol=0, atol=1e-7)
+
+
 def test_jacobian_in_parameters_and_outputs(walker, cycle):
     dy, dout = walker.stride_jacobian(cycle.state, wrt=["slope", "theta"], exact=True,
                                       outputs=True)
