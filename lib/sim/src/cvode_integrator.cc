@@ -22,7 +22,10 @@ namespace {
 class CvodeIntegrator final : public Integrator {
  public:
   CvodeIntegrator(const Problem& problem, const SimulatorOptions& options, JacobianFn jacobian)
-      : problem_(problem), jacobian_(jacobian), roots_(static_cast<size_t>(problem.ng), 0) {
+      : problem_(problem),
+        rhs_user_(problem.RhsUser()),
+        jacobian_(jacobian),
+        roots_(static_cast<size_t>(problem.ng), 0) {
     Require(problem.ny > 0 && problem.rhs != nullptr, "CvodeIntegrator: empty problem");
     Require(!problem.integrator_checks_finite,
             "CvodeIntegrator: the right-hand side must test its values itself");
@@ -136,9 +139,7 @@ class CvodeIntegrator final : public Integrator {
  private:
   static int Rhs(double t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<CvodeIntegrator*>(user);
-    const Problem& p = self->problem_;
-    return p.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot),
-                 p.rhs_user != nullptr ? p.rhs_user : p.user);
+    return self->problem_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), self->rhs_user_);
   }
   static int Roots(double t, N_Vector y, double* g, void* user) {
     auto* self = static_cast<CvodeIntegrator*>(user);
@@ -173,6 +174,7 @@ class CvodeIntegrator final : public Integrator {
   }
 
   Problem problem_;
+  void* rhs_user_;  // problem_.RhsUser()
   JacobianFn jacobian_;
   SUNContext ctx_ = nullptr;
   N_Vector y_ = nullptr;

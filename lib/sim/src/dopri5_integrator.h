@@ -60,7 +60,7 @@ class Dopri5Integrator final : public Integrator {
         atol_(options.atol),
         max_step_(options.max_step > 0 ? options.max_step : std::numeric_limits<double>::infinity()),
         max_steps_(options.max_steps),
-        rhs_user_(problem.rhs_user != nullptr ? problem.rhs_user : problem.user),
+        rhs_user_(problem.RhsUser()),
         check_finite_(problem.integrator_checks_finite) {
     Require(problem.ny > 0 && problem.rhs != nullptr, "Dopri5Integrator: empty problem");
     Require(problem.ng == 0 || (problem.roots != nullptr && problem.directions != nullptr),

@@ -241,7 +241,8 @@ Simulator::Simulator(const HybridModel& model, SimulatorOptions options)
   problem.user = &ws;
   if (options_.method == IntegratorMethod::kDopri5) {
     // Dormand-Prince calls the model's flow itself and tests the stages once per step: no
-    // callback of ours in between (a fifth of a cheap model's time per stride, BENCHMARKS.md).
+    // callback of ours in between, whose test of every value read the derivatives back right
+    // after they were stored (BENCHMARKS.md, seventh pass).
     if (const HybridModel::BoundFlowFunction flow = model_.BoundFlow()) {
       ws.flow_binding = {&model_, ws.z.data(), ws.p.data()};
       problem.rhs = flow;

@@ -33,6 +33,8 @@ class Integrator {
     // the step as a recoverable failure does; saw_nonfinite() tells, after a kFailure, whether
     // non-finite values were part of it.
     bool integrator_checks_finite = false;
+
+    void* RhsUser() const { return rhs_user != nullptr ? rhs_user : user; }
   };
 
   enum class Outcome {
