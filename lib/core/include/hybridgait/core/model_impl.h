@@ -132,16 +132,18 @@ class ModelImpl : public HybridModel {
   // load that waits for the stores to complete (no store-to-load forwarding). For larger models
   // the flow's own arithmetic gains more from vectors than that costs (BENCHMARKS.md).
   static constexpr int kMaxScalarStates = 6;
-  HYBRIDGAIT_FLATTEN static int FlowOfBinding(double t, const double* y, double* dydt,
-                                              void* binding) {
+  static void FlowWithBinding(double t, const double* y, double* dydt, void* binding) {
     const auto& b = *static_cast<const FlowBinding*>(binding);
     static_cast<const ModelImpl&>(*b.model).derived().template Flow<double>(t, y, b.z, b.p, dydt);
+  }
+  HYBRIDGAIT_FLATTEN static int FlowOfBinding(double t, const double* y, double* dydt,
+                                              void* binding) {
+    FlowWithBinding(t, y, dydt, binding);
     return 0;
   }
   HYBRIDGAIT_FLATTEN HYBRIDGAIT_NO_AUTO_VECTORIZE static int ScalarFlowOfBinding(
       double t, const double* y, double* dydt, void* binding) {
-    const auto& b = *static_cast<const FlowBinding*>(binding);
-    static_cast<const ModelImpl&>(*b.model).derived().template Flow<double>(t, y, b.z, b.p, dydt);
+    FlowWithBinding(t, y, dydt, binding);
     return 0;
   }
   static void Seed(const double* y, std::array<Jet, NY>& yj) {
