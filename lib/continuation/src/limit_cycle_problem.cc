@@ -126,48 +126,44 @@ Eigen::VectorXd LimitCycleProblem::SectionState(const Eigen::VectorXd& x, double
   return y;
 }
 
-bool LimitCycleProblem::Stride(const Eigen::VectorXd& x, double lambda) {
-  have_one_pass_ = false;  // stride_ is overwritten
-  if (!x.allFinite() || !std::isfinite(lambda)) return false;
-  p_scratch_(param_) = lambda;
-  try {
-    // A parameter outside the model's domain (the continuation may step there) is "no gait here",
-    // a numerical outcome, not misuse: the residual fails and the step shrinks.
-    model_.CheckParameters(p_scratch_.data());
-    Eigen::VectorXd p;
-    map_->Unpack(x, y_base_, z_, p_scratch_, &y_, &p);
-    if (!y_.allFinite()) return false;
-    map_->Apply(y_, z_, p_scratch_, &stride_);
-  } catch (const InvalidArgument&) {
-    return false;
-  }
-  return stride_.ok() && stride_.y_end.allFinite();
+bool LimitCycleProblem::AtOnePassPoint(const Eigen::VectorXd& x, double lambda) const {
+  return have_one_pass_ && lambda == one_pass_lambda_ && x.size() == one_pass_x_.size() &&
+         x == one_pass_x_;
 }
 
-bool LimitCycleProblem::OnePassStride(const Eigen::VectorXd& x, double lambda) {
-  if (have_one_pass_ && lambda == one_pass_lambda_ && x.size() == one_pass_x_.size() &&
-      x == one_pass_x_) {
-    return one_pass_ok_;
-  }
-  have_one_pass_ = false;
+bool LimitCycleProblem::Stride(const Eigen::VectorXd& x, double lambda, bool with_derivatives) {
+  if (with_derivatives && AtOnePassPoint(x, lambda)) return one_pass_ok_;
+  have_one_pass_ = false;  // stride_ is overwritten
   if (!x.allFinite() || !std::isfinite(lambda)) return false;
   p_scratch_(param_) = lambda;
   bool ok = false;
   try {
-    // As in Stride: a parameter outside the model's domain is "no gait here".
+    // A parameter outside the model's domain (the continuation may step there) is "no gait here",
+    // a numerical outcome, not misuse: the residual fails and the step shrinks.
     model_.CheckParameters(p_scratch_.data());
-    const std::vector<int>& free = map_->free_states();
-    y_ = y_base_;
-    for (size_t j = 0; j < free.size(); ++j) y_[free[j]] = x[static_cast<Eigen::Index>(j)];
-    jacobian_->ApplyAndCompute(y_, z_, p_scratch_, free, lambda_column_, &stride_, &one_pass_);
-    ok = stride_.ok() && stride_.y_end.allFinite();
+    if (with_derivatives) {
+      const std::vector<int>& free = map_->free_states();
+      y_ = y_base_;
+      for (size_t j = 0; j < free.size(); ++j) y_[free[j]] = x[static_cast<Eigen::Index>(j)];
+      jacobian_->ApplyAndCompute(y_, z_, p_scratch_, free, lambda_column_, &stride_, &one_pass_);
+      ok = stride_.ok() && stride_.y_end.allFinite();
+    } else {
+      Eigen::VectorXd p;
+      map_->Unpack(x, y_base_, z_, p_scratch_, &y_, &p);
+      if (y_.allFinite()) {
+        map_->Apply(y_, z_, p_scratch_, &stride_);
+        ok = stride_.ok() && stride_.y_end.allFinite();
+      }
+    }
   } catch (const InvalidArgument&) {
     ok = false;
   }
-  one_pass_x_ = x;
-  one_pass_lambda_ = lambda;
-  one_pass_ok_ = ok;
-  have_one_pass_ = true;
+  if (with_derivatives) {
+    one_pass_x_ = x;
+    one_pass_lambda_ = lambda;
+    one_pass_ok_ = ok;
+    have_one_pass_ = true;
+  }
   return ok;
 }
 
@@ -180,7 +176,7 @@ EvalStatus LimitCycleProblem::Residual(const Eigen::VectorXd& x, double lambda,
   // after a residual.
   const bool one = one_pass() && !after_jacobian_;
   after_jacobian_ = false;
-  if (!(one ? OnePassStride(x, lambda) : Stride(x, lambda))) return EvalStatus::kFailed;
+  if (!Stride(x, lambda, one)) return EvalStatus::kFailed;
   const std::vector<int>& per = map_->periodic_states();
   residual->resize(static_cast<Eigen::Index>(per.size()));
   // Against the completed start state (stride_.y_start), which is what the stride started from.
@@ -203,7 +199,7 @@ EvalStatus LimitCycleProblem::Jacobian(const Eigen::VectorXd& x, double lambda,
   const StrideJacobianResult* dp = &one_pass_;
   after_jacobian_ = true;
   if (one_pass()) {
-    if (!OnePassStride(x, lambda)) return EvalStatus::kFailed;
+    if (!Stride(x, lambda, /*with_derivatives=*/true)) return EvalStatus::kFailed;
   } else {
     if (!Stride(x, lambda)) return EvalStatus::kFailed;
     Eigen::VectorXd y_in = y_base_;
@@ -248,9 +244,7 @@ EvalStatus LimitCycleProblem::Multipliers(const Eigen::VectorXd& x, double lambd
 
 EvalStatus LimitCycleProblem::Describe(const Eigen::VectorXd& x, double lambda, PointData* data) {
   // One pass: the point's own stride if the corrector's last evaluation was this point.
-  const bool have = one_pass() && have_one_pass_ && lambda == one_pass_lambda_ &&
-                    x.size() == one_pass_x_.size() && x == one_pass_x_;
-  if (!(have ? one_pass_ok_ : Stride(x, lambda))) {
+  if (!(AtOnePassPoint(x, lambda) ? one_pass_ok_ : Stride(x, lambda))) {
     data->state = SectionState(x, lambda);
     data->outputs = Eigen::VectorXd::Constant(model_.num_outputs(),
                                               std::numeric_limits<double>::quiet_NaN());

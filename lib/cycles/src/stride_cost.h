@@ -140,9 +140,8 @@ class StrideCost final : public ceres::CostFunction {
       computed_one_pass_ = true;
       // The stride and its derivatives from one integration; they stay with this point (cache_d_)
       // for its Jacobian, which then integrates nothing.
-      Eigen::VectorXd y_in = y_base_;
-      int c = 0;
-      for (int i : map_.free_states()) y_in[i] = x[c++];
+      Eigen::VectorXd y_in;
+      InputsAt(x, &y_in, &p);
       jac_->ApplyAndCompute(y_in, z_, p, map_.free_states(), map_.free_parameters(), stride,
                             &cache_d_);
       ++one_pass_evaluations_;
@@ -178,15 +177,22 @@ class StrideCost final : public ceres::CostFunction {
   // Rows: periodic states (d y_end - d y_start), then the extra equations' outputs; columns: the
   // free states, then the free parameters (StrideJacobian: exact or central differences).
   bool Jacobian(const Eigen::VectorXd& x, const StrideResult& center, Eigen::MatrixXd* j) {
-    Eigen::VectorXd y_in = y_base_, p = p_base_;
-    const std::vector<int>& fs = map_.free_states();
-    const std::vector<int>& fp = map_.free_parameters();
-    int c = 0;
-    for (int i : fs) y_in[i] = x[c++];
-    for (int i : fp) p[i] = x[c++];
+    Eigen::VectorXd y_in, p;
+    InputsAt(x, &y_in, &p);
     StrideJacobianResult d;
-    jac_->Compute(y_in, z_, p, center, fs, fp, &d);
+    jac_->Compute(y_in, z_, p, center, map_.free_states(), map_.free_parameters(), &d);
     return Rows(d, j);
+  }
+
+  // The stride's inputs at x: the free states written into the base state (not yet completed on
+  // the section: StrideJacobian completes it, with the completion's Jacobian), the free
+  // parameters into the base parameters.
+  void InputsAt(const Eigen::VectorXd& x, Eigen::VectorXd* y_in, Eigen::VectorXd* p) const {
+    *y_in = y_base_;
+    *p = p_base_;
+    int c = 0;
+    for (int i : map_.free_states()) (*y_in)[i] = x[c++];
+    for (int i : map_.free_parameters()) (*p)[i] = x[c++];
   }
 
   // The residual's rows of the stride-map derivatives d.

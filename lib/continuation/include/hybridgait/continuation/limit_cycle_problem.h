@@ -120,11 +120,12 @@ class LimitCycleProblem : public ContinuationProblem {
                         CycleOptions options = {}) const;
 
  private:
-  bool Stride(const Eigen::VectorXd& x, double lambda);  // into stride_; false if it failed
-  // kExact with Dormand-Prince: the stride and its derivatives from one integration, into stride_
-  // and one_pass_, kept for the point (x, lambda) so that its residual, Jacobian and description
-  // share them; false if it failed.
-  bool OnePassStride(const Eigen::VectorXd& x, double lambda);
+  // The stride from (x, lambda) into stride_; false if it failed. With `with_derivatives` (kExact
+  // with Dormand-Prince) the stride and its derivatives from one integration, into stride_ and
+  // one_pass_, kept for the point so that its residual, Jacobian and description share them.
+  bool Stride(const Eigen::VectorXd& x, double lambda, bool with_derivatives = false);
+  // Whether stride_ and one_pass_ are the one-pass stride of (x, lambda).
+  bool AtOnePassPoint(const Eigen::VectorXd& x, double lambda) const;
   bool one_pass() const;
 
   const HybridModel& model_;
@@ -139,7 +140,7 @@ class LimitCycleProblem : public ContinuationProblem {
   StrideResult stride_;
   Eigen::VectorXd y_, p_scratch_;
   std::vector<int> lambda_column_;  // {param_}: the Jacobian's parameter column
-  // The point stride_ and one_pass_ belong to, when OnePassStride made them.
+  // The point stride_ and one_pass_ belong to, when a one-pass Stride made them.
   StrideJacobianResult one_pass_;
   bool have_one_pass_ = false, one_pass_ok_ = false;
   Eigen::VectorXd one_pass_x_;
