@@ -66,9 +66,9 @@ endif()
 hybridgait_set_warnings(hybridgait_models)
 # The multibody models' exact-Jacobian instantiations (ModelImpl's ceres::Jet path, *_jacobians.cc)
 # are the heaviest sources of the tree. In sanitizer builds they are compiled without
-# instrumentation (-fno-sanitize=all: 155 -> 70 s CPU for actuated_biped_jacobians.cc, BENCHMARKS.md
-# "Build and CI time"): they are the same templated model code as the double path in each model's
-# .cc, which is instrumented, evaluated on ceres::Jet instead of double.
+# instrumentation (-fno-sanitize=all: 155 -> 70 s CPU for actuated_biped_jacobians.cc): they are
+# the same templated model code as the double path in each model's .cc, which is instrumented,
+# evaluated on ceres::Jet instead of double.
 # The generated double path (the .inc files those files include) is instrumented all the same: in
 # sanitizer builds it is compiled out of line, in a translation unit of its own, and the
 # *_jacobians.cc files call it there (HYBRIDGAIT_GENERATED_OUT_OF_LINE).

@@ -7,7 +7,7 @@ include(GoogleTest)
 # Test programs check results, not speed, so their own code compiles at low optimisation (the
 # libraries they test keep theirs): -O1 in Release (after the build type's -O3, so it wins), -O0
 # in sanitizer builds (ASan and UBSan work at any level). Measured on tests/cli/study_test.cc:
-# 24 -> 16 s CPU in Release, 49 -> 22 s under the sanitizers (BENCHMARKS.md, "Build and CI time").
+# 24 -> 16 s CPU in Release, 49 -> 22 s under the sanitizers (CPU seconds per translation unit).
 # OPTIMIZED keeps -O1 under the sanitizers, for programs that instantiate a model's dynamics in
 # their own code (an -O0 copy of a template the library also uses may be the one the linker keeps).
 function(hybridgait_add_gtest name)

@@ -61,7 +61,7 @@ if(HYBRIDGAIT_CLI_MPI)
   # directory into the system's library directory, and linked by the link's path CMake gives the
   # executable a RUNPATH to Open MPI's directory. The loader then searches it, and its four
   # glibc-hwcaps subdirectories, for every one of the executable's 39 libraries before the system
-  # directory: about 200 failed opens at every start (BENCHMARKS.md, start-up).
+  # directory: about 200 failed opens at every start (strace -c of a start).
   set(_mpi_c_libraries)
   foreach(_lib IN LISTS MPI_CXX_LIBRARIES)
     if(NOT _lib MATCHES "mpi_cxx")

@@ -341,8 +341,8 @@ class BoundingQuadruped final : public ModelImpl<BoundingQuadruped, 16, 9> {
     }
   }
 
-  // Plastic impact of foot `c` (spec section 7): `c` comes to rest; the other foot, if in stance,
-  // obeys complementarity (or is held closed with remy_impacts). Sets the phases; on a failed
+  // Plastic impact of foot `c` (README.md beside this file): `c` comes to rest; the other foot,
+  // if in stance, obeys complementarity (or is held closed with remy_impacts). Sets the phases; on a failed
   // impact solve the velocities are NaN (the simulator reports a non-finite state).
   template <typename T>
   void Touchdown(int c, const T* y, const double* z, const double* p, T* y_plus,

@@ -115,7 +115,7 @@ HYBRIDGAIT_MULTIBODY_GENERATED(hybridgait::passive_biped::StanceMechanism);
 namespace hybridgait {
 namespace passive_biped {
 
-// Floating base q_f = (x_H, y_H, gamma, alpha), for the impact (spec section 7).
+// Floating base q_f = (x_H, y_H, gamma, alpha), for the impact (README.md beside this file).
 struct FloatingMechanism : multibody::Mechanism<4, 3, 2> {
   static constexpr int kNumParameters = kNumParams;
   void Inertias(const double* p, multibody::BodyInertia* b) const { passive_biped::Inertias(p, b); }
@@ -132,7 +132,7 @@ struct FloatingMechanism : multibody::Mechanism<4, 3, 2> {
   }
 };
 
-// Intermediate values of the touchdown jump map (spec section 7), for checks.
+// Intermediate values of the touchdown jump map, for checks.
 template <typename T>
 struct Touchdown {
   Eigen::Matrix<T, 4, 1> q_f;         // (x_H, y_H, gamma+, alpha+), x-origin of the old stride
@@ -147,7 +147,7 @@ struct Touchdown {
 
 struct PassiveBipedOptions {
   // Touchdown fires when the swing-foot height h_c falls through this value [l_0]. 0 (default):
-  // the event -h_c. -1e-12 reproduces the Python port's -(h_c + 1e-12); +1e-12 Remy's 2020
+  // the event -h_c. -1e-12 gives -(h_c + 1e-12), the seed implementation's guard; +1e-12 Remy's 2020
   // framework's -h_c + 1e-12.
   double touchdown_height = 0;
   bool IsValid(std::string* why) const;
@@ -198,7 +198,7 @@ class PassiveBiped final : public ModelImpl<PassiveBiped, 4, 1> {
     return true;
   }
 
-  // The touchdown jump map with its intermediate values (spec section 7). On a failed impact
+  // The touchdown jump map with its intermediate values. On a failed impact
   // solve (never for valid parameters) y_plus is NaN and status says why.
   template <typename T>
   void TouchdownImpact(const T* y, const double* p, passive_biped::Touchdown<T>* td) const {
@@ -212,7 +212,7 @@ class PassiveBiped final : public ModelImpl<PassiveBiped, 4, 1> {
         -y[kDAlpha];
     Floating::ImpactResult<T> impact;
     // The new stance foot (contact 0 in the new labelling) strikes; the trailing foot is released
-    // without a check (spec section 7: no complementarity in this model).
+    // without a check (the model has no complementarity: README.md).
     td->status = floating_.Impact(td->q_f.data(), td->dq_f_minus.data(), p,
                                   multibody::ContactSet::Of({0}), multibody::ContactSet(), &impact);
     td->dq_f_plus = impact.dq_plus;

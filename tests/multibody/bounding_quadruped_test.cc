@@ -252,7 +252,7 @@ TEST(QuadrupedImpacts, StrideEndResetsTheClockAndSetsCOT) {
   double zp[3];
   EXPECT_TRUE(m.JumpMap(kStrideEnd, 0.0, y.data(), z, p.data(), yp.data(), zp));
   EXPECT_EQ(yp[kTime], 0.0);  // 2 - 1/0.5
-  EXPECT_EQ(yp[kX], 1.5);     // x and posWork are not reset (spec section 7)
+  EXPECT_EQ(yp[kX], 1.5);     // x and posWork are not reset by the stride-ending jump
   EXPECT_EQ(yp[kPosWork], 0.3);
   EXPECT_DOUBLE_EQ(zp[kCOT], 0.2);
 }

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Benchmark (not a test; BENCHMARKS.md "Python module"): one simplest-walker stride
+"""Benchmark (not a test; its figures are rows of BENCHMARKS.md): one simplest-walker stride
 
   - in C++ (StrideMap::Apply in a loop inside the extension: no binding on the way),
   - through the raw binding (_hybridgait.StrideMap.apply),

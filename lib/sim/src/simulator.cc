@@ -242,7 +242,7 @@ Simulator::Simulator(const HybridModel& model, SimulatorOptions options)
   if (options_.method == IntegratorMethod::kDopri5) {
     // Dormand-Prince calls the model's flow itself and tests the stages once per step: no
     // callback of ours in between, whose test of every value read the derivatives back right
-    // after they were stored (BENCHMARKS.md, seventh pass).
+    // after they were stored, and stalled on those loads (BENCHMARKS.md).
     if (const HybridModel::BoundFlowFunction flow = model_.BoundFlow()) {
       ws.flow_binding = {&model_, ws.z.data(), ws.p.data()};
       problem.rhs = flow;
