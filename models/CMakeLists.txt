@@ -59,10 +59,7 @@ target_compile_features(hybridgait_models PUBLIC cxx_std_17)
 target_include_directories(hybridgait_models PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hybridgait/models>)
-target_link_libraries(hybridgait_models PUBLIC hybridgait::core)
-if(TARGET hybridgait_multibody)
-  target_link_libraries(hybridgait_models PUBLIC hybridgait::multibody)
-endif()
+target_link_libraries(hybridgait_models PUBLIC hybridgait::core hybridgait::multibody)
 hybridgait_set_warnings(hybridgait_models)
 # The multibody models' exact-Jacobian instantiations (ModelImpl's ceres::Jet path, *_jacobians.cc)
 # are the heaviest sources of the tree. In sanitizer builds they are compiled without

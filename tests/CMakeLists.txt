@@ -28,11 +28,11 @@ endfunction()
 # -Wmaybe-uninitialized with the sanitizers' flags (inside std::function in regex_automaton.h);
 # the tests' own code is unaffected, so the warning is off for targets that use <regex>.
 function(hybridgait_regex_tests)
-  foreach(t IN LISTS ARGN)
-    if(TARGET ${t} AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    foreach(t IN LISTS ARGN)
       target_compile_options(${t} PRIVATE -Wno-maybe-uninitialized)
-    endif()
-  endforeach()
+    endforeach()
+  endif()
 endfunction()
 
 # Allocation counting for tests that prove a hot path allocates nothing.

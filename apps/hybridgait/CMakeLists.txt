@@ -2,47 +2,34 @@
 #
 # To add a subcommand: write cmd_<name>.cc defining
 #   namespace hybridgait::cli::cmd_<name> { void Register(CLI::App& parent, CommandList& commands); }
-# and add one line below: hybridgait_cli_subcommand(<name> [REQUIRES <layer>...]).
-# A subcommand whose layers are not in the tree yet is left out of the build.
-set(_cli_sources command_line.cc common.cc)
-if(TARGET hybridgait_sim)
-  list(APPEND _cli_sources integrator_flags.cc)  # --rtol, --atol, --t-max
-endif()
+# and add one line below: hybridgait_cli_subcommand(<name>).
+set(_cli_sources command_line.cc common.cc integrator_flags.cc  # --rtol, --atol, --t-max
+                 study_report.cc  # the study's index.html
+                 study_grid.cc)  # sweep, basin, orbit_diagram jobs
 set(_cli_registrations "")
 
 function(hybridgait_cli_subcommand name)
-  cmake_parse_arguments(ARG "" "" "REQUIRES" ${ARGN})
-  foreach(layer IN LISTS ARG_REQUIRES)
-    if(NOT TARGET hybridgait_${layer})
-      message(STATUS "hybridgait CLI: subcommand '${name}' left out: layer '${layer}' not built")
-      return()
-    endif()
-  endforeach()
   set(_cli_sources ${_cli_sources} cmd_${name}.cc PARENT_SCOPE)
   set(_cli_registrations "${_cli_registrations}HYBRIDGAIT_SUBCOMMAND(${name})\n" PARENT_SCOPE)
 endfunction()
 
 hybridgait_cli_subcommand(models)
-hybridgait_cli_subcommand(simulate REQUIRES sim)
-hybridgait_cli_subcommand(find_cycle REQUIRES cycles)
-hybridgait_cli_subcommand(continue REQUIRES continuation)
-hybridgait_cli_subcommand(optimize REQUIRES optimize)
-hybridgait_cli_subcommand(animate REQUIRES sim cycles)  # the gait's stick figure, io/animation.h
-hybridgait_cli_subcommand(study REQUIRES sim cycles continuation optimize scan)  # the four above, grids
-if(TARGET hybridgait_continuation)
-  list(APPEND _cli_sources study_report.cc)  # the study's index.html
-endif()
-if(TARGET hybridgait_scan)
-  list(APPEND _cli_sources study_grid.cc)  # sweep, basin, orbit_diagram jobs
-  # Grid points over MPI ranks (mpirun -np N hybridgait study FILE) where Open MPI is installed.
-  find_package(MPI COMPONENTS CXX QUIET)
-  if(MPI_CXX_FOUND AND NOT HYBRIDGAIT_NO_MPI)
-    list(APPEND _cli_sources study_mpi.cc)
-    set(HYBRIDGAIT_CLI_MPI ON CACHE INTERNAL "the CLI runs studies over MPI ranks")
-  else()
-    list(APPEND _cli_sources study_mpi_none.cc)
-    set(HYBRIDGAIT_CLI_MPI OFF CACHE INTERNAL "the CLI runs studies over MPI ranks")
-  endif()
+hybridgait_cli_subcommand(simulate)
+hybridgait_cli_subcommand(find_cycle)
+hybridgait_cli_subcommand(continue)
+hybridgait_cli_subcommand(optimize)
+hybridgait_cli_subcommand(animate)  # the gait's stick figure, pictures/animation.h
+hybridgait_cli_subcommand(study)  # the four above, grids
+# Grid points over MPI ranks (mpirun -np N hybridgait study FILE) where Open MPI is installed. The
+# exchange stays here, not in the study layer, so that the library does not link MPI: the study
+# layer's grid runner takes it as callbacks (hybridgait/study/study_grid.h, GridJobRun).
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND AND NOT HYBRIDGAIT_NO_MPI)
+  list(APPEND _cli_sources study_mpi.cc)
+  set(HYBRIDGAIT_CLI_MPI ON CACHE INTERNAL "the CLI runs studies over MPI ranks")
+else()
+  list(APPEND _cli_sources study_mpi_none.cc)
+  set(HYBRIDGAIT_CLI_MPI OFF CACHE INTERNAL "the CLI runs studies over MPI ranks")
 endif()
 
 # subcommands.inc: one HYBRIDGAIT_SUBCOMMAND(name) line per subcommand, in the order above.
@@ -54,7 +41,7 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/subcommands.inc
 add_library(hybridgait_cli STATIC ${_cli_sources})
 target_include_directories(hybridgait_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(hybridgait_cli PUBLIC hybridgait::io hybridgait::models CLI11::CLI11)
+target_link_libraries(hybridgait_cli PUBLIC hybridgait::study hybridgait::models CLI11::CLI11)
 if(HYBRIDGAIT_CLI_MPI)
   # MPI's C library only (study_mpi.cc skips the C++ bindings): no libmpi_cxx to load at start-up.
   # Each by the file its link resolves to: Debian's libmpi.so is a link from Open MPI's own

@@ -12,10 +12,10 @@
 #include "drawings.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/cycles/cycle.h"
-#include "hybridgait/io/animation.h"
-#include "hybridgait/io/assignments.h"
-#include "hybridgait/io/atomic_file.h"
+#include "hybridgait/pictures/animation.h"
 #include "hybridgait/sim/simulator.h"
+#include "hybridgait/text/assignments.h"
+#include "hybridgait/text/atomic_file.h"
 
 namespace hybridgait::cli::cmd_animate {
 namespace {

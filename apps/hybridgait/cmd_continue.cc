@@ -5,7 +5,7 @@
 //
 // Pseudo-arclength continuation of the limit cycle found at the start value of a parameter
 // (hybridgait::Continue on a LimitCycleProblem, run as the library's continue job,
-// hybridgait/io/jobs.h): prints the branch with stability and the bifurcations (fold, period
+// hybridgait/jobs/jobs.h): prints the branch with stability and the bifurcations (fold, period
 // doubling, Neimark-Sacker), and writes it as CSV, SVG and the `continue` JSON (README), which
 // --resume reads back to go on from the last two points.
 #include <iostream>
@@ -14,7 +14,7 @@
 #include "commands.h"
 #include "common.h"
 #include "hybridgait/continuation/continuation.h"
-#include "hybridgait/io/branch_output.h"
+#include "hybridgait/results/branch_output.h"
 
 namespace hybridgait::cli::cmd_continue {
 namespace {

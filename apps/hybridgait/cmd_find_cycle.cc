@@ -3,7 +3,7 @@
 //   [--residual-tolerance X] [--rtol X] [--atol X] [--t-max X] [--json]
 //
 // Finds a limit cycle (a fixed point of the stride map) from the default or given guess with
-// hybridgait::FindCycle (the library's find_cycle job, hybridgait/io/jobs.h), and prints the periodic state, stride time, residual and Floquet
+// hybridgait::FindCycle (the library's find_cycle job, hybridgait/jobs/jobs.h), and prints the periodic state, stride time, residual and Floquet
 // multipliers (the find-cycle JSON in the README).
 #include <iostream>
 

@@ -6,7 +6,7 @@
 #include "builtin_models.h"
 #include "common.h"
 #include "hybridgait/core/errors.h"
-#include "hybridgait/io/json.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait::cli::cmd_models {
 namespace {

@@ -3,7 +3,7 @@
 //   [--rtol X] [--atol X] [--t-max X] [--method M] [--json]
 //
 // Minimizes a stride output (COT first) over the varied parameters while the gait stays periodic
-// (hybridgait::Optimize, NLopt; the library's optimize job, hybridgait/io/jobs.h), prints the
+// (hybridgait::Optimize, NLopt; the library's optimize job, hybridgait/jobs/jobs.h), prints the
 // start and final objective, the parameters, the final gait and its Floquet multipliers. Progress
 // on stderr, one line per evaluation.
 #include <cstdio>
@@ -13,8 +13,8 @@
 #include "commands.h"
 #include "common.h"
 #include "hybridgait/core/errors.h"
-#include "hybridgait/io/assignments.h"
 #include "hybridgait/optimize/optimize.h"
+#include "hybridgait/text/assignments.h"
 
 namespace hybridgait::cli::cmd_optimize {
 ParameterBounds ParseBounds(const std::string& text) {

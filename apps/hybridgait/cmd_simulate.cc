@@ -1,7 +1,7 @@
 // hybridgait simulate MODEL [--set NAME=VALUE]... [--init NAME=VALUE]... [--strides N] [--rtol X]
 //   [--atol X] [--t-max X] [--max-events N] [--out FILE.csv] [--output-interval DT] [--json]
 //
-// Simulates N strides (the library's simulate job, hybridgait/io/jobs.h) from the model's default
+// Simulates N strides (the library's simulate job, hybridgait/jobs/jobs.h) from the model's default
 // (or given) state and prints the event log, the final state, the status and the counters (the
 // simulate JSON in the README).
 #include <iostream>

@@ -1,8 +1,8 @@
 // hybridgait study FILE.toml [--out DIR] [--json] [--threads N] [--quiet] [--resume]
 //
-// The command-line shell around the library's study runner (hybridgait/io/study_run.h), which
-// runs the jobs of a study file (format: hybridgait/io/study.h) in order through the job layer
-// that `simulate`, `find-cycle`, `continue` and `optimize` use (hybridgait/io/jobs.h), and writes
+// The command-line shell around the library's study runner (hybridgait/study/study_run.h), which
+// runs the jobs of a study file (format: hybridgait/study/study.h) in order through the job layer
+// that `simulate`, `find-cycle`, `continue` and `optimize` use (hybridgait/jobs/jobs.h), and writes
 // into DIR, per job, the files the subcommand writes (NAME.json, its --json document; NAME.csv;
 // NAME.svg) and summary.json. Here: the flags, the directory's checks, the grid jobs' progress
 // line and MPI exchange (study_grid.h, study_mpi.h), the report index.html, the table.
@@ -21,9 +21,9 @@
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
-#include "hybridgait/io/atomic_file.h"
-#include "hybridgait/io/study.h"
-#include "hybridgait/io/study_run.h"
+#include "hybridgait/study/study.h"
+#include "hybridgait/study/study_run.h"
+#include "hybridgait/text/atomic_file.h"
 #include "study_grid.h"
 #include "study_mpi.h"
 #include "study_report.h"

@@ -1,11 +1,11 @@
 // The options and Run() of the numerical subcommands, also run by the Python module (python/),
 // which fills the same Options from keyword arguments.
 //
-// Each subcommand's Options is the library's job description (hybridgait/io/jobs.h) plus how the
+// Each subcommand's Options is the library's job description (hybridgait/jobs/jobs.h) plus how the
 // result is shown (--json, --quiet); Run() resolves the job (every value checked against the
 // option schema, hybridgait/core/option_schema.h, and the model), runs it, writes its files and
 // prints the table or the JSON document. `hybridgait study` runs the same jobs through the
-// library's study runner (hybridgait/io/study_run.h). Run() returns the exit code (kExitSuccess,
+// library's study runner (hybridgait/study/study_run.h). Run() returns the exit code (kExitSuccess,
 // kExitNumerical) and throws InvalidArgument / UnknownName on bad input, before any work is done.
 #pragma once
 
@@ -14,12 +14,12 @@
 #include <vector>
 
 #include "common.h"
-#include "hybridgait/io/jobs.h"
+#include "hybridgait/jobs/jobs.h"
 
 namespace hybridgait::cli {
 
 namespace cmd_simulate {
-// The library's job description (hybridgait/io/jobs.h) and how it is printed.
+// The library's job description (hybridgait/jobs/jobs.h) and how it is printed.
 struct Options : SimulateJob {
   bool json = false;
 };

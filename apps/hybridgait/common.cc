@@ -7,7 +7,7 @@
 #include "builtin_models.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
-#include "hybridgait/io/assignments.h"
+#include "hybridgait/text/assignments.h"
 
 namespace hybridgait::cli {
 

@@ -16,8 +16,8 @@
 
 #include "hybridgait/core/model.h"
 #include "hybridgait/core/option_schema.h"
-#include "hybridgait/io/json.h"
-#include "hybridgait/io/model_inputs.h"
+#include "hybridgait/jobs/model_inputs.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 struct SimulatorOptions;
@@ -36,7 +36,7 @@ enum ExitCode : int {
 // How a subcommand's Run() is driven: from its own command line (the defaults: compute, then print
 // the table or, with --json, the JSON document), or by the Python module, which takes the JSON
 // document instead of printing it. (`hybridgait study` runs its jobs through the library's study
-// runner, hybridgait/io/study_run.h, not through these Run()s.)
+// runner, hybridgait/study/study_run.h, not through these Run()s.)
 struct RunControl {
   bool check_only = false;   // check every input, then return kExitSuccess before computing
   bool check_paths = true;   // false: output paths are not checked
@@ -74,7 +74,7 @@ CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optiona
                              const std::string& note, const std::string& type_name = "X");
 CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optional<long>* value,
                              const std::string& note, const std::string& type_name = "N");
-// The option schema's check of a typed value (hybridgait/io/model_inputs.h).
+// The option schema's check of a typed value (hybridgait/jobs/model_inputs.h).
 using hybridgait::OptionValue;
 
 // --json: print one JSON document on stdout instead of the human table.
@@ -82,7 +82,7 @@ void AddJsonFlag(CLI::App* app, bool* json);
 void PrintJson(const Json& document);
 
 // ---- Model and its values: MODEL, --set NAME=VALUE..., --init NAME=VALUE..., --raw-init ----
-// The library's (hybridgait/io/model_inputs.h), with the app's built-in models.
+// The library's (hybridgait/jobs/model_inputs.h), with the app's built-in models.
 using hybridgait::ModelInputOptions;
 using hybridgait::ModelInputs;
 void AddModelInputOptions(CLI::App* app, ModelInputOptions* options);

@@ -1,5 +1,5 @@
 // --rtol, --atol, --t-max, --method: kept apart from common.cc because they need the sim layer
-// (their values are resolved by hybridgait::ResolveIntegratorFlags, hybridgait/io/model_inputs.h).
+// (their values are resolved by hybridgait::ResolveIntegratorFlags, hybridgait/jobs/model_inputs.h).
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/sim/simulator.h"

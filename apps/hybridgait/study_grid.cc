@@ -1,4 +1,4 @@
-// The study's grid jobs: the library's runner (hybridgait/io/study_grid.h) with this process'
+// The study's grid jobs: the library's runner (hybridgait/study/study_grid.h) with this process'
 // progress line on stderr, the MPI exchange and the resume tests' kill hook.
 #include "study_grid.h"
 
@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "hybridgait/io/study_grid.h"
-#include "hybridgait/io/study_run.h"
+#include "hybridgait/study/study_grid.h"
+#include "hybridgait/study/study_run.h"
 #include "study_mpi.h"
 
 namespace hybridgait::cli {

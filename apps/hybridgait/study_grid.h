@@ -1,5 +1,5 @@
 // The study's grid jobs (sweep, basin, orbit_diagram) for `hybridgait study`: the library's
-// runner (hybridgait/io/study_grid.h: options, checkpoint and resume, the split over ranks, the
+// runner (hybridgait/study/study_grid.h: options, checkpoint and resume, the split over ranks, the
 // result files) with this process' progress line on stderr and the MPI exchange (study_mpi.h).
 #pragma once
 
@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "common.h"
-#include "hybridgait/io/json.h"
-#include "hybridgait/io/study.h"
-#include "hybridgait/io/study_grid.h"
+#include "hybridgait/text/json.h"
+#include "hybridgait/study/study.h"
+#include "hybridgait/study/study_grid.h"
 
 namespace hybridgait::cli {
 

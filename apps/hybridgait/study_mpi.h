@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "hybridgait/io/json.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait::cli {
 

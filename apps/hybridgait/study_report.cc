@@ -7,9 +7,9 @@
 #include "drawings.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
-#include "hybridgait/io/animation.h"
-#include "hybridgait/io/atomic_file.h"
-#include "hybridgait/io/report.h"
+#include "hybridgait/pictures/animation.h"
+#include "hybridgait/pictures/report.h"
+#include "hybridgait/text/atomic_file.h"
 
 namespace hybridgait::cli {
 namespace {

@@ -1,4 +1,4 @@
-// The study report, DIR/index.html (hybridgait/io/report.h), written by `hybridgait study` after
+// The study report, DIR/index.html (hybridgait/pictures/report.h), written by `hybridgait study` after
 // its last job: the study's settings, the jobs with their status and key numbers, each continue
 // job's branch plot inline, and an animation (animated SVG) of each limit cycle found.
 #pragma once
@@ -6,8 +6,8 @@
 #include <string>
 
 #include "common.h"
-#include "hybridgait/io/study.h"
 #include "hybridgait/sim/simulator.h"
+#include "hybridgait/study/study.h"
 
 namespace hybridgait::cli {
 

@@ -1,6 +1,7 @@
 # Pseudo-arclength continuation (generic, on ContinuationProblem) with stability and bifurcation
-# detection, and the limit-cycle adapter over the stride map and the cycles layer. Branch output (CSV, JSON, SVG) is in
-# hybridgait::io (io/branch_output.h).
+# detection, and the limit-cycle adapter over the stride map and the cycles layer. Branch documents
+# (CSV, JSON) are in hybridgait::results (results/branch_output.h), the branch plot in
+# hybridgait::pictures.
 set(_sources src/problem.cc src/continuation_options.cc src/continuation_engine.cc src/corrector.cc
              src/tracer.cc src/bifurcation_location.cc src/continuation.cc src/limit_cycle_problem.cc)
 hybridgait_add_layer(continuation

@@ -36,13 +36,13 @@
 #include "hybridgait/core/log.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/cycles/floquet.h"
-#include "hybridgait/cycles/stride_jacobian.h"
-#include "hybridgait/io/assignments.h"
-#include "hybridgait/io/cycle_json.h"
-#include "hybridgait/io/json.h"
-#include "hybridgait/io/simulation_json.h"
+#include "hybridgait/poincare/stride_jacobian.h"
 #include "hybridgait/poincare/stride_map.h"
+#include "hybridgait/results/cycle_json.h"
+#include "hybridgait/results/simulation_json.h"
 #include "hybridgait/sim/simulator.h"
+#include "hybridgait/text/assignments.h"
+#include "hybridgait/text/json.h"
 
 namespace py = pybind11;
 

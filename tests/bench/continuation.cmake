@@ -1,7 +1,5 @@
 # Continuation benchmarks: the simplest walker's branch across slope (points per second, strides per
 # point), Newton against Ceres as the corrector, and the rimless wheel.
-if(TARGET hybridgait_continuation AND TARGET hybridgait_models)
-  hybridgait_add_benchmark(continuation_bench
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/continuation_bench.cc
-    LIBS hybridgait::continuation hybridgait::models)
-endif()
+hybridgait_add_benchmark(continuation_bench
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/continuation_bench.cc
+  LIBS hybridgait::continuation hybridgait::models)

@@ -289,7 +289,6 @@ TEST_F(CliTest, FallingWalkerExitsThreeWithStatus) {
 
 // ---------------------------------------------------------------- find-cycle
 
-#ifdef HYBRIDGAIT_CLI_HAS_FIND_CYCLE
 TEST_F(CliTest, FindCycleSimplestWalkerMatchesGarcia) {
   const Output o = Run({"find-cycle", "simplest_walker", "--json"});
   ASSERT_EQ(o.exit_code, 0) << o.err;
@@ -371,7 +370,6 @@ TEST_F(CliTest, FindCycleThatFailsExitsThreeWithoutNaN) {
   EXPECT_EQ(table.exit_code, 3);
   EXPECT_THAT(table.out, HasSubstr("no limit cycle (status fell_from_guess)"));
 }
-#endif  // HYBRIDGAIT_CLI_HAS_FIND_CYCLE
 
 // ---------------------------------------------------------------- bad input: exit 2, one line
 
@@ -465,7 +463,6 @@ std::vector<BadInput> BadInputs() {
                "unknown subcommand 'simulat'; known: .*simulate"},
       BadInput{"NoSubcommand", {}, "A subcommand is required"},
       BadInput{"UnknownOptionBeforeSubcommand", {"--bogus"}, "unknown option '--bogus'"}};
-#ifdef HYBRIDGAIT_CLI_HAS_FIND_CYCLE
   const std::vector<BadInput> find_cycle{
       BadInput{"FindCycleUnknownFloquet",
                {"find-cycle", "simplest_walker", "--floquet", "x"},
@@ -483,7 +480,6 @@ std::vector<BadInput> BadInputs() {
                {"find-cycle", "simplest_walker", "--max-iterations", "1e3"},
                "'1e3' for --max-iterations: not an integer"}};
   cases.insert(cases.end(), find_cycle.begin(), find_cycle.end());
-#endif
   const std::vector<std::string> opt = {"optimize", "bounding_quadruped"};
   auto with = [&](std::vector<std::string> extra) {
     std::vector<std::string> v = opt;

@@ -15,10 +15,10 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/model_impl.h"
-#include "hybridgait/io/assignments.h"
-#include "hybridgait/io/atomic_file.h"
-#include "hybridgait/io/csv.h"
-#include "hybridgait/io/json.h"
+#include "hybridgait/text/assignments.h"
+#include "hybridgait/text/atomic_file.h"
+#include "hybridgait/text/csv.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 namespace {

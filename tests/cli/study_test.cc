@@ -1,8 +1,8 @@
 // Study files: ParseStudy on good and bad input (every class of error, named by file, line and
 // key), a seeded fuzz of the parser, every file in studies/, and `hybridgait study` end to end
 // through the real binary: files, summary.json, agreement with the single subcommands, exit codes.
-#include "hybridgait/io/study.h"
-#include "hybridgait/io/study_run.h"
+#include "hybridgait/study/study.h"
+#include "hybridgait/study/study_run.h"
 
 #include <dirent.h>
 #include <gmock/gmock.h>

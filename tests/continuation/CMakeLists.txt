@@ -1,11 +1,11 @@
 hybridgait_add_gtest(continuation_test
   SOURCES continuation_test.cc branch_output_test.cc
-  LIBS hybridgait::continuation hybridgait::io)
+  LIBS hybridgait::continuation hybridgait::pictures)
 hybridgait_add_gtest(continuation_walkers_test
   SOURCES limit_cycle_test.cc one_pass_corrector_test.cc
   LIBS hybridgait::continuation hybridgait::models)
 
-if(TARGET hybridgait)
+if(HYBRIDGAIT_BUILD_APPS)
   find_package(nlohmann_json 3.10 REQUIRED)
   hybridgait_add_gtest(continuation_cli_test
     SOURCES cli_continue_test.cc

@@ -1,5 +1,5 @@
 // Branch output: CSV columns, JSON round trip and resume from the file, SVG content, atomic writes.
-#include "hybridgait/io/branch_output.h"
+#include "hybridgait/results/branch_output.h"
 
 #include <cmath>
 #include <filesystem>

@@ -14,7 +14,7 @@
 #include "builtin_models.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/cycles/floquet.h"
-#include "hybridgait/cycles/stride_derivatives.h"
+#include "hybridgait/poincare/stride_derivatives.h"
 
 namespace hybridgait {
 namespace {

@@ -11,7 +11,7 @@
 #include "builtin_models.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/cycles/cycle.h"
-#include "hybridgait/cycles/stride_derivatives.h"
+#include "hybridgait/poincare/stride_derivatives.h"
 #include "test_models.h"
 
 namespace hybridgait {

@@ -22,8 +22,8 @@
 #include "builtin_models.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/cycles/floquet.h"
-#include "hybridgait/cycles/stride_derivatives.h"
-#include "hybridgait/cycles/stride_jacobian.h"
+#include "hybridgait/poincare/stride_derivatives.h"
+#include "hybridgait/poincare/stride_jacobian.h"
 
 namespace hybridgait {
 namespace {

@@ -4,4 +4,4 @@ cmake_minimum_required(VERSION 3.20)
 project(hybridgait_consumer LANGUAGES CXX)
 find_package(hybridgait REQUIRED)
 add_executable(consumer consumer.cc)
-target_link_libraries(consumer PRIVATE hybridgait::sim hybridgait::models)
+target_link_libraries(consumer PRIVATE hybridgait::io hybridgait::models)  # io: the upper five layers

@@ -1,9 +1,12 @@
-// Simulates one bounce of a ball defined here, through an installed hybridgait.
+// Simulates one bounce of a ball defined here, through an installed hybridgait, and reads the
+// impact time back from the simulation's JSON document (the results and text layers).
 #include <cmath>
 #include <cstdio>
 
 #include <hybridgait/core/model_impl.h>
+#include <hybridgait/results/simulation_json.h>
 #include <hybridgait/sim/simulator.h>
+#include <hybridgait/text/json.h>
 
 namespace {
 
@@ -41,6 +44,11 @@ int main() {
   const auto r = sim.Simulate(ball.DefaultContinuousState(), Eigen::VectorXd(0),
                               ball.DefaultParameters(), 1);
   const double exact = std::sqrt(2.0 / 9.81);
-  std::printf("impact at %.12f (exact %.12f)\n", r.events[0].time, exact);
-  return r.ok() && std::abs(r.events[0].time - exact) < 1e-8 ? 0 : 1;
+  const hybridgait::Json doc = hybridgait::SimulationToJson(
+      ball, ball.DefaultParameters(), ball.DefaultContinuousState(), Eigen::VectorXd(0), 1, r);
+  const double from_json =
+      hybridgait::Json::parse(hybridgait::DumpJson(doc))["events"][0]["time"].get<double>();
+  std::printf("impact at %.12f (exact %.12f, JSON %.12f)\n", r.events[0].time, exact, from_json);
+  return r.ok() && std::abs(r.events[0].time - exact) < 1e-8 && from_json == r.events[0].time ? 0
+                                                                                               : 1;
 }

@@ -6,9 +6,5 @@ hybridgait_add_gtest(models_test
   LIBS hybridgait::models hybridgait_test_alloc_counter)
 
 # Reference tests through the simulator: published numbers, closed forms and invariants.
-if(TARGET hybridgait_sim)
-  hybridgait_add_gtest(models_sim_test SOURCES models_sim_test.cc
-    LIBS hybridgait::models hybridgait::sim)
-else()
-  message(STATUS "hybridgait: models_sim_test not built: the sim layer (hybridgait::sim) is absent")
-endif()
+hybridgait_add_gtest(models_sim_test SOURCES models_sim_test.cc
+  LIBS hybridgait::models hybridgait::sim)

@@ -1,7 +1,7 @@
 // StrideJacobian (the one place for derivatives of the stride map and its outputs, used by the
 // cycle search, continuation and optimize): exact state columns against central differences of
 // the stride map, parameter columns, and the outputs' chain rule.
-#include "hybridgait/cycles/stride_jacobian.h"
+#include "hybridgait/poincare/stride_jacobian.h"
 
 #include <gtest/gtest.h>
 

@@ -10,7 +10,7 @@
 #include "drawings.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/cycles/cycle.h"
-#include "hybridgait/io/animation.h"
+#include "hybridgait/pictures/animation.h"
 #include "hybridgait/sim/simulator.h"
 
 namespace hybridgait {

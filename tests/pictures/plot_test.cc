@@ -1,4 +1,4 @@
-// The shared plot style (hybridgait/io/plot.h): tick labels that tell ticks apart and do not
+// The shared plot style (hybridgait/pictures/plot.h): tick labels that tell ticks apart and do not
 // collide, axis labels with units, a legend that wraps inside the plot, line styles that differ in
 // more than colour (so they survive greyscale printing), and the branch plot drawn with them.
 #include <gmock/gmock.h>
@@ -6,8 +6,8 @@
 
 #include <regex>
 
-#include "hybridgait/io/branch_output.h"
-#include "hybridgait/io/plot.h"
+#include "hybridgait/pictures/plot.h"
+#include "hybridgait/results/branch_output.h"
 
 namespace hybridgait::plot {
 namespace {

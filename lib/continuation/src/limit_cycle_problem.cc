@@ -5,7 +5,7 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/cycles/floquet.h"
-#include "hybridgait/cycles/stride_jacobian.h"
+#include "hybridgait/poincare/stride_jacobian.h"
 
 namespace hybridgait {
 

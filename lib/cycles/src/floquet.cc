@@ -7,7 +7,7 @@
 #include <Eigen/Dense>
 
 #include "hybridgait/core/errors.h"
-#include "hybridgait/cycles/stride_derivatives.h"
+#include "hybridgait/poincare/stride_derivatives.h"
 
 namespace hybridgait {
 const char* ToString(FloquetMethod m) {

@@ -14,7 +14,7 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/cycles/cycle.h"
-#include "hybridgait/cycles/stride_jacobian.h"
+#include "hybridgait/poincare/stride_jacobian.h"
 
 namespace hybridgait::cycles_internal {
 

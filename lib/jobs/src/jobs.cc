@@ -1,6 +1,6 @@
-// The numerical jobs (hybridgait/io/jobs.h): each value checked once as the job is resolved,
+// The numerical jobs (hybridgait/jobs/jobs.h): each value checked once as the job is resolved,
 // then the run, then the writers.
-#include "hybridgait/io/jobs.h"
+#include "hybridgait/jobs/jobs.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,11 +9,11 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
-#include "hybridgait/io/atomic_file.h"
-#include "hybridgait/io/csv.h"
-#include "hybridgait/io/cycle_json.h"
-#include "hybridgait/io/optimize_json.h"
-#include "hybridgait/io/simulation_json.h"
+#include "hybridgait/results/cycle_json.h"
+#include "hybridgait/results/optimize_json.h"
+#include "hybridgait/results/simulation_json.h"
+#include "hybridgait/text/atomic_file.h"
+#include "hybridgait/text/csv.h"
 
 namespace hybridgait {
 namespace {

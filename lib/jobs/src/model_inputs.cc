@@ -1,9 +1,9 @@
-#include "hybridgait/io/model_inputs.h"
+#include "hybridgait/jobs/model_inputs.h"
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
-#include "hybridgait/io/assignments.h"
 #include "hybridgait/sim/simulator_options.h"
+#include "hybridgait/text/assignments.h"
 
 namespace hybridgait {
 

@@ -8,7 +8,7 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/option_schema.h"
-#include "hybridgait/cycles/stride_jacobian.h"
+#include "hybridgait/poincare/stride_jacobian.h"
 
 namespace hybridgait {
 

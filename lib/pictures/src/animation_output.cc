@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "hybridgait/io/animation.h"
-#include "hybridgait/io/json.h"
+#include "hybridgait/pictures/animation.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 namespace {

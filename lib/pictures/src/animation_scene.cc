@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "hybridgait/core/errors.h"
-#include "hybridgait/io/animation.h"
+#include "hybridgait/pictures/animation.h"
 
 namespace hybridgait {
 namespace {

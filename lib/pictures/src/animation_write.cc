@@ -15,8 +15,8 @@
 #include <sstream>
 
 #include "hybridgait/core/errors.h"
-#include "hybridgait/io/animation.h"
-#include "hybridgait/io/atomic_file.h"
+#include "hybridgait/pictures/animation.h"
+#include "hybridgait/text/atomic_file.h"
 
 namespace hybridgait {
 

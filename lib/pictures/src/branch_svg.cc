@@ -6,10 +6,10 @@
 #include <sstream>
 
 #include "hybridgait/core/errors.h"
-#include "hybridgait/io/atomic_file.h"
-#include "hybridgait/io/branch_output.h"
-#include "hybridgait/io/json.h"
-#include "hybridgait/io/plot.h"
+#include "hybridgait/pictures/plot.h"
+#include "hybridgait/results/branch_output.h"
+#include "hybridgait/text/atomic_file.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 

@@ -1,4 +1,4 @@
-#include "hybridgait/io/plot.h"
+#include "hybridgait/pictures/plot.h"
 
 #include <algorithm>
 #include <cmath>

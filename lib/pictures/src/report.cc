@@ -1,8 +1,8 @@
-#include "hybridgait/io/report.h"
+#include "hybridgait/pictures/report.h"
 
 #include <sstream>
 
-#include "hybridgait/io/plot.h"
+#include "hybridgait/pictures/plot.h"
 
 namespace hybridgait {
 

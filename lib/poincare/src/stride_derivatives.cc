@@ -1,4 +1,4 @@
-#include "hybridgait/cycles/stride_derivatives.h"
+#include "hybridgait/poincare/stride_derivatives.h"
 
 #include <algorithm>
 #include <cmath>

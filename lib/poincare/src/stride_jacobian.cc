@@ -1,4 +1,4 @@
-#include "hybridgait/cycles/stride_jacobian.h"
+#include "hybridgait/poincare/stride_jacobian.h"
 
 #include <algorithm>
 #include <cmath>

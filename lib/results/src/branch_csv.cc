@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "hybridgait/io/atomic_file.h"
-#include "hybridgait/io/branch_output.h"
-#include "hybridgait/io/csv.h"
+#include "hybridgait/results/branch_output.h"
+#include "hybridgait/text/atomic_file.h"
+#include "hybridgait/text/csv.h"
 
 namespace hybridgait {
 

@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "hybridgait/core/errors.h"
-#include "hybridgait/io/atomic_file.h"
-#include "hybridgait/io/branch_output.h"
+#include "hybridgait/results/branch_output.h"
+#include "hybridgait/text/atomic_file.h"
 
 namespace hybridgait {
 

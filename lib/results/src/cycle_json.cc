@@ -1,4 +1,4 @@
-#include "hybridgait/io/cycle_json.h"
+#include "hybridgait/results/cycle_json.h"
 
 namespace hybridgait {
 

@@ -1,6 +1,6 @@
-#include "hybridgait/io/optimize_json.h"
+#include "hybridgait/results/optimize_json.h"
 
-#include "hybridgait/io/cycle_json.h"
+#include "hybridgait/results/cycle_json.h"
 
 namespace hybridgait {
 

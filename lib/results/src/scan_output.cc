@@ -1,5 +1,5 @@
 // Scan results as JSON, CSV and SVG, and one point as a one-line record that reads back exactly.
-#include "hybridgait/io/scan_output.h"
+#include "hybridgait/results/scan_output.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "hybridgait/core/errors.h"
-#include "hybridgait/io/csv.h"
-#include "hybridgait/io/plot.h"
+#include "hybridgait/pictures/plot.h"
+#include "hybridgait/text/csv.h"
 
 namespace hybridgait {
 namespace {

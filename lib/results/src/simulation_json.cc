@@ -1,7 +1,7 @@
-#include "hybridgait/io/simulation_json.h"
+#include "hybridgait/results/simulation_json.h"
 
 #include "hybridgait/core/errors.h"
-#include "hybridgait/io/csv.h"
+#include "hybridgait/text/csv.h"
 
 namespace hybridgait {
 

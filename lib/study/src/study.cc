@@ -5,7 +5,7 @@
 // type-checked here (its range when the job is resolved, by the job layer: CheckStudy, with the
 // place recorded here), and names are checked against the model when a registry is given, all
 // before the study runs anything.
-#include "hybridgait/io/study.h"
+#include "hybridgait/study/study.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // The study's grid jobs (sweep, basin, orbit_diagram): options from the study, checkpoint and
 // resume, the split over processes, and the result files.
-#include "hybridgait/io/study_grid.h"
+#include "hybridgait/study/study_grid.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -12,8 +12,8 @@
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
 #include "hybridgait/core/option_schema.h"
-#include "hybridgait/io/model_inputs.h"
-#include "hybridgait/io/scan_output.h"
+#include "hybridgait/jobs/model_inputs.h"
+#include "hybridgait/results/scan_output.h"
 
 namespace hybridgait {
 namespace {

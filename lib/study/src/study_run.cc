@@ -1,6 +1,6 @@
-// The study runner (hybridgait/io/study_run.h): jobs in order, each start from an earlier job's
+// The study runner (hybridgait/study/study_run.h): jobs in order, each start from an earlier job's
 // typed result.
-#include "hybridgait/io/study_run.h"
+#include "hybridgait/study/study_run.h"
 
 #include <cmath>
 #include <filesystem>
@@ -10,7 +10,7 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
-#include "hybridgait/io/atomic_file.h"
+#include "hybridgait/text/atomic_file.h"
 
 namespace hybridgait {
 namespace {

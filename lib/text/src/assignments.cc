@@ -1,4 +1,4 @@
-#include "hybridgait/io/assignments.h"
+#include "hybridgait/text/assignments.h"
 
 #include <charconv>
 #include <cmath>

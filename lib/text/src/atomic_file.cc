@@ -1,4 +1,4 @@
-#include "hybridgait/io/atomic_file.h"
+#include "hybridgait/text/atomic_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

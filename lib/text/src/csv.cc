@@ -1,11 +1,11 @@
-#include "hybridgait/io/csv.h"
+#include "hybridgait/text/csv.h"
 
 #include <cmath>
 #include <cstdio>
 #include <set>
 
 #include "hybridgait/core/errors.h"
-#include "hybridgait/io/atomic_file.h"
+#include "hybridgait/text/atomic_file.h"
 
 namespace hybridgait {
 namespace {

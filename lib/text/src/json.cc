@@ -1,4 +1,4 @@
-#include "hybridgait/io/json.h"
+#include "hybridgait/text/json.h"
 
 #include <cmath>
 

@@ -38,7 +38,7 @@
 #include "hybridgait/core/model.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/cycles/floquet.h"
-#include "hybridgait/cycles/stride_jacobian.h"
+#include "hybridgait/poincare/stride_jacobian.h"
 #include "hybridgait/poincare/stride_map.h"
 
 namespace hybridgait {

@@ -8,7 +8,7 @@
 // min |r|^2 with a trust-region method (Levenberg-Marquardt by default, dogleg as an option). The
 // Jacobian is computed by the cost function itself: by central differences of the stride map
 // (default; 2 strides per unknown) or exactly from CVODES sensitivities and saltation matrices
-// (hybridgait/cycles/stride_derivatives.h; free-parameter columns still by central differences).
+// (hybridgait/poincare/stride_derivatives.h; free-parameter columns still by central differences).
 // A stride that fails inside the search (the walker fell) makes the cost function return false, so
 // Ceres shrinks its trust region and tries a shorter step.
 //

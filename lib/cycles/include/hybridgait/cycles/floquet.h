@@ -9,7 +9,7 @@
 //   section coordinate, step h_i = relative_step * max(1, |y_i|). Accuracy about 1e-8..1e-9 at
 //   rtol 1e-10 (sundials notes: a step near 1e-6 is best).
 // - kExact ("exact"): CVODES forward sensitivities plus saltation matrices
-//   (hybridgait/cycles/stride_derivatives.h), reduced to the section coordinates with
+//   (hybridgait/poincare/stride_derivatives.h), reduced to the section coordinates with
 //   HybridModel::CompleteSectionJacobian. Accurate to about sensitivity_rtol.
 //
 // All ny multipliers are reported: the eigenvalues of M, plus one trivial multiplier 0 per

@@ -28,11 +28,11 @@
 #include "hybridgait/continuation/continuation.h"
 #include "hybridgait/continuation/limit_cycle_problem.h"
 #include "hybridgait/cycles/cycle.h"
-#include "hybridgait/io/branch_output.h"
-#include "hybridgait/io/json.h"
-#include "hybridgait/io/model_inputs.h"
+#include "hybridgait/jobs/model_inputs.h"
 #include "hybridgait/optimize/optimize.h"
+#include "hybridgait/results/branch_output.h"
 #include "hybridgait/sim/simulator.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 

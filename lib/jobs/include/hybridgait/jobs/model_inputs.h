@@ -1,7 +1,7 @@
 // What every job starts from: the model by name with its parameter and initial-state settings
 // (the command line's MODEL, --set, --init, --raw-init; a study's [set] and [init]), the
 // integrator settings (--rtol, --atol, --t-max, --method; a study's [integrator]) and the
-// option schema's check of a typed value. Shared by the job layer (hybridgait/io/jobs.h), the
+// option schema's check of a typed value. Shared by the job layer (hybridgait/jobs/jobs.h), the
 // study runner and the command line, so that a value is judged by one rule however it was given.
 #pragma once
 

@@ -27,7 +27,7 @@
 
 #include <Eigen/Core>
 
-#include "hybridgait/cycles/stride_derivatives.h"
+#include "hybridgait/poincare/stride_derivatives.h"
 #include "hybridgait/poincare/stride_map.h"
 
 namespace hybridgait {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "hybridgait/continuation/continuation.h"
-#include "hybridgait/io/json.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 
@@ -72,7 +72,7 @@ struct BranchPlotOptions {
 // Two panels over the parameter: the branch (stable parts solid, unstable dashed, parts without
 // stability information grey) with the bifurcations marked (fold: square, period doubling:
 // triangle, Neimark-Sacker: diamond) and labelled with their parameter value; below, the largest
-// multiplier modulus with the line |mu| = 1; in the shared plot style (hybridgait/io/plot.h).
+// multiplier modulus with the line |mu| = 1; in the shared plot style (hybridgait/pictures/plot.h).
 // Throws UnknownName if options.y names no quantity, InvalidArgument on an empty branch or invalid
 // options.
 std::string BranchToSvg(const Branch& branch, const BranchPlotOptions& options = {});

@@ -5,7 +5,7 @@
 #include "hybridgait/core/model.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/cycles/floquet.h"
-#include "hybridgait/io/json.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 

@@ -4,8 +4,8 @@
 #pragma once
 
 #include "hybridgait/core/model.h"
-#include "hybridgait/io/json.h"
 #include "hybridgait/optimize/optimize.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "hybridgait/io/json.h"
 #include "hybridgait/scan/basin.h"
 #include "hybridgait/scan/orbit_diagram.h"
 #include "hybridgait/scan/sweep.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "hybridgait/core/model.h"
-#include "hybridgait/io/json.h"
 #include "hybridgait/sim/simulator.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 

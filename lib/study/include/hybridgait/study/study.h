@@ -1,6 +1,6 @@
 // Study files: a model, its parameter and initial-state settings, integrator settings and a list of
 // jobs (simulate, find_cycle, continue, optimize, sweep, basin, orbit_diagram) run in order by
-// `hybridgait study FILE.toml [--out DIR]` (the library's runner: hybridgait/io/study_run.h).
+// `hybridgait study FILE.toml [--out DIR]` (the library's runner: hybridgait/study/study_run.h).
 //
 // Format (TOML 1.0; every key is optional unless marked required):
 //
@@ -31,7 +31,7 @@
 //   [jobs.integrator]              # this job only: rtol, atol, t_max, method in place of
 //                                  #   [integrator]'s (written inline too: set = {slope = 0.01})
 //   ...options of the kind, named as the subcommand's flags with '-' written '_', read into the
-//   job layer's description of the kind (hybridgait/io/jobs.h), their numbers typed here and
+//   job layer's description of the kind (hybridgait/jobs/jobs.h), their numbers typed here and
 //   ranged by the option schema (hybridgait/core/option_schema.h) when the job is checked
 //   (CheckStudy), as on the command line, the message naming the value's line:
 //   simulate:   strides (1..1000000), max_events (>= 1), output_interval (> 0)
@@ -58,7 +58,7 @@
 //
 // ParseStudy checks the file: syntax, unknown keys, types, the grids' shapes, job names and
 // starts, and, given a model registry, the model name and every parameter, state and
-// free/periodic name; CheckStudy (hybridgait/io/study_run.h) then resolves every job once, which
+// free/periodic name; CheckStudy (hybridgait/study/study_run.h) then resolves every job once, which
 // checks the values' ranges. Every error is one line "FILE:LINE: PATH: problem; fix" (LINE when
 // toml++ knows it, PATH the TOML path such as jobs[1].strides, jobs counted from 0).
 #pragma once
@@ -71,8 +71,8 @@
 #include <vector>
 
 #include "hybridgait/core/registry.h"
-#include "hybridgait/io/jobs.h"
-#include "hybridgait/io/model_inputs.h"
+#include "hybridgait/jobs/jobs.h"
+#include "hybridgait/jobs/model_inputs.h"
 
 namespace hybridgait {
 
@@ -87,7 +87,7 @@ const char* ToString(StudyJobKind kind);
 using StudyIntegrator = IntegratorFlags;
 
 // A grid job's own description (sweep, basin, orbit_diagram), run by the grid runner
-// (hybridgait/io/study_grid.h). Unset options take the scan layer's defaults; their ranges are
+// (hybridgait/study/study_grid.h). Unset options take the scan layer's defaults; their ranges are
 // checked there (CheckGridJob), named at their places.
 struct GridJob {
   // The grid axes x (and y), values resolved from a range or list by the reader (the grid's
@@ -131,7 +131,7 @@ struct StudyJob {
   std::vector<std::pair<std::string, double>> set;
   std::vector<std::pair<std::string, double>> init;  // not with start (its state is exact)
   StudyIntegrator integrator;
-  // The job's options: the job layer's description of its kind (hybridgait/io/jobs.h; its model,
+  // The job's options: the job layer's description of its kind (hybridgait/jobs/jobs.h; its model,
   // integrator and output paths are filled from the study when the job is checked), or a grid
   // job's own. Exactly the alternative of `kind`.
   std::variant<SimulateJob, FindCycleJob, ContinueJob, OptimizeJob, GridJob> options;

@@ -1,4 +1,4 @@
-// The grid jobs of a study (sweep, basin, orbit_diagram; hybridgait/io/study.h), run as a
+// The grid jobs of a study (sweep, basin, orbit_diagram; hybridgait/study/study.h), run as a
 // library: the study's typed values turned into the scan layer's options (checked once, before
 // any job runs), the run itself with its checkpoint (DIR/NAME.checkpoint: a header line naming the
 // job's inputs, then one JSON record per finished point, appended as it finishes, so that a killed
@@ -14,12 +14,12 @@
 #include <Eigen/Core>
 
 #include "hybridgait/core/model.h"
-#include "hybridgait/io/json.h"
-#include "hybridgait/io/study.h"
 #include "hybridgait/scan/basin.h"
 #include "hybridgait/scan/orbit_diagram.h"
 #include "hybridgait/scan/sweep.h"
 #include "hybridgait/sim/simulator_options.h"
+#include "hybridgait/study/study.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 

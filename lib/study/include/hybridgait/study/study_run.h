@@ -1,11 +1,11 @@
-// The study runner: the jobs of a parsed Study (hybridgait/io/study.h) run in order in one
+// The study runner: the jobs of a parsed Study (hybridgait/study/study.h) run in order in one
 // process, as a library. Each simulate, find_cycle, continue and optimize job holds the job
-// layer's description (hybridgait/io/jobs.h), is resolved (checked) once before anything runs
+// layer's description (hybridgait/jobs/jobs.h), is resolved (checked) once before anything runs
 // (CheckStudy), completed with its start's state and parameters when it runs, and its typed
 // result gives the start of the later jobs that name it (an end state, a periodic
 // state, a branch point, an optimized gait with its parameters; nothing is read back from a
 // document). Grid jobs (sweep, basin, orbit_diagram) go to the grid runner
-// (hybridgait/io/study_grid.h), through a callback where the caller adds progress lines and the
+// (hybridgait/study/study_grid.h), through a callback where the caller adds progress lines and the
 // exchange between processes. The runner writes, into the study's directory, each job's files
 // (NAME.json, the subcommand's --json document; NAME.csv; NAME.svg) and summary.json, rewritten
 // after every job; the directory itself, the report page and what is printed are the caller's.
@@ -21,11 +21,11 @@
 #include <variant>
 #include <vector>
 
-#include "hybridgait/io/jobs.h"
-#include "hybridgait/io/json.h"
-#include "hybridgait/io/study.h"
-#include "hybridgait/io/study_grid.h"
+#include "hybridgait/jobs/jobs.h"
 #include "hybridgait/sim/simulator_options.h"
+#include "hybridgait/study/study.h"
+#include "hybridgait/study/study_grid.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 
