@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/pictures/branch_plot.h"
 #include "test_problems.h"
 
 namespace hybridgait {

@@ -6,6 +6,7 @@
 
 #include <regex>
 
+#include "hybridgait/pictures/branch_plot.h"
 #include "hybridgait/pictures/plot.h"
 #include "hybridgait/results/branch_output.h"
 

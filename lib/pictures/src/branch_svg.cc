@@ -1,4 +1,6 @@
 // A branch as an SVG plot: the branch over the parameter and its largest multiplier.
+#include "hybridgait/pictures/branch_plot.h"
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -7,7 +9,6 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/pictures/plot.h"
-#include "hybridgait/results/branch_output.h"
 #include "hybridgait/text/atomic_file.h"
 #include "hybridgait/text/json.h"
 

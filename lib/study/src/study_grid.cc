@@ -13,6 +13,7 @@
 #include "hybridgait/core/log.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/jobs/model_inputs.h"
+#include "hybridgait/pictures/scan_pictures.h"
 #include "hybridgait/results/scan_output.h"
 
 namespace hybridgait {

@@ -30,6 +30,7 @@
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/jobs/model_inputs.h"
 #include "hybridgait/optimize/optimize.h"
+#include "hybridgait/pictures/branch_plot.h"
 #include "hybridgait/results/branch_output.h"
 #include "hybridgait/sim/simulator.h"
 #include "hybridgait/text/json.h"

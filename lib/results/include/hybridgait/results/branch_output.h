@@ -1,5 +1,6 @@
-// Writing and reading continuation branches: CSV (one row per point), the JSON document of the
-// `hybridgait continue` contract (README.md, `continue`), which is also the resume format, and an SVG plot.
+// Writing and reading continuation branches: CSV (one row per point) and the JSON document of the
+// `hybridgait continue` contract (README.md, `continue`), which is also the resume format. The
+// branch plot (SVG) is in hybridgait/pictures/branch_plot.h.
 //
 // Every Write* function writes atomically (WriteFileAtomically: temporary file in the same
 // directory, fsync, rename), so a reader never sees a half-written file; they throw InvalidArgument
@@ -55,32 +56,8 @@ BranchDocument BranchFromJson(const std::string& text, const std::string& source
 // stable is "true"/"false" (empty without multipliers). Numbers as FormatCsvNumber (%.17g).
 std::string BranchToCsv(const Branch& branch);
 
-struct BranchPlotOptions {
-  // Quantity on the vertical axis of the top panel: an output of the branch (Branch::output_names:
-  // stride_time, speed, ...) or a state name. Empty: stride_time if every point has one, else the
-  // first state.
-  std::string y;
-  std::string title;  // empty: "<y> along the <parameter> branch"
-  std::string x_unit;  // unit of the parameter, shown as "slope [rad]"; empty: none shown
-  std::string y_unit;  // unit of y
-  int width = 360;    // [px] (plot::Style::kWidth: a paper column)
-  int height = 340;   // [px], both panels
-
-  bool IsValid(std::string* why) const;
-};
-
-// Two panels over the parameter: the branch (stable parts solid, unstable dashed, parts without
-// stability information grey) with the bifurcations marked (fold: square, period doubling:
-// triangle, Neimark-Sacker: diamond) and labelled with their parameter value; below, the largest
-// multiplier modulus with the line |mu| = 1; in the shared plot style (hybridgait/pictures/plot.h).
-// Throws UnknownName if options.y names no quantity, InvalidArgument on an empty branch or invalid
-// options.
-std::string BranchToSvg(const Branch& branch, const BranchPlotOptions& options = {});
-
 void WriteBranchJson(const std::string& path, const BranchDocument& doc);
 void WriteBranchCsv(const std::string& path, const Branch& branch);
-void WriteBranchSvg(const std::string& path, const Branch& branch,
-                    const BranchPlotOptions& options = {});
 // Reads a file written by WriteBranchJson; throws InvalidArgument if it cannot be read or parsed.
 BranchDocument ReadBranchJson(const std::string& path);
 

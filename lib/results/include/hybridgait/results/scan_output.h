@@ -1,7 +1,6 @@
-// The scan layer's results as files: JSON documents, CSV (one row per point), SVG pictures (the
-// sweep's map of the largest multiplier modulus with its stability boundary, or a line plot for
-// one parameter; the basin image; the orbit diagram), and one point as a one-line JSON record
-// (the checkpoint of a grid run, and the message between MPI ranks) that reads back bit for bit.
+// The scan layer's results as files: JSON documents, CSV (one row per point), and one point as a
+// one-line JSON record (the checkpoint of a grid run, and the message between MPI ranks) that
+// reads back bit for bit. Their pictures are in hybridgait/pictures/scan_pictures.h.
 //
 // Nothing here depends on the schedule: no timings, host names or dates, so the same results give
 // the same bytes.
@@ -40,10 +39,5 @@ Json OrbitDiagramToJson(const OrbitDiagramResult& r);
 std::string SweepToCsv(const SweepResult& r);
 std::string BasinToCsv(const BasinResult& r, const std::vector<std::string>& state_names);
 std::string OrbitDiagramToCsv(const OrbitDiagramResult& r);
-
-// SVG pictures.
-std::string SweepToSvg(const SweepResult& r, const std::string& title);
-std::string BasinToSvg(const BasinResult& r, double cycle_x, double cycle_y, const std::string& title);
-std::string OrbitDiagramToSvg(const OrbitDiagramResult& r, const std::string& title);
 
 }  // namespace hybridgait
