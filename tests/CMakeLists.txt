@@ -50,6 +50,12 @@ foreach(area core sim models multibody cycles continuation optimize scan cli pic
   add_subdirectory(${area})
 endforeach()
 
+# The layer rule (docs/architecture.md): includes and links of lib/ only downwards, and no layer
+# above 15% of lib/'s lines (tests/layers/check_layers.cmake prints each layer's share).
+add_test(NAME layers
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DLAYERS=${HYBRIDGAIT_LAYERS}"
+          -DMAX_SHARE=15 -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
+
 # Install into a scratch prefix and build a downstream project against it with find_package().
 # (Not in sanitizer builds: the consumer would need the sanitizer runtime flags too.)
 if(NOT HYBRIDGAIT_SANITIZE)
