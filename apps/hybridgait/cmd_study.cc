@@ -5,7 +5,7 @@
 // that `simulate`, `find-cycle`, `continue` and `optimize` use (hybridgait/jobs/jobs.h), and writes
 // into DIR, per job, the files the subcommand writes (NAME.json, its --json document; NAME.csv;
 // NAME.svg) and summary.json. Here: the flags, the directory's checks, the grid jobs' progress
-// line and MPI exchange (study_grid.h, study_mpi.h), the report index.html, the table.
+// line and MPI exchange (GridProgressLine, study_mpi.h) given to the study layer's grid runner, the report index.html, the table.
 //
 // Bad input anywhere in the study exits 2 before any job runs or any file is written: the file is
 // parsed and checked against the model, then every job is resolved by the job layer
@@ -13,6 +13,7 @@
 // run (a job that starts from it is skipped), and the study exits 3.
 #include <unistd.h>  // access: can this run create DIR in its parent
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -21,10 +22,10 @@
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
+#include "hybridgait/study/grid_progress.h"
 #include "hybridgait/study/study.h"
 #include "hybridgait/study/study_run.h"
 #include "hybridgait/text/atomic_file.h"
-#include "study_grid.h"
 #include "study_mpi.h"
 #include "study_report.h"
 
@@ -68,6 +69,13 @@ bool PrepareDirectory(const std::string& dir) {
   return made;
 }
 
+// Test hook: HYBRIDGAIT_TEST_KILL_AFTER_POINTS=K ends the process abruptly (as a kill would) once
+// K points are in a grid job's checkpoint; the resume tests use it. Unset: never.
+long KillAfter() {
+  const char* v = std::getenv("HYBRIDGAIT_TEST_KILL_AFTER_POINTS");
+  return v != nullptr ? std::atol(v) : 0;
+}
+
 void PrintTable(const Study& s, const std::string& dir, const std::vector<StudyJobRecord>& records,
                 const std::string& status) {
   std::cout << "study " << s.name << " (model " << s.model << "): " << s.jobs.size() << " job"
@@ -108,14 +116,26 @@ int Run(const Options& o, const RunControl& control) {
   run.writer = writer;
   run.run_grid = [&o](const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
                       const std::string& checkpoint) {
-    GridRun g;
+    GridJobRun g;
     g.threads = o.threads ? static_cast<int>(*o.threads) : 0;
-    g.progress = !o.quiet;
     g.resume = o.resume;
     g.checkpoint = checkpoint;
     g.rank = MpiRank();
     g.ranks = MpiSize();
-    return RunGridJob(job, in, sim, g);
+    GridProgressLine progress(job.name, !o.quiet && g.rank == 0);
+    const long kill_after = KillAfter();
+    const bool keeps_checkpoint = g.rank == 0;
+    g.progress = [&progress, kill_after, keeps_checkpoint](long done, long total) {
+      progress.Done(done, total);
+      if (kill_after > 0 && done >= kill_after && keeps_checkpoint) std::_Exit(137);
+    };
+    g.broadcast = BroadcastRecords;
+    g.gather = GatherRecords;
+    if (g.ranks > 1) {
+      g.send = SendText;
+      g.receive = ReceiveText;
+    }
+    return RunGridJob(job, GridInputs(in), sim, g);
   };
   // Exit 2 part-way (an output that cannot be written after all) leaves nothing of this run: its
   // files are removed, and DIR too if this run made it.

@@ -3,6 +3,6 @@
 # split of the points over processes through callbacks; the MPI exchange itself is the caller's).
 find_package(tomlplusplus 3 REQUIRED)  # Debian ships a CMake config (shared library)
 hybridgait_add_layer(study
-  SOURCES src/study.cc src/study_grid.cc src/study_run.cc
+  SOURCES src/study.cc src/study_grid.cc src/grid_progress.cc src/study_run.cc
   PUBLIC_DEPENDS hybridgait::jobs
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus)

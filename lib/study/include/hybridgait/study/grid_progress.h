@@ -1,38 +1,31 @@
-// The study's grid jobs (sweep, basin, orbit_diagram) for `hybridgait study`: the library's
-// runner (hybridgait/study/study_grid.h: options, checkpoint and resume, the split over ranks, the
-// result files) with this process' progress line on stderr and the MPI exchange (study_mpi.h).
+// The progress line of a grid job (sweep, basin, orbit_diagram; hybridgait/study/study_grid.h) on
+// stderr: points done, rate and time left, once the job has run a second; a bar redrawn in place
+// on a terminal, a plain line every few seconds otherwise. Give Done to GridJobRun::progress.
 #pragma once
 
+#include <chrono>
 #include <string>
-#include <utility>
-#include <vector>
 
-#include "common.h"
-#include "hybridgait/text/json.h"
-#include "hybridgait/study/study.h"
-#include "hybridgait/study/study_grid.h"
+namespace hybridgait {
 
-namespace hybridgait::cli {
+class GridProgressLine {
+ public:
+  // `label` starts the line (the job's name); disabled, Done prints nothing.
+  GridProgressLine(std::string label, bool enabled);
+  ~GridProgressLine();  // ends the redrawn bar's line
+  GridProgressLine(const GridProgressLine&) = delete;
+  GridProgressLine& operator=(const GridProgressLine&) = delete;
 
-// A job's end state: (name, value) of every continuous and discrete state.
-using StateValues = std::vector<std::pair<std::string, double>>;
+  // This process' points done so far out of `total` (GridJobRun::progress, under the scan layer's
+  // lock).
+  void Done(long done, long total);
 
-struct GridRun {
-  int threads = 0;         // 0: all cores
-  bool progress = true;    // progress on stderr for a job that runs over a second
-  bool resume = false;     // continue from the checkpoint if there is one
-  std::string checkpoint;  // the checkpoint file (DIR/NAME.checkpoint)
-  int rank = 0, ranks = 1;  // MPI: this process and the number of processes (1: no MPI)
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::string label_;
+  long total_ = 0;
+  bool enabled_, tty_, shown_ = false;
+  Clock::time_point start_, last_;
 };
 
-// Throws InvalidArgument (naming the job's place in the file and the fix) if the job's options,
-// with the model inputs `in`, are not valid for the scan layer. Runs nothing.
-void CheckGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim);
-
-// Runs the job from the model inputs `in` (for a basin: `in.y0` is the cycle), with progress
-// and the split over MPI ranks. Every process of an MPI run calls it; the result is complete in
-// every process.
-GridJobResult RunGridJob(const StudyJob& job, const ModelInputs& in, const SimulatorOptions& sim,
-                        const GridRun& run);
-
-}  // namespace hybridgait::cli
+}  // namespace hybridgait

@@ -3,8 +3,9 @@
 // any job runs), the run itself with its checkpoint (DIR/NAME.checkpoint: a header line naming the
 // job's inputs, then one JSON record per finished point, appended as it finishes, so that a killed
 // run resumes where it stopped), the split of the points over processes, and a result struct
-// that RenderGridJob turns into the job's files (JSON, CSV, SVG). Progress lines, process start-up
-// and the exchange between processes are the caller's (callbacks in GridJobRun).
+// that RenderGridJob turns into the job's files (JSON, CSV, SVG). Progress, process start-up and
+// the exchange between processes are the caller's, as callbacks in GridJobRun (the command line:
+// GridProgressLine, grid_progress.h, and its MPI exchange), so that the library links no MPI.
 #pragma once
 
 #include <functional>
