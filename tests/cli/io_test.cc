@@ -1,4 +1,4 @@
-// Unit tests of lib/io: strict number and NAME=VALUE parsing, CSV, JSON, atomic file writing.
+// Unit tests of lib/text: strict number and NAME=VALUE parsing, CSV, JSON, atomic file writing.
 #include <dirent.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

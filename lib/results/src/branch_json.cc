@@ -44,7 +44,7 @@ void from_json(const Json& j, BifurcationType& t) { t = BifurcationTypeFromStrin
 
 namespace {
 
-// Json is ordered (io/json.h), so states keep their layout order in the file and after reading it
+// Json is ordered (text/json.h), so states keep their layout order in the file and after reading it
 // back.
 
 Json Multipliers(const Eigen::VectorXcd& mu) {
