@@ -16,7 +16,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../../lib/cycles/src/variational_model.h"
+#include "../../lib/poincare/src/variational_model.h"
 #include "../sim/test_models.h"
 #include "alloc_counter.h"
 #include "builtin_models.h"
