@@ -28,11 +28,11 @@ endfunction()
 # -Wmaybe-uninitialized with the sanitizers' flags (inside std::function in regex_automaton.h);
 # the tests' own code is unaffected, so the warning is off for targets that use <regex>.
 function(hybridgait_regex_tests)
-  foreach(t IN LISTS ARGN)
-    if(TARGET ${t} AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    foreach(t IN LISTS ARGN)
       target_compile_options(${t} PRIVATE -Wno-maybe-uninitialized)
-    endif()
-  endforeach()
+    endforeach()
+  endif()
 endfunction()
 
 # Allocation counting for tests that prove a hot path allocates nothing.
@@ -49,6 +49,12 @@ hybridgait_set_warnings(hybridgait_test_run_command)
 foreach(area core sim models multibody cycles continuation optimize scan cli pictures bench)
   add_subdirectory(${area})
 endforeach()
+
+# The layer rule (docs/architecture.md): includes and links of lib/ only downwards, and no layer
+# above 15% of lib/'s lines (tests/layers/check_layers.cmake prints each layer's share).
+add_test(NAME layers
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DLAYERS=${HYBRIDGAIT_LAYERS}"
+          -DMAX_SHARE=15 -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
 
 # Install into a scratch prefix and build a downstream project against it with find_package().
 # (Not in sanitizer builds: the consumer would need the sanitizer runtime flags too.)

@@ -1,4 +1,4 @@
-// Unit tests of lib/io: strict number and NAME=VALUE parsing, CSV, JSON, atomic file writing.
+// Unit tests of lib/text: strict number and NAME=VALUE parsing, CSV, JSON, atomic file writing.
 #include <dirent.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,10 +15,10 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/model_impl.h"
-#include "hybridgait/io/assignments.h"
-#include "hybridgait/io/atomic_file.h"
-#include "hybridgait/io/csv.h"
-#include "hybridgait/io/json.h"
+#include "hybridgait/text/assignments.h"
+#include "hybridgait/text/atomic_file.h"
+#include "hybridgait/text/csv.h"
+#include "hybridgait/text/json.h"
 
 namespace hybridgait {
 namespace {

@@ -16,14 +16,14 @@
 
 #include <gtest/gtest.h>
 
-#include "../../lib/cycles/src/variational_model.h"
+#include "../../lib/poincare/src/variational_model.h"
 #include "../sim/test_models.h"
 #include "alloc_counter.h"
 #include "builtin_models.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/cycles/floquet.h"
-#include "hybridgait/cycles/stride_derivatives.h"
-#include "hybridgait/cycles/stride_jacobian.h"
+#include "hybridgait/poincare/stride_derivatives.h"
+#include "hybridgait/poincare/stride_jacobian.h"
 
 namespace hybridgait {
 namespace {

@@ -1,0 +1,180 @@
+// Study files: a model, its parameter and initial-state settings, integrator settings and a list of
+// jobs (simulate, find_cycle, continue, optimize, sweep, basin, orbit_diagram) run in order by
+// `hybridgait study FILE.toml [--out DIR]` (the library's runner: hybridgait/study/study_run.h).
+//
+// Format (TOML 1.0; every key is optional unless marked required):
+//
+//   name = "passive_biped_slope"   # [A-Za-z0-9_-]+; default: the file name without .toml
+//   description = "free text"
+//   model = "passive_biped"        # required: a name from `hybridgait models`
+//   raw_init = false               # as --raw-init: keep [init] as given (no section completion)
+//
+//   [set]                          # parameters, as --set NAME=VALUE
+//   slope = 0.0174533
+//   [init]                         # continuous or discrete states, as --init NAME=VALUE
+//   theta = 0.2
+//   [integrator]                   # as --rtol, --atol, --t-max [model time], --method
+//   rtol = 1e-10
+//   atol = 1e-12
+//   t_max = 10.0
+//   method = "adams"               # adams | bdf | dopri5
+//
+//   [[jobs]]                       # one table per job, run in file order
+//   kind = "find_cycle"            # required: simulate | find_cycle | continue | optimize
+//   name = "cycle"                 # default: the kind (then kind_2, kind_3, ... for repeats)
+//   start = "walk"                 # start from an earlier job's end state (see below)
+//   start_point = 3                # start names a continue or sweep job: its point 3 (-1: the
+//   start_near = 0.012             #   last), or the point with the parameter value nearest
+//                                  #   (a sweep of two parameters: start_point only)
+//   [jobs.set]                     # this job only: parameters in place of the study's [set]
+//   [jobs.init]                    # this job only: states in place of [init] (not with start)
+//   [jobs.integrator]              # this job only: rtol, atol, t_max, method in place of
+//                                  #   [integrator]'s (written inline too: set = {slope = 0.01})
+//   ...options of the kind, named as the subcommand's flags with '-' written '_', read into the
+//   job layer's description of the kind (hybridgait/jobs/jobs.h), their numbers typed here and
+//   ranged by the option schema (hybridgait/core/option_schema.h) when the job is checked
+//   (CheckStudy), as on the command line, the message naming the value's line:
+//   simulate:   strides (1..1000000), max_events (>= 1), output_interval (> 0)
+//   find_cycle: free, periodic (arrays of state names), floquet ("fd" | "exact" | "none"),
+//               fixed_period (bool),
+//               strides (1..1000), max_iterations (1..10000), residual_tolerance (0, 1e-4]
+//   continue:   param (required), to (required), from, step (> 0), max_step (> 0),
+//               max_points (2..1000000), plot_y
+//   optimize:   vary (required, array of parameter names), objective (a stride output; default
+//               "COT"), bounds (a table NAME = [LO, HI] per varied parameter), algorithm ("bobyqa",
+//               "cobyla", "neldermead", "sbplx", "slsqp", "auglag"), max_evals (1..100000),
+//               floquet ("fd" | "exact" | "none")
+//
+// Numbers may be written as TOML integers or floats; integer options must be integers. `start`
+// names an earlier simulate job (its final state), find_cycle job (its periodic state), continue
+// job (the state of the branch point chosen by start_point or start_near), optimize job (the
+// optimized gait's periodic state) or sweep job (the cycle at the grid point chosen by start_point,
+// index j * nx + i, or, for one swept parameter, by start_near); the job then starts from that
+// state exactly instead of from [init], with the parameters that job ran with (for a branch point,
+// the branch parameter at the point's value; for a sweep point, the swept parameters at its values;
+// for an optimize job, its varied parameters at their optimized values), the job's own [jobs.set]
+// applied on top. If that job did not succeed, or the branch or sweep has no such point (or no
+// cycle there), the dependent job is skipped.
+//
+// ParseStudy checks the file: syntax, unknown keys, types, the grids' shapes, job names and
+// starts, and, given a model registry, the model name and every parameter, state and
+// free/periodic name; CheckStudy (hybridgait/study/study_run.h) then resolves every job once, which
+// checks the values' ranges. Every error is one line "FILE:LINE: PATH: problem; fix" (LINE when
+// toml++ knows it, PATH the TOML path such as jobs[1].strides, jobs counted from 0).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "hybridgait/core/registry.h"
+#include "hybridgait/jobs/jobs.h"
+#include "hybridgait/jobs/model_inputs.h"
+
+namespace hybridgait {
+
+enum class StudyJobKind { kSimulate, kFindCycle, kContinue, kOptimize, kSweep, kBasin, kOrbitDiagram };
+
+// "simulate", "find_cycle", "continue", "optimize", "sweep", "basin", "orbit_diagram" (the value
+// of `kind` in a study file).
+const char* ToString(StudyJobKind kind);
+
+// A study's or a job's [integrator] table: the command line's integrator flags (with the places
+// of the values given, for messages).
+using StudyIntegrator = IntegratorFlags;
+
+// A grid job's own description (sweep, basin, orbit_diagram), run by the grid runner
+// (hybridgait/study/study_grid.h). Unset options take the scan layer's defaults; their ranges are
+// checked there (CheckGridJob), named at their places.
+struct GridJob {
+  // The grid axes x (and y), values resolved from a range or list by the reader (the grid's
+  // shape and size are checked there, before anything is allocated for it).
+  struct Axis {
+    std::string name;            // a parameter (sweep, orbit_diagram) or a section state (basin)
+    std::vector<double> values;  // the axis' values in order (basin: empty unless from a list)
+    double from = 0, to = 0;     // a range's ends (basin: offsets when `relative`)
+    int n = 0;                   // a range's count
+    std::string where;           // "FILE:LINE: jobs[K].x"
+  };
+  std::vector<Axis> axes;
+  long max_points = 0;                    // the grid's size limit (the reader's default)
+  bool relative = false;                  // basin: x and y ranges are offsets from the cycle's
+  std::optional<long> max_strides;        // basin
+  std::optional<double> tolerance;        // basin, orbit_diagram
+  std::optional<long> max_period;         // basin, orbit_diagram
+  std::optional<long> transient_strides;  // orbit_diagram
+  std::optional<long> recorded_strides;   // orbit_diagram
+  bool follow = false;                    // orbit_diagram: each value from the previous one's end
+  std::string floquet;                    // sweep: "fd" | "exact"; empty: fd
+  std::optional<long> max_iterations;     // sweep
+  std::optional<double> residual_tolerance;  // sweep
+  OptionPlaces places;
+};
+
+// One [[jobs]] table.
+struct StudyJob {
+  StudyJobKind kind = StudyJobKind::kSimulate;
+  std::string name;   // unique within the study; used for the job's file names
+  std::string start;  // name of an earlier job whose end state this job starts from; empty: [init]
+  std::string where;  // "FILE:LINE: jobs[K]" for messages about this job
+  // start names a continue or sweep job: the point the job starts from, by index (0 the first,
+  // negative from the end: -1 the last) or as the point whose parameter value is nearest
+  // start_near (the first such point on a tie; not for a sweep of two parameters). Exactly one of
+  // the two is given then.
+  std::optional<long> start_point;
+  std::optional<double> start_near;
+  // The job's own [jobs.set], [jobs.init] and [jobs.integrator] tables: for this job only, each
+  // entry in place of the study's entry of that name (JobSet, JobInit, JobIntegrator).
+  std::vector<std::pair<std::string, double>> set;
+  std::vector<std::pair<std::string, double>> init;  // not with start (its state is exact)
+  StudyIntegrator integrator;
+  // The job's options: the job layer's description of its kind (hybridgait/jobs/jobs.h; its model,
+  // integrator and output paths are filled from the study when the job is checked), or a grid
+  // job's own. Exactly the alternative of `kind`.
+  std::variant<SimulateJob, FindCycleJob, ContinueJob, OptimizeJob, GridJob> options;
+
+  template <typename Description>
+  const Description& As() const { return std::get<Description>(options); }
+  template <typename Description>
+  Description& As() { return std::get<Description>(options); }
+  // The grid job's description, or nullptr for a simulate, find_cycle, continue or optimize job.
+  const GridJob* grid() const { return std::get_if<GridJob>(&options); }
+};
+
+struct Study {
+  std::string file;  // as given to ParseStudy, for messages
+  std::string name;
+  std::string description;
+  std::string model;
+  std::vector<std::pair<std::string, double>> set;   // [set], in key order
+  std::vector<std::pair<std::string, double>> init;  // [init], in key order
+  bool raw_init = false;
+  StudyIntegrator integrator;
+  std::vector<StudyJob> jobs;  // at least one
+};
+
+// `base` with every entry of `overrides` in place of base's entry of that name (appended, in
+// order, where base has none).
+std::vector<std::pair<std::string, double>> MergeValues(
+    std::vector<std::pair<std::string, double>> base,
+    const std::vector<std::pair<std::string, double>>& overrides);
+
+// What a job runs with: the study's [set] / [init] / [integrator] with the job's own in place.
+std::vector<std::pair<std::string, double>> JobSet(const Study& study, const StudyJob& job);
+std::vector<std::pair<std::string, double>> JobInit(const Study& study, const StudyJob& job);
+StudyIntegrator JobIntegrator(const Study& study, const StudyJob& job);
+
+// Parses and checks the study in `text`; `file_name` names it in messages and gives the default
+// name (its base name without ".toml"). If `models` is given, the model must be registered there
+// and every parameter, state and free/periodic/param name must be one of the model's. Throws
+// InvalidArgument (UnknownName for names) with one line naming the file, line, key and fix.
+Study ParseStudy(std::string_view text, const std::string& file_name,
+                 const ModelRegistry* models = nullptr);
+
+// Reads `path` and parses it as above. Throws InvalidArgument if it cannot be read.
+Study ReadStudyFile(const std::string& path, const ModelRegistry* models = nullptr);
+
+}  // namespace hybridgait

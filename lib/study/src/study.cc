@@ -1,0 +1,1002 @@
+// Study files (TOML, read with toml++): strict parsing into hybridgait::Study.
+//
+// Strictness is the point: a misspelt key in a study silently taking its default would make a
+// result that looks right and is not. So every table lists the keys it accepts, every value is
+// type-checked here (its range when the job is resolved, by the job layer: CheckStudy, with the
+// place recorded here), and names are checked against the model when a registry is given, all
+// before the study runs anything.
+#include "hybridgait/study/study.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "hybridgait/core/errors.h"
+#include "hybridgait/core/model.h"
+#include "hybridgait/core/option_schema.h"
+#include "hybridgait/scan/parallel.h"
+#include "hybridgait/scan/sweep.h"  // LinearValues, LogValues
+
+namespace hybridgait {
+namespace {
+
+// Jobs that no job starts from (their results are grids of outcomes, not cycles; a sweep's
+// points are cycles, and a job starts from one of them by start_point / start_near).
+bool IsGridKind(StudyJobKind kind) {
+  return kind == StudyJobKind::kBasin || kind == StudyJobKind::kOrbitDiagram;
+}
+
+// Messages: "FILE:LINE: PATH: what". `path` is a TOML path ("jobs[1].strides").
+class Context {
+ public:
+  explicit Context(std::string file) : file_(std::move(file)) {}
+
+  std::string Where(const toml::node* node, const std::string& path) const {
+    std::string s = file_;
+    if (node != nullptr && node->source().begin.line > 0) {
+      s += ":" + std::to_string(node->source().begin.line);
+    }
+    return path.empty() ? s : s + ": " + path;
+  }
+  [[noreturn]] void Fail(const toml::node* node, const std::string& path,
+                         const std::string& what) const {
+    throw InvalidArgument(Where(node, path) + ": " + what);
+  }
+  [[noreturn]] void FailName(const toml::node* node, const std::string& path,
+                             const std::string& what) const {
+    throw UnknownName(Where(node, path) + ": " + what);
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+// A branch point by index (negative: from the end); a branch has at most kMaxPoints points.
+constexpr OptionSpec kStartPoint{"start_point", OptionType::kInteger, -1e6, 1e6 - 1, false, "0",
+                                 "a branch or sweep point's index", "Point of the start branch or sweep"};
+
+std::string Join(const std::string& table, const std::string& key) {
+  return table.empty() ? key : table + "." + key;
+}
+
+const char* TypeName(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+// Throws naming the first key of `table` that is not in `allowed`.
+void CheckKeys(const Context& c, const toml::table& table, const std::string& path,
+               const std::vector<std::string>& allowed, const std::string& extra_hint = "") {
+  for (auto&& [key, node] : table) {
+    const std::string k(key.str());
+    bool known = false;
+    for (const std::string& a : allowed) known |= (a == k);
+    if (!known) {
+      c.FailName(&node, Join(path, k),
+                 "unknown key '" + k + "'" + extra_hint + "; known keys here: " +
+                     JoinNames(allowed) + "; remove it or fix its spelling");
+    }
+  }
+}
+
+std::string GetString(const Context& c, const toml::node& node, const std::string& path,
+                      const std::string& example) {
+  const auto* s = node.as_string();
+  if (s == nullptr) {
+    c.Fail(&node, path, std::string("must be a string, got ") + TypeName(node) +
+                            "; write e.g. " + path.substr(path.rfind('.') + 1) + " = \"" +
+                            example + "\"");
+  }
+  return s->get();
+}
+
+double GetNumber(const Context& c, const toml::node& node, const std::string& path,
+                 const std::string& example) {
+  double x = 0;
+  if (const auto* i = node.as_integer()) {
+    x = static_cast<double>(i->get());
+  } else if (const auto* f = node.as_floating_point()) {
+    x = f->get();
+  } else {
+    c.Fail(&node, path, std::string("must be a number, got ") + TypeName(node) + "; write e.g. " +
+                            path.substr(path.rfind('.') + 1) + " = " + example);
+  }
+  if (!std::isfinite(x)) {
+    c.Fail(&node, path, "must be a finite number, got " + NumberForMessage(x) + "; write e.g. " +
+                            path.substr(path.rfind('.') + 1) + " = " + example);
+  }
+  return x;
+}
+
+// The value of option `spec` at `node`: a TOML integer for an integer option, an integer or float
+// for a real one, within the schema's range.
+double GetOption(const Context& c, const toml::node& node, const std::string& path,
+                 const OptionSpec& spec) {
+  const std::string key = path.substr(path.rfind('.') + 1);
+  const std::string fix = "write e.g. " + key + " = " + spec.example;
+  double x = 0;
+  if (spec.type == OptionType::kInteger) {
+    const auto* i = node.as_integer();
+    if (i == nullptr) {
+      c.Fail(&node, path, std::string("must be an integer, got ") + TypeName(node) + "; " + fix);
+    }
+    const int64_t v = i->get();
+    x = static_cast<double>(v);
+    if (!spec.Accepts(x)) {
+      c.Fail(&node, path, spec.RangeText() + ", got " + std::to_string(v) + "; " + fix);
+    }
+    return x;
+  }
+  x = GetNumber(c, node, path, spec.example);
+  if (!spec.Accepts(x)) {
+    c.Fail(&node, path, spec.RangeText() + ", got " + NumberForMessage(x) + "; " + fix);
+  }
+  return x;
+}
+
+long GetIntegerOption(const Context& c, const toml::node& node, const std::string& path,
+                      const OptionSpec& spec) {
+  return static_cast<long>(GetOption(c, node, path, spec));
+}
+
+// The value of a job layer's option `spec` at `node`, of its type (a TOML integer for an integer
+// option, a finite integer or float for a real one); its place is recorded in `places`, where the
+// job layer names it if the value is out of the schema's range.
+double GetReal(const Context& c, const toml::node& node, const std::string& path,
+               const OptionSpec& spec, OptionPlaces* places) {
+  const double x = GetNumber(c, node, path, spec.example);
+  places->Set(spec.key, c.Where(&node, path));
+  return x;
+}
+
+long GetInteger(const Context& c, const toml::node& node, const std::string& path,
+                const OptionSpec& spec, OptionPlaces* places) {
+  const auto* i = node.as_integer();
+  if (i == nullptr) {
+    const std::string key = path.substr(path.rfind('.') + 1);
+    c.Fail(&node, path, std::string("must be an integer, got ") + TypeName(node) + "; write e.g. " +
+                            key + " = " + spec.example);
+  }
+  places->Set(spec.key, c.Where(&node, path));
+  return static_cast<long>(i->get());  // int64_t: long on the platforms built for
+}
+
+// One of `known` (a name such as an algorithm), else UnknownName listing them.
+std::string GetChoice(const Context& c, const toml::node& node, const std::string& path,
+                      const std::vector<std::string>& known, const std::string& what) {
+  const std::string v = GetString(c, node, path, known.front());
+  for (const std::string& k : known) {
+    if (k == v) return v;
+  }
+  c.FailName(&node, path, "unknown " + what + " '" + v + "'; known: " + JoinNames(known));
+}
+
+bool GetBool(const Context& c, const toml::node& node, const std::string& path) {
+  const auto* b = node.as_boolean();
+  if (b == nullptr) {
+    c.Fail(&node, path, std::string("must be a boolean, got ") + TypeName(node) +
+                            "; write true or false");
+  }
+  return b->get();
+}
+
+std::vector<std::string> GetNames(const Context& c, const toml::node& node,
+                                  const std::string& path, const std::string& example,
+                                  const std::string& what = "state") {
+  const auto* a = node.as_array();
+  const std::string key = path.substr(path.rfind('.') + 1);
+  if (a == nullptr) {
+    c.Fail(&node, path, std::string("must be an array of names, got ") + TypeName(node) +
+                            "; write e.g. " + key + " = [" + example + "]");
+  }
+  std::vector<std::string> names;
+  for (size_t k = 0; k < a->size(); ++k) {
+    const toml::node& e = *a->get(k);
+    const auto* s = e.as_string();
+    if (s == nullptr) {
+      c.Fail(&e, path + "[" + std::to_string(k) + "]",
+             std::string("must be a name (a string), got ") + TypeName(e) + "; write e.g. " +
+                 key + " = [" + example + "]");
+    }
+    for (const std::string& n : names) {
+      if (n == s->get()) {
+        c.Fail(&e, path + "[" + std::to_string(k) + "]",
+               what + " '" + n + "' is named twice; name each " + what + " once");
+      }
+    }
+    names.push_back(s->get());
+  }
+  if (names.empty()) {
+    c.Fail(&node, path, "must name at least one " + what + "; write e.g. " + key + " = [" + example +
+                            "]" + (what == "state" ? " or leave it out for the model's default" : ""));
+  }
+  return names;
+}
+
+const toml::table& GetTable(const Context& c, const toml::node& node, const std::string& path) {
+  const auto* t = node.as_table();
+  if (t == nullptr) {
+    c.Fail(&node, path, std::string("must be a table, got ") + TypeName(node) + "; write [" +
+                            path + "] on a line of its own, then NAME = VALUE lines");
+  }
+  return *t;
+}
+
+bool ValidName(const std::string& s) {
+  if (s.empty() || s.size() > 64) return false;
+  for (const char ch : s) {
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                    (ch >= '0' && ch <= '9') || ch == '_' || ch == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::vector<std::pair<std::string, double>> GetAssignments(const Context& c,
+                                                           const toml::node& node,
+                                                           const std::string& path) {
+  const toml::table& t = GetTable(c, node, path);
+  std::vector<std::pair<std::string, double>> out;
+  for (auto&& [key, value] : t) {
+    const std::string k(key.str());
+    out.emplace_back(k, GetNumber(c, value, Join(path, k), "0.2"));
+  }
+  return out;
+}
+
+// An [integrator] table (the study's, or a job's own at `path`).
+StudyIntegrator GetIntegrator(const Context& c, const toml::node& node, const std::string& path) {
+  StudyIntegrator out;
+  const toml::table& t = GetTable(c, node, path);
+  CheckKeys(c, t, path, {"rtol", "atol", "t_max", "method"});
+  if (const toml::node* v = t.get("rtol")) out.rtol = GetReal(c, *v, path + ".rtol", option::kRtol, &out.places);
+  if (const toml::node* v = t.get("atol")) out.atol = GetReal(c, *v, path + ".atol", option::kAtol, &out.places);
+  if (const toml::node* v = t.get("t_max")) {
+    out.t_max = GetReal(c, *v, path + ".t_max", option::kTMax, &out.places);
+  }
+  if (const toml::node* v = t.get("method")) {
+    out.method = GetString(c, *v, path + ".method", "adams");
+    if (out.method != "adams" && out.method != "bdf" && out.method != "dopri5") {
+      c.FailName(v, path + ".method", "unknown integrator '" + out.method + "'; known: adams, bdf, dopri5");
+    }
+  }
+  return out;
+}
+
+// The model's names, for the checks against a registry.
+void CheckNamesIn(const Context& c, const toml::node* node, const std::string& path,
+                  const std::string& name, const std::vector<const Layout*>& layouts,
+                  const std::string& what, const std::string& model) {
+  std::vector<std::string> known;
+  for (const Layout* l : layouts) {
+    if (l->Find(name)) return;
+    for (int i = 0; i < l->size(); ++i) known.push_back((*l)[i].name);
+  }
+  c.FailName(node, path,
+             "unknown " + what + " '" + name + "' of model " + model + "; known: " +
+                 (known.empty() ? std::string("none") : JoinNames(known)) + "; fix the name");
+}
+
+// One grid axis, an inline table: {param = "slope", from = 0.01, to = 0.02, n = 11, spacing =
+// "log"} or {param = "slope", values = [...]}; a basin axis names a state and has from, to, n.
+GridJob::Axis GetAxis(const Context& c, const toml::node& node, const std::string& path,
+                           bool basin) {
+  const toml::table& t = GetTable(c, node, path);
+  const char* name_key = basin ? "state" : "param";
+  const std::string example = basin ? "{state = \"dgamma\", from = -0.1, to = 0.1, n = 21}"
+                                    : "{param = \"slope\", from = 0.01, to = 0.02, n = 11}";
+  if (basin) {
+    CheckKeys(c, t, path, {"state", "from", "to", "n"});
+  } else {
+    CheckKeys(c, t, path, {"param", "from", "to", "n", "spacing", "values"});
+  }
+  GridJob::Axis a;
+  a.where = c.Where(&node, path);
+  const toml::node* name = t.get(name_key);
+  if (name == nullptr) c.Fail(&node, path, std::string("names no ") + name_key + "; write e.g. " + example);
+  a.name = GetString(c, *name, path + "." + name_key, basin ? "dgamma" : "slope");
+  if (const toml::node* v = t.get("values")) {
+    for (const char* key : {"from", "to", "n", "spacing"}) {
+      if (const toml::node* x = t.get(key)) {
+        c.Fail(x, path + "." + key, "values and from/to/n/spacing exclude each other; give a "
+                                    "list of values or a range, not both");
+      }
+    }
+    const auto* list = v->as_array();
+    if (list == nullptr) {
+      c.Fail(v, path + ".values", std::string("must be an array of numbers, got ") + TypeName(*v) +
+                                      "; write e.g. values = [0.01, 0.012, 0.015]");
+    }
+    if (list->empty()) {
+      c.Fail(v, path + ".values", "is empty; give at least one value, e.g. values = [0.01, 0.012]");
+    }
+    for (size_t k = 0; k < list->size(); ++k) {
+      const std::string at = path + ".values[" + std::to_string(k) + "]";
+      const double x = GetNumber(c, *list->get(k), at, "0.01");
+      for (double e : a.values) {
+        if (e == x) c.Fail(list->get(k), at, NumberForMessage(x) + " is given twice; give each value once");
+      }
+      a.values.push_back(x);
+    }
+    return a;
+  }
+  const toml::node* from = t.get("from");
+  const toml::node* to = t.get("to");
+  const toml::node* n = t.get("n");
+  if (from == nullptr || to == nullptr || n == nullptr) {
+    c.Fail(&node, path, std::string("needs from, to and n") + (basin ? "" : " (or values)") +
+                            "; write e.g. " + example);
+  }
+  a.from = GetOption(c, *from, path + ".from", option::kGridEnd);
+  a.to = GetOption(c, *to, path + ".to", option::kGridEnd);
+  a.n = static_cast<int>(GetIntegerOption(c, *n, path + ".n", basin ? option::kBasinCount : option::kGridCount));
+  if (!(a.from < a.to)) {
+    c.Fail(to, path + ".to", "the range [" + NumberForMessage(a.from) + ", " + NumberForMessage(a.to) +
+                                 "] is " + (a.from == a.to ? "empty" : "inverted") +
+                                 "; give from < to (a sweep runs from its first value)");
+  }
+  std::string spacing = "linear";
+  if (const toml::node* sp = t.get("spacing")) {
+    spacing = GetChoice(c, *sp, path + ".spacing", {"linear", "log"}, "spacing");
+  }
+  if (spacing == "log") {
+    if (!(a.from > 0 || a.to < 0)) {
+      c.Fail(t.get("spacing"), path + ".spacing",
+             "log spacing needs from and to of one sign, neither zero; use spacing = \"linear\"");
+    }
+    a.values = LogValues(a.from, a.to, a.n);
+  } else {
+    a.values = LinearValues(a.from, a.to, a.n);
+  }
+  return a;
+}
+
+GridJob ParseGridJob(const Context& c, const toml::node& node, const toml::table& t,
+                     const std::string& path, const std::vector<StudyJob>& earlier,
+                     const StudyJob& study_job) {
+  const auto get = [&](const char* key) { return t.get(key); };
+  const auto sub = [&](const char* key) { return path + "." + key; };
+  const StudyJob* job = &study_job;
+  GridJob grid;
+  GridJob* g = &grid;
+  OptionPlaces* places = &grid.places;
+  const bool basin = job->kind == StudyJobKind::kBasin;
+  const toml::node* x = get("x");
+  if (x == nullptr) {
+    c.Fail(&node, path, std::string("a ") + ToString(job->kind) + " job needs x; add e.g. x = " +
+                            (basin ? "{state = \"dgamma\", from = -0.1, to = 0.1, n = 21}"
+                                   : "{param = \"slope\", from = 0.01, to = 0.02, n = 11}"));
+  }
+  g->axes.push_back(GetAxis(c, *x, sub("x"), basin));
+  if (const toml::node* y = get("y")) {
+    g->axes.push_back(GetAxis(c, *y, sub("y"), basin));
+    if (g->axes[1].name == g->axes[0].name) {
+      c.Fail(y, sub("y"), "x and y both vary '" + g->axes[0].name + "'; give two different names");
+    }
+  } else if (basin) {
+    c.Fail(&node, path, "a basin job needs y; add e.g. y = {state = \"dalpha\", from = -0.2, to = 0.2, n = 21}");
+  }
+  if (basin) {
+    const toml::node* s = get("start");
+    const StudyJob* from = nullptr;
+    for (const StudyJob& e : earlier) {
+      if (e.name == job->start) from = &e;
+    }
+    if (s == nullptr || from == nullptr ||
+        (from->kind != StudyJobKind::kFindCycle && from->kind != StudyJobKind::kContinue &&
+         from->kind != StudyJobKind::kOptimize && from->kind != StudyJobKind::kSweep)) {
+      c.Fail(s != nullptr ? s : &node, s != nullptr ? sub("start") : path,
+             "a basin is the basin of a cycle: start must name an earlier find_cycle or optimize "
+             "job (or a continue or sweep job, with its point); add e.g. start = \"cycle\" after a "
+             "find_cycle job of that name");
+    }
+    if (const toml::node* n = get("relative")) g->relative = GetBool(c, *n, sub("relative"));
+    if (const toml::node* n = get("max_strides")) {
+      g->max_strides = GetInteger(c, *n, sub("max_strides"), option::kBasinMaxStrides, places);
+    }
+  }
+  if (job->kind == StudyJobKind::kSweep) {
+    if (auto* n = get("floquet")) {
+      g->floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact"}, "Floquet method");
+    }
+    if (auto* n = get("max_iterations")) {
+      g->max_iterations = GetInteger(c, *n, sub("max_iterations"), option::kMaxIterations, places);
+    }
+    if (auto* n = get("residual_tolerance")) {
+      g->residual_tolerance = GetReal(c, *n, sub("residual_tolerance"), option::kResidualTolerance, places);
+    }
+  }
+  if (job->kind == StudyJobKind::kOrbitDiagram) {
+    if (auto* n = get("transient_strides")) {
+      g->transient_strides = GetInteger(c, *n, sub("transient_strides"), option::kTransientStrides, places);
+    }
+    if (auto* n = get("recorded_strides")) {
+      g->recorded_strides = GetInteger(c, *n, sub("recorded_strides"), option::kRecordedStrides, places);
+    }
+    if (auto* n = get("follow")) g->follow = GetBool(c, *n, sub("follow"));
+  }
+  if (auto* n = get("tolerance")) g->tolerance = GetReal(c, *n, sub("tolerance"), option::kScanTolerance, places);
+  if (auto* n = get("max_period")) g->max_period = GetInteger(c, *n, sub("max_period"), option::kMaxPeriod, places);
+  // The grid's size against its limit, here, so that a typo does not start a week-long run.
+  g->max_points = basin ? kDefaultBasinGridPoints : kDefaultGridPoints;
+  const toml::node* mp = get("max_points");
+  if (mp != nullptr) g->max_points = GetIntegerOption(c, *mp, sub("max_points"), option::kGridPointLimit);
+  double size = 1;
+  for (const GridJob::Axis& a : g->axes) size *= static_cast<double>(a.values.empty() ? a.n : static_cast<long>(a.values.size()));
+  const std::string too_many = GridSizeProblem(size, g->max_points);
+  if (!too_many.empty()) {
+    c.Fail(mp != nullptr ? mp : &node, mp != nullptr ? sub("max_points") : path, too_many);
+  }
+  return grid;
+}
+
+StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
+                  const std::vector<StudyJob>& earlier) {
+  const std::string path = "jobs[" + std::to_string(index) + "]";
+  const auto* table = node.as_table();
+  if (table == nullptr) {
+    c.Fail(&node, path, std::string("must be a table, got ") + TypeName(node) +
+                            "; write each job as a [[jobs]] table with kind = \"simulate\", "
+                            "\"find_cycle\", \"continue\" or \"optimize\"");
+  }
+  const toml::table& t = *table;
+  StudyJob job;
+  job.where = c.Where(&node, path);
+  const toml::node* kind = t.get("kind");
+  if (kind == nullptr) {
+    c.Fail(&node, path, "has no kind; add kind = \"simulate\", \"find_cycle\", \"continue\" or "
+                        "\"optimize\"");
+  }
+  const std::string k = GetString(c, *kind, path + ".kind", "find_cycle");
+  std::vector<std::string> keys{"kind", "name", "start", "start_point", "start_near", "set", "init",
+                                "integrator"};
+  if (k == "simulate") {
+    job.kind = StudyJobKind::kSimulate;
+    for (const char* key : {"strides", "max_events", "output_interval"}) keys.emplace_back(key);
+  } else if (k == "find_cycle") {
+    job.kind = StudyJobKind::kFindCycle;
+    for (const char* key :
+         {"free", "periodic", "floquet", "fixed_period", "strides", "max_iterations",
+          "residual_tolerance"}) {
+      keys.emplace_back(key);
+    }
+  } else if (k == "continue") {
+    job.kind = StudyJobKind::kContinue;
+    for (const char* key :
+         {"param", "to", "from", "step", "max_step", "max_points", "plot_y"}) {
+      keys.emplace_back(key);
+    }
+  } else if (k == "optimize") {
+    job.kind = StudyJobKind::kOptimize;
+    for (const char* key : {"objective", "vary", "bounds", "algorithm", "max_evals", "floquet"}) {
+      keys.emplace_back(key);
+    }
+  } else if (k == "sweep") {
+    job.kind = StudyJobKind::kSweep;
+    for (const char* key : {"x", "y", "max_points", "floquet", "max_iterations", "residual_tolerance"}) {
+      keys.emplace_back(key);
+    }
+  } else if (k == "basin") {
+    job.kind = StudyJobKind::kBasin;
+    for (const char* key : {"x", "y", "relative", "max_strides", "tolerance", "max_period", "max_points"}) {
+      keys.emplace_back(key);
+    }
+  } else if (k == "orbit_diagram") {
+    job.kind = StudyJobKind::kOrbitDiagram;
+    for (const char* key : {"x", "transient_strides", "recorded_strides", "tolerance", "max_period",
+                            "follow", "max_points"}) {
+      keys.emplace_back(key);
+    }
+  } else {
+    c.FailName(kind, path + ".kind",
+               "unknown job kind '" + k + "'; known: simulate, find_cycle, continue, optimize, "
+               "sweep, basin, orbit_diagram");
+  }
+  CheckKeys(c, t, path, keys, std::string(k == "optimize" ? " for an " : " for a ") + k + " job");
+
+  // Name: given, or the kind (kind_2, kind_3, ... if the kind repeats).
+  if (const toml::node* n = t.get("name")) {
+    job.name = GetString(c, *n, path + ".name", "cycle");
+    if (!ValidName(job.name) || job.name == "summary") {
+      c.Fail(n, path + ".name",
+             "invalid job name '" + job.name +
+                 "': use 1 to 64 letters, digits, '_' or '-' (not 'summary'); it names the "
+                 "job's output files");
+    }
+  } else {
+    job.name = k;
+    int repeat = 1;
+    for (const StudyJob& e : earlier) repeat += (e.kind == job.kind);
+    if (repeat > 1) job.name += "_" + std::to_string(repeat);
+  }
+  for (const StudyJob& e : earlier) {
+    if (e.name == job.name) {
+      const toml::node* n = t.get("name");
+      c.Fail(n != nullptr ? n : &node, n != nullptr ? path + ".name" : path,
+             "job name '" + job.name + "' is already used by an earlier job; give " +
+                              "this job another name = \"...\"");
+    }
+  }
+  const StudyJob* from = nullptr;  // the job this one starts from
+  if (const toml::node* s = t.get("start")) {
+    job.start = GetString(c, *s, path + ".start", "cycle");
+    std::vector<std::string> names;
+    for (const StudyJob& e : earlier) {
+      if (e.name == job.start) from = &e;
+      if (!IsGridKind(e.kind)) names.push_back(e.name);
+    }
+    if (from == nullptr || IsGridKind(from->kind)) {
+      c.FailName(s, path + ".start",
+                 "'" + job.start + "' is not " +
+                     (from == nullptr ? "an earlier job"
+                                      : "a simulate, find_cycle, continue, optimize or sweep job") +
+                     "; start names an earlier simulate, find_cycle, continue, optimize or sweep "
+                     "job (" +
+                     (names.empty() ? std::string("there is none before this one")
+                                    : "here: " + JoinNames(names)) +
+                     "), or leave it out to start from [init]");
+    }
+  }
+  // The point of a continue or sweep start: start_point or start_near, exactly one.
+  const toml::node* sp = t.get("start_point");
+  const toml::node* sn = t.get("start_near");
+  const bool branch_start = from != nullptr && from->kind == StudyJobKind::kContinue;
+  const bool sweep_start = from != nullptr && from->kind == StudyJobKind::kSweep;
+  if (!branch_start && !sweep_start && (sp != nullptr || sn != nullptr)) {
+    const char* key = sp != nullptr ? "start_point" : "start_near";
+    c.Fail(sp != nullptr ? sp : sn, path + "." + key,
+           std::string(key) + " chooses a point of a branch or a sweep, but start does not name a "
+           "continue or sweep job; name one with start = \"BRANCH\" or remove " + key);
+  }
+  if (sweep_start && from->As<GridJob>().axes.size() > 1 && sn != nullptr) {
+    c.Fail(sn, path + ".start_near",
+           "'" + job.start + "' sweeps two parameters, so start_near cannot choose its point; give "
+           "start_point = K (the point's index, j * " + std::to_string(from->As<GridJob>().axes[0].values.size()) +
+           " + i for x value i and y value j)");
+  }
+  if (branch_start || sweep_start) {
+    if (sp != nullptr && sn != nullptr) {
+      c.Fail(sn, path + ".start_near", "start_point and start_near exclude each other; give one");
+    }
+    if (sp == nullptr && sn == nullptr) {
+      c.Fail(t.get("start"), path + ".start",
+             branch_start ? "'" + job.start + "' is a continue job: choose its point with start_point "
+                            "= K (0 the first, -1 the last) or start_near = VALUE (of " +
+                                from->As<ContinueJob>().param + ")"
+                          : "'" + job.start + "' is a sweep: choose its point with start_point = K "
+                            "(its index, 0 the first, -1 the last)" +
+                            (from->As<GridJob>().axes.size() == 1
+                                 ? " or start_near = VALUE (of " + from->As<GridJob>().axes[0].name + ")"
+                                 : std::string()));
+    }
+    if (sp != nullptr) job.start_point = GetIntegerOption(c, *sp, path + ".start_point", kStartPoint);
+    if (sn != nullptr) job.start_near = GetNumber(c, *sn, path + ".start_near", "0.012");
+  }
+  if (const toml::node* n = t.get("set")) job.set = GetAssignments(c, *n, path + ".set");
+  if (const toml::node* n = t.get("init")) {
+    job.init = GetAssignments(c, *n, path + ".init");
+    if (!job.start.empty()) {
+      c.Fail(n, path + ".init", "a job that starts from '" + job.start + "' starts from its state "
+             "exactly; remove init or start");
+    }
+  }
+  if (const toml::node* n = t.get("integrator")) job.integrator = GetIntegrator(c, *n, path + ".integrator");
+
+  const auto get = [&](const char* key) { return t.get(key); };
+  const auto sub = [&](const char* key) { return path + "." + key; };
+  switch (job.kind) {
+    case StudyJobKind::kSimulate: {
+      SimulateJob& x = job.options.emplace<SimulateJob>();
+      if (auto* n = get("strides")) {
+        x.strides = GetInteger(c, *n, sub("strides"), option::kSimulateStrides, &x.places);
+      }
+      if (auto* n = get("max_events")) {
+        x.max_events = GetInteger(c, *n, sub("max_events"), option::kMaxEvents, &x.places);
+      }
+      if (auto* n = get("output_interval")) {
+        x.output_interval = GetReal(c, *n, sub("output_interval"), option::kOutputInterval, &x.places);
+      }
+      break;
+    }
+    case StudyJobKind::kFindCycle: {
+      FindCycleJob& x = job.options.emplace<FindCycleJob>();
+      if (auto* n = get("free")) x.free = GetNames(c, *n, sub("free"), "\"theta\", \"dtheta\"");
+      if (auto* n = get("periodic")) {
+        x.periodic = GetNames(c, *n, sub("periodic"), "\"theta\", \"dtheta\"");
+      }
+      if (auto* n = get("floquet")) {
+        x.floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact", "none"}, "Floquet method");
+      }
+      if (auto* n = get("fixed_period")) x.fixed_period = GetBool(c, *n, sub("fixed_period"));
+      if (auto* n = get("strides")) {
+        x.strides = GetInteger(c, *n, sub("strides"), option::kCycleStrides, &x.places);
+      }
+      if (auto* n = get("max_iterations")) {
+        x.max_iterations = GetInteger(c, *n, sub("max_iterations"), option::kMaxIterations, &x.places);
+      }
+      if (auto* n = get("residual_tolerance")) {
+        x.residual_tolerance =
+            GetReal(c, *n, sub("residual_tolerance"), option::kResidualTolerance, &x.places);
+      }
+      break;
+    }
+    case StudyJobKind::kContinue: {
+      ContinueJob& x = job.options.emplace<ContinueJob>();
+      const toml::node* param = get("param");
+      if (param == nullptr) {
+        c.Fail(&node, path, "a continue job needs param; add e.g. param = \"slope\"");
+      }
+      x.param = GetString(c, *param, sub("param"), "slope");
+      const toml::node* to = get("to");
+      if (to == nullptr) {
+        c.Fail(&node, path, "a continue job needs to; add the end value, e.g. to = 0.02");
+      }
+      x.to = GetReal(c, *to, sub("to"), option::kTo, &x.places);
+      if (auto* n = get("from")) x.from = GetReal(c, *n, sub("from"), option::kFrom, &x.places);
+      if (auto* n = get("step")) x.step = GetReal(c, *n, sub("step"), option::kStep, &x.places);
+      if (auto* n = get("max_step")) {
+        x.max_step = GetReal(c, *n, sub("max_step"), option::kMaxStep, &x.places);
+      }
+      if (auto* n = get("max_points")) {
+        x.max_points = GetInteger(c, *n, sub("max_points"), option::kMaxPoints, &x.places);
+      }
+      if (auto* n = get("plot_y")) {
+        x.plot_y = GetString(c, *n, sub("plot_y"), "stride_time");
+        if (x.plot_y.empty()) {  // never silently the default
+          c.Fail(n, sub("plot_y"), "must not be empty; write e.g. plot_y = \"stride_time\" or "
+                                   "leave it out for the default");
+        }
+      }
+      if (x.from && *x.from == *x.to) {
+        c.Fail(to, sub("to"), "from and to are both " + NumberForMessage(*x.to) +
+                                  "; give a different end value");
+      }
+      break;
+    }
+    case StudyJobKind::kOptimize: {
+      OptimizeJob& x = job.options.emplace<OptimizeJob>();
+      const toml::node* vary = get("vary");
+      if (vary == nullptr) {
+        c.Fail(&node, path, "an optimize job needs vary; add e.g. vary = [\"sinalphaF_1\"]");
+      }
+      x.vary = GetNames(c, *vary, sub("vary"), "\"sinalphaF_1\"", "parameter");
+      if (auto* n = get("objective")) {
+        x.objective = GetString(c, *n, sub("objective"), "COT");
+        if (x.objective.empty()) {
+          c.Fail(n, sub("objective"), "must not be empty; write e.g. objective = \"COT\" or leave "
+                                      "it out for the default");
+        }
+      }
+      if (auto* n = get("bounds")) {
+        const toml::table& b = GetTable(c, *n, sub("bounds"));
+        for (auto&& [key, value] : b) {
+          const std::string name(key.str());
+          const std::string at = sub("bounds") + "." + name;
+          const auto* pair = value.as_array();
+          if (pair == nullptr || pair->size() != 2) {
+            c.Fail(&value, at, "must be [LO, HI]; write e.g. " + name + " = [0.0, 0.3]");
+          }
+          ParameterBounds r;
+          r.name = name;
+          r.lower = GetNumber(c, *pair->get(0), at + "[0]", "0.0");
+          r.upper = GetNumber(c, *pair->get(1), at + "[1]", "0.3");
+          if (!(r.lower < r.upper)) {
+            c.Fail(&value, at, "LO must be below HI, got [" + NumberForMessage(r.lower) + ", " +
+                                   NumberForMessage(r.upper) + "]; write e.g. " + name + " = [" +
+                                   NumberForMessage(r.upper) + ", " + NumberForMessage(r.lower) +
+                                   "]");
+          }
+          bool varied = false;
+          for (const std::string& v : x.vary) varied |= (v == name);
+          if (!varied) {
+            c.FailName(&value, at, "'" + name + "' is not varied; bound only names in vary (" +
+                                       JoinNames(x.vary) + ")");
+          }
+          x.bounds.push_back(std::move(r));
+        }
+      }
+      if (auto* n = get("algorithm")) {
+        x.algorithm = GetChoice(c, *n, sub("algorithm"),
+                                {"bobyqa", "cobyla", "neldermead", "sbplx", "slsqp", "auglag"},
+                                "algorithm");
+      }
+      if (auto* n = get("max_evals")) {
+        x.max_evals = GetInteger(c, *n, sub("max_evals"), option::kMaxEvals, &x.places);
+      }
+      if (auto* n = get("floquet")) {
+        x.floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact", "none"}, "Floquet method");
+      }
+      break;
+    }
+    case StudyJobKind::kSweep:
+    case StudyJobKind::kBasin:
+    case StudyJobKind::kOrbitDiagram:
+      job.options = ParseGridJob(c, node, t, path, earlier, job);
+      break;
+  }
+  return job;
+}
+
+// Names of the study against the model (only with a registry).
+void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s,
+                       const ModelRegistry& models) {
+  const toml::node* model_node = root.get("model");
+  if (!models.Contains(s.model)) {
+    c.FailName(model_node, "model",
+               "unknown model '" + s.model + "'; known: " + JoinNames(models.Names()));
+  }
+  const std::unique_ptr<HybridModel> m = models.Create(s.model);
+  const auto node_at = [&](const std::string& table, const std::string& key) -> const toml::node* {
+    const toml::node* t = root.get(table);
+    if (t == nullptr || !t->is_table()) return t;
+    const toml::node* n = t->as_table()->get(key);
+    return n != nullptr ? n : t;
+  };
+  for (const auto& [name, value] : s.set) {
+    CheckNamesIn(c, node_at("set", name), "set." + name, name, {&m->parameters()}, "parameter",
+                 m->name());
+  }
+  for (const auto& [name, value] : s.init) {
+    CheckNamesIn(c, node_at("init", name), "init." + name, name,
+                 {&m->continuous_states(), &m->discrete_states()}, "state", m->name());
+  }
+  const toml::node* jobs_node = root.get("jobs");
+  const toml::array* jobs = jobs_node != nullptr ? jobs_node->as_array() : nullptr;
+  for (size_t j = 0; j < s.jobs.size(); ++j) {
+    const StudyJob& job = s.jobs[j];
+    const toml::node* job_node = jobs != nullptr ? jobs->get(j) : nullptr;
+    const toml::table* t = job_node != nullptr ? job_node->as_table() : nullptr;
+    const std::string path = "jobs[" + std::to_string(j) + "]";
+    const auto at = [&](const char* key) -> const toml::node* {
+      return t != nullptr && t->get(key) != nullptr ? t->get(key) : nullptr;
+    };
+    for (const char* table : {"set", "init"}) {
+      const toml::node* tn = at(table);
+      const bool set = table == std::string("set");
+      for (const auto& [name, value] : set ? job.set : job.init) {
+        const toml::node* n = tn != nullptr && tn->is_table() && tn->as_table()->get(name) != nullptr
+                                  ? tn->as_table()->get(name)
+                                  : tn;
+        const std::string key = path + "." + table + "." + name;
+        if (set) {
+          CheckNamesIn(c, n, key, name, {&m->parameters()}, "parameter", m->name());
+        } else {
+          CheckNamesIn(c, n, key, name, {&m->continuous_states(), &m->discrete_states()}, "state", m->name());
+        }
+      }
+    }
+    static const std::vector<std::string> kNone;
+    const auto* cycle = std::get_if<FindCycleJob>(&job.options);
+    const auto* optimize = std::get_if<OptimizeJob>(&job.options);
+    const auto* branch = std::get_if<ContinueJob>(&job.options);
+    const GridJob* grid = job.grid();
+    for (const auto* list : {cycle ? &cycle->free : &kNone, cycle ? &cycle->periodic : &kNone}) {
+      const char* key = cycle && list == &cycle->free ? "free" : "periodic";
+      for (const std::string& name : *list) {
+        CheckNamesIn(c, at(key), path + "." + key, name, {&m->continuous_states()},
+                     "continuous state", m->name());
+      }
+    }
+    for (const std::string& name : optimize ? optimize->vary : kNone) {
+      CheckNamesIn(c, at("vary"), path + ".vary", name, {&m->parameters()}, "parameter", m->name());
+    }
+    std::vector<std::string> outputs;
+    for (const auto& o : m->outputs()) outputs.push_back(o.name);
+    const std::string objective = optimize && at("objective") ? optimize->objective : "";
+    if (!objective.empty() &&
+        std::find(outputs.begin(), outputs.end(), objective) == outputs.end()) {
+      const std::vector<std::string>& known = outputs;
+      c.FailName(at("objective"), path + ".objective",
+                 "unknown stride output '" + objective + "' of model " + m->name() +
+                     "; known: " + JoinNames(known));
+    }
+    if (branch != nullptr) {
+      CheckNamesIn(c, at("param"), path + ".param", branch->param, {&m->parameters()}, "parameter",
+                   m->name());
+    }
+    for (size_t a = 0; grid != nullptr && a < grid->axes.size(); ++a) {
+      const char* key = a == 0 ? "x" : "y";
+      const toml::node* axis = at(key);
+      const toml::node* name_node = axis != nullptr && axis->is_table() &&
+                                            axis->as_table()->get(job.kind == StudyJobKind::kBasin ? "state" : "param")
+                                        ? axis->as_table()->get(job.kind == StudyJobKind::kBasin ? "state" : "param")
+                                        : axis;
+      const std::string& name = grid->axes[a].name;
+      if (job.kind != StudyJobKind::kBasin) {
+        CheckNamesIn(c, name_node, path + "." + key + ".param", name, {&m->parameters()}, "parameter", m->name());
+        continue;
+      }
+      CheckNamesIn(c, name_node, path + "." + key + ".state", name, {&m->continuous_states()},
+                   "continuous state", m->name());
+      const SectionSpec& sec = m->section();
+      for (const auto* list : {&sec.dependent, &sec.fixed}) {
+        if (std::find(list->begin(), list->end(), name) != list->end()) {
+          std::vector<std::string> own;
+          for (int i = 0; i < m->ny(); ++i) {
+            const std::string& state = m->continuous_states()[i].name;
+            if (std::find(sec.dependent.begin(), sec.dependent.end(), state) == sec.dependent.end() &&
+                std::find(sec.fixed.begin(), sec.fixed.end(), state) == sec.fixed.end()) {
+              own.push_back(state);
+            }
+          }
+          c.Fail(name_node, path + "." + key + ".state",
+                 "'" + name + "' is not a coordinate of the section of " + m->name() + " (it is " +
+                     (list == &sec.dependent ? "dependent" : "fixed") + "); choose one of " + JoinNames(own));
+        }
+      }
+    }
+    const std::string plot_y = branch != nullptr ? branch->plot_y : "";
+    if (!plot_y.empty() && !m->HasOutput(plot_y) && !m->continuous_states().Find(plot_y)) {
+      std::vector<std::string> known;
+      for (const OutputSpec& out : m->outputs()) known.push_back(out.name);
+      for (int i = 0; i < m->ny(); ++i) known.push_back(m->continuous_states()[i].name);
+      c.FailName(at("plot_y"), path + ".plot_y",
+                 "unknown plot quantity '" + plot_y + "' for model " + m->name() +
+                     "; known: " + JoinNames(known));
+    }
+  }
+}
+
+std::string DefaultName(const std::string& file) {
+  std::string base = file.substr(file.find_last_of('/') == std::string::npos
+                                     ? 0
+                                     : file.find_last_of('/') + 1);
+  const std::string ext = ".toml";
+  if (base.size() > ext.size() && base.compare(base.size() - ext.size(), ext.size(), ext) == 0) {
+    base.resize(base.size() - ext.size());
+  }
+  // Characters a name may not hold become '_', so that the default output folder is a plain name.
+  for (char& ch : base) {
+    if (!ValidName(std::string(1, ch))) ch = '_';
+  }
+  if (base.size() > 64) base.resize(64);
+  return base.empty() ? std::string("study") : base;
+}
+
+}  // namespace
+
+const char* ToString(StudyJobKind kind) {
+  switch (kind) {
+    case StudyJobKind::kSweep: return "sweep";
+    case StudyJobKind::kBasin: return "basin";
+    case StudyJobKind::kOrbitDiagram: return "orbit_diagram";
+    case StudyJobKind::kSimulate: return "simulate";
+    case StudyJobKind::kFindCycle: return "find_cycle";
+    case StudyJobKind::kContinue: return "continue";
+    case StudyJobKind::kOptimize: return "optimize";
+  }
+  return "unknown";
+}
+
+std::vector<std::pair<std::string, double>> MergeValues(
+    std::vector<std::pair<std::string, double>> base,
+    const std::vector<std::pair<std::string, double>>& overrides) {
+  for (const auto& [name, value] : overrides) {
+    bool found = false;
+    for (auto& entry : base) {
+      if (entry.first == name) {
+        entry.second = value;
+        found = true;
+      }
+    }
+    if (!found) base.emplace_back(name, value);
+  }
+  return base;
+}
+
+std::vector<std::pair<std::string, double>> JobSet(const Study& study, const StudyJob& job) {
+  return MergeValues(study.set, job.set);
+}
+
+std::vector<std::pair<std::string, double>> JobInit(const Study& study, const StudyJob& job) {
+  return MergeValues(study.init, job.init);
+}
+
+StudyIntegrator JobIntegrator(const Study& study, const StudyJob& job) {
+  StudyIntegrator out = study.integrator;
+  const StudyIntegrator& own = job.integrator;
+  if (own.rtol) out.rtol = own.rtol;
+  if (own.atol) out.atol = own.atol;
+  if (own.t_max) out.t_max = own.t_max;
+  if (!own.method.empty()) out.method = own.method;
+  for (const auto& [key, place] : own.places.places) out.places.Set(key, place);
+  return out;
+}
+
+Study ParseStudy(std::string_view text, const std::string& file_name,
+                 const ModelRegistry* models) {
+  const Context c(file_name);
+  toml::table root;
+  try {
+    root = toml::parse(text, file_name);
+  } catch (const toml::parse_error& e) {
+    std::string line = file_name;
+    if (e.source().begin.line > 0) line += ":" + std::to_string(e.source().begin.line);
+    throw InvalidArgument(line + ": not a valid TOML file: " + std::string(e.description()) +
+                          "; fix the syntax (see the study format in the README)");
+  }
+  CheckKeys(c, root, "",
+            {"name", "description", "model", "raw_init", "set", "init", "integrator", "jobs"});
+  Study s;
+  s.file = file_name;
+  if (const toml::node* n = root.get("name")) {
+    s.name = GetString(c, *n, "name", "my_study");
+    if (!ValidName(s.name)) {
+      c.Fail(n, "name", "invalid study name '" + s.name +
+                            "': use 1 to 64 letters, digits, '_' or '-'; it names the default "
+                            "output folder study-NAME");
+    }
+  } else {
+    s.name = DefaultName(file_name);
+  }
+  if (const toml::node* n = root.get("description")) {
+    s.description = GetString(c, *n, "description", "what this study shows");
+  }
+  const toml::node* model = root.get("model");
+  if (model == nullptr) {
+    c.Fail(nullptr, "model", "missing; add model = \"NAME\" with the name of a built-in model");
+  }
+  s.model = GetString(c, *model, "model", "simplest_walker");
+  if (const toml::node* n = root.get("raw_init")) s.raw_init = GetBool(c, *n, "raw_init");
+  if (const toml::node* n = root.get("set")) s.set = GetAssignments(c, *n, "set");
+  if (const toml::node* n = root.get("init")) s.init = GetAssignments(c, *n, "init");
+  if (const toml::node* n = root.get("integrator")) s.integrator = GetIntegrator(c, *n, "integrator");
+  const toml::node* jobs = root.get("jobs");
+  const toml::array* list = jobs != nullptr ? jobs->as_array() : nullptr;
+  if (jobs != nullptr && list == nullptr) {
+    c.Fail(jobs, "jobs", std::string("must be an array of tables, got ") + TypeName(*jobs) +
+                             "; write each job as a [[jobs]] table");
+  }
+  if (list == nullptr || list->empty()) {
+    c.Fail(jobs, "jobs", "the study has no jobs; add at least one [[jobs]] table with kind = "
+                         "\"simulate\", \"find_cycle\", \"continue\" or \"optimize\"");
+  }
+  for (size_t j = 0; j < list->size(); ++j) s.jobs.push_back(ParseJob(c, *list->get(j), j, s.jobs));
+  if (models != nullptr) CheckAgainstModel(c, root, s, *models);
+  return s;
+}
+
+Study ReadStudyFile(const std::string& path, const ModelRegistry* models) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  const bool exists = std::filesystem::exists(st);
+  if (exists && !std::filesystem::is_regular_file(st)) {
+    throw InvalidArgument("cannot read study file '" + path + "': it is " +
+                          (std::filesystem::is_directory(st) ? "a directory" : "not a regular file") +
+                          "; give the path of a .toml study file");
+  }
+  std::ifstream in;
+  if (exists) in.open(path, std::ios::binary);
+  if (!in.is_open()) {
+    throw InvalidArgument("cannot read study file '" + path + "': " +
+                          (exists ? "it is not readable (check its permissions)"
+                                  : "it does not exist") +
+                          "; give the path of a .toml study file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    throw InvalidArgument("cannot read study file '" + path + "'; check that it is a readable file");
+  }
+  return ParseStudy(text.str(), path, models);
+}
+
+}  // namespace hybridgait
