@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -93,6 +94,62 @@ TEST_P(ModelStride, DormandPrinceOnTheBoundFlowGivesTheStrideOfFlowMap) {
 INSTANTIATE_TEST_SUITE_P(Builtin, ModelStride, ::testing::ValuesIn(BuiltinModels().Names()),
                          ParamName);
 
+const IntegratorMethod kMethods[] = {IntegratorMethod::kAdams, IntegratorMethod::kBdf,
+                                     IntegratorMethod::kDopri5};
+
+// ---------------------------------------------------------------------------------------------
+// Every registered model and integrator: two strides sampled every 0.01 (the path of `simulate
+// --out` and `animate`, where each sample is one integrator call and a stride may end exactly on
+// a sample time, as the quadruped's clock-driven stride end does) complete as the unsampled run
+// does, at the same events and the same final state: samples only read the trajectory.
+
+class SampledStrides
+    : public ::testing::TestWithParam<std::tuple<std::string, IntegratorMethod>> {};
+
+TEST_P(SampledStrides, TwoSampledStridesFollowTheUnsampledTrajectory) {
+  const auto model = BuiltinModels().Create(std::get<0>(GetParam()));
+  SimulatorOptions o;
+  o.method = std::get<1>(GetParam());
+  const Vec y0 = model->DefaultContinuousState(), z0 = model->DefaultDiscreteState(),
+            p = model->DefaultParameters();
+  Simulator plain_sim(*model, o);
+  const SimulationResult plain = plain_sim.Simulate(y0, z0, p, 2);
+  ASSERT_EQ(plain.status, SimulationStatus::kCompleted) << plain.message;
+  o.output_interval = 0.01;
+  Simulator sampled_sim(*model, o);
+  const SimulationResult sampled = sampled_sim.Simulate(y0, z0, p, 2);
+  ASSERT_EQ(sampled.status, SimulationStatus::kCompleted) << sampled.message;
+  EXPECT_EQ(sampled.strides, 2);
+  ASSERT_EQ(sampled.events.size(), plain.events.size());
+  // CVODE steps past a sample time and interpolates, and Dormand-Prince answers from its dense
+  // output: the trajectories agree to far better than the tolerances.
+  const double scale = 1 + plain.y_final.cwiseAbs().maxCoeff();
+  EXPECT_LE((sampled.y_final - plain.y_final).cwiseAbs().maxCoeff(), 1e-6 * scale);
+  EXPECT_NEAR(sampled.t_final, plain.t_final, 1e-6 * (1 + plain.t_final));
+  for (int k = 0; k < plain.events.size(); ++k) {
+    EXPECT_EQ(sampled.events[k].event, plain.events[k].event) << "event " << k;
+    EXPECT_NEAR(sampled.events[k].time, plain.events[k].time, 1e-6 * (1 + plain.t_final));
+  }
+  // Samples from 0 to the end, in time order, at least one per interval.
+  ASSERT_GE(sampled.samples.size(), 2);
+  EXPECT_EQ(sampled.samples.t(0), 0.0);
+  for (int k = 1; k < sampled.samples.size(); ++k) {
+    ASSERT_GE(sampled.samples.t(k), sampled.samples.t(k - 1)) << "sample " << k;
+    ASSERT_LE(sampled.samples.t(k) - sampled.samples.t(k - 1), 0.01 * (1 + 1e-9));
+  }
+  EXPECT_EQ(sampled.samples.t(sampled.samples.size() - 1), sampled.t_final);
+}
+
+std::string SampledName(
+    const ::testing::TestParamInfo<std::tuple<std::string, IntegratorMethod>>& info) {
+  return std::get<0>(info.param) + "_" + ToString(std::get<1>(info.param));
+}
+
+INSTANTIATE_TEST_SUITE_P(Builtin, SampledStrides,
+                         ::testing::Combine(::testing::ValuesIn(BuiltinModels().Names()),
+                                            ::testing::ValuesIn(kMethods)),
+                         SampledName);
+
 // ---------------------------------------------------------------------------------------------
 // simplest_walker (Garcia et al. 1998).
 
@@ -103,9 +160,6 @@ Vec WalkerSection(double theta, double dtheta) {
   y << theta, dtheta, 2 * theta, (1 - std::cos(2 * theta)) * dtheta;
   return y;
 }
-
-const IntegratorMethod kMethods[] = {IntegratorMethod::kAdams, IntegratorMethod::kBdf,
-                                     IntegratorMethod::kDopri5};
 
 SimulatorOptions WithMethod(IntegratorMethod method, double rtol = 1e-10) {
   SimulatorOptions o;

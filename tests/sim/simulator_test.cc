@@ -10,6 +10,7 @@
 #include "forwarding_model.h"
 #include "same_simulation.h"
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/interrupt.h"
 #include "test_models.h"
 
 namespace hybridgait {
@@ -238,6 +239,45 @@ TEST_P(AllMethods, StopsAtMaxEvents) {
   EXPECT_EQ(r.status, SimulationStatus::kMaxEvents) << r.message;
   EXPECT_EQ(r.events.size(), 7);
   EXPECT_NEAR(r.t_final, 7 * 0.25, 1e-9);
+}
+
+TEST_P(AllMethods, MaxStepsBoundsEachStrideOverAllItsEvents) {
+  // Clock 2 ticks every 0.25 within clock 1's stride of 1.0; steps of at most 0.01 make about 25
+  // steps between two events and about 100 per stride. A budget of 60 steps is more than any one
+  // stretch between events takes, and less than the stride: it stops in the first stride.
+  const Clocks clocks;
+  SimulatorOptions options = Options();
+  options.max_step = 0.01;
+  options.max_steps = 60;
+  Simulator sim(clocks, options);
+  const Vec y0({1.0, 0.25}), z0({0, 0}), p({1.0, 0.25});
+  const SimulationResult r = sim.Simulate(y0, z0, p, 3);
+  EXPECT_EQ(r.status, SimulationStatus::kIntegratorFailure) << r.message;
+  EXPECT_EQ(r.strides, 0);
+  EXPECT_GE(r.events.size(), 1);  // it got past events first
+  EXPECT_LE(r.counters.steps, 60);
+  EXPECT_THAT(r.message, HasSubstr("stride 0 of clocks took more than max_steps = 60 integrator steps"));
+  EXPECT_THAT(r.message, HasSubstr("check the parameters"));
+  // The budget is per stride: 150 steps let three strides of about 100 each complete.
+  options.max_steps = 150;
+  Simulator enough(clocks, options);
+  const SimulationResult s = enough.Simulate(y0, z0, p, 3);
+  EXPECT_EQ(s.status, SimulationStatus::kCompleted) << s.message;
+  EXPECT_EQ(s.strides, 3);
+  EXPECT_GT(s.counters.steps, 150);
+}
+
+TEST_P(AllMethods, AnInterruptStopsTheSimulationWithItsStatus) {
+  const Clocks clocks;
+  Simulator sim(clocks, Options());
+  SetInterruptSignal(SIGINT);
+  const SimulationResult r = sim.Simulate(Vec({1.0, 1e3}), Vec({0, 0}), Vec({1.0, 1e3}), 5);
+  SetInterruptSignal(0);
+  EXPECT_EQ(r.status, SimulationStatus::kInterrupted);
+  EXPECT_STREQ(ToString(r.status), "interrupted");
+  EXPECT_EQ(r.strides, 0);
+  const SimulationResult after = sim.Simulate(Vec({1.0, 1e3}), Vec({0, 0}), Vec({1.0, 1e3}), 5);
+  EXPECT_EQ(after.status, SimulationStatus::kCompleted) << after.message;
 }
 
 TEST_P(AllMethods, MaxEventsEqualToTheEventsOfTheRequestedStridesCompletes) {

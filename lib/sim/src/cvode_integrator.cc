@@ -45,6 +45,7 @@ class CvodeIntegrator final : public Integrator {
     Check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
     Check(CVodeSStolerances(mem_, options.rtol, options.atol), "CVodeSStolerances");
     Check(CVodeSetMaxNumSteps(mem_, options.max_steps), "CVodeSetMaxNumSteps");
+    step_limit_ = options.max_steps;
     if (options.max_step > 0) Check(CVodeSetMaxStep(mem_, options.max_step), "CVodeSetMaxStep");
     if (bdf) {
       A_ = SUNDenseMatrix(problem.ny, problem.ny, ctx_);
@@ -90,6 +91,11 @@ class CvodeIntegrator final : public Integrator {
   }
 
   void SetStopTime(double t_stop) override { CVodeSetStopTime(mem_, t_stop); }
+
+  void SetStepLimit(long steps) override {
+    if (steps != step_limit_) CVodeSetMaxNumSteps(mem_, steps);
+    step_limit_ = steps;
+  }
 
   Outcome Advance(double tout, double* t, double* y) override {
     if (reinit_failed_) {
@@ -185,6 +191,7 @@ class CvodeIntegrator final : public Integrator {
   SUNMatrix A_ = nullptr;
   std::vector<int> roots_;
   double t_internal_ = 0;
+  long step_limit_ = 0;  // as last given to CVodeSetMaxNumSteps
   bool reinit_failed_ = false;
   long base_steps_ = 0, base_rhs_ = 0, base_g_ = 0;
   char error_[512];

@@ -103,6 +103,7 @@ class Dopri5Integrator final : public Integrator {
   }
 
   void SetStopTime(double t_stop) override { t_stop_ = t_stop; }
+  void SetStepLimit(long steps) override { max_steps_ = steps; }
 
   Outcome Advance(double tout, double* t, double* y) override {
     // A request inside the last step is answered by interpolation.

@@ -35,6 +35,8 @@ const char* ToString(SimulationStatus s) {
       return "non_finite_state";
     case SimulationStatus::kIntegratorFailure:
       return "integrator_failure";
+    case SimulationStatus::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }

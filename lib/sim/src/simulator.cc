@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/interrupt.h"
 #include "hybridgait/sim/integrator.h"
 #include "hybridgait/sim/simulator.h"
 
@@ -324,15 +325,44 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
   ws.Restart(0.0, o, stride_start);
   if (sampling) r.samples.Append(0.0, ws.y.data(), ws.z.data());
   bool done = false;
+  // Steps are bounded per stride (max_steps), over all its events and samples: a model made stiff
+  // by extreme parameters would otherwise take millions of steps between each pair of events.
+  long stride_steps0 = before.steps;
+  const auto steps_in_stride = [&] {
+    SimulationCounters now;
+    ws.integrator->AddCounters(&now);
+    return now.steps - stride_steps0;
+  };
 
   while (!done) {
+    if (InterruptRequested()) {  // SIGINT or SIGTERM (core/interrupt.h): stop here
+      r.status = SimulationStatus::kInterrupted;
+      std::snprintf(ws.message, sizeof(ws.message), "interrupted at t = %.9g (stride %d)", t,
+                    r.strides);
+      break;
+    }
     const double deadline = stride_start + o.t_max;
     double tout = deadline;
-    if (sampling) tout = std::min(tout, static_cast<double>(sample_index) * o.output_interval);
+    if (sampling) {
+      // Sample times at t or within round-off of it are passed over (an event at t, such as a
+      // clock-driven stride end on a sample time, has its samples on both sides already): asked
+      // for one at or behind t, CVODE would turn to integrate backwards.
+      const double near = 8 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
+      while (static_cast<double>(sample_index) * o.output_interval <= t + near) ++sample_index;
+      tout = std::min(tout, static_cast<double>(sample_index) * o.output_interval);
+    }
+    ws.integrator->SetStepLimit(std::max(1L, o.max_steps - steps_in_stride()));
     const Integrator::Outcome outcome = ws.integrator->Advance(tout, &t, ws.y.data());
 
     if (outcome == Integrator::Outcome::kFailure) {
-      if (ws.nonfinite_rhs || ws.integrator->saw_nonfinite()) {
+      if (steps_in_stride() >= o.max_steps) {
+        r.status = SimulationStatus::kIntegratorFailure;
+        std::snprintf(ws.message, sizeof(ws.message),
+                      "stride %d of %s took more than max_steps = %ld integrator steps (up to t "
+                      "= %.9g): the model is stiff or its parameters extreme there; check the "
+                      "parameters, or try the bdf method for a stiff model",
+                      r.strides, name.c_str(), o.max_steps, t);
+      } else if (ws.nonfinite_rhs || ws.integrator->saw_nonfinite()) {
         r.status = SimulationStatus::kNonFiniteState;
         std::snprintf(ws.message, sizeof(ws.message),
                       "the flow map of %s produced a non-finite value near t = %.9g (stride %d)",
@@ -487,6 +517,7 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
     if (stride_ended) {
       ++r.strides;
       stride_start = t;
+      stride_steps0 += steps_in_stride();
       if (r.strides >= strides) {
         const int n = CompletedMessage(r.strides, t, ws.message, sizeof(ws.message));
         if (r.counters.armed_past > 0 && n > 0 && static_cast<size_t>(n) < sizeof(ws.message)) {

@@ -49,6 +49,8 @@ class Integrator {
   virtual void Reset(double t0, const double* y0) = 0;
   // Never steps past t_stop (the end of the current stride's time budget).
   virtual void SetStopTime(double t_stop) = 0;
+  // The most steps the next Advance may take (>= 1; the rest of the current stride's step budget).
+  virtual void SetStepLimit(long steps) = 0;
   // Integrates toward tout; returns with *t and y at tout or at the first root.
   virtual Outcome Advance(double tout, double* t, double* y) = 0;
   // After kRoot: for each root function, +1 or -1 for the direction of its crossing, 0 if none.

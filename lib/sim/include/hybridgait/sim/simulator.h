@@ -43,6 +43,7 @@ enum class SimulationStatus {
   kGuardArmedPast,      // an event became active past zero, with ArmedPastPolicy::kStop
   kNonFiniteState,      // the flow or jump map produced a NaN or an infinity
   kIntegratorFailure,   // CVODE failed (too much work, error test failures, ...)
+  kInterrupted,         // an interrupt was requested (SIGINT, SIGTERM; core/interrupt.h)
 };
 const char* ToString(SimulationStatus s);  // "completed", "no_event_before_t_max", ...
 

@@ -26,7 +26,7 @@ struct SimulatorOptions {
   double max_step = 0;  // largest step [model time]; 0: no limit
   double t_max = 10;    // longest stride [model time], from the start of the stride
   int max_events = 10000;  // most events over one simulation
-  long max_steps = 1000000;  // most integrator steps between two events
+  long max_steps = 1000000;  // most integrator steps in one stride (over all its events)
   IntegratorMethod method = IntegratorMethod::kAdams;
   // > 0: record samples every output_interval [model time] from CVODE's dense output, plus the
   // states just before and just after each event. 0: no samples.
