@@ -82,7 +82,7 @@ TEST(ParseAssignment, NameEqualsValue) {
   EXPECT_EQ(a.value, 0.02);
   EXPECT_THAT([] { ParseAssignment("slope", "--set"); },
               ThrowsMessage<InvalidArgument>(HasSubstr(
-                  "invalid --set 'slope': expected NAME=VALUE, for example --set slope=0.02")));
+                  "invalid --set 'slope': expected NAME=VALUE, for example --set slope=0.1")));
   EXPECT_THAT([] { ParseAssignment("=1", "--set"); },
               ThrowsMessage<InvalidArgument>(HasSubstr("the name before '=' is empty")));
   EXPECT_THAT([] { ParseAssignment("slope=", "--set"); },

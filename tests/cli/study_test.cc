@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -521,6 +522,27 @@ TEST(ParseStudy, FuzzedInputEitherParsesOrThrowsInvalidArgument) {
   }
   EXPECT_GT(rejected, 100);  // the mutations do reach the checks
   EXPECT_GT(parsed, 10);     // and some survive (e.g. in the description)
+}
+
+// Reading a study takes time linear in its jobs: each job's lookups among the earlier ones (its
+// default name, a repeated name, its start) are indexed. A study of n jobs whose last one starts
+// from a job that does not exist, read at n and 4n jobs: linear time grows 4-fold, the quadratic
+// reading it replaces grew 16-fold (31 s at 100000 jobs).
+TEST(ParseStudy, ReadingGrowsLinearlyWithTheJobs) {
+  const auto seconds_to_refuse = [](int n) {
+    std::string text = "model = \"simplest_walker\"\n";
+    for (int k = 0; k < n; ++k) {
+      text += k == 0 ? "[[jobs]]\nkind = \"simulate\"\n"
+                     : "[[jobs]]\nkind = \"simulate\"\nstart = \"simulate\"\n";
+    }
+    text += "[[jobs]]\nkind = \"simulate\"\nstart = \"missing\"\n";
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_THROW(ParseStudy(text, "big.toml", &BuiltinModels()), InvalidArgument);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  seconds_to_refuse(2000);  // warm up
+  const double small = seconds_to_refuse(10000), large = seconds_to_refuse(40000);
+  EXPECT_LT(large, 8 * small + 0.5) << small << " s for 10000 jobs, " << large << " s for 40000";
 }
 
 TEST(ReadStudyFile, MissingFileOrDirectoryIsBadInput) {

@@ -24,15 +24,15 @@ using cycles_internal::StrideCost;
 CycleFinder::CycleFinder(const HybridModel& model, CycleOptions options)
     : model_(model), options_(std::move(options)) {
   std::string why;
-  if (!options_.IsValid(&why)) throw InvalidArgument("CycleOptions: " + why);
+  if (!options_.IsValid(&why)) throw InvalidArgument("invalid cycle search options: " + why);
   map_ = std::make_unique<StrideMap>(model_, options_.stride_map);
   const int n = map_->num_unknowns();
   const int m =
       static_cast<int>(map_->periodic_states().size() + options_.extra_equations.size());
-  Require(n >= 1, "CycleOptions: model " + model_.name() +
+  Require(n >= 1, "model " + model_.name() +
                       " has no unknowns for the search; name free states (stride_map.free_states) "
                       "or free parameters");
-  Require(m >= n, "CycleOptions: " + std::to_string(m) + " equations (periodic states and extra "
+  Require(m >= n, std::to_string(m) + " equations (periodic states and extra "
                       "equations) for " + std::to_string(n) + " unknowns (" +
                       JoinNames(map_->UnknownNames()) +
                       "): underdetermined; add one extra equation (e.g. stride_time) per free "

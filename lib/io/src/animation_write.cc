@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/interrupt.h"
 #include "hybridgait/io/animation.h"
 #include "hybridgait/io/atomic_file.h"
 
@@ -120,12 +121,15 @@ std::string Encode(const Scene& scene, AnimationFormat format) {
   FILE* pipe = ::popen(command.c_str(), "w");
   bool written = pipe != nullptr;
   std::vector<std::uint8_t> rgb;
-  for (int k = 0; written && k < static_cast<int>(scene.frames.size()); ++k) {
+  for (int k = 0; written && !InterruptRequested() && k < static_cast<int>(scene.frames.size()); ++k) {
     RasterizeFrame(scene, k, &rgb);
     written = std::fwrite(rgb.data(), 1, rgb.size(), pipe) == rgb.size();
   }
+  // Waits for ffmpeg also after an interrupt (it ends at the closed pipe, or by the same SIGINT
+  // from the terminal): no ffmpeg is left running, and the scratch directory goes with its file.
   const int status = pipe != nullptr ? ::pclose(pipe) : -1;
   ::sigaction(SIGPIPE, &previous, nullptr);
+  ThrowIfInterrupted("the animation was encoded");
   if (!written || status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw Error("ffmpeg failed to encode the animation (command: " + command +
                 "); check that the Debian package ffmpeg is complete");

@@ -12,11 +12,35 @@ namespace {
 
 std::string Quoted(std::string_view text) { return "'" + std::string(text) + "'"; }
 
-// Keeps a message on one line even if the user's text contains a line break.
+// The bytes of the character that starts at `p` (a UTF-8 sequence, whole; 1 for anything else), so
+// that a message never quotes a lone byte of a multibyte character.
+size_t CharacterLength(const char* p, const char* end) {
+  const auto lead = static_cast<unsigned char>(*p);
+  const size_t n = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;
+  if (static_cast<size_t>(end - p) < n) return 1;
+  for (size_t i = 1; i < n; ++i) {
+    if ((static_cast<unsigned char>(p[i]) & 0xC0) != 0x80) return 1;
+  }
+  return n;
+}
+
+// Keeps a message on one line even if the user's text contains a line break, and valid UTF-8:
+// a byte that is not part of a whole UTF-8 character is shown as \xNN.
 std::string Printable(std::string_view text) {
   std::string out;
-  for (const char c : text) {
-    if (c == '\n') {
+  const char* const end = text.data() + text.size();
+  for (const char* p = text.data(); p < end; ++p) {
+    const char c = *p;
+    const size_t n = CharacterLength(p, end);
+    if (n > 1) {
+      out.append(p, n);
+      p += n - 1;
+    } else if (static_cast<unsigned char>(c) >= 0x80) {
+      static const char kHex[] = "0123456789ABCDEF";
+      out += "\\x";
+      out += kHex[static_cast<unsigned char>(c) >> 4];
+      out += kHex[static_cast<unsigned char>(c) & 0xF];
+    } else if (c == '\n') {
       out += "\\n";
     } else if (c == '\r') {
       out += "\\r";
@@ -60,7 +84,8 @@ double ParseFiniteNumber(std::string_view text, std::string_view what, std::stri
   if (ec != std::errc() || begin == end) ThrowBadValue(text, what, "not a number", fix);
   if (ptr != end) {
     ThrowBadValue(text, what,
-                  "not a number (unexpected " + Quoted(Printable(std::string_view(ptr, 1))) +
+                  "not a number (unexpected " +
+                      Quoted(Printable(std::string_view(ptr, CharacterLength(ptr, end)))) +
                       " after " +
                       Quoted(std::string_view(begin, static_cast<size_t>(ptr - begin))) + ")",
                   fix);
@@ -110,9 +135,11 @@ double ParseOption(const OptionSpec& spec, std::string_view text, const std::str
 Assignment ParseAssignment(std::string_view text, std::string_view flag) {
   const size_t eq = text.find('=');
   if (eq == std::string_view::npos) {
+    // The example names what was given (a state for --init, a parameter for --set).
+    const std::string name = text.empty() ? std::string("NAME") : Printable(text);
     throw InvalidArgument("invalid " + std::string(flag) + " " + Quoted(Printable(text)) +
-                          ": expected NAME=VALUE, for example " + std::string(flag) +
-                          " slope=0.02");
+                          ": expected NAME=VALUE, for example " + std::string(flag) + " " +
+                          name + "=0.1");
   }
   Assignment a;
   a.name = std::string(text.substr(0, eq));

@@ -8,10 +8,13 @@
 #include <cerrno>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/interrupt.h"
 
 namespace hybridgait {
 namespace {
@@ -185,6 +188,29 @@ void WriteInPlace(const Target& t, std::string_view content) {
   if (::close(fd) != 0) Fail(t, "close failed", errno);
 }
 
+// The journal of the living OutputTransaction (null: none): per file written, in order, its
+// previous content's hidden name (empty: it did not exist, or could not be kept).
+struct JournalEntry {
+  std::string written, kept;
+  bool existed = false;
+  bool directory = false;  // a directory the command made (NoteNewDirectory)
+};
+std::mutex g_journal_mutex;
+std::unique_ptr<std::vector<JournalEntry>> g_journal;
+
+// Before `target` is renamed over: notes it in the journal, keeping its content if it exists.
+void Journal(const Target& target, const std::string& hidden_name) {
+  std::lock_guard<std::mutex> lock(g_journal_mutex);
+  if (g_journal == nullptr) return;
+  for (const JournalEntry& e : *g_journal) {
+    if (e.written == target.written) return;  // its state before the command is noted already
+  }
+  JournalEntry e{target.written, "", target.exists};
+  if (target.exists && ::link(target.written.c_str(), hidden_name.c_str()) == 0) e.kept = hidden_name;
+  // A file whose content cannot be kept (no hard links here) is left as written by a rollback.
+  if (!target.exists || !e.kept.empty()) g_journal->push_back(std::move(e));
+}
+
 // Owns the temporary file until it has been renamed: the destructor removes it on every early exit
 // (error or exception), so no partial file is ever left behind.
 class TemporaryFile {
@@ -228,6 +254,7 @@ class TemporaryFile {
   }
 
   void Commit() {
+    Journal(target_, name_ + ".old");
     std::error_code ec;
     fs::rename(name_, target_.written, ec);
     if (ec) Fail(target_, "rename failed", ec.value());
@@ -287,6 +314,8 @@ void WriteAllOrNothing(const std::vector<std::pair<std::string, std::string_view
       temporaries[k]->Fill(files[k].second);
     }
   }
+  // After an interrupt (core/interrupt.h) nothing is written: the temporaries go with the throw.
+  ThrowIfInterrupted("the output files were written");
   for (size_t k = 0; k < files.size(); ++k) {
     if (targets[k].kind != TargetKind::kFile) WriteInPlace(targets[k], files[k].second);
   }
@@ -296,6 +325,43 @@ void WriteAllOrNothing(const std::vector<std::pair<std::string, std::string_view
 }
 
 }  // namespace
+
+OutputTransaction::OutputTransaction() {
+  std::lock_guard<std::mutex> lock(g_journal_mutex);
+  Require(g_journal == nullptr, "OutputTransaction: one is open already");
+  g_journal = std::make_unique<std::vector<JournalEntry>>();
+}
+
+OutputTransaction::~OutputTransaction() { Commit(); }
+
+void OutputTransaction::Commit() {
+  std::lock_guard<std::mutex> lock(g_journal_mutex);
+  if (g_journal == nullptr) return;
+  for (const JournalEntry& e : *g_journal) {
+    if (!e.kept.empty()) ::unlink(e.kept.c_str());
+  }
+  g_journal.reset();
+}
+
+void OutputTransaction::Rollback() {
+  std::lock_guard<std::mutex> lock(g_journal_mutex);
+  if (g_journal == nullptr) return;
+  for (auto e = g_journal->rbegin(); e != g_journal->rend(); ++e) {
+    if (e->directory) {
+      ::rmdir(e->written.c_str());  // only if empty
+    } else if (!e->kept.empty()) {
+      ::rename(e->kept.c_str(), e->written.c_str());
+    } else if (!e->existed) {
+      ::unlink(e->written.c_str());
+    }
+  }
+  g_journal.reset();
+}
+
+void OutputTransaction::NoteNewDirectory(const std::string& path) {
+  std::lock_guard<std::mutex> lock(g_journal_mutex);
+  if (g_journal != nullptr) g_journal->push_back({path, "", false, true});
+}
 
 void CheckWritablePath(const std::string& path) { Resolve(path); }
 

@@ -173,6 +173,27 @@ Json FindCycleJobToJson(const FindCycleJobResult& r) { return CycleToJson(*r.job
 
 // ------------------------------------------------------------------------------------ continue
 
+namespace {
+
+// A resumed branch goes on along the secant of its last two points: a target behind its end would
+// be walked away from for max_points points. Refused, with the two ways to get there.
+void RequireTargetAhead(const Branch& saved, double target, const std::string& path) {
+  if (saved.points.size() < 2) return;  // Resume names that problem
+  const double first = saved.points.front().parameter;
+  const double last = saved.points.back().parameter;
+  const double prev = saved.points[saved.points.size() - 2].parameter;
+  if ((target - last) * (last - prev) >= 0) return;
+  const bool up = last > prev;
+  throw InvalidArgument("--to " + Number10(target) + " lies behind the end of the branch in " +
+                        path + ", which goes on towards " + (up ? "larger" : "smaller") + " " +
+                        saved.parameter + " from " + Number10(last) + "; give a --to " +
+                        (up ? "above " : "below ") + Number10(last) +
+                        ", or start a new branch with --from " + Number10(first) + " --to " +
+                        Number10(target) + " without --resume");
+}
+
+}  // namespace
+
 ResolvedContinueJob ResolveContinueJob(const ContinueJob& o, const ModelRegistry& models,
                                        bool check_paths) {
   Require(!o.param.empty(), "--param is required; name the continued parameter, e.g. --param slope");
@@ -225,6 +246,18 @@ ResolvedContinueJob ResolveContinueJob(const ContinueJob& o, const ModelRegistry
   }
   r.from_given = o.from;
   if (o.from) OptionValue(option::kFrom, o.from, 0, o.places);
+  // Both ends inside the parameter's declared range: a branch towards a value the model does not
+  // accept would run until it fails.
+  const Variable& pv = m.parameters()[m.parameters().IndexOf(o.param)];
+  for (const auto& [flag, value] : {std::pair{"--to", o.to}, std::pair{"--from", o.from}}) {
+    Require(!value || pv.InBounds(*value),
+            [&, flag = flag, value = value] {
+              return std::string(flag) + " " + Number10(*value) + " is outside the range " +
+                     pv.RangeText() + " of parameter '" + o.param + "' of model " + m.name() +
+                     "; give a value inside it";
+            });
+  }
+  if (r.resuming) RequireTargetAhead(r.saved.branch, copt.target, o.resume);
   if (o.step) {
     const double h = OptionValue(option::kStep, o.step, 0, o.places);
     copt.initial_step = h;
@@ -372,6 +405,14 @@ ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry
     Require(!v.empty(), "--vary has an empty name; give comma-separated parameter names");
   }
   options.vary = o.vary;
+  for (size_t i = 0; i < o.bounds.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      Require(o.bounds[i].name != o.bounds[j].name, [&] {
+        return "--bounds is given twice for '" + o.bounds[i].name +
+               "'; give one --bounds per parameter";
+      });
+    }
+  }
   options.bounds = o.bounds;
   options.algorithm = ParseOptimizeAlgorithm(o.algorithm);
   options.max_evaluations =

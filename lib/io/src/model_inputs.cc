@@ -31,6 +31,16 @@ ModelInputs ResolveModelInputs(const ModelInputOptions& options, const ModelRegi
   in.initialized =
       ApplyParsedAssignments(both(options.init, "--init", options.init_values), "--init", owner,
                              {{&m.continuous_states(), &in.y0}, {&m.discrete_states(), &in.z0}});
+  // A discrete state outside its declared range (a phase 3 of a model with phases 1 and 2) is no
+  // mode of the model; simulated, it would fail or mean nothing.
+  for (int i = 0; i < m.nz(); ++i) {
+    const Variable& v = m.discrete_states()[i];
+    std::string why;
+    Require(v.InBounds(in.z0(i), &why), [&] {
+      return "discrete state " + why + " for " + owner + "; set e.g. --init " + v.name + "=" +
+             NumberForMessage(v.default_value, 10) + " (the default)";
+    });
+  }
   bool any_continuous = false;
   bool any_dependent = false;
   for (const std::string& name : in.initialized) {

@@ -17,14 +17,14 @@ namespace {
 
 // Field access for records read back: a clear message naming the field.
 const Json& Field(const Json& j, const char* key) {
-  Require(j.is_object() && j.contains(key), std::string("scan record: field '") + key +
+  Require(j.is_object() && j.contains(key), std::string("a checkpoint record: field '") + key +
                                                 "' is missing; the checkpoint is damaged, delete "
                                                 "it and run again without --resume");
   return j[key];
 }
 double Number(const Json& j) {  // null: NaN
   if (j.is_null()) return kNaN;
-  Require(j.is_number(), "scan record: a number is expected; the checkpoint is damaged, delete it "
+  Require(j.is_number(), "a checkpoint record: a number is expected; the checkpoint is damaged, delete it "
                          "and run again without --resume");
   return j.get<double>();
 }
@@ -36,7 +36,7 @@ Eigen::VectorXd FromNamed(const Json& j, const std::vector<std::string>& names) 
 long Index(const Json& j, size_t n) {
   const Json& i = Field(j, "index");
   Require(i.is_number_integer() && i.get<long>() >= 0 && i.get<long>() < static_cast<long>(n),
-          "scan record: index outside the grid; the checkpoint belongs to another grid, delete it "
+          "a checkpoint record: index outside the grid; the checkpoint belongs to another grid, delete it "
           "and run again without --resume");
   return i.get<long>();
 }
@@ -46,7 +46,7 @@ E FromName(const std::string& s, const E (&all)[N]) {
   for (E e : all) {
     if (s == ToString(e)) return e;
   }
-  throw InvalidArgument("scan record: unknown status '" + s + "'; the checkpoint is damaged, delete "
+  throw InvalidArgument("a checkpoint record: unknown status '" + s + "'; the checkpoint is damaged, delete "
                         "it and run again without --resume");
 }
 
@@ -271,12 +271,10 @@ long OrbitPointFromJson(const Json& j, OrbitDiagramResult* r) {
   p.states.resize(rows, static_cast<Eigen::Index>(states.size()));
   for (size_t c = 0; c < states.size(); ++c) {
     Require(states[c].is_array() && states[c].size() == r->coordinates.size(),
-            "scan record: a recorded state has the wrong size; the checkpoint is damaged, delete it "
+            "a checkpoint record: a recorded state has the wrong size; the checkpoint is damaged, delete it "
             "and run again without --resume");
     for (Eigen::Index i = 0; i < rows; ++i) p.states(i, static_cast<Eigen::Index>(c)) = Number(states[c][static_cast<size_t>(i)]);
   }
-  p.end_state = FromNamed(Field(j, "end_state"), r->state_names);
-  p.end_discrete_state = FromNamed(Field(j, "end_discrete_state"), r->discrete_state_names);
   p.end_state = FromNamed(Field(j, "end_state"), r->state_names);
   p.end_discrete_state = FromNamed(Field(j, "end_discrete_state"), r->discrete_state_names);
   p.message = Field(j, "message").get<std::string>();

@@ -16,11 +16,14 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 #include <toml++/toml.h>
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/core/option_schema.h"
+#include "hybridgait/scan/basin.h"
+#include "hybridgait/scan/orbit_diagram.h"
 #include "hybridgait/scan/parallel.h"
 #include "hybridgait/scan/sweep.h"  // LinearValues, LogValues
 
@@ -369,8 +372,36 @@ GridJob::Axis GetAxis(const Context& c, const toml::node& node, const std::strin
   return a;
 }
 
+// The jobs read so far, with their names and kinds counted as they are added: each job's lookups
+// (its default name, a repeated name, its start) take constant time, so that reading a study of n
+// jobs takes time linear in n.
+class EarlierJobs {
+ public:
+  const std::vector<StudyJob>& jobs() const { return jobs_; }
+  // The earlier job of that name, or null.
+  const StudyJob* Find(const std::string& name) const {
+    const auto it = by_name_.find(name);
+    return it == by_name_.end() ? nullptr : &jobs_[it->second];
+  }
+  int Count(StudyJobKind kind) const {
+    const auto it = by_kind_.find(static_cast<int>(kind));
+    return it == by_kind_.end() ? 0 : it->second;
+  }
+  void Add(StudyJob job) {
+    by_name_.emplace(job.name, jobs_.size());
+    ++by_kind_[static_cast<int>(job.kind)];
+    jobs_.push_back(std::move(job));
+  }
+  std::vector<StudyJob> Take() { return std::move(jobs_); }
+
+ private:
+  std::vector<StudyJob> jobs_;
+  std::unordered_map<std::string, size_t> by_name_;
+  std::unordered_map<int, int> by_kind_;
+};
+
 GridJob ParseGridJob(const Context& c, const toml::node& node, const toml::table& t,
-                     const std::string& path, const std::vector<StudyJob>& earlier,
+                     const std::string& path, const EarlierJobs& earlier,
                      const StudyJob& study_job) {
   const auto get = [&](const char* key) { return t.get(key); };
   const auto sub = [&](const char* key) { return path + "." + key; };
@@ -396,10 +427,7 @@ GridJob ParseGridJob(const Context& c, const toml::node& node, const toml::table
   }
   if (basin) {
     const toml::node* s = get("start");
-    const StudyJob* from = nullptr;
-    for (const StudyJob& e : earlier) {
-      if (e.name == job->start) from = &e;
-    }
+    const StudyJob* from = earlier.Find(job->start);
     if (s == nullptr || from == nullptr ||
         (from->kind != StudyJobKind::kFindCycle && from->kind != StudyJobKind::kContinue &&
          from->kind != StudyJobKind::kOptimize && from->kind != StudyJobKind::kSweep)) {
@@ -445,11 +473,23 @@ GridJob ParseGridJob(const Context& c, const toml::node& node, const toml::table
   if (!too_many.empty()) {
     c.Fail(mp != nullptr ? mp : &node, mp != nullptr ? sub("max_points") : path, too_many);
   }
+  // And its work (points x strides per point), for the jobs that simulate a fixed number of
+  // strides per point.
+  const BasinOptions basin_defaults;
+  const OrbitDiagramOptions orbit_defaults;
+  const double strides =
+      basin ? static_cast<double>(g->max_strides.value_or(basin_defaults.max_strides))
+      : job->kind == StudyJobKind::kOrbitDiagram
+          ? static_cast<double>(g->transient_strides.value_or(orbit_defaults.transient_strides)) +
+                static_cast<double>(g->recorded_strides.value_or(orbit_defaults.recorded_strides))
+          : 0;
+  const std::string too_long = GridWorkProblem(size, strides);
+  if (!too_long.empty()) c.Fail(&node, path, too_long);
   return grid;
 }
 
 StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
-                  const std::vector<StudyJob>& earlier) {
+                  const EarlierJobs& earlier) {
   const std::string path = "jobs[" + std::to_string(index) + "]";
   const auto* table = node.as_table();
   if (table == nullptr) {
@@ -523,27 +563,31 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
     }
   } else {
     job.name = k;
-    int repeat = 1;
-    for (const StudyJob& e : earlier) repeat += (e.kind == job.kind);
+    const int repeat = 1 + earlier.Count(job.kind);
     if (repeat > 1) job.name += "_" + std::to_string(repeat);
   }
-  for (const StudyJob& e : earlier) {
-    if (e.name == job.name) {
-      const toml::node* n = t.get("name");
-      c.Fail(n != nullptr ? n : &node, n != nullptr ? path + ".name" : path,
-             "job name '" + job.name + "' is already used by an earlier job; give " +
-                              "this job another name = \"...\"");
-    }
+  if (earlier.Find(job.name) != nullptr) {
+    const toml::node* n = t.get("name");
+    c.Fail(n != nullptr ? n : &node, n != nullptr ? path + ".name" : path,
+           "job name '" + job.name + "' is already used by an earlier job; give " +
+               "this job another name = \"...\"");
   }
   const StudyJob* from = nullptr;  // the job this one starts from
   if (const toml::node* s = t.get("start")) {
     job.start = GetString(c, *s, path + ".start", "cycle");
-    std::vector<std::string> names;
-    for (const StudyJob& e : earlier) {
-      if (e.name == job.start) from = &e;
-      if (!IsGridKind(e.kind)) names.push_back(e.name);
-    }
+    from = earlier.Find(job.start);
     if (from == nullptr || IsGridKind(from->kind)) {
+      std::vector<std::string> names;  // the first few, so that the line stays readable
+      size_t more = 0;
+      for (const StudyJob& e : earlier.jobs()) {
+        if (IsGridKind(e.kind)) continue;
+        if (names.size() < 10) {
+          names.push_back(e.name);
+        } else {
+          ++more;
+        }
+      }
+      if (more > 0) names.push_back("and " + std::to_string(more) + " more");
       c.FailName(s, path + ".start",
                  "'" + job.start + "' is not " +
                      (from == nullptr ? "an earlier job"
@@ -969,7 +1013,9 @@ Study ParseStudy(std::string_view text, const std::string& file_name,
     c.Fail(jobs, "jobs", "the study has no jobs; add at least one [[jobs]] table with kind = "
                          "\"simulate\", \"find_cycle\", \"continue\" or \"optimize\"");
   }
-  for (size_t j = 0; j < list->size(); ++j) s.jobs.push_back(ParseJob(c, *list->get(j), j, s.jobs));
+  EarlierJobs read;
+  for (size_t j = 0; j < list->size(); ++j) read.Add(ParseJob(c, *list->get(j), j, read));
+  s.jobs = read.Take();
   if (models != nullptr) CheckAgainstModel(c, root, s, *models);
   return s;
 }

@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -88,6 +89,43 @@ OrbitDiagramOptions MakeOrbit(const StudyJob& job, const SimulatorOptions& sim, 
 
 // ------------------------------------------------------------------ checkpoint
 
+[[noreturn]] void DamagedCheckpoint(const std::string& path, const std::string& what) {
+  throw InvalidArgument("the checkpoint '" + path + "' " + what +
+                        "; delete it and run the study afresh, not resumed");
+}
+
+// The checkpoint at `path` as text (*all) and its records: false if there is none (or it is
+// empty). Only a
+// regular file is read (a FIFO would block, a device never end); every complete line after the
+// header must be a JSON object with an integer "index".
+bool ReadCheckpoint(const std::string& path, std::string* all, std::vector<Json>* records) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(st)) return false;
+  if (!std::filesystem::is_regular_file(st)) DamagedCheckpoint(path, "is not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) DamagedCheckpoint(path, "cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  *all = text.str();
+  if (all->empty()) return false;  // killed before its header was written: no point is done
+  size_t pos = all->find('\n');
+  if (pos == std::string::npos) DamagedCheckpoint(path, "has no header line");
+  for (size_t next; (next = all->find('\n', pos + 1)) != std::string::npos; pos = next) {
+    Json record;
+    try {
+      record = Json::parse(all->substr(pos + 1, next - pos - 1));
+    } catch (const Json::exception&) {
+      DamagedCheckpoint(path, "has a damaged line");
+    }
+    if (!record.is_object() || !record.contains("index") || !record["index"].is_number_integer()) {
+      DamagedCheckpoint(path, "has a record without its point's index");
+    }
+    records->push_back(std::move(record));
+  }
+  return true;
+}
+
 // DIR/NAME.checkpoint: a header line that identifies the job's inputs, then one JSON record per
 // finished point, appended as it finishes (one write(2) of a whole line). A line cut short by a
 // kill (no newline) is ignored on resume, so the file is always a valid prefix.
@@ -96,30 +134,16 @@ class Checkpoint {
   Checkpoint(const std::string& path, const std::string& header, bool resume,
              std::vector<Json>* records)
       : path_(path) {
-    if (resume) {
-      std::ifstream in(path, std::ios::binary);
-      if (in) {
-        std::ostringstream text;
-        text << in.rdbuf();
-        const std::string all = text.str();
-        size_t pos = all.find('\n');
-        Require(pos != std::string::npos && all.substr(0, pos) == header,
-                "the checkpoint '" + path + "' belongs to other inputs of this job (the study file "
-                "changed since it was written); delete it or run the study afresh, not resumed");
-        for (size_t next; (next = all.find('\n', pos + 1)) != std::string::npos; pos = next) {
-          try {
-            records->push_back(Json::parse(all.substr(pos + 1, next - pos - 1)));
-          } catch (const Json::exception&) {
-            throw InvalidArgument("the checkpoint '" + path + "' has a damaged line; delete it "
-                                  "and run the study afresh, not resumed");
-          }
-        }
-        // Rewritten without a cut-off last line, so that appends start on a line of their own.
-        fd_ = ::open(path.c_str(), O_WRONLY | O_TRUNC, 0666);
-        Require(fd_ >= 0, "cannot write the checkpoint '" + path + "'; check the directory's permissions");
-        Write(all.substr(0, pos + 1));
-        return;
-      }
+    std::string all;
+    if (resume && ReadCheckpoint(path, &all, records)) {
+      Require(all.substr(0, all.find('\n')) == header,
+              "the checkpoint '" + path + "' belongs to other inputs of this job (the study file "
+              "changed since it was written); delete it or run the study afresh, not resumed");
+      // Rewritten without a cut-off last line, so that appends start on a line of their own.
+      fd_ = ::open(path.c_str(), O_WRONLY | O_TRUNC, 0666);
+      Require(fd_ >= 0, "cannot write the checkpoint '" + path + "'; check the directory's permissions");
+      Write(all.substr(0, all.rfind('\n') + 1));
+      return;
     }
     fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
     Require(fd_ >= 0, "cannot write the checkpoint '" + path + "'; check the directory's permissions");
@@ -186,7 +210,15 @@ Result RunPoints(const GridJobRun& run, const std::string& header, Result skelet
   std::vector<Point> given;
   if (!records.empty()) {
     control.done.assign(static_cast<size_t>(n), 0);
-    for (const Json& r : records) control.done[static_cast<size_t>(from_json(r, &skeleton))] = 1;
+    for (const Json& r : records) {
+      long k = -1;
+      try {
+        k = from_json(r, &skeleton);
+      } catch (const Json::exception&) {  // a field of another JSON type ("strides": "43")
+        DamagedCheckpoint(run.checkpoint, "has a record with a field of the wrong type");
+      }
+      control.done[static_cast<size_t>(k)] = 1;
+    }
     given = points(skeleton);
   }
   long todo = 0;
@@ -260,6 +292,30 @@ void HandOffColumn(const GridJobRun& run, long row_length, std::shared_ptr<Sweep
 }
 
 }  // namespace
+
+std::string GridCheckpointPath(const std::string& dir, const StudyJob& job) {
+  return dir + "/" + job.name + ".checkpoint";
+}
+
+void CheckGridCheckpoint(const std::string& path, const StudyJob& job, const std::string& model) {
+  std::string all;
+  std::vector<Json> records;
+  if (!ReadCheckpoint(path, &all, &records)) return;
+  // The header's names (Header below); its inputs are known only when the job runs.
+  Json header;
+  try {
+    header = Json::parse(all.substr(0, all.find('\n')));
+  } catch (const Json::exception&) {
+    DamagedCheckpoint(path, "has a damaged header line");
+  }
+  const auto is = [&](const char* key, const std::string& value) {
+    return header.is_object() && header.contains(key) && header[key] == value;
+  };
+  if (!is("checkpoint", ToString(job.kind)) || !is("job", job.name) || !is("model", model)) {
+    DamagedCheckpoint(path, "is not the checkpoint of job '" + job.name + "' (" + ToString(job.kind) +
+                                " of model " + model + ")");
+  }
+}
 
 void CheckGridJob(const StudyJob& job, const GridJobInputs& in, const SimulatorOptions& sim) {
   std::string why;

@@ -161,9 +161,12 @@ std::string SweepPointStart(const FinishedSweep& w, const StudyJob& job, StudyJo
   return "";
 }
 
-// Removes `path` if it is there (an earlier run's file); a failure shows when it is written.
+// Removes `path` if it is an earlier run's regular file. Anything else keeps the output-path rules
+// of --out (README): a symbolic link stays a link to the file written, a FIFO or device is written
+// to, and a directory or a read-only file is refused by CheckWritablePath before any job runs.
 void RemoveStale(const std::string& path) {
   std::error_code ec;
+  if (std::filesystem::symlink_status(path, ec).type() != std::filesystem::file_type::regular) return;
   std::filesystem::remove(path, ec);
 }
 
@@ -440,6 +443,7 @@ StudyOutcome RunStudy(const Study& s, CheckedStudy checked, const ModelRegistry&
   if (writer) {
     // Every output path of every job, before the first job runs.
     CheckWritablePath(prefix + "summary.json");
+    CheckWritablePath(prefix + "index.html");
     for (const StudyJob& job : s.jobs) {
       for (const std::string& ext : StudyJobExtensions(job)) CheckWritablePath(prefix + job.name + ext);
     }
@@ -496,7 +500,7 @@ StudyOutcome RunStudy(const Study& s, CheckedStudy checked, const ModelRegistry&
     const Values parameters = start != nullptr ? MergeValues(start->parameters, job.set)
                                                : JobSet(s, job);
     if (auto* grid = std::get_if<ResolvedGridJob>(&checked.jobs[k])) {
-      const std::string checkpoint = prefix + job.name + ".checkpoint";
+      const std::string checkpoint = GridCheckpointPath(dir, job);
       outcome.checkpoints.push_back(checkpoint);
       GridJobFiles files;
       WithJobContext(job, [&] {

@@ -388,16 +388,16 @@ OptimizeResult Optimize(const HybridModel& model, const Eigen::Ref<const Eigen::
                         const Eigen::Ref<const Eigen::VectorXd>& p, const OptimizeOptions& options,
                         const OptimizeCallback& progress) {
   std::string why;
-  if (!options.IsValid(&why)) throw InvalidArgument("OptimizeOptions: " + why);
+  if (!options.IsValid(&why)) throw InvalidArgument("invalid optimize options: " + why);
   const std::string owner = "model " + model.name();
   Require(p.size() == model.np() && z.size() == model.nz() && y_guess.size() == model.ny(),
-          "Optimize: state or parameter sizes do not match " + owner);
+          "state or parameter sizes do not match " + owner);
   model.OutputIndex(options.objective);  // throws UnknownName
   const std::vector<int> vary = model.parameters().IndicesOf(options.vary, owner);
   for (const ParameterBounds& b : options.bounds) {
     const int i = model.parameters().IndexOf(b.name, owner);
     Require(std::find(vary.begin(), vary.end(), i) != vary.end(),
-            "Optimize: bounds are given for '" + b.name +
+            "bounds are given for '" + b.name +
                 "', which is not varied; add it to the varied parameters or drop its bounds");
   }
   model.CheckParameters(p.data());
@@ -423,11 +423,11 @@ OptimizeResult Optimize(const HybridModel& model, const Eigen::Ref<const Eigen::
       for (double end : {lo[j], hi[j]}) {
         std::string out_why;
         const bool inside = var.InBounds(end, &out_why);
-        Require(inside, "Optimize: a bound of parameter " + out_why + " of " + owner +
+        Require(inside, "a bound of parameter " + out_why + " of " + owner +
                             "; keep the bounds inside the parameter's range");
       }
       Require(v >= lo[j] && v <= hi[j],
-              "Optimize: the start value " + NumberForMessage(v) + " of '" + var.name +
+              "the start value " + NumberForMessage(v) + " of '" + var.name +
                   "' lies outside its bounds " + NumberForMessage(lo[j]) + ":" +
                   NumberForMessage(hi[j]) + "; widen the bounds or start inside them");
     } else {

@@ -41,6 +41,8 @@ bool BasinOptions::IsValid(std::string* why) const {
   if (max_strides < 1 || max_strides > 100000) {
     return fail("max_strides = " + std::to_string(max_strides) + " is out of range; use 1 to 100000");
   }
+  const std::string too_long = GridWorkProblem(static_cast<double>(nx) * ny, max_strides);
+  if (!too_long.empty()) return fail(too_long);
   if (!(tolerance > 0 && tolerance <= 1e-2)) {
     return fail("tolerance = " + NumberForMessage(tolerance) + " is out of range; use (0, 1e-2]");
   }

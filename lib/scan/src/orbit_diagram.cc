@@ -41,6 +41,9 @@ bool OrbitDiagramOptions::IsValid(std::string* why) const {
   if (!(tolerance > 0 && tolerance <= 1e-2)) {
     return fail("tolerance = " + NumberForMessage(tolerance) + " is out of range; use (0, 1e-2]");
   }
+  const std::string too_long = GridWorkProblem(static_cast<double>(values.size()),
+                                               static_cast<double>(transient_strides) + recorded_strides);
+  if (!too_long.empty()) return fail(too_long);
   if (max_period < 1 || 2 * max_period > recorded_strides) {
     return fail("max_period = " + std::to_string(max_period) +
                 " is out of range; use 1 to recorded_strides / 2 (" +

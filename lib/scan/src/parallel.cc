@@ -29,6 +29,15 @@ std::string GridSizeProblem(double points, long max_points) {
   return "";
 }
 
+std::string GridWorkProblem(double points, double strides_per_point) {
+  const double strides = points * strides_per_point;
+  if (strides <= kMaxGridStrides) return "";
+  return "the job would simulate up to " + NumberForMessage(strides, 4) + " strides (" +
+         NumberForMessage(points, 12) + " points x " + NumberForMessage(strides_per_point, 12) +
+         "), more than the limit of " + NumberForMessage(kMaxGridStrides) +
+         "; use fewer points or fewer strides per point";
+}
+
 void ParallelFor(long n, int threads, const std::function<void(int worker, long i)>& body) {
   if (n <= 0) return;
   const int workers = WorkerCount(threads, n);

@@ -46,6 +46,26 @@ struct OutputFile {
 };
 void WriteFilesAtomically(const std::vector<OutputFile>& files);
 
+// The regular files one command writes, undoable until the command has finished (all or nothing
+// also when its stdout cannot be written). While an OutputTransaction lives, a file that a write
+// replaces keeps its previous content under a hidden name in its directory (a hard link, made
+// once per file); Rollback() puts every replaced file back and removes every new one, Commit()
+// drops the kept contents (the destructor commits). Devices and FIFOs are written straight and
+// are not undone. At most one lives at a time. A process killed outright (SIGKILL) leaves the kept
+// contents as hidden files (.hybridgait-*.tmp.old), as it may leave a temporary file.
+class OutputTransaction {
+ public:
+  OutputTransaction();
+  ~OutputTransaction();
+  OutputTransaction(const OutputTransaction&) = delete;
+  OutputTransaction& operator=(const OutputTransaction&) = delete;
+  void Commit();
+  void Rollback();
+  // A directory the command made for its files (a study's DIR): a rollback removes it too, once
+  // its files are gone, if it is empty. Nothing without a living transaction.
+  static void NoteNewDirectory(const std::string& path);
+};
+
 // Checks, before any work is done, that `path` could be written by WriteFileAtomically: it is not
 // empty, names no directory, block device or socket, is not a read-only file, and the directory
 // of a regular target exists and is writable. Throws InvalidArgument

@@ -69,6 +69,15 @@ struct GridJobFiles {
 // the inputs `in`, are not valid for the scan layer. Runs nothing.
 void CheckGridJob(const StudyJob& job, const GridJobInputs& in, const SimulatorOptions& sim);
 
+// DIR/NAME.checkpoint, the checkpoint file of grid job `job` of a study run into `dir`.
+std::string GridCheckpointPath(const std::string& dir, const StudyJob& job);
+
+// Throws InvalidArgument (naming the fix: delete it) if the checkpoint at `path` is there but a
+// resumed run could not use it: not a regular file (a FIFO would block), a header line that does
+// not name `job` of `model`, or a line that is not a record. Whether it belongs to the job's
+// inputs is known only when the job runs. For a resumed study, before anything is run or removed.
+void CheckGridCheckpoint(const std::string& path, const StudyJob& job, const std::string& model);
+
 // Runs the job from `in`. Every process of a split run calls it; the result is complete on rank 0
 // (a sweep's in every process, as later jobs may start from its points).
 // A resumed job keeps the points in its checkpoint (refused if the checkpoint belongs to other

@@ -27,6 +27,11 @@ inline constexpr long kDefaultBasinGridPoints = 1000000;
 // Empty if `max_points` is in range and a grid of `points` points (counted in double, so that
 // large axes do not overflow) is within it; else the problem and its fix, one line.
 std::string GridSizeProblem(double points, long max_points);
+// The work limit of one grid job: at most kMaxGridStrides strides in all (points x the strides
+// each may take), so that a job of a million values of a million strides each is refused before it
+// starts rather than run for years. Empty if within it; else the problem and its fix, one line.
+inline constexpr double kMaxGridStrides = 1e9;
+std::string GridWorkProblem(double points, double strides_per_point);
 
 // Progress and resumption of a grid run, shared by the scan layer's grid jobs (Point: SweepPoint,
 // BasinCell, OrbitDiagramPoint).
