@@ -54,6 +54,9 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/subcommands.inc
 add_library(hybridgait_cli STATIC ${_cli_sources})
 target_include_directories(hybridgait_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# `hybridgait --version` prints the project's version.
+set_property(SOURCE command_line.cc APPEND PROPERTY COMPILE_DEFINITIONS
+             HYBRIDGAIT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hybridgait_cli PUBLIC hybridgait::io hybridgait::models CLI11::CLI11)
 if(HYBRIDGAIT_CLI_MPI)
   # MPI's C library only (study_mpi.cc skips the C++ bindings): no libmpi_cxx to load at start-up.

@@ -89,18 +89,14 @@ void Register(CLI::App& parent, CommandList& commands) {
                                "Floquet multipliers",
                                [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
-  app->add_option("--free", o->free,
-                  "Continuous states the search varies, comma-separated (default: the model's "
-                  "section)")
-      ->delimiter(',')
-      ->allow_extra_args(false)
-      ->type_name("NAMES");
-  app->add_option("--periodic", o->periodic,
-                  "Continuous states that must be periodic, comma-separated (default: the "
-                  "model's section)")
-      ->delimiter(',')
-      ->allow_extra_args(false)
-      ->type_name("NAMES");
+  AddNamesOption(app, "--free", &o->free,
+                 "Continuous states the search varies, comma-separated (default: the model's "
+                 "section)",
+                 "theta,theta_dot");
+  AddNamesOption(app, "--periodic", &o->periodic,
+                 "Continuous states that must be periodic, comma-separated (default: the "
+                 "model's section)",
+                 "theta,theta_dot");
   app->add_option("--floquet", o->floquet,
                   "Floquet multipliers by central differences (fd, default), exactly from "
                   "sensitivities and saltation matrices (exact), or not at all (none)")

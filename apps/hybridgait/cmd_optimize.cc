@@ -6,6 +6,8 @@
 // (hybridgait::Optimize, NLopt; the library's optimize job, hybridgait/io/jobs.h), prints the
 // start and final objective, the parameters, the final gait and its Floquet multipliers. Progress
 // on stderr, one line per evaluation.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -27,9 +29,12 @@ ParameterBounds ParseBounds(const std::string& text) {
   const std::string what = "--bounds " + b.name;
   b.lower = ParseFiniteNumber(text.substr(eq + 1, colon - eq - 1), what + " (LO)", "0");
   b.upper = ParseFiniteNumber(text.substr(colon + 1), what + " (HI)", "0.3");
-  Require(b.lower < b.upper, "invalid --bounds '" + text +
-                                 "': LO must be below HI; give e.g. --bounds " + b.name +
-                                 "=" + NumberForMessage(b.upper) + ":" + NumberForMessage(b.lower));
+  // The example is an interval that passes: the two ends swapped, or one widened around LO.
+  const double lo = std::min(b.lower, b.upper);
+  const double hi = b.lower == b.upper ? lo + std::max(0.1, 0.1 * std::abs(lo)) : b.lower;
+  Require(b.lower < b.upper, "invalid --bounds '" + text + "': LO must be below HI; give e.g. "
+                             "--bounds " + b.name + "=" + NumberForMessage(lo) + ":" +
+                             NumberForMessage(hi));
   return b;
 }
 
@@ -109,10 +114,8 @@ void Register(CLI::App& parent, CommandList& commands) {
   app->add_option("--objective", o->objective,
                   "Stride output to minimize (default COT; see 'hybridgait models MODEL')")
       ->type_name("NAME");
-  app->add_option("--vary", o->vary, "Parameters to vary, comma-separated")
-      ->delimiter(',')
-      ->allow_extra_args(false)
-      ->type_name("NAMES")
+  AddNamesOption(app, "--vary", &o->vary, "Parameters to vary, comma-separated",
+                 "sinalphaF_1,cosalphaF_1")
       ->required();
   app->add_option_function<std::vector<std::string>>(
          "--bounds",

@@ -102,7 +102,14 @@ int Run(const Options& o, const RunControl& control) {
     return kExitSuccess;
   }
   const bool writer = MpiRank() == 0;
+  if (o.resume && writer) {
+    // A checkpoint that cannot be read is refused before any job runs or an earlier file goes.
+    for (const StudyJob& job : s.jobs) {
+      if (IsGridJob(job)) CheckGridCheckpoint(GridCheckpointPath(dir, job), job, s.model);
+    }
+  }
   const bool made = writer && PrepareDirectory(dir);
+  if (made) OutputTransaction::NoteNewDirectory(dir);
   StudyRunOptions run;
   run.dir = dir;
   run.writer = writer;
@@ -140,7 +147,12 @@ int Run(const Options& o, const RunControl& control) {
     return outcome.status == "ok" ? kExitSuccess : kExitNumerical;
   } catch (...) {
     std::error_code ec;
-    for (const std::string& f : written) std::filesystem::remove(f, ec);
+    for (const std::string& f : written) {
+      // Only regular files: a symbolic link, FIFO or device named as an output stays.
+      if (std::filesystem::symlink_status(f, ec).type() == std::filesystem::file_type::regular) {
+        std::filesystem::remove(f, ec);
+      }
+    }
     if (made) std::filesystem::remove(dir, ec);  // only if empty
     throw;
   }

@@ -9,13 +9,16 @@
 #include <exception>
 #include <iostream>
 #include <new>
+#include <regex>
 #include <string>
 #include <system_error>
 
 #include "command_line.h"
 #include "common.h"
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/interrupt.h"
 #include "hybridgait/core/log.h"
+#include "hybridgait/io/atomic_file.h"
 
 #define HYBRIDGAIT_SUBCOMMAND(name)                                     \
   namespace hybridgait::cli::cmd_##name {                               \
@@ -34,6 +37,21 @@ void PrintErrorLine(const std::string& context, const std::string& what) {
     if (c == '\n' || c == '\r') c = ' ';
   }
   std::cerr << context << ": error: " << line << std::endl;
+}
+
+// CLI11's wording of a wrong number of values ("--out: At Most 1 required but received 2",
+// "--vary: 1 required NAMES missing") in hybridgait's: the option, what is wrong, the fix.
+std::string Reworded(const CLI::ParseError& e) {
+  const std::string what = e.what();
+  std::smatch m;
+  if (std::regex_match(what, m, std::regex("(-[^:]*): At Most ([0-9]+) required but received ([0-9]+)"))) {
+    return m[1].str() + " takes " + (m[2] == "1" ? std::string("one value") : m[2].str() + " values") +
+           ", got " + m[3].str() + "; give it " + (m[2] == "1" ? "once" : "at most " + m[2].str() + " values");
+  }
+  if (std::regex_match(what, m, std::regex("(-[^:]*): ([0-9]+) required (.*) missing"))) {
+    return m[1].str() + " needs a value; give e.g. " + m[1].str() + " " + m[3].str();
+  }
+  return what;
 }
 
 // "hybridgait simulate" if a subcommand was selected, else "hybridgait".
@@ -63,6 +81,7 @@ int RunCommandLine(int argc, char** argv, const RunControl& control) {
   CLI::App app{"hybridgait: periodic gaits of legged systems modeled as hybrid dynamical systems"};
   app.name("hybridgait");
   app.require_subcommand(1);
+  app.set_version_flag("--version", "hybridgait " HYBRIDGAIT_VERSION, "Print the version and exit");
   app.fallthrough();  // -v may come after the subcommand
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Debug logging on stderr");
@@ -119,31 +138,58 @@ int RunCommandLine(int argc, char** argv, const RunControl& control) {
         return kExitBadInput;
       }
     }
-    PrintErrorLine(context, std::string(e.what()) + "; run '" + context + " --help' for usage");
+    PrintErrorLine(context, Reworded(e) + "; run '" + context + " --help' for usage");
     return kExitBadInput;
   }
   if (verbose) Logger().set_level(spdlog::level::debug);
 
   const std::string context = Context(app);
+  // All or nothing: the files of a command that fails part-way, is interrupted or cannot write its
+  // stdout are undone (replaced files back, new ones removed).
+  OutputTransaction outputs;
+  const auto failed = [&](int code, const std::string& line) {
+    outputs.Rollback();
+    PrintErrorLine(context, line);
+    return code;
+  };
   try {
     RejectEmptyValues(app);
-    return commands.RunSelected(control);
+    const int code = commands.RunSelected(control);
+    // Interrupted between strides (core/interrupt.h) with nothing left to write: the run is cut
+    // short all the same, and says so.
+    ThrowIfInterrupted("the command finished");
+    std::string why;
+    if (!FlushStdout(&why)) return failed(kExitBadInput, why);
+    outputs.Commit();
+    return code;
+  } catch (const Interrupted& e) {  // exit 128 + the signal, as a shell reports a killed command
+    return failed(128 + InterruptSignal(), e.what());
   } catch (const InvalidArgument& e) {  // UnknownName included
-    PrintErrorLine(context, e.what());
-    return kExitBadInput;
+    return failed(kExitBadInput, e.what());
   } catch (const Error& e) {  // e.g. an output file that cannot be written
-    PrintErrorLine(context, e.what());
-    return kExitBadInput;
+    return failed(kExitBadInput, e.what());
   } catch (const CLI::Error& e) {
-    PrintErrorLine(context, e.what());
-    return kExitBadInput;
+    return failed(kExitBadInput, e.what());
   } catch (const std::bad_alloc&) {
-    PrintErrorLine(context, "out of memory; use fewer strides or a larger --output-interval");
-    return kExitInternalError;
+    return failed(kExitInternalError, "out of memory; use fewer strides or a larger --output-interval");
   } catch (const std::exception& e) {
-    PrintErrorLine(context, std::string("internal error (a bug; please report it): ") + e.what());
-    return kExitInternalError;
+    return failed(kExitInternalError, std::string("internal error (a bug; please report it): ") + e.what());
   }
+}
+
+bool FlushStdout(std::string* why) {
+  static bool reported = false;  // a failure is reported once (RunCommandLine, then main)
+  if (reported) return true;
+  errno = 0;
+  std::cout.flush();
+  if (std::fflush(stdout) == 0 && !std::ferror(stdout) && std::cout) return true;
+  reported = true;
+  const int error = errno;
+  *why = "cannot write the output to stdout" +
+         (error != 0 ? ": " + std::error_code(error, std::generic_category()).message()
+                     : std::string()) +
+         "; check the disk or pipe it goes to";
+  return false;
 }
 
 }  // namespace hybridgait::cli

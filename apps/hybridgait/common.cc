@@ -48,6 +48,37 @@ std::string NumberHelp(const OptionSpec& spec, const std::string& note) {
 
 }  // namespace
 
+CLI::Option* AddNamesOption(CLI::App* app, const std::string& flag, std::vector<std::string>* names,
+                            const std::string& help, const std::string& example) {
+  return app
+      ->add_option_function<std::vector<std::string>>(
+          flag,
+          [flag, names, example](const std::vector<std::string>& texts) {
+            for (const std::string& text : texts) {
+              if (text.empty()) continue;  // RejectEmptyValues
+              std::vector<std::string> parts;
+              bool empty_name = false;
+              for (size_t begin = 0;;) {
+                const size_t comma = text.find(',', begin);
+                const std::string part = text.substr(begin, comma - begin);
+                empty_name |= part.empty();
+                if (!part.empty()) parts.push_back(part);
+                if (comma == std::string::npos) break;
+                begin = comma + 1;
+              }
+              if (empty_name) {
+                throw InvalidArgument(flag + " '" + text + "' has an empty name; give " +
+                                      "comma-separated names, e.g. " + flag + " " +
+                                      (parts.empty() ? example : JoinNames(parts, ",")));
+              }
+              names->insert(names->end(), parts.begin(), parts.end());
+            }
+          },
+          help)
+      ->allow_extra_args(false)
+      ->type_name("NAMES");
+}
+
 CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optional<double>* value,
                              const std::string& note, const std::string& type_name) {
   return app

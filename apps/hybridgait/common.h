@@ -74,6 +74,12 @@ CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optiona
                              const std::string& note, const std::string& type_name = "X");
 CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optional<long>* value,
                              const std::string& note, const std::string& type_name = "N");
+// Adds `flag` (e.g. --vary), a comma-separated list of names, appended to *names (the flag may be
+// repeated). An empty name in the list (--vary a,, --vary ,a, --vary a,) is refused while the
+// line is parsed, InvalidArgument naming the flag and a list that would pass (`example` if no
+// name is left); an empty value is left for RejectEmptyValues.
+CLI::Option* AddNamesOption(CLI::App* app, const std::string& flag, std::vector<std::string>* names,
+                            const std::string& help, const std::string& example);
 // The option schema's check of a typed value (hybridgait/io/model_inputs.h).
 using hybridgait::OptionValue;
 

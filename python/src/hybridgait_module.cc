@@ -33,6 +33,7 @@
 #include "commands.h"
 #include "common.h"
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/interrupt.h"
 #include "hybridgait/core/log.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/cycles/floquet.h"
@@ -69,6 +70,36 @@ void Raise(const py::object& type, const char* what) {
     PyErr_SetString(PyExc_ValueError, what);
   }
 }
+
+// ---- Ctrl-C during a long call ----
+// Python's own SIGINT handler only sets a flag that the interpreter reads between bytecodes, so a
+// call into C++ would run to its end. While a long call runs (from the main thread, where Python
+// handles signals) SIGINT and SIGTERM request an interrupt instead (core/interrupt.h): the work
+// stops within a stride, no file is written, and the call raises KeyboardInterrupt.
+unsigned long g_main_thread = 0;  // PyThread_get_thread_ident() of the importing (main) thread
+
+class LongCall {
+ public:
+  LongCall() {
+    if (PyThread_get_thread_ident() == g_main_thread) interrupts_.emplace(/*second_ends_process=*/false);
+    release_.emplace();
+  }
+  // The GIL back (and the previous handlers), then KeyboardInterrupt if an interrupt came.
+  void End() {
+    release_.reset();
+    const bool interrupted = interrupts_.has_value() && InterruptRequested();
+    interrupts_.reset();
+    if (interrupted) {
+      SetInterruptSignal(0);
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
+      throw py::error_already_set();
+    }
+  }
+
+ private:
+  std::optional<InterruptScope> interrupts_;
+  std::optional<py::gil_scoped_release> release_;
+};
 
 // ---- Json <-> Python ----
 py::object ToPython(const Json& j) {
@@ -149,10 +180,11 @@ py::tuple RunDocument(Run run) {
   Json doc;
   int code = 0;
   {
-    py::gil_scoped_release release;
+    LongCall call;
     cli::RunControl control;
     control.document = &doc;
     code = run(control);
+    call.End();
   }
   return py::make_tuple(code, ToPython(doc));
 }
@@ -235,12 +267,13 @@ py::tuple Simulate(const py::dict& d) {
   Eigen::MatrixXd samples;
   bool ok = false;
   {
-    py::gil_scoped_release release;
+    LongCall call;
     Simulator simulator(m, options);
     const SimulationResult r = simulator.Simulate(in.y0, in.z0, in.p, strides);
     doc = SimulationToJson(m, in.p, in.y0, in.z0, strides, r);
     if (options.output_interval > 0) samples = SampleMatrix(r.samples);
     ok = r.ok();
+    call.End();
   }
   py::object trajectory = py::none();
   if (options.output_interval > 0) {
@@ -281,10 +314,11 @@ py::tuple Floquet(const py::dict& d) {
   Json doc;
   bool ok = false;
   {
-    py::gil_scoped_release release;
+    LongCall call;
     const FloquetResult f = ComputeFloquet(map, in.y0, in.z0, in.p, options);
     doc = FloquetToJson(f);
     ok = f.ok();
+    call.End();
   }
   return py::make_tuple(ok ? 0 : static_cast<int>(cli::kExitNumerical), ToPython(doc));
 }
@@ -496,6 +530,9 @@ PYBIND11_MODULE(_hybridgait, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const hybridgait::Interrupted&) {  // a file not written after Ctrl-C
+      SetInterruptSignal(0);
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
     } catch (const hybridgait::UnknownName& e) {
       Raise(Types().unknown_name, e.what());
     } catch (const hybridgait::InvalidArgument& e) {
@@ -504,6 +541,7 @@ PYBIND11_MODULE(_hybridgait, m) {
       Raise(Types().error, e.what());
     }
   });
+  g_main_thread = PyThread_get_thread_ident();
   m.def("_set_exception_types", &SetExceptionTypes);
   m.def("models", &Models, "Every built-in model, as `hybridgait models --json` describes it");
   m.def("simulate", &Simulate);

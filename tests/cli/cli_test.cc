@@ -470,6 +470,8 @@ std::vector<BadInput> BadInputs() {
       BadInput{"FindCycleUnknownFloquet",
                {"find-cycle", "simplest_walker", "--floquet", "x"},
                "unknown --floquet method 'x'; known: fd, exact, none"},
+      BadInput{"FindCycleTrailingEmptyFree", {"find-cycle", "simplest_walker", "--free", "theta,"},
+               "--free 'theta,' has an empty name; give comma-separated names, e.g. --free theta$"},
       BadInput{"FindCycleUnknownFree",
                {"find-cycle", "simplest_walker", "--free", "theta,q"},
                "unknown continuous state 'q' for model simplest_walker; known: theta"},
@@ -497,7 +499,7 @@ std::vector<BadInput> BadInputs() {
       BadInput{"OptimizeUnknownParameter", with({"--vary", "kl,sinalphaF_11"}),
                "unknown parameter 'sinalphaF_11'"},
       BadInput{"OptimizeNoVary", with({}), "--vary is required"},
-      BadInput{"OptimizeEmptyVary", with({"--vary", ","}), "--vary: 1 required NAMES missing"},
+      BadInput{"OptimizeEmptyVary", with({"--vary", ","}), "--vary ',' has an empty name"},
       BadInput{"OptimizeInvertedBounds", with({"--vary", "kl", "--bounds", "kl=12:8"}),
                "LO must be below HI"},
       BadInput{"OptimizeNanBounds", with({"--vary", "kl", "--bounds", "kl=nan:8"}),
@@ -510,7 +512,31 @@ std::vector<BadInput> BadInputs() {
                "unknown optimization algorithm 'lbfgs'; known: bobyqa, cobyla, neldermead, "
                "sbplx, slsqp, auglag"},
       BadInput{"OptimizeBadMaxEvals", with({"--vary", "kl", "--max-evals", "0"}),
-               "--max-evals"}};
+               "--max-evals"},
+      // Found as a new user would: each of these was accepted, or worded by the parser library.
+      BadInput{"OptimizeTrailingEmptyName", with({"--vary", "hip_offset,"}),
+               "--vary 'hip_offset,' has an empty name; give comma-separated names, e.g. "
+               "--vary hip_offset$"},
+      BadInput{"OptimizeRepeatedBounds",
+               with({"--vary", "kl", "--bounds", "kl=8:12", "--bounds", "kl=9:11"}),
+               "--bounds is given twice for 'kl'; give one --bounds per parameter"},
+      BadInput{"OptimizeEmptyBounds", with({"--vary", "hip_offset", "--bounds", "hip_offset=0.01:0.01"}),
+               "LO must be below HI; give e.g. --bounds hip_offset=0.01:0.11$"},
+      BadInput{"DiscreteStateOutOfRange",
+               {"simulate", "bounding_quadruped", "--init", "phaseF=3", "--out", "{out}"},
+               "discrete state 'phaseF' = 3 is out of range \\[1, 2\\] for model "
+               "bounding_quadruped; set e.g. --init phaseF=2 \\(the default\\)"},
+      BadInput{"ContinueTargetOutsideTheParameterRange",
+               {"continue", "simplest_walker", "--param", "slope", "--to", "2"},
+               "--to 2 is outside the range .* of parameter 'slope' of model simplest_walker; "
+               "give a value inside it"},
+      BadInput{"InitWithoutValueSuggestsItsName", {"simulate", "simplest_walker", "--init", "theta"},
+               "expected NAME=VALUE, for example --init theta=0.1$"},
+      BadInput{"OptionGivenTwice",
+               {"simulate", "simplest_walker", "--out", "{out}", "--out", "{out}"},
+               "--out takes one value, got 2; give it once"},
+      BadInput{"MultibyteCharacterQuotedWhole", {"simulate", "simplest_walker", "--set", "slope=0.02\u00e9"},
+               "unexpected '\u00e9' after '0.02'"}};
   cases.insert(cases.end(), optimize.begin(), optimize.end());
   return cases;
 }

@@ -451,3 +451,220 @@ TEST_F(Hardening, FailedSearchesPrintOnlyHybridgaitLinesOnStderr) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Defects found by trying the command line as a new user would, each kept fixed here.
+
+// Every model and integrator through every sampled output path for two strides: `simulate --out`
+// and `animate` (from the default state and, for the quadruped, whose clock-driven stride end can
+// fall on a sample time, from its cycle).
+TEST_F(Hardening, TwoStridesSampleThroughEveryOutputPath) {
+  const Result models = Run({"models", "--json"});
+  ASSERT_EQ(models.exit_code, 0) << models.err;
+  std::vector<std::string> names;
+  for (const Json& m : Json::parse(models.out)["models"]) names.push_back(m["name"]);
+  ASSERT_GE(names.size(), 7u);
+  for (const std::string& model : names) {
+    for (const char* method : {"adams", "bdf", "dopri5"}) {
+      SCOPED_TRACE(model + " " + method);
+      const Result s = Run({"simulate", model, "--strides", "2", "--method", method, "--out",
+                            "s.csv", "--output-interval", "0.01", "--json"});
+      ASSERT_EQ(s.exit_code, 0) << s.err;
+      const Json doc = Json::parse(s.out);
+      EXPECT_EQ(doc["strides"], 2) << s.out;
+      const std::vector<std::string> rows = hybridgait::testing::SplitLines(ReadText(Path("s.csv")));
+      ASSERT_GE(rows.size(), 3u);
+      // The last row is at the end of the second stride.
+      EXPECT_DOUBLE_EQ(std::stod(rows.back().substr(0, rows.back().find(','))), doc["t_final"].get<double>());
+      std::vector<std::vector<std::string>> animations{
+          {"animate", model, "--strides", "2", "--method", method, "--out", "a.svg"}};
+      if (model == "bounding_quadruped") {
+        animations.push_back({"animate", model, "--strides", "2", "--method", method,
+                              "--from-cycle", "--out", "c.svg"});
+      }
+      for (const auto& args : animations) {
+        const Result a = Run(args);
+        EXPECT_EQ(a.exit_code, 0) << args.back() << ": " << a.err;
+        EXPECT_THAT(ReadText(Path(args.back())), HasSubstr("<svg"));
+      }
+    }
+  }
+}
+
+// A resumed branch goes on the way its last two points go: a --to behind its end is refused
+// before any work, with the two ways to get there.
+TEST_F(Hardening, ResumingTowardsATargetBehindTheBranchIsRefused) {
+  const Result saved = Run({"continue", "simplest_walker", "--param", "slope", "--from", "0.009",
+                            "--to", "0.0095", "--save", "b.json"});
+  ASSERT_EQ(saved.exit_code, 0) << saved.err;
+  ExpectBadInput({"continue", "simplest_walker", "--param", "slope", "--to", "0.005", "--resume",
+                  "b.json"},
+                 "--to 0.005 lies behind the end of the branch in b.json, which goes on towards "
+                 "larger slope from 0.0095; give a --to above 0.0095, or start a new branch with "
+                 "--from 0.009 --to 0.005 without --resume");
+  const Result ahead = Run({"continue", "simplest_walker", "--param", "slope", "--to", "0.0097",
+                            "--resume", "b.json", "--max-points", "4", "--json"});
+  EXPECT_TRUE(ahead.exit_code == 0 || ahead.exit_code == 3) << ahead.err;
+  const Json doc = Json::parse(ahead.out);
+  EXPECT_GT(doc["points"].back()["value"].get<double>(), 0.0095);
+}
+
+// Work is bounded per job before it starts (a grid of strides), and a stride's integrator steps
+// per stride (tests/sim: max_steps over all of a stride's events).
+TEST_F(Hardening, GridWorkIsBoundedBeforeTheJobStarts) {
+  std::ofstream(Path("o.toml"))
+      << "model = \"simplest_walker\"\n[[jobs]]\nkind = \"orbit_diagram\"\n"
+         "x = {param = \"slope\", from = 0.009, to = 0.019, n = 100000}\n"
+         "transient_strides = 1000000\nrecorded_strides = 100000\n";
+  ExpectBadInput({"study", "o.toml"},
+                 "o.toml:2: jobs\\[0\\]: the job would simulate up to 1\\.1e\\+11 strides "
+                 "\\(100000 points x 1100000\\), more than the limit of 1e\\+09; use fewer points or "
+                 "fewer strides per point");
+  EXPECT_EQ(Entries(), std::vector<std::string>{"o.toml"});
+}
+
+// A study's folder follows the output-path rules of --out: a read-only index.html or a directory
+// in the way is refused before any job runs; a symbolic link is written through and stays a link;
+// a FIFO without a reader is an error, not turned into a regular file.
+TEST_F(Hardening, StudyFoldersFollowTheOutputPathRules) {
+  std::ofstream(Path("s.toml")) << "model = \"simplest_walker\"\n[[jobs]]\nkind = \"simulate\"\n"
+                                   "name = \"walk\"\n";
+  fs::create_directories(Path("d"));
+  std::ofstream(Path("d/index.html")) << "mine\n";
+  fs::permissions(Path("d/index.html"), fs::perms::owner_read);
+  ExpectBadInput({"study", "s.toml", "--out", "d"}, "cannot write 'd/index.html': it is a read-only file");
+  EXPECT_EQ(ReadText(Path("d/index.html")), "mine\n");
+  fs::permissions(Path("d/index.html"), fs::perms::owner_read | fs::perms::owner_write);
+  fs::remove(Path("d/index.html"));
+  fs::create_directories(Path("d/index.html"));
+  ExpectBadInput({"study", "s.toml", "--out", "d"}, "cannot write 'd/index.html': it is a directory");
+  EXPECT_TRUE(fs::is_directory(Path("d/index.html")));
+  fs::remove(Path("d/index.html"));
+  std::ofstream(Path("target.csv")) << "old\n";
+  fs::create_symlink("../target.csv", Path("d/walk.csv"));
+  const Result linked = Run({"study", "s.toml", "--out", "d"});
+  ASSERT_EQ(linked.exit_code, 0) << linked.err;
+  EXPECT_TRUE(fs::is_symlink(Path("d/walk.csv")));
+  EXPECT_THAT(ReadText(Path("target.csv")), StartsWith("t,"));
+  fs::remove(Path("d/walk.csv"));
+  ASSERT_EQ(::mkfifo(Path("d/walk.csv").c_str(), 0644), 0);
+  const Result fifo = Run({"study", "s.toml", "--out", "d"});
+  EXPECT_EQ(fifo.exit_code, 2) << fifo.err;
+  EXPECT_EQ(fs::status(Path("d/walk.csv")).type(), fs::file_type::fifo);
+}
+
+// A damaged checkpoint is refused with exit 2 before anything runs or is removed; a FIFO in its
+// place does not block; a record field of the wrong type is bad input, not an internal error.
+TEST_F(Hardening, DamagedCheckpointsAreRefusedAndNothingIsRemoved) {
+  std::ofstream(Path("b.toml"))
+      << "model = \"simplest_walker\"\n[[jobs]]\nkind = \"find_cycle\"\nname = \"cycle\"\n"
+         "[[jobs]]\nkind = \"basin\"\nname = \"basin\"\nstart = \"cycle\"\nrelative = true\n"
+         "x = {state = \"theta\", from = -0.01, to = 0.01, n = 2}\n"
+         "y = {state = \"dtheta\", from = -0.01, to = 0.01, n = 2}\nmax_strides = 4\n"
+         "max_period = 2\n";
+  const Result first = Run({"study", "b.toml", "--out", "d", "-q"});
+  ASSERT_TRUE(first.exit_code == 0 || first.exit_code == 3) << first.err;
+  const std::string cycle = ReadText(Path("d/cycle.json")), summary = ReadText(Path("d/summary.json"));
+  ASSERT_FALSE(cycle.empty());
+  const auto expect_refused = [&](const std::string& what) {
+    SCOPED_TRACE(what);
+    ExpectBadInput({"study", "b.toml", "--out", "d", "--resume", "-q"},
+                   "the checkpoint 'd/basin.checkpoint' " + what);
+    EXPECT_EQ(ReadText(Path("d/cycle.json")), cycle);
+    EXPECT_EQ(ReadText(Path("d/summary.json")), summary);
+  };
+  std::ofstream(Path("d/basin.checkpoint")) << "garbage\n";
+  expect_refused("has a damaged header line");
+  std::ofstream(Path("d/basin.checkpoint"))
+      << "{\"checkpoint\":\"basin\",\"job\":\"basin\",\"model\":\"simplest_walker\"}\ngarbage\n";
+  expect_refused("has a damaged line");
+  std::ofstream(Path("d/basin.checkpoint")) << "{\"checkpoint\":\"sweep\"}\n";
+  expect_refused("is not the checkpoint of job 'basin' \\(basin of model simplest_walker\\)");
+  fs::remove(Path("d/basin.checkpoint"));
+  ASSERT_EQ(::mkfifo(Path("d/basin.checkpoint").c_str(), 0644), 0);
+  expect_refused("is not a regular file");
+  fs::remove(Path("d/basin.checkpoint"));
+  // A checkpoint of this job (the run killed by the test hook after its first point), with the
+  // point's stride count retyped as a string.
+  const Result killed = Run({"study", "b.toml", "--out", "k", "-q"}, "",
+                            "export HYBRIDGAIT_TEST_KILL_AFTER_POINTS=1; ");
+  ASSERT_EQ(killed.exit_code, 137) << killed.err;
+  const std::string checkpoint = ReadText(Path("k/basin.checkpoint"));
+  const std::string retyped = std::regex_replace(checkpoint, std::regex("\"strides\":([0-9]+)"),
+                                                 "\"strides\":\"$1\"");
+  ASSERT_NE(retyped, checkpoint);
+  std::ofstream(Path("k/basin.checkpoint")) << retyped;
+  ExpectBadInput({"study", "b.toml", "--out", "k", "--resume", "-q"},
+                 "the checkpoint 'k/basin.checkpoint' has a record with a field of the wrong type");
+}
+
+// All or nothing also when stdout cannot be written: the files a command wrote are undone (a new
+// one removed, a replaced one back to what it was, a study folder this run made gone).
+TEST_F(Hardening, AFailedWriteToStdoutUndoesTheCommandsFiles) {
+  std::ofstream(Path("s.toml")) << "model = \"simplest_walker\"\n[[jobs]]\nkind = \"simulate\"\n";
+  std::ofstream(Path("old.csv")) << "old\n";
+  const std::vector<std::vector<std::string>> commands{
+      {"simulate", "simplest_walker", "--out", "new.csv"},
+      {"simulate", "simplest_walker", "--out", "old.csv"},
+      {"animate", "simplest_walker", "--strides", "1", "--out", "a.svg"},
+      {"study", "s.toml", "--out", "folder"},
+  };
+  for (const auto& args : commands) {
+    SCOPED_TRACE(args[0] + " " + args.back());
+    const Result r = Run(args, " > /dev/full");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    ASSERT_EQ(r.err_lines.size(), 1u) << r.err;
+    EXPECT_THAT(r.err_lines[0], HasSubstr("cannot write the output to stdout"));
+    EXPECT_EQ(Entries(), (std::vector<std::string>{"old.csv", "s.toml"}));
+    EXPECT_EQ(ReadText(Path("old.csv")), "old\n");
+  }
+  // The same commands with a stdout that works write their files.
+  const Result ok = Run({"simulate", "simplest_walker", "--out", "old.csv"}, " > /dev/null");
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_THAT(ReadText(Path("old.csv")), StartsWith("t,"));
+}
+
+// SIGINT and SIGTERM stop the work between strides: exit 128 + the signal, one line, no output
+// file, no temporary file, no ffmpeg left running.
+TEST_F(Hardening, InterruptsStopTheWorkAndLeaveNothing) {
+  fs::create_directories(Path("tmp"));
+  // Python starts the command with SIGINT at its default (a shell's background job ignores it).
+  const auto interrupted = [&](const std::vector<std::string>& args, const char* signal) {
+    std::string list;
+    for (const std::string& a : args) list += "'" + a + "',";
+    const std::string script =
+        "import os, signal, subprocess, sys, time\n"
+        "p = subprocess.Popen(['" HYBRIDGAIT_CLI_PATH "', " + list + "], stdout=subprocess.DEVNULL,"
+        " env=dict(os.environ, TMPDIR='" + Path("tmp") + "'))\n"
+        "time.sleep(1.5)\n"
+        "p.send_signal(signal." + signal + ")\n"
+        "sys.exit(p.wait(timeout=60))\n";
+    std::ofstream(Path("run.py")) << script;
+    return Run({}, "", "/usr/bin/python3 " + ShellQuote(Path("run.py")) + "; exit $?; ");
+  };
+  for (const auto& [signal, code] : {std::pair{"SIGINT", 130}, std::pair{"SIGTERM", 143}}) {
+    SCOPED_TRACE(signal);
+    const Result r = interrupted({"simulate", "simplest_walker", "--strides", "1000000", "--out",
+                                  "long.csv", "--output-interval", "100"},
+                                 signal);
+    EXPECT_EQ(r.exit_code, code) << r.err;
+    ASSERT_EQ(r.err_lines.size(), 1u) << r.err;
+    EXPECT_THAT(r.err_lines[0], HasSubstr(std::string("interrupted by ") + signal));
+    EXPECT_EQ(Entries(), (std::vector<std::string>{"run.py", "tmp"}));
+  }
+  if (!std::getenv("PATH") || std::system("command -v ffmpeg > /dev/null") != 0) return;
+  const Result gif = interrupted({"animate", "bounding_quadruped", "--strides", "40", "--out", "x.gif"},
+                                 "SIGTERM");
+  EXPECT_EQ(gif.exit_code, 143) << gif.err;
+  EXPECT_EQ(Entries(), (std::vector<std::string>{"run.py", "tmp"}));
+  EXPECT_TRUE(fs::is_empty(Path("tmp")));  // ffmpeg's scratch folder is gone: ffmpeg has ended
+}
+
+TEST_F(Hardening, VersionAndMessagesForNewUsers) {
+  const Result v = Run({"--version"});
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_THAT(v.out, ::testing::MatchesRegex("hybridgait [0-9]+\\.[0-9]+\\.[0-9]+\n"));
+  // A byte that is not part of a whole UTF-8 character is shown as \xNN, never echoed alone.
+  ExpectBadInput({"simulate", "simplest_walker", "--set", std::string("slope=0.02\xC3")},
+                 "unexpected '\\\\xC3' after '0.02'");
+}

@@ -125,3 +125,23 @@ def test_study_errors(tmp_path):
     assert "slop" in str(e.value)
     with pytest.raises(Invalid):
         hybridgait.study(str(tmp_path / "missing.toml"))
+
+
+def test_ctrl_c_stops_a_long_call_within_a_stride():
+    """SIGINT during a long call (a million strides: minutes) stops it between strides and raises
+    KeyboardInterrupt at once; the next call runs normally."""
+    import os
+    import signal
+    import threading
+    import time
+
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            hybridgait.simulate("simplest_walker", strides=1000000)
+    finally:
+        timer.cancel()
+    assert time.monotonic() - start < 30
+    assert hybridgait.simulate("simplest_walker").strides == 1
