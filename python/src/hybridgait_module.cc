@@ -531,7 +531,7 @@ PYBIND11_MODULE(_hybridgait, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const hybridgait::Interrupted&) {  // a file not written after Ctrl-C
-      SetInterruptSignal(0);
+      hybridgait::SetInterruptSignal(0);
       PyErr_SetNone(PyExc_KeyboardInterrupt);
     } catch (const hybridgait::UnknownName& e) {
       Raise(Types().unknown_name, e.what());

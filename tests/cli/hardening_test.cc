@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -461,8 +462,9 @@ TEST_F(Hardening, FailedSearchesPrintOnlyHybridgaitLinesOnStderr) {
 TEST_F(Hardening, TwoStridesSampleThroughEveryOutputPath) {
   const Result models = Run({"models", "--json"});
   ASSERT_EQ(models.exit_code, 0) << models.err;
+  const Json listed = Json::parse(models.out);
   std::vector<std::string> names;
-  for (const Json& m : Json::parse(models.out)["models"]) names.push_back(m["name"]);
+  for (const Json& m : listed["models"]) names.push_back(m["name"].get<std::string>());
   ASSERT_GE(names.size(), 7u);
   for (const std::string& model : names) {
     for (const char* method : {"adams", "bdf", "dopri5"}) {
@@ -628,35 +630,39 @@ TEST_F(Hardening, AFailedWriteToStdoutUndoesTheCommandsFiles) {
 // file, no temporary file, no ffmpeg left running.
 TEST_F(Hardening, InterruptsStopTheWorkAndLeaveNothing) {
   fs::create_directories(Path("tmp"));
-  // Python starts the command with SIGINT at its default (a shell's background job ignores it).
-  const auto interrupted = [&](const std::vector<std::string>& args, const char* signal) {
+  // Python starts the command with SIGINT at its default (a shell's background job ignores it);
+  // the command's stderr goes to err.txt.
+  const auto interrupted = [&](const std::vector<std::string>& args, const char* signal_name) {
     std::string list;
     for (const std::string& a : args) list += "'" + a + "',";
     const std::string script =
         "import os, signal, subprocess, sys, time\n"
         "p = subprocess.Popen(['" HYBRIDGAIT_CLI_PATH "', " + list + "], stdout=subprocess.DEVNULL,"
-        " env=dict(os.environ, TMPDIR='" + Path("tmp") + "'))\n"
+        " stderr=open('err.txt', 'w'), env=dict(os.environ, TMPDIR='" + Path("tmp") + "'))\n"
         "time.sleep(1.5)\n"
-        "p.send_signal(signal." + signal + ")\n"
+        "p.send_signal(signal." + signal_name + ")\n"
         "sys.exit(p.wait(timeout=60))\n";
     std::ofstream(Path("run.py")) << script;
-    return Run({}, "", "/usr/bin/python3 " + ShellQuote(Path("run.py")) + "; exit $?; ");
+    Result r = Run({}, "", "cd " + ShellQuote(dir_) + " && /usr/bin/python3 run.py; exit $?; ");
+    r.err = ReadText(Path("err.txt"));
+    r.err_lines = hybridgait::testing::SplitLines(r.err);
+    return r;
   };
-  for (const auto& [signal, code] : {std::pair{"SIGINT", 130}, std::pair{"SIGTERM", 143}}) {
-    SCOPED_TRACE(signal);
+  for (const auto& [name, code] : {std::pair{"SIGINT", 130}, std::pair{"SIGTERM", 143}}) {
+    SCOPED_TRACE(name);
     const Result r = interrupted({"simulate", "simplest_walker", "--strides", "1000000", "--out",
                                   "long.csv", "--output-interval", "100"},
-                                 signal);
+                                 name);
     EXPECT_EQ(r.exit_code, code) << r.err;
     ASSERT_EQ(r.err_lines.size(), 1u) << r.err;
-    EXPECT_THAT(r.err_lines[0], HasSubstr(std::string("interrupted by ") + signal));
-    EXPECT_EQ(Entries(), (std::vector<std::string>{"run.py", "tmp"}));
+    EXPECT_THAT(r.err_lines[0], HasSubstr(std::string("interrupted by ") + name));
+    EXPECT_EQ(Entries(), (std::vector<std::string>{"err.txt", "run.py", "tmp"}));
   }
   if (!std::getenv("PATH") || std::system("command -v ffmpeg > /dev/null") != 0) return;
   const Result gif = interrupted({"animate", "bounding_quadruped", "--strides", "40", "--out", "x.gif"},
                                  "SIGTERM");
   EXPECT_EQ(gif.exit_code, 143) << gif.err;
-  EXPECT_EQ(Entries(), (std::vector<std::string>{"run.py", "tmp"}));
+  EXPECT_EQ(Entries(), (std::vector<std::string>{"err.txt", "run.py", "tmp"}));
   EXPECT_TRUE(fs::is_empty(Path("tmp")));  // ffmpeg's scratch folder is gone: ffmpeg has ended
 }
 

@@ -250,7 +250,7 @@ TEST_P(AllMethods, MaxStepsBoundsEachStrideOverAllItsEvents) {
   options.max_step = 0.01;
   options.max_steps = 60;
   Simulator sim(clocks, options);
-  const Vec y0({1.0, 0.25}), z0({0, 0}), p({1.0, 0.25});
+  const Eigen::VectorXd y0 = Vec({1.0, 0.25}), z0 = Vec({0, 0}), p = Vec({1.0, 0.25});
   const SimulationResult r = sim.Simulate(y0, z0, p, 3);
   EXPECT_EQ(r.status, SimulationStatus::kIntegratorFailure) << r.message;
   EXPECT_EQ(r.strides, 0);

@@ -97,6 +97,7 @@ class Dopri5Integrator final : public Integrator {
     have_step_ = false;
     dense_valid_ = false;
     dense_ready_ = false;
+    root_pending_ = false;
     if (p_.ng > 0) {
       Roots(t_, y_, g_old_.data());
     }
@@ -106,6 +107,19 @@ class Dopri5Integrator final : public Integrator {
   void SetStepLimit(long steps) override { max_steps_ = steps; }
 
   Outcome Advance(double tout, double* t, double* y) override {
+    // A root found in the last step beyond an earlier request: the requests before it are
+    // answered first (samples between tout and the root), then the root.
+    if (root_pending_) {
+      if (tout < t_root_) {
+        Interpolate(tout, y);
+        *t = tout;
+        return Outcome::kReachedTout;
+      }
+      root_pending_ = false;
+      Interpolate(t_root_, y);
+      *t = t_root_;
+      return Outcome::kRoot;
+    }
     // A request inside the last step is answered by interpolation.
     if (have_step_ && tout <= t_ && tout >= t_old_) {
       Interpolate(tout, y);
@@ -141,6 +155,13 @@ class Dopri5Integrator final : public Integrator {
       if (p_.ng > 0) {
         double t_root = 0;
         if (LocateRoots(&t_root)) {
+          if (t_root > tout) {  // tout first; the root at the next call
+            root_pending_ = true;
+            t_root_ = t_root;
+            Interpolate(tout, y);
+            *t = tout;
+            return Outcome::kReachedTout;
+          }
           Interpolate(t_root, y);
           *t = t_root;
           return Outcome::kRoot;
@@ -419,6 +440,8 @@ class Dopri5Integrator final : public Integrator {
   double t_stop_ = std::numeric_limits<double>::infinity();
   bool have_k1_ = false, have_step_ = false;
   bool dense_valid_ = false;          // the last step's dense output can still be formed
+  bool root_pending_ = false;         // the last step's root t_root_ lies beyond the last request
+  double t_root_ = 0;
   mutable bool dense_ready_ = false;  // r1_..r5_ hold it
   int last_rhs_flag_ = 0;
   void* rhs_user_;

@@ -355,18 +355,18 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
     const Integrator::Outcome outcome = ws.integrator->Advance(tout, &t, ws.y.data());
 
     if (outcome == Integrator::Outcome::kFailure) {
-      if (steps_in_stride() >= o.max_steps) {
+      if (ws.nonfinite_rhs || ws.integrator->saw_nonfinite()) {
+        r.status = SimulationStatus::kNonFiniteState;
+        std::snprintf(ws.message, sizeof(ws.message),
+                      "the flow map of %s produced a non-finite value near t = %.9g (stride %d)",
+                      name.c_str(), t, r.strides);
+      } else if (steps_in_stride() >= o.max_steps) {
         r.status = SimulationStatus::kIntegratorFailure;
         std::snprintf(ws.message, sizeof(ws.message),
                       "stride %d of %s took more than max_steps = %ld integrator steps (up to t "
                       "= %.9g): the model is stiff or its parameters extreme there; check the "
                       "parameters, or try the bdf method for a stiff model",
                       r.strides, name.c_str(), o.max_steps, t);
-      } else if (ws.nonfinite_rhs || ws.integrator->saw_nonfinite()) {
-        r.status = SimulationStatus::kNonFiniteState;
-        std::snprintf(ws.message, sizeof(ws.message),
-                      "the flow map of %s produced a non-finite value near t = %.9g (stride %d)",
-                      name.c_str(), t, r.strides);
       } else {
         r.status = SimulationStatus::kIntegratorFailure;
         std::snprintf(ws.message, sizeof(ws.message), "integrator failed near t = %.9g: %s", t,
