@@ -15,4 +15,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hybridgaitConfigVer
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hybridgaitConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/hybridgaitConfigVersion.cmake
+              ${CMAKE_CURRENT_LIST_DIR}/HybridgaitPlugin.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hybridgait)

@@ -4,25 +4,44 @@
 #include "bouncing_ball/bouncing_ball.h"
 #include "bounding_quadruped/bounding_quadruped.h"
 #include "compass_gait/compass_gait.h"
+#include "drawings.h"
 #include "passive_biped/passive_biped.h"
 #include "rimless_wheel/rimless_wheel.h"
 #include "simplest_walker/simplest_walker.h"
 
 namespace hybridgait {
 
+void RegisterBuiltinModels(ModelRegistry* registry) {
+  const std::pair<const char*, ModelFactory> models[] = {
+      {"bouncing_ball", MakeBouncingBall},   {"rimless_wheel", MakeRimlessWheel},
+      {"simplest_walker", MakeSimplestWalker}, {"passive_biped", MakePassiveBiped},
+      {"compass_gait", MakeCompassGait},     {"bounding_quadruped", MakeBoundingQuadruped},
+      {"actuated_biped", MakeActuatedBiped},
+  };
+  std::vector<ModelRegistration> all;
+  for (const auto& [name, factory] : models) {
+    const ModelDrawing* drawing = FindDrawing(name);
+    all.push_back({name, factory, drawing != nullptr ? *drawing : ModelDrawing{}, ""});
+  }
+  registry->RegisterAll(std::move(all));
+}
+
 const ModelRegistry& BuiltinModels() {
-  static const ModelRegistry registry = [] {
-    ModelRegistry r;
-    r.Register("bouncing_ball", MakeBouncingBall);
-    r.Register("rimless_wheel", MakeRimlessWheel);
-    r.Register("simplest_walker", MakeSimplestWalker);
-    r.Register("passive_biped", MakePassiveBiped);
-    r.Register("compass_gait", MakeCompassGait);
-    r.Register("bounding_quadruped", MakeBoundingQuadruped);
-    r.Register("actuated_biped", MakeActuatedBiped);
+  static const ModelRegistry* const registry = [] {
+    auto* r = new ModelRegistry();  // never destroyed: used until the process ends
+    RegisterBuiltinModels(r);
     return r;
   }();
-  return registry;
+  return *registry;
+}
+
+ModelRegistry& Models() {
+  static ModelRegistry* const registry = [] {
+    auto* r = new ModelRegistry();  // never destroyed: plugins' factories live as long
+    RegisterBuiltinModels(r);
+    return r;
+  }();
+  return *registry;
 }
 
 }  // namespace hybridgait

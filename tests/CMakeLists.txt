@@ -46,7 +46,7 @@ target_include_directories(hybridgait_test_run_command PUBLIC ${CMAKE_CURRENT_SO
 target_compile_features(hybridgait_test_run_command PUBLIC cxx_std_17)
 hybridgait_set_warnings(hybridgait_test_run_command)
 
-foreach(area core sim models multibody cycles continuation optimize scan cli pictures bench)
+foreach(area core sim models multibody cycles continuation optimize scan cli pictures plugins bench)
   add_subdirectory(${area})
 endforeach()
 
@@ -60,6 +60,19 @@ add_test(NAME find_package_consumer
     -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/find_package_scratch
     -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
+# The SDK: the example plugin (examples/plugin_model) built from an empty folder against a scratch
+# install, run through the installed command line, a study and Python; a plugin built against
+# another version refused (tests/plugin_sdk).
+if(TARGET hybridgait)
+  add_test(NAME plugin_sdk
+    COMMAND ${CMAKE_COMMAND}
+      -DHYBRIDGAIT_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/examples/plugin_model
+      -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/plugin_sdk_scratch
+      -DPYTHON=/usr/bin/python3
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/plugin_sdk/run.cmake)
+  set_tests_properties(plugin_sdk PROPERTIES TIMEOUT 600)
+endif()
 endif()
 
 # The Python module's pytest tests (python/, HYBRIDGAIT_PYTHON).

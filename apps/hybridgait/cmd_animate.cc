@@ -8,8 +8,8 @@
 #include <iostream>
 #include <optional>
 
+#include "builtin_models.h"
 #include "common.h"
-#include "drawings.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/io/animation.h"
@@ -44,11 +44,12 @@ int Run(const Options& o, const RunControl& control) {
   const AnimationFormat format = AnimationFormatOf(o.out);
   CheckWritablePath(o.out);
   RequireEncoder(format);
-  const ModelDrawing* drawing = FindDrawing(m.name());
+  const ModelDrawing* drawing = Models().Drawing(m.name());
   Require(drawing != nullptr, "model " + m.name() + " has no drawing yet; models with one: " +
-                                  JoinNames(DrawnModels()) +
-                                  " (a model's drawing goes in models/" + m.name() + "/" +
-                                  m.name() + "_drawing.cc, see models/drawings.h)");
+                                  JoinNames(Models().DrawnNames()) +
+                                  " (a built-in model's drawing goes in models/" + m.name() + "/" +
+                                  m.name() + "_drawing.cc, see models/drawings.h; a plugin's is "
+                                  "registered with its model, hybridgait/core/plugin.h)");
   const SimulatorOptions sim = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
   if (control.check_only) return kExitSuccess;
 

@@ -57,7 +57,7 @@ void PrintTable(const HybridModel& m, const BranchDocument& doc) {
 
 int Run(const Options& o, const RunControl& control) {
   // Every input is checked before the continuation starts.
-  ResolvedContinueJob job = ResolveContinueJob(o, BuiltinModels(), control.check_paths);
+  ResolvedContinueJob job = ResolveContinueJob(o, Models(), control.check_paths);
   if (control.check_only) return kExitSuccess;
   const ContinueJobResult r = RunContinueJob(std::move(job));
   WriteContinueJobFiles(r);

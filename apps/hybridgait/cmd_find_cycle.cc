@@ -69,7 +69,7 @@ void PrintTable(const HybridModel& m, const CycleResult& c) {
 }  // namespace
 
 int Run(const Options& o, const RunControl& control) {
-  ResolvedFindCycleJob job = ResolveFindCycleJob(o, BuiltinModels());
+  ResolvedFindCycleJob job = ResolveFindCycleJob(o, Models());
   if (control.check_only) return kExitSuccess;
   const FindCycleJobResult r = RunFindCycleJob(std::move(job));
   if (control.document != nullptr) {

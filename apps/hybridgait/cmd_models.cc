@@ -1,5 +1,6 @@
-// hybridgait models [NAME...] [--json]: the built-in models with their states, parameters
-// (defaults, units, descriptions), events and Poincare section.
+// hybridgait models [NAME...] [--json]: the models (built in and from plugins) with their states,
+// parameters (defaults, units, descriptions), events and Poincare section; a plugin's model also
+// says which plugin it came from.
 #include <cmath>
 #include <iostream>
 
@@ -36,8 +37,9 @@ void PrintLayout(const Layout& layout, const std::string& title) {
   std::cout << FormatTable(rows, 4);
 }
 
-void PrintModel(const HybridModel& m) {
+void PrintModel(const HybridModel& m, const std::string& origin) {
   std::cout << m.name() << ": " << m.description() << "\n";
+  if (!origin.empty()) std::cout << "  from " << origin << "\n";
   PrintLayout(m.continuous_states(), "continuous states (name, unit, default, description)");
   PrintLayout(m.discrete_states(), "discrete states");
   PrintLayout(m.parameters(), "parameters");
@@ -66,7 +68,7 @@ void PrintModel(const HybridModel& m) {
 }
 
 int Run(const Options& o, const RunControl& control) {
-  const ModelRegistry& registry = BuiltinModels();
+  const ModelRegistry& registry = Models();
   const std::vector<std::string> names = o.names.empty() ? registry.Names() : o.names;
   std::vector<std::unique_ptr<HybridModel>> models;
   for (const std::string& name : names) models.push_back(registry.Create(name));  // may throw
@@ -74,14 +76,18 @@ int Run(const Options& o, const RunControl& control) {
 
   if (o.json) {
     Json list = Json::array();
-    for (const auto& m : models) list.push_back(ModelToJson(*m));
+    for (size_t i = 0; i < models.size(); ++i) {
+      list.push_back(ModelToJson(*models[i]));
+      const std::string origin = registry.Origin(names[i]);
+      if (!origin.empty()) list.back()["origin"] = origin;  // "plugin 'FILE'"
+    }
     PrintJson(Json{{"models", std::move(list)}});
     return kExitSuccess;
   }
   if (models.empty()) std::cout << "no models are registered\n";
   for (size_t i = 0; i < models.size(); ++i) {
     if (i > 0) std::cout << "\n";
-    PrintModel(*models[i]);
+    PrintModel(*models[i], registry.Origin(names[i]));
   }
   return kExitSuccess;
 }
@@ -91,7 +97,7 @@ int Run(const Options& o, const RunControl& control) {
 void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();
   CLI::App* app = commands.Add(parent, "models",
-                               "List the built-in models: states, parameters, events, section",
+                               "List the models (built in and from plugins): states, parameters, events, section",
                                [o](const RunControl& c) { return Run(*o, c); });
   app->add_option("NAME", o->names, "Only these models (default: all)");
   AddJsonFlag(app, &o->json);

@@ -85,7 +85,7 @@ OptimizeCallback ProgressLines(const std::string& objective) {
 }
 
 int Run(const Options& o, const RunControl& control) {
-  ResolvedOptimizeJob job = ResolveOptimizeJob(o, BuiltinModels());
+  ResolvedOptimizeJob job = ResolveOptimizeJob(o, Models());
   if (control.check_only) return kExitSuccess;
   const OptimizeJobResult r =
       RunOptimizeJob(std::move(job), o.quiet ? OptimizeCallback{} : ProgressLines(o.objective));

@@ -68,7 +68,7 @@ SimulatorOptions ResolveOptions(const Options& o, bool check_paths, int* strides
 
 int Run(const Options& o, const RunControl& control) {
   // Everything the user gave is checked before the simulation starts.
-  ResolvedSimulateJob job = ResolveSimulateJob(o, BuiltinModels(), control.check_paths);
+  ResolvedSimulateJob job = ResolveSimulateJob(o, Models(), control.check_paths);
   if (control.check_only) return kExitSuccess;
   const SimulateJobResult r = RunSimulateJob(std::move(job));
   const SamplesReport written = WriteSimulateJobFiles(r);

@@ -17,6 +17,7 @@
 #include <iostream>
 
 #include "builtin_models.h"
+#include "hybridgait/core/plugin_loader.h"
 #include "commands.h"
 #include "common.h"
 #include "hybridgait/core/errors.h"
@@ -93,9 +94,14 @@ void PrintTable(const Study& s, const std::string& dir, const std::vector<StudyJ
 // With control.check_only: every check, then kExitSuccess before anything is made or run.
 int Run(const Options& o, const RunControl& control) {
   StartMpi();  // under mpirun: this process is one rank of the study
-  const Study s = ReadStudyFile(o.file, &BuiltinModels());
+  // The study's plugins first (read without the model checks), so that its model can be one of
+  // theirs.
+  for (const StudyPlugin& plugin : ReadStudyFile(o.file).plugins) {
+    LoadPlugin(plugin.path, &Models(), plugin.where);
+  }
+  const Study s = ReadStudyFile(o.file, &Models());
   const std::string dir = o.out.empty() ? "study-" + s.name : o.out;
-  CheckedStudy checked = CheckStudy(s, BuiltinModels());
+  CheckedStudy checked = CheckStudy(s, Models());
   if (o.threads) OptionValue(option::kThreads, o.threads, 0);
   if (control.check_only) {
     CheckDirectory(dir);
@@ -121,7 +127,7 @@ int Run(const Options& o, const RunControl& control) {
   // files are removed, and DIR too if this run made it.
   std::vector<std::string> written;
   try {
-    const StudyOutcome outcome = RunStudy(s, std::move(checked), BuiltinModels(), run, &written);
+    const StudyOutcome outcome = RunStudy(s, std::move(checked), Models(), run, &written);
     if (writer) {
       WriteStudyReport(s, dir, outcome.summary,
                        ResolveIntegratorFlags(StudyIntegratorFlags(s.integrator), SimulatorOptions{}));

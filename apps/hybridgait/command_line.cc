@@ -12,10 +12,12 @@
 #include <string>
 #include <system_error>
 
+#include "builtin_models.h"
 #include "command_line.h"
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
+#include "hybridgait/core/plugin_loader.h"
 
 #define HYBRIDGAIT_SUBCOMMAND(name)                                     \
   namespace hybridgait::cli::cmd_##name {                               \
@@ -74,6 +76,16 @@ int RunCommandLine(int argc, char** argv, const RunControl& control) {
 #define HYBRIDGAIT_SUBCOMMAND(name) cmd_##name::Register(app, commands);
 #include "subcommands.inc"
 #undef HYBRIDGAIT_SUBCOMMAND
+  // --plugin on every subcommand: models from plugins, loaded (after HYBRIDGAIT_PLUGIN_PATH's)
+  // into the process's registry before the subcommand runs.
+  std::vector<std::string> plugins;
+  for (CLI::App* sub : app.get_subcommands({})) {
+    sub->add_option("--plugin", plugins,
+                    "Load the models of a plugin FILE.so (repeatable; also the colon-separated "
+                    "list HYBRIDGAIT_PLUGIN_PATH)")
+        ->allow_extra_args(false)
+        ->type_name("FILE");
+  }
 
   // "--out=" with nothing after the '=': CLI11 would take the next word as the value (so
   // "--out= --json" wrote a file named "--json"); refuse it as the empty value it is.
@@ -127,6 +139,8 @@ int RunCommandLine(int argc, char** argv, const RunControl& control) {
   const std::string context = Context(app);
   try {
     RejectEmptyValues(app);
+    LoadPluginPath(&Models());
+    for (const std::string& plugin : plugins) LoadPlugin(plugin, &Models(), "--plugin");
     return commands.RunSelected(control);
   } catch (const InvalidArgument& e) {  // UnknownName included
     PrintErrorLine(context, e.what());

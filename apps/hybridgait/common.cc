@@ -98,7 +98,7 @@ void AddModelInputOptions(CLI::App* app, ModelInputOptions* options) {
 }
 
 ModelInputs ResolveModelInputs(const ModelInputOptions& options) {
-  return hybridgait::ResolveModelInputs(options, BuiltinModels());
+  return hybridgait::ResolveModelInputs(options, Models());
 }
 
 std::string FormatNumber(double x) {

@@ -4,7 +4,6 @@
 #include <sstream>
 
 #include "builtin_models.h"
-#include "drawings.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
 #include "hybridgait/io/animation.h"
@@ -61,7 +60,7 @@ bool ReadNamed(const Json& doc, const char* key, const Layout& layout, Eigen::Ve
 // no drawing or the cycle cannot be read back.
 std::string CycleAnimation(const HybridModel& model, const Json& doc,
                            const SimulatorOptions& simulator) {
-  const ModelDrawing* drawing = FindDrawing(model.name());
+  const ModelDrawing* drawing = Models().Drawing(model.name());
   Eigen::VectorXd y, z, p;
   if (drawing == nullptr || !ReadNamed(doc, "state", model.continuous_states(), &y) ||
       !ReadNamed(doc, "discrete_state", model.discrete_states(), &z) ||
@@ -87,7 +86,7 @@ std::string CycleAnimation(const HybridModel& model, const Json& doc,
 
 void WriteStudyReport(const Study& study, const std::string& dir, const Json& summary,
                       const SimulatorOptions& simulator) {
-  const auto model = BuiltinModels().Create(study.model);
+  const auto model = Models().Create(study.model);
   Report report;
   report.title = "Study " + study.name;
   report.description = study.description;

@@ -2,3 +2,6 @@
 hybridgait_add_layer(multibody
   SOURCES src/status.cc
   PUBLIC_DEPENDS hybridgait::core)
+# The dynamics generator's headers (codegen/include: the tracer and its driver), installed for
+# plugins' generators (hybridgait_generate_dynamics, cmake/HybridgaitPlugin.cmake).
+install(DIRECTORY codegen/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

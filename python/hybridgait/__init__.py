@@ -38,7 +38,7 @@ import numpy as _np
 
 __all__ = [
     "Error", "InvalidArgumentError", "UnknownNameError", "NumericalFailure",
-    "Variable", "Event", "Section", "Output", "Model", "models", "model",
+    "Variable", "Event", "Section", "Output", "Model", "models", "model", "load_plugin",
     "SimulationResult", "CycleResult", "FloquetResult", "BranchResult", "OptimizeResult",
     "StudyResult", "StrideResult",
     "simulate", "find_cycle", "floquet", "continue_branch", "optimize", "study",
@@ -509,15 +509,35 @@ class StrideResult:
 
 
 def models() -> List[Model]:
-    """Every built-in model (sorted by name), as :class:`Model` objects."""
+    """Every model (sorted by name): the built-in ones and those of loaded plugins, as
+    :class:`Model` objects."""
     return [Model(name) for name in sorted(_model_docs())]
 
 
 def model(name: str) -> Model:
-    """The built-in model ``name``; raises UnknownNameError listing the known ones."""
+    """The model ``name`` (built in or from a loaded plugin); raises UnknownNameError listing the
+    known ones."""
     if not isinstance(name, str):
         raise InvalidArgumentError(f"model name must be a string; got {name!r}")
     return Model(name)
+
+
+def load_plugin(path: Union[str, "_os.PathLike[str]"]) -> List[str]:
+    """Loads the models of a compiled plugin (a shared library built with the CMake function
+    ``hybridgait_add_model`` against this installation, docs/model_authors_guide.md) and returns
+    their names; from then on every function takes them by name. Loading a file again does
+    nothing. A missing file, a file that is not a plugin, a plugin built against another hybridgait
+    version or a model name already taken raises :class:`InvalidArgumentError`. The plugins of
+    the environment variable ``HYBRIDGAIT_PLUGIN_PATH`` (colon-separated files and directories)
+    are loaded when the package is imported."""
+    names = _core.load_plugin(_text("path", path))
+    global _models_cache
+    with _models_lock:
+        _models_cache = None
+    return names
+
+
+_core.load_plugin_path()
 
 
 # ---------------------------------------------------------------------------------------------

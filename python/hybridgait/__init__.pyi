@@ -1,4 +1,5 @@
 # Type hints of the hybridgait package (the docstrings are in __init__.py; help() shows them).
+import os
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -206,6 +207,7 @@ class Model:
 
 def models() -> List[Model]: ...
 def model(name: str) -> Model: ...
+def load_plugin(path: Union[str, os.PathLike[str]]) -> List[str]: ...
 
 def simulate(model: Union[str, Model], *, set: Optional[Mapping[str, float]] = ...,
              init: Optional[Mapping[str, float]] = ..., raw_init: bool = ..., strides: int = ...,

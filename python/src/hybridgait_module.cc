@@ -35,6 +35,7 @@
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
 #include "hybridgait/core/option_schema.h"
+#include "hybridgait/core/plugin_loader.h"
 #include "hybridgait/cycles/floquet.h"
 #include "hybridgait/cycles/stride_jacobian.h"
 #include "hybridgait/io/assignments.h"
@@ -302,10 +303,10 @@ void AddBounds(const Layout& layout, Json* entries) {
   }
 }
 
-py::list Models() {
+py::list ModelDocuments() {
   py::list out;
-  for (const std::string& name : BuiltinModels().Names()) {
-    const std::unique_ptr<HybridModel> m = BuiltinModels().Create(name);
+  for (const std::string& name : Models().Names()) {
+    const std::unique_ptr<HybridModel> m = Models().Create(name);
     Json j = ModelToJson(*m);
     AddBounds(m->continuous_states(), &j["continuous_states"]);
     AddBounds(m->discrete_states(), &j["discrete_states"]);
@@ -314,6 +315,20 @@ py::list Models() {
     out.append(ToPython(j));
   }
   return out;
+}
+
+// A plugin's models into the process's registry (hybridgait/core/plugin_loader.h): their names.
+std::vector<std::string> LoadPluginModels(const std::string& path) {
+  return LoadPlugin(path, &Models()).models;
+}
+
+// HYBRIDGAIT_PLUGIN_PATH's plugins, as the command line loads them: the names of their models.
+std::vector<std::string> LoadPluginPathModels() {
+  std::vector<std::string> names;
+  for (const LoadedPlugin& plugin : LoadPluginPath(&Models())) {
+    names.insert(names.end(), plugin.models.begin(), plugin.models.end());
+  }
+  return names;
 }
 
 // ---- arrays ----
@@ -358,7 +373,7 @@ class PyStrideMap {
     const Args a(d);
     cli::ModelInputOptions input;
     input.model = a.Text("model");
-    model_ = BuiltinModels().Create(input.model);
+    model_ = Models().Create(input.model);
     StrideMapOptions o;
     o.simulator = cli::ResolveIntegratorFlags(Integrator(a), SimulatorOptions{});
     const std::vector<std::string> free = a.List("free"), periodic = a.List("periodic");
@@ -505,7 +520,11 @@ PYBIND11_MODULE(_hybridgait, m) {
     }
   });
   m.def("_set_exception_types", &SetExceptionTypes);
-  m.def("models", &Models, "Every built-in model, as `hybridgait models --json` describes it");
+  m.def("models", &ModelDocuments,
+        "Every registered model, as `hybridgait models --json` describes it");
+  m.def("load_plugin", &LoadPluginModels, "Loads a plugin's models; returns their names");
+  m.def("load_plugin_path", &LoadPluginPathModels,
+        "Loads HYBRIDGAIT_PLUGIN_PATH's plugins; returns their models' names");
   m.def("simulate", &Simulate);
   m.def("find_cycle", &FindCycle);
   m.def("floquet", &Floquet);

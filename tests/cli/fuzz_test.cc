@@ -184,7 +184,7 @@ TEST_F(Fuzz, GeneratedCommandLines) {
       "--rtol", "--atol", "--t-max", "--method", "--json", "--free", "--periodic", "--floquet",
       "--fixed-period", "--max-iterations", "--residual-tolerance", "--param", "--to", "--from",
       "--step", "--max-step", "--max-points", "--plot", "--plot-y", "--save", "--resume", "-v",
-      "--help", "-h", "--bogus", "-", "--", "--set=slope=0.01", "--rtol=", "--out="};
+      "--plugin", "--help", "-h", "--bogus", "-", "--", "--set=slope=0.01", "--rtol=", "--out="};
   const std::vector<std::string> values{
       "", " ", "nan", "inf", "-inf", "1e999", "-1e999", "-1", "0", "1", "2", "3", "0.5", "1.5",
       "1e-300", "1e300", "1e-10", "1e-16", "1e7", "0x10", "1,5", "2147483648", "-2147483649",

@@ -1,31 +1,91 @@
 #include "hybridgait/core/registry.h"
 
+#include <mutex>
+#include <set>
+
 #include "hybridgait/core/errors.h"
 
 namespace hybridgait {
 
-void ModelRegistry::Register(const std::string& name, ModelFactory factory) {
-  Require(!name.empty(), "ModelRegistry::Register: empty model name");
-  Require(static_cast<bool>(factory), "ModelRegistry::Register: empty factory for " + name);
-  Require(factories_.count(name) == 0,
-          "ModelRegistry::Register: model '" + name + "' is already registered");
-  factories_.emplace(name, std::move(factory));
+void ModelRegistry::Register(const std::string& name, ModelFactory factory,
+                             const ModelDrawing& drawing) {
+  RegisterAll({{name, std::move(factory), drawing, ""}});
 }
 
-bool ModelRegistry::Contains(const std::string& name) const { return factories_.count(name) > 0; }
+void ModelRegistry::RegisterAll(std::vector<ModelRegistration> models) {
+  std::unique_lock lock(mutex_);
+  std::set<std::string> names;
+  for (const ModelRegistration& m : models) {
+    const std::string from = m.origin.empty() ? "" : " (from " + m.origin + ")";
+    Require(!m.name.empty(), "ModelRegistry::Register: empty model name" + from);
+    Require(static_cast<bool>(m.factory),
+            "ModelRegistry::Register: empty factory for model '" + m.name + "'" + from);
+    const auto taken = entries_.find(m.name);
+    if (taken != entries_.end()) {
+      throw InvalidArgument(
+          "model '" + m.name + "'" + from + " is already registered" +
+          (taken->second.origin.empty() ? " as a built-in model" : " by " + taken->second.origin) +
+          "; give the model another name or load only one of the two");
+    }
+    Require(names.insert(m.name).second,
+            "model '" + m.name + "'" + from + " is registered twice; give each model its own name");
+  }
+  for (ModelRegistration& m : models) {
+    entries_.emplace(m.name, Entry{std::move(m.factory), m.drawing, std::move(m.origin)});
+  }
+}
+
+const ModelRegistry::Entry& ModelRegistry::Find(const std::string& name) const {
+  const auto it = entries_.find(name);
+  if (it == entries_.end()) {
+    std::vector<std::string> names;
+    for (const auto& entry : entries_) names.push_back(entry.first);
+    throw UnknownName("unknown model '" + name + "'; known: " + JoinNames(names));
+  }
+  return it->second;
+}
+
+bool ModelRegistry::Contains(const std::string& name) const {
+  std::shared_lock lock(mutex_);
+  return entries_.count(name) > 0;
+}
 
 std::unique_ptr<HybridModel> ModelRegistry::Create(const std::string& name) const {
-  const auto it = factories_.find(name);
-  if (it == factories_.end()) {
-    throw UnknownName("unknown model '" + name + "'; known: " + JoinNames(Names()));
+  ModelFactory factory;
+  {
+    std::shared_lock lock(mutex_);
+    factory = Find(name).factory;
   }
-  return it->second();
+  // Outside the lock: a factory may itself use the registry (a Python class, a model file).
+  return factory();
 }
 
 std::vector<std::string> ModelRegistry::Names() const {
+  std::shared_lock lock(mutex_);
   std::vector<std::string> names;
-  for (const auto& entry : factories_) names.push_back(entry.first);
+  for (const auto& entry : entries_) names.push_back(entry.first);
   return names;
+}
+
+const ModelDrawing* ModelRegistry::Drawing(const std::string& name) const {
+  std::shared_lock lock(mutex_);
+  const auto it = entries_.find(name);
+  if (it == entries_.end() || it->second.drawing.draw == nullptr) return nullptr;
+  return &it->second.drawing;  // map nodes never move and are never removed
+}
+
+std::vector<std::string> ModelRegistry::DrawnNames() const {
+  std::shared_lock lock(mutex_);
+  std::vector<std::string> names;
+  for (const auto& entry : entries_) {
+    if (entry.second.drawing.draw != nullptr) names.push_back(entry.first);
+  }
+  return names;
+}
+
+std::string ModelRegistry::Origin(const std::string& name) const {
+  std::shared_lock lock(mutex_);
+  return Find(name).origin;
 }
 
 }  // namespace hybridgait

@@ -934,9 +934,21 @@ Study ParseStudy(std::string_view text, const std::string& file_name,
                           "; fix the syntax (see the study format in the README)");
   }
   CheckKeys(c, root, "",
-            {"name", "description", "model", "raw_init", "set", "init", "integrator", "jobs"});
+            {"name", "description", "model", "plugins", "raw_init", "set", "init", "integrator",
+             "jobs"});
   Study s;
   s.file = file_name;
+  if (const toml::node* n = root.get("plugins")) {
+    const std::vector<std::string> paths = GetNames(c, *n, "plugins", "\"my_models.so\"", "plugin");
+    const std::filesystem::path dir = std::filesystem::path(file_name).parent_path();
+    for (size_t k = 0; k < paths.size(); ++k) {
+      const std::string where = "plugins[" + std::to_string(k) + "]";
+      if (paths[k].empty()) c.Fail(n, where, "empty path; give the path of a plugin's .so file");
+      const std::filesystem::path p(paths[k]);
+      s.plugins.push_back({p.is_absolute() ? p.string() : (dir / p).string(),
+                           c.Where(n->as_array()->get(k), where)});
+    }
+  }
   if (const toml::node* n = root.get("name")) {
     s.name = GetString(c, *n, "name", "my_study");
     if (!ValidName(s.name)) {

@@ -1,30 +1,66 @@
-// The model registry: models by name. hybridgait::models registers the built-in ones
-// (see models/registry.h: BuiltinModels()); applications and users may register their own.
+// The model registry: models by name, each with an optional drawing. hybridgait::models fills one
+// with the built-in models (models/builtin_models.h: BuiltinModels(), and Models(), the process's
+// registry, which plugins, model files and Python add to while the process runs).
+//
+// Every member function is thread-safe: lookups share a lock, registration takes it alone. A
+// registration is never removed, so a drawing returned by Drawing() stays valid as long as the
+// registry does.
 #pragma once
 
 #include <functional>
 #include <map>
 #include <memory>
+#include <shared_mutex>
 #include <string>
 #include <vector>
 
+#include "hybridgait/core/drawing.h"
 #include "hybridgait/core/model.h"
 
 namespace hybridgait {
 
 using ModelFactory = std::function<std::unique_ptr<HybridModel>()>;
 
+// One model to register: its name, how to make it and, optionally, how to draw it (a drawing
+// whose `draw` is null means the model has none).
+struct ModelRegistration {
+  std::string name;
+  ModelFactory factory;
+  ModelDrawing drawing;
+  std::string origin;  // where it comes from, for messages ("plugin FILE"); empty: built in
+};
+
 class ModelRegistry {
  public:
-  // Throws InvalidArgument if `name` is already registered or the factory is empty.
-  void Register(const std::string& name, ModelFactory factory);
+  ModelRegistry() = default;
+  ModelRegistry(const ModelRegistry&) = delete;
+  ModelRegistry& operator=(const ModelRegistry&) = delete;
+
+  // Throws InvalidArgument if `name` is empty or already registered, or the factory is empty.
+  void Register(const std::string& name, ModelFactory factory, const ModelDrawing& drawing = {});
+  // All of `models` or, if one of them cannot be registered (as above, or two share a name),
+  // none; the message names the model and, for a name taken, where the registered one came from.
+  void RegisterAll(std::vector<ModelRegistration> models);
   bool Contains(const std::string& name) const;
-  // Throws UnknownName "unknown model 'x'; known: a, b, ...".
+  // Throws UnknownName "unknown model 'x'; known: a, b, ...". The factory runs outside the lock.
   std::unique_ptr<HybridModel> Create(const std::string& name) const;
   std::vector<std::string> Names() const;  // sorted
+  // The drawing of model `name`; nullptr if it has none or is not registered.
+  const ModelDrawing* Drawing(const std::string& name) const;
+  std::vector<std::string> DrawnNames() const;  // the models with a drawing, sorted
+  // Where model `name` came from ("" for a built-in one); throws UnknownName as Create.
+  std::string Origin(const std::string& name) const;
 
  private:
-  std::map<std::string, ModelFactory> factories_;
+  struct Entry {
+    ModelFactory factory;
+    ModelDrawing drawing;
+    std::string origin;
+  };
+  const Entry& Find(const std::string& name) const;  // the lock held by the caller
+
+  mutable std::shared_mutex mutex_;
+  std::map<std::string, Entry> entries_;
 };
 
 }  // namespace hybridgait

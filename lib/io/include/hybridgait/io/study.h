@@ -7,6 +7,8 @@
 //   name = "passive_biped_slope"   # [A-Za-z0-9_-]+; default: the file name without .toml
 //   description = "free text"
 //   model = "passive_biped"        # required: a name from `hybridgait models`
+//   plugins = ["my_models.so"]     # plugins to load first (paths relative to the study file);
+//                                  #   the front ends load them (hybridgait/core/plugin_loader.h)
 //   raw_init = false               # as --raw-init: keep [init] as given (no section completion)
 //
 //   [set]                          # parameters, as --set NAME=VALUE
@@ -144,8 +146,15 @@ struct StudyJob {
   const GridJob* grid() const { return std::get_if<GridJob>(&options); }
 };
 
+// One entry of a study's `plugins`.
+struct StudyPlugin {
+  std::string path;   // relative to the study file's directory if the file gave a relative one
+  std::string where;  // "FILE:LINE: plugins[K]" for messages
+};
+
 struct Study {
   std::string file;  // as given to ParseStudy, for messages
+  std::vector<StudyPlugin> plugins;  // loaded by the caller before the model is looked up
   std::string name;
   std::string description;
   std::string model;
@@ -168,7 +177,9 @@ std::vector<std::pair<std::string, double>> JobInit(const Study& study, const St
 StudyIntegrator JobIntegrator(const Study& study, const StudyJob& job);
 
 // Parses and checks the study in `text`; `file_name` names it in messages and gives the default
-// name (its base name without ".toml"). If `models` is given, the model must be registered there
+// name (its base name without ".toml"). The study's plugins are read, not loaded: a caller whose
+// study may name a plugin's model loads them first (apps/hybridgait/cmd_study.cc: parse without
+// `models`, load, parse again). If `models` is given, the model must be registered there
 // and every parameter, state and free/periodic/param name must be one of the model's. Throws
 // InvalidArgument (UnknownName for names) with one line naming the file, line, key and fix.
 Study ParseStudy(std::string_view text, const std::string& file_name,

@@ -1,0 +1,98 @@
+"""Checks of the ctest plugin_sdk (run.cmake): the example plugin built against a scratch install
+finds the simplest walker's cycle as the built-in model does, to 1e-10, through the installed
+command line (--plugin), a study (plugins = [...]) and Python (hybridgait.load_plugin); a plugin
+built against another hybridgait version is refused, exit 2 with one line."""
+
+import glob
+import json
+import os
+import subprocess
+import sys
+
+scratch = sys.argv[1]
+prefix = os.path.join(scratch, "prefix")
+cli = os.path.join(prefix, "bin", "hybridgait")
+plugin = os.path.join(scratch, "plugin", "build", "plugin_walker.so")
+other = os.path.join(scratch, "other_version", "build", "plugin_walker.so")
+guess = ["--init", "theta=0.1939", "--init", "dtheta=-0.2039", "--floquet", "exact"]
+failures = []
+
+
+def run(args, **kwargs):
+    return subprocess.run(args, capture_output=True, text=True, **kwargs)
+
+
+def check(condition, what):
+    if not condition:
+        failures.append(what)
+        print("FAILED:", what)
+
+
+def same_cycle(doc, twin, where):
+    check(doc["converged"], f"{where}: converged")
+    for name, value in twin["state"].items():
+        check(abs(doc["state"][name] - value) <= 1e-10, f"{where}: state {name}")
+    check(abs(doc["stride_time"] - twin["stride_time"]) <= 1e-10, f"{where}: stride time")
+    a, b = doc["floquet"]["multipliers"], twin["floquet"]["multipliers"]
+    check(len(a) == len(b) and all(abs(x - y) <= 1e-10 for p, q in zip(a, b) for x, y in zip(p, q)),
+          f"{where}: multipliers {a} against {b}")
+
+
+builtin = run([cli, "find-cycle", "simplest_walker", *guess, "--json"])
+check(builtin.returncode == 0, "the built-in twin's cycle: " + builtin.stderr)
+twin = json.loads(builtin.stdout)
+
+# The command line.
+r = run([cli, "find-cycle", "plugin_walker", "--plugin", plugin, *guess, "--json"])
+check(r.returncode == 0, "find-cycle --plugin: " + r.stderr)
+if r.returncode == 0:
+    same_cycle(json.loads(r.stdout), twin, "find-cycle --plugin")
+r = run([cli, "models", "--json"], env=dict(os.environ, HYBRIDGAIT_PLUGIN_PATH=plugin))
+check(r.returncode == 0 and "plugin_walker" in [m["name"] for m in json.loads(r.stdout)["models"]],
+      "models lists the plugin's model (HYBRIDGAIT_PLUGIN_PATH): " + r.stderr)
+
+# A study naming the plugin relative to its own file.
+os.makedirs(os.path.join(scratch, "study"))
+with open(os.path.join(scratch, "study", "walk.toml"), "w") as f:
+    f.write('model = "plugin_walker"\nplugins = ["../plugin/build/plugin_walker.so"]\n'
+            '[init]\ntheta = 0.1939\ndtheta = -0.2039\n'
+            '[[jobs]]\nkind = "find_cycle"\nfloquet = "exact"\n')
+out = os.path.join(scratch, "study", "out")
+r = run([cli, "study", os.path.join(scratch, "study", "walk.toml"), "--out", out, "--quiet"])
+check(r.returncode == 0, "study with plugins: " + r.stderr)
+if r.returncode == 0:
+    with open(os.path.join(out, "find_cycle.json")) as f:
+        same_cycle(json.load(f), twin, "study")
+
+# Python, where the module was built and installed.
+site = glob.glob(os.path.join(prefix, "lib", "python3*", "*-packages"))
+if site and os.path.isdir(os.path.join(site[0], "hybridgait")):
+    code = f"""
+import json, hybridgait
+assert hybridgait.load_plugin({plugin!r}) == ["plugin_walker"]
+c = hybridgait.find_cycle("plugin_walker", init={{"theta": 0.1939, "dtheta": -0.2039}}, floquet="exact")
+assert "plugin_walker" in [m.name for m in hybridgait.models()]
+try:
+    hybridgait.load_plugin({other!r})
+    raise SystemExit("the plugin of another version was loaded")
+except hybridgait.InvalidArgumentError as e:
+    assert "built against hybridgait 0.0.0-other" in str(e), str(e)
+print(json.dumps(c.to_dict()))
+"""
+    r = run(["/usr/bin/python3", "-c", code], env=dict(os.environ, PYTHONPATH=site[0]))
+    check(r.returncode == 0, "Python load_plugin: " + r.stderr)
+    if r.returncode == 0:
+        same_cycle(json.loads(r.stdout), twin, "Python")
+else:
+    print("plugin_sdk: no Python module installed (HYBRIDGAIT_PYTHON off); Python not checked")
+
+# Built against another version: refused, one line naming both versions and the fix.
+r = run([cli, "find-cycle", "plugin_walker", "--plugin", other])
+lines = r.stderr.splitlines()
+check(r.returncode == 2 and len(lines) == 1, f"another version: exit {r.returncode}, {r.stderr!r}")
+check("built against hybridgait 0.0.0-other" in r.stderr and "this is hybridgait " in r.stderr
+      and "rebuild the plugin against this installation" in r.stderr,
+      "another version's message: " + r.stderr)
+
+print("plugin_sdk:", "FAILED" if failures else "all checks passed")
+sys.exit(1 if failures else 0)
