@@ -3,9 +3,9 @@
 # `plugins`, HYBRIDGAIT_PLUGIN_PATH and Python's hybridgait.load_plugin() load.
 #
 # The plugin links hybridgait's static libraries (core and, where installed, multibody): it has
-# its own copy of their code, so it is compiled and linked with hidden visibility and the
-# archives' symbols kept local (--exclude-libs): the only symbol it exports is its entry point,
-# and none of its copies can interpose on the host's. It registers its models through the
+# its own copy of their code, so it is compiled with hidden visibility and linked with every symbol
+# but its entry point kept local (--exclude-libs, a version script): none of its copies can
+# interpose on the host's. It registers its models through the
 # registrar the host passes to the entry point, never through a registry of its own copy. Every
 # symbol must be resolved at link time (-z defs), so a missing library is a link error, not a
 # failure when the plugin is loaded.
@@ -25,7 +25,14 @@ function(hybridgait_add_model target)
     VISIBILITY_INLINES_HIDDEN ON
     POSITION_INDEPENDENT_CODE ON)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    target_link_options(${target} PRIVATE "LINKER:--exclude-libs,ALL")
+    # The entry point is the only global symbol: the archives' symbols are local
+    # (--exclude-libs), and so are the C++ standard library's templates instantiated in the plugin,
+    # which hidden visibility leaves global (the version script).
+    set(exports ${CMAKE_CURRENT_BINARY_DIR}/${target}_exports.map)
+    file(WRITE ${exports} "{\n  global: hybridgait_plugin_v1;\n  local: *;\n};\n")
+    target_link_options(${target} PRIVATE "LINKER:--exclude-libs,ALL"
+                                          "LINKER:--version-script=${exports}")
+    set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${exports})
     # (Not in hybridgait's own sanitizer builds: clang leaves the sanitizer runtime of a shared
     # library to the executable that loads it.)
     if(NOT HYBRIDGAIT_SANITIZE)

@@ -226,11 +226,19 @@ TEST(PluginCli, FindsTheCycleOfThePluginModelAsOfItsTwin) {
                         "HYBRIDGAIT_PLUGIN_PATH=" + testing::ShellQuote("/nonexistent-is-not-here:" + kPlugin));
   EXPECT_EQ(path.exit_code, 2);  // an entry that does not exist is an error, not skipped
   EXPECT_THAT(path.err, HasSubstr("HYBRIDGAIT_PLUGIN_PATH: '/nonexistent-is-not-here' does not exist"));
-  const std::string dir = std::filesystem::path(kPlugin).parent_path().string();
+  ScratchDir scratch("hybridgait_plugin_test");
+  std::filesystem::copy_file(kPlugin, scratch.path() + "/walker.so");
+  WriteText(scratch.path() + "/notes.txt", "not a plugin, not a .so: passed over\n");
   const auto listed = Cli("models plugin_walker --json",
-                          "HYBRIDGAIT_PLUGIN_PATH=" + testing::ShellQuote(dir));
-  ASSERT_EQ(listed.exit_code, 0) << listed.err;  // a directory: its .so files, this one among them
-  EXPECT_THAT(listed.out, HasSubstr("\"plugin_walker\""));
+                          "HYBRIDGAIT_PLUGIN_PATH=" + testing::ShellQuote(scratch.path()));
+  ASSERT_EQ(listed.exit_code, 0) << listed.err;  // a directory: its .so files
+  EXPECT_THAT(listed.out, HasSubstr("\"origin\": \"plugin '" + scratch.path() + "/walker.so'\""));
+  // Every .so file of a directory is loaded: one that is not a plugin is refused.
+  std::filesystem::copy_file(HYBRIDGAIT_TEST_NOT_A_PLUGIN, scratch.path() + "/other.so");
+  const auto refused = Cli("models", "HYBRIDGAIT_PLUGIN_PATH=" + testing::ShellQuote(scratch.path()));
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("HYBRIDGAIT_PLUGIN_PATH: cannot load plugin '" +
+                                     scratch.path() + "/other.so': it is not a hybridgait plugin"));
 }
 
 TEST(PluginCli, AStudyLoadsItsPluginsRelativeToItsFile) {
