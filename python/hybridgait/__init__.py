@@ -301,10 +301,12 @@ _models_lock = _threading.Lock()
 _models_cache: Optional[Dict[str, Dict[str, Any]]] = None
 
 
-def _model_docs() -> Dict[str, Dict[str, Any]]:
+def _model_docs(refresh: bool = False) -> Dict[str, Dict[str, Any]]:
+    """The registered models' documents, read once; again with ``refresh`` (a model registered
+    since, e.g. by a study's plugins)."""
     global _models_cache
     with _models_lock:
-        if _models_cache is None:
+        if _models_cache is None or refresh:
             _models_cache = {d["name"]: d for d in _core.models()}
         return _models_cache
 
@@ -321,6 +323,8 @@ class Model:
 
     def __init__(self, name: str):
         docs = _model_docs()
+        if name not in docs:
+            docs = _model_docs(refresh=True)
         if name not in docs:
             raise UnknownNameError(
                 f"unknown model '{name}'; known: {', '.join(sorted(docs))} "
@@ -511,7 +515,7 @@ class StrideResult:
 def models() -> List[Model]:
     """Every model (sorted by name): the built-in ones and those of loaded plugins, as
     :class:`Model` objects."""
-    return [Model(name) for name in sorted(_model_docs())]
+    return [Model(name) for name in sorted(_model_docs(refresh=True))]
 
 
 def model(name: str) -> Model:
@@ -531,9 +535,7 @@ def load_plugin(path: Union[str, "_os.PathLike[str]"]) -> List[str]:
     the environment variable ``HYBRIDGAIT_PLUGIN_PATH`` (colon-separated files and directories)
     are loaded when the package is imported."""
     names = _core.load_plugin(_text("path", path))
-    global _models_cache
-    with _models_lock:
-        _models_cache = None
+    _model_docs(refresh=True)
     return names
 
 
