@@ -38,7 +38,7 @@ import numpy as _np
 
 __all__ = [
     "Error", "InvalidArgumentError", "UnknownNameError", "NumericalFailure",
-    "Variable", "Event", "Section", "Output", "Model", "models", "model",
+    "Variable", "Event", "Section", "Output", "Model", "models", "model", "load_plugin",
     "SimulationResult", "CycleResult", "FloquetResult", "BranchResult", "OptimizeResult",
     "StudyResult", "StrideResult",
     "simulate", "find_cycle", "floquet", "continue_branch", "optimize", "study",
@@ -301,10 +301,12 @@ _models_lock = _threading.Lock()
 _models_cache: Optional[Dict[str, Dict[str, Any]]] = None
 
 
-def _model_docs() -> Dict[str, Dict[str, Any]]:
+def _model_docs(refresh: bool = False) -> Dict[str, Dict[str, Any]]:
+    """The registered models' documents, read once; again with ``refresh`` (a model registered
+    since, e.g. by a study's plugins)."""
     global _models_cache
     with _models_lock:
-        if _models_cache is None:
+        if _models_cache is None or refresh:
             _models_cache = {d["name"]: d for d in _core.models()}
         return _models_cache
 
@@ -321,6 +323,8 @@ class Model:
 
     def __init__(self, name: str):
         docs = _model_docs()
+        if name not in docs:
+            docs = _model_docs(refresh=True)
         if name not in docs:
             raise UnknownNameError(
                 f"unknown model '{name}'; known: {', '.join(sorted(docs))} "
@@ -509,15 +513,33 @@ class StrideResult:
 
 
 def models() -> List[Model]:
-    """Every built-in model (sorted by name), as :class:`Model` objects."""
-    return [Model(name) for name in sorted(_model_docs())]
+    """Every model (sorted by name): the built-in ones and those of loaded plugins, as
+    :class:`Model` objects."""
+    return [Model(name) for name in sorted(_model_docs(refresh=True))]
 
 
 def model(name: str) -> Model:
-    """The built-in model ``name``; raises UnknownNameError listing the known ones."""
+    """The model ``name`` (built in or from a loaded plugin); raises UnknownNameError listing the
+    known ones."""
     if not isinstance(name, str):
         raise InvalidArgumentError(f"model name must be a string; got {name!r}")
     return Model(name)
+
+
+def load_plugin(path: Union[str, "_os.PathLike[str]"]) -> List[str]:
+    """Loads the models of a compiled plugin (a shared library built with the CMake function
+    ``hybridgait_add_model`` against this installation, docs/model_authors_guide.md) and returns
+    their names; from then on every function takes them by name. Loading a file again does
+    nothing. A missing file, a file that is not a plugin, a plugin built against another hybridgait
+    version or a model name already taken raises :class:`InvalidArgumentError`. The plugins of
+    the environment variable ``HYBRIDGAIT_PLUGIN_PATH`` (colon-separated files and directories)
+    are loaded when the package is imported."""
+    names = _core.load_plugin(_text("path", path))
+    _model_docs(refresh=True)
+    return names
+
+
+_core.load_plugin_path()
 
 
 # ---------------------------------------------------------------------------------------------
