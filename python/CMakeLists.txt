@@ -3,20 +3,20 @@
 # ${CMAKE_CURRENT_BINARY_DIR}/hybridgait, so `PYTHONPATH=build/python python3 -c "import hybridgait"`
 # works without installing; `cmake --install` puts it into HYBRIDGAIT_PYTHON_INSTALL_DIR.
 #
-# One translation unit, linked to the command line's library (hybridgait_cli): the module runs
-# the subcommands' own code, so its results are the command line's.
+# Linked to the command line's library (hybridgait_cli): the module runs the subcommands' own
+# code, so its results are the command line's. src/python_model.cc: models written in Python.
 
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
 set(_package_dir ${CMAKE_CURRENT_BINARY_DIR}/hybridgait)
 # NO_EXTRAS: no link-time optimization or stripping (they would cost CI time for nothing).
-pybind11_add_module(_hybridgait MODULE NO_EXTRAS src/hybridgait_module.cc)
+pybind11_add_module(_hybridgait MODULE NO_EXTRAS src/hybridgait_module.cc src/python_model.cc)
 target_link_libraries(_hybridgait PRIVATE hybridgait_cli)
 hybridgait_set_warnings(_hybridgait)
 set_target_properties(_hybridgait PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${_package_dir})
 
-set(_package_files __init__.py __init__.pyi py.typed)
+set(_package_files __init__.py __init__.pyi py.typed _python_model.py)
 foreach(f IN LISTS _package_files)
   configure_file(hybridgait/${f} ${_package_dir}/${f} COPYONLY)
 endforeach()

@@ -23,6 +23,10 @@ a ``KeyError``), with the command line's one-line message. A numerical outcome t
 ``status`` and ``message`` say why and whose ``result`` holds the partial result.
 
 Every numerical call releases the GIL, so Python threads run side by side.
+
+A model can be written in Python too: subclass :class:`PythonModel` (layout as class attributes,
+flow, events and jump map as NumPy functions, Jacobians optional) and pass it to
+:func:`register_model`; every function above then takes it by name or as the object.
 """
 
 from __future__ import annotations
@@ -42,6 +46,7 @@ __all__ = [
     "SimulationResult", "CycleResult", "FloquetResult", "BranchResult", "OptimizeResult",
     "StudyResult", "StrideResult",
     "simulate", "find_cycle", "floquet", "continue_branch", "optimize", "study",
+    "PythonModel", "register_model", "unregister_model",
 ]
 
 
@@ -145,8 +150,11 @@ def _text(flag: str, value: Any) -> Optional[str]:
     return _os.fspath(value)
 
 
-def _model_args(model: Union[str, "Model"], set, init, raw_init) -> Dict[str, Any]:
-    name = model.name if isinstance(model, Model) else model
+def _model_args(model: Union[str, "Model", "PythonModel"], set, init, raw_init) -> Dict[str, Any]:
+    if isinstance(model, PythonModel):
+        name = _registered_name(model)
+    else:
+        name = model.name if isinstance(model, Model) else model
     if not isinstance(name, str):
         raise InvalidArgumentError(f"model must be a model name (string) or a Model; got {name!r}")
     return {"model": name, "set": _assignments("--set", set), "init": _assignments("--init", init),
@@ -309,8 +317,15 @@ def _model_docs() -> Dict[str, Dict[str, Any]]:
         return _models_cache
 
 
+def _forget_models() -> None:
+    """Drops the cached model descriptions (a Python model was registered or removed)."""
+    global _models_cache
+    with _models_lock:
+        _models_cache = None
+
+
 class Model:
-    """A built-in model: its states, parameters (defaults, units, bounds), events, Poincare section
+    """A registered model (built-in, or written in Python and registered): its states, parameters (defaults, units, bounds), events, Poincare section
     and stride outputs, and its stride map.
 
     Attributes: ``name``, ``description``, ``states`` / ``discrete_states`` / ``parameters`` (lists
@@ -509,12 +524,16 @@ class StrideResult:
 
 
 def models() -> List[Model]:
-    """Every built-in model (sorted by name), as :class:`Model` objects."""
+    """Every registered model (the built-ins and the Python models of :func:`register_model`,
+    sorted by name), as :class:`Model` objects."""
     return [Model(name) for name in sorted(_model_docs())]
 
 
-def model(name: str) -> Model:
-    """The built-in model ``name``; raises UnknownNameError listing the known ones."""
+def model(name: Union[str, "PythonModel"]) -> Model:
+    """The registered model ``name`` (or a :class:`PythonModel`, registered if it is not yet);
+    raises UnknownNameError listing the known ones."""
+    if isinstance(name, PythonModel):
+        name = _registered_name(name)
     if not isinstance(name, str):
         raise InvalidArgumentError(f"model name must be a string; got {name!r}")
     return Model(name)
@@ -851,9 +870,18 @@ def optimize(model: Union[str, Model], *, vary: Sequence[str], objective: str = 
     return _finish(code, OptimizeResult(doc))
 
 
-def study(file: str, *, out: Optional[str] = None) -> StudyResult:
+def study(file: str, *, out: Optional[str] = None, threads: Optional[int] = None) -> StudyResult:
     """Run a study file (TOML) as ``hybridgait study FILE --out DIR``: its jobs in order, every
-    result into the folder ``out`` (default ``study-NAME`` in the working directory). Raises
-    NumericalFailure (with the result) if a job failed."""
-    code, doc = _core.study({"file": _text("file", file), "out": _text("--out", out)})
+    result into the folder ``out`` (default ``study-NAME`` in the working directory); grid jobs on
+    ``threads`` worker threads (``--threads``; default all cores). Raises NumericalFailure (with
+    the result) if a job failed."""
+    code, doc = _core.study({"file": _text("file", file), "out": _text("--out", out),
+                             "threads": None if threads is None else _integer("--threads", threads)})
     return _finish(code, StudyResult(doc))
+
+
+# ---------------------------------------------------------------------------------------------
+# Models written in Python
+
+from ._python_model import PythonModel, register_model, unregister_model  # noqa: E402
+from ._python_model import _registered_name  # noqa: E402

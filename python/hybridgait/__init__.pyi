@@ -204,28 +204,51 @@ class Model:
                         rtol: Optional[float] = ..., atol: Optional[float] = ...,
                         t_max: Optional[float] = ..., method: Optional[str] = ...) -> Any: ...
 
-def models() -> List[Model]: ...
-def model(name: str) -> Model: ...
+class PythonModel:
+    name: str
+    description: str
+    states: Sequence[Any]
+    discrete_states: Sequence[Any]
+    parameters: Sequence[Any]
+    event_specs: Sequence[Any]
+    section: Optional[Mapping[str, Any]]
+    outputs: Sequence[Any]
+    def flow(self, t: float, y: np.ndarray, z: np.ndarray, p: np.ndarray) -> ArrayLike: ...
+    def events(self, t: float, y: np.ndarray, z: np.ndarray, p: np.ndarray) -> ArrayLike: ...
+    def jump(self, event: int, t: float, y_minus: np.ndarray, z_minus: np.ndarray,
+             p: np.ndarray) -> Tuple[ArrayLike, ArrayLike, bool]: ...
+    active: Any
+    complete_section: Any
+    stride_outputs: Any
+    flow_jacobian: Any
+    event_gradient: Any
+    jump_jacobian: Any
+    complete_section_jacobian: Any
 
-def simulate(model: Union[str, Model], *, set: Optional[Mapping[str, float]] = ...,
+def register_model(model: Union[PythonModel, type]) -> Model: ...
+def unregister_model(model: Union[str, PythonModel]) -> None: ...
+def models() -> List[Model]: ...
+def model(name: Union[str, PythonModel]) -> Model: ...
+
+def simulate(model: Union[str, Model, PythonModel], *, set: Optional[Mapping[str, float]] = ...,
              init: Optional[Mapping[str, float]] = ..., raw_init: bool = ..., strides: int = ...,
              max_events: Optional[int] = ..., output_interval: Optional[float] = ...,
              rtol: Optional[float] = ..., atol: Optional[float] = ...,
              t_max: Optional[float] = ..., method: Optional[str] = ...) -> SimulationResult: ...
-def find_cycle(model: Union[str, Model], *, set: Optional[Mapping[str, float]] = ...,
+def find_cycle(model: Union[str, Model, PythonModel], *, set: Optional[Mapping[str, float]] = ...,
                init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
                free: Optional[Sequence[str]] = ..., periodic: Optional[Sequence[str]] = ...,
                floquet: str = ..., fixed_period: bool = ..., strides: Optional[int] = ...,
                max_iterations: Optional[int] = ..., residual_tolerance: Optional[float] = ...,
                rtol: Optional[float] = ..., atol: Optional[float] = ...,
                t_max: Optional[float] = ..., method: Optional[str] = ...) -> CycleResult: ...
-def floquet(model: Union[str, Model], *, set: Optional[Mapping[str, float]] = ...,
+def floquet(model: Union[str, Model, PythonModel], *, set: Optional[Mapping[str, float]] = ...,
             init: Optional[Mapping[str, float]] = ..., raw_init: bool = ..., method: str = ...,
             fixed_period: bool = ..., free: Optional[Sequence[str]] = ...,
             periodic: Optional[Sequence[str]] = ..., strides: Optional[int] = ...,
             rtol: Optional[float] = ..., atol: Optional[float] = ...,
             t_max: Optional[float] = ..., integrator: Optional[str] = ...) -> FloquetResult: ...
-def continue_branch(model: Union[str, Model], *, param: str, to: float,
+def continue_branch(model: Union[str, Model, PythonModel], *, param: str, to: float,
                     set: Optional[Mapping[str, float]] = ...,
                     init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
                     from_: Optional[float] = ..., step: Optional[float] = ...,
@@ -235,11 +258,11 @@ def continue_branch(model: Union[str, Model], *, param: str, to: float,
                     resume: Optional[str] = ..., rtol: Optional[float] = ...,
                     atol: Optional[float] = ..., t_max: Optional[float] = ...,
                     method: Optional[str] = ...) -> BranchResult: ...
-def optimize(model: Union[str, Model], *, vary: Sequence[str], objective: str = ...,
+def optimize(model: Union[str, Model, PythonModel], *, vary: Sequence[str], objective: str = ...,
              bounds: Optional[Mapping[str, Tuple[float, float]]] = ..., algorithm: str = ...,
              max_evals: Optional[int] = ..., floquet: str = ..., quiet: bool = ...,
              set: Optional[Mapping[str, float]] = ...,
              init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
              rtol: Optional[float] = ..., atol: Optional[float] = ...,
              t_max: Optional[float] = ..., method: Optional[str] = ...) -> OptimizeResult: ...
-def study(file: str, *, out: Optional[str] = ...) -> StudyResult: ...
+def study(file: str, *, out: Optional[str] = ..., threads: Optional[int] = ...) -> StudyResult: ...

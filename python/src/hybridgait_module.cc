@@ -43,6 +43,7 @@
 #include "hybridgait/io/simulation_json.h"
 #include "hybridgait/poincare/stride_map.h"
 #include "hybridgait/sim/simulator.h"
+#include "python_model.h"
 
 namespace py = pybind11;
 
@@ -211,6 +212,7 @@ py::tuple Study(const py::dict& d) {
   cli::cmd_study::Options o;
   o.file = a.Text("file");
   o.out = a.Text("out");
+  o.threads = a.Integer("threads", option::kThreads);
   return RunDocument([&](const cli::RunControl& c) { return cli::cmd_study::Run(o, c); });
 }
 
@@ -477,6 +479,13 @@ class PyStrideMap {
   double stride_time_ = 0;
 };
 
+// A module function that may run Python models (python_model.h): an exception raised in one is
+// re-raised here, after the numerical call.
+template <py::tuple (*kRun)(const py::dict&)>
+py::tuple Guarded(const py::dict& d) {
+  return RunWithPythonModels([&] { return kRun(d); });
+}
+
 void SetUpLogging() {
   // As the command line does: hybridgait's warnings on stderr, Ceres's glog silent but for fatal
   // errors (every outcome is in the result's status and message), no glog files.
@@ -505,18 +514,30 @@ PYBIND11_MODULE(_hybridgait, m) {
     }
   });
   m.def("_set_exception_types", &SetExceptionTypes);
-  m.def("models", &Models, "Every built-in model, as `hybridgait models --json` describes it");
-  m.def("simulate", &Simulate);
-  m.def("find_cycle", &FindCycle);
-  m.def("floquet", &Floquet);
-  m.def("continue_branch", &Continue);
-  m.def("optimize", &Optimize);
-  m.def("study", &Study);
+  m.def("models", &Models,
+        "Every registered model (built-in or Python), as `hybridgait models --json` describes it");
+  m.def("simulate", &Guarded<&Simulate>);
+  m.def("find_cycle", &Guarded<&FindCycle>);
+  m.def("floquet", &Guarded<&Floquet>);
+  m.def("continue_branch", &Guarded<&Continue>);
+  m.def("optimize", &Guarded<&Optimize>);
+  m.def("study", &Guarded<&Study>);
+  BindPythonModels(m);
   py::class_<PyStrideMap>(m, "StrideMap")
       .def(py::init<const py::dict&>())
-      .def("apply", &PyStrideMap::Apply)
-      .def("jacobian", &PyStrideMap::Jacobian)
-      .def("time_apply", &PyStrideMap::TimeApply)
+      .def("apply",
+           [](PyStrideMap& s, const Array& y, const std::optional<Array>& z, const Array& p) {
+             return RunWithPythonModels([&] { return s.Apply(y, z, p); });
+           })
+      .def("jacobian",
+           [](PyStrideMap& s, const Array& y, const std::optional<Array>& z, const Array& p,
+              const std::vector<int>& states, const std::vector<int>& params, bool exact) {
+             return RunWithPythonModels(
+                 [&] { return s.Jacobian(y, z, p, states, params, exact); });
+           })
+      .def("time_apply",
+           [](PyStrideMap& s, const Array& y, const std::optional<Array>& z, const Array& p,
+              int n) { return RunWithPythonModels([&] { return s.TimeApply(y, z, p, n); }); })
       .def_property_readonly("unknown_names", &PyStrideMap::UnknownNames)
       .def_property_readonly("free_states", &PyStrideMap::Free)
       .def_property_readonly("periodic_states", &PyStrideMap::Periodic)

@@ -47,6 +47,28 @@ TEST(Registry, CreatesByNameAndListsKnownOnUnknown) {
   EXPECT_THROW(r.Register("decay", [] { return std::make_unique<Decay>(); }), InvalidArgument);
 }
 
+TEST(Registry, ReplacesAndRemovesModelsAddedAtRunTime) {
+  ModelRegistry r;
+  int made = 0;
+  r.Replace("decay", [&made] {
+    ++made;
+    return std::make_unique<Decay>();
+  });
+  r.Replace("decay", [&made] {
+    made += 10;
+    return std::make_unique<Decay>();
+  });
+  EXPECT_EQ(r.Names(), std::vector<std::string>{"decay"});
+  r.Create("decay");
+  EXPECT_EQ(made, 10);  // the second factory replaced the first
+  const ModelRegistry copy = r;
+  EXPECT_TRUE(r.Remove("decay"));
+  EXPECT_FALSE(r.Remove("decay"));
+  EXPECT_FALSE(r.Contains("decay"));
+  EXPECT_TRUE(copy.Contains("decay"));
+  EXPECT_THROW(r.Replace("decay", nullptr), InvalidArgument);
+}
+
 TEST(ModelImpl, JetDerivativesMatchClosedForm) {
   const Decay m;
   const double y = 0.7, k = 2.0;

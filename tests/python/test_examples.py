@@ -47,3 +47,12 @@ def test_newton_on_the_stride_map(source_dir, tmp_path):
     assert float(m.group(1)) == pytest.approx(0.19393736960624, abs=1e-9)
     assert float(m.group(2)) == pytest.approx(-0.20386692731962, abs=1e-9)
     assert int(m.group(3)) <= 8 and float(m.group(4)) < 1e-9
+
+
+def test_simplest_walker_in_python(source_dir, tmp_path):
+    out = run_example(source_dir, "simplest_walker_in_python.py", tmp_path)
+    m = re.search(r"largest difference from the built-in: state ([\d.e+-]+), multipliers "
+                  r"([\d.e+-]+)", out)
+    assert m and float(m.group(1)) < 1e-9 and float(m.group(2)) < 1e-9
+    assert "stable at every one: True" in out
+    assert (tmp_path / "py_simplest_walker_branch.csv").read_text().count("\n") > 3
