@@ -347,3 +347,14 @@ def test_the_guides_example_runs_as_printed(source_dir):
     assert cycle.stride_time == pytest.approx(2 * v0 / g, abs=1e-9)
     np.testing.assert_allclose(cycle.multipliers, [0.5], atol=1e-6)
     assert cycle.outputs["air_time"] == pytest.approx(2 * v0 / g, abs=1e-9)
+
+
+def test_optimize_matches_the_builtin(walker):
+    args = dict(vary=["slope"], objective="step_length", bounds={"slope": (0.006, 0.012)},
+                init=INIT, max_evals=30)
+    mine = walker.optimize(**args)
+    theirs = hybridgait.optimize("simplest_walker", **args)
+    assert mine.status == theirs.status
+    assert mine.evaluations == theirs.evaluations
+    np.testing.assert_allclose(mine.values, theirs.values, rtol=0, atol=1e-9)
+    assert mine.final_objective == pytest.approx(theirs.final_objective, abs=1e-9)
