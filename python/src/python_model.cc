@@ -125,7 +125,9 @@ struct Definition {
 
 // A float64 array handed to user code as an argument, reused from call to call: refilled in
 // place unless user code kept a reference to it (or another thread's call is using it), in which
-// case a new one replaces it. GIL held.
+// case a new one replaces it. GIL held. A copy rather than a view of the integrator's buffer: a
+// view would dangle once the call returns if user code kept it, and copying ny doubles costs
+// nothing next to the call into Python.
 // Made empty (no Python object) so that a model can be made without the GIL.
 class ArgArray {
  public:

@@ -169,6 +169,14 @@ def run_sweep_study(model, tmp_path):
     return {name: json.loads((out / f).read_text()) for name, f in files.items()}
 
 
+@pytest.mark.parametrize("method", ["adams", "bdf", "dopri5"])
+def test_every_integrator_matches_the_builtin(walker, method):
+    mine = hybridgait.simulate(walker, strides=2, method=method)
+    theirs = hybridgait.simulate("simplest_walker", strides=2, method=method)
+    np.testing.assert_allclose(mine.final_state, theirs.final_state, rtol=0, atol=1e-12)
+    assert mine.event_times == pytest.approx(theirs.event_times, abs=1e-12)
+
+
 def test_sweep_and_basin_on_two_threads_match_the_builtin(walker, tmp_path):
     mine = run_sweep_study("py_simplest_walker", tmp_path)
     theirs = run_sweep_study("simplest_walker", tmp_path)
@@ -358,3 +366,30 @@ def test_optimize_matches_the_builtin(walker):
     assert mine.evaluations == theirs.evaluations
     np.testing.assert_allclose(mine.values, theirs.values, rtol=0, atol=1e-9)
     assert mine.final_objective == pytest.approx(theirs.final_objective, abs=1e-9)
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/statm"), reason="needs /proc")
+def test_no_leak_over_many_callbacks_and_exceptions(walker, walker_class):
+    def rss():
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+    def fail(self, t, y, z, p):
+        raise Boom("again")
+
+    failing = make_variant(walker_class, "py_walker_leak", flow=fail)()
+    x = walker.default_state
+
+    def calls(n):
+        for k in range(n):
+            walker.stride_map(x)  # about 150 callbacks each
+            if k % 10 == 0:
+                with pytest.raises(Boom):
+                    hybridgait.simulate(failing)
+
+    calls(300)  # warm up
+    before = rss()
+    calls(3000)
+    growth = rss() - before
+    # 4.5e5 callbacks: a leaked float per callback would be 10 MB
+    assert growth < 1.5e6, f"RSS grew by {growth / 1e6:.2f} MB"
