@@ -61,9 +61,9 @@ class PythonModel:
       ``complete_section_jacobian`` central differences stand in (relative error about 1e-11).
 
     An exception raised in any of them reaches the caller of the analysis as that exception,
-    with its traceback; a NaN from ``flow`` or ``jump`` fails the stride (status
-    ``non_finite_state``, as for a built-in model), and a NaN from any other method raises
-    :class:`hybridgait.NumericalFailure` with that status.
+    with its traceback; a NaN from ``flow`` or ``jump`` fails the stride as for a built-in model
+    (:class:`hybridgait.NumericalFailure`; a simulation's status ``non_finite_state``), and a
+    NaN from any other method raises NumericalFailure with status ``non_finite_state``.
     """
 
     name: str = ""
