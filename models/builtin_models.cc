@@ -1,5 +1,7 @@
 #include "builtin_models.h"
 
+#include <utility>
+
 #include "actuated_biped/actuated_biped.h"
 #include "bouncing_ball/bouncing_ball.h"
 #include "bounding_quadruped/bounding_quadruped.h"
@@ -42,6 +44,14 @@ ModelRegistry& Models() {
     return r;
   }();
   return *registry;
+}
+
+void RegisterRuntimeModel(const std::string& name, ModelFactory factory) {
+  Models().Replace(name, std::move(factory), kRuntimeOrigin);
+}
+
+bool UnregisterRuntimeModel(const std::string& name) {
+  return Models().Remove(name, kRuntimeOrigin);
 }
 
 }  // namespace hybridgait

@@ -35,6 +35,42 @@ void ModelRegistry::RegisterAll(std::vector<ModelRegistration> models) {
   }
 }
 
+namespace {
+
+// Throws unless the existing entry may be replaced or removed by a registration from `origin`.
+void RequireReplaceable(const std::string& name, const std::string& entry_origin, bool drawn,
+                        const std::string& origin) {
+  Require(!drawn && entry_origin == origin,
+          "model name '" + name + "' is taken " +
+              (entry_origin.empty() ? std::string("by a built-in model") : "by " + entry_origin) +
+              " and cannot be redefined; give the model another name");
+}
+
+}  // namespace
+
+void ModelRegistry::Replace(const std::string& name, ModelFactory factory,
+                            const std::string& origin) {
+  Require(!name.empty(), "ModelRegistry::Replace: empty model name");
+  Require(static_cast<bool>(factory), "ModelRegistry::Replace: empty factory for model '" + name + "'");
+  std::unique_lock lock(mutex_);
+  const auto it = entries_.find(name);
+  if (it == entries_.end()) {
+    entries_.emplace(name, Entry{std::move(factory), ModelDrawing{}, origin});
+    return;
+  }
+  RequireReplaceable(name, it->second.origin, it->second.drawing.draw != nullptr, origin);
+  it->second.factory = std::move(factory);
+}
+
+bool ModelRegistry::Remove(const std::string& name, const std::string& origin) {
+  std::unique_lock lock(mutex_);
+  const auto it = entries_.find(name);
+  if (it == entries_.end()) return false;
+  RequireReplaceable(name, it->second.origin, it->second.drawing.draw != nullptr, origin);
+  entries_.erase(it);
+  return true;
+}
+
 const ModelRegistry::Entry& ModelRegistry::Find(const std::string& name) const {
   const auto it = entries_.find(name);
   if (it == entries_.end()) {

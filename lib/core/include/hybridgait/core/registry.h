@@ -3,8 +3,8 @@
 // registry, which plugins, model files and Python add to while the process runs).
 //
 // Every member function is thread-safe: lookups share a lock, registration takes it alone. A
-// registration is never removed, so a drawing returned by Drawing() stays valid as long as the
-// registry does.
+// model with a drawing is never replaced or removed, so a drawing returned by Drawing() stays
+// valid as long as the registry does; models without one (models written in Python) may be.
 #pragma once
 
 #include <functional>
@@ -41,6 +41,13 @@ class ModelRegistry {
   // All of `models` or, if one of them cannot be registered (as above, or two share a name),
   // none; the message names the model and, for a name taken, where the registered one came from.
   void RegisterAll(std::vector<ModelRegistration> models);
+  // Registers `name` without a drawing, or replaces the factory of a model of that name and
+  // origin (a model redefined at run time). Throws InvalidArgument if the factory is empty, or a
+  // model of that name has a drawing or another origin.
+  void Replace(const std::string& name, ModelFactory factory, const std::string& origin);
+  // Removes model `name` of that origin; false if there is none. Throws InvalidArgument as
+  // Replace for a model with a drawing or another origin.
+  bool Remove(const std::string& name, const std::string& origin);
   bool Contains(const std::string& name) const;
   // Throws UnknownName "unknown model 'x'; known: a, b, ...". The factory runs outside the lock.
   std::unique_ptr<HybridModel> Create(const std::string& name) const;
