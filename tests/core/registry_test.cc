@@ -53,20 +53,24 @@ TEST(Registry, ReplacesAndRemovesModelsAddedAtRunTime) {
   r.Replace("decay", [&made] {
     ++made;
     return std::make_unique<Decay>();
-  });
+  }, "python");
   r.Replace("decay", [&made] {
     made += 10;
     return std::make_unique<Decay>();
-  });
+  }, "python");
   EXPECT_EQ(r.Names(), std::vector<std::string>{"decay"});
   r.Create("decay");
   EXPECT_EQ(made, 10);  // the second factory replaced the first
-  const ModelRegistry copy = r;
-  EXPECT_TRUE(r.Remove("decay"));
-  EXPECT_FALSE(r.Remove("decay"));
+  EXPECT_TRUE(r.Remove("decay", "python"));
+  EXPECT_FALSE(r.Remove("decay", "python"));
   EXPECT_FALSE(r.Contains("decay"));
-  EXPECT_TRUE(copy.Contains("decay"));
-  EXPECT_THROW(r.Replace("decay", nullptr), InvalidArgument);
+  EXPECT_THROW(r.Replace("decay", nullptr, "python"), InvalidArgument);
+  // A model of another origin (a built-in, a plugin) is neither replaced nor removed.
+  r.Register("builtin", [] { return std::make_unique<Decay>(); });
+  EXPECT_THAT([&] { r.Replace("builtin", [] { return std::make_unique<Decay>(); }, "python"); },
+              ThrowsMessage<InvalidArgument>(HasSubstr("taken by a built-in model")));
+  EXPECT_THROW(r.Remove("builtin", "python"), InvalidArgument);
+  EXPECT_TRUE(r.Contains("builtin"));
 }
 
 TEST(ModelImpl, JetDerivativesMatchClosedForm) {
