@@ -4,6 +4,9 @@ hybridgait_add_gtest(continuation_test
 hybridgait_add_gtest(continuation_walkers_test
   SOURCES limit_cycle_test.cc one_pass_corrector_test.cc
   LIBS hybridgait::continuation hybridgait::models)
+hybridgait_add_gtest(bifurcation_curve_test
+  SOURCES bifurcation_curve_test.cc
+  LIBS hybridgait::continuation hybridgait::models)
 
 if(HYBRIDGAIT_BUILD_APPS)
   find_package(nlohmann_json 3.10 REQUIRED)
