@@ -2,11 +2,13 @@
 // doubling at 0.01509, which is located on the way), the rimless wheel from 0.08 to 0.3 and the
 // passive biped from 1 to 3 degrees (also with the exact Jacobian and Dormand-Prince).
 // Counters: points per second, strides per point, corrector iterations per point.
+#include <cstdlib>
 #include <memory>
 
 #include <benchmark/benchmark.h>
 
 #include "builtin_models.h"
+#include "hybridgait/continuation/bifurcation_curve.h"
 #include "hybridgait/continuation/continuation.h"
 #include "hybridgait/continuation/limit_cycle_problem.h"
 
@@ -136,6 +138,65 @@ void BM_PassiveBipedBranchExact(benchmark::State& state) {
   RunPassiveBipedBranch(state, o);
 }
 BENCHMARK(BM_PassiveBipedBranchExact)->Unit(benchmark::kMillisecond);
+
+// The compass gait's period-doubling curve in (mh, slope) from mh = 10 to 12 kg, against its
+// branch in slope at mh = 10 through the same doubling (both with the exact Jacobian, CVODE Adams,
+// rtol 1e-10): the cost per point of a two-parameter curve over a one-parameter branch's. The
+// curve's start (the doubling located on the branch in slope) is found once, outside the loop.
+void BM_CompassCurvePerPoint(benchmark::State& state) {
+  auto m = BuiltinModels().Create("compass_gait");
+  const bool curve = state.range(0) == 1;
+  BifurcationCurveOptions co;
+  co.type = BifurcationType::kPeriodDoubling;
+  co.parameter = "mh";
+  co.second = "slope";
+  ContinuationOptions c;
+  c.target = 12;
+  c.residual_tolerance = std::getenv("TOL") ? std::atof(std::getenv("TOL")) : 1e-9;
+  c.parameter_weight = 0.1;
+  c.max_step = 0.2;
+  BifurcationCurveSearch search;
+  search.near = 0.0766;
+  const BifurcationCurveResult start = ContinueBifurcationCurve(
+      *m, co, m->DefaultParameters(), m->DefaultContinuousState(), m->DefaultDiscreteState(), c,
+      search);
+  if (start.status != ContinuationStatus::kReachedEnd) {
+    state.SkipWithError(start.message.c_str());
+    return;
+  }
+  LimitCycleProblemOptions lo = SlopeOptions();
+  lo.jacobian = LimitCycleJacobian::kExact;
+  BifurcationCurveProblem problem(*m, co, m->DefaultParameters(), m->DefaultContinuousState(),
+                                  m->DefaultDiscreteState());
+  LimitCycleProblem branch(*m, lo);
+  Eigen::VectorXd u0;
+  std::string why;
+  const Eigen::VectorXd x0 = branch.FreeCoordinates(start.start.data.state);
+  if (!problem.Start(x0, start.start.parameter, 10, &u0, &why)) {
+    state.SkipWithError(why.c_str());
+    return;
+  }
+  ContinuationOptions b = BranchOptions(0.0766 + 0.01, CorrectorMethod::kNewton);
+  long points = 0, strides = 0, iterations = 0;
+  for (auto _ : state) {
+    const ContinuationResult r = curve ? Continue(problem, u0, 10, c)
+                                       : Continue(branch, x0, start.start.parameter, b);
+    if (!r.ok()) {
+      state.SkipWithError(r.message.c_str());
+      return;
+    }
+    points += r.counters.points;
+    strides += r.counters.problem_work;
+    iterations += r.counters.corrector_iterations;
+    state.counters["rejected"] = static_cast<double>(r.counters.steps_rejected);
+    state.counters["jacobians"] = static_cast<double>(r.counters.jacobian_evaluations);
+    state.counters["residuals"] = static_cast<double>(r.counters.residual_evaluations);
+  }
+  state.counters["us_per_point"] = benchmark::Counter(
+      static_cast<double>(points), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  Report(state, points, strides, iterations);
+}
+BENCHMARK(BM_CompassCurvePerPoint)->ArgName("curve")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hybridgait

@@ -150,3 +150,54 @@ TEST(BifurcationCurve, RejectsTheSameParameterTwiceAndAnEmptySecond) {
 
 }  // namespace
 }  // namespace hybridgait
+
+namespace hybridgait {
+namespace {
+
+// The augmented system's Jacobian (exact stride Jacobians; directional differences for the test
+// function's row) against central differences of its residual, at a point near the curve.
+TEST(BifurcationCurve, JacobianAgreesWithCentralDifferencesOfTheResidual) {
+  const auto m = BuiltinModels().Create("compass_gait");
+  BifurcationCurveOptions o;
+  o.type = BifurcationType::kPeriodDoubling;
+  o.parameter = "mh";
+  o.second = "slope";
+  o.stride_map = Tolerances();
+  const Bifurcation pd = CompassPeriodDoublingInSlope(*m, 10);
+  BifurcationCurveProblem problem(*m, o, m->DefaultParameters(), m->DefaultContinuousState(),
+                                  m->DefaultDiscreteState());
+  Eigen::VectorXd u;
+  std::string why;
+  ASSERT_TRUE(problem.Start(pd.x, pd.parameter, 10, &u, &why)) << why;
+  u(0) += 1e-3;  // off the curve, where every row matters
+  const int d = problem.dimension();
+  Eigen::MatrixXd J;
+  ASSERT_EQ(problem.Jacobian(u, 10.0, &J), EvalStatus::kOk);
+  ASSERT_EQ(J.rows(), d);
+  ASSERT_EQ(J.cols(), d + 1);
+  Eigen::MatrixXd fd(d, d + 1);
+  for (int k = 0; k <= d; ++k) {
+    const double h = 1e-5 * (k < d ? std::max(1.0, std::abs(u(k))) : 10.0);
+    Eigen::VectorXd up = u, um = u, rp, rm;
+    double lp = 10, lm = 10;
+    if (k < d) {
+      up(k) += h;
+      um(k) -= h;
+    } else {
+      lp += h;
+      lm -= h;
+    }
+    ASSERT_EQ(problem.Residual(up, lp, &rp), EvalStatus::kOk);
+    ASSERT_EQ(problem.Residual(um, lm, &rm), EvalStatus::kOk);
+    fd.col(k) = (rp - rm) / (2 * h);
+  }
+  for (int i = 0; i < d; ++i) {
+    for (int k = 0; k <= d; ++k) {
+      EXPECT_NEAR(J(i, k), fd(i, k), 1e-4 * std::max(1.0, std::abs(fd(i, k))))
+          << "row " << i << " column " << k;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hybridgait

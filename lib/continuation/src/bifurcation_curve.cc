@@ -23,6 +23,14 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Columns of the stride Jacobian after the free states: p1, then p2.
 constexpr int kP1 = 0, kP2 = 1;
 
+// The test functions enter the system scaled by this factor. Their values come from the
+// sensitivities, integrated at the map's tolerances, and carry about ten times the map's
+// integration noise (measured on the compass gait: Newton stalled at |g| ~ 1e-9 with rtol 1e-10,
+// 16 iterations per point, and converged in 3 with the tolerance on g ten times looser), so the
+// corrector's one residual tolerance asks of g what its accuracy allows. Integrating the
+// sensitivities two orders tighter instead cost 12x per point.
+constexpr double kTestScale = 0.1;
+
 int Borders(BifurcationType t) { return t == BifurcationType::kNeimarkSacker ? 2 : 1; }
 
 }  // namespace
@@ -287,10 +295,10 @@ EvalStatus BifurcationCurveProblem::Residual(const VectorXd& u, double p1, Vecto
   residual->resize(dimension());
   residual->head(n_) = pt.f;
   if (options_.type == BifurcationType::kNeimarkSacker) {
-    (*residual)(n_) = pt.G(g_rows_[0], g_cols_[0]);
-    (*residual)(n_ + 1) = pt.G(g_rows_[1], g_cols_[1]);
+    (*residual)(n_) = kTestScale * pt.G(g_rows_[0], g_cols_[0]);
+    (*residual)(n_ + 1) = kTestScale * pt.G(g_rows_[1], g_cols_[1]);
   } else {
-    (*residual)(n_) = pt.G(0, 0);
+    (*residual)(n_) = kTestScale * pt.G(0, 0);
   }
   return residual->allFinite() ? EvalStatus::kOk : EvalStatus::kFailed;
 }
@@ -306,10 +314,10 @@ EvalStatus BifurcationCurveProblem::Jacobian(const VectorXd& u, double p1, Matri
   jacobian->block(0, n_, n_, 1) = pt.J.col(n_ + kP2) * s2_;
   jacobian->block(0, d, n_, 1) = pt.J.col(n_ + kP1);
   for (int e = 0; e < d - n_; ++e) {
-    jacobian->block(n_ + e, 0, 1, n_) = pt.dg.block(e, 0, 1, n_);
-    (*jacobian)(n_ + e, n_) = pt.dg(e, n_ + kP2) * s2_;
-    if (ns) (*jacobian)(n_ + e, n_ + 1) = pt.dg(e, n_ + 2);
-    (*jacobian)(n_ + e, d) = pt.dg(e, n_ + kP1);
+    jacobian->block(n_ + e, 0, 1, n_) = kTestScale * pt.dg.block(e, 0, 1, n_);
+    (*jacobian)(n_ + e, n_) = kTestScale * pt.dg(e, n_ + kP2) * s2_;
+    if (ns) (*jacobian)(n_ + e, n_ + 1) = kTestScale * pt.dg(e, n_ + 2);
+    (*jacobian)(n_ + e, d) = kTestScale * pt.dg(e, n_ + kP1);
   }
   return jacobian->allFinite() ? EvalStatus::kOk : EvalStatus::kFailed;
 }
