@@ -17,6 +17,7 @@ hybridgait_cli_subcommand(simulate)
 hybridgait_cli_subcommand(find_cycle)
 hybridgait_cli_subcommand(continue)
 hybridgait_cli_subcommand(optimize)
+hybridgait_cli_subcommand(curve)  # two-parameter bifurcation curves, jobs/curve_job.h
 hybridgait_cli_subcommand(animate)  # the gait's stick figure, pictures/animation.h
 hybridgait_cli_subcommand(study)  # the four above, grids
 # Grid points over MPI ranks (mpirun -np N hybridgait study FILE) where Open MPI is installed. The

@@ -2,5 +2,5 @@
 # integrator settings) and the typed jobs (jobs.h: simulate, find_cycle, continue, optimize
 # described, resolved once, run and written).
 hybridgait_add_layer(jobs
-  SOURCES src/model_inputs.cc src/jobs.cc
+  SOURCES src/model_inputs.cc src/jobs.cc src/curve_job.cc
   PUBLIC_DEPENDS hybridgait::pictures)

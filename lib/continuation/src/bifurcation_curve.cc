@@ -10,7 +10,7 @@
 
 #include "hybridgait/continuation/limit_cycle_problem.h"
 #include "hybridgait/core/errors.h"
-#include "hybridgait/cycles/stride_jacobian.h"
+#include "hybridgait/poincare/stride_jacobian.h"
 
 namespace hybridgait {
 

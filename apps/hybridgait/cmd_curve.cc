@@ -1,0 +1,101 @@
+// hybridgait curve MODEL --type fold|period_doubling|neimark_sacker --param NAME --to VALUE
+//   --with NAME2 [--near NAME2=VALUE] [--step H] [--max-step H] [--max-points N]
+//   [--set NAME=VALUE]... [--init NAME=VALUE]... [--rtol X] [--atol X] [--t-max X] [--method M]
+//   [--out FILE.csv] [--plot FILE.svg] [--json]
+//
+// A gait's fold, period doubling or Neimark-Sacker point followed in two parameters (the library's
+// curve job, hybridgait/jobs/curve_job.h): the bifurcation is located on the branch in NAME2 at the
+// start, then followed as NAME goes to VALUE with NAME2 free; prints the curve and the
+// codimension-two points met, and writes it as CSV, SVG and the `curve` JSON (README).
+#include <iostream>
+#include <memory>
+
+#include "builtin_models.h"
+#include "common.h"
+#include "hybridgait/jobs/curve_job.h"
+
+namespace hybridgait::cli::cmd_curve {
+namespace {
+
+struct Options : CurveJob {
+  bool json = false;
+};
+
+void PrintTable(const CurveJobResult& r) {
+  const BifurcationCurveResult& c = r.curve;
+  std::cout << r.job.in.model->name() << ": " << ToString(c.type) << " curve in (" << c.parameter
+            << ", " << c.second << "), status " << ToString(c.status) << ", " << c.points.size()
+            << " points, " << c.codim2.size() << " codimension-two point"
+            << (c.codim2.size() == 1 ? "" : "s") << "\n";
+  if (!c.points.empty()) {
+    std::cout << "start: " << ToString(c.type) << " at " << c.second << " = "
+              << FormatNumber(c.start.parameter) << " on the branch in " << c.second << "\n";
+  }
+  std::vector<std::vector<std::string>> rows{{"#", c.parameter, c.second, "max|mu|"}};
+  for (size_t k = 0; k < c.points.size(); ++k) {
+    const BifurcationCurvePoint& p = c.points[k];
+    double max_abs = 0;
+    for (Eigen::Index i = 0; i < p.multipliers.size(); ++i) {
+      max_abs = std::max(max_abs, std::abs(p.multipliers(i)));
+    }
+    rows.push_back({std::to_string(k), FormatNumber(p.parameter), FormatNumber(p.second),
+                    FormatNumber(max_abs)});
+  }
+  std::cout << FormatTable(rows, 2);
+  for (const CodimTwoPoint& p : c.codim2) {
+    std::cout << "codimension two: " << p.type << " at " << c.parameter << " = "
+              << FormatNumber(p.parameter) << ", " << c.second << " = " << FormatNumber(p.second)
+              << " (between points " << p.index << " and " << p.index + 1 << ")\n";
+  }
+  std::cout << "counters: points " << c.counters.points << ", corrector_iterations "
+            << c.counters.corrector_iterations << ", strides " << c.counters.problem_work << "\n";
+  std::cout << "message: " << c.message << "\n";
+}
+
+int Run(const Options& o, const RunControl& control) {
+  ResolvedCurveJob job = ResolveCurveJob(o, BuiltinModels(), control.check_paths);
+  if (control.check_only) return kExitSuccess;
+  const CurveJobResult r = RunCurveJob(std::move(job));
+  WriteCurveJobFiles(r);
+  if (control.document != nullptr) {
+    *control.document = CurveJobToJson(r);
+  } else if (o.json) {
+    PrintJson(CurveJobToJson(r));
+  } else {
+    PrintTable(r);
+  }
+  return CurveJobSucceeded(r) ? kExitSuccess : kExitNumerical;
+}
+
+}  // namespace
+
+void Register(CLI::App& parent, CommandList& commands) {
+  auto o = std::make_shared<Options>();
+  CLI::App* app = commands.Add(parent, "curve",
+                               "A gait's fold, period doubling or Neimark-Sacker point followed in "
+                               "two parameters",
+                               [o](const RunControl& c) { return Run(*o, c); });
+  AddModelInputOptions(app, &o->model);
+  app->add_option("--type", o->type, "fold, period_doubling or neimark_sacker")->type_name("TYPE");
+  app->add_option("--param", o->param, "The parameter the curve is followed in (e.g. mh)")
+      ->type_name("NAME");
+  AddNumberOption(app, option::kTo, &o->to, "required", "VALUE");
+  app->add_option("--with", o->with,
+                  "The second parameter, free along the curve; the bifurcation is first located "
+                  "on the branch in it (e.g. slope)")
+      ->type_name("NAME2");
+  app->add_option("--near", o->near,
+                  "Start from the bifurcation on the branch in NAME2 nearest VALUE (default: "
+                  "nearest NAME2's start value)")
+      ->type_name("NAME2=VALUE");
+  AddNumberOption(app, option::kStep, &o->step, "default 0.01", "H");
+  AddNumberOption(app, option::kMaxStep, &o->max_step, "default 0.1", "H");
+  AddNumberOption(app, option::kMaxPoints, &o->max_points, "default 200");
+  AddIntegratorFlags(app, &o->integrator);
+  app->add_option("--out", o->out, "Write the curve as CSV, one row per point")->type_name("FILE.csv");
+  app->add_option("--plot", o->plot, "Write an SVG of the curve in the parameter plane")
+      ->type_name("FILE.svg");
+  AddJsonFlag(app, &o->json);
+}
+
+}  // namespace hybridgait::cli::cmd_curve
