@@ -16,4 +16,8 @@ if(HYBRIDGAIT_BUILD_APPS)
   target_compile_definitions(continuation_cli_test PRIVATE
     HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
   add_dependencies(continuation_cli_test hybridgait)
+  hybridgait_add_gtest(curve_cli_test SOURCES cli_curve_test.cc
+                       LIBS nlohmann_json::nlohmann_json hybridgait_test_run_command)
+  target_compile_definitions(curve_cli_test PRIVATE HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
+  add_dependencies(curve_cli_test hybridgait)
 endif()

@@ -1,0 +1,87 @@
+// `hybridgait curve` end to end: the real binary (HYBRIDGAIT_CLI_PATH), its JSON contract, its
+// files and its refusals of bad input.
+#include <fstream>
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "run_command.h"
+
+namespace hybridgait {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+using testing::CommandOutput;
+using testing::ScratchDir;
+
+CommandOutput Curve(const ScratchDir& dir, const std::string& args) {
+  return testing::RunCommand(std::string(HYBRIDGAIT_CLI_PATH) + " curve " + args,
+                             dir.path() + "/stderr");
+}
+
+TEST(CurveCli, CompassGaitPeriodDoublingCurveJsonAndFiles) {
+  ScratchDir dir("hybridgait_curve_cli");
+  const std::string csv = dir.path() + "/c.csv", svg = dir.path() + "/c.svg";
+  const CommandOutput r = Curve(dir, "compass_gait --type period_doubling --param mh --to 11 "
+                                     "--with slope --near slope=0.0766 --json --out " + csv +
+                                     " --plot " + svg);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["model"], "compass_gait");
+  EXPECT_EQ(j["type"], "period_doubling");
+  EXPECT_EQ(j["parameter"], "mh");
+  EXPECT_EQ(j["second"], "slope");
+  EXPECT_EQ(j["status"], "reached_end");
+  ASSERT_GE(j["points"].size(), 2u);
+  for (const auto& p : j["points"]) {
+    ASSERT_TRUE(p["values"].contains("mh"));
+    ASSERT_TRUE(p["values"].contains("slope"));
+    EXPECT_TRUE(p["state"].contains("theta_st"));
+    // A multiplier -1 at every point (the exact Jacobian's, to the corrector's tolerance).
+    double nearest = 10;
+    for (const auto& mu : p["multipliers"]) {
+      nearest = std::min(nearest, std::hypot(mu[0].get<double>() + 1, mu[1].get<double>()));
+    }
+    EXPECT_LT(nearest, 1e-7);
+  }
+  EXPECT_EQ(j["points"].back()["values"]["mh"], 11);
+  EXPECT_TRUE(j["codim2"].is_array());
+  EXPECT_THAT(testing::ReadFileText(csv), StartsWith("index,mh,slope,theta_st"));
+  EXPECT_THAT(testing::ReadFileText(svg), HasSubstr("<svg"));
+}
+
+TEST(CurveCli, BadInputIsOneLineAndExitTwo) {
+  ScratchDir dir("hybridgait_curve_cli");
+  const std::string base = "compass_gait --type period_doubling --param mh --to 11 ";
+  for (const std::string& args : std::vector<std::string>{
+           base + "--with mh", base, base + "--with slope --near mh=0.07",
+        "compass_gait --type flip --param mh --to 11 --with slope",
+        "compass_gait --type fold --param mh --to 10 --with slope",
+        "compass_gait --type fold --param mh --to -1 --with slope",
+        base + "--with slop"}) {
+    const CommandOutput r = Curve(dir, args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
+    EXPECT_THAT(r.err, StartsWith("hybridgait curve: error: ")) << args;
+  }
+}
+
+TEST(CurveCli, NoBifurcationOfTheTypeIsExitThree) {
+  ScratchDir dir("hybridgait_curve_cli");
+  // The rimless wheel's gaits have a single multiplier cos^2(2 alpha) = 0.5: no fold anywhere.
+  const CommandOutput r =
+      Curve(dir, "rimless_wheel --type fold --param alpha --to 0.5 --with slope --json");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "no_start_point");
+  EXPECT_THAT(j["message"].get<std::string>(), HasSubstr("no fold on the branch in slope"));
+}
+
+}  // namespace
+}  // namespace hybridgait
