@@ -4,6 +4,9 @@ hybridgait_add_gtest(continuation_test
 hybridgait_add_gtest(continuation_walkers_test
   SOURCES limit_cycle_test.cc one_pass_corrector_test.cc
   LIBS hybridgait::continuation hybridgait::models)
+hybridgait_add_gtest(bifurcation_curve_test
+  SOURCES bifurcation_curve_test.cc
+  LIBS hybridgait::continuation hybridgait::models)
 
 if(HYBRIDGAIT_BUILD_APPS)
   find_package(nlohmann_json 3.10 REQUIRED)
@@ -13,4 +16,8 @@ if(HYBRIDGAIT_BUILD_APPS)
   target_compile_definitions(continuation_cli_test PRIVATE
     HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
   add_dependencies(continuation_cli_test hybridgait)
+  hybridgait_add_gtest(curve_cli_test SOURCES cli_curve_test.cc
+                       LIBS nlohmann_json::nlohmann_json hybridgait_test_run_command)
+  target_compile_definitions(curve_cli_test PRIVATE HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
+  add_dependencies(curve_cli_test hybridgait)
 endif()
