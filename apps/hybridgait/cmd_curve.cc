@@ -11,15 +11,11 @@
 #include <memory>
 
 #include "builtin_models.h"
+#include "commands.h"
 #include "common.h"
-#include "hybridgait/jobs/curve_job.h"
 
 namespace hybridgait::cli::cmd_curve {
 namespace {
-
-struct Options : CurveJob {
-  bool json = false;
-};
 
 void PrintTable(const CurveJobResult& r) {
   const BifurcationCurveResult& c = r.curve;
@@ -52,8 +48,10 @@ void PrintTable(const CurveJobResult& r) {
   std::cout << "message: " << c.message << "\n";
 }
 
+}  // namespace
+
 int Run(const Options& o, const RunControl& control) {
-  ResolvedCurveJob job = ResolveCurveJob(o, BuiltinModels(), control.check_paths);
+  ResolvedCurveJob job = ResolveCurveJob(o, Models(), control.check_paths);
   if (control.check_only) return kExitSuccess;
   const CurveJobResult r = RunCurveJob(std::move(job));
   WriteCurveJobFiles(r);
@@ -66,8 +64,6 @@ int Run(const Options& o, const RunControl& control) {
   }
   return CurveJobSucceeded(r) ? kExitSuccess : kExitNumerical;
 }
-
-}  // namespace
 
 void Register(CLI::App& parent, CommandList& commands) {
   auto o = std::make_shared<Options>();

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common.h"
+#include "hybridgait/jobs/curve_job.h"
 #include "hybridgait/jobs/jobs.h"
 
 namespace hybridgait::cli {
@@ -42,6 +43,13 @@ struct Options : ContinueJob {
 };
 int Run(const Options& o, const RunControl& control = {});
 }  // namespace cmd_continue
+
+namespace cmd_curve {
+struct Options : CurveJob {
+  bool json = false;
+};
+int Run(const Options& o, const RunControl& control = {});
+}  // namespace cmd_curve
 
 namespace cmd_optimize {
 struct Options : OptimizeJob {

@@ -45,7 +45,7 @@ __all__ = [
     "Variable", "Event", "Section", "Output", "Model", "models", "model", "load_plugin",
     "SimulationResult", "CycleResult", "FloquetResult", "BranchResult", "OptimizeResult",
     "StudyResult", "StrideResult",
-    "simulate", "find_cycle", "floquet", "continue_branch", "optimize", "study",
+    "simulate", "find_cycle", "floquet", "continue_branch", "optimize", "study", "curve",
     "PythonModel", "register_model", "unregister_model",
 ]
 
@@ -181,6 +181,11 @@ def _finish(code: int, result: "_Result"):
 def _floats(values: Iterable[Any]) -> _np.ndarray:
     """A float array from JSON numbers; null (a non-finite value) becomes NaN."""
     return _np.array([_np.nan if v is None else v for v in values], dtype=float)
+
+
+def _float(v: Any) -> float:
+    """A float from a JSON number; null (a non-finite value) becomes NaN."""
+    return _np.nan if v is None else float(v)
 
 
 def _named(d: Optional[Mapping[str, Any]]) -> Tuple[List[str], _np.ndarray]:
@@ -658,6 +663,40 @@ class CycleResult(_Result):
         return dict(zip(self.state_names, self.state.tolist()))
 
 
+class CurveResult(_Result):
+    """The result of :func:`curve` (``to_dict()``: ``hybridgait curve --json``).
+
+    ``type``, ``parameter``, ``second`` (the two parameters' names), ``values`` (points x 2: the
+    continued and the second parameter), ``state_names``, ``states`` (points x states),
+    ``multipliers`` (list of complex arrays, one per point), ``normal_form``, ``codim2`` (list of
+    dicts: type, values, index, bracket), ``start`` (the bifurcation on the branch in ``second``),
+    ``counters``.
+    """
+
+    def __init__(self, doc):
+        super().__init__(doc)
+        self.model: str = doc["model"]
+        self.type: str = doc["type"]
+        self.parameter: str = doc["parameter"]
+        self.second: str = doc["second"]
+        points = doc["points"]
+        self.points: List[Dict[str, Any]] = points
+        self.values: _np.ndarray = _np.array(
+            [[_float(p["values"][self.parameter]), _float(p["values"][self.second])]
+             for p in points], dtype=float).reshape(len(points), 2)
+        self.state_names: List[str] = list(points[0]["state"].keys()) if points else []
+        self.states: _np.ndarray = _np.array(
+            [_floats(p["state"].values()) for p in points], dtype=float).reshape(
+                len(points), len(self.state_names))
+        self.multipliers: List[_np.ndarray] = [
+            _np.array([complex(_float(m[0]), _float(m[1])) for m in p["multipliers"]])
+            for p in points]
+        self.normal_form: _np.ndarray = _floats(p["normal_form"] for p in points)
+        self.codim2: List[Dict[str, Any]] = doc["codim2"]
+        self.start: Dict[str, Any] = doc["start"]
+        self.counters: Dict[str, Any] = doc["counters"]
+
+
 class BranchResult(_Result):
     """The result of :func:`continue_branch` (``to_dict()``: ``hybridgait continue --json``).
 
@@ -855,6 +894,32 @@ def continue_branch(model: Union[str, Model], *, param: str, to: float,
         "resume": _text("--resume", resume)})
     code, doc = _core.continue_branch(args)
     return _finish(code, BranchResult(doc))
+
+
+def curve(model: Union[str, Model], *, type: str, param: str, to: float, with_: str,
+          near: Optional[float] = None, set: Optional[Mapping[str, float]] = None,
+          init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
+          step: Optional[float] = None, max_step: Optional[float] = None,
+          max_points: Optional[int] = None, out: Optional[str] = None,
+          plot: Optional[str] = None, rtol: Optional[float] = None, atol: Optional[float] = None,
+          t_max: Optional[float] = None, method: Optional[str] = None) -> "CurveResult":
+    """Follow a gait's ``type`` bifurcation (``"fold"``, ``"period_doubling"``,
+    ``"neimark_sacker"``) in two parameters, as ``hybridgait curve``: located on the branch in
+    ``with_`` (``--with``; the one nearest ``near`` if given), then followed as ``param`` goes to
+    ``to``. Raises NumericalFailure (with the curve) unless the status is ``reached_end``."""
+    args = _model_args(model, set, init, raw_init)
+    args.update(_integrator_args(rtol, atol, t_max, method))
+    second = _text("--with", with_)
+    args.update({
+        "type": _text("--type", type), "param": _text("--param", param),
+        "to": _number("--to", to), "with": second,
+        "near": None if near is None else f"{second}={_number('--near', near)}",
+        "step": None if step is None else _number("--step", step),
+        "max_step": None if max_step is None else _number("--max-step", max_step),
+        "max_points": None if max_points is None else _integer("--max-points", max_points),
+        "out": _text("--out", out), "plot": _text("--plot", plot)})
+    code, doc = _core.curve(args)
+    return _finish(code, CurveResult(doc))
 
 
 def optimize(model: Union[str, Model], *, vary: Sequence[str], objective: str = "COT",

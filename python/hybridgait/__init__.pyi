@@ -144,6 +144,21 @@ class BranchResult(_Result):
     bifurcations: List[Dict[str, Any]]
     counters: Dict[str, int]
 
+class CurveResult(_Result):
+    model: str
+    type: str
+    parameter: str
+    second: str
+    points: List[Dict[str, Any]]
+    values: np.ndarray
+    state_names: List[str]
+    states: np.ndarray
+    multipliers: List[np.ndarray]
+    normal_form: np.ndarray
+    codim2: List[Dict[str, Any]]
+    start: Dict[str, Any]
+    counters: Dict[str, Any]
+
 class OptimizeResult(_Result):
     model: str
     objective: str
@@ -262,6 +277,13 @@ def continue_branch(model: Union[str, Model, PythonModel], *, param: str, to: fl
                     resume: Optional[str] = ..., rtol: Optional[float] = ...,
                     atol: Optional[float] = ..., t_max: Optional[float] = ...,
                     method: Optional[str] = ...) -> BranchResult: ...
+def curve(model: Union[str, Model, PythonModel], *, type: str, param: str, to: float, with_: str,
+          near: Optional[float] = ..., set: Optional[Mapping[str, float]] = ...,
+          init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
+          step: Optional[float] = ..., max_step: Optional[float] = ...,
+          max_points: Optional[int] = ..., out: Optional[str] = ..., plot: Optional[str] = ...,
+          rtol: Optional[float] = ..., atol: Optional[float] = ..., t_max: Optional[float] = ...,
+          method: Optional[str] = ...) -> CurveResult: ...
 def optimize(model: Union[str, Model, PythonModel], *, vary: Sequence[str], objective: str = ...,
              bounds: Optional[Mapping[str, Tuple[float, float]]] = ..., algorithm: str = ...,
              max_evals: Optional[int] = ..., floquet: str = ..., quiet: bool = ...,

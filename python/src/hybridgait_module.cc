@@ -225,6 +225,24 @@ py::tuple Continue(const py::dict& d) {
   return RunDocument([&](const cli::RunControl& c) { return cli::cmd_continue::Run(o, c); });
 }
 
+py::tuple Curve(const py::dict& d) {
+  const Args a(d);
+  cli::cmd_curve::Options o;
+  o.model = ModelInput(a);
+  o.integrator = Integrator(a);
+  o.type = a.Text("type");
+  o.param = a.Text("param");
+  o.to = a.Real("to", option::kTo);
+  o.with = a.Text("with");
+  o.near = a.Text("near");
+  o.step = a.Real("step", option::kStep);
+  o.max_step = a.Real("max_step", option::kMaxStep);
+  o.max_points = a.Integer("max_points", option::kMaxPoints);
+  o.out = a.Text("out");
+  o.plot = a.Text("plot");
+  return RunDocument([&](const cli::RunControl& c) { return cli::cmd_curve::Run(o, c); });
+}
+
 py::tuple Optimize(const py::dict& d) {
   const Args a(d);
   cli::cmd_optimize::Options o;
@@ -578,6 +596,7 @@ PYBIND11_MODULE(_hybridgait, m) {
   m.def("floquet", &Guarded<&Floquet>);
   m.def("continue_branch", &Guarded<&Continue>);
   m.def("optimize", &Guarded<&Optimize>);
+  m.def("curve", &Guarded<&Curve>);
   m.def("study", &Guarded<&Study>);
   BindPythonModels(m);
   py::class_<PyStrideMap>(m, "StrideMap")

@@ -148,3 +148,20 @@ def test_model_methods_are_the_functions():
     b = hybridgait.find_cycle("rimless_wheel", floquet="exact").to_dict()
     assert a == b
     assert m.simulate(strides=2).to_dict() == hybridgait.simulate(m, strides=2).to_dict()
+
+
+def test_curve_equals_cli(cli):
+    r = hybridgait.curve("compass_gait", type="period_doubling", param="mh", to=10.5,
+                         with_="slope", near=0.0766)
+    code, doc, _ = cli("curve", "compass_gait", "--type", "period_doubling", "--param", "mh",
+                       "--to", "10.5", "--with", "slope", "--near", "slope=0.0766", "--json")
+    assert code == 0
+    assert r.to_dict() == doc
+    assert r.status == "reached_end" and r.parameter == "mh" and r.second == "slope"
+    assert r.values.shape == (len(doc["points"]), 2)
+    assert r.values[-1, 0] == 10.5
+    # Every point is a period doubling: a multiplier -1.
+    for mu in r.multipliers:
+        assert np.min(np.abs(mu + 1)) < 1e-7
+    with pytest.raises(hybridgait.InvalidArgumentError, match="name a second, different"):
+        hybridgait.curve("compass_gait", type="fold", param="mh", to=11, with_="mh")
