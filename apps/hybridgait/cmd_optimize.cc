@@ -39,7 +39,8 @@ void PrintTable(const HybridModel& m, const OptimizeResult& r) {
   std::cout << m.name() << ": " << (r.ok() ? "optimized" : "not optimized") << " (status "
             << ToString(r.status) << "), " << r.objective << " " << FormatNumber(r.start_objective)
             << " -> " << FormatNumber(r.final_objective) << "\n";
-  std::cout << "algorithm: " << ToString(r.options.algorithm) << ", " << r.evaluations
+  std::cout << "algorithm: " << ToString(r.options.algorithm) << " (periodicity "
+            << ToString(r.options.formulation()) << "), " << r.evaluations
             << " evaluations (" << r.rejected << " without a gait), NLopt " << r.nlopt_result_name
             << " (" << r.nlopt_result << "): " << r.nlopt_result_meaning << "\n";
   std::vector<std::vector<std::string>> rows = {{"parameter", "start", "final", "bounds"}};
@@ -65,6 +66,12 @@ void PrintTable(const HybridModel& m, const OptimizeResult& r) {
               << (c.floquet.stable ? "stable" : "unstable") << ", max |multiplier| "
               << FormatNumber(c.floquet.max_abs) << "\n";
   }
+  if (r.gradient_check.computed) {
+    const GradientCheck& g = r.gradient_check;
+    std::cout << "gradient check: " << g.entries << " derivatives, worst d " << g.function
+              << " / d " << g.variable << ": exact " << FormatNumber(g.exact) << ", central "
+              << FormatNumber(g.central) << ", relative error " << FormatNumber(g.error) << "\n";
+  }
   std::cout << "message: " << r.message << "\n";
 }
 
@@ -80,7 +87,9 @@ OptimizeCallback ProgressLines(const std::string& objective) {
       std::snprintf(line, sizeof line, "optimize: eval %4d  %s %.10g  violation %.2e  best %.10g",
                     p.evaluation, objective.c_str(), p.objective, p.violation, p.best);
     }
-    std::cerr << line << std::endl;
+    std::cerr << line;
+    if (p.start > 0) std::cerr << "  (start " << p.start << ")";
+    std::cerr << std::endl;
   };
 }
 
@@ -126,9 +135,20 @@ void Register(CLI::App& parent, CommandList& commands) {
       ->allow_extra_args(false)
       ->type_name("NAME=LO:HI");
   app->add_option("--algorithm", o->algorithm,
-                  "bobyqa (default), cobyla, neldermead, sbplx: inner periodic solve; slsqp, "
-                  "auglag: periodicity as equality constraints with gradients")
+                  "bobyqa (default), cobyla, neldermead, sbplx: derivative-free, inner periodic "
+                  "solve; mma, ccsaq: exact gradients along the cycles (inner); slsqp, auglag: "
+                  "exact gradients, periodicity as equality constraints")
       ->type_name("NAME");
+  app->add_option("--periodicity", o->periodicity,
+                  "inner (the cycle found at every evaluation) or constraints (slsqp, auglag); "
+                  "default: constraints for slsqp and auglag, else inner")
+      ->type_name("inner|constraints");
+  AddNumberOption(app, option::kStarts, &o->starts, "default 1");
+  AddNumberOption(app, option::kSeed, &o->seed, "default 1");
+  AddNumberOption(app, option::kThreads, &o->threads, "of the starts; default: all cores");
+  app->add_flag("--check-gradients", o->check_gradients,
+                "Only compare the exact gradients with central differences at the start and "
+                "report the worst entry (gradient algorithms)");
   AddNumberOption(app, option::kMaxEvals, &o->max_evals,
                   "default " + std::to_string(OptimizeOptions{}.max_evaluations));
   app->add_option("--floquet", o->floquet,

@@ -202,6 +202,11 @@ py::tuple Optimize(const py::dict& d) {
   o.algorithm = a.Text("algorithm", o.algorithm);
   o.max_evals = a.Integer("max_evals", option::kMaxEvals);
   o.floquet = a.Text("floquet", o.floquet);
+  o.periodicity = a.Text("periodicity", o.periodicity);
+  o.check_gradients = a.Flag("check_gradients");
+  o.starts = a.Integer("starts", option::kStarts);
+  o.seed = a.Integer("seed", option::kSeed);
+  o.threads = a.Integer("threads", option::kThreads);
   o.quiet = a.Flag("quiet");
   return RunDocument([&](const cli::RunControl& c) { return cli::cmd_optimize::Run(o, c); });
 }

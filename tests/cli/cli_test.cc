@@ -508,7 +508,17 @@ std::vector<BadInput> BadInputs() {
                "out of range"},
       BadInput{"OptimizeUnknownAlgorithm", with({"--vary", "kl", "--algorithm", "lbfgs"}),
                "unknown optimization algorithm 'lbfgs'; known: bobyqa, cobyla, neldermead, "
-               "sbplx, slsqp, auglag"},
+               "sbplx, slsqp, auglag, mma, ccsaq"},
+      BadInput{"OptimizeZeroStarts", with({"--vary", "kl", "--starts", "0"}), "'0' for --starts"},
+      BadInput{"OptimizeNonIntegerSeed", with({"--vary", "kl", "--seed", "1.5"}),
+               "'1.5' for --seed: not an integer"},
+      BadInput{"OptimizeUnknownPeriodicity", with({"--vary", "kl", "--periodicity", "outer"}),
+               "known: inner, constraints"},
+      BadInput{"OptimizeConstraintsWithMma",
+               with({"--vary", "kl", "--algorithm", "mma", "--periodicity", "constraints"}),
+               "needs algorithm slsqp or auglag"},
+      BadInput{"OptimizeCheckGradientsWithoutGradients",
+               with({"--vary", "kl", "--check-gradients"}), "needs a gradient algorithm"},
       BadInput{"OptimizeBadMaxEvals", with({"--vary", "kl", "--max-evals", "0"}),
                "--max-evals"}};
   cases.insert(cases.end(), optimize.begin(), optimize.end());
@@ -523,6 +533,29 @@ TEST_F(CliTest, OptimizeWithoutAStartGaitExitsThreeWithTheReason) {
   const Json j = ParseJson(o);
   EXPECT_EQ(j["status"], "no_start_gait");
   EXPECT_THAT(j["message"].get<std::string>(), HasSubstr("no limit cycle at the start"));
+}
+
+// A run that does not lower the objective (one evaluation stays at the start) is not an
+// optimum: status not_improved, exit 3. The gradient check is a report: exit 0 with its entry.
+TEST_F(CliTest, OptimizeThatDoesNotImproveExitsThreeAndTheGradientCheckReports) {
+  const std::vector<std::string> biped = {"optimize", "actuated_biped", "--vary",
+                                          "hip_offset,coship_1", "--bounds", "hip_offset=0.008:0.016",
+                                          "--bounds", "coship_1=-0.01:0.016", "--json", "-q"};
+  std::vector<std::string> args = biped;
+  args.insert(args.end(), {"--algorithm", "slsqp", "--max-evals", "1"});
+  Output o = Run(args);
+  EXPECT_EQ(o.exit_code, 3) << o.err;
+  Json j = ParseJson(o);
+  EXPECT_EQ(j["status"], "not_improved");
+  EXPECT_EQ(j["starts"].size(), 1u);
+  args = biped;
+  args.insert(args.end(), {"--algorithm", "mma", "--check-gradients"});
+  o = Run(args);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  j = ParseJson(o);
+  EXPECT_EQ(j["status"], "gradients_checked");
+  EXPECT_LT(j["gradient_check"]["error"].get<double>(), 1e-4);
+  EXPECT_EQ(j["gradient_check"]["entries"], 2);
 }
 
 TEST_F(CliTest, OptimizeLowersCostOfTransportAndPrintsTheDesignDocument) {

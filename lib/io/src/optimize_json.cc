@@ -10,6 +10,7 @@ Json OptimizeToJson(const HybridModel& model, const OptimizeResult& r) {
   out["status"] = ToString(r.status);
   out["objective"] = r.objective;
   out["algorithm"] = ToString(r.options.algorithm);
+  out["periodicity"] = ToString(r.options.formulation());
   out["start_objective"] = JsonNumber(r.start_objective);
   out["final_objective"] = JsonNumber(r.final_objective);
   Json final_values = Json::object(), start_values = Json::object(), bounds = Json::object();
@@ -31,6 +32,32 @@ Json OptimizeToJson(const HybridModel& model, const OptimizeResult& r) {
   out["nlopt_result"] = r.nlopt_result;
   out["nlopt_result_name"] = r.nlopt_result_name;
   out["nlopt_result_meaning"] = r.nlopt_result_meaning;
+  if (r.gradient_check.computed) {
+    const GradientCheck& g = r.gradient_check;
+    out["gradient_check"] = {{"entries", g.entries},       {"function", g.function},
+                             {"variable", g.variable},     {"exact", JsonNumber(g.exact)},
+                             {"central", JsonNumber(g.central)}, {"error", JsonNumber(g.error)},
+                             {"step", JsonNumber(g.step)}};
+  }
+  Json starts = Json::array();
+  for (const StartOutcome& s : r.starts) {
+    Json start_p = Json::object(), final_p = Json::object();
+    for (size_t i = 0; i < r.varied.size(); ++i) {
+      const auto k = static_cast<Eigen::Index>(i);
+      if (k < s.start_values.size()) start_p[r.varied[i]] = JsonNumber(s.start_values[k]);
+      if (k < s.final_values.size()) final_p[r.varied[i]] = JsonNumber(s.final_values[k]);
+    }
+    starts.push_back({{"status", ToString(s.status)},
+                      {"start_parameters", std::move(start_p)},
+                      {"parameters", std::move(final_p)},
+                      {"start_objective", JsonNumber(s.start_objective)},
+                      {"final_objective", JsonNumber(s.final_objective)},
+                      {"periodicity_residual", JsonNumber(s.periodicity_residual)},
+                      {"evaluations", s.evaluations},
+                      {"message", s.message}});
+  }
+  out["starts"] = std::move(starts);
+  out["best_start"] = r.best_start;
   out["message"] = r.message;
   return out;
 }

@@ -486,7 +486,8 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
     }
   } else if (k == "optimize") {
     job.kind = StudyJobKind::kOptimize;
-    for (const char* key : {"objective", "vary", "bounds", "algorithm", "max_evals", "floquet"}) {
+    for (const char* key : {"objective", "vary", "bounds", "algorithm", "max_evals", "floquet",
+                            "periodicity", "check_gradients", "starts", "seed"}) {
       keys.emplace_back(key);
     }
   } else if (k == "sweep") {
@@ -715,8 +716,20 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
       }
       if (auto* n = get("algorithm")) {
         x.algorithm = GetChoice(c, *n, sub("algorithm"),
-                                {"bobyqa", "cobyla", "neldermead", "sbplx", "slsqp", "auglag"},
+                                {"bobyqa", "cobyla", "neldermead", "sbplx", "slsqp", "auglag",
+                                 "mma", "ccsaq"},
                                 "algorithm");
+      }
+      if (auto* n = get("periodicity")) {
+        x.periodicity = GetChoice(c, *n, sub("periodicity"), {"inner", "constraints"},
+                                  "periodicity formulation");
+      }
+      if (auto* n = get("starts")) {
+        x.starts = GetInteger(c, *n, sub("starts"), option::kStarts, &x.places);
+      }
+      if (auto* n = get("seed")) x.seed = GetInteger(c, *n, sub("seed"), option::kSeed, &x.places);
+      if (auto* n = get("check_gradients")) {
+        x.check_gradients = GetBool(c, *n, sub("check_gradients"));
       }
       if (auto* n = get("max_evals")) {
         x.max_evals = GetInteger(c, *n, sub("max_evals"), option::kMaxEvals, &x.places);

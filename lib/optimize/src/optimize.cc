@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <atomic>
 #include <memory>
+#include <mutex>
+#include <random>
+#include <thread>
 
+#include <Eigen/QR>
 #include <nlopt.h>
 
 #include "hybridgait/core/errors.h"
@@ -16,6 +21,13 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// The relative fall of the objective that counts as an improvement: above the noise of the
+// re-checked gait's objective (its cycle is good to the residual tolerance, 1e-10).
+constexpr double kImprovement = 1e-8;
+// Gradient algorithms with the inner solve also stop when the objective changes by less than
+// this (relative): the objective is good to ~1e-10, so the parameters' tolerance alone is never
+// met at an optimum on a bound or in a flat valley.
+constexpr double kGradientFtol = 1e-9;
 
 struct AlgorithmName {
   OptimizeAlgorithm algorithm;
@@ -25,6 +37,7 @@ constexpr AlgorithmName kAlgorithms[] = {
     {OptimizeAlgorithm::kBobyqa, "bobyqa"},         {OptimizeAlgorithm::kCobyla, "cobyla"},
     {OptimizeAlgorithm::kNelderMead, "neldermead"}, {OptimizeAlgorithm::kSbplx, "sbplx"},
     {OptimizeAlgorithm::kSlsqp, "slsqp"},           {OptimizeAlgorithm::kAuglag, "auglag"},
+    {OptimizeAlgorithm::kMma, "mma"},               {OptimizeAlgorithm::kCcsaq, "ccsaq"},
 };
 
 struct ResultText {
@@ -69,6 +82,10 @@ nlopt_algorithm ToNlopt(OptimizeAlgorithm a) {
       return NLOPT_LD_SLSQP;
     case OptimizeAlgorithm::kAuglag:
       return NLOPT_AUGLAG_EQ;
+    case OptimizeAlgorithm::kMma:
+      return NLOPT_LD_MMA;
+    case OptimizeAlgorithm::kCcsaq:
+      return NLOPT_LD_CCSAQ;
   }
   return NLOPT_LN_BOBYQA;
 }
@@ -82,7 +99,11 @@ struct Nlopt {
   nlopt_opt opt;
 };
 
-// The optimization in progress: parameter scaling, evaluations, the best point.
+// The optimization in progress: scaling, evaluations, the best point.
+//
+// NLopt's variables: t, the varied parameters scaled to [0, 1] by their bounds (inner); or
+// [u; t] with u the free states scaled to [0, 1] by their boxes (constraints). With constraints
+// the objective is divided by |start objective| and constraint r by row_scale_[r].
 class Run {
  public:
   Run(const HybridModel& model, const Eigen::VectorXd& z, const Eigen::VectorXd& p,
@@ -101,9 +122,10 @@ class Run {
     return p;
   }
   int num_varied() const { return static_cast<int>(vary_.size()); }
+  int num_free() const { return static_cast<int>(map_->free_states().size()); }
 
-  // ---- inner periodic solve ----
-  double InnerObjective(const double* t) {
+  // ---- inner periodic solve: the value, and with `grad` its gradient along the cycles ----
+  double InnerObjective(const double* t, double* grad) {
     const Eigen::VectorXd p = Parameters(t);
     OptimizeProgress pr;
     pr.evaluation = ++evaluations_;
@@ -111,7 +133,8 @@ class Run {
     try {
       model_.CheckParameters(p.data());
       const CycleResult c = inner_->Find(warm_, z_, p);
-      if (c.converged() && std::isfinite(c.outputs[objective_])) {
+      if (c.converged() && std::isfinite(c.outputs[objective_]) &&
+          (grad == nullptr || CycleGradient(c.state, p, grad))) {
         value = c.outputs[objective_];
         warm_ = c.state;
         pr.violation = c.residual;
@@ -123,7 +146,8 @@ class Run {
       ++rejected_;
       pr.rejected = true;
       // Worse than everything seen, so the algorithm moves away from here.
-      value = worst_ + std::max(1.0, std::abs(worst_));
+      value = Penalty();
+      if (grad) std::fill(grad, grad + num_varied(), 0.0);
     } else {
       Record(value, p, warm_);
     }
@@ -132,28 +156,72 @@ class Run {
     if (progress_) progress_(pr);
     return value;
   }
+  // Inner objective without counting or recording (the gradient check's stencil).
+  bool InnerValue(const double* t, double* value) {
+    const Eigen::VectorXd p = Parameters(t);
+    const CycleResult c = inner_->Find(warm_, z_, p);
+    if (!c.converged() || !std::isfinite(c.outputs[objective_])) return false;
+    *value = c.outputs[objective_];
+    return true;
+  }
+  // d objective / d t along the cycles through (y, p): implicit differentiation of the
+  // periodicity equations R(x, t) = 0, dx/dt = -(dR/dx)^+ dR/dt (least squares when there are
+  // more periodic than free states), then the chain rule. One stride with its sensitivities.
+  bool CycleGradient(const Eigen::VectorXd& y, const Eigen::VectorXd& p, double* grad) {
+    jac_->ApplyAndCompute(y, z_, p, map_->free_states(), vary_, &stride_, &jres_);
+    if (!jres_.ok) return false;
+    const int nf = num_free(), k = num_varied();
+    const std::vector<int>& per = map_->periodic_states();
+    const int m = static_cast<int>(per.size());
+    Eigen::MatrixXd dr(m, nf + k);
+    for (int r = 0; r < m; ++r) {
+      const int i = per[static_cast<size_t>(r)];
+      dr.row(r) = jres_.dyend.row(i) - jres_.dystart.row(i);
+    }
+    Eigen::MatrixXd dxdt = -dr.leftCols(nf).colPivHouseholderQr().solve(dr.rightCols(k));
+    Eigen::RowVectorXd g = jres_.doutputs.row(objective_).tail(k) +
+                           jres_.doutputs.row(objective_).head(nf) * dxdt;
+    for (int j = 0; j < k; ++j) grad[j] = g[j] * (hi_[j] - lo_[j]);
+    return g.allFinite();
+  }
 
-  // ---- periodicity as constraints: v = [free states; scaled varied parameters] ----
+  // ---- periodicity as constraints: v = [scaled free states u; scaled varied parameters t] ----
   // Evaluates the stride (and its Jacobian when asked) at v, cached by value.
-  bool Stride(const double* v, bool jacobian) {
-    const int nf = static_cast<int>(map_->free_states().size());
+  bool Stride(const double* v, bool jacobian, bool count = true) {
+    const int nf = num_free();
     const int n = nf + num_varied();
     Eigen::Map<const Eigen::VectorXd> vv(v, n);
     if (have_ && vv == v_ && (!jacobian || have_jac_)) return stride_ok_;
-    if (!(have_ && vv == v_)) {
+    const bool fresh = !(have_ && vv == v_);
+    if (fresh) {
       v_ = vv;
       have_ = true;
       have_jac_ = false;
-      y_in_ = y_base_;
-      for (int i = 0; i < nf; ++i) y_in_[map_->free_states()[static_cast<size_t>(i)]] = v[i];
+      y_in_ = States(v);
       p_eval_ = Parameters(v + nf);
+    }
+    if (fresh) {
       stride_ok_ = false;
       try {
         model_.CheckParameters(p_eval_.data());
-        map_->Apply(y_in_, z_, p_eval_, &stride_);
-        stride_ok_ = stride_.ok() && std::isfinite(stride_.outputs[objective_]);
+        if (jacobian) {
+          jac_->ApplyAndCompute(y_in_, z_, p_eval_, map_->free_states(), vary_, &stride_, &jres_);
+          have_jac_ = jres_.ok;
+          stride_ok_ = jres_.ok;
+        } else {
+          map_->Apply(y_in_, z_, p_eval_, &stride_);
+          stride_ok_ = stride_.ok();
+        }
+        stride_ok_ = stride_ok_ && std::isfinite(stride_.outputs[objective_]);
       } catch (const InvalidArgument&) {
       }
+    } else if (jacobian && stride_ok_) {
+      // The stride is known; only its derivatives are new.
+      jac_->Compute(y_in_, z_, p_eval_, stride_, map_->free_states(), vary_, &jres_);
+      have_jac_ = jres_.ok;
+      stride_ok_ = jres_.ok;
+    }
+    if (fresh && count) {
       ++evaluations_;
       OptimizeProgress pr;
       pr.evaluation = evaluations_;
@@ -168,13 +236,15 @@ class Run {
       pr.best = best_;
       if (progress_) progress_(pr);
     }
-    if (jacobian && stride_ok_) {
-      std::vector<int> params(vary_.begin(), vary_.end());
-      jac_->Compute(y_in_, z_, p_eval_, stride_, map_->free_states(), params, &jres_);
-      have_jac_ = jres_.ok;
-      if (!jres_.ok) stride_ok_ = false;
-    }
     return stride_ok_;
+  }
+  Eigen::VectorXd States(const double* u) const {
+    Eigen::VectorXd y = y_base_;
+    const int nf = num_free();
+    for (int i = 0; i < nf; ++i) {
+      y[map_->free_states()[static_cast<size_t>(i)]] = xl_[i] + u[i] * (xu_[i] - xl_[i]);
+    }
+    return y;
   }
   double Violation() const {
     double worst = 0;
@@ -184,50 +254,76 @@ class Run {
     return worst;
   }
   double ConstrainedObjective(const double* v, double* grad) {
-    const int nf = static_cast<int>(map_->free_states().size());
-    const int n = nf + num_varied();
+    const int n = num_free() + num_varied();
     if (!Stride(v, grad != nullptr)) {
       if (grad) std::fill(grad, grad + n, 0.0);
-      return worst_ + std::max(1.0, std::abs(worst_));
+      return Penalty() / objective_scale_;
     }
     if (grad) {
-      for (int c = 0; c < n; ++c) grad[c] = jres_.doutputs(objective_, c) * Scale(c, nf);
+      for (int c = 0; c < n; ++c) grad[c] = jres_.doutputs(objective_, c) * Scale(c) / objective_scale_;
     }
-    return stride_.outputs[objective_];
+    return stride_.outputs[objective_] / objective_scale_;
   }
   void Constraints(unsigned m, double* result, const double* v, double* grad) {
-    const int nf = static_cast<int>(map_->free_states().size());
-    const int n = nf + num_varied();
-    const std::vector<int>& per = map_->periodic_states();
+    const int n = num_free() + num_varied();
     if (!Stride(v, grad != nullptr)) {
       std::fill(result, result + m, 1e3);
-      if (grad) std::fill(grad, grad + static_cast<size_t>(m) * n, 0.0);
+      if (grad) std::fill(grad, grad + static_cast<size_t>(m) * static_cast<size_t>(n), 0.0);
       return;
     }
-    for (unsigned r = 0; r < m; ++r) {
+    ConstraintValues(result, grad);
+  }
+  // The scaled constraints (and their Jacobian, row-major m x n) of the current stride.
+  void ConstraintValues(double* result, double* grad) const {
+    const int n = num_free() + num_varied();
+    const std::vector<int>& per = map_->periodic_states();
+    for (size_t r = 0; r < per.size(); ++r) {
       const int i = per[r];
-      result[r] = stride_.y_end[i] - stride_.y_start[i];
+      const double w = row_scale_[static_cast<Eigen::Index>(r)];
+      result[r] = (stride_.y_end[i] - stride_.y_start[i]) / w;
       if (grad) {
         for (int c = 0; c < n; ++c) {
-          grad[r * static_cast<unsigned>(n) + static_cast<unsigned>(c)] =
-              (jres_.dyend(i, c) - jres_.dystart(i, c)) * Scale(c, nf);
+          grad[r * static_cast<size_t>(n) + static_cast<size_t>(c)] =
+              (jres_.dyend(i, c) - jres_.dystart(i, c)) * Scale(c) / w;
         }
       }
     }
   }
-  // d/dt of a scaled parameter column, 1 for a state column.
-  double Scale(int c, int nf) const {
-    return c < nf ? 1.0 : hi_[c - nf] - lo_[c - nf];
+  // d (unscaled variable) / d (scaled variable) of column c.
+  double Scale(int c) const {
+    const int nf = num_free();
+    return c < nf ? xu_[c] - xl_[c] : hi_[c - nf] - lo_[c - nf];
   }
 
-  void SetInner(const CycleOptions& co, const Eigen::VectorXd& warm) {
+  void SetInner(const CycleOptions& co, const Eigen::VectorXd& warm, bool gradients) {
     inner_ = std::make_unique<CycleFinder>(model_, co);
     warm_ = warm;
+    if (gradients) MakeJacobian(co);
   }
-  void SetConstrained(const CycleOptions& co, const Eigen::VectorXd& y_base) {
-    map_ = std::make_unique<StrideMap>(model_, co.stride_map);
-    jac_ = std::make_unique<StrideJacobian>(*map_, /*exact=*/true, co.jacobian_relative_step);
-    y_base_ = y_base;
+  // The constraint formulation from the start cycle y: variables' boxes, the scaling of the
+  // objective and of each constraint (the norm of its scaled gradient row at the start).
+  // Returns false (with *why) if the start stride or its derivatives fail.
+  bool SetConstrained(const CycleOptions& co, const Eigen::VectorXd& y, double start_objective,
+                      std::vector<double>* v0, std::string* why) {
+    MakeJacobian(co);
+    y_base_ = y;
+    const int nf = num_free(), k = num_varied();
+    xl_.resize(nf);
+    xu_.resize(nf);
+    v0->clear();
+    for (int i = 0; i < nf; ++i) {
+      const double x = y[map_->free_states()[static_cast<size_t>(i)]];
+      const double d = std::max(0.2, 0.5 * std::abs(x));
+      xl_[i] = x - d;
+      xu_[i] = x + d;
+      v0->push_back(0.5);
+    }
+    objective_scale_ = std::max(std::abs(start_objective), 1e-12);
+    const size_t m = map_->periodic_states().size();
+    row_scale_ = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(m));
+    const bool ok = StartRowScales(v0, why);
+    have_ = false;  // NLopt's first evaluation at the start counts as one
+    return ok && k > 0;
   }
   const StrideMap& map() const { return *map_; }
 
@@ -243,12 +339,60 @@ class Run {
     worst_ = value;
     Record(value, p, state);
   }
+  double Penalty() const { return worst_ + std::max(1.0, std::abs(worst_)); }
 
   int evaluations() const { return evaluations_; }
   int rejected() const { return rejected_; }
   double best() const { return best_; }
   const Eigen::VectorXd& best_parameters() const { return best_p_; }
   const Eigen::VectorXd& best_state() const { return best_state_; }
+  const Eigen::VectorXd& xl() const { return xl_; }
+  const Eigen::VectorXd& xu() const { return xu_; }
+  const Eigen::VectorXd& row_scale() const { return row_scale_; }
+
+  // Where the stride at v (constraint formulation) or the inner objective at t failed, if so.
+  const StrideResult& last_stride() const { return stride_; }
+  const StrideJacobianResult& last_jacobian() const { return jres_; }
+
+ private:
+  void MakeJacobian(const CycleOptions& co) {
+    map_ = std::make_unique<StrideMap>(model_, co.stride_map);
+    jac_ = std::make_unique<StrideJacobian>(*map_, /*exact=*/true, co.jacobian_relative_step);
+  }
+  // The start point's constraint rows, for their scales: each row's norm in the scaled variables,
+  // floored at 1e-6 of the largest so an (almost) empty row is not blown up.
+  bool StartRowScales(std::vector<double>* v0, std::string* why) {
+    const int nf = num_free(), k = num_varied();
+    std::vector<double> v(*v0);
+    for (int j = 0; j < k; ++j) v.push_back(t0_[static_cast<size_t>(j)]);
+    if (!Stride(v.data(), true, /*count=*/false)) {
+      *why = jres_.message.empty() ? stride_.message : jres_.message;
+      return false;
+    }
+    const std::vector<int>& per = map_->periodic_states();
+    const int n = nf + k;
+    Eigen::VectorXd norms(static_cast<Eigen::Index>(per.size()));
+    for (size_t r = 0; r < per.size(); ++r) {
+      const int i = per[r];
+      double sum = 0;
+      for (int c = 0; c < n; ++c) {
+        const double d = (jres_.dyend(i, c) - jres_.dystart(i, c)) * Scale(c);
+        sum += d * d;
+      }
+      norms[static_cast<Eigen::Index>(r)] = std::sqrt(sum);
+    }
+    const double top = norms.maxCoeff();
+    if (!(top > 0) || !std::isfinite(top)) {
+      *why = "the periodicity constraints have no gradient at the start";
+      return false;
+    }
+    row_scale_ = norms.cwiseMax(1e-6 * top);
+    *v0 = v;
+    return true;
+  }
+
+ public:
+  std::vector<double> t0_;  // the scaled start parameters (set before SetConstrained)
 
  private:
   const HybridModel& model_;
@@ -264,10 +408,12 @@ class Run {
   // inner solve
   std::unique_ptr<CycleFinder> inner_;
   Eigen::VectorXd warm_;
-  // constrained
+  // stride map and derivatives (constraints; inner with gradients)
   std::unique_ptr<StrideMap> map_;
   std::unique_ptr<StrideJacobian> jac_;
   Eigen::VectorXd y_base_, y_in_, p_eval_, v_;
+  Eigen::VectorXd xl_, xu_, row_scale_;
+  double objective_scale_ = 1;
   bool have_ = false, have_jac_ = false, stride_ok_ = false;
   StrideResult stride_;
   StrideJacobianResult jres_;
@@ -279,10 +425,10 @@ struct Callback {
   std::string error;
 };
 
-double InnerF(unsigned, const double* x, double*, void* data) {
+double InnerF(unsigned, const double* x, double* grad, void* data) {
   auto* cb = static_cast<Callback*>(data);
   try {
-    return cb->run->InnerObjective(x);
+    return cb->run->InnerObjective(x, grad);
   } catch (const std::exception& e) {
     cb->error = e.what();
     nlopt_force_stop(cb->opt);
@@ -312,6 +458,99 @@ void ConstraintsF(unsigned m, double* result, unsigned, const double* x, double*
   }
 }
 
+// Central differences of the functions NLopt sees, in its scaled variables, with this step: at
+// rtol 1e-10 it balances truncation (h^2) against the strides' noise (rtol / h).
+constexpr double kCheckStep = 1e-3;
+
+// Keeps the worst entry of a row of exact and central derivatives.
+void CompareRow(const std::string& function, const Eigen::VectorXd& exact,
+                const Eigen::VectorXd& central, const std::vector<std::string>& variables,
+                GradientCheck* g) {
+  const double row = central.cwiseAbs().maxCoeff();
+  for (Eigen::Index c = 0; c < exact.size(); ++c) {
+    const double scale = std::max(std::abs(central[c]), 1e-3 * row);
+    const double err = scale > 0 ? std::abs(exact[c] - central[c]) / scale
+                                 : std::abs(exact[c] - central[c]);
+    ++g->entries;
+    if (!(err <= g->error)) {
+      g->error = err;
+      g->function = function;
+      g->variable = variables[static_cast<size_t>(c)];
+      g->exact = exact[c];
+      g->central = central[c];
+    }
+  }
+}
+
+// The exact gradients at the start x against central differences (OptimizeOptions::
+// check_gradients). A failed evaluation leaves computed false with the reason in `function`.
+GradientCheck CheckGradients(Run* run, bool constrained, std::vector<double> x,
+                             const OptimizeOptions& options, const HybridModel& model,
+                             const std::vector<int>& vary) {
+  GradientCheck g;
+  g.step = kCheckStep;
+  g.error = -1;
+  const int n = static_cast<int>(x.size()), k = static_cast<int>(vary.size());
+  std::vector<std::string> names;
+  if (constrained) {
+    for (int i : run->map().free_states()) names.push_back(model.continuous_states()[i].name);
+  }
+  for (int i : vary) names.push_back(model.parameters()[i].name);
+  auto fail = [&](const std::string& why) {
+    g = GradientCheck{};
+    g.function = why;
+    return g;
+  };
+  if (!constrained) {
+    Eigen::VectorXd exact(k), central(k);
+    if (!std::isfinite(run->InnerObjective(x.data(), exact.data())) ||
+        run->rejected() > 0) {
+      return fail("no gradient at the start gait");
+    }
+    for (int c = 0; c < k; ++c) {
+      std::vector<double> a = x, b = x;
+      a[static_cast<size_t>(c)] += kCheckStep;
+      b[static_cast<size_t>(c)] -= kCheckStep;
+      double fa = 0, fb = 0;
+      if (!run->InnerValue(a.data(), &fa) || !run->InnerValue(b.data(), &fb)) {
+        return fail("no cycle at the stencil point of " + names[static_cast<size_t>(c)]);
+      }
+      central[c] = (fa - fb) / (2 * kCheckStep);
+    }
+    CompareRow(options.objective, exact, central, names, &g);
+  } else {
+    const unsigned m = static_cast<unsigned>(run->map().periodic_states().size());
+    Eigen::VectorXd fexact(n), fcentral(n);
+    Eigen::MatrixXd cexact(n, m), ccentral(n, m);  // column r: constraint r's gradient
+    Eigen::VectorXd cv(m), ca(m), cb(m);
+    run->ConstrainedObjective(x.data(), fexact.data());
+    if (!run->Stride(x.data(), true)) return fail("the stride at the start failed");
+    run->Constraints(m, cv.data(), x.data(), cexact.data());
+    for (int c = 0; c < n; ++c) {
+      std::vector<double> a = x, b = x;
+      a[static_cast<size_t>(c)] += kCheckStep;
+      b[static_cast<size_t>(c)] -= kCheckStep;
+      const double fa = run->ConstrainedObjective(a.data(), nullptr);
+      const bool oka = run->Stride(a.data(), false);
+      run->Constraints(m, ca.data(), a.data(), nullptr);
+      const double fb = run->ConstrainedObjective(b.data(), nullptr);
+      const bool okb = run->Stride(b.data(), false);
+      run->Constraints(m, cb.data(), b.data(), nullptr);
+      if (!oka || !okb) return fail("a stride of the stencil of " + names[static_cast<size_t>(c)] + " failed");
+      fcentral[c] = (fa - fb) / (2 * kCheckStep);
+      ccentral.row(c) = (ca - cb).transpose() / (2 * kCheckStep);
+    }
+    CompareRow(options.objective, fexact, fcentral, names, &g);
+    for (unsigned r = 0; r < m; ++r) {
+      const int i = run->map().periodic_states()[r];
+      CompareRow("periodicity of " + model.continuous_states()[i].name, cexact.col(r),
+                 ccentral.col(r), names, &g);
+    }
+  }
+  g.computed = true;
+  return g;
+}
+
 }  // namespace
 
 const char* ToString(OptimizeAlgorithm a) {
@@ -331,8 +570,26 @@ OptimizeAlgorithm ParseOptimizeAlgorithm(std::string_view name) {
                     JoinNames(names));
 }
 
-bool UsesConstraints(OptimizeAlgorithm a) {
-  return a == OptimizeAlgorithm::kSlsqp || a == OptimizeAlgorithm::kAuglag;
+bool UsesGradients(OptimizeAlgorithm a) {
+  return a == OptimizeAlgorithm::kSlsqp || a == OptimizeAlgorithm::kAuglag ||
+         a == OptimizeAlgorithm::kMma || a == OptimizeAlgorithm::kCcsaq;
+}
+
+const char* ToString(PeriodicityFormulation f) {
+  return f == PeriodicityFormulation::kInner ? "inner" : "constraints";
+}
+
+PeriodicityFormulation ParsePeriodicityFormulation(std::string_view name) {
+  if (name == "inner") return PeriodicityFormulation::kInner;
+  if (name == "constraints") return PeriodicityFormulation::kConstraints;
+  throw UnknownName("unknown periodicity formulation '" + std::string(name) +
+                    "'; known: inner, constraints");
+}
+
+PeriodicityFormulation DefaultFormulation(OptimizeAlgorithm a) {
+  return a == OptimizeAlgorithm::kSlsqp || a == OptimizeAlgorithm::kAuglag
+             ? PeriodicityFormulation::kConstraints
+             : PeriodicityFormulation::kInner;
 }
 
 const char* ToString(OptimizeStatus s) {
@@ -343,8 +600,12 @@ const char* ToString(OptimizeStatus s) {
       return "no_start_gait";
     case OptimizeStatus::kNotPeriodic:
       return "not_periodic";
+    case OptimizeStatus::kNotImproved:
+      return "not_improved";
     case OptimizeStatus::kFailed:
       return "failed";
+    case OptimizeStatus::kGradientsChecked:
+      return "gradients_checked";
   }
   return "unknown";
 }
@@ -366,6 +627,23 @@ bool OptimizeOptions::IsValid(std::string* why) const {
              " is out of range (0, 1)";
   } else if (!cycle.IsValid(&sub)) {
     reason = "cycle: " + sub;
+  } else if (formulation() == PeriodicityFormulation::kConstraints &&
+             algorithm != OptimizeAlgorithm::kSlsqp && algorithm != OptimizeAlgorithm::kAuglag) {
+    reason = std::string("periodicity as constraints needs algorithm slsqp or auglag, not ") +
+             ToString(algorithm) + "; choose one of them or periodicity inner";
+  } else if (algorithm == OptimizeAlgorithm::kAuglag &&
+             formulation() != PeriodicityFormulation::kConstraints) {
+    reason = "auglag handles periodicity as constraints only; drop periodicity inner or choose "
+             "slsqp, mma or ccsaq";
+  } else if (!option::kStarts.Accepts(starts)) {
+    reason = "starts = " + std::to_string(starts) + " " + option::kStarts.RangeText();
+  } else if (threads < 0) {
+    reason = "threads = " + std::to_string(threads) + " is negative; give 0 (all cores) or more";
+  } else if (check_gradients && starts != 1) {
+    reason = "check_gradients checks the one start; drop starts or the check";
+  } else if (check_gradients && !UsesGradients(algorithm)) {
+    reason = std::string("check_gradients needs a gradient algorithm (slsqp, auglag, mma, "
+                         "ccsaq), not ") + ToString(algorithm);
   } else {
     for (const ParameterBounds& b : bounds) {
       if (!std::isfinite(b.lower) || !std::isfinite(b.upper)) {
@@ -382,6 +660,285 @@ bool OptimizeOptions::IsValid(std::string* why) const {
   if (why) *why = reason;
   return false;
 }
+
+namespace {
+
+// One optimization from the parameters p (the varied ones inside [lo, hi]) into *out, whose
+// options, objective, varied names and bounds are set.
+void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
+                  const Eigen::VectorXd& z, const Eigen::VectorXd& p,
+                  const OptimizeOptions& options, const std::vector<int>& vary,
+                  const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                  const OptimizeCallback& progress, OptimizeResult* out) {
+  OptimizeResult& result = *out;
+  const int k = static_cast<int>(vary.size());
+  result.start_values.resize(k);
+  for (int j = 0; j < k; ++j) result.start_values[j] = p[vary[static_cast<size_t>(j)]];
+  // The gait at the start parameters.
+  CycleOptions inner = options.cycle;
+  inner.compute_floquet = false;
+  result.start_cycle = FindCycle(model, y_guess, z, p, inner);
+  if (!result.start_cycle.converged()) {
+    result.status = OptimizeStatus::kNoStartGait;
+    result.message = "no limit cycle at the start parameters (" +
+                     std::string(ToString(result.start_cycle.status)) + "): " +
+                     result.start_cycle.message;
+    result.final_values = result.start_values;
+    return;
+  }
+  const int obj = model.OutputIndex(options.objective);
+  result.start_objective = result.start_cycle.outputs[obj];
+
+  const Eigen::VectorXd& zz = z;
+  const Eigen::VectorXd& pp = p;
+  Run run(model, zz, pp, options, vary, lo, hi, progress);
+  run.Seed(result.start_objective, pp, result.start_cycle.state);
+  std::vector<double> t(static_cast<size_t>(k));
+  for (int j = 0; j < k; ++j) t[static_cast<size_t>(j)] = (result.start_values[j] - lo[j]) / (hi[j] - lo[j]);
+  run.t0_ = t;
+
+  const bool constrained = options.formulation() == PeriodicityFormulation::kConstraints;
+  std::vector<double> x, xl, xu;
+  int nf = 0;
+  if (constrained) {
+    std::string failure;
+    if (!run.SetConstrained(inner, result.start_cycle.state, result.start_objective, &x,
+                            &failure)) {
+      result.status = OptimizeStatus::kFailed;
+      result.message = "the derivatives at the start gait failed: " + failure;
+      result.final_values = result.start_values;
+      return;
+    }
+    nf = static_cast<int>(run.map().free_states().size());
+    xl.assign(static_cast<size_t>(nf), 0.0);
+    xu.assign(static_cast<size_t>(nf), 1.0);
+    x.resize(static_cast<size_t>(nf));
+  } else {
+    run.SetInner(inner, result.start_cycle.state, UsesGradients(options.algorithm));
+  }
+  for (int j = 0; j < k; ++j) {
+    x.push_back(t[static_cast<size_t>(j)]);
+    xl.push_back(0.0);
+    xu.push_back(1.0);
+  }
+  if (options.check_gradients) {
+    result.gradient_check = CheckGradients(&run, constrained, x, options, model, vary);
+    result.final_values = result.start_values;
+    result.cycle = result.start_cycle;
+    result.periodicity_residual = result.start_cycle.residual;
+    result.final_objective = result.start_objective;
+    const GradientCheck& g = result.gradient_check;
+    if (g.computed) {
+      result.status = OptimizeStatus::kGradientsChecked;
+      result.message = std::to_string(g.entries) + " derivatives compared with central "
+                       "differences (step " + NumberForMessage(g.step, 3) + "); worst: d " +
+                       g.function + " / d " + g.variable + " exact " +
+                       NumberForMessage(g.exact, 10) + ", central " +
+                       NumberForMessage(g.central, 10) + ", relative error " +
+                       NumberForMessage(g.error, 3);
+    } else {
+      result.status = OptimizeStatus::kFailed;
+      result.message = "the gradient check failed: " + g.function;
+    }
+    return;
+  }
+  const unsigned n = static_cast<unsigned>(x.size());
+  Nlopt opt(ToNlopt(options.algorithm), n);
+  std::unique_ptr<Nlopt> local;
+  Callback cb{&run, opt.opt, ""};
+  nlopt_set_lower_bounds(opt.opt, xl.data());
+  nlopt_set_upper_bounds(opt.opt, xu.data());
+  nlopt_set_maxeval(opt.opt, options.max_evaluations);
+  nlopt_set_xtol_rel(opt.opt, options.relative_tolerance);
+  if (constrained) {
+    nlopt_set_min_objective(opt.opt, ConstrainedF, &cb);
+    const unsigned m = static_cast<unsigned>(run.map().periodic_states().size());
+    // The scaled constraints' tolerance: the periodicity tolerance on the unscaled residual.
+    std::vector<double> tol(m);
+    for (unsigned r = 0; r < m; ++r) tol[r] = options.periodicity_tolerance / run.row_scale()[r];
+    nlopt_add_equality_mconstraint(opt.opt, m, ConstraintsF, &cb, tol.data());
+    if (options.algorithm == OptimizeAlgorithm::kAuglag) {
+      local = std::make_unique<Nlopt>(NLOPT_LD_SLSQP, n);
+      nlopt_set_xtol_rel(local->opt, options.relative_tolerance);
+      nlopt_set_local_optimizer(opt.opt, local->opt);
+    }
+  } else {
+    nlopt_set_min_objective(opt.opt, InnerF, &cb);
+    if (UsesGradients(options.algorithm)) nlopt_set_ftol_rel(opt.opt, kGradientFtol);
+    std::vector<double> step(n, 0.1);
+    nlopt_set_initial_step(opt.opt, step.data());
+  }
+  double fval = kNaN;
+  const nlopt_result code = nlopt_optimize(opt.opt, x.data(), &fval);
+  result.nlopt_result = static_cast<int>(code);
+  result.nlopt_result_name = Describe(code).name;
+  result.nlopt_result_meaning = Describe(code).meaning;
+  result.evaluations = run.evaluations();
+  result.rejected = run.rejected();
+  if (!cb.error.empty()) {
+    result.status = OptimizeStatus::kFailed;
+    result.message = "an evaluation failed: " + cb.error;
+    result.final_values = result.start_values;
+    return;
+  }
+
+  // The final point is NLopt's x. Its gait is found again with the full cycle options (Floquet
+  // multipliers): from x's states in the constraint formulation (which may miss periodicity by the
+  // constraint tolerance), from the last cycle found otherwise.
+  Eigen::VectorXd p_final = run.Parameters(x.data() + nf);
+  Eigen::VectorXd warm = run.best_state();
+  if (constrained) warm = run.States(x.data());
+  result.final_values.resize(k);
+  for (int j = 0; j < k; ++j) result.final_values[j] = p_final[vary[static_cast<size_t>(j)]];
+  result.cycle = FindCycle(model, warm, zz, p_final, options.cycle);
+  result.periodicity_residual = result.cycle.residual;
+  if (result.cycle.converged()) result.final_objective = result.cycle.outputs[obj];
+  const std::string summary = std::to_string(result.evaluations) + " evaluations (" +
+                              std::to_string(result.rejected) + " without a gait), NLopt " +
+                              result.nlopt_result_name + ": " + result.nlopt_result_meaning;
+  if (code < 0 && code != NLOPT_ROUNDOFF_LIMITED) {
+    result.status = OptimizeStatus::kFailed;
+    result.message = "NLopt failed after " + summary;
+  } else if (!result.cycle.converged() ||
+             !(result.periodicity_residual <= options.periodicity_tolerance)) {
+    result.status = OptimizeStatus::kNotPeriodic;
+    result.message = "the final gait is not periodic to " +
+                     NumberForMessage(options.periodicity_tolerance, 3) + " (" +
+                     result.cycle.message + ") after " + summary;
+  } else if (!(result.final_objective <
+                result.start_objective - kImprovement * std::abs(result.start_objective))) {
+    result.status = OptimizeStatus::kNotImproved;
+    result.message = options.objective + " did not fall: " +
+                     NumberForMessage(result.start_objective, 12) + " at the start, " +
+                     NumberForMessage(result.final_objective, 12) + " at the end, after " + summary;
+  } else {
+    result.status = OptimizeStatus::kOptimized;
+    result.message = options.objective + " " + NumberForMessage(result.start_objective, 8) +
+                     " -> " + NumberForMessage(result.final_objective, 8) + " after " + summary;
+  }
+}
+
+// A uniform draw in [0, 1) from the generator's top 53 bits: the same numbers everywhere (the
+// standard distributions' algorithms are the library's choice).
+double Uniform(std::mt19937_64* rng) { return static_cast<double>((*rng)() >> 11) * 0x1.0p-53; }
+
+StartOutcome OutcomeOf(const OptimizeResult& r) {
+  StartOutcome s;
+  s.status = r.status;
+  s.message = r.message;
+  s.start_values = r.start_values;
+  s.final_values = r.final_values;
+  s.start_objective = r.start_objective;
+  s.final_objective = r.final_objective;
+  s.periodicity_residual = r.periodicity_residual;
+  s.evaluations = r.evaluations;
+  return s;
+}
+
+// options.starts optimizations (the given p, then random points within [lo, hi] drawn in order
+// from the seed), each into its own slot, on a pool of threads; the best periodic final gait is
+// the result.
+OptimizeResult MultiStart(const HybridModel& model, const Eigen::VectorXd& y_guess,
+                          const Eigen::VectorXd& z, const Eigen::VectorXd& p,
+                          const OptimizeOptions& options, const std::vector<int>& vary,
+                          const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                          const OptimizeCallback& progress, const OptimizeResult& base) {
+  const int n = options.starts, k = static_cast<int>(vary.size());
+  std::vector<Eigen::VectorXd> points(static_cast<size_t>(n), p);
+  std::mt19937_64 rng(options.seed);
+  for (int s = 1; s < n; ++s) {
+    for (int j = 0; j < k; ++j) {
+      points[static_cast<size_t>(s)][vary[static_cast<size_t>(j)]] =
+          lo[j] + Uniform(&rng) * (hi[j] - lo[j]);
+    }
+  }
+  std::vector<OptimizeResult> results(static_cast<size_t>(n), base);
+  std::mutex mutex;
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int s = next++; s < n; s = next++) {
+      OptimizeCallback each;
+      if (progress) {
+        each = [&, s](const OptimizeProgress& pr) {
+          const std::lock_guard<std::mutex> lock(mutex);
+          OptimizeProgress q = pr;
+          q.start = s;
+          progress(q);
+        };
+      }
+      OptimizeResult& r = results[static_cast<size_t>(s)];
+      try {
+        OptimizeFrom(model, y_guess, z, points[static_cast<size_t>(s)], options, vary, lo, hi,
+                     each, &r);
+      } catch (const std::exception& e) {
+        r.status = OptimizeStatus::kFailed;
+        r.message = e.what();
+      }
+    }
+  };
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = std::min(n, options.threads > 0 ? options.threads : cores);
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+
+  // The best start: the lowest objective of a final gait that passed the periodicity re-check
+  // (the first of equals).
+  int best = -1;
+  for (int s = 0; s < n; ++s) {
+    const OptimizeResult& r = results[static_cast<size_t>(s)];
+    const bool periodic = r.cycle.converged() &&
+                          r.periodicity_residual <= options.periodicity_tolerance &&
+                          std::isfinite(r.final_objective) &&
+                          r.status != OptimizeStatus::kFailed;
+    if (periodic && (best < 0 || r.final_objective <
+                                     results[static_cast<size_t>(best)].final_objective)) {
+      best = s;
+    }
+  }
+  const OptimizeResult& first = results[0];
+  OptimizeResult out = results[static_cast<size_t>(std::max(best, 0))];
+  out.starts.clear();
+  out.evaluations = out.rejected = 0;
+  int counts[6] = {0, 0, 0, 0, 0, 0};
+  for (const OptimizeResult& r : results) {
+    out.starts.push_back(OutcomeOf(r));
+    out.evaluations += r.evaluations;
+    out.rejected += r.rejected;
+    ++counts[std::min(static_cast<int>(r.status), 5)];
+  }
+  out.best_start = best;
+  if (best > 0 && first.status != OptimizeStatus::kNoStartGait) {
+    out.start_objective = first.start_objective;
+    out.start_values = first.start_values;
+    out.start_cycle = first.start_cycle;
+    if (out.status == OptimizeStatus::kOptimized || out.status == OptimizeStatus::kNotImproved) {
+      out.status =
+          out.final_objective < out.start_objective - kImprovement * std::abs(out.start_objective)
+              ? OptimizeStatus::kOptimized
+              : OptimizeStatus::kNotImproved;
+    }
+  } else if (best < 0 && out.status != OptimizeStatus::kNoStartGait) {
+    out.status = OptimizeStatus::kNotPeriodic;
+  }
+  std::string tally;
+  for (int st = 0; st < 6; ++st) {
+    if (counts[st] == 0) continue;
+    tally += (tally.empty() ? "" : ", ") + std::to_string(counts[st]) + " " +
+             ToString(static_cast<OptimizeStatus>(st));
+  }
+  out.message = std::to_string(n) + " starts (" + tally + "); " +
+                (best < 0 ? std::string("none ended on a periodic gait; the first: ")
+                          : "the best is start " + std::to_string(best) + ": " +
+                                options.objective + " " +
+                                NumberForMessage(out.start_objective, 8) + " -> " +
+                                NumberForMessage(out.final_objective, 8) + "; its run: ") +
+                results[static_cast<size_t>(std::max(best, 0))].message;
+  return out;
+}
+
+}  // namespace
 
 OptimizeResult Optimize(const HybridModel& model, const Eigen::Ref<const Eigen::VectorXd>& y_guess,
                         const Eigen::Ref<const Eigen::VectorXd>& z,
@@ -408,11 +965,9 @@ OptimizeResult Optimize(const HybridModel& model, const Eigen::Ref<const Eigen::
   result.varied = options.vary;
   const int k = static_cast<int>(vary.size());
   Eigen::VectorXd lo(k), hi(k);
-  result.start_values.resize(k);
   for (int j = 0; j < k; ++j) {
     const Variable& var = model.parameters()[vary[static_cast<size_t>(j)]];
     const double v = p[vary[static_cast<size_t>(j)]];
-    result.start_values[j] = v;
     const ParameterBounds* given = nullptr;
     for (const ParameterBounds& b : options.bounds) {
       if (b.name == var.name) given = &b;
@@ -440,117 +995,13 @@ OptimizeResult Optimize(const HybridModel& model, const Eigen::Ref<const Eigen::
     result.bounds.push_back({var.name, lo[j], hi[j]});
   }
 
-  // The gait at the start parameters.
-  CycleOptions inner = options.cycle;
-  inner.compute_floquet = false;
-  result.start_cycle = FindCycle(model, y_guess, z, p, inner);
-  if (!result.start_cycle.converged()) {
-    result.status = OptimizeStatus::kNoStartGait;
-    result.message = "no limit cycle at the start parameters (" +
-                     std::string(ToString(result.start_cycle.status)) + "): " +
-                     result.start_cycle.message;
-    result.final_values = result.start_values;
+  nlopt_srand(20111);  // deterministic runs (the local algorithms used draw no random numbers)
+  if (options.starts == 1) {
+    OptimizeFrom(model, y_guess, z, p, options, vary, lo, hi, progress, &result);
+    result.starts = {OutcomeOf(result)};
     return result;
   }
-  const int obj = model.OutputIndex(options.objective);
-  result.start_objective = result.start_cycle.outputs[obj];
-
-  const Eigen::VectorXd zz = z, pp = p;
-  Run run(model, zz, pp, options, vary, lo, hi, progress);
-  run.Seed(result.start_objective, pp, result.start_cycle.state);
-  std::vector<double> t(static_cast<size_t>(k));
-  for (int j = 0; j < k; ++j) t[static_cast<size_t>(j)] = (result.start_values[j] - lo[j]) / (hi[j] - lo[j]);
-
-  nlopt_srand(20111);  // deterministic runs
-  const bool constrained = UsesConstraints(options.algorithm);
-  std::vector<double> x, xl, xu;
-  int nf = 0;
-  if (constrained) {
-    run.SetConstrained(inner, result.start_cycle.state);
-    nf = static_cast<int>(run.map().free_states().size());
-    for (int i : run.map().free_states()) {
-      const double v = result.start_cycle.state[i];
-      const double d = std::max(0.2, 0.5 * std::abs(v));
-      x.push_back(v);
-      xl.push_back(v - d);
-      xu.push_back(v + d);
-    }
-  } else {
-    run.SetInner(inner, result.start_cycle.state);
-  }
-  for (int j = 0; j < k; ++j) {
-    x.push_back(t[static_cast<size_t>(j)]);
-    xl.push_back(0.0);
-    xu.push_back(1.0);
-  }
-  const unsigned n = static_cast<unsigned>(x.size());
-  Nlopt opt(ToNlopt(options.algorithm), n);
-  std::unique_ptr<Nlopt> local;
-  Callback cb{&run, opt.opt, ""};
-  nlopt_set_lower_bounds(opt.opt, xl.data());
-  nlopt_set_upper_bounds(opt.opt, xu.data());
-  nlopt_set_maxeval(opt.opt, options.max_evaluations);
-  nlopt_set_xtol_rel(opt.opt, options.relative_tolerance);
-  if (constrained) {
-    nlopt_set_min_objective(opt.opt, ConstrainedF, &cb);
-    const unsigned m = static_cast<unsigned>(run.map().periodic_states().size());
-    const std::vector<double> tol(m, options.periodicity_tolerance);
-    nlopt_add_equality_mconstraint(opt.opt, m, ConstraintsF, &cb, tol.data());
-    if (options.algorithm == OptimizeAlgorithm::kAuglag) {
-      local = std::make_unique<Nlopt>(NLOPT_LD_SLSQP, n);
-      nlopt_set_xtol_rel(local->opt, options.relative_tolerance);
-      nlopt_set_local_optimizer(opt.opt, local->opt);
-    }
-  } else {
-    nlopt_set_min_objective(opt.opt, InnerF, &cb);
-    std::vector<double> step(n, 0.1);
-    nlopt_set_initial_step(opt.opt, step.data());
-  }
-  double fval = kNaN;
-  const nlopt_result code = nlopt_optimize(opt.opt, x.data(), &fval);
-  result.nlopt_result = static_cast<int>(code);
-  result.nlopt_result_name = Describe(code).name;
-  result.nlopt_result_meaning = Describe(code).meaning;
-  result.evaluations = run.evaluations();
-  result.rejected = run.rejected();
-  if (!cb.error.empty()) {
-    result.status = OptimizeStatus::kFailed;
-    result.message = "an evaluation failed: " + cb.error;
-    result.final_values = result.start_values;
-    return result;
-  }
-
-  // The final point is NLopt's x. Its gait is found again with the full cycle options (Floquet
-  // multipliers): from x's states in the constraint formulation (which may miss periodicity by the
-  // constraint tolerance), from the last cycle found otherwise.
-  Eigen::VectorXd p_final = run.Parameters(x.data() + nf);
-  Eigen::VectorXd warm = run.best_state();
-  if (constrained) {
-    for (int i = 0; i < nf; ++i) warm[run.map().free_states()[static_cast<size_t>(i)]] = x[static_cast<size_t>(i)];
-  }
-  result.final_values.resize(k);
-  for (int j = 0; j < k; ++j) result.final_values[j] = p_final[vary[static_cast<size_t>(j)]];
-  result.cycle = FindCycle(model, warm, zz, p_final, options.cycle);
-  result.periodicity_residual = result.cycle.residual;
-  if (result.cycle.converged()) result.final_objective = result.cycle.outputs[obj];
-  const std::string summary = std::to_string(result.evaluations) + " evaluations (" +
-                              std::to_string(result.rejected) + " without a gait), NLopt " +
-                              result.nlopt_result_name + ": " + result.nlopt_result_meaning;
-  if (code < 0 && code != NLOPT_ROUNDOFF_LIMITED) {
-    result.status = OptimizeStatus::kFailed;
-    result.message = "NLopt failed after " + summary;
-  } else if (!result.cycle.converged() ||
-             !(result.periodicity_residual <= options.periodicity_tolerance)) {
-    result.status = OptimizeStatus::kNotPeriodic;
-    result.message = "the final gait is not periodic to " +
-                     NumberForMessage(options.periodicity_tolerance, 3) + " (" +
-                     result.cycle.message + ") after " + summary;
-  } else {
-    result.status = OptimizeStatus::kOptimized;
-    result.message = options.objective + " " + NumberForMessage(result.start_objective, 8) +
-                     " -> " + NumberForMessage(result.final_objective, 8) + " after " + summary;
-  }
-  return result;
+  return MultiStart(model, y_guess, z, p, options, vary, lo, hi, progress, result);
 }
 
 }  // namespace hybridgait

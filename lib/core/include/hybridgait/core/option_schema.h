@@ -109,6 +109,12 @@ inline constexpr OptionSpec kMaxPoints{"max_points", OptionType::kInteger, 2, 1e
 // optimize
 inline constexpr OptionSpec kMaxEvals{"max_evals", OptionType::kInteger, 1, 100000, false, "200",
                                       "a number of evaluations", "Most objective evaluations"};
+inline constexpr OptionSpec kStarts{"starts", OptionType::kInteger, 1, 10000, false, "1",
+                                    "a number of starts",
+                                    "Optimizations from the given start and random starts within "
+                                    "the bounds; the best is kept"};
+inline constexpr OptionSpec kSeed{"seed", OptionType::kInteger, 0, 2147483647, false, "1",
+                                  "a seed", "Seed of the random starts"};
 
 // animate
 inline constexpr OptionSpec kAnimateStrides{"strides", OptionType::kInteger, 1, 10000, false, "4",

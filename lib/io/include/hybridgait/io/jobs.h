@@ -190,6 +190,9 @@ struct OptimizeJob {
   std::string algorithm = "bobyqa";
   std::optional<long> max_evals;
   std::string floquet = "fd";
+  std::string periodicity;       // "inner" or "constraints"; empty: the algorithm's default
+  bool check_gradients = false;  // compare the gradients with central differences, no optimization
+  std::optional<long> starts, seed, threads;  // option::kStarts, kSeed, kThreads
   OptionPlaces places;
 };
 

@@ -2,16 +2,22 @@
 // over chosen parameters (excitation coefficients and system parameters) while the gait stays a
 // limit cycle.
 //
-// Two formulations (Remy's framework offers both with fmincon):
-// - inner periodic solve (derivative-free algorithms: BOBYQA, COBYLA, Nelder-Mead, Sbplx): the
-//   unknowns are the varied parameters s only; at every evaluation the cycle is found at s with
-//   Ceres (CycleFinder, warm-started from the last cycle found) and the objective is its output.
-//   A point where no cycle is found is rejected: it gets a penalty worse than every value seen,
-//   so the algorithm moves away from it;
-// - periodicity as equality constraints (gradient-based: SLSQP, AUGLAG): the unknowns are the
+// Two formulations of periodicity (Remy's framework offers both with fmincon):
+// - inner periodic solve ("inner"): the unknowns are the varied parameters s only; at every
+//   evaluation the cycle is found at s with Ceres (CycleFinder, warm-started from the last cycle
+//   found) and the objective is its output. Derivative-free algorithms (BOBYQA, COBYLA,
+//   Nelder-Mead, Sbplx) use only the values; gradient algorithms (MMA, CCSAQ, and SLSQP when
+//   asked) get the exact gradient of the objective along the family of cycles by implicit
+//   differentiation: with R(x, s) = P(x, s)_periodic - x_periodic = 0 at the cycle,
+//   dx/ds = -(dR/dx)^+ dR/ds and dJ/ds = dJ/ds|_x + dJ/dx dx/ds, every derivative from
+//   StrideJacobian's exact sensitivities. A point where no cycle is found is rejected: it gets a
+//   penalty worse than every value seen (and a zero gradient), so the algorithm moves away.
+// - periodicity as equality constraints ("constraints"; SLSQP, AUGLAG): the unknowns are the
 //   cycle's free states x and s, the objective is the output of the stride from x at s, and
-//   P(x, s)_periodic - x_periodic = 0 are NLopt equality constraints. Gradients come from
-//   StrideJacobian (exact sensitivities for x, central differences for s).
+//   R(x, s) = 0 are NLopt equality constraints, with exact gradients. Variables are scaled to the
+//   unit box of their bounds, each constraint by the norm of its gradient row at the start and
+//   the objective by its start value, so that the quasi-Newton start (the identity) and the
+//   merit function's penalty weigh the unknowns alike.
 // Either way the result is re-checked: the cycle is found again at the final parameters, with
 // its Floquet multipliers, and its periodicity residual is reported.
 //
@@ -20,6 +26,7 @@
 // 0.1). Runs are deterministic (NLopt's seed is fixed; no threads).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -39,14 +46,26 @@ enum class OptimizeAlgorithm {
   kCobyla,      // "cobyla": LN_COBYLA, inner periodic solve
   kNelderMead,  // "neldermead": LN_NELDERMEAD, inner periodic solve
   kSbplx,       // "sbplx": LN_SBPLX, inner periodic solve
-  kSlsqp,       // "slsqp": LD_SLSQP, periodicity as equality constraints, gradients
+  kSlsqp,       // "slsqp": LD_SLSQP, gradients; periodicity as equality constraints (default) or inner
   kAuglag,      // "auglag": AUGLAG_EQ with LD_SLSQP inside, periodicity as equality constraints
+  kMma,         // "mma": LD_MMA (Svanberg's moving asymptotes), gradients, inner periodic solve
+  kCcsaq,       // "ccsaq": LD_CCSAQ (conservative convex separable quadratic), gradients, inner
 };
 const char* ToString(OptimizeAlgorithm a);
 // Parses a name above; throws UnknownName listing them.
 OptimizeAlgorithm ParseOptimizeAlgorithm(std::string_view name);
-// Whether the algorithm uses gradients and periodicity constraints (slsqp, auglag).
-bool UsesConstraints(OptimizeAlgorithm a);
+// Whether the algorithm uses gradients (slsqp, auglag, mma, ccsaq).
+bool UsesGradients(OptimizeAlgorithm a);
+
+enum class PeriodicityFormulation {
+  kInner,        // "inner": the cycle found at every evaluation
+  kConstraints,  // "constraints": free states as unknowns, periodicity as equality constraints
+};
+const char* ToString(PeriodicityFormulation f);
+// Parses "inner" or "constraints"; throws UnknownName listing them.
+PeriodicityFormulation ParsePeriodicityFormulation(std::string_view name);
+// The formulation an algorithm uses by default: constraints for slsqp and auglag, else inner.
+PeriodicityFormulation DefaultFormulation(OptimizeAlgorithm a);
 
 struct ParameterBounds {
   std::string name;
@@ -59,24 +78,45 @@ struct OptimizeOptions {
   std::vector<std::string> vary;       // parameters to vary (at least one)
   std::vector<ParameterBounds> bounds;  // for some or all of `vary`; the rest get defaults
   OptimizeAlgorithm algorithm = OptimizeAlgorithm::kBobyqa;
+  // Periodicity formulation; nullopt: DefaultFormulation(algorithm). Constraints need slsqp or
+  // auglag; auglag needs constraints.
+  std::optional<PeriodicityFormulation> periodicity;
   int max_evaluations = 200;      // objective evaluations, option::kMaxEvals (1..100000)
   double relative_tolerance = 1e-8;  // NLopt xtol_rel on the scaled parameters, (0, 1)
   // Largest periodicity residual (scaled as the cycle search does) accepted for the final gait.
   double periodicity_tolerance = 1e-9;
   // The inner periodic solve, and the final re-check: free/periodic states, integrator, Floquet.
   CycleOptions cycle;
+  // Only compare the formulation's exact gradients (objective and, with constraints, each
+  // periodicity constraint) with central differences at the start, and report the worst entry
+  // (OptimizeResult::gradient_check); no optimization. Needs a gradient algorithm.
+  bool check_gradients = false;
+  // Optimizations from `starts` points (option::kStarts): the given parameters, then starts - 1
+  // drawn uniformly within the bounds from `seed`; run on `threads` threads (0: all cores). The
+  // best final gait is kept. Results do not depend on the thread count.
+  int starts = 1;
+  std::uint64_t seed = 1;
+  int threads = 0;
   bool IsValid(std::string* why) const;
+  PeriodicityFormulation formulation() const {
+    return periodicity ? *periodicity : DefaultFormulation(algorithm);
+  }
 };
 
 enum class OptimizeStatus {
-  kOptimized,    // NLopt finished with a success code and the final gait is periodic
+  // NLopt finished with a success code, the final gait is periodic (re-checked) and its
+  // objective is below the start's
+  kOptimized,
   kNoStartGait,  // no limit cycle at the start parameters
   kNotPeriodic,  // the final gait did not pass the periodicity re-check
+  kNotImproved,  // the final gait is periodic but its objective is not below the start's
   kFailed,       // NLopt failed (invalid problem, out of memory, roundoff, ...)
+  kGradientsChecked,  // check_gradients: the gradients were compared, nothing was optimized
 };
 const char* ToString(OptimizeStatus s);  // "optimized", "no_start_gait", ...
 
 struct OptimizeProgress {
+  int start = 0;  // which start (OptimizeOptions::starts); calls are serialized across starts
   int evaluation = 0;
   double objective = std::numeric_limits<double>::quiet_NaN();   // at this point (NaN: rejected)
   double violation = std::numeric_limits<double>::quiet_NaN();   // max |periodicity residual|
@@ -84,10 +124,39 @@ struct OptimizeProgress {
   bool rejected = false;  // no cycle at this point (inner solve)
 };
 
+// The exact gradients against central differences at the start (check_gradients). Entries are
+// derivatives of the functions NLopt sees (scaled as it sees them) with respect to its scaled
+// variables; the error of an entry is |exact - central| / max(|central|, 1e-3 max_j |central_j|)
+// over its function's row, so a tiny entry of a large row is judged on the row's scale.
+struct GradientCheck {
+  bool computed = false;
+  int entries = 0;           // derivatives compared
+  std::string function;      // of the worst entry: "objective" or "periodicity of STATE"
+  std::string variable;      // a free state or a varied parameter
+  double exact = std::numeric_limits<double>::quiet_NaN();
+  double central = std::numeric_limits<double>::quiet_NaN();
+  double error = std::numeric_limits<double>::quiet_NaN();  // relative, as above
+  double step = std::numeric_limits<double>::quiet_NaN();   // of the central differences
+};
+
+// The outcome of one start of a multi-start optimization.
+struct StartOutcome {
+  OptimizeStatus status = OptimizeStatus::kFailed;
+  std::string message;
+  Eigen::VectorXd start_values, final_values;  // of the varied parameters
+  double start_objective = std::numeric_limits<double>::quiet_NaN();
+  double final_objective = std::numeric_limits<double>::quiet_NaN();
+  double periodicity_residual = std::numeric_limits<double>::quiet_NaN();
+  int evaluations = 0;
+};
+
 struct OptimizeResult {
   OptimizeStatus status = OptimizeStatus::kFailed;
   std::string message;
-  bool ok() const { return status == OptimizeStatus::kOptimized; }
+  // optimized, or (check_gradients) the gradients were checked
+  bool ok() const {
+    return status == OptimizeStatus::kOptimized || status == OptimizeStatus::kGradientsChecked;
+  }
   std::string objective;
   double start_objective = std::numeric_limits<double>::quiet_NaN();
   double final_objective = std::numeric_limits<double>::quiet_NaN();
@@ -102,6 +171,12 @@ struct OptimizeResult {
   int nlopt_result = 0;     // NLopt's result code
   std::string nlopt_result_name;     // e.g. "XTOL_REACHED"
   std::string nlopt_result_meaning;  // in words
+  GradientCheck gradient_check;      // when options.check_gradients
+  // Every start's outcome (one for a single start), and which one the result is (-1: none ended
+  // on a periodic gait). start_* above are the first start's (the given parameters); evaluations
+  // and rejected are summed over the starts.
+  std::vector<StartOutcome> starts;
+  int best_start = 0;
   OptimizeOptions options;
 };
 
