@@ -389,7 +389,8 @@ ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry
     options.cycle.floquet.method = FloquetMethodOption(o.floquet);
   }
   std::string why;
-  Require(options.IsValid(&why), "invalid optimize options: " + why);
+  const bool valid = options.IsValid(&why);  // before the message reads `why`
+  Require(valid, "invalid optimize options: " + why);
   m.parameters().IndicesOf(options.vary, "model " + m.name());
   for (const ParameterBounds& b : options.bounds) m.parameters().IndexOf(b.name, "model " + m.name());
   return r;
