@@ -126,6 +126,15 @@ class Run {
 
   // ---- inner periodic solve: the value, and with `grad` its gradient along the cycles ----
   double InnerObjective(const double* t, double* grad) {
+    const int k = num_varied();
+    if (have_last_ && std::equal(t, t + k, last_t_.begin())) {
+      // Asked again at the point just evaluated (SLSQP: the value, then the gradient): the cycle
+      // is known, only its gradient is new; not a new evaluation.
+      if (grad && !(last_ok_ && CycleGradient(warm_, Parameters(t), grad))) {
+        std::fill(grad, grad + k, 0.0);
+      }
+      return last_value_;
+    }
     const Eigen::VectorXd p = Parameters(t);
     OptimizeProgress pr;
     pr.evaluation = ++evaluations_;
@@ -154,6 +163,10 @@ class Run {
     pr.objective = pr.rejected ? kNaN : value;
     pr.best = best_;
     if (progress_) progress_(pr);
+    last_t_.assign(t, t + k);
+    have_last_ = true;
+    last_ok_ = !pr.rejected;
+    last_value_ = value;
     return value;
   }
   // Inner objective without counting or recording (the gradient check's stencil).
@@ -408,6 +421,9 @@ class Run {
   // inner solve
   std::unique_ptr<CycleFinder> inner_;
   Eigen::VectorXd warm_;
+  std::vector<double> last_t_;  // the last point evaluated, its value, whether it had a cycle
+  double last_value_ = kNaN;
+  bool have_last_ = false, last_ok_ = false;
   // stride map and derivatives (constraints; inner with gradients)
   std::unique_ptr<StrideMap> map_;
   std::unique_ptr<StrideJacobian> jac_;
