@@ -123,7 +123,7 @@ const std::map<std::string, std::string>& ValidValues() {
       {"--plot", "p.svg"},      {"--plot-y", "speed"},   {"--save", "b.json"},
       {"--resume", "b.json"},    {"--objective", "speed"}, {"--vary", "slope"},
       {"--bounds", "slope=0.005:0.012"}, {"--algorithm", "cobyla"}, {"--max-evals", "2"},
-      {"--threads", "1"},
+      {"--threads", "1"},       {"--starts", "1"},       {"--seed", "1"},
   };
   return values;
 }
