@@ -125,6 +125,7 @@ const std::map<std::string, std::string>& ValidValues() {
       {"--resume", "b.json"},    {"--objective", "speed"}, {"--vary", "slope"},
       {"--bounds", "slope=0.005:0.012"}, {"--algorithm", "cobyla"}, {"--max-evals", "2"},
       {"--threads", "1"},       {"--plugin", "plugin.so"},
+      {"--starts", "1"},        {"--seed", "1"},
   };
   return values;
 }
