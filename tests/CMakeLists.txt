@@ -46,7 +46,7 @@ target_include_directories(hybridgait_test_run_command PUBLIC ${CMAKE_CURRENT_SO
 target_compile_features(hybridgait_test_run_command PUBLIC cxx_std_17)
 hybridgait_set_warnings(hybridgait_test_run_command)
 
-foreach(area core sim models multibody cycles continuation optimize scan cli pictures bench)
+foreach(area core sim models multibody modelfile cycles continuation optimize scan cli pictures bench)
   add_subdirectory(${area})
 endforeach()
 

@@ -1,0 +1,7 @@
+# Model files: planar legged systems described in TOML, read at run time into hybrid models whose
+# equations come from an expression graph with symbolic derivatives.
+find_package(tomlplusplus 3 REQUIRED)
+hybridgait_add_layer(modelfile
+  SOURCES src/expression.cc src/file_model.cc src/model_file.cc
+  PUBLIC_DEPENDS hybridgait::core
+  PRIVATE_DEPENDS tomlplusplus::tomlplusplus)

@@ -1,0 +1,518 @@
+#include "hybridgait/modelfile/expression.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstring>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+namespace hybridgait::modelfile {
+
+namespace {
+
+std::uint64_t Bits(double x) {
+  std::uint64_t b = 0;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+double Fold(Op op, double a, double b, double c) {
+  switch (op) {
+    case Op::kAdd: return a + b;
+    case Op::kSub: return a - b;
+    case Op::kMul: return a * b;
+    case Op::kDiv: return a / b;
+    case Op::kPow: return b == 2 ? a * a : std::pow(a, b);
+    case Op::kAtan2: return std::atan2(a, b);
+    case Op::kMin: return a <= b ? a : b;
+    case Op::kMax: return a >= b ? a : b;
+    case Op::kLess: return a < b ? 1 : 0;
+    case Op::kLessEqual: return a <= b ? 1 : 0;
+    case Op::kGreater: return a > b ? 1 : 0;
+    case Op::kGreaterEqual: return a >= b ? 1 : 0;
+    case Op::kEqual: return a == b ? 1 : 0;
+    case Op::kNotEqual: return a != b ? 1 : 0;
+    case Op::kNeg: return -a;
+    case Op::kSin: return std::sin(a);
+    case Op::kCos: return std::cos(a);
+    case Op::kTan: return std::tan(a);
+    case Op::kExp: return std::exp(a);
+    case Op::kLog: return std::log(a);
+    case Op::kSqrt: return std::sqrt(a);
+    case Op::kAbs: return std::fabs(a);
+    case Op::kSign: return a > 0 ? 1 : (a < 0 ? -1 : 0);
+    case Op::kIf: return a != 0 ? b : c;
+    default: return 0;
+  }
+}
+
+}  // namespace
+
+int Graph::Intern(const Node& n) {
+  const auto key = std::make_tuple(static_cast<int>(n.op), n.a, n.b, n.c, Bits(n.value), n.index);
+  const auto it = interned_.find(key);
+  if (it != interned_.end()) return it->second;
+  nodes_.push_back(n);
+  const int id = size() - 1;
+  interned_.emplace(key, id);
+  return id;
+}
+
+int Graph::Constant(double value) {
+  Node n;
+  n.op = Op::kConstant;
+  n.value = value == 0 ? 0.0 : value;  // one zero node, not +0 and -0
+  return Intern(n);
+}
+
+int Graph::Input(int index) {
+  Node n;
+  n.op = Op::kInput;
+  n.index = index;
+  return Intern(n);
+}
+
+bool Graph::IsConstant(int id, double value) const {
+  return node(id).op == Op::kConstant && node(id).value == value;
+}
+
+int Graph::Make(Op op, int a, int b, int c) {
+  const auto is_const = [&](int id) { return id >= 0 && node(id).op == Op::kConstant; };
+  // Constant folding.
+  const bool all_const = is_const(a) && (b < 0 || is_const(b)) && (c < 0 || is_const(c));
+  if (all_const) {
+    return Constant(Fold(op, node(a).value, b >= 0 ? node(b).value : 0,
+                         c >= 0 ? node(c).value : 0));
+  }
+  switch (op) {
+    case Op::kAdd:
+      if (IsConstant(a, 0)) return b;
+      if (IsConstant(b, 0)) return a;
+      if (node(b).op == Op::kNeg) return Make(Op::kSub, a, node(b).a);
+      if (b < a) std::swap(a, b);  // commutative: one node for a + b and b + a
+      break;
+    case Op::kSub:
+      if (IsConstant(b, 0)) return a;
+      if (IsConstant(a, 0)) return Make(Op::kNeg, b);
+      if (a == b) return Constant(0);
+      if (node(b).op == Op::kNeg) return Make(Op::kAdd, a, node(b).a);
+      break;
+    case Op::kMul:
+      if (IsConstant(a, 0) || IsConstant(b, 0)) return Constant(0);
+      if (IsConstant(a, 1)) return b;
+      if (IsConstant(b, 1)) return a;
+      if (IsConstant(a, -1)) return Make(Op::kNeg, b);
+      if (IsConstant(b, -1)) return Make(Op::kNeg, a);
+      if (node(a).op == Op::kNeg && node(b).op == Op::kNeg) return Make(Op::kMul, node(a).a, node(b).a);
+      if (node(a).op == Op::kNeg) return Make(Op::kNeg, Make(Op::kMul, node(a).a, b));
+      if (node(b).op == Op::kNeg) return Make(Op::kNeg, Make(Op::kMul, a, node(b).a));
+      if (b < a) std::swap(a, b);
+      break;
+    case Op::kDiv:
+      if (IsConstant(a, 0)) return Constant(0);
+      if (IsConstant(b, 1)) return a;
+      if (node(a).op == Op::kNeg) return Make(Op::kNeg, Make(Op::kDiv, node(a).a, b));
+      break;
+    case Op::kPow:
+      if (IsConstant(b, 1)) return a;
+      if (IsConstant(b, 0)) return Constant(1);
+      break;
+    case Op::kNeg:
+      if (node(a).op == Op::kNeg) return node(a).a;
+      break;
+    case Op::kIf:
+      if (is_const(a)) return node(a).value != 0 ? b : c;
+      if (b == c) return b;
+      break;
+    default:
+      break;
+  }
+  Node n;
+  n.op = op;
+  n.a = a;
+  n.b = b;
+  n.c = c;
+  return Intern(n);
+}
+
+bool Graph::DependsOn(int id, int index) const {
+  std::vector<char> seen(static_cast<size_t>(id + 1), 0);
+  std::vector<int> stack = {id};
+  while (!stack.empty()) {
+    const int k = stack.back();
+    stack.pop_back();
+    if (k < 0 || seen[static_cast<size_t>(k)]) continue;
+    seen[static_cast<size_t>(k)] = 1;
+    const Node& n = node(k);
+    if (n.op == Op::kInput && n.index == index) return true;
+    stack.push_back(n.a);
+    stack.push_back(n.b);
+    stack.push_back(n.c);
+  }
+  return false;
+}
+
+int Graph::Derivative(int id, int index) {
+  const auto memo = derivatives_.find({id, index});
+  if (memo != derivatives_.end()) return memo->second;
+  const Node n = node(id);  // a copy: nodes_ grows below
+  int d = -1;
+  const auto da = [&] { return Derivative(n.a, index); };
+  const auto db = [&] { return Derivative(n.b, index); };
+  switch (n.op) {
+    case Op::kConstant: d = Constant(0); break;
+    case Op::kInput: d = Constant(n.index == index ? 1 : 0); break;
+    case Op::kAdd: d = Add(da(), db()); break;
+    case Op::kSub: d = Sub(da(), db()); break;
+    case Op::kMul: d = Add(Mul(da(), n.b), Mul(n.a, db())); break;
+    case Op::kDiv: d = Div(Sub(da(), Mul(id, db())), n.b); break;
+    case Op::kPow:
+      if (node(n.b).op == Op::kConstant) {
+        const double e = node(n.b).value;
+        d = Mul(Mul(Constant(e), Make(Op::kPow, n.a, Constant(e - 1))), da());
+      } else {
+        d = Mul(id, Add(Mul(db(), Make(Op::kLog, n.a)), Div(Mul(n.b, da()), n.a)));
+      }
+      break;
+    case Op::kAtan2:  // atan2(y, x): (x dy - y dx) / (x^2 + y^2)
+      d = Div(Sub(Mul(n.b, da()), Mul(n.a, db())), Add(Mul(n.a, n.a), Mul(n.b, n.b)));
+      break;
+    case Op::kMin: d = Make(Op::kIf, Make(Op::kLessEqual, n.a, n.b), da(), db()); break;
+    case Op::kMax: d = Make(Op::kIf, Make(Op::kGreaterEqual, n.a, n.b), da(), db()); break;
+    case Op::kNeg: d = Neg(da()); break;
+    case Op::kSin: d = Mul(Make(Op::kCos, n.a), da()); break;
+    case Op::kCos: d = Neg(Mul(Make(Op::kSin, n.a), da())); break;
+    case Op::kTan: d = Mul(Add(Constant(1), Mul(id, id)), da()); break;
+    case Op::kExp: d = Mul(id, da()); break;
+    case Op::kLog: d = Div(da(), n.a); break;
+    case Op::kSqrt: d = Div(da(), Mul(Constant(2), id)); break;
+    case Op::kAbs: d = Mul(Make(Op::kSign, n.a), da()); break;
+    case Op::kIf: d = Make(Op::kIf, n.a, db(), Derivative(n.c, index)); break;
+    default:  // comparisons, sign: piecewise constant
+      d = Constant(0);
+      break;
+  }
+  derivatives_[{id, index}] = d;
+  return d;
+}
+
+// ---- Parser ----
+
+namespace {
+
+struct Function {
+  const char* name;
+  Op op;
+  int arity;
+};
+constexpr Function kFunctions[] = {
+    {"sin", Op::kSin, 1},     {"cos", Op::kCos, 1},   {"tan", Op::kTan, 1},
+    {"exp", Op::kExp, 1},     {"log", Op::kLog, 1},   {"sqrt", Op::kSqrt, 1},
+    {"abs", Op::kAbs, 1},     {"atan2", Op::kAtan2, 2}, {"min", Op::kMin, 2},
+    {"max", Op::kMax, 2},     {"if", Op::kIf, 3},
+};
+
+bool IdentStart(char ch) { return std::isalpha(static_cast<unsigned char>(ch)) || ch == '_'; }
+bool IdentChar(char ch) {
+  return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.';
+}
+
+class Parser {
+ public:
+  Parser(const std::string& text, Graph* g, const NameResolver* resolve, std::string hint)
+      : s_(text), g_(g), resolve_(resolve), hint_(std::move(hint)) {}
+
+  int ParseAll() {
+    Skip();
+    if (pos_ >= s_.size()) Fail("empty expression; write a number or a formula such as \"a*sin(q)\"");
+    const int r = Comparison();
+    Skip();
+    if (pos_ < s_.size()) {
+      Fail(std::string("unexpected '") + s_[pos_] + "' after a complete expression; " +
+           "join terms with an operator (+ - * / ^)");
+    }
+    return r;
+  }
+
+  // Names only (no graph), for NamesIn.
+  std::vector<std::string> Names() {
+    std::vector<std::string> out;
+    size_t i = 0;
+    while (i < s_.size()) {
+      if (IdentStart(s_[i]) && (i == 0 || !IdentChar(s_[i - 1]))) {
+        size_t j = i;
+        while (j < s_.size() && IdentChar(s_[j])) ++j;
+        size_t k = j;
+        while (k < s_.size() && std::isspace(static_cast<unsigned char>(s_[k]))) ++k;
+        if (k >= s_.size() || s_[k] != '(') out.push_back(s_.substr(i, j - i));
+        i = j;
+      } else if (std::isdigit(static_cast<unsigned char>(s_[i]))) {
+        // skip a number with its exponent (1e-3 is not the name e)
+        while (i < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i])) || s_[i] == '.' ||
+                                 ((s_[i] == '-' || s_[i] == '+') && (s_[i - 1] == 'e' || s_[i - 1] == 'E')))) {
+          ++i;
+        }
+      } else {
+        ++i;
+      }
+    }
+    return out;
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& what, size_t at) const {
+    throw ExpressionError(what, static_cast<int>(at) + 1);
+  }
+  [[noreturn]] void Fail(const std::string& what) const { Fail(what, pos_); }
+
+  void Skip() {
+    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+  }
+  bool Accept(const char* tok) {
+    Skip();
+    const size_t n = std::strlen(tok);
+    if (s_.compare(pos_, n, tok) == 0) {
+      pos_ += n;
+      return true;
+    }
+    return false;
+  }
+
+  int Comparison() {
+    const int a = Additive();
+    Skip();
+    static const std::pair<const char*, Op> kComparisons[] = {
+        {"<=", Op::kLessEqual}, {">=", Op::kGreaterEqual}, {"==", Op::kEqual},
+        {"!=", Op::kNotEqual},  {"<", Op::kLess},          {">", Op::kGreater}};
+    for (const auto& [tok, op] : kComparisons) {
+      if (Accept(tok)) {
+        const int b = Additive();
+        Skip();
+        if (pos_ < s_.size() && (s_[pos_] == '<' || s_[pos_] == '>' || s_[pos_] == '=')) {
+          Fail("comparisons do not chain (a < b < c); use min/max or if()");
+        }
+        return g_->Make(op, a, b);
+      }
+    }
+    return a;
+  }
+  int Additive() {
+    int r = Term();
+    for (;;) {
+      if (Accept("+")) {
+        r = g_->Add(r, Term());
+      } else if (Accept("-")) {
+        r = g_->Sub(r, Term());
+      } else {
+        return r;
+      }
+    }
+  }
+  int Term() {
+    int r = Unary();
+    for (;;) {
+      if (Accept("*")) {
+        r = g_->Mul(r, Unary());
+      } else if (Accept("/")) {
+        r = g_->Div(r, Unary());
+      } else {
+        return r;
+      }
+    }
+  }
+  int Unary() {
+    // Nesting (parentheses, unary signs, exponents) is bounded so that no text can exhaust the
+    // stack of this recursive parser.
+    if (++depth_ > kMaxDepth) Fail("the expression nests too deeply (more than 200 levels); simplify it");
+    int r;
+    if (Accept("-")) {
+      r = g_->Neg(Unary());
+    } else if (Accept("+")) {
+      r = Unary();
+    } else {
+      r = Power();
+    }
+    --depth_;
+    return r;
+  }
+  int Power() {
+    const int base = Primary();
+    if (Accept("^")) return g_->Make(Op::kPow, base, Unary());  // right-associative; -x^2 = -(x^2)
+    return base;
+  }
+  int Primary() {
+    Skip();
+    if (pos_ >= s_.size()) Fail("the expression ends where a number, name or '(' is expected");
+    const char ch = s_[pos_];
+    if (std::isdigit(static_cast<unsigned char>(ch)) || ch == '.') return Number();
+    if (IdentStart(ch)) return NameOrCall();
+    if (Accept("(")) {
+      const int r = Comparison();
+      if (!Accept(")")) Fail("missing ')'; close the parenthesis");
+      return r;
+    }
+    Fail(std::string("unexpected '") + ch + "' where a number, name or '(' is expected");
+  }
+  int Number() {
+    const size_t start = pos_;
+    while (pos_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '.')) ++pos_;
+    if (pos_ < s_.size() && (s_[pos_] == 'e' || s_[pos_] == 'E')) {
+      size_t k = pos_ + 1;
+      if (k < s_.size() && (s_[k] == '+' || s_[k] == '-')) ++k;
+      if (k < s_.size() && std::isdigit(static_cast<unsigned char>(s_[k]))) {
+        pos_ = k;
+        while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+      }
+    }
+    const std::string text = s_.substr(start, pos_ - start);
+    std::istringstream in(text);
+    in.imbue(std::locale::classic());
+    double v = 0;
+    in >> v;
+    if (in.fail() || !in.eof() || !std::isfinite(v)) {
+      Fail("malformed number '" + text + "'; write e.g. 0.5 or 1e-3", start);
+    }
+    return g_->Constant(v);
+  }
+  int NameOrCall() {
+    const size_t start = pos_;
+    while (pos_ < s_.size() && IdentChar(s_[pos_])) ++pos_;
+    const std::string name = s_.substr(start, pos_ - start);
+    Skip();
+    if (pos_ < s_.size() && s_[pos_] == '(') {
+      const Function* f = nullptr;
+      for (const Function& fn : kFunctions) {
+        if (name == fn.name) f = &fn;
+      }
+      if (f == nullptr) {
+        Fail("unknown function '" + name +
+                 "'; known: sin, cos, tan, exp, log, sqrt, atan2, abs, min, max, if",
+             start);
+      }
+      ++pos_;
+      int args[3] = {-1, -1, -1};
+      for (int i = 0; i < f->arity; ++i) {
+        if (i > 0 && !Accept(",")) {
+          Fail(std::string(f->name) + "() takes " + std::to_string(f->arity) +
+               " arguments; separate them with ','");
+        }
+        args[i] = Comparison();
+      }
+      if (!Accept(")")) {
+        Fail(std::string(f->name) + "() takes " + std::to_string(f->arity) +
+             " argument" + (f->arity > 1 ? "s" : "") + "; close it with ')'");
+      }
+      return g_->Make(f->op, args[0], args[1], args[2]);
+    }
+    if (name == "pi") return g_->Constant(M_PI);
+    const int id = (*resolve_)(name);
+    if (id < 0) Fail("unknown name '" + name + "'" + hint_, start);
+    return id;
+  }
+
+  static constexpr int kMaxDepth = 200;
+  const std::string& s_;
+  size_t pos_ = 0;
+  int depth_ = 0;
+  Graph* g_;
+  const NameResolver* resolve_;
+  std::string hint_;
+};
+
+}  // namespace
+
+int Parse(const std::string& text, Graph* graph, const NameResolver& resolve,
+          const std::string& unknown_hint) {
+  Parser p(text, graph, &resolve, unknown_hint);
+  return p.ParseAll();
+}
+
+std::vector<std::string> NamesIn(const std::string& text) {
+  Parser p(text, nullptr, nullptr, "");
+  return p.Names();
+}
+
+// ---- Program ----
+
+Program::Program(const Graph& g, const std::vector<int>& outputs) {
+  std::vector<char> need(static_cast<size_t>(g.size()), 0);
+  for (int o : outputs) {
+    if (o >= 0) need[static_cast<size_t>(o)] = 1;
+  }
+  // Node operands have smaller ids: one backward sweep marks everything needed.
+  for (int id = g.size() - 1; id >= 0; --id) {
+    if (!need[static_cast<size_t>(id)]) continue;
+    const Node& n = g.node(id);
+    for (int k : {n.a, n.b, n.c}) {
+      if (k >= 0) need[static_cast<size_t>(k)] = 1;
+    }
+  }
+  for (int id = 0; id < g.size(); ++id) {
+    if (!need[static_cast<size_t>(id)]) continue;
+    const Node& n = g.node(id);
+    Instruction in{n.op, id, n.a, n.b, n.c, n.value};
+    if (n.op == Op::kInput) in.a = n.index;
+    if (n.op == Op::kPow && g.node(n.b).op == Op::kConstant) {
+      in.b = -1;
+      in.value = g.node(n.b).value;
+    }
+    code_.push_back(in);
+  }
+  buffer_size_ = g.size();
+}
+
+// ---- C++ emission ----
+
+std::string EmitCpp(const Graph& g, const std::vector<int>& outputs) {
+  std::ostringstream os;
+  os << std::setprecision(17);
+  std::vector<char> need(static_cast<size_t>(g.size()), 0);
+  for (int o : outputs) need[static_cast<size_t>(o)] = 1;
+  for (int id = g.size() - 1; id >= 0; --id) {
+    if (!need[static_cast<size_t>(id)]) continue;
+    const Node& n = g.node(id);
+    for (int k : {n.a, n.b, n.c}) {
+      if (k >= 0) need[static_cast<size_t>(k)] = 1;
+    }
+  }
+  const auto v = [](int id) { return "v" + std::to_string(id); };
+  for (int id = 0; id < g.size(); ++id) {
+    if (!need[static_cast<size_t>(id)]) continue;
+    const Node& n = g.node(id);
+    os << "const double " << v(id) << " = ";
+    switch (n.op) {
+      case Op::kConstant: os << n.value; break;
+      case Op::kInput: os << "in[" << n.index << "]"; break;
+      case Op::kAdd: os << v(n.a) << " + " << v(n.b); break;
+      case Op::kSub: os << v(n.a) << " - " << v(n.b); break;
+      case Op::kMul: os << v(n.a) << " * " << v(n.b); break;
+      case Op::kDiv: os << v(n.a) << " / " << v(n.b); break;
+      case Op::kPow: os << "std::pow(" << v(n.a) << ", " << v(n.b) << ")"; break;
+      case Op::kAtan2: os << "std::atan2(" << v(n.a) << ", " << v(n.b) << ")"; break;
+      case Op::kMin: os << "(" << v(n.a) << " <= " << v(n.b) << " ? " << v(n.a) << " : " << v(n.b) << ")"; break;
+      case Op::kMax: os << "(" << v(n.a) << " >= " << v(n.b) << " ? " << v(n.a) << " : " << v(n.b) << ")"; break;
+      case Op::kLess: os << "(" << v(n.a) << " < " << v(n.b) << " ? 1.0 : 0.0)"; break;
+      case Op::kLessEqual: os << "(" << v(n.a) << " <= " << v(n.b) << " ? 1.0 : 0.0)"; break;
+      case Op::kGreater: os << "(" << v(n.a) << " > " << v(n.b) << " ? 1.0 : 0.0)"; break;
+      case Op::kGreaterEqual: os << "(" << v(n.a) << " >= " << v(n.b) << " ? 1.0 : 0.0)"; break;
+      case Op::kEqual: os << "(" << v(n.a) << " == " << v(n.b) << " ? 1.0 : 0.0)"; break;
+      case Op::kNotEqual: os << "(" << v(n.a) << " != " << v(n.b) << " ? 1.0 : 0.0)"; break;
+      case Op::kNeg: os << "-" << v(n.a); break;
+      case Op::kSin: os << "std::sin(" << v(n.a) << ")"; break;
+      case Op::kCos: os << "std::cos(" << v(n.a) << ")"; break;
+      case Op::kTan: os << "std::tan(" << v(n.a) << ")"; break;
+      case Op::kExp: os << "std::exp(" << v(n.a) << ")"; break;
+      case Op::kLog: os << "std::log(" << v(n.a) << ")"; break;
+      case Op::kSqrt: os << "std::sqrt(" << v(n.a) << ")"; break;
+      case Op::kAbs: os << "std::fabs(" << v(n.a) << ")"; break;
+      case Op::kSign: os << "(" << v(n.a) << " > 0 ? 1.0 : (" << v(n.a) << " < 0 ? -1.0 : 0.0))"; break;
+      case Op::kIf: os << "(" << v(n.a) << " != 0 ? " << v(n.b) << " : " << v(n.c) << ")"; break;
+    }
+    os << ";\n";
+  }
+  for (size_t k = 0; k < outputs.size(); ++k) os << "out[" << k << "] = " << v(outputs[k]) << ";\n";
+  return os.str();
+}
+
+}  // namespace hybridgait::modelfile

@@ -1,0 +1,82 @@
+// Internal to the modelfile layer: a hybrid model whose equations are nodes of an expression graph
+// (what the reader builds from a model file), and its evaluation over double and ceres::Jet.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hybridgait/core/model.h"
+#include "hybridgait/modelfile/expression.h"
+
+namespace hybridgait::modelfile_internal {
+
+using modelfile::Graph;
+using modelfile::Program;
+
+// Largest sizes a model file may declare (fixed so that evaluation needs no allocation).
+inline constexpr int kMaxCoordinates = 12;
+inline constexpr int kMaxContacts = 8;
+inline constexpr int kMaxStates = 32;
+
+// What the reader derives from a file: names and layouts, and the graph nodes of every equation.
+// Graph inputs: 0 = t, then y, z, p; then (stride outputs only) y and z at the stride's start,
+// y and z at its end (on the section), the stride's duration.
+struct ModelEquations {
+  std::string name, description;
+  Layout y, z, p;
+  std::vector<EventSpec> events;
+  SectionSpec section;
+  std::vector<OutputSpec> outputs;  // the model's own (stride_time comes first in HybridModel)
+
+  Graph graph;
+  int nq = 0;
+  std::vector<int> q_state, dq_state;  // coordinate i and its rate: indices into y
+  std::vector<int> mass_matrix;        // nq x nq nodes, row-major
+  std::vector<int> forces;             // h: nq nodes (M ddq = h)
+  std::vector<int> rate;               // ny nodes: dy/dt of every state (-1 for coordinate rates)
+  std::vector<int> guard;              // ne nodes
+  std::vector<int> active;             // ne nodes (nonzero: armed)
+  struct Impact {
+    bool present = false;
+    std::vector<int> striking, held;  // contact indices
+  };
+  struct Jump {
+    Impact impact;
+    bool ends_stride = false;
+    std::vector<std::pair<int, int>> y_assign;  // (state index, node)
+    std::vector<std::pair<int, int>> z_assign;
+  };
+  std::vector<Jump> jumps;  // ne
+  // Impact kinematics: contact Jacobians (nc x 2 x nq nodes, row-major per contact), the
+  // bodies' mass-weighted translation Jacobian sum m_b J_b (2 x nq) and total mass, for a free
+  // planar translation added to the coordinates at impacts (`floating_base`).
+  bool floating_base = false;
+  int nc = 0;
+  std::vector<int> contact_jacobian;
+  std::vector<int> translation_jacobian;
+  int total_mass = -1;
+  std::vector<std::pair<int, int>> dependent;  // (state index, node)
+  std::vector<int> output_values;              // one node per kSum output of `outputs`
+  int energy = -1;
+
+  int num_inputs() const { return 1 + y.size() + z.size() + p.size(); }
+  int num_output_inputs() const { return num_inputs() + 2 * (y.size() + z.size()) + 1; }
+  int InputOfY(int i) const { return 1 + i; }
+  int InputOfZ(int i) const { return 1 + y.size() + i; }
+  int InputOfP(int i) const { return 1 + y.size() + z.size() + i; }
+  int InputOfStartY(int i) const { return num_inputs() + i; }
+  int InputOfStartZ(int i) const { return num_inputs() + y.size() + i; }
+  int InputOfEndY(int i) const { return num_inputs() + y.size() + z.size() + i; }
+  int InputOfEndZ(int i) const { return num_inputs() + 2 * y.size() + z.size() + i; }
+  int InputOfDuration() const { return num_inputs() + 2 * (y.size() + z.size()); }
+};
+
+// Status of the last mass-matrix factorization, for a load-time check.
+bool MassMatrixPositiveDefinite(const ModelEquations& eq, const double* y, const double* z,
+                                const double* p);
+
+std::unique_ptr<HybridModel> MakeFileModel(ModelEquations equations);
+
+}  // namespace hybridgait::modelfile_internal

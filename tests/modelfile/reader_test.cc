@@ -1,0 +1,240 @@
+// The model-file reader: a small valid file against closed forms (a pendulum's mass matrix and
+// gravity torque, its energy), and every kind of bad file giving one line "FILE:LINE: key 'x':
+// problem; fix" with the right line; then seeded fuzzing of a valid file.
+#include <cmath>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "hybridgait/core/errors.h"
+#include "hybridgait/modelfile/model_file.h"
+
+namespace hybridgait::modelfile {
+namespace {
+
+// A pendulum of length l with a point mass m and a rotational spring of stiffness c, swinging
+// until the bob crosses the vertical.
+constexpr const char* kPendulum = R"TOML([model]
+name = "pendulum"
+gravity = ["0", "-g"]
+[[parameters]]
+name = "m"
+default = 2.0
+lower = 0
+lower_open = true
+[[parameters]]
+name = "l"
+default = 0.5
+[[parameters]]
+name = "g"
+default = 9.81
+[[parameters]]
+name = "c"
+default = 0.3
+[[coordinates]]
+name = "q"
+default = 0.4
+rate_default = 0.1
+[definitions]
+s = "sin(q)"
+[points]
+bob = ["l*s", "-l*cos(q)"]
+[[bodies]]
+name = "bob"
+mass = "m"
+inertia = "0.01"
+point = "bob"
+angle = "q"
+[[contacts]]
+name = "tip"
+point = "bob"
+[forces]
+q = "-c*q"
+[[events]]
+name = "vertical"
+guard = "q"
+direction = "falling"
+ends_stride = true
+[events.jump]
+dq = "-dq"
+[[outputs]]
+name = "swing"
+value = "start.q - q"
+)TOML";
+
+TEST(ModelFileReader, PendulumMatchesClosedForm) {
+  const auto m = ParseModelFile(kPendulum, "pendulum.toml");
+  EXPECT_EQ(m->name(), "pendulum");
+  EXPECT_EQ(m->continuous_states().Names(), (std::vector<std::string>{"q", "dq"}));
+  const double mm = 2.0, l = 0.5, g = 9.81, c = 0.3, J = 0.01;
+  const double y[2] = {0.4, 0.1}, p[4] = {mm, l, g, c};
+  double f[2];
+  m->FlowMap(0, y, nullptr, p, f);
+  EXPECT_DOUBLE_EQ(f[0], 0.1);
+  EXPECT_NEAR(f[1], (-mm * g * l * std::sin(0.4) - c * 0.4) / (mm * l * l + J), 1e-14);
+  // Energy: kinetic + gravity (the force -c q is not a potential here).
+  const double T = 0.5 * (mm * l * l + J) * 0.01, V = -mm * g * l * std::cos(0.4);
+  EXPECT_NEAR(*m->MechanicalEnergy(y, nullptr, p), T + V, 1e-14);
+  // Jet Jacobian against central differences.
+  double f0[2], jac[4];
+  m->FlowJacobian(0, y, nullptr, p, f0, jac);
+  for (int k = 0; k < 2; ++k) {
+    double yp[2] = {y[0], y[1]}, ym[2] = {y[0], y[1]}, fp[2], fm[2];
+    yp[k] += 1e-6;
+    ym[k] -= 1e-6;
+    m->FlowMap(0, yp, nullptr, p, fp);
+    m->FlowMap(0, ym, nullptr, p, fm);
+    for (int r = 0; r < 2; ++r) EXPECT_NEAR(jac[r + 2 * k], (fp[r] - fm[r]) / 2e-6, 1e-7);
+  }
+  double yplus[2];
+  EXPECT_TRUE(m->JumpMap(0, 0, y, nullptr, p, yplus, nullptr));
+  EXPECT_DOUBLE_EQ(yplus[1], -0.1);
+}
+
+// The message of loading `text` (which must fail).
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseModelFile(text, "bad.toml");
+  } catch (const UnknownName& e) {
+    return std::string("UnknownName: ") + e.what();
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "(loaded)";
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  const size_t at = s.find(from);
+  if (at == std::string::npos) return "(pattern '" + from + "' not in the base file)";
+  return s.replace(at, from.size(), to);
+}
+
+struct BadCase {
+  const char* what;
+  std::string text;
+  const char* expected;  // the start of the message, FILE:LINE: key '...'
+  const char* contains;
+};
+
+TEST(ModelFileReader, BadFilesGiveOneLineWithFileLineKeyAndFix) {
+  const std::string base = kPendulum;
+  const std::vector<BadCase> cases = {
+      {"empty file", "", "bad.toml:1: key 'model'", "empty"},
+      {"comments only", "# nothing\n\n", "bad.toml:1: key 'model'", "empty"},
+      {"not TOML", "[model\n", "bad.toml:1: key ''", "not a valid TOML file"},
+      {"unknown name", Replace(base, "mass = \"m\"", "mass = \"mm\""), "bad.toml:28: key 'bodies[0].mass'",
+       "unknown name 'mm'"},
+      {"unknown name in a definition", Replace(base, "s = \"sin(q)\"", "s = \"sin(qq)\""),
+       "bad.toml:23: key 'definitions.s'", "unknown name 'qq'"},
+      {"cycle of definitions", Replace(base, "s = \"sin(q)\"", "s = \"u\"\nu = \"2*s\""),
+       "bad.toml:", "cycle"},
+      {"body without mass", Replace(base, "mass = \"m\"\n", ""), "bad.toml:26: key 'bodies[0].mass'",
+       "missing"},
+      {"contact on a missing point", Replace(base, "name = \"tip\"\npoint = \"bob\"", "name = \"tip\"\npoint = \"toe\""),
+       "bad.toml:34: key 'contacts[0].point'", "there is no point 'toe'"},
+      {"wrong type", Replace(base, "default = 0.5", "default = \"half\""), "bad.toml:11: key 'parameters[1].default'",
+       "must be a number"},
+      {"wrong type of a table", "definitions = 3\n" + Replace(base, "[definitions]\ns = \"sin(q)\"", ""),
+       "bad.toml:1: key 'definitions'", "must be a table"},
+      {"duplicate name", Replace(base, "name = \"c\"", "name = \"l\""), "bad.toml:", "declared twice"},
+      {"duplicate body", Replace(base, "[[contacts]]", "[[bodies]]\nname = \"bob\"\nmass = 1\nposition = [\"0\", \"0\"]\n[[contacts]]"),
+       "bad.toml:", "declared twice"},
+      {"unknown key", Replace(base, "inertia = \"0.01\"", "inertia = \"0.01\"\nmas = 2"),
+       "bad.toml:30: key 'bodies[0].mas'", "unknown key"},
+      {"dependent names itself", base + "[section]\n[section.dependent]\ndq = \"2*dq\"\n",
+       "bad.toml:", "in terms of itself"},
+      {"dependent on a dependent", base + "[section]\n[section.dependent]\ndq = \"2*q\"\nq = \"dq\"\n",
+       "bad.toml:", "another dependent coordinate"},
+      {"no stride end", Replace(base, "ends_stride = true\n", ""), "bad.toml:", "no event ends the stride"},
+      {"jump of a non-state", Replace(base, "dq = \"-dq\"", "m = \"1\""), "bad.toml:43: key 'events[0].jump.m'",
+       "not a state"},
+      {"syntax error", Replace(base, "guard = \"q\"", "guard = \"q +\""), "bad.toml:39: key 'events[0].guard'",
+       "column"},
+      {"massless coordinate", Replace(Replace(base, "mass = \"m\"", "mass = \"0*m\""), "inertia = \"0.01\"", "inertia = 0"), "bad.toml:",
+       "not positive definite"},
+      {"mass depends on the state", Replace(base, "mass = \"m\"", "mass = \"m*q\""), "bad.toml:", "parameters only"},
+      {"force on a non-coordinate", Replace(base, "q = \"-c*q\"", "dq = \"-c*q\""), "bad.toml:36: key 'forces.dq'",
+       "not a coordinate"},
+      {"bad direction", Replace(base, "\"falling\"", "\"down\""), "bad.toml:40: key 'events[0].direction'",
+       "rising"},
+      {"default out of bounds", Replace(base, "default = 2.0\nlower = 0", "default = -2.0\nlower = 0"),
+       "bad.toml:6: key 'parameters[0].default'", "out of range"},
+      {"reserved name", Replace(base, "name = \"c\"", "name = \"pi\""), "bad.toml:16: key 'parameters[3].name'",
+       "reserved"},
+      {"ratio of an unknown output", base + "[[outputs]]\nname = \"r\"\nratio = [\"swing\", \"nope\"]\n",
+       "bad.toml:", "not a summed output"},
+  };
+  for (const BadCase& c : cases) {
+    const std::string msg = ErrorOf(c.text);
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << c.what << ": " << msg;
+    EXPECT_EQ(msg.rfind(c.expected, 0), 0u) << c.what << ": " << msg;
+    EXPECT_NE(msg.find(c.contains), std::string::npos) << c.what << ": " << msg;
+    EXPECT_NE(msg.find(";"), std::string::npos) << c.what << " (no fix): " << msg;
+  }
+}
+
+TEST(ModelFileReader, MissingFileNamesThePath) {
+  try {
+    LoadModelFile("/nonexistent/walker.toml");
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/walker.toml:1:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
+}
+
+// Mutated copies of a valid file: every one loads or fails with one InvalidArgument line
+// "bad.toml:LINE: key '...'"; a model that loads evaluates its maps without crashing.
+TEST(ModelFileReader, FuzzedFilesLoadOrFailCleanly) {
+  std::mt19937 rng(20261225);
+  const std::string base = kPendulum;
+  const std::vector<std::string> fragments{
+      "", " ", "\n", "=", "\"", "'", "[", "]", "(", ")", "*", "^", "-", ",", "[[bodies]]\n",
+      "[[events]]\n", "[points]\n", "[section]\n", "[section.dependent]\n", "q = \"q\"\n",
+      "mass = 0\n", "nan", "inf", "1e999", "-1", "0", "/0", "sqrt(-1)", "if(", "q", "dq", "s",
+      "bob.x", "start.q", "true", "[]", "{}", "\xff", "#", "\t", "point = \"bob\"\n",
+      "impact = [\"tip\"]\n", "held = [\"tip\"]\n", "log(0)", "atan2(q)", "min(q, dq)"};
+  int loaded = 0;
+  for (int n = 0; n < 3000; ++n) {
+    std::string text = base;
+    const int mutations = std::uniform_int_distribution<int>(1, 3)(rng);
+    for (int k = 0; k < mutations; ++k) {
+      const size_t at = std::uniform_int_distribution<size_t>(0, text.size())(rng);
+      const size_t len = std::uniform_int_distribution<size_t>(0, 8)(rng);
+      const std::string& f = fragments[std::uniform_int_distribution<size_t>(0, fragments.size() - 1)(rng)];
+      switch (std::uniform_int_distribution<int>(0, 2)(rng)) {
+        case 0: text.insert(at, f); break;
+        case 1: text.erase(at, len); break;
+        default: text.replace(at, std::min(len, text.size() - at), f); break;
+      }
+    }
+    try {
+      const auto m = ParseModelFile(text, "bad.toml");
+      ++loaded;
+      const Eigen::VectorXd y = m->DefaultContinuousState(), z = m->DefaultDiscreteState(),
+                            p = m->DefaultParameters();
+      Eigen::VectorXd f(m->ny()), jac(m->ny() * m->ny()), g(m->ne());
+      m->FlowMap(0, y.data(), z.data(), p.data(), f.data());
+      m->FlowJacobian(0, y.data(), z.data(), p.data(), f.data(), jac.data());
+      m->EventFunctions(0, y.data(), z.data(), p.data(), g.data());
+      for (int e = 0; e < m->ne(); ++e) {
+        Eigen::VectorXd yp(m->ny()), zp = z;
+        m->JumpJacobian(e, 0, y.data(), z.data(), p.data(), yp.data(), zp.data(), jac.data());
+      }
+    } catch (const InvalidArgument& e) {
+      const std::string msg = e.what();
+      ASSERT_EQ(msg.rfind("bad.toml:", 0), 0u) << msg << "\n--- file:\n" << text;
+      ASSERT_NE(msg.find(": key '"), std::string::npos) << msg << "\n--- file:\n" << text;
+      ASSERT_EQ(msg.find('\n'), std::string::npos) << msg << "\n--- file:\n" << text;
+    } catch (const std::exception& e) {
+      FAIL() << "not an InvalidArgument: " << e.what() << "\n--- file:\n" << text;
+    }
+  }
+  EXPECT_GT(loaded, 30);  // some mutations leave the file valid: their maps ran too
+}
+
+}  // namespace
+}  // namespace hybridgait::modelfile
