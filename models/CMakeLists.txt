@@ -63,6 +63,8 @@ target_link_libraries(hybridgait_models PUBLIC hybridgait::core)
 if(TARGET hybridgait_multibody)
   target_link_libraries(hybridgait_models PUBLIC hybridgait::multibody)
 endif()
+# Names ending in .toml are model files (BuiltinModels() registers the loader).
+target_link_libraries(hybridgait_models PUBLIC hybridgait::modelfile)
 hybridgait_set_warnings(hybridgait_models)
 # The multibody models' exact-Jacobian instantiations (ModelImpl's ceres::Jet path, *_jacobians.cc)
 # are the heaviest sources of the tree. In sanitizer builds they are compiled without

@@ -9,3 +9,10 @@ if(TARGET hybridgait_cycles)
   target_compile_definitions(modelfile_twin_test PRIVATE
     HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+if(TARGET hybridgait_cycles)
+  hybridgait_add_gtest(modelfile_slip_test
+    SOURCES slip_test.cc
+    LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
+  target_compile_definitions(modelfile_slip_test PRIVATE
+    HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -109,8 +109,12 @@ void ExpectSameGait(const HybridModel& a, const HybridModel& b, const Vec& guess
   ASSERT_TRUE(rb.ok()) << rb.message;
   EXPECT_NEAR(ra.t_final, rb.t_final, tol);
   EXPECT_LT((ra.y_final - rb.y_final).cwiseAbs().maxCoeff(), tol);
-  const CycleResult ca = FindCycle(a, guess, z, p);
-  const CycleResult cb = FindCycle(b, guess, z, p);
+  // Exact multipliers (sensitivities through the Jet Jacobians of flow, guards and jump maps):
+  // central differences of the stride map carry errors of about 1e-8.
+  CycleOptions o;
+  o.floquet.method = FloquetMethod::kExact;
+  const CycleResult ca = FindCycle(a, guess, z, p, o);
+  const CycleResult cb = FindCycle(b, guess, z, p, o);
   ASSERT_TRUE(ca.converged()) << ca.message;
   ASSERT_TRUE(cb.converged()) << cb.message;
   EXPECT_LT((ca.state - cb.state).cwiseAbs().maxCoeff(), tol) << ca.state.transpose() << "\n" << cb.state.transpose();
@@ -143,6 +147,31 @@ TEST(ModelFileTwin, CompassGaitMapsAgree) {
 
 TEST(ModelFileTwin, CompassGaitGaitAgrees) {
   const Twin t = Load("compass_gait");
+  ExpectSameGait(*t.builtin, *t.file, t.builtin->DefaultContinuousState(), 1e-10);
+}
+
+TEST(ModelFileTwin, PassiveBipedDeclaresTheSame) {
+  const Twin t = Load("passive_biped");
+  ExpectSameDeclarations(*t.builtin, *t.file);
+}
+
+TEST(ModelFileTwin, PassiveBipedMapsAgree) {
+  const Twin t = Load("passive_biped");
+  const Vec z(0), p = t.builtin->DefaultParameters();
+  Vec p2 = p;  // an offset leg CoG and another foot radius: every term of the kinematics
+  p2[t.builtin->parameters().IndexOf("l2y")] = 0.05;
+  p2[t.builtin->parameters().IndexOf("rFoot")] = 0.3;
+  for (const Vec& pp : {p, p2}) {
+    for (const Vec& y : {Vec((Vec(4) << 0.2, -0.4, 0.35, 0.6).finished()),
+                         Vec((Vec(4) << -0.1, 0.3, 0.5, -0.2).finished()),
+                         t.builtin->DefaultContinuousState()}) {
+      ExpectSameMaps(*t.builtin, *t.file, y, z, pp, 1e-12);
+    }
+  }
+}
+
+TEST(ModelFileTwin, PassiveBipedGaitAgrees) {
+  const Twin t = Load("passive_biped");
   ExpectSameGait(*t.builtin, *t.file, t.builtin->DefaultContinuousState(), 1e-10);
 }
 

@@ -955,6 +955,11 @@ Study ParseStudy(std::string_view text, const std::string& file_name,
     c.Fail(nullptr, "model", "missing; add model = \"NAME\" with the name of a built-in model");
   }
   s.model = GetString(c, *model, "model", "simplest_walker");
+  // A model file's path is relative to the study file.
+  if (s.model.size() > 5 && s.model.compare(s.model.size() - 5, 5, ".toml") == 0 &&
+      std::filesystem::path(s.model).is_relative()) {
+    s.model = (std::filesystem::path(file_name).parent_path() / s.model).lexically_normal().string();
+  }
   if (const toml::node* n = root.get("raw_init")) s.raw_init = GetBool(c, *n, "raw_init");
   if (const toml::node* n = root.get("set")) s.set = GetAssignments(c, *n, "set");
   if (const toml::node* n = root.get("init")) s.init = GetAssignments(c, *n, "init");
