@@ -11,6 +11,6 @@ function(hybridgait_add_benchmark name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
 endfunction()
 
-foreach(area sim models multibody cycles continuation scan)
+foreach(area sim models multibody modelfile cycles continuation scan)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
 endforeach()

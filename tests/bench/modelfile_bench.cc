@@ -1,0 +1,101 @@
+// Model files against their built-in twins: one flow-map call, one flow Jacobian (Jet) and one
+// stride through the simulator (CVODE Adams and dopri5, rtol 1e-10) from the default state, for
+// the built-in model ("builtin") and its file (models/files/NAME.toml, "file"); and the cost of
+// loading and checking a model file (reading, parsing, deriving the equations symbolically). Run:
+//   modelfile_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "builtin_models.h"
+#include "hybridgait/modelfile/model_file.h"
+#include "hybridgait/sim/simulator.h"
+
+namespace hybridgait {
+namespace {
+
+std::string FilePath(const std::string& name) {
+  return std::string(HYBRIDGAIT_SOURCE_DIR) + "/models/files/" + name + ".toml";
+}
+
+std::unique_ptr<HybridModel> Make(const std::string& name, bool file) {
+  return file ? modelfile::LoadModelFile(FilePath(name)) : BuiltinModels().Create(name);
+}
+
+void FlowMap(benchmark::State& state, const std::string& name, bool file) {
+  const auto m = Make(name, file);
+  const Eigen::VectorXd y = m->DefaultContinuousState(), p = m->DefaultParameters();
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(std::max(1, m->nz()));
+  Eigen::VectorXd f(m->ny());
+  for (auto _ : state) {
+    m->FlowMap(0.0, y.data(), z.data(), p.data(), f.data());
+    benchmark::DoNotOptimize(f.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+void FlowJacobian(benchmark::State& state, const std::string& name, bool file) {
+  const auto m = Make(name, file);
+  const Eigen::VectorXd y = m->DefaultContinuousState(), p = m->DefaultParameters();
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(std::max(1, m->nz()));
+  Eigen::VectorXd f(m->ny());
+  Eigen::MatrixXd jac(m->ny(), m->ny());
+  for (auto _ : state) {
+    m->FlowJacobian(0.0, y.data(), z.data(), p.data(), f.data(), jac.data());
+    benchmark::DoNotOptimize(jac.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+void Stride(benchmark::State& state, const std::string& name, bool file, IntegratorMethod method) {
+  const auto m = Make(name, file);
+  SimulatorOptions options;
+  options.method = method;
+  Simulator sim(*m, options);
+  SimulationResult result;
+  const Eigen::VectorXd y = m->DefaultContinuousState(), z = m->DefaultDiscreteState(),
+                        p = m->DefaultParameters();
+  for (auto _ : state) {
+    sim.Simulate(y, z, p, 1, &result);
+    benchmark::DoNotOptimize(result.t_final);
+  }
+  state.counters["rhs_evals"] = static_cast<double>(result.counters.rhs_evals);
+  if (!result.ok()) state.SkipWithError(result.message.c_str());
+}
+
+void Load(benchmark::State& state, const std::string& name) {
+  for (auto _ : state) {
+    const auto m = modelfile::LoadModelFile(FilePath(name));
+    benchmark::DoNotOptimize(m.get());
+  }
+}
+
+}  // namespace
+}  // namespace hybridgait
+
+int main(int argc, char** argv) {
+  using hybridgait::IntegratorMethod;
+  for (const std::string name : {"compass_gait", "passive_biped"}) {
+    for (const bool file : {false, true}) {
+      const std::string tag = name + "/" + (file ? "file" : "builtin");
+      benchmark::RegisterBenchmark(("FlowMap/" + tag).c_str(), hybridgait::FlowMap, name, file);
+      benchmark::RegisterBenchmark(("FlowJacobian/" + tag).c_str(), hybridgait::FlowJacobian,
+                                   name, file);
+      for (const auto method : {IntegratorMethod::kAdams, IntegratorMethod::kDopri5}) {
+        benchmark::RegisterBenchmark(
+            ("Stride/" + tag + "/" + hybridgait::ToString(method)).c_str(), hybridgait::Stride,
+            name, file, method)
+            ->Unit(benchmark::kMicrosecond);
+      }
+    }
+  }
+  for (const std::string name : {"compass_gait", "passive_biped", "slip_runner"}) {
+    benchmark::RegisterBenchmark(("Load/" + name).c_str(), hybridgait::Load, name)
+        ->Unit(benchmark::kMicrosecond);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
