@@ -16,3 +16,12 @@ if(TARGET hybridgait_cycles)
   target_compile_definitions(modelfile_slip_test PRIVATE
     HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+if(TARGET hybridgait AND TARGET hybridgait_continuation)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  hybridgait_add_gtest(modelfile_cli_test
+    SOURCES cli_test.cc
+    LIBS nlohmann_json::nlohmann_json hybridgait_test_run_command)
+  target_compile_definitions(modelfile_cli_test PRIVATE
+    HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>" HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(modelfile_cli_test hybridgait)
+endif()

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "alloc_counter.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/modelfile/model_file.h"
 
@@ -92,6 +93,28 @@ TEST(ModelFileReader, PendulumMatchesClosedForm) {
   double yplus[2];
   EXPECT_TRUE(m->JumpMap(0, 0, y, nullptr, p, yplus, nullptr));
   EXPECT_DOUBLE_EQ(yplus[1], -0.1);
+}
+
+TEST(ModelFileReader, HotPathAllocatesNothingAfterTheFirstCall) {
+  if (!testing::AllocationCounter::Available()) GTEST_SKIP() << "allocation counting unavailable";
+  const auto m = ParseModelFile(kPendulum, "pendulum.toml");
+  const double y[2] = {0.4, 0.1}, p[4] = {2.0, 0.5, 9.81, 0.3};
+  double f[2], jac[4], g[1], dg[2], yp[2];
+  const auto all = [&] {
+    m->FlowMap(0, y, nullptr, p, f);
+    m->FlowJacobian(0, y, nullptr, p, f, jac);
+    m->EventFunctions(0, y, nullptr, p, g);
+    m->EventGradient(0, 0, y, nullptr, p, g, dg);
+    (void)m->EventActive(0, 0, y, nullptr, p);
+    m->JumpMap(0, 0, y, nullptr, p, yp, nullptr);
+    m->JumpJacobian(0, 0, y, nullptr, p, yp, nullptr, jac);
+    m->CompleteSection(y, nullptr, p, yp);
+    m->CompleteSectionJacobian(y, nullptr, p, yp, jac);
+  };
+  all();  // sizes this thread's buffers
+  testing::AllocationCounter counter;
+  all();
+  EXPECT_EQ(counter.count(), 0);
 }
 
 // The message of loading `text` (which must fail).

@@ -1,0 +1,115 @@
+// Model files through the command line: `find-cycle FILE.toml` gives the built-in twin's cycle and
+// exact multipliers, a study names its model file relative to itself, `models FILE.toml` lists it,
+// and a bad file is exit 2 with one line FILE:LINE: key ... and nothing written.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "run_command.h"
+
+namespace {
+
+using hybridgait::testing::CommandOutput;
+using hybridgait::testing::RunCommand;
+using hybridgait::testing::ScratchDir;
+using hybridgait::testing::ShellQuote;
+using Json = nlohmann::json;
+
+const std::string kCli = HYBRIDGAIT_CLI_PATH;
+const std::string kFiles = std::string(HYBRIDGAIT_SOURCE_DIR) + "/models/files/";
+
+CommandOutput Cli(const ScratchDir& dir, const std::string& args) {
+  return RunCommand("cd " + ShellQuote(dir.path()) + " && " + ShellQuote(kCli) + " " + args,
+                    dir.path() + "/.stderr");
+}
+
+void ExpectSameCycle(const Json& a, const Json& b, double tol) {
+  ASSERT_TRUE(a["converged"].get<bool>() && b["converged"].get<bool>());
+  for (auto it = a["state"].begin(); it != a["state"].end(); ++it) {
+    EXPECT_NEAR(it.value().get<double>(), b["state"][it.key()].get<double>(), tol) << it.key();
+  }
+  EXPECT_NEAR(a["stride_time"].get<double>(), b["stride_time"].get<double>(), tol);
+  const Json& ma = a["floquet"]["multipliers"];
+  const Json& mb = b["floquet"]["multipliers"];
+  ASSERT_EQ(ma.size(), mb.size());
+  EXPECT_NEAR(a["floquet"]["max_abs"].get<double>(), b["floquet"]["max_abs"].get<double>(), tol);
+  EXPECT_EQ(a["floquet"]["stable"], b["floquet"]["stable"]);
+}
+
+TEST(ModelFileCli, FindCycleOfTheFileTwinMatchesTheBuiltin) {
+  const ScratchDir dir("hybridgait_modelfile_cli");
+  const CommandOutput builtin = Cli(dir, "find-cycle compass_gait --floquet exact --json");
+  const CommandOutput file =
+      Cli(dir, "find-cycle " + ShellQuote(kFiles + "compass_gait.toml") + " --floquet exact --json");
+  ASSERT_EQ(builtin.exit_code, 0) << builtin.err;
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  ExpectSameCycle(Json::parse(builtin.out), Json::parse(file.out), 1e-10);
+  EXPECT_EQ(Json::parse(file.out)["model"], "compass_gait_file");
+}
+
+TEST(ModelFileCli, StudyModelIsRelativeToTheStudyFile) {
+  const ScratchDir dir("hybridgait_modelfile_cli");
+  std::filesystem::create_directories(dir.path() + "/walkers");
+  std::filesystem::create_directories(dir.path() + "/studies");
+  std::filesystem::copy_file(kFiles + "compass_gait.toml", dir.path() + "/walkers/cg.toml");
+  std::ofstream(dir.path() + "/studies/cg.toml")
+      << "model = \"../walkers/cg.toml\"\n[[jobs]]\nkind = \"find_cycle\"\nname = \"cycle\"\n"
+         "floquet = \"exact\"\n";
+  // Run from another folder: the path is resolved against the study file, not the working folder.
+  const CommandOutput study = Cli(dir, "study studies/cg.toml --out out -q");
+  ASSERT_EQ(study.exit_code, 0) << study.err << study.out;
+  const CommandOutput builtin = Cli(dir, "find-cycle compass_gait --floquet exact --json");
+  ASSERT_EQ(builtin.exit_code, 0) << builtin.err;
+  std::ifstream in(dir.path() + "/out/cycle.json");
+  ASSERT_TRUE(in.is_open());
+  ExpectSameCycle(Json::parse(in), Json::parse(builtin.out), 1e-10);
+}
+
+TEST(ModelFileCli, ModelsListsAFile) {
+  const ScratchDir dir("hybridgait_modelfile_cli");
+  const CommandOutput o = Cli(dir, "models " + ShellQuote(kFiles + "slip_runner.toml") + " --json");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const Json j = Json::parse(o.out);
+  ASSERT_EQ(j["models"].size(), 1u);
+  EXPECT_EQ(j["models"][0]["name"], "slip_runner");
+}
+
+TEST(ModelFileCli, BadFileIsExitTwoWithOneLineAndNothingWritten) {
+  const ScratchDir dir("hybridgait_modelfile_cli");
+  std::ofstream(dir.path() + "/bad.toml")
+      << "[model]\ngravity = [\"0\", \"-g\"]\n[[coordinates]]\nname = \"q\"\n";
+  std::ofstream(dir.path() + "/s.toml")
+      << "model = \"bad.toml\"\n[[jobs]]\nkind = \"find_cycle\"\n";
+  for (const std::string args : {"find-cycle bad.toml --json", "simulate bad.toml --out x.csv",
+                                 "study s.toml --out res", "models bad.toml"}) {
+    const CommandOutput o = Cli(dir, args);
+    EXPECT_EQ(o.exit_code, 2) << args << ": " << o.err;
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << args << ": " << o.err;
+    EXPECT_NE(o.err.find("bad.toml:2: key 'model.gravity[1]': unknown name 'g'"), std::string::npos)
+        << args << ": " << o.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.path() + "/x.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() + "/res"));
+}
+
+TEST(ModelFileCli, SingularMassMatrixAtRunTimeIsExitThreeWithTheState) {
+  const ScratchDir dir("hybridgait_modelfile_cli");
+  // x = q^3: the mass matrix 9 m q^4 vanishes at q = 0, which gravity drives the body to.
+  std::ofstream(dir.path() + "/cubic.toml")
+      << "[model]\ngravity = [\"-1\", \"0\"]\n[[coordinates]]\nname = \"q\"\ndefault = 1.0\n"
+         "[[bodies]]\nname = \"b\"\nmass = 1\nposition = [\"q^3\", \"0\"]\n"
+         "[[events]]\nname = \"cross\"\nguard = \"q + 5\"\ndirection = \"falling\"\n"
+         "ends_stride = true\n";
+  const CommandOutput o = Cli(dir, "simulate cubic.toml --json");
+  EXPECT_EQ(o.exit_code, 3) << o.err << o.out;
+  const Json j = Json::parse(o.out);
+  EXPECT_EQ(j["status"], "non_finite_state");
+  EXPECT_TRUE(j["final_state"].contains("q"));  // the state where it stopped
+}
+
+}  // namespace
