@@ -2,18 +2,12 @@
 hybridgait_add_gtest(modelfile_test
   SOURCES expression_test.cc reader_test.cc
   LIBS hybridgait::modelfile hybridgait_test_alloc_counter)
+# The files in models/files/: the built-in twins and the SLIP runner, through the cycles layer.
 if(TARGET hybridgait_cycles)
-  hybridgait_add_gtest(modelfile_twin_test
-    SOURCES twin_test.cc
+  hybridgait_add_gtest(modelfile_models_test
+    SOURCES twin_test.cc slip_test.cc
     LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
-  target_compile_definitions(modelfile_twin_test PRIVATE
-    HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
-if(TARGET hybridgait_cycles)
-  hybridgait_add_gtest(modelfile_slip_test
-    SOURCES slip_test.cc
-    LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
-  target_compile_definitions(modelfile_slip_test PRIVATE
+  target_compile_definitions(modelfile_models_test PRIVATE
     HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 if(TARGET hybridgait AND TARGET hybridgait_continuation)

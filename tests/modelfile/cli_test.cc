@@ -70,6 +70,33 @@ TEST(ModelFileCli, StudyModelIsRelativeToTheStudyFile) {
   ExpectSameCycle(Json::parse(in), Json::parse(builtin.out), 1e-10);
 }
 
+// studies/slip_running.toml in full (about 10 s): the SLIP runner's self-stable interval of the
+// angle of attack, bounded above by a period doubling (multiplier -1) and below by the fold where
+// the family ends (multiplier approaching +1).
+TEST(ModelFileCli, SlipStudyLocatesTheSelfStableInterval) {
+  const ScratchDir dir("hybridgait_modelfile_cli");
+  const CommandOutput o = Cli(dir, "study " + ShellQuote(std::string(HYBRIDGAIT_SOURCE_DIR) +
+                                                         "/studies/slip_running.toml") + " --out s -q");
+  ASSERT_EQ(o.exit_code, 0) << o.err << o.out;
+  const auto read = [&](const std::string& f) {
+    std::ifstream in(dir.path() + "/s/" + f);
+    return Json::parse(in);
+  };
+  const Json cycle = read("cycle.json"), steeper = read("steeper.json"), flatter = read("flatter.json");
+  EXPECT_TRUE(cycle["floquet"]["stable"].get<bool>());
+  ASSERT_EQ(steeper["bifurcations"].size(), 1u);
+  const Json& pd = steeper["bifurcations"][0];
+  EXPECT_EQ(pd["type"], "period_doubling");
+  EXPECT_NEAR(pd["value"].get<double>(), 68.8536, 1e-3);
+  EXPECT_NEAR(pd["multipliers"][0][0].get<double>(), -1.0, 1e-6);
+  const Json& low = flatter["points"].back();
+  EXPECT_NEAR(low["value"].get<double>(), 66.31, 1e-9);
+  EXPECT_TRUE(low["stable"].get<bool>());
+  EXPECT_GT(low["multipliers"][0][0].get<double>(), 0.95);  // the fold's +1 just below
+  // Every branch point between the ends is stable on the flatter side of the period doubling.
+  for (const Json& p : flatter["points"]) EXPECT_TRUE(p["stable"].get<bool>()) << p["value"];
+}
+
 TEST(ModelFileCli, ModelsListsAFile) {
   const ScratchDir dir("hybridgait_modelfile_cli");
   const CommandOutput o = Cli(dir, "models " + ShellQuote(kFiles + "slip_runner.toml") + " --json");
