@@ -1,0 +1,35 @@
+"""Model files through the Python module: a path ending in .toml is accepted wherever a model name
+is (the same registry as the command line), with the built-in twin's cycle and multipliers."""
+import os
+
+import pytest
+
+import hybridgait
+
+FILES = os.path.join(os.environ["HYBRIDGAIT_SOURCE_DIR"], "models", "files")
+
+
+@pytest.mark.parametrize("name", ["compass_gait", "passive_biped"])
+def test_file_twin_finds_the_builtin_cycle(name):
+    a = hybridgait.find_cycle(os.path.join(FILES, name + ".toml"), floquet="exact").to_dict()
+    b = hybridgait.find_cycle(name, floquet="exact").to_dict()
+    assert a["converged"] and b["converged"]
+    for k, v in b["state"].items():
+        assert abs(a["state"][k] - v) < 1e-10, k
+    assert abs(a["stride_time"] - b["stride_time"]) < 1e-10
+    assert abs(a["floquet"]["max_abs"] - b["floquet"]["max_abs"]) < 1e-10
+    assert a["floquet"]["stable"] == b["floquet"]["stable"]
+
+
+def test_slip_runner_exists_only_as_a_file():
+    c = hybridgait.find_cycle(os.path.join(FILES, "slip_runner.toml"), set={"alpha0": 68.0},
+                              floquet="exact").to_dict()
+    assert c["converged"] and c["floquet"]["stable"]
+    assert abs(c["state"]["y"] - 0.9402671443) < 1e-8
+
+
+def test_bad_file_raises_invalid_argument_naming_file_and_line(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[model]\ngravity = ["0", "-g"]\n[[coordinates]]\nname = "q"\n')
+    with pytest.raises(hybridgait.InvalidArgumentError, match=r"bad.toml:2: key 'model.gravity\[1\]'"):
+        hybridgait.find_cycle(str(bad))
