@@ -110,7 +110,10 @@ class ModelContract : public ::testing::TestWithParam<std::string> {
 
 TEST_P(ModelContract, DeclaresLayoutsWithUnitsAndDescriptions) {
   const HybridModel& m = *model_;
-  EXPECT_EQ(m.name(), GetParam());
+  const std::string& param = GetParam();
+  if (param.size() < 5 || param.compare(param.size() - 5, 5, ".toml") != 0) {
+    EXPECT_EQ(m.name(), param);  // a model file names itself in its [model] table
+  }
   EXPECT_FALSE(m.description().empty());
   EXPECT_GT(m.ny(), 0) << "a model needs continuous states";
   EXPECT_GT(m.ne(), 0) << "a model needs at least one event";
@@ -340,6 +343,20 @@ std::string ParamName(const ::testing::TestParamInfo<std::string>& info) { retur
 
 INSTANTIATE_TEST_SUITE_P(Builtin, ModelContract, ::testing::ValuesIn(BuiltinModels().Names()),
                          ParamName);
+
+// The model files of models/files/ (through the registry's .toml loader) pass the same contract.
+std::vector<std::string> ModelFiles() {
+  std::vector<std::string> files;
+  for (const char* name : {"compass_gait", "passive_biped", "slip_runner"}) {
+    files.push_back(std::string(HYBRIDGAIT_SOURCE_DIR) + "/models/files/" + name + ".toml");
+  }
+  return files;
+}
+std::string FileParamName(const ::testing::TestParamInfo<std::string>& info) {
+  const size_t slash = info.param.rfind('/');
+  return info.param.substr(slash + 1, info.param.size() - slash - 1 - 5);  // the file's stem
+}
+INSTANTIATE_TEST_SUITE_P(File, ModelContract, ::testing::ValuesIn(ModelFiles()), FileParamName);
 
 }  // namespace
 }  // namespace hybridgait

@@ -73,7 +73,7 @@ struct ModelEquations {
   int InputOfDuration() const { return num_inputs() + 2 * (y.size() + z.size()); }
 };
 
-// Status of the last mass-matrix factorization, for a load-time check.
+// Whether the mass matrix at (y, z, p) is positive definite (the reader's check at the defaults).
 bool MassMatrixPositiveDefinite(const ModelEquations& eq, const double* y, const double* z,
                                 const double* p);
 
