@@ -435,7 +435,10 @@ std::vector<std::string> NamesIn(const std::string& text) {
 
 // ---- Program ----
 
-Program::Program(const Graph& g, const std::vector<int>& outputs) {
+namespace {
+
+// need[id] != 0 for every node that `outputs` depend on.
+std::vector<char> NeededNodes(const Graph& g, const std::vector<int>& outputs) {
   std::vector<char> need(static_cast<size_t>(g.size()), 0);
   for (int o : outputs) {
     if (o >= 0) need[static_cast<size_t>(o)] = 1;
@@ -448,6 +451,13 @@ Program::Program(const Graph& g, const std::vector<int>& outputs) {
       if (k >= 0) need[static_cast<size_t>(k)] = 1;
     }
   }
+  return need;
+}
+
+}  // namespace
+
+Program::Program(const Graph& g, const std::vector<int>& outputs) {
+  const std::vector<char> need = NeededNodes(g, outputs);
   for (int id = 0; id < g.size(); ++id) {
     if (!need[static_cast<size_t>(id)]) continue;
     const Node& n = g.node(id);
@@ -467,15 +477,7 @@ Program::Program(const Graph& g, const std::vector<int>& outputs) {
 std::string EmitCpp(const Graph& g, const std::vector<int>& outputs) {
   std::ostringstream os;
   os << std::setprecision(17);
-  std::vector<char> need(static_cast<size_t>(g.size()), 0);
-  for (int o : outputs) need[static_cast<size_t>(o)] = 1;
-  for (int id = g.size() - 1; id >= 0; --id) {
-    if (!need[static_cast<size_t>(id)]) continue;
-    const Node& n = g.node(id);
-    for (int k : {n.a, n.b, n.c}) {
-      if (k >= 0) need[static_cast<size_t>(k)] = 1;
-    }
-  }
+  const std::vector<char> need = NeededNodes(g, outputs);
   const auto v = [](int id) { return "v" + std::to_string(id); };
   for (int id = 0; id < g.size(); ++id) {
     if (!need[static_cast<size_t>(id)]) continue;
