@@ -567,7 +567,8 @@ void Reader::ReadContacts(const toml::table& root) {
       if (c == name) Fail(t.get("name"), path + ".name", "contact '" + name + "' is declared twice; give each contact its own name");
     }
     if (declared_.count(name + ".x")) Fail(t.get("name"), path + ".name", "the name '" + name + "' is taken");
-    const auto [cx, cy] = Place(t, path);
+    const std::pair<int, int> centre = Place(t, path);
+    const int cx = centre.first, cy = centre.second;  // named: lambdas capture them below
     const int angle = ExprOr(t, path, "angle", 0);
     const int radius = ExprOr(t, path, "radius", 0);
     contact_names_.push_back(name);
