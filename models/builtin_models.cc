@@ -7,6 +7,7 @@
 #include "bounding_quadruped/bounding_quadruped.h"
 #include "compass_gait/compass_gait.h"
 #include "drawings.h"
+#include "hybridgait/modelfile/model_file.h"
 #include "passive_biped/passive_biped.h"
 #include "rimless_wheel/rimless_wheel.h"
 #include "simplest_walker/simplest_walker.h"
@@ -26,6 +27,7 @@ void RegisterBuiltinModels(ModelRegistry* registry) {
     all.push_back({name, factory, drawing != nullptr ? *drawing : ModelDrawing{}, ""});
   }
   registry->RegisterAll(std::move(all));
+  modelfile::RegisterModelFileLoader(registry);  // a path ending in .toml is a model file
 }
 
 const ModelRegistry& BuiltinModels() {

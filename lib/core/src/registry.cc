@@ -81,15 +81,41 @@ const ModelRegistry::Entry& ModelRegistry::Find(const std::string& name) const {
   return it->second;
 }
 
+void ModelRegistry::RegisterLoader(const std::string& suffix, ModelLoader loader) {
+  Require(!suffix.empty(), "ModelRegistry::RegisterLoader: empty suffix");
+  Require(static_cast<bool>(loader), "ModelRegistry::RegisterLoader: empty loader for " + suffix);
+  std::unique_lock lock(mutex_);
+  Require(loaders_.count(suffix) == 0,
+          "ModelRegistry::RegisterLoader: suffix '" + suffix + "' is already taken");
+  loaders_.emplace(suffix, std::move(loader));
+}
+
+const ModelLoader* ModelRegistry::LoaderFor(const std::string& name) const {
+  for (const auto& [suffix, loader] : loaders_) {
+    if (name.size() > suffix.size() &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      return &loader;
+    }
+  }
+  return nullptr;
+}
+
 bool ModelRegistry::Contains(const std::string& name) const {
   std::shared_lock lock(mutex_);
-  return entries_.count(name) > 0;
+  return entries_.count(name) > 0 || LoaderFor(name) != nullptr;
 }
 
 std::unique_ptr<HybridModel> ModelRegistry::Create(const std::string& name) const {
   ModelFactory factory;
   {
     std::shared_lock lock(mutex_);
+    if (entries_.count(name) == 0) {
+      if (const ModelLoader* loader = LoaderFor(name)) {
+        const ModelLoader load = *loader;
+        lock.unlock();
+        return load(name);  // outside the lock, as a factory
+      }
+    }
     factory = Find(name).factory;
   }
   // Outside the lock: a factory may itself use the registry (a Python class, a model file).

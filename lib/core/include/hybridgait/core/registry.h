@@ -20,6 +20,8 @@
 namespace hybridgait {
 
 using ModelFactory = std::function<std::unique_ptr<HybridModel>()>;
+// Makes the model a name stands for (a model file's path).
+using ModelLoader = std::function<std::unique_ptr<HybridModel>(const std::string& name)>;
 
 // One model to register: its name, how to make it and, optionally, how to draw it (a drawing
 // whose `draw` is null means the model has none).
@@ -48,6 +50,11 @@ class ModelRegistry {
   // Removes model `name` of that origin; false if there is none. Throws InvalidArgument as
   // Replace for a model with a drawing or another origin.
   bool Remove(const std::string& name, const std::string& origin);
+  // Names that are not registered and end in `suffix` (".toml") are made by `loader` (which
+  // throws InvalidArgument if it cannot). Throws InvalidArgument on an empty suffix or loader or a
+  // suffix already taken.
+  void RegisterLoader(const std::string& suffix, ModelLoader loader);
+  // A registered name, or one that a loader takes.
   bool Contains(const std::string& name) const;
   // Throws UnknownName "unknown model 'x'; known: a, b, ...". The factory runs outside the lock.
   std::unique_ptr<HybridModel> Create(const std::string& name) const;
@@ -65,9 +72,11 @@ class ModelRegistry {
     std::string origin;
   };
   const Entry& Find(const std::string& name) const;  // the lock held by the caller
+  const ModelLoader* LoaderFor(const std::string& name) const;  // likewise
 
   mutable std::shared_mutex mutex_;
   std::map<std::string, Entry> entries_;
+  std::map<std::string, ModelLoader> loaders_;  // by name suffix
 };
 
 }  // namespace hybridgait

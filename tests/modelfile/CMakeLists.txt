@@ -1,0 +1,21 @@
+# Model files: the expression graph, the reader and its errors, the built-in twins.
+hybridgait_add_gtest(modelfile_test
+  SOURCES expression_test.cc reader_test.cc
+  LIBS hybridgait::modelfile hybridgait_test_alloc_counter)
+# The files in models/files/: the built-in twins and the SLIP runner, through the cycles layer.
+if(TARGET hybridgait_cycles)
+  hybridgait_add_gtest(modelfile_models_test
+    SOURCES twin_test.cc slip_test.cc
+    LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
+  target_compile_definitions(modelfile_models_test PRIVATE
+    HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+if(TARGET hybridgait AND TARGET hybridgait_continuation)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  hybridgait_add_gtest(modelfile_cli_test
+    SOURCES cli_test.cc
+    LIBS nlohmann_json::nlohmann_json hybridgait_test_run_command)
+  target_compile_definitions(modelfile_cli_test PRIVATE
+    HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>" HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(modelfile_cli_test hybridgait)
+endif()
