@@ -1,8 +1,10 @@
 # Pseudo-arclength continuation (generic, on ContinuationProblem) with stability and bifurcation
-# detection, and the limit-cycle adapter over the stride map and the cycles layer. Branch output (CSV, JSON, SVG) is in
+# detection, branch switching at period doublings and branch points with normal forms, the
+# bifurcation tree, and the limit-cycle adapter over the stride map and the cycles layer. Branch output (CSV, JSON, SVG) is in
 # hybridgait::io (io/branch_output.h).
 set(_sources src/problem.cc src/continuation_options.cc src/continuation_engine.cc src/corrector.cc
-             src/tracer.cc src/bifurcation_location.cc src/continuation.cc src/limit_cycle_problem.cc)
+             src/tracer.cc src/bifurcation_location.cc src/continuation.cc src/limit_cycle_problem.cc
+             src/branch_switching.cc src/bifurcation_tree.cc)
 hybridgait_add_layer(continuation
   SOURCES ${_sources}
   PUBLIC_DEPENDS hybridgait::core hybridgait::cycles Eigen3::Eigen Ceres::ceres)

@@ -18,6 +18,8 @@ double TestValue(BifurcationType type, const TestValues& v) {
       return v.pd;
     case BifurcationType::kNeimarkSacker:
       return v.ns;
+    case BifurcationType::kBranchPoint:
+      return v.bp;
   }
   return 0;
 }
@@ -29,8 +31,11 @@ double TestValue(BifurcationType type, const TestValues& v) {
 void Tracer::Detect(int k, const BranchPoint& p, double s1) {
   const BranchPoint& pk = r_.branch.points[static_cast<size_t>(k)];
   const TestValues a = e_.Tests(pk), b = e_.Tests(p);
-  if (a.fold * b.fold < 0) Locate(BifurcationType::kFold, k, p, s1);
+  const bool fold = a.fold * b.fold < 0;
+  if (fold) Locate(BifurcationType::kFold, k, p, s1);
   if (a.has_mu && b.has_mu) {
+    // det(dP/dx - I) changes sign at a fold too; without a fold it is a branch point.
+    if (!fold && a.bp * b.bp < 0) Locate(BifurcationType::kBranchPoint, k, p, s1);
     if (a.pd * b.pd < 0 || a.real_below_minus_one != b.real_below_minus_one) {
       Locate(BifurcationType::kPeriodDoubling, k, p, s1);
     }

@@ -123,10 +123,11 @@ TestValues Engine::Tests(const BranchPoint& p) const {
   v.fold = p.tangent(n_);
   v.has_mu = p.has_multipliers && p.multipliers.size() > 0;
   if (!v.has_mu) return v;
-  std::complex<double> pd = 1, ns = 1;
+  std::complex<double> pd = 1, ns = 1, bp = 1;
   const Eigen::VectorXcd& mu = p.multipliers;
   for (Eigen::Index i = 0; i < mu.size(); ++i) {
     pd *= 1.0 + mu(i);
+    bp *= mu(i) - 1.0;
     for (Eigen::Index j = i + 1; j < mu.size(); ++j) ns *= mu(i) * mu(j) - 1.0;
     const bool is_complex = std::abs(mu(i).imag()) > o_.complex_tolerance;
     if (!is_complex && mu(i).real() < -1) ++v.real_below_minus_one;
@@ -134,6 +135,7 @@ TestValues Engine::Tests(const BranchPoint& p) const {
   }
   v.pd = pd.real();
   v.ns = ns.real();
+  v.bp = bp.real();
   return v;
 }
 

@@ -32,6 +32,7 @@ struct TestValues {
   bool has_mu = false;
   double pd = 0;  // Re prod (1 + mu_i)
   double ns = 0;  // Re prod_{i<j} (mu_i mu_j - 1)
+  double bp = 0;  // Re prod (mu_i - 1) = det(dP/dx - I): branch points (and folds)
   int real_below_minus_one = 0;
   int complex_outside = 0;
 };

@@ -44,17 +44,19 @@ const char* ToString(BifurcationType t) {
       return "period_doubling";
     case BifurcationType::kNeimarkSacker:
       return "neimark_sacker";
+    case BifurcationType::kBranchPoint:
+      return "branch_point";
   }
   return "unknown";
 }
 
 BifurcationType BifurcationTypeFromString(const std::string& s) {
   for (BifurcationType t : {BifurcationType::kFold, BifurcationType::kPeriodDoubling,
-                            BifurcationType::kNeimarkSacker}) {
+                            BifurcationType::kNeimarkSacker, BifurcationType::kBranchPoint}) {
     if (s == ToString(t)) return t;
   }
   throw InvalidArgument("unknown bifurcation type '" + s +
-                        "'; known: fold, period_doubling, neimark_sacker");
+                        "'; known: fold, period_doubling, neimark_sacker, branch_point");
 }
 
 double BranchPoint::MaxAbsMultiplier() const {

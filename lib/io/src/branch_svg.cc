@@ -43,6 +43,8 @@ Style StyleOf(const BranchPoint& p) {
   return p.stable ? Style::kStable : Style::kUnstable;
 }
 
+}  // namespace
+
 // Line segments through the entries (x, y) with one style per entry: a segment takes the style of
 // its ends, split at its middle where they differ; an entry that is a bifurcation (is_bif) takes
 // the style of its other end, so that the style changes exactly at the bifurcation.
@@ -68,7 +70,7 @@ void DrawStyled(std::ostringstream& os, const Panel& panel, const std::vector<do
   }
 }
 
-void Marker(std::ostringstream& os, BifurcationType type, double px, double py) {
+void BifurcationMarker(std::ostringstream& os, BifurcationType type, double px, double py) {
   const double r = 6;
   switch (type) {
     case BifurcationType::kFold:
@@ -84,17 +86,24 @@ void Marker(std::ostringstream& os, BifurcationType type, double px, double py) 
          << px << ',' << py + r + 1 << ' ' << px - r - 1 << ',' << py
          << "' fill='#9467bd' stroke='black'/>\n";
       break;
+    case BifurcationType::kBranchPoint:
+      os << "<circle cx='" << px << "' cy='" << py << "' r='" << r
+         << "' fill='#d62728' stroke='black'/>\n";
+      break;
   }
 }
 
-const char* ShortName(BifurcationType t) {
+const char* BifurcationShortName(BifurcationType t) {
   switch (t) {
     case BifurcationType::kFold: return "LP";
     case BifurcationType::kPeriodDoubling: return "PD";
     case BifurcationType::kNeimarkSacker: return "NS";
+    case BifurcationType::kBranchPoint: return "BP";
   }
   return "";
 }
+
+namespace {
 
 // What the top panel plots: output `index` of the branch or state `index`.
 struct PlotQuantity {
@@ -187,12 +196,12 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
     key.AddLine(Style::kUnknown, "branch (no stability data)");
   }
   for (BifurcationType t : {BifurcationType::kFold, BifurcationType::kPeriodDoubling,
-                            BifurcationType::kNeimarkSacker}) {
+                            BifurcationType::kNeimarkSacker, BifurcationType::kBranchPoint}) {
     const bool present = std::any_of(b.bifurcations.begin(), b.bifurcations.end(),
                                      [t](const Bifurcation& f) { return f.type == t; });
     if (!present) continue;
-    key.AddMarker(std::string(ShortName(t)) + ": " + ToString(t),
-                  [t](std::ostringstream& os, double cx, double cy) { Marker(os, t, cx, cy); });
+    key.AddMarker(std::string(BifurcationShortName(t)) + ": " + ToString(t),
+                  [t](std::ostringstream& os, double cx, double cy) { BifurcationMarker(os, t, cx, cy); });
   }
   const double top = key.bottom() + 10;
   const double pw = W - left - right;
@@ -262,16 +271,16 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
     if (!std::isfinite(yv)) yv = AtArclength(b, ys, f.arclength);
     const double px = p1.X(f.parameter);
     if (std::isfinite(yv)) {
-      Marker(os, f.type, px, p1.Y(yv));
+      BifurcationMarker(os, f.type, px, p1.Y(yv));
       // Labels near the right edge go to the left of the marker, so they stay inside the plot.
       const bool flip = px > left + 0.8 * pw;
       os << "<text x='" << (flip ? px - 9 : px + 9) << "' y='" << p1.Y(yv) - 8
-         << "' text-anchor='" << (flip ? "end" : "start") << "'>" << ShortName(f.type) << ' '
+         << "' text-anchor='" << (flip ? "end" : "start") << "'>" << BifurcationShortName(f.type) << ' '
          << plot::FormatNumber(f.parameter, 6) << "</text>\n";
     }
     double mv = f.multipliers.size() > 0 ? f.multipliers.cwiseAbs().maxCoeff() : kNaN;
     if (!std::isfinite(mv)) mv = AtArclength(b, mus, f.arclength);
-    if (std::isfinite(mv)) Marker(os, f.type, p2.X(f.parameter), p2.Y(mv));
+    if (std::isfinite(mv)) BifurcationMarker(os, f.type, p2.X(f.parameter), p2.Y(mv));
   }
   os << "</svg>\n";
   return os.str();

@@ -22,7 +22,12 @@
 // - fold (limit point): the lambda component of the tangent changes sign;
 // - period doubling (flip): a real multiplier crosses -1 (located by det(dP/dx + I) = 0);
 // - Neimark-Sacker (torus): a complex pair crosses the unit circle (located by
-//   prod_{i<j} (mu_i mu_j - 1) = 0, Kuznetsov's bialternate-product test in multiplier form).
+//   prod_{i<j} (mu_i mu_j - 1) = 0, Kuznetsov's bialternate-product test in multiplier form);
+// - branch point (symmetry breaking, transcritical): a real multiplier crosses +1 where the branch
+//   does not fold, located by det(dP/dx - I) = prod (mu_i - 1) = 0. At a fold the same product
+//   changes sign together with the tangent's lambda component (Cramer's rule on the bordered
+//   Jacobian), so a sign change of the product alone, the tangent's lambda component keeping its
+//   sign, is a branch point (Allgower & Georg, ch. 8; Kuznetsov, sec. 10.2).
 // Each detected bifurcation is located on the branch by a safeguarded secant (Illinois) iteration
 // in the arclength from the previous point, re-correcting at every trial arclength, to
 // bifurcation_tolerance in arclength.
@@ -100,8 +105,9 @@ enum class ContinuationStatus {
 };
 const char* ToString(ContinuationStatus s);  // "reached_end", "max_points", "lost_branch", ...
 
-enum class BifurcationType { kFold, kPeriodDoubling, kNeimarkSacker };
-const char* ToString(BifurcationType t);  // "fold", "period_doubling", "neimark_sacker"
+enum class BifurcationType { kFold, kPeriodDoubling, kNeimarkSacker, kBranchPoint };
+// "fold", "period_doubling", "neimark_sacker", "branch_point"
+const char* ToString(BifurcationType t);
 // Inverse of ToString; throws InvalidArgument naming the valid types.
 BifurcationType BifurcationTypeFromString(const std::string& s);
 

@@ -7,11 +7,13 @@
 #pragma once
 
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "hybridgait/continuation/continuation.h"
 #include "hybridgait/io/json.h"
+#include "hybridgait/io/plot.h"
 
 namespace hybridgait {
 
@@ -76,6 +78,18 @@ struct BranchPlotOptions {
 // Throws UnknownName if options.y names no quantity, InvalidArgument on an empty branch or invalid
 // options.
 std::string BranchToSvg(const Branch& branch, const BranchPlotOptions& options = {});
+
+// The marker of a bifurcation of `type` centred at (px, py) [px] (fold: square, period doubling:
+// triangle, Neimark-Sacker: diamond, branch point: circle), and its short label (LP, PD, NS, BP),
+// shared by the branch plot and the bifurcation diagram.
+void BifurcationMarker(std::ostringstream& os, BifurcationType type, double px, double py);
+const char* BifurcationShortName(BifurcationType type);
+// Line segments through (xs[k], ys[k]) in the panel, each entry with its style: a segment takes
+// the style of its ends, split at its middle where they differ; an entry that is a bifurcation
+// (is_bif) takes the style of its other end, so that the style changes exactly there.
+void DrawStyled(std::ostringstream& os, const plot::Panel& panel, const std::vector<double>& xs,
+                const std::vector<double>& ys, const std::vector<plot::Line>& styles,
+                const std::vector<bool>& is_bif);
 
 void WriteBranchJson(const std::string& path, const BranchDocument& doc);
 void WriteBranchCsv(const std::string& path, const Branch& branch);
