@@ -26,6 +26,7 @@ hybridgait_cli_subcommand(models)
 hybridgait_cli_subcommand(simulate REQUIRES sim)
 hybridgait_cli_subcommand(find_cycle REQUIRES cycles)
 hybridgait_cli_subcommand(continue REQUIRES continuation)
+hybridgait_cli_subcommand(bifurcations REQUIRES continuation)  # the tree of branches
 hybridgait_cli_subcommand(optimize REQUIRES optimize)
 hybridgait_cli_subcommand(animate REQUIRES sim cycles)  # the gait's stick figure, io/animation.h
 hybridgait_cli_subcommand(study REQUIRES sim cycles continuation optimize scan)  # the four above, grids

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common.h"
+#include "hybridgait/io/bifurcation_job.h"
 #include "hybridgait/io/jobs.h"
 
 namespace hybridgait::cli {
@@ -42,6 +43,13 @@ struct Options : ContinueJob {
 };
 int Run(const Options& o, const RunControl& control = {});
 }  // namespace cmd_continue
+
+namespace cmd_bifurcations {
+struct Options : BifurcationsJob {
+  bool json = false;
+};
+int Run(const Options& o, const RunControl& control = {});
+}  // namespace cmd_bifurcations
 
 namespace cmd_optimize {
 struct Options : OptimizeJob {

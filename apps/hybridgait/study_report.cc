@@ -123,6 +123,9 @@ void WriteStudyReport(const Study& study, const std::string& dir, const Json& su
             : job.kind == "basin" ? "Basin of attraction " + job.name + " of the cycle (circle)"
             : job.kind == "orbit_diagram"
                 ? "Orbit diagram " + job.name + ": the section states after the transient"
+            : job.kind == "bifurcation_diagram"
+                ? "Bifurcation diagram " + job.name + ": every branch (stable solid, unstable "
+                  "dashed) with its bifurcations"
                 : "Branch of " + job.name + ": the gait along the parameter "
                   "(stable solid, unstable dashed) and its largest multiplier";
         job.figures.push_back({caption, InlineSvg(ReadText(dir + "/" + name))});
@@ -156,6 +159,17 @@ void WriteStudyReport(const Study& study, const std::string& dir, const Json& su
         AddNumber(&job, "stable", Value(doc, "stable"));
       } else if (job.kind == "basin") {
         AddNumber(&job, "return fraction", Value(doc, "return_fraction"));
+      } else if (job.kind == "bifurcation_diagram") {
+        if (doc.contains("branches") && doc["branches"].is_array()) {
+          AddNumber(&job, "branches", std::to_string(doc["branches"].size()));
+          for (const Json& b : doc["branches"]) {
+            if (!b.contains("bifurcations") || !b["bifurcations"].is_array()) continue;
+            for (const Json& f : b["bifurcations"]) {
+              AddNumber(&job, "P" + Value(b, "period") + " " + Value(f, "type") + " at",
+                        Value(f, "value"));
+            }
+          }
+        }
       } else if (job.kind == "continue") {
         if (doc.contains("points") && doc["points"].is_array()) {
           AddNumber(&job, "points", std::to_string(doc["points"].size()));

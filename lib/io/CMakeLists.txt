@@ -36,6 +36,8 @@ endif()
 if(TARGET hybridgait_sim AND TARGET hybridgait_cycles AND TARGET hybridgait_continuation
    AND TARGET hybridgait_optimize)
   list(APPEND _io_sources src/jobs.cc)  # simulate, find_cycle, continue, optimize jobs (jobs.h)
+  # the bifurcations job, its tree CSV and SVG (bifurcation_job.h)
+  list(APPEND _io_sources src/bifurcation_job.cc src/bifurcation_diagram.cc)
   if(TARGET hybridgait_scan)
     list(APPEND _io_sources src/study_run.cc)  # the study runner (study_run.h)
   endif()

@@ -40,8 +40,8 @@ __all__ = [
     "Error", "InvalidArgumentError", "UnknownNameError", "NumericalFailure",
     "Variable", "Event", "Section", "Output", "Model", "models", "model",
     "SimulationResult", "CycleResult", "FloquetResult", "BranchResult", "OptimizeResult",
-    "StudyResult", "StrideResult",
-    "simulate", "find_cycle", "floquet", "continue_branch", "optimize", "study",
+    "StudyResult", "StrideResult", "BifurcationsResult",
+    "simulate", "find_cycle", "floquet", "continue_branch", "bifurcations", "optimize", "study",
 ]
 
 
@@ -816,6 +816,64 @@ def continue_branch(model: Union[str, Model], *, param: str, to: float,
         "resume": _text("--resume", resume)})
     code, doc = _core.continue_branch(args)
     return _finish(code, BranchResult(doc))
+
+
+class BifurcationsResult(_Result):
+    """The result of :func:`bifurcations` (``to_dict()``: ``hybridgait bifurcations --json``).
+
+    ``parameter``, ``parameters``, ``strides`` and ``branches``: one :class:`BranchResult` per
+    branch of the tree, each with ``id``, ``parent`` (None for the first), ``period``, ``depth``
+    and ``born_at`` (``{"type", "value", "index"}`` or None) besides the branch's own attributes;
+    its ``bifurcations`` carry ``criticality``, ``normal_form_coefficient`` and ``children``.
+    """
+
+    def __init__(self, doc):
+        super().__init__(doc)
+        self.model: str = doc["model"]
+        self.parameter: str = doc["parameter"]
+        self.parameters: Dict[str, Any] = doc["parameters"]
+        self.strides: int = doc["strides"]
+        self.branches: List[BranchResult] = []
+        for b in doc["branches"]:
+            d = dict(b)
+            for key in ("model", "parameter", "parameters", "unknowns", "outputs"):
+                d[key] = doc[key]
+            r = BranchResult(d)
+            r.id, r.parent, r.period = b["id"], b["parent"], b["period"]
+            r.depth, r.born_at = b["depth"], b["born_at"]
+            self.branches.append(r)
+
+
+def bifurcations(model: Union[str, Model], *, param: str, to: float,
+                 set: Optional[Mapping[str, float]] = None,
+                 init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
+                 from_: Optional[float] = None, max_period: Optional[int] = None,
+                 max_depth: Optional[int] = None, switch_at: Optional[float] = None,
+                 step: Optional[float] = None, max_step: Optional[float] = None,
+                 max_points: Optional[int] = None, out: Optional[str] = None,
+                 plot: Optional[str] = None, plot_y: Optional[str] = None,
+                 save: Optional[str] = None, rtol: Optional[float] = None,
+                 atol: Optional[float] = None, t_max: Optional[float] = None,
+                 method: Optional[str] = None) -> BifurcationsResult:
+    """The bifurcation diagram in ``param`` up to ``to``, as ``hybridgait bifurcations``: the gait
+    continued, switched at every period doubling and branch point (up to ``max_period`` and
+    ``max_depth``), every new branch continued. Raises NumericalFailure (with the tree) if the
+    first branch does not reach ``to`` or a switch finds no new branch."""
+    args = _model_args(model, set, init, raw_init)
+    args.update(_integrator_args(rtol, atol, t_max, method))
+    args.update({
+        "param": _text("--param", param), "to": _number("--to", to),
+        "from": None if from_ is None else _number("--from", from_),
+        "max_period": None if max_period is None else _integer("--max-period", max_period),
+        "max_depth": None if max_depth is None else _integer("--max-depth", max_depth),
+        "switch_at": None if switch_at is None else _number("--switch-at", switch_at),
+        "step": None if step is None else _number("--step", step),
+        "max_step": None if max_step is None else _number("--max-step", max_step),
+        "max_points": None if max_points is None else _integer("--max-points", max_points),
+        "out": _text("--out", out), "plot": _text("--plot", plot),
+        "plot_y": _text("--plot-y", plot_y), "save": _text("--save", save)})
+    code, doc = _core.bifurcations(args)
+    return _finish(code, BifurcationsResult(doc))
 
 
 def optimize(model: Union[str, Model], *, vary: Sequence[str], objective: str = "COT",

@@ -143,6 +143,13 @@ class BranchResult(_Result):
     bifurcations: List[Dict[str, Any]]
     counters: Dict[str, int]
 
+class BifurcationsResult(_Result):
+    model: str
+    parameter: str
+    parameters: Dict[str, Any]
+    strides: int
+    branches: List[BranchResult]  # each with id, parent, period, depth, born_at
+
 class OptimizeResult(_Result):
     model: str
     objective: str
@@ -235,6 +242,17 @@ def continue_branch(model: Union[str, Model], *, param: str, to: float,
                     resume: Optional[str] = ..., rtol: Optional[float] = ...,
                     atol: Optional[float] = ..., t_max: Optional[float] = ...,
                     method: Optional[str] = ...) -> BranchResult: ...
+def bifurcations(model: Union[str, Model], *, param: str, to: float,
+                 set: Optional[Mapping[str, float]] = ...,
+                 init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
+                 from_: Optional[float] = ..., max_period: Optional[int] = ...,
+                 max_depth: Optional[int] = ..., switch_at: Optional[float] = ...,
+                 step: Optional[float] = ..., max_step: Optional[float] = ...,
+                 max_points: Optional[int] = ..., out: Optional[str] = ...,
+                 plot: Optional[str] = ..., plot_y: Optional[str] = ...,
+                 save: Optional[str] = ..., rtol: Optional[float] = ...,
+                 atol: Optional[float] = ..., t_max: Optional[float] = ...,
+                 method: Optional[str] = ...) -> BifurcationsResult: ...
 def optimize(model: Union[str, Model], *, vary: Sequence[str], objective: str = ...,
              bounds: Optional[Mapping[str, Tuple[float, float]]] = ..., algorithm: str = ...,
              max_evals: Optional[int] = ..., floquet: str = ..., quiet: bool = ...,

@@ -191,6 +191,27 @@ py::tuple Continue(const py::dict& d) {
   return RunDocument([&](const cli::RunControl& c) { return cli::cmd_continue::Run(o, c); });
 }
 
+py::tuple Bifurcations(const py::dict& d) {
+  const Args a(d);
+  cli::cmd_bifurcations::Options o;
+  o.branch.model = ModelInput(a);
+  o.branch.integrator = Integrator(a);
+  o.branch.param = a.Text("param");
+  o.branch.to = a.Real("to", option::kTo);
+  o.branch.from = a.Real("from", option::kFrom);
+  o.branch.step = a.Real("step", option::kStep);
+  o.branch.max_step = a.Real("max_step", option::kMaxStep);
+  o.branch.max_points = a.Integer("max_points", option::kMaxPoints);
+  o.max_period = a.Integer("max_period", option::kTreeMaxPeriod);
+  o.max_depth = a.Integer("max_depth", option::kMaxDepth);
+  o.switch_at = a.Real("switch_at", option::kSwitchAt);
+  o.out = a.Text("out");
+  o.plot = a.Text("plot");
+  o.plot_y = a.Text("plot_y");
+  o.save = a.Text("save");
+  return RunDocument([&](const cli::RunControl& c) { return cli::cmd_bifurcations::Run(o, c); });
+}
+
 py::tuple Optimize(const py::dict& d) {
   const Args a(d);
   cli::cmd_optimize::Options o;
@@ -510,6 +531,7 @@ PYBIND11_MODULE(_hybridgait, m) {
   m.def("find_cycle", &FindCycle);
   m.def("floquet", &Floquet);
   m.def("continue_branch", &Continue);
+  m.def("bifurcations", &Bifurcations);
   m.def("optimize", &Optimize);
   m.def("study", &Study);
   py::class_<PyStrideMap>(m, "StrideMap")

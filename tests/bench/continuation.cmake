@@ -5,3 +5,10 @@ if(TARGET hybridgait_continuation AND TARGET hybridgait_models)
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/continuation_bench.cc
     LIBS hybridgait::continuation hybridgait::models)
 endif()
+# The simplest walker's bifurcation tree P1 -> P8 in one call against the brute-force orbit
+# diagram of the same slope range.
+if(TARGET hybridgait_continuation AND TARGET hybridgait_models AND TARGET hybridgait_scan)
+  hybridgait_add_benchmark(bifurcation_bench
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/bifurcation_bench.cc
+    LIBS hybridgait::continuation hybridgait::models hybridgait::scan)
+endif()

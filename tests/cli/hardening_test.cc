@@ -103,6 +103,8 @@ const std::map<std::string, std::vector<std::string>>& BaseCommands() {
       {"find-cycle", {"find-cycle", "simplest_walker", "--floquet", "none"}},
       {"continue", {"continue", "simplest_walker", "--param", "slope", "--to", "0.0095",
                     "--max-points", "3"}},
+      {"bifurcations", {"bifurcations", "simplest_walker", "--param", "slope", "--to", "0.0095",
+                        "--max-points", "3"}},
       {"study", {"study", "s.toml"}},
       {"optimize", {"optimize", "simplest_walker", "--objective", "speed", "--vary", "slope",
                     "--max-evals", "2", "--floquet", "none"}},
@@ -123,7 +125,8 @@ const std::map<std::string, std::string>& ValidValues() {
       {"--plot", "p.svg"},      {"--plot-y", "speed"},   {"--save", "b.json"},
       {"--resume", "b.json"},    {"--objective", "speed"}, {"--vary", "slope"},
       {"--bounds", "slope=0.005:0.012"}, {"--algorithm", "cobyla"}, {"--max-evals", "2"},
-      {"--threads", "1"},
+      {"--threads", "1"},       {"--max-period", "2"},   {"--max-depth", "1"},
+      {"--switch-at", "0.0151"},
   };
   return values;
 }

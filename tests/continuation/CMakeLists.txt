@@ -1,9 +1,14 @@
 hybridgait_add_gtest(continuation_test
-  SOURCES continuation_test.cc branch_output_test.cc
+  SOURCES continuation_test.cc branch_output_test.cc branch_switching_test.cc
   LIBS hybridgait::continuation hybridgait::io)
 hybridgait_add_gtest(continuation_walkers_test
   SOURCES limit_cycle_test.cc one_pass_corrector_test.cc
   LIBS hybridgait::continuation hybridgait::models)
+if(TARGET hybridgait_scan)
+  hybridgait_add_gtest(bifurcation_walker_test
+    SOURCES bifurcation_walker_test.cc
+    LIBS hybridgait::continuation hybridgait::models hybridgait::scan)
+endif()
 
 if(TARGET hybridgait)
   find_package(nlohmann_json 3.10 REQUIRED)
@@ -13,4 +18,10 @@ if(TARGET hybridgait)
   target_compile_definitions(continuation_cli_test PRIVATE
     HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
   add_dependencies(continuation_cli_test hybridgait)
+  hybridgait_add_gtest(bifurcations_cli_test
+    SOURCES cli_bifurcations_test.cc
+    LIBS nlohmann_json::nlohmann_json hybridgait_test_run_command)
+  target_compile_definitions(bifurcations_cli_test PRIVATE
+    HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
+  add_dependencies(bifurcations_cli_test hybridgait)
 endif()

@@ -92,8 +92,10 @@ BifurcationTree ContinueBifurcationTree(const PeriodicProblemFactory& make,
     const double v = b.points.back().parameter;
     return v >= lo - margin && v <= hi + margin;
   };
-  const auto run = [&](TreeBranch* tb, const Eigen::VectorXd& x, double lambda, int direction) {
+  const auto run = [&](TreeBranch* tb, const Eigen::VectorXd& x, double lambda, int direction,
+                       double first_step) {
     ContinuationOptions copt = options.continuation;
+    copt.initial_step = std::clamp(first_step, copt.min_step, copt.initial_step);
     copt.target = direction > 0 ? hi : lo;
     copt.initial_direction = direction;
     tb->result = Continue(problem(tb->period), x, lambda, copt, in_range);
@@ -108,7 +110,8 @@ BifurcationTree ContinueBifurcationTree(const PeriodicProblemFactory& make,
   {
     TreeBranch root;
     root.id = 0;
-    run(&root, x0, lambda0, options.continuation.target > lambda0 ? 1 : -1);
+    run(&root, x0, lambda0, options.continuation.target > lambda0 ? 1 : -1,
+        options.continuation.initial_step);
     if (!root.result.ok()) fail("the first branch: " + root.result.message);
     tree.branches.push_back(std::move(root));
   }
@@ -199,7 +202,9 @@ BifurcationTree ContinueBifurcationTree(const PeriodicProblemFactory& make,
           child.born_index = static_cast<int>(i);
           // Away from the bifurcation; a transcritical daughter through it: along its direction.
           const int direction = s.side != 0 ? s.side : (s.direction(s.direction.size() - 1) >= 0 ? 1 : -1);
-          run(&child, s.x, s.parameter, direction);
+          // The first step no longer than the distance from the bifurcation, so that it does
+          // not jump back across it onto the old branch.
+          run(&child, s.x, s.parameter, direction, s.amplitude);
           info.children.push_back(child.id);
           if (info.switched_side == 0) info.switched_side = s.side;
           queue.push_back(child.id);

@@ -67,16 +67,27 @@ std::string Where(const std::string& param, double lambda) {
 int Sign(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 
 // Corrects onto `e`'s problem from u0 + a d with the condition d . (u - u0) = a, for a from
-// `switching.amplitude` down to its minimum; `accept` says whether a corrected u is a new branch
-// point (else *why says why not). The first accepted u, or false with *why.
+// `switching.amplitude` down to its minimum; `along` is the new branch's unit direction at u0;
+// `accept` says whether a corrected u is a new branch point (else *why says why not). The first
+// accepted u, or false with *why.
 template <typename Accept>
-bool CorrectAlong(Engine& e, const VectorXd& u0, const VectorXd& d,
+bool CorrectAlong(Engine& e, const VectorXd& u0, const VectorXd& d, const VectorXd& along,
                   const BranchSwitchOptions& switching, const Accept& accept, BranchStart* start,
                   std::string* why) {
   for (double a = switching.amplitude; a >= switching.min_amplitude * (1 - 1e-12); a *= 0.5) {
     const Correction c = e.Correct(u0 + a * d, d, d.dot(u0) + a, nullptr, nullptr);
     if (!c.ok) {
       *why = "no correction at amplitude " + NumberForMessage(a) + ": " + c.why;
+      continue;
+    }
+    // Near the bifurcation the new branch is u0 + eta e + O(eta^2), e its direction there: a
+    // corrected point far off that line (a steep pitchfork's parabola, or another branch) is
+    // taken again at a smaller amplitude.
+    const VectorXd du = c.u - u0;
+    const double off = (du - du.dot(along) * along).norm();
+    if (off > 0.25 * a) {
+      *why = "the correction at amplitude " + NumberForMessage(a) + " moved " +
+             NumberForMessage(off) + " from its prediction";
       continue;
     }
     if (!accept(c, a, why)) continue;
@@ -89,6 +100,20 @@ bool CorrectAlong(Engine& e, const VectorXd& u0, const VectorXd& d,
     return true;
   }
   return false;
+}
+
+// The options valid, and `f` a located bifurcation of `type`; else InvalidArgument.
+void CheckSwitch(BifurcationType type, const Bifurcation& f, const std::string& param,
+                 const ContinuationOptions& options, const BranchSwitchOptions& switching) {
+  std::string why;
+  if (!switching.IsValid(&why)) throw InvalidArgument(why);
+  if (!options.IsValid(&why)) throw InvalidArgument(why);
+  const std::string name = type == BifurcationType::kPeriodDoubling ? "period doubling" : "branch point";
+  Require(f.type == type, "no " + name + " to switch at: the bifurcation at " +
+                              Where(param, f.parameter) + " is a " + ToString(f.type) +
+                              "; give a " + name);
+  Require(f.located, "the " + name + " at " + Where(param, f.parameter) +
+                         " was detected but not located; locate it before switching");
 }
 
 }  // namespace
@@ -117,14 +142,8 @@ BranchSwitch SwitchAtPeriodDoubling(ContinuationProblem& parent, ContinuationPro
                                     const Bifurcation& pd, const ContinuationOptions& options,
                                     const BranchSwitchOptions& switching) {
   std::string why;
-  if (!switching.IsValid(&why)) throw InvalidArgument(why);
-  if (!options.IsValid(&why)) throw InvalidArgument(why);
   const std::string param = parent.ParameterName();
-  Require(pd.type == BifurcationType::kPeriodDoubling,
-          "no period doubling to switch at: the bifurcation at " + Where(param, pd.parameter) +
-              " is a " + ToString(pd.type) + "; give a period doubling");
-  Require(pd.located, "the period doubling at " + Where(param, pd.parameter) +
-                          " was detected but not located; locate it before switching");
+  CheckSwitch(BifurcationType::kPeriodDoubling, pd, param, options, switching);
   const int n = parent.dimension();
   Require(doubled.dimension() == n && pd.x.size() == n,
           "SwitchAtPeriodDoubling: the doubled problem has " + std::to_string(doubled.dimension()) +
@@ -175,7 +194,7 @@ BranchSwitch SwitchAtPeriodDoubling(ContinuationProblem& parent, ContinuationPro
     return true;
   };
   BranchStart start;
-  if (!CorrectAlong(e2, u0, d, switching, accept, &start, &why)) {
+  if (!CorrectAlong(e2, u0, d, qn, switching, accept, &start, &why)) {
     out.message = "no period-2 branch found at the period doubling " + Where(param, pd.parameter) +
                   ": " + why;
     return out;
@@ -189,14 +208,8 @@ BranchSwitch SwitchAtBranchPoint(ContinuationProblem& problem, const Branch& bra
                                  const Bifurcation& bp, const ContinuationOptions& options,
                                  const BranchSwitchOptions& switching) {
   std::string why;
-  if (!switching.IsValid(&why)) throw InvalidArgument(why);
-  if (!options.IsValid(&why)) throw InvalidArgument(why);
   const std::string param = problem.ParameterName();
-  Require(bp.type == BifurcationType::kBranchPoint,
-          "no branch point to switch at: the bifurcation at " + Where(param, bp.parameter) +
-              " is a " + ToString(bp.type) + "; give a branch point");
-  Require(bp.located, "the branch point at " + Where(param, bp.parameter) +
-                          " was detected but not located; locate it before switching");
+  CheckSwitch(BifurcationType::kBranchPoint, bp, param, options, switching);
   const int n = problem.dimension();
   Require(bp.x.size() == n && bp.index >= 0 &&
               static_cast<size_t>(bp.index) < branch.points.size(),
@@ -239,7 +252,7 @@ BranchSwitch SwitchAtBranchPoint(ContinuationProblem& problem, const Branch& bra
       return true;
     };
     BranchStart start;
-    if (CorrectAlong(e, u0, sign * t2, switching, accept, &start, &why)) {
+    if (CorrectAlong(e, u0, sign * t2, sign * t2, switching, accept, &start, &why)) {
       out.starts.push_back(std::move(start));
     }
   }

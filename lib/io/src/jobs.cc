@@ -278,11 +278,58 @@ void SetContinueInputs(ResolvedContinueJob* r, ModelInputs in) {
   r->problem = std::make_unique<LimitCycleProblem>(m, r->problem_options, r->in.p, r->in.y0, r->in.z0);
 }
 
-ContinueJobResult RunContinueJob(ResolvedContinueJob job, const ContinuationCallback& callback) {
+bool FindContinueStart(ResolvedContinueJob& job, Eigen::VectorXd* x0, double* lambda0,
+                       ContinuationResult* failure) {
   const ModelInputs& in = job.in;
   const HybridModel& m = *in.model;
   LimitCycleProblem& problem = *job.problem;
   const ContinuationOptions& copt = job.continuation;
+  const std::string& param = job.param;
+  // The cycle at the parameter's own value, from the default (or --init) state, found as
+  // `hybridgait find-cycle` finds it.
+  CycleOptions find;
+  find.residual_tolerance = copt.residual_tolerance;
+  find.compute_floquet = false;
+  const CycleResult cycle = problem.FindCycle(in.y0, job.base, find);
+  *x0 = problem.FreeCoordinates(cycle.state.size() == m.ny() ? cycle.state : in.y0);
+  *lambda0 = job.base;
+  if (!cycle.converged()) {
+    *failure = ContinuationResult{};
+    failure->status = ContinuationStatus::kNoStartPoint;
+    failure->message = "no cycle at " + param + " = " + Number10(job.base) + " from the " +
+                       (in.initialized.empty() ? "model's default" : "given") + " state: " +
+                       ToString(cycle.status) + " (" + cycle.message + ")";
+    failure->branch.parameter = param;
+    return false;
+  }
+  if (job.from == job.base) return true;
+  // The default (or given) state is a guess for the cycle at the parameter's own value: the
+  // start at `from` is reached by continuing there first, along the same family of gaits.
+  ContinuationOptions reach = copt;
+  reach.target = job.from;
+  reach.initial_direction = 0;
+  reach.detect_bifurcations = false;
+  const ContinuationResult pre = Continue(problem, *x0, job.base, reach);
+  Logger().debug("continue {}: reaching the start {} = {}: {}", m.name(), param, job.from,
+                 pre.message);
+  if (pre.status != ContinuationStatus::kReachedEnd) {
+    *failure = pre;
+    failure->status = ContinuationStatus::kNoStartPoint;
+    failure->message = "no cycle at the start " + param + " = " + Number10(job.from) +
+                       ": continuing from the model's gait at " + param + " = " +
+                       Number10(job.base) + " failed (" + pre.message + ")";
+    failure->branch.points.clear();
+    failure->branch.bifurcations.clear();
+    return false;
+  }
+  *x0 = pre.branch.points.back().x;
+  *lambda0 = job.from;
+  return true;
+}
+
+ContinueJobResult RunContinueJob(ResolvedContinueJob job, const ContinuationCallback& callback) {
+  const HybridModel& m = *job.in.model;
+  LimitCycleProblem& problem = *job.problem;
   const std::string& param = job.param;
   const ContinuationCallback progress = [&](const Branch& b) {
     Logger().debug("continue {}: point {} at {} = {}", m.name(), b.points.size() - 1, param,
@@ -291,46 +338,13 @@ ContinueJobResult RunContinueJob(ResolvedContinueJob job, const ContinuationCall
   };
   ContinuationResult r;
   if (job.resuming) {
-    r = Resume(problem, job.saved.branch, copt, progress);
+    r = Resume(problem, job.saved.branch, job.continuation, progress);
   } else {
-    // The cycle at the parameter's own value, from the default (or --init) state, found as
-    // `hybridgait find-cycle` finds it.
-    CycleOptions find;
-    find.residual_tolerance = copt.residual_tolerance;
-    find.compute_floquet = false;
-    const CycleResult cycle = problem.FindCycle(in.y0, job.base, find);
-    Eigen::VectorXd x0 = problem.FreeCoordinates(cycle.state.size() == m.ny() ? cycle.state : in.y0);
-    double lambda0 = job.base;
-    if (!cycle.converged()) {
-      r.status = ContinuationStatus::kNoStartPoint;
-      r.message = "no cycle at " + param + " = " + Number10(job.base) + " from the " +
-                  (in.initialized.empty() ? "model's default" : "given") + " state: " +
-                  ToString(cycle.status) + " (" + cycle.message + ")";
-      r.branch.parameter = param;
-    } else if (job.from != job.base) {
-      // The default (or given) state is a guess for the cycle at the parameter's own value: the
-      // start at `from` is reached by continuing there first, along the same family of gaits.
-      ContinuationOptions reach = copt;
-      reach.target = job.from;
-      reach.initial_direction = 0;
-      reach.detect_bifurcations = false;
-      const ContinuationResult pre = Continue(problem, x0, job.base, reach);
-      Logger().debug("continue {}: reaching the start {} = {}: {}", m.name(), param, job.from,
-                     pre.message);
-      if (pre.status != ContinuationStatus::kReachedEnd) {
-        r = pre;
-        r.status = ContinuationStatus::kNoStartPoint;
-        r.message = "no cycle at the start " + param + " = " + Number10(job.from) +
-                    ": continuing from the model's gait at " + param + " = " +
-                    Number10(job.base) + " failed (" + pre.message + ")";
-        r.branch.points.clear();
-        r.branch.bifurcations.clear();
-      } else {
-        x0 = pre.branch.points.back().x;
-        lambda0 = job.from;
-      }
+    Eigen::VectorXd x0;
+    double lambda0 = 0;
+    if (FindContinueStart(job, &x0, &lambda0, &r)) {
+      r = Continue(problem, x0, lambda0, job.continuation, progress);
     }
-    if (r.message.empty()) r = Continue(problem, x0, lambda0, copt, progress);
   }
   BranchDocument doc =
       MakeBranchDocument(r, m.name(), NamedParameters(m, problem.Parameters(job.base)));

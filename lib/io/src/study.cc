@@ -30,7 +30,8 @@ namespace {
 // Jobs that no job starts from (their results are grids of outcomes, not cycles; a sweep's
 // points are cycles, and a job starts from one of them by start_point / start_near).
 bool IsGridKind(StudyJobKind kind) {
-  return kind == StudyJobKind::kBasin || kind == StudyJobKind::kOrbitDiagram;
+  return kind == StudyJobKind::kBasin || kind == StudyJobKind::kOrbitDiagram ||
+         kind == StudyJobKind::kBifurcationDiagram;
 }
 
 // Messages: "FILE:LINE: PATH: what". `path` is a TOML path ("jobs[1].strides").
@@ -484,6 +485,12 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
          {"param", "to", "from", "step", "max_step", "max_points", "plot_y"}) {
       keys.emplace_back(key);
     }
+  } else if (k == "bifurcation_diagram") {
+    job.kind = StudyJobKind::kBifurcationDiagram;
+    for (const char* key : {"param", "to", "from", "step", "max_step", "max_points", "plot_y",
+                            "max_period", "max_depth", "switch_at"}) {
+      keys.emplace_back(key);
+    }
   } else if (k == "optimize") {
     job.kind = StudyJobKind::kOptimize;
     for (const char* key : {"objective", "vary", "bounds", "algorithm", "max_evals", "floquet"}) {
@@ -508,7 +515,7 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
   } else {
     c.FailName(kind, path + ".kind",
                "unknown job kind '" + k + "'; known: simulate, find_cycle, continue, optimize, "
-               "sweep, basin, orbit_diagram");
+               "sweep, basin, orbit_diagram, bifurcation_diagram");
   }
   CheckKeys(c, t, path, keys, std::string(k == "optimize" ? " for an " : " for a ") + k + " job");
 
@@ -638,8 +645,10 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
       }
       break;
     }
-    case StudyJobKind::kContinue: {
-      ContinueJob& x = job.options.emplace<ContinueJob>();
+    case StudyJobKind::kContinue:
+    case StudyJobKind::kBifurcationDiagram: {
+      // A bifurcation diagram's first branch takes a continue job's keys.
+      ContinueJob x;
       const toml::node* param = get("param");
       if (param == nullptr) {
         c.Fail(&node, path, "a continue job needs param; add e.g. param = \"slope\"");
@@ -669,6 +678,24 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
         c.Fail(to, sub("to"), "from and to are both " + NumberForMessage(*x.to) +
                                   "; give a different end value");
       }
+      if (job.kind == StudyJobKind::kContinue) {
+        job.options = std::move(x);
+        break;
+      }
+      BifurcationsJob b;
+      b.plot_y = std::move(x.plot_y);
+      x.plot_y.clear();
+      b.branch = std::move(x);
+      if (auto* n = get("max_period")) {
+        b.max_period = GetInteger(c, *n, sub("max_period"), option::kTreeMaxPeriod, &b.branch.places);
+      }
+      if (auto* n = get("max_depth")) {
+        b.max_depth = GetInteger(c, *n, sub("max_depth"), option::kMaxDepth, &b.branch.places);
+      }
+      if (auto* n = get("switch_at")) {
+        b.switch_at = GetReal(c, *n, sub("switch_at"), option::kSwitchAt, &b.branch.places);
+      }
+      job.options = std::move(b);
       break;
     }
     case StudyJobKind::kOptimize: {
@@ -882,6 +909,7 @@ const char* ToString(StudyJobKind kind) {
     case StudyJobKind::kFindCycle: return "find_cycle";
     case StudyJobKind::kContinue: return "continue";
     case StudyJobKind::kOptimize: return "optimize";
+    case StudyJobKind::kBifurcationDiagram: return "bifurcation_diagram";
   }
   return "unknown";
 }

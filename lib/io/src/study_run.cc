@@ -205,7 +205,8 @@ std::vector<std::string> StudyJobExtensions(const StudyJob& job) {
   switch (job.kind) {
     case StudyJobKind::kFindCycle: return {".json"};
     case StudyJobKind::kSimulate: return {".json", ".csv"};
-    case StudyJobKind::kContinue: return {".json", ".csv", ".svg"};
+    case StudyJobKind::kContinue:
+    case StudyJobKind::kBifurcationDiagram: return {".json", ".csv", ".svg"};
     case StudyJobKind::kOptimize: return {".json"};
     case StudyJobKind::kSweep:
     case StudyJobKind::kBasin:
@@ -252,6 +253,14 @@ ResolvedStudyJob ResolveStudyJob(const Study& s, const StudyJob& job, const Mode
     }
     case StudyJobKind::kOptimize:
       return ResolveOptimizeJob(with_inputs(job.As<OptimizeJob>()), models);
+    case StudyJobKind::kBifurcationDiagram: {
+      BifurcationsJob x = job.As<BifurcationsJob>();
+      x.branch.model = model;
+      x.branch.integrator = integrator;
+      x.out = job.name + ".csv";
+      x.plot = job.name + ".svg";
+      return ResolveBifurcationsJob(x, models, false);
+    }
     case StudyJobKind::kSweep:
     case StudyJobKind::kBasin:
     case StudyJobKind::kOrbitDiagram:
@@ -333,6 +342,9 @@ void SetInputs(ResolvedSimulateJob* j, ModelInputs in) { j->in = std::move(in); 
 void SetInputs(ResolvedFindCycleJob* j, ModelInputs in) { j->in = std::move(in); }
 void SetInputs(ResolvedContinueJob* j, ModelInputs in) { SetContinueInputs(j, std::move(in)); }
 void SetInputs(ResolvedOptimizeJob* j, ModelInputs in) { j->in = std::move(in); }
+void SetInputs(ResolvedBifurcationsJob* j, ModelInputs in) {
+  SetContinueInputs(&j->branch, std::move(in));
+}
 
 void SetDirectory(ResolvedSimulateJob* j, const std::string& prefix) { j->out = prefix + j->out; }
 void SetDirectory(ResolvedFindCycleJob*, const std::string&) {}
@@ -341,12 +353,17 @@ void SetDirectory(ResolvedContinueJob* j, const std::string& prefix) {
   j->plot_path = prefix + j->plot_path;
 }
 void SetDirectory(ResolvedOptimizeJob*, const std::string&) {}
+void SetDirectory(ResolvedBifurcationsJob* j, const std::string& prefix) {
+  j->out = prefix + j->out;
+  j->plot_path = prefix + j->plot_path;
+}
 
 SimulateJobResult Run(ResolvedSimulateJob j) { return RunSimulateJob(std::move(j)); }
 FindCycleJobResult Run(ResolvedFindCycleJob j) { return RunFindCycleJob(std::move(j)); }
 ContinueJobResult Run(ResolvedContinueJob j) { return RunContinueJob(std::move(j)); }
 // A study logs one line per job, not per evaluation.
 OptimizeJobResult Run(ResolvedOptimizeJob j) { return RunOptimizeJob(std::move(j)); }
+BifurcationsJobResult Run(ResolvedBifurcationsJob j) { return RunBifurcationsJob(std::move(j)); }
 
 // The job's files other than NAME.json (written only by the writer), and its document.
 Json Render(const SimulateJobResult& r, bool writer) {
@@ -358,11 +375,16 @@ Json Render(const ContinueJobResult& r, bool writer) {
   return ContinueJobToJson(r);
 }
 Json Render(const OptimizeJobResult& r, bool) { return OptimizeJobToJson(r); }
+Json Render(const BifurcationsJobResult& r, bool writer) {
+  if (writer) WriteBifurcationsJobFiles(r);
+  return BifurcationsJobToJson(r);
+}
 
 bool Succeeded(const SimulateJobResult& r) { return SimulateJobSucceeded(r); }
 bool Succeeded(const FindCycleJobResult& r) { return FindCycleJobSucceeded(r); }
 bool Succeeded(const ContinueJobResult& r) { return ContinueJobSucceeded(r); }
 bool Succeeded(const OptimizeJobResult& r) { return OptimizeJobSucceeded(r); }
+bool Succeeded(const BifurcationsJobResult& r) { return BifurcationsJobSucceeded(r); }
 
 // A successful job's start for later jobs; `parameters` are what it ran with.
 void Keep(const SimulateJobResult& r, const std::string& name, const Values& parameters, Starts* s) {
@@ -393,6 +415,9 @@ void Keep(const OptimizeJobResult& r, const std::string& name, const Values& par
     s->end_states[name] = {std::move(end), MergeValues(parameters, optimized)};
   }
 }
+
+// No job starts from a bifurcation diagram (its branches are many; a continue job gives one).
+void Keep(const BifurcationsJobResult&, const std::string&, const Values&, Starts*) {}
 
 struct JobRun {
   Json document;

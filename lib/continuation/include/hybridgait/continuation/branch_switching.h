@@ -45,7 +45,9 @@ namespace hybridgait {
 struct BranchSwitchOptions {
   // Distance a of the first point of a new branch from the bifurcation along the new direction, in
   // the scaled space (x, w lambda) [units of x] (> 0). Halved (down to min_amplitude) when the
-  // correction fails or does not leave the old branch.
+  // correction fails, does not leave the old branch, or lands more than a / 4 from its
+  // prediction u* + a d (a steep pitchfork, lambda - lambda* = kappa a^2 with kappa a > 1/4, is
+  // started closer to its tip).
   double amplitude = 2e-3;
   double min_amplitude = 1e-5;
   // Relative central-difference step of the normal-form derivatives along q:

@@ -106,6 +106,17 @@ inline constexpr OptionSpec kMaxStep{"max_step", OptionType::kReal, 0, kInf, tru
 inline constexpr OptionSpec kMaxPoints{"max_points", OptionType::kInteger, 2, 1e6, false, "200",
                                        "a number of points", "Most points on the branch"};
 
+// bifurcations (the tree of branches: period doublings double the period)
+inline constexpr OptionSpec kTreeMaxPeriod{"max_period", OptionType::kInteger, 2, 1024, false, "8",
+                                       "a period (strides per map, at least 2)",
+                                       "Longest period of a branch switched onto"};
+inline constexpr OptionSpec kMaxDepth{"max_depth", OptionType::kInteger, 1, 32, false, "3",
+                                      "a number of switches",
+                                      "Most switches from the first branch to any branch"};
+inline constexpr OptionSpec kSwitchAt{"switch_at", OptionType::kReal, -kInf, kInf, false, "0.0151",
+                                      "the value of a period doubling or branch point",
+                                      "Switch the first branch only at its bifurcation at this value"};
+
 // optimize
 inline constexpr OptionSpec kMaxEvals{"max_evals", OptionType::kInteger, 1, 100000, false, "200",
                                       "a number of evaluations", "Most objective evaluations"};

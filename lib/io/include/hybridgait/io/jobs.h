@@ -171,6 +171,11 @@ struct ContinueJobResult {
   ContinuationResult continuation;
   BranchDocument document;  // the branch with its provenance (the continue JSON)
 };
+// The start of a job that does not resume: the cycle at the parameter's own value (found as
+// find-cycle finds it), continued to `from` if that differs. True with *x0 and *lambda0; false
+// with *failure (status no_start_point, the reason, and the counters of a failed approach).
+bool FindContinueStart(ResolvedContinueJob& job, Eigen::VectorXd* x0, double* lambda0,
+                       ContinuationResult* failure);
 // `progress` (optional) is called after every point, as Continue's callback.
 ContinueJobResult RunContinueJob(ResolvedContinueJob job, const ContinuationCallback& progress = {});
 bool ContinueJobSucceeded(const ContinueJobResult& r);

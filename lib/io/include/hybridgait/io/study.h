@@ -40,6 +40,8 @@
 //               strides (1..1000), max_iterations (1..10000), residual_tolerance (0, 1e-4]
 //   continue:   param (required), to (required), from, step (> 0), max_step (> 0),
 //               max_points (2..1000000), plot_y
+//   bifurcation_diagram: a continue job's keys, and max_period (2..1024), max_depth (1..32),
+//               switch_at (the first branch's period doubling or branch point to switch at)
 //   optimize:   vary (required, array of parameter names), objective (a stride output; default
 //               "COT"), bounds (a table NAME = [LO, HI] per varied parameter), algorithm ("bobyqa",
 //               "cobyla", "neldermead", "sbplx", "slsqp", "auglag"), max_evals (1..100000),
@@ -71,15 +73,19 @@
 #include <vector>
 
 #include "hybridgait/core/registry.h"
+#include "hybridgait/io/bifurcation_job.h"
 #include "hybridgait/io/jobs.h"
 #include "hybridgait/io/model_inputs.h"
 
 namespace hybridgait {
 
-enum class StudyJobKind { kSimulate, kFindCycle, kContinue, kOptimize, kSweep, kBasin, kOrbitDiagram };
+enum class StudyJobKind {
+  kSimulate, kFindCycle, kContinue, kOptimize, kSweep, kBasin, kOrbitDiagram,
+  kBifurcationDiagram,  // the tree of branches (hybridgait/io/bifurcation_job.h)
+};
 
-// "simulate", "find_cycle", "continue", "optimize", "sweep", "basin", "orbit_diagram" (the value
-// of `kind` in a study file).
+// "simulate", "find_cycle", "continue", "optimize", "sweep", "basin", "orbit_diagram",
+// "bifurcation_diagram" (the value of `kind` in a study file).
 const char* ToString(StudyJobKind kind);
 
 // A study's or a job's [integrator] table: the command line's integrator flags (with the places
@@ -134,7 +140,7 @@ struct StudyJob {
   // The job's options: the job layer's description of its kind (hybridgait/io/jobs.h; its model,
   // integrator and output paths are filled from the study when the job is checked), or a grid
   // job's own. Exactly the alternative of `kind`.
-  std::variant<SimulateJob, FindCycleJob, ContinueJob, OptimizeJob, GridJob> options;
+  std::variant<SimulateJob, FindCycleJob, ContinueJob, OptimizeJob, GridJob, BifurcationsJob> options;
 
   template <typename Description>
   const Description& As() const { return std::get<Description>(options); }

@@ -58,8 +58,9 @@ struct ResolvedGridJob {
 
 // A job as CheckStudy resolved it, the alternative of its kind: the job layer's resolved job
 // (its output paths the job's file names, without the directory) or a grid job's inputs.
-using ResolvedStudyJob = std::variant<ResolvedSimulateJob, ResolvedFindCycleJob,
-                                      ResolvedContinueJob, ResolvedOptimizeJob, ResolvedGridJob>;
+using ResolvedStudyJob =
+    std::variant<ResolvedSimulateJob, ResolvedFindCycleJob, ResolvedContinueJob,
+                 ResolvedOptimizeJob, ResolvedGridJob, ResolvedBifurcationsJob>;
 
 struct CheckedStudy {
   std::vector<ResolvedStudyJob> jobs;  // one per job, in order

@@ -1,0 +1,241 @@
+// The simplest walker's period-doubling cascade (Garcia, Chatterjee, Ruina, Coleman 1998, Fig. 4)
+// as a bifurcation tree: P1 -> P2 -> P4 -> P8 from slope 0.009, checked against the brute-force
+// orbit diagram, against the period-2 branch continued on its own from a brute-force orbit, and
+// against the branch point that the same period doubling is for the two-stride map.
+#include <cmath>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "builtin_models.h"
+#include "hybridgait/continuation/bifurcation_tree.h"
+#include "hybridgait/continuation/limit_cycle_problem.h"
+#include "hybridgait/core/errors.h"
+#include "hybridgait/scan/orbit_diagram.h"
+
+namespace hybridgait {
+namespace {
+
+constexpr double kResidualTol = 1e-9;
+constexpr double kFirstDoubling = 0.015088437941;  // the brief's reference value
+
+LimitCycleProblemOptions SlopeOptions(int strides) {
+  LimitCycleProblemOptions o;
+  o.parameter = "slope";
+  o.stride_map.simulator.rtol = 1e-10;
+  o.stride_map.simulator.atol = 1e-12;
+  o.stride_map.strides = strides;
+  return o;
+}
+
+ContinuationOptions TreeContinuation(double target) {
+  ContinuationOptions o;
+  o.target = target;
+  o.residual_tolerance = kResidualTol;
+  o.max_step = 0.02;
+  o.max_points = 400;
+  return o;
+}
+
+const Bifurcation* FirstOf(const Branch& b, BifurcationType t) {
+  for (const Bifurcation& f : b.bifurcations) {
+    if (f.type == t) return &f;
+  }
+  return nullptr;
+}
+
+class WalkerTree : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = BuiltinModels().Create("simplest_walker").release();
+    BifurcationTreeOptions o;
+    o.continuation = TreeContinuation(0.0185);
+    o.max_period = 8;
+    o.max_depth = 3;
+    const PeriodicProblemFactory make = [](int period) -> std::unique_ptr<ContinuationProblem> {
+      return std::make_unique<LimitCycleProblem>(*model_, SlopeOptions(period));
+    };
+    LimitCycleProblem p1(*model_, SlopeOptions(1));
+    tree_ = new BifurcationTree(
+        ContinueBifurcationTree(make, p1.FreeCoordinates(model_->DefaultContinuousState()), 0.009, o));
+  }
+  static void TearDownTestSuite() {
+    delete tree_;
+    delete model_;
+  }
+  // The branch of `period` (the first one of that period in the tree).
+  static const TreeBranch* OfPeriod(int period) {
+    for (const TreeBranch& b : tree_->branches) {
+      if (b.period == period) return &b;
+    }
+    return nullptr;
+  }
+  static HybridModel* model_;
+  static BifurcationTree* tree_;
+};
+HybridModel* WalkerTree::model_ = nullptr;
+BifurcationTree* WalkerTree::tree_ = nullptr;
+
+TEST_F(WalkerTree, CascadeOfPeriodDoublingsEachLocatedAndSupercritical) {
+  ASSERT_TRUE(tree_->ok) << tree_->message;
+  // P1, P2 and P4 (whose branch folds back before a doubling of its own in this range).
+  ASSERT_GE(tree_->branches.size(), 3u);
+  double previous = 0.009;
+  for (int k = 0; k < 3; ++k) {
+    const TreeBranch& b = tree_->branches[static_cast<size_t>(k)];
+    EXPECT_EQ(b.period, 1 << k);
+    EXPECT_EQ(b.parent, k - 1);
+    if (k == 2) break;
+    const Bifurcation* pd = FirstOf(b.result.branch, BifurcationType::kPeriodDoubling);
+    ASSERT_NE(pd, nullptr) << "period " << b.period << ": " << b.result.message;
+    EXPECT_TRUE(pd->located);
+    EXPECT_LE(pd->parameter_high - pd->parameter_low, 1e-9);
+    EXPECT_GT(pd->parameter, previous);
+    previous = pd->parameter;
+    if (k == 0) {
+      EXPECT_NEAR(pd->parameter, kFirstDoubling, 1e-9);
+    }
+    // At the located point the multiplier of the branch's map is -1.
+    EXPECT_NEAR(pd->multipliers(0).real(), -1, 1e-6);
+    const TreeBifurcation& info =
+        b.bifurcations[static_cast<size_t>(pd - &b.result.branch.bifurcations[0])];
+    ASSERT_TRUE(info.normal_form.ok) << info.normal_form.message;
+    EXPECT_EQ(info.criticality, Criticality::kSupercritical);
+    ASSERT_TRUE(info.agrees.has_value());
+    EXPECT_TRUE(*info.agrees);
+    ASSERT_EQ(info.children.size(), 1u);
+    // Supercritical: the child is born beyond the doubling and stable.
+    const TreeBranch& child = tree_->branches[static_cast<size_t>(info.children[0])];
+    EXPECT_GT(child.result.branch.points.front().parameter, pd->parameter);
+    EXPECT_TRUE(child.result.branch.points.front().stable);
+    EXPECT_NEAR(child.born_at, pd->parameter, 0);
+  }
+}
+
+TEST_F(WalkerTree, NormalFormPredictsTheFirstPeriodTwoPoint) {
+  // lambda - lambda* = -c eta^2 / mu' to leading order in the amplitude eta = <p, x - x*>.
+  const TreeBranch& p1 = tree_->branches[0];
+  const Bifurcation* pd = FirstOf(p1.result.branch, BifurcationType::kPeriodDoubling);
+  ASSERT_NE(pd, nullptr);
+  const NormalForm& nf =
+      p1.bifurcations[static_cast<size_t>(pd - &p1.result.branch.bifurcations[0])].normal_form;
+  ASSERT_TRUE(nf.ok);
+  const BranchPoint& first = tree_->branches[1].result.branch.points.front();
+  const double eta = nf.p.dot(first.x - pd->x);
+  // The first point is at a finite amplitude: O(eta) corrections (about 30 % here).
+  EXPECT_NEAR((first.parameter - pd->parameter) / (eta * eta), nf.parameter_curvature,
+              0.4 * std::abs(nf.parameter_curvature));
+}
+
+TEST_F(WalkerTree, PeriodTwoPointsAreFixedPointsOfTheTwoStrideMapOnly) {
+  const TreeBranch* p2 = OfPeriod(2);
+  ASSERT_NE(p2, nullptr);
+  LimitCycleProblem one(*model_, SlopeOptions(1)), two(*model_, SlopeOptions(2));
+  Eigen::VectorXd r1(2), r2(2);
+  ASSERT_GE(p2->result.branch.points.size(), 5u);
+  for (const BranchPoint& p : p2->result.branch.points) {
+    ASSERT_EQ(two.Residual(p.x, p.parameter, &r2), EvalStatus::kOk);
+    EXPECT_LE(r2.lpNorm<Eigen::Infinity>(), kResidualTol) << p.parameter;
+    ASSERT_EQ(one.Residual(p.x, p.parameter, &r1), EvalStatus::kOk);
+    EXPECT_GT(r1.lpNorm<Eigen::Infinity>(), 1e3 * kResidualTol) << p.parameter;
+  }
+}
+
+TEST_F(WalkerTree, BruteForceOrbitDiagramLiesOnTheStableBranches) {
+  // A subset of the study's slopes (studies/simplest_walker_orbit_diagram.toml: 600 transient
+  // strides, 64 recorded, tolerance 1e-6, follow), one per regime: P1, P2, P4, P8.
+  OrbitDiagramOptions o;
+  o.parameter = "slope";
+  o.values = {0.012, 0.0145, 0.016, 0.0168, 0.0172, 0.0174, 0.01755};
+  o.transient_strides = 600;
+  o.recorded_strides = 64;
+  o.tolerance = 1e-6;
+  o.max_period = 16;
+  o.follow = true;
+  o.map = SlopeOptions(1).stride_map;
+  const OrbitDiagramResult d =
+      OrbitDiagram(*model_, model_->DefaultContinuousState(), model_->DefaultDiscreteState(),
+                   model_->DefaultParameters(), o);
+  int checked = 0;
+  for (const OrbitDiagramPoint& pt : d.points) {
+    ASSERT_EQ(pt.status, OrbitStatus::kPeriodic) << pt.value << ": " << pt.message;
+    const TreeBranch* b = OfPeriod(pt.period);
+    ASSERT_NE(b, nullptr) << "no branch of period " << pt.period << " at slope " << pt.value;
+    // The branch's segment over this slope: both ends stable, x interpolated between them.
+    const auto& pts = b->result.branch.points;
+    bool found = false;
+    for (size_t k = 0; k + 1 < pts.size() && !found; ++k) {
+      const double a = pts[k].parameter, c = pts[k + 1].parameter;
+      if ((a - pt.value) * (c - pt.value) > 0) continue;
+      // The end nearer this slope is stable (a segment may hold the doubling that ends it).
+      const bool near_k = std::abs(a - pt.value) <= std::abs(c - pt.value);
+      ASSERT_TRUE(near_k ? pts[k].stable : pts[k + 1].stable)
+          << "the period-" << pt.period << " branch is not stable at slope " << pt.value;
+      const Eigen::VectorXd guess = pts[k].x + (pt.value - a) / (c - a) * (pts[k + 1].x - pts[k].x);
+      // The branch's point at exactly this slope.
+      LimitCycleProblem problem(*model_, SlopeOptions(pt.period));
+      CycleOptions find;
+      find.residual_tolerance = kResidualTol;
+      find.compute_floquet = false;
+      const CycleResult cyc = problem.FindCycle(problem.SectionState(guess, pt.value), pt.value, find);
+      ASSERT_TRUE(cyc.converged()) << cyc.message;
+      const Eigen::VectorXd x = problem.FreeCoordinates(cyc.state);
+      EXPECT_LT((x - guess).norm(), 1e-2);
+      // One of the recorded section states is that point (to the diagram's tolerance).
+      double nearest = INFINITY;
+      for (Eigen::Index j = 0; j < pt.states.cols(); ++j) {
+        nearest = std::min(nearest, (pt.states.col(j).head(2) - x).lpNorm<Eigen::Infinity>());
+      }
+      EXPECT_LT(nearest, 1e-5) << "slope " << pt.value << ", period " << pt.period;
+      found = true;
+      ++checked;
+    }
+    EXPECT_TRUE(found) << "the period-" << pt.period << " branch does not reach slope " << pt.value;
+  }
+  EXPECT_EQ(checked, static_cast<int>(o.values.size()));
+}
+
+TEST_F(WalkerTree, PeriodTwoBranchMatchesOneContinuedFromABruteForceOrbit) {
+  // An independent start: the two-stride cycle at slope 0.016 from 600 strides of simulation.
+  OrbitDiagramOptions o;
+  o.parameter = "slope";
+  o.values = {0.012, 0.0145, 0.016};
+  o.transient_strides = 600;
+  o.recorded_strides = 8;
+  o.tolerance = 1e-6;
+  o.max_period = 4;
+  o.follow = true;
+  o.map = SlopeOptions(1).stride_map;
+  const OrbitDiagramResult d =
+      OrbitDiagram(*model_, model_->DefaultContinuousState(), model_->DefaultDiscreteState(),
+                   model_->DefaultParameters(), o);
+  ASSERT_EQ(d.points[2].period, 2);
+  LimitCycleProblem two(*model_, SlopeOptions(2));
+  const ContinuationResult r =
+      Continue(two, d.points[2].states.col(0).head(2), 0.016, TreeContinuation(0.0178));
+  ASSERT_TRUE(r.ok()) << r.message;
+  const Bifurcation* mine = FirstOf(r.branch, BifurcationType::kPeriodDoubling);
+  const Bifurcation* tree = FirstOf(OfPeriod(2)->result.branch, BifurcationType::kPeriodDoubling);
+  ASSERT_NE(mine, nullptr);
+  ASSERT_NE(tree, nullptr);
+  EXPECT_NEAR(mine->parameter, tree->parameter, 2e-9);
+}
+
+TEST_F(WalkerTree, TwoStrideMapMeetsABranchPointNotAFold) {
+  // The period-1 gait as fixed points of the two-stride map: its multiplier squared crosses +1
+  // at the period doubling without a fold. The point is detected as a branch point there; its
+  // location by the secant in arclength does not converge at this pitchfork (the bordered
+  // Jacobian is singular at it), so it is reported detected only, and not switched at.
+  LimitCycleProblem two(*model_, SlopeOptions(2));
+  const ContinuationResult r = Continue(
+      two, two.FreeCoordinates(model_->DefaultContinuousState()), 0.009, TreeContinuation(0.0165));
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.branch.bifurcations.size(), 1u);
+  const Bifurcation& bp = r.branch.bifurcations[0];
+  EXPECT_EQ(bp.type, BifurcationType::kBranchPoint);
+  EXPECT_NEAR(bp.parameter, kFirstDoubling, 1e-5);
+  EXPECT_THROW(SwitchAtBranchPoint(two, r.branch, bp, r.options), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace hybridgait
