@@ -283,6 +283,12 @@ std::vector<std::pair<std::string, std::vector<std::string>>> OutputOptions() {
                            "--max-points", "3", "--plot", "{}"}},
       {"continue --save", {"continue", "simplest_walker", "--param", "slope", "--to", "0.0095",
                            "--max-points", "3", "--save", "{}"}},
+      {"bifurcations --out", {"bifurcations", "simplest_walker", "--param", "slope", "--to",
+                              "0.0095", "--max-points", "3", "--out", "{}"}},
+      {"bifurcations --plot", {"bifurcations", "simplest_walker", "--param", "slope", "--to",
+                               "0.0095", "--max-points", "3", "--plot", "{}"}},
+      {"bifurcations --save", {"bifurcations", "simplest_walker", "--param", "slope", "--to",
+                               "0.0095", "--max-points", "3", "--save", "{}"}},
   };
 }
 

@@ -4,6 +4,8 @@
 // against the branch point that the same period doubling is for the two-stride map.
 #include <cmath>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -35,6 +37,23 @@ ContinuationOptions TreeContinuation(double target) {
   o.max_step = 0.02;
   o.max_points = 400;
   return o;
+}
+
+// The brute-force orbit diagram at `values` as the study runs it (600 transient strides,
+// tolerance 1e-6, each slope from the previous one's last state).
+OrbitDiagramResult WalkerOrbits(const HybridModel& model, std::vector<double> values, int recorded,
+                                int max_period) {
+  OrbitDiagramOptions o;
+  o.parameter = "slope";
+  o.values = std::move(values);
+  o.transient_strides = 600;
+  o.recorded_strides = recorded;
+  o.tolerance = 1e-6;
+  o.max_period = max_period;
+  o.follow = true;
+  o.map = SlopeOptions(1).stride_map;
+  return OrbitDiagram(model, model.DefaultContinuousState(), model.DefaultDiscreteState(),
+                      model.DefaultParameters(), o);
 }
 
 const Bifurcation* FirstOf(const Branch& b, BifurcationType t) {
@@ -144,18 +163,8 @@ TEST_F(WalkerTree, PeriodTwoPointsAreFixedPointsOfTheTwoStrideMapOnly) {
 TEST_F(WalkerTree, BruteForceOrbitDiagramLiesOnTheStableBranches) {
   // A subset of the study's slopes (studies/simplest_walker_orbit_diagram.toml: 600 transient
   // strides, 64 recorded, tolerance 1e-6, follow), one per regime: P1, P2, P4, P8.
-  OrbitDiagramOptions o;
-  o.parameter = "slope";
-  o.values = {0.012, 0.0145, 0.016, 0.0168, 0.0172, 0.0174, 0.01755};
-  o.transient_strides = 600;
-  o.recorded_strides = 64;
-  o.tolerance = 1e-6;
-  o.max_period = 16;
-  o.follow = true;
-  o.map = SlopeOptions(1).stride_map;
-  const OrbitDiagramResult d =
-      OrbitDiagram(*model_, model_->DefaultContinuousState(), model_->DefaultDiscreteState(),
-                   model_->DefaultParameters(), o);
+  const std::vector<double> values{0.012, 0.0145, 0.016, 0.0168, 0.0172, 0.0174, 0.01755};
+  const OrbitDiagramResult d = WalkerOrbits(*model_, values, 64, 16);
   int checked = 0;
   for (const OrbitDiagramPoint& pt : d.points) {
     ASSERT_EQ(pt.status, OrbitStatus::kPeriodic) << pt.value << ": " << pt.message;
@@ -192,23 +201,12 @@ TEST_F(WalkerTree, BruteForceOrbitDiagramLiesOnTheStableBranches) {
     }
     EXPECT_TRUE(found) << "the period-" << pt.period << " branch does not reach slope " << pt.value;
   }
-  EXPECT_EQ(checked, static_cast<int>(o.values.size()));
+  EXPECT_EQ(checked, static_cast<int>(values.size()));
 }
 
 TEST_F(WalkerTree, PeriodTwoBranchMatchesOneContinuedFromABruteForceOrbit) {
   // An independent start: the two-stride cycle at slope 0.016 from 600 strides of simulation.
-  OrbitDiagramOptions o;
-  o.parameter = "slope";
-  o.values = {0.012, 0.0145, 0.016};
-  o.transient_strides = 600;
-  o.recorded_strides = 8;
-  o.tolerance = 1e-6;
-  o.max_period = 4;
-  o.follow = true;
-  o.map = SlopeOptions(1).stride_map;
-  const OrbitDiagramResult d =
-      OrbitDiagram(*model_, model_->DefaultContinuousState(), model_->DefaultDiscreteState(),
-                   model_->DefaultParameters(), o);
+  const OrbitDiagramResult d = WalkerOrbits(*model_, {0.012, 0.0145, 0.016}, 8, 4);
   ASSERT_EQ(d.points[2].period, 2);
   LimitCycleProblem two(*model_, SlopeOptions(2));
   const ContinuationResult r =
