@@ -91,6 +91,21 @@ def test_continue_branch_equals_cli(cli, tmp_path):
     assert code == 0 and r2.to_dict() == doc2
 
 
+def test_bifurcations_equals_cli(cli):
+    r = hybridgait.bifurcations("simplest_walker", param="slope", to=0.0178, max_period=2)
+    code, doc, _ = cli("bifurcations", "simplest_walker", "--param", "slope", "--to", "0.0178",
+                       "--max-period", "2", "--json")
+    assert code == 0
+    assert r.to_dict() == doc
+    assert [(b.id, b.parent, b.period) for b in r.branches] == [(0, None, 1), (1, 0, 2)]
+    assert r.branches[1].born_at["type"] == "period_doubling"
+    pd = r.branches[0].bifurcations[0]
+    assert pd["criticality"] == "supercritical" and pd["children"] == [1]
+    assert abs(r.branches[1].born_at["value"] - 0.015088437941) < 1e-9
+    with pytest.raises(hybridgait.InvalidArgumentError, match="--max-period"):
+        hybridgait.bifurcations("simplest_walker", param="slope", to=0.0178, max_period=1)
+
+
 def test_continue_that_stops_early_raises_with_the_branch(cli):
     with pytest.raises(hybridgait.NumericalFailure) as e:
         hybridgait.continue_branch("simplest_walker", param="slope", to=0.02, max_points=3)
