@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common.h"
+#include "hybridgait/jobs/bifurcation_job.h"
 #include "hybridgait/jobs/curve_job.h"
 #include "hybridgait/jobs/jobs.h"
 
@@ -50,6 +51,13 @@ struct Options : CurveJob {
 };
 int Run(const Options& o, const RunControl& control = {});
 }  // namespace cmd_curve
+
+namespace cmd_bifurcations {
+struct Options : BifurcationsJob {
+  bool json = false;
+};
+int Run(const Options& o, const RunControl& control = {});
+}  // namespace cmd_bifurcations
 
 namespace cmd_optimize {
 struct Options : OptimizeJob {

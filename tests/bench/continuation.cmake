@@ -3,3 +3,8 @@
 hybridgait_add_benchmark(continuation_bench
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/continuation_bench.cc
   LIBS hybridgait::continuation hybridgait::models)
+# The simplest walker's bifurcation tree P1 -> P8 in one call against the brute-force orbit
+# diagram of the same slope range.
+hybridgait_add_benchmark(bifurcation_bench
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/bifurcation_bench.cc
+  LIBS hybridgait::continuation hybridgait::models hybridgait::scan)

@@ -104,6 +104,8 @@ const std::map<std::string, std::vector<std::string>>& BaseCommands() {
       {"find-cycle", {"find-cycle", "simplest_walker", "--floquet", "none"}},
       {"continue", {"continue", "simplest_walker", "--param", "slope", "--to", "0.0095",
                     "--max-points", "3"}},
+      {"bifurcations", {"bifurcations", "simplest_walker", "--param", "slope", "--to", "0.0095",
+                        "--max-points", "3"}},
       {"study", {"study", "s.toml"}},
       {"optimize", {"optimize", "simplest_walker", "--objective", "speed", "--vary", "slope",
                     "--max-evals", "2", "--floquet", "none"}},
@@ -126,6 +128,7 @@ const std::map<std::string, std::string>& ValidValues() {
       {"--bounds", "slope=0.005:0.012"}, {"--algorithm", "cobyla"}, {"--max-evals", "2"},
       {"--threads", "1"},       {"--plugin", "plugin.so"},
       {"--starts", "1"},        {"--seed", "1"},
+      {"--max-period", "2"},   {"--max-depth", "1"},      {"--switch-at", "0.0151"},
   };
   return values;
 }
@@ -282,6 +285,12 @@ std::vector<std::pair<std::string, std::vector<std::string>>> OutputOptions() {
                            "--max-points", "3", "--plot", "{}"}},
       {"continue --save", {"continue", "simplest_walker", "--param", "slope", "--to", "0.0095",
                            "--max-points", "3", "--save", "{}"}},
+      {"bifurcations --out", {"bifurcations", "simplest_walker", "--param", "slope", "--to",
+                              "0.0095", "--max-points", "3", "--out", "{}"}},
+      {"bifurcations --plot", {"bifurcations", "simplest_walker", "--param", "slope", "--to",
+                               "0.0095", "--max-points", "3", "--plot", "{}"}},
+      {"bifurcations --save", {"bifurcations", "simplest_walker", "--param", "slope", "--to",
+                               "0.0095", "--max-points", "3", "--save", "{}"}},
   };
 }
 

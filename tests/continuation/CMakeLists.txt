@@ -1,5 +1,5 @@
 hybridgait_add_gtest(continuation_test
-  SOURCES continuation_test.cc branch_output_test.cc
+  SOURCES continuation_test.cc branch_output_test.cc branch_switching_test.cc
   LIBS hybridgait::continuation hybridgait::pictures)
 hybridgait_add_gtest(continuation_walkers_test
   SOURCES limit_cycle_test.cc one_pass_corrector_test.cc
@@ -7,6 +7,9 @@ hybridgait_add_gtest(continuation_walkers_test
 hybridgait_add_gtest(bifurcation_curve_test
   SOURCES bifurcation_curve_test.cc
   LIBS hybridgait::continuation hybridgait::models)
+hybridgait_add_gtest(bifurcation_walker_test
+  SOURCES bifurcation_walker_test.cc
+  LIBS hybridgait::continuation hybridgait::models hybridgait::scan)
 
 if(HYBRIDGAIT_BUILD_APPS)
   find_package(nlohmann_json 3.10 REQUIRED)
@@ -20,4 +23,10 @@ if(HYBRIDGAIT_BUILD_APPS)
                        LIBS nlohmann_json::nlohmann_json hybridgait_test_run_command)
   target_compile_definitions(curve_cli_test PRIVATE HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
   add_dependencies(curve_cli_test hybridgait)
+  hybridgait_add_gtest(bifurcations_cli_test
+    SOURCES cli_bifurcations_test.cc
+    LIBS nlohmann_json::nlohmann_json hybridgait_test_run_command)
+  target_compile_definitions(bifurcations_cli_test PRIVATE
+    HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
+  add_dependencies(bifurcations_cli_test hybridgait)
 endif()

@@ -18,7 +18,7 @@
 #include "builtin_models.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/plugin_loader.h"
-#include "hybridgait/io/study.h"
+#include "hybridgait/study/study.h"
 #include "hybridgait/sim/simulator.h"
 #include "run_command.h"
 #include "simplest_walker/simplest_walker.h"
