@@ -614,8 +614,8 @@ PYBIND11_MODULE(_hybridgait, m) {
   m.def("models", &ModelDocuments,
         "Every registered model (built in, from a plugin or written in Python), as `hybridgait "
         "models --json` describes it");
-  m.def("load_plugin", &Guarded<&LoadPluginModels>, "Loads a plugin's models; returns their names");
-  m.def("load_plugin_path", &Guarded<&LoadPluginPathModels>,
+  m.def("load_plugin", &LoadPluginModels, "Loads a plugin's models; returns their names");
+  m.def("load_plugin_path", &LoadPluginPathModels,
         "Loads HYBRIDGAIT_PLUGIN_PATH's plugins; returns their models' names");
   m.def("simulate", &Guarded<&Simulate>);
   m.def("find_cycle", &Guarded<&FindCycle>);

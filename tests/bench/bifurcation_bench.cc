@@ -73,3 +73,5 @@ BENCHMARK(BM_SimplestWalkerOrbitDiagram)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hybridgait
+
+BENCHMARK_MAIN();

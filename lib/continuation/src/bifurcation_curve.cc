@@ -47,6 +47,10 @@ bool BifurcationCurveOptions::IsValid(std::string* why) const {
   if (parameter == second) {
     return fail("the second parameter '" + second + "' is the continued one; name another");
   }
+  if (type == BifurcationType::kBranchPoint) {
+    return fail("a branch point is not followed in two parameters; give fold, period_doubling or "
+                "neimark_sacker");
+  }
   if (!stride_map.free_parameters.empty()) {
     return fail("stride_map.free_parameters must be empty: the curve's parameters are its own");
   }
@@ -222,7 +226,10 @@ bool BifurcationCurveProblem::Evaluate(const VectorXd& u, double p1, bool with_s
   const double kappa = Kappa(u);
   MatrixXd M;
   switch (options_.type) {
-    case BifurcationType::kFold: M = pt.A - I; break;
+    case BifurcationType::kFold:
+    case BifurcationType::kBranchPoint:  // refused by IsValid; a multiplier +1 as a fold's
+      M = pt.A - I;
+      break;
     case BifurcationType::kPeriodDoubling: M = pt.A + I; break;
     case BifurcationType::kNeimarkSacker: M = pt.A * pt.A - 2 * kappa * pt.A + I; break;
   }
@@ -529,6 +536,7 @@ std::vector<TestFunction> TestFunctions(BifurcationType type, const BifurcationC
   std::vector<TestFunction> t;
   switch (type) {
     case BifurcationType::kFold:
+    case BifurcationType::kBranchPoint:  // refused by IsValid
       t.push_back({"cusp", pt.normal_form});
       t.push_back({"resonance_1_1", minus_one.real()});
       t.push_back({"fold_flip", plus_one.real()});
