@@ -300,7 +300,7 @@ def test_wrong_shapes_say_what_was_expected(walker_class, where, bad, message):
 
 
 def test_bad_declarations_are_refused(walker_class):
-    with pytest.raises(hybridgait.InvalidArgumentError, match="built-in model's"):
+    with pytest.raises(hybridgait.InvalidArgumentError, match="taken by a built-in model"):
         hybridgait.register_model(make_variant(walker_class, "simplest_walker"))
     with pytest.raises(hybridgait.InvalidArgumentError, match="define flow"):
         class NoFlow(hybridgait.PythonModel):

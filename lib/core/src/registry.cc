@@ -147,6 +147,7 @@ std::vector<std::string> ModelRegistry::DrawnNames() const {
 
 std::string ModelRegistry::Origin(const std::string& name) const {
   std::shared_lock lock(mutex_);
+  if (entries_.count(name) == 0 && LoaderFor(name) != nullptr) return "model file '" + name + "'";
   return Find(name).origin;
 }
 

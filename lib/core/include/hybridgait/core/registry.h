@@ -62,7 +62,8 @@ class ModelRegistry {
   // The drawing of model `name`; nullptr if it has none or is not registered.
   const ModelDrawing* Drawing(const std::string& name) const;
   std::vector<std::string> DrawnNames() const;  // the models with a drawing, sorted
-  // Where model `name` came from ("" for a built-in one); throws UnknownName as Create.
+  // Where model `name` came from ("" for a built-in one, "model file 'NAME'" for a name a loader
+  // takes); throws UnknownName as Create.
   std::string Origin(const std::string& name) const;
 
  private:
