@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <limits>
 
 #include <Eigen/Dense>
 
@@ -21,7 +20,6 @@ using continuation_internal::Engine;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A multiplier this close to its critical value (-1 or +1) is the critical one at a located
 // bifurcation (the location is far tighter; the Jacobian may come from finite differences).
 constexpr double kCriticalMultiplierTolerance = 1e-3;
