@@ -1,11 +1,13 @@
 // Seeded fuzzing of the command line, in-process (RunCommandLine with RunControl::check_only, so
 // every input goes through the same parsing and checks as a real run, but nothing is computed or
-// written): 10^4 generated command lines and 10^4 mutated study files per run, plus every input in
+// written): 10^4 generated command lines and 10^4 mutated study files per run (by default), plus every input in
 // tests/cli/corpus/ (inputs that once failed, kept as regression tests). For every input: exit 0 or
 // 2, never 1 (an internal error), a crash or a sanitizer report; on 2 exactly one stderr line
 // "hybridgait ...: error: ..."; nothing is written to the file system.
 //
-// HYBRIDGAIT_FUZZ_SEED (environment) replaces the fixed seed; a failing input is printed in the
+// HYBRIDGAIT_FUZZ_SEED (environment) replaces the fixed seed and HYBRIDGAIT_FUZZ_CASES the number
+// of cases per generator (the first N of the same sequence; .ci/run's sanitizer pass runs fewer,
+// as a case costs about 18 times as much under ASan and UBSan); a failing input is printed in the
 // corpus format, to be saved as tests/cli/corpus/<name>.args (or .toml).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -91,6 +93,13 @@ class Fuzz : public ::testing::Test {
   void SetUp() override {
     std::ofstream(dir_ + "/s.toml") << kStudy;
     if (const char* seed = std::getenv("HYBRIDGAIT_FUZZ_SEED")) seed_ = std::strtoul(seed, nullptr, 10);
+    if (const char* cases = std::getenv("HYBRIDGAIT_FUZZ_CASES")) {
+      char* end = nullptr;
+      const long n = std::strtol(cases, &end, 10);
+      ASSERT_TRUE(*cases != '\0' && *end == '\0' && n >= 1 && n <= 1000000)
+          << "HYBRIDGAIT_FUZZ_CASES=" << cases << ": give a whole number of cases from 1 to 10^6";
+      cases_ = static_cast<int>(n);
+    }
   }
   // The temporary folder holds only what SetUp put there (and `extra`).
   void ExpectNothingWritten(const std::vector<std::string>& extra = {}) const {
@@ -162,6 +171,7 @@ floquet = "none"
   const hybridgait::testing::ScratchDir scratch_{"hybridgait_fuzz"};
   const std::string dir_ = scratch_.path();
   unsigned long seed_ = 20261216;
+  int cases_ = 10000;  // per generator
 };
 
 TEST_F(Fuzz, GeneratedCommandLines) {
@@ -200,8 +210,7 @@ TEST_F(Fuzz, GeneratedCommandLines) {
   };
   const auto start = std::chrono::steady_clock::now();
   int failures = 0;
-  constexpr int kCases = 10000;
-  for (int n = 0; n < kCases && failures < 5; ++n) {
+  for (int n = 0; n < cases_ && failures < 5; ++n) {
     std::vector<std::string> args = pick(bases);
     const int mutations = std::uniform_int_distribution<int>(1, 4)(rng);
     for (int k = 0; k < mutations; ++k) {
@@ -233,7 +242,7 @@ TEST_F(Fuzz, GeneratedCommandLines) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ::testing::Test::RecordProperty("seconds", std::to_string(seconds));
-  std::cout << kCases << " command lines in " << seconds << " s (seed " << seed_ << ")\n";
+  std::cout << cases_ << " command lines in " << seconds << " s (seed " << seed_ << ")\n";
   ExpectNothingWritten();
 }
 
@@ -251,9 +260,8 @@ TEST_F(Fuzz, MutatedStudyFiles) {
       "model = \"passive_biped\"\n", "\xff", "#", "\t", "0x10", "1979-05-27", "[[jobs.x]]\n"};
   const auto start = std::chrono::steady_clock::now();
   int failures = 0;
-  constexpr int kCases = 10000;
   const std::string path = dir_ + "/m.toml";
-  for (int n = 0; n < kCases && failures < 5; ++n) {
+  for (int n = 0; n < cases_ && failures < 5; ++n) {
     std::string text = base;
     const int mutations = std::uniform_int_distribution<int>(1, 4)(rng);
     for (int k = 0; k < mutations; ++k) {
@@ -274,7 +282,7 @@ TEST_F(Fuzz, MutatedStudyFiles) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << kCases << " study files in " << seconds << " s (seed " << seed_ + 1 << ")\n";
+  std::cout << cases_ << " study files in " << seconds << " s (seed " << seed_ + 1 << ")\n";
   ExpectNothingWritten({"m.toml"});
 }
 
