@@ -131,6 +131,9 @@ class ActuatedBiped final : public ModelImpl<ActuatedBiped, 6, 2> {
 
 // The exact-Jacobian (Jet) path is compiled once, in actuated_biped_jacobians.cc.
 extern template class ModelImpl<ActuatedBiped, 6, 2>;
+// The passive biped's impact on the Jet path of this model is compiled once too, in
+// actuated_biped_jacobians.cc (the double one in passive_biped.cc).
+HYBRIDGAIT_EXTERN_MULTIBODY_IMPACT(passive_biped::FloatingMechanism, ceres::Jet<double, 6>);
 
 // The model with default options, for the registry (defined in actuated_biped.cc, so that the Jet
 // instantiations of the model are compiled once, there).

@@ -10,6 +10,7 @@
 
 namespace hybridgait {
 
+HYBRIDGAIT_INSTANTIATE_MULTIBODY_IMPACT(passive_biped::FloatingMechanism, ceres::Jet<double, 6>);
 template class ModelImpl<ActuatedBiped, 6, 2>;
 
 }  // namespace hybridgait

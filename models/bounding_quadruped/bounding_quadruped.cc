@@ -163,4 +163,7 @@ void BoundingQuadruped::StrideOutputs(const StrideEnds& s, double* values) const
 
 std::unique_ptr<HybridModel> MakeBoundingQuadruped() { return std::make_unique<BoundingQuadruped>(); }
 
+HYBRIDGAIT_INSTANTIATE_MULTIBODY_IMPACT(bounding_quadruped::Mechanism, double);
+HYBRIDGAIT_INSTANTIATE_MULTIBODY_CONSTRAINED_DYNAMICS(bounding_quadruped::Mechanism, double);
+
 }  // namespace hybridgait

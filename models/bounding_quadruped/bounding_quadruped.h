@@ -375,6 +375,12 @@ class BoundingQuadruped final : public ModelImpl<BoundingQuadruped, 16, 9> {
 
 // The exact-Jacobian (Jet) path is compiled once, in bounding_quadruped_jacobians.cc.
 extern template class ModelImpl<BoundingQuadruped, 16, 9>;
+// The mechanism's impact and constrained dynamics (multibody.h) are compiled once too: for double in
+// bounding_quadruped.cc, for the Jet path in bounding_quadruped_jacobians.cc.
+HYBRIDGAIT_EXTERN_MULTIBODY_IMPACT(bounding_quadruped::Mechanism, double);
+HYBRIDGAIT_EXTERN_MULTIBODY_CONSTRAINED_DYNAMICS(bounding_quadruped::Mechanism, double);
+HYBRIDGAIT_EXTERN_MULTIBODY_IMPACT(bounding_quadruped::Mechanism, ceres::Jet<double, 16>);
+HYBRIDGAIT_EXTERN_MULTIBODY_CONSTRAINED_DYNAMICS(bounding_quadruped::Mechanism, ceres::Jet<double, 16>);
 
 // The model with default options, for the registry (defined in bounding_quadruped.cc, so that the Jet
 // instantiations of the model are compiled once, there).

@@ -10,6 +10,8 @@
 
 namespace hybridgait {
 
+HYBRIDGAIT_INSTANTIATE_MULTIBODY_IMPACT(bounding_quadruped::Mechanism, ceres::Jet<double, 16>);
+HYBRIDGAIT_INSTANTIATE_MULTIBODY_CONSTRAINED_DYNAMICS(bounding_quadruped::Mechanism, ceres::Jet<double, 16>);
 template class ModelImpl<BoundingQuadruped, 16, 9>;
 
 }  // namespace hybridgait

@@ -61,4 +61,6 @@ double CompassGait::StrideLength(const double* y_minus, const double* /*z_minus*
 
 std::unique_ptr<HybridModel> MakeCompassGait() { return std::make_unique<CompassGait>(); }
 
+HYBRIDGAIT_INSTANTIATE_MULTIBODY_IMPACT(compass_gait::FloatingMechanism, double);
+
 }  // namespace hybridgait

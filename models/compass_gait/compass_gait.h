@@ -194,6 +194,10 @@ class CompassGait final : public ModelImpl<CompassGait, 4, 1> {
 
 // The exact-Jacobian (Jet) path is compiled once, in compass_gait_jacobians.cc.
 extern template class ModelImpl<CompassGait, 4, 1>;
+// The mechanism's impact (multibody.h) is compiled once too: for double in
+// compass_gait.cc, for the Jet path in compass_gait_jacobians.cc.
+HYBRIDGAIT_EXTERN_MULTIBODY_IMPACT(compass_gait::FloatingMechanism, double);
+HYBRIDGAIT_EXTERN_MULTIBODY_IMPACT(compass_gait::FloatingMechanism, ceres::Jet<double, 4>);
 
 // The model with default options, for the registry (defined in compass_gait.cc, so that the Jet
 // instantiations of the model are compiled once, there).

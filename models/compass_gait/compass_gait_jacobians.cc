@@ -10,6 +10,7 @@
 
 namespace hybridgait {
 
+HYBRIDGAIT_INSTANTIATE_MULTIBODY_IMPACT(compass_gait::FloatingMechanism, ceres::Jet<double, 4>);
 template class ModelImpl<CompassGait, 4, 1>;
 
 }  // namespace hybridgait

@@ -107,4 +107,6 @@ double PassiveBiped::StrideLength(const double* y_minus, const double* /*z_minus
 
 std::unique_ptr<HybridModel> MakePassiveBiped() { return std::make_unique<PassiveBiped>(); }
 
+HYBRIDGAIT_INSTANTIATE_MULTIBODY_IMPACT(passive_biped::FloatingMechanism, double);
+
 }  // namespace hybridgait

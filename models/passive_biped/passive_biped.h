@@ -231,6 +231,10 @@ class PassiveBiped final : public ModelImpl<PassiveBiped, 4, 1> {
 
 // The exact-Jacobian (Jet) path is compiled once, in passive_biped_jacobians.cc.
 extern template class ModelImpl<PassiveBiped, 4, 1>;
+// The mechanism's impact (multibody.h) is compiled once too: for double in
+// passive_biped.cc, for the Jet path in passive_biped_jacobians.cc.
+HYBRIDGAIT_EXTERN_MULTIBODY_IMPACT(passive_biped::FloatingMechanism, double);
+HYBRIDGAIT_EXTERN_MULTIBODY_IMPACT(passive_biped::FloatingMechanism, ceres::Jet<double, 4>);
 
 // The biped's picture at state y (its first four states) and parameters p (its first eight), for
 // this model's drawing and the actuated variant's (defined in passive_biped_drawing.cc).

@@ -10,6 +10,7 @@
 
 namespace hybridgait {
 
+HYBRIDGAIT_INSTANTIATE_MULTIBODY_IMPACT(passive_biped::FloatingMechanism, ceres::Jet<double, 4>);
 template class ModelImpl<PassiveBiped, 4, 1>;
 
 }  // namespace hybridgait

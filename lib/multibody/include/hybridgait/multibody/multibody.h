@@ -331,24 +331,12 @@ class Multibody {
     }
   }
 
-  // ConstrainedDynamics without the cache of the last solve (for checks of the cache).
+  // ConstrainedDynamics without the cache of the last solve (for checks of the cache). Defined
+  // after the class, with Impact: see HYBRIDGAIT_EXTERN_MULTIBODY_IMPACT.
   template <typename T>
   SolveStatus SolveConstrainedDynamics(const T* q, const T* dq, const double* p,
                                        ContactSet closed, VectorQ<T>* ddq,
-                                       ContactVectors<T>* lambda, const T* u = nullptr) const {
-    ddq->setConstant(T(std::nan("")));
-    for (int c = 0; c < kNc; ++c) (*lambda)[c].setConstant(T(std::nan("")));
-    if (!ValidSet(closed)) return SolveStatus::kInvalidContactSet;
-    MatrixQ<T> M;
-    VectorQ<T> h;
-    ContactKinematics<T> ck;
-    Dynamics<T>(q, dq, p, &M, &h, &ck, nullptr, u);
-    Eigen::LLT<MatrixQ<T>> llt(M);
-    if (llt.info() != Eigen::Success) return SolveStatus::kSingular;
-    const VectorQ<T> free_ddq = llt.solve(h);
-    return SolveConstrained(llt, ck, closed, free_ddq, &ck.bias, ddq, lambda) ? SolveStatus::kOk
-                                                                        : SolveStatus::kSingular;
-  }
+                                       ContactVectors<T>* lambda, const T* u = nullptr) const;
 
   // ---- Contacts ----
 
@@ -409,49 +397,7 @@ class Multibody {
   //   Lambda = -(J M^-1 J^T)^-1 J dq-,   dq+ = dq- + M^-1 J^T Lambda.
   template <typename T>
   ImpactStatus Impact(const T* q, const T* dq_minus, const double* p, ContactSet closing,
-                      ContactSet closed_before, ImpactResult<T>* out) const {
-    out->status = ImpactStatus::kOk;
-    out->dq_plus.setConstant(T(std::nan("")));  // stays NaN on failure
-    for (int c = 0; c < kNc; ++c) out->impulse[c] = Vec2<T>(T(0.0), T(0.0));
-    out->closed_after = ContactSet();
-    if (!ValidSet(closing) || !ValidSet(closed_before)) {
-      return out->status = ImpactStatus::kInvalidContactSet;
-    }
-    MatrixQ<T> M;
-    ContactKinematics<T> ck;
-    FirstOrderTerms(q, p, &M, &ck);
-    Eigen::LLT<MatrixQ<T>> llt(M);
-    if (llt.info() != Eigen::Success) return out->status = ImpactStatus::kSingular;
-    const Eigen::Map<const VectorQ<T>> dqm(dq_minus);
-    const VectorQ<T> u = dqm;
-
-    double vscale = 0;
-    for (int c = 0; c < kNc; ++c) {
-      const Vec2<T> v = ck.jacobian[c] * u;
-      vscale = std::fmax(vscale, std::fmax(std::fabs(ScalarValue(v[0])), std::fabs(ScalarValue(v[1]))));
-    }
-    const ContactSet optional = closed_before.Without(closing);
-    const std::uint32_t obits = optional.bits();
-    const int n_optional = optional.size();
-    bool any_solved = false;
-    for (int keep = n_optional; keep >= 0; --keep) {
-      // Every subset of `optional` with `keep` elements (subsets of obits enumerated downwards).
-      for (std::uint32_t sub = obits;; sub = (sub - 1) & obits) {
-        if (__builtin_popcount(sub) == keep) {
-          const ContactSet set = closing | ContactSet::FromBits(sub);
-          if (SolveConstrained<T>(llt, ck, set, u, nullptr, &out->dq_plus, &out->impulse)) {
-            any_solved = true;
-            if (Consistent(ck, optional, set, out, vscale)) {
-              out->closed_after = set;
-              return out->status = ImpactStatus::kOk;
-            }
-          }
-        }
-        if (sub == 0) break;
-      }
-    }
-    return out->status = any_solved ? ImpactStatus::kNoConsistentSet : ImpactStatus::kSingular;
-  }
+                      ContactSet closed_before, ImpactResult<T>* out) const;
 
   // ---- Bodies, energy, momentum ----
 
@@ -927,4 +873,105 @@ class Multibody {
   K k_;
 };
 
+// The two constrained solves, defined outside the class so that they are not inline: a file that
+// includes a model's header and sees the model's HYBRIDGAIT_EXTERN_MULTIBODY_* declarations
+// does not compile them again (they are the bulk of a multibody model's compile time: LLT, the
+// fixed- and variable-size constrained solves and the complementarity enumeration).
+template <typename K>
+template <typename T>
+SolveStatus Multibody<K>::SolveConstrainedDynamics(const T* q, const T* dq, const double* p,
+                                                   ContactSet closed, VectorQ<T>* ddq,
+                                                   ContactVectors<T>* lambda, const T* u) const {
+  ddq->setConstant(T(std::nan("")));
+  for (int c = 0; c < kNc; ++c) (*lambda)[c].setConstant(T(std::nan("")));
+  if (!ValidSet(closed)) return SolveStatus::kInvalidContactSet;
+  MatrixQ<T> M;
+  VectorQ<T> h;
+  ContactKinematics<T> ck;
+  Dynamics<T>(q, dq, p, &M, &h, &ck, nullptr, u);
+  Eigen::LLT<MatrixQ<T>> llt(M);
+  if (llt.info() != Eigen::Success) return SolveStatus::kSingular;
+  const VectorQ<T> free_ddq = llt.solve(h);
+  return SolveConstrained(llt, ck, closed, free_ddq, &ck.bias, ddq, lambda) ? SolveStatus::kOk
+                                                                      : SolveStatus::kSingular;
+}
+
+template <typename K>
+template <typename T>
+ImpactStatus Multibody<K>::Impact(const T* q, const T* dq_minus, const double* p,
+                                  ContactSet closing, ContactSet closed_before,
+                                  ImpactResult<T>* out) const {
+  out->status = ImpactStatus::kOk;
+  out->dq_plus.setConstant(T(std::nan("")));  // stays NaN on failure
+  for (int c = 0; c < kNc; ++c) out->impulse[c] = Vec2<T>(T(0.0), T(0.0));
+  out->closed_after = ContactSet();
+  if (!ValidSet(closing) || !ValidSet(closed_before)) {
+    return out->status = ImpactStatus::kInvalidContactSet;
+  }
+  MatrixQ<T> M;
+  ContactKinematics<T> ck;
+  FirstOrderTerms(q, p, &M, &ck);
+  Eigen::LLT<MatrixQ<T>> llt(M);
+  if (llt.info() != Eigen::Success) return out->status = ImpactStatus::kSingular;
+  const Eigen::Map<const VectorQ<T>> dqm(dq_minus);
+  const VectorQ<T> u = dqm;
+
+  double vscale = 0;
+  for (int c = 0; c < kNc; ++c) {
+    const Vec2<T> v = ck.jacobian[c] * u;
+    vscale = std::fmax(vscale, std::fmax(std::fabs(ScalarValue(v[0])), std::fabs(ScalarValue(v[1]))));
+  }
+  const ContactSet optional = closed_before.Without(closing);
+  const std::uint32_t obits = optional.bits();
+  const int n_optional = optional.size();
+  bool any_solved = false;
+  for (int keep = n_optional; keep >= 0; --keep) {
+    // Every subset of `optional` with `keep` elements (subsets of obits enumerated downwards).
+    for (std::uint32_t sub = obits;; sub = (sub - 1) & obits) {
+      if (__builtin_popcount(sub) == keep) {
+        const ContactSet set = closing | ContactSet::FromBits(sub);
+        if (SolveConstrained<T>(llt, ck, set, u, nullptr, &out->dq_plus, &out->impulse)) {
+          any_solved = true;
+          if (Consistent(ck, optional, set, out, vscale)) {
+            out->closed_after = set;
+            return out->status = ImpactStatus::kOk;
+          }
+        }
+      }
+      if (sub == 0) break;
+    }
+  }
+  return out->status = any_solved ? ImpactStatus::kNoConsistentSet : ImpactStatus::kSingular;
+}
+
 }  // namespace hybridgait::multibody
+
+// Explicit instantiation of Multibody<K>'s constrained solves for the scalar type given after K
+// (double, ceres::Jet<double, N>, ...), Impact and SolveConstrainedDynamics separately:
+//   HYBRIDGAIT_EXTERN_MULTIBODY_IMPACT(K, T) / ..._CONSTRAINED_DYNAMICS(K, T) in a model's header,
+//     after its class: files that include the header call the solve compiled in the model's own
+//     translation units instead of compiling it again;
+//   HYBRIDGAIT_INSTANTIATE_MULTIBODY_IMPACT(K, T) / ..._CONSTRAINED_DYNAMICS(K, T) in one source
+//     file of the model, at namespace scope, for every (K, T) declared extern.
+// At global scope or in namespace hybridgait (or one of its own). A model without them compiles the
+// solves wherever it uses them, as any template.
+#define HYBRIDGAIT_MULTIBODY_IMPACT_(PREFIX, K, ...)                                              \
+  PREFIX template ::hybridgait::multibody::ImpactStatus                                           \
+  hybridgait::multibody::Multibody<K>::Impact<__VA_ARGS__>(                                     \
+      const __VA_ARGS__*, const __VA_ARGS__*, const double*, ::hybridgait::multibody::ContactSet, \
+      ::hybridgait::multibody::ContactSet,                                                        \
+      ::hybridgait::multibody::Multibody<K>::ImpactResult<__VA_ARGS__>*) const
+#define HYBRIDGAIT_MULTIBODY_CONSTRAINED_DYNAMICS_(PREFIX, K, ...)                                \
+  PREFIX template ::hybridgait::multibody::SolveStatus                                            \
+  hybridgait::multibody::Multibody<K>::SolveConstrainedDynamics<__VA_ARGS__>(                   \
+      const __VA_ARGS__*, const __VA_ARGS__*, const double*, ::hybridgait::multibody::ContactSet, \
+      ::hybridgait::multibody::Multibody<K>::VectorQ<__VA_ARGS__>*,                              \
+      ::hybridgait::multibody::Multibody<K>::ContactVectors<__VA_ARGS__>*, const __VA_ARGS__*)   \
+      const
+#define HYBRIDGAIT_EXTERN_MULTIBODY_IMPACT(K, ...) \
+  HYBRIDGAIT_MULTIBODY_IMPACT_(extern, K, __VA_ARGS__)
+#define HYBRIDGAIT_INSTANTIATE_MULTIBODY_IMPACT(K, ...) HYBRIDGAIT_MULTIBODY_IMPACT_(, K, __VA_ARGS__)
+#define HYBRIDGAIT_EXTERN_MULTIBODY_CONSTRAINED_DYNAMICS(K, ...) \
+  HYBRIDGAIT_MULTIBODY_CONSTRAINED_DYNAMICS_(extern, K, __VA_ARGS__)
+#define HYBRIDGAIT_INSTANTIATE_MULTIBODY_CONSTRAINED_DYNAMICS(K, ...) \
+  HYBRIDGAIT_MULTIBODY_CONSTRAINED_DYNAMICS_(, K, __VA_ARGS__)
