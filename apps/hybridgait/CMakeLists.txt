@@ -47,22 +47,25 @@ set_property(SOURCE command_line.cc APPEND PROPERTY COMPILE_DEFINITIONS
              HYBRIDGAIT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hybridgait_cli PUBLIC hybridgait::study hybridgait::models CLI11::CLI11)
 if(HYBRIDGAIT_CLI_MPI)
-  # MPI's C library only (study_mpi.cc skips the C++ bindings): no libmpi_cxx to load at start-up.
-  # Each by the file its link resolves to: Debian's libmpi.so is a link from Open MPI's own
-  # directory into the system's library directory, and linked by the link's path CMake gives the
-  # executable a RUNPATH to Open MPI's directory. The loader then searches it, and its four
-  # glibc-hwcaps subdirectories, for every one of the executable's 39 libraries before the system
-  # directory: about 200 failed opens at every start (strace -c of a start).
-  set(_mpi_c_libraries)
-  foreach(_lib IN LISTS MPI_CXX_LIBRARIES)
-    if(NOT _lib MATCHES "mpi_cxx")
-      file(REAL_PATH "${_lib}" _real)
-      list(APPEND _mpi_c_libraries "${_real}")
-    endif()
-  endforeach()
+  # MPI's headers only, no link: study_mpi.cc opens libmpi with dlopen when mpirun started the
+  # process, so that no other start loads Open MPI's nine shared libraries. It opens the file the
+  # library's link resolves to (Debian's libmpi.so is a link into the system's library directory)
+  # and, where that path is gone, the library's soname (libmpi.so.40 from libmpi.so.40.30.4).
+  set(_mpi_library "${MPI_mpi_LIBRARY}")
+  if(NOT _mpi_library)
+    foreach(_lib IN LISTS MPI_CXX_LIBRARIES)
+      if(_lib MATCHES "libmpi\\.so")
+        set(_mpi_library "${_lib}")
+      endif()
+    endforeach()
+  endif()
+  file(REAL_PATH "${_mpi_library}" _mpi_library)
+  get_filename_component(_mpi_soname "${_mpi_library}" NAME)
+  string(REGEX REPLACE "^(lib[^.]+\\.so\\.[0-9]+).*" "\\1" _mpi_soname "${_mpi_soname}")
+  set_property(SOURCE study_mpi.cc APPEND PROPERTY COMPILE_DEFINITIONS
+               HYBRIDGAIT_MPI_LIBRARY="${_mpi_library}" HYBRIDGAIT_MPI_SONAME="${_mpi_soname}")
   target_include_directories(hybridgait_cli SYSTEM PRIVATE ${MPI_CXX_INCLUDE_DIRS})
-  target_compile_options(hybridgait_cli PRIVATE ${MPI_CXX_COMPILE_OPTIONS})
-  target_link_libraries(hybridgait_cli PRIVATE ${_mpi_c_libraries} ${MPI_CXX_LINK_FLAGS})
+  target_link_libraries(hybridgait_cli PRIVATE ${CMAKE_DL_LIBS})
 endif()
 hybridgait_set_warnings(hybridgait_cli)
 if(HYBRIDGAIT_UNITY_BUILD)

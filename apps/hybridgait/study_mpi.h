@@ -1,7 +1,8 @@
 // The study's processes under MPI (`mpirun -np N hybridgait study FILE`): grid points are split
-// over the ranks, rank 0 gathers the results and writes every file. Built with Open MPI when CMake
-// finds it (HYBRIDGAIT_HAVE_MPI); without it, and in a process not started by mpirun, there is
-// one process of rank 0 and these calls do nothing.
+// over the ranks, rank 0 gathers the results and writes every file. Built with Open MPI's headers
+// when CMake finds them (study_mpi.cc, which opens libmpi at run time, only under mpirun); without
+// them (study_mpi_none.cc), and in a process not started by mpirun, there is one process of
+// rank 0 and these calls do nothing.
 #pragma once
 
 #include <string>

@@ -26,3 +26,10 @@ if(HYBRIDGAIT_BUILD_APPS AND HYBRIDGAIT_CLI_MPI AND MPIEXEC_EXECUTABLE)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_study_test.sh ${MPIEXEC_EXECUTABLE}
                    $<TARGET_FILE:hybridgait> ${CMAKE_CURRENT_SOURCE_DIR}/mpi_grid_study.toml)
 endif()
+
+# Outside mpirun the executable loads none of MPI's libraries (study_mpi.cc opens them under
+# mpirun only).
+if(HYBRIDGAIT_BUILD_APPS)
+  add_test(NAME cli_no_mpi_at_start
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_mpi_at_start.sh $<TARGET_FILE:hybridgait>)
+endif()
