@@ -8,9 +8,8 @@
 // - inactive before and already past zero when it became active: kGuardArmedPast (for a walker,
 //   the swing foot was below ground when the guard was armed: scuffing or a fall, not a heelstrike;
 //   models/passive_biped/README.md, "Events and jump map");
-// - anything else (an artefact of the masking): ignored, with a restart (SUNDIALS pitfall 4:
-//   continuing after a rejected root near the restart point fails with "root found at and very
-//   near t").
+// - anything else (an artefact of the masking): ignored, with a restart (CVODE, continuing
+//   after a rejected root near the restart point, fails with "root found at and very near t").
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -26,6 +25,16 @@
 #include "hybridgait/sim/simulator.h"
 
 namespace hybridgait {
+namespace {
+
+bool AllFinite(const double* x, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 struct Simulator::Workspace {
   const HybridModel* model = nullptr;
@@ -159,6 +168,134 @@ struct Simulator::Workspace {
     integrator->Reset(t, y.data());
     integrator->SetStopTime(stride_start + options.t_max);
   }
+
+  // The events behind a root the integrator found at t, into `fired`, by looking back a little
+  // inside the last step (not before `lower`, the last restart); returns the event armed past its
+  // guard, or -1.
+  int ClassifyRoot(double t, double lower, const SimulatorOptions& o) {
+    const double delta = std::min(0.5 * (t - lower), 1e-7);
+    Evaluate(t, y.data(), g_now, active_now);
+    const bool can_look_back = delta > 0 && integrator->Interpolate(t - delta, y_back.data());
+    if (can_look_back) Evaluate(t - delta, y_back.data(), g_back, active_back);
+    const int* found = integrator->roots_found();
+    fired.clear();
+    int armed_past = -1;
+    for (int i = 0; i < ne; ++i) {
+      const auto k = static_cast<size_t>(i);
+      const int dir = dirs[k] != 0 ? dirs[k] : found[i];
+      if (found[i] != 0 && waiting[k] != 0) {
+        waiting[k] = 0;  // back on its pre-crossing side: armed again from here
+        continue;
+      }
+      if (found[i] != 0) {
+        if (!can_look_back) {
+          if (active_now[k]) fired.push_back(i);
+          continue;
+        }
+        if (active_back[k] && g_back[k] * dir < 0) {
+          fired.push_back(i);
+        } else if (!active_back[k] && active_now[k] &&
+                   (g_back[k] * dir >= 0 || g_now[k] * dir > guard_tol)) {
+          armed_past = i;
+        }
+        continue;
+      }
+      // Not reported by the integrator: simultaneous if active and crossing within the tolerance.
+      if (!can_look_back || !active_now[k] || !active_back[k]) continue;
+      if (dirs[k] == 0 || (held[k] != 0 && t < release_time[k])) continue;
+      if (g_back[k] * dir >= 0) continue;
+      const double rate = (g_now[k] - g_back[k]) / delta;
+      const bool crossed = g_now[k] * dir >= 0;
+      const bool about_to = rate * dir > 0 && -g_now[k] / rate <= o.simultaneous_time_tol;
+      if (crossed || about_to) fired.push_back(i);
+    }
+    return armed_past;
+  }
+
+  // Applies the `fired` events at t in order of decreasing priority, then increasing index, logs
+  // them (and samples both sides of each jump when `sampling`), and checks the state, chatter and
+  // max_events. Sets *stride_ended if one of them ended the stride; returns false (r's status and
+  // message set) if the simulation stops here.
+  bool ApplyFired(double t, int strides, bool sampling, const SimulatorOptions& o,
+                  SimulationResult& r, bool* stride_ended) {
+    const HybridModel& m = *model;
+    std::sort(fired.begin(), fired.end(), [&m](int a, int b) {
+      const int pa = m.events()[static_cast<size_t>(a)].priority;
+      const int pb = m.events()[static_cast<size_t>(b)].priority;
+      return pa != pb ? pa > pb : a < b;
+    });
+    const bool simultaneous = fired.size() > 1;
+    *stride_ended = false;
+    for (size_t n = 0; n < fired.size(); ++n) {
+      const int i = fired[n];
+      if (n > 0 && !m.EventActive(i, t, y.data(), z.data(), p.data())) continue;
+      const bool ends = m.JumpMap(i, t, y.data(), z.data(), p.data(), y_plus.data(), z_plus.data());
+      EventRecord record;
+      record.event = i;
+      record.time = t;
+      record.stride = r.strides;
+      record.simultaneous = simultaneous;
+      record.ends_stride = ends;
+      r.events.Append(record, y.data(), y_plus.data(), z.data(), z_plus.data());
+      if (sampling) r.samples.Append(t, y.data(), z.data());
+      std::copy(y_plus.begin(), y_plus.end(), y.begin());
+      std::copy(z_plus.begin(), z_plus.end(), z.begin());
+      if (sampling) r.samples.Append(t, y.data(), z.data());
+      ++r.counters.events;
+      *stride_ended = *stride_ended || ends;
+      if (!AllFinite(y.data(), ny) || !AllFinite(z.data(), nz)) {
+        r.status = SimulationStatus::kNonFiniteState;
+        std::snprintf(message, sizeof(message),
+                      "the jump map of event '%s' of %s produced a non-finite state at t = %.9g",
+                      m.events()[static_cast<size_t>(i)].name.c_str(), m.name().c_str(), t);
+        return false;
+      }
+      // Chatter: the latest chatter_events events within chatter_window.
+      recent[static_cast<size_t>(recent_next)] = t;
+      recent_next = (recent_next + 1) % o.chatter_events;
+      recent_count = std::min(recent_count + 1, o.chatter_events);
+      if (recent_count == o.chatter_events &&
+          t - recent[static_cast<size_t>(recent_next)] <= o.chatter_window) {
+        r.status = SimulationStatus::kChatter;
+        std::snprintf(message, sizeof(message),
+                      "chatter: %d events of %s within %g time units up to t = %.9g (Zeno-like); "
+                      "there is no well-defined next stride",
+                      o.chatter_events, m.name().c_str(), o.chatter_window, t);
+        return false;
+      }
+      if (r.counters.events >= o.max_events &&
+          !(*stride_ended && r.strides + 1 >= strides)) {  // the last event ends the last stride
+        r.strides += *stride_ended ? 1 : 0;  // every logged stride-ending event is counted
+        r.status = SimulationStatus::kMaxEvents;
+        std::snprintf(message, sizeof(message), "reached max_events = %d at t = %.9g",
+                      o.max_events, t);
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // r's status and message after the integrator failed at t, `steps` steps into the stride.
+  void Failed(double t, long steps, const SimulatorOptions& o, SimulationResult& r) {
+    const char* name = model->name().c_str();
+    if (nonfinite_rhs || integrator->saw_nonfinite()) {
+      r.status = SimulationStatus::kNonFiniteState;
+      std::snprintf(message, sizeof(message),
+                    "the flow map of %s produced a non-finite value near t = %.9g (stride %d)",
+                    name, t, r.strides);
+    } else if (steps >= o.max_steps) {
+      r.status = SimulationStatus::kIntegratorFailure;
+      std::snprintf(message, sizeof(message),
+                    "stride %d of %s took more than max_steps = %ld integrator steps (up to t "
+                    "= %.9g): the model is stiff or its parameters extreme there; check the "
+                    "parameters, or try the bdf method for a stiff model",
+                    r.strides, name, o.max_steps, t);
+    } else {
+      r.status = SimulationStatus::kIntegratorFailure;
+      std::snprintf(message, sizeof(message), "integrator failed near t = %.9g: %s", t,
+                    integrator->last_error());
+    }
+  }
 };
 
 namespace {
@@ -183,13 +320,6 @@ int CompletedMessage(int strides, double t, char* buf, size_t size) {
   text(" time units");
   *out = '\0';
   return static_cast<int>(out - buf);
-}
-
-bool AllFinite(const double* x, int n) {
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(x[i])) return false;
-  }
-  return true;
 }
 
 }  // namespace
@@ -266,13 +396,13 @@ SimulationResult Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0
   return result;
 }
 
-void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
+namespace {
+
+// Simulate's preconditions: sizes, finite starts, parameters in their ranges.
+void CheckSimulateInputs(const HybridModel& m, const Eigen::Ref<const Eigen::VectorXd>& y0,
                          const Eigen::Ref<const Eigen::VectorXd>& z0,
                          const Eigen::Ref<const Eigen::VectorXd>& p, int strides,
-                         SimulationResult* result) {
-  Workspace& ws = *ws_;
-  const HybridModel& m = model_;
-  const std::string& name = m.name();
+                         const SimulationResult* result) {
   const auto size_message = [&](const char* what, Eigen::Index want, Eigen::Index got) {
     return [&m, what, want, got] {
       return "Simulator::Simulate: model " + m.name() + " has " + std::to_string(want) + " " +
@@ -280,26 +410,37 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
     };
   };
   Require(result != nullptr, [] { return std::string("Simulator::Simulate: result is null"); });
-  Require(y0.size() == ws.ny, size_message("continuous states", ws.ny, y0.size()));
-  Require(z0.size() == ws.nz, size_message("discrete states", ws.nz, z0.size()));
+  Require(y0.size() == m.ny(), size_message("continuous states", m.ny(), y0.size()));
+  Require(z0.size() == m.nz(), size_message("discrete states", m.nz(), z0.size()));
   Require(p.size() == m.np(), size_message("parameters", m.np(), p.size()));
   Require(strides >= 1, [strides] {
     return "Simulator::Simulate: strides = " + std::to_string(strides) +
            " is invalid; simulate at least 1 stride";
   });
-  for (int i = 0; i < ws.ny; ++i) {
+  for (int i = 0; i < m.ny(); ++i) {
     Require(std::isfinite(y0[i]), [&m, i] {
       return "initial continuous state '" + m.continuous_states()[i].name + "' of model " +
              m.name() + " is not finite; give it a finite value";
     });
   }
-  for (int i = 0; i < ws.nz; ++i) {
+  for (int i = 0; i < m.nz(); ++i) {
     Require(std::isfinite(z0[i]), [&m, i] {
       return "initial discrete state '" + m.discrete_states()[i].name + "' of model " + m.name() +
              " is not finite; give it a finite value";
     });
   }
   m.CheckParameters(p.data());
+}
+
+}  // namespace
+
+void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
+                         const Eigen::Ref<const Eigen::VectorXd>& z0,
+                         const Eigen::Ref<const Eigen::VectorXd>& p, int strides,
+                         SimulationResult* result) {
+  Workspace& ws = *ws_;
+  const HybridModel& m = model_;
+  CheckSimulateInputs(m, y0, z0, p, strides, result);
 
   const SimulatorOptions& o = options_;
   for (int i = 0; i < ws.ny; ++i) ws.y[static_cast<size_t>(i)] = y0[i];
@@ -324,7 +465,6 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
   long sample_index = 1;
   ws.Restart(0.0, o, stride_start);
   if (sampling) r.samples.Append(0.0, ws.y.data(), ws.z.data());
-  bool done = false;
   // Steps are bounded per stride (max_steps), over all its events and samples: a model made stiff
   // by extreme parameters would otherwise take millions of steps between each pair of events.
   long stride_steps0 = before.steps;
@@ -334,7 +474,7 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
     return now.steps - stride_steps0;
   };
 
-  while (!done) {
+  for (;;) {
     if (InterruptRequested()) {  // SIGINT or SIGTERM (core/interrupt.h): stop here
       r.status = SimulationStatus::kInterrupted;
       std::snprintf(ws.message, sizeof(ws.message), "interrupted at t = %.9g (stride %d)", t,
@@ -355,23 +495,7 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
     const Integrator::Outcome outcome = ws.integrator->Advance(tout, &t, ws.y.data());
 
     if (outcome == Integrator::Outcome::kFailure) {
-      if (ws.nonfinite_rhs || ws.integrator->saw_nonfinite()) {
-        r.status = SimulationStatus::kNonFiniteState;
-        std::snprintf(ws.message, sizeof(ws.message),
-                      "the flow map of %s produced a non-finite value near t = %.9g (stride %d)",
-                      name.c_str(), t, r.strides);
-      } else if (steps_in_stride() >= o.max_steps) {
-        r.status = SimulationStatus::kIntegratorFailure;
-        std::snprintf(ws.message, sizeof(ws.message),
-                      "stride %d of %s took more than max_steps = %ld integrator steps (up to t "
-                      "= %.9g): the model is stiff or its parameters extreme there; check the "
-                      "parameters, or try the bdf method for a stiff model",
-                      r.strides, name.c_str(), o.max_steps, t);
-      } else {
-        r.status = SimulationStatus::kIntegratorFailure;
-        std::snprintf(ws.message, sizeof(ws.message), "integrator failed near t = %.9g: %s", t,
-                      ws.integrator->last_error());
-      }
+      ws.Failed(t, steps_in_stride(), o, r);
       break;
     }
 
@@ -386,51 +510,13 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
       std::snprintf(ws.message, sizeof(ws.message),
                     "no stride-ending event within t_max = %g of the start of stride %d "
                     "(t = %.9g): the %s fell or stopped; raise t_max if the stride is just long",
-                    o.t_max, r.strides, stride_start, name.c_str());
+                    o.t_max, r.strides, stride_start, m.name().c_str());
       break;
     }
 
-    // A root at t. Look back a little inside the last step to classify it.
-    const double lower = std::max(ws.integrator->last_step_start(), restart_time);
-    const double delta = std::min(0.5 * (t - lower), 1e-7);
-    ws.Evaluate(t, ws.y.data(), ws.g_now, ws.active_now);
-    const bool can_look_back = delta > 0 && ws.integrator->Interpolate(t - delta, ws.y_back.data());
-    if (can_look_back) {
-      ws.Evaluate(t - delta, ws.y_back.data(), ws.g_back, ws.active_back);
-    }
-    const int* found = ws.integrator->roots_found();
-    ws.fired.clear();
-    int armed_past = -1;
-    for (int i = 0; i < ws.ne; ++i) {
-      const auto k = static_cast<size_t>(i);
-      const int dir = ws.dirs[k] != 0 ? ws.dirs[k] : found[i];
-      if (found[i] != 0 && ws.waiting[k] != 0) {
-        ws.waiting[k] = 0;  // back on its pre-crossing side: armed again from here
-        continue;
-      }
-      if (found[i] != 0) {
-        if (!can_look_back) {
-          if (ws.active_now[k]) ws.fired.push_back(i);
-          continue;
-        }
-        if (ws.active_back[k] && ws.g_back[k] * dir < 0) {
-          ws.fired.push_back(i);
-        } else if (!ws.active_back[k] && ws.active_now[k] &&
-                   (ws.g_back[k] * dir >= 0 || ws.g_now[k] * dir > ws.guard_tol)) {
-          armed_past = i;
-        }
-        continue;
-      }
-      // Not reported by the integrator: simultaneous if active and crossing within the tolerance.
-      if (!can_look_back || !ws.active_now[k] || !ws.active_back[k]) continue;
-      if (ws.dirs[k] == 0 || (ws.held[k] != 0 && t < ws.release_time[k])) continue;
-      if (ws.g_back[k] * dir >= 0) continue;
-      const double rate = (ws.g_now[k] - ws.g_back[k]) / delta;
-      const bool crossed = ws.g_now[k] * dir >= 0;
-      const bool about_to = rate * dir > 0 && -ws.g_now[k] / rate <= o.simultaneous_time_tol;
-      if (crossed || about_to) ws.fired.push_back(i);
-    }
-
+    // A root at t.
+    const int armed_past =
+        ws.ClassifyRoot(t, std::max(ws.integrator->last_step_start(), restart_time), o);
     if (armed_past >= 0 && ws.fired.empty() && o.armed_past == ArmedPastPolicy::kWait) {
       // Not an event: disarm it until it is back on its pre-crossing side, and go on from here.
       const auto k = static_cast<size_t>(armed_past);
@@ -446,7 +532,7 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
       std::snprintf(ws.message, sizeof(ws.message),
                     "event '%s' of %s became active at t = %.9g with its function already past "
                     "zero (%.3g): foot scuffing or a fall, not an event (stride %d)",
-                    m.events()[static_cast<size_t>(armed_past)].name.c_str(), name.c_str(), t,
+                    m.events()[static_cast<size_t>(armed_past)].name.c_str(), m.name().c_str(), t,
                     ws.g_now[static_cast<size_t>(armed_past)], r.strides);
       break;
     }
@@ -458,62 +544,8 @@ void Simulator::Simulate(const Eigen::Ref<const Eigen::VectorXd>& y0,
       continue;
     }
 
-    // Apply in order of decreasing priority, then increasing index.
-    std::sort(ws.fired.begin(), ws.fired.end(), [&m](int a, int b) {
-      const int pa = m.events()[static_cast<size_t>(a)].priority;
-      const int pb = m.events()[static_cast<size_t>(b)].priority;
-      return pa != pb ? pa > pb : a < b;
-    });
-    const bool simultaneous = ws.fired.size() > 1;
     bool stride_ended = false;
-    for (size_t n = 0; n < ws.fired.size() && !done; ++n) {
-      const int i = ws.fired[n];
-      if (n > 0 && !m.EventActive(i, t, ws.y.data(), ws.z.data(), ws.p.data())) continue;
-      const bool ends =
-          m.JumpMap(i, t, ws.y.data(), ws.z.data(), ws.p.data(), ws.y_plus.data(), ws.z_plus.data());
-      EventRecord record;
-      record.event = i;
-      record.time = t;
-      record.stride = r.strides;
-      record.simultaneous = simultaneous;
-      record.ends_stride = ends;
-      r.events.Append(record, ws.y.data(), ws.y_plus.data(), ws.z.data(), ws.z_plus.data());
-      if (sampling) r.samples.Append(t, ws.y.data(), ws.z.data());
-      std::copy(ws.y_plus.begin(), ws.y_plus.end(), ws.y.begin());
-      std::copy(ws.z_plus.begin(), ws.z_plus.end(), ws.z.begin());
-      if (sampling) r.samples.Append(t, ws.y.data(), ws.z.data());
-      ++r.counters.events;
-      stride_ended = stride_ended || ends;
-      if (!AllFinite(ws.y.data(), ws.ny) || !AllFinite(ws.z.data(), ws.nz)) {
-        r.status = SimulationStatus::kNonFiniteState;
-        std::snprintf(ws.message, sizeof(ws.message),
-                      "the jump map of event '%s' of %s produced a non-finite state at t = %.9g",
-                      m.events()[static_cast<size_t>(i)].name.c_str(), name.c_str(), t);
-        done = true;
-      }
-      // Chatter: the latest chatter_events events within chatter_window.
-      ws.recent[static_cast<size_t>(ws.recent_next)] = t;
-      ws.recent_next = (ws.recent_next + 1) % o.chatter_events;
-      ws.recent_count = std::min(ws.recent_count + 1, o.chatter_events);
-      if (!done && ws.recent_count == o.chatter_events &&
-          t - ws.recent[static_cast<size_t>(ws.recent_next)] <= o.chatter_window) {
-        r.status = SimulationStatus::kChatter;
-        std::snprintf(ws.message, sizeof(ws.message),
-                      "chatter: %d events of %s within %g time units up to t = %.9g (Zeno-like); "
-                      "there is no well-defined next stride",
-                      o.chatter_events, name.c_str(), o.chatter_window, t);
-        done = true;
-      }
-      if (!done && r.counters.events >= o.max_events &&
-          !(stride_ended && r.strides + 1 >= strides)) {  // the last event ends the last stride
-        r.strides += stride_ended ? 1 : 0;  // every logged stride-ending event is counted
-        r.status = SimulationStatus::kMaxEvents;
-        std::snprintf(ws.message, sizeof(ws.message), "reached max_events = %d at t = %.9g",
-                      o.max_events, t);
-        done = true;
-      }
-    }
-    if (done) break;
+    if (!ws.ApplyFired(t, strides, sampling, o, r, &stride_ended)) break;
     if (stride_ended) {
       ++r.strides;
       stride_start = t;
