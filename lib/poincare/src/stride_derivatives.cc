@@ -113,6 +113,148 @@ struct StrideSensitivity::Workspace : CallbackData {
   Eigen::VectorXd p_shift, ya, yb, za, ycur, yseg, yplus, fminus, fplus, fjump, dgdy, g, gp, zbuf,
       zcur, zm;
 
+  // Compose's steps, on the buffers above (p, ns and params set).
+
+  // The log's events in groups applied at the same time ([begin, end) into `groups`); each group
+  // acts as one jump.
+  void GroupEvents(const EventLog& log, double tol) {
+    groups.clear();
+    const int last = log.size() - 1;
+    for (int k = 0; k <= last;) {
+      int e = k + 1;
+      while (e <= last && log[e].simultaneous && log[k].simultaneous &&
+             std::abs(log[e].time - log[k].time) <= tol) {
+        ++e;
+      }
+      groups.emplace_back(k, e);
+      k = e;
+    }
+  }
+
+  void SizeBuffers(const HybridModel& m, const Eigen::Ref<const Eigen::VectorXd>& p_vec) {
+    const int states = m.ny(), npar = ns - states;
+    for (Eigen::MatrixXd* x : {&phi, &seg, &tmp, &dyminus, &dyend}) x->resize(states, ns);
+    for (Eigen::MatrixXd* x : {&jump, &jk, &tmp_jump}) x->resize(states, states);
+    for (Eigen::MatrixXd* x : {&jump_p, &tmp_jump_p}) x->resize(states, npar);
+    dgdp.resize(npar);
+    wrow.resize(ns);
+    for (Eigen::VectorXd* v : {&ya, &yb, &yseg, &yplus, &fminus, &fplus, &fjump, &dgdy}) {
+      v->resize(states);
+    }
+    for (Eigen::VectorXd* v : {&za, &zbuf, &zm}) v->resize(m.nz());
+    g.resize(m.ne());
+    gp.resize(m.ne());
+    p_shift = p_vec;
+  }
+
+  // Central differences in each selected parameter c (model index k, step h): evaluate(q, plus)
+  // at p with p_k + h, evaluate(q, minus) at p_k - h, then use(c, h).
+  template <typename Evaluate, typename Use>
+  void ParameterDifferences(int npar, Eigen::VectorXd& plus, Eigen::VectorXd& minus,
+                            Evaluate evaluate, Use use) {
+    for (int c = 0; c < npar; ++c) {
+      const int k = params[static_cast<size_t>(c)];
+      const double h = 1e-6 * std::max(1.0, std::abs(p[k]));
+      p_shift[k] = p[k] + h;
+      evaluate(p_shift.data(), plus);
+      p_shift[k] = p[k] - h;
+      evaluate(p_shift.data(), minus);
+      p_shift[k] = p[k];
+      use(c, h);
+    }
+  }
+
+  // Event ev's guard along the flow at (t, ycur) with the discrete state before the jump (zm):
+  // the flow into fminus, the guard's gradient into dgdy and its value into *gval, its explicit
+  // time dependence by central differences of step ht into *dgdt (zero if autonomous); returns
+  // dg/dt along the flow.
+  double GuardRate(const HybridModel& m, int ev, double t, double ht, double* gval, double* dgdt) {
+    m.FlowMap(t, ycur.data(), zm.data(), p, fminus.data());
+    m.EventGradient(ev, t, ycur.data(), zm.data(), p, gval, dgdy.data());
+    m.EventFunctions(t + ht, ycur.data(), zm.data(), p, g.data());
+    m.EventFunctions(t - ht, ycur.data(), zm.data(), p, gp.data());
+    *dgdt = (g[ev] - gp[ev]) / (2 * ht);
+    return dgdy.dot(fminus) + *dgdt;
+  }
+
+  // Event ev, logged at *t1, located again on this integration's own trajectory: the logged time
+  // carries the simulator's error (about rtol), and Phi is sensitive to where along the flow it is
+  // taken (its rate is (df/dy) Phi). One Newton step on g(y(t)) = 0 moves phi, ycur and *t1 to the
+  // crossing to first order; the rest is second order in an already tiny shift. Leaves the guard
+  // there in fminus, dgdy, *gdot and dgdp (its explicit parameter dependence, by central
+  // differences). False with out->message where the event grazes or is missed.
+  bool LocateEvent(const HybridModel& m, int ev, double* t1, double* gdot, StrideDerivatives* out) {
+    const int states = m.ny(), npar = ns - states;
+    const double ht = 1e-6 * (1.0 + std::abs(*t1));
+    double gval = 0, dgdt = 0;
+    *gdot = GuardRate(m, ev, *t1, ht, &gval, &dgdt);
+    const double scale = dgdy.norm() * fminus.norm() + std::abs(dgdt);
+    if (!(std::abs(*gdot) > 1e-12 * scale) || !std::isfinite(*gdot)) {
+      out->message = "event '" + m.events()[static_cast<size_t>(ev)].name + "' at t = " +
+                     NumberForMessage(*t1, 6) +
+                     " is grazing (dg/dt = 0 along the flow): the stride map is not "
+                     "differentiable there";
+      return false;
+    }
+    const double dt_fix = -gval / *gdot;
+    if (!(std::abs(dt_fix) <= 1e-4 * (1.0 + std::abs(*t1)))) {
+      out->message = "the sensitivity integration misses event '" +
+                     m.events()[static_cast<size_t>(ev)].name + "' at t = " +
+                     NumberForMessage(*t1, 6) + " by " + NumberForMessage(dt_fix, 6) +
+                     " (the stride is too sensitive to its start state for the tolerances)";
+      return false;
+    }
+    m.FlowJacobian(*t1, ycur.data(), zm.data(), p, fminus.data(), jk.data());
+    tmp.noalias() = jk * phi;
+    phi += tmp * dt_fix;
+    // The parameter columns' own rate df/dp (central differences of the flow map in p).
+    ParameterDifferences(
+        npar, ya, yb,
+        [&](const double* q, Eigen::VectorXd& rate) {
+          m.FlowMap(*t1, ycur.data(), zm.data(), q, rate.data());
+        },
+        [&](int c, double h) { phi.col(states + c) += (ya - yb) * (dt_fix / (2 * h)); });
+    ycur += fminus * dt_fix;
+    *t1 += dt_fix;
+    *gdot = GuardRate(m, ev, *t1, ht, &gval, &dgdt);
+    // Explicit parameter dependence of the guard, by central differences of it in p.
+    ParameterDifferences(
+        npar, g, gp,
+        [&](const double* q, Eigen::VectorXd& values) {
+          m.EventFunctions(*t1, ycur.data(), zm.data(), q, values.data());
+        },
+        [&](int c, double h) { dgdp[c] = (g[ev] - gp[ev]) / (2 * h); });
+    return true;
+  }
+
+  // The group [first, end) of the log at t1, from ycur: the composite jump J_last ... J_first
+  // into `jump`, its parameter columns into `jump_p` (each map's, by central differences in p);
+  // ycur and zcur after the group.
+  void CompositeJump(const HybridModel& m, const EventLog& log, int first, int end, double t1) {
+    const int npar = ns - m.ny();
+    jump.setIdentity();
+    jump_p.setZero();
+    for (int k = first; k < end; ++k) {
+      const int e = log[k].event;
+      const double* zk = log.z_minus(k).data();
+      m.JumpJacobian(e, t1, ycur.data(), zk, p, yplus.data(), zbuf.data(), jk.data());
+      tmp_jump.noalias() = jk * jump;
+      jump = tmp_jump;
+      // Parameter columns of the composite jump: J_p <- J_k,y J_p + J_k,p.
+      tmp_jump_p.noalias() = jk * jump_p;
+      jump_p = tmp_jump_p;
+      ParameterDifferences(
+          npar, ya, yb,
+          [&](const double* q, Eigen::VectorXd& y_after) {
+            m.JumpMap(e, t1, ycur.data(), zk, q, y_after.data(), za.data());
+          },
+          [&](int c, double h) { jump_p.col(c) += (ya - yb) / (2 * h); });
+      if (k + 1 < end) ycur = yplus;  // the next event of the group acts on this one's result
+    }
+    ycur = yplus;
+    zcur = log.z_plus(end - 1);
+  }
+
   ~Workspace() {
     if (mem) CVodeFree(&mem);
     if (ls) SUNLinSolFree(ls);
@@ -365,47 +507,20 @@ void StrideSensitivity::Compose(const EventLog& log, const Eigen::Ref<const Eige
     out->message = "the stride's event log does not end with a stride-ending event";
     return;
   }
-  const int last = log.size() - 1;
-  const double tol = options_.simultaneous_time_tol;
-  // Groups of events applied at the same time: [begin, end). Each group acts as one jump.
-  std::vector<std::pair<int, int>>& groups = w.groups;
-  groups.clear();
-  for (int k = 0; k <= last;) {
-    int e = k + 1;
-    while (e <= last && log[e].simultaneous && log[k].simultaneous &&
-           std::abs(log[e].time - log[k].time) <= tol) {
-      ++e;
-    }
-    groups.emplace_back(k, e);
-    k = e;
-  }
+  w.GroupEvents(log, options_.simultaneous_time_tol);
+  const std::vector<std::pair<int, int>>& groups = w.groups;
 
   // d y(t) / d (y_start, p_selected), accumulated: ny state columns, then the parameter columns.
   // (The workspace's buffers: the same sizes every call, so no allocation after the first.)
-  const int ns = w.ns, npar = ns - ny, nz = model_.nz(), ne = model_.ne();
-  Eigen::MatrixXd &phi = w.phi, &seg = w.seg, &tmp = w.tmp, &jump = w.jump, &jk = w.jk,
-                  &tmp_jump = w.tmp_jump, &jump_p = w.jump_p, &tmp_jump_p = w.tmp_jump_p,
-                  &dyminus = w.dyminus, &dyend = w.dyend;
-  Eigen::RowVectorXd &dgdp = w.dgdp, &wrow = w.wrow;
-  Eigen::VectorXd &pbuf = w.p_shift, &ya = w.ya, &yb = w.yb, &za = w.za, &ycur = w.ycur,
-                  &yseg = w.yseg, &yplus = w.yplus, &fminus = w.fminus, &fplus = w.fplus,
-                  &fjump = w.fjump, &dgdy = w.dgdy, &g = w.g, &gp = w.gp, &zbuf = w.zbuf,
-                  &zcur = w.zcur, &zm = w.zm;
-  for (Eigen::MatrixXd* m : {&phi, &seg, &tmp, &dyminus, &dyend}) m->resize(ny, ns);
-  for (Eigen::MatrixXd* m : {&jump, &jk, &tmp_jump}) m->resize(ny, ny);
-  for (Eigen::MatrixXd* m : {&jump_p, &tmp_jump_p}) m->resize(ny, npar);
-  dgdp.resize(npar);
-  wrow.resize(ns);
-  for (Eigen::VectorXd* v : {&ya, &yb, &yseg, &yplus, &fminus, &fplus, &fjump, &dgdy}) {
-    v->resize(ny);
-  }
-  for (Eigen::VectorXd* v : {&za, &zbuf, &zm}) v->resize(nz);
-  g.resize(ne);
-  gp.resize(ne);
+  const int npar = w.ns - ny;
+  Eigen::MatrixXd &phi = w.phi, &tmp = w.tmp, &jump = w.jump, &dyminus = w.dyminus,
+                  &dyend = w.dyend;
+  Eigen::RowVectorXd& wrow = w.wrow;
+  Eigen::VectorXd &ycur = w.ycur, &fminus = w.fminus, &fplus = w.fplus, &fjump = w.fjump;
+  w.SizeBuffers(model_, p_vec);
   phi.setIdentity();
-  pbuf = p_vec;
   ycur = y_start;
-  zcur = z_start;
+  w.zcur = z_start;
   double t0 = 0;
 
   for (size_t gi = 0; gi < groups.size(); ++gi) {
@@ -413,124 +528,41 @@ void StrideSensitivity::Compose(const EventLog& log, const Eigen::Ref<const Eige
     double t1 = log[first].time;
     // ---- flow segment [t0, t1] from ycur with discrete state zcur ----
     if (t1 - t0 > 1e-12 * (1.0 + std::abs(t1))) {
-      if (!source->Segment(static_cast<int>(gi), first, t0, t1, ycur, zcur, &yseg, &seg, out)) {
+      if (!source->Segment(static_cast<int>(gi), first, t0, t1, ycur, w.zcur, &w.yseg, &w.seg,
+                           out)) {
         return;
       }
       // d y(t1)/d(y(t0), p) = [seg_y, seg_p]: phi <- seg_y phi + [0, seg_p].
-      tmp.noalias() = seg.leftCols(ny) * phi;
+      tmp.noalias() = w.seg.leftCols(ny) * phi;
       phi = tmp;
-      phi.rightCols(npar) += seg.rightCols(npar);
-      ycur = yseg;
+      phi.rightCols(npar) += w.seg.rightCols(npar);
+      ycur = w.yseg;
     }
-    // ---- the event group at t1: composite jump J = J_last ... J_first.
-    // The event is located again on this integration's own trajectory: the logged time carries
-    // the simulator's error (about rtol), and Phi is sensitive to where along the flow it is taken
-    // (its rate is (df/dy) Phi). One Newton step on g(y(t)) = 0 moves Phi, y and t to the crossing
-    // to first order; the rest is second order in an already tiny shift.
-    const int ev = log[first].event;
-    zm = log.z_minus(first);
-    const double ht = 1e-6 * (1.0 + std::abs(t1));
-    double gval = 0, dgdt = 0, gdot = 0;
-    auto guard_rate = [&](double t) {
-      model_.FlowMap(t, ycur.data(), zm.data(), p, fminus.data());
-      model_.EventGradient(ev, t, ycur.data(), zm.data(), p, &gval, dgdy.data());
-      // Explicit time dependence of the guard, by central differences (zero if autonomous).
-      model_.EventFunctions(t + ht, ycur.data(), zm.data(), p, g.data());
-      model_.EventFunctions(t - ht, ycur.data(), zm.data(), p, gp.data());
-      dgdt = (g[ev] - gp[ev]) / (2 * ht);
-      gdot = dgdy.dot(fminus) + dgdt;
-    };
-    guard_rate(t1);
-    const double scale = dgdy.norm() * fminus.norm() + std::abs(dgdt);
-    if (!(std::abs(gdot) > 1e-12 * scale) || !std::isfinite(gdot)) {
-      out->message = "event '" + model_.events()[static_cast<size_t>(ev)].name + "' at t = " +
-                     NumberForMessage(t1, 6) +
-                     " is grazing (dg/dt = 0 along the flow): the stride map is not "
-                     "differentiable there";
-      return;
-    }
-    const double dt_fix = -gval / gdot;
-    if (!(std::abs(dt_fix) <= 1e-4 * (1.0 + std::abs(t1)))) {
-      out->message = "the sensitivity integration misses event '" +
-                     model_.events()[static_cast<size_t>(ev)].name + "' at t = " +
-                     NumberForMessage(t1, 6) + " by " + NumberForMessage(dt_fix, 6) +
-                     " (the stride is too sensitive to its start state for the tolerances)";
-      return;
-    }
-    model_.FlowJacobian(t1, ycur.data(), zm.data(), p, fminus.data(), jk.data());
-    tmp.noalias() = jk * phi;
-    phi += tmp * dt_fix;
-    // The parameter columns' own rate df/dp (central differences of the flow map in p).
-    for (int c = 0; c < npar; ++c) {
-      const int k = w.params[static_cast<size_t>(c)];
-      const double h = 1e-6 * std::max(1.0, std::abs(p[k]));
-      pbuf[k] = p[k] + h;
-      model_.FlowMap(t1, ycur.data(), zm.data(), pbuf.data(), ya.data());
-      pbuf[k] = p[k] - h;
-      model_.FlowMap(t1, ycur.data(), zm.data(), pbuf.data(), yb.data());
-      pbuf[k] = p[k];
-      phi.col(ny + c) += (ya - yb) * (dt_fix / (2 * h));
-    }
-    ycur += fminus * dt_fix;
-    t1 += dt_fix;
-    guard_rate(t1);
-    // Explicit parameter dependence of the guard and of the jump maps, by central differences of
-    // those (cheap, smooth) functions in p.
-    auto param_step = [&](int k) { return 1e-6 * std::max(1.0, std::abs(p[k])); };
-    for (int c = 0; c < npar; ++c) {
-      const int k = w.params[static_cast<size_t>(c)];
-      const double h = param_step(k);
-      pbuf[k] = p[k] + h;
-      model_.EventFunctions(t1, ycur.data(), zm.data(), pbuf.data(), g.data());
-      pbuf[k] = p[k] - h;
-      model_.EventFunctions(t1, ycur.data(), zm.data(), pbuf.data(), gp.data());
-      pbuf[k] = p[k];
-      dgdp[c] = (g[ev] - gp[ev]) / (2 * h);
-    }
-    jump.setIdentity();
-    jump_p.setZero();
-    for (int k = first; k < end; ++k) {
-      const int e = log[k].event;
-      const double* zk = log.z_minus(k).data();
-      model_.JumpJacobian(e, t1, ycur.data(), zk, p, yplus.data(), zbuf.data(), jk.data());
-      tmp_jump.noalias() = jk * jump;
-      jump = tmp_jump;
-      // Parameter columns of the composite jump: J_p <- J_k,y J_p + J_k,p.
-      tmp_jump_p.noalias() = jk * jump_p;
-      jump_p = tmp_jump_p;
-      for (int c = 0; c < npar; ++c) {
-        const int i = w.params[static_cast<size_t>(c)];
-        const double h = param_step(i);
-        pbuf[i] = p[i] + h;
-        model_.JumpMap(e, t1, ycur.data(), zk, pbuf.data(), ya.data(), za.data());
-        pbuf[i] = p[i] - h;
-        model_.JumpMap(e, t1, ycur.data(), zk, pbuf.data(), yb.data(), za.data());
-        pbuf[i] = p[i];
-        jump_p.col(c) += (ya - yb) / (2 * h);
-      }
-      if (k + 1 < end) ycur = yplus;  // the next event of the group acts on this one's result
-    }
-    ycur = yplus;
-    zcur = log.z_plus(end - 1);
-    wrow.noalias() = dgdy.transpose() * phi;  // / gdot: = -dT/d(y_start, p)
+    // ---- the event group at t1: composite jump J = J_last ... J_first, at the event located
+    // again on this integration's trajectory.
+    w.zm = log.z_minus(first);
+    double gdot = 0;
+    if (!w.LocateEvent(model_, log[first].event, &t1, &gdot, out)) return;
+    w.CompositeJump(model_, log, first, end, t1);
+    wrow.noalias() = w.dgdy.transpose() * phi;  // / gdot: = -dT/d(y_start, p)
     wrow /= gdot;
-    wrow.tail(npar) += dgdp / gdot;
+    wrow.tail(npar) += w.dgdp / gdot;
     if (static_cast<int>(gi) + 1 < static_cast<int>(groups.size())) {
       // Saltation matrix: S = J + (f_plus - J f_minus) dg/dy / (dg/dt); for the parameter columns
       // the jump's own parameter derivative adds to it.
-      model_.FlowMap(t1, ycur.data(), zcur.data(), p, fplus.data());
+      model_.FlowMap(t1, ycur.data(), w.zcur.data(), p, fplus.data());
       fjump.noalias() = jump * fminus;
       fjump = fplus - fjump;
       tmp.noalias() = jump * phi;
       tmp.noalias() += fjump * wrow;
       phi = tmp;
-      phi.rightCols(npar) += jump_p;
+      phi.rightCols(npar) += w.jump_p;
     } else {
       // The stride ends here, on the section: the end time moves with the start state.
       dyminus = phi;
       dyminus.noalias() -= fminus * wrow;
       dyend.noalias() = jump * dyminus;
-      dyend.rightCols(npar) += jump_p;
+      dyend.rightCols(npar) += w.jump_p;
       out->dtime_dystart = -wrow.head(ny);
       out->dyminus_dystart = dyminus.leftCols(ny);
       out->dyend_dystart = dyend.leftCols(ny);
