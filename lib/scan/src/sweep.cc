@@ -115,6 +115,84 @@ SweepPoint FromCycle(const CycleResult& c, SweepStart start, int noutputs) {
   return pt;
 }
 
+// The sweep's grid: point k's values and parameters. The chains' rows are a two-parameter sweep's
+// rows, or a one-parameter sweep's blocks of n1 consecutive values (the last row shorter), each a
+// row of the same dependency graph: point (i, j) is k = j * n1 + i.
+struct SweepGrid {
+  SweepGrid(const HybridModel& model, const SweepOptions& sweep, const Eigen::VectorXd& base)
+      : options(sweep), p(base), two(sweep.axes.size() > 1), n(sweep.Size()),
+        n1(SweepRowLength(sweep)), n2((n + n1 - 1) / n1) {
+    for (const SweepAxis& a : sweep.axes) index.push_back(model.parameters().IndexOf(a.parameter));
+  }
+  std::vector<double> ValuesAt(long k) const {
+    std::vector<double> v{options.axes[0].values[static_cast<size_t>(two ? k % n1 : k)]};
+    if (two) v.push_back(options.axes[1].values[static_cast<size_t>(k / n1)]);
+    return v;
+  }
+  Eigen::VectorXd ParamsAt(long k) const {
+    Eigen::VectorXd pk = p;
+    const std::vector<double> v = ValuesAt(k);
+    for (size_t a = 0; a < v.size(); ++a) pk[index[a]] = v[a];
+    return pk;
+  }
+  // Every grid value in the model's domain, before any work (each axis with the other's first).
+  void CheckValues(const HybridModel& model) const {
+    for (long i = 0; i < (two ? n1 : n); ++i) model.CheckParameters(ParamsAt(i).data());
+    for (long j = 0; two && j < n2; ++j) model.CheckParameters(ParamsAt(j * n1).data());
+  }
+
+  const SweepOptions& options;
+  const Eigen::VectorXd& p;
+  std::vector<int> index;  // the swept parameters' indices
+  const bool two;
+  const long n, n1, n2;  // points, row length, rows
+};
+
+// The result's axes and names, with n points to fill (from `given` where `done`).
+SweepResult EmptySweepResult(const HybridModel& model, const SweepOptions& options, long n,
+                             const GridControl<SweepPoint>& control,
+                             const std::vector<SweepPoint>* given, std::vector<char>* have) {
+  SweepResult result;
+  for (const SweepAxis& a : options.axes) {
+    result.parameters.push_back(a.parameter);
+    result.values.push_back(a.values);
+  }
+  for (int i = 0; i < model.ny(); ++i) result.state_names.push_back(model.continuous_states()[i].name);
+  for (int i = 0; i < model.nz(); ++i) result.discrete_state_names.push_back(model.discrete_states()[i].name);
+  for (const auto& o : model.outputs()) result.output_names.push_back(o.name);
+  result.points.resize(static_cast<size_t>(n));
+  have->assign(static_cast<size_t>(n), 0);
+  if (!control.done.empty()) {
+    for (long k = 0; k < n; ++k) {
+      if (control.done[static_cast<size_t>(k)]) {
+        result.points[static_cast<size_t>(k)] = (*given)[static_cast<size_t>(k)];
+        (*have)[static_cast<size_t>(k)] = 1;
+      }
+    }
+  }
+  return result;
+}
+
+// One point with parameters pk: from the chain's last converged point `from` (null: none), then
+// from the guess if that fails. Adds the strides simulated to *used.
+SweepPoint FindPoint(CycleFinder& finder, const SweepPoint* from, const Eigen::VectorXd& y_guess,
+                     const Eigen::VectorXd& z, const Eigen::VectorXd& pk, int noutputs, long* used) {
+  if (from == nullptr) {
+    const CycleResult c = finder.Find(y_guess, z, pk);
+    *used += c.strides_simulated;
+    return FromCycle(c, SweepStart::kGuess, noutputs);
+  }
+  const CycleResult c = finder.Find(from->state, from->discrete_state, pk);
+  *used += c.strides_simulated;
+  SweepPoint pt = FromCycle(c, SweepStart::kNeighbour, noutputs);
+  if (!c.converged()) {
+    const CycleResult r = finder.Find(y_guess, z, pk);
+    *used += r.strides_simulated;
+    if (r.converged()) pt = FromCycle(r, SweepStart::kRetry, noutputs);
+  }
+  return pt;
+}
+
 }  // namespace
 
 SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, const Eigen::VectorXd& z,
@@ -124,28 +202,9 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
   Require(options.IsValid(&why), why);
   Require(y_guess.size() == model.ny() && z.size() == model.nz() && p.size() == model.np(),
           "sweep: the guess, discrete state or parameters have the wrong size for model " + model.name());
-  std::vector<int> index;
-  for (const SweepAxis& a : options.axes) index.push_back(model.parameters().IndexOf(a.parameter));
-  // The chains' rows: a two-parameter sweep's rows, or a one-parameter sweep's blocks of n1
-  // consecutive values (the last row shorter), each a row of the same dependency graph.
-  const bool two = options.axes.size() > 1;
-  const long n = options.Size();
-  const long n1 = SweepRowLength(options);
-  const long n2 = (n + n1 - 1) / n1;
-  auto values_at = [&](long k) {
-    std::vector<double> v{options.axes[0].values[static_cast<size_t>(two ? k % n1 : k)]};
-    if (two) v.push_back(options.axes[1].values[static_cast<size_t>(k / n1)]);
-    return v;
-  };
-  auto params_at = [&](long k) {
-    Eigen::VectorXd pk = p;
-    const std::vector<double> v = values_at(k);
-    for (size_t a = 0; a < v.size(); ++a) pk[index[a]] = v[a];
-    return pk;
-  };
-  // Every grid value in the model's domain, before any work (each axis with the other's first).
-  for (long i = 0; i < (two ? n1 : n); ++i) model.CheckParameters(params_at(i).data());
-  for (long j = 0; two && j < n2; ++j) model.CheckParameters(params_at(j * n1).data());
+  const SweepGrid grid(model, options, p);
+  const long n = grid.n, n1 = grid.n1, n2 = grid.n2;
+  grid.CheckValues(model);
   const bool resuming = !control.done.empty();
   Require(!resuming || (static_cast<long>(control.done.size()) == n && given != nullptr &&
                         static_cast<long>(given->size()) == n),
@@ -154,50 +213,19 @@ SweepResult Sweep(const HybridModel& model, const Eigen::VectorXd& y_guess, cons
   CycleOptions cycle_options = options.cycle;
   cycle_options.compute_floquet = true;
 
-  SweepResult result;
-  for (const SweepAxis& a : options.axes) {
-    result.parameters.push_back(a.parameter);
-    result.values.push_back(a.values);
-  }
-  for (int i = 0; i < model.ny(); ++i) result.state_names.push_back(model.continuous_states()[i].name);
-  for (int i = 0; i < model.nz(); ++i) result.discrete_state_names.push_back(model.discrete_states()[i].name);
-  for (const auto& o : model.outputs()) result.output_names.push_back(o.name);
   const int noutputs = model.num_outputs();
-  result.points.resize(static_cast<size_t>(n));
-  std::vector<char> have(static_cast<size_t>(n), 0);  // char: written by several threads
-  if (resuming) {
-    for (long k = 0; k < n; ++k) {
-      if (control.done[static_cast<size_t>(k)]) {
-        result.points[static_cast<size_t>(k)] = (*given)[static_cast<size_t>(k)];
-        have[static_cast<size_t>(k)] = 1;
-      }
-    }
-  }
+  std::vector<char> have;  // char: written by several threads
+  SweepResult result = EmptySweepResult(model, options, n, control, given, &have);
 
   std::mutex report_mutex;
   const int workers = WorkerCount(options.threads, n2);
   std::vector<long> strides(static_cast<size_t>(workers), 0);
   // One point k from the chain's last converged point `prev` (-1: none), on worker w's finder.
   auto compute = [&](CycleFinder& finder, long k, long prev, size_t w) {
-    const Eigen::VectorXd pk = params_at(k);
-    SweepPoint pt;
     long used = 0;
-    if (prev >= 0) {
-      const SweepPoint& from = result.points[static_cast<size_t>(prev)];
-      const CycleResult c = finder.Find(from.state, from.discrete_state, pk);
-      used += c.strides_simulated;
-      pt = FromCycle(c, SweepStart::kNeighbour, noutputs);
-      if (!c.converged()) {
-        const CycleResult r = finder.Find(y_guess, z, pk);
-        used += r.strides_simulated;
-        if (r.converged()) pt = FromCycle(r, SweepStart::kRetry, noutputs);
-      }
-    } else {
-      const CycleResult c = finder.Find(y_guess, z, pk);
-      used += c.strides_simulated;
-      pt = FromCycle(c, SweepStart::kGuess, noutputs);
-    }
-    pt.values = values_at(k);
+    SweepPoint pt = FindPoint(finder, prev >= 0 ? &result.points[static_cast<size_t>(prev)] : nullptr,
+                              y_guess, z, grid.ParamsAt(k), noutputs, &used);
+    pt.values = grid.ValuesAt(k);
     strides[w] += used;
     result.points[static_cast<size_t>(k)] = std::move(pt);
     have[static_cast<size_t>(k)] = 1;
