@@ -78,20 +78,20 @@ long KillAfter() {
 }
 
 void PrintTable(const Study& s, const std::string& dir, const std::vector<StudyJobRecord>& records,
-                const std::string& status) {
+                StudyStatus status) {
   std::cout << "study " << s.name << " (model " << s.model << "): " << s.jobs.size() << " job"
-            << (s.jobs.size() == 1 ? "" : "s") << ", status " << status << ", results in " << dir
+            << (s.jobs.size() == 1 ? "" : "s") << ", status " << ToString(status) << ", results in " << dir
             << "\n";
   std::vector<std::vector<std::string>> rows{{"#", "job", "kind", "status", "result", "files"}};
   for (size_t k = 0; k < s.jobs.size(); ++k) {
     std::string files;
     for (const auto& [kind, name] : records[k].files) files += (files.empty() ? "" : ", ") + name;
     rows.push_back({std::to_string(k), s.jobs[k].name, ToString(s.jobs[k].kind),
-                    records[k].status, records[k].result_status, files});
+                    ToString(records[k].status), records[k].result_status, files});
   }
   std::cout << FormatTable(rows, 2);
   for (size_t k = 0; k < s.jobs.size(); ++k) {
-    if (records[k].status != "ok" && !records[k].message.empty()) {
+    if (records[k].status != StudyJobStatus::kOk && !records[k].message.empty()) {
       std::cout << "job " << s.jobs[k].name << ": " << records[k].message << "\n";
     }
   }
@@ -170,7 +170,7 @@ int Run(const Options& o, const RunControl& control) {
     } else {
       PrintTable(s, dir, outcome.records, outcome.status);
     }
-    return outcome.status == "ok" ? kExitSuccess : kExitNumerical;
+    return outcome.status == StudyStatus::kOk ? kExitSuccess : kExitNumerical;
   } catch (...) {
     std::error_code ec;
     for (const std::string& f : written) {

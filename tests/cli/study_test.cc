@@ -1190,10 +1190,10 @@ max_period = 2
   run.dir = dir_;
   std::vector<std::string> written;
   const StudyOutcome out = RunStudy(s, CheckStudy(s, BuiltinModels()), BuiltinModels(), run, &written);
-  EXPECT_EQ(out.status, "ok");
+  EXPECT_EQ(out.status, StudyStatus::kOk);
   ASSERT_EQ(out.records.size(), 3u);
   for (const StudyJobRecord& r : out.records) {
-    EXPECT_EQ(r.status, "ok") << r.message;
+    EXPECT_EQ(r.status, StudyJobStatus::kOk) << r.message;
     EXPECT_EQ(r.exit_code, 0);
   }
   EXPECT_EQ(out.records[2].result_status, "complete");
@@ -1241,7 +1241,7 @@ strides = 1
   run.dir = dir_;
   std::vector<std::string> written;
   const StudyOutcome out = RunStudy(s, std::move(checked), BuiltinModels(), run, &written);
-  ASSERT_EQ(out.status, "ok");
+  ASSERT_EQ(out.status, StudyStatus::kOk);
   const Json walk = ParseJson(ReadText(dir_ + "/walk.json"));
   const Json on = ParseJson(ReadText(dir_ + "/on.json"));
   EXPECT_EQ(walk["strides_requested"], 2);

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <type_traits>
+#include <utility>
 #include <variant>
 
 #include "hybridgait/core/errors.h"
@@ -299,15 +299,38 @@ CheckedStudy CheckStudy(const Study& s, const ModelRegistry& models) {
   return checked;
 }
 
+namespace {
+
+constexpr std::pair<StudyJobStatus, const char*> kStudyJobStatusNames[] = {
+    {StudyJobStatus::kPending, "pending"},
+    {StudyJobStatus::kOk, "ok"},
+    {StudyJobStatus::kFailed, "failed"},
+    {StudyJobStatus::kSkipped, "skipped"}};
+constexpr std::pair<StudyStatus, const char*> kStudyStatusNames[] = {
+    {StudyStatus::kRunning, "running"}, {StudyStatus::kOk, "ok"}, {StudyStatus::kFailed, "failed"}};
+
+template <typename E, size_t kN>
+const char* NameIn(const std::pair<E, const char*> (&table)[kN], E value) {
+  for (const auto& [e, name] : table) {
+    if (e == value) return name;
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+const char* ToString(StudyJobStatus s) { return NameIn(kStudyJobStatusNames, s); }
+const char* ToString(StudyStatus s) { return NameIn(kStudyStatusNames, s); }
+
 Json StudySummaryJson(const Study& s, const std::string& dir,
-                      const std::vector<StudyJobRecord>& records, const std::string& status) {
+                      const std::vector<StudyJobRecord>& records, StudyStatus status) {
   Json j;
   j["study"] = s.name;
   j["file"] = s.file;
   j["description"] = s.description;
   j["model"] = s.model;
   j["out"] = dir;
-  j["status"] = status;
+  j["status"] = ToString(status);
   Json jobs = Json::array();
   for (size_t k = 0; k < s.jobs.size(); ++k) {
     const StudyJob& job = s.jobs[k];
@@ -316,7 +339,7 @@ Json StudySummaryJson(const Study& s, const std::string& dir,
     e["name"] = job.name;
     e["kind"] = ToString(job.kind);
     e["start"] = job.start.empty() ? Json(nullptr) : Json(job.start);
-    e["status"] = r.status;
+    e["status"] = ToString(r.status);
     e["exit_code"] = r.exit_code;
     e["result_status"] = r.result_status;
     Json files = Json::object();
@@ -441,6 +464,186 @@ JobRun RunResolvedJob(Resolved job, const std::string& name, const ModelInputOpt
   return out;
 }
 
+// The call operators of several lambdas as one visitor (std::visit).
+template <typename... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <typename... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+// One run of a study's jobs, in order, each from the results of the ones before.
+class StudyRunner {
+ public:
+  StudyRunner(const Study& s, const ModelRegistry& models, const StudyRunOptions& run,
+              std::vector<std::string>* written)
+      : s_(s), models_(models), run_(run), written_(written), prefix_(run.dir + "/") {}
+
+  StudyOutcome Run(CheckedStudy checked) {
+    outcome_.records.resize(s_.jobs.size());
+    if (run_.writer) ClaimOutputs();
+    for (size_t k = 0; k < s_.jobs.size(); ++k) {
+      const StudyJob& job = s_.jobs[k];
+      StudyJobRecord& record = outcome_.records[k];
+      // Files of an earlier run in the same directory would look like results of this one.
+      if (run_.writer) {
+        for (const std::string& ext : StudyJobExtensions(job)) {
+          written_->push_back(prefix_ + job.name + ext);
+          RemoveStale(written_->back());
+        }
+      }
+      StudyJobStart point;  // a branch or sweep point's start
+      const StudyJobStart* start = nullptr;
+      const std::string why = FindStart(job, &point, &start);
+      if (!why.empty()) {
+        record.status = StudyJobStatus::kSkipped;
+        record.exit_code = kExitNumerical;
+        record.message = "skipped: " + why;
+        status_ = StudyStatus::kFailed;
+      } else {
+        Logger().info("study {}: job {} ({})", s_.name, job.name, ToString(job.kind));
+        std::visit(Overloaded{[&](ResolvedGridJob& grid) { RunGrid(job, &grid, start, &record); },
+                              [&](auto& other) -> void {
+                                RunOther(job, std::move(other), start, &record);
+                              }},
+                   checked.jobs[k]);
+      }
+      WriteSummary(StudyStatus::kRunning);
+    }
+    outcome_.status = status_;
+    outcome_.summary = StudySummaryJson(s_, run_.dir, outcome_.records, status_);
+    if (run_.writer) WriteFileAtomically(prefix_ + "summary.json", DumpJson(outcome_.summary));
+    return std::move(outcome_);
+  }
+
+ private:
+  // Every output path of every job checked, before the first job runs; the summary and the report
+  // listed as this run's.
+  void ClaimOutputs() {
+    CheckWritablePath(prefix_ + "summary.json");
+    CheckWritablePath(prefix_ + "index.html");
+    for (const StudyJob& job : s_.jobs) {
+      for (const std::string& ext : StudyJobExtensions(job)) CheckWritablePath(prefix_ + job.name + ext);
+    }
+    written_->push_back(prefix_ + "summary.json");
+    // An earlier run's report would describe that run; this run's report is removed with the rest
+    // if the run fails part-way.
+    written_->push_back(prefix_ + "index.html");
+    RemoveStale(prefix_ + "index.html");
+  }
+
+  void WriteSummary(StudyStatus state) const {
+    if (run_.writer) {
+      WriteFileAtomically(prefix_ + "summary.json",
+                          DumpJson(StudySummaryJson(s_, run_.dir, outcome_.records, state)));
+    }
+  }
+
+  // The job's start from an earlier job's result: *start is null for a job without one, *point
+  // holds a branch's or a sweep's point. Returns why there is none ("" if there is).
+  std::string FindStart(const StudyJob& job, StudyJobStart* point,
+                        const StudyJobStart** start) const {
+    *start = nullptr;
+    if (job.start.empty()) return "";
+    const auto found = starts_.end_states.find(job.start);
+    const auto branch = starts_.branches.find(job.start);
+    const auto sweep = starts_.sweeps.find(job.start);
+    if (branch != starts_.branches.end()) {
+      *start = point;
+      return BranchPointStart(branch->second, job, point);
+    }
+    if (sweep != starts_.sweeps.end()) {
+      *start = point;
+      return SweepPointStart(sweep->second, job, point);
+    }
+    if (found != starts_.end_states.end()) {
+      *start = &found->second;
+      return "";
+    }
+    return "job '" + job.start + "', which it starts from, did not succeed";
+  }
+
+  // The parameters the job runs with, as assignments, for the jobs that start from it.
+  Values Parameters(const StudyJob& job, const StudyJobStart* start) const {
+    return start != nullptr ? MergeValues(start->parameters, job.set) : JobSet(s_, job);
+  }
+
+  // A sweep, basin or orbit diagram: run by run_.run_grid (or here), its files written together.
+  void RunGrid(const StudyJob& job, ResolvedGridJob* grid, const StudyJobStart* start,
+               StudyJobRecord* record) {
+    // The inputs from the start (resolved when the job runs).
+    const ModelInputOptions start_inputs = StudyModelInputs(s_, &job, start);
+    const Values parameters = Parameters(job, start);
+    const std::string checkpoint = GridCheckpointPath(run_.dir, job);
+    outcome_.checkpoints.push_back(checkpoint);
+    GridJobFiles files;
+    WithJobContext(job, [&] {
+      if (start != nullptr) grid->in = ResolveModelInputs(start_inputs, models_);
+      const ModelInputs& in = grid->in;
+      GridJobResult result;
+      if (run_.run_grid) {
+        result = run_.run_grid(job, in, grid->sim, checkpoint);
+      } else {
+        GridJobRun g;
+        g.checkpoint = checkpoint;
+        result = RunGridJob(job, GridInputs(in), grid->sim, g);
+      }
+      files = RenderGridJob(job, *in.model, result);
+      if (job.kind == StudyJobKind::kSweep) {
+        // The parameters it ran with, for the jobs that start from one of its points.
+        starts_.sweeps[job.name] = {std::move(result.sweep), parameters};
+      }
+      return 0;
+    });
+    if (run_.writer) {
+      WriteFilesAtomically({{prefix_ + job.name + ".json", DumpJson(files.document)},
+                            {prefix_ + job.name + ".csv", files.csv},
+                            {prefix_ + job.name + ".svg", files.svg}});
+    }
+    for (const std::string& ext : StudyJobExtensions(job)) {
+      record->files.emplace_back(ext.substr(1), job.name + ext);
+    }
+    record->exit_code = 0;
+    record->status = StudyJobStatus::kOk;
+    record->result_status = "complete";
+  }
+
+  // A simulate, find_cycle, continue, optimize or bifurcations job: its document written, the
+  // files it made listed.
+  template <typename Resolved>
+  void RunOther(const StudyJob& job, Resolved resolved, const StudyJobStart* start,
+                StudyJobRecord* record) {
+    const ModelInputOptions start_inputs = StudyModelInputs(s_, &job, start);
+    const ModelInputOptions* from_start = start != nullptr ? &start_inputs : nullptr;
+    const Values parameters = Parameters(job, start);
+    // Bad input found only now (an output that cannot be written after all) names the job.
+    const JobRun ran = WithJobContext(job, [&] {
+      return RunResolvedJob(std::move(resolved), job.name, from_start, models_, prefix_,
+                            run_.writer, parameters, &starts_);
+    });
+    record->exit_code = ran.ok ? 0 : kExitNumerical;
+    if (run_.writer) WriteFileAtomically(prefix_ + job.name + ".json", DumpJson(ran.document));
+    for (const std::string& ext : StudyJobExtensions(job)) {
+      if (!run_.writer || FileExists(prefix_ + job.name + ext)) {
+        record->files.emplace_back(ext.substr(1), job.name + ext);
+      }
+    }
+    record->result_status = StringField(ran.document, "status");
+    record->message = StringField(ran.document, "message");
+    record->status = ran.ok ? StudyJobStatus::kOk : StudyJobStatus::kFailed;
+    if (!ran.ok) status_ = StudyStatus::kFailed;
+  }
+
+  const Study& s_;
+  const ModelRegistry& models_;
+  const StudyRunOptions& run_;
+  std::vector<std::string>* written_;
+  const std::string prefix_;
+  Starts starts_;
+  StudyOutcome outcome_;
+  StudyStatus status_ = StudyStatus::kOk;
+};
+
 }  // namespace
 
 StudyOutcome RunStudy(const Study& s, const ModelRegistry& models, const StudyRunOptions& run,
@@ -454,146 +657,7 @@ StudyOutcome RunStudy(const Study& s, CheckedStudy checked, const ModelRegistry&
           "RunStudy: the checked study has " + std::to_string(checked.jobs.size()) +
               " jobs, the study " + std::to_string(s.jobs.size()) + "; give CheckStudy's result "
               "for this study");
-  const bool writer = run.writer;
-  const std::string& dir = run.dir;
-  StudyOutcome outcome;
-  std::vector<StudyJobRecord>& records = outcome.records;
-  records.resize(s.jobs.size());
-  Starts starts;
-  std::string status = "ok";
-  const std::string prefix = dir + "/";
-  auto write_summary = [&](const std::string& state) {
-    if (writer) WriteFileAtomically(prefix + "summary.json", DumpJson(StudySummaryJson(s, dir, records, state)));
-  };
-  if (writer) {
-    // Every output path of every job, before the first job runs.
-    CheckWritablePath(prefix + "summary.json");
-    CheckWritablePath(prefix + "index.html");
-    for (const StudyJob& job : s.jobs) {
-      for (const std::string& ext : StudyJobExtensions(job)) CheckWritablePath(prefix + job.name + ext);
-    }
-    written->push_back(prefix + "summary.json");
-    // An earlier run's report would describe that run; this run's report is removed with the rest
-    // if the run fails part-way.
-    written->push_back(prefix + "index.html");
-    RemoveStale(prefix + "index.html");
-  }
-  for (size_t k = 0; k < s.jobs.size(); ++k) {
-    const StudyJob& job = s.jobs[k];
-    StudyJobRecord& record = records[k];
-    const std::vector<std::string> extensions = StudyJobExtensions(job);
-    // Files of an earlier run in the same directory would look like results of this one.
-    if (writer) {
-      for (const std::string& ext : extensions) {
-        written->push_back(prefix + job.name + ext);
-        RemoveStale(written->back());
-      }
-    }
-
-    const StudyJobStart* start = nullptr;
-    StudyJobStart point;  // a branch point's start
-    if (!job.start.empty()) {
-      const auto found = starts.end_states.find(job.start);
-      const auto branch = starts.branches.find(job.start);
-      const auto sweep = starts.sweeps.find(job.start);
-      std::string why;
-      if (branch != starts.branches.end()) {
-        why = BranchPointStart(branch->second, job, &point);
-        start = &point;
-      } else if (sweep != starts.sweeps.end()) {
-        why = SweepPointStart(sweep->second, job, &point);
-        start = &point;
-      } else if (found != starts.end_states.end()) {
-        start = &found->second;
-      } else {
-        why = "job '" + job.start + "', which it starts from, did not succeed";
-      }
-      if (!why.empty()) {
-        record.status = "skipped";
-        record.exit_code = kExitNumerical;
-        record.message = "skipped: " + why;
-        status = "failed";
-        write_summary("running");
-        continue;
-      }
-    }
-    Logger().info("study {}: job {} ({})", s.name, job.name, ToString(job.kind));
-    // The inputs from the start (resolved when the job runs), and the parameters this job runs
-    // with, as assignments, for the jobs that start from it.
-    const ModelInputOptions start_inputs = StudyModelInputs(s, &job, start);
-    const ModelInputOptions* from_start = start != nullptr ? &start_inputs : nullptr;
-    const Values parameters = start != nullptr ? MergeValues(start->parameters, job.set)
-                                               : JobSet(s, job);
-    if (auto* grid = std::get_if<ResolvedGridJob>(&checked.jobs[k])) {
-      const std::string checkpoint = GridCheckpointPath(dir, job);
-      outcome.checkpoints.push_back(checkpoint);
-      GridJobFiles files;
-      WithJobContext(job, [&] {
-        if (from_start != nullptr) grid->in = ResolveModelInputs(*from_start, models);
-        const ModelInputs& in = grid->in;
-        GridJobResult result;
-        if (run.run_grid) {
-          result = run.run_grid(job, in, grid->sim, checkpoint);
-        } else {
-          GridJobRun g;
-          g.checkpoint = checkpoint;
-          result = RunGridJob(job, GridInputs(in), grid->sim, g);
-        }
-        files = RenderGridJob(job, *in.model, result);
-        if (job.kind == StudyJobKind::kSweep) {
-          // The parameters it ran with, for the jobs that start from one of its points.
-          starts.sweeps[job.name] = {std::move(result.sweep), parameters};
-        }
-        return 0;
-      });
-      if (writer) {
-        WriteFilesAtomically({{prefix + job.name + ".json", DumpJson(files.document)},
-                              {prefix + job.name + ".csv", files.csv},
-                              {prefix + job.name + ".svg", files.svg}});
-      }
-      for (const std::string& ext : extensions) record.files.emplace_back(ext.substr(1), job.name + ext);
-      record.exit_code = 0;
-      record.status = "ok";
-      record.result_status = "complete";
-      write_summary("running");
-      continue;
-    }
-
-    // Bad input found only now (an output that cannot be written after all) names the job.
-    const JobRun ran = WithJobContext(job, [&] {
-      return std::visit(
-          [&](auto& resolved) -> JobRun {
-            using T = std::decay_t<decltype(resolved)>;
-            if constexpr (std::is_same_v<T, ResolvedGridJob>) {
-              return {};  // run above
-            } else {
-              return RunResolvedJob(std::move(resolved), job.name, from_start, models, prefix,
-                                    writer, parameters, &starts);
-            }
-          },
-          checked.jobs[k]);
-    });
-    const Json& doc = ran.document;
-    const bool ok = ran.ok;
-    record.exit_code = ok ? 0 : kExitNumerical;
-    if (writer) WriteFileAtomically(prefix + job.name + ".json", DumpJson(doc));
-    for (const std::string& ext : extensions) {
-      if (!writer || FileExists(prefix + job.name + ext)) record.files.emplace_back(ext.substr(1), job.name + ext);
-    }
-    record.result_status = StringField(doc, "status");
-    record.message = StringField(doc, "message");
-    if (ok) {
-      record.status = "ok";
-    } else {
-      record.status = "failed";
-      status = "failed";
-    }
-    write_summary("running");
-  }
-  outcome.status = status;
-  outcome.summary = StudySummaryJson(s, dir, records, status);
-  if (writer) WriteFileAtomically(prefix + "summary.json", DumpJson(outcome.summary));
-  return outcome;
+  return StudyRunner(s, models, run, written).Run(std::move(checked));
 }
 
 }  // namespace hybridgait

@@ -93,8 +93,15 @@ struct StudyRunOptions {
   StudyGridRunner run_grid;
 };
 
+// A study job's outcome in the summary and the table: "pending", "ok", "failed", "skipped".
+enum class StudyJobStatus { kPending, kOk, kFailed, kSkipped };
+// The study's: "running" (in the summary written after each job), "ok", "failed".
+enum class StudyStatus { kRunning, kOk, kFailed };
+const char* ToString(StudyJobStatus s);
+const char* ToString(StudyStatus s);
+
 struct StudyJobRecord {
-  std::string status = "pending";  // ok | failed | skipped
+  StudyJobStatus status = StudyJobStatus::kPending;
   int exit_code = 0;               // the command's: 0 success, 3 a numerical outcome
   std::string result_status;       // the job document's own status
   std::string message;
@@ -103,7 +110,7 @@ struct StudyJobRecord {
 
 struct StudyOutcome {
   std::vector<StudyJobRecord> records;   // one per job, in order
-  std::string status;                    // ok | failed
+  StudyStatus status = StudyStatus::kOk;
   Json summary;                          // summary.json (StudySummaryJson)
   std::vector<std::string> checkpoints;  // grid jobs' checkpoint files (removable once final)
 };
@@ -121,6 +128,6 @@ StudyOutcome RunStudy(const Study& study, const ModelRegistry& models,
 // summary.json: {"study", "file", "description", "model", "out", "status", "jobs": [{"name",
 // "kind", "start", "status", "exit_code", "result_status", "files", "message"}]}.
 Json StudySummaryJson(const Study& study, const std::string& dir,
-                      const std::vector<StudyJobRecord>& records, const std::string& status);
+                      const std::vector<StudyJobRecord>& records, StudyStatus status);
 
 }  // namespace hybridgait
