@@ -64,6 +64,15 @@ std::string Where(const std::string& param, double lambda) {
 
 int Sign(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 
+// JacobianAt at the bifurcation b; false with *message naming it (`what`, e.g. "the period
+// doubling ", goes before its parameter value) where the Jacobian cannot be evaluated.
+bool JacobianAtBifurcation(Engine& e, const Bifurcation& b, const std::string& what,
+                           const std::string& param, MatrixXd* jac, std::string* message) {
+  if (JacobianAt(e, b.x, b.parameter, jac)) return true;
+  *message = "the Jacobian cannot be evaluated at " + what + Where(param, b.parameter);
+  return false;
+}
+
 // Corrects onto `e`'s problem from u0 + a d with the condition d . (u - u0) = a, for a from
 // `switching.amplitude` down to its minimum; `along` is the new branch's unit direction at u0;
 // `accept` says whether a corrected u is a new branch point (else *why says why not). The first
@@ -150,11 +159,7 @@ BranchSwitch SwitchAtPeriodDoubling(ContinuationProblem& parent, ContinuationPro
   ContinuationCounters counters;
   Engine e(parent, options, &counters);
   MatrixXd jac;
-  if (!JacobianAt(e, pd.x, pd.parameter, &jac)) {
-    out.message = "the Jacobian cannot be evaluated at the period doubling " +
-                  Where(param, pd.parameter);
-    return out;
-  }
+  if (!JacobianAtBifurcation(e, pd, "the period doubling ", param, &jac, &out.message)) return out;
   MatrixXd a = jac.leftCols(n);
   a.diagonal().array() += 1.0;
   VectorXd q;
@@ -216,11 +221,7 @@ BranchSwitch SwitchAtBranchPoint(ContinuationProblem& problem, const Branch& bra
   ContinuationCounters counters;
   Engine e(problem, options, &counters);
   MatrixXd jac;
-  if (!JacobianAt(e, bp.x, bp.parameter, &jac)) {
-    out.message = "the Jacobian cannot be evaluated at the branch point " +
-                  Where(param, bp.parameter);
-    return out;
-  }
+  if (!JacobianAtBifurcation(e, bp, "the branch point ", param, &jac, &out.message)) return out;
   // The null space: the two right singular vectors of the smallest singular values.
   Eigen::JacobiSVD<MatrixXd> svd(jac, Eigen::ComputeFullV);
   const MatrixXd& v = svd.matrixV();
@@ -297,10 +298,7 @@ NormalForm ComputeNormalForm(ContinuationProblem& problem, const Bifurcation& bi
   MatrixXd jac;
   const double lambda = bif.parameter;
   const VectorXd& x = bif.x;
-  if (!JacobianAt(e, x, lambda, &jac)) {
-    nf.message = "the Jacobian cannot be evaluated at " + Where(param, lambda);
-    return nf;
-  }
+  if (!JacobianAtBifurcation(e, bif, "", param, &jac, &nf.message)) return nf;
   const MatrixXd fx = jac.leftCols(n);
   const VectorXd f_lambda = jac.col(n) * e.w();
   MatrixXd a = fx;
