@@ -55,6 +55,11 @@ endforeach()
 add_test(NAME layers
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DLAYERS=${HYBRIDGAIT_LAYERS}"
           -DMAX_SHARE=15 -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
+# docs/layers.svg, the architecture page's picture of the layers, drawn from the same list and the
+# layers' links: fails when a layer or a link changes and the picture was not redrawn.
+if(Python3_EXECUTABLE)
+  add_test(NAME layers_picture COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/layers_svg --check)
+endif()
 
 # Install into a scratch prefix and build a downstream project against it with find_package().
 # (Not in sanitizer builds: the consumer would need the sanitizer runtime flags too.)

@@ -1,4 +1,4 @@
-// Scan layer throughput (issue 11), wall-clock (the work is on worker threads):
+// Scan layer throughput, wall-clock (the work is on worker threads):
 // - BM_Sweep/<threads>/<n>: the compass gait's cycle and Floquet multipliers on an n x n grid of
 //   slope and hip mass (4 x 4, 8 x 8 and 16 x 16), warm-started along the sweep's chains; points/s. The
 //   first point is a cold search (about 5 warm ones) that runs alone, so the larger grid shows

@@ -127,7 +127,7 @@ TEST_P(PassiveBipedCheck, MatchesSpecSection9) {
 
 INSTANTIATE_TEST_SUITE_P(ThreeStates, PassiveBipedCheck, ::testing::Values(0, 1, 2));
 
-// Spec section 5 closed form, written out by hand; checked at non-default parameters too.
+// The closed form of M and h, written out by hand; checked at non-default parameters too.
 void ClosedForm(const double* y, const double* p, Eigen::Matrix2d* M, Eigen::Vector2d* h) {
   using namespace passive_biped;
   const double gm = y[0], dg = y[1], al = y[2], da = y[3];

@@ -112,7 +112,7 @@ const std::string* OptionPlaces::Find(const char* key) const {
 
 namespace {
 
-// As the study reader has always worded a value out of range: "PLACE: RANGE, got X; write e.g.
+// A value out of range, worded as the study reader words it: "PLACE: RANGE, got X; write e.g.
 // KEY = EXAMPLE".
 [[noreturn]] void FailAt(const OptionSpec& spec, const std::string& place, const std::string& text) {
   throw PlacedInvalidArgument(place + ": " + spec.RangeText() + ", got " + text + "; write e.g. " +

@@ -11,15 +11,15 @@
 // its flow (`#include "generated_<stem>.inc"` in its *_jacobians.cc, where the model's ModelImpl
 // is instantiated: the generated code then inlines into the flow and guards). At build time that
 // program traces the mechanism's templated kinematics and the layer's assembly of M(q), h(q, dq)
-// and the contact kinematics with a symbolic scalar (lib/multibody/codegen/trace.h) and writes the
-// functions declared here as straight-line C++ into the build directory, with common
+// and the contact kinematics with a symbolic scalar (hybridgait/multibody/codegen/trace.h) and
+// writes the functions declared here as straight-line C++ into the build directory, with common
 // subexpressions shared and structural zeros dropped. Parameters, gravity, masses and
 // inertias are arguments of the generated code, not constants: the layer computes gravity, masses
 // and inertias with the mechanism's Gravity and Inertias (once per parameter vector). Nothing else
 // changes for the author: the kinematics are the same templates. The ceres::Jet path of Dynamics
 // (exact Jacobians of the flows) runs generated code too: the same values with their partial
-// derivatives with respect to q and dq (forward mode on the traced graph,
-// lib/multibody/codegen/derivatives.h), combined with the Jets' derivative parts by the chain rule.
+// derivatives with respect to q and dq (forward mode on the traced graph, codegen/derivatives.h),
+// combined with the Jets' derivative parts by the chain rule.
 // The contact heights of the guards (Multibody::ContactHeight for double) are generated as well.
 // Every other path (impacts, energies, first-order and Coriolis passes) evaluates the kinematics
 // generically.

@@ -1,7 +1,7 @@
-// The style every hybridgait plot shares (branch plots now; sweep maps, basins and orbit diagrams
-// later): a paper-column size, one font, axes with labels and units, tick labels that do not
-// collide, a legend that wraps, and line styles that stay apart in greyscale (stable: solid and
-// thick; unstable: dashed; no stability information: dotted grey). Plots are SVG text.
+// The style every hybridgait plot shares (branch and curve plots, sweep maps, basins, orbit and
+// bifurcation diagrams): a paper-column size, one font, axes with labels and units, tick labels
+// that do not collide, a legend that wraps, and line styles that stay apart in greyscale (stable:
+// solid and thick; unstable: dashed; no stability information: dotted grey). Plots are SVG text.
 #pragma once
 
 #include <limits>
