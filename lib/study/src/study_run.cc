@@ -479,42 +479,7 @@ class StudyRunner {
               std::vector<std::string>* written)
       : s_(s), models_(models), run_(run), written_(written), prefix_(run.dir + "/") {}
 
-  StudyOutcome Run(CheckedStudy checked) {
-    outcome_.records.resize(s_.jobs.size());
-    if (run_.writer) ClaimOutputs();
-    for (size_t k = 0; k < s_.jobs.size(); ++k) {
-      const StudyJob& job = s_.jobs[k];
-      StudyJobRecord& record = outcome_.records[k];
-      // Files of an earlier run in the same directory would look like results of this one.
-      if (run_.writer) {
-        for (const std::string& ext : StudyJobExtensions(job)) {
-          written_->push_back(prefix_ + job.name + ext);
-          RemoveStale(written_->back());
-        }
-      }
-      StudyJobStart point;  // a branch or sweep point's start
-      const StudyJobStart* start = nullptr;
-      const std::string why = FindStart(job, &point, &start);
-      if (!why.empty()) {
-        record.status = StudyJobStatus::kSkipped;
-        record.exit_code = kExitNumerical;
-        record.message = "skipped: " + why;
-        status_ = StudyStatus::kFailed;
-      } else {
-        Logger().info("study {}: job {} ({})", s_.name, job.name, ToString(job.kind));
-        std::visit(Overloaded{[&](ResolvedGridJob& grid) { RunGrid(job, &grid, start, &record); },
-                              [&](auto& other) -> void {
-                                RunOther(job, std::move(other), start, &record);
-                              }},
-                   checked.jobs[k]);
-      }
-      WriteSummary(StudyStatus::kRunning);
-    }
-    outcome_.status = status_;
-    outcome_.summary = StudySummaryJson(s_, run_.dir, outcome_.records, status_);
-    if (run_.writer) WriteFileAtomically(prefix_ + "summary.json", DumpJson(outcome_.summary));
-    return std::move(outcome_);
-  }
+  StudyOutcome Run(CheckedStudy checked);
 
  private:
   // Every output path of every job checked, before the first job runs; the summary and the report
@@ -643,6 +608,43 @@ class StudyRunner {
   StudyOutcome outcome_;
   StudyStatus status_ = StudyStatus::kOk;
 };
+
+StudyOutcome StudyRunner::Run(CheckedStudy checked) {
+  outcome_.records.resize(s_.jobs.size());
+  if (run_.writer) ClaimOutputs();
+  for (size_t k = 0; k < s_.jobs.size(); ++k) {
+    const StudyJob& job = s_.jobs[k];
+    StudyJobRecord& record = outcome_.records[k];
+    // Files of an earlier run in the same directory would look like results of this one.
+    if (run_.writer) {
+      for (const std::string& ext : StudyJobExtensions(job)) {
+        written_->push_back(prefix_ + job.name + ext);
+        RemoveStale(written_->back());
+      }
+    }
+    StudyJobStart point;  // a branch or sweep point's start
+    const StudyJobStart* start = nullptr;
+    const std::string why = FindStart(job, &point, &start);
+    if (!why.empty()) {
+      record.status = StudyJobStatus::kSkipped;
+      record.exit_code = kExitNumerical;
+      record.message = "skipped: " + why;
+      status_ = StudyStatus::kFailed;
+    } else {
+      Logger().info("study {}: job {} ({})", s_.name, job.name, ToString(job.kind));
+      std::visit(Overloaded{[&](ResolvedGridJob& grid) { RunGrid(job, &grid, start, &record); },
+                            [&](auto& other) -> void {
+                              RunOther(job, std::move(other), start, &record);
+                            }},
+                 checked.jobs[k]);
+    }
+    WriteSummary(StudyStatus::kRunning);
+  }
+  outcome_.status = status_;
+  outcome_.summary = StudySummaryJson(s_, run_.dir, outcome_.records, status_);
+  if (run_.writer) WriteFileAtomically(prefix_ + "summary.json", DumpJson(outcome_.summary));
+  return std::move(outcome_);
+}
 
 }  // namespace
 
