@@ -1,5 +1,6 @@
 // hybridgait find-cycle MODEL [--set NAME=VALUE]... [--init NAME=VALUE]... [--free NAMES]
-//   [--periodic NAMES] [--floquet fd|exact|none] [--fixed-period] [--strides N] [--max-iterations N]
+//   [--periodic NAMES] [--floquet fd|exact|none] [--fixed-period] [--strides N]
+//   [--shooting single|multiple] [--segments N] [--max-iterations N]
 //   [--residual-tolerance X] [--rtol X] [--atol X] [--t-max X] [--json]
 //
 // Finds a limit cycle (a fixed point of the stride map) from the default or given guess with
@@ -108,6 +109,12 @@ void Register(CLI::App& parent, CommandList& commands) {
   const CycleOptions defaults;
   AddNumberOption(app, option::kCycleStrides, &o->strides,
                   "default " + std::to_string(defaults.stride_map.strides));
+  app->add_option("--shooting", o->shooting,
+                  "Periodicity as one residual over the whole stride map (single, default) or "
+                  "the strides cut into segments, each start an unknown, continuity at every "
+                  "junction (multiple)")
+      ->type_name("single|multiple");
+  AddNumberOption(app, option::kSegments, &o->segments, "default one per stride");
   AddNumberOption(app, option::kMaxIterations, &o->max_iterations,
                   "default " + std::to_string(defaults.max_iterations));
   AddNumberOption(app, option::kResidualTolerance, &o->residual_tolerance,

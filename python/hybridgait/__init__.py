@@ -633,7 +633,8 @@ class CycleResult(_Result):
 
     ``converged``, ``state_names``, ``state`` (the periodic state), ``discrete_state``,
     ``parameters`` (dict), ``stride_time``, ``speed``, ``outputs`` (dict), ``residual``,
-    ``iterations``, ``unknowns`` (names), ``floquet`` (:class:`FloquetResult` or None),
+    ``iterations``, ``shooting`` ("single" or "multiple"), ``segments``, ``unknowns`` (names),
+    ``floquet`` (:class:`FloquetResult` or None),
     ``multipliers`` (complex array or None), ``stable``, ``events``.
     """
 
@@ -644,6 +645,8 @@ class CycleResult(_Result):
         self.converged: bool = doc["converged"]
         self.residual: float = _np.nan if doc["residual"] is None else doc["residual"]
         self.iterations: int = doc["iterations"]
+        self.shooting: str = doc.get("shooting", "single")
+        self.segments: int = doc.get("segments", 1)
         self.unknowns: List[str] = list(doc["unknowns"]) if doc.get("unknowns") else []
         self.state_names, self.state = _named(doc["state"])
         self.discrete_state_names, self.discrete_state = _named(doc["discrete_state"])
@@ -823,11 +826,13 @@ def find_cycle(model: Union[str, Model], *, set: Optional[Mapping[str, float]] =
                init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
                free: Optional[Sequence[str]] = None, periodic: Optional[Sequence[str]] = None,
                floquet: str = "fd", fixed_period: bool = False, strides: Optional[int] = None,
+               shooting: str = "single", segments: Optional[int] = None,
                max_iterations: Optional[int] = None, residual_tolerance: Optional[float] = None,
                rtol: Optional[float] = None, atol: Optional[float] = None,
                t_max: Optional[float] = None, method: Optional[str] = None) -> CycleResult:
     """Find a limit cycle from the default (or ``init``) guess, with its Floquet multipliers
-    (``floquet``: "fd", "exact" or "none"), as ``hybridgait find-cycle``. Raises NumericalFailure
+    (``floquet``: "fd", "exact" or "none"), as ``hybridgait find-cycle`` (``shooting``: "single"
+    or "multiple", with ``segments`` segments of whole strides). Raises NumericalFailure
     (with the result) if no cycle is found or the multipliers failed."""
     args = _model_args(model, set, init, raw_init)
     args.update(_integrator_args(rtol, atol, t_max, method))
@@ -835,6 +840,8 @@ def find_cycle(model: Union[str, Model], *, set: Optional[Mapping[str, float]] =
         "free": _names("--free", free), "periodic": _names("--periodic", periodic),
         "floquet": _text("--floquet", floquet), "fixed_period": bool(fixed_period),
         "strides": None if strides is None else _integer("--strides", strides),
+        "shooting": _text("--shooting", shooting),
+        "segments": None if segments is None else _integer("--segments", segments),
         "max_iterations": None if max_iterations is None else _integer("--max-iterations",
                                                                        max_iterations),
         "residual_tolerance": None if residual_tolerance is None else _number(

@@ -201,6 +201,8 @@ py::tuple FindCycle(const py::dict& d) {
   o.floquet = a.Text("floquet", o.floquet);
   o.fixed_period = a.Flag("fixed_period");
   o.strides = a.Integer("strides", option::kCycleStrides);
+  o.shooting = a.Text("shooting", o.shooting);
+  o.segments = a.Integer("segments", option::kSegments);
   o.max_iterations = a.Integer("max_iterations", option::kMaxIterations);
   o.residual_tolerance = a.Real("residual_tolerance", option::kResidualTolerance);
   return RunDocument([&](const cli::RunControl& c) { return cli::cmd_find_cycle::Run(o, c); });

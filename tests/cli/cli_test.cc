@@ -480,7 +480,22 @@ std::vector<BadInput> BadInputs() {
                "'nan' for --set slope: not finite"},
       BadInput{"FindCycleBadIterations",
                {"find-cycle", "simplest_walker", "--max-iterations", "1e3"},
-               "'1e3' for --max-iterations: not an integer"}};
+               "'1e3' for --max-iterations: not an integer"},
+      BadInput{"FindCycleUnknownShooting",
+               {"find-cycle", "simplest_walker", "--shooting", "double"},
+               "unknown --shooting 'double'; known: single, multiple"},
+      BadInput{"FindCycleZeroSegments",
+               {"find-cycle", "simplest_walker", "--shooting", "multiple", "--segments", "0"},
+               "invalid value '0' for --segments: out of range; must be an integer from 1 to 1000"},
+      BadInput{"FindCycleSegmentsWithSingleShooting",
+               {"find-cycle", "simplest_walker", "--segments", "2"},
+               "--segments needs --shooting multiple"},
+      BadInput{"FindCycleSegmentsNotDividingStrides",
+               {"find-cycle", "simplest_walker", "--shooting", "multiple", "--segments", "2"},
+               "2 segments do not divide the 1 strides of the map"},
+      BadInput{"FindCycleMultipleShootingFreeSubset",
+               {"find-cycle", "simplest_walker", "--shooting", "multiple", "--free", "theta"},
+               "not free: dtheta; make every section coordinate free"}};
   cases.insert(cases.end(), find_cycle.begin(), find_cycle.end());
   const std::vector<std::string> opt = {"optimize", "bounding_quadruped"};
   auto with = [&](std::vector<std::string> extra) {

@@ -180,3 +180,15 @@ def test_curve_equals_cli(cli):
         assert np.min(np.abs(mu + 1)) < 1e-7
     with pytest.raises(hybridgait.InvalidArgumentError, match="name a second, different"):
         hybridgait.curve("compass_gait", type="fold", param="mh", to=11, with_="mh")
+
+
+def test_find_cycle_multiple_shooting_equals_cli(cli):
+    r = hybridgait.find_cycle("compass_gait", strides=2, shooting="multiple", segments=2,
+                              floquet="none")
+    code, doc, _ = cli("find-cycle", "compass_gait", "--strides", "2", "--shooting", "multiple",
+                       "--segments", "2", "--floquet", "none", "--json")
+    assert code == 0
+    assert r.to_dict() == doc
+    assert r.converged and r.shooting == "multiple" and r.segments == 2
+    with pytest.raises(hybridgait.UnknownNameError):
+        hybridgait.find_cycle("compass_gait", shooting="double")

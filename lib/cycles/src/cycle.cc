@@ -9,6 +9,7 @@
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/poincare/stride_jacobian.h"
+#include "multiple_shooting.h"
 #include "stride_cost.h"
 
 namespace hybridgait {
@@ -41,6 +42,16 @@ CycleFinder::CycleFinder(const HybridModel& model, CycleOptions options)
   jacobian_ = std::make_unique<StrideJacobian>(*map_, options_.jacobian == CycleJacobian::kExact,
                                                options_.jacobian_relative_step);
   floquet_ = std::make_unique<FloquetCalculator>(*map_);
+  if (options_.shooting == Shooting::kMultiple) {
+    const int segments = options_.segments > 0 ? options_.segments : options_.stride_map.strides;
+    StrideMapOptions segment_options = options_.stride_map;
+    segment_options.strides = options_.stride_map.strides / segments;
+    segment_map_ = std::make_unique<StrideMap>(model_, segment_options);
+    segment_jacobian_ = std::make_unique<StrideJacobian>(
+        *segment_map_, options_.jacobian == CycleJacobian::kExact, options_.jacobian_relative_step);
+    multiple_ = std::make_unique<cycles_internal::MultipleShooting>(
+        *segment_map_, *segment_jacobian_, options_, segments);
+  }
 }
 
 CycleFinder::~CycleFinder() = default;
@@ -51,11 +62,13 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
   StrideMap& map = *map_;
   const Eigen::VectorXd y_base = map.Complete(y_guess, z, p);  // checks sizes and finiteness
   const Eigen::VectorXd zz = z, pp = p;
-  const long strides_before = map.strides_simulated() + jacobian_->one_pass_strides();
-  // Strides of the search: the map's, and those integrated with their sensitivities in one pass.
-  auto strides_since = [&] {
-    return map.strides_simulated() + jacobian_->one_pass_strides() - strides_before;
+  // Strides of the search: the maps', and those integrated with their sensitivities in one pass.
+  auto strides_total = [&] {
+    return map.strides_simulated() + jacobian_->one_pass_strides() +
+           (segment_map_ ? segment_map_->strides_simulated() : 0);
   };
+  const long strides_before = strides_total();
+  auto strides_since = [&] { return strides_total() - strides_before; };
   CycleResult result;
   result.options = options_;
   result.unknown_names = map.UnknownNames();
@@ -64,6 +77,7 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
   }
   for (const ExtraEquation& e : options_.extra_equations) result.residual_names.push_back(e.output);
   result.discrete_state = zz;
+  result.segments = multiple_ ? multiple_->segments() : 1;
 
   StrideCost cost(map, options_, y_base, zz, pp, jacobian_.get());
   Eigen::VectorXd x = map.Pack(y_base, pp);
@@ -87,7 +101,8 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
     return ok;
   };
 
-  if (!fill_point(x)) {
+  // Multiple shooting needs only the guess's first segment to complete (MultipleShooting::Solve).
+  if (!multiple_ && !fill_point(x)) {
     result.status = CycleStatus::kFellFromGuess;
     result.message = "the stride from the initial guess failed: " + cost.last_failure() +
                      "; try a guess closer to a gait";
@@ -95,51 +110,68 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
     return result;
   }
 
-  ceres::Problem::Options problem_options;
-  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
-  problem.AddResidualBlock(&cost, nullptr, x.data());
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = options_.trust_region == TrustRegionStrategy::kDogleg
-                                      ? ceres::DOGLEG
-                                      : ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_QR;
-  // Start close to Gauss-Newton: the stride map's Jacobian is accurate, but near a walking gait it
-  // is far from normal (entries ~5, smallest singular value ~0.1 for the simplest walker), so
-  // Ceres' default LM damping (1e-4 diag(J'J)) would cost a quarter of the smallest eigenvalue of
-  // J'J and make convergence linear. Ceres shrinks the radius when a step fails.
-  so.initial_trust_region_radius = 1e7;
-  so.max_num_iterations = options_.max_iterations;
-  // Convergence is decided by the residual (StopWhenConverged); Ceres' own tests only catch
-  // stagnation.
-  so.function_tolerance = 1e-16;
-  so.gradient_tolerance = 1e-20;
-  so.parameter_tolerance = 1e-16;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  so.num_threads = 1;
-  StopWhenConverged stop(cost);
-  so.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  result.solver_report = summary.BriefReport();
-  result.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  bool at_x = false;
+  double rcond = 1, scaled = 0;
+  bool any_failure = false;
+  std::string last_failure;
+  if (multiple_) {
+    cycles_internal::ShootingOutcome o = multiple_->Solve(y_base, zz, pp);
+    if (o.fell_from_guess) {
+      result.status = CycleStatus::kFellFromGuess;
+      result.message = "the first segment's stride from the initial guess failed: " +
+                       o.last_failure + "; try a guess closer to a gait";
+      result.strides_simulated = strides_since();
+      return result;
+    }
+    summary = o.summary;
+    result.solver_report = summary.BriefReport();
+    result.iterations = o.iterations;
+    x = o.x0;
+    result.segment_starts = o.starts;
+    // The cycle's stride, outputs and events from the chained map at the first segment's start;
+    // the residual is that of the equations solved (junctions and closing).
+    at_x = fill_point(x);
+    result.residuals = o.residuals;
+    result.residual_names = o.residual_names;
+    result.residual = MaxAbs(o.residuals);
+    scaled = o.scaled_residual;
+    rcond = o.rcond;
+    any_failure = o.any_failure;
+    last_failure = o.last_failure;
+    if (!at_x) {
+      scaled = std::numeric_limits<double>::infinity();
+      any_failure = true;
+      last_failure = "the chained strides from the first segment's start failed: " +
+                     cost.last_failure();
+    }
+  } else {
+    ceres::Problem::Options problem_options;
+    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    problem.AddResidualBlock(&cost, nullptr, x.data());
+    ceres::Solver::Options so = cycles_internal::SearchSolverOptions(options_);
+    StopWhenConverged stop(cost);
+    so.callbacks.push_back(&stop);
+    ceres::Solve(so, &problem, &summary);
+    result.solver_report = summary.BriefReport();
+    result.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
 
-  const bool at_x = fill_point(x);
-  result.strides_simulated = strides_since();
-  result.one_pass_evaluations = cost.one_pass_evaluations();
-  result.one_pass_unused = cost.one_pass_evaluations() - cost.one_pass_jacobians();
-
-  double rcond = 1;
-  if (cost.have_jacobian()) {
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(cost.last_jacobian());
-    const auto& s = svd.singularValues();
-    rcond = s.size() && s[0] > 0 ? s[s.size() - 1] / s[0] : 0.0;
+    at_x = fill_point(x);
+    result.one_pass_evaluations = cost.one_pass_evaluations();
+    result.one_pass_unused = cost.one_pass_evaluations() - cost.one_pass_jacobians();
+    if (cost.have_jacobian()) {
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(cost.last_jacobian());
+      const auto& s = svd.singularValues();
+      rcond = s.size() && s[0] > 0 ? s[s.size() - 1] / s[0] : 0.0;
+    }
+    scaled = cost.scaled_residual();  // fill_point(x) evaluated x last
+    any_failure = cost.any_failure();
+    last_failure = cost.last_failure();
   }
+  result.strides_simulated = strides_since();
   const std::string where = " after " + std::to_string(result.iterations) + " iterations and " +
                             std::to_string(result.strides_simulated) + " strides";
-  const double scaled = cost.scaled_residual();  // fill_point(x) evaluated x last
   if (scaled <= options_.residual_tolerance) {
     result.status = CycleStatus::kConverged;
     result.message = "converged: max |residual| " + NumberForMessage(result.residual, 3) + " (relative " +
@@ -155,9 +187,9 @@ CycleResult CycleFinder::Find(const Eigen::Ref<const Eigen::VectorXd>& y_guess,
     result.status = CycleStatus::kMaxIterations;
     result.message = "no cycle within " + std::to_string(options_.max_iterations) +
                      " iterations: max |residual| " + NumberForMessage(result.residual, 3) + where;
-  } else if (cost.any_failure()) {
+  } else if (any_failure) {
     result.status = CycleStatus::kStrideFailed;
-    result.message = "strides failed during the search (last: " + cost.last_failure() +
+    result.message = "strides failed during the search (last: " + last_failure +
                      ") and the solver found no way around; max |residual| " +
                      NumberForMessage(result.residual, 3) + where;
   } else {

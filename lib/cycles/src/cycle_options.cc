@@ -27,6 +27,22 @@ const char* ToString(CycleJacobian j) {
   return "unknown";
 }
 
+const char* ToString(Shooting s) {
+  switch (s) {
+    case Shooting::kSingle:
+      return "single";
+    case Shooting::kMultiple:
+      return "multiple";
+  }
+  return "unknown";
+}
+
+Shooting ParseShooting(std::string_view name) {
+  if (name == "single") return Shooting::kSingle;
+  if (name == "multiple") return Shooting::kMultiple;
+  throw UnknownName("unknown shooting '" + std::string(name) + "'; known: single, multiple");
+}
+
 const char* ToString(CycleStatus s) {
   switch (s) {
     case CycleStatus::kConverged:
@@ -63,6 +79,17 @@ bool CycleOptions::IsValid(std::string* why) const {
   if (!(singular_tolerance >= 0 && singular_tolerance < 1)) {
     return fail("singular_tolerance = " + NumberForMessage(singular_tolerance, 3) +
                 " is out of range [0, 1)");
+  }
+  if (shooting == Shooting::kSingle && !(segments == 0 || segments == 1)) {
+    return fail("segments = " + std::to_string(segments) +
+                " needs multiple shooting; set shooting to multiple or leave segments at 0");
+  }
+  if (segments != 0 && !ValidOption(option::kSegments, segments, why)) return false;
+  if (segments > 0 && stride_map.strides % segments != 0) {
+    return fail(std::to_string(segments) + " segments do not divide the " +
+                std::to_string(stride_map.strides) +
+                " strides of the map (segments are whole strides); give a number of strides "
+                "that is a multiple of segments");
   }
   for (const ExtraEquation& e : extra_equations) {
     if (!std::isfinite(e.target)) {

@@ -230,6 +230,31 @@ class StrideCost final : public ceres::CostFunction {
   std::string last_failure_;
 };
 
+// The trust-region options of a cycle search (single or multiple shooting).
+inline ceres::Solver::Options SearchSolverOptions(const CycleOptions& options) {
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = options.trust_region == TrustRegionStrategy::kDogleg
+                                      ? ceres::DOGLEG
+                                      : ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  // Start close to Gauss-Newton: the stride map's Jacobian is accurate, but near a walking gait it
+  // is far from normal (entries ~5, smallest singular value ~0.1 for the simplest walker), so
+  // Ceres' default LM damping (1e-4 diag(J'J)) would cost a quarter of the smallest eigenvalue of
+  // J'J and make convergence linear. Ceres shrinks the radius when a step fails.
+  so.initial_trust_region_radius = 1e7;
+  so.max_num_iterations = options.max_iterations;
+  // Convergence is decided by the residual (the iteration callbacks); Ceres' own tests only catch
+  // stagnation.
+  so.function_tolerance = 1e-16;
+  so.gradient_tolerance = 1e-20;
+  so.parameter_tolerance = 1e-16;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.num_threads = 1;
+  return so;
+}
+
 // Stops Ceres as soon as the accepted point is a cycle to the requested tolerance.
 class StopWhenConverged final : public ceres::IterationCallback {
  public:

@@ -144,6 +144,16 @@ ResolvedFindCycleJob ResolveFindCycleJob(const FindCycleJob& job, const ModelReg
       OptionValue(option::kMaxIterations, job.max_iterations, options.max_iterations, job.places));
   options.residual_tolerance = OptionValue(option::kResidualTolerance, job.residual_tolerance,
                                            options.residual_tolerance, job.places);
+  try {
+    options.shooting = ParseShooting(job.shooting);
+  } catch (const UnknownName&) {
+    throw UnknownName("unknown --shooting '" + job.shooting + "'; known: single, multiple");
+  }
+  if (job.segments) {
+    options.segments = static_cast<int>(OptionValue(option::kSegments, job.segments, 0, job.places));
+    Require(options.shooting == Shooting::kMultiple,
+            "--segments needs --shooting multiple (single shooting has one segment)");
+  }
   if (job.floquet == "none") {
     options.compute_floquet = false;
   } else {
@@ -151,9 +161,12 @@ ResolvedFindCycleJob ResolveFindCycleJob(const FindCycleJob& job, const ModelReg
     if (job.fixed_period) options.floquet.flow_multiplier = FlowMultiplier::kFixedPeriod;
   }
   std::string why;
-  Require(options.IsValid(&why), "invalid find-cycle options: " + why);
-  // The stride map checks the free and periodic names (FindCycle would, later).
-  const StrideMap check(*r.in.model, options.stride_map);
+  // IsValid first: the message's argument may be evaluated before the condition's.
+  const bool valid = options.IsValid(&why);
+  Require(valid, "invalid find-cycle options: " + why);
+  // The finder checks the free and periodic names and what multiple shooting needs (FindCycle
+  // would, later).
+  const CycleFinder check(*r.in.model, options);
   return r;
 }
 

@@ -40,6 +40,8 @@ Json CycleToJson(const HybridModel& model, const CycleResult& c) {
   out["status"] = ToString(c.status);
   out["residual"] = JsonNumber(c.residual);
   out["iterations"] = c.iterations;
+  out["shooting"] = ToString(c.options.shooting);
+  out["segments"] = c.segments;
   Json unknowns = Json::object();
   for (size_t i = 0; i < c.unknown_names.size() && static_cast<Eigen::Index>(i) < c.unknowns.size();
        ++i) {

@@ -515,8 +515,8 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
   } else if (k == "find_cycle") {
     job.kind = StudyJobKind::kFindCycle;
     for (const char* key :
-         {"free", "periodic", "floquet", "fixed_period", "strides", "max_iterations",
-          "residual_tolerance"}) {
+         {"free", "periodic", "floquet", "fixed_period", "strides", "shooting", "segments",
+          "max_iterations", "residual_tolerance"}) {
       keys.emplace_back(key);
     }
   } else if (k == "continue") {
@@ -680,6 +680,12 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
       if (auto* n = get("fixed_period")) x.fixed_period = GetBool(c, *n, sub("fixed_period"));
       if (auto* n = get("strides")) {
         x.strides = GetInteger(c, *n, sub("strides"), option::kCycleStrides, &x.places);
+      }
+      if (auto* n = get("shooting")) {
+        x.shooting = GetChoice(c, *n, sub("shooting"), {"single", "multiple"}, "shooting");
+      }
+      if (auto* n = get("segments")) {
+        x.segments = GetInteger(c, *n, sub("segments"), option::kSegments, &x.places);
       }
       if (auto* n = get("max_iterations")) {
         x.max_iterations = GetInteger(c, *n, sub("max_iterations"), option::kMaxIterations, &x.places);

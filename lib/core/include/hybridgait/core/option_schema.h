@@ -93,6 +93,10 @@ inline constexpr OptionSpec kResidualTolerance{
     "residual_tolerance", OptionType::kReal, 0, 1e-4, true, "1e-10", "a tolerance",
     "Converged when max |P(x) - x| is at most this (relative to max(1, |value|))"};
 
+inline constexpr OptionSpec kSegments{
+    "segments", OptionType::kInteger, 1, 1000, false, "2", "a number of segments",
+    "Multiple shooting: segments of the stride map, whole strides each (default one per stride)"};
+
 // continue
 inline constexpr OptionSpec kTo{"to", OptionType::kReal, -kInf, kInf, false, "0.02",
                                 "the end value of the parameter", "End value of the parameter"};

@@ -69,12 +69,28 @@ enum class CycleJacobian {
 };
 const char* ToString(CycleJacobian j);
 
+// The periodicity formulation of the search.
+enum class Shooting {
+  kSingle,    // "single": unknowns x = the cycle's start; residual P(x) - x over all the strides
+  // "multiple": the strides cut into segments (whole strides each), every segment's start an
+  // unknown, continuity at each junction and periodicity at the end as equations
+  // (src/multiple_shooting.h). Better conditioned for long or strongly unstable strides.
+  kMultiple,
+};
+const char* ToString(Shooting s);
+Shooting ParseShooting(std::string_view name);  // "single" | "multiple"; UnknownName otherwise
+
 struct CycleOptions {
   // Simulator options, strides per map, free / periodic states and free parameters by name.
   StrideMapOptions stride_map;
   std::vector<ExtraEquation> extra_equations;
   TrustRegionStrategy trust_region = TrustRegionStrategy::kLevenbergMarquardt;
   CycleJacobian jacobian = CycleJacobian::kCentralDifference;
+  Shooting shooting = Shooting::kSingle;
+  // Multiple shooting: segments of the stride map, each of stride_map.strides / segments strides
+  // (so a divisor of strides; 0: one segment per stride). Single shooting: 0 or 1. Range 0..1000.
+  // Multiple shooting needs every section coordinate free and no free parameter.
+  int segments = 0;
   // Central differences: h_i = jacobian_relative_step * max(1, |x_i|). Range (0, 1e-2].
   double jacobian_relative_step = 1e-6;
   int max_iterations = 50;  // Ceres iterations, range option::kMaxIterations (1..10000)
@@ -118,6 +134,11 @@ struct CycleResult {
   long one_pass_evaluations = 0;
   long one_pass_unused = 0;
   std::string solver_report;                // Ceres' one-line summary (empty if Ceres did not run)
+  // Shooting segments (1 for single shooting) and, for multiple shooting, every segment's start
+  // (row k: segment k's free states; row 0 is `unknowns`). With multiple shooting `residuals` are
+  // the junctions' (named "state@k" for junction k) and then the closing periodicity's.
+  int segments = 1;
+  Eigen::MatrixXd segment_starts;
 
   // The cycle (or the best point found): full continuous state on the section (completed),
   // discrete state, parameters (free ones as solved), stride time, speed if the model defines
@@ -136,6 +157,9 @@ struct CycleResult {
 };
 
 class StrideJacobian;
+namespace cycles_internal {
+class MultipleShooting;
+}
 
 // Reusable limit-cycle finder: one stride map (simulator and integrator memory), one Jacobian and
 // one Floquet calculator (their sensitivity memory) for any number of searches. The multipliers
@@ -165,6 +189,10 @@ class CycleFinder {
   std::unique_ptr<StrideMap> map_;
   std::unique_ptr<StrideJacobian> jacobian_;
   std::unique_ptr<FloquetCalculator> floquet_;
+  // Multiple shooting: the map of one segment, its Jacobian, and the solver (null otherwise).
+  std::unique_ptr<StrideMap> segment_map_;
+  std::unique_ptr<StrideJacobian> segment_jacobian_;
+  std::unique_ptr<cycles_internal::MultipleShooting> multiple_;
 };
 
 // One-shot convenience: CycleFinder(model, options).Find(y_guess, z, p).

@@ -100,6 +100,8 @@ struct FindCycleJob {
   std::string floquet = "fd";         // fd | exact | none
   bool fixed_period = false;          // the classical multiplier 1 along the flow
   std::optional<long> strides;
+  std::string shooting = "single";    // single | multiple
+  std::optional<long> segments;       // multiple shooting; default one per stride
   std::optional<long> max_iterations;
   std::optional<double> residual_tolerance;
   OptionPlaces places;
