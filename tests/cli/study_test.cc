@@ -493,6 +493,18 @@ INSTANTIATE_TEST_SUITE_P(Cases, ParseStudyBad, ::testing::ValuesIn(BadStudies())
                            return n;
                          });
 
+TEST(ParseStudy, FindCycleShootingKeys) {
+  const std::string head = "name = \"s\"\nmodel = \"compass_gait\"\n[[jobs]]\nkind = \"find_cycle\"\n";
+  const Study s = ParseStudy(head + "strides = 2\nshooting = \"multiple\"\nsegments = 2\n",
+                             "s.toml", &BuiltinModels());
+  const FindCycleJob& job = s.jobs.at(0).As<FindCycleJob>();
+  EXPECT_EQ(job.shooting, "multiple");
+  EXPECT_EQ(job.segments, 2);
+  EXPECT_THAT([&] { ParseStudy(head + "shooting = \"double\"\n", "s.toml", &BuiltinModels()); },
+              ::testing::ThrowsMessage<InvalidArgument>(
+                  HasSubstr("unknown shooting 'double'; known: single, multiple")));
+}
+
 // Seeded mutations of a good file: the parser returns or throws InvalidArgument, nothing else
 // (no crash, no other exception type); ASan/UBSan builds check the memory side.
 TEST(ParseStudy, FuzzedInputEitherParsesOrThrowsInvalidArgument) {
