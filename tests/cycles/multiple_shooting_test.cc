@@ -84,6 +84,14 @@ TEST(MultipleShooting, SegmentsOfSeveralStrides) {
   ASSERT_TRUE(multi.converged()) << multi.message;
   EXPECT_EQ(multi.segments, 2);
   ExpectSameGait(multi, single, 1e-10);
+  // 40 segments: 80 unknowns, past the size where the block-sparse factorization takes over.
+  const CycleResult many = Search(*m, 40, Shooting::kMultiple);
+  ASSERT_TRUE(many.converged()) << many.message;
+  EXPECT_EQ(many.segments, 40);
+  ExpectSameGait(many, single, 1e-10);
+  for (int k = 0; k < 40; ++k) {
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(many.segment_starts(k, i), single.unknowns[i], 1e-10);
+  }
 }
 
 TEST(MultipleShooting, RefusesWhatItCannotSolveWithTheFix) {
