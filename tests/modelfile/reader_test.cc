@@ -204,8 +204,10 @@ TEST(ModelFileReader, MissingFileNamesThePath) {
     LoadModelFile("/nonexistent/walker.toml");
     FAIL();
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/walker.toml:1:"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+    // Not a place in the file (there is none): the path, that it cannot be read, why, the fix.
+    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/walker.toml: cannot read the model file: "
+                                          "it does not exist; give the path of a .toml model file", 0),
+              0u) << e.what();
   }
 }
 

@@ -108,7 +108,7 @@ void ExpectSameGait(const HybridModel& a, const HybridModel& b, const Vec& guess
   ASSERT_TRUE(ra.ok()) << ra.message;
   ASSERT_TRUE(rb.ok()) << rb.message;
   EXPECT_NEAR(ra.t_final, rb.t_final, tol);
-  EXPECT_LT((ra.y_final - rb.y_final).cwiseAbs().maxCoeff(), tol);
+  EXPECT_LT((ra.y_final - rb.y_final).cwiseAbs().maxCoeff(), tol) << (ra.y_final - rb.y_final).transpose();
   // Exact multipliers (sensitivities through the Jet Jacobians of flow, guards and jump maps):
   // central differences of the stride map carry errors of about 1e-8.
   CycleOptions o;
@@ -175,5 +175,105 @@ TEST(ModelFileTwin, PassiveBipedGaitAgrees) {
   ExpectSameGait(*t.builtin, *t.file, t.builtin->DefaultContinuousState(), 1e-10);
 }
 
+TEST(ModelFileTwin, BoundingQuadrupedDeclaresTheSame) {
+  const Twin t = Load("bounding_quadruped");
+  ExpectSameDeclarations(*t.builtin, *t.file);
+  EXPECT_EQ(t.builtin->discrete_states().Names(), t.file->discrete_states().Names());
+  EXPECT_EQ(t.builtin->DefaultDiscreteState(), t.file->DefaultDiscreteState());
+}
+
+// In all four contact phases, at the default state and at a state with both feet near the
+// ground, with excitation harmonics beyond the defaults' two and a nonzero resting angle.
+TEST(ModelFileTwin, BoundingQuadrupedMapsAgree) {
+  const Twin t = Load("bounding_quadruped");
+  const Vec p = t.builtin->DefaultParameters();
+  Vec p2 = p;
+  p2[t.builtin->parameters().IndexOf("sinlF_3")] = 0.02;
+  p2[t.builtin->parameters().IndexOf("coslB_10")] = -0.01;
+  p2[t.builtin->parameters().IndexOf("alphaF_0")] = 0.1;
+  p2[t.builtin->parameters().IndexOf("slope")] = 0.05;
+  Vec y1 = t.builtin->DefaultContinuousState();
+  y1[t.builtin->continuous_states().IndexOf("time")] = 0.7;
+  y1[t.builtin->continuous_states().IndexOf("y")] = 0.85;
+  for (const Vec& pp : {p, p2}) {
+    for (const Vec& y : {t.builtin->DefaultContinuousState(), y1}) {
+      for (double zf : {1.0, 2.0}) {
+        for (double zb : {1.0, 2.0}) {
+          const Vec z = (Vec(3) << zf, zb, 0.0).finished();
+          ExpectSameMaps(*t.builtin, *t.file, y, z, pp, 1e-12);
+        }
+      }
+    }
+  }
+}
+
+// One stride with its events (times, which events, contact phases) and COT, at tight integrator
+// tolerances: the positive work is an integral whose own integration error at the default rtol
+// 1e-10 is about 1e-8 (against rtol 1e-12), so at the defaults the twins agree on it only to that.
+TEST(ModelFileTwin, BoundingQuadrupedStrideAgrees) {
+  const Twin t = Load("bounding_quadruped");
+  const Vec y0 = t.builtin->DefaultContinuousState(), z0 = t.builtin->DefaultDiscreteState();
+  const Vec p = t.builtin->DefaultParameters();
+  SimulatorOptions tight;
+  tight.rtol = 1e-12;
+  tight.atol = 1e-14;
+  Simulator sa(*t.builtin, tight), sb(*t.file, tight);
+  const SimulationResult ra = sa.Simulate(y0, z0, p, 1);
+  const SimulationResult rb = sb.Simulate(y0, z0, p, 1);
+  ASSERT_TRUE(ra.ok()) << ra.message;
+  ASSERT_TRUE(rb.ok()) << rb.message;
+  ASSERT_EQ(ra.events.size(), rb.events.size());
+  int touchdowns = 0, liftoffs = 0;
+  for (int k = 0; k < ra.events.size(); ++k) {
+    EXPECT_EQ(ra.events[k].event, rb.events[k].event) << k;
+    EXPECT_NEAR(ra.events[k].time, rb.events[k].time, 1e-10) << k;
+    EXPECT_EQ(ra.events.z_plus(k).head(2), rb.events.z_plus(k).head(2)) << k;  // contact phases
+    touchdowns += ra.events[k].event == 0 || ra.events[k].event == 2;
+    liftoffs += ra.events[k].event == 1 || ra.events[k].event == 3;
+  }
+  EXPECT_EQ(touchdowns, 2);  // each foot touches down and lifts off once
+  EXPECT_EQ(liftoffs, 2);
+  EXPECT_GT(ra.events.size(), 20);  // and the power kinks
+  EXPECT_NEAR(ra.t_final, rb.t_final, 1e-10);
+  EXPECT_LT((ra.y_final - rb.y_final).cwiseAbs().maxCoeff(), 1e-10) << (ra.y_final - rb.y_final).transpose();
+  const int cot = t.builtin->discrete_states().IndexOf("COT");
+  EXPECT_GT(ra.z_final[cot], 0.05);
+  EXPECT_NEAR(ra.z_final[cot], rb.z_final[cot], 1e-10);
+}
+
+// The periodic gait and its exact multipliers, searched from near it (the gait rounded to 6
+// digits) with the exact Jacobian: a couple of Newton steps, where a search from the default state
+// takes about 140 strides of each model.
+TEST(ModelFileTwin, BoundingQuadrupedCycleAgrees) {
+  const Twin t = Load("bounding_quadruped");
+  const Vec z = t.builtin->DefaultDiscreteState(), p = t.builtin->DefaultParameters();
+  const Vec near = (Vec(16) << 0, 0.734229, 1.174358, 0.007203, 0.000928, 0.174403, -0.359717,
+                    0.600941, 1.064852, -0.370348, 0.084776, 0.996112, 0.969425, -0.068375, 0, 0)
+                       .finished();
+  CycleOptions o;
+  o.jacobian = CycleJacobian::kExact;
+  o.floquet.method = FloquetMethod::kExact;
+  const CycleResult ca = FindCycle(*t.builtin, near, z, p, o);
+  const CycleResult cb = FindCycle(*t.file, near, z, p, o);
+  ASSERT_TRUE(ca.converged()) << ca.message;
+  ASSERT_TRUE(cb.converged()) << cb.message;
+  EXPECT_LT((ca.state - cb.state).cwiseAbs().maxCoeff(), 1e-10) << ca.state.transpose() << "\n" << cb.state.transpose();
+  EXPECT_NEAR(ca.stride_time, cb.stride_time, 1e-10);
+  ASSERT_EQ(ca.outputs.size(), cb.outputs.size());
+  for (int o2 = 0; o2 < ca.outputs.size(); ++o2) {
+    // positive_work and COT carry the work integral's integration error (see above).
+    const std::string& name = t.builtin->outputs()[static_cast<size_t>(o2)].name;
+    const double tol = name == "positive_work" || name == "COT" ? 1e-8 : 1e-10;
+    EXPECT_NEAR(ca.outputs[o2], cb.outputs[o2], tol) << name;
+  }
+  ASSERT_TRUE(ca.floquet.ok() && cb.floquet.ok());
+  const auto ma = Multipliers(ca.floquet), mb = Multipliers(cb.floquet);
+  ASSERT_EQ(ma.size(), mb.size());
+  for (size_t k = 0; k < ma.size(); ++k) {
+    EXPECT_NEAR(std::abs(ma[k] - mb[k]), 0, 1e-10) << k << ": " << ma[k] << " vs " << mb[k];
+  }
+  EXPECT_GT(std::abs(ma[0]), 1.5);  // the default excitation's gait is unstable
+  EXPECT_EQ(ca.floquet.stable, cb.floquet.stable);
+}
 }  // namespace
 }  // namespace hybridgait

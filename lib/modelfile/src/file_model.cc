@@ -107,6 +107,12 @@ class FileModel final : public HybridModel {
     complete_ = Program(g, dep);
     outputs_ = Program(g, eq_.output_values);
     if (eq_.energy >= 0) energy_ = Program(g, {eq_.energy});
+    if (eq_.any_closed_given) {
+      closed_ = Program(g, eq_.contact_closed);
+      std::vector<int> held = eq_.contact_jacobian;
+      held.insert(held.end(), eq_.contact_bias.begin(), eq_.contact_bias.end());
+      held_ = Program(g, held);
+    }
     buffer_ = static_cast<size_t>(g.size());
   }
 
@@ -194,7 +200,7 @@ class FileModel final : public HybridModel {
     if (eq_.output_values.empty()) return;
     const int ni = eq_.num_output_inputs();
     double* in = Scratch<double>(0, static_cast<size_t>(ni));
-    in[0] = 0;
+    for (int i = 0; i < ni; ++i) in[i] = 0;
     for (int i = 0; i < ny(); ++i) {
       in[static_cast<size_t>(eq_.InputOfY(i))] = s.y_minus[i];
       in[static_cast<size_t>(eq_.InputOfStartY(i))] = s.y_start[i];
@@ -226,7 +232,91 @@ class FileModel final : public HybridModel {
     for (int i = 0; i < ny(); ++i) in[eq_.InputOfY(i)] = y[i];
     for (int i = 0; i < nz(); ++i) in[eq_.InputOfZ(i)] = T(z[i]);
     for (int i = 0; i < np(); ++i) in[eq_.InputOfP(i)] = T(p[i]);
+    for (int c = 0; c < eq_.nc; ++c) {
+      in[eq_.InputOfForce(c, 0)] = in[eq_.InputOfForce(c, 1)] = in[eq_.InputOfClosed(c)] = T(0.0);
+    }
+    if (eq_.any_closed_given) {
+      // The contacts held by the discrete state (their expressions read only z and p).
+      T* v = Scratch<T>(1, buffer_);
+      closed_.Run(in, v);
+      for (int c = 0; c < eq_.nc; ++c) {
+        in[eq_.InputOfClosed(c)] = T(ScalarValue(v[eq_.contact_closed[static_cast<size_t>(c)]]) != 0 ? 1.0 : 0.0);
+      }
+    }
     return in;
+  }
+
+  // With the contacts held by the discrete state closed: their ground forces lambda (written into
+  // the inputs `in`) and, from M's Cholesky factor L and ddq0 = M^-1 h, the constrained
+  // accelerations ddq (in place of ddq0): M ddq = h + J^T lambda, J ddq + dJ/dt dq = 0.
+  // False if J M^-1 J^T is singular (the held contacts' constraints are dependent).
+  template <typename T>
+  bool HeldContacts(T* in, const T* L, T* ddq) const {
+    int held[kMaxContacts];
+    int nh = 0;
+    for (int c = 0; c < eq_.nc; ++c) {
+      if (ScalarValue(in[eq_.InputOfClosed(c)]) != 0) held[nh++] = c;
+    }
+    if (nh == 0) return true;
+    const int n = eq_.nq, k = 2 * nh;
+    T* v = Scratch<T>(1, buffer_);
+    held_.Run(in, v);
+    T* A = Scratch<T>(3, static_cast<size_t>(k * n + k * n + k * k + k));
+    T* W = A + k * n;  // M^-1 A^T, one column of n per constraint
+    T* S = W + k * n;  // A M^-1 A^T
+    T* lam = S + k * k;
+    for (int i = 0; i < nh; ++i) {
+      for (int r = 0; r < 2; ++r) {
+        const int row = 2 * i + r;
+        for (int col = 0; col < n; ++col) {
+          A[row * n + col] = v[eq_.contact_jacobian[static_cast<size_t>((held[i] * 2 + r) * n + col)]];
+        }
+        lam[row] = -v[eq_.contact_bias[static_cast<size_t>(held[i] * 2 + r)]];
+        for (int col = 0; col < n; ++col) lam[row] -= A[row * n + col] * ddq[col];
+      }
+    }
+    for (int j = 0; j < k; ++j) {
+      for (int i = 0; i < n; ++i) W[j * n + i] = A[j * n + i];
+      CholeskySolve(L, n, W + j * n);
+    }
+    for (int i = 0; i < k; ++i) {
+      for (int j = 0; j < k; ++j) {
+        T s = T(0.0);
+        for (int col = 0; col < n; ++col) s += A[i * n + col] * W[j * n + col];
+        S[i * k + j] = s;
+      }
+    }
+    if (!Cholesky(S, k)) return false;
+    CholeskySolve(S, k, lam);
+    for (int j = 0; j < k; ++j) {
+      for (int i = 0; i < n; ++i) ddq[i] += W[j * n + i] * lam[j];
+    }
+    for (int i = 0; i < nh; ++i) {
+      in[eq_.InputOfForce(held[i], 0)] = lam[2 * i];
+      in[eq_.InputOfForce(held[i], 1)] = lam[2 * i + 1];
+    }
+    return true;
+  }
+
+  template <typename T>
+  bool AnyHeld(const T* in) const {
+    for (int c = 0; c < eq_.nc; ++c) {
+      if (ScalarValue(in[eq_.InputOfClosed(c)]) != 0) return true;
+    }
+    return false;
+  }
+
+  // M's Cholesky factor and ddq = M^-1 h (unconstrained) into M, h from the values v of flow_.
+  template <typename T>
+  bool Unconstrained(const T* v, T* M, T* h) const {
+    const int n = eq_.nq;
+    for (int r = 0; r < n; ++r) {
+      h[r] = v[eq_.forces[static_cast<size_t>(r)]];
+      for (int c = 0; c < n; ++c) M[r * n + c] = v[eq_.mass_matrix[static_cast<size_t>(r * n + c)]];
+    }
+    if (!Cholesky(M, n)) return false;
+    CholeskySolve(M, n, h);
+    return true;
   }
 
   template <typename T>
@@ -237,12 +327,8 @@ class FileModel final : public HybridModel {
     const int n = eq_.nq;
     T* M = Scratch<T>(4, static_cast<size_t>(n * n + n));
     T* h = M + n * n;
-    for (int r = 0; r < n; ++r) {
-      h[r] = v[eq_.forces[static_cast<size_t>(r)]];
-      for (int c = 0; c < n; ++c) M[r * n + c] = v[eq_.mass_matrix[static_cast<size_t>(r * n + c)]];
-    }
-    const bool ok = Cholesky(M, n);
-    if (ok) CholeskySolve(M, n, h);  // h becomes ddq
+    bool ok = Unconstrained(v, M, h);  // h becomes ddq
+    if (ok && eq_.any_closed_given) ok = HeldContacts(in, M, h);
     for (int i = 0; i < ny(); ++i) {
       const int r = eq_.rate[static_cast<size_t>(i)];
       if (r >= 0) dydt[i] = v[r];
@@ -256,16 +342,36 @@ class FileModel final : public HybridModel {
   void Guards(double t, const T* y, const double* z, const double* p, T* g) const {
     T* in = Inputs<T>(0, t, y, z, p);
     T* v = Scratch<T>(1, buffer_);
+    if (eq_.guards_use_forces && AnyHeld(in)) {
+      // The held contacts' forces, from the constrained dynamics.
+      flow_.Run(in, v);
+      const int n = eq_.nq;
+      T* M = Scratch<T>(4, static_cast<size_t>(n * n + n));
+      if (!Unconstrained(v, M, M + n * n) || !HeldContacts(in, M, M + n * n)) {
+        for (int c = 0; c < eq_.nc; ++c) in[eq_.InputOfForce(c, 0)] = in[eq_.InputOfForce(c, 1)] = Nan<T>();
+      }
+    }
     guards_.Run(in, v);
     for (int e = 0; e < ne(); ++e) g[e] = v[eq_.guard[static_cast<size_t>(e)]];
   }
 
-  // The impact of `jump` at state y: writes the post-impact coordinate rates into y (in place).
-  // Returns false if no contact set is consistent or the matrices are singular.
+  // The impact of `jump` at state y: writes the post-impact coordinate rates into y (in place)
+  // and, per contact, whether it is closed after the impact into closed_after (a struck contact
+  // is, a held one if it stays; a held contact with a `closed` expression takes part only if
+  // that holds before the impact; the others keep their state). Returns false if no contact set
+  // is consistent or the matrices are singular.
   template <typename T>
   bool Impact(const ModelEquations::Jump& jump, double t, T* y, const double* z,
-              const double* p) const {
+              const double* p, double* closed_after) const {
     T* in = Inputs<T>(0, t, y, z, p);
+    int held_buf[kMaxContacts];
+    int nheld = 0;
+    for (int c = 0; c < eq_.nc; ++c) closed_after[c] = ScalarValue(in[eq_.InputOfClosed(c)]);
+    for (int c : jump.impact.held) {
+      if (!eq_.contact_closed_given[static_cast<size_t>(c)] || closed_after[c] != 0) held_buf[nheld++] = c;
+    }
+    for (int c : jump.impact.held) closed_after[c] = 0;
+    for (int c : jump.impact.striking) closed_after[c] = 1;
     T* v = Scratch<T>(1, buffer_);
     impact_.Run(in, v);
     const int n = eq_.nq;
@@ -313,12 +419,12 @@ class FileModel final : public HybridModel {
         vscale = std::fmax(vscale, std::fabs(ScalarValue(vc)));
       }
     }
-    const std::vector<int>& held = jump.impact.held;
-    const int nh = static_cast<int>(held.size());
+    const int* held = held_buf;
+    const int nh = nheld;
     const int nstrike = static_cast<int>(jump.impact.striking.size());
     for (int keep = nh; keep >= 0; --keep) {
       for (std::uint32_t sub = (1u << nh) - 1;; --sub) {
-        if (__builtin_popcount(sub) == keep && Solve(jump, sub, nf, jac, M, u, A, W, S, lam, x)) {
+        if (__builtin_popcount(sub) == keep && Solve(jump, held, nh, sub, nf, jac, M, u, A, W, S, lam, x)) {
           // Complementarity: held contacts kept must push, released ones must separate.
           const int k = 2 * (nstrike + keep);
           double lscale = 0;
@@ -331,12 +437,13 @@ class FileModel final : public HybridModel {
               ++pos;
             } else {
               T vy = T(0.0);
-              for (int col = 0; col < nf; ++col) vy += jac(held[static_cast<size_t>(hh)], 1, col) * x[col];
+              for (int col = 0; col < nf; ++col) vy += jac(held[hh], 1, col) * x[col];
               consistent = ScalarValue(vy) >= -kComplementarityTol * vscale;
             }
           }
           if (consistent) {
             for (int i = 0; i < n; ++i) y[eq_.dq_state[static_cast<size_t>(i)]] = x[off + i];
+            for (int hh = 0; hh < nh; ++hh) closed_after[held[hh]] = (sub & (1u << hh)) ? 1 : 0;
             return true;
           }
         }
@@ -346,17 +453,17 @@ class FileModel final : public HybridModel {
     return false;
   }
 
-  // The plastic impact with the striking contacts and the held ones in `sub` at rest:
+  // The plastic impact with the striking contacts and the held ones (held[0..nh)) in `sub` at rest:
   // x = u + M^-1 A^T lambda, A x = 0. M holds M's Cholesky factor. False if the constraints'
   // matrix A M^-1 A^T is singular.
   template <typename T, typename Jac>
-  bool Solve(const ModelEquations::Jump& jump, std::uint32_t sub, int nf, const Jac& jac,
-             const T* L, const T* u, T* A, T* W, T* S, T* lam, T* x) const {
+  bool Solve(const ModelEquations::Jump& jump, const int* held, int nh, std::uint32_t sub,
+             int nf, const Jac& jac, const T* L, const T* u, T* A, T* W, T* S, T* lam, T* x) const {
     int contacts[kMaxContacts];
     int ns = 0;
     for (int c : jump.impact.striking) contacts[ns++] = c;
-    for (size_t h = 0; h < jump.impact.held.size(); ++h) {
-      if (sub & (1u << h)) contacts[ns++] = jump.impact.held[h];
+    for (int h = 0; h < nh; ++h) {
+      if (sub & (1u << h)) contacts[ns++] = held[h];
     }
     const int k = 2 * ns;
     for (int i = 0; i < nf; ++i) x[i] = u[i];
@@ -395,11 +502,15 @@ class FileModel final : public HybridModel {
     T* y = Scratch<T>(3, static_cast<size_t>(ny()));  // y_plus may alias y_minus
     for (int i = 0; i < ny(); ++i) y[i] = y_minus[i];
     for (int i = 0; i < nz(); ++i) z_plus[i] = z_minus[i];
-    if (jump.impact.present && !Impact<T>(jump, t, y, z_minus, p)) {
+    double closed_after[kMaxContacts];
+    if (jump.impact.present && !Impact<T>(jump, t, y, z_minus, p, closed_after)) {
       for (int i = 0; i < ny(); ++i) y_plus[i] = Nan<T>();
       return jump.ends_stride;
     }
     T* in = Inputs<T>(0, t, y, z_minus, p);
+    if (jump.impact.present) {
+      for (int c = 0; c < eq_.nc; ++c) in[eq_.InputOfClosed(c)] = T(closed_after[c]);
+    }
     T* v = Scratch<T>(1, buffer_);
     jump_[static_cast<size_t>(event)].Run(in, v);
     for (int i = 0; i < ny(); ++i) y_plus[i] = y[i];
@@ -447,7 +558,7 @@ class FileModel final : public HybridModel {
   }
 
   ModelEquations eq_;
-  Program flow_, guards_, active_, impact_, complete_, outputs_, energy_;
+  Program flow_, guards_, active_, impact_, complete_, outputs_, energy_, closed_, held_;
   std::vector<Program> jump_;
   size_t buffer_ = 0;
 };

@@ -21,7 +21,9 @@ inline constexpr int kMaxContacts = 8;
 inline constexpr int kMaxStates = 32;
 
 // What the reader derives from a file: names and layouts, and the graph nodes of every equation.
-// Graph inputs: 0 = t, then y, z, p; then (stride outputs only) y and z at the stride's start,
+// Graph inputs: 0 = t, then y, z, p, then per contact its ground force (x, y; nonzero only in
+// event guards with the contact held) and whether it is closed (held by the discrete state; in a
+// jump map: after the jump's impact); then (stride outputs only) y and z at the stride's start,
 // y and z at its end (on the section), the stride's duration.
 struct ModelEquations {
   std::string name, description;
@@ -57,15 +59,27 @@ struct ModelEquations {
   std::vector<int> contact_jacobian;
   std::vector<int> translation_jacobian;
   int total_mass = -1;
+  // Contacts held closed by the discrete state (held_contacts.cc): per contact its `closed`
+  // node (an expression of discrete states and parameters; nonzero: held, constant 0 without
+  // one), whether it has one, and its velocity-product acceleration dJ/dt dq (2 nodes per contact,
+  // x then y). While held, the flow keeps the contact point at rest: M q'' = h + J^T lambda,
+  // J q'' + dJ/dt dq = 0.
+  std::vector<int> contact_closed;
+  std::vector<char> contact_closed_given;
+  std::vector<int> contact_bias;
+  bool any_closed_given = false;
+  bool guards_use_forces = false;  // some guard reads a contact force
   std::vector<std::pair<int, int>> dependent;  // (state index, node)
   std::vector<int> output_values;              // one node per kSum output of `outputs`
   int energy = -1;
 
-  int num_inputs() const { return 1 + y.size() + z.size() + p.size(); }
+  int num_inputs() const { return 1 + y.size() + z.size() + p.size() + 3 * nc; }
   int num_output_inputs() const { return num_inputs() + 2 * (y.size() + z.size()) + 1; }
   int InputOfY(int i) const { return 1 + i; }
   int InputOfZ(int i) const { return 1 + y.size() + i; }
   int InputOfP(int i) const { return 1 + y.size() + z.size() + i; }
+  int InputOfForce(int contact, int row) const { return 1 + y.size() + z.size() + p.size() + 2 * contact + row; }
+  int InputOfClosed(int contact) const { return 1 + y.size() + z.size() + p.size() + 2 * nc + contact; }
   int InputOfStartY(int i) const { return num_inputs() + i; }
   int InputOfStartZ(int i) const { return num_inputs() + y.size() + i; }
   int InputOfEndY(int i) const { return num_inputs() + y.size() + z.size() + i; }

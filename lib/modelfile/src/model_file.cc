@@ -15,6 +15,8 @@
 #include <toml++/toml.h>
 
 #include "file_model.h"
+#include "fourier_nodes.h"
+#include "hybridgait/core/excitation.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/modelfile/expression.h"
 
@@ -323,6 +325,11 @@ class Reader {
   void ReadEvents(const toml::table& root);
   void ReadSection(const toml::table& root);
   void ReadOutputs(const toml::table& root);
+  // Fourier excitation and actuators (the [excitation] table, [[actuators]]).
+  void ReadExcitationParameters(const toml::table& root, std::vector<Variable>* p);
+  void ReadExcitation();
+  void ReadActuators(const toml::table& root);
+  void AddActuators(std::vector<int>* h, int* energy);
 
   std::string file_;
   ModelEquations eq_;
@@ -332,6 +339,18 @@ class Reader {
   std::map<std::string, std::pair<Lazy, Lazy>> points_;
   std::vector<std::string> contact_names_;
   bool stride_names_ = false;
+  bool force_names_ = false;  // contact forces are names (in event guards only)
+  const toml::table* excitation_ = nullptr;
+  std::vector<std::string> excitation_names_;  // actuator names of [excitation]
+  std::vector<modelfile_internal::FourierActuatorNodes> excitation_inputs_;
+  int excitation_frequency_ = -1;  // parameter index
+  struct Actuator {
+    std::string path;
+    int coordinate = -1;
+    Lazy force, motor_rate, energy;
+    bool has_motor_rate = false, has_energy = false;
+  };
+  std::vector<Actuator> actuators_;
   const toml::node* gravity_ = nullptr;
   const toml::node* potential_ = nullptr;
   const toml::table* model_table_ = nullptr;
@@ -479,6 +498,7 @@ void Reader::ReadLayouts(const toml::table& root) {
   }
   std::vector<Variable> yv;
   for (size_t k : order) yv.push_back(ys[k]);
+  ReadExcitationParameters(root, &p);
   eq_.y = Layout("continuous state", yv);
   eq_.z = Layout("discrete state", z);
   eq_.p = Layout("parameter", p);
@@ -561,7 +581,7 @@ void Reader::ReadContacts(const toml::table& root) {
   for (size_t i = 0; i < tables.size(); ++i) {
     const toml::table& t = *tables[i];
     const std::string path = "contacts[" + std::to_string(i) + "]";
-    CheckKeys(t, path, {"name", "point", "position", "angle", "radius", "description"});
+    CheckKeys(t, path, {"name", "point", "position", "angle", "radius", "closed", "description"});
     const std::string name = Name(Required(t, path, "name", "give the contact a name"), path + ".name");
     for (const std::string& c : contact_names_) {
       if (c == name) Fail(t.get("name"), path + ".name", "contact '" + name + "' is declared twice; give each contact its own name");
@@ -576,16 +596,51 @@ void Reader::ReadContacts(const toml::table& root) {
     resolvable_[name + ".x"] = [cx] { return cx; };
     resolvable_[name + ".height"] = [height] { return height; };
     for (int row = 0; row < 2; ++row) {
+      int velocity = g().Constant(0);  // of the contact point, J dq
       for (int c = 0; c < n; ++c) {
         const int q = eq_.InputOfY(eq_.q_state[static_cast<size_t>(c)]);
         int d = g().Derivative(row == 0 ? cx : cy, q);
         // A rolling disk's contact point moves with the centre plus omega x (0, -r).
         if (row == 0) d = g().Add(d, g().Mul(radius, g().Derivative(angle, q)));
         eq_.contact_jacobian.push_back(d);
+        velocity = g().Add(velocity, g().Mul(d, dq_in_[static_cast<size_t>(c)]));
       }
+      // dJ/dt dq = sum_k d(J dq)/dq_k dq_k.
+      int bias = g().Constant(0);
+      for (int k = 0; k < n; ++k) {
+        const int q = eq_.InputOfY(eq_.q_state[static_cast<size_t>(k)]);
+        bias = g().Add(bias, g().Mul(g().Derivative(velocity, q), dq_in_[static_cast<size_t>(k)]));
+      }
+      eq_.contact_bias.push_back(bias);
     }
+    // Held closed by the discrete state: an expression of discrete states and parameters.
+    int closed = g().Constant(0);
+    if (const toml::node* c = t.get("closed")) {
+      closed = Expr(*c, path + ".closed");
+      for (int s = -1; s < eq_.y.size(); ++s) {
+        if (g().DependsOn(closed, s < 0 ? 0 : eq_.InputOfY(s))) {
+          Fail(c, path + ".closed", "may depend on discrete states and parameters only, not on '" +
+                                        (s < 0 ? std::string("t") : eq_.y[s].name) +
+                                        "'; write it as e.g. closed = \"phase == 1\"");
+        }
+      }
+      eq_.any_closed_given = true;
+    }
+    eq_.contact_closed.push_back(closed);
+    eq_.contact_closed_given.push_back(t.get("closed") != nullptr);
   }
   eq_.nc = static_cast<int>(contact_names_.size());
+  // A contact's ground force (event guards only: the lift-off of a held contact) and whether it
+  // is closed (in a jump map: after the jump's impact).
+  for (size_t i = 0; i < contact_names_.size(); ++i) {
+    const int c = static_cast<int>(i);
+    for (int row = 0; row < 2; ++row) {
+      resolvable_[contact_names_[i] + (row == 0 ? ".force_x" : ".force_y")] = [this, c, row] {
+        return force_names_ ? g().Input(eq_.InputOfForce(c, row)) : -1;
+      };
+    }
+    resolvable_[contact_names_[i] + ".closed"] = [this, c] { return g().Input(eq_.InputOfClosed(c)); };
+  }
 }
 
 void Reader::ReadBodiesAndForces(const toml::table& root) {
@@ -720,6 +775,7 @@ void Reader::ReadBodiesAndForces(const toml::table& root) {
       h[static_cast<size_t>(coordinate)] = G.Add(h[static_cast<size_t>(coordinate)], Expr(node, key));
     }
   }
+  AddActuators(&h, &potential);
   eq_.mass_matrix = M;
   eq_.forces = h;
   eq_.translation_jacobian = S;
@@ -759,7 +815,12 @@ void Reader::ReadEvents(const toml::table& root) {
       if (i == nullptr || i->get() < -1000 || i->get() > 1000) Fail(n, path + ".priority", "must be an integer in [-1000, 1000]");
       spec.priority = static_cast<int>(i->get());
     }
+    force_names_ = true;
     eq_.guard.push_back(Expr(Required(t, path, "guard", "give the event function, e.g. guard = \"theta_st + theta_sw\""), path + ".guard"));
+    force_names_ = false;
+    for (int c = 0; c < eq_.nc; ++c) {
+      for (int row = 0; row < 2; ++row) eq_.guards_use_forces |= g().DependsOn(eq_.guard.back(), eq_.InputOfForce(c, row));
+    }
     eq_.active.push_back(ExprOr(t, path, "active", 1));
     ModelEquations::Jump jump;
     jump.impact.striking = ContactList(t, path, "impact");
@@ -899,6 +960,146 @@ void Reader::ReadOutputs(const toml::table& root) {
   stride_names_ = false;
 }
 
+// ---- Fourier excitation and actuators ----
+
+// [excitation]: the coefficients of FourierExcitation (hybridgait/core/excitation.h) as parameters
+// after those of [[parameters]], with the built-in models' names (strideFreq, sin<a>_k, cos<a>_k,
+// <a>_offset), so --set, --vary and studies address them the same way.
+void Reader::ReadExcitationParameters(const toml::table& root, std::vector<Variable>* p) {
+  const toml::node* n = root.get("excitation");
+  if (n == nullptr) return;
+  const toml::table& t = Table(*n, "excitation");
+  excitation_ = &t;
+  CheckKeys(t, "excitation", {"clock", "frequency", "frequency_default", "frequency_unit", "harmonics", "actuators"});
+  Required(t, "excitation", "clock", "give the excitation clock, e.g. clock = \"time\" (a state the stride end resets) or \"t\"");
+  const std::string freq = t.get("frequency") ? Name(*t.get("frequency"), "excitation.frequency") : "strideFreq";
+  const double fdefault = t.get("frequency_default") ? Number(*t.get("frequency_default"), "excitation.frequency_default") : 1.0;
+  if (!(fdefault > 0)) Fail(t.get("frequency_default"), "excitation.frequency_default", "must be positive; give the stride frequency");
+  const std::string funit = t.get("frequency_unit") ? String(*t.get("frequency_unit"), "excitation.frequency_unit", "1/s") : "1/time";
+  const toml::node& hn = Required(t, "excitation", "harmonics", "give the number of harmonics, e.g. harmonics = 10");
+  const auto* hi = hn.as_integer();
+  if (hi == nullptr || hi->get() < 1 || hi->get() > 50) Fail(&hn, "excitation.harmonics", "must be an integer from 1 to 50");
+  const int harmonics = static_cast<int>(hi->get());
+  const auto tables = Tables(t, "actuators");
+  if (tables.empty()) Fail(&t, "excitation.actuators", "missing; add an [[excitation.actuators]] table with name = \"...\" for each excited motor");
+  std::vector<FourierExcitation::Actuator> acts;
+  for (size_t i = 0; i < tables.size(); ++i) {
+    const toml::table& a = *tables[i];
+    const std::string path = "excitation.actuators[" + std::to_string(i) + "]";
+    CheckKeys(a, path, {"name", "unit", "sin", "cos", "offset"});
+    FourierExcitation::Actuator act;
+    act.name = Name(Required(a, path, "name", "give the motor a name, e.g. name = \"hip\""), path + ".name");
+    for (const std::string& prev : excitation_names_) {
+      if (prev == act.name) Fail(a.get("name"), path + ".name", "motor '" + act.name + "' is declared twice; give each its own name");
+    }
+    act.unit = a.get("unit") ? String(*a.get("unit"), path + ".unit", "rad") : "1";
+    for (const char* kind : {"sin", "cos"}) {
+      std::vector<double>& d = kind[0] == 's' ? act.sin_defaults : act.cos_defaults;
+      const toml::node* list = a.get(kind);
+      if (list == nullptr) continue;
+      const std::string key = path + "." + kind;
+      const toml::array& arr = Array(*list, key, std::string("write the defaults of the first harmonics, e.g. ") + kind + " = [0.1, 0.02]");
+      if (static_cast<int>(arr.size()) > harmonics) Fail(list, key, "has more entries than harmonics; give at most " + std::to_string(harmonics));
+      for (size_t k = 0; k < arr.size(); ++k) d.push_back(Number(arr[k], key + "[" + std::to_string(k) + "]"));
+    }
+    if (const toml::node* o = a.get("offset")) {
+      act.has_offset = true;
+      act.offset_default = Number(*o, path + ".offset");
+    }
+    excitation_names_.push_back(act.name);
+    acts.push_back(std::move(act));
+  }
+  const FourierExcitation exc(acts, harmonics, static_cast<int>(p->size()), freq, fdefault, funit);
+  excitation_frequency_ = static_cast<int>(p->size());
+  for (Variable& v : exc.Parameters()) {
+    Declare(v.name, excitation_, "excitation (parameter " + v.name + ")");
+    p->push_back(std::move(v));
+  }
+  // The coefficients' indices, in Parameters()' order.
+  int next = excitation_frequency_ + 1;
+  for (const FourierExcitation::Actuator& a : acts) {
+    modelfile_internal::FourierActuatorNodes nodes;
+    if (a.has_offset) nodes.offset = next++;
+    for (int k = 0; k < harmonics; ++k) nodes.sin_k.push_back(next++);
+    for (int k = 0; k < harmonics; ++k) nodes.cos_k.push_back(next++);
+    excitation_inputs_.push_back(std::move(nodes));
+  }
+  for (const std::string& a : excitation_names_) {
+    Declare("u_" + a, excitation_, "excitation (motor position u_" + a + ")");
+    Declare("du_" + a, excitation_, "excitation (motor rate du_" + a + ")");
+  }
+}
+
+// The motor positions u_<a> and rates du_<a> (with respect to the clock) as names.
+void Reader::ReadExcitation() {
+  if (excitation_ == nullptr) return;
+  const int clock = Expr(*excitation_->get("clock"), "excitation.clock");
+  std::vector<modelfile_internal::FourierActuatorNodes> inputs = excitation_inputs_;
+  for (auto& a : inputs) {
+    if (a.offset >= 0) a.offset = g().Input(eq_.InputOfP(a.offset));
+    for (int& k : a.sin_k) k = g().Input(eq_.InputOfP(k));
+    for (int& k : a.cos_k) k = g().Input(eq_.InputOfP(k));
+  }
+  const modelfile_internal::FourierNodes f =
+      modelfile_internal::MakeFourierNodes(&g(), clock, g().Input(eq_.InputOfP(excitation_frequency_)), inputs);
+  for (size_t i = 0; i < excitation_names_.size(); ++i) {
+    const int u = f.u[i], du = f.du[i];
+    resolvable_["u_" + excitation_names_[i]] = [u] { return u; };
+    resolvable_["du_" + excitation_names_[i]] = [du] { return du; };
+  }
+}
+
+// [[actuators]]: a generalized force on a coordinate (e.g. a series-elastic actuator driven by
+// the excitation), its mechanical power <name>.power = force * motor_rate and an optional stored
+// energy (added to the model's mechanical energy, not to the forces).
+void Reader::ReadActuators(const toml::table& root) {
+  const auto tables = Tables(root, "actuators");
+  for (size_t i = 0; i < tables.size(); ++i) {
+    const toml::table& t = *tables[i];
+    const std::string path = "actuators[" + std::to_string(i) + "]";
+    CheckKeys(t, path, {"name", "coordinate", "force", "motor_rate", "energy", "description"});
+    const std::string name = Name(Required(t, path, "name", "give the actuator a name"), path + ".name");
+    if (declared_.count(name + ".power")) {
+      Fail(t.get("name"), path + ".name", "actuator '" + name + "' is declared twice; give each actuator its own name");
+    }
+    Actuator a;
+    a.path = path;
+    const toml::node& cn = Required(t, path, "coordinate", "name the coordinate it drives, e.g. coordinate = \"alpha\"");
+    const std::string cname = String(cn, path + ".coordinate", "alpha");
+    for (int c = 0; c < eq_.nq; ++c) {
+      if (eq_.y[eq_.q_state[static_cast<size_t>(c)]].name == cname) a.coordinate = c;
+    }
+    if (a.coordinate < 0) {
+      std::vector<std::string> names;
+      for (int c = 0; c < eq_.nq; ++c) names.push_back(eq_.y[eq_.q_state[static_cast<size_t>(c)]].name);
+      Fail(&cn, path + ".coordinate", "'" + cname + "' is not a coordinate; an actuator drives one of: " + JoinNames(names));
+    }
+    a.force = Lazy{&Required(t, path, "force", "give its generalized force, e.g. force = \"k*(u_hip - alpha)\""), path + ".force"};
+    if (const toml::node* n = t.get("motor_rate")) a.motor_rate = Lazy{n, path + ".motor_rate"}, a.has_motor_rate = true;
+    if (const toml::node* n = t.get("energy")) a.energy = Lazy{n, path + ".energy"}, a.has_energy = true;
+    actuators_.push_back(a);
+    declared_[name + ".power"] = path + ".name";
+  }
+  for (size_t i = 0; i < actuators_.size(); ++i) {
+    const std::string name = tables[i]->get("name")->value_or(std::string());
+    Actuator* a = &actuators_[i];
+    resolvable_[name + ".power"] = [this, a] {
+      if (!a->has_motor_rate) {
+        Fail(a->force.node, a->path + ".motor_rate", "the actuator's power needs its motor rate; give motor_rate = \"du_...\"");
+      }
+      return g().Mul(ResolveLazy(&a->force), ResolveLazy(&a->motor_rate));
+    };
+  }
+}
+
+void Reader::AddActuators(std::vector<int>* h, int* energy) {
+  for (Actuator& a : actuators_) {
+    int& hc = (*h)[static_cast<size_t>(a.coordinate)];
+    hc = g().Add(hc, ResolveLazy(&a.force));
+    if (a.has_energy) *energy = g().Add(*energy, ResolveLazy(&a.energy));
+  }
+}
+
 std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
   toml::table root;
   try {
@@ -914,10 +1115,12 @@ std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
   }
   CheckKeys(root, "", {"model", "parameters", "coordinates", "states", "discrete", "definitions",
                        "points", "bodies", "contacts", "springs", "forces", "events", "section",
-                       "outputs"});
+                       "outputs", "excitation", "actuators"});
   ReadModelTable(root);
   ReadLayouts(root);
+  ReadExcitation();
   ReadNamedExpressions(root);
+  ReadActuators(root);
   ReadContacts(root);
   ReadBodiesAndForces(root);
   ReadEvents(root);
@@ -954,14 +1157,14 @@ std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
   const bool exists = std::filesystem::exists(st);
   if (exists && !std::filesystem::is_regular_file(st)) {
-    throw InvalidArgument(path + ":1: key '': cannot read the model file: it is " +
+    throw InvalidArgument(path + ": cannot read the model file: it is " +
                           (std::filesystem::is_directory(st) ? "a directory" : "not a regular file") +
                           "; give the path of a .toml model file");
   }
   std::ifstream in;
   if (exists) in.open(path, std::ios::binary);
   if (!in.is_open()) {
-    throw InvalidArgument(path + ":1: key '': cannot read the model file: " +
+    throw InvalidArgument(path + ": cannot read the model file: " +
                           (exists ? "it is not readable (check its permissions)" : "it does not exist") +
                           "; give the path of a .toml model file");
   }
