@@ -6,7 +6,7 @@ hybridgait_add_gtest(modelfile_test
 if(TARGET hybridgait_cycles)
   hybridgait_add_gtest(modelfile_models_test
     SOURCES twin_test.cc slip_test.cc
-    LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
+    LIBS hybridgait::models hybridgait::cycles hybridgait::sim hybridgait_test_alloc_counter)
   target_compile_definitions(modelfile_models_test PRIVATE
     HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -50,6 +51,68 @@ TEST(ModelFileCli, FindCycleOfTheFileTwinMatchesTheBuiltin) {
   ASSERT_EQ(file.exit_code, 0) << file.err;
   ExpectSameCycle(Json::parse(builtin.out), Json::parse(file.out), 1e-10);
   EXPECT_EQ(Json::parse(file.out)["model"], "compass_gait_file");
+}
+
+// The bounding quadruped's gait rounded to 6 digits: a search from the default state takes about
+// 140 strides, from here a few Newton steps.
+const char* kQuadrupedNear =
+    " --init dx=0.734229 --init y=1.174358 --init dy=0.007203 --init phi=0.000928"
+    " --init dphi=0.174403 --init alphaF=-0.359717 --init dalphaF=0.600941 --init lF=1.064852"
+    " --init dlF=-0.370348 --init alphaB=0.084776 --init dalphaB=0.996112 --init lB=0.969425"
+    " --init dlB=-0.068375";
+
+// The built-in's gait found by the CLI; the file twin started there, through the CLI and a study
+// (its own search from near the gait is in twin_test.cc): converged after one Newton step with the
+// same state, exact multipliers (CLI) and event times. An excitation coefficient is set by name for all three (the
+// file declares the built-in's names). COT to the work integral's integration error (about 1e-8).
+TEST(ModelFileCli, QuadrupedFileTwinMatchesTheBuiltin) {
+  const ScratchDir dir("hybridgait_modelfile_cli");
+  const std::string args = " --floquet exact --set sinalphaF_1=0.12 --json";
+  const CommandOutput builtin = Cli(dir, "find-cycle bounding_quadruped" + args + kQuadrupedNear);
+  ASSERT_EQ(builtin.exit_code, 0) << builtin.err;
+  const Json a = Json::parse(builtin.out);
+  std::string flags, table;
+  for (auto it = a["state"].begin(); it != a["state"].end(); ++it) {
+    char v[64];
+    std::snprintf(v, sizeof v, "%.17g", it.value().get<double>());
+    flags += " --init " + it.key() + "=" + v;
+    table += it.key() + " = " + v + "\n";
+  }
+  const CommandOutput file =
+      Cli(dir, "find-cycle " + ShellQuote(kFiles + "bounding_quadruped.toml") + args + flags);
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  std::filesystem::copy_file(kFiles + "bounding_quadruped.toml", dir.path() + "/quad.toml");
+  std::ofstream(dir.path() + "/s.toml")
+      << "model = \"quad.toml\"\n[init]\n" << table << "[set]\nsinalphaF_1 = 0.12\n"
+      << "[[jobs]]\nkind = \"find_cycle\"\nname = \"cycle\"\nfloquet = \"none\"\n";
+  const CommandOutput study = Cli(dir, "study s.toml --out out -q");
+  ASSERT_EQ(study.exit_code, 0) << study.err << study.out;
+  std::ifstream in(dir.path() + "/out/cycle.json");
+  ASSERT_TRUE(in.is_open());
+  const Json b = Json::parse(file.out), c = Json::parse(in);
+  ExpectSameCycle(a, b, 1e-10);
+  ASSERT_TRUE(c["converged"].get<bool>());  // the study: no multipliers (the run above has them)
+  for (auto it = a["state"].begin(); it != a["state"].end(); ++it) {
+    EXPECT_NEAR(it.value().get<double>(), c["state"][it.key()].get<double>(), 1e-10) << it.key();
+  }
+  for (const Json& r : {b, c}) {
+    EXPECT_EQ(r["model"], "bounding_quadruped_file");
+    EXPECT_NEAR(a["outputs"]["COT"].get<double>(), r["outputs"]["COT"].get<double>(), 1e-8);
+    ASSERT_EQ(a["events"].size(), r["events"].size());
+    for (size_t k = 0; k < a["events"].size(); ++k) {
+      EXPECT_EQ(a["events"][k]["name"], r["events"][k]["name"]) << k;
+      EXPECT_NEAR(a["events"][k]["time"].get<double>(), r["events"][k]["time"].get<double>(), 1e-10) << k;
+    }
+  }
+}
+
+TEST(ModelFileCli, MissingFileIsExitTwoSayingWhy) {
+  const ScratchDir dir("hybridgait_modelfile_cli");
+  const CommandOutput o = Cli(dir, "find-cycle nowhere.toml --json");
+  EXPECT_EQ(o.exit_code, 2) << o.err;
+  EXPECT_NE(o.err.find("nowhere.toml: cannot read the model file: it does not exist; give the path"),
+            std::string::npos) << o.err;
+  EXPECT_EQ(o.err.find("key ''"), std::string::npos) << o.err;
 }
 
 TEST(ModelFileCli, StudyModelIsRelativeToTheStudyFile) {

@@ -11,6 +11,7 @@
 
 #include "alloc_counter.h"
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/excitation.h"
 #include "hybridgait/modelfile/model_file.h"
 
 namespace hybridgait::modelfile {
@@ -93,6 +94,47 @@ TEST(ModelFileReader, PendulumMatchesClosedForm) {
   double yplus[2];
   EXPECT_TRUE(m->JumpMap(0, 0, y, nullptr, p, yplus, nullptr));
   EXPECT_DOUBLE_EQ(yplus[1], -0.1);
+}
+
+// The excitation's motor position and rate (with an offset and a third harmonic) as an actuator's
+// force and a state's rate, against FourierExcitation::Evaluate.
+TEST(ModelFileReader, ExcitationMatchesFourierExcitation) {
+  const std::string text = std::string(kPendulum) + R"TOML([[states]]
+name = "clock"
+rate = "du_hip"
+[excitation]
+clock = "t + 0.1"
+frequency = "f"
+frequency_default = 0.7
+harmonics = 3
+[[excitation.actuators]]
+name = "hip"
+offset = 0.2
+sin = [0.3, 0.0, -0.1]
+cos = [0.05]
+[[actuators]]
+name = "motor"
+coordinate = "q"
+force = "u_hip"
+motor_rate = "du_hip"
+)TOML";
+  const auto m = ParseModelFile(text, "excited.toml");
+  const std::vector<std::string> names = {"m", "l", "g", "c", "f", "hip_offset", "sinhip_1", "sinhip_2",
+                                          "sinhip_3", "coship_1", "coship_2", "coship_3"};
+  ASSERT_EQ(m->parameters().Names(), names);
+  const Eigen::VectorXd p = m->DefaultParameters();
+  EXPECT_EQ(p[5], 0.2);
+  EXPECT_EQ(p[8], -0.1);
+  const FourierExcitation reference({{"hip", "1", {0.3, 0.0, -0.1}, {0.05}, true, 0.2}}, 3, 4, "f", 0.7);
+  const double y[3] = {0.4, 0.1, 0};
+  for (double t : {0.0, 0.37, 2.9}) {
+    double u, du, f[3];
+    reference.Evaluate(t + 0.1, p.data(), &u, &du);
+    m->FlowMap(t, y, nullptr, p.data(), f);
+    const double mm = 2.0, l = 0.5, g = 9.81, c = 0.3, J = 0.01;
+    EXPECT_NEAR(f[1], (-mm * g * l * std::sin(0.4) - c * 0.4 + u) / (mm * l * l + J), 1e-14) << t;
+    EXPECT_NEAR(f[2], du, 1e-14) << t;
+  }
 }
 
 TEST(ModelFileReader, HotPathAllocatesNothingAfterTheFirstCall) {
@@ -189,6 +231,23 @@ TEST(ModelFileReader, BadFilesGiveOneLineWithFileLineKeyAndFix) {
        "reserved"},
       {"ratio of an unknown output", base + "[[outputs]]\nname = \"r\"\nratio = [\"swing\", \"nope\"]\n",
        "bad.toml:", "not a summed output"},
+      {"held contact on a continuous state", Replace(base, "name = \"tip\"\npoint = \"bob\"", "name = \"tip\"\npoint = \"bob\"\nclosed = \"q > 0\""),
+       "bad.toml:35: key 'contacts[0].closed'", "discrete states and parameters only, not on 'q'"},
+      {"contact force outside a guard", Replace(base, "q = \"-c*q\"", "q = \"-c*q + tip.force_y\""),
+       "bad.toml:36: key 'forces.q'", "unknown name 'tip.force_y'"},
+      {"actuator on a non-coordinate", base + "[[actuators]]\nname = \"a\"\ncoordinate = \"dq\"\nforce = \"1\"\n",
+       "bad.toml:49: key 'actuators[0].coordinate'", "not a coordinate"},
+      {"power without a motor rate",
+       Replace(base, "guard = \"q\"", "guard = \"a.power\"") + "[[actuators]]\nname = \"a\"\ncoordinate = \"q\"\nforce = \"1\"\n",
+       "bad.toml:", "key 'actuators[0].motor_rate': the actuator's power needs its motor rate"},
+      {"excitation without harmonics", base + "[excitation]\nclock = \"t\"\n[[excitation.actuators]]\nname = \"hip\"\n",
+       "bad.toml:", "key 'excitation.harmonics': missing"},
+      {"more excitation defaults than harmonics",
+       base + "[excitation]\nclock = \"t\"\nharmonics = 1\n[[excitation.actuators]]\nname = \"hip\"\nsin = [0.1, 0.2]\n",
+       "bad.toml:52: key 'excitation.actuators[0].sin'", "more entries than harmonics"},
+      {"excitation parameter named twice", Replace(base, "name = \"c\"", "name = \"sinhip_1\"") +
+           "[excitation]\nclock = \"t\"\nharmonics = 1\n[[excitation.actuators]]\nname = \"hip\"\n",
+       "bad.toml:", "declared twice"},
   };
   for (const BadCase& c : cases) {
     const std::string msg = ErrorOf(c.text);

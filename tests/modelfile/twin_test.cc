@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "alloc_counter.h"
 #include "builtin_models.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/modelfile/model_file.h"
@@ -275,5 +276,32 @@ TEST(ModelFileTwin, BoundingQuadrupedCycleAgrees) {
   EXPECT_GT(std::abs(ma[0]), 1.5);  // the default excitation's gait is unstable
   EXPECT_EQ(ca.floquet.stable, cb.floquet.stable);
 }
+// The flow with held contacts, the guards reading their forces and the impacts with a foot held:
+// no allocation once a thread's buffers are sized.
+TEST(ModelFileTwin, BoundingQuadrupedHotPathAllocatesNothing) {
+  if (!testing::AllocationCounter::Available()) GTEST_SKIP() << "allocation counting unavailable";
+  const Twin t = Load("bounding_quadruped");
+  const HybridModel& m = *t.file;
+  const Vec y = m.DefaultContinuousState(), p = m.DefaultParameters();
+  const int n = m.ny();
+  Vec f(n), jac(n * n), g(m.ne()), dg(n), yp(n), zp(m.nz());
+  const Vec both = (Vec(3) << 1.0, 1.0, 0.0).finished(), front = (Vec(3) << 1.0, 2.0, 0.0).finished();
+  const auto all = [&] {
+    for (const Vec* zz : {&both, &front}) {
+      m.FlowMap(0, y.data(), zz->data(), p.data(), f.data());
+      m.FlowJacobian(0, y.data(), zz->data(), p.data(), f.data(), jac.data());
+      m.EventFunctions(0, y.data(), zz->data(), p.data(), g.data());
+      m.EventGradient(1, 0, y.data(), zz->data(), p.data(), g.data(), dg.data());
+      zp = *zz;  // same size: no allocation
+      m.JumpMap(2, 0, y.data(), zz->data(), p.data(), yp.data(), zp.data());
+      m.JumpJacobian(2, 0, y.data(), zz->data(), p.data(), yp.data(), zp.data(), jac.data());
+    }
+  };
+  all();
+  testing::AllocationCounter counter;
+  all();
+  EXPECT_EQ(counter.count(), 0);
+}
+
 }  // namespace
 }  // namespace hybridgait

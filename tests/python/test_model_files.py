@@ -33,3 +33,26 @@ def test_bad_file_raises_invalid_argument_naming_file_and_line(tmp_path):
     bad.write_text('[model]\ngravity = ["0", "-g"]\n[[coordinates]]\nname = "q"\n')
     with pytest.raises(hybridgait.InvalidArgumentError, match=r"bad.toml:2: key 'model.gravity\[1\]'"):
         hybridgait.find_cycle(str(bad))
+
+
+# The bounding quadruped's gait rounded to 6 digits: a search from the default state takes about
+# 140 strides, from here a few Newton steps.
+QUADRUPED_NEAR = {"dx": 0.734229, "y": 1.174358, "dy": 0.007203, "phi": 0.000928,
+                  "dphi": 0.174403, "alphaF": -0.359717, "dalphaF": 0.600941, "lF": 1.064852,
+                  "dlF": -0.370348, "alphaB": 0.084776, "dalphaB": 0.996112, "lB": 0.969425,
+                  "dlB": -0.068375}
+
+
+def test_quadruped_file_twin_finds_the_builtin_cycle():
+    # An excitation coefficient set by name as for the built-in (the file declares the same names).
+    kw = dict(init=QUADRUPED_NEAR, floquet="exact", set={"sinalphaF_1": 0.12})
+    a = hybridgait.find_cycle(os.path.join(FILES, "bounding_quadruped.toml"), **kw).to_dict()
+    b = hybridgait.find_cycle("bounding_quadruped", **kw).to_dict()
+    assert a["converged"] and b["converged"]
+    for k, v in b["state"].items():
+        assert abs(a["state"][k] - v) < 1e-10, k
+    assert abs(a["stride_time"] - b["stride_time"]) < 1e-10
+    assert abs(a["floquet"]["max_abs"] - b["floquet"]["max_abs"]) < 1e-10
+    # The work integral carries the integrator's error (about 1e-8 at the default tolerances).
+    assert abs(a["outputs"]["COT"] - b["outputs"]["COT"]) < 1e-8
+    assert a["floquet"]["stable"] == b["floquet"]["stable"]
