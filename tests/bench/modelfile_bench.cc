@@ -22,10 +22,15 @@ std::unique_ptr<HybridModel> Make(const std::string& name, bool file) {
   return file ? modelfile::LoadModelFile(FilePath(name)) : BuiltinModels().Create(name);
 }
 
+// The default discrete state (the quadruped's: both legs in flight), or one unused entry.
+Eigen::VectorXd Discrete(const HybridModel& m) {
+  return m.nz() > 0 ? m.DefaultDiscreteState() : Eigen::VectorXd::Zero(1);
+}
+
 void FlowMap(benchmark::State& state, const std::string& name, bool file) {
   const auto m = Make(name, file);
   const Eigen::VectorXd y = m->DefaultContinuousState(), p = m->DefaultParameters();
-  const Eigen::VectorXd z = Eigen::VectorXd::Zero(std::max(1, m->nz()));
+  const Eigen::VectorXd z = Discrete(*m);
   Eigen::VectorXd f(m->ny());
   for (auto _ : state) {
     m->FlowMap(0.0, y.data(), z.data(), p.data(), f.data());
@@ -37,7 +42,7 @@ void FlowMap(benchmark::State& state, const std::string& name, bool file) {
 void FlowJacobian(benchmark::State& state, const std::string& name, bool file) {
   const auto m = Make(name, file);
   const Eigen::VectorXd y = m->DefaultContinuousState(), p = m->DefaultParameters();
-  const Eigen::VectorXd z = Eigen::VectorXd::Zero(std::max(1, m->nz()));
+  const Eigen::VectorXd z = Discrete(*m);
   Eigen::VectorXd f(m->ny());
   Eigen::MatrixXd jac(m->ny(), m->ny());
   for (auto _ : state) {
@@ -75,7 +80,7 @@ void Load(benchmark::State& state, const std::string& name) {
 
 int main(int argc, char** argv) {
   using hybridgait::IntegratorMethod;
-  for (const std::string name : {"compass_gait", "passive_biped"}) {
+  for (const std::string name : {"compass_gait", "passive_biped", "bounding_quadruped"}) {
     for (const bool file : {false, true}) {
       const std::string tag = name + "/" + (file ? "file" : "builtin");
       benchmark::RegisterBenchmark(("FlowMap/" + tag).c_str(), hybridgait::FlowMap, name, file);
@@ -89,7 +94,7 @@ int main(int argc, char** argv) {
       }
     }
   }
-  for (const std::string name : {"compass_gait", "passive_biped", "slip_runner"}) {
+  for (const std::string name : {"compass_gait", "passive_biped", "bounding_quadruped", "slip_runner"}) {
     benchmark::RegisterBenchmark(("Load/" + name).c_str(), hybridgait::Load, name)
         ->Unit(benchmark::kMicrosecond);
   }
