@@ -63,6 +63,31 @@ void CholeskySolve(const T* L, int n, T* b) {
   }
 }
 
+// With L the Cholesky factor of the n x n matrix M and k constraint rows A (k x n, row-major):
+// solves (A M^-1 A^T) lambda = r, r given in lam (lambda replaces it), and adds M^-1 A^T lambda to
+// x. W (M^-1 A^T, one column of n per row of A) and S (k x k) are workspaces. False if A M^-1 A^T
+// is singular (dependent constraints).
+template <typename T>
+bool AddConstraintCorrection(const T* L, int n, const T* A, int k, T* W, T* S, T* lam, T* x) {
+  for (int j = 0; j < k; ++j) {
+    for (int i = 0; i < n; ++i) W[j * n + i] = A[j * n + i];
+    CholeskySolve(L, n, W + j * n);
+  }
+  for (int i = 0; i < k; ++i) {
+    for (int j = 0; j < k; ++j) {
+      T s = T(0.0);
+      for (int col = 0; col < n; ++col) s += A[i * n + col] * W[j * n + col];
+      S[i * k + j] = s;
+    }
+  }
+  if (!Cholesky(S, k)) return false;
+  CholeskySolve(S, k, lam);
+  for (int j = 0; j < k; ++j) {
+    for (int i = 0; i < n; ++i) x[i] += W[j * n + i] * lam[j];
+  }
+  return true;
+}
+
 // A per-thread buffer of at least n scalars (slot: independent buffers used at the same time).
 template <typename T>
 T* Scratch(int slot, size_t n) {
@@ -275,22 +300,7 @@ class FileModel final : public HybridModel {
         for (int col = 0; col < n; ++col) lam[row] -= A[row * n + col] * ddq[col];
       }
     }
-    for (int j = 0; j < k; ++j) {
-      for (int i = 0; i < n; ++i) W[j * n + i] = A[j * n + i];
-      CholeskySolve(L, n, W + j * n);
-    }
-    for (int i = 0; i < k; ++i) {
-      for (int j = 0; j < k; ++j) {
-        T s = T(0.0);
-        for (int col = 0; col < n; ++col) s += A[i * n + col] * W[j * n + col];
-        S[i * k + j] = s;
-      }
-    }
-    if (!Cholesky(S, k)) return false;
-    CholeskySolve(S, k, lam);
-    for (int j = 0; j < k; ++j) {
-      for (int i = 0; i < n; ++i) ddq[i] += W[j * n + i] * lam[j];
-    }
+    if (!AddConstraintCorrection(L, n, A, k, W, S, lam, ddq)) return false;
     for (int i = 0; i < nh; ++i) {
       in[eq_.InputOfForce(held[i], 0)] = lam[2 * i];
       in[eq_.InputOfForce(held[i], 1)] = lam[2 * i + 1];
@@ -473,26 +483,11 @@ class FileModel final : public HybridModel {
         for (int col = 0; col < nf; ++col) A[(2 * i + r) * nf + col] = jac(contacts[i], r, col);
       }
     }
-    for (int j = 0; j < k; ++j) {
-      T* wj = W + j * nf;
-      for (int i = 0; i < nf; ++i) wj[i] = A[j * nf + i];
-      CholeskySolve(L, nf, wj);
-    }
     for (int i = 0; i < k; ++i) {
       lam[i] = T(0.0);
       for (int col = 0; col < nf; ++col) lam[i] -= A[i * nf + col] * u[col];
-      for (int j = 0; j < k; ++j) {
-        T s = T(0.0);
-        for (int col = 0; col < nf; ++col) s += A[i * nf + col] * W[j * nf + col];
-        S[i * k + j] = s;
-      }
     }
-    if (!Cholesky(S, k)) return false;
-    CholeskySolve(S, k, lam);
-    for (int j = 0; j < k; ++j) {
-      for (int i = 0; i < nf; ++i) x[i] += W[j * nf + i] * lam[j];
-    }
-    return true;
+    return AddConstraintCorrection(L, nf, A, k, W, S, lam, x);
   }
 
   template <typename T>
