@@ -181,6 +181,16 @@ TEST(ModelFileTwin, BoundingQuadrupedDeclaresTheSame) {
   ExpectSameDeclarations(*t.builtin, *t.file);
   EXPECT_EQ(t.builtin->discrete_states().Names(), t.file->discrete_states().Names());
   EXPECT_EQ(t.builtin->DefaultDiscreteState(), t.file->DefaultDiscreteState());
+  for (int i = 0; i < t.builtin->nz(); ++i) {  // the phases' range 1..2
+    EXPECT_EQ(t.builtin->discrete_states()[i].lower, t.file->discrete_states()[i].lower) << i;
+    EXPECT_EQ(t.builtin->discrete_states()[i].upper, t.file->discrete_states()[i].upper) << i;
+  }
+  for (int i = 0; i < t.builtin->np(); ++i) {  // parameter ranges, the excitation's included
+    EXPECT_EQ(t.builtin->parameters()[i].lower, t.file->parameters()[i].lower) << i;
+    EXPECT_EQ(t.builtin->parameters()[i].upper, t.file->parameters()[i].upper) << i;
+    EXPECT_EQ(t.builtin->parameters()[i].lower_open, t.file->parameters()[i].lower_open) << i;
+    EXPECT_EQ(t.builtin->parameters()[i].unit, t.file->parameters()[i].unit) << i;
+  }
 }
 
 // In all four contact phases, at the default state and at a state with both feet near the

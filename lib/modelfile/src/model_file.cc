@@ -407,13 +407,18 @@ void Reader::ReadLayouts(const toml::table& root) {
   for (size_t i = 0; i < dtables.size(); ++i) {
     const toml::table& t = *dtables[i];
     const std::string path = "discrete[" + std::to_string(i) + "]";
-    CheckKeys(t, path, {"name", "default", "unit", "description"});
+    CheckKeys(t, path, {"name", "default", "unit", "description", "lower", "upper"});
     Variable v;
     v.name = Name(Required(t, path, "name", "give the discrete state a name"), path + ".name");
     Declare(v.name, t.get("name"), path + ".name");
     if (const toml::node* n = t.get("default")) v.default_value = Number(*n, path + ".default");
     v.unit = t.get("unit") ? String(*t.get("unit"), path + ".unit", "1") : "1";
     if (const toml::node* n = t.get("description")) v.description = String(*n, path + ".description", "phase");
+    if (const toml::node* n = t.get("lower")) v.lower = Number(*n, path + ".lower");
+    if (const toml::node* n = t.get("upper")) v.upper = Number(*n, path + ".upper");
+    if (!(v.lower <= v.upper)) Fail(&t, path, "lower bound above upper bound; swap them");
+    std::string why;
+    if (!v.InBounds(v.default_value, &why)) Fail(t.get("default") ? t.get("default") : &t, path + ".default", why + "; give a default inside the bounds");
     z.push_back(v);
   }
   // Continuous states: coordinates, their rates, other states.
