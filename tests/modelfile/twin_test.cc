@@ -175,5 +175,21 @@ TEST(ModelFileTwin, PassiveBipedGaitAgrees) {
   ExpectSameGait(*t.builtin, *t.file, t.builtin->DefaultContinuousState(), 1e-10);
 }
 
+// The compass gait with its bodies placed by a joint tree (compass_gait_tree.toml) against the
+// same walker written with position expressions (compass_gait.toml): the tree builds the positions
+// from link frames, so the two graphs differ, yet the physics is the same to rounding.
+TEST(ModelFileTwin, CompassGaitJointTreeAgreesWithExpressions) {
+  const auto expressions = BuiltinModels().Create(FilePath("compass_gait"));
+  const auto tree = BuiltinModels().Create(FilePath("compass_gait_tree"));
+  EXPECT_EQ(tree->name(), "compass_gait_tree");
+  ExpectSameDeclarations(*expressions, *tree);
+  const Vec z(0), p = expressions->DefaultParameters();
+  for (const Vec& y : {Vec((Vec(4) << -0.2, 0.25, 1.1, -0.4).finished()),
+                       Vec((Vec(4) << 0.3, -0.3, -0.7, 2.0).finished())}) {
+    ExpectSameMaps(*expressions, *tree, y, z, p, 1e-12);
+  }
+  ExpectSameGait(*expressions, *tree, expressions->DefaultContinuousState(), 1e-10);
+}
+
 }  // namespace
 }  // namespace hybridgait

@@ -10,11 +10,13 @@
 #include <functional>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
 
 #include "file_model.h"
+#include "joint_tree.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/modelfile/expression.h"
 
@@ -66,6 +68,7 @@ struct Lazy {
   std::string key;
   int state = 0;  // 0: not parsed, 1: being parsed (a cycle if met again), 2: parsed
   int id = -1;
+  std::function<int()> compute = nullptr;  // instead of parsing `node` (a point placed in a link's frame)
 };
 
 class Reader {
@@ -78,9 +81,7 @@ class Reader {
   // ---- Messages ----
   [[noreturn]] void Fail(const toml::node* node, const std::string& key,
                          const std::string& what) const {
-    int line = 1;
-    if (node != nullptr && node->source().begin.line > 0) line = static_cast<int>(node->source().begin.line);
-    throw InvalidArgument(OneLine(file_ + ":" + std::to_string(line) + ": key '" + key + "': " + what));
+    modelfile_internal::FailAt(file_, node, key, what);
   }
 
   // ---- Typed values ----
@@ -211,7 +212,7 @@ class Reader {
       Fail(l->node, l->key, "depends on itself through a cycle of definitions; break the cycle");
     }
     l->state = 1;
-    l->id = Expr(*l->node, l->key);
+    l->id = l->compute ? l->compute() : Expr(*l->node, l->key);
     l->state = 2;
     return l->id;
   }
@@ -246,13 +247,23 @@ class Reader {
     }
     return {&a[0], &a[1]};
   }
-  // A point given by `point = "name"` or `position = [x, y]` in table t: its x and y nodes.
-  std::pair<int, int> Place(const toml::table& t, const std::string& path) {
+  // A point given by `point = "name"`, `position = [x, y]` or `link = "NAME"` (with `at = [x, y]`
+  // in the link's frame, default its origin) in table t: its x and y nodes. `link_angle` (if
+  // given) receives the link's angle node, or -1 if the point is not placed on a link.
+  std::pair<int, int> Place(const toml::table& t, const std::string& path, int* link_angle = nullptr) {
     const toml::node* point = t.get("point");
     const toml::node* position = t.get("position");
-    if ((point == nullptr) == (position == nullptr)) {
-      Fail(&t, path, "give exactly one of point = \"NAME\" (a point of [points]) and "
-                     "position = [\"x\", \"y\"]");
+    const toml::node* link = t.get("link");
+    if (link_angle != nullptr) *link_angle = -1;
+    if ((point != nullptr) + (position != nullptr) + (link != nullptr) != 1) {
+      Fail(&t, path, "give exactly one of point = \"NAME\" (a point of [points]), "
+                     "position = [\"x\", \"y\"] and link = \"NAME\" (a link of [[joints]], with at = [\"x\", \"y\"])");
+    }
+    if (t.get("at") && link == nullptr) Fail(t.get("at"), path + ".at", "places a point in a link's frame; give link = \"NAME\" too, or remove it");
+    if (link != nullptr) {
+      const auto placed = tree_.Place(*link, t.get("at"), path);
+      if (link_angle != nullptr) *link_angle = placed.angle;
+      return {placed.x, placed.y};
     }
     if (point != nullptr) {
       const std::string name = String(*point, path + ".point", "hip");
@@ -268,6 +279,14 @@ class Reader {
     }
     const auto [px, py] = Pair(*position, path + ".position");
     return {Expr(*px, path + ".position[0]"), Expr(*py, path + ".position[1]")};
+  }
+  // The angle of what table t places: its link's (`angle` is then not allowed), else `angle`.
+  int PlacedAngle(const toml::table& t, const std::string& path, int link_angle) {
+    if (link_angle < 0) return ExprOr(t, path, "angle", 0);
+    if (t.get("angle")) {
+      Fail(t.get("angle"), path + ".angle", "what is placed on a link turns with it; remove angle (the link's joint gives it)");
+    }
+    return link_angle;
   }
   // State names for section lists.
   std::vector<std::string> StateList(const toml::table& t, const std::string& path, const std::string& key) const {
@@ -317,6 +336,7 @@ class Reader {
 
   void ReadModelTable(const toml::table& root);
   void ReadLayouts(const toml::table& root);
+  void ReadJoints(const toml::table& root);
   void ReadNamedExpressions(const toml::table& root);
   void ReadBodiesAndForces(const toml::table& root);
   void ReadContacts(const toml::table& root);
@@ -331,6 +351,7 @@ class Reader {
   std::map<std::string, Lazy> definitions_;
   std::map<std::string, std::pair<Lazy, Lazy>> points_;
   std::vector<std::string> contact_names_;
+  modelfile_internal::JointTree tree_;
   bool stride_names_ = false;
   const toml::node* gravity_ = nullptr;
   const toml::node* potential_ = nullptr;
@@ -516,6 +537,31 @@ void Reader::ReadLayouts(const toml::table& root) {
   }
 }
 
+void Reader::ReadJoints(const toml::table& root) {
+  modelfile_internal::TreeHooks hooks;
+  hooks.expr = [this](const toml::node& n, const std::string& key) { return Expr(n, key); };
+  hooks.name = [this](const toml::node& n, const std::string& key) { return Name(n, key); };
+  hooks.string = [this](const toml::node& n, const std::string& key, const std::string& example) {
+    return String(n, key, example);
+  };
+  hooks.check_keys = [this](const toml::table& t, const std::string& path, const std::vector<std::string>& allowed) {
+    CheckKeys(t, path, allowed);
+  };
+  hooks.tables = [this](const toml::table& r, const std::string& key) { return Tables(r, key); };
+  hooks.pair = [this](const toml::node& n, const std::string& key) { return Pair(n, key); };
+  hooks.declare = [this](const std::string& name, const toml::node* where, const std::string& key) {
+    Declare(name, where, key);
+  };
+  tree_.Read(root, file_, eq_, &g(), std::move(hooks));
+  // A link's frame in expressions: LINK.x, LINK.y (its origin) and LINK.angle.
+  for (const std::string& link : tree_.LinkNames()) {
+    const toml::node* where = root.get("joints");
+    resolvable_[link + ".x"] = [this, link, where] { return tree_.FrameOf(link, where, "joints").x; };
+    resolvable_[link + ".y"] = [this, link, where] { return tree_.FrameOf(link, where, "joints").y; };
+    resolvable_[link + ".angle"] = [this, link, where] { return tree_.FrameOf(link, where, "joints").angle; };
+  }
+}
+
 void Reader::ReadNamedExpressions(const toml::table& root) {
   if (const toml::node* n = root.get("definitions")) {
     const toml::table& t = Table(*n, "definitions");
@@ -541,8 +587,28 @@ void Reader::ReadNamedExpressions(const toml::table& root) {
         Fail(&node, key, "'" + name + "' is not a valid point name; use letters, digits and '_'");
       }
       Declare(name, &node, key);
-      const auto [px, py] = Pair(node, key);
-      points_[name] = {Lazy{px, key + "[0]"}, Lazy{py, key + "[1]"}};
+      if (const toml::table* on_link = node.as_table()) {
+        // A point in a link's frame: { link = "NAME", at = ["x", "y"] }.
+        CheckKeys(*on_link, key, {"link", "at"});
+        const toml::node* link = on_link->get("link");
+        if (link == nullptr) Fail(&node, key + ".link", "missing; write " + name + " = { link = \"NAME\", at = [\"x\", \"y\"] }");
+        const toml::node* at = on_link->get("at");
+        auto placed = std::make_shared<std::pair<int, int>>(-1, -1);
+        const auto place = [this, link, at, key, placed] {
+          if (placed->first < 0) {
+            const auto p = tree_.Place(*link, at, key);
+            *placed = {p.x, p.y};
+          }
+          return *placed;
+        };
+        Lazy lx{&node, key + "[0]"}, ly{&node, key + "[1]"};
+        lx.compute = [place] { return place().first; };
+        ly.compute = [place] { return place().second; };
+        points_[name] = {lx, ly};
+      } else {
+        const auto [px, py] = Pair(node, key);
+        points_[name] = {Lazy{px, key + "[0]"}, Lazy{py, key + "[1]"}};
+      }
       Lazy* lx = &points_[name].first;
       Lazy* ly = &points_[name].second;
       resolvable_[name + ".x"] = [this, lx] { return ResolveLazy(lx); };
@@ -561,15 +627,19 @@ void Reader::ReadContacts(const toml::table& root) {
   for (size_t i = 0; i < tables.size(); ++i) {
     const toml::table& t = *tables[i];
     const std::string path = "contacts[" + std::to_string(i) + "]";
-    CheckKeys(t, path, {"name", "point", "position", "angle", "radius", "description"});
+    CheckKeys(t, path, {"name", "point", "position", "link", "at", "angle", "radius", "description"});
     const std::string name = Name(Required(t, path, "name", "give the contact a name"), path + ".name");
     for (const std::string& c : contact_names_) {
       if (c == name) Fail(t.get("name"), path + ".name", "contact '" + name + "' is declared twice; give each contact its own name");
     }
     if (declared_.count(name + ".x")) Fail(t.get("name"), path + ".name", "the name '" + name + "' is taken");
-    const std::pair<int, int> centre = Place(t, path);
+    for (const std::string& link : tree_.LinkNames()) {
+      if (link == name) Fail(t.get("name"), path + ".name", "'" + name + "' names a link of [[joints]]; give the contact another name");
+    }
+    int link_angle = -1;
+    const std::pair<int, int> centre = Place(t, path, &link_angle);
     const int cx = centre.first, cy = centre.second;  // named: lambdas capture them below
-    const int angle = ExprOr(t, path, "angle", 0);
+    const int angle = PlacedAngle(t, path, link_angle);
     const int radius = ExprOr(t, path, "radius", 0);
     contact_names_.push_back(name);
     const int height = g().Sub(cy, radius);
@@ -625,7 +695,7 @@ void Reader::ReadBodiesAndForces(const toml::table& root) {
   for (size_t b = 0; b < tables.size(); ++b) {
     const toml::table& t = *tables[b];
     const std::string path = "bodies[" + std::to_string(b) + "]";
-    CheckKeys(t, path, {"name", "mass", "inertia", "point", "position", "angle", "description"});
+    CheckKeys(t, path, {"name", "mass", "inertia", "point", "position", "link", "at", "angle", "description"});
     const std::string name = Name(Required(t, path, "name", "give the body a name"), path + ".name");
     if (!body_names.insert(name).second) {
       Fail(t.get("name"), path + ".name", "body '" + name + "' is declared twice; give each body its own name");
@@ -642,8 +712,9 @@ void Reader::ReadBodiesAndForces(const toml::table& root) {
         }
       }
     }
-    const auto [x, y] = Place(t, path);
-    const int th = ExprOr(t, path, "angle", 0);
+    int link_angle = -1;
+    const auto [x, y] = Place(t, path, &link_angle);
+    const int th = PlacedAngle(t, path, link_angle);
     const std::vector<int> Jx = jacobian(x), Jy = jacobian(y), Jt = jacobian(th);
     const int vx = velocity(Jx), vy = velocity(Jy), w = velocity(Jt);
     const int ax = bias(vx), ay = bias(vy), at = bias(w);
@@ -913,10 +984,11 @@ std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
                            "[[bodies]] and [[events]] (docs/model_authors_guide.md, \"Model files\")");
   }
   CheckKeys(root, "", {"model", "parameters", "coordinates", "states", "discrete", "definitions",
-                       "points", "bodies", "contacts", "springs", "forces", "events", "section",
+                       "joints", "points", "bodies", "contacts", "springs", "forces", "events", "section",
                        "outputs"});
   ReadModelTable(root);
   ReadLayouts(root);
+  ReadJoints(root);
   ReadNamedExpressions(root);
   ReadContacts(root);
   ReadBodiesAndForces(root);
@@ -929,6 +1001,7 @@ std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
     ResolveLazy(&pt.first);
     ResolveLazy(&pt.second);
   }
+  for (const std::string& link : tree_.LinkNames()) tree_.FrameOf(link, root.get("joints"), "joints");
   const Eigen::VectorXd y0 = eq_.y.Defaults(), z0 = eq_.z.Defaults(), p0 = eq_.p.Defaults();
   if (!modelfile_internal::MassMatrixPositiveDefinite(eq_, y0.data(), z0.data(), p0.data())) {
     Fail(root.get("bodies"), "bodies", "the mass matrix is not positive definite at the default "
