@@ -1,6 +1,6 @@
 # Model files: the expression graph, the reader and its errors, the built-in twins.
 hybridgait_add_gtest(modelfile_test
-  SOURCES expression_test.cc reader_test.cc
+  SOURCES expression_test.cc reader_test.cc tree_test.cc
   LIBS hybridgait::modelfile hybridgait_test_alloc_counter)
 # The files in models/files/: the built-in twins and the SLIP runner, through the cycles layer.
 if(TARGET hybridgait_cycles)

@@ -180,17 +180,17 @@ const JointTree::Link& JointTree::Find(const toml::node& link_node, const std::s
   return links_[it->second];
 }
 
-JointTree::Frame JointTree::FrameOf(const std::string& link, const toml::node* where, const std::string& key) {
+JointTree::Frame JointTree::FrameOf(const std::string& link) {
   Graph& G = *g_;
   if (link == kGround) return {G.Constant(0), G.Constant(0), G.Constant(0)};
   Link& l = links_[index_.at(link)];
   if (l.state == 2) return l.frame;
   if (l.state == 1) {
-    FailAt(file_, where, key, "the frame of link '" + link + "' depends on itself (through its joint's "
+    FailAt(file_, l.table, l.path, "the frame of link '" + link + "' depends on itself (through its joint's "
                               "expressions); write the joint's at, angle and axis without this link");
   }
   l.state = 1;
-  const Frame p = FrameOf(l.parent, l.table, l.path + ".parent");
+  const Frame p = FrameOf(l.parent);
   const toml::table& t = *l.table;
   const auto expr_or = [&](const char* k, double fallback) {
     const toml::node* n = t.get(k);
@@ -234,7 +234,7 @@ JointTree::Frame JointTree::FrameOf(const std::string& link, const toml::node* w
 JointTree::Placed JointTree::Place(const toml::node& link_node, const toml::node* at, const std::string& path) {
   Graph& G = *g_;
   const Link& l = Find(link_node, path + ".link");
-  const Frame f = FrameOf(l.name, &link_node, path + ".link");
+  const Frame f = FrameOf(l.name);
   if (at == nullptr) return {f.x, f.y, f.angle};
   const auto [nx, ny] = hooks_.pair(*at, path + ".at");
   const int ax = hooks_.expr(*nx, path + ".at[0]"), ay = hooks_.expr(*ny, path + ".at[1]");

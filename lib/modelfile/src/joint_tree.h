@@ -53,8 +53,8 @@ class JointTree {
   // The links in file order.
   std::vector<std::string> LinkNames() const;
 
-  // The frame of `link` (built on first use). `where`/`key` place an error in the file.
-  Frame FrameOf(const std::string& link, const toml::node* where, const std::string& key);
+  // The frame of `link` (built on first use, its parent's first).
+  Frame FrameOf(const std::string& link);
   // The world position of the point `at` (a pair of expressions in the link's frame; nullptr: the
   // origin) of the link named by `link_node`: its x and y nodes, and the link's angle node.
   struct Placed {

@@ -178,7 +178,7 @@ class Reader {
     const auto it = declared_.find(name);
     if (it != declared_.end()) {
       Fail(where, key, "the name '" + name + "' is declared twice (first as " + it->second +
-                           "); give each coordinate, rate, state, parameter, definition and point "
+                           "); give each coordinate, rate, state, parameter, definition, point and link "
                            "its own name");
     }
     declared_[name] = key;
@@ -256,7 +256,7 @@ class Reader {
     const toml::node* link = t.get("link");
     if (link_angle != nullptr) *link_angle = -1;
     if ((point != nullptr) + (position != nullptr) + (link != nullptr) != 1) {
-      Fail(&t, path, "give exactly one of point = \"NAME\" (a point of [points]), "
+      Fail(&t, path, "its place is missing or given twice; give exactly one of point = \"NAME\" (a point of [points]), "
                      "position = [\"x\", \"y\"] and link = \"NAME\" (a link of [[joints]], with at = [\"x\", \"y\"])");
     }
     if (t.get("at") && link == nullptr) Fail(t.get("at"), path + ".at", "places a point in a link's frame; give link = \"NAME\" too, or remove it");
@@ -555,10 +555,9 @@ void Reader::ReadJoints(const toml::table& root) {
   tree_.Read(root, file_, eq_, &g(), std::move(hooks));
   // A link's frame in expressions: LINK.x, LINK.y (its origin) and LINK.angle.
   for (const std::string& link : tree_.LinkNames()) {
-    const toml::node* where = root.get("joints");
-    resolvable_[link + ".x"] = [this, link, where] { return tree_.FrameOf(link, where, "joints").x; };
-    resolvable_[link + ".y"] = [this, link, where] { return tree_.FrameOf(link, where, "joints").y; };
-    resolvable_[link + ".angle"] = [this, link, where] { return tree_.FrameOf(link, where, "joints").angle; };
+    resolvable_[link + ".x"] = [this, link] { return tree_.FrameOf(link).x; };
+    resolvable_[link + ".y"] = [this, link] { return tree_.FrameOf(link).y; };
+    resolvable_[link + ".angle"] = [this, link] { return tree_.FrameOf(link).angle; };
   }
 }
 
@@ -1001,7 +1000,7 @@ std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
     ResolveLazy(&pt.first);
     ResolveLazy(&pt.second);
   }
-  for (const std::string& link : tree_.LinkNames()) tree_.FrameOf(link, root.get("joints"), "joints");
+  for (const std::string& link : tree_.LinkNames()) tree_.FrameOf(link);
   const Eigen::VectorXd y0 = eq_.y.Defaults(), z0 = eq_.z.Defaults(), p0 = eq_.p.Defaults();
   if (!modelfile_internal::MassMatrixPositiveDefinite(eq_, y0.data(), z0.data(), p0.data())) {
     Fail(root.get("bodies"), "bodies", "the mass matrix is not positive definite at the default "
