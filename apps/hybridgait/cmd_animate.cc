@@ -12,6 +12,7 @@
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/cycles/cycle.h"
+#include "hybridgait/modelfile/model_file.h"
 #include "hybridgait/pictures/animation.h"
 #include "hybridgait/sim/simulator.h"
 #include "hybridgait/text/assignments.h"
@@ -45,11 +46,13 @@ int Run(const Options& o, const RunControl& control) {
   CheckWritablePath(o.out);
   RequireEncoder(format);
   const ModelDrawing* drawing = Models().Drawing(m.name());
+  if (drawing == nullptr) drawing = modelfile::FileModelDrawing(m);  // a [drawing] section
   Require(drawing != nullptr, "model " + m.name() + " has no drawing yet; models with one: " +
                                   JoinNames(Models().DrawnNames()) +
                                   " (a built-in model's drawing goes in models/" + m.name() + "/" +
                                   m.name() + "_drawing.cc, see models/drawings.h; a plugin's is "
-                                  "registered with its model, hybridgait/core/plugin.h)");
+                                  "registered with its model, hybridgait/core/plugin.h; a model "
+                                  "file's is its [drawing] section)");
   const SimulatorOptions sim = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
   if (control.check_only) return kExitSuccess;
 

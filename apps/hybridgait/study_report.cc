@@ -6,6 +6,7 @@
 #include "builtin_models.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
+#include "hybridgait/modelfile/model_file.h"
 #include "hybridgait/pictures/animation.h"
 #include "hybridgait/pictures/report.h"
 #include "hybridgait/text/atomic_file.h"
@@ -61,6 +62,7 @@ bool ReadNamed(const Json& doc, const char* key, const Layout& layout, Eigen::Ve
 std::string CycleAnimation(const HybridModel& model, const Json& doc,
                            const SimulatorOptions& simulator) {
   const ModelDrawing* drawing = Models().Drawing(model.name());
+  if (drawing == nullptr) drawing = modelfile::FileModelDrawing(model);  // a [drawing] section
   Eigen::VectorXd y, z, p;
   if (drawing == nullptr || !ReadNamed(doc, "state", model.continuous_states(), &y) ||
       !ReadNamed(doc, "discrete_state", model.discrete_states(), &z) ||

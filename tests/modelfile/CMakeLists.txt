@@ -5,7 +5,7 @@ hybridgait_add_gtest(modelfile_test
 # The files in models/files/: the built-in twins and the SLIP runner, through the cycles layer.
 if(TARGET hybridgait_cycles)
   hybridgait_add_gtest(modelfile_models_test
-    SOURCES twin_test.cc slip_test.cc
+    SOURCES twin_test.cc slip_test.cc drawing_test.cc conditions_test.cc
     LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
   target_compile_definitions(modelfile_models_test PRIVATE
     HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -137,6 +138,52 @@ TEST(ModelFileCli, SingularMassMatrixAtRunTimeIsExitThreeWithTheState) {
   const Json j = Json::parse(o.out);
   EXPECT_EQ(j["status"], "non_finite_state");
   EXPECT_TRUE(j["final_state"].contains("q"));  // the state where it stopped
+}
+
+
+// `animate FILE.toml` draws the [drawing] section: the compass gait's file twins draw as many
+// links, feet and bodies in every frame as the built-in's hand-written drawing.
+TEST(ModelFileCli, AnimateDrawsTheDrawingSection) {
+  const ScratchDir dir("hybridgait_modelfile_cli");
+  const auto count = [&](const std::string& file, const std::string& what) {
+    std::ifstream in(dir.path() + "/" + file);
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string svg = text.str();
+    size_t n = 0;
+    for (size_t at = svg.find(what); at != std::string::npos; at = svg.find(what, at + 1)) ++n;
+    return n;
+  };
+  const CommandOutput builtin = Cli(dir, "animate compass_gait --strides 1 --fps 10 --out builtin.svg");
+  ASSERT_EQ(builtin.exit_code, 0) << builtin.err;
+  for (const char* name : {"compass_gait", "compass_gait_tree"}) {
+    const std::string out = std::string(name) + ".svg";
+    const CommandOutput o = Cli(dir, "animate " + ShellQuote(kFiles + name + ".toml") + " --strides 1 --fps 10 --out " + out);
+    ASSERT_EQ(o.exit_code, 0) << name << ": " << o.err;
+    for (const char* element : {"<circle", "<polyline", "<line"}) {
+      EXPECT_EQ(count(out, element), count("builtin.svg", element)) << name << " " << element;
+    }
+    EXPECT_GT(count(out, "<circle"), 0u) << name;
+  }
+  // A model file without a drawing section: exit 2 naming the fix, nothing written.
+  std::ofstream(dir.path() + "/plain.toml")
+      << "[model]\ngravity = [\"0\", \"-1\"]\n[[coordinates]]\nname = \"q\"\ndefault = 1.0\n"
+         "[[bodies]]\nname = \"b\"\nmass = 1\nposition = [\"q\", \"0\"]\n"
+         "[[events]]\nname = \"cross\"\nguard = \"q + 5\"\ndirection = \"falling\"\nends_stride = true\n";
+  const CommandOutput plain = Cli(dir, "animate plain.toml --out plain.svg");
+  EXPECT_EQ(plain.exit_code, 2) << plain.err;
+  EXPECT_NE(plain.err.find("[drawing] section"), std::string::npos) << plain.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() + "/plain.svg"));
+}
+
+// [[conditions]] are checked where parameters are set: exit 2 naming the condition and its fix.
+TEST(ModelFileCli, ParameterConditionIsExitTwoNamingIt) {
+  const ScratchDir dir("hybridgait_modelfile_cli");
+  const CommandOutput o = Cli(dir, "find-cycle " + ShellQuote(kFiles + "passive_biped.toml") + " --set rFoot=1.5 --json");
+  EXPECT_EQ(o.exit_code, 2) << o.err;
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+  EXPECT_NE(o.err.find("condition 'foot_within_leg' (rFoot <= l_0) at l_0 = 1, rFoot = 1.5; use 0 <= rFoot <= l_0"),
+            std::string::npos) << o.err;
 }
 
 }  // namespace

@@ -347,7 +347,7 @@ INSTANTIATE_TEST_SUITE_P(Builtin, ModelContract, ::testing::ValuesIn(BuiltinMode
 // The model files of models/files/ (through the registry's .toml loader) pass the same contract.
 std::vector<std::string> ModelFiles() {
   std::vector<std::string> files;
-  for (const char* name : {"compass_gait", "passive_biped", "slip_runner"}) {
+  for (const char* name : {"compass_gait", "compass_gait_tree", "passive_biped", "slip_runner"}) {
     files.push_back(std::string(HYBRIDGAIT_SOURCE_DIR) + "/models/files/" + name + ".toml");
   }
   return files;

@@ -15,6 +15,7 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/scalar.h"
+#include "parameter_conditions.h"
 
 namespace hybridgait::modelfile_internal {
 
@@ -107,10 +108,18 @@ class FileModel final : public HybridModel {
     complete_ = Program(g, dep);
     outputs_ = Program(g, eq_.output_values);
     if (eq_.energy >= 0) energy_ = Program(g, {eq_.energy});
+    std::vector<int> conditions;
+    for (const auto& c : eq_.conditions) conditions.push_back(c.node);
+    conditions_ = Program(g, conditions);
     buffer_ = static_cast<size_t>(g.size());
   }
 
   const ModelEquations& equations() const { return eq_; }
+
+  void CheckParameters(const double* p) const override {
+    HybridModel::CheckParameters(p);  // finiteness and each parameter's bounds
+    if (!eq_.conditions.empty()) CheckConditions(eq_, conditions_, p);
+  }
 
   void FlowMap(double t, const double* y, const double* z, const double* p,
                double* dydt) const override {
@@ -447,7 +456,7 @@ class FileModel final : public HybridModel {
   }
 
   ModelEquations eq_;
-  Program flow_, guards_, active_, impact_, complete_, outputs_, energy_;
+  Program flow_, guards_, active_, impact_, complete_, outputs_, energy_, conditions_;
   std::vector<Program> jump_;
   size_t buffer_ = 0;
 };
@@ -471,6 +480,11 @@ bool MassMatrixPositiveDefinite(const ModelEquations& eq, const double* y, const
 
 std::unique_ptr<HybridModel> MakeFileModel(ModelEquations equations) {
   return std::make_unique<FileModel>(std::move(equations));
+}
+
+const ModelDrawing* DrawingOfFileModel(const HybridModel& model) {
+  const auto* file_model = dynamic_cast<const FileModel*>(&model);
+  return file_model != nullptr ? file_model->equations().drawing.get() : nullptr;
 }
 
 }  // namespace hybridgait::modelfile_internal

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "hybridgait/core/drawing.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/modelfile/expression.h"
 
@@ -60,6 +61,14 @@ struct ModelEquations {
   std::vector<std::pair<int, int>> dependent;  // (state index, node)
   std::vector<int> output_values;              // one node per kSum output of `outputs`
   int energy = -1;
+  std::shared_ptr<const ModelDrawing> drawing;  // from [drawing]; null if the file has none
+  // [[conditions]]: nonzero where they hold; `parameters` are those each uses (indices into p).
+  struct Condition {
+    std::string name, text, fix;
+    int node = -1;
+    std::vector<int> parameters;
+  };
+  std::vector<Condition> conditions;
 
   int num_inputs() const { return 1 + y.size() + z.size() + p.size(); }
   int num_output_inputs() const { return num_inputs() + 2 * (y.size() + z.size()) + 1; }
@@ -78,5 +87,8 @@ bool MassMatrixPositiveDefinite(const ModelEquations& eq, const double* y, const
                                 const double* p);
 
 std::unique_ptr<HybridModel> MakeFileModel(ModelEquations equations);
+
+// The drawing of a model made by MakeFileModel from equations with one; nullptr otherwise.
+const ModelDrawing* DrawingOfFileModel(const HybridModel& model);
 
 }  // namespace hybridgait::modelfile_internal

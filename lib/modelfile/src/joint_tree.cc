@@ -27,7 +27,7 @@ constexpr const char* kGround = "ground";
 }  // namespace
 
 void JointTree::Read(const toml::table& root, const std::string& file, const ModelEquations& eq,
-                     Graph* graph, TreeHooks hooks) {
+                     Graph* graph, ReaderHooks hooks) {
   file_ = file;
   eq_ = &eq;
   g_ = graph;

@@ -11,7 +11,6 @@
 // built in the expression graph on first use, its parent's first.
 #pragma once
 
-#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -20,23 +19,9 @@
 #include <toml++/toml.h>
 
 #include "file_model.h"
+#include "reader_hooks.h"
 
 namespace hybridgait::modelfile_internal {
-
-// Throws the reader's one-line InvalidArgument "FILE:LINE: key 'KEY': WHAT" (line of `node`, or 1).
-[[noreturn]] void FailAt(const std::string& file, const toml::node* node, const std::string& key,
-                         const std::string& what);
-
-// What the tree needs from the reader: its typed-value checks and the expressions of the file.
-struct TreeHooks {
-  std::function<int(const toml::node&, const std::string& key)> expr;
-  std::function<std::string(const toml::node&, const std::string& key)> name;
-  std::function<std::string(const toml::node&, const std::string& key, const std::string& example)> string;
-  std::function<void(const toml::table&, const std::string& path, const std::vector<std::string>& allowed)> check_keys;
-  std::function<std::vector<const toml::table*>(const toml::table& root, const std::string& key)> tables;
-  std::function<std::pair<const toml::node*, const toml::node*>(const toml::node&, const std::string& key)> pair;
-  std::function<void(const std::string& name, const toml::node* where, const std::string& key)> declare;
-};
 
 class JointTree {
  public:
@@ -47,7 +32,7 @@ class JointTree {
   // Reads root's [[joints]] (none: an empty tree) and checks its structure. `eq` gives the
   // coordinates; `graph` receives the frames.
   void Read(const toml::table& root, const std::string& file, const ModelEquations& eq, Graph* graph,
-            TreeHooks hooks);
+            ReaderHooks hooks);
 
   bool empty() const { return links_.empty(); }
   // The links in file order.
@@ -81,7 +66,7 @@ class JointTree {
   std::string file_;
   const ModelEquations* eq_ = nullptr;
   Graph* g_ = nullptr;
-  TreeHooks hooks_;
+  ReaderHooks hooks_;
   std::vector<Link> links_;
   std::map<std::string, size_t> index_;
 };

@@ -5,6 +5,7 @@
 // "FILE:LINE: key 'x': problem; fix" naming the place in the file.
 #include "hybridgait/modelfile/model_file.h"
 
+#include <array>
 #include <cctype>
 #include <filesystem>
 #include <functional>
@@ -16,7 +17,9 @@
 #include <toml++/toml.h>
 
 #include "file_model.h"
+#include "drawing_section.h"
 #include "joint_tree.h"
+#include "parameter_conditions.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/modelfile/expression.h"
 
@@ -336,6 +339,8 @@ class Reader {
 
   void ReadModelTable(const toml::table& root);
   void ReadLayouts(const toml::table& root);
+  modelfile_internal::ReaderHooks Hooks();
+  modelfile_internal::DrawingSources DrawingNames();
   void ReadJoints(const toml::table& root);
   void ReadNamedExpressions(const toml::table& root);
   void ReadBodiesAndForces(const toml::table& root);
@@ -352,6 +357,10 @@ class Reader {
   std::map<std::string, std::pair<Lazy, Lazy>> points_;
   std::vector<std::string> contact_names_;
   modelfile_internal::JointTree tree_;
+  // What a [drawing] may name: contacts (centre x, y, angle, radius), bodies' centres, springs' ends.
+  std::map<std::string, std::array<int, 4>> contact_geometry_;
+  std::map<std::string, std::pair<int, int>> body_centres_;
+  std::map<std::string, std::array<int, 4>> spring_ends_;
   bool stride_names_ = false;
   const toml::node* gravity_ = nullptr;
   const toml::node* potential_ = nullptr;
@@ -537,8 +546,8 @@ void Reader::ReadLayouts(const toml::table& root) {
   }
 }
 
-void Reader::ReadJoints(const toml::table& root) {
-  modelfile_internal::TreeHooks hooks;
+modelfile_internal::ReaderHooks Reader::Hooks() {
+  modelfile_internal::ReaderHooks hooks;
   hooks.expr = [this](const toml::node& n, const std::string& key) { return Expr(n, key); };
   hooks.name = [this](const toml::node& n, const std::string& key) { return Name(n, key); };
   hooks.string = [this](const toml::node& n, const std::string& key, const std::string& example) {
@@ -552,7 +561,49 @@ void Reader::ReadJoints(const toml::table& root) {
   hooks.declare = [this](const std::string& name, const toml::node* where, const std::string& key) {
     Declare(name, where, key);
   };
-  tree_.Read(root, file_, eq_, &g(), std::move(hooks));
+  return hooks;
+}
+
+modelfile_internal::DrawingSources Reader::DrawingNames() {
+  modelfile_internal::DrawingSources d;
+  d.point = [this](const std::string& name, int* x, int* y) {
+    if (const auto it = points_.find(name); it != points_.end()) {
+      *x = ResolveLazy(&it->second.first);
+      *y = ResolveLazy(&it->second.second);
+    } else if (const auto c = contact_geometry_.find(name); c != contact_geometry_.end()) {
+      *x = c->second[0], *y = c->second[1];
+    } else if (const auto b = body_centres_.find(name); b != body_centres_.end()) {
+      *x = b->second.first, *y = b->second.second;
+    } else if (resolvable_.count(name + ".angle")) {  // a link: its origin
+      *x = Resolve(name + ".x"), *y = Resolve(name + ".y");
+    } else {
+      return false;
+    }
+    return true;
+  };
+  d.contact = [this](const std::string& name, int* x, int* y, int* angle, int* radius) {
+    const auto c = contact_geometry_.find(name);
+    if (c == contact_geometry_.end()) return false;
+    *x = c->second[0], *y = c->second[1], *angle = c->second[2], *radius = c->second[3];
+    return true;
+  };
+  d.spring = [this](const std::string& name, int* ax, int* ay, int* bx, int* by) {
+    const auto s = spring_ends_.find(name);
+    if (s == spring_ends_.end()) return false;
+    *ax = s->second[0], *ay = s->second[1], *bx = s->second[2], *by = s->second[3];
+    return true;
+  };
+  std::set<std::string> names;
+  for (const auto& [n, l] : points_) names.insert(n);
+  for (const auto& [n, c] : contact_geometry_) names.insert(n);
+  for (const auto& [n, b] : body_centres_) names.insert(n);
+  for (const std::string& n : tree_.LinkNames()) names.insert(n);
+  d.known_points = names.empty() ? "none" : JoinNames(std::vector<std::string>(names.begin(), names.end()));
+  return d;
+}
+
+void Reader::ReadJoints(const toml::table& root) {
+  tree_.Read(root, file_, eq_, &g(), Hooks());
   // A link's frame in expressions: LINK.x, LINK.y (its origin) and LINK.angle.
   for (const std::string& link : tree_.LinkNames()) {
     resolvable_[link + ".x"] = [this, link] { return tree_.FrameOf(link).x; };
@@ -641,6 +692,7 @@ void Reader::ReadContacts(const toml::table& root) {
     const int angle = PlacedAngle(t, path, link_angle);
     const int radius = ExprOr(t, path, "radius", 0);
     contact_names_.push_back(name);
+    contact_geometry_[name] = {cx, cy, angle, radius};
     const int height = g().Sub(cy, radius);
     resolvable_[name + ".x"] = [cx] { return cx; };
     resolvable_[name + ".height"] = [height] { return height; };
@@ -714,6 +766,7 @@ void Reader::ReadBodiesAndForces(const toml::table& root) {
     int link_angle = -1;
     const auto [x, y] = Place(t, path, &link_angle);
     const int th = PlacedAngle(t, path, link_angle);
+    body_centres_[name] = {x, y};
     const std::vector<int> Jx = jacobian(x), Jy = jacobian(y), Jt = jacobian(th);
     const int vx = velocity(Jx), vy = velocity(Jy), w = velocity(Jt);
     const int ax = bias(vx), ay = bias(vy), at = bias(w);
@@ -747,7 +800,7 @@ void Reader::ReadBodiesAndForces(const toml::table& root) {
     const toml::table& t = *springs[s];
     const std::string path = "springs[" + std::to_string(s) + "]";
     CheckKeys(t, path, {"name", "from", "to", "stiffness", "rest_length", "damping", "active", "description"});
-    Name(Required(t, path, "name", "give the spring a name"), path + ".name");
+    const std::string spring_name = Name(Required(t, path, "name", "give the spring a name"), path + ".name");
     const auto point = [&](const char* key) {
       const std::string pn = String(Required(t, path, key, std::string("name the point it attaches to, e.g. ") + key + " = \"hip\""),
                                     path + "." + key, "hip");
@@ -759,6 +812,7 @@ void Reader::ReadBodiesAndForces(const toml::table& root) {
     };
     const auto a = point("from");
     const auto b = point("to");
+    spring_ends_[spring_name] = {a.first, a.second, b.first, b.second};
     const int k = Expr(Required(t, path, "stiffness", "give its stiffness, e.g. stiffness = \"k\""), path + ".stiffness");
     const int L0 = Expr(Required(t, path, "rest_length", "give its rest length, e.g. rest_length = \"L0\""), path + ".rest_length");
     const int c = ExprOr(t, path, "damping", 0);
@@ -983,7 +1037,7 @@ std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
                            "[[bodies]] and [[events]] (docs/model_authors_guide.md, \"Model files\")");
   }
   CheckKeys(root, "", {"model", "parameters", "coordinates", "states", "discrete", "definitions",
-                       "joints", "points", "bodies", "contacts", "springs", "forces", "events", "section",
+                       "joints", "points", "bodies", "drawing", "conditions", "contacts", "springs", "forces", "events", "section",
                        "outputs"});
   ReadModelTable(root);
   ReadLayouts(root);
@@ -1001,6 +1055,8 @@ std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
     ResolveLazy(&pt.second);
   }
   for (const std::string& link : tree_.LinkNames()) tree_.FrameOf(link);
+  eq_.drawing = modelfile_internal::ReadDrawing(root, file_, &eq_, DrawingNames(), Hooks());
+  modelfile_internal::ReadConditions(root, file_, &eq_, Hooks());
   const Eigen::VectorXd y0 = eq_.y.Defaults(), z0 = eq_.z.Defaults(), p0 = eq_.p.Defaults();
   if (!modelfile_internal::MassMatrixPositiveDefinite(eq_, y0.data(), z0.data(), p0.data())) {
     Fail(root.get("bodies"), "bodies", "the mass matrix is not positive definite at the default "
@@ -1040,6 +1096,10 @@ std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return ParseModelFile(text.str(), path);
+}
+
+const ModelDrawing* FileModelDrawing(const HybridModel& model) {
+  return modelfile_internal::DrawingOfFileModel(model);
 }
 
 void RegisterModelFileLoader(ModelRegistry* registry) {

@@ -8,6 +8,7 @@
 // changes): ModelDrawing::frame_shift says where the new frame's origin lies in the old one.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -52,14 +53,15 @@ struct Figure {
   }
 };
 
-// How to draw one model. `draw` is required; `frame_shift` may be null.
+// How to draw one model. `draw` is required; `frame_shift` may be null. Functions (a built-in's
+// plain function, or a model file's drawing that carries its own evaluation).
 struct ModelDrawing {
   // The figure of state (y, z) with parameters p, in the drawing frame.
-  Figure (*draw)(const double* y, const double* z, const double* p) = nullptr;
+  std::function<Figure(const double* y, const double* z, const double* p)> draw;
   // The new frame's origin in the old frame after event `event` (state just before it). Null: the
   // frame moves by (StrideLength(y_minus), 0) at a stride-ending event and stays put otherwise.
-  Eigen::Vector2d (*frame_shift)(int event, const double* y_minus, const double* z_minus,
-                                 const double* p) = nullptr;
+  std::function<Eigen::Vector2d(int event, const double* y_minus, const double* z_minus, const double* p)>
+      frame_shift;
 };
 
 }  // namespace hybridgait

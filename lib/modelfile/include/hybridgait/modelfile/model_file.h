@@ -16,6 +16,7 @@
 #include <string>
 #include <string_view>
 
+#include "hybridgait/core/drawing.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/core/registry.h"
 
@@ -26,6 +27,10 @@ std::unique_ptr<HybridModel> LoadModelFile(const std::string& path);
 
 // The model of `text`, named `file_name` in messages.
 std::unique_ptr<HybridModel> ParseModelFile(std::string_view text, const std::string& file_name);
+
+// The drawing of a model read from a file with a [drawing] section (what `animate` and the study
+// report draw); nullptr for any other model. Valid as long as the model is.
+const ModelDrawing* FileModelDrawing(const HybridModel& model);
 
 // Registers LoadModelFile as the registry's loader of names ending in ".toml".
 void RegisterModelFileLoader(ModelRegistry* registry);
