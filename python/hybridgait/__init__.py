@@ -42,7 +42,7 @@ import numpy as _np
 
 __all__ = [
     "Error", "InvalidArgumentError", "UnknownNameError", "NumericalFailure",
-    "Variable", "Event", "Section", "Output", "Model", "models", "model", "load_plugin",
+    "Variable", "Event", "Section", "Output", "Model", "models", "model", "load_model", "load_plugin",
     "SimulationResult", "CycleResult", "FloquetResult", "BranchResult", "OptimizeResult",
     "StudyResult", "StrideResult", "BifurcationsResult",
     "simulate", "find_cycle", "floquet", "continue_branch", "bifurcations", "optimize", "study",
@@ -545,6 +545,18 @@ def model(name: Union[str, "PythonModel"]) -> Model:
         name = _registered_name(name)
     if not isinstance(name, str):
         raise InvalidArgumentError(f"model name must be a string; got {name!r}")
+    return Model(name)
+
+
+def load_model(path: Union[str, "_os.PathLike[str]"]) -> Model:
+    """Reads the model file at ``path`` (TOML, docs/model_authors_guide.md "Model files") and
+    registers its model under the name the file declares (``[model] name``, by default the file's
+    stem), so that every function takes it by that name as it takes the path; returns it as a
+    :class:`Model`. Loading the same file again replaces the model with the file's text now. A bad
+    file raises :class:`InvalidArgumentError` with its one line ``FILE:LINE: key 'x': problem;
+    fix``, and so does a name already taken by a built-in model, a plugin or another file."""
+    name = _core.load_model_file(_os.path.abspath(_text("path", path)))
+    _model_docs(refresh=True)
     return Model(name)
 
 

@@ -20,6 +20,8 @@
 
 #include <algorithm>
 #include <ctime>
+#include <fstream>
+#include <sstream>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -38,6 +40,7 @@
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/plugin_loader.h"
 #include "hybridgait/cycles/floquet.h"
+#include "hybridgait/modelfile/model_file.h"
 #include "hybridgait/poincare/stride_jacobian.h"
 #include "hybridgait/poincare/stride_map.h"
 #include "hybridgait/results/cycle_json.h"
@@ -402,6 +405,20 @@ std::vector<std::string> LoadPluginModels(const std::string& path) {
   return LoadPlugin(path, &Models()).models;
 }
 
+// A model file's model into the process's registry under the name the file declares, so that
+// every call takes it by that name; loading the same file again replaces it (with the file's
+// text now). The text is read once: each model the registry makes parses it again.
+std::string LoadModelFileModel(const std::string& path) {
+  const std::string name = modelfile::LoadModelFile(path)->name();  // the file's errors, if any
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  Require(static_cast<bool>(in), path + ":1: key '': cannot read the model file again; check it");
+  Models().Replace(name, [path, t = text.str()] { return modelfile::ParseModelFile(t, path); },
+                   "model file '" + path + "'");
+  return name;
+}
+
 // HYBRIDGAIT_PLUGIN_PATH's plugins, as the command line loads them: the names of their models.
 std::vector<std::string> LoadPluginPathModels() {
   std::vector<std::string> names;
@@ -615,6 +632,8 @@ PYBIND11_MODULE(_hybridgait, m) {
         "Every registered model (built in, from a plugin or written in Python), as `hybridgait "
         "models --json` describes it");
   m.def("load_plugin", &LoadPluginModels, "Loads a plugin's models; returns their names");
+  m.def("load_model_file", &LoadModelFileModel,
+        "Registers a model file's model under its declared name; returns the name");
   m.def("load_plugin_path", &LoadPluginPathModels,
         "Loads HYBRIDGAIT_PLUGIN_PATH's plugins; returns their models' names");
   m.def("simulate", &Guarded<&Simulate>);

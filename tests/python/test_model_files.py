@@ -33,3 +33,35 @@ def test_bad_file_raises_invalid_argument_naming_file_and_line(tmp_path):
     bad.write_text('[model]\ngravity = ["0", "-g"]\n[[coordinates]]\nname = "q"\n')
     with pytest.raises(hybridgait.InvalidArgumentError, match=r"bad.toml:2: key 'model.gravity\[1\]'"):
         hybridgait.find_cycle(str(bad))
+
+
+def test_load_model_registers_the_file_under_its_name():
+    path = os.path.join(FILES, "compass_gait_tree.toml")
+    m = hybridgait.load_model(path)
+    assert m.name == "compass_gait_tree"
+    assert "joint tree" in m.description
+    assert m.state_names == ["theta_st", "theta_sw", "dtheta_st", "dtheta_sw"]
+    assert hybridgait.model("compass_gait_tree").name == m.name
+    by_name = m.find_cycle(floquet="exact").to_dict()
+    by_path = hybridgait.find_cycle(path, floquet="exact").to_dict()
+    assert by_name["converged"] and by_path["converged"]
+    for k, v in by_path["state"].items():
+        assert abs(by_name["state"][k] - v) < 1e-12, k
+    assert abs(by_name["floquet"]["max_abs"] - by_path["floquet"]["max_abs"]) < 1e-12
+    assert hybridgait.load_model(path).name == m.name  # loading again replaces it
+
+
+def test_load_model_refuses_bad_files_and_taken_names(tmp_path):
+    bad = tmp_path / "walker.toml"
+    bad.write_text('[model]\ngravity = ["0", "-g"]\n[[coordinates]]\nname = "q"\n')
+    with pytest.raises(hybridgait.InvalidArgumentError, match=r"walker.toml:2: key 'model.gravity\[1\]'"):
+        hybridgait.load_model(bad)
+    with pytest.raises(hybridgait.InvalidArgumentError, match=r"does not exist"):
+        hybridgait.load_model(tmp_path / "missing.toml")
+    # A file declaring a built-in's name does not replace the built-in.
+    text = open(os.path.join(FILES, "compass_gait.toml")).read()
+    taken = tmp_path / "taken.toml"
+    taken.write_text(text.replace('name = "compass_gait_file"', 'name = "compass_gait"'))
+    with pytest.raises(hybridgait.InvalidArgumentError, match=r"compass_gait"):
+        hybridgait.load_model(taken)
+    assert hybridgait.model("compass_gait").description != hybridgait.model("compass_gait_tree").description
