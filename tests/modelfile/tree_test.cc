@@ -3,8 +3,6 @@
 // written with position expressions (the flow, its Jacobian and the energy agree to rounding); every
 // bad tree giving one line "FILE:LINE: key 'x': problem; fix"; then seeded fuzzing of the tree file.
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <random>
 #include <string>
@@ -243,7 +241,6 @@ TEST(ModelFileTree, BadTreesGiveOneLineWithFileLineKeyAndFix) {
   };
   for (const BadCase& c : cases) {
     const std::string msg = ErrorOf(c.text);
-    if (std::getenv("SHOW")) std::printf("%s\n", msg.c_str());
     EXPECT_EQ(msg.find('\n'), std::string::npos) << c.what << ": " << msg;
     EXPECT_EQ(msg.rfind(c.expected, 0), 0u) << c.what << ": " << msg;
     EXPECT_NE(msg.find(c.contains), std::string::npos) << c.what << ": " << msg;
