@@ -1,11 +1,11 @@
 # Model files: the expression graph, the reader and its errors, the built-in twins.
 hybridgait_add_gtest(modelfile_test
-  SOURCES expression_test.cc reader_test.cc
+  SOURCES expression_test.cc reader_test.cc tree_test.cc
   LIBS hybridgait::modelfile hybridgait_test_alloc_counter)
 # The files in models/files/: the built-in twins and the SLIP runner, through the cycles layer.
 if(TARGET hybridgait_cycles)
   hybridgait_add_gtest(modelfile_models_test
-    SOURCES twin_test.cc slip_test.cc
+    SOURCES twin_test.cc slip_test.cc drawing_test.cc conditions_test.cc
     LIBS hybridgait::models hybridgait::cycles hybridgait::sim hybridgait_test_alloc_counter)
   target_compile_definitions(modelfile_models_test PRIVATE
     HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

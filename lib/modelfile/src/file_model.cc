@@ -15,6 +15,7 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/scalar.h"
+#include "parameter_conditions.h"
 
 namespace hybridgait::modelfile_internal {
 
@@ -138,10 +139,18 @@ class FileModel final : public HybridModel {
       held.insert(held.end(), eq_.contact_bias.begin(), eq_.contact_bias.end());
       held_ = Program(g, held);
     }
+    std::vector<int> conditions;
+    for (const auto& c : eq_.conditions) conditions.push_back(c.node);
+    conditions_ = Program(g, conditions);
     buffer_ = static_cast<size_t>(g.size());
   }
 
   const ModelEquations& equations() const { return eq_; }
+
+  void CheckParameters(const double* p) const override {
+    HybridModel::CheckParameters(p);  // finiteness and each parameter's bounds
+    if (!eq_.conditions.empty()) CheckConditions(eq_, conditions_, p);
+  }
 
   void FlowMap(double t, const double* y, const double* z, const double* p,
                double* dydt) const override {
@@ -553,7 +562,8 @@ class FileModel final : public HybridModel {
   }
 
   ModelEquations eq_;
-  Program flow_, guards_, active_, impact_, complete_, outputs_, energy_, closed_, held_;
+  Program flow_, guards_, active_, impact_, complete_, outputs_, energy_, closed_, held_,
+      conditions_;
   std::vector<Program> jump_;
   size_t buffer_ = 0;
 };
@@ -577,6 +587,11 @@ bool MassMatrixPositiveDefinite(const ModelEquations& eq, const double* y, const
 
 std::unique_ptr<HybridModel> MakeFileModel(ModelEquations equations) {
   return std::make_unique<FileModel>(std::move(equations));
+}
+
+const ModelDrawing* DrawingOfFileModel(const HybridModel& model) {
+  const auto* file_model = dynamic_cast<const FileModel*>(&model);
+  return file_model != nullptr ? file_model->equations().drawing.get() : nullptr;
 }
 
 }  // namespace hybridgait::modelfile_internal

@@ -5,18 +5,23 @@
 // "FILE:LINE: key 'x': problem; fix" naming the place in the file.
 #include "hybridgait/modelfile/model_file.h"
 
+#include <array>
 #include <cctype>
 #include <filesystem>
 #include <functional>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
 
 #include "file_model.h"
+#include "drawing_section.h"
 #include "fourier_nodes.h"
 #include "hybridgait/core/excitation.h"
+#include "joint_tree.h"
+#include "parameter_conditions.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/modelfile/expression.h"
 
@@ -68,6 +73,7 @@ struct Lazy {
   std::string key;
   int state = 0;  // 0: not parsed, 1: being parsed (a cycle if met again), 2: parsed
   int id = -1;
+  std::function<int()> compute = nullptr;  // instead of parsing `node` (a point placed in a link's frame)
 };
 
 class Reader {
@@ -80,9 +86,7 @@ class Reader {
   // ---- Messages ----
   [[noreturn]] void Fail(const toml::node* node, const std::string& key,
                          const std::string& what) const {
-    int line = 1;
-    if (node != nullptr && node->source().begin.line > 0) line = static_cast<int>(node->source().begin.line);
-    throw InvalidArgument(OneLine(file_ + ":" + std::to_string(line) + ": key '" + key + "': " + what));
+    modelfile_internal::FailAt(file_, node, key, what);
   }
 
   // ---- Typed values ----
@@ -179,7 +183,7 @@ class Reader {
     const auto it = declared_.find(name);
     if (it != declared_.end()) {
       Fail(where, key, "the name '" + name + "' is declared twice (first as " + it->second +
-                           "); give each coordinate, rate, state, parameter, definition and point "
+                           "); give each coordinate, rate, state, parameter, definition, point and link "
                            "its own name");
     }
     declared_[name] = key;
@@ -213,7 +217,7 @@ class Reader {
       Fail(l->node, l->key, "depends on itself through a cycle of definitions; break the cycle");
     }
     l->state = 1;
-    l->id = Expr(*l->node, l->key);
+    l->id = l->compute ? l->compute() : Expr(*l->node, l->key);
     l->state = 2;
     return l->id;
   }
@@ -248,13 +252,23 @@ class Reader {
     }
     return {&a[0], &a[1]};
   }
-  // A point given by `point = "name"` or `position = [x, y]` in table t: its x and y nodes.
-  std::pair<int, int> Place(const toml::table& t, const std::string& path) {
+  // A point given by `point = "name"`, `position = [x, y]` or `link = "NAME"` (with `at = [x, y]`
+  // in the link's frame, default its origin) in table t: its x and y nodes. `link_angle` (if
+  // given) receives the link's angle node, or -1 if the point is not placed on a link.
+  std::pair<int, int> Place(const toml::table& t, const std::string& path, int* link_angle = nullptr) {
     const toml::node* point = t.get("point");
     const toml::node* position = t.get("position");
-    if ((point == nullptr) == (position == nullptr)) {
-      Fail(&t, path, "give exactly one of point = \"NAME\" (a point of [points]) and "
-                     "position = [\"x\", \"y\"]");
+    const toml::node* link = t.get("link");
+    if (link_angle != nullptr) *link_angle = -1;
+    if ((point != nullptr) + (position != nullptr) + (link != nullptr) != 1) {
+      Fail(&t, path, "its place is missing or given twice; give exactly one of point = \"NAME\" (a point of [points]), "
+                     "position = [\"x\", \"y\"] and link = \"NAME\" (a link of [[joints]], with at = [\"x\", \"y\"])");
+    }
+    if (t.get("at") && link == nullptr) Fail(t.get("at"), path + ".at", "places a point in a link's frame; give link = \"NAME\" too, or remove it");
+    if (link != nullptr) {
+      const auto placed = tree_.Place(*link, t.get("at"), path);
+      if (link_angle != nullptr) *link_angle = placed.angle;
+      return {placed.x, placed.y};
     }
     if (point != nullptr) {
       const std::string name = String(*point, path + ".point", "hip");
@@ -270,6 +284,14 @@ class Reader {
     }
     const auto [px, py] = Pair(*position, path + ".position");
     return {Expr(*px, path + ".position[0]"), Expr(*py, path + ".position[1]")};
+  }
+  // The angle of what table t places: its link's (`angle` is then not allowed), else `angle`.
+  int PlacedAngle(const toml::table& t, const std::string& path, int link_angle) {
+    if (link_angle < 0) return ExprOr(t, path, "angle", 0);
+    if (t.get("angle")) {
+      Fail(t.get("angle"), path + ".angle", "what is placed on a link turns with it; remove angle (the link's joint gives it)");
+    }
+    return link_angle;
   }
   // State names for section lists.
   std::vector<std::string> StateList(const toml::table& t, const std::string& path, const std::string& key) const {
@@ -319,6 +341,9 @@ class Reader {
 
   void ReadModelTable(const toml::table& root);
   void ReadLayouts(const toml::table& root);
+  modelfile_internal::ReaderHooks Hooks();
+  modelfile_internal::DrawingSources DrawingNames();
+  void ReadJoints(const toml::table& root);
   void ReadNamedExpressions(const toml::table& root);
   void ReadBodiesAndForces(const toml::table& root);
   void ReadContacts(const toml::table& root);
@@ -338,6 +363,11 @@ class Reader {
   std::map<std::string, Lazy> definitions_;
   std::map<std::string, std::pair<Lazy, Lazy>> points_;
   std::vector<std::string> contact_names_;
+  modelfile_internal::JointTree tree_;
+  // What a [drawing] may name: contacts (centre x, y, angle, radius), bodies' centres, springs' ends.
+  std::map<std::string, std::array<int, 4>> contact_geometry_;
+  std::map<std::string, std::pair<int, int>> body_centres_;
+  std::map<std::string, std::array<int, 4>> spring_ends_;
   bool stride_names_ = false;
   bool force_names_ = false;  // contact forces are names (in event guards only)
   const toml::table* excitation_ = nullptr;
@@ -541,6 +571,72 @@ void Reader::ReadLayouts(const toml::table& root) {
   }
 }
 
+modelfile_internal::ReaderHooks Reader::Hooks() {
+  modelfile_internal::ReaderHooks hooks;
+  hooks.expr = [this](const toml::node& n, const std::string& key) { return Expr(n, key); };
+  hooks.name = [this](const toml::node& n, const std::string& key) { return Name(n, key); };
+  hooks.string = [this](const toml::node& n, const std::string& key, const std::string& example) {
+    return String(n, key, example);
+  };
+  hooks.check_keys = [this](const toml::table& t, const std::string& path, const std::vector<std::string>& allowed) {
+    CheckKeys(t, path, allowed);
+  };
+  hooks.tables = [this](const toml::table& r, const std::string& key) { return Tables(r, key); };
+  hooks.pair = [this](const toml::node& n, const std::string& key) { return Pair(n, key); };
+  hooks.declare = [this](const std::string& name, const toml::node* where, const std::string& key) {
+    Declare(name, where, key);
+  };
+  return hooks;
+}
+
+modelfile_internal::DrawingSources Reader::DrawingNames() {
+  modelfile_internal::DrawingSources d;
+  d.point = [this](const std::string& name, int* x, int* y) {
+    if (const auto it = points_.find(name); it != points_.end()) {
+      *x = ResolveLazy(&it->second.first);
+      *y = ResolveLazy(&it->second.second);
+    } else if (const auto c = contact_geometry_.find(name); c != contact_geometry_.end()) {
+      *x = c->second[0], *y = c->second[1];
+    } else if (const auto b = body_centres_.find(name); b != body_centres_.end()) {
+      *x = b->second.first, *y = b->second.second;
+    } else if (resolvable_.count(name + ".angle")) {  // a link: its origin
+      *x = Resolve(name + ".x"), *y = Resolve(name + ".y");
+    } else {
+      return false;
+    }
+    return true;
+  };
+  d.contact = [this](const std::string& name, int* x, int* y, int* angle, int* radius) {
+    const auto c = contact_geometry_.find(name);
+    if (c == contact_geometry_.end()) return false;
+    *x = c->second[0], *y = c->second[1], *angle = c->second[2], *radius = c->second[3];
+    return true;
+  };
+  d.spring = [this](const std::string& name, int* ax, int* ay, int* bx, int* by) {
+    const auto s = spring_ends_.find(name);
+    if (s == spring_ends_.end()) return false;
+    *ax = s->second[0], *ay = s->second[1], *bx = s->second[2], *by = s->second[3];
+    return true;
+  };
+  std::set<std::string> names;
+  for (const auto& [n, l] : points_) names.insert(n);
+  for (const auto& [n, c] : contact_geometry_) names.insert(n);
+  for (const auto& [n, b] : body_centres_) names.insert(n);
+  for (const std::string& n : tree_.LinkNames()) names.insert(n);
+  d.known_points = names.empty() ? "none" : JoinNames(std::vector<std::string>(names.begin(), names.end()));
+  return d;
+}
+
+void Reader::ReadJoints(const toml::table& root) {
+  tree_.Read(root, file_, eq_, &g(), Hooks());
+  // A link's frame in expressions: LINK.x, LINK.y (its origin) and LINK.angle.
+  for (const std::string& link : tree_.LinkNames()) {
+    resolvable_[link + ".x"] = [this, link] { return tree_.FrameOf(link).x; };
+    resolvable_[link + ".y"] = [this, link] { return tree_.FrameOf(link).y; };
+    resolvable_[link + ".angle"] = [this, link] { return tree_.FrameOf(link).angle; };
+  }
+}
+
 void Reader::ReadNamedExpressions(const toml::table& root) {
   if (const toml::node* n = root.get("definitions")) {
     const toml::table& t = Table(*n, "definitions");
@@ -566,8 +662,28 @@ void Reader::ReadNamedExpressions(const toml::table& root) {
         Fail(&node, key, "'" + name + "' is not a valid point name; use letters, digits and '_'");
       }
       Declare(name, &node, key);
-      const auto [px, py] = Pair(node, key);
-      points_[name] = {Lazy{px, key + "[0]"}, Lazy{py, key + "[1]"}};
+      if (const toml::table* on_link = node.as_table()) {
+        // A point in a link's frame: { link = "NAME", at = ["x", "y"] }.
+        CheckKeys(*on_link, key, {"link", "at"});
+        const toml::node* link = on_link->get("link");
+        if (link == nullptr) Fail(&node, key + ".link", "missing; write " + name + " = { link = \"NAME\", at = [\"x\", \"y\"] }");
+        const toml::node* at = on_link->get("at");
+        auto placed = std::make_shared<std::pair<int, int>>(-1, -1);
+        const auto place = [this, link, at, key, placed] {
+          if (placed->first < 0) {
+            const auto p = tree_.Place(*link, at, key);
+            *placed = {p.x, p.y};
+          }
+          return *placed;
+        };
+        Lazy lx{&node, key + "[0]"}, ly{&node, key + "[1]"};
+        lx.compute = [place] { return place().first; };
+        ly.compute = [place] { return place().second; };
+        points_[name] = {lx, ly};
+      } else {
+        const auto [px, py] = Pair(node, key);
+        points_[name] = {Lazy{px, key + "[0]"}, Lazy{py, key + "[1]"}};
+      }
       Lazy* lx = &points_[name].first;
       Lazy* ly = &points_[name].second;
       resolvable_[name + ".x"] = [this, lx] { return ResolveLazy(lx); };
@@ -586,17 +702,23 @@ void Reader::ReadContacts(const toml::table& root) {
   for (size_t i = 0; i < tables.size(); ++i) {
     const toml::table& t = *tables[i];
     const std::string path = "contacts[" + std::to_string(i) + "]";
-    CheckKeys(t, path, {"name", "point", "position", "angle", "radius", "closed", "description"});
+    CheckKeys(t, path, {"name", "point", "position", "link", "at", "angle", "radius", "closed",
+                        "description"});
     const std::string name = Name(Required(t, path, "name", "give the contact a name"), path + ".name");
     for (const std::string& c : contact_names_) {
       if (c == name) Fail(t.get("name"), path + ".name", "contact '" + name + "' is declared twice; give each contact its own name");
     }
     if (declared_.count(name + ".x")) Fail(t.get("name"), path + ".name", "the name '" + name + "' is taken");
-    const std::pair<int, int> centre = Place(t, path);
+    for (const std::string& link : tree_.LinkNames()) {
+      if (link == name) Fail(t.get("name"), path + ".name", "'" + name + "' names a link of [[joints]]; give the contact another name");
+    }
+    int link_angle = -1;
+    const std::pair<int, int> centre = Place(t, path, &link_angle);
     const int cx = centre.first, cy = centre.second;  // named: lambdas capture them below
-    const int angle = ExprOr(t, path, "angle", 0);
+    const int angle = PlacedAngle(t, path, link_angle);
     const int radius = ExprOr(t, path, "radius", 0);
     contact_names_.push_back(name);
+    contact_geometry_[name] = {cx, cy, angle, radius};
     const int height = g().Sub(cy, radius);
     resolvable_[name + ".x"] = [cx] { return cx; };
     resolvable_[name + ".height"] = [height] { return height; };
@@ -685,7 +807,7 @@ void Reader::ReadBodiesAndForces(const toml::table& root) {
   for (size_t b = 0; b < tables.size(); ++b) {
     const toml::table& t = *tables[b];
     const std::string path = "bodies[" + std::to_string(b) + "]";
-    CheckKeys(t, path, {"name", "mass", "inertia", "point", "position", "angle", "description"});
+    CheckKeys(t, path, {"name", "mass", "inertia", "point", "position", "link", "at", "angle", "description"});
     const std::string name = Name(Required(t, path, "name", "give the body a name"), path + ".name");
     if (!body_names.insert(name).second) {
       Fail(t.get("name"), path + ".name", "body '" + name + "' is declared twice; give each body its own name");
@@ -702,8 +824,10 @@ void Reader::ReadBodiesAndForces(const toml::table& root) {
         }
       }
     }
-    const auto [x, y] = Place(t, path);
-    const int th = ExprOr(t, path, "angle", 0);
+    int link_angle = -1;
+    const auto [x, y] = Place(t, path, &link_angle);
+    const int th = PlacedAngle(t, path, link_angle);
+    body_centres_[name] = {x, y};
     const std::vector<int> Jx = jacobian(x), Jy = jacobian(y), Jt = jacobian(th);
     const int vx = velocity(Jx), vy = velocity(Jy), w = velocity(Jt);
     const int ax = bias(vx), ay = bias(vy), at = bias(w);
@@ -737,7 +861,7 @@ void Reader::ReadBodiesAndForces(const toml::table& root) {
     const toml::table& t = *springs[s];
     const std::string path = "springs[" + std::to_string(s) + "]";
     CheckKeys(t, path, {"name", "from", "to", "stiffness", "rest_length", "damping", "active", "description"});
-    Name(Required(t, path, "name", "give the spring a name"), path + ".name");
+    const std::string spring_name = Name(Required(t, path, "name", "give the spring a name"), path + ".name");
     const auto point = [&](const char* key) {
       const std::string pn = String(Required(t, path, key, std::string("name the point it attaches to, e.g. ") + key + " = \"hip\""),
                                     path + "." + key, "hip");
@@ -749,6 +873,7 @@ void Reader::ReadBodiesAndForces(const toml::table& root) {
     };
     const auto a = point("from");
     const auto b = point("to");
+    spring_ends_[spring_name] = {a.first, a.second, b.first, b.second};
     const int k = Expr(Required(t, path, "stiffness", "give its stiffness, e.g. stiffness = \"k\""), path + ".stiffness");
     const int L0 = Expr(Required(t, path, "rest_length", "give its rest length, e.g. rest_length = \"L0\""), path + ".rest_length");
     const int c = ExprOr(t, path, "damping", 0);
@@ -1119,11 +1244,13 @@ std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
                            "[[bodies]] and [[events]] (docs/model_authors_guide.md, \"Model files\")");
   }
   CheckKeys(root, "", {"model", "parameters", "coordinates", "states", "discrete", "definitions",
-                       "points", "bodies", "contacts", "springs", "forces", "events", "section",
-                       "outputs", "excitation", "actuators"});
+                       "joints", "points", "bodies", "drawing", "conditions", "contacts",
+                       "springs", "forces", "events", "section", "outputs", "excitation",
+                       "actuators"});
   ReadModelTable(root);
   ReadLayouts(root);
   ReadExcitation();
+  ReadJoints(root);
   ReadNamedExpressions(root);
   ReadActuators(root);
   ReadContacts(root);
@@ -1137,6 +1264,9 @@ std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
     ResolveLazy(&pt.first);
     ResolveLazy(&pt.second);
   }
+  for (const std::string& link : tree_.LinkNames()) tree_.FrameOf(link);
+  eq_.drawing = modelfile_internal::ReadDrawing(root, file_, &eq_, DrawingNames(), Hooks());
+  modelfile_internal::ReadConditions(root, file_, &eq_, Hooks());
   const Eigen::VectorXd y0 = eq_.y.Defaults(), z0 = eq_.z.Defaults(), p0 = eq_.p.Defaults();
   if (!modelfile_internal::MassMatrixPositiveDefinite(eq_, y0.data(), z0.data(), p0.data())) {
     Fail(root.get("bodies"), "bodies", "the mass matrix is not positive definite at the default "
@@ -1176,6 +1306,10 @@ std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return ParseModelFile(text.str(), path);
+}
+
+const ModelDrawing* FileModelDrawing(const HybridModel& model) {
+  return modelfile_internal::DrawingOfFileModel(model);
 }
 
 void RegisterModelFileLoader(ModelRegistry* registry) {
