@@ -643,7 +643,18 @@ BifurcationCurveResult ContinueBifurcationCurve(const HybridModel& model,
     }
     if (t == p2_0) continue;
     so.target = t;
-    runs.push_back(Continue(branch, branch.FreeCoordinates(start.state), p2_0, so));
+    // The run stops once it is farther beyond `aim` than the nearest bifurcation of the type it
+    // has located: every later one along it is farther from `aim` (while it does not turn back).
+    const double dir = t > p2_0 ? 1.0 : -1.0;
+    const ContinuationCallback enough = [&](const Branch& b) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Bifurcation& f : b.bifurcations) {
+        if (f.type == options.type && f.located) nearest = std::min(nearest, std::abs(f.parameter - aim));
+      }
+      if (best != nullptr) nearest = std::min(nearest, std::abs(best->parameter - aim));
+      return !((b.points.back().parameter - aim) * dir > nearest);
+    };
+    runs.push_back(Continue(branch, branch.FreeCoordinates(start.state), p2_0, so, enough));
     for (const Bifurcation& b : runs.back().branch.bifurcations) {
       if (b.type != options.type || !b.located) continue;
       if (best == nullptr || std::abs(b.parameter - aim) < std::abs(best->parameter - aim)) {
