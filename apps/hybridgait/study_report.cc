@@ -125,6 +125,10 @@ void WriteStudyReport(const Study& study, const std::string& dir, const Json& su
             : job.kind == "bifurcation_diagram"
                 ? "Bifurcation diagram " + job.name + ": every branch (stable solid, unstable "
                   "dashed) with its bifurcations"
+            : job.kind == "bifurcation_curve"
+                ? "Bifurcation curve " + job.name + " in the parameter plane (solid where the "
+                  "gait's other multipliers are inside the unit circle), its start on the "
+                  "one-parameter branch and its codimension-two points"
                 : "Branch of " + job.name + ": the gait along the parameter "
                   "(stable solid, unstable dashed) and its largest multiplier";
         job.figures.push_back({caption, InlineSvg(ReadText(dir + "/" + name))});
@@ -167,6 +171,21 @@ void WriteStudyReport(const Study& study, const std::string& dir, const Json& su
               AddNumber(&job, "P" + Value(b, "period") + " " + Value(f, "type") + " at",
                         Value(f, "value"));
             }
+          }
+        }
+      } else if (job.kind == "bifurcation_curve") {
+        if (doc.contains("points") && doc["points"].is_array()) {
+          AddNumber(&job, "points", std::to_string(doc["points"].size()));
+        }
+        if (doc.contains("start") && doc["start"].contains("values")) {
+          AddNumber(&job, "start " + Value(doc, "second"),
+                    Value(doc["start"]["values"], Value(doc, "second").c_str()));
+        }
+        if (doc.contains("codim2") && doc["codim2"].is_array()) {
+          for (const Json& p : doc["codim2"]) {
+            if (!p.contains("values")) continue;
+            AddNumber(&job, Value(p, "type") + " at " + Value(doc, "parameter"),
+                      Value(p["values"], Value(doc, "parameter").c_str()));
           }
         }
       } else if (job.kind == "continue") {

@@ -233,6 +233,10 @@ std::string Quadruped(const std::string& body) {
   return "model = \"bounding_quadruped\"\n[[jobs]]\n" + body + "\n";
 }
 
+std::string CompassCurve(const std::string& body) {
+  return "model = \"compass_gait\"\n[[jobs]]\nkind = \"bifurcation_curve\"\n" + body + "\n";
+}
+
 const char kJunk[] = "\x7f" "ELF\x02\x01\x00\xff\xfe\x00junk";
 
 std::vector<BadStudy> BadStudies() {
@@ -332,6 +336,30 @@ std::vector<BadStudy> BadStudies() {
        "jobs\\[0\\].step: must be positive"},
       {"max_points", Job("kind = \"continue\"\nparam = \"slope\"\nto = 0.01\nmax_points = 1"),
        "max_points: must be an integer from 2 to 1000000"},
+      {"curve without type", CompassCurve("param = \"mh\"\nto = 11\nwith = \"slope\""),
+       "jobs\\[0\\]: a bifurcation_curve job needs type; add e.g. type = \"period_doubling\""},
+      {"curve without with", CompassCurve("type = \"fold\"\nparam = \"mh\"\nto = 11"),
+       "a bifurcation_curve job needs with"},
+      {"unknown curve type", CompassCurve("type = \"flip\"\nparam = \"mh\"\nto = 11\nwith = \"slope\""),
+       ":4: jobs\\[0\\].type: unknown curve type 'flip'; known: fold, period_doubling, "
+       "neimark_sacker", true},
+      {"curve with its own parameter",
+       CompassCurve("type = \"fold\"\nparam = \"mh\"\nto = 11\nwith = \"mh\""),
+       ":7: jobs\\[0\\].with: names the continued parameter 'mh' again"},
+      {"curve unknown with", CompassCurve("type = \"fold\"\nparam = \"mh\"\nto = 11\nwith = \"slop\""),
+       ":7: jobs\\[0\\].with: unknown parameter 'slop'", true},
+      {"curve to at its start",
+       CompassCurve("type = \"fold\"\nparam = \"mh\"\nto = 10\nwith = \"slope\""),
+       "jobs\\[0\\].*--to mh = 10 is the start value"},
+      {"curve near wrong type",
+       CompassCurve("type = \"fold\"\nparam = \"mh\"\nto = 11\nwith = \"slope\"\nnear = \"x\""),
+       ":8: jobs\\[0\\].near: must be a number, got a string"},
+      {"curve max_points",
+       CompassCurve("type = \"fold\"\nparam = \"mh\"\nto = 11\nwith = \"slope\"\nmax_points = 1"),
+       "max_points: must be an integer from 2 to 1000000"},
+      {"curve unknown key",
+       CompassCurve("type = \"fold\"\nparam = \"mh\"\nto = 11\nwith = \"slope\"\nfrom = 1"),
+       ":8: jobs\\[0\\].from: unknown key 'from' for a bifurcation_curve job", true},
       {"bad job name", Job("kind = \"simulate\"\nname = \"../x\""), "invalid job name '../x'"},
       {"summary job name", Job("kind = \"simulate\"\nname = \"summary\""),
        "invalid job name 'summary'"},
@@ -1391,6 +1419,43 @@ TEST_F(StudyCli, SimplestWalkerOrbitDiagramDoublesItsPeriod) {
   EXPECT_NE(doc["points"][4]["status"], "periodic");  // chaos or a fall
   EXPECT_NEAR(doc["points"][0]["states"][0][0].get<double>(), 0.20031090049483, 1e-6);
   EXPECT_THAT(ReadText(dir_ + "/od/orbits.svg"), HasSubstr("after the transient"));
+}
+
+// A bifurcation_curve job: the curve subcommand's JSON, its CSV and SVG in the study folder, and
+// the parameter-plane picture with the curve's start in the report.
+TEST_F(StudyCli, BifurcationCurveJobIsTheCurveSubcommandInTheStudyFolder) {
+  const std::string file = Write("curve.toml", R"(
+name = "curve"
+model = "compass_gait"
+[[jobs]]
+kind = "bifurcation_curve"
+name = "pd"
+type = "period_doubling"
+param = "mh"
+to = 10.05
+with = "slope"
+near = 0.0766
+max_points = 5
+)");
+  const Output o = Run({"study", file, "--out", "c", "-q"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const Json summary = ParseJson(ReadText(dir_ + "/c/summary.json"));
+  ASSERT_EQ(summary["jobs"].size(), 1u);
+  EXPECT_EQ(summary["jobs"][0]["kind"], "bifurcation_curve");
+  EXPECT_EQ(summary["jobs"][0]["result_status"], "reached_end");
+  EXPECT_EQ(summary["jobs"][0]["files"].size(), 3u);
+  const Json doc = ParseJson(ReadText(dir_ + "/c/pd.json"));
+  const Output single = Run({"curve", "compass_gait", "--type", "period_doubling", "--param", "mh",
+                             "--to", "10.05", "--with", "slope", "--near", "slope=0.0766",
+                             "--max-points", "5", "--out", "pd.csv", "--json"});
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  ExpectJsonNear(doc, ParseJson(single.out), 1e-12, "pd");
+  EXPECT_EQ(ReadText(dir_ + "/c/pd.csv"), ReadText(dir_ + "/pd.csv"));
+  EXPECT_EQ(doc["points"].back()["values"]["mh"], 10.05);
+  const std::string report = ReadText(dir_ + "/c/index.html");
+  EXPECT_THAT(report, HasSubstr("Bifurcation curve pd in the parameter plane"));
+  EXPECT_THAT(report, HasSubstr("start slope"));
+  EXPECT_THAT(ReadText(dir_ + "/c/pd.svg"), HasSubstr("<svg"));
 }
 
 // The quadruped's sweep at one of its values (each gait costs seconds; the warm starts along a

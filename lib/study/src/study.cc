@@ -34,7 +34,7 @@ namespace {
 // points are cycles, and a job starts from one of them by start_point / start_near).
 bool IsGridKind(StudyJobKind kind) {
   return kind == StudyJobKind::kBasin || kind == StudyJobKind::kOrbitDiagram ||
-         kind == StudyJobKind::kBifurcationDiagram;
+         kind == StudyJobKind::kBifurcationDiagram || kind == StudyJobKind::kBifurcationCurve;
 }
 
 // Messages: "FILE:LINE: PATH: what". `path` is a TOML path ("jobs[1].strides").
@@ -531,6 +531,11 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
                             "max_period", "max_depth", "switch_at"}) {
       keys.emplace_back(key);
     }
+  } else if (k == "bifurcation_curve") {
+    job.kind = StudyJobKind::kBifurcationCurve;
+    for (const char* key : {"type", "param", "to", "with", "near", "step", "max_step", "max_points"}) {
+      keys.emplace_back(key);
+    }
   } else if (k == "optimize") {
     job.kind = StudyJobKind::kOptimize;
     for (const char* key : {"objective", "vary", "bounds", "algorithm", "max_evals", "floquet",
@@ -556,7 +561,7 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
   } else {
     c.FailName(kind, path + ".kind",
                "unknown job kind '" + k + "'; known: simulate, find_cycle, continue, optimize, "
-               "sweep, basin, orbit_diagram, bifurcation_diagram");
+               "sweep, basin, orbit_diagram, bifurcation_diagram, bifurcation_curve");
   }
   CheckKeys(c, t, path, keys, std::string(k == "optimize" ? " for an " : " for a ") + k + " job");
 
@@ -743,6 +748,38 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
       job.options = std::move(b);
       break;
     }
+    case StudyJobKind::kBifurcationCurve: {
+      // The `curve` subcommand's flags as keys; near is the second parameter's value.
+      CurveJob& x = job.options.emplace<CurveJob>();
+      const auto required = [&](const char* key, const char* example) {
+        const toml::node* n = get(key);
+        if (n == nullptr) {
+          c.Fail(&node, path, std::string("a bifurcation_curve job needs ") + key + "; add e.g. " +
+                                  key + " = " + example);
+        }
+        return n;
+      };
+      x.type = GetChoice(c, *required("type", "\"period_doubling\""), sub("type"),
+                         {"fold", "period_doubling", "neimark_sacker"}, "curve type");
+      x.param = GetString(c, *required("param", "\"mh\""), sub("param"), "mh");
+      x.to = GetReal(c, *required("to", "11.0"), sub("to"), option::kTo, &x.places);
+      x.with = GetString(c, *required("with", "\"slope\""), sub("with"), "slope");
+      if (x.with == x.param) {
+        c.Fail(get("with"), sub("with"), "names the continued parameter '" + x.param +
+                                              "' again; name a second, different parameter");
+      }
+      if (auto* n = get("near")) {
+        x.near = x.with + "=" + NumberForMessage(GetNumber(c, *n, sub("near"), "0.0766"), 17);
+      }
+      if (auto* n = get("step")) x.step = GetReal(c, *n, sub("step"), option::kStep, &x.places);
+      if (auto* n = get("max_step")) {
+        x.max_step = GetReal(c, *n, sub("max_step"), option::kMaxStep, &x.places);
+      }
+      if (auto* n = get("max_points")) {
+        x.max_points = GetInteger(c, *n, sub("max_points"), option::kMaxPoints, &x.places);
+      }
+      break;
+    }
     case StudyJobKind::kOptimize: {
       OptimizeJob& x = job.options.emplace<OptimizeJob>();
       const toml::node* vary = get("vary");
@@ -896,6 +933,12 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
       CheckNamesIn(c, at("param"), path + ".param", branch->param, {&m->parameters()}, "parameter",
                    m->name());
     }
+    if (const auto* curve = std::get_if<CurveJob>(&job.options)) {
+      CheckNamesIn(c, at("param"), path + ".param", curve->param, {&m->parameters()}, "parameter",
+                   m->name());
+      CheckNamesIn(c, at("with"), path + ".with", curve->with, {&m->parameters()}, "parameter",
+                   m->name());
+    }
     for (size_t a = 0; grid != nullptr && a < grid->axes.size(); ++a) {
       const char* key = a == 0 ? "x" : "y";
       const toml::node* axis = at(key);
@@ -967,6 +1010,7 @@ const char* ToString(StudyJobKind kind) {
     case StudyJobKind::kContinue: return "continue";
     case StudyJobKind::kOptimize: return "optimize";
     case StudyJobKind::kBifurcationDiagram: return "bifurcation_diagram";
+    case StudyJobKind::kBifurcationCurve: return "bifurcation_curve";
   }
   return "unknown";
 }

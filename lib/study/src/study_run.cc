@@ -209,7 +209,8 @@ std::vector<std::string> StudyJobExtensions(const StudyJob& job) {
     case StudyJobKind::kFindCycle: return {".json"};
     case StudyJobKind::kSimulate: return {".json", ".csv"};
     case StudyJobKind::kContinue:
-    case StudyJobKind::kBifurcationDiagram: return {".json", ".csv", ".svg"};
+    case StudyJobKind::kBifurcationDiagram:
+    case StudyJobKind::kBifurcationCurve: return {".json", ".csv", ".svg"};
     case StudyJobKind::kOptimize: return {".json"};
     case StudyJobKind::kSweep:
     case StudyJobKind::kBasin:
@@ -263,6 +264,12 @@ ResolvedStudyJob ResolveStudyJob(const Study& s, const StudyJob& job, const Mode
       x.out = job.name + ".csv";
       x.plot = job.name + ".svg";
       return ResolveBifurcationsJob(x, models, false);
+    }
+    case StudyJobKind::kBifurcationCurve: {
+      CurveJob x = with_inputs(job.As<CurveJob>());
+      x.out = job.name + ".csv";
+      x.plot = job.name + ".svg";
+      return ResolveCurveJob(x, models, false);
     }
     case StudyJobKind::kSweep:
     case StudyJobKind::kBasin:
@@ -348,6 +355,7 @@ void SetInputs(ResolvedOptimizeJob* j, ModelInputs in) { j->in = std::move(in); 
 void SetInputs(ResolvedBifurcationsJob* j, ModelInputs in) {
   SetContinueInputs(&j->branch, std::move(in));
 }
+void SetInputs(ResolvedCurveJob* j, ModelInputs in) { j->in = std::move(in); }
 
 void SetDirectory(ResolvedSimulateJob* j, const std::string& prefix) { j->out = prefix + j->out; }
 void SetDirectory(ResolvedFindCycleJob*, const std::string&) {}
@@ -360,6 +368,10 @@ void SetDirectory(ResolvedBifurcationsJob* j, const std::string& prefix) {
   j->out = prefix + j->out;
   j->plot_path = prefix + j->plot_path;
 }
+void SetDirectory(ResolvedCurveJob* j, const std::string& prefix) {
+  j->out = prefix + j->out;
+  j->plot = prefix + j->plot;
+}
 
 SimulateJobResult Run(ResolvedSimulateJob j) { return RunSimulateJob(std::move(j)); }
 FindCycleJobResult Run(ResolvedFindCycleJob j) { return RunFindCycleJob(std::move(j)); }
@@ -367,6 +379,7 @@ ContinueJobResult Run(ResolvedContinueJob j) { return RunContinueJob(std::move(j
 // A study logs one line per job, not per evaluation.
 OptimizeJobResult Run(ResolvedOptimizeJob j) { return RunOptimizeJob(std::move(j)); }
 BifurcationsJobResult Run(ResolvedBifurcationsJob j) { return RunBifurcationsJob(std::move(j)); }
+CurveJobResult Run(ResolvedCurveJob j) { return RunCurveJob(std::move(j)); }
 
 // The job's files other than NAME.json (written only by the writer), and its document.
 Json Render(const SimulateJobResult& r, bool writer) {
@@ -382,12 +395,17 @@ Json Render(const BifurcationsJobResult& r, bool writer) {
   if (writer) WriteBifurcationsJobFiles(r);
   return BifurcationsJobToJson(r);
 }
+Json Render(const CurveJobResult& r, bool writer) {
+  if (writer) WriteCurveJobFiles(r);
+  return CurveJobToJson(r);
+}
 
 bool Succeeded(const SimulateJobResult& r) { return SimulateJobSucceeded(r); }
 bool Succeeded(const FindCycleJobResult& r) { return FindCycleJobSucceeded(r); }
 bool Succeeded(const ContinueJobResult& r) { return ContinueJobSucceeded(r); }
 bool Succeeded(const OptimizeJobResult& r) { return OptimizeJobSucceeded(r); }
 bool Succeeded(const BifurcationsJobResult& r) { return BifurcationsJobSucceeded(r); }
+bool Succeeded(const CurveJobResult& r) { return CurveJobSucceeded(r); }
 
 // A successful job's start for later jobs; `parameters` are what it ran with.
 void Keep(const SimulateJobResult& r, const std::string& name, const Values& parameters, Starts* s) {
@@ -421,6 +439,8 @@ void Keep(const OptimizeJobResult& r, const std::string& name, const Values& par
 
 // No job starts from a bifurcation diagram (its branches are many; a continue job gives one).
 void Keep(const BifurcationsJobResult&, const std::string&, const Values&, Starts*) {}
+// Nor from a bifurcation curve (its points are bifurcations, not gaits to start a job from).
+void Keep(const CurveJobResult&, const std::string&, const Values&, Starts*) {}
 
 struct JobRun {
   Json document;

@@ -44,6 +44,10 @@
 //               max_points (2..1000000), plot_y
 //   bifurcation_diagram: a continue job's keys, and max_period (2..1024), max_depth (1..32),
 //               switch_at (the first branch's period doubling or branch point to switch at)
+//   bifurcation_curve: type (required: "fold" | "period_doubling" | "neimark_sacker"), param
+//               (required), to (required), with (required: the second parameter), near (a value
+//               of `with`: the bifurcation nearest it starts the curve), step, max_step,
+//               max_points (2..1000000), as `hybridgait curve`'s flags
 //   optimize:   vary (required, array of parameter names), objective (a stride output; default
 //               "COT"), bounds (a table NAME = [LO, HI] per varied parameter), algorithm ("bobyqa",
 //               "cobyla", "neldermead", "sbplx", "slsqp", "auglag"), max_evals (1..100000),
@@ -76,6 +80,7 @@
 
 #include "hybridgait/core/registry.h"
 #include "hybridgait/jobs/bifurcation_job.h"
+#include "hybridgait/jobs/curve_job.h"
 #include "hybridgait/jobs/jobs.h"
 #include "hybridgait/jobs/model_inputs.h"
 
@@ -84,10 +89,11 @@ namespace hybridgait {
 enum class StudyJobKind {
   kSimulate, kFindCycle, kContinue, kOptimize, kSweep, kBasin, kOrbitDiagram,
   kBifurcationDiagram,  // the tree of branches (hybridgait/jobs/bifurcation_job.h)
+  kBifurcationCurve,    // a bifurcation in two parameters (hybridgait/jobs/curve_job.h)
 };
 
 // "simulate", "find_cycle", "continue", "optimize", "sweep", "basin", "orbit_diagram",
-// "bifurcation_diagram" (the value of `kind` in a study file).
+// "bifurcation_diagram", "bifurcation_curve" (the value of `kind` in a study file).
 const char* ToString(StudyJobKind kind);
 
 // A study's or a job's [integrator] table: the command line's integrator flags (with the places
@@ -142,7 +148,9 @@ struct StudyJob {
   // The job's options: the job layer's description of its kind (hybridgait/jobs/jobs.h; its model,
   // integrator and output paths are filled from the study when the job is checked), or a grid
   // job's own. Exactly the alternative of `kind`.
-  std::variant<SimulateJob, FindCycleJob, ContinueJob, OptimizeJob, GridJob, BifurcationsJob> options;
+  std::variant<SimulateJob, FindCycleJob, ContinueJob, OptimizeJob, GridJob, BifurcationsJob,
+               CurveJob>
+      options;
 
   template <typename Description>
   const Description& As() const { return std::get<Description>(options); }

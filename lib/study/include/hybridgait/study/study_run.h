@@ -60,7 +60,7 @@ struct ResolvedGridJob {
 // (its output paths the job's file names, without the directory) or a grid job's inputs.
 using ResolvedStudyJob =
     std::variant<ResolvedSimulateJob, ResolvedFindCycleJob, ResolvedContinueJob,
-                 ResolvedOptimizeJob, ResolvedGridJob, ResolvedBifurcationsJob>;
+                 ResolvedOptimizeJob, ResolvedGridJob, ResolvedBifurcationsJob, ResolvedCurveJob>;
 
 struct CheckedStudy {
   std::vector<ResolvedStudyJob> jobs;  // one per job, in order
