@@ -1,7 +1,9 @@
 // The simplest walker's period-doubling cascade (Garcia, Chatterjee, Ruina, Coleman 1998, Fig. 4)
 // as a bifurcation tree: P1 -> P2 -> P4 -> P8 from slope 0.009, checked against the brute-force
 // orbit diagram, against the period-2 branch continued on its own from a brute-force orbit, and
-// against the branch point that the same period doubling is for the two-stride map.
+// against the branch point (a symmetric pitchfork) that the same period doubling is for the
+// two-stride map.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <utility>
@@ -219,11 +221,10 @@ TEST_F(WalkerTree, PeriodTwoBranchMatchesOneContinuedFromABruteForceOrbit) {
   EXPECT_NEAR(mine->parameter, tree->parameter, 2e-9);
 }
 
-TEST_F(WalkerTree, TwoStrideMapMeetsABranchPointNotAFold) {
+TEST_F(WalkerTree, TwoStrideMapBranchPointIsLocatedAndSwitchesOntoBothPhasesOfThePeriodTwoGait) {
   // The period-1 gait as fixed points of the two-stride map: its multiplier squared crosses +1
-  // at the period doubling without a fold. The point is detected as a branch point there; its
-  // location by the secant in arclength does not converge at this pitchfork (the bordered
-  // Jacobian is singular at it), so it is reported detected only, and not switched at.
+  // at the period doubling without a fold, a symmetric pitchfork (the one-stride map exchanges
+  // the two daughters). Located on the branch to the doubling's reference value.
   LimitCycleProblem two(*model_, SlopeOptions(2));
   const ContinuationResult r = Continue(
       two, two.FreeCoordinates(model_->DefaultContinuousState()), 0.009, TreeContinuation(0.0165));
@@ -231,8 +232,49 @@ TEST_F(WalkerTree, TwoStrideMapMeetsABranchPointNotAFold) {
   ASSERT_EQ(r.branch.bifurcations.size(), 1u);
   const Bifurcation& bp = r.branch.bifurcations[0];
   EXPECT_EQ(bp.type, BifurcationType::kBranchPoint);
-  EXPECT_NEAR(bp.parameter, kFirstDoubling, 1e-5);
-  EXPECT_THROW(SwitchAtBranchPoint(two, r.branch, bp, r.options), InvalidArgument);
+  ASSERT_TRUE(bp.located);
+  EXPECT_NEAR(bp.parameter, kFirstDoubling, 1e-9);
+  EXPECT_LE(bp.parameter_high - bp.parameter_low, 1e-9);
+  EXPECT_NEAR(bp.multipliers(0).real(), 1, 1e-6);
+
+  // Switching there gives two daughters, one on each side of the period-1 gait in the null
+  // direction: fixed points of the two-stride map, not of the one-stride map.
+  const BranchSwitch sw = SwitchAtBranchPoint(two, r.branch, bp, r.options);
+  ASSERT_TRUE(sw.ok) << sw.message;
+  ASSERT_EQ(sw.starts.size(), 2u);
+  LimitCycleProblem one(*model_, SlopeOptions(1));
+  // Each daughter continued to slope 0.016 is one phase of the period-2 gait that 600 strides of
+  // simulation settle on there (an independent reference), and the two are different phases.
+  const OrbitDiagramResult d = WalkerOrbits(*model_, {0.012, 0.0145, 0.016}, 8, 4);
+  ASSERT_EQ(d.points[2].period, 2);
+  std::vector<int> phases;
+  for (const BranchStart& start : sw.starts) {
+    EXPECT_GT(start.parameter, bp.parameter);  // supercritical: born beyond the pitchfork
+    Eigen::VectorXd f;
+    ASSERT_EQ(two.Residual(start.x, start.parameter, &f), EvalStatus::kOk);
+    EXPECT_LE(f.lpNorm<Eigen::Infinity>(), kResidualTol);
+    ASSERT_EQ(one.Residual(start.x, start.parameter, &f), EvalStatus::kOk);
+    EXPECT_GT(f.lpNorm<Eigen::Infinity>(), 100 * kResidualTol);
+    // Its first step no longer than its distance from the branch point (as the tree takes it),
+    // and short steps: the period-1 branch crosses this one at 7 degrees, so a long step's
+    // corrector can land on it.
+    ContinuationOptions o = TreeContinuation(0.016);
+    o.max_step = 5e-4;
+    o.initial_step = std::min(o.max_step, start.amplitude);
+    const ContinuationResult daughter = Continue(two, start.x, start.parameter, o);
+    ASSERT_TRUE(daughter.ok()) << daughter.message;
+    const Eigen::VectorXd x = daughter.branch.points.back().x;
+    ASSERT_EQ(daughter.branch.points.back().parameter, 0.016);
+    int phase = -1;
+    for (Eigen::Index j = 0; j < d.points[2].states.cols(); ++j) {
+      if ((d.points[2].states.col(j).head(2) - x).lpNorm<Eigen::Infinity>() < 1e-5) {
+        phase = static_cast<int>(j);
+      }
+    }
+    EXPECT_GE(phase, 0) << "daughter at " << start.parameter << " is not on the period-2 gait";
+    phases.push_back(phase);
+  }
+  EXPECT_NE(phases[0], phases[1]);
 }
 
 }  // namespace

@@ -52,7 +52,18 @@ bool Tracer::PointAt(int k, const BranchPoint& p1, double s1, double s, BranchPo
   const VectorXd u1 = e_.Scaled(p1.x, p1.parameter);
   const VectorXd& tk = pk.tangent;
   ++r_.counters.location_corrections;
-  Correction c = e_.Correct(uk + (s / s1) * (u1 - uk), tk, tk.dot(uk) + s, nullptr, nullptr);
+  // The cubic Hermite guess through both points along their tangents: near a branch point, where
+  // a second branch crosses this one, a chord's error (the step squared) can exceed the distance
+  // to the other branch and Newton lands there; the cubic's error is of the step's fourth power.
+  const double h = (u1 - uk).norm();
+  const double tau = s / s1;
+  const double h00 = (1 + 2 * tau) * (1 - tau) * (1 - tau), h10 = tau * (1 - tau) * (1 - tau);
+  const double h01 = tau * tau * (3 - 2 * tau), h11 = tau * tau * (tau - 1);
+  VectorXd guess = uk + tau * (u1 - uk);
+  if (p1.tangent.size() == tk.size() && p1.tangent.dot(u1 - uk) > 0 && tk.dot(u1 - uk) > 0) {
+    guess = h00 * uk + h10 * h * tk + h01 * u1 + h11 * h * p1.tangent;
+  }
+  Correction c = e_.Correct(guess, tk, tk.dot(uk) + s, nullptr, nullptr);
   MatrixXd jac;
   std::string why;
   return c.ok && e_.MakePoint(c, nullptr, tk, q, &jac, &why);

@@ -100,6 +100,46 @@ bool CorrectAlong(Engine& e, const VectorXd& u0, const VectorXd& d, const Vector
   return false;
 }
 
+// The direction of the second branch through a branch point u0 (scaled space), from the
+// algebraic bifurcation equation on the null space {t1, t2} of [F_x, F_lambda] (t1 the old
+// branch's tangent, psi the left null vector): the directions a t1 + b t2 with
+// psi . F_uu[a t1 + b t2]^2 = 0 are the branches' tangents (Keller, "Lectures on numerical methods
+// in bifurcation problems", 1987, ch. 5); t1 is one root, the other is the second branch's. The
+// second derivatives are central differences of F along the directions. At a symmetric pitchfork
+// this is the critical eigenvector with no parameter component; t2 (orthogonal to t1) where the
+// equation has no second real root or F cannot be evaluated.
+VectorXd SecondBranchDirection(Engine& e, const VectorXd& u0, const VectorXd& psi,
+                               const VectorXd& t1, const VectorXd& t2,
+                               const BranchSwitchOptions& switching) {
+  const int n = e.n();
+  // A tenth of the normal forms' step: the null directions have a parameter component, along
+  // which a gait may not survive the normal forms' step.
+  const double h = 0.1 * switching.normal_form_step * std::max(1.0, u0.head(n).cwiseAbs().maxCoeff());
+  VectorXd f0, fp, fm;
+  if (!e.EvalF(u0, nullptr, &f0)) return t2;
+  bool ok = true;
+  // psi . F_uu[v, v]
+  const auto second = [&](const VectorXd& v) {
+    if (!e.EvalF(u0 + h * v, nullptr, &fp) || !e.EvalF(u0 - h * v, nullptr, &fm)) {
+      ok = false;
+      return 0.0;
+    }
+    return psi.dot(fp - 2 * f0 + fm) / (h * h);
+  };
+  const double a11 = second(t1), a22 = second(t2);
+  const double a12 = (second(t1 + t2) - second(t1 - t2)) / 4;
+  if (!ok) return t2;
+  // a11 r^2 + 2 a12 r + a22 = 0 in r = a / b: t1 is the root at infinity (a11 = 0 on the old
+  // branch, up to the differences' error), the second branch the finite root nearest it.
+  const double disc = a12 * a12 - a11 * a22;
+  if (!(disc >= 0)) return t2;
+  const double den = a12 + std::copysign(std::sqrt(disc), a12);
+  if (!(std::abs(den) > 0)) return t2;
+  const double r = -a22 / den;
+  if (!std::isfinite(r)) return t2;
+  return (r * t1 + t2).normalized();
+}
+
 // The options valid, and `f` a located bifurcation of `type`; else InvalidArgument.
 void CheckSwitch(BifurcationType type, const Bifurcation& f, const std::string& param,
                  const ContinuationOptions& options, const BranchSwitchOptions& switching) {
@@ -222,7 +262,7 @@ BranchSwitch SwitchAtBranchPoint(ContinuationProblem& problem, const Branch& bra
     return out;
   }
   // The null space: the two right singular vectors of the smallest singular values.
-  Eigen::JacobiSVD<MatrixXd> svd(jac, Eigen::ComputeFullV);
+  Eigen::JacobiSVD<MatrixXd> svd(jac, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const MatrixXd& v = svd.matrixV();
   const VectorXd& sv = svd.singularValues();
   Require(n < 1 || sv(n - 1) <= 1e-3 * std::max(1.0, sv(0)),
@@ -238,11 +278,15 @@ BranchSwitch SwitchAtBranchPoint(ContinuationProblem& problem, const Branch& bra
   const VectorXd t1 = (null * c).normalized();
   const VectorXd t2 = (null * Eigen::Vector2d(-c(1), c(0))).normalized();
   const VectorXd u0 = e.Scaled(bp.x, bp.parameter);
+  // The second branch's direction in the null space, from the algebraic bifurcation equation.
+  const VectorXd psi = n > 0 ? VectorXd(svd.matrixU().col(n - 1)) : VectorXd();
+  const VectorXd d = n > 0 ? SecondBranchDirection(e, u0, psi, t1, t2, switching) : t2;
+  const double across = (d - d.dot(t1) * t1).norm();  // the part of d off the old branch
   for (int sign : {+1, -1}) {
     const auto accept = [&](const Correction& cr, double amp, std::string* reason) {
       const VectorXd du = cr.u - u0;
       const double off = (du - du.dot(t1) * t1).norm();
-      if (off < 0.5 * amp) {
+      if (off < 0.5 * amp * across) {
         *reason = "the correction at amplitude " + NumberForMessage(amp) +
                   " returned to the old branch";
         return false;
@@ -250,7 +294,7 @@ BranchSwitch SwitchAtBranchPoint(ContinuationProblem& problem, const Branch& bra
       return true;
     };
     BranchStart start;
-    if (CorrectAlong(e, u0, sign * t2, sign * t2, switching, accept, &start, &why)) {
+    if (CorrectAlong(e, u0, sign * d, sign * d, switching, accept, &start, &why)) {
       out.starts.push_back(std::move(start));
     }
   }
