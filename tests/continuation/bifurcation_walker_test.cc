@@ -99,7 +99,8 @@ BifurcationTree* WalkerTree::tree_ = nullptr;
 
 TEST_F(WalkerTree, CascadeOfPeriodDoublingsEachLocatedAndSupercritical) {
   ASSERT_TRUE(tree_->ok) << tree_->message;
-  // P1, P2 and P4 (whose branch folds back before a doubling of its own in this range).
+  // P1, P2 and P4 (whose branch, taken with the tree's steps, falls back onto the period-2 gait
+  // before its own doubling at 0.01816).
   ASSERT_GE(tree_->branches.size(), 3u);
   double previous = 0.009;
   for (int k = 0; k < 3; ++k) {
