@@ -1,5 +1,6 @@
 // Study files: a model, its parameter and initial-state settings, integrator settings and a list of
-// jobs (simulate, find_cycle, continue, optimize, sweep, basin, orbit_diagram) run in order by
+// jobs (simulate, find_cycle, continue, optimize, sweep, basin, orbit_diagram, bifurcation_diagram,
+// bifurcation_curve) run in order by
 // `hybridgait study FILE.toml [--out DIR]` (the library's runner: hybridgait/study/study_run.h).
 //
 // Format (TOML 1.0; every key is optional unless marked required):
