@@ -71,6 +71,12 @@ void PrintTable(const HybridModel& m, const OptimizeResult& r) {
               << (c.floquet.stable ? "stable" : "unstable") << ", max |multiplier| "
               << FormatNumber(c.floquet.max_abs) << "\n";
   }
+  if (std::isfinite(r.start_stability_measure) && std::isfinite(r.final_stability_measure)) {
+    std::cout << "stability measure ||M^64||_F^(1/64): " << FormatNumber(r.start_stability_measure)
+              << " -> " << FormatNumber(r.final_stability_measure);
+    if (r.options.max_multiplier) std::cout << " (bound " << FormatNumber(*r.options.max_multiplier) << ")";
+    std::cout << "\n";
+  }
   if (r.gradient_check.computed) {
     const GradientCheck& g = r.gradient_check;
     std::cout << "gradient check: " << g.entries << " derivatives, worst d " << g.function
@@ -93,6 +99,7 @@ OptimizeCallback ProgressLines(const std::string& objective) {
                     p.evaluation, objective.c_str(), p.objective, p.violation, p.best);
     }
     std::cerr << line;
+    if (std::isfinite(p.stability)) std::cerr << "  stability " << FormatNumber(p.stability);
     if (p.start > 0) std::cerr << "  (start " << p.start << ")";
     std::cerr << std::endl;
   };
@@ -121,7 +128,9 @@ void Register(CLI::App& parent, CommandList& commands) {
                                [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
   app->add_option("--objective", o->objective,
-                  "Stride output to minimize (default COT; see 'hybridgait models MODEL')")
+                  "Stride output to minimize (default COT; see 'hybridgait models MODEL'), or "
+                  "max_abs_multiplier (the largest Floquet multiplier modulus; derivative-free "
+                  "algorithms)")
       ->type_name("NAME");
   AddNamesOption(app, "--vary", &o->vary, "Parameters to vary, comma-separated",
                  "sinalphaF_1,cosalphaF_1")
@@ -149,6 +158,9 @@ void Register(CLI::App& parent, CommandList& commands) {
   AddNumberOption(app, option::kStarts, &o->starts, "default 1");
   AddNumberOption(app, option::kSeed, &o->seed, "default 1");
   AddNumberOption(app, option::kThreads, &o->threads, "of the starts; default: all cores");
+  AddNumberOption(app, option::kMaxMultiplier, &o->max_multiplier,
+                  "through the smooth bound ||M^64||_F^(1/64) of the exact monodromy matrix",
+                  "R");
   app->add_flag("--check-gradients", o->check_gradients,
                 "Only compare the exact gradients with central differences at the start and "
                 "report the worst entry (gradient algorithms)");

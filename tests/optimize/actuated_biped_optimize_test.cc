@@ -5,6 +5,9 @@
 // does not lower the objective is `not_improved`, never `optimized`); the exact gradients of
 // both periodicity formulations against central differences; MMA and CCSAQ with gradients along
 // the cycles, and SLSQP in both formulations, at the optimum BOBYQA finds; several starts.
+// Stability: the largest Floquet multiplier as the objective and as a bound, each final gait's
+// multipliers found again by an independent cycle search with finite-difference Floquet
+// multipliers.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -173,6 +176,78 @@ TEST_F(ActuatedBipedOptimize, InconsistentFormulationsAreRejectedWithTheFix) {
   EXPECT_THAT([&] { Run(o); }, ThrowsMessage<InvalidArgument>(HasSubstr("needs a gradient algorithm")));
   EXPECT_THAT([] { ParsePeriodicityFormulation("inside"); },
               ThrowsMessage<UnknownName>(HasSubstr("known: inner, constraints")));
+}
+
+// The largest multiplier modulus of the gait at r's final parameters, from a separate search
+// with finite-difference multipliers.
+double IndependentMaxAbs(const ActuatedBiped& m, const Vec& y, const Vec& p, const OptimizeResult& r) {
+  Vec final_p = p;
+  for (size_t i = 0; i < r.varied.size(); ++i) {
+    final_p[m.parameters().IndexOf(r.varied[i])] = r.final_values[static_cast<Eigen::Index>(i)];
+  }
+  CycleOptions co;
+  co.floquet.method = FloquetMethod::kFiniteDifference;
+  const CycleResult c = FindCycle(m, y, Vec(0), final_p, co);
+  EXPECT_TRUE(c.converged() && c.floquet.ok()) << c.message;
+  return c.floquet.max_abs;
+}
+
+// Minimizing the largest modulus: from 0.7368 (the default gait) to 0.5987 at a corner of the
+// bounds (the optimizer sees phi_64, 1.7% above it at the start).
+TEST_F(ActuatedBipedOptimize, TheLargestMultiplierAsTheObjective) {
+  OptimizeOptions o = Options(OptimizeAlgorithm::kBobyqa, 30);
+  o.objective = kMaxAbsMultiplierObjective;
+  const OptimizeResult r = Run(o);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_NEAR(r.start_objective, 0.736803, 1e-5);
+  EXPECT_EQ(r.start_objective, r.start_max_abs_multiplier);
+  EXPECT_GT(r.start_stability_measure, r.start_objective);
+  EXPECT_LT(r.start_stability_measure, 1.02 * r.start_objective);
+  EXPECT_LT(r.final_objective, 0.6);
+  EXPECT_EQ(r.final_objective, r.final_max_abs_multiplier);
+  EXPECT_GE(r.final_stability_measure, r.final_objective);
+  EXPECT_LE(r.periodicity_residual, 1e-9);
+  EXPECT_NEAR(IndependentMaxAbs(m_, y_, p_, r), r.final_objective, 1e-5);
+}
+
+// COT under max_multiplier 0.7: the start gait (0.737) is outside the bound, the final one inside
+// (every multiplier, by the independent search too), and the stability costs COT: it ends above
+// the unconstrained optimum 0.0108829 of the test above.
+TEST_F(ActuatedBipedOptimize, TheLargestMultiplierBounded) {
+  OptimizeOptions o = Options(OptimizeAlgorithm::kCobyla, 40);
+  o.max_multiplier = 0.7;
+  const OptimizeResult r = Run(o);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GT(r.start_stability_measure, 0.7);
+  EXPECT_LE(r.final_stability_measure, 0.7 * (1 + 1e-6));
+  EXPECT_LE(r.final_max_abs_multiplier, r.final_stability_measure);
+  EXPECT_LT(IndependentMaxAbs(m_, y_, p_, r), 0.7);
+  EXPECT_GT(r.final_objective, 0.0108829 + 5e-3);
+  Recheck(r);
+}
+
+// A bound below every gait within the bounds (the least phi_64 is 0.61): the final gait is
+// periodic but outside it, a status of its own, never "optimized".
+TEST_F(ActuatedBipedOptimize, AnUnreachableBoundIsBoundViolated) {
+  OptimizeOptions o = Options(OptimizeAlgorithm::kCobyla, 10);
+  o.max_multiplier = 0.3;
+  const OptimizeResult r = Run(o);
+  EXPECT_EQ(r.status, OptimizeStatus::kBoundViolated) << r.message;
+  EXPECT_FALSE(r.ok());
+  EXPECT_LE(r.periodicity_residual, 1e-9);
+  EXPECT_THAT(r.message, HasSubstr("exceeds max_multiplier 0.3"));
+}
+
+TEST_F(ActuatedBipedOptimize, StabilityOptionsNeedDerivativeFreeAlgorithms) {
+  OptimizeOptions o = Options(OptimizeAlgorithm::kBobyqa, 3);
+  o.max_multiplier = 0.7;
+  EXPECT_THAT([&] { Run(o); }, ThrowsMessage<InvalidArgument>(HasSubstr("needs algorithm cobyla")));
+  o.algorithm = OptimizeAlgorithm::kCobyla;
+  o.max_multiplier = -1;
+  EXPECT_THAT([&] { Run(o); }, ThrowsMessage<InvalidArgument>(HasSubstr("max_multiplier")));
+  o = Options(OptimizeAlgorithm::kSlsqp, 3);
+  o.objective = kMaxAbsMultiplierObjective;
+  EXPECT_THAT([&] { Run(o); }, ThrowsMessage<InvalidArgument>(HasSubstr("derivative-free")));
 }
 
 }  // namespace

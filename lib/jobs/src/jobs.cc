@@ -412,7 +412,14 @@ ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry
   options.objective = o.objective;
   Require(!o.objective.empty(), "--objective is empty; name a stride output of model " +
                                     m.name() + " (e.g. COT)");
-  m.OutputIndex(o.objective);  // UnknownName lists the outputs
+  if (o.objective != kMaxAbsMultiplierObjective) {
+    try {
+      m.OutputIndex(o.objective);
+    } catch (const UnknownName& e) {
+      throw UnknownName(std::string(e.what()) + "; or " + kMaxAbsMultiplierObjective +
+                        " (the largest Floquet multiplier modulus)");
+    }
+  }
   Require(!o.vary.empty(), "--vary is empty; name the parameters to vary, comma-separated (e.g. "
                            "--vary sinalphaF_1,cosalphaF_1)");
   for (const std::string& v : o.vary) {
@@ -431,6 +438,9 @@ ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry
   options.algorithm = ParseOptimizeAlgorithm(o.algorithm);
   if (!o.periodicity.empty()) options.periodicity = ParsePeriodicityFormulation(o.periodicity);
   options.check_gradients = o.check_gradients;
+  if (o.max_multiplier) {
+    options.max_multiplier = OptionValue(option::kMaxMultiplier, o.max_multiplier, 0, o.places);
+  }
   options.starts = static_cast<int>(OptionValue(option::kStarts, o.starts, 1, o.places));
   options.seed = static_cast<std::uint64_t>(OptionValue(option::kSeed, o.seed, 1, o.places));
   if (o.threads) options.threads = static_cast<int>(OptionValue(option::kThreads, o.threads, 0));

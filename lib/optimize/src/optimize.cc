@@ -13,6 +13,7 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/option_schema.h"
+#include "hybridgait/optimize/stability.h"
 #include "hybridgait/poincare/stride_jacobian.h"
 
 namespace hybridgait {
@@ -28,6 +29,15 @@ constexpr double kImprovement = 1e-8;
 // this (relative): the objective is good to ~1e-10, so the parameters' tolerance alone is never
 // met at an optimum on a bound or in a flat valley.
 constexpr double kGradientFtol = 1e-9;
+// The relative excess of the final stability measure over max_multiplier still accepted: the
+// measure of the re-checked gait differs from the optimizer's by the cycle's own error.
+constexpr double kBoundTolerance = 1e-6;
+
+// The stability measure of a cycle whose exact multipliers were computed (NaN otherwise).
+double StabilityMeasure(const CycleResult& c) {
+  if (!c.floquet_computed || !c.floquet.ok()) return kNaN;
+  return SpectralRadiusBound(c.floquet.monodromy);
+}
 
 struct AlgorithmName {
   OptimizeAlgorithm algorithm;
@@ -110,7 +120,17 @@ class Run {
       const OptimizeOptions& o, const std::vector<int>& vary, const Eigen::VectorXd& lo,
       const Eigen::VectorXd& hi, const OptimizeCallback& progress)
       : model_(model), z_(z), p_(p), o_(o), vary_(vary), lo_(lo), hi_(hi), progress_(progress),
-        objective_(model.OutputIndex(o.objective)) {}
+        objective_(o.objective == kMaxAbsMultiplierObjective ? -1
+                                                              : model.OutputIndex(o.objective)) {}
+
+  // The objective of a cycle: its output, or its stability measure.
+  double ObjectiveOf(const CycleResult& c) const {
+    return objective_ < 0 ? StabilityMeasure(c) : c.outputs[objective_];
+  }
+  // Whether a stability measure satisfies max_multiplier (always, without the bound).
+  bool Feasible(double measure) const {
+    return !o_.max_multiplier || measure <= *o_.max_multiplier * (1 + kBoundTolerance);
+  }
 
   Eigen::VectorXd Parameters(const double* t) const {
     Eigen::VectorXd p = p_;
@@ -142,11 +162,14 @@ class Run {
     try {
       model_.CheckParameters(p.data());
       const CycleResult c = inner_->Find(warm_, z_, p);
-      if (c.converged() && std::isfinite(c.outputs[objective_]) &&
+      const double measure = o_.stability() ? StabilityMeasure(c) : 0;
+      if (c.converged() && std::isfinite(ObjectiveOf(c)) && std::isfinite(measure) &&
           (grad == nullptr || CycleGradient(c.state, p, grad))) {
-        value = c.outputs[objective_];
+        value = ObjectiveOf(c);
         warm_ = c.state;
         pr.violation = c.residual;
+        if (o_.stability()) pr.stability = measure;
+        last_measure_ = measure;
       }
     } catch (const InvalidArgument&) {
       // outside the model's domain: rejected like a point without a gait
@@ -157,8 +180,10 @@ class Run {
       // Worse than everything seen, so the algorithm moves away from here.
       value = Penalty();
       if (grad) std::fill(grad, grad + num_varied(), 0.0);
-    } else {
+    } else if (Feasible(last_measure_)) {
       Record(value, p, warm_);
+    } else {
+      worst_ = std::max(worst_, value);
     }
     pr.objective = pr.rejected ? kNaN : value;
     pr.best = best_;
@@ -168,6 +193,14 @@ class Run {
     last_ok_ = !pr.rejected;
     last_value_ = value;
     return value;
+  }
+  // The scaled stability constraint (phi_16 - R) / R at t (inner solve, max_multiplier): from the
+  // evaluation just made at t, else a new one; a point without a gait counts as infeasible.
+  double InnerStabilityConstraint(const double* t) {
+    const int k = num_varied();
+    if (!(have_last_ && std::equal(t, t + k, last_t_.begin()))) InnerObjective(t, nullptr);
+    if (!last_ok_) return 1;
+    return (last_measure_ - *o_.max_multiplier) / *o_.max_multiplier;
   }
   // Inner objective without counting or recording (the gradient check's stencil).
   bool InnerValue(const double* t, double* value) {
@@ -348,10 +381,12 @@ class Run {
       best_state_ = state;
     }
   }
-  void Seed(double value, const Eigen::VectorXd& p, const Eigen::VectorXd& state) {
+  // The start gait: the first worst value, and the first best if it is feasible.
+  void Seed(double value, double measure, const Eigen::VectorXd& p, const Eigen::VectorXd& state) {
     worst_ = value;
-    Record(value, p, state);
+    if (Feasible(measure)) Record(value, p, state);
   }
+  bool have_best() const { return best_p_.size() > 0; }
   double Penalty() const { return worst_ + std::max(1.0, std::abs(worst_)); }
 
   int evaluations() const { return evaluations_; }
@@ -422,7 +457,7 @@ class Run {
   std::unique_ptr<CycleFinder> inner_;
   Eigen::VectorXd warm_;
   std::vector<double> last_t_;  // the last point evaluated, its value, whether it had a cycle
-  double last_value_ = kNaN;
+  double last_value_ = kNaN, last_measure_ = kNaN;
   bool have_last_ = false, last_ok_ = false;
   // stride map and derivatives (constraints; inner with gradients)
   std::unique_ptr<StrideMap> map_;
@@ -456,6 +491,17 @@ double ConstrainedF(unsigned, const double* x, double* grad, void* data) {
   auto* cb = static_cast<Callback*>(data);
   try {
     return cb->run->ConstrainedObjective(x, grad);
+  } catch (const std::exception& e) {
+    cb->error = e.what();
+    nlopt_force_stop(cb->opt);
+    return kNaN;
+  }
+}
+
+double StabilityF(unsigned, const double* x, double*, void* data) {
+  auto* cb = static_cast<Callback*>(data);
+  try {
+    return cb->run->InnerStabilityConstraint(x);
   } catch (const std::exception& e) {
     cb->error = e.what();
     nlopt_force_stop(cb->opt);
@@ -622,6 +668,8 @@ const char* ToString(OptimizeStatus s) {
       return "failed";
     case OptimizeStatus::kGradientsChecked:
       return "gradients_checked";
+    case OptimizeStatus::kBoundViolated:
+      return "bound_violated";
   }
   return "unknown";
 }
@@ -655,6 +703,15 @@ bool OptimizeOptions::IsValid(std::string* why) const {
     reason = "starts = " + std::to_string(starts) + " " + option::kStarts.RangeText();
   } else if (threads < 0) {
     reason = "threads = " + std::to_string(threads) + " is negative; give 0 (all cores) or more";
+  } else if (max_multiplier && !ValidOption(option::kMaxMultiplier, *max_multiplier, &sub)) {
+    reason = sub;
+  } else if (max_multiplier && algorithm != OptimizeAlgorithm::kCobyla) {
+    reason = std::string("max_multiplier needs algorithm cobyla (derivative-free, with inequality "
+                         "constraints), not ") + ToString(algorithm);
+  } else if (objective == kMaxAbsMultiplierObjective && UsesGradients(algorithm)) {
+    reason = std::string("objective max_abs_multiplier needs a derivative-free algorithm (bobyqa, "
+                         "cobyla, neldermead, sbplx), not ") + ToString(algorithm) +
+             ": the multipliers' gradients would need second derivatives of the stride";
   } else if (check_gradients && starts != 1) {
     reason = "check_gradients checks the one start; drop starts or the check";
   } else if (check_gradients && !UsesGradients(algorithm)) {
@@ -679,6 +736,13 @@ bool OptimizeOptions::IsValid(std::string* why) const {
 
 namespace {
 
+// Whether "optimized" needs the objective below the start's: not when max_multiplier excludes the
+// start gait, whose objective is then no reference.
+bool MustImprove(const OptimizeResult& r) {
+  return !r.options.max_multiplier ||
+         r.start_stability_measure <= *r.options.max_multiplier * (1 + kBoundTolerance);
+}
+
 // One optimization from the parameters p (the varied ones inside [lo, hi]) into *out, whose
 // options, objective, varied names and bounds are set.
 void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
@@ -693,6 +757,17 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
   // The gait at the start parameters.
   CycleOptions inner = options.cycle;
   inner.compute_floquet = false;
+  // The cycle re-checked at the end: with its multipliers as asked, exact ones for stability.
+  CycleOptions recheck = options.cycle;
+  if (options.stability()) {
+    // Every inner cycle with the exact monodromy matrix (from the search's last stride), the
+    // multiplier along the flow as the stride map's 0, so that it bounds nothing.
+    for (CycleOptions* c : {&inner, &recheck}) {
+      c->compute_floquet = true;
+      c->floquet.method = FloquetMethod::kExact;
+      c->floquet.flow_multiplier = FlowMultiplier::kStrideMap;
+    }
+  }
   result.start_cycle = FindCycle(model, y_guess, z, p, inner);
   if (!result.start_cycle.converged()) {
     result.status = OptimizeStatus::kNoStartGait;
@@ -702,13 +777,31 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
     result.final_values = result.start_values;
     return;
   }
-  const int obj = model.OutputIndex(options.objective);
-  result.start_objective = result.start_cycle.outputs[obj];
+  const int obj = options.objective == kMaxAbsMultiplierObjective
+                      ? -1 : model.OutputIndex(options.objective);
+  // The reported objective: the output, or the true largest modulus (the optimizer sees phi_64).
+  auto objective_of = [obj](const CycleResult& c) {
+    if (obj >= 0) return c.outputs[obj];
+    return c.floquet_computed && c.floquet.ok() ? c.floquet.max_abs : kNaN;
+  };
+  result.start_objective = objective_of(result.start_cycle);
+  if (options.stability()) {
+    result.start_stability_measure = StabilityMeasure(result.start_cycle);
+    result.start_max_abs_multiplier = result.start_cycle.floquet.max_abs;
+    if (!std::isfinite(result.start_stability_measure)) {
+      result.status = OptimizeStatus::kNoStartGait;
+      result.message = "the start gait's Floquet multipliers failed: " +
+                       result.start_cycle.floquet.message;
+      result.final_values = result.start_values;
+      return;
+    }
+  }
 
   const Eigen::VectorXd& zz = z;
   const Eigen::VectorXd& pp = p;
   Run run(model, zz, pp, options, vary, lo, hi, progress);
-  run.Seed(result.start_objective, pp, result.start_cycle.state);
+  run.Seed(obj < 0 ? result.start_stability_measure : result.start_objective,
+           result.start_stability_measure, pp, result.start_cycle.state);
   std::vector<double> t(static_cast<size_t>(k));
   for (int j = 0; j < k; ++j) t[static_cast<size_t>(j)] = (result.start_values[j] - lo[j]) / (hi[j] - lo[j]);
   run.t0_ = t;
@@ -780,6 +873,9 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
     }
   } else {
     nlopt_set_min_objective(opt.opt, InnerF, &cb);
+    if (options.max_multiplier) {
+      nlopt_add_inequality_constraint(opt.opt, StabilityF, &cb, kBoundTolerance);
+    }
     if (UsesGradients(options.algorithm)) nlopt_set_ftol_rel(opt.opt, kGradientFtol);
     std::vector<double> step(n, 0.1);
     nlopt_set_initial_step(opt.opt, step.data());
@@ -801,14 +897,21 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
   // The final point is NLopt's x. Its gait is found again with the full cycle options (Floquet
   // multipliers): from x's states in the constraint formulation (which may miss periodicity by the
   // constraint tolerance), from the last cycle found otherwise.
+  // With max_multiplier the final point is the best feasible one evaluated (COBYLA's last iterate
+  // may miss the bound by its tolerance).
   Eigen::VectorXd p_final = run.Parameters(x.data() + nf);
-  Eigen::VectorXd warm = run.best_state();
+  Eigen::VectorXd warm = run.have_best() ? run.best_state() : result.start_cycle.state;
   if (constrained) warm = run.States(x.data());
+  if (options.max_multiplier && run.have_best()) p_final = run.best_parameters();
   result.final_values.resize(k);
   for (int j = 0; j < k; ++j) result.final_values[j] = p_final[vary[static_cast<size_t>(j)]];
-  result.cycle = FindCycle(model, warm, zz, p_final, options.cycle);
+  result.cycle = FindCycle(model, warm, zz, p_final, recheck);
   result.periodicity_residual = result.cycle.residual;
-  if (result.cycle.converged()) result.final_objective = result.cycle.outputs[obj];
+  if (result.cycle.converged()) result.final_objective = objective_of(result.cycle);
+  result.final_stability_measure = StabilityMeasure(result.cycle);
+  if (result.cycle.floquet_computed && result.cycle.floquet.ok()) {
+    result.final_max_abs_multiplier = result.cycle.floquet.max_abs;
+  }
   const std::string summary = std::to_string(result.evaluations) + " evaluations (" +
                               std::to_string(result.rejected) + " without a gait), NLopt " +
                               result.nlopt_result_name + ": " + result.nlopt_result_meaning;
@@ -821,8 +924,17 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
     result.message = "the final gait is not periodic to " +
                      NumberForMessage(options.periodicity_tolerance, 3) + " (" +
                      result.cycle.message + ") after " + summary;
-  } else if (!(result.final_objective <
-                result.start_objective - kImprovement * std::abs(result.start_objective))) {
+  } else if (options.max_multiplier &&
+             !(result.final_stability_measure <= *options.max_multiplier * (1 + kBoundTolerance))) {
+    result.status = OptimizeStatus::kBoundViolated;
+    result.message = "the final gait's stability measure " +
+                     NumberForMessage(result.final_stability_measure, 8) + " (max |multiplier| " +
+                     NumberForMessage(result.final_max_abs_multiplier, 8) +
+                     ") exceeds max_multiplier " + NumberForMessage(*options.max_multiplier, 8) +
+                     " after " + summary;
+  } else if (MustImprove(result) &&
+             !(result.final_objective <
+               result.start_objective - kImprovement * std::abs(result.start_objective))) {
     result.status = OptimizeStatus::kNotImproved;
     result.message = options.objective + " did not fall: " +
                      NumberForMessage(result.start_objective, 12) + " at the start, " +
@@ -847,6 +959,7 @@ StartOutcome OutcomeOf(const OptimizeResult& r) {
   s.start_objective = r.start_objective;
   s.final_objective = r.final_objective;
   s.periodicity_residual = r.periodicity_residual;
+  s.final_max_abs_multiplier = r.final_max_abs_multiplier;
   s.evaluations = r.evaluations;
   return s;
 }
@@ -907,7 +1020,8 @@ OptimizeResult MultiStart(const HybridModel& model, const Eigen::VectorXd& y_gue
     const bool periodic = r.cycle.converged() &&
                           r.periodicity_residual <= options.periodicity_tolerance &&
                           std::isfinite(r.final_objective) &&
-                          r.status != OptimizeStatus::kFailed;
+                          r.status != OptimizeStatus::kFailed &&
+                          r.status != OptimizeStatus::kBoundViolated;
     if (periodic && (best < 0 || r.final_objective <
                                      results[static_cast<size_t>(best)].final_objective)) {
       best = s;
@@ -917,19 +1031,23 @@ OptimizeResult MultiStart(const HybridModel& model, const Eigen::VectorXd& y_gue
   OptimizeResult out = results[static_cast<size_t>(std::max(best, 0))];
   out.starts.clear();
   out.evaluations = out.rejected = 0;
-  int counts[6] = {0, 0, 0, 0, 0, 0};
+  constexpr int kStatuses = static_cast<int>(OptimizeStatus::kBoundViolated) + 1;
+  int counts[kStatuses] = {};
   for (const OptimizeResult& r : results) {
     out.starts.push_back(OutcomeOf(r));
     out.evaluations += r.evaluations;
     out.rejected += r.rejected;
-    ++counts[std::min(static_cast<int>(r.status), 5)];
+    ++counts[std::min(static_cast<int>(r.status), kStatuses - 1)];
   }
   out.best_start = best;
   if (best > 0 && first.status != OptimizeStatus::kNoStartGait) {
     out.start_objective = first.start_objective;
     out.start_values = first.start_values;
     out.start_cycle = first.start_cycle;
-    if (out.status == OptimizeStatus::kOptimized || out.status == OptimizeStatus::kNotImproved) {
+    out.start_stability_measure = first.start_stability_measure;
+    out.start_max_abs_multiplier = first.start_max_abs_multiplier;
+    if ((out.status == OptimizeStatus::kOptimized ||
+         out.status == OptimizeStatus::kNotImproved) && MustImprove(out)) {
       out.status =
           out.final_objective < out.start_objective - kImprovement * std::abs(out.start_objective)
               ? OptimizeStatus::kOptimized
@@ -939,7 +1057,7 @@ OptimizeResult MultiStart(const HybridModel& model, const Eigen::VectorXd& y_gue
     out.status = OptimizeStatus::kNotPeriodic;
   }
   std::string tally;
-  for (int st = 0; st < 6; ++st) {
+  for (int st = 0; st < kStatuses; ++st) {
     if (counts[st] == 0) continue;
     tally += (tally.empty() ? "" : ", ") + std::to_string(counts[st]) + " " +
              ToString(static_cast<OptimizeStatus>(st));
@@ -965,7 +1083,9 @@ OptimizeResult Optimize(const HybridModel& model, const Eigen::Ref<const Eigen::
   const std::string owner = "model " + model.name();
   Require(p.size() == model.np() && z.size() == model.nz() && y_guess.size() == model.ny(),
           "state or parameter sizes do not match " + owner);
-  model.OutputIndex(options.objective);  // throws UnknownName
+  if (options.objective != kMaxAbsMultiplierObjective) {
+    model.OutputIndex(options.objective);  // throws UnknownName
+  }
   const std::vector<int> vary = model.parameters().IndicesOf(options.vary, owner);
   for (const ParameterBounds& b : options.bounds) {
     const int i = model.parameters().IndexOf(b.name, owner);

@@ -11,6 +11,8 @@ Json OptimizeToJson(const HybridModel& model, const OptimizeResult& r) {
   out["objective"] = r.objective;
   out["algorithm"] = ToString(r.options.algorithm);
   out["periodicity"] = ToString(r.options.formulation());
+  out["max_multiplier"] =
+      r.options.max_multiplier ? JsonNumber(*r.options.max_multiplier) : Json(nullptr);
   out["start_objective"] = JsonNumber(r.start_objective);
   out["final_objective"] = JsonNumber(r.final_objective);
   Json final_values = Json::object(), start_values = Json::object(), bounds = Json::object();
@@ -26,6 +28,10 @@ Json OptimizeToJson(const HybridModel& model, const OptimizeResult& r) {
   out["start_parameters"] = std::move(start_values);
   out["bounds"] = std::move(bounds);
   out["periodicity_residual"] = JsonNumber(r.periodicity_residual);
+  out["start_max_abs_multiplier"] = JsonNumber(r.start_max_abs_multiplier);
+  out["start_stability_measure"] = JsonNumber(r.start_stability_measure);
+  out["final_max_abs_multiplier"] = JsonNumber(r.final_max_abs_multiplier);
+  out["final_stability_measure"] = JsonNumber(r.final_stability_measure);
   out["cycle"] = r.cycle.state.size() == model.ny() ? CycleToJson(model, r.cycle) : Json(nullptr);
   out["evaluations"] = r.evaluations;
   out["rejected"] = r.rejected;
@@ -53,6 +59,7 @@ Json OptimizeToJson(const HybridModel& model, const OptimizeResult& r) {
                       {"start_objective", JsonNumber(s.start_objective)},
                       {"final_objective", JsonNumber(s.final_objective)},
                       {"periodicity_residual", JsonNumber(s.periodicity_residual)},
+                      {"final_max_abs_multiplier", JsonNumber(s.final_max_abs_multiplier)},
                       {"evaluations", s.evaluations},
                       {"message", s.message}});
   }

@@ -534,7 +534,8 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
   } else if (k == "optimize") {
     job.kind = StudyJobKind::kOptimize;
     for (const char* key : {"objective", "vary", "bounds", "algorithm", "max_evals", "floquet",
-                            "periodicity", "check_gradients", "starts", "seed"}) {
+                            "periodicity", "check_gradients", "starts", "seed",
+                            "max_multiplier"}) {
       keys.emplace_back(key);
     }
   } else if (k == "sweep") {
@@ -799,6 +800,10 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
         x.starts = GetInteger(c, *n, sub("starts"), option::kStarts, &x.places);
       }
       if (auto* n = get("seed")) x.seed = GetInteger(c, *n, sub("seed"), option::kSeed, &x.places);
+      if (auto* n = get("max_multiplier")) {
+        x.max_multiplier =
+            GetReal(c, *n, sub("max_multiplier"), option::kMaxMultiplier, &x.places);
+      }
       if (auto* n = get("check_gradients")) {
         x.check_gradients = GetBool(c, *n, sub("check_gradients"));
       }
@@ -885,7 +890,7 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
     std::vector<std::string> outputs;
     for (const auto& o : m->outputs()) outputs.push_back(o.name);
     const std::string objective = optimize && at("objective") ? optimize->objective : "";
-    if (!objective.empty() &&
+    if (!objective.empty() && objective != kMaxAbsMultiplierObjective &&
         std::find(outputs.begin(), outputs.end(), objective) == outputs.end()) {
       const std::vector<std::string>& known = outputs;
       c.FailName(at("objective"), path + ".objective",

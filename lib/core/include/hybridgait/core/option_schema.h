@@ -120,6 +120,9 @@ inline constexpr OptionSpec kSwitchAt{"switch_at", OptionType::kReal, -kInf, kIn
 // optimize
 inline constexpr OptionSpec kMaxEvals{"max_evals", OptionType::kInteger, 1, 100000, false, "200",
                                       "a number of evaluations", "Most objective evaluations"};
+inline constexpr OptionSpec kMaxMultiplier{
+    "max_multiplier", OptionType::kReal, 0, 1e6, true, "1.5", "a bound on the multipliers' modulus",
+    "Bound on every Floquet multiplier's modulus (optimize, cobyla)"};
 inline constexpr OptionSpec kStarts{"starts", OptionType::kInteger, 1, 10000, false, "1",
                                     "a number of starts",
                                     "Optimizations from the given start and random starts within "

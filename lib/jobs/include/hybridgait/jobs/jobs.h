@@ -199,6 +199,7 @@ struct OptimizeJob {
   std::string periodicity;       // "inner" or "constraints"; empty: the algorithm's default
   bool check_gradients = false;  // compare the gradients with central differences, no optimization
   std::optional<long> starts, seed, threads;  // option::kStarts, kSeed, kThreads
+  std::optional<double> max_multiplier;  // bound on every Floquet multiplier's modulus (cobyla)
   OptionPlaces places;
 };
 

@@ -24,6 +24,14 @@
 // The varied parameters are scaled to [0, 1] by their bounds for the algorithms. Every varied
 // parameter has bounds: given ones, or its layout range intersected with value +- max(|value|,
 // 0.1). Runs are deterministic (NLopt's seed is fixed; no threads).
+//
+// Stability: the objective "max_abs_multiplier" minimizes the largest Floquet multiplier modulus,
+// and max_multiplier bounds it (an NLopt inequality constraint, COBYLA). The optimizer sees the
+// smooth upper bound phi_64 = ||M^64||_F^(1/64) of the exact monodromy matrix M (stability.h: the
+// spectral radius itself has kinks where multipliers collide), computed at every inner cycle;
+// the result's start and final objective are the true largest modulus, next to phi_64. The
+// multipliers' gradients would need second derivatives of the stride, so both take
+// derivative-free algorithms.
 #pragma once
 
 #include <cstdint>
@@ -73,8 +81,12 @@ struct ParameterBounds {
   double upper = 0;
 };
 
+// The objective that minimizes the gait's stability measure (stability.h) instead of an output.
+inline constexpr char kMaxAbsMultiplierObjective[] = "max_abs_multiplier";
+
 struct OptimizeOptions {
-  std::string objective = "COT";       // a stride output of the model (HybridModel::outputs())
+  // A stride output of the model (HybridModel::outputs()), or kMaxAbsMultiplierObjective.
+  std::string objective = "COT";
   std::vector<std::string> vary;       // parameters to vary (at least one)
   std::vector<ParameterBounds> bounds;  // for some or all of `vary`; the rest get defaults
   OptimizeAlgorithm algorithm = OptimizeAlgorithm::kBobyqa;
@@ -97,7 +109,14 @@ struct OptimizeOptions {
   int starts = 1;
   std::uint64_t seed = 1;
   int threads = 0;
+  // Bound R on every Floquet multiplier's modulus, as the constraint phi_64(M) <= R (stability.h,
+  // so the true largest modulus ends at or below R). Needs algorithm cobyla.
+  std::optional<double> max_multiplier;
   bool IsValid(std::string* why) const;
+  // Whether the multipliers are part of the problem (max_multiplier or that objective).
+  bool stability() const {
+    return max_multiplier.has_value() || objective == kMaxAbsMultiplierObjective;
+  }
   PeriodicityFormulation formulation() const {
     return periodicity ? *periodicity : DefaultFormulation(algorithm);
   }
@@ -112,6 +131,7 @@ enum class OptimizeStatus {
   kNotImproved,  // the final gait is periodic but its objective is not below the start's
   kFailed,       // NLopt failed (invalid problem, out of memory, roundoff, ...)
   kGradientsChecked,  // check_gradients: the gradients were compared, nothing was optimized
+  kBoundViolated,     // the final gait is periodic but its stability measure exceeds max_multiplier
 };
 const char* ToString(OptimizeStatus s);  // "optimized", "no_start_gait", ...
 
@@ -122,6 +142,7 @@ struct OptimizeProgress {
   double violation = std::numeric_limits<double>::quiet_NaN();   // max |periodicity residual|
   double best = std::numeric_limits<double>::quiet_NaN();        // best feasible objective so far
   bool rejected = false;  // no cycle at this point (inner solve)
+  double stability = std::numeric_limits<double>::quiet_NaN();  // phi_64 (stability problems)
 };
 
 // The exact gradients against central differences at the start (check_gradients). Entries are
@@ -147,6 +168,7 @@ struct StartOutcome {
   double start_objective = std::numeric_limits<double>::quiet_NaN();
   double final_objective = std::numeric_limits<double>::quiet_NaN();
   double periodicity_residual = std::numeric_limits<double>::quiet_NaN();
+  double final_max_abs_multiplier = std::numeric_limits<double>::quiet_NaN();
   int evaluations = 0;
 };
 
@@ -172,6 +194,13 @@ struct OptimizeResult {
   std::string nlopt_result_name;     // e.g. "XTOL_REACHED"
   std::string nlopt_result_meaning;  // in words
   GradientCheck gradient_check;      // when options.check_gradients
+  // The largest non-trivial Floquet multiplier modulus and the stability measure phi_64 of the
+  // start gait (stability problems only) and of the final gait (whenever its multipliers are
+  // computed); NaN where not computed.
+  double start_max_abs_multiplier = std::numeric_limits<double>::quiet_NaN();
+  double start_stability_measure = std::numeric_limits<double>::quiet_NaN();
+  double final_max_abs_multiplier = std::numeric_limits<double>::quiet_NaN();
+  double final_stability_measure = std::numeric_limits<double>::quiet_NaN();
   // Every start's outcome (one for a single start), and which one the result is (-1: none ended
   // on a periodic gait). start_* above are the first start's (the given parameters); evaluations
   // and rejected are summed over the starts.
