@@ -983,13 +983,14 @@ def bifurcations(model: Union[str, Model], *, param: str, to: float,
 def optimize(model: Union[str, Model], *, vary: Sequence[str], objective: str = "COT",
              bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
              algorithm: str = "bobyqa", max_evals: Optional[int] = None, floquet: str = "fd",
-             quiet: bool = True, set: Optional[Mapping[str, float]] = None,
+             max_multiplier: Optional[float] = None, quiet: bool = True, set: Optional[Mapping[str, float]] = None,
              init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
              rtol: Optional[float] = None, atol: Optional[float] = None,
              t_max: Optional[float] = None, method: Optional[str] = None) -> OptimizeResult:
     """Minimize stride output ``objective`` over the parameters ``vary`` while the gait stays a
     limit cycle (NLopt), as ``hybridgait optimize``; ``bounds`` maps a varied parameter to (lo,
-    hi). ``quiet=False`` prints the command line's progress lines on stderr. Raises
+    hi); ``objective="max_abs_multiplier"`` minimizes the largest Floquet multiplier modulus and
+    ``max_multiplier`` bounds it (with ``algorithm="cobyla"``). ``quiet=False`` prints the command line's progress lines on stderr. Raises
     NumericalFailure (with the result) unless the status is ``optimized``."""
     args = _model_args(model, set, init, raw_init)
     args.update(_integrator_args(rtol, atol, t_max, method))
@@ -1008,7 +1009,9 @@ def optimize(model: Union[str, Model], *, vary: Sequence[str], objective: str = 
     args.update({"vary": _names("--vary", vary), "objective": _text("--objective", objective),
                  "bounds": b, "algorithm": _text("--algorithm", algorithm),
                  "max_evals": None if max_evals is None else _integer("--max-evals", max_evals),
-                 "floquet": _text("--floquet", floquet), "quiet": bool(quiet)})
+                 "floquet": _text("--floquet", floquet), "quiet": bool(quiet),
+                 "max_multiplier": None if max_multiplier is None
+                 else _number("--max-multiplier", max_multiplier)})
     code, doc = _core.optimize(args)
     return _finish(code, OptimizeResult(doc))
 

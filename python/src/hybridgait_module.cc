@@ -280,6 +280,7 @@ py::tuple Optimize(const py::dict& d) {
   o.starts = a.Integer("starts", option::kStarts);
   o.seed = a.Integer("seed", option::kSeed);
   o.threads = a.Integer("threads", option::kThreads);
+  o.max_multiplier = a.Real("max_multiplier", option::kMaxMultiplier);
   o.quiet = a.Flag("quiet");
   return RunDocument([&](const cli::RunControl& c) { return cli::cmd_optimize::Run(o, c); });
 }

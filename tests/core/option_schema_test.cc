@@ -93,7 +93,7 @@ TEST(OptionSchema, EveryExampleIsAccepted) {
         &option::kMaxEvents, &option::kOutputInterval, &option::kCycleStrides,
         &option::kMaxIterations, &option::kResidualTolerance, &option::kTo, &option::kFrom,
         &option::kStep, &option::kMaxStep, &option::kMaxPoints, &option::kMaxEvals,
-        &option::kAnimateStrides, &option::kFps}) {
+        &option::kMaxMultiplier, &option::kAnimateStrides, &option::kFps}) {
     SCOPED_TRACE(s->key);
     EXPECT_TRUE(s->Accepts(std::stod(s->example)));
   }
