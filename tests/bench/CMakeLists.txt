@@ -1,5 +1,7 @@
 # Google Benchmark programs (not run by ctest; see BENCHMARKS.md for the commands and figures).
-# Each area keeps its benchmarks in <area>.cmake beside this file.
+# Each area keeps its benchmarks in <area>.cmake beside this file. floor.cmake also holds the
+# test of the quadruped floor against the simulator.
+include(${CMAKE_CURRENT_SOURCE_DIR}/floor.cmake)
 if(NOT HYBRIDGAIT_BUILD_BENCHMARKS)
   return()
 endif()
@@ -11,6 +13,6 @@ function(hybridgait_add_benchmark name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
 endfunction()
 
-foreach(area sim models multibody modelfile cycles continuation scan)
+foreach(area sim models multibody modelfile cycles continuation scan floor_bench)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
 endforeach()

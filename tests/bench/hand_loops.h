@@ -16,6 +16,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
@@ -27,6 +29,20 @@ namespace hybridgait::bench {
 struct LoopCounters {
   long steps = 0, rhs = 0, guards = 0, events = 0;
 };
+
+template <class P, class = void>
+struct HasSmooth : std::false_type {};
+template <class P>
+struct HasSmooth<P, std::void_t<decltype(P::Smooth(static_cast<const int*>(nullptr)))>>
+    : std::true_type {};
+template <class P>
+bool IsSmooth(const int* roots) {
+  if constexpr (HasSmooth<P>::value) {
+    return P::Smooth(roots);
+  } else {
+    return false;
+  }
+}
 
 template <class P>
 class HandDopri5 {
@@ -47,7 +63,12 @@ class HandDopri5 {
         Interpolate(t_root, y_);
         t_ = t_root;
         ++c->events;
+        const bool smooth = IsSmooth<P>(roots_);
         const bool ends = p_.Jump(roots_, t_root, y_);
+        if (!ends && smooth) {
+          Continue(t_root);
+          continue;
+        }
         if (ends) {
           std::memcpy(y_out, y_, sizeof(y_));
           *t_out = t_root;
@@ -110,6 +131,15 @@ class HandDopri5 {
     const double m = std::max(d1n, Norm(yi_, y_, y_));
     const double h1 = m <= 1e-15 ? std::max(1e-6, h0 * 1e-3) : std::pow(0.01 / m, 0.2);
     h_ = std::max(std::min(100 * h0, h1), 1e-8 * std::max(std::abs(t_), 1.0));
+    dense_ready_ = false;
+  }
+  // Goes on from an event with no jump: the step in progress ends there, the next starts with
+  // the step size the controller chose.
+  void Continue(double t) {
+    t_ = t;
+    t_old_ = t;
+    Rhs(t_, y_, k1_);
+    Guards(t_, y_, g_old_);
     dense_ready_ = false;
   }
   bool Step(double t_stop) {
@@ -305,22 +335,31 @@ class HandCvode {
     double t = 0;
     int roots[NG];
     double h_last = 0;
+    bool restart = true;
+    long seen_steps = 0, seen_rhs = 0, seen_g = 0;  // counts since the last CVodeReInit
     while (true) {
-      CVodeReInit(mem_, t, y_);
-      if (init_fraction_ > 0) CVodeSetInitStep(mem_, h_last * init_fraction_);
-      CVodeSetStopTime(mem_, t_max);
+      if (restart) {
+        CVodeReInit(mem_, t, y_);
+        if (init_fraction_ > 0) CVodeSetInitStep(mem_, h_last * init_fraction_);
+        CVodeSetStopTime(mem_, t_max);
+        seen_steps = seen_rhs = seen_g = 0;
+      }
       const int flag = CVode(mem_, t_max, y_, &t, CV_NORMAL);
       long steps = 0, rhs = 0, g = 0;
       CVodeGetNumSteps(mem_, &steps);
       CVodeGetNumRhsEvals(mem_, &rhs);
       CVodeGetNumGEvals(mem_, &g);
-      c->steps += steps;
-      c->rhs += rhs;
-      c->guards += g;
+      c->steps += steps - seen_steps;
+      c->rhs += rhs - seen_rhs;
+      c->guards += g - seen_g;
+      seen_steps = steps;
+      seen_rhs = rhs;
+      seen_g = g;
       CVodeGetLastStep(mem_, &h_last);
       if (flag != CV_ROOT_RETURN) return false;
       CVodeGetRootInfo(mem_, roots);
       ++c->events;
+      restart = !IsSmooth<P>(roots);
       if (p_.Jump(roots, t, y)) {
         std::memcpy(y_out, y, sizeof(double) * N);
         *t_out = t;
