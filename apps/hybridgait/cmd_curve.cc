@@ -72,7 +72,8 @@ void Register(CLI::App& parent, CommandList& commands) {
                                "two parameters",
                                [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
-  app->add_option("--type", o->type, "fold, period_doubling or neimark_sacker")->type_name("TYPE");
+  AddChoiceOption(app, "--type", &o->type, kCurveTypes, "fold, period_doubling or neimark_sacker",
+                  "TYPE");
   app->add_option("--param", o->param, "The parameter the curve is followed in (e.g. mh)")
       ->type_name("NAME");
   AddNumberOption(app, option::kTo, &o->to, "required", "VALUE");

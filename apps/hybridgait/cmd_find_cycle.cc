@@ -97,10 +97,10 @@ void Register(CLI::App& parent, CommandList& commands) {
                  "Continuous states that must be periodic, comma-separated (default: the "
                  "model's section)",
                  "theta,theta_dot");
-  app->add_option("--floquet", o->floquet,
+  AddChoiceOption(app, "--floquet", &o->floquet, kFloquetChoices,
                   "Floquet multipliers by central differences (fd, default), exactly from "
-                  "sensitivities and saltation matrices (exact), or not at all (none)")
-      ->type_name("METHOD");
+                  "sensitivities and saltation matrices (exact), or not at all (none)",
+                  "METHOD");
   app->add_flag("--fixed-period", o->fixed_period,
                 "Where the section keeps the flow direction (e.g. every state free), report the "
                 "fixed-period monodromy's multiplier 1 along the flow instead of the stride "

@@ -16,6 +16,7 @@
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/optimize/optimize.h"
+#include "hybridgait/scan/parallel.h"  // option::kThreads
 #include "hybridgait/text/assignments.h"
 
 namespace hybridgait::cli::cmd_optimize {
@@ -101,8 +102,9 @@ OptimizeCallback ProgressLines(const std::string& objective) {
 int Run(const Options& o, const RunControl& control) {
   ResolvedOptimizeJob job = ResolveOptimizeJob(o, Models());
   if (control.check_only) return kExitSuccess;
+  const std::string objective = job.options.objective;
   const OptimizeJobResult r =
-      RunOptimizeJob(std::move(job), o.quiet ? OptimizeCallback{} : ProgressLines(o.objective));
+      RunOptimizeJob(std::move(job), o.quiet ? OptimizeCallback{} : ProgressLines(objective));
   if (control.document != nullptr) {
     *control.document = OptimizeJobToJson(r);
   } else if (o.json) {
@@ -120,8 +122,13 @@ void Register(CLI::App& parent, CommandList& commands) {
                                "the gait stays periodic (NLopt)",
                                [o](const RunControl& c) { return Run(*o, c); });
   AddModelInputOptions(app, &o->model);
-  app->add_option("--objective", o->objective,
-                  "Stride output to minimize (default COT; see 'hybridgait models MODEL')")
+  app->add_option_function<std::string>(
+         "--objective",
+         [o](const std::string& name) {
+           if (!name.empty()) o->objective = name;  // empty: RejectEmptyValues
+         },
+         "Stride output to minimize (default " + OptimizeOptions{}.objective +
+             "; see 'hybridgait models MODEL')")
       ->type_name("NAME");
   AddNamesOption(app, "--vary", &o->vary, "Parameters to vary, comma-separated",
                  "sinalphaF_1,cosalphaF_1")
@@ -137,15 +144,14 @@ void Register(CLI::App& parent, CommandList& commands) {
          "+- max(|value|, 0.1))")
       ->allow_extra_args(false)
       ->type_name("NAME=LO:HI");
-  app->add_option("--algorithm", o->algorithm,
+  AddChoiceOption(app, "--algorithm", &o->algorithm, kOptimizeAlgorithms,
                   "bobyqa (default), cobyla, neldermead, sbplx: derivative-free, inner periodic "
                   "solve; mma, ccsaq: exact gradients along the cycles (inner); slsqp, auglag: "
-                  "exact gradients, periodicity as equality constraints")
-      ->type_name("NAME");
-  app->add_option("--periodicity", o->periodicity,
+                  "exact gradients, periodicity as equality constraints");
+  AddChoiceOption(app, "--periodicity", &o->periodicity, kPeriodicityFormulations,
                   "inner (the cycle found at every evaluation) or constraints (slsqp, auglag); "
-                  "default: constraints for slsqp and auglag, else inner")
-      ->type_name("inner|constraints");
+                  "default: constraints for slsqp and auglag, else inner",
+                  "inner|constraints");
   AddNumberOption(app, option::kStarts, &o->starts, "default 1");
   AddNumberOption(app, option::kSeed, &o->seed, "default 1");
   AddNumberOption(app, option::kThreads, &o->threads, "of the starts; default: all cores");
@@ -154,9 +160,8 @@ void Register(CLI::App& parent, CommandList& commands) {
                 "report the worst entry (gradient algorithms)");
   AddNumberOption(app, option::kMaxEvals, &o->max_evals,
                   "default " + std::to_string(OptimizeOptions{}.max_evaluations));
-  app->add_option("--floquet", o->floquet,
-                  "Floquet multipliers of the final gait: fd (default), exact or none")
-      ->type_name("METHOD");
+  AddChoiceOption(app, "--floquet", &o->floquet, kFloquetChoices,
+                  "Floquet multipliers of the final gait: fd (default), exact or none", "METHOD");
   app->add_flag("-q,--quiet", o->quiet, "No progress lines on stderr");
   AddIntegratorFlags(app, &o->integrator);
   AddJsonFlag(app, &o->json);

@@ -23,6 +23,7 @@
 #include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
+#include "hybridgait/scan/parallel.h"  // option::kThreads
 #include "hybridgait/study/grid_progress.h"
 #include "hybridgait/study/study.h"
 #include "hybridgait/study/study_run.h"

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "hybridgait/core/model.h"
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/jobs/model_inputs.h"
 #include "hybridgait/text/json.h"
@@ -80,6 +81,22 @@ CLI::Option* AddNumberOption(CLI::App* app, const OptionSpec& spec, std::optiona
 // name is left); an empty value is left for RejectEmptyValues.
 CLI::Option* AddNamesOption(CLI::App* app, const std::string& flag, std::vector<std::string>* names,
                             const std::string& help, const std::string& example);
+// Adds `flag` (e.g. --method), one name of `table` (hybridgait/core/name_table.h) parsed into
+// *value while the line is parsed; an unknown name is UnknownName "unknown WHAT 'X' for FLAG;
+// known: ...". An empty value is left for RejectEmptyValues.
+template <typename E>
+CLI::Option* AddChoiceOption(CLI::App* app, const std::string& flag, std::optional<E>* value,
+                             const NameTable<E>& table, const std::string& help,
+                             const std::string& type_name = "NAME") {
+  return app
+      ->add_option_function<std::string>(
+          flag,
+          [flag, value, &table](const std::string& text) {
+            if (!text.empty()) *value = table.Parse(text, flag);
+          },
+          help)
+      ->type_name(type_name);
+}
 // The option schema's check of a typed value (hybridgait/jobs/model_inputs.h).
 using hybridgait::OptionValue;
 

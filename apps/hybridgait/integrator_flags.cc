@@ -11,10 +11,9 @@ void AddIntegratorFlags(CLI::App* app, IntegratorFlags* flags) {
   AddNumberOption(app, option::kRtol, &flags->rtol, "default " + FormatNumber(defaults.rtol));
   AddNumberOption(app, option::kAtol, &flags->atol, "default " + FormatNumber(defaults.atol));
   AddNumberOption(app, option::kTMax, &flags->t_max, "default " + FormatNumber(defaults.t_max));
-  app->add_option("--method", flags->method,
-                  std::string("Integrator: adams (CVODE Adams, default), bdf (CVODE BDF) or "
-                              "dopri5 (Dormand-Prince 5(4), fastest for cheap models)"))
-      ->type_name("NAME");
+  AddChoiceOption(app, "--method", &flags->method, kIntegratorMethods,
+                  "Integrator: adams (CVODE Adams, default), bdf (CVODE BDF) or dopri5 "
+                  "(Dormand-Prince 5(4), fastest for cheap models)");
 }
 
 }  // namespace hybridgait::cli

@@ -801,7 +801,7 @@ class StudyResult(_Result):
 
 def simulate(model: Union[str, Model], *, set: Optional[Mapping[str, float]] = None,
              init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
-             strides: int = 1, max_events: Optional[int] = None,
+             strides: Optional[int] = None, max_events: Optional[int] = None,
              output_interval: Optional[float] = None, rtol: Optional[float] = None,
              atol: Optional[float] = None, t_max: Optional[float] = None,
              method: Optional[str] = None) -> SimulationResult:
@@ -811,7 +811,7 @@ def simulate(model: Union[str, Model], *, set: Optional[Mapping[str, float]] = N
     ``--out``). Raises NumericalFailure (with the result) unless the status is ``completed``."""
     args = _model_args(model, set, init, raw_init)
     args.update(_integrator_args(rtol, atol, t_max, method))
-    args["strides"] = _integer("--strides", strides)
+    args["strides"] = None if strides is None else _integer("--strides", strides)
     args["max_events"] = None if max_events is None else _integer("--max-events", max_events)
     args["output_interval"] = (None if output_interval is None
                                else _number("--output-interval", output_interval))
@@ -822,7 +822,8 @@ def simulate(model: Union[str, Model], *, set: Optional[Mapping[str, float]] = N
 def find_cycle(model: Union[str, Model], *, set: Optional[Mapping[str, float]] = None,
                init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
                free: Optional[Sequence[str]] = None, periodic: Optional[Sequence[str]] = None,
-               floquet: str = "fd", fixed_period: bool = False, strides: Optional[int] = None,
+               floquet: Optional[str] = None, fixed_period: bool = False,
+               strides: Optional[int] = None,
                max_iterations: Optional[int] = None, residual_tolerance: Optional[float] = None,
                rtol: Optional[float] = None, atol: Optional[float] = None,
                t_max: Optional[float] = None, method: Optional[str] = None) -> CycleResult:
@@ -849,20 +850,20 @@ def find_cycle(model: Union[str, Model], *, set: Optional[Mapping[str, float]] =
 
 def floquet(model: Union[str, Model], *, set: Optional[Mapping[str, float]] = None,
             init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
-            method: str = "fd", fixed_period: bool = False,
+            floquet: Optional[str] = None, fixed_period: bool = False,
             free: Optional[Sequence[str]] = None, periodic: Optional[Sequence[str]] = None,
             strides: Optional[int] = None, rtol: Optional[float] = None,
             atol: Optional[float] = None, t_max: Optional[float] = None,
-            integrator: Optional[str] = None) -> FloquetResult:
+            method: Optional[str] = None) -> FloquetResult:
     """Floquet multipliers of the stride map at the given state (normally a limit cycle's, e.g.
-    ``init=cycle.init, raw_init=True``), without a search; ``method`` "fd" or "exact" (as
-    ``--floquet``), ``integrator`` as ``--method``. ``to_dict()`` is the ``floquet`` object of
-    ``find-cycle --json``. Raises NumericalFailure if a stride fails."""
+    ``init=cycle.init, raw_init=True``), without a search; ``floquet`` "fd" (the default) or
+    "exact" and ``method`` the integrator, as in find_cycle. ``to_dict()`` is the ``floquet``
+    object of ``find-cycle --json``. Raises NumericalFailure if a stride fails."""
     args = _model_args(model, set, init, raw_init)
-    args.update(_integrator_args(rtol, atol, t_max, integrator))
+    args.update(_integrator_args(rtol, atol, t_max, method))
     args.update({"free": _names("--free", free), "periodic": _names("--periodic", periodic),
                  "strides": None if strides is None else _integer("--strides", strides),
-                 "fixed_period": bool(fixed_period), "floquet": _text("--floquet", method)})
+                 "fixed_period": bool(fixed_period), "floquet": _text("--floquet", floquet)})
     code, doc = _core.floquet(args)
     return _finish(code, FloquetResult(doc))
 
@@ -980,9 +981,10 @@ def bifurcations(model: Union[str, Model], *, param: str, to: float,
     return _finish(code, BifurcationsResult(doc))
 
 
-def optimize(model: Union[str, Model], *, vary: Sequence[str], objective: str = "COT",
+def optimize(model: Union[str, Model], *, vary: Sequence[str], objective: Optional[str] = None,
              bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
-             algorithm: str = "bobyqa", max_evals: Optional[int] = None, floquet: str = "fd",
+             algorithm: Optional[str] = None, max_evals: Optional[int] = None,
+             floquet: Optional[str] = None,
              quiet: bool = True, set: Optional[Mapping[str, float]] = None,
              init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
              rtol: Optional[float] = None, atol: Optional[float] = None,

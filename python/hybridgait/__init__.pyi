@@ -257,23 +257,24 @@ def models() -> List[Model]: ...
 def model(name: Union[str, PythonModel]) -> Model: ...
 
 def simulate(model: Union[str, Model, PythonModel], *, set: Optional[Mapping[str, float]] = ...,
-             init: Optional[Mapping[str, float]] = ..., raw_init: bool = ..., strides: int = ...,
-             max_events: Optional[int] = ..., output_interval: Optional[float] = ...,
+             init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
+             strides: Optional[int] = ..., max_events: Optional[int] = ..., output_interval: Optional[float] = ...,
              rtol: Optional[float] = ..., atol: Optional[float] = ...,
              t_max: Optional[float] = ..., method: Optional[str] = ...) -> SimulationResult: ...
 def find_cycle(model: Union[str, Model, PythonModel], *, set: Optional[Mapping[str, float]] = ...,
                init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
                free: Optional[Sequence[str]] = ..., periodic: Optional[Sequence[str]] = ...,
-               floquet: str = ..., fixed_period: bool = ..., strides: Optional[int] = ...,
+               floquet: Optional[str] = ..., fixed_period: bool = ...,
+               strides: Optional[int] = ...,
                max_iterations: Optional[int] = ..., residual_tolerance: Optional[float] = ...,
                rtol: Optional[float] = ..., atol: Optional[float] = ...,
                t_max: Optional[float] = ..., method: Optional[str] = ...) -> CycleResult: ...
 def floquet(model: Union[str, Model, PythonModel], *, set: Optional[Mapping[str, float]] = ...,
-            init: Optional[Mapping[str, float]] = ..., raw_init: bool = ..., method: str = ...,
-            fixed_period: bool = ..., free: Optional[Sequence[str]] = ...,
+            init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
+            floquet: Optional[str] = ..., fixed_period: bool = ..., free: Optional[Sequence[str]] = ...,
             periodic: Optional[Sequence[str]] = ..., strides: Optional[int] = ...,
             rtol: Optional[float] = ..., atol: Optional[float] = ...,
-            t_max: Optional[float] = ..., integrator: Optional[str] = ...) -> FloquetResult: ...
+            t_max: Optional[float] = ..., method: Optional[str] = ...) -> FloquetResult: ...
 def continue_branch(model: Union[str, Model, PythonModel], *, param: str, to: float,
                     set: Optional[Mapping[str, float]] = ...,
                     init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
@@ -303,9 +304,11 @@ def bifurcations(model: Union[str, Model, PythonModel], *, param: str, to: float
                  save: Optional[str] = ..., rtol: Optional[float] = ...,
                  atol: Optional[float] = ..., t_max: Optional[float] = ...,
                  method: Optional[str] = ...) -> BifurcationsResult: ...
-def optimize(model: Union[str, Model, PythonModel], *, vary: Sequence[str], objective: str = ...,
-             bounds: Optional[Mapping[str, Tuple[float, float]]] = ..., algorithm: str = ...,
-             max_evals: Optional[int] = ..., floquet: str = ..., quiet: bool = ...,
+def optimize(model: Union[str, Model, PythonModel], *, vary: Sequence[str],
+             objective: Optional[str] = ...,
+             bounds: Optional[Mapping[str, Tuple[float, float]]] = ...,
+             algorithm: Optional[str] = ..., max_evals: Optional[int] = ...,
+             floquet: Optional[str] = ..., quiet: bool = ...,
              set: Optional[Mapping[str, float]] = ...,
              init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
              rtol: Optional[float] = ..., atol: Optional[float] = ...,

@@ -42,6 +42,7 @@
 #include "hybridgait/poincare/stride_map.h"
 #include "hybridgait/results/cycle_json.h"
 #include "hybridgait/results/simulation_json.h"
+#include "hybridgait/scan/parallel.h"  // option::kThreads
 #include "hybridgait/sim/simulator.h"
 #include "hybridgait/text/assignments.h"
 #include "hybridgait/text/json.h"
@@ -150,6 +151,20 @@ class Args {
     if (t.empty()) return std::nullopt;
     return static_cast<long>(ParseOption(spec, t));
   }
+  // The text if given (an empty one too); unset if absent or None.
+  std::optional<std::string> OptionalText(const char* key) const {
+    if (!d_.contains(key) || d_[key].is_none()) return std::nullopt;
+    return py::cast<std::string>(d_[key]);
+  }
+  // A name of `table` (hybridgait/core/name_table.h); unset if absent or None. Any other text,
+  // the empty one included, that is not a name is UnknownName "unknown WHAT 'X' for KEY; known:
+  // ...".
+  template <typename E>
+  std::optional<E> Choice(const char* key, const NameTable<E>& table) const {
+    const std::optional<std::string> t = OptionalText(key);
+    if (!t) return std::nullopt;
+    return table.Parse(*t, key);
+  }
   bool Flag(const char* key) const {
     return d_.contains(key) && !d_[key].is_none() && py::cast<bool>(d_[key]);
   }
@@ -172,7 +187,7 @@ cli::IntegratorFlags Integrator(const Args& a) {
   f.rtol = a.Real("rtol", option::kRtol);
   f.atol = a.Real("atol", option::kAtol);
   f.t_max = a.Real("t_max", option::kTMax);
-  f.method = a.Text("method");
+  f.method = a.Choice("method", kIntegratorMethods);
   return f;
 }
 
@@ -198,7 +213,7 @@ py::tuple FindCycle(const py::dict& d) {
   o.integrator = Integrator(a);
   o.free = a.List("free");
   o.periodic = a.List("periodic");
-  o.floquet = a.Text("floquet", o.floquet);
+  o.floquet = a.Choice("floquet", kFloquetChoices);
   o.fixed_period = a.Flag("fixed_period");
   o.strides = a.Integer("strides", option::kCycleStrides);
   o.max_iterations = a.Integer("max_iterations", option::kMaxIterations);
@@ -230,7 +245,7 @@ py::tuple Curve(const py::dict& d) {
   cli::cmd_curve::Options o;
   o.model = ModelInput(a);
   o.integrator = Integrator(a);
-  o.type = a.Text("type");
+  o.type = a.Choice("type", kCurveTypes);
   o.param = a.Text("param");
   o.to = a.Real("to", option::kTo);
   o.with = a.Text("with");
@@ -269,13 +284,13 @@ py::tuple Optimize(const py::dict& d) {
   cli::cmd_optimize::Options o;
   o.model = ModelInput(a);
   o.integrator = Integrator(a);
-  o.objective = a.Text("objective", o.objective);
+  o.objective = a.OptionalText("objective");
   o.vary = a.List("vary");
   for (const std::string& b : a.List("bounds")) o.bounds.push_back(cli::cmd_optimize::ParseBounds(b));
-  o.algorithm = a.Text("algorithm", o.algorithm);
+  o.algorithm = a.Choice("algorithm", kOptimizeAlgorithms);
   o.max_evals = a.Integer("max_evals", option::kMaxEvals);
-  o.floquet = a.Text("floquet", o.floquet);
-  o.periodicity = a.Text("periodicity", o.periodicity);
+  o.floquet = a.Choice("floquet", kFloquetChoices);
+  o.periodicity = a.Choice("periodicity", kPeriodicityFormulations);
   o.check_gradients = a.Flag("check_gradients");
   o.starts = a.Integer("starts", option::kStarts);
   o.seed = a.Integer("seed", option::kSeed);
@@ -350,12 +365,7 @@ py::tuple Floquet(const py::dict& d) {
     map_options.strides = static_cast<int>(*strides);
   }
   FloquetOptions options;
-  const std::string method = a.Text("floquet", "fd");
-  try {
-    options.method = ParseFloquetMethod(method);
-  } catch (const UnknownName&) {
-    throw UnknownName("unknown Floquet method '" + method + "'; known: fd, exact");
-  }
+  if (const auto method = a.Choice("floquet", kFloquetMethods)) options.method = *method;
   if (a.Flag("fixed_period")) options.flow_multiplier = FlowMultiplier::kFixedPeriod;
   StrideMap map(m, map_options);
   Json doc;

@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "builtin_models.h"
+#include "hybridgait/jobs/curve_job.h"
+#include "hybridgait/jobs/jobs.h"
 #include "run_command.h"
 
 namespace {
@@ -85,6 +87,51 @@ class CliTest : public ::testing::Test {
   std::string dir_;
   std::string err_path_;
 };
+
+// ---------------------------------------------------------------- choice options
+
+// Each choice flag takes the names of its enum's one table (hybridgait/core/name_table.h): an
+// unknown name is refused with exactly the table's message, and the flag's help names every entry.
+struct ChoiceFlag {
+  std::vector<std::string> command;  // up to the flag
+  std::string flag;
+  std::string unknown_message;  // the table's UnknownText("bogus", flag)
+  std::vector<std::string> names;
+};
+
+TEST_F(CliTest, ChoiceFlagsTakeTheNamesOfTheirTable) {
+  using namespace hybridgait;
+  const auto flag = [](std::vector<std::string> command, const std::string& f, const auto& table) {
+    return ChoiceFlag{std::move(command), f, table.UnknownText("bogus", f), table.Names()};
+  };
+  const std::vector<ChoiceFlag> flags{
+      flag({"simulate", "simplest_walker"}, "--method", kIntegratorMethods),
+      flag({"find-cycle", "simplest_walker"}, "--method", kIntegratorMethods),
+      flag({"find-cycle", "simplest_walker"}, "--floquet", kFloquetChoices),
+      flag({"optimize", "simplest_walker", "--vary", "slope", "--objective", "speed"}, "--floquet",
+           kFloquetChoices),
+      flag({"optimize", "simplest_walker", "--vary", "slope", "--objective", "speed"},
+           "--algorithm", kOptimizeAlgorithms),
+      flag({"optimize", "simplest_walker", "--vary", "slope", "--objective", "speed"},
+           "--periodicity", kPeriodicityFormulations),
+      flag({"curve", "compass_gait", "--param", "mh", "--to", "11", "--with", "slope"}, "--type",
+           kCurveTypes),
+  };
+  for (const ChoiceFlag& c : flags) {
+    SCOPED_TRACE(c.command.front() + " " + c.flag);
+    std::vector<std::string> args = c.command;
+    args.insert(args.end(), {c.flag, "bogus"});
+    const Output o = Run(args);
+    EXPECT_EQ(o.exit_code, 2);
+    EXPECT_EQ(o.err, "hybridgait " + c.command.front() + ": error: " + c.unknown_message + "\n");
+    const Output help = Run({c.command.front(), "--help"});
+    ASSERT_EQ(help.exit_code, 0) << help.err;
+    const size_t at = help.out.find(c.flag + " ");
+    ASSERT_NE(at, std::string::npos) << help.out;
+    const std::string text = help.out.substr(at, help.out.find("\n  -", at + 1) - at);
+    for (const std::string& name : c.names) EXPECT_THAT(text, HasSubstr(name)) << text;
+  }
+}
 
 // ---------------------------------------------------------------- models
 
@@ -466,7 +513,7 @@ std::vector<BadInput> BadInputs() {
   const std::vector<BadInput> find_cycle{
       BadInput{"FindCycleUnknownFloquet",
                {"find-cycle", "simplest_walker", "--floquet", "x"},
-               "unknown --floquet method 'x'; known: fd, exact, none"},
+               "unknown Floquet method 'x' for --floquet; known: fd, exact, none"},
       BadInput{"FindCycleTrailingEmptyFree", {"find-cycle", "simplest_walker", "--free", "theta,"},
                "--free 'theta,' has an empty name; give comma-separated names, e.g. --free theta$"},
       BadInput{"FindCycleUnknownFree",
@@ -505,7 +552,7 @@ std::vector<BadInput> BadInputs() {
       BadInput{"OptimizeBoundsOutsideDomain", with({"--vary", "m3", "--bounds", "m3=-1:1"}),
                "out of range"},
       BadInput{"OptimizeUnknownAlgorithm", with({"--vary", "kl", "--algorithm", "lbfgs"}),
-               "unknown optimization algorithm 'lbfgs'; known: bobyqa, cobyla, neldermead, "
+               "unknown optimization algorithm 'lbfgs' for --algorithm; known: bobyqa, cobyla, neldermead, "
                "sbplx, slsqp, auglag, mma, ccsaq"},
       BadInput{"OptimizeZeroStarts", with({"--vary", "kl", "--starts", "0"}), "'0' for --starts"},
       BadInput{"OptimizeNonIntegerSeed", with({"--vary", "kl", "--seed", "1.5"}),

@@ -97,7 +97,7 @@ TEST(ParseStudy, ReadsEveryKey) {
   EXPECT_EQ(s.integrator.rtol, 1e-9);
   EXPECT_EQ(s.integrator.atol, 1e-11);
   EXPECT_EQ(s.integrator.t_max, 20.0);  // a TOML integer is a number too
-  EXPECT_EQ(s.integrator.method, "dopri5");
+  EXPECT_EQ(s.integrator.method, IntegratorMethod::kDopri5);
   ASSERT_EQ(s.jobs.size(), 4u);
   const StudyJob& sim = s.jobs[0];
   EXPECT_EQ(sim.kind, StudyJobKind::kSimulate);
@@ -111,7 +111,7 @@ TEST(ParseStudy, ReadsEveryKey) {
   EXPECT_EQ(cyc.start, "walk");
   const FindCycleJob& cycle = cyc.As<FindCycleJob>();
   EXPECT_EQ(cycle.free, (std::vector<std::string>{"theta", "dtheta"}));
-  EXPECT_EQ(cycle.floquet, "exact");
+  EXPECT_EQ(cycle.floquet, FloquetChoice::kExact);
   EXPECT_TRUE(cycle.fixed_period);
   EXPECT_FALSE(s.jobs[3].As<FindCycleJob>().fixed_period);  // default
   EXPECT_EQ(cycle.strides, 2);
@@ -144,7 +144,7 @@ TEST(ParseStudy, DefaultsAndNameFromFile) {
   EXPECT_FALSE(s.integrator.rtol.has_value());
   ASSERT_EQ(s.jobs.size(), 1u);
   EXPECT_FALSE(s.jobs[0].As<FindCycleJob>().strides.has_value());
-  EXPECT_EQ(s.jobs[0].As<FindCycleJob>().floquet, "fd");  // the job layer's default
+  EXPECT_FALSE(s.jobs[0].As<FindCycleJob>().floquet.has_value());  // the layer's default
 }
 
 TEST(ParseStudy, ReadsPerJobTablesAndBranchStarts) {
@@ -189,9 +189,9 @@ init = {theta = 0.21, dtheta = -0.2}
   EXPECT_EQ(JobInit(s, s.jobs[3]), (Values{{"theta", 0.21}, {"dtheta", -0.2}}));
   EXPECT_EQ(JobInit(s, s.jobs[0]), (Values{{"theta", 0.2}}));
   const StudyIntegrator own = JobIntegrator(s, s.jobs[1]);
-  EXPECT_EQ(own.method, "dopri5");
+  EXPECT_EQ(own.method, IntegratorMethod::kDopri5);
   EXPECT_EQ(own.rtol, 1e-9);  // not overridden: the study's
-  EXPECT_EQ(JobIntegrator(s, s.jobs[2]).method, "adams");
+  EXPECT_EQ(JobIntegrator(s, s.jobs[2]).method, IntegratorMethod::kAdams);
   EXPECT_TRUE(s.jobs[0].set.empty());
 }
 
@@ -371,7 +371,7 @@ std::vector<BadStudy> BadStudies() {
        "bounds.kl: 'kl' is not varied", true},
       {"optimize unknown algorithm",
        Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nalgorithm = \"bfgs\""),
-       "jobs\\[0\\].algorithm: unknown algorithm 'bfgs'; known: bobyqa, cobyla", true},
+       "jobs\\[0\\].algorithm: unknown optimization algorithm 'bfgs'; known: bobyqa, cobyla", true},
       {"optimize max_evals zero",
        Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nmax_evals = 0"),
        ":5: jobs\\[0\\].max_evals: must be an integer from 1 to 100000, got 0; write e.g. "

@@ -9,7 +9,14 @@
 #include <limits>
 #include <string>
 
+#include "hybridgait/continuation/continuation.h"
 #include "hybridgait/core/errors.h"
+#include "hybridgait/cycles/cycle.h"
+#include "hybridgait/jobs/jobs.h"
+#include "hybridgait/optimize/optimize.h"
+#include "hybridgait/pictures/animation.h"
+#include "hybridgait/poincare/stride_map.h"
+#include "hybridgait/sim/simulator_options.h"
 
 namespace hybridgait {
 namespace {

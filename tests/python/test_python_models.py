@@ -85,7 +85,7 @@ def test_cycle_and_multipliers_match_the_builtin(walker, floquet):
 
 def test_exact_and_fd_multipliers_agree(walker):
     fd = walker.floquet(init=INIT)
-    exact = walker.floquet(init=INIT, method="exact")
+    exact = walker.floquet(init=INIT, floquet="exact")
     np.testing.assert_allclose(np.sort_complex(exact.multipliers),
                                np.sort_complex(fd.multipliers), rtol=0, atol=1e-6)
 

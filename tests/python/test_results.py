@@ -62,7 +62,7 @@ def test_floquet_at_the_cycle_equals_find_cycles(cli, model, method):
     code, doc, _ = cli("find-cycle", model, "--floquet", method, "--json")
     assert code == 0
     init = doc["state"]  # the periodic state, given exactly (no section completion)
-    f = hybridgait.floquet(model, init=init, raw_init=True, method=method)
+    f = hybridgait.floquet(model, init=init, raw_init=True, floquet=method)
     assert f.to_dict() == doc["floquet"]
     assert f.ok and f.multipliers.dtype == np.complex128
     assert f.stable == doc["floquet"]["stable"]

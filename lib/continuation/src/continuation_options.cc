@@ -1,4 +1,4 @@
-// Names of the continuation's enums, Branch and BranchPoint accessors and
+// Branch and BranchPoint accessors and
 // ContinuationOptions::IsValid.
 #include <algorithm>
 #include <cmath>
@@ -9,55 +9,6 @@
 #include "hybridgait/core/option_schema.h"
 
 namespace hybridgait {
-
-const char* ToString(CorrectorMethod m) {
-  switch (m) {
-    case CorrectorMethod::kNewton:
-      return "newton";
-    case CorrectorMethod::kCeres:
-      return "ceres";
-  }
-  return "unknown";
-}
-
-const char* ToString(ContinuationStatus s) {
-  switch (s) {
-    case ContinuationStatus::kReachedEnd:
-      return "reached_end";
-    case ContinuationStatus::kMaxPoints:
-      return "max_points";
-    case ContinuationStatus::kLostBranch:
-      return "lost_branch";
-    case ContinuationStatus::kNoStartPoint:
-      return "no_start_point";
-    case ContinuationStatus::kStopped:
-      return "stopped";
-  }
-  return "unknown";
-}
-
-const char* ToString(BifurcationType t) {
-  switch (t) {
-    case BifurcationType::kFold:
-      return "fold";
-    case BifurcationType::kPeriodDoubling:
-      return "period_doubling";
-    case BifurcationType::kNeimarkSacker:
-      return "neimark_sacker";
-    case BifurcationType::kBranchPoint:
-      return "branch_point";
-  }
-  return "unknown";
-}
-
-BifurcationType BifurcationTypeFromString(const std::string& s) {
-  for (BifurcationType t : {BifurcationType::kFold, BifurcationType::kPeriodDoubling,
-                            BifurcationType::kNeimarkSacker, BifurcationType::kBranchPoint}) {
-    if (s == ToString(t)) return t;
-  }
-  throw InvalidArgument("unknown bifurcation type '" + s +
-                        "'; known: fold, period_doubling, neimark_sacker, branch_point");
-}
 
 double BranchPoint::MaxAbsMultiplier() const {
   if (!has_multipliers || multipliers.size() == 0) return std::numeric_limits<double>::quiet_NaN();

@@ -1,4 +1,4 @@
-// The names of the cycle search's enumerations and the validation of its options (no Ceres here).
+// The validation of the cycle search's options (no Ceres here; the enums' names are in cycle.h).
 #include <cmath>
 
 #include "hybridgait/core/errors.h"
@@ -6,44 +6,6 @@
 #include "hybridgait/cycles/cycle.h"
 
 namespace hybridgait {
-
-const char* ToString(TrustRegionStrategy s) {
-  switch (s) {
-    case TrustRegionStrategy::kLevenbergMarquardt:
-      return "lm";
-    case TrustRegionStrategy::kDogleg:
-      return "dogleg";
-  }
-  return "unknown";
-}
-
-const char* ToString(CycleJacobian j) {
-  switch (j) {
-    case CycleJacobian::kCentralDifference:
-      return "central_difference";
-    case CycleJacobian::kExact:
-      return "exact";
-  }
-  return "unknown";
-}
-
-const char* ToString(CycleStatus s) {
-  switch (s) {
-    case CycleStatus::kConverged:
-      return "converged";
-    case CycleStatus::kFellFromGuess:
-      return "fell_from_guess";
-    case CycleStatus::kStrideFailed:
-      return "stride_failed";
-    case CycleStatus::kSingularJacobian:
-      return "singular_jacobian";
-    case CycleStatus::kMaxIterations:
-      return "max_iterations";
-    case CycleStatus::kNoConvergence:
-      return "no_convergence";
-  }
-  return "unknown";
-}
 
 bool CycleOptions::IsValid(std::string* why) const {
   const auto fail = [why](const std::string& reason) {

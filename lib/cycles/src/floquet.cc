@@ -10,58 +10,6 @@
 #include "hybridgait/poincare/stride_derivatives.h"
 
 namespace hybridgait {
-const char* ToString(FloquetMethod m) {
-  switch (m) {
-    case FloquetMethod::kFiniteDifference:
-      return "fd";
-    case FloquetMethod::kExact:
-      return "exact";
-  }
-  return "unknown";
-}
-
-FloquetMethod ParseFloquetMethod(std::string_view name) {
-  if (name == "fd") return FloquetMethod::kFiniteDifference;
-  if (name == "exact") return FloquetMethod::kExact;
-  throw UnknownName("unknown Floquet method '" + std::string(name) + "'; known: fd, exact");
-}
-
-const char* ToString(MultiplierKind k) {
-  switch (k) {
-    case MultiplierKind::kNonTrivial:
-      return "non_trivial";
-    case MultiplierKind::kSectionDependent:
-      return "section_dependent";
-    case MultiplierKind::kFlowDirection:
-      return "flow_direction";
-  }
-  return "unknown";
-}
-
-const char* ToString(FlowMultiplier f) {
-  switch (f) {
-    case FlowMultiplier::kStrideMap:
-      return "stride_map";
-    case FlowMultiplier::kFixedPeriod:
-      return "fixed_period";
-  }
-  return "unknown";
-}
-
-const char* ToString(FloquetStatus s) {
-  switch (s) {
-    case FloquetStatus::kOk:
-      return "ok";
-    case FloquetStatus::kStrideFailed:
-      return "stride_failed";
-    case FloquetStatus::kSensitivityFailed:
-      return "sensitivity_failed";
-    case FloquetStatus::kNonFinite:
-      return "non_finite";
-  }
-  return "unknown";
-}
-
 bool FloquetOptions::IsValid(std::string* why) const {
   std::string reason;
   if (!(relative_step > 0 && relative_step <= 1e-2)) {

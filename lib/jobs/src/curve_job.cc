@@ -17,26 +17,17 @@ namespace {
 // `continue` takes across a parameter; the continued parameter is weighed by its own scale.
 constexpr double kCurveDefaultMaxStep = 0.1;
 
-BifurcationType CurveType(const std::string& text) {
-  for (BifurcationType t : {BifurcationType::kFold, BifurcationType::kPeriodDoubling,
-                            BifurcationType::kNeimarkSacker}) {
-    if (text == ToString(t)) return t;
-  }
-  throw UnknownName("unknown curve type '" + text +
-                    "' for --type; known: fold, period_doubling, neimark_sacker");
-}
-
 }  // namespace
 
 ResolvedCurveJob ResolveCurveJob(const CurveJob& o, const ModelRegistry& models,
                                  bool check_paths) {
-  Require(!o.type.empty(), "--type is required; give fold, period_doubling or neimark_sacker");
+  Require(o.type.has_value(), "--type is required; give fold, period_doubling or neimark_sacker");
   Require(!o.param.empty(), "--param is required; name the parameter the curve is followed in");
   Require(o.to.has_value(), "--to is required; give the value of --param where the curve ends");
   Require(!o.with.empty(),
           "--with is required; name the second parameter, free along the curve (e.g. --with slope)");
   ResolvedCurveJob r;
-  r.options.type = CurveType(o.type);
+  r.options.type = *o.type;
   r.in = ResolveModelInputs(o.model, models);
   const HybridModel& m = *r.in.model;
   const int i1 = m.parameters().IndexOf(o.param, "model " + m.name());

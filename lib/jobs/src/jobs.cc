@@ -12,19 +12,12 @@
 #include "hybridgait/results/cycle_json.h"
 #include "hybridgait/results/optimize_json.h"
 #include "hybridgait/results/simulation_json.h"
+#include "hybridgait/scan/parallel.h"  // option::kThreads
 #include "hybridgait/text/atomic_file.h"
 #include "hybridgait/text/csv.h"
 
 namespace hybridgait {
 namespace {
-
-FloquetMethod FloquetMethodOption(const std::string& name) {
-  try {
-    return ParseFloquetMethod(name);
-  } catch (const UnknownName&) {
-    throw UnknownName("unknown --floquet method '" + name + "'; known: fd, exact, none");
-  }
-}
 
 // As the command line's tables print numbers (%.10g; never a NaN as if it were a number).
 std::string Number10(double x) { return std::isfinite(x) ? NumberForMessage(x, 10) : "non-finite"; }
@@ -128,10 +121,23 @@ Json SimulateJobToJson(const SimulateJobResult& r, const SamplesReport& samples)
 
 // ---------------------------------------------------------------------------------- find_cycle
 
+void ApplyFloquetChoice(FloquetChoice choice, CycleOptions* options) {
+  switch (choice) {
+    case FloquetChoice::kFiniteDifference:
+      options->floquet.method = FloquetMethod::kFiniteDifference;
+      return;
+    case FloquetChoice::kExact:
+      options->floquet.method = FloquetMethod::kExact;
+      return;
+    case FloquetChoice::kNone:
+      options->compute_floquet = false;
+      return;
+  }
+}
+
 ResolvedFindCycleJob ResolveFindCycleJob(const FindCycleJob& job, const ModelRegistry& models) {
   ResolvedFindCycleJob r;
   r.in = ResolveModelInputs(job.model, models);
-  r.floquet = job.floquet;
   CycleOptions& options = r.options;
   options.stride_map.simulator = ResolveIntegratorFlags(job.integrator, SimulatorOptions{});
   if (!job.free.empty()) options.stride_map.free_states = job.free;
@@ -144,11 +150,9 @@ ResolvedFindCycleJob ResolveFindCycleJob(const FindCycleJob& job, const ModelReg
       OptionValue(option::kMaxIterations, job.max_iterations, options.max_iterations, job.places));
   options.residual_tolerance = OptionValue(option::kResidualTolerance, job.residual_tolerance,
                                            options.residual_tolerance, job.places);
-  if (job.floquet == "none") {
-    options.compute_floquet = false;
-  } else {
-    options.floquet.method = FloquetMethodOption(job.floquet);
-    if (job.fixed_period) options.floquet.flow_multiplier = FlowMultiplier::kFixedPeriod;
+  if (job.floquet) ApplyFloquetChoice(*job.floquet, &options);
+  if (options.compute_floquet && job.fixed_period) {
+    options.floquet.flow_multiplier = FlowMultiplier::kFixedPeriod;
   }
   std::string why;
   Require(options.IsValid(&why), "invalid find-cycle options: " + why);
@@ -159,7 +163,8 @@ ResolvedFindCycleJob ResolveFindCycleJob(const FindCycleJob& job, const ModelReg
 
 FindCycleJobResult RunFindCycleJob(ResolvedFindCycleJob job) {
   const ModelInputs& in = job.in;
-  Logger().debug("find-cycle {}: unknowns from the guess, floquet {}", in.model->name(), job.floquet);
+  Logger().debug("find-cycle {}: unknowns from the guess, floquet {}", in.model->name(),
+                 job.options.compute_floquet ? ToString(job.options.floquet.method) : "none");
   CycleResult c = FindCycle(*in.model, in.y0, in.z0, in.p, job.options);
   return {std::move(job), std::move(c)};
 }
@@ -409,10 +414,10 @@ ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry
   r.in = ResolveModelInputs(o.model, models);
   const HybridModel& m = *r.in.model;
   OptimizeOptions& options = r.options;
-  options.objective = o.objective;
-  Require(!o.objective.empty(), "--objective is empty; name a stride output of model " +
-                                    m.name() + " (e.g. COT)");
-  m.OutputIndex(o.objective);  // UnknownName lists the outputs
+  if (o.objective) options.objective = *o.objective;
+  Require(!options.objective.empty(), "--objective is empty; name a stride output of model " +
+                                          m.name() + " (e.g. COT)");
+  m.OutputIndex(options.objective);  // UnknownName lists the outputs
   Require(!o.vary.empty(), "--vary is empty; name the parameters to vary, comma-separated (e.g. "
                            "--vary sinalphaF_1,cosalphaF_1)");
   for (const std::string& v : o.vary) {
@@ -428,8 +433,8 @@ ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry
     }
   }
   options.bounds = o.bounds;
-  options.algorithm = ParseOptimizeAlgorithm(o.algorithm);
-  if (!o.periodicity.empty()) options.periodicity = ParsePeriodicityFormulation(o.periodicity);
+  if (o.algorithm) options.algorithm = *o.algorithm;
+  options.periodicity = o.periodicity;
   options.check_gradients = o.check_gradients;
   options.starts = static_cast<int>(OptionValue(option::kStarts, o.starts, 1, o.places));
   options.seed = static_cast<std::uint64_t>(OptionValue(option::kSeed, o.seed, 1, o.places));
@@ -438,11 +443,7 @@ ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry
       static_cast<int>(OptionValue(option::kMaxEvals, o.max_evals, options.max_evaluations, o.places));
   options.cycle.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
   options.cycle.jacobian = CycleJacobian::kExact;
-  if (o.floquet == "none") {
-    options.cycle.compute_floquet = false;
-  } else {
-    options.cycle.floquet.method = FloquetMethodOption(o.floquet);
-  }
+  if (o.floquet) ApplyFloquetChoice(*o.floquet, &options.cycle);
   std::string why;
   const bool valid = options.IsValid(&why);  // before the message reads `why`
   Require(valid, "invalid optimize options: " + why);

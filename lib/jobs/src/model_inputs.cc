@@ -63,20 +63,7 @@ SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags,
   o.rtol = OptionValue(option::kRtol, flags.rtol, o.rtol, flags.places);
   o.atol = OptionValue(option::kAtol, flags.atol, o.atol, flags.places);
   o.t_max = OptionValue(option::kTMax, flags.t_max, o.t_max, flags.places);
-  if (!flags.method.empty()) {
-    bool known = false;
-    for (const IntegratorMethod m :
-         {IntegratorMethod::kAdams, IntegratorMethod::kBdf, IntegratorMethod::kDopri5}) {
-      if (flags.method == ToString(m)) {
-        o.method = m;
-        known = true;
-      }
-    }
-    if (!known) {
-      throw UnknownName("unknown integrator '" + flags.method +
-                        "' for --method; known: adams, bdf, dopri5");
-    }
-  }
+  if (flags.method) o.method = *flags.method;
   std::string why;
   Require(o.IsValid(&why), "invalid integrator options: " + why);
   return o;

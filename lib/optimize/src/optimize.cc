@@ -29,17 +29,6 @@ constexpr double kImprovement = 1e-8;
 // met at an optimum on a bound or in a flat valley.
 constexpr double kGradientFtol = 1e-9;
 
-struct AlgorithmName {
-  OptimizeAlgorithm algorithm;
-  const char* name;
-};
-constexpr AlgorithmName kAlgorithms[] = {
-    {OptimizeAlgorithm::kBobyqa, "bobyqa"},         {OptimizeAlgorithm::kCobyla, "cobyla"},
-    {OptimizeAlgorithm::kNelderMead, "neldermead"}, {OptimizeAlgorithm::kSbplx, "sbplx"},
-    {OptimizeAlgorithm::kSlsqp, "slsqp"},           {OptimizeAlgorithm::kAuglag, "auglag"},
-    {OptimizeAlgorithm::kMma, "mma"},               {OptimizeAlgorithm::kCcsaq, "ccsaq"},
-};
-
 struct ResultText {
   nlopt_result code;
   const char* name;
@@ -569,61 +558,15 @@ GradientCheck CheckGradients(Run* run, bool constrained, std::vector<double> x,
 
 }  // namespace
 
-const char* ToString(OptimizeAlgorithm a) {
-  for (const AlgorithmName& n : kAlgorithms) {
-    if (n.algorithm == a) return n.name;
-  }
-  return "unknown";
-}
-
-OptimizeAlgorithm ParseOptimizeAlgorithm(std::string_view name) {
-  std::vector<std::string> names;
-  for (const AlgorithmName& n : kAlgorithms) {
-    if (name == n.name) return n.algorithm;
-    names.emplace_back(n.name);
-  }
-  throw UnknownName("unknown optimization algorithm '" + std::string(name) + "'; known: " +
-                    JoinNames(names));
-}
-
 bool UsesGradients(OptimizeAlgorithm a) {
   return a == OptimizeAlgorithm::kSlsqp || a == OptimizeAlgorithm::kAuglag ||
          a == OptimizeAlgorithm::kMma || a == OptimizeAlgorithm::kCcsaq;
-}
-
-const char* ToString(PeriodicityFormulation f) {
-  return f == PeriodicityFormulation::kInner ? "inner" : "constraints";
-}
-
-PeriodicityFormulation ParsePeriodicityFormulation(std::string_view name) {
-  if (name == "inner") return PeriodicityFormulation::kInner;
-  if (name == "constraints") return PeriodicityFormulation::kConstraints;
-  throw UnknownName("unknown periodicity formulation '" + std::string(name) +
-                    "'; known: inner, constraints");
 }
 
 PeriodicityFormulation DefaultFormulation(OptimizeAlgorithm a) {
   return a == OptimizeAlgorithm::kSlsqp || a == OptimizeAlgorithm::kAuglag
              ? PeriodicityFormulation::kConstraints
              : PeriodicityFormulation::kInner;
-}
-
-const char* ToString(OptimizeStatus s) {
-  switch (s) {
-    case OptimizeStatus::kOptimized:
-      return "optimized";
-    case OptimizeStatus::kNoStartGait:
-      return "no_start_gait";
-    case OptimizeStatus::kNotPeriodic:
-      return "not_periodic";
-    case OptimizeStatus::kNotImproved:
-      return "not_improved";
-    case OptimizeStatus::kFailed:
-      return "failed";
-    case OptimizeStatus::kGradientsChecked:
-      return "gradients_checked";
-  }
-  return "unknown";
 }
 
 bool OptimizeOptions::IsValid(std::string* why) const {

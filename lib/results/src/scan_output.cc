@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/text/csv.h"
 
 namespace hybridgait {
@@ -37,18 +39,25 @@ long Index(const Json& j, size_t n) {
   return i.get<long>();
 }
 
+[[noreturn]] void UnknownStatus(const std::string& s) {
+  throw InvalidArgument("a checkpoint record: unknown status '" + s + "'; the checkpoint is damaged, delete "
+                        "it and run again without --resume");
+}
+
 template <typename E, size_t N>
 E FromName(const std::string& s, const E (&all)[N]) {
   for (E e : all) {
     if (s == ToString(e)) return e;
   }
-  throw InvalidArgument("a checkpoint record: unknown status '" + s + "'; the checkpoint is damaged, delete "
-                        "it and run again without --resume");
+  UnknownStatus(s);
 }
 
-constexpr CycleStatus kCycleStatuses[] = {CycleStatus::kConverged, CycleStatus::kFellFromGuess,
-                                          CycleStatus::kStrideFailed, CycleStatus::kSingularJacobian,
-                                          CycleStatus::kMaxIterations, CycleStatus::kNoConvergence};
+template <typename E>
+E FromName(const std::string& s, const NameTable<E>& table) {
+  if (const std::optional<E> e = table.Find(s)) return *e;
+  UnknownStatus(s);
+}
+
 constexpr SweepStart kStarts[] = {SweepStart::kGuess, SweepStart::kNeighbour, SweepStart::kRetry};
 constexpr BasinOutcome kOutcomes[] = {BasinOutcome::kReturns, BasinOutcome::kFalls,
                                       BasinOutcome::kOtherGait, BasinOutcome::kUndecided};

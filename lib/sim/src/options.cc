@@ -7,40 +7,6 @@
 
 namespace hybridgait {
 
-const char* ToString(IntegratorMethod m) {
-  switch (m) {
-    case IntegratorMethod::kAdams:
-      return "adams";
-    case IntegratorMethod::kBdf:
-      return "bdf";
-    case IntegratorMethod::kDopri5:
-      return "dopri5";
-  }
-  return "unknown";
-}
-
-const char* ToString(SimulationStatus s) {
-  switch (s) {
-    case SimulationStatus::kCompleted:
-      return "completed";
-    case SimulationStatus::kNoEventBeforeTMax:
-      return "no_event_before_t_max";
-    case SimulationStatus::kMaxEvents:
-      return "max_events";
-    case SimulationStatus::kChatter:
-      return "chatter";
-    case SimulationStatus::kGuardArmedPast:
-      return "guard_armed_past";
-    case SimulationStatus::kNonFiniteState:
-      return "non_finite_state";
-    case SimulationStatus::kIntegratorFailure:
-      return "integrator_failure";
-    case SimulationStatus::kInterrupted:
-      return "interrupted";
-  }
-  return "unknown";
-}
-
 namespace {
 
 // "Violated constraint" messages in the style of Ceres' Solver::Options::IsValid.

@@ -21,6 +21,7 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/model.h"
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/scan/basin.h"
 #include "hybridgait/scan/orbit_diagram.h"
@@ -193,6 +194,17 @@ std::string GetChoice(const Context& c, const toml::node& node, const std::strin
   c.FailName(&node, path, "unknown " + what + " '" + v + "'; known: " + JoinNames(known));
 }
 
+// A name of `table` (hybridgait/core/name_table.h), the unknown name reported at its line.
+// `example` is the name a message about a value that is not a string suggests (default: the
+// table's first).
+template <typename E>
+E GetEnum(const Context& c, const toml::node& node, const std::string& path,
+          const NameTable<E>& table, const char* example = nullptr) {
+  const std::string v = GetString(c, node, path, example != nullptr ? example : table.begin()->name);
+  if (const std::optional<E> e = table.Find(v)) return *e;
+  c.FailName(&node, path, table.UnknownText(v));
+}
+
 bool GetBool(const Context& c, const toml::node& node, const std::string& path) {
   const auto* b = node.as_boolean();
   if (b == nullptr) {
@@ -277,10 +289,7 @@ StudyIntegrator GetIntegrator(const Context& c, const toml::node& node, const st
     out.t_max = GetReal(c, *v, path + ".t_max", option::kTMax, &out.places);
   }
   if (const toml::node* v = t.get("method")) {
-    out.method = GetString(c, *v, path + ".method", "adams");
-    if (out.method != "adams" && out.method != "bdf" && out.method != "dopri5") {
-      c.FailName(v, path + ".method", "unknown integrator '" + out.method + "'; known: adams, bdf, dopri5");
-    }
+    out.method = GetEnum(c, *v, path + ".method", kIntegratorMethods);
   }
   return out;
 }
@@ -444,7 +453,7 @@ GridJob ParseGridJob(const Context& c, const toml::node& node, const toml::table
   }
   if (job->kind == StudyJobKind::kSweep) {
     if (auto* n = get("floquet")) {
-      g->floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact"}, "Floquet method");
+      g->floquet = GetEnum(c, *n, sub("floquet"), kFloquetMethods);
     }
     if (auto* n = get("max_iterations")) {
       g->max_iterations = GetInteger(c, *n, sub("max_iterations"), option::kMaxIterations, places);
@@ -489,98 +498,76 @@ GridJob ParseGridJob(const Context& c, const toml::node& node, const toml::table
   return grid;
 }
 
-StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
-                  const EarlierJobs& earlier) {
-  const std::string path = "jobs[" + std::to_string(index) + "]";
-  const auto* table = node.as_table();
-  if (table == nullptr) {
-    c.Fail(&node, path, std::string("must be a table, got ") + TypeName(node) +
-                            "; write each job as a [[jobs]] table with kind = \"simulate\", "
-                            "\"find_cycle\", \"continue\" or \"optimize\"");
+// The keys of a job of `kind` besides the ones every job takes (kind, name, start, ...).
+std::vector<const char*> KindKeys(StudyJobKind kind) {
+  switch (kind) {
+    case StudyJobKind::kSimulate:
+      return {"strides", "max_events", "output_interval"};
+    case StudyJobKind::kFindCycle:
+      return {"free", "periodic", "floquet", "fixed_period", "strides", "max_iterations",
+              "residual_tolerance"};
+    case StudyJobKind::kContinue:
+      return {"param", "to", "from", "step", "max_step", "max_points", "plot_y"};
+    case StudyJobKind::kBifurcationDiagram:
+      return {"param", "to", "from", "step", "max_step", "max_points", "plot_y",
+              "max_period", "max_depth", "switch_at"};
+    case StudyJobKind::kOptimize:
+      return {"objective", "vary", "bounds", "algorithm", "max_evals", "floquet",
+              "periodicity", "check_gradients", "starts", "seed"};
+    case StudyJobKind::kSweep:
+      return {"x", "y", "max_points", "floquet", "max_iterations", "residual_tolerance"};
+    case StudyJobKind::kBasin:
+      return {"x", "y", "relative", "max_strides", "tolerance", "max_period", "max_points"};
+    case StudyJobKind::kOrbitDiagram:
+      return {"x", "transient_strides", "recorded_strides", "tolerance", "max_period",
+              "follow", "max_points"};
   }
-  const toml::table& t = *table;
-  StudyJob job;
-  job.where = c.Where(&node, path);
+  return {};
+}
+
+// The job's kind (required), one of kStudyJobKinds.
+StudyJobKind GetJobKind(const Context& c, const toml::node& node, const toml::table& t,
+                        const std::string& path) {
   const toml::node* kind = t.get("kind");
   if (kind == nullptr) {
     c.Fail(&node, path, "has no kind; add kind = \"simulate\", \"find_cycle\", \"continue\" or "
                         "\"optimize\"");
   }
-  const std::string k = GetString(c, *kind, path + ".kind", "find_cycle");
-  std::vector<std::string> keys{"kind", "name", "start", "start_point", "start_near", "set", "init",
-                                "integrator"};
-  if (k == "simulate") {
-    job.kind = StudyJobKind::kSimulate;
-    for (const char* key : {"strides", "max_events", "output_interval"}) keys.emplace_back(key);
-  } else if (k == "find_cycle") {
-    job.kind = StudyJobKind::kFindCycle;
-    for (const char* key :
-         {"free", "periodic", "floquet", "fixed_period", "strides", "max_iterations",
-          "residual_tolerance"}) {
-      keys.emplace_back(key);
-    }
-  } else if (k == "continue") {
-    job.kind = StudyJobKind::kContinue;
-    for (const char* key :
-         {"param", "to", "from", "step", "max_step", "max_points", "plot_y"}) {
-      keys.emplace_back(key);
-    }
-  } else if (k == "bifurcation_diagram") {
-    job.kind = StudyJobKind::kBifurcationDiagram;
-    for (const char* key : {"param", "to", "from", "step", "max_step", "max_points", "plot_y",
-                            "max_period", "max_depth", "switch_at"}) {
-      keys.emplace_back(key);
-    }
-  } else if (k == "optimize") {
-    job.kind = StudyJobKind::kOptimize;
-    for (const char* key : {"objective", "vary", "bounds", "algorithm", "max_evals", "floquet",
-                            "periodicity", "check_gradients", "starts", "seed"}) {
-      keys.emplace_back(key);
-    }
-  } else if (k == "sweep") {
-    job.kind = StudyJobKind::kSweep;
-    for (const char* key : {"x", "y", "max_points", "floquet", "max_iterations", "residual_tolerance"}) {
-      keys.emplace_back(key);
-    }
-  } else if (k == "basin") {
-    job.kind = StudyJobKind::kBasin;
-    for (const char* key : {"x", "y", "relative", "max_strides", "tolerance", "max_period", "max_points"}) {
-      keys.emplace_back(key);
-    }
-  } else if (k == "orbit_diagram") {
-    job.kind = StudyJobKind::kOrbitDiagram;
-    for (const char* key : {"x", "transient_strides", "recorded_strides", "tolerance", "max_period",
-                            "follow", "max_points"}) {
-      keys.emplace_back(key);
-    }
-  } else {
-    c.FailName(kind, path + ".kind",
-               "unknown job kind '" + k + "'; known: simulate, find_cycle, continue, optimize, "
-               "sweep, basin, orbit_diagram, bifurcation_diagram");
-  }
-  CheckKeys(c, t, path, keys, std::string(k == "optimize" ? " for an " : " for a ") + k + " job");
+  return GetEnum(c, *kind, path + ".kind", kStudyJobKinds, "find_cycle");
+}
 
-  // Name: given, or the kind (kind_2, kind_3, ... if the kind repeats).
+// The job's name: given, or the kind (kind_2, kind_3, ... if the kind repeats); unique.
+std::string GetJobName(const Context& c, const toml::node& node, const toml::table& t,
+                       const std::string& path, StudyJobKind kind, const EarlierJobs& earlier) {
+  std::string name;
   if (const toml::node* n = t.get("name")) {
-    job.name = GetString(c, *n, path + ".name", "cycle");
-    if (!ValidName(job.name) || job.name == "summary") {
+    name = GetString(c, *n, path + ".name", "cycle");
+    if (!ValidName(name) || name == "summary") {
       c.Fail(n, path + ".name",
-             "invalid job name '" + job.name +
+             "invalid job name '" + name +
                  "': use 1 to 64 letters, digits, '_' or '-' (not 'summary'); it names the "
                  "job's output files");
     }
   } else {
-    job.name = k;
-    const int repeat = 1 + earlier.Count(job.kind);
-    if (repeat > 1) job.name += "_" + std::to_string(repeat);
+    name = ToString(kind);
+    const int repeat = 1 + earlier.Count(kind);
+    if (repeat > 1) name += "_" + std::to_string(repeat);
   }
-  if (earlier.Find(job.name) != nullptr) {
+  if (earlier.Find(name) != nullptr) {
     const toml::node* n = t.get("name");
     c.Fail(n != nullptr ? n : &node, n != nullptr ? path + ".name" : path,
-           "job name '" + job.name + "' is already used by an earlier job; give " +
+           "job name '" + name + "' is already used by an earlier job; give " +
                "this job another name = \"...\"");
   }
-  const StudyJob* from = nullptr;  // the job this one starts from
+  return name;
+}
+
+// The job's start (an earlier job; job->start) and, from a continue or sweep job, the point it
+// starts from (job->start_point or job->start_near, exactly one).
+void GetJobStart(const Context& c, const toml::table& t, const std::string& path,
+                 const EarlierJobs& earlier, StudyJob* out) {
+  StudyJob& job = *out;
+  const StudyJob* from = nullptr;
   if (const toml::node* s = t.get("start")) {
     job.start = GetString(c, *s, path + ".start", "cycle");
     from = earlier.Find(job.start);
@@ -642,6 +629,199 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
     if (sp != nullptr) job.start_point = GetIntegerOption(c, *sp, path + ".start_point", kStartPoint);
     if (sn != nullptr) job.start_near = GetNumber(c, *sn, path + ".start_near", "0.012");
   }
+}
+
+// A simulate job's own keys.
+SimulateJob ReadSimulateJob(const Context& c, const toml::table& t, const std::string& path) {
+  const auto get = [&](const char* key) { return t.get(key); };
+  const auto sub = [&](const char* key) { return path + "." + key; };
+  SimulateJob x;
+  if (auto* n = get("strides")) {
+    x.strides = GetInteger(c, *n, sub("strides"), option::kSimulateStrides, &x.places);
+  }
+  if (auto* n = get("max_events")) {
+    x.max_events = GetInteger(c, *n, sub("max_events"), option::kMaxEvents, &x.places);
+  }
+  if (auto* n = get("output_interval")) {
+    x.output_interval = GetReal(c, *n, sub("output_interval"), option::kOutputInterval, &x.places);
+  }
+  return x;
+}
+
+// A find_cycle job's own keys.
+FindCycleJob ReadFindCycleJob(const Context& c, const toml::table& t, const std::string& path) {
+  const auto get = [&](const char* key) { return t.get(key); };
+  const auto sub = [&](const char* key) { return path + "." + key; };
+  FindCycleJob x;
+  if (auto* n = get("free")) x.free = GetNames(c, *n, sub("free"), "\"theta\", \"dtheta\"");
+  if (auto* n = get("periodic")) {
+    x.periodic = GetNames(c, *n, sub("periodic"), "\"theta\", \"dtheta\"");
+  }
+  if (auto* n = get("floquet")) {
+    x.floquet = GetEnum(c, *n, sub("floquet"), kFloquetChoices);
+  }
+  if (auto* n = get("fixed_period")) x.fixed_period = GetBool(c, *n, sub("fixed_period"));
+  if (auto* n = get("strides")) {
+    x.strides = GetInteger(c, *n, sub("strides"), option::kCycleStrides, &x.places);
+  }
+  if (auto* n = get("max_iterations")) {
+    x.max_iterations = GetInteger(c, *n, sub("max_iterations"), option::kMaxIterations, &x.places);
+  }
+  if (auto* n = get("residual_tolerance")) {
+    x.residual_tolerance =
+        GetReal(c, *n, sub("residual_tolerance"), option::kResidualTolerance, &x.places);
+  }
+  return x;
+}
+
+// A continue job's own keys (also a bifurcation diagram's first branch).
+ContinueJob ReadContinueJob(const Context& c, const toml::node& node, const toml::table& t,
+                            const std::string& path) {
+  const auto get = [&](const char* key) { return t.get(key); };
+  const auto sub = [&](const char* key) { return path + "." + key; };
+  ContinueJob x;
+  const toml::node* param = get("param");
+  if (param == nullptr) {
+    c.Fail(&node, path, "a continue job needs param; add e.g. param = \"slope\"");
+  }
+  x.param = GetString(c, *param, sub("param"), "slope");
+  const toml::node* to = get("to");
+  if (to == nullptr) {
+    c.Fail(&node, path, "a continue job needs to; add the end value, e.g. to = 0.02");
+  }
+  x.to = GetReal(c, *to, sub("to"), option::kTo, &x.places);
+  if (auto* n = get("from")) x.from = GetReal(c, *n, sub("from"), option::kFrom, &x.places);
+  if (auto* n = get("step")) x.step = GetReal(c, *n, sub("step"), option::kStep, &x.places);
+  if (auto* n = get("max_step")) {
+    x.max_step = GetReal(c, *n, sub("max_step"), option::kMaxStep, &x.places);
+  }
+  if (auto* n = get("max_points")) {
+    x.max_points = GetInteger(c, *n, sub("max_points"), option::kMaxPoints, &x.places);
+  }
+  if (auto* n = get("plot_y")) {
+    x.plot_y = GetString(c, *n, sub("plot_y"), "stride_time");
+    if (x.plot_y.empty()) {  // never silently the default
+      c.Fail(n, sub("plot_y"), "must not be empty; write e.g. plot_y = \"stride_time\" or "
+                               "leave it out for the default");
+    }
+  }
+  if (x.from && *x.from == *x.to) {
+    c.Fail(to, sub("to"), "from and to are both " + NumberForMessage(*x.to) +
+                              "; give a different end value");
+  }
+  return x;
+}
+
+// A bifurcation_diagram job's own keys: its first branch's (a continue job's), then the tree's.
+BifurcationsJob ReadBifurcationsJob(const Context& c, const toml::node& node,
+                                    const toml::table& t, const std::string& path) {
+  const auto get = [&](const char* key) { return t.get(key); };
+  const auto sub = [&](const char* key) { return path + "." + key; };
+  ContinueJob x = ReadContinueJob(c, node, t, path);
+  BifurcationsJob b;
+  b.plot_y = std::move(x.plot_y);
+  x.plot_y.clear();
+  b.branch = std::move(x);
+  if (auto* n = get("max_period")) {
+    b.max_period = GetInteger(c, *n, sub("max_period"), option::kTreeMaxPeriod, &b.branch.places);
+  }
+  if (auto* n = get("max_depth")) {
+    b.max_depth = GetInteger(c, *n, sub("max_depth"), option::kMaxDepth, &b.branch.places);
+  }
+  if (auto* n = get("switch_at")) {
+    b.switch_at = GetReal(c, *n, sub("switch_at"), option::kSwitchAt, &b.branch.places);
+  }
+  return b;
+}
+
+// An optimize job's own keys.
+OptimizeJob ReadOptimizeJob(const Context& c, const toml::node& node, const toml::table& t,
+                            const std::string& path) {
+  const auto get = [&](const char* key) { return t.get(key); };
+  const auto sub = [&](const char* key) { return path + "." + key; };
+  OptimizeJob x;
+  const toml::node* vary = get("vary");
+  if (vary == nullptr) {
+    c.Fail(&node, path, "an optimize job needs vary; add e.g. vary = [\"sinalphaF_1\"]");
+  }
+  x.vary = GetNames(c, *vary, sub("vary"), "\"sinalphaF_1\"", "parameter");
+  if (auto* n = get("objective")) {
+    x.objective = GetString(c, *n, sub("objective"), "COT");
+    if (x.objective->empty()) {
+      c.Fail(n, sub("objective"), "must not be empty; write e.g. objective = \"COT\" or leave "
+                                  "it out for the default");
+    }
+  }
+  if (auto* n = get("bounds")) {
+    const toml::table& b = GetTable(c, *n, sub("bounds"));
+    for (auto&& [key, value] : b) {
+      const std::string name(key.str());
+      const std::string at = sub("bounds") + "." + name;
+      const auto* pair = value.as_array();
+      if (pair == nullptr || pair->size() != 2) {
+        c.Fail(&value, at, "must be [LO, HI]; write e.g. " + name + " = [0.0, 0.3]");
+      }
+      ParameterBounds r;
+      r.name = name;
+      r.lower = GetNumber(c, *pair->get(0), at + "[0]", "0.0");
+      r.upper = GetNumber(c, *pair->get(1), at + "[1]", "0.3");
+      if (!(r.lower < r.upper)) {
+        c.Fail(&value, at, "LO must be below HI, got [" + NumberForMessage(r.lower) + ", " +
+                               NumberForMessage(r.upper) + "]; write e.g. " + name + " = [" +
+                               NumberForMessage(r.upper) + ", " + NumberForMessage(r.lower) +
+                               "]");
+      }
+      bool varied = false;
+      for (const std::string& v : x.vary) varied |= (v == name);
+      if (!varied) {
+        c.FailName(&value, at, "'" + name + "' is not varied; bound only names in vary (" +
+                                   JoinNames(x.vary) + ")");
+      }
+      x.bounds.push_back(std::move(r));
+    }
+  }
+  if (auto* n = get("algorithm")) {
+    x.algorithm = GetEnum(c, *n, sub("algorithm"), kOptimizeAlgorithms);
+  }
+  if (auto* n = get("periodicity")) {
+    x.periodicity = GetEnum(c, *n, sub("periodicity"), kPeriodicityFormulations);
+  }
+  if (auto* n = get("starts")) {
+    x.starts = GetInteger(c, *n, sub("starts"), option::kStarts, &x.places);
+  }
+  if (auto* n = get("seed")) x.seed = GetInteger(c, *n, sub("seed"), option::kSeed, &x.places);
+  if (auto* n = get("check_gradients")) {
+    x.check_gradients = GetBool(c, *n, sub("check_gradients"));
+  }
+  if (auto* n = get("max_evals")) {
+    x.max_evals = GetInteger(c, *n, sub("max_evals"), option::kMaxEvals, &x.places);
+  }
+  if (auto* n = get("floquet")) {
+    x.floquet = GetEnum(c, *n, sub("floquet"), kFloquetChoices);
+  }
+  return x;
+}
+
+StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
+                  const EarlierJobs& earlier) {
+  const std::string path = "jobs[" + std::to_string(index) + "]";
+  const auto* table = node.as_table();
+  if (table == nullptr) {
+    c.Fail(&node, path, std::string("must be a table, got ") + TypeName(node) +
+                            "; write each job as a [[jobs]] table with kind = \"simulate\", "
+                            "\"find_cycle\", \"continue\" or \"optimize\"");
+  }
+  const toml::table& t = *table;
+  StudyJob job;
+  job.where = c.Where(&node, path);
+  job.kind = GetJobKind(c, node, t, path);
+  const std::string k = ToString(job.kind);
+  std::vector<std::string> keys{"kind", "name", "start", "start_point", "start_near", "set", "init",
+                                "integrator"};
+  for (const char* key : KindKeys(job.kind)) keys.emplace_back(key);
+  CheckKeys(c, t, path, keys, std::string(k == "optimize" ? " for an " : " for a ") + k + " job");
+  job.name = GetJobName(c, node, t, path, job.kind, earlier);
+  GetJobStart(c, t, path, earlier, &job);
   if (const toml::node* n = t.get("set")) job.set = GetAssignments(c, *n, path + ".set");
   if (const toml::node* n = t.get("init")) {
     job.init = GetAssignments(c, *n, path + ".init");
@@ -652,164 +832,22 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
   }
   if (const toml::node* n = t.get("integrator")) job.integrator = GetIntegrator(c, *n, path + ".integrator");
 
-  const auto get = [&](const char* key) { return t.get(key); };
-  const auto sub = [&](const char* key) { return path + "." + key; };
   switch (job.kind) {
-    case StudyJobKind::kSimulate: {
-      SimulateJob& x = job.options.emplace<SimulateJob>();
-      if (auto* n = get("strides")) {
-        x.strides = GetInteger(c, *n, sub("strides"), option::kSimulateStrides, &x.places);
-      }
-      if (auto* n = get("max_events")) {
-        x.max_events = GetInteger(c, *n, sub("max_events"), option::kMaxEvents, &x.places);
-      }
-      if (auto* n = get("output_interval")) {
-        x.output_interval = GetReal(c, *n, sub("output_interval"), option::kOutputInterval, &x.places);
-      }
+    case StudyJobKind::kSimulate:
+      job.options = ReadSimulateJob(c, t, path);
       break;
-    }
-    case StudyJobKind::kFindCycle: {
-      FindCycleJob& x = job.options.emplace<FindCycleJob>();
-      if (auto* n = get("free")) x.free = GetNames(c, *n, sub("free"), "\"theta\", \"dtheta\"");
-      if (auto* n = get("periodic")) {
-        x.periodic = GetNames(c, *n, sub("periodic"), "\"theta\", \"dtheta\"");
-      }
-      if (auto* n = get("floquet")) {
-        x.floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact", "none"}, "Floquet method");
-      }
-      if (auto* n = get("fixed_period")) x.fixed_period = GetBool(c, *n, sub("fixed_period"));
-      if (auto* n = get("strides")) {
-        x.strides = GetInteger(c, *n, sub("strides"), option::kCycleStrides, &x.places);
-      }
-      if (auto* n = get("max_iterations")) {
-        x.max_iterations = GetInteger(c, *n, sub("max_iterations"), option::kMaxIterations, &x.places);
-      }
-      if (auto* n = get("residual_tolerance")) {
-        x.residual_tolerance =
-            GetReal(c, *n, sub("residual_tolerance"), option::kResidualTolerance, &x.places);
-      }
+    case StudyJobKind::kFindCycle:
+      job.options = ReadFindCycleJob(c, t, path);
       break;
-    }
     case StudyJobKind::kContinue:
-    case StudyJobKind::kBifurcationDiagram: {
-      // A bifurcation diagram's first branch takes a continue job's keys.
-      ContinueJob x;
-      const toml::node* param = get("param");
-      if (param == nullptr) {
-        c.Fail(&node, path, "a continue job needs param; add e.g. param = \"slope\"");
-      }
-      x.param = GetString(c, *param, sub("param"), "slope");
-      const toml::node* to = get("to");
-      if (to == nullptr) {
-        c.Fail(&node, path, "a continue job needs to; add the end value, e.g. to = 0.02");
-      }
-      x.to = GetReal(c, *to, sub("to"), option::kTo, &x.places);
-      if (auto* n = get("from")) x.from = GetReal(c, *n, sub("from"), option::kFrom, &x.places);
-      if (auto* n = get("step")) x.step = GetReal(c, *n, sub("step"), option::kStep, &x.places);
-      if (auto* n = get("max_step")) {
-        x.max_step = GetReal(c, *n, sub("max_step"), option::kMaxStep, &x.places);
-      }
-      if (auto* n = get("max_points")) {
-        x.max_points = GetInteger(c, *n, sub("max_points"), option::kMaxPoints, &x.places);
-      }
-      if (auto* n = get("plot_y")) {
-        x.plot_y = GetString(c, *n, sub("plot_y"), "stride_time");
-        if (x.plot_y.empty()) {  // never silently the default
-          c.Fail(n, sub("plot_y"), "must not be empty; write e.g. plot_y = \"stride_time\" or "
-                                   "leave it out for the default");
-        }
-      }
-      if (x.from && *x.from == *x.to) {
-        c.Fail(to, sub("to"), "from and to are both " + NumberForMessage(*x.to) +
-                                  "; give a different end value");
-      }
-      if (job.kind == StudyJobKind::kContinue) {
-        job.options = std::move(x);
-        break;
-      }
-      BifurcationsJob b;
-      b.plot_y = std::move(x.plot_y);
-      x.plot_y.clear();
-      b.branch = std::move(x);
-      if (auto* n = get("max_period")) {
-        b.max_period = GetInteger(c, *n, sub("max_period"), option::kTreeMaxPeriod, &b.branch.places);
-      }
-      if (auto* n = get("max_depth")) {
-        b.max_depth = GetInteger(c, *n, sub("max_depth"), option::kMaxDepth, &b.branch.places);
-      }
-      if (auto* n = get("switch_at")) {
-        b.switch_at = GetReal(c, *n, sub("switch_at"), option::kSwitchAt, &b.branch.places);
-      }
-      job.options = std::move(b);
+      job.options = ReadContinueJob(c, node, t, path);
       break;
-    }
-    case StudyJobKind::kOptimize: {
-      OptimizeJob& x = job.options.emplace<OptimizeJob>();
-      const toml::node* vary = get("vary");
-      if (vary == nullptr) {
-        c.Fail(&node, path, "an optimize job needs vary; add e.g. vary = [\"sinalphaF_1\"]");
-      }
-      x.vary = GetNames(c, *vary, sub("vary"), "\"sinalphaF_1\"", "parameter");
-      if (auto* n = get("objective")) {
-        x.objective = GetString(c, *n, sub("objective"), "COT");
-        if (x.objective.empty()) {
-          c.Fail(n, sub("objective"), "must not be empty; write e.g. objective = \"COT\" or leave "
-                                      "it out for the default");
-        }
-      }
-      if (auto* n = get("bounds")) {
-        const toml::table& b = GetTable(c, *n, sub("bounds"));
-        for (auto&& [key, value] : b) {
-          const std::string name(key.str());
-          const std::string at = sub("bounds") + "." + name;
-          const auto* pair = value.as_array();
-          if (pair == nullptr || pair->size() != 2) {
-            c.Fail(&value, at, "must be [LO, HI]; write e.g. " + name + " = [0.0, 0.3]");
-          }
-          ParameterBounds r;
-          r.name = name;
-          r.lower = GetNumber(c, *pair->get(0), at + "[0]", "0.0");
-          r.upper = GetNumber(c, *pair->get(1), at + "[1]", "0.3");
-          if (!(r.lower < r.upper)) {
-            c.Fail(&value, at, "LO must be below HI, got [" + NumberForMessage(r.lower) + ", " +
-                                   NumberForMessage(r.upper) + "]; write e.g. " + name + " = [" +
-                                   NumberForMessage(r.upper) + ", " + NumberForMessage(r.lower) +
-                                   "]");
-          }
-          bool varied = false;
-          for (const std::string& v : x.vary) varied |= (v == name);
-          if (!varied) {
-            c.FailName(&value, at, "'" + name + "' is not varied; bound only names in vary (" +
-                                       JoinNames(x.vary) + ")");
-          }
-          x.bounds.push_back(std::move(r));
-        }
-      }
-      if (auto* n = get("algorithm")) {
-        x.algorithm = GetChoice(c, *n, sub("algorithm"),
-                                {"bobyqa", "cobyla", "neldermead", "sbplx", "slsqp", "auglag",
-                                 "mma", "ccsaq"},
-                                "algorithm");
-      }
-      if (auto* n = get("periodicity")) {
-        x.periodicity = GetChoice(c, *n, sub("periodicity"), {"inner", "constraints"},
-                                  "periodicity formulation");
-      }
-      if (auto* n = get("starts")) {
-        x.starts = GetInteger(c, *n, sub("starts"), option::kStarts, &x.places);
-      }
-      if (auto* n = get("seed")) x.seed = GetInteger(c, *n, sub("seed"), option::kSeed, &x.places);
-      if (auto* n = get("check_gradients")) {
-        x.check_gradients = GetBool(c, *n, sub("check_gradients"));
-      }
-      if (auto* n = get("max_evals")) {
-        x.max_evals = GetInteger(c, *n, sub("max_evals"), option::kMaxEvals, &x.places);
-      }
-      if (auto* n = get("floquet")) {
-        x.floquet = GetChoice(c, *n, sub("floquet"), {"fd", "exact", "none"}, "Floquet method");
-      }
+    case StudyJobKind::kBifurcationDiagram:
+      job.options = ReadBifurcationsJob(c, node, t, path);
       break;
-    }
+    case StudyJobKind::kOptimize:
+      job.options = ReadOptimizeJob(c, node, t, path);
+      break;
     case StudyJobKind::kSweep:
     case StudyJobKind::kBasin:
     case StudyJobKind::kOrbitDiagram:
@@ -884,7 +922,8 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
     }
     std::vector<std::string> outputs;
     for (const auto& o : m->outputs()) outputs.push_back(o.name);
-    const std::string objective = optimize && at("objective") ? optimize->objective : "";
+    const std::string objective =
+        optimize && optimize->objective ? *optimize->objective : std::string();
     if (!objective.empty() &&
         std::find(outputs.begin(), outputs.end(), objective) == outputs.end()) {
       const std::vector<std::string>& known = outputs;
@@ -957,20 +996,6 @@ std::string DefaultName(const std::string& file) {
 
 }  // namespace
 
-const char* ToString(StudyJobKind kind) {
-  switch (kind) {
-    case StudyJobKind::kSweep: return "sweep";
-    case StudyJobKind::kBasin: return "basin";
-    case StudyJobKind::kOrbitDiagram: return "orbit_diagram";
-    case StudyJobKind::kSimulate: return "simulate";
-    case StudyJobKind::kFindCycle: return "find_cycle";
-    case StudyJobKind::kContinue: return "continue";
-    case StudyJobKind::kOptimize: return "optimize";
-    case StudyJobKind::kBifurcationDiagram: return "bifurcation_diagram";
-  }
-  return "unknown";
-}
-
 std::vector<std::pair<std::string, double>> MergeValues(
     std::vector<std::pair<std::string, double>> base,
     const std::vector<std::pair<std::string, double>>& overrides) {
@@ -1001,7 +1026,7 @@ StudyIntegrator JobIntegrator(const Study& study, const StudyJob& job) {
   if (own.rtol) out.rtol = own.rtol;
   if (own.atol) out.atol = own.atol;
   if (own.t_max) out.t_max = own.t_max;
-  if (!own.method.empty()) out.method = own.method;
+  if (own.method) out.method = own.method;
   for (const auto& [key, place] : own.places.places) out.places.Set(key, place);
   return out;
 }

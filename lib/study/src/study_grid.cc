@@ -37,7 +37,7 @@ SweepOptions MakeSweep(const StudyJob& job, const SimulatorOptions& sim, int thr
   for (const GridJob::Axis& a : g.axes) o.axes.push_back({a.name, a.values});
   o.max_points = g.max_points;
   o.cycle.stride_map.simulator = sim;
-  if (g.floquet == "exact") o.cycle.floquet.method = FloquetMethod::kExact;
+  if (g.floquet) o.cycle.floquet.method = *g.floquet;
   o.cycle.max_iterations = static_cast<int>(
       OptionValue(option::kMaxIterations, g.max_iterations, o.cycle.max_iterations, g.places));
   o.cycle.residual_tolerance = OptionValue(option::kResidualTolerance, g.residual_tolerance,

@@ -20,10 +20,26 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/continuation/branch_switching.h"
 #include "hybridgait/continuation/continuation.h"
 
 namespace hybridgait {
+
+namespace option {
+// The user-given options of this layer: the bifurcation tree's user-given limits (period doublings
+// double the period) (OptionSpec: hybridgait/core/option_schema.h; the command line, the study
+// reader and IsValid check them).
+inline constexpr OptionSpec kTreeMaxPeriod{"max_period", OptionType::kInteger, 2, 1024, false, "8",
+                                       "a period (strides per map, at least 2)",
+                                       "Longest period of a branch switched onto"};
+inline constexpr OptionSpec kMaxDepth{"max_depth", OptionType::kInteger, 1, 32, false, "3",
+                                      "a number of switches",
+                                      "Most switches from the first branch to any branch"};
+inline constexpr OptionSpec kSwitchAt{"switch_at", OptionType::kReal, -kInf, kInf, false, "0.0151",
+                                      "the value of a period doubling or branch point",
+                                      "Switch the first branch only at its bifurcation at this value"};
+}  // namespace option
 
 // The problem of the map applied `period` times (period 1: the base map), with the same unknowns
 // and parameter; the tree keeps each problem while it works on its branches.

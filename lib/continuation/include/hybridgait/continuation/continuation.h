@@ -40,15 +40,39 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/continuation/problem.h"
+#include "hybridgait/core/name_table.h"
 
 namespace hybridgait {
+
+namespace option {
+// The user-given options of this layer: the continuation's user-given values (continue,
+// bifurcations, curve) (OptionSpec: hybridgait/core/option_schema.h; the command line, the study
+// reader and IsValid check them).
+inline constexpr OptionSpec kTo{"to", OptionType::kReal, -kInf, kInf, false, "0.02",
+                                "the end value of the parameter", "End value of the parameter"};
+inline constexpr OptionSpec kFrom{"from", OptionType::kReal, -kInf, kInf, false, "0.002",
+                                  "the start value of the parameter",
+                                  "Start value of the parameter"};
+inline constexpr OptionSpec kStep{"step", OptionType::kReal, 0, kInf, true, "0.01",
+                                  "an arclength step", "First arclength step"};
+inline constexpr OptionSpec kMaxStep{"max_step", OptionType::kReal, 0, kInf, true, "0.02",
+                                     "an arclength step", "Largest arclength step"};
+inline constexpr OptionSpec kMaxPoints{"max_points", OptionType::kInteger, 2, 1e6, false, "200",
+                                       "a number of points", "Most points on the branch"};
+}  // namespace option
 
 enum class CorrectorMethod {
   kNewton,  // Newton with a dense LU solve of the (n+1) x (n+1) bordered system (default)
   kCeres,   // Ceres Levenberg-Marquardt on the same n+1 equations
 };
-const char* ToString(CorrectorMethod m);  // "newton", "ceres"
+inline constexpr NamedValue<CorrectorMethod> kCorrectorMethodNames[] = {
+    {CorrectorMethod::kNewton, "newton"},
+    {CorrectorMethod::kCeres, "ceres"},
+};
+inline constexpr NameTable<CorrectorMethod> kCorrectorMethods{"corrector", kCorrectorMethodNames};
+inline const char* ToString(CorrectorMethod m) { return kCorrectorMethods.Name(m); }
 
 enum class FiniteDifferenceScheme {
   kForward,  // n+1 extra residuals per Jacobian
@@ -103,13 +127,31 @@ enum class ContinuationStatus {
   kNoStartPoint,    // the start point could not be corrected onto F = 0
   kStopped,         // the progress callback asked to stop
 };
-const char* ToString(ContinuationStatus s);  // "reached_end", "max_points", "lost_branch", ...
+inline constexpr NamedValue<ContinuationStatus> kContinuationStatusNames[] = {
+    {ContinuationStatus::kReachedEnd, "reached_end"},
+    {ContinuationStatus::kMaxPoints, "max_points"},
+    {ContinuationStatus::kLostBranch, "lost_branch"},
+    {ContinuationStatus::kNoStartPoint, "no_start_point"},
+    {ContinuationStatus::kStopped, "stopped"},
+};
+inline constexpr NameTable<ContinuationStatus> kContinuationStatuses{"continuation status",
+                                                                     kContinuationStatusNames};
+inline const char* ToString(ContinuationStatus s) { return kContinuationStatuses.Name(s); }
 
 enum class BifurcationType { kFold, kPeriodDoubling, kNeimarkSacker, kBranchPoint };
-// "fold", "period_doubling", "neimark_sacker", "branch_point"
-const char* ToString(BifurcationType t);
-// Inverse of ToString; throws InvalidArgument naming the valid types.
-BifurcationType BifurcationTypeFromString(const std::string& s);
+inline constexpr NamedValue<BifurcationType> kBifurcationTypeNames[] = {
+    {BifurcationType::kFold, "fold"},
+    {BifurcationType::kPeriodDoubling, "period_doubling"},
+    {BifurcationType::kNeimarkSacker, "neimark_sacker"},
+    {BifurcationType::kBranchPoint, "branch_point"},
+};
+inline constexpr NameTable<BifurcationType> kBifurcationTypes{"bifurcation type",
+                                                              kBifurcationTypeNames};
+inline const char* ToString(BifurcationType t) { return kBifurcationTypes.Name(t); }
+// Inverse of ToString; throws UnknownName (an InvalidArgument) naming the valid types.
+inline BifurcationType BifurcationTypeFromString(const std::string& s) {
+  return kBifurcationTypes.Parse(s);
+}
 
 struct BranchPoint {
   double parameter = 0;       // lambda

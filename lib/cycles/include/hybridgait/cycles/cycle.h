@@ -39,12 +39,27 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/cycles/floquet.h"
 #include "hybridgait/poincare/stride_map.h"
 #include "hybridgait/sim/simulator.h"
 
 namespace hybridgait {
+
+namespace option {
+// The user-given options of this layer: the cycle search's user-given limits (find-cycle, sweep
+// jobs) (OptionSpec: hybridgait/core/option_schema.h; the command line, the study reader and
+// IsValid check them).
+inline constexpr OptionSpec kMaxIterations{"max_iterations", OptionType::kInteger, 1, 10000, false,
+                                           "50", "a number of iterations",
+                                           "Most Ceres iterations"};
+// Above 1e-4 a guess that merely walks "converges" (1 did, at the first iteration, from a state
+// 0.01 away from the cycle).
+inline constexpr OptionSpec kResidualTolerance{
+    "residual_tolerance", OptionType::kReal, 0, 1e-4, true, "1e-10", "a tolerance",
+    "Converged when max |P(x) - x| is at most this (relative to max(1, |value|))"};
+}  // namespace option
 
 // An equation that closes the system when parameters are free (one per free parameter,
 // normally): a stride output of the model (HybridModel::outputs(): stride_time, and e.g.
@@ -58,7 +73,13 @@ enum class TrustRegionStrategy {
   kLevenbergMarquardt,  // "lm" (default)
   kDogleg,              // "dogleg" (Powell's dogleg)
 };
-const char* ToString(TrustRegionStrategy s);
+inline constexpr NamedValue<TrustRegionStrategy> kTrustRegionStrategyNames[] = {
+    {TrustRegionStrategy::kLevenbergMarquardt, "lm"},
+    {TrustRegionStrategy::kDogleg, "dogleg"},
+};
+inline constexpr NameTable<TrustRegionStrategy> kTrustRegionStrategies{
+    "trust-region strategy", kTrustRegionStrategyNames};
+inline const char* ToString(TrustRegionStrategy s) { return kTrustRegionStrategies.Name(s); }
 
 enum class CycleJacobian {
   kCentralDifference,  // "central_difference": 2 strides per unknown
@@ -67,7 +88,12 @@ enum class CycleJacobian {
   // derivatives (the residual then differs from the plain map's at the level of the tolerances).
   kExact,
 };
-const char* ToString(CycleJacobian j);
+inline constexpr NamedValue<CycleJacobian> kCycleJacobianNames[] = {
+    {CycleJacobian::kCentralDifference, "central_difference"},
+    {CycleJacobian::kExact, "exact"},
+};
+inline constexpr NameTable<CycleJacobian> kCycleJacobians{"cycle Jacobian", kCycleJacobianNames};
+inline const char* ToString(CycleJacobian j) { return kCycleJacobians.Name(j); }
 
 struct CycleOptions {
   // Simulator options, strides per map, free / periodic states and free parameters by name.
@@ -98,7 +124,16 @@ enum class CycleStatus {
   kMaxIterations,     // max_iterations reached with max |r| above tolerance
   kNoConvergence,     // Ceres stopped (no further progress) with max |r| above tolerance
 };
-const char* ToString(CycleStatus s);  // "converged", "fell_from_guess", "stride_failed", ...
+inline constexpr NamedValue<CycleStatus> kCycleStatusNames[] = {
+    {CycleStatus::kConverged, "converged"},
+    {CycleStatus::kFellFromGuess, "fell_from_guess"},
+    {CycleStatus::kStrideFailed, "stride_failed"},
+    {CycleStatus::kSingularJacobian, "singular_jacobian"},
+    {CycleStatus::kMaxIterations, "max_iterations"},
+    {CycleStatus::kNoConvergence, "no_convergence"},
+};
+inline constexpr NameTable<CycleStatus> kCycleStatuses{"cycle status", kCycleStatusNames};
+inline const char* ToString(CycleStatus s) { return kCycleStatuses.Name(s); }
 
 struct CycleResult {
   CycleStatus status = CycleStatus::kNoConvergence;

@@ -34,6 +34,7 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/poincare/stride_map.h"
 
 namespace hybridgait {
@@ -42,16 +43,29 @@ enum class FloquetMethod {
   kFiniteDifference,  // "fd"
   kExact,             // "exact"
 };
-const char* ToString(FloquetMethod m);  // "fd", "exact"
-// Parses "fd" or "exact"; throws UnknownName "unknown Floquet method 'x'; known: fd, exact".
-FloquetMethod ParseFloquetMethod(std::string_view name);
+inline constexpr NamedValue<FloquetMethod> kFloquetMethodNames[] = {
+    {FloquetMethod::kFiniteDifference, "fd"},
+    {FloquetMethod::kExact, "exact"},
+};
+inline constexpr NameTable<FloquetMethod> kFloquetMethods{"Floquet method", kFloquetMethodNames};
+inline const char* ToString(FloquetMethod m) { return kFloquetMethods.Name(m); }
+// Throws UnknownName "unknown Floquet method 'x'; known: fd, exact".
+inline FloquetMethod ParseFloquetMethod(std::string_view name) {
+  return kFloquetMethods.Parse(name);
+}
 
 // How the multiplier along the flow is reported where the section coordinates contain the flow.
 enum class FlowMultiplier {
   kStrideMap,    // "stride_map": the stride map's own multiplier, 0 (the default)
   kFixedPeriod,  // "fixed_period": the fixed-period monodromy's classical 1
 };
-const char* ToString(FlowMultiplier f);  // "stride_map", "fixed_period"
+inline constexpr NamedValue<FlowMultiplier> kFlowMultiplierNames[] = {
+    {FlowMultiplier::kStrideMap, "stride_map"},
+    {FlowMultiplier::kFixedPeriod, "fixed_period"},
+};
+inline constexpr NameTable<FlowMultiplier> kFlowMultipliers{"flow multiplier convention",
+                                                            kFlowMultiplierNames};
+inline const char* ToString(FlowMultiplier f) { return kFlowMultipliers.Name(f); }
 
 struct FloquetOptions {
   FloquetMethod method = FloquetMethod::kFiniteDifference;
@@ -73,7 +87,14 @@ enum class MultiplierKind {
   kSectionDependent,  // 0: a dependent coordinate of the section
   kFlowDirection,     // 0 (or 1, fixed period): along the flow, where the section keeps it
 };
-const char* ToString(MultiplierKind k);  // "non_trivial", "section_dependent", "flow_direction"
+inline constexpr NamedValue<MultiplierKind> kMultiplierKindNames[] = {
+    {MultiplierKind::kNonTrivial, "non_trivial"},
+    {MultiplierKind::kSectionDependent, "section_dependent"},
+    {MultiplierKind::kFlowDirection, "flow_direction"},
+};
+inline constexpr NameTable<MultiplierKind> kMultiplierKinds{"multiplier kind",
+                                                            kMultiplierKindNames};
+inline const char* ToString(MultiplierKind k) { return kMultiplierKinds.Name(k); }
 
 struct FloquetMultiplier {
   std::complex<double> value;
@@ -88,7 +109,14 @@ enum class FloquetStatus {
   kSensitivityFailed,  // CVODES failed on a flow segment, or an event was grazing
   kNonFinite,          // the monodromy matrix is not finite
 };
-const char* ToString(FloquetStatus s);  // "ok", "stride_failed", ...
+inline constexpr NamedValue<FloquetStatus> kFloquetStatusNames[] = {
+    {FloquetStatus::kOk, "ok"},
+    {FloquetStatus::kStrideFailed, "stride_failed"},
+    {FloquetStatus::kSensitivityFailed, "sensitivity_failed"},
+    {FloquetStatus::kNonFinite, "non_finite"},
+};
+inline constexpr NameTable<FloquetStatus> kFloquetStatuses{"Floquet status", kFloquetStatusNames};
+inline const char* ToString(FloquetStatus s) { return kFloquetStatuses.Name(s); }
 
 struct FloquetResult {
   FloquetStatus status = FloquetStatus::kOk;

@@ -7,15 +7,24 @@
 #include <string>
 
 #include "hybridgait/continuation/bifurcation_curve.h"
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/jobs/model_inputs.h"
 #include "hybridgait/text/json.h"
 
 namespace hybridgait {
 
+// The bifurcations a curve follows: BifurcationType's codimension-one points of a gait.
+inline constexpr NamedValue<BifurcationType> kCurveTypeNames[] = {
+    {BifurcationType::kFold, "fold"},
+    {BifurcationType::kPeriodDoubling, "period_doubling"},
+    {BifurcationType::kNeimarkSacker, "neimark_sacker"},
+};
+inline constexpr NameTable<BifurcationType> kCurveTypes{"curve type", kCurveTypeNames};
+
 struct CurveJob {
   ModelInputOptions model;
   IntegratorFlags integrator;
-  std::string type;   // fold | period_doubling | neimark_sacker (required)
+  std::optional<BifurcationType> type;  // one of kCurveTypes (required)
   std::string param;  // continued (required)
   std::optional<double> to;  // where the curve ends in `param` (required)
   std::string with;   // the second parameter, free along the curve (required)

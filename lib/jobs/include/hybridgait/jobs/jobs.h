@@ -25,8 +25,10 @@
 #include <string>
 #include <vector>
 
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/continuation/continuation.h"
 #include "hybridgait/continuation/limit_cycle_problem.h"
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/jobs/model_inputs.h"
 #include "hybridgait/optimize/optimize.h"
@@ -36,6 +38,13 @@
 #include "hybridgait/text/json.h"
 
 namespace hybridgait {
+
+namespace option {
+// The user-given options of this layer: simulate's stride count (OptionSpec:
+// hybridgait/core/option_schema.h; the command line, the study reader and IsValid check them).
+inline constexpr OptionSpec kSimulateStrides{"strides", OptionType::kInteger, 1, 1e6, false, "5",
+                                             "a number of strides", "Strides to simulate"};
+}  // namespace option
 
 // ------------------------------------------------------------------------------------ simulate
 
@@ -92,12 +101,24 @@ Json SimulateJobToJson(const SimulateJobResult& r, const SamplesReport& samples)
 
 // ---------------------------------------------------------------------------------- find_cycle
 
+// The multipliers a find_cycle or optimize job asks for: FloquetMethod's two, or none at all.
+enum class FloquetChoice { kFiniteDifference, kExact, kNone };
+inline constexpr NamedValue<FloquetChoice> kFloquetChoiceNames[] = {
+    {FloquetChoice::kFiniteDifference, "fd"},
+    {FloquetChoice::kExact, "exact"},
+    {FloquetChoice::kNone, "none"},
+};
+inline constexpr NameTable<FloquetChoice> kFloquetChoices{"Floquet method", kFloquetChoiceNames};
+inline const char* ToString(FloquetChoice c) { return kFloquetChoices.Name(c); }
+// `options` with the choice applied: compute_floquet off for kNone, else the method.
+void ApplyFloquetChoice(FloquetChoice choice, CycleOptions* options);
+
 struct FindCycleJob {
   ModelInputOptions model;
   IntegratorFlags integrator;
   std::vector<std::string> free;      // empty: the model's section().free
   std::vector<std::string> periodic;  // empty: the model's section().periodic
-  std::string floquet = "fd";         // fd | exact | none
+  std::optional<FloquetChoice> floquet;  // unset: CycleOptions' default (fd)
   bool fixed_period = false;          // the classical multiplier 1 along the flow
   std::optional<long> strides;
   std::optional<long> max_iterations;
@@ -108,7 +129,6 @@ struct FindCycleJob {
 struct ResolvedFindCycleJob {
   ModelInputs in;
   CycleOptions options;
-  std::string floquet;
 };
 ResolvedFindCycleJob ResolveFindCycleJob(const FindCycleJob& job, const ModelRegistry& models);
 
@@ -190,13 +210,13 @@ Json ContinueJobToJson(const ContinueJobResult& r);
 struct OptimizeJob {
   ModelInputOptions model;
   IntegratorFlags integrator;
-  std::string objective = "COT";
+  std::optional<std::string> objective;  // unset: OptimizeOptions' default (COT)
   std::vector<std::string> vary;
   std::vector<ParameterBounds> bounds;
-  std::string algorithm = "bobyqa";
+  std::optional<OptimizeAlgorithm> algorithm;  // unset: OptimizeOptions' default (bobyqa)
   std::optional<long> max_evals;
-  std::string floquet = "fd";
-  std::string periodicity;       // "inner" or "constraints"; empty: the algorithm's default
+  std::optional<FloquetChoice> floquet;  // unset: CycleOptions' default (fd)
+  std::optional<PeriodicityFormulation> periodicity;  // unset: the algorithm's default
   bool check_gradients = false;  // compare the gradients with central differences, no optimization
   std::optional<long> starts, seed, threads;  // option::kStarts, kSeed, kThreads
   OptionPlaces places;

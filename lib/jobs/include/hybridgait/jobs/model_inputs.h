@@ -16,10 +16,9 @@
 #include "hybridgait/core/model.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/registry.h"
+#include "hybridgait/sim/simulator_options.h"
 
 namespace hybridgait {
-
-struct SimulatorOptions;
 
 // ---- Model and its values: MODEL, --set NAME=VALUE..., --init NAME=VALUE... ----
 struct ModelInputOptions {
@@ -71,11 +70,11 @@ struct IntegratorFlags {
   std::optional<double> rtol;  // unset: SimulatorOptions default
   std::optional<double> atol;
   std::optional<double> t_max;  // per stride [model time]
-  std::string method;           // adams | bdf | dopri5; empty: SimulatorOptions default
+  std::optional<IntegratorMethod> method;  // unset: SimulatorOptions default
   OptionPlaces places;          // where rtol, atol, t_max were given (a study file); empty: flags
 };
 // `base` with the given flags applied; throws InvalidArgument naming the flag on a malformed or
-// out-of-range value (SimulatorOptions::IsValid decides the range), UnknownName on a method.
+// out-of-range value (SimulatorOptions::IsValid decides the range).
 SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags, const SimulatorOptions& base);
 
 // The value of a set option checked against its schema (a value typed by a study file or a

@@ -36,10 +36,26 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/cycles/cycle.h"
 
 namespace hybridgait {
+
+namespace option {
+// The user-given options of this layer: the optimization's user-given budget and starts
+// (OptionSpec: hybridgait/core/option_schema.h; the command line, the study reader and IsValid
+// check them).
+inline constexpr OptionSpec kMaxEvals{"max_evals", OptionType::kInteger, 1, 100000, false, "200",
+                                      "a number of evaluations", "Most objective evaluations"};
+inline constexpr OptionSpec kStarts{"starts", OptionType::kInteger, 1, 10000, false, "1",
+                                    "a number of starts",
+                                    "Optimizations from the given start and random starts within "
+                                    "the bounds; the best is kept"};
+inline constexpr OptionSpec kSeed{"seed", OptionType::kInteger, 0, 2147483647, false, "1",
+                                  "a seed", "Seed of the random starts"};
+}  // namespace option
 
 enum class OptimizeAlgorithm {
   kBobyqa,      // "bobyqa": NLopt LN_BOBYQA, inner periodic solve (default)
@@ -51,9 +67,19 @@ enum class OptimizeAlgorithm {
   kMma,         // "mma": LD_MMA (Svanberg's moving asymptotes), gradients, inner periodic solve
   kCcsaq,       // "ccsaq": LD_CCSAQ (conservative convex separable quadratic), gradients, inner
 };
-const char* ToString(OptimizeAlgorithm a);
+inline constexpr NamedValue<OptimizeAlgorithm> kOptimizeAlgorithmNames[] = {
+    {OptimizeAlgorithm::kBobyqa, "bobyqa"},         {OptimizeAlgorithm::kCobyla, "cobyla"},
+    {OptimizeAlgorithm::kNelderMead, "neldermead"}, {OptimizeAlgorithm::kSbplx, "sbplx"},
+    {OptimizeAlgorithm::kSlsqp, "slsqp"},           {OptimizeAlgorithm::kAuglag, "auglag"},
+    {OptimizeAlgorithm::kMma, "mma"},               {OptimizeAlgorithm::kCcsaq, "ccsaq"},
+};
+inline constexpr NameTable<OptimizeAlgorithm> kOptimizeAlgorithms{"optimization algorithm",
+                                                                  kOptimizeAlgorithmNames};
+inline const char* ToString(OptimizeAlgorithm a) { return kOptimizeAlgorithms.Name(a); }
 // Parses a name above; throws UnknownName listing them.
-OptimizeAlgorithm ParseOptimizeAlgorithm(std::string_view name);
+inline OptimizeAlgorithm ParseOptimizeAlgorithm(std::string_view name) {
+  return kOptimizeAlgorithms.Parse(name);
+}
 // Whether the algorithm uses gradients (slsqp, auglag, mma, ccsaq).
 bool UsesGradients(OptimizeAlgorithm a);
 
@@ -61,9 +87,17 @@ enum class PeriodicityFormulation {
   kInner,        // "inner": the cycle found at every evaluation
   kConstraints,  // "constraints": free states as unknowns, periodicity as equality constraints
 };
-const char* ToString(PeriodicityFormulation f);
+inline constexpr NamedValue<PeriodicityFormulation> kPeriodicityFormulationNames[] = {
+    {PeriodicityFormulation::kInner, "inner"},
+    {PeriodicityFormulation::kConstraints, "constraints"},
+};
+inline constexpr NameTable<PeriodicityFormulation> kPeriodicityFormulations{
+    "periodicity formulation", kPeriodicityFormulationNames};
+inline const char* ToString(PeriodicityFormulation f) { return kPeriodicityFormulations.Name(f); }
 // Parses "inner" or "constraints"; throws UnknownName listing them.
-PeriodicityFormulation ParsePeriodicityFormulation(std::string_view name);
+inline PeriodicityFormulation ParsePeriodicityFormulation(std::string_view name) {
+  return kPeriodicityFormulations.Parse(name);
+}
 // The formulation an algorithm uses by default: constraints for slsqp and auglag, else inner.
 PeriodicityFormulation DefaultFormulation(OptimizeAlgorithm a);
 
@@ -113,7 +147,17 @@ enum class OptimizeStatus {
   kFailed,       // NLopt failed (invalid problem, out of memory, roundoff, ...)
   kGradientsChecked,  // check_gradients: the gradients were compared, nothing was optimized
 };
-const char* ToString(OptimizeStatus s);  // "optimized", "no_start_gait", ...
+inline constexpr NamedValue<OptimizeStatus> kOptimizeStatusNames[] = {
+    {OptimizeStatus::kOptimized, "optimized"},
+    {OptimizeStatus::kNoStartGait, "no_start_gait"},
+    {OptimizeStatus::kNotPeriodic, "not_periodic"},
+    {OptimizeStatus::kNotImproved, "not_improved"},
+    {OptimizeStatus::kFailed, "failed"},
+    {OptimizeStatus::kGradientsChecked, "gradients_checked"},
+};
+inline constexpr NameTable<OptimizeStatus> kOptimizeStatuses{"optimize status",
+                                                             kOptimizeStatusNames};
+inline const char* ToString(OptimizeStatus s) { return kOptimizeStatuses.Name(s); }
 
 struct OptimizeProgress {
   int start = 0;  // which start (OptimizeOptions::starts); calls are serialized across starts

@@ -13,11 +13,21 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/drawing.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/sim/simulator.h"
 
 namespace hybridgait {
+
+namespace option {
+// The user-given options of this layer: animate's strides and frame rate (OptionSpec:
+// hybridgait/core/option_schema.h; the command line, the study reader and IsValid check them).
+inline constexpr OptionSpec kAnimateStrides{"strides", OptionType::kInteger, 1, 10000, false, "4",
+                                            "a number of strides", "Strides to animate"};
+inline constexpr OptionSpec kFps{"fps", OptionType::kReal, 0, 1000, true, "30", "a frame rate",
+                                 "Frames per model time unit"};
+}  // namespace option
 
 // One drawn shape in screen pixels (x right, y down).
 struct SceneShape {

@@ -33,10 +33,19 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/sim/simulator.h"
 
 namespace hybridgait {
+
+namespace option {
+// The user-given options of this layer: strides per stride map (find-cycle --strides) (OptionSpec:
+// hybridgait/core/option_schema.h; the command line, the study reader and IsValid check them).
+inline constexpr OptionSpec kCycleStrides{"strides", OptionType::kInteger, 1, 1000, false, "1",
+                                          "a number of strides",
+                                          "Strides per stride map (2: period two)"};
+}  // namespace option
 
 struct StrideMapOptions {
   // Integrator tolerances, t_max (per stride), max_events, ... of the simulator behind the map.

@@ -9,11 +9,22 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/poincare/stride_map.h"
 #include "hybridgait/scan/parallel.h"
 
 namespace hybridgait {
+
+namespace option {
+// The user-given options of this layer: a basin's grid and walks (OptionSpec:
+// hybridgait/core/option_schema.h; the command line, the study reader and IsValid check them).
+inline constexpr OptionSpec kBasinCount{"n", OptionType::kInteger, 2, 2000, false, "21",
+                                        "a number of grid values", "Values on a basin axis"};
+inline constexpr OptionSpec kBasinMaxStrides{"max_strides", OptionType::kInteger, 1, 100000, false,
+                                             "50", "a number of strides",
+                                             "Strides before a perturbed walk counts as undecided"};
+}  // namespace option
 
 struct BasinOptions {
   std::string x_state, y_state;  // two distinct section coordinates (not dependent, not fixed)

@@ -9,11 +9,23 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/poincare/stride_map.h"
 #include "hybridgait/scan/parallel.h"
 
 namespace hybridgait {
+
+namespace option {
+// The user-given options of this layer: an orbit diagram's strides (OptionSpec:
+// hybridgait/core/option_schema.h; the command line, the study reader and IsValid check them).
+inline constexpr OptionSpec kTransientStrides{"transient_strides", OptionType::kInteger, 0, 1e6,
+                                              false, "200", "a number of strides",
+                                              "Strides simulated and dropped at every value"};
+inline constexpr OptionSpec kRecordedStrides{"recorded_strides", OptionType::kInteger, 1, 100000,
+                                             false, "64", "a number of strides",
+                                             "Strides recorded after the transient"};
+}  // namespace option
 
 struct OrbitDiagramOptions {
   std::string parameter;          // the varied parameter, by name

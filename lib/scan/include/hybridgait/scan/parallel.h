@@ -7,7 +7,26 @@
 #include <string>
 #include <vector>
 
+#include "hybridgait/core/option_schema.h"
+
 namespace hybridgait {
+
+namespace option {
+// The user-given options of this layer: the grids' user-given sizes and threads (sweep, basin,
+// orbit_diagram; optimize's starts) (OptionSpec: hybridgait/core/option_schema.h; the command line,
+// the study reader and IsValid check them).
+inline constexpr OptionSpec kThreads{"threads", OptionType::kInteger, 1, 1024, false, "2",
+                                     "a number of threads",
+                                     "Worker threads of the grid jobs (sweep, basin, orbit_diagram)"};
+inline constexpr OptionSpec kGridPointLimit{"max_points", OptionType::kInteger, 1, 1e7, false,
+                                            "10000", "a number of grid points",
+                                            "Most points of the grid (a guard against typos)"};
+inline constexpr OptionSpec kScanTolerance{"tolerance", OptionType::kReal, 0, 1e-2, true, "1e-6",
+                                           "a relative tolerance",
+                                           "Two section states are the same within this"};
+inline constexpr OptionSpec kMaxPeriod{"max_period", OptionType::kInteger, 1, 50000, false, "8",
+                                       "a period", "Longest period looked for"};
+}  // namespace option
 
 // Worker threads for `requested` (0: one per hardware thread, at least 1), never more than n.
 int WorkerCount(int requested, long n);

@@ -25,11 +25,21 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/scan/parallel.h"
 
 namespace hybridgait {
+
+namespace option {
+// The user-given options of this layer: a sweep's grid axis (OptionSpec:
+// hybridgait/core/option_schema.h; the command line, the study reader and IsValid check them).
+inline constexpr OptionSpec kGridCount{"n", OptionType::kInteger, 1, 100000, false, "11",
+                                       "a number of grid values", "Values on a grid axis"};
+inline constexpr OptionSpec kGridEnd{"from", OptionType::kReal, -kInf, kInf, false, "0.01",
+                                     "an end of the grid", "End of a grid axis"};
+}  // namespace option
 
 // The values of one swept parameter.
 struct SweepAxis {

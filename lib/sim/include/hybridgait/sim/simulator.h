@@ -45,7 +45,19 @@ enum class SimulationStatus {
   kIntegratorFailure,   // CVODE failed (too much work, error test failures, ...)
   kInterrupted,         // an interrupt was requested (SIGINT, SIGTERM; core/interrupt.h)
 };
-const char* ToString(SimulationStatus s);  // "completed", "no_event_before_t_max", ...
+inline constexpr NamedValue<SimulationStatus> kSimulationStatusNames[] = {
+    {SimulationStatus::kCompleted, "completed"},
+    {SimulationStatus::kNoEventBeforeTMax, "no_event_before_t_max"},
+    {SimulationStatus::kMaxEvents, "max_events"},
+    {SimulationStatus::kChatter, "chatter"},
+    {SimulationStatus::kGuardArmedPast, "guard_armed_past"},
+    {SimulationStatus::kNonFiniteState, "non_finite_state"},
+    {SimulationStatus::kIntegratorFailure, "integrator_failure"},
+    {SimulationStatus::kInterrupted, "interrupted"},
+};
+inline constexpr NameTable<SimulationStatus> kSimulationStatuses{"simulation status",
+                                                                 kSimulationStatusNames};
+inline const char* ToString(SimulationStatus s) { return kSimulationStatuses.Name(s); }
 
 struct EventRecord {
   int event = -1;            // index into HybridModel::events()

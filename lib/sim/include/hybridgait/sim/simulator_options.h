@@ -5,14 +5,44 @@
 
 #include <string>
 
+#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/option_schema.h"
+
 namespace hybridgait {
+
+namespace option {
+// The user-given options of this layer: the integrator options users give (every simulating
+// subcommand; [integrator] in studies) and simulate's event budget and sampling (OptionSpec:
+// hybridgait/core/option_schema.h; the command line, the study reader and IsValid check them).
+inline constexpr OptionSpec kRtol{"rtol", OptionType::kReal, 1e-14, 1e-3, false, "1e-10",
+                                  "a relative tolerance",
+                                  "Relative tolerance of the integrator"};
+inline constexpr OptionSpec kAtol{"atol", OptionType::kReal, 1e-20, 1e-3, false, "1e-12",
+                                  "an absolute tolerance",
+                                  "Absolute tolerance of the integrator"};
+inline constexpr OptionSpec kTMax{"t_max", OptionType::kReal, 0, 1e6, true, "10",
+                                  "the longest stride time", "Longest stride [model time]"};
+inline constexpr OptionSpec kMaxEvents{"max_events", OptionType::kInteger, 1, kIntMax, false,
+                                       "100", "a number of events",
+                                       "Most events (impacts and transitions) before stopping"};
+inline constexpr OptionSpec kOutputInterval{"output_interval", OptionType::kReal, 0, kInf, true,
+                                            "0.01", "a sampling interval",
+                                            "Sampling interval of --out [model time]"};
+}  // namespace option
 
 enum class IntegratorMethod {
   kAdams,  // CVODE Adams-Moulton with the fixed-point nonlinear solver (non-stiff; default)
   kBdf,    // CVODE BDF with Newton and a dense linear solver (stiff models)
   kDopri5,  // explicit Dormand-Prince 5(4) with dense output (non-stiff, cheap right-hand sides)
 };
-const char* ToString(IntegratorMethod m);
+inline constexpr NamedValue<IntegratorMethod> kIntegratorMethodNames[] = {
+    {IntegratorMethod::kAdams, "adams"},
+    {IntegratorMethod::kBdf, "bdf"},
+    {IntegratorMethod::kDopri5, "dopri5"},
+};
+inline constexpr NameTable<IntegratorMethod> kIntegratorMethods{"integrator",
+                                                                kIntegratorMethodNames};
+inline const char* ToString(IntegratorMethod m) { return kIntegratorMethods.Name(m); }
 
 // What to do with an event that becomes active with its function already past zero.
 enum class ArmedPastPolicy {

@@ -74,6 +74,7 @@
 #include <variant>
 #include <vector>
 
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/core/registry.h"
 #include "hybridgait/jobs/bifurcation_job.h"
 #include "hybridgait/jobs/jobs.h"
@@ -86,9 +87,19 @@ enum class StudyJobKind {
   kBifurcationDiagram,  // the tree of branches (hybridgait/jobs/bifurcation_job.h)
 };
 
-// "simulate", "find_cycle", "continue", "optimize", "sweep", "basin", "orbit_diagram",
-// "bifurcation_diagram" (the value of `kind` in a study file).
-const char* ToString(StudyJobKind kind);
+// The value of `kind` in a study file.
+inline constexpr NamedValue<StudyJobKind> kStudyJobKindNames[] = {
+    {StudyJobKind::kSimulate, "simulate"},
+    {StudyJobKind::kFindCycle, "find_cycle"},
+    {StudyJobKind::kContinue, "continue"},
+    {StudyJobKind::kOptimize, "optimize"},
+    {StudyJobKind::kSweep, "sweep"},
+    {StudyJobKind::kBasin, "basin"},
+    {StudyJobKind::kOrbitDiagram, "orbit_diagram"},
+    {StudyJobKind::kBifurcationDiagram, "bifurcation_diagram"},
+};
+inline constexpr NameTable<StudyJobKind> kStudyJobKinds{"job kind", kStudyJobKindNames};
+inline const char* ToString(StudyJobKind kind) { return kStudyJobKinds.Name(kind); }
 
 // A study's or a job's [integrator] table: the command line's integrator flags (with the places
 // of the values given, for messages).
@@ -116,7 +127,7 @@ struct GridJob {
   std::optional<long> transient_strides;  // orbit_diagram
   std::optional<long> recorded_strides;   // orbit_diagram
   bool follow = false;                    // orbit_diagram: each value from the previous one's end
-  std::string floquet;                    // sweep: "fd" | "exact"; empty: fd
+  std::optional<FloquetMethod> floquet;   // sweep; unset: FloquetOptions' default (fd)
   std::optional<long> max_iterations;     // sweep
   std::optional<double> residual_tolerance;  // sweep
   OptionPlaces places;
