@@ -98,10 +98,10 @@ void Register(CLI::App& parent, CommandList& commands) {
                  "Continuous states that must be periodic, comma-separated (default: the "
                  "model's section)",
                  "theta,theta_dot");
-  app->add_option("--floquet", o->floquet,
+  AddChoiceOption(app, "--floquet", &o->floquet, kFloquetChoices,
                   "Floquet multipliers by central differences (fd, default), exactly from "
-                  "sensitivities and saltation matrices (exact), or not at all (none)")
-      ->type_name("METHOD");
+                  "sensitivities and saltation matrices (exact), or not at all (none)",
+                  "METHOD");
   app->add_flag("--fixed-period", o->fixed_period,
                 "Where the section keeps the flow direction (e.g. every state free), report the "
                 "fixed-period monodromy's multiplier 1 along the flow instead of the stride "
@@ -109,11 +109,11 @@ void Register(CLI::App& parent, CommandList& commands) {
   const CycleOptions defaults;
   AddNumberOption(app, option::kCycleStrides, &o->strides,
                   "default " + std::to_string(defaults.stride_map.strides));
-  app->add_option("--shooting", o->shooting,
+  AddChoiceOption(app, "--shooting", &o->shooting, kShootings,
                   "Periodicity as one residual over the whole stride map (single, default) or "
                   "the strides cut into segments, each start an unknown, continuity at every "
-                  "junction (multiple)")
-      ->type_name("single|multiple");
+                  "junction (multiple)",
+                  "SHOOTING");
   AddNumberOption(app, option::kSegments, &o->segments, "default one per stride");
   AddNumberOption(app, option::kMaxIterations, &o->max_iterations,
                   "default " + std::to_string(defaults.max_iterations));

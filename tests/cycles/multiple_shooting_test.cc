@@ -113,8 +113,8 @@ TEST(MultipleShooting, RefusesWhatItCannotSolveWithTheFix) {
   o.stride_map.free_states = std::vector<std::string>{"theta_st", "dtheta_st"};
   EXPECT_THAT([&] { CycleFinder f(*m, o); },
               ::testing::ThrowsMessage<InvalidArgument>(HasSubstr("not free: theta_sw, dtheta_sw")));
-  EXPECT_THROW(ParseShooting("double"), UnknownName);
-  EXPECT_EQ(ParseShooting(ToString(Shooting::kMultiple)), Shooting::kMultiple);
+  EXPECT_THROW(kShootings.Parse("double"), UnknownName);
+  EXPECT_EQ(kShootings.Parse(ToString(Shooting::kMultiple)), Shooting::kMultiple);
 }
 
 }  // namespace

@@ -286,6 +286,7 @@ TEST(ModelFileTwin, BoundingQuadrupedCycleAgrees) {
   EXPECT_GT(std::abs(ma[0]), 1.5);  // the default excitation's gait is unstable
   EXPECT_EQ(ca.floquet.stable, cb.floquet.stable);
 }
+
 // The flow with held contacts, the guards reading their forces and the impacts with a foot held:
 // no allocation once a thread's buffers are sized.
 TEST(ModelFileTwin, BoundingQuadrupedHotPathAllocatesNothing) {
@@ -311,6 +312,8 @@ TEST(ModelFileTwin, BoundingQuadrupedHotPathAllocatesNothing) {
   testing::AllocationCounter counter;
   all();
   EXPECT_EQ(counter.count(), 0);
+}
+
 // The compass gait with its bodies placed by a joint tree (compass_gait_tree.toml) against the
 // same walker written with position expressions (compass_gait.toml): the tree builds the positions
 // from link frames, so the two graphs differ, yet the physics is the same to rounding.

@@ -79,6 +79,7 @@
 #include <variant>
 #include <vector>
 
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/core/registry.h"
 #include "hybridgait/jobs/bifurcation_job.h"
 #include "hybridgait/jobs/curve_job.h"
@@ -93,9 +94,20 @@ enum class StudyJobKind {
   kBifurcationCurve,    // a bifurcation in two parameters (hybridgait/jobs/curve_job.h)
 };
 
-// "simulate", "find_cycle", "continue", "optimize", "sweep", "basin", "orbit_diagram",
-// "bifurcation_diagram", "bifurcation_curve" (the value of `kind` in a study file).
-const char* ToString(StudyJobKind kind);
+// The value of `kind` in a study file.
+inline constexpr NamedValue<StudyJobKind> kStudyJobKindNames[] = {
+    {StudyJobKind::kSimulate, "simulate"},
+    {StudyJobKind::kFindCycle, "find_cycle"},
+    {StudyJobKind::kContinue, "continue"},
+    {StudyJobKind::kOptimize, "optimize"},
+    {StudyJobKind::kSweep, "sweep"},
+    {StudyJobKind::kBasin, "basin"},
+    {StudyJobKind::kOrbitDiagram, "orbit_diagram"},
+    {StudyJobKind::kBifurcationDiagram, "bifurcation_diagram"},
+    {StudyJobKind::kBifurcationCurve, "bifurcation_curve"},
+};
+inline constexpr NameTable<StudyJobKind> kStudyJobKinds{"job kind", kStudyJobKindNames};
+inline const char* ToString(StudyJobKind kind) { return kStudyJobKinds.Name(kind); }
 
 // A study's or a job's [integrator] table: the command line's integrator flags (with the places
 // of the values given, for messages).
@@ -123,7 +135,7 @@ struct GridJob {
   std::optional<long> transient_strides;  // orbit_diagram
   std::optional<long> recorded_strides;   // orbit_diagram
   bool follow = false;                    // orbit_diagram: each value from the previous one's end
-  std::string floquet;                    // sweep: "fd" | "exact"; empty: fd
+  std::optional<FloquetMethod> floquet;   // sweep; unset: FloquetOptions' default (fd)
   std::optional<long> max_iterations;     // sweep
   std::optional<double> residual_tolerance;  // sweep
   OptionPlaces places;
