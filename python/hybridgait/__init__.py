@@ -1037,13 +1037,17 @@ def optimize(model: Union[str, Model], *, vary: Sequence[str], objective: Option
     return _finish(code, OptimizeResult(doc))
 
 
-def study(file: str, *, out: Optional[str] = None, threads: Optional[int] = None) -> StudyResult:
+def study(file: str, *, out: Optional[str] = None, threads: Optional[int] = None,
+          quiet: bool = True, resume: bool = False) -> StudyResult:
     """Run a study file (TOML) as ``hybridgait study FILE --out DIR``: its jobs in order, every
     result into the folder ``out`` (default ``study-NAME`` in the working directory); grid jobs on
-    ``threads`` worker threads (``--threads``; default all cores). Raises NumericalFailure (with
-    the result) if a job failed."""
+    ``threads`` worker threads (``--threads``; default all cores). ``quiet=False`` prints the grid
+    jobs' progress lines on stderr (``-q`` is the default here, as in ``optimize()``);
+    ``resume=True`` continues the grid jobs of an earlier run into the same ``out`` from their
+    checkpoints (``--resume``). Raises NumericalFailure (with the result) if a job failed."""
     code, doc = _core.study({"file": _text("file", file), "out": _text("--out", out),
-                             "threads": None if threads is None else _integer("--threads", threads)})
+                             "threads": None if threads is None else _integer("--threads", threads),
+                             "quiet": bool(quiet), "resume": bool(resume)})
     return _finish(code, StudyResult(doc))
 
 

@@ -109,6 +109,8 @@ class CycleResult(_Result):
     converged: bool
     residual: float
     iterations: int
+    shooting: str
+    segments: int
     unknowns: List[str]
     state_names: List[str]
     state: np.ndarray
@@ -266,7 +268,8 @@ def find_cycle(model: Union[str, Model, PythonModel], *, set: Optional[Mapping[s
                init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
                free: Optional[Sequence[str]] = ..., periodic: Optional[Sequence[str]] = ...,
                floquet: Optional[str] = ..., fixed_period: bool = ...,
-               strides: Optional[int] = ...,
+               strides: Optional[int] = ..., shooting: Optional[str] = ...,
+               segments: Optional[int] = ...,
                max_iterations: Optional[int] = ..., residual_tolerance: Optional[float] = ...,
                rtol: Optional[float] = ..., atol: Optional[float] = ...,
                t_max: Optional[float] = ..., method: Optional[str] = ...) -> CycleResult: ...
@@ -309,9 +312,11 @@ def optimize(model: Union[str, Model, PythonModel], *, vary: Sequence[str],
              objective: Optional[str] = ...,
              bounds: Optional[Mapping[str, Tuple[float, float]]] = ...,
              algorithm: Optional[str] = ..., max_evals: Optional[int] = ...,
-             floquet: Optional[str] = ..., quiet: bool = ...,
+             floquet: Optional[str] = ..., max_multiplier: Optional[float] = ...,
+             quiet: bool = ...,
              set: Optional[Mapping[str, float]] = ...,
              init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
              rtol: Optional[float] = ..., atol: Optional[float] = ...,
              t_max: Optional[float] = ..., method: Optional[str] = ...) -> OptimizeResult: ...
-def study(file: str, *, out: Optional[str] = ..., threads: Optional[int] = ...) -> StudyResult: ...
+def study(file: str, *, out: Optional[str] = ..., threads: Optional[int] = ...,
+          quiet: bool = ..., resume: bool = ...) -> StudyResult: ...

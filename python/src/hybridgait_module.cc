@@ -311,6 +311,8 @@ py::tuple Study(const py::dict& d) {
   o.file = a.Text("file");
   o.out = a.Text("out");
   o.threads = a.Integer("threads", option::kThreads);
+  o.quiet = a.Flag("quiet");
+  o.resume = a.Flag("resume");
   return RunDocument([&](const cli::RunControl& c) { return cli::cmd_study::Run(o, c); });
 }
 

@@ -12,6 +12,7 @@
 #include "alloc_counter.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/excitation.h"
+#include "fuzz_files.h"
 #include "hybridgait/modelfile/model_file.h"
 
 namespace hybridgait::modelfile {
@@ -273,7 +274,6 @@ TEST(ModelFileReader, MissingFileNamesThePath) {
 // Mutated copies of a valid file: every one loads or fails with one InvalidArgument line
 // "bad.toml:LINE: key '...'"; a model that loads evaluates its maps without crashing.
 TEST(ModelFileReader, FuzzedFilesLoadOrFailCleanly) {
-  std::mt19937 rng(20261225);
   const std::string base = kPendulum;
   const std::vector<std::string> fragments{
       "", " ", "\n", "=", "\"", "'", "[", "]", "(", ")", "*", "^", "-", ",", "[[bodies]]\n",
@@ -282,41 +282,7 @@ TEST(ModelFileReader, FuzzedFilesLoadOrFailCleanly) {
       "bob.x", "start.q", "true", "[]", "{}", "\xff", "#", "\t", "point = \"bob\"\n",
       "impact = [\"tip\"]\n", "held = [\"tip\"]\n", "log(0)", "atan2(q)", "min(q, dq)"};
   int loaded = 0;
-  for (int n = 0; n < 3000; ++n) {
-    std::string text = base;
-    const int mutations = std::uniform_int_distribution<int>(1, 3)(rng);
-    for (int k = 0; k < mutations; ++k) {
-      const size_t at = std::uniform_int_distribution<size_t>(0, text.size())(rng);
-      const size_t len = std::uniform_int_distribution<size_t>(0, 8)(rng);
-      const std::string& f = fragments[std::uniform_int_distribution<size_t>(0, fragments.size() - 1)(rng)];
-      switch (std::uniform_int_distribution<int>(0, 2)(rng)) {
-        case 0: text.insert(at, f); break;
-        case 1: text.erase(at, len); break;
-        default: text.replace(at, std::min(len, text.size() - at), f); break;
-      }
-    }
-    try {
-      const auto m = ParseModelFile(text, "bad.toml");
-      ++loaded;
-      const Eigen::VectorXd y = m->DefaultContinuousState(), z = m->DefaultDiscreteState(),
-                            p = m->DefaultParameters();
-      Eigen::VectorXd f(m->ny()), jac(m->ny() * m->ny()), g(m->ne());
-      m->FlowMap(0, y.data(), z.data(), p.data(), f.data());
-      m->FlowJacobian(0, y.data(), z.data(), p.data(), f.data(), jac.data());
-      m->EventFunctions(0, y.data(), z.data(), p.data(), g.data());
-      for (int e = 0; e < m->ne(); ++e) {
-        Eigen::VectorXd yp(m->ny()), zp = z;
-        m->JumpJacobian(e, 0, y.data(), z.data(), p.data(), yp.data(), zp.data(), jac.data());
-      }
-    } catch (const InvalidArgument& e) {
-      const std::string msg = e.what();
-      ASSERT_EQ(msg.rfind("bad.toml:", 0), 0u) << msg << "\n--- file:\n" << text;
-      ASSERT_NE(msg.find(": key '"), std::string::npos) << msg << "\n--- file:\n" << text;
-      ASSERT_EQ(msg.find('\n'), std::string::npos) << msg << "\n--- file:\n" << text;
-    } catch (const std::exception& e) {
-      FAIL() << "not an InvalidArgument: " << e.what() << "\n--- file:\n" << text;
-    }
-  }
+  ASSERT_NO_FATAL_FAILURE(FuzzModelFile(base, fragments, 0, 3000, 20261225u, &loaded));
   EXPECT_GT(loaded, 30);  // some mutations leave the file valid: their maps ran too
 }
 

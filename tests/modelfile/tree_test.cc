@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "hybridgait/core/errors.h"
+#include "fuzz_files.h"
 #include "hybridgait/modelfile/model_file.h"
 
 namespace hybridgait::modelfile {
@@ -251,7 +252,6 @@ TEST(ModelFileTree, BadTreesGiveOneLineWithFileLineKeyAndFix) {
 // Mutated copies of the tree file: every one loads or fails with one InvalidArgument line
 // "bad.toml:LINE: key '...'"; a model that loads evaluates its maps without crashing.
 TEST(ModelFileTree, FuzzedTreesLoadOrFailCleanly) {
-  std::mt19937 rng(20261226);
   const std::string base = TreeFile();
   const std::vector<std::string> fragments{
       "", " ", "\n", "=", "\"", "[", "]", "{", "}", ",", "-", "[[joints]]\n", "parent = \"foot\"\n",
@@ -260,39 +260,8 @@ TEST(ModelFileTree, FuzzedTreesLoadOrFailCleanly) {
       "link = \"trunk\"\n", "at = [\"0\", \"1\"]\n", "sign = -1\n", "sign = 0\n", "measured = \"absolute\"\n",
       "axis = \"foot.angle\"\n", "leg.angle", "trunk.x", "foot", "ground", "toe", "0", "1e999", "nan"};
   int loaded = 0;
-  for (int n = 0; n < 1500; ++n) {
-    std::string text = base;
-    const int mutations = std::uniform_int_distribution<int>(1, 3)(rng);
-    for (int k = 0; k < mutations; ++k) {
-      // Mutate the tree part (after the common part), where the joints are.
-      const size_t from = std::string(kCommon).size();
-      const size_t at = std::uniform_int_distribution<size_t>(std::min(from, text.size()), text.size())(rng);
-      const size_t len = std::uniform_int_distribution<size_t>(0, 8)(rng);
-      const std::string& f = fragments[std::uniform_int_distribution<size_t>(0, fragments.size() - 1)(rng)];
-      switch (std::uniform_int_distribution<int>(0, 2)(rng)) {
-        case 0: text.insert(at, f); break;
-        case 1: text.erase(at, len); break;
-        default: text.replace(at, std::min(len, text.size() - at), f); break;
-      }
-    }
-    try {
-      const auto m = ParseModelFile(text, "bad.toml");
-      ++loaded;
-      const Eigen::VectorXd y = m->DefaultContinuousState(), z = m->DefaultDiscreteState(),
-                            p = m->DefaultParameters();
-      Eigen::VectorXd f(m->ny()), jac(m->ny() * m->ny()), g(m->ne());
-      m->FlowMap(0, y.data(), z.data(), p.data(), f.data());
-      m->FlowJacobian(0, y.data(), z.data(), p.data(), f.data(), jac.data());
-      m->EventFunctions(0, y.data(), z.data(), p.data(), g.data());
-    } catch (const InvalidArgument& e) {
-      const std::string msg = e.what();
-      ASSERT_EQ(msg.rfind("bad.toml:", 0), 0u) << msg << "\n--- file:\n" << text;
-      ASSERT_NE(msg.find(": key '"), std::string::npos) << msg << "\n--- file:\n" << text;
-      ASSERT_EQ(msg.find('\n'), std::string::npos) << msg << "\n--- file:\n" << text;
-    } catch (const std::exception& e) {
-      FAIL() << "not an InvalidArgument: " << e.what() << "\n--- file:\n" << text;
-    }
-  }
+  ASSERT_NO_FATAL_FAILURE(
+      FuzzModelFile(base, fragments, std::string(kCommon).size(), 1500, 20261226u, &loaded));
   EXPECT_GT(loaded, 30);
 }
 

@@ -157,6 +157,25 @@ def test_study_equals_cli(cli, source_dir, tmp_path):
     assert cycle.converged
 
 
+def test_study_quiet_and_resume(tmp_path, capfd):
+    study = tmp_path / "slopes.toml"
+    study.write_text('name = "slopes"\nmodel = "simplest_walker"\n'
+                     '[[jobs]]\nkind = "find_cycle"\nname = "cycle"\n'
+                     '[[jobs]]\nkind = "sweep"\nname = "slopes"\nstart = "cycle"\n'
+                     'x = {param = "slope", from = 0.006, to = 0.012, n = 4}\n')
+    out = tmp_path / "out"
+    first = hybridgait.study(str(study), out=str(out), threads=1)
+    assert capfd.readouterr().err == ""  # quiet by default
+    # A finished run leaves no checkpoint; a damaged one is refused only when resuming (the
+    # flag reaches the study), and a fresh run replaces it.
+    (out / "slopes.checkpoint").write_text("garbage\n")
+    with pytest.raises(hybridgait.InvalidArgumentError, match="checkpoint"):
+        hybridgait.study(str(study), out=str(out), threads=1, resume=True)
+    again = hybridgait.study(str(study), out=str(out), threads=1, quiet=False)
+    assert first.to_dict() == again.to_dict()
+    assert not (out / "slopes.checkpoint").exists()
+
+
 def test_model_methods_are_the_functions():
     m = hybridgait.model("rimless_wheel")
     a = m.find_cycle(floquet="exact").to_dict()
