@@ -307,16 +307,6 @@ BranchSwitch SwitchAtBranchPoint(ContinuationProblem& problem, const Branch& bra
   return out;
 }
 
-const char* ToString(Criticality c) {
-  switch (c) {
-    case Criticality::kSupercritical: return "supercritical";
-    case Criticality::kSubcritical: return "subcritical";
-    case Criticality::kDegenerate: return "degenerate";
-    case Criticality::kNotApplicable: return "not_applicable";
-  }
-  return "unknown";
-}
-
 NormalForm ComputeNormalForm(ContinuationProblem& problem, const Bifurcation& bif,
                              const ContinuationOptions& options,
                              const BranchSwitchOptions& switching) {

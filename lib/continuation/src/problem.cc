@@ -8,15 +8,6 @@
 
 namespace hybridgait {
 
-const char* ToString(EvalStatus s) {
-  switch (s) {
-    case EvalStatus::kOk: return "ok";
-    case EvalStatus::kFailed: return "failed";
-    case EvalStatus::kNotProvided: return "not_provided";
-  }
-  return "unknown";
-}
-
 std::vector<std::string> ContinuationProblem::UnknownNames() const {
   std::vector<std::string> names;
   for (int i = 0; i < dimension(); ++i) names.push_back("x" + std::to_string(i));

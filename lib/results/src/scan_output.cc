@@ -44,25 +44,11 @@ long Index(const Json& j, size_t n) {
                         "it and run again without --resume");
 }
 
-template <typename E, size_t N>
-E FromName(const std::string& s, const E (&all)[N]) {
-  for (E e : all) {
-    if (s == ToString(e)) return e;
-  }
-  UnknownStatus(s);
-}
-
 template <typename E>
 E FromName(const std::string& s, const NameTable<E>& table) {
   if (const std::optional<E> e = table.Find(s)) return *e;
   UnknownStatus(s);
 }
-
-constexpr SweepStart kStarts[] = {SweepStart::kGuess, SweepStart::kNeighbour, SweepStart::kRetry};
-constexpr BasinOutcome kOutcomes[] = {BasinOutcome::kReturns, BasinOutcome::kFalls,
-                                      BasinOutcome::kOtherGait, BasinOutcome::kUndecided};
-constexpr OrbitStatus kOrbitStatuses[] = {OrbitStatus::kPeriodic, OrbitStatus::kAperiodic,
-                                          OrbitStatus::kFell};
 
 std::string CsvField(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
@@ -109,7 +95,7 @@ long SweepPointFromJson(const Json& j, SweepResult* r) {
   SweepPoint p;
   for (const std::string& name : r->parameters) p.values.push_back(Number(Field(Field(j, "values"), name.c_str())));
   p.status = FromName(Field(j, "status").get<std::string>(), kCycleStatuses);
-  p.start = FromName(Field(j, "start").get<std::string>(), kStarts);
+  p.start = FromName(Field(j, "start").get<std::string>(), kSweepStarts);
   p.iterations = Field(j, "iterations").get<int>();
   p.stable = Field(j, "stable").get<bool>();
   p.max_abs_multiplier = Number(Field(j, "max_abs_multiplier"));
@@ -191,7 +177,7 @@ Json BasinCellToJson(const BasinResult& r, const std::vector<std::string>& state
 long BasinCellFromJson(const Json& j, const std::vector<std::string>& state_names, BasinResult* r) {
   const long k = Index(j, r->cells.size());
   BasinCell c;
-  c.outcome = FromName(Field(j, "outcome").get<std::string>(), kOutcomes);
+  c.outcome = FromName(Field(j, "outcome").get<std::string>(), kBasinOutcomes);
   c.strides = Field(j, "strides").get<int>();
   c.period = Field(j, "period").get<int>();
   c.final_state = FromNamed(Field(j, "final_state"), state_names);
@@ -215,7 +201,9 @@ Json BasinToJson(const BasinResult& r, const std::vector<std::string>& state_nam
   const long n = static_cast<long>(r.cells.size());
   j["return_fraction"] = n > 0 ? static_cast<double>(counts[0]) / static_cast<double>(n) : 0.0;
   Json tally = Json::object();
-  for (BasinOutcome o : kOutcomes) tally[ToString(o)] = counts[static_cast<int>(o)];
+  for (const NamedValue<BasinOutcome>& o : kBasinOutcomes) {
+    tally[o.name] = counts[static_cast<int>(o.value)];
+  }
   j["counts"] = tally;
   Json cells = Json::array();
   for (long k = 0; k < n; ++k) cells.push_back(BasinCellToJson(r, state_names, k));
@@ -294,9 +282,9 @@ Json OrbitDiagramToJson(const OrbitDiagramResult& r) {
   j["parameter"] = r.parameter;
   j["coordinates"] = r.coordinates;
   Json tally = Json::object();
-  for (OrbitStatus s : kOrbitStatuses) {
-    tally[ToString(s)] = std::count_if(r.points.begin(), r.points.end(),
-                                       [s](const OrbitDiagramPoint& p) { return p.status == s; });
+  for (const NamedValue<OrbitStatus>& s : kOrbitStatuses) {
+    tally[s.name] = std::count_if(r.points.begin(), r.points.end(),
+                                  [&s](const OrbitDiagramPoint& p) { return p.status == s.value; });
   }
   j["counts"] = tally;
   Json points = Json::array();

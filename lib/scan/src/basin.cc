@@ -11,16 +11,6 @@
 
 namespace hybridgait {
 
-const char* ToString(BasinOutcome o) {
-  switch (o) {
-    case BasinOutcome::kReturns: return "returns";
-    case BasinOutcome::kFalls: return "falls";
-    case BasinOutcome::kOtherGait: return "other_gait";
-    case BasinOutcome::kUndecided: return "undecided";
-  }
-  return "unknown";
-}
-
 bool BasinOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& w) {
     if (why) *why = "basin: " + w;

@@ -10,15 +10,6 @@
 
 namespace hybridgait {
 
-const char* ToString(OrbitStatus s) {
-  switch (s) {
-    case OrbitStatus::kPeriodic: return "periodic";
-    case OrbitStatus::kAperiodic: return "aperiodic";
-    case OrbitStatus::kFell: return "fell";
-  }
-  return "unknown";
-}
-
 bool OrbitDiagramOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& w) {
     if (why) *why = "orbit diagram: " + w;

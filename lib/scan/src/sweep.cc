@@ -34,15 +34,6 @@ std::vector<double> LogValues(double lo, double hi, int n) {
   return v;
 }
 
-const char* ToString(SweepStart s) {
-  switch (s) {
-    case SweepStart::kGuess: return "guess";
-    case SweepStart::kNeighbour: return "neighbour";
-    case SweepStart::kRetry: return "retry";
-  }
-  return "unknown";
-}
-
 long SweepRowLength(const SweepOptions& options) {
   if (options.axes.size() > 1) return static_cast<long>(options.axes[0].values.size());
   const long n = options.Size();

@@ -306,29 +306,6 @@ CheckedStudy CheckStudy(const Study& s, const ModelRegistry& models) {
   return checked;
 }
 
-namespace {
-
-constexpr std::pair<StudyJobStatus, const char*> kStudyJobStatusNames[] = {
-    {StudyJobStatus::kPending, "pending"},
-    {StudyJobStatus::kOk, "ok"},
-    {StudyJobStatus::kFailed, "failed"},
-    {StudyJobStatus::kSkipped, "skipped"}};
-constexpr std::pair<StudyStatus, const char*> kStudyStatusNames[] = {
-    {StudyStatus::kRunning, "running"}, {StudyStatus::kOk, "ok"}, {StudyStatus::kFailed, "failed"}};
-
-template <typename E, size_t kN>
-const char* NameIn(const std::pair<E, const char*> (&table)[kN], E value) {
-  for (const auto& [e, name] : table) {
-    if (e == value) return name;
-  }
-  return "unknown";
-}
-
-}  // namespace
-
-const char* ToString(StudyJobStatus s) { return NameIn(kStudyJobStatusNames, s); }
-const char* ToString(StudyStatus s) { return NameIn(kStudyStatusNames, s); }
-
 Json StudySummaryJson(const Study& s, const std::string& dir,
                       const std::vector<StudyJobRecord>& records, StudyStatus status) {
   Json j;

@@ -38,6 +38,7 @@
 #include <Eigen/Core>
 
 #include "hybridgait/continuation/continuation.h"
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/continuation/problem.h"
 
 namespace hybridgait {
@@ -100,7 +101,14 @@ enum class Criticality {
   kDegenerate,     // the coefficient vanishes to its accuracy
   kNotApplicable,  // a fold or a Neimark-Sacker point (no criticality of this kind)
 };
-const char* ToString(Criticality c);  // "supercritical", "subcritical", "degenerate", "not_applicable"
+inline constexpr NamedValue<Criticality> kCriticalityNames[] = {
+    {Criticality::kSupercritical, "supercritical"},
+    {Criticality::kSubcritical, "subcritical"},
+    {Criticality::kDegenerate, "degenerate"},
+    {Criticality::kNotApplicable, "not_applicable"},
+};
+inline constexpr NameTable<Criticality> kCriticalities{"criticality", kCriticalityNames};
+inline const char* ToString(Criticality c) { return kCriticalities.Name(c); }
 
 struct NormalForm {
   bool ok = false;

@@ -23,6 +23,8 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/name_table.h"
+
 namespace hybridgait {
 
 enum class EvalStatus {
@@ -30,7 +32,13 @@ enum class EvalStatus {
   kFailed,       // cannot be evaluated at this point (e.g. the walker fell); not an error
   kNotProvided,  // this problem does not implement the optional quantity
 };
-const char* ToString(EvalStatus s);  // "ok", "failed", "not_provided"
+inline constexpr NamedValue<EvalStatus> kEvalStatusNames[] = {
+    {EvalStatus::kOk, "ok"},
+    {EvalStatus::kFailed, "failed"},
+    {EvalStatus::kNotProvided, "not_provided"},
+};
+inline constexpr NameTable<EvalStatus> kEvalStatuses{"evaluation status", kEvalStatusNames};
+inline const char* ToString(EvalStatus s) { return kEvalStatuses.Name(s); }
 
 // What is recorded with every point of a branch besides (x, lambda).
 struct PointData {

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/poincare/stride_map.h"
@@ -48,7 +49,14 @@ enum class BasinOutcome {
   kOtherGait,  // settled on a periodic gait that is not the cycle (period recorded)
   kUndecided,  // none of these within max_strides (slow convergence, chaos)
 };
-const char* ToString(BasinOutcome o);  // "returns", "falls", "other_gait", "undecided"
+inline constexpr NamedValue<BasinOutcome> kBasinOutcomeNames[] = {
+    {BasinOutcome::kReturns, "returns"},
+    {BasinOutcome::kFalls, "falls"},
+    {BasinOutcome::kOtherGait, "other_gait"},
+    {BasinOutcome::kUndecided, "undecided"},
+};
+inline constexpr NameTable<BasinOutcome> kBasinOutcomes{"basin outcome", kBasinOutcomeNames};
+inline const char* ToString(BasinOutcome o) { return kBasinOutcomes.Name(o); }
 
 struct BasinCell {
   BasinOutcome outcome = BasinOutcome::kUndecided;

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/poincare/stride_map.h"
@@ -52,7 +53,13 @@ enum class OrbitStatus {
   kAperiodic,  // no period up to max_period over the recorded strides (chaos, or slow transient)
   kFell,       // a stride failed (the walker fell) before the recorded strides were complete
 };
-const char* ToString(OrbitStatus s);  // "periodic", "aperiodic", "fell"
+inline constexpr NamedValue<OrbitStatus> kOrbitStatusNames[] = {
+    {OrbitStatus::kPeriodic, "periodic"},
+    {OrbitStatus::kAperiodic, "aperiodic"},
+    {OrbitStatus::kFell, "fell"},
+};
+inline constexpr NameTable<OrbitStatus> kOrbitStatuses{"orbit status", kOrbitStatusNames};
+inline const char* ToString(OrbitStatus s) { return kOrbitStatuses.Name(s); }
 
 struct OrbitDiagramPoint {
   double value = 0;

@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/cycles/cycle.h"
@@ -68,7 +69,13 @@ enum class SweepStart {
   kNeighbour,  // from the nearest earlier converged point of its chain
   kRetry,      // the neighbour's start did not converge; converged from the guess
 };
-const char* ToString(SweepStart s);  // "guess", "neighbour", "retry"
+inline constexpr NamedValue<SweepStart> kSweepStartNames[] = {
+    {SweepStart::kGuess, "guess"},
+    {SweepStart::kNeighbour, "neighbour"},
+    {SweepStart::kRetry, "retry"},
+};
+inline constexpr NameTable<SweepStart> kSweepStarts{"sweep start", kSweepStartNames};
+inline const char* ToString(SweepStart s) { return kSweepStarts.Name(s); }
 
 struct SweepPoint {
   std::vector<double> values;    // the swept parameters' values, in axis order

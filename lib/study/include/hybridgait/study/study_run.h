@@ -21,6 +21,7 @@
 #include <variant>
 #include <vector>
 
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/jobs/jobs.h"
 #include "hybridgait/sim/simulator_options.h"
 #include "hybridgait/study/study.h"
@@ -95,10 +96,24 @@ struct StudyRunOptions {
 
 // A study job's outcome in the summary and the table: "pending", "ok", "failed", "skipped".
 enum class StudyJobStatus { kPending, kOk, kFailed, kSkipped };
+inline constexpr NamedValue<StudyJobStatus> kStudyJobStatusNames[] = {
+    {StudyJobStatus::kPending, "pending"},
+    {StudyJobStatus::kOk, "ok"},
+    {StudyJobStatus::kFailed, "failed"},
+    {StudyJobStatus::kSkipped, "skipped"},
+};
+inline constexpr NameTable<StudyJobStatus> kStudyJobStatuses{"study job status",
+                                                             kStudyJobStatusNames};
+inline const char* ToString(StudyJobStatus s) { return kStudyJobStatuses.Name(s); }
 // The study's: "running" (in the summary written after each job), "ok", "failed".
 enum class StudyStatus { kRunning, kOk, kFailed };
-const char* ToString(StudyJobStatus s);
-const char* ToString(StudyStatus s);
+inline constexpr NamedValue<StudyStatus> kStudyStatusNames[] = {
+    {StudyStatus::kRunning, "running"},
+    {StudyStatus::kOk, "ok"},
+    {StudyStatus::kFailed, "failed"},
+};
+inline constexpr NameTable<StudyStatus> kStudyStatuses{"study status", kStudyStatusNames};
+inline const char* ToString(StudyStatus s) { return kStudyStatuses.Name(s); }
 
 struct StudyJobRecord {
   StudyJobStatus status = StudyJobStatus::kPending;
