@@ -7,11 +7,15 @@
 #include <gtest/gtest.h>
 
 #include "builtin_models.h"
+#include "bad_files.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/modelfile/model_file.h"
 
 namespace hybridgait {
 namespace {
+
+using modelfile::ErrorOf;
+using modelfile::ExpectOneLineError;
 
 std::string CheckMessage(const HybridModel& m, const Eigen::VectorXd& p) {
   try {
@@ -44,15 +48,6 @@ TEST(ModelFileConditions, PassiveBipedFootWithinLegAsTheBuiltin) {
   Eigen::VectorXd p = file->DefaultParameters();
   p[r] = -1;
   EXPECT_NE(CheckMessage(*file, p).find("out of range"), std::string::npos) << CheckMessage(*file, p);
-}
-
-std::string ErrorOf(const std::string& text) {
-  try {
-    modelfile::ParseModelFile(text, "bad.toml");
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "(loaded)";
 }
 
 TEST(ModelFileConditions, BadConditionsGiveOneLineWithFileLineKeyAndFix) {
@@ -92,11 +87,7 @@ ends_stride = true
       {"[[conditions]]\nname = \"c\"\nholds = \"l < g\"\nwhen = 1\n", "bad.toml:24: key 'conditions[0].when'", "unknown key"},
   };
   for (const Case& c : cases) {
-    const std::string msg = ErrorOf(base + c.text);
-    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
-    EXPECT_EQ(msg.rfind(c.expected, 0), 0u) << c.text << ": " << msg;
-    EXPECT_NE(msg.find(c.contains), std::string::npos) << c.text << ": " << msg;
-    EXPECT_NE(msg.find(';'), std::string::npos) << c.text << " (no fix): " << msg;
+    ExpectOneLineError(ErrorOf(base + c.text), c.expected, c.contains, c.text);
   }
 }
 

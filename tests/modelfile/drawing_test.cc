@@ -10,11 +10,15 @@
 #include <gtest/gtest.h>
 
 #include "builtin_models.h"
+#include "bad_files.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/modelfile/model_file.h"
 
 namespace hybridgait {
 namespace {
+
+using modelfile::ErrorOf;
+using modelfile::ExpectOneLineError;
 
 using Vec = Eigen::VectorXd;
 
@@ -115,15 +119,6 @@ TEST(ModelFileDrawing, ModelsWithoutADrawingSectionHaveNone) {
   EXPECT_EQ(modelfile::FileModelDrawing(*builtin), nullptr);
 }
 
-std::string ErrorOf(const std::string& text) {
-  try {
-    modelfile::ParseModelFile(text, "bad.toml");
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "(loaded)";
-}
-
 TEST(ModelFileDrawing, BadDrawingSectionsGiveOneLineWithFileLineKeyAndFix) {
   // A pendulum on a joint: the drawing may name points, contacts, bodies and links.
   const std::string base = R"TOML([model]
@@ -172,11 +167,7 @@ ends_stride = true
       {"links = [[\"rod\", \"bob\"]]\nlinkz = []\n", "bad.toml:30: key 'drawing.linkz'", "unknown key"},
   };
   for (const Case& c : cases) {
-    const std::string msg = ErrorOf(base + "[drawing]\n" + c.drawing);
-    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
-    EXPECT_EQ(msg.rfind(c.expected, 0), 0u) << c.drawing << ": " << msg;
-    EXPECT_NE(msg.find(c.contains), std::string::npos) << c.drawing << ": " << msg;
-    EXPECT_NE(msg.find(';'), std::string::npos) << c.drawing << " (no fix): " << msg;
+    ExpectOneLineError(ErrorOf(base + "[drawing]\n" + c.drawing), c.expected, c.contains, c.drawing);
   }
   const std::string not_table = ErrorOf("drawing = 1\n" + base);
   EXPECT_EQ(not_table.rfind("bad.toml:1: key 'drawing'", 0), 0u) << not_table;

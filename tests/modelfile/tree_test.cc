@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "hybridgait/core/errors.h"
+#include "bad_files.h"
 #include "fuzz_files.h"
 #include "hybridgait/modelfile/model_file.h"
 
@@ -166,21 +167,6 @@ TEST(ModelFileTree, LinkFramesAreNamesInExpressions) {
   EXPECT_EQ(m->num_outputs(), 2);
 }
 
-std::string ErrorOf(const std::string& text) {
-  try {
-    ParseModelFile(text, "bad.toml");
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "(loaded)";
-}
-
-std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  const size_t at = s.find(from);
-  if (at == std::string::npos) return "(pattern '" + from + "' not in the base file)";
-  return s.replace(at, from.size(), to);
-}
-
 struct BadCase {
   const char* what;
   std::string text;
@@ -241,11 +227,7 @@ TEST(ModelFileTree, BadTreesGiveOneLineWithFileLineKeyAndFix) {
        "unknown name 'hips'"},
   };
   for (const BadCase& c : cases) {
-    const std::string msg = ErrorOf(c.text);
-    EXPECT_EQ(msg.find('\n'), std::string::npos) << c.what << ": " << msg;
-    EXPECT_EQ(msg.rfind(c.expected, 0), 0u) << c.what << ": " << msg;
-    EXPECT_NE(msg.find(c.contains), std::string::npos) << c.what << ": " << msg;
-    EXPECT_NE(msg.find(";"), std::string::npos) << c.what << " (no fix): " << msg;
+    ExpectOneLineError(ErrorOf(c.text), c.expected, c.contains, c.what);
   }
 }
 
