@@ -9,11 +9,47 @@
 # registrar the host passes to the entry point, never through a registry of its own copy. Every
 # symbol must be resolved at link time (-z defs), so a missing library is a link error, not a
 # failure when the plugin is loaded.
+#
+# A model file instead of sources, hybridgait_add_model(<target> FILE.toml): at build time
+# hybridgait-emit-cpp (hybridgait::emit_cpp) writes the file's expression graph as C++ (the flow
+# map, guards, impacts, jump maps and section in double and in the Jet type of the exact
+# Jacobians) with the file's text and the entry point; the plugin registers the model under the
+# file's [model] name (hybridgait/modelfile/generated_model.h). The file is found from the current
+# source directory; editing it regenerates the source. One .toml per plugin, and no other sources.
 function(hybridgait_add_model target)
   if(NOT ARGN)
     message(FATAL_ERROR "hybridgait_add_model(${target}): give the plugin's source files")
   endif()
-  add_library(${target} MODULE ${ARGN})
+  set(model_file "")
+  foreach(source IN LISTS ARGN)
+    if(source MATCHES "\\.toml$")
+      list(LENGTH ARGN count)
+      if(NOT count EQUAL 1)
+        message(FATAL_ERROR "hybridgait_add_model(${target}): a model file is the plugin's only "
+                            "source; give one .toml per plugin")
+      endif()
+      set(model_file ${source})
+    endif()
+  endforeach()
+  if(model_file)
+    if(NOT TARGET hybridgait::emit_cpp OR NOT TARGET hybridgait::modelfile)
+      message(FATAL_ERROR "hybridgait_add_model(${target} ${model_file}): this hybridgait has no "
+                          "hybridgait-emit-cpp or no modelfile library; install it with its "
+                          "command line (HYBRIDGAIT_BUILD_APPS)")
+    endif()
+    get_filename_component(model_path ${model_file} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+    get_filename_component(stem ${model_file} NAME_WE)
+    set(dir ${CMAKE_CURRENT_BINARY_DIR}/hybridgait_generated/${target})
+    add_custom_command(OUTPUT ${dir}/${stem}.cc
+      COMMAND hybridgait::emit_cpp ${model_path} --out ${dir} --name ${target}
+      DEPENDS hybridgait::emit_cpp ${model_path}
+      COMMENT "Generating the model of ${model_file}"
+      VERBATIM)
+    add_library(${target} MODULE ${dir}/${stem}.cc)
+    target_link_libraries(${target} PRIVATE hybridgait::modelfile)
+  else()
+    add_library(${target} MODULE ${ARGN})
+  endif()
   target_link_libraries(${target} PRIVATE hybridgait::core)
   if(TARGET hybridgait::multibody)
     target_link_libraries(${target} PRIVATE hybridgait::multibody)

@@ -9,6 +9,17 @@ if(TARGET hybridgait_cycles)
     LIBS hybridgait::models hybridgait::cycles hybridgait::sim hybridgait_test_alloc_counter)
   target_compile_definitions(modelfile_models_test PRIVATE
     HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Two of them compiled into plugins (hybridgait_add_model(TARGET FILE.toml), generated C++),
+  # checked against the files read at run time; modelfile_bench times them.
+  if(TARGET hybridgait_emit_cpp)
+    foreach(file compass_gait bounding_quadruped)
+      hybridgait_add_model(${file}_generated ${PROJECT_SOURCE_DIR}/models/files/${file}.toml)
+      string(TOUPPER ${file} upper)
+      target_compile_definitions(modelfile_models_test PRIVATE
+        HYBRIDGAIT_GENERATED_${upper}="$<TARGET_FILE:${file}_generated>")
+      add_dependencies(modelfile_models_test ${file}_generated)
+    endforeach()
+  endif()
 endif()
 if(TARGET hybridgait AND TARGET hybridgait_continuation)
   find_package(nlohmann_json 3.10 REQUIRED)

@@ -135,13 +135,32 @@ TEST_F(Expressions, NamesInSkipsFunctionsAndExponents) {
 
 TEST_F(Expressions, EmitsStraightLineCpp) {
   const int f = P("a*sin(x) + if(x > y, x^2, y)");
-  const std::string code = EmitCpp(g_, {f, g_.Derivative(f, 0)});
-  // Straight-line code: one assignment per node, the outputs at the end.
+  const int d = g_.Derivative(f, 0);
+  const std::string code = EmitProgramCpp(g_, {f, d, f}, "Run");
+  // A function template of straight-line code: one definition per node, the outputs written into
+  // v at their node ids (once each), the operations Program runs.
+  EXPECT_EQ(code.find("template <typename T>\nvoid Run(const T* in, T* v) {"), 0u) << code;
   EXPECT_NE(code.find("= in[0];"), std::string::npos) << code;
-  EXPECT_NE(code.find("std::sin(v"), std::string::npos) << code;
-  EXPECT_NE(code.find("std::cos(v"), std::string::npos) << code;  // the derivative
-  EXPECT_NE(code.find("out[1] = "), std::string::npos) << code;
+  EXPECT_NE(code.find("sin(t"), std::string::npos) << code;
+  EXPECT_NE(code.find("cos(t"), std::string::npos) << code;  // the derivative
+  EXPECT_NE(code.find("ops::PowConstant(t"), std::string::npos) << code;
+  EXPECT_NE(code.find("ops::If(t"), std::string::npos) << code;
+  const std::string out_f = "v[" + std::to_string(f) + "] = t" + std::to_string(f) + ";";
+  EXPECT_NE(code.find(out_f), std::string::npos) << code;
+  EXPECT_EQ(code.find(out_f), code.rfind(out_f)) << code;
+  EXPECT_NE(code.find("v[" + std::to_string(d) + "] = "), std::string::npos) << code;
   EXPECT_EQ(code.find("for"), std::string::npos);
+}
+
+TEST_F(Expressions, FingerprintTellsGraphsApart) {
+  Graph other = g_;
+  EXPECT_EQ(Fingerprint(other), Fingerprint(g_));
+  P("a*sin(x)");
+  EXPECT_NE(Fingerprint(other), Fingerprint(g_));  // new nodes
+  Graph a, b;
+  a.Add(a.Input(0), a.Constant(1.5));
+  b.Add(b.Input(0), b.Constant(2.5));
+  EXPECT_NE(Fingerprint(a), Fingerprint(b));  // same shape, another constant
 }
 
 TEST_F(Expressions, EvaluationAllocatesNothing) {

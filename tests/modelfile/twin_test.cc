@@ -14,6 +14,7 @@
 
 #include "alloc_counter.h"
 #include "builtin_models.h"
+#include "hybridgait/core/plugin_loader.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/modelfile/model_file.h"
 #include "hybridgait/sim/simulator.h"
@@ -195,40 +196,43 @@ TEST(ModelFileTwin, BoundingQuadrupedDeclaresTheSame) {
 
 // In all four contact phases, at the default state and at a state with both feet near the
 // ground, with excitation harmonics beyond the defaults' two and a nonzero resting angle.
-TEST(ModelFileTwin, BoundingQuadrupedMapsAgree) {
-  const Twin t = Load("bounding_quadruped");
-  const Vec p = t.builtin->DefaultParameters();
+void ExpectSameQuadrupedMaps(const HybridModel& a, const HybridModel& b, double tol) {
+  const Vec p = a.DefaultParameters();
   Vec p2 = p;
-  p2[t.builtin->parameters().IndexOf("sinlF_3")] = 0.02;
-  p2[t.builtin->parameters().IndexOf("coslB_10")] = -0.01;
-  p2[t.builtin->parameters().IndexOf("alphaF_0")] = 0.1;
-  p2[t.builtin->parameters().IndexOf("slope")] = 0.05;
-  Vec y1 = t.builtin->DefaultContinuousState();
-  y1[t.builtin->continuous_states().IndexOf("time")] = 0.7;
-  y1[t.builtin->continuous_states().IndexOf("y")] = 0.85;
+  p2[a.parameters().IndexOf("sinlF_3")] = 0.02;
+  p2[a.parameters().IndexOf("coslB_10")] = -0.01;
+  p2[a.parameters().IndexOf("alphaF_0")] = 0.1;
+  p2[a.parameters().IndexOf("slope")] = 0.05;
+  Vec y1 = a.DefaultContinuousState();
+  y1[a.continuous_states().IndexOf("time")] = 0.7;
+  y1[a.continuous_states().IndexOf("y")] = 0.85;
   for (const Vec& pp : {p, p2}) {
-    for (const Vec& y : {t.builtin->DefaultContinuousState(), y1}) {
+    for (const Vec& y : {a.DefaultContinuousState(), y1}) {
       for (double zf : {1.0, 2.0}) {
         for (double zb : {1.0, 2.0}) {
           const Vec z = (Vec(3) << zf, zb, 0.0).finished();
-          ExpectSameMaps(*t.builtin, *t.file, y, z, pp, 1e-12);
+          ExpectSameMaps(a, b, y, z, pp, tol);
         }
       }
     }
   }
 }
 
+TEST(ModelFileTwin, BoundingQuadrupedMapsAgree) {
+  const Twin t = Load("bounding_quadruped");
+  ExpectSameQuadrupedMaps(*t.builtin, *t.file, 1e-12);
+}
+
 // One stride with its events (times, which events, contact phases) and COT, at tight integrator
 // tolerances: the positive work is an integral whose own integration error at the default rtol
 // 1e-10 is about 1e-8 (against rtol 1e-12), so at the defaults the twins agree on it only to that.
-TEST(ModelFileTwin, BoundingQuadrupedStrideAgrees) {
-  const Twin t = Load("bounding_quadruped");
-  const Vec y0 = t.builtin->DefaultContinuousState(), z0 = t.builtin->DefaultDiscreteState();
-  const Vec p = t.builtin->DefaultParameters();
+void ExpectSameQuadrupedStride(const HybridModel& a, const HybridModel& b) {
+  const Vec y0 = a.DefaultContinuousState(), z0 = a.DefaultDiscreteState();
+  const Vec p = a.DefaultParameters();
   SimulatorOptions tight;
   tight.rtol = 1e-12;
   tight.atol = 1e-14;
-  Simulator sa(*t.builtin, tight), sb(*t.file, tight);
+  Simulator sa(a, tight), sb(b, tight);
   const SimulationResult ra = sa.Simulate(y0, z0, p, 1);
   const SimulationResult rb = sb.Simulate(y0, z0, p, 1);
   ASSERT_TRUE(ra.ok()) << ra.message;
@@ -247,25 +251,29 @@ TEST(ModelFileTwin, BoundingQuadrupedStrideAgrees) {
   EXPECT_GT(ra.events.size(), 20);  // and the power kinks
   EXPECT_NEAR(ra.t_final, rb.t_final, 1e-10);
   EXPECT_LT((ra.y_final - rb.y_final).cwiseAbs().maxCoeff(), 1e-10) << (ra.y_final - rb.y_final).transpose();
-  const int cot = t.builtin->discrete_states().IndexOf("COT");
+  const int cot = a.discrete_states().IndexOf("COT");
   EXPECT_GT(ra.z_final[cot], 0.05);
   EXPECT_NEAR(ra.z_final[cot], rb.z_final[cot], 1e-10);
+}
+
+TEST(ModelFileTwin, BoundingQuadrupedStrideAgrees) {
+  const Twin t = Load("bounding_quadruped");
+  ExpectSameQuadrupedStride(*t.builtin, *t.file);
 }
 
 // The periodic gait and its exact multipliers, searched from near it (the gait rounded to 6
 // digits) with the exact Jacobian: a couple of Newton steps, where a search from the default state
 // takes about 140 strides of each model.
-TEST(ModelFileTwin, BoundingQuadrupedCycleAgrees) {
-  const Twin t = Load("bounding_quadruped");
-  const Vec z = t.builtin->DefaultDiscreteState(), p = t.builtin->DefaultParameters();
+void ExpectSameQuadrupedCycle(const HybridModel& a, const HybridModel& b) {
+  const Vec z = a.DefaultDiscreteState(), p = a.DefaultParameters();
   const Vec near = (Vec(16) << 0, 0.734229, 1.174358, 0.007203, 0.000928, 0.174403, -0.359717,
                     0.600941, 1.064852, -0.370348, 0.084776, 0.996112, 0.969425, -0.068375, 0, 0)
                        .finished();
   CycleOptions o;
   o.jacobian = CycleJacobian::kExact;
   o.floquet.method = FloquetMethod::kExact;
-  const CycleResult ca = FindCycle(*t.builtin, near, z, p, o);
-  const CycleResult cb = FindCycle(*t.file, near, z, p, o);
+  const CycleResult ca = FindCycle(a, near, z, p, o);
+  const CycleResult cb = FindCycle(b, near, z, p, o);
   ASSERT_TRUE(ca.converged()) << ca.message;
   ASSERT_TRUE(cb.converged()) << cb.message;
   EXPECT_LT((ca.state - cb.state).cwiseAbs().maxCoeff(), 1e-10) << ca.state.transpose() << "\n" << cb.state.transpose();
@@ -273,7 +281,7 @@ TEST(ModelFileTwin, BoundingQuadrupedCycleAgrees) {
   ASSERT_EQ(ca.outputs.size(), cb.outputs.size());
   for (int o2 = 0; o2 < ca.outputs.size(); ++o2) {
     // positive_work and COT carry the work integral's integration error (see above).
-    const std::string& name = t.builtin->outputs()[static_cast<size_t>(o2)].name;
+    const std::string& name = a.outputs()[static_cast<size_t>(o2)].name;
     const double tol = name == "positive_work" || name == "COT" ? 1e-8 : 1e-10;
     EXPECT_NEAR(ca.outputs[o2], cb.outputs[o2], tol) << name;
   }
@@ -285,6 +293,11 @@ TEST(ModelFileTwin, BoundingQuadrupedCycleAgrees) {
   }
   EXPECT_GT(std::abs(ma[0]), 1.5);  // the default excitation's gait is unstable
   EXPECT_EQ(ca.floquet.stable, cb.floquet.stable);
+}
+
+TEST(ModelFileTwin, BoundingQuadrupedCycleAgrees) {
+  const Twin t = Load("bounding_quadruped");
+  ExpectSameQuadrupedCycle(*t.builtin, *t.file);
 }
 
 // The flow with held contacts, the guards reading their forces and the impacts with a foot held:
@@ -329,6 +342,47 @@ TEST(ModelFileTwin, CompassGaitJointTreeAgreesWithExpressions) {
   }
   ExpectSameGait(*expressions, *tree, expressions->DefaultContinuousState(), 1e-10);
 }
+
+#ifdef HYBRIDGAIT_GENERATED_COMPASS_GAIT
+// Model files compiled into plugins (hybridgait_add_model(TARGET FILE.toml), tests/modelfile/
+// CMakeLists.txt) against the same files read at run time: the compiled programs run the graph's
+// operations in its order, so the maps and Jet Jacobians agree to rounding, and the gait (stride,
+// cycle, exact multipliers) to 1e-10.
+struct Generated {
+  ModelRegistry registry;
+  std::unique_ptr<HybridModel> file, generated;
+};
+
+void LoadGenerated(const std::string& plugin, const std::string& file, Generated* g) {
+  const LoadedPlugin loaded = LoadPlugin(plugin, &g->registry);
+  g->file = modelfile::LoadModelFile(FilePath(file));
+  ASSERT_EQ(loaded.models, std::vector<std::string>{g->file->name()});  // the file's [model] name
+  g->generated = g->registry.Create(g->file->name());
+  ExpectSameDeclarations(*g->file, *g->generated);
+}
+
+TEST(GeneratedModelFile, CompassGaitAgreesWithItsFile) {
+  Generated g;
+  LoadGenerated(HYBRIDGAIT_GENERATED_COMPASS_GAIT, "compass_gait", &g);
+  const Vec z(0), p = g.file->DefaultParameters();
+  for (const Vec& y : {Vec((Vec(4) << -0.2, 0.25, 1.1, -0.4).finished()), g.file->DefaultContinuousState()}) {
+    ExpectSameMaps(*g.file, *g.generated, y, z, p, 1e-14);
+  }
+  ExpectSameGait(*g.file, *g.generated, g.file->DefaultContinuousState(), 1e-10);
+  ASSERT_NE(modelfile::FileModelDrawing(*g.file), nullptr);  // the file has a [drawing] ...
+  const ModelDrawing* drawing = g.registry.Drawing(g.file->name());  // ... and so has the plugin
+  ASSERT_NE(drawing, nullptr);
+  EXPECT_TRUE(drawing->draw);
+}
+
+TEST(GeneratedModelFile, BoundingQuadrupedAgreesWithItsFile) {
+  Generated g;
+  LoadGenerated(HYBRIDGAIT_GENERATED_BOUNDING_QUADRUPED, "bounding_quadruped", &g);
+  ExpectSameQuadrupedMaps(*g.file, *g.generated, 1e-14);
+  ExpectSameQuadrupedStride(*g.file, *g.generated);
+  ExpectSameQuadrupedCycle(*g.file, *g.generated);
+}
+#endif
 
 }  // namespace
 }  // namespace hybridgait

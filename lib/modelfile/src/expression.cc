@@ -472,48 +472,99 @@ Program::Program(const Graph& g, const std::vector<int>& outputs) {
   buffer_size_ = g.size();
 }
 
+std::uint64_t Fingerprint(const Graph& g) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over every node's fields
+  const auto mix = [&h](std::uint64_t x) {
+    for (int k = 0; k < 8; ++k) {
+      h ^= (x >> (8 * k)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  };
+  for (int id = 0; id < g.size(); ++id) {
+    const Node& n = g.node(id);
+    mix(static_cast<std::uint64_t>(n.op));
+    for (int k : {n.a, n.b, n.c, n.index}) mix(static_cast<std::uint64_t>(static_cast<std::int64_t>(k)));
+    mix(Bits(n.value));
+  }
+  return h;
+}
+
 // ---- C++ emission ----
 
-std::string EmitCpp(const Graph& g, const std::vector<int>& outputs) {
+namespace {
+
+// A double as an exact C++ literal (hexadecimal floating point; infinities and NaN by name).
+std::string Literal(double x) {
+  if (std::isnan(x)) return "std::numeric_limits<double>::quiet_NaN()";
+  if (std::isinf(x)) return x > 0 ? "std::numeric_limits<double>::infinity()" : "-std::numeric_limits<double>::infinity()";
   std::ostringstream os;
-  os << std::setprecision(17);
+  os << std::hexfloat << x;
+  return os.str();
+}
+
+}  // namespace
+
+std::string EmitProgramCpp(const Graph& g, const std::vector<int>& outputs, const std::string& name) {
+  std::ostringstream os;
+  os << "template <typename T>\nvoid " << name << "(const T* in, T* v) {\n"
+     << "  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow;\n"
+     << "  using std::sin; using std::sqrt; using std::tan;\n"
+     << "  namespace ops = hybridgait::modelfile::ops;\n"
+     << "  (void)in;\n";
   const std::vector<char> need = NeededNodes(g, outputs);
-  const auto v = [](int id) { return "v" + std::to_string(id); };
+  const auto t = [](int id) { return "t" + std::to_string(id); };
+  const auto call = [&](const char* f, const Node& n, int args) {
+    std::string s = std::string(f) + "(" + t(n.a);
+    if (args > 1) s += ", " + t(n.b);
+    if (args > 2) s += ", " + t(n.c);
+    return s + ")";
+  };
   for (int id = 0; id < g.size(); ++id) {
     if (!need[static_cast<size_t>(id)]) continue;
     const Node& n = g.node(id);
-    os << "const double " << v(id) << " = ";
+    std::string e;
     switch (n.op) {
-      case Op::kConstant: os << n.value; break;
-      case Op::kInput: os << "in[" << n.index << "]"; break;
-      case Op::kAdd: os << v(n.a) << " + " << v(n.b); break;
-      case Op::kSub: os << v(n.a) << " - " << v(n.b); break;
-      case Op::kMul: os << v(n.a) << " * " << v(n.b); break;
-      case Op::kDiv: os << v(n.a) << " / " << v(n.b); break;
-      case Op::kPow: os << "std::pow(" << v(n.a) << ", " << v(n.b) << ")"; break;
-      case Op::kAtan2: os << "std::atan2(" << v(n.a) << ", " << v(n.b) << ")"; break;
-      case Op::kMin: os << "(" << v(n.a) << " <= " << v(n.b) << " ? " << v(n.a) << " : " << v(n.b) << ")"; break;
-      case Op::kMax: os << "(" << v(n.a) << " >= " << v(n.b) << " ? " << v(n.a) << " : " << v(n.b) << ")"; break;
-      case Op::kLess: os << "(" << v(n.a) << " < " << v(n.b) << " ? 1.0 : 0.0)"; break;
-      case Op::kLessEqual: os << "(" << v(n.a) << " <= " << v(n.b) << " ? 1.0 : 0.0)"; break;
-      case Op::kGreater: os << "(" << v(n.a) << " > " << v(n.b) << " ? 1.0 : 0.0)"; break;
-      case Op::kGreaterEqual: os << "(" << v(n.a) << " >= " << v(n.b) << " ? 1.0 : 0.0)"; break;
-      case Op::kEqual: os << "(" << v(n.a) << " == " << v(n.b) << " ? 1.0 : 0.0)"; break;
-      case Op::kNotEqual: os << "(" << v(n.a) << " != " << v(n.b) << " ? 1.0 : 0.0)"; break;
-      case Op::kNeg: os << "-" << v(n.a); break;
-      case Op::kSin: os << "std::sin(" << v(n.a) << ")"; break;
-      case Op::kCos: os << "std::cos(" << v(n.a) << ")"; break;
-      case Op::kTan: os << "std::tan(" << v(n.a) << ")"; break;
-      case Op::kExp: os << "std::exp(" << v(n.a) << ")"; break;
-      case Op::kLog: os << "std::log(" << v(n.a) << ")"; break;
-      case Op::kSqrt: os << "std::sqrt(" << v(n.a) << ")"; break;
-      case Op::kAbs: os << "std::fabs(" << v(n.a) << ")"; break;
-      case Op::kSign: os << "(" << v(n.a) << " > 0 ? 1.0 : (" << v(n.a) << " < 0 ? -1.0 : 0.0))"; break;
-      case Op::kIf: os << "(" << v(n.a) << " != 0 ? " << v(n.b) << " : " << v(n.c) << ")"; break;
+      case Op::kConstant: e = "T(" + Literal(n.value) + ")"; break;
+      case Op::kInput: e = "in[" + std::to_string(n.index) + "]"; break;
+      case Op::kAdd: e = t(n.a) + " + " + t(n.b); break;
+      case Op::kSub: e = t(n.a) + " - " + t(n.b); break;
+      case Op::kMul: e = t(n.a) + " * " + t(n.b); break;
+      case Op::kDiv: e = t(n.a) + " / " + t(n.b); break;
+      case Op::kPow:
+        // As Program: a constant exponent is a double (2 a product), any other a scalar.
+        e = g.node(n.b).op == Op::kConstant
+                ? "ops::PowConstant(" + t(n.a) + ", " + Literal(g.node(n.b).value) + ")"
+                : call("pow", n, 2);
+        break;
+      case Op::kAtan2: e = call("atan2", n, 2); break;
+      case Op::kMin: e = call("ops::Min", n, 2); break;
+      case Op::kMax: e = call("ops::Max", n, 2); break;
+      case Op::kLess: e = call("ops::Less", n, 2); break;
+      case Op::kLessEqual: e = call("ops::LessEqual", n, 2); break;
+      case Op::kGreater: e = call("ops::Greater", n, 2); break;
+      case Op::kGreaterEqual: e = call("ops::GreaterEqual", n, 2); break;
+      case Op::kEqual: e = call("ops::Equal", n, 2); break;
+      case Op::kNotEqual: e = call("ops::NotEqual", n, 2); break;
+      case Op::kNeg: e = "-" + t(n.a); break;
+      case Op::kSin: e = call("sin", n, 1); break;
+      case Op::kCos: e = call("cos", n, 1); break;
+      case Op::kTan: e = call("tan", n, 1); break;
+      case Op::kExp: e = call("exp", n, 1); break;
+      case Op::kLog: e = call("log", n, 1); break;
+      case Op::kSqrt: e = call("sqrt", n, 1); break;
+      case Op::kAbs: e = call("ops::Abs", n, 1); break;
+      case Op::kSign: e = call("ops::Sign", n, 1); break;
+      case Op::kIf: e = call("ops::If", n, 3); break;
     }
-    os << ";\n";
+    os << "  const T " << t(id) << " = " << e << ";\n";
   }
-  for (size_t k = 0; k < outputs.size(); ++k) os << "out[" << k << "] = " << v(outputs[k]) << ";\n";
+  std::vector<char> written(static_cast<size_t>(g.size()), 0);
+  for (int o : outputs) {
+    if (o < 0 || written[static_cast<size_t>(o)]) continue;
+    written[static_cast<size_t>(o)] = 1;
+    os << "  v[" << o << "] = " << t(o) << ";\n";
+  }
+  os << "  (void)v;\n}\n";
   return os.str();
 }
 

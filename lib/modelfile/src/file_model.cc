@@ -105,44 +105,15 @@ T Nan() {
 
 class FileModel final : public HybridModel {
  public:
-  explicit FileModel(ModelEquations eq)
+  FileModel(ModelEquations eq, const modelfile::GeneratedProgram* generated)
       : HybridModel(eq.name, eq.description, eq.y, eq.z, eq.p, eq.events, eq.section, eq.outputs),
-        eq_(std::move(eq)) {
-    Graph& g = eq_.graph;
-    std::vector<int> flow = eq_.mass_matrix;
-    flow.insert(flow.end(), eq_.forces.begin(), eq_.forces.end());
-    for (int r : eq_.rate) {
-      if (r >= 0) flow.push_back(r);
-    }
-    flow_ = Program(g, flow);
-    guards_ = Program(g, eq_.guard);
-    active_ = Program(g, eq_.active);
-    std::vector<int> impact = eq_.mass_matrix;
-    impact.insert(impact.end(), eq_.contact_jacobian.begin(), eq_.contact_jacobian.end());
-    impact.insert(impact.end(), eq_.translation_jacobian.begin(), eq_.translation_jacobian.end());
-    if (eq_.total_mass >= 0) impact.push_back(eq_.total_mass);
-    impact_ = Program(g, impact);
-    for (const ModelEquations::Jump& j : eq_.jumps) {
-      std::vector<int> out;
-      for (const auto& a : j.y_assign) out.push_back(a.second);
-      for (const auto& a : j.z_assign) out.push_back(a.second);
-      jump_.emplace_back(g, out);
-    }
-    std::vector<int> dep;
-    for (const auto& d : eq_.dependent) dep.push_back(d.second);
-    complete_ = Program(g, dep);
-    outputs_ = Program(g, eq_.output_values);
-    if (eq_.energy >= 0) energy_ = Program(g, {eq_.energy});
-    if (eq_.any_closed_given) {
-      closed_ = Program(g, eq_.contact_closed);
-      std::vector<int> held = eq_.contact_jacobian;
-      held.insert(held.end(), eq_.contact_bias.begin(), eq_.contact_bias.end());
-      held_ = Program(g, held);
-    }
+        eq_(std::move(eq)),
+        generated_(generated) {
+    for (const std::vector<int>& outputs : ProgramOutputs(eq_)) programs_.emplace_back(eq_.graph, outputs);
     std::vector<int> conditions;
     for (const auto& c : eq_.conditions) conditions.push_back(c.node);
-    conditions_ = Program(g, conditions);
-    buffer_ = static_cast<size_t>(g.size());
+    conditions_ = Program(eq_.graph, conditions);
+    buffer_ = static_cast<size_t>(eq_.graph.size());
   }
 
   const ModelEquations& equations() const { return eq_; }
@@ -164,7 +135,7 @@ class FileModel final : public HybridModel {
                    const double* p) const override {
     double* in = Inputs<double>(0, t, y, z, p);
     double* v = Scratch<double>(1, buffer_);
-    active_.Run(in, v);
+    Run(kActiveProgram, in, v);
     return v[eq_.active[static_cast<size_t>(event)]] != 0;
   }
   bool JumpMap(int event, double t, const double* y_minus, const double* z_minus,
@@ -226,7 +197,7 @@ class FileModel final : public HybridModel {
     if (eq_.energy < 0) return std::nullopt;
     double* in = Inputs<double>(0, 0.0, y, z, p);
     double* v = Scratch<double>(1, buffer_);
-    energy_.Run(in, v);
+    Run(kEnergyProgram, in, v);
     return v[eq_.energy];
   }
 
@@ -248,7 +219,7 @@ class FileModel final : public HybridModel {
     for (int i = 0; i < np(); ++i) in[static_cast<size_t>(eq_.InputOfP(i))] = s.p[i];
     in[static_cast<size_t>(eq_.InputOfDuration())] = s.duration;
     double* v = Scratch<double>(1, buffer_);
-    outputs_.Run(in, v);
+    Run(kOutputProgram, in, v);
     // values[0] is the stride time; the kSum outputs follow in the order of `outputs`.
     size_t k = 0;
     for (size_t o = 0; o < eq_.outputs.size(); ++o) {
@@ -272,7 +243,7 @@ class FileModel final : public HybridModel {
     if (eq_.any_closed_given) {
       // The contacts held by the discrete state (their expressions read only z and p).
       T* v = Scratch<T>(1, buffer_);
-      closed_.Run(in, v);
+      Run(kClosedProgram, in, v);
       for (int c = 0; c < eq_.nc; ++c) {
         in[eq_.InputOfClosed(c)] = T(ScalarValue(v[eq_.contact_closed[static_cast<size_t>(c)]]) != 0 ? 1.0 : 0.0);
       }
@@ -294,7 +265,7 @@ class FileModel final : public HybridModel {
     if (nh == 0) return true;
     const int n = eq_.nq, k = 2 * nh;
     T* v = Scratch<T>(1, buffer_);
-    held_.Run(in, v);
+    Run(kHeldProgram, in, v);
     T* A = Scratch<T>(3, static_cast<size_t>(k * n + k * n + k * k + k));
     T* W = A + k * n;  // M^-1 A^T, one column of n per constraint
     T* S = W + k * n;  // A M^-1 A^T
@@ -342,7 +313,7 @@ class FileModel final : public HybridModel {
   void Flow(double t, const T* y, const double* z, const double* p, T* dydt) const {
     T* in = Inputs<T>(0, t, y, z, p);
     T* v = Scratch<T>(1, buffer_);
-    flow_.Run(in, v);
+    Run(kFlowProgram, in, v);
     const int n = eq_.nq;
     T* M = Scratch<T>(4, static_cast<size_t>(n * n + n));
     T* h = M + n * n;
@@ -363,14 +334,14 @@ class FileModel final : public HybridModel {
     T* v = Scratch<T>(1, buffer_);
     if (eq_.guards_use_forces && AnyHeld(in)) {
       // The held contacts' forces, from the constrained dynamics.
-      flow_.Run(in, v);
+      Run(kFlowProgram, in, v);
       const int n = eq_.nq;
       T* M = Scratch<T>(4, static_cast<size_t>(n * n + n));
       if (!Unconstrained(v, M, M + n * n) || !HeldContacts(in, M, M + n * n)) {
         for (int c = 0; c < eq_.nc; ++c) in[eq_.InputOfForce(c, 0)] = in[eq_.InputOfForce(c, 1)] = Nan<T>();
       }
     }
-    guards_.Run(in, v);
+    Run(kGuardProgram, in, v);
     for (int e = 0; e < ne(); ++e) g[e] = v[eq_.guard[static_cast<size_t>(e)]];
   }
 
@@ -392,7 +363,7 @@ class FileModel final : public HybridModel {
     for (int c : jump.impact.held) closed_after[c] = 0;
     for (int c : jump.impact.striking) closed_after[c] = 1;
     T* v = Scratch<T>(1, buffer_);
-    impact_.Run(in, v);
+    Run(kImpactProgram, in, v);
     const int n = eq_.nq;
     const int off = eq_.floating_base ? 2 : 0;
     const int nf = n + off;
@@ -516,7 +487,7 @@ class FileModel final : public HybridModel {
       for (int c = 0; c < eq_.nc; ++c) in[eq_.InputOfClosed(c)] = T(closed_after[c]);
     }
     T* v = Scratch<T>(1, buffer_);
-    jump_[static_cast<size_t>(event)].Run(in, v);
+    Run(kFirstJumpProgram + event, in, v);
     for (int i = 0; i < ny(); ++i) y_plus[i] = y[i];
     for (const auto& a : jump.y_assign) y_plus[a.first] = v[a.second];
     for (const auto& a : jump.z_assign) z_plus[a.first] = ScalarValue(v[a.second]);
@@ -527,7 +498,7 @@ class FileModel final : public HybridModel {
   void Complete(const T* y_in, const double* z, const double* p, T* y_out) const {
     T* in = Inputs<T>(0, 0.0, y_in, z, p);
     T* v = Scratch<T>(1, buffer_);
-    complete_.Run(in, v);
+    Run(kCompleteProgram, in, v);
     for (int i = 0; i < ny(); ++i) y_out[i] = y_in[i];
     for (const auto& d : eq_.dependent) y_out[d.first] = v[d.second];
   }
@@ -561,10 +532,25 @@ class FileModel final : public HybridModel {
     }
   }
 
+  // Program `id` over `in` into `v`: its compiled function where there is one for T, else the
+  // graph's instructions.
+  template <typename T>
+  void Run(int id, const T* in, T* v) const {
+    if (generated_ != nullptr) {
+      if (const auto f = Compiled(generated_[id], in)) return f(in, v);
+    }
+    programs_[static_cast<size_t>(id)].Run(in, v);
+  }
+  static auto Compiled(const modelfile::GeneratedProgram& g, const double*) { return g.run; }
+  static auto Compiled(const modelfile::GeneratedProgram& g, const ceres::Jet<double, 4>*) { return g.run_jet4; }
+  static auto Compiled(const modelfile::GeneratedProgram& g, const ceres::Jet<double, 8>*) { return g.run_jet8; }
+  static auto Compiled(const modelfile::GeneratedProgram& g, const ceres::Jet<double, 16>*) { return g.run_jet16; }
+  static auto Compiled(const modelfile::GeneratedProgram& g, const ceres::Jet<double, kMaxStates>*) { return g.run_jet32; }
+
   ModelEquations eq_;
-  Program flow_, guards_, active_, impact_, complete_, outputs_, energy_, closed_, held_,
-      conditions_;
-  std::vector<Program> jump_;
+  const modelfile::GeneratedProgram* generated_;
+  std::vector<Program> programs_;  // indexed by ProgramId
+  Program conditions_;
   size_t buffer_ = 0;
 };
 
@@ -585,8 +571,42 @@ bool MassMatrixPositiveDefinite(const ModelEquations& eq, const double* y, const
   return Cholesky(M.data(), n);
 }
 
-std::unique_ptr<HybridModel> MakeFileModel(ModelEquations equations) {
-  return std::make_unique<FileModel>(std::move(equations));
+std::vector<std::vector<int>> ProgramOutputs(const ModelEquations& eq) {
+  std::vector<std::vector<int>> programs(kFirstJumpProgram);
+  std::vector<int>& flow = programs[kFlowProgram];
+  flow = eq.mass_matrix;
+  flow.insert(flow.end(), eq.forces.begin(), eq.forces.end());
+  for (int r : eq.rate) {
+    if (r >= 0) flow.push_back(r);
+  }
+  programs[kGuardProgram] = eq.guard;
+  programs[kActiveProgram] = eq.active;
+  std::vector<int>& impact = programs[kImpactProgram];
+  impact = eq.mass_matrix;
+  impact.insert(impact.end(), eq.contact_jacobian.begin(), eq.contact_jacobian.end());
+  impact.insert(impact.end(), eq.translation_jacobian.begin(), eq.translation_jacobian.end());
+  if (eq.total_mass >= 0) impact.push_back(eq.total_mass);
+  for (const auto& d : eq.dependent) programs[kCompleteProgram].push_back(d.second);
+  programs[kOutputProgram] = eq.output_values;
+  if (eq.energy >= 0) programs[kEnergyProgram] = {eq.energy};
+  if (eq.any_closed_given) {
+    programs[kClosedProgram] = eq.contact_closed;
+    std::vector<int>& held = programs[kHeldProgram];
+    held = eq.contact_jacobian;
+    held.insert(held.end(), eq.contact_bias.begin(), eq.contact_bias.end());
+  }
+  for (const ModelEquations::Jump& j : eq.jumps) {
+    std::vector<int> out;
+    for (const auto& a : j.y_assign) out.push_back(a.second);
+    for (const auto& a : j.z_assign) out.push_back(a.second);
+    programs.push_back(std::move(out));
+  }
+  return programs;
+}
+
+std::unique_ptr<HybridModel> MakeFileModel(ModelEquations equations,
+                                           const modelfile::GeneratedProgram* generated) {
+  return std::make_unique<FileModel>(std::move(equations), generated);
 }
 
 const ModelDrawing* DrawingOfFileModel(const HybridModel& model) {

@@ -4,12 +4,14 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "hybridgait/core/drawing.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/modelfile/expression.h"
+#include "hybridgait/modelfile/generated_model.h"
 
 namespace hybridgait::modelfile_internal {
 
@@ -100,7 +102,39 @@ struct ModelEquations {
 bool MassMatrixPositiveDefinite(const ModelEquations& eq, const double* y, const double* z,
                                 const double* p);
 
-std::unique_ptr<HybridModel> MakeFileModel(ModelEquations equations);
+// The programs a file model runs (indexed by ProgramId, then one per event's jump map): each is
+// the list of graph nodes it computes. hybridgait-emit-cpp compiles them in this order.
+enum ProgramId {
+  kFlowProgram,      // mass matrix, forces, rates
+  kGuardProgram,     // event functions
+  kActiveProgram,    // which events are armed (double only)
+  kImpactProgram,    // mass matrix, contact and translation Jacobians, total mass
+  kCompleteProgram,  // the section's dependent coordinates
+  kOutputProgram,    // stride outputs (double only)
+  kEnergyProgram,    // mechanical energy (double only)
+  kClosedProgram,    // which contacts the discrete state holds
+  kHeldProgram,      // the held contacts' Jacobians and velocity-product terms
+  kFirstJumpProgram,
+};
+std::vector<std::vector<int>> ProgramOutputs(const ModelEquations& eq);
+// Whether program `id` also runs over Jets (the exact Jacobians).
+inline bool ProgramRunsOverJets(int id) {
+  return id != kActiveProgram && id != kOutputProgram && id != kEnergyProgram;
+}
+// The Jet size the file model's exact Jacobians use for `ny` continuous states.
+inline int JetSizeFor(int ny) { return ny <= 4 ? 4 : ny <= 8 ? 8 : ny <= 16 ? 16 : kMaxStates; }
+
+// `generated`: compiled programs (one per ProgramOutputs entry) run instead of the graph's, or null.
+std::unique_ptr<HybridModel> MakeFileModel(ModelEquations equations,
+                                           const modelfile::GeneratedProgram* generated = nullptr);
+
+// The text of the model file at `path` (InvalidArgument naming the path if it cannot be read).
+std::string ReadModelFileText(const std::string& path);
+// The equations of a model file's text (throws InvalidArgument, FILE:LINE), and its model
+// (MakeFileModel, a failure named after the file).
+ModelEquations ReadModelEquations(std::string_view text, const std::string& file_name);
+std::unique_ptr<HybridModel> MakeModelOfFile(ModelEquations equations, const std::string& file_name,
+                                             const modelfile::GeneratedProgram* generated);
 
 // The drawing of a model made by MakeFileModel from equations with one; nullptr otherwise.
 const ModelDrawing* DrawingOfFileModel(const HybridModel& model);

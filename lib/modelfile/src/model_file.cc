@@ -80,7 +80,7 @@ class Reader {
  public:
   Reader(std::string file) : file_(std::move(file)) {}
 
-  std::unique_ptr<HybridModel> Read(std::string_view text);
+  ModelEquations Read(std::string_view text);
 
  private:
   // ---- Messages ----
@@ -1230,7 +1230,7 @@ void Reader::AddActuators(std::vector<int>* h, int* energy) {
   }
 }
 
-std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
+ModelEquations Reader::Read(std::string_view text) {
   toml::table root;
   try {
     root = toml::parse(text, file_);
@@ -1273,21 +1273,16 @@ std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
                                        "state and parameters; every coordinate must move some "
                                        "mass or inertia (check masses, inertias and positions)");
   }
-  try {
-    return modelfile_internal::MakeFileModel(std::move(eq_));
-  } catch (const InvalidArgument& e) {
-    throw InvalidArgument(file_ + ":1: key 'model': " + e.what());
-  }
+  return std::move(eq_);
 }
 
 }  // namespace
 
-std::unique_ptr<HybridModel> ParseModelFile(std::string_view text, const std::string& file_name) {
-  Reader reader(file_name);
-  return reader.Read(text);
-}
+}  // namespace hybridgait::modelfile
 
-std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
+namespace hybridgait::modelfile_internal {
+
+std::string ReadModelFileText(const std::string& path) {
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
   const bool exists = std::filesystem::exists(st);
@@ -1305,7 +1300,34 @@ std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return ParseModelFile(text.str(), path);
+  return text.str();
+}
+
+ModelEquations ReadModelEquations(std::string_view text, const std::string& file_name) {
+  modelfile::Reader reader(file_name);
+  return reader.Read(text);
+}
+
+std::unique_ptr<HybridModel> MakeModelOfFile(ModelEquations equations, const std::string& file_name,
+                                             const modelfile::GeneratedProgram* generated) {
+  try {
+    return MakeFileModel(std::move(equations), generated);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(file_name + ":1: key 'model': " + e.what());
+  }
+}
+
+}  // namespace hybridgait::modelfile_internal
+
+namespace hybridgait::modelfile {
+
+std::unique_ptr<HybridModel> ParseModelFile(std::string_view text, const std::string& file_name) {
+  return modelfile_internal::MakeModelOfFile(modelfile_internal::ReadModelEquations(text, file_name),
+                                             file_name, nullptr);
+}
+
+std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
+  return ParseModelFile(modelfile_internal::ReadModelFileText(path), path);
 }
 
 const ModelDrawing* FileModelDrawing(const HybridModel& model) {

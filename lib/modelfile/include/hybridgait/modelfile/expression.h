@@ -96,8 +96,16 @@ int Parse(const std::string& text, Graph* graph, const NameResolver& resolve,
 // The names an expression text refers to (identifiers that are not function calls), for checks.
 std::vector<std::string> NamesIn(const std::string& text);
 
-// Straight-line C++ computing `outputs` from `inputs` (a function body over double in[], out[]).
-std::string EmitCpp(const Graph& graph, const std::vector<int>& outputs);
+// A hash of the graph's nodes (their operations, operands, constants and inputs): two graphs with
+// the same fingerprint and size evaluate the same way node by node.
+std::uint64_t Fingerprint(const Graph& graph);
+
+// A C++ function template `template <typename T> void NAME(const T* in, T* v)` that computes
+// the nodes `outputs` need in the order Program(graph, outputs).Run does, with the same
+// operations, and writes each output node's value into v[node id]: for every output, v then
+// holds what Program::Run leaves there. It uses std::sin etc. and ops:: (this header).
+std::string EmitProgramCpp(const Graph& graph, const std::vector<int>& outputs,
+                           const std::string& name);
 
 // The nodes that `outputs` need, in dependency order, as instructions over a buffer of
 // graph.size() scalars.
@@ -123,16 +131,45 @@ class Program {
   int buffer_size_ = 0;
 };
 
-namespace internal {
+// The operations of Program::Run that are not plain C++ operators, shared with the code that
+// hybridgait-emit-cpp generates from a graph (generated_model.h), so that both compute the same
+// values: comparisons and branches on the scalar's value (a Jet's derivative parts do not take
+// part), the constant exponent 2 as a product.
+namespace ops {
 template <typename T>
-T Select(bool which, const T& a, const T& b) {
-  return which ? a : b;
+T Min(const T& a, const T& b) { return ScalarValue(a) <= ScalarValue(b) ? a : b; }
+template <typename T>
+T Max(const T& a, const T& b) { return ScalarValue(a) >= ScalarValue(b) ? a : b; }
+template <typename T>
+T Less(const T& a, const T& b) { return T(ScalarValue(a) < ScalarValue(b) ? 1.0 : 0.0); }
+template <typename T>
+T LessEqual(const T& a, const T& b) { return T(ScalarValue(a) <= ScalarValue(b) ? 1.0 : 0.0); }
+template <typename T>
+T Greater(const T& a, const T& b) { return T(ScalarValue(a) > ScalarValue(b) ? 1.0 : 0.0); }
+template <typename T>
+T GreaterEqual(const T& a, const T& b) { return T(ScalarValue(a) >= ScalarValue(b) ? 1.0 : 0.0); }
+template <typename T>
+T Equal(const T& a, const T& b) { return T(ScalarValue(a) == ScalarValue(b) ? 1.0 : 0.0); }
+template <typename T>
+T NotEqual(const T& a, const T& b) { return T(ScalarValue(a) != ScalarValue(b) ? 1.0 : 0.0); }
+template <typename T>
+T Abs(const T& a) { return ScalarValue(a) < 0 ? -a : a; }
+template <typename T>
+T Sign(const T& a) {
+  const double x = ScalarValue(a);
+  return T(x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0));
 }
-}  // namespace internal
+template <typename T>
+T If(const T& c, const T& a, const T& b) { return ScalarValue(c) != 0 ? a : b; }
+template <typename T>
+T PowConstant(const T& a, double e) {
+  using std::pow;
+  return e == 2 ? a * a : pow(a, e);
+}
+}  // namespace ops
 
 template <typename T>
 void Program::Run(const T* inputs, T* v) const {
-  using std::abs;
   using std::atan2;
   using std::cos;
   using std::exp;
@@ -150,22 +187,16 @@ void Program::Run(const T* inputs, T* v) const {
       case Op::kSub: r = v[in.a] - v[in.b]; break;
       case Op::kMul: r = v[in.a] * v[in.b]; break;
       case Op::kDiv: r = v[in.a] / v[in.b]; break;
-      case Op::kPow:
-        if (in.b < 0) {
-          r = in.value == 2 ? v[in.a] * v[in.a] : pow(v[in.a], in.value);
-        } else {
-          r = pow(v[in.a], v[in.b]);
-        }
-        break;
+      case Op::kPow: r = in.b < 0 ? ops::PowConstant(v[in.a], in.value) : pow(v[in.a], v[in.b]); break;
       case Op::kAtan2: r = atan2(v[in.a], v[in.b]); break;
-      case Op::kMin: r = internal::Select(ScalarValue(v[in.a]) <= ScalarValue(v[in.b]), v[in.a], v[in.b]); break;
-      case Op::kMax: r = internal::Select(ScalarValue(v[in.a]) >= ScalarValue(v[in.b]), v[in.a], v[in.b]); break;
-      case Op::kLess: r = T(ScalarValue(v[in.a]) < ScalarValue(v[in.b]) ? 1.0 : 0.0); break;
-      case Op::kLessEqual: r = T(ScalarValue(v[in.a]) <= ScalarValue(v[in.b]) ? 1.0 : 0.0); break;
-      case Op::kGreater: r = T(ScalarValue(v[in.a]) > ScalarValue(v[in.b]) ? 1.0 : 0.0); break;
-      case Op::kGreaterEqual: r = T(ScalarValue(v[in.a]) >= ScalarValue(v[in.b]) ? 1.0 : 0.0); break;
-      case Op::kEqual: r = T(ScalarValue(v[in.a]) == ScalarValue(v[in.b]) ? 1.0 : 0.0); break;
-      case Op::kNotEqual: r = T(ScalarValue(v[in.a]) != ScalarValue(v[in.b]) ? 1.0 : 0.0); break;
+      case Op::kMin: r = ops::Min(v[in.a], v[in.b]); break;
+      case Op::kMax: r = ops::Max(v[in.a], v[in.b]); break;
+      case Op::kLess: r = ops::Less(v[in.a], v[in.b]); break;
+      case Op::kLessEqual: r = ops::LessEqual(v[in.a], v[in.b]); break;
+      case Op::kGreater: r = ops::Greater(v[in.a], v[in.b]); break;
+      case Op::kGreaterEqual: r = ops::GreaterEqual(v[in.a], v[in.b]); break;
+      case Op::kEqual: r = ops::Equal(v[in.a], v[in.b]); break;
+      case Op::kNotEqual: r = ops::NotEqual(v[in.a], v[in.b]); break;
       case Op::kNeg: r = -v[in.a]; break;
       case Op::kSin: r = sin(v[in.a]); break;
       case Op::kCos: r = cos(v[in.a]); break;
@@ -173,13 +204,9 @@ void Program::Run(const T* inputs, T* v) const {
       case Op::kExp: r = exp(v[in.a]); break;
       case Op::kLog: r = log(v[in.a]); break;
       case Op::kSqrt: r = sqrt(v[in.a]); break;
-      case Op::kAbs: r = ScalarValue(v[in.a]) < 0 ? -v[in.a] : v[in.a]; break;
-      case Op::kSign: {
-        const double x = ScalarValue(v[in.a]);
-        r = T(x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0));
-        break;
-      }
-      case Op::kIf: r = ScalarValue(v[in.a]) != 0 ? v[in.b] : v[in.c]; break;
+      case Op::kAbs: r = ops::Abs(v[in.a]); break;
+      case Op::kSign: r = ops::Sign(v[in.a]); break;
+      case Op::kIf: r = ops::If(v[in.a], v[in.b], v[in.c]); break;
     }
   }
 }
