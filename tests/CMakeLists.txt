@@ -73,12 +73,13 @@ add_test(NAME find_package_consumer
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
 # The SDK: the example plugin (examples/plugin_model) built from an empty folder against a scratch
 # install, run through the installed command line, a study and Python; a plugin built against
-# another version refused (tests/plugin_sdk).
+# another version refused, a plugin generated from a model file (tests/plugin_sdk).
 if(TARGET hybridgait)
   add_test(NAME plugin_sdk
     COMMAND ${CMAKE_COMMAND}
       -DHYBRIDGAIT_BINARY_DIR=${PROJECT_BINARY_DIR}
       -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/examples/plugin_model
+      -DMODEL_FILE=${PROJECT_SOURCE_DIR}/models/files/compass_gait.toml
       -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/plugin_sdk_scratch
       -DPYTHON=/usr/bin/python3
       -P ${CMAKE_CURRENT_SOURCE_DIR}/plugin_sdk/run.cmake)

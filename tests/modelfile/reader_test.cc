@@ -246,6 +246,10 @@ TEST(ModelFileReader, BadFilesGiveOneLineWithFileLineKeyAndFix) {
       {"more excitation defaults than harmonics",
        base + "[excitation]\nclock = \"t\"\nharmonics = 1\n[[excitation.actuators]]\nname = \"hip\"\nsin = [0.1, 0.2]\n",
        "bad.toml:52: key 'excitation.actuators[0].sin'", "more entries than harmonics"},
+      {"complementarity without held contacts", Replace(base, "ends_stride = true\n", "ends_stride = true\ncomplementarity = false\n"),
+       "bad.toml:42: key 'events[0].complementarity'", "holds none"},
+      {"complementarity not a bool", Replace(base, "ends_stride = true\n", "ends_stride = true\nheld = [\"tip\"]\ncomplementarity = 0\n"),
+       "bad.toml:43: key 'events[0].complementarity'", "true or false"},
       {"excitation parameter named twice", Replace(base, "name = \"c\"", "name = \"sinhip_1\"") +
            "[excitation]\nclock = \"t\"\nharmonics = 1\n[[excitation.actuators]]\nname = \"hip\"\n",
        "bad.toml:", "declared twice"},

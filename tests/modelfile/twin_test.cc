@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <fstream>
+#include <sstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "alloc_counter.h"
+#include "bounding_quadruped/bounding_quadruped.h"
 #include "builtin_models.h"
 #include "hybridgait/core/plugin_loader.h"
 #include "hybridgait/cycles/cycle.h"
@@ -298,6 +301,48 @@ void ExpectSameQuadrupedCycle(const HybridModel& a, const HybridModel& b) {
 TEST(ModelFileTwin, BoundingQuadrupedCycleAgrees) {
   const Twin t = Load("bounding_quadruped");
   ExpectSameQuadrupedCycle(*t.builtin, *t.file);
+}
+
+// The built-in's remy_impacts is the file's `complementarity = false` on both touchdowns: the foot
+// already down stays closed whatever the sign of its impulse.
+std::unique_ptr<HybridModel> QuadrupedFile(bool complementarity) {
+  std::ifstream in(FilePath("bounding_quadruped"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::string on = "complementarity = true", off = "complementarity = false";
+  int replaced = 0;
+  for (size_t at = s.find(on); !complementarity && at != std::string::npos; at = s.find(on, at)) {
+    s.replace(at, on.size(), off);
+    ++replaced;
+  }
+  EXPECT_EQ(replaced, complementarity ? 0 : 2);  // both touchdowns
+  return modelfile::ParseModelFile(s, "bounding_quadruped.toml");
+}
+
+TEST(ModelFileTwin, BoundingQuadrupedRemyImpactsAgree) {
+  BoundingQuadrupedOptions options;
+  options.remy_impacts = true;
+  const BoundingQuadruped builtin(options);
+  const std::unique_ptr<HybridModel> file = QuadrupedFile(false), plain = QuadrupedFile(true);
+  ExpectSameQuadrupedMaps(builtin, *file, 1e-12);
+  ExpectSameQuadrupedStride(builtin, *file);
+  // Where the option matters: the front foot touches down, the back foot in stance, at a state
+  // where complementarity releases the back foot (its impulse would pull).
+  const Vec p = file->DefaultParameters(), z = (Vec(3) << 2.0, 1.0, 0.0).finished();
+  Vec y = file->DefaultContinuousState();
+  y[file->continuous_states().IndexOf("dphi")] = -3.0;  // pitching nose down: the back foot rises
+  const int front = file->events().front().name == "front_touchdown" ? 0 : -1;
+  ASSERT_EQ(front, 0);
+  Vec ya(16), yb(16), yc(16), za = z, zb = z, zc = z;
+  builtin.JumpMap(front, 0, y.data(), z.data(), p.data(), ya.data(), za.data());
+  file->JumpMap(front, 0, y.data(), z.data(), p.data(), yb.data(), zb.data());
+  plain->JumpMap(front, 0, y.data(), z.data(), p.data(), yc.data(), zc.data());
+  EXPECT_LT((ya - yb).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(za, zb);
+  EXPECT_EQ(zb[1], 1.0);  // held: stance
+  EXPECT_EQ(zc[1], 2.0);  // released: flight
+  EXPECT_GT((yb - yc).cwiseAbs().maxCoeff(), 1e-3);
 }
 
 // The flow with held contacts, the guards reading their forces and the impacts with a foot held:

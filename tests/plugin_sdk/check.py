@@ -1,7 +1,9 @@
 """Checks of the ctest plugin_sdk (run.cmake): the example plugin built against a scratch install
 finds the simplest walker's cycle as the built-in model does, to 1e-10, through the installed
 command line (--plugin), a study (plugins = [...]) and Python (hybridgait.load_plugin); a plugin
-built against another hybridgait version is refused, exit 2 with one line."""
+built against another hybridgait version is refused, exit 2 with one line; and the plugin built
+from a model file (hybridgait_add_model(TARGET FILE.toml), generated C++) walks as the file read at
+run time: one stride, the cycle and its exact multipliers to 1e-10."""
 
 import glob
 import json
@@ -93,6 +95,27 @@ check(r.returncode == 2 and len(lines) == 1, f"another version: exit {r.returnco
 check("built against hybridgait 0.0.0-other" in r.stderr and "this is hybridgait " in r.stderr
       and "rebuild the plugin against this installation" in r.stderr,
       "another version's message: " + r.stderr)
+
+# The plugin generated from compass_gait.toml against the same file read at run time.
+model_file = os.path.join(scratch, "from_file", "compass_gait.toml")
+generated = os.path.join(scratch, "from_file", "build", "compass_gait_generated.so")
+r = run([cli, "find-cycle", model_file, "--floquet", "exact", "--json"])
+check(r.returncode == 0, "find-cycle of the model file: " + r.stderr)
+file_cycle = json.loads(r.stdout) if r.returncode == 0 else None
+r = run([cli, "find-cycle", "compass_gait_file", "--plugin", generated, "--floquet", "exact", "--json"])
+check(r.returncode == 0, "find-cycle of the generated plugin: " + r.stderr)
+if r.returncode == 0 and file_cycle:
+    same_cycle(json.loads(r.stdout), file_cycle, "generated plugin")
+strides = []
+for args in ([model_file], ["compass_gait_file", "--plugin", generated]):
+    r = run([cli, "simulate", *args, "--strides", "1", "--json"])
+    check(r.returncode == 0, "simulate " + " ".join(args) + ": " + r.stderr)
+    strides.append(json.loads(r.stdout) if r.returncode == 0 else None)
+if all(strides):
+    a, b = strides
+    check(abs(a["t_final"] - b["t_final"]) <= 1e-10, "generated plugin: stride time")
+    check(all(abs(a["final_state"][k] - b["final_state"][k]) <= 1e-10 for k in a["final_state"]),
+          f"generated plugin: stride end {b['final_state']} against {a['final_state']}")
 
 print("plugin_sdk:", "FAILED" if failures else "all checks passed")
 sys.exit(1 if failures else 0)

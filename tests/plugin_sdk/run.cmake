@@ -1,8 +1,9 @@
 # cmake -P script of the ctest plugin_sdk: install the built hybridgait into SCRATCH/prefix, build
 # the example plugin (examples/plugin_model) from an empty folder against that install as its
 # model author's guide says, build the same plugin against headers of another hybridgait version,
-# then check both through the installed command line, a study and Python (check.py); and
-# generate a pendulum's dynamics with hybridgait_generate_dynamics (generated/).
+# then check both through the installed command line, a study and Python (check.py); generate a
+# pendulum's dynamics with hybridgait_generate_dynamics (generated/); and build a plugin from a
+# model file (MODEL_FILE, hybridgait_add_model(TARGET FILE.toml)) from an empty folder.
 include(${CMAKE_CURRENT_LIST_DIR}/../find_package/install.cmake)
 
 # The plugin, from an empty folder: the example's two files, configured and built.
@@ -31,7 +32,17 @@ target_include_directories(plugin_walker BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_D
 # A mechanism's generated dynamics in a project of its own (hybridgait_generate_dynamics).
 file(COPY ${CMAKE_CURRENT_LIST_DIR}/generated DESTINATION ${SCRATCH})
 
-foreach(project plugin other_version generated)
+# A model file as a plugin, from an empty folder: the .toml and three lines of CMake.
+file(MAKE_DIRECTORY ${SCRATCH}/from_file)
+file(COPY ${MODEL_FILE} DESTINATION ${SCRATCH}/from_file)
+get_filename_component(model_file_name ${MODEL_FILE} NAME)
+file(WRITE ${SCRATCH}/from_file/CMakeLists.txt "cmake_minimum_required(VERSION 3.20)
+project(from_file LANGUAGES CXX)
+find_package(hybridgait REQUIRED)
+hybridgait_add_model(compass_gait_generated ${model_file_name})
+")
+
+foreach(project plugin other_version generated from_file)
   if(project STREQUAL "plugin")
     set(type Release)
   else()

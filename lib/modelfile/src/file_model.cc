@@ -412,7 +412,10 @@ class FileModel final : public HybridModel {
     const int* held = held_buf;
     const int nh = nheld;
     const int nstrike = static_cast<int>(jump.impact.striking.size());
-    for (int keep = nh; keep >= 0; --keep) {
+    // Without complementarity only the set with every held contact closed is tried, and taken
+    // whatever the signs.
+    const int fewest = jump.impact.complementarity ? 0 : nh;
+    for (int keep = nh; keep >= fewest; --keep) {
       for (std::uint32_t sub = (1u << nh) - 1;; --sub) {
         if (__builtin_popcount(sub) == keep && Solve(jump, held, nh, sub, nf, jac, M, u, A, W, S, lam, x)) {
           // Complementarity: held contacts kept must push, released ones must separate.
@@ -420,6 +423,11 @@ class FileModel final : public HybridModel {
           double lscale = 0;
           for (int i = 0; i < k; ++i) lscale = std::fmax(lscale, std::fabs(ScalarValue(lam[i])));
           bool consistent = true;
+          if (!jump.impact.complementarity) {
+            for (int i = 0; i < n; ++i) y[eq_.dq_state[static_cast<size_t>(i)]] = x[off + i];
+            for (int hh = 0; hh < nh; ++hh) closed_after[held[hh]] = 1;
+            return true;
+          }
           int pos = nstrike;
           for (int hh = 0; hh < nh && consistent; ++hh) {
             if (sub & (1u << hh)) {

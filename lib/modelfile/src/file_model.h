@@ -46,6 +46,10 @@ struct ModelEquations {
   struct Impact {
     bool present = false;
     std::vector<int> striking, held;  // contact indices
+    // true: each held contact stays closed only with a pushing impulse, else is released
+    // (complementarity); false: every held contact stays closed whatever the sign (Remy's jump
+    // map, the built-in quadruped's remy_impacts).
+    bool complementarity = true;
   };
   struct Jump {
     Impact impact;

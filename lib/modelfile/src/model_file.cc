@@ -133,7 +133,7 @@ class Reader {
   bool Bool(const toml::node& n, const std::string& key) const {
     const auto* b = n.as_boolean();
     if (b == nullptr) {
-      Fail(&n, key, std::string("must be true or false, got ") + TypeName(n));
+      Fail(&n, key, std::string("must be true or false, got ") + TypeName(n) + "; write e.g. " + Leaf(key) + " = true");
     }
     return b->get();
   }
@@ -921,7 +921,7 @@ void Reader::ReadEvents(const toml::table& root) {
     const toml::table& t = *tables[e];
     const std::string path = "events[" + std::to_string(e) + "]";
     CheckKeys(t, path, {"name", "description", "guard", "direction", "active", "priority", "impact",
-                        "held", "ends_stride", "jump"});
+                        "held", "complementarity", "ends_stride", "jump"});
     EventSpec spec;
     spec.name = Name(Required(t, path, "name", "give the event a name"), path + ".name");
     for (const EventSpec& prev : eq_.events) {
@@ -959,6 +959,13 @@ void Reader::ReadEvents(const toml::table& root) {
     for (int c : jump.impact.held) {
       for (int s : jump.impact.striking) {
         if (c == s) Fail(t.get("held"), path + ".held", "contact '" + contact_names_[static_cast<size_t>(c)] + "' both strikes and is held; list it once");
+      }
+    }
+    if (const toml::node* n = t.get("complementarity")) {
+      jump.impact.complementarity = Bool(*n, path + ".complementarity");
+      if (jump.impact.held.empty()) {
+        Fail(n, path + ".complementarity", "it applies to the contacts in `held`, and this event "
+                                           "holds none; list them in `held` or remove the key");
       }
     }
     if (const toml::node* n = t.get("ends_stride")) jump.ends_stride = Bool(*n, path + ".ends_stride");
