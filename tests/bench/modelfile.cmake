@@ -4,11 +4,4 @@ hybridgait_add_benchmark(modelfile_bench SOURCES ${CMAKE_CURRENT_LIST_DIR}/model
   LIBS hybridgait::models hybridgait::sim)
 target_compile_definitions(modelfile_bench PRIVATE HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The generated plugins of tests/modelfile (compass_gait_generated, bounding_quadruped_generated).
-if(TARGET compass_gait_generated)
-  foreach(file compass_gait bounding_quadruped)
-    string(TOUPPER ${file} upper)
-    target_compile_definitions(modelfile_bench PRIVATE
-      HYBRIDGAIT_GENERATED_${upper}="$<TARGET_FILE:${file}_generated>")
-    add_dependencies(modelfile_bench ${file}_generated)
-  endforeach()
-endif()
+hybridgait_use_generated_models(modelfile_bench)

@@ -2,6 +2,28 @@
 hybridgait_add_gtest(modelfile_test
   SOURCES expression_test.cc reader_test.cc tree_test.cc
   LIBS hybridgait::modelfile hybridgait_test_alloc_counter)
+# Two of the files compiled into plugins (hybridgait_add_model(TARGET FILE.toml), generated C++):
+# hybridgait_use_generated_models(<target>) builds them first and gives <target> their paths as
+# HYBRIDGAIT_GENERATED_COMPASS_GAIT and HYBRIDGAIT_GENERATED_BOUNDING_QUADRUPED (twin_test.cc
+# checks them against the files read at run time, modelfile_bench times them).
+set(HYBRIDGAIT_GENERATED_MODELS compass_gait bounding_quadruped CACHE INTERNAL "model files built into plugins")
+if(TARGET hybridgait_emit_cpp)
+  foreach(file IN LISTS HYBRIDGAIT_GENERATED_MODELS)
+    hybridgait_add_model(${file}_generated ${PROJECT_SOURCE_DIR}/models/files/${file}.toml)
+  endforeach()
+endif()
+function(hybridgait_use_generated_models target)
+  if(NOT TARGET hybridgait_emit_cpp)
+    return()
+  endif()
+  foreach(file IN LISTS HYBRIDGAIT_GENERATED_MODELS)
+    string(TOUPPER ${file} upper)
+    target_compile_definitions(${target} PRIVATE
+      HYBRIDGAIT_GENERATED_${upper}="$<TARGET_FILE:${file}_generated>")
+    add_dependencies(${target} ${file}_generated)
+  endforeach()
+endfunction()
+
 # The files in models/files/: the built-in twins and the SLIP runner, through the cycles layer.
 if(TARGET hybridgait_cycles)
   hybridgait_add_gtest(modelfile_models_test
@@ -9,17 +31,7 @@ if(TARGET hybridgait_cycles)
     LIBS hybridgait::models hybridgait::cycles hybridgait::sim hybridgait_test_alloc_counter)
   target_compile_definitions(modelfile_models_test PRIVATE
     HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # Two of them compiled into plugins (hybridgait_add_model(TARGET FILE.toml), generated C++),
-  # checked against the files read at run time; modelfile_bench times them.
-  if(TARGET hybridgait_emit_cpp)
-    foreach(file compass_gait bounding_quadruped)
-      hybridgait_add_model(${file}_generated ${PROJECT_SOURCE_DIR}/models/files/${file}.toml)
-      string(TOUPPER ${file} upper)
-      target_compile_definitions(modelfile_models_test PRIVATE
-        HYBRIDGAIT_GENERATED_${upper}="$<TARGET_FILE:${file}_generated>")
-      add_dependencies(modelfile_models_test ${file}_generated)
-    endforeach()
-  endif()
+  hybridgait_use_generated_models(modelfile_models_test)
 endif()
 if(TARGET hybridgait AND TARGET hybridgait_continuation)
   find_package(nlohmann_json 3.10 REQUIRED)
