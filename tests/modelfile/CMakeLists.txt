@@ -10,6 +10,7 @@ set(HYBRIDGAIT_GENERATED_MODELS compass_gait bounding_quadruped CACHE INTERNAL "
 if(TARGET hybridgait_emit_cpp)
   foreach(file IN LISTS HYBRIDGAIT_GENERATED_MODELS)
     hybridgait_add_model(${file}_generated ${PROJECT_SOURCE_DIR}/models/files/${file}.toml)
+    hybridgait_set_warnings(${file}_generated)  # the generated code is held to the project's warnings
   endforeach()
 endif()
 function(hybridgait_use_generated_models target)

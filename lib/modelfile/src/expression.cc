@@ -556,7 +556,8 @@ std::string EmitProgramCpp(const Graph& g, const std::vector<int>& outputs, cons
       case Op::kSign: e = call("ops::Sign", n, 1); break;
       case Op::kIf: e = call("ops::If", n, 3); break;
     }
-    os << "  const T " << t(id) << " = " << e << ";\n";
+    // (A constant that is only a pow's exponent is written into that call as a literal.)
+    os << (n.op == Op::kConstant ? "  [[maybe_unused]] const T " : "  const T ") << t(id) << " = " << e << ";\n";
   }
   std::vector<char> written(static_cast<size_t>(g.size()), 0);
   for (int o : outputs) {
