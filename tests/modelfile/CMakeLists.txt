@@ -42,4 +42,9 @@ if(TARGET hybridgait AND TARGET hybridgait_continuation)
   target_compile_definitions(modelfile_cli_test PRIVATE
     HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>" HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(modelfile_cli_test hybridgait)
+  if(TARGET hybridgait_emit_cpp)
+    target_compile_definitions(modelfile_cli_test PRIVATE
+      HYBRIDGAIT_EMIT_CPP_PATH="$<TARGET_FILE:hybridgait_emit_cpp>")
+    add_dependencies(modelfile_cli_test hybridgait_emit_cpp)
+  endif()
 endif()

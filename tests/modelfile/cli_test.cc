@@ -249,4 +249,39 @@ TEST(ModelFileCli, ParameterConditionIsExitTwoNamingIt) {
             std::string::npos) << o.err;
 }
 
+#ifdef HYBRIDGAIT_EMIT_CPP_PATH
+// hybridgait-emit-cpp: a good file gives DIR/<stem>.cc with the entry point and the file's text; a
+// bad file, a missing --out or an unknown argument is exit 2 with one line, and nothing is written.
+TEST(ModelFileCli, EmitCppWritesThePluginSourceOrOneLine) {
+  const ScratchDir dir("hybridgait_emit_cpp");
+  const auto emit = [&](const std::string& args) {
+    return RunCommand("cd " + ShellQuote(dir.path()) + " && " + ShellQuote(HYBRIDGAIT_EMIT_CPP_PATH) +
+                          " " + args, dir.path() + "/.stderr");
+  };
+  const CommandOutput ok = emit(ShellQuote(kFiles + "compass_gait.toml") + " --out out --name walker");
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  std::ifstream in(dir.path() + "/out/compass_gait.cc");
+  std::stringstream source;
+  source << in.rdbuf();
+  EXPECT_NE(source.str().find("HYBRIDGAIT_PLUGIN(\"walker\", RegisterModels)"), std::string::npos);
+  EXPECT_NE(source.str().find("name = \"compass_gait_file\""), std::string::npos);  // the text
+  EXPECT_NE(source.str().find("&Program0<Jet>"), std::string::npos);  // the flow's Jet path
+  EXPECT_FALSE(std::filesystem::exists(dir.path() + "/out/compass_gait.cc.partial"));
+
+  {
+    std::ofstream bad(dir.path() + "/bad.toml");
+    bad << "[model]\nname = \"bad\"\ngravity = [\"0\", \"-g\"]\n";
+  }
+  for (const std::string& args : {std::string("bad.toml --out bad_out"), std::string("bad.toml"),
+                                  std::string("bad.toml --out bad_out --frobnicate")}) {
+    const CommandOutput r = emit(args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("hybridgait-emit-cpp: ", 0), 0u) << r.err;
+  }
+  EXPECT_NE(emit("bad.toml --out bad_out").err.find("bad.toml:"), std::string::npos);  // FILE:LINE
+  EXPECT_FALSE(std::filesystem::exists(dir.path() + "/bad_out/bad.cc"));
+}
+#endif
+
 }  // namespace
