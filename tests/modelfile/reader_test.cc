@@ -284,7 +284,8 @@ TEST(ModelFileReader, FuzzedFilesLoadOrFailCleanly) {
       "[[events]]\n", "[points]\n", "[section]\n", "[section.dependent]\n", "q = \"q\"\n",
       "mass = 0\n", "nan", "inf", "1e999", "-1", "0", "/0", "sqrt(-1)", "if(", "q", "dq", "s",
       "bob.x", "start.q", "true", "[]", "{}", "\xff", "#", "\t", "point = \"bob\"\n",
-      "impact = [\"tip\"]\n", "held = [\"tip\"]\n", "log(0)", "atan2(q)", "min(q, dq)"};
+      "impact = [\"tip\"]\n", "held = [\"tip\"]\n", "complementarity = false\n", "log(0)", "atan2(q)",
+      "min(q, dq)"};
   int loaded = 0;
   ASSERT_NO_FATAL_FAILURE(FuzzModelFile(base, fragments, 0, 3000, 20261225u, &loaded));
   EXPECT_GT(loaded, 30);  // some mutations leave the file valid: their maps ran too
