@@ -43,11 +43,6 @@ int main(int argc, char** argv) {
   if (file.empty() || out.empty()) return Fail(std::string("give the model file and --out; ") + kUsage, 2);
   const std::filesystem::path path(file);
   if (name.empty()) name = path.stem().string();
-  for (const char c : name) {
-    if (c == '"' || c == '\\' || static_cast<unsigned char>(c) < 0x20) {
-      return Fail("--name '" + name + "' has a quote, backslash or control character; give a plain name", 2);
-    }
-  }
   std::string source;
   try {
     source = hybridgait::modelfile::EmitModelFilePlugin(file, name);

@@ -3,6 +3,7 @@
 #include "hybridgait/modelfile/generated_model.h"
 
 #include <filesystem>
+#include <iomanip>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -36,6 +37,22 @@ ModelEquations ReadGenerated(const GeneratedModelFile& file) {
                           "(hybridgait_add_model with the installed hybridgait-emit-cpp)");
   }
   return eq;
+}
+
+// `text` as the contents of a C++ string literal (quotes, backslashes and control characters
+// escaped).
+std::string Escaped(const std::string& text) {
+  std::ostringstream os;
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      os << '\\' << c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      os << "\\" << std::oct << std::setw(3) << std::setfill('0') << static_cast<int>(c) << std::dec;
+    } else {
+      os << c;
+    }
+  }
+  return os.str();
 }
 
 }  // namespace
@@ -90,14 +107,14 @@ std::string EmitModelFilePlugin(const std::string& path, const std::string& plug
   }
   os << "};\n\n"
      << "constexpr char kText[] = " << RawLiteral(text) << ";\n\n"
-     << "const hybridgait::modelfile::GeneratedModelFile kFile{\"" << file_name << "\", kText, "
+     << "const hybridgait::modelfile::GeneratedModelFile kFile{\"" << Escaped(file_name) << "\", kText, "
      << eq.graph.size() << ", " << Fingerprint(eq.graph) << "ull, " << programs.size()
      << ", kPrograms};\n\n"
      << "void RegisterModels(hybridgait::PluginRegistrar& registrar) {\n"
      << "  hybridgait::modelfile::RegisterGeneratedModel(registrar, kFile);\n"
      << "}\n\n"
      << "}  // namespace\n\n"
-     << "HYBRIDGAIT_PLUGIN(\"" << plugin_name << "\", RegisterModels)\n";
+     << "HYBRIDGAIT_PLUGIN(\"" << Escaped(plugin_name) << "\", RegisterModels)\n";
   return os.str();
 }
 
