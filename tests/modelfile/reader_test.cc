@@ -230,6 +230,10 @@ TEST(ModelFileReader, BadFilesGiveOneLineWithFileLineKeyAndFix) {
       {"more excitation defaults than harmonics",
        base + "[excitation]\nclock = \"t\"\nharmonics = 1\n[[excitation.actuators]]\nname = \"hip\"\nsin = [0.1, 0.2]\n",
        "bad.toml:52: key 'excitation.actuators[0].sin'", "more entries than harmonics"},
+      {"complementarity without held contacts", Replace(base, "ends_stride = true\n", "ends_stride = true\ncomplementarity = false\n"),
+       "bad.toml:42: key 'events[0].complementarity'", "holds none"},
+      {"complementarity not a bool", Replace(base, "ends_stride = true\n", "ends_stride = true\nheld = [\"tip\"]\ncomplementarity = 0\n"),
+       "bad.toml:43: key 'events[0].complementarity'", "true or false"},
       {"excitation parameter named twice", Replace(base, "name = \"c\"", "name = \"sinhip_1\"") +
            "[excitation]\nclock = \"t\"\nharmonics = 1\n[[excitation.actuators]]\nname = \"hip\"\n",
        "bad.toml:", "declared twice"},
@@ -260,7 +264,8 @@ TEST(ModelFileReader, FuzzedFilesLoadOrFailCleanly) {
       "[[events]]\n", "[points]\n", "[section]\n", "[section.dependent]\n", "q = \"q\"\n",
       "mass = 0\n", "nan", "inf", "1e999", "-1", "0", "/0", "sqrt(-1)", "if(", "q", "dq", "s",
       "bob.x", "start.q", "true", "[]", "{}", "\xff", "#", "\t", "point = \"bob\"\n",
-      "impact = [\"tip\"]\n", "held = [\"tip\"]\n", "log(0)", "atan2(q)", "min(q, dq)"};
+      "impact = [\"tip\"]\n", "held = [\"tip\"]\n", "complementarity = false\n", "log(0)", "atan2(q)",
+      "min(q, dq)"};
   int loaded = 0;
   ASSERT_NO_FATAL_FAILURE(FuzzModelFile(base, fragments, 0, 3000, 20261225u, &loaded));
   EXPECT_GT(loaded, 30);  // some mutations leave the file valid: their maps ran too

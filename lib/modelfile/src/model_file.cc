@@ -80,7 +80,7 @@ class Reader {
  public:
   Reader(std::string file) : file_(std::move(file)) {}
 
-  std::unique_ptr<HybridModel> Read(std::string_view text);
+  ModelEquations Read(std::string_view text);
 
  private:
   // ---- Messages ----
@@ -133,7 +133,7 @@ class Reader {
   bool Bool(const toml::node& n, const std::string& key) const {
     const auto* b = n.as_boolean();
     if (b == nullptr) {
-      Fail(&n, key, std::string("must be true or false, got ") + TypeName(n));
+      Fail(&n, key, std::string("must be true or false, got ") + TypeName(n) + "; write e.g. " + Leaf(key) + " = true");
     }
     return b->get();
   }
@@ -921,7 +921,7 @@ void Reader::ReadEvents(const toml::table& root) {
     const toml::table& t = *tables[e];
     const std::string path = "events[" + std::to_string(e) + "]";
     CheckKeys(t, path, {"name", "description", "guard", "direction", "active", "priority", "impact",
-                        "held", "ends_stride", "jump"});
+                        "held", "complementarity", "ends_stride", "jump"});
     EventSpec spec;
     spec.name = Name(Required(t, path, "name", "give the event a name"), path + ".name");
     for (const EventSpec& prev : eq_.events) {
@@ -959,6 +959,13 @@ void Reader::ReadEvents(const toml::table& root) {
     for (int c : jump.impact.held) {
       for (int s : jump.impact.striking) {
         if (c == s) Fail(t.get("held"), path + ".held", "contact '" + contact_names_[static_cast<size_t>(c)] + "' both strikes and is held; list it once");
+      }
+    }
+    if (const toml::node* n = t.get("complementarity")) {
+      jump.impact.complementarity = Bool(*n, path + ".complementarity");
+      if (jump.impact.held.empty()) {
+        Fail(n, path + ".complementarity", "it applies to the contacts in `held`, and this event "
+                                           "holds none; list them in `held` or remove the key");
       }
     }
     if (const toml::node* n = t.get("ends_stride")) jump.ends_stride = Bool(*n, path + ".ends_stride");
@@ -1230,7 +1237,7 @@ void Reader::AddActuators(std::vector<int>* h, int* energy) {
   }
 }
 
-std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
+ModelEquations Reader::Read(std::string_view text) {
   toml::table root;
   try {
     root = toml::parse(text, file_);
@@ -1273,21 +1280,16 @@ std::unique_ptr<HybridModel> Reader::Read(std::string_view text) {
                                        "state and parameters; every coordinate must move some "
                                        "mass or inertia (check masses, inertias and positions)");
   }
-  try {
-    return modelfile_internal::MakeFileModel(std::move(eq_));
-  } catch (const InvalidArgument& e) {
-    throw InvalidArgument(file_ + ":1: key 'model': " + e.what());
-  }
+  return std::move(eq_);
 }
 
 }  // namespace
 
-std::unique_ptr<HybridModel> ParseModelFile(std::string_view text, const std::string& file_name) {
-  Reader reader(file_name);
-  return reader.Read(text);
-}
+}  // namespace hybridgait::modelfile
 
-std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
+namespace hybridgait::modelfile_internal {
+
+std::string ReadModelFileText(const std::string& path) {
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
   const bool exists = std::filesystem::exists(st);
@@ -1305,7 +1307,34 @@ std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return ParseModelFile(text.str(), path);
+  return text.str();
+}
+
+ModelEquations ReadModelEquations(std::string_view text, const std::string& file_name) {
+  modelfile::Reader reader(file_name);
+  return reader.Read(text);
+}
+
+std::unique_ptr<HybridModel> MakeModelOfFile(ModelEquations equations, const std::string& file_name,
+                                             const modelfile::GeneratedProgram* generated) {
+  try {
+    return MakeFileModel(std::move(equations), generated);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(file_name + ":1: key 'model': " + e.what());
+  }
+}
+
+}  // namespace hybridgait::modelfile_internal
+
+namespace hybridgait::modelfile {
+
+std::unique_ptr<HybridModel> ParseModelFile(std::string_view text, const std::string& file_name) {
+  return modelfile_internal::MakeModelOfFile(modelfile_internal::ReadModelEquations(text, file_name),
+                                             file_name, nullptr);
+}
+
+std::unique_ptr<HybridModel> LoadModelFile(const std::string& path) {
+  return ParseModelFile(modelfile_internal::ReadModelFileText(path), path);
 }
 
 const ModelDrawing* FileModelDrawing(const HybridModel& model) {
