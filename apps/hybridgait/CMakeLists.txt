@@ -3,8 +3,7 @@
 # To add a subcommand: write cmd_<name>.cc defining
 #   namespace hybridgait::cli::cmd_<name> { void Register(CLI::App& parent, CommandList& commands); }
 # and add one line below: hybridgait_cli_subcommand(<name>).
-set(_cli_sources command_line.cc common.cc integrator_flags.cc  # --rtol, --atol, --t-max
-                 study_report.cc)  # the study's index.html
+set(_cli_sources command_line.cc common.cc integrator_flags.cc)  # integrator: --rtol, --atol, --t-max
 set(_cli_registrations "")
 
 function(hybridgait_cli_subcommand name)

@@ -15,6 +15,7 @@
 #include "commands.h"
 #include "common.h"
 #include "hybridgait/core/errors.h"
+#include "hybridgait/jobs/progress_lines.h"
 #include "hybridgait/optimize/optimize.h"
 #include "hybridgait/scan/parallel.h"  // option::kThreads
 #include "hybridgait/text/assignments.h"
@@ -89,29 +90,12 @@ void PrintTable(const HybridModel& m, const OptimizeResult& r) {
 
 }  // namespace
 
-OptimizeCallback ProgressLines(const std::string& objective) {
-  return [objective](const OptimizeProgress& p) {
-    char line[200];
-    if (p.rejected) {
-      std::snprintf(line, sizeof line, "optimize: eval %4d  rejected (no gait)  best %.10g",
-                    p.evaluation, p.best);
-    } else {
-      std::snprintf(line, sizeof line, "optimize: eval %4d  %s %.10g  violation %.2e  best %.10g",
-                    p.evaluation, objective.c_str(), p.objective, p.violation, p.best);
-    }
-    std::cerr << line;
-    if (std::isfinite(p.stability)) std::cerr << "  stability " << FormatNumber(p.stability);
-    if (p.start > 0) std::cerr << "  (start " << p.start << ")";
-    std::cerr << std::endl;
-  };
-}
-
 int Run(const Options& o, const RunControl& control) {
   ResolvedOptimizeJob job = ResolveOptimizeJob(o, Models());
   if (control.check_only) return kExitSuccess;
   const std::string objective = job.options.objective;
   const OptimizeJobResult r =
-      RunOptimizeJob(std::move(job), o.quiet ? OptimizeCallback{} : ProgressLines(objective));
+      RunOptimizeJob(std::move(job), o.quiet ? OptimizeCallback{} : OptimizeProgressLines(objective));
   if (control.document != nullptr) {
     *control.document = OptimizeJobToJson(r);
   } else if (o.json) {

@@ -65,8 +65,6 @@ struct Options : OptimizeJob {
   bool json = false;
 };
 int Run(const Options& o, const RunControl& control = {});
-// The progress line of every evaluation on stderr (`optimize: eval ...`).
-OptimizeCallback ProgressLines(const std::string& objective);
 // "sinalphaF_1=-0.2:0.4" -> {name, lo, hi}; throws InvalidArgument naming the fix on bad text.
 ParameterBounds ParseBounds(const std::string& text);
 }  // namespace cmd_optimize

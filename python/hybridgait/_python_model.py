@@ -15,7 +15,9 @@ from __future__ import annotations
 import math as _math
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
-from . import InvalidArgumentError, Model, _core, _forget_models, _models_lock
+from ._errors import InvalidArgumentError
+from ._models import Model, _forget_models, _models_lock
+from ._native import core as _core
 
 _INF = float("inf")
 _DIRECTIONS = {"rising": 1, "falling": -1, "either": 0, 1: 1, -1: -1, 0: 0}

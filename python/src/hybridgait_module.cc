@@ -1,24 +1,30 @@
 // hybridgait._hybridgait: the C++ half of the Python module `hybridgait` (pybind11).
 //
-// The numerical calls run through exactly the code of the command line: the Python layer
-// (python/hybridgait/__init__.py) turns keyword arguments into the subcommand's option texts
-// (numbers in shortest round-trip form, so they parse back to the same double), this file fills the
-// subcommand's Options (apps/hybridgait/commands.h) and runs it with RunControl::document set, and
-// the document comes back as Python objects. So a result's to_dict() is the `--json` document of
-// the same command line, number for number. `simulate` is the exception: it also returns the
-// trajectory, so it calls the Simulator itself with the same option resolution as `hybridgait
-// simulate` (tests/python checks that both give the same document).
+// The module is bound to the library, not to the command line: each call fills the job layer's
+// description (hybridgait/jobs/jobs.h, bifurcation_job.h, curve_job.h) from typed keyword
+// arguments (numbers as numbers, names as lists, bounds as (name, lo, hi), choices by name, which
+// the job layer's name tables parse), resolves it with ResolveXJob (every value checked once, with
+// the command line's messages), runs it with RunXJob and writes its files with WriteXJobFiles.
+// It returns the exit code the command line would give (0, or 3 for a numerical outcome), the
+// `--json` document made from the result struct by XJobToJson (a result's to_dict()), and the
+// result's vectors and matrices as NumPy arrays copied from the struct's Eigen values. study()
+// runs the study layer's folder runner (hybridgait/study/study_folder.h). The Python package
+// (python/hybridgait/_calls.py) checks the keyword arguments' types and builds the result
+// objects (_results.py).
 //
 // Every numerical call releases the GIL. C++ exceptions become the Python exception types the
 // package registers with _set_exception_types(): UnknownName -> hybridgait.UnknownNameError (a
 // KeyError and ValueError), InvalidArgument -> hybridgait.InvalidArgumentError (a ValueError),
 // any other hybridgait::Error -> hybridgait.Error.
 #include <glog/logging.h>
+#include <pybind11/complex.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <complex>
+#include <tuple>
 #include <ctime>
 #include <fstream>
 #include <sstream>
@@ -32,21 +38,24 @@
 #include <vector>
 
 #include "builtin_models.h"
-#include "commands.h"
-#include "common.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/interrupt.h"
 #include "hybridgait/core/log.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/plugin_loader.h"
 #include "hybridgait/cycles/floquet.h"
+#include "hybridgait/jobs/bifurcation_job.h"
+#include "hybridgait/jobs/curve_job.h"
+#include "hybridgait/jobs/jobs.h"
+#include "hybridgait/jobs/model_inputs.h"
+#include "hybridgait/jobs/progress_lines.h"
 #include "hybridgait/modelfile/model_file.h"
 #include "hybridgait/poincare/stride_jacobian.h"
 #include "hybridgait/poincare/stride_map.h"
 #include "hybridgait/results/cycle_json.h"
 #include "hybridgait/results/simulation_json.h"
-#include "hybridgait/scan/parallel.h"  // option::kThreads
 #include "hybridgait/sim/simulator.h"
+#include "hybridgait/study/study_folder.h"
 #include "hybridgait/text/assignments.h"
 #include "hybridgait/text/json.h"
 #include "python_model.h"
@@ -130,262 +139,366 @@ py::object ToPython(const Json& j) {
   }
 }
 
-// ---- option texts from the Python layer: {name: str | list[str] | bool} ----
-class Args {
+// ---- typed keyword arguments from the Python layer (_calls.py checks their types) ----
+// {name: str | float | int | bool | list[str] | list[(str, float)] | list[(str, float, float)]}
+class Kwargs {
  public:
-  explicit Args(const py::dict& d) : d_(d) {}
-  std::string Text(const char* key, std::string fallback = "") const {
-    if (!d_.contains(key) || d_[key].is_none()) return fallback;
-    return py::cast<std::string>(d_[key]);
+  explicit Kwargs(const py::dict& d) : d_(d) {}
+  std::string Text(const char* key) const { return Given(key) ? py::cast<std::string>(d_[key]) : ""; }
+  std::vector<std::string> Names(const char* key) const {
+    return Given(key) ? py::cast<std::vector<std::string>>(d_[key]) : std::vector<std::string>{};
   }
-  std::vector<std::string> List(const char* key) const {
-    if (!d_.contains(key) || d_[key].is_none()) return {};
-    return py::cast<std::vector<std::string>>(d_[key]);
+  // (name, value) pairs: --set, --init.
+  std::vector<std::pair<std::string, double>> Values(const char* key) const {
+    using Pairs = std::vector<std::pair<std::string, double>>;
+    return Given(key) ? py::cast<Pairs>(d_[key]) : Pairs{};
   }
-  // A schema option (hybridgait/core/option_schema.h) given as text: parsed and range-checked
-  // as the command line does; unset if absent or empty.
-  std::optional<double> Real(const char* key, const OptionSpec& spec) const {
-    const std::string t = Text(key);
-    if (t.empty()) return std::nullopt;
-    return ParseOption(spec, t);
+  std::optional<double> Real(const char* key) const {
+    if (!Given(key)) return std::nullopt;
+    return py::cast<double>(d_[key]);
   }
-  std::optional<long> Integer(const char* key, const OptionSpec& spec) const {
-    const std::string t = Text(key);
-    if (t.empty()) return std::nullopt;
-    return static_cast<long>(ParseOption(spec, t));
-  }
-  // The text if given (an empty one too); unset if absent or None.
-  std::optional<std::string> OptionalText(const char* key) const {
-    if (!d_.contains(key) || d_[key].is_none()) return std::nullopt;
-    return py::cast<std::string>(d_[key]);
+  std::optional<long> Integer(const char* key) const {
+    if (!Given(key)) return std::nullopt;
+    return py::cast<long>(d_[key]);
   }
   // A name of `table` (hybridgait/core/name_table.h); unset if absent or None. Any other text,
-  // the empty one included, that is not a name is UnknownName "unknown WHAT 'X' for KEY; known:
-  // ...".
+  // the empty one included, is UnknownName "unknown WHAT 'X' for KEY; known: ...".
   template <typename E>
   std::optional<E> Choice(const char* key, const NameTable<E>& table) const {
-    const std::optional<std::string> t = OptionalText(key);
-    if (!t) return std::nullopt;
-    return table.Parse(*t, key);
+    if (!Given(key)) return std::nullopt;
+    return table.Parse(py::cast<std::string>(d_[key]), key);
   }
-  bool Flag(const char* key) const {
-    return d_.contains(key) && !d_[key].is_none() && py::cast<bool>(d_[key]);
-  }
+  bool Flag(const char* key) const { return Given(key) && py::cast<bool>(d_[key]); }
 
  private:
+  bool Given(const char* key) const { return d_.contains(key) && !d_[key].is_none(); }
   const py::dict& d_;
 };
 
-cli::ModelInputOptions ModelInput(const Args& a) {
-  cli::ModelInputOptions m;
+ModelInputOptions ModelInput(const Kwargs& a) {
+  ModelInputOptions m;
   m.model = a.Text("model");
-  m.set = a.List("set");
-  m.init = a.List("init");
+  m.set_values = a.Values("set");
+  m.init_values = a.Values("init");
   m.raw_init = a.Flag("raw_init");
   return m;
 }
 
-cli::IntegratorFlags Integrator(const Args& a) {
-  cli::IntegratorFlags f;
-  f.rtol = a.Real("rtol", option::kRtol);
-  f.atol = a.Real("atol", option::kAtol);
-  f.t_max = a.Real("t_max", option::kTMax);
+IntegratorFlags Integrator(const Kwargs& a) {
+  IntegratorFlags f;
+  f.rtol = a.Real("rtol");
+  f.atol = a.Real("atol");
+  f.t_max = a.Real("t_max");
   f.method = a.Choice("method", kIntegratorMethods);
   return f;
 }
 
-// Runs `run` without the GIL and returns (exit code, document).
-template <typename Run>
-py::tuple RunDocument(Run run) {
-  Json doc;
-  int code = 0;
-  {
-    LongCall call;
-    cli::RunControl control;
-    control.document = &doc;
-    code = run(control);
-    call.End();
+// The stride-map settings of floquet() and StrideMap: the integrator, free and periodic states
+// (empty: the model's section) and strides, each checked as find-cycle checks it.
+StrideMapOptions StrideMapSettings(const Kwargs& a) {
+  StrideMapOptions o;
+  o.simulator = ResolveIntegratorFlags(Integrator(a), SimulatorOptions{});
+  const std::vector<std::string> free = a.Names("free"), periodic = a.Names("periodic");
+  if (!free.empty()) o.free_states = free;
+  if (!periodic.empty()) o.periodic_states = periodic;
+  o.strides = static_cast<int>(OptionValue(option::kCycleStrides, a.Integer("strides"), o.strides));
+  return o;
+}
+
+constexpr int kExitSuccess = 0;
+constexpr int kExitNumerical = 3;  // the command line's exit status of a numerical outcome
+int ExitCode(bool succeeded) { return succeeded ? kExitSuccess : kExitNumerical; }
+
+// ---- arrays ----
+py::array_t<double> ToArray(const Eigen::VectorXd& v) {
+  py::array_t<double> out(v.size());
+  std::copy(v.data(), v.data() + v.size(), out.mutable_data());
+  return out;
+}
+
+py::array_t<double> ToArray(const Eigen::MatrixXd& m) {
+  py::array_t<double> out({m.rows(), m.cols()});
+  auto v = out.mutable_unchecked<2>();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    for (Eigen::Index j = 0; j < m.cols(); ++j) v(i, j) = m(i, j);
   }
-  return py::make_tuple(code, ToPython(doc));
+  return out;
+}
+
+py::array_t<std::complex<double>> ToArray(const std::vector<FloquetMultiplier>& multipliers) {
+  py::array_t<std::complex<double>> out(static_cast<py::ssize_t>(multipliers.size()));
+  for (size_t i = 0; i < multipliers.size(); ++i) out.mutable_data()[i] = multipliers[i].value;
+  return out;
+}
+
+// Points x multipliers (complex); NaN (+0i) where a point has fewer (or none).
+py::array_t<std::complex<double>> MultiplierMatrix(const std::vector<BranchPoint>& points) {
+  Eigen::Index k = 0;
+  for (const BranchPoint& p : points) k = std::max(k, p.multipliers.size());
+  const auto n = static_cast<py::ssize_t>(points.size());
+  py::array_t<std::complex<double>> out({n, static_cast<py::ssize_t>(k)});
+  auto v = out.mutable_unchecked<2>();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const Eigen::VectorXcd& mu = points[static_cast<size_t>(i)].multipliers;
+    for (Eigen::Index j = 0; j < k; ++j) v(i, j) = j < mu.size() ? mu[j] : std::complex<double>(nan, 0);
+  }
+  return out;
+}
+
+py::dict FloquetArrays(const FloquetResult& f) {
+  py::dict d;
+  d["multipliers"] = ToArray(f.multipliers);
+  if (f.monodromy.size() > 0) d["monodromy"] = ToArray(Eigen::MatrixXd(f.monodromy));
+  return d;
+}
+
+py::dict CycleArrays(const CycleResult& c) {
+  py::dict d;
+  d["state"] = ToArray(c.state);
+  d["discrete_state"] = ToArray(c.discrete_state);
+  d["unknowns"] = ToArray(c.unknowns);
+  d["floquet"] = c.floquet_computed ? py::object(FloquetArrays(c.floquet)) : py::none();
+  return d;
+}
+
+// A branch's values (points), states (points x states), unknowns, outputs and multipliers.
+py::dict BranchArrays(const Branch& b) {
+  const auto n = static_cast<Eigen::Index>(b.points.size());
+  const auto columns = [&](Eigen::Index cols, auto row) {
+    Eigen::MatrixXd m = Eigen::MatrixXd::Constant(n, cols, std::numeric_limits<double>::quiet_NaN());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::VectorXd& v = row(b.points[static_cast<size_t>(i)]);
+      if (v.size() == cols) m.row(i) = v.transpose();  // else NaN, as the document's nulls
+    }
+    return ToArray(m);
+  };
+  Eigen::VectorXd values(n);
+  for (Eigen::Index i = 0; i < n; ++i) values[i] = b.points[static_cast<size_t>(i)].parameter;
+  py::dict d;
+  d["values"] = ToArray(values);
+  d["states"] = columns(static_cast<Eigen::Index>(b.state_names.size()),
+                        [](const BranchPoint& p) -> const Eigen::VectorXd& { return p.data.state; });
+  d["unknowns"] = columns(static_cast<Eigen::Index>(b.unknown_names.size()),
+                          [](const BranchPoint& p) -> const Eigen::VectorXd& { return p.x; });
+  d["outputs"] = columns(static_cast<Eigen::Index>(b.output_names.size()),
+                         [](const BranchPoint& p) -> const Eigen::VectorXd& { return p.data.outputs; });
+  d["multipliers"] = MultiplierMatrix(b.points);
+  return d;
+}
+
+// Runs `run` without the GIL (Ctrl-C stops it, LongCall) and returns its value.
+template <typename Run>
+auto WithoutGil(Run run) {
+  LongCall call;
+  auto r = run();
+  call.End();
+  return r;
+}
+
+py::tuple Simulate(const py::dict& d) {
+  const Kwargs a(d);
+  SimulateJob job;
+  job.model = ModelInput(a);
+  job.integrator = Integrator(a);
+  job.strides = a.Integer("strides");
+  job.max_events = a.Integer("max_events");
+  job.output_interval = a.Real("output_interval");
+  ResolvedSimulateJob resolved = ResolveSimulateJob(job, Models(), /*check_paths=*/false);
+  const std::vector<std::string> columns = SampleColumns(*resolved.in.model);
+  const bool sampled = resolved.options.output_interval > 0;
+  const SimulateJobResult r = WithoutGil([&] { return RunSimulateJob(std::move(resolved)); });
+  py::dict arrays;
+  arrays["initial_state"] = ToArray(r.job.in.y0);
+  arrays["initial_discrete_state"] = ToArray(r.job.in.z0);
+  arrays["final_state"] = ToArray(r.simulation.y_final);
+  arrays["final_discrete_state"] = ToArray(r.simulation.z_final);
+  arrays["samples"] = sampled ? py::object(ToArray(SampleMatrix(r.simulation.samples))) : py::none();
+  arrays["columns"] = columns;
+  return py::make_tuple(ExitCode(SimulateJobSucceeded(r)), ToPython(SimulateJobToJson(r, {})),
+                        arrays);
 }
 
 py::tuple FindCycle(const py::dict& d) {
-  const Args a(d);
-  cli::cmd_find_cycle::Options o;
-  o.model = ModelInput(a);
-  o.integrator = Integrator(a);
-  o.free = a.List("free");
-  o.periodic = a.List("periodic");
-  o.floquet = a.Choice("floquet", kFloquetChoices);
-  o.fixed_period = a.Flag("fixed_period");
-  o.strides = a.Integer("strides", option::kCycleStrides);
-  o.shooting = a.Choice("shooting", kShootings);
-  o.segments = a.Integer("segments", option::kSegments);
-  o.max_iterations = a.Integer("max_iterations", option::kMaxIterations);
-  o.residual_tolerance = a.Real("residual_tolerance", option::kResidualTolerance);
-  return RunDocument([&](const cli::RunControl& c) { return cli::cmd_find_cycle::Run(o, c); });
-}
-
-py::tuple Continue(const py::dict& d) {
-  const Args a(d);
-  cli::cmd_continue::Options o;
-  o.model = ModelInput(a);
-  o.integrator = Integrator(a);
-  o.param = a.Text("param");
-  o.to = a.Real("to", option::kTo);
-  o.from = a.Real("from", option::kFrom);
-  o.step = a.Real("step", option::kStep);
-  o.max_step = a.Real("max_step", option::kMaxStep);
-  o.max_points = a.Integer("max_points", option::kMaxPoints);
-  o.out = a.Text("out");
-  o.plot = a.Text("plot");
-  o.plot_y = a.Text("plot_y");
-  o.save = a.Text("save");
-  o.resume = a.Text("resume");
-  return RunDocument([&](const cli::RunControl& c) { return cli::cmd_continue::Run(o, c); });
-}
-
-py::tuple Curve(const py::dict& d) {
-  const Args a(d);
-  cli::cmd_curve::Options o;
-  o.model = ModelInput(a);
-  o.integrator = Integrator(a);
-  o.type = a.Choice("type", kCurveTypes);
-  o.param = a.Text("param");
-  o.to = a.Real("to", option::kTo);
-  o.with = a.Text("with");
-  o.near = a.Text("near");
-  o.step = a.Real("step", option::kStep);
-  o.max_step = a.Real("max_step", option::kMaxStep);
-  o.max_points = a.Integer("max_points", option::kMaxPoints);
-  o.out = a.Text("out");
-  o.plot = a.Text("plot");
-  return RunDocument([&](const cli::RunControl& c) { return cli::cmd_curve::Run(o, c); });
-}
-
-py::tuple Bifurcations(const py::dict& d) {
-  const Args a(d);
-  cli::cmd_bifurcations::Options o;
-  o.branch.model = ModelInput(a);
-  o.branch.integrator = Integrator(a);
-  o.branch.param = a.Text("param");
-  o.branch.to = a.Real("to", option::kTo);
-  o.branch.from = a.Real("from", option::kFrom);
-  o.branch.step = a.Real("step", option::kStep);
-  o.branch.max_step = a.Real("max_step", option::kMaxStep);
-  o.branch.max_points = a.Integer("max_points", option::kMaxPoints);
-  o.max_period = a.Integer("max_period", option::kTreeMaxPeriod);
-  o.max_depth = a.Integer("max_depth", option::kMaxDepth);
-  o.switch_at = a.Real("switch_at", option::kSwitchAt);
-  o.out = a.Text("out");
-  o.plot = a.Text("plot");
-  o.plot_y = a.Text("plot_y");
-  o.save = a.Text("save");
-  return RunDocument([&](const cli::RunControl& c) { return cli::cmd_bifurcations::Run(o, c); });
-}
-
-py::tuple Optimize(const py::dict& d) {
-  const Args a(d);
-  cli::cmd_optimize::Options o;
-  o.model = ModelInput(a);
-  o.integrator = Integrator(a);
-  o.objective = a.OptionalText("objective");
-  o.vary = a.List("vary");
-  for (const std::string& b : a.List("bounds")) o.bounds.push_back(cli::cmd_optimize::ParseBounds(b));
-  o.algorithm = a.Choice("algorithm", kOptimizeAlgorithms);
-  o.max_evals = a.Integer("max_evals", option::kMaxEvals);
-  o.floquet = a.Choice("floquet", kFloquetChoices);
-  o.periodicity = a.Choice("periodicity", kPeriodicityFormulations);
-  o.check_gradients = a.Flag("check_gradients");
-  o.starts = a.Integer("starts", option::kStarts);
-  o.seed = a.Integer("seed", option::kSeed);
-  o.threads = a.Integer("threads", option::kThreads);
-  o.max_multiplier = a.Real("max_multiplier", option::kMaxMultiplier);
-  o.quiet = a.Flag("quiet");
-  return RunDocument([&](const cli::RunControl& c) { return cli::cmd_optimize::Run(o, c); });
-}
-
-py::tuple Study(const py::dict& d) {
-  const Args a(d);
-  cli::cmd_study::Options o;
-  o.file = a.Text("file");
-  o.out = a.Text("out");
-  o.threads = a.Integer("threads", option::kThreads);
-  o.quiet = a.Flag("quiet");
-  o.resume = a.Flag("resume");
-  return RunDocument([&](const cli::RunControl& c) { return cli::cmd_study::Run(o, c); });
-}
-
-// `hybridgait simulate` with the trajectory: the subcommand's own option resolution
-// (cmd_simulate::ResolveOptions: its defaults and limits), then the Simulator and
-// SimulationToJson. Returns (exit code, document, samples or None, sample column names).
-
-py::tuple Simulate(const py::dict& d) {
-  const Args a(d);
-  const cli::ModelInputs in = cli::ResolveModelInputs(ModelInput(a));
-  const HybridModel& m = *in.model;
-  cli::cmd_simulate::Options so;  // the subcommand's own resolution of the options
-  so.integrator = Integrator(a);
-  so.strides = a.Integer("strides", option::kSimulateStrides);
-  so.max_events = a.Integer("max_events", option::kMaxEvents);
-  so.output_interval = a.Real("output_interval", option::kOutputInterval);
-  int strides = 1;
-  const SimulatorOptions options = cli::cmd_simulate::ResolveOptions(so, false, &strides);
-  const std::vector<std::string> columns = SampleColumns(m);
-
-  Json doc;
-  Eigen::MatrixXd samples;
-  bool ok = false;
-  {
-    LongCall call;
-    Simulator simulator(m, options);
-    const SimulationResult r = simulator.Simulate(in.y0, in.z0, in.p, strides);
-    doc = SimulationToJson(m, in.p, in.y0, in.z0, strides, r);
-    if (options.output_interval > 0) samples = SampleMatrix(r.samples);
-    ok = r.ok();
-    call.End();
-  }
-  py::object trajectory = py::none();
-  if (options.output_interval > 0) {
-    py::array_t<double> t({samples.rows(), samples.cols()});
-    auto v = t.mutable_unchecked<2>();
-    for (Eigen::Index i = 0; i < samples.rows(); ++i) {
-      for (Eigen::Index j = 0; j < samples.cols(); ++j) v(i, j) = samples(i, j);
-    }
-    trajectory = std::move(t);
-  }
-  return py::make_tuple(ok ? 0 : static_cast<int>(cli::kExitNumerical), ToPython(doc), trajectory,
-                        columns);
+  const Kwargs a(d);
+  FindCycleJob job;
+  job.model = ModelInput(a);
+  job.integrator = Integrator(a);
+  job.free = a.Names("free");
+  job.periodic = a.Names("periodic");
+  job.floquet = a.Choice("floquet", kFloquetChoices);
+  job.fixed_period = a.Flag("fixed_period");
+  job.strides = a.Integer("strides");
+  job.shooting = a.Choice("shooting", kShootings);
+  job.segments = a.Integer("segments");
+  job.max_iterations = a.Integer("max_iterations");
+  job.residual_tolerance = a.Real("residual_tolerance");
+  ResolvedFindCycleJob resolved = ResolveFindCycleJob(job, Models());
+  const FindCycleJobResult r = WithoutGil([&] { return RunFindCycleJob(std::move(resolved)); });
+  return py::make_tuple(ExitCode(FindCycleJobSucceeded(r)), ToPython(FindCycleJobToJson(r)),
+                        CycleArrays(r.cycle));
 }
 
 // Floquet multipliers at a given state (no search): the stride map of find-cycle's options,
-// ComputeFloquet, FloquetToJson. Returns (exit code, document).
+// ComputeFloquet, FloquetToJson.
 py::tuple Floquet(const py::dict& d) {
-  const Args a(d);
-  const cli::ModelInputs in = cli::ResolveModelInputs(ModelInput(a));
-  const HybridModel& m = *in.model;
-  StrideMapOptions map_options;
-  map_options.simulator = cli::ResolveIntegratorFlags(Integrator(a), SimulatorOptions{});
-  const std::vector<std::string> free = a.List("free"), periodic = a.List("periodic");
-  if (!free.empty()) map_options.free_states = free;
-  if (!periodic.empty()) map_options.periodic_states = periodic;
-  if (const auto strides = a.Integer("strides", option::kCycleStrides)) {
-    map_options.strides = static_cast<int>(*strides);
-  }
+  const Kwargs a(d);
+  const ModelInputs in = ResolveModelInputs(ModelInput(a), Models());
+  const StrideMapOptions map_options = StrideMapSettings(a);
   FloquetOptions options;
   if (const auto method = a.Choice("floquet", kFloquetMethods)) options.method = *method;
   if (a.Flag("fixed_period")) options.flow_multiplier = FlowMultiplier::kFixedPeriod;
-  StrideMap map(m, map_options);
-  Json doc;
-  bool ok = false;
-  {
-    LongCall call;
-    const FloquetResult f = ComputeFloquet(map, in.y0, in.z0, in.p, options);
-    doc = FloquetToJson(f);
-    ok = f.ok();
-    call.End();
+  StrideMap map(*in.model, map_options);
+  const FloquetResult f =
+      WithoutGil([&] { return ComputeFloquet(map, in.y0, in.z0, in.p, options); });
+  return py::make_tuple(ExitCode(f.ok()), ToPython(FloquetToJson(f)), FloquetArrays(f));
+}
+
+void FillContinueJob(const Kwargs& a, ContinueJob* job) {
+  job->model = ModelInput(a);
+  job->integrator = Integrator(a);
+  job->param = a.Text("param");
+  job->to = a.Real("to");
+  job->from = a.Real("from");
+  job->step = a.Real("step");
+  job->max_step = a.Real("max_step");
+  job->max_points = a.Integer("max_points");
+}
+
+py::tuple Continue(const py::dict& d) {
+  const Kwargs a(d);
+  ContinueJob job;
+  FillContinueJob(a, &job);
+  job.out = a.Text("out");
+  job.plot = a.Text("plot");
+  job.plot_y = a.Text("plot_y");
+  job.save = a.Text("save");
+  job.resume = a.Text("resume");
+  ResolvedContinueJob resolved = ResolveContinueJob(job, Models());
+  const ContinueJobResult r = WithoutGil([&] {
+    ContinueJobResult result = RunContinueJob(std::move(resolved));
+    WriteContinueJobFiles(result);
+    return result;
+  });
+  return py::make_tuple(ExitCode(ContinueJobSucceeded(r)), ToPython(ContinueJobToJson(r)),
+                        BranchArrays(r.document.branch));
+}
+
+// A number in its shortest round-trip digits, as Python's repr writes it ("0.01", "1e-05").
+std::string ShortestText(double x) { return Json(x).dump(); }
+
+py::tuple Curve(const py::dict& d) {
+  const Kwargs a(d);
+  CurveJob job;
+  job.model = ModelInput(a);
+  job.integrator = Integrator(a);
+  job.type = a.Choice("type", kCurveTypes);
+  job.param = a.Text("param");
+  job.to = a.Real("to");
+  job.with = a.Text("with");
+  // The job's start rule "NAME2=VALUE", with the value's shortest round-trip digits.
+  if (const auto near = a.Real("near")) job.near = job.with + "=" + ShortestText(*near);
+  job.step = a.Real("step");
+  job.max_step = a.Real("max_step");
+  job.max_points = a.Integer("max_points");
+  job.out = a.Text("out");
+  job.plot = a.Text("plot");
+  ResolvedCurveJob resolved = ResolveCurveJob(job, Models());
+  const CurveJobResult r = WithoutGil([&] {
+    CurveJobResult result = RunCurveJob(std::move(resolved));
+    WriteCurveJobFiles(result);
+    return result;
+  });
+  return py::make_tuple(ExitCode(CurveJobSucceeded(r)), ToPython(CurveJobToJson(r)), py::dict());
+}
+
+py::tuple Bifurcations(const py::dict& d) {
+  const Kwargs a(d);
+  BifurcationsJob job;
+  FillContinueJob(a, &job.branch);
+  job.max_period = a.Integer("max_period");
+  job.max_depth = a.Integer("max_depth");
+  job.switch_at = a.Real("switch_at");
+  job.out = a.Text("out");
+  job.plot = a.Text("plot");
+  job.plot_y = a.Text("plot_y");
+  job.save = a.Text("save");
+  ResolvedBifurcationsJob resolved = ResolveBifurcationsJob(job, Models());
+  const BifurcationsJobResult r = WithoutGil([&] {
+    BifurcationsJobResult result = RunBifurcationsJob(std::move(resolved));
+    WriteBifurcationsJobFiles(result);
+    return result;
+  });
+  return py::make_tuple(ExitCode(BifurcationsJobSucceeded(r)),
+                        ToPython(BifurcationsJobToJson(r)), py::dict());
+}
+
+// bounds: (name, lo, hi) triples, each judged as the command line judges --bounds NAME=LO:HI.
+std::vector<ParameterBounds> Bounds(const py::dict& d) {
+  std::vector<ParameterBounds> out;
+  if (!d.contains("bounds") || d["bounds"].is_none()) return out;
+  using Triples = std::vector<std::tuple<std::string, double, double>>;
+  for (const auto& [name, lo, hi] : py::cast<Triples>(d["bounds"])) {
+    const std::string what = "--bounds " + name;
+    for (const auto& [x, end, example] : {std::tuple(lo, " (LO)", "0"), std::tuple(hi, " (HI)", "0.3")}) {
+      Require(std::isfinite(x), [&] {
+        return "invalid value '" + NumberForMessage(x) + "' for " + what + end +
+               ": not finite; give a finite decimal number such as " + example;
+      });
+    }
+    Require(lo < hi, [&] {
+      const double a = std::min(lo, hi);
+      const double b = lo == hi ? a + std::max(0.1, 0.1 * std::abs(a)) : lo;
+      return "invalid --bounds '" + name + "=" + ShortestText(lo) + ":" + ShortestText(hi) +
+             "': LO must be below HI; give e.g. --bounds " + name + "=" + NumberForMessage(a) +
+             ":" + NumberForMessage(b);
+    });
+    out.push_back({name, lo, hi});
   }
-  return py::make_tuple(ok ? 0 : static_cast<int>(cli::kExitNumerical), ToPython(doc));
+  return out;
+}
+
+py::tuple Optimize(const py::dict& d) {
+  const Kwargs a(d);
+  OptimizeJob job;
+  job.model = ModelInput(a);
+  job.integrator = Integrator(a);
+  if (d.contains("objective") && !d["objective"].is_none()) job.objective = a.Text("objective");
+  job.vary = a.Names("vary");
+  job.bounds = Bounds(d);
+  job.algorithm = a.Choice("algorithm", kOptimizeAlgorithms);
+  job.max_evals = a.Integer("max_evals");
+  job.floquet = a.Choice("floquet", kFloquetChoices);
+  job.periodicity = a.Choice("periodicity", kPeriodicityFormulations);
+  job.check_gradients = a.Flag("check_gradients");
+  job.starts = a.Integer("starts");
+  job.seed = a.Integer("seed");
+  job.threads = a.Integer("threads");
+  job.max_multiplier = a.Real("max_multiplier");
+  ResolvedOptimizeJob resolved = ResolveOptimizeJob(job, Models());
+  const OptimizeCallback progress =
+      a.Flag("quiet") ? OptimizeCallback{} : OptimizeProgressLines(resolved.options.objective);
+  const OptimizeJobResult r =
+      WithoutGil([&] { return RunOptimizeJob(std::move(resolved), progress); });
+  py::dict arrays;
+  arrays["values"] = ToArray(r.optimize.final_values);
+  arrays["start_values"] = ToArray(r.optimize.start_values);
+  arrays["cycle"] = CycleArrays(r.optimize.cycle);
+  return py::make_tuple(ExitCode(OptimizeJobSucceeded(r)), ToPython(OptimizeJobToJson(r)),
+                        arrays);
+}
+
+py::tuple Study(const py::dict& d) {
+  const Kwargs a(d);
+  StudyFolderOptions o;
+  o.out = a.Text("out");
+  o.threads = a.Integer("threads");
+  o.quiet = a.Flag("quiet");
+  o.resume = a.Flag("resume");
+  const std::string file = a.Text("file");
+  const StudyFolderResult r = WithoutGil([&] { return RunStudyFolder(file, &Models(), o); });
+  return py::make_tuple(ExitCode(r.outcome.status == StudyStatus::kOk),
+                        ToPython(r.outcome.summary), py::dict());
 }
 
 // Every built-in model as `hybridgait models --json` describes it, with each layout entry's range
@@ -461,40 +574,15 @@ Eigen::VectorXd Vector(const Array& a, const char* what, Eigen::Index size) {
   return Eigen::Map<const Eigen::VectorXd>(a.data(), size);
 }
 
-py::array_t<double> ToArray(const Eigen::VectorXd& v) {
-  py::array_t<double> out(v.size());
-  std::copy(v.data(), v.data() + v.size(), out.mutable_data());
-  return out;
-}
-
-py::array_t<double> ToArray(const Eigen::MatrixXd& m) {
-  py::array_t<double> out({m.rows(), m.cols()});
-  auto v = out.mutable_unchecked<2>();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    for (Eigen::Index j = 0; j < m.cols(); ++j) v(i, j) = m(i, j);
-  }
-  return out;
-}
-
 // The stride map of one model with fixed options, for stride-by-stride work from Python (a
 // user's Newton iteration, optimizer or analysis). Calls from several threads are serialized on
 // the object's mutex (each Python thread may also make its own map).
 class PyStrideMap {
  public:
   explicit PyStrideMap(const py::dict& d) {
-    const Args a(d);
-    cli::ModelInputOptions input;
-    input.model = a.Text("model");
-    model_ = Models().Create(input.model);
-    StrideMapOptions o;
-    o.simulator = cli::ResolveIntegratorFlags(Integrator(a), SimulatorOptions{});
-    const std::vector<std::string> free = a.List("free"), periodic = a.List("periodic");
-    if (!free.empty()) o.free_states = free;
-    if (!periodic.empty()) o.periodic_states = periodic;
-    if (const auto strides = a.Integer("strides", option::kCycleStrides)) {
-      o.strides = static_cast<int>(*strides);
-    }
-    map_ = std::make_unique<StrideMap>(*model_, o);
+    const Kwargs a(d);
+    model_ = Models().Create(a.Text("model"));
+    map_ = std::make_unique<StrideMap>(*model_, StrideMapSettings(a));
     z_default_ = model_->DefaultDiscreteState();
   }
 

@@ -181,6 +181,11 @@ std::vector<std::string> ApplyParsedAssignments(const std::vector<Assignment>& a
   std::vector<std::string> names;
   // Parse and resolve everything first, so that a bad assignment changes nothing.
   for (const Assignment& a : assignments) {
+    // A typed value (no text) was not through ParseFiniteNumber: judged by the same rule here.
+    if (a.text.empty() && !std::isfinite(a.value)) {
+      ThrowBadValue(NumberForMessage(a.value), std::string(flag) + " " + Printable(a.name),
+                    "not finite", "give a finite decimal number such as 0.02");
+    }
     const std::string text = a.text.empty() ? a.name + "=" + NumberForMessage(a.value) : a.text;
     bool found = false;
     for (size_t t = 0; t < targets.size() && !found; ++t) {

@@ -56,7 +56,8 @@ struct AssignmentTarget {
 std::vector<std::string> ApplyAssignments(const std::vector<std::string>& texts,
                                           std::string_view flag, std::string_view owner,
                                           const std::vector<AssignmentTarget>& targets);
-// The same for assignments already parsed (e.g. from a study file's typed values).
+// The same for assignments already parsed (e.g. from a study file's typed values); a typed value
+// (empty text) that is not finite is refused as ParseFiniteNumber refuses it.
 std::vector<std::string> ApplyParsedAssignments(const std::vector<Assignment>& assignments,
                                                 std::string_view flag, std::string_view owner,
                                                 const std::vector<AssignmentTarget>& targets);

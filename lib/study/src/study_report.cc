@@ -1,18 +1,28 @@
-#include "study_report.h"
+#include "hybridgait/study/study_report.h"
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
-#include "builtin_models.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
 #include "hybridgait/modelfile/model_file.h"
 #include "hybridgait/pictures/animation.h"
+#include "hybridgait/sim/simulator.h"
 #include "hybridgait/pictures/report.h"
 #include "hybridgait/text/atomic_file.h"
 
-namespace hybridgait::cli {
+namespace hybridgait {
 namespace {
+
+// As the command line's tables print numbers (%.10g; never a NaN as if it were a number).
+std::string FormatNumber(double x) {
+  if (!std::isfinite(x)) return "non-finite";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", x);
+  return buffer;
+}
 
 constexpr int kAnimationStrides = 3;
 constexpr double kAnimationFps = 25;
@@ -60,8 +70,8 @@ bool ReadNamed(const Json& doc, const char* key, const Layout& layout, Eigen::Ve
 // The animated SVG of the cycle in a find_cycle document; empty (and why in the log) if there is
 // no drawing or the cycle cannot be read back.
 std::string CycleAnimation(const HybridModel& model, const Json& doc,
-                           const SimulatorOptions& simulator) {
-  const ModelDrawing* drawing = Models().Drawing(model.name());
+                           const SimulatorOptions& simulator, const ModelRegistry& models) {
+  const ModelDrawing* drawing = models.Drawing(model.name());
   if (drawing == nullptr) drawing = modelfile::FileModelDrawing(model);  // a [drawing] section
   Eigen::VectorXd y, z, p;
   if (drawing == nullptr || !ReadNamed(doc, "state", model.continuous_states(), &y) ||
@@ -87,8 +97,8 @@ std::string CycleAnimation(const HybridModel& model, const Json& doc,
 }  // namespace
 
 void WriteStudyReport(const Study& study, const std::string& dir, const Json& summary,
-                      const SimulatorOptions& simulator) {
-  const auto model = Models().Create(study.model);
+                      const SimulatorOptions& simulator, const ModelRegistry& models) {
+  const auto model = models.Create(study.model);
   Report report;
   report.title = "Study " + study.name;
   report.description = study.description;
@@ -151,7 +161,7 @@ void WriteStudyReport(const Study& study, const std::string& dir, const Json& su
           job.figures.push_back({"The limit cycle of " + job.name + ", " +
                                      std::to_string(kAnimationStrides) +
                                      " strides at real time (animated SVG)",
-                                 CycleAnimation(*model, doc, simulator)});
+                                 CycleAnimation(*model, doc, simulator, models)});
         }
       } else if (job.kind == "optimize") {
         const std::string objective = Value(doc, "objective");
@@ -206,4 +216,4 @@ void WriteStudyReport(const Study& study, const std::string& dir, const Json& su
   WriteFileAtomically(dir + "/index.html", ReportHtml(report));
 }
 
-}  // namespace hybridgait::cli
+}  // namespace hybridgait

@@ -1,0 +1,231 @@
+"""The numerical calls: simulate, find_cycle, floquet, continue_branch, curve, bifurcations,
+optimize and study. Each takes the command line's flags as keyword arguments, checks their types
+(_kwargs.py), and hands them to the C++ module, which runs the library's job (hybridgait/jobs/
+jobs.h: resolved, checked once, run, its files written) and returns the exit code, the ``--json``
+document and the result's arrays; a numerical outcome that is not a success raises
+:class:`NumericalFailure` with the result."""
+
+from __future__ import annotations
+
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
+
+from . import _models, _native
+from ._errors import InvalidArgumentError, NumericalFailure
+from ._kwargs import (_assignments, _bounds, _integer, _integrator_args, _names, _number,
+                      _optional, _text)
+from ._results import (BifurcationsResult, BranchResult, CurveResult, CycleResult,
+                       FloquetResult, OptimizeResult, SimulationResult, StudyResult, _Result)
+
+
+def _model_args(model: Union[str, "_models.Model", Any], set, init, raw_init) -> Dict[str, Any]:
+    from ._python_model import PythonModel, _registered_name
+
+    if isinstance(model, PythonModel):
+        name = _registered_name(model)
+    else:
+        name = model.name if isinstance(model, _models.Model) else model
+    if not isinstance(name, str):
+        raise InvalidArgumentError(f"model must be a model name (string) or a Model; got {name!r}")
+    return {"model": name, "set": _assignments("--set", set), "init": _assignments("--init", init),
+            "raw_init": bool(raw_init)}
+
+
+def _finish(code: int, result: _Result):
+    if code == _native.EXIT_NUMERICAL:
+        raise NumericalFailure(result.status, result.message, result)
+    return result
+
+
+def simulate(model: Union[str, _models.Model], *, set: Optional[Mapping[str, float]] = None,
+             init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
+             strides: Optional[int] = None, max_events: Optional[int] = None,
+             output_interval: Optional[float] = None, rtol: Optional[float] = None,
+             atol: Optional[float] = None, t_max: Optional[float] = None,
+             method: Optional[str] = None) -> SimulationResult:
+    """Simulate ``strides`` strides from the model's default (or ``init``) state, as ``hybridgait
+    simulate``. With ``output_interval`` (as ``--output-interval``), the result also has the
+    trajectory sampled every ``output_interval`` and on both sides of every event (the rows of
+    ``--out``). Raises NumericalFailure (with the result) unless the status is ``completed``."""
+    args = _model_args(model, set, init, raw_init)
+    args.update(_integrator_args(rtol, atol, t_max, method))
+    args["strides"] = _optional(_integer, "--strides", strides)
+    args["max_events"] = _optional(_integer, "--max-events", max_events)
+    args["output_interval"] = _optional(_number, "--output-interval", output_interval)
+    code, doc, arrays = _native.core.simulate(args)
+    return _finish(code, SimulationResult(doc, arrays))
+
+
+def find_cycle(model: Union[str, _models.Model], *, set: Optional[Mapping[str, float]] = None,
+               init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
+               free: Optional[Sequence[str]] = None, periodic: Optional[Sequence[str]] = None,
+               floquet: Optional[str] = None, fixed_period: bool = False,
+               strides: Optional[int] = None, shooting: Optional[str] = None,
+               segments: Optional[int] = None,
+               max_iterations: Optional[int] = None, residual_tolerance: Optional[float] = None,
+               rtol: Optional[float] = None, atol: Optional[float] = None,
+               t_max: Optional[float] = None, method: Optional[str] = None) -> CycleResult:
+    """Find a limit cycle from the default (or ``init``) guess, with its Floquet multipliers
+    (``floquet``: "fd", "exact" or "none"), as ``hybridgait find-cycle`` (``shooting``: "single"
+    or "multiple", with ``segments`` segments of whole strides). Raises NumericalFailure
+    (with the result) if no cycle is found or the multipliers failed."""
+    args = _model_args(model, set, init, raw_init)
+    args.update(_integrator_args(rtol, atol, t_max, method))
+    args.update({
+        "free": _names("--free", free), "periodic": _names("--periodic", periodic),
+        "floquet": _text("--floquet", floquet), "fixed_period": bool(fixed_period),
+        "strides": _optional(_integer, "--strides", strides),
+        "shooting": _text("--shooting", shooting),
+        "segments": _optional(_integer, "--segments", segments),
+        "max_iterations": _optional(_integer, "--max-iterations", max_iterations),
+        "residual_tolerance": _optional(_number, "--residual-tolerance", residual_tolerance)})
+    code, doc, arrays = _native.core.find_cycle(args)
+    result = CycleResult(doc, arrays)
+    if code == _native.EXIT_NUMERICAL and result.converged and result.floquet is not None:
+        # a cycle, but its multipliers failed: the Floquet status says why
+        raise NumericalFailure("floquet_" + result.floquet.status, result.floquet.message, result)
+    return _finish(code, result)
+
+
+def floquet(model: Union[str, _models.Model], *, set: Optional[Mapping[str, float]] = None,
+            init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
+            floquet: Optional[str] = None, fixed_period: bool = False,
+            free: Optional[Sequence[str]] = None, periodic: Optional[Sequence[str]] = None,
+            strides: Optional[int] = None, rtol: Optional[float] = None,
+            atol: Optional[float] = None, t_max: Optional[float] = None,
+            method: Optional[str] = None) -> FloquetResult:
+    """Floquet multipliers of the stride map at the given state (normally a limit cycle's, e.g.
+    ``init=cycle.init, raw_init=True``), without a search; ``floquet`` "fd" (the default) or
+    "exact" and ``method`` the integrator, as in find_cycle. ``to_dict()`` is the ``floquet``
+    object of ``find-cycle --json``. Raises NumericalFailure if a stride fails."""
+    args = _model_args(model, set, init, raw_init)
+    args.update(_integrator_args(rtol, atol, t_max, method))
+    args.update({"free": _names("--free", free), "periodic": _names("--periodic", periodic),
+                 "strides": _optional(_integer, "--strides", strides),
+                 "fixed_period": bool(fixed_period), "floquet": _text("--floquet", floquet)})
+    code, doc, arrays = _native.core.floquet(args)
+    return _finish(code, FloquetResult(doc, arrays))
+
+
+def continue_branch(model: Union[str, _models.Model], *, param: str, to: float,
+                    set: Optional[Mapping[str, float]] = None,
+                    init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
+                    from_: Optional[float] = None, step: Optional[float] = None,
+                    max_step: Optional[float] = None, max_points: Optional[int] = None,
+                    out: Optional[str] = None, plot: Optional[str] = None,
+                    plot_y: Optional[str] = None, save: Optional[str] = None,
+                    resume: Optional[str] = None, rtol: Optional[float] = None,
+                    atol: Optional[float] = None, t_max: Optional[float] = None,
+                    method: Optional[str] = None) -> BranchResult:
+    """Follow a gait as parameter ``param`` goes to ``to`` (pseudo-arclength continuation with
+    folds, period doublings and Neimark-Sacker points located), as ``hybridgait continue``
+    (``from_`` is ``--from``; ``out``, ``plot``, ``save`` write the CSV, SVG and JSON files).
+    Raises NumericalFailure (with the branch) unless the status is ``reached_end``."""
+    args = _model_args(model, set, init, raw_init)
+    args.update(_integrator_args(rtol, atol, t_max, method))
+    args.update({
+        "param": _text("--param", param), "to": _number("--to", to),
+        "from": _optional(_number, "--from", from_),
+        "step": _optional(_number, "--step", step),
+        "max_step": _optional(_number, "--max-step", max_step),
+        "max_points": _optional(_integer, "--max-points", max_points),
+        "out": _text("--out", out), "plot": _text("--plot", plot),
+        "plot_y": _text("--plot-y", plot_y), "save": _text("--save", save),
+        "resume": _text("--resume", resume)})
+    code, doc, arrays = _native.core.continue_branch(args)
+    return _finish(code, BranchResult(doc, arrays))
+
+
+def curve(model: Union[str, _models.Model], *, type: str, param: str, to: float, with_: str,
+          near: Optional[float] = None, set: Optional[Mapping[str, float]] = None,
+          init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
+          step: Optional[float] = None, max_step: Optional[float] = None,
+          max_points: Optional[int] = None, out: Optional[str] = None,
+          plot: Optional[str] = None, rtol: Optional[float] = None, atol: Optional[float] = None,
+          t_max: Optional[float] = None, method: Optional[str] = None) -> "CurveResult":
+    """Follow a gait's ``type`` bifurcation (``"fold"``, ``"period_doubling"``,
+    ``"neimark_sacker"``) in two parameters, as ``hybridgait curve``: located on the branch in
+    ``with_`` (``--with``; the one nearest ``near`` if given), then followed as ``param`` goes to
+    ``to``. Raises NumericalFailure (with the curve) unless the status is ``reached_end``."""
+    args = _model_args(model, set, init, raw_init)
+    args.update(_integrator_args(rtol, atol, t_max, method))
+    second = _text("--with", with_)
+    args.update({
+        "type": _text("--type", type), "param": _text("--param", param),
+        "to": _number("--to", to), "with": second,
+        "near": _optional(_number, "--near", near),
+        "step": _optional(_number, "--step", step),
+        "max_step": _optional(_number, "--max-step", max_step),
+        "max_points": _optional(_integer, "--max-points", max_points),
+        "out": _text("--out", out), "plot": _text("--plot", plot)})
+    code, doc, _ = _native.core.curve(args)
+    return _finish(code, CurveResult(doc))
+
+
+def bifurcations(model: Union[str, _models.Model], *, param: str, to: float,
+                 set: Optional[Mapping[str, float]] = None,
+                 init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
+                 from_: Optional[float] = None, max_period: Optional[int] = None,
+                 max_depth: Optional[int] = None, switch_at: Optional[float] = None,
+                 step: Optional[float] = None, max_step: Optional[float] = None,
+                 max_points: Optional[int] = None, out: Optional[str] = None,
+                 plot: Optional[str] = None, plot_y: Optional[str] = None,
+                 save: Optional[str] = None, rtol: Optional[float] = None,
+                 atol: Optional[float] = None, t_max: Optional[float] = None,
+                 method: Optional[str] = None) -> BifurcationsResult:
+    """The bifurcation diagram in ``param`` up to ``to``, as ``hybridgait bifurcations``: the gait
+    continued, switched at every period doubling and branch point (up to ``max_period`` and
+    ``max_depth``), every new branch continued. Raises NumericalFailure (with the tree) if the
+    first branch does not reach ``to`` or a switch finds no new branch."""
+    args = _model_args(model, set, init, raw_init)
+    args.update(_integrator_args(rtol, atol, t_max, method))
+    args.update({
+        "param": _text("--param", param), "to": _number("--to", to),
+        "from": _optional(_number, "--from", from_),
+        "max_period": _optional(_integer, "--max-period", max_period),
+        "max_depth": _optional(_integer, "--max-depth", max_depth),
+        "switch_at": _optional(_number, "--switch-at", switch_at),
+        "step": _optional(_number, "--step", step),
+        "max_step": _optional(_number, "--max-step", max_step),
+        "max_points": _optional(_integer, "--max-points", max_points),
+        "out": _text("--out", out), "plot": _text("--plot", plot),
+        "plot_y": _text("--plot-y", plot_y), "save": _text("--save", save)})
+    code, doc, _ = _native.core.bifurcations(args)
+    return _finish(code, BifurcationsResult(doc))
+
+
+def optimize(model: Union[str, _models.Model], *, vary: Sequence[str], objective: Optional[str] = None,
+             bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
+             algorithm: Optional[str] = None, max_evals: Optional[int] = None,
+             floquet: Optional[str] = None, max_multiplier: Optional[float] = None,
+             quiet: bool = True, set: Optional[Mapping[str, float]] = None,
+             init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
+             rtol: Optional[float] = None, atol: Optional[float] = None,
+             t_max: Optional[float] = None, method: Optional[str] = None) -> OptimizeResult:
+    """Minimize stride output ``objective`` over the parameters ``vary`` while the gait stays a
+    limit cycle (NLopt), as ``hybridgait optimize``; ``bounds`` maps a varied parameter to (lo,
+    hi); ``objective="max_abs_multiplier"`` minimizes the largest Floquet multiplier modulus and
+    ``max_multiplier`` bounds it (with ``algorithm="cobyla"``). ``quiet=False`` prints the command line's progress lines on stderr. Raises
+    NumericalFailure (with the result) unless the status is ``optimized``."""
+    args = _model_args(model, set, init, raw_init)
+    args.update(_integrator_args(rtol, atol, t_max, method))
+    args.update({"vary": _names("--vary", vary), "objective": _text("--objective", objective),
+                 "bounds": _bounds(bounds), "algorithm": _text("--algorithm", algorithm),
+                 "max_evals": _optional(_integer, "--max-evals", max_evals),
+                 "floquet": _text("--floquet", floquet), "quiet": bool(quiet),
+                 "max_multiplier": _optional(_number, "--max-multiplier", max_multiplier)})
+    code, doc, arrays = _native.core.optimize(args)
+    return _finish(code, OptimizeResult(doc, arrays))
+
+
+def study(file: str, *, out: Optional[str] = None, threads: Optional[int] = None,
+          quiet: bool = True, resume: bool = False) -> StudyResult:
+    """Run a study file (TOML) as ``hybridgait study FILE --out DIR``: its jobs in order, every
+    result into the folder ``out`` (default ``study-NAME`` in the working directory); grid jobs on
+    ``threads`` worker threads (``--threads``; default all cores). ``quiet=False`` prints the grid
+    jobs' progress lines on stderr (``-q`` is the default here, as in ``optimize()``);
+    ``resume=True`` continues the grid jobs of an earlier run into the same ``out`` from their
+    checkpoints (``--resume``). Raises NumericalFailure (with the result) if a job failed."""
+    code, doc, _ = _native.core.study({"file": _text("file", file), "out": _text("--out", out),
+                             "threads": _optional(_integer, "--threads", threads),
+                             "quiet": bool(quiet), "resume": bool(resume)})
+    return _finish(code, StudyResult(doc))

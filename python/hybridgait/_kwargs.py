@@ -1,0 +1,105 @@
+"""Keyword arguments checked for their types and handed to the C++ module as typed values: numbers
+as floats, counts as ints, ``set``/``init`` as (name, value) pairs, names as lists of strings,
+paths and choices as strings. Ranges, names and choices are judged in C++ by the job layer, once,
+with the command line's messages (``--rtol``, ``--set slope``); a NaN or an infinity goes through
+as a float, so that the library refuses it with its own message."""
+
+from __future__ import annotations
+
+import numbers as _numbers
+import os as _os
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Union
+
+from ._errors import InvalidArgumentError
+
+# The range of the C++ side's integers (long).
+_LONG_MIN, _LONG_MAX = -(2 ** 63), 2 ** 63 - 1
+
+
+def _number(flag: str, value: Any) -> float:
+    """A real number as a float (NaN and infinities included: the library refuses them)."""
+    if isinstance(value, bool) or not isinstance(value, _numbers.Real):
+        raise InvalidArgumentError(
+            f"invalid value {value!r} for {flag}: not a number; give a finite number such as 0.02")
+    try:
+        return float(value)
+    except OverflowError:
+        raise InvalidArgumentError(
+            f"invalid value {value!r} for {flag}: out of the range of double; give a finite number")
+
+
+def _integer(flag: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, _numbers.Integral):
+        raise InvalidArgumentError(
+            f"invalid value {value!r} for {flag}: not an integer; give an integer such as 1")
+    v = int(value)
+    if not _LONG_MIN <= v <= _LONG_MAX:
+        raise InvalidArgumentError(
+            f"invalid value '{v}' for {flag}: too large; give an integer such as 1")
+    return v
+
+
+def _assignments(flag: str, values: Optional[Mapping[str, Any]]) -> List[Tuple[str, float]]:
+    if values is None:
+        return []
+    if not isinstance(values, Mapping):
+        raise InvalidArgumentError(
+            f"{flag} must be a dict of name: value, e.g. {{'slope': 0.02}}; got {type(values).__name__}")
+    out = []
+    for name, value in values.items():
+        if not isinstance(name, str):
+            raise InvalidArgumentError(f"{flag}: names must be strings; got {name!r}")
+        out.append((name, _number(f"{flag} {name}", value)))
+    return out
+
+
+def _names(flag: str, values: Union[None, str, Iterable[str]]) -> List[str]:
+    if values is None:
+        return []
+    if isinstance(values, str):
+        values = values.split(",")
+    out = list(values)
+    for v in out:
+        if not isinstance(v, str):
+            raise InvalidArgumentError(f"{flag} takes state or parameter names (strings); got {v!r}")
+    return out
+
+
+def _text(flag: str, value: Any) -> Optional[str]:
+    if value is None:
+        return None
+    if not isinstance(value, (str, _os.PathLike)):
+        raise InvalidArgumentError(f"{flag} must be a string; got {value!r}")
+    return _os.fspath(value)
+
+
+def _optional(convert, flag: str, value: Any):
+    """convert(flag, value), or None if the value is not given."""
+    return None if value is None else convert(flag, value)
+
+
+def _integrator_args(rtol, atol, t_max, method) -> Dict[str, Any]:
+    return {"rtol": _optional(_number, "--rtol", rtol),
+            "atol": _optional(_number, "--atol", atol),
+            "t_max": _optional(_number, "--t-max", t_max),
+            "method": _text("--method", method)}
+
+
+def _bounds(bounds: Optional[Mapping[str, Any]]) -> List[Tuple[str, float, float]]:
+    """optimize()'s bounds {name: (lo, hi)} as (name, lo, hi) triples."""
+    if bounds is None:
+        return []
+    if not isinstance(bounds, Mapping):
+        raise InvalidArgumentError("bounds must be a dict of name: (lo, hi)")
+    out = []
+    for name, pair in bounds.items():
+        if not isinstance(name, str):
+            raise InvalidArgumentError(f"bounds: names must be strings; got {name!r}")
+        try:
+            lo, hi = pair
+        except (TypeError, ValueError):
+            raise InvalidArgumentError(
+                f"bounds of {name!r} must be a pair (lo, hi); got {pair!r}") from None
+        out.append((name, _number(f"--bounds {name} (LO)", lo),
+                    _number(f"--bounds {name} (HI)", hi)))
+    return out
