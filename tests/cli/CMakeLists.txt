@@ -1,6 +1,8 @@
 # Unit tests of the text, results and study layers, and smoke tests of the hybridgait command line
 # that run the real binary.
 hybridgait_add_gtest(io_test SOURCES io_test.cc LIBS hybridgait::study)
+# The job fields' declarations (hybridgait/jobs/job_fields.h).
+hybridgait_add_gtest(job_fields_test SOURCES job_fields_test.cc LIBS hybridgait::jobs)
 
 if(HYBRIDGAIT_BUILD_APPS)
   find_package(nlohmann_json 3.10 REQUIRED)
