@@ -11,13 +11,13 @@ from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _models, _native
 from ._errors import InvalidArgumentError, NumericalFailure
-from ._kwargs import (_assignments, _bounds, _integer, _integrator_args, _names, _number,
+from ._kwargs import (_assignments, _integer, _integrator_args, _job_args, _names, _number,
                       _optional, _text)
 from ._results import (BifurcationsResult, BranchResult, CurveResult, CycleResult,
                        FloquetResult, OptimizeResult, SimulationResult, StudyResult, _Result)
 
 
-def _model_args(model: Union[str, "_models.Model", Any], set, init, raw_init) -> Dict[str, Any]:
+def _model_name(model: Union[str, "_models.Model", Any]) -> str:
     from ._python_model import PythonModel, _registered_name
 
     if isinstance(model, PythonModel):
@@ -26,8 +26,24 @@ def _model_args(model: Union[str, "_models.Model", Any], set, init, raw_init) ->
         name = model.name if isinstance(model, _models.Model) else model
     if not isinstance(name, str):
         raise InvalidArgumentError(f"model must be a model name (string) or a Model; got {name!r}")
-    return {"model": name, "set": _assignments("--set", set), "init": _assignments("--init", init),
-            "raw_init": bool(raw_init)}
+    return name
+
+
+def _model_args(model: Union[str, "_models.Model", Any], set, init, raw_init) -> Dict[str, Any]:
+    return {"model": _model_name(model), "set": _assignments("--set", set),
+            "init": _assignments("--init", init), "raw_init": bool(raw_init)}
+
+
+def _call_args(kind: str, call: str, given: Mapping[str, Any]) -> Dict[str, Any]:
+    """A job call's keyword arguments (``locals()`` of the call: ``model``, its named keywords and
+    ``options``, the job's further fields) as the C++ module's typed values, through the job
+    layer's field declarations (_kwargs._job_args)."""
+    kw = dict(given)
+    model = kw.pop("model")
+    kw.update(kw.pop("options"))
+    args = _job_args(kind, call, kw)
+    args["model"] = _model_name(model)
+    return args
 
 
 def _finish(code: int, result: _Result):
@@ -41,16 +57,12 @@ def simulate(model: Union[str, _models.Model], *, set: Optional[Mapping[str, flo
              strides: Optional[int] = None, max_events: Optional[int] = None,
              output_interval: Optional[float] = None, rtol: Optional[float] = None,
              atol: Optional[float] = None, t_max: Optional[float] = None,
-             method: Optional[str] = None) -> SimulationResult:
+             method: Optional[str] = None, **options: Any) -> SimulationResult:
     """Simulate ``strides`` strides from the model's default (or ``init``) state, as ``hybridgait
     simulate``. With ``output_interval`` (as ``--output-interval``), the result also has the
     trajectory sampled every ``output_interval`` and on both sides of every event (the rows of
     ``--out``). Raises NumericalFailure (with the result) unless the status is ``completed``."""
-    args = _model_args(model, set, init, raw_init)
-    args.update(_integrator_args(rtol, atol, t_max, method))
-    args["strides"] = _optional(_integer, "--strides", strides)
-    args["max_events"] = _optional(_integer, "--max-events", max_events)
-    args["output_interval"] = _optional(_number, "--output-interval", output_interval)
+    args = _call_args("simulate", "simulate", locals())
     code, doc, arrays = _native.core.simulate(args)
     return _finish(code, SimulationResult(doc, arrays))
 
@@ -63,21 +75,12 @@ def find_cycle(model: Union[str, _models.Model], *, set: Optional[Mapping[str, f
                segments: Optional[int] = None,
                max_iterations: Optional[int] = None, residual_tolerance: Optional[float] = None,
                rtol: Optional[float] = None, atol: Optional[float] = None,
-               t_max: Optional[float] = None, method: Optional[str] = None) -> CycleResult:
+               t_max: Optional[float] = None, method: Optional[str] = None, **options: Any) -> CycleResult:
     """Find a limit cycle from the default (or ``init``) guess, with its Floquet multipliers
     (``floquet``: "fd", "exact" or "none"), as ``hybridgait find-cycle`` (``shooting``: "single"
     or "multiple", with ``segments`` segments of whole strides). Raises NumericalFailure
     (with the result) if no cycle is found or the multipliers failed."""
-    args = _model_args(model, set, init, raw_init)
-    args.update(_integrator_args(rtol, atol, t_max, method))
-    args.update({
-        "free": _names("--free", free), "periodic": _names("--periodic", periodic),
-        "floquet": _text("--floquet", floquet), "fixed_period": bool(fixed_period),
-        "strides": _optional(_integer, "--strides", strides),
-        "shooting": _text("--shooting", shooting),
-        "segments": _optional(_integer, "--segments", segments),
-        "max_iterations": _optional(_integer, "--max-iterations", max_iterations),
-        "residual_tolerance": _optional(_number, "--residual-tolerance", residual_tolerance)})
+    args = _call_args("find_cycle", "find_cycle", locals())
     code, doc, arrays = _native.core.find_cycle(args)
     result = CycleResult(doc, arrays)
     if code == _native.EXIT_NUMERICAL and result.converged and result.floquet is not None:
@@ -115,22 +118,12 @@ def continue_branch(model: Union[str, _models.Model], *, param: str, to: float,
                     plot_y: Optional[str] = None, save: Optional[str] = None,
                     resume: Optional[str] = None, rtol: Optional[float] = None,
                     atol: Optional[float] = None, t_max: Optional[float] = None,
-                    method: Optional[str] = None) -> BranchResult:
+                    method: Optional[str] = None, **options: Any) -> BranchResult:
     """Follow a gait as parameter ``param`` goes to ``to`` (pseudo-arclength continuation with
     folds, period doublings and Neimark-Sacker points located), as ``hybridgait continue``
     (``from_`` is ``--from``; ``out``, ``plot``, ``save`` write the CSV, SVG and JSON files).
     Raises NumericalFailure (with the branch) unless the status is ``reached_end``."""
-    args = _model_args(model, set, init, raw_init)
-    args.update(_integrator_args(rtol, atol, t_max, method))
-    args.update({
-        "param": _text("--param", param), "to": _number("--to", to),
-        "from": _optional(_number, "--from", from_),
-        "step": _optional(_number, "--step", step),
-        "max_step": _optional(_number, "--max-step", max_step),
-        "max_points": _optional(_integer, "--max-points", max_points),
-        "out": _text("--out", out), "plot": _text("--plot", plot),
-        "plot_y": _text("--plot-y", plot_y), "save": _text("--save", save),
-        "resume": _text("--resume", resume)})
+    args = _call_args("continue", "continue_branch", locals())
     code, doc, arrays = _native.core.continue_branch(args)
     return _finish(code, BranchResult(doc, arrays))
 
@@ -141,22 +134,12 @@ def curve(model: Union[str, _models.Model], *, type: str, param: str, to: float,
           step: Optional[float] = None, max_step: Optional[float] = None,
           max_points: Optional[int] = None, out: Optional[str] = None,
           plot: Optional[str] = None, rtol: Optional[float] = None, atol: Optional[float] = None,
-          t_max: Optional[float] = None, method: Optional[str] = None) -> "CurveResult":
+          t_max: Optional[float] = None, method: Optional[str] = None, **options: Any) -> "CurveResult":
     """Follow a gait's ``type`` bifurcation (``"fold"``, ``"period_doubling"``,
     ``"neimark_sacker"``) in two parameters, as ``hybridgait curve``: located on the branch in
     ``with_`` (``--with``; the one nearest ``near`` if given), then followed as ``param`` goes to
     ``to``. Raises NumericalFailure (with the curve) unless the status is ``reached_end``."""
-    args = _model_args(model, set, init, raw_init)
-    args.update(_integrator_args(rtol, atol, t_max, method))
-    second = _text("--with", with_)
-    args.update({
-        "type": _text("--type", type), "param": _text("--param", param),
-        "to": _number("--to", to), "with": second,
-        "near": _optional(_number, "--near", near),
-        "step": _optional(_number, "--step", step),
-        "max_step": _optional(_number, "--max-step", max_step),
-        "max_points": _optional(_integer, "--max-points", max_points),
-        "out": _text("--out", out), "plot": _text("--plot", plot)})
+    args = _call_args("curve", "curve", locals())
     code, doc, _ = _native.core.curve(args)
     return _finish(code, CurveResult(doc))
 
@@ -171,24 +154,12 @@ def bifurcations(model: Union[str, _models.Model], *, param: str, to: float,
                  plot: Optional[str] = None, plot_y: Optional[str] = None,
                  save: Optional[str] = None, rtol: Optional[float] = None,
                  atol: Optional[float] = None, t_max: Optional[float] = None,
-                 method: Optional[str] = None) -> BifurcationsResult:
+                 method: Optional[str] = None, **options: Any) -> BifurcationsResult:
     """The bifurcation diagram in ``param`` up to ``to``, as ``hybridgait bifurcations``: the gait
     continued, switched at every period doubling and branch point (up to ``max_period`` and
     ``max_depth``), every new branch continued. Raises NumericalFailure (with the tree) if the
     first branch does not reach ``to`` or a switch finds no new branch."""
-    args = _model_args(model, set, init, raw_init)
-    args.update(_integrator_args(rtol, atol, t_max, method))
-    args.update({
-        "param": _text("--param", param), "to": _number("--to", to),
-        "from": _optional(_number, "--from", from_),
-        "max_period": _optional(_integer, "--max-period", max_period),
-        "max_depth": _optional(_integer, "--max-depth", max_depth),
-        "switch_at": _optional(_number, "--switch-at", switch_at),
-        "step": _optional(_number, "--step", step),
-        "max_step": _optional(_number, "--max-step", max_step),
-        "max_points": _optional(_integer, "--max-points", max_points),
-        "out": _text("--out", out), "plot": _text("--plot", plot),
-        "plot_y": _text("--plot-y", plot_y), "save": _text("--save", save)})
+    args = _call_args("bifurcations", "bifurcations", locals())
     code, doc, _ = _native.core.bifurcations(args)
     return _finish(code, BifurcationsResult(doc))
 
@@ -200,19 +171,15 @@ def optimize(model: Union[str, _models.Model], *, vary: Sequence[str], objective
              quiet: bool = True, set: Optional[Mapping[str, float]] = None,
              init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
              rtol: Optional[float] = None, atol: Optional[float] = None,
-             t_max: Optional[float] = None, method: Optional[str] = None) -> OptimizeResult:
+             t_max: Optional[float] = None, method: Optional[str] = None, **options: Any) -> OptimizeResult:
     """Minimize stride output ``objective`` over the parameters ``vary`` while the gait stays a
     limit cycle (NLopt), as ``hybridgait optimize``; ``bounds`` maps a varied parameter to (lo,
     hi); ``objective="max_abs_multiplier"`` minimizes the largest Floquet multiplier modulus and
     ``max_multiplier`` bounds it (with ``algorithm="cobyla"``). ``quiet=False`` prints the command line's progress lines on stderr. Raises
     NumericalFailure (with the result) unless the status is ``optimized``."""
-    args = _model_args(model, set, init, raw_init)
-    args.update(_integrator_args(rtol, atol, t_max, method))
-    args.update({"vary": _names("--vary", vary), "objective": _text("--objective", objective),
-                 "bounds": _bounds(bounds), "algorithm": _text("--algorithm", algorithm),
-                 "max_evals": _optional(_integer, "--max-evals", max_evals),
-                 "floquet": _text("--floquet", floquet), "quiet": bool(quiet),
-                 "max_multiplier": _optional(_number, "--max-multiplier", max_multiplier)})
+    given = dict(locals())
+    args = _call_args("optimize", "optimize", {k: v for k, v in given.items() if k != "quiet"})
+    args["quiet"] = bool(quiet)
     code, doc, arrays = _native.core.optimize(args)
     return _finish(code, OptimizeResult(doc, arrays))
 

@@ -103,3 +103,57 @@ def _bounds(bounds: Optional[Mapping[str, Any]]) -> List[Tuple[str, float, float
         out.append((name, _number(f"--bounds {name} (LO)", lo),
                     _number(f"--bounds {name} (HI)", hi)))
     return out
+
+
+# ---------------------------------------------------------------------------------------------
+# A job's keyword arguments through the job layer's field declarations
+# (lib/jobs/include/hybridgait/jobs/job_fields.h, listed by the C++ module's job_fields()): each
+# field's key is its keyword (with a trailing "_" where the key is a Python keyword: ``from_``,
+# ``with_``), converted by the kind of value it declares. A new job field needs no edit here.
+
+import keyword as _keyword  # noqa: E402
+
+_CONVERT = {
+    "integer": _integer,
+    "real": _number,
+    "choice": _text,
+    "text": _text,
+    "model": _text,
+    "flag": lambda flag, value: bool(value),
+    "names": _names,
+    "assignments": _assignments,
+    "bounds": lambda flag, value: _bounds(value),
+}
+_fields_cache: Dict[str, Dict[str, Tuple[str, str]]] = {}
+
+
+def _python_name(key: str) -> str:
+    return key + "_" if _keyword.iskeyword(key) else key
+
+
+def _job_fields(kind: str) -> Dict[str, Tuple[str, str]]:
+    """{keyword: (key, value kind)} of a job kind's Python fields, in --help order."""
+    fields = _fields_cache.get(kind)
+    if fields is None:
+        from ._native import core
+
+        fields = {_python_name(key): (key, value) for key, value in core.job_fields(kind)}
+        _fields_cache[kind] = fields
+    return fields
+
+
+def _job_args(kind: str, call: str, given: Mapping[str, Any]) -> Dict[str, Any]:
+    """The typed values of the keyword arguments ``given`` (None: not given) of call ``call`` to
+    a job of ``kind``, by the fields' keys; an unknown keyword is a TypeError, as Python's own."""
+    fields = _job_fields(kind)
+    out: Dict[str, Any] = {}
+    for name, value in given.items():
+        field = fields.get(name)
+        if field is None:
+            known = ", ".join(k for k in fields if k != "model")
+            raise TypeError(f"{call}() got an unexpected keyword argument '{name}'; known: {known}")
+        if value is None:
+            continue
+        key, value_kind = field
+        out[key] = _CONVERT[value_kind]("--" + key.replace("_", "-"), value)
+    return out

@@ -46,6 +46,7 @@
 #include "hybridgait/cycles/floquet.h"
 #include "hybridgait/jobs/bifurcation_job.h"
 #include "hybridgait/jobs/curve_job.h"
+#include "hybridgait/jobs/job_fields.h"
 #include "hybridgait/jobs/jobs.h"
 #include "hybridgait/jobs/model_inputs.h"
 #include "hybridgait/jobs/progress_lines.h"
@@ -140,22 +141,13 @@ py::object ToPython(const Json& j) {
 }
 
 // ---- typed keyword arguments from the Python layer (_calls.py checks their types) ----
-// {name: str | float | int | bool | list[str] | list[(str, float)] | list[(str, float, float)]}
+// The few that are no job field: floquet()'s and StrideMap's, study()'s.
 class Kwargs {
  public:
   explicit Kwargs(const py::dict& d) : d_(d) {}
   std::string Text(const char* key) const { return Given(key) ? py::cast<std::string>(d_[key]) : ""; }
   std::vector<std::string> Names(const char* key) const {
     return Given(key) ? py::cast<std::vector<std::string>>(d_[key]) : std::vector<std::string>{};
-  }
-  // (name, value) pairs: --set, --init.
-  std::vector<std::pair<std::string, double>> Values(const char* key) const {
-    using Pairs = std::vector<std::pair<std::string, double>>;
-    return Given(key) ? py::cast<Pairs>(d_[key]) : Pairs{};
-  }
-  std::optional<double> Real(const char* key) const {
-    if (!Given(key)) return std::nullopt;
-    return py::cast<double>(d_[key]);
   }
   std::optional<long> Integer(const char* key) const {
     if (!Given(key)) return std::nullopt;
@@ -175,34 +167,168 @@ class Kwargs {
   const py::dict& d_;
 };
 
-ModelInputOptions ModelInput(const Kwargs& a) {
-  ModelInputOptions m;
-  m.model = a.Text("model");
-  m.set_values = a.Values("set");
-  m.init_values = a.Values("init");
-  m.raw_init = a.Flag("raw_init");
-  return m;
+
+// A number in its shortest round-trip digits, as Python's repr writes it ("0.01", "1e-05").
+std::string ShortestText(double x) { return Json(x).dump(); }
+
+// bounds: (name, lo, hi) triples, each judged as the command line judges --bounds NAME=LO:HI.
+std::vector<ParameterBounds> Bounds(const py::object& triples) {
+  std::vector<ParameterBounds> out;
+  using Triples = std::vector<std::tuple<std::string, double, double>>;
+  for (const auto& [name, lo, hi] : py::cast<Triples>(triples)) {
+    const std::string what = "--bounds " + name;
+    for (const auto& [x, end, example] : {std::tuple(lo, " (LO)", "0"), std::tuple(hi, " (HI)", "0.3")}) {
+      Require(std::isfinite(x), [&] {
+        return "invalid value '" + NumberForMessage(x) + "' for " + what + end +
+               ": not finite; give a finite decimal number such as " + example;
+      });
+    }
+    Require(lo < hi, [&] {
+      const double a = std::min(lo, hi);
+      const double b = lo == hi ? a + std::max(0.1, 0.1 * std::abs(a)) : lo;
+      return "invalid --bounds '" + name + "=" + ShortestText(lo) + ":" + ShortestText(hi) +
+             "': LO must be below HI; give e.g. --bounds " + name + "=" + NumberForMessage(a) +
+             ":" + NumberForMessage(b);
+    });
+    out.push_back({name, lo, hi});
+  }
+  return out;
 }
 
-IntegratorFlags Integrator(const Kwargs& a) {
-  IntegratorFlags f;
-  f.rtol = a.Real("rtol");
-  f.atol = a.Real("atol");
-  f.t_max = a.Real("t_max");
-  f.method = a.Choice("method", kIntegratorMethods);
-  return f;
+// ---- job descriptions from keyword arguments, through the job layer's field declarations ----
+// (hybridgait/jobs/job_fields.h) Every field offered to Python (kPythonField) is read from the
+// keyword of its key when given (not None), typed as its declaration says; ranges are checked by
+// ResolveXJob. A new job field thus needs no line here nor in the package (_calls.py reads the
+// same declarations through job_fields()).
+class KwargsFiller {
+ public:
+  explicit KwargsFiller(const py::dict& d) : d_(d) {}
+
+  void operator()(const NumberField& f, std::optional<long>& x, OptionPlaces&) {
+    if (Given(f.info)) x = py::cast<long>(Value(f.info));
+  }
+  void operator()(const NumberField& f, std::optional<double>& x, OptionPlaces&) {
+    if (Given(f.info)) x = py::cast<double>(Value(f.info));
+  }
+  template <typename E>
+  void operator()(const ChoiceField<E>& f, std::optional<E>& x) {
+    if (Given(f.info)) x = f.table.Parse(py::cast<std::string>(Value(f.info)), f.info.key);
+  }
+  void operator()(const FlagField& f, bool& x) {
+    if (Given(f.info)) x = py::cast<bool>(Value(f.info));
+  }
+  void operator()(const TextField& f, std::string& x) {
+    if (Given(f.info)) x = py::cast<std::string>(Value(f.info));
+  }
+  void operator()(const TextField& f, std::optional<std::string>& x) {
+    if (Given(f.info)) x = py::cast<std::string>(Value(f.info));
+  }
+  void operator()(const NamesField& f, std::vector<std::string>& x) {
+    if (Given(f.info)) x = py::cast<std::vector<std::string>>(Value(f.info));
+  }
+  void operator()(const BoundsField& f, std::vector<ParameterBounds>& x) {
+    if (Given(f.info)) x = Bounds(Value(f.info));
+  }
+  // The curve's start rule "NAME2=VALUE" from the value, in its shortest round-trip digits.
+  void operator()(const NearField& f, std::string& near, const std::string& with) {
+    if (Given(f.info)) near = with + "=" + ShortestText(py::cast<double>(Value(f.info)));
+  }
+  void operator()(const GroupField&, ModelInputOptions& m) { VisitFields(m, *this); }
+  void operator()(const GroupField&, IntegratorFlags& i) { VisitFields(i, *this); }
+  void operator()(const ModelField& f, std::string& x) {
+    if (Given(f.info)) x = py::cast<std::string>(Value(f.info));
+  }
+  // (name, value) pairs: set, init.
+  void operator()(const AssignmentsField& f, std::vector<std::string>&,
+                  std::vector<std::pair<std::string, double>>& values) {
+    if (Given(f.info)) values = py::cast<std::vector<std::pair<std::string, double>>>(Value(f.info));
+  }
+
+ private:
+  bool Given(const FieldInfo& info) const {
+    return info.On(kPythonField) && d_.contains(info.key) && !d_[info.key].is_none();
+  }
+  py::object Value(const FieldInfo& info) const { return d_[info.key]; }
+  const py::dict& d_;
+};
+
+template <typename Job>
+Job JobFromKwargs(const py::dict& d) {
+  Job job;
+  KwargsFiller filler(d);
+  VisitFields(job, filler);
+  return job;
 }
 
 // The stride-map settings of floquet() and StrideMap: the integrator, free and periodic states
 // (empty: the model's section) and strides, each checked as find-cycle checks it.
-StrideMapOptions StrideMapSettings(const Kwargs& a) {
+StrideMapOptions StrideMapSettings(const py::dict& d) {
+  const Kwargs a(d);
   StrideMapOptions o;
-  o.simulator = ResolveIntegratorFlags(Integrator(a), SimulatorOptions{});
+  o.simulator = ResolveIntegratorFlags(JobFromKwargs<IntegratorFlags>(d), SimulatorOptions{});
   const std::vector<std::string> free = a.Names("free"), periodic = a.Names("periodic");
   if (!free.empty()) o.free_states = free;
   if (!periodic.empty()) o.periodic_states = periodic;
   o.strides = static_cast<int>(OptionValue(option::kCycleStrides, a.Integer("strides"), o.strides));
   return o;
+}
+
+// What job_fields() lists: every Python field's key and the kind of value it takes.
+class FieldKinds {
+ public:
+  py::list fields;
+
+  void operator()(const NumberField& f, const std::optional<long>&, const OptionPlaces&) {
+    Add(f.info, "integer");
+  }
+  void operator()(const NumberField& f, const std::optional<double>&, const OptionPlaces&) {
+    Add(f.info, "real");
+  }
+  template <typename E>
+  void operator()(const ChoiceField<E>& f, const std::optional<E>&) { Add(f.info, "choice"); }
+  void operator()(const FlagField& f, const bool&) { Add(f.info, "flag"); }
+  void operator()(const TextField& f, const std::string&) { Add(f.info, "text"); }
+  void operator()(const TextField& f, const std::optional<std::string>&) { Add(f.info, "text"); }
+  void operator()(const NamesField& f, const std::vector<std::string>&) { Add(f.info, "names"); }
+  void operator()(const BoundsField& f, const std::vector<ParameterBounds>&) {
+    Add(f.info, "bounds");
+  }
+  void operator()(const NearField& f, const std::string&, const std::string&) {
+    Add(f.info, "real");
+  }
+  void operator()(const GroupField&, const ModelInputOptions& m) { VisitFields(m, *this); }
+  void operator()(const GroupField&, const IntegratorFlags& i) { VisitFields(i, *this); }
+  void operator()(const ModelField& f, const std::string&) { Add(f.info, "model"); }
+  void operator()(const AssignmentsField& f, const std::vector<std::string>&,
+                  const std::vector<std::pair<std::string, double>>&) {
+    Add(f.info, "assignments");
+  }
+
+ private:
+  void Add(const FieldInfo& info, const char* kind) {
+    if (info.On(kPythonField)) fields.append(py::make_tuple(info.key, kind));
+  }
+};
+
+template <typename Job>
+py::list FieldsOf() {
+  const Job job;
+  FieldKinds kinds;
+  VisitFields(job, kinds);
+  return kinds.fields;
+}
+
+// The Python fields of a job kind ("simulate", "find_cycle", "continue", "curve",
+// "bifurcations", "optimize"), in --help order: [(key, kind)], kind one of "integer", "real",
+// "choice", "flag", "text", "names", "bounds", "model", "assignments".
+py::list JobFields(const std::string& kind) {
+  if (kind == "simulate") return FieldsOf<SimulateJob>();
+  if (kind == "find_cycle") return FieldsOf<FindCycleJob>();
+  if (kind == "continue") return FieldsOf<ContinueJob>();
+  if (kind == "curve") return FieldsOf<CurveJob>();
+  if (kind == "bifurcations") return FieldsOf<BifurcationsJob>();
+  if (kind == "optimize") return FieldsOf<OptimizeJob>();
+  throw InvalidArgument("no job kind '" + kind + "'");
 }
 
 constexpr int kExitSuccess = 0;
@@ -297,17 +423,15 @@ auto WithoutGil(Run run) {
 }
 
 py::tuple Simulate(const py::dict& d) {
-  const Kwargs a(d);
-  SimulateJob job;
-  job.model = ModelInput(a);
-  job.integrator = Integrator(a);
-  job.strides = a.Integer("strides");
-  job.max_events = a.Integer("max_events");
-  job.output_interval = a.Real("output_interval");
-  ResolvedSimulateJob resolved = ResolveSimulateJob(job, Models(), /*check_paths=*/false);
+  ResolvedSimulateJob resolved = ResolveSimulateJob(JobFromKwargs<SimulateJob>(d), Models());
   const std::vector<std::string> columns = SampleColumns(*resolved.in.model);
   const bool sampled = resolved.options.output_interval > 0;
-  const SimulateJobResult r = WithoutGil([&] { return RunSimulateJob(std::move(resolved)); });
+  SamplesReport written;
+  const SimulateJobResult r = WithoutGil([&] {
+    SimulateJobResult result = RunSimulateJob(std::move(resolved));
+    written = WriteSimulateJobFiles(result);
+    return result;
+  });
   py::dict arrays;
   arrays["initial_state"] = ToArray(r.job.in.y0);
   arrays["initial_discrete_state"] = ToArray(r.job.in.z0);
@@ -315,25 +439,12 @@ py::tuple Simulate(const py::dict& d) {
   arrays["final_discrete_state"] = ToArray(r.simulation.z_final);
   arrays["samples"] = sampled ? py::object(ToArray(SampleMatrix(r.simulation.samples))) : py::none();
   arrays["columns"] = columns;
-  return py::make_tuple(ExitCode(SimulateJobSucceeded(r)), ToPython(SimulateJobToJson(r, {})),
+  return py::make_tuple(ExitCode(SimulateJobSucceeded(r)), ToPython(SimulateJobToJson(r, written)),
                         arrays);
 }
 
 py::tuple FindCycle(const py::dict& d) {
-  const Kwargs a(d);
-  FindCycleJob job;
-  job.model = ModelInput(a);
-  job.integrator = Integrator(a);
-  job.free = a.Names("free");
-  job.periodic = a.Names("periodic");
-  job.floquet = a.Choice("floquet", kFloquetChoices);
-  job.fixed_period = a.Flag("fixed_period");
-  job.strides = a.Integer("strides");
-  job.shooting = a.Choice("shooting", kShootings);
-  job.segments = a.Integer("segments");
-  job.max_iterations = a.Integer("max_iterations");
-  job.residual_tolerance = a.Real("residual_tolerance");
-  ResolvedFindCycleJob resolved = ResolveFindCycleJob(job, Models());
+  ResolvedFindCycleJob resolved = ResolveFindCycleJob(JobFromKwargs<FindCycleJob>(d), Models());
   const FindCycleJobResult r = WithoutGil([&] { return RunFindCycleJob(std::move(resolved)); });
   return py::make_tuple(ExitCode(FindCycleJobSucceeded(r)), ToPython(FindCycleJobToJson(r)),
                         CycleArrays(r.cycle));
@@ -343,8 +454,8 @@ py::tuple FindCycle(const py::dict& d) {
 // ComputeFloquet, FloquetToJson.
 py::tuple Floquet(const py::dict& d) {
   const Kwargs a(d);
-  const ModelInputs in = ResolveModelInputs(ModelInput(a), Models());
-  const StrideMapOptions map_options = StrideMapSettings(a);
+  const ModelInputs in = ResolveModelInputs(JobFromKwargs<ModelInputOptions>(d), Models());
+  const StrideMapOptions map_options = StrideMapSettings(d);
   FloquetOptions options;
   if (const auto method = a.Choice("floquet", kFloquetMethods)) options.method = *method;
   if (a.Flag("fixed_period")) options.flow_multiplier = FlowMultiplier::kFixedPeriod;
@@ -354,27 +465,8 @@ py::tuple Floquet(const py::dict& d) {
   return py::make_tuple(ExitCode(f.ok()), ToPython(FloquetToJson(f)), FloquetArrays(f));
 }
 
-void FillContinueJob(const Kwargs& a, ContinueJob* job) {
-  job->model = ModelInput(a);
-  job->integrator = Integrator(a);
-  job->param = a.Text("param");
-  job->to = a.Real("to");
-  job->from = a.Real("from");
-  job->step = a.Real("step");
-  job->max_step = a.Real("max_step");
-  job->max_points = a.Integer("max_points");
-}
-
 py::tuple Continue(const py::dict& d) {
-  const Kwargs a(d);
-  ContinueJob job;
-  FillContinueJob(a, &job);
-  job.out = a.Text("out");
-  job.plot = a.Text("plot");
-  job.plot_y = a.Text("plot_y");
-  job.save = a.Text("save");
-  job.resume = a.Text("resume");
-  ResolvedContinueJob resolved = ResolveContinueJob(job, Models());
+  ResolvedContinueJob resolved = ResolveContinueJob(JobFromKwargs<ContinueJob>(d), Models());
   const ContinueJobResult r = WithoutGil([&] {
     ContinueJobResult result = RunContinueJob(std::move(resolved));
     WriteContinueJobFiles(result);
@@ -384,26 +476,8 @@ py::tuple Continue(const py::dict& d) {
                         BranchArrays(r.document.branch));
 }
 
-// A number in its shortest round-trip digits, as Python's repr writes it ("0.01", "1e-05").
-std::string ShortestText(double x) { return Json(x).dump(); }
-
 py::tuple Curve(const py::dict& d) {
-  const Kwargs a(d);
-  CurveJob job;
-  job.model = ModelInput(a);
-  job.integrator = Integrator(a);
-  job.type = a.Choice("type", kCurveTypes);
-  job.param = a.Text("param");
-  job.to = a.Real("to");
-  job.with = a.Text("with");
-  // The job's start rule "NAME2=VALUE", with the value's shortest round-trip digits.
-  if (const auto near = a.Real("near")) job.near = job.with + "=" + ShortestText(*near);
-  job.step = a.Real("step");
-  job.max_step = a.Real("max_step");
-  job.max_points = a.Integer("max_points");
-  job.out = a.Text("out");
-  job.plot = a.Text("plot");
-  ResolvedCurveJob resolved = ResolveCurveJob(job, Models());
+  ResolvedCurveJob resolved = ResolveCurveJob(JobFromKwargs<CurveJob>(d), Models());
   const CurveJobResult r = WithoutGil([&] {
     CurveJobResult result = RunCurveJob(std::move(resolved));
     WriteCurveJobFiles(result);
@@ -413,17 +487,8 @@ py::tuple Curve(const py::dict& d) {
 }
 
 py::tuple Bifurcations(const py::dict& d) {
-  const Kwargs a(d);
-  BifurcationsJob job;
-  FillContinueJob(a, &job.branch);
-  job.max_period = a.Integer("max_period");
-  job.max_depth = a.Integer("max_depth");
-  job.switch_at = a.Real("switch_at");
-  job.out = a.Text("out");
-  job.plot = a.Text("plot");
-  job.plot_y = a.Text("plot_y");
-  job.save = a.Text("save");
-  ResolvedBifurcationsJob resolved = ResolveBifurcationsJob(job, Models());
+  ResolvedBifurcationsJob resolved =
+      ResolveBifurcationsJob(JobFromKwargs<BifurcationsJob>(d), Models());
   const BifurcationsJobResult r = WithoutGil([&] {
     BifurcationsJobResult result = RunBifurcationsJob(std::move(resolved));
     WriteBifurcationsJobFiles(result);
@@ -433,51 +498,12 @@ py::tuple Bifurcations(const py::dict& d) {
                         ToPython(BifurcationsJobToJson(r)), py::dict());
 }
 
-// bounds: (name, lo, hi) triples, each judged as the command line judges --bounds NAME=LO:HI.
-std::vector<ParameterBounds> Bounds(const py::dict& d) {
-  std::vector<ParameterBounds> out;
-  if (!d.contains("bounds") || d["bounds"].is_none()) return out;
-  using Triples = std::vector<std::tuple<std::string, double, double>>;
-  for (const auto& [name, lo, hi] : py::cast<Triples>(d["bounds"])) {
-    const std::string what = "--bounds " + name;
-    for (const auto& [x, end, example] : {std::tuple(lo, " (LO)", "0"), std::tuple(hi, " (HI)", "0.3")}) {
-      Require(std::isfinite(x), [&] {
-        return "invalid value '" + NumberForMessage(x) + "' for " + what + end +
-               ": not finite; give a finite decimal number such as " + example;
-      });
-    }
-    Require(lo < hi, [&] {
-      const double a = std::min(lo, hi);
-      const double b = lo == hi ? a + std::max(0.1, 0.1 * std::abs(a)) : lo;
-      return "invalid --bounds '" + name + "=" + ShortestText(lo) + ":" + ShortestText(hi) +
-             "': LO must be below HI; give e.g. --bounds " + name + "=" + NumberForMessage(a) +
-             ":" + NumberForMessage(b);
-    });
-    out.push_back({name, lo, hi});
-  }
-  return out;
-}
-
+// `quiet` (not a job field): no progress lines on stderr.
 py::tuple Optimize(const py::dict& d) {
-  const Kwargs a(d);
-  OptimizeJob job;
-  job.model = ModelInput(a);
-  job.integrator = Integrator(a);
-  if (d.contains("objective") && !d["objective"].is_none()) job.objective = a.Text("objective");
-  job.vary = a.Names("vary");
-  job.bounds = Bounds(d);
-  job.algorithm = a.Choice("algorithm", kOptimizeAlgorithms);
-  job.max_evals = a.Integer("max_evals");
-  job.floquet = a.Choice("floquet", kFloquetChoices);
-  job.periodicity = a.Choice("periodicity", kPeriodicityFormulations);
-  job.check_gradients = a.Flag("check_gradients");
-  job.starts = a.Integer("starts");
-  job.seed = a.Integer("seed");
-  job.threads = a.Integer("threads");
-  job.max_multiplier = a.Real("max_multiplier");
-  ResolvedOptimizeJob resolved = ResolveOptimizeJob(job, Models());
+  ResolvedOptimizeJob resolved = ResolveOptimizeJob(JobFromKwargs<OptimizeJob>(d), Models());
+  const bool quiet = d.contains("quiet") && py::cast<bool>(d["quiet"]);
   const OptimizeCallback progress =
-      a.Flag("quiet") ? OptimizeCallback{} : OptimizeProgressLines(resolved.options.objective);
+      quiet ? OptimizeCallback{} : OptimizeProgressLines(resolved.options.objective);
   const OptimizeJobResult r =
       WithoutGil([&] { return RunOptimizeJob(std::move(resolved), progress); });
   py::dict arrays;
@@ -582,7 +608,7 @@ class PyStrideMap {
   explicit PyStrideMap(const py::dict& d) {
     const Kwargs a(d);
     model_ = Models().Create(a.Text("model"));
-    map_ = std::make_unique<StrideMap>(*model_, StrideMapSettings(a));
+    map_ = std::make_unique<StrideMap>(*model_, StrideMapSettings(d));
     z_default_ = model_->DefaultDiscreteState();
   }
 
@@ -747,6 +773,8 @@ PYBIND11_MODULE(_hybridgait, m) {
   m.def("curve", &Guarded<&Curve>);
   m.def("bifurcations", &Guarded<&Bifurcations>);
   m.def("study", &Guarded<&Study>);
+  m.def("job_fields", &JobFields,
+        "The Python keyword arguments of a job kind: [(key, kind)] (hybridgait/jobs/job_fields.h)");
   BindPythonModels(m);
   py::class_<PyStrideMap>(m, "StrideMap")
       .def(py::init<const py::dict&>())
