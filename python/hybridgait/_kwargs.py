@@ -58,7 +58,11 @@ def _names(flag: str, values: Union[None, str, Iterable[str]]) -> List[str]:
         return []
     if isinstance(values, str):
         values = values.split(",")
-    out = list(values)
+    try:
+        out = list(values)
+    except TypeError:
+        raise InvalidArgumentError(
+            f"{flag} takes a list of names or a comma-separated string; got {values!r}") from None
     for v in out:
         if not isinstance(v, str):
             raise InvalidArgumentError(f"{flag} takes state or parameter names (strings); got {v!r}")

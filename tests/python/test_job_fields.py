@@ -1,0 +1,95 @@
+"""The calls are bound to the library's jobs: keyword arguments go through the job layer's field
+declarations (every declared Python field is a keyword, a field the signature does not name
+included), and the result arrays are the result structs' own, equal to the --json document's
+numbers."""
+import json
+
+import numpy as np
+import pytest
+
+import hybridgait
+
+_CALLS = {"simulate": hybridgait.simulate, "find_cycle": hybridgait.find_cycle,
+          "continue": hybridgait.continue_branch, "curve": hybridgait.curve,
+          "bifurcations": hybridgait.bifurcations, "optimize": hybridgait.optimize}
+_REQUIRED = {"continue": dict(param="slope", to=0.01), "bifurcations": dict(param="slope", to=0.01),
+             "curve": dict(type="fold", param="mh", to=11.0, with_="slope"),
+             "optimize": dict(vary=["slope"])}
+_BAD = object()  # a value of no kind: every field's type check refuses it
+
+
+def _fields():
+    for kind in _CALLS:
+        for key, value_kind in hybridgait._core.job_fields(kind):
+            if value_kind not in ("model", "flag"):
+                yield kind, key
+
+
+@pytest.mark.parametrize("kind, key", list(_fields()))
+def test_every_declared_field_is_a_keyword_checked_by_its_kind(kind, key):
+    kw = dict(_REQUIRED.get(kind, {}))
+    kw[key + "_" if key in ("from", "with") else key] = _BAD
+    with pytest.raises(hybridgait.InvalidArgumentError) as e:
+        _CALLS[kind]("simplest_walker", **kw)
+    assert "--" + key.replace("_", "-") in str(e.value) or key in str(e.value)
+
+
+def test_an_unknown_keyword_is_a_type_error():
+    with pytest.raises(TypeError, match="'strides_'.*known: set, init"):
+        hybridgait.simulate("simplest_walker", strides_=2)
+
+
+def test_a_field_the_signature_does_not_name_reaches_the_job(cli, tmp_path):
+    """simulate's `out` is declared for Python but not in the signature: it writes the CSV the
+    command line writes, and the document has its "out" entry."""
+    a, b = tmp_path / "py.csv", tmp_path / "cli.csv"
+    r = hybridgait.simulate("compass_gait", strides=2, out=str(a), output_interval=0.05)
+    code, doc, _ = cli("simulate", "compass_gait", "--strides", "2", "--out", str(b),
+                       "--output-interval", "0.05", "--json")
+    assert code == 0
+    mine = r.to_dict()
+    assert mine["out"].pop("path") == str(a) and doc["out"].pop("path") == str(b)
+    assert mine == doc and mine["out"]["written"]
+    assert a.read_text() == b.read_text()
+
+
+def test_cycle_arrays_are_the_documents_numbers():
+    r = hybridgait.find_cycle("passive_biped", floquet="exact")
+    d = r.to_dict()
+    assert r.state.tolist() == [d["state"][n] for n in r.state_names]
+    assert r.multipliers.tolist() == [complex(re, im) for re, im in d["floquet"]["multipliers"]]
+    # The monodromy matrix (the struct's, in no document): its eigenvalues are the multipliers.
+    m = r.floquet.monodromy
+    assert m.ndim == 2 and m.shape[0] == m.shape[1]
+    mu = np.sort_complex(np.linalg.eigvals(m))
+    nontrivial = np.sort_complex(r.floquet.nontrivial)
+    assert np.allclose(mu[np.abs(mu) > 1e-9], nontrivial[np.abs(nontrivial) > 1e-9], atol=1e-9)
+
+
+def test_branch_arrays_are_the_documents_numbers():
+    r = hybridgait.continue_branch("simplest_walker", param="slope", to=0.012, max_points=6)
+    d = r.to_dict()
+    points = d["points"]
+    assert r.values.tolist() == [p["value"] for p in points]
+    assert r.states.tolist() == [[p["state"][n] for n in r.state_names] for p in points]
+    outputs = np.array([[np.nan if p["outputs"][n] is None else p["outputs"][n]
+                         for n in r.output_names] for p in points], dtype=float)
+    assert np.array_equal(r.outputs, outputs, equal_nan=True)
+    for row, p in zip(r.multipliers, points):
+        assert row[:len(p["multipliers"])].tolist() == [complex(a, b) for a, b in p["multipliers"]]
+
+
+def test_a_studys_optimize_job_is_in_its_result(tmp_path):
+    study = tmp_path / "opt.toml"
+    study.write_text('name = "opt"\nmodel = "simplest_walker"\n'
+                     '[[jobs]]\nkind = "optimize"\nname = "fast"\nvary = ["slope"]\n'
+                     'objective = "speed"\nbounds = { slope = [0.005, 0.012] }\nmax_evals = 6\n')
+    out = tmp_path / "out"
+    try:
+        r = hybridgait.study(str(study), out=str(out))
+    except hybridgait.NumericalFailure as e:
+        r = e.result
+    opt = r.results["fast"]
+    assert isinstance(opt, hybridgait.OptimizeResult)
+    assert opt.to_dict() == json.loads((out / "fast.json").read_text())
+    assert opt.varied == ["slope"] and opt.values.shape == (1,)
