@@ -1,4 +1,5 @@
-# Type hints of the hybridgait package (the docstrings are in __init__.py; help() shows them).
+# Type hints of the hybridgait package (the docstrings are in its modules _errors.py, _models.py,
+# _results.py and _calls.py; help() shows them).
 import os
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
@@ -100,6 +101,7 @@ class FloquetResult(_Result):
     nontrivial: np.ndarray
     max_abs: float
     stable: bool
+    monodromy: Optional[np.ndarray]
     @property
     def ok(self) -> bool: ...
 
@@ -191,6 +193,7 @@ class StudyResult(_Result):
     out: str
     jobs: List[Dict[str, Any]]
     results: Dict[str, _Result]
+    documents: Dict[str, Dict[str, Any]]
 
 class Model:
     name: str
@@ -263,7 +266,8 @@ def simulate(model: Union[str, Model, PythonModel], *, set: Optional[Mapping[str
              init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
              strides: Optional[int] = ..., max_events: Optional[int] = ..., output_interval: Optional[float] = ...,
              rtol: Optional[float] = ..., atol: Optional[float] = ...,
-             t_max: Optional[float] = ..., method: Optional[str] = ...) -> SimulationResult: ...
+             t_max: Optional[float] = ..., method: Optional[str] = ...,
+             out: Optional[Union[str, os.PathLike]] = ..., **options: Any) -> SimulationResult: ...
 def find_cycle(model: Union[str, Model, PythonModel], *, set: Optional[Mapping[str, float]] = ...,
                init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
                free: Optional[Sequence[str]] = ..., periodic: Optional[Sequence[str]] = ...,
@@ -272,7 +276,8 @@ def find_cycle(model: Union[str, Model, PythonModel], *, set: Optional[Mapping[s
                segments: Optional[int] = ...,
                max_iterations: Optional[int] = ..., residual_tolerance: Optional[float] = ...,
                rtol: Optional[float] = ..., atol: Optional[float] = ...,
-               t_max: Optional[float] = ..., method: Optional[str] = ...) -> CycleResult: ...
+               t_max: Optional[float] = ..., method: Optional[str] = ...,
+               **options: Any) -> CycleResult: ...
 def floquet(model: Union[str, Model, PythonModel], *, set: Optional[Mapping[str, float]] = ...,
             init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
             floquet: Optional[str] = ..., fixed_period: bool = ..., free: Optional[Sequence[str]] = ...,
@@ -288,14 +293,14 @@ def continue_branch(model: Union[str, Model, PythonModel], *, param: str, to: fl
                     plot_y: Optional[str] = ..., save: Optional[str] = ...,
                     resume: Optional[str] = ..., rtol: Optional[float] = ...,
                     atol: Optional[float] = ..., t_max: Optional[float] = ...,
-                    method: Optional[str] = ...) -> BranchResult: ...
+                    method: Optional[str] = ..., **options: Any) -> BranchResult: ...
 def curve(model: Union[str, Model, PythonModel], *, type: str, param: str, to: float, with_: str,
           near: Optional[float] = ..., set: Optional[Mapping[str, float]] = ...,
           init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
           step: Optional[float] = ..., max_step: Optional[float] = ...,
           max_points: Optional[int] = ..., out: Optional[str] = ..., plot: Optional[str] = ...,
           rtol: Optional[float] = ..., atol: Optional[float] = ..., t_max: Optional[float] = ...,
-          method: Optional[str] = ...) -> CurveResult: ...
+          method: Optional[str] = ..., **options: Any) -> CurveResult: ...
 
 def bifurcations(model: Union[str, Model, PythonModel], *, param: str, to: float,
                  set: Optional[Mapping[str, float]] = ...,
@@ -307,7 +312,7 @@ def bifurcations(model: Union[str, Model, PythonModel], *, param: str, to: float
                  plot: Optional[str] = ..., plot_y: Optional[str] = ...,
                  save: Optional[str] = ..., rtol: Optional[float] = ...,
                  atol: Optional[float] = ..., t_max: Optional[float] = ...,
-                 method: Optional[str] = ...) -> BifurcationsResult: ...
+                 method: Optional[str] = ..., **options: Any) -> BifurcationsResult: ...
 def optimize(model: Union[str, Model, PythonModel], *, vary: Sequence[str],
              objective: Optional[str] = ...,
              bounds: Optional[Mapping[str, Tuple[float, float]]] = ...,
@@ -317,6 +322,9 @@ def optimize(model: Union[str, Model, PythonModel], *, vary: Sequence[str],
              set: Optional[Mapping[str, float]] = ...,
              init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
              rtol: Optional[float] = ..., atol: Optional[float] = ...,
-             t_max: Optional[float] = ..., method: Optional[str] = ...) -> OptimizeResult: ...
+             t_max: Optional[float] = ..., method: Optional[str] = ...,
+             periodicity: Optional[str] = ..., check_gradients: bool = ...,
+             starts: Optional[int] = ..., seed: Optional[int] = ..., threads: Optional[int] = ...,
+             **options: Any) -> OptimizeResult: ...
 def study(file: str, *, out: Optional[str] = ..., threads: Optional[int] = ...,
           quiet: bool = ..., resume: bool = ...) -> StudyResult: ...

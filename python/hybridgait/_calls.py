@@ -11,8 +11,8 @@ from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _models, _native
 from ._errors import InvalidArgumentError, NumericalFailure
-from ._kwargs import (_assignments, _integer, _integrator_args, _job_args, _names, _number,
-                      _optional, _text)
+from ._kwargs import (_assignments, _integer, _integrator_args, _job_args, _names, _optional,
+                      _text)
 from ._results import (BifurcationsResult, BranchResult, CurveResult, CycleResult,
                        FloquetResult, OptimizeResult, SimulationResult, StudyResult, _Result)
 
@@ -57,11 +57,13 @@ def simulate(model: Union[str, _models.Model], *, set: Optional[Mapping[str, flo
              strides: Optional[int] = None, max_events: Optional[int] = None,
              output_interval: Optional[float] = None, rtol: Optional[float] = None,
              atol: Optional[float] = None, t_max: Optional[float] = None,
-             method: Optional[str] = None, **options: Any) -> SimulationResult:
+             method: Optional[str] = None, out: Optional[str] = None,
+             **options: Any) -> SimulationResult:
     """Simulate ``strides`` strides from the model's default (or ``init``) state, as ``hybridgait
     simulate``. With ``output_interval`` (as ``--output-interval``), the result also has the
     trajectory sampled every ``output_interval`` and on both sides of every event (the rows of
-    ``--out``). Raises NumericalFailure (with the result) unless the status is ``completed``."""
+    ``--out``); ``out`` writes them as the CSV ``--out`` writes. Raises NumericalFailure (with
+    the result) unless the status is ``completed``."""
     args = _call_args("simulate", "simulate", locals())
     code, doc, arrays = _native.core.simulate(args)
     return _finish(code, SimulationResult(doc, arrays))
@@ -75,7 +77,8 @@ def find_cycle(model: Union[str, _models.Model], *, set: Optional[Mapping[str, f
                segments: Optional[int] = None,
                max_iterations: Optional[int] = None, residual_tolerance: Optional[float] = None,
                rtol: Optional[float] = None, atol: Optional[float] = None,
-               t_max: Optional[float] = None, method: Optional[str] = None, **options: Any) -> CycleResult:
+               t_max: Optional[float] = None, method: Optional[str] = None,
+               **options: Any) -> CycleResult:
     """Find a limit cycle from the default (or ``init``) guess, with its Floquet multipliers
     (``floquet``: "fd", "exact" or "none"), as ``hybridgait find-cycle`` (``shooting``: "single"
     or "multiple", with ``segments`` segments of whole strides). Raises NumericalFailure
@@ -134,7 +137,8 @@ def curve(model: Union[str, _models.Model], *, type: str, param: str, to: float,
           step: Optional[float] = None, max_step: Optional[float] = None,
           max_points: Optional[int] = None, out: Optional[str] = None,
           plot: Optional[str] = None, rtol: Optional[float] = None, atol: Optional[float] = None,
-          t_max: Optional[float] = None, method: Optional[str] = None, **options: Any) -> "CurveResult":
+          t_max: Optional[float] = None, method: Optional[str] = None,
+          **options: Any) -> CurveResult:
     """Follow a gait's ``type`` bifurcation (``"fold"``, ``"period_doubling"``,
     ``"neimark_sacker"``) in two parameters, as ``hybridgait curve``: located on the branch in
     ``with_`` (``--with``; the one nearest ``near`` if given), then followed as ``param`` goes to
@@ -164,18 +168,24 @@ def bifurcations(model: Union[str, _models.Model], *, param: str, to: float,
     return _finish(code, BifurcationsResult(doc))
 
 
-def optimize(model: Union[str, _models.Model], *, vary: Sequence[str], objective: Optional[str] = None,
+def optimize(model: Union[str, _models.Model], *, vary: Sequence[str],
+             objective: Optional[str] = None,
              bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
              algorithm: Optional[str] = None, max_evals: Optional[int] = None,
              floquet: Optional[str] = None, max_multiplier: Optional[float] = None,
              quiet: bool = True, set: Optional[Mapping[str, float]] = None,
              init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
              rtol: Optional[float] = None, atol: Optional[float] = None,
-             t_max: Optional[float] = None, method: Optional[str] = None, **options: Any) -> OptimizeResult:
+             t_max: Optional[float] = None, method: Optional[str] = None,
+             periodicity: Optional[str] = None, check_gradients: bool = False,
+             starts: Optional[int] = None, seed: Optional[int] = None,
+             threads: Optional[int] = None, **options: Any) -> OptimizeResult:
     """Minimize stride output ``objective`` over the parameters ``vary`` while the gait stays a
     limit cycle (NLopt), as ``hybridgait optimize``; ``bounds`` maps a varied parameter to (lo,
     hi); ``objective="max_abs_multiplier"`` minimizes the largest Floquet multiplier modulus and
-    ``max_multiplier`` bounds it (with ``algorithm="cobyla"``). ``quiet=False`` prints the command line's progress lines on stderr. Raises
+    ``max_multiplier`` bounds it (with ``algorithm="cobyla"``); ``starts`` runs a multistart
+    from ``seed``'s points on ``threads`` threads, ``periodicity`` and ``check_gradients`` as
+    their flags. ``quiet=False`` prints the command line's progress lines on stderr. Raises
     NumericalFailure (with the result) unless the status is ``optimized``."""
     given = dict(locals())
     args = _call_args("optimize", "optimize", {k: v for k, v in given.items() if k != "quiet"})

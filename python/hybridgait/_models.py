@@ -7,7 +7,7 @@ from __future__ import annotations
 import copy as _copy
 import os as _os
 import threading as _threading
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as _np
 
@@ -15,6 +15,11 @@ from . import _native
 from ._errors import InvalidArgumentError, NumericalFailure, UnknownNameError
 from ._kwargs import _integer, _integrator_args, _names, _number, _optional, _text
 from ._results import _floats
+
+if TYPE_CHECKING:  # for the annotations only (the modules import this one)
+    from ._python_model import PythonModel
+    from ._results import (BranchResult, CycleResult, FloquetResult, OptimizeResult,
+                           SimulationResult)
 
 
 class Variable:
