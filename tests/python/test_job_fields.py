@@ -93,3 +93,10 @@ def test_a_studys_optimize_job_is_in_its_result(tmp_path):
     assert isinstance(opt, hybridgait.OptimizeResult)
     assert opt.to_dict() == json.loads((out / "fast.json").read_text())
     assert opt.varied == ["slope"] and opt.values.shape == (1,)
+
+
+def test_the_extension_holds_no_command_line_code():
+    """The module is bound to the library: no symbol of the command line's namespace
+    (hybridgait::cli, mangled "10hybridgait3cli") is in the extension."""
+    with open(hybridgait._core.__file__, "rb") as f:
+        assert b"10hybridgait3cli" not in f.read()
