@@ -23,17 +23,17 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <cmath>
 #include <complex>
-#include <tuple>
 #include <ctime>
 #include <fstream>
-#include <sstream>
-#include <cmath>
 #include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -167,7 +167,6 @@ class Kwargs {
   const py::dict& d_;
 };
 
-
 // A number in its shortest round-trip digits, as Python's repr writes it ("0.01", "1e-05").
 std::string ShortestText(double x) { return Json(x).dump(); }
 
@@ -175,15 +174,19 @@ std::string ShortestText(double x) { return Json(x).dump(); }
 std::vector<ParameterBounds> Bounds(const py::object& triples) {
   std::vector<ParameterBounds> out;
   using Triples = std::vector<std::tuple<std::string, double, double>>;
-  for (const auto& [name, lo, hi] : py::cast<Triples>(triples)) {
-    const std::string what = "--bounds " + name;
-    for (const auto& [x, end, example] : {std::tuple(lo, " (LO)", "0"), std::tuple(hi, " (HI)", "0.3")}) {
+  for (const auto& triple : py::cast<Triples>(triples)) {
+    const std::string& name = std::get<0>(triple);
+    const double lo = std::get<1>(triple), hi = std::get<2>(triple);
+    const auto finite = [&name](double x, const char* end, const char* example) {
       Require(std::isfinite(x), [&] {
-        return "invalid value '" + NumberForMessage(x) + "' for " + what + end +
+        return "invalid value '" + NumberForMessage(x) + "' for --bounds " + name + end +
                ": not finite; give a finite decimal number such as " + example;
       });
-    }
+    };
+    finite(lo, " (LO)", "0");
+    finite(hi, " (HI)", "0.3");
     Require(lo < hi, [&] {
+      // The example is an interval that passes: the two ends swapped, or one widened around LO.
       const double a = std::min(lo, hi);
       const double b = lo == hi ? a + std::max(0.1, 0.1 * std::abs(a)) : lo;
       return "invalid --bounds '" + name + "=" + ShortestText(lo) + ":" + ShortestText(hi) +
@@ -241,7 +244,8 @@ class KwargsFiller {
   // (name, value) pairs: set, init.
   void operator()(const AssignmentsField& f, std::vector<std::string>&,
                   std::vector<std::pair<std::string, double>>& values) {
-    if (Given(f.info)) values = py::cast<std::vector<std::pair<std::string, double>>>(Value(f.info));
+    using Pairs = std::vector<std::pair<std::string, double>>;
+    if (Given(f.info)) values = py::cast<Pairs>(Value(f.info));
   }
 
  private:
@@ -367,7 +371,9 @@ py::array_t<std::complex<double>> MultiplierMatrix(const std::vector<BranchPoint
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (py::ssize_t i = 0; i < n; ++i) {
     const Eigen::VectorXcd& mu = points[static_cast<size_t>(i)].multipliers;
-    for (Eigen::Index j = 0; j < k; ++j) v(i, j) = j < mu.size() ? mu[j] : std::complex<double>(nan, 0);
+    for (Eigen::Index j = 0; j < k; ++j) {
+      v(i, j) = j < mu.size() ? mu[j] : std::complex<double>(nan, 0);
+    }
   }
   return out;
 }
@@ -392,7 +398,8 @@ py::dict CycleArrays(const CycleResult& c) {
 py::dict BranchArrays(const Branch& b) {
   const auto n = static_cast<Eigen::Index>(b.points.size());
   const auto columns = [&](Eigen::Index cols, auto row) {
-    Eigen::MatrixXd m = Eigen::MatrixXd::Constant(n, cols, std::numeric_limits<double>::quiet_NaN());
+    Eigen::MatrixXd m =
+        Eigen::MatrixXd::Constant(n, cols, std::numeric_limits<double>::quiet_NaN());
     for (Eigen::Index i = 0; i < n; ++i) {
       const Eigen::VectorXd& v = row(b.points[static_cast<size_t>(i)]);
       if (v.size() == cols) m.row(i) = v.transpose();  // else NaN, as the document's nulls
@@ -403,12 +410,13 @@ py::dict BranchArrays(const Branch& b) {
   for (Eigen::Index i = 0; i < n; ++i) values[i] = b.points[static_cast<size_t>(i)].parameter;
   py::dict d;
   d["values"] = ToArray(values);
+  using Row = const Eigen::VectorXd&;
   d["states"] = columns(static_cast<Eigen::Index>(b.state_names.size()),
-                        [](const BranchPoint& p) -> const Eigen::VectorXd& { return p.data.state; });
+                        [](const BranchPoint& p) -> Row { return p.data.state; });
   d["unknowns"] = columns(static_cast<Eigen::Index>(b.unknown_names.size()),
-                          [](const BranchPoint& p) -> const Eigen::VectorXd& { return p.x; });
+                          [](const BranchPoint& p) -> Row { return p.x; });
   d["outputs"] = columns(static_cast<Eigen::Index>(b.output_names.size()),
-                         [](const BranchPoint& p) -> const Eigen::VectorXd& { return p.data.outputs; });
+                         [](const BranchPoint& p) -> Row { return p.data.outputs; });
   d["multipliers"] = MultiplierMatrix(b.points);
   return d;
 }
@@ -437,10 +445,11 @@ py::tuple Simulate(const py::dict& d) {
   arrays["initial_discrete_state"] = ToArray(r.job.in.z0);
   arrays["final_state"] = ToArray(r.simulation.y_final);
   arrays["final_discrete_state"] = ToArray(r.simulation.z_final);
-  arrays["samples"] = sampled ? py::object(ToArray(SampleMatrix(r.simulation.samples))) : py::none();
+  arrays["samples"] =
+      sampled ? py::object(ToArray(SampleMatrix(r.simulation.samples))) : py::none();
   arrays["columns"] = columns;
-  return py::make_tuple(ExitCode(SimulateJobSucceeded(r)), ToPython(SimulateJobToJson(r, written)),
-                        arrays);
+  return py::make_tuple(ExitCode(SimulateJobSucceeded(r)),
+                        ToPython(SimulateJobToJson(r, written)), arrays);
 }
 
 py::tuple FindCycle(const py::dict& d) {

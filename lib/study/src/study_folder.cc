@@ -120,9 +120,9 @@ StudyFolderResult RunStudyFolder(const std::string& file, ModelRegistry* models,
   try {
     result.outcome = RunStudy(s, std::move(checked), *models, run, &written);
     if (writer) {
-      WriteStudyReport(s, dir, result.outcome.summary,
-                       ResolveIntegratorFlags(StudyIntegratorFlags(s.integrator), SimulatorOptions{}),
-                       *models);
+      const SimulatorOptions simulator =
+          ResolveIntegratorFlags(StudyIntegratorFlags(s.integrator), SimulatorOptions{});
+      WriteStudyReport(s, dir, result.outcome.summary, simulator, *models);
       std::error_code ec;  // the files are final; a checkpoint left behind is harmless
       for (const std::string& c : result.outcome.checkpoints) std::filesystem::remove(c, ec);
     }
