@@ -23,7 +23,7 @@
 namespace hybridgait::python {
 
 // Registers the Python model `instance` (a hybridgait.PythonModel) from `spec`, the declaration
-// hybridgait.register_model made of it (python/hybridgait/__init__.py, _python_model_spec).
+// hybridgait.register_model made of it (python/hybridgait/_python_model.py).
 // Replaces a Python model of the same name; refuses a built-in's name (InvalidArgument).
 void RegisterPythonModel(const pybind11::object& instance, const pybind11::dict& spec);
 // Removes the Python model `name`; false if there is none.
