@@ -100,3 +100,20 @@ def test_the_extension_holds_no_command_line_code():
     (hybridgait::cli, mangled "10hybridgait3cli") is in the extension."""
     with open(hybridgait._core.__file__, "rb") as f:
         assert b"10hybridgait3cli" not in f.read()
+
+
+@pytest.mark.parametrize("kw, args", [
+    (dict(bounds={"slope": (0.01, 0.005)}), ["--bounds", "slope=0.01:0.005"]),
+    (dict(bounds={"slope": (0.01, 0.01)}), ["--bounds", "slope=0.01:0.01"]),
+    (dict(bounds={"slope": (float("nan"), 0.01)}), ["--bounds", "slope=nan:0.01"]),
+    (dict(set={"slope": float("inf")}), ["--set", "slope=inf"]),
+    (dict(rtol=1e-20), ["--rtol", "1e-20"]),
+    (dict(max_evals=0), ["--max-evals", "0"]),
+])
+def test_typed_values_are_refused_with_the_command_lines_message(cli, kw, args):
+    with pytest.raises(hybridgait.InvalidArgumentError) as e:
+        hybridgait.optimize("simplest_walker", vary=["slope"], objective="speed", **kw)
+    code, _, err = cli("optimize", "simplest_walker", "--vary", "slope", "--objective", "speed",
+                       *args)
+    assert code == 2
+    assert err.strip() == "hybridgait optimize: error: " + str(e.value)

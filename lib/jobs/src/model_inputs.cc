@@ -1,5 +1,7 @@
 #include "hybridgait/jobs/model_inputs.h"
 
+#include <cstdlib>
+
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/log.h"
 #include "hybridgait/sim/simulator_options.h"
@@ -69,15 +71,35 @@ SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags,
   return o;
 }
 
+namespace {
+// A typed value as the user would have written it: the fewest significant digits that read back
+// as the same double ("1e-20", not "9.9999999999999995e-21").
+std::string ShortestNumber(double x) {
+  for (int digits = 1; digits < 17; ++digits) {
+    const std::string text = NumberForMessage(x, digits);
+    if (std::strtod(text.c_str(), nullptr) == x) return text;
+  }
+  return NumberForMessage(x, 17);
+}
+}  // namespace
+
+// A typed value out of range is judged as the command line judges its text (ParseOption), so
+// that the message is the same however the value was given.
 double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback) {
   if (!value) return fallback;
-  return CheckOption(spec, *value, NumberForMessage(*value, 17), spec.Flag());
+  if (spec.Accepts(*value)) return *value;
+  const std::string text = ShortestNumber(*value);
+  ParseOption(spec, text);  // throws
+  return CheckOption(spec, *value, text, spec.Flag());
 }
 
 long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback) {
   if (!value) return fallback;
   const auto x = static_cast<double>(*value);
-  return static_cast<long>(CheckOption(spec, x, std::to_string(*value), spec.Flag()));
+  if (spec.Accepts(x)) return *value;
+  const std::string text = std::to_string(*value);
+  ParseOption(spec, text);  // throws
+  return static_cast<long>(CheckOption(spec, x, text, spec.Flag()));
 }
 
 void OptionPlaces::Set(const std::string& key, const std::string& place) {
