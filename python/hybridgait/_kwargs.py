@@ -12,10 +12,6 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Union
 
 from ._errors import InvalidArgumentError
 
-# The range of the C++ side's integers (long).
-_LONG_MIN, _LONG_MAX = -(2 ** 63), 2 ** 63 - 1
-
-
 def _number(flag: str, value: Any) -> float:
     """A real number as a float (NaN and infinities included: the library refuses them)."""
     if isinstance(value, bool) or not isinstance(value, _numbers.Real):
@@ -32,11 +28,7 @@ def _integer(flag: str, value: Any) -> int:
     if isinstance(value, bool) or not isinstance(value, _numbers.Integral):
         raise InvalidArgumentError(
             f"invalid value {value!r} for {flag}: not an integer; give an integer such as 1")
-    v = int(value)
-    if not _LONG_MIN <= v <= _LONG_MAX:
-        raise InvalidArgumentError(
-            f"invalid value '{v}' for {flag}: too large; give an integer such as 1")
-    return v
+    return int(value)  # beyond the C++ side's long: refused there with the flag's range
 
 
 def _assignments(flag: str, values: Optional[Mapping[str, Any]]) -> List[Tuple[str, float]]:

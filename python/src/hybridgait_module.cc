@@ -55,6 +55,7 @@
 #include "hybridgait/poincare/stride_map.h"
 #include "hybridgait/results/cycle_json.h"
 #include "hybridgait/results/simulation_json.h"
+#include "hybridgait/scan/parallel.h"  // option::kThreads
 #include "hybridgait/sim/simulator.h"
 #include "hybridgait/study/study_folder.h"
 #include "hybridgait/text/assignments.h"
@@ -140,6 +141,18 @@ py::object ToPython(const Json& j) {
   }
 }
 
+// An integer keyword of option `spec`; one beyond the range of long is refused as the command line
+// refuses its digits ("too large").
+long IntegerValue(const py::handle& value, const OptionSpec& spec) {
+  const long x = PyLong_AsLong(value.ptr());
+  if (x == -1 && PyErr_Occurred()) {
+    PyErr_Clear();
+    ParseOption(spec, py::cast<std::string>(py::str(value)));  // throws
+    throw InvalidArgument("invalid value for " + spec.Flag() + ": not an integer");
+  }
+  return x;
+}
+
 // ---- typed keyword arguments from the Python layer (_calls.py checks their types) ----
 // The few that are no job field: floquet()'s and StrideMap's, study()'s.
 class Kwargs {
@@ -149,9 +162,9 @@ class Kwargs {
   std::vector<std::string> Names(const char* key) const {
     return Given(key) ? py::cast<std::vector<std::string>>(d_[key]) : std::vector<std::string>{};
   }
-  std::optional<long> Integer(const char* key) const {
+  std::optional<long> Integer(const char* key, const OptionSpec& spec) const {
     if (!Given(key)) return std::nullopt;
-    return py::cast<long>(d_[key]);
+    return IntegerValue(d_[key], spec);
   }
   // A name of `table` (hybridgait/core/name_table.h); unset if absent or None. Any other text,
   // the empty one included, is UnknownName "unknown WHAT 'X' for KEY; known: ...".
@@ -208,7 +221,7 @@ class KwargsFiller {
   explicit KwargsFiller(const py::dict& d) : d_(d) {}
 
   void operator()(const NumberField& f, std::optional<long>& x, OptionPlaces&) {
-    if (Given(f.info)) x = py::cast<long>(Value(f.info));
+    if (Given(f.info)) x = IntegerValue(Value(f.info), f.spec);
   }
   void operator()(const NumberField& f, std::optional<double>& x, OptionPlaces&) {
     if (Given(f.info)) x = py::cast<double>(Value(f.info));
@@ -273,7 +286,7 @@ StrideMapOptions StrideMapSettings(const py::dict& d) {
   const std::vector<std::string> free = a.Names("free"), periodic = a.Names("periodic");
   if (!free.empty()) o.free_states = free;
   if (!periodic.empty()) o.periodic_states = periodic;
-  o.strides = static_cast<int>(OptionValue(option::kCycleStrides, a.Integer("strides"), o.strides));
+  o.strides = static_cast<int>(OptionValue(option::kCycleStrides, a.Integer("strides", option::kCycleStrides), o.strides));
   return o;
 }
 
@@ -527,7 +540,7 @@ py::tuple Study(const py::dict& d) {
   const Kwargs a(d);
   StudyFolderOptions o;
   o.out = a.Text("out");
-  o.threads = a.Integer("threads");
+  o.threads = a.Integer("threads", option::kThreads);
   o.quiet = a.Flag("quiet");
   o.resume = a.Flag("resume");
   const std::string file = a.Text("file");

@@ -117,3 +117,10 @@ def test_typed_values_are_refused_with_the_command_lines_message(cli, kw, args):
                        *args)
     assert code == 2
     assert err.strip() == "hybridgait optimize: error: " + str(e.value)
+
+
+def test_an_integer_beyond_long_gets_the_command_lines_message(cli):
+    with pytest.raises(hybridgait.InvalidArgumentError) as e:
+        hybridgait.simulate("simplest_walker", strides=10 ** 30)
+    code, _, err = cli("simulate", "simplest_walker", "--strides", str(10 ** 30))
+    assert code == 2 and err.strip() == "hybridgait simulate: error: " + str(e.value)
