@@ -99,24 +99,27 @@ BifurcationTree* WalkerTree::tree_ = nullptr;
 
 TEST_F(WalkerTree, CascadeOfPeriodDoublingsEachLocatedAndSupercritical) {
   ASSERT_TRUE(tree_->ok) << tree_->message;
-  // P1, P2 and P4 (whose branch, taken with the tree's steps, falls back onto the period-2 gait
-  // before its own doubling at 0.01816).
-  ASSERT_GE(tree_->branches.size(), 3u);
+  // P1, P2, P4 and P8 (max_depth 3), each branch continued to the end of the range.
+  ASSERT_EQ(tree_->branches.size(), 4u);
+  // The doublings of P1, P2 and P4 (Garcia et al. 1998 Fig. 4; the orbit diagram has period 4
+  // at slopes 0.0177 to 0.0181 and period 8 at 0.0182).
+  const double lo[] = {kFirstDoubling - 1e-9, 0.0176, 0.0181};
+  const double hi[] = {kFirstDoubling + 1e-9, 0.0177, 0.0182};
   double previous = 0.009;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 4; ++k) {
     const TreeBranch& b = tree_->branches[static_cast<size_t>(k)];
     EXPECT_EQ(b.period, 1 << k);
     EXPECT_EQ(b.parent, k - 1);
-    if (k == 2) break;
+    EXPECT_TRUE(b.result.ok()) << "period " << b.period << ": " << b.result.message;
+    if (k == 3) break;
     const Bifurcation* pd = FirstOf(b.result.branch, BifurcationType::kPeriodDoubling);
     ASSERT_NE(pd, nullptr) << "period " << b.period << ": " << b.result.message;
     EXPECT_TRUE(pd->located);
     EXPECT_LE(pd->parameter_high - pd->parameter_low, 1e-9);
     EXPECT_GT(pd->parameter, previous);
     previous = pd->parameter;
-    if (k == 0) {
-      EXPECT_NEAR(pd->parameter, kFirstDoubling, 1e-9);
-    }
+    EXPECT_GE(pd->parameter, lo[k]);
+    EXPECT_LE(pd->parameter, hi[k]);
     // At the located point the multiplier of the branch's map is -1.
     EXPECT_NEAR(pd->multipliers(0).real(), -1, 1e-6);
     const TreeBifurcation& info =
@@ -165,8 +168,8 @@ TEST_F(WalkerTree, PeriodTwoPointsAreFixedPointsOfTheTwoStrideMapOnly) {
 
 TEST_F(WalkerTree, BruteForceOrbitDiagramLiesOnTheStableBranches) {
   // A subset of the study's slopes (studies/simplest_walker_orbit_diagram.toml: 600 transient
-  // strides, 64 recorded, tolerance 1e-6, follow), one per regime: P1, P2, P4, P8.
-  const std::vector<double> values{0.012, 0.0145, 0.016, 0.0168, 0.0172, 0.0174, 0.01755};
+  // strides, 64 recorded, tolerance 1e-6, follow) in each regime: P1, P2, P4, P8.
+  const std::vector<double> values{0.012, 0.0145, 0.016, 0.0168, 0.0172, 0.01755, 0.0179, 0.0182};
   const OrbitDiagramResult d = WalkerOrbits(*model_, values, 64, 16);
   int checked = 0;
   for (const OrbitDiagramPoint& pt : d.points) {
@@ -256,13 +259,13 @@ TEST_F(WalkerTree, TwoStrideMapBranchPointIsLocatedAndSwitchesOntoBothPhasesOfTh
     EXPECT_LE(f.lpNorm<Eigen::Infinity>(), kResidualTol);
     ASSERT_EQ(one.Residual(start.x, start.parameter, &f), EvalStatus::kOk);
     EXPECT_GT(f.lpNorm<Eigen::Infinity>(), 100 * kResidualTol);
-    // Its first step no longer than its distance from the branch point (as the tree takes it),
-    // and short steps: the period-1 branch crosses this one at 7 degrees, so a long step's
-    // corrector can land on it.
+    // Its first step no longer than its distance from the branch point, and the tree's guard:
+    // the period-1 branch crosses this one at 7 degrees, so a long step's corrector can land on
+    // it, and the guard retries such a step shorter (the tree's maximum step, 0.02).
     ContinuationOptions o = TreeContinuation(0.016);
-    o.max_step = 5e-4;
     o.initial_step = std::min(o.max_step, start.amplitude);
-    const ContinuationResult daughter = Continue(two, start.x, start.parameter, o);
+    const ContinuationResult daughter = Continue(two, start.x, start.parameter, o, {},
+                                                 AwayFromOldBranch(r.branch, bp, o.parameter_weight));
     ASSERT_TRUE(daughter.ok()) << daughter.message;
     const Eigen::VectorXd x = daughter.branch.points.back().x;
     ASSERT_EQ(daughter.branch.points.back().parameter, 0.016);

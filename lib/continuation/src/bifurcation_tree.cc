@@ -93,12 +93,12 @@ BifurcationTree ContinueBifurcationTree(const PeriodicProblemFactory& make,
     return v >= lo - margin && v <= hi + margin;
   };
   const auto run = [&](TreeBranch* tb, const Eigen::VectorXd& x, double lambda, int direction,
-                       double first_step) {
+                       double first_step, const ContinuationGuard& guard) {
     ContinuationOptions copt = options.continuation;
     copt.initial_step = std::clamp(first_step, copt.min_step, copt.initial_step);
     copt.target = direction > 0 ? hi : lo;
     copt.initial_direction = direction;
-    tb->result = Continue(problem(tb->period), x, lambda, copt, in_range);
+    tb->result = Continue(problem(tb->period), x, lambda, copt, in_range, guard);
     if (tb->result.status == ContinuationStatus::kStopped) {
       tb->result.message = "left the range [" + NumberForMessage(lo) + ", " + NumberForMessage(hi) +
                            "] of " + tb->result.branch.parameter + " at " +
@@ -111,7 +111,7 @@ BifurcationTree ContinueBifurcationTree(const PeriodicProblemFactory& make,
     TreeBranch root;
     root.id = 0;
     run(&root, x0, lambda0, options.continuation.target > lambda0 ? 1 : -1,
-        options.continuation.initial_step);
+        options.continuation.initial_step, {});
     if (!root.result.ok()) fail("the first branch: " + root.result.message);
     tree.branches.push_back(std::move(root));
   }
@@ -203,8 +203,10 @@ BifurcationTree ContinueBifurcationTree(const PeriodicProblemFactory& make,
           // Away from the bifurcation; a transcritical daughter through it: along its direction.
           const int direction = s.side != 0 ? s.side : (s.direction(s.direction.size() - 1) >= 0 ? 1 : -1);
           // The first step no longer than the distance from the bifurcation, so that it does
-          // not jump back across it onto the old branch.
-          run(&child, s.x, s.parameter, direction, s.amplitude);
+          // not jump back across it onto the old branch,
+          // and keeping its corrector off the old branch (which it crosses at the bifurcation).
+          run(&child, s.x, s.parameter, direction, s.amplitude,
+              AwayFromOldBranch(branch_copy, f, options.continuation.parameter_weight));
           info.children.push_back(child.id);
           if (info.switched_side == 0) info.switched_side = s.side;
           queue.push_back(child.id);

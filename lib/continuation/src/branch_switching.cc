@@ -307,12 +307,14 @@ BranchSwitch SwitchAtBranchPoint(ContinuationProblem& problem, const Branch& bra
   return out;
 }
 
-NormalForm ComputeNormalForm(ContinuationProblem& problem, const Bifurcation& bif,
-                             const ContinuationOptions& options,
-                             const BranchSwitchOptions& switching) {
-  std::string why;
-  if (!switching.IsValid(&why)) throw InvalidArgument(why);
-  if (!options.IsValid(&why)) throw InvalidArgument(why);
+namespace {
+
+// ComputeNormalForm with the differences' step of `switching`; *unevaluable is set if the map
+// could not be evaluated at a displaced point (the step left the region where the gait exists).
+NormalForm NormalFormAtStep(ContinuationProblem& problem, const Bifurcation& bif,
+                            const ContinuationOptions& options,
+                            const BranchSwitchOptions& switching, bool* unevaluable) {
+  *unevaluable = false;
   NormalForm nf;
   const bool flip = bif.type == BifurcationType::kPeriodDoubling;
   if (!flip && bif.type != BifurcationType::kFold) {
@@ -367,6 +369,7 @@ NormalForm ComputeNormalForm(ContinuationProblem& problem, const Bifurcation& bi
   const VectorXd bqq = (fp - 2 * f0 + fm) / (h * h);
   if (!flip) {
     if (!ok) {
+      *unevaluable = true;
       nf.message = "the map cannot be evaluated near the fold at " + Where(param, lambda);
       return nf;
     }
@@ -400,6 +403,7 @@ NormalForm ComputeNormalForm(ContinuationProblem& problem, const Bifurcation& bi
        f(xm - h * q, lambda - dl)) /
       (4 * dl * h);
   if (!ok) {
+    *unevaluable = true;
     nf.message = "the map cannot be evaluated near the period doubling at " + Where(param, lambda);
     return nf;
   }
@@ -419,6 +423,26 @@ NormalForm ComputeNormalForm(ContinuationProblem& problem, const Bifurcation& bi
   }
   nf.criticality = nf.coefficient > 0 ? Criticality::kSupercritical : Criticality::kSubcritical;
   nf.side = Sign(nf.parameter_curvature);
+  return nf;
+}
+
+}  // namespace
+
+NormalForm ComputeNormalForm(ContinuationProblem& problem, const Bifurcation& bif,
+                             const ContinuationOptions& options,
+                             const BranchSwitchOptions& switching) {
+  std::string why;
+  if (!switching.IsValid(&why)) throw InvalidArgument(why);
+  if (!options.IsValid(&why)) throw InvalidArgument(why);
+  // A map of many strides may not survive the step (a walker that falls): up to two retries, a
+  // quarter of the step each (the third differences' rounding error grows as the step cubed).
+  BranchSwitchOptions s = switching;
+  bool unevaluable = false;
+  NormalForm nf = NormalFormAtStep(problem, bif, options, s, &unevaluable);
+  for (int retry = 0; retry < 2 && unevaluable; ++retry) {
+    s.normal_form_step /= 4;
+    nf = NormalFormAtStep(problem, bif, options, s, &unevaluable);
+  }
   return nf;
 }
 

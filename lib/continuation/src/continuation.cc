@@ -39,8 +39,8 @@ VectorXd MatchOutputs(const std::vector<std::string>& from_names, const VectorXd
 class Session {
  public:
   Session(ContinuationProblem& problem, const ContinuationOptions& options,
-          const ContinuationCallback& callback)
-      : problem_(problem), work0_(problem.WorkCount()) {
+          const ContinuationCallback& callback, const ContinuationGuard& guard = {})
+      : problem_(problem), guard_(guard), work0_(problem.WorkCount()) {
     std::string why;
     if (!options.IsValid(&why)) throw InvalidArgument(why);
     r_.options = options;
@@ -51,7 +51,7 @@ class Session {
     b.output_names = problem.OutputNames();
     b.parameter_weight = options.parameter_weight;
     engine_ = std::make_unique<Engine>(problem, r_.options, &r_.counters);
-    tracer_ = std::make_unique<Tracer>(engine_.get(), &r_, callback);
+    tracer_ = std::make_unique<Tracer>(engine_.get(), &r_, callback, guard_);
   }
 
   ContinuationResult& result() { return r_; }
@@ -86,6 +86,7 @@ class Session {
 
  private:
   ContinuationProblem& problem_;
+  ContinuationGuard guard_;
   long work0_;
   ContinuationResult r_;
   std::unique_ptr<Engine> engine_;
@@ -96,8 +97,9 @@ class Session {
 
 ContinuationResult Continue(ContinuationProblem& problem, const Eigen::VectorXd& x0, double lambda0,
                             const ContinuationOptions& options,
-                            const ContinuationCallback& callback) {
-  Session session(problem, options, callback);
+                            const ContinuationCallback& callback,
+                            const ContinuationGuard& guard) {
+  Session session(problem, options, callback, guard);
   const int n = problem.dimension();
   Require(n >= 1, "Continue: problem dimension is " + std::to_string(n) + "; it must be >= 1");
   Require(x0.size() == n, "Continue: x0 has " + std::to_string(x0.size()) +

@@ -110,8 +110,9 @@ class Engine {
 // and locating bifurcations between consecutive points.
 class Tracer {
  public:
-  Tracer(Engine* engine, ContinuationResult* result, const ContinuationCallback& callback)
-      : e_(*engine), r_(*result), o_(engine->options()), callback_(callback) {}
+  Tracer(Engine* engine, ContinuationResult* result, const ContinuationCallback& callback,
+         const ContinuationGuard& guard)
+      : e_(*engine), r_(*result), o_(engine->options()), callback_(callback), guard_(guard) {}
 
   // Steps from the last point with arclength step ds until the target, max_points (counting
   // points_done already made by this run) or the loss of the branch; last_jacobian is F's
@@ -134,6 +135,7 @@ class Tracer {
   ContinuationResult& r_;
   const ContinuationOptions& o_;
   const ContinuationCallback& callback_;
+  const ContinuationGuard& guard_;
 };
 
 }  // namespace hybridgait::continuation_internal

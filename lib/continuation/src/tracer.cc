@@ -63,6 +63,7 @@ void Tracer::Run(double ds, MatrixXd last_jacobian, long points_done) {
         why = "landing on the target failed: " + whyl;
       }
     }
+    if (ok && guard_ && !guard_(r_.branch, p, &why)) ok = false;
     if (!ok) {
       ++r_.counters.steps_rejected;
       if (ds <= o_.min_step * (1 + 1e-12)) {

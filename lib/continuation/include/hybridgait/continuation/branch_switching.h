@@ -52,7 +52,8 @@ struct BranchSwitchOptions {
   double amplitude = 2e-3;
   double min_amplitude = 1e-5;
   // Relative central-difference step of the normal-form derivatives along q:
-  // h = normal_form_step * max(1, |x*|).
+  // h = normal_form_step * max(1, |x*|); a quarter of it, then a sixteenth, where the map cannot
+  // be evaluated at a displaced point.
   double normal_form_step = 1e-2;
 
   bool IsValid(std::string* why) const;
@@ -94,6 +95,16 @@ BranchSwitch SwitchAtPeriodDoubling(ContinuationProblem& parent, ContinuationPro
 BranchSwitch SwitchAtBranchPoint(ContinuationProblem& problem, const Branch& branch,
                                  const Bifurcation& bp, const ContinuationOptions& options,
                                  const BranchSwitchOptions& switching = {});
+
+// A guard (Continue's `guard`) for a new branch born at the bifurcation `at` of `old`: it rejects a
+// step whose corrected point is less than half as far from `old` (the polyline of its points and
+// `at` in the scaled space (x, parameter_weight lambda)) as the new branch's last point. Such a
+// corrector has converged back onto the old branch, which a period doubling's parent is (a fixed
+// point of the doubled map too) and which a branch point's daughters cross; the step is retried
+// shorter. A new branch that really returns to the old one (a bubble between two doublings)
+// approaches it no faster than halving its distance per step.
+ContinuationGuard AwayFromOldBranch(const Branch& old, const Bifurcation& at,
+                                    double parameter_weight);
 
 enum class Criticality {
   kSupercritical,  // period doubling (or branch point): the new branch is born on the unstable side

@@ -220,12 +220,18 @@ struct ContinuationResult {
 // Called after every new point; return false to stop (status kStopped).
 using ContinuationCallback = std::function<bool(const Branch& branch)>;
 
+// Says whether a corrected point `candidate` may follow the branch's last point; false (with *why)
+// rejects the step, which is then retried shorter like a step that does not correct.
+using ContinuationGuard =
+    std::function<bool(const Branch& branch, const BranchPoint& candidate, std::string* why)>;
+
 // Continues from a guess x0 at lambda = lambda0: corrects it with lambda fixed, then follows the
 // branch. Throws InvalidArgument if the options are invalid, x0 has the wrong size or is not
-// finite, or lambda0 equals options.target.
+// finite, or lambda0 equals options.target. `guard`, if given, vets every new point.
 ContinuationResult Continue(ContinuationProblem& problem, const Eigen::VectorXd& x0, double lambda0,
                             const ContinuationOptions& options,
-                            const ContinuationCallback& callback = {});
+                            const ContinuationCallback& callback = {},
+                            const ContinuationGuard& guard = {});
 
 // Resumes a saved branch (for example from ReadBranchJson): keeps its points and bifurcations and
 // continues from its last two points (the direction is that of the secant between them; the step
