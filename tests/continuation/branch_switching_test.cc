@@ -240,6 +240,52 @@ TEST(BranchSwitching, NoNewBranchIsAFailureWithItsReason) {
   EXPECT_TRUE(t.branches[0].bifurcations[0].children.empty());
 }
 
+TEST(BranchGuard, RejectsAStepBackOntoTheOldBranchAndKeepsOneAlongTheDaughter) {
+  // The old branch x = 0 over l in [-1, 1] (points 0.1 apart), a branch point at the origin, and
+  // a daughter x = k l crossing it at 7 degrees (the walker's two-stride pitchfork).
+  const double k = std::tan(7 * M_PI / 180);
+  Branch old;
+  old.parameter = "l";
+  for (int i = -10; i <= 10; ++i) {
+    BranchPoint p;
+    p.x = Eigen::VectorXd::Zero(1);
+    p.parameter = 0.1 * i;
+    p.arclength = 0.1 * (i + 10);
+    old.points.push_back(p);
+  }
+  Bifurcation at;
+  at.type = BifurcationType::kBranchPoint;
+  at.x = Eigen::VectorXd::Zero(1);
+  at.parameter = 0.03;  // off the old branch's points: the bifurcation is a vertex of its own
+  at.arclength = 1.03;
+  const ContinuationGuard guard = AwayFromOldBranch(old, at, 1.0);
+  const auto point = [](double x, double l) {
+    BranchPoint p;
+    p.x = Eigen::VectorXd::Constant(1, x);
+    p.parameter = l;
+    return p;
+  };
+  Branch daughter;
+  daughter.parameter = "l";
+  daughter.points.push_back(point(k * 0.02, 0.03 + 0.02));
+  std::string why;
+  // Along the daughter, a long step is accepted.
+  EXPECT_TRUE(guard(daughter, point(k * 0.5, 0.53), &why)) << why;
+  // A point a third as far from x = 0 as the last one is not (a corrector that converged back).
+  EXPECT_FALSE(guard(daughter, point(k * 0.02 / 3, 0.6), &why));
+  EXPECT_THAT(why, HasSubstr("converged back onto it"));
+  EXPECT_THAT(why, HasSubstr("l = 0.6"));
+  // Distances are to the polyline through the bifurcation: a point on the old branch between
+  // its vertices is on it.
+  EXPECT_FALSE(guard(daughter, point(0, 0.045), &why));
+  // Halving the distance per step is allowed (a daughter that returns to the old branch).
+  EXPECT_TRUE(guard(daughter, point(k * 0.0101, 0.6), &why)) << why;
+  // Sizes must match.
+  Bifurcation wrong = at;
+  wrong.x = Eigen::VectorXd::Zero(2);
+  EXPECT_THROW(AwayFromOldBranch(old, wrong, 1.0), InvalidArgument);
+}
+
 TEST(BifurcationTree, LogisticCascadeToPeriodEight) {
   BifurcationTreeOptions o;
   o.continuation = Options(3.56);
