@@ -89,6 +89,10 @@ void ActuatorForces(const T* q, const T* dq, const T* u, const double* p, T* F) 
 struct Mechanism : multibody::Mechanism<7, 5, 2> {
   static constexpr int kNu = 8;
   static constexpr int kNumParameters = kNumSystemParams;  // the excitation enters through u
+  // The leg coordinates (alphaF, lF, alphaB, lB): each leg's rotation moves its segments across
+  // the leg axis and its extension along it, and neither leg moves the other's bodies, so M's
+  // block of them is diagonal.
+  static constexpr std::array<int, 4> kDiagonalMassBlock = {3, 4, 5, 6};
   void Inertias(const double* p, multibody::BodyInertia* b) const {
     b[0] = {p[kM1], p[kJ1]};
     b[1] = b[3] = {p[kM2], p[kJ2]};

@@ -24,5 +24,5 @@ hybridgait_add_gtest(walkers_cycles_test OPTIMIZED
   SOURCES walkers_cycles_test.cc
   LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
 hybridgait_add_gtest(multibody_caches_test OPTIMIZED
-  SOURCES caches_test.cc generated_test.cc
+  SOURCES caches_test.cc generated_test.cc block_solve_test.cc
   LIBS hybridgait::models)

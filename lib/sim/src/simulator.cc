@@ -52,6 +52,11 @@ struct Simulator::Workspace {
   std::vector<char> waiting;
   std::vector<char> active_now, active_back;
   std::vector<int> fired;         // events applied at the current root, in order
+  // Per event: the direction (+1, -1) it crossed its guard in at the current root, if it fired
+  // there and every jump applied at the root left the state as it was (an actuator-power kink);
+  // 0 otherwise. Such an event's rate at the restart has the sign of its crossing, so Restart
+  // needs no gradient to hold it.
+  std::vector<int> crossed_dir;
   std::vector<double> recent;     // ring buffer of the latest event times (chatter)
   int recent_next = 0, recent_count = 0;
   std::unique_ptr<Integrator> integrator;
@@ -153,6 +158,11 @@ struct Simulator::Workspace {
       release_time[k] = std::numeric_limits<double>::infinity();
       if (std::abs(g_now[k]) > guard_tol) continue;
       if (!model->EventActive(i, t, y.data(), z.data(), p.data())) continue;
+      if (crossed_dir[k] != 0) {
+        // Crossed at this very state: moving off the guard in its crossing direction.
+        if (dirs[k] == 0 || crossed_dir[k] * dirs[k] > 0) held[k] = crossed_dir[k];
+        continue;
+      }
       if (!have_flow) {
         model->FlowMap(t, y.data(), z.data(), p.data(), flow.data());
         have_flow = true;
@@ -164,6 +174,7 @@ struct Simulator::Workspace {
       }
       if (rate != 0 && (dirs[k] == 0 || rate * dirs[k] > 0)) held[k] = rate > 0 ? 1.0 : -1.0;
     }
+    std::fill(crossed_dir.begin(), crossed_dir.end(), 0);
     // After the holds are set: an integrator may evaluate the event functions at t0 right away.
     integrator->Reset(t, y.data());
     integrator->SetStopTime(stride_start + options.t_max);
@@ -179,6 +190,7 @@ struct Simulator::Workspace {
     if (can_look_back) Evaluate(t - delta, y_back.data(), g_back, active_back);
     const int* found = integrator->roots_found();
     fired.clear();
+    std::fill(crossed_dir.begin(), crossed_dir.end(), 0);
     int armed_past = -1;
     for (int i = 0; i < ne; ++i) {
       const auto k = static_cast<size_t>(i);
@@ -194,6 +206,7 @@ struct Simulator::Workspace {
         }
         if (active_back[k] && g_back[k] * dir < 0) {
           fired.push_back(i);
+          crossed_dir[k] = dir;
         } else if (!active_back[k] && active_now[k] &&
                    (g_back[k] * dir >= 0 || g_now[k] * dir > guard_tol)) {
           armed_past = i;
@@ -238,6 +251,9 @@ struct Simulator::Workspace {
       record.ends_stride = ends;
       r.events.Append(record, y.data(), y_plus.data(), z.data(), z_plus.data());
       if (sampling) r.samples.Append(t, y.data(), z.data());
+      if (y_plus != y || z_plus != z) {
+        std::fill(crossed_dir.begin(), crossed_dir.end(), 0);  // a real jump: rates change
+      }
       std::copy(y_plus.begin(), y_plus.end(), y.begin());
       std::copy(z_plus.begin(), z_plus.end(), z.begin());
       if (sampling) r.samples.Append(t, y.data(), z.data());
@@ -347,6 +363,7 @@ Simulator::Simulator(const HybridModel& model, SimulatorOptions options)
   ws.g_now.assign(ne, 0.0);
   ws.g_back.assign(ne, 0.0);
   ws.held.assign(ne, 0.0);
+  ws.crossed_dir.assign(ne, 0);
   ws.release_time.assign(ne, 0.0);
   ws.waiting.assign(ne, 0);
   ws.active_now.assign(ne, 0);

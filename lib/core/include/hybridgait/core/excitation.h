@@ -64,17 +64,20 @@ class FourierExcitation {
     const double w = 2 * M_PI * p[first_];
     const T phi = w * tau;
     const T s1 = sin(phi), c1 = cos(phi);
-    for (int a = 0; a < num_actuators(); ++a) {
-      u[a] = T(offset_index_[static_cast<size_t>(a)] >= 0
-                   ? p[offset_index_[static_cast<size_t>(a)]]
-                   : 0.0);
+    // Sizes and indices in locals: the stores through u and du might alias the members'
+    // storage, which would have them loaded again for every term.
+    const int na = num_actuators(), harmonics = harmonics_;
+    const int* const sin_index = sin_index_.data();
+    const int* const offset_index = offset_index_.data();
+    for (int a = 0; a < na; ++a) {
+      u[a] = T(offset_index[a] >= 0 ? p[offset_index[a]] : 0.0);
       du[a] = T(0.0);
     }
     T sk = s1, ck = c1;  // sin(k phi), cos(k phi)
-    for (int k = 1; k <= harmonics_; ++k) {
-      for (int a = 0; a < num_actuators(); ++a) {
-        const int base = sin_index_[static_cast<size_t>(a)];
-        const double sa = p[base + k - 1], ca = p[base + harmonics_ + k - 1];
+    for (int k = 1; k <= harmonics; ++k) {
+      for (int a = 0; a < na; ++a) {
+        const int base = sin_index[a];
+        const double sa = p[base + k - 1], ca = p[base + harmonics + k - 1];
         if (sa == 0 && ca == 0) continue;
         u[a] += sa * sk + ca * ck;
         du[a] += (k * w) * (sa * ck - ca * sk);

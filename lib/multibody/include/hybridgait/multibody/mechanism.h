@@ -38,6 +38,15 @@
 //   template <typename T>
 //   void GeneralizedForces(const T* q, const T* dq, const T* u, const double* p, T* tau) const;
 //
+// and, where the mass matrix has one,
+//
+//   // Coordinates whose mutual entries of M(q) vanish for every q and p (M's block of them is
+//   // diagonal; at least one coordinate stays outside it). The double-precision constrained
+//   // dynamics then factor M through that block (block_solve.h): a Cholesky of the other
+//   // coordinates' Schur complement instead of all of M. The layer never reads those entries,
+//   // so a wrong declaration gives wrong dynamics: check it (tests/multibody does for the models).
+//   static constexpr std::array<int, n> kDiagonalMassBlock = {...};  // increasing
+//
 // S is double, ceres::Jet<T, K>, the layer's Taylor2<T, NQ> (taylor2.h) or a nested Jet: write
 // the kinematics with + - * / (also with double constants and parameters), sin, cos, exp, sqrt,
 // atan2 and Eigen fixed-size vectors; never branch on a scalar except through
@@ -57,6 +66,7 @@
 // rate of the disk orientation; the layer builds the contact Jacobian from that.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>

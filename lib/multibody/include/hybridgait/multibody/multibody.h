@@ -39,6 +39,7 @@
 #include <ceres/jet.h>
 
 #include "hybridgait/core/scalar.h"
+#include "hybridgait/multibody/block_solve.h"
 #include "hybridgait/multibody/generated.h"
 #include "hybridgait/multibody/mechanism.h"
 #include "hybridgait/multibody/nested_jet.h"
@@ -76,6 +77,13 @@ struct HasKinematics<M, S,
                          std::declval<const S*>(), std::declval<const double*>(),
                          std::declval<Pose<S>*>(), std::declval<ContactPoint<S>*>()))>>
     : std::true_type {};
+
+// Whether mechanism M declares the coordinates of a diagonal block of its mass matrix
+// (K::kDiagonalMassBlock, mechanism.h).
+template <class M, class = void>
+struct HasDiagonalMassBlock : std::false_type {};
+template <class M>
+struct HasDiagonalMassBlock<M, std::void_t<decltype(M::kDiagonalMassBlock)>> : std::true_type {};
 
 // Whether T is ceres::Jet<double, N> (the scalar of the exact Jacobians; generated code has a path
 // for it).
@@ -170,6 +178,25 @@ class Multibody {
   }
   // Whether Dynamics for double runs code generated from K (generated.h).
   static constexpr bool kGenerated = GeneratedDynamics<K>::kAvailable;
+  // Whether the double-precision constrained dynamics solve through K's diagonal mass block
+  // (block_solve.h) instead of a Cholesky factorization of all of M.
+  static constexpr bool kBlockSolve = HasDiagonalMassBlock<K>::value;
+
+  // The constrained dynamics of ConstrainedDynamics through a Cholesky factorization of all of M
+  // (for checks of the block solve; the Jet path always takes it).
+  template <typename T>
+  SolveStatus DenseConstrainedDynamics(const T* q, const T* dq, const double* p,
+                                       ContactSet closed, VectorQ<T>* ddq,
+                                       ContactVectors<T>* lambda, const T* u = nullptr) const {
+    ddq->setConstant(T(std::nan("")));
+    for (int c = 0; c < kNc; ++c) (*lambda)[c].setConstant(T(std::nan("")));
+    if (!ValidSet(closed)) return SolveStatus::kInvalidContactSet;
+    MatrixQ<T> M;
+    VectorQ<T> h;
+    ContactKinematics<T> ck;
+    Dynamics<T>(q, dq, p, &M, &h, &ck, nullptr, u);
+    return DenseSolve(M, h, ck, closed, ddq, lambda);
+  }
 
   // The assembly of M and h (without generalized forces) from the bodies' Taylor2 poses, and of the
   // contact kinematics from the contacts' Taylor2 poses; C is double here and the generator's
@@ -870,6 +897,105 @@ class Multibody {
     return true;
   }
 
+  // M ddq = h + J^T lambda, J ddq + dJ/dt dq = 0 for the contacts in `closed`, through the
+  // Cholesky factorization of M (ddq and lambda as for ConstrainedDynamics; ddq untouched on
+  // failure).
+  template <typename T>
+  static SolveStatus DenseSolve(const MatrixQ<T>& M, const VectorQ<T>& h,
+                                const ContactKinematics<T>& ck, ContactSet closed,
+                                VectorQ<T>* ddq, ContactVectors<T>* lambda) {
+    Eigen::LLT<MatrixQ<T>> llt(M);
+    if (llt.info() != Eigen::Success) return SolveStatus::kSingular;
+    const VectorQ<T> free_ddq = llt.solve(h);
+    return SolveConstrained(llt, ck, closed, free_ddq, &ck.bias, ddq, lambda)
+               ? SolveStatus::kOk
+               : SolveStatus::kSingular;
+  }
+
+  // The same through K's diagonal mass block (block_solve.h): the contact system of one or two
+  // closed contacts by Cholesky; more contacts, or a contact system that is only semidefinite
+  // (redundant constraints), go to DenseSolve.
+  static SolveStatus BlockSolve(const MatrixQ<double>& M, const VectorQ<double>& h,
+                                const ContactKinematics<double>& ck, ContactSet closed,
+                                VectorQ<double>* ddq, ContactVectors<double>* lambda) {
+    constexpr int kNd = static_cast<int>(K::kDiagonalMassBlock.size());
+    DiagonalBlockSolver<kNq, kNd> solver(K::kDiagonalMassBlock);
+    if (!solver.Factor(M.data())) return SolveStatus::kSingular;
+    VectorQ<double> free_ddq;
+    solver.Solve(h.data(), free_ddq.data());
+    const int k = 2 * closed.size();
+    bool solved = false;
+    if (k == 0) {
+      for (int c = 0; c < kNc; ++c) (*lambda)[c] = Vec2<double>(0.0, 0.0);
+      *ddq = free_ddq;
+      return SolveStatus::kOk;
+    } else if (k == 2) {
+      solved = BlockContactSolve<2>(solver, ck, closed, free_ddq, ddq, lambda);
+    } else if constexpr (kNc >= 2) {
+      if (k == 4) solved = BlockContactSolve<4>(solver, ck, closed, free_ddq, ddq, lambda);
+    }
+    return solved ? SolveStatus::kOk : DenseSolve(M, h, ck, closed, ddq, lambda);
+  }
+  template <int R, class Solver>
+  static bool BlockContactSolve(const Solver& solver,
+                                const ContactKinematics<double>& ck, ContactSet closed,
+                                const VectorQ<double>& free_ddq, VectorQ<double>* ddq,
+                                ContactVectors<double>* lambda) {
+    // Constraint rows J_i, Y = M^-1 J^T (row i: M^-1 J_i^T), G = J Y, rhs = -(J free + bias).
+    double J[R][kNq], Y[R][kNq], G[R][R], rhs[R], lam[R];
+    int row = 0;
+    for (int c = 0; c < kNc; ++c) {
+      if (!closed.contains(c)) continue;
+      for (int r = 0; r < 2; ++r, ++row) {
+        double jf = 0;
+        for (int i = 0; i < kNq; ++i) {
+          J[row][i] = ck.jacobian[c](r, i);
+          jf += J[row][i] * free_ddq[i];
+        }
+        rhs[row] = -jf - ck.bias[c][r];
+      }
+    }
+    for (int i = 0; i < R; ++i) solver.Solve(J[i], Y[i]);
+    for (int i = 0; i < R; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        double g = 0;
+        for (int m = 0; m < kNq; ++m) g += J[i][m] * Y[j][m];
+        G[i][j] = G[j][i] = g;
+      }
+    }
+    if (!SolveSpd<R>(G, rhs, lam)) return false;
+    // The residual check of SolveConstrainedSized: G lam - rhs against the solve's backward error.
+    // (Maxima as fmax takes them, a NaN operand ignored, without fmax's library call.)
+    const auto max = [](double a, double b) { return b > a ? b : a; };
+    double scale = 0, residual = 0, g_norm = 0, lam_norm = 0;
+    for (int i = 0; i < R; ++i) {
+      double res = -rhs[i];
+      for (int j = 0; j < R; ++j) {
+        res += G[i][j] * lam[j];
+        g_norm = max(g_norm, std::fabs(G[i][j]));
+      }
+      scale = max(scale, std::fabs(rhs[i]));
+      residual = max(residual, std::fabs(res));
+      lam_norm = max(lam_norm, std::fabs(lam[i]));
+    }
+    if (!(residual <= 1e-9 * (scale + g_norm * lam_norm) + 1e-13)) return false;
+    for (int i = 0; i < kNq; ++i) {
+      double x = free_ddq[i];
+      for (int j = 0; j < R; ++j) x += Y[j][i] * lam[j];
+      (*ddq)[i] = x;
+    }
+    row = 0;
+    for (int c = 0; c < kNc; ++c) {
+      if (closed.contains(c)) {
+        (*lambda)[c] = Vec2<double>(lam[row], lam[row + 1]);
+        row += 2;
+      } else {
+        (*lambda)[c] = Vec2<double>(0.0, 0.0);
+      }
+    }
+    return true;
+  }
+
   K k_;
 };
 
@@ -889,11 +1015,11 @@ SolveStatus Multibody<K>::SolveConstrainedDynamics(const T* q, const T* dq, cons
   VectorQ<T> h;
   ContactKinematics<T> ck;
   Dynamics<T>(q, dq, p, &M, &h, &ck, nullptr, u);
-  Eigen::LLT<MatrixQ<T>> llt(M);
-  if (llt.info() != Eigen::Success) return SolveStatus::kSingular;
-  const VectorQ<T> free_ddq = llt.solve(h);
-  return SolveConstrained(llt, ck, closed, free_ddq, &ck.bias, ddq, lambda) ? SolveStatus::kOk
-                                                                      : SolveStatus::kSingular;
+  if constexpr (kBlockSolve && std::is_same_v<T, double>) {
+    return BlockSolve(M, h, ck, closed, ddq, lambda);
+  } else {
+    return DenseSolve(M, h, ck, closed, ddq, lambda);
+  }
 }
 
 template <typename K>
