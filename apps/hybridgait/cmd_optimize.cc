@@ -154,7 +154,7 @@ void Register(CLI::App& parent, CommandList& commands) {
       ->type_name("NAME=LO:HI");
   AddChoiceOption(app, "--algorithm", &o->algorithm, kOptimizeAlgorithms,
                   "bobyqa (default), cobyla, neldermead, sbplx: derivative-free, inner periodic "
-                  "solve; mma, ccsaq: exact gradients along the cycles (inner); slsqp, auglag: "
+                  "solve; mma, ccsaq, lbfgs: exact gradients along the cycles (inner); slsqp, auglag: "
                   "exact gradients, periodicity as equality constraints");
   AddChoiceOption(app, "--periodicity", &o->periodicity, kPeriodicityFormulations,
                   "inner (the cycle found at every evaluation) or constraints (slsqp, auglag); "

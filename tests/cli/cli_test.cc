@@ -566,9 +566,9 @@ std::vector<BadInput> BadInputs() {
                "give NAME=LO:HI"},
       BadInput{"OptimizeBoundsOutsideDomain", with({"--vary", "m3", "--bounds", "m3=-1:1"}),
                "out of range"},
-      BadInput{"OptimizeUnknownAlgorithm", with({"--vary", "kl", "--algorithm", "lbfgs"}),
-               "unknown optimization algorithm 'lbfgs' for --algorithm; known: bobyqa, cobyla, neldermead, "
-               "sbplx, slsqp, auglag, mma, ccsaq"},
+      BadInput{"OptimizeUnknownAlgorithm", with({"--vary", "kl", "--algorithm", "newton"}),
+               "unknown optimization algorithm 'newton' for --algorithm; known: bobyqa, cobyla, "
+               "neldermead, sbplx, slsqp, auglag, mma, ccsaq, lbfgs"},
       BadInput{"OptimizeZeroStarts", with({"--vary", "kl", "--starts", "0"}), "'0' for --starts"},
       BadInput{"OptimizeNonIntegerSeed", with({"--vary", "kl", "--seed", "1.5"}),
                "'1.5' for --seed: not an integer"},

@@ -3,8 +3,8 @@
 // the final gait re-checked by an independent cycle search; the optimum of this problem lies on
 // a bound (smaller steps cost less), which both algorithms must find. Honest outcomes (a run that
 // does not lower the objective is `not_improved`, never `optimized`); the exact gradients of
-// both periodicity formulations against central differences; MMA and CCSAQ with gradients along
-// the cycles, and SLSQP in both formulations, at the optimum BOBYQA finds; several starts.
+// both periodicity formulations against central differences; MMA, CCSAQ and L-BFGS with gradients
+// along the cycles, and SLSQP in both formulations, at the optimum BOBYQA finds; several starts.
 // Stability: the largest Floquet multiplier as the objective and as a bound, each final gait's
 // multipliers found again by an independent cycle search with finite-difference Floquet
 // multipliers.
@@ -88,7 +88,8 @@ TEST_F(ActuatedBipedOptimize, ARunThatDoesNotLowerTheObjectiveIsNotImproved) {
 // The check differentiates what NLopt sees; a wrong derivative anywhere (state or parameter
 // columns, the implicit solve, the scaling) shows as an error of order one.
 TEST_F(ActuatedBipedOptimize, ExactGradientsAgreeWithCentralDifferences) {
-  for (OptimizeAlgorithm a : {OptimizeAlgorithm::kSlsqp, OptimizeAlgorithm::kMma}) {
+  for (OptimizeAlgorithm a :
+       {OptimizeAlgorithm::kSlsqp, OptimizeAlgorithm::kMma, OptimizeAlgorithm::kLbfgs}) {
     OptimizeOptions o = Options(a, 10);
     o.check_gradients = true;
     const OptimizeResult r = Run(o);
@@ -96,11 +97,13 @@ TEST_F(ActuatedBipedOptimize, ExactGradientsAgreeWithCentralDifferences) {
     EXPECT_TRUE(r.ok());
     const GradientCheck& g = r.gradient_check;
     ASSERT_TRUE(g.computed);
-    EXPECT_LT(g.error, a == OptimizeAlgorithm::kMma ? 1e-4 : 1e-3) << ToString(a) << ": d " << g.function << " / d " << g.variable
-                             << " exact " << g.exact << " central " << g.central;
+    const bool inner = a != OptimizeAlgorithm::kSlsqp;
+    EXPECT_LT(g.error, inner ? 1e-4 : 1e-3) << ToString(a) << ": d " << g.function << " / d "
+                                            << g.variable << " exact " << g.exact << " central "
+                                            << g.central;
     // inner: the objective over the 2 parameters; constraints: also every periodicity row, and
     // the free states' columns
-    if (a == OptimizeAlgorithm::kMma) {
+    if (inner) {
       EXPECT_EQ(g.entries, 2);
     } else {
       EXPECT_GT(g.entries, 2 * 3);
@@ -115,7 +118,8 @@ TEST_F(ActuatedBipedOptimize, GradientMethodsReachTheDerivativeFreeOptimum) {
   slsqp_inner.periodicity = PeriodicityFormulation::kInner;
   for (const OptimizeOptions& o :
        {Options(OptimizeAlgorithm::kMma, 40), Options(OptimizeAlgorithm::kCcsaq, 40),
-        Options(OptimizeAlgorithm::kSlsqp, 40), slsqp_inner}) {
+        Options(OptimizeAlgorithm::kLbfgs, 40), Options(OptimizeAlgorithm::kSlsqp, 40),
+        slsqp_inner}) {
     const OptimizeResult r = Run(o);
     ASSERT_TRUE(r.ok()) << ToString(o.algorithm) << ": " << r.message;
     EXPECT_NEAR(r.final_objective, dfo.final_objective, 1e-6) << ToString(o.algorithm);

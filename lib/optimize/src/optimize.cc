@@ -29,6 +29,9 @@ constexpr double kImprovement = 1e-8;
 // this (relative): the objective is good to ~1e-10, so the parameters' tolerance alone is never
 // met at an optimum on a bound or in a flat valley.
 constexpr double kGradientFtol = 1e-9;
+// Most Ceres iterations of a gradient algorithm's inner search (OptimizeOptions::cycle's
+// max_iterations if lower).
+constexpr int kTrialIterations = 8;
 // The relative excess of the final stability measure over max_multiplier still accepted: the
 // measure of the re-checked gait differs from the optimizer's by the cycle's own error.
 constexpr double kBoundTolerance = 1e-6;
@@ -85,6 +88,8 @@ nlopt_algorithm ToNlopt(OptimizeAlgorithm a) {
       return NLOPT_LD_MMA;
     case OptimizeAlgorithm::kCcsaq:
       return NLOPT_LD_CCSAQ;
+    case OptimizeAlgorithm::kLbfgs:
+      return NLOPT_LD_LBFGS;
   }
   return NLOPT_LN_BOBYQA;
 }
@@ -150,7 +155,7 @@ class Run {
     double value = kNaN;
     try {
       model_.CheckParameters(p.data());
-      const CycleResult c = inner_->Find(warm_, z_, p);
+      const CycleResult c = inner_->Find(Predicted(t), z_, p);
       const double measure = o_.stability() ? StabilityMeasure(c) : 0;
       if (c.converged() && std::isfinite(ObjectiveOf(c)) && std::isfinite(measure) &&
           (grad == nullptr || CycleGradient(c.state, p, grad))) {
@@ -194,7 +199,7 @@ class Run {
   // Inner objective without counting or recording (the gradient check's stencil).
   bool InnerValue(const double* t, double* value) {
     const Eigen::VectorXd p = Parameters(t);
-    const CycleResult c = inner_->Find(warm_, z_, p);
+    const CycleResult c = inner_->Find(Predicted(t), z_, p);
     if (!c.converged() || !std::isfinite(c.outputs[objective_])) return false;
     *value = c.outputs[objective_];
     return true;
@@ -217,7 +222,48 @@ class Run {
     Eigen::RowVectorXd g = jres_.doutputs.row(objective_).tail(k) +
                            jres_.doutputs.row(objective_).head(nf) * dxdt;
     for (int j = 0; j < k; ++j) grad[j] = g[j] * (hi_[j] - lo_[j]);
-    return g.allFinite();
+    if (!g.allFinite() || !dxdt.allFinite()) return false;
+    // The tangent of the family of cycles at y, for the next search's first guess.
+    tangent_y_ = y;
+    tangent_t_.resize(k);
+    for (int j = 0; j < k; ++j) {
+      tangent_t_[j] = (p[vary_[static_cast<size_t>(j)]] - lo_[j]) / (hi_[j] - lo_[j]);
+    }
+    tangent_ = dxdt;
+    return true;
+  }
+  // The first guess of the cycle at t: the last cycle found, moved along the family's tangent
+  // when it is known there (gradient algorithms): y + dx/dt (t - t_y), so that the search starts
+  // within the first-order error of the step and needs a few Newton steps only.
+  // A long step can carry the linear prediction far off (or off the model's domain), so of the
+  // two guesses, the last cycle and the predicted one, the search starts from the one whose stride
+  // misses periodicity least (one plain stride each, against the Jacobians of the search).
+  Eigen::VectorXd Predicted(const double* t) {
+    if (tangent_.size() == 0 || tangent_y_ != warm_) return warm_;
+    const int k = num_varied();
+    Eigen::VectorXd dt(k);
+    for (int j = 0; j < k; ++j) dt[j] = std::clamp(t[j], 0.0, 1.0) - tangent_t_[j];
+    const Eigen::VectorXd dx = tangent_ * dt;
+    Eigen::VectorXd y = warm_;
+    for (int i = 0; i < num_free(); ++i) y[map_->free_states()[static_cast<size_t>(i)]] += dx[i];
+    const Eigen::VectorXd p = Parameters(t);
+    const double from_warm = GuessResidual(warm_, p);
+    const double from_predicted = GuessResidual(y, p);
+    return from_predicted < from_warm ? y : warm_;
+  }
+  // The largest periodicity residual of the stride from y at p (infinite where it fails).
+  double GuessResidual(const Eigen::VectorXd& y, const Eigen::VectorXd& p) {
+    try {
+      map_->Apply(y, z_, p, &guess_stride_);
+    } catch (const InvalidArgument&) {
+      return kInf;
+    }
+    if (!guess_stride_.ok()) return kInf;
+    double worst = 0;
+    for (int i : map_->periodic_states()) {
+      worst = std::max(worst, std::abs(guess_stride_.y_end[i] - guess_stride_.y_start[i]));
+    }
+    return worst;
   }
 
   // ---- periodicity as constraints: v = [scaled free states u; scaled varied parameters t] ----
@@ -445,6 +491,9 @@ class Run {
   // inner solve
   std::unique_ptr<CycleFinder> inner_;
   Eigen::VectorXd warm_;
+  // The family's tangent dx_free/dt at the cycle tangent_y_ (scaled parameters tangent_t_).
+  Eigen::MatrixXd tangent_;
+  Eigen::VectorXd tangent_y_, tangent_t_;
   std::vector<double> last_t_;  // the last point evaluated, its value, whether it had a cycle
   double last_value_ = kNaN, last_measure_ = kNaN;
   bool have_last_ = false, last_ok_ = false;
@@ -455,7 +504,7 @@ class Run {
   Eigen::VectorXd xl_, xu_, row_scale_;
   double objective_scale_ = 1;
   bool have_ = false, have_jac_ = false, stride_ok_ = false;
-  StrideResult stride_;
+  StrideResult stride_, guess_stride_;
   StrideJacobianResult jres_;
 };
 
@@ -606,7 +655,8 @@ GradientCheck CheckGradients(Run* run, bool constrained, std::vector<double> x,
 
 bool UsesGradients(OptimizeAlgorithm a) {
   return a == OptimizeAlgorithm::kSlsqp || a == OptimizeAlgorithm::kAuglag ||
-         a == OptimizeAlgorithm::kMma || a == OptimizeAlgorithm::kCcsaq;
+         a == OptimizeAlgorithm::kMma || a == OptimizeAlgorithm::kCcsaq ||
+         a == OptimizeAlgorithm::kLbfgs;
 }
 
 PeriodicityFormulation DefaultFormulation(OptimizeAlgorithm a) {
@@ -639,7 +689,7 @@ bool OptimizeOptions::IsValid(std::string* why) const {
   } else if (algorithm == OptimizeAlgorithm::kAuglag &&
              formulation() != PeriodicityFormulation::kConstraints) {
     reason = "auglag handles periodicity as constraints only; drop periodicity inner or choose "
-             "slsqp, mma or ccsaq";
+             "slsqp, mma, ccsaq or lbfgs";
   } else if (!option::kStarts.Accepts(starts)) {
     reason = "starts = " + std::to_string(starts) + " " + option::kStarts.RangeText();
   } else if (threads < 0) {
@@ -657,7 +707,7 @@ bool OptimizeOptions::IsValid(std::string* why) const {
     reason = "check_gradients checks the one start; drop starts or the check";
   } else if (check_gradients && !UsesGradients(algorithm)) {
     reason = std::string("check_gradients needs a gradient algorithm (slsqp, auglag, mma, "
-                         "ccsaq), not ") + ToString(algorithm);
+                         "ccsaq, lbfgs), not ") + ToString(algorithm);
   } else {
     for (const ParameterBounds& b : bounds) {
       if (!std::isfinite(b.lower) || !std::isfinite(b.upper)) {
@@ -764,7 +814,14 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
     xu.assign(static_cast<size_t>(nf), 1.0);
     x.resize(static_cast<size_t>(nf));
   } else {
-    run.SetInner(inner, result.start_cycle.state, UsesGradients(options.algorithm));
+    CycleOptions trial = inner;
+    if (UsesGradients(options.algorithm)) {
+      // Gradient algorithms: a short budget for the search. From the tangent predictor a cycle
+      // that exists converges in a few Newton steps, and a trial point without one fails
+      // cheaply, so that the algorithm shrinks its step.
+      trial.max_iterations = std::min(trial.max_iterations, kTrialIterations);
+    }
+    run.SetInner(trial, result.start_cycle.state, UsesGradients(options.algorithm));
   }
   for (int j = 0; j < k; ++j) {
     x.push_back(t[static_cast<size_t>(j)]);

@@ -77,12 +77,14 @@ enum class OptimizeAlgorithm {
   kAuglag,      // "auglag": AUGLAG_EQ with LD_SLSQP inside, periodicity as equality constraints
   kMma,         // "mma": LD_MMA (Svanberg's moving asymptotes), gradients, inner periodic solve
   kCcsaq,       // "ccsaq": LD_CCSAQ (conservative convex separable quadratic), gradients, inner
+  kLbfgs,       // "lbfgs": LD_LBFGS (limited-memory BFGS with bounds), gradients, inner
 };
 inline constexpr NamedValue<OptimizeAlgorithm> kOptimizeAlgorithmNames[] = {
     {OptimizeAlgorithm::kBobyqa, "bobyqa"},         {OptimizeAlgorithm::kCobyla, "cobyla"},
     {OptimizeAlgorithm::kNelderMead, "neldermead"}, {OptimizeAlgorithm::kSbplx, "sbplx"},
     {OptimizeAlgorithm::kSlsqp, "slsqp"},           {OptimizeAlgorithm::kAuglag, "auglag"},
     {OptimizeAlgorithm::kMma, "mma"},               {OptimizeAlgorithm::kCcsaq, "ccsaq"},
+    {OptimizeAlgorithm::kLbfgs, "lbfgs"},
 };
 inline constexpr NameTable<OptimizeAlgorithm> kOptimizeAlgorithms{"optimization algorithm",
                                                                   kOptimizeAlgorithmNames};
@@ -91,7 +93,7 @@ inline const char* ToString(OptimizeAlgorithm a) { return kOptimizeAlgorithms.Na
 inline OptimizeAlgorithm ParseOptimizeAlgorithm(std::string_view name) {
   return kOptimizeAlgorithms.Parse(name);
 }
-// Whether the algorithm uses gradients (slsqp, auglag, mma, ccsaq).
+// Whether the algorithm uses gradients (slsqp, auglag, mma, ccsaq, lbfgs).
 bool UsesGradients(OptimizeAlgorithm a);
 
 enum class PeriodicityFormulation {
