@@ -1,7 +1,7 @@
 // hybridgait::Optimize on the bounding quadruped: cost of transport lowered from the default
-// excitation's gait, with a derivative-free algorithm (inner periodic solve) and a gradient-based
-// one (periodicity as equality constraints); the final gait re-checked by an independent cycle
-// search; determinism; bad options.
+// excitation's gait, with a derivative-free algorithm (inner periodic solve) and gradient-based
+// ones (periodicity as equality constraints; L-BFGS along the cycles); the final gait re-checked
+// by an independent cycle search; determinism; bad options.
 #include "hybridgait/optimize/optimize.h"
 #include "recheck.h"
 
@@ -57,6 +57,17 @@ TEST_F(QuadrupedOptimize, GradientBasedWithPeriodicityConstraintsLowersCostOfTra
   Recheck(r);
 }
 
+// L-BFGS on the inner formulation: every search starts on the family's tangent from the last
+// cycle, with its short budget; the gait it ends on is found again by an independent search.
+TEST_F(QuadrupedOptimize, LbfgsAlongTheCyclesLowersCostOfTransport) {
+  const OptimizeResult r = Optimize(m_, y_, z_, p_, Options(OptimizeAlgorithm::kLbfgs, 6));
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_LT(r.final_objective, r.start_objective - 5e-3);
+  EXPECT_LE(r.periodicity_residual, 1e-9);
+  EXPECT_TRUE(r.cycle.floquet_computed && r.cycle.floquet.ok());
+  Recheck(r);
+}
+
 TEST_F(QuadrupedOptimize, NoGaitFromTheStartIsAStatus) {
   Vec y = y_;
   y[m_.continuous_states().IndexOf("y")] = 0.5;  // body far below the leg length: no gait near
@@ -90,7 +101,7 @@ TEST_F(QuadrupedOptimize, BadOptionsThrowWithTheFix) {
   o.vary = {"m3"};
   o.bounds = {{"m3", -1, 1}};  // m3 > 0 in the model's layout
   EXPECT_THAT([&] { run(o); }, ThrowsMessage<InvalidArgument>(HasSubstr("out of range")));
-  EXPECT_THAT([] { ParseOptimizeAlgorithm("lbfgs"); },
+  EXPECT_THAT([] { ParseOptimizeAlgorithm("newton"); },
               ThrowsMessage<UnknownName>(HasSubstr("known: bobyqa, cobyla")));
 }
 

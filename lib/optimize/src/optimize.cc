@@ -32,6 +32,9 @@ constexpr double kGradientFtol = 1e-9;
 // Most Ceres iterations of a gradient algorithm's inner search (OptimizeOptions::cycle's
 // max_iterations if lower).
 constexpr int kTrialIterations = 8;
+// The least distance (max norm of the free states) between a predicted and a found cycle that
+// counts as a jump to another family of gaits (Run::Jumped).
+constexpr double kJumpFloor = 1e-2;
 // The relative excess of the final stability measure over max_multiplier still accepted: the
 // measure of the re-checked gait differs from the optimizer's by the cycle's own error.
 constexpr double kBoundTolerance = 1e-6;
@@ -157,7 +160,8 @@ class Run {
       model_.CheckParameters(p.data());
       const CycleResult c = inner_->Find(Predicted(t), z_, p);
       const double measure = o_.stability() ? StabilityMeasure(c) : 0;
-      if (c.converged() && std::isfinite(ObjectiveOf(c)) && std::isfinite(measure) &&
+      if (c.converged() && !Jumped(c.state) && std::isfinite(ObjectiveOf(c)) &&
+          std::isfinite(measure) &&
           (grad == nullptr || CycleGradient(c.state, p, grad))) {
         value = ObjectiveOf(c);
         warm_ = c.state;
@@ -200,7 +204,7 @@ class Run {
   bool InnerValue(const double* t, double* value) {
     const Eigen::VectorXd p = Parameters(t);
     const CycleResult c = inner_->Find(Predicted(t), z_, p);
-    if (!c.converged() || !std::isfinite(c.outputs[objective_])) return false;
+    if (!c.converged() || Jumped(c.state) || !std::isfinite(c.outputs[objective_])) return false;
     *value = c.outputs[objective_];
     return true;
   }
@@ -239,6 +243,7 @@ class Run {
   // two guesses, the last cycle and the predicted one, the search starts from the one whose stride
   // misses periodicity least (one plain stride each, against the Jacobians of the search).
   Eigen::VectorXd Predicted(const double* t) {
+    predicted_.resize(0);
     if (tangent_.size() == 0 || tangent_y_ != warm_) return warm_;
     const int k = num_varied();
     Eigen::VectorXd dt(k);
@@ -246,10 +251,23 @@ class Run {
     const Eigen::VectorXd dx = tangent_ * dt;
     Eigen::VectorXd y = warm_;
     for (int i = 0; i < num_free(); ++i) y[map_->free_states()[static_cast<size_t>(i)]] += dx[i];
+    predicted_ = y;
+    predicted_step_ = dx.lpNorm<Eigen::Infinity>();
     const Eigen::VectorXd p = Parameters(t);
     const double from_warm = GuessResidual(warm_, p);
     const double from_predicted = GuessResidual(y, p);
     return from_predicted < from_warm ? y : warm_;
+  }
+  // Whether the cycle y found from the last prediction lies on another family of gaits: its free
+  // states further from the predicted ones than the prediction moved them (and than 0.01). Along
+  // one family the prediction's error is of second order in the step; a search that converges
+  // further away has jumped to another gait, where the objective is discontinuous and the
+  // gradient algorithm's model meaningless, so the point counts as rejected.
+  bool Jumped(const Eigen::VectorXd& y) const {
+    if (predicted_.size() == 0) return false;
+    double off = 0;
+    for (int i : map_->free_states()) off = std::max(off, std::abs(y[i] - predicted_[i]));
+    return off > std::max(predicted_step_, kJumpFloor);
   }
   // The largest periodicity residual of the stride from y at p (infinite where it fails).
   double GuessResidual(const Eigen::VectorXd& y, const Eigen::VectorXd& p) {
@@ -494,6 +512,8 @@ class Run {
   // The family's tangent dx_free/dt at the cycle tangent_y_ (scaled parameters tangent_t_).
   Eigen::MatrixXd tangent_;
   Eigen::VectorXd tangent_y_, tangent_t_;
+  Eigen::VectorXd predicted_;   // the last prediction (empty: none) and how far it moved
+  double predicted_step_ = 0;
   std::vector<double> last_t_;  // the last point evaluated, its value, whether it had a cycle
   double last_value_ = kNaN, last_measure_ = kNaN;
   bool have_last_ = false, last_ok_ = false;
