@@ -147,9 +147,10 @@ class Run {
     if (have_last_ && std::equal(t, t + k, last_t_.begin())) {
       // Asked again at the point just evaluated (SLSQP: the value, then the gradient): the cycle
       // is known, only its gradient is new; not a new evaluation.
-      if (grad && !(last_ok_ && CycleGradient(warm_, Parameters(t), grad))) {
+      if (grad && !(last_ok_ && CycleGradient(last_state_, Parameters(t), grad))) {
         std::fill(grad, grad + k, 0.0);
       }
+      if (last_ok_ && last_state_ == warm_ && grad) AdoptTangent();
       return last_value_;
     }
     const Eigen::VectorXd p = Parameters(t);
@@ -164,7 +165,14 @@ class Run {
           std::isfinite(measure) &&
           (grad == nullptr || CycleGradient(c.state, p, grad))) {
         value = ObjectiveOf(c);
-        warm_ = c.state;
+        last_state_ = c.state;
+        // The next search starts here, for the derivative-free algorithms; the gradient ones
+        // from their iterate, the best point so far (a worse trial point is one their line
+        // search or conservative step turns back from), the start gait being the first.
+        if (!UsesGradients(o_.algorithm) || value < best_ || evaluations_ == 1) {
+          warm_ = c.state;
+          if (grad) AdoptTangent();
+        }
         pr.violation = c.residual;
         if (o_.stability()) pr.stability = measure;
         last_measure_ = measure;
@@ -179,7 +187,7 @@ class Run {
       value = Penalty();
       if (grad) std::fill(grad, grad + num_varied(), 0.0);
     } else if (Feasible(last_measure_)) {
-      Record(value, p, warm_);
+      Record(value, p, last_state_);
     } else {
       worst_ = std::max(worst_, value);
     }
@@ -227,14 +235,20 @@ class Run {
                            jres_.doutputs.row(objective_).head(nf) * dxdt;
     for (int j = 0; j < k; ++j) grad[j] = g[j] * (hi_[j] - lo_[j]);
     if (!g.allFinite() || !dxdt.allFinite()) return false;
-    // The tangent of the family of cycles at y, for the next search's first guess.
-    tangent_y_ = y;
-    tangent_t_.resize(k);
+    // The tangent of the family of cycles at y (AdoptTangent makes it the predictor's).
+    new_tangent_y_ = y;
+    new_tangent_t_.resize(k);
     for (int j = 0; j < k; ++j) {
-      tangent_t_[j] = (p[vary_[static_cast<size_t>(j)]] - lo_[j]) / (hi_[j] - lo_[j]);
+      new_tangent_t_[j] = (p[vary_[static_cast<size_t>(j)]] - lo_[j]) / (hi_[j] - lo_[j]);
     }
-    tangent_ = dxdt;
+    new_tangent_ = dxdt;
     return true;
+  }
+  // The tangent of the last gradient computed, for the searches that start from its cycle.
+  void AdoptTangent() {
+    tangent_y_ = new_tangent_y_;
+    tangent_t_ = new_tangent_t_;
+    tangent_ = new_tangent_;
   }
   // The first guess of the cycle at t: the last cycle found, moved along the family's tangent
   // when it is known there (gradient algorithms): y + dx/dt (t - t_y), so that the search starts
@@ -510,8 +524,9 @@ class Run {
   std::unique_ptr<CycleFinder> inner_;
   Eigen::VectorXd warm_;
   // The family's tangent dx_free/dt at the cycle tangent_y_ (scaled parameters tangent_t_).
-  Eigen::MatrixXd tangent_;
-  Eigen::VectorXd tangent_y_, tangent_t_;
+  Eigen::MatrixXd tangent_, new_tangent_;
+  Eigen::VectorXd tangent_y_, tangent_t_, new_tangent_y_, new_tangent_t_;
+  Eigen::VectorXd last_state_;  // the cycle of the last point evaluated (when it had one)
   Eigen::VectorXd predicted_;   // the last prediction (empty: none) and how far it moved
   double predicted_step_ = 0;
   std::vector<double> last_t_;  // the last point evaluated, its value, whether it had a cycle

@@ -6,11 +6,14 @@
 // - inner periodic solve ("inner"): the unknowns are the varied parameters s only; at every
 //   evaluation the cycle is found at s with Ceres (CycleFinder, warm-started from the last cycle
 //   found) and the objective is its output. Derivative-free algorithms (BOBYQA, COBYLA,
-//   Nelder-Mead, Sbplx) use only the values; gradient algorithms (MMA, CCSAQ, and SLSQP when
-//   asked) get the exact gradient of the objective along the family of cycles by implicit
+//   Nelder-Mead, Sbplx) use only the values; gradient algorithms (MMA, CCSAQ, L-BFGS, and SLSQP
+//   when asked) get the exact gradient of the objective along the family of cycles by implicit
 //   differentiation: with R(x, s) = P(x, s)_periodic - x_periodic = 0 at the cycle,
 //   dx/ds = -(dR/dx)^+ dR/ds and dJ/ds = dJ/ds|_x + dJ/dx dx/ds, every derivative from
-//   StrideJacobian's exact sensitivities. A point where no cycle is found is rejected: it gets a
+//   StrideJacobian's exact sensitivities. Their searches start from the best point's cycle moved
+//   along dx/ds (when that stride misses periodicity less than the cycle's own), with a budget of
+//   8 Ceres iterations, and a cycle found further from the prediction than the prediction moved
+//   is another family's (rejected). A point where no cycle is found is rejected: it gets a
 //   penalty worse than every value seen (and a zero gradient), so the algorithm moves away.
 // - periodicity as equality constraints ("constraints"; SLSQP, AUGLAG): the unknowns are the
 //   cycle's free states x and s, the objective is the output of the stride from x at s, and
