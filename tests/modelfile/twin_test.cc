@@ -227,14 +227,16 @@ TEST(ModelFileTwin, BoundingQuadrupedMapsAgree) {
 }
 
 // One stride with its events (times, which events, contact phases) and COT, at tight integrator
-// tolerances: the positive work is an integral whose own integration error at the default rtol
-// 1e-10 is about 1e-8 (against rtol 1e-12), so at the defaults the twins agree on it only to that.
+// tolerances. The twins' flows differ in round-off only (the built-in solves through its leg
+// block, the file through the whole mass matrix), so they take other steps and agree on the
+// positive work, an integral, to its integration error: about 1e-8 at the default rtol 1e-10,
+// 1e-10 at rtol 1e-12 (0.27 * 4e-10 seen), and within 1e-10 at rtol 1e-13.
 void ExpectSameQuadrupedStride(const HybridModel& a, const HybridModel& b) {
   const Vec y0 = a.DefaultContinuousState(), z0 = a.DefaultDiscreteState();
   const Vec p = a.DefaultParameters();
   SimulatorOptions tight;
-  tight.rtol = 1e-12;
-  tight.atol = 1e-14;
+  tight.rtol = 1e-13;
+  tight.atol = 1e-15;
   Simulator sa(a, tight), sb(b, tight);
   const SimulationResult ra = sa.Simulate(y0, z0, p, 1);
   const SimulationResult rb = sb.Simulate(y0, z0, p, 1);
