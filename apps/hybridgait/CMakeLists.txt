@@ -3,7 +3,8 @@
 # To add a subcommand: write cmd_<name>.cc defining
 #   namespace hybridgait::cli::cmd_<name> { void Register(CLI::App& parent, CommandList& commands); }
 # and add one line below: hybridgait_cli_subcommand(<name>).
-set(_cli_sources command_line.cc common.cc integrator_flags.cc  # --rtol, --atol, --t-max
+set(_cli_sources command_line.cc common.cc
+                 cli_fields.cc  # the flags of the job fields, jobs/job_fields.h
                  study_report.cc)  # the study's index.html
 set(_cli_registrations "")
 

@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "builtin_models.h"
+#include "cli_fields.h"
 #include "commands.h"
 #include "common.h"
 
@@ -90,33 +91,7 @@ void Register(CLI::App& parent, CommandList& commands) {
       "Bifurcation diagram: continue a gait, switch at its period doublings and branch points, "
       "continue every new branch",
       [o](const RunControl& c) { return Run(*o, c); });
-  AddModelInputOptions(app, &o->branch.model);
-  app->add_option("--param", o->branch.param, "Continued parameter (e.g. slope)")->type_name("NAME");
-  const ContinuationOptions defaults;
-  AddNumberOption(app, option::kTo, &o->branch.to, "required", "VALUE");
-  AddNumberOption(app, option::kFrom, &o->branch.from,
-                  "default: the parameter's default or --set value", "VALUE");
-  AddNumberOption(app, option::kTreeMaxPeriod, &o->max_period,
-                  "default " + std::to_string(kBifurcationsDefaultMaxPeriod));
-  AddNumberOption(app, option::kMaxDepth, &o->max_depth,
-                  "default " + std::to_string(kBifurcationsDefaultMaxDepth));
-  AddNumberOption(app, option::kSwitchAt, &o->switch_at, "default: every one", "VALUE");
-  AddNumberOption(app, option::kStep, &o->branch.step,
-                  "default " + FormatNumber(defaults.initial_step), "H");
-  AddNumberOption(app, option::kMaxStep, &o->branch.max_step,
-                  "default " + FormatNumber(kContinueDefaultMaxStep), "H");
-  AddNumberOption(app, option::kMaxPoints, &o->branch.max_points,
-                  "per branch, default " + std::to_string(defaults.max_points));
-  AddIntegratorFlags(app, &o->branch.integrator);
-  app->add_option("--out", o->out, "Write every branch's points as one CSV with a branch column")
-      ->type_name("FILE.csv");
-  app->add_option("--plot", o->plot, "Write an SVG of all branches over the parameter")
-      ->type_name("FILE.svg");
-  app->add_option("--plot-y", o->plot_y,
-                  "Quantity on the plot's vertical axis: a state (the first, default) or a stride "
-                  "output")
-      ->type_name("NAME");
-  app->add_option("--save", o->save, "Write the tree JSON to a file")->type_name("FILE.json");
+  AddJobOptions<BifurcationsJob>(app, o.get());
   AddJsonFlag(app, &o->json);
 }
 

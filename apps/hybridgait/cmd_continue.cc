@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "builtin_models.h"
+#include "cli_fields.h"
 #include "commands.h"
 #include "common.h"
 #include "hybridgait/continuation/continuation.h"
@@ -76,34 +77,7 @@ void Register(CLI::App& parent, CommandList& commands) {
   CLI::App* app = commands.Add(parent, "continue",
                                "Pseudo-arclength continuation of a limit cycle in one parameter",
                                [o](const RunControl& c) { return Run(*o, c); });
-  AddModelInputOptions(app, &o->model);
-  app->add_option("--param", o->param, "Continued parameter (e.g. slope)")->type_name("NAME");
-  const ContinuationOptions defaults;
-  AddNumberOption(app, option::kTo, &o->to, "required", "VALUE");
-  AddNumberOption(app, option::kFrom, &o->from,
-                  "default: the parameter's default or --set value; the cycle there is reached "
-                  "by continuation from it",
-                  "VALUE");
-  AddNumberOption(app, option::kStep, &o->step,
-                  "default " + FormatNumber(defaults.initial_step), "H");
-  AddNumberOption(app, option::kMaxStep, &o->max_step,
-                  "default " + FormatNumber(kContinueDefaultMaxStep), "H");
-  AddNumberOption(app, option::kMaxPoints, &o->max_points,
-                  "default " + std::to_string(defaults.max_points));
-  AddIntegratorFlags(app, &o->integrator);
-  app->add_option("--out", o->out, "Write the branch as CSV, one row per point")
-      ->type_name("FILE.csv");
-  app->add_option("--plot", o->plot, "Write an SVG plot of the branch and its multipliers")
-      ->type_name("FILE.svg");
-  app->add_option("--plot-y", o->plot_y,
-                  "Quantity on the plot's vertical axis: a stride output (stride_time, the default; "
-                  "speed, ...) or a state")
-      ->type_name("NAME");
-  app->add_option("--save", o->save, "Write the continue JSON (the --resume format) to a file")
-      ->type_name("FILE.json");
-  app->add_option("--resume", o->resume,
-                  "Go on from the last two points of a branch saved by --save or --json")
-      ->type_name("FILE.json");
+  AddJobOptions<ContinueJob>(app, o.get());
   AddJsonFlag(app, &o->json);
 }
 

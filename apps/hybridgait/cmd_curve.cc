@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "builtin_models.h"
+#include "cli_fields.h"
 #include "commands.h"
 #include "common.h"
 
@@ -71,27 +72,7 @@ void Register(CLI::App& parent, CommandList& commands) {
                                "A gait's fold, period doubling or Neimark-Sacker point followed in "
                                "two parameters",
                                [o](const RunControl& c) { return Run(*o, c); });
-  AddModelInputOptions(app, &o->model);
-  AddChoiceOption(app, "--type", &o->type, kCurveTypes, "fold, period_doubling or neimark_sacker",
-                  "TYPE");
-  app->add_option("--param", o->param, "The parameter the curve is followed in (e.g. mh)")
-      ->type_name("NAME");
-  AddNumberOption(app, option::kTo, &o->to, "required", "VALUE");
-  app->add_option("--with", o->with,
-                  "The second parameter, free along the curve; the bifurcation is first located "
-                  "on the branch in it (e.g. slope)")
-      ->type_name("NAME2");
-  app->add_option("--near", o->near,
-                  "Start from the bifurcation on the branch in NAME2 nearest VALUE (default: "
-                  "nearest NAME2's start value)")
-      ->type_name("NAME2=VALUE");
-  AddNumberOption(app, option::kStep, &o->step, "default 0.01", "H");
-  AddNumberOption(app, option::kMaxStep, &o->max_step, "default 0.1", "H");
-  AddNumberOption(app, option::kMaxPoints, &o->max_points, "default 200");
-  AddIntegratorFlags(app, &o->integrator);
-  app->add_option("--out", o->out, "Write the curve as CSV, one row per point")->type_name("FILE.csv");
-  app->add_option("--plot", o->plot, "Write an SVG of the curve in the parameter plane")
-      ->type_name("FILE.svg");
+  AddJobOptions<CurveJob>(app, o.get());
   AddJsonFlag(app, &o->json);
 }
 

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "builtin_models.h"
+#include "cli_fields.h"
 #include "commands.h"
 #include "common.h"
 #include "hybridgait/cycles/cycle.h"
@@ -89,37 +90,7 @@ void Register(CLI::App& parent, CommandList& commands) {
                                "Find a limit cycle from the default or given guess, with its "
                                "Floquet multipliers",
                                [o](const RunControl& c) { return Run(*o, c); });
-  AddModelInputOptions(app, &o->model);
-  AddNamesOption(app, "--free", &o->free,
-                 "Continuous states the search varies, comma-separated (default: the model's "
-                 "section)",
-                 "theta,theta_dot");
-  AddNamesOption(app, "--periodic", &o->periodic,
-                 "Continuous states that must be periodic, comma-separated (default: the "
-                 "model's section)",
-                 "theta,theta_dot");
-  AddChoiceOption(app, "--floquet", &o->floquet, kFloquetChoices,
-                  "Floquet multipliers by central differences (fd, default), exactly from "
-                  "sensitivities and saltation matrices (exact), or not at all (none)",
-                  "METHOD");
-  app->add_flag("--fixed-period", o->fixed_period,
-                "Where the section keeps the flow direction (e.g. every state free), report the "
-                "fixed-period monodromy's multiplier 1 along the flow instead of the stride "
-                "map's 0");
-  const CycleOptions defaults;
-  AddNumberOption(app, option::kCycleStrides, &o->strides,
-                  "default " + std::to_string(defaults.stride_map.strides));
-  AddChoiceOption(app, "--shooting", &o->shooting, kShootings,
-                  "Periodicity as one residual over the whole stride map (single, default) or "
-                  "the strides cut into segments, each start an unknown, continuity at every "
-                  "junction (multiple)",
-                  "SHOOTING");
-  AddNumberOption(app, option::kSegments, &o->segments, "default one per stride");
-  AddNumberOption(app, option::kMaxIterations, &o->max_iterations,
-                  "default " + std::to_string(defaults.max_iterations));
-  AddNumberOption(app, option::kResidualTolerance, &o->residual_tolerance,
-                  "default " + FormatNumber(defaults.residual_tolerance));
-  AddIntegratorFlags(app, &o->integrator);
+  AddJobOptions<FindCycleJob>(app, o.get());
   AddJsonFlag(app, &o->json);
 }
 

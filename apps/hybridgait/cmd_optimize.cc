@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "builtin_models.h"
+#include "cli_fields.h"
 #include "commands.h"
 #include "common.h"
 #include "hybridgait/core/errors.h"
@@ -128,53 +129,8 @@ void Register(CLI::App& parent, CommandList& commands) {
                                "Minimize a stride output (e.g. COT) over chosen parameters while "
                                "the gait stays periodic (NLopt)",
                                [o](const RunControl& c) { return Run(*o, c); });
-  AddModelInputOptions(app, &o->model);
-  app->add_option_function<std::string>(
-         "--objective",
-         [o](const std::string& name) {
-           if (!name.empty()) o->objective = name;  // empty: RejectEmptyValues
-         },
-         "Stride output to minimize (default " + OptimizeOptions{}.objective +
-             "; see 'hybridgait models MODEL'), or max_abs_multiplier (the largest Floquet "
-             "multiplier modulus; derivative-free algorithms)")
-      ->type_name("NAME");
-  AddNamesOption(app, "--vary", &o->vary, "Parameters to vary, comma-separated",
-                 "sinalphaF_1,cosalphaF_1")
-      ->required();
-  app->add_option_function<std::vector<std::string>>(
-         "--bounds",
-         [o](const std::vector<std::string>& texts) {
-           for (const std::string& t : texts) {
-             if (!t.empty()) o->bounds.push_back(ParseBounds(t));  // empty: RejectEmptyValues
-           }
-         },
-         "Bounds of a varied parameter, NAME=LO:HI (repeatable; default: its range within value "
-         "+- max(|value|, 0.1))")
-      ->allow_extra_args(false)
-      ->type_name("NAME=LO:HI");
-  AddChoiceOption(app, "--algorithm", &o->algorithm, kOptimizeAlgorithms,
-                  "bobyqa (default), cobyla, neldermead, sbplx: derivative-free, inner periodic "
-                  "solve; mma, ccsaq: exact gradients along the cycles (inner); slsqp, auglag: "
-                  "exact gradients, periodicity as equality constraints");
-  AddChoiceOption(app, "--periodicity", &o->periodicity, kPeriodicityFormulations,
-                  "inner (the cycle found at every evaluation) or constraints (slsqp, auglag); "
-                  "default: constraints for slsqp and auglag, else inner",
-                  "inner|constraints");
-  AddNumberOption(app, option::kStarts, &o->starts, "default 1");
-  AddNumberOption(app, option::kSeed, &o->seed, "default 1");
-  AddNumberOption(app, option::kThreads, &o->threads, "of the starts; default: all cores");
-  AddNumberOption(app, option::kMaxMultiplier, &o->max_multiplier,
-                  "through the smooth bound ||M^64||_F^(1/64) of the exact monodromy matrix",
-                  "R");
-  app->add_flag("--check-gradients", o->check_gradients,
-                "Only compare the exact gradients with central differences at the start and "
-                "report the worst entry (gradient algorithms)");
-  AddNumberOption(app, option::kMaxEvals, &o->max_evals,
-                  "default " + std::to_string(OptimizeOptions{}.max_evaluations));
-  AddChoiceOption(app, "--floquet", &o->floquet, kFloquetChoices,
-                  "Floquet multipliers of the final gait: fd (default), exact or none", "METHOD");
+  AddJobOptions<OptimizeJob>(app, o.get());
   app->add_flag("-q,--quiet", o->quiet, "No progress lines on stderr");
-  AddIntegratorFlags(app, &o->integrator);
   AddJsonFlag(app, &o->json);
 }
 

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "builtin_models.h"
+#include "cli_fields.h"
 #include "commands.h"
 #include "common.h"
 #include "hybridgait/sim/simulator.h"
@@ -90,20 +91,7 @@ void Register(CLI::App& parent, CommandList& commands) {
   CLI::App* app =
       commands.Add(parent, "simulate", "Simulate strides from the default (or given) initial state",
                    [o](const RunControl& c) { return Run(*o, c); });
-  AddModelInputOptions(app, &o->model);
-  AddNumberOption(app, option::kSimulateStrides, &o->strides, "default 1");
-  AddIntegratorFlags(app, &o->integrator);
-  AddNumberOption(app, option::kMaxEvents, &o->max_events,
-                  "default " + std::to_string(SimulatorOptions{}.max_events) + " or " +
-                      std::to_string(kSimulateEventsPerStride) + " per stride, whichever is more");
-  CLI::Option* out =
-      app->add_option("--out", o->out, "Write time samples as CSV (t, states, discrete states)")
-          ->type_name("FILE.csv");
-  AddNumberOption(app, option::kOutputInterval, &o->output_interval,
-                  "default " + FormatNumber(kSimulateDefaultOutputInterval) + "; at most " +
-                      FormatNumber(kSimulateMaxOutputRows) + " rows in all",
-                  "DT")
-      ->needs(out);
+  AddJobOptions<SimulateJob>(app, o.get());
   AddJsonFlag(app, &o->json);
 }
 

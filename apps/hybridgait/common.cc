@@ -112,22 +112,6 @@ void PrintJson(const Json& document) {
   std::cout.flush();
 }
 
-void AddModelInputOptions(CLI::App* app, ModelInputOptions* options) {
-  app->add_option("MODEL", options->model, "Model name (see 'hybridgait models')")->required();
-  // allow_extra_args(false): each --set takes exactly one NAME=VALUE, so that a positional
-  // argument after it is not swallowed.
-  app->add_option("--set", options->set, "Set a parameter, NAME=VALUE (repeatable)")
-      ->allow_extra_args(false)
-      ->type_name("NAME=VALUE");
-  app->add_option("--init", options->init,
-                  "Set an initial continuous or discrete state, NAME=VALUE (repeatable)")
-      ->allow_extra_args(false)
-      ->type_name("NAME=VALUE");
-  app->add_flag("--raw-init", options->raw_init,
-                "Use the --init state as given; do not recompute the Poincare section's "
-                "dependent coordinates");
-}
-
 ModelInputs ResolveModelInputs(const ModelInputOptions& options) {
   return hybridgait::ResolveModelInputs(options, Models());
 }

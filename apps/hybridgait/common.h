@@ -108,6 +108,8 @@ void PrintJson(const Json& document);
 // The library's (hybridgait/jobs/model_inputs.h), with the app's built-in models.
 using hybridgait::ModelInputOptions;
 using hybridgait::ModelInputs;
+// The model inputs' flags as every job declares them (cli_fields.cc), for a subcommand without a
+// job of its own (animate).
 void AddModelInputOptions(CLI::App* app, ModelInputOptions* options);
 // hybridgait::ResolveModelInputs with the built-in models (models/builtin_models.h).
 using hybridgait::ResolveModelInputs;
@@ -116,6 +118,8 @@ ModelInputs ResolveModelInputs(const ModelInputOptions& options);
 // ---- Integrator options shared by every numerical subcommand: --rtol, --atol, --t-max ----
 using hybridgait::IntegratorFlags;
 using hybridgait::ResolveIntegratorFlags;
+// Their flags as every job declares them (cli_fields.cc); a value's range is checked by
+// ResolveIntegratorFlags.
 void AddIntegratorFlags(CLI::App* app, IntegratorFlags* flags);
 
 // ---- Output helpers for the human tables ----

@@ -6,7 +6,7 @@ hybridgait_add_gtest(job_fields_test SOURCES job_fields_test.cc LIBS hybridgait:
 
 if(HYBRIDGAIT_BUILD_APPS)
   find_package(nlohmann_json 3.10 REQUIRED)
-  hybridgait_add_gtest(cli_test SOURCES cli_test.cc hardening_test.cc fuzz_test.cc
+  hybridgait_add_gtest(cli_test SOURCES cli_test.cc hardening_test.cc fuzz_test.cc cli_fields_test.cc
                        LIBS hybridgait_cli hybridgait::models nlohmann_json::nlohmann_json
                        hybridgait_test_run_command)
   target_compile_definitions(cli_test PRIVATE HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>"

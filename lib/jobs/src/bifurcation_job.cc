@@ -36,7 +36,7 @@ ResolvedBifurcationsJob ResolveBifurcationsJob(const BifurcationsJob& o, const M
   const long max_depth = OptionValue(option::kMaxDepth, o.max_depth,
                                      static_cast<long>(kBifurcationsDefaultMaxDepth),
                                      o.branch.places);
-  if (o.switch_at) Require(std::isfinite(*o.switch_at), "--switch-at is not finite; give a parameter value");
+  if (o.switch_at) OptionValue(option::kSwitchAt, o.switch_at, 0.0, o.branch.places);
   // The continue job checks plot_y against the model's states and outputs.
   ContinueJob first = o.branch;
   first.plot_y = o.plot_y;

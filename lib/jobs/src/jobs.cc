@@ -457,7 +457,7 @@ ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry
   }
   options.starts = static_cast<int>(OptionValue(option::kStarts, o.starts, 1, o.places));
   options.seed = static_cast<std::uint64_t>(OptionValue(option::kSeed, o.seed, 1, o.places));
-  if (o.threads) options.threads = static_cast<int>(OptionValue(option::kThreads, o.threads, 0));
+  if (o.threads) options.threads = static_cast<int>(OptionValue(option::kThreads, o.threads, 0, o.places));
   options.max_evaluations =
       static_cast<int>(OptionValue(option::kMaxEvals, o.max_evals, options.max_evaluations, o.places));
   options.cycle.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});

@@ -97,6 +97,23 @@ const std::string* OptionPlaces::Find(const char* key) const {
   return nullptr;
 }
 
+void OptionPlaces::SetText(const std::string& key, const std::string& text) {
+  for (auto& [k, t] : texts) {
+    if (k == key) {
+      t = text;
+      return;
+    }
+  }
+  texts.emplace_back(key, text);
+}
+
+const std::string* OptionPlaces::Text(const char* key) const {
+  for (const auto& [k, t] : texts) {
+    if (k == key) return &t;
+  }
+  return nullptr;
+}
+
 namespace {
 
 // A value out of range, worded as the study reader words it: "PLACE: RANGE, got X; write e.g.
@@ -106,12 +123,21 @@ namespace {
                               spec.key + " = " + spec.example);
 }
 
+// A value given on the command line is judged on the text it was typed as (ParseOption's range
+// message, "invalid value 'TEXT' for FLAG: ..."), so that the message repeats what the user wrote.
+void CheckGivenText(const OptionSpec& spec, bool given, const OptionPlaces& places) {
+  if (const std::string* text = given ? places.Text(spec.key) : nullptr) ParseOption(spec, *text);
+}
+
 }  // namespace
 
 double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback,
                    const OptionPlaces& places) {
   const std::string* place = value ? places.Find(spec.key) : nullptr;
-  if (place == nullptr) return OptionValue(spec, value, fallback);
+  if (place == nullptr) {
+    CheckGivenText(spec, value.has_value(), places);
+    return OptionValue(spec, value, fallback);
+  }
   if (!spec.Accepts(*value)) FailAt(spec, *place, NumberForMessage(*value));
   return *value;
 }
@@ -119,7 +145,10 @@ double OptionValue(const OptionSpec& spec, const std::optional<double>& value, d
 long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback,
                  const OptionPlaces& places) {
   const std::string* place = value ? places.Find(spec.key) : nullptr;
-  if (place == nullptr) return OptionValue(spec, value, fallback);
+  if (place == nullptr) {
+    CheckGivenText(spec, value.has_value(), places);
+    return OptionValue(spec, value, fallback);
+  }
   if (!spec.Accepts(static_cast<double>(*value))) FailAt(spec, *place, std::to_string(*value));
   return *value;
 }

@@ -16,6 +16,7 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <type_traits>
 #include <unordered_map>
 #include <toml++/toml.h>
 
@@ -23,6 +24,7 @@
 #include "hybridgait/core/model.h"
 #include "hybridgait/core/name_table.h"
 #include "hybridgait/core/option_schema.h"
+#include "hybridgait/jobs/job_fields.h"
 #include "hybridgait/scan/basin.h"
 #include "hybridgait/scan/orbit_diagram.h"
 #include "hybridgait/scan/parallel.h"
@@ -498,35 +500,6 @@ GridJob ParseGridJob(const Context& c, const toml::node& node, const toml::table
   return grid;
 }
 
-// The keys of a job of `kind` besides the ones every job takes (kind, name, start, ...).
-std::vector<const char*> KindKeys(StudyJobKind kind) {
-  switch (kind) {
-    case StudyJobKind::kSimulate:
-      return {"strides", "max_events", "output_interval"};
-    case StudyJobKind::kFindCycle:
-      return {"free", "periodic", "floquet", "fixed_period", "strides", "shooting", "segments",
-              "max_iterations", "residual_tolerance"};
-    case StudyJobKind::kContinue:
-      return {"param", "to", "from", "step", "max_step", "max_points", "plot_y"};
-    case StudyJobKind::kBifurcationDiagram:
-      return {"param", "to", "from", "step", "max_step", "max_points", "plot_y",
-              "max_period", "max_depth", "switch_at"};
-    case StudyJobKind::kBifurcationCurve:
-      return {"type", "param", "to", "with", "near", "step", "max_step", "max_points"};
-    case StudyJobKind::kOptimize:
-      return {"objective", "vary", "bounds", "algorithm", "max_evals", "floquet",
-              "periodicity", "check_gradients", "starts", "seed", "max_multiplier"};
-    case StudyJobKind::kSweep:
-      return {"x", "y", "max_points", "floquet", "max_iterations", "residual_tolerance"};
-    case StudyJobKind::kBasin:
-      return {"x", "y", "relative", "max_strides", "tolerance", "max_period", "max_points"};
-    case StudyJobKind::kOrbitDiagram:
-      return {"x", "transient_strides", "recorded_strides", "tolerance", "max_period",
-              "follow", "max_points"};
-  }
-  return {};
-}
-
 // The job's kind (required), one of kStudyJobKinds.
 StudyJobKind GetJobKind(const Context& c, const toml::node& node, const toml::table& t,
                         const std::string& path) {
@@ -633,180 +606,180 @@ void GetJobStart(const Context& c, const toml::table& t, const std::string& path
   }
 }
 
-// A simulate job's own keys.
-SimulateJob ReadSimulateJob(const Context& c, const toml::table& t, const std::string& path) {
-  const auto get = [&](const char* key) { return t.get(key); };
-  const auto sub = [&](const char* key) { return path + "." + key; };
-  SimulateJob x;
-  if (auto* n = get("strides")) {
-    x.strides = GetInteger(c, *n, sub("strides"), option::kSimulateStrides, &x.places);
-  }
-  if (auto* n = get("max_events")) {
-    x.max_events = GetInteger(c, *n, sub("max_events"), option::kMaxEvents, &x.places);
-  }
-  if (auto* n = get("output_interval")) {
-    x.output_interval = GetReal(c, *n, sub("output_interval"), option::kOutputInterval, &x.places);
-  }
-  return x;
-}
+// The study reader's side of the job fields (hybridgait/jobs/job_fields.h): each field offered
+// in a study is read from the job's table at its key, type-checked, and its place recorded for
+// the range check when the job is resolved. The model inputs and the integrator settings are the
+// job's [set], [init] and [integrator] tables, read by ParseJob for every kind.
+class StudyFields {
+ public:
+  StudyFields(const Context& c, const toml::node& node, const toml::table& t, std::string path)
+      : c_(c), node_(node), t_(t), path_(std::move(path)) {}
 
-// A find_cycle job's own keys.
-FindCycleJob ReadFindCycleJob(const Context& c, const toml::table& t, const std::string& path) {
-  const auto get = [&](const char* key) { return t.get(key); };
-  const auto sub = [&](const char* key) { return path + "." + key; };
-  FindCycleJob x;
-  if (auto* n = get("free")) x.free = GetNames(c, *n, sub("free"), "\"theta\", \"dtheta\"");
-  if (auto* n = get("periodic")) {
-    x.periodic = GetNames(c, *n, sub("periodic"), "\"theta\", \"dtheta\"");
-  }
-  if (auto* n = get("floquet")) {
-    x.floquet = GetEnum(c, *n, sub("floquet"), kFloquetChoices);
-  }
-  if (auto* n = get("fixed_period")) x.fixed_period = GetBool(c, *n, sub("fixed_period"));
-  if (auto* n = get("strides")) {
-    x.strides = GetInteger(c, *n, sub("strides"), option::kCycleStrides, &x.places);
-  }
-  if (auto* n = get("shooting")) x.shooting = GetEnum(c, *n, sub("shooting"), kShootings);
-  if (auto* n = get("segments")) {
-    x.segments = GetInteger(c, *n, sub("segments"), option::kSegments, &x.places);
-  }
-  if (auto* n = get("max_iterations")) {
-    x.max_iterations = GetInteger(c, *n, sub("max_iterations"), option::kMaxIterations, &x.places);
-  }
-  if (auto* n = get("residual_tolerance")) {
-    x.residual_tolerance =
-        GetReal(c, *n, sub("residual_tolerance"), option::kResidualTolerance, &x.places);
-  }
-  return x;
-}
-
-// A continue job's own keys (also a bifurcation diagram's first branch).
-ContinueJob ReadContinueJob(const Context& c, const toml::node& node, const toml::table& t,
-                            const std::string& path) {
-  const auto get = [&](const char* key) { return t.get(key); };
-  const auto sub = [&](const char* key) { return path + "." + key; };
-  ContinueJob x;
-  const toml::node* param = get("param");
-  if (param == nullptr) {
-    c.Fail(&node, path, "a continue job needs param; add e.g. param = \"slope\"");
-  }
-  x.param = GetString(c, *param, sub("param"), "slope");
-  const toml::node* to = get("to");
-  if (to == nullptr) {
-    c.Fail(&node, path, "a continue job needs to; add the end value, e.g. to = 0.02");
-  }
-  x.to = GetReal(c, *to, sub("to"), option::kTo, &x.places);
-  if (auto* n = get("from")) x.from = GetReal(c, *n, sub("from"), option::kFrom, &x.places);
-  if (auto* n = get("step")) x.step = GetReal(c, *n, sub("step"), option::kStep, &x.places);
-  if (auto* n = get("max_step")) {
-    x.max_step = GetReal(c, *n, sub("max_step"), option::kMaxStep, &x.places);
-  }
-  if (auto* n = get("max_points")) {
-    x.max_points = GetInteger(c, *n, sub("max_points"), option::kMaxPoints, &x.places);
-  }
-  if (auto* n = get("plot_y")) {
-    x.plot_y = GetString(c, *n, sub("plot_y"), "stride_time");
-    if (x.plot_y.empty()) {  // never silently the default
-      c.Fail(n, sub("plot_y"), "must not be empty; write e.g. plot_y = \"stride_time\" or "
-                               "leave it out for the default");
+  template <typename T>
+  void operator()(const NumberField& f, std::optional<T>& value, OptionPlaces& places) const {
+    const toml::node* n = Get(f.info);
+    if (n == nullptr) return;
+    if constexpr (std::is_integral_v<T>) {
+      value = GetInteger(c_, *n, Sub(f.info), f.spec, &places);
+    } else {
+      value = GetReal(c_, *n, Sub(f.info), f.spec, &places);
     }
   }
-  if (x.from && *x.from == *x.to) {
-    c.Fail(to, sub("to"), "from and to are both " + NumberForMessage(*x.to) +
-                              "; give a different end value");
+  template <typename E>
+  void operator()(const ChoiceField<E>& f, std::optional<E>& value) const {
+    if (const toml::node* n = Get(f.info)) value = GetEnum(c_, *n, Sub(f.info), f.table);
   }
-  return x;
-}
-
-// A bifurcation_diagram job's own keys: its first branch's (a continue job's), then the tree's.
-BifurcationsJob ReadBifurcationsJob(const Context& c, const toml::node& node,
-                                    const toml::table& t, const std::string& path) {
-  const auto get = [&](const char* key) { return t.get(key); };
-  const auto sub = [&](const char* key) { return path + "." + key; };
-  ContinueJob x = ReadContinueJob(c, node, t, path);
-  BifurcationsJob b;
-  b.plot_y = std::move(x.plot_y);
-  x.plot_y.clear();
-  b.branch = std::move(x);
-  if (auto* n = get("max_period")) {
-    b.max_period = GetInteger(c, *n, sub("max_period"), option::kTreeMaxPeriod, &b.branch.places);
+  void operator()(const FlagField& f, bool& value) const {
+    if (const toml::node* n = Get(f.info)) value = GetBool(c_, *n, Sub(f.info));
   }
-  if (auto* n = get("max_depth")) {
-    b.max_depth = GetInteger(c, *n, sub("max_depth"), option::kMaxDepth, &b.branch.places);
+  void operator()(const TextField& f, std::string& value) const {
+    if (const toml::node* n = Get(f.info)) value = Text(f, *n);
   }
-  if (auto* n = get("switch_at")) {
-    b.switch_at = GetReal(c, *n, sub("switch_at"), option::kSwitchAt, &b.branch.places);
+  void operator()(const TextField& f, std::optional<std::string>& value) const {
+    if (const toml::node* n = Get(f.info)) value = Text(f, *n);
   }
-  return b;
-}
-
-// An optimize job's own keys.
-OptimizeJob ReadOptimizeJob(const Context& c, const toml::node& node, const toml::table& t,
-                            const std::string& path) {
-  const auto get = [&](const char* key) { return t.get(key); };
-  const auto sub = [&](const char* key) { return path + "." + key; };
-  OptimizeJob x;
-  const toml::node* vary = get("vary");
-  if (vary == nullptr) {
-    c.Fail(&node, path, "an optimize job needs vary; add e.g. vary = [\"sinalphaF_1\"]");
+  void operator()(const NamesField& f, std::vector<std::string>& names) const {
+    if (const toml::node* n = Get(f.info)) names = GetNames(c_, *n, Sub(f.info), f.study_example, f.what);
   }
-  x.vary = GetNames(c, *vary, sub("vary"), "\"sinalphaF_1\"", "parameter");
-  if (auto* n = get("objective")) {
-    x.objective = GetString(c, *n, sub("objective"), "COT");
-    if (x.objective->empty()) {
-      c.Fail(n, sub("objective"), "must not be empty; write e.g. objective = \"COT\" or leave "
-                                  "it out for the default");
-    }
-  }
-  if (auto* n = get("bounds")) {
-    const toml::table& b = GetTable(c, *n, sub("bounds"));
+  // bounds = {NAME = [LO, HI], ...}; that each name is varied is checked once vary is read too.
+  void operator()(const BoundsField& f, std::vector<ParameterBounds>& bounds) const {
+    const toml::node* n = Get(f.info);
+    if (n == nullptr) return;
+    const toml::table& b = GetTable(c_, *n, Sub(f.info));
     for (auto&& [key, value] : b) {
       const std::string name(key.str());
-      const std::string at = sub("bounds") + "." + name;
+      const std::string at = Sub(f.info) + "." + name;
       const auto* pair = value.as_array();
       if (pair == nullptr || pair->size() != 2) {
-        c.Fail(&value, at, "must be [LO, HI]; write e.g. " + name + " = [0.0, 0.3]");
+        c_.Fail(&value, at, "must be [LO, HI]; write e.g. " + name + " = [0.0, 0.3]");
       }
       ParameterBounds r;
       r.name = name;
-      r.lower = GetNumber(c, *pair->get(0), at + "[0]", "0.0");
-      r.upper = GetNumber(c, *pair->get(1), at + "[1]", "0.3");
+      r.lower = GetNumber(c_, *pair->get(0), at + "[0]", "0.0");
+      r.upper = GetNumber(c_, *pair->get(1), at + "[1]", "0.3");
       if (!(r.lower < r.upper)) {
-        c.Fail(&value, at, "LO must be below HI, got [" + NumberForMessage(r.lower) + ", " +
-                               NumberForMessage(r.upper) + "]; write e.g. " + name + " = [" +
-                               NumberForMessage(r.upper) + ", " + NumberForMessage(r.lower) +
-                               "]");
+        c_.Fail(&value, at, "LO must be below HI, got [" + NumberForMessage(r.lower) + ", " +
+                                NumberForMessage(r.upper) + "]; write e.g. " + name + " = [" +
+                                NumberForMessage(r.upper) + ", " + NumberForMessage(r.lower) +
+                                "]");
       }
-      bool varied = false;
-      for (const std::string& v : x.vary) varied |= (v == name);
-      if (!varied) {
-        c.FailName(&value, at, "'" + name + "' is not varied; bound only names in vary (" +
-                                   JoinNames(x.vary) + ")");
-      }
-      x.bounds.push_back(std::move(r));
+      bounds.push_back(std::move(r));
     }
   }
-  if (auto* n = get("algorithm")) {
-    x.algorithm = GetEnum(c, *n, sub("algorithm"), kOptimizeAlgorithms);
+  // near = VALUE of the second parameter: the job's NAME2=VALUE.
+  void operator()(const NearField& f, std::string& near, const std::string& with) const {
+    if (const toml::node* n = Get(f.info)) {
+      near = with + "=" + NumberForMessage(GetNumber(c_, *n, Sub(f.info), f.info.example), 17);
+    }
   }
-  if (auto* n = get("periodicity")) {
-    x.periodicity = GetEnum(c, *n, sub("periodicity"), kPeriodicityFormulations);
+  template <typename... Group>
+  void operator()(const GroupField&, Group&...) const {}
+
+ private:
+  // The field's node, or null if the study leaves it out (a required field: the message).
+  const toml::node* Get(const FieldInfo& f) const {
+    if (!f.On(kStudyField)) return nullptr;
+    const toml::node* n = t_.get(f.key);
+    if (n == nullptr && f.required != nullptr) c_.Fail(&node_, path_, f.required);
+    return n;
   }
-  if (auto* n = get("starts")) {
-    x.starts = GetInteger(c, *n, sub("starts"), option::kStarts, &x.places);
+  std::string Sub(const FieldInfo& f) const { return path_ + "." + f.key; }
+  std::string Text(const TextField& f, const toml::node& n) const {
+    std::string v = GetString(c_, n, Sub(f.info), f.info.example);
+    if (f.nonempty && v.empty()) {  // never silently the default
+      c_.Fail(&n, Sub(f.info), std::string("must not be empty; write e.g. ") + f.info.key +
+                                   " = \"" + f.info.example + "\" or leave it out for the default");
+    }
+    return v;
   }
-  if (auto* n = get("seed")) x.seed = GetInteger(c, *n, sub("seed"), option::kSeed, &x.places);
-  if (auto* n = get("max_multiplier")) {
-    x.max_multiplier = GetReal(c, *n, sub("max_multiplier"), option::kMaxMultiplier, &x.places);
+
+  const Context& c_;
+  const toml::node& node_;
+  const toml::table& t_;
+  std::string path_;
+};
+
+// The study keys of a job kind's fields, in declaration order.
+struct StudyKeys {
+  std::vector<const char*>* keys;
+  template <typename Field, typename... Members>
+  void operator()(const Field& f, Members&...) const {
+    if constexpr (!std::is_same_v<Field, GroupField>) {
+      if (f.info.On(kStudyField)) keys->push_back(f.info.key);
+    }
   }
-  if (auto* n = get("check_gradients")) {
-    x.check_gradients = GetBool(c, *n, sub("check_gradients"));
+};
+template <typename Job>
+std::vector<const char*> JobKeys() {
+  std::vector<const char*> keys;
+  const Job job{};
+  VisitFields(job, StudyKeys{&keys});
+  return keys;
+}
+
+// The keys of a job of `kind` besides the ones every job takes (kind, name, start, ...).
+std::vector<const char*> KindKeys(StudyJobKind kind) {
+  switch (kind) {
+    case StudyJobKind::kSimulate: return JobKeys<SimulateJob>();
+    case StudyJobKind::kFindCycle: return JobKeys<FindCycleJob>();
+    case StudyJobKind::kContinue: return JobKeys<ContinueJob>();
+    case StudyJobKind::kBifurcationDiagram: return JobKeys<BifurcationsJob>();
+    case StudyJobKind::kBifurcationCurve: return JobKeys<CurveJob>();
+    case StudyJobKind::kOptimize: return JobKeys<OptimizeJob>();
+    case StudyJobKind::kSweep:
+      return {"x", "y", "max_points", "floquet", "max_iterations", "residual_tolerance"};
+    case StudyJobKind::kBasin:
+      return {"x", "y", "relative", "max_strides", "tolerance", "max_period", "max_points"};
+    case StudyJobKind::kOrbitDiagram:
+      return {"x", "transient_strides", "recorded_strides", "tolerance", "max_period",
+              "follow", "max_points"};
   }
-  if (auto* n = get("max_evals")) {
-    x.max_evals = GetInteger(c, *n, sub("max_evals"), option::kMaxEvals, &x.places);
+  return {};
+}
+
+// A job's own keys, by its fields; then the checks between fields.
+template <typename Job>
+Job ReadJob(const Context& c, const toml::node& node, const toml::table& t,
+            const std::string& path) {
+  Job x;
+  VisitFields(x, StudyFields(c, node, t, path));
+  return x;
+}
+
+void CheckEnds(const Context& c, const toml::table& t, const std::string& path,
+               const ContinueJob& x) {
+  if (x.from && x.to && *x.from == *x.to) {
+    c.Fail(t.get("to"), path + ".to", "from and to are both " + NumberForMessage(*x.to) +
+                                          "; give a different end value");
   }
-  if (auto* n = get("floquet")) {
-    x.floquet = GetEnum(c, *n, sub("floquet"), kFloquetChoices);
+}
+
+// A continue job's own keys.
+ContinueJob ReadContinueJob(const Context& c, const toml::node& node, const toml::table& t,
+                            const std::string& path) {
+  ContinueJob x = ReadJob<ContinueJob>(c, node, t, path);
+  CheckEnds(c, t, path, x);
+  return x;
+}
+
+// A bifurcation_diagram job's own keys: its first branch's, then the tree's.
+BifurcationsJob ReadBifurcationsJob(const Context& c, const toml::node& node,
+                                    const toml::table& t, const std::string& path) {
+  BifurcationsJob b = ReadJob<BifurcationsJob>(c, node, t, path);
+  CheckEnds(c, t, path, b.branch);
+  return b;
+}
+
+// An optimize job's own keys; bounds only of varied parameters.
+OptimizeJob ReadOptimizeJob(const Context& c, const toml::node& node, const toml::table& t,
+                            const std::string& path) {
+  OptimizeJob x = ReadJob<OptimizeJob>(c, node, t, path);
+  for (const ParameterBounds& r : x.bounds) {
+    if (std::find(x.vary.begin(), x.vary.end(), r.name) != x.vary.end()) continue;
+    const toml::node* at = t.get("bounds")->as_table()->get(r.name);
+    c.FailName(at, path + ".bounds." + r.name,
+               "'" + r.name + "' is not varied; bound only names in vary (" + JoinNames(x.vary) +
+                   ")");
   }
   return x;
 }
@@ -815,34 +788,10 @@ OptimizeJob ReadOptimizeJob(const Context& c, const toml::node& node, const toml
 // second parameter.
 CurveJob ReadCurveJob(const Context& c, const toml::node& node, const toml::table& t,
                       const std::string& path) {
-  const auto get = [&](const char* key) { return t.get(key); };
-  const auto sub = [&](const char* key) { return path + "." + key; };
-  const auto required = [&](const char* key, const char* example) {
-    const toml::node* n = get(key);
-    if (n == nullptr) {
-      c.Fail(&node, path, std::string("a bifurcation_curve job needs ") + key + "; add e.g. " +
-                              key + " = " + example);
-    }
-    return n;
-  };
-  CurveJob x;
-  x.type = GetEnum(c, *required("type", "\"period_doubling\""), sub("type"), kCurveTypes);
-  x.param = GetString(c, *required("param", "\"mh\""), sub("param"), "mh");
-  x.to = GetReal(c, *required("to", "11.0"), sub("to"), option::kTo, &x.places);
-  x.with = GetString(c, *required("with", "\"slope\""), sub("with"), "slope");
+  CurveJob x = ReadJob<CurveJob>(c, node, t, path);
   if (x.with == x.param) {
-    c.Fail(get("with"), sub("with"), "names the continued parameter '" + x.param +
-                                          "' again; name a second, different parameter");
-  }
-  if (auto* n = get("near")) {
-    x.near = x.with + "=" + NumberForMessage(GetNumber(c, *n, sub("near"), "0.0766"), 17);
-  }
-  if (auto* n = get("step")) x.step = GetReal(c, *n, sub("step"), option::kStep, &x.places);
-  if (auto* n = get("max_step")) {
-    x.max_step = GetReal(c, *n, sub("max_step"), option::kMaxStep, &x.places);
-  }
-  if (auto* n = get("max_points")) {
-    x.max_points = GetInteger(c, *n, sub("max_points"), option::kMaxPoints, &x.places);
+    c.Fail(t.get("with"), path + ".with", "names the continued parameter '" + x.param +
+                                               "' again; name a second, different parameter");
   }
   return x;
 }
@@ -879,10 +828,10 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
 
   switch (job.kind) {
     case StudyJobKind::kSimulate:
-      job.options = ReadSimulateJob(c, t, path);
+      job.options = ReadJob<SimulateJob>(c, node, t, path);
       break;
     case StudyJobKind::kFindCycle:
-      job.options = ReadFindCycleJob(c, t, path);
+      job.options = ReadJob<FindCycleJob>(c, node, t, path);
       break;
     case StudyJobKind::kContinue:
       job.options = ReadContinueJob(c, node, t, path);

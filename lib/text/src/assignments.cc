@@ -94,12 +94,17 @@ double ParseFiniteNumber(std::string_view text, std::string_view what, std::stri
   return value;
 }
 
-long ParseInteger(std::string_view text, std::string_view what, long min, long max) {
-  const std::string range =
-      min == max ? "must be " + std::to_string(min)
-      : max == std::numeric_limits<long>::max()
-          ? "must be an integer of at least " + std::to_string(min)
-          : "must be an integer from " + std::to_string(min) + " to " + std::to_string(max);
+namespace {
+
+std::string IntegerRangeText(long min, long max) {
+  return min == max ? "must be " + std::to_string(min)
+         : max == std::numeric_limits<long>::max()
+             ? "must be an integer of at least " + std::to_string(min)
+             : "must be an integer from " + std::to_string(min) + " to " + std::to_string(max);
+}
+
+// The integer in `text`, any long; `range` is the fix a message names.
+long ParseLong(std::string_view text, std::string_view what, const std::string& range) {
   const std::string_view digits = WithoutPlus(text);
   long value = 0;
   const char* begin = digits.data();
@@ -109,6 +114,28 @@ long ParseInteger(std::string_view text, std::string_view what, long min, long m
   if (text.empty() || ec != std::errc() || ptr != end || begin == end) {
     ThrowBadValue(text, what, "not an integer", range);
   }
+  return value;
+}
+
+// The spec's integer range as longs (an unbounded end: the long's own).
+std::pair<long, long> IntegerBounds(const OptionSpec& spec) {
+  const auto bound = [](double x) {
+    if (x >= static_cast<double>(std::numeric_limits<long>::max())) {
+      return std::numeric_limits<long>::max();
+    }
+    if (x <= static_cast<double>(std::numeric_limits<long>::min())) {
+      return std::numeric_limits<long>::min();
+    }
+    return static_cast<long>(x);
+  };
+  return {bound(spec.min), bound(spec.max)};
+}
+
+}  // namespace
+
+long ParseInteger(std::string_view text, std::string_view what, long min, long max) {
+  const std::string range = IntegerRangeText(min, max);
+  const long value = ParseLong(text, what, range);
   if (value < min || value > max) ThrowBadValue(text, what, "out of range", range);
   return value;
 }
@@ -116,20 +143,21 @@ long ParseInteger(std::string_view text, std::string_view what, long min, long m
 double ParseOption(const OptionSpec& spec, std::string_view text, const std::string& what) {
   const std::string name = what.empty() ? spec.Flag() : what;
   if (spec.type == OptionType::kInteger) {
-    const auto bound = [](double x) {
-      if (x >= static_cast<double>(std::numeric_limits<long>::max())) {
-        return std::numeric_limits<long>::max();
-      }
-      if (x <= static_cast<double>(std::numeric_limits<long>::min())) {
-        return std::numeric_limits<long>::min();
-      }
-      return static_cast<long>(x);
-    };
-    const long v = ParseInteger(text, name, bound(spec.min), bound(spec.max));
+    const auto [min, max] = IntegerBounds(spec);
+    const long v = ParseInteger(text, name, min, max);
     return CheckOption(spec, static_cast<double>(v), Printable(text), name);
   }
   const double x = ParseFiniteNumber(text, name, spec.example);
   return CheckOption(spec, x, Printable(text), name);
+}
+
+double ParseOptionType(const OptionSpec& spec, std::string_view text, const std::string& what) {
+  const std::string name = what.empty() ? spec.Flag() : what;
+  if (spec.type == OptionType::kInteger) {
+    const auto [min, max] = IntegerBounds(spec);
+    return static_cast<double>(ParseLong(text, name, IntegerRangeText(min, max)));
+  }
+  return ParseFiniteNumber(text, name, spec.example);
 }
 
 Assignment ParseAssignment(std::string_view text, std::string_view flag) {

@@ -9,6 +9,7 @@
 #include "hybridgait/continuation/bifurcation_curve.h"
 #include "hybridgait/core/name_table.h"
 #include "hybridgait/jobs/model_inputs.h"
+#include "hybridgait/jobs/field_kinds.h"
 #include "hybridgait/text/json.h"
 
 namespace hybridgait {
@@ -36,6 +37,49 @@ struct CurveJob {
   std::string plot;  // SVG in the parameter plane; empty: none
   OptionPlaces places;
 };
+
+// Its fields (hybridgait/jobs/job_fields.h).
+template <typename J, typename V>
+auto VisitFields(J& job, V&& v) -> field::IfJob<J, CurveJob> {
+  v(GroupField{"model"}, job.model);
+  v(ChoiceField<BifurcationType>{
+        field::Required(field::Info("type", "fold, period_doubling or neimark_sacker", "",
+                                    "TYPE", "period_doubling"),
+                        "a bifurcation_curve job needs type; add e.g. type = "
+                        "\"period_doubling\""),
+        kCurveTypes},
+    job.type);
+  v(TextField{field::Required(
+        field::Info("param", "The parameter the curve is followed in (e.g. mh)", "", "NAME",
+                    "mh"),
+        "a bifurcation_curve job needs param; add e.g. param = \"mh\"")},
+    job.param);
+  NumberField to = field::Num(option::kTo, "", "required", "VALUE");
+  to.info.required = "a bifurcation_curve job needs to; add e.g. to = 11.0";
+  v(to, job.to, job.places);
+  v(TextField{field::Required(
+        field::Info("with",
+                    "The second parameter, free along the curve; the bifurcation is first "
+                    "located on the branch in it (e.g. slope)",
+                    "", "NAME2", "slope"),
+        "a bifurcation_curve job needs with; add e.g. with = \"slope\"")},
+    job.with);
+  v(NearField{field::Info("near",
+                          "Start from the bifurcation on the branch in NAME2 nearest VALUE "
+                          "(default: nearest NAME2's start value)",
+                          "", "NAME2=VALUE", "0.0766")},
+    job.near, job.with);
+  v(field::Num(option::kStep, "0.01", "H"), job.step, job.places);
+  v(field::Num(option::kMaxStep, "0.1", "H"), job.max_step, job.places);
+  v(field::Num(option::kMaxPoints, "200", "N"), job.max_points, job.places);
+  v(GroupField{"integrator"}, job.integrator);
+  v(TextField{field::Info("out", "Write the curve as CSV, one row per point", "", "FILE.csv",
+                          "curve.csv", kCliAndPython)},
+    job.out);
+  v(TextField{field::Info("plot", "Write an SVG of the curve in the parameter plane", "",
+                          "FILE.svg", "curve.svg", kCliAndPython)},
+    job.plot);
+}
 
 struct ResolvedCurveJob {
   ModelInputs in;

@@ -31,9 +31,11 @@
 #include "hybridgait/core/name_table.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/jobs/model_inputs.h"
+#include "hybridgait/jobs/field_kinds.h"
 #include "hybridgait/optimize/optimize.h"
 #include "hybridgait/pictures/branch_plot.h"
 #include "hybridgait/results/branch_output.h"
+#include "hybridgait/scan/parallel.h"  // option::kThreads
 #include "hybridgait/sim/simulator.h"
 #include "hybridgait/text/json.h"
 
@@ -66,6 +68,30 @@ struct SimulateJob {
   std::optional<double> output_interval;
   OptionPlaces places;
 };
+
+// Its fields (hybridgait/jobs/job_fields.h).
+template <typename J, typename V>
+auto VisitFields(J& job, V&& v) -> field::IfJob<J, SimulateJob> {
+  v(GroupField{"model"}, job.model);
+  v(field::Num(option::kSimulateStrides, "1", "N"), job.strides, job.places);
+  v(GroupField{"integrator"}, job.integrator);
+  v(field::Num(option::kMaxEvents, "",
+               "default " + std::to_string(SimulatorOptions{}.max_events) + " or " +
+                   std::to_string(kSimulateEventsPerStride) + " per stride, whichever is more",
+               "N"),
+    job.max_events, job.places);
+  v(TextField{field::Info("out", "Write time samples as CSV (t, states, discrete states)", "",
+                          "FILE.csv", "samples.csv", kCliAndPython)},
+    job.out);
+  NumberField interval = field::Num(option::kOutputInterval,
+                                    field::Number(kSimulateDefaultOutputInterval),
+                                    "default " + field::Number(kSimulateDefaultOutputInterval) +
+                                        "; at most " + field::Number(kSimulateMaxOutputRows) +
+                                        " rows in all",
+                                    "DT");
+  interval.info.cli_needs = "out";
+  v(interval, job.output_interval, job.places);
+}
 
 // The simulator options and the stride count that `job` asks for, every value checked (and, with
 // check_paths, `out` writable); throws InvalidArgument naming the flag and the fix.
@@ -128,6 +154,54 @@ struct FindCycleJob {
   OptionPlaces places;
 };
 
+// Its fields (hybridgait/jobs/job_fields.h).
+template <typename J, typename V>
+auto VisitFields(J& job, V&& v) -> field::IfJob<J, FindCycleJob> {
+  const CycleOptions defaults;
+  v(GroupField{"model"}, job.model);
+  v(NamesField{field::Info("free",
+                           "Continuous states the search varies, comma-separated (default: the "
+                           "model's section)",
+                           "", "NAMES", "theta"),
+               "state", "theta,theta_dot", "\"theta\", \"dtheta\""},
+    job.free);
+  v(NamesField{field::Info("periodic",
+                           "Continuous states that must be periodic, comma-separated (default: "
+                           "the model's section)",
+                           "", "NAMES", "theta"),
+               "state", "theta,theta_dot", "\"theta\", \"dtheta\""},
+    job.periodic);
+  v(ChoiceField<FloquetChoice>{
+        field::Info("floquet",
+                    "Floquet multipliers by central differences (fd, default), exactly from "
+                    "sensitivities and saltation matrices (exact), or not at all (none)",
+                    "fd", "METHOD", "fd"),
+        kFloquetChoices},
+    job.floquet);
+  v(FlagField{field::Info("fixed_period",
+                          "Where the section keeps the flow direction (e.g. every state free), "
+                          "report the fixed-period monodromy's multiplier 1 along the flow "
+                          "instead of the stride map's 0",
+                          "false", "", "true")},
+    job.fixed_period);
+  v(field::Num(option::kCycleStrides, std::to_string(defaults.stride_map.strides), "N"),
+    job.strides, job.places);
+  v(ChoiceField<Shooting>{
+        field::Info("shooting",
+                    "Periodicity as one residual over the whole stride map (single, default) or "
+                    "the strides cut into segments, each start an unknown, continuity at every "
+                    "junction (multiple)",
+                    kShootings.Name(defaults.shooting), "SHOOTING", "single"),
+        kShootings},
+    job.shooting);
+  v(field::Num(option::kSegments, "", "default one per stride", "N"), job.segments, job.places);
+  v(field::Num(option::kMaxIterations, std::to_string(defaults.max_iterations), "N"),
+    job.max_iterations, job.places);
+  v(field::Num(option::kResidualTolerance, field::Number(defaults.residual_tolerance), "X"),
+    job.residual_tolerance, job.places);
+  v(GroupField{"integrator"}, job.integrator);
+}
+
 struct ResolvedFindCycleJob {
   ModelInputs in;
   CycleOptions options;
@@ -165,6 +239,57 @@ struct ContinueJob {
   std::string resume;  // a saved continue JSON to go on from
   OptionPlaces places;
 };
+
+// Its fields (hybridgait/jobs/job_fields.h).
+namespace field {
+inline constexpr const char* kContinueNeedsParam =
+    "a continue job needs param; add e.g. param = \"slope\"";
+inline constexpr const char* kContinueNeedsTo =
+    "a continue job needs to; add the end value, e.g. to = 0.02";
+}  // namespace field
+
+template <typename J, typename V>
+auto VisitFields(J& job, V&& v) -> field::IfJob<J, ContinueJob> {
+  const ContinuationOptions defaults;
+  v(GroupField{"model"}, job.model);
+  v(TextField{field::Required(
+        field::Info("param", "Continued parameter (e.g. slope)", "", "NAME", "slope"),
+        field::kContinueNeedsParam)},
+    job.param);
+  NumberField to = field::Num(option::kTo, "", "required", "VALUE");
+  to.info.required = field::kContinueNeedsTo;
+  v(to, job.to, job.places);
+  v(field::Num(option::kFrom, "",
+               "default: the parameter's default or --set value; the cycle there is reached by "
+               "continuation from it",
+               "VALUE"),
+    job.from, job.places);
+  v(field::Num(option::kStep, field::Number(defaults.initial_step), "H"), job.step, job.places);
+  v(field::Num(option::kMaxStep, field::Number(kContinueDefaultMaxStep), "H"), job.max_step,
+    job.places);
+  v(field::Num(option::kMaxPoints, std::to_string(defaults.max_points), "N"), job.max_points,
+    job.places);
+  v(GroupField{"integrator"}, job.integrator);
+  v(TextField{field::Info("out", "Write the branch as CSV, one row per point", "", "FILE.csv",
+                          "branch.csv", kCliAndPython)},
+    job.out);
+  v(TextField{field::Info("plot", "Write an SVG plot of the branch and its multipliers", "",
+                          "FILE.svg", "branch.svg", kCliAndPython)},
+    job.plot);
+  v(TextField{field::Info("plot_y",
+                          "Quantity on the plot's vertical axis: a stride output (stride_time, "
+                          "the default; speed, ...) or a state",
+                          "stride_time", "NAME", "stride_time"),
+              true},
+    job.plot_y);
+  v(TextField{field::Info("save", "Write the continue JSON (the --resume format) to a file", "",
+                          "FILE.json", "branch.json", kCliAndPython)},
+    job.save);
+  v(TextField{field::Info("resume",
+                          "Go on from the last two points of a branch saved by --save or --json",
+                          "", "FILE.json", "branch.json", kCliAndPython)},
+    job.resume);
+}
 
 struct ResolvedContinueJob {
   ModelInputs in;
@@ -224,6 +349,66 @@ struct OptimizeJob {
   std::optional<double> max_multiplier;  // bound on every Floquet multiplier's modulus (cobyla)
   OptionPlaces places;
 };
+
+// Its fields (hybridgait/jobs/job_fields.h).
+template <typename J, typename V>
+auto VisitFields(J& job, V&& v) -> field::IfJob<J, OptimizeJob> {
+  const OptimizeOptions defaults;
+  v(GroupField{"model"}, job.model);
+  v(TextField{field::Info("objective",
+                          "Stride output to minimize (default " + defaults.objective +
+                              "; see 'hybridgait models MODEL'), or max_abs_multiplier (the "
+                              "largest Floquet multiplier modulus; derivative-free algorithms)",
+                          defaults.objective, "NAME", "COT"),
+              true},
+    job.objective);
+  FieldInfo vary = field::Required(
+      field::Info("vary", "Parameters to vary, comma-separated", "", "NAMES", "sinalphaF_1"),
+      "an optimize job needs vary; add e.g. vary = [\"sinalphaF_1\"]");
+  vary.cli_required = true;
+  v(NamesField{std::move(vary), "parameter", "sinalphaF_1,cosalphaF_1", "\"sinalphaF_1\""},
+    job.vary);
+  v(BoundsField{field::Info("bounds",
+                            "Bounds of a varied parameter, NAME=LO:HI (repeatable; default: its "
+                            "range within value +- max(|value|, 0.1))",
+                            "", "NAME=LO:HI", "sinalphaF_1=-0.2:0.4")},
+    job.bounds);
+  v(ChoiceField<OptimizeAlgorithm>{
+        field::Info("algorithm",
+                    "bobyqa (default), cobyla, neldermead, sbplx: derivative-free, inner "
+                    "periodic solve; mma, ccsaq: exact gradients along the cycles (inner); "
+                    "slsqp, auglag: exact gradients, periodicity as equality constraints",
+                    kOptimizeAlgorithms.Name(defaults.algorithm), "NAME", "bobyqa"),
+        kOptimizeAlgorithms},
+    job.algorithm);
+  v(ChoiceField<PeriodicityFormulation>{
+        field::Info("periodicity",
+                    "inner (the cycle found at every evaluation) or constraints (slsqp, auglag); "
+                    "default: constraints for slsqp and auglag, else inner",
+                    "", "inner|constraints", "inner"),
+        kPeriodicityFormulations},
+    job.periodicity);
+  v(field::Num(option::kStarts, "1", "N"), job.starts, job.places);
+  v(field::Num(option::kSeed, "1", "N"), job.seed, job.places);
+  v(field::Num(option::kThreads, "", "of the starts; default: all cores", "N", kCliAndPython),
+    job.threads, job.places);
+  v(field::Num(option::kMaxMultiplier, "",
+               "through the smooth bound ||M^64||_F^(1/64) of the exact monodromy matrix", "R"),
+    job.max_multiplier, job.places);
+  v(FlagField{field::Info("check_gradients",
+                          "Only compare the exact gradients with central differences at the "
+                          "start and report the worst entry (gradient algorithms)",
+                          "false", "", "true")},
+    job.check_gradients);
+  v(field::Num(option::kMaxEvals, std::to_string(defaults.max_evaluations), "N"), job.max_evals,
+    job.places);
+  v(ChoiceField<FloquetChoice>{
+        field::Info("floquet", "Floquet multipliers of the final gait: fd (default), exact or none",
+                    "fd", "METHOD", "fd"),
+        kFloquetChoices},
+    job.floquet);
+  v(GroupField{"integrator"}, job.integrator);
+}
 
 struct ResolvedOptimizeJob {
   ModelInputs in;

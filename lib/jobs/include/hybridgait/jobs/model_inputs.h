@@ -16,6 +16,7 @@
 #include "hybridgait/core/model.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/registry.h"
+#include "hybridgait/jobs/field_kinds.h"
 #include "hybridgait/sim/simulator_options.h"
 
 namespace hybridgait {
@@ -52,10 +53,16 @@ ModelInputs ResolveModelInputs(const ModelInputOptions& options, const ModelRegi
 // was given at: a study file's "FILE:LINE: jobs[K].strides". Empty (the command line, the Python
 // module): messages name the flag (--strides). The ranges are the schema's either way; only the
 // message names the option as the user wrote it.
+// A value given on the command line keeps the text it was given as instead (the flag's parse
+// checks only its type), so that the range is checked once, when the job is resolved, with the
+// message naming the value as the user wrote it.
 struct OptionPlaces {
   std::vector<std::pair<std::string, std::string>> places;  // (key, place)
+  std::vector<std::pair<std::string, std::string>> texts;   // (key, text as given)
   void Set(const std::string& key, const std::string& place);  // in place of an earlier one
   const std::string* Find(const char* key) const;                // nullptr: not given there
+  void SetText(const std::string& key, const std::string& text);  // in place of an earlier one
+  const std::string* Text(const char* key) const;                   // nullptr: not given so
 };
 
 // An input error whose message already names its place in a study file ("FILE:LINE: PATH: ..."):
@@ -77,13 +84,52 @@ struct IntegratorFlags {
 // out-of-range value (SimulatorOptions::IsValid decides the range).
 SimulatorOptions ResolveIntegratorFlags(const IntegratorFlags& flags, const SimulatorOptions& base);
 
+
+// The fields of the model inputs and of the integrator settings (hybridgait/jobs/job_fields.h),
+// declared once for every job.
+template <typename M, typename V>
+auto VisitFields(M& m, V&& v) -> field::IfJob<M, ModelInputOptions> {
+  v(ModelField{field::Info("model", "Model name (see 'hybridgait models')", "", "",
+                           "simplest_walker")},
+    m.model);
+  v(AssignmentsField{field::Info("set", "Set a parameter, NAME=VALUE (repeatable)", "",
+                                 "NAME=VALUE", "slope=0.01")},
+    m.set, m.set_values);
+  v(AssignmentsField{field::Info("init",
+                                 "Set an initial continuous or discrete state, NAME=VALUE "
+                                 "(repeatable)",
+                                 "", "NAME=VALUE", "theta=0.2")},
+    m.init, m.init_values);
+  v(FlagField{field::Info("raw_init",
+                          "Use the --init state as given; do not recompute the Poincare "
+                          "section's dependent coordinates",
+                          "false", "", "true")},
+    m.raw_init);
+}
+
+template <typename I, typename V>
+auto VisitFields(I& f, V&& v) -> field::IfJob<I, IntegratorFlags> {
+  const SimulatorOptions defaults;
+  v(field::Num(option::kRtol, field::Number(defaults.rtol), "X"), f.rtol, f.places);
+  v(field::Num(option::kAtol, field::Number(defaults.atol), "X"), f.atol, f.places);
+  v(field::Num(option::kTMax, field::Number(defaults.t_max), "X"), f.t_max, f.places);
+  v(ChoiceField<IntegratorMethod>{
+        field::Info("method",
+                    "Integrator: adams (CVODE Adams, default), bdf (CVODE BDF) or dopri5 "
+                    "(Dormand-Prince 5(4), fastest for cheap models)",
+                    kIntegratorMethods.Name(defaults.method), "NAME", "adams"),
+        kIntegratorMethods},
+    f.method);
+}
+
 // The value of a set option checked against its schema (a value typed by a study file or a
 // caller did not pass the command line's parser); `fallback` if it is unset. Throws
 // InvalidArgument naming the option's flag.
 double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback);
 long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback);
 // Same; an option given at a place of `places` is named there (PlacedInvalidArgument "PLACE:
-// RANGE, got X; write e.g. KEY = EXAMPLE"), any other by its flag.
+// RANGE, got X; write e.g. KEY = EXAMPLE"), any other by its flag, with the text it was given as
+// if `places` has one (the command line's message, "invalid value 'TEXT' for FLAG: ...").
 double OptionValue(const OptionSpec& spec, const std::optional<double>& value, double fallback,
                    const OptionPlaces& places);
 long OptionValue(const OptionSpec& spec, const std::optional<long>& value, long fallback,

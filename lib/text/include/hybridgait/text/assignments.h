@@ -31,6 +31,11 @@ long ParseInteger(std::string_view text, std::string_view what, long min, long m
 // (ParseInteger / ParseFiniteNumber, then CheckOption). `what` names it in messages (default: its
 // flag). Throws InvalidArgument.
 double ParseOption(const OptionSpec& spec, std::string_view text, const std::string& what = "");
+// The same parse without the range check: an integer (any long) for an integer spec, a finite
+// number for a real one, with ParseOption's messages (the spec's range named as the fix). For the
+// command line, whose values are range-checked once, when their job is resolved.
+double ParseOptionType(const OptionSpec& spec, std::string_view text,
+                       const std::string& what = "");
 
 struct Assignment {
   std::string name;
