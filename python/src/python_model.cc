@@ -21,38 +21,76 @@
 namespace py = pybind11;
 
 namespace hybridgait::python {
+
+// ---- the stored exception of one numerical call (GIL-protected, but for the flag) ----
+// Each call from Python that may run Python models (PythonModelCall) has its own: the models an
+// analysis makes during that call store their first exception there, and from then on return NaN
+// without calling Python, so that this analysis stops at once while the others running at the
+// same time (other Python threads) go on. A model made outside any call (e.g. the stride map of
+// Model.stride_map, made once and used by later calls) stores into the process's own state,
+// which every call re-raises from.
+struct CallState {
+  py::object type, value, trace;
+  // Set once an exception is stored: the models return NaN without calling Python. Read without
+  // the GIL.
+  std::atomic<bool> failed{false};
+
+  CallState() = default;
+  CallState(const CallState&) = delete;
+  CallState& operator=(const CallState&) = delete;
+  // The last owner may be a model freed without the GIL, holding an exception never raised.
+  ~CallState() {
+    if (!type && !value && !trace) return;
+    if (!Py_IsInitialized()) {  // the interpreter is gone: nothing to free
+      type.release();
+      value.release();
+      trace.release();
+      return;
+    }
+    const PyGILState_STATE gil = PyGILState_Ensure();
+    type = py::object();
+    value = py::object();
+    trace = py::object();
+    PyGILState_Release(gil);
+  }
+
+  void Store(py::error_already_set& e) {
+    if (!type) {
+      type = e.type();
+      value = e.value();
+      trace = e.trace();
+    }
+    failed.store(true, std::memory_order_relaxed);
+  }
+  void Clear() {
+    type = py::object();
+    value = py::object();
+    trace = py::object();
+    failed.store(false, std::memory_order_relaxed);
+  }
+  // Throws the stored exception (and clears it), if there is one.
+  void Raise() {
+    if (!type) return;
+    failed.store(false, std::memory_order_relaxed);
+    PyErr_Restore(type.release().ptr(), value.release().ptr(), trace.release().ptr());
+    throw py::error_already_set();
+  }
+};
+
 namespace {
 
-// ---- the stored exception (GIL-protected, but for the flag) ----
-struct StoredException {
-  py::object type, value, trace;
-};
-StoredException& Stored() {
-  static auto* s = new StoredException();  // never destroyed: may outlive the interpreter
+
+// The process's state, for models made outside a call.
+const std::shared_ptr<CallState>& ProcessState() {
+  // Never destroyed: may outlive the interpreter.
+  static auto* s = new std::shared_ptr<CallState>(std::make_shared<CallState>());
   return *s;
 }
-// Set once a Python model has stored an exception: every Python model then returns NaN without
-// calling Python, so that the integration stops at once. Read without the GIL.
-std::atomic<bool> g_failed{false};
+// The call this thread is in (null outside one); models made on this thread report to it.
+thread_local std::shared_ptr<CallState> t_call;
 int g_calls = 0;  // PythonModelCall objects alive (GIL-protected)
 
-void Store(py::error_already_set& e) {
-  StoredException& s = Stored();
-  if (!s.type) {
-    s.type = e.type();
-    s.value = e.value();
-    s.trace = e.trace();
-  }
-  g_failed.store(true, std::memory_order_relaxed);
-}
-
-void ClearStored() {
-  StoredException& s = Stored();
-  s.type = py::object();
-  s.value = py::object();
-  s.trace = py::object();
-  g_failed.store(false, std::memory_order_relaxed);
-}
+std::shared_ptr<CallState> StateForNewModel() { return t_call ? t_call : ProcessState(); }
 
 // ---- the GIL around a callback ----
 // A thread that Python did not start (a sweep's worker) gets a Python thread state on its first
@@ -176,7 +214,8 @@ class PythonModel final : public HybridModel {
   explicit PythonModel(std::shared_ptr<const Definition> d)
       : HybridModel(d->name, d->description, d->y, d->z, d->p, d->events, d->section,
                     d->outputs),
-        d_(std::move(d)) {}
+        d_(std::move(d)),
+        state_(StateForNewModel()) {}
 
   ~PythonModel() override {
     bool any = false;
@@ -382,17 +421,17 @@ class PythonModel final : public HybridModel {
   // body raised (the exception is stored).
   template <typename Body>
   bool Call(Body&& body) const {
-    if (g_failed.load(std::memory_order_relaxed)) return false;
+    if (state_->failed.load(std::memory_order_relaxed)) return false;
     Gil gil;
     try {
       body();
       return true;
     } catch (py::error_already_set& e) {
-      Store(e);
+      state_->Store(e);
     } catch (const std::exception& e) {
       PyErr_SetString(PyExc_RuntimeError, e.what());
       py::error_already_set err;
-      Store(err);
+      state_->Store(err);
     }
     return false;
   }
@@ -527,6 +566,7 @@ class PythonModel final : public HybridModel {
   }
 
   std::shared_ptr<const Definition> d_;
+  std::shared_ptr<CallState> state_;  // where this model's first exception goes
   mutable ArgArray args_[7];  // y, z, p, and the stride's y_minus, z_minus, y_end, z_end
 };
 
@@ -654,21 +694,22 @@ bool UnregisterPythonModel(const std::string& name) {
 void UnregisterAllPythonModels() {
   for (const std::string& name : Registered()) UnregisterRuntimeModel(name);
   Registered().clear();
-  ClearStored();
+  ProcessState()->Clear();
 }
 
-PythonModelCall::PythonModelCall() {
-  if (g_calls++ == 0) ClearStored();
+PythonModelCall::PythonModelCall() : state_(std::make_shared<CallState>()), outer_(t_call) {
+  if (g_calls++ == 0) ProcessState()->Clear();
+  t_call = state_;
 }
 
-PythonModelCall::~PythonModelCall() { --g_calls; }
+PythonModelCall::~PythonModelCall() {
+  t_call = outer_;
+  --g_calls;
+}
 
 void PythonModelCall::RaiseStored() {
-  StoredException& s = Stored();
-  if (!s.type) return;
-  g_failed.store(false, std::memory_order_relaxed);
-  PyErr_Restore(s.type.release().ptr(), s.value.release().ptr(), s.trace.release().ptr());
-  throw py::error_already_set();
+  state_->Raise();
+  ProcessState()->Raise();
 }
 
 // CPU seconds per right-hand side of model `name` (FlowMap, called `n` times at (t, y, z, p) with

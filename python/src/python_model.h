@@ -6,10 +6,12 @@
 // (sweeps and basins on threads included).
 //
 // The model's callbacks run with the GIL, taken only around each call into Python (the numerical
-// calls release it). An exception raised by user code, or a wrong shape it returns, is stored, and
-// from then on every Python model of the process returns NaN without calling Python, so the
-// integration stops at once (the simulator reports a non-finite state); RunWithPythonModels
-// re-raises the stored exception, with its traceback, once the numerical call is back with the GIL.
+// calls release it). An exception raised by user code, or a wrong shape it returns, is stored in
+// the numerical call the model was made in (PythonModelCall), and from then on the models of that
+// call return NaN without calling Python, so that its integration stops at once (the simulator
+// reports a non-finite state) while other calls running at the same time on other Python threads
+// go on; RunWithPythonModels re-raises the stored exception, with its traceback, once the
+// numerical call is back with the GIL.
 // A NaN returned by the flow or the jump map fails the stride as the simulator's non-finite-state
 // check would for any model; a NaN from any other callback (guards, section, stride outputs,
 // Jacobians) is stored as hybridgait.NumericalFailure("non_finite_state", ...).
@@ -17,6 +19,7 @@
 
 #include <pybind11/pybind11.h>
 
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -31,16 +34,24 @@ bool UnregisterPythonModel(const std::string& name);
 // Removes every Python model (at interpreter exit, while Python objects can still be released).
 void UnregisterAllPythonModels();
 
-// One numerical call from Python that may run Python models; made and destroyed with the GIL.
-// The first of several overlapping calls clears a stored exception left from before.
+struct CallState;  // the exception stored by the models of one call
+
+// One numerical call from Python that may run Python models; made and destroyed with the GIL, on
+// the thread that makes the call's models (they report to it). The first of several overlapping
+// calls clears an exception left from before by a model made outside any call.
 class PythonModelCall {
  public:
   PythonModelCall();
   ~PythonModelCall();
   PythonModelCall(const PythonModelCall&) = delete;
   PythonModelCall& operator=(const PythonModelCall&) = delete;
-  // Throws pybind11::error_already_set with the stored exception, if a Python model raised one.
+  // Throws pybind11::error_already_set with the stored exception, if a Python model of this
+  // call (or one made outside any call) raised one.
   void RaiseStored();
+
+ private:
+  std::shared_ptr<CallState> state_;
+  std::shared_ptr<CallState> outer_;  // the call this one runs inside, if any
 };
 
 // Runs `run` (which releases the GIL for its numerical work) and re-raises an exception stored by

@@ -244,6 +244,50 @@ def test_exception_in_flow_reaches_the_caller_with_its_traceback(walker_class):
         hybridgait.simulate("py_walker_boom")
 
 
+def test_an_exception_in_one_call_leaves_a_concurrent_call_running(walker_class, tmp_path):
+    """A Python model that raises fails its own call only: another thread's call of a Python
+    model, running at the same time, goes on to the same result as alone. The failing call is a
+    sweep whose first point raises: its other points still run (failing at once, without calling
+    Python), so the failure is stored while the other call integrates."""
+    started = threading.Event()
+
+    def flow(self, t, y, z, p):
+        started.set()
+        return walker_class.flow(self, t, y, z, p)
+
+    def refuse(self, t, y, z, p):
+        raise Boom("only this call fails")
+
+    hybridgait.register_model(make_variant(walker_class, "py_walker_long", flow=flow))
+    hybridgait.register_model(make_variant(walker_class, "py_walker_refuses", flow=refuse))
+    study = tmp_path / "refuses.toml"
+    study.write_text(
+        'name = "refuses"\nmodel = "py_walker_refuses"\n'
+        '[[jobs]]\nkind = "sweep"\nname = "slopes"\n'
+        'x = {param = "slope", from = 0.006, to = 0.014, n = 400}\n')
+    outcome = {}
+
+    def long_call():
+        try:
+            outcome["result"] = hybridgait.simulate("py_walker_long", strides=300)
+        except Exception as e:  # noqa: BLE001 - the test reports what the call raised
+            outcome["raised"] = e
+
+    worker = threading.Thread(target=long_call)
+    worker.start()
+    assert started.wait(30)
+    for k in range(3):  # failures while the long call integrates
+        with pytest.raises(Boom, match="only this call fails"):
+            hybridgait.study(str(study), out=str(tmp_path / f"out{k}"), threads=1, quiet=True)
+    still_running = worker.is_alive()
+    worker.join()
+    assert "raised" not in outcome, repr(outcome.get("raised"))
+    alone = hybridgait.simulate("py_walker_long", strides=300)
+    assert outcome["result"].strides == 300
+    np.testing.assert_array_equal(outcome["result"].final_state, alone.final_state)
+    assert still_running  # else the calls did not overlap and the test showed nothing
+
+
 def test_exception_in_a_sweep_worker_reaches_the_caller(walker_class, tmp_path):
     def events(self, t, y, z, p):
         if p[0] > 0.01:
