@@ -34,6 +34,9 @@ struct CallState {
   // Set once an exception is stored: the models return NaN without calling Python. Read without
   // the GIL.
   std::atomic<bool> failed{false};
+  // False once the call is over: a model kept beyond its call (none is, today) then reports to
+  // the process's state, so that its exception is not lost with the call's.
+  std::atomic<bool> open{true};
 
   CallState() = default;
   CallState(const CallState&) = delete;
@@ -421,17 +424,19 @@ class PythonModel final : public HybridModel {
   // body raised (the exception is stored).
   template <typename Body>
   bool Call(Body&& body) const {
-    if (state_->failed.load(std::memory_order_relaxed)) return false;
+    CallState& state =
+        state_->open.load(std::memory_order_relaxed) ? *state_ : *ProcessState();
+    if (state.failed.load(std::memory_order_relaxed)) return false;
     Gil gil;
     try {
       body();
       return true;
     } catch (py::error_already_set& e) {
-      state_->Store(e);
+      state.Store(e);
     } catch (const std::exception& e) {
       PyErr_SetString(PyExc_RuntimeError, e.what());
       py::error_already_set err;
-      state_->Store(err);
+      state.Store(err);
     }
     return false;
   }
@@ -703,6 +708,7 @@ PythonModelCall::PythonModelCall() : state_(std::make_shared<CallState>()), oute
 }
 
 PythonModelCall::~PythonModelCall() {
+  state_->open.store(false, std::memory_order_relaxed);
   t_call = outer_;
   --g_calls;
 }
