@@ -13,6 +13,7 @@
 #include "hybridgait/core/plugin_loader.h"
 #include "hybridgait/modelfile/model_file.h"
 #include "hybridgait/sim/simulator.h"
+#include "simulator_stride.h"
 
 #ifndef HYBRIDGAIT_GENERATED_COMPASS_GAIT  // a build without hybridgait-emit-cpp: no generated plugins
 #define HYBRIDGAIT_GENERATED_COMPASS_GAIT ""
@@ -74,15 +75,8 @@ void Stride(benchmark::State& state, const std::string& name, Kind file, Integra
   SimulatorOptions options;
   options.method = method;
   Simulator sim(*m, options);
-  SimulationResult result;
-  const Eigen::VectorXd y = m->DefaultContinuousState(), z = m->DefaultDiscreteState(),
-                        p = m->DefaultParameters();
-  for (auto _ : state) {
-    sim.Simulate(y, z, p, 1, &result);
-    benchmark::DoNotOptimize(result.t_final);
-  }
-  state.counters["rhs_evals"] = static_cast<double>(result.counters.rhs_evals);
-  if (!result.ok()) state.SkipWithError(result.message.c_str());
+  bench::TimeSimulatorStride(state, sim, m->DefaultContinuousState(),
+                             m->DefaultDiscreteState(), m->DefaultParameters());
 }
 
 void Load(benchmark::State& state, const std::string& name) {

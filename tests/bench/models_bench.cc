@@ -8,6 +8,7 @@
 
 #include "builtin_models.h"
 #include "hybridgait/sim/simulator.h"
+#include "simulator_stride.h"
 
 namespace hybridgait {
 namespace {
@@ -49,14 +50,7 @@ void Stride(benchmark::State& state, const std::string& name, IntegratorMethod m
   SimulatorOptions options;
   options.method = method;
   Simulator sim(*s.model, options);
-  SimulationResult result;
-  for (auto _ : state) {
-    sim.Simulate(s.y, s.z, s.p, 1, &result);
-    benchmark::DoNotOptimize(result.t_final);
-  }
-  state.counters["rhs_evals"] = static_cast<double>(result.counters.rhs_evals);
-  state.counters["steps"] = static_cast<double>(result.counters.steps);
-  if (!result.ok()) state.SkipWithError(result.message.c_str());
+  bench::TimeSimulatorStride(state, sim, s.y, s.z, s.p);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "hand_loops.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/sim/simulator.h"
+#include "simulator_stride.h"
 #include "quadruped_floor.h"
 
 namespace {
@@ -73,16 +74,7 @@ void BM_QuadrupedStrideHybridgait(benchmark::State& state) {
   }
   state.SetLabel(hybridgait::ToString(Method(state)));
   hybridgait::Simulator sim(*g.model, Options(Method(state)));
-  hybridgait::SimulationResult r;
-  for (auto _ : state) {
-    sim.Simulate(g.y0, g.z0, g.p, 1, &r);
-    benchmark::DoNotOptimize(r.y_final.data());
-  }
-  if (!r.ok()) state.SkipWithError(r.message.c_str());
-  state.counters["steps"] = static_cast<double>(r.counters.steps);
-  state.counters["rhs"] = static_cast<double>(r.counters.rhs_evals);
-  state.counters["guards"] = static_cast<double>(r.counters.root_evals);
-  state.counters["events"] = static_cast<double>(r.counters.events);
+  TimeSimulatorStride(state, sim, g.y0, g.z0, g.p);
 }
 
 std::string Sci(double v) {

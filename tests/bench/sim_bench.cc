@@ -12,6 +12,7 @@
 
 #include "builtin_models.h"
 #include "hybridgait/sim/simulator.h"
+#include "simulator_stride.h"
 
 namespace {
 
@@ -30,14 +31,8 @@ void BM_SimulatorStride(benchmark::State& state) {
   options.method = static_cast<hybridgait::IntegratorMethod>(state.range(0));
   state.SetLabel(hybridgait::ToString(options.method));
   hybridgait::Simulator sim(*w.model, options);
-  hybridgait::SimulationResult r;
-  for (auto _ : state) {
-    sim.Simulate(w.y0, w.z0, w.p, 1, &r);
-    benchmark::DoNotOptimize(r.y_final.data());
-  }
-  if (!r.ok()) state.SkipWithError(r.message.c_str());
-  state.counters["steps"] = static_cast<double>(r.counters.steps);
-  state.counters["rhs"] = static_cast<double>(r.counters.rhs_evals);
+  const hybridgait::SimulationResult r =
+      hybridgait::bench::TimeSimulatorStride(state, sim, w.y0, w.z0, w.p);
   // Distance from the published fixed point after one stride: the accuracy bought.
   state.counters["err"] = (r.y_final - w.y0).head(2).norm();
 }

@@ -20,6 +20,7 @@
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/sim/integrator.h"
 #include "hybridgait/sim/simulator.h"
+#include "simulator_stride.h"
 
 namespace {
 
@@ -150,16 +151,7 @@ void RunSimulator(benchmark::State& state, Setup& s, IntegratorMethod method) {
   o.t_max = kTMax;
   state.SetLabel(hybridgait::ToString(method));
   hybridgait::Simulator sim(*s.model, o);
-  hybridgait::SimulationResult r;
-  for (auto _ : state) {
-    sim.Simulate(s.y0, s.z0, s.p, 1, &r);
-    benchmark::DoNotOptimize(r.y_final.data());
-  }
-  if (!r.ok()) state.SkipWithError(r.message.c_str());
-  state.counters["steps"] = static_cast<double>(r.counters.steps);
-  state.counters["rhs"] = static_cast<double>(r.counters.rhs_evals);
-  state.counters["guards"] = static_cast<double>(r.counters.root_evals);
-  state.counters["events"] = static_cast<double>(r.counters.events);
+  TimeSimulatorStride(state, sim, s.y0, s.z0, s.p);
 }
 
 // Runs a hand-written loop; checks its stride against the simulator's with the same method.
