@@ -77,6 +77,31 @@ function(hybridgait_add_model target)
   endif()
 endfunction()
 
+# hybridgait_add_model_test(<target> <model>): a ctest, <target>_check_<model>, that runs the
+# installed command's model contract on the plugin's model: `hybridgait check-model <model>
+# --plugin <target>.so` (layouts, defaults, exact derivatives against central differences, jump
+# maps on the section, event directions, one stride; docs/model_authors_guide.md). <model> may be
+# a model file FILE.toml instead of a name (found from the current source directory), checked with
+# the plugin loaded. The test fails, naming the failing checks and their fixes, when the model
+# breaks the contract. Call enable_testing() (or include(CTest)) in the project first.
+function(hybridgait_add_model_test target model)
+  if(NOT TARGET ${target})
+    message(FATAL_ERROR "hybridgait_add_model_test(${target} ${model}): ${target} is not a "
+                        "target; call hybridgait_add_model(${target} ...) first")
+  endif()
+  if(NOT TARGET hybridgait::cli)
+    message(FATAL_ERROR "hybridgait_add_model_test(${target} ${model}): this hybridgait has no "
+                        "command line (hybridgait::cli); install it with HYBRIDGAIT_BUILD_APPS")
+  endif()
+  set(name ${model})
+  if(model MATCHES "\\.toml$")
+    get_filename_component(model ${model} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+    get_filename_component(name ${model} NAME_WE)
+  endif()
+  add_test(NAME ${target}_check_${name}
+           COMMAND hybridgait::cli check-model ${model} --plugin $<TARGET_FILE:${target}>)
+endfunction()
+
 # hybridgait_generate_dynamics(<target> MECHANISM <C++ name> HEADER <header> STEM <stem>): the
 # same generated double-precision dynamics for a plugin's multibody mechanism as a built-in model
 # gets (hybridgait/multibody/generated.h). HEADER (found from the current source directory)

@@ -13,6 +13,7 @@ function(hybridgait_cli_subcommand name)
 endfunction()
 
 hybridgait_cli_subcommand(models)
+hybridgait_cli_subcommand(check_model)  # the model contract, poincare/model_check.h
 hybridgait_cli_subcommand(simulate)
 hybridgait_cli_subcommand(find_cycle)
 hybridgait_cli_subcommand(continue)
@@ -77,4 +78,8 @@ target_link_libraries(hybridgait PRIVATE hybridgait_cli)
 # shared libraries to load and relocate at every start.
 set_target_properties(hybridgait PROPERTIES HYBRIDGAIT_LINK_CERES_ARCHIVES ON)
 hybridgait_sanitize_at_o0(hybridgait_cli hybridgait)  # option parsing and dispatch
-install(TARGETS hybridgait RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Installed and exported as hybridgait::cli, the command that hybridgait_add_model_test (a plugin's
+# contract test: hybridgait check-model) runs (cmake/HybridgaitPlugin.cmake).
+add_executable(hybridgait::cli ALIAS hybridgait)
+set_target_properties(hybridgait PROPERTIES EXPORT_NAME cli)
+set_property(GLOBAL APPEND PROPERTY HYBRIDGAIT_EXPORTED_TARGETS hybridgait)

@@ -5,3 +5,7 @@ cmake_minimum_required(VERSION 3.20)
 project(plugin_walker LANGUAGES CXX)
 find_package(hybridgait REQUIRED)
 hybridgait_add_model(plugin_walker plugin_walker.cc)
+# Its contract test: `ctest --test-dir build` runs `hybridgait check-model plugin_walker` with the
+# plugin loaded (layouts, exact derivatives against central differences, jump maps, one stride).
+enable_testing()
+hybridgait_add_model_test(plugin_walker plugin_walker)

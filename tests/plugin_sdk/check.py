@@ -3,7 +3,10 @@ finds the simplest walker's cycle as the built-in model does, to 1e-10, through 
 command line (--plugin), a study (plugins = [...]) and Python (hybridgait.load_plugin); a plugin
 built against another hybridgait version is refused, exit 2 with one line; and the plugin built
 from a model file (hybridgait_add_model(TARGET FILE.toml), generated C++) walks as the file read at
-run time: one stride, the cycle and its exact multipliers to 1e-10."""
+run time: one stride, the cycle and its exact multipliers to 1e-10. The model contract
+(hybridgait check-model) passes on the example plugin and on the model file's plugin, and fails,
+exit 3, on a plugin whose hand-written flow Jacobian is wrong, naming the check, the entry and
+the fix."""
 
 import glob
 import json
@@ -116,6 +119,35 @@ if all(strides):
     check(abs(a["t_final"] - b["t_final"]) <= 1e-10, "generated plugin: stride time")
     check(all(abs(a["final_state"][k] - b["final_state"][k]) <= 1e-10 for k in a["final_state"]),
           f"generated plugin: stride end {b['final_state']} against {a['final_state']}")
+
+# The model contract on the plugins' models: the example's and the generated one pass, every check.
+for args in (["plugin_walker", "--plugin", plugin], ["compass_gait_file", "--plugin", generated]):
+    r = run([cli, "check-model", *args, "--json"])
+    check(r.returncode == 0, "check-model " + " ".join(args) + ": " + r.stdout + r.stderr)
+    if r.returncode == 0:
+        doc = json.loads(r.stdout)
+        check(doc["passed"] and all(c["status"] == "passed" for c in doc["checks"])
+              and len(doc["checks"]) >= 9, f"check-model {args[0]}: {doc}")
+
+# A wrong hand-written Jacobian: exit 3, only flow_jacobian fails, naming the entry and the fix.
+hand = os.path.join(scratch, "broken", "build", "hand_walker.so")
+r = run([cli, "check-model", "hand_walker", "--plugin", hand, "--json"])
+check(r.returncode == 3, f"check-model of a wrong Jacobian: exit {r.returncode}, {r.stderr!r}")
+if r.stdout:
+    doc = json.loads(r.stdout)
+    failed = [c for c in doc["checks"] if c["status"] == "failed"]
+    check(not doc["passed"] and [c["name"] for c in failed] == ["flow_jacobian"],
+          f"check-model of a wrong Jacobian: failed checks {failed}")
+    if failed:
+        check("d dphi / d theta is " in failed[0]["message"]
+              and "central differences give" in failed[0]["message"]
+              and "FlowJacobian must be the derivative of FlowMap" in failed[0]["fix"],
+              "check-model of a wrong Jacobian: message " + json.dumps(failed[0]))
+check("1 of 9 checks failed for hand_walker: flow_jacobian" in r.stderr,
+      "check-model of a wrong Jacobian: stderr " + r.stderr)
+r = run([cli, "check-model", "hand_walker", "--plugin", hand])
+check(r.returncode == 3 and "flow_jacobian failed: " in r.stdout and "  fix: " in r.stdout,
+      "check-model's table for a wrong Jacobian: " + r.stdout)
 
 print("plugin_sdk:", "FAILED" if failures else "all checks passed")
 sys.exit(1 if failures else 0)

@@ -3,7 +3,9 @@
 # model author's guide says, build the same plugin against headers of another hybridgait version,
 # then check both through the installed command line, a study and Python (check.py); generate a
 # pendulum's dynamics with hybridgait_generate_dynamics (generated/); and build a plugin from a
-# model file (MODEL_FILE, hybridgait_add_model(TARGET FILE.toml)) from an empty folder.
+# model file (MODEL_FILE, hybridgait_add_model(TARGET FILE.toml)) from an empty folder; run the
+# plugins' contract tests (hybridgait_add_model_test): the example's passes, that of a model with
+# a wrong hand-written Jacobian (broken/) fails.
 include(${CMAKE_CURRENT_LIST_DIR}/../find_package/install.cmake)
 
 # The plugin, from an empty folder: the example's two files, configured and built.
@@ -32,6 +34,9 @@ target_include_directories(plugin_walker BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_D
 # A mechanism's generated dynamics in a project of its own (hybridgait_generate_dynamics).
 file(COPY ${CMAKE_CURRENT_LIST_DIR}/generated DESTINATION ${SCRATCH})
 
+# A plugin with a wrong hand-written Jacobian and its contract test.
+file(COPY ${CMAKE_CURRENT_LIST_DIR}/broken DESTINATION ${SCRATCH})
+
 # A model file as a plugin, from an empty folder: the .toml and three lines of CMake.
 file(MAKE_DIRECTORY ${SCRATCH}/from_file)
 file(COPY ${MODEL_FILE} DESTINATION ${SCRATCH}/from_file)
@@ -42,7 +47,7 @@ find_package(hybridgait REQUIRED)
 hybridgait_add_model(compass_gait_generated ${model_file_name})
 ")
 
-foreach(project plugin other_version generated from_file)
+foreach(project plugin other_version generated from_file broken)
   if(project STREQUAL "plugin")
     set(type Release)
   else()
@@ -59,6 +64,19 @@ foreach(project plugin other_version generated from_file)
     message(FATAL_ERROR "building ${project} failed (${rc})")
   endif()
 endforeach()
+
+# The contract tests (hybridgait_add_model_test): the example plugin passes its own, the broken
+# one fails (check.py checks the failure's message).
+execute_process(COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${SCRATCH}/plugin/build --output-on-failure
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the example plugin's contract test (hybridgait_add_model_test) failed (${rc})")
+endif()
+execute_process(COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${SCRATCH}/broken/build
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+if(rc EQUAL 0 OR NOT out MATCHES "hand_walker_check_hand_walker")
+  message(FATAL_ERROR "the contract test of a model with a wrong Jacobian passed (${rc}): ${out}")
+endif()
 
 execute_process(COMMAND ${SCRATCH}/generated/build/pendulum_check RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
