@@ -17,6 +17,7 @@
 #include "builtin_models.h"
 #include "hybridgait/jobs/curve_job.h"
 #include "hybridgait/jobs/jobs.h"
+#include "hybridgait/poincare/model_check.h"
 #include "run_command.h"
 
 namespace {
@@ -192,6 +193,63 @@ TEST_F(CliTest, ModelsFiltersByNameAndRejectsUnknown) {
   ASSERT_EQ(bad.err_lines.size(), 1u) << bad.err;
   EXPECT_THAT(bad.err, HasSubstr("unknown model 'simplest_walke'; known: "));
   EXPECT_THAT(bad.err, HasSubstr("simplest_walker"));
+}
+
+// ---------------------------------------------------------------- check-model
+
+TEST_F(CliTest, CheckModelPassesEveryCheckOfABuiltinModel) {
+  const Output o = Run({"check-model", "simplest_walker", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.out << o.err;
+  EXPECT_TRUE(o.err.empty()) << o.err;
+  const Json j = ParseJson(o);
+  EXPECT_EQ(j["model"], "simplest_walker");
+  EXPECT_EQ(j["passed"], true);
+  EXPECT_EQ(j["failed"], 0);
+  std::vector<std::string> names;
+  for (const Json& c : j["checks"]) {
+    names.push_back(c["name"]);
+    EXPECT_EQ(c["status"], "passed") << c.dump();
+    EXPECT_TRUE(c["title"].is_string());
+  }
+  EXPECT_EQ(names, hybridgait::ModelCheckNames());
+}
+
+TEST_F(CliTest, CheckModelNamesTheFailingCheckOfAModelFileAndItsFix) {
+  // compass_gait.toml with its heelstrike declared falling: the stride never ends.
+  std::string text = ReadFile(HYBRIDGAIT_CORPUS_DIR "/../../../models/files/compass_gait.toml");
+  const std::string rising = "direction = \"rising\"";
+  ASSERT_NE(text.find(rising), std::string::npos);
+  text.replace(text.find(rising), rising.size(), "direction = \"falling\"");
+  const std::string file = dir_ + "/falling.toml";
+  std::ofstream(file) << text;
+  const Output table = Run({"check-model", file});
+  EXPECT_EQ(table.exit_code, 3) << table.out << table.err;
+  EXPECT_THAT(table.out, HasSubstr("check-model compass_gait_file: 9 checks, 1 failed"));
+  EXPECT_THAT(table.out, HasSubstr("one_stride failed: one stride from the default state "
+                                   "stopped: no_event_before_t_max"));
+  EXPECT_THAT(table.out, HasSubstr("  fix: the default state must start a stride"));
+  ASSERT_EQ(table.err_lines.size(), 1u) << table.err;
+  EXPECT_EQ(table.err_lines[0],
+            "hybridgait check-model: 1 of 9 checks failed for compass_gait_file: one_stride");
+  const Json j = ParseJson(Run({"check-model", file, "--json"}));
+  EXPECT_EQ(j["passed"], false);
+  EXPECT_EQ(j["failed"], 1);
+  for (const Json& c : j["checks"]) {
+    EXPECT_EQ(c["status"], c["name"] == "one_stride" ? "failed" : "passed") << c.dump();
+  }
+  // The same file with its direction right passes.
+  EXPECT_EQ(Run({"check-model", HYBRIDGAIT_CORPUS_DIR "/../../../models/files/compass_gait.toml"})
+                .exit_code,
+            0);
+}
+
+TEST_F(CliTest, CheckModelRefusesAnUnknownModel) {
+  const Output o = Run({"check-model", "simplest_walke"});
+  EXPECT_EQ(o.exit_code, 2);
+  ASSERT_EQ(o.err_lines.size(), 1u) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("unknown model 'simplest_walke'; known: "));
+  EXPECT_TRUE(o.out.empty()) << o.out;
+  EXPECT_EQ(Run({"check-model"}).exit_code, 2);
 }
 
 // ---------------------------------------------------------------- simulate

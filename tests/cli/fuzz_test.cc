@@ -179,6 +179,7 @@ TEST_F(Fuzz, GeneratedCommandLines) {
   const std::vector<std::vector<std::string>> bases{
       {"models"},
       {"models", "simplest_walker", "--json"},
+      {"check-model", "simplest_walker", "--json"},
       {"simulate", "simplest_walker", "--strides", "2", "--out", "{dir}/o.csv"},
       {"simulate", "bouncing_ball", "--max-events", "5", "--method", "dopri5", "--json"},
       {"find-cycle", "passive_biped", "--floquet", "exact", "--free", "gamma,dgamma"},

@@ -100,6 +100,7 @@ std::map<std::string, std::string> ValueOptions(const std::string& subcommand) {
 const std::map<std::string, std::vector<std::string>>& BaseCommands() {
   static const std::map<std::string, std::vector<std::string>> base{
       {"models", {"models"}},
+      {"check-model", {"check-model", "simplest_walker"}},
       {"simulate", {"simulate", "simplest_walker"}},
       {"find-cycle", {"find-cycle", "simplest_walker", "--floquet", "none"}},
       {"continue", {"continue", "simplest_walker", "--param", "slope", "--to", "0.0095",
