@@ -80,6 +80,7 @@ if(TARGET hybridgait)
       -DHYBRIDGAIT_BINARY_DIR=${PROJECT_BINARY_DIR}
       -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/examples/plugin_model
       -DMODEL_FILE=${PROJECT_SOURCE_DIR}/models/files/compass_gait.toml
+      -DSLIP_FILE=${PROJECT_SOURCE_DIR}/models/files/slip_runner.toml
       -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/plugin_sdk_scratch
       -DPYTHON=/usr/bin/python3
       -P ${CMAKE_CURRENT_SOURCE_DIR}/plugin_sdk/run.cmake)

@@ -19,6 +19,7 @@
 #include "builtin_models.h"
 #include "hybridgait/core/plugin_loader.h"
 #include "hybridgait/cycles/cycle.h"
+#include "hybridgait/modelfile/generated_model.h"
 #include "hybridgait/modelfile/model_file.h"
 #include "hybridgait/sim/simulator.h"
 
@@ -416,6 +417,10 @@ TEST(GeneratedModelFile, CompassGaitAgreesWithItsFile) {
     ExpectSameMaps(*g.file, *g.generated, y, z, p, 1e-14);
   }
   ExpectSameGait(*g.file, *g.generated, g.file->DefaultContinuousState(), 1e-10);
+  // The flow map is the emitted one with its solve unrolled (no contact held by the discrete
+  // state), behind the simulator's one-call binding; the file reads its graph without one.
+  EXPECT_NE(g.generated->BoundFlow(), nullptr);
+  EXPECT_EQ(g.file->BoundFlow(), nullptr);
   ASSERT_NE(modelfile::FileModelDrawing(*g.file), nullptr);  // the file has a [drawing] ...
   const ModelDrawing* drawing = g.registry.Drawing(g.file->name());  // ... and so has the plugin
   ASSERT_NE(drawing, nullptr);
@@ -428,8 +433,26 @@ TEST(GeneratedModelFile, BoundingQuadrupedAgreesWithItsFile) {
   ExpectSameQuadrupedMaps(*g.file, *g.generated, 1e-14);
   ExpectSameQuadrupedStride(*g.file, *g.generated);
   ExpectSameQuadrupedCycle(*g.file, *g.generated);
+  EXPECT_EQ(g.generated->BoundFlow(), nullptr);  // contacts held by the phases: the file's loops
 }
 #endif
+
+// The flow map hybridgait-emit-cpp writes with the mass-matrix solve unrolled: the SLIP runner's
+// point mass has a diagonal mass matrix, so its factor has no off-diagonal entry; the compass
+// gait's is full; the quadruped holds contacts through its discrete state and gets none.
+TEST(GeneratedModelFile, UnrollsTheFlowSolveWithoutStructuralZeros) {
+  const std::string slip = modelfile::EmitModelFilePlugin(FilePath("slip_runner"), "slip");
+  EXPECT_NE(slip.find("void FusedFlow("), std::string::npos);
+  EXPECT_NE(slip.find("const T L1_1 = sqrt(d1);"), std::string::npos);
+  EXPECT_EQ(slip.find("L1_0"), std::string::npos);
+  EXPECT_NE(slip.find(", &FusedFlow},"), std::string::npos);
+  const std::string compass = modelfile::EmitModelFilePlugin(FilePath("compass_gait"), "cg");
+  EXPECT_NE(compass.find("const T d1 = t"), std::string::npos);
+  EXPECT_NE(compass.find(" - L1_0 * L1_0;"), std::string::npos) << "a full 2 x 2 factor";
+  const std::string quadruped =
+      modelfile::EmitModelFilePlugin(FilePath("bounding_quadruped"), "bq");
+  EXPECT_EQ(quadruped.find("FusedFlow"), std::string::npos);
+}
 
 }  // namespace
 }  // namespace hybridgait

@@ -120,8 +120,24 @@ if all(strides):
     check(all(abs(a["final_state"][k] - b["final_state"][k]) <= 1e-10 for k in a["final_state"]),
           f"generated plugin: stride end {b['final_state']} against {a['final_state']}")
 
+# The SLIP runner's plugin (its flow's solve emitted without the diagonal mass matrix's zeros):
+# two strides as the file's, to 1e-10.
+slip_file = os.path.join(scratch, "from_file", "slip_runner.toml")
+slip = os.path.join(scratch, "from_file", "build", "slip_generated.so")
+strides = []
+for args in ([slip_file], ["slip_runner", "--plugin", slip]):
+    r = run([cli, "simulate", *args, "--strides", "2", "--json"])
+    check(r.returncode == 0, "simulate " + " ".join(args) + ": " + r.stderr)
+    strides.append(json.loads(r.stdout) if r.returncode == 0 else None)
+if all(strides):
+    a, b = strides
+    check(abs(a["t_final"] - b["t_final"]) <= 1e-10, "SLIP plugin: stride time")
+    check(all(abs(a["final_state"][k] - b["final_state"][k]) <= 1e-10 for k in a["final_state"]),
+          f"SLIP plugin: stride end {b['final_state']} against {a['final_state']}")
+
 # The model contract on the plugins' models: the example's and the generated one pass, every check.
-for args in (["plugin_walker", "--plugin", plugin], ["compass_gait_file", "--plugin", generated]):
+for args in (["plugin_walker", "--plugin", plugin], ["compass_gait_file", "--plugin", generated],
+             ["slip_runner", "--plugin", slip]):
     r = run([cli, "check-model", *args, "--json"])
     check(r.returncode == 0, "check-model " + " ".join(args) + ": " + r.stdout + r.stderr)
     if r.returncode == 0:

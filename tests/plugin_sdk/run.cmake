@@ -39,12 +39,16 @@ file(COPY ${CMAKE_CURRENT_LIST_DIR}/broken DESTINATION ${SCRATCH})
 
 # A model file as a plugin, from an empty folder: the .toml and three lines of CMake.
 file(MAKE_DIRECTORY ${SCRATCH}/from_file)
-file(COPY ${MODEL_FILE} DESTINATION ${SCRATCH}/from_file)
+# The SLIP runner's file too: its diagonal mass matrix's solve is emitted without the off-diagonal
+# terms (generated_model.h, the flow program's `flow`).
+file(COPY ${MODEL_FILE} ${SLIP_FILE} DESTINATION ${SCRATCH}/from_file)
 get_filename_component(model_file_name ${MODEL_FILE} NAME)
+get_filename_component(slip_file_name ${SLIP_FILE} NAME)
 file(WRITE ${SCRATCH}/from_file/CMakeLists.txt "cmake_minimum_required(VERSION 3.20)
 project(from_file LANGUAGES CXX)
 find_package(hybridgait REQUIRED)
 hybridgait_add_model(compass_gait_generated ${model_file_name})
+hybridgait_add_model(slip_generated ${slip_file_name})
 ")
 
 foreach(project plugin other_version generated from_file broken)

@@ -510,7 +510,20 @@ std::string EmitProgramCpp(const Graph& g, const std::vector<int>& outputs, cons
      << "  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow;\n"
      << "  using std::sin; using std::sqrt; using std::tan;\n"
      << "  namespace ops = hybridgait::modelfile::ops;\n"
-     << "  (void)in;\n";
+     << "  (void)in;\n"
+     << EmitProgramStatements(g, outputs);
+  std::vector<char> written(static_cast<size_t>(g.size()), 0);
+  for (int o : outputs) {
+    if (o < 0 || written[static_cast<size_t>(o)]) continue;
+    written[static_cast<size_t>(o)] = 1;
+    os << "  v[" << o << "] = t" << o << ";\n";
+  }
+  os << "  (void)v;\n}\n";
+  return os.str();
+}
+
+std::string EmitProgramStatements(const Graph& g, const std::vector<int>& outputs) {
+  std::ostringstream os;
   const std::vector<char> need = NeededNodes(g, outputs);
   const auto t = [](int id) { return "t" + std::to_string(id); };
   const auto call = [&](const char* f, const Node& n, int args) {
@@ -559,13 +572,6 @@ std::string EmitProgramCpp(const Graph& g, const std::vector<int>& outputs, cons
     // (A constant that is only a pow's exponent is written into that call as a literal.)
     os << (n.op == Op::kConstant ? "  [[maybe_unused]] const T " : "  const T ") << t(id) << " = " << e << ";\n";
   }
-  std::vector<char> written(static_cast<size_t>(g.size()), 0);
-  for (int o : outputs) {
-    if (o < 0 || written[static_cast<size_t>(o)]) continue;
-    written[static_cast<size_t>(o)] = 1;
-    os << "  v[" << o << "] = " << t(o) << ";\n";
-  }
-  os << "  (void)v;\n}\n";
   return os.str();
 }
 

@@ -108,7 +108,8 @@ class FileModel final : public HybridModel {
   FileModel(ModelEquations eq, const modelfile::GeneratedProgram* generated)
       : HybridModel(eq.name, eq.description, eq.y, eq.z, eq.p, eq.events, eq.section, eq.outputs),
         eq_(std::move(eq)),
-        generated_(generated) {
+        generated_(generated),
+        fused_flow_(generated != nullptr ? generated[kFlowProgram].flow : nullptr) {
     for (const std::vector<int>& outputs : ProgramOutputs(eq_)) programs_.emplace_back(eq_.graph, outputs);
     std::vector<int> conditions;
     for (const auto& c : eq_.conditions) conditions.push_back(c.node);
@@ -125,7 +126,17 @@ class FileModel final : public HybridModel {
 
   void FlowMap(double t, const double* y, const double* z, const double* p,
                double* dydt) const override {
+    if (fused_flow_ != nullptr) return fused_flow_(t, y, z, p, dydt);
     Flow<double>(t, y, z, p, dydt);
+  }
+  // With a generated flow map: that function behind one call, without the virtual FlowMap.
+  BoundFlowFunction BoundFlow() const override {
+    if (fused_flow_ == nullptr) return nullptr;
+    return [](double t, const double* y, double* dydt, void* binding) {
+      const auto& b = *static_cast<const FlowBinding*>(binding);
+      static_cast<const FileModel*>(b.model)->fused_flow_(t, y, b.z, b.p, dydt);
+      return 0;
+    };
   }
   void EventFunctions(double t, const double* y, const double* z, const double* p,
                       double* g) const override {
@@ -557,6 +568,7 @@ class FileModel final : public HybridModel {
 
   ModelEquations eq_;
   const modelfile::GeneratedProgram* generated_;
+  decltype(modelfile::GeneratedProgram::flow) fused_flow_;  // null: Flow<double>
   std::vector<Program> programs_;  // indexed by ProgramId
   Program conditions_;
   size_t buffer_ = 0;

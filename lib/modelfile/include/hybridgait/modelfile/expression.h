@@ -106,6 +106,9 @@ std::uint64_t Fingerprint(const Graph& graph);
 // holds what Program::Run leaves there. It uses std::sin etc. and ops:: (this header).
 std::string EmitProgramCpp(const Graph& graph, const std::vector<int>& outputs,
                            const std::string& name);
+// The statements of that function's body: one `const T t<id> = ...;` per node the outputs need,
+// reading the inputs from `in` (a caller defines T, in and the usings EmitProgramCpp writes).
+std::string EmitProgramStatements(const Graph& graph, const std::vector<int>& outputs);
 
 // The nodes that `outputs` need, in dependency order, as instructions over a buffer of
 // graph.size() scalars.

@@ -29,6 +29,11 @@ struct GeneratedProgram {
   void (*run_jet8)(const ceres::Jet<double, 8>* in, ceres::Jet<double, 8>* v) = nullptr;
   void (*run_jet16)(const ceres::Jet<double, 16>* in, ceres::Jet<double, 16>* v) = nullptr;
   void (*run_jet32)(const ceres::Jet<double, 32>* in, ceres::Jet<double, 32>* v) = nullptr;
+  // The flow program's entry only, for a file without contacts held by the discrete state: the
+  // whole double flow map (HybridModel::FlowMap), the program and the mass-matrix solve M ddq = h
+  // in one function, the Cholesky factorization unrolled for the file's size with the structural
+  // zeros of M and of its factor dropped (the file model's operations otherwise, in its order).
+  void (*flow)(double t, const double* y, const double* z, const double* p, double* dydt) = nullptr;
 };
 
 // What a generated source defines: the file and the graph its programs were generated from.
