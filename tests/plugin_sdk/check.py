@@ -109,31 +109,29 @@ r = run([cli, "find-cycle", "compass_gait_file", "--plugin", generated, "--floqu
 check(r.returncode == 0, "find-cycle of the generated plugin: " + r.stderr)
 if r.returncode == 0 and file_cycle:
     same_cycle(json.loads(r.stdout), file_cycle, "generated plugin")
-strides = []
-for args in ([model_file], ["compass_gait_file", "--plugin", generated]):
-    r = run([cli, "simulate", *args, "--strides", "1", "--json"])
-    check(r.returncode == 0, "simulate " + " ".join(args) + ": " + r.stderr)
-    strides.append(json.loads(r.stdout) if r.returncode == 0 else None)
-if all(strides):
-    a, b = strides
-    check(abs(a["t_final"] - b["t_final"]) <= 1e-10, "generated plugin: stride time")
-    check(all(abs(a["final_state"][k] - b["final_state"][k]) <= 1e-10 for k in a["final_state"]),
-          f"generated plugin: stride end {b['final_state']} against {a['final_state']}")
+
+
+def same_strides(file_args, plugin_args, count, where):
+    """`simulate --strides count` of the file and of its generated plugin agree to 1e-10."""
+    strides = []
+    for args in (file_args, plugin_args):
+        r = run([cli, "simulate", *args, "--strides", str(count), "--json"])
+        check(r.returncode == 0, "simulate " + " ".join(args) + ": " + r.stderr)
+        strides.append(json.loads(r.stdout) if r.returncode == 0 else None)
+    if all(strides):
+        a, b = strides
+        check(abs(a["t_final"] - b["t_final"]) <= 1e-10, f"{where}: stride time")
+        check(all(abs(a["final_state"][k] - b["final_state"][k]) <= 1e-10 for k in a["final_state"]),
+              f"{where}: stride end {b['final_state']} against {a['final_state']}")
+
+
+same_strides([model_file], ["compass_gait_file", "--plugin", generated], 1, "generated plugin")
 
 # The SLIP runner's plugin (its flow's solve emitted without the diagonal mass matrix's zeros):
 # two strides as the file's, to 1e-10.
 slip_file = os.path.join(scratch, "from_file", "slip_runner.toml")
 slip = os.path.join(scratch, "from_file", "build", "slip_generated.so")
-strides = []
-for args in ([slip_file], ["slip_runner", "--plugin", slip]):
-    r = run([cli, "simulate", *args, "--strides", "2", "--json"])
-    check(r.returncode == 0, "simulate " + " ".join(args) + ": " + r.stderr)
-    strides.append(json.loads(r.stdout) if r.returncode == 0 else None)
-if all(strides):
-    a, b = strides
-    check(abs(a["t_final"] - b["t_final"]) <= 1e-10, "SLIP plugin: stride time")
-    check(all(abs(a["final_state"][k] - b["final_state"][k]) <= 1e-10 for k in a["final_state"]),
-          f"SLIP plugin: stride end {b['final_state']} against {a['final_state']}")
+same_strides([slip_file], ["slip_runner", "--plugin", slip], 2, "SLIP plugin")
 
 # The model contract on the plugins' models: the example's and the generated one pass, every check.
 for args in (["plugin_walker", "--plugin", plugin], ["compass_gait_file", "--plugin", generated],
