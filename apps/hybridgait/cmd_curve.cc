@@ -42,7 +42,10 @@ void PrintTable(const CurveJobResult& r) {
   for (const CodimTwoPoint& p : c.codim2) {
     std::cout << "codimension two: " << p.type << " at " << c.parameter << " = "
               << FormatNumber(p.parameter) << ", " << c.second << " = " << FormatNumber(p.second)
-              << " (between points " << p.index << " and " << p.index + 1 << ")\n";
+              << " (between points " << p.index << " and " << p.index + 1 << ", "
+              << (p.located ? "located in " + std::to_string(p.iterations) + " iterations"
+                            : "interpolated: " + p.message)
+              << ")\n";
   }
   std::cout << "counters: points " << c.counters.points << ", corrector_iterations "
             << c.counters.corrector_iterations << ", strides " << c.counters.problem_work << "\n";

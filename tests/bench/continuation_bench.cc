@@ -3,7 +3,10 @@
 // passive biped from 1 to 3 degrees (also with the exact Jacobian and Dormand-Prince).
 // Counters: points per second, strides per point, corrector iterations per point.
 #include <cstdlib>
+#include <ctime>
 #include <memory>
+#include <string>
+#include <utility>
 
 #include <benchmark/benchmark.h>
 
@@ -141,18 +144,22 @@ BENCHMARK(BM_PassiveBipedBranchExact)->Unit(benchmark::kMillisecond);
 
 // The compass gait's period-doubling curve in (mh, slope) from mh = 10 to 12 kg, against its
 // branch in slope at mh = 10 through the same doubling (both with the exact Jacobian, CVODE Adams,
-// rtol 1e-10): the cost per point of a two-parameter curve over a one-parameter branch's. The
-// curve's start (the doubling located on the branch in slope) is found once, outside the loop.
+// rtol 1e-10): the cost per point of a two-parameter curve over a one-parameter branch's, both
+// timed in the same run (process CPU time of each Continue call). The curve's start (the doubling
+// located on the branch in slope) is found once, outside the loop. Counters: each one's CPU time,
+// strides (exact stride Jacobians included), corrector iterations and Jacobians per point, and
+// the ratio of the per-point times.
+double CpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 void BM_CompassCurvePerPoint(benchmark::State& state) {
   auto m = BuiltinModels().Create("compass_gait");
-  const bool curve = state.range(0) == 1;
   BifurcationCurveOptions co;
   co.type = BifurcationType::kPeriodDoubling;
   co.parameter = "mh";
   co.second = "slope";
   ContinuationOptions c;
   c.target = 12;
-  c.residual_tolerance = std::getenv("TOL") ? std::atof(std::getenv("TOL")) : 1e-9;
+  c.residual_tolerance = 1e-9;
   c.parameter_weight = 0.1;
   c.max_step = 0.2;
   BifurcationCurveSearch search;
@@ -176,27 +183,45 @@ void BM_CompassCurvePerPoint(benchmark::State& state) {
     state.SkipWithError(why.c_str());
     return;
   }
-  ContinuationOptions b = BranchOptions(0.0766 + 0.01, CorrectorMethod::kNewton);
-  long points = 0, strides = 0, iterations = 0;
+  const ContinuationOptions b = BranchOptions(0.0766 + 0.01, CorrectorMethod::kNewton);
+  c.detect_bifurcations = false;  // as ContinueBifurcationCurve follows its curve
+  struct Totals {
+    double seconds = 0;
+    long points = 0, strides = 0, iterations = 0, jacobians = 0, rejected = 0;
+    void Add(const ContinuationResult& r, double s) {
+      seconds += s;
+      points += r.counters.points;
+      strides += r.counters.problem_work;
+      iterations += r.counters.corrector_iterations;
+      jacobians += r.counters.jacobian_evaluations;
+      rejected += r.counters.steps_rejected;
+    }
+    double PerPoint(double v) const { return v / static_cast<double>(points); }
+  } tb, tc;
   for (auto _ : state) {
-    const ContinuationResult r = curve ? Continue(problem, u0, 10, c)
-                                       : Continue(branch, x0, start.start.parameter, b);
-    if (!r.ok()) {
-      state.SkipWithError(r.message.c_str());
+    double t0 = CpuSeconds();
+    const ContinuationResult rb = Continue(branch, x0, start.start.parameter, b);
+    double t1 = CpuSeconds();
+    const ContinuationResult rc = Continue(problem, u0, 10, c);
+    double t2 = CpuSeconds();
+    if (!rb.ok() || !rc.ok()) {
+      state.SkipWithError((rb.ok() ? rc : rb).message.c_str());
       return;
     }
-    points += r.counters.points;
-    strides += r.counters.problem_work;
-    iterations += r.counters.corrector_iterations;
-    state.counters["rejected"] = static_cast<double>(r.counters.steps_rejected);
-    state.counters["jacobians"] = static_cast<double>(r.counters.jacobian_evaluations);
-    state.counters["residuals"] = static_cast<double>(r.counters.residual_evaluations);
+    tb.Add(rb, t1 - t0);
+    tc.Add(rc, t2 - t1);
   }
-  state.counters["us_per_point"] = benchmark::Counter(
-      static_cast<double>(points), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  Report(state, points, strides, iterations);
+  for (auto [name, t] : {std::pair<const char*, const Totals*>{"branch", &tb}, {"curve", &tc}}) {
+    const std::string n = name;
+    state.counters[n + "_ms_per_point"] = 1e3 * t->PerPoint(t->seconds);
+    state.counters[n + "_strides_per_point"] = t->PerPoint(static_cast<double>(t->strides));
+    state.counters[n + "_iterations_per_point"] = t->PerPoint(static_cast<double>(t->iterations));
+    state.counters[n + "_jacobians_per_point"] = t->PerPoint(static_cast<double>(t->jacobians));
+    state.counters[n + "_rejected"] = static_cast<double>(t->rejected);
+  }
+  state.counters["ratio"] = tc.PerPoint(tc.seconds) / tb.PerPoint(tb.seconds);
 }
-BENCHMARK(BM_CompassCurvePerPoint)->ArgName("curve")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CompassCurvePerPoint)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hybridgait

@@ -6,7 +6,7 @@ hybridgait_add_gtest(continuation_walkers_test
   LIBS hybridgait::continuation hybridgait::models)
 hybridgait_add_gtest(bifurcation_curve_test
   SOURCES bifurcation_curve_test.cc
-  LIBS hybridgait::continuation hybridgait::models)
+  LIBS hybridgait::continuation hybridgait::models hybridgait::modelfile)
 hybridgait_add_gtest(bifurcation_walker_test
   SOURCES bifurcation_walker_test.cc
   LIBS hybridgait::continuation hybridgait::models hybridgait::scan)

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <complex>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -14,6 +15,7 @@
 #include "hybridgait/continuation/limit_cycle_problem.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/cycles/floquet.h"
+#include "hybridgait/modelfile/model_file.h"
 
 namespace hybridgait {
 namespace {
@@ -200,4 +202,94 @@ TEST(BifurcationCurve, JacobianAgreesWithCentralDifferencesOfTheResidual) {
 }
 
 }  // namespace
+}  // namespace hybridgait
+
+namespace hybridgait {
+namespace bifurcation_curve_test {
+
+// A stride map with a closed form: one state x, held by the flow for a unit of time, then reset
+// to x + a + b x - x^3 (a file model needs a coordinate: a unit mass at rest, fixed by the
+// section). Its fixed points solve a + b x = x^3; they fold where the multiplier
+// 1 + b - 3 x^2 is 1, on the curve (a, b) = (-2 x^3, 3 x^2), whose cusp is at a = b = 0 (x = 0),
+// where the fold's normal form -3 x (times the null vector's orientation) changes sign.
+constexpr const char* kCuspMap = R"TOML([model]
+name = "cusp_map"
+gravity = ["0", "0"]
+[[parameters]]
+name = "a"
+default = -0.25
+[[parameters]]
+name = "b"
+default = 1.0
+[[coordinates]]
+name = "q"
+default = 0.0
+rate_default = 0.0
+[[bodies]]
+name = "mass"
+mass = "1"
+position = ["q", "0"]
+[[states]]
+name = "x"
+rate = "0"
+default = 1.0
+[[states]]
+name = "tau"
+rate = "1"
+default = 0.0
+[[events]]
+name = "reset"
+guard = "tau - 1"
+direction = "rising"
+ends_stride = true
+[events.jump]
+x = "x + a + b*x - x^3"
+tau = "0"
+[section]
+fixed = ["q", "dq", "tau"]
+free = ["x"]
+periodic = ["x"]
+)TOML";
+
+TEST(BifurcationCurve, CuspOfAFoldCurveIsLocatedOnTheCurveNotInterpolated) {
+  const std::unique_ptr<HybridModel> m = modelfile::ParseModelFile(kCuspMap, "cusp_map.toml");
+  BifurcationCurveOptions o;
+  o.type = BifurcationType::kFold;
+  o.parameter = "a";
+  o.second = "b";
+  ContinuationOptions c;
+  c.target = 0.25;
+  c.residual_tolerance = 1e-11;
+  c.max_step = 0.1;
+  BifurcationCurveSearch search;
+  search.near = 0.75;
+  const BifurcationCurveResult r =
+      ContinueBifurcationCurve(*m, o, m->DefaultParameters(), m->DefaultContinuousState(),
+                               m->DefaultDiscreteState(), c, search);
+  ASSERT_EQ(r.status, ContinuationStatus::kReachedEnd) << r.message;
+  EXPECT_NEAR(r.start.parameter, 0.75, 1e-9);  // the fold of the branch in b at a = -1/4
+  const int ix = m->continuous_states().IndexOf("x", "cusp_map");
+  // Every point is on the closed-form fold curve.
+  for (const BifurcationCurvePoint& p : r.points) {
+    const double x = p.state(ix);
+    EXPECT_NEAR(p.parameter, -2 * x * x * x, 1e-9) << "x " << x;
+    EXPECT_NEAR(p.second, 3 * x * x, 1e-9) << "x " << x;
+  }
+  ASSERT_EQ(r.codim2.size(), 1u);
+  const CodimTwoPoint& cusp = r.codim2[0];
+  EXPECT_EQ(cusp.type, "cusp");
+  ASSERT_TRUE(cusp.located) << cusp.message;
+  EXPECT_NEAR(cusp.parameter, 0, 1e-8);
+  EXPECT_NEAR(cusp.second, 0, 1e-8);
+  ASSERT_EQ(cusp.state.size(), m->ny());
+  EXPECT_NEAR(cusp.state(ix), 0, 1e-7);
+  ASSERT_EQ(cusp.multipliers.size(), 1);
+  EXPECT_NEAR(cusp.multipliers(0).real(), 1, 1e-9);
+  // The interpolation between the two points around it misses: b is 3 x^2 on the curve, and its
+  // linear interpolation in the normal form (linear in x) is 3 x_k |x_k+1| > 0.
+  EXPECT_GT(cusp.interpolated_second, 1e-6);
+  EXPECT_GT(cusp.iterations, 0);
+}
+
+}  // namespace bifurcation_curve_test
 }  // namespace hybridgait

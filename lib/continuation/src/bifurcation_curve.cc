@@ -62,6 +62,10 @@ bool BifurcationCurveOptions::IsValid(std::string* why) const {
     return fail("normal_form_step = " + std::to_string(normal_form_step) +
                 " is out of range; valid: (0, 1e-1]");
   }
+  if (!(codim2_tolerance > 0 && codim2_tolerance <= 1e-2)) {
+    return fail("codim2_tolerance = " + std::to_string(codim2_tolerance) +
+                " is out of range; valid: (0, 1e-2]");
+  }
   std::string sub;
   if (!stride_map.IsValid(&sub)) return fail("stride_map: " + sub);
   return true;
@@ -81,7 +85,12 @@ struct BifurcationCurveProblem::Point {
   MatrixXd V, W, G;  // bordered solutions: n x k, n x k, k x k
   // d(test functions)/d[x, p1, p2, kappa] (rows: the test functions; n + 3 columns).
   MatrixXd dg;
-  StrideResult stride;
+  // Where dg was last taken (the borders unchanged since): SecondDerivatives reuses it nearby.
+  bool dg_valid = false;
+  VectorXd dg_u;
+  double dg_p1 = kNaN;
+  StrideResult stride;  // the last stride simulated (MapAt, StrideJacobianAt)
+  StrideResult center;  // the stride of the point u itself
 };
 
 BifurcationCurveProblem::BifurcationCurveProblem(const HybridModel& model,
@@ -106,6 +115,7 @@ BifurcationCurveProblem::BifurcationCurveProblem(const HybridModel& model,
               " needs the same free and periodic states (the stride map's multipliers are "
               "those of its Jacobian); give --free and --periodic the same names");
   n_ = static_cast<int>(map_->free_states().size());
+  s1_ = ParameterScale(model.parameters()[p1_], p_(p1_));
   s2_ = ParameterScale(model.parameters()[p2_], p_(p2_));
   jacobian_ = std::make_unique<StrideJacobian>(*map_, /*exact=*/true);
   const int k = Borders(options_.type);
@@ -205,34 +215,50 @@ bool BifurcationCurveProblem::StrideJacobianAt(const VectorXd& x, double p1, dou
 
 bool BifurcationCurveProblem::Evaluate(const VectorXd& u, double p1, bool with_second) {
   Point& pt = *point_;
-  if (pt.valid && pt.p1 == p1 && pt.u.size() == u.size() && pt.u == u &&
-      (pt.has_second || !with_second)) {
-    return pt.ok;
+  const bool same = pt.valid && pt.p1 == p1 && pt.u.size() == u.size() && pt.u == u;
+  if (same && (pt.has_second || !with_second || !pt.ok)) return pt.ok;
+  if (!same) {
+    pt.valid = true;
+    pt.ok = false;
+    pt.has_second = false;
+    pt.u = u;
+    pt.p1 = p1;
+    if (!u.allFinite()) return false;
+    if (!StrideJacobianAt(u.head(n_), p1, SecondParameter(u), &pt.f, &pt.J)) return false;
+    pt.center = pt.stride;
+    pt.A = pt.J.leftCols(n_);
+    pt.A.diagonal().array() += 1.0;
+    if (!SolveBordered()) return false;
+    pt.ok = true;
   }
-  pt.valid = true;
-  pt.ok = false;
-  pt.has_second = false;
-  pt.u = u;
-  pt.p1 = p1;
-  if (!u.allFinite()) return false;
-  const VectorXd x = u.head(n_);
-  const double p2 = SecondParameter(u);
-  if (!StrideJacobianAt(x, p1, p2, &pt.f, &pt.J)) return false;
-  const StrideResult center = pt.stride;
-  pt.A = pt.J.leftCols(n_);
-  pt.A.diagonal().array() += 1.0;
+  if (with_second && !SecondDerivatives()) {
+    pt.ok = false;
+    return false;
+  }
+  return true;
+}
+
+void BifurcationCurveProblem::Invalidate() {
+  point_->valid = false;
+  point_->dg_valid = false;
+}
+
+MatrixXd BifurcationCurveProblem::TestMatrix(const MatrixXd& A, double kappa) const {
   const MatrixXd I = MatrixXd::Identity(n_, n_);
-  const int k = Borders(options_.type);
-  const double kappa = Kappa(u);
-  MatrixXd M;
   switch (options_.type) {
     case BifurcationType::kFold:
     case BifurcationType::kBranchPoint:  // refused by IsValid; a multiplier +1 as a fold's
-      M = pt.A - I;
-      break;
-    case BifurcationType::kPeriodDoubling: M = pt.A + I; break;
-    case BifurcationType::kNeimarkSacker: M = pt.A * pt.A - 2 * kappa * pt.A + I; break;
+      return A - I;
+    case BifurcationType::kPeriodDoubling: return A + I;
+    case BifurcationType::kNeimarkSacker: return A * A - 2 * kappa * A + I;
   }
+  return A - I;
+}
+
+bool BifurcationCurveProblem::SolveBordered() {
+  Point& pt = *point_;
+  const int k = Borders(options_.type);
+  const MatrixXd M = TestMatrix(pt.A, Kappa(pt.u));
   MatrixXd K = MatrixXd::Zero(n_ + k, n_ + k);
   K.topLeftCorner(n_, n_) = M;
   K.topRightCorner(n_, k) = b_;
@@ -246,53 +272,75 @@ bool BifurcationCurveProblem::Evaluate(const VectorXd& u, double p1, bool with_s
   pt.V = VG.topRows(n_);
   pt.G = VG.bottomRows(k);
   pt.W = WH.topRows(n_);
-  if (!VG.allFinite() || !WH.allFinite()) return false;
+  return VG.allFinite() && WH.allFinite();
+}
 
-  if (with_second) {
-    // Directional derivative along d (in x) of the stride Jacobian: (J(x + e d^) - J(x - e d^)) /
-    // 2e * |d|, so that a^T Jd[:, j] = a^T (dA/dz_j) d.
-    const double eps = options_.direction_step * std::max(1.0, x.lpNorm<Eigen::Infinity>());
-    VectorXd fp, fm;
-    MatrixXd jp, jm;
-    auto along = [&](const VectorXd& d, MatrixXd* Jd) {
-      const double norm = d.norm();
-      if (!(norm > 0)) {
-        *Jd = MatrixXd::Zero(n_, n_ + 2);
-        return true;
-      }
-      const VectorXd dh = d / norm;
-      if (!StrideJacobianAt(x + eps * dh, p1, p2, &fp, &jp)) return false;
-      if (!StrideJacobianAt(x - eps * dh, p1, p2, &fm, &jm)) return false;
-      *Jd = (jp - jm) * (norm / (2 * eps));
+// The test functions' gradients at the cached point. g_z = -w^T M_z v needs the second
+// derivatives of the stride map contracted with v: the directional derivative along v of the
+// exact stride Jacobian, by one forward difference from the point's own Jacobian (one more
+// exact stride). A point within the difference step of the one where the gradients were last
+// taken (with the same borders) reuses them: their change is then of the order of the forward
+// difference's own truncation error. This is the corrector's converged point after its last
+// iterate, whose Jacobian (the tangent's, and the next point's first Newton matrix) then costs
+// no stride.
+bool BifurcationCurveProblem::SecondDerivatives() {
+  Point& pt = *point_;
+  const VectorXd x = pt.u.head(n_);
+  const double p1 = pt.p1, p2 = SecondParameter(pt.u);
+  const double eps = options_.direction_step * std::max(1.0, x.lpNorm<Eigen::Infinity>());
+  if (pt.dg_valid && pt.dg_u.size() == pt.u.size() &&
+      (pt.u - pt.dg_u).lpNorm<Eigen::Infinity>() <= eps &&
+      std::abs(p1 - pt.dg_p1) <= eps * s1_) {
+    pt.has_second = true;
+    return true;
+  }
+  const int k = Borders(options_.type);
+  const double kappa = Kappa(pt.u);
+  VectorXd fp;
+  MatrixXd jp;
+  // (J(x + e d^) - J(x)) / e * |d|, so that a^T Jd[:, j] = a^T (dA/dz_j) d.
+  auto along = [&](const VectorXd& d, MatrixXd* Jd) {
+    const double norm = d.norm();
+    if (!(norm > 0)) {
+      *Jd = MatrixXd::Zero(n_, n_ + 2);
       return true;
-    };
+    }
+    if (!StrideJacobianAt(x + eps * (d / norm), p1, p2, &fp, &jp)) return false;
+    *Jd = (jp - pt.J) * (norm / eps);
+    return true;
+  };
+  const bool ok = [&] {
     const int rows = k == 1 ? 1 : 2;
     pt.dg = MatrixXd::Zero(rows, n_ + 3);
     if (k == 1) {
       MatrixXd Jv;
       if (!along(pt.V.col(0), &Jv)) return false;
       pt.dg.row(0).head(n_ + 2) = -(pt.W.col(0).transpose() * Jv);
-    } else {
-      // M_z = A_z A + A A_z - 2 kappa A_z: for entry (i, j),
-      // dG_ij/dz = -(W_i^T A_z (A V_j) + (A^T W_i)^T A_z V_j - 2 kappa W_i^T A_z V_j),
-      // dG_ij/dkappa = 2 W_i^T A V_j.
-      MatrixXd JV[2], JAV[2];
-      for (int j = 0; j < 2; ++j) {
-        if (!along(pt.V.col(j), &JV[j]) || !along(pt.A * pt.V.col(j), &JAV[j])) return false;
-      }
-      for (int e = 0; e < 2; ++e) {
-        const int i = g_rows_[e], j = g_cols_[e];
-        const VectorXd wi = pt.W.col(i);
-        const VectorXd atwi = pt.A.transpose() * wi;
-        pt.dg.row(e).head(n_ + 2) =
-            -(wi.transpose() * JAV[j] + atwi.transpose() * JV[j] - 2 * kappa * wi.transpose() * JV[j]);
-        pt.dg(e, n_ + 2) = 2 * wi.dot(pt.A * pt.V.col(j));
-      }
+      return true;
     }
-    pt.has_second = true;
-  }
-  pt.stride = center;
-  pt.ok = true;
+    // M_z = A_z A + A A_z - 2 kappa A_z: for entry (i, j),
+    // dG_ij/dz = -(W_i^T A_z (A V_j) + (A^T W_i)^T A_z V_j - 2 kappa W_i^T A_z V_j),
+    // dG_ij/dkappa = 2 W_i^T A V_j.
+    MatrixXd JV[2], JAV[2];
+    for (int j = 0; j < 2; ++j) {
+      if (!along(pt.V.col(j), &JV[j]) || !along(pt.A * pt.V.col(j), &JAV[j])) return false;
+    }
+    for (int e = 0; e < 2; ++e) {
+      const int i = g_rows_[e], j = g_cols_[e];
+      const VectorXd wi = pt.W.col(i);
+      const VectorXd atwi = pt.A.transpose() * wi;
+      pt.dg.row(e).head(n_ + 2) = -(wi.transpose() * JAV[j] + atwi.transpose() * JV[j] -
+                                    2 * kappa * wi.transpose() * JV[j]);
+      pt.dg(e, n_ + 2) = 2 * wi.dot(pt.A * pt.V.col(j));
+    }
+    return true;
+  }();
+  pt.stride = pt.center;  // the differences reused the stride result
+  pt.dg_valid = ok;
+  if (!ok) return false;
+  pt.dg_u = pt.u;
+  pt.dg_p1 = p1;
+  pt.has_second = true;
   return true;
 }
 
@@ -344,15 +392,18 @@ EvalStatus BifurcationCurveProblem::Describe(const VectorXd& u, double p1, Point
     return EvalStatus::kFailed;
   }
   const Point& pt = *point_;
-  data->state = pt.stride.y_start;
-  data->outputs = pt.stride.outputs;
+  data->state = pt.center.y_start;
+  data->outputs = pt.center.outputs;
   // The point's null vectors are the borders from here on (they keep the bordered matrix
   // regular as the curve moves); the cached point's test functions change with them.
   const Eigen::HouseholderQR<MatrixXd> qw(pt.W), qv(pt.V);
   const int k = static_cast<int>(b_.cols());
   b_ = qw.householderQ() * MatrixXd::Identity(n_, k);
   c_ = qv.householderQ() * MatrixXd::Identity(n_, k);
-  point_->valid = false;
+  // The cached stride and its Jacobian stay; the bordered solutions and the gradients change.
+  point_->has_second = false;
+  point_->dg_valid = false;
+  point_->ok = SolveBordered();
   return EvalStatus::kOk;
 }
 
@@ -367,14 +418,8 @@ bool BifurcationCurveProblem::Start(const VectorXd& x, double p2, double p1, Vec
   }
   MatrixXd A = J.leftCols(n_);
   A.diagonal().array() += 1.0;
-  const MatrixXd I = MatrixXd::Identity(n_, n_);
   double kappa = kNaN;
-  MatrixXd M;
-  if (options_.type == BifurcationType::kFold) {
-    M = A - I;
-  } else if (options_.type == BifurcationType::kPeriodDoubling) {
-    M = A + I;
-  } else {
+  if (ns) {
     // The complex pair nearest the unit circle.
     const Eigen::VectorXcd mu = Eigen::EigenSolver<MatrixXd>(A, false).eigenvalues();
     double best = std::numeric_limits<double>::infinity();
@@ -390,8 +435,8 @@ bool BifurcationCurveProblem::Start(const VectorXd& x, double p2, double p1, Vec
       if (why) *why = "no complex pair of multipliers at the start point";
       return false;
     }
-    M = A * A - 2 * kappa * A + I;
   }
+  const MatrixXd M = TestMatrix(A, kappa);
   const Eigen::JacobiSVD<MatrixXd> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const VectorXd sv = svd.singularValues();
   const int k = ns ? 2 : 1;
@@ -419,7 +464,7 @@ bool BifurcationCurveProblem::Start(const VectorXd& x, double p2, double p1, Vec
     for (int e = 0; e < 2; ++e) {
       g_rows_[0] = 0, g_cols_[0] = e;
       g_rows_[1] = 1, g_cols_[1] = e;
-      point_->valid = false;
+      Invalidate();
       if (!Evaluate(*u, p1, /*with_second=*/true)) {
         if (why) *why = "the stride failed near the start point";
         return false;
@@ -437,11 +482,29 @@ bool BifurcationCurveProblem::Start(const VectorXd& x, double p2, double p1, Vec
     g_rows_[0] = pairs[chosen][0], g_cols_[0] = pairs[chosen][1];
     g_rows_[1] = pairs[chosen][2], g_cols_[1] = pairs[chosen][3];
   }
-  point_->valid = false;
+  Invalidate();
   return true;
 }
 
-double BifurcationCurveProblem::NormalFormCoefficient(const VectorXd& u, double p1) {
+bool BifurcationCurveProblem::SetBordersAt(const VectorXd& u, double p1) {
+  VectorXd f;
+  MatrixXd J;
+  if (!u.allFinite() || !StrideJacobianAt(u.head(n_), p1, SecondParameter(u), &f, &J)) {
+    return false;
+  }
+  MatrixXd A = J.leftCols(n_);
+  A.diagonal().array() += 1.0;
+  const Eigen::JacobiSVD<MatrixXd> svd(TestMatrix(A, Kappa(u)),
+                                       Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const int k = Borders(options_.type);
+  b_ = svd.matrixU().rightCols(k);
+  c_ = svd.matrixV().rightCols(k);
+  Invalidate();
+  return b_.allFinite() && c_.allFinite();
+}
+
+double BifurcationCurveProblem::NormalFormCoefficient(const VectorXd& u, double p1,
+                                                      VectorXd* orientation) {
   if (options_.type == BifurcationType::kNeimarkSacker) return kNaN;
   if (!Evaluate(u, p1, /*with_second=*/false)) return kNaN;
   const MatrixXd A = point_->A;
@@ -449,6 +512,10 @@ double BifurcationCurveProblem::NormalFormCoefficient(const VectorXd& u, double 
   VectorXd p = point_->W.col(0);
   if (!(q.norm() > 0) || !(std::abs(p.dot(q)) > 0)) return kNaN;
   q /= q.norm();
+  if (orientation != nullptr) {
+    if (orientation->size() == q.size() && q.dot(*orientation) < 0) q = -q;
+    *orientation = q;
+  }
   p /= p.dot(q);
   const VectorXd x = u.head(n_);
   const double p2 = SecondParameter(u);
@@ -458,7 +525,6 @@ double BifurcationCurveProblem::NormalFormCoefficient(const VectorXd& u, double 
     return kNaN;
   }
   const VectorXd Bqq = (fp - 2 * f0 + fm) / (e * e);
-  point_->valid = false;  // MapAt reused the point's stride
   if (options_.type == BifurcationType::kFold) return 0.5 * p.dot(Bqq);
   // Flip: c = <p, C(q,q,q)> / 6 + <p, B(q, (I - A)^-1 B(q,q))> / 2.
   VectorXd f2p, f2m;
@@ -568,6 +634,163 @@ bool HasComplexPairNearCircle(BifurcationType type, const BifurcationCurvePoint&
     if (std::abs(m.imag()) > 1e-7 && std::abs(std::abs(m) - 1) < 0.1) return true;
   }
   return false;
+}
+
+// A point of the curve at arclength s along the chord from U0 = (u0, p1_0 / s1) in the direction
+// t (unit, in the scaled space (u, p1 / s1)): Newton on the augmented system with the hyperplane
+// t . (U - U0) = s, from the guess (u, p1). True with (u, p1) corrected.
+bool CorrectAcrossChord(BifurcationCurveProblem& curve, const VectorXd& U0, const VectorXd& t,
+                        double s, const ContinuationOptions& c, VectorXd* u, double* p1,
+                        std::string* why) {
+  const int d = curve.dimension();
+  const double s1 = curve.parameter_scale();
+  VectorXd r, rhs(d + 1), U(d + 1);
+  MatrixXd jac, bordered(d + 1, d + 1);
+  for (int it = 0;; ++it) {
+    if (curve.Residual(*u, *p1, &r) != EvalStatus::kOk) {
+      *why = "the residual cannot be evaluated on the curve near " + curve.ParameterName() +
+             " = " + NumberForMessage(*p1);
+      return false;
+    }
+    U << *u, *p1 / s1;
+    const double h = t.dot(U - U0) - s;
+    if (r.lpNorm<Eigen::Infinity>() <= c.residual_tolerance && std::abs(h) <= 1e-12 * (1 + U.lpNorm<Eigen::Infinity>())) {
+      return true;
+    }
+    if (it == c.max_corrector_iterations) {
+      *why = "no convergence onto the curve in " + std::to_string(it) + " Newton iterations near " +
+             curve.ParameterName() + " = " + NumberForMessage(*p1);
+      return false;
+    }
+    if (curve.Jacobian(*u, *p1, &jac) != EvalStatus::kOk) {
+      *why = "the Jacobian cannot be evaluated on the curve near " + curve.ParameterName() +
+             " = " + NumberForMessage(*p1);
+      return false;
+    }
+    bordered.topRows(d) = jac;
+    bordered.topRightCorner(d, 1) *= s1;  // the p1 column in the scaled p1 / s1
+    bordered.row(d) = t.transpose();
+    rhs.head(d) = -r;
+    rhs(d) = -h;
+    const Eigen::FullPivLU<MatrixXd> lu(bordered);
+    if (!lu.isInvertible()) {
+      *why = "singular augmented Jacobian across the chord near " + curve.ParameterName() +
+             " = " + NumberForMessage(*p1);
+      return false;
+    }
+    const VectorXd dU = lu.solve(rhs);
+    if (!dU.allFinite()) {
+      *why = "non-finite Newton step across the chord";
+      return false;
+    }
+    *u += dU.head(d);
+    *p1 += dU(d) * s1;
+  }
+}
+
+// The value of test function `index` at the corrected curve point (u, p1), with the point's
+// multipliers and (only where the test needs it) normal form.
+bool TestAt(BifurcationCurveProblem& curve, BifurcationType type, size_t index,
+            const VectorXd& u, double p1, VectorXd* orientation, BifurcationCurvePoint* pt,
+            double* value) {
+  pt->parameter = p1;
+  pt->second = curve.SecondParameter(u);
+  pt->kappa = curve.Kappa(u);
+  Eigen::VectorXcd mu;
+  if (curve.Multipliers(u, p1, MatrixXd(), &mu) != EvalStatus::kOk) return false;
+  std::sort(mu.data(), mu.data() + mu.size(),
+            [](const std::complex<double>& l, const std::complex<double>& r) {
+              if (std::abs(l) != std::abs(r)) return std::abs(l) > std::abs(r);
+              return l.imag() > r.imag();
+            });
+  pt->multipliers = mu;
+  pt->normal_form = kNaN;
+  const std::string name = TestFunctions(type, *pt)[index].name;
+  if (name == "cusp" || name == "generalized_flip") {
+    VectorXd o = *orientation;
+    pt->normal_form = curve.NormalFormCoefficient(u, p1, &o);
+  }
+  *value = TestFunctions(type, *pt)[index].value;
+  return std::isfinite(*value);
+}
+
+// Locates the zero of test function `index` between curve points a and b (values fa, fb of
+// opposite signs) by the Illinois variant of regula falsi in the chord's arclength, each trial
+// corrected onto the curve. Fills cp's located fields, or its message where it fails.
+void LocateCodimTwo(BifurcationCurveProblem& curve, const BifurcationCurveOptions& options,
+                    const ContinuationOptions& c, size_t index, const BranchPoint& a,
+                    const BranchPoint& b, double fa, double fb, const VectorXd& orientation,
+                    CodimTwoPoint* cp) {
+  const int d = curve.dimension();
+  const double s1 = curve.parameter_scale();
+  VectorXd Ua(d + 1), Ub(d + 1);
+  Ua << a.x, a.parameter / s1;
+  Ub << b.x, b.parameter / s1;
+  const double length = (Ub - Ua).norm();
+  if (!(length > 0) || !curve.SetBordersAt(a.x, a.parameter)) {
+    cp->message = "the curve cannot be evaluated between the two points";
+    return;
+  }
+  const VectorXd t = (Ub - Ua) / length;
+  // The bracket [lo, hi] in the chord's arclength, with the corrected points at its ends.
+  double s_lo = 0, s_hi = length, f_lo = fa, f_hi = fb;
+  VectorXd U_lo = Ua, U_hi = Ub;
+  int side = 0;  // the end kept by the last two steps (Illinois: halve its value)
+  double last_p1 = kNaN, last_p2 = kNaN, last_s = kNaN;
+  VectorXd orient = orientation;
+  constexpr int kMaxIterations = 60;
+  for (int it = 1; it <= kMaxIterations; ++it) {
+    double s = s_lo - f_lo * (s_hi - s_lo) / (f_hi - f_lo);
+    if (!(s > s_lo && s < s_hi)) s = 0.5 * (s_lo + s_hi);
+    const VectorXd guess = U_lo + (s - s_lo) / (s_hi - s_lo) * (U_hi - U_lo);
+    VectorXd u = guess.head(d);
+    double p1 = guess(d) * s1;
+    std::string why;
+    if (!CorrectAcrossChord(curve, Ua, t, s, c, &u, &p1, &why)) {
+      cp->message = why;
+      return;
+    }
+    BifurcationCurvePoint pt;
+    double f = kNaN;
+    if (!TestAt(curve, options.type, index, u, p1, &orient, &pt, &f)) {
+      cp->message = "the test function cannot be evaluated near " + curve.ParameterName() +
+                    " = " + NumberForMessage(p1);
+      return;
+    }
+    VectorXd U(d + 1);
+    U << u, p1 / s1;
+    const double tol = options.codim2_tolerance;
+    const bool converged = f == 0 || (std::abs(p1 - last_p1) <= tol &&
+                                      std::abs(pt.second - last_p2) <= tol &&
+                                      std::abs(s - last_s) <= tol);
+    if (converged) {
+      cp->located = true;
+      cp->iterations = it;
+      cp->parameter = p1;
+      cp->second = pt.second;
+      cp->kappa = pt.kappa;
+      cp->multipliers = pt.multipliers;
+      PointData data;
+      data.outputs.resize(0);
+      if (curve.Describe(u, p1, &data) == EvalStatus::kOk) cp->state = data.state;
+      return;
+    }
+    last_p1 = p1;
+    last_p2 = pt.second;
+    last_s = s;
+    if ((f > 0) == (f_lo > 0)) {
+      s_lo = s, f_lo = f, U_lo = U;
+      if (side == -1) f_hi /= 2;
+      side = -1;
+    } else {
+      s_hi = s, f_hi = f, U_hi = U;
+      if (side == 1) f_lo /= 2;
+      side = 1;
+    }
+  }
+  cp->message = "the secant on the test function did not settle within " +
+                NumberForMessage(options.codim2_tolerance) + " in " +
+                std::to_string(kMaxIterations) + " iterations";
 }
 
 }  // namespace
@@ -685,10 +908,14 @@ BifurcationCurveResult ContinueBifurcationCurve(const HybridModel& model,
   ContinuationOptions c = continuation;
   c.detect_bifurcations = false;
   // Each point's normal-form coefficient while the borders are that point's own.
+  // The fold's normal form with the null vector oriented continuously along the curve.
   std::vector<double> normal_forms;
+  std::vector<VectorXd> orientations;
+  VectorXd orientation;
   const ContinuationCallback record = [&](const Branch& b) {
     const BranchPoint& bp = b.points.back();
-    normal_forms.push_back(curve.NormalFormCoefficient(bp.x, bp.parameter));
+    orientations.push_back(orientation);
+    normal_forms.push_back(curve.NormalFormCoefficient(bp.x, bp.parameter, &orientation));
     return true;
   };
   const ContinuationResult cr = Continue(curve, u0, parameters(i1), c, record);
@@ -711,7 +938,8 @@ BifurcationCurveResult ContinueBifurcationCurve(const HybridModel& model,
   }
   r.counters.problem_work = curve.WorkCount();
 
-  // 3. Codimension-two points: sign changes of the test functions between consecutive points.
+  // 3. Codimension-two points: sign changes of the test functions between consecutive points,
+  // each located on the curve between them.
   for (size_t k = 0; k + 1 < r.points.size(); ++k) {
     const BifurcationCurvePoint& a = r.points[k];
     const BifurcationCurvePoint& b = r.points[k + 1];
@@ -729,10 +957,17 @@ BifurcationCurveResult ContinueBifurcationCurve(const HybridModel& model,
       CodimTwoPoint cp;
       cp.type = ta[i].name;
       cp.index = static_cast<int>(k);
-      cp.parameter = a.parameter + s * (b.parameter - a.parameter);
-      cp.second = a.second + s * (b.second - a.second);
+      cp.interpolated_parameter = a.parameter + s * (b.parameter - a.parameter);
+      cp.interpolated_second = a.second + s * (b.second - a.second);
+      cp.parameter = cp.interpolated_parameter;
+      cp.second = cp.interpolated_second;
+      cp.kappa = a.kappa;
       cp.parameter_low = a.parameter;
       cp.parameter_high = b.parameter;
+      // Point k's orientation: the one its normal form was computed along.
+      const VectorXd orient = k + 1 < orientations.size() ? orientations[k + 1] : VectorXd();
+      LocateCodimTwo(curve, options, c, i, cr.branch.points[k], cr.branch.points[k + 1], fa, fb,
+                     orient, &cp);
       r.codim2.push_back(cp);
     }
   }

@@ -67,10 +67,19 @@ Json CurveToJson(const HybridModel& model, const Eigen::VectorXd& parameters,
   d["points"] = points;
   Json codim2 = Json::array();
   for (const CodimTwoPoint& p : c.codim2) {
-    codim2.push_back({{"type", p.type},
-                      {"values", Values(c, p.parameter, p.second)},
-                      {"index", p.index},
-                      {"bracket", {JsonNumber(p.parameter_low), JsonNumber(p.parameter_high)}}});
+    Json q = {{"type", p.type},
+              {"located", p.located},
+              {"values", Values(c, p.parameter, p.second)},
+              {"interpolated", Values(c, p.interpolated_parameter, p.interpolated_second)},
+              {"index", p.index},
+              {"bracket", {JsonNumber(p.parameter_low), JsonNumber(p.parameter_high)}}};
+    if (c.type == BifurcationType::kNeimarkSacker) q["kappa"] = JsonNumber(p.kappa);
+    q["state"] = p.state.size() == model.ny() ? NamedValues(model.continuous_states(), p.state)
+                                              : Json(nullptr);
+    q["multipliers"] = Multipliers(p.multipliers);
+    q["iterations"] = p.iterations;
+    if (!p.located) q["message"] = p.message;
+    codim2.push_back(q);
   }
   d["codim2"] = codim2;
   Json counters = {{"points", c.counters.points},

@@ -14,8 +14,10 @@
 //   [M  b; c^T 0] [v; g] = [0; 1]   and, transposed, [M^T c; b^T 0] [w; g] = [0; 1],
 // so that g = 0 exactly where M is singular, and its derivatives are g_z = -w^T M_z v. The
 // second derivatives in M_z are directional: w^T A_z v is the derivative along v of the row
-// w^T F_z, taken by central differences of two exact stride Jacobians at x +- eps v, so a
-// Jacobian of the augmented system costs three exact stride Jacobians (fold, period doubling).
+// w^T F_z, taken by one forward difference of the exact stride Jacobian from x to x + eps v, so
+// a Jacobian of the augmented system costs two exact stride Jacobians (fold, period doubling),
+// the point's own shared with its residual; the corrector's converged point reuses the gradients
+// of its last iterate (within the difference step), so that its Jacobian costs no more strides.
 // The borders b, c are the adjoint and direct null vectors at the last accepted point.
 //
 // Codimension-two points along the curve are detected by sign changes between consecutive
@@ -23,7 +25,12 @@
 // one, and from the normal-form coefficients of the fold and the flip by finite differences of
 // the stride map along the null vectors): cusp, generalized flip, 1:1 and 1:2 resonances,
 // fold-flip, fold-Neimark-Sacker, flip-Neimark-Sacker, and the strong resonances 1:3 and 1:4 on a
-// Neimark-Sacker curve. Each is reported with its position interpolated between the two points.
+// Neimark-Sacker curve. Each is then located: a safeguarded secant (Illinois) on the test
+// function along the chord between the two points, each trial point corrected onto the curve
+// (the augmented system with a hyperplane across the chord), until two consecutive trial points
+// agree within codim2_tolerance in both parameters and in the arclength along the chord (in the
+// scaled unknowns x, p2 / scale, p1 / scale). The linear interpolation between the two
+// points is kept beside the located point.
 #pragma once
 
 #include <optional>
@@ -45,11 +52,14 @@ struct BifurcationCurveOptions {
   // Simulator options, strides per map and free / periodic states (default: the model's section;
   // free and periodic must be the same states).
   StrideMapOptions stride_map;
-  // Step of the directional differences of the stride Jacobian (second derivatives), relative
-  // to the size of the free states: eps = step * max(1, |x|).
-  double direction_step = 1e-4;
+  // Step of the forward directional difference of the stride Jacobian (second derivatives),
+  // relative to the size of the free states: eps = step * max(1, |x|).
+  double direction_step = 1e-5;
   // Step of the normal-form coefficients' differences along the null vectors, relative likewise.
   double normal_form_step = 1e-3;
+  // Codimension-two points are located until consecutive secant iterates differ by at most this
+  // in both parameters (absolute, in their own units) and in the arclength along the chord.
+  double codim2_tolerance = 1e-8;
 
   bool IsValid(std::string* why) const;
 };
@@ -95,8 +105,15 @@ class BifurcationCurveProblem : public ContinuationProblem {
   Eigen::VectorXd FreeStates(const Eigen::VectorXd& u) const;
   // The normal-form coefficient at a point: fold a = <w, B(v, v)> / 2, period doubling
   // c = <w, C(v,v,v)> / 6 + <w, B(v, (I - A)^-1 B(v, v))> / 2 (w^T v = 1); NaN for
-  // Neimark-Sacker or where a stride fails.
-  double NormalFormCoefficient(const Eigen::VectorXd& u, double p1);
+  // Neimark-Sacker or where a stride fails. The fold's sign depends on the null vector's
+  // orientation: with `orientation` given and non-empty, v is taken along it (v . orientation
+  // >= 0), and *orientation is set to v, so that consecutive points share one orientation.
+  double NormalFormCoefficient(const Eigen::VectorXd& u, double p1,
+                               Eigen::VectorXd* orientation = nullptr);
+  // Sets the borders from the singular vectors of the test matrix at (u, p1) (as Start does);
+  // false where the stride fails.
+  bool SetBordersAt(const Eigen::VectorXd& u, double p1);
+  double parameter_scale() const { return s1_; }
 
   const HybridModel& model() const { return model_; }
   int num_free() const { return n_; }
@@ -105,6 +122,10 @@ class BifurcationCurveProblem : public ContinuationProblem {
  private:
   struct Point;
   bool Evaluate(const Eigen::VectorXd& u, double p1, bool with_second_derivatives);
+  bool SolveBordered();      // V, W, G of the cached point with the current borders
+  Eigen::MatrixXd TestMatrix(const Eigen::MatrixXd& A, double kappa) const;  // M
+  bool SecondDerivatives();  // the cached point's test-function gradients
+  void Invalidate();         // forget the cached point and gradients (the borders changed)
   bool StrideJacobianAt(const Eigen::VectorXd& x, double p1, double p2, Eigen::VectorXd* f,
                         Eigen::MatrixXd* jac);
   bool MapAt(const Eigen::VectorXd& x, double p1, double p2, Eigen::VectorXd* f);
@@ -113,7 +134,7 @@ class BifurcationCurveProblem : public ContinuationProblem {
   const HybridModel& model_;
   BifurcationCurveOptions options_;
   int p1_ = -1, p2_ = -1, n_ = 0;
-  double s2_ = 1;
+  double s1_ = 1, s2_ = 1;
   Eigen::VectorXd p_, y_base_, z_;
   std::unique_ptr<StrideMap> map_;
   std::unique_ptr<class StrideJacobian> jacobian_;
@@ -128,9 +149,21 @@ struct CodimTwoPoint {
   // "cusp", "generalized_flip", "resonance_1_1", "resonance_1_2", "resonance_1_3",
   // "resonance_1_4", "fold_flip", "fold_neimark_sacker", "flip_neimark_sacker"
   std::string type;
-  double parameter = 0;         // p1, interpolated between points index and index + 1
-  double second = 0;            // p2, likewise
-  int index = 0;                // the point before the sign change
+  // Located: p1 and p2 of the point on the curve where the test function vanishes, its
+  // completed section state, all multipliers (by decreasing modulus) and kappa (Neimark-Sacker;
+  // NaN otherwise). Not located (the secant failed, `message` says why): the interpolated values,
+  // with an empty state and no multipliers.
+  bool located = false;
+  double parameter = 0;  // p1
+  double second = 0;     // p2
+  Eigen::VectorXd state;
+  Eigen::VectorXcd multipliers;
+  double kappa = 0;
+  int iterations = 0;    // secant iterations (each a correction onto the curve)
+  std::string message;
+  // The linear interpolation of the test function between points index and index + 1.
+  double interpolated_parameter = 0, interpolated_second = 0;
+  int index = 0;                                 // the point before the sign change
   double parameter_low = 0, parameter_high = 0;  // p1 at the two points
 };
 
