@@ -178,7 +178,7 @@ class CurveResult(_Result):
     ``type``, ``parameter``, ``second`` (the two parameters' names), ``values`` (points x 2: the
     continued and the second parameter), ``state_names``, ``states`` (points x states),
     ``multipliers`` (list of complex arrays, one per point), ``normal_form``, ``codim2`` (list of
-    dicts: type, values, index, bracket), ``start`` (the bifurcation on the branch in ``second``),
+    dicts: type, located, values, interpolated, state, multipliers, iterations, index, bracket), ``start`` (the bifurcation on the branch in ``second``),
     ``counters``.
     """
 

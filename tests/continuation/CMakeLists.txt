@@ -7,6 +7,8 @@ hybridgait_add_gtest(continuation_walkers_test
 hybridgait_add_gtest(bifurcation_curve_test
   SOURCES bifurcation_curve_test.cc
   LIBS hybridgait::continuation hybridgait::models hybridgait::modelfile)
+target_compile_definitions(bifurcation_curve_test PRIVATE
+  HYBRIDGAIT_CUSP_MAP="${CMAKE_CURRENT_SOURCE_DIR}/cusp_map.toml")
 hybridgait_add_gtest(bifurcation_walker_test
   SOURCES bifurcation_walker_test.cc
   LIBS hybridgait::continuation hybridgait::models hybridgait::scan)
@@ -21,7 +23,8 @@ if(HYBRIDGAIT_BUILD_APPS)
   add_dependencies(continuation_cli_test hybridgait)
   hybridgait_add_gtest(curve_cli_test SOURCES cli_curve_test.cc
                        LIBS nlohmann_json::nlohmann_json hybridgait_test_run_command)
-  target_compile_definitions(curve_cli_test PRIVATE HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>")
+  target_compile_definitions(curve_cli_test PRIVATE HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>"
+                             HYBRIDGAIT_CUSP_MAP="${CMAKE_CURRENT_SOURCE_DIR}/cusp_map.toml")
   add_dependencies(curve_cli_test hybridgait)
   hybridgait_add_gtest(bifurcations_cli_test
     SOURCES cli_bifurcations_test.cc

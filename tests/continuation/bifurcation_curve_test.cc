@@ -207,52 +207,12 @@ TEST(BifurcationCurve, JacobianAgreesWithCentralDifferencesOfTheResidual) {
 namespace hybridgait {
 namespace bifurcation_curve_test {
 
-// A stride map with a closed form: one state x, held by the flow for a unit of time, then reset
-// to x + a + b x - x^3 (a file model needs a coordinate: a unit mass at rest, fixed by the
-// section). Its fixed points solve a + b x = x^3; they fold where the multiplier
-// 1 + b - 3 x^2 is 1, on the curve (a, b) = (-2 x^3, 3 x^2), whose cusp is at a = b = 0 (x = 0),
-// where the fold's normal form -3 x (times the null vector's orientation) changes sign.
-constexpr const char* kCuspMap = R"TOML([model]
-name = "cusp_map"
-gravity = ["0", "0"]
-[[parameters]]
-name = "a"
-default = -0.25
-[[parameters]]
-name = "b"
-default = 1.0
-[[coordinates]]
-name = "q"
-default = 0.0
-rate_default = 0.0
-[[bodies]]
-name = "mass"
-mass = "1"
-position = ["q", "0"]
-[[states]]
-name = "x"
-rate = "0"
-default = 1.0
-[[states]]
-name = "tau"
-rate = "1"
-default = 0.0
-[[events]]
-name = "reset"
-guard = "tau - 1"
-direction = "rising"
-ends_stride = true
-[events.jump]
-x = "x + a + b*x - x^3"
-tau = "0"
-[section]
-fixed = ["q", "dq", "tau"]
-free = ["x"]
-periodic = ["x"]
-)TOML";
+// The map x -> x + a + b x - x^3 of cusp_map.toml: its fold curve is (a, b) = (-2 x^3, 3 x^2),
+// with the cusp at a = b = 0 (x = 0), where the fold's normal form -3 x (times the null vector's
+// orientation) changes sign.
 
 TEST(BifurcationCurve, CuspOfAFoldCurveIsLocatedOnTheCurveNotInterpolated) {
-  const std::unique_ptr<HybridModel> m = modelfile::ParseModelFile(kCuspMap, "cusp_map.toml");
+  const std::unique_ptr<HybridModel> m = modelfile::LoadModelFile(HYBRIDGAIT_CUSP_MAP);
   BifurcationCurveOptions o;
   o.type = BifurcationType::kFold;
   o.parameter = "a";

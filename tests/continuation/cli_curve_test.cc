@@ -56,6 +56,28 @@ TEST(CurveCli, CompassGaitPeriodDoublingCurveJsonAndFiles) {
   EXPECT_THAT(testing::ReadFileText(svg), HasSubstr("<svg"));
 }
 
+// The cusp of the fold curve (a, b) = (-2 x^3, 3 x^2) of cusp_map.toml's map x + a + b x - x^3,
+// located at a = b = 0 and written with its state and multiplier in the JSON.
+TEST(CurveCli, CuspLocatedInTheJson) {
+  ScratchDir dir("hybridgait_curve_cli");
+  const CommandOutput r = Curve(dir, std::string(HYBRIDGAIT_CUSP_MAP) +
+                                         " --type fold --param a --to 0.25 --with b --near b=0.75"
+                                         " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["codim2"].size(), 1u) << r.out;
+  const nlohmann::json& c = j["codim2"][0];
+  EXPECT_EQ(c["type"], "cusp");
+  ASSERT_EQ(c["located"], true) << c.dump();
+  EXPECT_NEAR(c["values"]["a"].get<double>(), 0, 1e-8);
+  EXPECT_NEAR(c["values"]["b"].get<double>(), 0, 1e-8);
+  EXPECT_GT(c["interpolated"]["b"].get<double>(), 1e-6);  // 3 x_k |x_k+1| on the curve
+  EXPECT_NEAR(c["state"]["x"].get<double>(), 0, 1e-7);
+  ASSERT_EQ(c["multipliers"].size(), 1u);
+  EXPECT_NEAR(c["multipliers"][0][0].get<double>(), 1, 1e-9);
+  EXPECT_GT(c["iterations"].get<int>(), 0);
+}
+
 TEST(CurveCli, BadInputIsOneLineAndExitTwo) {
   ScratchDir dir("hybridgait_curve_cli");
   const std::string base = "compass_gait --type period_doubling --param mh --to 11 ";
