@@ -412,94 +412,6 @@ class EarlierJobs {
   std::unordered_map<int, int> by_kind_;
 };
 
-GridJob ParseGridJob(const Context& c, const toml::node& node, const toml::table& t,
-                     const std::string& path, const EarlierJobs& earlier,
-                     const StudyJob& study_job) {
-  const auto get = [&](const char* key) { return t.get(key); };
-  const auto sub = [&](const char* key) { return path + "." + key; };
-  const StudyJob* job = &study_job;
-  GridJob grid;
-  GridJob* g = &grid;
-  OptionPlaces* places = &grid.places;
-  const bool basin = job->kind == StudyJobKind::kBasin;
-  const toml::node* x = get("x");
-  if (x == nullptr) {
-    c.Fail(&node, path, std::string("a ") + ToString(job->kind) + " job needs x; add e.g. x = " +
-                            (basin ? "{state = \"dgamma\", from = -0.1, to = 0.1, n = 21}"
-                                   : "{param = \"slope\", from = 0.01, to = 0.02, n = 11}"));
-  }
-  g->axes.push_back(GetAxis(c, *x, sub("x"), basin));
-  if (const toml::node* y = get("y")) {
-    g->axes.push_back(GetAxis(c, *y, sub("y"), basin));
-    if (g->axes[1].name == g->axes[0].name) {
-      c.Fail(y, sub("y"), "x and y both vary '" + g->axes[0].name + "'; give two different names");
-    }
-  } else if (basin) {
-    c.Fail(&node, path, "a basin job needs y; add e.g. y = {state = \"dalpha\", from = -0.2, to = 0.2, n = 21}");
-  }
-  if (basin) {
-    const toml::node* s = get("start");
-    const StudyJob* from = earlier.Find(job->start);
-    if (s == nullptr || from == nullptr ||
-        (from->kind != StudyJobKind::kFindCycle && from->kind != StudyJobKind::kContinue &&
-         from->kind != StudyJobKind::kOptimize && from->kind != StudyJobKind::kSweep)) {
-      c.Fail(s != nullptr ? s : &node, s != nullptr ? sub("start") : path,
-             "a basin is the basin of a cycle: start must name an earlier find_cycle or optimize "
-             "job (or a continue or sweep job, with its point); add e.g. start = \"cycle\" after a "
-             "find_cycle job of that name");
-    }
-    if (const toml::node* n = get("relative")) g->relative = GetBool(c, *n, sub("relative"));
-    if (const toml::node* n = get("max_strides")) {
-      g->max_strides = GetInteger(c, *n, sub("max_strides"), option::kBasinMaxStrides, places);
-    }
-  }
-  if (job->kind == StudyJobKind::kSweep) {
-    if (auto* n = get("floquet")) {
-      g->floquet = GetEnum(c, *n, sub("floquet"), kFloquetMethods);
-    }
-    if (auto* n = get("max_iterations")) {
-      g->max_iterations = GetInteger(c, *n, sub("max_iterations"), option::kMaxIterations, places);
-    }
-    if (auto* n = get("residual_tolerance")) {
-      g->residual_tolerance = GetReal(c, *n, sub("residual_tolerance"), option::kResidualTolerance, places);
-    }
-  }
-  if (job->kind == StudyJobKind::kOrbitDiagram) {
-    if (auto* n = get("transient_strides")) {
-      g->transient_strides = GetInteger(c, *n, sub("transient_strides"), option::kTransientStrides, places);
-    }
-    if (auto* n = get("recorded_strides")) {
-      g->recorded_strides = GetInteger(c, *n, sub("recorded_strides"), option::kRecordedStrides, places);
-    }
-    if (auto* n = get("follow")) g->follow = GetBool(c, *n, sub("follow"));
-  }
-  if (auto* n = get("tolerance")) g->tolerance = GetReal(c, *n, sub("tolerance"), option::kScanTolerance, places);
-  if (auto* n = get("max_period")) g->max_period = GetInteger(c, *n, sub("max_period"), option::kMaxPeriod, places);
-  // The grid's size against its limit, here, so that a typo does not start a week-long run.
-  g->max_points = basin ? kDefaultBasinGridPoints : kDefaultGridPoints;
-  const toml::node* mp = get("max_points");
-  if (mp != nullptr) g->max_points = GetIntegerOption(c, *mp, sub("max_points"), option::kGridPointLimit);
-  double size = 1;
-  for (const GridJob::Axis& a : g->axes) size *= static_cast<double>(a.values.empty() ? a.n : static_cast<long>(a.values.size()));
-  const std::string too_many = GridSizeProblem(size, g->max_points);
-  if (!too_many.empty()) {
-    c.Fail(mp != nullptr ? mp : &node, mp != nullptr ? sub("max_points") : path, too_many);
-  }
-  // And its work (points x strides per point), for the jobs that simulate a fixed number of
-  // strides per point.
-  const BasinOptions basin_defaults;
-  const OrbitDiagramOptions orbit_defaults;
-  const double strides =
-      basin ? static_cast<double>(g->max_strides.value_or(basin_defaults.max_strides))
-      : job->kind == StudyJobKind::kOrbitDiagram
-          ? static_cast<double>(g->transient_strides.value_or(orbit_defaults.transient_strides)) +
-                static_cast<double>(g->recorded_strides.value_or(orbit_defaults.recorded_strides))
-          : 0;
-  const std::string too_long = GridWorkProblem(size, strides);
-  if (!too_long.empty()) c.Fail(&node, path, too_long);
-  return grid;
-}
-
 // The job's kind (required), one of kStudyJobKinds.
 StudyJobKind GetJobKind(const Context& c, const toml::node& node, const toml::table& t,
                         const std::string& path) {
@@ -672,6 +584,18 @@ class StudyFields {
       near = with + "=" + NumberForMessage(GetNumber(c_, *n, Sub(f.info), f.info.example), 17);
     }
   }
+  // A grid axis: x, or y (named differently from x, which is required before it).
+  void operator()(const AxisField& f, std::vector<GridJob::Axis>& axes) const {
+    const toml::node* n = Get(f.info);
+    if (n == nullptr) return;
+    axes.push_back(GetAxis(c_, *n, Sub(f.info), f.basin));
+    if (f.index == 1 && axes.size() == 2 && axes[1].name == axes[0].name) {
+      c_.Fail(n, Sub(f.info), "x and y both vary '" + axes[0].name + "'; give two different names");
+    }
+  }
+  void operator()(const LimitField& f, long& value) const {
+    if (const toml::node* n = Get(f.info)) value = GetIntegerOption(c_, *n, Sub(f.info), f.spec);
+  }
   template <typename... Group>
   void operator()(const GroupField&, Group&...) const {}
 
@@ -727,12 +651,13 @@ std::vector<const char*> KindKeys(StudyJobKind kind) {
     case StudyJobKind::kBifurcationCurve: return JobKeys<CurveJob>();
     case StudyJobKind::kOptimize: return JobKeys<OptimizeJob>();
     case StudyJobKind::kSweep:
-      return {"x", "y", "max_points", "floquet", "max_iterations", "residual_tolerance"};
     case StudyJobKind::kBasin:
-      return {"x", "y", "relative", "max_strides", "tolerance", "max_period", "max_points"};
-    case StudyJobKind::kOrbitDiagram:
-      return {"x", "transient_strides", "recorded_strides", "tolerance", "max_period",
-              "follow", "max_points"};
+    case StudyJobKind::kOrbitDiagram: {
+      std::vector<const char*> keys;
+      const GridJob grid{};
+      VisitFields(grid, kind, StudyKeys{&keys});
+      return keys;
+    }
   }
   return {};
 }
@@ -794,6 +719,49 @@ CurveJob ReadCurveJob(const Context& c, const toml::node& node, const toml::tabl
                                                "' again; name a second, different parameter");
   }
   return x;
+}
+
+// A grid job's own keys, by its fields; then its start and its size.
+GridJob ParseGridJob(const Context& c, const toml::node& node, const toml::table& t,
+                     const std::string& path, const EarlierJobs& earlier,
+                     const StudyJob& job) {
+  const bool basin = job.kind == StudyJobKind::kBasin;
+  GridJob grid;
+  grid.max_points = basin ? kDefaultBasinGridPoints : kDefaultGridPoints;
+  VisitFields(grid, job.kind, StudyFields(c, node, t, path));
+  if (basin) {
+    const toml::node* s = t.get("start");
+    const StudyJob* from = earlier.Find(job.start);
+    if (s == nullptr || from == nullptr ||
+        (from->kind != StudyJobKind::kFindCycle && from->kind != StudyJobKind::kContinue &&
+         from->kind != StudyJobKind::kOptimize && from->kind != StudyJobKind::kSweep)) {
+      c.Fail(s != nullptr ? s : &node, s != nullptr ? path + ".start" : path,
+             "a basin is the basin of a cycle: start must name an earlier find_cycle or optimize "
+             "job (or a continue or sweep job, with its point); add e.g. start = \"cycle\" after a "
+             "find_cycle job of that name");
+    }
+  }
+  // The grid's size against its limit, here, so that a typo does not start a week-long run.
+  const toml::node* mp = t.get("max_points");
+  double size = 1;
+  for (const GridJob::Axis& a : grid.axes) size *= static_cast<double>(a.values.empty() ? a.n : static_cast<long>(a.values.size()));
+  const std::string too_many = GridSizeProblem(size, grid.max_points);
+  if (!too_many.empty()) {
+    c.Fail(mp != nullptr ? mp : &node, mp != nullptr ? path + ".max_points" : path, too_many);
+  }
+  // And its work (points x strides per point), for the jobs that simulate a fixed number of
+  // strides per point.
+  const BasinOptions basin_defaults;
+  const OrbitDiagramOptions orbit_defaults;
+  const double strides =
+      basin ? static_cast<double>(grid.max_strides.value_or(basin_defaults.max_strides))
+      : job.kind == StudyJobKind::kOrbitDiagram
+          ? static_cast<double>(grid.transient_strides.value_or(orbit_defaults.transient_strides)) +
+                static_cast<double>(grid.recorded_strides.value_or(orbit_defaults.recorded_strides))
+          : 0;
+  const std::string too_long = GridWorkProblem(size, strides);
+  if (!too_long.empty()) c.Fail(&node, path, too_long);
+  return grid;
 }
 
 StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,

@@ -85,6 +85,10 @@
 #include "hybridgait/jobs/curve_job.h"
 #include "hybridgait/jobs/jobs.h"
 #include "hybridgait/jobs/model_inputs.h"
+#include "hybridgait/scan/basin.h"
+#include "hybridgait/scan/orbit_diagram.h"
+#include "hybridgait/scan/parallel.h"
+#include "hybridgait/scan/sweep.h"
 
 namespace hybridgait {
 
@@ -140,6 +144,110 @@ struct GridJob {
   std::optional<double> residual_tolerance;  // sweep
   OptionPlaces places;
 };
+
+// The field kinds of the grid jobs besides the job layer's (hybridgait/jobs/field_kinds.h):
+// A grid axis x (index 0) or y (index 1), an inline table; a basin's names a section state.
+// v(const AxisField&, std::vector<GridJob::Axis>& axes) appends it (y's name must differ from x's).
+struct AxisField {
+  FieldInfo info;
+  size_t index = 0;
+  bool basin = false;
+};
+// A limit whose range is checked when it is read, since what it limits is known there (the grid's
+// size against max_points, before anything is allocated for it): v(const LimitField&, long&).
+struct LimitField {
+  FieldInfo info;
+  const OptionSpec& spec;
+};
+
+namespace field {
+// A grid job's number: a study key only (grid jobs are study job kinds).
+inline NumberField Grid(const OptionSpec& spec, const std::string& default_text) {
+  return Num(spec, default_text, "default " + default_text, "N", kStudyField);
+}
+inline AxisField GridAxis(const char* key, size_t index, bool basin, const char* required) {
+  FieldInfo info = Info(key,
+                        basin ? "Basin axis: {state = NAME, from = LO, to = HI, n = N}"
+                              : "Grid axis: {param = NAME, from = LO, to = HI, n = N, spacing = "
+                                "\"linear\" | \"log\"} or {param = NAME, values = [...]}",
+                        "", "TABLE",
+                        basin ? "{state = \"dgamma\", from = -0.1, to = 0.1, n = 21}"
+                              : "{param = \"slope\", from = 0.01, to = 0.02, n = 11}",
+                        kStudyField);
+  info.required = required;
+  return AxisField{std::move(info), index, basin};
+}
+inline LimitField GridLimit(long default_points) {
+  return LimitField{Info(option::kGridPointLimit.key, option::kGridPointLimit.HelpText(),
+                         std::to_string(default_points), "N", option::kGridPointLimit.example,
+                         kStudyField),
+                    option::kGridPointLimit};
+}
+}  // namespace field
+
+// A grid job's fields (hybridgait/jobs/job_fields.h) for its kind (sweep, basin, orbit_diagram),
+// in the order of the study's known-keys list; the reader sets max_points' default (the kind's)
+// before visiting.
+template <typename J, typename V>
+auto VisitFields(J& job, StudyJobKind kind, V&& v) -> field::IfJob<J, GridJob> {
+  if (kind == StudyJobKind::kSweep) {
+    const CycleOptions defaults;
+    v(field::GridAxis("x", 0, false,
+                      "a sweep job needs x; add e.g. x = {param = \"slope\", from = 0.01, to = "
+                      "0.02, n = 11}"),
+      job.axes);
+    v(field::GridAxis("y", 1, false, nullptr), job.axes);
+    v(field::GridLimit(kDefaultGridPoints), job.max_points);
+    v(ChoiceField<FloquetMethod>{
+          field::Info("floquet", "Floquet multipliers at every point: fd, exact or none",
+                      kFloquetMethods.Name(defaults.floquet.method), "METHOD", "fd", kStudyField),
+          kFloquetMethods},
+      job.floquet);
+    v(field::Grid(option::kMaxIterations, std::to_string(defaults.max_iterations)),
+      job.max_iterations, job.places);
+    v(field::Grid(option::kResidualTolerance, field::Number(defaults.residual_tolerance)),
+      job.residual_tolerance, job.places);
+  } else if (kind == StudyJobKind::kBasin) {
+    const BasinOptions defaults;
+    v(field::GridAxis("x", 0, true,
+                      "a basin job needs x; add e.g. x = {state = \"dgamma\", from = -0.1, to = "
+                      "0.1, n = 21}"),
+      job.axes);
+    v(field::GridAxis("y", 1, true,
+                      "a basin job needs y; add e.g. y = {state = \"dalpha\", from = -0.2, to = "
+                      "0.2, n = 21}"),
+      job.axes);
+    v(FlagField{field::Info("relative", "x and y ranges are offsets from the cycle's values",
+                            "false", "", "true", kStudyField)},
+      job.relative);
+    v(field::Grid(option::kBasinMaxStrides, std::to_string(defaults.max_strides)),
+      job.max_strides, job.places);
+    v(field::Grid(option::kScanTolerance, field::Number(defaults.tolerance)), job.tolerance,
+      job.places);
+    v(field::Grid(option::kMaxPeriod, std::to_string(defaults.max_period)), job.max_period,
+      job.places);
+    v(field::GridLimit(kDefaultBasinGridPoints), job.max_points);
+  } else if (kind == StudyJobKind::kOrbitDiagram) {
+    const OrbitDiagramOptions defaults;
+    v(field::GridAxis("x", 0, false,
+                      "a orbit_diagram job needs x; add e.g. x = {param = \"slope\", from = "
+                      "0.01, to = 0.02, n = 11}"),
+      job.axes);
+    v(field::Grid(option::kTransientStrides, std::to_string(defaults.transient_strides)),
+      job.transient_strides, job.places);
+    v(field::Grid(option::kRecordedStrides, std::to_string(defaults.recorded_strides)),
+      job.recorded_strides, job.places);
+    v(field::Grid(option::kScanTolerance, field::Number(defaults.tolerance)), job.tolerance,
+      job.places);
+    v(field::Grid(option::kMaxPeriod, std::to_string(defaults.max_period)), job.max_period,
+      job.places);
+    v(FlagField{field::Info("follow",
+                            "Each value starts from the previous value's last state (one chain)",
+                            "false", "", "true", kStudyField)},
+      job.follow);
+    v(field::GridLimit(kDefaultGridPoints), job.max_points);
+  }
+}
 
 // One [[jobs]] table.
 struct StudyJob {
