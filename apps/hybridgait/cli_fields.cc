@@ -52,8 +52,19 @@ void CliFields::operator()(const BoundsField& f, std::vector<ParameterBounds>& b
                      ->allow_extra_args(false));
 }
 
-void CliFields::operator()(const NearField& f, std::string& near, const std::string&) {
-  if (f.info.On(kCliField)) Finish(f.info, app_->add_option(f.info.Flag(), near, f.info.help));
+// NAME2=VALUE, parsed as --set's assignments are; that NAME2 is --with's is checked when the job
+// is resolved.
+void CliFields::operator()(const NearField& f, std::optional<CurveNear>& near,
+                           const std::string&) {
+  if (!f.info.On(kCliField)) return;
+  Finish(f.info, app_->add_option_function<std::string>(
+                     f.info.Flag(),
+                     [&near](const std::string& text) {
+                       if (text.empty()) return;  // RejectEmptyValues
+                       const Assignment a = ParseAssignment(text, "--near");
+                       near = CurveNear{a.name, a.value};
+                     },
+                     f.info.help));
 }
 
 void CliFields::operator()(const ModelField& f, std::string& model) {

@@ -47,7 +47,7 @@ class CliFields {
   void operator()(const TextField& f, std::optional<std::string>& value);
   void operator()(const NamesField& f, std::vector<std::string>& names);
   void operator()(const BoundsField& f, std::vector<ParameterBounds>& bounds);
-  void operator()(const NearField& f, std::string& near, const std::string& with);
+  void operator()(const NearField& f, std::optional<CurveNear>& near, const std::string& with);
   void operator()(const ModelField& f, std::string& model);
   void operator()(const AssignmentsField& f, std::vector<std::string>& texts,
                   std::vector<std::pair<std::string, double>>& values);

@@ -283,7 +283,8 @@ def floquet(model: Union[str, Model, PythonModel], *, set: Optional[Mapping[str,
             floquet: Optional[str] = ..., fixed_period: bool = ..., free: Optional[Sequence[str]] = ...,
             periodic: Optional[Sequence[str]] = ..., strides: Optional[int] = ...,
             rtol: Optional[float] = ..., atol: Optional[float] = ...,
-            t_max: Optional[float] = ..., method: Optional[str] = ...) -> FloquetResult: ...
+            t_max: Optional[float] = ..., method: Optional[str] = ...,
+            **options: Any) -> FloquetResult: ...
 def continue_branch(model: Union[str, Model, PythonModel], *, param: str, to: float,
                     set: Optional[Mapping[str, float]] = ...,
                     init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,

@@ -11,8 +11,7 @@ from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _models, _native
 from ._errors import InvalidArgumentError, NumericalFailure
-from ._kwargs import (_assignments, _integer, _integrator_args, _job_args, _names, _optional,
-                      _text)
+from ._kwargs import _integer, _job_args, _optional, _text
 from ._results import (BifurcationsResult, BranchResult, CurveResult, CycleResult,
                        FloquetResult, OptimizeResult, SimulationResult, StudyResult, _Result)
 
@@ -27,11 +26,6 @@ def _model_name(model: Union[str, "_models.Model", Any]) -> str:
     if not isinstance(name, str):
         raise InvalidArgumentError(f"model must be a model name (string) or a Model; got {name!r}")
     return name
-
-
-def _model_args(model: Union[str, "_models.Model", Any], set, init, raw_init) -> Dict[str, Any]:
-    return {"model": _model_name(model), "set": _assignments("--set", set),
-            "init": _assignments("--init", init), "raw_init": bool(raw_init)}
 
 
 def _call_args(kind: str, call: str, given: Mapping[str, Any]) -> Dict[str, Any]:
@@ -98,16 +92,12 @@ def floquet(model: Union[str, _models.Model], *, set: Optional[Mapping[str, floa
             free: Optional[Sequence[str]] = None, periodic: Optional[Sequence[str]] = None,
             strides: Optional[int] = None, rtol: Optional[float] = None,
             atol: Optional[float] = None, t_max: Optional[float] = None,
-            method: Optional[str] = None) -> FloquetResult:
+            method: Optional[str] = None, **options: Any) -> FloquetResult:
     """Floquet multipliers of the stride map at the given state (normally a limit cycle's, e.g.
     ``init=cycle.init, raw_init=True``), without a search; ``floquet`` "fd" (the default) or
     "exact" and ``method`` the integrator, as in find_cycle. ``to_dict()`` is the ``floquet``
     object of ``find-cycle --json``. Raises NumericalFailure if a stride fails."""
-    args = _model_args(model, set, init, raw_init)
-    args.update(_integrator_args(rtol, atol, t_max, method))
-    args.update({"free": _names("--free", free), "periodic": _names("--periodic", periodic),
-                 "strides": _optional(_integer, "--strides", strides),
-                 "fixed_period": bool(fixed_period), "floquet": _text("--floquet", floquet)})
+    args = _call_args("floquet", "floquet", locals())
     code, doc, arrays = _native.core.floquet(args)
     return _finish(code, FloquetResult(doc, arrays))
 

@@ -74,13 +74,6 @@ def _optional(convert, flag: str, value: Any):
     return None if value is None else convert(flag, value)
 
 
-def _integrator_args(rtol, atol, t_max, method) -> Dict[str, Any]:
-    return {"rtol": _optional(_number, "--rtol", rtol),
-            "atol": _optional(_number, "--atol", atol),
-            "t_max": _optional(_number, "--t-max", t_max),
-            "method": _text("--method", method)}
-
-
 def _bounds(bounds: Optional[Mapping[str, Any]]) -> List[Tuple[str, float, float]]:
     """optimize()'s bounds {name: (lo, hi)} as (name, lo, hi) triples."""
     if bounds is None:

@@ -13,7 +13,7 @@ import numpy as _np
 
 from . import _native
 from ._errors import InvalidArgumentError, NumericalFailure, UnknownNameError
-from ._kwargs import _integer, _integrator_args, _names, _number, _optional, _text
+from ._kwargs import _job_args, _names, _number, _text
 from ._results import _floats
 
 if TYPE_CHECKING:  # for the annotations only (the modules import this one)
@@ -235,10 +235,11 @@ class Model:
         key = (strides, tuple(free or ()), tuple(periodic or ()), rtol, atol, t_max, method)
         m = self._maps.get(key)
         if m is None:
-            args = {"model": self.name, "free": _names("free", free),
-                    "periodic": _names("periodic", periodic),
-                    "strides": _optional(_integer, "--strides", strides)}
-            args.update(_integrator_args(rtol, atol, t_max, method))
+            # Typed through the stride map's field declarations (those of find-cycle).
+            args = _job_args("stride_map", "stride_map",
+                             {"free": free, "periodic": periodic, "strides": strides,
+                              "rtol": rtol, "atol": atol, "t_max": t_max, "method": method})
+            args["model"] = self.name
             m = _native.core.StrideMap(args)
             self._maps[key] = m
         return m

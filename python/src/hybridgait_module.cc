@@ -154,24 +154,14 @@ long IntegerValue(const py::handle& value, const OptionSpec& spec) {
 }
 
 // ---- typed keyword arguments from the Python layer (_calls.py checks their types) ----
-// The few that are no job field: floquet()'s and StrideMap's, study()'s.
+// The few that are no job field: study()'s.
 class Kwargs {
  public:
   explicit Kwargs(const py::dict& d) : d_(d) {}
   std::string Text(const char* key) const { return Given(key) ? py::cast<std::string>(d_[key]) : ""; }
-  std::vector<std::string> Names(const char* key) const {
-    return Given(key) ? py::cast<std::vector<std::string>>(d_[key]) : std::vector<std::string>{};
-  }
   std::optional<long> Integer(const char* key, const OptionSpec& spec) const {
     if (!Given(key)) return std::nullopt;
     return IntegerValue(d_[key], spec);
-  }
-  // A name of `table` (hybridgait/core/name_table.h); unset if absent or None. Any other text,
-  // the empty one included, is UnknownName "unknown WHAT 'X' for KEY; known: ...".
-  template <typename E>
-  std::optional<E> Choice(const char* key, const NameTable<E>& table) const {
-    if (!Given(key)) return std::nullopt;
-    return table.Parse(py::cast<std::string>(d_[key]), key);
   }
   bool Flag(const char* key) const { return Given(key) && py::cast<bool>(d_[key]); }
 
@@ -245,9 +235,9 @@ class KwargsFiller {
   void operator()(const BoundsField& f, std::vector<ParameterBounds>& x) {
     if (Given(f.info)) x = Bounds(Value(f.info));
   }
-  // The curve's start rule "NAME2=VALUE" from the value, in its shortest round-trip digits.
-  void operator()(const NearField& f, std::string& near, const std::string& with) {
-    if (Given(f.info)) near = with + "=" + ShortestText(py::cast<double>(Value(f.info)));
+  // The curve's start: the value of the second parameter, `with`.
+  void operator()(const NearField& f, std::optional<CurveNear>& near, const std::string& with) {
+    if (Given(f.info)) near = CurveNear{with, py::cast<double>(Value(f.info))};
   }
   void operator()(const GroupField&, ModelInputOptions& m) { VisitFields(m, *this); }
   void operator()(const GroupField&, IntegratorFlags& i) { VisitFields(i, *this); }
@@ -277,19 +267,6 @@ Job JobFromKwargs(const py::dict& d) {
   return job;
 }
 
-// The stride-map settings of floquet() and StrideMap: the integrator, free and periodic states
-// (empty: the model's section) and strides, each checked as find-cycle checks it.
-StrideMapOptions StrideMapSettings(const py::dict& d) {
-  const Kwargs a(d);
-  StrideMapOptions o;
-  o.simulator = ResolveIntegratorFlags(JobFromKwargs<IntegratorFlags>(d), SimulatorOptions{});
-  const std::vector<std::string> free = a.Names("free"), periodic = a.Names("periodic");
-  if (!free.empty()) o.free_states = free;
-  if (!periodic.empty()) o.periodic_states = periodic;
-  o.strides = static_cast<int>(OptionValue(option::kCycleStrides, a.Integer("strides", option::kCycleStrides), o.strides));
-  return o;
-}
-
 // What job_fields() lists: every Python field's key and the kind of value it takes.
 class FieldKinds {
  public:
@@ -310,7 +287,7 @@ class FieldKinds {
   void operator()(const BoundsField& f, const std::vector<ParameterBounds>&) {
     Add(f.info, "bounds");
   }
-  void operator()(const NearField& f, const std::string&, const std::string&) {
+  void operator()(const NearField& f, const std::optional<CurveNear>&, const std::string&) {
     Add(f.info, "real");
   }
   void operator()(const GroupField&, const ModelInputOptions& m) { VisitFields(m, *this); }
@@ -336,8 +313,9 @@ py::list FieldsOf() {
 }
 
 // The Python fields of a job kind ("simulate", "find_cycle", "continue", "curve",
-// "bifurcations", "optimize"), in --help order: [(key, kind)], kind one of "integer", "real",
-// "choice", "flag", "text", "names", "bounds", "model", "assignments".
+// "bifurcations", "optimize", and floquet()'s and the Model stride methods': "floquet",
+// "stride_map"), in --help order: [(key, kind)], kind one of "integer", "real", "choice", "flag",
+// "text", "names", "bounds", "model", "assignments".
 py::list JobFields(const std::string& kind) {
   if (kind == "simulate") return FieldsOf<SimulateJob>();
   if (kind == "find_cycle") return FieldsOf<FindCycleJob>();
@@ -345,6 +323,8 @@ py::list JobFields(const std::string& kind) {
   if (kind == "curve") return FieldsOf<CurveJob>();
   if (kind == "bifurcations") return FieldsOf<BifurcationsJob>();
   if (kind == "optimize") return FieldsOf<OptimizeJob>();
+  if (kind == "floquet") return FieldsOf<FloquetJob>();
+  if (kind == "stride_map") return FieldsOf<StrideMapJob>();
   throw InvalidArgument("no job kind '" + kind + "'");
 }
 
@@ -475,12 +455,10 @@ py::tuple FindCycle(const py::dict& d) {
 // Floquet multipliers at a given state (no search): the stride map of find-cycle's options,
 // ComputeFloquet, FloquetToJson.
 py::tuple Floquet(const py::dict& d) {
-  const Kwargs a(d);
-  const ModelInputs in = ResolveModelInputs(JobFromKwargs<ModelInputOptions>(d), Models());
-  const StrideMapOptions map_options = StrideMapSettings(d);
-  FloquetOptions options;
-  if (const auto method = a.Choice("floquet", kFloquetMethods)) options.method = *method;
-  if (a.Flag("fixed_period")) options.flow_multiplier = FlowMultiplier::kFixedPeriod;
+  const FloquetJob job = JobFromKwargs<FloquetJob>(d);
+  const ModelInputs in = ResolveModelInputs(job.map.model, Models());
+  const StrideMapOptions map_options = ResolveStrideMapJob(job.map);
+  const FloquetOptions options = ResolveFloquetOptions(job);
   StrideMap map(*in.model, map_options);
   const FloquetResult f =
       WithoutGil([&] { return ComputeFloquet(map, in.y0, in.z0, in.p, options); });
@@ -628,9 +606,9 @@ Eigen::VectorXd Vector(const Array& a, const char* what, Eigen::Index size) {
 class PyStrideMap {
  public:
   explicit PyStrideMap(const py::dict& d) {
-    const Kwargs a(d);
-    model_ = Models().Create(a.Text("model"));
-    map_ = std::make_unique<StrideMap>(*model_, StrideMapSettings(d));
+    const StrideMapJob job = JobFromKwargs<StrideMapJob>(d);
+    model_ = Models().Create(job.model.model);
+    map_ = std::make_unique<StrideMap>(*model_, ResolveStrideMapJob(job));
     z_default_ = model_->DefaultDiscreteState();
   }
 

@@ -102,5 +102,28 @@ TEST(CliFields, ParseChecksTheTypeOnly) {
                   &UnknownName::what, HasSubstr("unknown Floquet method 'fdd' for --floquet"))));
 }
 
+// The curve's --near NAME2=VALUE is parsed into the job's typed start (a name and a number), as
+// --set's assignments are; that the name is --with's is checked when the job is resolved.
+TEST(CliFields, CurveNearIsANameAndANumber) {
+  CurveJob job;
+  CLI::App app;
+  AddJobOptions(&app, &job);
+  Parse(app, {"compass_gait", "--type", "fold", "--param", "mh", "--to", "11", "--with", "slope",
+              "--near", "slope=0.0766"});
+  ASSERT_TRUE(job.near.has_value());
+  EXPECT_EQ(job.near->name, "slope");
+  EXPECT_EQ(job.near->value, 0.0766);
+  job.near->name = "mh";
+  EXPECT_THAT([&] { ResolveCurveJob(job, Models(), false); },
+              ::testing::ThrowsMessage<InvalidArgument>(
+                  "--near names 'mh'; it takes the second parameter: --near slope=VALUE"));
+  CurveJob other;
+  CLI::App app2;
+  AddJobOptions(&app2, &other);
+  EXPECT_THAT([&] { Parse(app2, {"compass_gait", "--near", "slope"}); },
+              ::testing::ThrowsMessage<InvalidArgument>(
+                  "invalid --near 'slope': expected NAME=VALUE, for example --near slope=0.1"));
+}
+
 }  // namespace
 }  // namespace hybridgait::cli

@@ -3,6 +3,7 @@
 // and example, and a visitor reaches the job's own members (the const overloads read them).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <string>
@@ -47,7 +48,9 @@ struct KeyCollector {
     EXPECT_NE(std::string(f.cli_example).find(','), std::string::npos) << f.info.key;
   }
   void operator()(const BoundsField& f, const std::vector<ParameterBounds>&) { Add(f.info); }
-  void operator()(const NearField& f, const std::string&, const std::string&) { Add(f.info); }
+  void operator()(const NearField& f, const std::optional<CurveNear>&, const std::string&) {
+    Add(f.info);
+  }
   void operator()(const ModelField& f, const std::string&) { Add(f.info); }
   void operator()(const AssignmentsField& f, const std::vector<std::string>&,
                   const std::vector<std::pair<std::string, double>>&) {
@@ -134,6 +137,56 @@ TEST(JobFields, VisitorWritesTheJobsOwnMembers) {
   ASSERT_TRUE(tree.max_period && tree.branch.to);
   // The tree's own numbers are placed with its first branch's.
   EXPECT_NE(tree.branch.places.Find("max_period"), nullptr);
+}
+
+// The first branch's fields of continue, bifurcations and curve are one declaration
+// (field::VisitBranchFields): the same keys in the same order around each job's own fields, and
+// the jobs' texts where they differ.
+TEST(JobFields, FirstBranchFieldsAreDeclaredOnceForTheThreeJobs) {
+  const std::vector<std::string> branch{"param", "to", "step", "max_step", "max_points"};
+  const auto branch_keys = [&](const std::vector<std::string>& keys) {
+    std::vector<std::string> out;
+    for (const std::string& k : keys) {
+      if (std::find(branch.begin(), branch.end(), k) != branch.end()) out.push_back(k);
+    }
+    return out;
+  };
+  EXPECT_EQ(branch_keys(Collect<ContinueJob>().keys), branch);
+  EXPECT_EQ(branch_keys(Collect<BifurcationsJob>().keys), branch);
+  EXPECT_EQ(branch_keys(Collect<CurveJob>().keys), branch);
+
+  // The helper alone: param and to, the job's fields, then the steps, with the given texts.
+  struct Texts {
+    std::vector<std::string> keys, help;
+    void operator()(const TextField& f, const std::string&) { Add(f.info); }
+    void operator()(const NumberField& f, const std::optional<double>&, const OptionPlaces&) {
+      Add(f.info);
+    }
+    void operator()(const NumberField& f, const std::optional<long>&, const OptionPlaces&) {
+      Add(f.info);
+    }
+    void Add(const FieldInfo& f) {
+      keys.emplace_back(f.key);
+      help.push_back(f.help);
+    }
+  } v;
+  field::BranchTexts t;
+  t.param_help = "The curve's parameter";
+  t.step_default = "0.5";
+  t.max_step_default = "1";
+  t.max_points_default = "9";
+  const CurveJob job;
+  bool between = false;
+  field::VisitBranchFields(v, t, job.param, job.to, job.step, job.max_step, job.max_points,
+                           job.places, [&] {
+                             between = true;
+                             EXPECT_EQ(v.keys.size(), 2u);
+                           });
+  EXPECT_TRUE(between);
+  EXPECT_EQ(v.keys, branch);
+  EXPECT_EQ(v.help[0], "The curve's parameter");
+  EXPECT_EQ(v.help[2], option::kStep.HelpText() + " (default 0.5)");
+  EXPECT_EQ(v.help[4], option::kMaxPoints.HelpText() + " (default 9)");
 }
 
 TEST(JobFields, FlagsFollowTheKeys) {

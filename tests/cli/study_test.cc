@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -531,6 +532,129 @@ TEST(ParseStudy, FindCycleShootingKeys) {
   EXPECT_THAT([&] { ParseStudy(head + "shooting = \"double\"\n", "s.toml", &BuiltinModels()); },
               ::testing::ThrowsMessage<InvalidArgument>(
                   HasSubstr("unknown shooting 'double'; known: single, multiple")));
+}
+
+}  // namespace
+
+namespace study_test {
+// Each grid field as the declarations give it: its key, and a value of the wrong type for it
+// (a string for a number or a flag, an integer for a choice or an axis).
+struct GridKey {
+  std::string key;
+  std::string wrong;
+};
+struct GridKeys {
+  std::vector<GridKey>* keys;
+  void operator()(const NumberField& f, const std::optional<long>&, const OptionPlaces&) const {
+    keys->push_back({f.info.key, "\"x\""});
+  }
+  void operator()(const NumberField& f, const std::optional<double>&, const OptionPlaces&) const {
+    keys->push_back({f.info.key, "\"x\""});
+  }
+  void operator()(const ChoiceField<FloquetMethod>& f, const std::optional<FloquetMethod>&) const {
+    keys->push_back({f.info.key, "3"});
+  }
+  void operator()(const FlagField& f, const bool&) const { keys->push_back({f.info.key, "\"x\""}); }
+  void operator()(const AxisField& f, const std::vector<GridJob::Axis>&) const {
+    keys->push_back({f.info.key, "3"});
+  }
+  void operator()(const LimitField& f, const long&) const { keys->push_back({f.info.key, "\"x\""}); }
+};
+std::vector<GridKey> DeclaredGridKeys(StudyJobKind kind) {
+  std::vector<GridKey> keys;
+  const GridJob grid;
+  VisitFields(grid, kind, GridKeys{&keys});
+  return keys;
+}
+// A compass-gait study whose second job is a grid job of `kind` with the lines `extra` (a valid
+// job without them).
+std::string GridStudy(StudyJobKind kind, const std::string& extra) {
+  std::string job = std::string("kind = \"") + ToString(kind) + "\"\n";
+  if (kind == StudyJobKind::kBasin) {
+    job += "start = \"cycle\"\nx = {state = \"dtheta_st\", from = -0.1, to = 0.1, n = 3}\n"
+           "y = {state = \"dtheta_sw\", from = -0.1, to = 0.1, n = 3}\n";
+  } else {
+    job += "x = {param = \"slope\", from = 0.03, to = 0.09, n = 3}\n";
+  }
+  return "name = \"g\"\nmodel = \"compass_gait\"\n[[jobs]]\nkind = \"find_cycle\"\n"
+         "name = \"cycle\"\n[[jobs]]\n" + job + extra;
+}
+// The message ParseStudy gives for `text`.
+std::string ParseMessage(const std::string& text) {
+  try {
+    ParseStudy(text, "g.toml", &BuiltinModels());
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
+}
+// Each field's default in words, by key.
+struct Defaults {
+  std::map<std::string, std::string>* out;
+  template <typename Field, typename... Members>
+  void operator()(const Field& f, Members&...) const { (*out)[f.info.key] = f.info.default_text; }
+};
+}  // namespace study_test
+
+namespace {
+
+// The grid jobs' keys are their field declarations (VisitFields(GridJob, kind, v) in study.h):
+// the known-keys list of an unknown key is the declared keys after the ones every job takes, and
+// every declared key is read, its wrong type named at its line with a fix.
+TEST(ParseStudy, GridJobKeysAreTheirDeclarations) {
+  using namespace study_test;
+  const std::map<StudyJobKind, std::string> expected{
+      {StudyJobKind::kSweep, "x, y, max_points, floquet, max_iterations, residual_tolerance"},
+      {StudyJobKind::kBasin, "x, y, relative, max_strides, tolerance, max_period, max_points"},
+      {StudyJobKind::kOrbitDiagram,
+       "x, transient_strides, recorded_strides, tolerance, max_period, follow, max_points"}};
+  for (const auto& [kind, keys] : expected) {
+    std::string declared;
+    for (const GridKey& k : DeclaredGridKeys(kind)) {
+      declared += (declared.empty() ? "" : ", ") + k.key;
+      // The key given twice in one table is a TOML error, so a wrong x or y replaces the valid
+      // axis of the base study.
+      std::string text = GridStudy(kind, "");
+      const std::string line = k.key + " = ";
+      const size_t at = text.find("\n" + line);
+      if (at != std::string::npos) {
+        text.erase(at + 1, text.find('\n', at + 1) - at);
+      }
+      text += line + k.wrong + "\n";
+      EXPECT_THAT(ParseMessage(text),
+                  ContainsRegex("^g\\.toml:[0-9]+: jobs\\[1\\]\\." + k.key +
+                                ": must be (an integer|a number|a boolean|a string|a table)"))
+          << ToString(kind) << " " << k.key;
+    }
+    EXPECT_EQ(declared, keys) << ToString(kind);
+    EXPECT_THAT(ParseMessage(GridStudy(kind, "zzz = 1\n")),
+                HasSubstr("known keys here: kind, name, start, start_point, start_near, set, init, "
+                          "integrator, " + keys + "; remove it"));
+    // And a valid job reads.
+    EXPECT_EQ(ParseMessage(GridStudy(kind, "")), "") << ToString(kind);
+  }
+  // The declared defaults are the scan layer's.
+  const GridJob grid;
+  std::map<std::string, std::string> defaults;
+  VisitFields(grid, StudyJobKind::kBasin, Defaults{&defaults});
+  EXPECT_EQ(defaults["max_strides"], std::to_string(BasinOptions{}.max_strides));
+  EXPECT_EQ(defaults["max_points"], std::to_string(BasinOptions{}.max_points));
+  VisitFields(grid, StudyJobKind::kOrbitDiagram, Defaults{&defaults});
+  EXPECT_EQ(defaults["transient_strides"], std::to_string(OrbitDiagramOptions{}.transient_strides));
+  EXPECT_EQ(defaults["max_period"], std::to_string(OrbitDiagramOptions{}.max_period));
+}
+
+// A bifurcation_curve job's near = VALUE is the typed start of the curve job: the value, exactly,
+// of the second parameter `with`.
+TEST(ParseStudy, CurveNearIsTheValueOfTheSecondParameter) {
+  const Study s = ParseStudy(
+      "model = \"compass_gait\"\n[[jobs]]\nkind = \"bifurcation_curve\"\ntype = \"fold\"\n"
+      "param = \"mh\"\nto = 11\nwith = \"slope\"\nnear = 0.07660000000000001\n",
+      "c.toml", &BuiltinModels());
+  const CurveJob& job = s.jobs.at(0).As<CurveJob>();
+  ASSERT_TRUE(job.near.has_value());
+  EXPECT_EQ(job.near->name, "slope");
+  EXPECT_EQ(job.near->value, 0.07660000000000001);
 }
 
 // Seeded mutations of a good file: the parser returns or throws InvalidArgument, nothing else

@@ -124,3 +124,43 @@ def test_an_integer_beyond_long_gets_the_command_lines_message(cli):
         hybridgait.simulate("simplest_walker", strides=10 ** 30)
     code, _, err = cli("simulate", "simplest_walker", "--strides", str(10 ** 30))
     assert code == 2 and err.strip() == "hybridgait simulate: error: " + str(e.value)
+
+
+# floquet() and the Model stride methods read their keywords through the stride map's field
+# declarations (hybridgait/jobs/stride_map_job.h): find-cycle's free, periodic, strides and
+# integrator fields, floquet()'s own Floquet method and fixed_period.
+def test_floquet_and_stride_map_keywords_are_declared_as_find_cycles(cli):
+    floquet = [key for key, _ in hybridgait._core.job_fields("floquet")]
+    assert floquet == ["model", "set", "init", "raw_init", "floquet", "fixed_period", "free",
+                       "periodic", "strides", "rtol", "atol", "t_max", "method"]
+    stride_map = dict(hybridgait._core.job_fields("stride_map"))
+    find_cycle = dict(hybridgait._core.job_fields("find_cycle"))
+    for key in ("free", "periodic", "strides", "rtol", "atol", "t_max", "method"):
+        assert stride_map[key] == find_cycle[key], key
+    # Their values are refused with find-cycle's messages.
+    m = hybridgait.model("simplest_walker")
+    for call, kw, args in [
+            (hybridgait.floquet, dict(strides=0), ["--strides", "0"]),
+            (hybridgait.floquet, dict(rtol=1e-20), ["--rtol", "1e-20"]),
+            (hybridgait.floquet, dict(strides=1001), ["--strides", "1001"]),
+            (m.stride, dict(strides=0), ["--strides", "0"]),
+            (m.stride_map, dict(atol=-1.0), ["--atol", "-1"])]:
+        with pytest.raises(hybridgait.Error) as e:
+            call("simplest_walker", **kw) if call is hybridgait.floquet else call(**kw)
+        code, _, err = cli("find-cycle", "simplest_walker", *args)
+        assert code == 2
+        assert err.strip() == "hybridgait find-cycle: error: " + str(e.value), kw
+
+
+def test_an_unknown_floquet_keyword_is_a_type_error_naming_the_known_ones():
+    with pytest.raises(TypeError, match="floquet\\(\\) got an unexpected keyword argument "
+                                        "'stride'; known: set, init, raw_init, floquet"):
+        hybridgait.floquet("simplest_walker", stride=2)
+
+
+def test_curve_near_is_a_typed_value_of_the_second_parameter():
+    """near=VALUE is the value of with_: a non-finite one is refused as --near slope=nan is."""
+    with pytest.raises(hybridgait.InvalidArgumentError, match="invalid value 'nan' for --near "
+                                                              "slope: not finite"):
+        hybridgait.curve("compass_gait", type="fold", param="mh", to=11.0, with_="slope",
+                         near=float("nan"))

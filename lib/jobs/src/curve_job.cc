@@ -1,6 +1,7 @@
 #include "hybridgait/jobs/curve_job.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/pictures/curve_plot.h"
@@ -37,11 +38,15 @@ ResolvedCurveJob ResolveCurveJob(const CurveJob& o, const ModelRegistry& models,
   r.options.parameter = o.param;
   r.options.second = o.with;
   r.options.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
-  if (!o.near.empty()) {
-    const Assignment a = ParseAssignment(o.near, "--near");
-    Require(a.name == o.with, "--near names '" + a.name + "'; it takes the second parameter: --near " +
-                                  o.with + "=VALUE");
-    r.search.near = a.value;
+  if (o.near) {
+    Require(o.near->name == o.with, "--near names '" + o.near->name +
+                                        "'; it takes the second parameter: --near " + o.with +
+                                        "=VALUE");
+    // A non-finite value (from Python) is refused as the flag's text would be.
+    if (!std::isfinite(o.near->value)) {
+      ParseFiniteNumber(NumberForMessage(o.near->value), "--near " + o.with);
+    }
+    r.search.near = o.near->value;
   }
   ContinuationOptions& c = r.continuation;
   c.target = OptionValue(option::kTo, o.to, 0, o.places);

@@ -578,10 +578,11 @@ class StudyFields {
       bounds.push_back(std::move(r));
     }
   }
-  // near = VALUE of the second parameter: the job's NAME2=VALUE.
-  void operator()(const NearField& f, std::string& near, const std::string& with) const {
+  // near = VALUE of the second parameter, `with`.
+  void operator()(const NearField& f, std::optional<CurveNear>& near,
+                  const std::string& with) const {
     if (const toml::node* n = Get(f.info)) {
-      near = with + "=" + NumberForMessage(GetNumber(c_, *n, Sub(f.info), f.info.example), 17);
+      near = CurveNear{with, GetNumber(c_, *n, Sub(f.info), f.info.example)};
     }
   }
   // A grid axis: x, or y (named differently from x, which is required before it).

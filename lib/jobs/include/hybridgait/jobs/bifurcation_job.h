@@ -34,31 +34,22 @@ struct BifurcationsJob {
 // The tree's fields and its first branch's (job.branch: a continue job's without its files).
 template <typename J, typename V>
 auto VisitFields(J& job, V&& v) -> field::IfJob<J, BifurcationsJob> {
-  const ContinuationOptions defaults;
   auto& branch = job.branch;
   v(GroupField{"model"}, branch.model);
-  v(TextField{field::Required(
-        field::Info("param", "Continued parameter (e.g. slope)", "", "NAME", "slope"),
-        field::kContinueNeedsParam)},
-    branch.param);
-  NumberField to = field::Num(option::kTo, "", "required", "VALUE");
-  to.info.required = field::kContinueNeedsTo;
-  v(to, branch.to, branch.places);
-  v(field::Num(option::kFrom, "", "default: the parameter's default or --set value", "VALUE"),
-    branch.from, branch.places);
-  v(field::Num(option::kTreeMaxPeriod, std::to_string(kBifurcationsDefaultMaxPeriod), "N"),
-    job.max_period, branch.places);
-  v(field::Num(option::kMaxDepth, std::to_string(kBifurcationsDefaultMaxDepth), "N"),
-    job.max_depth, branch.places);
-  v(field::Num(option::kSwitchAt, "", "default: every one", "VALUE"), job.switch_at,
-    branch.places);
-  v(field::Num(option::kStep, field::Number(defaults.initial_step), "H"), branch.step,
-    branch.places);
-  v(field::Num(option::kMaxStep, field::Number(kContinueDefaultMaxStep), "H"), branch.max_step,
-    branch.places);
-  v(field::Num(option::kMaxPoints, std::to_string(defaults.max_points),
-               "per branch, default " + std::to_string(defaults.max_points), "N"),
-    branch.max_points, branch.places);
+  field::BranchTexts texts = ContinueBranchTexts();
+  texts.max_points_note = "per branch, default " + texts.max_points_default;
+  field::VisitBranchFields(
+      v, texts, branch.param, branch.to, branch.step, branch.max_step, branch.max_points,
+      branch.places, [&] {
+        v(field::Num(option::kFrom, "", "default: the parameter's default or --set value", "VALUE"),
+          branch.from, branch.places);
+        v(field::Num(option::kTreeMaxPeriod, std::to_string(kBifurcationsDefaultMaxPeriod), "N"),
+          job.max_period, branch.places);
+        v(field::Num(option::kMaxDepth, std::to_string(kBifurcationsDefaultMaxDepth), "N"),
+          job.max_depth, branch.places);
+        v(field::Num(option::kSwitchAt, "", "default: every one", "VALUE"), job.switch_at,
+          branch.places);
+      });
   v(GroupField{"integrator"}, branch.integrator);
   v(TextField{field::Info("out", "Write every branch's points as one CSV with a branch column",
                           "", "FILE.csv", "tree.csv", kCliAndPython)},

@@ -8,8 +8,9 @@
 
 #include "hybridgait/continuation/bifurcation_curve.h"
 #include "hybridgait/core/name_table.h"
-#include "hybridgait/jobs/model_inputs.h"
+#include "hybridgait/jobs/branch_fields.h"
 #include "hybridgait/jobs/field_kinds.h"
+#include "hybridgait/jobs/model_inputs.h"
 #include "hybridgait/text/json.h"
 
 namespace hybridgait {
@@ -22,6 +23,14 @@ inline constexpr NamedValue<BifurcationType> kCurveTypeNames[] = {
 };
 inline constexpr NameTable<BifurcationType> kCurveTypes{"curve type", kCurveTypeNames};
 
+// Where on the branch in the second parameter the curve starts: the bifurcation nearest `value`
+// of parameter `name` (--near NAME2=VALUE; NAME2 must be the job's `with`, which a study's
+// `near = VALUE` and Python's near=VALUE imply).
+struct CurveNear {
+  std::string name;
+  double value = 0;
+};
+
 struct CurveJob {
   ModelInputOptions model;
   IntegratorFlags integrator;
@@ -29,7 +38,7 @@ struct CurveJob {
   std::string param;  // continued (required)
   std::optional<double> to;  // where the curve ends in `param` (required)
   std::string with;   // the second parameter, free along the curve (required)
-  std::string near;   // NAME2=VALUE: the bifurcation nearest VALUE starts the curve; empty: none
+  std::optional<CurveNear> near;  // unset: the bifurcation nearest `with`'s start value
   std::optional<double> step;
   std::optional<double> max_step;
   std::optional<long> max_points;
@@ -49,29 +58,29 @@ auto VisitFields(J& job, V&& v) -> field::IfJob<J, CurveJob> {
                         "\"period_doubling\""),
         kCurveTypes},
     job.type);
-  v(TextField{field::Required(
-        field::Info("param", "The parameter the curve is followed in (e.g. mh)", "", "NAME",
-                    "mh"),
-        "a bifurcation_curve job needs param; add e.g. param = \"mh\"")},
-    job.param);
-  NumberField to = field::Num(option::kTo, "", "required", "VALUE");
-  to.info.required = "a bifurcation_curve job needs to; add e.g. to = 11.0";
-  v(to, job.to, job.places);
-  v(TextField{field::Required(
-        field::Info("with",
-                    "The second parameter, free along the curve; the bifurcation is first "
-                    "located on the branch in it (e.g. slope)",
-                    "", "NAME2", "slope"),
-        "a bifurcation_curve job needs with; add e.g. with = \"slope\"")},
-    job.with);
-  v(NearField{field::Info("near",
-                          "Start from the bifurcation on the branch in NAME2 nearest VALUE "
-                          "(default: nearest NAME2's start value)",
-                          "", "NAME2=VALUE", "0.0766")},
-    job.near, job.with);
-  v(field::Num(option::kStep, "0.01", "H"), job.step, job.places);
-  v(field::Num(option::kMaxStep, "0.1", "H"), job.max_step, job.places);
-  v(field::Num(option::kMaxPoints, "200", "N"), job.max_points, job.places);
+  field::BranchTexts texts;
+  texts.param_help = "The parameter the curve is followed in (e.g. mh)";
+  texts.param_example = "mh";
+  texts.param_required = "a bifurcation_curve job needs param; add e.g. param = \"mh\"";
+  texts.to_required = "a bifurcation_curve job needs to; add e.g. to = 11.0";
+  texts.step_default = "0.01";
+  texts.max_step_default = "0.1";
+  texts.max_points_default = "200";
+  field::VisitBranchFields(
+      v, texts, job.param, job.to, job.step, job.max_step, job.max_points, job.places, [&] {
+        v(TextField{field::Required(
+              field::Info("with",
+                          "The second parameter, free along the curve; the bifurcation is first "
+                          "located on the branch in it (e.g. slope)",
+                          "", "NAME2", "slope"),
+              "a bifurcation_curve job needs with; add e.g. with = \"slope\"")},
+          job.with);
+        v(NearField{field::Info("near",
+                                "Start from the bifurcation on the branch in NAME2 nearest VALUE "
+                                "(default: nearest NAME2's start value)",
+                                "", "NAME2=VALUE", "0.0766")},
+          job.near, job.with);
+      });
   v(GroupField{"integrator"}, job.integrator);
   v(TextField{field::Info("out", "Write the curve as CSV, one row per point", "", "FILE.csv",
                           "curve.csv", kCliAndPython)},

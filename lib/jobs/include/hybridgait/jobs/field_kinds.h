@@ -85,7 +85,8 @@ struct NamesField {
 struct BoundsField {
   FieldInfo info;
 };
-// The curve's start: NAME2=VALUE on the command line, a number (the value of `with`) in a study.
+// The curve's start (CurveNear: a parameter's name and a value): NAME2=VALUE on the command line,
+// a number (the value of `with`) in a study and in Python.
 struct NearField {
   FieldInfo info;
 };

@@ -4,7 +4,8 @@
 // job description it fills. The command line's flags (apps/hybridgait/cli_fields.h), the study
 // reader's keys (lib/study) and the Python module's keywords are each one visitor over these
 // declarations. Each job's declaration stands beside its struct (jobs.h, curve_job.h,
-// bifurcation_job.h; the model inputs' and integrator settings' in model_inputs.h), so that adding
+// bifurcation_job.h, the first branch's of the last three in branch_fields.h; the model inputs'
+// and integrator settings' in model_inputs.h; the study's grid jobs' in study/study.h), so that adding
 // an option to a job touches three files: the layer's header (its Options field and OptionSpec),
 // the job's header (the job field and its line in VisitFields), and jobs.cc (its resolution into
 // the layer's options). This header gathers them all; the kinds are in field_kinds.h.
@@ -16,7 +17,7 @@
 //     v(const TextField&, std::string& or std::optional<std::string>&)
 //     v(const NamesField&, std::vector<std::string>&)
 //     v(const BoundsField&, std::vector<ParameterBounds>&)          (optimize)
-//     v(const NearField&, std::string& near, const std::string& with)  (curve)
+//     v(const NearField&, std::optional<CurveNear>& near, const std::string& with)  (curve)
 //     v(const GroupField&, ModelInputOptions&)   the model inputs, declared once below
 //     v(const GroupField&, IntegratorFlags&)     the integrator settings, declared once below
 //   and VisitFields(ModelInputOptions&, v), VisitFields(IntegratorFlags&, v) visit the groups'
@@ -37,4 +38,5 @@
 #include "hybridgait/jobs/field_kinds.h"       // FieldInfo, NumberField, ChoiceField, ...
 #include "hybridgait/jobs/jobs.h"  // VisitFields(SimulateJob, FindCycleJob, ContinueJob, OptimizeJob)
 #include "hybridgait/jobs/model_inputs.h"  // VisitFields(ModelInputOptions, IntegratorFlags)
+#include "hybridgait/jobs/stride_map_job.h"  // VisitFields(StrideMapJob, FloquetJob)
 

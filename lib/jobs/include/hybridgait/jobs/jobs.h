@@ -30,8 +30,10 @@
 #include "hybridgait/continuation/limit_cycle_problem.h"
 #include "hybridgait/core/name_table.h"
 #include "hybridgait/cycles/cycle.h"
-#include "hybridgait/jobs/model_inputs.h"
+#include "hybridgait/jobs/branch_fields.h"
 #include "hybridgait/jobs/field_kinds.h"
+#include "hybridgait/jobs/model_inputs.h"
+#include "hybridgait/jobs/stride_map_job.h"
 #include "hybridgait/optimize/optimize.h"
 #include "hybridgait/pictures/branch_plot.h"
 #include "hybridgait/results/branch_output.h"
@@ -159,18 +161,8 @@ template <typename J, typename V>
 auto VisitFields(J& job, V&& v) -> field::IfJob<J, FindCycleJob> {
   const CycleOptions defaults;
   v(GroupField{"model"}, job.model);
-  v(NamesField{field::Info("free",
-                           "Continuous states the search varies, comma-separated (default: the "
-                           "model's section)",
-                           "", "NAMES", "theta"),
-               "state", "theta,theta_dot", "\"theta\", \"dtheta\""},
-    job.free);
-  v(NamesField{field::Info("periodic",
-                           "Continuous states that must be periodic, comma-separated (default: "
-                           "the model's section)",
-                           "", "NAMES", "theta"),
-               "state", "theta,theta_dot", "\"theta\", \"dtheta\""},
-    job.periodic);
+  v(field::FreeStates(), job.free);
+  v(field::PeriodicStates(), job.periodic);
   v(ChoiceField<FloquetChoice>{
         field::Info("floquet",
                     "Floquet multipliers by central differences (fd, default), exactly from "
@@ -178,14 +170,8 @@ auto VisitFields(J& job, V&& v) -> field::IfJob<J, FindCycleJob> {
                     "fd", "METHOD", "fd"),
         kFloquetChoices},
     job.floquet);
-  v(FlagField{field::Info("fixed_period",
-                          "Where the section keeps the flow direction (e.g. every state free), "
-                          "report the fixed-period monodromy's multiplier 1 along the flow "
-                          "instead of the stride map's 0",
-                          "false", "", "true")},
-    job.fixed_period);
-  v(field::Num(option::kCycleStrides, std::to_string(defaults.stride_map.strides), "N"),
-    job.strides, job.places);
+  v(field::FixedPeriod(), job.fixed_period);
+  v(field::StridesPerMap(), job.strides, job.places);
   v(ChoiceField<Shooting>{
         field::Info("shooting",
                     "Periodicity as one residual over the whole stride map (single, default) or "
@@ -248,27 +234,31 @@ inline constexpr const char* kContinueNeedsTo =
     "a continue job needs to; add the end value, e.g. to = 0.02";
 }  // namespace field
 
+// The first branch's texts of a continue job (and of a bifurcations job's first branch).
+inline field::BranchTexts ContinueBranchTexts() {
+  const ContinuationOptions defaults;
+  field::BranchTexts t;
+  t.param_help = "Continued parameter (e.g. slope)";
+  t.param_example = "slope";
+  t.param_required = field::kContinueNeedsParam;
+  t.to_required = field::kContinueNeedsTo;
+  t.step_default = field::Number(defaults.initial_step);
+  t.max_step_default = field::Number(kContinueDefaultMaxStep);
+  t.max_points_default = std::to_string(defaults.max_points);
+  return t;
+}
+
 template <typename J, typename V>
 auto VisitFields(J& job, V&& v) -> field::IfJob<J, ContinueJob> {
-  const ContinuationOptions defaults;
   v(GroupField{"model"}, job.model);
-  v(TextField{field::Required(
-        field::Info("param", "Continued parameter (e.g. slope)", "", "NAME", "slope"),
-        field::kContinueNeedsParam)},
-    job.param);
-  NumberField to = field::Num(option::kTo, "", "required", "VALUE");
-  to.info.required = field::kContinueNeedsTo;
-  v(to, job.to, job.places);
-  v(field::Num(option::kFrom, "",
-               "default: the parameter's default or --set value; the cycle there is reached by "
-               "continuation from it",
-               "VALUE"),
-    job.from, job.places);
-  v(field::Num(option::kStep, field::Number(defaults.initial_step), "H"), job.step, job.places);
-  v(field::Num(option::kMaxStep, field::Number(kContinueDefaultMaxStep), "H"), job.max_step,
-    job.places);
-  v(field::Num(option::kMaxPoints, std::to_string(defaults.max_points), "N"), job.max_points,
-    job.places);
+  field::VisitBranchFields(v, ContinueBranchTexts(), job.param, job.to, job.step, job.max_step,
+                           job.max_points, job.places, [&] {
+                             v(field::Num(option::kFrom, "",
+                                          "default: the parameter's default or --set value; the "
+                                          "cycle there is reached by continuation from it",
+                                          "VALUE"),
+                               job.from, job.places);
+                           });
   v(GroupField{"integrator"}, job.integrator);
   v(TextField{field::Info("out", "Write the branch as CSV, one row per point", "", "FILE.csv",
                           "branch.csv", kCliAndPython)},

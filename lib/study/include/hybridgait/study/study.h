@@ -190,6 +190,11 @@ inline LimitField GridLimit(long default_points) {
 // before visiting.
 template <typename J, typename V>
 auto VisitFields(J& job, StudyJobKind kind, V&& v) -> field::IfJob<J, GridJob> {
+  // A basin's and an orbit diagram's test for periodic gaits, with the kind's defaults.
+  const auto period_test = [&](double tolerance, int max_period) {
+    v(field::Grid(option::kScanTolerance, field::Number(tolerance)), job.tolerance, job.places);
+    v(field::Grid(option::kMaxPeriod, std::to_string(max_period)), job.max_period, job.places);
+  };
   if (kind == StudyJobKind::kSweep) {
     const CycleOptions defaults;
     v(field::GridAxis("x", 0, false,
@@ -222,10 +227,7 @@ auto VisitFields(J& job, StudyJobKind kind, V&& v) -> field::IfJob<J, GridJob> {
       job.relative);
     v(field::Grid(option::kBasinMaxStrides, std::to_string(defaults.max_strides)),
       job.max_strides, job.places);
-    v(field::Grid(option::kScanTolerance, field::Number(defaults.tolerance)), job.tolerance,
-      job.places);
-    v(field::Grid(option::kMaxPeriod, std::to_string(defaults.max_period)), job.max_period,
-      job.places);
+    period_test(defaults.tolerance, defaults.max_period);
     v(field::GridLimit(kDefaultBasinGridPoints), job.max_points);
   } else if (kind == StudyJobKind::kOrbitDiagram) {
     const OrbitDiagramOptions defaults;
@@ -237,10 +239,7 @@ auto VisitFields(J& job, StudyJobKind kind, V&& v) -> field::IfJob<J, GridJob> {
       job.transient_strides, job.places);
     v(field::Grid(option::kRecordedStrides, std::to_string(defaults.recorded_strides)),
       job.recorded_strides, job.places);
-    v(field::Grid(option::kScanTolerance, field::Number(defaults.tolerance)), job.tolerance,
-      job.places);
-    v(field::Grid(option::kMaxPeriod, std::to_string(defaults.max_period)), job.max_period,
-      job.places);
+    period_test(defaults.tolerance, defaults.max_period);
     v(FlagField{field::Info("follow",
                             "Each value starts from the previous value's last state (one chain)",
                             "false", "", "true", kStudyField)},
