@@ -3,8 +3,11 @@
 // `hybridgait bifurcations simplest_walker --param slope --to 0.019` runs it) and the brute-force
 // orbit diagram of studies/simplest_walker_orbit_diagram.toml (101 slopes, 600 transient and 64
 // recorded strides each, each slope from the previous one's last state).
-// Counters: strides simulated, branches.
+// Counters: strides simulated (in all, and on each branch: strides_p1 ... strides_p8, the rest
+// going to the normal forms and the switches), branches.
+#include <map>
 #include <memory>
+#include <string>
 
 #include <benchmark/benchmark.h>
 
@@ -36,6 +39,7 @@ void BM_SimplestWalkerTree(benchmark::State& state) {
   LimitCycleProblem p1(*model, lopt);
   const Eigen::VectorXd x0 = p1.FreeCoordinates(model->DefaultContinuousState());
   long strides = 0, branches = 0;
+  std::map<int, long> per_branch;  // period -> strides of its branch
   for (auto _ : state) {
     const BifurcationTree t = ContinueBifurcationTree(make, x0, kFrom, o);
     if (t.branches.size() != 4) {
@@ -44,6 +48,11 @@ void BM_SimplestWalkerTree(benchmark::State& state) {
     }
     strides += t.problem_work;
     branches += static_cast<long>(t.branches.size());
+    for (const TreeBranch& b : t.branches) per_branch[b.period] += b.result.counters.problem_work;
+  }
+  for (const auto& [period, n] : per_branch) {
+    state.counters["strides_p" + std::to_string(period)] =
+        static_cast<double>(n) / static_cast<double>(state.iterations());
   }
   state.counters["strides"] = static_cast<double>(strides) / static_cast<double>(state.iterations());
   state.counters["branches"] = static_cast<double>(branches) / static_cast<double>(state.iterations());

@@ -69,8 +69,8 @@ bool Tracer::PointAt(int k, const BranchPoint& p1, double s1, double s, BranchPo
   return c.ok && e_.MakePoint(c, nullptr, tk, q, &jac, &why);
 }
 
-// Safeguarded secant (Illinois variant of regula falsi, Dowell & Jarratt 1971) on the test
-// function in the arclength s from point k; falls back to bisection when the secant stalls.
+// Safeguarded secant on the test function in the arclength s from point k (Brent's rule, and a
+// closing point just inside the bracket once the secant has converged).
 void Tracer::Locate(BifurcationType type, int k, const BranchPoint& p1, double s1) {
   const BranchPoint& pk = r_.branch.points[static_cast<size_t>(k)];
   double sa = 0, sb = s1;
@@ -79,18 +79,23 @@ void Tracer::Locate(BifurcationType type, int k, const BranchPoint& p1, double s
   Bifurcation bif;
   bif.type = type;
   bool located = fa * fb < 0;
-  int side = 0;
-  double last_width = sb - sa;
-  for (int it = 0; located && it < o_.max_location_iterations && sb - sa > o_.bifurcation_tolerance;
-       ++it) {
-    double sc = (fa * sb - fb * sa) / (fa - fb);
-    // Every third iteration without halving the bracket, or a secant point at an end: bisect.
+  // The two latest evaluations (the secant's points; the latest is always an end of the
+  // bracket), and the step before the last (Brent's safeguard: a secant step must at least halve
+  // it, else the bracket is bisected).
+  double s_old = sa, f_old = fa, s_new = sb, f_new = fb;
+  double last_step = sb - sa, step_before = 2 * (sb - sa);
+  const double tol = o_.bifurcation_tolerance;
+  for (int it = 0; located && it < o_.max_location_iterations && sb - sa > tol; ++it) {
     const double width = sb - sa;
-    if (!(sc > sa + 1e-3 * width && sc < sb - 1e-3 * width) ||
-        (it % 3 == 2 && width > 0.5 * last_width)) {
+    double sc = s_new - f_new * (s_new - s_old) / (f_new - f_old);
+    if (!(sc > sa && sc < sb) || !(std::abs(sc - s_new) <= 0.5 * step_before)) {
       sc = 0.5 * (sa + sb);
+    } else if (std::abs(sc - s_new) < 0.5 * tol) {
+      // Converged to within the tolerance of the latest end: a point just inside it closes the
+      // bracket (the root lies between them) in one more correction.
+      sc = s_new == sa ? std::min(sa + 0.5 * tol, sa + 0.5 * width)
+                       : std::max(sb - 0.5 * tol, sb - 0.5 * width);
     }
-    if (it % 3 == 2) last_width = width;
     BranchPoint qc;
     if (!PointAt(k, p1, s1, sc, &qc)) {
       sc = 0.5 * (sa + sb);
@@ -100,6 +105,12 @@ void Tracer::Locate(BifurcationType type, int k, const BranchPoint& p1, double s
       }
     }
     const double fc = TestValue(type, e_.Tests(qc));
+    step_before = last_step;
+    last_step = std::abs(sc - s_new);
+    s_old = s_new;
+    f_old = f_new;
+    s_new = sc;
+    f_new = fc;
     if (fc == 0) {
       sa = sb = sc;
       qa = qb = qc;
@@ -110,14 +121,10 @@ void Tracer::Locate(BifurcationType type, int k, const BranchPoint& p1, double s
       sb = sc;
       fb = fc;
       qb = std::move(qc);
-      if (side == -1) fa *= 0.5;
-      side = -1;
     } else {
       sa = sc;
       fa = fc;
       qa = std::move(qc);
-      if (side == +1) fb *= 0.5;
-      side = +1;
     }
   }
   if (located && sb - sa > o_.bifurcation_tolerance && fa != 0) located = false;

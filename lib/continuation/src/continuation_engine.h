@@ -127,8 +127,9 @@ class Tracer {
   void Detect(int k, const BranchPoint& p, double s1);
   // The corrected point at arclength s from point k (along its tangent), for s in (0, s1).
   bool PointAt(int k, const BranchPoint& p1, double s1, double s, BranchPoint* q);
-  // Safeguarded secant (Illinois variant of regula falsi, Dowell & Jarratt 1971) on the test
-  // function in the arclength s from point k; falls back to bisection when the secant stalls.
+  // Safeguarded secant (Brent's rule: a secant step must at least halve the step before the
+  // last, else the bracket is bisected) on the test function in the arclength s from point k,
+  // closing the bracket with a point just inside it once the secant has converged.
   void Locate(BifurcationType type, int k, const BranchPoint& p1, double s1);
 
   Engine& e_;
