@@ -28,9 +28,10 @@
 //   changes sign together with the tangent's lambda component (Cramer's rule on the bordered
 //   Jacobian), so a sign change of the product alone, the tangent's lambda component keeping its
 //   sign, is a branch point (Allgower & Georg, ch. 8; Kuznetsov, sec. 10.2).
-// Each detected bifurcation is located on the branch by a safeguarded secant (Illinois) iteration
-// in the arclength from the previous point, re-correcting at every trial arclength, to
-// bifurcation_tolerance in arclength.
+// Each detected bifurcation is located on the branch by a safeguarded secant iteration in the
+// arclength from the previous point (Brent's rule: bisection where a secant step does not halve
+// the step before the last; once the secant has converged, a point just inside the bracket closes
+// it), re-correcting at every trial arclength, to bifurcation_tolerance in arclength.
 #pragma once
 
 #include <functional>
