@@ -568,7 +568,7 @@ std::vector<BadInput> BadInputs() {
                "out of range"},
       BadInput{"OptimizeUnknownAlgorithm", with({"--vary", "kl", "--algorithm", "newton"}),
                "unknown optimization algorithm 'newton' for --algorithm; known: bobyqa, cobyla, "
-               "neldermead, sbplx, slsqp, auglag, mma, ccsaq, lbfgs"},
+               "neldermead, sbplx, slsqp, auglag, mma, ccsaq, lbfgs, bfgs"},
       BadInput{"OptimizeZeroStarts", with({"--vary", "kl", "--starts", "0"}), "'0' for --starts"},
       BadInput{"OptimizeNonIntegerSeed", with({"--vary", "kl", "--seed", "1.5"}),
                "'1.5' for --seed: not an integer"},

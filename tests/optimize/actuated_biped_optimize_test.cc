@@ -3,7 +3,7 @@
 // the final gait re-checked by an independent cycle search; the optimum of this problem lies on
 // a bound (smaller steps cost less), which both algorithms must find. Honest outcomes (a run that
 // does not lower the objective is `not_improved`, never `optimized`); the exact gradients of
-// both periodicity formulations against central differences; MMA, CCSAQ and L-BFGS with gradients
+// both periodicity formulations against central differences; MMA, CCSAQ, L-BFGS and BFGS with gradients
 // along the cycles, and SLSQP in both formulations, at the optimum BOBYQA finds; several starts.
 // Stability: the largest Floquet multiplier as the objective and as a bound, each final gait's
 // multipliers found again by an independent cycle search with finite-difference Floquet
@@ -75,7 +75,7 @@ TEST_F(ActuatedBipedOptimize, RunsAreDeterministic) {
 // fall is not an optimum.
 TEST_F(ActuatedBipedOptimize, ARunThatDoesNotLowerTheObjectiveIsNotImproved) {
   for (OptimizeAlgorithm a : {OptimizeAlgorithm::kBobyqa, OptimizeAlgorithm::kSlsqp,
-                              OptimizeAlgorithm::kMma}) {
+                              OptimizeAlgorithm::kMma, OptimizeAlgorithm::kBfgs}) {
     const OptimizeResult r = Run(Options(a, 1));
     EXPECT_EQ(r.status, OptimizeStatus::kNotImproved) << ToString(a) << ": " << r.message;
     EXPECT_FALSE(r.ok());
@@ -119,7 +119,7 @@ TEST_F(ActuatedBipedOptimize, GradientMethodsReachTheDerivativeFreeOptimum) {
   for (const OptimizeOptions& o :
        {Options(OptimizeAlgorithm::kMma, 40), Options(OptimizeAlgorithm::kCcsaq, 40),
         Options(OptimizeAlgorithm::kLbfgs, 40), Options(OptimizeAlgorithm::kSlsqp, 40),
-        slsqp_inner}) {
+        Options(OptimizeAlgorithm::kBfgs, 40), slsqp_inner}) {
     const OptimizeResult r = Run(o);
     ASSERT_TRUE(r.ok()) << ToString(o.algorithm) << ": " << r.message;
     EXPECT_NEAR(r.final_objective, dfo.final_objective, 1e-6) << ToString(o.algorithm);

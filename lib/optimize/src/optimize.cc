@@ -13,6 +13,7 @@
 
 #include "hybridgait/core/errors.h"
 #include "hybridgait/core/option_schema.h"
+#include "hybridgait/optimize/box_bfgs.h"
 #include "hybridgait/optimize/stability.h"
 #include "hybridgait/poincare/stride_jacobian.h"
 
@@ -92,6 +93,7 @@ nlopt_algorithm ToNlopt(OptimizeAlgorithm a) {
     case OptimizeAlgorithm::kCcsaq:
       return NLOPT_LD_CCSAQ;
     case OptimizeAlgorithm::kLbfgs:
+    case OptimizeAlgorithm::kBfgs:  // not NLopt's (MinimizeBoxBfgs); never asked
       return NLOPT_LD_LBFGS;
   }
   return NLOPT_LN_BOBYQA;
@@ -147,8 +149,9 @@ class Run {
     if (have_last_ && std::equal(t, t + k, last_t_.begin())) {
       // Asked again at the point just evaluated (SLSQP: the value, then the gradient): the cycle
       // is known, only its gradient is new; not a new evaluation.
-      if (grad && !(last_ok_ && CycleGradient(last_state_, Parameters(t), grad))) {
-        std::fill(grad, grad + k, 0.0);
+      if (grad) {
+        last_gradient_ok_ = last_ok_ && CycleGradient(last_state_, Parameters(t), grad);
+        if (!last_gradient_ok_) std::fill(grad, grad + k, 0.0);
       }
       if (last_ok_ && last_state_ == warm_ && grad) AdoptTangent();
       return last_value_;
@@ -197,6 +200,7 @@ class Run {
     last_t_.assign(t, t + k);
     have_last_ = true;
     last_ok_ = !pr.rejected;
+    last_gradient_ok_ = grad != nullptr && last_ok_;
     last_value_ = value;
     return value;
   }
@@ -456,6 +460,9 @@ class Run {
   bool have_best() const { return best_p_.size() > 0; }
   double Penalty() const { return worst_ + std::max(1.0, std::abs(worst_)); }
 
+  // Whether the last point evaluated had a gait, and (when asked) a gradient.
+  bool last_ok() const { return last_ok_; }
+  bool last_gradient_ok() const { return last_gradient_ok_; }
   int evaluations() const { return evaluations_; }
   int rejected() const { return rejected_; }
   double best() const { return best_; }
@@ -531,7 +538,7 @@ class Run {
   double predicted_step_ = 0;
   std::vector<double> last_t_;  // the last point evaluated, its value, whether it had a cycle
   double last_value_ = kNaN, last_measure_ = kNaN;
-  bool have_last_ = false, last_ok_ = false;
+  bool have_last_ = false, last_ok_ = false, last_gradient_ok_ = false;
   // stride map and derivatives (constraints; inner with gradients)
   std::unique_ptr<StrideMap> map_;
   std::unique_ptr<StrideJacobian> jac_;
@@ -686,12 +693,97 @@ GradientCheck CheckGradients(Run* run, bool constrained, std::vector<double> x,
   return g;
 }
 
+// NLopt's algorithm on the run from x (NLopt's variables, its bounds the unit box) to its end
+// point in *x; an evaluation's exception stops it, its text in *error.
+nlopt_result RunNlopt(Run* runp, const OptimizeOptions& options, bool constrained,
+                      std::vector<double>* xp, std::string* error) {
+  Run& run = *runp;
+  std::vector<double>& x = *xp;
+  const std::vector<double> xl(x.size(), 0.0), xu(x.size(), 1.0);
+  const unsigned n = static_cast<unsigned>(x.size());
+  Nlopt opt(ToNlopt(options.algorithm), n);
+  std::unique_ptr<Nlopt> local;
+  Callback cb{&run, opt.opt, ""};
+  nlopt_set_lower_bounds(opt.opt, xl.data());
+  nlopt_set_upper_bounds(opt.opt, xu.data());
+  nlopt_set_maxeval(opt.opt, options.max_evaluations);
+  nlopt_set_xtol_rel(opt.opt, options.relative_tolerance);
+  if (constrained) {
+    nlopt_set_min_objective(opt.opt, ConstrainedF, &cb);
+    const unsigned m = static_cast<unsigned>(run.map().periodic_states().size());
+    // The scaled constraints' tolerance: the periodicity tolerance on the unscaled residual.
+    std::vector<double> tol(m);
+    for (unsigned r = 0; r < m; ++r) tol[r] = options.periodicity_tolerance / run.row_scale()[r];
+    nlopt_add_equality_mconstraint(opt.opt, m, ConstraintsF, &cb, tol.data());
+    if (options.algorithm == OptimizeAlgorithm::kAuglag) {
+      local = std::make_unique<Nlopt>(NLOPT_LD_SLSQP, n);
+      nlopt_set_xtol_rel(local->opt, options.relative_tolerance);
+      nlopt_set_local_optimizer(opt.opt, local->opt);
+    }
+  } else {
+    nlopt_set_min_objective(opt.opt, InnerF, &cb);
+    if (options.max_multiplier) {
+      nlopt_add_inequality_constraint(opt.opt, StabilityF, &cb, kBoundTolerance);
+    }
+    if (UsesGradients(options.algorithm)) nlopt_set_ftol_rel(opt.opt, kGradientFtol);
+    std::vector<double> step(n, 0.1);
+    nlopt_set_initial_step(opt.opt, step.data());
+  }
+  double fval = kNaN;
+  const nlopt_result code = nlopt_optimize(opt.opt, x.data(), &fval);
+  *error = cb.error;
+  return code;
+}
+
+// BFGS (box_bfgs.h) on the inner formulation from the scaled parameters x to its best point in
+// *x: a point without a gait has no value (its penalty is not shown to the algorithm). The stop
+// is told in NLopt's codes.
+nlopt_result RunBoxBfgs(Run* run, const OptimizeOptions& options, std::vector<double>* x,
+                        std::string* error) {
+  const Eigen::Index k = static_cast<Eigen::Index>(x->size());
+  BoxBfgsOptions bo;
+  bo.max_evaluations = options.max_evaluations;
+  bo.xtol_rel = options.relative_tolerance;
+  bo.ftol_rel = kGradientFtol;
+  const BoxValue value = [run](const Eigen::VectorXd& t, double* f) {
+    *f = run->InnerObjective(t.data(), nullptr);
+    return run->last_ok();
+  };
+  const BoxGradient gradient = [run, k](const Eigen::VectorXd& t, Eigen::VectorXd* g) {
+    g->resize(k);
+    run->InnerObjective(t.data(), g->data());
+    return run->last_gradient_ok();
+  };
+  BoxBfgsResult r;
+  try {
+    r = MinimizeBoxBfgs(value, gradient, Eigen::Map<const Eigen::VectorXd>(x->data(), k),
+                        Eigen::VectorXd::Zero(k), Eigen::VectorXd::Ones(k), bo);
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return NLOPT_FORCED_STOP;
+  }
+  std::copy(r.x.data(), r.x.data() + k, x->begin());
+  switch (r.stop) {
+    case BoxBfgsStop::kGradient:
+      return NLOPT_SUCCESS;
+    case BoxBfgsStop::kFtol:
+      return NLOPT_FTOL_REACHED;
+    case BoxBfgsStop::kXtol:
+      return NLOPT_XTOL_REACHED;
+    case BoxBfgsStop::kMaxEvaluations:
+      return NLOPT_MAXEVAL_REACHED;
+    case BoxBfgsStop::kNoStartValue:
+      break;
+  }
+  return NLOPT_FAILURE;
+}
+
 }  // namespace
 
 bool UsesGradients(OptimizeAlgorithm a) {
   return a == OptimizeAlgorithm::kSlsqp || a == OptimizeAlgorithm::kAuglag ||
          a == OptimizeAlgorithm::kMma || a == OptimizeAlgorithm::kCcsaq ||
-         a == OptimizeAlgorithm::kLbfgs;
+         a == OptimizeAlgorithm::kLbfgs || a == OptimizeAlgorithm::kBfgs;
 }
 
 PeriodicityFormulation DefaultFormulation(OptimizeAlgorithm a) {
@@ -833,7 +925,7 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
   run.t0_ = t;
 
   const bool constrained = options.formulation() == PeriodicityFormulation::kConstraints;
-  std::vector<double> x, xl, xu;
+  std::vector<double> x;  // NLopt's variables, in the unit box
   int nf = 0;
   if (constrained) {
     std::string failure;
@@ -845,8 +937,6 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
       return;
     }
     nf = static_cast<int>(run.map().free_states().size());
-    xl.assign(static_cast<size_t>(nf), 0.0);
-    xu.assign(static_cast<size_t>(nf), 1.0);
     x.resize(static_cast<size_t>(nf));
   } else {
     CycleOptions trial = inner;
@@ -860,8 +950,6 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
   }
   for (int j = 0; j < k; ++j) {
     x.push_back(t[static_cast<size_t>(j)]);
-    xl.push_back(0.0);
-    xu.push_back(1.0);
   }
   if (options.check_gradients) {
     result.gradient_check = CheckGradients(&run, constrained, x, options, model, vary);
@@ -884,45 +972,18 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
     }
     return;
   }
-  const unsigned n = static_cast<unsigned>(x.size());
-  Nlopt opt(ToNlopt(options.algorithm), n);
-  std::unique_ptr<Nlopt> local;
-  Callback cb{&run, opt.opt, ""};
-  nlopt_set_lower_bounds(opt.opt, xl.data());
-  nlopt_set_upper_bounds(opt.opt, xu.data());
-  nlopt_set_maxeval(opt.opt, options.max_evaluations);
-  nlopt_set_xtol_rel(opt.opt, options.relative_tolerance);
-  if (constrained) {
-    nlopt_set_min_objective(opt.opt, ConstrainedF, &cb);
-    const unsigned m = static_cast<unsigned>(run.map().periodic_states().size());
-    // The scaled constraints' tolerance: the periodicity tolerance on the unscaled residual.
-    std::vector<double> tol(m);
-    for (unsigned r = 0; r < m; ++r) tol[r] = options.periodicity_tolerance / run.row_scale()[r];
-    nlopt_add_equality_mconstraint(opt.opt, m, ConstraintsF, &cb, tol.data());
-    if (options.algorithm == OptimizeAlgorithm::kAuglag) {
-      local = std::make_unique<Nlopt>(NLOPT_LD_SLSQP, n);
-      nlopt_set_xtol_rel(local->opt, options.relative_tolerance);
-      nlopt_set_local_optimizer(opt.opt, local->opt);
-    }
-  } else {
-    nlopt_set_min_objective(opt.opt, InnerF, &cb);
-    if (options.max_multiplier) {
-      nlopt_add_inequality_constraint(opt.opt, StabilityF, &cb, kBoundTolerance);
-    }
-    if (UsesGradients(options.algorithm)) nlopt_set_ftol_rel(opt.opt, kGradientFtol);
-    std::vector<double> step(n, 0.1);
-    nlopt_set_initial_step(opt.opt, step.data());
-  }
-  double fval = kNaN;
-  const nlopt_result code = nlopt_optimize(opt.opt, x.data(), &fval);
+  std::string error;
+  const nlopt_result code = options.algorithm == OptimizeAlgorithm::kBfgs
+                                ? RunBoxBfgs(&run, options, &x, &error)
+                                : RunNlopt(&run, options, constrained, &x, &error);
   result.nlopt_result = static_cast<int>(code);
   result.nlopt_result_name = Describe(code).name;
   result.nlopt_result_meaning = Describe(code).meaning;
   result.evaluations = run.evaluations();
   result.rejected = run.rejected();
-  if (!cb.error.empty()) {
+  if (!error.empty()) {
     result.status = OptimizeStatus::kFailed;
-    result.message = "an evaluation failed: " + cb.error;
+    result.message = "an evaluation failed: " + error;
     result.final_values = result.start_values;
     return;
   }
@@ -935,7 +996,12 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
   Eigen::VectorXd p_final = run.Parameters(x.data() + nf);
   Eigen::VectorXd warm = run.have_best() ? run.best_state() : result.start_cycle.state;
   if (constrained) warm = run.States(x.data());
-  if (options.max_multiplier && run.have_best()) p_final = run.best_parameters();
+  // So is it for BFGS: its best point may be a trial where the gradient failed, which its
+  // iterate x then did not move to.
+  if ((options.max_multiplier || options.algorithm == OptimizeAlgorithm::kBfgs) &&
+      run.have_best()) {
+    p_final = run.best_parameters();
+  }
   result.final_values.resize(k);
   for (int j = 0; j < k; ++j) result.final_values[j] = p_final[vary[static_cast<size_t>(j)]];
   result.cycle = FindCycle(model, warm, zz, p_final, recheck);

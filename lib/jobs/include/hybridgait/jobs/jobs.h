@@ -376,7 +376,8 @@ auto VisitFields(J& job, V&& v) -> field::IfJob<J, OptimizeJob> {
   v(ChoiceField<OptimizeAlgorithm>{
         field::Info("algorithm",
                     "bobyqa (default), cobyla, neldermead, sbplx: derivative-free, inner "
-                    "periodic solve; mma, ccsaq, lbfgs: exact gradients along the cycles (inner); "
+                    "periodic solve; mma, ccsaq, lbfgs, bfgs: exact gradients along the cycles "
+                    "(inner; bfgs halves a step that finds no gait); "
                     "slsqp, auglag: exact gradients, periodicity as equality constraints",
                     kOptimizeAlgorithms.Name(defaults.algorithm), "NAME", "bobyqa"),
         kOptimizeAlgorithms},

@@ -13,8 +13,10 @@
 //   StrideJacobian's exact sensitivities. Their searches start from the best point's cycle moved
 //   along dx/ds (when that stride misses periodicity less than the cycle's own), with a budget of
 //   8 Ceres iterations, and a cycle found further from the prediction than the prediction moved
-//   is another family's (rejected). A point where no cycle is found is rejected: it gets a
-//   penalty worse than every value seen (and a zero gradient), so the algorithm moves away.
+//   is another family's (rejected). A point where no cycle is found is rejected: NLopt's
+//   algorithms get a penalty worse than every value seen (and a zero gradient), so they move
+//   away; BFGS (box_bfgs.h) is told the point has no value, halves its step and bounds the
+//   later ones by the longest step that had a gait.
 // - periodicity as equality constraints ("constraints"; SLSQP, AUGLAG): the unknowns are the
 //   cycle's free states x and s, the objective is the output of the stride from x at s, and
 //   R(x, s) = 0 are NLopt equality constraints, with exact gradients. Variables are scaled to the
@@ -81,13 +83,16 @@ enum class OptimizeAlgorithm {
   kMma,         // "mma": LD_MMA (Svanberg's moving asymptotes), gradients, inner periodic solve
   kCcsaq,       // "ccsaq": LD_CCSAQ (conservative convex separable quadratic), gradients, inner
   kLbfgs,       // "lbfgs": LD_LBFGS (limited-memory BFGS with bounds), gradients, inner
+  // "bfgs": projected BFGS with a trust radius whose line search halves a step without a gait
+  // (box_bfgs.h, not NLopt), gradients, inner
+  kBfgs,
 };
 inline constexpr NamedValue<OptimizeAlgorithm> kOptimizeAlgorithmNames[] = {
     {OptimizeAlgorithm::kBobyqa, "bobyqa"},         {OptimizeAlgorithm::kCobyla, "cobyla"},
     {OptimizeAlgorithm::kNelderMead, "neldermead"}, {OptimizeAlgorithm::kSbplx, "sbplx"},
     {OptimizeAlgorithm::kSlsqp, "slsqp"},           {OptimizeAlgorithm::kAuglag, "auglag"},
     {OptimizeAlgorithm::kMma, "mma"},               {OptimizeAlgorithm::kCcsaq, "ccsaq"},
-    {OptimizeAlgorithm::kLbfgs, "lbfgs"},
+    {OptimizeAlgorithm::kLbfgs, "lbfgs"},           {OptimizeAlgorithm::kBfgs, "bfgs"},
 };
 inline constexpr NameTable<OptimizeAlgorithm> kOptimizeAlgorithms{"optimization algorithm",
                                                                   kOptimizeAlgorithmNames};
@@ -96,7 +101,7 @@ inline const char* ToString(OptimizeAlgorithm a) { return kOptimizeAlgorithms.Na
 inline OptimizeAlgorithm ParseOptimizeAlgorithm(std::string_view name) {
   return kOptimizeAlgorithms.Parse(name);
 }
-// Whether the algorithm uses gradients (slsqp, auglag, mma, ccsaq, lbfgs).
+// Whether the algorithm uses gradients (slsqp, auglag, mma, ccsaq, lbfgs, bfgs).
 bool UsesGradients(OptimizeAlgorithm a);
 
 enum class PeriodicityFormulation {
