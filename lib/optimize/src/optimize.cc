@@ -173,6 +173,7 @@ class Run {
         // from their iterate, the best point so far (a worse trial point is one their line
         // search or conservative step turns back from), the start gait being the first.
         if (!UsesGradients(o_.algorithm) || value < best_ || evaluations_ == 1) {
+          previous_warm_ = warm_;
           warm_ = c.state;
           if (grad) AdoptTangent();
         }
@@ -460,6 +461,13 @@ class Run {
   bool have_best() const { return best_p_.size() > 0; }
   double Penalty() const { return worst_ + std::max(1.0, std::abs(worst_)); }
 
+  // The cycle of the last gradient computed (empty before the first).
+  const Eigen::VectorXd& gradient_state() const { return new_tangent_y_; }
+  // Searches start again from the cycle they started from before the last evaluation moved
+  // them (BFGS: a lower point whose gradient failed is not its iterate).
+  void RevertWarm() {
+    if (previous_warm_.size() > 0) warm_ = previous_warm_;
+  }
   // Whether the last point evaluated had a gait, and (when asked) a gradient.
   bool last_ok() const { return last_ok_; }
   bool last_gradient_ok() const { return last_gradient_ok_; }
@@ -529,7 +537,7 @@ class Run {
   Eigen::VectorXd best_p_, best_state_;
   // inner solve
   std::unique_ptr<CycleFinder> inner_;
-  Eigen::VectorXd warm_;
+  Eigen::VectorXd warm_, previous_warm_;
   // The family's tangent dx_free/dt at the cycle tangent_y_ (scaled parameters tangent_t_).
   Eigen::MatrixXd tangent_, new_tangent_;
   Eigen::VectorXd tangent_y_, tangent_t_, new_tangent_y_, new_tangent_t_;
@@ -752,6 +760,7 @@ nlopt_result RunBoxBfgs(Run* run, const OptimizeOptions& options, std::vector<do
   const BoxGradient gradient = [run, k](const Eigen::VectorXd& t, Eigen::VectorXd* g) {
     g->resize(k);
     run->InnerObjective(t.data(), g->data());
+    if (!run->last_gradient_ok()) run->RevertWarm();
     return run->last_gradient_ok();
   };
   BoxBfgsResult r;
@@ -996,11 +1005,11 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
   Eigen::VectorXd p_final = run.Parameters(x.data() + nf);
   Eigen::VectorXd warm = run.have_best() ? run.best_state() : result.start_cycle.state;
   if (constrained) warm = run.States(x.data());
-  // So is it for BFGS: its best point may be a trial where the gradient failed, which its
-  // iterate x then did not move to.
-  if ((options.max_multiplier || options.algorithm == OptimizeAlgorithm::kBfgs) &&
-      run.have_best()) {
-    p_final = run.best_parameters();
+  if (options.max_multiplier && run.have_best()) p_final = run.best_parameters();
+  // BFGS ends on its iterate, the last point with a gradient (a lower trial point whose
+  // gradient failed it did not move to), found again from that point's cycle.
+  if (options.algorithm == OptimizeAlgorithm::kBfgs && run.gradient_state().size() > 0) {
+    warm = run.gradient_state();
   }
   result.final_values.resize(k);
   for (int j = 0; j < k; ++j) result.final_values[j] = p_final[vary[static_cast<size_t>(j)]];
