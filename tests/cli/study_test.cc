@@ -398,8 +398,8 @@ std::vector<BadStudy> BadStudies() {
        Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nbounds = { kl = [1, 20] }"),
        "bounds.kl: 'kl' is not varied", true},
       {"optimize unknown algorithm",
-       Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nalgorithm = \"bfgs\""),
-       "jobs\\[0\\].algorithm: unknown optimization algorithm 'bfgs'; known: bobyqa, cobyla", true},
+       Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nalgorithm = \"newton\""),
+       "jobs\\[0\\].algorithm: unknown optimization algorithm 'newton'; known: bobyqa, cobyla", true},
       {"optimize max_evals zero",
        Quadruped("kind = \"optimize\"\nvary = [\"sinalphaF_1\"]\nmax_evals = 0"),
        ":5: jobs\\[0\\].max_evals: must be an integer from 1 to 100000, got 0; write e.g. "
