@@ -743,7 +743,7 @@ nlopt_result RunNlopt(Run* runp, const OptimizeOptions& options, bool constraine
   return code;
 }
 
-// BFGS (box_bfgs.h) on the inner formulation from the scaled parameters x to its best point in
+// BFGS (box_bfgs.h) on the inner formulation from the scaled parameters x to its last iterate in
 // *x: a point without a gait has no value (its penalty is not shown to the algorithm). The stop
 // is told in NLopt's codes.
 nlopt_result RunBoxBfgs(Run* run, const OptimizeOptions& options, std::vector<double>* x,
