@@ -5,6 +5,7 @@
 #include "bounding_quadruped/bounding_quadruped.h"
 
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -179,6 +180,54 @@ TEST_F(QuadrupedChecks, FlowLiftoffForcesAndEventsInEveryPhase) {
     ExpectNear(lambda.data(), c.lambda, kTol, "lambda");
     ExpectNear(FrameworkEvents(z).data(), c.events, kTol, "events");
   }
+}
+
+// The excitation stops at its highest non-zero harmonic (two of the ten by default): its values
+// against the series summed term by term with std::sin and std::cos, while the highest harmonic
+// moves up and down in one parameter buffer (the per-thread answer must follow every change) and
+// while two excitations of different layouts take turns.
+TEST_F(QuadrupedChecks, ExcitationStopsAtItsHighestNonZeroHarmonic) {
+  const FourierExcitation& e = model_.excitation();
+  const auto direct = [&e](double tau, const double* p, double* u, double* du) {
+    const double w = 2 * M_PI * p[e.frequency_index()];
+    for (int a = 0; a < e.num_actuators(); ++a) {
+      const int base = e.frequency_index() + 1 + 2 * e.harmonics() * a;
+      u[a] = du[a] = 0;
+      for (int k = 1; k <= e.harmonics(); ++k) {
+        const double s = p[base + k - 1], c = p[base + e.harmonics() + k - 1];
+        u[a] += s * std::sin(k * w * tau) + c * std::cos(k * w * tau);
+        du[a] += k * w * (s * std::cos(k * w * tau) - c * std::sin(k * w * tau));
+      }
+    }
+  };
+  const FourierExcitation other({{"a", "rad", {0.3}, {0.0, 0.0, 0.2}, true, 0.1}}, 3, 0);
+  Eigen::VectorXd p_other(8);
+  p_other << 0.7, 0.1, 0.3, 0, 0, 0, 0, 0.2;  // f, offset, sin_1..3, cos_1..3
+  Eigen::VectorXd p = p_;
+  EXPECT_EQ(e.ActiveHarmonics(p.data()), 2);
+  const int coslB_10 = static_cast<int>(p.size()) - 1;
+  const int sinlF_7 = model_.parameters().IndexOf("sinlF_7");
+  for (const auto& [index, value, highest] :
+       std::vector<std::tuple<int, double, int>>{{coslB_10, 0.01, 10}, {sinlF_7, -0.02, 10},
+                                                 {coslB_10, 0.0, 7}, {sinlF_7, 0.0, 2}}) {
+    p[index] = value;
+    EXPECT_EQ(e.ActiveHarmonics(p.data()), highest) << model_.parameters()[index].name;
+    EXPECT_EQ(other.ActiveHarmonics(p_other.data()), 3);
+    double got[4], dgot[4], want[4], dwant[4];
+    for (const double tau : {0.0, 0.37, 1.9}) {
+      e.Evaluate(tau, p.data(), got, dgot);
+      direct(tau, p.data(), want, dwant);
+      for (int a = 0; a < 4; ++a) {
+        EXPECT_NEAR(got[a], want[a], 1e-14) << "u[" << a << "] at " << tau;
+        EXPECT_NEAR(dgot[a], dwant[a], 1e-13) << "du[" << a << "] at " << tau;
+      }
+      other.Evaluate(tau, p_other.data(), got, dgot);
+      const double w = 2 * M_PI * 0.7;
+      EXPECT_NEAR(got[0], 0.1 + 0.3 * std::sin(w * tau) + 0.2 * std::cos(3 * w * tau), 1e-14);
+    }
+  }
+  p.segment(kStrideFreq + 1, 80).setZero();
+  EXPECT_EQ(e.ActiveHarmonics(p.data()), 0);
 }
 
 TEST(QuadrupedImpacts, TouchdownMapsMatchTheSpecification) {

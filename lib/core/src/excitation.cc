@@ -1,10 +1,30 @@
 #include "hybridgait/core/excitation.h"
 
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+#include <cstring>
+#include <iterator>
 #include <limits>
 
 #include "hybridgait/core/errors.h"
 
 namespace hybridgait {
+
+namespace {
+
+// The last coefficient vector each thread asked ActiveHarmonics about, and the answer. Excitations
+// with more coefficients than the key holds are not cached (they are counted on every call).
+struct ActiveHarmonicsCache {
+  std::uint64_t id = 0;  // 0: empty (ids start at 1)
+  int n = 0;
+  int active = 0;
+  double key[512];
+};
+thread_local ActiveHarmonicsCache active_harmonics_cache;
+std::atomic<std::uint64_t> next_excitation_id{1};
+
+}  // namespace
 
 FourierExcitation::FourierExcitation(std::vector<Actuator> actuators, int harmonics,
                                      int first_parameter, std::string frequency_name,
@@ -14,7 +34,8 @@ FourierExcitation::FourierExcitation(std::vector<Actuator> actuators, int harmon
       first_(first_parameter),
       frequency_name_(std::move(frequency_name)),
       frequency_default_(frequency_default),
-      frequency_unit_(std::move(frequency_unit)) {
+      frequency_unit_(std::move(frequency_unit)),
+      id_(next_excitation_id.fetch_add(1, std::memory_order_relaxed)) {
   Require(harmonics_ >= 1 && harmonics_ <= 100,
           "FourierExcitation: harmonics = " + std::to_string(harmonics_) +
               " is out of range; give 1..100 harmonics");
@@ -31,6 +52,33 @@ FourierExcitation::FourierExcitation(std::vector<Actuator> actuators, int harmon
     sin_index_.push_back(index);
     index += 2 * harmonics_;
   }
+}
+
+int FourierExcitation::ActiveHarmonics(const double* p) const {
+  // The coefficients follow the frequency parameter; the offsets among them change no answer,
+  // but keeping them in the key keeps it one contiguous block.
+  const double* const coefficients = p + first_ + 1;
+  const int n = sin_index_.back() + 2 * harmonics_ - (first_ + 1);
+  ActiveHarmonicsCache& cache = active_harmonics_cache;
+  const bool cacheable = n <= static_cast<int>(std::size(cache.key));
+  const size_t bytes = sizeof(double) * static_cast<size_t>(n);
+  if (cacheable && cache.id == id_ && cache.n == n &&
+      std::memcmp(cache.key, coefficients, bytes) == 0) {
+    return cache.active;
+  }
+  int active = 0;
+  for (const int base : sin_index_) {
+    for (int k = active + 1; k <= harmonics_; ++k) {
+      if (p[base + k - 1] != 0 || p[base + harmonics_ + k - 1] != 0) active = k;
+    }
+  }
+  if (cacheable) {
+    cache.id = id_;
+    cache.n = n;
+    cache.active = active;
+    std::memcpy(cache.key, coefficients, bytes);
+  }
+  return active;
 }
 
 std::vector<Variable> FourierExcitation::Parameters() const {

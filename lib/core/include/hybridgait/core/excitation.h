@@ -14,10 +14,14 @@
 // They can be set, freed in a cycle search, continued and optimized like any parameter.
 //
 // Evaluate() is a template on the scalar of the clock (double or ceres::Jet) and computes the
-// harmonics by the angle-addition recurrence from one sin/cos pair: no allocation, no table.
+// harmonics by the angle-addition recurrence from one sin/cos pair: no allocation, no table. It
+// stops at the highest harmonic with a non-zero coefficient (ActiveHarmonics: found once per
+// parameter vector, not per evaluation), so a model that declares ten harmonics and drives two
+// pays for two.
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -56,6 +60,12 @@ class FourierExcitation {
   // Stride frequency f from the model's parameters p.
   double Frequency(const double* p) const { return p[first_]; }
 
+  // The highest harmonic k with a non-zero coefficient s_ak or c_ak for some actuator (0 if
+  // none): the terms above it are all zero, so Evaluate stops there with the same result. Found
+  // once per parameter vector: each thread keeps the answer for the last coefficients it saw
+  // (compared bit for bit, so a changed coefficient is always seen).
+  int ActiveHarmonics(const double* p) const;
+
   // u[a] and du[a] (a = 0..num_actuators()-1) at clock value tau, from the model's parameters p.
   template <typename T>
   void Evaluate(const T& tau, const double* p, T* u, T* du) const {
@@ -66,7 +76,7 @@ class FourierExcitation {
     const T s1 = sin(phi), c1 = cos(phi);
     // Sizes and indices in locals: the stores through u and du might alias the members'
     // storage, which would have them loaded again for every term.
-    const int na = num_actuators(), harmonics = harmonics_;
+    const int na = num_actuators(), harmonics = harmonics_, active = ActiveHarmonics(p);
     const int* const sin_index = sin_index_.data();
     const int* const offset_index = offset_index_.data();
     for (int a = 0; a < na; ++a) {
@@ -74,7 +84,7 @@ class FourierExcitation {
       du[a] = T(0.0);
     }
     T sk = s1, ck = c1;  // sin(k phi), cos(k phi)
-    for (int k = 1; k <= harmonics; ++k) {
+    for (int k = 1; k <= active; ++k) {
       for (int a = 0; a < na; ++a) {
         const int base = sin_index[a];
         const double sa = p[base + k - 1], ca = p[base + harmonics + k - 1];
@@ -98,6 +108,9 @@ class FourierExcitation {
   std::string frequency_unit_;
   std::vector<int> offset_index_;  // -1: no offset
   std::vector<int> sin_index_;     // parameter index of sin<name>_1; cos<name>_1 follows sin_H
+  // Identifies this excitation's layout in the per-thread cache of ActiveHarmonics (a copy has
+  // the same layout, so it keeps the id).
+  std::uint64_t id_;
 };
 
 }  // namespace hybridgait
