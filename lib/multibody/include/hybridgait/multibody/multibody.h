@@ -188,13 +188,12 @@ class Multibody {
   SolveStatus DenseConstrainedDynamics(const T* q, const T* dq, const double* p,
                                        ContactSet closed, VectorQ<T>* ddq,
                                        ContactVectors<T>* lambda, const T* u = nullptr) const {
-    ddq->setConstant(T(std::nan("")));
-    for (int c = 0; c < kNc; ++c) (*lambda)[c].setConstant(T(std::nan("")));
-    if (!ValidSet(closed)) return SolveStatus::kInvalidContactSet;
     MatrixQ<T> M;
     VectorQ<T> h;
     ContactKinematics<T> ck;
-    Dynamics<T>(q, dq, p, &M, &h, &ck, nullptr, u);
+    if (!ConstrainedTerms(q, dq, p, closed, u, ddq, lambda, &M, &h, &ck)) {
+      return SolveStatus::kInvalidContactSet;
+    }
     return DenseSolve(M, h, ck, closed, ddq, lambda);
   }
 
@@ -489,6 +488,19 @@ class Multibody {
 
  private:
   static bool ValidSet(ContactSet s) { return kNc >= 32 || (s.bits() >> kNc) == 0; }
+  // What every constrained solve starts from, the block and the dense one alike: ddq and lambda
+  // NaN (as a failed solve leaves them), then M, h and the contact kinematics at (q, dq). False
+  // (and nothing evaluated) for a contact set naming contacts the mechanism lacks.
+  template <typename T>
+  bool ConstrainedTerms(const T* q, const T* dq, const double* p, ContactSet closed, const T* u,
+                        VectorQ<T>* ddq, ContactVectors<T>* lambda, MatrixQ<T>* M,
+                        VectorQ<T>* h, ContactKinematics<T>* ck) const {
+    ddq->setConstant(T(std::nan("")));
+    for (int c = 0; c < kNc; ++c) (*lambda)[c].setConstant(T(std::nan("")));
+    if (!ValidSet(closed)) return false;
+    Dynamics<T>(q, dq, p, M, h, ck, nullptr, u);
+    return true;
+  }
 
   // ---- Caches ----
   // With K::kNumParameters declared (and K without data members, so that results depend on the
@@ -1008,13 +1020,12 @@ template <typename T>
 SolveStatus Multibody<K>::SolveConstrainedDynamics(const T* q, const T* dq, const double* p,
                                                    ContactSet closed, VectorQ<T>* ddq,
                                                    ContactVectors<T>* lambda, const T* u) const {
-  ddq->setConstant(T(std::nan("")));
-  for (int c = 0; c < kNc; ++c) (*lambda)[c].setConstant(T(std::nan("")));
-  if (!ValidSet(closed)) return SolveStatus::kInvalidContactSet;
   MatrixQ<T> M;
   VectorQ<T> h;
   ContactKinematics<T> ck;
-  Dynamics<T>(q, dq, p, &M, &h, &ck, nullptr, u);
+  if (!ConstrainedTerms(q, dq, p, closed, u, ddq, lambda, &M, &h, &ck)) {
+    return SolveStatus::kInvalidContactSet;
+  }
   if constexpr (kBlockSolve && std::is_same_v<T, double>) {
     return BlockSolve(M, h, ck, closed, ddq, lambda);
   } else {
