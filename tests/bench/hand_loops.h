@@ -52,7 +52,9 @@ class HandDopri5 {
 
   // One stride from (0, y0): integrates, applies jumps, restarts, until a jump ends the stride.
   // Returns false on failure. y_out: the state after the stride-ending jump; *t_out its time.
-  bool Stride(const double* y0, double t_max, double* y_out, double* t_out, LoopCounters* c) {
+  // Not inlined, so that a profiler counts the stride as one call (BENCHMARKS.md, QF).
+  __attribute__((noinline)) bool Stride(const double* y0, double t_max, double* y_out,
+                                        double* t_out, LoopCounters* c) {
     double t = 0;
     std::memcpy(y_, y0, sizeof(y_));
     Restart(t);
@@ -329,7 +331,9 @@ class HandCvode {
     init_fraction_ = init_step_fraction;
   }
 
-  bool Stride(const double* y0, double t_max, double* y_out, double* t_out, LoopCounters* c) {
+  // Not inlined, so that a profiler counts the stride as one call (BENCHMARKS.md, QF).
+  __attribute__((noinline)) bool Stride(const double* y0, double t_max, double* y_out,
+                                        double* t_out, LoopCounters* c) {
     double* y = N_VGetArrayPointer(y_);
     std::memcpy(y, y0, sizeof(double) * N);
     double t = 0;
