@@ -2,6 +2,7 @@
 // key), a seeded fuzz of the parser, every file in studies/, and `hybridgait study` end to end
 // through the real binary: files, summary.json, agreement with the single subcommands, exit codes.
 #include "hybridgait/study/study.h"
+#include "hybridgait/study/study_report.h"
 #include "hybridgait/study/study_run.h"
 
 #include <dirent.h>
@@ -18,6 +19,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "builtin_models.h"
@@ -1291,6 +1293,58 @@ strides = 1
   EXPECT_EQ(on["initial_state"], walk["final_state"]);
   CheckedStudy wrong;
   EXPECT_THROW(RunStudy(s, std::move(wrong), BuiltinModels(), run, &written), InvalidArgument);
+}
+
+// The report is made from the run's typed results, not from the files the run wrote: with every
+// job file altered or removed after the run, WriteStudyReport gives the same page, byte for byte,
+// with the numbers and pictures of the results.
+TEST_F(StudyCli, LibraryReportComesFromTypedResultsNotFromTheFolder) {
+  using namespace hybridgait;
+  const Study s = ParseStudy(R"(model = "simplest_walker"
+[[jobs]]
+kind = "find_cycle"
+name = "cycle"
+[[jobs]]
+kind = "continue"
+name = "branch"
+start = "cycle"
+param = "slope"
+to = 0.0095
+max_points = 3
+[[jobs]]
+kind = "orbit_diagram"
+name = "od"
+start = "cycle"
+x = {param = "slope", values = [0.009]}
+transient_strides = 2
+recorded_strides = 4
+max_period = 2
+)", "report.toml", &BuiltinModels());
+  StudyRunOptions run;
+  run.dir = dir_;
+  std::vector<std::string> written;
+  const StudyOutcome out = RunStudy(s, CheckStudy(s, BuiltinModels()), BuiltinModels(), run, &written);
+  ASSERT_EQ(out.status, StudyStatus::kOk);
+  ASSERT_EQ(out.results.size(), 3u);
+  ASSERT_TRUE(std::holds_alternative<FindCycleJobResult>(out.results[0]));
+  const SimulatorOptions sim = ResolveIntegratorFlags(StudyIntegratorFlags(s.integrator), SimulatorOptions{});
+  WriteStudyReport(s, dir_, out, sim, BuiltinModels());
+  const std::string page = ReadText(dir_ + "/index.html");
+  const CycleResult& cycle = std::get<FindCycleJobResult>(out.results[0]).cycle;
+  char stride_time[32];
+  std::snprintf(stride_time, sizeof stride_time, "%.10g", cycle.stride_time);
+  EXPECT_THAT(page, HasSubstr(stride_time));
+  EXPECT_THAT(page, HasSubstr("Branch of branch"));
+  EXPECT_THAT(page, HasSubstr("Orbit diagram od"));
+  EXPECT_THAT(page, HasSubstr("strides at real time (animated SVG)"));
+  // Every job file altered or removed: the documents and pictures the page was made from.
+  for (const char* f : {"cycle.json", "branch.json", "branch.svg", "od.json"}) {
+    std::ofstream(dir_ + "/" + f, std::ios::trunc) << "{\"stride_time\": 99, \"points\": []}\n<svg>x</svg>";
+  }
+  ASSERT_EQ(std::remove((dir_ + "/od.svg").c_str()), 0);
+  std::remove((dir_ + "/index.html").c_str());
+  WriteStudyReport(s, dir_, out, sim, BuiltinModels());
+  EXPECT_EQ(ReadText(dir_ + "/index.html"), page);
 }
 
 // A shipped study with its grid made smaller: every (from, to) pair of `edits` replaced once.

@@ -135,21 +135,29 @@ Json BifurcationsJobToJson(const BifurcationsJobResult& r) {
   return j;
 }
 
+namespace {
+
+bool AnyPoints(const BifurcationsJobResult& r) {
+  return !r.tree.branches.empty() && !r.tree.branches[0].result.branch.points.empty();
+}
+
+}  // namespace
+
+std::string BifurcationsJobPlot(const BifurcationsJobResult& r) {
+  if (!AnyPoints(r) || r.job.plot_path.empty()) return "";
+  const ResolvedContinueJob& b = r.job.branch;
+  const HybridModel& m = *b.in.model;
+  std::string x_unit;
+  if (const auto k = m.parameters().Find(b.param)) x_unit = m.parameters()[*k].unit;
+  return BifurcationTreeToSvg(r.tree, r.job.plot_y, m.name() + ": bifurcation diagram in " + b.param,
+                              x_unit);
+}
+
 void WriteBifurcationsJobFiles(const BifurcationsJobResult& r) {
   std::vector<OutputFile> outputs;
-  const bool any_points = !r.tree.branches.empty() && !r.tree.branches[0].result.branch.points.empty();
-  if (any_points) {
+  if (AnyPoints(r)) {
     if (!r.job.out.empty()) outputs.push_back({r.job.out, BifurcationTreeToCsv(r.tree)});
-    if (!r.job.plot_path.empty()) {
-      const ResolvedContinueJob& b = r.job.branch;
-      const HybridModel& m = *b.in.model;
-      std::string x_unit;
-      if (const auto k = m.parameters().Find(b.param)) x_unit = m.parameters()[*k].unit;
-      outputs.push_back({r.job.plot_path,
-                         BifurcationTreeToSvg(r.tree, r.job.plot_y,
-                                              m.name() + ": bifurcation diagram in " + b.param,
-                                              x_unit)});
-    }
+    if (!r.job.plot_path.empty()) outputs.push_back({r.job.plot_path, BifurcationsJobPlot(r)});
   }
   if (!r.job.save.empty()) outputs.push_back({r.job.save, DumpJson(BifurcationsJobToJson(r))});
   WriteFilesAtomically(outputs);

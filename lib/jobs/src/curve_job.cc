@@ -89,15 +89,18 @@ bool CurveJobSucceeded(const CurveJobResult& r) {
   return r.curve.status == ContinuationStatus::kReachedEnd;
 }
 
+std::string CurveJobPlot(const CurveJobResult& r) {
+  if (r.curve.points.empty() || r.job.plot.empty()) return "";
+  const std::string title = r.job.in.model->name() + ": " + ToString(r.curve.type) +
+                            " curve in (" + r.curve.parameter + ", " + r.curve.second + ")";
+  return CurveToSvg(r.curve, r.job.x_unit, r.job.y_unit, title);
+}
+
 void WriteCurveJobFiles(const CurveJobResult& r) {
   std::vector<OutputFile> outputs;
   if (!r.curve.points.empty()) {
     if (!r.job.out.empty()) outputs.push_back({r.job.out, CurveToCsv(r.curve)});
-    if (!r.job.plot.empty()) {
-      const std::string title = r.job.in.model->name() + ": " + ToString(r.curve.type) +
-                                " curve in (" + r.curve.parameter + ", " + r.curve.second + ")";
-      outputs.push_back({r.job.plot, CurveToSvg(r.curve, r.job.x_unit, r.job.y_unit, title)});
-    }
+    if (!r.job.plot.empty()) outputs.push_back({r.job.plot, CurveJobPlot(r)});
   }
   WriteFilesAtomically(outputs);
 }

@@ -402,13 +402,19 @@ bool ContinueJobSucceeded(const ContinueJobResult& r) {
   return r.continuation.status == ContinuationStatus::kReachedEnd;
 }
 
+std::string ContinueJobPlot(const ContinueJobResult& r) {
+  const Branch& branch = r.continuation.branch;
+  if (branch.points.empty() || r.job.plot_path.empty()) return "";
+  return BranchToSvg(branch, r.job.plot);
+}
+
 void WriteContinueJobFiles(const ContinueJobResult& r) {
   // Every output rendered first, then all written together: all or nothing.
   std::vector<OutputFile> outputs;
   const Branch& branch = r.continuation.branch;
   if (!branch.points.empty()) {
     if (!r.job.out.empty()) outputs.push_back({r.job.out, BranchToCsv(branch)});
-    if (!r.job.plot_path.empty()) outputs.push_back({r.job.plot_path, BranchToSvg(branch, r.job.plot)});
+    if (!r.job.plot_path.empty()) outputs.push_back({r.job.plot_path, ContinueJobPlot(r)});
   }
   if (!r.job.save.empty()) outputs.push_back({r.job.save, BranchToJson(r.document)});
   WriteFilesAtomically(outputs);

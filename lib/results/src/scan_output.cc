@@ -108,6 +108,22 @@ long SweepPointFromJson(const Json& j, SweepResult* r) {
   return k;
 }
 
+SweepTally TallySweep(const SweepResult& r) {
+  SweepTally t;
+  for (const SweepPoint& p : r.points) {
+    t.converged += p.converged();
+    t.stable += p.stable;
+  }
+  return t;
+}
+
+double ReturnFraction(const BasinResult& r) {
+  long returned = 0;
+  for (const BasinCell& c : r.cells) returned += c.outcome == BasinOutcome::kReturns;
+  const long n = static_cast<long>(r.cells.size());
+  return n > 0 ? static_cast<double>(returned) / static_cast<double>(n) : 0.0;
+}
+
 Json SweepToJson(const SweepResult& r) {
   Json j;
   j["kind"] = "sweep";
@@ -116,14 +132,10 @@ Json SweepToJson(const SweepResult& r) {
   Json values = Json::object();
   for (size_t a = 0; a < r.parameters.size(); ++a) values[r.parameters[a]] = r.values[a];
   j["values"] = values;
-  long converged = 0, stable = 0;
-  for (const SweepPoint& p : r.points) {
-    converged += p.converged();
-    stable += p.stable;
-  }
+  const SweepTally tally = TallySweep(r);
   j["points_total"] = r.points.size();
-  j["converged"] = converged;
-  j["stable"] = stable;
+  j["converged"] = tally.converged;
+  j["stable"] = tally.stable;
   Json points = Json::array();
   for (size_t k = 0; k < r.points.size(); ++k) points.push_back(SweepPointToJson(r, static_cast<long>(k)));
   j["points"] = points;
@@ -199,7 +211,7 @@ Json BasinToJson(const BasinResult& r, const std::vector<std::string>& state_nam
   long counts[4] = {0, 0, 0, 0};
   for (const BasinCell& c : r.cells) ++counts[static_cast<int>(c.outcome)];
   const long n = static_cast<long>(r.cells.size());
-  j["return_fraction"] = n > 0 ? static_cast<double>(counts[0]) / static_cast<double>(n) : 0.0;
+  j["return_fraction"] = ReturnFraction(r);
   Json tally = Json::object();
   for (const NamedValue<BasinOutcome>& o : kBasinOutcomes) {
     tally[o.name] = counts[static_cast<int>(o.value)];

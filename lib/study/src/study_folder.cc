@@ -122,7 +122,7 @@ StudyFolderResult RunStudyFolder(const std::string& file, ModelRegistry* models,
     if (writer) {
       const SimulatorOptions simulator =
           ResolveIntegratorFlags(StudyIntegratorFlags(s.integrator), SimulatorOptions{});
-      WriteStudyReport(s, dir, result.outcome.summary, simulator, *models);
+      WriteStudyReport(s, dir, result.outcome, simulator, *models);
       std::error_code ec;  // the files are final; a checkpoint left behind is harmless
       for (const std::string& c : result.outcome.checkpoints) std::filesystem::remove(c, ec);
     }

@@ -472,33 +472,41 @@ GridJobResult RunGridJob(const StudyJob& job, const GridJobInputs& in, const Sim
 }
 
 
+std::string GridJobPlot(const StudyJob& job, const HybridModel& m, const GridJobResult& r) {
+  const std::string title = job.name + " (" + m.name() + ")";
+  switch (r.kind) {
+    case StudyJobKind::kSweep: return SweepToSvg(r.sweep, title);
+    case StudyJobKind::kBasin: {
+      const int ix = m.continuous_states().IndexOf(r.basin.x_state);
+      const int iy = m.continuous_states().IndexOf(r.basin.y_state);
+      return BasinToSvg(r.basin, r.cycle[ix], r.cycle[iy], title);
+    }
+    case StudyJobKind::kOrbitDiagram: return OrbitDiagramToSvg(r.orbit_diagram, title);
+    default: throw InvalidArgument(job.where + ": not a grid job");
+  }
+}
+
 GridJobFiles RenderGridJob(const StudyJob& job, const HybridModel& m, const GridJobResult& r) {
   std::vector<std::string> states;
   for (int i = 0; i < m.ny(); ++i) states.push_back(m.continuous_states()[i].name);
-  const std::string title = job.name + " (" + m.name() + ")";
   GridJobFiles out;
   switch (r.kind) {
     case StudyJobKind::kSweep:
       out.document = SweepToJson(r.sweep);
       out.csv = SweepToCsv(r.sweep);
-      out.svg = SweepToSvg(r.sweep, title);
       break;
-    case StudyJobKind::kBasin: {
-      const int ix = m.continuous_states().IndexOf(r.basin.x_state);
-      const int iy = m.continuous_states().IndexOf(r.basin.y_state);
+    case StudyJobKind::kBasin:
       out.document = BasinToJson(r.basin, states, r.cycle);
       out.csv = BasinToCsv(r.basin, states);
-      out.svg = BasinToSvg(r.basin, r.cycle[ix], r.cycle[iy], title);
       break;
-    }
     case StudyJobKind::kOrbitDiagram:
       out.document = OrbitDiagramToJson(r.orbit_diagram);
       out.csv = OrbitDiagramToCsv(r.orbit_diagram);
-      out.svg = OrbitDiagramToSvg(r.orbit_diagram, title);
       break;
     default:
       throw InvalidArgument(job.where + ": not a grid job");
   }
+  out.svg = GridJobPlot(job, m, r);
   return out;
 }
 

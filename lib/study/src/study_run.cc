@@ -445,6 +445,7 @@ void Keep(const CurveJobResult&, const std::string&, const Values&, Starts*) {}
 struct JobRun {
   Json document;
   bool ok = false;
+  StudyJobResult result;
 };
 
 // A simulate, find_cycle, continue or optimize job as CheckStudy resolved it: completed with the
@@ -455,9 +456,10 @@ JobRun RunResolvedJob(Resolved job, const std::string& name, const ModelInputOpt
                       const Values& parameters, Starts* starts) {
   if (start_inputs != nullptr) SetInputs(&job, ResolveModelInputs(*start_inputs, models));
   SetDirectory(&job, prefix);
-  const auto r = Run(std::move(job));
-  JobRun out{Render(r, writer), Succeeded(r)};
+  auto r = Run(std::move(job));
+  JobRun out{Render(r, writer), Succeeded(r), {}};
   if (out.ok) Keep(r, name, parameters, starts);
+  out.result = std::move(r);
   return out;
 }
 
@@ -532,7 +534,7 @@ class StudyRunner {
 
   // A sweep, basin or orbit diagram: run by run_.run_grid (or here), its files written together.
   void RunGrid(const StudyJob& job, ResolvedGridJob* grid, const StudyJobStart* start,
-               StudyJobRecord* record) {
+               StudyJobRecord* record, StudyJobResult* typed) {
     // The inputs from the start (resolved when the job runs).
     const ModelInputOptions start_inputs = StudyModelInputs(s_, &job, start);
     const Values parameters = Parameters(job, start);
@@ -553,8 +555,9 @@ class StudyRunner {
       files = RenderGridJob(job, *in.model, result);
       if (job.kind == StudyJobKind::kSweep) {
         // The parameters it ran with, for the jobs that start from one of its points.
-        starts_.sweeps[job.name] = {std::move(result.sweep), parameters};
+        starts_.sweeps[job.name] = {result.sweep, parameters};
       }
+      *typed = std::move(result);
       return 0;
     });
     if (run_.writer) {
@@ -574,12 +577,12 @@ class StudyRunner {
   // files it made listed.
   template <typename Resolved>
   void RunOther(const StudyJob& job, Resolved resolved, const StudyJobStart* start,
-                StudyJobRecord* record) {
+                StudyJobRecord* record, StudyJobResult* typed) {
     const ModelInputOptions start_inputs = StudyModelInputs(s_, &job, start);
     const ModelInputOptions* from_start = start != nullptr ? &start_inputs : nullptr;
     const Values parameters = Parameters(job, start);
     // Bad input found only now (an output that cannot be written after all) names the job.
-    const JobRun ran = WithJobContext(job, [&] {
+    JobRun ran = WithJobContext(job, [&] {
       return RunResolvedJob(std::move(resolved), job.name, from_start, models_, prefix_,
                             run_.writer, parameters, &starts_);
     });
@@ -594,6 +597,7 @@ class StudyRunner {
     record->message = StringField(ran.document, "message");
     record->status = ran.ok ? StudyJobStatus::kOk : StudyJobStatus::kFailed;
     if (!ran.ok) status_ = StudyStatus::kFailed;
+    *typed = std::move(ran.result);
   }
 
   const Study& s_;
@@ -608,10 +612,12 @@ class StudyRunner {
 
 StudyOutcome StudyRunner::Run(CheckedStudy checked) {
   outcome_.records.resize(s_.jobs.size());
+  outcome_.results.resize(s_.jobs.size());
   if (run_.writer) ClaimOutputs();
   for (size_t k = 0; k < s_.jobs.size(); ++k) {
     const StudyJob& job = s_.jobs[k];
     StudyJobRecord& record = outcome_.records[k];
+    StudyJobResult& typed = outcome_.results[k];
     // Files of an earlier run in the same directory would look like results of this one.
     if (run_.writer) {
       for (const std::string& ext : StudyJobExtensions(job)) {
@@ -629,9 +635,9 @@ StudyOutcome StudyRunner::Run(CheckedStudy checked) {
       status_ = StudyStatus::kFailed;
     } else {
       Logger().info("study {}: job {} ({})", s_.name, job.name, ToString(job.kind));
-      std::visit(Overloaded{[&](ResolvedGridJob& grid) { RunGrid(job, &grid, start, &record); },
+      std::visit(Overloaded{[&](ResolvedGridJob& grid) { RunGrid(job, &grid, start, &record, &typed); },
                             [&](auto& other) -> void {
-                              RunOther(job, std::move(other), start, &record);
+                              RunOther(job, std::move(other), start, &record, &typed);
                             }},
                  checked.jobs[k]);
     }

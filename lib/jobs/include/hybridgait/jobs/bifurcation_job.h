@@ -109,6 +109,9 @@ std::string BifurcationTreeToCsv(const BifurcationTree& tree);
 // without points.
 std::string BifurcationTreeToSvg(const BifurcationTree& tree, const std::string& y,
                                  const std::string& title, const std::string& x_unit);
+// The diagram (SVG) the job's plot path gets; empty if it names none or the first branch has no
+// points.
+std::string BifurcationsJobPlot(const BifurcationsJobResult& r);
 // Writes the CSV, SVG and JSON the job names, all or nothing.
 void WriteBifurcationsJobFiles(const BifurcationsJobResult& r);
 

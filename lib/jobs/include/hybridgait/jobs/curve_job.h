@@ -99,6 +99,9 @@ struct CurveJobResult {
 CurveJobResult RunCurveJob(ResolvedCurveJob job);
 // The curve reached `to`.
 bool CurveJobSucceeded(const CurveJobResult& r);
+// The curve's picture (SVG) the job's plot path gets; empty if it names none or the curve has no
+// points.
+std::string CurveJobPlot(const CurveJobResult& r);
 // Writes the CSV and SVG the job names (only if the curve has points), all or nothing.
 void WriteCurveJobFiles(const CurveJobResult& r);
 Json CurveJobToJson(const CurveJobResult& r);

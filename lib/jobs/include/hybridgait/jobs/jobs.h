@@ -327,6 +327,8 @@ bool FindContinueStart(ResolvedContinueJob& job, Eigen::VectorXd* x0, double* la
 // `progress` (optional) is called after every point, as Continue's callback.
 ContinueJobResult RunContinueJob(ResolvedContinueJob job, const ContinuationCallback& progress = {});
 bool ContinueJobSucceeded(const ContinueJobResult& r);
+// The branch plot (SVG) the job's --plot gets; empty if it names none or the branch has no points.
+std::string ContinueJobPlot(const ContinueJobResult& r);
 // Writes the CSV, SVG and saved JSON the job names (the CSV and SVG only if the branch has
 // points), all or nothing.
 void WriteContinueJobFiles(const ContinueJobResult& r);

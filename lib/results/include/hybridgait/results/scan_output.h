@@ -27,6 +27,14 @@ long SweepPointFromJson(const Json& j, SweepResult* r);
 long BasinCellFromJson(const Json& j, const std::vector<std::string>& state_names, BasinResult* r);
 long OrbitPointFromJson(const Json& j, OrbitDiagramResult* r);
 
+// The documents' tallies: a sweep's points that converged and that are stable ("converged",
+// "stable"), and a basin's fraction of cells that return to the cycle ("return_fraction").
+struct SweepTally {
+  long converged = 0, stable = 0;
+};
+SweepTally TallySweep(const SweepResult& r);
+double ReturnFraction(const BasinResult& r);
+
 // The documents: every point in grid order and a tally.
 Json SweepToJson(const SweepResult& r);
 Json BasinToJson(const BasinResult& r, const std::vector<std::string>& state_names,

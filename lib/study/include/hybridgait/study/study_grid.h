@@ -89,5 +89,7 @@ GridJobResult RunGridJob(const StudyJob& job, const GridJobInputs& in, const Sim
 
 // The job's files (title: "NAME (MODEL)").
 GridJobFiles RenderGridJob(const StudyJob& job, const HybridModel& model, const GridJobResult& result);
+// The job's picture alone (NAME.svg, as RenderGridJob gives it).
+std::string GridJobPlot(const StudyJob& job, const HybridModel& model, const GridJobResult& result);
 
 }  // namespace hybridgait

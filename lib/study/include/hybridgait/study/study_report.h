@@ -9,14 +9,15 @@
 #include "hybridgait/core/registry.h"
 #include "hybridgait/sim/simulator_options.h"
 #include "hybridgait/study/study.h"
-#include "hybridgait/text/json.h"
+#include "hybridgait/study/study_run.h"
 
 namespace hybridgait {
 
-// Reads the jobs' documents and plots from `dir` as `summary` (the summary.json document) lists
-// them and writes dir/index.html atomically. The study's model and its drawing come from
-// `models`; animations use the study's simulator options.
-void WriteStudyReport(const Study& study, const std::string& dir, const Json& summary,
+// Writes dir/index.html atomically from RunStudy's `outcome` of `study`: each job's status,
+// message and files from its record, its numbers and pictures from its typed result (the same
+// renderers made its files; nothing is read back from `dir`). The study's model and its drawing
+// come from `models`; animations use the study's simulator options.
+void WriteStudyReport(const Study& study, const std::string& dir, const StudyOutcome& outcome,
                       const SimulatorOptions& simulator, const ModelRegistry& models);
 
 }  // namespace hybridgait

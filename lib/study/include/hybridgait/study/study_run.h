@@ -4,7 +4,7 @@
 // (CheckStudy), completed with its start's state and parameters when it runs, and its typed
 // result gives the start of the later jobs that name it (an end state, a periodic
 // state, a branch point, an optimized gait with its parameters; nothing is read back from a
-// document). Grid jobs (sweep, basin, orbit_diagram) go to the grid runner
+// document) and, kept in the outcome, the report's numbers and pictures. Grid jobs (sweep, basin, orbit_diagram) go to the grid runner
 // (hybridgait/study/study_grid.h), through a callback where the caller adds progress lines and the
 // exchange between processes. The runner writes, into the study's directory, each job's files
 // (NAME.json, the subcommand's --json document; NAME.csv; NAME.svg) and summary.json, rewritten
@@ -123,8 +123,15 @@ struct StudyJobRecord {
   std::vector<std::pair<std::string, std::string>> files;  // (kind, file name in the directory)
 };
 
+// A job's typed result as this run made it (the structs the results layer turns into the job's
+// files), for the report: empty (monostate) for a job that was skipped.
+using StudyJobResult =
+    std::variant<std::monostate, SimulateJobResult, FindCycleJobResult, ContinueJobResult,
+                 OptimizeJobResult, GridJobResult, BifurcationsJobResult, CurveJobResult>;
+
 struct StudyOutcome {
   std::vector<StudyJobRecord> records;   // one per job, in order
+  std::vector<StudyJobResult> results;   // one per job, in order
   StudyStatus status = StudyStatus::kOk;
   Json summary;                          // summary.json (StudySummaryJson)
   std::vector<std::string> checkpoints;  // grid jobs' checkpoint files (removable once final)
