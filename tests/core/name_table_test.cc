@@ -2,6 +2,8 @@
 // parsing and the known-names list, and they agree.
 #include "hybridgait/core/name_table.h"
 
+#include "hybridgait/core/model.h"  // Direction
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -45,6 +47,16 @@ TEST(NameTable, UnknownNameListsTheKnownOnes) {
               ThrowsMessage<UnknownName>("unknown colour 'mauve'; known: red, green, blue"));
   EXPECT_EQ(kColours.UnknownText("x", "colour"),
             "unknown colour 'x' for colour; known: red, green, blue");
+}
+
+// An event's direction: the model file's names, from the one table ToString uses.
+TEST(NameTable, DirectionRoundTrip) {
+  for (Direction d : {Direction::kFalling, Direction::kEither, Direction::kRising}) {
+    EXPECT_EQ(kDirections.Parse(ToString(d)), d);
+  }
+  EXPECT_STREQ(ToString(Direction::kFalling), "falling");
+  EXPECT_EQ(kDirections.Known(), "rising, falling, either");
+  EXPECT_STREQ(ToString(static_cast<Direction>(5)), "unknown");
 }
 
 }  // namespace

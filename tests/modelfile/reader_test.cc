@@ -209,7 +209,7 @@ TEST(ModelFileReader, BadFilesGiveOneLineWithFileLineKeyAndFix) {
       {"force on a non-coordinate", Replace(base, "q = \"-c*q\"", "dq = \"-c*q\""), "bad.toml:36: key 'forces.dq'",
        "not a coordinate"},
       {"bad direction", Replace(base, "\"falling\"", "\"down\""), "bad.toml:40: key 'events[0].direction'",
-       "rising"},
+       "unknown direction 'down'; use \"rising\", \"falling\" or \"either\""},
       {"default out of bounds", Replace(base, "default = 2.0\nlower = 0", "default = -2.0\nlower = 0"),
        "bad.toml:6: key 'parameters[0].default'", "out of range"},
       {"reserved name", Replace(base, "name = \"c\"", "name = \"pi\""), "bad.toml:16: key 'parameters[3].name'",

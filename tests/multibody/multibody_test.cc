@@ -401,6 +401,22 @@ TEST(Multibody, StateDerivativeGathersAndScattersAndReportsSingularMassMatrices)
   EXPECT_TRUE(std::isnan(dydt[3]) && std::isnan(dydt[0]));
 }
 
+// Each status's one name table gives ToString, parsing and the known names, and they agree with
+// the names messages and documents have always printed.
+TEST(Multibody, StatusNameTablesRoundTrip) {
+  for (SolveStatus v : {SolveStatus::kOk, SolveStatus::kSingular, SolveStatus::kInvalidContactSet}) {
+    EXPECT_EQ(kSolveStatuses.Parse(ToString(v)), v);
+  }
+  EXPECT_EQ(kSolveStatuses.Known(), "ok, singular, invalid_contact_set");
+  for (ImpactStatus v : {ImpactStatus::kOk, ImpactStatus::kSingular, ImpactStatus::kNoConsistentSet,
+                         ImpactStatus::kInvalidContactSet}) {
+    EXPECT_EQ(kImpactStatuses.Parse(ToString(v)), v);
+  }
+  EXPECT_EQ(kImpactStatuses.Known(), "ok, singular, no_consistent_set, invalid_contact_set");
+  EXPECT_STREQ(ToString(static_cast<ImpactStatus>(9)), "unknown");
+  EXPECT_THROW(kSolveStatuses.Parse("Singular"), UnknownName);
+}
+
 TEST(Multibody, StatusNamesAndNoAllocation) {
   EXPECT_STREQ(ToString(ImpactStatus::kNoConsistentSet), "no_consistent_set");
   EXPECT_STREQ(ToString(SolveStatus::kSingular), "singular");

@@ -7,17 +7,7 @@
 
 namespace hybridgait {
 
-const char* ToString(Direction d) {
-  switch (d) {
-    case Direction::kFalling:
-      return "falling";
-    case Direction::kEither:
-      return "either";
-    case Direction::kRising:
-      return "rising";
-  }
-  return "unknown";
-}
+const char* ToString(Direction d) { return kDirections.Name(d); }
 
 HybridModel::HybridModel(std::string name, std::string description, Layout y, Layout z, Layout p,
                          std::vector<EventSpec> events, SectionSpec section,

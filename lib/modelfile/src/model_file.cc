@@ -930,14 +930,16 @@ void Reader::ReadEvents(const toml::table& root) {
     if (const toml::node* n = t.get("description")) spec.description = String(*n, path + ".description", "heelstrike");
     if (const toml::node* n = t.get("direction")) {
       const std::string d = String(*n, path + ".direction", "rising");
-      if (d == "rising") {
-        spec.direction = Direction::kRising;
-      } else if (d == "falling") {
-        spec.direction = Direction::kFalling;
-      } else if (d == "either") {
-        spec.direction = Direction::kEither;
+      if (const std::optional<Direction> dir = kDirections.Find(d)) {
+        spec.direction = *dir;
       } else {
-        Fail(n, path + ".direction", "unknown direction '" + d + "'; use \"rising\", \"falling\" or \"either\"");
+        // "use "rising", "falling" or "either"", the table's names in its order.
+        const std::vector<std::string> names = kDirections.Names();
+        std::string use;
+        for (size_t i = 0; i < names.size(); ++i) {
+          use += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + ("\"" + names[i] + "\"");
+        }
+        Fail(n, path + ".direction", "unknown direction '" + d + "'; use " + use);
       }
     }
     if (const toml::node* n = t.get("priority")) {

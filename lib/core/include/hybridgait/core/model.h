@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 
 #include "hybridgait/core/layout.h"
+#include "hybridgait/core/name_table.h"
 
 namespace hybridgait {
 
@@ -34,7 +35,14 @@ enum class Direction : int {
   kEither = 0,    // any sign change
   kRising = 1,    // g goes from negative to positive (Remy's framework convention)
 };
-const char* ToString(Direction d);
+// As a model file writes them (an event's `direction`), in the order its messages list them.
+inline constexpr NamedValue<Direction> kDirectionNames[] = {
+    {Direction::kRising, "rising"},
+    {Direction::kFalling, "falling"},
+    {Direction::kEither, "either"},
+};
+inline constexpr NameTable<Direction> kDirections{"direction", kDirectionNames};
+const char* ToString(Direction d);  // kDirections' name
 
 struct EventSpec {
   std::string name;  // e.g. "heelstrike", "touchdown_front"

@@ -38,6 +38,7 @@
 #include <Eigen/Core>
 #include <ceres/jet.h>
 
+#include "hybridgait/core/name_table.h"
 #include "hybridgait/core/scalar.h"
 #include "hybridgait/multibody/block_solve.h"
 #include "hybridgait/multibody/generated.h"
@@ -52,7 +53,13 @@ enum class SolveStatus {
   kSingular,           // M is not positive definite, or the closed contacts' constraints conflict
   kInvalidContactSet,  // the set names a contact index >= NC
 };
-const char* ToString(SolveStatus s);  // "ok", "singular", "invalid_contact_set"
+inline constexpr NamedValue<SolveStatus> kSolveStatusNames[] = {
+    {SolveStatus::kOk, "ok"},
+    {SolveStatus::kSingular, "singular"},
+    {SolveStatus::kInvalidContactSet, "invalid_contact_set"},
+};
+inline constexpr NameTable<SolveStatus> kSolveStatuses{"solve status", kSolveStatusNames};
+const char* ToString(SolveStatus s);  // kSolveStatuses' name
 
 enum class ImpactStatus {
   kOk,
@@ -60,7 +67,14 @@ enum class ImpactStatus {
   kNoConsistentSet,      // no contact set satisfies the complementarity conditions (numerically)
   kInvalidContactSet,    // a set names a contact index >= NC
 };
-const char* ToString(ImpactStatus s);  // "ok", "singular", "no_consistent_set", ...
+inline constexpr NamedValue<ImpactStatus> kImpactStatusNames[] = {
+    {ImpactStatus::kOk, "ok"},
+    {ImpactStatus::kSingular, "singular"},
+    {ImpactStatus::kNoConsistentSet, "no_consistent_set"},
+    {ImpactStatus::kInvalidContactSet, "invalid_contact_set"},
+};
+inline constexpr NameTable<ImpactStatus> kImpactStatuses{"impact status", kImpactStatusNames};
+const char* ToString(ImpactStatus s);  // kImpactStatuses' name
 
 // Relative tolerance of the complementarity checks of Impact(): an impulse counts as pushing if
 // Lambda_y >= -tol * scale, a released contact as separating if its normal velocity is >= -tol *
