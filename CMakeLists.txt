@@ -14,11 +14,12 @@ option(HYBRIDGAIT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${HYBRI
 option(HYBRIDGAIT_BUILD_APPS "Build the hybridgait command-line tool" ${HYBRIDGAIT_MASTER_PROJECT})
 option(HYBRIDGAIT_WERROR "Treat warnings in hybridgait's own code as errors" ON)
 option(HYBRIDGAIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-# Unity builds of the target whose sources share heavy headers (the command line: CLI11 and
-# nlohmann-json in every file): fewer, larger translation units, so
-# a cold build compiles those headers' code a few times instead of once per file, but an edit
-# recompiles a whole batch. tools/build turns it on for its cold builds; off for development.
-option(HYBRIDGAIT_UNITY_BUILD "Compile the command line as a unity build" OFF)
+# Unity builds: the layers, the test programs (four sources to a translation unit) and the command
+# line (seven: CLI11 and nlohmann-json in every file). A cold build then parses the shared heavy
+# headers (Eigen, Ceres' Jets, the layers' templates) once per batch instead of once per file, but
+# an edit recompiles a whole batch. tools/build turns it on for its cold builds (CI); off for
+# development with a compiler cache.
+option(HYBRIDGAIT_UNITY_BUILD "Compile the layers, tests and command line as unity builds" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

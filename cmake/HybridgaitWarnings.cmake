@@ -29,6 +29,21 @@ function(hybridgait_sanitize_at_o0)
   endif()
 endfunction()
 
+# hybridgait_unity_build(<target>): with HYBRIDGAIT_UNITY_BUILD, the target's sources compile four
+# to a translation unit, so the headers they share (Eigen, Ceres' Jets, the layers' templates) are
+# parsed once per batch instead of once per file. Sources that cannot share a unit with the others
+# (file-local names that clash) say so with the SKIP_UNITY_BUILD_INCLUSION source property.
+# GCC's -Wsubobject-linkage, meant for a header's class deriving from an anonymous-namespace type,
+# also fires for a source file included into its unit, so it is off for unity targets.
+function(hybridgait_unity_build target)
+  if(HYBRIDGAIT_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+    endif()
+  endif()
+endfunction()
+
 # hybridgait_add_layer(<layer> SOURCES ... DEPENDS ...): one library per layer, exported as
 # hybridgait::<layer>, with public headers under lib/<layer>/include/hybridgait/<layer>/.
 function(hybridgait_add_layer layer)
@@ -43,6 +58,7 @@ function(hybridgait_add_layer layer)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(hybridgait_${layer} PUBLIC ${ARG_PUBLIC_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
   hybridgait_set_warnings(hybridgait_${layer})
+  hybridgait_unity_build(hybridgait_${layer})
   set_property(GLOBAL APPEND PROPERTY HYBRIDGAIT_EXPORTED_TARGETS hybridgait_${layer})
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
