@@ -14,8 +14,6 @@ namespace hybridgait {
 
 namespace {
 
-int Sign(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
-
 // The side (sign of parameter - the bifurcation's) on which the branch is unstable next to
 // bifurcation `f`, from its points on either side; 0 if both sides have the same stability or
 // one has no multipliers.
@@ -31,7 +29,8 @@ int UnstableSide(const Branch& b, const Bifurcation& f) {
     return 0;
   }
   const BranchPoint& unstable = before->stable ? *after : *before;
-  return Sign(unstable.parameter - f.parameter);
+  const double side = unstable.parameter - f.parameter;
+  return (side > 0) - (side < 0);
 }
 
 }  // namespace

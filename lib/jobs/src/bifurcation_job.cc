@@ -13,16 +13,6 @@
 
 namespace hybridgait {
 
-namespace {
-
-std::map<std::string, double> NamedParameters(const HybridModel& m, const Eigen::VectorXd& p) {
-  std::map<std::string, double> named;
-  for (int i = 0; i < m.np(); ++i) named[m.parameters()[i].name] = p(i);
-  return named;
-}
-
-}  // namespace
-
 ResolvedBifurcationsJob ResolveBifurcationsJob(const BifurcationsJob& o, const ModelRegistry& models,
                                                bool check_paths) {
   Require(o.branch.out.empty() && o.branch.plot.empty() && o.branch.save.empty() &&

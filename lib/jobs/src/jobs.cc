@@ -22,12 +22,6 @@ namespace {
 // As the command line's tables print numbers (%.10g; never a NaN as if it were a number).
 std::string Number10(double x) { return std::isfinite(x) ? NumberForMessage(x, 10) : "non-finite"; }
 
-std::map<std::string, double> NamedParameters(const HybridModel& m, const Eigen::VectorXd& p) {
-  std::map<std::string, double> named;
-  for (int i = 0; i < m.np(); ++i) named[m.parameters()[i].name] = p(i);
-  return named;
-}
-
 }  // namespace
 
 // ------------------------------------------------------------------------------------ simulate

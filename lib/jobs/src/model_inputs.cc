@@ -9,6 +9,12 @@
 
 namespace hybridgait {
 
+std::map<std::string, double> NamedParameters(const HybridModel& m, const Eigen::VectorXd& p) {
+  std::map<std::string, double> named;
+  for (int i = 0; i < m.np(); ++i) named[m.parameters()[i].name] = p(i);
+  return named;
+}
+
 ModelInputs ResolveModelInputs(const ModelInputOptions& options, const ModelRegistry& models) {
   ModelInputs in;
   in.model = models.Create(options.model);

@@ -10,13 +10,6 @@
 
 namespace hybridgait {
 
-namespace {
-
-// A CSV cell: empty where the value is not defined.
-std::string Cell(double v) { return std::isfinite(v) ? FormatCsvNumber(v) : std::string(); }
-
-}  // namespace
-
 std::string BranchToCsv(const Branch& b) {
   Eigen::Index k_mu = 0;
   for (const BranchPoint& p : b.points) k_mu = std::max(k_mu, p.multipliers.size());
@@ -27,18 +20,18 @@ std::string BranchToCsv(const Branch& b) {
   columns.emplace_back("stable");
   // Entry i of v, empty where v has none or it is not defined.
   const auto at = [](const Eigen::VectorXd& v, size_t i) {
-    return static_cast<Eigen::Index>(i) < v.size() ? Cell(v(static_cast<Eigen::Index>(i)))
+    return static_cast<Eigen::Index>(i) < v.size() ? FormatCsvCell(v(static_cast<Eigen::Index>(i)))
                                                    : std::string();
   };
   std::vector<std::vector<std::string>> rows;
   rows.reserve(b.points.size());
   for (size_t k = 0; k < b.points.size(); ++k) {
     const BranchPoint& p = b.points[k];
-    std::vector<std::string> row{std::to_string(k), Cell(p.parameter)};
+    std::vector<std::string> row{std::to_string(k), FormatCsvCell(p.parameter)};
     for (size_t i = 0; i < b.state_names.size(); ++i) row.push_back(at(p.data.state, i));
     for (size_t i = 0; i < b.output_names.size(); ++i) row.push_back(at(p.data.outputs, i));
     for (Eigen::Index i = 0; i < k_mu; ++i) {
-      row.push_back(i < p.multipliers.size() ? Cell(std::abs(p.multipliers(i))) : std::string());
+      row.push_back(i < p.multipliers.size() ? FormatCsvCell(std::abs(p.multipliers(i))) : std::string());
     }
     row.emplace_back(p.has_multipliers ? (p.stable ? "true" : "false") : "");
     rows.push_back(std::move(row));

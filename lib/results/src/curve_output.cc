@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "hybridgait/results/branch_output.h"
+#include "hybridgait/text/csv.h"
 
 namespace hybridgait {
 
@@ -22,15 +23,6 @@ Json Values(const BifurcationCurveResult& c, double p1, double p2) {
   v[c.parameter] = JsonNumber(p1);
   v[c.second] = JsonNumber(p2);
   return v;
-}
-
-// %.17g, or empty for a non-finite value (an empty CSV cell).
-std::string Cell(double x) {
-  if (!std::isfinite(x)) return "";
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
 }
 
 }  // namespace
@@ -106,18 +98,18 @@ std::string CurveToCsv(const BifurcationCurveResult& c) {
   os << ",normal_form\n";
   for (size_t k = 0; k < c.points.size(); ++k) {
     const BifurcationCurvePoint& p = c.points[k];
-    os << k << "," << Cell(p.parameter) << "," << Cell(p.second);
-    if (ns) os << "," << Cell(p.kappa);
+    os << k << "," << FormatCsvCell(p.parameter) << "," << FormatCsvCell(p.second);
+    if (ns) os << "," << FormatCsvCell(p.kappa);
     for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(c.state_names.size()); ++i) {
-      os << "," << (i < p.state.size() ? Cell(p.state(i)) : "");
+      os << "," << (i < p.state.size() ? FormatCsvCell(p.state(i)) : "");
     }
     for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(c.output_names.size()); ++i) {
-      os << "," << (i < p.outputs.size() ? Cell(p.outputs(i)) : "");
+      os << "," << (i < p.outputs.size() ? FormatCsvCell(p.outputs(i)) : "");
     }
     for (Eigen::Index i = 0; i < n_mu; ++i) {
-      os << "," << (i < p.multipliers.size() ? Cell(std::abs(p.multipliers(i))) : "");
+      os << "," << (i < p.multipliers.size() ? FormatCsvCell(std::abs(p.multipliers(i))) : "");
     }
-    os << "," << Cell(p.normal_form) << "\n";
+    os << "," << FormatCsvCell(p.normal_form) << "\n";
   }
   return os.str();
 }

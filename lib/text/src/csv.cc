@@ -47,6 +47,8 @@ std::string FormatCsvNumber(double x) {
   return buffer;
 }
 
+std::string FormatCsvCell(double x) { return std::isfinite(x) ? FormatCsvNumber(x) : std::string(); }
+
 std::string FormatCsv(const std::vector<std::string>& columns,
                       const Eigen::Ref<const Eigen::MatrixXd>& rows) {
   Require(!columns.empty(), "FormatCsv: no columns; give at least one column name");

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -47,6 +48,9 @@ struct ModelInputs {
 // starts on its Poincare section. Throws UnknownName / InvalidArgument (checked parameters
 // included).
 ModelInputs ResolveModelInputs(const ModelInputOptions& options, const ModelRegistry& models);
+
+// The parameter values p of model m by name, as a branch document lists its fixed parameters.
+std::map<std::string, double> NamedParameters(const HybridModel& m, const Eigen::VectorXd& p);
 
 // ---- Where options were given, for messages ----
 // A description's options by the option schema's key ("strides", "rtol"), each with the place it

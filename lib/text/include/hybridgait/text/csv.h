@@ -15,6 +15,10 @@ namespace hybridgait {
 // "%.17g" of a finite x. Throws InvalidArgument if x is not finite.
 std::string FormatCsvNumber(double x);
 
+// FormatCsvNumber of a finite x; an empty cell (an empty string) for a non-finite one, a value that
+// is not defined (a multiplier a point has none of).
+std::string FormatCsvCell(double x);
+
 // The whole CSV text: `columns` as the header, then the rows of `rows` (rows.cols() must equal
 // columns.size()). Lines end with '\n'. Throws InvalidArgument on a size mismatch, an empty or
 // repeated column name, or a non-finite entry ("row 3, column 'dphi' is nan; ...").
