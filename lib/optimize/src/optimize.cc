@@ -23,6 +23,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Relative step of the central differences of an event crossing's rate (CrossingRateGradient):
+// the strides' error (rtol 1e-10) over it stays below 1e-5 of the rate's scale.
+constexpr double kRateStep = 1e-5;
 // The relative fall of the objective that counts as an improvement: above the noise of the
 // re-checked gait's objective (its cycle is good to the residual tolerance, 1e-10).
 constexpr double kImprovement = 1e-8;
@@ -164,8 +167,9 @@ class Run {
       model_.CheckParameters(p.data());
       const CycleResult c = inner_->Find(Predicted(t), z_, p);
       const double measure = o_.stability() ? StabilityMeasure(c) : 0;
+      if (o_.min_event_rate && c.converged()) last_crossing_ = SmallestCrossing(model_, c.events, p);
       if (c.converged() && !Jumped(c.state) && std::isfinite(ObjectiveOf(c)) &&
-          std::isfinite(measure) &&
+          std::isfinite(measure) && CrossingAllowed() &&
           (grad == nullptr || CycleGradient(c.state, p, grad))) {
         value = ObjectiveOf(c);
         last_state_ = c.state;
@@ -213,6 +217,49 @@ class Run {
     if (!last_ok_) return 1;
     return (last_measure_ - *o_.max_multiplier) / *o_.max_multiplier;
   }
+  // ---- the transversality constraint (min_event_rate, transversality.h) ----
+  // Whether the last cycle's crossings are transversal enough to count as a gait: BFGS, which
+  // takes no constraints, is told that a gait closer to grazing than min_event_rate has no value.
+  bool CrossingAllowed() const {
+    return !o_.min_event_rate || o_.algorithm != OptimizeAlgorithm::kBfgs ||
+           last_crossing_.rate >= *o_.min_event_rate;
+  }
+  // (epsilon - rho_min) / epsilon at t, from the evaluation at t (made here if it was not), and
+  // with `grad` its gradient along the cycles: d rho / d (x, p) of the least transversal crossing
+  // by central differences of single strides, chained with the family's tangent dx/dp. A point
+  // without a gait counts as infeasible (1, zero gradient).
+  double InnerCrossingConstraint(const double* t, double* grad) {
+    const int k = num_varied();
+    if (!(have_last_ && std::equal(t, t + k, last_t_.begin())) || (grad && !last_gradient_ok_)) {
+      scratch_.resize(k);
+      InnerObjective(t, grad ? scratch_.data() : nullptr);
+    }
+    if (grad) std::fill(grad, grad + k, 0.0);
+    if (!last_ok_ || last_crossing_.index < 0) return last_ok_ ? -1 : 1;
+    const double eps = *o_.min_event_rate;
+    if (grad && last_gradient_ok_ && new_tangent_y_ == last_state_) {
+      Eigen::VectorXd dx, dp;
+      std::string why;
+      if (CrossingRateGradient(map_.get(), last_state_, z_, Parameters(t), last_crossing_,
+                               map_->free_states(), vary_, kRateStep, &dx, &dp, &why)) {
+        const Eigen::RowVectorXd g = dp.transpose() + dx.transpose() * new_tangent_;
+        for (int j = 0; j < k; ++j) grad[j] = -g[j] * (hi_[j] - lo_[j]) / eps;
+      }
+    }
+    return (eps - last_crossing_.rate) / eps;
+  }
+  // The constraint's value at t without counting or recording (the gradient check's stencil).
+  bool InnerCrossingValue(const double* t, double* value) {
+    const Eigen::VectorXd p = Parameters(t);
+    const CycleResult c = inner_->Find(Predicted(t), z_, p);
+    if (!c.converged() || Jumped(c.state)) return false;
+    const EventCrossing e = SmallestCrossing(model_, c.events, p);
+    if (e.index < 0) return false;
+    *value = (*o_.min_event_rate - e.rate) / *o_.min_event_rate;
+    return true;
+  }
+  const EventCrossing& last_crossing() const { return last_crossing_; }
+
   // Inner objective without counting or recording (the gradient check's stencil).
   bool InnerValue(const double* t, double* value) {
     const Eigen::VectorXd p = Parameters(t);
@@ -266,7 +313,10 @@ class Run {
     if (tangent_.size() == 0 || tangent_y_ != warm_) return warm_;
     const int k = num_varied();
     Eigen::VectorXd dt(k);
-    for (int j = 0; j < k; ++j) dt[j] = std::clamp(t[j], 0.0, 1.0) - tangent_t_[j];
+    // dt in the parameters' own units: the tangent is d x / d p.
+    for (int j = 0; j < k; ++j) {
+      dt[j] = (std::clamp(t[j], 0.0, 1.0) - tangent_t_[j]) * (hi_[j] - lo_[j]);
+    }
     const Eigen::VectorXd dx = tangent_ * dt;
     Eigen::VectorXd y = warm_;
     for (int i = 0; i < num_free(); ++i) y[map_->free_states()[static_cast<size_t>(i)]] += dx[i];
@@ -547,6 +597,8 @@ class Run {
   std::vector<double> last_t_;  // the last point evaluated, its value, whether it had a cycle
   double last_value_ = kNaN, last_measure_ = kNaN;
   bool have_last_ = false, last_ok_ = false, last_gradient_ok_ = false;
+  EventCrossing last_crossing_;  // of the last cycle found (min_event_rate)
+  Eigen::VectorXd scratch_;
   // stride map and derivatives (constraints; inner with gradients)
   std::unique_ptr<StrideMap> map_;
   std::unique_ptr<StrideJacobian> jac_;
@@ -590,6 +642,17 @@ double StabilityF(unsigned, const double* x, double*, void* data) {
   auto* cb = static_cast<Callback*>(data);
   try {
     return cb->run->InnerStabilityConstraint(x);
+  } catch (const std::exception& e) {
+    cb->error = e.what();
+    nlopt_force_stop(cb->opt);
+    return kNaN;
+  }
+}
+
+double CrossingF(unsigned, const double* x, double* grad, void* data) {
+  auto* cb = static_cast<Callback*>(data);
+  try {
+    return cb->run->InnerCrossingConstraint(x, grad);
   } catch (const std::exception& e) {
     cb->error = e.what();
     nlopt_force_stop(cb->opt);
@@ -668,6 +731,20 @@ GradientCheck CheckGradients(Run* run, bool constrained, std::vector<double> x,
       central[c] = (fa - fb) / (2 * kCheckStep);
     }
     CompareRow(options.objective, exact, central, names, &g);
+    if (options.min_event_rate) {
+      run->InnerCrossingConstraint(x.data(), exact.data());
+      for (int c = 0; c < k; ++c) {
+        std::vector<double> a = x, b = x;
+        a[static_cast<size_t>(c)] += kCheckStep;
+        b[static_cast<size_t>(c)] -= kCheckStep;
+        double fa = 0, fb = 0;
+        if (!run->InnerCrossingValue(a.data(), &fa) || !run->InnerCrossingValue(b.data(), &fb)) {
+          return fail("no crossing at the stencil point of " + names[static_cast<size_t>(c)]);
+        }
+        central[c] = (fa - fb) / (2 * kCheckStep);
+      }
+      CompareRow("event rate", exact, central, names, &g);
+    }
   } else {
     const unsigned m = static_cast<unsigned>(run->map().periodic_states().size());
     Eigen::VectorXd fexact(n), fcentral(n);
@@ -732,6 +809,9 @@ nlopt_result RunNlopt(Run* runp, const OptimizeOptions& options, bool constraine
     nlopt_set_min_objective(opt.opt, InnerF, &cb);
     if (options.max_multiplier) {
       nlopt_add_inequality_constraint(opt.opt, StabilityF, &cb, kBoundTolerance);
+    }
+    if (options.min_event_rate) {
+      nlopt_add_inequality_constraint(opt.opt, CrossingF, &cb, kBoundTolerance);
     }
     if (UsesGradients(options.algorithm)) nlopt_set_ftol_rel(opt.opt, kGradientFtol);
     std::vector<double> step(n, 0.1);
@@ -835,6 +915,16 @@ bool OptimizeOptions::IsValid(std::string* why) const {
   } else if (max_multiplier && algorithm != OptimizeAlgorithm::kCobyla) {
     reason = std::string("max_multiplier needs algorithm cobyla (derivative-free, with inequality "
                          "constraints), not ") + ToString(algorithm);
+  } else if (min_event_rate && !ValidOption(option::kMinEventRate, *min_event_rate, &sub)) {
+    reason = sub;
+  } else if (min_event_rate && (formulation() != PeriodicityFormulation::kInner ||
+                                algorithm == OptimizeAlgorithm::kLbfgs ||
+                                algorithm == OptimizeAlgorithm::kBobyqa ||
+                                algorithm == OptimizeAlgorithm::kNelderMead ||
+                                algorithm == OptimizeAlgorithm::kSbplx)) {
+    reason = std::string("min_event_rate needs the inner formulation with slsqp, mma, ccsaq, "
+                         "cobyla or bfgs, not ") + ToString(algorithm) + " (" +
+             ToString(formulation()) + "); give periodicity inner or one of them";
   } else if (objective == kMaxAbsMultiplierObjective && UsesGradients(algorithm)) {
     reason = std::string("objective max_abs_multiplier needs a derivative-free algorithm (bobyqa, "
                          "cobyla, neldermead, sbplx), not ") + ToString(algorithm) +
@@ -912,6 +1002,8 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
     return c.floquet_computed && c.floquet.ok() ? c.floquet.max_abs : kNaN;
   };
   result.start_objective = objective_of(result.start_cycle);
+  result.start_crossing =
+      SmallestCrossing(model, result.start_cycle.events, result.start_cycle.parameters);
   if (options.stability()) {
     result.start_stability_measure = StabilityMeasure(result.start_cycle);
     result.start_max_abs_multiplier = result.start_cycle.floquet.max_abs;
@@ -1015,7 +1107,11 @@ void OptimizeFrom(const HybridModel& model, const Eigen::VectorXd& y_guess,
   for (int j = 0; j < k; ++j) result.final_values[j] = p_final[vary[static_cast<size_t>(j)]];
   result.cycle = FindCycle(model, warm, zz, p_final, recheck);
   result.periodicity_residual = result.cycle.residual;
-  if (result.cycle.converged()) result.final_objective = objective_of(result.cycle);
+  if (result.cycle.converged()) {
+    result.final_objective = objective_of(result.cycle);
+    result.final_crossing =
+        SmallestCrossing(model, result.cycle.events, result.cycle.parameters);
+  }
   result.final_stability_measure = StabilityMeasure(result.cycle);
   if (result.cycle.floquet_computed && result.cycle.floquet.ok()) {
     result.final_max_abs_multiplier = result.cycle.floquet.max_abs;

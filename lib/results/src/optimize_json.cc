@@ -4,6 +4,18 @@
 
 namespace hybridgait {
 
+namespace {
+
+// {event, time, rate} of a crossing, or null where there is none.
+Json CrossingToJson(const HybridModel& model, const EventCrossing& c) {
+  if (c.index < 0) return Json(nullptr);
+  return {{"event", model.events()[static_cast<size_t>(c.event)].name},
+          {"time", JsonNumber(c.time)},
+          {"rate", JsonNumber(c.rate)}};
+}
+
+}  // namespace
+
 Json OptimizeToJson(const HybridModel& model, const OptimizeResult& r) {
   Json out;
   out["model"] = model.name();
@@ -32,6 +44,8 @@ Json OptimizeToJson(const HybridModel& model, const OptimizeResult& r) {
   out["start_stability_measure"] = JsonNumber(r.start_stability_measure);
   out["final_max_abs_multiplier"] = JsonNumber(r.final_max_abs_multiplier);
   out["final_stability_measure"] = JsonNumber(r.final_stability_measure);
+  out["start_event_crossing"] = CrossingToJson(model, r.start_crossing);
+  out["final_event_crossing"] = CrossingToJson(model, r.final_crossing);
   out["cycle"] = r.cycle.state.size() == model.ny() ? CycleToJson(model, r.cycle) : Json(nullptr);
   out["evaluations"] = r.evaluations;
   out["rejected"] = r.rejected;

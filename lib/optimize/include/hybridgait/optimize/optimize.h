@@ -53,6 +53,7 @@
 #include "hybridgait/core/model.h"
 #include "hybridgait/core/name_table.h"
 #include "hybridgait/cycles/cycle.h"
+#include "hybridgait/optimize/transversality.h"
 
 namespace hybridgait {
 
@@ -71,6 +72,10 @@ inline constexpr OptionSpec kSeed{"seed", OptionType::kInteger, 0, 2147483647, f
 inline constexpr OptionSpec kMaxMultiplier{
     "max_multiplier", OptionType::kReal, 0, 1e6, true, "1.5", "a bound on the multipliers' modulus",
     "Bound on every Floquet multiplier's modulus (optimize, cobyla)"};
+inline constexpr OptionSpec kMinEventRate{
+    "min_event_rate", OptionType::kReal, 0, 1, true, "0.01", "a normalized event rate",
+    "Least normalized rate of every event crossing of the gait (transversality; inner "
+    "formulation: slsqp, mma, ccsaq, cobyla as a constraint, bfgs as the gaits' domain)"};
 }  // namespace option
 
 enum class OptimizeAlgorithm {
@@ -159,6 +164,12 @@ struct OptimizeOptions {
   // Bound R on every Floquet multiplier's modulus, as the constraint phi_64(M) <= R (stability.h,
   // so the true largest modulus ends at or below R). Needs algorithm cobyla.
   std::optional<double> max_multiplier;
+  // Bound epsilon on the transversality of the gait's event crossings (transversality.h): the
+  // constraint rho_min >= epsilon (option::kMinEventRate), which keeps the optimizer off the edge
+  // where an event grazes and the gait ceases to exist. Inner formulation only: an NLopt
+  // inequality constraint with its gradient along the cycles (slsqp, mma, ccsaq; cobyla without
+  // one), or for bfgs the gaits' domain (a gait closer to grazing has no value).
+  std::optional<double> min_event_rate;
   bool IsValid(std::string* why) const;
   // Whether the multipliers are part of the problem (max_multiplier or that objective).
   bool stability() const {
@@ -259,6 +270,9 @@ struct OptimizeResult {
   double start_stability_measure = std::numeric_limits<double>::quiet_NaN();
   double final_max_abs_multiplier = std::numeric_limits<double>::quiet_NaN();
   double final_stability_measure = std::numeric_limits<double>::quiet_NaN();
+  // The least transversal state-changing event crossing (transversality.h) of the start gait and
+  // of the final gait (index -1 where the gait was not found).
+  EventCrossing start_crossing, final_crossing;
   // Every start's outcome (one for a single start), and which one the result is (-1: none ended
   // on a periodic gait). start_* above are the first start's (the given parameters); evaluations
   // and rejected are summed over the starts.
