@@ -92,30 +92,21 @@ TEST(TransversalityConstraint, GradientAlongTheCyclesAgreesWithCentralDifference
   EXPECT_LE(r.start_crossing.rate, 1);
 }
 
-// A bound above every gait's least rate within the box is active at the optimum: the final gait
-// keeps it (within the constraint's tolerance), where without it COT is lower.
+// Without the bound the optimum (COT 0.010883, hip_offset on its lower bound) has a least rate
+// of 0.2917 (the touchdown) and the start gait 0.3662: a bound of 0.33 between them is active at
+// the constrained optimum, which costs more.
 TEST(TransversalityConstraint, ActiveBoundIsKeptAtTheOptimum) {
   const ActuatedBiped m;
-  const Vec y = m.DefaultContinuousState(), p = m.DefaultParameters();
-  OptimizeOptions free = BipedOptions(OptimizeAlgorithm::kSlsqp);
-  free.periodicity = PeriodicityFormulation::kInner;
-  const OptimizeResult unbounded = Optimize(m, y, Vec(0), p, free);
-  ASSERT_TRUE(unbounded.ok()) << unbounded.message;
-  ASSERT_GE(unbounded.final_crossing.index, 0);
-  // Halfway between the start's and the unbounded optimum's least rate.
-  OptimizeOptions bounded = free;
-  const double start = unbounded.start_crossing.rate, end = unbounded.final_crossing.rate;
-  ASSERT_NE(start, end);
-  bounded.min_event_rate = 0.5 * (start + end);
-  const OptimizeResult r = Optimize(m, y, Vec(0), p, bounded);
+  OptimizeOptions o = BipedOptions(OptimizeAlgorithm::kSlsqp);
+  o.periodicity = PeriodicityFormulation::kInner;
+  o.min_event_rate = 0.33;
+  const OptimizeResult r = Optimize(m, m.DefaultContinuousState(), Vec(0), m.DefaultParameters(), o);
   ASSERT_TRUE(r.ok()) << r.message;
-  if (end < start) {
-    EXPECT_GE(r.final_crossing.rate, *bounded.min_event_rate * (1 - 1e-5));
-    EXPECT_NEAR(r.final_crossing.rate, *bounded.min_event_rate, 1e-3 * *bounded.min_event_rate);
-    EXPECT_GT(r.final_objective, unbounded.final_objective);
-  } else {
-    EXPECT_NEAR(r.final_objective, unbounded.final_objective, 1e-6);
-  }
+  EXPECT_NEAR(r.start_crossing.rate, 0.3662, 1e-4);
+  EXPECT_GE(r.final_crossing.rate, 0.33 * (1 - 1e-5));
+  EXPECT_NEAR(r.final_crossing.rate, 0.33, 1e-4);
+  EXPECT_GT(r.final_objective, 0.010883 + 1e-3);
+  EXPECT_LT(r.final_objective, r.start_objective);
 }
 
 TEST(TransversalityConstraint, BadOptionsAreRefused) {
