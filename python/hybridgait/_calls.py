@@ -173,9 +173,9 @@ def optimize(model: Union[str, _models.Model], *, vary: Sequence[str],
     """Minimize stride output ``objective`` over the parameters ``vary`` while the gait stays a
     limit cycle (NLopt), as ``hybridgait optimize``; ``bounds`` maps a varied parameter to (lo,
     hi); ``objective="max_abs_multiplier"`` minimizes the largest Floquet multiplier modulus and
-    ``max_multiplier`` bounds it (with ``algorithm="cobyla"``); ``min_event_rate`` bounds every event crossing's normalized rate
-    from below (the transversality constraint); ``starts`` runs a multistart
-    from ``seed``'s points on ``threads`` threads, ``periodicity`` and ``check_gradients`` as
+    ``max_multiplier`` bounds it (with ``algorithm="cobyla"``); ``min_event_rate`` bounds every
+    event crossing's normalized rate from below (the transversality constraint); ``starts`` runs
+    a multistart from ``seed``'s points on ``threads`` threads, ``periodicity`` and ``check_gradients`` as
     their flags. ``quiet=False`` prints the command line's progress lines on stderr. Raises
     NumericalFailure (with the result) unless the status is ``optimized``."""
     given = dict(locals())
