@@ -81,7 +81,8 @@ TEST(TransversalityConstraint, GradientAlongTheCyclesAgreesWithCentralDifference
   o.periodicity = PeriodicityFormulation::kInner;
   o.min_event_rate = 0.01;
   o.check_gradients = true;
-  const OptimizeResult r = Optimize(m, m.DefaultContinuousState(), Vec(0), m.DefaultParameters(), o);
+  const OptimizeResult r =
+      Optimize(m, m.DefaultContinuousState(), Vec(0), m.DefaultParameters(), o);
   ASSERT_EQ(r.status, OptimizeStatus::kGradientsChecked) << r.message;
   const GradientCheck& g = r.gradient_check;
   EXPECT_EQ(g.entries, 4);  // the objective's and the constraint's rows over 2 parameters
@@ -100,7 +101,8 @@ TEST(TransversalityConstraint, ActiveBoundIsKeptAtTheOptimum) {
   OptimizeOptions o = BipedOptions(OptimizeAlgorithm::kSlsqp);
   o.periodicity = PeriodicityFormulation::kInner;
   o.min_event_rate = 0.33;
-  const OptimizeResult r = Optimize(m, m.DefaultContinuousState(), Vec(0), m.DefaultParameters(), o);
+  const OptimizeResult r =
+      Optimize(m, m.DefaultContinuousState(), Vec(0), m.DefaultParameters(), o);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_NEAR(r.start_crossing.rate, 0.3662, 1e-4);
   EXPECT_GE(r.final_crossing.rate, 0.33 * (1 - 1e-5));

@@ -167,7 +167,9 @@ class Run {
       model_.CheckParameters(p.data());
       const CycleResult c = inner_->Find(Predicted(t), z_, p);
       const double measure = o_.stability() ? StabilityMeasure(c) : 0;
-      if (o_.min_event_rate && c.converged()) last_crossing_ = SmallestCrossing(model_, c.events, p);
+      if (o_.min_event_rate && c.converged()) {
+        last_crossing_ = SmallestCrossing(model_, c.events, p);
+      }
       if (c.converged() && !Jumped(c.state) && std::isfinite(ObjectiveOf(c)) &&
           std::isfinite(measure) && CrossingAllowed() &&
           (grad == nullptr || CycleGradient(c.state, p, grad))) {
