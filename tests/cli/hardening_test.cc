@@ -131,6 +131,7 @@ const std::map<std::string, std::string>& ValidValues() {
       {"--starts", "1"},        {"--seed", "1"},
       {"--max-period", "2"},   {"--max-depth", "1"},      {"--switch-at", "0.0151"},
       {"--shooting", "multiple"}, {"--segments", "1"},  {"--max-multiplier", "1.5"},
+      {"--min-event-rate", "0.01"},
   };
   return values;
 }
