@@ -8,7 +8,9 @@ hybridgait_add_gtest(bifurcation_curve_test
   SOURCES bifurcation_curve_test.cc
   LIBS hybridgait::continuation hybridgait::models hybridgait::modelfile)
 target_compile_definitions(bifurcation_curve_test PRIVATE
-  HYBRIDGAIT_CUSP_MAP="${CMAKE_CURRENT_SOURCE_DIR}/cusp_map.toml")
+  HYBRIDGAIT_CUSP_MAP="${CMAKE_CURRENT_SOURCE_DIR}/cusp_map.toml"
+  HYBRIDGAIT_FOLD_FLIP_MAP="${CMAKE_CURRENT_SOURCE_DIR}/fold_flip_map.toml"
+  HYBRIDGAIT_RESONANCE_1_2_MAP="${CMAKE_CURRENT_SOURCE_DIR}/resonance_1_2_map.toml")
 hybridgait_add_gtest(bifurcation_walker_test
   SOURCES bifurcation_walker_test.cc
   LIBS hybridgait::continuation hybridgait::models hybridgait::scan)
@@ -24,7 +26,8 @@ if(HYBRIDGAIT_BUILD_APPS)
   hybridgait_add_gtest(curve_cli_test SOURCES cli_curve_test.cc
                        LIBS nlohmann_json::nlohmann_json hybridgait_test_run_command)
   target_compile_definitions(curve_cli_test PRIVATE HYBRIDGAIT_CLI_PATH="$<TARGET_FILE:hybridgait>"
-                             HYBRIDGAIT_CUSP_MAP="${CMAKE_CURRENT_SOURCE_DIR}/cusp_map.toml")
+                             HYBRIDGAIT_CUSP_MAP="${CMAKE_CURRENT_SOURCE_DIR}/cusp_map.toml"
+                             HYBRIDGAIT_FOLD_FLIP_MAP="${CMAKE_CURRENT_SOURCE_DIR}/fold_flip_map.toml")
   add_dependencies(curve_cli_test hybridgait)
   hybridgait_add_gtest(bifurcations_cli_test
     SOURCES cli_bifurcations_test.cc

@@ -5,10 +5,15 @@
 // values of the other parameter.
 #include "hybridgait/continuation/bifurcation_curve.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <memory>
+#include <string>
+#include <utility>
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "builtin_models.h"
@@ -249,6 +254,137 @@ TEST(BifurcationCurve, CuspOfAFoldCurveIsLocatedOnTheCurveNotInterpolated) {
   // linear interpolation in the normal form (linear in x) is 3 x_k |x_k+1| > 0.
   EXPECT_GT(cusp.interpolated_second, 1e-6);
   EXPECT_GT(cusp.iterations, 0);
+}
+
+// The curve of `type` of a model file's map in (p1, p2) = (b, a) from b's default to `b_end`,
+// started at the bifurcation of the branch in a nearest `a_near`.
+BifurcationCurveResult MapCurve(const HybridModel& m, BifurcationType type, double b_end,
+                                double a_near) {
+  BifurcationCurveOptions o;
+  o.type = type;
+  o.parameter = "b";
+  o.second = "a";
+  ContinuationOptions c;
+  c.target = b_end;
+  c.residual_tolerance = 1e-11;
+  c.max_step = 0.1;
+  BifurcationCurveSearch search;
+  search.near = a_near;
+  return ContinueBifurcationCurve(m, o, m.DefaultParameters(), m.DefaultContinuousState(),
+                                  m.DefaultDiscreteState(), c, search);
+}
+
+// The types of the codimension-two points of a curve, for failure messages.
+std::string Types(const BifurcationCurveResult& r) {
+  std::string out;
+  for (const CodimTwoPoint& c : r.codim2) out += c.type + " at " + std::to_string(c.parameter) + "; ";
+  return out;
+}
+
+// Both multipliers of a two-state map's point, sorted by real part.
+std::pair<double, double> RealMultipliers(const Eigen::VectorXcd& mu) {
+  EXPECT_EQ(mu.size(), 2);
+  if (mu.size() != 2) return {std::numeric_limits<double>::quiet_NaN(), 0.0};
+  EXPECT_NEAR(mu(0).imag(), 0, 1e-6);
+  EXPECT_NEAR(mu(1).imag(), 0, 1e-6);
+  return std::minmax(mu(0).real(), mu(1).real());
+}
+
+// fold_flip_map.toml: x -> x + a + b x - x^2, y -> (x - 3/2) y + x. Its fold curve is
+// a = -b^2 / 4 with x = b / 2, y = b / (5 - b) (x's multiplier 1 + b - 2 x = 1), along which y's
+// multiplier x - 3/2 = b / 2 - 3/2 passes -1 at b = 1: the fold-flip (a, b) = (-1/4, 1),
+// (x, y) = (1/2, 1/4), multipliers 1 and -1. No other codimension-two point on b in [1/2, 3/2]:
+// the fold's normal form is nowhere zero and y's multiplier stays in [-5/4, -3/4].
+TEST(BifurcationCurve, FoldFlipOfAFoldCurveIsLocatedAtItsClosedForm) {
+  const std::unique_ptr<HybridModel> m = modelfile::LoadModelFile(HYBRIDGAIT_FOLD_FLIP_MAP);
+  const BifurcationCurveResult r = MapCurve(*m, BifurcationType::kFold, 1.5, -0.0625);
+  ASSERT_EQ(r.status, ContinuationStatus::kReachedEnd) << r.message;
+  EXPECT_NEAR(r.start.parameter, -0.0625, 1e-9);  // the fold of the branch in a at b = 1/2
+  const int ix = m->continuous_states().IndexOf("x", "fold_flip_map");
+  const int iy = m->continuous_states().IndexOf("y", "fold_flip_map");
+  ASSERT_GE(r.points.size(), 3u);
+  for (const BifurcationCurvePoint& p : r.points) {
+    const double b = p.parameter;
+    EXPECT_NEAR(p.second, -b * b / 4, 1e-9) << "b " << b;
+    EXPECT_NEAR(p.state(ix), b / 2, 1e-9) << "b " << b;
+    EXPECT_NEAR(p.state(iy), b / (5 - b), 1e-9) << "b " << b;
+  }
+  EXPECT_EQ(r.points.back().parameter, 1.5);
+  ASSERT_EQ(r.codim2.size(), 1u) << Types(r);
+  const CodimTwoPoint& ff = r.codim2[0];
+  EXPECT_EQ(ff.type, "fold_flip");
+  ASSERT_TRUE(ff.located) << ff.message;
+  EXPECT_NEAR(ff.parameter, 1, 1e-8);
+  EXPECT_NEAR(ff.second, -0.25, 1e-8);
+  ASSERT_EQ(ff.state.size(), m->ny());
+  EXPECT_NEAR(ff.state(ix), 0.5, 1e-8);
+  EXPECT_NEAR(ff.state(iy), 0.25, 1e-8);
+  const auto [mu_minus, mu_plus] = RealMultipliers(ff.multipliers);
+  EXPECT_NEAR(mu_minus, -1, 1e-8);
+  EXPECT_NEAR(mu_plus, 1, 1e-8);
+}
+
+// resonance_1_2_map.toml, the Henon map x -> 1 - a x^2 + y, y -> b x: its period-doubling curve
+// is a = 3 (1 - b)^2 / 4 with x = 2 / (3 (1 - b)), y = b x (a multiplier -1 where
+// 1 - 2 a x - b = 0; the other is det / -1 = b), so both multipliers are -1 at b = -1: the 1:2
+// resonance (a, b) = (3, -1), (x, y) = (1/3, -1/3), with the Jordan block [[-2, 1], [-1, 0]].
+// There the flip's adjoint and direct null vectors are orthogonal: its normal-form coefficient
+// changes sign through infinity (about +21 at b = -0.9, -24 at b = -1.1), which is no
+// generalized flip, while the coefficient times p . q of the unit null vectors (the test
+// function) keeps its sign, 0.96 to 1.125 in modulus on b in [-1.5, -0.5]. In closed form, with
+// M = A + I = [[1 - 2 a x, 1], [b, 1]]: q ~ (1, -(1 - 2 a x)), p ~ (b, -(1 - 2 a x)) (unit), the
+// map quadratic (C = 0, B(u, v) = (-2 a u_x v_x, 0)), so the test is <p, B(q, (I - A)^-1
+// B(q, q))> / 2 and the coefficient that over p . q.
+TEST(BifurcationCurve, Resonance12OfAPeriodDoublingCurveIsLocatedAtItsClosedForm) {
+  const std::unique_ptr<HybridModel> m = modelfile::LoadModelFile(HYBRIDGAIT_RESONANCE_1_2_MAP);
+  const BifurcationCurveResult r = MapCurve(*m, BifurcationType::kPeriodDoubling, -1.5, 1.6875);
+  ASSERT_EQ(r.status, ContinuationStatus::kReachedEnd) << r.message;
+  EXPECT_NEAR(r.start.parameter, 1.6875, 1e-9);  // the doubling of the branch in a at b = -1/2
+  const int ix = m->continuous_states().IndexOf("x", "resonance_1_2_map");
+  const int iy = m->continuous_states().IndexOf("y", "resonance_1_2_map");
+  ASSERT_GE(r.points.size(), 3u);
+  bool positive = false, negative = false;
+  const double test_sign = r.points.front().normal_form_test > 0 ? 1 : -1;
+  for (const BifurcationCurvePoint& p : r.points) {
+    const double b = p.parameter;
+    EXPECT_NEAR(p.second, 0.75 * (1 - b) * (1 - b), 1e-9) << "b " << b;
+    EXPECT_NEAR(p.state(ix), 2 / (3 * (1 - b)), 1e-9) << "b " << b;
+    EXPECT_NEAR(p.state(iy), 2 * b / (3 * (1 - b)), 1e-9) << "b " << b;
+    const double a = p.second, x = p.state(ix), m00 = 1 - 2 * a * x;
+    Eigen::Vector2d q(1, -m00), w(b, -m00);
+    q.normalize();
+    w.normalize();
+    Eigen::Matrix2d A;
+    A << -2 * a * x, 1, b, 0;
+    const auto B = [a](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+      return Eigen::Vector2d(-2 * a * u(0) * v(0), 0);
+    };
+    const Eigen::Vector2d rq = (Eigen::Matrix2d::Identity() - A).inverse() * B(q, q);
+    const double test = w.dot(B(q, rq)) / 2;  // odd in q and in p: compared in modulus
+    EXPECT_NEAR(test_sign * p.normal_form_test, std::abs(test), 1e-6) << "b " << b;
+    const double c = test / w.dot(q);  // even in both
+    EXPECT_NEAR(p.normal_form, c, 1e-6 * std::max(1.0, std::abs(c))) << "b " << b;
+    (p.normal_form > 0 ? positive : negative) = true;
+  }
+  EXPECT_TRUE(positive && negative);  // the coefficient itself passes through infinity
+  EXPECT_EQ(r.points.back().parameter, -1.5);
+  ASSERT_EQ(r.codim2.size(), 1u) << Types(r);
+  const CodimTwoPoint& r2 = r.codim2[0];
+  EXPECT_EQ(r2.type, "resonance_1_2");
+  ASSERT_TRUE(r2.located) << r2.message;
+  EXPECT_NEAR(r2.parameter, -1, 1e-8);
+  EXPECT_NEAR(r2.second, 3, 1e-8);
+  ASSERT_EQ(r2.state.size(), m->ny());
+  EXPECT_NEAR(r2.state(ix), 1.0 / 3, 1e-8);
+  EXPECT_NEAR(r2.state(iy), -1.0 / 3, 1e-8);
+  // A double multiplier of a Jordan block: each computed one is off by the square root of the
+  // Jacobian's error (that of the sensitivities' integration, about 1e-11: 3e-6 here); their sum
+  // and product (trace -2 a x and determinant -b) are not.
+  const auto [mu1, mu2] = RealMultipliers(r2.multipliers);
+  EXPECT_NEAR(mu1, -1, 1e-5);
+  EXPECT_NEAR(mu2, -1, 1e-5);
+  EXPECT_NEAR(mu1 + mu2, -2, 1e-8);
+  EXPECT_NEAR(mu1 * mu2, 1, 1e-8);
 }
 
 }  // namespace bifurcation_curve_test

@@ -78,6 +78,40 @@ TEST(CurveCli, CuspLocatedInTheJson) {
   EXPECT_GT(c["iterations"].get<int>(), 0);
 }
 
+// The fold-flip of fold_flip_map.toml's fold curve a = -b^2 / 4 (x -> x + a + b x - x^2,
+// y -> (x - 3/2) y + x; y's multiplier x - 3/2 = b / 2 - 3/2 is -1 at b = 1), at
+// (a, b) = (-1/4, 1), (x, y) = (1/2, 1/4), with the multipliers 1 and -1, in the JSON.
+TEST(CurveCli, FoldFlipLocatedInTheJson) {
+  ScratchDir dir("hybridgait_curve_cli");
+  const CommandOutput r = Curve(dir, std::string(HYBRIDGAIT_FOLD_FLIP_MAP) +
+                                         " --type fold --param b --to 1.5 --with a"
+                                         " --near a=-0.0625 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "reached_end");
+  for (const auto& p : j["points"]) {
+    const double b = p["values"]["b"].get<double>();
+    EXPECT_NEAR(p["values"]["a"].get<double>(), -b * b / 4, 1e-9) << "b " << b;
+  }
+  ASSERT_EQ(j["codim2"].size(), 1u) << r.out;
+  const nlohmann::json& c = j["codim2"][0];
+  EXPECT_EQ(c["type"], "fold_flip");
+  ASSERT_EQ(c["located"], true) << c.dump();
+  EXPECT_NEAR(c["values"]["b"].get<double>(), 1, 1e-8);
+  EXPECT_NEAR(c["values"]["a"].get<double>(), -0.25, 1e-8);
+  EXPECT_NEAR(c["state"]["x"].get<double>(), 0.5, 1e-8);
+  EXPECT_NEAR(c["state"]["y"].get<double>(), 0.25, 1e-8);
+  ASSERT_EQ(c["multipliers"].size(), 2u);
+  std::vector<double> mu;
+  for (const auto& m : c["multipliers"]) {
+    EXPECT_NEAR(m[1].get<double>(), 0, 1e-9);
+    mu.push_back(m[0].get<double>());
+  }
+  std::sort(mu.begin(), mu.end());
+  EXPECT_NEAR(mu[0], -1, 1e-8);
+  EXPECT_NEAR(mu[1], 1, 1e-8);
+}
+
 TEST(CurveCli, BadInputIsOneLineAndExitTwo) {
   ScratchDir dir("hybridgait_curve_cli");
   const std::string base = "compass_gait --type period_doubling --param mh --to 11 ";

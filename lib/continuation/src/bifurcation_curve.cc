@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include "continuation_engine.h"
 #include "hybridgait/continuation/limit_cycle_problem.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/poincare/stride_jacobian.h"
@@ -504,19 +505,36 @@ bool BifurcationCurveProblem::SetBordersAt(const VectorXd& u, double p1) {
 }
 
 double BifurcationCurveProblem::NormalFormCoefficient(const VectorXd& u, double p1,
-                                                      VectorXd* orientation) {
+                                                      VectorXd* orientation, double* test) {
+  if (test != nullptr) *test = kNaN;
   if (options_.type == BifurcationType::kNeimarkSacker) return kNaN;
   if (!Evaluate(u, p1, /*with_second=*/false)) return kNaN;
   const MatrixXd A = point_->A;
   VectorXd q = point_->V.col(0);
   VectorXd p = point_->W.col(0);
-  if (!(q.norm() > 0) || !(std::abs(p.dot(q)) > 0)) return kNaN;
-  q /= q.norm();
+  if (!(q.norm() > 0) || !(p.norm() > 0)) return kNaN;
+  q.normalize();
+  p.normalize();
   if (orientation != nullptr) {
-    if (orientation->size() == q.size() && q.dot(*orientation) < 0) q = -q;
-    *orientation = q;
+    if (orientation->size() == 2 * n_) {
+      if (q.dot(orientation->head(n_)) < 0) q = -q;
+      if (p.dot(orientation->tail(n_)) < 0) p = -p;
+    }
+    orientation->resize(2 * n_);
+    *orientation << q, p;
   }
-  p /= p.dot(q);
+  // The coefficient with the unit adjoint vector p (`test`), and then with w = p / (p . q).
+  const double pq = p.dot(q);
+  const double scaled = NormalFormWithUnitVectors(u, p1, q, p);
+  if (test != nullptr) *test = scaled;
+  return pq != 0 ? scaled / pq : kNaN;
+}
+
+// <p, B(q, q)> / 2 (fold) or <p, C(q,q,q)> / 6 + <p, B(q, (I - A)^-1 B(q,q))> / 2 (flip) with the
+// multilinear forms by central differences of the stride map along q (and r).
+double BifurcationCurveProblem::NormalFormWithUnitVectors(const VectorXd& u, double p1,
+                                                          const VectorXd& q, const VectorXd& p) {
+  const MatrixXd& A = point_->A;
   const VectorXd x = u.head(n_);
   const double p2 = SecondParameter(u);
   const double e = options_.normal_form_step * std::max(1.0, x.lpNorm<Eigen::Infinity>());
@@ -586,6 +604,25 @@ struct TestFunction {
   bool needs_complex_pair = false;
 };
 
+// The sum over j of prod_{i != j} (mu_i - shift): the elementary symmetric polynomial e_(n-1) of
+// the shifted multipliers. Where one of them is zero (mu_c = shift: on the curve) it is the
+// product of the others, with the conditioning of a symmetric function of the eigenvalues (that
+// of the matrix's entries), whereas the others' product from the individual multipliers is
+// ill-conditioned where a second multiplier meets mu_c in a Jordan block (a 1:1 or 1:2 resonance:
+// errors of order sqrt(machine epsilon) in each).
+double ProductOfTheOthers(const Eigen::VectorXcd& mu, double shift) {
+  if (mu.size() == 0) return kNaN;
+  std::complex<double> sum = 0;
+  for (Eigen::Index j = 0; j < mu.size(); ++j) {
+    std::complex<double> product = 1;
+    for (Eigen::Index i = 0; i < mu.size(); ++i) {
+      if (i != j) product *= mu(i) - shift;
+    }
+    sum += product;
+  }
+  return sum.real();
+}
+
 // The test functions of the codimension-two points of a curve of type `type` at one point.
 std::vector<TestFunction> TestFunctions(BifurcationType type, const BifurcationCurvePoint& pt) {
   const std::vector<Eigen::Index> crit = Critical(type, pt.multipliers, pt.kappa);
@@ -603,14 +640,14 @@ std::vector<TestFunction> TestFunctions(BifurcationType type, const BifurcationC
   switch (type) {
     case BifurcationType::kFold:
     case BifurcationType::kBranchPoint:  // refused by IsValid
-      t.push_back({"cusp", pt.normal_form});
-      t.push_back({"resonance_1_1", minus_one.real()});
+      t.push_back({"cusp", pt.normal_form_test});
+      t.push_back({"resonance_1_1", ProductOfTheOthers(pt.multipliers, 1.0)});
       t.push_back({"fold_flip", plus_one.real()});
       t.push_back({"fold_neimark_sacker", bialternate.real(), true});
       break;
     case BifurcationType::kPeriodDoubling:
-      t.push_back({"generalized_flip", pt.normal_form});
-      t.push_back({"resonance_1_2", plus_one.real()});
+      t.push_back({"generalized_flip", pt.normal_form_test});
+      t.push_back({"resonance_1_2", ProductOfTheOthers(pt.multipliers, -1.0)});
       t.push_back({"fold_flip", minus_one.real()});
       t.push_back({"flip_neimark_sacker", bialternate.real(), true});
       break;
@@ -637,55 +674,20 @@ bool HasComplexPairNearCircle(BifurcationType type, const BifurcationCurvePoint&
 }
 
 // A point of the curve at arclength s along the chord from U0 = (u0, p1_0 / s1) in the direction
-// t (unit, in the scaled space (u, p1 / s1)): Newton on the augmented system with the hyperplane
-// t . (U - U0) = s, from the guess (u, p1). True with (u, p1) corrected.
-bool CorrectAcrossChord(BifurcationCurveProblem& curve, const VectorXd& U0, const VectorXd& t,
-                        double s, const ContinuationOptions& c, VectorXd* u, double* p1,
-                        std::string* why) {
-  const int d = curve.dimension();
-  const double s1 = curve.parameter_scale();
-  VectorXd r, rhs(d + 1), U(d + 1);
-  MatrixXd jac, bordered(d + 1, d + 1);
-  for (int it = 0;; ++it) {
-    if (curve.Residual(*u, *p1, &r) != EvalStatus::kOk) {
-      *why = "the residual cannot be evaluated on the curve near " + curve.ParameterName() +
-             " = " + NumberForMessage(*p1);
-      return false;
-    }
-    U << *u, *p1 / s1;
-    const double h = t.dot(U - U0) - s;
-    if (r.lpNorm<Eigen::Infinity>() <= c.residual_tolerance && std::abs(h) <= 1e-12 * (1 + U.lpNorm<Eigen::Infinity>())) {
-      return true;
-    }
-    if (it == c.max_corrector_iterations) {
-      *why = "no convergence onto the curve in " + std::to_string(it) + " Newton iterations near " +
-             curve.ParameterName() + " = " + NumberForMessage(*p1);
-      return false;
-    }
-    if (curve.Jacobian(*u, *p1, &jac) != EvalStatus::kOk) {
-      *why = "the Jacobian cannot be evaluated on the curve near " + curve.ParameterName() +
-             " = " + NumberForMessage(*p1);
-      return false;
-    }
-    bordered.topRows(d) = jac;
-    bordered.topRightCorner(d, 1) *= s1;  // the p1 column in the scaled p1 / s1
-    bordered.row(d) = t.transpose();
-    rhs.head(d) = -r;
-    rhs(d) = -h;
-    const Eigen::FullPivLU<MatrixXd> lu(bordered);
-    if (!lu.isInvertible()) {
-      *why = "singular augmented Jacobian across the chord near " + curve.ParameterName() +
-             " = " + NumberForMessage(*p1);
-      return false;
-    }
-    const VectorXd dU = lu.solve(rhs);
-    if (!dU.allFinite()) {
-      *why = "non-finite Newton step across the chord";
-      return false;
-    }
-    *u += dU.head(d);
-    *p1 += dU(d) * s1;
+// t (unit, in the scaled space (u, p1 / s1), the engine's with parameter weight 1 / s1): the
+// engine's corrector on the augmented system with the hyperplane t . (U - U0) = s, from the guess
+// (u, p1). True with (u, p1) corrected.
+bool CorrectAcrossChord(continuation_internal::Engine& engine, const VectorXd& U0,
+                        const VectorXd& t, double s, VectorXd* u, double* p1, std::string* why) {
+  const continuation_internal::Correction c =
+      engine.Correct(engine.Scaled(*u, *p1), t, t.dot(U0) + s, nullptr, nullptr);
+  if (!c.ok) {
+    *why = "no point on the curve across the chord: " + c.why;
+    return false;
   }
+  *u = c.u.head(engine.n());
+  *p1 = engine.Lambda(c.u);
+  return true;
 }
 
 // The value of test function `index` at the corrected curve point (u, p1), with the point's
@@ -705,10 +707,11 @@ bool TestAt(BifurcationCurveProblem& curve, BifurcationType type, size_t index,
             });
   pt->multipliers = mu;
   pt->normal_form = kNaN;
+  pt->normal_form_test = kNaN;
   const std::string name = TestFunctions(type, *pt)[index].name;
   if (name == "cusp" || name == "generalized_flip") {
     VectorXd o = *orientation;
-    pt->normal_form = curve.NormalFormCoefficient(u, p1, &o);
+    pt->normal_form = curve.NormalFormCoefficient(u, p1, &o, &pt->normal_form_test);
   }
   *value = TestFunctions(type, *pt)[index].value;
   return std::isfinite(*value);
@@ -716,16 +719,17 @@ bool TestAt(BifurcationCurveProblem& curve, BifurcationType type, size_t index,
 
 // Locates the zero of test function `index` between curve points a and b (values fa, fb of
 // opposite signs) by the Illinois variant of regula falsi in the chord's arclength, each trial
-// corrected onto the curve. Fills cp's located fields, or its message where it fails.
+// corrected onto the curve by the continuation engine's corrector (its work counted in
+// *counters). Fills cp's located fields, or its message where it fails.
 void LocateCodimTwo(BifurcationCurveProblem& curve, const BifurcationCurveOptions& options,
                     const ContinuationOptions& c, size_t index, const BranchPoint& a,
                     const BranchPoint& b, double fa, double fb, const VectorXd& orientation,
-                    CodimTwoPoint* cp) {
+                    ContinuationCounters* counters, CodimTwoPoint* cp) {
   const int d = curve.dimension();
-  const double s1 = curve.parameter_scale();
-  VectorXd Ua(d + 1), Ub(d + 1);
-  Ua << a.x, a.parameter / s1;
-  Ub << b.x, b.parameter / s1;
+  ContinuationOptions scaled = c;
+  scaled.parameter_weight = 1 / curve.parameter_scale();
+  continuation_internal::Engine engine(curve, scaled, counters);
+  const VectorXd Ua = engine.Scaled(a.x, a.parameter), Ub = engine.Scaled(b.x, b.parameter);
   const double length = (Ub - Ua).norm();
   if (!(length > 0) || !curve.SetBordersAt(a.x, a.parameter)) {
     cp->message = "the curve cannot be evaluated between the two points";
@@ -744,9 +748,10 @@ void LocateCodimTwo(BifurcationCurveProblem& curve, const BifurcationCurveOption
     if (!(s > s_lo && s < s_hi)) s = 0.5 * (s_lo + s_hi);
     const VectorXd guess = U_lo + (s - s_lo) / (s_hi - s_lo) * (U_hi - U_lo);
     VectorXd u = guess.head(d);
-    double p1 = guess(d) * s1;
+    double p1 = engine.Lambda(guess);
     std::string why;
-    if (!CorrectAcrossChord(curve, Ua, t, s, c, &u, &p1, &why)) {
+    ++counters->location_corrections;
+    if (!CorrectAcrossChord(engine, Ua, t, s, &u, &p1, &why)) {
       cp->message = why;
       return;
     }
@@ -757,8 +762,7 @@ void LocateCodimTwo(BifurcationCurveProblem& curve, const BifurcationCurveOption
                     " = " + NumberForMessage(p1);
       return;
     }
-    VectorXd U(d + 1);
-    U << u, p1 / s1;
+    const VectorXd U = engine.Scaled(u, p1);
     const double tol = options.codim2_tolerance;
     const bool converged = f == 0 || (std::abs(p1 - last_p1) <= tol &&
                                       std::abs(pt.second - last_p2) <= tol &&
@@ -907,15 +911,17 @@ BifurcationCurveResult ContinueBifurcationCurve(const HybridModel& model,
   }
   ContinuationOptions c = continuation;
   c.detect_bifurcations = false;
-  // Each point's normal-form coefficient while the borders are that point's own.
-  // The fold's normal form with the null vector oriented continuously along the curve.
-  std::vector<double> normal_forms;
+  // Each point's normal-form coefficient and its test function while the borders are that
+  // point's own, with the null vectors oriented continuously along the curve.
+  std::vector<double> normal_forms, normal_form_tests;
   std::vector<VectorXd> orientations;
   VectorXd orientation;
   const ContinuationCallback record = [&](const Branch& b) {
     const BranchPoint& bp = b.points.back();
     orientations.push_back(orientation);
-    normal_forms.push_back(curve.NormalFormCoefficient(bp.x, bp.parameter, &orientation));
+    double test = kNaN;
+    normal_forms.push_back(curve.NormalFormCoefficient(bp.x, bp.parameter, &orientation, &test));
+    normal_form_tests.push_back(test);
     return true;
   };
   const ContinuationResult cr = Continue(curve, u0, parameters(i1), c, record);
@@ -934,9 +940,9 @@ BifurcationCurveResult ContinueBifurcationCurve(const HybridModel& model,
     pt.residual_norm = bp.residual_norm;
     pt.arclength = bp.arclength;
     pt.normal_form = k < normal_forms.size() ? normal_forms[k] : kNaN;
+    pt.normal_form_test = k < normal_form_tests.size() ? normal_form_tests[k] : kNaN;
     r.points.push_back(std::move(pt));
   }
-  r.counters.problem_work = curve.WorkCount();
 
   // 3. Codimension-two points: sign changes of the test functions between consecutive points,
   // each located on the curve between them.
@@ -967,10 +973,12 @@ BifurcationCurveResult ContinueBifurcationCurve(const HybridModel& model,
       // Point k's orientation: the one its normal form was computed along.
       const VectorXd orient = k + 1 < orientations.size() ? orientations[k + 1] : VectorXd();
       LocateCodimTwo(curve, options, c, i, cr.branch.points[k], cr.branch.points[k + 1], fa, fb,
-                     orient, &cp);
+                     orient, &r.counters, &cp);
       r.codim2.push_back(cp);
     }
   }
+  // The curve's strides, those of the codimension-two locations included.
+  r.counters.problem_work = curve.WorkCount();
   return r;
 }
 

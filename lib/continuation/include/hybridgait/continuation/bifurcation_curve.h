@@ -106,10 +106,15 @@ class BifurcationCurveProblem : public ContinuationProblem {
   // The normal-form coefficient at a point: fold a = <w, B(v, v)> / 2, period doubling
   // c = <w, C(v,v,v)> / 6 + <w, B(v, (I - A)^-1 B(v, v))> / 2 (w^T v = 1); NaN for
   // Neimark-Sacker or where a stride fails. The fold's sign depends on the null vector's
-  // orientation: with `orientation` given and non-empty, v is taken along it (v . orientation
-  // >= 0), and *orientation is set to v, so that consecutive points share one orientation.
+  // orientation: with `orientation` given and non-empty ([q; p], 2n), the unit null vectors q of
+  // M and p of M^T are taken along its halves (q . head >= 0, p . tail >= 0), and *orientation
+  // is set to [q; p], so that consecutive points share one orientation. `test`, if given, is
+  // set to the same coefficient with w replaced by the unit p, i.e. the coefficient times p . q:
+  // the test function of the cusp and the generalized flip, finite where the coefficient is not
+  // (p . q = 0 at a 1:1 resonance on a fold curve, a 1:2 resonance on a period-doubling curve,
+  // where the coefficient changes sign through infinity while the test keeps its sign).
   double NormalFormCoefficient(const Eigen::VectorXd& u, double p1,
-                               Eigen::VectorXd* orientation = nullptr);
+                               Eigen::VectorXd* orientation = nullptr, double* test = nullptr);
   // Sets the borders from the singular vectors of the test matrix at (u, p1) (as Start does);
   // false where the stride fails.
   bool SetBordersAt(const Eigen::VectorXd& u, double p1);
@@ -130,6 +135,8 @@ class BifurcationCurveProblem : public ContinuationProblem {
                         Eigen::MatrixXd* jac);
   bool MapAt(const Eigen::VectorXd& x, double p1, double p2, Eigen::VectorXd* f);
   Eigen::VectorXd Parameters(double p1, double p2) const;
+  double NormalFormWithUnitVectors(const Eigen::VectorXd& u, double p1, const Eigen::VectorXd& q,
+                                   const Eigen::VectorXd& p);
 
   const HybridModel& model_;
   BifurcationCurveOptions options_;
@@ -175,6 +182,8 @@ struct BifurcationCurvePoint {
   Eigen::VectorXd outputs;   // stride outputs (the model's names)
   Eigen::VectorXcd multipliers;  // all of eig(A), by decreasing modulus
   double normal_form = 0;    // BifurcationCurveProblem::NormalFormCoefficient (NaN for NS)
+  // Its test function (NormalFormCoefficient's `test`): the sign of the cusp / generalized flip.
+  double normal_form_test = 0;
   double residual_norm = 0;
   double arclength = 0;
 };
