@@ -10,6 +10,7 @@ hybridgait_add_gtest(bifurcation_curve_test
 target_compile_definitions(bifurcation_curve_test PRIVATE
   HYBRIDGAIT_CUSP_MAP="${CMAKE_CURRENT_SOURCE_DIR}/cusp_map.toml"
   HYBRIDGAIT_FOLD_FLIP_MAP="${CMAKE_CURRENT_SOURCE_DIR}/fold_flip_map.toml"
+  HYBRIDGAIT_RESONANCE_1_1_MAP="${CMAKE_CURRENT_SOURCE_DIR}/resonance_1_1_map.toml"
   HYBRIDGAIT_RESONANCE_1_2_MAP="${CMAKE_CURRENT_SOURCE_DIR}/resonance_1_2_map.toml")
 hybridgait_add_gtest(bifurcation_walker_test
   SOURCES bifurcation_walker_test.cc

@@ -387,5 +387,45 @@ TEST(BifurcationCurve, Resonance12OfAPeriodDoublingCurveIsLocatedAtItsClosedForm
   EXPECT_NEAR(mu1 * mu2, 1, 1e-8);
 }
 
+// resonance_1_1_map.toml: x -> x + y, y -> y + a - b x + x^2 + (b - 1) y. Its fold curve is
+// a = b^2 / 4 with x = b / 2, y = 0 (det(A - I) = b - 2 x), along which the other multiplier is
+// b: both are 1 at b = 1, the 1:1 resonance (a, b) = (1/4, 1), (x, y) = (1/2, 0), with
+// A - I = [[0, 1], [0, 0]] a Jordan block. With q = (1, 0) and p = (1 - b, 1) / |.| the unit
+// null vectors, the fold's coefficient p . B(q, q) / 2 / (p . q) = 1 / (1 - b) passes through
+// infinity there, which is no cusp; times p . q (the test) it is 1 / sqrt(1 + (1 - b)^2).
+TEST(BifurcationCurve, Resonance11OfAFoldCurveIsLocatedAtItsClosedForm) {
+  const std::unique_ptr<HybridModel> m = modelfile::LoadModelFile(HYBRIDGAIT_RESONANCE_1_1_MAP);
+  const BifurcationCurveResult r = MapCurve(*m, BifurcationType::kFold, 1.5, 0.0625);
+  ASSERT_EQ(r.status, ContinuationStatus::kReachedEnd) << r.message;
+  EXPECT_NEAR(r.start.parameter, 0.0625, 1e-9);  // the fold of the branch in a at b = 1/2
+  const int ix = m->continuous_states().IndexOf("x", "resonance_1_1_map");
+  const int iy = m->continuous_states().IndexOf("y", "resonance_1_1_map");
+  ASSERT_GE(r.points.size(), 3u);
+  const double test_sign = r.points.front().normal_form_test > 0 ? 1 : -1;
+  for (const BifurcationCurvePoint& p : r.points) {
+    const double b = p.parameter;
+    EXPECT_NEAR(p.second, b * b / 4, 1e-9) << "b " << b;
+    EXPECT_NEAR(p.state(ix), b / 2, 1e-9) << "b " << b;
+    EXPECT_NEAR(p.state(iy), 0, 1e-9) << "b " << b;
+    EXPECT_NEAR(test_sign * p.normal_form_test, 1 / std::hypot(1.0, 1 - b), 1e-6) << "b " << b;
+  }
+  ASSERT_EQ(r.codim2.size(), 1u) << Types(r);
+  const CodimTwoPoint& r1 = r.codim2[0];
+  EXPECT_EQ(r1.type, "resonance_1_1");
+  ASSERT_TRUE(r1.located) << r1.message;
+  EXPECT_NEAR(r1.parameter, 1, 1e-8);
+  EXPECT_NEAR(r1.second, 0.25, 1e-8);
+  ASSERT_EQ(r1.state.size(), m->ny());
+  EXPECT_NEAR(r1.state(ix), 0.5, 1e-8);
+  EXPECT_NEAR(r1.state(iy), 0, 1e-8);
+  // As at the 1:2 resonance: each of the double multipliers to the square root of the
+  // Jacobian's error, their sum and product (trace 1 + b, determinant b) closely.
+  const auto [mu1, mu2] = RealMultipliers(r1.multipliers);
+  EXPECT_NEAR(mu1, 1, 1e-5);
+  EXPECT_NEAR(mu2, 1, 1e-5);
+  EXPECT_NEAR(mu1 + mu2, 2, 1e-8);
+  EXPECT_NEAR(mu1 * mu2, 1, 1e-8);
+}
+
 }  // namespace bifurcation_curve_test
 }  // namespace hybridgait
