@@ -290,6 +290,30 @@ std::pair<double, double> RealMultipliers(const Eigen::VectorXcd& mu) {
   return std::minmax(mu(0).real(), mu(1).real());
 }
 
+// The single codimension-two point of a two-state map's curve r: of `type`, located at
+// p1 = b, p2 = a with the states x, y, each to 1e-8; nullptr (with the failures) otherwise.
+const CodimTwoPoint* OneLocatedAt(const HybridModel& m, const BifurcationCurveResult& r,
+                                  const std::string& type, double b, double a, double x,
+                                  double y) {
+  const int ix = m.continuous_states().IndexOf("x", m.name());
+  const int iy = m.continuous_states().IndexOf("y", m.name());
+  if (r.codim2.size() != 1) {
+    ADD_FAILURE() << "codimension-two points: " << Types(r);
+    return nullptr;
+  }
+  const CodimTwoPoint& c = r.codim2[0];
+  EXPECT_EQ(c.type, type);
+  if (!c.located || c.state.size() != m.ny()) {
+    ADD_FAILURE() << c.type << " not located: " << c.message;
+    return nullptr;
+  }
+  EXPECT_NEAR(c.parameter, b, 1e-8);
+  EXPECT_NEAR(c.second, a, 1e-8);
+  EXPECT_NEAR(c.state(ix), x, 1e-8);
+  EXPECT_NEAR(c.state(iy), y, 1e-8);
+  return &c;
+}
+
 // fold_flip_map.toml: x -> x + a + b x - x^2, y -> (x - 3/2) y + x. Its fold curve is
 // a = -b^2 / 4 with x = b / 2, y = b / (5 - b) (x's multiplier 1 + b - 2 x = 1), along which y's
 // multiplier x - 3/2 = b / 2 - 3/2 passes -1 at b = 1: the fold-flip (a, b) = (-1/4, 1),
@@ -310,16 +334,9 @@ TEST(BifurcationCurve, FoldFlipOfAFoldCurveIsLocatedAtItsClosedForm) {
     EXPECT_NEAR(p.state(iy), b / (5 - b), 1e-9) << "b " << b;
   }
   EXPECT_EQ(r.points.back().parameter, 1.5);
-  ASSERT_EQ(r.codim2.size(), 1u) << Types(r);
-  const CodimTwoPoint& ff = r.codim2[0];
-  EXPECT_EQ(ff.type, "fold_flip");
-  ASSERT_TRUE(ff.located) << ff.message;
-  EXPECT_NEAR(ff.parameter, 1, 1e-8);
-  EXPECT_NEAR(ff.second, -0.25, 1e-8);
-  ASSERT_EQ(ff.state.size(), m->ny());
-  EXPECT_NEAR(ff.state(ix), 0.5, 1e-8);
-  EXPECT_NEAR(ff.state(iy), 0.25, 1e-8);
-  const auto [mu_minus, mu_plus] = RealMultipliers(ff.multipliers);
+  const CodimTwoPoint* ff = OneLocatedAt(*m, r, "fold_flip", 1, -0.25, 0.5, 0.25);
+  ASSERT_NE(ff, nullptr);
+  const auto [mu_minus, mu_plus] = RealMultipliers(ff->multipliers);
   EXPECT_NEAR(mu_minus, -1, 1e-8);
   EXPECT_NEAR(mu_plus, 1, 1e-8);
 }
@@ -368,19 +385,12 @@ TEST(BifurcationCurve, Resonance12OfAPeriodDoublingCurveIsLocatedAtItsClosedForm
   }
   EXPECT_TRUE(positive && negative);  // the coefficient itself passes through infinity
   EXPECT_EQ(r.points.back().parameter, -1.5);
-  ASSERT_EQ(r.codim2.size(), 1u) << Types(r);
-  const CodimTwoPoint& r2 = r.codim2[0];
-  EXPECT_EQ(r2.type, "resonance_1_2");
-  ASSERT_TRUE(r2.located) << r2.message;
-  EXPECT_NEAR(r2.parameter, -1, 1e-8);
-  EXPECT_NEAR(r2.second, 3, 1e-8);
-  ASSERT_EQ(r2.state.size(), m->ny());
-  EXPECT_NEAR(r2.state(ix), 1.0 / 3, 1e-8);
-  EXPECT_NEAR(r2.state(iy), -1.0 / 3, 1e-8);
+  const CodimTwoPoint* r2 = OneLocatedAt(*m, r, "resonance_1_2", -1, 3, 1.0 / 3, -1.0 / 3);
+  ASSERT_NE(r2, nullptr);
   // A double multiplier of a Jordan block: each computed one is off by the square root of the
   // Jacobian's error (that of the sensitivities' integration, about 1e-11: 3e-6 here); their sum
   // and product (trace -2 a x and determinant -b) are not.
-  const auto [mu1, mu2] = RealMultipliers(r2.multipliers);
+  const auto [mu1, mu2] = RealMultipliers(r2->multipliers);
   EXPECT_NEAR(mu1, -1, 1e-5);
   EXPECT_NEAR(mu2, -1, 1e-5);
   EXPECT_NEAR(mu1 + mu2, -2, 1e-8);
@@ -409,18 +419,11 @@ TEST(BifurcationCurve, Resonance11OfAFoldCurveIsLocatedAtItsClosedForm) {
     EXPECT_NEAR(p.state(iy), 0, 1e-9) << "b " << b;
     EXPECT_NEAR(test_sign * p.normal_form_test, 1 / std::hypot(1.0, 1 - b), 1e-6) << "b " << b;
   }
-  ASSERT_EQ(r.codim2.size(), 1u) << Types(r);
-  const CodimTwoPoint& r1 = r.codim2[0];
-  EXPECT_EQ(r1.type, "resonance_1_1");
-  ASSERT_TRUE(r1.located) << r1.message;
-  EXPECT_NEAR(r1.parameter, 1, 1e-8);
-  EXPECT_NEAR(r1.second, 0.25, 1e-8);
-  ASSERT_EQ(r1.state.size(), m->ny());
-  EXPECT_NEAR(r1.state(ix), 0.5, 1e-8);
-  EXPECT_NEAR(r1.state(iy), 0, 1e-8);
+  const CodimTwoPoint* r1 = OneLocatedAt(*m, r, "resonance_1_1", 1, 0.25, 0.5, 0);
+  ASSERT_NE(r1, nullptr);
   // As at the 1:2 resonance: each of the double multipliers to the square root of the
   // Jacobian's error, their sum and product (trace 1 + b, determinant b) closely.
-  const auto [mu1, mu2] = RealMultipliers(r1.multipliers);
+  const auto [mu1, mu2] = RealMultipliers(r1->multipliers);
   EXPECT_NEAR(mu1, 1, 1e-5);
   EXPECT_NEAR(mu2, 1, 1e-5);
   EXPECT_NEAR(mu1 + mu2, 2, 1e-8);

@@ -23,14 +23,15 @@
 // Codimension-two points along the curve are detected by sign changes between consecutive
 // points of test functions computed at every point (from the multipliers other than the critical
 // one, and from the normal-form coefficients of the fold and the flip by finite differences of
-// the stride map along the null vectors): cusp, generalized flip, 1:1 and 1:2 resonances,
+// the stride map along the null vectors, times p . q of the unit null vectors so that they stay
+// finite at the 1:1 and 1:2 resonances): cusp, generalized flip, 1:1 and 1:2 resonances,
 // fold-flip, fold-Neimark-Sacker, flip-Neimark-Sacker, and the strong resonances 1:3 and 1:4 on a
 // Neimark-Sacker curve. Each is then located: a safeguarded secant (Illinois) on the test
 // function along the chord between the two points, each trial point corrected onto the curve
-// (the augmented system with a hyperplane across the chord), until two consecutive trial points
-// agree within codim2_tolerance in both parameters and in the arclength along the chord (in the
-// scaled unknowns x, p2 / scale, p1 / scale). The linear interpolation between the two
-// points is kept beside the located point.
+// by the continuation engine's corrector (the augmented system with a hyperplane across the
+// chord), until two consecutive trial points agree within codim2_tolerance in both parameters
+// and in the arclength along the chord (in the scaled unknowns x, p2 / scale, p1 / scale). The
+// linear interpolation between the two points is kept beside the located point.
 #pragma once
 
 #include <optional>
