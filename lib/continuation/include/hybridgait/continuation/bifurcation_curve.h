@@ -23,14 +23,15 @@
 // Codimension-two points along the curve are detected by sign changes between consecutive
 // points of test functions computed at every point (from the multipliers other than the critical
 // one, and from the normal-form coefficients of the fold and the flip by finite differences of
-// the stride map along the null vectors): cusp, generalized flip, 1:1 and 1:2 resonances,
+// the stride map along the null vectors, times p . q of the unit null vectors so that they stay
+// finite at the 1:1 and 1:2 resonances): cusp, generalized flip, 1:1 and 1:2 resonances,
 // fold-flip, fold-Neimark-Sacker, flip-Neimark-Sacker, and the strong resonances 1:3 and 1:4 on a
 // Neimark-Sacker curve. Each is then located: a safeguarded secant (Illinois) on the test
 // function along the chord between the two points, each trial point corrected onto the curve
-// (the augmented system with a hyperplane across the chord), until two consecutive trial points
-// agree within codim2_tolerance in both parameters and in the arclength along the chord (in the
-// scaled unknowns x, p2 / scale, p1 / scale). The linear interpolation between the two
-// points is kept beside the located point.
+// by the continuation engine's corrector (the augmented system with a hyperplane across the
+// chord), until two consecutive trial points agree within codim2_tolerance in both parameters
+// and in the arclength along the chord (in the scaled unknowns x, p2 / scale, p1 / scale). The
+// linear interpolation between the two points is kept beside the located point.
 #pragma once
 
 #include <optional>
@@ -106,10 +107,15 @@ class BifurcationCurveProblem : public ContinuationProblem {
   // The normal-form coefficient at a point: fold a = <w, B(v, v)> / 2, period doubling
   // c = <w, C(v,v,v)> / 6 + <w, B(v, (I - A)^-1 B(v, v))> / 2 (w^T v = 1); NaN for
   // Neimark-Sacker or where a stride fails. The fold's sign depends on the null vector's
-  // orientation: with `orientation` given and non-empty, v is taken along it (v . orientation
-  // >= 0), and *orientation is set to v, so that consecutive points share one orientation.
+  // orientation: with `orientation` given and non-empty ([q; p], 2n), the unit null vectors q of
+  // M and p of M^T are taken along its halves (q . head >= 0, p . tail >= 0), and *orientation
+  // is set to [q; p], so that consecutive points share one orientation. `test`, if given, is
+  // set to the same coefficient with w replaced by the unit p, i.e. the coefficient times p . q:
+  // the test function of the cusp and the generalized flip, finite where the coefficient is not
+  // (p . q = 0 at a 1:1 resonance on a fold curve, a 1:2 resonance on a period-doubling curve,
+  // where the coefficient changes sign through infinity while the test keeps its sign).
   double NormalFormCoefficient(const Eigen::VectorXd& u, double p1,
-                               Eigen::VectorXd* orientation = nullptr);
+                               Eigen::VectorXd* orientation = nullptr, double* test = nullptr);
   // Sets the borders from the singular vectors of the test matrix at (u, p1) (as Start does);
   // false where the stride fails.
   bool SetBordersAt(const Eigen::VectorXd& u, double p1);
@@ -130,6 +136,8 @@ class BifurcationCurveProblem : public ContinuationProblem {
                         Eigen::MatrixXd* jac);
   bool MapAt(const Eigen::VectorXd& x, double p1, double p2, Eigen::VectorXd* f);
   Eigen::VectorXd Parameters(double p1, double p2) const;
+  double NormalFormWithUnitVectors(const Eigen::VectorXd& u, double p1, const Eigen::VectorXd& q,
+                                   const Eigen::VectorXd& p);
 
   const HybridModel& model_;
   BifurcationCurveOptions options_;
@@ -175,6 +183,8 @@ struct BifurcationCurvePoint {
   Eigen::VectorXd outputs;   // stride outputs (the model's names)
   Eigen::VectorXcd multipliers;  // all of eig(A), by decreasing modulus
   double normal_form = 0;    // BifurcationCurveProblem::NormalFormCoefficient (NaN for NS)
+  // Its test function (NormalFormCoefficient's `test`): the sign of the cusp / generalized flip.
+  double normal_form_test = 0;
   double residual_norm = 0;
   double arclength = 0;
 };
