@@ -3,4 +3,5 @@
 hybridgait_add_layer(pictures
   SOURCES src/plot.cc src/branch_svg.cc src/scan_pictures.cc src/report.cc src/animation_scene.cc
           src/animation_output.cc src/animation_write.cc src/curve_svg.cc
+          src/objective_svg.cc
   PUBLIC_DEPENDS hybridgait::results)

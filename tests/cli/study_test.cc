@@ -236,6 +236,12 @@ std::string Quadruped(const std::string& body) {
   return "model = \"bounding_quadruped\"\n[[jobs]]\n" + body + "\n";
 }
 
+// An optimal_gaits job of the actuated biped with `along` (and `extra` keys).
+std::string Gaits(const std::string& along, const std::string& extra = "") {
+  return "model = \"actuated_biped\"\n[[jobs]]\nkind = \"optimal_gaits\"\n"
+         "vary = [\"hip_offset\", \"coship_1\"]\n" + extra + "along = " + along + "\n";
+}
+
 std::string CompassCurve(const std::string& body) {
   return "model = \"compass_gait\"\n[[jobs]]\nkind = \"bifurcation_curve\"\n" + body + "\n";
 }
@@ -508,6 +514,31 @@ std::vector<BadStudy> BadStudies() {
        Job("kind = \"continue\"\nname = \"b\"\nparam = \"slope\"\nto = 0.01\n[[jobs]]\n"
            "kind = \"simulate\"\nstart = \"b\"\nstart_point = 0\nstart_near = 0.01"),
        ":11: jobs\\[1\\].start_near: start_point and start_near exclude each other"},
+      {"optimal gaits without along", 
+       "model = \"actuated_biped\"\n[[jobs]]\nkind = \"optimal_gaits\"\nvary = [\"hip_offset\"]\n",
+       ":2: jobs\\[0\\]: an optimal_gaits job needs along"},
+      {"optimal gaits along one value", Gaits("{param = \"slope\", from = 0, to = 0.004, n = 1}"),
+       ":5: jobs\\[0\\].along: needs at least two values, got 1"},
+      {"optimal gaits along one listed value", Gaits("{param = \"slope\", values = [0.002]}"),
+       ":5: jobs\\[0\\].along: needs at least two values, got 1"},
+      {"optimal gaits along an unknown param", Gaits("{param = \"slop\", values = [0, 0.002]}"),
+       ":5: jobs\\[0\\].along.param: unknown parameter 'slop' of model actuated_biped.*"
+       "max_multiplier",
+       true},
+      {"optimal gaits along a varied param", Gaits("{param = \"coship_1\", values = [0, 0.002]}"),
+       ":5: jobs\\[0\\].along.param: 'coship_1' is varied too"},
+      {"optimal gaits along the bound without cobyla",
+       Gaits("{param = \"max_multiplier\", values = [0.8, 0.7]}"),
+       ":5: jobs\\[0\\].along: invalid with max_multiplier: .*cobyla"},
+      {"optimal gaits along a bound of zero",
+       Gaits("{param = \"max_multiplier\", values = [0.8, 0]}", "algorithm = \"cobyla\"\n"),
+       ":6: jobs\\[0\\].along: the bound 0 is invalid"},
+      {"optimal gaits along a slope out of range", Gaits("{param = \"slope\", values = [0, 2]}"),
+       ":5: jobs\\[0\\].along: the value 2 of 'slope' is out of range"},
+      {"optimal gaits started from", Gaits("{param = \"slope\", values = [0, 0.002]}") +
+                                         "name = \"g\"\n[[jobs]]\nkind = \"simulate\"\nstart = \"g\"\n",
+       ":9: jobs\\[1\\].start: 'g' is not a simulate, find_cycle, continue, optimize or sweep job",
+       true},
       {"branch start point not an integer",
        Job("kind = \"continue\"\nname = \"b\"\nparam = \"slope\"\nto = 0.01\n[[jobs]]\n"
            "kind = \"simulate\"\nstart = \"b\"\nstart_point = 1.5"),
@@ -1680,6 +1711,132 @@ TEST_F(StudyCli, BadGridJobExitsTwoNamingTheJobAndWritesNothing) {
   EXPECT_EQ(g.exit_code, 2);
   EXPECT_THAT(g.err, HasSubstr("grid.toml:5: jobs[0].max_points"));
   EXPECT_FALSE(Exists(dir_ + "/study-grid"));
+}
+// Optimal gaits along the slope: each value's optimum at least as good as a cold-started
+// `optimize` there (the first value is one: the same run, to 1e-12), the second warm-started from
+// the first's optimum exactly, the JSON and the CSV the same numbers, and the plot in the report.
+TEST_F(StudyCli, OptimalGaitsAlongASlopeWarmStartAndBeatColdStarts) {
+  const char* const keys = R"(vary = ["hip_offset", "coship_1"]
+bounds = { hip_offset = [0.008, 0.016], coship_1 = [-0.01, 0.016] }
+algorithm = "cobyla"
+max_evals = 30
+floquet = "exact"
+)";
+  const std::vector<double> slopes{0.0, 0.003};
+  const std::vector<std::string> slope_texts{"0", "0.003"};
+  const std::string file = Write("gaits.toml", std::string("model = \"actuated_biped\"\n[[jobs]]\n"
+                                                           "kind = \"optimal_gaits\"\nname = \"g\"\n") +
+                                                   keys + "along = {param = \"slope\", values = [0, 0.003]}\n");
+  const Output o = Run({"study", file, "--out", "g", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err << o.out;
+  const Json summary = ParseJson(o.out);
+  EXPECT_EQ(summary["jobs"][0]["kind"], "optimal_gaits");
+  EXPECT_EQ(summary["jobs"][0]["result_status"], "complete");
+  const Json g = ParseJson(ReadText(dir_ + "/g/g.json"));
+  ASSERT_EQ(g["points"].size(), slopes.size());
+  EXPECT_EQ(g["param"], "slope");
+  EXPECT_EQ(g["succeeded"], 2);
+  // Tolerance of "at least as good": COBYLA stops at xtol_rel 1e-8 of the unit box, where the
+  // objective is flat to far below 1e-7 of its value.
+  constexpr double kAsGood = 1e-7;
+  for (size_t k = 0; k < slopes.size(); ++k) {
+    SCOPED_TRACE("slope " + std::to_string(slopes[k]));
+    const Json& p = g["points"][k];
+    EXPECT_EQ(p["value"].get<double>(), slopes[k]);
+    EXPECT_EQ(p["status"], "optimized");
+    const Output cold = Run({"optimize", "actuated_biped", "--set", "slope=" + slope_texts[k],
+                             "--vary", "hip_offset,coship_1", "--bounds", "hip_offset=0.008:0.016",
+                             "--bounds", "coship_1=-0.01:0.016", "--algorithm", "cobyla",
+                             "--max-evals", "30", "--floquet", "exact", "-q", "--json"});
+    ASSERT_EQ(cold.exit_code, 0) << cold.err;
+    const Json c = ParseJson(cold.out);
+    const double warm = p["final_objective"].get<double>();
+    EXPECT_LE(warm, c["final_objective"].get<double>() * (1 + kAsGood));
+    if (k == 0) {  // a cold start itself
+      EXPECT_TRUE(p["warm_start"].is_null());
+      Json same = p;
+      same.erase("value");
+      same.erase("warm_start");
+      Json cold_doc = c;
+      cold_doc.erase("model");
+      ExpectJsonNear(same, cold_doc, 1e-12, "point 0");
+    } else {  // from the previous optimum: its parameters and its gait
+      EXPECT_EQ(p["warm_start"], 0);
+      EXPECT_EQ(p["start_parameters"], g["points"][k - 1]["parameters"]);
+      EXPECT_LE(warm, p["start_objective"].get<double>());
+    }
+  }
+  // The CSV: one row per value, the JSON's numbers to the last digit.
+  std::istringstream csv(ReadText(dir_ + "/g/g.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "slope,COT,hip_offset,coship_1,final_max_abs_multiplier,"
+                  "final_stability_measure,status,evaluations");
+  for (size_t k = 0; k < slopes.size(); ++k) {
+    ASSERT_TRUE(std::getline(csv, line));
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 8u) << line;
+    const Json& p = g["points"][k];
+    EXPECT_EQ(std::stod(cells[0]), p["value"].get<double>());
+    EXPECT_EQ(std::stod(cells[1]), p["final_objective"].get<double>());
+    EXPECT_EQ(std::stod(cells[2]), p["parameters"]["hip_offset"].get<double>());
+    EXPECT_EQ(std::stod(cells[3]), p["parameters"]["coship_1"].get<double>());
+    EXPECT_EQ(std::stod(cells[4]), p["final_max_abs_multiplier"].get<double>());
+    EXPECT_EQ(std::stod(cells[5]), p["final_stability_measure"].get<double>());
+    EXPECT_EQ(cells[6], p["status"].get<std::string>());
+    EXPECT_EQ(std::stoi(cells[7]), p["evaluations"].get<int>());
+  }
+  EXPECT_FALSE(std::getline(csv, line));
+  EXPECT_THAT(ReadText(dir_ + "/g/g.svg"), HasSubstr("Optimal COT along slope"));
+  EXPECT_THAT(ReadText(dir_ + "/g/index.html"), HasSubstr("Optimal COT along slope"));
+}
+
+// Along the bound on the multipliers: every value's gait within its bound, the tighter bound
+// costing more; a value that cannot be reached is recorded and the next starts from the last
+// success.
+TEST_F(StudyCli, OptimalGaitsAlongTheBoundKeepEachBoundAndRecordFailures) {
+  const std::string file = Write("front.toml", R"(model = "actuated_biped"
+[[jobs]]
+kind = "optimal_gaits"
+name = "f"
+vary = ["hip_offset", "coship_1"]
+bounds = { hip_offset = [0.008, 0.016], coship_1 = [-0.01, 0.016] }
+algorithm = "cobyla"
+max_evals = 30
+floquet = "exact"
+along = {param = "max_multiplier", values = [0.72, 0.3, 0.68]}
+)");
+  const Output o = Run({"study", file, "--out", "f", "--json"});
+  EXPECT_EQ(o.exit_code, 3) << o.err << o.out;  // 0.3 is below the least attainable 0.599
+  const Json g = ParseJson(ReadText(dir_ + "/f/f.json"));
+  ASSERT_EQ(g["points"].size(), 3u);
+  EXPECT_EQ(g["status"], "partial");
+  EXPECT_EQ(g["succeeded"], 2);
+  const Json& a = g["points"][0];
+  const Json& bad = g["points"][1];
+  const Json& b = g["points"][2];
+  EXPECT_EQ(a["status"], "optimized");
+  EXPECT_NE(bad["status"], "optimized");
+  EXPECT_NE(bad["status"], "not_improved");
+  EXPECT_EQ(b["warm_start"], 0);  // from the last success, not from the failure
+  EXPECT_EQ(b["start_parameters"], a["parameters"]);
+  for (const Json* p : {&a, &b}) {
+    EXPECT_LE((*p)["final_stability_measure"].get<double>(), (*p)["max_multiplier"].get<double>() * (1 + 1e-6));
+    EXPECT_LE((*p)["final_max_abs_multiplier"].get<double>(), (*p)["final_stability_measure"].get<double>());
+  }
+  EXPECT_GT(b["final_objective"].get<double>(), a["final_objective"].get<double>());
+  EXPECT_THAT(ReadText(dir_ + "/f/f.svg"), HasSubstr("against the achieved max |mu|"));
+}
+
+TEST_F(StudyCli, BadOptimalGaitsJobExitsTwoNamingTheAlongLine) {
+  Write("one.toml", Gaits("{param = \"slope\", from = 0, to = 0.004, n = 1}"));
+  const Output o = Run({"study", "one.toml"});
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(CountLines(o.err), 1) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("one.toml:5: jobs[0].along: needs at least two values"));
+  EXPECT_FALSE(Exists(dir_ + "/study-one"));
 }
 #endif  // HYBRIDGAIT_CLI_PATH
 

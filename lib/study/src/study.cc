@@ -33,11 +33,13 @@
 namespace hybridgait {
 namespace {
 
-// Jobs that no job starts from (their results are grids of outcomes, not cycles; a sweep's
-// points are cycles, and a job starts from one of them by start_point / start_near).
+// Jobs that no job starts from (their results are grids of outcomes or many optima, not one
+// cycle; a sweep's points are cycles, and a job starts from one of them by start_point /
+// start_near).
 bool IsGridKind(StudyJobKind kind) {
   return kind == StudyJobKind::kBasin || kind == StudyJobKind::kOrbitDiagram ||
-         kind == StudyJobKind::kBifurcationDiagram || kind == StudyJobKind::kBifurcationCurve;
+         kind == StudyJobKind::kBifurcationDiagram || kind == StudyJobKind::kBifurcationCurve ||
+         kind == StudyJobKind::kOptimalGaits;
 }
 
 // Messages: "FILE:LINE: PATH: what". `path` is a TOML path ("jobs[1].strides").
@@ -594,6 +596,20 @@ class StudyFields {
       c_.Fail(n, Sub(f.info), "x and y both vary '" + axes[0].name + "'; give two different names");
     }
   }
+  // along = {param = NAME, from, to, n} or {param = NAME, values = [...]}: a grid axis of at
+  // least two values (that param is no varied one is checked once vary is read too).
+  void operator()(const AlongField& f, AlongSpec& along) const {
+    const toml::node* n = Get(f.info);
+    if (n == nullptr) return;
+    GridJob::Axis a = GetAxis(c_, *n, Sub(f.info), false);
+    if (a.values.size() < 2) {
+      c_.Fail(n, Sub(f.info), "needs at least two values, got " + std::to_string(a.values.size()) +
+                                  "; give n >= 2 (or a longer values list)");
+    }
+    along.along.param = a.name;
+    along.along.values = std::move(a.values);
+    along.where = a.where;
+  }
   void operator()(const LimitField& f, long& value) const {
     if (const toml::node* n = Get(f.info)) value = GetIntegerOption(c_, *n, Sub(f.info), f.spec);
   }
@@ -651,6 +667,7 @@ std::vector<const char*> KindKeys(StudyJobKind kind) {
     case StudyJobKind::kBifurcationDiagram: return JobKeys<BifurcationsJob>();
     case StudyJobKind::kBifurcationCurve: return JobKeys<CurveJob>();
     case StudyJobKind::kOptimize: return JobKeys<OptimizeJob>();
+    case StudyJobKind::kOptimalGaits: return JobKeys<OptimalGaitsJob>();
     case StudyJobKind::kSweep:
     case StudyJobKind::kBasin:
     case StudyJobKind::kOrbitDiagram: {
@@ -696,16 +713,39 @@ BifurcationsJob ReadBifurcationsJob(const Context& c, const toml::node& node,
   return b;
 }
 
-// An optimize job's own keys; bounds only of varied parameters.
-OptimizeJob ReadOptimizeJob(const Context& c, const toml::node& node, const toml::table& t,
-                            const std::string& path) {
-  OptimizeJob x = ReadJob<OptimizeJob>(c, node, t, path);
+// Bounds only of varied parameters.
+void CheckBounds(const Context& c, const toml::table& t, const std::string& path,
+                 const OptimizeJob& x) {
   for (const ParameterBounds& r : x.bounds) {
     if (std::find(x.vary.begin(), x.vary.end(), r.name) != x.vary.end()) continue;
     const toml::node* at = t.get("bounds")->as_table()->get(r.name);
     c.FailName(at, path + ".bounds." + r.name,
                "'" + r.name + "' is not varied; bound only names in vary (" + JoinNames(x.vary) +
                    ")");
+  }
+}
+
+// An optimize job's own keys.
+OptimizeJob ReadOptimizeJob(const Context& c, const toml::node& node, const toml::table& t,
+                            const std::string& path) {
+  OptimizeJob x = ReadJob<OptimizeJob>(c, node, t, path);
+  CheckBounds(c, t, path, x);
+  return x;
+}
+
+// An optimal_gaits job's own keys: an optimize job's, and along, whose parameter is not varied.
+OptimalGaitsJob ReadOptimalGaitsJob(const Context& c, const toml::node& node,
+                                    const toml::table& t, const std::string& path) {
+  OptimalGaitsJob x = ReadJob<OptimalGaitsJob>(c, node, t, path);
+  CheckBounds(c, t, path, x.optimize);
+  const std::string& param = x.along.along.param;
+  const std::vector<std::string>& vary = x.optimize.vary;
+  if (std::find(vary.begin(), vary.end(), param) != vary.end()) {
+    const toml::node* along = t.get("along");
+    const toml::node* at = along->as_table()->get("param");
+    c.Fail(at != nullptr ? at : along, path + ".along.param",
+           "'" + param + "' is varied too (vary = [" + JoinNames(vary) +
+               "]); sweep a parameter that is not varied");
   }
   return x;
 }
@@ -782,7 +822,9 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
   std::vector<std::string> keys{"kind", "name", "start", "start_point", "start_near", "set", "init",
                                 "integrator"};
   for (const char* key : KindKeys(job.kind)) keys.emplace_back(key);
-  CheckKeys(c, t, path, keys, std::string(k == "optimize" ? " for an " : " for a ") + k + " job");
+  CheckKeys(c, t, path, keys,
+            std::string(k == "optimize" || k == "optimal_gaits" ? " for an " : " for a ") + k +
+                " job");
   job.name = GetJobName(c, node, t, path, job.kind, earlier);
   GetJobStart(c, t, path, earlier, &job);
   if (const toml::node* n = t.get("set")) job.set = GetAssignments(c, *n, path + ".set");
@@ -813,6 +855,9 @@ StudyJob ParseJob(const Context& c, const toml::node& node, size_t index,
       break;
     case StudyJobKind::kOptimize:
       job.options = ReadOptimizeJob(c, node, t, path);
+      break;
+    case StudyJobKind::kOptimalGaits:
+      job.options = ReadOptimalGaitsJob(c, node, t, path);
       break;
     case StudyJobKind::kSweep:
     case StudyJobKind::kBasin:
@@ -873,7 +918,8 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
     }
     static const std::vector<std::string> kNone;
     const auto* cycle = std::get_if<FindCycleJob>(&job.options);
-    const auto* optimize = std::get_if<OptimizeJob>(&job.options);
+    const auto* gaits = std::get_if<OptimalGaitsJob>(&job.options);
+    const auto* optimize = gaits != nullptr ? &gaits->optimize : std::get_if<OptimizeJob>(&job.options);
     const auto* branch = std::get_if<ContinueJob>(&job.options);
     const GridJob* grid = job.grid();
     for (const auto* list : {cycle ? &cycle->free : &kNone, cycle ? &cycle->periodic : &kNone}) {
@@ -900,6 +946,20 @@ void CheckAgainstModel(const Context& c, const toml::table& root, const Study& s
     if (branch != nullptr) {
       CheckNamesIn(c, at("param"), path + ".param", branch->param, {&m->parameters()}, "parameter",
                    m->name());
+    }
+    if (gaits != nullptr && gaits->along.along.param != kAlongMaxMultiplier &&
+        !m->parameters().Find(gaits->along.along.param)) {
+      const toml::node* along = at("along");
+      const toml::node* name = along != nullptr && along->is_table() &&
+                                       along->as_table()->get("param") != nullptr
+                                   ? along->as_table()->get("param")
+                                   : along;
+      std::vector<std::string> known;
+      for (int i = 0; i < m->parameters().size(); ++i) known.push_back(m->parameters()[i].name);
+      known.emplace_back(kAlongMaxMultiplier);
+      c.FailName(name, path + ".along.param",
+                 "unknown parameter '" + gaits->along.along.param + "' of model " + m->name() +
+                     "; known: " + JoinNames(known) + "; fix the name");
     }
     if (const auto* curve = std::get_if<CurveJob>(&job.options)) {
       CheckNamesIn(c, at("param"), path + ".param", curve->param, {&m->parameters()}, "parameter",

@@ -9,6 +9,7 @@
 #include "hybridgait/jobs/bifurcation_job.h"
 #include "hybridgait/jobs/curve_job.h"
 #include "hybridgait/jobs/jobs.h"
+#include "hybridgait/jobs/optimal_gaits_job.h"
 #include "hybridgait/modelfile/model_file.h"
 #include "hybridgait/pictures/animation.h"
 #include "hybridgait/sim/simulator.h"
@@ -121,6 +122,17 @@ struct JobContent {
     AddNumber(job, o.objective + " at the start", Number(o.start_objective));
     AddNumber(job, o.objective + " optimized", Number(o.final_objective));
     AddNumber(job, "evaluations", Count(o.evaluations));
+  }
+  void operator()(const OptimalGaitsJobResult& r) const {
+    const OptimalGaitsResult& g = r.gaits;
+    AddFigure(job, "Optimal gaits " + job->name + ": the least " +
+                       r.job.optimize.options.objective + " at each value of " + g.param +
+                       (g.param == kAlongMaxMultiplier ? " (solid: against the bound; dashed: "
+                                                         "against the achieved largest modulus)"
+                                                       : ""),
+              OptimalGaitsJobPlot(r));
+    AddNumber(job, "values", Count(static_cast<long>(g.points.size())));
+    AddNumber(job, "optimized", Count(g.succeeded()));
   }
   void operator()(const ContinueJobResult& r) const {
     AddFigure(job, "Branch of " + job->name + ": the gait along the parameter "

@@ -212,6 +212,7 @@ std::vector<std::string> StudyJobExtensions(const StudyJob& job) {
     case StudyJobKind::kBifurcationDiagram:
     case StudyJobKind::kBifurcationCurve: return {".json", ".csv", ".svg"};
     case StudyJobKind::kOptimize: return {".json"};
+    case StudyJobKind::kOptimalGaits: return {".json", ".csv", ".svg"};
     case StudyJobKind::kSweep:
     case StudyJobKind::kBasin:
     case StudyJobKind::kOrbitDiagram: return {".json", ".csv", ".svg"};
@@ -257,6 +258,14 @@ ResolvedStudyJob ResolveStudyJob(const Study& s, const StudyJob& job, const Mode
     }
     case StudyJobKind::kOptimize:
       return ResolveOptimizeJob(with_inputs(job.As<OptimizeJob>()), models);
+    case StudyJobKind::kOptimalGaits: {
+      OptimalGaitsJob x = job.As<OptimalGaitsJob>();
+      x.optimize = with_inputs(x.optimize);
+      ResolvedOptimalGaitsJob r = ResolveOptimalGaitsJob(x, models);
+      r.out = job.name + ".csv";
+      r.plot = job.name + ".svg";
+      return r;
+    }
     case StudyJobKind::kBifurcationDiagram: {
       BifurcationsJob x = job.As<BifurcationsJob>();
       x.branch.model = model;
@@ -356,6 +365,7 @@ void SetInputs(ResolvedBifurcationsJob* j, ModelInputs in) {
   SetContinueInputs(&j->branch, std::move(in));
 }
 void SetInputs(ResolvedCurveJob* j, ModelInputs in) { j->in = std::move(in); }
+void SetInputs(ResolvedOptimalGaitsJob* j, ModelInputs in) { j->optimize.in = std::move(in); }
 
 void SetDirectory(ResolvedSimulateJob* j, const std::string& prefix) { j->out = prefix + j->out; }
 void SetDirectory(ResolvedFindCycleJob*, const std::string&) {}
@@ -367,6 +377,10 @@ void SetDirectory(ResolvedOptimizeJob*, const std::string&) {}
 void SetDirectory(ResolvedBifurcationsJob* j, const std::string& prefix) {
   j->out = prefix + j->out;
   j->plot_path = prefix + j->plot_path;
+}
+void SetDirectory(ResolvedOptimalGaitsJob* j, const std::string& prefix) {
+  j->out = prefix + j->out;
+  j->plot = prefix + j->plot;
 }
 void SetDirectory(ResolvedCurveJob* j, const std::string& prefix) {
   j->out = prefix + j->out;
@@ -380,6 +394,7 @@ ContinueJobResult Run(ResolvedContinueJob j) { return RunContinueJob(std::move(j
 OptimizeJobResult Run(ResolvedOptimizeJob j) { return RunOptimizeJob(std::move(j)); }
 BifurcationsJobResult Run(ResolvedBifurcationsJob j) { return RunBifurcationsJob(std::move(j)); }
 CurveJobResult Run(ResolvedCurveJob j) { return RunCurveJob(std::move(j)); }
+OptimalGaitsJobResult Run(ResolvedOptimalGaitsJob j) { return RunOptimalGaitsJob(std::move(j)); }
 
 // The job's files other than NAME.json (written only by the writer), and its document.
 Json Render(const SimulateJobResult& r, bool writer) {
@@ -395,6 +410,10 @@ Json Render(const BifurcationsJobResult& r, bool writer) {
   if (writer) WriteBifurcationsJobFiles(r);
   return BifurcationsJobToJson(r);
 }
+Json Render(const OptimalGaitsJobResult& r, bool writer) {
+  if (writer) WriteOptimalGaitsJobFiles(r);
+  return OptimalGaitsJobToJson(r);
+}
 Json Render(const CurveJobResult& r, bool writer) {
   if (writer) WriteCurveJobFiles(r);
   return CurveJobToJson(r);
@@ -406,6 +425,7 @@ bool Succeeded(const ContinueJobResult& r) { return ContinueJobSucceeded(r); }
 bool Succeeded(const OptimizeJobResult& r) { return OptimizeJobSucceeded(r); }
 bool Succeeded(const BifurcationsJobResult& r) { return BifurcationsJobSucceeded(r); }
 bool Succeeded(const CurveJobResult& r) { return CurveJobSucceeded(r); }
+bool Succeeded(const OptimalGaitsJobResult& r) { return OptimalGaitsJobSucceeded(r); }
 
 // A successful job's start for later jobs; `parameters` are what it ran with.
 void Keep(const SimulateJobResult& r, const std::string& name, const Values& parameters, Starts* s) {
@@ -441,6 +461,8 @@ void Keep(const OptimizeJobResult& r, const std::string& name, const Values& par
 void Keep(const BifurcationsJobResult&, const std::string&, const Values&, Starts*) {}
 // Nor from a bifurcation curve (its points are bifurcations, not gaits to start a job from).
 void Keep(const CurveJobResult&, const std::string&, const Values&, Starts*) {}
+// Nor from optimal gaits along a parameter (one optimum per value; an optimize job gives one).
+void Keep(const OptimalGaitsJobResult&, const std::string&, const Values&, Starts*) {}
 
 struct JobRun {
   Json document;

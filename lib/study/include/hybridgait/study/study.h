@@ -1,6 +1,6 @@
 // Study files: a model, its parameter and initial-state settings, integrator settings and a list of
 // jobs (simulate, find_cycle, continue, optimize, sweep, basin, orbit_diagram, bifurcation_diagram,
-// bifurcation_curve) run in order by
+// bifurcation_curve, optimal_gaits) run in order by
 // `hybridgait study FILE.toml [--out DIR]` (the library's runner: hybridgait/study/study_run.h).
 //
 // Format (TOML 1.0; every key is optional unless marked required):
@@ -53,6 +53,9 @@
 //               "COT"), bounds (a table NAME = [LO, HI] per varied parameter), algorithm ("bobyqa",
 //               "cobyla", "neldermead", "sbplx", "slsqp", "auglag"), max_evals (1..100000),
 //               floquet ("fd" | "exact" | "none")
+//   optimal_gaits: an optimize job's keys and along (required): {param = NAME, from = X, to = Y,
+//               n = N} or {param = NAME, values = [...]} (at least two values; param not varied,
+//               or "max_multiplier" for the bound), each value optimized from the last optimum
 //
 // Numbers may be written as TOML integers or floats; integer options must be integers. `start`
 // names an earlier simulate job (its final state), find_cycle job (its periodic state), continue
@@ -85,6 +88,7 @@
 #include "hybridgait/jobs/curve_job.h"
 #include "hybridgait/jobs/jobs.h"
 #include "hybridgait/jobs/model_inputs.h"
+#include "hybridgait/jobs/optimal_gaits_job.h"
 #include "hybridgait/scan/basin.h"
 #include "hybridgait/scan/orbit_diagram.h"
 #include "hybridgait/scan/parallel.h"
@@ -96,6 +100,7 @@ enum class StudyJobKind {
   kSimulate, kFindCycle, kContinue, kOptimize, kSweep, kBasin, kOrbitDiagram,
   kBifurcationDiagram,  // the tree of branches (hybridgait/jobs/bifurcation_job.h)
   kBifurcationCurve,    // a bifurcation in two parameters (hybridgait/jobs/curve_job.h)
+  kOptimalGaits,        // optimize along a parameter (hybridgait/jobs/optimal_gaits_job.h)
 };
 
 // The value of `kind` in a study file.
@@ -109,6 +114,7 @@ inline constexpr NamedValue<StudyJobKind> kStudyJobKindNames[] = {
     {StudyJobKind::kOrbitDiagram, "orbit_diagram"},
     {StudyJobKind::kBifurcationDiagram, "bifurcation_diagram"},
     {StudyJobKind::kBifurcationCurve, "bifurcation_curve"},
+    {StudyJobKind::kOptimalGaits, "optimal_gaits"},
 };
 inline constexpr NameTable<StudyJobKind> kStudyJobKinds{"job kind", kStudyJobKindNames};
 inline const char* ToString(StudyJobKind kind) { return kStudyJobKinds.Name(kind); }
@@ -269,7 +275,7 @@ struct StudyJob {
   // integrator and output paths are filled from the study when the job is checked), or a grid
   // job's own. Exactly the alternative of `kind`.
   std::variant<SimulateJob, FindCycleJob, ContinueJob, OptimizeJob, GridJob, BifurcationsJob,
-               CurveJob>
+               CurveJob, OptimalGaitsJob>
       options;
 
   template <typename Description>

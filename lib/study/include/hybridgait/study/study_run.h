@@ -61,7 +61,8 @@ struct ResolvedGridJob {
 // (its output paths the job's file names, without the directory) or a grid job's inputs.
 using ResolvedStudyJob =
     std::variant<ResolvedSimulateJob, ResolvedFindCycleJob, ResolvedContinueJob,
-                 ResolvedOptimizeJob, ResolvedGridJob, ResolvedBifurcationsJob, ResolvedCurveJob>;
+                 ResolvedOptimizeJob, ResolvedGridJob, ResolvedBifurcationsJob, ResolvedCurveJob,
+                 ResolvedOptimalGaitsJob>;
 
 struct CheckedStudy {
   std::vector<ResolvedStudyJob> jobs;  // one per job, in order
@@ -127,7 +128,8 @@ struct StudyJobRecord {
 // files), for the report: empty (monostate) for a job that was skipped.
 using StudyJobResult =
     std::variant<std::monostate, SimulateJobResult, FindCycleJobResult, ContinueJobResult,
-                 OptimizeJobResult, GridJobResult, BifurcationsJobResult, CurveJobResult>;
+                 OptimizeJobResult, GridJobResult, BifurcationsJobResult, CurveJobResult,
+                 OptimalGaitsJobResult>;
 
 struct StudyOutcome {
   std::vector<StudyJobRecord> records;   // one per job, in order
