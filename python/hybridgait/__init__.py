@@ -40,7 +40,7 @@ __all__ = [
     "Error", "InvalidArgumentError", "UnknownNameError", "NumericalFailure",
     "Variable", "Event", "Section", "Output", "Model", "models", "model", "load_model", "load_plugin",
     "SimulationResult", "CycleResult", "FloquetResult", "BranchResult", "OptimizeResult",
-    "StudyResult", "StrideResult", "BifurcationsResult",
+    "StudyResult", "StrideResult", "BifurcationsResult", "OptimalGaitsResult",
     "simulate", "find_cycle", "floquet", "continue_branch", "bifurcations", "optimize", "study",
     "curve", "PythonModel", "register_model", "unregister_model",
 ]
@@ -50,7 +50,8 @@ from ._errors import Error, InvalidArgumentError, NumericalFailure, UnknownNameE
 from ._models import (Event, Model, Output, Section, StrideResult, Variable, load_model,
                       load_plugin, model, models)
 from ._results import (BifurcationsResult, BranchResult, CurveResult, CycleResult,
-                       FloquetResult, OptimizeResult, SimulationResult, StudyResult)
+                       FloquetResult, OptimalGaitsResult, OptimizeResult, SimulationResult,
+                       StudyResult)
 from ._calls import (bifurcations, continue_branch, curve, find_cycle, floquet, optimize,
                      simulate, study)
 from ._python_model import PythonModel, register_model, unregister_model

@@ -188,6 +188,17 @@ class OptimizeResult(_Result):
     nlopt_result: int
     nlopt_result_name: str
 
+class OptimalGaitsResult(_Result):
+    model: str
+    param: str
+    objective: str
+    varied: List[str]
+    succeeded: int
+    values: np.ndarray
+    optimal: np.ndarray
+    warm_starts: List[int]
+    points: List[OptimizeResult]
+
 class StudyResult(_Result):
     name: str
     out: str
@@ -319,7 +330,7 @@ def optimize(model: Union[str, Model, PythonModel], *, vary: Sequence[str],
              bounds: Optional[Mapping[str, Tuple[float, float]]] = ...,
              algorithm: Optional[str] = ..., max_evals: Optional[int] = ...,
              floquet: Optional[str] = ..., max_multiplier: Optional[float] = ...,
-             quiet: bool = ...,
+             initial_step: Optional[float] = ..., quiet: bool = ...,
              set: Optional[Mapping[str, float]] = ...,
              init: Optional[Mapping[str, float]] = ..., raw_init: bool = ...,
              rtol: Optional[float] = ..., atol: Optional[float] = ...,

@@ -163,7 +163,7 @@ def optimize(model: Union[str, _models.Model], *, vary: Sequence[str],
              bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
              algorithm: Optional[str] = None, max_evals: Optional[int] = None,
              floquet: Optional[str] = None, max_multiplier: Optional[float] = None,
-             quiet: bool = True, set: Optional[Mapping[str, float]] = None,
+             initial_step: Optional[float] = None, quiet: bool = True, set: Optional[Mapping[str, float]] = None,
              init: Optional[Mapping[str, float]] = None, raw_init: bool = False,
              rtol: Optional[float] = None, atol: Optional[float] = None,
              t_max: Optional[float] = None, method: Optional[str] = None,
@@ -173,7 +173,8 @@ def optimize(model: Union[str, _models.Model], *, vary: Sequence[str],
     """Minimize stride output ``objective`` over the parameters ``vary`` while the gait stays a
     limit cycle (NLopt), as ``hybridgait optimize``; ``bounds`` maps a varied parameter to (lo,
     hi); ``objective="max_abs_multiplier"`` minimizes the largest Floquet multiplier modulus and
-    ``max_multiplier`` bounds it (with ``algorithm="cobyla"``); ``starts`` runs a multistart
+    ``max_multiplier`` bounds it (with ``algorithm="cobyla"``); ``initial_step`` is the first
+    step as a fraction of each bound's width; ``starts`` runs a multistart
     from ``seed``'s points on ``threads`` threads, ``periodicity`` and ``check_gradients`` as
     their flags. ``quiet=False`` prints the command line's progress lines on stderr. Raises
     NumericalFailure (with the result) unless the status is ``optimized``."""

@@ -313,10 +313,35 @@ class BifurcationsResult(_Result):
 
 
 # A study job's kind -> the result class of its JSON document (the subcommand's --json).
+class OptimalGaitsResult(_Result):
+    """An optimal_gaits study job's result (its JSON file): ``param`` (the swept parameter, or
+    ``"max_multiplier"``), ``objective``, ``varied`` (names), ``values`` (the swept values, an
+    array), ``optimal`` (each value's final objective, NaN where its optimization failed),
+    ``succeeded`` (the values optimized), ``warm_starts`` (the index each value started from, -1
+    for the job's start) and ``points``: each value's :class:`OptimizeResult`.
+    """
+
+    def __init__(self, doc):
+        super().__init__(doc)
+        self.model: str = doc["model"]
+        self.param: str = doc["param"]
+        self.objective: str = doc["objective"]
+        self.varied: List[str] = doc["varied"]
+        self.succeeded: int = doc["succeeded"]
+        points = doc["points"]
+        self.values = _floats(p["value"] for p in points)
+        self.optimal = _floats(p["final_objective"] if p["status"] in ("optimized", "not_improved")
+                               else None for p in points)
+        self.warm_starts: List[int] = [-1 if p["warm_start"] is None else p["warm_start"]
+                                       for p in points]
+        self.points: List[OptimizeResult] = [OptimizeResult(dict(p, model=doc["model"]))
+                                             for p in points]
+
+
 _STUDY_RESULT_KINDS = {"simulate": SimulationResult, "find_cycle": CycleResult,
                        "continue": BranchResult, "optimize": OptimizeResult,
                        "bifurcation_diagram": BifurcationsResult,
-                       "bifurcation_curve": CurveResult}
+                       "bifurcation_curve": CurveResult, "optimal_gaits": OptimalGaitsResult}
 
 
 class StudyResult(_Result):
@@ -326,7 +351,7 @@ class StudyResult(_Result):
     result object (:class:`SimulationResult`, :class:`CycleResult`, :class:`BranchResult`) read
     from its JSON file, by job name (:class:`OptimizeResult` of an optimize job,
     :class:`BifurcationsResult` of a bifurcation_diagram job, :class:`CurveResult` of a
-    bifurcation_curve job; a grid job's document as a dict in ``documents``).
+    bifurcation_curve job, :class:`OptimalGaitsResult` of an optimal_gaits job; a grid job's document as a dict in ``documents``).
     """
 
     def __init__(self, doc):

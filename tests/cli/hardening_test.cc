@@ -130,7 +130,7 @@ const std::map<std::string, std::string>& ValidValues() {
       {"--threads", "1"},       {"--plugin", "plugin.so"},
       {"--starts", "1"},        {"--seed", "1"},
       {"--max-period", "2"},   {"--max-depth", "1"},      {"--switch-at", "0.0151"},
-      {"--shooting", "multiple"}, {"--segments", "1"},  {"--max-multiplier", "1.5"},
+      {"--shooting", "multiple"}, {"--segments", "1"},  {"--max-multiplier", "1.5"}, {"--initial-step", "0.05"},
   };
   return values;
 }

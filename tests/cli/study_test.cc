@@ -533,6 +533,10 @@ std::vector<BadStudy> BadStudies() {
       {"optimal gaits along a bound of zero",
        Gaits("{param = \"max_multiplier\", values = [0.8, 0]}", "algorithm = \"cobyla\"\n"),
        ":6: jobs\\[0\\].along: the bound 0 is invalid"},
+      {"optimal gaits along the bound it sets",
+       Gaits("{param = \"max_multiplier\", values = [0.8, 0.7]}",
+             "algorithm = \"cobyla\"\nmax_multiplier = 0.9\n"),
+       ":7: jobs\\[0\\].along: sweeps max_multiplier, which the job also sets to 0.9"},
       {"optimal gaits along a slope out of range", Gaits("{param = \"slope\", values = [0, 2]}"),
        ":5: jobs\\[0\\].along: the value 2 of 'slope' is out of range"},
       {"optimal gaits started from", Gaits("{param = \"slope\", values = [0, 0.002]}") +

@@ -95,6 +95,34 @@ def test_a_studys_optimize_job_is_in_its_result(tmp_path):
     assert opt.varied == ["slope"] and opt.values.shape == (1,)
 
 
+def test_a_studys_optimal_gaits_job_is_in_its_result(tmp_path):
+    study = tmp_path / "gaits.toml"
+    study.write_text('name = "gaits"\nmodel = "actuated_biped"\n'
+                     '[[jobs]]\nkind = "optimal_gaits"\nname = "g"\n'
+                     'vary = ["hip_offset", "coship_1"]\nalgorithm = "cobyla"\nmax_evals = 8\n'
+                     'bounds = { hip_offset = [0.008, 0.016], coship_1 = [-0.01, 0.016] }\n'
+                     'along = {param = "slope", values = [0.0, 0.002]}\n')
+    out = tmp_path / "out"
+    try:
+        r = hybridgait.study(str(study), out=str(out))
+    except hybridgait.NumericalFailure as e:
+        r = e.result
+    g = r.results["g"]
+    assert isinstance(g, hybridgait.OptimalGaitsResult)
+    assert g.to_dict() == json.loads((out / "g.json").read_text())
+    assert g.param == "slope" and g.values.tolist() == [0.0, 0.002]
+    assert g.varied == ["hip_offset", "coship_1"]
+    assert all(isinstance(p, hybridgait.OptimizeResult) for p in g.points)
+    csv = np.genfromtxt(out / "g.csv", delimiter=",", names=True, dtype=None, encoding=None)
+    assert csv["slope"].tolist() == g.values.tolist()
+    for row, point, optimal in zip(csv, g.points, g.optimal):
+        assert row["status"] == point.status
+        assert row["COT"] == point.final_objective
+        if point.status in ("optimized", "not_improved"):
+            assert optimal == point.final_objective
+    assert g.warm_starts[0] == -1
+
+
 def test_the_extension_holds_no_command_line_code():
     """The module is bound to the library: no symbol of the command line's namespace
     (hybridgait::cli, mangled "10hybridgait3cli") is in the extension."""

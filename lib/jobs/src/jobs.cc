@@ -455,6 +455,8 @@ ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry
   if (o.max_multiplier) {
     options.max_multiplier = OptionValue(option::kMaxMultiplier, o.max_multiplier, 0, o.places);
   }
+  options.initial_step =
+      OptionValue(option::kInitialStep, o.initial_step, options.initial_step, o.places);
   options.starts = static_cast<int>(OptionValue(option::kStarts, o.starts, 1, o.places));
   options.seed = static_cast<std::uint64_t>(OptionValue(option::kSeed, o.seed, 1, o.places));
   if (o.threads) options.threads = static_cast<int>(OptionValue(option::kThreads, o.threads, 0, o.places));

@@ -25,6 +25,10 @@ ResolvedOptimalGaitsJob ResolveOptimalGaitsJob(const OptimalGaitsJob& job,
          "; give n >= 2 (or a longer values list)");
   }
   if (a.param == kAlongMaxMultiplier) {
+    if (job.optimize.max_multiplier) {
+      fail("sweeps max_multiplier, which the job also sets to " +
+           NumberForMessage(*job.optimize.max_multiplier) + "; remove max_multiplier");
+    }
     for (const double v : a.values) {
       if (!option::kMaxMultiplier.Accepts(v)) {
         fail("the bound " + NumberForMessage(v) + " is invalid: " +

@@ -734,7 +734,7 @@ nlopt_result RunNlopt(Run* runp, const OptimizeOptions& options, bool constraine
       nlopt_add_inequality_constraint(opt.opt, StabilityF, &cb, kBoundTolerance);
     }
     if (UsesGradients(options.algorithm)) nlopt_set_ftol_rel(opt.opt, kGradientFtol);
-    std::vector<double> step(n, 0.1);
+    std::vector<double> step(n, options.initial_step);
     nlopt_set_initial_step(opt.opt, step.data());
   }
   double fval = kNaN;
@@ -830,6 +830,8 @@ bool OptimizeOptions::IsValid(std::string* why) const {
     reason = "starts = " + std::to_string(starts) + " " + option::kStarts.RangeText();
   } else if (threads < 0) {
     reason = "threads = " + std::to_string(threads) + " is negative; give 0 (all cores) or more";
+  } else if (!ValidOption(option::kInitialStep, initial_step, &sub)) {
+    reason = sub;
   } else if (max_multiplier && !ValidOption(option::kMaxMultiplier, *max_multiplier, &sub)) {
     reason = sub;
   } else if (max_multiplier && algorithm != OptimizeAlgorithm::kCobyla) {

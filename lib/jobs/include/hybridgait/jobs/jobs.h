@@ -339,6 +339,7 @@ struct OptimizeJob {
   bool check_gradients = false;  // compare the gradients with central differences, no optimization
   std::optional<long> starts, seed, threads;  // option::kStarts, kSeed, kThreads
   std::optional<double> max_multiplier;  // bound on every Floquet multiplier's modulus (cobyla)
+  std::optional<double> initial_step;    // option::kInitialStep
   OptionPlaces places;
 };
 
@@ -388,6 +389,8 @@ auto VisitFields(J& job, V&& v) -> field::IfJob<J, OptimizeJob> {
   v(field::Num(option::kMaxMultiplier, "",
                "through the smooth bound ||M^64||_F^(1/64) of the exact monodromy matrix", "R"),
     job.max_multiplier, job.places);
+  v(field::Num(option::kInitialStep, field::Number(defaults.initial_step), "X"), job.initial_step,
+    job.places);
   v(FlagField{field::Info("check_gradients",
                           "Only compare the exact gradients with central differences at the "
                           "start and report the worst entry (gradient algorithms)",

@@ -71,6 +71,10 @@ inline constexpr OptionSpec kSeed{"seed", OptionType::kInteger, 0, 2147483647, f
 inline constexpr OptionSpec kMaxMultiplier{
     "max_multiplier", OptionType::kReal, 0, 1e6, true, "1.5", "a bound on the multipliers' modulus",
     "Bound on every Floquet multiplier's modulus (optimize, cobyla)"};
+inline constexpr OptionSpec kInitialStep{
+    "initial_step", OptionType::kReal, 0, 1, true, "0.02", "a fraction of the bounds' width",
+    "First step of the algorithms with the inner periodic solve, as a fraction of each varied "
+    "parameter's bounds"};
 }  // namespace option
 
 enum class OptimizeAlgorithm {
@@ -142,6 +146,11 @@ struct OptimizeOptions {
   std::optional<PeriodicityFormulation> periodicity;
   int max_evaluations = 200;      // objective evaluations, option::kMaxEvals (1..100000)
   double relative_tolerance = 1e-8;  // NLopt xtol_rel on the scaled parameters, (0, 1)
+  // NLopt's first step (nlopt_set_initial_step) with the inner solve, as a fraction of each
+  // varied parameter's bounds (option::kInitialStep): small for a start near the edge of the
+  // region where gaits exist or within a stability bound (a warm start), whose neighbours a
+  // step of a tenth of the box would leave.
+  double initial_step = 0.1;
   // Largest periodicity residual (scaled as the cycle search does) accepted for the final gait.
   double periodicity_tolerance = 1e-9;
   // The inner periodic solve, and the final re-check: free/periodic states, integrator, Floquet.
