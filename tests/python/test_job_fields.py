@@ -79,16 +79,23 @@ def test_branch_arrays_are_the_documents_numbers():
         assert row[:len(p["multipliers"])].tolist() == [complex(a, b) for a, b in p["multipliers"]]
 
 
-def test_a_studys_optimize_job_is_in_its_result(tmp_path):
-    study = tmp_path / "opt.toml"
-    study.write_text('name = "opt"\nmodel = "simplest_walker"\n'
-                     '[[jobs]]\nkind = "optimize"\nname = "fast"\nvary = ["slope"]\n'
-                     'objective = "speed"\nbounds = { slope = [0.005, 0.012] }\nmax_evals = 6\n')
+def _study_result(tmp_path, text):
+    """A study of `text` run into tmp_path/out: its result (also when a job failed) and the
+    folder."""
+    study = tmp_path / "study.toml"
+    study.write_text(text)
     out = tmp_path / "out"
     try:
-        r = hybridgait.study(str(study), out=str(out))
+        return hybridgait.study(str(study), out=str(out)), out
     except hybridgait.NumericalFailure as e:
-        r = e.result
+        return e.result, out
+
+
+def test_a_studys_optimize_job_is_in_its_result(tmp_path):
+    r, out = _study_result(tmp_path, 'name = "opt"\nmodel = "simplest_walker"\n'
+                           '[[jobs]]\nkind = "optimize"\nname = "fast"\nvary = ["slope"]\n'
+                           'objective = "speed"\nbounds = { slope = [0.005, 0.012] }\n'
+                           'max_evals = 6\n')
     opt = r.results["fast"]
     assert isinstance(opt, hybridgait.OptimizeResult)
     assert opt.to_dict() == json.loads((out / "fast.json").read_text())
@@ -96,17 +103,12 @@ def test_a_studys_optimize_job_is_in_its_result(tmp_path):
 
 
 def test_a_studys_optimal_gaits_job_is_in_its_result(tmp_path):
-    study = tmp_path / "gaits.toml"
-    study.write_text('name = "gaits"\nmodel = "actuated_biped"\n'
-                     '[[jobs]]\nkind = "optimal_gaits"\nname = "g"\n'
-                     'vary = ["hip_offset", "coship_1"]\nalgorithm = "cobyla"\nmax_evals = 8\n'
-                     'bounds = { hip_offset = [0.008, 0.016], coship_1 = [-0.01, 0.016] }\n'
-                     'along = {param = "slope", values = [0.0, 0.002]}\n')
-    out = tmp_path / "out"
-    try:
-        r = hybridgait.study(str(study), out=str(out))
-    except hybridgait.NumericalFailure as e:
-        r = e.result
+    r, out = _study_result(tmp_path, 'name = "gaits"\nmodel = "actuated_biped"\n'
+                           '[[jobs]]\nkind = "optimal_gaits"\nname = "g"\n'
+                           'vary = ["hip_offset", "coship_1"]\nalgorithm = "cobyla"\n'
+                           'max_evals = 8\n'
+                           'bounds = { hip_offset = [0.008, 0.016], coship_1 = [-0.01, 0.016] }\n'
+                           'along = {param = "slope", values = [0.0, 0.002]}\n')
     g = r.results["g"]
     assert isinstance(g, hybridgait.OptimalGaitsResult)
     assert g.to_dict() == json.loads((out / "g.json").read_text())
