@@ -458,6 +458,8 @@ ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry
   if (o.min_event_rate) {
     options.min_event_rate = OptionValue(option::kMinEventRate, o.min_event_rate, 0, o.places);
   }
+  options.initial_step =
+      OptionValue(option::kInitialStep, o.initial_step, options.initial_step, o.places);
   options.starts = static_cast<int>(OptionValue(option::kStarts, o.starts, 1, o.places));
   options.seed = static_cast<std::uint64_t>(OptionValue(option::kSeed, o.seed, 1, o.places));
   if (o.threads) options.threads = static_cast<int>(OptionValue(option::kThreads, o.threads, 0, o.places));

@@ -340,6 +340,7 @@ struct OptimizeJob {
   std::optional<long> starts, seed, threads;  // option::kStarts, kSeed, kThreads
   std::optional<double> max_multiplier;  // bound on every Floquet multiplier's modulus (cobyla)
   std::optional<double> min_event_rate;  // transversality bound on every event crossing
+  std::optional<double> initial_step;    // option::kInitialStep
   OptionPlaces places;
 };
 
@@ -392,6 +393,8 @@ auto VisitFields(J& job, V&& v) -> field::IfJob<J, OptimizeJob> {
   v(field::Num(option::kMinEventRate, "",
                "|dg/dt| / (|dg/dy| |f| + |dg/dt|) at the crossing; 0 is grazing", "EPS"),
     job.min_event_rate, job.places);
+  v(field::Num(option::kInitialStep, field::Number(defaults.initial_step), "X"), job.initial_step,
+    job.places);
   v(FlagField{field::Info("check_gradients",
                           "Only compare the exact gradients with central differences at the "
                           "start and report the worst entry (gradient algorithms)",
