@@ -28,25 +28,29 @@ double TestValue(BifurcationType type, const TestValues& v) {
 
 // Detects bifurcations between point k (in the branch) and the new point p at arclength s1
 // from it, and locates each.
-void Tracer::Detect(int k, const BranchPoint& p, double s1) {
+void Tracer::Detect(int k, const BranchPoint& p, double s1, const MatrixXd& jk,
+                    const MatrixXd& jp) {
   const BranchPoint& pk = r_.branch.points[static_cast<size_t>(k)];
   const TestValues a = e_.Tests(pk), b = e_.Tests(p);
   const bool fold = a.fold * b.fold < 0;
-  if (fold) Locate(BifurcationType::kFold, k, p, s1);
+  if (fold) Locate(BifurcationType::kFold, k, p, s1, jk, jp);
   if (a.has_mu && b.has_mu) {
     // det(dP/dx - I) changes sign at a fold too; without a fold it is a branch point.
-    if (!fold && a.bp * b.bp < 0) Locate(BifurcationType::kBranchPoint, k, p, s1);
+    if (!fold && a.bp * b.bp < 0) Locate(BifurcationType::kBranchPoint, k, p, s1, jk, jp);
     if (a.pd * b.pd < 0 || a.real_below_minus_one != b.real_below_minus_one) {
-      Locate(BifurcationType::kPeriodDoubling, k, p, s1);
+      Locate(BifurcationType::kPeriodDoubling, k, p, s1, jk, jp);
     }
     if (a.ns * b.ns < 0 && a.complex_outside != b.complex_outside) {
-      Locate(BifurcationType::kNeimarkSacker, k, p, s1);
+      Locate(BifurcationType::kNeimarkSacker, k, p, s1, jk, jp);
     }
   }
 }
 
-// The corrected point at arclength s from point k (along its tangent), for s in (0, s1).
-bool Tracer::PointAt(int k, const BranchPoint& p1, double s1, double s, BranchPoint* q) {
+// The corrected point at arclength s from point k (along its tangent), for s in (0, s1), and
+// its Jacobian; `nearby` is the Jacobian at a point near it (for the chord corrector, unless
+// near_branch_point).
+bool Tracer::PointAt(int k, const BranchPoint& p1, double s1, double s, const MatrixXd& nearby,
+                     bool near_branch_point, BranchPoint* q, MatrixXd* jq) {
   const BranchPoint& pk = r_.branch.points[static_cast<size_t>(k)];
   const VectorXd uk = e_.Scaled(pk.x, pk.parameter);
   const VectorXd u1 = e_.Scaled(p1.x, p1.parameter);
@@ -63,19 +67,23 @@ bool Tracer::PointAt(int k, const BranchPoint& p1, double s1, double s, BranchPo
   if (p1.tangent.size() == tk.size() && p1.tangent.dot(u1 - uk) > 0 && tk.dot(u1 - uk) > 0) {
     guess = h00 * uk + h10 * h * tk + h01 * u1 + h11 * h * p1.tangent;
   }
-  Correction c = e_.Correct(guess, tk, tk.dot(uk) + s, nullptr, nullptr);
-  MatrixXd jac;
+  // Newton with fresh Jacobians near a branch point, where the bordered Jacobian is nearly
+  // singular and a chord iteration from a neighbour's can land on the crossing branch.
+  Correction c = e_.Correct(guess, tk, tk.dot(uk) + s, nullptr, near_branch_point ? nullptr : &nearby);
   std::string why;
-  return c.ok && e_.MakePoint(c, nullptr, tk, q, &jac, &why);
+  return c.ok && e_.MakePoint(c, nullptr, tk, q, jq, &why);
 }
 
 // Safeguarded secant on the test function in the arclength s from point k (Brent's rule, and a
 // closing point just inside the bracket once the secant has converged).
-void Tracer::Locate(BifurcationType type, int k, const BranchPoint& p1, double s1) {
+void Tracer::Locate(BifurcationType type, int k, const BranchPoint& p1, double s1,
+                    const MatrixXd& jk, const MatrixXd& jp) {
   const BranchPoint& pk = r_.branch.points[static_cast<size_t>(k)];
   double sa = 0, sb = s1;
   double fa = TestValue(type, e_.Tests(pk)), fb = TestValue(type, e_.Tests(p1));
   BranchPoint qa = pk, qb = p1;
+  MatrixXd ja = jk, jb = jp;  // F's Jacobians at qa and qb
+  const bool branch_point = type == BifurcationType::kBranchPoint;
   Bifurcation bif;
   bif.type = type;
   bool located = fa * fb < 0;
@@ -97,9 +105,11 @@ void Tracer::Locate(BifurcationType type, int k, const BranchPoint& p1, double s
                        : std::max(sb - 0.5 * tol, sb - 0.5 * width);
     }
     BranchPoint qc;
-    if (!PointAt(k, p1, s1, sc, &qc)) {
+    MatrixXd jc;
+    // The chord corrector starts from the Jacobian of the bracket's end nearer the new point.
+    if (!PointAt(k, p1, s1, sc, sc - sa <= sb - sc ? ja : jb, branch_point, &qc, &jc)) {
       sc = 0.5 * (sa + sb);
-      if (!PointAt(k, p1, s1, sc, &qc)) {
+      if (!PointAt(k, p1, s1, sc, sc - sa <= sb - sc ? ja : jb, branch_point, &qc, &jc)) {
         located = false;
         break;
       }
@@ -114,6 +124,7 @@ void Tracer::Locate(BifurcationType type, int k, const BranchPoint& p1, double s
     if (fc == 0) {
       sa = sb = sc;
       qa = qb = qc;
+      ja = jb = jc;
       fa = fb = 0;
       break;
     }
@@ -121,10 +132,12 @@ void Tracer::Locate(BifurcationType type, int k, const BranchPoint& p1, double s
       sb = sc;
       fb = fc;
       qb = std::move(qc);
+      jb = std::move(jc);
     } else {
       sa = sc;
       fa = fc;
       qa = std::move(qc);
+      ja = std::move(jc);
     }
   }
   if (located && sb - sa > o_.bifurcation_tolerance && fa != 0) located = false;

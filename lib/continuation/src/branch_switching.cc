@@ -76,13 +76,19 @@ bool JacobianAtBifurcation(Engine& e, const Bifurcation& b, const std::string& w
 // Corrects onto `e`'s problem from u0 + a d with the condition d . (u - u0) = a, for a from
 // `switching.amplitude` down to its minimum; `along` is the new branch's unit direction at u0;
 // `accept` says whether a corrected u is a new branch point (else *why says why not). The first
-// accepted u, or false with *why.
+// accepted u, or false with *why. Each correction is a chord one from the Jacobian at its
+// predicted point (at u0 itself, a bifurcation, the bordered Jacobian is singular).
 template <typename Accept>
 bool CorrectAlong(Engine& e, const VectorXd& u0, const VectorXd& d, const VectorXd& along,
                   const BranchSwitchOptions& switching, const Accept& accept, BranchStart* start,
                   std::string* why) {
+  MatrixXd jac;
+  VectorXd f;
   for (double a = switching.amplitude; a >= switching.min_amplitude * (1 - 1e-12); a *= 0.5) {
-    const Correction c = e.Correct(u0 + a * d, d, d.dot(u0) + a, nullptr, nullptr);
+    const VectorXd guess = u0 + a * d;
+    const bool have_jacobian = e.EvalF(guess, nullptr, &f) && e.EvalJ(guess, nullptr, f, &jac);
+    const Correction c =
+        e.Correct(guess, d, d.dot(u0) + a, nullptr, have_jacobian ? &jac : nullptr);
     if (!c.ok) {
       *why = "no correction at amplitude " + NumberForMessage(a) + ": " + c.why;
       continue;

@@ -22,7 +22,8 @@ struct Correction {
   VectorXd u;  // scaled (x, w lambda)
   VectorXd f;  // F at u
   int iterations = 0;
-  double residual = 0;  // max |F_i|
+  int fresh_jacobians = 0;  // of a chord correction: Jacobians taken where it did not contract
+  double residual = 0;      // max |F_i|
   std::string why;      // reason of a failure
 };
 
@@ -73,10 +74,12 @@ class Engine {
   // have full rank n (then the tangent is not unique: a branch point or a singular problem).
   static bool Tangent(const MatrixXd& jac, const VectorXd& orient, VectorXd* t);
 
-  // Corrects `guess` onto F(u) = 0, a . u = b (corrector.cc). `first_jacobian`, if given, serves
-  // the first Newton iteration (the Jacobian at the previous point: one Jacobian saved per step).
+  // Corrects `guess` onto F(u) = 0, a . u = b (corrector.cc). `nearby_jacobian`, if given, is
+  // F's Jacobian at a nearby point (the previous point of the branch, a bracket's end): Newton
+  // then iterates with it (a chord iteration, one residual per iteration) and takes a fresh
+  // Jacobian only where that stops contracting.
   Correction Correct(const VectorXd& guess, const VectorXd& a, double b, const double* pinned,
-                     const MatrixXd* first_jacobian);
+                     const MatrixXd* nearby_jacobian);
 
   // A branch point at the corrected u: Jacobian, tangent oriented along `orient`, multipliers,
   // described data. False (with *why) if the Jacobian has no unique null vector.
@@ -95,7 +98,7 @@ class Engine {
 
  private:
   Correction CorrectNewton(const VectorXd& guess, const VectorXd& a, double b, const double* pinned,
-                           const MatrixXd* first_jacobian);
+                           const MatrixXd* nearby_jacobian);
   Correction CorrectCeres(const VectorXd& guess, const VectorXd& a, double b, const double* pinned);
 
   ContinuationProblem& problem_;
@@ -123,14 +126,18 @@ class Tracer {
 
  private:
   // Detects bifurcations between point k (in the branch) and the new point p at arclength s1
-  // from it, and locates each.
-  void Detect(int k, const BranchPoint& p, double s1);
-  // The corrected point at arclength s from point k (along its tangent), for s in (0, s1).
-  bool PointAt(int k, const BranchPoint& p1, double s1, double s, BranchPoint* q);
+  // from it, and locates each; jk and jp are F's Jacobians at the two points.
+  void Detect(int k, const BranchPoint& p, double s1, const MatrixXd& jk, const MatrixXd& jp);
+  // The corrected point at arclength s from point k (along its tangent), for s in (0, s1), and
+  // its Jacobian; `nearby` is the Jacobian at a point near it (for the chord corrector, unless
+  // near_branch_point).
+  bool PointAt(int k, const BranchPoint& p1, double s1, double s, const MatrixXd& nearby,
+               bool near_branch_point, BranchPoint* q, MatrixXd* jq);
   // Safeguarded secant (Brent's rule: a secant step must at least halve the step before the
   // last, else the bracket is bisected) on the test function in the arclength s from point k,
   // closing the bracket with a point just inside it once the secant has converged.
-  void Locate(BifurcationType type, int k, const BranchPoint& p1, double s1);
+  void Locate(BifurcationType type, int k, const BranchPoint& p1, double s1, const MatrixXd& jk,
+              const MatrixXd& jp);
 
   Engine& e_;
   ContinuationResult& r_;

@@ -67,21 +67,46 @@ class ToleranceCallback : public ceres::IterationCallback {
 
 }  // namespace
 
-// Corrects `guess` onto F(u) = 0, a . u = b. `first_jacobian`, if given, serves the first
-// iteration (the Jacobian at the previous point: one Jacobian saved per step).
+// Corrects `guess` onto F(u) = 0, a . u = b. `nearby_jacobian`, if given, is a Jacobian at a
+// nearby point for the chord iteration of CorrectNewton.
 Correction Engine::Correct(const VectorXd& guess, const VectorXd& a, double b, const double* pinned,
-                           const MatrixXd* first_jacobian) {
+                           const MatrixXd* nearby_jacobian) {
   return o_.corrector == CorrectorMethod::kCeres
              ? CorrectCeres(guess, a, b, pinned)
-             : CorrectNewton(guess, a, b, pinned, first_jacobian);
+             : CorrectNewton(guess, a, b, pinned, nearby_jacobian);
 }
 
+// Newton on the bordered system. With `nearby_jacobian` (a Jacobian at a nearby point: the
+// previous point of the branch, or the nearest point of a location's bracket) the iteration is a
+// chord one (Newton-Shamanskii): every iteration solves with that Jacobian, factored once, and
+// costs one residual; only when an iteration fails to contract the residual by
+// kChordContraction is a fresh Jacobian taken at the best iterate so far, and the chord goes on
+// with it. The point's own Jacobian (its stability, tangent and test functions) is always the
+// accurate one that MakePoint takes at the converged point. Without `nearby_jacobian`: Newton
+// with a fresh Jacobian at every iteration.
 Correction Engine::CorrectNewton(const VectorXd& guess, const VectorXd& a, double b,
-                                 const double* pinned, const MatrixXd* first_jacobian) {
+                                 const double* pinned, const MatrixXd* nearby_jacobian) {
+  // A chord iteration that shrinks the residual by less than this factor is slower than a
+  // fresh Jacobian (2 (n + 1) residuals by central differences) would be.
+  constexpr double kChordContraction = 0.25;
+  const bool chord = nearby_jacobian != nullptr;
   Correction c;
   c.u = guess;
   MatrixXd jac, bordered(n_ + 1, n_ + 1);
   VectorXd rhs(n_ + 1), du(n_ + 1);
+  Eigen::FullPivLU<MatrixXd> lu;
+  bool factored = false;
+  // The best iterate so far (the chord goes back to it when an iteration does not contract).
+  VectorXd best_u, best_f;
+  double best_residual = 0;
+  bool jacobian_at_best = false;  // the factored Jacobian was taken at best_u
+  const auto factor = [&](const MatrixXd& j) {
+    bordered.topRows(n_) = j;
+    bordered.row(n_) = a.transpose();
+    lu.compute(bordered);
+    factored = lu.isInvertible();
+    return factored;
+  };
   for (int it = 0;; ++it) {
     if (!EvalF(c.u, pinned, &c.f)) {
       c.why = "the residual cannot be evaluated at " + Where(c.u, pinned) +
@@ -101,21 +126,46 @@ Correction Engine::CorrectNewton(const VectorXd& guess, const VectorXd& a, doubl
               Where(c.u, pinned);
       return c;
     }
-    if (it == 0 && first_jacobian != nullptr) {
-      jac = *first_jacobian;
-    } else if (!EvalJ(c.u, pinned, c.f, &jac)) {
-      c.why = "the Jacobian cannot be evaluated at " + Where(c.u, pinned);
+    bool fresh = !chord || !factored;
+    if (chord && jacobian_at_best && !(c.residual < best_residual)) {
+      // A step with a fresh Jacobian at the best iterate did not lower the residual: the
+      // predicted point is outside Newton's basin (a shorter step is cheaper than iterating on).
+      c.why = "Newton diverges (max |F| = " + NumberForMessage(c.residual) + " after " +
+              NumberForMessage(best_residual) + ") at " + Where(c.u, pinned);
       return c;
     }
-    bordered.topRows(n_) = jac;
-    bordered.row(n_) = a.transpose();
+    if (chord && factored && !(c.residual <= kChordContraction * best_residual)) {
+      // The chord does not contract: a fresh Jacobian at the best iterate.
+      ++c.fresh_jacobians;
+      if (best_residual < c.residual) {
+        c.u = best_u;
+        c.f = best_f;
+        c.residual = best_residual;
+      }
+      fresh = true;
+    }
+    if (it == 0 || c.residual < best_residual) {
+      best_u = c.u;
+      best_f = c.f;
+      best_residual = c.residual;
+      jacobian_at_best = false;
+    }
+    if (fresh) {
+      if (it == 0 && chord) {
+        jac = *nearby_jacobian;
+      } else if (!EvalJ(c.u, pinned, c.f, &jac)) {
+        c.why = "the Jacobian cannot be evaluated at " + Where(c.u, pinned);
+        return c;
+      } else {
+        jacobian_at_best = c.residual <= best_residual;
+      }
+      if (!factor(jac)) {
+        c.why = "singular bordered Jacobian at " + Where(c.u, pinned);
+        return c;
+      }
+    }
     rhs.head(n_) = -c.f;
     rhs(n_) = b - a.dot(c.u);
-    Eigen::FullPivLU<MatrixXd> lu(bordered);
-    if (!lu.isInvertible()) {
-      c.why = "singular bordered Jacobian at " + Where(c.u, pinned);
-      return c;
-    }
     du = lu.solve(rhs);
     if (!du.allFinite()) {
       c.why = "non-finite Newton step at " + Where(c.u, pinned);

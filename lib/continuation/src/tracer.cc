@@ -49,7 +49,7 @@ void Tracer::Run(double ds, MatrixXd last_jacobian, long points_done) {
       guess(n) = e_.w() * target;
       VectorXd en = VectorXd::Zero(n + 1);
       en(n) = 1;
-      Correction cl = e_.Correct(guess, en, e_.w() * target, &target, nullptr);
+      Correction cl = e_.Correct(guess, en, e_.w() * target, &target, &jac);
       BranchPoint pl;
       MatrixXd jl;
       std::string whyl = cl.why;
@@ -78,7 +78,7 @@ void Tracer::Run(double ds, MatrixXd last_jacobian, long points_done) {
     }
     p.step = s;
     p.arclength = pk.arclength + s;
-    if (o_.detect_bifurcations) Detect(static_cast<int>(pts.size()) - 1, p, s);
+    if (o_.detect_bifurcations) Detect(static_cast<int>(pts.size()) - 1, p, s, last_jacobian, jac);
     pts.push_back(std::move(p));
     ++points;
     ++r_.counters.points;
@@ -93,7 +93,11 @@ void Tracer::Run(double ds, MatrixXd last_jacobian, long points_done) {
                                                " = " + NumberForMessage(pts.back().parameter));
       return;
     }
-    if (c.iterations <= o_.easy_iterations) ds = std::min(ds * o_.step_growth, o_.max_step);
+    // The chord corrector converges linearly: one iteration more than Newton's for the same
+    // predictor error.
+    if (c.iterations <= o_.easy_iterations + (o_.corrector == CorrectorMethod::kNewton ? 1 : 0)) {
+      ds = std::min(ds * o_.step_growth, o_.max_step);
+    }
     last_jacobian = jac;
   }
 }
