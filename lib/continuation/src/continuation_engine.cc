@@ -79,7 +79,9 @@ bool Engine::Tangent(const MatrixXd& jac, const VectorXd& orient, VectorXd* t) {
 // described data. False (with *why) if the Jacobian has no unique null vector.
 bool Engine::MakePoint(const Correction& c, const double* pinned, const VectorXd& orient,
                        BranchPoint* p, MatrixXd* jac, std::string* why) {
-  if (!EvalJ(c.u, pinned, c.f, jac)) {
+  if (c.jacobian.rows() == n_ && c.jacobian.cols() == n_ + 1) {
+    *jac = c.jacobian;
+  } else if (!EvalJ(c.u, pinned, c.f, jac)) {
     *why = "the Jacobian cannot be evaluated at " + Where(c.u, pinned);
     return false;
   }

@@ -25,6 +25,9 @@ struct Correction {
   int fresh_jacobians = 0;  // of a chord correction: Jacobians taken where it did not contract
   double residual = 0;      // max |F_i|
   std::string why;      // reason of a failure
+  // F's Jacobian (n x (n+1), scaled u) at u or within the residual tolerance of it, when the
+  // corrector took it there (a chord correction's last step); else empty.
+  MatrixXd jacobian;
 };
 
 // Values of the bifurcation test functions at one point.
@@ -81,8 +84,8 @@ class Engine {
   Correction Correct(const VectorXd& guess, const VectorXd& a, double b, const double* pinned,
                      const MatrixXd* nearby_jacobian);
 
-  // A branch point at the corrected u: Jacobian, tangent oriented along `orient`, multipliers,
-  // described data. False (with *why) if the Jacobian has no unique null vector.
+  // A branch point at the corrected u: Jacobian (the correction's if it kept one), tangent
+  // oriented along `orient`, multipliers, described data. False (with *why) if the Jacobian has no unique null vector.
   bool MakePoint(const Correction& c, const double* pinned, const VectorXd& orient, BranchPoint* p,
                  MatrixXd* jac, std::string* why);
 
@@ -99,6 +102,8 @@ class Engine {
  private:
   Correction CorrectNewton(const VectorXd& guess, const VectorXd& a, double b, const double* pinned,
                            const MatrixXd* nearby_jacobian);
+  // One Newton step from a converged chord correction, with its Jacobian kept in c.
+  void Polish(const VectorXd& a, double b, const double* pinned, Correction* c);
   Correction CorrectCeres(const VectorXd& guess, const VectorXd& a, double b, const double* pinned);
 
   ContinuationProblem& problem_;

@@ -117,6 +117,7 @@ Correction Engine::CorrectNewton(const VectorXd& guess, const VectorXd& a, doubl
     c.iterations = it;
     if (c.residual <= o_.residual_tolerance) {
       c.ok = true;
+      if (chord) Polish(a, b, pinned, &c);
       return c;
     }
     if (it == o_.max_corrector_iterations) {
@@ -189,6 +190,37 @@ Correction Engine::CorrectNewton(const VectorXd& guess, const VectorXd& a, doubl
       return c;
     }
   }
+}
+
+// The chord iteration stops just below the tolerance (it converges linearly): one Newton step
+// with the accurate Jacobian at the converged point, which the point needs anyway, takes it as
+// close to the branch as Newton's quadratic convergence would. The Jacobian is kept for
+// MakePoint; it was taken at the iterate before that step (within the residual tolerance of the
+// point, far inside the differences' own error). If the step does not lower the residual (F's
+// noise), the point stays where it was, its Jacobian exactly its own.
+void Engine::Polish(const VectorXd& a, double b, const double* pinned, Correction* c) {
+  if (!EvalJ(c->u, pinned, c->f, &c->jacobian)) {
+    c->jacobian.resize(0, 0);
+    return;
+  }
+  MatrixXd bordered(n_ + 1, n_ + 1);
+  bordered.topRows(n_) = c->jacobian;
+  bordered.row(n_) = a.transpose();
+  VectorXd rhs(n_ + 1);
+  rhs.head(n_) = -c->f;
+  rhs(n_) = b - a.dot(c->u);
+  const Eigen::FullPivLU<MatrixXd> lu(bordered);
+  if (!lu.isInvertible()) return;
+  VectorXd u = c->u + lu.solve(rhs);
+  if (pinned != nullptr) u(n_) = w_ * *pinned;
+  VectorXd f;
+  if (!u.allFinite() || !EvalF(u, pinned, &f)) return;
+  const double residual = f.lpNorm<Eigen::Infinity>();
+  if (!(residual < c->residual)) return;
+  ++c_->corrector_iterations;
+  c->u = u;
+  c->f = f;
+  c->residual = residual;
 }
 
 Correction Engine::CorrectCeres(const VectorXd& guess, const VectorXd& a, double b,
