@@ -137,6 +137,25 @@ TEST(Continuation, PassesAFoldIn2D) {
   EXPECT_NEAR(r.branch.points.back().x(1), x_end * x_end, 1e-9);
 }
 
+TEST(Continuation, ChordCorrectorTakesAboutOneJacobianPerCorrectionWithNewtonsAccuracy) {
+  // The corrector iterates with the previous point's Jacobian (central differences here) and
+  // takes one fresh Jacobian per converged point: far fewer than Newton's one per iteration,
+  // with every point on the branch x1 = lambda exp(x1), x2 = x1^2 to Newton's accuracy.
+  Bratu2Problem problem;
+  const ContinuationResult r = Continue(problem, Eigen::Vector2d(0.5, 0.25), 0.3, BratuOptions());
+  ASSERT_EQ(r.status, ContinuationStatus::kReachedEnd) << r.message;
+  const ContinuationCounters& c = r.counters;
+  const long corrections = c.points + c.steps_rejected + c.location_corrections + 1;
+  EXPECT_LE(c.jacobian_evaluations, corrections + corrections / 4)
+      << c.points << " points, " << c.corrector_iterations << " iterations";
+  EXPECT_GT(c.corrector_iterations, c.jacobian_evaluations);
+  for (const BranchPoint& p : r.branch.points) {
+    const double x1 = p.x(0);
+    EXPECT_LE(std::abs(x1 - p.parameter * std::exp(x1)), 1e-13) << p.parameter;
+    EXPECT_LE(std::abs(p.x(1) - x1 * x1), 1e-13) << p.parameter;
+  }
+}
+
 TEST(Continuation, QuadraticFoldAtZero) {
   QuadraticProblem problem;
   ContinuationOptions o;
