@@ -10,7 +10,9 @@
 //   ContinuationOptions::initial_direction says);
 // - corrector: Newton (or Ceres) on F(u) = 0 together with the arclength condition
 //   t_k . (u - u_k) = ds, which stays regular at folds, so the branch passes turning points where a
-//   natural-parameter sweep (lambda fixed at each step) stops;
+//   natural-parameter sweep (lambda fixed at each step) stops; Newton iterates as a chord
+//   iteration from the previous point's Jacobian (a fresh one where it stops contracting) and
+//   ends with one Newton step with the converged point's own Jacobian;
 // - adaptive step: ds grows after easy corrections, shrinks and the step is retried after a failed
 //   correction (a residual that cannot be evaluated, no convergence, or a tangent that turns more
 //   than max_tangent_angle), between min_step and max_step;
@@ -92,7 +94,9 @@ struct ContinuationOptions {
   double max_step = 1e-1;
   double step_growth = 1.5;   // factor after an easy correction (> 1)
   double step_shrink = 0.5;   // factor after a failed correction (in (0, 1))
-  int easy_iterations = 3;    // a correction with at most this many iterations is easy
+  // A correction with at most this many iterations is easy (a Newton corrector's chord
+  // correction from the previous point's Jacobian: one more, as it converges linearly).
+  int easy_iterations = 3;
   // Weight w of lambda in the arclength norm (> 0). Make w * (range of lambda) comparable with the
   // change of x along the branch.
   double parameter_weight = 1;
