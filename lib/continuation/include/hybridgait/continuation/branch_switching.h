@@ -118,8 +118,7 @@ inline constexpr NamedValue<Criticality> kCriticalityNames[] = {
     {Criticality::kDegenerate, "degenerate"},
     {Criticality::kNotApplicable, "not_applicable"},
 };
-inline constexpr NameTable<Criticality> kCriticalities{"criticality", kCriticalityNames};
-inline const char* ToString(Criticality c) { return kCriticalities.Name(c); }
+HYBRIDGAIT_NAME_TABLE(Criticality, kCriticalities, "criticality", kCriticalityNames);
 
 struct NormalForm {
   bool ok = false;

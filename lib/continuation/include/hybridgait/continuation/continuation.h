@@ -72,8 +72,7 @@ inline constexpr NamedValue<CorrectorMethod> kCorrectorMethodNames[] = {
     {CorrectorMethod::kNewton, "newton"},
     {CorrectorMethod::kCeres, "ceres"},
 };
-inline constexpr NameTable<CorrectorMethod> kCorrectorMethods{"corrector", kCorrectorMethodNames};
-inline const char* ToString(CorrectorMethod m) { return kCorrectorMethods.Name(m); }
+HYBRIDGAIT_NAME_TABLE(CorrectorMethod, kCorrectorMethods, "corrector", kCorrectorMethodNames);
 
 enum class FiniteDifferenceScheme {
   kForward,  // n+1 extra residuals per Jacobian
@@ -135,9 +134,8 @@ inline constexpr NamedValue<ContinuationStatus> kContinuationStatusNames[] = {
     {ContinuationStatus::kNoStartPoint, "no_start_point"},
     {ContinuationStatus::kStopped, "stopped"},
 };
-inline constexpr NameTable<ContinuationStatus> kContinuationStatuses{"continuation status",
-                                                                     kContinuationStatusNames};
-inline const char* ToString(ContinuationStatus s) { return kContinuationStatuses.Name(s); }
+HYBRIDGAIT_NAME_TABLE(ContinuationStatus, kContinuationStatuses, "continuation status",
+                      kContinuationStatusNames);
 
 enum class BifurcationType { kFold, kPeriodDoubling, kNeimarkSacker, kBranchPoint };
 inline constexpr NamedValue<BifurcationType> kBifurcationTypeNames[] = {
@@ -146,9 +144,8 @@ inline constexpr NamedValue<BifurcationType> kBifurcationTypeNames[] = {
     {BifurcationType::kNeimarkSacker, "neimark_sacker"},
     {BifurcationType::kBranchPoint, "branch_point"},
 };
-inline constexpr NameTable<BifurcationType> kBifurcationTypes{"bifurcation type",
-                                                              kBifurcationTypeNames};
-inline const char* ToString(BifurcationType t) { return kBifurcationTypes.Name(t); }
+HYBRIDGAIT_NAME_TABLE(BifurcationType, kBifurcationTypes, "bifurcation type",
+                      kBifurcationTypeNames);
 // Inverse of ToString; throws UnknownName (an InvalidArgument) naming the valid types.
 inline BifurcationType BifurcationTypeFromString(const std::string& s) {
   return kBifurcationTypes.Parse(s);

@@ -37,8 +37,7 @@ inline constexpr NamedValue<EvalStatus> kEvalStatusNames[] = {
     {EvalStatus::kFailed, "failed"},
     {EvalStatus::kNotProvided, "not_provided"},
 };
-inline constexpr NameTable<EvalStatus> kEvalStatuses{"evaluation status", kEvalStatusNames};
-inline const char* ToString(EvalStatus s) { return kEvalStatuses.Name(s); }
+HYBRIDGAIT_NAME_TABLE(EvalStatus, kEvalStatuses, "evaluation status", kEvalStatusNames);
 
 // What is recorded with every point of a branch besides (x, lambda).
 struct PointData {

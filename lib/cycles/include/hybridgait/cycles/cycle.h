@@ -80,9 +80,8 @@ inline constexpr NamedValue<TrustRegionStrategy> kTrustRegionStrategyNames[] = {
     {TrustRegionStrategy::kLevenbergMarquardt, "lm"},
     {TrustRegionStrategy::kDogleg, "dogleg"},
 };
-inline constexpr NameTable<TrustRegionStrategy> kTrustRegionStrategies{
-    "trust-region strategy", kTrustRegionStrategyNames};
-inline const char* ToString(TrustRegionStrategy s) { return kTrustRegionStrategies.Name(s); }
+HYBRIDGAIT_NAME_TABLE(TrustRegionStrategy, kTrustRegionStrategies, "trust-region strategy",
+                      kTrustRegionStrategyNames);
 
 enum class CycleJacobian {
   kCentralDifference,  // "central_difference": 2 strides per unknown
@@ -95,8 +94,7 @@ inline constexpr NamedValue<CycleJacobian> kCycleJacobianNames[] = {
     {CycleJacobian::kCentralDifference, "central_difference"},
     {CycleJacobian::kExact, "exact"},
 };
-inline constexpr NameTable<CycleJacobian> kCycleJacobians{"cycle Jacobian", kCycleJacobianNames};
-inline const char* ToString(CycleJacobian j) { return kCycleJacobians.Name(j); }
+HYBRIDGAIT_NAME_TABLE(CycleJacobian, kCycleJacobians, "cycle Jacobian", kCycleJacobianNames);
 
 // The periodicity formulation of the search.
 enum class Shooting {
@@ -110,8 +108,7 @@ inline constexpr NamedValue<Shooting> kShootingNames[] = {
     {Shooting::kSingle, "single"},
     {Shooting::kMultiple, "multiple"},
 };
-inline constexpr NameTable<Shooting> kShootings{"shooting", kShootingNames};
-inline const char* ToString(Shooting s) { return kShootings.Name(s); }
+HYBRIDGAIT_NAME_TABLE(Shooting, kShootings, "shooting", kShootingNames);
 
 struct CycleOptions {
   // Simulator options, strides per map, free / periodic states and free parameters by name.
@@ -155,8 +152,7 @@ inline constexpr NamedValue<CycleStatus> kCycleStatusNames[] = {
     {CycleStatus::kMaxIterations, "max_iterations"},
     {CycleStatus::kNoConvergence, "no_convergence"},
 };
-inline constexpr NameTable<CycleStatus> kCycleStatuses{"cycle status", kCycleStatusNames};
-inline const char* ToString(CycleStatus s) { return kCycleStatuses.Name(s); }
+HYBRIDGAIT_NAME_TABLE(CycleStatus, kCycleStatuses, "cycle status", kCycleStatusNames);
 
 struct CycleResult {
   CycleStatus status = CycleStatus::kNoConvergence;

@@ -47,8 +47,7 @@ inline constexpr NamedValue<FloquetMethod> kFloquetMethodNames[] = {
     {FloquetMethod::kFiniteDifference, "fd"},
     {FloquetMethod::kExact, "exact"},
 };
-inline constexpr NameTable<FloquetMethod> kFloquetMethods{"Floquet method", kFloquetMethodNames};
-inline const char* ToString(FloquetMethod m) { return kFloquetMethods.Name(m); }
+HYBRIDGAIT_NAME_TABLE(FloquetMethod, kFloquetMethods, "Floquet method", kFloquetMethodNames);
 // Throws UnknownName "unknown Floquet method 'x'; known: fd, exact".
 inline FloquetMethod ParseFloquetMethod(std::string_view name) {
   return kFloquetMethods.Parse(name);
@@ -63,9 +62,8 @@ inline constexpr NamedValue<FlowMultiplier> kFlowMultiplierNames[] = {
     {FlowMultiplier::kStrideMap, "stride_map"},
     {FlowMultiplier::kFixedPeriod, "fixed_period"},
 };
-inline constexpr NameTable<FlowMultiplier> kFlowMultipliers{"flow multiplier convention",
-                                                            kFlowMultiplierNames};
-inline const char* ToString(FlowMultiplier f) { return kFlowMultipliers.Name(f); }
+HYBRIDGAIT_NAME_TABLE(FlowMultiplier, kFlowMultipliers, "flow multiplier convention",
+                      kFlowMultiplierNames);
 
 struct FloquetOptions {
   FloquetMethod method = FloquetMethod::kFiniteDifference;
@@ -92,9 +90,7 @@ inline constexpr NamedValue<MultiplierKind> kMultiplierKindNames[] = {
     {MultiplierKind::kSectionDependent, "section_dependent"},
     {MultiplierKind::kFlowDirection, "flow_direction"},
 };
-inline constexpr NameTable<MultiplierKind> kMultiplierKinds{"multiplier kind",
-                                                            kMultiplierKindNames};
-inline const char* ToString(MultiplierKind k) { return kMultiplierKinds.Name(k); }
+HYBRIDGAIT_NAME_TABLE(MultiplierKind, kMultiplierKinds, "multiplier kind", kMultiplierKindNames);
 
 struct FloquetMultiplier {
   std::complex<double> value;
@@ -115,8 +111,7 @@ inline constexpr NamedValue<FloquetStatus> kFloquetStatusNames[] = {
     {FloquetStatus::kSensitivityFailed, "sensitivity_failed"},
     {FloquetStatus::kNonFinite, "non_finite"},
 };
-inline constexpr NameTable<FloquetStatus> kFloquetStatuses{"Floquet status", kFloquetStatusNames};
-inline const char* ToString(FloquetStatus s) { return kFloquetStatuses.Name(s); }
+HYBRIDGAIT_NAME_TABLE(FloquetStatus, kFloquetStatuses, "Floquet status", kFloquetStatusNames);
 
 struct FloquetResult {
   FloquetStatus status = FloquetStatus::kOk;

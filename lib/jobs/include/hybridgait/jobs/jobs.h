@@ -136,8 +136,7 @@ inline constexpr NamedValue<FloquetChoice> kFloquetChoiceNames[] = {
     {FloquetChoice::kExact, "exact"},
     {FloquetChoice::kNone, "none"},
 };
-inline constexpr NameTable<FloquetChoice> kFloquetChoices{"Floquet method", kFloquetChoiceNames};
-inline const char* ToString(FloquetChoice c) { return kFloquetChoices.Name(c); }
+HYBRIDGAIT_NAME_TABLE(FloquetChoice, kFloquetChoices, "Floquet method", kFloquetChoiceNames);
 // `options` with the choice applied: compute_floquet off for kNone, else the method.
 void ApplyFloquetChoice(FloquetChoice choice, CycleOptions* options);
 

@@ -94,9 +94,8 @@ inline constexpr NamedValue<OptimizeAlgorithm> kOptimizeAlgorithmNames[] = {
     {OptimizeAlgorithm::kMma, "mma"},               {OptimizeAlgorithm::kCcsaq, "ccsaq"},
     {OptimizeAlgorithm::kLbfgs, "lbfgs"},           {OptimizeAlgorithm::kBfgs, "bfgs"},
 };
-inline constexpr NameTable<OptimizeAlgorithm> kOptimizeAlgorithms{"optimization algorithm",
-                                                                  kOptimizeAlgorithmNames};
-inline const char* ToString(OptimizeAlgorithm a) { return kOptimizeAlgorithms.Name(a); }
+HYBRIDGAIT_NAME_TABLE(OptimizeAlgorithm, kOptimizeAlgorithms, "optimization algorithm",
+                      kOptimizeAlgorithmNames);
 // Parses a name above; throws UnknownName listing them.
 inline OptimizeAlgorithm ParseOptimizeAlgorithm(std::string_view name) {
   return kOptimizeAlgorithms.Parse(name);
@@ -112,9 +111,8 @@ inline constexpr NamedValue<PeriodicityFormulation> kPeriodicityFormulationNames
     {PeriodicityFormulation::kInner, "inner"},
     {PeriodicityFormulation::kConstraints, "constraints"},
 };
-inline constexpr NameTable<PeriodicityFormulation> kPeriodicityFormulations{
-    "periodicity formulation", kPeriodicityFormulationNames};
-inline const char* ToString(PeriodicityFormulation f) { return kPeriodicityFormulations.Name(f); }
+HYBRIDGAIT_NAME_TABLE(PeriodicityFormulation, kPeriodicityFormulations, "periodicity formulation",
+                      kPeriodicityFormulationNames);
 // Parses "inner" or "constraints"; throws UnknownName listing them.
 inline PeriodicityFormulation ParsePeriodicityFormulation(std::string_view name) {
   return kPeriodicityFormulations.Parse(name);
@@ -189,9 +187,7 @@ inline constexpr NamedValue<OptimizeStatus> kOptimizeStatusNames[] = {
     {OptimizeStatus::kGradientsChecked, "gradients_checked"},
     {OptimizeStatus::kBoundViolated, "bound_violated"},
 };
-inline constexpr NameTable<OptimizeStatus> kOptimizeStatuses{"optimize status",
-                                                             kOptimizeStatusNames};
-inline const char* ToString(OptimizeStatus s) { return kOptimizeStatuses.Name(s); }
+HYBRIDGAIT_NAME_TABLE(OptimizeStatus, kOptimizeStatuses, "optimize status", kOptimizeStatusNames);
 
 struct OptimizeProgress {
   int start = 0;  // which start (OptimizeOptions::starts); calls are serialized across starts

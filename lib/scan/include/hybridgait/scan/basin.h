@@ -55,8 +55,7 @@ inline constexpr NamedValue<BasinOutcome> kBasinOutcomeNames[] = {
     {BasinOutcome::kOtherGait, "other_gait"},
     {BasinOutcome::kUndecided, "undecided"},
 };
-inline constexpr NameTable<BasinOutcome> kBasinOutcomes{"basin outcome", kBasinOutcomeNames};
-inline const char* ToString(BasinOutcome o) { return kBasinOutcomes.Name(o); }
+HYBRIDGAIT_NAME_TABLE(BasinOutcome, kBasinOutcomes, "basin outcome", kBasinOutcomeNames);
 
 struct BasinCell {
   BasinOutcome outcome = BasinOutcome::kUndecided;

@@ -58,8 +58,7 @@ inline constexpr NamedValue<OrbitStatus> kOrbitStatusNames[] = {
     {OrbitStatus::kAperiodic, "aperiodic"},
     {OrbitStatus::kFell, "fell"},
 };
-inline constexpr NameTable<OrbitStatus> kOrbitStatuses{"orbit status", kOrbitStatusNames};
-inline const char* ToString(OrbitStatus s) { return kOrbitStatuses.Name(s); }
+HYBRIDGAIT_NAME_TABLE(OrbitStatus, kOrbitStatuses, "orbit status", kOrbitStatusNames);
 
 struct OrbitDiagramPoint {
   double value = 0;

@@ -74,8 +74,7 @@ inline constexpr NamedValue<SweepStart> kSweepStartNames[] = {
     {SweepStart::kNeighbour, "neighbour"},
     {SweepStart::kRetry, "retry"},
 };
-inline constexpr NameTable<SweepStart> kSweepStarts{"sweep start", kSweepStartNames};
-inline const char* ToString(SweepStart s) { return kSweepStarts.Name(s); }
+HYBRIDGAIT_NAME_TABLE(SweepStart, kSweepStarts, "sweep start", kSweepStartNames);
 
 struct SweepPoint {
   std::vector<double> values;    // the swept parameters' values, in axis order

@@ -55,9 +55,8 @@ inline constexpr NamedValue<SimulationStatus> kSimulationStatusNames[] = {
     {SimulationStatus::kIntegratorFailure, "integrator_failure"},
     {SimulationStatus::kInterrupted, "interrupted"},
 };
-inline constexpr NameTable<SimulationStatus> kSimulationStatuses{"simulation status",
-                                                                 kSimulationStatusNames};
-inline const char* ToString(SimulationStatus s) { return kSimulationStatuses.Name(s); }
+HYBRIDGAIT_NAME_TABLE(SimulationStatus, kSimulationStatuses, "simulation status",
+                      kSimulationStatusNames);
 
 struct EventRecord {
   int event = -1;            // index into HybridModel::events()

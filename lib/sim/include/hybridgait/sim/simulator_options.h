@@ -40,9 +40,7 @@ inline constexpr NamedValue<IntegratorMethod> kIntegratorMethodNames[] = {
     {IntegratorMethod::kBdf, "bdf"},
     {IntegratorMethod::kDopri5, "dopri5"},
 };
-inline constexpr NameTable<IntegratorMethod> kIntegratorMethods{"integrator",
-                                                                kIntegratorMethodNames};
-inline const char* ToString(IntegratorMethod m) { return kIntegratorMethods.Name(m); }
+HYBRIDGAIT_NAME_TABLE(IntegratorMethod, kIntegratorMethods, "integrator", kIntegratorMethodNames);
 
 // What to do with an event that becomes active with its function already past zero.
 enum class ArmedPastPolicy {

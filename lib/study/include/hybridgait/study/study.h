@@ -110,8 +110,7 @@ inline constexpr NamedValue<StudyJobKind> kStudyJobKindNames[] = {
     {StudyJobKind::kBifurcationDiagram, "bifurcation_diagram"},
     {StudyJobKind::kBifurcationCurve, "bifurcation_curve"},
 };
-inline constexpr NameTable<StudyJobKind> kStudyJobKinds{"job kind", kStudyJobKindNames};
-inline const char* ToString(StudyJobKind kind) { return kStudyJobKinds.Name(kind); }
+HYBRIDGAIT_NAME_TABLE(StudyJobKind, kStudyJobKinds, "job kind", kStudyJobKindNames);
 
 // A study's or a job's [integrator] table: the command line's integrator flags (with the places
 // of the values given, for messages).

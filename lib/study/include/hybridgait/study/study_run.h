@@ -102,9 +102,7 @@ inline constexpr NamedValue<StudyJobStatus> kStudyJobStatusNames[] = {
     {StudyJobStatus::kFailed, "failed"},
     {StudyJobStatus::kSkipped, "skipped"},
 };
-inline constexpr NameTable<StudyJobStatus> kStudyJobStatuses{"study job status",
-                                                             kStudyJobStatusNames};
-inline const char* ToString(StudyJobStatus s) { return kStudyJobStatuses.Name(s); }
+HYBRIDGAIT_NAME_TABLE(StudyJobStatus, kStudyJobStatuses, "study job status", kStudyJobStatusNames);
 // The study's: "running" (in the summary written after each job), "ok", "failed".
 enum class StudyStatus { kRunning, kOk, kFailed };
 inline constexpr NamedValue<StudyStatus> kStudyStatusNames[] = {
@@ -112,8 +110,7 @@ inline constexpr NamedValue<StudyStatus> kStudyStatusNames[] = {
     {StudyStatus::kOk, "ok"},
     {StudyStatus::kFailed, "failed"},
 };
-inline constexpr NameTable<StudyStatus> kStudyStatuses{"study status", kStudyStatusNames};
-inline const char* ToString(StudyStatus s) { return kStudyStatuses.Name(s); }
+HYBRIDGAIT_NAME_TABLE(StudyStatus, kStudyStatuses, "study status", kStudyStatusNames);
 
 struct StudyJobRecord {
   StudyJobStatus status = StudyJobStatus::kPending;
