@@ -70,4 +70,14 @@ void AddJobOptions(CLI::App* app, Job* job) {
   VisitFields(*job, CliFields(app));
 }
 
+// A job's subcommand, run as `run(options, control)`: the flags of the job's fields, then --json,
+// on the Options (the job and how its result is shown) that `run` takes.
+template <typename Job, typename Options>
+void AddJobCommand(CLI::App& parent, CommandList& commands, const std::string& name,
+                   const std::string& description, int (*run)(const Options&, const RunControl&)) {
+  const auto [app, options] = commands.Add(parent, name, description, run);
+  AddJobOptions<Job>(app, options);
+  AddJsonFlag(app, &options->json);
+}
+
 }  // namespace hybridgait::cli

@@ -98,11 +98,10 @@ int Run(const Options& o, const RunControl& control) {
 }  // namespace
 
 void Register(CLI::App& parent, CommandList& commands) {
-  auto o = std::make_shared<Options>();
-  CLI::App* app = commands.Add(parent, "animate",
-                               "Render the gait as a stick figure walking down the slope: .svg, "
-                               ".html, .gif or .mp4",
-                               [o](const RunControl& c) { return Run(*o, c); });
+  const auto [app, o] = commands.Add(parent, "animate",
+                                     "Render the gait as a stick figure walking down the slope: "
+                                     ".svg, .html, .gif or .mp4",
+                                     Run);
   AddModelInputOptions(app, &o->model);
   AddNumberOption(app, option::kAnimateStrides, &o->strides,
                   "default " + std::to_string(kDefaultStrides));

@@ -69,13 +69,8 @@ int Run(const Options& o, const RunControl& control) {
   if (control.check_only) return kExitSuccess;
   const BifurcationsJobResult r = RunBifurcationsJob(std::move(job));
   WriteBifurcationsJobFiles(r);
-  if (control.document != nullptr) {
-    *control.document = BifurcationsJobToJson(r);
-  } else if (o.json) {
-    PrintJson(BifurcationsJobToJson(r));
-  } else {
-    PrintTree(*r.job.branch.in.model, r);
-  }
+  ShowResult(control, o.json, [&r] { return BifurcationsJobToJson(r); },
+             [&r] { PrintTree(*r.job.branch.in.model, r); });
   if (!BifurcationsJobSucceeded(r)) {
     std::cerr << "hybridgait bifurcations: "
               << (r.started ? r.tree.message : r.start_failure.message) << "\n";
@@ -85,14 +80,10 @@ int Run(const Options& o, const RunControl& control) {
 }
 
 void Register(CLI::App& parent, CommandList& commands) {
-  auto o = std::make_shared<Options>();
-  CLI::App* app = commands.Add(
-      parent, "bifurcations",
-      "Bifurcation diagram: continue a gait, switch at its period doublings and branch points, "
-      "continue every new branch",
-      [o](const RunControl& c) { return Run(*o, c); });
-  AddJobOptions<BifurcationsJob>(app, o.get());
-  AddJsonFlag(app, &o->json);
+  AddJobCommand<BifurcationsJob>(parent, commands, "bifurcations",
+                                 "Bifurcation diagram: continue a gait, switch at its period "
+                                 "doublings and branch points, continue every new branch",
+                                 Run);
 }
 
 }  // namespace hybridgait::cli::cmd_bifurcations

@@ -71,12 +71,10 @@ int Run(const Options& o, const RunControl& control) {
 }  // namespace
 
 void Register(CLI::App& parent, CommandList& commands) {
-  auto o = std::make_shared<Options>();
-  CLI::App* app = commands.Add(
-      parent, "check-model",
-      "Check a model against the model contract: layouts, defaults, exact derivatives, jump "
-      "maps, events, one stride",
-      [o](const RunControl& c) { return Run(*o, c); });
+  const auto [app, o] = commands.Add(parent, "check-model",
+                                     "Check a model against the model contract: layouts, "
+                                     "defaults, exact derivatives, jump maps, events, one stride",
+                                     Run);
   app->add_option("MODEL", o->model,
                   "A model name (built in or from --plugin) or a model file FILE.toml")
       ->required();

@@ -62,23 +62,15 @@ int Run(const Options& o, const RunControl& control) {
   if (control.check_only) return kExitSuccess;
   const ContinueJobResult r = RunContinueJob(std::move(job));
   WriteContinueJobFiles(r);
-  if (control.document != nullptr) {
-    *control.document = ContinueJobToJson(r);
-  } else if (o.json) {
-    PrintJson(ContinueJobToJson(r));
-  } else {
-    PrintTable(*r.job.in.model, r.document);
-  }
+  ShowResult(control, o.json, [&r] { return ContinueJobToJson(r); },
+             [&r] { PrintTable(*r.job.in.model, r.document); });
   return ContinueJobSucceeded(r) ? kExitSuccess : kExitNumerical;
 }
 
 void Register(CLI::App& parent, CommandList& commands) {
-  auto o = std::make_shared<Options>();
-  CLI::App* app = commands.Add(parent, "continue",
-                               "Pseudo-arclength continuation of a limit cycle in one parameter",
-                               [o](const RunControl& c) { return Run(*o, c); });
-  AddJobOptions<ContinueJob>(app, o.get());
-  AddJsonFlag(app, &o->json);
+  AddJobCommand<ContinueJob>(parent, commands, "continue",
+                             "Pseudo-arclength continuation of a limit cycle in one parameter",
+                             Run);
 }
 
 }  // namespace hybridgait::cli::cmd_continue

@@ -59,24 +59,14 @@ int Run(const Options& o, const RunControl& control) {
   if (control.check_only) return kExitSuccess;
   const CurveJobResult r = RunCurveJob(std::move(job));
   WriteCurveJobFiles(r);
-  if (control.document != nullptr) {
-    *control.document = CurveJobToJson(r);
-  } else if (o.json) {
-    PrintJson(CurveJobToJson(r));
-  } else {
-    PrintTable(r);
-  }
+  ShowResult(control, o.json, [&r] { return CurveJobToJson(r); }, [&r] { PrintTable(r); });
   return CurveJobSucceeded(r) ? kExitSuccess : kExitNumerical;
 }
 
 void Register(CLI::App& parent, CommandList& commands) {
-  auto o = std::make_shared<Options>();
-  CLI::App* app = commands.Add(parent, "curve",
-                               "A gait's fold, period doubling or Neimark-Sacker point followed in "
-                               "two parameters",
-                               [o](const RunControl& c) { return Run(*o, c); });
-  AddJobOptions<CurveJob>(app, o.get());
-  AddJsonFlag(app, &o->json);
+  AddJobCommand<CurveJob>(parent, commands, "curve",
+                          "A gait's fold, period doubling or Neimark-Sacker point followed in "
+                          "two parameters", Run);
 }
 
 }  // namespace hybridgait::cli::cmd_curve

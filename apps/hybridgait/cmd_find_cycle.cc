@@ -74,24 +74,15 @@ int Run(const Options& o, const RunControl& control) {
   ResolvedFindCycleJob job = ResolveFindCycleJob(o, Models());
   if (control.check_only) return kExitSuccess;
   const FindCycleJobResult r = RunFindCycleJob(std::move(job));
-  if (control.document != nullptr) {
-    *control.document = FindCycleJobToJson(r);
-  } else if (o.json) {
-    PrintJson(FindCycleJobToJson(r));
-  } else {
-    PrintTable(*r.job.in.model, r.cycle);
-  }
+  ShowResult(control, o.json, [&r] { return FindCycleJobToJson(r); },
+             [&r] { PrintTable(*r.job.in.model, r.cycle); });
   return FindCycleJobSucceeded(r) ? kExitSuccess : kExitNumerical;
 }
 
 void Register(CLI::App& parent, CommandList& commands) {
-  auto o = std::make_shared<Options>();
-  CLI::App* app = commands.Add(parent, "find-cycle",
-                               "Find a limit cycle from the default or given guess, with its "
-                               "Floquet multipliers",
-                               [o](const RunControl& c) { return Run(*o, c); });
-  AddJobOptions<FindCycleJob>(app, o.get());
-  AddJsonFlag(app, &o->json);
+  AddJobCommand<FindCycleJob>(parent, commands, "find-cycle",
+                              "Find a limit cycle from the default or given guess, with its "
+                              "Floquet multipliers", Run);
 }
 
 }  // namespace hybridgait::cli::cmd_find_cycle

@@ -95,10 +95,10 @@ int Run(const Options& o, const RunControl& control) {
 }  // namespace
 
 void Register(CLI::App& parent, CommandList& commands) {
-  auto o = std::make_shared<Options>();
-  CLI::App* app = commands.Add(parent, "models",
-                               "List the models (built in and from plugins): states, parameters, events, section",
-                               [o](const RunControl& c) { return Run(*o, c); });
+  const auto [app, o] = commands.Add(parent, "models",
+                                     "List the models (built in and from plugins): states, "
+                                     "parameters, events, section",
+                                     Run);
   app->add_option("NAME", o->names, "Only these models (default: all)");
   AddJsonFlag(app, &o->json);
 }

@@ -97,23 +97,17 @@ int Run(const Options& o, const RunControl& control) {
   const std::string objective = job.options.objective;
   const OptimizeJobResult r =
       RunOptimizeJob(std::move(job), o.quiet ? OptimizeCallback{} : OptimizeProgressLines(objective));
-  if (control.document != nullptr) {
-    *control.document = OptimizeJobToJson(r);
-  } else if (o.json) {
-    PrintJson(OptimizeJobToJson(r));
-  } else {
-    PrintTable(*r.job.in.model, r.optimize);
-  }
+  ShowResult(control, o.json, [&r] { return OptimizeJobToJson(r); },
+             [&r] { PrintTable(*r.job.in.model, r.optimize); });
   return OptimizeJobSucceeded(r) ? kExitSuccess : kExitNumerical;
 }
 
 void Register(CLI::App& parent, CommandList& commands) {
-  auto o = std::make_shared<Options>();
-  CLI::App* app = commands.Add(parent, "optimize",
-                               "Minimize a stride output (e.g. COT) over chosen parameters while "
-                               "the gait stays periodic (NLopt)",
-                               [o](const RunControl& c) { return Run(*o, c); });
-  AddJobOptions<OptimizeJob>(app, o.get());
+  const auto [app, o] = commands.Add(parent, "optimize",
+                                     "Minimize a stride output (e.g. COT) over chosen parameters "
+                                     "while the gait stays periodic (NLopt)",
+                                     Run);
+  AddJobOptions<OptimizeJob>(app, o);
   app->add_flag("-q,--quiet", o->quiet, "No progress lines on stderr");
   AddJsonFlag(app, &o->json);
 }

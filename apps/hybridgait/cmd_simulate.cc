@@ -73,26 +73,15 @@ int Run(const Options& o, const RunControl& control) {
   if (control.check_only) return kExitSuccess;
   const SimulateJobResult r = RunSimulateJob(std::move(job));
   const SamplesReport written = WriteSimulateJobFiles(r);
-  if (o.json || control.document != nullptr) {
-    Json doc = SimulateJobToJson(r, written);
-    if (control.document != nullptr) {
-      *control.document = std::move(doc);
-    } else {
-      PrintJson(doc);
-    }
-  } else {
+  ShowResult(control, o.json, [&] { return SimulateJobToJson(r, written); }, [&] {
     PrintTable(*r.job.in.model, r.job.in, r.job.strides, r.simulation, o.out, written);
-  }
+  });
   return SimulateJobSucceeded(r) ? kExitSuccess : kExitNumerical;
 }
 
 void Register(CLI::App& parent, CommandList& commands) {
-  auto o = std::make_shared<Options>();
-  CLI::App* app =
-      commands.Add(parent, "simulate", "Simulate strides from the default (or given) initial state",
-                   [o](const RunControl& c) { return Run(*o, c); });
-  AddJobOptions<SimulateJob>(app, o.get());
-  AddJsonFlag(app, &o->json);
+  AddJobCommand<SimulateJob>(parent, commands, "simulate",
+                             "Simulate strides from the default (or given) initial state", Run);
 }
 
 }  // namespace hybridgait::cli::cmd_simulate

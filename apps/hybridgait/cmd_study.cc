@@ -78,12 +78,11 @@ int Run(const Options& o, const RunControl& control) {
 }
 
 void Register(CLI::App& parent, CommandList& commands) {
-  auto o = std::make_shared<Options>();
-  CLI::App* app = commands.Add(parent, "study",
-                               "Run a study file (TOML): simulate, find_cycle, continue, "
-                               "optimize, sweep, basin and orbit_diagram jobs in order, results "
-                               "into a directory",
-                               [o](const RunControl& c) { return Run(*o, c); });
+  const auto [app, o] = commands.Add(parent, "study",
+                                     "Run a study file (TOML): simulate, find_cycle, continue, "
+                                     "optimize, sweep, basin and orbit_diagram jobs in order, "
+                                     "results into a directory",
+                                     Run);
   app->add_option("FILE", o->file, "Study file (.toml); format in the README")->required();
   app->add_option("--out", o->out,
                   "Directory for the results (default: study-NAME in the working directory, "

@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hybridgait/core/model.h"
@@ -51,6 +52,17 @@ class CommandList {
   // subcommand was selected and returns the exit code. Options are added to the returned app.
   CLI::App* Add(CLI::App& parent, const std::string& name, const std::string& description,
                 std::function<int(const RunControl&)> run);
+  // The same for a subcommand run as `run(options, control)`: its Options are made here and kept
+  // by the subcommand. Returns the app and the options, for the caller to add the flags to.
+  template <typename Options>
+  std::pair<CLI::App*, Options*> Add(CLI::App& parent, const std::string& name,
+                                     const std::string& description,
+                                     int (*run)(const Options&, const RunControl&)) {
+    auto options = std::make_shared<Options>();
+    CLI::App* app = Add(parent, name, description,
+                        [options, run](const RunControl& c) { return run(*options, c); });
+    return {app, options.get()};
+  }
   // Runs the selected subcommand; kExitBadInput if none was selected.
   int RunSelected(const RunControl& control) const;
 
@@ -103,6 +115,19 @@ using hybridgait::OptionValue;
 // --json: print one JSON document on stdout instead of the human table.
 void AddJsonFlag(CLI::App* app, bool* json);
 void PrintJson(const Json& document);
+
+// A result shown as the command was asked: its document (`to_json()`) handed to control.document
+// (the Python module's calls) or printed with --json, else the table `print_table()` prints.
+template <typename ToJson, typename PrintTableFn>
+void ShowResult(const RunControl& control, bool json, ToJson to_json, PrintTableFn print_table) {
+  if (control.document != nullptr) {
+    *control.document = to_json();
+  } else if (json) {
+    PrintJson(to_json());
+  } else {
+    print_table();
+  }
+}
 
 // ---- Model and its values: MODEL, --set NAME=VALUE..., --init NAME=VALUE..., --raw-init ----
 // The library's (hybridgait/jobs/model_inputs.h), with the app's built-in models.
