@@ -2,7 +2,6 @@
 // branch over the parameter, in the shared plot style).
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <map>
 #include <sstream>
 
@@ -145,9 +144,7 @@ std::string BifurcationTreeToSvg(const BifurcationTree& tree, const std::string&
   const double top = key.bottom() + 10;
   const plot::Panel panel(left, top, W - left - right, H - top - bottom, xr, yr);
   std::ostringstream os;
-  os << std::setprecision(6);
-  plot::Open(os, W, H, title);
-  os << legend.str();
+  plot::OpenWithLegend(os, W, H, title, legend);
   panel.Frame(os, plot::AxisLabel(first.parameter, x_unit), y);
   for (size_t i = 0; i < curves.size(); ++i) {
     const Curve& c = curves[i];

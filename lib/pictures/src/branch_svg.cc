@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -212,9 +211,7 @@ std::string BranchToSvg(const Branch& b, const BranchPlotOptions& options) {
   const Panel p2(left, top + ph1 + gap, pw, ph2, xr, mr);
 
   std::ostringstream os;
-  os << std::setprecision(6);
-  plot::Open(os, W, H, title);
-  os << legend.str();
+  plot::OpenWithLegend(os, W, H, title, legend);
   // The top panel shares the x axis with the one below: its x label is written once, at the bottom.
   p1.Frame(os, "", plot::AxisLabel(y, options.y_unit));
   p2.Frame(os, plot::AxisLabel(b.parameter, options.x_unit), "max |multiplier|");

@@ -1,6 +1,5 @@
 #include <cmath>
 #include <complex>
-#include <iomanip>
 #include <map>
 #include <sstream>
 
@@ -66,9 +65,7 @@ std::string CurveToSvg(const BifurcationCurveResult& c, const std::string& x_uni
   const double top = key.bottom() + 10;
   const plot::Panel panel(left, top, W - left - right, H - top - bottom, xr, yr);
   std::ostringstream os;
-  os << std::setprecision(6);
-  plot::Open(os, W, H, title);
-  os << legend.str();
+  plot::OpenWithLegend(os, W, H, title, legend);
   panel.Frame(os, plot::AxisLabel(c.parameter, x_unit), plot::AxisLabel(c.second, y_unit));
   for (size_t k = 0; k + 1 < c.points.size(); ++k) {
     const BifurcationCurvePoint& a = c.points[k];

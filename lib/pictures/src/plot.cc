@@ -114,6 +114,13 @@ void Open(std::ostringstream& os, double width, double height, const std::string
   }
 }
 
+void OpenWithLegend(std::ostringstream& os, double width, double height, const std::string& title,
+                    const std::ostringstream& legend) {
+  os << std::setprecision(6);
+  Open(os, width, height, title);
+  os << legend.str();
+}
+
 void Panel::Frame(std::ostringstream& os, const std::string& xlabel,
                   const std::string& ylabel) const {
   os << "<rect x='" << l_ << "' y='" << t_ << "' width='" << w_ << "' height='" << h_

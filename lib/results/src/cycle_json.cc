@@ -1,5 +1,7 @@
 #include "hybridgait/results/cycle_json.h"
 
+#include "event_json.h"
+
 namespace hybridgait {
 
 Json FloquetToJson(const FloquetResult& f) {
@@ -59,14 +61,7 @@ Json CycleToJson(const HybridModel& model, const CycleResult& c) {
   out["floquet"] = c.floquet_computed ? FloquetToJson(c.floquet) : Json(nullptr);
   Json events = Json::array();
   for (int k = 0; k < c.events.size(); ++k) {
-    const EventRecord& r = c.events[k];
-    Json e;
-    e["name"] = r.event >= 0 && r.event < model.ne()
-                    ? model.events()[static_cast<size_t>(r.event)].name
-                    : std::string("unknown");
-    e["index"] = r.event;
-    e["time"] = JsonNumber(r.time);
-    events.push_back(std::move(e));
+    events.push_back(EventToJson(model, c.events[k]));
   }
   out["events"] = std::move(events);
   out["strides_simulated"] = c.strides_simulated;

@@ -1,5 +1,6 @@
 #include "hybridgait/results/simulation_json.h"
 
+#include "event_json.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/text/csv.h"
 
@@ -24,12 +25,7 @@ Json SimulationToJson(const HybridModel& model, const Eigen::Ref<const Eigen::Ve
   const EventLog& log = result.events;
   for (int k = 0; k < log.size(); ++k) {
     const EventRecord& r = log[k];
-    Json e;
-    e["name"] = r.event >= 0 && r.event < model.ne()
-                    ? model.events()[static_cast<size_t>(r.event)].name
-                    : std::string("unknown");
-    e["index"] = r.event;
-    e["time"] = JsonNumber(r.time);
+    Json e = EventToJson(model, r);
     e["stride"] = r.stride;
     e["simultaneous"] = r.simultaneous;
     e["ends_stride"] = r.ends_stride;

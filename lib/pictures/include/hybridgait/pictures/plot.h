@@ -50,6 +50,10 @@ const char* StrokeOf(Line line);
 
 // The opening <svg> element of a plot with a white background, and its title.
 void Open(std::ostringstream& os, double width, double height, const std::string& title);
+// A plot with a key: the stream set to the pictures' 6 significant digits, Open, then the legend's
+// elements (what a Legend wrote into `legend`).
+void OpenWithLegend(std::ostringstream& os, double width, double height, const std::string& title,
+                    const std::ostringstream& legend);
 
 // One panel: a frame, grid, ticks with labels that fit, axis labels; maps data to pixels.
 class Panel {
