@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include "builtin_models.h"
+#include "curve_case.h"
 #include "hybridgait/continuation/bifurcation_curve.h"
 #include "hybridgait/continuation/continuation.h"
 #include "hybridgait/continuation/limit_cycle_problem.h"
@@ -153,27 +154,16 @@ double CpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
 
 void BM_CompassCurvePerPoint(benchmark::State& state) {
   auto m = BuiltinModels().Create("compass_gait");
-  BifurcationCurveOptions co;
-  co.type = BifurcationType::kPeriodDoubling;
-  co.parameter = "mh";
-  co.second = "slope";
-  ContinuationOptions c;
-  c.target = 12;
-  c.residual_tolerance = 1e-9;
-  c.parameter_weight = 0.1;
-  c.max_step = 0.2;
-  BifurcationCurveSearch search;
-  search.near = 0.0766;
-  const BifurcationCurveResult start = ContinueBifurcationCurve(
-      *m, co, m->DefaultParameters(), m->DefaultContinuousState(), m->DefaultDiscreteState(), c,
-      search);
+  CurveCase k(BifurcationType::kPeriodDoubling, "mh", "slope", 12, 0.0766, 1e-9, 0.2);
+  k.continuation.parameter_weight = 0.1;
+  const BifurcationCurveResult start = k.Continue(*m);
   if (start.status != ContinuationStatus::kReachedEnd) {
     state.SkipWithError(start.message.c_str());
     return;
   }
   LimitCycleProblemOptions lo = SlopeOptions();
   lo.jacobian = LimitCycleJacobian::kExact;
-  BifurcationCurveProblem problem(*m, co, m->DefaultParameters(), m->DefaultContinuousState(),
+  BifurcationCurveProblem problem(*m, k.curve, m->DefaultParameters(), m->DefaultContinuousState(),
                                   m->DefaultDiscreteState());
   LimitCycleProblem branch(*m, lo);
   Eigen::VectorXd u0;
@@ -184,6 +174,7 @@ void BM_CompassCurvePerPoint(benchmark::State& state) {
     return;
   }
   const ContinuationOptions b = BranchOptions(0.0766 + 0.01, CorrectorMethod::kNewton);
+  ContinuationOptions c = k.continuation;
   c.detect_bifurcations = false;  // as ContinueBifurcationCurve follows its curve
   struct Totals {
     double seconds = 0;

@@ -112,9 +112,5 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("Load/" + name).c_str(), hybridgait::Load, name)
         ->Unit(benchmark::kMicrosecond);
   }
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return hybridgait::bench::RunRegisteredBenchmarks(argc, argv);
 }

@@ -6,24 +6,12 @@
 
 #include <benchmark/benchmark.h>
 
+#include "biped_states.h"
 #include "passive_biped/passive_biped.h"
 
 namespace {
 
-// States visited along a stride, so that no variant runs on one cached input.
-struct States {
-  static constexpr int kCount = 64;
-  double y[kCount][4];
-  States() {
-    for (int k = 0; k < kCount; ++k) {
-      const double s = static_cast<double>(k) / kCount;
-      y[k][0] = 0.3 - 0.6 * s;
-      y[k][1] = -0.5 - 0.2 * s;
-      y[k][2] = -0.6 + 1.2 * s;
-      y[k][3] = 0.5 + 0.4 * s;
-    }
-  }
-};
+using States = hybridgait::bench::BipedStates;
 
 // Exact 4 x 4 flow Jacobian through the layer (T = ceres::Jet<double, 4>).
 void BM_PassiveBipedFlowJacobianLayer(benchmark::State& state) {

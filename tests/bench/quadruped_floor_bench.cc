@@ -66,15 +66,23 @@ IntegratorMethod Method(const benchmark::State& state) {
   return static_cast<IntegratorMethod>(state.range(0));
 }
 
-void BM_QuadrupedStrideHybridgait(benchmark::State& state) {
-  Gait& g = TheGait();
+// The gait, with the benchmark labelled by its method; nullptr, the benchmark skipped with the
+// reason, where the gait was not found.
+const Gait* LabelledGait(benchmark::State& state) {
+  const Gait& g = TheGait();
   if (!g.error.empty()) {
     state.SkipWithError(g.error.c_str());
-    return;
+    return nullptr;
   }
   state.SetLabel(hybridgait::ToString(Method(state)));
-  hybridgait::Simulator sim(*g.model, Options(Method(state)));
-  TimeSimulatorStride(state, sim, g.y0, g.z0, g.p);
+  return &g;
+}
+
+void BM_QuadrupedStrideHybridgait(benchmark::State& state) {
+  const Gait* g = LabelledGait(state);
+  if (g == nullptr) return;
+  hybridgait::Simulator sim(*g->model, Options(Method(state)));
+  TimeSimulatorStride(state, sim, g->y0, g->z0, g->p);
 }
 
 std::string Sci(double v) {
@@ -85,12 +93,9 @@ std::string Sci(double v) {
 
 template <class Loop>
 void FloorStride(benchmark::State& state) {
-  Gait& g = TheGait();
-  if (!g.error.empty()) {
-    state.SkipWithError(g.error.c_str());
-    return;
-  }
-  state.SetLabel(hybridgait::ToString(Method(state)));
+  const Gait* gait = LabelledGait(state);
+  if (gait == nullptr) return;
+  const Gait& g = *gait;
   hybridgait::Simulator sim(*g.model, Options(Method(state)));
   const hybridgait::SimulationResult ref = sim.Simulate(g.y0, g.z0, g.p, 1);
   quadruped_floor::Floor floor;
@@ -113,19 +118,7 @@ void FloorStride(benchmark::State& state) {
     state.SkipWithError(m.c_str());
     return;
   }
-  long iterations = 0;
-  c = LoopCounters();
-  for (auto _ : state) {
-    floor.Reset();
-    loop.Stride(g.y0.data(), kTMax, y.data(), &t, &c);
-    benchmark::DoNotOptimize(y.data());
-    ++iterations;
-  }
-  const double n = static_cast<double>(std::max(iterations, 1L));
-  state.counters["steps"] = static_cast<double>(c.steps) / n;
-  state.counters["rhs"] = static_cast<double>(c.rhs) / n;
-  state.counters["guards"] = static_cast<double>(c.guards) / n;
-  state.counters["events"] = static_cast<double>(c.events) / n;
+  TimeHandStride(state, loop, [&floor] { floor.Reset(); }, g.y0.data(), kTMax, y.data());
 }
 
 void BM_QuadrupedStrideFloorDopri5(benchmark::State& state) {

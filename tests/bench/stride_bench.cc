@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 #include <benchmark/benchmark.h>
 
+#include "biped_states.h"
 #include "builtin_models.h"
 #include "hand_loops.h"
 #include "hand_models.h"
@@ -186,19 +187,7 @@ void RunHand(benchmark::State& state, Setup& s, IntegratorMethod method, Problem
     state.SkipWithError("the hand-written stride disagrees with the simulator's");
     return;
   }
-  long iterations = 0;
-  c = LoopCounters();
-  for (auto _ : state) {
-    reset();
-    loop.Stride(s.y0.data(), kTMax, y.data(), &t, &c);
-    benchmark::DoNotOptimize(y.data());
-    ++iterations;
-  }
-  const double n = static_cast<double>(std::max(iterations, 1L));
-  state.counters["steps"] = static_cast<double>(c.steps) / n;
-  state.counters["rhs"] = static_cast<double>(c.rhs) / n;
-  state.counters["guards"] = static_cast<double>(c.guards) / n;
-  state.counters["events"] = static_cast<double>(c.events) / n;
+  TimeHandStride(state, loop, reset, s.y0.data(), kTMax, y.data());
 }
 
 IntegratorMethod Method(const benchmark::State& state) {
@@ -352,20 +341,6 @@ void BM_QuadrupedRhsHand(benchmark::State& state) {
 BENCHMARK(BM_QuadrupedRhsHand);
 
 // ---- one right-hand side of the passive biped: the layer against the closed form ----
-
-struct BipedStates {
-  static constexpr int kCount = 64;
-  double y[kCount][4];
-  BipedStates() {
-    for (int k = 0; k < kCount; ++k) {
-      const double s = static_cast<double>(k) / kCount;
-      y[k][0] = 0.3 - 0.6 * s;
-      y[k][1] = -0.5 - 0.2 * s;
-      y[k][2] = -0.6 + 1.2 * s;
-      y[k][3] = 0.5 + 0.4 * s;
-    }
-  }
-};
 
 void BM_BipedRhsLayer(benchmark::State& state) {
   Setup& s = Biped();

@@ -834,6 +834,13 @@ class StudyCli : public ::testing::Test {
     return path;
   }
 
+  // `s` run by the library's runner in the test's folder, each file listed in `written` first.
+  StudyOutcome RunInDir(const Study& s, std::vector<std::string>* written) const {
+    StudyRunOptions run;
+    run.dir = dir_;
+    return RunStudy(s, CheckStudy(s, BuiltinModels()), BuiltinModels(), run, written);
+  }
+
   // Runs the binary in dir_ (so that the default output folder lands there); `env` is put in
   // front of the command ("NAME=VALUE ").
   Output Run(const std::vector<std::string>& args, const std::string& env = "") const {
@@ -1328,6 +1335,18 @@ start_point = 7
   EXPECT_LE(again["iterations"].get<int>(), 1);  // started on the cycle
 }
 
+// An orbit diagram of the simplest walker at one slope, started from the job "cycle": the
+// attractor there is the period-one cycle.
+const char* const kOrbitDiagramJob = R"([[jobs]]
+kind = "orbit_diagram"
+name = "od"
+start = "cycle"
+x = {param = "slope", values = [0.009]}
+transient_strides = 2
+recorded_strides = 4
+max_period = 2
+)";
+
 // The library's runner without the command line: a job starts from the typed result of an earlier
 // one, a grid job runs through the library's own grid runner (no callback), and every file it
 // writes was listed in `written` first.
@@ -1343,19 +1362,9 @@ kind = "simulate"
 name = "walk"
 start = "cycle"
 strides = 1
-[[jobs]]
-kind = "orbit_diagram"
-name = "od"
-start = "cycle"
-x = {param = "slope", values = [0.009]}
-transient_strides = 2
-recorded_strides = 4
-max_period = 2
-)", "lib.toml", &BuiltinModels());
-  StudyRunOptions run;
-  run.dir = dir_;
+)" + std::string(kOrbitDiagramJob), "lib.toml", &BuiltinModels());
   std::vector<std::string> written;
-  const StudyOutcome out = RunStudy(s, CheckStudy(s, BuiltinModels()), BuiltinModels(), run, &written);
+  const StudyOutcome out = RunInDir(s, &written);
   EXPECT_EQ(out.status, StudyStatus::kOk);
   ASSERT_EQ(out.records.size(), 3u);
   for (const StudyJobRecord& r : out.records) {
@@ -1435,19 +1444,9 @@ start = "cycle"
 param = "slope"
 to = 0.0095
 max_points = 3
-[[jobs]]
-kind = "orbit_diagram"
-name = "od"
-start = "cycle"
-x = {param = "slope", values = [0.009]}
-transient_strides = 2
-recorded_strides = 4
-max_period = 2
-)", "report.toml", &BuiltinModels());
-  StudyRunOptions run;
-  run.dir = dir_;
+)" + std::string(kOrbitDiagramJob), "report.toml", &BuiltinModels());
   std::vector<std::string> written;
-  const StudyOutcome out = RunStudy(s, CheckStudy(s, BuiltinModels()), BuiltinModels(), run, &written);
+  const StudyOutcome out = RunInDir(s, &written);
   ASSERT_EQ(out.status, StudyStatus::kOk);
   ASSERT_EQ(out.results.size(), 3u);
   ASSERT_TRUE(std::holds_alternative<FindCycleJobResult>(out.results[0]));

@@ -9,6 +9,7 @@ hybridgait_add_gtest(bifurcation_curve_test
   LIBS hybridgait::continuation hybridgait::models hybridgait::modelfile)
 target_compile_definitions(bifurcation_curve_test PRIVATE
   HYBRIDGAIT_CUSP_MAP="${CMAKE_CURRENT_SOURCE_DIR}/cusp_map.toml")
+target_include_directories(bifurcation_curve_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # curve_case.h
 hybridgait_add_gtest(bifurcation_walker_test
   SOURCES bifurcation_walker_test.cc
   LIBS hybridgait::continuation hybridgait::models hybridgait::scan)

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "builtin_models.h"
+#include "curve_case.h"
 #include "hybridgait/continuation/limit_cycle_problem.h"
 #include "hybridgait/core/errors.h"
 #include "hybridgait/cycles/floquet.h"
@@ -95,21 +96,11 @@ TEST(BifurcationCurve, CompassGaitPeriodDoublingOverHipMassPassesThroughOneParam
   const double mh0 = m->DefaultParameters()(imh);  // 10 kg, mh / m = 2
   const Bifurcation pd0 = CompassPeriodDoublingInSlope(*m, mh0);
 
-  BifurcationCurveOptions o;
-  o.type = BifurcationType::kPeriodDoubling;
-  o.parameter = "mh";
-  o.second = "slope";
-  o.stride_map = Tolerances();
-  ContinuationOptions c;
-  c.target = 15;  // mh / m = 3
-  c.residual_tolerance = 1e-9;
-  c.parameter_weight = 0.1;
-  c.max_step = 0.2;
-  BifurcationCurveSearch search;
-  search.near = pd0.parameter;
-  const BifurcationCurveResult r =
-      ContinueBifurcationCurve(*m, o, m->DefaultParameters(), m->DefaultContinuousState(),
-                               m->DefaultDiscreteState(), c, search);
+  // Up to mh = 15 (mh / m = 3).
+  CurveCase k(BifurcationType::kPeriodDoubling, "mh", "slope", 15, pd0.parameter, 1e-9, 0.2);
+  k.curve.stride_map = Tolerances();
+  k.continuation.parameter_weight = 0.1;
+  const BifurcationCurveResult r = k.Continue(*m);
   ASSERT_EQ(r.status, ContinuationStatus::kReachedEnd) << r.message;
   ASSERT_GE(r.points.size(), 3u);
   // The curve starts at the one-parameter doubling and ends exactly on the target.
@@ -213,19 +204,8 @@ namespace bifurcation_curve_test {
 
 TEST(BifurcationCurve, CuspOfAFoldCurveIsLocatedOnTheCurveNotInterpolated) {
   const std::unique_ptr<HybridModel> m = modelfile::LoadModelFile(HYBRIDGAIT_CUSP_MAP);
-  BifurcationCurveOptions o;
-  o.type = BifurcationType::kFold;
-  o.parameter = "a";
-  o.second = "b";
-  ContinuationOptions c;
-  c.target = 0.25;
-  c.residual_tolerance = 1e-11;
-  c.max_step = 0.1;
-  BifurcationCurveSearch search;
-  search.near = 0.75;
   const BifurcationCurveResult r =
-      ContinueBifurcationCurve(*m, o, m->DefaultParameters(), m->DefaultContinuousState(),
-                               m->DefaultDiscreteState(), c, search);
+      CurveCase(BifurcationType::kFold, "a", "b", 0.25, 0.75, 1e-11, 0.1).Continue(*m);
   ASSERT_EQ(r.status, ContinuationStatus::kReachedEnd) << r.message;
   EXPECT_NEAR(r.start.parameter, 0.75, 1e-9);  // the fold of the branch in b at a = -1/4
   const int ix = m->continuous_states().IndexOf("x", "cusp_map");
