@@ -31,8 +31,9 @@ endfunction()
 
 # hybridgait_unity_build(<target>): with HYBRIDGAIT_UNITY_BUILD, the target's sources compile four
 # to a translation unit, so the headers they share (Eigen, Ceres' Jets, the layers' templates) are
-# parsed once per batch instead of once per file. Sources that cannot share a unit with the others
-# (file-local names that clash) say so with the SKIP_UNITY_BUILD_INCLUSION source property.
+# parsed once per batch instead of once per file. So that any files of a target can share a unit,
+# a source keeps its file-local names in a namespace named after the file (tree_test.cc: namespace
+# tree_test), where they cannot clash with another file's.
 # GCC's -Wsubobject-linkage, meant for a header's class deriving from an anonymous-namespace type,
 # also fires for a source file included into its unit, so it is off for unity targets.
 function(hybridgait_unity_build target)

@@ -2,8 +2,6 @@
 hybridgait_add_gtest(modelfile_test
   SOURCES expression_test.cc reader_test.cc tree_test.cc
   LIBS hybridgait::modelfile hybridgait_test_alloc_counter)
-# Its own unit in a unity build: its table type BadCase differs from reader_test.cc's.
-set_source_files_properties(tree_test.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # Two of the files compiled into plugins (hybridgait_add_model(TARGET FILE.toml), generated C++):
 # hybridgait_use_generated_models(<target>) builds them first and gives <target> their paths as
 # HYBRIDGAIT_GENERATED_COMPASS_GAIT and HYBRIDGAIT_GENERATED_BOUNDING_QUADRUPED (twin_test.cc
@@ -32,8 +30,6 @@ if(TARGET hybridgait_cycles)
   hybridgait_add_gtest(modelfile_models_test
     SOURCES twin_test.cc slip_test.cc drawing_test.cc conditions_test.cc
     LIBS hybridgait::models hybridgait::cycles hybridgait::sim hybridgait_test_alloc_counter)
-  # Its own unit in a unity build: its FilePath differs from the twin tests'.
-  set_source_files_properties(drawing_test.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   target_compile_definitions(modelfile_models_test PRIVATE
     HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   hybridgait_use_generated_models(modelfile_models_test)

@@ -15,7 +15,7 @@
 #include "hybridgait/modelfile/model_file.h"
 
 namespace hybridgait {
-namespace {
+namespace drawing_test {
 
 using modelfile::ErrorOf;
 using modelfile::ExpectOneLineError;
@@ -173,5 +173,5 @@ ends_stride = true
   EXPECT_EQ(not_table.rfind("bad.toml:1: key 'drawing'", 0), 0u) << not_table;
 }
 
-}  // namespace
+}  // namespace drawing_test
 }  // namespace hybridgait

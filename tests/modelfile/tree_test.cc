@@ -16,7 +16,7 @@
 #include "hybridgait/modelfile/model_file.h"
 
 namespace hybridgait::modelfile {
-namespace {
+namespace tree_test {
 
 // What both hoppers share: parameters, coordinates, the leg spring, the event.
 constexpr const char* kCommon = R"TOML([model]
@@ -247,5 +247,5 @@ TEST(ModelFileTree, FuzzedTreesLoadOrFailCleanly) {
   EXPECT_GT(loaded, 30);
 }
 
-}  // namespace
+}  // namespace tree_test
 }  // namespace hybridgait::modelfile

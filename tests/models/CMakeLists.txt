@@ -5,8 +5,6 @@ hybridgait_add_gtest(models_test
           bouncing_ball_test.cc
   LIBS hybridgait::models hybridgait::poincare hybridgait_test_alloc_counter)
 target_compile_definitions(models_test PRIVATE HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Its own unit in a unity build: its alias W names another model than simplest_walker_test.cc's.
-set_source_files_properties(rimless_wheel_test.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # Reference tests through the simulator: published numbers, closed forms and invariants.
 hybridgait_add_gtest(models_sim_test SOURCES models_sim_test.cc

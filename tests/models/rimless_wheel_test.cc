@@ -13,7 +13,7 @@
 #include "rk4_reference.h"
 
 namespace hybridgait {
-namespace {
+namespace rimless_wheel_test {
 
 using ::testing::AllOf;
 using ::testing::HasSubstr;
@@ -153,5 +153,5 @@ TEST(RimlessWheel, RejectsParametersOutsideTheDomainWithTheRangeAndAFix) {
               ThrowsMessage<InvalidArgument>(HasSubstr("'slope'")));
 }
 
-}  // namespace
+}  // namespace rimless_wheel_test
 }  // namespace hybridgait

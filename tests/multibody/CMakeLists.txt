@@ -20,8 +20,6 @@ hybridgait_add_gtest(walkers_sim_test OPTIMIZED
 hybridgait_add_gtest(actuated_models_test OPTIMIZED
   SOURCES quadruped_sim_test.cc actuated_biped_test.cc
   LIBS hybridgait::models hybridgait::cycles hybridgait::sim)
-# Each uses its own model's namespace (the state names kTime, kPosWork... of both models clash).
-set_source_files_properties(actuated_biped_test.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 hybridgait_add_gtest(walkers_cycles_test OPTIMIZED
   SOURCES walkers_cycles_test.cc
   LIBS hybridgait::models hybridgait::cycles hybridgait::sim)

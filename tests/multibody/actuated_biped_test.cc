@@ -19,7 +19,7 @@
 #include "hybridgait/sim/simulator.h"
 
 namespace hybridgait {
-namespace {
+namespace actuated_biped_test {
 
 using namespace actuated_biped;
 using Vec = Eigen::VectorXd;
@@ -252,5 +252,5 @@ TEST(ActuatedBiped, CostOfTransportConvergesWithTheTolerance) {
   }
 }
 
-}  // namespace
+}  // namespace actuated_biped_test
 }  // namespace hybridgait

@@ -17,7 +17,7 @@
 #include "../support/tolerance.h"
 
 namespace hybridgait {
-namespace {
+namespace quadruped_sim_test {
 
 using namespace bounding_quadruped;
 using Vec = Eigen::VectorXd;
@@ -268,5 +268,5 @@ TEST(QuadrupedCycle, PeriodicBoundingGaitWithFloquetMultipliersFdAndExact) {
               c.floquet.max_abs, fe.max_abs);
 }
 
-}  // namespace
+}  // namespace quadruped_sim_test
 }  // namespace hybridgait
