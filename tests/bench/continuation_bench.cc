@@ -34,12 +34,35 @@ ContinuationOptions BranchOptions(double target, CorrectorMethod corrector) {
   return o;
 }
 
-void Report(benchmark::State& state, long points, long strides, long iterations) {
+// Times the branch Continue(problem, x0, lambda0, options) per iteration and reports points per
+// second, strides and corrector iterations per point; skips with the message where a branch fails
+// or (bifurcations >= 0) does not hold that many bifurcations.
+void TimeBranch(benchmark::State& state, ContinuationProblem& problem, const Eigen::VectorXd& x0,
+                double lambda0, const ContinuationOptions& options, int bifurcations = -1) {
+  long points = 0, strides = 0, iterations = 0;
+  for (auto _ : state) {
+    const ContinuationResult r = Continue(problem, x0, lambda0, options);
+    if (!r.ok() || (bifurcations >= 0 && r.branch.bifurcations.size() !=
+                                             static_cast<size_t>(bifurcations))) {
+      state.SkipWithError(r.message.c_str());
+      return;
+    }
+    points += r.counters.points;
+    strides += r.counters.problem_work;
+    iterations += r.counters.corrector_iterations;
+  }
   state.counters["points_per_s"] =
       benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsRate);
   state.counters["strides_per_point"] = static_cast<double>(strides) / static_cast<double>(points);
   state.counters["iterations_per_point"] =
       static_cast<double>(iterations) / static_cast<double>(points);
+}
+
+// The argument "ceres": the corrector, CorrectorMethod::kNewton then kCeres.
+void BothCorrectors(benchmark::internal::Benchmark* b) {
+  b->ArgName("ceres")
+      ->Arg(static_cast<int>(CorrectorMethod::kNewton))
+      ->Arg(static_cast<int>(CorrectorMethod::kCeres));
 }
 
 void BM_SimplestWalkerBranch(benchmark::State& state) {
@@ -55,48 +78,18 @@ void BM_SimplestWalkerBranch(benchmark::State& state) {
     return;
   }
   const Eigen::VectorXd x0 = start.branch.points.back().x;
-  long points = 0, strides = 0, iterations = 0;
-  for (auto _ : state) {
-    const ContinuationResult r = Continue(problem, x0, 0.002, BranchOptions(0.017, corrector));
-    if (!r.ok() || r.branch.bifurcations.size() != 1) {
-      state.SkipWithError(r.message.c_str());
-      return;
-    }
-    points += r.counters.points;
-    strides += r.counters.problem_work;
-    iterations += r.counters.corrector_iterations;
-  }
-  Report(state, points, strides, iterations);
+  TimeBranch(state, problem, x0, 0.002, BranchOptions(0.017, corrector), 1);
 }
-BENCHMARK(BM_SimplestWalkerBranch)
-    ->ArgName("ceres")
-    ->Arg(static_cast<int>(CorrectorMethod::kNewton))
-    ->Arg(static_cast<int>(CorrectorMethod::kCeres))
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimplestWalkerBranch)->Apply(BothCorrectors)->Unit(benchmark::kMillisecond);
 
 void BM_RimlessWheelBranch(benchmark::State& state) {
   const auto corrector = static_cast<CorrectorMethod>(state.range(0));
   auto model = BuiltinModels().Create("rimless_wheel");
   LimitCycleProblem problem(*model, SlopeOptions());
   const Eigen::VectorXd x0 = problem.FreeCoordinates(model->DefaultContinuousState());
-  long points = 0, strides = 0, iterations = 0;
-  for (auto _ : state) {
-    const ContinuationResult r = Continue(problem, x0, 0.08, BranchOptions(0.3, corrector));
-    if (!r.ok()) {
-      state.SkipWithError(r.message.c_str());
-      return;
-    }
-    points += r.counters.points;
-    strides += r.counters.problem_work;
-    iterations += r.counters.corrector_iterations;
-  }
-  Report(state, points, strides, iterations);
+  TimeBranch(state, problem, x0, 0.08, BranchOptions(0.3, corrector));
 }
-BENCHMARK(BM_RimlessWheelBranch)
-    ->ArgName("ceres")
-    ->Arg(static_cast<int>(CorrectorMethod::kNewton))
-    ->Arg(static_cast<int>(CorrectorMethod::kCeres))
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RimlessWheelBranch)->Apply(BothCorrectors)->Unit(benchmark::kMillisecond);
 
 // The passive biped's branch from 1 to 3 degrees of slope with the Newton corrector.
 void RunPassiveBipedBranch(benchmark::State& state, const LimitCycleProblemOptions& options) {
@@ -113,19 +106,8 @@ void RunPassiveBipedBranch(benchmark::State& state, const LimitCycleProblemOptio
     return;
   }
   const Eigen::VectorXd x0 = problem.FreeCoordinates(start.state);
-  long points = 0, strides = 0, iterations = 0;
-  for (auto _ : state) {
-    const ContinuationResult r =
-        Continue(problem, x0, one_degree, BranchOptions(3 * one_degree, CorrectorMethod::kNewton));
-    if (!r.ok()) {
-      state.SkipWithError(r.message.c_str());
-      return;
-    }
-    points += r.counters.points;
-    strides += r.counters.problem_work;
-    iterations += r.counters.corrector_iterations;
-  }
-  Report(state, points, strides, iterations);
+  TimeBranch(state, problem, x0, one_degree,
+             BranchOptions(3 * one_degree, CorrectorMethod::kNewton));
 }
 
 void BM_PassiveBipedBranch(benchmark::State& state) { RunPassiveBipedBranch(state, SlopeOptions()); }
