@@ -38,7 +38,7 @@
 #include <Eigen/Core>
 
 #include "hybridgait/continuation/continuation.h"
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/continuation/problem.h"
 
 namespace hybridgait {

@@ -43,7 +43,7 @@
 
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/continuation/problem.h"
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 
 namespace hybridgait {
 

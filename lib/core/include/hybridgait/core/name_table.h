@@ -6,8 +6,8 @@
 //   enum class IntegratorMethod { kAdams, kBdf, kDopri5 };
 //   inline constexpr NamedValue<IntegratorMethod> kIntegratorMethodNames[] = {
 //       {IntegratorMethod::kAdams, "adams"}, {IntegratorMethod::kBdf, "bdf"}, ...};
-//   HYBRIDGAIT_NAME_TABLE(IntegratorMethod, kIntegratorMethods, "integrator",
-//                         kIntegratorMethodNames);  // the table and ToString(IntegratorMethod)
+//   inline constexpr NameTable<IntegratorMethod> kIntegratorMethods{"integrator",
+//                                                                   kIntegratorMethodNames};
 //   kIntegratorMethods.Name(IntegratorMethod::kBdf)     // "bdf"
 //   kIntegratorMethods.Parse("rk4", "--method")         // throws UnknownName
 //       // "unknown integrator 'rk4' for --method; known: adams, bdf, dopri5"
@@ -89,12 +89,3 @@ class NameTable {
 };
 
 }  // namespace hybridgait
-
-// HYBRIDGAIT_NAME_TABLE(Enum, table, what, names): beside an enum, in its namespace, declares its
-// table `table` (NameTable<Enum>{what, names}) and `const char* ToString(Enum)`, the table's name
-// of a value, so that every enum's ToString is the same lookup in its one table. Used with a
-// trailing semicolon.
-#define HYBRIDGAIT_NAME_TABLE(Enum, table, what, names)                       \
-  inline constexpr ::hybridgait::NameTable<Enum> table{what, names};          \
-  inline const char* ToString(Enum value) { return table.Name(value); }       \
-  static_assert(true, "HYBRIDGAIT_NAME_TABLE is used with a trailing semicolon")

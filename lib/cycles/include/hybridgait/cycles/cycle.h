@@ -39,6 +39,7 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/cycles/floquet.h"

@@ -34,7 +34,7 @@
 
 #include <Eigen/Core>
 
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/poincare/stride_map.h"
 
 namespace hybridgait {

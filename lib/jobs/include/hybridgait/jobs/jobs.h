@@ -28,7 +28,7 @@
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/continuation/continuation.h"
 #include "hybridgait/continuation/limit_cycle_problem.h"
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/jobs/branch_fields.h"
 #include "hybridgait/jobs/field_kinds.h"

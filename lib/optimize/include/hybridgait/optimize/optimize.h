@@ -51,7 +51,7 @@
 
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/cycles/cycle.h"
 
 namespace hybridgait {

@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/poincare/stride_map.h"

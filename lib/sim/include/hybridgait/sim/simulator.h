@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/sim/simulator_options.h"
 

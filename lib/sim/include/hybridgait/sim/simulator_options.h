@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/core/option_schema.h"
 
 namespace hybridgait {

@@ -79,7 +79,7 @@
 #include <variant>
 #include <vector>
 
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/core/registry.h"
 #include "hybridgait/jobs/bifurcation_job.h"
 #include "hybridgait/jobs/curve_job.h"

@@ -21,7 +21,7 @@
 #include <variant>
 #include <vector>
 
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/jobs/jobs.h"
 #include "hybridgait/sim/simulator_options.h"
 #include "hybridgait/study/study.h"
