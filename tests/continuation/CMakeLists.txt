@@ -12,6 +12,7 @@ target_compile_definitions(bifurcation_curve_test PRIVATE
   HYBRIDGAIT_FOLD_FLIP_MAP="${CMAKE_CURRENT_SOURCE_DIR}/fold_flip_map.toml"
   HYBRIDGAIT_RESONANCE_1_1_MAP="${CMAKE_CURRENT_SOURCE_DIR}/resonance_1_1_map.toml"
   HYBRIDGAIT_RESONANCE_1_2_MAP="${CMAKE_CURRENT_SOURCE_DIR}/resonance_1_2_map.toml")
+target_include_directories(bifurcation_curve_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # curve_case.h
 hybridgait_add_gtest(bifurcation_walker_test
   SOURCES bifurcation_walker_test.cc
   LIBS hybridgait::continuation hybridgait::models hybridgait::scan)

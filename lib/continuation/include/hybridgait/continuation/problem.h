@@ -23,7 +23,7 @@
 
 #include <Eigen/Core>
 
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 
 namespace hybridgait {
 
@@ -37,8 +37,7 @@ inline constexpr NamedValue<EvalStatus> kEvalStatusNames[] = {
     {EvalStatus::kFailed, "failed"},
     {EvalStatus::kNotProvided, "not_provided"},
 };
-inline constexpr NameTable<EvalStatus> kEvalStatuses{"evaluation status", kEvalStatusNames};
-inline const char* ToString(EvalStatus s) { return kEvalStatuses.Name(s); }
+HYBRIDGAIT_NAME_TABLE(EvalStatus, kEvalStatuses, "evaluation status", kEvalStatusNames);
 
 // What is recorded with every point of a branch besides (x, lambda).
 struct PointData {

@@ -28,7 +28,7 @@
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/continuation/continuation.h"
 #include "hybridgait/continuation/limit_cycle_problem.h"
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/jobs/branch_fields.h"
 #include "hybridgait/jobs/field_kinds.h"
@@ -136,8 +136,7 @@ inline constexpr NamedValue<FloquetChoice> kFloquetChoiceNames[] = {
     {FloquetChoice::kExact, "exact"},
     {FloquetChoice::kNone, "none"},
 };
-inline constexpr NameTable<FloquetChoice> kFloquetChoices{"Floquet method", kFloquetChoiceNames};
-inline const char* ToString(FloquetChoice c) { return kFloquetChoices.Name(c); }
+HYBRIDGAIT_NAME_TABLE(FloquetChoice, kFloquetChoices, "Floquet method", kFloquetChoiceNames);
 // `options` with the choice applied: compute_floquet off for kNone, else the method.
 void ApplyFloquetChoice(FloquetChoice choice, CycleOptions* options);
 

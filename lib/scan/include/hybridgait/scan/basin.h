@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/poincare/stride_map.h"
@@ -55,8 +55,7 @@ inline constexpr NamedValue<BasinOutcome> kBasinOutcomeNames[] = {
     {BasinOutcome::kOtherGait, "other_gait"},
     {BasinOutcome::kUndecided, "undecided"},
 };
-inline constexpr NameTable<BasinOutcome> kBasinOutcomes{"basin outcome", kBasinOutcomeNames};
-inline const char* ToString(BasinOutcome o) { return kBasinOutcomes.Name(o); }
+HYBRIDGAIT_NAME_TABLE(BasinOutcome, kBasinOutcomes, "basin outcome", kBasinOutcomeNames);
 
 struct BasinCell {
   BasinOutcome outcome = BasinOutcome::kUndecided;

@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/poincare/stride_map.h"
@@ -58,8 +58,7 @@ inline constexpr NamedValue<OrbitStatus> kOrbitStatusNames[] = {
     {OrbitStatus::kAperiodic, "aperiodic"},
     {OrbitStatus::kFell, "fell"},
 };
-inline constexpr NameTable<OrbitStatus> kOrbitStatuses{"orbit status", kOrbitStatusNames};
-inline const char* ToString(OrbitStatus s) { return kOrbitStatuses.Name(s); }
+HYBRIDGAIT_NAME_TABLE(OrbitStatus, kOrbitStatuses, "orbit status", kOrbitStatusNames);
 
 struct OrbitDiagramPoint {
   double value = 0;

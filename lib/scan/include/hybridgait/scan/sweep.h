@@ -25,7 +25,7 @@
 
 #include <Eigen/Core>
 
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/cycles/cycle.h"
@@ -74,8 +74,7 @@ inline constexpr NamedValue<SweepStart> kSweepStartNames[] = {
     {SweepStart::kNeighbour, "neighbour"},
     {SweepStart::kRetry, "retry"},
 };
-inline constexpr NameTable<SweepStart> kSweepStarts{"sweep start", kSweepStartNames};
-inline const char* ToString(SweepStart s) { return kSweepStarts.Name(s); }
+HYBRIDGAIT_NAME_TABLE(SweepStart, kSweepStarts, "sweep start", kSweepStartNames);
 
 struct SweepPoint {
   std::vector<double> values;    // the swept parameters' values, in axis order

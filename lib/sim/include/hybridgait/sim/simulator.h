@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/sim/simulator_options.h"
 
@@ -55,9 +56,8 @@ inline constexpr NamedValue<SimulationStatus> kSimulationStatusNames[] = {
     {SimulationStatus::kIntegratorFailure, "integrator_failure"},
     {SimulationStatus::kInterrupted, "interrupted"},
 };
-inline constexpr NameTable<SimulationStatus> kSimulationStatuses{"simulation status",
-                                                                 kSimulationStatusNames};
-inline const char* ToString(SimulationStatus s) { return kSimulationStatuses.Name(s); }
+HYBRIDGAIT_NAME_TABLE(SimulationStatus, kSimulationStatuses, "simulation status",
+                      kSimulationStatusNames);
 
 struct EventRecord {
   int event = -1;            // index into HybridModel::events()

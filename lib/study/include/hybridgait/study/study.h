@@ -82,7 +82,7 @@
 #include <variant>
 #include <vector>
 
-#include "hybridgait/core/name_table.h"
+#include "hybridgait/core/declare_name_table.h"
 #include "hybridgait/core/registry.h"
 #include "hybridgait/jobs/bifurcation_job.h"
 #include "hybridgait/jobs/curve_job.h"
@@ -116,8 +116,7 @@ inline constexpr NamedValue<StudyJobKind> kStudyJobKindNames[] = {
     {StudyJobKind::kBifurcationCurve, "bifurcation_curve"},
     {StudyJobKind::kOptimalGaits, "optimal_gaits"},
 };
-inline constexpr NameTable<StudyJobKind> kStudyJobKinds{"job kind", kStudyJobKindNames};
-inline const char* ToString(StudyJobKind kind) { return kStudyJobKinds.Name(kind); }
+HYBRIDGAIT_NAME_TABLE(StudyJobKind, kStudyJobKinds, "job kind", kStudyJobKindNames);
 
 // A study's or a job's [integrator] table: the command line's integrator flags (with the places
 // of the values given, for messages).
