@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "hybridgait/core/interrupt.h"
 #include "hybridgait/core/model.h"
 #include "hybridgait/core/name_table.h"
 #include "hybridgait/core/option_schema.h"
@@ -120,6 +121,10 @@ void PrintJson(const Json& document);
 // (the Python module's calls) or printed with --json, else the table `print_table()` prints.
 template <typename ToJson, typename PrintTableFn>
 void ShowResult(const RunControl& control, bool json, ToJson to_json, PrintTableFn print_table) {
+  // A run cut short by SIGINT or SIGTERM shows nothing: a result it finished all the same (an
+  // optimizer whose last evaluations found no gait because their strides were interrupted) is
+  // not one.
+  ThrowIfInterrupted("the result was shown");
   if (control.document != nullptr) {
     *control.document = to_json();
   } else if (json) {

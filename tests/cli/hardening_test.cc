@@ -640,17 +640,17 @@ TEST_F(Hardening, AFailedWriteToStdoutUndoesTheCommandsFiles) {
 }
 
 // SIGINT and SIGTERM stop the work between strides: exit 128 + the signal, one line, no output
-// file, no temporary file, no ffmpeg left running.
+// file, nothing on stdout, no temporary file, no ffmpeg left running.
 TEST_F(Hardening, InterruptsStopTheWorkAndLeaveNothing) {
   fs::create_directories(Path("tmp"));
   // Python starts the command with SIGINT at its default (a shell's background job ignores it);
-  // the command's stderr goes to err.txt.
+  // the command's stdout goes to out.txt, its stderr to err.txt.
   const auto interrupted = [&](const std::vector<std::string>& args, const char* signal_name) {
     std::string list;
     for (const std::string& a : args) list += "'" + a + "',";
     const std::string script =
         "import os, signal, subprocess, sys, time\n"
-        "p = subprocess.Popen(['" HYBRIDGAIT_CLI_PATH "', " + list + "], stdout=subprocess.DEVNULL,"
+        "p = subprocess.Popen(['" HYBRIDGAIT_CLI_PATH "', " + list + "], stdout=open('out.txt', 'w'),"
         " stderr=open('err.txt', 'w'), env=dict(os.environ, TMPDIR='" + Path("tmp") + "'))\n"
         "time.sleep(1.5)\n"
         "p.send_signal(signal." + signal_name + ")\n"
@@ -669,13 +669,23 @@ TEST_F(Hardening, InterruptsStopTheWorkAndLeaveNothing) {
     EXPECT_EQ(r.exit_code, code) << r.err;
     ASSERT_EQ(r.err_lines.size(), 1u) << r.err;
     EXPECT_THAT(r.err_lines[0], HasSubstr(std::string("interrupted by ") + name));
-    EXPECT_EQ(Entries(), (std::vector<std::string>{"err.txt", "run.py", "tmp"}));
+    EXPECT_EQ(Entries(), (std::vector<std::string>{"err.txt", "out.txt", "run.py", "tmp"}));
+    EXPECT_EQ(ReadText(Path("out.txt")), "");
   }
+  // An optimizer stops at the interrupt rather than counting every later evaluation as a point
+  // without a gait, and prints no result.
+  const Result optimize = interrupted({"optimize", "bounding_quadruped", "--vary", "sinalphaF_1",
+                                       "--max-evals", "100000", "-q", "--json"},
+                                      "SIGTERM");
+  EXPECT_EQ(optimize.exit_code, 143) << optimize.err;
+  ASSERT_EQ(optimize.err_lines.size(), 1u) << optimize.err;
+  EXPECT_THAT(optimize.err_lines[0], HasSubstr("interrupted by SIGTERM"));
+  EXPECT_EQ(ReadText(Path("out.txt")), "");
   if (!std::getenv("PATH") || std::system("command -v ffmpeg > /dev/null") != 0) return;
   const Result gif = interrupted({"animate", "bounding_quadruped", "--strides", "40", "--out", "x.gif"},
                                  "SIGTERM");
   EXPECT_EQ(gif.exit_code, 143) << gif.err;
-  EXPECT_EQ(Entries(), (std::vector<std::string>{"err.txt", "run.py", "tmp"}));
+  EXPECT_EQ(Entries(), (std::vector<std::string>{"err.txt", "out.txt", "run.py", "tmp"}));
   EXPECT_TRUE(fs::is_empty(Path("tmp")));  // ffmpeg's scratch folder is gone: ffmpeg has ended
 }
 

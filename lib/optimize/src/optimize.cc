@@ -12,6 +12,7 @@
 #include <nlopt.h>
 
 #include "hybridgait/core/errors.h"
+#include "hybridgait/core/interrupt.h"
 #include "hybridgait/core/option_schema.h"
 #include "hybridgait/optimize/box_bfgs.h"
 #include "hybridgait/optimize/stability.h"
@@ -618,8 +619,18 @@ struct Callback {
   std::string error;
 };
 
+// SIGINT or SIGTERM (core/interrupt.h): the strides of every later evaluation would stop at once
+// and count as points without a gait, so the optimizer stops instead; its caller reports the
+// interrupt.
+bool StopIfInterrupted(Callback* cb) {
+  if (!InterruptRequested()) return false;
+  nlopt_force_stop(cb->opt);
+  return true;
+}
+
 double InnerF(unsigned, const double* x, double* grad, void* data) {
   auto* cb = static_cast<Callback*>(data);
+  if (StopIfInterrupted(cb)) return kNaN;
   try {
     return cb->run->InnerObjective(x, grad);
   } catch (const std::exception& e) {
@@ -631,6 +642,7 @@ double InnerF(unsigned, const double* x, double* grad, void* data) {
 
 double ConstrainedF(unsigned, const double* x, double* grad, void* data) {
   auto* cb = static_cast<Callback*>(data);
+  if (StopIfInterrupted(cb)) return kNaN;
   try {
     return cb->run->ConstrainedObjective(x, grad);
   } catch (const std::exception& e) {
@@ -836,6 +848,7 @@ nlopt_result RunBoxBfgs(Run* run, const OptimizeOptions& options, std::vector<do
   bo.xtol_rel = options.relative_tolerance;
   bo.ftol_rel = kGradientFtol;
   const BoxValue value = [run](const Eigen::VectorXd& t, double* f) {
+    ThrowIfInterrupted("the optimization finished");  // its strides would stop at once
     *f = run->InnerObjective(t.data(), nullptr);
     return run->last_ok();
   };
