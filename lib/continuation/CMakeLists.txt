@@ -6,7 +6,7 @@
 set(_sources src/problem.cc src/continuation_options.cc src/continuation_engine.cc src/corrector.cc
              src/tracer.cc src/bifurcation_location.cc src/continuation.cc src/limit_cycle_problem.cc
              src/branch_switching.cc src/bifurcation_tree.cc src/bifurcation_curve.cc
-             src/branch_guard.cc)
+             src/branch_guard.cc src/shooting_segments.cc)
 hybridgait_add_layer(continuation
   SOURCES ${_sources}
   PUBLIC_DEPENDS hybridgait::core hybridgait::cycles Eigen3::Eigen Ceres::ceres)

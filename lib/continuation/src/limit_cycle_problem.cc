@@ -6,6 +6,7 @@
 #include "hybridgait/core/errors.h"
 #include "hybridgait/cycles/floquet.h"
 #include "hybridgait/poincare/stride_jacobian.h"
+#include "shooting_segments.h"
 
 namespace hybridgait {
 
@@ -33,6 +34,15 @@ bool LimitCycleProblemOptions::IsValid(std::string* why) const {
   }
   if (!floquet.IsValid(&sub)) {
     if (why) *why = "LimitCycleProblemOptions::floquet: " + sub;
+    return false;
+  }
+  // The shooting rules are the cycle search's (segments a divisor of strides, only with kMultiple).
+  CycleOptions search;
+  search.stride_map = stride_map;
+  search.shooting = shooting;
+  search.segments = segments;
+  if (!search.IsValid(&sub)) {
+    if (why) *why = sub;
     return false;
   }
   return true;
@@ -81,13 +91,25 @@ LimitCycleProblem::LimitCycleProblem(const HybridModel& model,
     floquet_ = std::make_unique<FloquetCalculator>(*map_);
   }
   p_scratch_ = p_;
+  if (options_.shooting == Shooting::kMultiple) {
+    const int segments = options_.segments > 0 ? options_.segments : options_.stride_map.strides;
+    StrideMapOptions segment_map = options_.stride_map;
+    segment_map.strides = options_.stride_map.strides / segments;
+    shooting_ = std::make_unique<ShootingSegments>(
+        model, segment_map, segments, options_.jacobian == LimitCycleJacobian::kExact,
+        options_.parameter_step, param_);
+  }
 }
 
 LimitCycleProblem::~LimitCycleProblem() = default;
 
-int LimitCycleProblem::dimension() const { return map_->num_unknowns(); }
+int LimitCycleProblem::dimension() const {
+  return shooting_ ? shooting_->dimension() : map_->num_unknowns();
+}
 
-std::vector<std::string> LimitCycleProblem::UnknownNames() const { return map_->UnknownNames(); }
+std::vector<std::string> LimitCycleProblem::UnknownNames() const {
+  return shooting_ ? shooting_->UnknownNames() : map_->UnknownNames();
+}
 
 std::vector<std::string> LimitCycleProblem::StateNames() const {
   return model_.continuous_states().Names();
@@ -100,7 +122,8 @@ std::vector<std::string> LimitCycleProblem::OutputNames() const {
 }
 
 long LimitCycleProblem::WorkCount() const {
-  return map_->strides_simulated() + (jacobian_ ? jacobian_->one_pass_strides() : 0);
+  return map_->strides_simulated() + (jacobian_ ? jacobian_->one_pass_strides() : 0) +
+         (shooting_ ? shooting_->WorkCount() : 0);
 }
 
 bool LimitCycleProblem::one_pass() const { return jacobian_ && jacobian_->one_pass(); }
@@ -120,9 +143,25 @@ Eigen::VectorXd LimitCycleProblem::FreeCoordinates(const Eigen::VectorXd& state)
   return map_->Pack(state, p_);
 }
 
+Eigen::VectorXd LimitCycleProblem::CycleUnknowns(const CycleResult& cycle,
+                                                 const Eigen::VectorXd& fallback) const {
+  const bool found = cycle.state.size() == model_.ny();
+  const Eigen::VectorXd x0 = FreeCoordinates(found ? cycle.state : fallback);
+  if (!shooting_) return x0;
+  const int n = map_->num_unknowns(), segments = shooting_->segments();
+  Eigen::VectorXd x(dimension());
+  const bool starts = found && cycle.segment_starts.rows() == segments &&
+                      cycle.segment_starts.cols() == n;
+  for (int k = 0; k < segments; ++k) {
+    x.segment(static_cast<Eigen::Index>(k) * n, n) =
+        starts ? Eigen::VectorXd(cycle.segment_starts.row(k).transpose()) : x0;
+  }
+  return x;
+}
+
 Eigen::VectorXd LimitCycleProblem::SectionState(const Eigen::VectorXd& x, double lambda) const {
   Eigen::VectorXd y, p;
-  map_->Unpack(x, y_base_, z_, Parameters(lambda), &y, &p);
+  map_->Unpack(x.head(map_->num_unknowns()), y_base_, z_, Parameters(lambda), &y, &p);
   return y;
 }
 
@@ -167,8 +206,24 @@ bool LimitCycleProblem::Stride(const Eigen::VectorXd& x, double lambda, bool wit
   return ok;
 }
 
+template <typename F>
+EvalStatus LimitCycleProblem::ShootingCall(F&& evaluate, double lambda) {
+  if (!std::isfinite(lambda)) return EvalStatus::kFailed;
+  p_scratch_(param_) = lambda;
+  try {
+    // Outside the model's domain: no gait here, as Stride().
+    model_.CheckParameters(p_scratch_.data());
+    return evaluate();
+  } catch (const InvalidArgument&) {
+    return EvalStatus::kFailed;
+  }
+}
+
 EvalStatus LimitCycleProblem::Residual(const Eigen::VectorXd& x, double lambda,
                                        Eigen::VectorXd* residual) {
+  if (shooting_) return ShootingCall([&] {
+    return shooting_->Residual(x, y_base_, z_, p_scratch_, residual);
+  }, lambda);
   // One pass pays a residual's sensitivities even where no Jacobian follows. The Newton
   // corrector asks for none at its first evaluation after a Jacobian (the predicted point, which
   // reuses the previous point's Jacobian; or the iterate that converges); the residual that follows
@@ -188,6 +243,10 @@ EvalStatus LimitCycleProblem::Residual(const Eigen::VectorXd& x, double lambda,
 
 EvalStatus LimitCycleProblem::Jacobian(const Eigen::VectorXd& x, double lambda,
                                        Eigen::MatrixXd* jacobian) {
+  // Multiple shooting: always the segments' own blocks (exact or central differences of each).
+  if (shooting_) return ShootingCall([&] {
+    return shooting_->Jacobian(x, y_base_, z_, p_scratch_, jacobian);
+  }, lambda);
   if (options_.jacobian != LimitCycleJacobian::kExact) return EvalStatus::kNotProvided;
   const int n = dimension();
   const std::vector<int>& free = map_->free_states();
@@ -222,10 +281,11 @@ EvalStatus LimitCycleProblem::Multipliers(const Eigen::VectorXd& x, double lambd
                                           Eigen::VectorXcd* multipliers) {
   if (options_.multipliers == LimitCycleMultipliers::kFromJacobian) {
     if (!same_sets_) return EvalStatus::kNotProvided;
-    *multipliers = MapMultipliersFromResidualJacobian(jacobian);
+    *multipliers = shooting_ ? shooting_->Multipliers(jacobian)
+                             : MapMultipliersFromResidualJacobian(jacobian);
     return multipliers->allFinite() ? EvalStatus::kOk : EvalStatus::kFailed;
   }
-  const Eigen::VectorXd y = SectionState(x, lambda);
+  const Eigen::VectorXd y = SectionState(x, lambda);  // x_0's, with multiple shooting
   FloquetResult f;
   try {
     // The problem's own calculator: what ComputeFloquet computes, bit for bit, without new
@@ -242,7 +302,10 @@ EvalStatus LimitCycleProblem::Multipliers(const Eigen::VectorXd& x, double lambd
   return EvalStatus::kOk;
 }
 
-EvalStatus LimitCycleProblem::Describe(const Eigen::VectorXd& x, double lambda, PointData* data) {
+EvalStatus LimitCycleProblem::Describe(const Eigen::VectorXd& x_all, double lambda,
+                                       PointData* data) {
+  // Multiple shooting: the whole map's stride from the first segment's start.
+  const Eigen::VectorXd x = x_all.head(map_->num_unknowns());
   // One pass: the point's own stride if the corrector's last evaluation was this point.
   if (!(AtOnePassPoint(x, lambda) ? one_pass_ok_ : Stride(x, lambda))) {
     data->state = SectionState(x, lambda);
@@ -258,6 +321,8 @@ EvalStatus LimitCycleProblem::Describe(const Eigen::VectorXd& x, double lambda, 
 CycleResult LimitCycleProblem::FindCycle(const Eigen::VectorXd& state_guess, double lambda,
                                          CycleOptions options) const {
   options.stride_map = options_.stride_map;
+  options.shooting = options_.shooting;
+  options.segments = options_.segments;
   return hybridgait::FindCycle(model_, state_guess, z_, Parameters(lambda), options);
 }
 

@@ -129,6 +129,21 @@ void ApplyFloquetChoice(FloquetChoice choice, CycleOptions* options) {
   }
 }
 
+namespace {
+// A job's shooting and segments (find-cycle, continue, optimize) into *shooting and *segments
+// (kept where the job leaves them unset); --segments only with --shooting multiple.
+void ResolveShooting(const std::optional<Shooting>& shooting_given,
+                     const std::optional<long>& segments_given, const OptionPlaces& places,
+                     Shooting* shooting, int* segments) {
+  if (shooting_given) *shooting = *shooting_given;
+  if (segments_given) {
+    *segments = static_cast<int>(OptionValue(option::kSegments, segments_given, 0, places));
+    Require(*shooting == Shooting::kMultiple,
+            "--segments needs --shooting multiple (single shooting has one segment)");
+  }
+}
+}  // namespace
+
 ResolvedFindCycleJob ResolveFindCycleJob(const FindCycleJob& job, const ModelRegistry& models) {
   ResolvedFindCycleJob r;
   r.in = ResolveModelInputs(job.model, models);
@@ -144,12 +159,7 @@ ResolvedFindCycleJob ResolveFindCycleJob(const FindCycleJob& job, const ModelReg
       OptionValue(option::kMaxIterations, job.max_iterations, options.max_iterations, job.places));
   options.residual_tolerance = OptionValue(option::kResidualTolerance, job.residual_tolerance,
                                            options.residual_tolerance, job.places);
-  if (job.shooting) options.shooting = *job.shooting;
-  if (job.segments) {
-    options.segments = static_cast<int>(OptionValue(option::kSegments, job.segments, 0, job.places));
-    Require(options.shooting == Shooting::kMultiple,
-            "--segments needs --shooting multiple (single shooting has one segment)");
-  }
+  ResolveShooting(job.shooting, job.segments, job.places, &options.shooting, &options.segments);
   if (job.floquet) ApplyFloquetChoice(*job.floquet, &options);
   if (options.compute_floquet && job.fixed_period) {
     options.floquet.flow_multiplier = FlowMultiplier::kFixedPeriod;
@@ -277,6 +287,14 @@ ResolvedContinueJob ResolveContinueJob(const ContinueJob& o, const ModelRegistry
   LimitCycleProblemOptions& lopt = r.problem_options;
   lopt.parameter = o.param;
   lopt.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
+  lopt.stride_map.strides = static_cast<int>(
+      OptionValue(option::kCycleStrides, o.strides, lopt.stride_map.strides, o.places));
+  ResolveShooting(o.shooting, o.segments, o.places, &lopt.shooting, &lopt.segments);
+  {
+    std::string bad;
+    const bool shooting_valid = lopt.IsValid(&bad);  // before the message reads `bad`
+    Require(shooting_valid, [&] { return "invalid continue options: " + bad; });
+  }
   // The stride map is accurate to about rtol, so F = P(x) - x is resolved to 10 rtol.
   copt.residual_tolerance = 10 * lopt.stride_map.simulator.rtol;
   copt.fd_step = 1e-6;
@@ -332,7 +350,7 @@ bool FindContinueStart(ResolvedContinueJob& job, Eigen::VectorXd* x0, double* la
   find.residual_tolerance = copt.residual_tolerance;
   find.compute_floquet = false;
   const CycleResult cycle = problem.FindCycle(in.y0, job.base, find);
-  *x0 = problem.FreeCoordinates(cycle.state.size() == m.ny() ? cycle.state : in.y0);
+  *x0 = problem.CycleUnknowns(cycle, in.y0);
   *lambda0 = job.base;
   if (!cycle.converged()) {
     *failure = ContinuationResult{};
@@ -462,6 +480,10 @@ ResolvedOptimizeJob ResolveOptimizeJob(const OptimizeJob& o, const ModelRegistry
       static_cast<int>(OptionValue(option::kMaxEvals, o.max_evals, options.max_evaluations, o.places));
   options.cycle.stride_map.simulator = ResolveIntegratorFlags(o.integrator, SimulatorOptions{});
   options.cycle.jacobian = CycleJacobian::kExact;
+  options.cycle.stride_map.strides = static_cast<int>(
+      OptionValue(option::kCycleStrides, o.strides, options.cycle.stride_map.strides, o.places));
+  ResolveShooting(o.shooting, o.segments, o.places, &options.cycle.shooting,
+                  &options.cycle.segments);
   if (o.floquet) ApplyFloquetChoice(*o.floquet, &options.cycle);
   std::string why;
   const bool valid = options.IsValid(&why);  // before the message reads `why`

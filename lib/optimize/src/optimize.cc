@@ -818,6 +818,10 @@ bool OptimizeOptions::IsValid(std::string* why) const {
              " is out of range (0, 1)";
   } else if (!cycle.IsValid(&sub)) {
     reason = "cycle: " + sub;
+  } else if (cycle.shooting == Shooting::kMultiple &&
+             formulation() == PeriodicityFormulation::kConstraints) {
+    reason = "multiple shooting is for the inner cycle search; with periodicity as constraints "
+             "the cycle's start is one set of variables; use periodicity inner or single shooting";
   } else if (formulation() == PeriodicityFormulation::kConstraints &&
              algorithm != OptimizeAlgorithm::kSlsqp && algorithm != OptimizeAlgorithm::kAuglag) {
     reason = std::string("periodicity as constraints needs algorithm slsqp or auglag, not ") +

@@ -26,6 +26,17 @@
 //   section coordinates (the dependent coordinates add only zeros, SectionSpec);
 // - kFloquet: the non-trivial multipliers of ComputeFloquet (fd or exact, as `hybridgait
 //   find-cycle` reports them), at the cost of its strides.
+//
+// Multiple shooting (LimitCycleProblemOptions::shooting): the strides cut into `segments` pieces
+// of whole strides, every segment's start x_k an unknown, so x = [x_0; x_1; ...; x_{N-1}]
+// (N n entries, names "theta", ..., then "theta@1" for x_1, ...) and
+//   F = [ end_k(x_k)[free] - x_{k+1}  (junctions k = 0..N-2) ;  end_{N-1}[periodic] - y(x_0)[periodic] ],
+// segment k starting in the discrete state segment k-1 ended in (src/shooting_segments.h). The
+// exact Jacobian is block bidiagonal with the closing corner, from each segment's sensitivities;
+// kFromJacobian's multipliers are the eigenvalues of the product A_{N-1} ... A_0 of the segments'
+// blocks (the monodromy of the whole map), kFloquet's those of the whole map at x_0. Describe
+// gives the whole map's stride from x_0. Needs free == periodic with every section coordinate
+// free.
 #pragma once
 
 #include <memory>
@@ -65,9 +76,16 @@ struct LimitCycleProblemOptions {
   double parameter_step = 1e-6;
   LimitCycleMultipliers multipliers = LimitCycleMultipliers::kFromJacobian;
   FloquetOptions floquet;  // for kFloquet
+  // Periodicity by one residual over the map (kSingle) or by multiple shooting over `segments`
+  // segments of stride_map.strides / segments strides each (0: one per stride); CycleOptions'
+  // rules (a divisor of strides; segments only with kMultiple).
+  Shooting shooting = Shooting::kSingle;
+  int segments = 0;
 
   bool IsValid(std::string* why) const;
 };
+
+class ShootingSegments;  // multiple shooting's equations (src/shooting_segments.h)
 
 class LimitCycleProblem : public ContinuationProblem {
  public:
@@ -101,9 +119,12 @@ class LimitCycleProblem : public ContinuationProblem {
   // Strides simulated (residuals, Jacobians, Floquet, descriptions).
   long WorkCount() const override;  // strides simulated
 
-  // x for a full section state (its free states).
+  // x for a full section state (its free states; with multiple shooting, only x_0's entries).
   Eigen::VectorXd FreeCoordinates(const Eigen::VectorXd& state) const;
-  // The completed section state for x at lambda.
+  // x of a cycle found by FindCycle (multiple shooting: every segment's start; `fallback`'s free
+  // states, repeated, if it has none).
+  Eigen::VectorXd CycleUnknowns(const CycleResult& cycle, const Eigen::VectorXd& fallback) const;
+  // The completed section state for x at lambda (x_0's, with multiple shooting).
   Eigen::VectorXd SectionState(const Eigen::VectorXd& x, double lambda) const;
   // The model's parameters with the continued one set to lambda.
   Eigen::VectorXd Parameters(double lambda) const;
@@ -113,7 +134,8 @@ class LimitCycleProblem : public ContinuationProblem {
   StrideMap& stride_map() { return *map_; }
 
   // The limit cycle at lambda from a guess of the full section state, found by the cycles layer
-  // (FindCycle: Ceres, as `hybridgait find-cycle`), with this problem's stride map options.
+  // (FindCycle: Ceres, as `hybridgait find-cycle`), with this problem's stride map options and
+  // shooting.
   // `options` gives the solver settings; its stride_map is replaced by this problem's. A start
   // point for Continue is FreeCoordinates(result.state) if result.converged().
   CycleResult FindCycle(const Eigen::VectorXd& state_guess, double lambda,
@@ -127,6 +149,9 @@ class LimitCycleProblem : public ContinuationProblem {
   // Whether stride_ and one_pass_ are the one-pass stride of (x, lambda).
   bool AtOnePassPoint(const Eigen::VectorXd& x, double lambda) const;
   bool one_pass() const;
+  // Multiple shooting: `evaluate` at lambda (set into p_scratch_), kFailed outside the domain.
+  template <typename F>
+  EvalStatus ShootingCall(F&& evaluate, double lambda);
 
   const HybridModel& model_;
   LimitCycleProblemOptions options_;
@@ -146,6 +171,8 @@ class LimitCycleProblem : public ContinuationProblem {
   Eigen::VectorXd one_pass_x_;
   double one_pass_lambda_ = 0;
   bool after_jacobian_ = false;  // the last evaluation was a Jacobian (Residual's one-pass policy)
+  // Multiple shooting: the segments (null for single shooting).
+  std::unique_ptr<ShootingSegments> shooting_;
 };
 
 }  // namespace hybridgait

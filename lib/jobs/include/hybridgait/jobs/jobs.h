@@ -172,15 +172,8 @@ auto VisitFields(J& job, V&& v) -> field::IfJob<J, FindCycleJob> {
     job.floquet);
   v(field::FixedPeriod(), job.fixed_period);
   v(field::StridesPerMap(), job.strides, job.places);
-  v(ChoiceField<Shooting>{
-        field::Info("shooting",
-                    "Periodicity as one residual over the whole stride map (single, default) or "
-                    "the strides cut into segments, each start an unknown, continuity at every "
-                    "junction (multiple)",
-                    kShootings.Name(defaults.shooting), "SHOOTING", "single"),
-        kShootings},
-    job.shooting);
-  v(field::Num(option::kSegments, "", "default one per stride", "N"), job.segments, job.places);
+  v(field::ShootingChoice(), job.shooting);
+  v(field::Segments(), job.segments, job.places);
   v(field::Num(option::kMaxIterations, std::to_string(defaults.max_iterations), "N"),
     job.max_iterations, job.places);
   v(field::Num(option::kResidualTolerance, field::Number(defaults.residual_tolerance), "X"),
@@ -223,6 +216,9 @@ struct ContinueJob {
   std::string plot_y;
   std::string save;  // continue JSON; empty: none
   std::string resume;  // a saved continue JSON to go on from
+  std::optional<long> strides;        // strides per map (default 1)
+  std::optional<Shooting> shooting;   // unset: single
+  std::optional<long> segments;       // multiple shooting; default one per stride
   OptionPlaces places;
 };
 
@@ -259,6 +255,9 @@ auto VisitFields(J& job, V&& v) -> field::IfJob<J, ContinueJob> {
                                           "VALUE"),
                                job.from, job.places);
                            });
+  v(field::StridesPerMap(), job.strides, job.places);
+  v(field::ShootingChoice(), job.shooting);
+  v(field::Segments(), job.segments, job.places);
   v(GroupField{"integrator"}, job.integrator);
   v(TextField{field::Info("out", "Write the branch as CSV, one row per point", "", "FILE.csv",
                           "branch.csv", kCliAndPython)},
@@ -339,6 +338,9 @@ struct OptimizeJob {
   bool check_gradients = false;  // compare the gradients with central differences, no optimization
   std::optional<long> starts, seed, threads;  // option::kStarts, kSeed, kThreads
   std::optional<double> max_multiplier;  // bound on every Floquet multiplier's modulus (cobyla)
+  std::optional<long> strides;           // strides per map (default 1)
+  std::optional<Shooting> shooting;      // the inner cycle search's (unset: single)
+  std::optional<long> segments;          // multiple shooting; default one per stride
   OptionPlaces places;
 };
 
@@ -381,6 +383,9 @@ auto VisitFields(J& job, V&& v) -> field::IfJob<J, OptimizeJob> {
                     "", "inner|constraints", "inner"),
         kPeriodicityFormulations},
     job.periodicity);
+  v(field::StridesPerMap(), job.strides, job.places);
+  v(field::ShootingChoice(), job.shooting);
+  v(field::Segments(), job.segments, job.places);
   v(field::Num(option::kStarts, "1", "N"), job.starts, job.places);
   v(field::Num(option::kSeed, "1", "N"), job.seed, job.places);
   v(field::Num(option::kThreads, "", "of the starts; default: all cores", "N", kCliAndPython),

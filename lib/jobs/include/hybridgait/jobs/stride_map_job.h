@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hybridgait/cycles/cycle.h"
 #include "hybridgait/cycles/floquet.h"
 #include "hybridgait/jobs/field_kinds.h"
 #include "hybridgait/jobs/model_inputs.h"
@@ -42,6 +43,17 @@ inline FlagField FixedPeriod() {
 inline NumberField StridesPerMap() {
   return Num(option::kCycleStrides, std::to_string(StrideMapOptions{}.strides), "N");
 }
+// The periodicity formulation of a cycle search (find-cycle, continue, optimize), and its segments.
+inline ChoiceField<Shooting> ShootingChoice() {
+  return ChoiceField<Shooting>{
+      Info("shooting",
+           "Periodicity as one residual over the whole stride map (single, default) or the "
+           "strides cut into segments, each start an unknown, continuity at every junction "
+           "(multiple)",
+           kShootings.Name(CycleOptions{}.shooting), "SHOOTING", "single"),
+      kShootings};
+}
+inline NumberField Segments() { return Num(option::kSegments, "", "default one per stride", "N"); }
 }  // namespace field
 
 struct StrideMapJob {
