@@ -600,7 +600,19 @@ std::vector<BadInput> BadInputs() {
                "2 segments do not divide the 1 strides of the map"},
       BadInput{"FindCycleMultipleShootingFreeSubset",
                {"find-cycle", "simplest_walker", "--shooting", "multiple", "--free", "theta"},
-               "not free: dtheta; make every section coordinate free"}};
+               "not free: dtheta; make every section coordinate free"},
+      BadInput{"ContinueSegmentsWithSingleShooting",
+               {"continue", "simplest_walker", "--param", "slope", "--to", "0.01", "--segments",
+                "2"},
+               "--segments needs --shooting multiple"},
+      BadInput{"ContinueSegmentsNotDividingStrides",
+               {"continue", "simplest_walker", "--param", "slope", "--to", "0.01", "--strides", "3",
+                "--shooting", "multiple", "--segments", "2"},
+               "2 segments do not divide the 3 strides of the map"},
+      BadInput{"OptimizeMultipleShootingWithConstraints",
+               {"optimize", "simplest_walker", "--objective", "speed", "--vary", "slope",
+                "--algorithm", "slsqp", "--shooting", "multiple"},
+               "multiple shooting is for the inner cycle search.*use periodicity inner"}};
   cases.insert(cases.end(), find_cycle.begin(), find_cycle.end());
   const std::vector<std::string> opt = {"optimize", "bounding_quadruped"};
   auto with = [&](std::vector<std::string> extra) {

@@ -2,7 +2,7 @@ hybridgait_add_gtest(continuation_test
   SOURCES continuation_test.cc branch_output_test.cc branch_switching_test.cc
   LIBS hybridgait::continuation hybridgait::pictures)
 hybridgait_add_gtest(continuation_walkers_test
-  SOURCES limit_cycle_test.cc one_pass_corrector_test.cc
+  SOURCES limit_cycle_test.cc one_pass_corrector_test.cc multiple_shooting_continuation_test.cc
   LIBS hybridgait::continuation hybridgait::models)
 hybridgait_add_gtest(bifurcation_curve_test
   SOURCES bifurcation_curve_test.cc
