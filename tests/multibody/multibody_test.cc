@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <Eigen/QR>
 
 #include <gtest/gtest.h>
@@ -118,7 +118,9 @@ TEST(Multibody, MassMatrixSymmetricPositiveDefiniteAndMatchesDynamics) {
     Eigen::Vector2d h;
     mb.Dynamics(q.data(), dq.data(), nullptr, &M, &h);
     EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-15);
-    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(M).eigenvalues().minCoeff(), 0.0);
+    // Positive definite (Sylvester's criterion for 2 x 2: both leading minors positive).
+    EXPECT_GT(M(0, 0), 0.0);
+    EXPECT_GT(M.determinant(), 0.0);
     EXPECT_LT((M - mb.MassMatrix(q.data(), nullptr)).cwiseAbs().maxCoeff(), 1e-15);
     // Closed form of the double pendulum (absolute angles t1 = q0, t2 = q0 + q1).
     const double t1 = q[0], t2 = q[0] + q[1], d1 = dq[0], d2 = dq[0] + dq[1];
@@ -158,6 +160,14 @@ TEST(Multibody, DMdtMinusTwoCIsSkewSymmetric) {
     mb.Dynamics(q.data(), dq.data(), nullptr, &M, &h);
     mb.Dynamics(q.data(), zero.data(), nullptr, &M, &h0);
     EXPECT_LT((h - h0 + C * dq).cwiseAbs().maxCoeff(), 1e-13);
+    // Dynamics with a C pointer gives the same C, and the same M and h as without it.
+    Eigen::Matrix2d M2, C2 = Eigen::Matrix2d::Constant(std::nan(""));
+    Eigen::Vector2d h2;
+    Multibody<DoublePendulum>::ContactKinematics<double> ck;
+    mb.Dynamics(q.data(), dq.data(), nullptr, &M2, &h2, &ck, &C2);
+    EXPECT_EQ(C2, C);
+    EXPECT_EQ(M2, M);
+    EXPECT_EQ(h2, h);
   }
 }
 

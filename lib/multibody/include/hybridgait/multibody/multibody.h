@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
@@ -168,9 +169,11 @@ class Multibody {
   // contact kinematics (with dJ/dt dq) and the Coriolis matrix C(q, dq) (pass nullptr to skip
   // them; C costs a second pass with nested Jets). `u`: the mechanism's K::kNu inputs to its
   // generalized forces (nullptr: none, or all zero).
+  // A literal nullptr for C selects this overload, which does not instantiate the nested-Jet pass
+  // at all (for T = ceres::Jet that pass is a triply nested Jet, much of a model's compile time).
   template <typename T>
   void Dynamics(const T* q, const T* dq, const double* p, MatrixQ<T>* M, VectorQ<T>* h,
-                ContactKinematics<T>* contacts = nullptr, MatrixQ<T>* C = nullptr,
+                ContactKinematics<T>* contacts = nullptr, std::nullptr_t /*C*/ = nullptr,
                 const T* u = nullptr) const {
     if constexpr (std::is_same_v<T, double>) {
       DynamicsDouble(q, dq, p, M, h, contacts, u);
@@ -179,6 +182,12 @@ class Multibody {
     } else {
       SecondOrderTerms<T>(q, dq, p, M, h, contacts, u);
     }
+  }
+  // The same with C a pointer (C is computed when it is not null).
+  template <typename T>
+  void Dynamics(const T* q, const T* dq, const double* p, MatrixQ<T>* M, VectorQ<T>* h,
+                ContactKinematics<T>* contacts, MatrixQ<T>* C, const T* u = nullptr) const {
+    Dynamics<T>(q, dq, p, M, h, contacts, nullptr, u);
     if (C) *C = Coriolis(q, dq, p);
   }
 
@@ -844,12 +853,18 @@ class Multibody {
       return true;
     }
     // Fixed-size matrices for one and two closed contacts (Eigen unrolls them), else sizes
-    // bounded by the number of contacts.
+    // bounded by the number of contacts. The callers pass only sets of the mechanism's own
+    // contacts (ValidSet), so with at most two contacts the variable-size solve is unreachable and
+    // not instantiated (its LDLT is a large part of a mechanism's compile time).
     if (k == 2) return SolveConstrainedSized<T, 2>(llt, ck, set, u, bias, x, lambda);
     if constexpr (kNc >= 2) {
       if (k == 4) return SolveConstrainedSized<T, 4>(llt, ck, set, u, bias, x, lambda);
     }
-    return SolveConstrainedSized<T, Eigen::Dynamic>(llt, ck, set, u, bias, x, lambda);
+    if constexpr (kNc > 2) {
+      return SolveConstrainedSized<T, Eigen::Dynamic>(llt, ck, set, u, bias, x, lambda);
+    } else {
+      return false;
+    }
   }
 
   template <typename T, int R>
