@@ -248,11 +248,16 @@ def test_an_exception_in_one_call_leaves_a_concurrent_call_running(walker_class,
     """A Python model that raises fails its own call only: another thread's call of a Python
     model, running at the same time, goes on to the same result as alone. The failing call is a
     sweep whose first point raises: its other points still run (failing at once, without calling
-    Python), so the failure is stored while the other call integrates."""
+    Python), so the failure is stored while the other call integrates. The long call's first
+    flow evaluation waits until the failing calls are over, so the calls overlap on any machine
+    however fast (waiting on an Event releases the GIL)."""
     started = threading.Event()
+    failures_done = threading.Event()
 
     def flow(self, t, y, z, p):
-        started.set()
+        if not started.is_set():
+            started.set()
+            failures_done.wait(120)
         return walker_class.flow(self, t, y, z, p)
 
     def refuse(self, t, y, z, p):
@@ -280,6 +285,7 @@ def test_an_exception_in_one_call_leaves_a_concurrent_call_running(walker_class,
         with pytest.raises(Boom, match="only this call fails"):
             hybridgait.study(str(study), out=str(tmp_path / f"out{k}"), threads=1, quiet=True)
     still_running = worker.is_alive()
+    failures_done.set()
     worker.join()
     assert "raised" not in outcome, repr(outcome.get("raised"))
     alone = hybridgait.simulate("py_walker_long", strides=300)
