@@ -23,11 +23,13 @@ namespace {
 constexpr double kResidualTol = 1e-9;
 constexpr double kFirstDoubling = 0.015088437941;  // the brief's reference value
 
-LimitCycleProblemOptions SlopeOptions(int strides) {
+LimitCycleProblemOptions SlopeOptions(int strides,
+                                      IntegratorMethod method = IntegratorMethod::kAdams) {
   LimitCycleProblemOptions o;
   o.parameter = "slope";
   o.stride_map.simulator.rtol = 1e-10;
   o.stride_map.simulator.atol = 1e-12;
+  o.stride_map.simulator.method = method;
   o.stride_map.strides = strides;
   return o;
 }
@@ -65,20 +67,24 @@ const Bifurcation* FirstOf(const Branch& b, BifurcationType t) {
   return nullptr;
 }
 
+// The walker's tree P1 -> P8 from slope 0.009 with this integrator.
+BifurcationTree WalkerCascade(const HybridModel& model, IntegratorMethod method) {
+  BifurcationTreeOptions o;
+  o.continuation = TreeContinuation(0.0185);
+  o.max_period = 8;
+  o.max_depth = 3;
+  const PeriodicProblemFactory make = [&model, method](int period) -> std::unique_ptr<ContinuationProblem> {
+    return std::make_unique<LimitCycleProblem>(model, SlopeOptions(period, method));
+  };
+  LimitCycleProblem p1(model, SlopeOptions(1, method));
+  return ContinueBifurcationTree(make, p1.FreeCoordinates(model.DefaultContinuousState()), 0.009, o);
+}
+
 class WalkerTree : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     model_ = BuiltinModels().Create("simplest_walker").release();
-    BifurcationTreeOptions o;
-    o.continuation = TreeContinuation(0.0185);
-    o.max_period = 8;
-    o.max_depth = 3;
-    const PeriodicProblemFactory make = [](int period) -> std::unique_ptr<ContinuationProblem> {
-      return std::make_unique<LimitCycleProblem>(*model_, SlopeOptions(period));
-    };
-    LimitCycleProblem p1(*model_, SlopeOptions(1));
-    tree_ = new BifurcationTree(
-        ContinueBifurcationTree(make, p1.FreeCoordinates(model_->DefaultContinuousState()), 0.009, o));
+    tree_ = new BifurcationTree(WalkerCascade(*model_, IntegratorMethod::kAdams));
   }
   static void TearDownTestSuite() {
     delete tree_;
@@ -135,6 +141,32 @@ TEST_F(WalkerTree, CascadeOfPeriodDoublingsEachLocatedAndSupercritical) {
     EXPECT_TRUE(child.result.branch.points.front().stable);
     EXPECT_NEAR(child.born_at, pd->parameter, 0);
   }
+}
+
+// The same tree with Dormand-Prince (several times faster on this cheap model, BENCHMARKS.md):
+// the same branches, each doubling located to 1e-9 and within 5e-10 of the Adams tree's (two
+// integrators' errors at rtol 1e-10, each bracket 1e-9 wide), the first within 1e-9 of the
+// reference value.
+TEST_F(WalkerTree, DormandPrinceTreeLocatesTheSameDoublings) {
+  const BifurcationTree dp = WalkerCascade(*model_, IntegratorMethod::kDopri5);
+  ASSERT_TRUE(dp.ok) << dp.message;
+  ASSERT_EQ(dp.branches.size(), tree_->branches.size());
+  for (size_t k = 0; k < dp.branches.size(); ++k) {
+    const TreeBranch& mine = dp.branches[k];
+    const TreeBranch& adams = tree_->branches[k];
+    EXPECT_EQ(mine.period, adams.period);
+    EXPECT_EQ(mine.parent, adams.parent);
+    const Bifurcation* a = FirstOf(adams.result.branch, BifurcationType::kPeriodDoubling);
+    const Bifurcation* d = FirstOf(mine.result.branch, BifurcationType::kPeriodDoubling);
+    ASSERT_EQ(a == nullptr, d == nullptr) << "period " << mine.period;
+    if (a == nullptr) continue;
+    EXPECT_TRUE(d->located);
+    EXPECT_LE(d->parameter_high - d->parameter_low, 1e-9);
+    EXPECT_NEAR(d->parameter, a->parameter, 5e-10) << "period " << mine.period;
+  }
+  const Bifurcation* first = FirstOf(dp.branches[0].result.branch, BifurcationType::kPeriodDoubling);
+  ASSERT_NE(first, nullptr);
+  EXPECT_NEAR(first->parameter, kFirstDoubling, 1e-9);
 }
 
 TEST_F(WalkerTree, NormalFormPredictsTheFirstPeriodTwoPoint) {
