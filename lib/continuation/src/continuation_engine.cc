@@ -29,6 +29,7 @@ bool Engine::EvalJ(const VectorXd& u, const double* pinned, const VectorXd& f0, 
   jac->resize(n_, n_ + 1);
   const double lambda = pinned != nullptr ? *pinned : Lambda(u);
   const EvalStatus s = problem_.Jacobian(u.head(n_), lambda, jac);
+  differenced_jacobian_ = s == EvalStatus::kNotProvided;
   if (s == EvalStatus::kOk) {
     if (jac->rows() != n_ || jac->cols() != n_ + 1 || !jac->allFinite()) return false;
     jac->col(n_) /= w_;

@@ -78,9 +78,11 @@ class Engine {
   static bool Tangent(const MatrixXd& jac, const VectorXd& orient, VectorXd* t);
 
   // Corrects `guess` onto F(u) = 0, a . u = b (corrector.cc). `nearby_jacobian`, if given, is
-  // F's Jacobian at a nearby point (the previous point of the branch, a bracket's end): Newton
-  // then iterates with it (a chord iteration, one residual per iteration) and takes a fresh
-  // Jacobian only where that stops contracting.
+  // F's Jacobian at a nearby point (the previous point of the branch, a bracket's end). Where
+  // the Jacobian is taken by differences (2 (n + 1) residuals), Newton iterates with it (a chord
+  // iteration, one residual per iteration) and takes a fresh Jacobian only where that stops
+  // contracting; where the problem gives its Jacobian (about one residual's cost), it serves the
+  // first iteration and every later one takes a fresh Jacobian (Newton's quadratic convergence).
   Correction Correct(const VectorXd& guess, const VectorXd& a, double b, const double* pinned,
                      const MatrixXd* nearby_jacobian);
 
@@ -112,6 +114,7 @@ class Engine {
   int n_;
   Eigen::Index num_outputs_;
   double w_;
+  bool differenced_jacobian_ = false;  // the last EvalJ took differences (no Jacobian given)
 };
 
 // Follows a branch whose last point is already in result->branch (with its tangent), detecting

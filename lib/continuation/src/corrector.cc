@@ -77,19 +77,22 @@ Correction Engine::Correct(const VectorXd& guess, const VectorXd& a, double b, c
 }
 
 // Newton on the bordered system. With `nearby_jacobian` (a Jacobian at a nearby point: the
-// previous point of the branch, or the nearest point of a location's bracket) the iteration is a
-// chord one (Newton-Shamanskii): every iteration solves with that Jacobian, factored once, and
+// previous point of the branch, or the nearest point of a location's bracket) and a Jacobian
+// taken by differences, the iteration is a chord one (Newton-Shamanskii): every iteration solves
+// with that Jacobian, factored once, and
 // costs one residual; only when an iteration fails to contract the residual by
 // kChordContraction is a fresh Jacobian taken at the best iterate so far, and the chord goes on
 // with it. The point's own Jacobian (its stability, tangent and test functions) is always the
-// accurate one that MakePoint takes at the converged point. Without `nearby_jacobian`: Newton
-// with a fresh Jacobian at every iteration.
+// accurate one that MakePoint takes at the converged point. Otherwise Newton with a fresh
+// Jacobian at every iteration (the nearby one, if given, serving the first).
 Correction Engine::CorrectNewton(const VectorXd& guess, const VectorXd& a, double b,
                                  const double* pinned, const MatrixXd* nearby_jacobian) {
   // A chord iteration that shrinks the residual by less than this factor is slower than a
   // fresh Jacobian (2 (n + 1) residuals by central differences) would be.
   constexpr double kChordContraction = 0.25;
-  const bool chord = nearby_jacobian != nullptr;
+  // A chord iteration pays where a Jacobian costs 2 (n + 1) residuals, not where the problem
+  // gives it for about the cost of one (the exact stride Jacobian, a curve's augmented system).
+  const bool chord = nearby_jacobian != nullptr && differenced_jacobian_;
   Correction c;
   c.u = guess;
   MatrixXd jac, bordered(n_ + 1, n_ + 1);
@@ -152,7 +155,7 @@ Correction Engine::CorrectNewton(const VectorXd& guess, const VectorXd& a, doubl
       jacobian_at_best = false;
     }
     if (fresh) {
-      if (it == 0 && chord) {
+      if (it == 0 && nearby_jacobian != nullptr) {
         jac = *nearby_jacobian;
       } else if (!EvalJ(c.u, pinned, c.f, &jac)) {
         c.why = "the Jacobian cannot be evaluated at " + Where(c.u, pinned);
