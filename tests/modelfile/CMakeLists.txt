@@ -26,10 +26,11 @@ function(hybridgait_use_generated_models target)
 endfunction()
 
 # The files in models/files/: the built-in twins and the SLIP runner, through the cycles layer.
-if(TARGET hybridgait_cycles)
+if(TARGET hybridgait_continuation)
   hybridgait_add_gtest(modelfile_models_test
     SOURCES twin_test.cc slip_test.cc drawing_test.cc conditions_test.cc
-    LIBS hybridgait::models hybridgait::cycles hybridgait::sim hybridgait_test_alloc_counter)
+    LIBS hybridgait::models hybridgait::continuation hybridgait::cycles hybridgait::sim
+         hybridgait_test_alloc_counter)
   target_compile_definitions(modelfile_models_test PRIVATE
     HYBRIDGAIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   hybridgait_use_generated_models(modelfile_models_test)

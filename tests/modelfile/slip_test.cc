@@ -4,7 +4,8 @@
 // located by bisection on the last step). Checks: the periodic apex height, stride time and step
 // length of the cycle; the Floquet multiplier against central differences of the reference map;
 // energy conservation at every event of a stride; stability inside the self-stable interval of
-// the angle of attack and instability outside it.
+// the angle of attack and instability outside it; its period doubling as the branch point of the
+// two-stride map.
 #include <cmath>
 #include <complex>
 #include <string>
@@ -12,6 +13,9 @@
 #include <gtest/gtest.h>
 
 #include "builtin_models.h"
+#include "hybridgait/continuation/branch_switching.h"
+#include "hybridgait/continuation/continuation.h"
+#include "hybridgait/continuation/limit_cycle_problem.h"
 #include "hybridgait/cycles/cycle.h"
 #include "hybridgait/sim/simulator.h"
 
@@ -198,6 +202,61 @@ TEST_F(Slip, SelfStableIntervalEndsAtAFoldAndAPeriodDoubling) {
   EXPECT_LT(multiplier(beyond), -1.0);
   EXPECT_FALSE(beyond.floquet.stable);
   EXPECT_NEAR(Largest(mid), 0.1613, 1e-3);
+}
+
+// The period doubling at the upper end of the self-stable interval, seen as fixed points of the
+// two-stride map: the multiplier squared crosses +1 without a fold, a branch point at the same
+// angle, and switching there gives daughters that are fixed points of the two-stride map only,
+// on the side where the period doubling's own switch finds its (subcritical) period-2 branch.
+TEST_F(Slip, TwoStrideMapBranchPointIsThePeriodDoubling) {
+  const CycleResult start = Cycle(68, 0.95);
+  ASSERT_TRUE(start.converged()) << start.message;
+  const auto problem_options = [](int strides) {
+    LimitCycleProblemOptions o;
+    o.parameter = "alpha0";
+    o.stride_map.simulator.rtol = 1e-11;
+    o.stride_map.simulator.atol = 1e-12;
+    o.stride_map.strides = strides;
+    return o;
+  };
+  ContinuationOptions c;
+  c.target = 69.2;
+  c.residual_tolerance = 1e-9;
+  c.max_step = 0.2;
+  LimitCycleProblem one(*model_, problem_options(1)), two(*model_, problem_options(2));
+  const ContinuationResult r1 = Continue(one, one.FreeCoordinates(start.state), 68, c);
+  const ContinuationResult r2 = Continue(two, two.FreeCoordinates(start.state), 68, c);
+  ASSERT_TRUE(r1.ok()) << r1.message;
+  ASSERT_TRUE(r2.ok()) << r2.message;
+  ASSERT_EQ(r1.branch.bifurcations.size(), 1u);
+  ASSERT_EQ(r2.branch.bifurcations.size(), 1u);
+  const Bifurcation& pd = r1.branch.bifurcations[0];
+  const Bifurcation& bp = r2.branch.bifurcations[0];
+  EXPECT_EQ(pd.type, BifurcationType::kPeriodDoubling);
+  EXPECT_EQ(bp.type, BifurcationType::kBranchPoint);
+  ASSERT_TRUE(pd.located);
+  ASSERT_TRUE(bp.located);
+  EXPECT_NEAR(pd.parameter, 68.8536, 1e-4);  // studies/slip_running.toml
+  // Each located to a bracket of 1e-8 degrees (two integrations at rtol 1e-11 apart).
+  EXPECT_LE(pd.parameter_high - pd.parameter_low, 1e-8);
+  EXPECT_LE(bp.parameter_high - bp.parameter_low, 1e-8);
+  EXPECT_NEAR(bp.parameter, pd.parameter, 1e-8);
+
+  const BranchSwitch from_pd = SwitchAtPeriodDoubling(one, two, pd, r1.options);
+  ASSERT_TRUE(from_pd.ok) << from_pd.message;
+  ASSERT_EQ(from_pd.starts.size(), 1u);
+  const double side = from_pd.starts[0].parameter - pd.parameter;
+  const BranchSwitch from_bp = SwitchAtBranchPoint(two, r2.branch, bp, r2.options);
+  ASSERT_TRUE(from_bp.ok) << from_bp.message;
+  ASSERT_GE(from_bp.starts.size(), 1u);
+  for (const BranchStart& s : from_bp.starts) {
+    EXPECT_GT((s.parameter - bp.parameter) * side, 0) << s.parameter;
+    Eigen::VectorXd f1, f2;
+    ASSERT_EQ(two.Residual(s.x, s.parameter, &f2), EvalStatus::kOk);
+    EXPECT_LE(f2.lpNorm<Eigen::Infinity>(), 1e-9);
+    ASSERT_EQ(one.Residual(s.x, s.parameter, &f1), EvalStatus::kOk);
+    EXPECT_GT(f1.lpNorm<Eigen::Infinity>(), 1e-6);
+  }
 }
 
 }  // namespace
