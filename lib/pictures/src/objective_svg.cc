@@ -1,5 +1,4 @@
 #include <cmath>
-#include <iomanip>
 #include <sstream>
 
 #include "hybridgait/core/errors.h"
@@ -44,9 +43,7 @@ std::string ObjectiveAlongSvg(const std::vector<ObjectiveSeries>& series, const 
   const double top = key.bottom() + 10;
   const plot::Panel panel(left, top, W - left - right, H - top - bottom, xr, yr);
   std::ostringstream os;
-  os << std::setprecision(6);
-  plot::Open(os, W, H, title);
-  os << legend.str();
+  plot::OpenWithLegend(os, W, H, title, legend);
   panel.Frame(os, xlabel, ylabel);
   for (const ObjectiveSeries& s : series) {
     for (size_t k = 0; k + 1 < s.x.size(); ++k) {
